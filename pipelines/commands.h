@@ -1,0 +1,19 @@
+/* SPDX-License-Identifier: MIT
+ * The `regolith` sub-commands. Each lives in pipelines/cmd_<name>.c and exports one entry point
+ * `int cmd_<name>(int argc, char **argv)` (argv[0] is the sub-command's name) returning the
+ * process exit code: 0 ok, 1 run error, 2 usage or scene error.
+ * To add a command: write its file, add it to pipelines/meson.build and one X(...) line below. */
+#ifndef REGOLITH_COMMANDS_H
+#define REGOLITH_COMMANDS_H
+
+enum { EXIT_OK = 0, EXIT_RUN_ERROR = 1, EXIT_USAGE = 2 };
+
+/* X(name, one-line summary) */
+#define REGOLITH_COMMANDS(X)                                                            \
+    X(version, "print the program version")
+
+#define X(name, summary) int cmd_##name(int argc, char **argv);
+REGOLITH_COMMANDS(X)
+#undef X
+
+#endif
