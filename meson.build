@@ -35,7 +35,7 @@ if get_option('native')
   project_cflags += cc.get_supported_arguments(['-march=native'])
 endif
 add_project_arguments(project_cflags, language : 'c')
-add_project_arguments('-D_POSIX_C_SOURCE=200809L', language : 'c')
+add_project_arguments('-D_DEFAULT_SOURCE', language : 'c')  # POSIX 2008 + M_PI from glibc
 add_project_arguments('-DREGOLITH_VERSION="' + meson.project_version() + '"', language : 'c')
 
 m_dep = cc.find_library('m', required : true)

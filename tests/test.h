@@ -51,7 +51,7 @@ static inline void test_fail_(const char *file, int line, const char *what)
     } while (0)
 
 /* Print a measured figure: "measure: <name> = <value> <unit>". */
-#define MEASURE(name, value, unit) printf("measure: %s = %.6g %s\n", (name), (double)(value), (unit))
+#define MEASURE(name, value, unit) printf("measure: %s = %.7g %s\n", (name), (double)(value), (unit))
 
 static inline int test_exit(void)
 {

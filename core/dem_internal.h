@@ -1,0 +1,129 @@
+/* SPDX-License-Identifier: MIT
+ * Private declarations of the regolith core: the world's layout and the functions the core's
+ * files share. Nothing here is part of the public API (core/include/dem.h). */
+#ifndef REGOLITH_DEM_INTERNAL_H
+#define REGOLITH_DEM_INTERNAL_H
+
+#include <stdarg.h>
+#include <stdbool.h>
+
+#include <gsl/gsl_rng.h>
+
+#include "dem.h"
+
+#define DEM_ALIGN 64
+
+/* Mixed, converted contact parameters of one pair of material kinds (or particle kind x wall
+ * kind): what the kernels see. The dashpots depend on the pair's reduced mass mu, so the table
+ * holds the factors: C_n = cn_fac sqrt(mu), C_t = ct_fac sqrt(mu). */
+struct dem_pair_params {
+    double k_n, k_t;
+    double cn_fac, ct_fac;
+    double mu_s, mu_r, mu_t;
+};
+
+/* Tangential-spring history of one contact (S12 eq. 7): the spring S, the normal when S was
+ * last carried, and the force evaluation that last saw the contact touching. A contact whose
+ * stamp is not the previous evaluation's is new: its spring starts from zero. */
+struct dem_tangent_hist {
+    double s[3];
+    double n_old[3];
+    double claim; /* end of the time interval this contact's last kick already covered,
+                     relative to the next evaluation [s] (see contact.c: event quadrature) */
+    int64_t stamp;
+};
+
+/* Per-particle arrays are rows of 4 doubles (32 bytes), 64-byte aligned. */
+struct dem_particles {
+    size_t n, cap;
+    double (*x)[4];  /* x, y, z, radius */
+    double (*v)[4];  /* velocity (half step inside a step, full step between steps) */
+    double (*w)[4];  /* spin */
+    double (*vp)[4]; /* predicted velocity at the force evaluation time */
+    double (*wp)[4]; /* predicted spin */
+    double (*f)[4];  /* force [dyn] */
+    double (*t)[4];  /* torque [dyn cm] */
+    double (*x0)[4]; /* positions at the last neighbour-list rebuild */
+    double *m, *inv_m, *inv_i;
+    uint64_t *id;
+    uint32_t *tags;
+    int32_t *layer;
+    int32_t *material;
+};
+
+/* Verlet list: pairs (i < j) sorted by i then j, with the history of each. */
+struct dem_pairlist {
+    size_t n, cap;
+    uint32_t (*ij)[2];
+    struct dem_tangent_hist *hist;
+};
+
+/* Gravity law state that evolves (jolts draw their sequence from the RNG as time passes). */
+struct dem_gravity_state {
+    struct dem_gravity law;
+    gsl_rng *rng;
+    double seg_t0;      /* current jolt segment start [s] */
+    double seg_t1;      /* current jolt segment end [s] */
+    int seg_on;         /* 1 during a jolt, 0 during a break */
+    double target[3];   /* random jolt's target vector */
+};
+
+struct dem_world {
+    char err[DEM_ERRLEN];
+    struct dem_config cfg;
+    bool configured, started;
+    struct dem_particles p;
+    struct dem_pairlist pairs;
+    struct dem_tangent_hist *wall_hist; /* [n_walls][cap] */
+    struct dem_pair_params pp[DEM_MAX_MATERIALS][DEM_MAX_MATERIALS];
+    struct dem_pair_params pw[DEM_MAX_MATERIALS][DEM_MAX_WALLS];
+    struct dem_gravity_state grav;
+    double g_now[3];    /* gravity at the time of the last force evaluation */
+    double wall_off[DEM_MAX_WALLS][3], wall_vel[DEM_MAX_WALLS][3];
+    double time;
+    uint64_t step;      /* steps taken; the force evaluation after step k carries stamp k */
+    double skin;
+    double fatal;
+    bool first_eval; /* the evaluation in dem_world_start: contacts there are not onsets */
+    uint64_t n_rebuilds;
+    /* results of the last force evaluation */
+    double max_overlap;  /* overlap / smaller radius */
+    uint32_t max_overlap_i, max_overlap_j; /* j = UINT32_MAX for a wall (then wall index below) */
+    int max_overlap_wall;
+    size_t n_contacts, n_wall_contacts;
+    double wall_force[DEM_MAX_WALLS][3];
+};
+
+/* status.c */
+enum dem_status dem_set_error(char err[DEM_ERRLEN], enum dem_status s, const char *fmt, ...)
+    __attribute__((format(printf, 3, 4)));
+void *dem_alloc_aligned(size_t bytes);
+
+/* material.c */
+enum dem_status dem_material_validate(const struct dem_material *m, int is_wall, size_t index,
+                                      char err[DEM_ERRLEN]);
+void dem_pair_params_mix(const struct dem_material *a, const struct dem_material *b,
+                         struct dem_pair_params *out);
+void dem_pair_params_wall(const struct dem_material *particle, const struct dem_material *wall,
+                          struct dem_pair_params *out);
+
+/* gravity.c */
+enum dem_status dem_gravity_validate(const struct dem_gravity *g, char err[DEM_ERRLEN]);
+enum dem_status dem_gravity_state_init(struct dem_gravity_state *s, const struct dem_gravity *g,
+                                       double t0);
+void dem_gravity_state_free(struct dem_gravity_state *s);
+/* g(t) [cm s^-2]; advances the jolt sequence, so t must not decrease between calls. */
+void dem_gravity_state_eval(struct dem_gravity_state *s, double t, double g[3]);
+
+/* wall.c */
+enum dem_status dem_wall_validate(const struct dem_wall *wl, size_t index, size_t n_materials,
+                                  char err[DEM_ERRLEN]);
+
+/* neighbor.c */
+enum dem_status dem_pairlist_rebuild(struct dem_world *w);
+
+/* contact.c: all particle-particle and particle-wall forces at the current positions. */
+void dem_contacts_pp(struct dem_world *w);
+void dem_contacts_pw(struct dem_world *w);
+
+#endif

@@ -1,0 +1,18 @@
+# SPDX-License-Identifier: MIT
+# regolith_core: the DEM engine (public header core/include/dem.h).
+core_inc = include_directories('include')
+core_sources = files(
+  'contact.c',
+  'gravity.c',
+  'material.c',
+  'neighbor.c',
+  'status.c',
+  'wall.c',
+  'world.c',
+)
+core_lib = static_library('regolith_core', core_sources,
+  include_directories : core_inc,
+  dependencies : [m_dep, gsl_dep])
+core_dep = declare_dependency(link_with : core_lib,
+  include_directories : core_inc,
+  dependencies : [m_dep, gsl_dep])

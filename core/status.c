@@ -1,0 +1,45 @@
+/* SPDX-License-Identifier: MIT
+ * Status codes (one X-macro list makes the enum and the strings), the last-error buffer helper
+ * and aligned allocation shared by the core's objects. */
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include "dem_internal.h"
+
+const char *dem_status_str(enum dem_status status)
+{
+    switch (status) {
+#define X(name, text)                                                                   \
+    case name:                                                                          \
+        return text;
+        DEM_STATUS_LIST(X)
+#undef X
+    }
+    return "unknown status";
+}
+
+enum dem_status dem_set_error(char err[DEM_ERRLEN], enum dem_status s, const char *fmt, ...)
+{
+    va_list ap;
+    va_start(ap, fmt);
+    vsnprintf(err, DEM_ERRLEN, fmt, ap);
+    va_end(ap);
+    return s;
+}
+
+void *dem_alloc_aligned(size_t bytes)
+{
+    size_t rounded = (bytes + DEM_ALIGN - 1) / DEM_ALIGN * DEM_ALIGN;
+    void *p = aligned_alloc(DEM_ALIGN, rounded ? rounded : DEM_ALIGN);
+    if (p)
+        memset(p, 0, rounded ? rounded : DEM_ALIGN);
+    return p;
+}
+
+double dem_build_fp_contract_probe(double a, double b, double c)
+{
+    volatile double va = a, vb = b, vc = c;
+    double x = va, y = vb, z = vc;
+    return x * y + z;
+}

@@ -1,0 +1,18 @@
+# SPDX-License-Identifier: MIT
+# Core engine tests (suite "core"): analytic two-body physics, conservation, neighbour search,
+# convergence order, the stiffness rule and the build itself.
+core_tests = {
+  'build' : 30,
+  'normal_impact' : 120,
+  #'friction' : 60,
+  #'gas' : 120,
+  #'neighbor' : 60,
+  #'leapfrog' : 60,
+  #'gravity' : 30,
+}
+foreach name, timeout : core_tests
+  exe = executable('test_core_' + name, 'test_' + name + '.c',
+    include_directories : test_inc,
+    dependencies : [core_dep])
+  test(name, exe, suite : 'core', timeout : timeout)
+endforeach
