@@ -100,6 +100,7 @@ struct contact_in {
 };
 
 struct contact_out {
+    double energy; /* elastic energy stored in the springs, k_n x^2/2 + k_t |S|^2/2 [erg] */
     double f[3];  /* force on p */
     double tp[3]; /* torque on p */
     double tn[3]; /* torque on n */
@@ -118,7 +119,7 @@ static inline void contact_law(const struct dem_pair_params *pr, double h, int64
     double x = c->overlap, xd = -un, lo = -0.5 * h, hi = 0.5 * h;
     if (is_new && xd > 0 && x < xd * h)
         lo = -x / xd;
-    if (!is_new && hist->claim > lo)
+    if (!is_new && !first_eval && hist->claim > lo)
         lo = hist->claim;
     if (xd < 0 && x < -xd * h)
         hi = -x / xd;
@@ -130,6 +131,7 @@ static inline void contact_law(const struct dem_pair_params *pr, double h, int64
     double wd = (hi - lo) * inv_h;
     double fn = -pr->k_n * x_eff + pr->cn_fac * sqmu * un * wd; /* along n; < 0 repels p */
     double big_n = fabs(fn);
+    o->energy = 0.5 * pr->k_n * x * x;
     for (int i = 0; i < 3; i++) {
         o->f[i] = fn * n[i];
         o->tp[i] = 0;
@@ -170,6 +172,7 @@ static inline void contact_law(const struct dem_pair_params *pr, double h, int64
             for (int i = 0; i < 3; i++)
                 ft[i] = scale * ut[i];
         }
+        o->energy += 0.5 * pr->k_t * dot3(s, s);
         double nxf[3];
         cross3(n, ft, nxf);
         for (int i = 0; i < 3; i++) {
@@ -226,6 +229,7 @@ void dem_contacts_pp(struct dem_world *w)
     const double h = w->cfg.dt;
     const int64_t stamp = (int64_t)w->step;
     size_t n_touch = 0;
+    double energy = 0;
     for (size_t k = 0; k < w->pairs.n; k++) {
         uint32_t i = w->pairs.ij[k][0], j = w->pairs.ij[k][1];
         const double *xi = p->x[i], *xj = p->x[j];
@@ -261,6 +265,7 @@ void dem_contacts_pp(struct dem_world *w)
         const struct dem_pair_params *pr = &w->pp[p->material[i]][p->material[j]];
         struct contact_out o;
         contact_law(pr, h, stamp, w->first_eval, &c, &w->pairs.hist[k], &o);
+        energy += o.energy;
         for (int a = 0; a < 3; a++) {
             p->f[i][a] += o.f[a];
             p->f[j][a] -= o.f[a];
@@ -270,6 +275,7 @@ void dem_contacts_pp(struct dem_world *w)
         note_overlap(w, c.overlap / (si < sj ? si : sj), i, j, -1);
     }
     w->n_contacts = n_touch;
+    w->elastic_energy = energy;
 }
 
 /* Closest point of wall wl (at offset off) to a particle at x with radius s: returns the
@@ -320,6 +326,7 @@ void dem_contacts_pw(struct dem_world *w)
     const double h = w->cfg.dt;
     const int64_t stamp = (int64_t)w->step;
     size_t n_touch = 0;
+    double energy = 0;
     for (size_t wi = 0; wi < w->cfg.n_walls; wi++) {
         const struct dem_wall *wl = &w->cfg.walls[wi];
         const double *off = w->wall_off[wi], *vw = w->wall_vel[wi];
@@ -353,6 +360,7 @@ void dem_contacts_pw(struct dem_world *w)
             const struct dem_pair_params *pr = &w->pw[p->material[i]][wi];
             struct contact_out o;
             contact_law(pr, h, stamp, w->first_eval, &c, &hist[i], &o);
+            energy += o.energy;
             for (int a = 0; a < 3; a++) {
                 p->f[i][a] += o.f[a];
                 p->t[i][a] += o.tp[a];
@@ -363,4 +371,5 @@ void dem_contacts_pw(struct dem_world *w)
         memcpy(w->wall_force[wi], wf, sizeof wf);
     }
     w->n_wall_contacts = n_touch;
+    w->elastic_energy += energy;
 }

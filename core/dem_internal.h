@@ -91,6 +91,7 @@ struct dem_world {
     uint32_t max_overlap_i, max_overlap_j; /* j = UINT32_MAX for a wall (then wall index below) */
     int max_overlap_wall;
     size_t n_contacts, n_wall_contacts;
+    double elastic_energy; /* energy in the contact springs [erg] */
     double wall_force[DEM_MAX_WALLS][3];
 };
 

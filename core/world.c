@@ -481,6 +481,7 @@ void dem_world_diagnostics(const struct dem_world *w, struct dem_diagnostics *d)
         }
         d->kinetic_energy += 0.5 * p->m[i] * v2 + 0.5 * w2 / p->inv_i[i];
     }
+    d->elastic_energy = w->elastic_energy;
     d->max_overlap_ratio = w->max_overlap;
     d->n_contacts = w->n_contacts;
     d->n_wall_contacts = w->n_wall_contacts;

@@ -241,6 +241,7 @@ void dem_world_wall_state(const struct dem_world *w, size_t i, double offset[3],
 
 struct dem_diagnostics {
     double kinetic_energy;    /* translational + rotational [erg] */
+    double elastic_energy;    /* in the contact springs at the last force evaluation [erg] */
     double momentum[3];       /* total linear momentum [g cm/s] */
     double max_overlap_ratio; /* largest overlap / smaller radius at the last force evaluation */
     size_t n_contacts;        /* particle-particle contacts touching at the last evaluation */

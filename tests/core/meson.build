@@ -4,11 +4,11 @@
 core_tests = {
   'build' : 30,
   'normal_impact' : 120,
-  #'friction' : 60,
-  #'gas' : 120,
-  #'neighbor' : 60,
-  #'leapfrog' : 60,
-  #'gravity' : 30,
+  'friction' : 60,
+  'gas' : 120,
+  'neighbor' : 60,
+  'leapfrog' : 60,
+  'gravity' : 30,
 }
 foreach name, timeout : core_tests
   exe = executable('test_core_' + name, 'test_' + name + '.c',
