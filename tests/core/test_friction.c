@@ -201,29 +201,32 @@ static void oblique_impacts(void)
     }
 }
 
+/* The contact circle of a resting sphere is tiny (r_c = sqrt(2 r mg/k_n) = 7.7e-4 cm), so the
+ * twisting torque is weak: a slow initial spin keeps the test short. */
 static void twisting_friction(void)
 {
+    const double W0 = 0.05; /* rad/s */
     double r = 0.5, rho = 2.7, m = 4.0 / 3.0 * M_PI * r * r * r * rho, k = 2.261947e9;
     struct dem_material mat = {.eps_n = 0.5, .eps_t = 0.5, .mu_s = 0.7, .mu_r = 0, .mu_t = 0.1};
     struct dem_world *w = floor_world(r, rho, k, 1.851201e-6, mat, G, 1);
     double z = r - m * G / k;
-    struct dem_particle p = {.x = {0, 0, z}, .w = {0, 0, 50}, .radius = r, .mass = m,
+    struct dem_particle p = {.x = {0, 0, z}, .w = {0, 0, W0}, .radius = r, .mass = m,
                              .layer = -1};
     CHECK(dem_world_add_particle(w, &p) == DEM_OK);
     CHECK(dem_world_start(w, 0) == DEM_OK);
     /* torque mu_t r_c m g with r_c = sqrt(r^2 - z^2): dw/dt = mu_t r_c m g / I */
     double rc = sqrt(r * r - z * z), alpha = 0.1 * rc * m * G / (0.4 * m * r * r);
-    double t_want = 50 / alpha, t_stop = NAN, w_min = INFINITY;
+    double t_want = W0 / alpha, t_stop = NAN, w_min = INFINITY;
     while (dem_world_time(w) < 1.5 * t_want) {
         CHECK(dem_world_step(w) == DEM_OK);
         struct dem_particles_view v = dem_world_particles(w);
-        if (isnan(t_stop) && v.w[0][2] < 1e-3 * 50)
+        if (isnan(t_stop) && v.w[0][2] < 1e-3 * W0)
             t_stop = dem_world_time(w);
         if (!isnan(t_stop))
             w_min = fmin(w_min, v.w[0][2]);
     }
     CHECK_REL(t_stop, t_want, 0.01);
-    CHECK(w_min > -0.05);
+    CHECK(w_min > -1e-3 * W0);
     MEASURE("twisting-friction stop time error", t_stop / t_want - 1, "(relative)");
     dem_world_free(w);
 }
