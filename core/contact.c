@@ -44,275 +44,302 @@
  * if that exceeds |v_rot| the torque is scaled to cancel v_rot exactly. Twisting likewise, with
  * h mu_t r_c |F_N| (1/I_p + 1/I_n) against |(w_n - w_p).n|.
  * Each term is skipped entirely when its coefficient is zero (mu_s = 0: no tangential force).
+ *
+ * How it runs (speed, issue 7). The law itself lives in contact_kernels.h, compiled for SSE2,
+ * AVX2 and AVX-512 (contact_portable.c, contact_avx2.c, contact_avx512.c) and chosen at run
+ * time; all three give the same bits. One evaluation is two passes of fixed-size blocks:
+ *   pairs:     each block of DEM_PAIR_BLOCK list pairs finds its touching pairs and computes
+ *              them in branch-free batches, writing each contact's force on i and torques on
+ *              i and j to a per-contact buffer (nothing is scattered, so blocks are independent);
+ *   particles: each block of DEM_PART_BLOCK particles sums, for particle i, the pairs (j, i)
+ *              by ascending j, then the pairs (i, k) by ascending k (the order a serial scatter
+ *              in pair order gives), then the walls in order, then the second half kick.
+ * Blocks are fixed by the data, not by the thread count, and the per-block results (largest
+ * overlap, counts, wall forces) are combined in block order: the same bits on any number of
+ * threads. The elastic energy is a diagnostic and is computed on request
+ * (dem_contacts_elastic_energy) from the positions and the histories.
  */
 #include <math.h>
+#include <stdlib.h>
 #include <string.h>
 
-#include "dem_internal.h"
+#include "contact_batch.h"
 
-static inline double dot3(const double *a, const double *b)
-{
-    return a[0] * b[0] + a[1] * b[1] + a[2] * b[2];
-}
-
-static inline void cross3(const double *a, const double *b, double *c)
-{
-    c[0] = a[1] * b[2] - a[2] * b[1];
-    c[1] = a[2] * b[0] - a[0] * b[2];
-    c[2] = a[0] * b[1] - a[1] * b[0];
-}
-
-/* Rotate v about the unit axis k by angle phi (Rodrigues). */
-static inline void rotate_axis(double *v, const double *k, double phi)
-{
-    double c = cos(phi), s = sin(phi), kv = dot3(k, v), kxv[3];
-    cross3(k, v, kxv);
-    for (int i = 0; i < 3; i++)
-        v[i] = v[i] * c + kxv[i] * s + k[i] * kv * (1.0 - c);
-}
-
-/* Rotate v by the smallest rotation taking unit a to unit b: v' = c v + (a x b) x v +
- * (a x b)((a x b).v)/(1 + c), c = a.b. */
-static inline void rotate_a_to_b(double *v, const double *a, const double *b)
-{
-    double c = dot3(a, b), axb[3], t[3];
-    if (c <= -1.0 + 1e-12)
-        return; /* cannot happen for a contact: the normal never flips within a step */
-    cross3(a, b, axb);
-    cross3(axb, v, t);
-    double f = dot3(axb, v) / (1.0 + c);
-    for (int i = 0; i < 3; i++)
-        v[i] = c * v[i] + t[i] + axb[i] * f;
-}
-
-/* Inputs of one contact, in p's view. For a wall l_n = 0, inv_in = 0 and w_n = 0. */
-struct contact_in {
-    double n[3];     /* unit normal from p towards the neighbour / contact point */
-    double overlap;  /* [cm] */
-    double lp, ln;   /* levers [cm] */
-    double u[3];     /* relative surface velocity of n with respect to p (predicted) */
-    double vrot[3];  /* rolling velocity (predicted) */
-    double twist;    /* (w_n - w_p).n (predicted) */
-    double rc;       /* contact-circle radius [cm] */
-    double mu;       /* reduced mass [g] */
-    double inv_ip, inv_in; /* 1 / moments of inertia */
-    double wsum[3];  /* w_p + w_n, half-step spins, for the frame rotation */
+static const struct dem_kernels kernels[] = {
+    {"portable", dem_kernel_pairs_portable, dem_kernel_particles_portable,
+     dem_kernel_drift_portable},
+    {"avx2", dem_kernel_pairs_avx2, dem_kernel_particles_avx2, dem_kernel_drift_avx2},
+    {"avx512", dem_kernel_pairs_avx512, dem_kernel_particles_avx512, dem_kernel_drift_avx512},
 };
 
-struct contact_out {
-    double energy; /* elastic energy stored in the springs, k_n x^2/2 + k_t |S|^2/2 [erg] */
-    double f[3];  /* force on p */
-    double tp[3]; /* torque on p */
-    double tn[3]; /* torque on n */
-};
-
-static inline void contact_law(const struct dem_pair_params *pr, double h, int64_t stamp,
-                               bool first_eval, const struct contact_in *c,
-                               struct dem_tangent_hist *hist, struct contact_out *o)
+static int cpu_runs(int k)
 {
-    const double *n = c->n;
-    double sqmu = sqrt(c->mu);
-    double un = dot3(c->u, n);
-    /* event quadrature: the kick interval [lo, hi] around this evaluation, clipped to the
-     * contact's estimated start and end and to what the previous kick already covered */
-    bool is_new = hist->stamp != stamp - 1 && !first_eval;
-    double x = c->overlap, xd = -un, lo = -0.5 * h, hi = 0.5 * h;
-    if (is_new && xd > 0 && x < xd * h)
-        lo = -x / xd;
-    if (!is_new && !first_eval && hist->claim > lo)
-        lo = hist->claim;
-    if (xd < 0 && x < -xd * h)
-        hi = -x / xd;
-    if (hi < lo)
-        hi = lo;
-    hist->claim = hi - h;
-    double inv_h = 1.0 / h;
-    double x_eff = (x * (hi - lo) + 0.5 * xd * (hi * hi - lo * lo)) * inv_h;
-    double wd = (hi - lo) * inv_h;
-    double fn = -pr->k_n * x_eff + pr->cn_fac * sqmu * un * wd; /* along n; < 0 repels p */
-    double big_n = fabs(fn);
-    o->energy = 0.5 * pr->k_n * x * x;
-    for (int i = 0; i < 3; i++) {
-        o->f[i] = fn * n[i];
-        o->tp[i] = 0;
-        o->tn[i] = 0;
+    __builtin_cpu_init();
+    if (k == 1)
+        return __builtin_cpu_supports("avx2");
+    if (k == 2)
+        return __builtin_cpu_supports("avx512f") && __builtin_cpu_supports("avx512dq") &&
+               __builtin_cpu_supports("avx512vl");
+    return 1;
+}
+
+const struct dem_kernels *dem_kernels_get(const char *isa)
+{
+    if (!isa)
+        isa = getenv("REGOLITH_ISA");
+    if (isa && *isa) {
+        for (int k = 0; k < 3; k++)
+            if (!strcmp(isa, kernels[k].name))
+                return cpu_runs(k) ? &kernels[k] : NULL;
     }
-    if (pr->mu_s > 0) {
-        double ut[3] = {c->u[0] - un * n[0], c->u[1] - un * n[1], c->u[2] - un * n[2]};
-        double *s = hist->s;
-        double ds = h;
-        if (!is_new) {
-            double navg[3] = {hist->n_old[0] + n[0], hist->n_old[1] + n[1],
-                              hist->n_old[2] + n[2]};
-            double len = sqrt(dot3(navg, navg));
-            if (len > 0) {
-                for (int i = 0; i < 3; i++)
-                    navg[i] /= len;
-                rotate_axis(s, navg, 0.5 * h * dot3(c->wsum, navg));
+    for (int k = 2; k >= 0; k--)
+        if (cpu_runs(k))
+            return &kernels[k];
+    return &kernels[0];
+}
+
+const char *dem_world_isa(const struct dem_world *w)
+{
+    return w->kern ? w->kern->name : dem_kernels_get(NULL)->name;
+}
+
+static unsigned term_flags(const struct dem_pair_params *pr)
+{
+    return (pr->mu_s > 0 ? DEM_TERM_TANG : 0u) | (pr->mu_r > 0 ? DEM_TERM_ROLL : 0u) |
+           (pr->mu_t > 0 ? DEM_TERM_TWIST : 0u);
+}
+
+static void *grow(void *p, size_t *cap, size_t need, size_t size, int *fail)
+{
+    if (need <= *cap)
+        return p;
+    size_t c = need + need / 2 + 16;
+    void *q = realloc(p, c * size);
+    if (!q) {
+        *fail = 1;
+        return p;
+    }
+    *cap = c;
+    return q;
+}
+
+void dem_contact_index_free(struct dem_contact_index *x)
+{
+    free(x->row_start);
+    free(x->rev_start);
+    free(x->rev);
+    free(x->slot);
+    free(x->cf);
+    free(x->cti);
+    free(x->ctj);
+    free(x->pres);
+    free(x->qres);
+    memset(x, 0, sizeof *x);
+}
+
+enum dem_status dem_pairlist_reindex(struct dem_world *w)
+{
+    struct dem_contact_index *x = &w->index;
+    const struct dem_pairlist *pl = &w->pairs;
+    size_t n = w->p.n, np = pl->n;
+    size_t nb_p = (np + DEM_PAIR_BLOCK - 1) / DEM_PAIR_BLOCK + 1;
+    size_t nb_q = (n + DEM_PART_BLOCK - 1) / DEM_PART_BLOCK + 1;
+    int fail = 0;
+    x->row_start = grow(x->row_start, &x->cap_row, n + 1, sizeof *x->row_start, &fail);
+    x->rev_start = grow(x->rev_start, &x->cap_revs, n + 1, sizeof *x->rev_start, &fail);
+    x->rev = grow(x->rev, &x->cap_rev, np, sizeof *x->rev, &fail);
+    x->slot = grow(x->slot, &x->cap_slot, np, sizeof *x->slot, &fail);
+    x->cf = grow(x->cf, &x->cap_cf, np + 2, sizeof *x->cf, &fail);
+    x->cti = grow(x->cti, &x->cap_cti, np + 2, sizeof *x->cti, &fail);
+    x->ctj = grow(x->ctj, &x->cap_ctj, np + 2, sizeof *x->ctj, &fail);
+    x->pres = grow(x->pres, &x->cap_pres, nb_p, sizeof *x->pres, &fail);
+    x->qres = grow(x->qres, &x->cap_qres, nb_q, sizeof *x->qres, &fail);
+    if (fail)
+        return dem_set_error(w->err, DEM_ERR_NOMEM, "contact index: out of memory for %zu pairs",
+                             np);
+    memset(x->row_start, 0, (n + 1) * sizeof *x->row_start);
+    memset(x->rev_start, 0, (n + 1) * sizeof *x->rev_start);
+    for (size_t k = 0; k < np; k++) {
+        x->row_start[pl->ij[k][0] + 1]++;
+        x->rev_start[pl->ij[k][1] + 1]++;
+    }
+    for (size_t i = 0; i < n; i++) {
+        x->row_start[i + 1] += x->row_start[i];
+        x->rev_start[i + 1] += x->rev_start[i];
+    }
+    /* pairs (j, i) for each i, ascending j: the list is sorted by j first, so in list order */
+    uint32_t *fill = malloc((n + 1) * sizeof *fill);
+    if (!fill)
+        return dem_set_error(w->err, DEM_ERR_NOMEM, "contact index: out of memory");
+    memcpy(fill, x->rev_start, (n + 1) * sizeof *fill);
+    for (size_t k = 0; k < np; k++)
+        x->rev[fill[pl->ij[k][1]]++] = (uint32_t)k;
+    free(fill);
+    for (int a = 0; a < 4; a++) {
+        x->cf[np][a] = 0.0;   /* f -= +0 and t += -0 change nothing, not even a zero's sign */
+        x->ctj[np][a] = -0.0;
+        x->cti[np][a] = -0.0;
+        x->cf[np + 1][a] = -0.0; /* f += -0 likewise */
+        x->cti[np + 1][a] = -0.0;
+        x->ctj[np + 1][a] = -0.0;
+    }
+    x->ij = pl->ij;
+    x->n_pairs = np;
+    x->n = n;
+    x->nb_pairs = (np + DEM_PAIR_BLOCK - 1) / DEM_PAIR_BLOCK;
+    x->nb_parts = (n + DEM_PART_BLOCK - 1) / DEM_PART_BLOCK;
+    return DEM_OK;
+}
+
+/* The kernels' arguments: rebuilt in full when the pair list changed, otherwise only what
+ * moves with time (gravity, walls, the step stamp). */
+enum dem_status dem_forces_prepare(struct dem_world *w, struct dem_kernel_args *a, int kick)
+{
+    struct dem_contact_index *x = &w->index;
+    if (x->ij != w->pairs.ij || x->n_pairs != w->pairs.n || x->n != w->p.n || !w->kern) {
+        enum dem_status s = dem_pairlist_reindex(w);
+        if (s)
+            return s;
+    }
+    if (!w->kern)
+        w->kern = dem_kernels_get(NULL);
+    if (a->slot != x->slot || a->ij != (const uint32_t (*)[2])w->pairs.ij || a->cf != x->cf ||
+        a->hist != w->pairs.hist || a->wall_hist != w->wall_hist || a->zero_rev != x->n_pairs ||
+        a->row_start != x->row_start || a->rev != x->rev || a->p != &w->p) {
+        unsigned fpp = 0, fpw = 0;
+        for (size_t m = 0; m < w->cfg.n_materials; m++) {
+            for (size_t q = 0; q < w->cfg.n_materials; q++)
+                fpp |= term_flags(&w->pp[m][q]);
+            for (size_t q = 0; q < w->cfg.n_walls; q++)
+                fpw |= term_flags(&w->pw[m][q]);
+        }
+        *a = (struct dem_kernel_args){
+            .p = &w->p,
+            .ij = (const uint32_t (*)[2])w->pairs.ij,
+            .hist = w->pairs.hist,
+            .wall_hist = w->wall_hist,
+            .cap = w->p.cap,
+            .slot = x->slot,
+            .cf = x->cf,
+            .cti = x->cti,
+            .ctj = x->ctj,
+            .zero_rev = x->n_pairs,
+            .zero_fwd = x->n_pairs + 1,
+            .row_start = x->row_start,
+            .rev_start = x->rev_start,
+            .rev = x->rev,
+            .pp = (const struct dem_pair_params (*)[DEM_MAX_MATERIALS])w->pp,
+            .pw = (const struct dem_pair_params (*)[DEM_MAX_WALLS])w->pw,
+            .n_walls = w->cfg.n_walls,
+            .flags_pp = fpp,
+            .flags_pw = fpw,
+            .h = w->cfg.dt,
+        };
+    }
+    a->flags_pw = 0;
+    for (size_t m = 0; m < w->cfg.n_materials; m++)
+        for (size_t q = 0; q < w->cfg.n_walls; q++)
+            a->flags_pw |= term_flags(&w->pw[m][q]);
+    for (int k = 0; k < 3; k++)
+        a->g[k] = w->g_now[k];
+    a->stamp = (int64_t)w->step;
+    a->first = w->first_eval;
+    a->kick = kick;
+    for (size_t i = 0; i < w->cfg.n_walls; i++) {
+        const struct dem_wall *wl = &w->cfg.walls[i];
+        struct dem_kernel_wall *kw = &a->walls[i];
+        kw->kind = wl->kind;
+        for (int k = 0; k < 3; k++) {
+            kw->o[k] = wl->point[k] + w->wall_off[i][k];
+            kw->a[k] = wl->normal[k];
+            kw->v[k] = w->wall_vel[i][k];
+        }
+        kw->radius = wl->radius;
+        kw->cap = wl->cap;
+    }
+    return DEM_OK;
+}
+
+void dem_forces_pair_block(struct dem_world *w, const struct dem_kernel_args *a, size_t b)
+{
+    size_t k0 = b * DEM_PAIR_BLOCK, k1 = k0 + DEM_PAIR_BLOCK;
+    if (k1 > w->index.n_pairs)
+        k1 = w->index.n_pairs;
+    w->kern->pairs(a, k0, k1, &w->index.pres[b]);
+}
+
+void dem_forces_particle_block(struct dem_world *w, const struct dem_kernel_args *a, size_t b)
+{
+    size_t i0 = b * DEM_PART_BLOCK, i1 = i0 + DEM_PART_BLOCK;
+    if (i1 > w->p.n)
+        i1 = w->p.n;
+    w->kern->particles(a, i0, i1, &w->index.qres[b]);
+}
+
+double dem_forces_drift_block(struct dem_world *w, const struct dem_kernel_args *a, size_t b)
+{
+    size_t i0 = b * DEM_PART_BLOCK, i1 = i0 + DEM_PART_BLOCK;
+    if (i1 > w->p.n)
+        i1 = w->p.n;
+    return w->kern->drift(a, i0, i1);
+}
+
+/* Combine the blocks' results in block order: pairs, then particles (walls). Returns 1 if a
+ * particle block saw a non-finite value. */
+int dem_forces_combine(struct dem_world *w)
+{
+    struct dem_contact_index *x = &w->index;
+    w->max_overlap = 0;
+    w->max_overlap_i = w->max_overlap_j = 0;
+    w->max_overlap_wall = -1;
+    w->n_contacts = 0;
+    w->n_wall_contacts = 0;
+    memset(w->wall_force, 0, sizeof w->wall_force);
+    int bad = 0;
+    for (int pass = 0; pass < 2; pass++) {
+        size_t nb = pass ? x->nb_parts : x->nb_pairs;
+        const struct dem_block_result *r = pass ? x->qres : x->pres;
+        for (size_t b = 0; b < nb; b++) {
+            if (r[b].max_overlap > w->max_overlap) {
+                w->max_overlap = r[b].max_overlap;
+                w->max_overlap_i = r[b].max_i;
+                w->max_overlap_j = r[b].max_j;
+                w->max_overlap_wall = r[b].max_wall;
             }
-            rotate_a_to_b(s, hist->n_old, n);
-        } else {
-            s[0] = s[1] = s[2] = 0;
-            ds = -lo; /* the spring has stretched since the estimated onset */
-        }
-        for (int i = 0; i < 3; i++) {
-            s[i] += ut[i] * ds;
-            hist->n_old[i] = n[i];
-        }
-        hist->stamp = stamp;
-        double ct = pr->ct_fac * sqmu, ft[3];
-        for (int i = 0; i < 3; i++)
-            ft[i] = pr->k_t * s[i] + ct * wd * ut[i];
-        double cap = pr->mu_s * big_n;
-        if (dot3(ft, ft) > cap * cap) {
-            s[0] = s[1] = s[2] = 0;
-            double ut_len = sqrt(dot3(ut, ut));
-            double mag = ct * wd * ut_len < cap ? ct * wd * ut_len : cap;
-            double scale = ut_len > 0 ? mag / ut_len : 0;
-            for (int i = 0; i < 3; i++)
-                ft[i] = scale * ut[i];
-        }
-        o->energy += 0.5 * pr->k_t * dot3(s, s);
-        double nxf[3];
-        cross3(n, ft, nxf);
-        for (int i = 0; i < 3; i++) {
-            o->f[i] += ft[i];
-            o->tp[i] = c->lp * nxf[i];
-            o->tn[i] = c->ln * nxf[i];
-        }
-    } else {
-        hist->stamp = stamp;
-    }
-    if (pr->mu_r > 0) {
-        double vr = sqrt(dot3(c->vrot, c->vrot));
-        if (vr > 0) {
-            double vh[3] = {c->vrot[0] / vr, c->vrot[1] / vr, c->vrot[2] / vr}, m[3];
-            cross3(vh, n, m);
-            double q = pr->mu_r * big_n;
-            double dv = h * q * (c->lp * c->lp * c->inv_ip + c->ln * c->ln * c->inv_in);
-            if (dv > vr)
-                q *= vr / dv;
-            for (int i = 0; i < 3; i++) {
-                o->tp[i] += q * c->lp * m[i];
-                o->tn[i] -= q * c->ln * m[i];
-            }
+            w->n_contacts += r[b].n_touch;
+            w->n_wall_contacts += r[b].n_wall_touch;
+            bad |= r[b].bad;
+            if (pass)
+                for (size_t i = 0; i < w->cfg.n_walls; i++)
+                    for (int k = 0; k < 3; k++)
+                        w->wall_force[i][k] += r[b].wall_force[i][k];
         }
     }
-    if (pr->mu_t > 0 && c->twist != 0) {
-        double q = pr->mu_t * c->rc * big_n;
-        double dw = h * q * (c->inv_ip + c->inv_in);
-        double a = fabs(c->twist);
-        if (dw > a)
-            q *= a / dw;
-        q = c->twist > 0 ? q : -q;
-        for (int i = 0; i < 3; i++) {
-            o->tp[i] += q * n[i];
-            o->tn[i] -= q * n[i];
-        }
-    }
+    return bad;
 }
 
-static inline void note_overlap(struct dem_world *w, double ratio, uint32_t i, uint32_t j,
-                                int wall)
-{
-    if (ratio > w->max_overlap) {
-        w->max_overlap = ratio;
-        w->max_overlap_i = i;
-        w->max_overlap_j = j;
-        w->max_overlap_wall = wall;
-    }
-}
-
-void dem_contacts_pp(struct dem_world *w)
-{
-    struct dem_particles *p = &w->p;
-    const double h = w->cfg.dt;
-    const int64_t stamp = (int64_t)w->step;
-    size_t n_touch = 0;
-    double energy = 0;
-    for (size_t k = 0; k < w->pairs.n; k++) {
-        uint32_t i = w->pairs.ij[k][0], j = w->pairs.ij[k][1];
-        const double *xi = p->x[i], *xj = p->x[j];
-        double rho[3] = {xj[0] - xi[0], xj[1] - xi[1], xj[2] - xi[2]};
-        double d2 = dot3(rho, rho), rs = xi[3] + xj[3];
-        if (d2 >= rs * rs)
-            continue;
-        n_touch++;
-        double dist = sqrt(d2);
-        struct contact_in c;
-        double inv_d = 1.0 / dist;
-        for (int a = 0; a < 3; a++)
-            c.n[a] = rho[a] * inv_d;
-        c.overlap = rs - dist;
-        double si = xi[3], sj = xj[3];
-        c.lp = (si * si - sj * sj + d2) * 0.5 * inv_d;
-        c.ln = dist - c.lp;
-        const double *vi = p->vp[i], *vj = p->vp[j], *wi = p->wp[i], *wj = p->wp[j];
-        double wixn[3], wjxn[3];
-        cross3(wi, c.n, wixn);
-        cross3(wj, c.n, wjxn);
-        for (int a = 0; a < 3; a++) {
-            c.u[a] = vj[a] - vi[a] - c.ln * wjxn[a] - c.lp * wixn[a];
-            c.vrot[a] = c.lp * wixn[a] - c.ln * wjxn[a];
-            c.wsum[a] = p->w[i][a] + p->w[j][a];
-        }
-        c.twist = (wj[0] - wi[0]) * c.n[0] + (wj[1] - wi[1]) * c.n[1] + (wj[2] - wi[2]) * c.n[2];
-        double rc2 = si * si - c.lp * c.lp;
-        c.rc = rc2 > 0 ? sqrt(rc2) : 0;
-        c.mu = p->m[i] * p->m[j] / (p->m[i] + p->m[j]);
-        c.inv_ip = p->inv_i[i];
-        c.inv_in = p->inv_i[j];
-        const struct dem_pair_params *pr = &w->pp[p->material[i]][p->material[j]];
-        struct contact_out o;
-        contact_law(pr, h, stamp, w->first_eval, &c, &w->pairs.hist[k], &o);
-        energy += o.energy;
-        for (int a = 0; a < 3; a++) {
-            p->f[i][a] += o.f[a];
-            p->f[j][a] -= o.f[a];
-            p->t[i][a] += o.tp[a];
-            p->t[j][a] += o.tn[a];
-        }
-        note_overlap(w, c.overlap / (si < sj ? si : sj), i, j, -1);
-    }
-    w->n_contacts = n_touch;
-    w->elastic_energy = energy;
-}
-
-/* Closest point of wall wl (at offset off) to a particle at x with radius s: returns the
- * distance d from the centre to the contact point and the unit normal from the centre towards
- * it, or d = INFINITY when the wall is out of reach. */
-static inline double wall_geometry(const struct dem_wall *wl, const double *off, const double *x,
-                                   double s, double *n)
+/* Closest point of wall wl (at offset off) to a particle at x with radius s (diagnostics). */
+static double wall_distance(const struct dem_wall *wl, const double *off, const double *x,
+                            double s)
 {
     double o[3] = {wl->point[0] + off[0], wl->point[1] + off[1], wl->point[2] + off[2]};
     double r[3] = {x[0] - o[0], x[1] - o[1], x[2] - o[2]};
     const double *a = wl->normal;
+    double ra = r[0] * a[0] + r[1] * a[1] + r[2] * a[2];
     switch (wl->kind) {
-    case DEM_WALL_PLANE: {
-        double dd = dot3(r, a);
-        if (dd >= s)
-            return INFINITY;
-        for (int k = 0; k < 3; k++)
-            n[k] = -a[k];
-        return dd;
-    }
+    case DEM_WALL_PLANE:
+        return ra >= s ? INFINITY : ra;
     case DEM_WALL_CYLINDER: {
-        double ra = dot3(r, a);
         double rp[3] = {r[0] - ra * a[0], r[1] - ra * a[1], r[2] - ra * a[2]};
-        double rho = sqrt(dot3(rp, rp));
-        if (rho <= wl->radius - s || rho == 0)
-            return INFINITY;
-        for (int k = 0; k < 3; k++)
-            n[k] = rp[k] / rho;
-        return wl->radius - rho;
+        double rho = sqrt(rp[0] * rp[0] + rp[1] * rp[1] + rp[2] * rp[2]);
+        return rho <= wl->radius - s || rho == 0 ? INFINITY : wl->radius - rho;
     }
     case DEM_WALL_BOWL: {
-        double dist = sqrt(dot3(r, r));
+        double dist = sqrt(r[0] * r[0] + r[1] * r[1] + r[2] * r[2]);
         if (dist <= wl->radius - s || dist == 0)
             return INFINITY;
-        for (int k = 0; k < 3; k++)
-            n[k] = r[k] / dist;
-        if (dot3(n, a) * wl->radius > wl->cap)
+        double nr[3] = {r[0] / dist, r[1] / dist, r[2] / dist};
+        if ((nr[0] * a[0] + nr[1] * a[1] + nr[2] * a[2]) * wl->radius > wl->cap)
             return INFINITY;
         return wl->radius - dist;
     }
@@ -320,56 +347,38 @@ static inline double wall_geometry(const struct dem_wall *wl, const double *off,
     return INFINITY;
 }
 
-void dem_contacts_pw(struct dem_world *w)
+double dem_contacts_elastic_energy(const struct dem_world *w)
 {
-    struct dem_particles *p = &w->p;
-    const double h = w->cfg.dt;
+    const struct dem_particles *p = &w->p;
     const int64_t stamp = (int64_t)w->step;
-    size_t n_touch = 0;
-    double energy = 0;
+    double e = 0;
+    for (size_t k = 0; k < w->pairs.n; k++) {
+        uint32_t i = w->pairs.ij[k][0], j = w->pairs.ij[k][1];
+        const double *xi = p->x[i], *xj = p->x[j];
+        double r[3] = {xj[0] - xi[0], xj[1] - xi[1], xj[2] - xi[2]};
+        double d2 = r[0] * r[0] + r[1] * r[1] + r[2] * r[2], rs = xi[3] + xj[3];
+        if (d2 >= rs * rs)
+            continue;
+        const struct dem_pair_params *pr = &w->pp[p->material[i]][p->material[j]];
+        double x = rs - sqrt(d2);
+        e += 0.5 * pr->k_n * x * x;
+        const struct dem_tangent_hist *hs = &w->pairs.hist[k];
+        if (pr->mu_s > 0 && hs->stamp == stamp)
+            e += 0.5 * pr->k_t * (hs->s[0] * hs->s[0] + hs->s[1] * hs->s[1] + hs->s[2] * hs->s[2]);
+    }
+    double ew = 0;
     for (size_t wi = 0; wi < w->cfg.n_walls; wi++) {
-        const struct dem_wall *wl = &w->cfg.walls[wi];
-        const double *off = w->wall_off[wi], *vw = w->wall_vel[wi];
-        struct dem_tangent_hist *hist = w->wall_hist + wi * p->cap;
-        double wf[3] = {0, 0, 0};
+        const struct dem_tangent_hist *hist = w->wall_hist + wi * p->cap;
         for (size_t i = 0; i < p->n; i++) {
-            const double *x = p->x[i];
-            double s = x[3];
-            struct contact_in c;
-            double d = wall_geometry(wl, off, x, s, c.n);
+            double s = p->x[i][3], d = wall_distance(&w->cfg.walls[wi], w->wall_off[wi], p->x[i], s);
             if (!(d < s))
                 continue;
-            n_touch++;
-            c.overlap = s - d;
-            c.lp = d;
-            c.ln = 0;
-            const double *v = p->vp[i], *wp = p->wp[i];
-            double wxn[3];
-            cross3(wp, c.n, wxn);
-            for (int a = 0; a < 3; a++) {
-                c.u[a] = vw[a] - v[a] - d * wxn[a];
-                c.vrot[a] = d * wxn[a];
-                c.wsum[a] = p->w[i][a];
-            }
-            c.twist = -dot3(wp, c.n);
-            double rc2 = s * s - d * d;
-            c.rc = rc2 > 0 ? sqrt(rc2) : 0;
-            c.mu = p->m[i];
-            c.inv_ip = p->inv_i[i];
-            c.inv_in = 0;
             const struct dem_pair_params *pr = &w->pw[p->material[i]][wi];
-            struct contact_out o;
-            contact_law(pr, h, stamp, w->first_eval, &c, &hist[i], &o);
-            energy += o.energy;
-            for (int a = 0; a < 3; a++) {
-                p->f[i][a] += o.f[a];
-                p->t[i][a] += o.tp[a];
-                wf[a] -= o.f[a];
-            }
-            note_overlap(w, c.overlap / s, (uint32_t)i, UINT32_MAX, (int)wi);
+            ew += 0.5 * pr->k_n * (s - d) * (s - d);
+            const struct dem_tangent_hist *hs = &hist[i];
+            if (pr->mu_s > 0 && hs->stamp == stamp)
+                ew += 0.5 * pr->k_t * (hs->s[0] * hs->s[0] + hs->s[1] * hs->s[1] + hs->s[2] * hs->s[2]);
         }
-        memcpy(w->wall_force[wi], wf, sizeof wf);
     }
-    w->n_wall_contacts = n_touch;
-    w->elastic_energy += energy;
+    return e + ew;
 }

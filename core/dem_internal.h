@@ -68,6 +68,23 @@ struct dem_gravity_state {
     double target[3];   /* random jolt's target vector */
 };
 
+/* Derived from the pair list at each rebuild (contact.c): where each particle's pairs are, the
+ * per-contact force buffer and the per-block results. Not state: dem_pairlist_reindex()
+ * recomputes it from w->pairs (call it after replacing w->pairs, e.g. loading a checkpoint;
+ * the step also notices a changed pair pointer or count). */
+struct dem_block_result;
+struct dem_kernels;
+struct dem_contact_index {
+    const uint32_t (*ij)[2]; /* the pair list this index was built for */
+    size_t n_pairs, n;
+    size_t nb_pairs, nb_parts; /* blocks of work */
+    uint32_t *row_start, *rev_start, *rev;
+    int32_t *slot;
+    double (*cf)[4], (*cti)[4], (*ctj)[4];
+    struct dem_block_result *pres, *qres;
+    size_t cap_row, cap_revs, cap_rev, cap_slot, cap_cf, cap_cti, cap_ctj, cap_pres, cap_qres;
+};
+
 struct dem_world {
     char err[DEM_ERRLEN];
     struct dem_config cfg;
@@ -91,8 +108,10 @@ struct dem_world {
     uint32_t max_overlap_i, max_overlap_j; /* j = UINT32_MAX for a wall (then wall index below) */
     int max_overlap_wall;
     size_t n_contacts, n_wall_contacts;
-    double elastic_energy; /* energy in the contact springs [erg] */
     double wall_force[DEM_MAX_WALLS][3];
+    struct dem_contact_index index;
+    const struct dem_kernels *kern; /* instruction set of the contact kernels */
+    struct dem_kernel_args *args;   /* the kernels' arguments, kept between steps */
 };
 
 /* status.c */
@@ -123,8 +142,16 @@ enum dem_status dem_wall_validate(const struct dem_wall *wl, size_t index, size_
 /* neighbor.c */
 enum dem_status dem_pairlist_rebuild(struct dem_world *w);
 
-/* contact.c: all particle-particle and particle-wall forces at the current positions. */
-void dem_contacts_pp(struct dem_world *w);
-void dem_contacts_pw(struct dem_world *w);
+/* contact.c: one force evaluation is dem_forces_prepare, then every pair block, then every
+ * particle block (each block independent; any thread may run it), then dem_forces_combine. */
+struct dem_kernel_args;
+enum dem_status dem_pairlist_reindex(struct dem_world *w);
+void dem_contact_index_free(struct dem_contact_index *x);
+enum dem_status dem_forces_prepare(struct dem_world *w, struct dem_kernel_args *a, int kick);
+void dem_forces_pair_block(struct dem_world *w, const struct dem_kernel_args *a, size_t b);
+void dem_forces_particle_block(struct dem_world *w, const struct dem_kernel_args *a, size_t b);
+double dem_forces_drift_block(struct dem_world *w, const struct dem_kernel_args *a, size_t b);
+int dem_forces_combine(struct dem_world *w);
+double dem_contacts_elastic_energy(const struct dem_world *w);
 
 #endif

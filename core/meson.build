@@ -1,8 +1,14 @@
 # SPDX-License-Identifier: MIT
 # regolith_core: the DEM engine (public header core/include/dem.h).
+# The contact kernels are compiled three times (contact_portable.c, contact_avx2.c,
+# contact_avx512.c: the instruction set is chosen inside each file by a target pragma) and
+# picked at run time, so the default build runs on any x86-64.
 core_inc = include_directories('include')
 core_sources = files(
   'contact.c',
+  'contact_portable.c',
+  'contact_avx2.c',
+  'contact_avx512.c',
   'gravity.c',
   'material.c',
   'neighbor.c',
@@ -12,7 +18,7 @@ core_sources = files(
 )
 core_lib = static_library('regolith_core', core_sources,
   include_directories : core_inc,
-  dependencies : [m_dep, gsl_dep])
+  dependencies : [m_dep, gsl_dep, openmp_dep])
 core_dep = declare_dependency(link_with : core_lib,
   include_directories : core_inc,
-  dependencies : [m_dep, gsl_dep])
+  dependencies : [m_dep, gsl_dep, openmp_dep])

@@ -33,7 +33,8 @@ static void grid_free(struct grid *g)
     free(g->cell);
 }
 
-static enum dem_status grid_build(struct grid *g, size_t n, const double (*x)[4], double skin)
+static enum dem_status grid_build(struct grid *g, size_t n, const double (*x)[4], double skin,
+                                  double r_cell)
 {
     memset(g, 0, sizeof *g);
     double lo[3] = {INFINITY, INFINITY, INFINITY}, hi[3] = {-INFINITY, -INFINITY, -INFINITY};
@@ -45,7 +46,8 @@ static enum dem_status grid_build(struct grid *g, size_t n, const double (*x)[4]
         }
         rmax = fmax(rmax, x[i][3]);
     }
-    double cell = 2 * rmax + skin;
+    (void)rmax;
+    double cell = 2 * r_cell + skin;
     size_t max_cells = 2 * n + 64;
     for (;;) {
         size_t total = 1;
@@ -137,6 +139,11 @@ static void sort_row(uint32_t (*row)[2], size_t n)
     }
 }
 
+/* "Large" particles (radius > 2 x the smallest, e.g. M14's 3:1 intruder) would inflate every
+ * cell to their size and multiply the candidates ~27-fold; instead the cells are sized for the
+ * small ones, the few large ones are kept in a side list that every row checks directly, and a
+ * large particle's own row searches as many cells as its reach needs. With many large
+ * particles (more than 64, or 1/16 of all) the cells are simply sized for the largest. */
 enum dem_status dem_neighbor_pairs(size_t n, const double (*x)[4], double skin,
                                    uint32_t (**pairs)[2], size_t *n_pairs)
 {
@@ -146,45 +153,89 @@ enum dem_status dem_neighbor_pairs(size_t n, const double (*x)[4], double skin,
     *n_pairs = 0;
     if (n == 0)
         return DEM_OK;
-    enum dem_status s = grid_build(&g, n, x, skin);
-    if (s)
+    double rmin = INFINITY, rmax = 0;
+    for (size_t i = 0; i < n; i++) {
+        rmin = fmin(rmin, x[i][3]);
+        rmax = fmax(rmax, x[i][3]);
+    }
+    size_t n_big = 0;
+    for (size_t i = 0; i < n; i++)
+        n_big += x[i][3] > 2 * rmin;
+    double r_cell = rmax;
+    uint32_t *big = NULL;
+    if (n_big > 0 && n_big <= 64 && n_big * 16 <= n) {
+        big = malloc(n_big * sizeof *big);
+        if (!big)
+            return DEM_ERR_NOMEM;
+        n_big = 0;
+        r_cell = 0;
+        for (size_t i = 0; i < n; i++) {
+            if (x[i][3] > 2 * rmin)
+                big[n_big++] = (uint32_t)i;
+            else
+                r_cell = fmax(r_cell, x[i][3]);
+        }
+    } else {
+        n_big = 0;
+    }
+    enum dem_status s = grid_build(&g, n, x, skin, r_cell);
+    if (s) {
+        free(big);
         return s;
+    }
+    double cell_min = INFINITY;
+    for (int k = 0; k < 3; k++)
+        cell_min = fmin(cell_min, 1.0 / g.inv_cell[k]);
     for (size_t i = 0; i < n; i++) {
         uint32_t c = g.cell[i];
         int cx = (int)(c % (uint32_t)g.n[0]);
         int cy = (int)(c / (uint32_t)g.n[0] % (uint32_t)g.n[1]);
         int cz = (int)(c / ((uint32_t)g.n[0] * (uint32_t)g.n[1]));
+        int is_big = n_big > 0 && x[i][3] > 2 * rmin;
+        int reach = 1;
+        if (is_big)
+            reach = (int)ceil((x[i][3] + r_cell + skin) / cell_min);
         size_t row0 = b.n;
-        for (int dz = -1; dz <= 1; dz++) {
+        for (int dz = -reach; dz <= reach; dz++) {
             int z = cz + dz;
             if (z < 0 || z >= g.n[2])
                 continue;
-            for (int dy = -1; dy <= 1; dy++) {
+            for (int dy = -reach; dy <= reach; dy++) {
                 int y = cy + dy;
                 if (y < 0 || y >= g.n[1])
                     continue;
-                for (int dx = -1; dx <= 1; dx++) {
+                for (int dx = -reach; dx <= reach; dx++) {
                     int xx = cx + dx;
                     if (xx < 0 || xx >= g.n[0])
                         continue;
                     size_t cc = ((size_t)z * g.n[1] + y) * g.n[0] + xx;
                     for (uint32_t k = g.start[cc]; k < g.start[cc + 1]; k++) {
                         uint32_t j = g.items[k];
-                        if (j > i && near(x[i], x[j], skin) && push_pair(&b, (uint32_t)i, j)) {
-                            grid_free(&g);
-                            free(b.ij);
-                            return DEM_ERR_NOMEM;
-                        }
+                        if (j <= i || (n_big > 0 && x[j][3] > 2 * rmin))
+                            continue; /* large ones come from the side list */
+                        if (near(x[i], x[j], skin) && push_pair(&b, (uint32_t)i, j))
+                            goto nomem;
                     }
                 }
             }
         }
+        for (size_t q = 0; q < n_big; q++) {
+            uint32_t j = big[q];
+            if (j > i && near(x[i], x[j], skin) && push_pair(&b, (uint32_t)i, j))
+                goto nomem;
+        }
         sort_row(b.ij + row0, b.n - row0);
     }
     grid_free(&g);
+    free(big);
     *pairs = b.ij;
     *n_pairs = b.n;
     return DEM_OK;
+nomem:
+    grid_free(&g);
+    free(big);
+    free(b.ij);
+    return DEM_ERR_NOMEM;
 }
 
 enum dem_status dem_neighbor_pairs_brute(size_t n, const double (*x)[4], double skin,
@@ -220,6 +271,7 @@ enum dem_status dem_pairlist_rebuild(struct dem_world *w)
     int64_t live = (int64_t)w->step - 1;
     size_t a = 0;
     for (size_t k = 0; k < n; k++) {
+        memset(&hist[k], 0, sizeof hist[k]);
         hist[k].stamp = INT64_MIN;
         while (a < old->n && (old->ij[a][0] < ij[k][0] ||
                               (old->ij[a][0] == ij[k][0] && old->ij[a][1] < ij[k][1])))
@@ -237,5 +289,5 @@ enum dem_status dem_pairlist_rebuild(struct dem_world *w)
     for (size_t i = 0; i < p->n; i++)
         memcpy(p->x0[i], p->x[i], sizeof p->x0[i]);
     w->n_rebuilds++;
-    return DEM_OK;
+    return dem_pairlist_reindex(w);
 }

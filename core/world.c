@@ -17,7 +17,14 @@
 #include <stdlib.h>
 #include <string.h>
 
-#include "dem_internal.h"
+#include "contact_batch.h"
+
+#ifdef _OPENMP
+#include <omp.h>
+#define DEM_OMP(x) _Pragma(#x)
+#else
+#define DEM_OMP(x)
+#endif
 
 void dem_config_init(struct dem_config *cfg)
 {
@@ -85,6 +92,8 @@ void dem_world_free(struct dem_world *w)
     free(w->pairs.ij);
     free(w->pairs.hist);
     free(w->wall_hist);
+    dem_contact_index_free(&w->index);
+    free(w->args);
     dem_gravity_state_free(&w->grav);
     free(w);
 }
@@ -220,13 +229,35 @@ static void advance_fields(struct dem_world *w)
     dem_gravity_state_eval(&w->grav, w->time, w->g_now);
 }
 
-static void zero_forces(struct dem_world *w)
+static int n_threads(const struct dem_world *w)
 {
-    memset(w->p.f, 0, w->p.n * sizeof w->p.f[0]);
-    memset(w->p.t, 0, w->p.n * sizeof w->p.t[0]);
-    w->max_overlap = 0;
-    w->max_overlap_i = w->max_overlap_j = 0;
-    w->max_overlap_wall = -1;
+#ifdef _OPENMP
+    int nt = w->cfg.n_threads > 0 ? w->cfg.n_threads : omp_get_max_threads();
+    /* a thread needs a few blocks of work to be worth waking (small worlds run on one) */
+    size_t blocks = w->index.nb_pairs < w->index.nb_parts ? w->index.nb_pairs : w->index.nb_parts;
+    if ((size_t)nt > blocks / 4)
+        nt = (int)(blocks / 4);
+    return nt < 1 ? 1 : nt;
+#else
+    (void)w;
+    return 1;
+#endif
+}
+
+/* One force evaluation at the current positions (no kick): used by dem_world_start. */
+static enum dem_status evaluate_forces(struct dem_world *w)
+{
+    if (!w->args && !(w->args = calloc(1, sizeof *w->args)))
+        return dem_set_error(w->err, DEM_ERR_NOMEM, "start: out of memory");
+    enum dem_status s = dem_forces_prepare(w, w->args, 0);
+    if (s)
+        return s;
+    for (size_t b = 0; b < w->index.nb_pairs; b++)
+        dem_forces_pair_block(w, w->args, b);
+    for (size_t b = 0; b < w->index.nb_parts; b++)
+        dem_forces_particle_block(w, w->args, b);
+    dem_forces_combine(w);
+    return DEM_OK;
 }
 
 enum dem_status dem_world_start(struct dem_world *w, double time)
@@ -272,109 +303,116 @@ enum dem_status dem_world_start(struct dem_world *w, double time)
     advance_fields(w);
     memcpy(p->vp, p->v, p->n * sizeof p->v[0]);
     memcpy(p->wp, p->w, p->n * sizeof p->w[0]);
-    zero_forces(w);
     w->first_eval = true;
-    dem_contacts_pp(w);
-    dem_contacts_pw(w);
+    s = evaluate_forces(w);
     w->first_eval = false;
+    if (s)
+        return s;
     w->started = true;
     return DEM_OK;
 }
 
-/* First half kick and drift; the predicted velocities for the damping terms; the largest
- * displacement since the last neighbour-list build (squared). */
-static double kick_drift(struct dem_world *w)
+static enum dem_status unstable(struct dem_world *w, size_t bad)
 {
-    struct dem_particles *p = &w->p;
-    const double h = w->cfg.dt, hh = 0.5 * w->cfg.dt;
-    const double *g = w->g_now;
-    double dmax = 0;
-    for (size_t i = 0; i < p->n; i++) {
-        double im = p->inv_m[i], ii = p->inv_i[i];
-        double d2 = 0;
-        for (int k = 0; k < 3; k++) {
-            double a = p->f[i][k] * im + g[k];
-            double al = p->t[i][k] * ii;
-            double v = p->v[i][k] + hh * a;
-            double om = p->w[i][k] + hh * al;
-            p->v[i][k] = v;
-            p->w[i][k] = om;
-            p->x[i][k] += h * v;
-            p->vp[i][k] = v + hh * a;
-            p->wp[i][k] = om + hh * al;
-            double dx = p->x[i][k] - p->x0[i][k];
-            d2 += dx * dx;
-        }
-        dmax = d2 > dmax ? d2 : dmax;
-    }
-    return dmax;
-}
-
-/* Second half kick, and the O(N) scan for non-finite values. Returns the first bad index or
- * SIZE_MAX. */
-static size_t kick_scan(struct dem_world *w)
-{
-    struct dem_particles *p = &w->p;
-    const double hh = 0.5 * w->cfg.dt;
-    const double *g = w->g_now;
-    double probe = 0;
-    for (size_t i = 0; i < p->n; i++) {
-        double im = p->inv_m[i], ii = p->inv_i[i];
-        for (int k = 0; k < 3; k++) {
-            p->v[i][k] += hh * (p->f[i][k] * im + g[k]);
-            p->w[i][k] += hh * p->t[i][k] * ii;
-            probe += (p->x[i][k] + p->v[i][k] + p->w[i][k]) * 0.0;
-        }
-    }
-    if (probe == 0.0)
-        return SIZE_MAX;
-    for (size_t i = 0; i < p->n; i++)
-        for (int k = 0; k < 3; k++)
-            if (!isfinite(p->x[i][k]) || !isfinite(p->v[i][k]) || !isfinite(p->w[i][k]))
-                return i;
-    return SIZE_MAX;
-}
-
-enum dem_status dem_world_step(struct dem_world *w)
-{
-    if (!w->started)
-        return dem_set_error(w->err, DEM_ERR_STATE, "step: the world has not started");
-    /* half kick and drift */
-    double dmax2 = kick_drift(w);
-    w->step++;
-    w->time += w->cfg.dt;
-    /* walls and gravity to the new time */
-    advance_fields(w);
-    /* neighbours, if any particle moved more than half the skin */
-    if (dmax2 > 0.25 * w->skin * w->skin) {
-        enum dem_status s = dem_pairlist_rebuild(w);
-        if (s)
-            return s;
-    }
-    /* forces: particle-particle, then particle-wall */
-    zero_forces(w);
-    dem_contacts_pp(w);
-    dem_contacts_pw(w);
-    /* second half kick and the stability scan */
-    size_t bad = kick_scan(w);
     if (bad != SIZE_MAX)
         return dem_set_error(w->err, DEM_ERR_UNSTABLE,
                              "step %llu (t = %.9g s): particle %zu has a non-finite position, "
                              "velocity or spin",
                              (unsigned long long)w->step, w->time, bad);
-    if (w->max_overlap > w->fatal) {
-        if (w->max_overlap_wall >= 0)
-            return dem_set_error(w->err, DEM_ERR_UNSTABLE,
-                                 "step %llu (t = %.9g s): particle %u overlaps wall %d by %.4g "
-                                 "of its radius (fatal limit %.4g)",
-                                 (unsigned long long)w->step, w->time, w->max_overlap_i,
-                                 w->max_overlap_wall, w->max_overlap, w->fatal);
+    if (w->max_overlap_wall >= 0)
         return dem_set_error(w->err, DEM_ERR_UNSTABLE,
-                             "step %llu (t = %.9g s): particles %u and %u overlap by %.4g of "
-                             "the smaller radius (fatal limit %.4g)",
+                             "step %llu (t = %.9g s): particle %u overlaps wall %d by %.4g "
+                             "of its radius (fatal limit %.4g)",
                              (unsigned long long)w->step, w->time, w->max_overlap_i,
-                             w->max_overlap_j, w->max_overlap, w->fatal);
+                             w->max_overlap_wall, w->max_overlap, w->fatal);
+    return dem_set_error(w->err, DEM_ERR_UNSTABLE,
+                         "step %llu (t = %.9g s): particles %u and %u overlap by %.4g of "
+                         "the smaller radius (fatal limit %.4g)",
+                         (unsigned long long)w->step, w->time, w->max_overlap_i,
+                         w->max_overlap_j, w->max_overlap, w->fatal);
+}
+
+/* The first non-finite particle (the kick's probe only says that there is one). */
+static size_t first_bad(const struct dem_world *w)
+{
+    const struct dem_particles *p = &w->p;
+    for (size_t i = 0; i < p->n; i++)
+        for (int k = 0; k < 3; k++)
+            if (!isfinite(p->x[i][k]) || !isfinite(p->v[i][k]) || !isfinite(p->w[i][k]))
+                return i;
+    return 0;
+}
+
+/* One step, in the order of the algorithm (see the file comment):
+ *   half kick, drift and predicted velocities (and the largest displacement);
+ *   time, walls and gravity to t + h; the neighbour list if a particle moved > skin/2;
+ *   particle-particle contacts (pair blocks); per particle: the sum of its contacts, the walls
+ *   and the second half kick (particle blocks); the stability scan.
+ * The blocks are shared among threads; each block's work and results do not depend on which
+ * thread ran it, and the results are combined in block order (contact.c), so the trajectory is
+ * the same bits on any number of threads. */
+enum dem_status dem_world_step(struct dem_world *w)
+{
+    if (!w->started)
+        return dem_set_error(w->err, DEM_ERR_STATE, "step: the world has not started");
+    struct dem_kernel_args *a = w->args;
+    enum dem_status s = dem_forces_prepare(w, a, 1);
+    if (s)
+        return s;
+    double dmax2 = 0;
+    const int nt = n_threads(w);
+    if (nt <= 1) {
+        for (size_t b = 0; b < w->index.nb_parts; b++) {
+            double d = dem_forces_drift_block(w, a, b);
+            dmax2 = d > dmax2 ? d : dmax2;
+        }
+        w->step++;
+        w->time += w->cfg.dt;
+        advance_fields(w);
+        if (dmax2 > 0.25 * w->skin * w->skin && (s = dem_pairlist_rebuild(w)))
+            return s;
+        if ((s = dem_forces_prepare(w, a, 1)))
+            return s;
+        for (size_t b = 0; b < w->index.nb_pairs; b++)
+            dem_forces_pair_block(w, a, b);
+        for (size_t b = 0; b < w->index.nb_parts; b++)
+            dem_forces_particle_block(w, a, b);
+    } else {
+        const size_t nbq = w->index.nb_parts;
+        DEM_OMP(omp parallel num_threads(nt))
+        {
+            DEM_OMP(omp for schedule(static) reduction(max : dmax2))
+            for (size_t b = 0; b < nbq; b++) {
+                double d = dem_forces_drift_block(w, a, b);
+                dmax2 = d > dmax2 ? d : dmax2;
+            }
+            DEM_OMP(omp single)
+            {
+                w->step++;
+                w->time += w->cfg.dt;
+                advance_fields(w);
+                if (dmax2 > 0.25 * w->skin * w->skin)
+                    s = dem_pairlist_rebuild(w);
+                if (!s)
+                    s = dem_forces_prepare(w, a, 1);
+            }
+            if (!s) {
+                const size_t nbp = w->index.nb_pairs, nbq2 = w->index.nb_parts;
+                DEM_OMP(omp for schedule(static))
+                for (size_t b = 0; b < nbp; b++)
+                    dem_forces_pair_block(w, a, b);
+                DEM_OMP(omp for schedule(static))
+                for (size_t b = 0; b < nbq2; b++)
+                    dem_forces_particle_block(w, a, b);
+            }
+        }
+        if (s)
+            return s;
     }
+    if (dem_forces_combine(w))
+        return unstable(w, first_bad(w));
+    if (w->max_overlap > w->fatal)
+        return unstable(w, SIZE_MAX);
     return DEM_OK;
 }
 
@@ -481,7 +519,7 @@ void dem_world_diagnostics(const struct dem_world *w, struct dem_diagnostics *d)
         }
         d->kinetic_energy += 0.5 * p->m[i] * v2 + 0.5 * w2 / p->inv_i[i];
     }
-    d->elastic_energy = w->elastic_energy;
+    d->elastic_energy = dem_contacts_elastic_energy(w);
     d->max_overlap_ratio = w->max_overlap;
     d->n_contacts = w->n_contacts;
     d->n_wall_contacts = w->n_wall_contacts;

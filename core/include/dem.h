@@ -237,6 +237,11 @@ const struct dem_config *dem_world_config(const struct dem_world *w);
 void dem_world_gravity(const struct dem_world *w, double g[3]);
 void dem_world_wall_state(const struct dem_world *w, size_t i, double offset[3], double vel[3]);
 
+/* The instruction set the contact kernels use: "portable" (SSE2), "avx2" or "avx512", chosen
+ * at run time from the CPU (environment variable REGOLITH_ISA=portable|avx2|avx512 forces
+ * one). Every choice gives the same bits. */
+const char *dem_world_isa(const struct dem_world *w);
+
 /* ====================================================================== diagnostics ===== */
 
 struct dem_diagnostics {

@@ -1,0 +1,614 @@
+/* SPDX-License-Identifier: MIT
+ * The contact kernels, written once and compiled once per instruction set (contact_portable.c,
+ * contact_avx2.c, contact_avx512.c include this file after choosing a target and defining
+ * KERNEL_NAME). The law is contact.c's (S12 as PKDGRAV implements it, with event quadrature);
+ * see that file's comment for the equations. Here it is arranged for speed:
+ *
+ * 1. Detection apart from computation. A block of list pairs is scanned for touching pairs
+ *    (|x_j - x_i| < r_i + r_j) into a list; only those are computed.
+ * 2. Batches. Touching contacts are gathered (AoS particle rows -> structure-of-arrays batch of
+ *    DEM_BATCH lanes), then the geometry and the law run branch-free over the batch: every `if`
+ *    of the law is a select, so the compiler vectorises the loop for the target's width.
+ * 3. Same bits on every target. The code has no reassociation and the build has
+ *    -ffp-contract=off, so each lane performs exactly the scalar operation sequence; sqrt and
+ *    division are correctly rounded in SSE2, AVX2 and AVX-512 alike, and the rotation's sine and
+ *    cosine come from kernel_sincos below (plain arithmetic), not from libm.
+ * 4. Terms whose coefficients are all zero in the world are not computed (flags).
+ */
+#ifndef KERNEL_NAME
+#error "define KERNEL_NAME before including contact_kernels.h"
+#endif
+
+#include <math.h>
+#include <string.h>
+
+#include "contact_batch.h"
+
+/* rows of 4 doubles as one value (GCC vector extension; SSE2 splits it in two halves, which
+ * passes through no function boundary: everything here is inlined) */
+#pragma GCC diagnostic ignored "-Wpsabi"
+typedef double v4d __attribute__((vector_size(32)));
+
+static inline v4d ld4(const double *r)
+{
+    v4d v;
+    memcpy(&v, r, sizeof v);
+    return v;
+}
+
+static inline void st4(double *r, v4d v)
+{
+    memcpy(r, &v, sizeof v);
+}
+
+#define KPASTE2(a, b) a##_##b
+#define KPASTE(a, b) KPASTE2(a, b)
+#define KFN(name) KPASTE(name, KERNEL_NAME)
+
+/* sin and cos of phi: Cody-Waite reduction by pi/2 (two-part constant; the angles of one step
+ * are tiny), Taylor series on [-pi/4, pi/4] to r^17 / r^18 (truncation < 1e-17), quadrant by
+ * selects. Accurate to about 1 ulp; identical on every target because it is plain arithmetic. */
+static inline void KFN(kernel_sincos)(double phi, double *s_out, double *c_out)
+{
+    const double two_over_pi = 0.63661977236758134308;
+    const double p1 = 1.57079632673412561417e+00, p2 = 6.07710050650619224932e-11;
+    const double magic = 6755399441055744.0; /* 1.5 * 2^52: adding it rounds to an integer */
+    double t = phi * two_over_pi + magic;
+    int64_t q;
+    memcpy(&q, &t, sizeof q); /* the low mantissa bits hold the integer, modulo 2^51 */
+    double qf = t - magic;
+    double r = (phi - qf * p1) - qf * p2;
+    double r2 = r * r;
+    double s = r * (1.0 + r2 * (-1.0 / 6 + r2 * (1.0 / 120 + r2 * (-1.0 / 5040 +
+               r2 * (1.0 / 362880 + r2 * (-1.0 / 39916800 + r2 * (1.0 / 6227020800.0 +
+               r2 * (-1.0 / 1307674368000.0 + r2 * (1.0 / 355687428096000.0)))))))));
+    double c = 1.0 + r2 * (-0.5 + r2 * (1.0 / 24 + r2 * (-1.0 / 720 + r2 * (1.0 / 40320 +
+               r2 * (-1.0 / 3628800 + r2 * (1.0 / 479001600 + r2 * (-1.0 / 87178291200.0 +
+               r2 * (1.0 / 20922789888000.0 + r2 * (-1.0 / 6402373705728000.0)))))))));
+    double sw_s = (q & 1) ? c : s, sw_c = (q & 1) ? s : c;
+    *s_out = (q & 2) ? -sw_s : sw_s;
+    *c_out = ((q + 1) & 2) ? -sw_c : sw_c;
+}
+
+/* The law over one batch: contact_in lanes -> forces and torques, history updated in place.
+ * TANG, ROLL, TWIST are compile-time constants after inlining (one specialisation each). */
+static inline __attribute__((always_inline)) void
+KFN(law)(struct dem_batch *restrict b, double h, int first, int TANG, int ROLL, int TWIST)
+{
+    const double inv_h = 1.0 / h;
+    const int n = b->n;
+    for (int l = 0; l < n; l++) {
+        double nx = b->nx[l], ny = b->ny[l], nz = b->nz[l];
+        double sqmu = sqrt(b->mu[l]);
+        double ux = b->ux[l], uy = b->uy[l], uz = b->uz[l];
+        double un = ux * nx + uy * ny + uz * nz;
+        int64_t is_new = b->is_new[l];
+        double x = b->ov[l], xd = -un, lo = -0.5 * h, hi = 0.5 * h;
+        lo = (is_new & (xd > 0) & (x < xd * h)) ? -x / xd : lo;
+        lo = ((!is_new) & (!first) & (b->claim[l] > lo)) ? b->claim[l] : lo;
+        hi = ((xd < 0) & (x < -xd * h)) ? -x / xd : hi;
+        hi = hi < lo ? lo : hi;
+        b->claim[l] = hi - h;
+        double x_eff = (x * (hi - lo) + 0.5 * xd * (hi * hi - lo * lo)) * inv_h;
+        double wd = (hi - lo) * inv_h;
+        double fn = -b->k_n[l] * x_eff + b->cn_fac[l] * sqmu * un * wd;
+        double big_n = fabs(fn);
+        double fx = fn * nx, fy = fn * ny, fz = fn * nz;
+        double tpx = 0, tpy = 0, tpz = 0, tnx = 0, tny = 0, tnz = 0;
+        double lp = b->lp[l], ln = b->ln[l];
+        if (TANG) {
+            double utx = ux - un * nx, uty = uy - un * ny, utz = uz - un * nz;
+            double sx = b->sx[l], sy = b->sy[l], sz = b->sz[l];
+            double ox = b->ox[l], oy = b->oy[l], oz = b->oz[l];
+            /* carry the spring with the frame: about the averaged normal ... */
+            double ax = ox + nx, ay = oy + ny, az = oz + nz;
+            double len = sqrt(ax * ax + ay * ay + az * az);
+            double okl = len > 0;
+            double il = okl ? len : 1.0;
+            ax = okl ? ax / il : ax;
+            ay = okl ? ay / il : ay;
+            az = okl ? az / il : az;
+            double phi = 0.5 * h * (b->wsx[l] * ax + b->wsy[l] * ay + b->wsz[l] * az);
+            double sn, cs;
+            KFN(kernel_sincos)(phi, &sn, &cs);
+            double kv = ax * sx + ay * sy + az * sz;
+            double kxx = ay * sz - az * sy, kxy = az * sx - ax * sz, kxz = ax * sy - ay * sx;
+            double r1x = sx * cs + kxx * sn + ax * kv * (1.0 - cs);
+            double r1y = sy * cs + kxy * sn + ay * kv * (1.0 - cs);
+            double r1z = sz * cs + kxz * sn + az * kv * (1.0 - cs);
+            sx = okl ? r1x : sx;
+            sy = okl ? r1y : sy;
+            sz = okl ? r1z : sz;
+            /* ... then by the rotation taking n_old to n */
+            double c = ox * nx + oy * ny + oz * nz;
+            double bx = oy * nz - oz * ny, by = oz * nx - ox * nz, bz = ox * ny - oy * nx;
+            double txx = by * sz - bz * sy, txy = bz * sx - bx * sz, txz = bx * sy - by * sx;
+            double okc = c > -1.0 + 1e-12;
+            double f = (bx * sx + by * sy + bz * sz) / (okc ? 1.0 + c : 1.0);
+            double r2x = c * sx + txx + bx * f, r2y = c * sy + txy + by * f,
+                   r2z = c * sz + txz + bz * f;
+            sx = okc ? r2x : sx;
+            sy = okc ? r2y : sy;
+            sz = okc ? r2z : sz;
+            sx = is_new ? 0.0 : sx;
+            sy = is_new ? 0.0 : sy;
+            sz = is_new ? 0.0 : sz;
+            double ds = is_new ? -lo : h; /* a new spring has stretched since the onset */
+            sx += utx * ds;
+            sy += uty * ds;
+            sz += utz * ds;
+            b->ox[l] = nx;
+            b->oy[l] = ny;
+            b->oz[l] = nz;
+            double ct = b->ct_fac[l] * sqmu, kt = b->k_t[l];
+            double ftx = kt * sx + ct * wd * utx, fty = kt * sy + ct * wd * uty,
+                   ftz = kt * sz + ct * wd * utz;
+            double cap = b->mu_s[l] * big_n;
+            int64_t slip = ftx * ftx + fty * fty + ftz * ftz > cap * cap;
+            double ut_len = sqrt(utx * utx + uty * uty + utz * utz);
+            double ctu = ct * wd * ut_len;
+            double mag = ctu < cap ? ctu : cap;
+            double scale = ut_len > 0 ? mag / (ut_len > 0 ? ut_len : 1.0) : 0;
+            ftx = slip ? scale * utx : ftx;
+            fty = slip ? scale * uty : fty;
+            ftz = slip ? scale * utz : ftz;
+            b->sx[l] = slip ? 0.0 : sx;
+            b->sy[l] = slip ? 0.0 : sy;
+            b->sz[l] = slip ? 0.0 : sz;
+            double cx = ny * ftz - nz * fty, cy = nz * ftx - nx * ftz, cz = nx * fty - ny * ftx;
+            fx += ftx;
+            fy += fty;
+            fz += ftz;
+            tpx = lp * cx;
+            tpy = lp * cy;
+            tpz = lp * cz;
+            tnx = ln * cx;
+            tny = ln * cy;
+            tnz = ln * cz;
+        }
+        if (ROLL) {
+            double vx = b->vrx[l], vy = b->vry[l], vz = b->vrz[l];
+            double vr = sqrt(vx * vx + vy * vy + vz * vz);
+            double okv = vr > 0;
+            double dvr = okv ? vr : 1.0;
+            double hx = okv ? vx / dvr : 0, hy = okv ? vy / dvr : 0, hz = okv ? vz / dvr : 0;
+            double mx = hy * nz - hz * ny, my = hz * nx - hx * nz, mz = hx * ny - hy * nx;
+            double q = b->mu_r[l] * big_n;
+            double dv = h * q * (lp * lp * b->inv_ip[l] + ln * ln * b->inv_in[l]);
+            double lim = dv > vr;
+            q = lim ? q * (vr / (lim ? dv : 1.0)) : q;
+            q = okv ? q : 0.0;
+            tpx += q * lp * mx;
+            tpy += q * lp * my;
+            tpz += q * lp * mz;
+            tnx -= q * ln * mx;
+            tny -= q * ln * my;
+            tnz -= q * ln * mz;
+        }
+        if (TWIST) {
+            double tw = b->twist[l];
+            double q = b->mu_t[l] * b->rc[l] * big_n;
+            double dw = h * q * (b->inv_ip[l] + b->inv_in[l]);
+            double a = fabs(tw);
+            double lim = dw > a;
+            q = lim ? q * (a / (lim ? dw : 1.0)) : q;
+            q = tw > 0 ? q : -q;
+            q = ((b->mu_t[l] > 0) & (tw != 0)) ? q : 0.0;
+            tpx += q * nx;
+            tpy += q * ny;
+            tpz += q * nz;
+            tnx -= q * nx;
+            tny -= q * ny;
+            tnz -= q * nz;
+        }
+        b->fx[l] = fx;
+        b->fy[l] = fy;
+        b->fz[l] = fz;
+        b->tpx[l] = tpx;
+        b->tpy[l] = tpy;
+        b->tpz[l] = tpz;
+        b->tnx[l] = tnx;
+        b->tny[l] = tny;
+        b->tnz[l] = tnz;
+    }
+}
+
+static void KFN(law_dispatch)(struct dem_batch *b, double h, int first, unsigned flags)
+{
+    switch (flags & 7u) {
+    case 0: KFN(law)(b, h, first, 0, 0, 0); break;
+    case 1: KFN(law)(b, h, first, 1, 0, 0); break;
+    case 2: KFN(law)(b, h, first, 0, 1, 0); break;
+    case 3: KFN(law)(b, h, first, 1, 1, 0); break;
+    case 4: KFN(law)(b, h, first, 0, 0, 1); break;
+    case 5: KFN(law)(b, h, first, 1, 0, 1); break;
+    case 6: KFN(law)(b, h, first, 0, 1, 1); break;
+    default: KFN(law)(b, h, first, 1, 1, 1); break;
+    }
+}
+
+/* Particle-particle geometry over a gathered batch (raw rows in b->g*). */
+static inline void KFN(pp_geometry)(struct dem_batch *restrict b)
+{
+    const int n = b->n;
+    for (int l = 0; l < n; l++) {
+        double rx = b->xjx[l] - b->xix[l], ry = b->xjy[l] - b->xiy[l], rz = b->xjz[l] - b->xiz[l];
+        double d2 = rx * rx + ry * ry + rz * rz, si = b->si[l], sj = b->sj[l];
+        double rs = si + sj;
+        double dist = sqrt(d2), inv_d = 1.0 / dist;
+        double nx = rx * inv_d, ny = ry * inv_d, nz = rz * inv_d;
+        double lp = (si * si - sj * sj + d2) * 0.5 * inv_d, ln = dist - lp;
+        b->nx[l] = nx;
+        b->ny[l] = ny;
+        b->nz[l] = nz;
+        b->ov[l] = rs - dist;
+        b->lp[l] = lp;
+        b->ln[l] = ln;
+        double wix = b->wix[l], wiy = b->wiy[l], wiz = b->wiz[l];
+        double wjx = b->wjx[l], wjy = b->wjy[l], wjz = b->wjz[l];
+        double aix = wiy * nz - wiz * ny, aiy = wiz * nx - wix * nz, aiz = wix * ny - wiy * nx;
+        double ajx = wjy * nz - wjz * ny, ajy = wjz * nx - wjx * nz, ajz = wjx * ny - wjy * nx;
+        b->ux[l] = b->vjx[l] - b->vix[l] - ln * ajx - lp * aix;
+        b->uy[l] = b->vjy[l] - b->viy[l] - ln * ajy - lp * aiy;
+        b->uz[l] = b->vjz[l] - b->viz[l] - ln * ajz - lp * aiz;
+        b->vrx[l] = lp * aix - ln * ajx;
+        b->vry[l] = lp * aiy - ln * ajy;
+        b->vrz[l] = lp * aiz - ln * ajz;
+        b->twist[l] = (wjx - wix) * nx + (wjy - wiy) * ny + (wjz - wiz) * nz;
+        double rc2 = si * si - lp * lp;
+        b->rc[l] = rc2 > 0 ? sqrt(rc2 > 0 ? rc2 : 0.0) : 0;
+        double mi = b->mi[l], mj = b->mj[l];
+        b->mu[l] = mi * mj / (mi + mj);
+    }
+}
+
+static inline void KFN(load_params)(struct dem_batch *restrict b, int l,
+                                    const struct dem_pair_params *pr)
+{
+    b->k_n[l] = pr->k_n;
+    b->k_t[l] = pr->k_t;
+    b->cn_fac[l] = pr->cn_fac;
+    b->ct_fac[l] = pr->ct_fac;
+    b->mu_s[l] = pr->mu_s;
+    b->mu_r[l] = pr->mu_r;
+    b->mu_t[l] = pr->mu_t;
+}
+
+static inline void KFN(load_hist)(struct dem_batch *restrict b, int l,
+                                  const struct dem_tangent_hist *hs, int64_t stamp, int first)
+{
+    b->sx[l] = hs->s[0];
+    b->sy[l] = hs->s[1];
+    b->sz[l] = hs->s[2];
+    b->ox[l] = hs->n_old[0];
+    b->oy[l] = hs->n_old[1];
+    b->oz[l] = hs->n_old[2];
+    b->claim[l] = hs->claim;
+    b->is_new[l] = hs->stamp != stamp - 1 && !first;
+}
+
+static inline void KFN(store_hist)(const struct dem_batch *restrict b, int l,
+                                   struct dem_tangent_hist *hs, int64_t stamp, int tang)
+{
+    if (tang) {
+        hs->s[0] = b->sx[l];
+        hs->s[1] = b->sy[l];
+        hs->s[2] = b->sz[l];
+        hs->n_old[0] = b->ox[l];
+        hs->n_old[1] = b->oy[l];
+        hs->n_old[2] = b->oz[l];
+    }
+    hs->claim = b->claim[l];
+    hs->stamp = stamp;
+}
+
+static void KFN(pp_batch)(const struct dem_kernel_args *a, struct dem_batch *restrict b,
+                          const uint32_t *ks, struct dem_block_result *res)
+{
+    const struct dem_particles *p = a->p;
+    const int n = b->n;
+    for (int l = 0; l < n; l++) {
+        uint32_t k = ks[l], i = a->ij[k][0], j = a->ij[k][1];
+        const double *xi = p->x[i], *xj = p->x[j];
+        b->xix[l] = xi[0];
+        b->xiy[l] = xi[1];
+        b->xiz[l] = xi[2];
+        b->si[l] = xi[3];
+        b->xjx[l] = xj[0];
+        b->xjy[l] = xj[1];
+        b->xjz[l] = xj[2];
+        b->sj[l] = xj[3];
+        const double *vi = p->vp[i], *vj = p->vp[j], *wi = p->wp[i], *wj = p->wp[j];
+        b->vix[l] = vi[0];
+        b->viy[l] = vi[1];
+        b->viz[l] = vi[2];
+        b->vjx[l] = vj[0];
+        b->vjy[l] = vj[1];
+        b->vjz[l] = vj[2];
+        b->wix[l] = wi[0];
+        b->wiy[l] = wi[1];
+        b->wiz[l] = wi[2];
+        b->wjx[l] = wj[0];
+        b->wjy[l] = wj[1];
+        b->wjz[l] = wj[2];
+        b->wsx[l] = p->w[i][0] + p->w[j][0];
+        b->wsy[l] = p->w[i][1] + p->w[j][1];
+        b->wsz[l] = p->w[i][2] + p->w[j][2];
+        b->mi[l] = p->m[i];
+        b->mj[l] = p->m[j];
+        b->inv_ip[l] = p->inv_i[i];
+        b->inv_in[l] = p->inv_i[j];
+        KFN(load_params)(b, l, &a->pp[p->material[i]][p->material[j]]);
+        KFN(load_hist)(b, l, &a->hist[k], a->stamp, a->first);
+    }
+    KFN(pp_geometry)(b);
+    KFN(law_dispatch)(b, a->h, a->first, a->flags_pp);
+    for (int l = 0; l < n; l++) {
+        uint32_t k = ks[l], i = a->ij[k][0], j = a->ij[k][1];
+        KFN(store_hist)(b, l, &a->hist[k], a->stamp, (int)(a->flags_pp & 1u));
+        size_t c = a->slot[k];
+        double *cf = a->cf[c], *ti = a->cti[c], *tj = a->ctj[c];
+        cf[0] = b->fx[l];
+        cf[1] = b->fy[l];
+        cf[2] = b->fz[l];
+        cf[3] = 0;
+        ti[3] = 0;
+        tj[3] = 0;
+        ti[0] = b->tpx[l];
+        ti[1] = b->tpy[l];
+        ti[2] = b->tpz[l];
+        tj[0] = b->tnx[l];
+        tj[1] = b->tny[l];
+        tj[2] = b->tnz[l];
+        double si = p->x[i][3], sj = p->x[j][3];
+        double ratio = b->ov[l] / (si < sj ? si : sj);
+        if (ratio > res->max_overlap) {
+            res->max_overlap = ratio;
+            res->max_i = i;
+            res->max_j = j;
+            res->max_wall = -1;
+        }
+    }
+}
+
+/* Pairs k0 .. k1 of the list: detect the touching ones, compute them in batches, write each
+ * one's force and torques to its slot (slots of this block start at k0), -1 for the rest. */
+void KFN(dem_kernel_pairs)(const struct dem_kernel_args *a, size_t k0, size_t k1,
+                           struct dem_block_result *res)
+{
+    const struct dem_particles *p = a->p;
+    uint32_t touch[DEM_PAIR_BLOCK];
+    size_t nt = 0;
+    *res = (struct dem_block_result){.max_overlap = 0, .max_wall = -1};
+    for (size_t k = k0; k < k1; k++) {
+        uint32_t i = a->ij[k][0], j = a->ij[k][1];
+        const double *xi = p->x[i], *xj = p->x[j];
+        double rx = xj[0] - xi[0], ry = xj[1] - xi[1], rz = xj[2] - xi[2];
+        double rs = xi[3] + xj[3];
+        int t = rx * rx + ry * ry + rz * rz < rs * rs;
+        touch[nt] = (uint32_t)k;
+        a->slot[k] = t ? (int32_t)(k0 + nt) : -1;
+        nt += (size_t)t;
+    }
+    res->n_touch = nt;
+    struct dem_batch b;
+    for (size_t s = 0; s < nt; s += DEM_BATCH) {
+        b.n = (int)(nt - s < DEM_BATCH ? nt - s : DEM_BATCH);
+        KFN(pp_batch)(a, &b, touch + s, res);
+    }
+}
+
+/* Distance from the centre to the closest point of wall wl and the unit normal towards it;
+ * INFINITY when out of reach (contact.c: wall_geometry, here as selects). */
+static inline double KFN(wall_dist)(const struct dem_kernel_wall *wl, const double *x, double s,
+                                    double *nx, double *ny, double *nz)
+{
+    double rx = x[0] - wl->o[0], ry = x[1] - wl->o[1], rz = x[2] - wl->o[2];
+    const double *a = wl->a;
+    if (wl->kind == DEM_WALL_PLANE) {
+        double dd = rx * a[0] + ry * a[1] + rz * a[2];
+        *nx = -a[0];
+        *ny = -a[1];
+        *nz = -a[2];
+        return dd >= s ? INFINITY : dd;
+    }
+    if (wl->kind == DEM_WALL_CYLINDER) {
+        double ra = rx * a[0] + ry * a[1] + rz * a[2];
+        double px = rx - ra * a[0], py = ry - ra * a[1], pz = rz - ra * a[2];
+        double rho = sqrt(px * px + py * py + pz * pz);
+        double irho = rho == 0 ? 1.0 : rho;
+        *nx = px / irho;
+        *ny = py / irho;
+        *nz = pz / irho;
+        return (rho <= wl->radius - s) | (rho == 0) ? INFINITY : wl->radius - rho;
+    }
+    double dist = sqrt(rx * rx + ry * ry + rz * rz);
+    double id = dist == 0 ? 1.0 : dist;
+    *nx = rx / id;
+    *ny = ry / id;
+    *nz = rz / id;
+    int out = (dist <= wl->radius - s) | (dist == 0) |
+              ((*nx * a[0] + *ny * a[1] + *nz * a[2]) * wl->radius > wl->cap);
+    return out ? INFINITY : wl->radius - dist;
+}
+
+/* Particles i0 .. i1: sum the pair forces in the fixed order (pairs (j, i) by j, then (i, k) by
+ * k), add the walls in order, then (if kick) the second half kick and the finiteness probe. */
+void KFN(dem_kernel_particles)(const struct dem_kernel_args *a, size_t i0, size_t i1,
+                               struct dem_block_result *res)
+{
+    struct dem_particles *p = a->p;
+    const int32_t *slot = a->slot;
+    const size_t zr = a->zero_rev, zf = a->zero_fwd;
+    *res = (struct dem_block_result){.max_overlap = 0, .max_wall = -1};
+    for (size_t i = i0; i < i1; i++) {
+        /* whole rows (x, y, z, pad) at once: lane-wise the same additions as three scalars */
+        v4d f = {0, 0, 0, 0}, t = {0, 0, 0, 0};
+        for (uint32_t r = a->rev_start[i]; r < a->rev_start[i + 1]; r++) {
+            int32_t c = slot[a->rev[r]];
+            size_t cc = c < 0 ? zr : (size_t)c;
+            f -= ld4(a->cf[cc]);
+            t += ld4(a->ctj[cc]);
+        }
+        for (uint32_t k = a->row_start[i]; k < a->row_start[i + 1]; k++) {
+            int32_t c = slot[k];
+            size_t cc = c < 0 ? zf : (size_t)c;
+            f += ld4(a->cf[cc]);
+            t += ld4(a->cti[cc]);
+        }
+        st4(p->f[i], f);
+        st4(p->t[i], t);
+    }
+    /* walls, one after the other: detect in a loop, then batches of touching particles */
+    struct dem_batch b;
+    uint32_t touch[DEM_PART_BLOCK];
+    double dist[DEM_PART_BLOCK], nrm[DEM_PART_BLOCK][3];
+    int64_t far[DEM_PART_BLOCK];
+    for (size_t wi = 0; wi < a->n_walls; wi++) {
+        const struct dem_kernel_wall *wl = &a->walls[wi];
+        /* distances in a vector loop (one per wall kind), then the touching ones listed */
+        size_t m = i1 - i0, nt = 0;
+        const double ox = wl->o[0], oy = wl->o[1], oz = wl->o[2];
+        const double wax = wl->a[0], way = wl->a[1], waz = wl->a[2], R = wl->radius;
+        if (wl->kind == DEM_WALL_PLANE) {
+            for (size_t q = 0; q < m; q++) {
+                const double *x = p->x[i0 + q];
+                dist[q] = (x[0] - ox) * wax + (x[1] - oy) * way + (x[2] - oz) * waz;
+                far[q] = dist[q] >= x[3];
+            }
+        } else if (wl->kind == DEM_WALL_CYLINDER) {
+            for (size_t q = 0; q < m; q++) {
+                const double *x = p->x[i0 + q];
+                double rx = x[0] - ox, ry = x[1] - oy, rz = x[2] - oz;
+                double ra = rx * wax + ry * way + rz * waz;
+                double px = rx - ra * wax, py = ry - ra * way, pz = rz - ra * waz;
+                double rho = sqrt(px * px + py * py + pz * pz);
+                dist[q] = R - rho;
+                far[q] = (rho <= R - x[3]) | (rho == 0);
+            }
+        } else {
+            for (size_t q = 0; q < m; q++) {
+                const double *x = p->x[i0 + q];
+                double nx, ny, nz;
+                dist[q] = KFN(wall_dist)(wl, x, x[3], &nx, &ny, &nz);
+                far[q] = !(dist[q] < x[3]);
+            }
+        }
+        for (size_t q = 0; q < m; q++) {
+            touch[nt] = (uint32_t)(i0 + q);
+            nt += (size_t)!far[q];
+        }
+        for (size_t t = 0; t < nt; t++) {
+            size_t i = touch[t];
+            double nx, ny, nz;
+            dist[t] = KFN(wall_dist)(wl, p->x[i], p->x[i][3], &nx, &ny, &nz);
+            nrm[t][0] = nx;
+            nrm[t][1] = ny;
+            nrm[t][2] = nz;
+        }
+        res->n_wall_touch += nt;
+        struct dem_tangent_hist *hist = a->wall_hist + wi * a->cap;
+        const double *vw = wl->v;
+        double wf0 = 0, wf1 = 0, wf2 = 0;
+        for (size_t s0 = 0; s0 < nt; s0 += DEM_BATCH) {
+            b.n = (int)(nt - s0 < DEM_BATCH ? nt - s0 : DEM_BATCH);
+            for (int l = 0; l < b.n; l++) {
+                size_t q = s0 + (size_t)l, i = touch[q];
+                double d = dist[q], s = p->x[i][3];
+                double nx = nrm[q][0], ny = nrm[q][1], nz = nrm[q][2];
+                const double *v = p->vp[i], *wp = p->wp[i];
+                double ax = wp[1] * nz - wp[2] * ny, ay = wp[2] * nx - wp[0] * nz,
+                       az = wp[0] * ny - wp[1] * nx;
+                b.nx[l] = nx;
+                b.ny[l] = ny;
+                b.nz[l] = nz;
+                b.ov[l] = s - d;
+                b.lp[l] = d;
+                b.ln[l] = 0;
+                b.ux[l] = vw[0] - v[0] - d * ax;
+                b.uy[l] = vw[1] - v[1] - d * ay;
+                b.uz[l] = vw[2] - v[2] - d * az;
+                b.vrx[l] = d * ax;
+                b.vry[l] = d * ay;
+                b.vrz[l] = d * az;
+                b.wsx[l] = p->w[i][0];
+                b.wsy[l] = p->w[i][1];
+                b.wsz[l] = p->w[i][2];
+                b.twist[l] = -(wp[0] * nx + wp[1] * ny + wp[2] * nz);
+                double rc2 = s * s - d * d;
+                b.rc[l] = rc2 > 0 ? sqrt(rc2) : 0;
+                b.mu[l] = p->m[i];
+                b.inv_ip[l] = p->inv_i[i];
+                b.inv_in[l] = 0;
+                KFN(load_params)(&b, l, &a->pw[p->material[i]][wi]);
+                KFN(load_hist)(&b, l, &hist[i], a->stamp, a->first);
+            }
+            KFN(law_dispatch)(&b, a->h, a->first, a->flags_pw);
+            for (int l = 0; l < b.n; l++) {
+                size_t i = touch[s0 + (size_t)l];
+                KFN(store_hist)(&b, l, &hist[i], a->stamp, (int)(a->flags_pw & 1u));
+                p->f[i][0] += b.fx[l];
+                p->f[i][1] += b.fy[l];
+                p->f[i][2] += b.fz[l];
+                p->t[i][0] += b.tpx[l];
+                p->t[i][1] += b.tpy[l];
+                p->t[i][2] += b.tpz[l];
+                wf0 -= b.fx[l];
+                wf1 -= b.fy[l];
+                wf2 -= b.fz[l];
+                double ratio = b.ov[l] / p->x[i][3];
+                if (ratio > res->max_overlap) {
+                    res->max_overlap = ratio;
+                    res->max_i = (uint32_t)i;
+                    res->max_j = UINT32_MAX;
+                    res->max_wall = (int)wi;
+                }
+            }
+        }
+        res->wall_force[wi][0] = wf0;
+        res->wall_force[wi][1] = wf1;
+        res->wall_force[wi][2] = wf2;
+    }
+    if (!a->kick)
+        return;
+    const double hh = 0.5 * a->h;
+    const v4d g = {a->g[0], a->g[1], a->g[2], 0};
+    v4d probe = {0, 0, 0, 0};
+    for (size_t i = i0; i < i1; i++) {
+        v4d v = ld4(p->v[i]), w = ld4(p->w[i]);
+        v += hh * (ld4(p->f[i]) * p->inv_m[i] + g);
+        w += hh * ld4(p->t[i]) * p->inv_i[i];
+        st4(p->v[i], v);
+        st4(p->w[i], w);
+        probe += (ld4(p->x[i]) + v + w) * 0.0;
+    }
+    double pr = probe[0] + probe[1] + probe[2] + probe[3];
+    res->bad = pr == 0.0 ? 0 : 1;
+}
+
+/* First half kick, drift and predicted velocities for particles i0 .. i1; returns the largest
+ * squared displacement since the last neighbour-list build. */
+double KFN(dem_kernel_drift)(const struct dem_kernel_args *a, size_t i0, size_t i1)
+{
+    struct dem_particles *p = a->p;
+    const double h = a->h, hh = 0.5 * a->h;
+    const v4d g = {a->g[0], a->g[1], a->g[2], 0};
+    double dmax = 0;
+    for (size_t i = i0; i < i1; i++) {
+        /* rows of 4: the pads of v, w, f, t are 0, so x's 4th entry (the radius) is unchanged */
+        v4d acc = ld4(p->f[i]) * p->inv_m[i] + g;
+        v4d al = ld4(p->t[i]) * p->inv_i[i];
+        v4d v = ld4(p->v[i]) + hh * acc;
+        v4d om = ld4(p->w[i]) + hh * al;
+        st4(p->v[i], v);
+        st4(p->w[i], om);
+        v4d x = ld4(p->x[i]) + h * v;
+        st4(p->x[i], x);
+        st4(p->vp[i], v + hh * acc);
+        st4(p->wp[i], om + hh * al);
+        v4d dx = x - ld4(p->x0[i]);
+        double d2 = dx[0] * dx[0] + dx[1] * dx[1] + dx[2] * dx[2];
+        dmax = d2 > dmax ? d2 : dmax;
+    }
+    return dmax;
+}

@@ -1,0 +1,258 @@
+/* SPDX-License-Identifier: MIT
+ * regolith-bench: benchmark driver (tests/bench/run.sh calls it; see bench.h).
+ *   regolith-bench pour BED                         pour and cache the default bed
+ *   regolith-bench shake BED STEPS [THREADS] [mu_r mu_t]   particle-steps/s (median of 3)
+ *   regolith-bench threads BED STEPS                1 vs 2 threads: speed-up and bit-identity
+ *   regolith-bench size DIR STEPS                   900 .. 57600 spheres: cost per particle-step
+ *   regolith-bench skip BED STEPS                   what a scene does not need
+ *   regolith-bench export BED STEPS DIR             LAMMPS and LIGGGHTS inputs
+ *   regolith-bench error BED PNG [quick]            run time against error (+ PNG plot)
+ *   regolith-bench stress BED                       stability stress table
+ */
+#include <math.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+#include <sys/stat.h>
+
+#include "bench.h"
+
+static int cmp_double(const void *a, const void *b)
+{
+    double x = *(const double *)a, y = *(const double *)b;
+    return (x > y) - (x < y);
+}
+
+struct shake_result {
+    double seconds; /* median wall time */
+    double cpu;     /* median CPU time (all threads) */
+    double rate;    /* particle-steps per second */
+    uint64_t rebuilds;
+    size_t contacts, wall_contacts, pairs;
+    uint64_t hash;
+};
+
+static uint64_t state_hash(const struct dem_world *w)
+{
+    struct dem_particles_view v = dem_world_particles(w);
+    uint64_t h = 1469598103934665603ull;
+    const unsigned char *arrs[3] = {(const unsigned char *)v.x, (const unsigned char *)v.v,
+                                    (const unsigned char *)v.w};
+    for (int a = 0; a < 3; a++)
+        for (size_t i = 0; i < v.n * 4 * sizeof(double); i++)
+            h = (h ^ arrs[a][i]) * 1099511628211ull;
+    return h;
+}
+
+static int shake(const struct bench_bed *b, const struct bench_model *m, uint64_t steps,
+                 int repeat, struct shake_result *r)
+{
+    double t[16], c[16];
+    if (repeat > 16)
+        repeat = 16;
+    for (int k = 0; k < repeat; k++) {
+        struct dem_world *w = bench_world(b, m);
+        if (!w)
+            return -1;
+        double t0 = bench_now(), c0 = bench_cpu();
+        enum dem_status s = dem_world_advance(w, steps);
+        t[k] = bench_now() - t0;
+        c[k] = bench_cpu() - c0;
+        if (s) {
+            fprintf(stderr, "bench: shake: %s\n", dem_world_error(w));
+            dem_world_free(w);
+            return -1;
+        }
+        struct dem_diagnostics d;
+        dem_world_diagnostics(w, &d);
+        r->rebuilds = d.n_rebuilds;
+        r->contacts = d.n_contacts;
+        r->wall_contacts = d.n_wall_contacts;
+        r->pairs = d.n_pairs;
+        r->hash = state_hash(w);
+        dem_world_free(w);
+    }
+    qsort(t, (size_t)repeat, sizeof t[0], cmp_double);
+    qsort(c, (size_t)repeat, sizeof c[0], cmp_double);
+    r->seconds = t[repeat / 2];
+    r->cpu = c[repeat / 2];
+    r->rate = (double)b->n * (double)steps / r->seconds;
+    return 0;
+}
+
+static int load(struct bench_bed *b, const char *path)
+{
+    if (bench_bed_cached(b, path, 1800, BENCH_RCYL, 10.0, 120.0)) {
+        fprintf(stderr, "bench: cannot load or pour %s\n", path);
+        return -1;
+    }
+    return 0;
+}
+
+static int cmd_shake(int argc, char **argv)
+{
+    struct bench_bed b;
+    if (argc < 2 || load(&b, argv[0]))
+        return 2;
+    struct bench_model m;
+    bench_model_default(&m);
+    uint64_t steps = strtoull(argv[1], NULL, 10);
+    if (argc > 2)
+        m.n_threads = atoi(argv[2]);
+    if (argc > 4) {
+        m.mu_r = atof(argv[3]);
+        m.mu_t = atof(argv[4]);
+    }
+    struct shake_result r;
+    if (shake(&b, &m, steps, 3, &r))
+        return 1;
+    printf("regolith  %zu spheres  %llu steps  %d thread(s)  median wall %.3f s  %.4g "
+           "particle-steps/s  (CPU %.3f s: %.4g per CPU-second; %llu rebuilds, %zu pairs, "
+           "%zu contacts, %zu wall contacts at the end)\n",
+           b.n, (unsigned long long)steps, m.n_threads, r.seconds, r.rate, r.cpu,
+           (double)b.n * (double)steps / r.cpu,
+           (unsigned long long)r.rebuilds, r.pairs, r.contacts, r.wall_contacts);
+    printf("RATE %.6g CPURATE %.6g\n", r.rate, (double)b.n * (double)steps / r.cpu);
+    bench_bed_free(&b);
+    return 0;
+}
+
+static int cmd_threads(int argc, char **argv)
+{
+    struct bench_bed b;
+    if (argc < 2 || load(&b, argv[0]))
+        return 2;
+    struct bench_model m;
+    bench_model_default(&m);
+    uint64_t steps = strtoull(argv[1], NULL, 10);
+    struct shake_result r1, r2;
+    m.n_threads = 1;
+    if (shake(&b, &m, steps, 3, &r1))
+        return 1;
+    m.n_threads = 2;
+    if (shake(&b, &m, steps, 3, &r2))
+        return 1;
+    printf("threads  1: %.4g particle-steps/s (%.3f s)   2: %.4g particle-steps/s (%.3f s)   "
+           "speed-up %.2fx   trajectories %s (state hash %016llx vs %016llx)\n",
+           r1.rate, r1.seconds, r2.rate, r2.seconds, r1.seconds / r2.seconds,
+           r1.hash == r2.hash ? "bit-identical" : "DIFFER", (unsigned long long)r1.hash,
+           (unsigned long long)r2.hash);
+    bench_bed_free(&b);
+    return r1.hash == r2.hash ? 0 : 1;
+}
+
+static int cmd_size(int argc, char **argv)
+{
+    if (argc < 2)
+        return 2;
+    uint64_t steps = strtoull(argv[1], NULL, 10);
+    static const size_t sizes[] = {900, 1800, 3600, 14400, 57600};
+    printf("%8s %8s %10s %12s %14s %10s %10s\n", "spheres", "R_cyl", "steps", "seconds",
+           "ns/part-step", "rebuilds", "contacts");
+    for (size_t s = 0; s < sizeof sizes / sizeof sizes[0]; s++) {
+        size_t n = sizes[s];
+        double rc = BENCH_RCYL * sqrt((double)n / 1800.0); /* same bed depth */
+        char path[4096];
+        snprintf(path, sizeof path, "%s/bed%zu.txt", argv[0], n);
+        struct bench_bed b;
+        /* dense start (just above the floor) so large beds settle quickly */
+        if (bench_bed_cached(&b, path, n, rc, 0.5, 1.25 * 22.0)) {
+            fprintf(stderr, "bench: cannot pour %zu\n", n);
+            return 1;
+        }
+        struct bench_model m;
+        bench_model_default(&m);
+        struct shake_result r;
+        uint64_t st = steps * 1800 / n > 200 ? steps * 1800 / n : 200;
+        if (shake(&b, &m, st, 3, &r))
+            return 1;
+        printf("%8zu %8.2f %10llu %12.3f %14.2f %10llu %10zu\n", b.n, rc,
+               (unsigned long long)st, r.seconds, 1e9 / r.rate, (unsigned long long)r.rebuilds,
+               r.contacts);
+        bench_bed_free(&b);
+    }
+    return 0;
+}
+
+static int cmd_skip(int argc, char **argv)
+{
+    struct bench_bed b;
+    if (argc < 2 || load(&b, argv[0]))
+        return 2;
+    uint64_t steps = strtoull(argv[1], NULL, 10);
+    struct {
+        const char *name;
+        double mu_r, mu_t, mu_s;
+    } rows[] = {{"M14 default (mu_s 0.7, mu_r 0.1, mu_t 0)", 0.1, 0, 0.7},
+                {"mu_r = 0 (rolling term skipped)", 0, 0, 0.7},
+                {"mu_t = 0.1 (twisting term on)", 0.1, 0.1, 0.7},
+                {"mu_s = 0 (no tangential spring)", 0.1, 0, 0},
+                {"mu_s = mu_r = 0 (normal force only)", 0, 0, 0}};
+    printf("%-44s %14s %10s\n", "scene", "part-steps/s", "vs default");
+    double base = 0;
+    for (size_t k = 0; k < sizeof rows / sizeof rows[0]; k++) {
+        struct bench_model m;
+        bench_model_default(&m);
+        m.mu_r = rows[k].mu_r;
+        m.mu_t = rows[k].mu_t;
+        m.mu_s = rows[k].mu_s;
+        struct shake_result r;
+        if (shake(&b, &m, steps, 3, &r))
+            return 1;
+        if (k == 0)
+            base = r.seconds;
+        printf("%-44s %14.4g %9.1f%%\n", rows[k].name, r.rate, 100 * (r.seconds / base - 1));
+    }
+    bench_bed_free(&b);
+    return 0;
+}
+
+static int cmd_export(int argc, char **argv)
+{
+    struct bench_bed b;
+    if (argc < 3 || load(&b, argv[0]))
+        return 2;
+    struct bench_model m;
+    bench_model_default(&m);
+    uint64_t steps = strtoull(argv[1], NULL, 10);
+    mkdir(argv[2], 0777);
+    int rc = bench_export_lammps(&b, &m, steps, argv[2]) ||
+             bench_export_liggghts(&b, &m, steps, argv[2]);
+    bench_bed_free(&b);
+    return rc ? 1 : 0;
+}
+
+int main(int argc, char **argv)
+{
+    if (argc < 3) {
+        fprintf(stderr, "usage: regolith-bench pour|shake|threads|size|skip|export|error|stress "
+                        "BED ...\n");
+        return 2;
+    }
+    const char *cmd = argv[1];
+    if (!strcmp(cmd, "pour")) {
+        struct bench_bed b;
+        if (load(&b, argv[2]))
+            return 1;
+        printf("bed %s: %zu spheres\n", argv[2], b.n);
+        bench_bed_free(&b);
+        return 0;
+    }
+    if (!strcmp(cmd, "shake"))
+        return cmd_shake(argc - 2, argv + 2);
+    if (!strcmp(cmd, "threads"))
+        return cmd_threads(argc - 2, argv + 2);
+    if (!strcmp(cmd, "size"))
+        return cmd_size(argc - 2, argv + 2);
+    if (!strcmp(cmd, "skip"))
+        return cmd_skip(argc - 2, argv + 2);
+    if (!strcmp(cmd, "export"))
+        return cmd_export(argc - 2, argv + 2);
+    if (!strcmp(cmd, "error"))
+        return bench_error_table(argv[2], argc > 3 ? argv[3] : "error.png",
+                                 argc > 4 && !strcmp(argv[4], "quick"));
+    if (!strcmp(cmd, "stress"))
+        return bench_stress_table(argv[2]);
+    fprintf(stderr, "regolith-bench: unknown command '%s'\n", cmd);
+    return 2;
+}
