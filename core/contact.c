@@ -100,7 +100,8 @@ const struct dem_kernels *dem_kernels_get(const char *isa)
 
 const char *dem_world_isa(const struct dem_world *w)
 {
-    return w->kern ? w->kern->name : dem_kernels_get(NULL)->name;
+    const struct dem_kernels *k = w->kern ? w->kern : dem_kernels_get(NULL);
+    return k ? k->name : "unsupported";
 }
 
 static unsigned term_flags(const struct dem_pair_params *pr)
@@ -134,6 +135,7 @@ void dem_contact_index_free(struct dem_contact_index *x)
     free(x->ctj);
     free(x->pres);
     free(x->qres);
+    free(x->dmax2);
     memset(x, 0, sizeof *x);
 }
 
@@ -154,6 +156,7 @@ enum dem_status dem_pairlist_reindex(struct dem_world *w)
     x->ctj = grow(x->ctj, &x->cap_ctj, np + 2, sizeof *x->ctj, &fail);
     x->pres = grow(x->pres, &x->cap_pres, nb_p, sizeof *x->pres, &fail);
     x->qres = grow(x->qres, &x->cap_qres, nb_q, sizeof *x->qres, &fail);
+    x->dmax2 = grow(x->dmax2, &x->cap_dmax, nb_q, sizeof *x->dmax2, &fail);
     if (fail)
         return dem_set_error(w->err, DEM_ERR_NOMEM, "contact index: out of memory for %zu pairs",
                              np);
@@ -201,8 +204,8 @@ enum dem_status dem_forces_prepare(struct dem_world *w, struct dem_kernel_args *
         if (s)
             return s;
     }
-    if (!w->kern)
-        w->kern = dem_kernels_get(NULL);
+    if (!w->kern && !(w->kern = dem_kernels_get(NULL)))
+        w->kern = dem_kernels_get(""); /* REGOLITH_ISA asks for more than the CPU has */
     if (a->slot != x->slot || a->ij != (const uint32_t (*)[2])w->pairs.ij || a->cf != x->cf ||
         a->hist != w->pairs.hist || a->wall_hist != w->wall_hist || a->zero_rev != x->n_pairs ||
         a->row_start != x->row_start || a->rev != x->rev || a->p != &w->p) {
@@ -234,6 +237,7 @@ enum dem_status dem_forces_prepare(struct dem_world *w, struct dem_kernel_args *
             .flags_pp = fpp,
             .flags_pw = fpw,
             .h = w->cfg.dt,
+            .single_material = w->cfg.n_materials == 1,
         };
     }
     a->flags_pw = 0;

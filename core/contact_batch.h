@@ -40,6 +40,7 @@ struct dem_batch {
     DEM_LANES(sx); DEM_LANES(sy); DEM_LANES(sz); DEM_LANES(ox); DEM_LANES(oy); DEM_LANES(oz);
     DEM_LANES(claim);
     int64_t is_new[DEM_BATCH];
+    double pad_[4]; /* transposed stores of a last partial group of 4 may reach here */
     /* outputs: force on p, torques on p and n */
     DEM_LANES(fx); DEM_LANES(fy); DEM_LANES(fz);
     DEM_LANES(tpx); DEM_LANES(tpy); DEM_LANES(tpz); DEM_LANES(tnx); DEM_LANES(tny);
@@ -74,6 +75,7 @@ struct dem_kernel_args {
     double h, g[3];
     int64_t stamp;
     int first, kick;
+    int single_material; /* one material: the pair parameters are the same for every lane */
 };
 
 struct dem_block_result {

@@ -28,6 +28,7 @@
  * passes through no function boundary: everything here is inlined) */
 #pragma GCC diagnostic ignored "-Wpsabi"
 typedef double v4d __attribute__((vector_size(32)));
+typedef int64_t v4i __attribute__((vector_size(32)));
 
 static inline v4d ld4(const double *r)
 {
@@ -302,70 +303,133 @@ static inline void KFN(store_hist)(const struct dem_batch *restrict b, int l,
     hs->stamp = stamp;
 }
 
+/* 4 x 4 transpose of rows (a0 a1 a2 a3), (b..), (c..), (d..) into columns (a0 b0 c0 d0), ...
+ * Moves only, so exact; GCC turns the shuffles into the target's permutes. */
+static inline void KFN(transpose4)(v4d r0, v4d r1, v4d r2, v4d r3, v4d *c0, v4d *c1, v4d *c2,
+                                   v4d *c3)
+{
+    const v4i lo = {0, 4, 2, 6}, hi = {1, 5, 3, 7}, f = {0, 1, 4, 5}, g = {2, 3, 6, 7};
+    v4d t0 = __builtin_shuffle(r0, r1, lo), t1 = __builtin_shuffle(r0, r1, hi);
+    v4d t2 = __builtin_shuffle(r2, r3, lo), t3 = __builtin_shuffle(r2, r3, hi);
+    *c0 = __builtin_shuffle(t0, t2, f);
+    *c1 = __builtin_shuffle(t1, t3, f);
+    *c2 = __builtin_shuffle(t0, t2, g);
+    *c3 = __builtin_shuffle(t1, t3, g);
+}
+
+/* rows[idx[q]] for q = 0..3 -> four columns stored at d0 .. d3 (lanes l .. l+3) */
+static inline void KFN(gather4)(const double (*rows)[4], const uint32_t *idx, double *d0,
+                                double *d1, double *d2, double *d3)
+{
+    v4d c0, c1, c2, c3;
+    KFN(transpose4)(ld4(rows[idx[0]]), ld4(rows[idx[1]]), ld4(rows[idx[2]]), ld4(rows[idx[3]]),
+                    &c0, &c1, &c2, &c3);
+    st4(d0, c0);
+    st4(d1, c1);
+    st4(d2, c2);
+    st4(d3, c3);
+}
+
 static void KFN(pp_batch)(const struct dem_kernel_args *a, struct dem_batch *restrict b,
                           const uint32_t *ks, struct dem_block_result *res)
 {
     const struct dem_particles *p = a->p;
     const int n = b->n;
-    for (int l = 0; l < n; l++) {
-        uint32_t k = ks[l], i = a->ij[k][0], j = a->ij[k][1];
-        const double *xi = p->x[i], *xj = p->x[j];
-        b->xix[l] = xi[0];
-        b->xiy[l] = xi[1];
-        b->xiz[l] = xi[2];
-        b->si[l] = xi[3];
-        b->xjx[l] = xj[0];
-        b->xjy[l] = xj[1];
-        b->xjz[l] = xj[2];
-        b->sj[l] = xj[3];
-        const double *vi = p->vp[i], *vj = p->vp[j], *wi = p->wp[i], *wj = p->wp[j];
-        b->vix[l] = vi[0];
-        b->viy[l] = vi[1];
-        b->viz[l] = vi[2];
-        b->vjx[l] = vj[0];
-        b->vjy[l] = vj[1];
-        b->vjz[l] = vj[2];
-        b->wix[l] = wi[0];
-        b->wiy[l] = wi[1];
-        b->wiz[l] = wi[2];
-        b->wjx[l] = wj[0];
-        b->wjy[l] = wj[1];
-        b->wjz[l] = wj[2];
-        b->wsx[l] = p->w[i][0] + p->w[j][0];
-        b->wsy[l] = p->w[i][1] + p->w[j][1];
-        b->wsz[l] = p->w[i][2] + p->w[j][2];
-        b->mi[l] = p->m[i];
-        b->mj[l] = p->m[j];
-        b->inv_ip[l] = p->inv_i[i];
-        b->inv_in[l] = p->inv_i[j];
-        KFN(load_params)(b, l, &a->pp[p->material[i]][p->material[j]]);
-        KFN(load_hist)(b, l, &a->hist[k], a->stamp, a->first);
+    const int tang = (int)(a->flags_pp & DEM_TERM_TANG);
+    double pad[4];
+    for (int l = 0; l < n; l += 4) {
+        uint32_t ii[4], jj[4], kk[4];
+        for (int q = 0; q < 4; q++) {
+            int lq = l + q < n ? l + q : n - 1; /* lanes past n repeat the last contact */
+            kk[q] = ks[lq];
+            ii[q] = a->ij[kk[q]][0];
+            jj[q] = a->ij[kk[q]][1];
+        }
+        KFN(gather4)(p->x, ii, b->xix + l, b->xiy + l, b->xiz + l, b->si + l);
+        KFN(gather4)(p->x, jj, b->xjx + l, b->xjy + l, b->xjz + l, b->sj + l);
+        KFN(gather4)(p->vp, ii, b->vix + l, b->viy + l, b->viz + l, pad);
+        KFN(gather4)(p->vp, jj, b->vjx + l, b->vjy + l, b->vjz + l, pad);
+        KFN(gather4)(p->wp, ii, b->wix + l, b->wiy + l, b->wiz + l, pad);
+        KFN(gather4)(p->wp, jj, b->wjx + l, b->wjy + l, b->wjz + l, pad);
+        v4d c0, c1, c2, c3;
+        KFN(transpose4)(ld4(p->w[ii[0]]) + ld4(p->w[jj[0]]), ld4(p->w[ii[1]]) + ld4(p->w[jj[1]]),
+                        ld4(p->w[ii[2]]) + ld4(p->w[jj[2]]), ld4(p->w[ii[3]]) + ld4(p->w[jj[3]]),
+                        &c0, &c1, &c2, &c3);
+        st4(b->wsx + l, c0);
+        st4(b->wsy + l, c1);
+        st4(b->wsz + l, c2);
+        if (tang) {
+            const double (*h0)[4] = (const double (*)[4])(const void *)a->hist;
+            uint32_t r0[4] = {2 * kk[0], 2 * kk[1], 2 * kk[2], 2 * kk[3]};
+            uint32_t r1[4] = {r0[0] + 1, r0[1] + 1, r0[2] + 1, r0[3] + 1};
+            KFN(gather4)(h0, r0, b->sx + l, b->sy + l, b->sz + l, b->ox + l);
+            KFN(gather4)(h0, r1, b->oy + l, b->oz + l, b->claim + l, pad);
+        }
+        for (int q = 0; q < 4; q++) {
+            int lq = l + q;
+            uint32_t i = ii[q], j = jj[q];
+            b->mi[lq] = p->m[i];
+            b->mj[lq] = p->m[j];
+            b->inv_ip[lq] = p->inv_i[i];
+            b->inv_in[lq] = p->inv_i[j];
+            const struct dem_tangent_hist *hs = &a->hist[kk[q]];
+            b->claim[lq] = hs->claim;
+            b->is_new[lq] = hs->stamp != a->stamp - 1 && !a->first;
+        }
+    }
+    if (a->single_material) {
+        const struct dem_pair_params *pr = &a->pp[0][0];
+        for (int l = 0; l < n; l++)
+            KFN(load_params)(b, l, pr);
+    } else {
+        for (int l = 0; l < n; l++) {
+            uint32_t k = ks[l], i = a->ij[k][0], j = a->ij[k][1];
+            KFN(load_params)(b, l, &a->pp[p->material[i]][p->material[j]]);
+        }
     }
     KFN(pp_geometry)(b);
     KFN(law_dispatch)(b, a->h, a->first, a->flags_pp);
+    const double stamp_bits = ((union { int64_t i; double d; }){.i = a->stamp}).d;
+    const v4d zero = {0, 0, 0, 0}, stampv = {stamp_bits, stamp_bits, stamp_bits, stamp_bits};
+    for (int l = 0; l < n; l += 4) {
+        int m = n - l < 4 ? n - l : 4;
+        v4d r[4];
+        double(*rows[3])[4] = {a->cf, a->cti, a->ctj};
+        const double *src[3][3] = {{b->fx, b->fy, b->fz}, {b->tpx, b->tpy, b->tpz},
+                                   {b->tnx, b->tny, b->tnz}};
+        for (int o = 0; o < 3; o++) {
+            KFN(transpose4)(ld4(src[o][0] + l), ld4(src[o][1] + l), ld4(src[o][2] + l), zero,
+                            &r[0], &r[1], &r[2], &r[3]);
+            for (int q = 0; q < m; q++)
+                st4(rows[o][a->slot[ks[l + q]]], r[q]);
+        }
+        if (tang) {
+            v4d h[4], g2[4];
+            KFN(transpose4)(ld4(b->sx + l), ld4(b->sy + l), ld4(b->sz + l), ld4(b->ox + l), &h[0],
+                            &h[1], &h[2], &h[3]);
+            KFN(transpose4)(ld4(b->oy + l), ld4(b->oz + l), ld4(b->claim + l), stampv, &g2[0],
+                            &g2[1], &g2[2], &g2[3]);
+            for (int q = 0; q < m; q++) {
+                double *hr = (double *)(void *)&a->hist[ks[l + q]];
+                st4(hr, h[q]);
+                st4(hr + 4, g2[q]);
+            }
+        } else {
+            for (int q = 0; q < m; q++) {
+                struct dem_tangent_hist *hs = &a->hist[ks[l + q]];
+                hs->claim = b->claim[l + q];
+                hs->stamp = a->stamp;
+            }
+        }
+    }
     for (int l = 0; l < n; l++) {
-        uint32_t k = ks[l], i = a->ij[k][0], j = a->ij[k][1];
-        KFN(store_hist)(b, l, &a->hist[k], a->stamp, (int)(a->flags_pp & 1u));
-        size_t c = a->slot[k];
-        double *cf = a->cf[c], *ti = a->cti[c], *tj = a->ctj[c];
-        cf[0] = b->fx[l];
-        cf[1] = b->fy[l];
-        cf[2] = b->fz[l];
-        cf[3] = 0;
-        ti[3] = 0;
-        tj[3] = 0;
-        ti[0] = b->tpx[l];
-        ti[1] = b->tpy[l];
-        ti[2] = b->tpz[l];
-        tj[0] = b->tnx[l];
-        tj[1] = b->tny[l];
-        tj[2] = b->tnz[l];
-        double si = p->x[i][3], sj = p->x[j][3];
+        double si = b->si[l], sj = b->sj[l];
         double ratio = b->ov[l] / (si < sj ? si : sj);
         if (ratio > res->max_overlap) {
+            uint32_t k = ks[l];
             res->max_overlap = ratio;
-            res->max_i = i;
-            res->max_j = j;
+            res->max_i = a->ij[k][0];
+            res->max_j = a->ij[k][1];
             res->max_wall = -1;
         }
     }

@@ -25,6 +25,7 @@ struct dem_pair_params {
 /* Tangential-spring history of one contact (S12 eq. 7): the spring S, the normal when S was
  * last carried, and the force evaluation that last saw the contact touching. A contact whose
  * stamp is not the previous evaluation's is new: its spring starts from zero. */
+/* (64 bytes: the kernels move it as two rows of 4 doubles; see the assert below) */
 struct dem_tangent_hist {
     double s[3];
     double n_old[3];
@@ -32,6 +33,8 @@ struct dem_tangent_hist {
                      relative to the next evaluation [s] (see contact.c: event quadrature) */
     int64_t stamp;
 };
+_Static_assert(sizeof(struct dem_tangent_hist) == 64, "history rows: s, n_old, claim, stamp");
+
 
 /* Per-particle arrays are rows of 4 doubles (32 bytes), 64-byte aligned. */
 struct dem_particles {
@@ -82,6 +85,8 @@ struct dem_contact_index {
     int32_t *slot;
     double (*cf)[4], (*cti)[4], (*ctj)[4];
     struct dem_block_result *pres, *qres;
+    double *dmax2; /* per particle block: largest squared displacement since the rebuild */
+    size_t cap_dmax;
     size_t cap_row, cap_revs, cap_rev, cap_slot, cap_cf, cap_cti, cap_ctj, cap_pres, cap_qres;
 };
 

@@ -229,14 +229,23 @@ static void advance_fields(struct dem_world *w)
     dem_gravity_state_eval(&w->grav, w->time, w->g_now);
 }
 
+/* Threads for the next steps: cfg.n_threads if set (at most one per block), else what OpenMP
+ * offers, but only when there are at least 4 blocks of each kind per thread (small worlds run on
+ * one). The count never changes the results. */
 static int n_threads(const struct dem_world *w)
 {
 #ifdef _OPENMP
-    int nt = w->cfg.n_threads > 0 ? w->cfg.n_threads : omp_get_max_threads();
-    /* a thread needs a few blocks of work to be worth waking (small worlds run on one) */
     size_t blocks = w->index.nb_pairs < w->index.nb_parts ? w->index.nb_pairs : w->index.nb_parts;
-    if ((size_t)nt > blocks / 4)
-        nt = (int)(blocks / 4);
+    int nt;
+    if (w->cfg.n_threads > 0) {
+        nt = w->cfg.n_threads;
+        if ((size_t)nt > blocks)
+            nt = (int)blocks;
+    } else {
+        nt = omp_get_max_threads();
+        if ((size_t)nt > blocks / 4)
+            nt = (int)(blocks / 4);
+    }
     return nt < 1 ? 1 : nt;
 #else
     (void)w;
@@ -351,79 +360,81 @@ static size_t first_bad(const struct dem_world *w)
  * The blocks are shared among threads; each block's work and results do not depend on which
  * thread ran it, and the results are combined in block order (contact.c), so the trajectory is
  * the same bits on any number of threads. */
-enum dem_status dem_world_step(struct dem_world *w)
+/* The body of one step, run by every thread of the team (or by one thread alone): the
+ * worksharing constructs below are orphaned and bind to the caller's parallel region. *st is
+ * shared and only written inside `single` blocks, whose closing barrier publishes it, so every
+ * thread takes the same branches. */
+static void step_body(struct dem_world *w, struct dem_kernel_args *a, enum dem_status *st)
 {
-    if (!w->started)
-        return dem_set_error(w->err, DEM_ERR_STATE, "step: the world has not started");
-    struct dem_kernel_args *a = w->args;
-    enum dem_status s = dem_forces_prepare(w, a, 1);
-    if (s)
-        return s;
-    double dmax2 = 0;
-    const int nt = n_threads(w);
-    if (nt <= 1) {
-        for (size_t b = 0; b < w->index.nb_parts; b++) {
-            double d = dem_forces_drift_block(w, a, b);
-            dmax2 = d > dmax2 ? d : dmax2;
-        }
+    DEM_OMP(omp single)
+    *st = dem_forces_prepare(w, a, 1);
+    if (*st)
+        return;
+    const size_t nbq = w->index.nb_parts;
+    DEM_OMP(omp for schedule(static))
+    for (size_t b = 0; b < nbq; b++)
+        w->index.dmax2[b] = dem_forces_drift_block(w, a, b);
+    DEM_OMP(omp single)
+    {
+        double dmax2 = 0;
+        for (size_t b = 0; b < nbq; b++)
+            dmax2 = w->index.dmax2[b] > dmax2 ? w->index.dmax2[b] : dmax2;
         w->step++;
         w->time += w->cfg.dt;
         advance_fields(w);
-        if (dmax2 > 0.25 * w->skin * w->skin && (s = dem_pairlist_rebuild(w)))
-            return s;
-        if ((s = dem_forces_prepare(w, a, 1)))
-            return s;
-        for (size_t b = 0; b < w->index.nb_pairs; b++)
-            dem_forces_pair_block(w, a, b);
-        for (size_t b = 0; b < w->index.nb_parts; b++)
-            dem_forces_particle_block(w, a, b);
-    } else {
-        const size_t nbq = w->index.nb_parts;
-        DEM_OMP(omp parallel num_threads(nt))
-        {
-            DEM_OMP(omp for schedule(static) reduction(max : dmax2))
-            for (size_t b = 0; b < nbq; b++) {
-                double d = dem_forces_drift_block(w, a, b);
-                dmax2 = d > dmax2 ? d : dmax2;
-            }
-            DEM_OMP(omp single)
-            {
-                w->step++;
-                w->time += w->cfg.dt;
-                advance_fields(w);
-                if (dmax2 > 0.25 * w->skin * w->skin)
-                    s = dem_pairlist_rebuild(w);
-                if (!s)
-                    s = dem_forces_prepare(w, a, 1);
-            }
-            if (!s) {
-                const size_t nbp = w->index.nb_pairs, nbq2 = w->index.nb_parts;
-                DEM_OMP(omp for schedule(static))
-                for (size_t b = 0; b < nbp; b++)
-                    dem_forces_pair_block(w, a, b);
-                DEM_OMP(omp for schedule(static))
-                for (size_t b = 0; b < nbq2; b++)
-                    dem_forces_particle_block(w, a, b);
-            }
-        }
-        if (s)
-            return s;
+        if (dmax2 > 0.25 * w->skin * w->skin)
+            *st = dem_pairlist_rebuild(w);
+        if (!*st)
+            *st = dem_forces_prepare(w, a, 1);
     }
-    if (dem_forces_combine(w))
-        return unstable(w, first_bad(w));
-    if (w->max_overlap > w->fatal)
-        return unstable(w, SIZE_MAX);
-    return DEM_OK;
+    if (*st)
+        return;
+    const size_t nbp = w->index.nb_pairs, nbq2 = w->index.nb_parts;
+    /* round robin: the blocks' work varies with height in the bed */
+    DEM_OMP(omp for schedule(static, 1))
+    for (size_t b = 0; b < nbp; b++)
+        dem_forces_pair_block(w, a, b);
+    DEM_OMP(omp for schedule(static, 1))
+    for (size_t b = 0; b < nbq2; b++)
+        dem_forces_particle_block(w, a, b);
+    DEM_OMP(omp single)
+    {
+        if (dem_forces_combine(w))
+            *st = unstable(w, first_bad(w));
+        else if (w->max_overlap > w->fatal)
+            *st = unstable(w, SIZE_MAX);
+    }
 }
 
+enum dem_status dem_world_step(struct dem_world *w)
+{
+    return dem_world_advance(w, 1);
+}
+
+/* All n steps inside one parallel region: threads meet at barriers, not at a fork per step. */
 enum dem_status dem_world_advance(struct dem_world *w, uint64_t n_steps)
 {
-    for (uint64_t k = 0; k < n_steps; k++) {
-        enum dem_status s = dem_world_step(w);
-        if (s)
-            return s;
+    if (!w->started)
+        return dem_set_error(w->err, DEM_ERR_STATE, "step: the world has not started");
+    enum dem_status st = dem_forces_prepare(w, w->args, 1);
+    if (st)
+        return st;
+    const int nt = n_steps > 1 ? n_threads(w) : 1;
+    struct dem_kernel_args *a = w->args;
+    if (nt <= 1) {
+        for (uint64_t k = 0; k < n_steps && !st; k++)
+            step_body(w, a, &st);
+        return st;
     }
-    return DEM_OK;
+    (void)nt;
+    DEM_OMP(omp parallel num_threads(nt))
+    {
+        for (uint64_t k = 0; k < n_steps && !st; k++) {
+            step_body(w, a, &st);
+            DEM_OMP(omp barrier)
+        }
+    }
+    return st;
 }
 
 enum dem_status dem_world_set_gravity(struct dem_world *w, const struct dem_gravity *g)

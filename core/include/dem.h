@@ -150,7 +150,9 @@ struct dem_config {
     size_t n_walls;
     struct dem_wall walls[DEM_MAX_WALLS];
     struct dem_gravity gravity;
-    int n_threads; /* 0 = as many as OpenMP offers; results are identical on any count */
+    int n_threads; /* OpenMP threads; 0 = as many as OpenMP offers when the world is big enough
+                      (>= 4 blocks of 256 pairs and of 128 particles per thread); the results
+                      are the same bits on any count */
 };
 
 /* Fill a config with defaults: no walls, zero gravity, skin and fatal overlap automatic,

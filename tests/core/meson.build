@@ -9,6 +9,7 @@ core_tests = {
   'neighbor' : 60,
   'leapfrog' : 60,
   'gravity' : 30,
+  'threads' : 60,
 }
 foreach name, timeout : core_tests
   exe = executable('test_core_' + name, 'test_' + name + '.c',
