@@ -238,6 +238,12 @@ int main(int argc, char **argv)
         bench_bed_free(&b);
         return 0;
     }
+    if (!strcmp(cmd, "isa")) {
+        struct dem_world *w = dem_world_create(1);
+        printf("%s\n", dem_world_isa(w));
+        dem_world_free(w);
+        return 0;
+    }
     if (!strcmp(cmd, "shake"))
         return cmd_shake(argc - 2, argv + 2);
     if (!strcmp(cmd, "threads"))

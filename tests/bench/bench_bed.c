@@ -279,28 +279,34 @@ int bench_export_lammps(const struct bench_bed *b, const struct bench_model *m, 
     f = open_in(dir, "in.lammps");
     if (!f)
         return -1;
-    double kt = 2.0 / 7.0 * m->k_n, xgt = sqrt(2.0 / 7.0); /* C_t / C_n at equal eps */
+    /* LAMMPS 2021 has no restitution-based damping for hooke: `damping velocity` takes C_n
+     * itself, exact for the small-small pairs (and, in the walls' own fixes, small-wall);
+     * C_t = x_gamma_t C_n with x_gamma_t = sqrt(k_t / k_n), exact at eps_t = eps_n. */
+    double kt = 2.0 / 7.0 * m->k_n, xgt = sqrt(2.0 / 7.0);
+    double ms = sphere_mass(0.5, BENCH_RHO);
+    double cn_pp = dem_damping_coefficient(m->eps, m->k_n, 0.5 * ms);
+    double cn_pw = dem_damping_coefficient(m->eps, m->k_n, ms);
     fprintf(f,
             "# regolith bench: M14 default bed, LAMMPS pair granular (closest model)\n"
             "units cgs\natom_style sphere\nboundary f f fm\nnewton off\ncomm_modify vel yes\n"
             "read_data bed.lammps.data\n"
             "pair_style granular\n"
             "pair_coeff * * hooke %.9g %.9g tangential linear_history %.9g %.9g %.9g "
-            "damping coeff_restitution rolling sds %.9g 0 %.9g\n"
+            "damping velocity rolling sds %.9g 0 %.9g\n"
             "neighbor 0.05 bin\nneigh_modify delay 0 every 1 check yes\n"
             "fix grav all gravity %.9g vector 0 0 -1\n"
-            "fix int all nve/sphere\n"
-            "fix floor all wall/gran granular hooke %.9g %.9g tangential linear_history %.9g "
-            "%.9g %.9g damping coeff_restitution rolling sds %.9g 0 %.9g "
-            "zplane 0.0 NULL wiggle z %.9g %.9g\n"
-            "fix cyl all wall/gran granular hooke %.9g %.9g tangential linear_history %.9g "
-            "%.9g %.9g damping coeff_restitution rolling sds %.9g 0 %.9g "
-            "zcylinder %.9g wiggle z %.9g %.9g\n"
-            "timestep %.9g\nthermo %llu\nrun %llu\n",
-            m->k_n, m->eps, kt, xgt, m->mu_s, kt, m->mu_r, BENCH_G, m->k_n, m->eps, kt, xgt,
-            m->mu_s, kt, m->mu_r, m->amplitude, 2 * M_PI / m->omega, m->k_n, m->eps, kt, xgt,
-            m->mu_s, kt, m->mu_r, b->r_cyl, m->amplitude, 2 * M_PI / m->omega, m->dt,
-            (unsigned long long)steps, (unsigned long long)steps);
+            "fix int all nve/sphere\n",
+            m->k_n, cn_pp, kt, xgt, m->mu_s, kt, m->mu_r, BENCH_G);
+    char cyl[64];
+    snprintf(cyl, sizeof cyl, "zcylinder %.9g", b->r_cyl);
+    for (int wall = 0; wall < 2; wall++)
+        fprintf(f,
+                "fix %s all wall/gran granular hooke %.9g %.9g tangential linear_history %.9g "
+                "%.9g %.9g damping velocity rolling sds %.9g 0 %.9g %s wiggle z %.9g %.9g\n",
+                wall ? "cyl" : "floor", m->k_n, cn_pw, kt, xgt, m->mu_s, kt, m->mu_r,
+                wall ? cyl : "zplane 0.0 NULL", m->amplitude, 2 * M_PI / m->omega);
+    fprintf(f, "timestep %.9g\nthermo %llu\nrun %llu\n", m->dt, (unsigned long long)steps,
+            (unsigned long long)steps);
     return fclose(f) ? -1 : 0;
 }
 
@@ -320,8 +326,13 @@ int bench_export_liggghts(const struct bench_bed *b, const struct bench_model *m
     double le = log(m->eps);
     double cn = -2 * le * sqrt(m->k_n * mu_ss / (M_PI * M_PI + le * le));
     double ct = -2 * le * sqrt(kt * mu_ss / (M_PI * M_PI + le * le));
+    /* walls: LIGGGHTS 3.8's wall fix has no absolute damping; it multiplies gamma by the
+     * particle's mass, so gamma = C / m_small is exact for small spheres on a wall */
+    double ms = 2 * mu_ss;
+    double cn_w = dem_damping_coefficient(m->eps, m->k_n, ms), ct_w = dem_damping_coefficient(m->eps, kt, ms);
     /* In the container's frame the walls are static and gravity carries the shaking:
-     * g_z(t) = -g + A omega^2 sin(omega t) (exact for rigid translation of the container). */
+     * g_z(t) = -g + A omega^2 sin(omega t), and the bed, at rest in the lab, starts with
+     * -A omega (exact for a rigidly translating container). */
     fprintf(f,
             "# regolith bench: M14 default bed, LIGGGHTS hooke/stiffness (closest model)\n"
             "atom_style granular\natom_modify map array\nboundary f f f\nnewton off\n"
@@ -330,8 +341,10 @@ int bench_export_liggghts(const struct bench_bed *b, const struct bench_model *m
             "neighbor 0.05 bin\nneigh_modify delay 0\n"
             "fix m1 all property/global kn peratomtypepair 1 %.9g\n"
             "fix m2 all property/global kt peratomtypepair 1 %.9g\n"
-            "fix m3 all property/global gamman peratomtypepair 1 %.9g\n"
-            "fix m4 all property/global gammat peratomtypepair 1 %.9g\n"
+            "fix m3 all property/global gamman_abs peratomtypepair 1 %.9g\n"
+            "fix m4 all property/global gammat_abs peratomtypepair 1 %.9g\n"
+            "fix m3w all property/global gamman peratomtypepair 1 %.9g\n"
+            "fix m4w all property/global gammat peratomtypepair 1 %.9g\n"
             "fix m5 all property/global coefficientFriction peratomtypepair 1 %.9g\n"
             "fix m6 all property/global coefficientRollingFriction peratomtypepair 1 %.9g\n"
             "pair_style gran model hooke/stiffness tangential history rolling_friction cdt "
@@ -339,15 +352,16 @@ int bench_export_liggghts(const struct bench_bed *b, const struct bench_model *m
             "pair_coeff * *\n"
             "timestep %.9g\n"
             "fix floor all wall/gran model hooke/stiffness tangential history "
-            "rolling_friction cdt absolute_damping on primitive type 1 zplane 0.0\n"
+            "rolling_friction cdt primitive type 1 zplane 0.0\n"
             "fix cyl all wall/gran model hooke/stiffness tangential history "
-            "rolling_friction cdt absolute_damping on primitive type 1 zcylinder %.9g 0 0\n"
+            "rolling_friction cdt primitive type 1 zcylinder %.9g 0 0\n"
             "variable gz equal %.9g-%.9g*sin(%.9g*step*dt)\n"
             "fix grav all gravity 1.0 vector 0 0 v_gz\n"
             "fix int all nve/sphere\n"
+            "velocity all set 0 0 %.9g units box\n"
             "thermo %llu\nrun %llu\n",
-            m->k_n, kt, cn, ct, m->mu_s, m->mu_r, m->dt, b->r_cyl, -BENCH_G,
-            m->amplitude * m->omega * m->omega, m->omega, (unsigned long long)steps,
-            (unsigned long long)steps);
+            m->k_n, kt, cn, ct, cn_w / ms, ct_w / ms, m->mu_s, m->mu_r, m->dt, b->r_cyl, -BENCH_G,
+            m->amplitude * m->omega * m->omega, m->omega, -m->amplitude * m->omega,
+            (unsigned long long)steps, (unsigned long long)steps);
     return fclose(f) ? -1 : 0;
 }

@@ -2,6 +2,7 @@
 # Benchmarks (issue 7): `meson test -C build --benchmark` or tests/bench/run.sh. Not tests.
 bench_exe = executable('regolith-bench', 'bench.c', 'bench_bed.c', 'bench_error.c',
   include_directories : test_inc,
+  c_args : plplot_dep.found() ? ['-DHAVE_PLPLOT'] : [],
   dependencies : [core_dep, plplot_dep])
 bench_bed = meson.current_build_dir() / 'bed1800.txt'
 benchmark('shake_1thread', bench_exe, args : ['shake', bench_bed, '20000', '1'], timeout : 600)

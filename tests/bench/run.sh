@@ -1,0 +1,110 @@
+#!/usr/bin/env bash
+# SPDX-License-Identifier: MIT
+# regolith's benchmarks (issue 7), one command from a clean clone:
+#   bash tests/bench/run.sh [quick]
+# Builds (build/, default options) if needed, installs lammps and liggghts from Debian if
+# missing, pours and caches M14's default bed (build/tests/bench/bed1800.txt), then prints:
+#   1. throughput against LAMMPS and LIGGGHTS on the same bed, same steps, closest model
+#   2. threads (1 vs 2, bit-identity)    3. cost against size    4. what a scene does not need
+#   5. run time against error (+ PNG)    6. stability stress
+# Environment: BENCH_STEPS (default 36140 = one shaking cycle), BENCH_REPEAT (default 3),
+# BUILD (default build). Timings are wall clock, median of BENCH_REPEAT runs, one process at
+# a time; on a shared machine expect noise and read the CPU-time figures as well.
+set -euo pipefail
+cd "$(dirname "$0")/../.."
+QUICK=${1:-}
+BUILD=${BUILD:-build}
+STEPS=${BENCH_STEPS:-36140}
+REPEAT=${BENCH_REPEAT:-3}
+[ "$QUICK" = quick ] && STEPS=${BENCH_STEPS:-5000} && REPEAT=${BENCH_REPEAT:-1}
+
+bash .ci/install-deps --bench
+[ -d "$BUILD" ] || meson setup "$BUILD" >/dev/null
+meson compile -C "$BUILD" >/dev/null
+B="$BUILD/tests/bench/regolith-bench"
+BED="$BUILD/tests/bench/bed1800.txt"
+OUT="$BUILD/tests/bench/out"
+mkdir -p "$OUT"
+"$B" pour "$BED"
+
+median() { sort -g | awk '{a[NR]=$1} END {print a[int((NR+1)/2)]}'; }
+cpu=$(grep -m1 'model name' /proc/cpuinfo | cut -d: -f2 | sed 's/^ *//')
+echo "== machine: $cpu, $(nproc) cores, load average $(cut -d' ' -f1-3 /proc/loadavg)"
+echo "== kernels: $("$B" isa "$BED" 2>/dev/null || echo '?'), build: $BUILD ($(meson configure "$BUILD" 2>/dev/null | awk '$1=="native"{print "native="$2}'))"
+
+echo
+echo "== 1. throughput: the settled 1801-sphere bed, $STEPS steps, one core, median of $REPEAT"
+"$B" export "$BED" "$STEPS" "$OUT" >/dev/null
+reg=(); lmp_t=(); lig_t=()
+for r in $(seq "$REPEAT"); do
+  reg+=("$("$B" shake "$BED" "$STEPS" 1 | awk '/^RATE/{print $2}')")
+  if command -v lmp >/dev/null; then
+    (cd "$OUT" && OMP_NUM_THREADS=1 lmp -in in.lammps -log lammps.log -screen none)
+    lmp_t+=("$(awk '/^Loop time/{print $4}' "$OUT/lammps.log")")
+  fi
+  if command -v liggghts >/dev/null; then
+    (cd "$OUT" && liggghts -in in.liggghts -log liggghts.log -screen none)
+    lig_t+=("$(awk '/^Loop time/{print $4}' "$OUT/liggghts.log")")
+  fi
+done
+N=1801
+R=$(printf '%s\n' "${reg[@]}" | median)
+printf '%-34s %16s %10s\n' "code" "particle-steps/s" "regolith/x"
+printf '%-34s %16.4g %10s\n' "regolith (runtime-dispatched)" "$R" "1.00"
+best=0
+if [ ${#lmp_t[@]} -gt 0 ]; then
+  T=$(printf '%s\n' "${lmp_t[@]}" | median); L=$(awk -v n=$N -v s="$STEPS" -v t="$T" 'BEGIN{print n*s/t}')
+  printf '%-34s %16.4g %10.2f\n' "LAMMPS $(lmp -h | awk '/^Large-scale/{print $(NF-3),$(NF-2),$(NF-1)}' | head -1)" "$L" "$(awk -v a="$R" -v b="$L" 'BEGIN{print a/b}')"
+  best=$L
+fi
+if [ ${#lig_t[@]} -gt 0 ]; then
+  T=$(printf '%s\n' "${lig_t[@]}" | median); G=$(awk -v n=$N -v s="$STEPS" -v t="$T" 'BEGIN{print n*s/t}')
+  printf '%-34s %16.4g %10.2f\n' "LIGGGHTS 3.8.0" "$G" "$(awk -v a="$R" -v b="$G" 'BEGIN{print a/b}')"
+  best=$(awk -v a="$best" -v b="$G" 'BEGIN{print a > b ? a : b}')
+fi
+[ "$best" != 0 ] && echo "regolith / fastest peer: $(awk -v a="$R" -v b="$best" 'BEGIN{printf "%.2f", a/b}')x   (goal >= 3x, aim 5x)"
+echo "150 cycles (5.42e6 steps) at this rate: $(awk -v r="$R" 'BEGIN{printf "%.0f s", 1801*5.42e6/r}') on one core (goal < 120 s on this machine)"
+cat <<'TXT'
+Peer settings: neighbour skin 0.05 cm (regolith's default 0.1 r_small), binned, rebuilt on
+demand (LAMMPS neigh_modify delay 0 every 1 check yes; LIGGGHTS delay 0); one MPI rank, one
+thread; thermo output only at the end.
+Model differences not closed:
+ - LAMMPS 2021: no restitution-based damping for `hooke`; `damping velocity` gives a constant
+   C_n (and C_t = 0.5345 C_n), exact for small-small pairs (and, in the wall fixes, for
+   small-wall contacts); intruder contacts get ~28 % less damping than regolith's
+   C ~ sqrt(reduced mass).
+ - LAMMPS `rolling sds` is a spring-dashpot-slider (k_roll = k_t, no dashpot, slider at
+   mu_r = 0.1): it carries its own spring history and reaches regolith's constant torque only
+   once the spring saturates; regolith's constant-torque model has no spring.
+ - LIGGGHTS `rolling_friction cdt` is the constant directional torque (same as regolith) but
+   with the reduced radius as lever; walls are static primitives in the container's frame
+   (gravity g(t) = -g + A w^2 sin(w t), bed started at -A w): exact for the rigid container,
+   but every wall contact sees the frame's velocity, not the lab's.
+ - LIGGGHTS walls multiply gamma by the particle mass: exact for small spheres on a wall, the
+   intruder-wall damping is 2.6x regolith's.
+ - Both peers: velocity-Verlet with half-step velocities in the dashpot and no event
+   quadrature (restitution 0.482 instead of 0.5 at this dt); the tangential spring is projected
+   onto the tangent plane instead of rotated with the contact frame; twisting friction (mu_t)
+   is 0 in M14 and absent in the peers' inputs.
+TXT
+
+echo
+echo "== 2. threads"
+"$B" threads "$BED" "$STEPS" || true
+
+echo
+echo "== 3. cost against size (same bed depth, cylinder widened; $STEPS x 1800/N steps)"
+"$B" size "$BUILD/tests/bench" "$STEPS"
+
+echo
+echo "== 4. what a scene does not need"
+"$B" skip "$BED" "$STEPS"
+
+echo
+echo "== 5. run time against error"
+"$B" error "$BED" "$OUT/error.png" $QUICK
+echo "plot: $OUT/error.png"
+
+echo
+echo "== 6. stability stress"
+"$B" stress "$BED"
