@@ -56,7 +56,8 @@
  *              in pair order gives), then the walls in order, then the second half kick.
  * Blocks are fixed by the data, not by the thread count, and the per-block results (largest
  * overlap, counts, wall forces) are combined in block order: the same bits on any number of
- * threads. The elastic energy is a diagnostic and is computed on request
+ * threads. The gathers add every list pair's slot; a pair not touching points at a row of
+ * zeros. The elastic energy is a diagnostic and is computed on request
  * (dem_contacts_elastic_energy) from the positions and the histories.
  */
 #include <math.h>
@@ -135,7 +136,7 @@ void dem_contact_index_free(struct dem_contact_index *x)
     free(x->ctj);
     free(x->pres);
     free(x->qres);
-    free(x->dmax2);
+    free(x->dbox);
     memset(x, 0, sizeof *x);
 }
 
@@ -156,7 +157,7 @@ enum dem_status dem_pairlist_reindex(struct dem_world *w)
     x->ctj = grow(x->ctj, &x->cap_ctj, np + 2, sizeof *x->ctj, &fail);
     x->pres = grow(x->pres, &x->cap_pres, nb_p, sizeof *x->pres, &fail);
     x->qres = grow(x->qres, &x->cap_qres, nb_q, sizeof *x->qres, &fail);
-    x->dmax2 = grow(x->dmax2, &x->cap_dmax, nb_q, sizeof *x->dmax2, &fail);
+    x->dbox = grow(x->dbox, &x->cap_dbox, nb_q, sizeof *x->dbox, &fail);
     if (fail)
         return dem_set_error(w->err, DEM_ERR_NOMEM, "contact index: out of memory for %zu pairs",
                              np);
@@ -178,14 +179,8 @@ enum dem_status dem_pairlist_reindex(struct dem_world *w)
     for (size_t k = 0; k < np; k++)
         x->rev[fill[pl->ij[k][1]]++] = (uint32_t)k;
     free(fill);
-    for (int a = 0; a < 4; a++) {
-        x->cf[np][a] = 0.0;   /* f -= +0 and t += -0 change nothing, not even a zero's sign */
-        x->ctj[np][a] = -0.0;
-        x->cti[np][a] = -0.0;
-        x->cf[np + 1][a] = -0.0; /* f += -0 likewise */
-        x->cti[np + 1][a] = -0.0;
-        x->ctj[np + 1][a] = -0.0;
-    }
+    for (int a = 0; a < 4; a++) /* the row every non-touching pair points at */
+        x->cf[np][a] = x->cti[np][a] = x->ctj[np][a] = 0.0;
     x->ij = pl->ij;
     x->n_pairs = np;
     x->n = n;
@@ -207,7 +202,7 @@ enum dem_status dem_forces_prepare(struct dem_world *w, struct dem_kernel_args *
     if (!w->kern && !(w->kern = dem_kernels_get(NULL)))
         w->kern = dem_kernels_get(""); /* REGOLITH_ISA asks for more than the CPU has */
     if (a->slot != x->slot || a->ij != (const uint32_t (*)[2])w->pairs.ij || a->cf != x->cf ||
-        a->hist != w->pairs.hist || a->wall_hist != w->wall_hist || a->zero_rev != x->n_pairs ||
+        a->hist != w->pairs.hist || a->wall_hist != w->wall_hist || a->zero != x->n_pairs ||
         a->row_start != x->row_start || a->rev != x->rev || a->p != &w->p) {
         unsigned fpp = 0, fpw = 0;
         for (size_t m = 0; m < w->cfg.n_materials; m++) {
@@ -226,8 +221,7 @@ enum dem_status dem_forces_prepare(struct dem_world *w, struct dem_kernel_args *
             .cf = x->cf,
             .cti = x->cti,
             .ctj = x->ctj,
-            .zero_rev = x->n_pairs,
-            .zero_fwd = x->n_pairs + 1,
+            .zero = x->n_pairs,
             .row_start = x->row_start,
             .rev_start = x->rev_start,
             .rev = x->rev,
@@ -280,12 +274,12 @@ void dem_forces_particle_block(struct dem_world *w, const struct dem_kernel_args
     w->kern->particles(a, i0, i1, &w->index.qres[b]);
 }
 
-double dem_forces_drift_block(struct dem_world *w, const struct dem_kernel_args *a, size_t b)
+void dem_forces_drift_block(struct dem_world *w, const struct dem_kernel_args *a, size_t b)
 {
     size_t i0 = b * DEM_PART_BLOCK, i1 = i0 + DEM_PART_BLOCK;
     if (i1 > w->p.n)
         i1 = w->p.n;
-    return w->kern->drift(a, i0, i1);
+    w->kern->drift(a, i0, i1, w->index.dbox[b]);
 }
 
 /* Combine the blocks' results in block order: pairs, then particles (walls). Returns 1 if a

@@ -61,10 +61,10 @@ struct dem_kernel_args {
     struct dem_tangent_hist *hist;
     struct dem_tangent_hist *wall_hist; /* [n_walls][cap] */
     size_t cap;
-    int32_t *slot;            /* [n_pairs] contact slot of each pair, -1 = not touching */
+    uint32_t *slot;           /* [n_pairs] contact slot of each pair (zero: not touching) */
     double (*cf)[4];          /* [n_pairs + 2] per slot: force on i */
     double (*cti)[4], (*ctj)[4]; /* torques on i and on j */
-    size_t zero_rev, zero_fwd;   /* slots holding the zeros that add exactly nothing */
+    size_t zero;                 /* the slot of zeros */
     const uint32_t *row_start;   /* [n + 1] pairs (i, *) are row_start[i] .. row_start[i+1] */
     const uint32_t *rev_start, *rev; /* pairs (*, i), ascending */
     const struct dem_pair_params (*pp)[DEM_MAX_MATERIALS];
@@ -94,7 +94,7 @@ struct dem_kernels {
                   struct dem_block_result *res);
     void (*particles)(const struct dem_kernel_args *a, size_t i0, size_t i1,
                       struct dem_block_result *res);
-    double (*drift)(const struct dem_kernel_args *a, size_t i0, size_t i1);
+    void (*drift)(const struct dem_kernel_args *a, size_t i0, size_t i1, double box[6]);
 };
 
 #define DEM_KERNEL_DECL(isa)                                                                  \
@@ -102,7 +102,8 @@ struct dem_kernels {
                                 struct dem_block_result *res);                              \
     void dem_kernel_particles_##isa(const struct dem_kernel_args *a, size_t i0, size_t i1,  \
                                     struct dem_block_result *res);                          \
-    double dem_kernel_drift_##isa(const struct dem_kernel_args *a, size_t i0, size_t i1);
+    void dem_kernel_drift_##isa(const struct dem_kernel_args *a, size_t i0, size_t i1,      \
+                                double box[6]);
 DEM_KERNEL_DECL(portable)
 DEM_KERNEL_DECL(avx2)
 DEM_KERNEL_DECL(avx512)

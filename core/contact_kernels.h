@@ -436,12 +436,14 @@ static void KFN(pp_batch)(const struct dem_kernel_args *a, struct dem_batch *res
 }
 
 /* Pairs k0 .. k1 of the list: detect the touching ones, compute them in batches, write each
- * one's force and torques to its slot (slots of this block start at k0), -1 for the rest. */
+ * one's force and torques to its slot (slots of this block start at k0); the other pairs'
+ * slots point at a row of zeros. */
 void KFN(dem_kernel_pairs)(const struct dem_kernel_args *a, size_t k0, size_t k1,
                            struct dem_block_result *res)
 {
     const struct dem_particles *p = a->p;
     uint32_t touch[DEM_PAIR_BLOCK];
+    const uint32_t zero = (uint32_t)a->zero;
     size_t nt = 0;
     *res = (struct dem_block_result){.max_overlap = 0, .max_wall = -1};
     for (size_t k = k0; k < k1; k++) {
@@ -451,7 +453,7 @@ void KFN(dem_kernel_pairs)(const struct dem_kernel_args *a, size_t k0, size_t k1
         double rs = xi[3] + xj[3];
         int t = rx * rx + ry * ry + rz * rz < rs * rs;
         touch[nt] = (uint32_t)k;
-        a->slot[k] = t ? (int32_t)(k0 + nt) : -1;
+        a->slot[k] = t ? (uint32_t)(k0 + nt) : zero;
         nt += (size_t)t;
     }
     res->n_touch = nt;
@@ -502,23 +504,20 @@ void KFN(dem_kernel_particles)(const struct dem_kernel_args *a, size_t i0, size_
                                struct dem_block_result *res)
 {
     struct dem_particles *p = a->p;
-    const int32_t *slot = a->slot;
-    const size_t zr = a->zero_rev, zf = a->zero_fwd;
+    const uint32_t *slot = a->slot;
     *res = (struct dem_block_result){.max_overlap = 0, .max_wall = -1};
     for (size_t i = i0; i < i1; i++) {
         /* whole rows (x, y, z, pad) at once: lane-wise the same additions as three scalars */
         v4d f = {0, 0, 0, 0}, t = {0, 0, 0, 0};
         for (uint32_t r = a->rev_start[i]; r < a->rev_start[i + 1]; r++) {
-            int32_t c = slot[a->rev[r]];
-            size_t cc = c < 0 ? zr : (size_t)c;
-            f -= ld4(a->cf[cc]);
-            t += ld4(a->ctj[cc]);
+            uint32_t c = slot[a->rev[r]]; /* a pair not touching points at a row of zeros */
+            f -= ld4(a->cf[c]);
+            t += ld4(a->ctj[c]);
         }
         for (uint32_t k = a->row_start[i]; k < a->row_start[i + 1]; k++) {
-            int32_t c = slot[k];
-            size_t cc = c < 0 ? zf : (size_t)c;
-            f += ld4(a->cf[cc]);
-            t += ld4(a->cti[cc]);
+            uint32_t c = slot[k];
+            f += ld4(a->cf[c]);
+            t += ld4(a->cti[c]);
         }
         st4(p->f[i], f);
         st4(p->t[i], t);
@@ -650,14 +649,16 @@ void KFN(dem_kernel_particles)(const struct dem_kernel_args *a, size_t i0, size_
     res->bad = pr == 0.0 ? 0 : 1;
 }
 
-/* First half kick, drift and predicted velocities for particles i0 .. i1; returns the largest
- * squared displacement since the last neighbour-list build. */
-double KFN(dem_kernel_drift)(const struct dem_kernel_args *a, size_t i0, size_t i1)
+/* First half kick, drift and predicted velocities for particles i0 .. i1; the box enclosing
+ * their displacements since the last neighbour-list build, lo[0..2] and hi[0..2]. */
+void KFN(dem_kernel_drift)(const struct dem_kernel_args *a, size_t i0, size_t i1,
+                           double box[6])
 {
     struct dem_particles *p = a->p;
     const double h = a->h, hh = 0.5 * a->h;
     const v4d g = {a->g[0], a->g[1], a->g[2], 0};
-    double dmax = 0;
+    double lo0 = INFINITY, lo1 = INFINITY, lo2 = INFINITY;
+    double hi0 = -INFINITY, hi1 = -INFINITY, hi2 = -INFINITY;
     for (size_t i = i0; i < i1; i++) {
         /* rows of 4: the pads of v, w, f, t are 0, so x's 4th entry (the radius) is unchanged */
         v4d acc = ld4(p->f[i]) * p->inv_m[i] + g;
@@ -671,8 +672,17 @@ double KFN(dem_kernel_drift)(const struct dem_kernel_args *a, size_t i0, size_t 
         st4(p->vp[i], v + hh * acc);
         st4(p->wp[i], om + hh * al);
         v4d dx = x - ld4(p->x0[i]);
-        double d2 = dx[0] * dx[0] + dx[1] * dx[1] + dx[2] * dx[2];
-        dmax = d2 > dmax ? d2 : dmax;
+        lo0 = dx[0] < lo0 ? dx[0] : lo0;
+        lo1 = dx[1] < lo1 ? dx[1] : lo1;
+        lo2 = dx[2] < lo2 ? dx[2] : lo2;
+        hi0 = dx[0] > hi0 ? dx[0] : hi0;
+        hi1 = dx[1] > hi1 ? dx[1] : hi1;
+        hi2 = dx[2] > hi2 ? dx[2] : hi2;
     }
-    return dmax;
+    box[0] = lo0;
+    box[1] = lo1;
+    box[2] = lo2;
+    box[3] = hi0;
+    box[4] = hi1;
+    box[5] = hi2;
 }

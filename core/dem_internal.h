@@ -82,11 +82,11 @@ struct dem_contact_index {
     size_t n_pairs, n;
     size_t nb_pairs, nb_parts; /* blocks of work */
     uint32_t *row_start, *rev_start, *rev;
-    int32_t *slot;
+    uint32_t *slot;
     double (*cf)[4], (*cti)[4], (*ctj)[4];
     struct dem_block_result *pres, *qres;
-    double *dmax2; /* per particle block: largest squared displacement since the rebuild */
-    size_t cap_dmax;
+    double (*dbox)[6]; /* per particle block: box of the displacements since the rebuild */
+    size_t cap_dbox;
     size_t cap_row, cap_revs, cap_rev, cap_slot, cap_cf, cap_cti, cap_ctj, cap_pres, cap_qres;
 };
 
@@ -155,7 +155,7 @@ void dem_contact_index_free(struct dem_contact_index *x);
 enum dem_status dem_forces_prepare(struct dem_world *w, struct dem_kernel_args *a, int kick);
 void dem_forces_pair_block(struct dem_world *w, const struct dem_kernel_args *a, size_t b);
 void dem_forces_particle_block(struct dem_world *w, const struct dem_kernel_args *a, size_t b);
-double dem_forces_drift_block(struct dem_world *w, const struct dem_kernel_args *a, size_t b);
+void dem_forces_drift_block(struct dem_world *w, const struct dem_kernel_args *a, size_t b);
 int dem_forces_combine(struct dem_world *w);
 double dem_contacts_elastic_energy(const struct dem_world *w);
 

@@ -6,8 +6,9 @@
  * distribution (a 3:1 intruder, Gaussian radii). The grid spans the particles' bounding box;
  * when that box is very large (a particle far from the rest) the cells are widened so the grid
  * never holds more than about 2N + 64 cells — indices stay monotone, so correctness holds.
- * The list is rebuilt once any particle has moved more than skin/2 since the last build (then
- * no pair can have come into contact unseen). Tangential histories are carried over from the
+ * The list is rebuilt once the particles' displacements since the last build, taken relative
+ * to their common motion, exceed skin/2 (world.c: the half-diagonal of the box enclosing all
+ * displacements); then no pair can have come into contact unseen. Tangential histories are carried over from the
  * old list by a merge of the two sorted lists, so they are keyed by the pair, not the slot.
  * dem_neighbor_pairs_brute is the O(N^2) oracle for tests.
  */

@@ -354,7 +354,7 @@ static size_t first_bad(const struct dem_world *w)
 
 /* One step, in the order of the algorithm (see the file comment):
  *   half kick, drift and predicted velocities (and the largest displacement);
- *   time, walls and gravity to t + h; the neighbour list if a particle moved > skin/2;
+ *   time, walls and gravity to t + h; the neighbour list if particles may have closed the skin;
  *   particle-particle contacts (pair blocks); per particle: the sum of its contacts, the walls
  *   and the second half kick (particle blocks); the stability scan.
  * The blocks are shared among threads; each block's work and results do not depend on which
@@ -373,12 +373,22 @@ static void step_body(struct dem_world *w, struct dem_kernel_args *a, enum dem_s
     const size_t nbq = w->index.nb_parts;
     DEM_OMP(omp for schedule(static))
     for (size_t b = 0; b < nbq; b++)
-        w->index.dmax2[b] = dem_forces_drift_block(w, a, b);
+        dem_forces_drift_block(w, a, b);
     DEM_OMP(omp single)
     {
-        double dmax2 = 0;
+        /* Rebuild when two particles may have closed the skin: |dx_i - dx_j| <= 2 max_k
+         * |dx_k - c| for any common shift c; with c the centre of the box enclosing all the
+         * displacements that is at most the box's diagonal. A bed moving as one (in flight,
+         * with the shaking container) needs no rebuild. */
+        double lo[3] = {INFINITY, INFINITY, INFINITY}, hi[3] = {-INFINITY, -INFINITY, -INFINITY};
         for (size_t b = 0; b < nbq; b++)
-            dmax2 = w->index.dmax2[b] > dmax2 ? w->index.dmax2[b] : dmax2;
+            for (int k = 0; k < 3; k++) {
+                lo[k] = w->index.dbox[b][k] < lo[k] ? w->index.dbox[b][k] : lo[k];
+                hi[k] = w->index.dbox[b][3 + k] > hi[k] ? w->index.dbox[b][3 + k] : hi[k];
+            }
+        double dmax2 = 0;
+        for (int k = 0; k < 3; k++)
+            dmax2 += nbq ? 0.25 * (hi[k] - lo[k]) * (hi[k] - lo[k]) : 0;
         w->step++;
         w->time += w->cfg.dt;
         advance_fields(w);

@@ -142,8 +142,9 @@ struct dem_gravity {
 
 struct dem_config {
     double dt;            /* timestep [s] */
-    double skin;          /* neighbour-list skin [cm]; the list is rebuilt once any particle
-                             moved more than skin/2; 0 = 0.1 x the smallest radius */
+    double skin;          /* neighbour-list skin [cm]; the list is rebuilt once particles moved
+                             more than skin/2 relative to their common motion (a bed in flight
+                             needs no rebuild); 0 = 0.1 x the smallest radius */
     double overlap_fatal; /* overlap / smaller radius that stops the run; 0 = 0.5 (PKDGRAV) */
     size_t n_materials;
     struct dem_material materials[DEM_MAX_MATERIALS];
