@@ -508,7 +508,8 @@ void KFN(dem_kernel_particles)(const struct dem_kernel_args *a, size_t i0, size_
     *res = (struct dem_block_result){.max_overlap = 0, .max_wall = -1};
     for (size_t i = i0; i < i1; i++) {
         /* whole rows (x, y, z, pad) at once: lane-wise the same additions as three scalars */
-        v4d f = {0, 0, 0, 0}, t = {0, 0, 0, 0};
+        /* two independent chains (pairs (j, i), then pairs (i, k)), added at the end */
+        v4d f = {0, 0, 0, 0}, t = {0, 0, 0, 0}, g = {0, 0, 0, 0}, u = {0, 0, 0, 0};
         for (uint32_t r = a->rev_start[i]; r < a->rev_start[i + 1]; r++) {
             uint32_t c = slot[a->rev[r]]; /* a pair not touching points at a row of zeros */
             f -= ld4(a->cf[c]);
@@ -516,9 +517,11 @@ void KFN(dem_kernel_particles)(const struct dem_kernel_args *a, size_t i0, size_
         }
         for (uint32_t k = a->row_start[i]; k < a->row_start[i + 1]; k++) {
             uint32_t c = slot[k];
-            f += ld4(a->cf[c]);
-            t += ld4(a->cti[c]);
+            g += ld4(a->cf[c]);
+            u += ld4(a->cti[c]);
         }
+        f += g;
+        t += u;
         st4(p->f[i], f);
         st4(p->t[i], t);
     }
@@ -636,16 +639,17 @@ void KFN(dem_kernel_particles)(const struct dem_kernel_args *a, size_t i0, size_
         return;
     const double hh = 0.5 * a->h;
     const v4d g = {a->g[0], a->g[1], a->g[2], 0};
-    v4d probe = {0, 0, 0, 0};
+    v4d probe[2] = {{0, 0, 0, 0}, {0, 0, 0, 0}}; /* two chains: the kick is latency-bound */
     for (size_t i = i0; i < i1; i++) {
         v4d v = ld4(p->v[i]), w = ld4(p->w[i]);
         v += hh * (ld4(p->f[i]) * p->inv_m[i] + g);
         w += hh * ld4(p->t[i]) * p->inv_i[i];
         st4(p->v[i], v);
         st4(p->w[i], w);
-        probe += (ld4(p->x[i]) + v + w) * 0.0;
+        probe[i & 1] += (ld4(p->x[i]) + v + w) * 0.0;
     }
-    double pr = probe[0] + probe[1] + probe[2] + probe[3];
+    v4d pv = probe[0] + probe[1];
+    double pr = pv[0] + pv[1] + pv[2] + pv[3];
     res->bad = pr == 0.0 ? 0 : 1;
 }
 

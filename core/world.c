@@ -229,9 +229,12 @@ static void advance_fields(struct dem_world *w)
     dem_gravity_state_eval(&w->grav, w->time, w->g_now);
 }
 
-/* Threads for the next steps: cfg.n_threads if set (at most one per block), else what OpenMP
- * offers, but only when there are at least 4 blocks of each kind per thread (small worlds run on
- * one). The count never changes the results. */
+/* Threads for the next steps: cfg.n_threads if set (at most one per block); else, if the user
+ * set OMP_NUM_THREADS, what OpenMP offers, but only with at least 4 blocks of each kind per
+ * thread (small worlds run on one); else one. Threads are opt-in because a step is short
+ * (~50 us for M14's bed) and meets its threads at 5 barriers: on a machine whose cores are
+ * busy with other work, a descheduled thread stalls every barrier (measured: 2 threads 10-20x
+ * slower than 1 under a load average of 5 on 2 cores). The count never changes the results. */
 static int n_threads(const struct dem_world *w)
 {
 #ifdef _OPENMP
@@ -241,10 +244,12 @@ static int n_threads(const struct dem_world *w)
         nt = w->cfg.n_threads;
         if ((size_t)nt > blocks)
             nt = (int)blocks;
-    } else {
+    } else if (getenv("OMP_NUM_THREADS")) {
         nt = omp_get_max_threads();
         if ((size_t)nt > blocks / 4)
             nt = (int)(blocks / 4);
+    } else {
+        nt = 1;
     }
     return nt < 1 ? 1 : nt;
 #else
