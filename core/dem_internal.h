@@ -95,6 +95,10 @@ struct dem_world {
     double wall_force[DEM_MAX_WALLS][3];
 };
 
+/* world.c */
+enum dem_status dem_world_prepare(struct dem_world *w); /* pair tables, skin, wall history */
+void dem_world_advance_fields(struct dem_world *w);    /* walls and gravity at w->time */
+
 /* status.c */
 enum dem_status dem_set_error(char err[DEM_ERRLEN], enum dem_status s, const char *fmt, ...)
     __attribute__((format(printf, 3, 4)));

@@ -19,6 +19,13 @@ double dem_damping_coefficient(double eps, double k, double reduced_mass)
     return -2.0 * le * sqrt(k * reduced_mass / (M_PI * M_PI + le * le));
 }
 
+double dem_stability_bound(double k_n, double k_t, double reduced_mass, double eps)
+{
+    double k = k_n > 3.5 * k_t ? k_n : 3.5 * k_t;
+    double le = log(eps), xi = -le / sqrt(M_PI * M_PI + le * le);
+    return 2.0 * (sqrt(1.0 + xi * xi) - xi) / sqrt(k / reduced_mass);
+}
+
 static double damping_factor(double eps, double k)
 {
     double le = log(eps);

@@ -6,13 +6,14 @@ core_sources = files(
   'gravity.c',
   'material.c',
   'neighbor.c',
+  'scene.c',
   'status.c',
   'wall.c',
   'world.c',
 )
 core_lib = static_library('regolith_core', core_sources,
   include_directories : core_inc,
-  dependencies : [m_dep, gsl_dep])
+  dependencies : [m_dep, gsl_dep, inih_dep])
 core_dep = declare_dependency(link_with : core_lib,
   include_directories : core_inc,
-  dependencies : [m_dep, gsl_dep])
+  dependencies : [m_dep, gsl_dep, inih_dep])

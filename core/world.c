@@ -201,8 +201,7 @@ static double stability_bound(const struct dem_world *w, double *k_out, double *
                 eps = w->cfg.materials[w->cfg.walls[wi].material].eps_n;
             }
             double k = fmax(pr->k_n, 3.5 * pr->k_t);
-            double le = log(eps), xi = -le / sqrt(M_PI * M_PI + le * le);
-            double hb = 2.0 * (sqrt(1.0 + xi * xi) - xi) / sqrt(k / mu);
+            double hb = dem_stability_bound(pr->k_n, pr->k_t, mu, eps);
             if (hb < bound) {
                 bound = hb;
                 *k_out = k;
@@ -213,7 +212,7 @@ static double stability_bound(const struct dem_world *w, double *k_out, double *
     return bound;
 }
 
-static void advance_fields(struct dem_world *w)
+void dem_world_advance_fields(struct dem_world *w)
 {
     for (size_t i = 0; i < w->cfg.n_walls; i++)
         dem_motion_eval(&w->cfg.walls[i].motion, w->time, w->wall_off[i], w->wall_vel[i]);
@@ -229,12 +228,8 @@ static void zero_forces(struct dem_world *w)
     w->max_overlap_wall = -1;
 }
 
-enum dem_status dem_world_start(struct dem_world *w, double time)
+enum dem_status dem_world_prepare(struct dem_world *w)
 {
-    if (!w->configured || w->started)
-        return dem_set_error(w->err, DEM_ERR_STATE, "start: configure first, start once");
-    if (!isfinite(time))
-        return dem_set_error(w->err, DEM_ERR_INVALID, "start: time must be finite");
     struct dem_particles *p = &w->p;
     for (size_t a = 0; a < w->cfg.n_materials; a++) {
         for (size_t b = 0; b < w->cfg.n_materials; b++)
@@ -255,12 +250,26 @@ enum dem_status dem_world_start(struct dem_world *w, double time)
     w->skin = w->cfg.skin > 0 ? w->cfg.skin : (p->n ? 0.1 * r_min : 0.01);
     w->fatal = w->cfg.overlap_fatal > 0 ? w->cfg.overlap_fatal : 0.5;
     size_t nw = w->cfg.n_walls ? w->cfg.n_walls : 1;
+    free(w->wall_hist);
     w->wall_hist = calloc(nw * p->cap, sizeof *w->wall_hist);
     if (!w->wall_hist)
         return dem_set_error(w->err, DEM_ERR_NOMEM, "start: out of memory");
     for (size_t i = 0; i < nw * p->cap; i++)
         w->wall_hist[i].stamp = INT64_MIN;
-    enum dem_status s = dem_gravity_state_init(&w->grav, &w->cfg.gravity, time);
+    return DEM_OK;
+}
+
+enum dem_status dem_world_start(struct dem_world *w, double time)
+{
+    if (!w->configured || w->started)
+        return dem_set_error(w->err, DEM_ERR_STATE, "start: configure first, start once");
+    if (!isfinite(time))
+        return dem_set_error(w->err, DEM_ERR_INVALID, "start: time must be finite");
+    struct dem_particles *p = &w->p;
+    enum dem_status s = dem_world_prepare(w);
+    if (s)
+        return s;
+    s = dem_gravity_state_init(&w->grav, &w->cfg.gravity, time);
     if (s)
         return dem_set_error(w->err, s, "start: out of memory");
     w->time = time;
@@ -269,7 +278,7 @@ enum dem_status dem_world_start(struct dem_world *w, double time)
     if (s)
         return s;
     w->n_rebuilds = 0;
-    advance_fields(w);
+    dem_world_advance_fields(w);
     memcpy(p->vp, p->v, p->n * sizeof p->v[0]);
     memcpy(p->wp, p->w, p->n * sizeof p->w[0]);
     zero_forces(w);
@@ -278,6 +287,18 @@ enum dem_status dem_world_start(struct dem_world *w, double time)
     dem_contacts_pw(w);
     w->first_eval = false;
     w->started = true;
+    return DEM_OK;
+}
+
+enum dem_status dem_world_reset_time(struct dem_world *w, double time)
+{
+    if (!w->started)
+        return dem_set_error(w->err, DEM_ERR_STATE, "reset_time: the world has not started");
+    w->time = time;
+    enum dem_status s = dem_gravity_state_init(&w->grav, &w->cfg.gravity, time);
+    if (s)
+        return dem_set_error(w->err, s, "reset_time: out of memory");
+    dem_world_advance_fields(w);
     return DEM_OK;
 }
 
@@ -344,7 +365,7 @@ enum dem_status dem_world_step(struct dem_world *w)
     w->step++;
     w->time += w->cfg.dt;
     /* walls and gravity to the new time */
-    advance_fields(w);
+    dem_world_advance_fields(w);
     /* neighbours, if any particle moved more than half the skin */
     if (dmax2 > 0.25 * w->skin * w->skin) {
         enum dem_status s = dem_pairlist_rebuild(w);

@@ -69,6 +69,11 @@ enum dem_status dem_stiffness_rule(double radius, double density, double v_max,
                                    double overlap_frac, double steps_per_contact,
                                    double *k_n, double *dt);
 
+/* The largest stable leapfrog dt for a damped linear spring k [g s^-2] (use max(k_n, 7/2 k_t))
+ * on reduced mass mu [g] with restitution eps: 2 (sqrt(1 + xi^2) - xi) / sqrt(k/mu), where
+ * xi = -ln eps / sqrt(pi^2 + ln^2 eps) is the damping ratio. */
+double dem_stability_bound(double k_n, double k_t, double reduced_mass, double eps);
+
 /* The damping coefficient C = -2 ln(eps) sqrt(k mu / (pi^2 + ln^2 eps)) (S12 eq. 15) for a
  * spring k [g s^-2] and reduced mass mu [g]; eps in (0, 1]. */
 double dem_damping_coefficient(double eps, double k, double reduced_mass);
@@ -220,6 +225,10 @@ enum dem_status dem_world_step(struct dem_world *w);
 /* Advance n steps, stopping at the first error. */
 enum dem_status dem_world_advance(struct dem_world *w, uint64_t n_steps);
 
+/* Set the world's clock to `time` [s] (e.g. 0 when shaking starts from a poured bed): wall
+ * motions and the gravity law are evaluated from the new time on, jolts restart with a break. */
+enum dem_status dem_world_reset_time(struct dem_world *w, double time);
+
 /* Replace the gravity law from now on (e.g. to switch from pouring to a jolt protocol). */
 enum dem_status dem_world_set_gravity(struct dem_world *w, const struct dem_gravity *g);
 
@@ -262,6 +271,153 @@ enum dem_status dem_neighbor_pairs(size_t n, const double (*x)[4], double skin,
                                    uint32_t (**pairs)[2], size_t *n_pairs);
 enum dem_status dem_neighbor_pairs_brute(size_t n, const double (*x)[4], double skin,
                                          uint32_t (**pairs)[2], size_t *n_pairs);
+
+/* ============================================================================ scene ===== */
+
+/* A scene is one experiment as plain data (it owns nothing; copying is safe), CGS units, every
+ * default made explicit by dem_scene_defaults(). It is read from an INI file by
+ * dem_scene_load(); one descriptor table per section drives parsing, validation, the key
+ * listing (dem_scene_keys) and the parameters written into every output (dem_scene_each). */
+
+#define DEM_NAME_LEN 64
+#define DEM_TEXT_LEN 1024
+
+enum dem_container_kind {
+    DEM_CONTAINER_CYLINDER, /* infinitely tall cylinder of `radius` with a floor */
+    DEM_CONTAINER_BOX,      /* rectangular box size_x x size_y, infinitely tall, with a floor */
+    DEM_CONTAINER_BOWL,     /* spherical bowl of bowl_radius, open above bowl_cap */
+    DEM_CONTAINER_FLOOR,    /* a floor alone */
+};
+
+enum dem_scene_gravity_kind {
+    DEM_SCENE_GRAVITY_VECTOR,        /* g = vector */
+    DEM_SCENE_GRAVITY_BODY,          /* |g| = a named body's surface gravity, downwards */
+    DEM_SCENE_GRAVITY_SCHEDULE,      /* segments "t ramp gx gy gz; ..." */
+    DEM_SCENE_GRAVITY_JOLT_VERTICAL, /* M14 sec. 3.5 (a) */
+    DEM_SCENE_GRAVITY_JOLT_RANDOM,   /* M14 sec. 3.5 (b) */
+};
+
+struct dem_scene {
+    char name[DEM_NAME_LEN];      /* [scene] name */
+    uint64_t seed;                /* [scene] seed of the pour and the jolts */
+    struct {
+        enum dem_container_kind kind;
+        double radius;            /* cylinder radius [cm] (M14: 5) */
+        double size_x, size_y;    /* box floor [cm] */
+        double bowl_radius;       /* [cm] */
+        double bowl_cap;          /* bowl rim height above its centre [cm] */
+    } container;
+    struct dem_material material;      /* [material] particles (k_n, k_t from [numerics]) */
+    struct dem_material wall_material; /* [wall_material] */
+    struct {
+        uint64_t count;           /* small particles */
+        double diameter;          /* mean diameter [cm] */
+        double diameter_sigma;    /* Gaussian spread of the diameter [cm]; 0 = fixed */
+        double density;           /* [g cm^-3] */
+    } particles;
+    struct {
+        uint64_t count;           /* 0 or 1 */
+        double diameter;          /* [cm] */
+        double density;           /* [g cm^-3] */
+    } intruder;
+    struct {
+        double z_min, z_max;      /* drop heights above the floor [cm] (M14: 10-130) */
+        double rest_speed;        /* rms speed that counts as rest [cm/s]; 0 = auto */
+        double max_time;          /* give up pouring after this [s]; 0 = auto */
+        uint64_t n_layers;        /* initial layers for the mixing tags (M14: 11) */
+    } pour;
+    struct {
+        double amplitude;         /* A [cm]; 0 = from amplitude_ratio */
+        double omega;             /* [rad/s]; 0 = from omega_ratio */
+        double amplitude_ratio;   /* A~ = A / d_s */
+        double omega_ratio;       /* w~ = omega / sqrt(a_g / d_s) */
+        double phase;             /* [rad] */
+        double ramp_cycles;       /* amplitude ramps linearly over this many cycles */
+    } shaking;
+    struct {
+        enum dem_scene_gravity_kind kind;
+        double vector[3];         /* [cm s^-2] */
+        char body[DEM_NAME_LEN];  /* a body of data/bodies.csv, resolved by the caller */
+        double magnitude;         /* |g| for body and jolts [cm s^-2] */
+        char schedule[DEM_TEXT_LEN];
+        double on_min, on_max, break_min, break_max, ramp; /* jolts [s] */
+    } gravity;
+    struct {
+        double k_n;               /* [g s^-2]; 0 = auto from v_max and overlap */
+        double k_t;               /* [g s^-2]; 0 = 2/7 k_n */
+        double dt;                /* [s]; 0 = auto from steps_per_contact */
+        double v_max;             /* [cm/s] (M14: 200) */
+        double overlap;           /* allowed overlap / small radius (M14: 0.01) */
+        double steps_per_contact; /* (M14: 30) */
+        double skin;              /* [cm]; 0 = 0.1 small radius */
+        uint64_t threads;         /* 0 = all cores */
+    } numerics;
+    struct {
+        uint64_t observe_every;    /* steps between observations; 0 = 100 per cycle */
+        double snapshot_every;     /* cycles between snapshots; 0 = none */
+        double checkpoint_minutes; /* wall-clock minutes between checkpoints; 0 = none */
+    } output;
+    struct {
+        double cycles;            /* shaking cycles (M14: 150) */
+        int on_surface;           /* stop once the intruder has surfaced */
+        uint64_t persist;         /* surfacing must hold this many cycles in a row */
+        double test_phase;        /* container phase of the once-per-cycle surfacing test [rad] */
+    } stop;
+};
+
+/* Fill a scene with the M14 default experiment (1800 x 1 cm + one 3 cm intruder, 10 cm
+ * cylinder, eps 0.5, mu_s 0.7, mu_r 0.1, A = 1 cm, w~ = 3, 150 cycles, Earth gravity). */
+void dem_scene_defaults(struct dem_scene *s);
+
+/* Read an INI scene file over the defaults and validate it. Every problem is reported, one per
+ * line, as "FILE:LINE: [section] key: message" in err (size errlen); returns DEM_ERR_INVALID
+ * (or DEM_ERR_IO for an unreadable file). */
+enum dem_status dem_scene_load(struct dem_scene *s, const char *path, char *err, size_t errlen);
+
+/* The same from a string (name is used in messages). */
+enum dem_status dem_scene_load_string(struct dem_scene *s, const char *text, const char *name,
+                                      char *err, size_t errlen);
+
+/* Cross-key validation of a filled scene (also done by dem_scene_load). */
+enum dem_status dem_scene_validate(const struct dem_scene *s, const char *name, char *err,
+                                   size_t errlen);
+
+/* One key of a scene: its section, name, type, unit, default, range and doc, and its current
+ * value formatted as INI text. */
+struct dem_scene_key {
+    const char *section, *key, *type, *unit, *range, *doc;
+    char default_value[64];
+    char value[DEM_TEXT_LEN];
+};
+
+/* Call fn for every key in file order (sections as in the tables). Stops when fn returns
+ * non-zero and returns that value. */
+int dem_scene_each(const struct dem_scene *s, int (*fn)(void *ctx, const struct dem_scene_key *k),
+                   void *ctx);
+
+/* Write the scene as an INI file text into buf (size len, NUL-terminated); returns the length
+ * needed. Loading it gives back the same scene. */
+size_t dem_scene_format(const struct dem_scene *s, char *buf, size_t len);
+
+/* Derived quantities of a scene, given the gravity magnitude a_g [cm s^-2] the caller resolved
+ * (vector, body or jolt magnitude). */
+struct dem_scene_derived {
+    double a_g;               /* [cm s^-2] */
+    double amplitude, omega;  /* A [cm], omega [rad/s] */
+    double k_n, k_t, dt;      /* [g s^-2], [s] */
+    double period;            /* 2 pi / omega [s] */
+    uint64_t observe_every;   /* steps */
+};
+enum dem_status dem_scene_derive(const struct dem_scene *s, double a_g,
+                                 struct dem_scene_derived *d, char *err, size_t errlen);
+
+/* The gravity magnitude of a scene that does not name a body (vector length, or magnitude for
+ * jolts); NAN for a body, which the caller must resolve. */
+double dem_scene_gravity_magnitude(const struct dem_scene *s);
+
+/* Build the engine configuration (materials, walls, gravity) of a scene. */
+enum dem_status dem_scene_config(const struct dem_scene *s, const struct dem_scene_derived *d,
+                                 struct dem_config *cfg, char *err, size_t errlen);
 
 /* ============================================================================ build ===== */
 
