@@ -1,0 +1,104 @@
+/* SPDX-License-Identifier: MIT
+ * Statistics over seeds (M14 §3.1 reports the mean and standard deviation of the rise cycle over
+ * 10 realisations: 92.0 ± 6.7; paper_setup.csv R1, R2).
+ *   mean  x̄ = Σ x_i / n
+ *   sd    s = sqrt(Σ (x_i - x̄)² / (n - 1))
+ *   se    s / sqrt(n)
+ * Runs that did not surface are counted, kept out of the rise statistics (their rise time is not
+ * known) and enter a censored lower bound on the mean rise cycle at last_sampled + 1. */
+#include <math.h>
+#include <stdlib.h>
+
+#include <gsl/gsl_statistics_double.h>
+
+#include "scaling_internal.h"
+
+static void stats_fill(const double *x, size_t n, struct scaling_stats *st)
+{
+    st->n = n;
+    st->mean = st->sd = st->se = st->min = st->max = NAN;
+    if (n == 0)
+        return;
+    st->mean = gsl_stats_mean(x, 1, n);
+    gsl_stats_minmax(&st->min, &st->max, x, 1, n);
+    if (n >= 2) {
+        st->sd = gsl_stats_sd_m(x, 1, n, st->mean);
+        st->se = st->sd / sqrt((double)n);
+    }
+}
+
+enum scaling_status scaling_stats_compute(const double *x, size_t n, struct scaling_stats *stats,
+                                          struct scaling_error *err)
+{
+    if (!x || !stats)
+        return scaling_fail_(err, SCALING_ERR_NULL, "stats: x and stats must not be NULL");
+    if (n < 2)
+        return scaling_fail_(err, SCALING_ERR_TOO_FEW,
+                             "stats: n = %zu, need at least 2 values for a standard deviation", n);
+    for (size_t i = 0; i < n; i++)
+        if (!isfinite(x[i]))
+            return scaling_fail_(err, SCALING_ERR_INVALID, "stats: x[%zu] = %g is not finite", i,
+                                 x[i]);
+    stats_fill(x, n, stats);
+    return scaling_ok_(err);
+}
+
+enum scaling_status scaling_ensemble_compute(const struct scaling_rise *runs, size_t n_runs,
+                                             struct scaling_ensemble *ensemble,
+                                             struct scaling_error *err)
+{
+    if (!runs || !ensemble)
+        return scaling_fail_(err, SCALING_ERR_NULL, "ensemble: runs and ensemble must not be NULL");
+    if (n_runs < 1)
+        return scaling_fail_(err, SCALING_ERR_TOO_FEW, "ensemble: n_runs = 0");
+    for (size_t i = 0; i < n_runs; i++) {
+        const struct scaling_rise *r = &runs[i];
+        if (r->verdict != SCALING_VERDICT_YES && r->verdict != SCALING_VERDICT_NO &&
+            r->verdict != SCALING_VERDICT_UNDECIDED)
+            return scaling_fail_(err, SCALING_ERR_INVALID, "ensemble: runs[%zu] has no verdict",
+                                 i);
+        if (r->verdict == SCALING_VERDICT_YES &&
+            (r->rise_cycle < 1 || !isfinite(r->rise_time) || !(r->rise_time > 0) ||
+             !isfinite(r->rise_speed)))
+            return scaling_fail_(err, SCALING_ERR_INVALID,
+                                 "ensemble: runs[%zu] surfaced but its rise cycle, time or speed "
+                                 "is invalid (was it filled by scaling_rise_measure()?)",
+                                 i);
+    }
+
+    double *cyc = malloc(4 * n_runs * sizeof *cyc);
+    if (!cyc)
+        return scaling_fail_(err, SCALING_ERR_NOMEM, "ensemble: %zu runs", n_runs);
+    double *tim = cyc + n_runs, *spd = tim + n_runs, *fin = spd + n_runs;
+    size_t n_yes = 0, n_fin = 0;
+    double lower_sum = 0;
+    ensemble->n_runs = n_runs;
+    ensemble->n_no = ensemble->n_undecided = 0;
+    for (size_t i = 0; i < n_runs; i++) {
+        const struct scaling_rise *r = &runs[i];
+        if (r->verdict == SCALING_VERDICT_YES) {
+            cyc[n_yes] = (double)r->rise_cycle;
+            tim[n_yes] = r->rise_time;
+            spd[n_yes] = r->rise_speed;
+            n_yes++;
+            lower_sum += (double)r->rise_cycle;
+        } else {
+            if (r->verdict == SCALING_VERDICT_NO)
+                ensemble->n_no++;
+            else
+                ensemble->n_undecided++;
+            lower_sum += (double)r->last_sampled + 1.0;
+        }
+        if (r->has_final)
+            fin[n_fin++] = r->final_ratio;
+    }
+    ensemble->n_surfaced = n_yes;
+    ensemble->fraction_surfaced = (double)n_yes / (double)n_runs;
+    stats_fill(cyc, n_yes, &ensemble->rise_cycle);
+    stats_fill(tim, n_yes, &ensemble->rise_time);
+    stats_fill(spd, n_yes, &ensemble->rise_speed);
+    stats_fill(fin, n_fin, &ensemble->final_ratio);
+    ensemble->rise_cycle_lower = lower_sum / (double)n_runs;
+    free(cyc);
+    return scaling_ok_(err);
+}

@@ -1,0 +1,324 @@
+/* SPDX-License-Identifier: MIT
+ * scaling: from runs to laws (Matsumura et al. 2014, "M14", §3.1, §3.3, §3.5; physics.md §8).
+ *
+ *   surface arrival   z_l > 2 z̄_s                      (M14 §3.1; paper_setup.csv D5)
+ *   rise time         T_rise = k_rise · 2π/ω           (k_rise = rise cycle, an integer)
+ *   rise speed        v_rise = 2 z̄_s(k_rise) / T_rise   (bed depth taken as 2 z̄_s; D6)
+ *   groups            Ã = A/d_s, ω̃ = ω/sqrt(a_g/d_s), Γ̃ = Ãω̃², ṽ_osc = Ãω̃   (D1–D3)
+ *                     Godoy: Γ' = (8/π²)Ãω̃², ζ' = √2 Ãω̃                   (D4)
+ *   critical speed    v_rise = c0 + c1 ṽ_osc, ṽ_c = −c0/c1 (weighted least squares), with
+ *                     var ṽ_c = J Σ Jᵀ, J = (−1/c1, c0/c1²), Σ the (c0, c1) covariance (O7)
+ *   gravity law       v_rise = k (a_g/a_ref)^β, fitted as ln v = ln k + β ln(a_g/a_ref) with
+ *                     σ_ln v = σ_v / v; M14 §3.5 expects β = 1/2 at fixed (ω̃, Ã)
+ *
+ * Everything a user of the module needs is in this header. Units are CGS (cm, s). Library code
+ * never prints and never exits: fallible functions return an enum scaling_status and, when the
+ * caller passes a struct scaling_error, a message naming the offending input. The fit functions
+ * switch GSL's abort-on-error handler off (gsl_set_error_handler_off(), process-wide) and
+ * translate GSL's codes into ours. */
+#ifndef REGOLITH_SCALING_H
+#define REGOLITH_SCALING_H
+
+#include <stddef.h>
+
+/* ==== Status and errors ========================================================================= */
+
+#define SCALING_STATUS_LIST(X)                                                                  \
+    X(SCALING_OK, "ok")                                                                         \
+    X(SCALING_ERR_NULL, "a required pointer is NULL")                                           \
+    X(SCALING_ERR_INVALID, "invalid argument")                                                  \
+    X(SCALING_ERR_TOO_FEW, "too few points")                                                    \
+    X(SCALING_ERR_DEGENERATE, "degenerate data (all x equal)")                                  \
+    X(SCALING_ERR_WEIGHT, "a standard error is not finite and positive")                        \
+    X(SCALING_ERR_DOMAIN, "a value is outside the function's domain (log of x <= 0)")           \
+    X(SCALING_ERR_NO_CROSSING, "the fitted slope is zero: the line has no zero crossing")       \
+    X(SCALING_ERR_SERIES, "the time series is malformed")                                       \
+    X(SCALING_ERR_RANGE, "the series does not cover the requested cycles")                      \
+    X(SCALING_ERR_SAMPLING, "the series is too coarse to sample at the requested phase")        \
+    X(SCALING_ERR_GSL, "GSL reported an error")                                                 \
+    X(SCALING_ERR_NOMEM, "out of memory")                                                       \
+    X(SCALING_ERR_IO, "a file could not be written")                                            \
+    X(SCALING_ERR_PLOT, "PLplot reported an error")                                             \
+    X(SCALING_ERR_UNSUPPORTED, "this build has no PLplot: plotting is unavailable")
+
+#define SCALING_X_ENUM_(name, text) name,
+enum scaling_status { SCALING_STATUS_LIST(SCALING_X_ENUM_) SCALING_STATUS_COUNT };
+#undef SCALING_X_ENUM_
+
+/* The fixed text of a status ("ok", "too few points", ...); never NULL. */
+const char *scaling_status_str(enum scaling_status status);
+
+/* Where a fallible function puts its detail. Pass NULL if the detail is not wanted. On success
+ * status = SCALING_OK and message = "". */
+struct scaling_error {
+    enum scaling_status status; /* the value the function returned */
+    char message[256];          /* e.g. "sigma[3] must be finite and > 0, got 0" */
+};
+
+/* ==== A run's time series (borrowed) ============================================================ */
+
+/* One run's observables, filled by the caller (the pipeline reads them from a run file's
+ * /observables/<name>/{time,value}). The arrays are borrowed: scaling reads them during the
+ * call and keeps no pointer. Requirements, checked by every function that takes a series:
+ * n >= 2; time and cycle strictly increasing and finite; cycle[i] - cycle[0] equal to
+ * omega (time[i] - time[0]) / 2π within 1e-6 cycles per cycle elapsed (so an integer cycle index
+ * is refused: pass time·omega/2π, plus the drive's phase/2π if it has one); intruder_z finite;
+ * median_small_z finite and > 0. */
+struct scaling_series {
+    size_t n;                     /* number of samples */
+    const double *time;           /* [s] sample times */
+    const double *cycle;          /* [-] continuous drive cycle count ω t/2π at each sample */
+    const double *intruder_z;     /* [cm] intruder centre height above the floor, z_l */
+    const double *median_small_z; /* [cm] median small-particle height above the floor, z̄_s */
+    double omega;                 /* [rad/s] drive angular frequency ω, > 0 */
+};
+
+/* ==== Rise detection ============================================================================ */
+
+/* How a series is read. Sampling is stroboscopic: the series is evaluated once per cycle k at the
+ * fixed drive phase φ, i.e. at the continuous cycle count c_k = k + φ/2π, by linear interpolation
+ * between the two samples that bracket c_k (a sample within 1e-9 cycles of c_k is used as is).
+ * If those two samples are more than max_gap cycles apart the call fails with
+ * SCALING_ERR_SAMPLING rather than average over an oscillation. */
+struct scaling_rise_options {
+    double sample_phase; /* [rad] φ in [0, 2π); default 0 (floor at its mid position, rising) */
+    double max_gap;      /* [cycles] largest bracket allowed for interpolation, > 0; default 0.25 */
+    unsigned n_persist;  /* [cycles] z_l > 2 z̄_s must hold at n_persist consecutive sampled
+                            cycles, >= 1; default 1 (the first crossing, as M14) */
+    long first_cycle;    /* [-] first cycle k considered, >= 1; default 1 */
+    long final_cycle;    /* [-] cycle of the "final height"; 0 = the last sampled cycle;
+                            default 150 (M14's run length, paper_setup.csv S17) */
+};
+
+/* Fill *options with the defaults above. */
+void scaling_rise_options_init(struct scaling_rise_options *options);
+
+/* The BNE verdict. Rule: BNE if and only if some cycle k >= first_cycle starts n_persist
+ * consecutive sampled cycles at which z_l > 2 z̄_s; UNDECIDED if that does not happen but the
+ * condition holds at each of the last m < n_persist sampled cycles (the run ended too early to
+ * tell); NO otherwise. The rise cycle is that k. */
+enum scaling_verdict {
+    SCALING_VERDICT_NO = 0,    /* no BNE within the sampled cycles */
+    SCALING_VERDICT_YES,       /* BNE: surfaced, persistence satisfied */
+    SCALING_VERDICT_UNDECIDED, /* crossed at the very end, persistence not yet shown */
+};
+
+/* "BNE", "no BNE", "undecided"; never NULL. */
+const char *scaling_verdict_str(enum scaling_verdict verdict);
+
+/* What scaling_rise_measure() found in one run. Cycle fields are -1 when absent; the speed and
+ * time fields are 0 unless verdict == SCALING_VERDICT_YES. */
+struct scaling_rise {
+    enum scaling_verdict verdict; /* see enum scaling_verdict for the rule */
+    double sample_phase;          /* [rad] phase at which the series was sampled */
+    unsigned n_persist;           /* [cycles] persistence used */
+    long first_sampled;           /* [-] first cycle k sampled */
+    long last_sampled;            /* [-] last cycle k sampled */
+    long first_crossing;          /* [-] first k with z_l > 2 z̄_s (no persistence), or -1 */
+    long rise_cycle;              /* [-] k_rise, first k of a persistent run, or -1 */
+    size_t n_fallbacks;           /* [-] crossings that fell back before the rise was confirmed */
+    double max_ratio;             /* [-] largest z_l / (2 z̄_s) over the sampled cycles */
+    double intruder_z_at_rise;    /* [cm] z_l at k_rise */
+    double median_small_z_at_rise; /* [cm] z̄_s at k_rise */
+    double rise_time;             /* [s] k_rise · 2π/ω */
+    double rise_speed;            /* [cm/s] 2 z̄_s(k_rise) / rise_time */
+    int has_final;                /* 1 if final_cycle was sampled, else 0 (fields below are 0) */
+    long final_cycle;             /* [-] cycle of the final height */
+    double final_intruder_z;      /* [cm] z_l at final_cycle */
+    double final_median_small_z;  /* [cm] z̄_s at final_cycle */
+    double final_ratio;           /* [-] z_l / (2 z̄_s) at final_cycle */
+    char verdict_text[256];       /* the verdict and the rule that gave it, in words */
+};
+
+/* Measure rise cycle, rise time, rise speed, final height and the verdict of one run. options may
+ * be NULL for the defaults. Returns SCALING_OK, SCALING_ERR_NULL, SCALING_ERR_INVALID (an option
+ * out of range), SCALING_ERR_SERIES, SCALING_ERR_RANGE (no sampled cycle >= first_cycle) or
+ * SCALING_ERR_SAMPLING. */
+enum scaling_status scaling_rise_measure(const struct scaling_series *series,
+                                         const struct scaling_rise_options *options,
+                                         struct scaling_rise *rise, struct scaling_error *err);
+
+/* The stroboscopic samples themselves (for plots): cycles k = first_cycle ... last sampled, at
+ * most cap of them, into cycle_out[i], intruder_z_out[i], median_small_z_out[i] (each of
+ * capacity cap; median_small_z_out may be NULL). *n_out receives the number written. Returns as
+ * scaling_rise_measure(). */
+enum scaling_status scaling_series_strobe(const struct scaling_series *series,
+                                          const struct scaling_rise_options *options, size_t cap,
+                                          double *cycle_out, double *intruder_z_out,
+                                          double *median_small_z_out, size_t *n_out,
+                                          struct scaling_error *err);
+
+/* ==== Statistics over seeds ===================================================================== */
+
+/* Sample statistics of n values: mean, standard deviation (n - 1 in the denominator) and the
+ * standard error of the mean sd/sqrt(n). With n = 1, sd = se = NaN; with n = 0 everything is NaN. */
+struct scaling_stats {
+    size_t n;    /* number of values */
+    double mean; /* mean */
+    double sd;   /* standard deviation, n - 1 denominator */
+    double se;   /* standard error of the mean, sd / sqrt(n) */
+    double min;  /* smallest value */
+    double max;  /* largest value */
+};
+
+/* Statistics of x[0..n-1]; n >= 2 and every value finite, else SCALING_ERR_TOO_FEW or
+ * SCALING_ERR_INVALID. */
+enum scaling_status scaling_stats_compute(const double *x, size_t n, struct scaling_stats *stats,
+                                          struct scaling_error *err);
+
+/* An ensemble of runs that differ only in their seed. How runs that did not surface enter:
+ * they are counted (n_no, n_undecided) and kept out of rise_cycle, rise_time and rise_speed,
+ * which describe the surfaced runs only (their rise time is unknown, not infinite); the
+ * fraction surfaced is n_surfaced / n_runs; rise_cycle_lower is the mean rise cycle of all runs
+ * with each unsurfaced run entered at last_sampled + 1, a lower bound on the mean over all runs
+ * (equal to rise_cycle.mean when every run surfaced). final_ratio uses every run with a final
+ * height, surfaced or not. */
+struct scaling_ensemble {
+    size_t n_runs;                    /* runs given */
+    size_t n_surfaced;                /* verdict YES */
+    size_t n_no;                      /* verdict NO */
+    size_t n_undecided;               /* verdict UNDECIDED */
+    double fraction_surfaced;         /* [-] n_surfaced / n_runs */
+    struct scaling_stats rise_cycle;  /* [-] over surfaced runs */
+    struct scaling_stats rise_time;   /* [s] over surfaced runs */
+    struct scaling_stats rise_speed;  /* [cm/s] over surfaced runs */
+    struct scaling_stats final_ratio; /* [-] z_l / (2 z̄_s) at final_cycle, runs with has_final */
+    double rise_cycle_lower;          /* [-] censored lower bound on the mean rise cycle */
+};
+
+/* Summarise n_runs >= 1 results of scaling_rise_measure(). Statistics with fewer than two runs
+ * carry NaN where undefined (see struct scaling_stats). */
+enum scaling_status scaling_ensemble_compute(const struct scaling_rise *runs, size_t n_runs,
+                                             struct scaling_ensemble *ensemble,
+                                             struct scaling_error *err);
+
+/* ==== Fits ====================================================================================== */
+
+/* A fitted straight line y = c0 + c1 x and its quality. Weighted fits (sigma given) take the
+ * weights w_i = 1/σ_i² as exact: the covariance is (XᵀWX)⁻¹, not rescaled by χ²/dof, and
+ * chisq_q is the probability of a χ² at least this large. Unweighted fits (sigma NULL) estimate
+ * the scatter from the residuals (covariance scaled by χ²/dof, GSL's gsl_fit_linear) and set
+ * chisq_q = NaN. r2 = 1 - SS_res/SS_tot with weighted sums (NaN if all y are equal). */
+struct scaling_line {
+    double c0, c1;                /* intercept and slope */
+    double cov00, cov01, cov11;   /* their covariance matrix */
+    double chisq;                 /* Σ w (y - c0 - c1 x)², w = 1 if unweighted */
+    size_t n;                     /* points */
+    size_t dof;                   /* n - 2 */
+    double chisq_dof;             /* chisq / dof */
+    double chisq_q;               /* P(χ²_dof >= chisq); NaN if unweighted */
+    double r2;                    /* coefficient of determination */
+    int weighted;                 /* 1 if sigma was given */
+};
+
+/* The line and its standard error at x (from the full covariance, GSL's gsl_fit_linear_est). */
+void scaling_line_eval(const struct scaling_line *line, double x, double *y, double *y_se);
+
+/* Fit y = c0 + c1 x to n >= 3 points. sigma (standard errors of y, each finite and > 0) may be
+ * NULL for an unweighted fit. Refuses NULL x or y, fewer than 3 points, non-finite values, all-equal
+ * x, and bad sigma, with SCALING_ERR_NULL, _TOO_FEW, _INVALID, _DEGENERATE, _WEIGHT. */
+enum scaling_status scaling_fit_line(const double *x, const double *y, const double *sigma, size_t n,
+                                     struct scaling_line *line, struct scaling_error *err);
+
+/* The critical oscillation speed: the zero crossing x0 = -c0/c1 of the line of rise speed against
+ * ṽ_osc, with se from the delta method including the c0–c1 covariance. weak_slope flags
+ * |c1| < 3 se(c1), where the first-order error is unreliable (the crossing is still returned). */
+struct scaling_crossing {
+    double value;           /* [-] ṽ_c = -c0/c1 */
+    double se;              /* [-] its standard error */
+    int weak_slope;         /* 1 if |c1| < 3 se(c1) */
+    struct scaling_line line; /* the fitted line and its quality */
+};
+
+/* Fit the line of rise speed (y, any unit) against ṽ_osc (x) and return its zero crossing.
+ * Refuses what scaling_fit_line() refuses, and a fitted slope of exactly zero or a non-finite
+ * crossing with SCALING_ERR_NO_CROSSING. */
+enum scaling_status scaling_fit_crossing(const double *v_osc, const double *speed,
+                                         const double *sigma, size_t n,
+                                         struct scaling_crossing *crossing,
+                                         struct scaling_error *err);
+
+/* A fitted power law v = prefactor · (a/a_ref)^beta. */
+struct scaling_power_law {
+    double beta;              /* [-] exponent β */
+    double beta_se;           /* [-] its standard error */
+    double prefactor;         /* [unit of v] k = v at a = a_ref */
+    double prefactor_se;      /* [unit of v] k · se(ln k) (first order) */
+    double ln_prefactor_se;   /* [-] se(ln k) */
+    double cov_lnk_beta;      /* [-] covariance of ln k and β */
+    double a_ref;             /* [unit of a] reference value used */
+    struct scaling_line line; /* the log-log line: c0 = ln k, c1 = β, x = ln(a/a_ref) */
+};
+
+/* Fit v ∝ a^β (rise speed against a_g) by a weighted straight line in log-log, with σ_ln v =
+ * sigma[i]/v[i]; sigma may be NULL (unweighted). a_ref > 0 sets where the prefactor is read (the
+ * geometric mean of a minimises its correlation with β). Refuses what scaling_fit_line() refuses
+ * and any a or v <= 0 with SCALING_ERR_DOMAIN. */
+enum scaling_status scaling_fit_power_law(const double *a, const double *v, const double *sigma,
+                                          size_t n, double a_ref, struct scaling_power_law *law,
+                                          struct scaling_error *err);
+
+/* ==== Dimensionless groups ====================================================================== */
+
+/* The groups of a shaking (A, ω) in gravity a_g with small-particle diameter d_s (M14 eq. 1). */
+struct scaling_groups {
+    double amplitude_t;  /* [-] Ã = A/d_s */
+    double omega_t;      /* [-] ω̃ = ω / sqrt(a_g/d_s) */
+    double gamma_t;      /* [-] Γ̃ = Ã ω̃² = A ω²/a_g */
+    double v_osc_t;      /* [-] ṽ_osc = Ã ω̃ = A ω / sqrt(a_g d_s) */
+    double gamma_godoy;  /* [-] Γ' = (8/π²) Ã ω̃² (Godoy et al. 2008) */
+    double zeta_godoy;   /* [-] ζ' = √2 Ã ω̃ (Godoy et al. 2008) */
+};
+
+/* Groups from A [cm], ω [rad/s], a_g [cm/s²], d_s [cm]; each must be finite and > 0
+ * (SCALING_ERR_INVALID names the first that is not). */
+enum scaling_status scaling_groups_compute(double amplitude, double omega, double a_g, double d_s,
+                                           struct scaling_groups *groups,
+                                           struct scaling_error *err);
+
+/* The inverse: the shaking that gives (Ã, ω̃) in gravity a_g with diameter d_s:
+ * A = Ã d_s [cm], ω = ω̃ sqrt(a_g/d_s) [rad/s]. All inputs finite and > 0. */
+enum scaling_status scaling_shaking_from_groups(double amplitude_t, double omega_t, double a_g,
+                                                double d_s, double *amplitude, double *omega,
+                                                struct scaling_error *err);
+
+/* ==== Plots (PNG through PLplot's pngcairo driver) ============================================= */
+
+/* 1 if this build can plot (PLplot with the cairo driver was found), else 0; without it every
+ * scaling_plot_* function returns SCALING_ERR_UNSUPPORTED. The plot functions use PLplot's
+ * global state: call them from one thread at a time. Each writes one PNG of width x height
+ * pixels (0, 0 = 1000 x 750), overwriting path. */
+int scaling_plot_available(void);
+
+/* One curve of intruder height against cycle (borrowed arrays). */
+struct scaling_plot_curve {
+    const char *label;            /* legend text, e.g. "Moon" */
+    size_t n;                     /* points */
+    const double *cycle;          /* [-] cycle */
+    const double *intruder_z;     /* [cm] z_l */
+    const double *median_small_z; /* [cm] z̄_s, or NULL; if given, 2 z̄_s is drawn dashed */
+};
+
+/* Intruder height [cm] against cycle for n_curves >= 1 runs, one colour each. */
+enum scaling_status scaling_plot_heights(const char *path, int width, int height,
+                                         const struct scaling_plot_curve *curves, size_t n_curves,
+                                         struct scaling_error *err);
+
+/* Rise speed [cm/s] against a_g [cm/s²] on log axes, points with ±sigma bars (sigma may be NULL),
+ * the fitted law (law may be NULL) and the lines v ∝ a_g^(1/2) and v ∝ a_g, both through the
+ * fitted (or, without a law, the geometric-mean) point at the geometric mean of a_g. */
+enum scaling_status scaling_plot_speed_gravity(const char *path, int width, int height,
+                                               const double *a_g, const double *speed,
+                                               const double *sigma, size_t n,
+                                               const struct scaling_power_law *law,
+                                               struct scaling_error *err);
+
+/* Rise speed [cm/s] against ṽ_osc, points with ±sigma bars (sigma may be NULL), the fitted line
+ * and ṽ_c with its ±1 se band (crossing may be NULL for points only). */
+enum scaling_status scaling_plot_speed_vosc(const char *path, int width, int height,
+                                            const double *v_osc, const double *speed,
+                                            const double *sigma, size_t n,
+                                            const struct scaling_crossing *crossing,
+                                            struct scaling_error *err);
+
+#endif

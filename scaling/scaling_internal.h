@@ -1,0 +1,29 @@
+/* SPDX-License-Identifier: MIT
+ * scaling's private helpers: filling a struct scaling_error, checking arrays, and the bridge
+ * from GSL's error codes to ours. Not installed; only the .c files of scaling/ include it. */
+#ifndef REGOLITH_SCALING_INTERNAL_H
+#define REGOLITH_SCALING_INTERNAL_H
+
+#include "scaling.h"
+
+/* Record status and a printf-style detail in *err (if err is not NULL); returns status, so a
+ * caller writes `return scaling_fail_(err, SCALING_ERR_INVALID, "n = %zu", n);`. */
+#if defined(__GNUC__)
+__attribute__((format(printf, 3, 4)))
+#endif
+enum scaling_status scaling_fail_(struct scaling_error *err, enum scaling_status status,
+                                  const char *fmt, ...);
+
+/* Mark *err (if not NULL) as a success; returns SCALING_OK. */
+enum scaling_status scaling_ok_(struct scaling_error *err);
+
+/* Switch GSL's abort-on-error handler off (idempotent, process-wide). */
+void scaling_gsl_quiet_(void);
+
+/* Translate a non-zero GSL status into SCALING_ERR_GSL (or _NOMEM) with GSL's own text. */
+enum scaling_status scaling_from_gsl_(struct scaling_error *err, int gsl_status, const char *what);
+
+/* Validate a series (see struct scaling_series in scaling.h). */
+enum scaling_status scaling_series_check_(const struct scaling_series *s, struct scaling_error *err);
+
+#endif
