@@ -1,0 +1,16 @@
+# SPDX-License-Identifier: MIT
+# The scaling suite: fit routines against tables of problems with known answers (GSL's test
+# style), rise detection on synthetic series, statistics over seeds, dimensionless groups, and
+# (with PLplot) the PNG plots.
+foreach t : ['test_fit', 'test_rise', 'test_ensemble', 'test_groups']
+  test(t, executable(t, t + '.c',
+      include_directories : test_inc,
+      dependencies : [scaling_dep, m_dep]),
+    args : [meson.current_build_dir()],
+  suite : 'scaling', timeout : 60)
+endforeach
+test('test_plot', executable('test_plot', 'test_plot.c',
+    include_directories : test_inc,
+    dependencies : [scaling_dep, png_dep, m_dep]),
+  args : [meson.current_build_dir()],
+  suite : 'scaling', timeout : 60)

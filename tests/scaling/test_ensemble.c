@@ -1,0 +1,107 @@
+/* SPDX-License-Identifier: MIT
+ * Statistics over seeds: scaling_stats_compute() on a textbook table, and an ensemble of six
+ * synthetic runs (four that surface at cycles 90, 92, 94, 100, one that never does, one that
+ * crosses at the very end with a persistence of 3) summarised with the unsurfaced runs counted,
+ * kept out of the rise statistics, and entering the censored lower bound at last cycle + 1. */
+#include <string.h>
+
+#include "scaling.h"
+#include "test.h"
+
+#define TWO_PI 6.283185307179586476925286766559
+#define OMEGA 93.915
+#define N 3001 /* 150 cycles at 20 samples per cycle */
+
+static double time_[N], cyc_[N], zlv_[N], zsv_[N];
+
+/* A run whose intruder jumps above 2 z̄_s = 20 cm at cycle rise_at (never if rise_at < 0). */
+static void run(long rise_at, unsigned persist, struct scaling_rise *r)
+{
+    for (size_t i = 0; i < N; i++) {
+        cyc_[i] = (double)i / 20.0;
+        time_[i] = cyc_[i] * TWO_PI / OMEGA;
+        zsv_[i] = 10.0;
+        zlv_[i] = (rise_at >= 0 && cyc_[i] >= (double)rise_at - 1e-9) ? 25.0 : 15.0;
+    }
+    struct scaling_series s = {N, time_, cyc_, zlv_, zsv_, OMEGA};
+    struct scaling_rise_options o;
+    scaling_rise_options_init(&o);
+    o.n_persist = persist;
+    CHECK(scaling_rise_measure(&s, &o, r, NULL) == SCALING_OK);
+}
+
+static void test_stats(void)
+{
+    const double x[] = {2, 4, 4, 4, 5, 5, 7, 9};
+    struct scaling_stats st;
+    struct scaling_error err;
+    CHECK(scaling_stats_compute(x, 8, &st, &err) == SCALING_OK);
+    CHECK(st.n == 8);
+    CHECK_REL(st.mean, 5.0, 1e-15);
+    CHECK_REL(st.sd, sqrt(32.0 / 7.0), 1e-14);
+    CHECK_REL(st.se, sqrt(32.0 / 7.0) / sqrt(8.0), 1e-14);
+    CHECK(st.min == 2 && st.max == 9);
+    CHECK(scaling_stats_compute(x, 1, &st, &err) == SCALING_ERR_TOO_FEW);
+    CHECK(strlen(err.message) > 10);
+    const double bad[] = {1, NAN, 3};
+    CHECK(scaling_stats_compute(bad, 3, &st, &err) == SCALING_ERR_INVALID);
+    CHECK(scaling_stats_compute(NULL, 3, &st, &err) == SCALING_ERR_NULL);
+}
+
+static void test_ensemble(void)
+{
+    struct scaling_rise r[6];
+    run(90, 3, &r[0]);
+    run(92, 3, &r[1]);
+    run(94, 3, &r[2]);
+    run(100, 3, &r[3]);
+    run(-1, 3, &r[4]);  /* never */
+    run(149, 3, &r[5]); /* 149, 150: two of three cycles */
+    CHECK(r[4].verdict == SCALING_VERDICT_NO && r[5].verdict == SCALING_VERDICT_UNDECIDED);
+    struct scaling_ensemble e;
+    struct scaling_error err;
+    CHECK(scaling_ensemble_compute(r, 6, &e, &err) == SCALING_OK);
+    CHECK(e.n_runs == 6 && e.n_surfaced == 4 && e.n_no == 1 && e.n_undecided == 1);
+    CHECK_REL(e.fraction_surfaced, 4.0 / 6.0, 1e-15);
+    CHECK(e.rise_cycle.n == 4);
+    CHECK_REL(e.rise_cycle.mean, 94.0, 1e-15);
+    CHECK_REL(e.rise_cycle.sd, sqrt(56.0 / 3.0), 1e-14);
+    CHECK_REL(e.rise_cycle.se, sqrt(56.0 / 3.0) / 2.0, 1e-14);
+    CHECK(e.rise_cycle.min == 90 && e.rise_cycle.max == 100);
+    CHECK_REL(e.rise_time.mean, 94.0 * TWO_PI / OMEGA, 1e-14);
+    double vs = 0;
+    for (int i = 0; i < 4; i++)
+        vs += 20.0 / (r[i].rise_cycle * TWO_PI / OMEGA) / 4.0;
+    CHECK_REL(e.rise_speed.mean, vs, 1e-14);
+    CHECK_REL(e.rise_cycle_lower, (90 + 92 + 94 + 100 + 151 + 151) / 6.0, 1e-14);
+    CHECK(e.final_ratio.n == 6);
+    CHECK_REL(e.final_ratio.mean, (5 * 1.25 + 0.75) / 6.0, 1e-14);
+    MEASURE("ensemble: mean rise cycle of surfaced runs", e.rise_cycle.mean, "cycles");
+    MEASURE("ensemble: censored lower bound over all runs", e.rise_cycle_lower, "cycles");
+
+    /* One surfaced run: mean defined, sd and se not. None surfaced: all NaN, still counted. */
+    CHECK(scaling_ensemble_compute(r + 3, 2, &e, &err) == SCALING_OK);
+    CHECK(e.n_surfaced == 1 && e.rise_cycle.mean == 100 && isnan(e.rise_cycle.sd) &&
+          isnan(e.rise_cycle.se));
+    CHECK(scaling_ensemble_compute(r + 4, 2, &e, &err) == SCALING_OK);
+    CHECK(e.n_surfaced == 0 && e.rise_cycle.n == 0 && isnan(e.rise_cycle.mean));
+    CHECK(e.fraction_surfaced == 0 && e.rise_cycle_lower == 151);
+
+    /* Refusals. */
+    CHECK(scaling_ensemble_compute(r, 0, &e, &err) == SCALING_ERR_TOO_FEW);
+    CHECK(scaling_ensemble_compute(NULL, 3, &e, &err) == SCALING_ERR_NULL);
+    struct scaling_rise junk;
+    memset(&junk, 0xff, sizeof junk);
+    CHECK(scaling_ensemble_compute(&junk, 1, &e, &err) == SCALING_ERR_INVALID);
+    junk = r[0];
+    junk.rise_time = 0;
+    CHECK(scaling_ensemble_compute(&junk, 1, &e, &err) == SCALING_ERR_INVALID);
+    CHECK(strstr(err.message, "runs[0]") != NULL);
+}
+
+int main(void)
+{
+    test_stats();
+    test_ensemble();
+    return test_exit();
+}
