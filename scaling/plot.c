@@ -62,9 +62,10 @@ static const unsigned char palette[MAX_CURVES][3] = {
 };
 enum { COL_BG = 0, COL_FG = 13, COL_BAND = 14, COL_GRID = 15 };
 
-/* Check that path can be written (PLplot would exit on failure) and open a stream on it. */
-static enum scaling_status plot_open(const char *path, int width, int height,
-                                     struct scaling_error *err)
+/* Checks made before PLplot sees anything: PLplot would exit on a bad file or prompt on stdin for
+ * a missing driver. */
+static enum scaling_status plot_check(const char *path, int width, int height,
+                                      struct scaling_error *err)
 {
     if (!path)
         return scaling_fail_(err, SCALING_ERR_NULL, "plot: path is NULL");
@@ -74,14 +75,20 @@ static enum scaling_status plot_open(const char *path, int width, int height,
                              "plot: size %d x %d pixels (0 x 0 for the default, else 200 x 150 to "
                              "10000 x 10000)",
                              width, height);
+    if (!scaling_plot_available())
+        return scaling_fail_(err, SCALING_ERR_UNSUPPORTED,
+                             "plot: PLplot has no pngcairo driver (install plplot-driver-cairo)");
     FILE *f = fopen(path, "wb");
     if (!f)
         return scaling_fail_(err, SCALING_ERR_IO, "plot: cannot write %s: %s", path,
                              strerror(errno));
     fclose(f);
-    if (!scaling_plot_available())
-        return scaling_fail_(err, SCALING_ERR_UNSUPPORTED,
-                             "plot: PLplot has no pngcairo driver (install plplot-driver-cairo)");
+    return SCALING_OK;
+}
+
+/* A new stream on path, white page, our palette, one viewport. */
+static void plot_begin(const char *path, int width, int height)
+{
     char geometry[32];
     snprintf(geometry, sizeof geometry, "%dx%d", width ? width : 1000, height ? height : 750);
     PLINT strm;
@@ -102,7 +109,29 @@ static enum scaling_status plot_open(const char *path, int width, int height,
     pladv(0);
     plschr(0, 1.1);
     plvpor(0.11, 0.96, 0.11, 0.92);
-    return SCALING_OK;
+}
+
+/* Run draw(ctx) on a fresh stream under the exit guard. Only unmodified parameters live across
+ * setjmp, so nothing can be clobbered by the longjmp. */
+static enum scaling_status plot_run(const char *path, int width, int height,
+                                    void (*draw)(const void *ctx), const void *ctx,
+                                    struct scaling_error *err)
+{
+    enum scaling_status rc = plot_check(path, width, height, err);
+    if (rc)
+        return rc;
+    plot_message[0] = '\0';
+    plsexit(on_plexit);
+    plsabort(on_plabort);
+    if (setjmp(plot_jump))
+        return scaling_fail_(err, SCALING_ERR_PLOT, "plot %s: PLplot: %s", path, plot_message);
+    plot_begin(path, width, height);
+    draw(ctx);
+    plend1();
+    if (plot_message[0] || plot_errcode)
+        return scaling_fail_(err, SCALING_ERR_PLOT, "plot %s: %s", path,
+                             plot_message[0] ? plot_message : plot_errmsg);
+    return scaling_ok_(err);
 }
 
 static void plot_frame(double x0, double x1, double y0, double y1, const char *xopt,
@@ -117,14 +146,14 @@ static void plot_frame(double x0, double x1, double y0, double y1, const char *x
     pllab(xlabel, ylabel, title);
 }
 
-/* One legend entry at row `row` (0 = top) in the top-left (left = 1) or top-right corner. */
-static void legend_entry(int row, int left, int colour, int style, int with_symbol,
-                         const char *text)
+/* One legend entry at row `row` (0 = top) in the top-left corner: a line of the given style
+ * (0 = none) and/or a symbol, then the text. */
+static void legend_entry(int row, int colour, int style, int with_symbol, const char *text)
 {
     PLFLT xmin, xmax, ymin, ymax;
     plgvpw(&xmin, &xmax, &ymin, &ymax);
     double dx = xmax - xmin, dy = ymax - ymin;
-    double xs = left ? xmin + 0.03 * dx : xmin + 0.62 * dx;
+    double xs = xmin + 0.03 * dx;
     double y = ymax - (0.06 + 0.055 * row) * dy;
     PLFLT lx[2] = {xs, xs + 0.06 * dx}, ly[2] = {y, y};
     plcol0(colour);
@@ -142,26 +171,6 @@ static void legend_entry(int row, int left, int colour, int style, int with_symb
     plptex(xs + 0.075 * dx, y, 1, 0, 0, text);
 }
 
-static enum scaling_status plot_close(const char *path, struct scaling_error *err)
-{
-    plend1();
-    if (plot_message[0] || plot_errcode)
-        return scaling_fail_(err, SCALING_ERR_PLOT, "plot %s: %s", path,
-                             plot_message[0] ? plot_message : plot_errmsg);
-    return scaling_ok_(err);
-}
-
-/* Everything PLplot-facing runs under this guard: returns nonzero after a plexit(). */
-#define PLOT_GUARD(path, err)                                                                  \
-    do {                                                                                       \
-        plot_message[0] = '\0';                                                                \
-        plsexit(on_plexit);                                                                    \
-        plsabort(on_plabort);                                                                  \
-        if (setjmp(plot_jump))                                                                 \
-            return scaling_fail_(err, SCALING_ERR_PLOT, "plot %s: PLplot: %s", path,           \
-                                 plot_message);                                                \
-    } while (0)
-
 static int finite_all(const double *x, size_t n)
 {
     for (size_t i = 0; i < n; i++)
@@ -170,12 +179,44 @@ static int finite_all(const double *x, size_t n)
     return 1;
 }
 
-/* Draw a polyline of any length in batches PLplot's PLINT count can hold. */
-static void polyline(size_t n, const double *x, const double *y)
+/* Draw a polyline of any length in batches of MAX_POINTS; y = scale * y_in. */
+static void polyline(size_t n, const double *x, const double *y, double scale)
 {
+    double buf[MAX_POINTS];
     for (size_t i = 0; i + 1 < n; i += MAX_POINTS - 1) {
         size_t m = n - i < MAX_POINTS ? n - i : MAX_POINTS;
-        plline((PLINT)m, x + i, y + i);
+        for (size_t j = 0; j < m; j++)
+            buf[j] = scale * y[i + j];
+        plline((PLINT)m, x + i, buf);
+    }
+}
+
+/* ---- 1. heights against cycle ---- */
+
+struct heights_ctx {
+    const struct scaling_plot_curve *curves;
+    size_t n_curves;
+    double x0, x1, y1;
+};
+
+static void draw_heights(const void *p)
+{
+    const struct heights_ctx *c = p;
+    plot_frame(c->x0, c->x1, 0, 1.15 * c->y1, "bcnst", "bcnstv", "cycle",
+               "intruder height z#dl#u [cm]",
+               "Intruder height against cycle (dashed: 2 median z#ds#u, the surface)");
+    for (size_t i = 0; i < c->n_curves; i++) {
+        const struct scaling_plot_curve *k = &c->curves[i];
+        plcol0((PLINT)(1 + i));
+        plwidth(2);
+        pllsty(1);
+        polyline(k->n, k->cycle, k->intruder_z, 1.0);
+        if (k->median_small_z) {
+            pllsty(2);
+            polyline(k->n, k->cycle, k->median_small_z, 2.0);
+            pllsty(1);
+        }
+        legend_entry((int)i, (int)(1 + i), 1, 0, k->label ? k->label : "");
     }
 }
 
@@ -188,58 +229,93 @@ enum scaling_status scaling_plot_heights(const char *path, int width, int height
     if (n_curves < 1 || n_curves > MAX_CURVES)
         return scaling_fail_(err, SCALING_ERR_INVALID, "plot_heights: %zu curves (1 to %d)",
                              n_curves, MAX_CURVES);
-    double x0 = INFINITY, x1 = -INFINITY, y1 = 0;
-    for (size_t c = 0; c < n_curves; c++) {
-        const struct scaling_plot_curve *k = &curves[c];
+    struct heights_ctx c = {curves, n_curves, INFINITY, -INFINITY, 0};
+    for (size_t i = 0; i < n_curves; i++) {
+        const struct scaling_plot_curve *k = &curves[i];
         if (!k->cycle || !k->intruder_z)
             return scaling_fail_(err, SCALING_ERR_NULL, "plot_heights: curves[%zu] has NULL data",
-                                 c);
+                                 i);
         if (k->n < 2)
             return scaling_fail_(err, SCALING_ERR_TOO_FEW, "plot_heights: curves[%zu]: n = %zu",
-                                 c, k->n);
+                                 i, k->n);
         if (!finite_all(k->cycle, k->n) || !finite_all(k->intruder_z, k->n) ||
             (k->median_small_z && !finite_all(k->median_small_z, k->n)))
             return scaling_fail_(err, SCALING_ERR_INVALID,
-                                 "plot_heights: curves[%zu] has a value that is not finite", c);
-        for (size_t i = 0; i < k->n; i++) {
-            x0 = fmin(x0, k->cycle[i]);
-            x1 = fmax(x1, k->cycle[i]);
-            y1 = fmax(y1, k->intruder_z[i]);
+                                 "plot_heights: curves[%zu] has a value that is not finite", i);
+        for (size_t j = 0; j < k->n; j++) {
+            c.x0 = fmin(c.x0, k->cycle[j]);
+            c.x1 = fmax(c.x1, k->cycle[j]);
+            c.y1 = fmax(c.y1, k->intruder_z[j]);
             if (k->median_small_z)
-                y1 = fmax(y1, 2 * k->median_small_z[i]);
+                c.y1 = fmax(c.y1, 2 * k->median_small_z[j]);
         }
     }
-    if (!(x1 > x0) || !(y1 > 0))
+    if (!(c.x1 > c.x0) || !(c.y1 > 0))
         return scaling_fail_(err, SCALING_ERR_DEGENERATE,
                              "plot_heights: cycles span %g to %g, heights up to %g cm: nothing "
                              "to draw",
-                             x0, x1, y1);
-    enum scaling_status rc = plot_open(path, width, height, err);
-    if (rc)
-        return rc;
-    PLOT_GUARD(path, err);
-    plot_frame(x0, x1, 0, 1.15 * y1, "bcnst", "bcnstv", "cycle", "intruder height z#dl#u [cm]",
-               "Intruder height against cycle (dashed: 2 median z#ds#u, the surface)");
-    for (size_t c = 0; c < n_curves; c++) {
-        const struct scaling_plot_curve *k = &curves[c];
-        plcol0((PLINT)(1 + c));
-        plwidth(2);
-        pllsty(1);
-        polyline(k->n, k->cycle, k->intruder_z);
-        if (k->median_small_z) {
-            pllsty(2);
-            double buf[MAX_POINTS];
-            for (size_t i = 0; i + 1 < k->n; i += MAX_POINTS - 1) {
-                size_t m = k->n - i < MAX_POINTS ? k->n - i : MAX_POINTS;
-                for (size_t j = 0; j < m; j++)
-                    buf[j] = 2 * k->median_small_z[i + j];
-                plline((PLINT)m, k->cycle + i, buf);
-            }
-            pllsty(1);
-        }
-        legend_entry((int)c, 1, (int)(1 + c), 1, 0, k->label ? k->label : "");
+                             c.x0, c.x1, c.y1);
+    return plot_run(path, width, height, draw_heights, &c, err);
+}
+
+/* ---- 2. rise speed against gravity, log-log ---- */
+
+struct gravity_ctx {
+    const double *a_g, *speed, *sigma;
+    size_t n;
+    const struct scaling_power_law *law;
+    double X0, X1, Y0, Y1; /* log10 frame */
+    double lgm, lva;       /* log10 of the anchor point of the reference lines */
+};
+
+static void draw_gravity(const void *p)
+{
+    const struct gravity_ctx *c = p;
+    plot_frame(c->X0, c->X1, c->Y0, c->Y1, "bcnstl", "bcnstlv", "gravity a#dg#u [cm s#u-2#d]",
+               "rise speed [cm s#u-1#d]", "Rise speed against gravity");
+    PLFLT lx[2] = {c->X0, c->X1}, ly[2];
+    int row = 0;
+    if (c->law) { /* first, so the dashed reference lines stay visible on top */
+        const struct scaling_power_law *law = c->law;
+        ly[0] = log10(law->prefactor) + law->beta * (c->X0 - log10(law->a_ref));
+        ly[1] = log10(law->prefactor) + law->beta * (c->X1 - log10(law->a_ref));
+        plcol0(2);
+        plwidth(3.5);
+        plline(2, lx, ly);
+        char text[96];
+        snprintf(text, sizeof text, "fit: #gb = %.3f ± %.3f", law->beta, law->beta_se);
+        legend_entry(row++, 2, 1, 0, text);
     }
-    return plot_close(path, err);
+    ly[0] = c->lva + 0.5 * (c->X0 - c->lgm);
+    ly[1] = c->lva + 0.5 * (c->X1 - c->lgm);
+    plcol0(3);
+    pllsty(2);
+    plwidth(1.5);
+    plline(2, lx, ly);
+    ly[0] = c->lva + (c->X0 - c->lgm);
+    ly[1] = c->lva + (c->X1 - c->lgm);
+    plcol0(5);
+    pllsty(3);
+    plline(2, lx, ly);
+    pllsty(1);
+    legend_entry(row++, 3, 2, 0, "v ∝ a#dg#u#u1/2#d (M14)");
+    legend_entry(row++, 5, 3, 0, "v ∝ a#dg#u (linear)");
+    double px[MAX_POINTS], py[MAX_POINTS], plo[MAX_POINTS], phi[MAX_POINTS];
+    for (size_t i = 0; i < c->n; i++) {
+        px[i] = log10(c->a_g[i]);
+        py[i] = log10(c->speed[i]);
+        if (c->sigma) {
+            phi[i] = log10(c->speed[i] + c->sigma[i]);
+            plo[i] = c->speed[i] > c->sigma[i] ? log10(c->speed[i] - c->sigma[i]) : c->Y0;
+        }
+    }
+    plcol0(1);
+    plwidth(1.5);
+    if (c->sigma)
+        plerry((PLINT)c->n, px, plo, phi);
+    plssym(0, 1.3);
+    plpoin((PLINT)c->n, px, py, 17);
+    legend_entry(row, 1, 0, 1, c->sigma ? "mean over seeds ± se" : "runs");
 }
 
 enum scaling_status scaling_plot_speed_gravity(const char *path, int width, int height,
@@ -251,7 +327,8 @@ enum scaling_status scaling_plot_speed_gravity(const char *path, int width, int 
     if (!a_g || !speed)
         return scaling_fail_(err, SCALING_ERR_NULL, "plot_speed_gravity: a_g and speed are NULL");
     if (n < 1 || n > MAX_POINTS)
-        return scaling_fail_(err, SCALING_ERR_TOO_FEW, "plot_speed_gravity: n = %zu", n);
+        return scaling_fail_(err, SCALING_ERR_TOO_FEW, "plot_speed_gravity: n = %zu (1 to %d)", n,
+                             MAX_POINTS);
     double lx0 = INFINITY, lx1 = -INFINITY, ly0 = INFINITY, ly1 = -INFINITY, lgm = 0, lvm = 0;
     for (size_t i = 0; i < n; i++) {
         if (!isfinite(a_g[i]) || !isfinite(speed[i]) || (sigma && !isfinite(sigma[i])))
@@ -277,62 +354,77 @@ enum scaling_status scaling_plot_speed_gravity(const char *path, int width, int 
     if (law && !(isfinite(law->beta) && isfinite(law->prefactor) && law->prefactor > 0 &&
                  law->a_ref > 0))
         return scaling_fail_(err, SCALING_ERR_INVALID, "plot_speed_gravity: the law is not valid");
+    struct gravity_ctx c = {a_g, speed, sigma, n, law, 0, 0, 0, 0, lgm, lvm};
     /* Anchor of the reference lines: the fit (or the data's centre) at the geometric mean. */
-    double lva = law ? log10(law->prefactor) + law->beta * (lgm - log10(law->a_ref)) : lvm;
+    if (law)
+        c.lva = log10(law->prefactor) + law->beta * (lgm - log10(law->a_ref));
     double pad = lx1 > lx0 ? 0.08 * (lx1 - lx0) : 0.5;
-    double X0 = lx0 - pad, X1 = lx1 + pad;
+    c.X0 = lx0 - pad;
+    c.X1 = lx1 + pad;
     /* The √ and linear lines must fit too, over the plotted range. */
-    ly0 = fmin(ly0, fmin(lva + 0.5 * (X0 - lgm), lva + (X0 - lgm)));
-    ly1 = fmax(ly1, fmax(lva + 0.5 * (X1 - lgm), lva + (X1 - lgm)));
+    ly0 = fmin(ly0, fmin(c.lva + 0.5 * (c.X0 - lgm), c.lva + (c.X0 - lgm)));
+    ly1 = fmax(ly1, fmax(c.lva + 0.5 * (c.X1 - lgm), c.lva + (c.X1 - lgm)));
     double ypad = 0.08 * (ly1 - ly0) + 0.05;
-    enum scaling_status rc = plot_open(path, width, height, err);
-    if (rc)
-        return rc;
-    PLOT_GUARD(path, err);
-    plot_frame(X0, X1, ly0 - ypad, ly1 + 2.5 * ypad, "bcnstl", "bcnstlv",
-               "gravity a#dg#u [cm s#u-2#d]", "rise speed [cm s#u-1#d]",
-               "Rise speed against gravity");
-    PLFLT lx[2] = {X0, X1}, ly[2];
-    if (law) { /* first, so the dashed reference lines stay visible on top */
-        ly[0] = log10(law->prefactor) + law->beta * (X0 - log10(law->a_ref));
-        ly[1] = log10(law->prefactor) + law->beta * (X1 - log10(law->a_ref));
+    c.Y0 = ly0 - ypad;
+    c.Y1 = ly1 + 3 * ypad;
+    return plot_run(path, width, height, draw_gravity, &c, err);
+}
+
+/* ---- 3. rise speed against ṽ_osc ---- */
+
+struct vosc_ctx {
+    const double *v_osc, *speed, *sigma;
+    size_t n;
+    const struct scaling_crossing *crossing;
+    double X0, X1, Y0, Y1;
+};
+
+static void draw_vosc(const void *p)
+{
+    const struct vosc_ctx *c = p;
+    plot_frame(c->X0, c->X1, c->Y0, c->Y1, "bcnst", "bcnstv",
+               "oscillation speed ṽ#dosc#u = A#gw / (a#dg#u d#ds#u)#u1/2#d [-]",
+               "rise speed [cm s#u-1#d]", "Rise speed against oscillation speed");
+    PLFLT zx[2] = {c->X0, c->X1}, zy[2] = {0, 0};
+    plcol0(COL_FG);
+    plwidth(1);
+    plline(2, zx, zy);
+    int row = 0;
+    if (c->crossing) {
+        double x0 = c->crossing->value, s = c->crossing->se;
+        PLFLT bx[4] = {x0 - s, x0 + s, x0 + s, x0 - s}, by[4] = {c->Y0, c->Y0, c->Y1, c->Y1};
+        plcol0(COL_BAND);
+        plfill(4, bx, by);
+        PLFLT vx[2] = {x0, x0}, vy[2] = {c->Y0, c->Y1};
+        plcol0(4);
+        pllsty(2);
+        plwidth(2);
+        plline(2, vx, vy);
+        pllsty(1);
+        PLFLT ly[2];
+        scaling_line_eval(&c->crossing->line, c->X0, &ly[0], NULL);
+        scaling_line_eval(&c->crossing->line, c->X1, &ly[1], NULL);
         plcol0(2);
-        plwidth(3.5);
-        plline(2, lx, ly);
+        plline(2, zx, ly);
         char text[96];
-        snprintf(text, sizeof text, "fit: #gb = %.3f ± %.3f", law->beta, law->beta_se);
-        legend_entry(0, 1, 2, 1, 0, text);
+        snprintf(text, sizeof text, "fit, #gx#u2#d/dof = %.3g", c->crossing->line.chisq_dof);
+        legend_entry(row++, 2, 1, 0, text);
+        snprintf(text, sizeof text, "ṽ#dc#u = %.3f ± %.3f (band: ±1 se)", x0, s);
+        legend_entry(row++, 4, 2, 0, text);
     }
-    ly[0] = lva + 0.5 * (X0 - lgm);
-    ly[1] = lva + 0.5 * (X1 - lgm);
-    plcol0(3);
-    pllsty(2);
-    plwidth(1.5);
-    plline(2, lx, ly);
-    ly[0] = lva + (X0 - lgm);
-    ly[1] = lva + (X1 - lgm);
-    plcol0(5);
-    pllsty(3);
-    plline(2, lx, ly);
-    pllsty(1);
-    legend_entry(law ? 1 : 0, 1, 3, 2, 0, "v ∝ a#dg#u#u1/2#d (M14)");
-    legend_entry(law ? 2 : 1, 1, 5, 3, 0, "v ∝ a#dg#u (linear)");
-    double px[MAX_POINTS], py[MAX_POINTS], plo[MAX_POINTS], phi[MAX_POINTS];
-    for (size_t i = 0; i < n; i++) {
-        px[i] = log10(a_g[i]);
-        py[i] = log10(speed[i]);
-        if (sigma) {
-            phi[i] = log10(speed[i] + sigma[i]);
-            plo[i] = speed[i] > sigma[i] ? log10(speed[i] - sigma[i]) : ly0 - ypad;
+    double plo[MAX_POINTS], phi[MAX_POINTS];
+    if (c->sigma)
+        for (size_t i = 0; i < c->n; i++) {
+            plo[i] = c->speed[i] - c->sigma[i];
+            phi[i] = c->speed[i] + c->sigma[i];
         }
-    }
     plcol0(1);
     plwidth(1.5);
-    if (sigma)
-        plerry((PLINT)n, px, plo, phi);
+    if (c->sigma)
+        plerry((PLINT)c->n, c->v_osc, plo, phi);
     plssym(0, 1.3);
-    plpoin((PLINT)n, px, py, 17);
-    return plot_close(path, err);
+    plpoin((PLINT)c->n, c->v_osc, c->speed, 17);
+    legend_entry(row, 1, 0, 1, c->sigma ? "mean over seeds ± se" : "runs");
 }
 
 enum scaling_status scaling_plot_speed_vosc(const char *path, int width, int height,
@@ -344,11 +436,12 @@ enum scaling_status scaling_plot_speed_vosc(const char *path, int width, int hei
     if (!v_osc || !speed)
         return scaling_fail_(err, SCALING_ERR_NULL, "plot_speed_vosc: v_osc and speed are NULL");
     if (n < 1 || n > MAX_POINTS)
-        return scaling_fail_(err, SCALING_ERR_TOO_FEW, "plot_speed_vosc: n = %zu", n);
+        return scaling_fail_(err, SCALING_ERR_TOO_FEW, "plot_speed_vosc: n = %zu (1 to %d)", n,
+                             MAX_POINTS);
     double x0 = INFINITY, x1 = -INFINITY, y0 = 0, y1 = 0;
     for (size_t i = 0; i < n; i++) {
-        if (!isfinite(v_osc[i]) || !isfinite(speed[i]) || (sigma && !(sigma[i] >= 0)) ||
-            (sigma && !isfinite(sigma[i])))
+        if (!isfinite(v_osc[i]) || !isfinite(speed[i]) ||
+            (sigma && !(isfinite(sigma[i]) && sigma[i] >= 0)))
             return scaling_fail_(err, SCALING_ERR_INVALID,
                                  "plot_speed_vosc: point %zu is not finite (or sigma < 0)", i);
         double s = sigma ? sigma[i] : 0;
@@ -366,65 +459,18 @@ enum scaling_status scaling_plot_speed_vosc(const char *path, int width, int hei
     }
     x0 = fmin(x0, 0.0);
     double pad = x1 > x0 ? 0.05 * (x1 - x0) : 0.5;
-    double X0 = x0 - pad, X1 = x1 + pad;
+    struct vosc_ctx c = {v_osc, speed, sigma, n, crossing, x0 - pad, x1 + pad, 0, 0};
     if (crossing) {
         double ya, yb;
-        scaling_line_eval(&crossing->line, X0, &ya, NULL);
-        scaling_line_eval(&crossing->line, X1, &yb, NULL);
+        scaling_line_eval(&crossing->line, c.X0, &ya, NULL);
+        scaling_line_eval(&crossing->line, c.X1, &yb, NULL);
         y0 = fmin(y0, fmin(ya, yb));
         y1 = fmax(y1, fmax(ya, yb));
     }
     if (!(y1 > y0))
         y1 = y0 + 1;
     double ypad = 0.06 * (y1 - y0);
-    double Y0 = y0 - ypad, Y1 = y1 + 4 * ypad;
-    enum scaling_status rc = plot_open(path, width, height, err);
-    if (rc)
-        return rc;
-    PLOT_GUARD(path, err);
-    plot_frame(X0, X1, Y0, Y1, "bcnst", "bcnstv",
-               "oscillation speed ṽ#dosc#u = A#gw / (a#dg#u d#ds#u)#u1/2#d [-]",
-               "rise speed [cm s#u-1#d]", "Rise speed against oscillation speed");
-    PLFLT zx[2] = {X0, X1}, zy[2] = {0, 0};
-    plcol0(COL_FG);
-    plwidth(1);
-    plline(2, zx, zy);
-    if (crossing) {
-        double c = crossing->value, s = crossing->se;
-        PLFLT bx[4] = {c - s, c + s, c + s, c - s}, by[4] = {Y0, Y0, Y1, Y1};
-        plcol0(COL_BAND);
-        plfill(4, bx, by);
-        PLFLT vx[2] = {c, c}, vy[2] = {Y0, Y1};
-        plcol0(4);
-        pllsty(2);
-        plwidth(2);
-        plline(2, vx, vy);
-        pllsty(1);
-        PLFLT lx[2] = {X0, X1}, ly[2];
-        scaling_line_eval(&crossing->line, X0, &ly[0], NULL);
-        scaling_line_eval(&crossing->line, X1, &ly[1], NULL);
-        plcol0(2);
-        plline(2, lx, ly);
-        char text[96];
-        snprintf(text, sizeof text, "fit, #gx#u2#d/dof = %.3g", crossing->line.chisq_dof);
-        legend_entry(0, 1, 2, 1, 0, text);
-        snprintf(text, sizeof text, "ṽ#dc#u = %.3f ± %.3f (band: ±1 se)", c, s);
-        legend_entry(1, 1, 4, 2, 0, text);
-    }
-    double px[MAX_POINTS], plo[MAX_POINTS], phi[MAX_POINTS];
-    for (size_t i = 0; i < n; i++) {
-        px[i] = v_osc[i];
-        if (sigma) {
-            plo[i] = speed[i] - sigma[i];
-            phi[i] = speed[i] + sigma[i];
-        }
-    }
-    plcol0(1);
-    plwidth(1.5);
-    if (sigma)
-        plerry((PLINT)n, px, plo, phi);
-    plssym(0, 1.3);
-    plpoin((PLINT)n, px, speed, 17);
-    legend_entry(crossing ? 2 : 0, 1, 1, 0, 1, "mean over seeds ± se");
-    return plot_close(path, err);
+    c.Y0 = y0 - ypad;
+    c.Y1 = y1 + 4 * ypad;
+    return plot_run(path, width, height, draw_vosc, &c, err);
 }

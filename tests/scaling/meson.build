@@ -7,10 +7,12 @@ foreach t : ['test_fit', 'test_rise', 'test_ensemble', 'test_groups']
       include_directories : test_inc,
       dependencies : [scaling_dep, m_dep]),
     args : [meson.current_build_dir()],
+  env : ['LSAN_OPTIONS=suppressions=' + meson.current_source_dir() / 'lsan.supp'],
   suite : 'scaling', timeout : 60)
 endforeach
 test('test_plot', executable('test_plot', 'test_plot.c',
     include_directories : test_inc,
     dependencies : [scaling_dep, png_dep, m_dep]),
   args : [meson.current_build_dir()],
+  env : ['LSAN_OPTIONS=suppressions=' + meson.current_source_dir() / 'lsan.supp'],
   suite : 'scaling', timeout : 60)
