@@ -10,6 +10,8 @@
  *               J = (-1/c1, c0/c1²))
  *   power law   ln v = ln k + β ln(a/a_ref), σ_ln v = σ_v / v (first order); k = e^{c0},
  *               se(k) = k se(ln k) (M14 §3.5: v_rise ∝ a_g^{1/2} at fixed ω̃, Ã)
+ *   Birge ratio for weighted fits: se_scaled = se · sqrt(max(1, χ²/dof)), the error if the σ_i
+ *               were underestimated by the common factor the residuals suggest
  * Degenerate input is refused before GSL sees it (GSL would return NaN or infinity for all-equal
  * x without an error); GSL's own codes are translated by scaling_from_gsl_(). */
 #include <math.h>
@@ -113,6 +115,12 @@ static enum scaling_status fit_line_checked(const char *who, const double *x, co
     return scaling_ok_(err);
 }
 
+/* sqrt(max(1, χ²/dof)) for a weighted fit; 1 for an unweighted one (already scaled). */
+static double birge(const struct scaling_line *l)
+{
+    return l->weighted ? sqrt(fmax(1.0, l->chisq_dof)) : 1.0;
+}
+
 enum scaling_status scaling_fit_line(const double *x, const double *y, const double *sigma, size_t n,
                                      struct scaling_line *line, struct scaling_error *err)
 {
@@ -153,6 +161,7 @@ enum scaling_status scaling_fit_crossing(const double *v_osc, const double *spee
                              c1, c0);
     crossing->value = x0;
     crossing->se = sqrt(fmax(var, 0.0));
+    crossing->se_scaled = crossing->se * birge(l);
     crossing->weak_slope = fabs(c1) < 3.0 * sqrt(l->cov11);
     return scaling_ok_(err);
 }
@@ -202,6 +211,7 @@ enum scaling_status scaling_fit_power_law(const double *a, const double *v, cons
         return rc;
     law->beta = law->line.c1;
     law->beta_se = sqrt(law->line.cov11);
+    law->beta_se_scaled = law->beta_se * birge(&law->line);
     law->ln_prefactor_se = sqrt(law->line.cov00);
     law->prefactor = exp(law->line.c0);
     law->prefactor_se = law->prefactor * law->ln_prefactor_se;

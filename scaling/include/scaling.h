@@ -226,6 +226,8 @@ enum scaling_status scaling_fit_line(const double *x, const double *y, const dou
 struct scaling_crossing {
     double value;           /* [-] ṽ_c = -c0/c1 */
     double se;              /* [-] its standard error */
+    double se_scaled;       /* [-] se · sqrt(max(1, χ²/dof)) (Birge ratio): use it when the σ_i
+                               may be underestimated (few seeds); = se for unweighted fits */
     int weak_slope;         /* 1 if |c1| < 3 se(c1) */
     struct scaling_line line; /* the fitted line and its quality */
 };
@@ -242,6 +244,8 @@ enum scaling_status scaling_fit_crossing(const double *v_osc, const double *spee
 struct scaling_power_law {
     double beta;              /* [-] exponent β */
     double beta_se;           /* [-] its standard error */
+    double beta_se_scaled;    /* [-] beta_se · sqrt(max(1, χ²/dof)) (Birge ratio); = beta_se
+                                 for unweighted fits */
     double prefactor;         /* [unit of v] k = v at a = a_ref */
     double prefactor_se;      /* [unit of v] k · se(ln k) (first order) */
     double ln_prefactor_se;   /* [-] se(ln k) */

@@ -84,6 +84,7 @@ static void test_exact_lines(void)
         CHECK_ABS(yy, 0.0, 1e-9 * fabs(lc->c0) + 1e-12);
         CHECK_REL(yse, fabs(lc->c1) * cr.se, 1e-6);
         CHECK(!cr.weak_slope);
+        CHECK(cr.se_scaled == cr.se); /* χ² = 0: no inflation */
     }
 }
 
@@ -272,6 +273,29 @@ static void test_noisy_power_law(void)
     double varb = (sb2 - M * mb * mb) / (M - 1);
     MEASURE("power law, unweighted: mean se^2 / var(beta)", (sv / M) / varb, "");
     CHECK_REL(sv / M, varb, 0.07);
+
+    /* Reported σ three times too small: se is 1/3 of the scatter, the Birge-scaled se about
+     * right (E sqrt(χ²_4 / 4) = 0.94 for the inflation factor, so slightly low on average). */
+    double sscaled = 0;
+    sb = sb2 = sse = 0;
+    for (int m = 0; m < M; m++) {
+        gsl_rng_set(r, 70000 + (unsigned long)m);
+        for (size_t i = 0; i < N; i++) {
+            v[i] = k * pow(a[i], beta) * exp(gsl_ran_gaussian(r, srel));
+            s[i] = srel / 3 * v[i];
+        }
+        CHECK(scaling_fit_power_law(a, v, s, N, gm, &law, NULL) == SCALING_OK);
+        sb += law.beta;
+        sb2 += law.beta * law.beta;
+        sse += law.beta_se;
+        sscaled += law.beta_se_scaled;
+    }
+    mb = sb / M;
+    sdb = sqrt((sb2 - M * mb * mb) / (M - 1));
+    MEASURE("power law, sigma 3x too small: mean se / sd(beta)", (sse / M) / sdb, "");
+    MEASURE("power law, sigma 3x too small: mean Birge se / sd(beta)", (sscaled / M) / sdb, "");
+    CHECK_REL((sse / M) / sdb, 1.0 / 3.0, 0.05);
+    CHECK((sscaled / M) / sdb > 0.85 && (sscaled / M) / sdb < 1.05);
     gsl_rng_free(r);
 }
 
