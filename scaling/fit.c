@@ -76,8 +76,8 @@ static enum scaling_status fit_line_checked(const char *who, const double *x, co
             return scaling_fail_(err, SCALING_ERR_NOMEM, "%s: %zu weights", who, n);
         for (size_t i = 0; i < n; i++)
             w[i] = 1.0 / (sigma[i] * sigma[i]);
-        g = gsl_fit_wlinear(x, 1, w, 1, y, 1, n, &line->c0, &line->c1, &line->cov00,
-                            &line->cov01, &line->cov11, &line->chisq);
+        g = gsl_fit_wlinear(x, 1, w, 1, y, 1, n, &line->c0, &line->c1, &line->cov00, &line->cov01,
+                            &line->cov11, &line->chisq);
     } else {
         g = gsl_fit_linear(x, 1, y, 1, n, &line->c0, &line->c1, &line->cov00, &line->cov01,
                            &line->cov11, &line->chisq);
@@ -90,8 +90,8 @@ static enum scaling_status fit_line_checked(const char *who, const double *x, co
         !isfinite(line->cov01) || !isfinite(line->cov11) || !isfinite(line->chisq)) {
         free(w);
         return scaling_fail_(err, SCALING_ERR_GSL,
-                             "%s: the fit overflowed (c0 = %g, c1 = %g, chisq = %g)", who,
-                             line->c0, line->c1, line->chisq);
+                             "%s: the fit overflowed (c0 = %g, c1 = %g, chisq = %g)", who, line->c0,
+                             line->c1, line->chisq);
     }
     line->n = n;
     line->dof = n - 2;
@@ -121,8 +121,8 @@ static double birge(const struct scaling_line *l)
     return l->weighted ? sqrt(fmax(1.0, l->chisq_dof)) : 1.0;
 }
 
-enum scaling_status scaling_fit_line(const double *x, const double *y, const double *sigma, size_t n,
-                                     struct scaling_line *line, struct scaling_error *err)
+enum scaling_status scaling_fit_line(const double *x, const double *y, const double *sigma,
+                                     size_t n, struct scaling_line *line, struct scaling_error *err)
 {
     if (!line)
         return scaling_fail_(err, SCALING_ERR_NULL, "fit_line: line is NULL");

@@ -18,8 +18,7 @@ static enum scaling_status check_positive(const char *name, double v, struct sca
 }
 
 enum scaling_status scaling_groups_compute(double amplitude, double omega, double a_g, double d_s,
-                                           struct scaling_groups *groups,
-                                           struct scaling_error *err)
+                                           struct scaling_groups *groups, struct scaling_error *err)
 {
     enum scaling_status rc;
     if (!groups)

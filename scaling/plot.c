@@ -57,8 +57,9 @@ int scaling_plot_available(void)
 
 /* Line colours (cmap0 1..MAX_CURVES), readable on white. */
 static const unsigned char palette[MAX_CURVES][3] = {
-    {31, 119, 180}, {214, 39, 40},  {44, 160, 44},   {148, 103, 189}, {255, 127, 14}, {23, 190, 207},
-    {140, 86, 75},  {227, 119, 194}, {127, 127, 127}, {188, 189, 34},  {0, 0, 128},    {128, 0, 0},
+    {31, 119, 180},  {214, 39, 40},  {44, 160, 44}, {148, 103, 189},
+    {255, 127, 14},  {23, 190, 207}, {140, 86, 75}, {227, 119, 194},
+    {127, 127, 127}, {188, 189, 34}, {0, 0, 128},   {128, 0, 0},
 };
 enum { COL_BG = 0, COL_FG = 13, COL_BAND = 14, COL_GRID = 15 };
 
@@ -236,8 +237,8 @@ enum scaling_status scaling_plot_heights(const char *path, int width, int height
             return scaling_fail_(err, SCALING_ERR_NULL, "plot_heights: curves[%zu] has NULL data",
                                  i);
         if (k->n < 2)
-            return scaling_fail_(err, SCALING_ERR_TOO_FEW, "plot_heights: curves[%zu]: n = %zu",
-                                 i, k->n);
+            return scaling_fail_(err, SCALING_ERR_TOO_FEW, "plot_heights: curves[%zu]: n = %zu", i,
+                                 k->n);
         if (!finite_all(k->cycle, k->n) || !finite_all(k->intruder_z, k->n) ||
             (k->median_small_z && !finite_all(k->median_small_z, k->n)))
             return scaling_fail_(err, SCALING_ERR_INVALID,
@@ -351,8 +352,8 @@ enum scaling_status scaling_plot_speed_gravity(const char *path, int width, int 
         lgm += lx / (double)n;
         lvm += log10(speed[i]) / (double)n;
     }
-    if (law && !(isfinite(law->beta) && isfinite(law->prefactor) && law->prefactor > 0 &&
-                 law->a_ref > 0))
+    if (law &&
+        !(isfinite(law->beta) && isfinite(law->prefactor) && law->prefactor > 0 && law->a_ref > 0))
         return scaling_fail_(err, SCALING_ERR_INVALID, "plot_speed_gravity: the law is not valid");
     struct gravity_ctx c = {a_g, speed, sigma, n, law, 0, 0, 0, 0, lgm, lvm};
     /* Anchor of the reference lines: the fit (or the data's centre) at the geometric mean. */

@@ -53,8 +53,8 @@ enum scaling_status scaling_series_check_(const struct scaling_series *s, struct
         return scaling_fail_(err, SCALING_ERR_SERIES, "series: n = %zu, need at least 2 samples",
                              s->n);
     if (!isfinite(s->omega) || s->omega <= 0)
-        return scaling_fail_(err, SCALING_ERR_SERIES, "series: omega must be finite and > 0, got %g",
-                             s->omega);
+        return scaling_fail_(err, SCALING_ERR_SERIES,
+                             "series: omega must be finite and > 0, got %g", s->omega);
     for (size_t i = 0; i < s->n; i++) {
         if (!isfinite(s->time[i]) || !isfinite(s->cycle[i]) || !isfinite(s->intruder_z[i]) ||
             !isfinite(s->median_small_z[i]))
@@ -216,8 +216,7 @@ static void write_verdict(struct scaling_rise *r, long pending_start)
         snprintf(t, cap,
                  "undecided: z_l > 2*median(z_s) at the last cycle(s) from %ld, fewer than the %u "
                  "required (sampled at phase %.3g rad, cycles %ld-%ld)",
-                 pending_start, r->n_persist, r->sample_phase,
-                 r->first_sampled, r->last_sampled);
+                 pending_start, r->n_persist, r->sample_phase, r->first_sampled, r->last_sampled);
         break;
     case SCALING_VERDICT_NO:
         snprintf(t, cap,

@@ -11,8 +11,8 @@
 #if defined(__GNUC__)
 __attribute__((format(printf, 3, 4)))
 #endif
-enum scaling_status scaling_fail_(struct scaling_error *err, enum scaling_status status,
-                                  const char *fmt, ...);
+enum scaling_status
+scaling_fail_(struct scaling_error *err, enum scaling_status status, const char *fmt, ...);
 
 /* Mark *err (if not NULL) as a success; returns SCALING_OK. */
 enum scaling_status scaling_ok_(struct scaling_error *err);
@@ -24,6 +24,7 @@ void scaling_gsl_quiet_(void);
 enum scaling_status scaling_from_gsl_(struct scaling_error *err, int gsl_status, const char *what);
 
 /* Validate a series (see struct scaling_series in scaling.h). */
-enum scaling_status scaling_series_check_(const struct scaling_series *s, struct scaling_error *err);
+enum scaling_status scaling_series_check_(const struct scaling_series *s,
+                                          struct scaling_error *err);
 
 #endif

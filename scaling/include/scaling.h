@@ -21,24 +21,24 @@
 
 #include <stddef.h>
 
-/* ==== Status and errors ========================================================================= */
+/* ==== Status and errors ======================================================================= */
 
-#define SCALING_STATUS_LIST(X)                                                                  \
-    X(SCALING_OK, "ok")                                                                         \
-    X(SCALING_ERR_NULL, "a required pointer is NULL")                                           \
-    X(SCALING_ERR_INVALID, "invalid argument")                                                  \
-    X(SCALING_ERR_TOO_FEW, "too few points")                                                    \
-    X(SCALING_ERR_DEGENERATE, "degenerate data (all x equal)")                                  \
-    X(SCALING_ERR_WEIGHT, "a standard error is not finite and positive")                        \
-    X(SCALING_ERR_DOMAIN, "a value is outside the function's domain (log of x <= 0)")           \
-    X(SCALING_ERR_NO_CROSSING, "the fitted slope is zero: the line has no zero crossing")       \
-    X(SCALING_ERR_SERIES, "the time series is malformed")                                       \
-    X(SCALING_ERR_RANGE, "the series does not cover the requested cycles")                      \
-    X(SCALING_ERR_SAMPLING, "the series is too coarse to sample at the requested phase")        \
-    X(SCALING_ERR_GSL, "GSL reported an error")                                                 \
-    X(SCALING_ERR_NOMEM, "out of memory")                                                       \
-    X(SCALING_ERR_IO, "a file could not be written")                                            \
-    X(SCALING_ERR_PLOT, "PLplot reported an error")                                             \
+#define SCALING_STATUS_LIST(X)                                                                     \
+    X(SCALING_OK, "ok")                                                                            \
+    X(SCALING_ERR_NULL, "a required pointer is NULL")                                              \
+    X(SCALING_ERR_INVALID, "invalid argument")                                                     \
+    X(SCALING_ERR_TOO_FEW, "too few points")                                                       \
+    X(SCALING_ERR_DEGENERATE, "degenerate data (all x equal)")                                     \
+    X(SCALING_ERR_WEIGHT, "a standard error is not finite and positive")                           \
+    X(SCALING_ERR_DOMAIN, "a value is outside the function's domain (log of x <= 0)")              \
+    X(SCALING_ERR_NO_CROSSING, "the fitted slope is zero: the line has no zero crossing")          \
+    X(SCALING_ERR_SERIES, "the time series is malformed")                                          \
+    X(SCALING_ERR_RANGE, "the series does not cover the requested cycles")                         \
+    X(SCALING_ERR_SAMPLING, "the series is too coarse to sample at the requested phase")           \
+    X(SCALING_ERR_GSL, "GSL reported an error")                                                    \
+    X(SCALING_ERR_NOMEM, "out of memory")                                                          \
+    X(SCALING_ERR_IO, "a file could not be written")                                               \
+    X(SCALING_ERR_PLOT, "PLplot reported an error")                                                \
     X(SCALING_ERR_UNSUPPORTED, "this build has no PLplot: plotting is unavailable")
 
 #define SCALING_X_ENUM_(name, text) name,
@@ -55,7 +55,7 @@ struct scaling_error {
     char message[256];          /* e.g. "sigma[3] must be finite and > 0, got 0" */
 };
 
-/* ==== A run's time series (borrowed) ============================================================ */
+/* ==== A run's time series (borrowed) ========================================================== */
 
 /* One run's observables, filled by the caller (the pipeline reads them from a run file's
  * /observables/<name>/{time,value}). The arrays are borrowed: scaling reads them during the
@@ -73,7 +73,7 @@ struct scaling_series {
     double omega;                 /* [rad/s] drive angular frequency ω, > 0 */
 };
 
-/* ==== Rise detection ============================================================================ */
+/* ==== Rise detection ========================================================================== */
 
 /* How a series is read. Sampling is stroboscopic: the series is evaluated once per cycle k at the
  * fixed drive phase φ, i.e. at the continuous cycle count c_k = k + φ/2π, by linear interpolation
@@ -109,25 +109,25 @@ const char *scaling_verdict_str(enum scaling_verdict verdict);
 /* What scaling_rise_measure() found in one run. Cycle fields are -1 when absent; the speed and
  * time fields are 0 unless verdict == SCALING_VERDICT_YES. */
 struct scaling_rise {
-    enum scaling_verdict verdict; /* see enum scaling_verdict for the rule */
-    double sample_phase;          /* [rad] phase at which the series was sampled */
-    unsigned n_persist;           /* [cycles] persistence used */
-    long first_sampled;           /* [-] first cycle k sampled */
-    long last_sampled;            /* [-] last cycle k sampled */
-    long first_crossing;          /* [-] first k with z_l > 2 z̄_s (no persistence), or -1 */
-    long rise_cycle;              /* [-] k_rise, first k of a persistent run, or -1 */
-    size_t n_fallbacks;           /* [-] crossings that fell back before the rise was confirmed */
-    double max_ratio;             /* [-] largest z_l / (2 z̄_s) over the sampled cycles */
-    double intruder_z_at_rise;    /* [cm] z_l at k_rise */
+    enum scaling_verdict verdict;  /* see enum scaling_verdict for the rule */
+    double sample_phase;           /* [rad] phase at which the series was sampled */
+    unsigned n_persist;            /* [cycles] persistence used */
+    long first_sampled;            /* [-] first cycle k sampled */
+    long last_sampled;             /* [-] last cycle k sampled */
+    long first_crossing;           /* [-] first k with z_l > 2 z̄_s (no persistence), or -1 */
+    long rise_cycle;               /* [-] k_rise, first k of a persistent run, or -1 */
+    size_t n_fallbacks;            /* [-] crossings that fell back before the rise was confirmed */
+    double max_ratio;              /* [-] largest z_l / (2 z̄_s) over the sampled cycles */
+    double intruder_z_at_rise;     /* [cm] z_l at k_rise */
     double median_small_z_at_rise; /* [cm] z̄_s at k_rise */
-    double rise_time;             /* [s] k_rise · 2π/ω */
-    double rise_speed;            /* [cm/s] 2 z̄_s(k_rise) / rise_time */
-    int has_final;                /* 1 if final_cycle was sampled, else 0 (fields below are 0) */
-    long final_cycle;             /* [-] cycle of the final height */
-    double final_intruder_z;      /* [cm] z_l at final_cycle */
-    double final_median_small_z;  /* [cm] z̄_s at final_cycle */
-    double final_ratio;           /* [-] z_l / (2 z̄_s) at final_cycle */
-    char verdict_text[256];       /* the verdict and the rule that gave it, in words */
+    double rise_time;              /* [s] k_rise · 2π/ω */
+    double rise_speed;             /* [cm/s] 2 z̄_s(k_rise) / rise_time */
+    int has_final;                 /* 1 if final_cycle was sampled, else 0 (fields below are 0) */
+    long final_cycle;              /* [-] cycle of the final height */
+    double final_intruder_z;       /* [cm] z_l at final_cycle */
+    double final_median_small_z;   /* [cm] z̄_s at final_cycle */
+    double final_ratio;            /* [-] z_l / (2 z̄_s) at final_cycle */
+    char verdict_text[256];        /* the verdict and the rule that gave it, in words */
 };
 
 /* Measure rise cycle, rise time, rise speed, final height and the verdict of one run. options may
@@ -148,10 +148,11 @@ enum scaling_status scaling_series_strobe(const struct scaling_series *series,
                                           double *median_small_z_out, size_t *n_out,
                                           struct scaling_error *err);
 
-/* ==== Statistics over seeds ===================================================================== */
+/* ==== Statistics over seeds =================================================================== */
 
 /* Sample statistics of n values: mean, standard deviation (n - 1 in the denominator) and the
- * standard error of the mean sd/sqrt(n). With n = 1, sd = se = NaN; with n = 0 everything is NaN. */
+ * standard error of the mean sd/sqrt(n). With n = 1, sd = se = NaN; with n = 0 everything is NaN.
+ */
 struct scaling_stats {
     size_t n;    /* number of values */
     double mean; /* mean */
@@ -192,7 +193,7 @@ enum scaling_status scaling_ensemble_compute(const struct scaling_rise *runs, si
                                              struct scaling_ensemble *ensemble,
                                              struct scaling_error *err);
 
-/* ==== Fits ====================================================================================== */
+/* ==== Fits ==================================================================================== */
 
 /* A fitted straight line y = c0 + c1 x and its quality. Weighted fits (sigma given) take the
  * weights w_i = 1/σ_i² as exact: the covariance is (XᵀWX)⁻¹, not rescaled by χ²/dof, and
@@ -200,35 +201,36 @@ enum scaling_status scaling_ensemble_compute(const struct scaling_rise *runs, si
  * the scatter from the residuals (covariance scaled by χ²/dof, GSL's gsl_fit_linear) and set
  * chisq_q = NaN. r2 = 1 - SS_res/SS_tot with weighted sums (NaN if all y are equal). */
 struct scaling_line {
-    double c0, c1;                /* intercept and slope */
-    double cov00, cov01, cov11;   /* their covariance matrix */
-    double chisq;                 /* Σ w (y - c0 - c1 x)², w = 1 if unweighted */
-    size_t n;                     /* points */
-    size_t dof;                   /* n - 2 */
-    double chisq_dof;             /* chisq / dof */
-    double chisq_q;               /* P(χ²_dof >= chisq); NaN if unweighted */
-    double r2;                    /* coefficient of determination */
-    int weighted;                 /* 1 if sigma was given */
+    double c0, c1;              /* intercept and slope */
+    double cov00, cov01, cov11; /* their covariance matrix */
+    double chisq;               /* Σ w (y - c0 - c1 x)², w = 1 if unweighted */
+    size_t n;                   /* points */
+    size_t dof;                 /* n - 2 */
+    double chisq_dof;           /* chisq / dof */
+    double chisq_q;             /* P(χ²_dof >= chisq); NaN if unweighted */
+    double r2;                  /* coefficient of determination */
+    int weighted;               /* 1 if sigma was given */
 };
 
 /* The line and its standard error at x (from the full covariance, GSL's gsl_fit_linear_est). */
 void scaling_line_eval(const struct scaling_line *line, double x, double *y, double *y_se);
 
 /* Fit y = c0 + c1 x to n >= 3 points. sigma (standard errors of y, each finite and > 0) may be
- * NULL for an unweighted fit. Refuses NULL x or y, fewer than 3 points, non-finite values, all-equal
- * x, and bad sigma, with SCALING_ERR_NULL, _TOO_FEW, _INVALID, _DEGENERATE, _WEIGHT. */
-enum scaling_status scaling_fit_line(const double *x, const double *y, const double *sigma, size_t n,
-                                     struct scaling_line *line, struct scaling_error *err);
+ * NULL for an unweighted fit. Refuses NULL x or y, fewer than 3 points, non-finite values,
+ * all-equal x, and bad sigma, with SCALING_ERR_NULL, _TOO_FEW, _INVALID, _DEGENERATE, _WEIGHT. */
+enum scaling_status scaling_fit_line(const double *x, const double *y, const double *sigma,
+                                     size_t n, struct scaling_line *line,
+                                     struct scaling_error *err);
 
 /* The critical oscillation speed: the zero crossing x0 = -c0/c1 of the line of rise speed against
  * ṽ_osc, with se from the delta method including the c0–c1 covariance. weak_slope flags
  * |c1| < 3 se(c1), where the first-order error is unreliable (the crossing is still returned). */
 struct scaling_crossing {
-    double value;           /* [-] ṽ_c = -c0/c1 */
-    double se;              /* [-] its standard error */
-    double se_scaled;       /* [-] se · sqrt(max(1, χ²/dof)) (Birge ratio): use it when the σ_i
-                               may be underestimated (few seeds); = se for unweighted fits */
-    int weak_slope;         /* 1 if |c1| < 3 se(c1) */
+    double value;     /* [-] ṽ_c = -c0/c1 */
+    double se;        /* [-] its standard error */
+    double se_scaled; /* [-] se · sqrt(max(1, χ²/dof)) (Birge ratio): use it when the σ_i
+                         may be underestimated (few seeds); = se for unweighted fits */
+    int weak_slope;   /* 1 if |c1| < 3 se(c1) */
     struct scaling_line line; /* the fitted line and its quality */
 };
 
@@ -262,16 +264,16 @@ enum scaling_status scaling_fit_power_law(const double *a, const double *v, cons
                                           size_t n, double a_ref, struct scaling_power_law *law,
                                           struct scaling_error *err);
 
-/* ==== Dimensionless groups ====================================================================== */
+/* ==== Dimensionless groups ==================================================================== */
 
 /* The groups of a shaking (A, ω) in gravity a_g with small-particle diameter d_s (M14 eq. 1). */
 struct scaling_groups {
-    double amplitude_t;  /* [-] Ã = A/d_s */
-    double omega_t;      /* [-] ω̃ = ω / sqrt(a_g/d_s) */
-    double gamma_t;      /* [-] Γ̃ = Ã ω̃² = A ω²/a_g */
-    double v_osc_t;      /* [-] ṽ_osc = Ã ω̃ = A ω / sqrt(a_g d_s) */
-    double gamma_godoy;  /* [-] Γ' = (8/π²) Ã ω̃² (Godoy et al. 2008) */
-    double zeta_godoy;   /* [-] ζ' = √2 Ã ω̃ (Godoy et al. 2008) */
+    double amplitude_t; /* [-] Ã = A/d_s */
+    double omega_t;     /* [-] ω̃ = ω / sqrt(a_g/d_s) */
+    double gamma_t;     /* [-] Γ̃ = Ã ω̃² = A ω²/a_g */
+    double v_osc_t;     /* [-] ṽ_osc = Ã ω̃ = A ω / sqrt(a_g d_s) */
+    double gamma_godoy; /* [-] Γ' = (8/π²) Ã ω̃² (Godoy et al. 2008) */
+    double zeta_godoy;  /* [-] ζ' = √2 Ã ω̃ (Godoy et al. 2008) */
 };
 
 /* Groups from A [cm], ω [rad/s], a_g [cm/s²], d_s [cm]; each must be finite and > 0
@@ -286,7 +288,7 @@ enum scaling_status scaling_shaking_from_groups(double amplitude_t, double omega
                                                 double d_s, double *amplitude, double *omega,
                                                 struct scaling_error *err);
 
-/* ==== Plots (PNG through PLplot's pngcairo driver) ============================================= */
+/* ==== Plots (PNG through PLplot's pngcairo driver) ============================================ */
 
 /* 1 if this build can plot (PLplot with the cairo driver was found), else 0; without it every
  * scaling_plot_* function returns SCALING_ERR_UNSUPPORTED. The plot functions use PLplot's

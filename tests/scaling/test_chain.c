@@ -63,8 +63,8 @@ static void test_critical_speed(gsl_rng *rng)
         CHECK(e.n_surfaced + e.n_no + e.n_undecided == SEEDS);
         unsurfaced += e.n_no + e.n_undecided;
         printf("v_osc %.1f: %zu/%d surfaced, rise cycle %.1f +- %.1f, speed %.4f +- %.4f cm/s\n",
-               v_osc[j], e.n_surfaced, SEEDS, e.rise_cycle.mean, e.rise_cycle.sd,
-               e.rise_speed.mean, e.rise_speed.se);
+               v_osc[j], e.n_surfaced, SEEDS, e.rise_cycle.mean, e.rise_cycle.sd, e.rise_speed.mean,
+               e.rise_speed.se);
         if (e.n_surfaced < SEEDS) {
             if (e.n_surfaced == 0)
                 CHECK(e.rise_cycle_lower == CYCLES + 1 && isnan(e.rise_cycle.mean));

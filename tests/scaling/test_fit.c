@@ -21,12 +21,14 @@
 
 struct line_case {
     const char *name;
-    double c0, c1;     /* truth */
+    double c0, c1; /* truth */
     size_t n;
     double x[MAXP];
     double sigma[MAXP]; /* all 0: unweighted */
 };
 
+/* One problem per line, read as a table. */
+/* clang-format off */
 static const struct line_case line_cases[] = {
     {"y = 2x - 3, unweighted", -3, 2, 6, {0, 1, 2, 3, 4, 5}, {0}},
     {"y = -0.5x + 4, weighted", 4, -0.5, 5, {1, 2, 4, 8, 16}, {0.1, 0.2, 0.1, 0.5, 1}},
@@ -34,6 +36,7 @@ static const struct line_case line_cases[] = {
     {"far offset x ~ 1000", 5, 1e-3, 4, {1000, 1001, 1003, 1005}, {1e-4, 2e-4, 1e-4, 3e-4}},
     {"3 points, steep", 1e3, -250, 3, {3, 4, 6}, {2, 1, 4}},
 };
+/* clang-format on */
 
 static void test_exact_lines(void)
 {
@@ -312,6 +315,8 @@ struct bad_case {
     enum scaling_status want;
 };
 
+/* One problem per line, read as a table. */
+/* clang-format off */
 static const struct bad_case bad_cases[] = {
     {"line, 2 points", LINE, 2, {1, 2}, {1, 2}, 0, {0}, 1, SCALING_ERR_TOO_FEW},
     {"line, 0 points", LINE, 0, {0}, {0}, 0, {0}, 1, SCALING_ERR_TOO_FEW},
@@ -340,6 +345,7 @@ static const struct bad_case bad_cases[] = {
     {"crossing, slope 0 unweighted", CROSSING, 3, {1, 2, 4}, {-1, -1, -1}, 0, {0}, 1,
      SCALING_ERR_NO_CROSSING},
 };
+/* clang-format on */
 
 static void test_refusals(void)
 {

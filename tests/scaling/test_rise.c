@@ -270,9 +270,9 @@ static void test_refusals(void)
         double phase, gap;
         unsigned persist;
         long first, final;
-    } bad_opts[] = {{TWO_PI, 0.25, 1, 1, 150},  {-0.1, 0.25, 1, 1, 150}, {NAN, 0.25, 1, 1, 150},
-                    {0, 0, 1, 1, 150},          {0, NAN, 1, 1, 150},     {0, 0.25, 0, 1, 150},
-                    {0, 0.25, 1, 0, 150},       {0, 0.25, 1, 1, -1}};
+    } bad_opts[] = {{TWO_PI, 0.25, 1, 1, 150}, {-0.1, 0.25, 1, 1, 150}, {NAN, 0.25, 1, 1, 150},
+                    {0, 0, 1, 1, 150},         {0, NAN, 1, 1, 150},     {0, 0.25, 0, 1, 150},
+                    {0, 0.25, 1, 0, 150},      {0, 0.25, 1, 1, -1}};
     for (size_t i = 0; i < sizeof bad_opts / sizeof bad_opts[0]; i++) {
         o.sample_phase = bad_opts[i].phase;
         o.max_gap = bad_opts[i].gap;
