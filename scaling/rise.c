@@ -1,9 +1,8 @@
 /* SPDX-License-Identifier: MIT
  * Rise detection in one run's time series (M14 §3.1, §3.3; physics.md §8; paper_setup.csv D5, D6).
  *
- * The series is sampled stroboscopically: once per drive cycle k at the fixed phase φ, i.e. at the
- * continuous cycle count c_k = k + φ/2π, by linear interpolation between the two samples that
- * bracket c_k. On these samples:
+ * The series is sampled stroboscopically (series.c): once per drive cycle k at the fixed phase φ,
+ * i.e. at the continuous cycle count c_k = k + φ/2π. On these samples:
  *   surface arrival at cycle k     z_l(c_k) > 2 z̄_s(c_k)                      (D5)
  *   rise cycle k_rise              first k starting n_persist consecutive arrivals
  *   rise time                      T = k_rise · 2π/ω                          (D6)
@@ -17,8 +16,6 @@
 #include "scaling_internal.h"
 
 #define TWO_PI 6.283185307179586476925286766559
-#define CYCLE_EPS 1e-9  /* [cycles] a sample this close to c_k is used without interpolating */
-#define CYCLE_RTOL 1e-6 /* [cycles per cycle] allowed drift between cycle and ω t/2π */
 
 void scaling_rise_options_init(struct scaling_rise_options *options)
 {
@@ -40,164 +37,6 @@ const char *scaling_verdict_str(enum scaling_verdict verdict)
         return "undecided";
     }
     return "unknown verdict";
-}
-
-enum scaling_status scaling_series_check_(const struct scaling_series *s, struct scaling_error *err)
-{
-    if (!s)
-        return scaling_fail_(err, SCALING_ERR_NULL, "series is NULL");
-    if (!s->time || !s->cycle || !s->intruder_z || !s->median_small_z)
-        return scaling_fail_(err, SCALING_ERR_NULL,
-                             "series: time, cycle, intruder_z and median_small_z must not be NULL");
-    if (s->n < 2)
-        return scaling_fail_(err, SCALING_ERR_SERIES, "series: n = %zu, need at least 2 samples",
-                             s->n);
-    if (!isfinite(s->omega) || s->omega <= 0)
-        return scaling_fail_(err, SCALING_ERR_SERIES,
-                             "series: omega must be finite and > 0, got %g", s->omega);
-    for (size_t i = 0; i < s->n; i++) {
-        if (!isfinite(s->time[i]) || !isfinite(s->cycle[i]) || !isfinite(s->intruder_z[i]) ||
-            !isfinite(s->median_small_z[i]))
-            return scaling_fail_(err, SCALING_ERR_SERIES, "series: sample %zu is not finite", i);
-        if (s->median_small_z[i] <= 0)
-            return scaling_fail_(err, SCALING_ERR_SERIES,
-                                 "series: median_small_z[%zu] must be > 0 cm, got %g", i,
-                                 s->median_small_z[i]);
-        if (i == 0)
-            continue;
-        if (!(s->time[i] > s->time[i - 1]))
-            return scaling_fail_(err, SCALING_ERR_SERIES,
-                                 "series: time must increase strictly, time[%zu] = %g after %g", i,
-                                 s->time[i], s->time[i - 1]);
-        if (!(s->cycle[i] > s->cycle[i - 1]))
-            return scaling_fail_(err, SCALING_ERR_SERIES,
-                                 "series: cycle must increase strictly (a continuous count "
-                                 "omega t/2pi, not an integer index), cycle[%zu] = %g after %g",
-                                 i, s->cycle[i], s->cycle[i - 1]);
-        double expect = s->omega * (s->time[i] - s->time[0]) / TWO_PI;
-        double got = s->cycle[i] - s->cycle[0];
-        if (fabs(got - expect) > CYCLE_RTOL * fmax(1.0, fabs(expect)))
-            return scaling_fail_(err, SCALING_ERR_SERIES,
-                                 "series: cycle[%zu] - cycle[0] = %.9g but omega (time[%zu] - "
-                                 "time[0]) / 2pi = %.9g",
-                                 i, got, i, expect);
-    }
-    return SCALING_OK;
-}
-
-static enum scaling_status check_options(const struct scaling_rise_options *o,
-                                         struct scaling_error *err)
-{
-    if (!isfinite(o->sample_phase) || o->sample_phase < 0 || o->sample_phase >= TWO_PI)
-        return scaling_fail_(err, SCALING_ERR_INVALID,
-                             "sample_phase must be in [0, 2pi) rad, got %g", o->sample_phase);
-    if (!isfinite(o->max_gap) || o->max_gap <= 0)
-        return scaling_fail_(err, SCALING_ERR_INVALID, "max_gap must be finite and > 0, got %g",
-                             o->max_gap);
-    if (o->n_persist < 1)
-        return scaling_fail_(err, SCALING_ERR_INVALID, "n_persist must be >= 1, got %u",
-                             o->n_persist);
-    if (o->first_cycle < 1)
-        return scaling_fail_(err, SCALING_ERR_INVALID, "first_cycle must be >= 1, got %ld",
-                             o->first_cycle);
-    if (o->final_cycle < 0)
-        return scaling_fail_(err, SCALING_ERR_INVALID,
-                             "final_cycle must be >= 0 (0 = last sampled), got %ld",
-                             o->final_cycle);
-    return SCALING_OK;
-}
-
-/* A forward-only stroboscopic reader of a checked series. */
-struct strobe {
-    const struct scaling_series *s;
-    double phase_frac; /* φ/2π */
-    double max_gap;    /* [cycles] */
-    size_t j;          /* current bracket [cycle[j], cycle[j+1]] */
-    long k_lo, k_hi;   /* sampled cycles */
-};
-
-static enum scaling_status strobe_init(struct strobe *st, const struct scaling_series *s,
-                                       const struct scaling_rise_options *o,
-                                       struct scaling_error *err)
-{
-    enum scaling_status rc = scaling_series_check_(s, err);
-    if (rc)
-        return rc;
-    if ((rc = check_options(o, err)))
-        return rc;
-    st->s = s;
-    st->phase_frac = o->sample_phase / TWO_PI;
-    st->max_gap = o->max_gap;
-    st->j = 0;
-    double lo = ceil(s->cycle[0] - st->phase_frac - CYCLE_EPS);
-    double hi = floor(s->cycle[s->n - 1] - st->phase_frac + CYCLE_EPS);
-    if (hi > 1e15 || lo < -1e15)
-        return scaling_fail_(err, SCALING_ERR_SERIES, "series: cycle values out of range");
-    st->k_lo = (long)lo > o->first_cycle ? (long)lo : o->first_cycle;
-    st->k_hi = (long)hi;
-    if (st->k_hi < st->k_lo)
-        return scaling_fail_(err, SCALING_ERR_RANGE,
-                             "series covers cycles %.6g to %.6g: no cycle k >= %ld at phase %g rad",
-                             s->cycle[0], s->cycle[s->n - 1], o->first_cycle, o->sample_phase);
-    return SCALING_OK;
-}
-
-/* z_l and z̄_s at c_k = k + φ/2π; k must not decrease between calls. */
-static enum scaling_status strobe_at(struct strobe *st, long k, double *zl, double *zs,
-                                     struct scaling_error *err)
-{
-    const struct scaling_series *s = st->s;
-    double c = (double)k + st->phase_frac;
-    while (st->j + 2 < s->n && s->cycle[st->j + 1] <= c)
-        st->j++;
-    size_t j = st->j;
-    if (fabs(s->cycle[j] - c) <= CYCLE_EPS || fabs(s->cycle[j + 1] - c) <= CYCLE_EPS) {
-        size_t i = fabs(s->cycle[j] - c) <= CYCLE_EPS ? j : j + 1;
-        *zl = s->intruder_z[i];
-        *zs = s->median_small_z[i];
-        return SCALING_OK;
-    }
-    double gap = s->cycle[j + 1] - s->cycle[j];
-    if (gap > st->max_gap)
-        return scaling_fail_(err, SCALING_ERR_SAMPLING,
-                             "cycle %ld at phase %g rad falls between samples %.6g cycles apart "
-                             "(max_gap %g): sample the run more often or at this phase",
-                             k, st->phase_frac * TWO_PI, gap, st->max_gap);
-    double u = (c - s->cycle[j]) / gap;
-    *zl = s->intruder_z[j] + u * (s->intruder_z[j + 1] - s->intruder_z[j]);
-    *zs = s->median_small_z[j] + u * (s->median_small_z[j + 1] - s->median_small_z[j]);
-    return SCALING_OK;
-}
-
-enum scaling_status scaling_series_strobe(const struct scaling_series *series,
-                                          const struct scaling_rise_options *options, size_t cap,
-                                          double *cycle_out, double *intruder_z_out,
-                                          double *median_small_z_out, size_t *n_out,
-                                          struct scaling_error *err)
-{
-    struct scaling_rise_options def;
-    struct strobe st;
-    if (!options) {
-        scaling_rise_options_init(&def);
-        options = &def;
-    }
-    if (!n_out || (cap > 0 && (!cycle_out || !intruder_z_out)))
-        return scaling_fail_(err, SCALING_ERR_NULL, "strobe: output arrays must not be NULL");
-    *n_out = 0;
-    enum scaling_status rc = strobe_init(&st, series, options, err);
-    if (rc)
-        return rc;
-    for (long k = st.k_lo; k <= st.k_hi && *n_out < cap; k++) {
-        double zl, zs;
-        if ((rc = strobe_at(&st, k, &zl, &zs, err)))
-            return rc;
-        cycle_out[*n_out] = (double)k;
-        intruder_z_out[*n_out] = zl;
-        if (median_small_z_out)
-            median_small_z_out[*n_out] = zs;
-        (*n_out)++;
-    }
-    return scaling_ok_(err);
 }
 
 static void write_verdict(struct scaling_rise *r, long pending_start)
@@ -233,7 +72,7 @@ enum scaling_status scaling_rise_measure(const struct scaling_series *series,
                                          struct scaling_rise *rise, struct scaling_error *err)
 {
     struct scaling_rise_options def;
-    struct strobe st;
+    struct scaling_strobe_ st;
     if (!options) {
         scaling_rise_options_init(&def);
         options = &def;
@@ -242,7 +81,7 @@ enum scaling_status scaling_rise_measure(const struct scaling_series *series,
         return scaling_fail_(err, SCALING_ERR_NULL, "rise is NULL");
     memset(rise, 0, sizeof *rise);
     rise->first_crossing = rise->rise_cycle = rise->final_cycle = -1;
-    enum scaling_status rc = strobe_init(&st, series, options, err);
+    enum scaling_status rc = scaling_strobe_init_(&st, series, options, err);
     if (rc)
         return rc;
 
@@ -257,7 +96,7 @@ enum scaling_status scaling_rise_measure(const struct scaling_series *series,
     rise->max_ratio = -INFINITY;
     for (long k = st.k_lo; k <= st.k_hi; k++) {
         double zl, zs;
-        if ((rc = strobe_at(&st, k, &zl, &zs, err)))
+        if ((rc = scaling_strobe_at_(&st, k, &zl, &zs, err)))
             return rc;
         double ratio = zl / (2.0 * zs);
         if (ratio > rise->max_ratio)

@@ -27,4 +27,26 @@ enum scaling_status scaling_from_gsl_(struct scaling_error *err, int gsl_status,
 enum scaling_status scaling_series_check_(const struct scaling_series *s,
                                           struct scaling_error *err);
 
+/* Validate rise options (ranges in scaling.h). */
+enum scaling_status scaling_rise_options_check_(const struct scaling_rise_options *o,
+                                                struct scaling_error *err);
+
+/* A forward-only stroboscopic reader of a checked series (series.c). */
+struct scaling_strobe_ {
+    const struct scaling_series *s;
+    double phase_frac; /* φ/2π */
+    double max_gap;    /* [cycles] */
+    size_t j;          /* current bracket [cycle[j], cycle[j+1]] */
+    long k_lo, k_hi;   /* sampled cycles */
+};
+
+/* Check series and options and set up the reader over cycles k_lo..k_hi. */
+enum scaling_status scaling_strobe_init_(struct scaling_strobe_ *st, const struct scaling_series *s,
+                                         const struct scaling_rise_options *o,
+                                         struct scaling_error *err);
+
+/* z_l and z̄_s at c_k = k + φ/2π; k must not decrease between calls. */
+enum scaling_status scaling_strobe_at_(struct scaling_strobe_ *st, long k, double *zl, double *zs,
+                                       struct scaling_error *err);
+
 #endif

@@ -148,6 +148,33 @@ enum scaling_status scaling_series_strobe(const struct scaling_series *series,
                                           double *median_small_z_out, size_t *n_out,
                                           struct scaling_error *err);
 
+/* ==== Comparing two runs ====================================================================== */
+
+/* How far run b departs from run a, sample by sample, against cycle. At fixed (ω̃, Ã) and d_s the
+ * trajectories z_l(cycle) and z̄_s(cycle) of M14's scaling coincide in every gravity (M14 §3.5), so
+ * this measures the scaling of two runs in different gravities. Lengths stay in cm: divide by d_s
+ * for the dimensionless deviation. */
+struct scaling_comparison {
+    size_t n;                     /* samples of a that were compared (inside b's cycle range) */
+    double first_cycle;           /* [-] first cycle compared */
+    double last_cycle;            /* [-] last cycle compared */
+    double max_dz_intruder;       /* [cm] max |z_l,a - z_l,b| */
+    double cycle_at_max_intruder; /* [-] cycle of that maximum */
+    double rms_dz_intruder;       /* [cm] rms of z_l,a - z_l,b */
+    double max_dz_median;         /* [cm] max |z̄_s,a - z̄_s,b| */
+    double rms_dz_median;         /* [cm] rms of z̄_s,a - z̄_s,b */
+};
+
+/* Compare b with a at every sample of a whose cycle lies inside b's. b is interpolated linearly
+ * in cycle between its two samples around each point, and the call is refused
+ * (SCALING_ERR_SAMPLING) when they are more than max_gap cycles apart (> 0). Runs written at the
+ * same cycles are compared exactly. Returns SCALING_ERR_RANGE if the cycle ranges do not overlap,
+ * and otherwise what scaling_rise_measure() returns for a malformed series. */
+enum scaling_status scaling_series_compare(const struct scaling_series *a,
+                                           const struct scaling_series *b, double max_gap,
+                                           struct scaling_comparison *comparison,
+                                           struct scaling_error *err);
+
 /* ==== Statistics over seeds =================================================================== */
 
 /* Sample statistics of n values: mean, standard deviation (n - 1 in the denominator) and the
