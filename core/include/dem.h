@@ -29,7 +29,8 @@ extern "C" {
     X(DEM_ERR_STATE, "call not valid in the world's current state")                     \
     X(DEM_ERR_UNSTABLE, "simulation became unstable")                                   \
     X(DEM_ERR_IO, "input/output error")                                                 \
-    X(DEM_ERR_FORMAT, "malformed or mismatched file")
+    X(DEM_ERR_FORMAT, "malformed or mismatched file")                                   \
+    X(DEM_INTERRUPTED, "interrupted")
 
 enum dem_status {
 #define X(name, text) name,
@@ -418,6 +419,127 @@ double dem_scene_gravity_magnitude(const struct dem_scene *s);
 /* Build the engine configuration (materials, walls, gravity) of a scene. */
 enum dem_status dem_scene_config(const struct dem_scene *s, const struct dem_scene_derived *d,
                                  struct dem_config *cfg, char *err, size_t errlen);
+
+/* ============================================================================ runs ===== */
+
+/* Progress of a pour or a shaking run, handed to a callback every few hundred steps. */
+struct dem_progress {
+    const char *phase;      /* "pour" or "shake" */
+    double time;            /* simulated time since the phase began [s] */
+    double fraction;        /* of the planned length, 0..1 (pour: of max_time) */
+    double cycle;           /* shaking cycles done */
+    double rate;            /* particle-steps per wall-clock second */
+    double eta;             /* wall-clock seconds left at the current rate (shake) */
+    double intruder_z;      /* intruder height above the floor [cm] */
+    double v_rms;           /* rms particle speed [cm/s] */
+    double rise_cycle;      /* NAN until the intruder has surfaced */
+};
+
+/* Return non-zero to stop the run (it then checkpoints, if it can, and returns
+ * DEM_INTERRUPTED). */
+typedef int (*dem_progress_fn)(void *ctx, const struct dem_progress *p);
+
+/* Pour a bed: the intruder on the floor at the centre, the small particles placed without
+ * overlap at random between [pour] z_min and z_max (seeded), falling under gravity until the
+ * rms speed is below rest_speed. a_g is the gravity magnitude [cm s^-2] (the caller resolves a
+ * named body). The bed is then cut into [pour] layers initial layers. On success *out is a
+ * started world at rest; free it with dem_world_free(). */
+enum dem_status dem_pour(const struct dem_scene *s, double a_g, uint64_t seed,
+                         dem_progress_fn fn, void *ctx, struct dem_world **out, char *err,
+                         size_t errlen);
+
+/* Bed depth measures of a world: 2 x the median height of the small particles above the
+ * floor (M14's depth) and the height of the highest small-particle top [cm]. */
+void dem_bed_depth(const struct dem_world *w, double *depth, double *surface);
+
+/* Bed files (HDF5): the full state of a poured bed, with the scene that made it, its seed and
+ * the gravity magnitude. dem_bed_read checks that the bed matches the scene (particles,
+ * intruder, container, materials, numerics) and names the first key that differs. */
+enum dem_status dem_bed_write(const char *path, const struct dem_world *w,
+                              const struct dem_scene *s, double a_g, uint64_t seed, char *err,
+                              size_t errlen);
+enum dem_status dem_bed_read(const char *path, const struct dem_scene *s, double a_g,
+                             struct dem_world **out, char *err, size_t errlen);
+
+/* One row of a run's time series (heights relative to the moving floor). */
+struct dem_observation {
+    uint64_t step;            /* steps since shaking began */
+    double time;              /* [s] since shaking began */
+    double cycle;             /* omega t / 2 pi */
+    double phase;             /* container phase omega t + phase, in [0, 2 pi) [rad] */
+    double container_z;       /* floor offset [cm] */
+    double container_vz;      /* floor velocity [cm/s] */
+    double intruder_z;        /* [cm]; NAN without an intruder */
+    double median_small_z;    /* [cm] */
+    double surfaced;          /* 1 when z_l > 2 median z_s, else 0 */
+    double kinetic_energy;    /* [erg] */
+    double max_overlap_ratio; /* overlap / smaller radius */
+    double top_layer_z;       /* median height of the initial top layer [cm] */
+    double bottom_layer_z;    /* median height of the initial bottom layer [cm] */
+};
+
+#define DEM_N_TEST_PHASES 4
+
+struct dem_run_options {
+    const char *output;         /* the run file (H5MD); written at the end, atomically */
+    const char *checkpoint;     /* checkpoint path; NULL = "<output>.ckpt" */
+    double checkpoint_minutes;  /* < 0 = the scene's value */
+    uint64_t checkpoint_steps;  /* also checkpoint every this many steps; 0 = off */
+    double cycles;              /* > 0 overrides [stop] cycles */
+    uint64_t steps;             /* > 0: stop after this many steps instead */
+    int threads;                /* > 0 overrides [numerics] threads */
+    dem_progress_fn progress;
+    void *ctx;
+    uint64_t progress_every;    /* steps between progress calls; 0 = 2000 */
+};
+
+struct dem_run_summary {
+    double rise_cycle;                            /* at [stop] test_phase; NAN = not surfaced */
+    double rise_cycle_phase[DEM_N_TEST_PHASES];   /* at test_phase + k pi/2 */
+    double test_phase[DEM_N_TEST_PHASES];         /* [rad] */
+    double bed_depth, bed_surface;                /* at shake start [cm] */
+    double wall_seconds;                          /* shaking, over all sessions [s] */
+    double particle_steps_per_second;
+    uint64_t steps;
+    double cycles;
+    char stopped_by[32];                          /* "cycles", "steps", "surfaced" */
+};
+
+struct dem_run;
+
+/* Create a shaking run from a poured bed (the run takes ownership of `bed`, a started world)
+ * or resume one from its checkpoint (then s and bed are NULL). */
+enum dem_status dem_run_create(struct dem_run **out, const struct dem_scene *s, double a_g,
+                               struct dem_world *bed, const struct dem_run_options *o,
+                               char *err, size_t errlen);
+enum dem_status dem_run_resume(struct dem_run **out, const char *checkpoint,
+                               const struct dem_run_options *o, char *err, size_t errlen);
+
+/* Shake until a stop rule holds, then write the run file. DEM_INTERRUPTED when the progress
+ * callback asked to stop (a checkpoint has been written); DEM_ERR_UNSTABLE and others with the
+ * detail in err. */
+enum dem_status dem_run_execute(struct dem_run *r, char *err, size_t errlen);
+
+/* Write a checkpoint now (atomically: temporary file, flush, rename; the previous one is kept
+ * as "<checkpoint>.prev"). */
+enum dem_status dem_run_checkpoint(struct dem_run *r, char *err, size_t errlen);
+
+void dem_run_get_summary(const struct dem_run *r, struct dem_run_summary *out);
+const struct dem_world *dem_run_world(const struct dem_run *r);
+const char *dem_run_checkpoint_path(const struct dem_run *r);
+void dem_run_free(struct dem_run *r);
+
+/* Read the summary, the scene text (caller frees *scene_text; may be NULL) and sizes of a run
+ * file written by dem_run_execute. */
+struct dem_run_file_info {
+    struct dem_run_summary summary;
+    char program_version[32];
+    uint64_t seed;
+    uint64_t n_particles, n_snapshots, n_observations;
+    double a_g;
+};
+enum dem_status dem_run_file_read(const char *path, struct dem_run_file_info *info,
+                                  char **scene_text, char *err, size_t errlen);
 
 /* ============================================================================ build ===== */
 

@@ -1,0 +1,547 @@
+/* SPDX-License-Identifier: MIT
+ * Pouring a bed (M14 sec. 2.2) and bed files.
+ *
+ * The intruder starts on the floor at the centre; the small particles are placed without
+ * overlap at uniformly random positions between z_min and z_max above the floor (M14: 10-130
+ * cm) inside the container, from a seeded GSL mt19937 stream (diameters Gaussian when
+ * diameter_sigma > 0, cut at +-4 sigma), and fall under gravity until the rms speed of the
+ * particles drops below rest_speed (after at least one free-fall time from z_max). The bed is
+ * then cut into equal horizontal layers by height for the mixing tags (M14: 11 layers).
+ * Bed depth is 2 x the median small-particle height, M14's definition (sec. 3.3).
+ */
+#include <math.h>
+#include <stdlib.h>
+#include <string.h>
+#include <time.h>
+
+#include <gsl/gsl_randist.h>
+
+#include "dem_internal.h"
+#include "h5io.h"
+
+static double now_seconds(void)
+{
+    struct timespec ts;
+    clock_gettime(CLOCK_MONOTONIC, &ts);
+    return ts.tv_sec + 1e-9 * ts.tv_nsec;
+}
+
+/* Is (x, y, z) with radius r inside the container (touching no wall)? */
+static int inside(const struct dem_scene *s, const double *x, double r)
+{
+    if (x[2] - r < 0)
+        return 0;
+    double rho = sqrt(x[0] * x[0] + x[1] * x[1]);
+    switch (s->container.kind) {
+    case DEM_CONTAINER_CYLINDER:
+        return rho + r < s->container.radius;
+    case DEM_CONTAINER_BOX:
+        return fabs(x[0]) + r < 0.5 * s->container.size_x &&
+               fabs(x[1]) + r < 0.5 * s->container.size_y;
+    case DEM_CONTAINER_BOWL: {
+        double rb = s->container.bowl_radius, cap = s->container.bowl_cap;
+        double rim = cap < rb ? sqrt(rb * rb - fmax(cap, 0) * fmax(cap, 0)) : rb;
+        if (rho + r >= rim)
+            return 0;
+        double dz = x[2] - rb;
+        if (dz < cap) /* below the rim: inside the sphere */
+            return sqrt(rho * rho + dz * dz) + r < rb;
+        return 1;
+    }
+    case DEM_CONTAINER_FLOOR:
+        return fabs(x[0]) + r < 0.5 * s->container.size_x &&
+               fabs(x[1]) + r < 0.5 * s->container.size_y;
+    }
+    return 0;
+}
+
+static void footprint(const struct dem_scene *s, double *hx, double *hy)
+{
+    switch (s->container.kind) {
+    case DEM_CONTAINER_CYLINDER:
+        *hx = *hy = s->container.radius;
+        return;
+    case DEM_CONTAINER_BOWL:
+        *hx = *hy = s->container.bowl_radius;
+        return;
+    default:
+        *hx = 0.5 * s->container.size_x;
+        *hy = 0.5 * s->container.size_y;
+    }
+}
+
+/* A uniform grid over the pour region for overlap checks while placing. */
+struct place_grid {
+    double lo[3], cell;
+    int n[3];
+    int *head, *next;
+};
+
+static int cell_of(const struct place_grid *g, const double *x, int c[3])
+{
+    for (int k = 0; k < 3; k++) {
+        c[k] = (int)floor((x[k] - g->lo[k]) / g->cell);
+        if (c[k] < 0)
+            c[k] = 0;
+        if (c[k] >= g->n[k])
+            c[k] = g->n[k] - 1;
+    }
+    return (c[2] * g->n[1] + c[1]) * g->n[0] + c[0];
+}
+
+static int overlaps(const struct place_grid *g, double (*pos)[4], const double *x, double r)
+{
+    int c[3];
+    cell_of(g, x, c);
+    for (int dz = -1; dz <= 1; dz++)
+        for (int dy = -1; dy <= 1; dy++)
+            for (int dx = -1; dx <= 1; dx++) {
+                int cc[3] = {c[0] + dx, c[1] + dy, c[2] + dz};
+                if (cc[0] < 0 || cc[1] < 0 || cc[2] < 0 || cc[0] >= g->n[0] ||
+                    cc[1] >= g->n[1] || cc[2] >= g->n[2])
+                    continue;
+                for (int j = g->head[(cc[2] * g->n[1] + cc[1]) * g->n[0] + cc[0]]; j >= 0;
+                     j = g->next[j]) {
+                    double d[3] = {pos[j][0] - x[0], pos[j][1] - x[1], pos[j][2] - x[2]};
+                    double rr = pos[j][3] + r;
+                    if (d[0] * d[0] + d[1] * d[1] + d[2] * d[2] < rr * rr)
+                        return 1;
+                }
+            }
+    return 0;
+}
+
+static double median_inplace(double *a, size_t n);
+
+void dem_bed_depth(const struct dem_world *w, double *depth, double *surface)
+{
+    const struct dem_particles *p = &w->p;
+    double floor_z = w->cfg.n_walls ? w->wall_off[0][2] : 0;
+    double *z = malloc((p->n ? p->n : 1) * sizeof *z);
+    size_t m = 0;
+    double top = 0;
+    for (size_t i = 0; i < p->n; i++)
+        if (!(p->tags[i] & DEM_TAG_INTRUDER)) {
+            z[m++] = p->x[i][2] - floor_z;
+            top = fmax(top, p->x[i][2] - floor_z + p->x[i][3]);
+        }
+    *depth = m && z ? 2 * median_inplace(z, m) : 0;
+    *surface = top;
+    free(z);
+}
+
+/* Quickselect median (averaging the two middle values for even n); reorders a. */
+static double select_k(double *a, size_t n, size_t k)
+{
+    size_t lo = 0, hi = n - 1;
+    while (lo < hi) {
+        double pivot = a[lo + (hi - lo) / 2];
+        size_t i = lo, j = hi;
+        while (i <= j) {
+            while (a[i] < pivot)
+                i++;
+            while (a[j] > pivot)
+                j--;
+            if (i <= j) {
+                double t = a[i];
+                a[i] = a[j];
+                a[j] = t;
+                i++;
+                if (j == 0)
+                    break;
+                j--;
+            }
+        }
+        if (k <= j)
+            hi = j;
+        else if (k >= i)
+            lo = i;
+        else
+            return a[k];
+    }
+    return a[k];
+}
+
+static double median_inplace(double *a, size_t n)
+{
+    double hi = select_k(a, n, n / 2);
+    if (n % 2)
+        return hi;
+    double lo = -INFINITY;
+    for (size_t i = 0; i < n / 2; i++)
+        lo = fmax(lo, a[i]);
+    return 0.5 * (lo + hi);
+}
+
+double dem_median(double *a, size_t n)
+{
+    return n ? median_inplace(a, n) : NAN;
+}
+
+static void assign_layers(struct dem_world *w, uint64_t n_layers)
+{
+    struct dem_particles *p = &w->p;
+    double floor_z = w->cfg.n_walls ? w->wall_off[0][2] : 0, top = 0;
+    for (size_t i = 0; i < p->n; i++)
+        if (!(p->tags[i] & DEM_TAG_INTRUDER))
+            top = fmax(top, p->x[i][2] - floor_z + p->x[i][3]);
+    for (size_t i = 0; i < p->n; i++) {
+        if (p->tags[i] & DEM_TAG_INTRUDER) {
+            p->layer[i] = -1;
+            continue;
+        }
+        double u = (p->x[i][2] - floor_z) / top;
+        int64_t l = (int64_t)floor(u * (double)n_layers);
+        p->layer[i] = (int32_t)(l < 0 ? 0 : (l >= (int64_t)n_layers ? (int64_t)n_layers - 1 : l));
+    }
+}
+
+enum dem_status dem_pour(const struct dem_scene *s, double a_g, uint64_t seed,
+                         dem_progress_fn fn, void *ctx, struct dem_world **out, char *err,
+                         size_t errlen)
+{
+    *out = NULL;
+    struct dem_scene_derived d;
+    enum dem_status st = dem_scene_derive(s, a_g, &d, err, errlen);
+    if (st)
+        return st;
+    struct dem_config cfg;
+    if ((st = dem_scene_config(s, &d, &cfg, err, errlen)))
+        return st;
+    /* pour under steady gravity: the scene's vector, or |g| downwards for the other laws */
+    if (s->gravity.kind != DEM_SCENE_GRAVITY_VECTOR) {
+        memset(&cfg.gravity, 0, sizeof cfg.gravity);
+        cfg.gravity.kind = DEM_GRAVITY_CONSTANT;
+        cfg.gravity.g[2] = -a_g;
+    }
+    size_t n = (size_t)s->particles.count + (size_t)s->intruder.count;
+    struct dem_world *w = dem_world_create(n);
+    double (*pos)[4] = malloc(n * sizeof *pos);
+    gsl_rng *rng = gsl_rng_alloc(gsl_rng_mt19937);
+    struct place_grid g = {0};
+    if (!w || !pos || !rng)
+        goto nomem;
+    gsl_rng_set(rng, (unsigned long)seed);
+    if ((st = dem_world_configure(w, &cfg))) {
+        snprintf(err, errlen, "%s", dem_world_error(w));
+        goto fail;
+    }
+    double hx, hy;
+    footprint(s, &hx, &hy);
+    double ds = s->particles.diameter, dmax = ds + 4 * s->particles.diameter_sigma;
+    double dl = s->intruder.count ? s->intruder.diameter : 0;
+    g.cell = fmax(dmax, dl);
+    g.lo[0] = -hx;
+    g.lo[1] = -hy;
+    g.lo[2] = 0;
+    g.n[0] = (int)ceil(2 * hx / g.cell) + 1;
+    g.n[1] = (int)ceil(2 * hy / g.cell) + 1;
+    g.n[2] = (int)ceil((s->pour.z_max + g.cell) / g.cell) + 1;
+    size_t n_cells = (size_t)g.n[0] * g.n[1] * g.n[2];
+    g.head = malloc(n_cells * sizeof *g.head);
+    g.next = malloc(n * sizeof *g.next);
+    if (!g.head || !g.next)
+        goto nomem;
+    for (size_t c = 0; c < n_cells; c++)
+        g.head[c] = -1;
+    size_t placed = 0;
+    if (s->intruder.count) {
+        double r = 0.5 * dl, m = 4.0 / 3.0 * M_PI * r * r * r * s->intruder.density;
+        struct dem_particle q = {.x = {0, 0, r}, .radius = r, .mass = m, .material = 0,
+                                 .tags = DEM_TAG_INTRUDER, .layer = -1};
+        if ((st = dem_world_add_particle(w, &q)))
+            goto world_err;
+        memcpy(pos[0], (double[4]){0, 0, r, r}, sizeof pos[0]);
+        int c[3];
+        int ci = cell_of(&g, pos[0], c);
+        g.next[0] = g.head[ci];
+        g.head[ci] = 0;
+        placed = 1;
+    }
+    for (uint64_t k = 0; k < s->particles.count; k++) {
+        double dia = ds;
+        if (s->particles.diameter_sigma > 0)
+            do
+                dia = ds + gsl_ran_gaussian(rng, s->particles.diameter_sigma);
+            while (fabs(dia - ds) > 4 * s->particles.diameter_sigma);
+        double r = 0.5 * dia, x[3];
+        int ok = 0;
+        for (int tries = 0; tries < 100000 && !ok; tries++) {
+            x[0] = (2 * gsl_rng_uniform(rng) - 1) * hx;
+            x[1] = (2 * gsl_rng_uniform(rng) - 1) * hy;
+            x[2] = s->pour.z_min + (s->pour.z_max - s->pour.z_min) * gsl_rng_uniform(rng);
+            ok = inside(s, x, r) && !overlaps(&g, pos, x, r);
+        }
+        if (!ok) {
+            snprintf(err, errlen,
+                     "[pour]: could not place particle %llu of %llu without overlap between "
+                     "z_min = %g and z_max = %g cm; raise z_max",
+                     (unsigned long long)k + 1, (unsigned long long)s->particles.count,
+                     s->pour.z_min, s->pour.z_max);
+            st = DEM_ERR_INVALID;
+            goto fail;
+        }
+        double m = 4.0 / 3.0 * M_PI * r * r * r * s->particles.density;
+        struct dem_particle q = {.x = {x[0], x[1], x[2]}, .radius = r, .mass = m, .material = 0,
+                                 .layer = -1};
+        if ((st = dem_world_add_particle(w, &q)))
+            goto world_err;
+        memcpy(pos[placed], (double[4]){x[0], x[1], x[2], r}, sizeof pos[0]);
+        int c[3];
+        int ci = cell_of(&g, pos[placed], c);
+        g.next[placed] = g.head[ci];
+        g.head[ci] = (int)placed;
+        placed++;
+    }
+    free(g.head);
+    free(g.next);
+    g.head = NULL;
+    g.next = NULL;
+    gsl_rng_free(rng);
+    rng = NULL;
+    free(pos);
+    pos = NULL;
+    if ((st = dem_world_start(w, 0.0)))
+        goto world_err;
+    double t_fall = sqrt(2 * s->pour.z_max / a_g);
+    double rest = s->pour.rest_speed > 0 ? s->pour.rest_speed : 0.01 * sqrt(a_g * ds);
+    double t_max = s->pour.max_time > 0 ? s->pour.max_time : 10 * t_fall;
+    uint64_t check = 1000;
+    double wall0 = now_seconds(), v_rms = INFINITY;
+    for (;;) {
+        if ((st = dem_world_advance(w, check)))
+            goto world_err;
+        double t = dem_world_time(w), v2 = 0;
+        struct dem_particles_view v = dem_world_particles(w);
+        for (size_t i = 0; i < v.n; i++)
+            v2 += v.v[i][0] * v.v[i][0] + v.v[i][1] * v.v[i][1] + v.v[i][2] * v.v[i][2];
+        v_rms = sqrt(v2 / (double)v.n);
+        if (fn) {
+            double wall = now_seconds() - wall0;
+            struct dem_progress pr = {
+                .phase = "pour", .time = t, .fraction = fmin(1, t / t_max),
+                .rate = wall > 0 ? (double)v.n * (double)dem_world_step_count(w) / wall : 0,
+                .eta = NAN, .intruder_z = s->intruder.count ? v.x[0][2] : NAN, .v_rms = v_rms,
+                .rise_cycle = NAN};
+            if (fn(ctx, &pr)) {
+                snprintf(err, errlen, "pour interrupted at t = %.4g s", t);
+                st = DEM_INTERRUPTED;
+                goto fail;
+            }
+        }
+        if (t > t_fall && v_rms < rest)
+            break;
+        if (t > t_max) {
+            snprintf(err, errlen,
+                     "[pour] max_time: the bed did not come to rest within %.4g s (rms speed "
+                     "%.4g cm/s, rest_speed %.4g cm/s)",
+                     t_max, v_rms, rest);
+            st = DEM_ERR_UNSTABLE;
+            goto fail;
+        }
+    }
+    assign_layers(w, s->pour.n_layers);
+    *out = w;
+    return DEM_OK;
+nomem:
+    snprintf(err, errlen, "pour: out of memory for %zu particles", n);
+    st = DEM_ERR_NOMEM;
+    goto fail;
+world_err:
+    snprintf(err, errlen, "%s", dem_world_error(w));
+fail:
+    free(g.head);
+    free(g.next);
+    if (rng)
+        gsl_rng_free(rng);
+    free(pos);
+    dem_world_free(w);
+    return st;
+}
+
+/* ---------------------------------------------------------------------- bed files ----- */
+
+enum dem_status dem_bed_write(const char *path, const struct dem_world *w,
+                              const struct dem_scene *s, double a_g, uint64_t seed, char *err,
+                              size_t errlen)
+{
+    h5io_quiet();
+    char tmp[4096];
+    snprintf(tmp, sizeof tmp, "%s.tmp", path);
+    hid_t f = H5Fcreate(tmp, H5F_ACC_TRUNC, H5P_DEFAULT, H5P_DEFAULT);
+    char e[200];
+    if (f < 0) {
+        snprintf(err, errlen, "%s: cannot create: %s", tmp, h5io_last_error(e));
+        return DEM_ERR_IO;
+    }
+    size_t len = dem_scene_format(s, NULL, 0);
+    char *text = malloc(len);
+    if (!text) {
+        H5Fclose(f);
+        return DEM_ERR_NOMEM;
+    }
+    dem_scene_format(s, text, len);
+    double depth, surface;
+    dem_bed_depth(w, &depth, &surface);
+    hid_t g = h5io_group(f, "state");
+    enum dem_status st = g >= 0 ? dem_world_save_state(w, g, err, errlen) : DEM_ERR_IO;
+    int bad = st != DEM_OK || h5io_write_string(f, "scene", text) ||
+              h5io_attr_string(f, "kind", "regolith bed") ||
+              h5io_attr_string(f, "program_version", REGOLITH_VERSION) ||
+              h5io_attr(f, "seed", H5T_NATIVE_UINT64, &seed) ||
+              h5io_attr(f, "a_g", H5T_NATIVE_DOUBLE, &a_g) ||
+              h5io_attr(f, "bed_depth", H5T_NATIVE_DOUBLE, &depth) ||
+              h5io_attr(f, "bed_surface", H5T_NATIVE_DOUBLE, &surface);
+    free(text);
+    if (g >= 0)
+        H5Gclose(g);
+    if (H5Fclose(f) < 0)
+        bad = 1;
+    if (bad) {
+        if (st == DEM_OK)
+            snprintf(err, errlen, "%s: writing failed: %s", tmp, h5io_last_error(e));
+        remove(tmp);
+        return st ? st : DEM_ERR_IO;
+    }
+    if (rename(tmp, path)) {
+        snprintf(err, errlen, "%s: cannot rename the finished bed into place", path);
+        return DEM_ERR_IO;
+    }
+    return DEM_OK;
+}
+
+/* Keys a bed must share with the scene that shakes it. */
+static const char *const bed_sections[] = {"container", "material", "wall_material",
+                                           "particles", "intruder", "numerics", NULL};
+
+struct cmp_ctx {
+    const struct dem_scene *other;
+    const char *path;
+    char *err;
+    size_t errlen;
+    int mismatch;
+};
+
+struct key_value {
+    const char *section, *key;
+    char value[DEM_TEXT_LEN];
+    int found;
+};
+
+static int find_cb(void *ctx, const struct dem_scene_key *k)
+{
+    struct key_value *kv = ctx;
+    if (!strcmp(k->section, kv->section) && !strcmp(k->key, kv->key)) {
+        snprintf(kv->value, sizeof kv->value, "%s", k->value);
+        kv->found = 1;
+        return 1;
+    }
+    return 0;
+}
+
+static int compare_cb(void *ctx, const struct dem_scene_key *k)
+{
+    struct cmp_ctx *c = ctx;
+    int relevant = 0;
+    for (int i = 0; bed_sections[i]; i++)
+        relevant |= !strcmp(k->section, bed_sections[i]);
+    if (!relevant || !strcmp(k->key, "threads") || !strcmp(k->key, "skin"))
+        return 0;
+    struct key_value kv = {.section = k->section, .key = k->key};
+    dem_scene_each(c->other, find_cb, &kv);
+    if (strcmp(kv.value, k->value)) {
+        snprintf(c->err, c->errlen,
+                 "%s: the bed was poured with [%s] %s = %s, the scene has %s; pour a new bed",
+                 c->path, k->section, k->key, kv.value, k->value);
+        c->mismatch = 1;
+        return 1;
+    }
+    return 0;
+}
+
+enum dem_status dem_bed_read(const char *path, const struct dem_scene *s, double a_g,
+                             struct dem_world **out, char *err, size_t errlen)
+{
+    *out = NULL;
+    h5io_quiet();
+    char e[200];
+    hid_t f = H5Fopen(path, H5F_ACC_RDONLY, H5P_DEFAULT);
+    if (f < 0) {
+        snprintf(err, errlen, "%s: not a readable HDF5 bed file (%s)", path,
+                 h5io_last_error(e));
+        return DEM_ERR_FORMAT;
+    }
+    enum dem_status st = DEM_ERR_FORMAT;
+    struct dem_world *w = NULL;
+    char *text = h5io_read_string(f, "scene");
+    double bed_ag = 0;
+    char kind[32] = "";
+    hid_t ktype = H5Tcopy(H5T_C_S1);
+    H5Tset_size(ktype, sizeof kind);
+    if (!text || h5io_read_attr(f, "kind", ktype, kind) || strcmp(kind, "regolith bed") ||
+        h5io_read_attr(f, "a_g", H5T_NATIVE_DOUBLE, &bed_ag)) {
+        snprintf(err, errlen, "%s: not a regolith bed file (no scene, kind or a_g)", path);
+        goto out;
+    }
+    struct dem_scene bed_scene;
+    char msg[2048];
+    if (dem_scene_load_string(&bed_scene, text, path, msg, sizeof msg)) {
+        snprintf(err, errlen, "%s: the bed's own scene does not load: %.400s", path, msg);
+        goto out;
+    }
+    struct cmp_ctx c = {.other = &bed_scene, .path = path, .err = err, .errlen = errlen};
+    dem_scene_each(s, compare_cb, &c);
+    if (c.mismatch)
+        goto out;
+    if (fabs(bed_ag / a_g - 1) > 1e-12) {
+        snprintf(err, errlen, "%s: the bed was poured in gravity %g cm s^-2, the scene has %g",
+                 path, bed_ag, a_g);
+        goto out;
+    }
+    struct dem_scene_derived d;
+    struct dem_config cfg;
+    if ((st = dem_scene_derive(s, a_g, &d, err, errlen)) ||
+        (st = dem_scene_config(s, &d, &cfg, err, errlen)))
+        goto out;
+    if (s->gravity.kind != DEM_SCENE_GRAVITY_VECTOR) {
+        /* the state was poured under steady gravity; the run installs its own law */
+        memset(&cfg.gravity, 0, sizeof cfg.gravity);
+        cfg.gravity.kind = DEM_GRAVITY_CONSTANT;
+        cfg.gravity.g[2] = -a_g;
+    }
+    hid_t g = H5Gopen2(f, "state", H5P_DEFAULT);
+    long long n = g >= 0 ? dem_state_particle_count(g) : -1;
+    if (n < 0) {
+        snprintf(err, errlen, "%s: no particle state in the bed file", path);
+        st = DEM_ERR_FORMAT;
+        if (g >= 0)
+            H5Gclose(g);
+        goto out;
+    }
+    w = dem_world_create((size_t)n);
+    if (!w) {
+        st = DEM_ERR_NOMEM;
+        H5Gclose(g);
+        goto out;
+    }
+    if ((st = dem_world_configure(w, &cfg))) {
+        snprintf(err, errlen, "%s", dem_world_error(w));
+        H5Gclose(g);
+        goto out;
+    }
+    char lerr[512];
+    st = dem_world_load_state(w, g, lerr, sizeof lerr);
+    H5Gclose(g);
+    if (st) {
+        snprintf(err, errlen, "%s: %s", path, lerr);
+        goto out;
+    }
+    *out = w;
+    w = NULL;
+out:
+    H5Tclose(ktype);
+    free(text);
+    dem_world_free(w);
+    H5Fclose(f);
+    return st;
+}

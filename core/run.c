@@ -1,0 +1,752 @@
+/* SPDX-License-Identifier: MIT
+ * A shaking run (M14 sec. 2.2): from a poured bed, the whole container moves as
+ * z = A sin(omega t + phase) (optionally with a linear amplitude ramp) until a stop rule holds.
+ *
+ * Observations every K steps: time, cycle = omega t / 2 pi, container phase, intruder height
+ * z_l and median small-particle height z_s (both relative to the moving floor), the surfacing
+ * test z_l > 2 z_s (M14 sec. 3.1), kinetic energy, maximum overlap / radius and the median
+ * heights of the initial top and bottom layers. Because the bed breathes within each cycle at
+ * Gamma~ = 9, the surfacing test that decides the rise cycle is evaluated once per cycle at a
+ * fixed container phase ([stop] test_phase), and also at the three phases a quarter, half and
+ * three quarters of a cycle later, to show the rise cycle does not hinge on the phase chosen.
+ * The rise cycle is omega t / 2 pi at the first test that holds for [stop] persist cycles.
+ *
+ * Never lose a run: snapshots go to an append-only spool file as they are taken; checkpoints
+ * (world state with contact history and RNG, the time series so far, the spool length and the
+ * run's counters) are written every N wall-clock minutes, every M steps if asked, and when the
+ * progress callback asks to stop (SIGINT/SIGTERM in the command line), to a temporary file that
+ * is flushed (fsync) and renamed over the previous one, which is kept as ".prev". A resumed run
+ * truncates the spool to the checkpoint's length and continues; its results are bit-identical
+ * to an uninterrupted run. The run file itself is written once, at the end, the same way.
+ */
+#include <errno.h>
+#include <fcntl.h>
+#include <math.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+#include <time.h>
+#include <unistd.h>
+
+#include "dem_internal.h"
+#include "h5io.h"
+
+#define N_OBS_FIELDS 13
+
+struct phase_test {
+    double next_time; /* time of the next test at this phase [s] */
+    uint64_t streak;  /* consecutive cycles it held */
+    double first;     /* cycle of the first test of the current streak */
+    double rise;      /* rise cycle, NAN until found */
+};
+
+struct dem_run {
+    struct dem_scene scene;
+    struct dem_scene_derived d;
+    struct dem_world *w;
+    struct dem_run_options o;
+    char output[4096], checkpoint[4096], spool_path[4096];
+    struct dem_observation *obs;
+    size_t n_obs, cap_obs;
+    FILE *spool;
+    uint64_t n_snap;
+    uint64_t last_snap_step;
+    double next_snap_cycle;
+    struct phase_test test[DEM_N_TEST_PHASES];
+    uint64_t step0;       /* world step when shaking began */
+    uint64_t planned;     /* steps the run is planned for */
+    double wall_before;   /* wall seconds of earlier sessions */
+    double wall_start;    /* this session's start */
+    double last_ckpt_wall;
+    uint64_t last_ckpt_step;
+    double bed_depth, bed_surface;
+    char stopped_by[32];
+    int finished;
+    size_t n_small;
+    double *scratch;      /* heights for medians */
+};
+
+static double now_seconds(void)
+{
+    struct timespec ts;
+    clock_gettime(CLOCK_MONOTONIC, &ts);
+    return ts.tv_sec + 1e-9 * ts.tv_nsec;
+}
+
+static double shake_time(const struct dem_run *r)
+{
+    return dem_world_time(r->w);
+}
+
+static double cycle_of(const struct dem_run *r, double t)
+{
+    return t * r->d.omega / (2 * M_PI);
+}
+
+/* ----------------------------------------------------------------- observation ----- */
+
+static void heights(struct dem_run *r, double floor_z, double *zl, double *zs, double *top,
+                    double *bottom)
+{
+    const struct dem_particles *p = &r->w->p;
+    int32_t last = (int32_t)r->scene.pour.n_layers - 1;
+    size_t m = 0;
+    *zl = NAN;
+    for (size_t i = 0; i < p->n; i++) {
+        if (p->tags[i] & DEM_TAG_INTRUDER)
+            *zl = p->x[i][2] - floor_z;
+        else
+            r->scratch[m++] = p->x[i][2] - floor_z;
+    }
+    *zs = dem_median(r->scratch, m);
+    size_t mt = 0;
+    for (size_t i = 0; i < p->n; i++)
+        if (p->layer[i] == last)
+            r->scratch[mt++] = p->x[i][2] - floor_z;
+    *top = dem_median(r->scratch, mt);
+    size_t mb = 0;
+    for (size_t i = 0; i < p->n; i++)
+        if (p->layer[i] == 0)
+            r->scratch[mb++] = p->x[i][2] - floor_z;
+    *bottom = dem_median(r->scratch, mb);
+}
+
+static void observe(struct dem_run *r, struct dem_observation *o)
+{
+    struct dem_world *w = r->w;
+    double off[3], vel[3];
+    dem_world_wall_state(w, 0, off, vel);
+    double t = shake_time(r);
+    o->step = dem_world_step_count(w) - r->step0;
+    o->time = t;
+    o->cycle = cycle_of(r, t);
+    double ph = fmod(r->d.omega * t + r->scene.shaking.phase, 2 * M_PI);
+    o->phase = ph < 0 ? ph + 2 * M_PI : ph;
+    o->container_z = off[2];
+    o->container_vz = vel[2];
+    heights(r, off[2], &o->intruder_z, &o->median_small_z, &o->top_layer_z, &o->bottom_layer_z);
+    o->surfaced = o->intruder_z > 2 * o->median_small_z ? 1 : 0;
+    struct dem_diagnostics d;
+    dem_world_diagnostics(w, &d);
+    o->kinetic_energy = d.kinetic_energy;
+    o->max_overlap_ratio = d.max_overlap_ratio;
+}
+
+static int push_obs(struct dem_run *r, const struct dem_observation *o)
+{
+    if (r->n_obs == r->cap_obs) {
+        size_t cap = r->cap_obs ? 2 * r->cap_obs : 1024;
+        void *p = realloc(r->obs, cap * sizeof *r->obs);
+        if (!p)
+            return -1;
+        r->obs = p;
+        r->cap_obs = cap;
+    }
+    r->obs[r->n_obs++] = *o;
+    return 0;
+}
+
+/* ------------------------------------------------------------------- snapshots ----- */
+
+static size_t snap_record_size(const struct dem_run *r)
+{
+    return 2 * sizeof(double) + 9 * r->w->p.n * sizeof(double);
+}
+
+static int write_snapshot(struct dem_run *r)
+{
+    const struct dem_particles *p = &r->w->p;
+    double head[2] = {(double)(dem_world_step_count(r->w) - r->step0), shake_time(r)};
+    if (fwrite(head, sizeof head, 1, r->spool) != 1)
+        return -1;
+    double row[3];
+    for (int q = 0; q < 3; q++) {
+        double (*a)[4] = q == 0 ? p->x : (q == 1 ? p->v : p->w);
+        for (size_t i = 0; i < p->n; i++) {
+            memcpy(row, a[i], sizeof row);
+            if (fwrite(row, sizeof row, 1, r->spool) != 1)
+                return -1;
+        }
+    }
+    if (fflush(r->spool))
+        return -1;
+    r->n_snap++;
+    r->last_snap_step = (uint64_t)head[0];
+    return 0;
+}
+
+/* Take an observation (and a snapshot when asked). */
+static int record(struct dem_run *r, int snapshot, char *err, size_t len)
+{
+    struct dem_observation o;
+    observe(r, &o);
+    if (push_obs(r, &o)) {
+        snprintf(err, len, "run: out of memory for the time series");
+        return -1;
+    }
+    if (snapshot && write_snapshot(r)) {
+        snprintf(err, len, "%s: cannot write the snapshot spool: %s", r->spool_path,
+                 strerror(errno));
+        return -1;
+    }
+    return 0;
+}
+
+/* ---------------------------------------------------------------- surfacing test ----- */
+
+static void init_tests(struct dem_run *r)
+{
+    double T = r->d.period;
+    for (int j = 0; j < DEM_N_TEST_PHASES; j++) {
+        double phi = r->scene.stop.test_phase + j * 0.5 * M_PI;
+        /* first t > 0 with omega t + phase = phi (mod 2 pi) */
+        double t = fmod(phi - r->scene.shaking.phase, 2 * M_PI);
+        if (t <= 0)
+            t += 2 * M_PI;
+        r->test[j] = (struct phase_test){.next_time = t / r->d.omega, .rise = NAN};
+        (void)T;
+    }
+}
+
+static void run_tests(struct dem_run *r)
+{
+    double t = shake_time(r);
+    for (int j = 0; j < DEM_N_TEST_PHASES; j++) {
+        struct phase_test *pt = &r->test[j];
+        if (t < pt->next_time)
+            continue;
+        double off[3], vel[3], zl, zs, top, bot;
+        dem_world_wall_state(r->w, 0, off, vel);
+        heights(r, off[2], &zl, &zs, &top, &bot);
+        if (zl > 2 * zs) {
+            if (!pt->streak)
+                pt->first = cycle_of(r, t);
+            pt->streak++;
+            if (isnan(pt->rise) && pt->streak >= r->scene.stop.persist)
+                pt->rise = pt->first;
+        } else {
+            pt->streak = 0;
+        }
+        while (pt->next_time <= t)
+            pt->next_time += r->d.period;
+    }
+}
+
+/* ------------------------------------------------------------------ checkpoints ----- */
+
+static int fsync_path(const char *path)
+{
+    int fd = open(path, O_RDONLY);
+    if (fd < 0)
+        return -1;
+    int rc = fsync(fd);
+    close(fd);
+    return rc;
+}
+
+static void fsync_dir_of(const char *path)
+{
+    char dir[4096];
+    snprintf(dir, sizeof dir, "%s", path);
+    char *slash = strrchr(dir, '/');
+    if (slash)
+        *slash = 0;
+    else
+        snprintf(dir, sizeof dir, ".");
+    fsync_path(dir);
+}
+
+static int write_series(hid_t g, const struct dem_observation *obs, size_t n)
+{
+    double *buf = malloc((n ? n : 1) * N_OBS_FIELDS * sizeof *buf);
+    if (!buf)
+        return -1;
+    for (size_t i = 0; i < n; i++) {
+        const struct dem_observation *o = &obs[i];
+        double row[N_OBS_FIELDS] = {(double)o->step,       o->time,
+                                    o->cycle,              o->phase,
+                                    o->container_z,        o->container_vz,
+                                    o->intruder_z,         o->median_small_z,
+                                    o->surfaced,           o->kinetic_energy,
+                                    o->max_overlap_ratio,  o->top_layer_z,
+                                    o->bottom_layer_z};
+        memcpy(buf + i * N_OBS_FIELDS, row, sizeof row);
+    }
+    hsize_t dims[2] = {n, N_OBS_FIELDS};
+    int rc = h5io_write(g, "series", H5T_NATIVE_DOUBLE, 2, dims, buf, 1);
+    free(buf);
+    return rc;
+}
+
+static int read_series(hid_t g, struct dem_run *r, size_t n)
+{
+    double *buf = malloc((n ? n : 1) * N_OBS_FIELDS * sizeof *buf);
+    r->obs = malloc((n ? n : 1) * sizeof *r->obs);
+    if (!buf || !r->obs || h5io_read(g, "series", H5T_NATIVE_DOUBLE, n * N_OBS_FIELDS, buf)) {
+        free(buf);
+        return -1;
+    }
+    for (size_t i = 0; i < n; i++) {
+        const double *b = buf + i * N_OBS_FIELDS;
+        r->obs[i] = (struct dem_observation){(uint64_t)b[0], b[1], b[2],  b[3], b[4],
+                                             b[5],           b[6], b[7],  b[8], b[9],
+                                             b[10],          b[11], b[12]};
+    }
+    r->n_obs = r->cap_obs = n;
+    free(buf);
+    return 0;
+}
+
+enum dem_status dem_run_checkpoint(struct dem_run *r, char *err, size_t len)
+{
+    h5io_quiet();
+    char tmp[4200], prev[4200], e[200];
+    snprintf(tmp, sizeof tmp, "%s.tmp", r->checkpoint);
+    snprintf(prev, sizeof prev, "%s.prev", r->checkpoint);
+    hid_t f = H5Fcreate(tmp, H5F_ACC_TRUNC, H5P_DEFAULT, H5P_DEFAULT);
+    if (f < 0) {
+        snprintf(err, len, "%s: cannot create the checkpoint: %s", tmp, h5io_last_error(e));
+        return DEM_ERR_IO;
+    }
+    size_t tl = dem_scene_format(&r->scene, NULL, 0);
+    char *text = malloc(tl);
+    if (!text) {
+        H5Fclose(f);
+        return DEM_ERR_NOMEM;
+    }
+    dem_scene_format(&r->scene, text, tl);
+    double wall = r->wall_before + now_seconds() - r->wall_start;
+    uint64_t nobs = r->n_obs;
+    double tests[DEM_N_TEST_PHASES * 4];
+    for (int j = 0; j < DEM_N_TEST_PHASES; j++) {
+        tests[4 * j] = r->test[j].next_time;
+        tests[4 * j + 1] = (double)r->test[j].streak;
+        tests[4 * j + 2] = r->test[j].first;
+        tests[4 * j + 3] = r->test[j].rise;
+    }
+    hid_t gs = h5io_group(f, "state"), gr = h5io_group(f, "run");
+    enum dem_status st = gs >= 0 ? dem_world_save_state(r->w, gs, err, len) : DEM_ERR_IO;
+    int bad = st != DEM_OK || gr < 0 || h5io_write_string(f, "scene", text) ||
+              h5io_attr_string(f, "kind", "regolith checkpoint") ||
+              h5io_attr_string(f, "program_version", REGOLITH_VERSION) ||
+              h5io_attr_string(f, "output", r->output) ||
+              h5io_attr(f, "a_g", H5T_NATIVE_DOUBLE, &r->d.a_g) ||
+              write_series(gr, r->obs, r->n_obs) ||
+              h5io_attr(gr, "n_obs", H5T_NATIVE_UINT64, &nobs) ||
+              h5io_attr(gr, "n_snap", H5T_NATIVE_UINT64, &r->n_snap) ||
+              h5io_attr(gr, "next_snap_cycle", H5T_NATIVE_DOUBLE, &r->next_snap_cycle) ||
+              h5io_attr(gr, "step0", H5T_NATIVE_UINT64, &r->step0) ||
+              h5io_attr(gr, "planned", H5T_NATIVE_UINT64, &r->planned) ||
+              h5io_attr(gr, "wall_seconds", H5T_NATIVE_DOUBLE, &wall) ||
+              h5io_attr(gr, "bed_depth", H5T_NATIVE_DOUBLE, &r->bed_depth) ||
+              h5io_attr(gr, "bed_surface", H5T_NATIVE_DOUBLE, &r->bed_surface) ||
+              h5io_attr_array(gr, "tests", H5T_NATIVE_DOUBLE, DEM_N_TEST_PHASES * 4, tests);
+    free(text);
+    /* written last: a checkpoint without it is incomplete */
+    int one = 1;
+    if (!bad && h5io_attr(f, "complete", H5T_NATIVE_INT, &one))
+        bad = 1;
+    if (gs >= 0)
+        H5Gclose(gs);
+    if (gr >= 0)
+        H5Gclose(gr);
+    if (H5Fclose(f) < 0)
+        bad = 1;
+    if (bad || fsync_path(tmp)) {
+        if (st == DEM_OK)
+            snprintf(err, len, "%s: writing the checkpoint failed: %s", tmp,
+                     h5io_last_error(e));
+        remove(tmp);
+        return st ? st : DEM_ERR_IO;
+    }
+    if (access(r->checkpoint, F_OK) == 0 && rename(r->checkpoint, prev)) {
+        snprintf(err, len, "%s: cannot keep the previous checkpoint: %s", prev, strerror(errno));
+        return DEM_ERR_IO;
+    }
+    if (rename(tmp, r->checkpoint)) {
+        snprintf(err, len, "%s: cannot rename the checkpoint into place: %s", r->checkpoint,
+                 strerror(errno));
+        return DEM_ERR_IO;
+    }
+    fsync_dir_of(r->checkpoint);
+    r->last_ckpt_wall = now_seconds();
+    r->last_ckpt_step = dem_world_step_count(r->w);
+    return DEM_OK;
+}
+
+/* ------------------------------------------------------------------- setting up ----- */
+
+static void set_paths(struct dem_run *r, const char *output, const char *checkpoint)
+{
+    snprintf(r->output, sizeof r->output, "%s", output);
+    if (checkpoint && checkpoint[0])
+        snprintf(r->checkpoint, sizeof r->checkpoint, "%s", checkpoint);
+    else
+        snprintf(r->checkpoint, sizeof r->checkpoint, "%.4000s.ckpt", output);
+    snprintf(r->spool_path, sizeof r->spool_path, "%.4000s.snapshots", output);
+}
+
+static void plan(struct dem_run *r)
+{
+    double cycles = r->o.cycles > 0 ? r->o.cycles : r->scene.stop.cycles;
+    r->planned = r->o.steps > 0 ? r->o.steps
+                                : (uint64_t)ceil(cycles * r->d.period / r->d.dt - 1e-9);
+}
+
+static struct dem_motion shaking_motion(const struct dem_run *r)
+{
+    return (struct dem_motion){.kind = DEM_MOTION_SINE, .amplitude = r->d.amplitude,
+                               .omega = r->d.omega, .phase = r->scene.shaking.phase,
+                               .direction = {0, 0, 1},
+                               .ramp_cycles = r->scene.shaking.ramp_cycles};
+}
+
+/* The engine configuration of a shaking run: the scene's walls in motion, its gravity law. */
+static enum dem_status run_config(struct dem_run *r, struct dem_config *cfg, char *err,
+                                  size_t len)
+{
+    enum dem_status st = dem_scene_config(&r->scene, &r->d, cfg, err, len);
+    if (st)
+        return st;
+    struct dem_motion m = shaking_motion(r);
+    for (size_t i = 0; i < cfg->n_walls; i++)
+        cfg->walls[i].motion = m;
+    if (r->o.threads > 0)
+        cfg->n_threads = r->o.threads;
+    return DEM_OK;
+}
+
+static enum dem_status common_init(struct dem_run *r, char *err, size_t len)
+{
+    const struct dem_particles *p = &r->w->p;
+    r->n_small = 0;
+    for (size_t i = 0; i < p->n; i++)
+        r->n_small += !(p->tags[i] & DEM_TAG_INTRUDER);
+    r->scratch = malloc((p->n ? p->n : 1) * sizeof *r->scratch);
+    if (!r->scratch) {
+        snprintf(err, len, "run: out of memory");
+        return DEM_ERR_NOMEM;
+    }
+    plan(r);
+    r->wall_start = now_seconds();
+    r->last_ckpt_wall = r->wall_start;
+    return DEM_OK;
+}
+
+enum dem_status dem_run_create(struct dem_run **out, const struct dem_scene *s, double a_g,
+                               struct dem_world *bed, const struct dem_run_options *o,
+                               char *err, size_t len)
+{
+    *out = NULL;
+    struct dem_run *r = calloc(1, sizeof *r);
+    if (!r) {
+        dem_world_free(bed);
+        return DEM_ERR_NOMEM;
+    }
+    r->scene = *s;
+    r->o = *o;
+    r->w = bed;
+    set_paths(r, o->output, o->checkpoint);
+    enum dem_status st = dem_scene_derive(s, a_g, &r->d, err, len);
+    if (st)
+        goto fail;
+    struct dem_config cfg;
+    if ((st = run_config(r, &cfg, err, len)))
+        goto fail;
+    /* from the bed: the clock starts at 0 with the container in motion and the scene's law */
+    struct dem_motion m = shaking_motion(r);
+    for (size_t i = 0; i < bed->cfg.n_walls; i++)
+        if ((st = dem_world_set_wall_motion(bed, i, &m)))
+            goto world_err;
+    if ((st = dem_world_set_gravity(bed, &cfg.gravity)) || (st = dem_world_reset_time(bed, 0)))
+        goto world_err;
+    bed->cfg.n_threads = cfg.n_threads;
+    r->step0 = dem_world_step_count(bed);
+    dem_bed_depth(bed, &r->bed_depth, &r->bed_surface);
+    if ((st = common_init(r, err, len)))
+        goto fail;
+    r->spool = fopen(r->spool_path, "w+b");
+    if (!r->spool) {
+        snprintf(err, len, "%s: cannot create: %s", r->spool_path, strerror(errno));
+        st = DEM_ERR_IO;
+        goto fail;
+    }
+    init_tests(r);
+    r->next_snap_cycle = r->scene.output.snapshot_every;
+    if (record(r, r->scene.output.snapshot_every > 0, err, len)) {
+        st = DEM_ERR_IO;
+        goto fail;
+    }
+    *out = r;
+    return DEM_OK;
+world_err:
+    snprintf(err, len, "%s", dem_world_error(bed));
+fail:
+    dem_run_free(r);
+    return st;
+}
+
+enum dem_status dem_run_resume(struct dem_run **out, const char *checkpoint,
+                               const struct dem_run_options *o, char *err, size_t len)
+{
+    *out = NULL;
+    h5io_quiet();
+    char e[200];
+    hid_t f = H5Fopen(checkpoint, H5F_ACC_RDONLY, H5P_DEFAULT);
+    if (f < 0) {
+        char prev[4200];
+        snprintf(prev, sizeof prev, "%s.prev", checkpoint);
+        snprintf(err, len,
+                 "%s: not a readable checkpoint: the file is truncated or corrupt (HDF5: %s)%s%s",
+                 checkpoint, h5io_last_error(e),
+                 access(prev, R_OK) == 0 ? "; the previous checkpoint is still there: " : "",
+                 access(prev, R_OK) == 0 ? prev : "");
+        return DEM_ERR_FORMAT;
+    }
+    enum dem_status st = DEM_ERR_FORMAT;
+    struct dem_run *r = calloc(1, sizeof *r);
+    char *text = h5io_read_string(f, "scene");
+    int complete = 0;
+    double a_g = 0;
+    char output[4096] = "";
+    hid_t st_type = H5Tcopy(H5T_C_S1);
+    H5Tset_size(st_type, sizeof output);
+    hid_t gs = -1, gr = -1;
+    if (!r) {
+        st = DEM_ERR_NOMEM;
+        goto out;
+    }
+    if (!text || h5io_read_attr(f, "complete", H5T_NATIVE_INT, &complete) || !complete ||
+        h5io_read_attr(f, "a_g", H5T_NATIVE_DOUBLE, &a_g) ||
+        h5io_read_attr(f, "output", st_type, output)) {
+        snprintf(err, len, "%s: incomplete checkpoint (no scene, completion mark or output)",
+                 checkpoint);
+        goto out;
+    }
+    char msg[2048];
+    if (dem_scene_load_string(&r->scene, text, checkpoint, msg, sizeof msg)) {
+        snprintf(err, len, "%s: the checkpoint's scene does not load: %.400s", checkpoint, msg);
+        goto out;
+    }
+    r->o = *o;
+    set_paths(r, o->output && o->output[0] ? o->output : output, checkpoint);
+    if ((st = dem_scene_derive(&r->scene, a_g, &r->d, err, len)))
+        goto out;
+    struct dem_config cfg;
+    if ((st = run_config(r, &cfg, err, len)))
+        goto out;
+    gs = H5Gopen2(f, "state", H5P_DEFAULT);
+    gr = H5Gopen2(f, "run", H5P_DEFAULT);
+    long long n = gs >= 0 ? dem_state_particle_count(gs) : -1;
+    st = DEM_ERR_FORMAT;
+    if (n < 0 || gr < 0) {
+        snprintf(err, len, "%s: the checkpoint has no state or run group", checkpoint);
+        goto out;
+    }
+    r->w = dem_world_create((size_t)n);
+    if (!r->w || dem_world_configure(r->w, &cfg)) {
+        snprintf(err, len, "%s: %s", checkpoint, dem_world_error(r->w));
+        goto out;
+    }
+    char lerr[512];
+    if ((st = dem_world_load_state(r->w, gs, lerr, sizeof lerr))) {
+        snprintf(err, len, "%s: %s", checkpoint, lerr);
+        goto out;
+    }
+    uint64_t nobs = 0, planned = 0;
+    double tests[DEM_N_TEST_PHASES * 4];
+    st = DEM_ERR_FORMAT;
+    if (h5io_read_attr(gr, "n_obs", H5T_NATIVE_UINT64, &nobs) ||
+        h5io_read_attr(gr, "n_snap", H5T_NATIVE_UINT64, &r->n_snap) ||
+        h5io_read_attr(gr, "next_snap_cycle", H5T_NATIVE_DOUBLE, &r->next_snap_cycle) ||
+        h5io_read_attr(gr, "step0", H5T_NATIVE_UINT64, &r->step0) ||
+        h5io_read_attr(gr, "planned", H5T_NATIVE_UINT64, &planned) ||
+        h5io_read_attr(gr, "wall_seconds", H5T_NATIVE_DOUBLE, &r->wall_before) ||
+        h5io_read_attr(gr, "bed_depth", H5T_NATIVE_DOUBLE, &r->bed_depth) ||
+        h5io_read_attr(gr, "bed_surface", H5T_NATIVE_DOUBLE, &r->bed_surface) ||
+        h5io_read_attr(gr, "tests", H5T_NATIVE_DOUBLE, tests) ||
+        read_series(gr, r, (size_t)nobs)) {
+        snprintf(err, len, "%s: the checkpoint's run record is incomplete or fails its checksum",
+                 checkpoint);
+        goto out;
+    }
+    for (int j = 0; j < DEM_N_TEST_PHASES; j++)
+        r->test[j] = (struct phase_test){tests[4 * j], (uint64_t)tests[4 * j + 1],
+                                         tests[4 * j + 2], tests[4 * j + 3]};
+    if ((st = common_init(r, err, len)))
+        goto out;
+    if (!(o->cycles > 0) && !o->steps)
+        r->planned = planned;
+    /* the spool: keep exactly the snapshots the checkpoint knows of */
+    r->spool = fopen(r->spool_path, "r+b");
+    long want = (long)(r->n_snap * snap_record_size(r));
+    if (!r->spool || fseek(r->spool, 0, SEEK_END) || ftell(r->spool) < want ||
+        ftruncate(fileno(r->spool), want) || fseek(r->spool, want, SEEK_SET)) {
+        snprintf(err, len, "%s: the snapshot spool is missing or shorter than the checkpoint "
+                 "says (%llu snapshots)",
+                 r->spool_path, (unsigned long long)r->n_snap);
+        st = DEM_ERR_FORMAT;
+        goto out;
+    }
+    *out = r;
+    r = NULL;
+    st = DEM_OK;
+out:
+    if (gs >= 0)
+        H5Gclose(gs);
+    if (gr >= 0)
+        H5Gclose(gr);
+    H5Tclose(st_type);
+    free(text);
+    H5Fclose(f);
+    dem_run_free(r);
+    return st;
+}
+
+void dem_run_free(struct dem_run *r)
+{
+    if (!r)
+        return;
+    if (r->spool)
+        fclose(r->spool);
+    dem_world_free(r->w);
+    free(r->obs);
+    free(r->scratch);
+    free(r);
+}
+
+const struct dem_world *dem_run_world(const struct dem_run *r)
+{
+    return r->w;
+}
+
+const char *dem_run_checkpoint_path(const struct dem_run *r)
+{
+    return r->checkpoint;
+}
+
+void dem_run_get_summary(const struct dem_run *r, struct dem_run_summary *s)
+{
+    memset(s, 0, sizeof *s);
+    s->rise_cycle = r->test[0].rise;
+    for (int j = 0; j < DEM_N_TEST_PHASES; j++) {
+        s->rise_cycle_phase[j] = r->test[j].rise;
+        s->test_phase[j] = fmod(r->scene.stop.test_phase + j * 0.5 * M_PI, 2 * M_PI);
+    }
+    s->bed_depth = r->bed_depth;
+    s->bed_surface = r->bed_surface;
+    s->wall_seconds = r->wall_before + now_seconds() - r->wall_start;
+    s->steps = dem_world_step_count(r->w) - r->step0;
+    s->cycles = cycle_of(r, shake_time(r));
+    s->particle_steps_per_second =
+        s->wall_seconds > 0 ? (double)s->steps * (double)r->w->p.n / s->wall_seconds : 0;
+    snprintf(s->stopped_by, sizeof s->stopped_by, "%s", r->stopped_by);
+}
+
+/* --------------------------------------------------------------------- the loop ----- */
+
+enum dem_status dem_run_execute(struct dem_run *r, char *err, size_t len)
+{
+    uint64_t K = r->d.observe_every;
+    uint64_t every = r->o.progress_every ? r->o.progress_every : 2000;
+    double ckpt_min = r->o.checkpoint_minutes >= 0 ? r->o.checkpoint_minutes
+                                                   : r->scene.output.checkpoint_minutes;
+    double snap_every = r->scene.output.snapshot_every;
+    enum dem_status st = DEM_OK;
+    for (;;) {
+        uint64_t done = dem_world_step_count(r->w) - r->step0;
+        if (done >= r->planned) {
+            snprintf(r->stopped_by, sizeof r->stopped_by, "%s", r->o.steps ? "steps" : "cycles");
+            break;
+        }
+        if (r->scene.stop.on_surface && !isnan(r->test[0].rise)) {
+            snprintf(r->stopped_by, sizeof r->stopped_by, "surfaced");
+            break;
+        }
+        if ((st = dem_world_step(r->w))) {
+            snprintf(err, len, "%s", dem_world_error(r->w));
+            return st;
+        }
+        done++;
+        run_tests(r);
+        double cyc = cycle_of(r, shake_time(r));
+        int snap = snap_every > 0 && cyc >= r->next_snap_cycle - 1e-12;
+        if (snap)
+            while (r->next_snap_cycle <= cyc + 1e-12)
+                r->next_snap_cycle += snap_every;
+        if (done % K == 0 || snap) {
+            if (record(r, snap, err, len))
+                return DEM_ERR_IO;
+            int due = (ckpt_min > 0 && now_seconds() - r->last_ckpt_wall > 60 * ckpt_min) ||
+                      (r->o.checkpoint_steps &&
+                       dem_world_step_count(r->w) - r->last_ckpt_step >= r->o.checkpoint_steps);
+            if (due && (st = dem_run_checkpoint(r, err, len)))
+                return st;
+        }
+        if (r->o.progress && done % every == 0) {
+            struct dem_run_summary sm;
+            dem_run_get_summary(r, &sm);
+            double wall = now_seconds() - r->wall_start;
+            double rate = wall > 0 ? (double)sm.steps * (double)r->w->p.n / wall : 0;
+            const struct dem_observation *o = &r->obs[r->n_obs - 1];
+            struct dem_progress pr = {
+                .phase = "shake", .time = shake_time(r),
+                .fraction = (double)done / (double)r->planned, .cycle = cyc, .rate = rate,
+                .eta = rate > 0 ? (double)(r->planned - done) * (double)r->w->p.n / rate : NAN,
+                .intruder_z = o->intruder_z, .v_rms = NAN, .rise_cycle = r->test[0].rise};
+            if (r->o.progress(r->o.ctx, &pr)) {
+                /* stop on a clean observation boundary: the checkpoint holds everything */
+                if (record(r, 0, err, len))
+                    return DEM_ERR_IO;
+                if ((st = dem_run_checkpoint(r, err, len)))
+                    return st;
+                snprintf(err, len, "interrupted at cycle %.2f; resume with --resume %s", cyc,
+                         r->checkpoint);
+                return DEM_INTERRUPTED;
+            }
+        }
+    }
+    /* the final state is always an observation, and a snapshot when snapshots are on */
+    uint64_t final_step = dem_world_step_count(r->w) - r->step0;
+    int need_obs = r->n_obs == 0 || r->obs[r->n_obs - 1].step != final_step;
+    int need_snap = snap_every > 0 && r->last_snap_step != final_step;
+    if ((need_obs || need_snap) && record(r, need_snap, err, len))
+        return DEM_ERR_IO;
+    r->finished = 1;
+    return dem_run_write_output(r, err, len);
+}
+
+/* Accessors for output.c */
+
+const struct dem_scene *dem_run_scene(const struct dem_run *r)
+{
+    return &r->scene;
+}
+
+const struct dem_scene_derived *dem_run_derived(const struct dem_run *r)
+{
+    return &r->d;
+}
+
+const struct dem_observation *dem_run_series(const struct dem_run *r, size_t *n)
+{
+    *n = r->n_obs;
+    return r->obs;
+}
+
+FILE *dem_run_spool(const struct dem_run *r, uint64_t *n_snap, size_t *record_size)
+{
+    *n_snap = r->n_snap;
+    *record_size = snap_record_size(r);
+    return r->spool;
+}
+
+const char *dem_run_output_path(const struct dem_run *r)
+{
+    return r->output;
+}
+
+const char *dem_run_spool_path(const struct dem_run *r)
+{
+    return r->spool_path;
+}

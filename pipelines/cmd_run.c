@@ -1,0 +1,508 @@
+/* SPDX-License-Identifier: MIT
+ * `regolith pour`, `regolith run`, `regolith info` and `regolith scene`: load a scene, pour a
+ * bed, shake it with progress on stderr, checkpoint on SIGINT/SIGTERM and resume, and print
+ * what a run file holds. Exit codes: 0 ok, 1 run error (or interrupted), 2 usage or scene error.
+ */
+#include <errno.h>
+#include <getopt.h>
+#include <math.h>
+#include <signal.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+#include <sys/stat.h>
+#include <time.h>
+#include <unistd.h>
+
+#include "commands.h"
+#include "dem.h"
+#include "pipeline_util.h"
+
+static volatile sig_atomic_t interrupted;
+
+static void on_signal(int sig)
+{
+    (void)sig;
+    interrupted = 1;
+}
+
+static void install_signals(void)
+{
+    struct sigaction sa;
+    memset(&sa, 0, sizeof sa);
+    sa.sa_handler = on_signal;
+    sigemptyset(&sa.sa_mask);
+    sigaction(SIGINT, &sa, NULL);
+    sigaction(SIGTERM, &sa, NULL);
+}
+
+/* ------------------------------------------------------------------- progress ----- */
+
+struct progress_ctx {
+    int quiet, tty;
+    double last_print, last_fraction;
+    int printed;
+};
+
+static double wall_now(void)
+{
+    struct timespec ts;
+    clock_gettime(CLOCK_MONOTONIC, &ts);
+    return ts.tv_sec + 1e-9 * ts.tv_nsec;
+}
+
+static void format_eta(double s, char *buf, size_t n)
+{
+    if (!isfinite(s) || s < 0)
+        snprintf(buf, n, "--");
+    else if (s < 120)
+        snprintf(buf, n, "%.0f s", s);
+    else if (s < 7200)
+        snprintf(buf, n, "%.1f min", s / 60);
+    else
+        snprintf(buf, n, "%.1f h", s / 3600);
+}
+
+static int progress(void *ctx, const struct dem_progress *p)
+{
+    struct progress_ctx *c = ctx;
+    if (interrupted)
+        return 1;
+    if (c->quiet)
+        return 0;
+    double now = wall_now();
+    char line[256], eta[32];
+    format_eta(p->eta, eta, sizeof eta);
+    if (!strcmp(p->phase, "pour"))
+        snprintf(line, sizeof line, "pour: t = %.3f s, rms speed %.3g cm/s, %.3g particle-steps/s",
+                 p->time, p->v_rms, p->rate);
+    else {
+        char rise[48] = "";
+        if (isfinite(p->rise_cycle))
+            snprintf(rise, sizeof rise, ", surfaced at cycle %.2f", p->rise_cycle);
+        snprintf(line, sizeof line,
+                 "shake: cycle %.2f (%.1f %%), t = %.3f s, intruder %.2f cm, %.3g particle-steps/s, "
+                 "ETA %s%s",
+                 p->cycle, 100 * p->fraction, p->time, p->intruder_z, p->rate, eta, rise);
+    }
+    if (c->tty) {
+        if (now - c->last_print > 0.5) {
+            fprintf(stderr, "\r%-120s", line);
+            fflush(stderr);
+            c->last_print = now;
+            c->printed = 1;
+        }
+    } else if (p->fraction - c->last_fraction >= 0.05 || (!c->printed && p->fraction == 0)) {
+        fprintf(stderr, "%s\n", line);
+        c->last_fraction = p->fraction;
+        c->printed = 1;
+    }
+    return 0;
+}
+
+static void progress_done(struct progress_ctx *c)
+{
+    if (c->tty && c->printed && !c->quiet)
+        fprintf(stderr, "\n");
+    c->printed = 0;
+}
+
+/* --------------------------------------------------------------------- helpers ----- */
+
+static int load_scene(const char *path, struct dem_scene *s, double *a_g)
+{
+    static char err[16384];
+    enum dem_status st = dem_scene_load(s, path, err, sizeof err);
+    if (st) {
+        fprintf(stderr, "%s", err);
+        return EXIT_USAGE;
+    }
+    char gerr[1024];
+    if (pipeline_gravity(s, a_g, gerr, sizeof gerr)) {
+        fprintf(stderr, "%s: %s\n", path, gerr);
+        return EXIT_USAGE;
+    }
+    struct dem_scene_derived d;
+    if (dem_scene_derive(s, *a_g, &d, err, sizeof err)) {
+        fprintf(stderr, "%s: %s", path, err);
+        return EXIT_USAGE;
+    }
+    return EXIT_OK;
+}
+
+static int parse_u64(const char *opt, const char *v, uint64_t *out)
+{
+    char *end;
+    errno = 0;
+    unsigned long long x = strtoull(v, &end, 10);
+    if (*end || errno || v[0] == '-') {
+        fprintf(stderr, "regolith: %s expects a whole number, got '%s'\n", opt, v);
+        return -1;
+    }
+    *out = x;
+    return 0;
+}
+
+static int parse_pos(const char *opt, const char *v, double *out)
+{
+    char *end;
+    double x = strtod(v, &end);
+    if (*end || !(x > 0) || !isfinite(x)) {
+        fprintf(stderr, "regolith: %s expects a positive number, got '%s'\n", opt, v);
+        return -1;
+    }
+    *out = x;
+    return 0;
+}
+
+static void print_bed(const struct dem_world *w, const char *path)
+{
+    double depth, surface;
+    dem_bed_depth(w, &depth, &surface);
+    printf("bed: %zu particles at rest after %.3f s; depth 2 x median height = %.2f cm, "
+           "top surface %.2f cm (M14: just under 22 cm for the default)\n",
+           dem_world_particles(w).n, dem_world_time(w), depth, surface);
+    if (path)
+        printf("bed written to %s\n", path);
+}
+
+/* ------------------------------------------------------------------------ pour ----- */
+
+static void pour_usage(FILE *f)
+{
+    fprintf(f, "usage: regolith pour SCENE.ini -o BED.h5 [--seed S] [--quiet]\n\n"
+               "Pour the scene's bed: the intruder on the floor, the small particles dropped from\n"
+               "random heights ([pour] z_min..z_max) until the bed is at rest. --seed overrides\n"
+               "[scene] seed and gives an independent bed.\n\n"
+               "example:\n  regolith pour data/scenes/default.ini -o default-bed.h5 --seed 3\n");
+}
+
+int cmd_pour(int argc, char **argv)
+{
+    static const struct option opts[] = {{"output", required_argument, 0, 'o'},
+                                         {"seed", required_argument, 0, 's'},
+                                         {"quiet", no_argument, 0, 'q'},
+                                         {"help", no_argument, 0, 'h'},
+                                         {0, 0, 0, 0}};
+    const char *out = NULL;
+    uint64_t seed = 0;
+    int have_seed = 0, quiet = 0, c;
+    optind = 1;
+    while ((c = getopt_long(argc, argv, "o:s:qh", opts, NULL)) != -1) {
+        switch (c) {
+        case 'o':
+            out = optarg;
+            break;
+        case 's':
+            if (parse_u64("--seed", optarg, &seed))
+                return EXIT_USAGE;
+            have_seed = 1;
+            break;
+        case 'q':
+            quiet = 1;
+            break;
+        case 'h':
+            pour_usage(stdout);
+            return EXIT_OK;
+        default:
+            pour_usage(stderr);
+            return EXIT_USAGE;
+        }
+    }
+    if (optind != argc - 1 || !out) {
+        pour_usage(stderr);
+        return EXIT_USAGE;
+    }
+    struct dem_scene s;
+    double a_g;
+    int rc = load_scene(argv[optind], &s, &a_g);
+    if (rc)
+        return rc;
+    if (have_seed)
+        s.seed = seed;
+    install_signals();
+    struct progress_ctx pc = {.quiet = quiet, .tty = isatty(2)};
+    struct dem_world *w;
+    char err[2048];
+    enum dem_status st = dem_pour(&s, a_g, s.seed, progress, &pc, &w, err, sizeof err);
+    progress_done(&pc);
+    if (st) {
+        fprintf(stderr, "regolith pour: %s\n", err);
+        return st == DEM_ERR_INVALID ? EXIT_USAGE : EXIT_RUN_ERROR;
+    }
+    st = dem_bed_write(out, w, &s, a_g, s.seed, err, sizeof err);
+    if (st) {
+        fprintf(stderr, "regolith pour: %s\n", err);
+        dem_world_free(w);
+        return EXIT_RUN_ERROR;
+    }
+    print_bed(w, out);
+    dem_world_free(w);
+    return EXIT_OK;
+}
+
+/* ------------------------------------------------------------------------- run ----- */
+
+static void run_usage(FILE *f)
+{
+    fprintf(f,
+            "usage: regolith run SCENE.ini [--bed BED.h5] [-o OUT.h5] [--cycles N | --steps N]\n"
+            "                    [--seed S] [--threads T] [--quiet]\n"
+            "       regolith run --resume CHECKPOINT [-o OUT.h5] [--quiet]\n\n"
+            "Shake a bed (poured first when --bed is not given) until [stop] says, writing one\n"
+            "HDF5 (H5MD) run file. Checkpoints go to OUT.h5.ckpt every [output]\n"
+            "checkpoint_minutes and on SIGINT/SIGTERM; --resume continues exactly.\n\n"
+            "options:\n"
+            "  -o, --output FILE         run file (default: results/<scene name>.h5)\n"
+            "  --bed FILE                start from a bed written by `regolith pour`\n"
+            "  --cycles N / --steps N    override [stop] cycles / stop after N steps\n"
+            "  --seed S                  override [scene] seed (the pour)\n"
+            "  --threads T               threads (results are identical on any count)\n"
+            "  --checkpoint-minutes M    override [output] checkpoint_minutes\n"
+            "  --checkpoint-steps N      also checkpoint every N steps\n"
+            "  --quiet                   no progress on stderr\n\n"
+            "examples:\n"
+            "  regolith run data/scenes/quick.ini\n"
+            "  regolith run data/scenes/default.ini --bed default-bed.h5 -o default.h5\n"
+            "  regolith run --resume default.h5.ckpt\n");
+}
+
+int cmd_run(int argc, char **argv)
+{
+    enum { O_BED = 256, O_CYCLES, O_STEPS, O_SEED, O_THREADS, O_RESUME, O_CKMIN, O_CKSTEPS };
+    static const struct option opts[] = {{"output", required_argument, 0, 'o'},
+                                         {"bed", required_argument, 0, O_BED},
+                                         {"cycles", required_argument, 0, O_CYCLES},
+                                         {"steps", required_argument, 0, O_STEPS},
+                                         {"seed", required_argument, 0, O_SEED},
+                                         {"threads", required_argument, 0, O_THREADS},
+                                         {"resume", required_argument, 0, O_RESUME},
+                                         {"checkpoint-minutes", required_argument, 0, O_CKMIN},
+                                         {"checkpoint-steps", required_argument, 0, O_CKSTEPS},
+                                         {"quiet", no_argument, 0, 'q'},
+                                         {"help", no_argument, 0, 'h'},
+                                         {0, 0, 0, 0}};
+    const char *out = NULL, *bed_path = NULL, *resume = NULL;
+    uint64_t seed = 0, threads = 0;
+    int have_seed = 0, quiet = 0, c;
+    struct dem_run_options ro = {.checkpoint_minutes = -1};
+    optind = 1;
+    while ((c = getopt_long(argc, argv, "o:qh", opts, NULL)) != -1) {
+        switch (c) {
+        case 'o':
+            out = optarg;
+            break;
+        case O_BED:
+            bed_path = optarg;
+            break;
+        case O_CYCLES:
+            if (parse_pos("--cycles", optarg, &ro.cycles))
+                return EXIT_USAGE;
+            break;
+        case O_STEPS:
+            if (parse_u64("--steps", optarg, &ro.steps) || !ro.steps) {
+                fprintf(stderr, "regolith: --steps must be > 0\n");
+                return EXIT_USAGE;
+            }
+            break;
+        case O_SEED:
+            if (parse_u64("--seed", optarg, &seed))
+                return EXIT_USAGE;
+            have_seed = 1;
+            break;
+        case O_THREADS:
+            if (parse_u64("--threads", optarg, &threads) || threads > 1024)
+                return EXIT_USAGE;
+            break;
+        case O_RESUME:
+            resume = optarg;
+            break;
+        case O_CKMIN:
+            if (parse_pos("--checkpoint-minutes", optarg, &ro.checkpoint_minutes))
+                return EXIT_USAGE;
+            break;
+        case O_CKSTEPS:
+            if (parse_u64("--checkpoint-steps", optarg, &ro.checkpoint_steps))
+                return EXIT_USAGE;
+            break;
+        case 'q':
+            quiet = 1;
+            break;
+        case 'h':
+            run_usage(stdout);
+            return EXIT_OK;
+        default:
+            run_usage(stderr);
+            return EXIT_USAGE;
+        }
+    }
+    if ((resume && optind != argc) || (!resume && optind != argc - 1)) {
+        run_usage(stderr);
+        return EXIT_USAGE;
+    }
+    if (ro.cycles > 0 && ro.steps) {
+        fprintf(stderr, "regolith run: give --cycles or --steps, not both\n");
+        return EXIT_USAGE;
+    }
+    ro.threads = (int)threads;
+    struct progress_ctx pc = {.quiet = quiet, .tty = isatty(2)};
+    ro.progress = progress;
+    ro.ctx = &pc;
+    install_signals();
+    char err[4096];
+    struct dem_run *run = NULL;
+    enum dem_status st;
+    char default_out[512];
+    if (resume) {
+        ro.output = out;
+        st = dem_run_resume(&run, resume, &ro, err, sizeof err);
+        if (st) {
+            fprintf(stderr, "regolith run: %s\n", err);
+            return st == DEM_ERR_INVALID || st == DEM_ERR_FORMAT ? EXIT_USAGE : EXIT_RUN_ERROR;
+        }
+    } else {
+        struct dem_scene s;
+        double a_g;
+        int rc = load_scene(argv[optind], &s, &a_g);
+        if (rc)
+            return rc;
+        if (have_seed)
+            s.seed = seed;
+        if (!out) {
+            mkdir("results", 0777);
+            snprintf(default_out, sizeof default_out, "results/%.400s.h5", s.name);
+            out = default_out;
+        }
+        ro.output = out;
+        struct dem_world *bed = NULL;
+        if (bed_path) {
+            st = dem_bed_read(bed_path, &s, a_g, &bed, err, sizeof err);
+            if (st) {
+                fprintf(stderr, "regolith run: %s\n", err);
+                return EXIT_USAGE;
+            }
+        } else {
+            st = dem_pour(&s, a_g, s.seed, progress, &pc, &bed, err, sizeof err);
+            progress_done(&pc);
+            if (st) {
+                fprintf(stderr, "regolith run: pouring: %s\n", err);
+                return st == DEM_ERR_INVALID ? EXIT_USAGE : EXIT_RUN_ERROR;
+            }
+            if (!quiet)
+                print_bed(bed, NULL);
+        }
+        st = dem_run_create(&run, &s, a_g, bed, &ro, err, sizeof err);
+        if (st) {
+            fprintf(stderr, "regolith run: %s\n", err);
+            return EXIT_RUN_ERROR;
+        }
+    }
+    st = dem_run_execute(run, err, sizeof err);
+    progress_done(&pc);
+    if (st) {
+        fprintf(stderr, "regolith run: %s\n", err);
+        dem_run_free(run);
+        return EXIT_RUN_ERROR;
+    }
+    struct dem_run_summary sm;
+    dem_run_get_summary(run, &sm);
+    printf("run: %.2f cycles (%llu steps) in %.1f s, %.3g particle-steps/s; stopped by %s\n",
+           sm.cycles, (unsigned long long)sm.steps, sm.wall_seconds,
+           sm.particle_steps_per_second, sm.stopped_by);
+    printf("bed depth (2 x median small height) %.2f cm\n", sm.bed_depth);
+    if (isfinite(sm.rise_cycle))
+        printf("intruder surfaced (z_l > 2 median z_s) at cycle %.2f (test phase %.3f rad); "
+               "at the other phases: %.2f, %.2f, %.2f\n",
+               sm.rise_cycle, sm.test_phase[0], sm.rise_cycle_phase[1], sm.rise_cycle_phase[2],
+               sm.rise_cycle_phase[3]);
+    else
+        printf("the intruder did not surface in this run\n");
+    printf("results: %s (H5MD; ParaView: the .xdmf beside it; `regolith info %s`)\n",
+           dem_run_output_path(run), dem_run_output_path(run));
+    dem_run_free(run);
+    return EXIT_OK;
+}
+
+/* ------------------------------------------------------------------------ info ----- */
+
+int cmd_info(int argc, char **argv)
+{
+    if (argc != 2 || !strcmp(argv[1], "--help") || !strcmp(argv[1], "-h")) {
+        FILE *f = argc == 2 ? stdout : stderr;
+        fprintf(f, "usage: regolith info RUN.h5\n\nPrint a run file's parameters and results.\n"
+                   "\nexample:\n  regolith info results/quick.h5\n");
+        return argc == 2 ? EXIT_OK : EXIT_USAGE;
+    }
+    struct dem_run_file_info info;
+    char *scene = NULL, err[1024];
+    if (dem_run_file_read(argv[1], &info, &scene, err, sizeof err)) {
+        fprintf(stderr, "regolith info: %s\n", err);
+        return EXIT_USAGE;
+    }
+    const struct dem_run_summary *s = &info.summary;
+    printf("file: %s (regolith %s, seed %llu)\n", argv[1], info.program_version,
+           (unsigned long long)info.seed);
+    printf("particles: %llu; snapshots: %llu; observations: %llu; gravity %.6g cm s^-2\n",
+           (unsigned long long)info.n_particles, (unsigned long long)info.n_snapshots,
+           (unsigned long long)info.n_observations, info.a_g);
+    printf("bed depth (2 x median small height): %.2f cm; top surface %.2f cm\n", s->bed_depth,
+           s->bed_surface);
+    printf("ran %.2f cycles, %llu steps in %.1f s (%.3g particle-steps/s); stopped by %s\n",
+           s->cycles, (unsigned long long)s->steps, s->wall_seconds,
+           s->particle_steps_per_second, s->stopped_by);
+    if (isfinite(s->rise_cycle))
+        printf("rise cycle: %.2f at phase %.3f rad\n", s->rise_cycle, s->test_phase[0]);
+    else
+        printf("rise cycle: the intruder did not surface\n");
+    printf("rise cycle at the four test phases:");
+    for (int j = 0; j < DEM_N_TEST_PHASES; j++)
+        printf(" %.3f rad: %.2f;", s->test_phase[j], s->rise_cycle_phase[j]);
+    printf("\n\nparameters:\n%s", scene ? scene : "(none)\n");
+    free(scene);
+    return EXIT_OK;
+}
+
+/* ----------------------------------------------------------------------- scene ----- */
+
+static int print_key(void *ctx, const struct dem_scene_key *k)
+{
+    const char **last = ctx;
+    if (!*last || strcmp(*last, k->section))
+        printf("\n[%s]\n", k->section);
+    *last = k->section;
+    printf("  %-18s %-12s %-9s default %-10s range %-22s %s\n", k->key, k->type, k->unit,
+           k->default_value, k->range, k->doc);
+    return 0;
+}
+
+int cmd_scene(int argc, char **argv)
+{
+    if (argc == 2 && !strcmp(argv[1], "--keys")) {
+        struct dem_scene s;
+        dem_scene_defaults(&s);
+        const char *last = NULL;
+        printf("scene keys: section, key, type, unit, default, range, meaning (CGS units)\n");
+        dem_scene_each(&s, print_key, &last);
+        return EXIT_OK;
+    }
+    if (argc == 3 && !strcmp(argv[1], "--check")) {
+        struct dem_scene s;
+        double a_g;
+        int rc = load_scene(argv[2], &s, &a_g);
+        if (rc)
+            return rc;
+        struct dem_scene_derived d;
+        char err[512];
+        dem_scene_derive(&s, a_g, &d, err, sizeof err);
+        printf("%s: ok (a_g = %.6g cm s^-2, A = %.4g cm, omega = %.6g rad/s, k_n = %.7g g s^-2, "
+               "dt = %.7g s)\n",
+               argv[2], a_g, d.amplitude, d.omega, d.k_n, d.dt);
+        return EXIT_OK;
+    }
+    FILE *f = argc == 2 && !strcmp(argv[1], "--help") ? stdout : stderr;
+    fprintf(f, "usage: regolith scene --keys          every scene key with type, unit, default "
+               "and range\n"
+               "       regolith scene --check FILE    load and validate a scene\n\n"
+               "example:\n  regolith scene --check data/scenes/default.ini\n");
+    return f == stdout ? EXIT_OK : EXIT_USAGE;
+}
