@@ -46,6 +46,7 @@ png_dep = dependency('libpng')
 osmesa_dep = dependency('osmesa', required : false)
 freetype_dep = dependency('freetype2', required : false)
 plplot_dep = dependency('plplot', required : false)
+cjson_dep = dependency('libcjson')
 openmp_dep = dependency('openmp', required : get_option('openmp'))
 
 # Module folders in dependency order. A folder joins the build once it has code.

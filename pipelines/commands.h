@@ -10,7 +10,8 @@ enum { EXIT_OK = 0, EXIT_RUN_ERROR = 1, EXIT_USAGE = 2 };
 
 /* X(name, one-line summary) */
 #define REGOLITH_COMMANDS(X)                                                            \
-    X(version, "print the program version")
+    X(version, "print the program version")                                                  \
+    X(report, "write asteroid reports: impact shaking vs the Brazil-nut thresholds")
 
 #define X(name, summary) int cmd_##name(int argc, char **argv);
 REGOLITH_COMMANDS(X)

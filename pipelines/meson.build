@@ -3,6 +3,8 @@
 # needs (core_dep, seismic_dep, ...) here, plus one X(...) line in commands.h.
 pipeline_sources = files('regolith.c')
 pipeline_deps = [m_dep]
+pipeline_sources += files('cmd_report.c', 'report_figures.c', 'report_html.c', 'report_json.c')
+pipeline_deps += [seismic_dep, plplot_dep, cjson_dep]
 
 regolith_exe = executable('regolith', pipeline_sources,
   dependencies : pipeline_deps,

@@ -1,0 +1,47 @@
+/* SPDX-License-Identifier: MIT
+ * The writers of `regolith report`: figures (PLplot, pngcairo), report.json (cJSON) and
+ * report.html, each from one computed struct seismic_report. Private to pipelines/: the report
+ * command is split over cmd_report.c (command line) and report_*.c (one file per output) to keep
+ * each under the style guide's length. All return 0 on success, or non-zero with the reason in
+ * `why` (a buffer of `len` bytes). */
+#ifndef REGOLITH_REPORT_H
+#define REGOLITH_REPORT_H
+
+#include <stddef.h>
+
+#include "seismic.h"
+
+/* File names inside a body's report folder. */
+#define REPORT_FIG13 "fig13_critical_speed.png"
+#define REPORT_FIGRISE "rise_time.png"
+#define REPORT_JSON "report.json"
+#define REPORT_HTML "report.html"
+
+/* Where and how a report was made, printed in every output. */
+struct report_meta {
+    const char *version;    /* program version */
+    const char *command;    /* the command line */
+    const char *generated;  /* UTC time stamp, ISO 8601 */
+    const char *data_dir;   /* folder the tables were read from */
+    const struct seismic_threshold_set *standin; /* the set `set` stands in for, or NULL */
+};
+
+/* M14 Fig. 13 for the body and the rise-time chart, as PNG files in dir. */
+int report_write_figures(const struct seismic_report *rep, const char *dir, char *why,
+                         size_t len);
+
+int report_write_json(const struct seismic_report *rep, const struct report_meta *meta,
+                      const char *path, char *why, size_t len);
+
+int report_write_html(const struct seismic_report *rep, const struct report_meta *meta,
+                      const char *path, char *why, size_t len);
+
+/* Depth range [cm] of the rise-time chart: 1 m to the shortest semi-axis, widened to hold every
+ * depth of the report. */
+void report_depth_range(const struct seismic_report *rep, double *lo, double *hi);
+
+/* Distinct rise speeds of the report, in order of first appearance, with their labels. */
+size_t report_rise_speeds(const struct seismic_report *rep, double *speeds, const char **labels,
+                          size_t cap);
+
+#endif
