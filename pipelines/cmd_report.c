@@ -33,7 +33,7 @@ static void help(FILE *out)
         "        a key from --bodies FILE, or a body defined with --body.\n"
         "\n"
         "options:\n"
-        "  -o, --output DIR        parent folder of the reports (default: reports)\n"
+        "  -o, --output DIR        parent folder of the reports (default: results/reports)\n"
         "  --set NAME              disruption-threshold set (default: the first set of\n"
         "                          disruption_thresholds.csv with all constants; now the\n"
         "                          ba99-basalt stand-in for jutzi2010-porous)\n"
@@ -121,7 +121,7 @@ static int parse_length(const char *text, double *cm)
 static int parse_args(int argc, char **argv, struct args *a)
 {
     memset(a, 0, sizeof *a);
-    a->out_dir = "reports";
+    a->out_dir = "results/reports";
     seismic_report_options_init(&a->opt);
     int grains_given = 0;
     for (int i = 1; i < argc; i++) {

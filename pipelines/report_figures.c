@@ -281,7 +281,9 @@ static int figrise(const struct seismic_report *rep, const char *path, char *why
         char vt[32], text[128];
         seismic_format_speed(speeds[k], vt, sizeof vt);
         snprintf(text, sizeof text, "v#drise#u = %s%s", vt,
-                 strncmp(labels[k], "M14", 3) ? " (model)" : " (M14)");
+                 !strncmp(labels[k], "M14", 3)         ? " (M14)"
+                 : !strncmp(labels[k], "reference", 9) ? " (reference)"
+                                                        : " (model)");
         leg_add(&leg, text, c, 1 + (int)(k / 6), 2.5, 0);
     }
     /* M14's estimates as points. */

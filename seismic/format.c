@@ -20,7 +20,9 @@ void seismic_format_speed(double v, char *buf, size_t len)
 void seismic_format_length(double x, char *buf, size_t len)
 {
     double a = fabs(x);
-    if (a >= 1e5)
+    if (a >= 1e8)
+        snprintf(buf, len, "%.0f km", x / 1e5);
+    else if (a >= 1e5)
         snprintf(buf, len, "%.3g km", x / 1e5);
     else if (a >= 100.0)
         snprintf(buf, len, "%.3g m", x / 100.0);

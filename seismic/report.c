@@ -16,6 +16,10 @@
 
 #include "seismic_internal.h"
 
+/* Radius [cm] above which the verdict flags Q*_D as an extrapolation (100 km: a judgment, the
+ * fits' own upper limits are not in the data tables). */
+#define SEISMIC_QSTAR_FLAG_RADIUS 1e7
+
 void seismic_report_options_init(struct seismic_report_options *opt)
 {
     memset(opt, 0, sizeof *opt);
@@ -114,6 +118,17 @@ static enum seismic_status compute_rise(const struct seismic_report_options *opt
                     return st;
         }
     }
+    if (rep->n_rise == 0) {
+        /* Nothing known for this body and no law given: reference speeds spanning M14's
+         * estimates (0.1 to 100 cm/s), labelled as such. */
+        static const double ref[] = {0.1, 1.0, 10.0, 100.0};
+        for (size_t k = 0; k < sizeof ref / sizeof ref[0]; k++)
+            for (size_t d = 0; d < n_depths; d++)
+                if ((st = add_rise(rep, depths[d], ref[k], 0.0,
+                                   "reference speed (M14's estimates span 0.1 to 100 cm/s)",
+                                   err)))
+                    return st;
+    }
     return SEISMIC_OK;
 }
 
@@ -200,6 +215,15 @@ static void write_verdict(struct seismic_report *rep)
                    "would launch surface grains, so only weaker impacts (v < v_esc) can sort "
                    "them. ",
                    im->v_imp / 1e5, 100.0 * (r - 1.0));
+    }
+
+    /* The Q*_D laws are fits to asteroid-sized targets: say so for a larger body. */
+    if (rep->radius > SEISMIC_QSTAR_FLAG_RADIUS) {
+        seismic_format_length(rep->radius, s1, sizeof s1);
+        append(v, len,
+               "Caution: R = %s is far larger than the asteroid-sized targets the Q*_D laws were "
+               "fitted to, so these v_s are extrapolations. ",
+               s1);
     }
 
     /* Conclusion. */

@@ -373,6 +373,8 @@ struct seismic_report {
 /* Compute a report for one body with one usable set. `cases` (may be NULL) supplies M14's
  * estimates for this body; rise laws in `opt` are evaluated at each impact's v_s (fraction) or
  * at a_g (power/given), for each of opt->depths (or, if none, the M14 depths, else 100 m).
+ * With neither an M14 estimate for the body nor a law, reference speeds 0.1, 1, 10, 100 cm/s
+ * (the span of M14's estimates) are used, labelled as such.
  * `sets` (may be NULL) is used only to look up the status of the set this one stands in for. */
 enum seismic_status seismic_report_compute(const struct seismic_body *body,
                                            const struct seismic_threshold_set *set,

@@ -50,6 +50,7 @@ int main(void)
     CHECK(strstr(rep.verdict, "stays below the escape speed") != NULL);
     CHECK(strstr(rep.verdict, "for every grain size") != NULL);
     CHECK(strstr(rep.verdict, "ba99-basalt") && strstr(rep.verdict, "jutzi2010-porous"));
+    CHECK(strstr(rep.verdict, "extrapolation") == NULL);
 
     /* Eros, with a fitted rise law and a fraction law added. */
     opt.n_laws = 2;
@@ -81,6 +82,16 @@ int main(void)
     CHECK(rep.impacts[1].margin_grain[1] < 1);
     CHECK(strstr(rep.verdict, "only for d_s = 1 cm") != NULL);
     printf("verdict (Itokawa, 1 km grains): %s\n", rep.verdict);
+
+    /* The Moon is far beyond the fitted target sizes: the verdict says so. */
+    const struct seismic_body *moon = NULL;
+    CHECK(seismic_bodies_find(&bodies, "moon", &moon, &err) == SEISMIC_OK);
+    seismic_report_options_init(&opt);
+    CHECK(moon && seismic_report_compute(moon, set, &sets, &cases, &opt, &rep, &err) == SEISMIC_OK);
+    CHECK(strstr(rep.verdict, "extrapolations") != NULL);
+    /* No M14 estimate and no rise law: the four reference speeds at 100 m. */
+    CHECK(rep.n_rise == 4 && rep.rise[0].depth == 1e4 && rep.rise[0].speed == 0.1 &&
+          rep.rise[3].speed == 100.0 && rep.rise[0].quoted == 0);
 
     /* Nonsense options. */
     seismic_report_options_init(&opt);
