@@ -200,7 +200,7 @@ static void impact_table(FILE *f, const struct seismic_report *rep)
 
 static void rise_table(FILE *f, const struct seismic_report *rep)
 {
-    char s1[64], s2[64], s3[64], s4[64];
+    char s1[64], s2[64], s3[64];
     fputs("<h2>Rise-time estimates</h2>\n<p>t = depth / v<sub>rise</sub>.</p>\n"
           "<table id=\"rise\"><tr><th>depth</th><th>rise speed</th><th>rise time</th>"
           "<th>[s]</th><th>M14 quoted</th><th>rise speed from</th></tr>\n",
@@ -211,7 +211,7 @@ static void rise_table(FILE *f, const struct seismic_report *rep)
                    "<td class=n>%.5g</td><td class=n>%s</td><td>",
                 length(r->depth, s1, sizeof s1), speed(r->speed, s2, sizeof s2),
                 duration(r->time, s3, sizeof s3), r->time,
-                r->quoted > 0 ? duration(r->quoted, s4, sizeof s4) : "&ndash;");
+                r->quoted_text[0] ? r->quoted_text : "&ndash;");
         esc(f, r->label);
         fputs("</td></tr>\n", f);
     }

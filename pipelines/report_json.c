@@ -132,10 +132,13 @@ int report_write_json(const struct seismic_report *rep, const struct report_meta
         cJSON_AddNumberToObject(j, "depth_cm", r->depth);
         cJSON_AddNumberToObject(j, "rise_speed_cm_s", r->speed);
         cJSON_AddNumberToObject(j, "rise_time_s", r->time);
-        if (r->quoted > 0)
+        if (r->quoted > 0) {
             cJSON_AddNumberToObject(j, "m14_quoted_s", r->quoted);
-        else
+            cJSON_AddStringToObject(j, "m14_quoted_text", r->quoted_text);
+        } else {
             cJSON_AddNullToObject(j, "m14_quoted_s");
+            cJSON_AddNullToObject(j, "m14_quoted_text");
+        }
         cJSON_AddStringToObject(j, "label", r->label);
         cJSON_AddItemToArray(rise, j);
     }

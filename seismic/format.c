@@ -35,7 +35,7 @@ void seismic_format_time(double t, char *buf, size_t len)
     double a = fabs(t);
     if (a < 60.0)
         snprintf(buf, len, "%.3g s", t);
-    else if (a < 5400.0)
+    else if (a < 7200.0)
         snprintf(buf, len, "%.3g min", t / 60.0);
     else if (a < 48.0 * 3600.0)
         snprintf(buf, len, "%.3g h", t / 3600.0);

@@ -43,7 +43,8 @@ static void append(char *buf, size_t len, const char *fmt, ...)
 }
 
 static enum seismic_status add_rise(struct seismic_report *rep, double depth, double speed,
-                                    double quoted, const char *label, struct seismic_err *err)
+                                    double quoted, const char *quoted_text, const char *label,
+                                    struct seismic_err *err)
 {
     if (rep->n_rise == SEISMIC_MAX_RISE)
         return seismic_fail(err, SEISMIC_ERR_INVALID,
@@ -57,6 +58,7 @@ static enum seismic_status add_rise(struct seismic_report *rep, double depth, do
     r->depth = depth;
     r->speed = speed;
     r->quoted = quoted;
+    seismic_copy(r->quoted_text, sizeof r->quoted_text, quoted_text);
     seismic_copy(r->label, sizeof r->label, label);
     rep->n_rise++;
     return SEISMIC_OK;
@@ -77,7 +79,7 @@ static enum seismic_status compute_rise(const struct seismic_report_options *opt
             char label[SEISMIC_TEXT_LEN];
             seismic_format(label, sizeof label, "M14 estimate (quoted %s; %s)", c->quoted_text,
                      c->source);
-            if ((st = add_rise(rep, c->depth, c->speed, c->quoted, label, err)))
+            if ((st = add_rise(rep, c->depth, c->speed, c->quoted, c->quoted_text, label, err)))
                 return st;
             size_t k;
             for (k = 0; k < n_depths && depths[k] != c->depth; k++)
@@ -114,7 +116,7 @@ static enum seismic_status compute_rise(const struct seismic_report_options *opt
                 break;
             }
             for (size_t d = 0; d < n_depths; d++)
-                if ((st = add_rise(rep, depths[d], speed, 0.0, label, err)))
+                if ((st = add_rise(rep, depths[d], speed, 0.0, "", label, err)))
                     return st;
         }
     }
@@ -124,7 +126,7 @@ static enum seismic_status compute_rise(const struct seismic_report_options *opt
         static const double ref[] = {0.1, 1.0, 10.0, 100.0};
         for (size_t k = 0; k < sizeof ref / sizeof ref[0]; k++)
             for (size_t d = 0; d < n_depths; d++)
-                if ((st = add_rise(rep, depths[d], ref[k], 0.0,
+                if ((st = add_rise(rep, depths[d], ref[k], 0.0, "",
                                    "reference speed (M14's estimates span 0.1 to 100 cm/s)",
                                    err)))
                     return st;

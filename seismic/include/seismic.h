@@ -346,6 +346,7 @@ struct seismic_report_rise {
     double speed;                 /* rise speed [cm s⁻¹] */
     double time;                  /* depth / speed [s] */
     double quoted;                /* M14's quoted time [s], 0 if not an M14 case */
+    char quoted_text[SEISMIC_KEY_LEN]; /* as M14 printed it, e.g. "92 min"; "" if none */
     char label[SEISMIC_TEXT_LEN]; /* where the speed comes from */
 };
 

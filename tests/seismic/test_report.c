@@ -93,6 +93,23 @@ int main(void)
     CHECK(rep.n_rise == 4 && rep.rise[0].depth == 1e4 && rep.rise[0].speed == 0.1 &&
           rep.rise[3].speed == 100.0 && rep.rise[0].quoted == 0);
 
+    /* The report's number formatting (3 significant digits, unit by magnitude). */
+    char buf[32];
+    seismic_format_speed(971.035, buf, sizeof buf);
+    CHECK(!strcmp(buf, "9.71 m/s"));
+    seismic_format_speed(16.4569, buf, sizeof buf);
+    CHECK(!strcmp(buf, "16.5 cm/s"));
+    seismic_format_speed(1.12e6, buf, sizeof buf);
+    CHECK(!strcmp(buf, "11.2 km/s"));
+    seismic_format_length(5.5e5, buf, sizeof buf);
+    CHECK(!strcmp(buf, "5.5 km"));
+    seismic_format_length(3.47e8, buf, sizeof buf);
+    CHECK(!strcmp(buf, "3470 km"));
+    seismic_format_time(5500, buf, sizeof buf);
+    CHECK(!strcmp(buf, "91.7 min"));
+    seismic_format_time(1e4, buf, sizeof buf);
+    CHECK(!strcmp(buf, "2.78 h"));
+
     /* Nonsense options. */
     seismic_report_options_init(&opt);
     opt.eta = 2;
