@@ -3,6 +3,9 @@
 # needs (core_dep, seismic_dep, ...) here, plus one X(...) line in commands.h.
 pipeline_sources = files('regolith.c')
 pipeline_deps = [m_dep]
+if not plplot_dep.found()
+  error('regolith report needs PLplot: Debian libplplot-dev plplot-driver-cairo (.ci/install-deps)')
+endif
 pipeline_sources += files('cmd_report.c', 'report_figures.c', 'report_html.c', 'report_json.c')
 pipeline_deps += [seismic_dep, plplot_dep, cjson_dep]
 

@@ -309,10 +309,31 @@ static int figrise(const struct seismic_report *rep, const char *path, char *why
     return 0;
 }
 
+/* PLplot asks on stdin for a device it cannot find; check that pngcairo is there first. */
+static int have_pngcairo(void)
+{
+    enum { CAP = 128 };
+    PLCHAR_VECTOR menu[CAP], names[CAP];
+    PLCHAR_VECTOR *pm = menu, *pn = names;
+    int n = CAP;
+    plgFileDevs(&pm, &pn, &n);
+    for (int i = 0; i < n; i++)
+        if (names[i] && !strcmp(names[i], "pngcairo"))
+            return 1;
+    return 0;
+}
+
 int report_write_figures(const struct seismic_report *rep, const char *dir, char *why,
                          size_t len)
 {
     char path[4096];
+    plsabort(on_abort);
+    plsexit(on_exit_handler);
+    if (!have_pngcairo()) {
+        snprintf(why, len, "PLplot's pngcairo driver is not installed (Debian package "
+                           "plplot-driver-cairo; .ci/install-deps installs it)");
+        return 1;
+    }
     if (snprintf(path, sizeof path, "%s/%s", dir, REPORT_FIG13) >= (int)sizeof path ||
         fig13(rep, path, why, len))
         return 1;

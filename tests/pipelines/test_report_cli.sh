@@ -32,6 +32,11 @@ expect() {
 grep -q "regolith report itokawa eros" "$tmp/help" || fail "--help has no example"
 grep -q "exit codes" "$tmp/help" || fail "--help does not give the exit codes"
 
+# --list: the known bodies and sets, with the Jutzi sets shown as lacking constants.
+"$regolith" report --list >"$tmp/list" 2>&1 || fail "--list exited non-zero"
+grep -Eq "jutzi2010-porous +UNCONFIRMED +no constants" "$tmp/list" || fail "--list does not show the Jutzi status"
+grep -Eq "itokawa .*v_esc = 16.5 cm/s" "$tmp/list" || fail "--list does not show Itokawa's v_esc"
+
 # The main job.
 "$regolith" report itokawa eros -o "$tmp/r" >"$tmp/out" 2>"$tmp/err" || fail "report itokawa eros failed: $(cat "$tmp/err")"
 cat "$tmp/out"
@@ -142,6 +147,10 @@ expect 2 "cannot open" itokawa --data "$tmp/nowhere" -o "$tmp/x"
 # A run error: the output folder cannot be made (a file is in the way): exit 1.
 touch "$tmp/file"
 expect 1 "cannot create the folder" itokawa -o "$tmp/file/sub"
+
+# A run error: PLplot finds no drivers (an empty driver folder): exit 1 with the reason.
+mkdir -p "$tmp/nodrv"
+PLPLOT_DRV_DIR="$tmp/nodrv" expect 1 "plotting failed|pngcairo driver is not installed" itokawa -o "$tmp/nd" </dev/null
 
 if [ "$n_fail" -ne 0 ]; then
   echo "$n_fail failure(s)"
