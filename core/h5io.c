@@ -9,7 +9,9 @@
 
 void h5io_quiet(void)
 {
-    H5Eset_auto2(H5E_DEFAULT, NULL, NULL);
+    /* REGOLITH_HDF5_DEBUG=1 keeps HDF5's own error trace on stderr, for diagnosis */
+    if (!getenv("REGOLITH_HDF5_DEBUG"))
+        H5Eset_auto2(H5E_DEFAULT, NULL, NULL);
 }
 
 static herr_t walk_cb(unsigned n, const H5E_error2_t *e, void *data)

@@ -148,7 +148,7 @@ static int write_parameters(hid_t file, const struct dem_scene *s,
     int bad = !text;
     if (text) {
         dem_scene_format(s, text, tl);
-        bad = h5io_write_string(g, "scene", text);
+        bad = h5io_write_string(g, "scene_ini", text);
     }
     free(text);
     bad = bad || h5io_attr_string(g, "program_version", REGOLITH_VERSION) ||
@@ -464,7 +464,7 @@ enum dem_status dem_run_file_read(const char *path, struct dem_run_file_info *in
     info->n_snapshots = (uint64_t)ns;
     info->n_observations = (uint64_t)no;
     if (scene_text)
-        *scene_text = h5io_read_string(pg, "scene");
+        *scene_text = h5io_read_string(pg, "scene_ini");
     st = DEM_OK;
 out:
     H5Tclose(t32);

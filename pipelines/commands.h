@@ -10,6 +10,10 @@ enum { EXIT_OK = 0, EXIT_RUN_ERROR = 1, EXIT_USAGE = 2 };
 
 /* X(name, one-line summary) */
 #define REGOLITH_COMMANDS(X)                                                            \
+    X(run, "shake a bed (pouring it first) and write an HDF5 run file")                      \
+    X(pour, "pour a bed and write it to a bed file")                                         \
+    X(info, "print what a run file holds: parameters, bed depth, rise cycle, run time")       \
+    X(scene, "list every scene key (--keys) or check a scene file (--check)")                 \
     X(version, "print the program version")                                                  \
     X(report, "write asteroid reports: impact shaking vs the Brazil-nut thresholds")
 

@@ -1,8 +1,8 @@
 # SPDX-License-Identifier: MIT
 # The `regolith` executable. Each sub-command adds its source file and the module dependency it
 # needs (core_dep, seismic_dep, ...) here, plus one X(...) line in commands.h.
-pipeline_sources = files('regolith.c')
-pipeline_deps = [m_dep]
+pipeline_sources = files('regolith.c', 'pipeline_util.c', 'cmd_run.c')
+pipeline_deps = [m_dep, core_dep, seismic_dep]
 if not plplot_dep.found()
   error('regolith report needs PLplot: Debian libplplot-dev plplot-driver-cairo (.ci/install-deps)')
 endif

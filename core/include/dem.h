@@ -527,6 +527,7 @@ enum dem_status dem_run_checkpoint(struct dem_run *r, char *err, size_t errlen);
 void dem_run_get_summary(const struct dem_run *r, struct dem_run_summary *out);
 const struct dem_world *dem_run_world(const struct dem_run *r);
 const char *dem_run_checkpoint_path(const struct dem_run *r);
+const char *dem_run_output_path(const struct dem_run *r);
 void dem_run_free(struct dem_run *r);
 
 /* Read the summary, the scene text (caller frees *scene_text; may be NULL) and sizes of a run

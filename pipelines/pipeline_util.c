@@ -1,0 +1,42 @@
+/* SPDX-License-Identifier: MIT
+ * Shared helpers of the sub-commands: the data directory and a scene's gravity magnitude, with
+ * named bodies resolved through the seismic module (a_g = G M / R^2 with the body's radius
+ * rule; physics.md sec. 10.5). */
+#include <math.h>
+#include <stdio.h>
+#include <stdlib.h>
+
+#include "pipeline_util.h"
+#include "seismic.h"
+
+const char *pipeline_data_dir(void)
+{
+    const char *env = getenv("REGOLITH_DATA");
+    return env && env[0] ? env : SEISMIC_DATA_DIR;
+}
+
+int pipeline_gravity(const struct dem_scene *s, double *a_g, char *err, size_t len)
+{
+    if (s->gravity.kind != DEM_SCENE_GRAVITY_BODY) {
+        *a_g = dem_scene_gravity_magnitude(s);
+        if (!(*a_g > 0) || !isfinite(*a_g)) {
+            snprintf(err, len, "[gravity]: the gravity magnitude must be > 0");
+            return -1;
+        }
+        return 0;
+    }
+    char path[4096];
+    snprintf(path, sizeof path, "%s/bodies.csv", pipeline_data_dir());
+    struct seismic_bodies table = {0};
+    struct seismic_err e;
+    const struct seismic_body *b;
+    if (seismic_bodies_load(&table, path, &e) ||
+        seismic_bodies_find(&table, s->gravity.body, &b, &e)) {
+        snprintf(err, len, "[gravity] body: %s", e.msg);
+        seismic_bodies_free(&table);
+        return -1;
+    }
+    *a_g = seismic_body_gravity(b);
+    seismic_bodies_free(&table);
+    return 0;
+}

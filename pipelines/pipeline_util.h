@@ -1,0 +1,18 @@
+/* SPDX-License-Identifier: MIT
+ * Helpers the sub-commands share: resolving a scene's gravity (a named body comes from the
+ * seismic module's body table, data/bodies.csv) and the data directory. */
+#ifndef REGOLITH_PIPELINE_UTIL_H
+#define REGOLITH_PIPELINE_UTIL_H
+
+#include <stddef.h>
+
+#include "dem.h"
+
+/* The data directory: $REGOLITH_DATA, else the source tree's data/. */
+const char *pipeline_data_dir(void);
+
+/* The gravity magnitude a_g [cm s^-2] of a scene; a body is looked up in bodies.csv.
+ * Returns 0, or -1 with a message (naming the known bodies for an unknown one). */
+int pipeline_gravity(const struct dem_scene *s, double *a_g, char *err, size_t len);
+
+#endif
