@@ -146,7 +146,13 @@ static void body_table(FILE *f, const struct seismic_report *rep)
     esc(f, b->status);
     fputs("</td></tr>\n<tr><td>sources</td><td colspan=3>", f);
     esc(f, b->source);
-    fputs("</td></tr>\n</table>\n", f);
+    fputs("</td></tr>\n", f);
+    if (b->note[0]) {
+        fputs("<tr><td>note</td><td colspan=3>", f);
+        esc(f, b->note);
+        fputs("</td></tr>\n", f);
+    }
+    fputs("</table>\n", f);
 }
 
 static void grain_table(FILE *f, const struct seismic_report *rep)
@@ -167,7 +173,9 @@ static void grain_table(FILE *f, const struct seismic_report *rep)
             fprintf(f, "<td class=n>%.3g</td>", rep->impacts[i].margin_grain[g]);
         fputs("</tr>\n", f);
     }
-    fputs("</table>\n", f);
+    fprintf(f, "</table>\n<p>For comparison, the floor-speed threshold of Tancredi et al. 2012, "
+               "v = 1.12 a<sub>g</sub><sup>0.42</sup> (SI units), is %s here.</p>\n",
+            speed(rep->vc_tancredi, s1, sizeof s1));
 }
 
 static void impact_table(FILE *f, const struct seismic_report *rep)

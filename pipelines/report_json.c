@@ -92,6 +92,7 @@ int report_write_json(const struct seismic_report *rep, const struct report_meta
     cJSON_AddNumberToObject(body, "amplitude_max_cm", rep->amplitude_max);
     cJSON_AddStringToObject(body, "status", b->status);
     cJSON_AddStringToObject(body, "source", b->source);
+    cJSON_AddStringToObject(body, "note", b->note);
     cJSON_AddNumberToObject(root, "G_cgs", SEISMIC_G_CGS);
 
     cJSON_AddItemToObject(root, "disruption_set", set_json(&rep->set));
@@ -109,6 +110,9 @@ int report_write_json(const struct seismic_report *rep, const struct report_meta
         cJSON_AddStringToObject(j, "formula", "v_c = sqrt(d_s a_g)");
         cJSON_AddItemToArray(grains, j);
     }
+    cJSON *tan = cJSON_AddObjectToObject(root, "tancredi2012_threshold");
+    cJSON_AddNumberToObject(tan, "v_cm_s", rep->vc_tancredi);
+    cJSON_AddStringToObject(tan, "formula", "v = 1.12 a_g^0.42 in SI units (m/s, m/s^2)");
     cJSON *imps = cJSON_AddArrayToObject(root, "impacts");
     for (size_t i = 0; i < rep->n_impacts; i++) {
         const struct seismic_report_impact *im = &rep->impacts[i];

@@ -193,11 +193,12 @@ enum {
     COL_DENSITY,
     COL_STATUS,
     COL_SOURCE,
+    COL_NOTE, /* optional */
     N_COLS
 };
 static const char *const body_cols[N_COLS] = {
-    "key", "name", "a_cm", "b_cm", "c_cm", "radius_cm", "radius_rule", "mass_g", "density_g_cm3",
-    "status", "source"};
+    "key",    "name",   "a_cm", "b_cm", "c_cm", "radius_cm", "radius_rule", "mass_g", "density_g_cm3",
+    "status", "source", "note"};
 
 static enum seismic_status text_field(const struct seismic_csv *csv, size_t r, size_t e,
                                       char *dst, size_t len, int required,
@@ -216,7 +217,7 @@ enum seismic_status seismic_bodies_load(struct seismic_bodies *t, const char *pa
                                         struct seismic_err *err)
 {
     struct seismic_csv csv;
-    enum seismic_status st = seismic_csv_read(&csv, path, body_cols, N_COLS, err);
+    enum seismic_status st = seismic_csv_read(&csv, path, body_cols, N_COLS, COL_NOTE, err);
     if (st != SEISMIC_OK)
         return st;
     size_t n0 = t->n_bodies;
@@ -226,7 +227,8 @@ enum seismic_status seismic_bodies_load(struct seismic_bodies *t, const char *pa
         if ((st = text_field(&csv, r, COL_KEY, b.key, sizeof b.key, 1, err)) ||
             (st = text_field(&csv, r, COL_NAME, b.name, sizeof b.name, 1, err)) ||
             (st = text_field(&csv, r, COL_STATUS, b.status, sizeof b.status, 1, err)) ||
-            (st = text_field(&csv, r, COL_SOURCE, b.source, sizeof b.source, 1, err)))
+            (st = text_field(&csv, r, COL_SOURCE, b.source, sizeof b.source, 1, err)) ||
+            (st = text_field(&csv, r, COL_NOTE, b.note, sizeof b.note, 0, err)))
             goto fail;
         if (!valid_key(b.key)) {
             st = seismic_csv_fail(&csv, r, COL_KEY, err, SEISMIC_ERR_PARSE,

@@ -6,6 +6,7 @@
 #include <errno.h>
 #include <math.h>
 #include <stdarg.h>
+#include <stdint.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
@@ -143,7 +144,7 @@ void seismic_csv_free(struct seismic_csv *csv)
 
 enum seismic_status seismic_csv_read(struct seismic_csv *csv, const char *path,
                                      const char *const *expected, size_t n_expected,
-                                     struct seismic_err *err)
+                                     size_t n_required, struct seismic_err *err)
 {
     enum seismic_status st;
     memset(csv, 0, sizeof *csv);
@@ -244,6 +245,10 @@ enum seismic_status seismic_csv_read(struct seismic_csv *csv, const char *path,
                 for (c = 0; c < csv->n_cols; c++)
                     if (!strcmp(csv->header[c], expected[e]))
                         break;
+                if (c == csv->n_cols && e >= n_required) {
+                    csv->col_of[e] = SIZE_MAX; /* optional column, absent: reads as "" */
+                    continue;
+                }
                 if (c == csv->n_cols) {
                     st = seismic_fail(err, SEISMIC_ERR_PARSE,
                                       "%s:%zu: header lacks the column '%s'", path, line_no,
@@ -277,7 +282,7 @@ fail:
 
 const char *seismic_csv_get(const struct seismic_csv *csv, size_t r, size_t e)
 {
-    return csv->rows[r][csv->col_of[e]];
+    return csv->col_of[e] == SIZE_MAX ? "" : csv->rows[r][csv->col_of[e]];
 }
 
 enum seismic_status seismic_csv_fail(const struct seismic_csv *csv, size_t r, size_t e,

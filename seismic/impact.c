@@ -7,7 +7,9 @@
  *   v_s = sqrt(η (ρ_p/ρ_t)(R_p/R_t)³) v_p                                                   eq. 6
  *   Q_s = ½ (ρ_p/ρ_t)(R_p/R_t)³ v_p²,  v_s = sqrt(2 η Q_s)                                  eq. 7
  * M14 §3.5 eqs. 2-3 (from ṽ_osc ≳ 1 and Γ̃ ≳ 1, physics.md §8):
- *   v ≳ sqrt(d_s a_g),  v ≳ sqrt(A a_g),  v < v_esc = sqrt(2GM/R)  ⇒  A < v_esc²/a_g */
+ *   v ≳ sqrt(d_s a_g),  v ≳ sqrt(A a_g),  v < v_esc = sqrt(2GM/R)  ⇒  A < v_esc²/a_g
+ * Tancredi et al. 2012 (MNRAS 420:3368) floor-speed threshold, SI: v_thre = 1.12 a_g^0.42
+ * (9.81 m/s² gives 2.92 m/s; 1e-4 m/s² gives 2.3 cm/s; physics.md §8). */
 #include <math.h>
 
 #include "seismic_internal.h"
@@ -109,6 +111,13 @@ enum seismic_status seismic_vc_amplitude(double amplitude, double a_g, double *v
     REQUIRE_POSITIVE(amplitude, "amplitude", "cm");
     REQUIRE_POSITIVE(a_g, "gravity", "cm/s^2");
     *v = sqrt(amplitude * a_g);
+    return SEISMIC_OK;
+}
+
+enum seismic_status seismic_vc_tancredi(double a_g, double *v, struct seismic_err *err)
+{
+    REQUIRE_POSITIVE(a_g, "gravity", "cm/s^2");
+    *v = 100.0 * 1.12 * pow(a_g / 100.0, 0.42); /* SI law, converted from and to CGS */
     return SEISMIC_OK;
 }
 

@@ -302,6 +302,8 @@ enum seismic_status seismic_report_compute(const struct seismic_body *body,
         (st = seismic_amplitude_max(rep->escape_speed, rep->gravity, &rep->amplitude_max, err)))
         return st;
 
+    if ((st = seismic_vc_tancredi(rep->gravity, &rep->vc_tancredi, err)))
+        return st;
     rep->n_grains = opt->n_grains;
     for (size_t g = 0; g < opt->n_grains; g++) {
         rep->grains[g] = opt->grains[g];

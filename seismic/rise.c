@@ -77,7 +77,7 @@ enum seismic_status seismic_rise_cases_load(struct seismic_rise_cases *t, const 
                                             struct seismic_err *err)
 {
     struct seismic_csv csv;
-    enum seismic_status st = seismic_csv_read(&csv, path, rise_cols, N_COLS, err);
+    enum seismic_status st = seismic_csv_read(&csv, path, rise_cols, N_COLS, N_COLS, err);
     if (st != SEISMIC_OK)
         return st;
     size_t n0 = t->n_cases;

@@ -39,15 +39,16 @@ struct seismic_csv {
     size_t n_rows;
     size_t *row_line;  /* [n_rows] 1-based line of each row in the file */
     char ***rows;      /* [n_rows][n_cols] */
-    size_t *col_of;    /* [n_expected] file column of each expected column */
+    size_t *col_of;    /* [n_expected] file column of each expected column, SIZE_MAX if absent */
     char *storage;     /* the file text, fields point into it */
 };
 
-/* Read `path`; the header must hold exactly the n_expected names in `expected` (any order): a
- * missing or unknown column is an error naming it. Every row must have n_cols fields. */
+/* Read `path`; the header must hold the names in `expected` (any order): the first n_required
+ * are required, the rest optional (an absent one reads as ""). A missing required or an unknown
+ * column is an error naming it. Every row must have n_cols fields. */
 enum seismic_status seismic_csv_read(struct seismic_csv *csv, const char *path,
                                      const char *const *expected, size_t n_expected,
-                                     struct seismic_err *err);
+                                     size_t n_required, struct seismic_err *err);
 void seismic_csv_free(struct seismic_csv *csv);
 
 /* The field of row r for expected column e (never NULL; "" when empty). */

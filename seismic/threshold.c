@@ -101,7 +101,7 @@ enum seismic_status seismic_threshold_sets_load(struct seismic_threshold_sets *t
                                                 const char *path, struct seismic_err *err)
 {
     struct seismic_csv csv;
-    enum seismic_status st = seismic_csv_read(&csv, path, set_cols, N_COLS, err);
+    enum seismic_status st = seismic_csv_read(&csv, path, set_cols, N_COLS, N_COLS, err);
     if (st != SEISMIC_OK)
         return st;
     size_t n0 = t->n_sets;

@@ -91,6 +91,7 @@ struct seismic_body {
     double density;                   /* bulk density [g cm⁻³], the target density ρ_t in Q*_D */
     char status[SEISMIC_KEY_LEN];     /* CONFIRMED, INFERRED or UNCONFIRMED */
     char source[SEISMIC_TEXT_LEN];    /* where the numbers come from */
+    char note[SEISMIC_TEXT_LEN];      /* caveats (e.g. where M14's text disagrees), may be "" */
 };
 
 /* A loaded table of bodies; owns its array. Zero-initialise before the first load. */
@@ -101,7 +102,8 @@ struct seismic_bodies {
 };
 
 /* Load bodies from a CSV file (columns: key,name,a_cm,b_cm,c_cm,radius_cm,radius_rule,mass_g,
- * density_g_cm3,status,source; empty numeric cells mean "not known") and append them to `table`.
+ * density_g_cm3,status,source and optionally note; empty numeric cells mean "not known") and
+ * append them to `table`.
  * Every row is validated; the first problem is reported as "FILE:LINE: column N (NAME): ...".
  * Returns SEISMIC_ERR_IO, SEISMIC_ERR_PARSE or SEISMIC_ERR_INVALID on failure (table unchanged). */
 enum seismic_status seismic_bodies_load(struct seismic_bodies *table, const char *path,
@@ -247,6 +249,11 @@ enum seismic_status seismic_vc_grain(double d_s, double a_g, double *v, struct s
 enum seismic_status seismic_vc_amplitude(double amplitude, double a_g, double *v,
                                          struct seismic_err *err);
 
+/* Tancredi et al. 2012's floor-speed threshold for size segregation, v = 1.12 a_g^0.42 in SI
+ * units (m/s with a_g in m/s²; physics.md §8), returned in [cm s⁻¹] for a_g in [cm s⁻²]. M14
+ * §3.5 sets it against sqrt(d_s a_g). */
+enum seismic_status seismic_vc_tancredi(double a_g, double *v, struct seismic_err *err);
+
 /* sqrt(2 G M / R) [cm s⁻¹] for mass [g] and radius [cm]. */
 enum seismic_status seismic_escape_speed(double mass, double radius, double *v,
                                          struct seismic_err *err);
@@ -364,6 +371,7 @@ struct seismic_report {
     size_t n_grains;
     double grains[SEISMIC_MAX_GRAINS];     /* d_s [cm] */
     double vc_grain[SEISMIC_MAX_GRAINS];   /* sqrt(d_s a_g) [cm s⁻¹] */
+    double vc_tancredi;                    /* 1.12 a_g^0.42 (SI), for comparison [cm s⁻¹] */
     size_t n_impacts;
     struct seismic_report_impact impacts[SEISMIC_MAX_SET_ROWS];
     size_t n_rise;

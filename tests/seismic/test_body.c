@@ -83,6 +83,10 @@ int main(void)
     /* Table's density vs mass/volume: Itokawa 1.90 with V = 0.0184 km^3 (ellipsoid 0.01721). */
     CHECK_REL(seismic_body_volume(eros), 3.1415926535 / 6 * 3.44e6 * 1.12e6 * 1.12e6, 1e-9);
 
+    /* The optional note column: Itokawa's says where M14's text disagrees with its gravity. */
+    CHECK(strstr(ito->note, "physics.md 10.4") != NULL);
+    CHECK(get(&t, "moon") && get(&t, "moon")->note[0] == '\0');
+
     /* Unknown body: the message lists the known ones. */
     const struct seismic_body *none = NULL;
     st = seismic_bodies_find(&t, "vesta", &none, &err);

@@ -48,6 +48,15 @@ int main(void)
     MEASURE("Itokawa A_max = v_esc^2/a_g", amax / 100, "m"); /* physics.md §10.4: ~350 m */
     CHECK_REL(amax, 3.46e4, 0.01);
 
+    /* Tancredi et al. 2012 threshold, physics.md §8: Earth 2.92 m/s, a_g = 1e-4 m/s^2 2.3 cm/s. */
+    CHECK(seismic_vc_tancredi(981.0, &v, &err) == SEISMIC_OK);
+    MEASURE("Tancredi threshold at 9.81 m/s^2", v, "cm/s");
+    CHECK_REL(v, 292.0, 0.005);
+    CHECK(seismic_vc_tancredi(1e-2, &v, &err) == SEISMIC_OK);
+    MEASURE("Tancredi threshold at 1e-4 m/s^2", v, "cm/s");
+    CHECK_REL(v, 2.34, 0.01);
+    CHECK(seismic_vc_tancredi(-1, &v, &err) == SEISMIC_ERR_INVALID);
+
     /* Nonsense. */
     double etas[] = {0.0, -1e-4, 1.5, NAN, INFINITY};
     for (size_t i = 0; i < 5; i++) {
