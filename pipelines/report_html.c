@@ -216,7 +216,7 @@ static void rise_table(FILE *f, const struct seismic_report *rep)
     for (size_t i = 0; i < rep->n_rise; i++) {
         const struct seismic_report_rise *r = &rep->rise[i];
         fprintf(f, "<tr><td class=n>%s</td><td class=n>%s</td><td class=n>%s</td>"
-                   "<td class=n>%.5g</td><td class=n>%s</td><td>",
+                   "<td class=n>%.6g</td><td class=n>%s</td><td>",
                 length(r->depth, s1, sizeof s1), speed(r->speed, s2, sizeof s2),
                 duration(r->time, s3, sizeof s3), r->time,
                 r->quoted_text[0] ? r->quoted_text : "&ndash;");
