@@ -146,7 +146,13 @@ static void body_table(FILE *f, const struct seismic_report *rep)
     esc(f, b->status);
     fputs("</td></tr>\n<tr><td>sources</td><td colspan=3>", f);
     esc(f, b->source);
-    fputs("</td></tr>\n</table>\n", f);
+    fputs("</td></tr>\n", f);
+    if (b->note[0]) {
+        fputs("<tr><td>note</td><td colspan=3>", f);
+        esc(f, b->note);
+        fputs("</td></tr>\n", f);
+    }
+    fputs("</table>\n", f);
 }
 
 static void grain_table(FILE *f, const struct seismic_report *rep)
@@ -167,7 +173,9 @@ static void grain_table(FILE *f, const struct seismic_report *rep)
             fprintf(f, "<td class=n>%.3g</td>", rep->impacts[i].margin_grain[g]);
         fputs("</tr>\n", f);
     }
-    fputs("</table>\n", f);
+    fprintf(f, "</table>\n<p>For comparison, the floor-speed threshold of Tancredi et al. 2012, "
+               "v = 1.12 a<sub>g</sub><sup>0.42</sup> (SI units), is %s here.</p>\n",
+            speed(rep->vc_tancredi, s1, sizeof s1));
 }
 
 static void impact_table(FILE *f, const struct seismic_report *rep)
@@ -208,7 +216,7 @@ static void rise_table(FILE *f, const struct seismic_report *rep)
     for (size_t i = 0; i < rep->n_rise; i++) {
         const struct seismic_report_rise *r = &rep->rise[i];
         fprintf(f, "<tr><td class=n>%s</td><td class=n>%s</td><td class=n>%s</td>"
-                   "<td class=n>%.5g</td><td class=n>%s</td><td>",
+                   "<td class=n>%.6g</td><td class=n>%s</td><td>",
                 length(r->depth, s1, sizeof s1), speed(r->speed, s2, sizeof s2),
                 duration(r->time, s3, sizeof s3), r->time,
                 r->quoted_text[0] ? r->quoted_text : "&ndash;");
