@@ -1,0 +1,681 @@
+/* SPDX-License-Identifier: MIT
+ * render/context.c: the OSMesa context and how one frame is drawn into it.
+ *
+ * A context owns an OSMesa (llvmpipe) compatibility-profile context rendering into our own RGBA
+ * buffer (rows top to bottom, OSMESA_Y_UP = 0), a 24-bit depth buffer, three tessellations of the
+ * unit sphere and a FreeType face. A frame is drawn in four passes:
+ *   1. cull: keep the spheres whose centres lie in the slab |y - axis_y| <= slab/2 (section) or
+ *      behind the slab's front face y - axis_y >= -slab/2 (perspective, the bed cut open);
+ *   2. camera: section = orthographic along +y over a window fitted to the plot area with square
+ *      pixels; perspective = 30 degree field of view from 30 degrees azimuth, 20 elevation;
+ *   3. OpenGL: real sphere meshes (level of detail from the projected radius) lit by one
+ *      directional light (constants in render.h), then the container at its shaken position;
+ *   4. CPU: caption and legend (overlay.c).
+ * Camera matrices are built here in double precision and loaded with glLoadMatrixd, so that
+ * render_context_project() maps points exactly as the picture does. */
+#include <float.h>
+#include <math.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include <GL/gl.h>
+#include <GL/osmesa.h>
+
+#include "render_internal.h"
+
+#define MAX_SIDE 16384 /* llvmpipe's largest framebuffer */
+#define N_LOD 3
+
+struct mesh {
+    float *v;       /* [n_v][3] unit-sphere points, also the normals */
+    GLuint *idx;    /* [n_idx] triangle list */
+    size_t n_idx;
+};
+
+struct render_context {
+    OSMesaContext gl;
+    uint8_t *pixels;                 /* width*height*4, top-down RGBA */
+    size_t width, height;
+    struct render_text *text;
+    struct mesh mesh[N_LOD];
+    size_t *drawn;                   /* indices of the spheres that survive culling */
+    size_t cap_drawn, n_drawn;
+    double pv[16];                   /* projection * view, column-major */
+    int vp_w, vp_h;                  /* viewport (bottom-left at 0, 0) */
+    int have_camera;
+    char err[512];
+};
+
+static const int lod_stacks[N_LOD] = {8, 16, 32};
+
+/* A UV sphere with its poles on the y axis, so that in the section view a pole faces the viewer
+ * and the centre pixel of every sphere is a mesh vertex. */
+static int mesh_build(struct mesh *m, int stacks)
+{
+    int slices = 2 * stacks;
+    size_t n_v = (size_t)(stacks + 1) * (size_t)(slices + 1);
+    m->v = malloc(n_v * 3 * sizeof *m->v);
+    m->n_idx = (size_t)stacks * (size_t)slices * 6;
+    m->idx = malloc(m->n_idx * sizeof *m->idx);
+    if (!m->v || !m->idx)
+        return -1;
+    const double pi = acos(-1.0);
+    float *v = m->v;
+    for (int i = 0; i <= stacks; i++) {
+        double th = pi * i / stacks;
+        for (int j = 0; j <= slices; j++) {
+            double ph = 2.0 * pi * j / slices;
+            *v++ = (float)(sin(th) * cos(ph));
+            *v++ = (float)(-cos(th));
+            *v++ = (float)(sin(th) * sin(ph));
+        }
+    }
+    GLuint *q = m->idx;
+    for (int i = 0; i < stacks; i++)
+        for (int j = 0; j < slices; j++) {
+            GLuint a = (GLuint)(i * (slices + 1) + j), b = a + (GLuint)(slices + 1);
+            *q++ = a, *q++ = b, *q++ = a + 1;
+            *q++ = a + 1, *q++ = b, *q++ = b + 1;
+        }
+    return 0;
+}
+
+enum render_status render_context_create(size_t width, size_t height, const char *font_path,
+                                         struct render_context **out, char *msg, size_t cap_msg)
+{
+    enum render_status st = RENDER_ERR_NOMEM;
+    *out = NULL;
+    if (width < 1 || height < 1 || width > MAX_SIDE || height > MAX_SIDE) {
+        render_set_msg(msg, cap_msg, "context: size %zux%zu outside 1x1 ... %dx%d", width, height,
+                       MAX_SIDE, MAX_SIDE);
+        return RENDER_ERR_ARG;
+    }
+    struct render_context *c = calloc(1, sizeof *c);
+    if (!c) {
+        render_set_msg(msg, cap_msg, "context: out of memory");
+        return RENDER_ERR_NOMEM;
+    }
+    c->width = width;
+    c->height = height;
+    c->pixels = malloc(width * height * 4);
+    if (!c->pixels) {
+        render_set_msg(msg, cap_msg, "context: out of memory for a %zux%zu framebuffer", width,
+                       height);
+        goto fail;
+    }
+    for (int l = 0; l < N_LOD; l++)
+        if (mesh_build(&c->mesh[l], lod_stacks[l])) {
+            render_set_msg(msg, cap_msg, "context: out of memory for sphere meshes");
+            goto fail;
+        }
+    st = render_text_create(font_path, &c->text, msg, cap_msg);
+    if (st != RENDER_OK)
+        goto fail;
+    st = RENDER_ERR_GL;
+    const int attr[] = {OSMESA_FORMAT,       OSMESA_RGBA,           OSMESA_DEPTH_BITS, 24,
+                        OSMESA_STENCIL_BITS, 0,                     OSMESA_ACCUM_BITS, 0,
+                        OSMESA_PROFILE,      OSMESA_COMPAT_PROFILE, 0};
+    c->gl = OSMesaCreateContextAttribs(attr, NULL);
+    if (!c->gl) {
+        render_set_msg(msg, cap_msg, "context: OSMesaCreateContextAttribs failed (RGBA, 24-bit "
+                                     "depth, compatibility profile)");
+        goto fail;
+    }
+    if (!OSMesaMakeCurrent(c->gl, c->pixels, GL_UNSIGNED_BYTE, (GLsizei)width, (GLsizei)height)) {
+        render_set_msg(msg, cap_msg, "context: OSMesaMakeCurrent failed for %zux%zu", width,
+                       height);
+        goto fail;
+    }
+    OSMesaPixelStore(OSMESA_Y_UP, 0);
+    *out = c;
+    return RENDER_OK;
+fail:
+    render_context_free(c);
+    return st;
+}
+
+void render_context_free(struct render_context *c)
+{
+    if (!c)
+        return;
+    if (c->gl)
+        OSMesaDestroyContext(c->gl);
+    render_text_free(c->text);
+    for (int l = 0; l < N_LOD; l++) {
+        free(c->mesh[l].v);
+        free(c->mesh[l].idx);
+    }
+    free(c->drawn);
+    free(c->pixels);
+    free(c);
+}
+
+const char *render_context_error(const struct render_context *c) { return c ? c->err : ""; }
+
+const uint8_t *render_context_pixels(const struct render_context *c, size_t *width, size_t *height)
+{
+    if (width)
+        *width = c->width;
+    if (height)
+        *height = c->height;
+    return c->pixels;
+}
+
+size_t render_context_n_drawn(const struct render_context *c) { return c->n_drawn; }
+
+int render_context_project(const struct render_context *c, const double p[3], double *px,
+                           double *py)
+{
+    if (!c->have_camera)
+        return 0;
+    const double *m = c->pv;
+    double clip[4];
+    for (int i = 0; i < 4; i++)
+        clip[i] = m[i] * p[0] + m[4 + i] * p[1] + m[8 + i] * p[2] + m[12 + i];
+    if (!(clip[3] > 0))
+        return 0;
+    double nx = clip[0] / clip[3], ny = clip[1] / clip[3];
+    *px = (nx + 1.0) * 0.5 * c->vp_w;
+    *py = (double)c->height - (ny + 1.0) * 0.5 * c->vp_h;
+    return 1;
+}
+
+void render_options_init(struct render_options *opt)
+{
+    memset(opt, 0, sizeof *opt);
+    opt->view = RENDER_VIEW_SECTION;
+    opt->color = RENDER_COLOR_KIND;
+    opt->caption = 1;
+    opt->legend = 1;
+    opt->background[0] = opt->background[1] = opt->background[2] = 255;
+}
+
+/* ---------------------------------------------------------------- checks and culling */
+
+static int fail_arg(struct render_context *c, const char *what)
+{
+    render_set_msg(c->err, sizeof c->err, "%s", what);
+    return RENDER_ERR_ARG;
+}
+
+static enum render_status check_input(struct render_context *c, const struct render_frame *f,
+                                      const struct render_options *o)
+{
+    if (!f || !o)
+        return fail_arg(c, "draw: frame or options is NULL");
+    if (f->n && (!f->x || !f->r))
+        return fail_arg(c, "frame: centres x or radii r is NULL with n > 0");
+    if (o->color == RENDER_COLOR_SPEED && f->n && !f->speed)
+        return fail_arg(c, "frame: colour by speed needs the speed array");
+    if (o->view != RENDER_VIEW_SECTION && o->view != RENDER_VIEW_PERSPECTIVE)
+        return fail_arg(c, "options: unknown view");
+    if (o->color != RENDER_COLOR_KIND && o->color != RENDER_COLOR_LAYER &&
+        o->color != RENDER_COLOR_SPEED)
+        return fail_arg(c, "options: unknown colour mode");
+    if (!(o->slab >= 0) || !isfinite(o->slab) || !(o->speed_max >= 0) || !isfinite(o->speed_max))
+        return fail_arg(c, "options: slab and speed_max must be finite and >= 0");
+    if (!isfinite(o->x_lo) || !isfinite(o->x_hi) || !isfinite(o->z_lo) || !isfinite(o->z_hi) ||
+        o->x_hi < o->x_lo || o->z_hi < o->z_lo)
+        return fail_arg(c, "options: window needs finite x_lo <= x_hi and z_lo <= z_hi");
+    for (size_t i = 0; i < f->n; i++)
+        if (!isfinite(f->x[3 * i]) || !isfinite(f->x[3 * i + 1]) || !isfinite(f->x[3 * i + 2]) ||
+            !(f->r[i] > 0) || !isfinite(f->r[i])) {
+            render_set_msg(c->err, sizeof c->err,
+                           "frame: sphere %zu has a non-finite centre or a radius that is not > 0",
+                           i);
+            return RENDER_ERR_ARG;
+        }
+    if (c->cap_drawn < f->n) {
+        size_t *p = realloc(c->drawn, f->n * sizeof *p);
+        if (!p) {
+            render_set_msg(c->err, sizeof c->err, "draw: out of memory for %zu spheres", f->n);
+            return RENDER_ERR_NOMEM;
+        }
+        c->drawn = p;
+        c->cap_drawn = f->n;
+    }
+    return RENDER_OK;
+}
+
+static int is_intruder(const struct render_frame *f, size_t i)
+{
+    return (f->species && f->species[i] == 1) || (f->layer && f->layer[i] == -1);
+}
+
+/* Slab thickness: the option, or one diameter of the smallest small sphere. */
+static double slab_of(const struct render_frame *f, const struct render_options *o)
+{
+    if (o->slab > 0)
+        return o->slab;
+    double rmin = DBL_MAX, rall = DBL_MAX;
+    for (size_t i = 0; i < f->n; i++) {
+        if (f->r[i] < rall)
+            rall = f->r[i];
+        if (!is_intruder(f, i) && f->r[i] < rmin)
+            rmin = f->r[i];
+    }
+    if (rmin == DBL_MAX)
+        rmin = rall;
+    return rmin == DBL_MAX ? 1.0 : 2.0 * rmin;
+}
+
+static void cull(struct render_context *c, const struct render_frame *f, int view, double slab)
+{
+    double ay = f->container.axis_y, h = 0.5 * slab;
+    size_t n = 0;
+    for (size_t i = 0; i < f->n; i++) {
+        double dy = f->x[3 * i + 1] - ay;
+        if (view == RENDER_VIEW_SECTION ? fabs(dy) <= h : dy >= -h)
+            c->drawn[n++] = i;
+    }
+    c->n_drawn = n;
+}
+
+static void sphere_color(const struct render_frame *f, const struct render_options *o,
+                         double speed_max, int32_t n_layers, size_t i, double rgb[3])
+{
+    static const double small[3] = RENDER_RGB_SMALL, intr[3] = RENDER_RGB_INTRUDER,
+                        top[3] = RENDER_RGB_TOP, bottom[3] = RENDER_RGB_BOTTOM,
+                        neutral[3] = RENDER_RGB_NEUTRAL;
+    const double *src = small;
+    if (o->color == RENDER_COLOR_SPEED) {
+        render_colormap_viridis(f->speed[i] / speed_max, rgb);
+        return;
+    }
+    if (is_intruder(f, i))
+        src = intr;
+    else if (o->color == RENDER_COLOR_LAYER)
+        src = !f->layer                         ? neutral
+              : f->layer[i] == n_layers - 1     ? top
+              : f->layer[i] == 0                ? bottom
+                                                : neutral;
+    memcpy(rgb, src, 3 * sizeof *rgb);
+}
+
+/* ---------------------------------------------------------------- camera */
+
+struct bounds {
+    double lo[3], hi[3];
+};
+
+static void bounds_add(struct bounds *b, double x, double y, double z, double r)
+{
+    double p[3] = {x, y, z};
+    for (int k = 0; k < 3; k++) {
+        if (p[k] - r < b->lo[k])
+            b->lo[k] = p[k] - r;
+        if (p[k] + r > b->hi[k])
+            b->hi[k] = p[k] + r;
+    }
+}
+
+/* The box around the drawn spheres and the container's walls at their current offset. */
+static struct bounds scene_bounds(const struct render_context *c, const struct render_frame *f)
+{
+    struct bounds b = {{DBL_MAX, DBL_MAX, DBL_MAX}, {-DBL_MAX, -DBL_MAX, -DBL_MAX}};
+    for (size_t k = 0; k < c->n_drawn; k++) {
+        size_t i = c->drawn[k];
+        bounds_add(&b, f->x[3 * i], f->x[3 * i + 1], f->x[3 * i + 2], f->r[i]);
+    }
+    const struct render_container *w = &f->container;
+    double fz = w->floor_z + w->offset_z, hx = 0, hy = 0;
+    if (w->kind == RENDER_CONTAINER_CYLINDER)
+        hx = hy = w->radius;
+    else if (w->kind == RENDER_CONTAINER_BOX)
+        hx = 0.5 * w->size_x, hy = 0.5 * w->size_y;
+    if (w->kind != RENDER_CONTAINER_NONE) {
+        bounds_add(&b, w->axis_x - hx, w->axis_y - hy, fz, 0);
+        bounds_add(&b, w->axis_x + hx, w->axis_y + hy, fz + w->height, 0);
+    }
+    if (b.lo[0] > b.hi[0]) /* nothing at all */
+        for (int k = 0; k < 3; k++)
+            b.lo[k] = -1, b.hi[k] = 1;
+    return b;
+}
+
+static void mat_mul(const double a[16], const double b[16], double out[16])
+{
+    for (int col = 0; col < 4; col++)
+        for (int row = 0; row < 4; row++) {
+            double s = 0;
+            for (int k = 0; k < 4; k++)
+                s += a[k * 4 + row] * b[col * 4 + k];
+            out[col * 4 + row] = s;
+        }
+}
+
+/* Orthographic along +y over the window, fitted to the plot with square pixels.
+ * Returns the scale [px/cm]; fills the window actually shown. */
+static double camera_section(const struct render_frame *f, const struct render_options *o,
+                             const struct bounds *b, int pw, int ph, double proj[16],
+                             double view[16], double win[4])
+{
+    double xl = o->x_lo, xh = o->x_hi, zl = o->z_lo, zh = o->z_hi;
+    double span = fmax(b->hi[0] - b->lo[0], b->hi[2] - b->lo[2]), margin = 0.04 * span;
+    if (!(xh > xl))
+        xl = b->lo[0] - margin, xh = b->hi[0] + margin;
+    if (!(zh > zl))
+        zl = b->lo[2] - margin, zh = b->hi[2] + margin;
+    double s = fmin(pw / (xh - xl), ph / (zh - zl));
+    double xc = 0.5 * (xl + xh), zc = 0.5 * (zl + zh);
+    xl = xc - 0.5 * pw / s, xh = xc + 0.5 * pw / s;
+    zl = zc - 0.5 * ph / s, zh = zc + 0.5 * ph / s;
+    win[0] = xl, win[1] = xh, win[2] = zl, win[3] = zh;
+    double ay = f->container.axis_y;
+    double depth = fmax(fabs(b->lo[1] - ay), fabs(b->hi[1] - ay)) + 1.0;
+    memset(view, 0, 16 * sizeof *view);
+    view[0] = 1, view[6] = -1, view[9] = 1, view[14] = ay, view[15] = 1;
+    memset(proj, 0, 16 * sizeof *proj);
+    double n = -depth, fa = depth;
+    proj[0] = 2 / (xh - xl), proj[12] = -(xh + xl) / (xh - xl);
+    proj[5] = 2 / (zh - zl), proj[13] = -(zh + zl) / (zh - zl);
+    proj[10] = -2 / (fa - n), proj[14] = -(fa + n) / (fa - n);
+    proj[15] = 1;
+    return s;
+}
+
+/* Perspective from 30 deg azimuth (toward +x from the -y side) and 20 deg elevation, the whole
+ * box in a 30 deg field of view. Returns the focal factor 1/tan(fovy/2); eye out. */
+static double camera_perspective(const struct bounds *b, int pw, int ph, double proj[16],
+                                 double view[16], double eye[3])
+{
+    const double pi = acos(-1.0), az = 30 * pi / 180, el = 20 * pi / 180, fov = 30 * pi / 180;
+    double ctr[3], rb = 0;
+    for (int k = 0; k < 3; k++) {
+        ctr[k] = 0.5 * (b->lo[k] + b->hi[k]);
+        rb += 0.25 * (b->hi[k] - b->lo[k]) * (b->hi[k] - b->lo[k]);
+    }
+    rb = sqrt(rb);
+    double aspect = (double)pw / ph, t = tan(0.5 * fov);
+    if (aspect < 1)
+        t /= aspect; /* widen vertically so the box fits across */
+    /* The narrower half-angle is fov/2 either way, so the bounding sphere fits at this distance. */
+    double dist = 1.05 * rb / sin(0.5 * fov);
+    double u[3] = {sin(az) * cos(el), -cos(az) * cos(el), sin(el)};
+    for (int k = 0; k < 3; k++)
+        eye[k] = ctr[k] + dist * u[k];
+    double fw[3] = {-u[0], -u[1], -u[2]}, up[3] = {0, 0, 1};
+    double sd[3] = {fw[1] * up[2] - fw[2] * up[1], fw[2] * up[0] - fw[0] * up[2],
+                    fw[0] * up[1] - fw[1] * up[0]};
+    double ls = sqrt(sd[0] * sd[0] + sd[1] * sd[1] + sd[2] * sd[2]);
+    for (int k = 0; k < 3; k++)
+        sd[k] /= ls;
+    double uu[3] = {sd[1] * fw[2] - sd[2] * fw[1], sd[2] * fw[0] - sd[0] * fw[2],
+                    sd[0] * fw[1] - sd[1] * fw[0]};
+    memset(view, 0, 16 * sizeof *view);
+    for (int k = 0; k < 3; k++) {
+        view[k * 4 + 0] = sd[k];
+        view[k * 4 + 1] = uu[k];
+        view[k * 4 + 2] = -fw[k];
+    }
+    view[12] = -(sd[0] * eye[0] + sd[1] * eye[1] + sd[2] * eye[2]);
+    view[13] = -(uu[0] * eye[0] + uu[1] * eye[1] + uu[2] * eye[2]);
+    view[14] = fw[0] * eye[0] + fw[1] * eye[1] + fw[2] * eye[2];
+    view[15] = 1;
+    double n = fmax(dist - 1.2 * rb, 0.01 * dist), fa = dist + 1.2 * rb, fy = 1 / t;
+    memset(proj, 0, 16 * sizeof *proj);
+    proj[0] = fy / aspect, proj[5] = fy;
+    proj[10] = (fa + n) / (n - fa), proj[14] = 2 * fa * n / (n - fa);
+    proj[11] = -1;
+    return fy;
+}
+
+/* ---------------------------------------------------------------- OpenGL passes */
+
+static void setup_light(void)
+{
+    static const double dir[3] = RENDER_LIGHT_DIR;
+    double l = sqrt(dir[0] * dir[0] + dir[1] * dir[1] + dir[2] * dir[2]);
+    const GLfloat pos[4] = {(GLfloat)(dir[0] / l), (GLfloat)(dir[1] / l), (GLfloat)(dir[2] / l), 0};
+    const GLfloat amb[4] = {RENDER_LIGHT_AMBIENT, RENDER_LIGHT_AMBIENT, RENDER_LIGHT_AMBIENT, 1};
+    const GLfloat dif[4] = {RENDER_LIGHT_DIFFUSE, RENDER_LIGHT_DIFFUSE, RENDER_LIGHT_DIFFUSE, 1};
+    const GLfloat spe[4] = {RENDER_LIGHT_SPECULAR, RENDER_LIGHT_SPECULAR, RENDER_LIGHT_SPECULAR, 1};
+    const GLfloat black[4] = {0, 0, 0, 1}, white[4] = {1, 1, 1, 1};
+    glMatrixMode(GL_MODELVIEW);
+    glLoadIdentity(); /* the light is fixed in eye space */
+    glLightfv(GL_LIGHT0, GL_POSITION, pos);
+    glLightfv(GL_LIGHT0, GL_AMBIENT, amb);
+    glLightfv(GL_LIGHT0, GL_DIFFUSE, dif);
+    glLightfv(GL_LIGHT0, GL_SPECULAR, spe);
+    glLightModelfv(GL_LIGHT_MODEL_AMBIENT, black);
+    glLightModeli(GL_LIGHT_MODEL_LOCAL_VIEWER, GL_FALSE);
+    glMaterialfv(GL_FRONT_AND_BACK, GL_SPECULAR, white);
+    glMaterialf(GL_FRONT_AND_BACK, GL_SHININESS, (GLfloat)RENDER_LIGHT_SHININESS);
+    glColorMaterial(GL_FRONT_AND_BACK, GL_AMBIENT_AND_DIFFUSE);
+    glEnable(GL_COLOR_MATERIAL);
+    glEnable(GL_LIGHT0);
+}
+
+/* A flat rectangle in the section plane y = axis_y, x0..x1 by z0..z1 [cm]. */
+static void wall_rect(double ay, double x0, double x1, double z0, double z1)
+{
+    glVertex3d(x0, ay, z0);
+    glVertex3d(x1, ay, z0);
+    glVertex3d(x1, ay, z1);
+    glVertex3d(x0, ay, z1);
+}
+
+/* The container cut by the section plane: walls and floor as bands t [cm] thick, outside. */
+static void draw_container_section(const struct render_container *w, const double win[4], double t)
+{
+    if (w->kind == RENDER_CONTAINER_NONE)
+        return;
+    const double pi = acos(-1.0);
+    static const double wall[3] = RENDER_RGB_WALL;
+    double ax = w->axis_x, ay = w->axis_y, fz = w->floor_z + w->offset_z;
+    double top = w->height > 0 ? fz + w->height : win[3];
+    glColor3dv(wall);
+    if (w->kind == RENDER_CONTAINER_BOWL) {
+        double b = w->bowl_radius, half = 0.5 * (win[1] - win[0]);
+        double th = fmin(acos(fmax(-1.0, 1.0 - (top - fz) / b)), asin(fmin(1.0, half / b)));
+        int n = 96;
+        glBegin(GL_TRIANGLE_STRIP);
+        for (int i = 0; i <= n; i++) {
+            double a = -th + 2 * th * i / n, sa = sin(a), ca = cos(a);
+            glVertex3d(ax + b * sa, ay, fz + b - b * ca);
+            glVertex3d(ax + (b + t) * sa, ay, fz + b - (b + t) * ca);
+        }
+        glEnd();
+        (void)pi;
+        return;
+    }
+    glBegin(GL_QUADS);
+    if (w->kind == RENDER_CONTAINER_FLOOR) {
+        wall_rect(ay, win[0], win[1], fz - t, fz);
+    } else {
+        double hx = w->kind == RENDER_CONTAINER_CYLINDER ? w->radius : 0.5 * w->size_x;
+        wall_rect(ay, ax - hx - t, ax - hx, fz - t, top);
+        wall_rect(ay, ax + hx, ax + hx + t, fz - t, top);
+        wall_rect(ay, ax - hx - t, ax + hx + t, fz - t, fz);
+    }
+    glEnd();
+}
+
+/* The back half (y >= axis_y) of the container as lit surfaces, seen from inside. */
+static void draw_container_perspective(const struct render_container *w, const struct bounds *b)
+{
+    if (w->kind == RENDER_CONTAINER_NONE)
+        return;
+    const double pi = acos(-1.0);
+    const double grey[3] = {0.62, 0.62, 0.66};
+    double ax = w->axis_x, ay = w->axis_y, fz = w->floor_z + w->offset_z;
+    double top = w->height > 0 ? fz + w->height : b->hi[2];
+    int n = 64;
+    glColor3dv(grey);
+    if (w->kind == RENDER_CONTAINER_CYLINDER || w->kind == RENDER_CONTAINER_FLOOR) {
+        double r = w->kind == RENDER_CONTAINER_CYLINDER
+                       ? w->radius
+                       : 0.5 * fmax(b->hi[0] - b->lo[0], b->hi[1] - b->lo[1]);
+        if (w->kind == RENDER_CONTAINER_CYLINDER) {
+            glBegin(GL_QUAD_STRIP);
+            for (int i = 0; i <= n; i++) {
+                double a = pi * i / n, ca = cos(a), sa = sin(a);
+                glNormal3d(-ca, -sa, 0);
+                glVertex3d(ax + r * ca, ay + r * sa, fz);
+                glVertex3d(ax + r * ca, ay + r * sa, top);
+            }
+            glEnd();
+        }
+        glBegin(GL_TRIANGLE_FAN);
+        glNormal3d(0, 0, 1);
+        glVertex3d(ax, ay, fz);
+        for (int i = 0; i <= n; i++)
+            glVertex3d(ax + r * cos(pi * i / n), ay + r * sin(pi * i / n), fz);
+        glEnd();
+    } else if (w->kind == RENDER_CONTAINER_BOX) {
+        double hx = 0.5 * w->size_x, hy = 0.5 * w->size_y;
+        glBegin(GL_QUADS);
+        glNormal3d(0, 0, 1); /* floor */
+        glVertex3d(ax - hx, ay, fz), glVertex3d(ax + hx, ay, fz);
+        glVertex3d(ax + hx, ay + hy, fz), glVertex3d(ax - hx, ay + hy, fz);
+        glNormal3d(0, -1, 0); /* back wall */
+        glVertex3d(ax - hx, ay + hy, fz), glVertex3d(ax + hx, ay + hy, fz);
+        glVertex3d(ax + hx, ay + hy, top), glVertex3d(ax - hx, ay + hy, top);
+        for (int s = -1; s <= 1; s += 2) { /* side walls */
+            glNormal3d(-s, 0, 0);
+            glVertex3d(ax + s * hx, ay, fz), glVertex3d(ax + s * hx, ay + hy, fz);
+            glVertex3d(ax + s * hx, ay + hy, top), glVertex3d(ax + s * hx, ay, top);
+        }
+        glEnd();
+    } else { /* bowl: back half of the spherical cap up to the rim */
+        double r = w->bowl_radius, th = acos(fmax(-1.0, 1.0 - (top - fz) / r));
+        int m = 32;
+        for (int i = 0; i < m; i++) {
+            glBegin(GL_QUAD_STRIP);
+            for (int j = 0; j <= n; j++) {
+                double ph = pi * j / n;
+                for (int k = 0; k < 2; k++) {
+                    double t = th * (i + k) / m;
+                    double nx = sin(t) * cos(ph), ny = sin(t) * sin(ph), nz = -cos(t);
+                    glNormal3d(-nx, -ny, -nz);
+                    glVertex3d(ax + r * nx, ay + r * ny, fz + r + r * nz);
+                }
+            }
+            glEnd();
+        }
+    }
+}
+
+static void draw_spheres(const struct render_context *c, const struct render_frame *f,
+                         const struct render_options *o, double speed_max, int32_t n_layers,
+                         double px_per_cm, const double *eye)
+{
+    int bound = -1;
+    glEnableClientState(GL_VERTEX_ARRAY);
+    glEnableClientState(GL_NORMAL_ARRAY);
+    for (size_t k = 0; k < c->n_drawn; k++) {
+        size_t i = c->drawn[k];
+        const double *p = f->x + 3 * i;
+        double r = f->r[i], rgb[3], rpx = r * px_per_cm;
+        if (eye) {
+            double d = sqrt((p[0] - eye[0]) * (p[0] - eye[0]) + (p[1] - eye[1]) * (p[1] - eye[1]) +
+                            (p[2] - eye[2]) * (p[2] - eye[2]));
+            rpx /= fmax(d, 1e-9);
+        }
+        int lod = rpx < 6 ? 0 : rpx < 20 ? 1 : 2;
+        if (lod != bound) {
+            glVertexPointer(3, GL_FLOAT, 0, c->mesh[lod].v);
+            glNormalPointer(GL_FLOAT, 0, c->mesh[lod].v);
+            bound = lod;
+        }
+        sphere_color(f, o, speed_max, n_layers, i, rgb);
+        glColor3dv(rgb);
+        glPushMatrix();
+        glTranslated(p[0], p[1], p[2]);
+        glScaled(r, r, r);
+        glDrawElements(GL_TRIANGLES, (GLsizei)c->mesh[lod].n_idx, GL_UNSIGNED_INT,
+                       c->mesh[lod].idx);
+        glPopMatrix();
+    }
+    glDisableClientState(GL_NORMAL_ARRAY);
+    glDisableClientState(GL_VERTEX_ARRAY);
+}
+
+enum render_status render_context_draw(struct render_context *c, const struct render_frame *f,
+                                       const struct render_options *o)
+{
+    if (!c)
+        return RENDER_ERR_ARG;
+    c->err[0] = 0;
+    c->have_camera = 0;
+    c->n_drawn = 0;
+    enum render_status st = check_input(c, f, o);
+    if (st != RENDER_OK)
+        return st;
+    if (OSMesaGetCurrentContext() != c->gl &&
+        !OSMesaMakeCurrent(c->gl, c->pixels, GL_UNSIGNED_BYTE, (GLsizei)c->width,
+                           (GLsizei)c->height)) {
+        render_set_msg(c->err, sizeof c->err, "draw: OSMesaMakeCurrent failed");
+        return RENDER_ERR_GL;
+    }
+    OSMesaPixelStore(OSMESA_Y_UP, 0);
+
+    double slab = slab_of(f, o);
+    cull(c, f, o->view, slab);
+    int32_t n_layers = f->n_layers;
+    if (n_layers <= 0 && f->layer)
+        for (size_t i = 0; i < f->n; i++)
+            if (f->layer[i] + 1 > n_layers)
+                n_layers = f->layer[i] + 1;
+    struct render_layout lay = {0};
+    lay.speed_max = o->speed_max;
+    if (o->color == RENDER_COLOR_SPEED && !(lay.speed_max > 0)) {
+        for (size_t k = 0; k < c->n_drawn; k++)
+            if (f->speed[c->drawn[k]] > lay.speed_max)
+                lay.speed_max = f->speed[c->drawn[k]];
+        if (!(lay.speed_max > 0))
+            lay.speed_max = 1;
+    }
+    for (size_t i = 0; i < f->n && !lay.has_intruder; i++)
+        lay.has_intruder = is_intruder(f, i);
+    render_overlay_layout(c->text, c->width, c->height, o, &lay);
+
+    struct bounds b = scene_bounds(c, f);
+    double proj[16], view[16], win[4] = {0}, eye[3] = {0}, scale;
+    if (o->view == RENDER_VIEW_SECTION)
+        scale = camera_section(f, o, &b, lay.plot_w, lay.plot_h, proj, view, win);
+    else
+        scale = camera_perspective(&b, lay.plot_w, lay.plot_h, proj, view, eye) * 0.5 * lay.plot_h;
+    mat_mul(proj, view, c->pv);
+    c->vp_w = lay.plot_w;
+    c->vp_h = lay.plot_h;
+    c->have_camera = 1;
+
+    glDisable(GL_SCISSOR_TEST);
+    glViewport(0, 0, (GLsizei)c->width, (GLsizei)c->height);
+    glClearColor(o->background[0] / 255.0f, o->background[1] / 255.0f, o->background[2] / 255.0f,
+                 1.0f);
+    glClearDepth(1.0);
+    glClear(GL_COLOR_BUFFER_BIT | GL_DEPTH_BUFFER_BIT);
+    glViewport(0, 0, lay.plot_w, lay.plot_h);
+    glEnable(GL_DEPTH_TEST);
+    glDepthFunc(GL_LESS);
+    glShadeModel(GL_SMOOTH);
+    glEnable(GL_RESCALE_NORMAL);
+    glEnable(GL_LIGHTING);
+    setup_light();
+    glLightModeli(GL_LIGHT_MODEL_TWO_SIDE, o->view == RENDER_VIEW_PERSPECTIVE);
+    glMatrixMode(GL_PROJECTION);
+    glLoadMatrixd(proj);
+    glMatrixMode(GL_MODELVIEW);
+    glLoadMatrixd(view);
+
+    if (o->view == RENDER_VIEW_PERSPECTIVE)
+        draw_container_perspective(&f->container, &b);
+    draw_spheres(c, f, o, lay.speed_max, n_layers, scale,
+                 o->view == RENDER_VIEW_PERSPECTIVE ? eye : NULL);
+    if (o->view == RENDER_VIEW_SECTION) {
+        glDisable(GL_LIGHTING);
+        glDisable(GL_DEPTH_TEST);
+        double t = fmax(2.0, (double)c->width / 256.0) / scale;
+        draw_container_section(&f->container, win, t);
+    }
+    glFinish();
+    GLenum e = glGetError();
+    if (e != GL_NO_ERROR) {
+        render_set_msg(c->err, sizeof c->err, "draw: OpenGL error 0x%04x", (unsigned)e);
+        return RENDER_ERR_GL;
+    }
+    render_overlay_draw(c->text, c->pixels, c->width, c->height, f, o, &lay);
+    return RENDER_OK;
+}
