@@ -10,7 +10,8 @@ enum { EXIT_OK = 0, EXIT_RUN_ERROR = 1, EXIT_USAGE = 2 };
 
 /* X(name, one-line summary) */
 #define REGOLITH_COMMANDS(X)                                                            \
-    X(version, "print the program version")
+    X(version, "print the program version")                                             \
+    X(render, "render snapshots of a run as PNG frames or a movie (OSMesa, offscreen)")
 
 #define X(name, summary) int cmd_##name(int argc, char **argv);
 REGOLITH_COMMANDS(X)

@@ -357,9 +357,11 @@ static double camera_section(const struct render_frame *f, const struct render_o
     if (!(zh > zl))
         zl = b->lo[2] - margin, zh = b->hi[2] + margin;
     double s = fmin(pw / (xh - xl), ph / (zh - zl));
-    double xc = 0.5 * (xl + xh), zc = 0.5 * (zl + zh);
+    /* Spare width is shared left and right; spare height goes on top, where an intruder rises
+     * and grains are thrown, so the floor stays near the bottom of the picture. */
+    double xc = 0.5 * (xl + xh);
     xl = xc - 0.5 * pw / s, xh = xc + 0.5 * pw / s;
-    zl = zc - 0.5 * ph / s, zh = zc + 0.5 * ph / s;
+    zh = zl + ph / s;
     win[0] = xl, win[1] = xh, win[2] = zl, win[3] = zh;
     double ay = f->container.axis_y;
     double depth = fmax(fabs(b->lo[1] - ay), fabs(b->hi[1] - ay)) + 1.0;
@@ -631,6 +633,12 @@ enum render_status render_context_draw(struct render_context *c, const struct re
     render_overlay_layout(c->text, c->width, c->height, o, &lay);
 
     struct bounds b = scene_bounds(c, f);
+    if (o->view == RENDER_VIEW_PERSPECTIVE && o->x_hi > o->x_lo && o->z_hi > o->z_lo) {
+        /* A fixed window fixes the perspective camera too, so movies do not follow the shaking. */
+        double hw = 0.5 * (o->x_hi - o->x_lo);
+        b = (struct bounds){{o->x_lo, f->container.axis_y - hw, o->z_lo},
+                            {o->x_hi, f->container.axis_y + hw, o->z_hi}};
+    }
     double proj[16], view[16], win[4] = {0}, eye[3] = {0}, scale;
     if (o->view == RENDER_VIEW_SECTION)
         scale = camera_section(f, o, &b, lay.plot_w, lay.plot_h, proj, view, win);

@@ -95,7 +95,9 @@ struct render_options {
     double slab;             /* [cm] slab thickness; 0 = one small diameter (default 0) */
     double speed_max;        /* [cm/s] top of the speed map; 0 = fastest drawn sphere (default 0) */
     double x_lo, x_hi;       /* [cm] horizontal extent of the section window; both 0 = auto */
-    double z_lo, z_hi;       /* [cm] vertical extent of the window; both 0 = auto (default) */
+    double z_lo, z_hi;       /* [cm] vertical extent of the window; both 0 = auto (default).
+                              * With both extents set, the perspective camera frames this box
+                              * (as deep as it is wide) instead of following the spheres. */
     int caption;             /* draw the caption with name, time and cycle (default 1) */
     int legend;              /* draw the legend or colour bar (default 1) */
     uint8_t background[3];   /* sRGB background (default white 255, 255, 255) */

@@ -1,0 +1,817 @@
+/* SPDX-License-Identifier: MIT
+ * `regolith render RUN.h5`: PNG frames (and an ffmpeg movie) of a run's snapshots.
+ *
+ * Reads the run file layout of core/README.md (H5MD 1.1): /particles/all/position/{step,time,value
+ * [F][N][3]}, radius, species, layer, velocity (for --color speed), /observables/container_z (the
+ * floor's offset, matched to each snapshot by step), /observables/cycle (else omega t / 2 pi),
+ * /parameters/container and /parameters/shaking attributes. Hands each snapshot to render/ and
+ * writes it with render_png_write(). The window is the same for every frame of a run (the
+ * container's width; from below the lowest floor position to above the first snapshot's bed plus
+ * twice the shaking amplitude), so a movie does not jitter.
+ * Exit codes: 0 ok, 1 run error (rendering, writing), 2 usage or input error. */
+#include <errno.h>
+#include <float.h>
+#include <math.h>
+#include <spawn.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+#include <sys/stat.h>
+#include <sys/wait.h>
+#include <time.h>
+#include <unistd.h>
+
+#include <hdf5.h>
+
+#include "commands.h"
+#include "render.h"
+
+extern char **environ;
+
+/* ---------------------------------------------------------------- the run file */
+
+struct series {
+    size_t n;
+    int64_t *step;
+    double *value;
+};
+
+struct run {
+    const char *path;
+    char name[256];        /* scene name: the file's stem */
+    hid_t file, pos, vel;  /* open datasets; vel < 0 if absent */
+    size_t n, n_frames;
+    int64_t *step;         /* [F] snapshot steps */
+    double *time;          /* [F] [s] */
+    double *radius;        /* [N] [cm] */
+    int32_t *species;      /* [N] */
+    int32_t *layer;        /* [N] or NULL if absent */
+    struct series cz, cycle;
+    struct render_container box;
+    double amplitude, omega; /* [cm], [rad/s] */
+    char err[768];
+};
+
+static void run_close(struct run *r)
+{
+    if (r->pos >= 0)
+        H5Dclose(r->pos);
+    if (r->vel >= 0)
+        H5Dclose(r->vel);
+    if (r->file >= 0)
+        H5Fclose(r->file);
+    free(r->step);
+    free(r->time);
+    free(r->radius);
+    free(r->species);
+    free(r->layer);
+    free(r->cz.step);
+    free(r->cz.value);
+    free(r->cycle.step);
+    free(r->cycle.value);
+}
+
+/* Append HDF5's innermost error description to r->err. */
+static herr_t h5_walk(unsigned n, const H5E_error2_t *e, void *data)
+{
+    char *last = data;
+    (void)n;
+    if (e->desc)
+        snprintf(last, 256, "%s", e->desc);
+    return 0;
+}
+
+static int fail(struct run *r, const char *what)
+{
+    char last[256] = "";
+    H5Ewalk2(H5E_DEFAULT, H5E_WALK_DOWNWARD, h5_walk, last);
+    H5Eclear2(H5E_DEFAULT);
+    snprintf(r->err, sizeof r->err, "%s: %s%s%s", r->path, what, last[0] ? " (HDF5: " : "",
+             last[0] ? last : "");
+    if (last[0])
+        strncat(r->err, ")", sizeof r->err - strlen(r->err) - 1);
+    return -1;
+}
+
+static int exists(hid_t file, const char *path)
+{
+    /* H5Lexists needs every parent to exist: check each prefix. */
+    char buf[256];
+    snprintf(buf, sizeof buf, "%s", path);
+    for (char *p = buf + 1;; p++)
+        if (*p == '/' || *p == 0) {
+            char c = *p;
+            *p = 0;
+            if (H5Lexists(file, buf, H5P_DEFAULT) <= 0)
+                return 0;
+            if (!c)
+                return 1;
+            *p = c;
+        }
+}
+
+/* Read a whole 1-D dataset of n elements (n = 0: take its length) as mem_type into a new array. */
+static void *read_1d(struct run *r, const char *path, hid_t mem_type, size_t size, size_t *n)
+{
+    char what[320];
+    if (!exists(r->file, path)) {
+        snprintf(what, sizeof what, "missing dataset %s", path);
+        fail(r, what);
+        return NULL;
+    }
+    hid_t ds = H5Dopen2(r->file, path, H5P_DEFAULT), sp = ds >= 0 ? H5Dget_space(ds) : -1;
+    hsize_t dims[2] = {0, 0};
+    int rank = sp >= 0 ? H5Sget_simple_extent_dims(sp, dims, NULL) : -1;
+    void *buf = NULL;
+    if (rank != 1 || (*n && dims[0] != *n)) {
+        snprintf(what, sizeof what, "%s must be 1-D of length %zu, has rank %d and length %llu",
+                 path, *n, rank, (unsigned long long)dims[0]);
+        fail(r, what);
+    } else if (!(buf = malloc((dims[0] ? dims[0] : 1) * size))) {
+        fail(r, "out of memory");
+    } else if (H5Dread(ds, mem_type, H5S_ALL, H5S_ALL, H5P_DEFAULT, buf) < 0) {
+        snprintf(what, sizeof what, "cannot read %s", path);
+        fail(r, what);
+        free(buf);
+        buf = NULL;
+    } else {
+        *n = dims[0];
+    }
+    if (sp >= 0)
+        H5Sclose(sp);
+    if (ds >= 0)
+        H5Dclose(ds);
+    return buf;
+}
+
+static int read_series(struct run *r, const char *group, struct series *s)
+{
+    char p_step[160], p_value[160];
+    snprintf(p_step, sizeof p_step, "%s/step", group);
+    snprintf(p_value, sizeof p_value, "%s/value", group);
+    size_t n = 0;
+    s->step = read_1d(r, p_step, H5T_NATIVE_INT64, sizeof *s->step, &n);
+    if (!s->step)
+        return -1;
+    s->value = read_1d(r, p_value, H5T_NATIVE_DOUBLE, sizeof *s->value, &n);
+    s->n = n;
+    return s->value ? 0 : -1;
+}
+
+/* A numeric attribute of a group; required or defaulting to *out's value. */
+static int read_attr(struct run *r, const char *group, const char *name, double *out, int required)
+{
+    char what[320];
+    if (!exists(r->file, group) || H5Aexists_by_name(r->file, group, name, H5P_DEFAULT) <= 0) {
+        if (!required)
+            return 0;
+        snprintf(what, sizeof what, "missing attribute %s of %s", name, group);
+        return fail(r, what);
+    }
+    hid_t a = H5Aopen_by_name(r->file, group, name, H5P_DEFAULT, H5P_DEFAULT);
+    herr_t e = a >= 0 ? H5Aread(a, H5T_NATIVE_DOUBLE, out) : -1;
+    if (a >= 0)
+        H5Aclose(a);
+    if (e < 0) {
+        snprintf(what, sizeof what, "attribute %s of %s is not a number", name, group);
+        return fail(r, what);
+    }
+    return 0;
+}
+
+static int read_string_attr(struct run *r, const char *group, const char *name, char *out,
+                            size_t cap)
+{
+    char what[320];
+    snprintf(what, sizeof what, "missing or unreadable string attribute %s of %s", name, group);
+    if (!exists(r->file, group) || H5Aexists_by_name(r->file, group, name, H5P_DEFAULT) <= 0)
+        return fail(r, what);
+    hid_t a = H5Aopen_by_name(r->file, group, name, H5P_DEFAULT, H5P_DEFAULT);
+    hid_t ft = a >= 0 ? H5Aget_type(a) : -1;
+    int ok = ft >= 0 && H5Tget_class(ft) == H5T_STRING;
+    if (ok && H5Tis_variable_str(ft) > 0) {
+        char *s = NULL;
+        hid_t mt = H5Tcopy(H5T_C_S1);
+        H5Tset_size(mt, H5T_VARIABLE);
+        ok = H5Aread(a, mt, &s) >= 0 && s;
+        if (ok)
+            snprintf(out, cap, "%s", s);
+        if (s)
+            H5free_memory(s);
+        H5Tclose(mt);
+    } else if (ok) {
+        size_t len = H5Tget_size(ft);
+        char *s = calloc(len + 1, 1);
+        hid_t mt = H5Tcopy(H5T_C_S1);
+        H5Tset_size(mt, len + 1);
+        H5Tset_strpad(mt, H5T_STR_NULLTERM);
+        ok = s && H5Aread(a, mt, s) >= 0;
+        if (ok)
+            snprintf(out, cap, "%s", s);
+        free(s);
+        H5Tclose(mt);
+    }
+    if (ft >= 0)
+        H5Tclose(ft);
+    if (a >= 0)
+        H5Aclose(a);
+    return ok ? 0 : fail(r, what);
+}
+
+/* Open a [F][N][3] dataset, checking its shape against n_frames and n. */
+static hid_t open_frames(struct run *r, const char *path)
+{
+    char what[320];
+    hid_t ds = H5Dopen2(r->file, path, H5P_DEFAULT);
+    if (ds < 0) {
+        snprintf(what, sizeof what, "missing dataset %s", path);
+        fail(r, what);
+        return -1;
+    }
+    hid_t sp = H5Dget_space(ds);
+    hsize_t d[3] = {0, 0, 0};
+    int rank = H5Sget_simple_extent_ndims(sp);
+    if (rank == 3)
+        H5Sget_simple_extent_dims(sp, d, NULL);
+    H5Sclose(sp);
+    if (rank != 3 || d[0] != r->n_frames || d[1] != r->n || d[2] != 3) {
+        snprintf(what, sizeof what, "%s must be [%zu][%zu][3] (frames, particles, xyz), is rank %d "
+                 "[%llu][%llu][%llu]", path, r->n_frames, r->n, rank, (unsigned long long)d[0],
+                 (unsigned long long)d[1], (unsigned long long)d[2]);
+        fail(r, what);
+        H5Dclose(ds);
+        return -1;
+    }
+    return ds;
+}
+
+static int run_open(struct run *r, const char *path, int need_velocity)
+{
+    memset(r, 0, sizeof *r);
+    r->path = path;
+    r->file = r->pos = r->vel = -1;
+    const char *base = strrchr(path, '/');
+    snprintf(r->name, sizeof r->name, "%s", base ? base + 1 : path);
+    char *dot = strrchr(r->name, '.');
+    if (dot && dot != r->name)
+        *dot = 0;
+    H5Eset_auto2(H5E_DEFAULT, NULL, NULL);
+    if (access(path, R_OK) != 0) {
+        snprintf(r->err, sizeof r->err, "%s: cannot read: %s", path, strerror(errno));
+        return -1;
+    }
+    if (H5Fis_hdf5(path) <= 0)
+        return fail(r, "not an HDF5 file");
+    r->file = H5Fopen(path, H5F_ACC_RDONLY, H5P_DEFAULT);
+    if (r->file < 0)
+        return fail(r, "cannot open as HDF5");
+    size_t n = 0, f = 0;
+    if (!(r->step = read_1d(r, "/particles/all/position/step", H5T_NATIVE_INT64, 8, &f)) ||
+        !(r->time = read_1d(r, "/particles/all/position/time", H5T_NATIVE_DOUBLE, 8, &f)))
+        return -1;
+    if (f == 0)
+        return fail(r, "no snapshots in /particles/all/position");
+    r->n_frames = f;
+    if (!(r->radius = read_1d(r, "/particles/all/radius", H5T_NATIVE_DOUBLE, 8, &n)) ||
+        !(r->species = read_1d(r, "/particles/all/species", H5T_NATIVE_INT32, 4, &n)))
+        return -1;
+    r->n = n;
+    if (exists(r->file, "/particles/all/layer") &&
+        !(r->layer = read_1d(r, "/particles/all/layer", H5T_NATIVE_INT32, 4, &n)))
+        return -1;
+    if ((r->pos = open_frames(r, "/particles/all/position/value")) < 0)
+        return -1;
+    if (need_velocity) {
+        if (!exists(r->file, "/particles/all/velocity/value"))
+            return fail(r, "missing dataset /particles/all/velocity/value (needed by --color speed)");
+        if ((r->vel = open_frames(r, "/particles/all/velocity/value")) < 0)
+            return -1;
+    }
+    if (read_series(r, "/observables/container_z", &r->cz))
+        return -1;
+    if (exists(r->file, "/observables/cycle") && read_series(r, "/observables/cycle", &r->cycle))
+        return -1;
+
+    char kind[32];
+    const char *pc = "/parameters/container";
+    if (read_string_attr(r, pc, "kind", kind, sizeof kind))
+        return -1;
+    struct render_container *b = &r->box;
+    b->kind = !strcmp(kind, "cylinder") ? RENDER_CONTAINER_CYLINDER
+              : !strcmp(kind, "box")    ? RENDER_CONTAINER_BOX
+              : !strcmp(kind, "bowl")   ? RENDER_CONTAINER_BOWL
+              : !strcmp(kind, "floor")  ? RENDER_CONTAINER_FLOOR
+                                        : RENDER_CONTAINER_NONE;
+    if (b->kind == RENDER_CONTAINER_NONE) {
+        char what[96];
+        snprintf(what, sizeof what, "unknown container kind '%s' in %s", kind, pc);
+        return fail(r, what);
+    }
+    if (read_attr(r, pc, "floor_z", &b->floor_z, 1) ||
+        read_attr(r, pc, "radius", &b->radius, b->kind == RENDER_CONTAINER_CYLINDER) ||
+        read_attr(r, pc, "size_x", &b->size_x, b->kind == RENDER_CONTAINER_BOX) ||
+        read_attr(r, pc, "size_y", &b->size_y, b->kind == RENDER_CONTAINER_BOX) ||
+        read_attr(r, pc, "bowl_radius", &b->bowl_radius, b->kind == RENDER_CONTAINER_BOWL) ||
+        read_attr(r, "/parameters/shaking", "amplitude", &r->amplitude, 0) ||
+        read_attr(r, "/parameters/shaking", "omega", &r->omega, 0))
+        return -1;
+    return 0;
+}
+
+/* The value of a series at a step (exact match, else the nearest earlier one); NAN if none. */
+static double series_at(const struct series *s, int64_t step)
+{
+    double v = NAN;
+    int64_t best = INT64_MIN;
+    for (size_t i = 0; i < s->n; i++)
+        if (s->step[i] <= step && s->step[i] >= best)
+            best = s->step[i], v = s->value[i];
+    return v;
+}
+
+static double frame_cycle(const struct run *r, size_t k)
+{
+    double c = r->cycle.n ? series_at(&r->cycle, r->step[k]) : NAN;
+    if (isnan(c))
+        c = r->omega > 0 ? r->omega * r->time[k] / (2.0 * acos(-1.0)) : 0.0;
+    return c;
+}
+
+/* Read snapshot k's [N][3] block of ds into buf. */
+static int read_block(struct run *r, hid_t ds, size_t k, double *buf)
+{
+    hsize_t start[3] = {k, 0, 0}, count[3] = {1, r->n, 3}, mdim[2] = {r->n, 3};
+    hid_t fs = H5Dget_space(ds), ms = H5Screate_simple(2, mdim, NULL);
+    herr_t e = H5Sselect_hyperslab(fs, H5S_SELECT_SET, start, NULL, count, NULL);
+    if (e >= 0)
+        e = H5Dread(ds, H5T_NATIVE_DOUBLE, ms, fs, H5P_DEFAULT, buf);
+    H5Sclose(ms);
+    H5Sclose(fs);
+    if (e < 0) {
+        char what[64];
+        snprintf(what, sizeof what, "cannot read snapshot %zu", k);
+        return fail(r, what);
+    }
+    return 0;
+}
+
+/* ---------------------------------------------------------------- the command */
+
+struct args {
+    const char *input, *output, *movie, *font;
+    enum { SEL_LAST, SEL_TIME, SEL_CYCLE, SEL_FRAME, SEL_ALL } sel;
+    double sel_value;
+    long width, height, fps, level;
+    int rgba, timing, quiet, have_window;
+    double window[4];
+    struct render_options opt;
+};
+
+static void usage(FILE *out)
+{
+    fprintf(out,
+            "usage: regolith render RUN.h5 [-o DIR|FILE.png] [--time T | --cycle C | --frame K | --all]\n"
+            "                       [--width W] [--height H] [--slab CM] [--color kind|layer|speed]\n"
+            "                       [--view section|perspective] [--vmax CM_PER_S]\n"
+            "                       [--window XLO,XHI,ZLO,ZHI] [--movie OUT.mp4] [--fps N]\n"
+            "                       [--rgba] [--level 0-9] [--font FILE.ttf] [--timing] [--quiet]\n"
+            "\n"
+            "Render snapshots of a run file as PNG: a cross-section through the container's axis\n"
+            "(spheres whose centres lie in a slab, default one small diameter thick) or a perspective\n"
+            "view of the bed cut open along that plane, with the container at its shaken position.\n"
+            "\n"
+            "  -o PATH          FILE.png for one snapshot; otherwise a folder (created). Default: one\n"
+            "                   snapshot to ./STEM_KKKKK.png, --all to ./STEM_frames/frame_KKKKK.png\n"
+            "  --time T         the snapshot nearest to time T [s]\n"
+            "  --cycle C        the snapshot nearest to shaking cycle C\n"
+            "  --frame K        snapshot number K (0 = first; default: the last snapshot)\n"
+            "  --all            every snapshot, as numbered frames (progress on stderr)\n"
+            "  --width, --height  image size in pixels (default 1024 x 1024)\n"
+            "  --slab CM        slab thickness [cm] (default: one small-sphere diameter)\n"
+            "  --color MODE     kind (intruder cyan, default), layer (initial top red, bottom blue),\n"
+            "                   speed (viridis, 0 to --vmax; default vmax = amplitude * omega)\n"
+            "  --view VIEW      section (orthographic, default) or perspective\n"
+            "  --window ...     the section's window [cm]; default fixed for the run: the container's\n"
+            "                   width, from the lowest floor to the first snapshot's top + 2 amplitudes\n"
+            "  --movie OUT.mp4  implies --all; runs ffmpeg if installed, else prints its command\n"
+            "  --fps N          movie frame rate (default 25)\n"
+            "  --rgba           write RGBA instead of RGB PNG\n"
+            "  --level Z        PNG zlib level (default 3)\n"
+            "  --font FILE      TrueType font for the caption (default DejaVu Sans)\n"
+            "  --timing         print where the time went: reading, drawing, PNG encoding\n"
+            "\n"
+            "examples:\n"
+            "  regolith render bed.h5 --cycle 0 -o before.png\n"
+            "  regolith render bed.h5 --color layer -o after.png\n"
+            "  regolith render bed.h5 --all --movie bed.mp4 --width 720 --height 1280\n"
+            "  regolith render bed.h5 --time 2.5 --view perspective --color speed -o t2.5.png\n"
+            "\n"
+            "exit codes: 0 ok, 1 run error (rendering, writing), 2 usage or input error\n");
+}
+
+static int parse_num(const char *s, double *out)
+{
+    char *end;
+    errno = 0;
+    *out = strtod(s, &end);
+    return errno || end == s || *end || !isfinite(*out) ? -1 : 0;
+}
+
+static int parse_args(int argc, char **argv, struct args *a)
+{
+    memset(a, 0, sizeof *a);
+    a->width = a->height = 1024;
+    a->fps = 25;
+    a->level = 3;
+    render_options_init(&a->opt);
+    int n_sel = 0;
+    for (int i = 1; i < argc; i++) {
+        const char *o = argv[i], *v = i + 1 < argc ? argv[i + 1] : NULL;
+        double x;
+        int takes = 1;
+#define NEED_VALUE                                                                      \
+    if (!v) {                                                                           \
+        fprintf(stderr, "regolith render: %s needs a value\n", o);                      \
+        return -1;                                                                      \
+    }
+#define NUMBER(lo)                                                                      \
+    NEED_VALUE;                                                                         \
+    if (parse_num(v, &x) || x < (lo)) {                                                 \
+        fprintf(stderr, "regolith render: %s: '%s' is not a number >= %g\n", o, v, (double)(lo)); \
+        return -1;                                                                      \
+    }
+        if (!strcmp(o, "-h") || !strcmp(o, "--help")) {
+            usage(stdout);
+            exit(EXIT_OK); /* pipelines may exit; the library never does */
+        } else if (!strcmp(o, "-o") || !strcmp(o, "--output")) {
+            NEED_VALUE;
+            a->output = v;
+        } else if (!strcmp(o, "--time") || !strcmp(o, "--cycle") || !strcmp(o, "--frame")) {
+            NUMBER(o[2] == 't' ? -DBL_MAX : 0);
+            a->sel = o[2] == 't' ? SEL_TIME : o[2] == 'c' ? SEL_CYCLE : SEL_FRAME;
+            a->sel_value = x;
+            n_sel++;
+        } else if (!strcmp(o, "--all")) {
+            a->sel = SEL_ALL;
+            n_sel++;
+            takes = 0;
+        } else if (!strcmp(o, "--width") || !strcmp(o, "--height")) {
+            NUMBER(1);
+            if (x > 16384 || x != floor(x)) {
+                fprintf(stderr, "regolith render: %s must be a whole number 1 ... 16384\n", o);
+                return -1;
+            }
+            *(o[2] == 'w' ? &a->width : &a->height) = (long)x;
+        } else if (!strcmp(o, "--slab")) {
+            NUMBER(0);
+            a->opt.slab = x;
+        } else if (!strcmp(o, "--vmax")) {
+            NUMBER(0);
+            a->opt.speed_max = x;
+        } else if (!strcmp(o, "--fps")) {
+            NUMBER(1);
+            a->fps = (long)x;
+        } else if (!strcmp(o, "--level")) {
+            NUMBER(0);
+            if (x > 9) {
+                fprintf(stderr, "regolith render: --level must be 0 ... 9\n");
+                return -1;
+            }
+            a->level = (long)x;
+        } else if (!strcmp(o, "--color")) {
+            NEED_VALUE;
+            if (!strcmp(v, "kind"))
+                a->opt.color = RENDER_COLOR_KIND;
+            else if (!strcmp(v, "layer"))
+                a->opt.color = RENDER_COLOR_LAYER;
+            else if (!strcmp(v, "speed"))
+                a->opt.color = RENDER_COLOR_SPEED;
+            else {
+                fprintf(stderr, "regolith render: --color: '%s' is not kind, layer or speed\n", v);
+                return -1;
+            }
+        } else if (!strcmp(o, "--view")) {
+            NEED_VALUE;
+            if (!strcmp(v, "section"))
+                a->opt.view = RENDER_VIEW_SECTION;
+            else if (!strcmp(v, "perspective"))
+                a->opt.view = RENDER_VIEW_PERSPECTIVE;
+            else {
+                fprintf(stderr, "regolith render: --view: '%s' is not section or perspective\n", v);
+                return -1;
+            }
+        } else if (!strcmp(o, "--window")) {
+            NEED_VALUE;
+            double *w = a->window;
+            char tail;
+            if (sscanf(v, "%lf,%lf,%lf,%lf%c", &w[0], &w[1], &w[2], &w[3], &tail) != 4 ||
+                !(w[1] > w[0]) || !(w[3] > w[2])) {
+                fprintf(stderr, "regolith render: --window wants XLO,XHI,ZLO,ZHI with XLO < XHI "
+                                "and ZLO < ZHI, got '%s'\n", v);
+                return -1;
+            }
+            a->have_window = 1;
+        } else if (!strcmp(o, "--movie")) {
+            NEED_VALUE;
+            a->movie = v;
+        } else if (!strcmp(o, "--font")) {
+            NEED_VALUE;
+            a->font = v;
+        } else if (!strcmp(o, "--rgba") || !strcmp(o, "--timing") || !strcmp(o, "--quiet")) {
+            *(o[2] == 'r' ? &a->rgba : o[2] == 't' ? &a->timing : &a->quiet) = 1;
+            takes = 0;
+        } else if (o[0] == '-' && o[1]) {
+            fprintf(stderr, "regolith render: unknown option '%s' (see regolith render --help)\n", o);
+            return -1;
+        } else if (!a->input) {
+            a->input = o;
+            takes = 0;
+        } else {
+            fprintf(stderr, "regolith render: one run file at a time ('%s' and '%s')\n", a->input, o);
+            return -1;
+        }
+#undef NUMBER
+#undef NEED_VALUE
+        i += takes;
+    }
+    if (!a->input) {
+        fprintf(stderr, "regolith render: no run file given\n\n");
+        usage(stderr);
+        return -1;
+    }
+    if (n_sel > 1) {
+        fprintf(stderr, "regolith render: choose one of --time, --cycle, --frame, --all\n");
+        return -1;
+    }
+    if (a->movie && a->sel != SEL_ALL && n_sel) {
+        fprintf(stderr, "regolith render: --movie renders every snapshot; drop --time/--cycle/--frame\n");
+        return -1;
+    }
+    if (a->movie)
+        a->sel = SEL_ALL;
+    size_t lo = a->output ? strlen(a->output) : 0;
+    if (a->sel == SEL_ALL && lo > 4 && !strcmp(a->output + lo - 4, ".png")) {
+        fprintf(stderr, "regolith render: --all writes numbered frames: -o takes a folder, not '%s'\n",
+                a->output);
+        return -1;
+    }
+    return 0;
+}
+
+/* mkdir -p */
+static int make_dirs(const char *path)
+{
+    char buf[4096];
+    snprintf(buf, sizeof buf, "%s", path);
+    for (char *p = buf + 1;; p++)
+        if (*p == '/' || !*p) {
+            char c = *p;
+            *p = 0;
+            if (mkdir(buf, 0777) != 0 && errno != EEXIST)
+                return -1;
+            if (!c)
+                return 0;
+            *p = c;
+        }
+}
+
+static int find_in_path(const char *exe)
+{
+    const char *path = getenv("PATH");
+    char buf[4096];
+    while (path && *path) {
+        const char *colon = strchr(path, ':');
+        size_t len = colon ? (size_t)(colon - path) : strlen(path);
+        snprintf(buf, sizeof buf, "%.*s/%s", (int)len, path, exe);
+        if (len && access(buf, X_OK) == 0)
+            return 1;
+        path = colon ? colon + 1 : NULL;
+    }
+    return 0;
+}
+
+static double now(void)
+{
+    struct timespec ts;
+    clock_gettime(CLOCK_MONOTONIC, &ts);
+    return ts.tv_sec + 1e-9 * ts.tv_nsec;
+}
+
+/* The section window every frame of the run shares (see the file's comment). */
+static void run_window(const struct run *r, const double *x0, double win[4])
+{
+    const struct render_container *b = &r->box;
+    double xl = DBL_MAX, xh = -DBL_MAX, top = -DBL_MAX, bottom = DBL_MAX;
+    for (size_t i = 0; i < r->n; i++) {
+        xl = fmin(xl, x0[3 * i] - r->radius[i]);
+        xh = fmax(xh, x0[3 * i] + r->radius[i]);
+        top = fmax(top, x0[3 * i + 2] + r->radius[i]);
+        bottom = fmin(bottom, x0[3 * i + 2] - r->radius[i]);
+    }
+    if (b->kind == RENDER_CONTAINER_CYLINDER)
+        xl = b->axis_x - b->radius, xh = b->axis_x + b->radius;
+    else if (b->kind == RENDER_CONTAINER_BOX)
+        xl = b->axis_x - 0.5 * b->size_x, xh = b->axis_x + 0.5 * b->size_x;
+    bottom = fmin(bottom, b->floor_z) - fabs(r->amplitude);
+    top += 2.0 * fabs(r->amplitude);
+    if (!(xh > xl))
+        xl = -1, xh = 1;
+    if (!(top > bottom))
+        bottom = -1, top = 1;
+    double m = 0.05 * fmax(xh - xl, top - bottom);
+    win[0] = xl - m, win[1] = xh + m, win[2] = bottom - m, win[3] = top + m;
+}
+
+static size_t nearest(const struct run *r, int by_cycle, double want)
+{
+    size_t best = 0;
+    double bd = DBL_MAX;
+    for (size_t k = 0; k < r->n_frames; k++) {
+        double d = fabs((by_cycle ? frame_cycle(r, k) : r->time[k]) - want);
+        if (d < bd)
+            bd = d, best = k;
+    }
+    return best;
+}
+
+int cmd_render(int argc, char **argv)
+{
+    struct args a;
+    if (parse_args(argc, argv, &a))
+        return EXIT_USAGE;
+    struct run r;
+    int rc = EXIT_OK;
+    struct render_context *ctx = NULL;
+    double *x = NULL, *v = NULL, *speed = NULL;
+    if (run_open(&r, a.input, a.opt.color == RENDER_COLOR_SPEED)) {
+        fprintf(stderr, "regolith render: %s\n", r.err);
+        rc = EXIT_USAGE;
+        goto done;
+    }
+    if (a.opt.color == RENDER_COLOR_LAYER && !r.layer) {
+        fprintf(stderr, "regolith render: %s: missing dataset /particles/all/layer (needed by "
+                        "--color layer)\n", r.path);
+        rc = EXIT_USAGE;
+        goto done;
+    }
+    size_t first = r.n_frames - 1, last = first;
+    if (a.sel == SEL_ALL)
+        first = 0;
+    else if (a.sel == SEL_FRAME) {
+        if (a.sel_value >= (double)r.n_frames || a.sel_value != floor(a.sel_value)) {
+            fprintf(stderr, "regolith render: %s: --frame %g: the file has snapshots 0 ... %zu\n",
+                    r.path, a.sel_value, r.n_frames - 1);
+            rc = EXIT_USAGE;
+            goto done;
+        }
+        first = last = (size_t)a.sel_value;
+    } else if (a.sel == SEL_TIME || a.sel == SEL_CYCLE)
+        first = last = nearest(&r, a.sel == SEL_CYCLE, a.sel_value);
+
+    x = malloc((r.n ? r.n : 1) * 3 * sizeof *x);
+    v = malloc((r.n ? r.n : 1) * 3 * sizeof *v);
+    speed = malloc((r.n ? r.n : 1) * sizeof *speed);
+    if (!x || !v || !speed) {
+        fprintf(stderr, "regolith render: out of memory for %zu particles\n", r.n);
+        rc = EXIT_RUN_ERROR;
+        goto done;
+    }
+    char msg[512];
+    enum render_status st =
+        render_context_create((size_t)a.width, (size_t)a.height, a.font, &ctx, msg, sizeof msg);
+    if (st != RENDER_OK) {
+        fprintf(stderr, "regolith render: %s\n", msg);
+        rc = st == RENDER_ERR_ARG || st == RENDER_ERR_FONT ? EXIT_USAGE : EXIT_RUN_ERROR;
+        goto done;
+    }
+    if (a.have_window) {
+        memcpy(&a.opt.x_lo, a.window, 2 * sizeof(double));
+        memcpy(&a.opt.z_lo, a.window + 2, 2 * sizeof(double));
+    } else {
+        double win[4];
+        if (read_block(&r, r.pos, 0, x)) {
+            fprintf(stderr, "regolith render: %s\n", r.err);
+            rc = EXIT_USAGE;
+            goto done;
+        }
+        run_window(&r, x, win);
+        a.opt.x_lo = win[0], a.opt.x_hi = win[1], a.opt.z_lo = win[2], a.opt.z_hi = win[3];
+    }
+    if (a.opt.color == RENDER_COLOR_SPEED && !(a.opt.speed_max > 0))
+        a.opt.speed_max = fabs(r.amplitude * r.omega); /* still 0 = per-frame maximum */
+
+    char dir[4096] = ".", file[4096 + 64];
+    size_t lo = a.output ? strlen(a.output) : 0;
+    int single_file = a.sel != SEL_ALL && lo > 4 && !strcmp(a.output + lo - 4, ".png");
+    if (a.output && !single_file)
+        snprintf(dir, sizeof dir, "%s", a.output);
+    else if (a.sel == SEL_ALL)
+        snprintf(dir, sizeof dir, "%s_frames", r.name);
+    if (!single_file && make_dirs(dir)) {
+        fprintf(stderr, "regolith render: cannot create folder '%s': %s\n", dir, strerror(errno));
+        rc = EXIT_RUN_ERROR;
+        goto done;
+    }
+
+    double t_read = 0, t_draw = 0, t_png = 0, t_start = now();
+    size_t n_out = 0, total = last - first + 1;
+    int tty = isatty(2);
+    for (size_t k = first; k <= last; k++) {
+        double t0 = now();
+        if (read_block(&r, r.pos, k, x) || (r.vel >= 0 && read_block(&r, r.vel, k, v))) {
+            fprintf(stderr, "regolith render: %s\n", r.err);
+            rc = EXIT_USAGE;
+            goto done;
+        }
+        if (r.vel >= 0)
+            for (size_t i = 0; i < r.n; i++)
+                speed[i] = sqrt(v[3 * i] * v[3 * i] + v[3 * i + 1] * v[3 * i + 1] +
+                                v[3 * i + 2] * v[3 * i + 2]);
+        struct render_frame fr = {
+            .n = r.n, .x = x, .r = r.radius, .species = r.species, .layer = r.layer,
+            .speed = r.vel >= 0 ? speed : NULL, .container = r.box, .time = r.time[k],
+            .cycle = frame_cycle(&r, k), .name = r.name,
+        };
+        fr.container.offset_z = series_at(&r.cz, r.step[k]);
+        if (isnan(fr.container.offset_z)) {
+            fprintf(stderr, "regolith render: %s: /observables/container_z has no value at or "
+                            "before step %lld (snapshot %zu)\n", r.path, (long long)r.step[k], k);
+            rc = EXIT_USAGE;
+            goto done;
+        }
+        double t1 = now();
+        st = render_context_draw(ctx, &fr, &a.opt);
+        if (st != RENDER_OK) {
+            fprintf(stderr, "regolith render: %s: snapshot %zu: %s\n", r.path, k,
+                    render_context_error(ctx));
+            rc = st == RENDER_ERR_ARG ? EXIT_USAGE : EXIT_RUN_ERROR;
+            goto done;
+        }
+        double t2 = now();
+        if (single_file)
+            snprintf(file, sizeof file, "%s", a.output);
+        else if (a.sel == SEL_ALL)
+            snprintf(file, sizeof file, "%s/frame_%05zu.png", dir, k - first);
+        else
+            snprintf(file, sizeof file, "%s/%s_%05zu.png", dir, r.name, k);
+        struct render_png_meta meta = {r.name, "regolith " REGOLITH_VERSION, fr.time, fr.cycle};
+        st = render_png_write(file, render_context_pixels(ctx, NULL, NULL), (size_t)a.width,
+                              (size_t)a.height, a.rgba ? 4 : 3, (int)a.level, &meta, msg,
+                              sizeof msg);
+        if (st != RENDER_OK) {
+            fprintf(stderr, "regolith render: %s\n", msg);
+            rc = EXIT_RUN_ERROR;
+            goto done;
+        }
+        double t3 = now();
+        t_read += t1 - t0, t_draw += t2 - t1, t_png += t3 - t2;
+        n_out++;
+        if (!a.quiet && total > 1 &&
+            (tty || n_out == total || n_out % (total / 10 ? total / 10 : 1) == 0))
+            fprintf(stderr, "%srender: frame %zu/%zu (%.1f frames/s)%s", tty ? "\r" : "", n_out,
+                    total, n_out / (now() - t_start), tty && n_out < total ? "" : "\n");
+        if (!a.quiet && total == 1)
+            fprintf(stderr, "render: %s (t = %.4g s, cycle %.3g, %zu of %zu spheres in view)\n",
+                    file, fr.time, fr.cycle, render_context_n_drawn(ctx), r.n);
+    }
+    if (a.timing) {
+        double all = now() - t_start;
+        printf("frames %zu, %ldx%ld, %zu particles, %.2f frames/s\n", n_out, a.width, a.height,
+               r.n, n_out / all);
+        printf("per frame: read %.2f ms, draw %.2f ms, png %.2f ms (total %.2f ms)\n",
+               1e3 * t_read / n_out, 1e3 * t_draw / n_out, 1e3 * t_png / n_out, 1e3 * all / n_out);
+    }
+    if (a.movie) {
+        char pattern[4096 + 32], rate[32];
+        snprintf(pattern, sizeof pattern, "%s/frame_%%05d.png", dir);
+        snprintf(rate, sizeof rate, "%ld", a.fps);
+        char *cmd[] = {"ffmpeg", "-y", "-loglevel", "error", "-framerate", rate, "-i", pattern,
+                       "-vf", "pad=ceil(iw/2)*2:ceil(ih/2)*2", "-c:v", "libx264", "-pix_fmt",
+                       "yuv420p", (char *)a.movie, NULL};
+        if (!find_in_path("ffmpeg")) {
+            printf("ffmpeg is not installed (Debian: apt install ffmpeg); to make the movie run:\n ");
+            for (char **c = cmd; *c; c++)
+                printf(strchr(*c, '(') || strchr(*c, '%') ? " '%s'" : " %s", *c);
+            printf("\n");
+        } else {
+            pid_t pid;
+            int status = 0;
+            if (posix_spawnp(&pid, "ffmpeg", NULL, NULL, cmd, environ) != 0 ||
+                waitpid(pid, &status, 0) < 0 || !WIFEXITED(status) || WEXITSTATUS(status) != 0) {
+                fprintf(stderr, "regolith render: ffmpeg failed making '%s' from %s\n", a.movie,
+                        pattern);
+                rc = EXIT_RUN_ERROR;
+                goto done;
+            }
+            if (!a.quiet)
+                fprintf(stderr, "render: movie %s (%zu frames at %ld fps)\n", a.movie, n_out, a.fps);
+        }
+    }
+done:
+    render_context_free(ctx);
+    free(x);
+    free(v);
+    free(speed);
+    run_close(&r);
+    return rc;
+}

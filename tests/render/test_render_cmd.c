@@ -1,0 +1,251 @@
+/* SPDX-License-Identifier: MIT
+ * `regolith render` end to end on run files this test writes with the HDF5 C API in the layout of
+ * core/README.md (runfile.h): a small packed bed whose intruder rises over three snapshots while
+ * the container shakes, observations four times as often as snapshots.
+ *  - --all writes one PNG per snapshot and each is pixel-identical to rendering that snapshot
+ *    straight through render/ with the positions, radii, species, layers, the container offset
+ *    at the snapshot's step, time and cycle: so the reader read all of them correctly;
+ *  - --time and --cycle pick the nearest snapshot (read back from the PNG's text chunks);
+ *  - --color speed --view perspective and the default window work; --movie runs ffmpeg or
+ *    prints its command;
+ *  - a missing file, a file that is not HDF5, a run without /observables/container_z or without
+ *    layers, and bad options exit with 2 and a message naming the file and what is missing.
+ * Usage: test_render_cmd REGOLITH_EXE WORK_DIR */
+#define _XOPEN_SOURCE 700 /* realpath */
+#include <limits.h>
+#include <math.h>
+#include <setjmp.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+#include <sys/stat.h>
+#include <sys/wait.h>
+
+#include <png.h>
+
+#include "bed.h"
+#include "render.h"
+#include "runfile.h"
+#include "test.h"
+
+#define W 180
+#define H 240
+#define F 3
+#define NS 70
+
+static const char *exe, *work;
+static char out_text[8192];
+
+/* Run `regolith render ARGS`, return its exit code; stdout + stderr land in out_text. */
+static int run(const char *args)
+{
+    char cmd[4096], log[1024];
+    snprintf(log, sizeof log, "%s/cmd_out.txt", work);
+    snprintf(cmd, sizeof cmd, "cd '%s' && '%s' render %s > '%s' 2>&1", work, exe, args, log);
+    int st = system(cmd);
+    out_text[0] = 0;
+    FILE *fp = fopen(log, "r");
+    if (fp) {
+        size_t n = fread(out_text, 1, sizeof out_text - 1, fp);
+        out_text[n] = 0;
+        fclose(fp);
+    }
+    return WIFEXITED(st) ? WEXITSTATUS(st) : -1;
+}
+
+struct png_in {
+    png_uint_32 w, h;
+    int color_type;
+    char time[64], cycle[64], title[64];
+    unsigned char *rgb;
+};
+
+static int read_png(const char *path, struct png_in *p)
+{
+    memset(p, 0, sizeof *p);
+    FILE *fp = fopen(path, "rb");
+    if (!fp)
+        return -1;
+    png_structp png = png_create_read_struct(PNG_LIBPNG_VER_STRING, NULL, NULL, NULL);
+    png_infop info = png_create_info_struct(png);
+    if (setjmp(png_jmpbuf(png))) {
+        png_destroy_read_struct(&png, &info, NULL);
+        fclose(fp);
+        return -1;
+    }
+    png_init_io(png, fp);
+    png_read_png(png, info, PNG_TRANSFORM_IDENTITY, NULL);
+    p->w = png_get_image_width(png, info);
+    p->h = png_get_image_height(png, info);
+    p->color_type = png_get_color_type(png, info);
+    png_textp t;
+    int nt = 0;
+    png_get_text(png, info, &t, &nt);
+    for (int i = 0; i < nt; i++) {
+        char *dst = !strcmp(t[i].key, "Simulation time") ? p->time
+                    : !strcmp(t[i].key, "Cycle")         ? p->cycle
+                    : !strcmp(t[i].key, "Title")         ? p->title
+                                                         : NULL;
+        if (dst)
+            snprintf(dst, 64, "%s", t[i].text);
+    }
+    size_t stride = png_get_rowbytes(png, info);
+    png_bytepp rows = png_get_rows(png, info);
+    p->rgb = malloc(stride * p->h);
+    for (png_uint_32 y = 0; y < p->h; y++)
+        memcpy(p->rgb + y * stride, rows[y], stride);
+    png_destroy_read_struct(&png, &info, NULL);
+    fclose(fp);
+    return 0;
+}
+
+static int file_exists(const char *path)
+{
+    struct stat sb;
+    return stat(path, &sb) == 0;
+}
+
+int main(int argc, char **argv)
+{
+    if (argc < 3) {
+        fprintf(stderr, "usage: test_render_cmd REGOLITH_EXE WORK_DIR\n");
+        return 2;
+    }
+    static char exe_abs[4096], work_abs[4096]; /* the commands run from inside work */
+    if (!realpath(argv[1], exe_abs) || !realpath(argv[2], work_abs)) {
+        fprintf(stderr, "test_render_cmd: cannot resolve %s or %s\n", argv[1], argv[2]);
+        return 2;
+    }
+    exe = exe_abs;
+    work = work_abs;
+    static double x0[(NS + 1) * 3], pos[F][NS + 1][3], vel[F][NS + 1][3], r[NS + 1];
+    static int32_t species[NS + 1], layer[NS + 1];
+    size_t n = bed_generate(NS, 0.5, 1.0, 3.0, 3, x0, r, species, layer);
+    CHECK(n == NS + 1);
+    for (int k = 0; k < F; k++)
+        for (size_t i = 0; i < n; i++) {
+            for (int c = 0; c < 3; c++) {
+                pos[k][i][c] = x0[3 * i + c];
+                vel[k][i][c] = 0.5 * k * (c == 2) + 0.01 * (double)(i % 7);
+            }
+            if (species[i] == 1)
+                pos[k][i][2] += 1.5 * k, vel[k][i][2] = 3.0; /* the intruder rises */
+        }
+    struct runfile_spec spec = {
+        .n = n, .n_frames = F, .obs_per_frame = 4, .steps_per_obs = 50, .dt = 1e-3,
+        .pos = &pos[0][0][0], .vel = &vel[0][0][0], .radius = r, .species = species,
+        .layer = layer, .container_radius = 3.0, .floor_z = 0.0, .amplitude = 0.4,
+        .omega = 2.0 * acos(-1.0) * 2.0, .vlen_strings = 1, .omit = OMIT_NONE,
+    };
+    char path[1024], bad[1024], nolayer[1024], args[2048], png_path[1200];
+    snprintf(path, sizeof path, "%s/run.h5", work);
+    CHECK(runfile_write(path, &spec) == 0);
+
+    /* Every snapshot, compared with a direct render of what the file holds. */
+    const char *window = "--window -4,4,-1,9";
+    snprintf(args, sizeof args, "run.h5 --all -o cmd_frames --width %d --height %d %s --color layer",
+             W, H, window);
+    int rc = run(args);
+    CHECK(rc == 0);
+    if (rc)
+        fprintf(stderr, "%s", out_text);
+    struct render_context *ctx = NULL;
+    char msg[256];
+    CHECK(render_context_create(W, H, NULL, &ctx, msg, sizeof msg) == RENDER_OK);
+    struct render_options opt;
+    render_options_init(&opt);
+    opt.color = RENDER_COLOR_LAYER;
+    opt.x_lo = -4, opt.x_hi = 4, opt.z_lo = -1, opt.z_hi = 9;
+    const double pi = acos(-1.0);
+    double worst_cz_shift = 0;
+    for (int k = 0; k < F; k++) {
+        double t = (double)(k * spec.obs_per_frame * spec.steps_per_obs) * spec.dt;
+        struct render_frame fr = {
+            .n = n, .x = &pos[k][0][0], .r = r, .species = species, .layer = layer,
+            .container = {.kind = RENDER_CONTAINER_CYLINDER, .radius = 3.0,
+                          .offset_z = spec.amplitude * sin(spec.omega * t)},
+            .time = t, .cycle = spec.omega * t / (2 * pi), .name = "run",
+        };
+        worst_cz_shift = fmax(worst_cz_shift, fabs(fr.container.offset_z));
+        CHECK(ctx && render_context_draw(ctx, &fr, &opt) == RENDER_OK);
+        snprintf(png_path, sizeof png_path, "%s/cmd_frames/frame_%05d.png", work, k);
+        struct png_in p;
+        CHECK(read_png(png_path, &p) == 0);
+        CHECK(p.w == W && p.h == H && p.color_type == PNG_COLOR_TYPE_RGB);
+        const uint8_t *want = render_context_pixels(ctx, NULL, NULL);
+        long n_diff = 0;
+        for (size_t i = 0; p.rgb && i < (size_t)W * H; i++)
+            n_diff += memcmp(p.rgb + 3 * i, want + 4 * i, 3) != 0;
+        if (n_diff)
+            fprintf(stderr, "frame %d: %ld pixels differ from the direct render\n", k, n_diff);
+        CHECK(p.rgb && n_diff == 0);
+        char want_time[64];
+        snprintf(want_time, sizeof want_time, "%.9g s", t);
+        CHECK(!strcmp(p.time, want_time) && !strcmp(p.title, "run"));
+        free(p.rgb);
+    }
+    MEASURE("largest container offset among the snapshots", worst_cz_shift, "cm");
+    CHECK(worst_cz_shift > 0.1); /* the snapshots do see the container shaken */
+    snprintf(png_path, sizeof png_path, "%s/cmd_frames/frame_%05d.png", work, F);
+    CHECK(!file_exists(png_path));
+
+    /* --cycle and --time pick the nearest snapshot: cycles are 0, 0.8, 1.6. */
+    CHECK(run("run.h5 --cycle 0.9 -o cmd_cycle.png --width 64 --height 64 --quiet") == 0);
+    struct png_in p;
+    snprintf(png_path, sizeof png_path, "%s/cmd_cycle.png", work);
+    CHECK(read_png(png_path, &p) == 0 && !strcmp(p.cycle, "0.8"));
+    free(p.rgb);
+    CHECK(run("run.h5 --time 0.39 -o cmd_time.png --width 64 --height 64 --rgba") == 0);
+    snprintf(png_path, sizeof png_path, "%s/cmd_time.png", work);
+    CHECK(read_png(png_path, &p) == 0 && !strcmp(p.time, "0.4 s") &&
+          p.color_type == PNG_COLOR_TYPE_RGB_ALPHA);
+    CHECK(strstr(out_text, "cmd_time.png") != NULL); /* names what it wrote */
+    free(p.rgb);
+
+    /* Other modes and the default window (one snapshot, the last by default). */
+    CHECK(run("run.h5 --color speed --view perspective -o cmd_persp.png --width 96 --height 128") ==
+          0);
+    CHECK(run("run.h5 -o cmd_default --width 96 --height 128 --quiet") == 0);
+    snprintf(png_path, sizeof png_path, "%s/cmd_default/run_%05d.png", work, F - 1);
+    CHECK(file_exists(png_path));
+
+    /* The movie: assembled by ffmpeg if present, else the command is printed. */
+    rc = run("run.h5 --movie cmd.mp4 -o cmd_movie --width 64 --height 64 --quiet");
+    CHECK(rc == 0);
+    snprintf(png_path, sizeof png_path, "%s/cmd.mp4", work);
+    CHECK(file_exists(png_path) || (strstr(out_text, "ffmpeg") && strstr(out_text, "cmd.mp4") &&
+                                    strstr(out_text, "frame_%05d.png")));
+
+    /* Input errors: exit 2, the file named, what is missing said. */
+    CHECK(run("missing.h5") == 2 && strstr(out_text, "missing.h5"));
+    snprintf(bad, sizeof bad, "%s/not_hdf5.h5", work);
+    FILE *fp = fopen(bad, "w");
+    fputs("not an HDF5 file\n", fp);
+    fclose(fp);
+    CHECK(run("not_hdf5.h5") == 2 && strstr(out_text, "not_hdf5.h5") &&
+          strstr(out_text, "not an HDF5 file"));
+    spec.omit = OMIT_CONTAINER_Z;
+    spec.vlen_strings = 0; /* and fixed-length string attributes this time */
+    snprintf(bad, sizeof bad, "%s/no_cz.h5", work);
+    CHECK(runfile_write(bad, &spec) == 0);
+    CHECK(run("no_cz.h5 --width 32 --height 32") == 2 && strstr(out_text, "no_cz.h5") &&
+          strstr(out_text, "/observables/container_z"));
+    spec.omit = OMIT_LAYER;
+    snprintf(nolayer, sizeof nolayer, "%s/no_layer.h5", work);
+    CHECK(runfile_write(nolayer, &spec) == 0);
+    CHECK(run("no_layer.h5 --width 32 --height 32 --quiet -o cmd_nolayer.png") == 0);
+    CHECK(run("no_layer.h5 --color layer --width 32 --height 32") == 2 &&
+          strstr(out_text, "no_layer.h5") && strstr(out_text, "/particles/all/layer"));
+    spec.omit = OMIT_CONTAINER_KIND;
+    CHECK(runfile_write(bad, &spec) == 0);
+    CHECK(run("no_cz.h5") == 2 && strstr(out_text, "kind"));
+    CHECK(run("run.h5 --frame 7") == 2 && strstr(out_text, "0 ... 2"));
+    CHECK(run("run.h5 --color plaid") == 2 && strstr(out_text, "plaid"));
+    CHECK(run("run.h5 --width 0") == 2);
+    CHECK(run("run.h5 --all -o x.png") == 2);
+    CHECK(run("run.h5 --bogus") == 2 && strstr(out_text, "--bogus"));
+    CHECK(run("") == 2);
+    CHECK(run("--help") == 0 && strstr(out_text, "examples"));
+    render_context_free(ctx);
+    return test_exit();
+}
