@@ -713,7 +713,7 @@ int cmd_render(int argc, char **argv)
         goto done;
     }
 
-    double t_read = 0, t_draw = 0, t_png = 0, t_start = now();
+    double t_read = 0, t_draw = 0, t_png = 0, t_first = 0, t_first_draw = 0, t_start = now();
     size_t n_out = 0, total = last - first + 1;
     int tty = isatty(2);
     for (size_t k = first; k <= last; k++) {
@@ -764,7 +764,10 @@ int cmd_render(int argc, char **argv)
             goto done;
         }
         double t3 = now();
-        t_read += t1 - t0, t_draw += t2 - t1, t_png += t3 - t2;
+        if (n_out == 0)
+            t_first = t3 - t0, t_first_draw = t2 - t1;
+        else
+            t_read += t1 - t0, t_draw += t2 - t1, t_png += t3 - t2;
         n_out++;
         if (!a.quiet && total > 1 &&
             (tty || n_out == total || n_out % (total / 10 ? total / 10 : 1) == 0))
@@ -775,11 +778,19 @@ int cmd_render(int argc, char **argv)
                     file, fr.time, fr.cycle, render_context_n_drawn(ctx), r.n);
     }
     if (a.timing) {
+        /* The first frame pays for llvmpipe compiling its shaders; the rest is the steady state. */
         double all = now() - t_start;
-        printf("frames %zu, %ldx%ld, %zu particles, %.2f frames/s\n", n_out, a.width, a.height,
-               r.n, n_out / all);
-        printf("per frame: read %.2f ms, draw %.2f ms, png %.2f ms (total %.2f ms)\n",
-               1e3 * t_read / n_out, 1e3 * t_draw / n_out, 1e3 * t_png / n_out, 1e3 * all / n_out);
+        printf("frames %zu, %ldx%ld, %zu particles, %.2f frames/s overall\n", n_out, a.width,
+               a.height, r.n, n_out / all);
+        printf("first frame %.1f ms (draw %.1f ms, includes llvmpipe's shader compilation)\n",
+               1e3 * t_first, 1e3 * t_first_draw);
+        if (n_out > 1) {
+            size_t m = n_out - 1;
+            double per = (t_read + t_draw + t_png) / m;
+            printf("then per frame: read %.2f ms, draw %.2f ms, png %.2f ms = %.2f ms, "
+                   "%.2f frames/s\n", 1e3 * t_read / m, 1e3 * t_draw / m, 1e3 * t_png / m,
+                   1e3 * per, 1.0 / per);
+        }
     }
     if (a.movie) {
         char pattern[4096 + 32], rate[32];

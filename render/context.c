@@ -24,7 +24,7 @@
 #include "render_internal.h"
 
 #define MAX_SIDE 16384 /* llvmpipe's largest framebuffer */
-#define N_LOD 3
+#define N_LOD 5
 
 struct mesh {
     float *v;       /* [n_v][3] unit-sphere points, also the normals */
@@ -46,7 +46,20 @@ struct render_context {
     char err[512];
 };
 
-static const int lod_stacks[N_LOD] = {8, 16, 32};
+/* Tessellations of the unit sphere, by stacks (slices = 2 stacks). A sphere of rpx pixels gets
+ * the coarsest one whose silhouette error rpx (1 - cos(pi / slices)) ~ rpx pi^2 / (2 slices^2)
+ * is below 1/8 px, so its outline looks round and its shading smooth at any size. */
+static const int lod_stacks[N_LOD] = {6, 10, 16, 24, 32};
+
+static int lod_for(double rpx)
+{
+    for (int l = 0; l < N_LOD; l++) {
+        double slices = 2.0 * lod_stacks[l];
+        if (rpx * 9.8696 / (2.0 * slices * slices) < 0.125)
+            return l;
+    }
+    return N_LOD - 1;
+}
 
 /* A UV sphere with its poles on the y axis, so that in the section view a pole faces the viewer
  * and the centre pixel of every sphere is a mesh vertex. */
@@ -563,6 +576,10 @@ static void draw_spheres(const struct render_context *c, const struct render_fra
                          double px_per_cm, const double *eye)
 {
     int bound = -1;
+    /* The meshes wind counter-clockwise seen from outside and the cameras are proper rotations,
+     * so the far half of each sphere can be dropped before rasterisation. */
+    glEnable(GL_CULL_FACE);
+    glCullFace(GL_BACK);
     glEnableClientState(GL_VERTEX_ARRAY);
     glEnableClientState(GL_NORMAL_ARRAY);
     for (size_t k = 0; k < c->n_drawn; k++) {
@@ -574,7 +591,7 @@ static void draw_spheres(const struct render_context *c, const struct render_fra
                             (p[2] - eye[2]) * (p[2] - eye[2]));
             rpx /= fmax(d, 1e-9);
         }
-        int lod = rpx < 6 ? 0 : rpx < 20 ? 1 : 2;
+        int lod = lod_for(rpx);
         if (lod != bound) {
             glVertexPointer(3, GL_FLOAT, 0, c->mesh[lod].v);
             glNormalPointer(GL_FLOAT, 0, c->mesh[lod].v);
@@ -591,6 +608,7 @@ static void draw_spheres(const struct render_context *c, const struct render_fra
     }
     glDisableClientState(GL_NORMAL_ARRAY);
     glDisableClientState(GL_VERTEX_ARRAY);
+    glDisable(GL_CULL_FACE);
 }
 
 enum render_status render_context_draw(struct render_context *c, const struct render_frame *f,
