@@ -2,14 +2,14 @@
  * render/context.c: the OSMesa context and how one frame is drawn into it.
  *
  * A context owns an OSMesa (llvmpipe) compatibility-profile context rendering into our own RGBA
- * buffer (rows top to bottom, OSMESA_Y_UP = 0), a 24-bit depth buffer, three tessellations of the
- * unit sphere and a FreeType face. A frame is drawn in four passes:
+ * buffer (rows top to bottom, OSMESA_Y_UP = 0), a 24-bit depth buffer, the impostor shader and a
+ * FreeType face. A frame is drawn in four passes:
  *   1. cull: keep the spheres whose centres lie in the slab |y - axis_y| <= slab/2 (section) or
  *      behind the slab's front face y - axis_y >= -slab/2 (perspective, the bed cut open);
  *   2. camera: section = orthographic along +y over a window fitted to the plot area with square
  *      pixels; perspective = 30 degree field of view from 30 degrees azimuth, 20 elevation;
- *   3. OpenGL: real sphere meshes (level of detail from the projected radius) lit by one
- *      directional light (constants in render.h), then the container at its shaken position;
+ *   3. OpenGL: the spheres as ray-cast impostors (impostor.c) lit per pixel by one directional
+ *      light (constants in render.h), then the container at its shaken position;
  *   4. CPU: caption and legend (overlay.c).
  * Camera matrices are built here in double precision and loaded with glLoadMatrixd, so that
  * render_context_project() maps points exactly as the picture does. */
@@ -24,20 +24,13 @@
 #include "render_internal.h"
 
 #define MAX_SIDE 16384 /* llvmpipe's largest framebuffer */
-#define N_LOD 5
-
-struct mesh {
-    float *v;       /* [n_v][3] unit-sphere points, also the normals */
-    GLuint *idx;    /* [n_idx] triangle list */
-    size_t n_idx;
-};
-
 struct render_context {
     OSMesaContext gl;
     uint8_t *pixels;                 /* width*height*4, top-down RGBA */
     size_t width, height;
     struct render_text *text;
-    struct mesh mesh[N_LOD];
+    struct render_impostor imp;
+    float *sph;                      /* [cap_drawn][7] drawn spheres for impostor.c */
     size_t *drawn;                   /* indices of the spheres that survive culling */
     size_t cap_drawn, n_drawn;
     double pv[16];                   /* projection * view, column-major */
@@ -45,53 +38,6 @@ struct render_context {
     int have_camera;
     char err[512];
 };
-
-/* Tessellations of the unit sphere, by stacks (slices = 2 stacks). A sphere of rpx pixels gets
- * the coarsest one whose silhouette error rpx (1 - cos(pi / slices)) ~ rpx pi^2 / (2 slices^2)
- * is below 1/8 px, so its outline looks round and its shading smooth at any size. */
-static const int lod_stacks[N_LOD] = {6, 10, 16, 24, 32};
-
-static int lod_for(double rpx)
-{
-    for (int l = 0; l < N_LOD; l++) {
-        double slices = 2.0 * lod_stacks[l];
-        if (rpx * 9.8696 / (2.0 * slices * slices) < 0.125)
-            return l;
-    }
-    return N_LOD - 1;
-}
-
-/* A UV sphere with its poles on the y axis, so that in the section view a pole faces the viewer
- * and the centre pixel of every sphere is a mesh vertex. */
-static int mesh_build(struct mesh *m, int stacks)
-{
-    int slices = 2 * stacks;
-    size_t n_v = (size_t)(stacks + 1) * (size_t)(slices + 1);
-    m->v = malloc(n_v * 3 * sizeof *m->v);
-    m->n_idx = (size_t)stacks * (size_t)slices * 6;
-    m->idx = malloc(m->n_idx * sizeof *m->idx);
-    if (!m->v || !m->idx)
-        return -1;
-    const double pi = acos(-1.0);
-    float *v = m->v;
-    for (int i = 0; i <= stacks; i++) {
-        double th = pi * i / stacks;
-        for (int j = 0; j <= slices; j++) {
-            double ph = 2.0 * pi * j / slices;
-            *v++ = (float)(sin(th) * cos(ph));
-            *v++ = (float)(-cos(th));
-            *v++ = (float)(sin(th) * sin(ph));
-        }
-    }
-    GLuint *q = m->idx;
-    for (int i = 0; i < stacks; i++)
-        for (int j = 0; j < slices; j++) {
-            GLuint a = (GLuint)(i * (slices + 1) + j), b = a + (GLuint)(slices + 1);
-            *q++ = a, *q++ = b, *q++ = a + 1;
-            *q++ = a + 1, *q++ = b, *q++ = b + 1;
-        }
-    return 0;
-}
 
 enum render_status render_context_create(size_t width, size_t height, const char *font_path,
                                          struct render_context **out, char *msg, size_t cap_msg)
@@ -116,11 +62,6 @@ enum render_status render_context_create(size_t width, size_t height, const char
                        height);
         goto fail;
     }
-    for (int l = 0; l < N_LOD; l++)
-        if (mesh_build(&c->mesh[l], lod_stacks[l])) {
-            render_set_msg(msg, cap_msg, "context: out of memory for sphere meshes");
-            goto fail;
-        }
     st = render_text_create(font_path, &c->text, msg, cap_msg);
     if (st != RENDER_OK)
         goto fail;
@@ -140,6 +81,9 @@ enum render_status render_context_create(size_t width, size_t height, const char
         goto fail;
     }
     OSMesaPixelStore(OSMESA_Y_UP, 0);
+    st = render_impostor_init(&c->imp, msg, cap_msg);
+    if (st != RENDER_OK)
+        goto fail;
     *out = c;
     return RENDER_OK;
 fail:
@@ -154,10 +98,8 @@ void render_context_free(struct render_context *c)
     if (c->gl)
         OSMesaDestroyContext(c->gl);
     render_text_free(c->text);
-    for (int l = 0; l < N_LOD; l++) {
-        free(c->mesh[l].v);
-        free(c->mesh[l].idx);
-    }
+    render_impostor_release(&c->imp);
+    free(c->sph);
     free(c->drawn);
     free(c->pixels);
     free(c);
@@ -240,11 +182,15 @@ static enum render_status check_input(struct render_context *c, const struct ren
         }
     if (c->cap_drawn < f->n) {
         size_t *p = realloc(c->drawn, f->n * sizeof *p);
-        if (!p) {
+        if (p)
+            c->drawn = p;
+        float *q = p ? realloc(c->sph, f->n * 7 * sizeof *q) : NULL;
+        if (q)
+            c->sph = q;
+        if (!p || !q) {
             render_set_msg(c->err, sizeof c->err, "draw: out of memory for %zu spheres", f->n);
             return RENDER_ERR_NOMEM;
         }
-        c->drawn = p;
         c->cap_drawn = f->n;
     }
     return RENDER_OK;
@@ -389,45 +335,51 @@ static double camera_section(const struct render_frame *f, const struct render_o
     return s;
 }
 
-/* Perspective from 30 deg azimuth (toward +x from the -y side) and 20 deg elevation, the whole
- * box in a 30 deg field of view. Returns the focal factor 1/tan(fovy/2); eye out. */
+/* Perspective from 30 deg azimuth (toward +x from the -y side) and 20 deg elevation, looking at
+ * the box's centre from just far enough for all eight corners to fit the plot (30 deg field of
+ * view across its narrower side, 4% margin). Returns the focal factor 1/tan(fovy/2); eye out. */
 static double camera_perspective(const struct bounds *b, int pw, int ph, double proj[16],
                                  double view[16], double eye[3])
 {
     const double pi = acos(-1.0), az = 30 * pi / 180, el = 20 * pi / 180, fov = 30 * pi / 180;
-    double ctr[3], rb = 0;
-    for (int k = 0; k < 3; k++) {
+    double ctr[3];
+    for (int k = 0; k < 3; k++)
         ctr[k] = 0.5 * (b->lo[k] + b->hi[k]);
-        rb += 0.25 * (b->hi[k] - b->lo[k]) * (b->hi[k] - b->lo[k]);
-    }
-    rb = sqrt(rb);
     double aspect = (double)pw / ph, t = tan(0.5 * fov);
     if (aspect < 1)
         t /= aspect; /* widen vertically so the box fits across */
-    /* The narrower half-angle is fov/2 either way, so the bounding sphere fits at this distance. */
-    double dist = 1.05 * rb / sin(0.5 * fov);
+    double tv = t / 1.04, th = t * aspect / 1.04;
+    /* Camera axes: side sd, up uu, back u (from the centre toward the eye). */
     double u[3] = {sin(az) * cos(el), -cos(az) * cos(el), sin(el)};
+    double sd[3] = {cos(az), sin(az), 0};
+    double uu[3] = {u[1] * sd[2] - u[2] * sd[1], u[2] * sd[0] - u[0] * sd[2],
+                    u[0] * sd[1] - u[1] * sd[0]};
+    /* A corner q (relative to the centre) lands at x = sd.q, y = uu.q, depth dist - u.q; it is in
+     * view when |x| <= th (dist - u.q) and |y| <= tv (dist - u.q). */
+    double dist = 0, zmin = DBL_MAX, zmax = -DBL_MAX;
+    for (int m = 0; m < 8; m++) {
+        double q[3];
+        for (int k = 0; k < 3; k++)
+            q[k] = ((m >> k) & 1 ? b->hi[k] : b->lo[k]) - ctr[k];
+        double x = sd[0] * q[0] + sd[1] * q[1] + sd[2] * q[2];
+        double y = uu[0] * q[0] + uu[1] * q[1] + uu[2] * q[2];
+        double z = u[0] * q[0] + u[1] * q[1] + u[2] * q[2];
+        dist = fmax(dist, fmax(fabs(x) / th, fabs(y) / tv) + z);
+        zmin = fmin(zmin, z), zmax = fmax(zmax, z);
+    }
     for (int k = 0; k < 3; k++)
         eye[k] = ctr[k] + dist * u[k];
-    double fw[3] = {-u[0], -u[1], -u[2]}, up[3] = {0, 0, 1};
-    double sd[3] = {fw[1] * up[2] - fw[2] * up[1], fw[2] * up[0] - fw[0] * up[2],
-                    fw[0] * up[1] - fw[1] * up[0]};
-    double ls = sqrt(sd[0] * sd[0] + sd[1] * sd[1] + sd[2] * sd[2]);
-    for (int k = 0; k < 3; k++)
-        sd[k] /= ls;
-    double uu[3] = {sd[1] * fw[2] - sd[2] * fw[1], sd[2] * fw[0] - sd[0] * fw[2],
-                    sd[0] * fw[1] - sd[1] * fw[0]};
     memset(view, 0, 16 * sizeof *view);
     for (int k = 0; k < 3; k++) {
         view[k * 4 + 0] = sd[k];
         view[k * 4 + 1] = uu[k];
-        view[k * 4 + 2] = -fw[k];
+        view[k * 4 + 2] = u[k];
     }
     view[12] = -(sd[0] * eye[0] + sd[1] * eye[1] + sd[2] * eye[2]);
     view[13] = -(uu[0] * eye[0] + uu[1] * eye[1] + uu[2] * eye[2]);
-    view[14] = fw[0] * eye[0] + fw[1] * eye[1] + fw[2] * eye[2];
+    view[14] = -(u[0] * eye[0] + u[1] * eye[1] + u[2] * eye[2]);
     view[15] = 1;
-    double n = fmax(dist - 1.2 * rb, 0.01 * dist), fa = dist + 1.2 * rb, fy = 1 / t;
+    double n = fmax(0.5 * (dist - zmax), 0.01 * dist), fa = 1.5 * (dist - zmin), fy = 1 / t;
     memset(proj, 0, 16 * sizeof *proj);
     proj[0] = fy / aspect, proj[5] = fy;
     proj[10] = (fa + n) / (n - fa), proj[14] = 2 * fa * n / (n - fa);
@@ -571,44 +523,21 @@ static void draw_container_perspective(const struct render_container *w, const s
     }
 }
 
-static void draw_spheres(const struct render_context *c, const struct render_frame *f,
-                         const struct render_options *o, double speed_max, int32_t n_layers,
-                         double px_per_cm, const double *eye)
+/* Hand the drawn spheres, with their colours, to the impostor shader. */
+static enum render_status draw_spheres(struct render_context *c, const struct render_frame *f,
+                                       const struct render_options *o, double speed_max,
+                                       int32_t n_layers)
 {
-    int bound = -1;
-    /* The meshes wind counter-clockwise seen from outside and the cameras are proper rotations,
-     * so the far half of each sphere can be dropped before rasterisation. */
-    glEnable(GL_CULL_FACE);
-    glCullFace(GL_BACK);
-    glEnableClientState(GL_VERTEX_ARRAY);
-    glEnableClientState(GL_NORMAL_ARRAY);
     for (size_t k = 0; k < c->n_drawn; k++) {
         size_t i = c->drawn[k];
-        const double *p = f->x + 3 * i;
-        double r = f->r[i], rgb[3], rpx = r * px_per_cm;
-        if (eye) {
-            double d = sqrt((p[0] - eye[0]) * (p[0] - eye[0]) + (p[1] - eye[1]) * (p[1] - eye[1]) +
-                            (p[2] - eye[2]) * (p[2] - eye[2]));
-            rpx /= fmax(d, 1e-9);
-        }
-        int lod = lod_for(rpx);
-        if (lod != bound) {
-            glVertexPointer(3, GL_FLOAT, 0, c->mesh[lod].v);
-            glNormalPointer(GL_FLOAT, 0, c->mesh[lod].v);
-            bound = lod;
-        }
+        float *s = c->sph + 7 * k;
+        double rgb[3];
         sphere_color(f, o, speed_max, n_layers, i, rgb);
-        glColor3dv(rgb);
-        glPushMatrix();
-        glTranslated(p[0], p[1], p[2]);
-        glScaled(r, r, r);
-        glDrawElements(GL_TRIANGLES, (GLsizei)c->mesh[lod].n_idx, GL_UNSIGNED_INT,
-                       c->mesh[lod].idx);
-        glPopMatrix();
+        s[0] = (float)f->x[3 * i], s[1] = (float)f->x[3 * i + 1], s[2] = (float)f->x[3 * i + 2];
+        s[3] = (float)f->r[i];
+        s[4] = (float)rgb[0], s[5] = (float)rgb[1], s[6] = (float)rgb[2];
     }
-    glDisableClientState(GL_NORMAL_ARRAY);
-    glDisableClientState(GL_VERTEX_ARRAY);
-    glDisable(GL_CULL_FACE);
+    return render_impostor_draw(&c->imp, c->n_drawn, c->sph, o->view == RENDER_VIEW_PERSPECTIVE);
 }
 
 enum render_status render_context_draw(struct render_context *c, const struct render_frame *f,
@@ -688,8 +617,10 @@ enum render_status render_context_draw(struct render_context *c, const struct re
 
     if (o->view == RENDER_VIEW_PERSPECTIVE)
         draw_container_perspective(&f->container, &b);
-    draw_spheres(c, f, o, lay.speed_max, n_layers, scale,
-                 o->view == RENDER_VIEW_PERSPECTIVE ? eye : NULL);
+    if (draw_spheres(c, f, o, lay.speed_max, n_layers) != RENDER_OK) {
+        render_set_msg(c->err, sizeof c->err, "draw: out of memory for %zu impostors", c->n_drawn);
+        return RENDER_ERR_NOMEM;
+    }
     if (o->view == RENDER_VIEW_SECTION) {
         glDisable(GL_LIGHTING);
         glDisable(GL_DEPTH_TEST);

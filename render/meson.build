@@ -3,7 +3,7 @@
 # regolith_render; other folders use render_dep.
 render_inc = include_directories('include')
 render_lib = static_library('regolith_render',
-  files('colormap.c', 'context.c', 'overlay.c', 'png.c', 'status.c', 'text.c'),
+  files('colormap.c', 'context.c', 'impostor.c', 'overlay.c', 'png.c', 'status.c', 'text.c'),
   include_directories : render_inc,
   dependencies : [m_dep, png_dep, osmesa_dep, freetype_dep])
 render_dep = declare_dependency(link_with : render_lib,

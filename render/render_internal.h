@@ -62,3 +62,21 @@ void render_overlay_draw(struct render_text *text, uint8_t *rgba, size_t width, 
 /* Fill a rectangle [x0, x1) x [y0, y1) (top-down pixel rows) with an opaque colour, clipped. */
 void render_fill_rect(uint8_t *rgba, size_t width, size_t height, int x0, int y0, int x1, int y1,
                       const uint8_t rgb[3]);
+
+/* ---------------------------------------------------------------- impostor spheres (impostor.c) */
+
+struct render_impostor {
+    unsigned prog;              /* GL program, owned by the OSMesa context */
+    int loc_persp, loc_grow;    /* uniform locations */
+    float *buf;                 /* [cap][4][9] quad vertices */
+    size_t cap;
+};
+
+/* Compile and link the impostor shaders in the current context. RENDER_ERR_GL with the log. */
+enum render_status render_impostor_init(struct render_impostor *im, char *msg, size_t cap_msg);
+void render_impostor_release(struct render_impostor *im);
+
+/* Draw n spheres given as [n][7] floats (centre x, y, z [cm], radius [cm], sRGB colour) with the
+ * current projection and modelview; perspective selects the ray model. */
+enum render_status render_impostor_draw(struct render_impostor *im, size_t n, const float *sph,
+                                        int perspective);

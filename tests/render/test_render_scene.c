@@ -1,8 +1,7 @@
 /* SPDX-License-Identifier: MIT
  * The renderer checked pixel by pixel on a known scene (fixture.h), in the section view:
  *  - the pixel at each drawn sphere's projected centre has that sphere's colour, shaded as the
- *    lighting model of render.h predicts for a normal facing the viewer, within SHADE_TOL levels
- *    (Gouraud interpolation and 8-bit rounding; the centre is a mesh vertex);
+ *    lighting model of render.h predicts at that pixel, within SHADE_TOL levels;
  *  - every pixel inside the container farther than 2 px from every drawn sphere's disc is exactly
  *    the background;
  *  - the sphere outside the slab is culled (not sent to OpenGL) and leaves no trace: the frame is
@@ -20,14 +19,13 @@
 
 #define W 360
 #define H 300
-/* [8-bit levels] per channel. The test predicts the lit colour at the pixel's own sample point;
- * what remains is Gouraud interpolation across the triangles around the pole and 8-bit rounding.
- * The palette's colours differ from each other by more than 50 levels. */
-#define SHADE_TOL 4.0
+/* [8-bit levels] per channel. The test predicts the lit colour at the pixel's own sample point
+ * and the impostor shader lights that very point, so what remains is float arithmetic and 8-bit
+ * rounding (0 levels measured). The palette's colours differ from each other by > 50 levels. */
+#define SHADE_TOL 2.0
 
-/* What render.h's lighting gives on a sphere seen along its pole at the point (dx, dy) from the
- * centre, in radii, eye space (x right, y up, the viewer at +z): the test predicts the shade at
- * the pixel's own sample point, so only interpolation error remains. */
+/* What render.h's lighting gives on a sphere at the point (dx, dy) from its centre, in radii, eye
+ * space (x right, y up, the viewer at +z): the shade at the pixel's own sample point. */
 static void shade_at(const double base[3], double dx, double dy, uint8_t out[3])
 {
     const double l0[3] = RENDER_LIGHT_DIR;
@@ -122,6 +120,28 @@ int main(void)
         CHECK(d <= SHADE_TOL);
     }
     MEASURE("layer mode: worst centre colour deviation", worst, "levels");
+
+    /* Across the intruder's face the shade follows the normal (these pixels include the
+     * highlight), and its outline is a circle of the projected radius. */
+    double worst_face = 0;
+    int n_rim_bad = 0;
+    for (int k = 0; k < 16; k++) {
+        double a = k * acos(-1.0) / 8, ca = cos(a), sa = sin(a);
+        for (int ring = 1; ring <= 3; ring++) {
+            double rr = 0.3 * ring * rpx[2];
+            int x = (int)(px[2] + rr * ca), y = (int)(py[2] - rr * sa);
+            uint8_t want[3];
+            shade_at(cyan, (x + 0.5 - px[2]) / rpx[2], (py[2] - (y + 0.5)) / rpx[2], want);
+            worst_face = fmax(worst_face, max_dev(pixel(img, x, y), want));
+        }
+        int xo = (int)floor(px[2] + (rpx[2] + 1.5) * ca), yo = (int)floor(py[2] - (rpx[2] + 1.5) * sa);
+        int xi = (int)floor(px[2] + (rpx[2] - 1.5) * ca), yi = (int)floor(py[2] - (rpx[2] - 1.5) * sa);
+        n_rim_bad += !is_bg(pixel(img, xo, yo)) || is_bg(pixel(img, xi, yi));
+    }
+    MEASURE("intruder face: worst deviation from the predicted shade (48 pixels)", worst_face,
+            "levels");
+    CHECK(worst_face <= SHADE_TOL);
+    CHECK(n_rim_bad == 0);
     const char *dump = getenv("RENDER_TEST_PNG"); /* look at the picture: RENDER_TEST_PNG=x.png */
     if (dump)
         render_png_write(dump, img, W, H, 3, -1, NULL, NULL, 0);
