@@ -597,6 +597,14 @@ static double now(void)
     return ts.tv_sec + 1e-9 * ts.tv_nsec;
 }
 
+/* CPU time of the whole process (llvmpipe's rasteriser threads included) [s]. */
+static double cpu_now(void)
+{
+    struct timespec ts;
+    clock_gettime(CLOCK_PROCESS_CPUTIME_ID, &ts);
+    return ts.tv_sec + 1e-9 * ts.tv_nsec;
+}
+
 /* The section window every frame of the run shares (see the file's comment). */
 static void run_window(const struct run *r, const double *x0, double win[4])
 {
@@ -714,6 +722,7 @@ int cmd_render(int argc, char **argv)
     }
 
     double t_read = 0, t_draw = 0, t_png = 0, t_first = 0, t_first_draw = 0, t_start = now();
+    double cpu_start = cpu_now(), cpu_after_first = cpu_start;
     size_t n_out = 0, total = last - first + 1;
     int tty = isatty(2);
     for (size_t k = first; k <= last; k++) {
@@ -765,7 +774,7 @@ int cmd_render(int argc, char **argv)
         }
         double t3 = now();
         if (n_out == 0)
-            t_first = t3 - t0, t_first_draw = t2 - t1;
+            t_first = t3 - t0, t_first_draw = t2 - t1, cpu_after_first = cpu_now();
         else
             t_read += t1 - t0, t_draw += t2 - t1, t_png += t3 - t2;
         n_out++;
@@ -790,6 +799,8 @@ int cmd_render(int argc, char **argv)
             printf("then per frame: read %.2f ms, draw %.2f ms, png %.2f ms = %.2f ms, "
                    "%.2f frames/s\n", 1e3 * t_read / m, 1e3 * t_draw / m, 1e3 * t_png / m,
                    1e3 * per, 1.0 / per);
+            printf("process CPU time per frame %.2f ms (all threads; what a busy machine "
+                   "cannot take away)\n", 1e3 * (cpu_now() - cpu_after_first) / m);
         }
     }
     if (a.movie) {
