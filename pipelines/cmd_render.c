@@ -318,15 +318,19 @@ static int run_open(struct run *r, const char *path, int need_velocity)
     return 0;
 }
 
-/* The value of a series at a step (exact match, else the nearest earlier one); NAN if none. */
+/* The value of a series at a step: the last sample at or before it (H5MD steps increase), found
+ * by bisection; NAN if the series starts later. */
 static double series_at(const struct series *s, int64_t step)
 {
-    double v = NAN;
-    int64_t best = INT64_MIN;
-    for (size_t i = 0; i < s->n; i++)
-        if (s->step[i] <= step && s->step[i] >= best)
-            best = s->step[i], v = s->value[i];
-    return v;
+    size_t lo = 0, hi = s->n; /* first index with step[i] > step, in [lo, hi] */
+    while (lo < hi) {
+        size_t mid = lo + (hi - lo) / 2;
+        if (s->step[mid] <= step)
+            lo = mid + 1;
+        else
+            hi = mid;
+    }
+    return lo ? s->value[lo - 1] : NAN;
 }
 
 static double frame_cycle(const struct run *r, size_t k)

@@ -434,7 +434,7 @@ static void draw_container_section(const struct render_container *w, const doubl
     glColor3dv(wall);
     if (w->kind == RENDER_CONTAINER_BOWL) {
         double b = w->bowl_radius, half = 0.5 * (win[1] - win[0]);
-        double th = fmin(acos(fmax(-1.0, 1.0 - (top - fz) / b)), asin(fmin(1.0, half / b)));
+        double th = fmin(acos(fmin(1.0, fmax(-1.0, 1.0 - (top - fz) / b))), asin(fmin(1.0, half / b)));
         int n = 96;
         glBegin(GL_TRIANGLE_STRIP);
         for (int i = 0; i <= n; i++) {
@@ -505,7 +505,7 @@ static void draw_container_perspective(const struct render_container *w, const s
         }
         glEnd();
     } else { /* bowl: back half of the spherical cap up to the rim */
-        double r = w->bowl_radius, th = acos(fmax(-1.0, 1.0 - (top - fz) / r));
+        double r = w->bowl_radius, th = acos(fmin(1.0, fmax(-1.0, 1.0 - (top - fz) / r)));
         int m = 32;
         for (int i = 0; i < m; i++) {
             glBegin(GL_QUAD_STRIP);

@@ -29,7 +29,9 @@ struct runfile_spec {
     const double *radius;   /* [N] cm */
     const int32_t *species; /* [N] */
     const int32_t *layer;   /* [N] */
-    double container_radius, floor_z, amplitude, omega; /* cm, cm, cm, rad/s */
+    const char *kind;       /* container kind; NULL = "cylinder" */
+    double container_radius, floor_z, amplitude, omega; /* cm, cm, cm, rad/s; a box is
+                                                         * 2R x 2R, a bowl has radius 4R */
     int vlen_strings;       /* string attributes as variable-length (else fixed-length) */
     unsigned omit;
 };
@@ -208,11 +210,11 @@ static int runfile_write(const char *path, const struct runfile_spec *s)
     }
     g = runfile_group(par, "container");
     if (!(s->omit & OMIT_CONTAINER_KIND))
-        runfile_attr_str(g, "kind", "cylinder", s->vlen_strings);
+        runfile_attr_str(g, "kind", s->kind ? s->kind : "cylinder", s->vlen_strings);
     runfile_attr_double(g, "radius", s->container_radius);
-    runfile_attr_double(g, "size_x", 0.0);
-    runfile_attr_double(g, "size_y", 0.0);
-    runfile_attr_double(g, "bowl_radius", 0.0);
+    runfile_attr_double(g, "size_x", 2.0 * s->container_radius);
+    runfile_attr_double(g, "size_y", 2.0 * s->container_radius);
+    runfile_attr_double(g, "bowl_radius", 4.0 * s->container_radius);
     runfile_attr_double(g, "floor_z", s->floor_z);
     H5Gclose(g);
     g = runfile_group(par, "shaking");

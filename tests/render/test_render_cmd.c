@@ -209,6 +209,25 @@ int main(int argc, char **argv)
     snprintf(png_path, sizeof png_path, "%s/cmd_default/run_%05d.png", work, F - 1);
     CHECK(file_exists(png_path));
 
+    /* The other container kinds of the layout. */
+    static const char *kinds[] = {"box", "bowl", "floor"};
+    for (int i = 0; i < 3; i++) {
+        char kpath[1200];
+        spec.kind = kinds[i];
+        snprintf(kpath, sizeof kpath, "%s/run_%s.h5", work, kinds[i]);
+        CHECK(runfile_write(kpath, &spec) == 0);
+        snprintf(args, sizeof args, "run_%s.h5 --width 96 --height 128 --quiet -o cmd_%s.png",
+                 kinds[i], kinds[i]);
+        CHECK(run(args) == 0);
+    }
+    CHECK(run("run_bowl.h5 --view perspective --width 96 --height 128 --quiet -o cmd_bowl_p.png") ==
+          0);
+    spec.kind = "teacup";
+    snprintf(bad, sizeof bad, "%s/no_cz.h5", work);
+    CHECK(runfile_write(bad, &spec) == 0);
+    CHECK(run("no_cz.h5") == 2 && strstr(out_text, "teacup"));
+    spec.kind = NULL;
+
     /* The movie: assembled by ffmpeg if present, else the command is printed. */
     rc = run("run.h5 --movie cmd.mp4 -o cmd_movie --width 64 --height 64 --quiet");
     CHECK(rc == 0);

@@ -74,6 +74,16 @@ static double centre_dev(const uint8_t *img, double cx, double cy, double rpx, c
     return d;
 }
 
+/* The last draw's scale [px/cm], from two projected points 1 cm apart. */
+static double px_per_cm(const struct render_context *ctx)
+{
+    const double a[3] = {0, 0, 0}, b[3] = {1, 0, 0};
+    double ax, ay, bx, by;
+    render_context_project(ctx, a, &ax, &ay);
+    render_context_project(ctx, b, &bx, &by);
+    return bx - ax;
+}
+
 /* Project every sphere's centre and radius with the last draw's camera (the layout, hence the
  * camera, depends on the legend's width, so this follows every draw). */
 static void project_all(const struct render_context *ctx, const struct fixture *fx, double *px,
@@ -211,6 +221,27 @@ int main(void)
     CHECK(is_bg(render_context_pixels(ctx, NULL, NULL) + ((size_t)qy * W + (size_t)qx) * 4));
     fx.frame.container.offset_z = 0.3;
 
+    /* A box's side walls stand at +-size_x/2; a bowl's lowest point is on the shaken floor. */
+    fx.frame.container.kind = RENDER_CONTAINER_BOX;
+    fx.frame.container.size_x = 9.0, fx.frame.container.size_y = 9.0;
+    CHECK(render_context_draw(ctx, &fx.frame, &opt) == RENDER_OK);
+    scale = px_per_cm(ctx), t = fmax(2.0, W / 256.0) / scale; /* the window follows the box */
+    double bw[3] = {-4.5 - 0.5 * t, 0, 5.0}, bin[3] = {-4.5 + 2.0 / scale, 0, 5.0};
+    render_context_project(ctx, bw, &qx, &qy);
+    CHECK(max_dev(pixel(img, (int)qx, (int)qy), wall8) == 0);
+    render_context_project(ctx, bin, &qx, &qy);
+    CHECK(is_bg(pixel(img, (int)qx, (int)qy)));
+    fx.frame.container.kind = RENDER_CONTAINER_BOWL;
+    fx.frame.container.bowl_radius = 20.0;
+    CHECK(render_context_draw(ctx, &fx.frame, &opt) == RENDER_OK);
+    scale = px_per_cm(ctx), t = fmax(2.0, W / 256.0) / scale;
+    double bl[3] = {0.0, 0, 0.3 - 0.5 * t}, ba[3] = {0.0, 0, 0.3 + 2.0 / scale};
+    render_context_project(ctx, bl, &qx, &qy);
+    CHECK(max_dev(pixel(img, (int)qx, (int)qy), wall8) == 0);
+    render_context_project(ctx, ba, &qx, &qy);
+    CHECK(is_bg(pixel(img, (int)qx, (int)qy)));
+    fx.frame.container.kind = RENDER_CONTAINER_CYLINDER;
+
     /* Caption: text pixels in the top strip, left of the legend. */
     CHECK(render_context_draw(ctx, &fx.frame, &opt) == RENDER_OK);
     long n_ink = 0;
@@ -299,6 +330,19 @@ int main(void)
           RENDER_ERR_FONT);
     CHECK(strstr(msg, "/nonexistent/font.ttf") != NULL);
     render_context_free(NULL);
+
+    /* An empty frame is just the container; odd and extreme sizes work. */
+    fx.frame.n = 0;
+    CHECK(render_context_draw(ctx, &fx.frame, &opt) == RENDER_OK && render_context_n_drawn(ctx) == 0);
+    fx.frame.n = FIX_N;
+    struct render_context *odd = NULL;
+    CHECK(render_context_create(333, 77, NULL, &odd, msg, sizeof msg) == RENDER_OK);
+    CHECK(odd && render_context_draw(odd, &fx.frame, &opt) == RENDER_OK);
+    render_context_free(odd);
+    odd = NULL;
+    CHECK(render_context_create(16384, 2, NULL, &odd, msg, sizeof msg) == RENDER_OK);
+    CHECK(odd && render_context_draw(odd, &fx.frame, &opt) == RENDER_OK);
+    render_context_free(odd);
 
     /* Two contexts of different sizes live side by side. */
     struct render_context *tiny = NULL;
