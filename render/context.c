@@ -24,6 +24,7 @@
 #include "render_internal.h"
 
 #define MAX_SIDE 16384 /* llvmpipe's largest framebuffer */
+
 struct render_context {
     OSMesaContext gl;
     uint8_t *pixels;                 /* width*height*4, top-down RGBA */

@@ -116,8 +116,10 @@ void render_options_init(struct render_options *opt);
 #define RENDER_RGB_NEUTRAL {0.80, 0.80, 0.80}   /* other layers */
 #define RENDER_RGB_WALL {0.25, 0.25, 0.28}      /* container */
 
-/* Fixed-function lighting: one directional light toward RENDER_LIGHT_DIR (eye space, the viewer
- * at +z), colour = base * (AMBIENT + DIFFUSE * max(0, n.l)) + SPECULAR * max(0, n.h)^SHININESS. */
+/* Sphere lighting, per pixel (impostor shader): one directional light toward RENDER_LIGHT_DIR
+ * (eye space, the viewer at +z), colour = base * (AMBIENT + DIFFUSE * max(0, n.l))
+ * + SPECULAR * max(0, n.h)^SHININESS with h = normalize(l + (0, 0, 1)), clamped to 1. The
+ * perspective view's container uses the same light through OpenGL's fixed-function lighting. */
 #define RENDER_LIGHT_DIR {-0.35, 0.45, 0.82}
 #define RENDER_LIGHT_AMBIENT 0.30
 #define RENDER_LIGHT_DIFFUSE 0.75
