@@ -587,11 +587,11 @@ enum render_status render_context_draw(struct render_context *c, const struct re
         b = (struct bounds){{o->x_lo, f->container.axis_y - hw, o->z_lo},
                             {o->x_hi, f->container.axis_y + hw, o->z_hi}};
     }
-    double proj[16], view[16], win[4] = {0}, eye[3] = {0}, scale;
+    double proj[16], view[16], win[4] = {0}, eye[3], scale = 1; /* [px/cm], section only */
     if (o->view == RENDER_VIEW_SECTION)
         scale = camera_section(f, o, &b, lay.plot_w, lay.plot_h, proj, view, win);
     else
-        scale = camera_perspective(&b, lay.plot_w, lay.plot_h, proj, view, eye) * 0.5 * lay.plot_h;
+        camera_perspective(&b, lay.plot_w, lay.plot_h, proj, view, eye);
     mat_mul(proj, view, c->pv);
     c->vp_w = lay.plot_w;
     c->vp_h = lay.plot_h;
