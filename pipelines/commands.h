@@ -14,8 +14,9 @@ enum { EXIT_OK = 0, EXIT_RUN_ERROR = 1, EXIT_USAGE = 2 };
     X(pour, "pour a bed and write it to a bed file")                                         \
     X(info, "print what a run file holds: parameters, bed depth, rise cycle, run time")       \
     X(scene, "list every scene key (--keys) or check a scene file (--check)")                 \
-    X(version, "print the program version")                                                  \
-    X(report, "write asteroid reports: impact shaking vs the Brazil-nut thresholds")
+    X(render, "render snapshots of a run as PNG frames or a movie (OSMesa, offscreen)")      \
+    X(report, "write asteroid reports: impact shaking vs the Brazil-nut thresholds")         \
+    X(version, "print the program version")
 
 #define X(name, summary) int cmd_##name(int argc, char **argv);
 REGOLITH_COMMANDS(X)
