@@ -375,6 +375,10 @@ size_t dem_scene_format(const struct dem_scene *s, char *buf, size_t len)
     for (size_t i = 0; i < N_KEYS; i++) {
         const struct key_desc *k = &keys[i];
         int n;
+        /* a dimensional amplitude or frequency replaces its ratio: write only the one in force */
+        if ((k->offset == OFF(shaking.amplitude_ratio) && s->shaking.amplitude > 0) ||
+            (k->offset == OFF(shaking.omega_ratio) && s->shaking.omega > 0))
+            continue;
         if (!sec || strcmp(sec, k->section)) {
             n = snprintf(buf ? buf + (used < len ? used : len) : NULL,
                          buf && used < len ? len - used : 0, "%s[%s]\n", sec ? "\n" : "",
@@ -515,10 +519,10 @@ static enum dem_status finish_load(struct load_ctx *c, int rc)
     if (rc > 0)
         add_error(c, rc, "?", NULL, "syntax error (expected [section] or key = value)");
     if (!c->n_errors) {
-        if (was_set(c, "shaking", "amplitude") && was_set(c, "shaking", "amplitude_ratio"))
+        if (c->s->shaking.amplitude > 0 && was_set(c, "shaking", "amplitude_ratio"))
             add_error(c, line_of(c, "shaking", "amplitude"), "shaking", "amplitude",
                       "give either amplitude or amplitude_ratio, not both");
-        if (was_set(c, "shaking", "omega") && was_set(c, "shaking", "omega_ratio"))
+        if (c->s->shaking.omega > 0 && was_set(c, "shaking", "omega_ratio"))
             add_error(c, line_of(c, "shaking", "omega"), "shaking", "omega",
                       "give either omega or omega_ratio, not both");
         cross_checks(c);

@@ -9,10 +9,12 @@ core_tests = {
   'neighbor' : 60,
   'leapfrog' : 60,
   'gravity' : 30,
+  'scene' : 30,
 }
 foreach name, timeout : core_tests
   exe = executable('test_core_' + name, 'test_' + name + '.c',
     include_directories : test_inc,
+    c_args : ['-DREGOLITH_SCENES="' + (meson.project_source_root() / 'data' / 'scenes') + '"'],
     dependencies : [core_dep])
   test(name, exe, suite : 'core', timeout : timeout)
 endforeach

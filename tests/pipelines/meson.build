@@ -10,3 +10,6 @@ test('report_cli', find_program('test_report_cli.sh'),
 test('report_browser', find_program('test_report_browser.sh'),
   args : [regolith_exe, png_check, meson.project_source_root()],
   env : report_env, suite : 'pipelines', timeout : 180, is_parallel : false)
+test('run_resume', find_program('test_run.sh'),
+  args : [regolith_exe, meson.project_source_root()],
+  suite : 'pipelines', timeout : 300, is_parallel : false)
