@@ -10,6 +10,7 @@ core_tests = {
   'leapfrog' : 60,
   'gravity' : 30,
   'scene' : 30,
+  'walls' : 60,
 }
 foreach name, timeout : core_tests
   exe = executable('test_core_' + name, 'test_' + name + '.c',
