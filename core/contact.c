@@ -115,11 +115,12 @@ static inline void contact_law(const struct dem_pair_params *pr, double h, int64
     double un = dot3(c->u, n);
     /* event quadrature: the kick interval [lo, hi] around this evaluation, clipped to the
      * contact's estimated start and end and to what the previous kick already covered */
-    bool is_new = hist->stamp != stamp - 1 && !first_eval;
+    bool has_hist = hist->stamp == stamp - 1;
+    bool onset = !has_hist && !first_eval; /* contacts present at the start are not onsets */
     double x = c->overlap, xd = -un, lo = -0.5 * h, hi = 0.5 * h;
-    if (is_new && xd > 0 && x < xd * h)
+    if (onset && xd > 0 && x < xd * h)
         lo = -x / xd;
-    if (!is_new && !first_eval && hist->claim > lo)
+    if (has_hist && hist->claim > lo)
         lo = hist->claim;
     if (xd < 0 && x < -xd * h)
         hi = -x / xd;
@@ -141,7 +142,7 @@ static inline void contact_law(const struct dem_pair_params *pr, double h, int64
         double ut[3] = {c->u[0] - un * n[0], c->u[1] - un * n[1], c->u[2] - un * n[2]};
         double *s = hist->s;
         double ds = h;
-        if (!is_new) {
+        if (has_hist) {
             double navg[3] = {hist->n_old[0] + n[0], hist->n_old[1] + n[1],
                               hist->n_old[2] + n[2]};
             double len = sqrt(dot3(navg, navg));
@@ -153,7 +154,8 @@ static inline void contact_law(const struct dem_pair_params *pr, double h, int64
             rotate_a_to_b(s, hist->n_old, n);
         } else {
             s[0] = s[1] = s[2] = 0;
-            ds = -lo; /* the spring has stretched since the estimated onset */
+            /* stretched since the estimated onset; a contact found at the start has no past */
+            ds = onset ? -lo : 0;
         }
         for (int i = 0; i < 3; i++) {
             s[i] += ut[i] * ds;

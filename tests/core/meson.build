@@ -11,6 +11,7 @@ core_tests = {
   'gravity' : 30,
   'scene' : 30,
   'walls' : 60,
+  'golden' : 30,
 }
 foreach name, timeout : core_tests
   exe = executable('test_core_' + name, 'test_' + name + '.c',
