@@ -12,6 +12,23 @@
 #include "dem_internal.h"
 #include "h5io.h"
 
+/* A history as 7 doubles (s[3], n_old[3], claim) and its stamp. */
+static void pack_hist(const struct dem_tangent_hist *h, double *row, int64_t *stamp)
+{
+    memcpy(row, h->s, 3 * sizeof(double));
+    memcpy(row + 3, h->n_old, 3 * sizeof(double));
+    row[6] = h->claim;
+    *stamp = h->stamp;
+}
+
+static void unpack_hist(struct dem_tangent_hist *h, const double *row, int64_t stamp)
+{
+    memcpy(h->s, row, 3 * sizeof(double));
+    memcpy(h->n_old, row + 3, 3 * sizeof(double));
+    h->claim = row[6];
+    h->stamp = stamp;
+}
+
 #define W(name, type, rank, dims, data)                                                   \
     do {                                                                                \
         if (h5io_write(g, name, type, rank, dims, data, 1))                              \
@@ -47,26 +64,15 @@ enum dem_status dem_world_save_state(const struct dem_world *w, hid_t g, char *e
         snprintf(err, len, "checkpoint: out of memory");
         return DEM_ERR_NOMEM;
     }
-    for (size_t k = 0; k < np; k++) {
-        const struct dem_tangent_hist *h = &w->pairs.hist[k];
-        memcpy(buf + 7 * k, h->s, 3 * sizeof(double));
-        memcpy(buf + 7 * k + 3, h->n_old, 3 * sizeof(double));
-        buf[7 * k + 6] = h->claim;
-        stamp[k] = h->stamp;
-    }
+    for (size_t k = 0; k < np; k++)
+        pack_hist(&w->pairs.hist[k], buf + 7 * k, stamp + k);
     hsize_t hd[2] = {np, 7};
     if (h5io_write(g, "pair_hist", H5T_NATIVE_DOUBLE, 2, hd, buf, 1) ||
         h5io_write(g, "pair_stamp", H5T_NATIVE_INT64, 1, &np, stamp, 1))
         goto fail_free;
     for (size_t wi = 0; wi < nw; wi++)
-        for (size_t i = 0; i < n; i++) {
-            const struct dem_tangent_hist *h = &w->wall_hist[wi * p->cap + i];
-            size_t k = wi * n + i;
-            memcpy(buf + 7 * k, h->s, 3 * sizeof(double));
-            memcpy(buf + 7 * k + 3, h->n_old, 3 * sizeof(double));
-            buf[7 * k + 6] = h->claim;
-            stamp[k] = h->stamp;
-        }
+        for (size_t i = 0; i < n; i++)
+            pack_hist(&w->wall_hist[wi * p->cap + i], buf + 7 * (wi * n + i), stamp + wi * n + i);
     hsize_t wd[2] = {nw * n, 7}, wn = nw * n;
     if (h5io_write(g, "wall_hist", H5T_NATIVE_DOUBLE, 2, wd, buf, 1) ||
         h5io_write(g, "wall_stamp", H5T_NATIVE_INT64, 1, &wn, stamp, 1))
@@ -195,22 +201,13 @@ enum dem_status dem_world_load_state(struct dem_world *w, hid_t g, char *err, si
             snprintf(err, len, "state: neighbour pair %zu is invalid", k);
             goto fail_fmt;
         }
-        memcpy(h->s, buf + 7 * k, 3 * sizeof(double));
-        memcpy(h->n_old, buf + 7 * k + 3, 3 * sizeof(double));
-        h->claim = buf[7 * k + 6];
-        h->stamp = stamp[k];
+        unpack_hist(h, buf + 7 * k, stamp[k]);
     }
     R("wall_hist", H5T_NATIVE_DOUBLE, 7 * nwalls * un, buf);
     R("wall_stamp", H5T_NATIVE_INT64, nwalls * un, stamp);
     for (size_t wi = 0; wi < nwalls; wi++)
-        for (size_t i = 0; i < un; i++) {
-            struct dem_tangent_hist *h = &w->wall_hist[wi * p->cap + i];
-            size_t k = wi * un + i;
-            memcpy(h->s, buf + 7 * k, 3 * sizeof(double));
-            memcpy(h->n_old, buf + 7 * k + 3, 3 * sizeof(double));
-            h->claim = buf[7 * k + 6];
-            h->stamp = stamp[k];
-        }
+        for (size_t i = 0; i < un; i++)
+            unpack_hist(&w->wall_hist[wi * p->cap + i], buf + 7 * (wi * un + i), stamp[wi * un + i]);
     free(buf);
     free(stamp);
     buf = NULL;
