@@ -26,6 +26,13 @@ check "run prints where the results are" "grep -q 'results: a.h5' a.out"
 check "info prints the summary" "grep -q 'bed depth' info.out && grep -q 'rise cycle' info.out && grep -q 'particle-steps/s' info.out"
 check "xdmf sidecar" "grep -q 'a.h5:/particles/all/position/value' a.xdmf"
 
+# the renderer reads the run file the engine wrote (issue: offscreen renderer)
+"$regolith" render a.h5 --frame 0 --color layer --width 320 --height 320 -o first.png > r1.out 2>&1
+check "render one snapshot of a real run file" "[ -s first.png ] && head -c 8 first.png | od -An -c | grep -q 'P   N   G'"
+"$regolith" render a.h5 --all --width 160 --height 160 -o frames --quiet > r2.out 2>&1
+nsnap=$(grep -o 'snapshots: [0-9]*' info.out | grep -o '[0-9]*')
+check "render every snapshot ($nsnap) as numbered frames" "[ \$(ls frames/*.png | wc -l) = $nsnap ] && [ $nsnap -gt 5 ]"
+
 same() { # the time series, the snapshots and the final state, bit for bit
   h5diff -q "$1" "$2" /observables /observables && h5diff -q "$1" "$2" /particles /particles
 }
