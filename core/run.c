@@ -232,6 +232,18 @@ static void run_tests(struct dem_run *r)
     }
 }
 
+/* Stop-on-surfacing waits, after the test phase has surfaced, until the other three phases
+ * have surfaced too or one more cycle has passed, so all four rise cycles are reported. */
+static int surfaced_everywhere(const struct dem_run *r)
+{
+    if (isnan(r->test[0].rise))
+        return 0;
+    int all = 1;
+    for (int j = 1; j < DEM_N_TEST_PHASES; j++)
+        all &= !isnan(r->test[j].rise);
+    return all || cycle_of(r, shake_time(r)) >= r->test[0].rise + 1.0;
+}
+
 /* ------------------------------------------------------------------ checkpoints ----- */
 
 static int fsync_path(const char *path)
@@ -659,7 +671,7 @@ enum dem_status dem_run_execute(struct dem_run *r, char *err, size_t len)
             snprintf(r->stopped_by, sizeof r->stopped_by, "%s", r->o.steps ? "steps" : "cycles");
             break;
         }
-        if (r->scene.stop.on_surface && !isnan(r->test[0].rise)) {
+        if (r->scene.stop.on_surface && surfaced_everywhere(r)) {
             snprintf(r->stopped_by, sizeof r->stopped_by, "surfaced");
             break;
         }

@@ -38,7 +38,8 @@ struct series {
 
 struct run {
     const char *path;
-    char name[256];        /* scene name: the file's stem */
+    char name[256];        /* the file's stem: names frame files */
+    char title[256];       /* the caption's scene name: /parameters/scene name, else the stem */
     hid_t file, pos, vel;  /* open datasets; vel < 0 if absent */
     size_t n, n_frames;
     int64_t *step;         /* [F] snapshot steps */
@@ -265,6 +266,11 @@ static int run_open(struct run *r, const char *path, int need_velocity)
     r->file = H5Fopen(path, H5F_ACC_RDONLY, H5P_DEFAULT);
     if (r->file < 0)
         return fail(r, "cannot open as HDF5");
+    snprintf(r->title, sizeof r->title, "%s", r->name);
+    if (exists(r->file, "/parameters/scene") &&
+        H5Aexists_by_name(r->file, "/parameters/scene", "name", H5P_DEFAULT) > 0 &&
+        read_string_attr(r, "/parameters/scene", "name", r->title, sizeof r->title))
+        return -1;
     size_t n = 0, f = 0;
     if (!(r->step = read_1d(r, "/particles/all/position/step", H5T_NATIVE_INT64, 8, &f)) ||
         !(r->time = read_1d(r, "/particles/all/position/time", H5T_NATIVE_DOUBLE, 8, &f)))
@@ -743,7 +749,7 @@ int cmd_render(int argc, char **argv)
         struct render_frame fr = {
             .n = r.n, .x = x, .r = r.radius, .species = r.species, .layer = r.layer,
             .speed = r.vel >= 0 ? speed : NULL, .container = r.box, .time = r.time[k],
-            .cycle = frame_cycle(&r, k), .name = r.name,
+            .cycle = frame_cycle(&r, k), .name = r.title,
         };
         fr.container.offset_z = series_at(&r.cz, r.step[k]);
         if (isnan(fr.container.offset_z)) {
@@ -767,7 +773,7 @@ int cmd_render(int argc, char **argv)
             snprintf(file, sizeof file, "%s/frame_%05zu.png", dir, k - first);
         else
             snprintf(file, sizeof file, "%s/%s_%05zu.png", dir, r.name, k);
-        struct render_png_meta meta = {r.name, "regolith " REGOLITH_VERSION, fr.time, fr.cycle};
+        struct render_png_meta meta = {r.title, "regolith " REGOLITH_VERSION, fr.time, fr.cycle};
         st = render_png_write(file, render_context_pixels(ctx, NULL, NULL), (size_t)a.width,
                               (size_t)a.height, a.rgba ? 4 : 3, (int)a.level, &meta, msg,
                               sizeof msg);
