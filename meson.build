@@ -43,9 +43,10 @@ gsl_dep = dependency('gsl')
 hdf5_dep = dependency('hdf5', language : 'c')
 inih_dep = dependency('inih')
 png_dep = dependency('libpng')
-osmesa_dep = dependency('osmesa', required : false)
-freetype_dep = dependency('freetype2', required : false)
+osmesa_dep = dependency('osmesa')
+freetype_dep = dependency('freetype2')
 plplot_dep = dependency('plplot', required : false)
+cjson_dep = dependency('libcjson')
 openmp_dep = dependency('openmp', required : get_option('openmp'))
 
 # Module folders in dependency order. A folder joins the build once it has code.

@@ -181,6 +181,8 @@ enum dem_status dem_pairlist_reindex(struct dem_world *w)
     free(fill);
     for (int a = 0; a < 4; a++) /* the row every non-touching pair points at */
         x->cf[np][a] = x->cti[np][a] = x->ctj[np][a] = 0.0;
+    if (w->args)
+        w->args->p = NULL; /* the kernels' arguments point into the old arrays */
     x->ij = pl->ij;
     x->n_pairs = np;
     x->n = n;

@@ -39,7 +39,7 @@ struct dem_batch {
     /* history in and out */
     DEM_LANES(sx); DEM_LANES(sy); DEM_LANES(sz); DEM_LANES(ox); DEM_LANES(oy); DEM_LANES(oz);
     DEM_LANES(claim);
-    int64_t is_new[DEM_BATCH];
+    int64_t has_hist[DEM_BATCH]; /* the contact touched at the previous evaluation */
     double pad_[4]; /* transposed stores of a last partial group of 4 may reach here */
     /* outputs: force on p, torques on p and n */
     DEM_LANES(fx); DEM_LANES(fy); DEM_LANES(fz);

@@ -83,10 +83,13 @@ KFN(law)(struct dem_batch *restrict b, double h, int first, int TANG, int ROLL, 
         double sqmu = sqrt(b->mu[l]);
         double ux = b->ux[l], uy = b->uy[l], uz = b->uz[l];
         double un = ux * nx + uy * ny + uz * nz;
-        int64_t is_new = b->is_new[l];
+        /* has_hist: touching at the previous evaluation; onset: a contact that began since it
+         * (contacts present at the first evaluation are neither: they start with no past) */
+        int64_t has_hist = b->has_hist[l];
+        int64_t onset = (!has_hist) & (!first);
         double x = b->ov[l], xd = -un, lo = -0.5 * h, hi = 0.5 * h;
-        lo = (is_new & (xd > 0) & (x < xd * h)) ? -x / xd : lo;
-        lo = ((!is_new) & (!first) & (b->claim[l] > lo)) ? b->claim[l] : lo;
+        lo = (onset & (xd > 0) & (x < xd * h)) ? -x / xd : lo;
+        lo = (has_hist & (b->claim[l] > lo)) ? b->claim[l] : lo;
         hi = ((xd < 0) & (x < -xd * h)) ? -x / xd : hi;
         hi = hi < lo ? lo : hi;
         b->claim[l] = hi - h;
@@ -131,10 +134,11 @@ KFN(law)(struct dem_batch *restrict b, double h, int first, int TANG, int ROLL, 
             sx = okc ? r2x : sx;
             sy = okc ? r2y : sy;
             sz = okc ? r2z : sz;
-            sx = is_new ? 0.0 : sx;
-            sy = is_new ? 0.0 : sy;
-            sz = is_new ? 0.0 : sz;
-            double ds = is_new ? -lo : h; /* a new spring has stretched since the onset */
+            sx = has_hist ? sx : 0.0;
+            sy = has_hist ? sy : 0.0;
+            sz = has_hist ? sz : 0.0;
+            /* a new spring has stretched since the onset; one found at the start has no past */
+            double ds = has_hist ? h : onset ? -lo : 0.0;
             sx += utx * ds;
             sy += uty * ds;
             sz += utz * ds;
@@ -285,7 +289,8 @@ static inline void KFN(load_hist)(struct dem_batch *restrict b, int l,
     b->oy[l] = hs->n_old[1];
     b->oz[l] = hs->n_old[2];
     b->claim[l] = hs->claim;
-    b->is_new[l] = hs->stamp != stamp - 1 && !first;
+    b->has_hist[l] = hs->stamp == stamp - 1;
+    (void)first;
 }
 
 static inline void KFN(store_hist)(const struct dem_batch *restrict b, int l,
@@ -374,7 +379,7 @@ static void KFN(pp_batch)(const struct dem_kernel_args *a, struct dem_batch *res
             b->inv_in[lq] = p->inv_i[j];
             const struct dem_tangent_hist *hs = &a->hist[kk[q]];
             b->claim[lq] = hs->claim;
-            b->is_new[lq] = hs->stamp != a->stamp - 1 && !a->first;
+            b->has_hist[lq] = hs->stamp == a->stamp - 1;
         }
     }
     if (a->single_material) {

@@ -3,7 +3,7 @@
  *   regolith-bench pour BED                         pour and cache the default bed
  *   regolith-bench shake BED STEPS [THREADS] [mu_r mu_t]   particle-steps/s (median of 3)
  *   regolith-bench threads BED STEPS                1 vs 2 threads: speed-up and bit-identity
- *   regolith-bench size DIR STEPS                   900 .. 57600 spheres: cost per particle-step
+ *   regolith-bench size DIR STEPS [N_SIZES]         900 .. 57600 spheres: cost per particle-step
  *   regolith-bench skip BED STEPS                   what a scene does not need
  *   regolith-bench export BED STEPS DIR             LAMMPS and LIGGGHTS inputs
  *   regolith-bench error BED PNG [quick]            run time against error (+ PNG plot)
@@ -141,29 +141,41 @@ static int cmd_threads(int argc, char **argv)
     return r1.hash == r2.hash ? 0 : 1;
 }
 
+static int bench_pour_fast(struct bench_bed *b, const char *path, size_t n, double rc)
+{
+    struct bench_model m;
+    bench_model_default(&m);
+    m.dt *= 4;
+    if (bench_bed_pour(b, n - 1, rc, 0.5, 1.25 * 22.0, 1, &m))
+        return -1;
+    return bench_bed_save(b, path);
+}
+
 static int cmd_size(int argc, char **argv)
 {
     if (argc < 2)
         return 2;
     uint64_t steps = strtoull(argv[1], NULL, 10);
     static const size_t sizes[] = {900, 1800, 3600, 14400, 57600};
+    size_t n_sizes = argc > 2 ? (size_t)atoi(argv[2]) : 5;
     printf("%8s %8s %10s %12s %14s %10s %10s\n", "spheres", "R_cyl", "steps", "seconds",
            "ns/part-step", "rebuilds", "contacts");
-    for (size_t s = 0; s < sizeof sizes / sizeof sizes[0]; s++) {
+    for (size_t s = 0; s < n_sizes && s < 5; s++) {
         size_t n = sizes[s];
         double rc = BENCH_RCYL * sqrt((double)n / 1800.0); /* same bed depth */
         char path[4096];
         snprintf(path, sizeof path, "%s/bed%zu.txt", argv[0], n);
         struct bench_bed b;
-        /* dense start (just above the floor) so large beds settle quickly */
-        if (bench_bed_cached(&b, path, n, rc, 0.5, 1.25 * 22.0)) {
+        /* dense start (just above the floor) so large beds settle quickly; poured at 4 dt0
+         * (7.5 steps per contact: coarse but stable) since only the packing matters here */
+        if (bench_bed_load(&b, path) && bench_pour_fast(&b, path, n, rc)) {
             fprintf(stderr, "bench: cannot pour %zu\n", n);
             return 1;
         }
         struct bench_model m;
         bench_model_default(&m);
         struct shake_result r;
-        uint64_t st = steps * 1800 / n > 200 ? steps * 1800 / n : 200;
+        uint64_t st = steps;
         if (shake(&b, &m, st, 3, &r))
             return 1;
         printf("%8zu %8.2f %10llu %12.3f %14.2f %10llu %10zu\n", b.n, rc,

@@ -152,6 +152,7 @@ int bench_bed_pour(struct bench_bed *b, size_t n_small, double r_cyl, double z0,
     }
     struct bench_model pm = *m;
     pm.amplitude = 0;
+    pm.n_threads = 1;
     struct dem_world *w = bench_world(&init, &pm);
     bench_bed_free(&init);
     if (!w)

@@ -93,8 +93,10 @@ echo "== 2. threads"
 "$B" threads "$BED" "$STEPS" || true
 
 echo
-echo "== 3. cost against size (same bed depth, cylinder widened; $STEPS x 1800/N steps)"
-"$B" size "$BUILD/tests/bench" "$STEPS"
+SIZE_STEPS=2000; NSIZES=5
+[ "$QUICK" = quick ] && SIZE_STEPS=500 && NSIZES=3
+echo "== 3. cost against size (same bed depth ~22 cm, cylinder widened; $SIZE_STEPS steps of the settled bed)"
+"$B" size "$BUILD/tests/bench" "$SIZE_STEPS" "$NSIZES"
 
 echo
 echo "== 4. what a scene does not need"

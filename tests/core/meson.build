@@ -10,10 +10,14 @@ core_tests = {
   'leapfrog' : 60,
   'gravity' : 30,
   'threads' : 60,
+  'scene' : 30,
+  'walls' : 60,
+  'golden' : 30,
 }
 foreach name, timeout : core_tests
   exe = executable('test_core_' + name, 'test_' + name + '.c',
     include_directories : test_inc,
+    c_args : ['-DREGOLITH_SCENES="' + (meson.project_source_root() / 'data' / 'scenes') + '"'],
     dependencies : [core_dep])
   test(name, exe, suite : 'core', timeout : timeout)
 endforeach

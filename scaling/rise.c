@@ -1,0 +1,143 @@
+/* SPDX-License-Identifier: MIT
+ * Rise detection in one run's time series (M14 §3.1, §3.3; physics.md §8; paper_setup.csv D5, D6).
+ *
+ * The series is sampled stroboscopically (series.c): once per drive cycle k at the fixed phase φ,
+ * i.e. at the continuous cycle count c_k = k + φ/2π. On these samples:
+ *   surface arrival at cycle k     z_l(c_k) > 2 z̄_s(c_k)                      (D5)
+ *   rise cycle k_rise              first k starting n_persist consecutive arrivals
+ *   rise time                      T = k_rise · 2π/ω                          (D6)
+ *   rise speed                     v = 2 z̄_s(c_{k_rise}) / T                   (D6)
+ *   final height                   z_l(c_{k_final}) and z_l / (2 z̄_s) there (F1: after 150 cycles)
+ * The verdict rule is the one documented at enum scaling_verdict in scaling.h. */
+#include <math.h>
+#include <stdio.h>
+#include <string.h>
+
+#include "scaling_internal.h"
+
+#define TWO_PI 6.283185307179586476925286766559
+
+void scaling_rise_options_init(struct scaling_rise_options *options)
+{
+    options->sample_phase = 0.0;
+    options->max_gap = 0.25;
+    options->n_persist = 1;
+    options->first_cycle = 1;
+    options->final_cycle = 150;
+}
+
+const char *scaling_verdict_str(enum scaling_verdict verdict)
+{
+    switch (verdict) {
+    case SCALING_VERDICT_YES:
+        return "BNE";
+    case SCALING_VERDICT_NO:
+        return "no BNE";
+    case SCALING_VERDICT_UNDECIDED:
+        return "undecided";
+    }
+    return "unknown verdict";
+}
+
+static void write_verdict(struct scaling_rise *r, long pending_start)
+{
+    char *t = r->verdict_text;
+    size_t cap = sizeof r->verdict_text;
+    switch (r->verdict) {
+    case SCALING_VERDICT_YES:
+        snprintf(t, cap,
+                 "BNE: z_l > 2*median(z_s) from cycle %ld for %u consecutive cycle(s) (sampled at "
+                 "phase %.3g rad, cycles %ld-%ld); rise time %.4g s, rise speed %.4g cm/s",
+                 r->rise_cycle, r->n_persist, r->sample_phase, r->first_sampled, r->last_sampled,
+                 r->rise_time, r->rise_speed);
+        break;
+    case SCALING_VERDICT_UNDECIDED:
+        snprintf(t, cap,
+                 "undecided: z_l > 2*median(z_s) at the last cycle(s) from %ld, fewer than the %u "
+                 "required (sampled at phase %.3g rad, cycles %ld-%ld)",
+                 pending_start, r->n_persist, r->sample_phase, r->first_sampled, r->last_sampled);
+        break;
+    case SCALING_VERDICT_NO:
+        snprintf(t, cap,
+                 "no BNE: z_l > 2*median(z_s) never held for %u consecutive cycle(s) (sampled at "
+                 "phase %.3g rad, cycles %ld-%ld; %zu fall-back(s); max z_l/(2 median z_s) = %.3g)",
+                 r->n_persist, r->sample_phase, r->first_sampled, r->last_sampled, r->n_fallbacks,
+                 r->max_ratio);
+        break;
+    }
+}
+
+enum scaling_status scaling_rise_measure(const struct scaling_series *series,
+                                         const struct scaling_rise_options *options,
+                                         struct scaling_rise *rise, struct scaling_error *err)
+{
+    struct scaling_rise_options def;
+    struct scaling_strobe_ st;
+    if (!options) {
+        scaling_rise_options_init(&def);
+        options = &def;
+    }
+    if (!rise)
+        return scaling_fail_(err, SCALING_ERR_NULL, "rise is NULL");
+    memset(rise, 0, sizeof *rise);
+    rise->first_crossing = rise->rise_cycle = rise->final_cycle = -1;
+    enum scaling_status rc = scaling_strobe_init_(&st, series, options, err);
+    if (rc)
+        return rc;
+
+    long final = options->final_cycle == 0 ? st.k_hi : options->final_cycle;
+    long run_start = -1;
+    unsigned long run_len = 0;
+    double run_zl = 0, run_zs = 0;
+    rise->sample_phase = options->sample_phase;
+    rise->n_persist = options->n_persist;
+    rise->first_sampled = st.k_lo;
+    rise->last_sampled = st.k_hi;
+    rise->max_ratio = -INFINITY;
+    for (long k = st.k_lo; k <= st.k_hi; k++) {
+        double zl, zs;
+        if ((rc = scaling_strobe_at_(&st, k, &zl, &zs, err)))
+            return rc;
+        double ratio = zl / (2.0 * zs);
+        if (ratio > rise->max_ratio)
+            rise->max_ratio = ratio;
+        if (k == final) {
+            rise->has_final = 1;
+            rise->final_cycle = k;
+            rise->final_intruder_z = zl;
+            rise->final_median_small_z = zs;
+            rise->final_ratio = ratio;
+        }
+        if (zl > 2.0 * zs) {
+            if (run_len == 0) {
+                run_start = k;
+                run_zl = zl;
+                run_zs = zs;
+                if (rise->first_crossing < 0)
+                    rise->first_crossing = k;
+            }
+            run_len++;
+            if (rise->rise_cycle < 0 && run_len >= options->n_persist) {
+                rise->rise_cycle = run_start;
+                rise->intruder_z_at_rise = run_zl;
+                rise->median_small_z_at_rise = run_zs;
+            }
+        } else {
+            if (run_len > 0 && rise->rise_cycle < 0)
+                rise->n_fallbacks++;
+            run_len = 0;
+        }
+    }
+
+    if (rise->rise_cycle >= 0) {
+        rise->verdict = SCALING_VERDICT_YES;
+        rise->rise_time = (double)rise->rise_cycle * TWO_PI / series->omega;
+        rise->rise_speed = 2.0 * rise->median_small_z_at_rise / rise->rise_time;
+    } else if (run_len > 0) {
+        rise->verdict = SCALING_VERDICT_UNDECIDED;
+    } else {
+        rise->verdict = SCALING_VERDICT_NO;
+    }
+    write_verdict(rise, run_start);
+    return scaling_ok_(err);
+}
