@@ -1,7 +1,7 @@
 #!/usr/bin/env bash
 # SPDX-License-Identifier: MIT
 # regolith's benchmarks (issue 7), one command from a clean clone:
-#   bash tests/bench/run.sh [quick]
+#   bash tests/bench/run.sh [quick|rise]
 # Builds (build/, default options) if needed, installs lammps and liggghts from Debian if
 # missing, pours and caches M14's default bed (build/tests/bench/bed1800.txt), then prints:
 #   1. throughput against LAMMPS and LIGGGHTS on the same bed, same steps, closest model
@@ -17,6 +17,7 @@ BUILD=${BUILD:-build}
 STEPS=${BENCH_STEPS:-36140}
 REPEAT=${BENCH_REPEAT:-3}
 [ "$QUICK" = quick ] && STEPS=${BENCH_STEPS:-5000} && REPEAT=${BENCH_REPEAT:-1}
+# `run.sh rise` runs everything plus the rise-cycle runs of item 5
 
 bash .ci/install-deps --bench
 [ -d "$BUILD" ] || meson setup "$BUILD" >/dev/null
@@ -35,35 +36,44 @@ echo "== kernels: $("$B" isa "$BED" 2>/dev/null || echo '?'), build: $BUILD ($(m
 echo
 echo "== 1. throughput: the settled 1801-sphere bed, $STEPS steps, one core, median of $REPEAT"
 "$B" export "$BED" "$STEPS" "$OUT" >/dev/null
-reg=(); lmp_t=(); lig_t=()
+reg=(); regc=(); lmp_t=(); lmp_c=(); lig_t=(); lig_c=()
+TIME=/usr/bin/time
 for r in $(seq "$REPEAT"); do
-  reg+=("$("$B" shake "$BED" "$STEPS" 1 | awk '/^RATE/{print $2}')")
+  line=$("$B" shake "$BED" "$STEPS" 1 | awk '/^RATE/{print $2, $4}')
+  reg+=("${line% *}"); regc+=("${line#* }")
   if command -v lmp >/dev/null; then
-    (cd "$OUT" && OMP_NUM_THREADS=1 lmp -in in.lammps -log lammps.log -screen none)
+    (cd "$OUT" && OMP_NUM_THREADS=1 $TIME -f "%U %S" -o lammps.time lmp -in in.lammps -log lammps.log -screen none)
     lmp_t+=("$(awk '/^Loop time/{print $4}' "$OUT/lammps.log")")
+    lmp_c+=("$(awk '{print $1 + $2}' "$OUT/lammps.time")")
   fi
   if command -v liggghts >/dev/null; then
-    (cd "$OUT" && liggghts -in in.liggghts -log liggghts.log -screen none)
+    (cd "$OUT" && $TIME -f "%U %S" -o liggghts.time liggghts -in in.liggghts -log liggghts.log -screen none)
     lig_t+=("$(awk '/^Loop time/{print $4}' "$OUT/liggghts.log")")
+    lig_c+=("$(awk '{print $1 + $2}' "$OUT/liggghts.time")")
   fi
 done
 N=1801
-R=$(printf '%s\n' "${reg[@]}" | median)
-printf '%-34s %16s %10s\n' "code" "particle-steps/s" "regolith/x"
-printf '%-34s %16.4g %10s\n' "regolith (runtime-dispatched)" "$R" "1.00"
-best=0
+R=$(printf '%s\n' "${reg[@]}" | median); RC=$(printf '%s\n' "${regc[@]}" | median)
+rate() { awk -v n=$N -v s="$STEPS" -v t="$1" 'BEGIN{print n*s/t}'; }
+ratio() { awk -v a="$1" -v b="$2" 'BEGIN{printf "%.2f", a/b}'; }
+printf '%-30s %14s %10s %14s %10s\n' "code" "wall p-steps/s" "regolith/x" "CPU p-steps/s" "regolith/x"
+printf '%-30s %14.4g %10s %14.4g %10s\n' "regolith ($("$B" isa "$BED") kernels)" "$R" "1.00" "$RC" "1.00"
+best=0; bestc=0
 if [ ${#lmp_t[@]} -gt 0 ]; then
-  T=$(printf '%s\n' "${lmp_t[@]}" | median); L=$(awk -v n=$N -v s="$STEPS" -v t="$T" 'BEGIN{print n*s/t}')
-  printf '%-34s %16.4g %10.2f\n' "LAMMPS $(lmp -h | awk '/^Large-scale/{print $(NF-3),$(NF-2),$(NF-1)}' | head -1)" "$L" "$(awk -v a="$R" -v b="$L" 'BEGIN{print a/b}')"
-  best=$L
+  L=$(rate "$(printf '%s\n' "${lmp_t[@]}" | median)"); LC=$(rate "$(printf '%s\n' "${lmp_c[@]}" | median)")
+  printf '%-30s %14.4g %10s %14.4g %10s\n' "LAMMPS $(cd "$OUT" && lmp -h | awk '/^Large-scale/{print $(NF-5),$(NF-4),$(NF-3)}' | head -1)" "$L" "$(ratio "$R" "$L")" "$LC" "$(ratio "$RC" "$LC")"
+  best=$L; bestc=$LC
 fi
 if [ ${#lig_t[@]} -gt 0 ]; then
-  T=$(printf '%s\n' "${lig_t[@]}" | median); G=$(awk -v n=$N -v s="$STEPS" -v t="$T" 'BEGIN{print n*s/t}')
-  printf '%-34s %16.4g %10.2f\n' "LIGGGHTS 3.8.0" "$G" "$(awk -v a="$R" -v b="$G" 'BEGIN{print a/b}')"
+  G=$(rate "$(printf '%s\n' "${lig_t[@]}" | median)"); GC=$(rate "$(printf '%s\n' "${lig_c[@]}" | median)")
+  printf '%-30s %14.4g %10s %14.4g %10s\n' "LIGGGHTS 3.8.0" "$G" "$(ratio "$R" "$G")" "$GC" "$(ratio "$RC" "$GC")"
   best=$(awk -v a="$best" -v b="$G" 'BEGIN{print a > b ? a : b}')
+  bestc=$(awk -v a="$bestc" -v b="$GC" 'BEGIN{print a > b ? a : b}')
 fi
-[ "$best" != 0 ] && echo "regolith / fastest peer: $(awk -v a="$R" -v b="$best" 'BEGIN{printf "%.2f", a/b}')x   (goal >= 3x, aim 5x)"
-echo "150 cycles (5.42e6 steps) at this rate: $(awk -v r="$R" 'BEGIN{printf "%.0f s", 1801*5.42e6/r}') on one core (goal < 120 s on this machine)"
+echo "(CPU p-steps/s: particle-steps per CPU-second of the whole process, setup included for the"
+echo " peers; on a shared machine it is the steadier figure)"
+[ "$best" != 0 ] && echo "regolith / fastest peer: $(ratio "$R" "$best")x wall, $(ratio "$RC" "$bestc")x CPU   (goal >= 3x, aim 5x)"
+echo "150 cycles (5.42e6 steps) at these rates: $(awk -v r="$R" -v c="$RC" 'BEGIN{printf "%.0f s wall, %.0f s CPU", 1801*5.42e6/r, 1801*5.42e6/c}') on one core (goal < 120 s)"
 cat <<'TXT'
 Peer settings: neighbour skin 0.05 cm (regolith's default 0.1 r_small), binned, rebuilt on
 demand (LAMMPS neigh_modify delay 0 every 1 check yes; LIGGGHTS delay 0); one MPI rank, one
@@ -106,6 +116,28 @@ echo
 echo "== 5. run time against error"
 "$B" error "$BED" "$OUT/error.png" $QUICK
 echo "plot: $OUT/error.png"
+if [ "$QUICK" = rise ]; then
+  # 5b. the default scene's rise cycle (regolith run, pour included, stop on surfacing) for a
+  # few settings and seeds: ~2-3 minutes per run on one core. Only with `run.sh rise`.
+  REG="$BUILD/pipelines/regolith"
+  printf '%-22s %6s %12s %10s\n' "setting" "seed" "rise cycle" "run [s]"
+  for setting in "k0 dt0:2.261947e9:1.851201e-6" "k0 2dt0:2.261947e9:3.702402e-6" \
+                 "k0/10 dt*:2.261947e8:5.853961e-6"; do
+    IFS=: read -r name kn dt <<<"$setting"
+    tag=${name//[ \/*]/_}; sc="$OUT/rise-$tag.ini"
+    sed 's/^\[stop\]/[stop]\non_surface = true/' data/scenes/default.ini > "$sc"
+    printf '\n[numerics]\nk_n = %s\ndt = %s\n' "$kn" "$dt" >> "$sc"
+    for seed in ${RISE_SEEDS:-1 2 3}; do
+      log="$OUT/rise-$tag-$seed.log"
+      "$REG" run "$sc" --seed "$seed" -o "$OUT/rise-$tag-$seed.h5" --quiet > "$log" 2>&1 || true
+      rc=$(sed -n 's/.*surfaced (z_l > 2 median z_s) at cycle \([0-9.]*\).*/\1/p' "$log")
+      t=$(sed -n 's/^run: .* in \([0-9.]*\) s,.*/\1/p' "$log")
+      printf '%-22s %6s %12s %10s\n' "$name" "$seed" "${rc:-none}" "${t:-?}"
+    done
+  done
+else
+  echo "rise-cycle change: run \`bash tests/bench/run.sh rise\` (regolith run per setting and seed, ~2-3 min each)"
+fi
 
 echo
 echo "== 6. stability stress"
