@@ -145,7 +145,8 @@ static int bench_pour_fast(struct bench_bed *b, const char *path, size_t n, doub
 {
     struct bench_model m;
     bench_model_default(&m);
-    m.dt *= 4;
+    m.k_n /= 100; /* M14's rule at 1/100 of the stiffness: dt 10x longer, 30 steps/contact */
+    m.dt *= 10;
     if (bench_bed_pour(b, n - 1, rc, 0.5, 1.25 * 22.0, 1, &m))
         return -1;
     return bench_bed_save(b, path);
@@ -166,8 +167,9 @@ static int cmd_size(int argc, char **argv)
         char path[4096];
         snprintf(path, sizeof path, "%s/bed%zu.txt", argv[0], n);
         struct bench_bed b;
-        /* dense start (just above the floor) so large beds settle quickly; poured at 4 dt0
-         * (7.5 steps per contact: coarse but stable) since only the packing matters here */
+        /* dense start (just above the floor) so large beds settle quickly, poured with springs
+         * 100x softer (and dt 10x longer) since only the packing matters here; the shaking
+         * then uses M14's k_n and dt (the first steps release the soft overlaps) */
         if (bench_bed_load(&b, path) && bench_pour_fast(&b, path, n, rc)) {
             fprintf(stderr, "bench: cannot pour %zu\n", n);
             return 1;

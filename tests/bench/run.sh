@@ -111,6 +111,19 @@ echo "== 3. cost against size (same bed depth ~22 cm, cylinder widened; $SIZE_ST
 echo
 echo "== 4. what a scene does not need"
 "$B" skip "$BED" "$STEPS"
+REG="$BUILD/pipelines/regolith"
+if [ -x "$REG" ]; then
+  # snapshots: two shaken cycles through `regolith run` from one poured bed, with and without
+  [ -f "$OUT/default-bed.h5" ] || "$REG" pour data/scenes/default.ini -o "$OUT/default-bed.h5" --quiet >/dev/null
+  for snap in 1 0; do
+    sc="$OUT/snap$snap.ini"
+    sed 's/^\[stop\]/[output]\nsnapshot_every = '"$snap"'\n\n[stop]/' data/scenes/default.ini > "$sc"
+    t=$("$REG" run "$sc" --bed "$OUT/default-bed.h5" --cycles 2 -o "$OUT/snap$snap.h5" --quiet | sed -n 's/^run: .* in \([0-9.]*\) s,.*/\1/p')
+    echo "regolith run, 2 cycles, snapshot_every = $snap cycle(s): ${t:-?} s"
+  done
+fi
+echo "stop-on-surfacing ([stop] on_surface = true) instead of 150 fixed cycles saves 1 - rise/150"
+echo "of the run: 43 % for the default scene's seed 1 (surfaced at cycle 85.75), 39 % at M14's 92."
 
 echo
 echo "== 5. run time against error"
