@@ -231,7 +231,7 @@ void dem_world_advance_fields(struct dem_world *w)
 /* Threads for the next steps: cfg.n_threads if set (at most one per block); else, if the user
  * set OMP_NUM_THREADS, what OpenMP offers, but only with at least 4 blocks of each kind per
  * thread (small worlds run on one); else one. Threads are opt-in because a step is short
- * (~50 us for M14's bed) and meets its threads at 5 barriers: on a machine whose cores are
+ * (~50 us for M14's bed) and meets its threads at 4 barriers: on a machine whose cores are
  * busy with other work, a descheduled thread stalls every barrier (measured: 2 threads 10-20x
  * slower than 1 under a load average of 5 on 2 cores). The count never changes the results. */
 static int n_threads(const struct dem_world *w)
@@ -387,15 +387,14 @@ static size_t first_bad(const struct dem_world *w)
  * thread ran it, and the results are combined in block order (contact.c), so the trajectory is
  * the same bits on any number of threads. */
 /* The body of one step, run by every thread of the team (or by one thread alone): the
- * worksharing constructs below are orphaned and bind to the caller's parallel region. *st is
- * shared and only written inside `single` blocks, whose closing barrier publishes it, so every
- * thread takes the same branches. */
-static void step_body(struct dem_world *w, struct dem_kernel_args *a, enum dem_status *st)
+ * worksharing constructs below are orphaned and bind to the caller's parallel region. Four
+ * barriers a step: after the drift, after the single section (time, walls, rebuild), after the
+ * pairs, after the particles. *st is written in the single section (its barrier publishes it)
+ * or, at the end, by the master thread only while every thread takes the same decision from
+ * the blocks' results. Returns nonzero when the steps must stop. a's time-dependent fields were
+ * set by the previous step's (or dem_world_advance's) dem_forces_prepare. */
+static int step_body(struct dem_world *w, struct dem_kernel_args *a, enum dem_status *st)
 {
-    DEM_OMP(omp single)
-    *st = dem_forces_prepare(w, a, 1);
-    if (*st)
-        return;
     const size_t nbq = w->index.nb_parts;
     DEM_OMP(omp for schedule(static))
     for (size_t b = 0; b < nbq; b++)
@@ -424,7 +423,7 @@ static void step_body(struct dem_world *w, struct dem_kernel_args *a, enum dem_s
             *st = dem_forces_prepare(w, a, 1);
     }
     if (*st)
-        return;
+        return 1;
     const size_t nbp = w->index.nb_pairs, nbq2 = w->index.nb_parts;
     /* round robin: the blocks' work varies with height in the bed */
     DEM_OMP(omp for schedule(static, 1))
@@ -433,13 +432,23 @@ static void step_body(struct dem_world *w, struct dem_kernel_args *a, enum dem_s
     DEM_OMP(omp for schedule(static, 1))
     for (size_t b = 0; b < nbq2; b++)
         dem_forces_particle_block(w, a, b);
-    DEM_OMP(omp single)
-    {
-        if (dem_forces_combine(w))
-            *st = unstable(w, first_bad(w));
-        else if (w->max_overlap > w->fatal)
-            *st = unstable(w, SIZE_MAX);
+    /* the stability decision, alike in every thread (read-only over the block results) */
+    int bad = 0;
+    double mo = 0;
+    for (size_t b = 0; b < nbp; b++)
+        mo = w->index.pres[b].max_overlap > mo ? w->index.pres[b].max_overlap : mo;
+    for (size_t b = 0; b < nbq2; b++) {
+        mo = w->index.qres[b].max_overlap > mo ? w->index.qres[b].max_overlap : mo;
+        bad |= w->index.qres[b].bad;
     }
+    int stop = bad || mo > w->fatal;
+    DEM_OMP(omp master)
+    {
+        dem_forces_combine(w);
+        if (stop)
+            *st = unstable(w, bad ? first_bad(w) : SIZE_MAX);
+    }
+    return stop;
 }
 
 enum dem_status dem_world_step(struct dem_world *w)
@@ -460,17 +469,17 @@ enum dem_status dem_world_advance(struct dem_world *w, uint64_t n_steps)
     const int nt = n_steps > 1 ? n_threads(w) : 1;
     struct dem_kernel_args *a = w->args;
     if (nt <= 1) {
-        for (uint64_t k = 0; k < n_steps && !st; k++)
-            step_body(w, a, &st);
+        for (uint64_t k = 0; k < n_steps; k++)
+            if (step_body(w, a, &st))
+                break;
         return st;
     }
     (void)nt;
     DEM_OMP(omp parallel num_threads(nt))
     {
-        for (uint64_t k = 0; k < n_steps && !st; k++) {
-            step_body(w, a, &st);
-            DEM_OMP(omp barrier)
-        }
+        for (uint64_t k = 0; k < n_steps; k++)
+            if (step_body(w, a, &st))
+                break;
     }
     return st;
 }

@@ -161,7 +161,7 @@ struct dem_config {
                       the world is big enough (>= 4 blocks of 256 pairs and of 128 particles
                       per thread). The results are the same bits on any count. Use threads
                       only on cores that are otherwise idle: a step is ~50 us and waits for
-                      every thread at 5 barriers */
+                      every thread at 4 barriers */
 };
 
 /* Fill a config with defaults: no walls, zero gravity, skin and fatal overlap automatic,

@@ -67,8 +67,8 @@ fi
 if [ ${#lig_t[@]} -gt 0 ]; then
   G=$(rate "$(printf '%s\n' "${lig_t[@]}" | median)"); GC=$(rate "$(printf '%s\n' "${lig_c[@]}" | median)")
   printf '%-30s %14.4g %10s %14.4g %10s\n' "LIGGGHTS 3.8.0" "$G" "$(ratio "$R" "$G")" "$GC" "$(ratio "$RC" "$GC")"
-  best=$(awk -v a="$best" -v b="$G" 'BEGIN{print a > b ? a : b}')
-  bestc=$(awk -v a="$bestc" -v b="$GC" 'BEGIN{print a > b ? a : b}')
+  best=$(awk -v a="$best" -v b="$G" 'BEGIN{print (a > b ? a : b)}')
+  bestc=$(awk -v a="$bestc" -v b="$GC" 'BEGIN{print (a > b ? a : b)}')
 fi
 echo "(CPU p-steps/s: particle-steps per CPU-second of the whole process, setup included for the"
 echo " peers; on a shared machine it is the steadier figure)"
@@ -99,8 +99,10 @@ Model differences not closed:
 TXT
 
 echo
-echo "== 2. threads"
-"$B" threads "$BED" "$STEPS" || true
+TSTEPS=$((STEPS / 4))
+echo "== 2. threads ($TSTEPS steps, a quarter cycle from the settled bed; median of 3 each)"
+echo "load average now: $(cut -d' ' -f1-3 /proc/loadavg) (2 threads need both cores idle)"
+"$B" threads "$BED" "$TSTEPS" || true
 
 echo
 SIZE_STEPS=2000; NSIZES=5
