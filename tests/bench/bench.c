@@ -202,7 +202,7 @@ static int cmd_skip(int argc, char **argv)
                 {"mu_t = 0.1 (twisting term on)", 0.1, 0.1, 0.7},
                 {"mu_s = 0 (no tangential spring)", 0.1, 0, 0},
                 {"mu_s = mu_r = 0 (normal force only)", 0, 0, 0}};
-    printf("%-44s %14s %10s\n", "scene", "part-steps/s", "vs default");
+    printf("%-44s %14s %10s\n", "scene (CPU time, median of 3)", "part-steps/s", "time vs default");
     double base = 0;
     for (size_t k = 0; k < sizeof rows / sizeof rows[0]; k++) {
         struct bench_model m;
@@ -214,8 +214,9 @@ static int cmd_skip(int argc, char **argv)
         if (shake(&b, &m, steps, 3, &r))
             return 1;
         if (k == 0)
-            base = r.seconds;
-        printf("%-44s %14.4g %9.1f%%\n", rows[k].name, r.rate, 100 * (r.seconds / base - 1));
+            base = r.cpu;
+        printf("%-44s %14.4g %9.1f%%\n", rows[k].name, (double)b.n * (double)steps / r.cpu,
+               100 * (r.cpu / base - 1));
     }
     bench_bed_free(&b);
     return 0;

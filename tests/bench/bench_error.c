@@ -3,13 +3,13 @@
  *
  * Error grid: dt in {dt0/4, dt0/2, dt0, 2 dt0, 4 dt0} x k_n in {k0, k0/10, k0/100}, with dt
  * following sqrt(m/k_n) (so dt0 becomes dt0 sqrt(k0/k_n)). For each setting:
- *   time     the 150-cycle default run's wall time, from the throughput of one shaken cycle;
+ *   time     the 150-cycle default run's time on one core, from the CPU time of one shaken cycle;
  *   overlap  the largest overlap / smaller radius over that cycle (small-small and intruder);
  *   restit.  |e - eps_n| / eps_n of a head-on small-small impact at 200 cm/s, eps_n = 0.5;
  *   energy   the largest relative energy deviation of a 216-sphere elastic frictionless gas in
  *            a box over the same simulated time (1e4 dt0).
- * The change of the default scene's rise cycle needs `regolith run` (the runs pipeline) and
- * is not measured here.
+ * The change of the default scene's rise cycle is measured by `tests/bench/run.sh rise`
+ * (regolith run per setting and seed).
  */
 #include <math.h>
 #include <stdio.h>
@@ -138,7 +138,7 @@ static void shake_cycles(const struct bench_bed *b, const struct bench_model *m,
         return;
     }
     uint64_t steps = (uint64_t)(cycles * 2 * M_PI / m->omega / m->dt);
-    double t0 = bench_now();
+    double t0 = bench_cpu(); /* CPU time: steadier than the wall clock on a shared machine */
     uint64_t done = 0;
     while (done < steps) {
         uint64_t k = steps - done < 20 ? steps - done : 20;
@@ -154,7 +154,7 @@ static void shake_cycles(const struct bench_bed *b, const struct bench_model *m,
             break;
         }
     }
-    r->rate = (double)b->n * (double)done / (bench_now() - t0);
+    r->rate = (double)b->n * (double)done / (bench_cpu() - t0);
     struct dem_particles_view v = dem_world_particles(w);
     double zmin = -m->amplitude - 1.0;
     for (size_t i = 0; i < v.n && !r->status; i++) {
@@ -207,8 +207,8 @@ int bench_error_table(const char *bed_path, const char *png, int quick)
            "intruder landing); restit.: head-on small-small impact at 200 cm/s, eps_n = 0.5;\n"
            "gas energy: max |E - E0|/E0 over %.3g s. Softer k_n is a model change: bigger overlaps\n"
            "(and, in the peers, an intruder surfacing ~15 %% sooner).\n"
-           "Rise-cycle change on a few seeds: NOT MEASURED (needs `regolith run`, the runs "
-           "pipeline).\n",
+           "150 cyc: one core, from the CPU time of the shaken cycle. The rise-cycle change on a\n"
+           "few seeds: `bash tests/bench/run.sh rise` (regolith run per setting and seed).\n",
            t_gas);
 #ifdef HAVE_PLPLOT
     plsdev("pngcairo");
@@ -233,7 +233,7 @@ int bench_error_table(const char *bed_path, const char *png, int quick)
         }
     plcol0(15);
     plenv(log10(xmin) - 0.1, log10(xmax) + 0.1, log10(ymin) - 0.3, log10(ymax) + 0.3, 0, 30);
-    pllab("wall time of the 150-cycle default run [s]", "error [%]",
+    pllab("time of the 150-cycle default run, one core [s]", "error [%]",
           "regolith: run time against error (dt x {1/4,1/2,1,2,4}, k_n x {1, 1/10, 1/100})");
     const char *names[3] = {"max overlap / r", "restitution error", "gas energy error"};
     int colors[3] = {1, 3, 9};

@@ -111,8 +111,8 @@ echo "== 3. cost against size (same bed depth ~22 cm, cylinder widened; $SIZE_ST
 "$B" size "$BUILD/tests/bench" "$SIZE_STEPS" "$NSIZES"
 
 echo
-echo "== 4. what a scene does not need"
-"$B" skip "$BED" "$STEPS"
+echo "== 4. what a scene does not need (2000 steps of the settled bed: the same contacts in every row)"
+"$B" skip "$BED" 2000
 REG="$BUILD/pipelines/regolith"
 if [ -x "$REG" ]; then
   # snapshots: two shaken cycles through `regolith run` from one poured bed, with and without
