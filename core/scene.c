@@ -680,6 +680,37 @@ static double pour_area(const struct dem_scene *s)
     return 0;
 }
 
+/* Is the scene's dt below the stability bound of its stiffest, lightest pair in gravity a_g? */
+static void check_dt(struct load_ctx *c, double a_g)
+{
+    const struct dem_scene *s = c->s;
+    double ds = s->particles.diameter;
+    struct dem_scene_derived d;
+    char e[256];
+    if (dem_scene_derive(s, a_g, &d, e, sizeof e) != DEM_OK)
+        return;
+    double m_min = small_mass(s) *
+                   pow(fmax(ds - 4 * s->particles.diameter_sigma, 0.5 * ds) / ds, 3);
+    double eps = fmin(s->material.eps_n, s->wall_material.eps_n);
+    double bound = dem_stability_bound(d.k_n, d.k_t, 0.5 * m_min, eps);
+    if (d.dt > bound)
+        add_error(c, line_of(c, "numerics", "dt"), "numerics",
+                  was_set(c, "numerics", "dt") || s->numerics.dt > 0 ? "dt" : "steps_per_contact",
+                  "dt = %.6g s is above the stability bound %.6g s of the stiffest, lightest pair "
+                  "(k = %.6g g s^-2)",
+                  d.dt, bound, fmax(d.k_n, 3.5 * d.k_t));
+}
+
+enum dem_status dem_scene_check_numerics(const struct dem_scene *s, double a_g, const char *name,
+                                         char *err, size_t errlen)
+{
+    struct load_ctx c = {.s = (struct dem_scene *)s, .name = name, .err = err,
+                         .errlen = errlen};
+    err[0] = 0;
+    check_dt(&c, a_g);
+    return c.n_errors ? DEM_ERR_INVALID : DEM_OK;
+}
+
 static void cross_checks(struct load_ctx *c)
 {
     const struct dem_scene *s = c->s;
@@ -762,22 +793,8 @@ static void cross_checks(struct load_ctx *c)
                   "zero gravity cannot pour a bed");
     /* timestep stability (only when a_g is known here; a body is checked by the caller) */
     double a_g = dem_scene_gravity_magnitude(s);
-    if (isfinite(a_g) && a_g > 0) {
-        struct dem_scene_derived d;
-        char e[256];
-        if (dem_scene_derive(s, a_g, &d, e, sizeof e) == DEM_OK) {
-            double m_min = small_mass(s) * pow(fmax(ds - 4 * s->particles.diameter_sigma,
-                                                    0.5 * ds) / ds, 3);
-            double eps = fmin(s->material.eps_n, s->wall_material.eps_n);
-            double bound = dem_stability_bound(d.k_n, d.k_t, 0.5 * m_min, eps);
-            if (d.dt > bound)
-                add_error(c, line_of(c, "numerics", "dt"), "numerics",
-                          was_set(c, "numerics", "dt") ? "dt" : "steps_per_contact",
-                          "dt = %.6g s is above the stability bound %.6g s of the stiffest, "
-                          "lightest pair (k = %.6g g s^-2)",
-                          d.dt, bound, fmax(d.k_n, 3.5 * d.k_t));
-        }
-    }
+    if (isfinite(a_g) && a_g > 0)
+        check_dt(c, a_g);
 }
 
 enum dem_status dem_scene_validate(const struct dem_scene *s, const char *name, char *err,

@@ -127,6 +127,11 @@ static int load_scene(const char *path, struct dem_scene *s, double *a_g)
         fprintf(stderr, "%s: %s", path, err);
         return EXIT_USAGE;
     }
+    if (s->gravity.kind == DEM_SCENE_GRAVITY_BODY &&
+        dem_scene_check_numerics(s, *a_g, path, err, sizeof err)) {
+        fprintf(stderr, "%s", err);
+        return EXIT_USAGE;
+    }
     return EXIT_OK;
 }
 

@@ -400,6 +400,11 @@ int dem_scene_each(const struct dem_scene *s, int (*fn)(void *ctx, const struct 
  * needed. Loading it gives back the same scene. */
 size_t dem_scene_format(const struct dem_scene *s, char *buf, size_t len);
 
+/* The timestep check for a gravity magnitude the caller resolved (a named body): DEM_ERR_INVALID
+ * with "NAME: [numerics] dt: ..." when dt is above the stability bound. */
+enum dem_status dem_scene_check_numerics(const struct dem_scene *s, double a_g, const char *name,
+                                         char *err, size_t errlen);
+
 /* Derived quantities of a scene, given the gravity magnitude a_g [cm s^-2] the caller resolved
  * (vector, body or jolt magnitude). */
 struct dem_scene_derived {
