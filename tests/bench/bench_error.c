@@ -273,7 +273,7 @@ int bench_error_table(const char *bed_path, const char *png, int quick)
              PL_POSITION_RIGHT | PL_POSITION_INSIDE, 0, 0, 0.1, 0, 0, 1, 1, 1, 3, opt, 1.0, 1.0,
              2.0, 1.0, tcol, names, NULL, NULL, NULL, NULL, lcol, lsty, lw, scol, ss, sn, sym);
     plcol0(15);
-    plmtex("b", 5.0, 0.0, 0.0, "dots/solid: k0 (M14); crosses: k0/10; circles: k0/100. Each curve: dt from dt*/4 (right) to 4dt* (left)");
+    plmtex("b", 4.2, 0.5, 0.5, "dots: k0 (M14), crosses: k0/10, circles: k0/100; dt from dt*/4 (right) to 4 dt* (left)");
     plend();
 #else
     (void)png;

@@ -1,7 +1,7 @@
 #!/usr/bin/env bash
 # SPDX-License-Identifier: MIT
 # regolith's benchmarks (issue 7), one command from a clean clone:
-#   bash tests/bench/run.sh [quick|rise]
+#   bash tests/bench/run.sh [quick|peers|rise]    (peers: section 1 only)
 # Builds (build/, default options) if needed, installs lammps and liggghts from Debian if
 # missing, pours and caches M14's default bed (build/tests/bench/bed1800.txt), then prints:
 #   1. throughput against LAMMPS and LIGGGHTS on the same bed, same steps, closest model
@@ -97,6 +97,7 @@ Model differences not closed:
    onto the tangent plane instead of rotated with the contact frame; twisting friction (mu_t)
    is 0 in M14 and absent in the peers' inputs.
 TXT
+[ "$QUICK" = peers ] && exit 0
 
 echo
 TSTEPS=$((STEPS / 4))
