@@ -2,6 +2,7 @@
 # regolith_core: the DEM engine (public header core/include/dem.h).
 core_inc = include_directories('include')
 core_sources = files(
+  'bed_rescale.c',
   'contact.c',
   'gravity.c',
   'h5io.c',

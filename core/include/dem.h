@@ -461,6 +461,18 @@ enum dem_status dem_bed_write(const char *path, const struct dem_world *w,
 enum dem_status dem_bed_read(const char *path, const struct dem_scene *s, double a_g,
                              struct dem_world **out, char *err, size_t errlen);
 
+/* Write the bed `in` (poured for scene s_in in gravity a_g_in) as a bed `out` for scene s_out in
+ * gravity a_g_out: the same configuration with the time unit stretched by 1/r,
+ * r = sqrt(a_g_out / a_g_in). Positions and contact-spring stretches are kept; velocities and
+ * spins are multiplied by r, forces, torques, gravity and stored energy by r^2, times divided by
+ * r. If s_out's k_n and k_t are r^2 times and its dt 1/r times those of s_in (M14's scaling at
+ * fixed A~, w~), shaking `out` repeats a run of `in` in the new units up to round-off. With other
+ * springs it is the same configuration, not a rest state of them: the overlaps still carry the
+ * loads of a_g_in. s_out must otherwise describe the same bed (dem_bed_read checks `out`). */
+enum dem_status dem_bed_rescale(const char *in, const struct dem_scene *s_in, double a_g_in,
+                                const char *out, const struct dem_scene *s_out,
+                                double a_g_out, char *err, size_t errlen);
+
 /* One row of a run's time series (heights relative to the moving floor). */
 struct dem_observation {
     uint64_t step;            /* steps since shaking began */
