@@ -16,6 +16,7 @@ enum { EXIT_OK = 0, EXIT_RUN_ERROR = 1, EXIT_USAGE = 2 };
     X(scene, "list every scene key (--keys) or check a scene file (--check)")                 \
     X(render, "render snapshots of a run as PNG frames or a movie (OSMesa, offscreen)")      \
     X(report, "write asteroid reports: impact shaking vs the Brazil-nut thresholds")         \
+    X(scaling, "check M14's scaling laws: six gravities (gravity), the critical speed (critical-speed)") \
     X(version, "print the program version")
 
 #define X(name, summary) int cmd_##name(int argc, char **argv);

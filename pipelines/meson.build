@@ -8,6 +8,9 @@ if not plplot_dep.found()
 endif
 pipeline_sources += files('cmd_report.c', 'report_figures.c', 'report_html.c', 'report_json.c')
 pipeline_deps += [plplot_dep, cjson_dep]
+pipeline_sources += files('cmd_scaling.c', 'scaling_pool.c', 'scaling_collect.c',
+  'scaling_page.c')
+pipeline_deps += [scaling_dep]
 
 regolith_exe = executable('regolith', pipeline_sources,
   dependencies : pipeline_deps,

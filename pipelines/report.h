@@ -33,6 +33,11 @@ int report_write_figures(const struct seismic_report *rep, const char *dir, char
 int report_write_json(const struct seismic_report *rep, const struct report_meta *meta,
                       const char *path, char *why, size_t len);
 
+/* The page style (CSS) and the figure-check script of report.html, shared with the summary page
+ * of `regolith scaling` so both look alike. */
+extern const char report_html_style[];
+extern const char report_html_script[];
+
 int report_write_html(const struct seismic_report *rep, const struct report_meta *meta,
                       const char *path, char *why, size_t len);
 

@@ -50,7 +50,7 @@ static const char *duration(double t, char *buf, size_t len)
     return buf;
 }
 
-static const char style[] =
+const char report_html_style[] =
     "body{font-family:'DejaVu Sans',Helvetica,Arial,sans-serif;max-width:1150px;margin:2em auto;"
     "padding:0 1em;color:#222;line-height:1.45}"
     "h1{font-size:1.6em;margin-bottom:.2em}h2{font-size:1.25em;margin-top:1.6em;"
@@ -65,7 +65,7 @@ static const char style[] =
     "figcaption{font-size:.9em;color:#444}.missing{color:#d62728;font-weight:bold}"
     ".meta{font-size:.85em;color:#555}code{background:#f3f3f3;padding:0 .2em}";
 
-static const char script[] =
+const char report_html_script[] =
     "(function(){var imgs=document.images,ok=0,done=0;function fin(){done++;"
     "if(done===imgs.length)document.body.setAttribute('data-figures','loaded '+ok+'/'+"
     "imgs.length);}for(var i=0;i<imgs.length;i++){(function(im){function good(){"
@@ -243,7 +243,7 @@ int report_write_html(const struct seismic_report *rep, const struct report_meta
     esc(f, b->name);
     fprintf(f, ": impact shaking and the Brazil-nut effect</title>\n<style>%s</style>\n"
                "</head>\n<body>\n<h1>",
-            style);
+            report_html_style);
     esc(f, b->name);
     fputs(": does impact shaking reach the Brazil-nut regime?</h1>\n<p class=meta>Report by "
           "<code>regolith</code> ",
@@ -302,7 +302,7 @@ int report_write_html(const struct seismic_report *rep, const struct report_meta
           "case sets Q<sub>s</sub> = Q*<sub>D</sub>.</li>\n"
           "<li>Rise time: depth / rise speed (M14 &sect;3.5).</li>\n</ul>\n",
           f);
-    fprintf(f, "<script>%s</script>\n</body></html>\n", script);
+    fprintf(f, "<script>%s</script>\n</body></html>\n", report_html_script);
     if (fclose(f) != 0) {
         snprintf(why, len, "%s: cannot write", path);
         return 1;

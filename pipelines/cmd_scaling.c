@@ -1,0 +1,767 @@
+/* SPDX-License-Identifier: MIT
+ * `regolith scaling gravity` and `regolith scaling critical-speed` (issue 6; M14 §3.3, §3.5;
+ * physics.md §8): plan the pours and shaking runs, run them in a pool of processes
+ * (scaling_pool.c), resume after an interruption, and turn the run files into laws
+ * (scaling_collect.c) and a summary page (scaling_page.c).
+ *
+ * gravity: the experiment at (w~, A~) = (3, 1) in the gravity of each body of data/bodies.csv
+ * named, with the Earth bed of each seed rescaled to the body's units (dem_bed_rescale) and
+ * k_n, k_t ∝ a_g, dt ∝ 1/sqrt(a_g), so that each run is the Earth run in other units: the
+ * dimensionless trajectories must coincide and the rise speed go as a_g^(1/2). A second variant
+ * keeps k_n, k_t and dt at the Earth values (same bed, same shaking groups).
+ * critical-speed: rise speed against v~_osc = A~ w~ over A~ = 1, w~ = 1..4 and w~ = 3,
+ * A~ = 0.5..3, several seeds each, and v~_c as the zero crossing of the weighted line.
+ * Exit codes: 0 ok, 1 a run failed or the sweep was interrupted, 2 usage error. */
+#include <errno.h>
+#include <math.h>
+#include <stdarg.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+#include <sys/stat.h>
+#include <time.h>
+#include <unistd.h>
+
+#include "commands.h"
+#include "pipeline_util.h"
+#include "scaling_pipeline.h"
+
+static const char *const default_bodies[] = {"earth", "moon", "ceres", "sylvia", "eros",
+                                             "itokawa"};
+
+static void help(FILE *f)
+{
+    fputs(
+        "usage: regolith scaling gravity [OPTIONS]\n"
+        "       regolith scaling critical-speed [--bed default|shallow|deep|wide] [OPTIONS]\n"
+        "\n"
+        "gravity: the Brazil-nut experiment at (w~, A~) = (3, 1) under the gravity of Earth, the\n"
+        "  Moon, Ceres, Sylvia, Eros and Itokawa (data/bodies.csv). Each seed's bed is poured on\n"
+        "  Earth and rescaled to every body with k_n, k_t ∝ a_g and dt ∝ 1/sqrt(a_g), so each\n"
+        "  run is the Earth run in other units. Prints the largest deviation of the\n"
+        "  dimensionless trajectories (heights in d_s against cycle) from Earth's, and beta of\n"
+        "  rise speed ∝ a_g^beta against 1/2. A second variant keeps k_n, k_t and dt at Earth's\n"
+        "  values (same beds) and shows how far the results move. Prints the\n"
+        "  `regolith report itokawa eros --rise-law C,BETA` command with the measured law.\n"
+        "critical-speed: rise speed against v~_osc = A~ w~ for A~ = 1, w~ = 1..4 and w~ = 3,\n"
+        "  A~ = 0.5..3, several seeds each (one Earth bed per seed), then v~_c +- se as the zero\n"
+        "  crossing of the weighted straight line (scaling_fit_crossing).\n"
+        "\n"
+        "Runs are independent processes, --jobs at a time. Rerunning the same command resumes:\n"
+        "finished runs (the run file reads back) are kept, interrupted ones continue from their\n"
+        "checkpoints (Ctrl-C or SIGTERM checkpoints them), and the summary is rebuilt from the\n"
+        "run files. Output in DIR: summary.h5, summary.json, summary.html, PNG plots, runs/\n"
+        "(run files), beds/, scenes/ (each run's scene: `regolith run` reruns it), logs/.\n"
+        "\n"
+        "options:\n"
+        "  -o, --output DIR        output folder (default results/scaling-<command>[-quick])\n"
+        "  -j, --jobs N            processes at a time (default: the number of cores)\n"
+        "  --quick                 a small bed (data/scenes/quick.ini: 300 spheres, 7 cm\n"
+        "                          cylinder, at most 60 cycles, stop on surfacing): minutes\n"
+        "  --test-size             a tiny bed (120 spheres) and a few cycles: seconds; what the\n"
+        "                          test suite runs (not for results)\n"
+        "  --seeds N               beds (seeds) per point (gravity: 1, critical-speed: 3; with\n"
+        "                          --quick 1 and 2)\n"
+        "  --seed S                first seed (default: the scene's)\n"
+        "  --cycles N              cycles at most (default 150; --quick 60)\n"
+        "  --checkpoint-minutes M  checkpoint each run every M minutes (default 5)\n"
+        "  --scene FILE            use this scene as the bed instead (its shaking is replaced)\n"
+        "  --quiet                 no progress on stderr\n"
+        "gravity:\n"
+        "  --bodies LIST           comma-separated bodies, Earth first (default\n"
+        "                          earth,moon,ceres,sylvia,eros,itokawa)\n"
+        "  --fixed-k LIST|none     bodies of the fixed-k_n variant (default moon,ceres,sylvia;\n"
+        "                          --quick moon,ceres; --test-size moon); its cost per cycle\n"
+        "                          grows as 1/sqrt(a_g): Sylvia's is 14 x, Itokawa's 350 x Earth's\n"
+        "critical-speed:\n"
+        "  --bed NAME              default, shallow, deep or wide (data/scenes/NAME.ini)\n"
+        "  --omegas LIST           w~ values at A~ = 1 (default 1,1.5,2,2.5,3,3.5,4; --quick\n"
+        "                          1,2,3,4)\n"
+        "  --amplitudes LIST       A~ values at w~ = 3 (default 0.5,1,1.5,2,2.5,3; --quick\n"
+        "                          0.5,2,3)\n"
+        "\n"
+        "examples:\n"
+        "  regolith scaling gravity --quick\n"
+        "  regolith scaling gravity --seeds 3 -j 8 -o results/gravity\n"
+        "  regolith scaling critical-speed --quick --seeds 3\n"
+        "  regolith scaling critical-speed --bed shallow -j 16\n"
+        "\n"
+        "exit codes: 0 ok, 1 a run failed or the sweep was interrupted (rerun to resume),\n"
+        "2 usage error\n",
+        f);
+}
+
+struct opts {
+    enum sp_mode mode;
+    const char *out, *scene, *bed;
+    int jobs, quick, test_size, quiet;
+    long seeds;
+    int have_seed;
+    uint64_t seed;
+    double cycles, ckpt_min;
+    char bodies[SP_MAX_BODIES][32];
+    size_t n_bodies;
+    char fixed[SP_MAX_BODIES][32];
+    size_t n_fixed;
+    int fixed_given;
+    double omegas[SP_MAX_GRID], amps[SP_MAX_GRID];
+    size_t n_omegas, n_amps;
+};
+
+__attribute__((format(printf, 1, 2))) static int usage_error(const char *fmt, ...)
+{
+    va_list ap;
+    va_start(ap, fmt);
+    fprintf(stderr, "regolith scaling: ");
+    vfprintf(stderr, fmt, ap);
+    fprintf(stderr, "\n(see regolith scaling --help)\n");
+    va_end(ap);
+    return EXIT_USAGE;
+}
+
+static int parse_list_names(const char *v, char (*out)[32], size_t *n)
+{
+    *n = 0;
+    char buf[512];
+    snprintf(buf, sizeof buf, "%s", v);
+    for (char *save = NULL, *t = strtok_r(buf, ",", &save); t; t = strtok_r(NULL, ",", &save)) {
+        if (*n == SP_MAX_BODIES || strlen(t) >= 32 || !*t)
+            return -1;
+        snprintf(out[(*n)++], 32, "%s", t);
+    }
+    return *n ? 0 : -1;
+}
+
+static int parse_list_numbers(const char *v, double *out, size_t *n)
+{
+    *n = 0;
+    char buf[512];
+    snprintf(buf, sizeof buf, "%s", v);
+    for (char *save = NULL, *t = strtok_r(buf, ",", &save); t; t = strtok_r(NULL, ",", &save)) {
+        char *end;
+        double x = strtod(t, &end);
+        if (*end || !(x > 0) || !isfinite(x) || *n == SP_MAX_GRID)
+            return -1;
+        out[(*n)++] = x;
+    }
+    return *n ? 0 : -1;
+}
+
+static int parse_number(const char *v, double *x)
+{
+    char *end;
+    errno = 0;
+    *x = strtod(v, &end);
+    return end != v && !*end && !errno && isfinite(*x);
+}
+
+static int parse_opts(int argc, char **argv, struct opts *o)
+{
+    memset(o, 0, sizeof *o);
+    o->seeds = -1;
+    o->ckpt_min = 5;
+    if (argc < 2)
+        return usage_error("name a sub-command: gravity or critical-speed");
+    if (!strcmp(argv[1], "-h") || !strcmp(argv[1], "--help")) {
+        help(stdout);
+        return -1;
+    }
+    if (!strcmp(argv[1], "gravity"))
+        o->mode = SP_GRAVITY;
+    else if (!strcmp(argv[1], "critical-speed"))
+        o->mode = SP_CRITICAL;
+    else
+        return usage_error("unknown sub-command '%s' (gravity or critical-speed)", argv[1]);
+    for (int i = 2; i < argc; i++) {
+        const char *a = argv[i], *val = NULL;
+        char name[64];
+        const char *eq = a[0] == '-' && a[1] == '-' ? strchr(a, '=') : NULL;
+        if (eq && (size_t)(eq - a) < sizeof name) {
+            memcpy(name, a, (size_t)(eq - a));
+            name[eq - a] = '\0';
+            val = eq + 1;
+        } else {
+            snprintf(name, sizeof name, "%s", a);
+        }
+#define VALUE()                                                                                \
+    do {                                                                                       \
+        if (!val) {                                                                            \
+            if (i + 1 >= argc)                                                                 \
+                return usage_error("%s needs a value", name);                                  \
+            val = argv[++i];                                                                   \
+        }                                                                                      \
+    } while (0)
+        double x;
+        if (!strcmp(name, "-h") || !strcmp(name, "--help")) {
+            help(stdout);
+            return -1;
+        } else if (!strcmp(name, "-o") || !strcmp(name, "--output")) {
+            VALUE();
+            if (!*val)
+                return usage_error("--output needs a folder");
+            o->out = val;
+        } else if (!strcmp(name, "-j") || !strcmp(name, "--jobs")) {
+            VALUE();
+            if (!parse_number(val, &x) || x < 1 || x > 256 || x != floor(x))
+                return usage_error("--jobs must be a whole number in 1..256, got '%s'", val);
+            o->jobs = (int)x;
+        } else if (!strcmp(name, "--quick")) {
+            o->quick = 1;
+        } else if (!strcmp(name, "--test-size")) {
+            o->test_size = 1;
+        } else if (!strcmp(name, "--quiet")) {
+            o->quiet = 1;
+        } else if (!strcmp(name, "--seeds")) {
+            VALUE();
+            if (!parse_number(val, &x) || x < 1 || x > 1000 || x != floor(x))
+                return usage_error("--seeds must be a whole number in 1..1000, got '%s'", val);
+            o->seeds = (long)x;
+        } else if (!strcmp(name, "--seed")) {
+            VALUE();
+            if (!parse_number(val, &x) || x < 0 || x > 1e15 || x != floor(x))
+                return usage_error("--seed must be a whole number >= 0, got '%s'", val);
+            o->seed = (uint64_t)x;
+            o->have_seed = 1;
+        } else if (!strcmp(name, "--cycles")) {
+            VALUE();
+            if (!parse_number(val, &o->cycles) || !(o->cycles >= 1) || o->cycles > 1e6)
+                return usage_error("--cycles must be a number in 1..1e6, got '%s'", val);
+        } else if (!strcmp(name, "--checkpoint-minutes")) {
+            VALUE();
+            if (!parse_number(val, &o->ckpt_min) || !(o->ckpt_min > 0))
+                return usage_error("--checkpoint-minutes must be > 0, got '%s'", val);
+        } else if (!strcmp(name, "--scene")) {
+            VALUE();
+            o->scene = val;
+        } else if (!strcmp(name, "--bodies") && o->mode == SP_GRAVITY) {
+            VALUE();
+            if (parse_list_names(val, o->bodies, &o->n_bodies))
+                return usage_error("--bodies needs a comma-separated list of body keys, got "
+                                   "'%s'",
+                                   val);
+        } else if (!strcmp(name, "--fixed-k") && o->mode == SP_GRAVITY) {
+            VALUE();
+            o->fixed_given = 1;
+            if (!strcmp(val, "none"))
+                o->n_fixed = 0;
+            else if (parse_list_names(val, o->fixed, &o->n_fixed))
+                return usage_error("--fixed-k needs a comma-separated list of bodies or "
+                                   "'none', got '%s'",
+                                   val);
+        } else if (!strcmp(name, "--bed") && o->mode == SP_CRITICAL) {
+            VALUE();
+            if (strcmp(val, "default") && strcmp(val, "shallow") && strcmp(val, "deep") &&
+                strcmp(val, "wide"))
+                return usage_error("--bed must be default, shallow, deep or wide, got '%s'",
+                                   val);
+            o->bed = val;
+        } else if (!strcmp(name, "--omegas") && o->mode == SP_CRITICAL) {
+            VALUE();
+            if (parse_list_numbers(val, o->omegas, &o->n_omegas))
+                return usage_error("--omegas needs positive numbers separated by commas, got "
+                                   "'%s'",
+                                   val);
+        } else if (!strcmp(name, "--amplitudes") && o->mode == SP_CRITICAL) {
+            VALUE();
+            if (parse_list_numbers(val, o->amps, &o->n_amps))
+                return usage_error("--amplitudes needs positive numbers separated by commas, "
+                                   "got '%s'",
+                                   val);
+        } else if (a[0] == '-') {
+            return usage_error("unknown option '%s' for `regolith scaling %s`", a, argv[1]);
+        } else {
+            return usage_error("unexpected argument '%s'", a);
+        }
+#undef VALUE
+    }
+    if (o->quick && o->test_size)
+        return usage_error("give --quick or --test-size, not both");
+    if (o->scene && (o->quick || o->test_size || o->bed))
+        return usage_error("--scene replaces the bed of --quick, --test-size and --bed");
+    if (o->bed && (o->quick || o->test_size))
+        return usage_error("--quick and --test-size use their own small bed; drop --bed");
+    return 0;
+}
+
+/* ------------------------------------------------------------------ plans ----- */
+
+static int load_base(const struct opts *o, struct dem_scene *s)
+{
+    char path[SP_PATH], err[16384];
+    if (o->scene)
+        snprintf(path, sizeof path, "%s", o->scene);
+    else
+        snprintf(path, sizeof path, "%s/scenes/%s.ini", pipeline_data_dir(),
+                 o->quick || o->test_size ? "quick" : o->bed ? o->bed : "default");
+    if (dem_scene_load(s, path, err, sizeof err)) {
+        fprintf(stderr, "regolith scaling: %s", err);
+        return -1;
+    }
+    if (o->test_size) {
+        /* a tiny bed: 120 spheres in a 6 cm cylinder, poured from 5-25 cm */
+        s->particles.count = 120;
+        s->container.radius = 3;
+        s->pour.z_min = 5;
+        s->pour.z_max = 25;
+        snprintf(s->name, sizeof s->name, "test-size");
+    }
+    return 0;
+}
+
+static struct sp_job *add_job(struct sp_plan *p)
+{
+    if (p->n_jobs == p->cap_jobs) {
+        size_t cap = p->cap_jobs ? 2 * p->cap_jobs : 64;
+        void *q = realloc(p->jobs, cap * sizeof *p->jobs);
+        if (!q)
+            return NULL;
+        p->jobs = q;
+        p->cap_jobs = cap;
+    }
+    struct sp_job *j = &p->jobs[p->n_jobs++];
+    memset(j, 0, sizeof *j);
+    j->dep = -1;
+    j->group = -1;
+    j->fd = -1;
+    return j;
+}
+
+/* The common part of every job scene: one thread, no snapshots, the plan's stop rule. */
+static void job_scene_common(const struct sp_plan *p, const struct opts *o, struct dem_scene *s,
+                             uint64_t seed, const char *name)
+{
+    s->seed = seed;
+    s->numerics.threads = 1;
+    s->output.snapshot_every = 0;
+    s->output.checkpoint_minutes = o->ckpt_min;
+    s->stop.cycles = p->cycles;
+    s->stop.on_surface = p->on_surface;
+    snprintf(s->name, sizeof s->name, "%.63s", name);
+}
+
+static void set_shaking(struct dem_scene *s, double omega_t, double amplitude_t)
+{
+    s->shaking.amplitude = 0;
+    s->shaking.omega = 0;
+    s->shaking.amplitude_ratio = amplitude_t;
+    s->shaking.omega_ratio = omega_t;
+}
+
+static double run_cost(const struct dem_scene *s, double a_g)
+{
+    struct dem_scene_derived d;
+    char err[512];
+    if (dem_scene_derive(s, a_g, &d, err, sizeof err))
+        return 0;
+    return s->stop.cycles * d.period / d.dt * (double)(s->particles.count + s->intruder.count);
+}
+
+static double pour_cost(const struct dem_scene *s, double a_g)
+{
+    struct dem_scene_derived d;
+    char err[512];
+    if (dem_scene_derive(s, a_g, &d, err, sizeof err))
+        return 0;
+    double t = s->pour.max_time > 0 ? s->pour.max_time : 10 * sqrt(2 * s->pour.z_max / a_g);
+    return t / d.dt * (double)(s->particles.count + s->intruder.count);
+}
+
+static int body_gravity(const char *key, double *a_g, char *label, size_t len)
+{
+    struct dem_scene s;
+    dem_scene_defaults(&s);
+    s.gravity.kind = DEM_SCENE_GRAVITY_BODY;
+    snprintf(s.gravity.body, sizeof s.gravity.body, "%s", key);
+    char err[1024];
+    if (pipeline_gravity(&s, a_g, err, sizeof err)) {
+        fprintf(stderr, "regolith scaling: --bodies: %s\n", err);
+        return -1;
+    }
+    snprintf(label, len, "%s", key);
+    if (label[0] >= 'a' && label[0] <= 'z')
+        label[0] = (char)(label[0] - 'a' + 'A');
+    return 0;
+}
+
+static struct sp_job *add_pour(struct sp_plan *p, const struct opts *o,
+                               const struct dem_scene *base, double a_g, uint64_t seed)
+{
+    struct sp_job *j = add_job(p);
+    if (!j)
+        return NULL;
+    snprintf(j->name, sizeof j->name, "bed-s%llu", (unsigned long long)seed);
+    j->kind = SP_POUR;
+    j->scene = *base;
+    job_scene_common(p, o, &j->scene, seed, j->name);
+    j->a_g = a_g;
+    j->cost = pour_cost(&j->scene, a_g);
+    snprintf(j->out_path, sizeof j->out_path, "%s/beds/%s.h5", p->out_dir, j->name);
+    return j;
+}
+
+static int plan_gravity(struct sp_plan *p, const struct opts *o, struct dem_scene *base)
+{
+    size_t nb = o->n_bodies;
+    char bodies[SP_MAX_BODIES][32];
+    if (nb)
+        memcpy(bodies, o->bodies, sizeof bodies);
+    else {
+        nb = sizeof default_bodies / sizeof *default_bodies;
+        for (size_t i = 0; i < nb; i++)
+            snprintf(bodies[i], 32, "%s", default_bodies[i]);
+    }
+    static const char *const def_fixed[] = {"moon", "ceres", "sylvia"};
+    char fixed[SP_MAX_BODIES][32];
+    size_t nf = o->fixed_given ? o->n_fixed : o->test_size ? 1 : o->quick ? 2 : 3;
+    for (size_t i = 0; i < nf; i++)
+        snprintf(fixed[i], 32, "%s", o->fixed_given ? o->fixed[i] : def_fixed[i]);
+    if (strcmp(bodies[0], "earth"))
+        return usage_error("--bodies must start with earth, the reference run");
+    if (nb < 3)
+        return usage_error("--bodies needs at least three bodies for the fit of beta");
+    for (size_t i = 0; i < nf; i++) {
+        int known = 0;
+        for (size_t b = 1; b < nb; b++)
+            known |= !strcmp(fixed[i], bodies[b]);
+        if (!known)
+            return usage_error("--fixed-k body '%s' is not among --bodies (other than earth)",
+                               fixed[i]);
+    }
+    double a_g[SP_MAX_BODIES];
+    char label[SP_MAX_BODIES][32];
+    for (size_t b = 0; b < nb; b++)
+        if (body_gravity(bodies[b], &a_g[b], label[b], sizeof label[b]))
+            return EXIT_USAGE;
+    p->a_ref = a_g[0];
+    /* the reference: the base bed shaken at (3, 1) on Earth */
+    struct dem_scene earth = *base;
+    earth.gravity.kind = DEM_SCENE_GRAVITY_BODY;
+    snprintf(earth.gravity.body, sizeof earth.gravity.body, "earth");
+    set_shaking(&earth, 3, 1);
+    struct dem_scene_derived d;
+    char err[1024];
+    if (dem_scene_derive(&earth, p->a_ref, &d, err, sizeof err)) {
+        fprintf(stderr, "regolith scaling: %s", err);
+        return EXIT_USAGE;
+    }
+    p->k_n_ref = d.k_n;
+    p->dt_ref = d.dt;
+    earth.numerics.k_n = d.k_n;
+    earth.numerics.k_t = d.k_t;
+    earth.numerics.dt = d.dt;
+    earth.output.observe_every = d.observe_every;
+    /* groups: scaled for every body, fixed-k for the chosen ones (Earth's is the scaled run) */
+    for (size_t b = 0; b < nb; b++) {
+        struct sp_group *g = &p->groups[p->n_groups++];
+        snprintf(g->key, sizeof g->key, "%s", bodies[b]);
+        snprintf(g->label, sizeof g->label, "%s", label[b]);
+        g->variant = SP_SCALED;
+        g->a_g = a_g[b];
+        g->omega_t = 3;
+        g->amplitude_t = 1;
+        g->v_osc_t = 3;
+    }
+    for (size_t i = 0; i < nf; i++) {
+        size_t b = 1;
+        while (strcmp(bodies[b], fixed[i]))
+            b++;
+        struct sp_group *g = &p->groups[p->n_groups++];
+        snprintf(g->key, sizeof g->key, "%s", bodies[b]);
+        snprintf(g->label, sizeof g->label, "%s (Earth k_n)", label[b]);
+        g->variant = SP_FIXED_K;
+        g->a_g = a_g[b];
+        g->omega_t = 3;
+        g->amplitude_t = 1;
+        g->v_osc_t = 3;
+    }
+    for (size_t si = 0; si < p->n_seeds; si++) {
+        uint64_t seed = p->seed0 + si;
+        size_t pour_index = p->n_jobs;
+        if (!add_pour(p, o, &earth, p->a_ref, seed))
+            return EXIT_RUN_ERROR;
+        for (size_t gi = 0; gi < p->n_groups; gi++) {
+            const struct sp_group *g = &p->groups[gi];
+            struct sp_job *j = add_job(p);
+            if (!j)
+                return EXIT_RUN_ERROR;
+            snprintf(j->name, sizeof j->name, "%s-%s-s%llu", g->key,
+                     g->variant == SP_SCALED ? "scaled" : "fixedk", (unsigned long long)seed);
+            j->kind = SP_RUN;
+            j->group = (int)gi;
+            j->seed_index = (int)si;
+            j->dep = (int)pour_index;
+            j->scene = earth;
+            j->a_g = g->a_g;
+            double q = g->a_g / p->a_ref;
+            if (gi > 0) {
+                j->scene.gravity.kind = DEM_SCENE_GRAVITY_BODY;
+                snprintf(j->scene.gravity.body, sizeof j->scene.gravity.body, "%s", g->key);
+                if (g->variant == SP_SCALED) {
+                    j->scene.numerics.k_n = d.k_n * q;
+                    j->scene.numerics.k_t = d.k_t * q;
+                    j->scene.numerics.dt = d.dt / sqrt(q);
+                } else {
+                    j->scene.output.observe_every = 0; /* 100 a cycle of its own */
+                }
+            }
+            job_scene_common(p, o, &j->scene, seed, j->name);
+            j->cost = run_cost(&j->scene, j->a_g);
+            snprintf(j->out_path, sizeof j->out_path, "%s/runs/%s.h5", p->out_dir, j->name);
+            if (gi == 0) {
+                snprintf(j->bed_path, sizeof j->bed_path, "%s", p->jobs[pour_index].out_path);
+            } else {
+                j->rescale = 1;
+                snprintf(j->bed_path, sizeof j->bed_path, "%s/beds/%s.h5", p->out_dir, j->name);
+            }
+        }
+    }
+    return 0;
+}
+
+static int plan_critical(struct sp_plan *p, const struct opts *o, struct dem_scene *base)
+{
+    static const double full_w[] = {1, 1.5, 2, 2.5, 3, 3.5, 4}, full_a[] = {0.5, 1, 1.5, 2, 2.5, 3};
+    static const double quick_w[] = {1, 2, 3, 4}, quick_a[] = {0.5, 2, 3};
+    static const double test_w[] = {2, 3}, test_a[] = {2};
+    const double *w = full_w, *a = full_a;
+    size_t nw = 7, na = 6;
+    if (o->quick)
+        w = quick_w, nw = 4, a = quick_a, na = 3;
+    if (o->test_size)
+        w = test_w, nw = 2, a = test_a, na = 1;
+    if (o->n_omegas)
+        w = o->omegas, nw = o->n_omegas;
+    if (o->n_amps)
+        a = o->amps, na = o->n_amps;
+    double a_g;
+    char err[1024];
+    if (pipeline_gravity(base, &a_g, err, sizeof err)) {
+        fprintf(stderr, "regolith scaling: %s\n", err);
+        return EXIT_USAGE;
+    }
+    p->a_ref = a_g;
+    for (size_t i = 0; i < nw + na; i++) {
+        double wt = i < nw ? w[i] : 3, at = i < nw ? 1 : a[i - nw];
+        int dup = 0;
+        for (size_t g = 0; g < p->n_groups; g++)
+            dup |= p->groups[g].omega_t == wt && p->groups[g].amplitude_t == at;
+        if (dup)
+            continue;
+        struct sp_group *g = &p->groups[p->n_groups++];
+        snprintf(g->key, sizeof g->key, "w%g-A%g", wt, at);
+        snprintf(g->label, sizeof g->label, "w~=%g A~=%g", wt, at);
+        g->variant = SP_SCALED;
+        g->a_g = a_g;
+        g->omega_t = wt;
+        g->amplitude_t = at;
+        g->v_osc_t = wt * at;
+    }
+    if (p->n_groups < 3)
+        return usage_error("critical-speed needs at least three (w~, A~) points, got %zu",
+                           p->n_groups);
+    for (size_t si = 0; si < p->n_seeds; si++) {
+        uint64_t seed = p->seed0 + si;
+        size_t pour_index = p->n_jobs;
+        if (!add_pour(p, o, base, a_g, seed))
+            return EXIT_RUN_ERROR;
+        for (size_t gi = 0; gi < p->n_groups; gi++) {
+            const struct sp_group *g = &p->groups[gi];
+            struct sp_job *j = add_job(p);
+            if (!j)
+                return EXIT_RUN_ERROR;
+            snprintf(j->name, sizeof j->name, "%s-s%llu", g->key, (unsigned long long)seed);
+            j->kind = SP_RUN;
+            j->group = (int)gi;
+            j->seed_index = (int)si;
+            j->dep = (int)pour_index;
+            j->scene = *base;
+            set_shaking(&j->scene, g->omega_t, g->amplitude_t);
+            job_scene_common(p, o, &j->scene, seed, j->name);
+            j->a_g = a_g;
+            j->cost = run_cost(&j->scene, a_g);
+            snprintf(j->out_path, sizeof j->out_path, "%s/runs/%s.h5", p->out_dir, j->name);
+            snprintf(j->bed_path, sizeof j->bed_path, "%s", p->jobs[pour_index].out_path);
+        }
+    }
+    return 0;
+}
+
+/* ------------------------------------------------------------- the command ----- */
+
+static int write_scene_file(const struct sp_job *j)
+{
+    size_t need = dem_scene_format(&j->scene, NULL, 0);
+    char *text = malloc(need);
+    if (!text)
+        return -1;
+    dem_scene_format(&j->scene, text, need);
+    int same = 0;
+    FILE *f = fopen(j->scene_path, "r");
+    if (f) {
+        char *old = malloc(need + 1);
+        if (old) {
+            size_t n = fread(old, 1, need + 1, f);
+            same = n == need - 1 && !memcmp(old, text, need - 1);
+        }
+        free(old);
+        fclose(f);
+    }
+    int rc = 0;
+    if (!same) {
+        f = fopen(j->scene_path, "w");
+        rc = !f || fputs(text, f) < 0;
+        if (f && fclose(f))
+            rc = 1;
+    }
+    free(text);
+    return rc ? -1 : 0;
+}
+
+static int make_dir(const char *path)
+{
+    char buf[SP_PATH + 64];
+    snprintf(buf, sizeof buf, "%s", path);
+    for (char *q = buf + 1; *q; q++)
+        if (*q == '/') {
+            *q = '\0';
+            if (mkdir(buf, 0777) && errno != EEXIST)
+                return -1;
+            *q = '/';
+        }
+    return mkdir(buf, 0777) && errno != EEXIST ? -1 : 0;
+}
+
+void sp_print_results(const struct sp_plan *plan, const struct sp_analysis *an);
+
+int cmd_scaling(int argc, char **argv)
+{
+    static struct opts o;
+    int rc = parse_opts(argc, argv, &o);
+    if (rc < 0)
+        return EXIT_OK;
+    if (rc)
+        return rc;
+    static struct sp_plan plan;
+    memset(&plan, 0, sizeof plan);
+    plan.mode = o.mode;
+    plan.quick = o.quick;
+    plan.test_size = o.test_size;
+    plan.quiet = o.quiet;
+    long cores = sysconf(_SC_NPROCESSORS_ONLN);
+    plan.n_workers = o.jobs ? o.jobs : cores > 0 ? (int)cores : 1;
+    static char out_default[SP_PATH];
+    snprintf(out_default, sizeof out_default, "results/scaling-%s%s",
+             o.mode == SP_GRAVITY ? "gravity" : "critical-speed",
+             o.quick ? "-quick" : o.test_size ? "-test" : "");
+    plan.out_dir = o.out ? o.out : out_default;
+    size_t used = (size_t)snprintf(plan.command, sizeof plan.command, "regolith");
+    for (int i = 0; i < argc && used < sizeof plan.command; i++)
+        used += (size_t)snprintf(plan.command + used, sizeof plan.command - used, " %s", argv[i]);
+    plan.n_seeds = o.seeds > 0 ? (size_t)o.seeds
+                   : o.mode == SP_GRAVITY ? 1
+                   : o.quick || o.test_size ? (o.test_size ? 1 : 2)
+                                            : 3;
+    plan.cycles = o.cycles > 0 ? o.cycles : o.test_size ? (o.mode == SP_GRAVITY ? 2 : 3)
+                                          : o.quick     ? 60
+                                                        : 150;
+    plan.on_surface = !(o.test_size && o.mode == SP_GRAVITY);
+    struct dem_scene base;
+    if (load_base(&o, &base))
+        return EXIT_USAGE;
+    snprintf(plan.base_name, sizeof plan.base_name, "%s", base.name);
+    plan.seed0 = o.have_seed ? o.seed : base.seed;
+    rc = o.mode == SP_GRAVITY ? plan_gravity(&plan, &o, &base) : plan_critical(&plan, &o, &base);
+    if (rc) {
+        free(plan.jobs);
+        return rc;
+    }
+    const char *sub[] = {"", "/runs", "/beds", "/scenes", "/logs"};
+    for (size_t i = 0; i < 5; i++) {
+        char d[SP_PATH + 16];
+        snprintf(d, sizeof d, "%s%s", plan.out_dir, sub[i]);
+        if (make_dir(d)) {
+            fprintf(stderr, "regolith scaling: cannot create the folder '%s': %s\n", d,
+                    strerror(errno));
+            free(plan.jobs);
+            return EXIT_RUN_ERROR;
+        }
+    }
+    size_t n_done = 0, n_runs = 0;
+    for (size_t k = 0; k < plan.n_jobs; k++) {
+        struct sp_job *j = &plan.jobs[k];
+        snprintf(j->scene_path, sizeof j->scene_path, "%s/scenes/%s.ini", plan.out_dir, j->name);
+        if (write_scene_file(j)) {
+            fprintf(stderr, "regolith scaling: cannot write %s\n", j->scene_path);
+            free(plan.jobs);
+            return EXIT_RUN_ERROR;
+        }
+        char why[1200];
+        int f = sp_job_finished(j, why, sizeof why);
+        if (f < 0) {
+            fprintf(stderr, "regolith scaling: %s\n", why);
+            free(plan.jobs);
+            return EXIT_USAGE;
+        }
+        j->state = f ? SP_DONE : SP_QUEUED;
+        j->was_done = f;
+        j->fraction = f;
+        n_done += (size_t)f;
+        n_runs += j->kind == SP_RUN;
+    }
+    if (!plan.quiet)
+        fprintf(stderr,
+                "scaling %s: %zu jobs (%zu pours, %zu runs of at most %g cycles, %zu seed%s), "
+                "%zu already finished; %d at a time; output in %s\n",
+                o.mode == SP_GRAVITY ? "gravity" : "critical-speed", plan.n_jobs,
+                plan.n_jobs - n_runs, n_runs, plan.cycles, plan.n_seeds,
+                plan.n_seeds == 1 ? "" : "s", n_done, plan.n_workers, plan.out_dir);
+    int interrupted = 0;
+    int n_bad = sp_pool_run(&plan, &interrupted);
+    if (interrupted) {
+        size_t fin = 0;
+        for (size_t k = 0; k < plan.n_jobs; k++)
+            fin += plan.jobs[k].state == SP_DONE;
+        fprintf(stderr, "regolith scaling: interrupted with %zu of %zu jobs finished; run the "
+                        "same command again to resume\n",
+                fin, plan.n_jobs);
+        free(plan.jobs);
+        return EXIT_RUN_ERROR;
+    }
+    static struct sp_analysis an;
+    memset(&an, 0, sizeof an);
+    int status = n_bad ? EXIT_RUN_ERROR : EXIT_OK;
+    char why[1024], path[SP_PATH + 32];
+    if (sp_analyse(&plan, &an)) {
+        fprintf(stderr, "regolith scaling: out of memory in the analysis\n");
+        status = EXIT_RUN_ERROR;
+        goto done;
+    }
+    snprintf(path, sizeof path, "%s/summary.h5", plan.out_dir);
+    if (sp_write_summary_h5(&plan, &an, path, why, sizeof why)) {
+        fprintf(stderr, "regolith scaling: %s\n", why);
+        status = EXIT_RUN_ERROR;
+    }
+    if (sp_write_plots(&plan, &an, why, sizeof why)) {
+        fprintf(stderr, "regolith scaling: plots: %s\n", why);
+        status = EXIT_RUN_ERROR;
+    }
+    snprintf(path, sizeof path, "%s/summary.json", plan.out_dir);
+    if (sp_write_json(&plan, &an, path, why, sizeof why)) {
+        fprintf(stderr, "regolith scaling: %s\n", why);
+        status = EXIT_RUN_ERROR;
+    }
+    snprintf(path, sizeof path, "%s/summary.html", plan.out_dir);
+    if (sp_write_html(&plan, &an, path, why, sizeof why)) {
+        fprintf(stderr, "regolith scaling: %s\n", why);
+        status = EXIT_RUN_ERROR;
+    }
+    sp_print_results(&plan, &an);
+    if (n_bad)
+        fprintf(stderr, "regolith scaling: %d job%s failed or skipped (see above); the summary "
+                        "covers the finished runs\n",
+                n_bad, n_bad == 1 ? "" : "s");
+done:
+    sp_analysis_free(&an);
+    free(plan.jobs);
+    return status;
+}

@@ -1,0 +1,595 @@
+/* SPDX-License-Identifier: MIT
+ * `regolith scaling`: from the finished run files to laws, and summary.h5.
+ *
+ * Each run file's /observables/{cycle,intruder_z,median_small_z} (heights above the moving floor)
+ * becomes a scaling_series with cycle = ω t/2π + phase/2π, read stroboscopically at the scene's
+ * surfacing-test phase ([stop] test_phase, as the run's own stop rule) with [stop] persist.
+ * Points (runs that differ only in the seed) are summarised with scaling_ensemble_compute; the
+ * rise speed that enters a fit is the mean over the seeds with
+ *     sigma = sqrt(se^2 + floor^2),  floor = sqrt(Σ_j (v_j / (k_j √12))^2) / n
+ * (the counting resolution of an integer rise cycle, scaling/README.md), se = 0 when fewer than
+ * two seeds surfaced. A point enters a fit only if every one of its runs surfaced: a mean over
+ * the surfaced runs alone is biased high, and an unsurfaced run has no rise speed (its rise time
+ * is unknown, not infinite). Such points are counted and listed, never dropped silently.
+ * gravity: β of v ∝ a_g^β by scaling_fit_power_law at a_ref = the geometric mean of a_g, for the
+ * scaled runs and for the fixed-k_n runs (with the Earth run, which is both); the trajectories of
+ * every scaled run against the Earth run of its seed by scaling_series_compare, in d_s.
+ * critical-speed: ṽ_c by scaling_fit_crossing of rise speed against ṽ_osc.
+ */
+#include <math.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include <hdf5.h>
+
+#include "scaling_pipeline.h"
+
+static double *read_vec(hid_t f, const char *name, size_t *n)
+{
+    hid_t d = H5Dopen2(f, name, H5P_DEFAULT);
+    if (d < 0)
+        return NULL;
+    hid_t sp = H5Dget_space(d);
+    hssize_t m = H5Sget_simple_extent_npoints(sp);
+    double *v = m > 0 ? malloc((size_t)m * sizeof *v) : NULL;
+    if (v && H5Dread(d, H5T_NATIVE_DOUBLE, H5S_ALL, H5S_ALL, H5P_DEFAULT, v) < 0) {
+        free(v);
+        v = NULL;
+    }
+    H5Sclose(sp);
+    H5Dclose(d);
+    *n = v ? (size_t)m : 0;
+    return v;
+}
+
+static void free_result(struct sp_run_result *r)
+{
+    free(r->time);
+    free(r->cycle);
+    free(r->zl);
+    free(r->zs);
+    free(r->s_cycle);
+    free(r->s_zl);
+    free(r->s_zs);
+}
+
+static void rise_options(const struct dem_scene *s, struct scaling_rise_options *o)
+{
+    scaling_rise_options_init(o);
+    double ph = fmod(s->stop.test_phase, 2 * M_PI);
+    o->sample_phase = ph < 0 ? ph + 2 * M_PI : ph;
+    o->n_persist = (unsigned)(s->stop.persist ? s->stop.persist : 1);
+    o->final_cycle = (long)floor(s->stop.cycles);
+}
+
+static void series_of(const struct sp_run_result *r, struct scaling_series *s)
+{
+    *s = (struct scaling_series){.n = r->n, .time = r->time, .cycle = r->cycle,
+                                 .intruder_z = r->zl, .median_small_z = r->zs,
+                                 .omega = r->omega};
+}
+
+static void read_run(const struct sp_job *j, struct sp_run_result *r)
+{
+    memset(r, 0, sizeof *r);
+    struct dem_run_file_info info;
+    char err[1024];
+    if (dem_run_file_read(j->out_path, &info, NULL, err, sizeof err)) {
+        snprintf(r->error, sizeof r->error, "%.250s", err);
+        return;
+    }
+    struct dem_scene_derived d;
+    if (dem_scene_derive(&j->scene, info.a_g, &d, err, sizeof err)) {
+        snprintf(r->error, sizeof r->error, "%.250s", err);
+        return;
+    }
+    r->a_g = info.a_g;
+    r->omega = d.omega;
+    r->amplitude = d.amplitude;
+    r->d_s = j->scene.particles.diameter;
+    r->bed_depth = info.summary.bed_depth;
+    r->cycles = info.summary.cycles;
+    r->wall_seconds = info.summary.wall_seconds;
+    snprintf(r->stopped_by, sizeof r->stopped_by, "%s", info.summary.stopped_by);
+    hid_t f = H5Fopen(j->out_path, H5F_ACC_RDONLY, H5P_DEFAULT);
+    if (f < 0) {
+        snprintf(r->error, sizeof r->error, "%.200s: cannot open", j->out_path);
+        return;
+    }
+    size_t n1, n2, n3, n4;
+    r->time = read_vec(f, "/observables/cycle/time", &n1);
+    r->cycle = read_vec(f, "/observables/cycle/value", &n2);
+    r->zl = read_vec(f, "/observables/intruder_z/value", &n3);
+    r->zs = read_vec(f, "/observables/median_small_z/value", &n4);
+    H5Fclose(f);
+    if (!r->time || !r->cycle || !r->zl || !r->zs || n1 != n2 || n2 != n3 || n3 != n4) {
+        snprintf(r->error, sizeof r->error, "%.200s: observables missing or of unequal length",
+                 j->out_path);
+        return;
+    }
+    r->n = n1;
+    for (size_t i = 0; i < r->n; i++)
+        r->cycle[i] += j->scene.shaking.phase / (2 * M_PI);
+    struct scaling_series s;
+    series_of(r, &s);
+    struct scaling_rise_options o;
+    rise_options(&j->scene, &o);
+    struct scaling_error e;
+    if (scaling_rise_measure(&s, &o, &r->rise, &e)) {
+        snprintf(r->error, sizeof r->error, "%.200s: %s", j->out_path, e.message);
+        return;
+    }
+    size_t cap = (size_t)ceil(r->cycles) + 2;
+    r->s_cycle = malloc(cap * sizeof(double));
+    r->s_zl = malloc(cap * sizeof(double));
+    r->s_zs = malloc(cap * sizeof(double));
+    if (!r->s_cycle || !r->s_zl || !r->s_zs ||
+        scaling_series_strobe(&s, &o, cap, r->s_cycle, r->s_zl, r->s_zs, &r->n_strobe, &e)) {
+        snprintf(r->error, sizeof r->error, "%.200s: strobe: %s", j->out_path, e.message);
+        r->n_strobe = 0;
+    }
+    r->have = 1;
+}
+
+/* The point of one group: ensemble over its runs, the fit's sigma, and whether it may enter. */
+static void summarise_point(const struct sp_plan *p, const struct sp_analysis *an, int group,
+                            struct sp_point *pt)
+{
+    memset(pt, 0, sizeof *pt);
+    struct scaling_rise rises[1024];
+    double floor2 = 0;
+    for (size_t k = 0; k < p->n_jobs; k++) {
+        if (p->jobs[k].kind != SP_RUN || p->jobs[k].group != group)
+            continue;
+        pt->n_runs++;
+        const struct sp_run_result *r = &an->runs[k];
+        if (!r->have || pt->n_read == 1024)
+            continue;
+        rises[pt->n_read++] = r->rise;
+        if (r->rise.verdict == SCALING_VERDICT_YES) {
+            pt->n_surfaced++;
+            double fl = r->rise.rise_speed / ((double)r->rise.rise_cycle * sqrt(12.0));
+            floor2 += fl * fl;
+        }
+    }
+    if (pt->n_read && scaling_ensemble_compute(rises, pt->n_read, &pt->ens, NULL) == SCALING_OK)
+        pt->have_ens = 1;
+    if (pt->n_surfaced) {
+        pt->mean = pt->ens.rise_speed.mean;
+        pt->se = pt->n_surfaced >= 2 ? pt->ens.rise_speed.se : 0;
+        pt->floor = sqrt(floor2) / (double)pt->n_surfaced;
+        pt->sigma = sqrt(pt->se * pt->se + pt->floor * pt->floor);
+    } else {
+        pt->mean = pt->se = pt->floor = pt->sigma = NAN;
+    }
+    if (pt->n_runs == 0)
+        snprintf(pt->note, sizeof pt->note, "no runs");
+    else if (pt->n_read < pt->n_runs)
+        snprintf(pt->note, sizeof pt->note, "%zu of %zu runs missing or unreadable: not fitted",
+                 pt->n_runs - pt->n_read, pt->n_runs);
+    else if (pt->n_surfaced == pt->n_runs)
+        pt->in_fit = 1;
+    else if (pt->n_surfaced == 0)
+        snprintf(pt->note, sizeof pt->note, "no run surfaced (no BNE within %g cycles): not fitted",
+                 p->cycles);
+    else
+        snprintf(pt->note, sizeof pt->note,
+                 "%zu of %zu runs surfaced: not fitted (a mean over the surfaced runs is biased "
+                 "high)",
+                 pt->n_surfaced, pt->n_runs);
+    if (pt->in_fit && pt->n_surfaced < 2)
+        snprintf(pt->note, sizeof pt->note, "one seed: sigma is the counting floor alone");
+}
+
+/* The first cycle at which the largest |dz_l| over the cycles so far exceeds tol [cm] (the
+ * maximum over a prefix grows with the prefix, so bisect on its length); NAN if it never does. */
+static double horizon(const struct scaling_series *a, const struct scaling_series *b,
+                      double tol)
+{
+    struct scaling_comparison c;
+    if (scaling_series_compare(a, b, 0.25, &c, NULL) || !(c.max_dz_intruder > tol))
+        return NAN;
+    size_t lo = 2, hi = a->n; /* prefix hi exceeds, find the shortest that does */
+    while (lo < hi) {
+        size_t mid = lo + (hi - lo) / 2;
+        struct scaling_series pre = *a;
+        pre.n = mid;
+        if (scaling_series_compare(&pre, b, 0.25, &c, NULL) == SCALING_OK &&
+            c.max_dz_intruder > tol)
+            hi = mid;
+        else
+            lo = mid + 1;
+    }
+    return a->cycle[hi - 1];
+}
+
+static void compare_runs(const struct sp_run_result *ra, const struct sp_run_result *rb,
+                         struct sp_compare *c)
+{
+    struct scaling_series a, b;
+    series_of(ra, &a);
+    series_of(rb, &b);
+    c->ok = scaling_series_compare(&a, &b, 0.25, &c->c, NULL) == SCALING_OK;
+    if (!c->ok)
+        return;
+    double ds = ra->d_s;
+    c->max_intruder_ds = c->c.max_dz_intruder / ds;
+    c->rms_intruder_ds = c->c.rms_dz_intruder / ds;
+    c->max_median_ds = c->c.max_dz_median / ds;
+    c->horizon_roundoff = horizon(&a, &b, 1e-9 * ds);
+    c->horizon_visible = horizon(&a, &b, 0.01 * ds);
+    c->rise_diff = ra->rise.verdict == SCALING_VERDICT_YES && rb->rise.verdict == SCALING_VERDICT_YES
+                       ? (double)(rb->rise.rise_cycle - ra->rise.rise_cycle)
+                       : NAN;
+}
+
+static int find_run(const struct sp_plan *p, int group, int seed_index)
+{
+    for (size_t k = 0; k < p->n_jobs; k++)
+        if (p->jobs[k].kind == SP_RUN && p->jobs[k].group == group &&
+            p->jobs[k].seed_index == seed_index)
+            return (int)k;
+    return -1;
+}
+
+static void fit_gravity(const struct sp_plan *p, struct sp_analysis *an, enum sp_variant v,
+                        struct sp_fit *fit)
+{
+    memset(fit, 0, sizeof *fit);
+    snprintf(fit->what, sizeof fit->what, "%s",
+             v == SP_SCALED ? "beta, k_n and dt scaled with a_g" : "beta, Earth's k_n and dt");
+    snprintf(fit->rule, sizeof fit->rule,
+             "weighted fit of ln v = ln k + beta ln(a_g/a_ref), a_ref = geometric mean of the "
+             "fitted a_g, sigma = sqrt(se^2 + counting floor^2) per point; a gravity enters only "
+             "if every seed surfaced%s",
+             v == SP_FIXED_K ? "; Earth's point is the Earth run (the same in both variants)" : "");
+    double a[64], y[64], s[64];
+    size_t n = 0;
+    for (size_t g = 0; g < p->n_groups && n < 64; g++) {
+        int member = p->groups[g].variant == v || (v == SP_FIXED_K && g == 0);
+        if (!member || !an->points[g].in_fit)
+            continue;
+        a[n] = p->groups[g].a_g;
+        y[n] = an->points[g].mean;
+        s[n] = an->points[g].sigma;
+        n++;
+    }
+    fit->n_points = n;
+    if (n < 3) {
+        snprintf(fit->error, sizeof fit->error,
+                 "%zu gravities with every seed surfaced: a fit needs 3", n);
+        return;
+    }
+    double lsum = 0;
+    for (size_t i = 0; i < n; i++)
+        lsum += log(a[i]);
+    struct scaling_error e;
+    if (scaling_fit_power_law(a, y, s, n, exp(lsum / (double)n), &fit->law, &e)) {
+        snprintf(fit->error, sizeof fit->error, "%s", e.message);
+        return;
+    }
+    fit->ok = 1;
+    fit->rise_law_c = fit->law.prefactor / pow(fit->law.a_ref, fit->law.beta);
+    fit->rise_law_c_half = fit->law.prefactor / sqrt(fit->law.a_ref);
+}
+
+static void fit_critical(const struct sp_plan *p, struct sp_analysis *an, struct sp_fit *fit)
+{
+    memset(fit, 0, sizeof *fit);
+    snprintf(fit->what, sizeof fit->what, "critical oscillation speed v~_c");
+    snprintf(fit->rule, sizeof fit->rule,
+             "weighted straight line of the mean rise speed [cm/s] against v~_osc = A~ w~, "
+             "sigma = sqrt(se^2 + counting floor^2) per point; v~_c = -c0/c1 with the delta-method "
+             "error; a point enters only if every seed surfaced (points where none or only some "
+             "surfaced are listed, not fitted)");
+    double x[SP_MAX_GRID * 2], y[SP_MAX_GRID * 2], s[SP_MAX_GRID * 2];
+    size_t n = 0;
+    for (size_t g = 0; g < p->n_groups; g++)
+        if (an->points[g].in_fit) {
+            x[n] = p->groups[g].v_osc_t;
+            y[n] = an->points[g].mean;
+            s[n] = an->points[g].sigma;
+            n++;
+        }
+    fit->n_points = n;
+    if (n < 3) {
+        snprintf(fit->error, sizeof fit->error,
+                 "%zu points with every seed surfaced: the line needs 3", n);
+        return;
+    }
+    struct scaling_error e;
+    if (scaling_fit_crossing(x, y, s, n, &fit->crossing, &e)) {
+        snprintf(fit->error, sizeof fit->error, "%s", e.message);
+        return;
+    }
+    fit->ok = 1;
+}
+
+int sp_analyse(const struct sp_plan *p, struct sp_analysis *an)
+{
+    memset(an, 0, sizeof *an);
+    an->runs = calloc(p->n_jobs ? p->n_jobs : 1, sizeof *an->runs);
+    an->compares = calloc(2 * (p->n_jobs ? p->n_jobs : 1), sizeof *an->compares);
+    if (!an->runs || !an->compares)
+        return -1;
+    an->n_slots = p->n_jobs;
+    for (size_t k = 0; k < p->n_jobs; k++) {
+        if (p->jobs[k].kind != SP_RUN)
+            continue;
+        an->n_runs++;
+        if (p->jobs[k].state == SP_DONE)
+            read_run(&p->jobs[k], &an->runs[k]);
+        else
+            snprintf(an->runs[k].error, sizeof an->runs[k].error, "%s",
+                     p->jobs[k].message[0] ? p->jobs[k].message : "did not finish");
+        an->n_read += an->runs[k].have;
+        an->n_failed_read += p->jobs[k].state == SP_DONE && !an->runs[k].have;
+    }
+    for (size_t g = 0; g < p->n_groups; g++)
+        summarise_point(p, an, (int)g, &an->points[g]);
+    if (p->mode == SP_CRITICAL) {
+        fit_critical(p, an, &an->fits[0]);
+        an->n_fits = 1;
+        return 0;
+    }
+    /* scaled runs against Earth's; fixed-k runs against the scaled run of the same body */
+    for (size_t si = 0; si < p->n_seeds; si++)
+        for (size_t g = 1; g < p->n_groups; g++) {
+            int ga = 0;
+            if (p->groups[g].variant == SP_FIXED_K)
+                for (size_t h = 1; h < p->n_groups; h++)
+                    if (p->groups[h].variant == SP_SCALED &&
+                        !strcmp(p->groups[h].key, p->groups[g].key))
+                        ga = (int)h;
+            int ka = find_run(p, ga, (int)si), kb = find_run(p, (int)g, (int)si);
+            if (ka < 0 || kb < 0 || !an->runs[ka].have || !an->runs[kb].have)
+                continue;
+            struct sp_compare *c = &an->compares[an->n_compares++];
+            c->group_a = ga;
+            c->group_b = (int)g;
+            c->seed_index = (int)si;
+            compare_runs(&an->runs[ka], &an->runs[kb], c);
+            if (c->ok && p->groups[g].variant == SP_SCALED)
+                an->max_dev_ds = fmax(an->max_dev_ds, fmax(c->max_intruder_ds, c->max_median_ds));
+        }
+    fit_gravity(p, an, SP_SCALED, &an->fits[0]);
+    fit_gravity(p, an, SP_FIXED_K, &an->fits[1]);
+    an->n_fits = 2;
+    if (an->fits[0].ok)
+        snprintf(an->report_command, sizeof an->report_command,
+                 "regolith report itokawa eros --rise-law %.6g,%.6g --rise-law %.6g,0.5",
+                 an->fits[0].rise_law_c, an->fits[0].law.beta, an->fits[0].rise_law_c_half);
+    return 0;
+}
+
+void sp_analysis_free(struct sp_analysis *an)
+{
+    if (an->runs)
+        for (size_t k = 0; k < an->n_slots; k++)
+            free_result(&an->runs[k]);
+    free(an->runs);
+    free(an->compares);
+    an->runs = NULL;
+    an->compares = NULL;
+}
+
+/* ---------------------------------------------------------------- summary.h5 ----- */
+
+static int put_vec(hid_t g, const char *name, const double *v, size_t n)
+{
+    hsize_t d = n;
+    hid_t sp = H5Screate_simple(1, &d, NULL);
+    hid_t ds = H5Dcreate2(g, name, H5T_NATIVE_DOUBLE, sp, H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT);
+    int bad = ds < 0 || H5Dwrite(ds, H5T_NATIVE_DOUBLE, H5S_ALL, H5S_ALL, H5P_DEFAULT, v) < 0;
+    if (ds >= 0)
+        H5Dclose(ds);
+    H5Sclose(sp);
+    return bad;
+}
+
+static int put_strings(hid_t g, const char *name, const char *base, size_t stride, size_t n)
+{
+    hsize_t d = n;
+    hid_t t = H5Tcopy(H5T_C_S1);
+    H5Tset_size(t, stride);
+    hid_t sp = H5Screate_simple(1, &d, NULL);
+    hid_t ds = H5Dcreate2(g, name, t, sp, H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT);
+    int bad = ds < 0 || H5Dwrite(ds, t, H5S_ALL, H5S_ALL, H5P_DEFAULT, base) < 0;
+    if (ds >= 0)
+        H5Dclose(ds);
+    H5Sclose(sp);
+    H5Tclose(t);
+    return bad;
+}
+
+static int put_attr(hid_t o, const char *name, double v)
+{
+    hid_t sp = H5Screate(H5S_SCALAR);
+    hid_t a = H5Acreate2(o, name, H5T_NATIVE_DOUBLE, sp, H5P_DEFAULT, H5P_DEFAULT);
+    int bad = a < 0 || H5Awrite(a, H5T_NATIVE_DOUBLE, &v) < 0;
+    if (a >= 0)
+        H5Aclose(a);
+    H5Sclose(sp);
+    return bad;
+}
+
+static int put_text(hid_t o, const char *name, const char *v)
+{
+    hid_t t = H5Tcopy(H5T_C_S1);
+    H5Tset_size(t, strlen(v) + 1);
+    hid_t sp = H5Screate(H5S_SCALAR);
+    hid_t a = H5Acreate2(o, name, t, sp, H5P_DEFAULT, H5P_DEFAULT);
+    int bad = a < 0 || H5Awrite(a, t, v) < 0;
+    if (a >= 0)
+        H5Aclose(a);
+    H5Sclose(sp);
+    H5Tclose(t);
+    return bad;
+}
+
+int sp_write_summary_h5(const struct sp_plan *p, const struct sp_analysis *an, const char *path,
+                        char *why, size_t len)
+{
+    char tmp[SP_PATH + 64];
+    snprintf(tmp, sizeof tmp, "%s.tmp", path);
+    H5Eset_auto2(H5E_DEFAULT, NULL, NULL);
+    hid_t f = H5Fcreate(tmp, H5F_ACC_TRUNC, H5P_DEFAULT, H5P_DEFAULT);
+    if (f < 0) {
+        snprintf(why, len, "%s: cannot create", tmp);
+        return -1;
+    }
+    int bad = put_text(f, "kind", p->mode == SP_GRAVITY ? "regolith scaling gravity"
+                                                        : "regolith scaling critical-speed");
+    bad |= put_text(f, "command", p->command) | put_text(f, "program_version", REGOLITH_VERSION) |
+           put_text(f, "bed", p->base_name) | put_attr(f, "cycles_max", p->cycles) |
+           put_attr(f, "n_seeds", (double)p->n_seeds) | put_attr(f, "n_runs", (double)an->n_runs) |
+           put_attr(f, "n_runs_read", (double)an->n_read);
+    /* one row per run */
+    size_t n = an->n_runs, r = 0;
+    char (*names)[SP_NAME] = calloc(n ? n : 1, sizeof *names);
+    char (*files)[SP_PATH] = calloc(n ? n : 1, sizeof *files);
+    double *col = calloc((n ? n : 1) * 14, sizeof *col);
+    if (!names || !files || !col) {
+        free(names);
+        free(files);
+        free(col);
+        H5Fclose(f);
+        remove(tmp);
+        snprintf(why, len, "summary: out of memory");
+        return -1;
+    }
+    for (size_t k = 0; k < p->n_jobs; k++) {
+        const struct sp_job *j = &p->jobs[k];
+        if (j->kind != SP_RUN)
+            continue;
+        const struct sp_run_result *x = &an->runs[k];
+        const struct sp_group *g = &p->groups[j->group];
+        snprintf(names[r], SP_NAME, "%s", j->name);
+        snprintf(files[r], SP_PATH, "%s", j->out_path);
+        double row[14] = {(double)j->group, (double)j->scene.seed, g->a_g, g->omega_t,
+                          g->amplitude_t, g->v_osc_t, g->variant == SP_FIXED_K, x->have,
+                          x->have ? (double)x->rise.verdict : NAN,
+                          x->have && x->rise.rise_cycle >= 0 ? (double)x->rise.rise_cycle : NAN,
+                          x->have && x->rise.verdict == SCALING_VERDICT_YES ? x->rise.rise_speed
+                                                                             : NAN,
+                          x->have ? x->rise.max_ratio : NAN, x->have ? x->cycles : NAN,
+                          x->have ? x->wall_seconds : NAN};
+        for (int c = 0; c < 14; c++)
+            col[c * n + r] = row[c];
+        r++;
+    }
+    static const char *const cols[14] = {
+        "group",       "seed",       "a_g",      "omega_t",   "amplitude_t", "v_osc_t",
+        "fixed_k",     "read",       "verdict",  "rise_cycle", "rise_speed", "max_ratio",
+        "cycles_run",  "wall_seconds"};
+    hid_t g = H5Gcreate2(f, "runs", H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT);
+    bad |= g < 0 || put_strings(g, "name", names[0], SP_NAME, n) ||
+           put_strings(g, "run_file", files[0], SP_PATH, n) ||
+           put_text(g, "units", "a_g cm s^-2, rise_speed cm/s, wall_seconds s; verdict 0 no BNE, "
+                                "1 BNE, 2 undecided; fixed_k 1 = Earth's k_n and dt");
+    for (int c = 0; c < 14 && !bad; c++)
+        bad |= put_vec(g, cols[c], col + (size_t)c * n, n);
+    if (g >= 0)
+        H5Gclose(g);
+    free(names);
+    free(files);
+    free(col);
+    /* one row per point */
+    size_t ng = p->n_groups;
+    char (*labels)[64] = calloc(ng ? ng : 1, sizeof *labels);
+    double *pc = calloc((ng ? ng : 1) * 11, sizeof *pc);
+    if (labels && pc) {
+        for (size_t i = 0; i < ng; i++) {
+            const struct sp_point *pt = &an->points[i];
+            snprintf(labels[i], 64, "%s", p->groups[i].label);
+            double row[11] = {p->groups[i].a_g, p->groups[i].v_osc_t, (double)pt->n_runs,
+                              (double)pt->n_read, (double)pt->n_surfaced, pt->mean, pt->se,
+                              pt->floor, pt->sigma, pt->in_fit,
+                              pt->have_ens ? pt->ens.rise_cycle.mean : NAN};
+            for (int c = 0; c < 11; c++)
+                pc[c * ng + i] = row[c];
+        }
+        static const char *const pcols[11] = {"a_g", "v_osc_t", "n_runs", "n_read", "n_surfaced",
+                                              "rise_speed_mean", "rise_speed_se",
+                                              "rise_speed_floor", "sigma", "in_fit",
+                                              "rise_cycle_mean"};
+        g = H5Gcreate2(f, "points", H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT);
+        bad |= g < 0 || put_strings(g, "label", labels[0], 64, ng);
+        for (int c = 0; c < 11 && !bad; c++)
+            bad |= put_vec(g, pcols[c], pc + (size_t)c * ng, ng);
+        if (g >= 0)
+            H5Gclose(g);
+    } else {
+        bad = 1;
+    }
+    free(labels);
+    free(pc);
+    for (size_t i = 0; i < an->n_fits && !bad; i++) {
+        const struct sp_fit *ft = &an->fits[i];
+        char name[32];
+        snprintf(name, sizeof name, p->mode == SP_GRAVITY ? (i ? "/fit_beta_fixed_k" : "/fit_beta")
+                                                          : "/fit_critical_speed");
+        g = H5Gcreate2(f, name, H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT);
+        bad |= g < 0 || put_text(g, "rule", ft->rule) || put_attr(g, "ok", ft->ok) ||
+               put_attr(g, "n_points", (double)ft->n_points) || put_text(g, "error", ft->error);
+        const struct scaling_line *l = p->mode == SP_GRAVITY ? &ft->law.line : &ft->crossing.line;
+        if (ft->ok && p->mode == SP_GRAVITY)
+            bad |= put_attr(g, "beta", ft->law.beta) | put_attr(g, "beta_se", ft->law.beta_se) |
+                   put_attr(g, "beta_se_scaled", ft->law.beta_se_scaled) |
+                   put_attr(g, "prefactor_cm_s", ft->law.prefactor) |
+                   put_attr(g, "a_ref", ft->law.a_ref) | put_attr(g, "rise_law_c", ft->rise_law_c);
+        if (ft->ok && p->mode == SP_CRITICAL)
+            bad |= put_attr(g, "v_c", ft->crossing.value) | put_attr(g, "v_c_se", ft->crossing.se) |
+                   put_attr(g, "v_c_se_scaled", ft->crossing.se_scaled) |
+                   put_attr(g, "weak_slope", ft->crossing.weak_slope);
+        if (ft->ok)
+            bad |= put_attr(g, "c0", l->c0) | put_attr(g, "c1", l->c1) |
+                   put_attr(g, "cov00", l->cov00) | put_attr(g, "cov01", l->cov01) |
+                   put_attr(g, "cov11", l->cov11) | put_attr(g, "chisq_dof", l->chisq_dof) |
+                   put_attr(g, "chisq_q", l->chisq_q);
+        if (g >= 0)
+            H5Gclose(g);
+    }
+    if (p->mode == SP_GRAVITY && !bad) {
+        size_t nc = an->n_compares;
+        double *cc = calloc((nc ? nc : 1) * 9, sizeof *cc);
+        if (cc) {
+            for (size_t i = 0; i < nc; i++) {
+                const struct sp_compare *c = &an->compares[i];
+                double row[9] = {c->group_a, c->group_b, (double)c->seed_index,
+                                 c->ok ? c->max_intruder_ds : NAN, c->ok ? c->rms_intruder_ds : NAN,
+                                 c->ok ? c->max_median_ds : NAN, c->horizon_roundoff,
+                                 c->horizon_visible, c->rise_diff};
+                for (int k = 0; k < 9; k++)
+                    cc[k * nc + i] = row[k];
+            }
+            static const char *const ccols[9] = {"group_a", "group_b", "seed_index",
+                                                 "max_dz_intruder_ds", "rms_dz_intruder_ds",
+                                                 "max_dz_median_ds", "horizon_1e-9_ds",
+                                                 "horizon_0.01_ds", "rise_cycle_b_minus_a"};
+            g = H5Gcreate2(f, "comparisons", H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT);
+            bad |= g < 0 || put_attr(g, "max_deviation_ds", an->max_dev_ds) ||
+                   put_text(g, "what", "scaled runs against the Earth run of the same seed, fixed-k "
+                                       "runs against the scaled run of the same body; heights in "
+                                       "d_s against cycle");
+            for (int k = 0; k < 9 && !bad; k++)
+                bad |= put_vec(g, ccols[k], cc + (size_t)k * nc, nc);
+            if (g >= 0)
+                H5Gclose(g);
+        } else {
+            bad = 1;
+        }
+        free(cc);
+        if (an->report_command[0])
+            bad |= put_text(f, "report_command", an->report_command);
+    }
+    if (H5Fclose(f) < 0)
+        bad = 1;
+    if (bad || rename(tmp, path)) {
+        remove(tmp);
+        snprintf(why, len, "%s: writing the summary failed", path);
+        return -1;
+    }
+    return 0;
+}

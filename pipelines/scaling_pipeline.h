@@ -1,0 +1,172 @@
+/* SPDX-License-Identifier: MIT
+ * `regolith scaling`, private to pipelines/: a plan of jobs (pours and shaking runs) that a pool
+ * of forked worker processes executes and resumes (scaling_pool.c), the analysis of the finished
+ * run files with the scaling library (scaling_collect.c), and the outputs: summary.h5
+ * (scaling_collect.c), PNG plots, summary.json and summary.html (scaling_page.c). The command
+ * line and the plans of the two sub-commands are in cmd_scaling.c. */
+#ifndef REGOLITH_SCALING_PIPELINE_H
+#define REGOLITH_SCALING_PIPELINE_H
+
+#include <stddef.h>
+#include <stdint.h>
+#include <sys/types.h>
+
+#include "dem.h"
+#include "scaling.h"
+
+#define SP_PATH 1024
+#define SP_NAME 96
+#define SP_MAX_BODIES 16
+#define SP_MAX_GRID 32
+
+enum sp_mode { SP_GRAVITY, SP_CRITICAL };
+enum sp_kind { SP_POUR, SP_RUN };
+enum sp_state { SP_QUEUED, SP_RUNNING, SP_DONE, SP_FAILED, SP_SKIPPED };
+enum sp_variant { SP_SCALED, SP_FIXED_K }; /* gravity: k_n ∝ a_g and dt ∝ 1/sqrt(a_g), or Earth's */
+
+/* One pour or one shaking run: a process of the pool. */
+struct sp_job {
+    enum sp_kind kind;
+    char name[SP_NAME];         /* e.g. "moon-scaled-s1", "bed-s1" */
+    char scene_path[SP_PATH];   /* the job's scene, written as INI (rerun it with regolith run) */
+    char out_path[SP_PATH];     /* pour: the bed file; run: the run file */
+    char bed_path[SP_PATH];     /* run: the bed it shakes */
+    int dep;                    /* index of the pour job this one needs, or -1 */
+    int rescale;                /* run: bed_path is made from the dep's bed by dem_bed_rescale */
+    struct dem_scene scene;     /* the job's scene (threads = 1) */
+    double a_g;                 /* [cm s^-2] */
+    double cost;                /* planned particle-steps (an upper bound: runs may stop early) */
+    /* what it stands for */
+    int group;                  /* index into the plan's groups (runs), -1 for pours */
+    int seed_index;             /* 0 .. n_seeds-1 */
+    /* pool state */
+    enum sp_state state;
+    int was_done;               /* finished before this invocation (not redone) */
+    int resumed;                /* started from a checkpoint */
+    pid_t pid;
+    int fd;
+    char buf[512];
+    size_t n_buf;
+    double fraction, cycle, started, ended;
+    char message[512];
+};
+
+/* A group of runs that differ only in the seed: one gravity (and variant), or one (w~, A~). */
+struct sp_group {
+    char label[64];             /* "Moon", "w~=3 A~=1" */
+    char key[32];               /* "moon", "w3-A1" */
+    enum sp_variant variant;
+    double a_g;                 /* [cm s^-2] */
+    double omega_t, amplitude_t; /* [-] */
+    double v_osc_t;             /* [-] A~ w~ */
+};
+
+struct sp_plan {
+    enum sp_mode mode;
+    const char *out_dir;
+    char command[4096];
+    char base_name[64];         /* the bed: quick, default, ... */
+    int quick, test_size, quiet, n_workers;
+    size_t n_seeds;
+    uint64_t seed0;
+    double cycles;              /* cycles run at most */
+    int on_surface;
+    struct sp_job *jobs;
+    size_t n_jobs, cap_jobs;
+    struct sp_group groups[2 * SP_MAX_BODIES + 2 * SP_MAX_GRID];
+    size_t n_groups;
+    double a_ref;               /* gravity: the reference (Earth) gravity [cm s^-2] */
+    double k_n_ref, dt_ref;     /* gravity: the reference springs and step */
+};
+
+/* Run every job not already finished, n_workers at a time. Returns the number of jobs that
+ * failed or were skipped; *interrupted = 1 if SIGINT/SIGTERM stopped the pool (the running jobs
+ * checkpoint and the next invocation resumes them). */
+int sp_pool_run(struct sp_plan *plan, int *interrupted);
+
+/* Is the job's output there and readable (and made by the job's scene)? 1 yes, 0 no, -1 it is
+ * there but made by another scene (message in why). */
+int sp_job_finished(const struct sp_job *job, char *why, size_t len);
+
+/* ==== analysis ==== */
+
+struct sp_run_result {
+    int have;                   /* the run file was read and measured */
+    char error[1024];
+    struct scaling_rise rise;
+    double a_g, omega, amplitude, d_s, bed_depth, cycles, wall_seconds;
+    char stopped_by[32];
+    size_t n;                   /* full series */
+    double *time, *cycle, *zl, *zs;
+    size_t n_strobe;            /* once per cycle at the test phase */
+    double *s_cycle, *s_zl, *s_zs;
+};
+
+struct sp_point {
+    size_t n_runs, n_read, n_surfaced;
+    struct scaling_ensemble ens;
+    int have_ens;
+    double mean, se, floor, sigma; /* rise speed [cm/s]: mean, se over seeds, counting floor,
+                                      sigma = sqrt(se^2 + floor^2) used in the fits */
+    int in_fit;
+    char note[160];
+};
+
+/* Scaled vs Earth (or fixed-k vs scaled) for one seed: dimensionless deviations. */
+struct sp_compare {
+    int group_a, group_b, seed_index;
+    int ok;
+    struct scaling_comparison c;
+    double max_intruder_ds, rms_intruder_ds, max_median_ds; /* [d_s] */
+    double horizon_roundoff;    /* [cycles] first cycle where |dz_l| > 1e-9 d_s (NAN: never) */
+    double horizon_visible;     /* [cycles] first cycle where |dz_l| > 0.01 d_s (NAN: never) */
+    double rise_diff;           /* rise cycle b - a (NAN if either did not surface) */
+};
+
+struct sp_fit {
+    int ok;
+    char what[64];
+    char error[256];
+    char rule[512];
+    size_t n_points;
+    struct scaling_power_law law;     /* gravity */
+    struct scaling_crossing crossing; /* critical speed */
+    double rise_law_c;                /* gravity: C of v = C a_g^beta [cm/s, a_g in cm/s^2] */
+    double rise_law_c_half;           /* C of the beta = 1/2 law through the same point */
+};
+
+struct sp_analysis {
+    struct sp_run_result *runs;       /* per job (pours: have = 0) */
+    size_t n_slots;                   /* jobs, the length of runs */
+    struct sp_point points[2 * SP_MAX_BODIES + 2 * SP_MAX_GRID];
+    struct sp_compare *compares;
+    size_t n_compares;
+    double max_dev_ds;                /* largest max |dz_l|, |dz_s| over scaled comparisons [d_s] */
+    struct sp_fit fits[2];            /* gravity: scaled, fixed-k; critical: [0] */
+    size_t n_fits;
+    size_t n_runs, n_read, n_failed_read;
+    char report_command[1024];        /* gravity: the regolith report command */
+};
+
+int sp_analyse(const struct sp_plan *plan, struct sp_analysis *an);
+void sp_analysis_free(struct sp_analysis *an);
+
+/* summary.h5 (scaling_collect.c); plots, summary.json, summary.html (scaling_page.c). Each
+ * returns 0 or -1 with the reason in why. */
+int sp_write_summary_h5(const struct sp_plan *plan, const struct sp_analysis *an,
+                        const char *path, char *why, size_t len);
+int sp_write_plots(const struct sp_plan *plan, const struct sp_analysis *an, char *why,
+                   size_t len);
+int sp_write_json(const struct sp_plan *plan, const struct sp_analysis *an, const char *path,
+                  char *why, size_t len);
+int sp_write_html(const struct sp_plan *plan, const struct sp_analysis *an, const char *path,
+                  char *why, size_t len);
+
+/* PNG names in the output folder. */
+#define SP_PNG_HEIGHTS "heights.png"
+#define SP_PNG_HEIGHTS_FIXED "heights_fixed_k.png"
+#define SP_PNG_GRAVITY "speed_gravity.png"
+#define SP_PNG_GRAVITY_FIXED "speed_gravity_fixed_k.png"
+#define SP_PNG_VOSC "speed_vosc.png"
+
+#endif

@@ -1,0 +1,503 @@
+/* SPDX-License-Identifier: MIT
+ * The job pool of `regolith scaling`: every pour and shaking run of a plan is an independent
+ * process, forked from the command and calling the core API (dem_pour, dem_bed_rescale,
+ * dem_run_create/resume/execute) on one thread, n_workers at a time. A child reports its
+ * progress as text lines on a pipe ("P fraction cycle"), writes anything else to its log file
+ * (DIR/logs/<job>.log) and exits 0 (done), 1 (failed, "E message" on the pipe) or 3
+ * (interrupted: it checkpointed). SIGINT/SIGTERM stop the pool: no new job starts, the running
+ * ones are told to stop, checkpoint and exit, and the next invocation resumes them from their
+ * checkpoints. A job counts as finished when its output reads back (sp_job_finished), so
+ * finished runs are never redone.
+ */
+#include <errno.h>
+#include <fcntl.h>
+#include <math.h>
+#include <poll.h>
+#include <signal.h>
+#include <stdarg.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+#include <sys/stat.h>
+#include <sys/wait.h>
+#include <time.h>
+#include <unistd.h>
+
+#include "pipeline_util.h"
+#include "scaling_pipeline.h"
+
+enum { CHILD_OK = 0, CHILD_FAILED = 1, CHILD_INTERRUPTED = 3 };
+
+static volatile sig_atomic_t stop_requested;
+
+static void on_signal(int sig)
+{
+    (void)sig;
+    stop_requested = 1;
+}
+
+static void install(void)
+{
+    struct sigaction sa;
+    memset(&sa, 0, sizeof sa);
+    sa.sa_handler = on_signal;
+    sigemptyset(&sa.sa_mask);
+    sigaction(SIGINT, &sa, NULL);
+    sigaction(SIGTERM, &sa, NULL);
+    signal(SIGPIPE, SIG_IGN);
+}
+
+static double now(void)
+{
+    struct timespec ts;
+    clock_gettime(CLOCK_MONOTONIC, &ts);
+    return ts.tv_sec + 1e-9 * ts.tv_nsec;
+}
+
+static int exists(const char *p)
+{
+    struct stat st;
+    return stat(p, &st) == 0;
+}
+
+int sp_job_finished(const struct sp_job *job, char *why, size_t len)
+{
+    if (!exists(job->out_path))
+        return 0;
+    char err[2048];
+    if (job->kind == SP_POUR) {
+        /* beds are written to a temporary name and renamed: one that exists is complete */
+        struct dem_world *w = NULL;
+        enum dem_status st = dem_bed_read(job->out_path, &job->scene, job->a_g, &w, err,
+                                          sizeof err);
+        dem_world_free(w);
+        if (st == DEM_OK)
+            return 1;
+        snprintf(why, len, "%.900s (give another --output folder or remove the file)", err);
+        return -1;
+    }
+    struct dem_run_file_info info;
+    char *text = NULL;
+    if (dem_run_file_read(job->out_path, &info, &text, err, sizeof err))
+        return 0; /* unreadable: an interrupted write never renames into place, so redo it */
+    size_t need = dem_scene_format(&job->scene, NULL, 0);
+    char *mine = malloc(need);
+    int same = 0;
+    if (mine) {
+        dem_scene_format(&job->scene, mine, need);
+        same = text && !strcmp(text, mine);
+    }
+    free(mine);
+    free(text);
+    if (!same) {
+        snprintf(why, len,
+                 "%s was made by another scene than this plan's %s (other options or another "
+                 "version): give another --output folder or remove the file",
+                 job->out_path, job->scene_path);
+        return -1;
+    }
+    return 1;
+}
+
+/* ---------------------------------------------------------------- the child ----- */
+
+struct child_ctx {
+    int fd;
+    double last;
+};
+
+static void say(int fd, const char *fmt, ...) __attribute__((format(printf, 2, 3)));
+static void say(int fd, const char *fmt, ...)
+{
+    char line[640];
+    va_list ap;
+    va_start(ap, fmt);
+    int n = vsnprintf(line, sizeof line - 1, fmt, ap);
+    va_end(ap);
+    if (n < 0)
+        return;
+    if ((size_t)n > sizeof line - 2)
+        n = (int)sizeof line - 2;
+    for (int i = 0; i < n; i++)
+        if (line[i] == '\n')
+            line[i] = ' ';
+    line[n++] = '\n';
+    ssize_t off = 0;
+    while (off < n) {
+        ssize_t w = write(fd, line + off, (size_t)(n - off));
+        if (w <= 0)
+            return;
+        off += w;
+    }
+}
+
+static int child_progress(void *ctx, const struct dem_progress *p)
+{
+    struct child_ctx *c = ctx;
+    if (stop_requested)
+        return 1;
+    double t = now();
+    if (t - c->last > 0.5) {
+        say(c->fd, "P %.6f %.4f", p->fraction, strcmp(p->phase, "pour") ? p->cycle : -1.0);
+        c->last = t;
+    }
+    return 0;
+}
+
+static int child_pour(const struct sp_job *job, struct child_ctx *c)
+{
+    char err[4096];
+    struct dem_world *w = NULL;
+    enum dem_status st = dem_pour(&job->scene, job->a_g, job->scene.seed, child_progress, c, &w,
+                                  err, sizeof err);
+    if (st == DEM_INTERRUPTED)
+        return CHILD_INTERRUPTED;
+    if (st) {
+        say(c->fd, "E pouring: %.600s", err);
+        return CHILD_FAILED;
+    }
+    st = dem_bed_write(job->out_path, w, &job->scene, job->a_g, job->scene.seed, err,
+                       sizeof err);
+    dem_world_free(w);
+    if (st) {
+        say(c->fd, "E %.600s", err);
+        return CHILD_FAILED;
+    }
+    return CHILD_OK;
+}
+
+static int child_run(const struct sp_job *job, const struct sp_job *pour, struct child_ctx *c)
+{
+    char err[4096], ckpt[SP_PATH + 8];
+    snprintf(ckpt, sizeof ckpt, "%s.ckpt", job->out_path);
+    struct dem_run_options ro = {.output = job->out_path, .checkpoint_minutes = -1,
+                                 .threads = 1, .progress = child_progress, .ctx = c,
+                                 .progress_every = 500};
+    struct dem_run *run = NULL;
+    enum dem_status st;
+    if (exists(ckpt)) {
+        st = dem_run_resume(&run, ckpt, &ro, err, sizeof err);
+        if (st) {
+            say(c->fd, "E resuming from %s: %.600s", ckpt, err);
+            return CHILD_FAILED;
+        }
+        fprintf(stderr, "resumed from %s\n", ckpt);
+    } else {
+        if (job->rescale) {
+            st = dem_bed_rescale(pour->out_path, &pour->scene, pour->a_g, job->bed_path,
+                                 &job->scene, job->a_g, err, sizeof err);
+            if (st) {
+                say(c->fd, "E rescaling the bed %s: %.600s", pour->out_path, err);
+                return CHILD_FAILED;
+            }
+        }
+        struct dem_world *bed = NULL;
+        st = dem_bed_read(job->bed_path, &job->scene, job->a_g, &bed, err, sizeof err);
+        if (st) {
+            say(c->fd, "E %.700s", err);
+            return CHILD_FAILED;
+        }
+        st = dem_run_create(&run, &job->scene, job->a_g, bed, &ro, err, sizeof err);
+        if (st) {
+            say(c->fd, "E %.700s", err);
+            return CHILD_FAILED;
+        }
+    }
+    st = dem_run_execute(run, err, sizeof err);
+    dem_run_free(run);
+    if (st == DEM_INTERRUPTED)
+        return CHILD_INTERRUPTED;
+    if (st) {
+        say(c->fd, "E %.700s", err);
+        return CHILD_FAILED;
+    }
+    remove(ckpt);
+    char prev[SP_PATH + 16];
+    snprintf(prev, sizeof prev, "%s.prev", ckpt);
+    remove(prev);
+    return CHILD_OK;
+}
+
+static void child_main(const struct sp_plan *plan, size_t k, int fd)
+{
+    const struct sp_job *job = &plan->jobs[k];
+    stop_requested = 0;
+    char log[SP_PATH + 64];
+    snprintf(log, sizeof log, "%s/logs/%s.log", plan->out_dir, job->name);
+    int lf = open(log, O_WRONLY | O_CREAT | O_APPEND, 0666);
+    if (lf >= 0) {
+        dup2(lf, 1);
+        dup2(lf, 2);
+        close(lf);
+    }
+    struct child_ctx c = {.fd = fd, .last = 0};
+    int rc = job->kind == SP_POUR ? child_pour(job, &c)
+                                  : child_run(job, &plan->jobs[job->dep], &c);
+    fflush(NULL);
+    _exit(rc);
+}
+
+/* --------------------------------------------------------------- the parent ----- */
+
+static void format_time(double s, char *buf, size_t n)
+{
+    if (!isfinite(s) || s < 0)
+        snprintf(buf, n, "--");
+    else if (s < 120)
+        snprintf(buf, n, "%.0f s", s);
+    else if (s < 7200)
+        snprintf(buf, n, "%.1f min", s / 60);
+    else
+        snprintf(buf, n, "%.1f h", s / 3600);
+}
+
+static int start_job(struct sp_plan *plan, size_t k)
+{
+    struct sp_job *job = &plan->jobs[k];
+    int p[2];
+    if (pipe(p)) {
+        snprintf(job->message, sizeof job->message, "pipe: %s", strerror(errno));
+        return -1;
+    }
+    fflush(NULL);
+    pid_t pid = fork();
+    if (pid < 0) {
+        snprintf(job->message, sizeof job->message, "fork: %s", strerror(errno));
+        close(p[0]);
+        close(p[1]);
+        return -1;
+    }
+    if (pid == 0) {
+        close(p[0]);
+        /* the other jobs' pipes are the parent's business */
+        for (size_t j = 0; j < plan->n_jobs; j++)
+            if (plan->jobs[j].state == SP_RUNNING && plan->jobs[j].fd >= 0)
+                close(plan->jobs[j].fd);
+        child_main(plan, k, p[1]);
+    }
+    close(p[1]);
+    char ckpt[SP_PATH + 8];
+    snprintf(ckpt, sizeof ckpt, "%s.ckpt", job->out_path);
+    job->resumed = job->kind == SP_RUN && exists(ckpt);
+    job->pid = pid;
+    job->fd = p[0];
+    job->n_buf = 0;
+    job->state = SP_RUNNING;
+    job->started = now();
+    job->fraction = 0;
+    job->cycle = -1;
+    if (!plan->quiet)
+        fprintf(stderr, "scaling: start %s%s\n", job->name,
+                job->resumed ? " (resuming from its checkpoint)" : "");
+    return 0;
+}
+
+static void read_lines(struct sp_job *job)
+{
+    for (;;) {
+        ssize_t n = read(job->fd, job->buf + job->n_buf, sizeof job->buf - 1 - job->n_buf);
+        if (n < 0 && errno == EINTR)
+            continue;
+        if (n <= 0) {
+            close(job->fd);
+            job->fd = -1;
+            return;
+        }
+        job->n_buf += (size_t)n;
+        job->buf[job->n_buf] = '\0';
+        char *line = job->buf, *nl;
+        while ((nl = strchr(line, '\n'))) {
+            *nl = '\0';
+            if (line[0] == 'P') {
+                double f, c;
+                if (sscanf(line + 1, "%lf %lf", &f, &c) == 2) {
+                    job->fraction = f;
+                    job->cycle = c;
+                }
+            } else if (line[0] == 'E') {
+                snprintf(job->message, sizeof job->message, "%s", line + 2);
+            }
+            line = nl + 1;
+        }
+        size_t rest = job->n_buf - (size_t)(line - job->buf);
+        memmove(job->buf, line, rest);
+        job->n_buf = rest;
+        if (job->n_buf == sizeof job->buf - 1)
+            job->n_buf = 0; /* an over-long line: drop it */
+        return;
+    }
+}
+
+static void reap(struct sp_plan *plan, struct sp_job *job, int status, int *n_bad)
+{
+    job->ended = now();
+    job->pid = 0;
+    int code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+    if (code == CHILD_OK) {
+        job->state = SP_DONE;
+        job->fraction = 1;
+    } else if (code == CHILD_INTERRUPTED) {
+        job->state = SP_QUEUED;
+    } else {
+        job->state = SP_FAILED;
+        ++*n_bad;
+        if (!job->message[0]) {
+            if (WIFSIGNALED(status))
+                snprintf(job->message, sizeof job->message, "killed by signal %d",
+                         WTERMSIG(status));
+            else
+                snprintf(job->message, sizeof job->message, "exited with status %d", code);
+        }
+    }
+    if (plan->quiet && job->state != SP_FAILED)
+        return;
+    char t[32];
+    format_time(job->ended - job->started, t, sizeof t);
+    if (job->state == SP_DONE)
+        fprintf(stderr, "scaling: done  %s in %s -> %s\n", job->name, t, job->out_path);
+    else if (job->state == SP_QUEUED)
+        fprintf(stderr, "scaling: stopped %s after %s (checkpointed; rerun to resume)\n",
+                job->name, t);
+    else
+        fprintf(stderr, "scaling: FAILED %s: %s (log: %s/logs/%s.log)\n", job->name,
+                job->message, plan->out_dir, job->name);
+}
+
+static void status_line(const struct sp_plan *plan, double t0, double work0)
+{
+    size_t n_done = 0, n_run = 0, n_queue = 0, n_bad = 0;
+    double remaining = 0, done_work = 0;
+    char running[600] = "";
+    size_t used = 0;
+    for (size_t k = 0; k < plan->n_jobs; k++) {
+        const struct sp_job *j = &plan->jobs[k];
+        switch (j->state) {
+        case SP_DONE:
+            n_done++;
+            if (!j->was_done)
+                done_work += j->fraction * j->cost;
+            break;
+        case SP_RUNNING:
+            n_run++;
+            remaining += (1 - j->fraction) * j->cost;
+            done_work += j->fraction * j->cost;
+            if (used < sizeof running - 80) {
+                if (j->cycle >= 0)
+                    used += (size_t)snprintf(running + used, sizeof running - used,
+                                             "%s%s %.0f%% cycle %.1f", used ? ", " : "",
+                                             j->name, 100 * j->fraction, j->cycle);
+                else
+                    used += (size_t)snprintf(running + used, sizeof running - used,
+                                             "%s%s %.0f%%", used ? ", " : "", j->name,
+                                             100 * j->fraction);
+            }
+            break;
+        case SP_QUEUED:
+            n_queue++;
+            remaining += j->cost;
+            break;
+        default:
+            n_bad++;
+        }
+    }
+    double el = now() - t0, rate = el > 0 ? (done_work - work0) / el : 0;
+    char eta[32], elapsed[32];
+    format_time(rate > 0 ? remaining / rate : NAN, eta, sizeof eta);
+    format_time(el, elapsed, sizeof elapsed);
+    fprintf(stderr, "scaling: %zu/%zu done, %zu running [%s], %zu queued%s%s; %s elapsed, "
+                    "ETA <= %s\n",
+            n_done, plan->n_jobs, n_run, running, n_queue, n_bad ? ", failed: " : "",
+            n_bad ? "see above" : "", elapsed, eta);
+}
+
+int sp_pool_run(struct sp_plan *plan, int *interrupted)
+{
+    *interrupted = 0;
+    stop_requested = 0;
+    install();
+    char dir[SP_PATH + 16];
+    snprintf(dir, sizeof dir, "%s/logs", plan->out_dir);
+    mkdir(dir, 0777);
+    int n_bad = 0, forwarded = 0;
+    double t0 = now(), last_status = t0;
+    for (size_t k = 0; k < plan->n_jobs; k++) {
+        plan->jobs[k].fd = -1;
+        plan->jobs[k].pid = 0;
+    }
+    for (;;) {
+        size_t n_running = 0, n_queued = 0;
+        for (size_t k = 0; k < plan->n_jobs; k++) {
+            struct sp_job *j = &plan->jobs[k];
+            if (j->state == SP_QUEUED && j->dep >= 0 &&
+                (plan->jobs[j->dep].state == SP_FAILED ||
+                 plan->jobs[j->dep].state == SP_SKIPPED)) {
+                j->state = SP_SKIPPED;
+                snprintf(j->message, sizeof j->message, "its bed (%s) failed",
+                         plan->jobs[j->dep].name);
+                n_bad++;
+            }
+            n_running += j->state == SP_RUNNING;
+            n_queued += j->state == SP_QUEUED;
+        }
+        /* the costliest ready job first (longest processing time first packs the pool) */
+        while (!stop_requested && n_running < (size_t)plan->n_workers) {
+            size_t k = plan->n_jobs;
+            for (size_t i = 0; i < plan->n_jobs; i++) {
+                const struct sp_job *c = &plan->jobs[i];
+                if (c->state == SP_QUEUED && (c->dep < 0 || plan->jobs[c->dep].state == SP_DONE) &&
+                    (k == plan->n_jobs || c->cost > plan->jobs[k].cost * (1 + 1e-9)))
+                    k = i; /* ties (equal up to round-off) go in plan order */
+            }
+            if (k == plan->n_jobs)
+                break;
+            struct sp_job *j = &plan->jobs[k];
+            if (start_job(plan, k)) {
+                j->state = SP_FAILED;
+                n_bad++;
+                fprintf(stderr, "scaling: cannot start %s: %s\n", j->name, j->message);
+                continue;
+            }
+            n_running++;
+        }
+        if (n_running == 0 && (n_queued == 0 || stop_requested))
+            break;
+        if (n_running == 0) /* queued jobs whose pour failed are skipped on the next pass */
+            continue;
+        if (stop_requested && !forwarded) {
+            for (size_t k = 0; k < plan->n_jobs; k++)
+                if (plan->jobs[k].state == SP_RUNNING && plan->jobs[k].pid > 0)
+                    kill(plan->jobs[k].pid, SIGTERM);
+            forwarded = 1;
+            fprintf(stderr, "scaling: stopping: the running jobs checkpoint and exit\n");
+        }
+        struct pollfd pf[256];
+        size_t idx[256], n_pf = 0;
+        for (size_t k = 0; k < plan->n_jobs && n_pf < 256; k++)
+            if (plan->jobs[k].state == SP_RUNNING && plan->jobs[k].fd >= 0) {
+                pf[n_pf] = (struct pollfd){.fd = plan->jobs[k].fd, .events = POLLIN};
+                idx[n_pf++] = k;
+            }
+        int r = poll(pf, n_pf, 1000);
+        if (r > 0)
+            for (size_t i = 0; i < n_pf; i++)
+                if (pf[i].revents)
+                    read_lines(&plan->jobs[idx[i]]);
+        for (size_t k = 0; k < plan->n_jobs; k++) {
+            struct sp_job *j = &plan->jobs[k];
+            if (j->state != SP_RUNNING || j->fd >= 0)
+                continue;
+            int status;
+            pid_t w;
+            while ((w = waitpid(j->pid, &status, 0)) < 0 && errno == EINTR)
+                ;
+            reap(plan, j, w == j->pid ? status : -1, &n_bad);
+        }
+        double t = now();
+        if (!plan->quiet && t - last_status >= (isatty(2) ? 5.0 : 15.0)) {
+            status_line(plan, t0, 0);
+            last_status = t;
+        }
+    }
+    *interrupted = stop_requested ? 1 : 0;
+    return n_bad;
+}

@@ -1,0 +1,133 @@
+#!/usr/bin/env bash
+# SPDX-License-Identifier: MIT
+# `regolith scaling` end to end on the tiny --test-size bed (120 spheres, 2 cycles):
+#  1. bad options exit 2 with a message, --help exits 0 with examples;
+#  2. gravity scaling: each body's run from the rescaled Earth bed with k_n ∝ a_g, dt ∝ a_g^-1/2
+#     repeats the Earth run: the largest deviation of the dimensionless trajectories (heights in
+#     d_s against cycle) stays below TOL = 1e-6 d_s over 2 cycles (measured: about 1e-8, which is
+#     round-off amplified by the bed's granular dynamics; it is 1e-15 in the first cycle), while
+#     the control, the Moon run with Earth's k_n, departs by more than 1e-3 d_s (so the
+#     comparison can see a difference); files, plots and the JSON are there;
+#  3. resume: a sweep interrupted with SIGINT keeps its finished run files (same inode and
+#     mtime after the rerun), resumes or redoes the rest, and every run is bit-identical in its
+#     observables to the uninterrupted sweep of test 2;
+#  4. critical-speed runs on the tiny bed and writes its summary.
+# usage: test_scaling.sh REGOLITH PNG_CHECK
+set -u
+regolith=$1 png_check=$2
+tmp=$(mktemp -d)
+trap 'rm -rf "$tmp"' EXIT
+n_fail=0
+fail() { echo "FAIL: $*" >&2; n_fail=$((n_fail + 1)); }
+TOL=1e-6
+
+# 1. usage errors
+expect2() {
+  "$regolith" scaling "$@" >"$tmp/out" 2>"$tmp/err"
+  local rc=$?
+  if [ "$rc" -ne 2 ]; then
+    fail "scaling $* exited $rc, want 2: $(cat "$tmp/err")"
+  elif ! grep -q "regolith scaling" "$tmp/err"; then
+    fail "scaling $*: no message on stderr"
+  else
+    echo "ok: scaling $* -> 2: $(head -n 1 "$tmp/err")"
+  fi
+}
+expect2
+expect2 bogus
+expect2 gravity --jobs 0
+expect2 gravity --jobs x
+expect2 gravity --seeds 0
+expect2 gravity --cycles -3
+expect2 gravity --bodies moon,earth,ceres
+expect2 gravity --bodies earth,pluto,moon
+expect2 gravity --bodies earth,moon
+expect2 gravity --bodies earth,moon,ceres --fixed-k itokawa
+expect2 gravity --bed default
+expect2 gravity --quick --test-size
+expect2 gravity --frobnicate
+expect2 critical-speed --bed huge
+expect2 critical-speed --omegas 1,-2
+expect2 critical-speed --quick --bed deep
+expect2 critical-speed --test-size --omegas 3 --amplitudes 1
+"$regolith" scaling --help >"$tmp/help" 2>&1 || fail "--help exited non-zero"
+grep -q "regolith scaling gravity --quick" "$tmp/help" || fail "--help has no example"
+grep -q "exit codes" "$tmp/help" || fail "--help does not give the exit codes"
+
+# 2. the scaling coincidence
+start=$(date +%s)
+"$regolith" scaling gravity --test-size -j 2 -o "$tmp/g" >"$tmp/g.out" 2>"$tmp/g.err" ||
+  fail "scaling gravity --test-size failed: $(tail -n 5 "$tmp/g.err")"
+echo "gravity --test-size took $(( $(date +%s) - start )) s"
+cat "$tmp/g.out"
+for f in summary.h5 summary.json summary.html heights.png heights_fixed_k.png; do
+  [ -s "$tmp/g/$f" ] || fail "gravity: $f missing or empty"
+done
+"$png_check" --min-ink 0.01 --min-colours 4 --min-size 1000x750 "$tmp"/g/*.png || fail "a plot does not decode or is blank"
+grep -q "largest deviation of a scaled run from Earth's" "$tmp/g.out" || fail "the deviation is not printed"
+if grep -Eq '(src|href)="(https?:)?//' "$tmp/g/summary.html"; then fail "summary.html refers to the network"; fi
+python3 - "$tmp/g/summary.json" "$TOL" <<'PY' || n_fail=$((n_fail + 1))
+import json, sys
+j = json.load(open(sys.argv[1])); tol = float(sys.argv[2]); bad = 0
+t = j["trajectories"]
+pairs = t["pairs"]
+scaled = [p for p in pairs if "Earth k_n" not in p["b"]]
+fixed = [p for p in pairs if "Earth k_n" in p["b"]]
+print("largest deviation %.3g d_s (tolerance %g); %d scaled pairs, %d fixed-k" % (t["max_deviation_ds"], tol, len(scaled), len(fixed)))
+if len(scaled) != 5: print("FAIL: want 5 scaled comparisons, got", len(scaled)); bad = 1
+if not (t["max_deviation_ds"] < tol): print("FAIL: scaled trajectories differ by", t["max_deviation_ds"], "d_s"); bad = 1
+for p in scaled:
+    if not (p["cycles_compared"] > 1.9): print("FAIL: only", p["cycles_compared"], "cycles compared for", p["b"]); bad = 1
+if len(fixed) != 1 or not (fixed[0]["max_dz_intruder_ds"] > 1e-3):
+    print("FAIL: the fixed-k control does not differ:", fixed); bad = 1
+if j["n_runs_read"] != 7: print("FAIL: runs read", j["n_runs_read"]); bad = 1
+sys.exit(bad)
+PY
+
+# 3. resume after SIGINT: one job at a time, 6 cycles each, interrupted after the second run
+"$regolith" scaling gravity --test-size --cycles 6 --fixed-k none -j 1 -o "$tmp/r" >"$tmp/r1.out" 2>"$tmp/r1.err" &
+pid=$!
+for _ in $(seq 1 600); do
+  [ "$(ls "$tmp"/r/runs/*.h5 2>/dev/null | wc -l)" -ge 2 ] && break
+  kill -0 "$pid" 2>/dev/null || break
+  sleep 0.05
+done
+sleep 0.2
+kill -INT "$pid" 2>/dev/null
+wait "$pid"
+rc=$?
+[ "$rc" -eq 1 ] || fail "the interrupted sweep exited $rc, want 1: $(tail -n 3 "$tmp/r1.err")"
+grep -q "interrupted with" "$tmp/r1.err" || fail "the interrupted sweep does not say so: $(tail -n 3 "$tmp/r1.err")"
+finished=$(cd "$tmp/r/runs" && ls ./*.h5 2>/dev/null | wc -l)
+echo "interrupted with $finished of 6 run files written"
+[ "$finished" -ge 2 ] && [ "$finished" -lt 6 ] || fail "the interrupt came at the wrong moment ($finished of 6 runs finished)"
+stat -c '%n %i %y' "$tmp"/r/runs/*.h5 >"$tmp/before"
+"$regolith" scaling gravity --test-size --cycles 6 --fixed-k none -j 1 -o "$tmp/r" >"$tmp/r2.out" 2>"$tmp/r2.err" ||
+  fail "the resumed sweep failed: $(tail -n 5 "$tmp/r2.err")"
+grep -q "$((finished + 1)) already finished" "$tmp/r2.err" || fail "the rerun does not report the bed and the $finished finished runs: $(head -n 1 "$tmp/r2.err")"
+while read -r name _; do
+  grep -qxF "$(stat -c '%n %i %y' "$name")" "$tmp/before" || fail "$name was rewritten: $(grep -F "$name" "$tmp/before") -> $(stat -c '%i %y' "$name")"
+done <"$tmp/before"
+starts=$(grep -c "scaling: start" "$tmp/r2.err")
+[ "$starts" -eq $((6 - finished)) ] || fail "the rerun started $starts jobs, want $((6 - finished))"
+grep -q "resuming from its checkpoint" "$tmp/r2.err" && echo "ok: a run resumed from its checkpoint"
+"$regolith" scaling gravity --test-size --cycles 6 --fixed-k none -j 2 -o "$tmp/u" >/dev/null 2>"$tmp/u.err" ||
+  fail "the uninterrupted sweep failed: $(tail -n 3 "$tmp/u.err")"
+for f in "$tmp"/u/runs/*.h5; do
+  b=$(basename "$f")
+  h5diff -q "$f" "$tmp/r/runs/$b" /observables /observables >/dev/null 2>&1 ||
+    fail "$b: the resumed sweep's observables differ from the uninterrupted sweep's"
+done
+grep -q '"n_runs_read":	6' "$tmp/r/summary.json" || fail "the resumed summary does not hold all 6 runs"
+
+# 4. critical-speed on the tiny bed
+"$regolith" scaling critical-speed --test-size -o "$tmp/c" >"$tmp/c.out" 2>"$tmp/c.err" ||
+  fail "critical-speed --test-size failed: $(tail -n 5 "$tmp/c.err")"
+cat "$tmp/c.out"
+for f in summary.h5 summary.json summary.html heights.png; do
+  [ -s "$tmp/c/$f" ] || fail "critical-speed: $f missing or empty"
+done
+grep -q "critical oscillation speed" "$tmp/c.out" || fail "critical-speed prints no result line"
+
+echo "$n_fail failure(s)"
+[ "$n_fail" -eq 0 ]
