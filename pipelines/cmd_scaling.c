@@ -69,7 +69,8 @@ static void help(FILE *f)
         "  --quiet                 no progress on stderr\n"
         "gravity:\n"
         "  --bodies LIST           comma-separated bodies, Earth first (default\n"
-        "                          earth,moon,ceres,sylvia,eros,itokawa)\n"
+        "                          earth,moon,ceres,sylvia,eros,itokawa); NAME:A_G is a gravity\n"
+        "                          of your own in cm/s^2, e.g. mars:371\n"
         "  --fixed-k LIST|none     bodies of the fixed-k_n variant (default moon,ceres,sylvia;\n"
         "                          --quick moon,ceres; --test-size moon); its cost per cycle\n"
         "                          grows as 1/sqrt(a_g): Sylvia's is 14 x, Itokawa's 350 x Earth's\n"
@@ -366,18 +367,31 @@ static double pour_cost(const struct dem_scene *s, double a_g)
     return t / d.dt * (double)(s->particles.count + s->intruder.count);
 }
 
-static int body_gravity(const char *key, double *a_g, char *label, size_t len)
+/* A body of bodies.csv by key, or NAME:A_G for a gravity of one's own [cm s^-2]. */
+static int body_gravity(char *key, double *a_g, char *label, size_t len)
 {
+    char *colon = strchr(key, ':');
+    if (colon) {
+        *colon = '\0';
+        if (!*key || !parse_number(colon + 1, a_g) || !(*a_g > 0)) {
+            fprintf(stderr, "regolith scaling: --bodies: '%s:%s' needs NAME:A_G with a_g > 0 in "
+                            "cm s^-2\n",
+                    key, colon + 1);
+            return -1;
+        }
+        snprintf(label, len, "%.31s", key);
+        return 1;
+    }
     struct dem_scene s;
     dem_scene_defaults(&s);
     s.gravity.kind = DEM_SCENE_GRAVITY_BODY;
-    snprintf(s.gravity.body, sizeof s.gravity.body, "%s", key);
+    snprintf(s.gravity.body, sizeof s.gravity.body, "%.31s", key);
     char err[1024];
     if (pipeline_gravity(&s, a_g, err, sizeof err)) {
         fprintf(stderr, "regolith scaling: --bodies: %s\n", err);
         return -1;
     }
-    snprintf(label, len, "%s", key);
+    snprintf(label, len, "%.31s", key);
     if (label[0] >= 'a' && label[0] <= 'z')
         label[0] = (char)(label[0] - 'a' + 'A');
     return 0;
@@ -415,10 +429,18 @@ static int plan_gravity(struct sp_plan *p, const struct opts *o, struct dem_scen
     size_t nf = o->fixed_given ? o->n_fixed : o->test_size ? 1 : o->quick ? 2 : 3;
     for (size_t i = 0; i < nf; i++)
         snprintf(fixed[i], 32, "%s", o->fixed_given ? o->fixed[i] : def_fixed[i]);
+    if (nb > SP_MAX_BODIES || nf > SP_MAX_BODIES)
+        return usage_error("at most %d bodies", SP_MAX_BODIES);
     if (strcmp(bodies[0], "earth"))
         return usage_error("--bodies must start with earth, the reference run");
     if (nb < 3)
         return usage_error("--bodies needs at least three bodies for the fit of beta");
+    double a_g[SP_MAX_BODIES];
+    char label[SP_MAX_BODIES][32];
+    int custom[SP_MAX_BODIES];
+    for (size_t b = 0; b < nb; b++)
+        if ((custom[b] = body_gravity(bodies[b], &a_g[b], label[b], sizeof label[b])) < 0)
+            return EXIT_USAGE;
     for (size_t i = 0; i < nf; i++) {
         int known = 0;
         for (size_t b = 1; b < nb; b++)
@@ -427,11 +449,6 @@ static int plan_gravity(struct sp_plan *p, const struct opts *o, struct dem_scen
             return usage_error("--fixed-k body '%s' is not among --bodies (other than earth)",
                                fixed[i]);
     }
-    double a_g[SP_MAX_BODIES];
-    char label[SP_MAX_BODIES][32];
-    for (size_t b = 0; b < nb; b++)
-        if (body_gravity(bodies[b], &a_g[b], label[b], sizeof label[b]))
-            return EXIT_USAGE;
     p->a_ref = a_g[0];
     /* the reference: the base bed shaken at (3, 1) on Earth */
     struct dem_scene earth = *base;
@@ -494,8 +511,17 @@ static int plan_gravity(struct sp_plan *p, const struct opts *o, struct dem_scen
             j->a_g = g->a_g;
             double q = g->a_g / p->a_ref;
             if (gi > 0) {
-                j->scene.gravity.kind = DEM_SCENE_GRAVITY_BODY;
-                snprintf(j->scene.gravity.body, sizeof j->scene.gravity.body, "%s", g->key);
+                size_t b = 0;
+                while (b + 1 < nb && strcmp(bodies[b], g->key))
+                    b++;
+                if (custom[b]) {
+                    j->scene.gravity.kind = DEM_SCENE_GRAVITY_VECTOR;
+                    j->scene.gravity.vector[0] = j->scene.gravity.vector[1] = 0;
+                    j->scene.gravity.vector[2] = -g->a_g;
+                } else {
+                    j->scene.gravity.kind = DEM_SCENE_GRAVITY_BODY;
+                    snprintf(j->scene.gravity.body, sizeof j->scene.gravity.body, "%s", g->key);
+                }
                 if (g->variant == SP_SCALED) {
                     j->scene.numerics.k_n = d.k_n * q;
                     j->scene.numerics.k_t = d.k_t * q;

@@ -7,7 +7,8 @@
 #     d_s against cycle) stays below TOL = 1e-6 d_s over 2 cycles (measured: about 1e-8, which is
 #     round-off amplified by the bed's granular dynamics; it is 1e-15 in the first cycle), while
 #     the control, the Moon run with Earth's k_n, departs by more than 1e-3 d_s (so the
-#     comparison can see a difference); files, plots and the JSON are there;
+#     comparison can see a difference); files, plots and the JSON are there; with gravities 4 and
+#     1/16 times Earth's every number scales by a power of two and the deviation is exactly 0;
 #  3. resume: a sweep interrupted with SIGINT keeps its finished run files (same inode and
 #     mtime after the rerun), resumes or redoes the rest, and every run is bit-identical in its
 #     observables to the uninterrupted sweep of test 2;
@@ -82,6 +83,22 @@ if len(fixed) != 1 or not (fixed[0]["max_dz_intruder_ds"] > 1e-3):
     print("FAIL: the fixed-k control does not differ:", fixed); bad = 1
 if j["n_runs_read"] != 7: print("FAIL: runs read", j["n_runs_read"]); bad = 1
 sys.exit(bad)
+PY
+
+# 2b. gravity ratios that are powers of 4 (r = 2, 1/4) scale every number by a power of two,
+#     which floating point does exactly: the trajectories must then be identical, deviation 0.
+a_e=$(python3 -c 'import json,sys; print(repr(json.load(open(sys.argv[1]))["runs"][0]["a_g_cm_s2"]))' "$tmp/g/summary.json")
+x4=$(python3 -c "print(repr($a_e * 4))") x16=$(python3 -c "print(repr($a_e / 16))")
+"$regolith" scaling gravity --test-size -j 2 --fixed-k none --bodies "earth,x4:$x4,x1_16:$x16" -o "$tmp/p" >"$tmp/p.out" 2>"$tmp/p.err" ||
+  fail "scaling gravity with power-of-4 gravities failed: $(tail -n 3 "$tmp/p.err")"
+python3 - "$tmp/p/summary.json" <<'PY' || n_fail=$((n_fail + 1))
+import json, sys
+t = json.load(open(sys.argv[1]))["trajectories"]
+for p in t["pairs"]:
+    print("%s vs %s: max |dz_l| %r, |dz_s| %r d_s" % (p["b"], p["a"], p["max_dz_intruder_ds"], p["max_dz_median_ds"]))
+ok = len(t["pairs"]) == 2 and all(p["max_dz_intruder_ds"] == 0 and p["max_dz_median_ds"] == 0 for p in t["pairs"])
+if not ok: print("FAIL: power-of-4 gravities do not reproduce the Earth run exactly")
+sys.exit(0 if ok else 1)
 PY
 
 # 3. resume after SIGINT: one job at a time, 6 cycles each, interrupted after the second run
