@@ -716,11 +716,6 @@ int cmd_scaling(int argc, char **argv)
     for (size_t k = 0; k < plan.n_jobs; k++) {
         struct sp_job *j = &plan.jobs[k];
         snprintf(j->scene_path, sizeof j->scene_path, "%s/scenes/%s.ini", plan.out_dir, j->name);
-        if (write_scene_file(j)) {
-            fprintf(stderr, "regolith scaling: cannot write %s\n", j->scene_path);
-            free(plan.jobs);
-            return EXIT_RUN_ERROR;
-        }
         char why[1200];
         int f = sp_job_finished(j, why, sizeof why);
         if (f < 0) {
@@ -734,6 +729,12 @@ int cmd_scaling(int argc, char **argv)
         n_done += (size_t)f;
         n_runs += j->kind == SP_RUN;
     }
+    for (size_t k = 0; k < plan.n_jobs; k++)
+        if (write_scene_file(&plan.jobs[k])) {
+            fprintf(stderr, "regolith scaling: cannot write %s\n", plan.jobs[k].scene_path);
+            free(plan.jobs);
+            return EXIT_RUN_ERROR;
+        }
     if (!plan.quiet)
         fprintf(stderr,
                 "scaling %s: %zu jobs (%zu pours, %zu runs of at most %g cycles, %zu seed%s), "
@@ -782,6 +783,11 @@ int cmd_scaling(int argc, char **argv)
         status = EXIT_RUN_ERROR;
     }
     sp_print_results(&plan, &an);
+    if (an.n_failed_read) {
+        fprintf(stderr, "regolith scaling: %zu finished run file%s could not be read (see above)\n",
+                an.n_failed_read, an.n_failed_read == 1 ? "" : "s");
+        status = EXIT_RUN_ERROR;
+    }
     if (n_bad)
         fprintf(stderr, "regolith scaling: %d job%s failed or skipped (see above); the summary "
                         "covers the finished runs\n",

@@ -116,10 +116,13 @@ static void read_run(const struct sp_job *j, struct sp_run_result *r)
     struct scaling_rise_options o;
     rise_options(&j->scene, &o);
     struct scaling_error e;
+    r->have = 1; /* the series is there: trajectories can be compared */
     if (scaling_rise_measure(&s, &o, &r->rise, &e)) {
-        snprintf(r->error, sizeof r->error, "%.200s: %s", j->out_path, e.message);
+        snprintf(r->error, sizeof r->error, "%.200s: no rise measured: %s", j->out_path,
+                 e.message);
         return;
     }
+    r->rise_ok = 1;
     size_t cap = (size_t)ceil(r->cycles) + 2;
     r->s_cycle = malloc(cap * sizeof(double));
     r->s_zl = malloc(cap * sizeof(double));
@@ -129,7 +132,6 @@ static void read_run(const struct sp_job *j, struct sp_run_result *r)
         snprintf(r->error, sizeof r->error, "%.200s: strobe: %s", j->out_path, e.message);
         r->n_strobe = 0;
     }
-    r->have = 1;
 }
 
 /* The point of one group: ensemble over its runs, the fit's sigma, and whether it may enter. */
@@ -144,7 +146,7 @@ static void summarise_point(const struct sp_plan *p, const struct sp_analysis *a
             continue;
         pt->n_runs++;
         const struct sp_run_result *r = &an->runs[k];
-        if (!r->have || pt->n_read == 1024)
+        if (!r->rise_ok || pt->n_read == 1024)
             continue;
         rises[pt->n_read++] = r->rise;
         if (r->rise.verdict == SCALING_VERDICT_YES) {
@@ -166,7 +168,7 @@ static void summarise_point(const struct sp_plan *p, const struct sp_analysis *a
     if (pt->n_runs == 0)
         snprintf(pt->note, sizeof pt->note, "no runs");
     else if (pt->n_read < pt->n_runs)
-        snprintf(pt->note, sizeof pt->note, "%zu of %zu runs missing or unreadable: not fitted",
+        snprintf(pt->note, sizeof pt->note, "%zu of %zu runs missing or not measured: not fitted",
                  pt->n_runs - pt->n_read, pt->n_runs);
     else if (pt->n_surfaced == pt->n_runs)
         pt->in_fit = 1;
@@ -323,7 +325,7 @@ int sp_analyse(const struct sp_plan *p, struct sp_analysis *an)
         else
             snprintf(an->runs[k].error, sizeof an->runs[k].error, "%s",
                      p->jobs[k].message[0] ? p->jobs[k].message : "did not finish");
-        an->n_read += an->runs[k].have;
+        an->n_read += an->runs[k].rise_ok;
         an->n_failed_read += p->jobs[k].state == SP_DONE && !an->runs[k].have;
     }
     for (size_t g = 0; g < p->n_groups; g++)
@@ -468,12 +470,12 @@ int sp_write_summary_h5(const struct sp_plan *p, const struct sp_analysis *an, c
         snprintf(names[r], SP_NAME, "%s", j->name);
         snprintf(files[r], SP_PATH, "%s", j->out_path);
         double row[14] = {(double)j->group, (double)j->scene.seed, g->a_g, g->omega_t,
-                          g->amplitude_t, g->v_osc_t, g->variant == SP_FIXED_K, x->have,
-                          x->have ? (double)x->rise.verdict : NAN,
-                          x->have && x->rise.rise_cycle >= 0 ? (double)x->rise.rise_cycle : NAN,
-                          x->have && x->rise.verdict == SCALING_VERDICT_YES ? x->rise.rise_speed
-                                                                             : NAN,
-                          x->have ? x->rise.max_ratio : NAN, x->have ? x->cycles : NAN,
+                          g->amplitude_t, g->v_osc_t, g->variant == SP_FIXED_K, x->rise_ok,
+                          x->rise_ok ? (double)x->rise.verdict : NAN,
+                          x->rise_ok && x->rise.rise_cycle >= 0 ? (double)x->rise.rise_cycle : NAN,
+                          x->rise_ok && x->rise.verdict == SCALING_VERDICT_YES ? x->rise.rise_speed
+                                                                                : NAN,
+                          x->rise_ok ? x->rise.max_ratio : NAN, x->have ? x->cycles : NAN,
                           x->have ? x->wall_seconds : NAN};
         for (int c = 0; c < 14; c++)
             col[c * n + r] = row[c];
@@ -481,7 +483,7 @@ int sp_write_summary_h5(const struct sp_plan *p, const struct sp_analysis *an, c
     }
     static const char *const cols[14] = {
         "group",       "seed",       "a_g",      "omega_t",   "amplitude_t", "v_osc_t",
-        "fixed_k",     "read",       "verdict",  "rise_cycle", "rise_speed", "max_ratio",
+        "fixed_k",     "measured",       "verdict",  "rise_cycle", "rise_speed", "max_ratio",
         "cycles_run",  "wall_seconds"};
     hid_t g = H5Gcreate2(f, "runs", H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT);
     bad |= g < 0 || put_strings(g, "name", names[0], SP_NAME, n) ||

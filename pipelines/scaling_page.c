@@ -180,7 +180,8 @@ int sp_write_json(const struct sp_plan *p, const struct sp_analysis *an, const c
         add(o, "amplitude_t", g->amplitude_t);
         cJSON_AddBoolToObject(o, "fixed_k", g->variant == SP_FIXED_K);
         cJSON_AddBoolToObject(o, "read", r->have);
-        if (r->have) {
+        cJSON_AddBoolToObject(o, "measured", r->rise_ok);
+        if (r->rise_ok) {
             cJSON_AddStringToObject(o, "verdict", scaling_verdict_str(r->rise.verdict));
             cJSON_AddStringToObject(o, "verdict_rule", r->rise.verdict_text);
             add(o, "rise_cycle", r->rise.rise_cycle >= 0 ? (double)r->rise.rise_cycle : NAN);
@@ -379,7 +380,7 @@ static void runs_table(FILE *f, const struct sp_plan *p, const struct sp_analysi
         fputs("<tr><td>", f);
         esc(f, j->name);
         fprintf(f, "</td><td class=n>%llu</td>", (unsigned long long)j->scene.seed);
-        if (!r->have) {
+        if (!r->rise_ok) {
             fputs("<td colspan=6 class=missing>", f);
             esc(f, r->error);
             fputs("</td>", f);
@@ -564,7 +565,10 @@ int sp_write_html(const struct sp_plan *p, const struct sp_analysis *an, const c
 void sp_print_results(const struct sp_plan *p, const struct sp_analysis *an);
 void sp_print_results(const struct sp_plan *p, const struct sp_analysis *an)
 {
-    printf("points (%zu of %zu runs read):\n", an->n_read, an->n_runs);
+    for (size_t k = 0; k < p->n_jobs; k++)
+        if (p->jobs[k].kind == SP_RUN && p->jobs[k].state == SP_DONE && !an->runs[k].rise_ok)
+            fprintf(stderr, "regolith scaling: %s: %s\n", p->jobs[k].name, an->runs[k].error);
+    printf("points (%zu of %zu runs measured):\n", an->n_read, an->n_runs);
     for (size_t g = 0; g < p->n_groups; g++) {
         const struct sp_point *pt = &an->points[g];
         printf("  %-22s a_g %-9.4g v~_osc %-5.3g surfaced %zu/%zu", p->groups[g].label,

@@ -91,7 +91,8 @@ int sp_job_finished(const struct sp_job *job, char *why, size_t len);
 /* ==== analysis ==== */
 
 struct sp_run_result {
-    int have;                   /* the run file was read and measured */
+    int have;                   /* the run file and its series were read */
+    int rise_ok;                /* and the rise was measured (error says why not) */
     char error[1024];
     struct scaling_rise rise;
     double a_g, omega, amplitude, d_s, bed_depth, cycles, wall_seconds;

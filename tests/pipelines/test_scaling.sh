@@ -5,7 +5,7 @@
 #  2. gravity scaling: each body's run from the rescaled Earth bed with k_n ∝ a_g, dt ∝ a_g^-1/2
 #     repeats the Earth run: the largest deviation of the dimensionless trajectories (heights in
 #     d_s against cycle) stays below TOL = 1e-6 d_s over 2 cycles (measured: about 1e-8, which is
-#     round-off amplified by the bed's granular dynamics; it is 1e-15 in the first cycle), while
+#     round-off amplified by the bed's granular dynamics; 7e-10 after one cycle), while
 #     the control, the Moon run with Earth's k_n, departs by more than 1e-3 d_s (so the
 #     comparison can see a difference); files, plots and the JSON are there; with gravities 4 and
 #     1/16 times Earth's every number scales by a power of two and the deviation is exactly 0;
