@@ -335,7 +335,9 @@ int sp_analyse(const struct sp_plan *p, struct sp_analysis *an)
         an->n_fits = 1;
         return 0;
     }
-    /* scaled runs against Earth's; fixed-k runs against the scaled run of the same body */
+    /* scaled runs against Earth's; fixed-k runs against the scaled run of the same body
+     * (fmin ignores a NAN, "never", so the minima start as NAN) */
+    an->min_horizon_roundoff = an->min_horizon_visible = NAN;
     for (size_t si = 0; si < p->n_seeds; si++)
         for (size_t g = 1; g < p->n_groups; g++) {
             int ga = 0;
@@ -352,8 +354,11 @@ int sp_analyse(const struct sp_plan *p, struct sp_analysis *an)
             c->group_b = (int)g;
             c->seed_index = (int)si;
             compare_runs(&an->runs[ka], &an->runs[kb], c);
-            if (c->ok && p->groups[g].variant == SP_SCALED)
+            if (c->ok && p->groups[g].variant == SP_SCALED) {
                 an->max_dev_ds = fmax(an->max_dev_ds, fmax(c->max_intruder_ds, c->max_median_ds));
+                an->min_horizon_roundoff = fmin(an->min_horizon_roundoff, c->horizon_roundoff);
+                an->min_horizon_visible = fmin(an->min_horizon_visible, c->horizon_visible);
+            }
         }
     fit_gravity(p, an, SP_SCALED, &an->fits[0]);
     fit_gravity(p, an, SP_FIXED_K, &an->fits[1]);

@@ -234,8 +234,8 @@ int sp_write_json(const struct sp_plan *p, const struct sp_analysis *an, const c
             add(o, "beta", f->law.beta);
             add(o, "beta_se", f->law.beta_se);
             add(o, "beta_se_scaled", f->law.beta_se_scaled);
-            add(o, "beta_minus_half_in_se",
-                f->law.beta_se > 0 ? (f->law.beta - 0.5) / f->law.beta_se : NAN);
+            add(o, "beta_minus_half_in_se_scaled",
+                f->law.beta_se_scaled > 0 ? (f->law.beta - 0.5) / f->law.beta_se_scaled : NAN);
             add(o, "prefactor_cm_s", f->law.prefactor);
             add(o, "prefactor_se_cm_s", f->law.prefactor_se);
             add(o, "a_ref_cm_s2", f->law.a_ref);
@@ -255,6 +255,8 @@ int sp_write_json(const struct sp_plan *p, const struct sp_analysis *an, const c
     if (p->mode == SP_GRAVITY) {
         cJSON *cmp = cJSON_AddObjectToObject(root, "trajectories");
         add(cmp, "max_deviation_ds", an->n_compares ? an->max_dev_ds : NAN);
+        add(cmp, "first_cycle_above_1e-9_ds", an->min_horizon_roundoff);
+        add(cmp, "first_cycle_above_0.01_ds", an->min_horizon_visible);
         cJSON_AddStringToObject(cmp, "what",
                                 "max |dz_l|, |dz_s| / d_s of every scaled run against the Earth "
                                 "run of its seed, at the same cycles; fixed-k runs against the "
@@ -407,6 +409,14 @@ static void gravity_body(FILE *f, const struct sp_plan *p, const struct sp_analy
                    "the Earth run of its seed: <b>%.3g d<sub>s</sub></b> (max |&Delta;z<sub>l</sub>|"
                    " and |&Delta;z&#772;<sub>s</sub>| at the same cycle).</p>\n",
                 an->max_dev_ds);
+    if (an->n_compares)
+        fprintf(f, "<p>Every scaled run stays within 10<sup>&minus;9</sup> d<sub>s</sub> of the "
+                   "Earth run %s%.3g cycles and within 0.01 d<sub>s</sub> %s%.3g cycles (the "
+                   "earliest departure over the runs; &ldquo;all&rdquo; = the whole run).</p>\n",
+                isfinite(an->min_horizon_roundoff) ? "for the first " : "for all ",
+                isfinite(an->min_horizon_roundoff) ? an->min_horizon_roundoff : p->cycles,
+                isfinite(an->min_horizon_visible) ? "for the first " : "for all ",
+                isfinite(an->min_horizon_visible) ? an->min_horizon_visible : p->cycles);
     fputs("<table id=\"trajectories\"><tr><th>run b</th><th>against a</th><th>seed</th>"
           "<th>max |&Delta;z<sub>l</sub>| [d<sub>s</sub>]</th><th>rms</th><th>max "
           "|&Delta;z&#772;<sub>s</sub>| [d<sub>s</sub>]</th><th>cycles compared</th>"
@@ -451,11 +461,12 @@ static void gravity_body(FILE *f, const struct sp_plan *p, const struct sp_analy
         esc(f, ft->what);
         if (ft->ok)
             fprintf(f, ": <b>&beta; = %.4f &plusmn; %.4f</b> (Birge-scaled %.4f; &chi;<sup>2</sup>"
-                       "/dof = %.3g, %zu gravities), %.2g se from 1/2. Rise speed = %.4g "
-                       "a<sub>g</sub><sup>%.4f</sup> cm/s.",
+                       "/dof = %.3g, %zu gravities), %.2g Birge-scaled se from 1/2. Rise speed "
+                       "= %.4g a<sub>g</sub><sup>%.4f</sup> cm/s.",
                     ft->law.beta, ft->law.beta_se, ft->law.beta_se_scaled,
                     ft->law.line.chisq_dof, ft->n_points,
-                    ft->law.beta_se > 0 ? fabs(ft->law.beta - 0.5) / ft->law.beta_se : NAN,
+                    ft->law.beta_se_scaled > 0 ? fabs(ft->law.beta - 0.5) / ft->law.beta_se_scaled
+                                               : NAN,
                     ft->rise_law_c, ft->law.beta);
         else {
             fputs(": not fitted: ", f);
@@ -585,6 +596,13 @@ void sp_print_results(const struct sp_plan *p, const struct sp_analysis *an)
             printf("trajectories (heights in d_s against cycle), largest deviation of a scaled run "
                    "from Earth's: %.3g d_s\n",
                    an->max_dev_ds);
+            printf("  every scaled run is within 1e-9 d_s of Earth's up to cycle %.3g and within "
+                   "0.01 d_s up to cycle %.3g%s\n",
+                   isfinite(an->min_horizon_roundoff) ? an->min_horizon_roundoff : p->cycles,
+                   isfinite(an->min_horizon_visible) ? an->min_horizon_visible : p->cycles,
+                   isfinite(an->min_horizon_visible)
+                       ? " (then round-off, amplified by the granular dynamics, takes over)"
+                       : "");
             for (size_t i = 0; i < an->n_compares; i++) {
                 const struct sp_compare *c = &an->compares[i];
                 if (!c->ok)
@@ -601,9 +619,10 @@ void sp_print_results(const struct sp_plan *p, const struct sp_analysis *an)
             const struct sp_fit *ft = &an->fits[v];
             if (ft->ok)
                 printf("%s: beta = %.4f +- %.4f (Birge-scaled %.4f, chi2/dof %.3g, %zu "
-                       "gravities); beta - 1/2 = %+.4f\n",
+                       "gravities); beta - 1/2 = %+.4f = %+.2f Birge-scaled se\n",
                        ft->what, ft->law.beta, ft->law.beta_se, ft->law.beta_se_scaled,
-                       ft->law.line.chisq_dof, ft->n_points, ft->law.beta - 0.5);
+                       ft->law.line.chisq_dof, ft->n_points, ft->law.beta - 0.5,
+                       (ft->law.beta - 0.5) / ft->law.beta_se_scaled);
             else if (ft->n_points || v == 0)
                 printf("%s: not fitted: %s\n", ft->what, ft->error);
         }

@@ -143,6 +143,8 @@ struct sp_analysis {
     struct sp_compare *compares;
     size_t n_compares;
     double max_dev_ds;                /* largest max |dz_l|, |dz_s| over scaled comparisons [d_s] */
+    double min_horizon_roundoff;      /* smallest first cycle above 1e-9 d_s (NAN: never) */
+    double min_horizon_visible;       /* smallest first cycle above 0.01 d_s (NAN: never) */
     struct sp_fit fits[2];            /* gravity: scaled, fixed-k; critical: [0] */
     size_t n_fits;
     size_t n_runs, n_read, n_failed_read;
