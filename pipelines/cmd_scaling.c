@@ -35,8 +35,9 @@ static void help(FILE *f)
         "usage: regolith scaling gravity [OPTIONS]\n"
         "       regolith scaling critical-speed [--bed default|shallow|deep|wide] [OPTIONS]\n"
         "\n"
-        "gravity: the Brazil-nut experiment at (w~, A~) = (3, 1) under the gravity of Earth, the\n"
-        "  Moon, Ceres, Sylvia, Eros and Itokawa (data/bodies.csv). Each seed's bed is poured on\n"
+        "gravity: the Brazil-nut experiment at (w~, A~) = (3, 1) under the gravity of Earth (the\n"
+        "  bed scene's, 980 cm/s^2 as in M14), the Moon, Ceres, Sylvia, Eros and Itokawa\n"
+        "  (data/bodies.csv). Each seed's bed is poured on\n"
         "  Earth and rescaled to every body with k_n, k_t ∝ a_g and dt ∝ 1/sqrt(a_g), so each\n"
         "  run is the Earth run in other units. Prints the largest deviation of the\n"
         "  dimensionless trajectories (heights in d_s against cycle) from Earth's, and beta of\n"
@@ -438,9 +439,17 @@ static int plan_gravity(struct sp_plan *p, const struct opts *o, struct dem_scen
     double a_g[SP_MAX_BODIES];
     char label[SP_MAX_BODIES][32];
     int custom[SP_MAX_BODIES];
-    for (size_t b = 0; b < nb; b++)
+    for (size_t b = 1; b < nb; b++)
         if ((custom[b] = body_gravity(bodies[b], &a_g[b], label[b], sizeof label[b])) < 0)
             return EXIT_USAGE;
+    /* Earth is the bed's own gravity: 980 cm/s^2 in every scene of data/scenes, M14's value
+     * (bodies.csv's GM/R^2 is 982), so the Earth run is the scene's own run */
+    char gerr[1024];
+    if (base->gravity.kind != DEM_SCENE_GRAVITY_VECTOR ||
+        pipeline_gravity(base, &a_g[0], gerr, sizeof gerr))
+        return usage_error("the bed's scene must have a constant gravity vector (Earth's)");
+    custom[0] = 1;
+    snprintf(label[0], sizeof label[0], "Earth");
     for (size_t i = 0; i < nf; i++) {
         int known = 0;
         for (size_t b = 1; b < nb; b++)
@@ -452,8 +461,6 @@ static int plan_gravity(struct sp_plan *p, const struct opts *o, struct dem_scen
     p->a_ref = a_g[0];
     /* the reference: the base bed shaken at (3, 1) on Earth */
     struct dem_scene earth = *base;
-    earth.gravity.kind = DEM_SCENE_GRAVITY_BODY;
-    snprintf(earth.gravity.body, sizeof earth.gravity.body, "earth");
     set_shaking(&earth, 3, 1);
     struct dem_scene_derived d;
     char err[1024];

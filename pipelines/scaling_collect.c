@@ -184,27 +184,33 @@ static void summarise_point(const struct sp_plan *p, const struct sp_analysis *a
         snprintf(pt->note, sizeof pt->note, "one seed: sigma is the counting floor alone");
 }
 
-/* The first cycle at which the largest |dz_l| over the cycles so far exceeds tol [cm] (the
- * maximum over a prefix grows with the prefix, so bisect on its length); NAN if it never does. */
+static double worst(const struct scaling_comparison *c)
+{
+    return fmax(c->max_dz_intruder, c->max_dz_median);
+}
+
+/* The first cycle at which the largest |dz_l| or |dz_s| over the cycles so far exceeds tol [cm]
+ * (the maximum over a prefix grows with the prefix, so bisect on its length); NAN if never. */
 static double horizon(const struct scaling_series *a, const struct scaling_series *b,
                       double tol)
 {
     struct scaling_comparison c;
-    if (scaling_series_compare(a, b, 0.25, &c, NULL) || !(c.max_dz_intruder > tol))
+    if (scaling_series_compare(a, b, 0.25, &c, NULL) || !(worst(&c) > tol))
         return NAN;
     size_t lo = 2, hi = a->n; /* prefix hi exceeds, find the shortest that does */
     while (lo < hi) {
         size_t mid = lo + (hi - lo) / 2;
         struct scaling_series pre = *a;
         pre.n = mid;
-        if (scaling_series_compare(&pre, b, 0.25, &c, NULL) == SCALING_OK &&
-            c.max_dz_intruder > tol)
+        if (scaling_series_compare(&pre, b, 0.25, &c, NULL) == SCALING_OK && worst(&c) > tol)
             hi = mid;
         else
             lo = mid + 1;
     }
     return a->cycle[hi - 1];
 }
+
+const double sp_windows[SP_N_WINDOWS] = {0.25, 0.5, 1, 2, 5, 10, 20, 50, 100, 150};
 
 static void compare_runs(const struct sp_run_result *ra, const struct sp_run_result *rb,
                          struct sp_compare *c)
@@ -221,6 +227,21 @@ static void compare_runs(const struct sp_run_result *ra, const struct sp_run_res
     c->max_median_ds = c->c.max_dz_median / ds;
     c->horizon_roundoff = horizon(&a, &b, 1e-9 * ds);
     c->horizon_visible = horizon(&a, &b, 0.01 * ds);
+    for (int w = 0; w < SP_N_WINDOWS; w++) {
+        c->win_dev[w] = NAN;
+        size_t n = 0;
+        while (n < a.n && a.cycle[n] <= a.cycle[0] + sp_windows[w] + 1e-9)
+            n++;
+        if (n < a.n)
+            n++; /* and the first sample past the window, so it is covered */
+        struct scaling_series pre = a;
+        pre.n = n;
+        struct scaling_comparison cw;
+        if (n >= 2 && a.cycle[n - 1] >= a.cycle[0] + sp_windows[w] - 1e-9 &&
+            scaling_series_compare(&pre, &b, 0.25, &cw, NULL) == SCALING_OK &&
+            cw.last_cycle >= a.cycle[0] + sp_windows[w] - 1e-9)
+            c->win_dev[w] = fmax(cw.max_dz_intruder, cw.max_dz_median) / ds;
+    }
     c->rise_diff = ra->rise.verdict == SCALING_VERDICT_YES && rb->rise.verdict == SCALING_VERDICT_YES
                        ? (double)(rb->rise.rise_cycle - ra->rise.rise_cycle)
                        : NAN;
@@ -338,6 +359,8 @@ int sp_analyse(const struct sp_plan *p, struct sp_analysis *an)
     /* scaled runs against Earth's; fixed-k runs against the scaled run of the same body
      * (fmin ignores a NAN, "never", so the minima start as NAN) */
     an->min_horizon_roundoff = an->min_horizon_visible = NAN;
+    for (int w = 0; w < SP_N_WINDOWS; w++)
+        an->win_max[w] = NAN;
     for (size_t si = 0; si < p->n_seeds; si++)
         for (size_t g = 1; g < p->n_groups; g++) {
             int ga = 0;
@@ -358,6 +381,8 @@ int sp_analyse(const struct sp_plan *p, struct sp_analysis *an)
                 an->max_dev_ds = fmax(an->max_dev_ds, fmax(c->max_intruder_ds, c->max_median_ds));
                 an->min_horizon_roundoff = fmin(an->min_horizon_roundoff, c->horizon_roundoff);
                 an->min_horizon_visible = fmin(an->min_horizon_visible, c->horizon_visible);
+                for (int w = 0; w < SP_N_WINDOWS; w++)
+                    an->win_max[w] = fmax(an->win_max[w], c->win_dev[w]);
             }
         }
     fit_gravity(p, an, SP_SCALED, &an->fits[0]);

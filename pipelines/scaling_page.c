@@ -261,6 +261,14 @@ int sp_write_json(const struct sp_plan *p, const struct sp_analysis *an, const c
                                 "max |dz_l|, |dz_s| / d_s of every scaled run against the Earth "
                                 "run of its seed, at the same cycles; fixed-k runs against the "
                                 "scaled run of the same body");
+        cJSON *win = cJSON_AddArrayToObject(cmp, "by_window");
+        for (int w = 0; w < SP_N_WINDOWS; w++)
+            if (isfinite(an->win_max[w])) {
+                cJSON *o = cJSON_CreateObject();
+                add(o, "first_cycles", sp_windows[w]);
+                add(o, "max_deviation_ds", an->win_max[w]);
+                cJSON_AddItemToArray(win, o);
+            }
         cJSON *arr = cJSON_AddArrayToObject(cmp, "pairs");
         for (size_t i = 0; i < an->n_compares; i++) {
             const struct sp_compare *c = &an->compares[i];
@@ -275,6 +283,13 @@ int sp_write_json(const struct sp_plan *p, const struct sp_analysis *an, const c
             add(o, "first_cycle_above_1e-9_ds", c->horizon_roundoff);
             add(o, "first_cycle_above_0.01_ds", c->horizon_visible);
             add(o, "rise_cycle_b_minus_a", c->rise_diff);
+            cJSON *wo = cJSON_AddObjectToObject(o, "max_deviation_ds_over_first_cycles");
+            for (int w = 0; w < SP_N_WINDOWS; w++)
+                if (isfinite(c->win_dev[w])) {
+                    char key[16];
+                    snprintf(key, sizeof key, "%g", sp_windows[w]);
+                    add(wo, key, c->win_dev[w]);
+                }
             cJSON_AddItemToArray(arr, o);
         }
         if (an->report_command[0])
@@ -417,10 +432,19 @@ static void gravity_body(FILE *f, const struct sp_plan *p, const struct sp_analy
                 isfinite(an->min_horizon_roundoff) ? an->min_horizon_roundoff : p->cycles,
                 isfinite(an->min_horizon_visible) ? "for the first " : "for all ",
                 isfinite(an->min_horizon_visible) ? an->min_horizon_visible : p->cycles);
+    fputs("<table id=\"growth\"><tr><th>over the first &hellip; cycles</th>", f);
+    for (int w = 0; w < SP_N_WINDOWS; w++)
+        if (isfinite(an->win_max[w]))
+            fprintf(f, "<th>%g</th>", sp_windows[w]);
+    fputs("</tr>\n<tr><td>largest deviation [d<sub>s</sub>]</td>", f);
+    for (int w = 0; w < SP_N_WINDOWS; w++)
+        if (isfinite(an->win_max[w]))
+            fprintf(f, "<td class=n>%.2g</td>", an->win_max[w]);
+    fputs("</tr></table>\n", f);
     fputs("<table id=\"trajectories\"><tr><th>run b</th><th>against a</th><th>seed</th>"
           "<th>max |&Delta;z<sub>l</sub>| [d<sub>s</sub>]</th><th>rms</th><th>max "
           "|&Delta;z&#772;<sub>s</sub>| [d<sub>s</sub>]</th><th>cycles compared</th>"
-          "<th>first cycle above 10<sup>&minus;9</sup> d<sub>s</sub></th><th>first cycle above "
+          "<th>first cycle above 10<sup>&minus;9</sup> d<sub>s</sub> (z<sub>l</sub> or z&#772;<sub>s</sub>)</th><th>first cycle above "
           "0.01 d<sub>s</sub></th><th>rise cycle b &minus; a</th></tr>\n",
           f);
     for (size_t i = 0; i < an->n_compares; i++) {
@@ -603,6 +627,11 @@ void sp_print_results(const struct sp_plan *p, const struct sp_analysis *an)
                    isfinite(an->min_horizon_visible)
                        ? " (then round-off, amplified by the granular dynamics, takes over)"
                        : "");
+            printf("  largest deviation over the first N cycles:");
+            for (int w = 0; w < SP_N_WINDOWS; w++)
+                if (isfinite(an->win_max[w]))
+                    printf(" %g: %.2g;", sp_windows[w], an->win_max[w]);
+            printf(" [d_s]\n");
             for (size_t i = 0; i < an->n_compares; i++) {
                 const struct sp_compare *c = &an->compares[i];
                 if (!c->ok)

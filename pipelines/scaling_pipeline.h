@@ -18,6 +18,10 @@
 #define SP_NAME 96
 #define SP_MAX_BODIES 16
 #define SP_MAX_GRID 32
+#define SP_N_WINDOWS 10
+
+/* The windows [cycles from the start] over which deviations are also reported. */
+extern const double sp_windows[SP_N_WINDOWS];
 
 enum sp_mode { SP_GRAVITY, SP_CRITICAL };
 enum sp_kind { SP_POUR, SP_RUN };
@@ -122,6 +126,8 @@ struct sp_compare {
     double horizon_roundoff;    /* [cycles] first cycle where |dz_l| > 1e-9 d_s (NAN: never) */
     double horizon_visible;     /* [cycles] first cycle where |dz_l| > 0.01 d_s (NAN: never) */
     double rise_diff;           /* rise cycle b - a (NAN if either did not surface) */
+    double win_dev[SP_N_WINDOWS]; /* [d_s] max |dz_l|, |dz_s| over the first sp_windows[w]
+                                     cycles (NAN if the runs are shorter) */
 };
 
 struct sp_fit {
@@ -145,6 +151,7 @@ struct sp_analysis {
     double max_dev_ds;                /* largest max |dz_l|, |dz_s| over scaled comparisons [d_s] */
     double min_horizon_roundoff;      /* smallest first cycle above 1e-9 d_s (NAN: never) */
     double min_horizon_visible;       /* smallest first cycle above 0.01 d_s (NAN: never) */
+    double win_max[SP_N_WINDOWS];     /* [d_s] largest win_dev over the scaled comparisons */
     struct sp_fit fits[2];            /* gravity: scaled, fixed-k; critical: [0] */
     size_t n_fits;
     size_t n_runs, n_read, n_failed_read;
