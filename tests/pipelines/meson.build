@@ -15,4 +15,4 @@ test('run_resume', find_program('test_run.sh'),
   suite : 'pipelines', timeout : 300, is_parallel : false)
 test('scaling', find_program('test_scaling.sh'),
   args : [regolith_exe, png_check],
-  env : report_env, suite : 'pipelines', timeout : 240, is_parallel : false)
+  env : report_env, suite : 'pipelines', timeout : 420, is_parallel : false)

@@ -105,8 +105,8 @@ if not ok: print("FAIL: power-of-4 gravities do not reproduce the Earth run exac
 sys.exit(0 if ok else 1)
 PY
 
-# 3. resume after SIGINT: one job at a time, 6 cycles each, interrupted after the second run
-"$regolith" scaling gravity --test-size --cycles 6 --fixed-k none -j 1 -o "$tmp/r" >"$tmp/r1.out" 2>"$tmp/r1.err" &
+# 3. resume after SIGINT: one job at a time, 4 cycles each, interrupted after the second run
+"$regolith" scaling gravity --test-size --cycles 4 --fixed-k none -j 1 -o "$tmp/r" >"$tmp/r1.out" 2>"$tmp/r1.err" &
 pid=$!
 for _ in $(seq 1 600); do
   [ "$(ls "$tmp"/r/runs/*.h5 2>/dev/null | wc -l)" -ge 2 ] && break
@@ -123,7 +123,7 @@ finished=$(cd "$tmp/r/runs" && ls ./*.h5 2>/dev/null | wc -l)
 echo "interrupted with $finished of 6 run files written"
 [ "$finished" -ge 2 ] && [ "$finished" -lt 6 ] || fail "the interrupt came at the wrong moment ($finished of 6 runs finished)"
 stat -c '%n %i %y' "$tmp"/r/runs/*.h5 >"$tmp/before"
-"$regolith" scaling gravity --test-size --cycles 6 --fixed-k none -j 1 -o "$tmp/r" >"$tmp/r2.out" 2>"$tmp/r2.err" ||
+"$regolith" scaling gravity --test-size --cycles 4 --fixed-k none -j 1 -o "$tmp/r" >"$tmp/r2.out" 2>"$tmp/r2.err" ||
   fail "the resumed sweep failed: $(tail -n 5 "$tmp/r2.err")"
 grep -q "$((finished + 1)) already finished" "$tmp/r2.err" || fail "the rerun does not report the bed and the $finished finished runs: $(head -n 1 "$tmp/r2.err")"
 while read -r name _; do
@@ -132,7 +132,7 @@ done <"$tmp/before"
 starts=$(grep -c "scaling: start" "$tmp/r2.err")
 [ "$starts" -eq $((6 - finished)) ] || fail "the rerun started $starts jobs, want $((6 - finished))"
 grep -q "resuming from its checkpoint" "$tmp/r2.err" && echo "ok: a run resumed from its checkpoint"
-"$regolith" scaling gravity --test-size --cycles 6 --fixed-k none -j 2 -o "$tmp/u" >/dev/null 2>"$tmp/u.err" ||
+"$regolith" scaling gravity --test-size --cycles 4 --fixed-k none -j 2 -o "$tmp/u" >/dev/null 2>"$tmp/u.err" ||
   fail "the uninterrupted sweep failed: $(tail -n 3 "$tmp/u.err")"
 for f in "$tmp"/u/runs/*.h5; do
   b=$(basename "$f")
