@@ -736,6 +736,16 @@ int cmd_scaling(int argc, char **argv)
         n_done += (size_t)f;
         n_runs += j->kind == SP_RUN;
     }
+    for (size_t k = 0; k < plan.n_jobs; k++) {
+        /* every job's scene as `regolith run` would check it (a body's gravity included) */
+        char err[2048];
+        if (dem_scene_check_numerics(&plan.jobs[k].scene, plan.jobs[k].a_g, plan.jobs[k].name,
+                                     err, sizeof err)) {
+            fprintf(stderr, "regolith scaling: %s", err);
+            free(plan.jobs);
+            return EXIT_USAGE;
+        }
+    }
     for (size_t k = 0; k < plan.n_jobs; k++)
         if (write_scene_file(&plan.jobs[k])) {
             fprintf(stderr, "regolith scaling: cannot write %s\n", plan.jobs[k].scene_path);
