@@ -479,7 +479,10 @@ static void gravity_body(FILE *f, const struct sp_plan *p, const struct sp_analy
     figure(f, p, SP_PNG_HEIGHTS_FIXED,
            "The same with Earth's k<sub>n</sub> and dt in every gravity (first seed).");
     fputs("<h2>(b) Rise speed against gravity</h2>\n", f);
-    for (int v = 0; v < 2; v++) {
+    int have_fixed = 0;
+    for (size_t g = 0; g < p->n_groups; g++)
+        have_fixed |= p->groups[g].variant == SP_FIXED_K;
+    for (int v = 0; v < 1 + have_fixed; v++) {
         const struct sp_fit *ft = &an->fits[v];
         fputs("<p class=\"verdict\">", f);
         esc(f, ft->what);
@@ -644,7 +647,10 @@ void sp_print_results(const struct sp_plan *p, const struct sp_analysis *an)
                        c->horizon_visible);
             }
         }
-        for (int v = 0; v < 2; v++) {
+        int have_fixed = 0;
+        for (size_t g = 0; g < p->n_groups; g++)
+            have_fixed |= p->groups[g].variant == SP_FIXED_K;
+        for (int v = 0; v < 1 + have_fixed; v++) {
             const struct sp_fit *ft = &an->fits[v];
             if (ft->ok)
                 printf("%s: beta = %.4f +- %.4f (Birge-scaled %.4f, chi2/dof %.3g, %zu "
@@ -652,7 +658,7 @@ void sp_print_results(const struct sp_plan *p, const struct sp_analysis *an)
                        ft->what, ft->law.beta, ft->law.beta_se, ft->law.beta_se_scaled,
                        ft->law.line.chisq_dof, ft->n_points, ft->law.beta - 0.5,
                        (ft->law.beta - 0.5) / ft->law.beta_se_scaled);
-            else if (ft->n_points || v == 0)
+            else
                 printf("%s: not fitted: %s\n", ft->what, ft->error);
         }
         if (an->report_command[0])
