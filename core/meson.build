@@ -5,6 +5,7 @@
 # picked at run time, so the default build runs on any x86-64.
 core_inc = include_directories('include')
 core_sources = files(
+  'bed_rescale.c',
   'contact.c',
   'contact_portable.c',
   'contact_avx2.c',
