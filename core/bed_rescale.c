@@ -44,7 +44,6 @@ enum dem_status dem_bed_rescale(const char *in, const struct dem_scene *s_in, do
             w->wall_hist[wi * p->cap + i].claim /= r;
     for (int k = 0; k < 3; k++)
         w->g_now[k] *= r2;
-    w->elastic_energy *= r2;
     w->time /= r;
     w->grav.seg_t0 /= r;
     w->grav.seg_t1 /= r;
