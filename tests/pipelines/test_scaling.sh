@@ -139,7 +139,8 @@ for f in "$tmp"/u/runs/*.h5; do
   h5diff -q "$f" "$tmp/r/runs/$b" /observables /observables >/dev/null 2>&1 ||
     fail "$b: the resumed sweep's observables differ from the uninterrupted sweep's"
 done
-grep -q '"n_runs_read":	6' "$tmp/r/summary.json" || fail "the resumed summary does not hold all 6 runs"
+grep -q '"n_runs_read":	6' "$tmp/r/summary.json" ||
+  fail "the resumed summary does not hold all 6 runs: $(grep -o '"n_runs[a-z_]*":[^,]*' "$tmp/r/summary.json" | head -3 | tr '\n' ' '); rerun: $(tr '\n' '|' <"$tmp/r2.err" | tail -c 600)"
 
 # 4. critical-speed on the tiny bed
 "$regolith" scaling critical-speed --test-size -o "$tmp/c" >"$tmp/c.out" 2>"$tmp/c.err" ||
