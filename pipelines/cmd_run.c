@@ -6,7 +6,6 @@
 #include <errno.h>
 #include <getopt.h>
 #include <math.h>
-#include <signal.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
@@ -17,24 +16,6 @@
 #include "commands.h"
 #include "dem.h"
 #include "pipeline_util.h"
-
-static volatile sig_atomic_t interrupted;
-
-static void on_signal(int sig)
-{
-    (void)sig;
-    interrupted = 1;
-}
-
-static void install_signals(void)
-{
-    struct sigaction sa;
-    memset(&sa, 0, sizeof sa);
-    sa.sa_handler = on_signal;
-    sigemptyset(&sa.sa_mask);
-    sigaction(SIGINT, &sa, NULL);
-    sigaction(SIGTERM, &sa, NULL);
-}
 
 /* ------------------------------------------------------------------- progress ----- */
 
@@ -66,7 +47,7 @@ static void format_eta(double s, char *buf, size_t n)
 static int progress(void *ctx, const struct dem_progress *p)
 {
     struct progress_ctx *c = ctx;
-    if (interrupted)
+    if (pipeline_stop_requested())
         return 1;
     if (c->quiet)
         return 0;
@@ -225,7 +206,7 @@ int cmd_pour(int argc, char **argv)
         return rc;
     if (have_seed)
         s.seed = seed;
-    install_signals();
+    pipeline_catch_stop_signals();
     struct progress_ctx pc = {.quiet = quiet, .tty = isatty(2)};
     struct dem_world *w;
     char err[2048];
@@ -353,7 +334,7 @@ int cmd_run(int argc, char **argv)
     struct progress_ctx pc = {.quiet = quiet, .tty = isatty(2)};
     ro.progress = progress;
     ro.ctx = &pc;
-    install_signals();
+    pipeline_catch_stop_signals();
     char err[4096];
     struct dem_run *run = NULL;
     enum dem_status st;

@@ -3,8 +3,10 @@
  * named bodies resolved through the seismic module (a_g = G M / R^2 with the body's radius
  * rule; physics.md sec. 10.5). */
 #include <math.h>
+#include <signal.h>
 #include <stdio.h>
 #include <stdlib.h>
+#include <string.h>
 
 #include "pipeline_util.h"
 #include "seismic.h"
@@ -39,4 +41,32 @@ int pipeline_gravity(const struct dem_scene *s, double *a_g, char *err, size_t l
     *a_g = seismic_body_gravity(b);
     seismic_bodies_free(&table);
     return 0;
+}
+
+static volatile sig_atomic_t stop_flag;
+
+static void on_stop(int sig)
+{
+    (void)sig;
+    stop_flag = 1;
+}
+
+void pipeline_catch_stop_signals(void)
+{
+    struct sigaction sa;
+    memset(&sa, 0, sizeof sa);
+    sa.sa_handler = on_stop;
+    sigemptyset(&sa.sa_mask);
+    sigaction(SIGINT, &sa, NULL);
+    sigaction(SIGTERM, &sa, NULL);
+}
+
+int pipeline_stop_requested(void)
+{
+    return stop_flag;
+}
+
+void pipeline_stop_reset(void)
+{
+    stop_flag = 0;
 }

@@ -15,4 +15,10 @@ const char *pipeline_data_dir(void);
  * Returns 0, or -1 with a message (naming the known bodies for an unknown one). */
 int pipeline_gravity(const struct dem_scene *s, double *a_g, char *err, size_t len);
 
+/* SIGINT and SIGTERM set a flag the long-running commands poll (they then checkpoint and stop);
+ * reset clears it (a forked worker starts clean). */
+void pipeline_catch_stop_signals(void);
+int pipeline_stop_requested(void);
+void pipeline_stop_reset(void);
+
 #endif

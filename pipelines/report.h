@@ -43,6 +43,9 @@ int report_write_html(const struct seismic_report *rep, const struct report_meta
 
 /* Depth range [cm] of the rise-time chart: 1 m to the shortest semi-axis, widened to hold every
  * depth of the report. */
+/* Write text to an HTML page with &, <, >, " escaped. */
+void report_html_escape(FILE *f, const char *s);
+
 void report_depth_range(const struct seismic_report *rep, double *lo, double *hi);
 
 /* Distinct rise speeds of the report, in order of first appearance, with their labels. */

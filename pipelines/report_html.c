@@ -11,7 +11,7 @@
 #include "report.h"
 
 /* Write text with &, <, >, " escaped. */
-static void esc(FILE *f, const char *s)
+void report_html_escape(FILE *f, const char *s)
 {
     for (; *s; s++)
         switch (*s) {
@@ -82,24 +82,24 @@ static void set_banner(FILE *f, const struct seismic_report *rep, const struct r
     fprintf(f, "<div class=\"set%s\" id=\"disruption-set\"><b>Disruption-threshold set used:</b> "
                "<code>",
             confirmed && !rep->set.stands_in_for[0] ? " ok" : "");
-    esc(f, rep->set.name);
+    report_html_escape(f, rep->set.name);
     fputs("</code> (", f);
-    esc(f, rep->set.source);
+    report_html_escape(f, rep->set.source);
     fputs(", ", f);
-    esc(f, rep->set.target);
+    report_html_escape(f, rep->set.target);
     fprintf(f, "), status <b>%s</b>.", rep->set_status);
     if (m->standin) {
         fputs(" It is a <b>stand-in</b> for <code>", f);
-        esc(f, m->standin->name);
+        report_html_escape(f, m->standin->name);
         fputs("</code> (", f);
-        esc(f, m->standin->source);
+        report_html_escape(f, m->standin->source);
         fprintf(f, ", the set M14 used), whose constants are <b>%s</b>%s.",
                 seismic_threshold_set_status(m->standin),
                 seismic_threshold_set_usable(m->standin) ? "" : " and not yet available");
     }
     if (rep->set.note[0]) {
         fputs(" <i>Note:</i> ", f);
-        esc(f, rep->set.note);
+        report_html_escape(f, rep->set.note);
     }
     fputs("</div>\n", f);
 }
@@ -143,13 +143,13 @@ static void body_table(FILE *f, const struct seismic_report *rep)
                "</tr>\n",
             length(rep->amplitude_max, s1, sizeof s1), rep->amplitude_max);
     fputs("<tr><td>status</td><td colspan=3>", f);
-    esc(f, b->status);
+    report_html_escape(f, b->status);
     fputs("</td></tr>\n<tr><td>sources</td><td colspan=3>", f);
-    esc(f, b->source);
+    report_html_escape(f, b->source);
     fputs("</td></tr>\n", f);
     if (b->note[0]) {
         fputs("<tr><td>note</td><td colspan=3>", f);
-        esc(f, b->note);
+        report_html_escape(f, b->note);
         fputs("</td></tr>\n", f);
     }
     fputs("</table>\n", f);
@@ -220,7 +220,7 @@ static void rise_table(FILE *f, const struct seismic_report *rep)
                 length(r->depth, s1, sizeof s1), speed(r->speed, s2, sizeof s2),
                 duration(r->time, s3, sizeof s3), r->time,
                 r->quoted_text[0] ? r->quoted_text : "&ndash;");
-        esc(f, r->label);
+        report_html_escape(f, r->label);
         fputs("</td></tr>\n", f);
     }
     if (rep->n_rise == 0)
@@ -240,27 +240,27 @@ int report_write_html(const struct seismic_report *rep, const struct report_meta
     }
     const struct seismic_body *b = &rep->body;
     fputs("<!DOCTYPE html>\n<html lang=\"en\"><head><meta charset=\"utf-8\">\n<title>", f);
-    esc(f, b->name);
+    report_html_escape(f, b->name);
     fprintf(f, ": impact shaking and the Brazil-nut effect</title>\n<style>%s</style>\n"
                "</head>\n<body>\n<h1>",
             report_html_style);
-    esc(f, b->name);
+    report_html_escape(f, b->name);
     fputs(": does impact shaking reach the Brazil-nut regime?</h1>\n<p class=meta>Report by "
           "<code>regolith</code> ",
           f);
-    esc(f, m->version);
+    report_html_escape(f, m->version);
     fprintf(f, ", generated %s UTC, following Matsumura et al. 2014 (MNRAS, &ldquo;M14&rdquo;) "
                "&sect;3.5. Command: <code>",
             m->generated);
-    esc(f, m->command);
+    report_html_escape(f, m->command);
     fputs("</code>. Tables from <code>", f);
-    esc(f, m->data_dir);
+    report_html_escape(f, m->data_dir);
     fputs("</code>. All numbers are also in <a href=\"" REPORT_JSON "\">" REPORT_JSON
           "</a>.</p>\n",
           f);
     set_banner(f, rep, m);
     fputs("<h2>Verdict</h2>\n<p class=\"verdict\" id=\"verdict\">", f);
-    esc(f, rep->verdict);
+    report_html_escape(f, rep->verdict);
     fputs("</p>\n", f);
 
     fputs("<figure><img src=\"" REPORT_FIG13 "\" width=1100 height=680 alt=\"critical "

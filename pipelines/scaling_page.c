@@ -311,27 +311,6 @@ int sp_write_json(const struct sp_plan *p, const struct sp_analysis *an, const c
 
 /* ------------------------------------------------------------------------- html ----- */
 
-static void esc(FILE *f, const char *s)
-{
-    for (; *s; s++)
-        switch (*s) {
-        case '&':
-            fputs("&amp;", f);
-            break;
-        case '<':
-            fputs("&lt;", f);
-            break;
-        case '>':
-            fputs("&gt;", f);
-            break;
-        case '"':
-            fputs("&quot;", f);
-            break;
-        default:
-            fputc(*s, f);
-        }
-}
-
 static void cell(FILE *f, double v, const char *fmt)
 {
     if (isfinite(v))
@@ -365,7 +344,7 @@ static void points_table(FILE *f, const struct sp_plan *p, const struct sp_analy
     for (size_t g = 0; g < p->n_groups; g++) {
         const struct sp_point *pt = &an->points[g];
         fputs("<tr><td>", f);
-        esc(f, p->groups[g].label);
+        report_html_escape(f, p->groups[g].label);
         fputs("</td>", f);
         cell(f, p->groups[g].a_g, "%.4g");
         cell(f, p->groups[g].v_osc_t, "%.3g");
@@ -377,7 +356,7 @@ static void points_table(FILE *f, const struct sp_plan *p, const struct sp_analy
         cell(f, pt->floor, "%.2g");
         cell(f, pt->sigma, "%.2g");
         fprintf(f, "<td>%s</td><td>", pt->in_fit ? "yes" : "no");
-        esc(f, pt->note);
+        report_html_escape(f, pt->note);
         fputs("</td></tr>\n", f);
     }
     fputs("</table>\n", f);
@@ -395,11 +374,11 @@ static void runs_table(FILE *f, const struct sp_plan *p, const struct sp_analysi
             continue;
         const struct sp_run_result *r = &an->runs[k];
         fputs("<tr><td>", f);
-        esc(f, j->name);
+        report_html_escape(f, j->name);
         fprintf(f, "</td><td class=n>%llu</td>", (unsigned long long)j->scene.seed);
         if (!r->rise_ok) {
             fputs("<td colspan=6 class=missing>", f);
-            esc(f, r->error);
+            report_html_escape(f, r->error);
             fputs("</td>", f);
         } else {
             fprintf(f, "<td>%s</td>", scaling_verdict_str(r->rise.verdict));
@@ -410,7 +389,7 @@ static void runs_table(FILE *f, const struct sp_plan *p, const struct sp_analysi
             cell(f, r->wall_seconds, "%.1f");
         }
         fputs("<td><code>", f);
-        esc(f, j->out_path);
+        report_html_escape(f, j->out_path);
         fputs("</code></td></tr>\n", f);
     }
     fputs("</table>\n", f);
@@ -450,9 +429,9 @@ static void gravity_body(FILE *f, const struct sp_plan *p, const struct sp_analy
     for (size_t i = 0; i < an->n_compares; i++) {
         const struct sp_compare *c = &an->compares[i];
         fputs("<tr><td>", f);
-        esc(f, p->groups[c->group_b].label);
+        report_html_escape(f, p->groups[c->group_b].label);
         fputs("</td><td>", f);
-        esc(f, p->groups[c->group_a].label);
+        report_html_escape(f, p->groups[c->group_a].label);
         fprintf(f, "</td><td class=n>%d</td>", c->seed_index + 1);
         cell(f, c->ok ? c->max_intruder_ds : NAN, "%.3g");
         cell(f, c->ok ? c->rms_intruder_ds : NAN, "%.3g");
@@ -485,7 +464,7 @@ static void gravity_body(FILE *f, const struct sp_plan *p, const struct sp_analy
     for (int v = 0; v < 1 + have_fixed; v++) {
         const struct sp_fit *ft = &an->fits[v];
         fputs("<p class=\"verdict\">", f);
-        esc(f, ft->what);
+        report_html_escape(f, ft->what);
         if (ft->ok)
             fprintf(f, ": <b>&beta; = %.4f &plusmn; %.4f</b> (Birge-scaled %.4f; &chi;<sup>2</sup>"
                        "/dof = %.3g, %zu gravities), %.2g Birge-scaled se from 1/2. Rise speed "
@@ -497,10 +476,10 @@ static void gravity_body(FILE *f, const struct sp_plan *p, const struct sp_analy
                     ft->rise_law_c, ft->law.beta);
         else {
             fputs(": not fitted: ", f);
-            esc(f, ft->error);
+            report_html_escape(f, ft->error);
         }
         fputs("<br><small>", f);
-        esc(f, ft->rule);
+        report_html_escape(f, ft->rule);
         fputs("</small></p>\n", f);
     }
     figure(f, p, SP_PNG_GRAVITY,
@@ -512,7 +491,7 @@ static void gravity_body(FILE *f, const struct sp_plan *p, const struct sp_analy
         fputs("<h2>Feed the measured law into the asteroid report</h2>\n<p><code id=\"report-"
               "command\">",
               f);
-        esc(f, an->report_command);
+        report_html_escape(f, an->report_command);
         fputs("</code></p><p>The first law is the fit; the second keeps &beta; = 1/2 through the "
               "same point. Both give the rise speed of this bed's intruder (d<sub>s</sub> as "
               "in the scene) at (&omega;&#771;, A&#771;) = (3, 1).</p>\n",
@@ -533,10 +512,10 @@ static void critical_body(FILE *f, const struct sp_plan *p, const struct sp_anal
                 ft->crossing.weak_slope ? "; the slope is weak, the error is unreliable" : "");
     else {
         fputs("v&#771;<sub>c</sub> not determined: ", f);
-        esc(f, ft->error);
+        report_html_escape(f, ft->error);
     }
     fputs("<br><small>", f);
-    esc(f, ft->rule);
+    report_html_escape(f, ft->rule);
     fputs("</small></p>\n", f);
     figure(f, p, SP_PNG_VOSC,
            "Mean rise speed against v&#771;<sub>osc</sub> = A&#771; &omega;&#771; with &plusmn;"
@@ -563,9 +542,9 @@ int sp_write_html(const struct sp_plan *p, const struct sp_analysis *an, const c
     fprintf(f, "<p class=meta>Summary by <code>regolith</code> %s, following Matsumura et al. "
                "2014 (MNRAS, &ldquo;M14&rdquo;) &sect;%s. Command: <code>",
             REGOLITH_VERSION, p->mode == SP_GRAVITY ? "3.5" : "3.3");
-    esc(f, p->command);
+    report_html_escape(f, p->command);
     fprintf(f, "</code>. Bed <code>");
-    esc(f, p->base_name);
+    report_html_escape(f, p->base_name);
     fprintf(f, "</code>, %zu seed%s, at most %g cycles%s. %zu of %zu runs read. All numbers are "
                "also in <a href=\"summary.json\">summary.json</a> and summary.h5.</p>\n",
             p->n_seeds, p->n_seeds == 1 ? "" : "s", p->cycles,

@@ -28,24 +28,6 @@
 
 enum { CHILD_OK = 0, CHILD_FAILED = 1, CHILD_INTERRUPTED = 3 };
 
-static volatile sig_atomic_t stop_requested;
-
-static void on_signal(int sig)
-{
-    (void)sig;
-    stop_requested = 1;
-}
-
-static void install(void)
-{
-    struct sigaction sa;
-    memset(&sa, 0, sizeof sa);
-    sa.sa_handler = on_signal;
-    sigemptyset(&sa.sa_mask);
-    sigaction(SIGINT, &sa, NULL);
-    sigaction(SIGTERM, &sa, NULL);
-    signal(SIGPIPE, SIG_IGN);
-}
 
 static double now(void)
 {
@@ -134,7 +116,7 @@ static void say(int fd, const char *fmt, ...)
 static int child_progress(void *ctx, const struct dem_progress *p)
 {
     struct child_ctx *c = ctx;
-    if (stop_requested)
+    if (pipeline_stop_requested())
         return 1;
     double t = now();
     if (t - c->last > 0.5) {
@@ -221,7 +203,7 @@ static int child_run(const struct sp_job *job, const struct sp_job *pour, struct
 static void child_main(const struct sp_plan *plan, size_t k, int fd)
 {
     const struct sp_job *job = &plan->jobs[k];
-    stop_requested = 0;
+    pipeline_stop_reset();
     char log[SP_PATH + 64];
     snprintf(log, sizeof log, "%s/logs/%s.log", plan->out_dir, job->name);
     int lf = open(log, O_WRONLY | O_CREAT | O_APPEND, 0666);
@@ -413,8 +395,9 @@ static void status_line(const struct sp_plan *plan, double t0, double work0)
 int sp_pool_run(struct sp_plan *plan, int *interrupted)
 {
     *interrupted = 0;
-    stop_requested = 0;
-    install();
+    pipeline_stop_reset();
+    pipeline_catch_stop_signals();
+    signal(SIGPIPE, SIG_IGN);
     char dir[SP_PATH + 16];
     snprintf(dir, sizeof dir, "%s/logs", plan->out_dir);
     mkdir(dir, 0777);
@@ -440,7 +423,7 @@ int sp_pool_run(struct sp_plan *plan, int *interrupted)
             n_queued += j->state == SP_QUEUED;
         }
         /* the costliest ready job first (longest processing time first packs the pool) */
-        while (!stop_requested && n_running < (size_t)plan->n_workers) {
+        while (!pipeline_stop_requested() && n_running < (size_t)plan->n_workers) {
             size_t k = plan->n_jobs;
             for (size_t i = 0; i < plan->n_jobs; i++) {
                 const struct sp_job *c = &plan->jobs[i];
@@ -459,11 +442,11 @@ int sp_pool_run(struct sp_plan *plan, int *interrupted)
             }
             n_running++;
         }
-        if (n_running == 0 && (n_queued == 0 || stop_requested))
+        if (n_running == 0 && (n_queued == 0 || pipeline_stop_requested()))
             break;
         if (n_running == 0) /* queued jobs whose pour failed are skipped on the next pass */
             continue;
-        if (stop_requested && !forwarded) {
+        if (pipeline_stop_requested() && !forwarded) {
             for (size_t k = 0; k < plan->n_jobs; k++)
                 if (plan->jobs[k].state == SP_RUNNING && plan->jobs[k].pid > 0)
                     kill(plan->jobs[k].pid, SIGTERM);
@@ -498,6 +481,6 @@ int sp_pool_run(struct sp_plan *plan, int *interrupted)
             last_status = t;
         }
     }
-    *interrupted = stop_requested ? 1 : 0;
+    *interrupted = pipeline_stop_requested() ? 1 : 0;
     return n_bad;
 }
