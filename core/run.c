@@ -707,9 +707,8 @@ enum dem_status dem_run_execute(struct dem_run *r, char *err, size_t len)
                 .eta = rate > 0 ? (double)(r->planned - done) * (double)r->w->p.n / rate : NAN,
                 .intruder_z = o->intruder_z, .v_rms = NAN, .rise_cycle = r->test[0].rise};
             if (r->o.progress(r->o.ctx, &pr)) {
-                /* stop on a clean observation boundary: the checkpoint holds everything */
-                if (record(r, 0, err, len))
-                    return DEM_ERR_IO;
+                /* everything this step does (tests, observation, snapshot) is done: the state
+                 * checkpointed here resumes into exactly the uninterrupted run */
                 if ((st = dem_run_checkpoint(r, err, len)))
                     return st;
                 snprintf(err, len, "interrupted at cycle %.2f; resume with --resume %s", cyc,

@@ -33,9 +33,18 @@ check "render one snapshot of a real run file" "[ -s first.png ] && head -c 8 fi
 nsnap=$(grep -o 'snapshots: [0-9]*' info.out | grep -o '[0-9]*')
 check "render every snapshot ($nsnap) as numbered frames" "[ \$(ls frames/*.png | wc -l) = $nsnap ] && [ $nsnap -gt 5 ]"
 
-same() { # the time series, the snapshots and the final state, bit for bit
-  h5diff -q "$1" "$2" /observables /observables && h5diff -q "$1" "$2" /particles /particles
+same() { # the time series, the snapshots and the final state, bit for bit (h5diff exits 0 for
+  # datasets of different shapes, "not comparable", so that is checked too)
+  local g out
+  for g in /observables /particles; do
+    out=$(h5diff -c "$1" "$2" "$g" "$g" 2>&1) || return 1
+    if echo "$out" | grep -qi "not comparable"; then return 1; fi
+  done
+  return 0
 }
+# the comparison can fail: a run of another seed differs
+"$regolith" run "$scene" --bed bed.h5 -o other.h5 --quiet --steps 20000 > /dev/null 2>&1
+check "the comparison tells runs apart (a shorter run is not the same)" "! same a.h5 other.h5"
 
 # wait until the run's checkpoint and the one before it exist, then kill it
 run_until_prev() { # $1 = output name, $2 = signal

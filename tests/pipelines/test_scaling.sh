@@ -136,7 +136,8 @@ grep -q "resuming from its checkpoint" "$tmp/r2.err" && echo "ok: a run resumed 
   fail "the uninterrupted sweep failed: $(tail -n 3 "$tmp/u.err")"
 for f in "$tmp"/u/runs/*.h5; do
   b=$(basename "$f")
-  h5diff -q "$f" "$tmp/r/runs/$b" /observables /observables >/dev/null 2>&1 ||
+  { out=$(h5diff -c "$f" "$tmp/r/runs/$b" /observables /observables 2>&1) &&
+    ! echo "$out" | grep -qi "not comparable"; } ||
     fail "$b: the resumed sweep's observables differ from the uninterrupted sweep's"
 done
 grep -q '"n_runs_read":	6' "$tmp/r/summary.json" ||
