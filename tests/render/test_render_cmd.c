@@ -24,6 +24,7 @@
 #include <png.h>
 
 #include "bed.h"
+#include "png_read.h"
 #include "render.h"
 #include "runfile.h"
 #include "test.h"
@@ -53,51 +54,6 @@ static int run(const char *args)
     return WIFEXITED(st) ? WEXITSTATUS(st) : -1;
 }
 
-struct png_in {
-    png_uint_32 w, h;
-    int color_type;
-    char time[64], cycle[64], title[64];
-    unsigned char *rgb;
-};
-
-static int read_png(const char *path, struct png_in *p)
-{
-    memset(p, 0, sizeof *p);
-    FILE *fp = fopen(path, "rb");
-    if (!fp)
-        return -1;
-    png_structp png = png_create_read_struct(PNG_LIBPNG_VER_STRING, NULL, NULL, NULL);
-    png_infop info = png_create_info_struct(png);
-    if (setjmp(png_jmpbuf(png))) {
-        png_destroy_read_struct(&png, &info, NULL);
-        fclose(fp);
-        return -1;
-    }
-    png_init_io(png, fp);
-    png_read_png(png, info, PNG_TRANSFORM_IDENTITY, NULL);
-    p->w = png_get_image_width(png, info);
-    p->h = png_get_image_height(png, info);
-    p->color_type = png_get_color_type(png, info);
-    png_textp t;
-    int nt = 0;
-    png_get_text(png, info, &t, &nt);
-    for (int i = 0; i < nt; i++) {
-        char *dst = !strcmp(t[i].key, "Simulation time") ? p->time
-                    : !strcmp(t[i].key, "Cycle")         ? p->cycle
-                    : !strcmp(t[i].key, "Title")         ? p->title
-                                                         : NULL;
-        if (dst)
-            snprintf(dst, 64, "%s", t[i].text);
-    }
-    size_t stride = png_get_rowbytes(png, info);
-    png_bytepp rows = png_get_rows(png, info);
-    p->rgb = malloc(stride * p->h);
-    for (png_uint_32 y = 0; y < p->h; y++)
-        memcpy(p->rgb + y * stride, rows[y], stride);
-    png_destroy_read_struct(&png, &info, NULL);
-    fclose(fp);
-    return 0;
-}
 
 static int file_exists(const char *path)
 {
@@ -169,20 +125,20 @@ int main(int argc, char **argv)
         worst_cz_shift = fmax(worst_cz_shift, fabs(fr.container.offset_z));
         CHECK(ctx && render_context_draw(ctx, &fr, &opt) == RENDER_OK);
         snprintf(png_path, sizeof png_path, "%s/cmd_frames/frame_%05d.png", work, k);
-        struct png_in p;
+        struct decoded p;
         CHECK(read_png(png_path, &p) == 0);
         CHECK(p.w == W && p.h == H && p.color_type == PNG_COLOR_TYPE_RGB);
         const uint8_t *want = render_context_pixels(ctx, NULL, NULL);
         long n_diff = 0;
-        for (size_t i = 0; p.rgb && i < (size_t)W * H; i++)
-            n_diff += memcmp(p.rgb + 3 * i, want + 4 * i, 3) != 0;
+        for (size_t i = 0; p.rows && i < (size_t)W * H; i++)
+            n_diff += memcmp(p.rows + 3 * i, want + 4 * i, 3) != 0;
         if (n_diff)
             fprintf(stderr, "frame %d: %ld pixels differ from the direct render\n", k, n_diff);
-        CHECK(p.rgb && n_diff == 0);
+        CHECK(p.rows && n_diff == 0);
         char want_time[64];
         snprintf(want_time, sizeof want_time, "%.9g s", t);
         CHECK(!strcmp(p.time, want_time) && !strcmp(p.title, "run"));
-        free(p.rgb);
+        free(p.rows);
     }
     MEASURE("largest container offset among the snapshots", worst_cz_shift, "cm");
     CHECK(worst_cz_shift > 0.1); /* the snapshots do see the container shaken */
@@ -191,16 +147,16 @@ int main(int argc, char **argv)
 
     /* --cycle and --time pick the nearest snapshot: cycles are 0, 0.8, 1.6. */
     CHECK(run("run.h5 --cycle 0.9 -o cmd_cycle.png --width 64 --height 64 --quiet") == 0);
-    struct png_in p;
+    struct decoded p;
     snprintf(png_path, sizeof png_path, "%s/cmd_cycle.png", work);
     CHECK(read_png(png_path, &p) == 0 && !strcmp(p.cycle, "0.8"));
-    free(p.rgb);
+    free(p.rows);
     CHECK(run("run.h5 --time 0.39 -o cmd_time.png --width 64 --height 64 --rgba") == 0);
     snprintf(png_path, sizeof png_path, "%s/cmd_time.png", work);
     CHECK(read_png(png_path, &p) == 0 && !strcmp(p.time, "0.4 s") &&
           p.color_type == PNG_COLOR_TYPE_RGB_ALPHA);
     CHECK(strstr(out_text, "cmd_time.png") != NULL); /* names what it wrote */
-    free(p.rgb);
+    free(p.rows);
 
     /* Other modes and the default window (one snapshot, the last by default). */
     CHECK(run("run.h5 --color speed --view perspective -o cmd_persp.png --width 96 --height 128") ==
