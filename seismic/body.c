@@ -200,19 +200,6 @@ static const char *const body_cols[N_COLS] = {
     "key",    "name",   "a_cm", "b_cm", "c_cm", "radius_cm", "radius_rule", "mass_g", "density_g_cm3",
     "status", "source", "note"};
 
-static enum seismic_status text_field(const struct seismic_csv *csv, size_t r, size_t e,
-                                      char *dst, size_t len, int required,
-                                      struct seismic_err *err)
-{
-    const char *t = seismic_csv_get(csv, r, e);
-    if (required && !*t)
-        return seismic_csv_fail(csv, r, e, err, SEISMIC_ERR_PARSE, "a value is required");
-    if (seismic_copy(dst, len, t))
-        return seismic_csv_fail(csv, r, e, err, SEISMIC_ERR_PARSE,
-                                "too long (at most %zu characters)", len - 1);
-    return SEISMIC_OK;
-}
-
 enum seismic_status seismic_bodies_load(struct seismic_bodies *t, const char *path,
                                         struct seismic_err *err)
 {
@@ -224,11 +211,11 @@ enum seismic_status seismic_bodies_load(struct seismic_bodies *t, const char *pa
     for (size_t r = 0; r < csv.n_rows; r++) {
         struct seismic_body b;
         memset(&b, 0, sizeof b);
-        if ((st = text_field(&csv, r, COL_KEY, b.key, sizeof b.key, 1, err)) ||
-            (st = text_field(&csv, r, COL_NAME, b.name, sizeof b.name, 1, err)) ||
-            (st = text_field(&csv, r, COL_STATUS, b.status, sizeof b.status, 1, err)) ||
-            (st = text_field(&csv, r, COL_SOURCE, b.source, sizeof b.source, 1, err)) ||
-            (st = text_field(&csv, r, COL_NOTE, b.note, sizeof b.note, 0, err)))
+        if ((st = seismic_csv_text(&csv, r, COL_KEY, b.key, sizeof b.key, 1, err)) ||
+            (st = seismic_csv_text(&csv, r, COL_NAME, b.name, sizeof b.name, 1, err)) ||
+            (st = seismic_csv_text(&csv, r, COL_STATUS, b.status, sizeof b.status, 1, err)) ||
+            (st = seismic_csv_text(&csv, r, COL_SOURCE, b.source, sizeof b.source, 1, err)) ||
+            (st = seismic_csv_text(&csv, r, COL_NOTE, b.note, sizeof b.note, 0, err)))
             goto fail;
         if (!valid_key(b.key)) {
             st = seismic_csv_fail(&csv, r, COL_KEY, err, SEISMIC_ERR_PARSE,

@@ -327,3 +327,15 @@ enum seismic_status seismic_csv_number(const struct seismic_csv *csv, size_t r, 
         *present = 1;
     return SEISMIC_OK;
 }
+
+enum seismic_status seismic_csv_text(const struct seismic_csv *csv, size_t r, size_t e, char *dst,
+                                     size_t len, int required, struct seismic_err *err)
+{
+    const char *t = seismic_csv_get(csv, r, e);
+    if (required && !*t)
+        return seismic_csv_fail(csv, r, e, err, SEISMIC_ERR_PARSE, "a value is required");
+    if (seismic_copy(dst, len, t))
+        return seismic_csv_fail(csv, r, e, err, SEISMIC_ERR_PARSE,
+                                "too long (at most %zu characters)", len - 1);
+    return SEISMIC_OK;
+}

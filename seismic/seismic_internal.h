@@ -60,6 +60,11 @@ enum seismic_status seismic_csv_number(const struct seismic_csv *csv, size_t r, 
                                        int allow_empty, double *value, int *present,
                                        struct seismic_err *err);
 
+/* Copy the field as text into dst (size len); an empty field is an error when required, a field
+ * longer than len - 1 always is. */
+enum seismic_status seismic_csv_text(const struct seismic_csv *csv, size_t r, size_t e, char *dst,
+                                     size_t len, int required, struct seismic_err *err);
+
 /* Fail with "FILE:LINE: column N (NAME): <message>". */
 enum seismic_status seismic_csv_fail(const struct seismic_csv *csv, size_t r, size_t e,
                                      struct seismic_err *err, enum seismic_status status,

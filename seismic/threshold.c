@@ -84,19 +84,6 @@ seismic_threshold_sets_get(const struct seismic_threshold_sets *t, const char *n
     return NULL;
 }
 
-static enum seismic_status copy_field(const struct seismic_csv *csv, size_t r, size_t e,
-                                      char *dst, size_t len, int required,
-                                      struct seismic_err *err)
-{
-    const char *t = seismic_csv_get(csv, r, e);
-    if (required && !*t)
-        return seismic_csv_fail(csv, r, e, err, SEISMIC_ERR_PARSE, "a value is required");
-    if (seismic_copy(dst, len, t))
-        return seismic_csv_fail(csv, r, e, err, SEISMIC_ERR_PARSE,
-                                "too long (at most %zu characters)", len - 1);
-    return SEISMIC_OK;
-}
-
 enum seismic_status seismic_threshold_sets_load(struct seismic_threshold_sets *t,
                                                 const char *path, struct seismic_err *err)
 {
@@ -109,8 +96,8 @@ enum seismic_status seismic_threshold_sets_load(struct seismic_threshold_sets *t
         char name[SEISMIC_NAME_LEN];
         struct seismic_threshold row;
         memset(&row, 0, sizeof row);
-        if ((st = copy_field(&csv, r, COL_SET, name, sizeof name, 1, err)) ||
-            (st = copy_field(&csv, r, COL_STATUS, row.status, sizeof row.status, 1, err)))
+        if ((st = seismic_csv_text(&csv, r, COL_SET, name, sizeof name, 1, err)) ||
+            (st = seismic_csv_text(&csv, r, COL_STATUS, row.status, sizeof row.status, 1, err)))
             goto fail;
         if (status_rank(row.status) < 0) {
             st = seismic_csv_fail(&csv, r, COL_STATUS, err, SEISMIC_ERR_PARSE,
@@ -192,9 +179,9 @@ enum seismic_status seismic_threshold_sets_load(struct seismic_threshold_sets *t
             set = &t->sets[t->n_sets++];
             memset(set, 0, sizeof *set);
             seismic_copy(set->name, sizeof set->name, name);
-            if ((st = copy_field(&csv, r, COL_TARGET, set->target, sizeof set->target, 1, err)) ||
-                (st = copy_field(&csv, r, COL_SOURCE, set->source, sizeof set->source, 1, err)) ||
-                (st = copy_field(&csv, r, COL_STANDS, set->stands_in_for,
+            if ((st = seismic_csv_text(&csv, r, COL_TARGET, set->target, sizeof set->target, 1, err)) ||
+                (st = seismic_csv_text(&csv, r, COL_SOURCE, set->source, sizeof set->source, 1, err)) ||
+                (st = seismic_csv_text(&csv, r, COL_STANDS, set->stands_in_for,
                                  sizeof set->stands_in_for, 0, err)))
                 goto fail;
         } else {
@@ -209,7 +196,7 @@ enum seismic_status seismic_threshold_sets_load(struct seismic_threshold_sets *t
             }
         }
         if (!set->note[0] &&
-            (st = copy_field(&csv, r, COL_NOTE, set->note, sizeof set->note, 0, err)))
+            (st = seismic_csv_text(&csv, r, COL_NOTE, set->note, sizeof set->note, 0, err)))
             goto fail;
         for (size_t i = 0; i < set->n_rows; i++)
             if (set->rows[i].v_imp == row.v_imp) {
@@ -222,7 +209,7 @@ enum seismic_status seismic_threshold_sets_load(struct seismic_threshold_sets *t
                                   "set '%s' has more than %d rows", name, SEISMIC_MAX_SET_ROWS);
             goto fail;
         }
-        if ((st = copy_field(&csv, r, COL_NOTE, row.note, sizeof row.note, 0, err)))
+        if ((st = seismic_csv_text(&csv, r, COL_NOTE, row.note, sizeof row.note, 0, err)))
             goto fail;
         set->rows[set->n_rows++] = row;
     }
