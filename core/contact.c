@@ -67,10 +67,12 @@
 #include "contact_batch.h"
 
 static const struct dem_kernels kernels[] = {
-    {"portable", dem_kernel_pairs_portable, dem_kernel_particles_portable,
-     dem_kernel_drift_portable},
-    {"avx2", dem_kernel_pairs_avx2, dem_kernel_particles_avx2, dem_kernel_drift_avx2},
-    {"avx512", dem_kernel_pairs_avx512, dem_kernel_particles_avx512, dem_kernel_drift_avx512},
+    {"portable", dem_kernel_pairs_portable, dem_kernel_scatter_portable,
+     dem_kernel_particles_portable, dem_kernel_drift_portable},
+    {"avx2", dem_kernel_pairs_avx2, dem_kernel_scatter_avx2, dem_kernel_particles_avx2,
+     dem_kernel_drift_avx2},
+    {"avx512", dem_kernel_pairs_avx512, dem_kernel_scatter_avx512, dem_kernel_particles_avx512,
+     dem_kernel_drift_avx512},
 };
 
 static int cpu_runs(int k)
@@ -127,10 +129,7 @@ static void *grow(void *p, size_t *cap, size_t need, size_t size, int *fail)
 
 void dem_contact_index_free(struct dem_contact_index *x)
 {
-    free(x->row_start);
-    free(x->rev_start);
-    free(x->rev);
-    free(x->slot);
+    free(x->cpair);
     free(x->cf);
     free(x->cti);
     free(x->ctj);
@@ -148,39 +147,16 @@ enum dem_status dem_pairlist_reindex(struct dem_world *w)
     size_t nb_p = (np + DEM_PAIR_BLOCK - 1) / DEM_PAIR_BLOCK + 1;
     size_t nb_q = (n + DEM_PART_BLOCK - 1) / DEM_PART_BLOCK + 1;
     int fail = 0;
-    x->row_start = grow(x->row_start, &x->cap_row, n + 1, sizeof *x->row_start, &fail);
-    x->rev_start = grow(x->rev_start, &x->cap_revs, n + 1, sizeof *x->rev_start, &fail);
-    x->rev = grow(x->rev, &x->cap_rev, np, sizeof *x->rev, &fail);
-    x->slot = grow(x->slot, &x->cap_slot, np, sizeof *x->slot, &fail);
-    x->cf = grow(x->cf, &x->cap_cf, np + 2, sizeof *x->cf, &fail);
-    x->cti = grow(x->cti, &x->cap_cti, np + 2, sizeof *x->cti, &fail);
-    x->ctj = grow(x->ctj, &x->cap_ctj, np + 2, sizeof *x->ctj, &fail);
-    x->pres = grow(x->pres, &x->cap_pres, nb_p, sizeof *x->pres, &fail);
+    x->cpair = grow(x->cpair, &x->cap_cpair, np + 1, sizeof *x->cpair, &fail);
+    x->cf = grow(x->cf, &x->cap_cf, np + 1, sizeof *x->cf, &fail);
+    x->cti = grow(x->cti, &x->cap_cti, np + 1, sizeof *x->cti, &fail);
+    x->ctj = grow(x->ctj, &x->cap_ctj, np + 1, sizeof *x->ctj, &fail);
+    x->pres = grow(x->pres, &x->cap_pres, 2 * nb_p, sizeof *x->pres, &fail);
     x->qres = grow(x->qres, &x->cap_qres, nb_q, sizeof *x->qres, &fail);
     x->dbox = grow(x->dbox, &x->cap_dbox, nb_q, sizeof *x->dbox, &fail);
     if (fail)
         return dem_set_error(w->err, DEM_ERR_NOMEM, "contact index: out of memory for %zu pairs",
                              np);
-    memset(x->row_start, 0, (n + 1) * sizeof *x->row_start);
-    memset(x->rev_start, 0, (n + 1) * sizeof *x->rev_start);
-    for (size_t k = 0; k < np; k++) {
-        x->row_start[pl->ij[k][0] + 1]++;
-        x->rev_start[pl->ij[k][1] + 1]++;
-    }
-    for (size_t i = 0; i < n; i++) {
-        x->row_start[i + 1] += x->row_start[i];
-        x->rev_start[i + 1] += x->rev_start[i];
-    }
-    /* pairs (j, i) for each i, ascending j: the list is sorted by j first, so in list order */
-    uint32_t *fill = malloc((n + 1) * sizeof *fill);
-    if (!fill)
-        return dem_set_error(w->err, DEM_ERR_NOMEM, "contact index: out of memory");
-    memcpy(fill, x->rev_start, (n + 1) * sizeof *fill);
-    for (size_t k = 0; k < np; k++)
-        x->rev[fill[pl->ij[k][1]]++] = (uint32_t)k;
-    free(fill);
-    for (int a = 0; a < 4; a++) /* the row every non-touching pair points at */
-        x->cf[np][a] = x->cti[np][a] = x->ctj[np][a] = 0.0;
     if (w->args)
         w->args->p = NULL; /* the kernels' arguments point into the old arrays */
     x->ij = pl->ij;
@@ -188,11 +164,12 @@ enum dem_status dem_pairlist_reindex(struct dem_world *w)
     x->n = n;
     x->nb_pairs = (np + DEM_PAIR_BLOCK - 1) / DEM_PAIR_BLOCK;
     x->nb_parts = (n + DEM_PART_BLOCK - 1) / DEM_PART_BLOCK;
+    x->pres_stride = nb_p;
     return DEM_OK;
 }
 
 /* The kernels' arguments: rebuilt in full when the pair list changed, otherwise only what
- * moves with time (gravity, walls, the step stamp). */
+ * moves with time (gravity, walls). */
 enum dem_status dem_forces_prepare(struct dem_world *w, struct dem_kernel_args *a, int kick)
 {
     struct dem_contact_index *x = &w->index;
@@ -203,9 +180,8 @@ enum dem_status dem_forces_prepare(struct dem_world *w, struct dem_kernel_args *
     }
     if (!w->kern && !(w->kern = dem_kernels_get(NULL)))
         w->kern = dem_kernels_get(""); /* REGOLITH_ISA asks for more than the CPU has */
-    if (a->slot != x->slot || a->ij != (const uint32_t (*)[2])w->pairs.ij || a->cf != x->cf ||
-        a->hist != w->pairs.hist || a->wall_hist != w->wall_hist || a->zero != x->n_pairs ||
-        a->row_start != x->row_start || a->rev != x->rev || a->p != &w->p) {
+    if (a->ij != (const uint32_t(*)[2])w->pairs.ij || a->cf != x->cf || a->cpair != x->cpair ||
+        a->hist != w->pairs.hist || a->wall_hist != w->wall_hist || a->p != &w->p) {
         unsigned fpp = 0, fpw = 0;
         for (size_t m = 0; m < w->cfg.n_materials; m++) {
             for (size_t q = 0; q < w->cfg.n_materials; q++)
@@ -215,25 +191,22 @@ enum dem_status dem_forces_prepare(struct dem_world *w, struct dem_kernel_args *
         }
         *a = (struct dem_kernel_args){
             .p = &w->p,
-            .ij = (const uint32_t (*)[2])w->pairs.ij,
+            .ij = (const uint32_t(*)[2])w->pairs.ij,
             .hist = w->pairs.hist,
             .wall_hist = w->wall_hist,
             .cap = w->p.cap,
-            .slot = x->slot,
+            .cpair = x->cpair,
             .cf = x->cf,
             .cti = x->cti,
             .ctj = x->ctj,
-            .zero = x->n_pairs,
-            .row_start = x->row_start,
-            .rev_start = x->rev_start,
-            .rev = x->rev,
-            .pp = (const struct dem_pair_params (*)[DEM_MAX_MATERIALS])w->pp,
-            .pw = (const struct dem_pair_params (*)[DEM_MAX_WALLS])w->pw,
+            .pp = (const struct dem_pair_params(*)[DEM_MAX_MATERIALS])w->pp,
+            .pw = (const struct dem_pair_params(*)[DEM_MAX_WALLS])w->pw,
             .n_walls = w->cfg.n_walls,
             .flags_pp = fpp,
             .flags_pw = fpw,
             .h = w->cfg.dt,
             .single_material = w->cfg.n_materials == 1,
+            .scatter = 1,
         };
     }
     a->flags_pw = 0;
@@ -242,9 +215,11 @@ enum dem_status dem_forces_prepare(struct dem_world *w, struct dem_kernel_args *
             a->flags_pw |= term_flags(&w->pw[m][q]);
     for (int k = 0; k < 3; k++)
         a->g[k] = w->g_now[k];
-    a->stamp = (int64_t)w->step;
-    a->first = w->first_eval;
-    a->kick = kick;
+    /* written only on change: the pair kernels of other threads may be reading them */
+    if (a->first != (int)w->first_eval)
+        a->first = w->first_eval;
+    if (a->kick != kick)
+        a->kick = kick;
     for (size_t i = 0; i < w->cfg.n_walls; i++) {
         const struct dem_wall *wl = &w->cfg.walls[i];
         struct dem_kernel_wall *kw = &a->walls[i];
@@ -260,20 +235,38 @@ enum dem_status dem_forces_prepare(struct dem_world *w, struct dem_kernel_args *
     return DEM_OK;
 }
 
-void dem_forces_pair_block(struct dem_world *w, const struct dem_kernel_args *a, size_t b)
+/* The result rows of the pair blocks of the evaluation with this stamp (two sets, so that a
+ * thread can start the next step's pairs while another still reads this step's results). */
+struct dem_block_result *dem_pair_results(struct dem_world *w, int64_t stamp)
+{
+    return w->index.pres + (size_t)(stamp & 1) * w->index.pres_stride;
+}
+
+void dem_forces_pair_block(struct dem_world *w, const struct dem_kernel_args *a, size_t b,
+                           int64_t stamp)
 {
     size_t k0 = b * DEM_PAIR_BLOCK, k1 = k0 + DEM_PAIR_BLOCK;
     if (k1 > w->index.n_pairs)
         k1 = w->index.n_pairs;
-    w->kern->pairs(a, k0, k1, &w->index.pres[b]);
+    w->kern->pairs(a, k0, k1, stamp, &dem_pair_results(w, stamp)[b]);
 }
 
-void dem_forces_particle_block(struct dem_world *w, const struct dem_kernel_args *a, size_t b)
+void dem_forces_scatter(struct dem_world *w, const struct dem_kernel_args *a, size_t b0, size_t b1,
+                        int64_t stamp)
+{
+    size_t i0 = b0 * DEM_PART_BLOCK, i1 = b1 * DEM_PART_BLOCK;
+    if (i1 > w->p.n)
+        i1 = w->p.n;
+    w->kern->scatter(a, i0, i1, dem_pair_results(w, stamp), w->index.nb_pairs);
+}
+
+void dem_forces_particle_block(struct dem_world *w, const struct dem_kernel_args *a, size_t b,
+                               int64_t stamp)
 {
     size_t i0 = b * DEM_PART_BLOCK, i1 = i0 + DEM_PART_BLOCK;
     if (i1 > w->p.n)
         i1 = w->p.n;
-    w->kern->particles(a, i0, i1, &w->index.qres[b]);
+    w->kern->particles(a, i0, i1, stamp, &w->index.qres[b], w->index.dbox[b]);
 }
 
 void dem_forces_drift_block(struct dem_world *w, const struct dem_kernel_args *a, size_t b)
@@ -284,9 +277,9 @@ void dem_forces_drift_block(struct dem_world *w, const struct dem_kernel_args *a
     w->kern->drift(a, i0, i1, w->index.dbox[b]);
 }
 
-/* Combine the blocks' results in block order: pairs, then particles (walls). Returns 1 if a
- * particle block saw a non-finite value. */
-int dem_forces_combine(struct dem_world *w)
+/* Combine the blocks' results of the evaluation with this stamp in block order: pairs, then
+ * particles (walls). Returns 1 if a particle block saw a non-finite value. */
+int dem_forces_combine(struct dem_world *w, int64_t stamp)
 {
     struct dem_contact_index *x = &w->index;
     w->max_overlap = 0;
@@ -298,7 +291,7 @@ int dem_forces_combine(struct dem_world *w)
     int bad = 0;
     for (int pass = 0; pass < 2; pass++) {
         size_t nb = pass ? x->nb_parts : x->nb_pairs;
-        const struct dem_block_result *r = pass ? x->qres : x->pres;
+        const struct dem_block_result *r = pass ? x->qres : dem_pair_results(w, stamp);
         for (size_t b = 0; b < nb; b++) {
             if (r[b].max_overlap > w->max_overlap) {
                 w->max_overlap = r[b].max_overlap;
@@ -319,8 +312,7 @@ int dem_forces_combine(struct dem_world *w)
 }
 
 /* Closest point of wall wl (at offset off) to a particle at x with radius s (diagnostics). */
-static double wall_distance(const struct dem_wall *wl, const double *off, const double *x,
-                            double s)
+static double wall_distance(const struct dem_wall *wl, const double *off, const double *x, double s)
 {
     double o[3] = {wl->point[0] + off[0], wl->point[1] + off[1], wl->point[2] + off[2]};
     double r[3] = {x[0] - o[0], x[1] - o[1], x[2] - o[2]};
@@ -370,14 +362,16 @@ double dem_contacts_elastic_energy(const struct dem_world *w)
     for (size_t wi = 0; wi < w->cfg.n_walls; wi++) {
         const struct dem_tangent_hist *hist = w->wall_hist + wi * p->cap;
         for (size_t i = 0; i < p->n; i++) {
-            double s = p->x[i][3], d = wall_distance(&w->cfg.walls[wi], w->wall_off[wi], p->x[i], s);
+            double s = p->x[i][3],
+                   d = wall_distance(&w->cfg.walls[wi], w->wall_off[wi], p->x[i], s);
             if (!(d < s))
                 continue;
             const struct dem_pair_params *pr = &w->pw[p->material[i]][wi];
             ew += 0.5 * pr->k_n * (s - d) * (s - d);
             const struct dem_tangent_hist *hs = &hist[i];
             if (pr->mu_s > 0 && hs->stamp == stamp)
-                ew += 0.5 * pr->k_t * (hs->s[0] * hs->s[0] + hs->s[1] * hs->s[1] + hs->s[2] * hs->s[2]);
+                ew += 0.5 * pr->k_t *
+                      (hs->s[0] * hs->s[0] + hs->s[1] * hs->s[1] + hs->s[2] * hs->s[2]);
         }
     }
     return e + ew;

@@ -17,6 +17,7 @@
 #define DEM_TERM_ROLL 2u
 #define DEM_TERM_TWIST 4u
 
+/* clang-format off */
 #define DEM_LANES(X) double X[DEM_BATCH]
 struct dem_batch {
     int n;
@@ -46,6 +47,7 @@ struct dem_batch {
     DEM_LANES(tpx); DEM_LANES(tpy); DEM_LANES(tpz); DEM_LANES(tnx); DEM_LANES(tny);
     DEM_LANES(tnz);
 };
+/* clang-format on */
 #undef DEM_LANES
 
 /* A wall at the evaluation time: origin with the motion offset, axis, velocity. */
@@ -61,20 +63,20 @@ struct dem_kernel_args {
     struct dem_tangent_hist *hist;
     struct dem_tangent_hist *wall_hist; /* [n_walls][cap] */
     size_t cap;
-    uint32_t *slot;           /* [n_pairs] contact slot of each pair (zero: not touching) */
-    double (*cf)[4];          /* [n_pairs + 2] per slot: force on i */
-    double (*cti)[4], (*ctj)[4]; /* torques on i and on j */
-    size_t zero;                 /* the slot of zeros */
-    const uint32_t *row_start;   /* [n + 1] pairs (i, *) are row_start[i] .. row_start[i+1] */
-    const uint32_t *rev_start, *rev; /* pairs (*, i), ascending */
+    /* per contact of a pair block (at the block's first pair index + its rank among the
+     * block's touching pairs): the pair, the force on i, the torques on i and on j */
+    uint32_t *cpair;
+    double (*cf)[4];
+    double (*cti)[4], (*ctj)[4];
     const struct dem_pair_params (*pp)[DEM_MAX_MATERIALS];
     const struct dem_pair_params (*pw)[DEM_MAX_WALLS];
     struct dem_kernel_wall walls[DEM_MAX_WALLS];
     size_t n_walls;
     unsigned flags_pp, flags_pw;
     double h, g[3];
-    int64_t stamp;
     int first, kick;
+    int scatter; /* pairs add straight into f, t (one thread); else they fill cpair, cf, ... */
+    int fuse;    /* after the second half kick, the next step's first half kick and drift */
     int single_material; /* one material: the pair parameters are the same for every lane */
 };
 
@@ -88,21 +90,26 @@ struct dem_block_result {
     double wall_force[DEM_MAX_WALLS][3];
 };
 
+/* stamp: the step the evaluation belongs to (histories touched now carry it). */
 struct dem_kernels {
     const char *name;
-    void (*pairs)(const struct dem_kernel_args *a, size_t k0, size_t k1,
+    void (*pairs)(const struct dem_kernel_args *a, size_t k0, size_t k1, int64_t stamp,
                   struct dem_block_result *res);
-    void (*particles)(const struct dem_kernel_args *a, size_t i0, size_t i1,
-                      struct dem_block_result *res);
+    void (*scatter)(const struct dem_kernel_args *a, size_t i0, size_t i1,
+                    const struct dem_block_result *pres, size_t nb);
+    void (*particles)(const struct dem_kernel_args *a, size_t i0, size_t i1, int64_t stamp,
+                      struct dem_block_result *res, double box[6]);
     void (*drift)(const struct dem_kernel_args *a, size_t i0, size_t i1, double box[6]);
 };
 
-#define DEM_KERNEL_DECL(isa)                                                                  \
-    void dem_kernel_pairs_##isa(const struct dem_kernel_args *a, size_t k0, size_t k1,      \
-                                struct dem_block_result *res);                              \
-    void dem_kernel_particles_##isa(const struct dem_kernel_args *a, size_t i0, size_t i1,  \
-                                    struct dem_block_result *res);                          \
-    void dem_kernel_drift_##isa(const struct dem_kernel_args *a, size_t i0, size_t i1,      \
+#define DEM_KERNEL_DECL(isa)                                                                       \
+    void dem_kernel_pairs_##isa(const struct dem_kernel_args *a, size_t k0, size_t k1,             \
+                                int64_t stamp, struct dem_block_result *res);                      \
+    void dem_kernel_scatter_##isa(const struct dem_kernel_args *a, size_t i0, size_t i1,           \
+                                  const struct dem_block_result *pres, size_t nb);                 \
+    void dem_kernel_particles_##isa(const struct dem_kernel_args *a, size_t i0, size_t i1,         \
+                                    int64_t stamp, struct dem_block_result *res, double box[6]);   \
+    void dem_kernel_drift_##isa(const struct dem_kernel_args *a, size_t i0, size_t i1,             \
                                 double box[6]);
 DEM_KERNEL_DECL(portable)
 DEM_KERNEL_DECL(avx2)

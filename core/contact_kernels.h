@@ -60,12 +60,14 @@ static inline void KFN(kernel_sincos)(double phi, double *s_out, double *c_out)
     double qf = t - magic;
     double r = (phi - qf * p1) - qf * p2;
     double r2 = r * r;
+    /* clang-format off */
     double s = r * (1.0 + r2 * (-1.0 / 6 + r2 * (1.0 / 120 + r2 * (-1.0 / 5040 +
                r2 * (1.0 / 362880 + r2 * (-1.0 / 39916800 + r2 * (1.0 / 6227020800.0 +
                r2 * (-1.0 / 1307674368000.0 + r2 * (1.0 / 355687428096000.0)))))))));
     double c = 1.0 + r2 * (-0.5 + r2 * (1.0 / 24 + r2 * (-1.0 / 720 + r2 * (1.0 / 40320 +
                r2 * (-1.0 / 3628800 + r2 * (1.0 / 479001600 + r2 * (-1.0 / 87178291200.0 +
                r2 * (1.0 / 20922789888000.0 + r2 * (-1.0 / 6402373705728000.0)))))))));
+    /* clang-format on */
     double sw_s = (q & 1) ? c : s, sw_c = (q & 1) ? s : c;
     *s_out = (q & 2) ? -sw_s : sw_s;
     *c_out = ((q + 1) & 2) ? -sw_c : sw_c;
@@ -73,8 +75,8 @@ static inline void KFN(kernel_sincos)(double phi, double *s_out, double *c_out)
 
 /* The law over one batch: contact_in lanes -> forces and torques, history updated in place.
  * TANG, ROLL, TWIST are compile-time constants after inlining (one specialisation each). */
-static inline __attribute__((always_inline)) void
-KFN(law)(struct dem_batch *restrict b, double h, int first, int TANG, int ROLL, int TWIST)
+static inline __attribute__((always_inline)) void KFN(law)(struct dem_batch *restrict b, double h,
+                                                           int first, int TANG, int ROLL, int TWIST)
 {
     const double inv_h = 1.0 / h;
     const int n = b->n;
@@ -220,6 +222,7 @@ KFN(law)(struct dem_batch *restrict b, double h, int first, int TANG, int ROLL, 
 
 static void KFN(law_dispatch)(struct dem_batch *b, double h, int first, unsigned flags)
 {
+    /* clang-format off */
     switch (flags & 7u) {
     case 0: KFN(law)(b, h, first, 0, 0, 0); break;
     case 1: KFN(law)(b, h, first, 1, 0, 0); break;
@@ -230,6 +233,7 @@ static void KFN(law_dispatch)(struct dem_batch *b, double h, int first, unsigned
     case 6: KFN(law)(b, h, first, 0, 1, 1); break;
     default: KFN(law)(b, h, first, 1, 1, 1); break;
     }
+    /* clang-format on */
 }
 
 /* Particle-particle geometry over a gathered batch (raw rows in b->g*). */
@@ -327,16 +331,21 @@ static inline void KFN(gather4)(const double (*rows)[4], const uint32_t *idx, do
                                 double *d1, double *d2, double *d3)
 {
     v4d c0, c1, c2, c3;
-    KFN(transpose4)(ld4(rows[idx[0]]), ld4(rows[idx[1]]), ld4(rows[idx[2]]), ld4(rows[idx[3]]),
-                    &c0, &c1, &c2, &c3);
+    KFN(transpose4)
+    (ld4(rows[idx[0]]), ld4(rows[idx[1]]), ld4(rows[idx[2]]), ld4(rows[idx[3]]), &c0, &c1, &c2,
+     &c3);
     st4(d0, c0);
     st4(d1, c1);
     st4(d2, c2);
     st4(d3, c3);
 }
 
+/* One batch of touching pairs ks[0 .. b->n): gather, geometry, law; then the results are added
+ * straight into f and t in pair order (a->scatter, one thread) or written to the contact rows
+ * slot0 .. slot0 + n of cpair, cf, cti, ctj for dem_kernel_scatter. */
 static void KFN(pp_batch)(const struct dem_kernel_args *a, struct dem_batch *restrict b,
-                          const uint32_t *ks, struct dem_block_result *res)
+                          const uint32_t *ks, size_t slot0, int64_t stamp,
+                          struct dem_block_result *res)
 {
     const struct dem_particles *p = a->p;
     const int n = b->n;
@@ -357,14 +366,15 @@ static void KFN(pp_batch)(const struct dem_kernel_args *a, struct dem_batch *res
         KFN(gather4)(p->wp, ii, b->wix + l, b->wiy + l, b->wiz + l, pad);
         KFN(gather4)(p->wp, jj, b->wjx + l, b->wjy + l, b->wjz + l, pad);
         v4d c0, c1, c2, c3;
-        KFN(transpose4)(ld4(p->w[ii[0]]) + ld4(p->w[jj[0]]), ld4(p->w[ii[1]]) + ld4(p->w[jj[1]]),
-                        ld4(p->w[ii[2]]) + ld4(p->w[jj[2]]), ld4(p->w[ii[3]]) + ld4(p->w[jj[3]]),
-                        &c0, &c1, &c2, &c3);
+        KFN(transpose4)
+        (ld4(p->w[ii[0]]) + ld4(p->w[jj[0]]), ld4(p->w[ii[1]]) + ld4(p->w[jj[1]]),
+         ld4(p->w[ii[2]]) + ld4(p->w[jj[2]]), ld4(p->w[ii[3]]) + ld4(p->w[jj[3]]), &c0, &c1, &c2,
+         &c3);
         st4(b->wsx + l, c0);
         st4(b->wsy + l, c1);
         st4(b->wsz + l, c2);
         if (tang) {
-            const double (*h0)[4] = (const double (*)[4])(const void *)a->hist;
+            const double(*h0)[4] = (const double(*)[4])(const void *)a->hist;
             uint32_t r0[4] = {2 * kk[0], 2 * kk[1], 2 * kk[2], 2 * kk[3]};
             uint32_t r1[4] = {r0[0] + 1, r0[1] + 1, r0[2] + 1, r0[3] + 1};
             KFN(gather4)(h0, r0, b->sx + l, b->sy + l, b->sz + l, b->ox + l);
@@ -379,7 +389,7 @@ static void KFN(pp_batch)(const struct dem_kernel_args *a, struct dem_batch *res
             b->inv_in[lq] = p->inv_i[j];
             const struct dem_tangent_hist *hs = &a->hist[kk[q]];
             b->claim[lq] = hs->claim;
-            b->has_hist[lq] = hs->stamp == a->stamp - 1;
+            b->has_hist[lq] = hs->stamp == stamp - 1;
         }
     }
     if (a->single_material) {
@@ -394,26 +404,56 @@ static void KFN(pp_batch)(const struct dem_kernel_args *a, struct dem_batch *res
     }
     KFN(pp_geometry)(b);
     KFN(law_dispatch)(b, a->h, a->first, a->flags_pp);
-    const double stamp_bits = ((union { int64_t i; double d; }){.i = a->stamp}).d;
+    const double stamp_bits = ((union {
+                                  int64_t i;
+                                  double d;
+                              }){.i = stamp})
+                                  .d;
     const v4d zero = {0, 0, 0, 0}, stampv = {stamp_bits, stamp_bits, stamp_bits, stamp_bits};
     for (int l = 0; l < n; l += 4) {
         int m = n - l < 4 ? n - l : 4;
         v4d r[4];
         double(*rows[3])[4] = {a->cf, a->cti, a->ctj};
-        const double *src[3][3] = {{b->fx, b->fy, b->fz}, {b->tpx, b->tpy, b->tpz},
-                                   {b->tnx, b->tny, b->tnz}};
-        for (int o = 0; o < 3; o++) {
-            KFN(transpose4)(ld4(src[o][0] + l), ld4(src[o][1] + l), ld4(src[o][2] + l), zero,
-                            &r[0], &r[1], &r[2], &r[3]);
+        const double *src[3][3] = {
+            {b->fx, b->fy, b->fz}, {b->tpx, b->tpy, b->tpz}, {b->tnx, b->tny, b->tnz}};
+        if (a->scatter) {
+            /* in pair order: for each particle its contacts arrive by ascending pair index,
+             * exactly the order dem_kernel_scatter adds them in */
+            v4d rf[4], ri[4], rj[4];
+            KFN(transpose4)
+            (ld4(b->fx + l), ld4(b->fy + l), ld4(b->fz + l), zero, &rf[0], &rf[1], &rf[2], &rf[3]);
+            KFN(transpose4)
+            (ld4(b->tpx + l), ld4(b->tpy + l), ld4(b->tpz + l), zero, &ri[0], &ri[1], &ri[2],
+             &ri[3]);
+            KFN(transpose4)
+            (ld4(b->tnx + l), ld4(b->tny + l), ld4(b->tnz + l), zero, &rj[0], &rj[1], &rj[2],
+             &rj[3]);
+            for (int q = 0; q < m; q++) {
+                uint32_t i = a->ij[ks[l + q]][0], j = a->ij[ks[l + q]][1];
+                st4(p->f[i], ld4(p->f[i]) + rf[q]);
+                st4(p->t[i], ld4(p->t[i]) + ri[q]);
+                st4(p->f[j], ld4(p->f[j]) - rf[q]);
+                st4(p->t[j], ld4(p->t[j]) + rj[q]);
+            }
+        } else {
+            for (int o = 0; o < 3; o++) {
+                KFN(transpose4)
+                (ld4(src[o][0] + l), ld4(src[o][1] + l), ld4(src[o][2] + l), zero, &r[0], &r[1],
+                 &r[2], &r[3]);
+                for (int q = 0; q < m; q++)
+                    st4(rows[o][slot0 + (size_t)(l + q)], r[q]);
+            }
             for (int q = 0; q < m; q++)
-                st4(rows[o][a->slot[ks[l + q]]], r[q]);
+                a->cpair[slot0 + (size_t)(l + q)] = ks[l + q];
         }
         if (tang) {
             v4d h[4], g2[4];
-            KFN(transpose4)(ld4(b->sx + l), ld4(b->sy + l), ld4(b->sz + l), ld4(b->ox + l), &h[0],
-                            &h[1], &h[2], &h[3]);
-            KFN(transpose4)(ld4(b->oy + l), ld4(b->oz + l), ld4(b->claim + l), stampv, &g2[0],
-                            &g2[1], &g2[2], &g2[3]);
+            KFN(transpose4)
+            (ld4(b->sx + l), ld4(b->sy + l), ld4(b->sz + l), ld4(b->ox + l), &h[0], &h[1], &h[2],
+             &h[3]);
+            KFN(transpose4)
+            (ld4(b->oy + l), ld4(b->oz + l), ld4(b->claim + l), stampv, &g2[0], &g2[1], &g2[2],
+             &g2[3]);
             for (int q = 0; q < m; q++) {
                 double *hr = (double *)(void *)&a->hist[ks[l + q]];
                 st4(hr, h[q]);
@@ -423,7 +463,7 @@ static void KFN(pp_batch)(const struct dem_kernel_args *a, struct dem_batch *res
             for (int q = 0; q < m; q++) {
                 struct dem_tangent_hist *hs = &a->hist[ks[l + q]];
                 hs->claim = b->claim[l + q];
-                hs->stamp = a->stamp;
+                hs->stamp = stamp;
             }
         }
     }
@@ -440,15 +480,13 @@ static void KFN(pp_batch)(const struct dem_kernel_args *a, struct dem_batch *res
     }
 }
 
-/* Pairs k0 .. k1 of the list: detect the touching ones, compute them in batches, write each
- * one's force and torques to its slot (slots of this block start at k0); the other pairs'
- * slots point at a row of zeros. */
-void KFN(dem_kernel_pairs)(const struct dem_kernel_args *a, size_t k0, size_t k1,
+/* Pairs k0 .. k1 of the list: detect the touching ones and compute them in batches (see
+ * pp_batch for where the results go; the block's contact rows start at k0). */
+void KFN(dem_kernel_pairs)(const struct dem_kernel_args *a, size_t k0, size_t k1, int64_t stamp,
                            struct dem_block_result *res)
 {
     const struct dem_particles *p = a->p;
     uint32_t touch[DEM_PAIR_BLOCK];
-    const uint32_t zero = (uint32_t)a->zero;
     size_t nt = 0;
     *res = (struct dem_block_result){.max_overlap = 0, .max_wall = -1};
     for (size_t k = k0; k < k1; k++) {
@@ -458,14 +496,37 @@ void KFN(dem_kernel_pairs)(const struct dem_kernel_args *a, size_t k0, size_t k1
         double rs = xi[3] + xj[3];
         int t = rx * rx + ry * ry + rz * rz < rs * rs;
         touch[nt] = (uint32_t)k;
-        a->slot[k] = t ? (uint32_t)(k0 + nt) : zero;
         nt += (size_t)t;
     }
     res->n_touch = nt;
     struct dem_batch b;
     for (size_t s = 0; s < nt; s += DEM_BATCH) {
         b.n = (int)(nt - s < DEM_BATCH ? nt - s : DEM_BATCH);
-        KFN(pp_batch)(a, &b, touch + s, res);
+        KFN(pp_batch)(a, &b, touch + s, k0 + s, stamp, res);
+    }
+}
+
+/* The contacts of pair blocks 0 .. nb (rows written by dem_kernel_pairs without a->scatter)
+ * added into f and t of particles i0 .. i1 only: block by block, contact by contact, i.e. by
+ * ascending pair index, the order of the direct scatter. Threads owning disjoint particle
+ * ranges run this side by side; every particle's sum is the same bits as with one thread. */
+void KFN(dem_kernel_scatter)(const struct dem_kernel_args *a, size_t i0, size_t i1,
+                             const struct dem_block_result *pres, size_t nb)
+{
+    struct dem_particles *p = a->p;
+    for (size_t bk = 0; bk < nb; bk++) {
+        size_t c0 = bk * DEM_PAIR_BLOCK, c1 = c0 + pres[bk].n_touch;
+        for (size_t c = c0; c < c1; c++) {
+            uint32_t k = a->cpair[c], i = a->ij[k][0], j = a->ij[k][1];
+            if (i >= i0 && i < i1) {
+                st4(p->f[i], ld4(p->f[i]) + ld4(a->cf[c]));
+                st4(p->t[i], ld4(p->t[i]) + ld4(a->cti[c]));
+            }
+            if (j >= i0 && j < i1) {
+                st4(p->f[j], ld4(p->f[j]) - ld4(a->cf[c]));
+                st4(p->t[j], ld4(p->t[j]) + ld4(a->ctj[c]));
+            }
+        }
     }
 }
 
@@ -503,33 +564,35 @@ static inline double KFN(wall_dist)(const struct dem_kernel_wall *wl, const doub
     return out ? INFINITY : wl->radius - dist;
 }
 
-/* Particles i0 .. i1: sum the pair forces in the fixed order (pairs (j, i) by j, then (i, k) by
- * k), add the walls in order, then (if kick) the second half kick and the finiteness probe. */
-void KFN(dem_kernel_particles)(const struct dem_kernel_args *a, size_t i0, size_t i1,
-                               struct dem_block_result *res)
+/* Lane-wise min and max as selects (the box lo[0..2], hi[0..2] of displacements). */
+static inline v4d KFN(vmin)(v4d a, v4d b)
+{
+    v4i m = a < b;
+    return (v4d)(((v4i)a & m) | ((v4i)b & ~m));
+}
+
+static inline v4d KFN(vmax)(v4d a, v4d b)
+{
+    v4i m = a > b;
+    return (v4d)(((v4i)a & m) | ((v4i)b & ~m));
+}
+
+static inline void KFN(box_store)(double box[6], v4d lo, v4d hi)
+{
+    for (int k = 0; k < 3; k++) {
+        box[k] = lo[k];
+        box[3 + k] = hi[k];
+    }
+}
+
+/* Particles i0 .. i1, whose f and t already hold their pair contacts: add the walls in order,
+ * then (if kick) the second half kick and the finiteness probe, then (if fuse) the next step's
+ * first half kick and drift (dem_kernel_drift's arithmetic, box of the displacements in box). */
+void KFN(dem_kernel_particles)(const struct dem_kernel_args *a, size_t i0, size_t i1, int64_t stamp,
+                               struct dem_block_result *res, double box[6])
 {
     struct dem_particles *p = a->p;
-    const uint32_t *slot = a->slot;
     *res = (struct dem_block_result){.max_overlap = 0, .max_wall = -1};
-    for (size_t i = i0; i < i1; i++) {
-        /* whole rows (x, y, z, pad) at once: lane-wise the same additions as three scalars */
-        /* two independent chains (pairs (j, i), then pairs (i, k)), added at the end */
-        v4d f = {0, 0, 0, 0}, t = {0, 0, 0, 0}, g = {0, 0, 0, 0}, u = {0, 0, 0, 0};
-        for (uint32_t r = a->rev_start[i]; r < a->rev_start[i + 1]; r++) {
-            uint32_t c = slot[a->rev[r]]; /* a pair not touching points at a row of zeros */
-            f -= ld4(a->cf[c]);
-            t += ld4(a->ctj[c]);
-        }
-        for (uint32_t k = a->row_start[i]; k < a->row_start[i + 1]; k++) {
-            uint32_t c = slot[k];
-            g += ld4(a->cf[c]);
-            u += ld4(a->cti[c]);
-        }
-        f += g;
-        t += u;
-        st4(p->f[i], f);
-        st4(p->t[i], t);
-    }
     /* walls, one after the other: detect in a loop, then batches of touching particles */
     struct dem_batch b;
     uint32_t touch[DEM_PART_BLOCK];
@@ -565,9 +628,17 @@ void KFN(dem_kernel_particles)(const struct dem_kernel_args *a, size_t i0, size_
                 far[q] = !(dist[q] < x[3]);
             }
         }
-        for (size_t q = 0; q < m; q++) {
-            touch[nt] = (uint32_t)(i0 + q);
-            nt += (size_t)!far[q];
+        for (size_t q0 = 0; q0 < m; q0 += 16) { /* most chunks touch nothing */
+            size_t q1 = q0 + 16 < m ? q0 + 16 : m;
+            int64_t any = 0;
+            for (size_t q = q0; q < q1; q++)
+                any |= far[q] ^ 1;
+            if (!any)
+                continue;
+            for (size_t q = q0; q < q1; q++) {
+                touch[nt] = (uint32_t)(i0 + q);
+                nt += (size_t)!far[q];
+            }
         }
         for (size_t t = 0; t < nt; t++) {
             size_t i = touch[t];
@@ -612,12 +683,12 @@ void KFN(dem_kernel_particles)(const struct dem_kernel_args *a, size_t i0, size_
                 b.inv_ip[l] = p->inv_i[i];
                 b.inv_in[l] = 0;
                 KFN(load_params)(&b, l, &a->pw[p->material[i]][wi]);
-                KFN(load_hist)(&b, l, &hist[i], a->stamp, a->first);
+                KFN(load_hist)(&b, l, &hist[i], stamp, a->first);
             }
             KFN(law_dispatch)(&b, a->h, a->first, a->flags_pw);
             for (int l = 0; l < b.n; l++) {
                 size_t i = touch[s0 + (size_t)l];
-                KFN(store_hist)(&b, l, &hist[i], a->stamp, (int)(a->flags_pw & 1u));
+                KFN(store_hist)(&b, l, &hist[i], stamp, (int)(a->flags_pw & 1u));
                 p->f[i][0] += b.fx[l];
                 p->f[i][1] += b.fy[l];
                 p->f[i][2] += b.fz[l];
@@ -642,56 +713,82 @@ void KFN(dem_kernel_particles)(const struct dem_kernel_args *a, size_t i0, size_
     }
     if (!a->kick)
         return;
-    const double hh = 0.5 * a->h;
-    const v4d g = {a->g[0], a->g[1], a->g[2], 0};
-    v4d probe[2] = {{0, 0, 0, 0}, {0, 0, 0, 0}}; /* two chains: the kick is latency-bound */
-    for (size_t i = i0; i < i1; i++) {
-        v4d v = ld4(p->v[i]), w = ld4(p->w[i]);
-        v += hh * (ld4(p->f[i]) * p->inv_m[i] + g);
-        w += hh * ld4(p->t[i]) * p->inv_i[i];
-        st4(p->v[i], v);
-        st4(p->w[i], w);
-        probe[i & 1] += (ld4(p->x[i]) + v + w) * 0.0;
+    const double h = a->h, hh = 0.5 * a->h;
+    const v4d g = {a->g[0], a->g[1], a->g[2], 0}, zero = {0, 0, 0, 0};
+    double(*restrict X)[4] = p->x, (*restrict V)[4] = p->v, (*restrict W)[4] = p->w;
+    double(*restrict F)[4] = p->f, (*restrict T)[4] = p->t;
+    const double *restrict im = p->inv_m, *restrict ii = p->inv_i;
+    v4d probe = zero;
+    if (!a->fuse) {
+        for (size_t i = i0; i < i1; i++) {
+            v4d v = ld4(V[i]), w = ld4(W[i]);
+            v += hh * (ld4(F[i]) * im[i] + g);
+            w += hh * (ld4(T[i]) * ii[i]); /* as the fused kick below: same bits */
+            st4(V[i], v);
+            st4(W[i], w);
+            probe += (ld4(X[i]) + v + w) * 0.0;
+        }
+    } else {
+        double(*restrict VP)[4] = p->vp, (*restrict WP)[4] = p->wp;
+        const double(*restrict X0)[4] = (const double(*)[4])p->x0;
+        v4d lo = {INFINITY, INFINITY, INFINITY, INFINITY}, hi = -lo;
+        for (size_t i = i0; i < i1; i++) {
+            v4d acc = ld4(F[i]) * im[i] + g;
+            v4d al = ld4(T[i]) * ii[i];
+            v4d v = ld4(V[i]) + hh * acc, om = ld4(W[i]) + hh * al; /* full step */
+            v4d x = ld4(X[i]);
+            probe += (x + v + om) * 0.0;
+            v += hh * acc; /* next half step: the same as dem_kernel_drift from here */
+            om += hh * al;
+            st4(V[i], v);
+            st4(W[i], om);
+            x += h * v;
+            st4(X[i], x);
+            st4(VP[i], v + hh * acc);
+            st4(WP[i], om + hh * al);
+            st4(F[i], zero);
+            st4(T[i], zero);
+            v4d dx = x - ld4(X0[i]);
+            lo = KFN(vmin)(dx, lo);
+            hi = KFN(vmax)(dx, hi);
+        }
+        KFN(box_store)(box, lo, hi);
     }
-    v4d pv = probe[0] + probe[1];
-    double pr = pv[0] + pv[1] + pv[2] + pv[3];
+    double pr = probe[0] + probe[1] + probe[2] + probe[3];
     res->bad = pr == 0.0 ? 0 : 1;
 }
 
 /* First half kick, drift and predicted velocities for particles i0 .. i1; the box enclosing
- * their displacements since the last neighbour-list build, lo[0..2] and hi[0..2]. */
-void KFN(dem_kernel_drift)(const struct dem_kernel_args *a, size_t i0, size_t i1,
-                           double box[6])
+ * their displacements since the last neighbour-list build, lo[0..2] and hi[0..2]. f and t are
+ * left zero for the pair contacts of the next evaluation. */
+void KFN(dem_kernel_drift)(const struct dem_kernel_args *a, size_t i0, size_t i1, double box[6])
 {
     struct dem_particles *p = a->p;
     const double h = a->h, hh = 0.5 * a->h;
-    const v4d g = {a->g[0], a->g[1], a->g[2], 0};
-    double lo0 = INFINITY, lo1 = INFINITY, lo2 = INFINITY;
-    double hi0 = -INFINITY, hi1 = -INFINITY, hi2 = -INFINITY;
+    const v4d g = {a->g[0], a->g[1], a->g[2], 0}, zero = {0, 0, 0, 0};
+    double(*restrict X)[4] = p->x, (*restrict V)[4] = p->v, (*restrict W)[4] = p->w;
+    double(*restrict F)[4] = p->f, (*restrict T)[4] = p->t;
+    double(*restrict VP)[4] = p->vp, (*restrict WP)[4] = p->wp;
+    const double(*restrict X0)[4] = (const double(*)[4])p->x0;
+    const double *restrict im = p->inv_m, *restrict ii = p->inv_i;
+    v4d lo = {INFINITY, INFINITY, INFINITY, INFINITY}, hi = -lo;
     for (size_t i = i0; i < i1; i++) {
         /* rows of 4: the pads of v, w, f, t are 0, so x's 4th entry (the radius) is unchanged */
-        v4d acc = ld4(p->f[i]) * p->inv_m[i] + g;
-        v4d al = ld4(p->t[i]) * p->inv_i[i];
-        v4d v = ld4(p->v[i]) + hh * acc;
-        v4d om = ld4(p->w[i]) + hh * al;
-        st4(p->v[i], v);
-        st4(p->w[i], om);
-        v4d x = ld4(p->x[i]) + h * v;
-        st4(p->x[i], x);
-        st4(p->vp[i], v + hh * acc);
-        st4(p->wp[i], om + hh * al);
-        v4d dx = x - ld4(p->x0[i]);
-        lo0 = dx[0] < lo0 ? dx[0] : lo0;
-        lo1 = dx[1] < lo1 ? dx[1] : lo1;
-        lo2 = dx[2] < lo2 ? dx[2] : lo2;
-        hi0 = dx[0] > hi0 ? dx[0] : hi0;
-        hi1 = dx[1] > hi1 ? dx[1] : hi1;
-        hi2 = dx[2] > hi2 ? dx[2] : hi2;
+        v4d acc = ld4(F[i]) * im[i] + g;
+        v4d al = ld4(T[i]) * ii[i];
+        v4d v = ld4(V[i]) + hh * acc;
+        v4d om = ld4(W[i]) + hh * al;
+        st4(V[i], v);
+        st4(W[i], om);
+        v4d x = ld4(X[i]) + h * v;
+        st4(X[i], x);
+        st4(VP[i], v + hh * acc);
+        st4(WP[i], om + hh * al);
+        st4(F[i], zero);
+        st4(T[i], zero);
+        v4d dx = x - ld4(X0[i]);
+        lo = KFN(vmin)(dx, lo);
+        hi = KFN(vmax)(dx, hi);
     }
-    box[0] = lo0;
-    box[1] = lo1;
-    box[2] = lo2;
-    box[3] = hi0;
-    box[4] = hi1;
-    box[5] = hi2;
+    KFN(box_store)(box, lo, hi);
 }

@@ -35,7 +35,6 @@ struct dem_tangent_hist {
 };
 _Static_assert(sizeof(struct dem_tangent_hist) == 64, "history rows: s, n_old, claim, stamp");
 
-
 /* Per-particle arrays are rows of 4 doubles (32 bytes), 64-byte aligned. */
 struct dem_particles {
     size_t n, cap;
@@ -65,10 +64,10 @@ struct dem_pairlist {
 struct dem_gravity_state {
     struct dem_gravity law;
     gsl_rng *rng;
-    double seg_t0;      /* current jolt segment start [s] */
-    double seg_t1;      /* current jolt segment end [s] */
-    int seg_on;         /* 1 during a jolt, 0 during a break */
-    double target[3];   /* random jolt's target vector */
+    double seg_t0;    /* current jolt segment start [s] */
+    double seg_t1;    /* current jolt segment end [s] */
+    int seg_on;       /* 1 during a jolt, 0 during a break */
+    double target[3]; /* random jolt's target vector */
 };
 
 /* Derived from the pair list at each rebuild (contact.c): where each particle's pairs are, the
@@ -81,13 +80,12 @@ struct dem_contact_index {
     const uint32_t (*ij)[2]; /* the pair list this index was built for */
     size_t n_pairs, n;
     size_t nb_pairs, nb_parts; /* blocks of work */
-    uint32_t *row_start, *rev_start, *rev;
-    uint32_t *slot;
+    uint32_t *cpair;           /* per contact row: its pair (see struct dem_kernel_args) */
     double (*cf)[4], (*cti)[4], (*ctj)[4];
-    struct dem_block_result *pres, *qres;
+    struct dem_block_result *pres, *qres; /* pres: two sets of pres_stride, by stamp parity */
+    size_t pres_stride;
     double (*dbox)[6]; /* per particle block: box of the displacements since the rebuild */
-    size_t cap_dbox;
-    size_t cap_row, cap_revs, cap_rev, cap_slot, cap_cf, cap_cti, cap_ctj, cap_pres, cap_qres;
+    size_t cap_dbox, cap_cpair, cap_cf, cap_cti, cap_ctj, cap_pres, cap_qres;
 };
 
 struct dem_world {
@@ -100,16 +98,16 @@ struct dem_world {
     struct dem_pair_params pp[DEM_MAX_MATERIALS][DEM_MAX_MATERIALS];
     struct dem_pair_params pw[DEM_MAX_MATERIALS][DEM_MAX_WALLS];
     struct dem_gravity_state grav;
-    double g_now[3];    /* gravity at the time of the last force evaluation */
+    double g_now[3]; /* gravity at the time of the last force evaluation */
     double wall_off[DEM_MAX_WALLS][3], wall_vel[DEM_MAX_WALLS][3];
     double time;
-    uint64_t step;      /* steps taken; the force evaluation after step k carries stamp k */
+    uint64_t step; /* steps taken; the force evaluation after step k carries stamp k */
     double skin;
     double fatal;
     bool first_eval; /* the evaluation in dem_world_start: contacts there are not onsets */
     uint64_t n_rebuilds;
     /* results of the last force evaluation */
-    double max_overlap;  /* overlap / smaller radius */
+    double max_overlap;                    /* overlap / smaller radius */
     uint32_t max_overlap_i, max_overlap_j; /* j = UINT32_MAX for a wall (then wall index below) */
     int max_overlap_wall;
     size_t n_contacts, n_wall_contacts;
@@ -121,7 +119,7 @@ struct dem_world {
 
 /* world.c */
 enum dem_status dem_world_prepare(struct dem_world *w); /* pair tables, skin, wall history */
-void dem_world_advance_fields(struct dem_world *w);    /* walls and gravity at w->time */
+void dem_world_advance_fields(struct dem_world *w);     /* walls and gravity at w->time */
 
 /* world_state.c (hid_t is HDF5's int64_t handle) */
 enum dem_status dem_world_save_state(const struct dem_world *w, int64_t group, char *err,
@@ -169,16 +167,23 @@ enum dem_status dem_wall_validate(const struct dem_wall *wl, size_t index, size_
 /* neighbor.c */
 enum dem_status dem_pairlist_rebuild(struct dem_world *w);
 
-/* contact.c: one force evaluation is dem_forces_prepare, then every pair block, then every
- * particle block (each block independent; any thread may run it), then dem_forces_combine. */
+/* contact.c: one force evaluation is dem_forces_prepare, then every pair block (with
+ * args->scatter they add their contacts into f and t; else they write contact rows that
+ * dem_forces_scatter then adds, per range of particle blocks), then every particle block, then
+ * dem_forces_combine. Any thread may run any block; world.c gives the order. */
 struct dem_kernel_args;
 enum dem_status dem_pairlist_reindex(struct dem_world *w);
 void dem_contact_index_free(struct dem_contact_index *x);
 enum dem_status dem_forces_prepare(struct dem_world *w, struct dem_kernel_args *a, int kick);
-void dem_forces_pair_block(struct dem_world *w, const struct dem_kernel_args *a, size_t b);
-void dem_forces_particle_block(struct dem_world *w, const struct dem_kernel_args *a, size_t b);
+struct dem_block_result *dem_pair_results(struct dem_world *w, int64_t stamp);
+void dem_forces_pair_block(struct dem_world *w, const struct dem_kernel_args *a, size_t b,
+                           int64_t stamp);
+void dem_forces_scatter(struct dem_world *w, const struct dem_kernel_args *a, size_t b0, size_t b1,
+                        int64_t stamp);
+void dem_forces_particle_block(struct dem_world *w, const struct dem_kernel_args *a, size_t b,
+                               int64_t stamp);
 void dem_forces_drift_block(struct dem_world *w, const struct dem_kernel_args *a, size_t b);
-int dem_forces_combine(struct dem_world *w);
+int dem_forces_combine(struct dem_world *w, int64_t stamp);
 double dem_contacts_elastic_energy(const struct dem_world *w);
 
 #endif

@@ -110,8 +110,7 @@ enum dem_status dem_world_configure(struct dem_world *w, const struct dem_config
     if (!(cfg->dt > 0) || !isfinite(cfg->dt))
         return dem_set_error(w->err, DEM_ERR_INVALID, "dt must be > 0 [s], got %g", cfg->dt);
     if (!(cfg->skin >= 0))
-        return dem_set_error(w->err, DEM_ERR_INVALID, "skin must be >= 0 [cm], got %g",
-                             cfg->skin);
+        return dem_set_error(w->err, DEM_ERR_INVALID, "skin must be >= 0 [cm], got %g", cfg->skin);
     if (!(cfg->overlap_fatal >= 0))
         return dem_set_error(w->err, DEM_ERR_INVALID, "overlap_fatal must be >= 0, got %g",
                              cfg->overlap_fatal);
@@ -119,8 +118,8 @@ enum dem_status dem_world_configure(struct dem_world *w, const struct dem_config
         return dem_set_error(w->err, DEM_ERR_INVALID, "n_materials must be 1..%d, got %zu",
                              DEM_MAX_MATERIALS, cfg->n_materials);
     if (cfg->n_walls > DEM_MAX_WALLS)
-        return dem_set_error(w->err, DEM_ERR_INVALID, "at most %d walls, got %zu",
-                             DEM_MAX_WALLS, cfg->n_walls);
+        return dem_set_error(w->err, DEM_ERR_INVALID, "at most %d walls, got %zu", DEM_MAX_WALLS,
+                             cfg->n_walls);
     enum dem_status s;
     for (size_t i = 0; i < cfg->n_materials; i++)
         if ((s = dem_material_validate(&cfg->materials[i], 1, i, w->err)))
@@ -265,11 +264,16 @@ static enum dem_status evaluate_forces(struct dem_world *w)
     enum dem_status s = dem_forces_prepare(w, w->args, 0);
     if (s)
         return s;
+    memset(w->p.f, 0, w->p.n * sizeof w->p.f[0]);
+    memset(w->p.t, 0, w->p.n * sizeof w->p.t[0]);
+    w->args->scatter = 1;
+    w->args->fuse = 0;
+    const int64_t stamp = (int64_t)w->step;
     for (size_t b = 0; b < w->index.nb_pairs; b++)
-        dem_forces_pair_block(w, w->args, b);
+        dem_forces_pair_block(w, w->args, b, stamp);
     for (size_t b = 0; b < w->index.nb_parts; b++)
-        dem_forces_particle_block(w, w->args, b);
-    dem_forces_combine(w);
+        dem_forces_particle_block(w, w->args, b, stamp);
+    dem_forces_combine(w, stamp);
     return DEM_OK;
 }
 
@@ -280,8 +284,8 @@ enum dem_status dem_world_prepare(struct dem_world *w)
         for (size_t b = 0; b < w->cfg.n_materials; b++)
             dem_pair_params_mix(&w->cfg.materials[a], &w->cfg.materials[b], &w->pp[a][b]);
         for (size_t wi = 0; wi < w->cfg.n_walls; wi++)
-            dem_pair_params_wall(&w->cfg.materials[a],
-                                 &w->cfg.materials[w->cfg.walls[wi].material], &w->pw[a][wi]);
+            dem_pair_params_wall(&w->cfg.materials[a], &w->cfg.materials[w->cfg.walls[wi].material],
+                                 &w->pw[a][wi]);
     }
     double k = 0, mu = 0, bound = stability_bound(w, &k, &mu);
     if (w->cfg.dt > bound)
@@ -363,8 +367,8 @@ static enum dem_status unstable(struct dem_world *w, size_t bad)
     return dem_set_error(w->err, DEM_ERR_UNSTABLE,
                          "step %llu (t = %.9g s): particles %u and %u overlap by %.4g of "
                          "the smaller radius (fatal limit %.4g)",
-                         (unsigned long long)w->step, w->time, w->max_overlap_i,
-                         w->max_overlap_j, w->max_overlap, w->fatal);
+                         (unsigned long long)w->step, w->time, w->max_overlap_i, w->max_overlap_j,
+                         w->max_overlap, w->fatal);
 }
 
 /* The first non-finite particle (the kick's probe only says that there is one). */
@@ -378,73 +382,100 @@ static size_t first_bad(const struct dem_world *w)
     return 0;
 }
 
-/* One step, in the order of the algorithm (see the file comment):
- *   half kick, drift and predicted velocities (and the largest displacement);
- *   time, walls and gravity to t + h; the neighbour list if particles may have closed the skin;
- *   particle-particle contacts (pair blocks); per particle: the sum of its contacts, the walls
- *   and the second half kick (particle blocks); the stability scan.
- * The blocks are shared among threads; each block's work and results do not depend on which
- * thread ran it, and the results are combined in block order (contact.c), so the trajectory is
- * the same bits on any number of threads. */
-/* The body of one step, run by every thread of the team (or by one thread alone): the
- * worksharing constructs below are orphaned and bind to the caller's parallel region. Four
- * barriers a step: after the drift, after the single section (time, walls, rebuild), after the
- * pairs, after the particles. *st is written in the single section (its barrier publishes it)
- * or, at the end, by the master thread only while every thread takes the same decision from
- * the blocks' results. Returns nonzero when the steps must stop. a's time-dependent fields were
- * set by the previous step's (or dem_world_advance's) dem_forces_prepare. */
-static int step_body(struct dem_world *w, struct dem_kernel_args *a, enum dem_status *st)
+/* Rebuild when two particles may have closed the skin: |dx_i - dx_j| <= 2 max_k |dx_k - c| for
+ * any common shift c; with c the centre of the box enclosing all the displacements that is at
+ * most the box's diagonal. A bed moving as one (in flight, with the shaking container) needs no
+ * rebuild. Read-only: every thread takes the same decision. */
+static int needs_rebuild(const struct dem_world *w)
 {
     const size_t nbq = w->index.nb_parts;
-    DEM_OMP(omp for schedule(static))
+    double lo[3] = {INFINITY, INFINITY, INFINITY}, hi[3] = {-INFINITY, -INFINITY, -INFINITY};
     for (size_t b = 0; b < nbq; b++)
-        dem_forces_drift_block(w, a, b);
-    DEM_OMP(omp single)
-    {
-        /* Rebuild when two particles may have closed the skin: |dx_i - dx_j| <= 2 max_k
-         * |dx_k - c| for any common shift c; with c the centre of the box enclosing all the
-         * displacements that is at most the box's diagonal. A bed moving as one (in flight,
-         * with the shaking container) needs no rebuild. */
-        double lo[3] = {INFINITY, INFINITY, INFINITY}, hi[3] = {-INFINITY, -INFINITY, -INFINITY};
+        for (int k = 0; k < 3; k++) {
+            lo[k] = w->index.dbox[b][k] < lo[k] ? w->index.dbox[b][k] : lo[k];
+            hi[k] = w->index.dbox[b][3 + k] > hi[k] ? w->index.dbox[b][3 + k] : hi[k];
+        }
+    double dmax2 = 0;
+    for (int k = 0; k < 3; k++)
+        dmax2 += nbq ? 0.25 * (hi[k] - lo[k]) * (hi[k] - lo[k]) : 0;
+    return dmax2 > 0.25 * w->skin * w->skin;
+}
+
+/* Step k (0-based) of a run of n steps, in the order of the algorithm (see the file comment):
+ *   [first step only: half kick, drift and predicted velocities (and the displacement box)]
+ *   time, walls and gravity to t + h; the neighbour list if particles may have closed the skin;
+ *   particle-particle contacts (pair blocks), added into f and t in pair order; per particle
+ *   block: the walls, the second half kick and, unless this is the last step, the next step's
+ *   first half kick and drift (fused: each particle is visited once per step); the stability
+ *   scan.
+ * Run by every thread of the team, or by one thread alone: the worksharing constructs are
+ * orphaned and bind to the caller's parallel region. Two barriers a step (after the pairs,
+ * after the particles), a third only when the list is rebuilt. With one thread the pairs add
+ * their contacts straight into f and t; with more, each pair block writes its contacts' rows
+ * and each thread then adds, for the particles it owns, all contacts in pair order
+ * (dem_forces_scatter): each particle's sum is the same sequence of additions either way, so
+ * the trajectory is the same bits on any number of threads. Between the barriers only the
+ * master writes the world's clock, fields and the kernels' gravity and walls, which the other
+ * threads read only after the next barrier; the pair results alternate between two sets by
+ * step parity, so a thread may start the next step's pairs while another still reads this
+ * step's. Returns nonzero when the steps must stop (*st set by the master). */
+static int step_body(struct dem_world *w, struct dem_kernel_args *a, uint64_t k, uint64_t n, int nt,
+                     uint64_t step0, enum dem_status *st)
+{
+    const int64_t stamp = (int64_t)(step0 + k + 1);
+    if (k == 0) {
+        const size_t nbq = w->index.nb_parts;
+        DEM_OMP(omp for schedule(static))
         for (size_t b = 0; b < nbq; b++)
-            for (int k = 0; k < 3; k++) {
-                lo[k] = w->index.dbox[b][k] < lo[k] ? w->index.dbox[b][k] : lo[k];
-                hi[k] = w->index.dbox[b][3 + k] > hi[k] ? w->index.dbox[b][3 + k] : hi[k];
-            }
-        double dmax2 = 0;
-        for (int k = 0; k < 3; k++)
-            dmax2 += nbq ? 0.25 * (hi[k] - lo[k]) * (hi[k] - lo[k]) : 0;
+            dem_forces_drift_block(w, a, b);
+    }
+    int rebuild = needs_rebuild(w);
+    DEM_OMP(omp master)
+    {
         w->step++;
         w->time += w->cfg.dt;
         dem_world_advance_fields(w);
-        if (dmax2 > 0.25 * w->skin * w->skin)
+        if (rebuild)
             *st = dem_pairlist_rebuild(w);
         if (!*st)
-            *st = dem_forces_prepare(w, a, 1);
+            *st = dem_forces_prepare(w, a, 1); /* in full after a rebuild, else the fields */
+        if (rebuild)
+            a->scatter = nt == 1;
+        a->fuse = k + 1 < n;
     }
-    if (*st)
-        return 1;
-    const size_t nbp = w->index.nb_pairs, nbq2 = w->index.nb_parts;
-    /* round robin: the blocks' work varies with height in the bed */
-    DEM_OMP(omp for schedule(static, 1))
+    if (rebuild) {
+        DEM_OMP(omp barrier)
+        if (*st)
+            return 1;
+    }
+    const size_t nbp = w->index.nb_pairs, nbq = w->index.nb_parts;
+    DEM_OMP(omp for schedule(static))
     for (size_t b = 0; b < nbp; b++)
-        dem_forces_pair_block(w, a, b);
-    DEM_OMP(omp for schedule(static, 1))
-    for (size_t b = 0; b < nbq2; b++)
-        dem_forces_particle_block(w, a, b);
+        dem_forces_pair_block(w, a, b, stamp);
+    int tid = 0;
+#ifdef _OPENMP
+    tid = omp_get_thread_num();
+#endif
+    size_t q0 = nbq * (size_t)tid / (size_t)nt, q1 = nbq * (size_t)(tid + 1) / (size_t)nt;
+    if (nt > 1)
+        dem_forces_scatter(w, a, q0, q1, stamp);
+    for (size_t b = q0; b < q1; b++)
+        dem_forces_particle_block(w, a, b, stamp);
+    DEM_OMP(omp barrier)
     /* the stability decision, alike in every thread (read-only over the block results) */
+    const struct dem_block_result *pres = dem_pair_results(w, stamp);
     int bad = 0;
     double mo = 0;
     for (size_t b = 0; b < nbp; b++)
-        mo = w->index.pres[b].max_overlap > mo ? w->index.pres[b].max_overlap : mo;
-    for (size_t b = 0; b < nbq2; b++) {
+        mo = pres[b].max_overlap > mo ? pres[b].max_overlap : mo;
+    for (size_t b = 0; b < nbq; b++) {
         mo = w->index.qres[b].max_overlap > mo ? w->index.qres[b].max_overlap : mo;
         bad |= w->index.qres[b].bad;
     }
     int stop = bad || mo > w->fatal;
     DEM_OMP(omp master)
     {
-        dem_forces_combine(w);
+        dem_forces_combine(w, stamp);
         if (stop)
             *st = unstable(w, bad ? first_bad(w) : SIZE_MAX);
     }
@@ -456,7 +487,8 @@ enum dem_status dem_world_step(struct dem_world *w)
     return dem_world_advance(w, 1);
 }
 
-/* All n steps inside one parallel region: threads meet at barriers, not at a fork per step. */
+/* All n steps inside one parallel region: threads meet at barriers, not at a fork per step.
+ * A step that stops with DEM_ERR_UNSTABLE may leave the state part-way into the next step. */
 enum dem_status dem_world_advance(struct dem_world *w, uint64_t n_steps)
 {
     if (!w->started)
@@ -468,17 +500,18 @@ enum dem_status dem_world_advance(struct dem_world *w, uint64_t n_steps)
         return st;
     const int nt = n_steps > 1 ? n_threads(w) : 1;
     struct dem_kernel_args *a = w->args;
+    const uint64_t step0 = w->step;
+    a->scatter = nt == 1;
     if (nt <= 1) {
         for (uint64_t k = 0; k < n_steps; k++)
-            if (step_body(w, a, &st))
+            if (step_body(w, a, k, n_steps, 1, step0, &st))
                 break;
         return st;
     }
-    (void)nt;
     DEM_OMP(omp parallel num_threads(nt))
     {
         for (uint64_t k = 0; k < n_steps; k++)
-            if (step_body(w, a, &st))
+            if (step_body(w, a, k, n_steps, nt, step0, &st))
                 break;
     }
     return st;
@@ -498,8 +531,7 @@ enum dem_status dem_world_set_gravity(struct dem_world *w, const struct dem_grav
     return DEM_OK;
 }
 
-enum dem_status dem_world_set_wall_motion(struct dem_world *w, size_t i,
-                                          const struct dem_motion *m)
+enum dem_status dem_world_set_wall_motion(struct dem_world *w, size_t i, const struct dem_motion *m)
 {
     if (i >= w->cfg.n_walls)
         return dem_set_error(w->err, DEM_ERR_INVALID, "set_wall_motion: no wall %zu", i);
@@ -517,9 +549,9 @@ struct dem_particles_view dem_world_particles(const struct dem_world *w)
     const struct dem_particles *p = &w->p;
     return (struct dem_particles_view){
         .n = p->n,
-        .x = (const double (*)[4])p->x,
-        .v = (const double (*)[4])p->v,
-        .w = (const double (*)[4])p->w,
+        .x = (const double(*)[4])p->x,
+        .v = (const double(*)[4])p->v,
+        .w = (const double(*)[4])p->w,
         .mass = p->m,
         .id = p->id,
         .tags = p->tags,
