@@ -657,6 +657,39 @@ void dem_run_get_summary(const struct dem_run *r, struct dem_run_summary *s)
 
 /* --------------------------------------------------------------------- the loop ----- */
 
+/* Steps that can surely be taken before the clock reaches time t_event (2 steps of margin for
+ * the rounding of the accumulated clock); at least 1. */
+static uint64_t steps_before(const struct dem_run *r, double t_event)
+{
+    double left = (t_event - shake_time(r)) / r->d.dt;
+    return left > 3 ? (uint64_t)floor(left) - 2 : 1;
+}
+
+/* How many steps the loop may take in one dem_world_advance: up to the next step at which
+ * anything is looked at (an observation, progress report, phase test, snapshot, the end or
+ * the stop-on-surfacing clock). Between those steps the loop would only have stepped, so the
+ * run is the same bits whatever the chunks (the engine's steps do not depend on them). */
+static uint64_t chunk_steps(const struct dem_run *r, uint64_t done, uint64_t K, uint64_t every)
+{
+    uint64_t n = r->planned - done;
+    n = n < K - done % K ? n : K - done % K;
+    if (r->o.progress)
+        n = n < every - done % every ? n : every - done % every;
+    for (int j = 0; j < DEM_N_TEST_PHASES; j++) {
+        uint64_t m = steps_before(r, r->test[j].next_time);
+        n = m < n ? m : n;
+    }
+    if (r->scene.output.snapshot_every > 0) {
+        uint64_t m = steps_before(r, (r->next_snap_cycle - 1e-12) * r->d.period);
+        n = m < n ? m : n;
+    }
+    if (r->scene.stop.on_surface && !isnan(r->test[0].rise)) {
+        uint64_t m = steps_before(r, (r->test[0].rise + 1.0) * r->d.period);
+        n = m < n ? m : n;
+    }
+    return n;
+}
+
 enum dem_status dem_run_execute(struct dem_run *r, char *err, size_t len)
 {
     uint64_t K = r->d.observe_every;
@@ -675,11 +708,12 @@ enum dem_status dem_run_execute(struct dem_run *r, char *err, size_t len)
             snprintf(r->stopped_by, sizeof r->stopped_by, "surfaced");
             break;
         }
-        if ((st = dem_world_step(r->w))) {
+        uint64_t n = chunk_steps(r, done, K, every);
+        if ((st = dem_world_advance(r->w, n))) {
             snprintf(err, len, "%s", dem_world_error(r->w));
             return st;
         }
-        done++;
+        done += n;
         run_tests(r);
         double cyc = cycle_of(r, shake_time(r));
         int snap = snap_every > 0 && cyc >= r->next_snap_cycle - 1e-12;
