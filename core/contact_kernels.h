@@ -489,7 +489,28 @@ void KFN(dem_kernel_pairs)(const struct dem_kernel_args *a, size_t k0, size_t k1
     uint32_t touch[DEM_PAIR_BLOCK];
     size_t nt = 0;
     *res = (struct dem_block_result){.max_overlap = 0, .max_wall = -1};
-    for (size_t k = k0; k < k1; k++) {
+    const double (*restrict X)[4] = (const double (*)[4])p->x;
+    const uint32_t (*restrict ij)[2] = a->ij;
+    size_t k = k0;
+    /* four pairs at a time: row differences and sums, transposed to columns; the lanes do the
+     * scalar loop's operations below exactly (x_j - x_i; r_i + r_j == r_j + r_i) */
+    for (; k + 4 <= k1; k += 4) {
+        v4d d[4], sm[4];
+        for (int q = 0; q < 4; q++) {
+            v4d xi = ld4(X[ij[k + (size_t)q][0]]), xj = ld4(X[ij[k + (size_t)q][1]]);
+            d[q] = xj - xi;
+            sm[q] = xj + xi;
+        }
+        v4d dx, dy, dz, dr;
+        KFN(transpose4)(d[0], d[1], d[2], d[3], &dx, &dy, &dz, &dr);
+        v4d rs = {sm[0][3], sm[1][3], sm[2][3], sm[3][3]};
+        v4i t = dx * dx + dy * dy + dz * dz < rs * rs;
+        for (int q = 0; q < 4; q++) {
+            touch[nt] = (uint32_t)(k + (size_t)q);
+            nt += (size_t)(t[q] & 1);
+        }
+    }
+    for (; k < k1; k++) {
         uint32_t i = a->ij[k][0], j = a->ij[k][1];
         const double *xi = p->x[i], *xj = p->x[j];
         double rx = xj[0] - xi[0], ry = xj[1] - xi[1], rz = xj[2] - xi[2];
