@@ -9,7 +9,7 @@
 #include "dem_internal.h"
 
 #define DEM_BATCH 32       /* lanes of one batch */
-#define DEM_PAIR_BLOCK 256 /* list pairs per block of work */
+#define DEM_PAIR_BLOCK 1024 /* list pairs per block of work */
 #define DEM_PART_BLOCK 128 /* particles per block of work */
 
 /* Flags: which terms any pair of the world needs (bit 0 tangential, 1 rolling, 2 twisting). */
