@@ -228,11 +228,12 @@ void dem_world_advance_fields(struct dem_world *w)
 }
 
 /* Threads for the next steps: cfg.n_threads if set (at most one per block); else, if the user
- * set OMP_NUM_THREADS, what OpenMP offers, but only with at least 4 blocks of each kind per
- * thread (small worlds run on one); else one. Threads are opt-in because a step is short
- * (~50 us for M14's bed) and meets its threads at 4 barriers: on a machine whose cores are
- * busy with other work, a descheduled thread stalls every barrier (measured: 2 threads 10-20x
- * slower than 1 under a load average of 5 on 2 cores). The count never changes the results. */
+ * set OMP_NUM_THREADS, what OpenMP offers, but only with at least 2 pair blocks and 4 particle
+ * blocks per thread (small worlds run on one); else one. Threads are opt-in because a step is
+ * short (~30 us for M14's bed) and meets its threads at 2 barriers: on a machine whose cores
+ * are busy with other work, a descheduled thread stalls every barrier (measured: 2 threads
+ * 10-20x slower than 1 under a load average of 5 on 2 cores). The count never changes the
+ * results. */
 static int n_threads(const struct dem_world *w)
 {
 #ifdef _OPENMP
@@ -244,8 +245,9 @@ static int n_threads(const struct dem_world *w)
             nt = (int)blocks;
     } else if (getenv("OMP_NUM_THREADS")) {
         nt = omp_get_max_threads();
-        if ((size_t)nt > blocks / 4)
-            nt = (int)(blocks / 4);
+        if ((size_t)nt > w->index.nb_pairs / 2 || (size_t)nt > w->index.nb_parts / 4)
+            nt = (int)(w->index.nb_pairs / 2 < w->index.nb_parts / 4 ? w->index.nb_pairs / 2
+                                                                     : w->index.nb_parts / 4);
     } else {
         nt = 1;
     }
