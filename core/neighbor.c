@@ -6,6 +6,8 @@
  * distribution (a 3:1 intruder, Gaussian radii). The grid spans the particles' bounding box;
  * when that box is very large (a particle far from the rest) the cells are widened so the grid
  * never holds more than about 2N + 64 cells — indices stay monotone, so correctness holds.
+ * The particles' rows are copied out in cell order and each cell is searched over a half shell
+ * of its neighbours, so every candidate pair is tested once (search() below).
  * The list is rebuilt once the particles' displacements since the last build, taken relative
  * to their common motion, exceed skin/2 (world.c: the half-diagonal of the box enclosing all
  * displacements); then no pair can have come into contact unseen. Tangential histories are carried over from the
@@ -22,32 +24,63 @@ struct grid {
     double lo[3], inv_cell[3];
     int n[3];
     size_t n_cells;
-    uint32_t *start; /* [n_cells + 1] */
-    uint32_t *items; /* particle indices sorted by cell */
-    uint32_t *cell;  /* cell of each particle */
 };
 
-static void grid_free(struct grid *g)
+/* The buffers of one search, grown as needed and reused by the next (never shrunk): the grid,
+ * the small particles' rows copied out in cell order, the pairs in the order found, and the
+ * sorted list. */
+struct dem_neighbor_cache {
+    uint32_t *start;      /* [n_cells + 2]: cell cc holds rows [start[cc], start[cc + 1]) */
+    uint32_t *cell;       /* [n]: cell of each particle */
+    uint32_t *id;         /* [n]: particle index of each cell-ordered row */
+    double (*xs)[4];      /* [n]: x, y, z, radius in cell order */
+    uint32_t *row;        /* [n + 1]: pairs per row, then where each row ends */
+    uint32_t (*found)[2]; /* pairs (i < j) in the order the scan meets them */
+    uint32_t (*ij)[2];    /* the sorted list */
+    size_t cap_start, cap_cell, cap_id, cap_xs, cap_row, cap_found, cap_ij;
+};
+
+/* Makes p hold at least `need` items of `size` bytes. The contents are kept only if `keep`
+ * (the others are refilled anyway, so they are not copied). On failure p is returned unchanged
+ * and *fail set. */
+static void *grow(void *p, size_t *cap, size_t need, size_t size, int keep, int *fail)
 {
-    free(g->start);
-    free(g->items);
-    free(g->cell);
+    if (need <= *cap)
+        return p;
+    size_t c = need + need / 2 + 16;
+    void *q = keep ? realloc(p, c * size) : malloc(c * size);
+    if (!q) {
+        *fail = 1;
+        return p;
+    }
+    if (!keep)
+        free(p);
+    *cap = c;
+    return q;
 }
 
-static enum dem_status grid_build(struct grid *g, size_t n, const double (*x)[4], double skin,
-                                  double r_cell)
+static void cache_free(struct dem_neighbor_cache *c)
 {
-    memset(g, 0, sizeof *g);
+    free(c->start);
+    free(c->cell);
+    free(c->id);
+    free(c->xs);
+    free(c->row);
+    free(c->found);
+    free(c->ij);
+}
+
+/* Cells at least 2 r_cell + skin wide spanning the bounding box of all n particles, widened
+ * until there are at most 2n + 64 of them. */
+static void grid_init(struct grid *g, size_t n, const double (*x)[4], double skin, double r_cell)
+{
     double lo[3] = {INFINITY, INFINITY, INFINITY}, hi[3] = {-INFINITY, -INFINITY, -INFINITY};
-    double rmax = 0;
     for (size_t i = 0; i < n; i++) {
         for (int k = 0; k < 3; k++) {
-            lo[k] = fmin(lo[k], x[i][k]);
-            hi[k] = fmax(hi[k], x[i][k]);
+            lo[k] = x[i][k] < lo[k] ? x[i][k] : lo[k];
+            hi[k] = x[i][k] > hi[k] ? x[i][k] : hi[k];
         }
-        rmax = fmax(rmax, x[i][3]);
     }
-    (void)rmax;
     double cell = 2 * r_cell + skin;
     size_t max_cells = 2 * n + 64;
     for (;;) {
@@ -69,34 +102,14 @@ static enum dem_status grid_build(struct grid *g, size_t n, const double (*x)[4]
     }
     memcpy(g->lo, lo, sizeof lo);
     g->n_cells = (size_t)g->n[0] * g->n[1] * g->n[2];
-    g->start = calloc(g->n_cells + 1, sizeof *g->start);
-    g->items = malloc((n ? n : 1) * sizeof *g->items);
-    g->cell = malloc((n ? n : 1) * sizeof *g->cell);
-    if (!g->start || !g->items || !g->cell) {
-        grid_free(g);
-        return DEM_ERR_NOMEM;
+}
+
+static void grid_coords(const struct grid *g, const double *x, int c[3])
+{
+    for (int k = 0; k < 3; k++) {
+        int ci = (int)((x[k] - g->lo[k]) * g->inv_cell[k]);
+        c[k] = ci < 0 ? 0 : (ci >= g->n[k] ? g->n[k] - 1 : ci);
     }
-    for (size_t i = 0; i < n; i++) {
-        int c[3];
-        for (int k = 0; k < 3; k++) {
-            int ci = (int)((x[i][k] - lo[k]) * g->inv_cell[k]);
-            c[k] = ci < 0 ? 0 : (ci >= g->n[k] ? g->n[k] - 1 : ci);
-        }
-        g->cell[i] = (uint32_t)(((size_t)c[2] * g->n[1] + c[1]) * g->n[0] + c[0]);
-        g->start[g->cell[i] + 1]++;
-    }
-    for (size_t c = 0; c < g->n_cells; c++)
-        g->start[c + 1] += g->start[c];
-    uint32_t *fill = malloc((g->n_cells + 1) * sizeof *fill);
-    if (!fill) {
-        grid_free(g);
-        return DEM_ERR_NOMEM;
-    }
-    memcpy(fill, g->start, (g->n_cells + 1) * sizeof *fill);
-    for (size_t i = 0; i < n; i++)
-        g->items[fill[g->cell[i]]++] = (uint32_t)i;
-    free(fill);
-    return DEM_OK;
 }
 
 struct pairbuf {
@@ -127,116 +140,224 @@ static int near(const double *a, const double *b, double skin)
     return dx * dx + dy * dy + dz * dz < reach * reach;
 }
 
-static void sort_row(uint32_t (*row)[2], size_t n)
+/* Appends to out the pairs of particle ia (row a) with the cell-ordered rows [s, e) that are
+ * within reach, as (smaller index, larger); returns how many. Branch-free: every candidate is
+ * written and the count advances on a hit, so out must have room for e - s. near() is
+ * symmetric bit for bit (b - a is -(a - b) exactly, and a[3] + b[3] = b[3] + a[3]), so which
+ * of the two is i does not change the test. */
+static size_t scan(const struct dem_neighbor_cache *c, size_t s, size_t e, const double *a,
+                   uint32_t ia, double skin, uint32_t (*out)[2])
 {
-    for (size_t a = 1; a < n; a++) {
-        uint32_t j = row[a][1];
-        size_t b = a;
-        while (b > 0 && row[b - 1][1] > j) {
-            row[b][1] = row[b - 1][1];
-            b--;
-        }
-        row[b][1] = j;
+    size_t m = 0;
+    for (size_t k = s; k < e; k++) {
+        uint32_t j = c->id[k];
+        out[m][0] = ia < j ? ia : j;
+        out[m][1] = ia < j ? j : ia;
+        m += (size_t)near(a, c->xs[k], skin);
     }
+    return m;
 }
 
-/* "Large" particles (radius > 2 x the smallest, e.g. M14's 3:1 intruder) would inflate every
- * cell to their size and multiply the candidates ~27-fold; instead the cells are sized for the
- * small ones, the few large ones are kept in a side list that every row checks directly, and a
- * large particle's own row searches as many cells as its reach needs. With many large
- * particles (more than 64, or 1/16 of all) the cells are simply sized for the largest. */
-enum dem_status dem_neighbor_pairs(size_t n, const double (*x)[4], double skin,
-                                   uint32_t (**pairs)[2], size_t *n_pairs)
+/* The search behind dem_neighbor_pairs and dem_pairlist_rebuild: the *n_pairs sorted pairs
+ * are left in c->ij. Small particles are counting-sorted into cells and their rows copied out
+ * in cell order, so a cell and its two x neighbours are one contiguous run; each cell is
+ * tested once against itself and the half shell of 13 neighbours above it (dz > 0, or dz = 0
+ * and dy > 0, or dz = dy = 0 and dx > 0), which meets every pair once. The pairs are then
+ * counting-sorted by their first index and each (short) row sorted by the second. */
+static enum dem_status search(struct dem_neighbor_cache *c, size_t n, const double (*x)[4],
+                              double skin, size_t *n_pairs)
 {
-    struct grid g;
-    struct pairbuf b = {0};
-    *pairs = NULL;
+    int fail = 0;
     *n_pairs = 0;
-    if (n == 0)
-        return DEM_OK;
     double rmin = INFINITY, rmax = 0;
     for (size_t i = 0; i < n; i++) {
-        rmin = fmin(rmin, x[i][3]);
-        rmax = fmax(rmax, x[i][3]);
+        rmin = x[i][3] < rmin ? x[i][3] : rmin;
+        rmax = x[i][3] > rmax ? x[i][3] : rmax;
     }
     size_t n_big = 0;
     for (size_t i = 0; i < n; i++)
         n_big += x[i][3] > 2 * rmin;
     double r_cell = rmax;
-    uint32_t *big = NULL;
+    uint32_t big[64];
     if (n_big > 0 && n_big <= 64 && n_big * 16 <= n) {
-        big = malloc(n_big * sizeof *big);
-        if (!big)
-            return DEM_ERR_NOMEM;
         n_big = 0;
         r_cell = 0;
         for (size_t i = 0; i < n; i++) {
             if (x[i][3] > 2 * rmin)
                 big[n_big++] = (uint32_t)i;
             else
-                r_cell = fmax(r_cell, x[i][3]);
+                r_cell = x[i][3] > r_cell ? x[i][3] : r_cell;
         }
     } else {
         n_big = 0;
     }
-    enum dem_status s = grid_build(&g, n, x, skin, r_cell);
-    if (s) {
-        free(big);
-        return s;
-    }
-    double cell_min = INFINITY;
-    for (int k = 0; k < 3; k++)
-        cell_min = fmin(cell_min, 1.0 / g.inv_cell[k]);
+    struct grid g;
+    grid_init(&g, n, x, skin, r_cell);
+    c->start = grow(c->start, &c->cap_start, g.n_cells + 2, sizeof *c->start, 0, &fail);
+    c->cell = grow(c->cell, &c->cap_cell, n, sizeof *c->cell, 0, &fail);
+    c->id = grow(c->id, &c->cap_id, n, sizeof *c->id, 0, &fail);
+    c->xs = grow(c->xs, &c->cap_xs, n, sizeof *c->xs, 0, &fail);
+    c->row = grow(c->row, &c->cap_row, n + 1, sizeof *c->row, 0, &fail);
+    c->found = grow(c->found, &c->cap_found, 4 * n, sizeof *c->found, 0, &fail);
+    if (fail)
+        return DEM_ERR_NOMEM;
+
+    /* counting sort of the small particles into cells: cell cc holds rows
+     * [start[cc], start[cc + 1]) once the scatter below has moved each count along */
+    uint32_t *start = c->start;
+    memset(start, 0, (g.n_cells + 2) * sizeof *start);
     for (size_t i = 0; i < n; i++) {
-        uint32_t c = g.cell[i];
-        int cx = (int)(c % (uint32_t)g.n[0]);
-        int cy = (int)(c / (uint32_t)g.n[0] % (uint32_t)g.n[1]);
-        int cz = (int)(c / ((uint32_t)g.n[0] * (uint32_t)g.n[1]));
-        int is_big = n_big > 0 && x[i][3] > 2 * rmin;
-        int reach = 1;
-        if (is_big)
-            reach = (int)ceil((x[i][3] + r_cell + skin) / cell_min);
-        size_t row0 = b.n;
-        for (int dz = -reach; dz <= reach; dz++) {
-            int z = cz + dz;
-            if (z < 0 || z >= g.n[2])
-                continue;
-            for (int dy = -reach; dy <= reach; dy++) {
-                int y = cy + dy;
-                if (y < 0 || y >= g.n[1])
+        if (n_big > 0 && x[i][3] > 2 * rmin) {
+            c->cell[i] = UINT32_MAX; /* large ones come from the side list */
+            continue;
+        }
+        int q[3];
+        grid_coords(&g, x[i], q);
+        c->cell[i] = (uint32_t)(((size_t)q[2] * g.n[1] + q[1]) * g.n[0] + q[0]);
+        start[c->cell[i] + 2]++;
+    }
+    for (size_t cc = 0; cc < g.n_cells; cc++)
+        start[cc + 2] += start[cc + 1];
+    for (size_t i = 0; i < n; i++) {
+        if (c->cell[i] == UINT32_MAX)
+            continue;
+        uint32_t k = start[c->cell[i] + 1]++;
+        c->id[k] = (uint32_t)i;
+        memcpy(c->xs[k], x[i], sizeof c->xs[k]);
+    }
+
+    const int nx = g.n[0], ny = g.n[1], nz = g.n[2];
+    size_t np = 0;
+    for (int z = 0; z < nz; z++) {
+        for (int y = 0; y < ny; y++) {
+            for (int xx = 0; xx < nx; xx++) {
+                size_t cc = ((size_t)z * ny + y) * nx + xx;
+                size_t s0 = start[cc], e0 = start[cc + 1];
+                if (s0 == e0)
                     continue;
-                for (int dx = -reach; dx <= reach; dx++) {
-                    int xx = cx + dx;
-                    if (xx < 0 || xx >= g.n[0])
-                        continue;
-                    size_t cc = ((size_t)z * g.n[1] + y) * g.n[0] + xx;
-                    for (uint32_t k = g.start[cc]; k < g.start[cc + 1]; k++) {
-                        uint32_t j = g.items[k];
-                        if (j <= i || (n_big > 0 && x[j][3] > 2 * rmin))
-                            continue; /* large ones come from the side list */
-                        if (near(x[i], x[j], skin) && push_pair(&b, (uint32_t)i, j))
-                            goto nomem;
-                    }
+                size_t e_same = start[xx + 1 < nx ? cc + 2 : cc + 1]; /* and the cell at +x */
+                size_t x0 = xx > 0 ? (size_t)xx - 1 : (size_t)xx;
+                size_t x1 = xx + 1 < nx ? (size_t)xx + 1 : (size_t)xx;
+                size_t run[4][2], n_run = 0, n_cand = e_same - s0;
+                if (y + 1 < ny) {
+                    size_t base = ((size_t)z * ny + y + 1) * nx;
+                    run[n_run][0] = start[base + x0];
+                    run[n_run][1] = start[base + x1 + 1];
+                    n_run++;
+                }
+                for (int yy = y > 0 ? y - 1 : y; z + 1 < nz && yy <= y + 1 && yy < ny; yy++) {
+                    size_t base = ((size_t)(z + 1) * ny + yy) * nx;
+                    run[n_run][0] = start[base + x0];
+                    run[n_run][1] = start[base + x1 + 1];
+                    n_run++;
+                }
+                for (size_t r = 0; r < n_run; r++)
+                    n_cand += run[r][1] - run[r][0];
+                for (size_t k = s0; k < e0; k++) {
+                    c->found = grow(c->found, &c->cap_found, np + n_cand, sizeof *c->found, 1,
+                                    &fail);
+                    if (fail)
+                        return DEM_ERR_NOMEM;
+                    np += scan(c, k + 1, e_same, c->xs[k], c->id[k], skin, c->found + np);
+                    for (size_t r = 0; r < n_run; r++)
+                        np += scan(c, run[r][0], run[r][1], c->xs[k], c->id[k], skin,
+                                   c->found + np);
                 }
             }
         }
-        for (size_t q = 0; q < n_big; q++) {
-            uint32_t j = big[q];
-            if (j > i && near(x[i], x[j], skin) && push_pair(&b, (uint32_t)i, j))
-                goto nomem;
-        }
-        sort_row(b.ij + row0, b.n - row0);
     }
-    grid_free(&g);
-    free(big);
-    *pairs = b.ij;
-    *n_pairs = b.n;
+
+    /* "Large" particles (radius > 2 x the smallest, e.g. M14's 3:1 intruder) would inflate
+     * every cell to their size and multiply the candidates ~27-fold; instead the cells are
+     * sized for the small ones and the few large ones are kept in a side list: a large
+     * particle b finds the small j > b in as many cells as its reach needs, and every i < b
+     * is tested against it directly. With many large particles (more than 64, or 1/16 of
+     * all) the cells are simply sized for the largest. */
+    double cell_min = INFINITY;
+    for (int k = 0; k < 3; k++)
+        cell_min = fmin(cell_min, 1.0 / g.inv_cell[k]);
+    for (size_t q = 0; q < n_big; q++) {
+        uint32_t b = big[q];
+        int bc[3];
+        grid_coords(&g, x[b], bc);
+        int reach = (int)ceil((x[b][3] + r_cell + skin) / cell_min);
+        int z0 = bc[2] - reach > 0 ? bc[2] - reach : 0;
+        int z1 = bc[2] + reach < nz - 1 ? bc[2] + reach : nz - 1;
+        int y0 = bc[1] - reach > 0 ? bc[1] - reach : 0;
+        int y1 = bc[1] + reach < ny - 1 ? bc[1] + reach : ny - 1;
+        int x0 = bc[0] - reach > 0 ? bc[0] - reach : 0;
+        int x1 = bc[0] + reach < nx - 1 ? bc[0] + reach : nx - 1;
+        for (int z = z0; z <= z1; z++) {
+            for (int y = y0; y <= y1; y++) {
+                size_t base = ((size_t)z * ny + y) * nx;
+                size_t s = start[base + x0], e = start[base + x1 + 1];
+                c->found = grow(c->found, &c->cap_found, np + (e - s), sizeof *c->found, 1,
+                                &fail);
+                if (fail)
+                    return DEM_ERR_NOMEM;
+                for (size_t k = s; k < e; k++) {
+                    uint32_t j = c->id[k];
+                    c->found[np][0] = b;
+                    c->found[np][1] = j;
+                    np += (size_t)((j > b) & near(x[b], c->xs[k], skin));
+                }
+            }
+        }
+        c->found = grow(c->found, &c->cap_found, np + b, sizeof *c->found, 1, &fail);
+        if (fail)
+            return DEM_ERR_NOMEM;
+        for (uint32_t i = 0; i < b; i++) {
+            c->found[np][0] = i;
+            c->found[np][1] = b;
+            np += (size_t)near(x[i], x[b], skin);
+        }
+    }
+
+    /* rows in order of i, each sorted by j */
+    c->ij = grow(c->ij, &c->cap_ij, np ? np : 1, sizeof *c->ij, 0, &fail);
+    if (fail)
+        return DEM_ERR_NOMEM;
+    uint32_t *row = c->row;
+    memset(row, 0, (n + 1) * sizeof *row);
+    for (size_t k = 0; k < np; k++)
+        row[c->found[k][0] + 1]++;
+    for (size_t i = 0; i < n; i++)
+        row[i + 1] += row[i];
+    for (size_t k = 0; k < np; k++) { /* afterwards row[i] is where row i ends */
+        uint32_t slot = row[c->found[k][0]]++;
+        c->ij[slot][0] = c->found[k][0];
+        c->ij[slot][1] = c->found[k][1];
+    }
+    for (size_t i = 0, s = 0; i < n; s = row[i++]) {
+        for (size_t a = s + 1; a < row[i]; a++) {
+            uint32_t j = c->ij[a][1];
+            size_t b = a;
+            while (b > s && c->ij[b - 1][1] > j) {
+                c->ij[b][1] = c->ij[b - 1][1];
+                b--;
+            }
+            c->ij[b][1] = j;
+        }
+    }
+    *n_pairs = np;
     return DEM_OK;
-nomem:
-    grid_free(&g);
-    free(big);
-    free(b.ij);
-    return DEM_ERR_NOMEM;
+}
+
+enum dem_status dem_neighbor_pairs(size_t n, const double (*x)[4], double skin,
+                                   uint32_t (**pairs)[2], size_t *n_pairs)
+{
+    struct dem_neighbor_cache c = {0};
+    *pairs = NULL;
+    *n_pairs = 0;
+    if (n == 0)
+        return DEM_OK;
+    enum dem_status s = search(&c, n, x, skin, n_pairs);
+    if (s == DEM_OK) {
+        *pairs = c.ij;
+        c.ij = NULL;
+    }
+    cache_free(&c);
+    return s;
 }
 
 enum dem_status dem_neighbor_pairs_brute(size_t n, const double (*x)[4], double skin,
@@ -254,41 +375,49 @@ enum dem_status dem_neighbor_pairs_brute(size_t n, const double (*x)[4], double 
     return DEM_OK;
 }
 
+static uint64_t pair_key(const uint32_t ij[2])
+{
+    return (uint64_t)ij[0] << 32 | ij[1];
+}
+
 enum dem_status dem_pairlist_rebuild(struct dem_world *w)
 {
-    uint32_t (*ij)[2];
-    size_t n;
     struct dem_particles *p = &w->p;
-    enum dem_status s = dem_neighbor_pairs(p->n, (const double (*)[4])p->x, w->skin, &ij, &n);
-    if (s)
-        return dem_set_error(w->err, s, "neighbour list: out of memory for %zu particles", p->n);
+    struct dem_pairlist *pl = &w->pairs;
+    struct dem_neighbor_cache c = {0};
+    size_t n;
+    if (search(&c, p->n, (const double (*)[4])p->x, w->skin, &n)) {
+        cache_free(&c);
+        return dem_set_error(w->err, DEM_ERR_NOMEM,
+                             "neighbour list: out of memory for %zu particles", p->n);
+    }
     struct dem_tangent_hist *hist = malloc((n ? n : 1) * sizeof *hist);
     if (!hist) {
-        free(ij);
+        cache_free(&c);
         return dem_set_error(w->err, DEM_ERR_NOMEM, "neighbour list: out of memory");
     }
     /* carry over the histories of contacts that touched at the last evaluation */
-    const struct dem_pairlist *old = &w->pairs;
-    int64_t live = (int64_t)w->step - 1;
+    static const struct dem_tangent_hist fresh = {.stamp = INT64_MIN};
+    const int64_t live = (int64_t)w->step - 1;
     size_t a = 0;
     for (size_t k = 0; k < n; k++) {
-        memset(&hist[k], 0, sizeof hist[k]);
-        hist[k].stamp = INT64_MIN;
-        while (a < old->n && (old->ij[a][0] < ij[k][0] ||
-                              (old->ij[a][0] == ij[k][0] && old->ij[a][1] < ij[k][1])))
+        uint64_t key = pair_key(c.ij[k]);
+        while (a < pl->n && pair_key(pl->ij[a]) < key)
             a++;
-        if (a < old->n && old->ij[a][0] == ij[k][0] && old->ij[a][1] == ij[k][1] &&
-            old->hist[a].stamp == live)
-            hist[k] = old->hist[a];
+        if (a < pl->n && pair_key(pl->ij[a]) == key && pl->hist[a].stamp == live)
+            hist[k] = pl->hist[a];
+        else
+            hist[k] = fresh;
     }
-    free(w->pairs.ij);
-    free(w->pairs.hist);
-    w->pairs.ij = ij;
-    w->pairs.hist = hist;
-    w->pairs.n = n;
-    w->pairs.cap = n;
-    for (size_t i = 0; i < p->n; i++)
-        memcpy(p->x0[i], p->x[i], sizeof p->x0[i]);
+    free(pl->ij);
+    free(pl->hist);
+    pl->ij = c.ij;
+    pl->hist = hist;
+    pl->n = n;
+    pl->cap = n;
+    c.ij = NULL;
+    cache_free(&c);
+    memcpy(p->x0, p->x, p->n * sizeof *p->x);
     w->n_rebuilds++;
     return dem_pairlist_reindex(w);
 }
