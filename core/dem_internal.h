@@ -55,10 +55,12 @@ struct dem_particles {
 };
 
 /* Verlet list: pairs (i < j) sorted by i then j, with the history of each. */
+struct dem_neighbor_cache;
 struct dem_pairlist {
     size_t n, cap;
     uint32_t (*ij)[2];
     struct dem_tangent_hist *hist;
+    struct dem_neighbor_cache *cache; /* neighbor.c's buffers, kept between rebuilds */
 };
 
 /* Gravity law state that evolves (jolts draw their sequence from the RNG as time passes). */
@@ -168,6 +170,7 @@ enum dem_status dem_wall_validate(const struct dem_wall *wl, size_t index, size_
 
 /* neighbor.c */
 enum dem_status dem_pairlist_rebuild(struct dem_world *w);
+void dem_pairlist_free(struct dem_pairlist *pl); /* the list, its histories and the cache */
 
 /* contact.c: one force evaluation is dem_forces_prepare, then every pair block, then every
  * particle block (each block independent; any thread may run it), then dem_forces_combine. */

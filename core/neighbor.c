@@ -28,7 +28,8 @@ struct grid {
 
 /* The buffers of one search, grown as needed and reused by the next (never shrunk): the grid,
  * the small particles' rows copied out in cell order, the pairs in the order found, and the
- * sorted list. */
+ * sorted list. dem_pairlist_rebuild keeps one in the world's pair list, with a spare history
+ * array, so a rebuild allocates nothing once the sizes have settled. */
 struct dem_neighbor_cache {
     uint32_t *start;      /* [n_cells + 2]: cell cc holds rows [start[cc], start[cc + 1]) */
     uint32_t *cell;       /* [n]: cell of each particle */
@@ -36,8 +37,9 @@ struct dem_neighbor_cache {
     double (*xs)[4];      /* [n]: x, y, z, radius in cell order */
     uint32_t *row;        /* [n + 1]: pairs per row, then where each row ends */
     uint32_t (*found)[2]; /* pairs (i < j) in the order the scan meets them */
-    uint32_t (*ij)[2];    /* the sorted list */
-    size_t cap_start, cap_cell, cap_id, cap_xs, cap_row, cap_found, cap_ij;
+    uint32_t (*ij)[2];    /* the sorted list (for a rebuild: the spare one) */
+    struct dem_tangent_hist *hist; /* the spare list's histories (rebuilds only) */
+    size_t cap_start, cap_cell, cap_id, cap_xs, cap_row, cap_found, cap_ij, cap_hist;
 };
 
 /* Makes p hold at least `need` items of `size` bytes. The contents are kept only if `keep`
@@ -68,6 +70,7 @@ static void cache_free(struct dem_neighbor_cache *c)
     free(c->row);
     free(c->found);
     free(c->ij);
+    free(c->hist);
 }
 
 /* Cells at least 2 r_cell + skin wide spanning the bounding box of all n particles, widened
@@ -384,40 +387,53 @@ enum dem_status dem_pairlist_rebuild(struct dem_world *w)
 {
     struct dem_particles *p = &w->p;
     struct dem_pairlist *pl = &w->pairs;
-    struct dem_neighbor_cache c = {0};
+    if (!pl->cache && !(pl->cache = calloc(1, sizeof *pl->cache)))
+        return dem_set_error(w->err, DEM_ERR_NOMEM, "neighbour list: out of memory");
+    struct dem_neighbor_cache *c = pl->cache;
     size_t n;
-    if (search(&c, p->n, (const double (*)[4])p->x, w->skin, &n)) {
-        cache_free(&c);
+    int fail = 0;
+    if (search(c, p->n, (const double (*)[4])p->x, w->skin, &n))
         return dem_set_error(w->err, DEM_ERR_NOMEM,
                              "neighbour list: out of memory for %zu particles", p->n);
-    }
-    struct dem_tangent_hist *hist = malloc((n ? n : 1) * sizeof *hist);
-    if (!hist) {
-        cache_free(&c);
+    c->hist = grow(c->hist, &c->cap_hist, n ? n : 1, sizeof *c->hist, 0, &fail);
+    if (fail)
         return dem_set_error(w->err, DEM_ERR_NOMEM, "neighbour list: out of memory");
-    }
     /* carry over the histories of contacts that touched at the last evaluation */
     static const struct dem_tangent_hist fresh = {.stamp = INT64_MIN};
     const int64_t live = (int64_t)w->step - 1;
     size_t a = 0;
     for (size_t k = 0; k < n; k++) {
-        uint64_t key = pair_key(c.ij[k]);
+        uint64_t key = pair_key(c->ij[k]);
         while (a < pl->n && pair_key(pl->ij[a]) < key)
             a++;
         if (a < pl->n && pair_key(pl->ij[a]) == key && pl->hist[a].stamp == live)
-            hist[k] = pl->hist[a];
+            c->hist[k] = pl->hist[a];
         else
-            hist[k] = fresh;
+            c->hist[k] = fresh;
     }
-    free(pl->ij);
-    free(pl->hist);
-    pl->ij = c.ij;
-    pl->hist = hist;
+    /* the new list becomes the world's, the old one the spare for the next rebuild */
+    uint32_t (*old_ij)[2] = pl->ij;
+    struct dem_tangent_hist *old_hist = pl->hist;
+    size_t old_cap = pl->cap;
+    pl->ij = c->ij;
+    pl->hist = c->hist;
     pl->n = n;
-    pl->cap = n;
-    c.ij = NULL;
-    cache_free(&c);
+    pl->cap = c->cap_ij < c->cap_hist ? c->cap_ij : c->cap_hist;
+    c->ij = old_ij;
+    c->hist = old_hist;
+    c->cap_ij = c->cap_hist = old_ij && old_hist ? old_cap : 0;
     memcpy(p->x0, p->x, p->n * sizeof *p->x);
     w->n_rebuilds++;
     return dem_pairlist_reindex(w);
+}
+
+void dem_pairlist_free(struct dem_pairlist *pl)
+{
+    free(pl->ij);
+    free(pl->hist);
+    if (pl->cache) {
+        cache_free(pl->cache);
+        free(pl->cache);
+    }
+    *pl = (struct dem_pairlist){0};
 }
