@@ -89,8 +89,7 @@ void dem_world_free(struct dem_world *w)
     free(p->tags);
     free(p->layer);
     free(p->material);
-    free(w->pairs.ij);
-    free(w->pairs.hist);
+    dem_pairlist_free(&w->pairs);
     free(w->wall_hist);
     dem_contact_index_free(&w->index);
     free(w->args);
