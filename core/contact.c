@@ -151,7 +151,7 @@ enum dem_status dem_pairlist_reindex(struct dem_world *w)
     x->cf = grow(x->cf, &x->cap_cf, np + 1, sizeof *x->cf, &fail);
     x->cti = grow(x->cti, &x->cap_cti, np + 1, sizeof *x->cti, &fail);
     x->ctj = grow(x->ctj, &x->cap_ctj, np + 1, sizeof *x->ctj, &fail);
-    x->pres = grow(x->pres, &x->cap_pres, 2 * nb_p, sizeof *x->pres, &fail);
+    x->pres = grow(x->pres, &x->cap_pres, 2 * (nb_p + nb_q), sizeof *x->pres, &fail);
     x->qres = grow(x->qres, &x->cap_qres, nb_q, sizeof *x->qres, &fail);
     x->dbox = grow(x->dbox, &x->cap_dbox, nb_q, sizeof *x->dbox, &fail);
     if (fail)
@@ -164,7 +164,7 @@ enum dem_status dem_pairlist_reindex(struct dem_world *w)
     x->n = n;
     x->nb_pairs = (np + DEM_PAIR_BLOCK - 1) / DEM_PAIR_BLOCK;
     x->nb_parts = (n + DEM_PART_BLOCK - 1) / DEM_PART_BLOCK;
-    x->pres_stride = nb_p;
+    x->pres_stride = nb_p + nb_q; /* chunk ids: n_pairs / DEM_PAIR_BLOCK + threads (< nb_q) */
     return DEM_OK;
 }
 
@@ -242,22 +242,52 @@ struct dem_block_result *dem_pair_results(struct dem_world *w, int64_t stamp)
     return w->index.pres + (size_t)(stamp & 1) * w->index.pres_stride;
 }
 
-void dem_forces_pair_block(struct dem_world *w, const struct dem_kernel_args *a, size_t b,
-                           int64_t stamp)
+size_t dem_pair_chunks(const struct dem_world *w, int nt)
 {
-    size_t k0 = b * DEM_PAIR_BLOCK, k1 = k0 + DEM_PAIR_BLOCK;
-    if (k1 > w->index.n_pairs)
-        k1 = w->index.n_pairs;
-    w->kern->pairs(a, k0, k1, stamp, &dem_pair_results(w, stamp)[b]);
+    return w->index.n_pairs / DEM_PAIR_BLOCK + (size_t)nt;
 }
 
-void dem_forces_scatter(struct dem_world *w, const struct dem_kernel_args *a, size_t b0, size_t b1,
-                        int64_t stamp)
+/* The first list pair (i, j) with i >= i0 (the list is sorted by i). */
+static size_t first_pair_of(const struct dem_world *w, size_t i0)
+{
+    size_t lo = 0, hi = w->pairs.n;
+    while (lo < hi) {
+        size_t mid = lo + (hi - lo) / 2;
+        if (w->pairs.ij[mid][0] < i0)
+            lo = mid + 1;
+        else
+            hi = mid;
+    }
+    return lo;
+}
+
+/* Thread t of nt owns particle blocks b0 .. b1 and the list pairs (i, j) with i among them, in
+ * chunks of DEM_PAIR_BLOCK pairs whose results go to chunk ids k0 / DEM_PAIR_BLOCK + t
+ * onwards; the ids up to the next thread's are left empty. So the chunks cover the list in
+ * order (ids ascend with the pairs) and a thread mostly reads rows it wrote itself. */
+void dem_forces_pair_range(struct dem_world *w, const struct dem_kernel_args *a, size_t b0,
+                           size_t b1, int t, int64_t stamp)
+{
+    size_t i0 = b0 * DEM_PART_BLOCK, i1 = b1 * DEM_PART_BLOCK;
+    size_t k0 = first_pair_of(w, i0), k1 = i1 >= w->p.n ? w->pairs.n : first_pair_of(w, i1);
+    size_t id = k0 / DEM_PAIR_BLOCK + (size_t)t, id1 = k1 / DEM_PAIR_BLOCK + (size_t)t + 1;
+    struct dem_block_result *res = dem_pair_results(w, stamp);
+    for (size_t k = k0; k < k1; k += DEM_PAIR_BLOCK, id++) {
+        size_t ke = k1 - k < DEM_PAIR_BLOCK ? k1 : k + DEM_PAIR_BLOCK;
+        w->kern->pairs(a, k, ke, stamp, &res[id]);
+        res[id].k0 = k;
+    }
+    for (; id < id1; id++)
+        res[id] = (struct dem_block_result){.k0 = 0, .max_overlap = 0, .max_wall = -1};
+}
+
+void dem_forces_scatter(struct dem_world *w, const struct dem_kernel_args *a, size_t b0,
+                        size_t b1, size_t n_chunks, int64_t stamp)
 {
     size_t i0 = b0 * DEM_PART_BLOCK, i1 = b1 * DEM_PART_BLOCK;
     if (i1 > w->p.n)
         i1 = w->p.n;
-    w->kern->scatter(a, i0, i1, dem_pair_results(w, stamp), w->index.nb_pairs);
+    w->kern->scatter(a, i0, i1, dem_pair_results(w, stamp), n_chunks);
 }
 
 void dem_forces_particle_block(struct dem_world *w, const struct dem_kernel_args *a, size_t b,
@@ -279,7 +309,7 @@ void dem_forces_drift_block(struct dem_world *w, const struct dem_kernel_args *a
 
 /* Combine the blocks' results of the evaluation with this stamp in block order: pairs, then
  * particles (walls). Returns 1 if a particle block saw a non-finite value. */
-int dem_forces_combine(struct dem_world *w, int64_t stamp)
+int dem_forces_combine(struct dem_world *w, size_t n_chunks, int64_t stamp)
 {
     struct dem_contact_index *x = &w->index;
     w->max_overlap = 0;
@@ -290,7 +320,7 @@ int dem_forces_combine(struct dem_world *w, int64_t stamp)
     memset(w->wall_force, 0, sizeof w->wall_force);
     int bad = 0;
     for (int pass = 0; pass < 2; pass++) {
-        size_t nb = pass ? x->nb_parts : x->nb_pairs;
+        size_t nb = pass ? x->nb_parts : n_chunks;
         const struct dem_block_result *r = pass ? x->qres : dem_pair_results(w, stamp);
         for (size_t b = 0; b < nb; b++) {
             if (r[b].max_overlap > w->max_overlap) {

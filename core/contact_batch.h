@@ -81,6 +81,7 @@ struct dem_kernel_args {
 };
 
 struct dem_block_result {
+    size_t k0; /* pair blocks: the first list pair (its contact rows start there) */
     double max_overlap;
     uint32_t max_i, max_j;
     int max_wall;

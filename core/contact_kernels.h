@@ -536,7 +536,7 @@ void KFN(dem_kernel_scatter)(const struct dem_kernel_args *a, size_t i0, size_t 
 {
     struct dem_particles *p = a->p;
     for (size_t bk = 0; bk < nb; bk++) {
-        size_t c0 = bk * DEM_PAIR_BLOCK, c1 = c0 + pres[bk].n_touch;
+        size_t c0 = pres[bk].k0, c1 = c0 + pres[bk].n_touch;
         for (size_t c = c0; c < c1; c++) {
             uint32_t k = a->cpair[c], i = a->ij[k][0], j = a->ij[k][1];
             if (i >= i0 && i < i1) {

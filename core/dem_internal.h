@@ -179,14 +179,15 @@ enum dem_status dem_pairlist_reindex(struct dem_world *w);
 void dem_contact_index_free(struct dem_contact_index *x);
 enum dem_status dem_forces_prepare(struct dem_world *w, struct dem_kernel_args *a, int kick);
 struct dem_block_result *dem_pair_results(struct dem_world *w, int64_t stamp);
-void dem_forces_pair_block(struct dem_world *w, const struct dem_kernel_args *a, size_t b,
-                           int64_t stamp);
-void dem_forces_scatter(struct dem_world *w, const struct dem_kernel_args *a, size_t b0, size_t b1,
-                        int64_t stamp);
+size_t dem_pair_chunks(const struct dem_world *w, int nt); /* result ids with nt threads */
+void dem_forces_pair_range(struct dem_world *w, const struct dem_kernel_args *a, size_t b0,
+                           size_t b1, int t, int64_t stamp);
+void dem_forces_scatter(struct dem_world *w, const struct dem_kernel_args *a, size_t b0,
+                        size_t b1, size_t n_chunks, int64_t stamp);
 void dem_forces_particle_block(struct dem_world *w, const struct dem_kernel_args *a, size_t b,
                                int64_t stamp);
 void dem_forces_drift_block(struct dem_world *w, const struct dem_kernel_args *a, size_t b);
-int dem_forces_combine(struct dem_world *w, int64_t stamp);
+int dem_forces_combine(struct dem_world *w, size_t n_chunks, int64_t stamp);
 double dem_contacts_elastic_energy(const struct dem_world *w);
 
 #endif

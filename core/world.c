@@ -270,11 +270,10 @@ static enum dem_status evaluate_forces(struct dem_world *w)
     w->args->scatter = 1;
     w->args->fuse = 0;
     const int64_t stamp = (int64_t)w->step;
-    for (size_t b = 0; b < w->index.nb_pairs; b++)
-        dem_forces_pair_block(w, w->args, b, stamp);
+    dem_forces_pair_range(w, w->args, 0, w->index.nb_parts, 0, stamp);
     for (size_t b = 0; b < w->index.nb_parts; b++)
         dem_forces_particle_block(w, w->args, b, stamp);
-    dem_forces_combine(w, stamp);
+    dem_forces_combine(w, dem_pair_chunks(w, 1), stamp);
     return DEM_OK;
 }
 
@@ -449,17 +448,17 @@ static int step_body(struct dem_world *w, struct dem_kernel_args *a, uint64_t k,
         if (*st)
             return 1;
     }
-    const size_t nbp = w->index.nb_pairs, nbq = w->index.nb_parts;
-    DEM_OMP(omp for schedule(static))
-    for (size_t b = 0; b < nbp; b++)
-        dem_forces_pair_block(w, a, b, stamp);
+    const size_t nbq = w->index.nb_parts, nbp = dem_pair_chunks(w, nt);
     int tid = 0;
 #ifdef _OPENMP
     tid = omp_get_thread_num();
 #endif
+    /* each thread: its particle blocks, and the pairs (i, j) with i among its particles */
     size_t q0 = nbq * (size_t)tid / (size_t)nt, q1 = nbq * (size_t)(tid + 1) / (size_t)nt;
+    dem_forces_pair_range(w, a, q0, q1, tid, stamp);
+    DEM_OMP(omp barrier)
     if (nt > 1)
-        dem_forces_scatter(w, a, q0, q1, stamp);
+        dem_forces_scatter(w, a, q0, q1, nbp, stamp);
     for (size_t b = q0; b < q1; b++)
         dem_forces_particle_block(w, a, b, stamp);
     DEM_OMP(omp barrier)
@@ -476,7 +475,7 @@ static int step_body(struct dem_world *w, struct dem_kernel_args *a, uint64_t k,
     int stop = bad || mo > w->fatal;
     DEM_OMP(omp master)
     {
-        dem_forces_combine(w, stamp);
+        dem_forces_combine(w, nbp, stamp);
         if (stop)
             *st = unstable(w, bad ? first_bad(w) : SIZE_MAX);
     }

@@ -159,8 +159,8 @@ static int cmd_size(int argc, char **argv)
     uint64_t steps = strtoull(argv[1], NULL, 10);
     static const size_t sizes[] = {900, 1800, 3600, 14400, 57600};
     size_t n_sizes = argc > 2 ? (size_t)atoi(argv[2]) : 5;
-    printf("%8s %8s %10s %12s %14s %10s %10s\n", "spheres", "R_cyl", "steps", "seconds",
-           "ns/part-step", "rebuilds", "contacts");
+    printf("%8s %8s %8s %10s %14s %10s %10s %16s %9s\n", "spheres", "R_cyl", "steps",
+           "seconds", "ns/part-step", "rebuilds", "contacts", "2 threads: ns/ps", "speed-up");
     for (size_t s = 0; s < n_sizes && s < 5; s++) {
         size_t n = sizes[s];
         double rc = BENCH_RCYL * sqrt((double)n / 1800.0); /* same bed depth */
@@ -178,11 +178,19 @@ static int cmd_size(int argc, char **argv)
         bench_model_default(&m);
         struct shake_result r;
         uint64_t st = steps;
+        m.n_threads = 1;
         if (shake(&b, &m, st, 3, &r))
             return 1;
-        printf("%8zu %8.2f %10llu %12.3f %14.2f %10llu %10zu\n", b.n, rc,
+        struct shake_result r2;
+        m.n_threads = 2;
+        if (shake(&b, &m, st, 3, &r2))
+            return 1;
+        printf("%8zu %8.2f %8llu %10.3f %14.2f %10llu %10zu %16.2f %8.2fx%s\n", b.n, rc,
                (unsigned long long)st, r.seconds, 1e9 / r.rate, (unsigned long long)r.rebuilds,
-               r.contacts);
+               r.contacts, 1e9 / r2.rate, r.seconds / r2.seconds,
+               r.hash == r2.hash ? "" : "  (trajectories DIFFER)");
+        if (r.hash != r2.hash)
+            return 1;
         bench_bed_free(&b);
     }
     return 0;

@@ -19,6 +19,10 @@ REPEAT=${BENCH_REPEAT:-3}
 [ "$QUICK" = quick ] && STEPS=${BENCH_STEPS:-5000} && REPEAT=${BENCH_REPEAT:-1}
 # `run.sh rise` runs everything plus the rise-cycle runs of item 5
 
+# OpenMP threads spin at the barriers instead of sleeping (libgomp's default sleeps soon,
+# and a step of the default bed is ~25 us: waking a thread costs more than the step)
+export OMP_WAIT_POLICY=${OMP_WAIT_POLICY:-active}
+
 bash .ci/install-deps --bench
 [ -d "$BUILD" ] || meson setup "$BUILD" >/dev/null
 meson compile -C "$BUILD" >/dev/null
@@ -108,7 +112,7 @@ echo "load average now: $(cut -d' ' -f1-3 /proc/loadavg) (2 threads need both co
 echo
 SIZE_STEPS=2000; NSIZES=5
 [ "$QUICK" = quick ] && SIZE_STEPS=500 && NSIZES=3
-echo "== 3. cost against size (same bed depth ~22 cm, cylinder widened; $SIZE_STEPS steps of the settled bed)"
+echo "== 3. cost against size (same bed depth ~22 cm, cylinder widened; $SIZE_STEPS steps of the settled bed; 1 and 2 threads)"
 "$B" size "$BUILD/tests/bench" "$SIZE_STEPS" "$NSIZES"
 
 echo
