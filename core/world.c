@@ -502,12 +502,18 @@ enum dem_status dem_world_advance(struct dem_world *w, uint64_t n_steps)
     struct dem_kernel_args *a = w->args;
     const uint64_t step0 = w->step;
     a->scatter = nt == 1;
-    if (nt <= 1) {
+    int in_region = 0;
+#ifdef _OPENMP
+    in_region = omp_in_parallel();
+#endif
+    if (nt <= 1 && !in_region) { /* outside any region the orphaned constructs run serially */
         for (uint64_t k = 0; k < n_steps; k++)
             if (step_body(w, a, k, n_steps, 1, step0, &st))
                 break;
         return st;
     }
+    /* a region of its own, also for one thread inside the caller's region (one world per
+     * thread, say): the orphaned constructs in step_body must bind to it, not to the caller's */
     DEM_OMP(omp parallel num_threads(nt))
     {
         for (uint64_t k = 0; k < n_steps; k++)
