@@ -516,8 +516,15 @@ enum dem_status dem_world_advance(struct dem_world *w, uint64_t n_steps)
      * thread, say): the orphaned constructs in step_body must bind to it, not to the caller's */
     DEM_OMP(omp parallel num_threads(nt))
     {
+        int team = 1; /* what OpenMP gave: fewer than asked inside another region */
+#ifdef _OPENMP
+        team = omp_get_num_threads();
+#endif
+        DEM_OMP(omp master)
+        a->scatter = team == 1;
+        DEM_OMP(omp barrier)
         for (uint64_t k = 0; k < n_steps; k++)
-            if (step_body(w, a, k, n_steps, nt, step0, &st))
+            if (step_body(w, a, k, n_steps, team, step0, &st))
                 break;
     }
     return st;

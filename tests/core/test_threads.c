@@ -2,13 +2,18 @@
  * Determinism of the fast paths (issue 7):
  *  - a dense, shaken bed (600 spheres of two materials and a 3:1 intruder in a shaking cylinder
  *    on a shaking floor, all friction terms on, ~400 contacts) gives bit-identical positions, velocities and
- *    spins after 600 steps on 1 and on 2 threads (one call or step by step);
+ *    spins after 600 steps on 1 and on 2 threads (one call, step by step, or in chunks from
+ *    inside the caller's own OpenMP region, one world per thread);
  *  - the contact kernels compiled for each instruction set this CPU runs (portable SSE2, AVX2,
  *    AVX-512) give bit-identical trajectories, also in a bowl;
  *  - the elastic energy computed on request equals what the kernels' state implies (sanity:
  *    positive and finite in the dense bed). */
 #include <stdlib.h>
 #include <string.h>
+
+#ifdef _OPENMP
+#include <omp.h>
+#endif
 
 #include <gsl/gsl_rng.h>
 
@@ -115,6 +120,24 @@ int main(void)
         CHECK(dem_world_step(w2) == DEM_OK);
     CHECK(same_state(w1, w2));
     dem_world_free(w2);
+#ifdef _OPENMP
+    /* one world per thread of the caller's own parallel region (each world on one thread, and
+     * a world asking for 2 threads inside it), in chunks of 100 steps */
+    struct dem_world *ws[2] = {bed(1, 0), bed(2, 0)};
+    int ok[2] = {1, 1};
+#pragma omp parallel num_threads(2)
+    {
+        int t = omp_get_thread_num();
+        for (uint64_t k = 0; k < steps; k += 100)
+            ok[t] &= dem_world_advance(ws[t], 100) == DEM_OK;
+    }
+    CHECK(ok[0] && ok[1]);
+    CHECK(same_state(w1, ws[0]) && same_state(w1, ws[1]));
+    printf("one world per thread of the caller's region: %s\n",
+           same_state(w1, ws[0]) && same_state(w1, ws[1]) ? "bit-identical" : "DIFFERENT");
+    dem_world_free(ws[0]);
+    dem_world_free(ws[1]);
+#endif
     static const char *isas[] = {"portable", "avx2", "avx512"};
     for (int bowl = 0; bowl < 2; bowl++) {
         struct dem_world *ref = bowl ? run(1, 1, "portable", steps) : NULL;
