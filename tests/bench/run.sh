@@ -32,26 +32,32 @@ OUT="$BUILD/tests/bench/out"
 mkdir -p "$OUT"
 "$B" pour "$BED"
 
+# Section 1 runs every code on the same CPU: this machine's two vCPUs differ in speed by up to
+# ~30 % (measured: the same binary at 5.5e7 on one and 7.4e7 on the other), so unpinned
+# comparisons mostly measure where the scheduler put each process.
+CPU=${BENCH_CPU:-0}
+PIN=""
+command -v taskset >/dev/null && PIN="taskset -c $CPU"
 median() { sort -g | awk '{a[NR]=$1} END {print a[int((NR+1)/2)]}'; }
 cpu=$(grep -m1 'model name' /proc/cpuinfo | cut -d: -f2 | sed 's/^ *//')
 echo "== machine: $cpu, $(nproc) cores, load average $(cut -d' ' -f1-3 /proc/loadavg)"
 echo "== kernels: $("$B" isa "$BED" 2>/dev/null || echo '?'), build: $BUILD ($(meson configure "$BUILD" 2>/dev/null | awk '$1=="native"{print "native="$2}'))"
 
 echo
-echo "== 1. throughput: the settled 1801-sphere bed, $STEPS steps, one core, median of $REPEAT"
+echo "== 1. throughput: the settled 1801-sphere bed, $STEPS steps, one core (${PIN:-unpinned}), median of $REPEAT"
 "$B" export "$BED" "$STEPS" "$OUT" >/dev/null
 reg=(); regc=(); lmp_t=(); lmp_c=(); lig_t=(); lig_c=()
 TIME=/usr/bin/time
 for r in $(seq "$REPEAT"); do
-  line=$("$B" shake "$BED" "$STEPS" 1 | awk '/^RATE/{print $2, $4}')
+  line=$($PIN "$B" shake "$BED" "$STEPS" 1 | awk '/^RATE/{print $2, $4}')
   reg+=("${line% *}"); regc+=("${line#* }")
   if command -v lmp >/dev/null; then
-    (cd "$OUT" && OMP_NUM_THREADS=1 $TIME -f "%U %S" -o lammps.time lmp -in in.lammps -log lammps.log -screen none)
+    (cd "$OUT" && OMP_NUM_THREADS=1 $PIN $TIME -f "%U %S" -o lammps.time lmp -in in.lammps -log lammps.log -screen none)
     lmp_t+=("$(awk '/^Loop time/{print $4}' "$OUT/lammps.log")")
     lmp_c+=("$(awk '{print $1 + $2}' "$OUT/lammps.time")")
   fi
   if command -v liggghts >/dev/null; then
-    (cd "$OUT" && $TIME -f "%U %S" -o liggghts.time liggghts -in in.liggghts -log liggghts.log -screen none)
+    (cd "$OUT" && $PIN $TIME -f "%U %S" -o liggghts.time liggghts -in in.liggghts -log liggghts.log -screen none)
     lig_t+=("$(awk '/^Loop time/{print $4}' "$OUT/liggghts.log")")
     lig_c+=("$(awk '{print $1 + $2}' "$OUT/liggghts.time")")
   fi
@@ -162,3 +168,26 @@ fi
 echo
 echo "== 6. stability stress"
 "$B" stress "$BED"
+
+if [ "$QUICK" != quick ] && [ -x "$BUILD/pipelines/regolith" ]; then
+  echo
+  echo "== 7. the full default run: regolith run data/scenes/default.ini (150 cycles, 5.42e6 steps,"
+  echo "   observations, a snapshot every cycle, checkpoints every 10 min) from the poured bed of section 4"
+  REG="$BUILD/pipelines/regolith"
+  for th in 1 2; do
+    pin=""; [ "$th" = 1 ] && pin=$PIN
+    log="$OUT/full-$th.log"
+    /usr/bin/time -f "%e s wall, %U s user" -o "$OUT/full-$th.time" $pin "$REG" run data/scenes/default.ini \
+      --bed "$OUT/default-bed.h5" --threads "$th" -o "$OUT/full-$th.h5" --quiet > "$log" 2>&1 || true
+    echo "threads $th: $(sed -n 's/^run: //p' "$log")   [$(cat "$OUT/full-$th.time")]"
+    sed -n 's/^intruder surfaced/  intruder surfaced/p' "$log"
+  done
+  if command -v h5diff >/dev/null; then
+    if h5diff -q "$OUT/full-1.h5" "$OUT/full-2.h5" /particles >/dev/null 2>&1; then
+      echo "1 and 2 threads: /particles bit-identical (h5diff)"
+    else
+      echo "1 and 2 threads: /particles DIFFER"
+    fi
+  fi
+  echo "(goal: under 120 s on this 2-core machine)"
+fi
