@@ -19,6 +19,7 @@
 #error "define KERNEL_NAME before including contact_kernels.h"
 #endif
 
+#include <immintrin.h>
 #include <math.h>
 #include <string.h>
 
@@ -326,6 +327,19 @@ static inline void KFN(transpose4)(v4d r0, v4d r1, v4d r2, v4d r3, v4d *c0, v4d 
     *c3 = __builtin_shuffle(t1, t3, g);
 }
 
+/* The lanes of a comparison as 4 bits (movmskpd). */
+static inline unsigned KFN(mask4)(v4i t)
+{
+#ifdef __AVX__
+    return (unsigned)_mm256_movemask_pd((__m256d)t);
+#else
+    __m128d lo, hi;
+    memcpy(&lo, &t, sizeof lo);
+    memcpy(&hi, (const char *)&t + sizeof lo, sizeof hi);
+    return (unsigned)(_mm_movemask_pd(lo) | _mm_movemask_pd(hi) << 2);
+#endif
+}
+
 /* rows[idx[q]] for q = 0..3 -> four columns stored at d0 .. d3 (lanes l .. l+3) */
 static inline void KFN(gather4)(const double (*rows)[4], const uint32_t *idx, double *d0,
                                 double *d1, double *d2, double *d3)
@@ -504,10 +518,12 @@ void KFN(dem_kernel_pairs)(const struct dem_kernel_args *a, size_t k0, size_t k1
         v4d dx, dy, dz, dr;
         KFN(transpose4)(d[0], d[1], d[2], d[3], &dx, &dy, &dz, &dr);
         v4d rs = {sm[0][3], sm[1][3], sm[2][3], sm[3][3]};
-        v4i t = dx * dx + dy * dy + dz * dz < rs * rs;
+        unsigned m = KFN(mask4)(dx * dx + dy * dy + dz * dz < rs * rs);
+        if (!m) /* most groups: ~5 % of the list pairs touch in a shaken bed */
+            continue;
         for (int q = 0; q < 4; q++) {
             touch[nt] = (uint32_t)(k + (size_t)q);
-            nt += (size_t)(t[q] & 1);
+            nt += (m >> q) & 1u;
         }
     }
     for (; k < k1; k++) {
