@@ -136,6 +136,8 @@ void dem_contact_index_free(struct dem_contact_index *x)
     free(x->pres);
     free(x->qres);
     free(x->dbox);
+    free(x->chunk);
+    free(x->tsum);
     memset(x, 0, sizeof *x);
 }
 
@@ -154,6 +156,13 @@ enum dem_status dem_pairlist_reindex(struct dem_world *w)
     x->pres = grow(x->pres, &x->cap_pres, 2 * (nb_p + nb_q), sizeof *x->pres, &fail);
     x->qres = grow(x->qres, &x->cap_qres, nb_q, sizeof *x->qres, &fail);
     x->dbox = grow(x->dbox, &x->cap_dbox, nb_q, sizeof *x->dbox, &fail);
+    x->chunk = grow(x->chunk, &x->cap_chunk, 2 * (nb_p + nb_q), sizeof *x->chunk, &fail);
+    if (!fail && x->cap_tsum < 2 * nb_q) { /* aligned: one cache line per thread */
+        free(x->tsum);
+        x->tsum = dem_alloc_aligned(2 * nb_q * sizeof *x->tsum);
+        x->cap_tsum = x->tsum ? 2 * nb_q : 0;
+        fail = !x->tsum;
+    }
     if (fail)
         return dem_set_error(w->err, DEM_ERR_NOMEM, "contact index: out of memory for %zu pairs",
                              np);
@@ -170,6 +179,25 @@ enum dem_status dem_pairlist_reindex(struct dem_world *w)
 
 /* The kernels' arguments: rebuilt in full when the pair list changed, otherwise only what
  * moves with time (gravity, walls). */
+/* Gravity and the walls at the evaluation time (w's fields). */
+void dem_forces_fields(const struct dem_world *w, struct dem_kernel_args *a)
+{
+    for (int k = 0; k < 3; k++)
+        a->g[k] = w->g_now[k];
+    for (size_t i = 0; i < w->cfg.n_walls; i++) {
+        const struct dem_wall *wl = &w->cfg.walls[i];
+        struct dem_kernel_wall *kw = &a->walls[i];
+        kw->kind = wl->kind;
+        for (int k = 0; k < 3; k++) {
+            kw->o[k] = wl->point[k] + w->wall_off[i][k];
+            kw->a[k] = wl->normal[k];
+            kw->v[k] = w->wall_vel[i][k];
+        }
+        kw->radius = wl->radius;
+        kw->cap = wl->cap;
+    }
+}
+
 enum dem_status dem_forces_prepare(struct dem_world *w, struct dem_kernel_args *a, int kick)
 {
     struct dem_contact_index *x = &w->index;
@@ -213,25 +241,12 @@ enum dem_status dem_forces_prepare(struct dem_world *w, struct dem_kernel_args *
     for (size_t m = 0; m < w->cfg.n_materials; m++)
         for (size_t q = 0; q < w->cfg.n_walls; q++)
             a->flags_pw |= term_flags(&w->pw[m][q]);
-    for (int k = 0; k < 3; k++)
-        a->g[k] = w->g_now[k];
     /* written only on change: the pair kernels of other threads may be reading them */
     if (a->first != (int)w->first_eval)
         a->first = w->first_eval;
     if (a->kick != kick)
         a->kick = kick;
-    for (size_t i = 0; i < w->cfg.n_walls; i++) {
-        const struct dem_wall *wl = &w->cfg.walls[i];
-        struct dem_kernel_wall *kw = &a->walls[i];
-        kw->kind = wl->kind;
-        for (int k = 0; k < 3; k++) {
-            kw->o[k] = wl->point[k] + w->wall_off[i][k];
-            kw->a[k] = wl->normal[k];
-            kw->v[k] = w->wall_vel[i][k];
-        }
-        kw->radius = wl->radius;
-        kw->cap = wl->cap;
-    }
+    dem_forces_fields(w, a);
     return DEM_OK;
 }
 
@@ -261,42 +276,85 @@ static size_t first_pair_of(const struct dem_world *w, size_t i0)
     return lo;
 }
 
-/* Thread t of nt owns particle blocks b0 .. b1 and the list pairs (i, j) with i among them, in
- * chunks of DEM_PAIR_BLOCK pairs whose results go to chunk ids k0 / DEM_PAIR_BLOCK + t
- * onwards; the ids up to the next thread's are left empty. So the chunks cover the list in
- * order (ids ascend with the pairs) and a thread mostly reads rows it wrote itself. */
-void dem_forces_pair_range(struct dem_world *w, const struct dem_kernel_args *a, size_t b0,
-                           size_t b1, int t, int64_t stamp)
+/* Thread t of nt computes the list pairs (i, j) with i0 <= i < i1 (the ranges of the threads
+ * follow each other), in chunks of DEM_PAIR_BLOCK pairs whose results go to chunk ids
+ * k0 / DEM_PAIR_BLOCK + t onwards; the ids up to the next thread's are left empty. So the
+ * chunks cover the list in order (ids ascend with the pairs) whatever the ranges, and with
+ * ranges near the thread's particle blocks it mostly reads rows it wrote itself. */
+void dem_forces_pair_range(struct dem_world *w, const struct dem_kernel_args *a, size_t i0,
+                           size_t i1, int t, int64_t stamp)
 {
-    size_t i0 = b0 * DEM_PART_BLOCK, i1 = b1 * DEM_PART_BLOCK;
     size_t k0 = first_pair_of(w, i0), k1 = i1 >= w->p.n ? w->pairs.n : first_pair_of(w, i1);
     size_t id = k0 / DEM_PAIR_BLOCK + (size_t)t, id1 = k1 / DEM_PAIR_BLOCK + (size_t)t + 1;
     struct dem_block_result *res = dem_pair_results(w, stamp);
+    uint32_t(*chunk)[2] = w->index.chunk + (size_t)(stamp & 1) * w->index.pres_stride;
     for (size_t k = k0; k < k1; k += DEM_PAIR_BLOCK, id++) {
         size_t ke = k1 - k < DEM_PAIR_BLOCK ? k1 : k + DEM_PAIR_BLOCK;
         w->kern->pairs(a, k, ke, stamp, &res[id]);
         res[id].k0 = k;
+        chunk[id][0] = (uint32_t)k;
+        chunk[id][1] = (uint32_t)res[id].n_touch;
     }
-    for (; id < id1; id++)
+    for (; id < id1; id++) {
         res[id] = (struct dem_block_result){.k0 = 0, .max_overlap = 0, .max_wall = -1};
+        chunk[id][0] = chunk[id][1] = 0;
+    }
 }
 
-void dem_forces_scatter(struct dem_world *w, const struct dem_kernel_args *a, size_t b0,
-                        size_t b1, size_t n_chunks, int64_t stamp)
+struct dem_thread_sum *dem_thread_sums(struct dem_world *w, int64_t stamp)
+{
+    return w->index.tsum + (size_t)(stamp & 1) * w->index.nb_parts;
+}
+
+void dem_forces_summarize(struct dem_world *w, size_t b0, size_t b1, size_t i0, size_t i1, int t,
+                          int64_t stamp, int with_results, double t_pairs, double t_parts)
+{
+    const struct dem_contact_index *x = &w->index;
+    struct dem_thread_sum s = {.max_overlap = 0, .bad = 0, .t_pairs = t_pairs, .t_parts = t_parts};
+    for (int k = 0; k < 3; k++) {
+        s.box[k] = INFINITY;
+        s.box[3 + k] = -INFINITY;
+    }
+    for (size_t b = b0; b < b1; b++)
+        for (int k = 0; k < 3; k++) {
+            s.box[k] = x->dbox[b][k] < s.box[k] ? x->dbox[b][k] : s.box[k];
+            s.box[3 + k] = x->dbox[b][3 + k] > s.box[3 + k] ? x->dbox[b][3 + k] : s.box[3 + k];
+        }
+    if (with_results) {
+        size_t k0 = first_pair_of(w, i0), k1 = i1 >= w->p.n ? w->pairs.n : first_pair_of(w, i1);
+        size_t id0 = k0 / DEM_PAIR_BLOCK + (size_t)t, id1 = k1 / DEM_PAIR_BLOCK + (size_t)t + 1;
+        const struct dem_block_result *pres = dem_pair_results(w, stamp);
+        for (size_t id = id0; id < id1; id++)
+            s.max_overlap =
+                pres[id].max_overlap > s.max_overlap ? pres[id].max_overlap : s.max_overlap;
+        for (size_t b = b0; b < b1; b++) {
+            s.max_overlap =
+                x->qres[b].max_overlap > s.max_overlap ? x->qres[b].max_overlap : s.max_overlap;
+            s.bad |= x->qres[b].bad;
+        }
+    }
+    dem_thread_sums(w, stamp)[t] = s;
+}
+
+void dem_forces_scatter(struct dem_world *w, const struct dem_kernel_args *a, size_t b0, size_t b1,
+                        size_t n_chunks, int64_t stamp)
 {
     size_t i0 = b0 * DEM_PART_BLOCK, i1 = b1 * DEM_PART_BLOCK;
     if (i1 > w->p.n)
         i1 = w->p.n;
-    w->kern->scatter(a, i0, i1, dem_pair_results(w, stamp), n_chunks);
+    w->kern->scatter(
+        a, i0, i1,
+        (const uint32_t(*)[2])(w->index.chunk + (size_t)(stamp & 1) * w->index.pres_stride),
+        n_chunks);
 }
 
 void dem_forces_particle_block(struct dem_world *w, const struct dem_kernel_args *a, size_t b,
-                               int64_t stamp)
+                               int64_t stamp, int fuse)
 {
     size_t i0 = b * DEM_PART_BLOCK, i1 = i0 + DEM_PART_BLOCK;
     if (i1 > w->p.n)
         i1 = w->p.n;
-    w->kern->particles(a, i0, i1, stamp, &w->index.qres[b], w->index.dbox[b]);
+    w->kern->particles(a, i0, i1, stamp, fuse, &w->index.qres[b], w->index.dbox[b]);
 }
 
 void dem_forces_drift_block(struct dem_world *w, const struct dem_kernel_args *a, size_t b)

@@ -70,14 +70,17 @@ struct dem_kernel_args {
     double (*cti)[4], (*ctj)[4];
     const struct dem_pair_params (*pp)[DEM_MAX_MATERIALS];
     const struct dem_pair_params (*pw)[DEM_MAX_WALLS];
-    struct dem_kernel_wall walls[DEM_MAX_WALLS];
     size_t n_walls;
     unsigned flags_pp, flags_pw;
-    double h, g[3];
+    double h;
     int first, kick;
     int scatter; /* pairs add straight into f, t (one thread); else they fill cpair, cf, ... */
-    int fuse;    /* after the second half kick, the next step's first half kick and drift */
     int single_material; /* one material: the pair parameters are the same for every lane */
+    /* written by the master every step, read by the particle blocks: kept off the lines the
+     * pair kernels read (a line written on one core and read on another costs ~0.5 us here) */
+    char pad_[64];
+    double g[3];
+    struct dem_kernel_wall walls[DEM_MAX_WALLS];
 };
 
 struct dem_block_result {
@@ -97,9 +100,9 @@ struct dem_kernels {
     void (*pairs)(const struct dem_kernel_args *a, size_t k0, size_t k1, int64_t stamp,
                   struct dem_block_result *res);
     void (*scatter)(const struct dem_kernel_args *a, size_t i0, size_t i1,
-                    const struct dem_block_result *pres, size_t nb);
+                    const uint32_t (*chunk)[2], size_t nb);
     void (*particles)(const struct dem_kernel_args *a, size_t i0, size_t i1, int64_t stamp,
-                      struct dem_block_result *res, double box[6]);
+                      int fuse, struct dem_block_result *res, double box[6]);
     void (*drift)(const struct dem_kernel_args *a, size_t i0, size_t i1, double box[6]);
 };
 
@@ -107,9 +110,10 @@ struct dem_kernels {
     void dem_kernel_pairs_##isa(const struct dem_kernel_args *a, size_t k0, size_t k1,             \
                                 int64_t stamp, struct dem_block_result *res);                      \
     void dem_kernel_scatter_##isa(const struct dem_kernel_args *a, size_t i0, size_t i1,           \
-                                  const struct dem_block_result *pres, size_t nb);                 \
+                                  const uint32_t (*chunk)[2], size_t nb);                          \
     void dem_kernel_particles_##isa(const struct dem_kernel_args *a, size_t i0, size_t i1,         \
-                                    int64_t stamp, struct dem_block_result *res, double box[6]);   \
+                                    int64_t stamp, int fuse, struct dem_block_result *res,         \
+                                    double box[6]);                                                \
     void dem_kernel_drift_##isa(const struct dem_kernel_args *a, size_t i0, size_t i1,             \
                                 double box[6]);
 DEM_KERNEL_DECL(portable)

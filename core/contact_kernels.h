@@ -548,11 +548,11 @@ void KFN(dem_kernel_pairs)(const struct dem_kernel_args *a, size_t k0, size_t k1
  * ascending pair index, the order of the direct scatter. Threads owning disjoint particle
  * ranges run this side by side; every particle's sum is the same bits as with one thread. */
 void KFN(dem_kernel_scatter)(const struct dem_kernel_args *a, size_t i0, size_t i1,
-                             const struct dem_block_result *pres, size_t nb)
+                             const uint32_t (*chunk)[2], size_t nb)
 {
     struct dem_particles *p = a->p;
     for (size_t bk = 0; bk < nb; bk++) {
-        size_t c0 = pres[bk].k0, c1 = c0 + pres[bk].n_touch;
+        size_t c0 = chunk[bk][0], c1 = c0 + chunk[bk][1];
         for (size_t c = c0; c < c1; c++) {
             uint32_t k = a->cpair[c], i = a->ij[k][0], j = a->ij[k][1];
             if (i >= i0 && i < i1) {
@@ -625,8 +625,9 @@ static inline void KFN(box_store)(double box[6], v4d lo, v4d hi)
 /* Particles i0 .. i1, whose f and t already hold their pair contacts: add the walls in order,
  * then (if kick) the second half kick and the finiteness probe, then (if fuse) the next step's
  * first half kick and drift (dem_kernel_drift's arithmetic, box of the displacements in box). */
-void KFN(dem_kernel_particles)(const struct dem_kernel_args *a, size_t i0, size_t i1, int64_t stamp,
-                               struct dem_block_result *res, double box[6])
+void KFN(dem_kernel_particles)(const struct dem_kernel_args *a, size_t i0, size_t i1,
+                               int64_t stamp, int fuse, struct dem_block_result *res,
+                               double box[6])
 {
     struct dem_particles *p = a->p;
     *res = (struct dem_block_result){.max_overlap = 0, .max_wall = -1};
@@ -756,7 +757,7 @@ void KFN(dem_kernel_particles)(const struct dem_kernel_args *a, size_t i0, size_
     double(*restrict F)[4] = p->f, (*restrict T)[4] = p->t;
     const double *restrict im = p->inv_m, *restrict ii = p->inv_i;
     v4d probe = zero;
-    if (!a->fuse) {
+    if (!fuse) {
         for (size_t i = i0; i < i1; i++) {
             v4d v = ld4(V[i]), w = ld4(W[i]);
             v += hh * (ld4(F[i]) * im[i] + g);

@@ -78,6 +78,18 @@ struct dem_gravity_state {
  * the step also notices a changed pair pointer or count). */
 struct dem_block_result;
 struct dem_kernels;
+/* What the other threads need of one thread's step, on one cache line: the largest overlap
+ * ratio and the non-finite flag of its pair chunks and particle blocks, and the box of its
+ * particles' displacements since the last rebuild (for the next step's rebuild decision). */
+struct dem_thread_sum {
+    double max_overlap;
+    double box[6];
+    int bad;
+    int pad_;
+    double t_pairs, t_parts; /* seconds this thread spent on its pairs and its particles */
+    double pad2_[6];
+};
+_Static_assert(sizeof(struct dem_thread_sum) == 128, "two cache lines per thread");
 struct dem_contact_index {
     const uint32_t (*ij)[2]; /* the pair list this index was built for */
     size_t n_pairs, n;
@@ -86,6 +98,9 @@ struct dem_contact_index {
     double (*cf)[4], (*cti)[4], (*ctj)[4];
     struct dem_block_result *pres, *qres; /* pres: two sets of pres_stride, by stamp parity */
     size_t pres_stride;
+    uint32_t (*chunk)[2];        /* per pair chunk id (two sets): first pair, contacts */
+    struct dem_thread_sum *tsum; /* per thread (two sets of nb_parts + 1), 64-byte aligned */
+    size_t cap_chunk, cap_tsum;
     double (*dbox)[6]; /* per particle block: box of the displacements since the rebuild */
     size_t cap_dbox, cap_cpair, cap_cf, cap_cti, cap_ctj, cap_pres, cap_qres;
 };
@@ -99,13 +114,16 @@ struct dem_world {
     struct dem_tangent_hist *wall_hist; /* [n_walls][cap] */
     struct dem_pair_params pp[DEM_MAX_MATERIALS][DEM_MAX_MATERIALS];
     struct dem_pair_params pw[DEM_MAX_MATERIALS][DEM_MAX_WALLS];
+    double skin;
+    double fatal;
+    /* written by the step's master thread: kept off the lines the other threads read (a line
+     * written on one core and read on another costs ~0.5 us on the project machine) */
+    char pad0_[64];
     struct dem_gravity_state grav;
     double g_now[3]; /* gravity at the time of the last force evaluation */
     double wall_off[DEM_MAX_WALLS][3], wall_vel[DEM_MAX_WALLS][3];
     double time;
-    uint64_t step; /* steps taken; the force evaluation after step k carries stamp k */
-    double skin;
-    double fatal;
+    uint64_t step;   /* steps taken; the force evaluation after step k carries stamp k */
     bool first_eval; /* the evaluation in dem_world_start: contacts there are not onsets */
     uint64_t n_rebuilds;
     /* results of the last force evaluation */
@@ -114,6 +132,7 @@ struct dem_world {
     int max_overlap_wall;
     size_t n_contacts, n_wall_contacts;
     double wall_force[DEM_MAX_WALLS][3];
+    char pad1_[64];
     struct dem_contact_index index;
     const struct dem_kernels *kern; /* instruction set of the contact kernels */
     struct dem_kernel_args *args;   /* the kernels' arguments, kept between steps */
@@ -178,14 +197,20 @@ struct dem_kernel_args;
 enum dem_status dem_pairlist_reindex(struct dem_world *w);
 void dem_contact_index_free(struct dem_contact_index *x);
 enum dem_status dem_forces_prepare(struct dem_world *w, struct dem_kernel_args *a, int kick);
+void dem_forces_fields(const struct dem_world *w, struct dem_kernel_args *a);
 struct dem_block_result *dem_pair_results(struct dem_world *w, int64_t stamp);
 size_t dem_pair_chunks(const struct dem_world *w, int nt); /* result ids with nt threads */
-void dem_forces_pair_range(struct dem_world *w, const struct dem_kernel_args *a, size_t b0,
-                           size_t b1, int t, int64_t stamp);
-void dem_forces_scatter(struct dem_world *w, const struct dem_kernel_args *a, size_t b0,
-                        size_t b1, size_t n_chunks, int64_t stamp);
+void dem_forces_pair_range(struct dem_world *w, const struct dem_kernel_args *a, size_t i0,
+                           size_t i1, int t, int64_t stamp);
+void dem_forces_scatter(struct dem_world *w, const struct dem_kernel_args *a, size_t b0, size_t b1,
+                        size_t n_chunks, int64_t stamp);
 void dem_forces_particle_block(struct dem_world *w, const struct dem_kernel_args *a, size_t b,
-                               int64_t stamp);
+                               int64_t stamp, int fuse);
+/* thread t's summary of the evaluation with this stamp (its particle blocks b0 .. b1 and the
+ * pairs of particles i0 .. i1; with_results 0: only the displacement box, after a drift) */
+struct dem_thread_sum *dem_thread_sums(struct dem_world *w, int64_t stamp);
+void dem_forces_summarize(struct dem_world *w, size_t b0, size_t b1, size_t i0, size_t i1, int t,
+                          int64_t stamp, int with_results, double t_pairs, double t_parts);
 void dem_forces_drift_block(struct dem_world *w, const struct dem_kernel_args *a, size_t b);
 int dem_forces_combine(struct dem_world *w, size_t n_chunks, int64_t stamp);
 double dem_contacts_elastic_energy(const struct dem_world *w);

@@ -16,8 +16,11 @@
 #include <math.h>
 #include <stdlib.h>
 #include <string.h>
+#include <time.h>
 
 #include "contact_batch.h"
+
+#define DEM_MAX_THREADS 256 /* a step's team at most (struct dem_shares) */
 
 #ifdef _OPENMP
 #include <omp.h>
@@ -227,8 +230,8 @@ void dem_world_advance_fields(struct dem_world *w)
 }
 
 /* Threads for the next steps: cfg.n_threads if set (at most one per block); else, if the user
- * set OMP_NUM_THREADS, what OpenMP offers, but only with at least 2 pair blocks and 4 particle
- * blocks per thread (small worlds run on one); else one. Threads are opt-in because a step is
+ * set OMP_NUM_THREADS, what OpenMP offers, but only with at least 4 particle blocks per thread
+ * (small worlds run on one); else one. Threads are opt-in because a step is
  * short (~30 us for M14's bed) and meets its threads at 2 barriers: on a machine whose cores
  * are busy with other work, a descheduled thread stalls every barrier (measured: 2 threads
  * 10-20x slower than 1 under a load average of 5 on 2 cores). The count never changes the
@@ -236,7 +239,7 @@ void dem_world_advance_fields(struct dem_world *w)
 static int n_threads(const struct dem_world *w)
 {
 #ifdef _OPENMP
-    size_t blocks = w->index.nb_pairs < w->index.nb_parts ? w->index.nb_pairs : w->index.nb_parts;
+    size_t blocks = w->index.nb_parts < DEM_MAX_THREADS ? w->index.nb_parts : DEM_MAX_THREADS;
     int nt;
     if (w->cfg.n_threads > 0) {
         nt = w->cfg.n_threads;
@@ -244,9 +247,8 @@ static int n_threads(const struct dem_world *w)
             nt = (int)blocks;
     } else if (getenv("OMP_NUM_THREADS")) {
         nt = omp_get_max_threads();
-        if ((size_t)nt > w->index.nb_pairs / 2 || (size_t)nt > w->index.nb_parts / 4)
-            nt = (int)(w->index.nb_pairs / 2 < w->index.nb_parts / 4 ? w->index.nb_pairs / 2
-                                                                     : w->index.nb_parts / 4);
+        if ((size_t)nt > blocks / 4)
+            nt = (int)(blocks / 4);
     } else {
         nt = 1;
     }
@@ -268,11 +270,10 @@ static enum dem_status evaluate_forces(struct dem_world *w)
     memset(w->p.f, 0, w->p.n * sizeof w->p.f[0]);
     memset(w->p.t, 0, w->p.n * sizeof w->p.t[0]);
     w->args->scatter = 1;
-    w->args->fuse = 0;
     const int64_t stamp = (int64_t)w->step;
-    dem_forces_pair_range(w, w->args, 0, w->index.nb_parts, 0, stamp);
+    dem_forces_pair_range(w, w->args, 0, w->p.n, 0, stamp);
     for (size_t b = 0; b < w->index.nb_parts; b++)
-        dem_forces_particle_block(w, w->args, b, stamp);
+        dem_forces_particle_block(w, w->args, b, stamp, 0);
     dem_forces_combine(w, dem_pair_chunks(w, 1), stamp);
     return DEM_OK;
 }
@@ -386,18 +387,18 @@ static size_t first_bad(const struct dem_world *w)
  * any common shift c; with c the centre of the box enclosing all the displacements that is at
  * most the box's diagonal. A bed moving as one (in flight, with the shaking container) needs no
  * rebuild. Read-only: every thread takes the same decision. */
-static int needs_rebuild(const struct dem_world *w)
+static int needs_rebuild(struct dem_world *w, int nt, int64_t stamp)
 {
-    const size_t nbq = w->index.nb_parts;
+    const struct dem_thread_sum *ts = dem_thread_sums(w, stamp - 1);
     double lo[3] = {INFINITY, INFINITY, INFINITY}, hi[3] = {-INFINITY, -INFINITY, -INFINITY};
-    for (size_t b = 0; b < nbq; b++)
+    for (int t = 0; t < nt; t++)
         for (int k = 0; k < 3; k++) {
-            lo[k] = w->index.dbox[b][k] < lo[k] ? w->index.dbox[b][k] : lo[k];
-            hi[k] = w->index.dbox[b][3 + k] > hi[k] ? w->index.dbox[b][3 + k] : hi[k];
+            lo[k] = ts[t].box[k] < lo[k] ? ts[t].box[k] : lo[k];
+            hi[k] = ts[t].box[3 + k] > hi[k] ? ts[t].box[3 + k] : hi[k];
         }
     double dmax2 = 0;
     for (int k = 0; k < 3; k++)
-        dmax2 += nbq ? 0.25 * (hi[k] - lo[k]) * (hi[k] - lo[k]) : 0;
+        dmax2 += w->index.nb_parts ? 0.25 * (hi[k] - lo[k]) * (hi[k] - lo[k]) : 0;
     return dmax2 > 0.25 * w->skin * w->skin;
 }
 
@@ -419,17 +420,67 @@ static int needs_rebuild(const struct dem_world *w)
  * threads read only after the next barrier; the pair results alternate between two sets by
  * step parity, so a thread may start the next step's pairs while another still reads this
  * step's. Returns nonzero when the steps must stop (*st set by the master). */
+/* How the threads share a step: thread t takes the particle blocks sq[t] .. sq[t+1] and the
+ * pairs (i, j) with sp[t] <= i < sp[t+1]. Each thread keeps its own copy, and all copies move
+ * alike: after every step the boundaries shift towards the slower side of each phase, from the
+ * timings in the thread summaries that every thread reads. The shares never change the results
+ * (each particle's sum is in pair order whoever computes it), only the balance: the bed's lower
+ * half has most of the contacts, the upper half most of the free flight. */
+struct dem_shares {
+    size_t sp[DEM_MAX_THREADS + 1], sq[DEM_MAX_THREADS + 1];
+};
+
+static void shares_init(struct dem_shares *sh, const struct dem_world *w, int nt)
+{
+    const size_t nbq = w->index.nb_parts;
+    for (int t = 0; t <= nt; t++) {
+        sh->sq[t] = nbq * (size_t)t / (size_t)nt;
+        sh->sp[t] = t == nt ? w->p.n : sh->sq[t] * DEM_PART_BLOCK;
+    }
+}
+
+static void shares_adapt(struct dem_shares *sh, const struct dem_thread_sum *ts, int nt)
+{
+    const size_t dp = DEM_PART_BLOCK / 8; /* pair boundaries move by 16 particles */
+    for (int t = 1; t < nt; t++) {
+        if (ts[t - 1].t_pairs > 1.05 * ts[t].t_pairs && sh->sp[t] >= sh->sp[t - 1] + 2 * dp)
+            sh->sp[t] -= dp;
+        else if (ts[t].t_pairs > 1.05 * ts[t - 1].t_pairs && sh->sp[t] + 2 * dp <= sh->sp[t + 1])
+            sh->sp[t] += dp;
+        double lo = ts[t - 1].t_parts, hi = ts[t].t_parts; /* a block is ~1/nbq of the work */
+        if (lo > 1.2 * hi && sh->sq[t] > sh->sq[t - 1] + 1)
+            sh->sq[t]--;
+        else if (hi > 1.2 * lo && sh->sq[t] + 1 < sh->sq[t + 1])
+            sh->sq[t]++;
+    }
+}
+
+static double now_s(void)
+{
+    struct timespec ts;
+    clock_gettime(CLOCK_MONOTONIC, &ts);
+    return (double)ts.tv_sec + 1e-9 * (double)ts.tv_nsec;
+}
+
 static int step_body(struct dem_world *w, struct dem_kernel_args *a, uint64_t k, uint64_t n, int nt,
-                     uint64_t step0, enum dem_status *st)
+                     uint64_t step0, struct dem_shares *sh, enum dem_status *st)
 {
     const int64_t stamp = (int64_t)(step0 + k + 1);
+    int tid = 0;
+#ifdef _OPENMP
+    tid = omp_get_thread_num();
+#endif
     if (k == 0) {
-        const size_t nbq = w->index.nb_parts;
-        DEM_OMP(omp for schedule(static))
-        for (size_t b = 0; b < nbq; b++)
+        shares_init(sh, w, nt);
+        for (size_t b = sh->sq[tid]; b < sh->sq[tid + 1]; b++)
             dem_forces_drift_block(w, a, b);
+        dem_forces_summarize(w, sh->sq[tid], sh->sq[tid + 1], 0, 0, tid, stamp - 1, 0, 0, 0);
+        DEM_OMP(omp barrier)
     }
-    int rebuild = needs_rebuild(w);
+    const size_t q0 = sh->sq[tid], q1 = sh->sq[tid + 1];
+    const size_t p0 = sh->sp[tid], p1 = sh->sp[tid + 1];
+    /* every thread reads the nt summaries of the last step (one cache line each) */
+    int rebuild = needs_rebuild(w, nt, stamp);
     DEM_OMP(omp master)
     {
         w->step++;
@@ -437,47 +488,51 @@ static int step_body(struct dem_world *w, struct dem_kernel_args *a, uint64_t k,
         dem_world_advance_fields(w);
         if (rebuild)
             *st = dem_pairlist_rebuild(w);
-        if (!*st)
-            *st = dem_forces_prepare(w, a, 1); /* in full after a rebuild, else the fields */
+        if (rebuild && !*st)
+            *st = dem_forces_prepare(w, a, 1); /* in full: the pair list changed */
+        else if (!*st)
+            dem_forces_fields(w, a); /* gravity and walls, off the lines the pairs read */
         if (rebuild)
             a->scatter = nt == 1;
-        a->fuse = k + 1 < n;
     }
     if (rebuild) {
         DEM_OMP(omp barrier)
         if (*st)
             return 1;
     }
-    const size_t nbq = w->index.nb_parts, nbp = dem_pair_chunks(w, nt);
-    int tid = 0;
-#ifdef _OPENMP
-    tid = omp_get_thread_num();
-#endif
-    /* each thread: its particle blocks, and the pairs (i, j) with i among its particles */
-    size_t q0 = nbq * (size_t)tid / (size_t)nt, q1 = nbq * (size_t)(tid + 1) / (size_t)nt;
-    dem_forces_pair_range(w, a, q0, q1, tid, stamp);
+    const size_t nbp = dem_pair_chunks(w, nt);
+    double t0 = nt > 1 ? now_s() : 0;
+    dem_forces_pair_range(w, a, p0, p1, tid, stamp);
+    double t1 = nt > 1 ? now_s() : 0;
     DEM_OMP(omp barrier)
+    double t2 = nt > 1 ? now_s() : 0;
     if (nt > 1)
         dem_forces_scatter(w, a, q0, q1, nbp, stamp);
+    const int fuse = k + 1 < n;
     for (size_t b = q0; b < q1; b++)
-        dem_forces_particle_block(w, a, b, stamp);
+        dem_forces_particle_block(w, a, b, stamp, fuse);
+    double t3 = nt > 1 ? now_s() : 0;
+    dem_forces_summarize(w, q0, q1, p0, p1, tid, stamp, 1, t1 - t0, t3 - t2);
     DEM_OMP(omp barrier)
-    /* the stability decision, alike in every thread (read-only over the block results) */
-    const struct dem_block_result *pres = dem_pair_results(w, stamp);
+    /* the stability decision, alike in every thread (from the nt summaries) */
+    const struct dem_thread_sum *ts = dem_thread_sums(w, stamp);
     int bad = 0;
     double mo = 0;
-    for (size_t b = 0; b < nbp; b++)
-        mo = pres[b].max_overlap > mo ? pres[b].max_overlap : mo;
-    for (size_t b = 0; b < nbq; b++) {
-        mo = w->index.qres[b].max_overlap > mo ? w->index.qres[b].max_overlap : mo;
-        bad |= w->index.qres[b].bad;
+    for (int t = 0; t < nt; t++) {
+        mo = ts[t].max_overlap > mo ? ts[t].max_overlap : mo;
+        bad |= ts[t].bad;
     }
     int stop = bad || mo > w->fatal;
-    DEM_OMP(omp master)
-    {
-        dem_forces_combine(w, nbp, stamp);
-        if (stop)
-            *st = unstable(w, bad ? first_bad(w) : SIZE_MAX);
+    if (nt > 1)
+        shares_adapt(sh, ts, nt);
+    if (stop || k + 1 == n) {
+        /* the block results in full (diagnostics, the error's particles): once per call */
+        DEM_OMP(omp master)
+        {
+            dem_forces_combine(w, nbp, stamp);
+            if (stop)
+                *st = unstable(w, bad ? first_bad(w) : SIZE_MAX);
+        }
     }
     return stop;
 }
@@ -507,8 +562,9 @@ enum dem_status dem_world_advance(struct dem_world *w, uint64_t n_steps)
     in_region = omp_in_parallel();
 #endif
     if (nt <= 1 && !in_region) { /* outside any region the orphaned constructs run serially */
+        struct dem_shares sh;
         for (uint64_t k = 0; k < n_steps; k++)
-            if (step_body(w, a, k, n_steps, 1, step0, &st))
+            if (step_body(w, a, k, n_steps, 1, step0, &sh, &st))
                 break;
         return st;
     }
@@ -523,8 +579,9 @@ enum dem_status dem_world_advance(struct dem_world *w, uint64_t n_steps)
         DEM_OMP(omp master)
         a->scatter = team == 1;
         DEM_OMP(omp barrier)
+        struct dem_shares sh; /* each thread's own copy */
         for (uint64_t k = 0; k < n_steps; k++)
-            if (step_body(w, a, k, n_steps, team, step0, &st))
+            if (step_body(w, a, k, n_steps, team, step0, &sh, &st))
                 break;
     }
     return st;
