@@ -83,7 +83,9 @@ fi
 echo "(CPU p-steps/s: particle-steps per CPU-second of the whole process, setup included for the"
 echo " peers; on a shared machine it is the steadier figure)"
 [ "$best" != 0 ] && echo "regolith / fastest peer: $(ratio "$R" "$best")x wall, $(ratio "$RC" "$bestc")x CPU   (goal >= 3x, aim 5x)"
-echo "150 cycles (5.42e6 steps) at these rates: $(awk -v r="$R" -v c="$RC" 'BEGIN{printf "%.0f s wall, %.0f s CPU", 1801*5.42e6/r, 1801*5.42e6/c}') on one core (goal < 120 s)"
+echo "(this is the first shaken cycle from rest, ~200 contacts a step on average; from the third"
+echo " cycle on the fluidised bed keeps ~450-520 and a step costs ~1.6x more: section 7 times the"
+echo " real 150-cycle run)"
 cat <<'TXT'
 Peer settings: neighbour skin 0.05 cm (regolith's default 0.1 r_small), binned, rebuilt on
 demand (LAMMPS neigh_modify delay 0 every 1 check yes; LIGGGHTS delay 0); one MPI rank, one
