@@ -622,6 +622,43 @@ static inline void KFN(box_store)(double box[6], v4d lo, v4d hi)
     }
 }
 
+/* The particle rows the kick and drift write, as restrict pointers. */
+struct KFN(rows) {
+    double (*restrict x)[4], (*restrict v)[4], (*restrict w)[4], (*restrict vp)[4],
+        (*restrict wp)[4], (*restrict f)[4], (*restrict t)[4];
+    const double (*restrict x0)[4];
+    double h, hh;
+};
+
+static inline struct KFN(rows) KFN(rows_of)(const struct dem_kernel_args *a)
+{
+    struct dem_particles *p = a->p;
+    return (struct KFN(rows)){p->x, p->v, p->w, p->vp, p->wp, p->f, p->t,
+                              (const double (*)[4])p->x0, a->h, 0.5 * a->h};
+}
+
+/* Half kick of particle i from velocity v and spin om with accelerations acc, al, then drift,
+ * predicted velocities, f and t cleared for the next evaluation, displacement box grown. Rows
+ * of 4: the pads of v, w, f, t are 0, so x's 4th entry (the radius) is unchanged. */
+static inline void KFN(kick_drift)(const struct KFN(rows) *r, size_t i, v4d v, v4d om, v4d acc,
+                                   v4d al, v4d *lo, v4d *hi)
+{
+    const v4d zero = {0, 0, 0, 0};
+    v += r->hh * acc;
+    om += r->hh * al;
+    st4(r->v[i], v);
+    st4(r->w[i], om);
+    v4d x = ld4(r->x[i]) + r->h * v;
+    st4(r->x[i], x);
+    st4(r->vp[i], v + r->hh * acc);
+    st4(r->wp[i], om + r->hh * al);
+    st4(r->f[i], zero);
+    st4(r->t[i], zero);
+    v4d dx = x - ld4(r->x0[i]);
+    *lo = KFN(vmin)(dx, *lo);
+    *hi = KFN(vmax)(dx, *hi);
+}
+
 /* Particles i0 .. i1, whose f and t already hold their pair contacts: add the walls in order,
  * then (if kick) the second half kick and the finiteness probe, then (if fuse) the next step's
  * first half kick and drift (dem_kernel_drift's arithmetic, box of the displacements in box). */
@@ -751,7 +788,7 @@ void KFN(dem_kernel_particles)(const struct dem_kernel_args *a, size_t i0, size_
     }
     if (!a->kick)
         return;
-    const double h = a->h, hh = 0.5 * a->h;
+    const double hh = 0.5 * a->h;
     const v4d g = {a->g[0], a->g[1], a->g[2], 0}, zero = {0, 0, 0, 0};
     double(*restrict X)[4] = p->x, (*restrict V)[4] = p->v, (*restrict W)[4] = p->w;
     double(*restrict F)[4] = p->f, (*restrict T)[4] = p->t;
@@ -767,28 +804,14 @@ void KFN(dem_kernel_particles)(const struct dem_kernel_args *a, size_t i0, size_
             probe += (ld4(X[i]) + v + w) * 0.0;
         }
     } else {
-        double(*restrict VP)[4] = p->vp, (*restrict WP)[4] = p->wp;
-        const double(*restrict X0)[4] = (const double(*)[4])p->x0;
+        const struct KFN(rows) r = KFN(rows_of)(a);
         v4d lo = {INFINITY, INFINITY, INFINITY, INFINITY}, hi = -lo;
         for (size_t i = i0; i < i1; i++) {
             v4d acc = ld4(F[i]) * im[i] + g;
             v4d al = ld4(T[i]) * ii[i];
             v4d v = ld4(V[i]) + hh * acc, om = ld4(W[i]) + hh * al; /* full step */
-            v4d x = ld4(X[i]);
-            probe += (x + v + om) * 0.0;
-            v += hh * acc; /* next half step: the same as dem_kernel_drift from here */
-            om += hh * al;
-            st4(V[i], v);
-            st4(W[i], om);
-            x += h * v;
-            st4(X[i], x);
-            st4(VP[i], v + hh * acc);
-            st4(WP[i], om + hh * al);
-            st4(F[i], zero);
-            st4(T[i], zero);
-            v4d dx = x - ld4(X0[i]);
-            lo = KFN(vmin)(dx, lo);
-            hi = KFN(vmax)(dx, hi);
+            probe += (ld4(X[i]) + v + om) * 0.0;
+            KFN(kick_drift)(&r, i, v, om, acc, al, &lo, &hi); /* the next step's half kick */
         }
         KFN(box_store)(box, lo, hi);
     }
@@ -801,32 +824,14 @@ void KFN(dem_kernel_particles)(const struct dem_kernel_args *a, size_t i0, size_
  * left zero for the pair contacts of the next evaluation. */
 void KFN(dem_kernel_drift)(const struct dem_kernel_args *a, size_t i0, size_t i1, double box[6])
 {
-    struct dem_particles *p = a->p;
-    const double h = a->h, hh = 0.5 * a->h;
-    const v4d g = {a->g[0], a->g[1], a->g[2], 0}, zero = {0, 0, 0, 0};
-    double(*restrict X)[4] = p->x, (*restrict V)[4] = p->v, (*restrict W)[4] = p->w;
-    double(*restrict F)[4] = p->f, (*restrict T)[4] = p->t;
-    double(*restrict VP)[4] = p->vp, (*restrict WP)[4] = p->wp;
-    const double(*restrict X0)[4] = (const double(*)[4])p->x0;
-    const double *restrict im = p->inv_m, *restrict ii = p->inv_i;
+    const struct dem_particles *p = a->p;
+    const v4d g = {a->g[0], a->g[1], a->g[2], 0};
+    const struct KFN(rows) r = KFN(rows_of)(a);
     v4d lo = {INFINITY, INFINITY, INFINITY, INFINITY}, hi = -lo;
     for (size_t i = i0; i < i1; i++) {
-        /* rows of 4: the pads of v, w, f, t are 0, so x's 4th entry (the radius) is unchanged */
-        v4d acc = ld4(F[i]) * im[i] + g;
-        v4d al = ld4(T[i]) * ii[i];
-        v4d v = ld4(V[i]) + hh * acc;
-        v4d om = ld4(W[i]) + hh * al;
-        st4(V[i], v);
-        st4(W[i], om);
-        v4d x = ld4(X[i]) + h * v;
-        st4(X[i], x);
-        st4(VP[i], v + hh * acc);
-        st4(WP[i], om + hh * al);
-        st4(F[i], zero);
-        st4(T[i], zero);
-        v4d dx = x - ld4(X0[i]);
-        lo = KFN(vmin)(dx, lo);
-        hi = KFN(vmax)(dx, hi);
+        v4d acc = ld4(p->f[i]) * p->inv_m[i] + g;
+        v4d al = ld4(p->t[i]) * p->inv_i[i];
+        KFN(kick_drift)(&r, i, ld4(p->v[i]), ld4(p->w[i]), acc, al, &lo, &hi);
     }
     KFN(box_store)(box, lo, hi);
 }
