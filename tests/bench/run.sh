@@ -138,7 +138,7 @@ if [ -x "$REG" ]; then
   done
 fi
 echo "stop-on-surfacing ([stop] on_surface = true) instead of 150 fixed cycles saves 1 - rise/150"
-echo "of the run: 43 % for the default scene's seed 1 (surfaced at cycle 85.75), 39 % at M14's 92."
+echo "of the run: 37 % for the default scene's seed 1 (surfaces at cycle 94.75), 39 % at M14's 92."
 
 echo
 echo "== 5. run time against error"
