@@ -164,6 +164,7 @@ enum dem_status dem_run_write_output(struct dem_run *r, char *err, size_t len);
 enum dem_status dem_set_error(char err[DEM_ERRLEN], enum dem_status s, const char *fmt, ...)
     __attribute__((format(printf, 3, 4)));
 void *dem_alloc_aligned(size_t bytes);
+double dem_monotonic_seconds(void); /* CLOCK_MONOTONIC [s] */
 
 /* material.c */
 enum dem_status dem_material_validate(const struct dem_material *m, int is_wall, size_t index,

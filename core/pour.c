@@ -19,13 +19,6 @@
 #include "dem_internal.h"
 #include "h5io.h"
 
-static double now_seconds(void)
-{
-    struct timespec ts;
-    clock_gettime(CLOCK_MONOTONIC, &ts);
-    return ts.tv_sec + 1e-9 * ts.tv_nsec;
-}
-
 /* Is (x, y, z) with radius r inside the container (touching no wall)? */
 static int inside(const struct dem_scene *s, const double *x, double r)
 {
@@ -307,7 +300,7 @@ enum dem_status dem_pour(const struct dem_scene *s, double a_g, uint64_t seed,
     double rest = s->pour.rest_speed > 0 ? s->pour.rest_speed : 0.01 * sqrt(a_g * ds);
     double t_max = s->pour.max_time > 0 ? s->pour.max_time : 10 * t_fall;
     uint64_t check = 1000;
-    double wall0 = now_seconds(), v_rms = INFINITY;
+    double wall0 = dem_monotonic_seconds(), v_rms = INFINITY;
     for (;;) {
         if ((st = dem_world_advance(w, check)))
             goto world_err;
@@ -317,7 +310,7 @@ enum dem_status dem_pour(const struct dem_scene *s, double a_g, uint64_t seed,
             v2 += v.v[i][0] * v.v[i][0] + v.v[i][1] * v.v[i][1] + v.v[i][2] * v.v[i][2];
         v_rms = sqrt(v2 / (double)v.n);
         if (fn) {
-            double wall = now_seconds() - wall0;
+            double wall = dem_monotonic_seconds() - wall0;
             struct dem_progress pr = {
                 .phase = "pour", .time = t, .fraction = fmin(1, t / t_max),
                 .rate = wall > 0 ? (double)v.n * (double)dem_world_step_count(w) / wall : 0,

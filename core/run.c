@@ -66,13 +66,6 @@ struct dem_run {
     double *scratch;      /* heights for medians */
 };
 
-static double now_seconds(void)
-{
-    struct timespec ts;
-    clock_gettime(CLOCK_MONOTONIC, &ts);
-    return ts.tv_sec + 1e-9 * ts.tv_nsec;
-}
-
 static double shake_time(const struct dem_run *r)
 {
     return dem_world_time(r->w);
@@ -327,7 +320,7 @@ enum dem_status dem_run_checkpoint(struct dem_run *r, char *err, size_t len)
         return DEM_ERR_NOMEM;
     }
     dem_scene_format(&r->scene, text, tl);
-    double wall = r->wall_before + now_seconds() - r->wall_start;
+    double wall = r->wall_before + dem_monotonic_seconds() - r->wall_start;
     uint64_t nobs = r->n_obs;
     double tests[DEM_N_TEST_PHASES * 4];
     for (int j = 0; j < DEM_N_TEST_PHASES; j++) {
@@ -381,7 +374,7 @@ enum dem_status dem_run_checkpoint(struct dem_run *r, char *err, size_t len)
         return DEM_ERR_IO;
     }
     fsync_dir_of(r->checkpoint);
-    r->last_ckpt_wall = now_seconds();
+    r->last_ckpt_wall = dem_monotonic_seconds();
     r->last_ckpt_step = dem_world_step_count(r->w);
     return DEM_OK;
 }
@@ -440,7 +433,7 @@ static enum dem_status common_init(struct dem_run *r, char *err, size_t len)
         return DEM_ERR_NOMEM;
     }
     plan(r);
-    r->wall_start = now_seconds();
+    r->wall_start = dem_monotonic_seconds();
     r->last_ckpt_wall = r->wall_start;
     return DEM_OK;
 }
@@ -647,7 +640,7 @@ void dem_run_get_summary(const struct dem_run *r, struct dem_run_summary *s)
     }
     s->bed_depth = r->bed_depth;
     s->bed_surface = r->bed_surface;
-    s->wall_seconds = r->wall_before + now_seconds() - r->wall_start;
+    s->wall_seconds = r->wall_before + dem_monotonic_seconds() - r->wall_start;
     s->steps = dem_world_step_count(r->w) - r->step0;
     s->cycles = cycle_of(r, shake_time(r));
     s->particle_steps_per_second =
@@ -723,7 +716,7 @@ enum dem_status dem_run_execute(struct dem_run *r, char *err, size_t len)
         if (done % K == 0 || snap) {
             if (record(r, snap, err, len))
                 return DEM_ERR_IO;
-            int due = (ckpt_min > 0 && now_seconds() - r->last_ckpt_wall > 60 * ckpt_min) ||
+            int due = (ckpt_min > 0 && dem_monotonic_seconds() - r->last_ckpt_wall > 60 * ckpt_min) ||
                       (r->o.checkpoint_steps &&
                        dem_world_step_count(r->w) - r->last_ckpt_step >= r->o.checkpoint_steps);
             if (due && (st = dem_run_checkpoint(r, err, len)))
@@ -732,7 +725,7 @@ enum dem_status dem_run_execute(struct dem_run *r, char *err, size_t len)
         if (r->o.progress && done % every == 0) {
             struct dem_run_summary sm;
             dem_run_get_summary(r, &sm);
-            double wall = now_seconds() - r->wall_start;
+            double wall = dem_monotonic_seconds() - r->wall_start;
             double rate = wall > 0 ? (double)sm.steps * (double)r->w->p.n / wall : 0;
             const struct dem_observation *o = &r->obs[r->n_obs - 1];
             struct dem_progress pr = {

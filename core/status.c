@@ -4,6 +4,7 @@
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
+#include <time.h>
 
 #include "dem_internal.h"
 
@@ -35,6 +36,13 @@ void *dem_alloc_aligned(size_t bytes)
     if (p)
         memset(p, 0, rounded ? rounded : DEM_ALIGN);
     return p;
+}
+
+double dem_monotonic_seconds(void)
+{
+    struct timespec ts;
+    clock_gettime(CLOCK_MONOTONIC, &ts);
+    return (double)ts.tv_sec + 1e-9 * (double)ts.tv_nsec;
 }
 
 double dem_build_fp_contract_probe(double a, double b, double c)

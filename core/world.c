@@ -16,7 +16,6 @@
 #include <math.h>
 #include <stdlib.h>
 #include <string.h>
-#include <time.h>
 
 #include "contact_batch.h"
 
@@ -455,13 +454,6 @@ static void shares_adapt(struct dem_shares *sh, const struct dem_thread_sum *ts,
     }
 }
 
-static double now_s(void)
-{
-    struct timespec ts;
-    clock_gettime(CLOCK_MONOTONIC, &ts);
-    return (double)ts.tv_sec + 1e-9 * (double)ts.tv_nsec;
-}
-
 static int step_body(struct dem_world *w, struct dem_kernel_args *a, uint64_t k, uint64_t n, int nt,
                      uint64_t step0, struct dem_shares *sh, enum dem_status *st)
 {
@@ -501,17 +493,17 @@ static int step_body(struct dem_world *w, struct dem_kernel_args *a, uint64_t k,
             return 1;
     }
     const size_t nbp = dem_pair_chunks(w, nt);
-    double t0 = nt > 1 ? now_s() : 0;
+    double t0 = nt > 1 ? dem_monotonic_seconds() : 0;
     dem_forces_pair_range(w, a, p0, p1, tid, stamp);
-    double t1 = nt > 1 ? now_s() : 0;
+    double t1 = nt > 1 ? dem_monotonic_seconds() : 0;
     DEM_OMP(omp barrier)
-    double t2 = nt > 1 ? now_s() : 0;
+    double t2 = nt > 1 ? dem_monotonic_seconds() : 0;
     if (nt > 1)
         dem_forces_scatter(w, a, q0, q1, nbp, stamp);
     const int fuse = k + 1 < n;
     for (size_t b = q0; b < q1; b++)
         dem_forces_particle_block(w, a, b, stamp, fuse);
-    double t3 = nt > 1 ? now_s() : 0;
+    double t3 = nt > 1 ? dem_monotonic_seconds() : 0;
     dem_forces_summarize(w, q0, q1, p0, p1, tid, stamp, 1, t1 - t0, t3 - t2);
     DEM_OMP(omp barrier)
     /* the stability decision, alike in every thread (from the nt summaries) */

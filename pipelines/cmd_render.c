@@ -24,6 +24,7 @@
 #include <hdf5.h>
 
 #include "commands.h"
+#include "pipeline_util.h"
 #include "render.h"
 
 extern char **environ;
@@ -600,13 +601,6 @@ static int find_in_path(const char *exe)
     return 0;
 }
 
-static double now(void)
-{
-    struct timespec ts;
-    clock_gettime(CLOCK_MONOTONIC, &ts);
-    return ts.tv_sec + 1e-9 * ts.tv_nsec;
-}
-
 /* CPU time of the whole process (llvmpipe's rasteriser threads included) [s]. */
 static double cpu_now(void)
 {
@@ -731,12 +725,12 @@ int cmd_render(int argc, char **argv)
         goto done;
     }
 
-    double t_read = 0, t_draw = 0, t_png = 0, t_first = 0, t_first_draw = 0, t_start = now();
+    double t_read = 0, t_draw = 0, t_png = 0, t_first = 0, t_first_draw = 0, t_start = pipeline_now();
     double cpu_start = cpu_now(), cpu_after_first = cpu_start;
     size_t n_out = 0, total = last - first + 1;
     int tty = isatty(2);
     for (size_t k = first; k <= last; k++) {
-        double t0 = now();
+        double t0 = pipeline_now();
         if (read_block(&r, r.pos, k, x) || (r.vel >= 0 && read_block(&r, r.vel, k, v))) {
             fprintf(stderr, "regolith render: %s\n", r.err);
             rc = EXIT_USAGE;
@@ -758,7 +752,7 @@ int cmd_render(int argc, char **argv)
             rc = EXIT_USAGE;
             goto done;
         }
-        double t1 = now();
+        double t1 = pipeline_now();
         st = render_context_draw(ctx, &fr, &a.opt);
         if (st != RENDER_OK) {
             fprintf(stderr, "regolith render: %s: snapshot %zu: %s\n", r.path, k,
@@ -766,7 +760,7 @@ int cmd_render(int argc, char **argv)
             rc = st == RENDER_ERR_ARG ? EXIT_USAGE : EXIT_RUN_ERROR;
             goto done;
         }
-        double t2 = now();
+        double t2 = pipeline_now();
         if (single_file)
             snprintf(file, sizeof file, "%s", a.output);
         else if (a.sel == SEL_ALL)
@@ -782,7 +776,7 @@ int cmd_render(int argc, char **argv)
             rc = EXIT_RUN_ERROR;
             goto done;
         }
-        double t3 = now();
+        double t3 = pipeline_now();
         if (n_out == 0)
             t_first = t3 - t0, t_first_draw = t2 - t1, cpu_after_first = cpu_now();
         else
@@ -791,14 +785,14 @@ int cmd_render(int argc, char **argv)
         if (!a.quiet && total > 1 &&
             (tty || n_out == total || n_out % (total / 10 ? total / 10 : 1) == 0))
             fprintf(stderr, "%srender: frame %zu/%zu (%.1f frames/s)%s", tty ? "\r" : "", n_out,
-                    total, n_out / (now() - t_start), tty && n_out < total ? "" : "\n");
+                    total, n_out / (pipeline_now() - t_start), tty && n_out < total ? "" : "\n");
         if (!a.quiet && total == 1)
             fprintf(stderr, "render: %s (t = %.4g s, cycle %.3g, %zu of %zu spheres in view)\n",
                     file, fr.time, fr.cycle, render_context_n_drawn(ctx), r.n);
     }
     if (a.timing) {
         /* The first frame pays for llvmpipe compiling its shaders; the rest is the steady state. */
-        double all = now() - t_start;
+        double all = pipeline_now() - t_start;
         printf("frames %zu, %ldx%ld, %zu particles, %.2f frames/s overall\n", n_out, a.width,
                a.height, r.n, n_out / all);
         printf("first frame %.1f ms (draw %.1f ms, includes llvmpipe's shader compilation)\n",

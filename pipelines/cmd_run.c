@@ -25,25 +25,6 @@ struct progress_ctx {
     int printed;
 };
 
-static double wall_now(void)
-{
-    struct timespec ts;
-    clock_gettime(CLOCK_MONOTONIC, &ts);
-    return ts.tv_sec + 1e-9 * ts.tv_nsec;
-}
-
-static void format_eta(double s, char *buf, size_t n)
-{
-    if (!isfinite(s) || s < 0)
-        snprintf(buf, n, "--");
-    else if (s < 120)
-        snprintf(buf, n, "%.0f s", s);
-    else if (s < 7200)
-        snprintf(buf, n, "%.1f min", s / 60);
-    else
-        snprintf(buf, n, "%.1f h", s / 3600);
-}
-
 static int progress(void *ctx, const struct dem_progress *p)
 {
     struct progress_ctx *c = ctx;
@@ -51,9 +32,9 @@ static int progress(void *ctx, const struct dem_progress *p)
         return 1;
     if (c->quiet)
         return 0;
-    double now = wall_now();
+    double now = pipeline_now();
     char line[256], eta[32];
-    format_eta(p->eta, eta, sizeof eta);
+    pipeline_format_duration(p->eta, eta, sizeof eta);
     if (!strcmp(p->phase, "pour"))
         snprintf(line, sizeof line, "pour: t = %.3f s, rms speed %.3g cm/s, %.3g particle-steps/s",
                  p->time, p->v_rms, p->rate);

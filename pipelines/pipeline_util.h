@@ -21,4 +21,9 @@ void pipeline_catch_stop_signals(void);
 int pipeline_stop_requested(void);
 void pipeline_stop_reset(void);
 
+/* Monotonic wall clock [s], and a duration for progress lines ("42 s", "3.5 min", "1.2 h";
+ * "--" when unknown). */
+double pipeline_now(void);
+void pipeline_format_duration(double seconds, char *buf, size_t n);
+
 #endif

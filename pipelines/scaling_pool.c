@@ -29,13 +29,6 @@
 enum { CHILD_OK = 0, CHILD_FAILED = 1, CHILD_INTERRUPTED = 3 };
 
 
-static double now(void)
-{
-    struct timespec ts;
-    clock_gettime(CLOCK_MONOTONIC, &ts);
-    return ts.tv_sec + 1e-9 * ts.tv_nsec;
-}
-
 static int exists(const char *p)
 {
     struct stat st;
@@ -118,7 +111,7 @@ static int child_progress(void *ctx, const struct dem_progress *p)
     struct child_ctx *c = ctx;
     if (pipeline_stop_requested())
         return 1;
-    double t = now();
+    double t = pipeline_now();
     if (t - c->last > 0.5) {
         say(c->fd, "P %.6f %.4f", p->fraction, strcmp(p->phase, "pour") ? p->cycle : -1.0);
         c->last = t;
@@ -221,18 +214,6 @@ static void child_main(const struct sp_plan *plan, size_t k, int fd)
 
 /* --------------------------------------------------------------- the parent ----- */
 
-static void format_time(double s, char *buf, size_t n)
-{
-    if (!isfinite(s) || s < 0)
-        snprintf(buf, n, "--");
-    else if (s < 120)
-        snprintf(buf, n, "%.0f s", s);
-    else if (s < 7200)
-        snprintf(buf, n, "%.1f min", s / 60);
-    else
-        snprintf(buf, n, "%.1f h", s / 3600);
-}
-
 static int start_job(struct sp_plan *plan, size_t k)
 {
     struct sp_job *job = &plan->jobs[k];
@@ -265,7 +246,7 @@ static int start_job(struct sp_plan *plan, size_t k)
     job->fd = p[0];
     job->n_buf = 0;
     job->state = SP_RUNNING;
-    job->started = now();
+    job->started = pipeline_now();
     job->fraction = 0;
     job->cycle = -1;
     if (!plan->quiet)
@@ -312,7 +293,7 @@ static void read_lines(struct sp_job *job)
 
 static void reap(struct sp_plan *plan, struct sp_job *job, int status, int *n_bad)
 {
-    job->ended = now();
+    job->ended = pipeline_now();
     job->pid = 0;
     int code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
     if (code == CHILD_OK) {
@@ -334,7 +315,7 @@ static void reap(struct sp_plan *plan, struct sp_job *job, int status, int *n_ba
     if (plan->quiet && job->state != SP_FAILED)
         return;
     char t[32];
-    format_time(job->ended - job->started, t, sizeof t);
+    pipeline_format_duration(job->ended - job->started, t, sizeof t);
     if (job->state == SP_DONE)
         fprintf(stderr, "scaling: done  %s in %s -> %s\n", job->name, t, job->out_path);
     else if (job->state == SP_QUEUED)
@@ -382,10 +363,10 @@ static void status_line(const struct sp_plan *plan, double t0, double work0)
             n_bad++;
         }
     }
-    double el = now() - t0, rate = el > 0 ? (done_work - work0) / el : 0;
+    double el = pipeline_now() - t0, rate = el > 0 ? (done_work - work0) / el : 0;
     char eta[32], elapsed[32];
-    format_time(rate > 0 ? remaining / rate : NAN, eta, sizeof eta);
-    format_time(el, elapsed, sizeof elapsed);
+    pipeline_format_duration(rate > 0 ? remaining / rate : NAN, eta, sizeof eta);
+    pipeline_format_duration(el, elapsed, sizeof elapsed);
     fprintf(stderr, "scaling: %zu/%zu done, %zu running [%s], %zu queued%s%s; %s elapsed, "
                     "ETA <= %s\n",
             n_done, plan->n_jobs, n_run, running, n_queue, n_bad ? ", failed: " : "",
@@ -402,7 +383,7 @@ int sp_pool_run(struct sp_plan *plan, int *interrupted)
     snprintf(dir, sizeof dir, "%s/logs", plan->out_dir);
     mkdir(dir, 0777);
     int n_bad = 0, forwarded = 0;
-    double t0 = now(), last_status = t0;
+    double t0 = pipeline_now(), last_status = t0;
     for (size_t k = 0; k < plan->n_jobs; k++) {
         plan->jobs[k].fd = -1;
         plan->jobs[k].pid = 0;
@@ -475,7 +456,7 @@ int sp_pool_run(struct sp_plan *plan, int *interrupted)
                 ;
             reap(plan, j, w == j->pid ? status : -1, &n_bad);
         }
-        double t = now();
+        double t = pipeline_now();
         if (!plan->quiet && t - last_status >= (isatty(2) ? 5.0 : 15.0)) {
             status_line(plan, t0, 0);
             last_status = t;
