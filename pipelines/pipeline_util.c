@@ -2,6 +2,9 @@
  * Shared helpers of the sub-commands: the data directory and a scene's gravity magnitude, with
  * named bodies resolved through the seismic module (a_g = G M / R^2 with the body's radius
  * rule; physics.md sec. 10.5). */
+#include <ctype.h>
+#include <errno.h>
+#include <inttypes.h>
 #include <math.h>
 #include <signal.h>
 #include <stdio.h>
@@ -89,4 +92,47 @@ void pipeline_format_duration(double s, char *buf, size_t n)
         snprintf(buf, n, "%.1f min", s / 60);
     else
         snprintf(buf, n, "%.1f h", s / 3600);
+}
+
+int pipeline_parse_u64(const char *option, const char *text, uint64_t min, uint64_t max,
+                       uint64_t *out, char *err, size_t len)
+{
+    const char *t = text ? text : "";
+    char *end = NULL;
+    errno = 0;
+    unsigned long long x = isdigit((unsigned char)t[0]) ? strtoull(t, &end, 10) : 0;
+    if (!isdigit((unsigned char)t[0]) || *end || errno == ERANGE) {
+        snprintf(err, len, "%s: expects a whole number from %" PRIu64 " to %" PRIu64 ", got '%s'",
+                 option, min, max, t);
+        return -1;
+    }
+    if (x < min || x > max) {
+        snprintf(err, len, "%s: %llu is out of range (%" PRIu64 " to %" PRIu64 ")", option, x, min,
+                 max);
+        return -1;
+    }
+    *out = (uint64_t)x;
+    return 0;
+}
+
+int pipeline_parse_double(const char *option, const char *text, double min, double max,
+                          double *out, char *err, size_t len)
+{
+    const char *t = text ? text : "";
+    char *end = NULL;
+    errno = 0;
+    int starts = isdigit((unsigned char)t[0]) || t[0] == '.' ||
+                 ((t[0] == '-' || t[0] == '+') && (isdigit((unsigned char)t[1]) || t[1] == '.'));
+    double x = starts ? strtod(t, &end) : 0.0;
+    if (!starts || *end || errno == ERANGE || !isfinite(x)) {
+        snprintf(err, len, "%s: expects a finite number from %g to %g, got '%s'", option, min, max,
+                 t);
+        return -1;
+    }
+    if (!(x >= min && x <= max)) {
+        snprintf(err, len, "%s: %g is out of range (%g to %g)", option, x, min, max);
+        return -1;
+    }
+    *out = x;
+    return 0;
 }

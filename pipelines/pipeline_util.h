@@ -5,6 +5,7 @@
 #define REGOLITH_PIPELINE_UTIL_H
 
 #include <stddef.h>
+#include <stdint.h>
 
 #include "dem.h"
 
@@ -25,5 +26,14 @@ void pipeline_stop_reset(void);
  * "--" when unknown). */
 double pipeline_now(void);
 void pipeline_format_duration(double seconds, char *buf, size_t n);
+
+/* Strict option values, for every command: the whole string must be the number (no blanks, no
+ * trailing text, no sign on a whole number), finite, and within [min, max].  On failure writes
+ * "OPTION: expects ..., got 'TEXT'" into err and returns -1; 0 on success (out untouched on failure).
+ * Whole numbers are read as integers (never through a double), so 2^53 + 1 survives. */
+int pipeline_parse_u64(const char *option, const char *text, uint64_t min, uint64_t max,
+                       uint64_t *out, char *err, size_t len);
+int pipeline_parse_double(const char *option, const char *text, double min, double max,
+                          double *out, char *err, size_t len);
 
 #endif
