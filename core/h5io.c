@@ -2,8 +2,13 @@
  * Small HDF5 helpers shared by the core's writers and readers: datasets of numbers with
  * optional chunking, deflate and Fletcher-32 checksums, scalar and string attributes, and the
  * translation of HDF5's error stack into our messages (HDF5's automatic printing is off). */
+#include <errno.h>
+#include <fcntl.h>
+#include <math.h>
 #include <stdio.h>
 #include <string.h>
+#include <sys/statvfs.h>
+#include <unistd.h>
 
 #include "h5io.h"
 
@@ -177,4 +182,103 @@ long long h5io_count(hid_t parent, const char *name)
     H5Sclose(space);
     H5Dclose(d);
     return (long long)n;
+}
+
+hid_t h5io_mem_create(void)
+{
+    static unsigned serial;
+    char name[64];
+    snprintf(name, sizeof name, "regolith-memory-file-%u", serial++);
+    hid_t fapl = H5Pcreate(H5P_FILE_ACCESS);
+    if (fapl < 0)
+        return -1;
+    hid_t f = -1;
+    if (H5Pset_fapl_core(fapl, (size_t)1 << 22, 0) >= 0)
+        f = H5Fcreate(name, H5F_ACC_TRUNC, H5P_DEFAULT, fapl);
+    H5Pclose(fapl);
+    return f;
+}
+
+static double free_bytes_of_dir(const char *path)
+{
+    char dir[4096];
+    snprintf(dir, sizeof dir, "%s", path);
+    char *slash = strrchr(dir, '/');
+    if (slash)
+        slash[slash == dir ? 1 : 0] = 0;
+    else
+        snprintf(dir, sizeof dir, ".");
+    struct statvfs v;
+    if (statvfs(dir, &v))
+        return 0;
+    return (double)v.f_bavail * (double)v.f_frsize;
+}
+
+static void fmt_size(double bytes, char *buf, size_t n)
+{
+    if (bytes < 1e6)
+        snprintf(buf, n, "%.0f kB", ceil(bytes / 1e3));
+    else
+        snprintf(buf, n, "%.1f MB", bytes / 1e6);
+}
+
+int h5io_mem_commit(hid_t f, const char *path, char *err, size_t len)
+{
+    char e[200];
+    /* the flush writes the superblock's end-of-file address into the image */
+    ssize_t size = H5Fflush(f, H5F_SCOPE_GLOBAL) < 0 ? -1 : H5Fget_file_image(f, NULL, 0);
+    void *image = size > 0 ? malloc((size_t)size) : NULL;
+    int got = image && H5Fget_file_image(f, image, (size_t)size) == size;
+    if (!got)
+        snprintf(err, len, "%s: assembling the file failed: %s", path,
+                 image || size <= 0 ? h5io_last_error(e) : "out of memory");
+    if (H5Fclose(f) < 0 && got) {
+        snprintf(err, len, "%s: assembling the file failed: %s", path, h5io_last_error(e));
+        got = 0;
+    }
+    if (!got) {
+        free(image);
+        return -1;
+    }
+    int fd = open(path, O_WRONLY | O_CREAT | O_TRUNC, 0666);
+    if (fd < 0) {
+        snprintf(err, len, "%s: cannot create: %s", path, strerror(errno));
+        free(image);
+        return -1;
+    }
+    const char *p = image;
+    size_t left = (size_t)size;
+    int bad = 0;
+    while (left && !bad) {
+        ssize_t w = write(fd, p, left);
+        if (w < 0 && errno == EINTR)
+            continue;
+        if (w <= 0) {
+            bad = w < 0 ? errno : ENOSPC;
+            break;
+        }
+        p += w;
+        left -= (size_t)w;
+    }
+    if (!bad && fsync(fd))
+        bad = errno;
+    if (close(fd) && !bad)
+        bad = errno;
+    free(image);
+    if (!bad)
+        return 0;
+    remove(path);
+    char need[32], avail[32];
+    fmt_size((double)size, need, sizeof need);
+    fmt_size(free_bytes_of_dir(path), avail, sizeof avail);
+    if (bad == ENOSPC || bad == EDQUOT)
+        snprintf(err, len, "%s writing %s (needs ~%s, %s free)",
+                 bad == ENOSPC ? "no space left on device" : "disk quota exceeded", path, need,
+                 avail);
+    else if (bad == EFBIG)
+        snprintf(err, len, "file size limit exceeded writing %s (needs ~%s; see ulimit -f)",
+                 path, need);
+    else
+        snprintf(err, len, "writing %s failed: %s", path, strerror(bad));
+    return -1;
 }

@@ -22,4 +22,14 @@ int h5io_read_attr(hid_t obj, const char *name, hid_t type, void *value);
 int h5io_read(hid_t parent, const char *name, hid_t type, size_t n_expected, void *data);
 long long h5io_count(hid_t parent, const char *name);
 
+/* Files written whole: h5io_mem_create() opens an HDF5 file held in memory (the core driver,
+ * no backing store); h5io_mem_commit() closes it (every object in it must be closed) and writes
+ * its image to `path` with plain write() calls, then fsyncs it. HDF5 itself never writes to
+ * disk, so a full disk or a file-size limit is an ordinary write error here, never a
+ * half-flushed HDF5 file left open to crash the library at exit. On failure the partial file
+ * is removed and err says why, for a full disk as "no space left on device writing PATH (needs
+ * ~N MB, M MB free)". f is closed in every case. */
+hid_t h5io_mem_create(void);
+int h5io_mem_commit(hid_t f, const char *path, char *err, size_t len);
+
 #endif

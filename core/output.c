@@ -357,7 +357,8 @@ enum dem_status dem_run_write_output(struct dem_run *r, char *err, size_t len)
     const char *path = dem_run_output_path(r);
     char tmp[4200], e[200];
     snprintf(tmp, sizeof tmp, "%s.tmp", path);
-    hid_t f = H5Fcreate(tmp, H5F_ACC_TRUNC, H5P_DEFAULT, H5P_DEFAULT);
+    /* assembled in memory and written whole (h5io_mem_commit): a full disk is a clean error */
+    hid_t f = h5io_mem_create();
     if (f < 0) {
         snprintf(err, len, "%s: cannot create the run file: %s", tmp, h5io_last_error(e));
         return DEM_ERR_IO;
@@ -375,22 +376,20 @@ enum dem_status dem_run_write_output(struct dem_run *r, char *err, size_t len)
               write_observables(f, obs, n_obs) ||
               write_parameters(f, dem_run_scene(r), dem_run_derived(r)) ||
               write_summary(f, &sm);
-    if (H5Fclose(f) < 0)
-        bad = 1;
-    int fd = open(tmp, O_RDONLY);
-    if (fd >= 0) {
-        if (fsync(fd))
-            bad = 1;
-        close(fd);
-    }
     if (bad) {
         snprintf(err, len, "%s: writing the run file failed: %s", tmp, h5io_last_error(e));
-        remove(tmp);
+        H5Fclose(f);
+        return DEM_ERR_IO;
+    }
+    char werr[1024];
+    if (h5io_mem_commit(f, tmp, werr, sizeof werr)) {
+        snprintf(err, len, "%s", werr);
         return DEM_ERR_IO;
     }
     if (rename(tmp, path)) {
         snprintf(err, len, "%s: cannot rename the run file into place: %s", path,
                  strerror(errno));
+        remove(tmp);
         return DEM_ERR_IO;
     }
     double *times = malloc((n_snap ? n_snap : 1) * sizeof *times);
@@ -403,7 +402,8 @@ enum dem_status dem_run_write_output(struct dem_run *r, char *err, size_t len)
         }
         if (write_xdmf(path, w->p.n, times, n_snap)) {
             free(times);
-            snprintf(err, len, "%s: cannot write the XDMF sidecar", path);
+            snprintf(err, len, "%s is written, but not its XDMF sidecar for ParaView: %s", path,
+                     strerror(errno));
             return DEM_ERR_IO;
         }
         free(times);
@@ -413,7 +413,11 @@ enum dem_status dem_run_write_output(struct dem_run *r, char *err, size_t len)
     char ck[4200];
     snprintf(ck, sizeof ck, "%s", dem_run_checkpoint_path(r));
     remove(ck);
-    strncat(ck, ".prev", sizeof ck - strlen(ck) - 1);
+    size_t cl = strlen(ck);
+    strncat(ck, ".prev", sizeof ck - cl - 1);
+    remove(ck);
+    ck[cl] = 0; /* a checkpoint write that was killed half-way leaves its temporary file */
+    strncat(ck, ".tmp", sizeof ck - cl - 1);
     remove(ck);
     return DEM_OK;
 }

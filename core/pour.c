@@ -361,7 +361,7 @@ enum dem_status dem_bed_write(const char *path, const struct dem_world *w,
     h5io_quiet();
     char tmp[4096];
     snprintf(tmp, sizeof tmp, "%s.tmp", path);
-    hid_t f = H5Fcreate(tmp, H5F_ACC_TRUNC, H5P_DEFAULT, H5P_DEFAULT);
+    hid_t f = h5io_mem_create(); /* written whole by h5io_mem_commit: a full disk is clean */
     char e[200];
     if (f < 0) {
         snprintf(err, errlen, "%s: cannot create: %s", tmp, h5io_last_error(e));
@@ -388,14 +388,14 @@ enum dem_status dem_bed_write(const char *path, const struct dem_world *w,
     free(text);
     if (g >= 0)
         H5Gclose(g);
-    if (H5Fclose(f) < 0)
-        bad = 1;
     if (bad) {
         if (st == DEM_OK)
             snprintf(err, errlen, "%s: writing failed: %s", tmp, h5io_last_error(e));
-        remove(tmp);
+        H5Fclose(f);
         return st ? st : DEM_ERR_IO;
     }
+    if (h5io_mem_commit(f, tmp, err, errlen))
+        return DEM_ERR_IO;
     if (rename(tmp, path)) {
         snprintf(err, errlen, "%s: cannot rename the finished bed into place", path);
         return DEM_ERR_IO;

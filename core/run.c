@@ -22,6 +22,7 @@
 #include <errno.h>
 #include <fcntl.h>
 #include <math.h>
+#include <stdarg.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
@@ -62,6 +63,8 @@ struct dem_run {
     double bed_depth, bed_surface;
     char stopped_by[32];
     int finished;
+    int have_ckpt;        /* a checkpoint of this session (or the one resumed) is on disk */
+    double ckpt_cycle;    /* its cycle */
     size_t n_small;
     double *scratch;      /* heights for medians */
 };
@@ -308,7 +311,9 @@ enum dem_status dem_run_checkpoint(struct dem_run *r, char *err, size_t len)
     char tmp[4200], prev[4200], e[200];
     snprintf(tmp, sizeof tmp, "%s.tmp", r->checkpoint);
     snprintf(prev, sizeof prev, "%s.prev", r->checkpoint);
-    hid_t f = H5Fcreate(tmp, H5F_ACC_TRUNC, H5P_DEFAULT, H5P_DEFAULT);
+    /* assembled in memory and written whole (h5io_mem_commit): a full disk fails the write
+     * cleanly and leaves the previous checkpoint as it was */
+    hid_t f = h5io_mem_create();
     if (f < 0) {
         snprintf(err, len, "%s: cannot create the checkpoint: %s", tmp, h5io_last_error(e));
         return DEM_ERR_IO;
@@ -317,6 +322,7 @@ enum dem_status dem_run_checkpoint(struct dem_run *r, char *err, size_t len)
     char *text = malloc(tl);
     if (!text) {
         H5Fclose(f);
+        snprintf(err, len, "checkpoint: out of memory");
         return DEM_ERR_NOMEM;
     }
     dem_scene_format(&r->scene, text, tl);
@@ -342,6 +348,8 @@ enum dem_status dem_run_checkpoint(struct dem_run *r, char *err, size_t len)
               h5io_attr(gr, "next_snap_cycle", H5T_NATIVE_DOUBLE, &r->next_snap_cycle) ||
               h5io_attr(gr, "step0", H5T_NATIVE_UINT64, &r->step0) ||
               h5io_attr(gr, "planned", H5T_NATIVE_UINT64, &r->planned) ||
+              /* the stop rule the run was started with (--steps N), restored on resume */
+              h5io_attr(gr, "stop_steps", H5T_NATIVE_UINT64, &r->o.steps) ||
               h5io_attr(gr, "wall_seconds", H5T_NATIVE_DOUBLE, &wall) ||
               h5io_attr(gr, "bed_depth", H5T_NATIVE_DOUBLE, &r->bed_depth) ||
               h5io_attr(gr, "bed_surface", H5T_NATIVE_DOUBLE, &r->bed_surface) ||
@@ -355,17 +363,21 @@ enum dem_status dem_run_checkpoint(struct dem_run *r, char *err, size_t len)
         H5Gclose(gs);
     if (gr >= 0)
         H5Gclose(gr);
-    if (H5Fclose(f) < 0)
-        bad = 1;
-    if (bad || fsync_path(tmp)) {
+    if (bad) {
         if (st == DEM_OK)
             snprintf(err, len, "%s: writing the checkpoint failed: %s", tmp,
                      h5io_last_error(e));
-        remove(tmp);
+        H5Fclose(f);
         return st ? st : DEM_ERR_IO;
+    }
+    char werr[1024];
+    if (h5io_mem_commit(f, tmp, werr, sizeof werr)) {
+        snprintf(err, len, "checkpoint: %s", werr);
+        return DEM_ERR_IO;
     }
     if (access(r->checkpoint, F_OK) == 0 && rename(r->checkpoint, prev)) {
         snprintf(err, len, "%s: cannot keep the previous checkpoint: %s", prev, strerror(errno));
+        remove(tmp);
         return DEM_ERR_IO;
     }
     if (rename(tmp, r->checkpoint)) {
@@ -376,6 +388,8 @@ enum dem_status dem_run_checkpoint(struct dem_run *r, char *err, size_t len)
     fsync_dir_of(r->checkpoint);
     r->last_ckpt_wall = dem_monotonic_seconds();
     r->last_ckpt_step = dem_world_step_count(r->w);
+    r->have_ckpt = 1;
+    r->ckpt_cycle = cycle_of(r, shake_time(r));
     return DEM_OK;
 }
 
@@ -391,11 +405,23 @@ static void set_paths(struct dem_run *r, const char *output, const char *checkpo
     snprintf(r->spool_path, sizeof r->spool_path, "%.4000s.snapshots", output);
 }
 
-static void plan(struct dem_run *r)
+static enum dem_status plan(struct dem_run *r, char *err, size_t len)
 {
     double cycles = r->o.cycles > 0 ? r->o.cycles : r->scene.stop.cycles;
-    r->planned = r->o.steps > 0 ? r->o.steps
-                                : (uint64_t)ceil(cycles * r->d.period / r->d.dt - 1e-9);
+    if (r->o.steps > 0) {
+        r->planned = r->o.steps;
+        return DEM_OK;
+    }
+    double steps = ceil(cycles * r->d.period / r->d.dt - 1e-9);
+    /* a double of 2^63 or more (or not finite) has no uint64 value: refuse it, naming it */
+    if (!(steps >= 0 && steps < 9.2e18)) {
+        snprintf(err, len, "run: %s %.6g cycles would be %.3g steps of %.4g s: more than a run "
+                 "can count", r->o.cycles > 0 ? "--cycles" : "[stop] cycles =", cycles, steps,
+                 r->d.dt);
+        return DEM_ERR_INVALID;
+    }
+    r->planned = (uint64_t)steps;
+    return DEM_OK;
 }
 
 static struct dem_motion shaking_motion(const struct dem_run *r)
@@ -432,7 +458,9 @@ static enum dem_status common_init(struct dem_run *r, char *err, size_t len)
         snprintf(err, len, "run: out of memory");
         return DEM_ERR_NOMEM;
     }
-    plan(r);
+    enum dem_status st = plan(r, err, len);
+    if (st)
+        return st;
     r->wall_start = dem_monotonic_seconds();
     r->last_ckpt_wall = r->wall_start;
     return DEM_OK;
@@ -491,6 +519,41 @@ fail:
     return st;
 }
 
+/* A checkpoint that fails to load: name the previous one when it is there and complete. */
+static void prev_note(const char *checkpoint, char *err, size_t len)
+{
+    char prev[4200];
+    snprintf(prev, sizeof prev, "%s.prev", checkpoint);
+    if (access(prev, R_OK))
+        return;
+    hid_t f = H5Fopen(prev, H5F_ACC_RDONLY, H5P_DEFAULT);
+    int complete = 0;
+    if (f >= 0) {
+        if (h5io_read_attr(f, "complete", H5T_NATIVE_INT, &complete))
+            complete = 0;
+        H5Fclose(f);
+    }
+    if (!complete)
+        return;
+    size_t used = strnlen(err, len);
+    if (used + 1 < len)
+        snprintf(err + used, len - used,
+                 "; the previous checkpoint is still there: regolith run --resume %s", prev);
+}
+
+/* On resume the run's files are found beside the checkpoint (it may have been copied to
+ * another folder with its snapshot spool): DIR(checkpoint)/BASENAME(the output it names). */
+static void beside(const char *checkpoint, const char *name, char *out, size_t n)
+{
+    const char *base = strrchr(name, '/');
+    base = base ? base + 1 : name;
+    const char *slash = strrchr(checkpoint, '/');
+    if (slash)
+        snprintf(out, n, "%.*s/%s", (int)(slash - checkpoint), checkpoint, base);
+    else
+        snprintf(out, n, "%s", base);
+}
+
 enum dem_status dem_run_resume(struct dem_run **out, const char *checkpoint,
                                const struct dem_run_options *o, char *err, size_t len)
 {
@@ -499,13 +562,10 @@ enum dem_status dem_run_resume(struct dem_run **out, const char *checkpoint,
     char e[200];
     hid_t f = H5Fopen(checkpoint, H5F_ACC_RDONLY, H5P_DEFAULT);
     if (f < 0) {
-        char prev[4200];
-        snprintf(prev, sizeof prev, "%s.prev", checkpoint);
         snprintf(err, len,
-                 "%s: not a readable checkpoint: the file is truncated or corrupt (HDF5: %s)%s%s",
-                 checkpoint, h5io_last_error(e),
-                 access(prev, R_OK) == 0 ? "; the previous checkpoint is still there: " : "",
-                 access(prev, R_OK) == 0 ? prev : "");
+                 "%s: not a readable checkpoint: the file is truncated or corrupt (HDF5: %s)",
+                 checkpoint, h5io_last_error(e));
+        prev_note(checkpoint, err, len);
         return DEM_ERR_FORMAT;
     }
     enum dem_status st = DEM_ERR_FORMAT;
@@ -534,7 +594,10 @@ enum dem_status dem_run_resume(struct dem_run **out, const char *checkpoint,
         goto out;
     }
     r->o = *o;
-    set_paths(r, o->output && o->output[0] ? o->output : output, checkpoint);
+    char here[4096];
+    beside(checkpoint, output, here, sizeof here);
+    set_paths(r, o->output && o->output[0] ? o->output : here, checkpoint);
+    snprintf(r->spool_path, sizeof r->spool_path, "%.4000s.snapshots", here);
     if ((st = dem_scene_derive(&r->scene, a_g, &r->d, err, len)))
         goto out;
     struct dem_config cfg;
@@ -580,8 +643,16 @@ enum dem_status dem_run_resume(struct dem_run **out, const char *checkpoint,
                                          tests[4 * j + 2], tests[4 * j + 3]};
     if ((st = common_init(r, err, len)))
         goto out;
-    if (!(o->cycles > 0) && !o->steps)
+    if (!(o->cycles > 0) && !o->steps) {
+        /* the stop rule the run was started with: --steps N (absent in older checkpoints) */
+        uint64_t stop_steps = 0;
+        if (h5io_read_attr(gr, "stop_steps", H5T_NATIVE_UINT64, &stop_steps))
+            stop_steps = 0;
+        r->o.steps = stop_steps;
         r->planned = planned;
+    }
+    r->have_ckpt = 1;
+    r->ckpt_cycle = cycle_of(r, shake_time(r));
     /* the spool: keep exactly the snapshots the checkpoint knows of */
     r->spool = fopen(r->spool_path, "r+b");
     long want = (long)(r->n_snap * snap_record_size(r));
@@ -593,10 +664,25 @@ enum dem_status dem_run_resume(struct dem_run **out, const char *checkpoint,
         st = DEM_ERR_FORMAT;
         goto out;
     }
+    /* the step of the last snapshot taken, so that a run resumed at its very end does not
+     * take its final snapshot twice */
+    if (r->n_snap) {
+        double head[2];
+        long last = (long)((r->n_snap - 1) * snap_record_size(r));
+        if (fseek(r->spool, last, SEEK_SET) || fread(head, sizeof head, 1, r->spool) != 1 ||
+            fseek(r->spool, want, SEEK_SET)) {
+            snprintf(err, len, "%s: cannot read the snapshot spool", r->spool_path);
+            st = DEM_ERR_FORMAT;
+            goto out;
+        }
+        r->last_snap_step = (uint64_t)head[0];
+    }
     *out = r;
     r = NULL;
     st = DEM_OK;
 out:
+    if (st != DEM_OK)
+        prev_note(checkpoint, err, len);
     if (gs >= 0)
         H5Gclose(gs);
     if (gr >= 0)
@@ -646,6 +732,30 @@ void dem_run_get_summary(const struct dem_run *r, struct dem_run_summary *s)
     s->particle_steps_per_second =
         s->wall_seconds > 0 ? (double)s->steps * (double)r->w->p.n / s->wall_seconds : 0;
     snprintf(s->stopped_by, sizeof s->stopped_by, "%s", r->stopped_by);
+}
+
+/* Append to a message (printf-style), keeping it terminated within len. */
+__attribute__((format(printf, 3, 4))) static void append_note(char *err, size_t len,
+                                                              const char *fmt, ...)
+{
+    size_t used = strnlen(err, len);
+    if (used + 1 >= len)
+        return;
+    va_list ap;
+    va_start(ap, fmt);
+    vsnprintf(err + used, len - used, fmt, ap);
+    va_end(ap);
+}
+
+/* After a failure that stops the run: where it can be resumed from. */
+static void append_resume_hint(const struct dem_run *r, char *err, size_t len)
+{
+    if (r->have_ckpt && access(r->checkpoint, R_OK) == 0)
+        append_note(err, len, "; the run is kept up to cycle %.2f in %s: free some space and "
+                              "continue with regolith run --resume %s",
+                    r->ckpt_cycle, r->checkpoint, r->checkpoint);
+    else
+        append_note(err, len, "; no checkpoint of this run was written yet");
 }
 
 /* --------------------------------------------------------------------- the loop ----- */
@@ -714,13 +824,17 @@ enum dem_status dem_run_execute(struct dem_run *r, char *err, size_t len)
             while (r->next_snap_cycle <= cyc + 1e-12)
                 r->next_snap_cycle += snap_every;
         if (done % K == 0 || snap) {
-            if (record(r, snap, err, len))
+            if (record(r, snap, err, len)) {
+                append_resume_hint(r, err, len);
                 return DEM_ERR_IO;
+            }
             int due = (ckpt_min > 0 && dem_monotonic_seconds() - r->last_ckpt_wall > 60 * ckpt_min) ||
                       (r->o.checkpoint_steps &&
                        dem_world_step_count(r->w) - r->last_ckpt_step >= r->o.checkpoint_steps);
-            if (due && (st = dem_run_checkpoint(r, err, len)))
+            if (due && (st = dem_run_checkpoint(r, err, len))) {
+                append_resume_hint(r, err, len);
                 return st;
+            }
         }
         if (r->o.progress && done % every == 0) {
             struct dem_run_summary sm;
@@ -736,8 +850,10 @@ enum dem_status dem_run_execute(struct dem_run *r, char *err, size_t len)
             if (r->o.progress(r->o.ctx, &pr)) {
                 /* everything this step does (tests, observation, snapshot) is done: the state
                  * checkpointed here resumes into exactly the uninterrupted run */
-                if ((st = dem_run_checkpoint(r, err, len)))
+                if ((st = dem_run_checkpoint(r, err, len))) {
+                    append_resume_hint(r, err, len);
                     return st;
+                }
                 snprintf(err, len, "interrupted at cycle %.2f; resume with --resume %s", cyc,
                          r->checkpoint);
                 return DEM_INTERRUPTED;
@@ -751,7 +867,21 @@ enum dem_status dem_run_execute(struct dem_run *r, char *err, size_t len)
     if ((need_obs || need_snap) && record(r, need_snap, err, len))
         return DEM_ERR_IO;
     r->finished = 1;
-    return dem_run_write_output(r, err, len);
+    /* The finished state is checkpointed before the run file is written, so that a run file
+     * that cannot be written (a full disk) loses nothing: resuming this checkpoint only writes
+     * the file. Its failure alone is not fatal (the file may still fit). */
+    char cerr[1024] = "";
+    enum dem_status cst = dem_run_checkpoint(r, cerr, sizeof cerr);
+    st = dem_run_write_output(r, err, len);
+    if (st && cst == DEM_OK)
+        append_note(err, len, "; the finished run is kept in its checkpoint: free some space "
+                              "and run regolith run --resume %s to write the file",
+                    r->checkpoint);
+    else if (st) {
+        append_note(err, len, "; the final checkpoint could not be written either (%s)", cerr);
+        append_resume_hint(r, err, len);
+    }
+    return st;
 }
 
 /* Accessors for output.c */

@@ -2,7 +2,6 @@
  * Shared helpers of the sub-commands: the data directory and a scene's gravity magnitude, with
  * named bodies resolved through the seismic module (a_g = G M / R^2 with the body's radius
  * rule; physics.md sec. 10.5). */
-#include <ctype.h>
 #include <errno.h>
 #include <inttypes.h>
 #include <math.h>
@@ -98,12 +97,18 @@ int pipeline_parse_u64(const char *option, const char *text, uint64_t min, uint6
                        uint64_t *out, char *err, size_t len)
 {
     const char *t = text ? text : "";
+    /* digits only: strtoull itself would skip blanks and take "-1" as 2^64 - 1 */
+    size_t nd = strspn(t, "0123456789");
     char *end = NULL;
     errno = 0;
-    unsigned long long x = isdigit((unsigned char)t[0]) ? strtoull(t, &end, 10) : 0;
-    if (!isdigit((unsigned char)t[0]) || *end || errno == ERANGE) {
-        snprintf(err, len, "%s: expects a whole number from %" PRIu64 " to %" PRIu64 ", got '%s'",
-                 option, min, max, t);
+    unsigned long long x = nd ? strtoull(t, &end, 10) : 0;
+    if (!nd || t[nd] || end != t + nd || errno == ERANGE) {
+        if (nd && !t[nd])
+            snprintf(err, len, "%s: %s is too large (at most %" PRIu64 ")", option, t, max);
+        else
+            snprintf(err, len,
+                     "%s: expects a whole number from %" PRIu64 " to %" PRIu64 ", got '%s'",
+                     option, min, max, t);
         return -1;
     }
     if (x < min || x > max) {
@@ -119,18 +124,34 @@ int pipeline_parse_double(const char *option, const char *text, double min, doub
                           double *out, char *err, size_t len)
 {
     const char *t = text ? text : "";
+    /* a decimal number: optional sign, digits with at most one point (at least one digit),
+     * optional exponent; no blanks, no hex, no inf or nan (strtod takes all of those) */
+    const char *c = t + (t[0] == '-' || t[0] == '+');
+    size_t mant = strspn(c, "0123456789"), frac = 0;
+    if (c[mant] == '.')
+        frac = 1 + strspn(c + mant + 1, "0123456789");
+    int ok = mant + (frac ? frac - 1 : 0) > 0;
+    const char *e = c + mant + frac;
+    if (ok && (*e == 'e' || *e == 'E')) {
+        const char *d = e + 1 + (e[1] == '-' || e[1] == '+');
+        size_t nd = strspn(d, "0123456789");
+        ok = nd > 0;
+        e = d + nd;
+    }
+    ok = ok && !*e;
     char *end = NULL;
     errno = 0;
-    int starts = isdigit((unsigned char)t[0]) || t[0] == '.' ||
-                 ((t[0] == '-' || t[0] == '+') && (isdigit((unsigned char)t[1]) || t[1] == '.'));
-    double x = starts ? strtod(t, &end) : 0.0;
-    if (!starts || *end || errno == ERANGE || !isfinite(x)) {
-        snprintf(err, len, "%s: expects a finite number from %g to %g, got '%s'", option, min, max,
-                 t);
+    double x = ok ? strtod(t, &end) : 0.0;
+    if (!ok || *end || !isfinite(x) || (errno == ERANGE && fabs(x) > 1)) {
+        if (ok)
+            snprintf(err, len, "%s: %s is too large (%g to %g)", option, t, min, max);
+        else
+            snprintf(err, len, "%s: expects a number from %g to %g, got '%s'", option, min, max,
+                     t);
         return -1;
     }
     if (!(x >= min && x <= max)) {
-        snprintf(err, len, "%s: %g is out of range (%g to %g)", option, x, min, max);
+        snprintf(err, len, "%s: %s is out of range (%g to %g)", option, t, min, max);
         return -1;
     }
     *out = x;

@@ -1,6 +1,7 @@
 /* SPDX-License-Identifier: MIT
  * regolith: the command-line front end. Dispatches to the sub-commands listed in commands.h.
  * Exit codes: 0 ok, 1 run error, 2 usage or scene error. */
+#include <signal.h>
 #include <stdio.h>
 #include <string.h>
 
@@ -39,6 +40,9 @@ int cmd_version(int argc, char **argv)
 
 int main(int argc, char **argv)
 {
+    /* past a file-size limit (ulimit -f) a write then fails with EFBIG, which the writers
+     * report, instead of SIGXFSZ killing the process with its run unsaved */
+    signal(SIGXFSZ, SIG_IGN);
     if (argc < 2) {
         usage(stderr);
         return EXIT_USAGE;

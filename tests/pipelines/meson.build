@@ -16,3 +16,8 @@ test('run_resume', find_program('test_run.sh'),
 test('scaling', find_program('test_scaling.sh'),
   args : [regolith_exe, png_check],
   env : report_env, suite : 'pipelines', timeout : 420, is_parallel : false)
+test_parse = executable('test_parse', 'test_parse.c',
+  meson.project_source_root() / 'pipelines' / 'pipeline_util.c',
+  include_directories : [test_inc, include_directories('../../pipelines')],
+  dependencies : [core_dep, seismic_dep, m_dep])
+test('parse', test_parse, suite : 'pipelines', timeout : 30)
