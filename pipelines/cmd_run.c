@@ -97,28 +97,72 @@ static int load_scene(const char *path, struct dem_scene *s, double *a_g)
     return EXIT_OK;
 }
 
-static int parse_u64(const char *opt, const char *v, uint64_t *out)
+/* Strict option values (pipeline_parse_*), the message prefixed with the command. */
+static int opt_u64(const char *cmd, const char *opt, const char *v, uint64_t min, uint64_t max,
+                   uint64_t *out)
 {
-    char *end;
-    errno = 0;
-    unsigned long long x = strtoull(v, &end, 10);
-    if (*end || errno || v[0] == '-') {
-        fprintf(stderr, "regolith: %s expects a whole number, got '%s'\n", opt, v);
+    char err[512];
+    if (pipeline_parse_u64(opt, v, min, max, out, err, sizeof err)) {
+        fprintf(stderr, "regolith %s: %s\n", cmd, err);
+        return -1;
+    }
+    return 0;
+}
+
+/* A number in [min, max], or in (0, max] when positive is set. */
+static int opt_double(const char *cmd, const char *opt, const char *v, double min, double max,
+                      int positive, double *out)
+{
+    char err[512];
+    double x;
+    if (pipeline_parse_double(opt, v, min, max, &x, err, sizeof err)) {
+        fprintf(stderr, "regolith %s: %s\n", cmd, err);
+        return -1;
+    }
+    if (positive && !(x > 0)) {
+        fprintf(stderr, "regolith %s: %s: must be > 0, got '%s'\n", cmd, opt, v);
         return -1;
     }
     *out = x;
     return 0;
 }
 
-static int parse_pos(const char *opt, const char *v, double *out)
+/* The output and every file written beside it (temporary file, snapshot spool, checkpoints,
+ * XDMF sidecar) checked before the work starts: see pipeline_check_output. A checkpoint of an
+ * interrupted run at that name is not overwritten without --force. */
+static int check_run_output(const char *cmd, const char *out, int resume, int force,
+                            const char *const *inputs, size_t n_inputs)
 {
-    char *end;
-    double x = strtod(v, &end);
-    if (*end || !(x > 0) || !isfinite(x)) {
-        fprintf(stderr, "regolith: %s expects a positive number, got '%s'\n", opt, v);
+    char err[8192];
+    if (pipeline_check_output("-o", out, PIPELINE_FILE_RUN, force, inputs, n_inputs, err,
+                              sizeof err)) {
+        fprintf(stderr, "regolith %s: %s\n", cmd, err);
         return -1;
     }
-    *out = x;
+    char side[4200];
+    const char *suffix[] = {".tmp", ".snapshots", ".ckpt", ".ckpt.prev", ".ckpt.tmp", ".xdmf"};
+    for (size_t j = 0; j < sizeof suffix / sizeof suffix[0]; j++) {
+        if (j == 5) { /* run.h5 -> run.xdmf */
+            size_t n = strlen(out);
+            snprintf(side, sizeof side, "%.*s.xdmf",
+                     (int)(n > 3 && !strcmp(out + n - 3, ".h5") ? n - 3 : n), out);
+        } else
+            snprintf(side, sizeof side, "%.4000s%s", out, suffix[j]);
+        if (resume && j >= 1 && j <= 4)
+            continue; /* a resumed run's own spool and checkpoints */
+        for (size_t i = 0; i < n_inputs; i++)
+            if (inputs[i] && pipeline_same_file(side, inputs[i])) {
+                fprintf(stderr, "regolith %s: -o %s: its file %s is the input %s; writing it "
+                                "would destroy it\n", cmd, out, side, inputs[i]);
+                return -1;
+            }
+        if (!resume && j == 2 && !force && pipeline_file_kind(side) != PIPELINE_FILE_NONE) {
+            fprintf(stderr, "regolith %s: %s exists: an interrupted run of this output; continue "
+                            "it with regolith run --resume %s, or give --force to start over\n",
+                    cmd, side, side);
+            return -1;
+        }
+    }
     return 0;
 }
 
@@ -137,10 +181,11 @@ static void print_bed(const struct dem_world *w, const char *path)
 
 static void pour_usage(FILE *f)
 {
-    fprintf(f, "usage: regolith pour SCENE.ini -o BED.h5 [--seed S] [--quiet]\n\n"
+    fprintf(f, "usage: regolith pour SCENE.ini -o BED.h5 [--seed S] [--force] [--quiet]\n\n"
                "Pour the scene's bed: the intruder on the floor, the small particles dropped from\n"
                "random heights ([pour] z_min..z_max) until the bed is at rest. --seed overrides\n"
-               "[scene] seed and gives an independent bed.\n\n"
+               "[scene] seed and gives an independent bed. An existing BED.h5 is replaced only\n"
+               "when it is a bed file (--force: any file; never the scene itself).\n\n"
                "example:\n  regolith pour data/scenes/default.ini -o default-bed.h5 --seed 3\n");
 }
 
@@ -148,12 +193,13 @@ int cmd_pour(int argc, char **argv)
 {
     static const struct option opts[] = {{"output", required_argument, 0, 'o'},
                                          {"seed", required_argument, 0, 's'},
+                                         {"force", no_argument, 0, 'f'},
                                          {"quiet", no_argument, 0, 'q'},
                                          {"help", no_argument, 0, 'h'},
                                          {0, 0, 0, 0}};
     const char *out = NULL;
     uint64_t seed = 0;
-    int have_seed = 0, quiet = 0, c;
+    int have_seed = 0, quiet = 0, force = 0, c;
     optind = 1;
     while ((c = getopt_long(argc, argv, "o:s:qh", opts, NULL)) != -1) {
         switch (c) {
@@ -161,9 +207,12 @@ int cmd_pour(int argc, char **argv)
             out = optarg;
             break;
         case 's':
-            if (parse_u64("--seed", optarg, &seed))
+            if (opt_u64("pour", "--seed", optarg, 0, UINT64_MAX, &seed))
                 return EXIT_USAGE;
             have_seed = 1;
+            break;
+        case 'f':
+            force = 1;
             break;
         case 'q':
             quiet = 1;
@@ -179,6 +228,19 @@ int cmd_pour(int argc, char **argv)
     if (optind != argc - 1 || !out) {
         pour_usage(stderr);
         return EXIT_USAGE;
+    }
+    {
+        char perr[8192], tmp[4200];
+        const char *inputs[] = {argv[optind]};
+        snprintf(tmp, sizeof tmp, "%.4000s.tmp", out);
+        if (pipeline_check_output("-o", out, PIPELINE_FILE_BED, force, inputs, 1, perr,
+                                  sizeof perr) ||
+            (pipeline_same_file(tmp, argv[optind]) &&
+             snprintf(perr, sizeof perr, "-o %s: its file %s is the input %s", out, tmp,
+                      argv[optind]) > 0)) {
+            fprintf(stderr, "regolith pour: %s\n", perr);
+            return EXIT_USAGE;
+        }
     }
     struct dem_scene s;
     double a_g;
@@ -214,7 +276,7 @@ static void run_usage(FILE *f)
 {
     fprintf(f,
             "usage: regolith run SCENE.ini [--bed BED.h5] [-o OUT.h5] [--cycles N | --steps N]\n"
-            "                    [--seed S] [--threads T] [--quiet]\n"
+            "                    [--seed S] [--threads T] [--force] [--quiet]\n"
             "       regolith run --resume CHECKPOINT [-o OUT.h5] [--quiet]\n\n"
             "Shake a bed (poured first when --bed is not given) until [stop] says, writing one\n"
             "HDF5 (H5MD) run file. Checkpoints go to OUT.h5.ckpt every [output]\n"
@@ -229,6 +291,9 @@ static void run_usage(FILE *f)
             "                            run seeds side by side instead)\n"
             "  --checkpoint-minutes M    override [output] checkpoint_minutes\n"
             "  --checkpoint-steps N      also checkpoint every N steps\n"
+            "  --force                   replace an existing OUT.h5 that is not a run file, or\n"
+            "                            start over where OUT.h5.ckpt holds an interrupted run\n"
+            "                            (an input is never overwritten)\n"
             "  --quiet                   no progress on stderr\n\n"
             "examples:\n"
             "  regolith run data/scenes/quick.ini\n"
@@ -238,7 +303,8 @@ static void run_usage(FILE *f)
 
 int cmd_run(int argc, char **argv)
 {
-    enum { O_BED = 256, O_CYCLES, O_STEPS, O_SEED, O_THREADS, O_RESUME, O_CKMIN, O_CKSTEPS };
+    enum { O_BED = 256, O_CYCLES, O_STEPS, O_SEED, O_THREADS, O_RESUME, O_CKMIN, O_CKSTEPS,
+           O_FORCE };
     static const struct option opts[] = {{"output", required_argument, 0, 'o'},
                                          {"bed", required_argument, 0, O_BED},
                                          {"cycles", required_argument, 0, O_CYCLES},
@@ -248,12 +314,13 @@ int cmd_run(int argc, char **argv)
                                          {"resume", required_argument, 0, O_RESUME},
                                          {"checkpoint-minutes", required_argument, 0, O_CKMIN},
                                          {"checkpoint-steps", required_argument, 0, O_CKSTEPS},
+                                         {"force", no_argument, 0, O_FORCE},
                                          {"quiet", no_argument, 0, 'q'},
                                          {"help", no_argument, 0, 'h'},
                                          {0, 0, 0, 0}};
     const char *out = NULL, *bed_path = NULL, *resume = NULL;
     uint64_t seed = 0, threads = 0;
-    int have_seed = 0, quiet = 0, c;
+    int have_seed = 0, quiet = 0, force = 0, c;
     struct dem_run_options ro = {.checkpoint_minutes = -1};
     optind = 1;
     while ((c = getopt_long(argc, argv, "o:qh", opts, NULL)) != -1) {
@@ -265,34 +332,36 @@ int cmd_run(int argc, char **argv)
             bed_path = optarg;
             break;
         case O_CYCLES:
-            if (parse_pos("--cycles", optarg, &ro.cycles))
+            if (opt_double("run", "--cycles", optarg, 0, 1e9, 1, &ro.cycles))
                 return EXIT_USAGE;
             break;
         case O_STEPS:
-            if (parse_u64("--steps", optarg, &ro.steps) || !ro.steps) {
-                fprintf(stderr, "regolith: --steps must be > 0\n");
+            if (opt_u64("run", "--steps", optarg, 1, UINT64_MAX / 2, &ro.steps))
                 return EXIT_USAGE;
-            }
             break;
         case O_SEED:
-            if (parse_u64("--seed", optarg, &seed))
+            if (opt_u64("run", "--seed", optarg, 0, UINT64_MAX, &seed))
                 return EXIT_USAGE;
             have_seed = 1;
             break;
         case O_THREADS:
-            if (parse_u64("--threads", optarg, &threads) || threads > 1024)
+            if (opt_u64("run", "--threads", optarg, 0, 1024, &threads))
                 return EXIT_USAGE;
             break;
         case O_RESUME:
             resume = optarg;
             break;
         case O_CKMIN:
-            if (parse_pos("--checkpoint-minutes", optarg, &ro.checkpoint_minutes))
+            if (opt_double("run", "--checkpoint-minutes", optarg, 0, 1e9, 0,
+                           &ro.checkpoint_minutes))
                 return EXIT_USAGE;
             break;
         case O_CKSTEPS:
-            if (parse_u64("--checkpoint-steps", optarg, &ro.checkpoint_steps))
+            if (opt_u64("run", "--checkpoint-steps", optarg, 0, UINT64_MAX, &ro.checkpoint_steps))
                 return EXIT_USAGE;
+            break;
+        case O_FORCE:
+            force = 1;
             break;
         case 'q':
             quiet = 1;
@@ -309,6 +378,11 @@ int cmd_run(int argc, char **argv)
         run_usage(stderr);
         return EXIT_USAGE;
     }
+    if (resume && (bed_path || have_seed)) {
+        fprintf(stderr, "regolith run: --resume continues a run as it was started: no --bed or "
+                        "--seed\n");
+        return EXIT_USAGE;
+    }
     if (ro.cycles > 0 && ro.steps) {
         fprintf(stderr, "regolith run: give --cycles or --steps, not both\n");
         return EXIT_USAGE;
@@ -323,6 +397,9 @@ int cmd_run(int argc, char **argv)
     enum dem_status st;
     char default_out[512];
     if (resume) {
+        const char *inputs[] = {resume};
+        if (out && check_run_output("run", out, 1, force, inputs, 1))
+            return EXIT_USAGE;
         ro.output = out;
         st = dem_run_resume(&run, resume, &ro, err, sizeof err);
         if (st) {
@@ -342,6 +419,9 @@ int cmd_run(int argc, char **argv)
             snprintf(default_out, sizeof default_out, "results/%.400s.h5", s.name);
             out = default_out;
         }
+        const char *inputs[] = {argv[optind], bed_path};
+        if (check_run_output("run", out, 0, force, inputs, 2))
+            return EXIT_USAGE;
         ro.output = out;
         struct dem_world *bed = NULL;
         if (bed_path) {

@@ -9,7 +9,11 @@
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
+#include <sys/stat.h>
 #include <time.h>
+#include <unistd.h>
+
+#include <hdf5.h>
 
 #include "pipeline_util.h"
 #include "seismic.h"
@@ -155,5 +159,129 @@ int pipeline_parse_double(const char *option, const char *text, double min, doub
         return -1;
     }
     *out = x;
+    return 0;
+}
+
+static int h5_attr_is(hid_t obj, const char *name, const char *want)
+{
+    if (H5Aexists(obj, name) <= 0)
+        return 0;
+    hid_t a = H5Aopen(obj, name, H5P_DEFAULT);
+    if (a < 0)
+        return 0;
+    char buf[64] = "";
+    hid_t t = H5Tcopy(H5T_C_S1);
+    H5Tset_size(t, sizeof buf - 1);
+    hid_t ft = H5Aget_type(a);
+    int ok = H5Tget_class(ft) == H5T_STRING && H5Aread(a, t, buf) >= 0 && !strcmp(buf, want);
+    H5Tclose(ft);
+    H5Tclose(t);
+    H5Aclose(a);
+    return ok;
+}
+
+enum pipeline_file_kind pipeline_file_kind(const char *path)
+{
+    struct stat st;
+    if (stat(path, &st))
+        return lstat(path, &st) ? PIPELINE_FILE_NONE : PIPELINE_FILE_NOT_REGULAR;
+    if (!S_ISREG(st.st_mode))
+        return PIPELINE_FILE_NOT_REGULAR;
+    H5Eset_auto2(H5E_DEFAULT, NULL, NULL);
+    if (H5Fis_hdf5(path) <= 0)
+        return PIPELINE_FILE_OTHER;
+    hid_t f = H5Fopen(path, H5F_ACC_RDONLY, H5P_DEFAULT);
+    if (f < 0)
+        return PIPELINE_FILE_OTHER;
+    enum pipeline_file_kind k = PIPELINE_FILE_OTHER;
+    if (h5_attr_is(f, "kind", "regolith bed"))
+        k = PIPELINE_FILE_BED;
+    else if (h5_attr_is(f, "kind", "regolith checkpoint"))
+        k = PIPELINE_FILE_CHECKPOINT;
+    else if (H5Lexists(f, "summary", H5P_DEFAULT) > 0 &&
+             H5Lexists(f, "h5md", H5P_DEFAULT) > 0 &&
+             H5Lexists(f, "h5md/creator", H5P_DEFAULT) > 0) {
+        hid_t c = H5Gopen2(f, "h5md/creator", H5P_DEFAULT);
+        if (c >= 0) {
+            if (h5_attr_is(c, "name", "regolith"))
+                k = PIPELINE_FILE_RUN;
+            H5Gclose(c);
+        }
+    }
+    H5Fclose(f);
+    return k;
+}
+
+const char *pipeline_file_kind_name(enum pipeline_file_kind k)
+{
+    switch (k) {
+    case PIPELINE_FILE_RUN:
+        return "a regolith run file";
+    case PIPELINE_FILE_BED:
+        return "a regolith bed file";
+    case PIPELINE_FILE_CHECKPOINT:
+        return "a regolith checkpoint";
+    case PIPELINE_FILE_NOT_REGULAR:
+        return "not a regular file";
+    case PIPELINE_FILE_OTHER:
+        return "not a file regolith wrote";
+    default:
+        return "absent";
+    }
+}
+
+int pipeline_same_file(const char *a, const char *b)
+{
+    struct stat sa, sb;
+    return a && b && !stat(a, &sa) && !stat(b, &sb) && sa.st_dev == sb.st_dev &&
+           sa.st_ino == sb.st_ino;
+}
+
+int pipeline_check_output(const char *option, const char *path,
+                          enum pipeline_file_kind replaceable, int force,
+                          const char *const *inputs, size_t n_inputs, char *err, size_t len)
+{
+    if (!path || !path[0]) {
+        snprintf(err, len, "%s: the output path is empty", option);
+        return -1;
+    }
+    size_t n = strlen(path);
+    struct stat st;
+    if (path[n - 1] == '/' || (!stat(path, &st) && S_ISDIR(st.st_mode))) {
+        snprintf(err, len, "%s %s: is a folder; give a file name in it", option, path);
+        return -1;
+    }
+    char dir[4096];
+    snprintf(dir, sizeof dir, "%s", path);
+    char *slash = strrchr(dir, '/');
+    if (slash)
+        slash[slash == dir ? 1 : 0] = 0;
+    else
+        snprintf(dir, sizeof dir, ".");
+    if (stat(dir, &st) || !S_ISDIR(st.st_mode)) {
+        snprintf(err, len, "%s %s: the folder %s does not exist", option, path, dir);
+        return -1;
+    }
+    if (access(dir, W_OK | X_OK)) {
+        snprintf(err, len, "%s %s: the folder %s cannot be written (%s)", option, path, dir,
+                 strerror(errno));
+        return -1;
+    }
+    for (size_t i = 0; i < n_inputs; i++)
+        if (inputs[i] && pipeline_same_file(path, inputs[i])) {
+            snprintf(err, len, "%s %s: is the input %s; writing it would destroy it", option,
+                     path, inputs[i]);
+            return -1;
+        }
+    enum pipeline_file_kind k = pipeline_file_kind(path);
+    if (k == PIPELINE_FILE_NOT_REGULAR) {
+        snprintf(err, len, "%s %s: exists and is not a regular file", option, path);
+        return -1;
+    }
+    if (k != PIPELINE_FILE_NONE && k != replaceable && !force) {
+        snprintf(err, len, "%s %s: exists and is %s; it is not replaced without --force", option,
+                 path, pipeline_file_kind_name(k));
+        return -1;
+    }
     return 0;
 }

@@ -36,4 +36,28 @@ int pipeline_parse_u64(const char *option, const char *text, uint64_t min, uint6
 int pipeline_parse_double(const char *option, const char *text, double min, double max,
                           double *out, char *err, size_t len);
 
+/* What an existing path holds, so a command never replaces a file it did not write. */
+enum pipeline_file_kind {
+    PIPELINE_FILE_NONE,        /* nothing there */
+    PIPELINE_FILE_RUN,         /* a regolith run file (H5MD with /summary, creator regolith) */
+    PIPELINE_FILE_BED,         /* a regolith bed file */
+    PIPELINE_FILE_CHECKPOINT,  /* a regolith checkpoint */
+    PIPELINE_FILE_OTHER,       /* any other regular file */
+    PIPELINE_FILE_NOT_REGULAR  /* a folder, device, FIFO, ... */
+};
+enum pipeline_file_kind pipeline_file_kind(const char *path);
+const char *pipeline_file_kind_name(enum pipeline_file_kind k);
+
+/* 1 when a and b exist and are the same file (same device and inode: hard links and symlinks
+ * included). */
+int pipeline_same_file(const char *a, const char *b);
+
+/* Check an output path before any work starts: not empty, not a folder, in an existing folder
+ * that can be written, never the same file as one of the inputs (n_inputs paths, NULL entries
+ * skipped), and an existing file there only replaced when it is of kind `replaceable` or
+ * `force` is set. Returns 0, or -1 with "OPTION PATH: why" in err. */
+int pipeline_check_output(const char *option, const char *path,
+                          enum pipeline_file_kind replaceable, int force,
+                          const char *const *inputs, size_t n_inputs, char *err, size_t len);
+
 #endif
