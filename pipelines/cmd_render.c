@@ -371,7 +371,8 @@ static int read_block(struct run *r, hid_t ds, size_t k, double *buf)
 struct args {
     const char *input, *output, *movie, *font;
     enum { SEL_LAST, SEL_TIME, SEL_CYCLE, SEL_FRAME, SEL_ALL } sel;
-    double sel_value;
+    double sel_value;   /* --time, --cycle */
+    uint64_t sel_frame; /* --frame */
     long width, height, fps, level;
     int rgba, timing, quiet, have_window;
     double window[4];
@@ -420,14 +421,6 @@ static void usage(FILE *out)
             "exit codes: 0 ok, 1 run error (rendering, writing), 2 usage or input error\n");
 }
 
-static int parse_num(const char *s, double *out)
-{
-    char *end;
-    errno = 0;
-    *out = strtod(s, &end);
-    return errno || end == s || *end || !isfinite(*out) ? -1 : 0;
-}
-
 static int parse_args(int argc, char **argv, struct args *a)
 {
     memset(a, 0, sizeof *a);
@@ -438,17 +431,25 @@ static int parse_args(int argc, char **argv, struct args *a)
     int n_sel = 0;
     for (int i = 1; i < argc; i++) {
         const char *o = argv[i], *v = i + 1 < argc ? argv[i + 1] : NULL;
-        double x;
+        double x = 0;
+        uint64_t u = 0;
+        char perr[512];
         int takes = 1;
 #define NEED_VALUE                                                                      \
     if (!v) {                                                                           \
         fprintf(stderr, "regolith render: %s needs a value\n", o);                      \
         return -1;                                                                      \
     }
-#define NUMBER(lo)                                                                      \
+#define NUMBER(lo, hi)                                                                  \
     NEED_VALUE;                                                                         \
-    if (parse_num(v, &x) || x < (lo)) {                                                 \
-        fprintf(stderr, "regolith render: %s: '%s' is not a number >= %g\n", o, v, (double)(lo)); \
+    if (pipeline_parse_double(o, v, (lo), (hi), &x, perr, sizeof perr)) {               \
+        fprintf(stderr, "regolith render: %s\n", perr);                                 \
+        return -1;                                                                      \
+    }
+#define WHOLE(lo, hi)                                                                   \
+    NEED_VALUE;                                                                         \
+    if (pipeline_parse_u64(o, v, (lo), (hi), &u, perr, sizeof perr)) {                  \
+        fprintf(stderr, "regolith render: %s\n", perr);                                 \
         return -1;                                                                      \
     }
         if (!strcmp(o, "-h") || !strcmp(o, "--help")) {
@@ -457,38 +458,35 @@ static int parse_args(int argc, char **argv, struct args *a)
         } else if (!strcmp(o, "-o") || !strcmp(o, "--output")) {
             NEED_VALUE;
             a->output = v;
-        } else if (!strcmp(o, "--time") || !strcmp(o, "--cycle") || !strcmp(o, "--frame")) {
-            NUMBER(o[2] == 't' ? -DBL_MAX : 0);
-            a->sel = o[2] == 't' ? SEL_TIME : o[2] == 'c' ? SEL_CYCLE : SEL_FRAME;
+        } else if (!strcmp(o, "--time") || !strcmp(o, "--cycle")) {
+            NUMBER(o[2] == 't' ? -DBL_MAX : 0, DBL_MAX);
+            a->sel = o[2] == 't' ? SEL_TIME : SEL_CYCLE;
             a->sel_value = x;
+            n_sel++;
+        } else if (!strcmp(o, "--frame")) {
+            WHOLE(0, UINT64_MAX);
+            a->sel = SEL_FRAME;
+            a->sel_frame = u;
             n_sel++;
         } else if (!strcmp(o, "--all")) {
             a->sel = SEL_ALL;
             n_sel++;
             takes = 0;
         } else if (!strcmp(o, "--width") || !strcmp(o, "--height")) {
-            NUMBER(1);
-            if (x > 16384 || x != floor(x)) {
-                fprintf(stderr, "regolith render: %s must be a whole number 1 ... 16384\n", o);
-                return -1;
-            }
-            *(o[2] == 'w' ? &a->width : &a->height) = (long)x;
+            WHOLE(1, 16384);
+            *(o[2] == 'w' ? &a->width : &a->height) = (long)u;
         } else if (!strcmp(o, "--slab")) {
-            NUMBER(0);
+            NUMBER(0, DBL_MAX);
             a->opt.slab = x;
         } else if (!strcmp(o, "--vmax")) {
-            NUMBER(0);
+            NUMBER(0, DBL_MAX);
             a->opt.speed_max = x;
         } else if (!strcmp(o, "--fps")) {
-            NUMBER(1);
-            a->fps = (long)x;
+            WHOLE(1, 1000);
+            a->fps = (long)u;
         } else if (!strcmp(o, "--level")) {
-            NUMBER(0);
-            if (x > 9) {
-                fprintf(stderr, "regolith render: --level must be 0 ... 9\n");
-                return -1;
-            }
-            a->level = (long)x;
+            WHOLE(0, 9);
+            a->level = (long)u;
         } else if (!strcmp(o, "--color")) {
             NEED_VALUE;
             if (!strcmp(v, "kind"))
@@ -514,8 +512,14 @@ static int parse_args(int argc, char **argv, struct args *a)
         } else if (!strcmp(o, "--window")) {
             NEED_VALUE;
             double *w = a->window;
-            char tail;
-            if (sscanf(v, "%lf,%lf,%lf,%lf%c", &w[0], &w[1], &w[2], &w[3], &tail) != 4 ||
+            char buf[512];
+            snprintf(buf, sizeof buf, "%s", v);
+            int nw = 0, bad = strlen(v) >= sizeof buf;
+            for (char *save = NULL, *t = strtok_r(buf, ",", &save); t && !bad;
+                 t = strtok_r(NULL, ",", &save))
+                bad = nw == 4 || pipeline_parse_double("--window", t, -DBL_MAX, DBL_MAX, &w[nw++],
+                                                       perr, sizeof perr);
+            if (bad || nw != 4 || strstr(v, ",,") || v[0] == ',' || v[strlen(v) - 1] == ',' ||
                 !(w[1] > w[0]) || !(w[3] > w[2])) {
                 fprintf(stderr, "regolith render: --window wants XLO,XHI,ZLO,ZHI with XLO < XHI "
                                 "and ZLO < ZHI, got '%s'\n", v);
@@ -542,6 +546,7 @@ static int parse_args(int argc, char **argv, struct args *a)
             return -1;
         }
 #undef NUMBER
+#undef WHOLE
 #undef NEED_VALUE
         i += takes;
     }
@@ -670,15 +675,35 @@ int cmd_render(int argc, char **argv)
     if (a.sel == SEL_ALL)
         first = 0;
     else if (a.sel == SEL_FRAME) {
-        if (a.sel_value >= (double)r.n_frames || a.sel_value != floor(a.sel_value)) {
-            fprintf(stderr, "regolith render: %s: --frame %g: the file has snapshots 0 ... %zu\n",
-                    r.path, a.sel_value, r.n_frames - 1);
+        if (a.sel_frame >= r.n_frames) {
+            fprintf(stderr, "regolith render: %s: --frame %llu: past the end; the file has "
+                            "snapshots 0 ... %zu\n",
+                    r.path, (unsigned long long)a.sel_frame, r.n_frames - 1);
             rc = EXIT_USAGE;
             goto done;
         }
-        first = last = (size_t)a.sel_value;
-    } else if (a.sel == SEL_TIME || a.sel == SEL_CYCLE)
-        first = last = nearest(&r, a.sel == SEL_CYCLE, a.sel_value);
+        first = last = (size_t)a.sel_frame;
+    } else if (a.sel == SEL_TIME || a.sel == SEL_CYCLE) {
+        int by_cycle = a.sel == SEL_CYCLE;
+        double lo = by_cycle ? frame_cycle(&r, 0) : r.time[0];
+        double hi = by_cycle ? frame_cycle(&r, r.n_frames - 1) : r.time[r.n_frames - 1];
+        /* within half a snapshot interval of the first or last snapshot (half a cycle when
+         * there is one snapshot) is near enough; beyond, the run has no such snapshot */
+        double tol = r.n_frames > 1 ? 0.5 * (hi - lo) / (double)(r.n_frames - 1)
+                     : by_cycle      ? 0.5
+                     : r.omega > 0   ? 0.5 * 2.0 * acos(-1.0) / r.omega
+                                     : 0.0;
+        if (a.sel_value < lo - tol || a.sel_value > hi + tol) {
+            fprintf(stderr, "regolith render: %s: --%s %g: %s the run; its %zu snapshot%s cover "
+                            "%s %.6g ... %.6g\n",
+                    r.path, by_cycle ? "cycle" : "time", a.sel_value,
+                    a.sel_value > hi ? "past the end of" : "before the start of", r.n_frames,
+                    r.n_frames == 1 ? "" : "s", by_cycle ? "cycles" : "times [s]", lo, hi);
+            rc = EXIT_USAGE;
+            goto done;
+        }
+        first = last = nearest(&r, by_cycle, a.sel_value);
+    }
 
     x = malloc((r.n ? r.n : 1) * 3 * sizeof *x);
     v = malloc((r.n ? r.n : 1) * 3 * sizeof *v);

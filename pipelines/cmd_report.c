@@ -6,6 +6,8 @@
  * else $REGOLITH_DATA, else the source tree's data/, else the installed share/regolith.
  * Exit codes: 0 ok, 1 run error (cannot write), 2 usage or input error. */
 #include <errno.h>
+#include <float.h>
+#include <math.h>
 #include <stdarg.h>
 #include <stdio.h>
 #include <stdlib.h>
@@ -15,6 +17,7 @@
 #include <unistd.h>
 
 #include "commands.h"
+#include "pipeline_util.h"
 #include "report.h"
 #include "seismic.h"
 
@@ -93,26 +96,37 @@ __attribute__((format(printf, 1, 2))) static int usage_error(const char *fmt, ..
     return EXIT_USAGE;
 }
 
+/* A finite number, the whole string (pipeline_parse_double); 1 on success. */
 static int parse_number(const char *text, double *v)
 {
-    char *end;
-    errno = 0;
-    *v = strtod(text, &end);
-    return end != text && *end == '\0' && errno == 0;
+    char err[256];
+    return pipeline_parse_double("value", text, -DBL_MAX, DBL_MAX, v, err, sizeof err) == 0;
 }
 
 /* A length with optional unit: "5.5km", "100m", "10cm", "250" (cm). */
 static int parse_length(const char *text, double *cm)
 {
-    char *end;
-    errno = 0;
-    double v = strtod(text, &end);
-    if (end == text || errno)
+    static const struct {
+        const char *unit;
+        double scale;
+    } units[] = {{"km", 1e5}, {"cm", 1.0}, {"m", 100.0}};
+    char num[128];
+    size_t n = strlen(text);
+    double scale = 1.0;
+    for (size_t u = 0; u < sizeof units / sizeof units[0]; u++) {
+        size_t k = strlen(units[u].unit);
+        if (n > k && !strcmp(text + n - k, units[u].unit)) {
+            scale = units[u].scale;
+            n -= k;
+            break;
+        }
+    }
+    if (n >= sizeof num)
         return 0;
-    double scale = !strcmp(end, "") || !strcmp(end, "cm") ? 1.0 : !strcmp(end, "m") ? 100.0
-                                                             : !strcmp(end, "km")    ? 1e5
-                                                                                     : 0.0;
-    if (scale == 0.0 || !(v > 0))
+    memcpy(num, text, n);
+    num[n] = 0;
+    double v;
+    if (!parse_number(num, &v) || !(v > 0) || !isfinite(v * scale))
         return 0;
     *cm = v * scale;
     return 1;
