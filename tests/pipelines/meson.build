@@ -21,3 +21,6 @@ test_parse = executable('test_parse', 'test_parse.c',
   include_directories : [test_inc, include_directories('../../pipelines')],
   dependencies : [core_dep, seismic_dep, m_dep])
 test('parse', test_parse, suite : 'pipelines', timeout : 30)
+test('cli', find_program('test_cli.sh'),
+  args : [regolith_exe, meson.project_source_root()],
+  env : report_env, suite : 'pipelines', timeout : 120)

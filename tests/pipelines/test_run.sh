@@ -33,14 +33,10 @@ check "render one snapshot of a real run file" "[ -s first.png ] && head -c 8 fi
 nsnap=$(grep -o 'snapshots: [0-9]*' info.out | grep -o '[0-9]*')
 check "render every snapshot ($nsnap) as numbered frames" "[ \$(ls frames/*.png | wc -l) = $nsnap ] && [ $nsnap -gt 5 ]"
 
-same() { # the time series, the snapshots and the final state, bit for bit (h5diff exits 0 for
-  # datasets of different shapes, "not comparable", so that is checked too)
-  local g out
-  for g in /observables /particles; do
-    out=$(h5diff -c "$1" "$2" "$g" "$g" 2>&1) || return 1
-    if echo "$out" | grep -qi "not comparable"; then return 1; fi
-  done
-  return 0
+same() { # every group bit for bit: /particles, /observables, /parameters (every attribute and
+  # dataset) and /summary except its two wall-clock attributes; h5diff exits 0 for datasets of
+  # different shapes ("not comparable"), so that is checked too
+  bash "$src/tests/pipelines/same_run.sh" "$1" "$2"
 }
 # the comparison can fail: a run of another seed differs
 "$regolith" run "$scene" --bed bed.h5 -o other.h5 --quiet --steps 20000 > /dev/null 2>&1
@@ -77,6 +73,43 @@ check "a truncated checkpoint is refused with exit 2" "[ $rc = 2 ] && grep -q 't
 check "the message points at the previous checkpoint" "grep -q 'd.h5.ckpt.prev' d2.out && [ -f d.h5.ckpt.prev ]"
 "$regolith" run --resume d.h5.ckpt.prev -o d.h5 --quiet > d3.out 2>&1
 check "the previous checkpoint resumes to the same bits" "same a.h5 d.h5"
+
+# a --steps run resumed is the same file as the uninterrupted one, /summary included (it said
+# "stopped by cycles": the steps option was not restored on resume)
+"$regolith" run "$scene" --bed bed.h5 -o s1.h5 --quiet --steps 150000 > /dev/null 2>&1
+"$regolith" run "$scene" --bed bed.h5 -o s2.h5 --quiet --steps 150000 --checkpoint-steps 40000 > s2.out 2>&1 &
+pid=$!
+for _ in $(seq 1 600); do [ -f s2.h5.ckpt.prev ] && break; sleep 0.05; done
+kill -KILL $pid 2>/dev/null; wait $pid 2>/dev/null
+"$regolith" run --resume s2.h5.ckpt --quiet > s2r.out 2>&1
+check "a resumed --steps run says stopped by steps" "h5dump -a /summary/stopped_by s2.h5 | grep -q '\"steps\"'"
+check "a resumed --steps run is bit-identical, /summary and /parameters included" "same s1.h5 s2.h5"
+
+# a checkpoint copied to another folder (with its snapshot spool) resumes there
+run_until_prev e.h5 KILL
+mkdir -p moved && mv e.h5.ckpt e.h5.snapshots moved/ && rm -f e.h5.ckpt.prev
+"$regolith" run --resume moved/e.h5.ckpt --quiet > e2.out 2>&1; rc=$?
+check "a checkpoint moved to another folder resumes, writing beside it" "[ $rc = 0 ] && [ -f moved/e.h5 ] && [ ! -f moved/e.h5.snapshots ] && same a.h5 moved/e.h5"
+
+# a leftover temporary checkpoint (a kill inside a checkpoint write) is removed by the resume
+run_until_prev t.h5 KILL
+cp t.h5.ckpt t.h5.ckpt.tmp
+"$regolith" run --resume t.h5.ckpt --quiet > t2.out 2>&1
+check "a leftover .ckpt.tmp is removed after a successful resume" "[ -f t.h5 ] && [ ! -e t.h5.ckpt.tmp ] && [ ! -e t.h5.ckpt.prev ]"
+
+# a checkpoint that fails its checksum names the previous good one
+run_until_prev g.h5 KILL
+python3 - g.h5.ckpt <<'PY'
+import sys
+p = sys.argv[1]; b = bytearray(open(p, 'rb').read())
+# flip bytes in the last quarter (compressed, checksummed datasets), not the superblock
+for k in range(len(b) * 3 // 4, len(b) - 64, 997): b[k] ^= 0x5a
+open(p, 'wb').write(b)
+PY
+"$regolith" run --resume g.h5.ckpt --quiet > g2.out 2>&1; rc=$?
+check "a corrupt checkpoint is refused with exit 2 and names the good .prev" "[ $rc = 2 ] && grep -q 'still there: regolith run --resume g.h5.ckpt.prev' g2.out"
+"$regolith" run --resume g.h5.ckpt.prev --quiet > g3.out 2>&1
+check "the named .prev resumes to the same bits" "same a.h5 g.h5"
 
 sed 's/^count = 150/count = 140/' "$scene" > other.ini
 "$regolith" run other.ini --bed bed.h5 -o x.h5 --quiet > mm.out 2>&1; rc=$?
