@@ -13,6 +13,7 @@ core_tests = {
   'scene' : 30,
   'walls' : 60,
   'golden' : 30,
+  'disk_full' : 60,
 }
 foreach name, timeout : core_tests
   exe = executable('test_core_' + name, 'test_' + name + '.c',

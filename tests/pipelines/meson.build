@@ -24,3 +24,6 @@ test('parse', test_parse, suite : 'pipelines', timeout : 30)
 test('cli', find_program('test_cli.sh'),
   args : [regolith_exe, meson.project_source_root()],
   env : report_env, suite : 'pipelines', timeout : 120)
+test('full_disk', find_program('test_full_disk.sh'),
+  args : [regolith_exe, meson.project_source_root()],
+  suite : 'pipelines', timeout : 120, is_parallel : false)
