@@ -27,3 +27,6 @@ test('cli', find_program('test_cli.sh'),
 test('full_disk', find_program('test_full_disk.sh'),
   args : [regolith_exe, meson.project_source_root()],
   suite : 'pipelines', timeout : 120, is_parallel : false)
+test('kill_resume', find_program('test_kill_resume.sh'),
+  args : [regolith_exe, meson.project_source_root()],
+  suite : 'pipelines', timeout : 300, is_parallel : false)
