@@ -25,7 +25,8 @@ cp q.ini q.orig; cp bed.h5 bed.orig
 refused() {
   local name=$1 re=$2; shift 2
   rm -f out.h5
-  "$@" > msg.out 2>&1; local rc=$?
+  # bounded: before the fix --steps ' -1' ran 2^64 - 1 steps
+  timeout 60 "$@" > msg.out 2>&1; local rc=$?
   if [ $rc = 2 ] && grep -Eq -- "$re" msg.out && [ ! -e out.h5 ]; then echo "ok: $name"
   else echo "FAIL: $name (exit $rc: $(head -c 300 msg.out))"; fails=$((fails+1)); fi
 }
