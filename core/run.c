@@ -375,10 +375,17 @@ enum dem_status dem_run_checkpoint(struct dem_run *r, char *err, size_t len)
         snprintf(err, len, "checkpoint: %s", werr);
         return DEM_ERR_IO;
     }
-    if (access(r->checkpoint, F_OK) == 0 && rename(r->checkpoint, prev)) {
-        snprintf(err, len, "%s: cannot keep the previous checkpoint: %s", prev, strerror(errno));
-        remove(tmp);
-        return DEM_ERR_IO;
+    /* the previous checkpoint becomes .prev by a hard link, so that a checkpoint is at its
+     * name at every moment (the rename below replaces it atomically); where the file system
+     * has no hard links, by a rename */
+    if (access(r->checkpoint, F_OK) == 0) {
+        remove(prev);
+        if (link(r->checkpoint, prev) && rename(r->checkpoint, prev)) {
+            snprintf(err, len, "%s: cannot keep the previous checkpoint: %s", prev,
+                     strerror(errno));
+            remove(tmp);
+            return DEM_ERR_IO;
+        }
     }
     if (rename(tmp, r->checkpoint)) {
         snprintf(err, len, "%s: cannot rename the checkpoint into place: %s", r->checkpoint,

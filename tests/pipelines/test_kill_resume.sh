@@ -51,7 +51,9 @@ for k in $(seq 1 "$trials"); do
     second=$((second+1)); classify $o; where="$where; resume killed after $ms2 ms: $landed"
   fi
   if [ ! -e $o ]; then
+    # a checkpoint is at its name at every moment (a kill never leaves only .prev)
     if [ -e $o.ckpt ]; then "$regolith" run --resume $o.ckpt --quiet > r$k.out 2>&1
+    elif [ -e $o.ckpt.prev ]; then echo "only $o.ckpt.prev is left" > r$k.out
     else "$regolith" run "$scene" --bed bed.h5 -o $o --quiet --force > r$k.out 2>&1; fi
   fi
   if [ -f $o ] && bash "$src/tests/pipelines/same_run.sh" ref.h5 $o 2> diff$k.out && \
