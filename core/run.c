@@ -422,9 +422,8 @@ static enum dem_status plan(struct dem_run *r, char *err, size_t len)
     double steps = ceil(cycles * r->d.period / r->d.dt - 1e-9);
     /* a double of 2^63 or more (or not finite) has no uint64 value: refuse it, naming it */
     if (!(steps >= 0 && steps < 9.2e18)) {
-        snprintf(err, len, "run: %s %.6g cycles would be %.3g steps of %.4g s: more than a run "
-                 "can count", r->o.cycles > 0 ? "--cycles" : "[stop] cycles =", cycles, steps,
-                 r->d.dt);
+        snprintf(err, len, "%s %.6g would be %.3g steps of %.4g s: more than a run can count",
+                 r->o.cycles > 0 ? "--cycles" : "[stop] cycles =", cycles, steps, r->d.dt);
         return DEM_ERR_INVALID;
     }
     r->planned = (uint64_t)steps;

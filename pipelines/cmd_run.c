@@ -443,7 +443,7 @@ int cmd_run(int argc, char **argv)
         st = dem_run_create(&run, &s, a_g, bed, &ro, err, sizeof err);
         if (st) {
             fprintf(stderr, "regolith run: %s\n", err);
-            return EXIT_RUN_ERROR;
+            return st == DEM_ERR_INVALID ? EXIT_USAGE : EXIT_RUN_ERROR;
         }
     }
     st = dem_run_execute(run, err, sizeof err);

@@ -25,12 +25,15 @@ cp q.ini q.orig; cp bed.h5 bed.orig
 refused() {
   local name=$1 re=$2; shift 2
   rm -f out.h5
-  # bounded: before the fix --steps ' -1' ran 2^64 - 1 steps
-  timeout 60 "$@" > msg.out 2>&1; local rc=$?
+  # bounded: before the fix --steps ' -1' ran 2^64 - 1 steps (the helpers run, rend and rep
+  # are exported functions, so the bounded shell can call them)
+  timeout 60 bash -c '"$@"' bash "$@" > msg.out 2>&1; local rc=$?
   if [ $rc = 2 ] && grep -Eq -- "$re" msg.out && [ ! -e out.h5 ]; then echo "ok: $name"
   else echo "FAIL: $name (exit $rc: $(head -c 300 msg.out))"; fails=$((fails+1)); fi
 }
+export regolith
 run() { "$regolith" run q.ini --bed bed.h5 -o out.h5 --quiet "$@"; }
+export -f run
 refused "--cycles 1e30 is out of range" "--cycles: 1e30 is out of range" run --cycles 1e30
 refused "--cycles 0" "--cycles: must be > 0" run --cycles 0
 refused "--cycles inf" "--cycles: expects a number" run --cycles inf
@@ -48,6 +51,8 @@ refused "--threads 1025 says why" "--threads: 1025 is out of range \(0 to 1024\)
 refused "--threads -1" "--threads: expects a whole number" run --threads -1
 refused "--checkpoint-minutes -1" "--checkpoint-minutes: -1 is out of range" run --checkpoint-minutes -1
 refused "--checkpoint-steps x" "--checkpoint-steps: expects a whole number" run --checkpoint-steps x
+sed 's/^cycles = 24/cycles = 1e30/' q.ini > huge.ini
+refused "[stop] cycles = 1e30 is refused, not cast to a step count" "\[stop\] cycles = 1e\+30 would be .* steps" "$regolith" run huge.ini --bed bed.h5 -o out.h5 --quiet
 refused "pour --seed -3" "--seed: expects a whole number" "$regolith" pour q.ini -o out.h5 --seed -3
 refused "--resume with --bed" "--resume continues a run as it was started" "$regolith" run --resume x.ckpt --bed bed.h5
 # a seed is an integer: 2^53 + 1 survives (a double would make it 2^53)
@@ -93,6 +98,7 @@ check "nothing was poured for the refused runs" "[ ! -e results ]"
 
 # render: the selectors past the end of the run
 rend() { "$regolith" render run.h5 --width 64 --height 64 -o out.png --quiet "$@"; }
+export -f rend
 "$regolith" run q.ini --bed bed.h5 -o run.h5 --quiet --cycles 4 > /dev/null 2>&1
 refused "render --cycle 999 past the end" "--cycle 999: past the end of the run; its 3 snapshots cover cycles 0 ... 4" rend --cycle 999
 refused "render --time 1e9 past the end" "--time 1e\+09: past the end of the run" rend --time 1e9
@@ -109,6 +115,7 @@ rm -f out.png
 
 # report
 rep() { "$regolith" report itokawa -o rep "$@"; }
+export -f rep
 refused "report --eta 0x1p-3" "--eta must be a number" rep --eta 0x1p-3
 refused "report --eta ' 1e-4'" "--eta must be a number" rep --eta ' 1e-4'
 refused "report --grain 1e400m" "--grain must be a positive length" rep --grain 1e400m
