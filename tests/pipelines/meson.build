@@ -1,6 +1,8 @@
 # SPDX-License-Identifier: MIT
 # pipelines suite: the `regolith report` command end to end (files, JSON numbers, exit codes for
-# malformed input) and its HTML opened in headless Chromium.
+# malformed input) and its HTML opened in headless Chromium; pour/run/resume (run_resume), the
+# strict option parsers (parse), hostile command lines (cli), a full disk (full_disk: a small
+# tmpfs as root, else ulimit -f) and SIGKILL at random moments (kill_resume, ~1 min).
 # Under AddressSanitizer, third-party font caches are not reported as leaks (lsan.supp).
 report_env = {'LSAN_OPTIONS' : 'suppressions=' + (meson.current_source_dir() / 'lsan.supp')}
 png_check = executable('png_check', 'png_check.c', dependencies : [png_dep])
