@@ -14,7 +14,7 @@ test('report_browser', find_program('test_report_browser.sh'),
   env : report_env, suite : 'pipelines', timeout : 180, is_parallel : false)
 test('run_resume', find_program('test_run.sh'),
   args : [regolith_exe, meson.project_source_root()],
-  suite : 'pipelines', timeout : 300, is_parallel : false)
+  env : report_env, suite : 'pipelines', timeout : 300, is_parallel : false)
 test('scaling', find_program('test_scaling.sh'),
   args : [regolith_exe, png_check],
   env : report_env, suite : 'pipelines', timeout : 420, is_parallel : false)
