@@ -1,6 +1,10 @@
 /* SPDX-License-Identifier: MIT
  * Rise detection in one run's time series (M14 §3.1, §3.3; physics.md §8; paper_setup.csv D5, D6).
  *
+ * The options (defaults, validation) and the stroboscopic sampling of a series by them
+ * (scaling_series_strobe) live here; series.c's reader does the sampling and knows nothing of
+ * this file (one-way: rise.c -> series.c).
+ *
  * The series is sampled stroboscopically (series.c): once per drive cycle k at the fixed phase φ,
  * i.e. at the continuous cycle count c_k = k + φ/2π. On these samples:
  *   surface arrival at cycle k     z_l(c_k) > 2 z̄_s(c_k)                      (D5)
@@ -24,6 +28,73 @@ void scaling_rise_options_init(struct scaling_rise_options *options)
     options->n_persist = 1;
     options->first_cycle = 1;
     options->final_cycle = 150;
+}
+
+enum scaling_status scaling_rise_options_check_(const struct scaling_rise_options *o,
+                                                struct scaling_error *err)
+{
+    if (!isfinite(o->sample_phase) || o->sample_phase < 0 || o->sample_phase >= TWO_PI)
+        return scaling_fail_(err, SCALING_ERR_INVALID,
+                             "sample_phase must be in [0, 2pi) rad, got %g", o->sample_phase);
+    if (!isfinite(o->max_gap) || o->max_gap <= 0)
+        return scaling_fail_(err, SCALING_ERR_INVALID, "max_gap must be finite and > 0, got %g",
+                             o->max_gap);
+    if (o->n_persist < 1)
+        return scaling_fail_(err, SCALING_ERR_INVALID, "n_persist must be >= 1, got %u",
+                             o->n_persist);
+    if (o->first_cycle < 1)
+        return scaling_fail_(err, SCALING_ERR_INVALID, "first_cycle must be >= 1, got %ld",
+                             o->first_cycle);
+    if (o->final_cycle < 0)
+        return scaling_fail_(err, SCALING_ERR_INVALID,
+                             "final_cycle must be >= 0 (0 = last sampled), got %ld",
+                             o->final_cycle);
+    return SCALING_OK;
+}
+
+/* The reader over the series at the options' phase and cycles: series first, then options
+ * checked (in that order, so the first problem reported is the same whatever the caller). */
+static enum scaling_status open_strobe(struct scaling_strobe_ *st, const struct scaling_series *s,
+                                       const struct scaling_rise_options *o,
+                                       struct scaling_error *err)
+{
+    enum scaling_status rc = scaling_series_check_(s, err);
+    if (rc)
+        return rc;
+    if ((rc = scaling_rise_options_check_(o, err)))
+        return rc;
+    return scaling_strobe_init_(st, s, o->sample_phase, o->max_gap, o->first_cycle, err);
+}
+
+enum scaling_status scaling_series_strobe(const struct scaling_series *series,
+                                          const struct scaling_rise_options *options, size_t cap,
+                                          double *cycle_out, double *intruder_z_out,
+                                          double *median_small_z_out, size_t *n_out,
+                                          struct scaling_error *err)
+{
+    struct scaling_rise_options def;
+    struct scaling_strobe_ st;
+    if (!options) {
+        scaling_rise_options_init(&def);
+        options = &def;
+    }
+    if (!n_out || (cap > 0 && (!cycle_out || !intruder_z_out)))
+        return scaling_fail_(err, SCALING_ERR_NULL, "strobe: output arrays must not be NULL");
+    *n_out = 0;
+    enum scaling_status rc = open_strobe(&st, series, options, err);
+    if (rc)
+        return rc;
+    for (long k = st.k_lo; k <= st.k_hi && *n_out < cap; k++) {
+        double zl, zs;
+        if ((rc = scaling_strobe_at_(&st, k, &zl, &zs, err)))
+            return rc;
+        cycle_out[*n_out] = (double)k;
+        intruder_z_out[*n_out] = zl;
+        if (median_small_z_out)
+            median_small_z_out[*n_out] = zs;
+        (*n_out)++;
+    }
+    return scaling_ok_(err);
 }
 
 const char *scaling_verdict_str(enum scaling_verdict verdict)
@@ -81,7 +152,7 @@ enum scaling_status scaling_rise_measure(const struct scaling_series *series,
         return scaling_fail_(err, SCALING_ERR_NULL, "rise is NULL");
     memset(rise, 0, sizeof *rise);
     rise->first_crossing = rise->rise_cycle = rise->final_cycle = -1;
-    enum scaling_status rc = scaling_strobe_init_(&st, series, options, err);
+    enum scaling_status rc = open_strobe(&st, series, options, err);
     if (rc)
         return rc;
 

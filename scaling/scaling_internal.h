@@ -27,11 +27,12 @@ enum scaling_status scaling_from_gsl_(struct scaling_error *err, int gsl_status,
 enum scaling_status scaling_series_check_(const struct scaling_series *s,
                                           struct scaling_error *err);
 
-/* Validate rise options (ranges in scaling.h). */
+/* Validate rise options (ranges in scaling.h; rise.c). */
 enum scaling_status scaling_rise_options_check_(const struct scaling_rise_options *o,
                                                 struct scaling_error *err);
 
-/* A forward-only stroboscopic reader of a checked series (series.c). */
+/* A forward-only stroboscopic reader of a checked series (series.c; it knows nothing of the rise
+ * options: rise.c passes their phase, gap and first cycle). */
 struct scaling_strobe_ {
     const struct scaling_series *s;
     double phase_frac; /* φ/2π */
@@ -40,9 +41,10 @@ struct scaling_strobe_ {
     long k_lo, k_hi;   /* sampled cycles */
 };
 
-/* Check series and options and set up the reader over cycles k_lo..k_hi. */
+/* Set up the reader over cycles k_lo..k_hi of s, already checked (scaling_series_check_), at
+ * sample_phase [rad, in [0, 2pi)] with max_gap > 0 [cycles], from first_cycle >= 1 on. */
 enum scaling_status scaling_strobe_init_(struct scaling_strobe_ *st, const struct scaling_series *s,
-                                         const struct scaling_rise_options *o,
+                                         double sample_phase, double max_gap, long first_cycle,
                                          struct scaling_error *err);
 
 /* z_l and z̄_s at c_k = k + φ/2π; k must not decrease between calls. */

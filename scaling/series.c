@@ -1,6 +1,7 @@
 /* SPDX-License-Identifier: MIT
- * A run's time series: validation, the stroboscopic reader, and the comparison of two runs
- * (scaling_series_strobe, scaling_series_compare).
+ * A run's time series: validation, the stroboscopic reader (used by rise.c, which owns the rise
+ * options and scaling_series_strobe), and the comparison of two runs (scaling_series_compare).
+ * This file needs nothing of rise.c: the dependency is one-way, rise.c -> series.c.
  *
  *   sampling      c_k = k + φ/2π (k = first_cycle, first_cycle + 1, ...; φ the sample phase);
  *                 f(c_k) = f_j + u (f_{j+1} - f_j), u = (c_k - c_j)/(c_{j+1} - c_j), for the two
@@ -63,51 +64,24 @@ enum scaling_status scaling_series_check_(const struct scaling_series *s, struct
     return SCALING_OK;
 }
 
-enum scaling_status scaling_rise_options_check_(const struct scaling_rise_options *o,
-                                                struct scaling_error *err)
-{
-    if (!isfinite(o->sample_phase) || o->sample_phase < 0 || o->sample_phase >= TWO_PI)
-        return scaling_fail_(err, SCALING_ERR_INVALID,
-                             "sample_phase must be in [0, 2pi) rad, got %g", o->sample_phase);
-    if (!isfinite(o->max_gap) || o->max_gap <= 0)
-        return scaling_fail_(err, SCALING_ERR_INVALID, "max_gap must be finite and > 0, got %g",
-                             o->max_gap);
-    if (o->n_persist < 1)
-        return scaling_fail_(err, SCALING_ERR_INVALID, "n_persist must be >= 1, got %u",
-                             o->n_persist);
-    if (o->first_cycle < 1)
-        return scaling_fail_(err, SCALING_ERR_INVALID, "first_cycle must be >= 1, got %ld",
-                             o->first_cycle);
-    if (o->final_cycle < 0)
-        return scaling_fail_(err, SCALING_ERR_INVALID,
-                             "final_cycle must be >= 0 (0 = last sampled), got %ld",
-                             o->final_cycle);
-    return SCALING_OK;
-}
-
 enum scaling_status scaling_strobe_init_(struct scaling_strobe_ *st, const struct scaling_series *s,
-                                         const struct scaling_rise_options *o,
+                                         double sample_phase, double max_gap, long first_cycle,
                                          struct scaling_error *err)
 {
-    enum scaling_status rc = scaling_series_check_(s, err);
-    if (rc)
-        return rc;
-    if ((rc = scaling_rise_options_check_(o, err)))
-        return rc;
     st->s = s;
-    st->phase_frac = o->sample_phase / TWO_PI;
-    st->max_gap = o->max_gap;
+    st->phase_frac = sample_phase / TWO_PI;
+    st->max_gap = max_gap;
     st->j = 0;
     double lo = ceil(s->cycle[0] - st->phase_frac - CYCLE_EPS);
     double hi = floor(s->cycle[s->n - 1] - st->phase_frac + CYCLE_EPS);
     if (hi > 1e15 || lo < -1e15)
         return scaling_fail_(err, SCALING_ERR_SERIES, "series: cycle values out of range");
-    st->k_lo = (long)lo > o->first_cycle ? (long)lo : o->first_cycle;
+    st->k_lo = (long)lo > first_cycle ? (long)lo : first_cycle;
     st->k_hi = (long)hi;
     if (st->k_hi < st->k_lo)
         return scaling_fail_(err, SCALING_ERR_RANGE,
                              "series covers cycles %.6g to %.6g: no cycle k >= %ld at phase %g rad",
-                             s->cycle[0], s->cycle[s->n - 1], o->first_cycle, o->sample_phase);
+                             s->cycle[0], s->cycle[s->n - 1], first_cycle, sample_phase);
     return SCALING_OK;
 }
 
@@ -136,37 +110,6 @@ enum scaling_status scaling_strobe_at_(struct scaling_strobe_ *st, long k, doubl
     *zl = s->intruder_z[j] + u * (s->intruder_z[j + 1] - s->intruder_z[j]);
     *zs = s->median_small_z[j] + u * (s->median_small_z[j + 1] - s->median_small_z[j]);
     return SCALING_OK;
-}
-
-enum scaling_status scaling_series_strobe(const struct scaling_series *series,
-                                          const struct scaling_rise_options *options, size_t cap,
-                                          double *cycle_out, double *intruder_z_out,
-                                          double *median_small_z_out, size_t *n_out,
-                                          struct scaling_error *err)
-{
-    struct scaling_rise_options def;
-    struct scaling_strobe_ st;
-    if (!options) {
-        scaling_rise_options_init(&def);
-        options = &def;
-    }
-    if (!n_out || (cap > 0 && (!cycle_out || !intruder_z_out)))
-        return scaling_fail_(err, SCALING_ERR_NULL, "strobe: output arrays must not be NULL");
-    *n_out = 0;
-    enum scaling_status rc = scaling_strobe_init_(&st, series, options, err);
-    if (rc)
-        return rc;
-    for (long k = st.k_lo; k <= st.k_hi && *n_out < cap; k++) {
-        double zl, zs;
-        if ((rc = scaling_strobe_at_(&st, k, &zl, &zs, err)))
-            return rc;
-        cycle_out[*n_out] = (double)k;
-        intruder_z_out[*n_out] = zl;
-        if (median_small_z_out)
-            median_small_z_out[*n_out] = zs;
-        (*n_out)++;
-    }
-    return scaling_ok_(err);
 }
 
 enum scaling_status scaling_series_compare(const struct scaling_series *a,
