@@ -45,19 +45,21 @@
  * h mu_t r_c |F_N| (1/I_p + 1/I_n) against |(w_n - w_p).n|.
  * Each term is skipped entirely when its coefficient is zero (mu_s = 0: no tangential force).
  *
- * How it runs (speed, issue 7). The law itself lives in contact_kernels.h, compiled for SSE2,
- * AVX2 and AVX-512 (contact_portable.c, contact_avx2.c, contact_avx512.c) and chosen at run
- * time; all three give the same bits. One evaluation is two passes of fixed-size blocks:
+ * How it runs (speed, issue 7). The law is written once, term by term, as scalar functions in
+ * contact_law.h; the batched kernels of contact_kernels.h call them per lane and are compiled
+ * for SSE2, AVX2 and AVX-512 (contact_portable.c, contact_avx2.c, contact_avx512.c), chosen at
+ * run time; all three give the scalar functions' bits (tests/core/test_golden.c). One
+ * evaluation is two passes of fixed-size blocks:
  *   pairs:     each block of DEM_PAIR_BLOCK list pairs finds its touching pairs and computes
- *              them in branch-free batches, writing each contact's force on i and torques on
- *              i and j to a per-contact buffer (nothing is scattered, so blocks are independent);
- *   particles: each block of DEM_PART_BLOCK particles sums, for particle i, the pairs (j, i)
- *              by ascending j, then the pairs (i, k) by ascending k (the order a serial scatter
- *              in pair order gives), then the walls in order, then the second half kick.
+ *              them in branch-free batches; with one thread the results are added straight into
+ *              f and t in pair order, with more each contact's force on i and torques on i and
+ *              j go to a per-contact row (blocks are independent) that dem_forces_scatter adds,
+ *              per range of particles, in the same pair order;
+ *   particles: each block of DEM_PART_BLOCK particles adds the walls in order, then the second
+ *              half kick (and, fused, the next step's first half kick and drift).
  * Blocks are fixed by the data, not by the thread count, and the per-block results (largest
  * overlap, counts, wall forces) are combined in block order: the same bits on any number of
- * threads. The gathers add every list pair's slot; a pair not touching points at a row of
- * zeros. The elastic energy is a diagnostic and is computed on request
+ * threads. The elastic energy is a diagnostic and is computed on request
  * (dem_contacts_elastic_energy) from the positions and the histories.
  */
 #include <math.h>
@@ -65,6 +67,7 @@
 #include <string.h>
 
 #include "contact_batch.h"
+#include "contact_law.h"
 
 static const struct dem_kernels kernels[] = {
     {"portable", dem_kernel_pairs_portable, dem_kernel_scatter_portable,
@@ -177,8 +180,6 @@ enum dem_status dem_pairlist_reindex(struct dem_world *w)
     return DEM_OK;
 }
 
-/* The kernels' arguments: rebuilt in full when the pair list changed, otherwise only what
- * moves with time (gravity, walls). */
 /* Gravity and the walls at the evaluation time (w's fields). */
 void dem_forces_fields(const struct dem_world *w, struct dem_kernel_args *a)
 {
@@ -198,6 +199,8 @@ void dem_forces_fields(const struct dem_world *w, struct dem_kernel_args *a)
     }
 }
 
+/* The kernels' arguments: rebuilt in full when the pair list changed, otherwise only what
+ * moves with time (gravity, walls). */
 enum dem_status dem_forces_prepare(struct dem_world *w, struct dem_kernel_args *a, int kick)
 {
     struct dem_contact_index *x = &w->index;
@@ -399,32 +402,13 @@ int dem_forces_combine(struct dem_world *w, size_t n_chunks, int64_t stamp)
     return bad;
 }
 
-/* Closest point of wall wl (at offset off) to a particle at x with radius s (diagnostics). */
+/* Closest point of wall wl (at offset off) to a particle at x with radius s (diagnostics):
+ * the kernels' distance (contact_law.h), with the wall where the kernels see it. */
 static double wall_distance(const struct dem_wall *wl, const double *off, const double *x, double s)
 {
     double o[3] = {wl->point[0] + off[0], wl->point[1] + off[1], wl->point[2] + off[2]};
-    double r[3] = {x[0] - o[0], x[1] - o[1], x[2] - o[2]};
-    const double *a = wl->normal;
-    double ra = r[0] * a[0] + r[1] * a[1] + r[2] * a[2];
-    switch (wl->kind) {
-    case DEM_WALL_PLANE:
-        return ra >= s ? INFINITY : ra;
-    case DEM_WALL_CYLINDER: {
-        double rp[3] = {r[0] - ra * a[0], r[1] - ra * a[1], r[2] - ra * a[2]};
-        double rho = sqrt(rp[0] * rp[0] + rp[1] * rp[1] + rp[2] * rp[2]);
-        return rho <= wl->radius - s || rho == 0 ? INFINITY : wl->radius - rho;
-    }
-    case DEM_WALL_BOWL: {
-        double dist = sqrt(r[0] * r[0] + r[1] * r[1] + r[2] * r[2]);
-        if (dist <= wl->radius - s || dist == 0)
-            return INFINITY;
-        double nr[3] = {r[0] / dist, r[1] / dist, r[2] / dist};
-        if ((nr[0] * a[0] + nr[1] * a[1] + nr[2] * a[2]) * wl->radius > wl->cap)
-            return INFINITY;
-        return wl->radius - dist;
-    }
-    }
-    return INFINITY;
+    struct dem_vec3 n;
+    return dem_law_wall_distance(wl->kind, o, wl->normal, wl->radius, wl->cap, x, s, &n);
 }
 
 double dem_contacts_elastic_energy(const struct dem_world *w)

@@ -29,7 +29,7 @@ struct dem_batch {
     DEM_LANES(wix); DEM_LANES(wiy); DEM_LANES(wiz);
     DEM_LANES(wjx); DEM_LANES(wjy); DEM_LANES(wjz);
     DEM_LANES(mi); DEM_LANES(mj);
-    /* contact inputs (contact.c's struct contact_in, one array per field) */
+    /* contact inputs (contact_law.h's struct dem_law_contact, one array per field) */
     DEM_LANES(nx); DEM_LANES(ny); DEM_LANES(nz); DEM_LANES(ov); DEM_LANES(lp); DEM_LANES(ln);
     DEM_LANES(ux); DEM_LANES(uy); DEM_LANES(uz); DEM_LANES(vrx); DEM_LANES(vry); DEM_LANES(vrz);
     DEM_LANES(twist); DEM_LANES(rc); DEM_LANES(mu); DEM_LANES(inv_ip); DEM_LANES(inv_in);

@@ -1,8 +1,9 @@
 /* SPDX-License-Identifier: MIT
  * The contact kernels, written once and compiled once per instruction set (contact_portable.c,
  * contact_avx2.c, contact_avx512.c include this file after choosing a target and defining
- * KERNEL_NAME). The law is contact.c's (S12 as PKDGRAV implements it, with event quadrature);
- * see that file's comment for the equations. Here it is arranged for speed:
+ * KERNEL_NAME). The law is contact_law.h's (S12 as PKDGRAV implements it, with event
+ * quadrature; contact.c's comment has the whole model), called once per lane of a batch; here
+ * it is arranged for speed:
  *
  * 1. Detection apart from computation. A block of list pairs is scanned for touching pairs
  *    (|x_j - x_i| < r_i + r_j) into a list; only those are computed.
@@ -12,7 +13,7 @@
  * 3. Same bits on every target. The code has no reassociation and the build has
  *    -ffp-contract=off, so each lane performs exactly the scalar operation sequence; sqrt and
  *    division are correctly rounded in SSE2, AVX2 and AVX-512 alike, and the rotation's sine and
- *    cosine come from kernel_sincos below (plain arithmetic), not from libm.
+ *    cosine come from dem_law_sincos (contact_law.h: plain arithmetic), not from libm.
  * 4. Terms whose coefficients are all zero in the world are not computed (flags).
  */
 #ifndef KERNEL_NAME
@@ -24,6 +25,7 @@
 #include <string.h>
 
 #include "contact_batch.h"
+#include "contact_law.h"
 
 /* rows of 4 doubles as one value (GCC vector extension; SSE2 splits it in two halves, which
  * passes through no function boundary: everything here is inlined) */
@@ -47,177 +49,46 @@ static inline void st4(double *r, v4d v)
 #define KPASTE(a, b) KPASTE2(a, b)
 #define KFN(name) KPASTE(name, KERNEL_NAME)
 
-/* sin and cos of phi: Cody-Waite reduction by pi/2 (two-part constant; the angles of one step
- * are tiny), Taylor series on [-pi/4, pi/4] to r^17 / r^18 (truncation < 1e-17), quadrant by
- * selects. Accurate to about 1 ulp; identical on every target because it is plain arithmetic. */
-static inline void KFN(kernel_sincos)(double phi, double *s_out, double *c_out)
-{
-    const double two_over_pi = 0.63661977236758134308;
-    const double p1 = 1.57079632673412561417e+00, p2 = 6.07710050650619224932e-11;
-    const double magic = 6755399441055744.0; /* 1.5 * 2^52: adding it rounds to an integer */
-    double t = phi * two_over_pi + magic;
-    int64_t q;
-    memcpy(&q, &t, sizeof q); /* the low mantissa bits hold the integer, modulo 2^51 */
-    double qf = t - magic;
-    double r = (phi - qf * p1) - qf * p2;
-    double r2 = r * r;
-    /* clang-format off */
-    double s = r * (1.0 + r2 * (-1.0 / 6 + r2 * (1.0 / 120 + r2 * (-1.0 / 5040 +
-               r2 * (1.0 / 362880 + r2 * (-1.0 / 39916800 + r2 * (1.0 / 6227020800.0 +
-               r2 * (-1.0 / 1307674368000.0 + r2 * (1.0 / 355687428096000.0)))))))));
-    double c = 1.0 + r2 * (-0.5 + r2 * (1.0 / 24 + r2 * (-1.0 / 720 + r2 * (1.0 / 40320 +
-               r2 * (-1.0 / 3628800 + r2 * (1.0 / 479001600 + r2 * (-1.0 / 87178291200.0 +
-               r2 * (1.0 / 20922789888000.0 + r2 * (-1.0 / 6402373705728000.0)))))))));
-    /* clang-format on */
-    double sw_s = (q & 1) ? c : s, sw_c = (q & 1) ? s : c;
-    *s_out = (q & 2) ? -sw_s : sw_s;
-    *c_out = ((q + 1) & 2) ? -sw_c : sw_c;
-}
-
-/* The law over one batch: contact_in lanes -> forces and torques, history updated in place.
- * TANG, ROLL, TWIST are compile-time constants after inlining (one specialisation each). */
+/* The law over one batch (dem_law_force per lane): contact inputs -> forces and torques,
+ * history updated in place. TANG, ROLL, TWIST are compile-time constants after inlining (one
+ * specialisation each). */
 static inline __attribute__((always_inline)) void KFN(law)(struct dem_batch *restrict b, double h,
                                                            int first, int TANG, int ROLL, int TWIST)
 {
     const double inv_h = 1.0 / h;
     const int n = b->n;
     for (int l = 0; l < n; l++) {
-        double nx = b->nx[l], ny = b->ny[l], nz = b->nz[l];
-        double sqmu = sqrt(b->mu[l]);
-        double ux = b->ux[l], uy = b->uy[l], uz = b->uz[l];
-        double un = ux * nx + uy * ny + uz * nz;
-        /* has_hist: touching at the previous evaluation; onset: a contact that began since it
-         * (contacts present at the first evaluation are neither: they start with no past) */
-        int64_t has_hist = b->has_hist[l];
-        int64_t onset = (!has_hist) & (!first);
-        double x = b->ov[l], xd = -un, lo = -0.5 * h, hi = 0.5 * h;
-        lo = (onset & (xd > 0) & (x < xd * h)) ? -x / xd : lo;
-        lo = (has_hist & (b->claim[l] > lo)) ? b->claim[l] : lo;
-        hi = ((xd < 0) & (x < -xd * h)) ? -x / xd : hi;
-        hi = hi < lo ? lo : hi;
-        b->claim[l] = hi - h;
-        double x_eff = (x * (hi - lo) + 0.5 * xd * (hi * hi - lo * lo)) * inv_h;
-        double wd = (hi - lo) * inv_h;
-        double fn = -b->k_n[l] * x_eff + b->cn_fac[l] * sqmu * un * wd;
-        double big_n = fabs(fn);
-        double fx = fn * nx, fy = fn * ny, fz = fn * nz;
-        double tpx = 0, tpy = 0, tpz = 0, tnx = 0, tny = 0, tnz = 0;
-        double lp = b->lp[l], ln = b->ln[l];
+        const struct dem_law_contact c = {
+            {b->nx[l], b->ny[l], b->nz[l]}, b->ov[l], b->lp[l], b->ln[l],
+            {b->ux[l], b->uy[l], b->uz[l]}, {b->vrx[l], b->vry[l], b->vrz[l]},
+            b->twist[l], b->rc[l], b->mu[l]};
+        const struct dem_pair_params pr = {b->k_n[l], b->k_t[l], b->cn_fac[l], b->ct_fac[l],
+                                           b->mu_s[l], b->mu_r[l], b->mu_t[l]};
+        struct dem_law_history hs = {{b->sx[l], b->sy[l], b->sz[l]},
+                                     {b->ox[l], b->oy[l], b->oz[l]}, b->claim[l],
+                                     b->has_hist[l]};
+        const struct dem_vec3 ws = {b->wsx[l], b->wsy[l], b->wsz[l]};
+        const struct dem_law_result r = dem_law_force(&c, &pr, &hs, ws, b->inv_ip[l],
+                                                      b->inv_in[l], h, inv_h, first, TANG,
+                                                      ROLL, TWIST);
+        b->claim[l] = hs.claim;
         if (TANG) {
-            double utx = ux - un * nx, uty = uy - un * ny, utz = uz - un * nz;
-            double sx = b->sx[l], sy = b->sy[l], sz = b->sz[l];
-            double ox = b->ox[l], oy = b->oy[l], oz = b->oz[l];
-            /* carry the spring with the frame: about the averaged normal ... */
-            double ax = ox + nx, ay = oy + ny, az = oz + nz;
-            double len = sqrt(ax * ax + ay * ay + az * az);
-            double okl = len > 0;
-            double il = okl ? len : 1.0;
-            ax = okl ? ax / il : ax;
-            ay = okl ? ay / il : ay;
-            az = okl ? az / il : az;
-            double phi = 0.5 * h * (b->wsx[l] * ax + b->wsy[l] * ay + b->wsz[l] * az);
-            double sn, cs;
-            KFN(kernel_sincos)(phi, &sn, &cs);
-            double kv = ax * sx + ay * sy + az * sz;
-            double kxx = ay * sz - az * sy, kxy = az * sx - ax * sz, kxz = ax * sy - ay * sx;
-            double r1x = sx * cs + kxx * sn + ax * kv * (1.0 - cs);
-            double r1y = sy * cs + kxy * sn + ay * kv * (1.0 - cs);
-            double r1z = sz * cs + kxz * sn + az * kv * (1.0 - cs);
-            sx = okl ? r1x : sx;
-            sy = okl ? r1y : sy;
-            sz = okl ? r1z : sz;
-            /* ... then by the rotation taking n_old to n */
-            double c = ox * nx + oy * ny + oz * nz;
-            double bx = oy * nz - oz * ny, by = oz * nx - ox * nz, bz = ox * ny - oy * nx;
-            double txx = by * sz - bz * sy, txy = bz * sx - bx * sz, txz = bx * sy - by * sx;
-            double okc = c > -1.0 + 1e-12;
-            double f = (bx * sx + by * sy + bz * sz) / (okc ? 1.0 + c : 1.0);
-            double r2x = c * sx + txx + bx * f, r2y = c * sy + txy + by * f,
-                   r2z = c * sz + txz + bz * f;
-            sx = okc ? r2x : sx;
-            sy = okc ? r2y : sy;
-            sz = okc ? r2z : sz;
-            sx = has_hist ? sx : 0.0;
-            sy = has_hist ? sy : 0.0;
-            sz = has_hist ? sz : 0.0;
-            /* a new spring has stretched since the onset; one found at the start has no past */
-            double ds = has_hist ? h : onset ? -lo : 0.0;
-            sx += utx * ds;
-            sy += uty * ds;
-            sz += utz * ds;
-            b->ox[l] = nx;
-            b->oy[l] = ny;
-            b->oz[l] = nz;
-            double ct = b->ct_fac[l] * sqmu, kt = b->k_t[l];
-            double ftx = kt * sx + ct * wd * utx, fty = kt * sy + ct * wd * uty,
-                   ftz = kt * sz + ct * wd * utz;
-            double cap = b->mu_s[l] * big_n;
-            int64_t slip = ftx * ftx + fty * fty + ftz * ftz > cap * cap;
-            double ut_len = sqrt(utx * utx + uty * uty + utz * utz);
-            double ctu = ct * wd * ut_len;
-            double mag = ctu < cap ? ctu : cap;
-            double scale = ut_len > 0 ? mag / (ut_len > 0 ? ut_len : 1.0) : 0;
-            ftx = slip ? scale * utx : ftx;
-            fty = slip ? scale * uty : fty;
-            ftz = slip ? scale * utz : ftz;
-            b->sx[l] = slip ? 0.0 : sx;
-            b->sy[l] = slip ? 0.0 : sy;
-            b->sz[l] = slip ? 0.0 : sz;
-            double cx = ny * ftz - nz * fty, cy = nz * ftx - nx * ftz, cz = nx * fty - ny * ftx;
-            fx += ftx;
-            fy += fty;
-            fz += ftz;
-            tpx = lp * cx;
-            tpy = lp * cy;
-            tpz = lp * cz;
-            tnx = ln * cx;
-            tny = ln * cy;
-            tnz = ln * cz;
+            b->sx[l] = hs.s.x;
+            b->sy[l] = hs.s.y;
+            b->sz[l] = hs.s.z;
+            b->ox[l] = hs.n_old.x;
+            b->oy[l] = hs.n_old.y;
+            b->oz[l] = hs.n_old.z;
         }
-        if (ROLL) {
-            double vx = b->vrx[l], vy = b->vry[l], vz = b->vrz[l];
-            double vr = sqrt(vx * vx + vy * vy + vz * vz);
-            double okv = vr > 0;
-            double dvr = okv ? vr : 1.0;
-            double hx = okv ? vx / dvr : 0, hy = okv ? vy / dvr : 0, hz = okv ? vz / dvr : 0;
-            double mx = hy * nz - hz * ny, my = hz * nx - hx * nz, mz = hx * ny - hy * nx;
-            double q = b->mu_r[l] * big_n;
-            double dv = h * q * (lp * lp * b->inv_ip[l] + ln * ln * b->inv_in[l]);
-            double lim = dv > vr;
-            q = lim ? q * (vr / (lim ? dv : 1.0)) : q;
-            q = okv ? q : 0.0;
-            tpx += q * lp * mx;
-            tpy += q * lp * my;
-            tpz += q * lp * mz;
-            tnx -= q * ln * mx;
-            tny -= q * ln * my;
-            tnz -= q * ln * mz;
-        }
-        if (TWIST) {
-            double tw = b->twist[l];
-            double q = b->mu_t[l] * b->rc[l] * big_n;
-            double dw = h * q * (b->inv_ip[l] + b->inv_in[l]);
-            double a = fabs(tw);
-            double lim = dw > a;
-            q = lim ? q * (a / (lim ? dw : 1.0)) : q;
-            q = tw > 0 ? q : -q;
-            q = ((b->mu_t[l] > 0) & (tw != 0)) ? q : 0.0;
-            tpx += q * nx;
-            tpy += q * ny;
-            tpz += q * nz;
-            tnx -= q * nx;
-            tny -= q * ny;
-            tnz -= q * nz;
-        }
-        b->fx[l] = fx;
-        b->fy[l] = fy;
-        b->fz[l] = fz;
-        b->tpx[l] = tpx;
-        b->tpy[l] = tpy;
-        b->tpz[l] = tpz;
-        b->tnx[l] = tnx;
-        b->tny[l] = tny;
-        b->tnz[l] = tnz;
+        b->fx[l] = r.f.x;
+        b->fy[l] = r.f.y;
+        b->fz[l] = r.f.z;
+        b->tpx[l] = r.tp.x;
+        b->tpy[l] = r.tp.y;
+        b->tpz[l] = r.tp.z;
+        b->tnx[l] = r.tn.x;
+        b->tny[l] = r.tn.y;
+        b->tnz[l] = r.tn.z;
     }
 }
 
@@ -237,38 +108,40 @@ static void KFN(law_dispatch)(struct dem_batch *b, double h, int first, unsigned
     /* clang-format on */
 }
 
-/* Particle-particle geometry over a gathered batch (raw rows in b->g*). */
+/* Lane l's contact inputs (the law's struct dem_law_contact, one array per field). */
+static inline void KFN(store_contact)(struct dem_batch *restrict b, int l,
+                                      const struct dem_law_contact *c)
+{
+    b->nx[l] = c->n.x;
+    b->ny[l] = c->n.y;
+    b->nz[l] = c->n.z;
+    b->ov[l] = c->ov;
+    b->lp[l] = c->lp;
+    b->ln[l] = c->ln;
+    b->ux[l] = c->u.x;
+    b->uy[l] = c->u.y;
+    b->uz[l] = c->u.z;
+    b->vrx[l] = c->vrot.x;
+    b->vry[l] = c->vrot.y;
+    b->vrz[l] = c->vrot.z;
+    b->twist[l] = c->twist;
+    b->rc[l] = c->rc;
+    b->mu[l] = c->mu;
+}
+
+/* Particle-particle geometry over a gathered batch (raw rows in b->x*, v*, w*, m*). */
 static inline void KFN(pp_geometry)(struct dem_batch *restrict b)
 {
     const int n = b->n;
     for (int l = 0; l < n; l++) {
-        double rx = b->xjx[l] - b->xix[l], ry = b->xjy[l] - b->xiy[l], rz = b->xjz[l] - b->xiz[l];
-        double d2 = rx * rx + ry * ry + rz * rz, si = b->si[l], sj = b->sj[l];
-        double rs = si + sj;
-        double dist = sqrt(d2), inv_d = 1.0 / dist;
-        double nx = rx * inv_d, ny = ry * inv_d, nz = rz * inv_d;
-        double lp = (si * si - sj * sj + d2) * 0.5 * inv_d, ln = dist - lp;
-        b->nx[l] = nx;
-        b->ny[l] = ny;
-        b->nz[l] = nz;
-        b->ov[l] = rs - dist;
-        b->lp[l] = lp;
-        b->ln[l] = ln;
-        double wix = b->wix[l], wiy = b->wiy[l], wiz = b->wiz[l];
-        double wjx = b->wjx[l], wjy = b->wjy[l], wjz = b->wjz[l];
-        double aix = wiy * nz - wiz * ny, aiy = wiz * nx - wix * nz, aiz = wix * ny - wiy * nx;
-        double ajx = wjy * nz - wjz * ny, ajy = wjz * nx - wjx * nz, ajz = wjx * ny - wjy * nx;
-        b->ux[l] = b->vjx[l] - b->vix[l] - ln * ajx - lp * aix;
-        b->uy[l] = b->vjy[l] - b->viy[l] - ln * ajy - lp * aiy;
-        b->uz[l] = b->vjz[l] - b->viz[l] - ln * ajz - lp * aiz;
-        b->vrx[l] = lp * aix - ln * ajx;
-        b->vry[l] = lp * aiy - ln * ajy;
-        b->vrz[l] = lp * aiz - ln * ajz;
-        b->twist[l] = (wjx - wix) * nx + (wjy - wiy) * ny + (wjz - wiz) * nz;
-        double rc2 = si * si - lp * lp;
-        b->rc[l] = rc2 > 0 ? sqrt(rc2 > 0 ? rc2 : 0.0) : 0;
-        double mi = b->mi[l], mj = b->mj[l];
-        b->mu[l] = mi * mj / (mi + mj);
+        const struct dem_law_contact c = dem_law_pair_geometry(
+            (struct dem_vec3){b->xix[l], b->xiy[l], b->xiz[l]},
+            (struct dem_vec3){b->xjx[l], b->xjy[l], b->xjz[l]}, b->si[l], b->sj[l],
+            (struct dem_vec3){b->vix[l], b->viy[l], b->viz[l]},
+            (struct dem_vec3){b->vjx[l], b->vjy[l], b->vjz[l]},
+            (struct dem_vec3){b->wix[l], b->wiy[l], b->wiz[l]},
+            (struct dem_vec3){b->wjx[l], b->wjy[l], b->wjz[l]}, b->mi[l], b->mj[l]);
+        KFN(store_contact)(b, l, &c);
     }
 }
 
@@ -507,7 +380,7 @@ void KFN(dem_kernel_pairs)(const struct dem_kernel_args *a, size_t k0, size_t k1
     const uint32_t (*restrict ij)[2] = a->ij;
     size_t k = k0;
     /* four pairs at a time: row differences and sums, transposed to columns; the lanes do the
-     * scalar loop's operations below exactly (x_j - x_i; r_i + r_j == r_j + r_i) */
+     * operations of the remainder loop below exactly (x_j - x_i; r_i + r_j == r_j + r_i) */
     for (; k + 4 <= k1; k += 4) {
         v4d d[4], sm[4];
         for (int q = 0; q < 4; q++) {
@@ -567,38 +440,12 @@ void KFN(dem_kernel_scatter)(const struct dem_kernel_args *a, size_t i0, size_t 
     }
 }
 
-/* Distance from the centre to the closest point of wall wl and the unit normal towards it;
- * INFINITY when out of reach (contact.c: wall_geometry, here as selects). */
+/* Distance from the centre x (radius s) to wall wl and the unit normal towards it
+ * (dem_law_wall_distance: INFINITY when out of reach). */
 static inline double KFN(wall_dist)(const struct dem_kernel_wall *wl, const double *x, double s,
-                                    double *nx, double *ny, double *nz)
+                                    struct dem_vec3 *n)
 {
-    double rx = x[0] - wl->o[0], ry = x[1] - wl->o[1], rz = x[2] - wl->o[2];
-    const double *a = wl->a;
-    if (wl->kind == DEM_WALL_PLANE) {
-        double dd = rx * a[0] + ry * a[1] + rz * a[2];
-        *nx = -a[0];
-        *ny = -a[1];
-        *nz = -a[2];
-        return dd >= s ? INFINITY : dd;
-    }
-    if (wl->kind == DEM_WALL_CYLINDER) {
-        double ra = rx * a[0] + ry * a[1] + rz * a[2];
-        double px = rx - ra * a[0], py = ry - ra * a[1], pz = rz - ra * a[2];
-        double rho = sqrt(px * px + py * py + pz * pz);
-        double irho = rho == 0 ? 1.0 : rho;
-        *nx = px / irho;
-        *ny = py / irho;
-        *nz = pz / irho;
-        return (rho <= wl->radius - s) | (rho == 0) ? INFINITY : wl->radius - rho;
-    }
-    double dist = sqrt(rx * rx + ry * ry + rz * rz);
-    double id = dist == 0 ? 1.0 : dist;
-    *nx = rx / id;
-    *ny = ry / id;
-    *nz = rz / id;
-    int out = (dist <= wl->radius - s) | (dist == 0) |
-              ((*nx * a[0] + *ny * a[1] + *nz * a[2]) * wl->radius > wl->cap);
-    return out ? INFINITY : wl->radius - dist;
+    return dem_law_wall_distance(wl->kind, wl->o, wl->a, wl->radius, wl->cap, x, s, n);
 }
 
 /* Lane-wise min and max as selects (the box lo[0..2], hi[0..2] of displacements). */
@@ -677,29 +524,27 @@ void KFN(dem_kernel_particles)(const struct dem_kernel_args *a, size_t i0, size_
         const struct dem_kernel_wall *wl = &a->walls[wi];
         /* distances in a vector loop (one per wall kind), then the touching ones listed */
         size_t m = i1 - i0, nt = 0;
-        const double ox = wl->o[0], oy = wl->o[1], oz = wl->o[2];
-        const double wax = wl->a[0], way = wl->a[1], waz = wl->a[2], R = wl->radius;
+        const double o[3] = {wl->o[0], wl->o[1], wl->o[2]}, ax[3] = {wl->a[0], wl->a[1], wl->a[2]};
+        const double R = wl->radius;
         if (wl->kind == DEM_WALL_PLANE) {
             for (size_t q = 0; q < m; q++) {
                 const double *x = p->x[i0 + q];
-                dist[q] = (x[0] - ox) * wax + (x[1] - oy) * way + (x[2] - oz) * waz;
-                far[q] = dist[q] >= x[3];
+                dist[q] = dem_law_plane_height(o, ax, x);
+                far[q] = dem_law_plane_out(dist[q], x[3]);
             }
         } else if (wl->kind == DEM_WALL_CYLINDER) {
             for (size_t q = 0; q < m; q++) {
                 const double *x = p->x[i0 + q];
-                double rx = x[0] - ox, ry = x[1] - oy, rz = x[2] - oz;
-                double ra = rx * wax + ry * way + rz * waz;
-                double px = rx - ra * wax, py = ry - ra * way, pz = rz - ra * waz;
-                double rho = sqrt(px * px + py * py + pz * pz);
+                struct dem_vec3 pr;
+                double rho = dem_law_cylinder_rho(o, ax, x, &pr);
                 dist[q] = R - rho;
-                far[q] = (rho <= R - x[3]) | (rho == 0);
+                far[q] = dem_law_cylinder_out(rho, R, x[3]);
             }
         } else {
             for (size_t q = 0; q < m; q++) {
                 const double *x = p->x[i0 + q];
-                double nx, ny, nz;
-                dist[q] = KFN(wall_dist)(wl, x, x[3], &nx, &ny, &nz);
+                struct dem_vec3 nn;
+                dist[q] = KFN(wall_dist)(wl, x, x[3], &nn);
                 far[q] = !(dist[q] < x[3]);
             }
         }
@@ -717,11 +562,11 @@ void KFN(dem_kernel_particles)(const struct dem_kernel_args *a, size_t i0, size_
         }
         for (size_t t = 0; t < nt; t++) {
             size_t i = touch[t];
-            double nx, ny, nz;
-            dist[t] = KFN(wall_dist)(wl, p->x[i], p->x[i][3], &nx, &ny, &nz);
-            nrm[t][0] = nx;
-            nrm[t][1] = ny;
-            nrm[t][2] = nz;
+            struct dem_vec3 nn;
+            dist[t] = KFN(wall_dist)(wl, p->x[i], p->x[i][3], &nn);
+            nrm[t][0] = nn.x;
+            nrm[t][1] = nn.y;
+            nrm[t][2] = nn.z;
         }
         res->n_wall_touch += nt;
         struct dem_tangent_hist *hist = a->wall_hist + wi * a->cap;
@@ -731,30 +576,13 @@ void KFN(dem_kernel_particles)(const struct dem_kernel_args *a, size_t i0, size_
             b.n = (int)(nt - s0 < DEM_BATCH ? nt - s0 : DEM_BATCH);
             for (int l = 0; l < b.n; l++) {
                 size_t q = s0 + (size_t)l, i = touch[q];
-                double d = dist[q], s = p->x[i][3];
-                double nx = nrm[q][0], ny = nrm[q][1], nz = nrm[q][2];
-                const double *v = p->vp[i], *wp = p->wp[i];
-                double ax = wp[1] * nz - wp[2] * ny, ay = wp[2] * nx - wp[0] * nz,
-                       az = wp[0] * ny - wp[1] * nx;
-                b.nx[l] = nx;
-                b.ny[l] = ny;
-                b.nz[l] = nz;
-                b.ov[l] = s - d;
-                b.lp[l] = d;
-                b.ln[l] = 0;
-                b.ux[l] = vw[0] - v[0] - d * ax;
-                b.uy[l] = vw[1] - v[1] - d * ay;
-                b.uz[l] = vw[2] - v[2] - d * az;
-                b.vrx[l] = d * ax;
-                b.vry[l] = d * ay;
-                b.vrz[l] = d * az;
+                const struct dem_law_contact c = dem_law_wall_geometry(
+                    dist[q], (struct dem_vec3){nrm[q][0], nrm[q][1], nrm[q][2]}, p->x[i][3],
+                    p->m[i], dem_vec3_of(p->vp[i]), dem_vec3_of(p->wp[i]), dem_vec3_of(vw));
+                KFN(store_contact)(&b, l, &c);
                 b.wsx[l] = p->w[i][0];
                 b.wsy[l] = p->w[i][1];
                 b.wsz[l] = p->w[i][2];
-                b.twist[l] = -(wp[0] * nx + wp[1] * ny + wp[2] * nz);
-                double rc2 = s * s - d * d;
-                b.rc[l] = rc2 > 0 ? sqrt(rc2) : 0;
-                b.mu[l] = p->m[i];
                 b.inv_ip[l] = p->inv_i[i];
                 b.inv_in[l] = 0;
                 KFN(load_params)(&b, l, &a->pw[p->material[i]][wi]);
