@@ -190,6 +190,20 @@ enum dem_status dem_wall_validate(const struct dem_wall *wl, size_t index, size_
 enum dem_status dem_pairlist_rebuild(struct dem_world *w);
 void dem_pairlist_free(struct dem_pairlist *pl); /* the list, its histories and the cache */
 
+/* team.c: the threads of a step. Thread tid of nt takes the particle blocks sq[tid] ..
+ * sq[tid+1] and the list pairs (i, j) with sp[tid] <= i < sp[tid+1]; every thread keeps its own
+ * copy (in its stack), and all copies move alike (dem_team_adapt, from the thread summaries). */
+#define DEM_MAX_THREADS 256 /* a step's team at most */
+struct dem_thread_sum;
+struct dem_team {
+    int tid, nt;
+    size_t sp[DEM_MAX_THREADS + 1], sq[DEM_MAX_THREADS + 1];
+};
+int dem_team_size(const struct dem_world *w); /* threads for the next steps (>= 1) */
+void dem_team_init(struct dem_team *tm, const struct dem_world *w, int nt); /* even shares */
+void dem_team_adapt(struct dem_team *tm, const struct dem_thread_sum *ts); /* after a step */
+double dem_team_clock(const struct dem_team *tm); /* [s] for the phase timings; 0 alone */
+
 /* contact.c: one force evaluation is dem_forces_prepare, then every pair block (with
  * args->scatter they add their contacts into f and t; else they write contact rows that
  * dem_forces_scatter then adds, per range of particle blocks), then every particle block, then

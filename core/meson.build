@@ -19,6 +19,7 @@ core_sources = files(
   'run.c',
   'scene.c',
   'status.c',
+  'team.c',
   'wall.c',
   'world.c',
   'world_state.c',

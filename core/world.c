@@ -8,6 +8,17 @@
  * i.e. the half-step velocity plus another half kick with the previous acceleration, so that
  * velocities are consistent with positions to second order.
  *
+ * The step (step_body), phase by phase:
+ *   kick + drift       v += (h/2) a, x += h v, v_pred = v + (h/2) a     (phase_kick_drift)
+ *   walls and gravity  the clock, wall offsets and velocities, g at t + h
+ *   rebuild if needed  the neighbour list, when two particles may have closed the skin
+ *   pair forces        particle-particle contacts into f and t          (contact_law.h)
+ *   walls + kick       particle-wall contacts (the same law, the wall's mass and radius
+ *                      infinite), v += (h/2) a(t + h); fused with the next step's kick + drift
+ *   stability scan     non-finite values, overlap over the fatal limit -> DEM_ERR_UNSTABLE
+ * Stale contact histories need no sweep: a history whose stamp is not the previous
+ * evaluation's is a new contact (contact.c). Threads: team.c.
+ *
  * Stability (leapfrog with a linear damped spring): h < 2 (sqrt(1 + xi^2) - xi) / w0 with
  * w0^2 = k/mu for the stiffest spring (k_n, or 7/2 k_t for the tangential mode, S12 eq. 30) and
  * the lightest reduced mass (m_min/2 between particles, m_min against a wall), xi the damping
@@ -18,8 +29,6 @@
 #include <string.h>
 
 #include "contact_batch.h"
-
-#define DEM_MAX_THREADS 256 /* a step's team at most (struct dem_shares) */
 
 #ifdef _OPENMP
 #include <omp.h>
@@ -228,36 +237,6 @@ void dem_world_advance_fields(struct dem_world *w)
     dem_gravity_state_eval(&w->grav, w->time, w->g_now);
 }
 
-/* Threads for the next steps: cfg.n_threads if set (at most one per block); else, if the user
- * set OMP_NUM_THREADS, what OpenMP offers, but only with at least 4 particle blocks per thread
- * (small worlds run on one); else one. Threads are opt-in because a step is
- * short (~30 us for M14's bed) and meets its threads at 2 barriers: on a machine whose cores
- * are busy with other work, a descheduled thread stalls every barrier (measured: 2 threads
- * 10-20x slower than 1 under a load average of 5 on 2 cores). The count never changes the
- * results. */
-static int n_threads(const struct dem_world *w)
-{
-#ifdef _OPENMP
-    size_t blocks = w->index.nb_parts < DEM_MAX_THREADS ? w->index.nb_parts : DEM_MAX_THREADS;
-    int nt;
-    if (w->cfg.n_threads > 0) {
-        nt = w->cfg.n_threads;
-        if ((size_t)nt > blocks)
-            nt = (int)blocks;
-    } else if (getenv("OMP_NUM_THREADS")) {
-        nt = omp_get_max_threads();
-        if ((size_t)nt > blocks / 4)
-            nt = (int)(blocks / 4);
-    } else {
-        nt = 1;
-    }
-    return nt < 1 ? 1 : nt;
-#else
-    (void)w;
-    return 1;
-#endif
-}
-
 /* One force evaluation at the current positions (no kick): used by dem_world_start. */
 static enum dem_status evaluate_forces(struct dem_world *w)
 {
@@ -401,112 +380,76 @@ static int needs_rebuild(struct dem_world *w, int nt, int64_t stamp)
     return dmax2 > 0.25 * w->skin * w->skin;
 }
 
-/* Step k (0-based) of a run of n steps, in the order of the algorithm (see the file comment):
- *   [first step only: half kick, drift and predicted velocities (and the displacement box)]
- *   time, walls and gravity to t + h; the neighbour list if particles may have closed the skin;
- *   particle-particle contacts (pair blocks), added into f and t in pair order; per particle
- *   block: the walls, the second half kick and, unless this is the last step, the next step's
- *   first half kick and drift (fused: each particle is visited once per step); the stability
- *   scan.
- * Run by every thread of the team, or by one thread alone: the worksharing constructs are
- * orphaned and bind to the caller's parallel region. Two barriers a step (after the pairs,
- * after the particles), a third only when the list is rebuilt. With one thread the pairs add
- * their contacts straight into f and t; with more, each pair block writes its contacts' rows
- * and each thread then adds, for the particles it owns, all contacts in pair order
- * (dem_forces_scatter): each particle's sum is the same sequence of additions either way, so
- * the trajectory is the same bits on any number of threads. Between the barriers only the
- * master writes the world's clock, fields and the kernels' gravity and walls, which the other
- * threads read only after the next barrier; the pair results alternate between two sets by
- * step parity, so a thread may start the next step's pairs while another still reads this
- * step's. Returns nonzero when the steps must stop (*st set by the master). */
-/* How the threads share a step: thread t takes the particle blocks sq[t] .. sq[t+1] and the
- * pairs (i, j) with sp[t] <= i < sp[t+1]. Each thread keeps its own copy, and all copies move
- * alike: after every step the boundaries shift towards the slower side of each phase, from the
- * timings in the thread summaries that every thread reads. The shares never change the results
- * (each particle's sum is in pair order whoever computes it), only the balance: the bed's lower
- * half has most of the contacts, the upper half most of the free flight. */
-struct dem_shares {
-    size_t sp[DEM_MAX_THREADS + 1], sq[DEM_MAX_THREADS + 1];
-};
+/* The phases of a step (step_body below). Each runs in every thread of the team, on the
+ * thread's share of the work (team.c), except where it says master. */
 
-static void shares_init(struct dem_shares *sh, const struct dem_world *w, int nt)
+/* Half kick, drift and predicted velocities of the thread's particles, and the box of their
+ * displacements since the last rebuild (the summary of the evaluation before stamp). Only
+ * the first step of a call runs it: later steps' are fused into the previous step's last
+ * pass over the particles (phase_walls_and_kick), which does the same arithmetic. */
+static void phase_kick_drift(struct dem_world *w, const struct dem_kernel_args *a,
+                             const struct dem_team *tm, int64_t stamp)
 {
-    const size_t nbq = w->index.nb_parts;
-    for (int t = 0; t <= nt; t++) {
-        sh->sq[t] = nbq * (size_t)t / (size_t)nt;
-        sh->sp[t] = t == nt ? w->p.n : sh->sq[t] * DEM_PART_BLOCK;
-    }
+    for (size_t b = tm->sq[tm->tid]; b < tm->sq[tm->tid + 1]; b++)
+        dem_forces_drift_block(w, a, b);
+    dem_forces_summarize(w, tm->sq[tm->tid], tm->sq[tm->tid + 1], 0, 0, tm->tid, stamp, 0, 0, 0);
 }
 
-static void shares_adapt(struct dem_shares *sh, const struct dem_thread_sum *ts, int nt)
+/* Master: the clock, the walls and gravity to t + h; the neighbour list rebuilt if asked,
+ * then the kernels' arguments in full (the pair list changed), else only gravity and the
+ * walls (written off the cache lines the pair kernels read). */
+static void phase_fields_and_list(struct dem_world *w, struct dem_kernel_args *a, int rebuild,
+                                  int nt, enum dem_status *st)
 {
-    const size_t dp = DEM_PART_BLOCK / 8; /* pair boundaries move by 16 particles */
-    for (int t = 1; t < nt; t++) {
-        if (ts[t - 1].t_pairs > 1.05 * ts[t].t_pairs && sh->sp[t] >= sh->sp[t - 1] + 2 * dp)
-            sh->sp[t] -= dp;
-        else if (ts[t].t_pairs > 1.05 * ts[t - 1].t_pairs && sh->sp[t] + 2 * dp <= sh->sp[t + 1])
-            sh->sp[t] += dp;
-        double lo = ts[t - 1].t_parts, hi = ts[t].t_parts; /* a block is ~1/nbq of the work */
-        if (lo > 1.2 * hi && sh->sq[t] > sh->sq[t - 1] + 1)
-            sh->sq[t]--;
-        else if (hi > 1.2 * lo && sh->sq[t] + 1 < sh->sq[t + 1])
-            sh->sq[t]++;
+    w->step++;
+    w->time += w->cfg.dt;
+    dem_world_advance_fields(w);
+    if (!rebuild) {
+        dem_forces_fields(w, a);
+        return;
     }
+    *st = dem_pairlist_rebuild(w);
+    if (!*st)
+        *st = dem_forces_prepare(w, a, 1);
+    a->scatter = nt == 1;
 }
 
-static int step_body(struct dem_world *w, struct dem_kernel_args *a, uint64_t k, uint64_t n, int nt,
-                     uint64_t step0, struct dem_shares *sh, enum dem_status *st)
+/* Particle-particle contacts of the thread's pairs: into f and t (one thread) or into the
+ * contact rows (more). Returns the seconds they took (with more than one thread). */
+static double phase_pair_forces(struct dem_world *w, const struct dem_kernel_args *a,
+                                const struct dem_team *tm, int64_t stamp)
 {
-    const int64_t stamp = (int64_t)(step0 + k + 1);
-    int tid = 0;
-#ifdef _OPENMP
-    tid = omp_get_thread_num();
-#endif
-    if (k == 0) {
-        shares_init(sh, w, nt);
-        for (size_t b = sh->sq[tid]; b < sh->sq[tid + 1]; b++)
-            dem_forces_drift_block(w, a, b);
-        dem_forces_summarize(w, sh->sq[tid], sh->sq[tid + 1], 0, 0, tid, stamp - 1, 0, 0, 0);
-        DEM_OMP(omp barrier)
-    }
-    const size_t q0 = sh->sq[tid], q1 = sh->sq[tid + 1];
-    const size_t p0 = sh->sp[tid], p1 = sh->sp[tid + 1];
-    /* every thread reads the nt summaries of the last step (one cache line each) */
-    int rebuild = needs_rebuild(w, nt, stamp);
-    DEM_OMP(omp master)
-    {
-        w->step++;
-        w->time += w->cfg.dt;
-        dem_world_advance_fields(w);
-        if (rebuild)
-            *st = dem_pairlist_rebuild(w);
-        if (rebuild && !*st)
-            *st = dem_forces_prepare(w, a, 1); /* in full: the pair list changed */
-        else if (!*st)
-            dem_forces_fields(w, a); /* gravity and walls, off the lines the pairs read */
-        if (rebuild)
-            a->scatter = nt == 1;
-    }
-    if (rebuild) {
-        DEM_OMP(omp barrier)
-        if (*st)
-            return 1;
-    }
-    const size_t nbp = dem_pair_chunks(w, nt);
-    double t0 = nt > 1 ? dem_monotonic_seconds() : 0;
-    dem_forces_pair_range(w, a, p0, p1, tid, stamp);
-    double t1 = nt > 1 ? dem_monotonic_seconds() : 0;
-    DEM_OMP(omp barrier)
-    double t2 = nt > 1 ? dem_monotonic_seconds() : 0;
-    if (nt > 1)
-        dem_forces_scatter(w, a, q0, q1, nbp, stamp);
-    const int fuse = k + 1 < n;
+    double t0 = dem_team_clock(tm);
+    dem_forces_pair_range(w, a, tm->sp[tm->tid], tm->sp[tm->tid + 1], tm->tid, stamp);
+    return dem_team_clock(tm) - t0;
+}
+
+/* The thread's particles: their pair contacts added in pair order (more than one thread),
+ * the walls in order, the second half kick and, unless this is the last step of the call
+ * (fuse 0), the next step's first half kick and drift; then the thread's summary (largest
+ * overlap, non-finite flag, displacement box, phase timings). */
+static void phase_walls_and_kick(struct dem_world *w, const struct dem_kernel_args *a,
+                                 const struct dem_team *tm, int64_t stamp, double t_pairs,
+                                 int fuse)
+{
+    const size_t q0 = tm->sq[tm->tid], q1 = tm->sq[tm->tid + 1];
+    double t0 = dem_team_clock(tm);
+    if (tm->nt > 1)
+        dem_forces_scatter(w, a, q0, q1, dem_pair_chunks(w, tm->nt), stamp);
     for (size_t b = q0; b < q1; b++)
         dem_forces_particle_block(w, a, b, stamp, fuse);
-    double t3 = nt > 1 ? dem_monotonic_seconds() : 0;
-    dem_forces_summarize(w, q0, q1, p0, p1, tid, stamp, 1, t1 - t0, t3 - t2);
-    DEM_OMP(omp barrier)
-    /* the stability decision, alike in every thread (from the nt summaries) */
+    double t_parts = dem_team_clock(tm) - t0;
+    dem_forces_summarize(w, q0, q1, tm->sp[tm->tid], tm->sp[tm->tid + 1], tm->tid, stamp, 1,
+                         t_pairs, t_parts);
+}
+
+/* The O(N) stability scan, alike in every thread (from the nt summaries): a non-finite
+ * particle or an overlap over the fatal limit stops the steps with DEM_ERR_UNSTABLE naming
+ * the particle(s). The block results are combined in full (diagnostics, the error's
+ * particles) once per call, by the master, at the last step or the stop. */
+static int stability_scan(struct dem_world *w, int nt, int64_t stamp, int last,
+                          enum dem_status *st)
+{
     const struct dem_thread_sum *ts = dem_thread_sums(w, stamp);
     int bad = 0;
     double mo = 0;
@@ -515,17 +458,51 @@ static int step_body(struct dem_world *w, struct dem_kernel_args *a, uint64_t k,
         bad |= ts[t].bad;
     }
     int stop = bad || mo > w->fatal;
-    if (nt > 1)
-        shares_adapt(sh, ts, nt);
-    if (stop || k + 1 == n) {
-        /* the block results in full (diagnostics, the error's particles): once per call */
+    if (stop || last) {
         DEM_OMP(omp master)
         {
-            dem_forces_combine(w, nbp, stamp);
+            dem_forces_combine(w, dem_pair_chunks(w, nt), stamp);
             if (stop)
                 *st = unstable(w, bad ? first_bad(w) : SIZE_MAX);
         }
     }
+    return stop;
+}
+
+/* Step k (0-based) of a run of n steps starting after step step0, in the order of the
+ * algorithm (the file comment; ../shared/STYLE.md "The step"). Returns nonzero when the steps
+ * must stop (*st set by the master).
+ * Run by every thread of the team, or by one thread alone: the worksharing constructs are
+ * orphaned and bind to the caller's parallel region. Two barriers a step (after the pairs,
+ * after the particles), a third only when the list is rebuilt. Each particle's sum is the
+ * same sequence of additions on any number of threads (contact.c), so the trajectory is the
+ * same bits. Between the barriers only the master writes the world's clock, fields and the
+ * kernels' gravity and walls, which the other threads read only after the next barrier; the
+ * pair results alternate between two sets by step parity, so a thread may start the next
+ * step's pairs while another still reads this step's summaries. */
+static int step_body(struct dem_world *w, struct dem_kernel_args *a, uint64_t k, uint64_t n,
+                     uint64_t step0, struct dem_team *tm, enum dem_status *st)
+{
+    const int64_t stamp = (int64_t)(step0 + k + 1);
+    if (k == 0) { /* the later steps' kick and drift: fused into the step before */
+        phase_kick_drift(w, a, tm, stamp - 1);
+        DEM_OMP(omp barrier)
+    }
+    const int rebuild = needs_rebuild(w, tm->nt, stamp); /* read by every thread alike */
+    DEM_OMP(omp master)
+    phase_fields_and_list(w, a, rebuild, tm->nt, st);
+    if (rebuild) {
+        DEM_OMP(omp barrier)
+        if (*st)
+            return 1;
+    }
+    const double t_pairs = phase_pair_forces(w, a, tm, stamp);
+    DEM_OMP(omp barrier)
+    phase_walls_and_kick(w, a, tm, stamp, t_pairs, k + 1 < n);
+    DEM_OMP(omp barrier)
+    const int stop = stability_scan(w, tm->nt, stamp, k + 1 == n, st);
+    if (tm->nt > 1)
+        dem_team_adapt(tm, dem_thread_sums(w, stamp)); /* the next step's balance */
     return stop;
 }
 
@@ -545,7 +522,7 @@ enum dem_status dem_world_advance(struct dem_world *w, uint64_t n_steps)
     enum dem_status st = dem_forces_prepare(w, w->args, 1);
     if (st)
         return st;
-    const int nt = n_steps > 1 ? n_threads(w) : 1;
+    const int nt = n_steps > 1 ? dem_team_size(w) : 1;
     struct dem_kernel_args *a = w->args;
     const uint64_t step0 = w->step;
     a->scatter = nt == 1;
@@ -554,9 +531,10 @@ enum dem_status dem_world_advance(struct dem_world *w, uint64_t n_steps)
     in_region = omp_in_parallel();
 #endif
     if (nt <= 1 && !in_region) { /* outside any region the orphaned constructs run serially */
-        struct dem_shares sh;
+        struct dem_team tm;
+        dem_team_init(&tm, w, 1);
         for (uint64_t k = 0; k < n_steps; k++)
-            if (step_body(w, a, k, n_steps, 1, step0, &sh, &st))
+            if (step_body(w, a, k, n_steps, step0, &tm, &st))
                 break;
         return st;
     }
@@ -571,9 +549,10 @@ enum dem_status dem_world_advance(struct dem_world *w, uint64_t n_steps)
         DEM_OMP(omp master)
         a->scatter = team == 1;
         DEM_OMP(omp barrier)
-        struct dem_shares sh; /* each thread's own copy */
+        struct dem_team tm; /* each thread's own copy */
+        dem_team_init(&tm, w, team);
         for (uint64_t k = 0; k < n_steps; k++)
-            if (step_body(w, a, k, n_steps, team, step0, &sh, &st))
+            if (step_body(w, a, k, n_steps, step0, &tm, &st))
                 break;
     }
     return st;
