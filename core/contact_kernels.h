@@ -64,21 +64,21 @@ static inline __attribute__((always_inline)) void KFN(law)(struct dem_batch *res
             b->twist[l], b->rc[l], b->mu[l]};
         const struct dem_pair_params pr = {b->k_n[l], b->k_t[l], b->cn_fac[l], b->ct_fac[l],
                                            b->mu_s[l], b->mu_r[l], b->mu_t[l]};
-        struct dem_law_history hs = {{b->sx[l], b->sy[l], b->sz[l]},
+        const struct dem_law_history hs = {{b->sx[l], b->sy[l], b->sz[l]},
                                      {b->ox[l], b->oy[l], b->oz[l]}, b->claim[l],
                                      b->has_hist[l]};
         const struct dem_vec3 ws = {b->wsx[l], b->wsy[l], b->wsz[l]};
-        const struct dem_law_result r = dem_law_force(&c, &pr, &hs, ws, b->inv_ip[l],
+        const struct dem_law_result r = dem_law_force(&c, &pr, hs, ws, b->inv_ip[l],
                                                       b->inv_in[l], h, inv_h, first, TANG,
                                                       ROLL, TWIST);
-        b->claim[l] = hs.claim;
+        b->claim[l] = r.hist.claim;
         if (TANG) {
-            b->sx[l] = hs.s.x;
-            b->sy[l] = hs.s.y;
-            b->sz[l] = hs.s.z;
-            b->ox[l] = hs.n_old.x;
-            b->oy[l] = hs.n_old.y;
-            b->oz[l] = hs.n_old.z;
+            b->sx[l] = r.hist.s.x;
+            b->sy[l] = r.hist.s.y;
+            b->sz[l] = r.hist.s.z;
+            b->ox[l] = r.hist.n_old.x;
+            b->oy[l] = r.hist.n_old.y;
+            b->oz[l] = r.hist.n_old.z;
         }
         b->fx[l] = r.f.x;
         b->fy[l] = r.f.y;

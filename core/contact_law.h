@@ -288,7 +288,7 @@ DEM_LAW struct dem_vec3 dem_law_spring_rotate(struct dem_vec3 s, struct dem_vec3
     struct dem_vec3 r1 = {s.x * cs + k.x * sn + a.x * kv * (1.0 - cs),
                           s.y * cs + k.y * sn + a.y * kv * (1.0 - cs),
                           s.z * cs + k.z * sn + a.z * kv * (1.0 - cs)};
-    s = dem_vec3_select(okl, r1, s);
+    s = (struct dem_vec3){okl ? r1.x : s.x, okl ? r1.y : s.y, okl ? r1.z : s.z};
     double c = n_old.x * n.x + n_old.y * n.y + n_old.z * n.z;
     struct dem_vec3 b = dem_vec3_cross(n_old, n);
     struct dem_vec3 t = dem_vec3_cross(b, s);
@@ -296,7 +296,7 @@ DEM_LAW struct dem_vec3 dem_law_spring_rotate(struct dem_vec3 s, struct dem_vec3
     double f = (b.x * s.x + b.y * s.y + b.z * s.z) / (okc ? 1.0 + c : 1.0);
     struct dem_vec3 r2 = {c * s.x + t.x + b.x * f, c * s.y + t.y + b.y * f,
                           c * s.z + t.z + b.z * f};
-    return dem_vec3_select(okc, r2, s);
+    return (struct dem_vec3){okc ? r2.x : s.x, okc ? r2.y : s.y, okc ? r2.z : s.z};
 }
 
 /* The spring stretched by this kick: S <- S + u_t ds (S12 eq. 7). A contact without history
@@ -402,40 +402,42 @@ struct dem_law_history {
     int64_t has_hist;      /* the contact touched at the previous evaluation */
 };
 
-/* Force on p and torques on p and n [dyn, dyn cm]; the force on n is -f. */
+/* Force on p and torques on p and n [dyn, dyn cm] (the force on n is -f), and the history for
+ * the next evaluation. */
 struct dem_law_result {
     struct dem_vec3 f, tp, tn;
+    struct dem_law_history hist;
 };
 
 /* The whole law for one contact c with pair parameters pr, at step h (inv_h = 1/h); ws is
  * w_p + w_n (half-step spins, for the spring's frame), inv_ip, inv_in the inverse moments of
  * inertia (0 for a wall); first: the evaluation of dem_world_start; tang, roll, twist: which
- * terms to compute (the kernels skip a term whose coefficient is zero for every pair). *hs is
- * updated for the next evaluation (with tang off only its claim). The kernels run exactly this
+ * terms to compute (the kernels skip a term whose coefficient is zero for every pair). The
+ * result's history is hs updated (with tang off only its claim). The kernels run exactly this
  * per lane; contact.c's comment gives the whole model in one place. */
 DEM_LAW struct dem_law_result dem_law_force(const struct dem_law_contact *c,
                                             const struct dem_pair_params *pr,
-                                            struct dem_law_history *hs, struct dem_vec3 ws,
+                                            struct dem_law_history hs, struct dem_vec3 ws,
                                             double inv_ip, double inv_in, double h, double inv_h,
                                             int first, int tang, int roll, int twist)
 {
     const double sqmu = sqrt(c->mu), un = dem_vec3_dot(c->u, c->n);
     /* contacts present at the first evaluation are not onsets: they start with no past */
-    const int64_t onset = (!hs->has_hist) & (!first);
+    const int64_t onset = (!hs.has_hist) & (!first);
     const struct dem_law_window win =
-        dem_law_event_window(c->ov, -un, h, inv_h, hs->claim, hs->has_hist, onset);
-    hs->claim = win.claim;
+        dem_law_event_window(c->ov, -un, h, inv_h, hs.claim, hs.has_hist, onset);
     const double fn = dem_law_normal_force(pr->k_n, pr->cn_fac * sqmu, c->ov, -un, un, win, inv_h);
     const double big_n = fabs(fn);
-    struct dem_law_result r = {dem_vec3_scale(fn, c->n), {0, 0, 0}, {0, 0, 0}};
+    struct dem_law_result r = {dem_vec3_scale(fn, c->n), {0, 0, 0}, {0, 0, 0}, hs};
+    r.hist.claim = win.claim;
     if (tang) {
         const struct dem_vec3 ut = dem_law_tangential_velocity(c->u, un, c->n);
-        struct dem_vec3 s = dem_law_spring_rotate(hs->s, hs->n_old, c->n, ws, h);
-        s = dem_law_spring_stretch(s, ut, hs->has_hist, onset, win.lo, h);
+        struct dem_vec3 s = dem_law_spring_rotate(hs.s, hs.n_old, c->n, ws, h);
+        s = dem_law_spring_stretch(s, ut, hs.has_hist, onset, win.lo, h);
         const struct dem_law_tangential t =
             dem_law_tangential_force(pr->k_t, pr->ct_fac * sqmu, win.wd, ut, s, pr->mu_s, big_n);
-        hs->s = t.spring;
-        hs->n_old = c->n;
+        r.hist.s = t.spring;
+        r.hist.n_old = c->n;
         r.f = (struct dem_vec3){r.f.x + t.force.x, r.f.y + t.force.y, r.f.z + t.force.z};
         const struct dem_law_torques tq = dem_law_tangential_torques(c->n, t.force, c->lp, c->ln);
         r.tp = tq.p;

@@ -201,10 +201,10 @@ static size_t compare_pairs(const struct dem_kernels *kern, struct fixture *fx, 
         struct dem_vec3 ws = {p->w[i][0] + p->w[j][0], p->w[i][1] + p->w[j][1],
                               p->w[i][2] + p->w[j][2]};
         struct dem_law_history lh = history_of(&href[k], stamp);
-        struct dem_law_result r = dem_law_force(&ct, &fx->pp[0][0], &lh, ws, p->inv_i[i],
+        struct dem_law_result r = dem_law_force(&ct, &fx->pp[0][0], lh, ws, p->inv_i[i],
                                                 p->inv_i[j], h_ref, 1.0 / h_ref, first, tang,
                                                 roll, twist);
-        history_store(&href[k], &lh, stamp, tang);
+        history_store(&href[k], &r.hist, stamp, tang);
         double want[3][3] = {{r.f.x, r.f.y, r.f.z}, {r.tp.x, r.tp.y, r.tp.z},
                              {r.tn.x, r.tn.y, r.tn.z}};
         if (c >= res.n_touch || cpair[c] != k) {
@@ -261,11 +261,11 @@ static size_t compare_walls(const struct dem_kernels *kern, struct fixture *fx, 
                 dem_vec3_of(wl->v));
             struct dem_tangent_hist *hs = &href[wi * N + i];
             struct dem_law_history lh = history_of(hs, stamp);
-            struct dem_law_result r = dem_law_force(&ct, &fx->pw[0][wi], &lh,
+            struct dem_law_result r = dem_law_force(&ct, &fx->pw[0][wi], lh,
                                                     dem_vec3_of(p->w[i]), p->inv_i[i], 0,
                                                     h_ref, 1.0 / h_ref, first, tang, roll,
                                                     twist);
-            history_store(hs, &lh, stamp, tang);
+            history_store(hs, &r.hist, stamp, tang);
             add3(f[i], r.f, 1);
             add3(t[i], r.tp, 1);
         }
