@@ -169,9 +169,9 @@ DEM_LAW int64_t dem_law_cylinder_out(double rho, double radius, double s)
  * unit normal n from the centre towards that point; INFINITY when the sphere is out of reach.
  * Plane: closest point x - dd a. Cylinder: on the radius through x. Bowl (inside of a sphere
  * of centre o, cut where n.a R > cap): on the radius through x. */
-DEM_LAW double dem_law_wall_distance(enum dem_wall_kind kind, const double o[3],
-                                     const double a[3], double radius, double cap,
-                                     const double x[3], double s, struct dem_vec3 *n)
+DEM_LAW double dem_law_wall_distance(enum dem_wall_kind kind, const double o[3], const double a[3],
+                                     double radius, double cap, const double x[3], double s,
+                                     struct dem_vec3 *n)
 {
     if (kind == DEM_WALL_PLANE) {
         double dd = dem_law_plane_height(o, a, x);
@@ -211,8 +211,7 @@ struct dem_law_window {
 };
 
 DEM_LAW struct dem_law_window dem_law_event_window(double x, double xd, double h, double inv_h,
-                                                   double claim, int64_t has_hist,
-                                                   int64_t onset)
+                                                   double claim, int64_t has_hist, int64_t onset)
 {
     double lo = -0.5 * h, hi = 0.5 * h;
     lo = (onset & (xd > 0) & (x < xd * h)) ? -x / xd : lo;
@@ -234,8 +233,7 @@ DEM_LAW double dem_law_normal_force(double k_n, double c_n, double x, double xd,
 }
 
 /* Tangential relative velocity u_t = u - (u.n) n (S12 eqs. 11-12). */
-DEM_LAW struct dem_vec3 dem_law_tangential_velocity(struct dem_vec3 u, double un,
-                                                    struct dem_vec3 n)
+DEM_LAW struct dem_vec3 dem_law_tangential_velocity(struct dem_vec3 u, double un, struct dem_vec3 n)
 {
     return (struct dem_vec3){u.x - un * n.x, u.y - un * n.y, u.z - un * n.z};
 }
@@ -303,8 +301,7 @@ DEM_LAW struct dem_vec3 dem_law_spring_rotate(struct dem_vec3 s, struct dem_vec3
  * starts from S = 0; ds = h in mid-contact, -lo (the time since the estimated onset) for a new
  * contact, 0 for one found at the first evaluation (it has no past). */
 DEM_LAW struct dem_vec3 dem_law_spring_stretch(struct dem_vec3 s, struct dem_vec3 ut,
-                                               int64_t has_hist, int64_t onset, double lo,
-                                               double h)
+                                               int64_t has_hist, int64_t onset, double lo, double h)
 {
     s = (struct dem_vec3){has_hist ? s.x : 0.0, has_hist ? s.y : 0.0, has_hist ? s.z : 0.0};
     double ds = has_hist ? h : onset ? -lo : 0.0;
@@ -364,8 +361,7 @@ DEM_LAW struct dem_law_torques dem_law_rolling_torques(struct dem_vec3 vrot, str
     double vr = sqrt(vrot.x * vrot.x + vrot.y * vrot.y + vrot.z * vrot.z);
     double okv = vr > 0;
     double dvr = okv ? vr : 1.0;
-    struct dem_vec3 hat = {okv ? vrot.x / dvr : 0, okv ? vrot.y / dvr : 0,
-                           okv ? vrot.z / dvr : 0};
+    struct dem_vec3 hat = {okv ? vrot.x / dvr : 0, okv ? vrot.y / dvr : 0, okv ? vrot.z / dvr : 0};
     struct dem_vec3 m = dem_vec3_cross(hat, n);
     double q = mu_r * big_n;
     double dv = h * q * (lp * lp * inv_ip + ln * ln * inv_in);
@@ -444,14 +440,14 @@ DEM_LAW struct dem_law_result dem_law_force(const struct dem_law_contact *c,
         r.tn = tq.n;
     }
     if (roll) {
-        const struct dem_law_torques tq = dem_law_rolling_torques(
-            c->vrot, c->n, pr->mu_r, big_n, c->lp, c->ln, inv_ip, inv_in, h);
+        const struct dem_law_torques tq = dem_law_rolling_torques(c->vrot, c->n, pr->mu_r, big_n,
+                                                                  c->lp, c->ln, inv_ip, inv_in, h);
         r.tp = (struct dem_vec3){r.tp.x + tq.p.x, r.tp.y + tq.p.y, r.tp.z + tq.p.z};
         r.tn = (struct dem_vec3){r.tn.x + tq.n.x, r.tn.y + tq.n.y, r.tn.z + tq.n.z};
     }
     if (twist) {
-        const double q = dem_law_twisting_torque(c->twist, pr->mu_t, c->rc, big_n, inv_ip,
-                                                 inv_in, h);
+        const double q =
+            dem_law_twisting_torque(c->twist, pr->mu_t, c->rc, big_n, inv_ip, inv_in, h);
         r.tp = (struct dem_vec3){r.tp.x + q * c->n.x, r.tp.y + q * c->n.y, r.tp.z + q * c->n.z};
         r.tn = (struct dem_vec3){r.tn.x - q * c->n.x, r.tn.y - q * c->n.y, r.tn.z - q * c->n.z};
     }

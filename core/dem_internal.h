@@ -201,7 +201,7 @@ struct dem_team {
 };
 int dem_team_size(const struct dem_world *w); /* threads for the next steps (>= 1) */
 void dem_team_init(struct dem_team *tm, const struct dem_world *w, int nt); /* even shares */
-void dem_team_adapt(struct dem_team *tm, const struct dem_thread_sum *ts); /* after a step */
+void dem_team_adapt(struct dem_team *tm, const struct dem_thread_sum *ts);  /* after a step */
 double dem_team_clock(const struct dem_team *tm); /* [s] for the phase timings; 0 alone */
 
 /* contact.c: one force evaluation is dem_forces_prepare, then every pair block (with

@@ -429,8 +429,7 @@ static double phase_pair_forces(struct dem_world *w, const struct dem_kernel_arg
  * (fuse 0), the next step's first half kick and drift; then the thread's summary (largest
  * overlap, non-finite flag, displacement box, phase timings). */
 static void phase_walls_and_kick(struct dem_world *w, const struct dem_kernel_args *a,
-                                 const struct dem_team *tm, int64_t stamp, double t_pairs,
-                                 int fuse)
+                                 const struct dem_team *tm, int64_t stamp, double t_pairs, int fuse)
 {
     const size_t q0 = tm->sq[tm->tid], q1 = tm->sq[tm->tid + 1];
     double t0 = dem_team_clock(tm);
@@ -447,8 +446,7 @@ static void phase_walls_and_kick(struct dem_world *w, const struct dem_kernel_ar
  * particle or an overlap over the fatal limit stops the steps with DEM_ERR_UNSTABLE naming
  * the particle(s). The block results are combined in full (diagnostics, the error's
  * particles) once per call, by the master, at the last step or the stop. */
-static int stability_scan(struct dem_world *w, int nt, int64_t stamp, int last,
-                          enum dem_status *st)
+static int stability_scan(struct dem_world *w, int nt, int64_t stamp, int last, enum dem_status *st)
 {
     const struct dem_thread_sum *ts = dem_thread_sums(w, stamp);
     int bad = 0;

@@ -116,22 +116,27 @@ static void fixture_init(struct fixture *fx, int64_t stamp)
         hs->stamp = carried ? stamp - 1 : INT64_MIN;
     }
     gsl_rng_free(rng);
-    struct dem_material mat = {.eps_n = 0.5, .eps_t = 0.5, .mu_s = 0.7, .mu_r = 0.1,
-                               .mu_t = 0.05, .k_n = 2.261947e9};
-    struct dem_material wmat = {.eps_n = 0.4, .eps_t = 0.6, .mu_s = 0.5, .mu_r = 0.2,
-                                .mu_t = 0.1, .k_n = 0};
+    struct dem_material mat = {
+        .eps_n = 0.5, .eps_t = 0.5, .mu_s = 0.7, .mu_r = 0.1, .mu_t = 0.05, .k_n = 2.261947e9};
+    struct dem_material wmat = {
+        .eps_n = 0.4, .eps_t = 0.6, .mu_s = 0.5, .mu_r = 0.2, .mu_t = 0.1, .k_n = 0};
     dem_pair_params_mix(&mat, &mat, &fx->pp[0][0]);
     for (int wi = 0; wi < NW; wi++)
         dem_pair_params_wall(&mat, &wmat, &fx->pw[0][wi]);
     /* floor, cylinder (touching the corner columns), bowl (touching the lower corners);
      * the walls move */
-    fx->walls[0] = (struct dem_kernel_wall){.kind = DEM_WALL_PLANE, .o = {0, 0, 0.001},
-                                            .a = {0, 0, 1}, .v = {0, 0, 3}};
-    fx->walls[1] = (struct dem_kernel_wall){.kind = DEM_WALL_CYLINDER, .o = {0.002, 0, 0},
-                                            .a = {0, 0, 1}, .v = {1, -2, 0},
+    fx->walls[0] = (struct dem_kernel_wall){
+        .kind = DEM_WALL_PLANE, .o = {0, 0, 0.001}, .a = {0, 0, 1}, .v = {0, 0, 3}};
+    fx->walls[1] = (struct dem_kernel_wall){.kind = DEM_WALL_CYLINDER,
+                                            .o = {0.002, 0, 0},
+                                            .a = {0, 0, 1},
+                                            .v = {1, -2, 0},
                                             .radius = 0.99 * M_SQRT2 + 0.497};
-    fx->walls[2] = (struct dem_kernel_wall){.kind = DEM_WALL_BOWL, .o = {0, 0, 1.5},
-                                            .a = {0, 0, 1}, .v = {0, 0, -1}, .radius = 2.0,
+    fx->walls[2] = (struct dem_kernel_wall){.kind = DEM_WALL_BOWL,
+                                            .o = {0, 0, 1.5},
+                                            .a = {0, 0, 1},
+                                            .v = {0, 0, -1},
+                                            .radius = 2.0,
                                             .cap = 0.0};
 }
 
@@ -176,13 +181,23 @@ static size_t compare_pairs(const struct dem_kernels *kern, struct fixture *fx, 
     static double cf[NP + 1][4], cti[NP + 1][4], ctj[NP + 1][4];
     struct dem_tangent_hist href[NP];
     memcpy(href, fx->hist, sizeof href);
-    struct dem_kernel_args a = {
-        .p = &fx->p, .ij = (const uint32_t(*)[2])fx->ij, .hist = fx->hist, .cap = N,
-        .cpair = cpair, .cf = cf, .cti = cti, .ctj = ctj,
-        .pp = (const struct dem_pair_params(*)[DEM_MAX_MATERIALS])fx->pp,
-        .pw = (const struct dem_pair_params(*)[DEM_MAX_WALLS])fx->pw, .n_walls = NW,
-        .flags_pp = flags, .flags_pw = flags, .h = fx->h, .first = first, .scatter = 0,
-        .single_material = 1};
+    struct dem_kernel_args a = {.p = &fx->p,
+                                .ij = (const uint32_t(*)[2])fx->ij,
+                                .hist = fx->hist,
+                                .cap = N,
+                                .cpair = cpair,
+                                .cf = cf,
+                                .cti = cti,
+                                .ctj = ctj,
+                                .pp = (const struct dem_pair_params(*)[DEM_MAX_MATERIALS])fx->pp,
+                                .pw = (const struct dem_pair_params(*)[DEM_MAX_WALLS])fx->pw,
+                                .n_walls = NW,
+                                .flags_pp = flags,
+                                .flags_pw = flags,
+                                .h = fx->h,
+                                .first = first,
+                                .scatter = 0,
+                                .single_material = 1};
     struct dem_block_result res;
     kern->pairs(&a, 0, NP, stamp, &res);
     const struct dem_particles *p = &fx->p;
@@ -196,17 +211,16 @@ static size_t compare_pairs(const struct dem_kernels *kern, struct fixture *fx, 
             continue;
         struct dem_law_contact ct = dem_law_pair_geometry(
             dem_vec3_of(xi), dem_vec3_of(xj), xi[3], xj[3], dem_vec3_of(p->vp[i]),
-            dem_vec3_of(p->vp[j]), dem_vec3_of(p->wp[i]), dem_vec3_of(p->wp[j]), p->m[i],
-            p->m[j]);
+            dem_vec3_of(p->vp[j]), dem_vec3_of(p->wp[i]), dem_vec3_of(p->wp[j]), p->m[i], p->m[j]);
         struct dem_vec3 ws = {p->w[i][0] + p->w[j][0], p->w[i][1] + p->w[j][1],
                               p->w[i][2] + p->w[j][2]};
         struct dem_law_history lh = history_of(&href[k], stamp);
-        struct dem_law_result r = dem_law_force(&ct, &fx->pp[0][0], lh, ws, p->inv_i[i],
-                                                p->inv_i[j], h_ref, 1.0 / h_ref, first, tang,
-                                                roll, twist);
+        struct dem_law_result r =
+            dem_law_force(&ct, &fx->pp[0][0], lh, ws, p->inv_i[i], p->inv_i[j], h_ref, 1.0 / h_ref,
+                          first, tang, roll, twist);
         history_store(&href[k], &r.hist, stamp, tang);
-        double want[3][3] = {{r.f.x, r.f.y, r.f.z}, {r.tp.x, r.tp.y, r.tp.z},
-                             {r.tn.x, r.tn.y, r.tn.z}};
+        double want[3][3] = {
+            {r.f.x, r.f.y, r.f.z}, {r.tp.x, r.tp.y, r.tp.z}, {r.tn.x, r.tn.y, r.tn.z}};
         if (c >= res.n_touch || cpair[c] != k) {
             (*bad)++;
             c++;
@@ -229,13 +243,20 @@ static size_t compare_walls(const struct dem_kernels *kern, struct fixture *fx, 
 {
     struct dem_tangent_hist href[NW * N];
     memcpy(href, fx->whist, sizeof href);
-    struct dem_kernel_args a = {
-        .p = &fx->p, .ij = (const uint32_t(*)[2])fx->ij, .hist = fx->hist,
-        .wall_hist = fx->whist, .cap = N,
-        .pp = (const struct dem_pair_params(*)[DEM_MAX_MATERIALS])fx->pp,
-        .pw = (const struct dem_pair_params(*)[DEM_MAX_WALLS])fx->pw, .n_walls = NW,
-        .flags_pp = flags, .flags_pw = flags, .h = fx->h, .first = first, .kick = 0,
-        .single_material = 1};
+    struct dem_kernel_args a = {.p = &fx->p,
+                                .ij = (const uint32_t(*)[2])fx->ij,
+                                .hist = fx->hist,
+                                .wall_hist = fx->whist,
+                                .cap = N,
+                                .pp = (const struct dem_pair_params(*)[DEM_MAX_MATERIALS])fx->pp,
+                                .pw = (const struct dem_pair_params(*)[DEM_MAX_WALLS])fx->pw,
+                                .n_walls = NW,
+                                .flags_pp = flags,
+                                .flags_pw = flags,
+                                .h = fx->h,
+                                .first = first,
+                                .kick = 0,
+                                .single_material = 1};
     memcpy(a.walls, fx->walls, sizeof fx->walls);
     struct dem_particles *p = &fx->p;
     memset(p->f, 0, N * sizeof p->f[0]);
@@ -251,20 +272,19 @@ static size_t compare_walls(const struct dem_kernels *kern, struct fixture *fx, 
         for (int i = 0; i < N; i++) {
             const double *x = p->x[i];
             struct dem_vec3 nrm;
-            double d = dem_law_wall_distance(wl->kind, wl->o, wl->a, wl->radius, wl->cap, x,
-                                             x[3], &nrm);
+            double d =
+                dem_law_wall_distance(wl->kind, wl->o, wl->a, wl->radius, wl->cap, x, x[3], &nrm);
             if (wl->kind == DEM_WALL_BOWL ? !(d < x[3]) : d == INFINITY)
                 continue;
             n++;
-            struct dem_law_contact ct = dem_law_wall_geometry(
-                d, nrm, x[3], p->m[i], dem_vec3_of(p->vp[i]), dem_vec3_of(p->wp[i]),
-                dem_vec3_of(wl->v));
+            struct dem_law_contact ct =
+                dem_law_wall_geometry(d, nrm, x[3], p->m[i], dem_vec3_of(p->vp[i]),
+                                      dem_vec3_of(p->wp[i]), dem_vec3_of(wl->v));
             struct dem_tangent_hist *hs = &href[wi * N + i];
             struct dem_law_history lh = history_of(hs, stamp);
-            struct dem_law_result r = dem_law_force(&ct, &fx->pw[0][wi], lh,
-                                                    dem_vec3_of(p->w[i]), p->inv_i[i], 0,
-                                                    h_ref, 1.0 / h_ref, first, tang, roll,
-                                                    twist);
+            struct dem_law_result r =
+                dem_law_force(&ct, &fx->pw[0][wi], lh, dem_vec3_of(p->w[i]), p->inv_i[i], 0, h_ref,
+                              1.0 / h_ref, first, tang, roll, twist);
             history_store(hs, &r.hist, stamp, tang);
             add3(f[i], r.f, 1);
             add3(t[i], r.tp, 1);
@@ -323,12 +343,12 @@ int main(int argc, char **argv)
     struct dem_config cfg;
     dem_config_init(&cfg);
     cfg.dt = 1.851201e-6;
-    cfg.materials[0] = (struct dem_material){.eps_n = 0.5, .eps_t = 0.5, .mu_s = 0.7,
-                                             .mu_r = 0.1, .mu_t = 0.05, .k_n = 2.261947e9};
+    cfg.materials[0] = (struct dem_material){
+        .eps_n = 0.5, .eps_t = 0.5, .mu_s = 0.7, .mu_r = 0.1, .mu_t = 0.05, .k_n = 2.261947e9};
     cfg.n_walls = 2;
     cfg.walls[0] = (struct dem_wall){.kind = DEM_WALL_PLANE, .normal = {0, 0, 1}};
-    cfg.walls[1] = (struct dem_wall){.kind = DEM_WALL_CYLINDER, .normal = {0, 0, 1},
-                                     .radius = 0.99 * M_SQRT2 + 0.497};
+    cfg.walls[1] = (struct dem_wall){
+        .kind = DEM_WALL_CYLINDER, .normal = {0, 0, 1}, .radius = 0.99 * M_SQRT2 + 0.497};
     cfg.gravity.g[2] = -980;
     struct dem_world *w = dem_world_create(N);
     CHECK(dem_world_configure(w, &cfg) == DEM_OK);
@@ -336,8 +356,8 @@ int main(int argc, char **argv)
     gsl_rng_set(rng, 2024);
     for (int i = 0; i < N; i++) {
         int c[3] = {i % 3 - 1, i / 3 % 3 - 1, i / 9};
-        struct dem_particle p = {.radius = r * (1 + 0.02 * (gsl_rng_uniform(rng) - 0.5)),
-                                 .mass = m, .layer = -1};
+        struct dem_particle p = {
+            .radius = r * (1 + 0.02 * (gsl_rng_uniform(rng) - 0.5)), .mass = m, .layer = -1};
         for (int k = 0; k < 3; k++) {
             p.x[k] = c[k] * 0.99 + 0.004 * (gsl_rng_uniform(rng) - 0.5);
             p.v[k] = 20 * (gsl_rng_uniform(rng) - 0.5);
@@ -358,8 +378,7 @@ int main(int argc, char **argv)
     CHECK(dem_world_advance(w, 5) == DEM_OK);
     struct dem_diagnostics d;
     dem_world_diagnostics(w, &d);
-    printf("contacts: %zu particle-particle, %zu particle-wall\n", d.n_contacts,
-           d.n_wall_contacts);
+    printf("contacts: %zu particle-particle, %zu particle-wall\n", d.n_contacts, d.n_wall_contacts);
     CHECK(d.n_contacts >= 40 && d.n_wall_contacts >= 12);
     v = dem_world_particles(w);
     double dv[N][6], scale = 0;
@@ -370,7 +389,9 @@ int main(int argc, char **argv)
             scale = fmax(scale, fabs(dv[i][k]));
         }
     if (print) {
-        printf("/* generated by test_core_golden --print */\nstatic const double golden[%d][6] = {\n", N);
+        printf(
+            "/* generated by test_core_golden --print */\nstatic const double golden[%d][6] = {\n",
+            N);
         for (int i = 0; i < N; i++)
             printf("    {%a, %a, %a, %a, %a, %a},\n", dv[i][0], dv[i][1], dv[i][2], dv[i][3],
                    dv[i][4], dv[i][5]);
@@ -387,7 +408,8 @@ int main(int argc, char **argv)
             worst_v = fmax(worst_v, fabs(dv[i][k] - golden[i][k]) / scale);
             worst_w = fmax(worst_w, fabs(dv[i][3 + k] - golden[i][3 + k]) / scale_w);
         }
-    MEASURE("largest velocity-change deviation from the golden values", worst_v, "(of the largest)");
+    MEASURE("largest velocity-change deviation from the golden values", worst_v,
+            "(of the largest)");
     MEASURE("largest spin-change deviation from the golden values", worst_w, "(of the largest)");
     CHECK(worst_v < 1e-12);
     CHECK(worst_w < 1e-12);
