@@ -5,7 +5,8 @@
  * and works on one contact; the batched kernels (contact_kernels.h) call them once per lane
  * inside their loops, where the compiler inlines and vectorises them (the selects below are
  * written `c ? a : b` so that no term branches), and tests/core/test_golden.c calls them
- * directly as the scalar reference the kernels must match bit for bit.
+ * directly (dem_law_pair_geometry, dem_law_wall_geometry, dem_law_force) as the scalar
+ * reference the kernels must match bit for bit.
  *
  * Conventions: particle p and neighbour n (a wall: infinite mass and radius, no spin, lever
  * l_n = 0, 1/I_n = 0). n points from p towards n; u is the velocity of n's surface relative
@@ -78,55 +79,105 @@ DEM_LAW double dem_law_contact_radius(double s, double l)
     return rc2 > 0 ? sqrt(rc2 > 0 ? rc2 : 0.0) : 0;
 }
 
-/* Two spheres (centres xi, xj, radii si, sj, masses mi, mj) with predicted velocities vi, vj
- * and spins wi, wj, touching: rho = x_j - x_i, n = rho/|rho|, x = s_i + s_j - |rho| (S12 eq. 2);
- * l_p = (s_i^2 - s_j^2 + |rho|^2)/(2|rho|), l_n = |rho| - l_p (S12 eqs. 9-10);
- * u = (v_j - v_i) - l_n (w_j x n) - l_p (w_i x n) (S12 eq. 8 with PKDGRAV's sign);
- * v_rot = l_p (w_i x n) - l_n (w_j x n); mu = m_i m_j/(m_i + m_j). */
+/* The normal, overlap and levers of two spheres (centres xi, xj, radii si, sj) touching:
+ * rho = x_j - x_i, n = rho/|rho|, x = s_i + s_j - |rho| (S12 eq. 2);
+ * l_p = (s_i^2 - s_j^2 + |rho|^2)/(2|rho|), l_n = |rho| - l_p (S12 eqs. 9-10). */
+struct dem_law_normal {
+    struct dem_vec3 n;
+    double ov, lp, ln;
+};
+
+DEM_LAW struct dem_law_normal dem_law_pair_normal(struct dem_vec3 xi, struct dem_vec3 xj, double si,
+                                                  double sj)
+{
+    double rx = xj.x - xi.x, ry = xj.y - xi.y, rz = xj.z - xi.z;
+    double d2 = rx * rx + ry * ry + rz * rz;
+    double rs = si + sj;
+    double dist = sqrt(d2), inv_d = 1.0 / dist;
+    double lp = (si * si - sj * sj + d2) * 0.5 * inv_d;
+    return (struct dem_law_normal){{rx * inv_d, ry * inv_d, rz * inv_d}, rs - dist, lp, dist - lp};
+}
+
+/* The velocity of n's surface relative to p's at the contact point,
+ * u = (v_n - v_p) - l_n (w_n x n) - l_p (w_p x n) (S12 eq. 8 with PKDGRAV's sign), given
+ * ap = w_p x n and an = w_n x n. */
+DEM_LAW struct dem_vec3 dem_law_surface_velocity(struct dem_vec3 vp, struct dem_vec3 vn,
+                                                 struct dem_vec3 ap, struct dem_vec3 an, double lp,
+                                                 double ln)
+{
+    return (struct dem_vec3){vn.x - vp.x - ln * an.x - lp * ap.x,
+                             vn.y - vp.y - ln * an.y - lp * ap.y,
+                             vn.z - vp.z - ln * an.z - lp * ap.z};
+}
+
+/* The rolling velocity v_rot = l_p (w_p x n) - l_n (w_n x n) (S12 below eq. 20), given
+ * ap = w_p x n and an = w_n x n. */
+DEM_LAW struct dem_vec3 dem_law_rolling_velocity(struct dem_vec3 ap, struct dem_vec3 an, double lp,
+                                                 double ln)
+{
+    return (struct dem_vec3){lp * ap.x - ln * an.x, lp * ap.y - ln * an.y, lp * ap.z - ln * an.z};
+}
+
+/* The relative spin about the normal, (w_n - w_p).n (S12 eq. 21). */
+DEM_LAW double dem_law_relative_twist(struct dem_vec3 wp, struct dem_vec3 wn, struct dem_vec3 n)
+{
+    return (wn.x - wp.x) * n.x + (wn.y - wp.y) * n.y + (wn.z - wp.z) * n.z;
+}
+
+/* Two spheres with masses mi, mj, predicted velocities vi, vj and spins wi, wj: the contact
+ * (the functions above; mu = m_i m_j/(m_i + m_j), S12 eq. 15). */
 DEM_LAW struct dem_law_contact dem_law_pair_geometry(struct dem_vec3 xi, struct dem_vec3 xj,
                                                      double si, double sj, struct dem_vec3 vi,
                                                      struct dem_vec3 vj, struct dem_vec3 wi,
                                                      struct dem_vec3 wj, double mi, double mj)
 {
     struct dem_law_contact c;
-    double rx = xj.x - xi.x, ry = xj.y - xi.y, rz = xj.z - xi.z;
-    double d2 = rx * rx + ry * ry + rz * rz;
-    double rs = si + sj;
-    double dist = sqrt(d2), inv_d = 1.0 / dist;
-    c.n = (struct dem_vec3){rx * inv_d, ry * inv_d, rz * inv_d};
-    c.lp = (si * si - sj * sj + d2) * 0.5 * inv_d;
-    c.ln = dist - c.lp;
-    c.ov = rs - dist;
-    struct dem_vec3 ai = dem_vec3_cross(wi, c.n), aj = dem_vec3_cross(wj, c.n);
-    c.u = (struct dem_vec3){vj.x - vi.x - c.ln * aj.x - c.lp * ai.x,
-                            vj.y - vi.y - c.ln * aj.y - c.lp * ai.y,
-                            vj.z - vi.z - c.ln * aj.z - c.lp * ai.z};
-    c.vrot = (struct dem_vec3){c.lp * ai.x - c.ln * aj.x, c.lp * ai.y - c.ln * aj.y,
-                               c.lp * ai.z - c.ln * aj.z};
-    c.twist = (wj.x - wi.x) * c.n.x + (wj.y - wi.y) * c.n.y + (wj.z - wi.z) * c.n.z;
+    const struct dem_law_normal g = dem_law_pair_normal(xi, xj, si, sj);
+    c.n = g.n;
+    c.ov = g.ov;
+    c.lp = g.lp;
+    c.ln = g.ln;
+    const struct dem_vec3 ai = dem_vec3_cross(wi, c.n), aj = dem_vec3_cross(wj, c.n);
+    c.u = dem_law_surface_velocity(vi, vj, ai, aj, c.lp, c.ln);
+    c.vrot = dem_law_rolling_velocity(ai, aj, c.lp, c.ln);
+    c.twist = dem_law_relative_twist(wi, wj, c.n);
     c.rc = dem_law_contact_radius(si, c.lp);
     c.mu = mi * mj / (mi + mj);
     return c;
 }
 
+/* A sphere against a wall moving with velocity vw (the wall's mass and radius infinite, no
+ * spin; S12 Appendix), the sphere's centre at distance d from the closest point, n towards it:
+ * u = v_w - v - d (w x n), given a = w x n (S12 eq. 8 with l_p = d, l_n = 0). */
+DEM_LAW struct dem_vec3 dem_law_wall_surface_velocity(struct dem_vec3 vw, struct dem_vec3 v,
+                                                      struct dem_vec3 a, double d)
+{
+    return (struct dem_vec3){vw.x - v.x - d * a.x, vw.y - v.y - d * a.y, vw.z - v.z - d * a.z};
+}
+
+/* The relative spin about n against a wall, (0 - w).n (S12 eq. 21). */
+DEM_LAW double dem_law_wall_twist(struct dem_vec3 w, struct dem_vec3 n)
+{
+    return -(w.x * n.x + w.y * n.y + w.z * n.z);
+}
+
 /* A sphere of radius s and mass m (predicted velocity v, spin wp) at distance d from the
  * closest point of a wall moving with velocity vw, n towards that point (dem_law_wall_distance):
  * the pair geometry with the wall's mass and radius infinite (S12 Appendix): x = s - d,
- * l_p = d, l_n = 0, u = v_w - v - d (w x n), v_rot = d (w x n), (w_n - w_p).n = -w.n,
- * mu = m. */
+ * l_p = d, l_n = 0, u as above, v_rot = d (w x n), mu = m. */
 DEM_LAW struct dem_law_contact dem_law_wall_geometry(double d, struct dem_vec3 n, double s,
                                                      double m, struct dem_vec3 v,
                                                      struct dem_vec3 wp, struct dem_vec3 vw)
 {
     struct dem_law_contact c;
-    struct dem_vec3 a = dem_vec3_cross(wp, n);
+    const struct dem_vec3 a = dem_vec3_cross(wp, n);
     c.n = n;
     c.ov = s - d;
     c.lp = d;
     c.ln = 0;
-    c.u = (struct dem_vec3){vw.x - v.x - d * a.x, vw.y - v.y - d * a.y, vw.z - v.z - d * a.z};
+    c.u = dem_law_wall_surface_velocity(vw, v, a, d);
     c.vrot = dem_vec3_scale(d, a);
-    c.twist = -(wp.x * n.x + wp.y * n.y + wp.z * n.z);
+    c.twist = dem_law_wall_twist(wp, n);
     c.rc = dem_law_contact_radius(s, d);
     c.mu = m;
     return c;
@@ -409,8 +460,12 @@ struct dem_law_result {
  * w_p + w_n (half-step spins, for the spring's frame), inv_ip, inv_in the inverse moments of
  * inertia (0 for a wall); first: the evaluation of dem_world_start; tang, roll, twist: which
  * terms to compute (the kernels skip a term whose coefficient is zero for every pair). The
- * result's history is hs updated (with tang off only its claim). The kernels run exactly this
- * per lane; contact.c's comment gives the whole model in one place. */
+ * result's history is hs updated (with tang off only its claim).
+ * The batched kernels (contact_kernels.h, KFN(law)) make these same calls in this order, lane
+ * by lane, but load each input where a term needs it and store the history as soon as it is
+ * known: a call of this function per lane keeps every input live across the whole law and
+ * costs 2-3 % more instructions in the vectorised loop (callgrind). tests/core/test_golden.c
+ * checks that the kernels and this function agree to the bit. */
 DEM_LAW struct dem_law_result dem_law_force(const struct dem_law_contact *c,
                                             const struct dem_pair_params *pr,
                                             struct dem_law_history hs, struct dem_vec3 ws,
