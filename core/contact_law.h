@@ -1,19 +1,21 @@
 /* SPDX-License-Identifier: MIT
  * The contact law, one term per function: the soft-sphere model of Schwartz, Richardson &
  * Michel (2012, "S12") as PKDGRAV implements it (../shared/reference/physics.md, sections 2-5),
- * with the event quadrature of contact.c. Each function is pure (inputs by value, one result)
- * and works on one contact; the batched kernels (contact_kernels.h) call them once per lane
- * inside their loops, where the compiler inlines and vectorises them (the selects below are
- * written `c ? a : b` so that no term branches), and tests/core/test_golden.c calls them
- * directly (dem_law_pair_geometry, dem_law_wall_geometry, dem_law_force) as the scalar
- * reference the kernels must match bit for bit.
+ * with the event quadrature of contact.c. Each function is pure (no state, no side effect: its
+ * result returned, a second one, where there is one, through a pointer) and works on one
+ * contact; the batched kernels (contact_kernels.h) call them once per lane inside their loops,
+ * where the compiler inlines and vectorises them (the selects below are written `c ? a : b` so
+ * that no term branches), and tests/core/test_golden.c calls them directly
+ * (dem_law_pair_geometry, dem_law_wall_geometry, dem_law_force) as the scalar reference the
+ * kernels must match bit for bit.
  *
  * Conventions: particle p and neighbour n (a wall: infinite mass and radius, no spin, lever
  * l_n = 0, 1/I_n = 0). n points from p towards n; u is the velocity of n's surface relative
  * to p's at the contact point; forces and torques are those on p unless named otherwise; the
- * force on n is minus the force on p. CGS units. Every operation here is in the order the
- * kernels were verified with: reordering one (even a + b -> b + a in a sum of three) changes
- * bits of every run (-ffp-contract=off keeps the compiler from fusing them).
+ * force on n is minus the force on p. CGS units. Every operation here is in the order of the
+ * law before it was split into functions (tests/core/golden_values.h, every recorded run):
+ * reordering one, even (a + b) + c -> a + (b + c), changes bits of every run
+ * (-ffp-contract=off keeps the compiler from fusing them).
  */
 #ifndef REGOLITH_CONTACT_LAW_H
 #define REGOLITH_CONTACT_LAW_H
