@@ -56,7 +56,7 @@ struct fixture {
 
 static double (*rows(void))[4]
 {
-    double(*r)[4] = aligned_alloc(64, N * sizeof *r);
+    double(*r)[4] = dem_alloc_aligned(N * sizeof *r); /* 64-byte aligned, as the world's */
     memset(r, 0, N * sizeof *r);
     return r;
 }
