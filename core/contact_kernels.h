@@ -548,6 +548,42 @@ static inline void KFN(kick_drift)(const struct KFN(rows) *r, size_t i, v4d v, v
     *hi = KFN(vmax)(dx, *hi);
 }
 
+/* Lane l of a wall batch: particle i at distance d from the wall (moving with velocity vw), n
+ * towards it; dem_law_wall_geometry's parts, each stored as soon as it is known. */
+static inline __attribute__((always_inline)) void KFN(wall_lane)(struct dem_batch *restrict b,
+                                                                 int l,
+                                                                 const struct dem_particles *p,
+                                                                 size_t i, double d,
+                                                                 const double n[3],
+                                                                 const double vw[3])
+{
+    const double s = p->x[i][3];
+    const struct dem_vec3 nn = {n[0], n[1], n[2]};
+    const struct dem_vec3 wp = dem_vec3_of(p->wp[i]);
+    const struct dem_vec3 wxn = dem_vec3_cross(wp, nn);
+    b->nx[l] = nn.x;
+    b->ny[l] = nn.y;
+    b->nz[l] = nn.z;
+    b->ov[l] = s - d;
+    b->lp[l] = d;
+    b->ln[l] = 0;
+    const struct dem_vec3 u =
+        dem_law_wall_surface_velocity(dem_vec3_of(vw), dem_vec3_of(p->vp[i]), wxn, d);
+    b->ux[l] = u.x;
+    b->uy[l] = u.y;
+    b->uz[l] = u.z;
+    const struct dem_vec3 vr = dem_vec3_scale(d, wxn);
+    b->vrx[l] = vr.x;
+    b->vry[l] = vr.y;
+    b->vrz[l] = vr.z;
+    b->wsx[l] = p->w[i][0];
+    b->wsy[l] = p->w[i][1];
+    b->wsz[l] = p->w[i][2];
+    b->twist[l] = dem_law_wall_twist(wp, nn);
+    b->rc[l] = dem_law_contact_radius(s, d);
+    b->mu[l] = p->m[i];
+}
+
 /* Particles i0 .. i1, whose f and t already hold their pair contacts: add the walls in order,
  * then (if kick) the second half kick and the finiteness probe, then (if fuse) the next step's
  * first half kick and drift (dem_kernel_drift's arithmetic, box of the displacements in box). */
@@ -618,32 +654,7 @@ void KFN(dem_kernel_particles)(const struct dem_kernel_args *a, size_t i0, size_
             b.n = (int)(nt - s0 < DEM_BATCH ? nt - s0 : DEM_BATCH);
             for (int l = 0; l < b.n; l++) {
                 size_t q = s0 + (size_t)l, i = touch[q];
-                /* dem_law_wall_geometry's parts, each stored as soon as it is known */
-                const double d = dist[q], s = p->x[i][3];
-                const struct dem_vec3 nn = {nrm[q][0], nrm[q][1], nrm[q][2]};
-                const struct dem_vec3 wp = dem_vec3_of(p->wp[i]);
-                const struct dem_vec3 wxn = dem_vec3_cross(wp, nn);
-                b.nx[l] = nn.x;
-                b.ny[l] = nn.y;
-                b.nz[l] = nn.z;
-                b.ov[l] = s - d;
-                b.lp[l] = d;
-                b.ln[l] = 0;
-                const struct dem_vec3 u =
-                    dem_law_wall_surface_velocity(dem_vec3_of(vw), dem_vec3_of(p->vp[i]), wxn, d);
-                b.ux[l] = u.x;
-                b.uy[l] = u.y;
-                b.uz[l] = u.z;
-                const struct dem_vec3 vr = dem_vec3_scale(d, wxn);
-                b.vrx[l] = vr.x;
-                b.vry[l] = vr.y;
-                b.vrz[l] = vr.z;
-                b.wsx[l] = p->w[i][0];
-                b.wsy[l] = p->w[i][1];
-                b.wsz[l] = p->w[i][2];
-                b.twist[l] = dem_law_wall_twist(wp, nn);
-                b.rc[l] = dem_law_contact_radius(s, d);
-                b.mu[l] = p->m[i];
+                KFN(wall_lane)(&b, l, p, i, dist[q], nrm[q], vw);
                 b.inv_ip[l] = p->inv_i[i];
                 b.inv_in[l] = 0;
                 KFN(load_params)(&b, l, &a->pw[p->material[i]][wi]);
