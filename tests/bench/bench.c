@@ -5,7 +5,9 @@
  *   regolith-bench threads BED STEPS                1 vs 2 threads: speed-up and bit-identity
  *   regolith-bench size DIR STEPS [N_SIZES]         900 .. 57600 spheres: cost per particle-step
  *   regolith-bench skip BED STEPS                   what a scene does not need
- *   regolith-bench export BED STEPS DIR             LAMMPS and LIGGGHTS inputs
+ *   regolith-bench steady BED WARM STEPS BLOCKS [THREADS]  steady state: WARM steps untimed, then
+ *                                                   BLOCKS timed blocks of STEPS (median)
+ *   regolith-bench export BED WARM STEPS BLOCKS DIR LAMMPS and LIGGGHTS inputs (the same schedule)
  *   regolith-bench error BED PNG [quick]            run time against error (+ PNG plot)
  *   regolith-bench stress BED                       stability stress table
  */
@@ -113,6 +115,97 @@ static int cmd_shake(int argc, char **argv)
            (double)b.n * (double)steps / r.cpu,
            (unsigned long long)r.rebuilds, r.pairs, r.contacts, r.wall_contacts);
     printf("RATE %.6g CPURATE %.6g\n", r.rate, (double)b.n * (double)steps / r.cpu);
+    bench_bed_free(&b);
+    return 0;
+}
+
+/* Kinetic energy [erg] in the container's frame (it moves as z = A sin(omega t)), translation
+ * only: the frame the LIGGGHTS deck integrates in, so the codes' beds can be compared. */
+static double frame_ke(const struct dem_world *w, const struct bench_model *m)
+{
+    struct dem_particles_view v = dem_world_particles(w);
+    double vc = m->amplitude * m->omega * cos(m->omega * dem_world_time(w)), ke = 0;
+    for (size_t i = 0; i < v.n; i++) {
+        double dz = v.v[i][2] - vc;
+        ke += 0.5 * v.mass[i] * (v.v[i][0] * v.v[i][0] + v.v[i][1] * v.v[i][1] + dz * dz);
+    }
+    return ke;
+}
+
+/* The state a shaken bed spends its run in: WARM steps untimed from the settled bed, then BLOCKS
+ * consecutive timed blocks of STEPS; contacts and list pairs sampled every 1000 steps. */
+static int cmd_steady(int argc, char **argv)
+{
+    struct bench_bed b;
+    if (argc < 4 || load(&b, argv[0]))
+        return 2;
+    struct bench_model m;
+    bench_model_default(&m);
+    uint64_t warm = strtoull(argv[1], NULL, 10), steps = strtoull(argv[2], NULL, 10);
+    int blocks = atoi(argv[3]);
+    if (argc > 4)
+        m.n_threads = atoi(argv[4]);
+    if (blocks < 1 || blocks > 16 || steps < 1000) {
+        fprintf(stderr, "regolith-bench steady: 1..16 blocks of >= 1000 steps\n");
+        return 2;
+    }
+    struct dem_world *w = bench_world(&b, &m);
+    double tw0 = bench_now();
+    if (!w || dem_world_advance(w, warm)) {
+        fprintf(stderr, "bench: steady: %s\n", w ? dem_world_error(w) : "no world");
+        dem_world_free(w);
+        return 1;
+    }
+    double tw = bench_now() - tw0;
+    printf("regolith after %llu warm-up steps (t = %.4f s, %.3f s wall, %.4g particle-steps/s): "
+           "frame KE %.6g erg\n",
+           (unsigned long long)warm, dem_world_time(w), tw, (double)b.n * (double)warm / tw,
+           frame_ke(w, &m));
+    double t[16], c[16], contacts = 0, wall = 0, pairs = 0, ke = 0;
+    size_t samples = 0;
+    uint64_t rebuilds0 = 0;
+    struct dem_diagnostics d;
+    dem_world_diagnostics(w, &d);
+    rebuilds0 = d.n_rebuilds;
+    for (int k = 0; k < blocks; k++) {
+        double t0 = bench_now(), c0 = bench_cpu();
+        for (uint64_t done = 0; done < steps;) {
+            uint64_t n = steps - done < 1000 ? steps - done : 1000;
+            if (dem_world_advance(w, n)) {
+                fprintf(stderr, "bench: steady: %s\n", dem_world_error(w));
+                dem_world_free(w);
+                return 1;
+            }
+            done += n;
+            dem_world_diagnostics(w, &d);
+            contacts += (double)d.n_contacts;
+            wall += (double)d.n_wall_contacts;
+            pairs += (double)d.n_pairs;
+            ke += frame_ke(w, &m);
+            samples++;
+        }
+        t[k] = bench_now() - t0;
+        c[k] = bench_cpu() - c0;
+        printf("regolith block %d: %.3f s wall, %.3f s CPU, %.4g particle-steps/s; frame KE %.6g "
+               "erg at t = %.4f s\n",
+               k + 1, t[k], c[k], (double)b.n * (double)steps / t[k], frame_ke(w, &m),
+               dem_world_time(w));
+    }
+    qsort(t, (size_t)blocks, sizeof t[0], cmp_double);
+    qsort(c, (size_t)blocks, sizeof c[0], cmp_double);
+    printf("regolith steady: %.4g contacts, %.4g wall contacts, %.4g list pairs per step (mean of "
+           "%zu samples), %.4g steps per rebuild\n",
+           contacts / (double)samples, wall / (double)samples, pairs / (double)samples, samples,
+           (double)steps * blocks / (double)(d.n_rebuilds - rebuilds0 ? d.n_rebuilds - rebuilds0 : 1));
+    double total = 0;
+    for (int k = 0; k < blocks; k++)
+        total += t[k];
+    printf("RATE %.6g CPURATE %.6g CONTACTS %.6g PAIRS %.6g WARMRATE %.6g MIN %.6g MAX %.6g KE %.6g\n",
+           (double)b.n * (double)steps * blocks / total, (double)b.n * (double)steps / c[blocks / 2],
+           contacts / (double)samples, pairs / (double)samples, (double)b.n * (double)warm / tw,
+           (double)b.n * (double)steps / t[blocks - 1], (double)b.n * (double)steps / t[0],
+           ke / (double)samples);
+    dem_world_free(w);
     bench_bed_free(&b);
     return 0;
 }
@@ -233,14 +326,15 @@ static int cmd_skip(int argc, char **argv)
 static int cmd_export(int argc, char **argv)
 {
     struct bench_bed b;
-    if (argc < 3 || load(&b, argv[0]))
+    if (argc < 5 || load(&b, argv[0]))
         return 2;
     struct bench_model m;
     bench_model_default(&m);
-    uint64_t steps = strtoull(argv[1], NULL, 10);
-    mkdir(argv[2], 0777);
-    int rc = bench_export_lammps(&b, &m, steps, argv[2]) ||
-             bench_export_liggghts(&b, &m, steps, argv[2]);
+    uint64_t warm = strtoull(argv[1], NULL, 10), steps = strtoull(argv[2], NULL, 10);
+    int blocks = atoi(argv[3]);
+    mkdir(argv[4], 0777);
+    int rc = bench_export_lammps(&b, &m, warm, steps, blocks, argv[4]) ||
+             bench_export_liggghts(&b, &m, warm, steps, blocks, argv[4]);
     bench_bed_free(&b);
     return rc ? 1 : 0;
 }
@@ -248,7 +342,7 @@ static int cmd_export(int argc, char **argv)
 int main(int argc, char **argv)
 {
     if (argc < 3) {
-        fprintf(stderr, "usage: regolith-bench pour|shake|threads|size|skip|export|error|stress "
+        fprintf(stderr, "usage: regolith-bench pour|shake|steady|threads|size|skip|export|error|stress "
                         "BED ...\n");
         return 2;
     }
@@ -269,6 +363,8 @@ int main(int argc, char **argv)
     }
     if (!strcmp(cmd, "shake"))
         return cmd_shake(argc - 2, argv + 2);
+    if (!strcmp(cmd, "steady"))
+        return cmd_steady(argc - 2, argv + 2);
     if (!strcmp(cmd, "threads"))
         return cmd_threads(argc - 2, argv + 2);
     if (!strcmp(cmd, "size"))

@@ -54,11 +54,12 @@ int bench_bed_cached(struct bench_bed *b, const char *path, size_t n_small, doub
 /* A world holding the bed at rest, floor + cylinder shaking with z = A sin(omega t). */
 struct dem_world *bench_world(const struct bench_bed *b, const struct bench_model *m);
 
-/* Peers' inputs: a LAMMPS data file + input script, a LIGGGHTS input + data file. */
-int bench_export_lammps(const struct bench_bed *b, const struct bench_model *m, uint64_t steps,
-                        const char *dir);
+/* Peers' inputs: a LAMMPS data file + input script, a LIGGGHTS input + data file, each running
+ * WARM steps, then BLOCKS runs of STEPS (the schedule of `regolith-bench steady`). */
+int bench_export_lammps(const struct bench_bed *b, const struct bench_model *m, uint64_t warm,
+                        uint64_t steps, int blocks, const char *dir);
 int bench_export_liggghts(const struct bench_bed *b, const struct bench_model *m,
-                          uint64_t steps, const char *dir);
+                          uint64_t warm, uint64_t steps, int blocks, const char *dir);
 
 /* bench_error.c */
 int bench_error_table(const char *bed_path, const char *png, int quick);

@@ -247,7 +247,7 @@ static int write_atoms(FILE *f, const struct bench_bed *b, const struct bench_mo
     double L = b->r_cyl + 0.5;
     fprintf(f, "regolith bed, %zu spheres\n\n%zu atoms\n1 atom types\n\n", b->n, b->n);
     fprintf(f, "%.6f %.6f xlo xhi\n%.6f %.6f ylo yhi\n%.6f %.6f zlo zhi\n\n", -L, L, -L, L,
-            liggghts ? -2.0 : -1.5, fmax(60.0, 2 * zmax + 10));
+            liggghts ? -2.0 : -1.5, liggghts ? 200.0 : fmax(60.0, 2 * zmax + 10));
     fprintf(f, "Atoms\n\n");
     for (size_t i = 0; i < b->n; i++) {
         double r = b->x[i][3];
@@ -269,8 +269,21 @@ static FILE *open_in(const char *dir, const char *name)
     return fopen(path, "w");
 }
 
-int bench_export_lammps(const struct bench_bed *b, const struct bench_model *m, uint64_t steps,
-                        const char *dir)
+/* The run schedule every code follows: WARM steps untimed, BLOCKS timed runs of STEPS, then one
+ * more run of STEPS that samples the bed every 1000 steps (kept out of the timed runs: a peer's
+ * thermo with compute contact/atom costs a neighbour build per sample). Thermo columns: step,
+ * atoms (a lost atom is an error), kinetic energy, kinetic energy in the container's frame [erg],
+ * particle-particle contacts. */
+static void write_schedule(FILE *f, uint64_t warm, uint64_t steps, int blocks)
+{
+    fprintf(f, "thermo 0\nrun %llu\n", (unsigned long long)warm);
+    for (int k = 0; k < blocks; k++)
+        fprintf(f, "run %llu\n", (unsigned long long)steps);
+    fprintf(f, "thermo 1000\nrun %llu\n", (unsigned long long)steps);
+}
+
+int bench_export_lammps(const struct bench_bed *b, const struct bench_model *m, uint64_t warm,
+                        uint64_t steps, int blocks, const char *dir)
 {
     FILE *f = open_in(dir, "bed.lammps.data");
     if (!f)
@@ -306,13 +319,29 @@ int bench_export_lammps(const struct bench_bed *b, const struct bench_model *m, 
                 "%.9g %.9g damping velocity rolling sds %.9g 0 %.9g %s wiggle z %.9g %.9g\n",
                 wall ? "cyl" : "floor", m->k_n, cn_pw, kt, xgt, m->mu_s, kt, m->mu_r,
                 wall ? cyl : "zplane 0.0 NULL", m->amplitude, 2 * M_PI / m->omega);
-    fprintf(f, "timestep %.9g\nthermo %llu\nrun %llu\n", m->dt, (unsigned long long)steps,
-            (unsigned long long)steps);
+    /* Lab frame, walls moved by wall/gran's wiggle. LAMMPS's wiggle is z = A (1 - cos(omega t)),
+     * velocity A omega sin(omega t): the container starts at rest at its lowest point, a quarter
+     * period behind regolith's z = A sin(omega t) (and 1 cm higher on average, which changes
+     * nothing). So the warm-up runs a quarter period longer, and every timed block then starts
+     * and ends at the drive phase regolith's and LIGGGHTS's blocks do. The frame kinetic energy
+     * subtracts the container's velocity v_c from every particle's: KE - P_z v_c + M v_c^2 / 2. */
+    uint64_t quarter = (uint64_t)llround(0.5 * M_PI / m->omega / m->dt);
+    fprintf(f,
+            "timestep %.9g\n"
+            "variable vc equal %.9g*sin(%.9g*step*dt)\n"
+            "variable kef equal ke-mass(all)*vcm(all,z)*v_vc+0.5*mass(all)*v_vc*v_vc\n"
+            "compute cn all contact/atom\ncompute cs all reduce sum c_cn\n"
+            "variable contacts equal c_cs/2\n"
+            "thermo_style custom step atoms ke v_kef v_contacts\n"
+            "thermo_modify lost error norm no\n",
+            m->dt, m->amplitude * m->omega, m->omega);
+    warm += quarter;
+    write_schedule(f, warm, steps, blocks);
     return fclose(f) ? -1 : 0;
 }
 
 int bench_export_liggghts(const struct bench_bed *b, const struct bench_model *m,
-                          uint64_t steps, const char *dir)
+                          uint64_t warm, uint64_t steps, int blocks, const char *dir)
 {
     FILE *f = open_in(dir, "bed.liggghts.data");
     if (!f)
@@ -331,9 +360,14 @@ int bench_export_liggghts(const struct bench_bed *b, const struct bench_model *m
      * particle's mass, so gamma = C / m_small is exact for small spheres on a wall */
     double ms = 2 * mu_ss;
     double cn_w = dem_damping_coefficient(m->eps, m->k_n, ms), ct_w = dem_damping_coefficient(m->eps, kt, ms);
-    /* In the container's frame the walls are static and gravity carries the shaking:
-     * g_z(t) = -g + A omega^2 sin(omega t), and the bed, at rest in the lab, starts with
-     * -A omega (exact for a rigidly translating container). */
+    /* In the container's frame the walls are static and gravity carries the shaking. The lab
+     * container moves as z_c = A sin(omega t), so a particle's acceleration relative to it is
+     * g_lab - z_c'' = -g + A omega^2 sin(omega t), and the bed, at rest in the lab, starts with
+     * v - z_c'(0) = -A omega (exact for a rigidly translating container). LIGGGHTS's
+     * `fix gravity MAG vector x y z` normalises the vector (a variable in it only flips the
+     * sign of a fixed |MAG|), so the time dependence goes into the magnitude along -z:
+     * MAG(t) = g - A omega^2 sin(omega t). The box is 200 cm tall so that nothing thrown up
+     * leaves it, and a lost atom stops the run (thermo_modify lost error). */
     fprintf(f,
             "# regolith bench: M14 default bed, LIGGGHTS hooke/stiffness (closest model)\n"
             "atom_style granular\natom_modify map array\nboundary f f f\nnewton off\n"
@@ -356,13 +390,16 @@ int bench_export_liggghts(const struct bench_bed *b, const struct bench_model *m
             "rolling_friction cdt primitive type 1 zplane 0.0\n"
             "fix cyl all wall/gran model hooke/stiffness tangential history "
             "rolling_friction cdt primitive type 1 zcylinder %.9g 0 0\n"
-            "variable gz equal %.9g-%.9g*sin(%.9g*step*dt)\n"
-            "fix grav all gravity 1.0 vector 0 0 v_gz\n"
+            "variable gm equal %.9g-%.9g*sin(%.9g*step*dt)\n"
+            "fix grav all gravity v_gm vector 0 0 -1\n"
             "fix int all nve/sphere\n"
             "velocity all set 0 0 %.9g units box\n"
-            "thermo %llu\nrun %llu\n",
-            m->k_n, kt, cn, ct, cn_w / ms, ct_w / ms, m->mu_s, m->mu_r, m->dt, b->r_cyl, -BENCH_G,
-            m->amplitude * m->omega * m->omega, m->omega, -m->amplitude * m->omega,
-            (unsigned long long)steps, (unsigned long long)steps);
+            "compute cn all contact/atom\ncompute cs all reduce sum c_cn\n"
+            "variable contacts equal c_cs/2\nvariable kef equal ke\n"
+            "thermo_style custom step atoms ke v_kef v_contacts\n"
+            "thermo_modify lost error norm no\n",
+            m->k_n, kt, cn, ct, cn_w / ms, ct_w / ms, m->mu_s, m->mu_r, m->dt, b->r_cyl, BENCH_G,
+            m->amplitude * m->omega * m->omega, m->omega, -m->amplitude * m->omega);
+    write_schedule(f, warm, steps, blocks);
     return fclose(f) ? -1 : 0;
 }

@@ -4,10 +4,13 @@
 #   bash tests/bench/run.sh [quick|peers|rise]    (peers: section 1 only)
 # Builds (build/, default options) if needed, installs lammps and liggghts from Debian if
 # missing, pours and caches M14's default bed (build/tests/bench/bed1800.txt), then prints:
-#   1. throughput against LAMMPS and LIGGGHTS on the same bed, same steps, closest model
+#   1. steady-state throughput against LAMMPS and LIGGGHTS: the same settled bed shaken 6 cycles
+#      untimed, then 4 timed cycles, closest model, the bed's state (contacts, list, frame KE,
+#      atoms kept) printed for every code; the first cycles from rest as a second column
 #   2. threads (1 vs 2, bit-identity)    3. cost against size    4. what a scene does not need
 #   5. run time against error (+ PNG)    6. stability stress
-# Environment: BENCH_STEPS (default 36140 = one shaking cycle), BENCH_REPEAT (default 3),
+# Environment: BENCH_STEPS (default 36140 = one shaking cycle), BENCH_WARM (216840 = 6 cycles),
+# BENCH_BLOCKS (4 timed runs of BENCH_STEPS), BENCH_REPEAT (default 3, the later sections),
 # BUILD (default build). Timings are wall clock, median of BENCH_REPEAT runs, one process at
 # a time; on a shared machine expect noise and read the CPU-time figures as well.
 set -euo pipefail
@@ -44,48 +47,62 @@ echo "== machine: $cpu, $(nproc) cores, load average $(cut -d' ' -f1-3 /proc/loa
 echo "== kernels: $("$B" isa "$BED" 2>/dev/null || echo '?'), build: $BUILD ($(meson configure "$BUILD" 2>/dev/null | awk '$1=="native"{print "native="$2}'))"
 
 echo
-echo "== 1. throughput: the settled 1801-sphere bed, $STEPS steps, one core (${PIN:-unpinned}), median of $REPEAT"
-"$B" export "$BED" "$STEPS" "$OUT" >/dev/null
-reg=(); regc=(); lmp_t=(); lmp_c=(); lig_t=(); lig_c=()
-TIME=/usr/bin/time
-for r in $(seq "$REPEAT"); do
-  line=$($PIN "$B" shake "$BED" "$STEPS" 1 | awk '/^RATE/{print $2, $4}')
-  reg+=("${line% *}"); regc+=("${line#* }")
-  if command -v lmp >/dev/null; then
-    (cd "$OUT" && OMP_NUM_THREADS=1 $PIN $TIME -f "%U %S" -o lammps.time lmp -in in.lammps -log lammps.log -screen none)
-    lmp_t+=("$(awk '/^Loop time/{print $4}' "$OUT/lammps.log")")
-    lmp_c+=("$(awk '{print $1 + $2}' "$OUT/lammps.time")")
-  fi
-  if command -v liggghts >/dev/null; then
-    (cd "$OUT" && $PIN $TIME -f "%U %S" -o liggghts.time liggghts -in in.liggghts -log liggghts.log -screen none)
-    lig_t+=("$(awk '/^Loop time/{print $4}' "$OUT/liggghts.log")")
-    lig_c+=("$(awk '{print $1 + $2}' "$OUT/liggghts.time")")
-  fi
-done
-N=1801
-R=$(printf '%s\n' "${reg[@]}" | median); RC=$(printf '%s\n' "${regc[@]}" | median)
-rate() { awk -v n=$N -v s="$STEPS" -v t="$1" 'BEGIN{print n*s/t}'; }
+WARM=${BENCH_WARM:-216840}   # 6 cycles of 36140 steps: the bed is fluidised from cycle ~3 on
+BLOCKS=${BENCH_BLOCKS:-4}
+[ "$QUICK" = quick ] && WARM=${BENCH_WARM:-36140} && BLOCKS=${BENCH_BLOCKS:-2}
+echo "== 1. steady state: the settled 1801-sphere bed, $WARM steps shaken untimed, then $BLOCKS timed"
+echo "   runs of $STEPS steps (one cycle each); one core (${PIN:-unpinned}); every code runs this schedule"
+"$B" export "$BED" "$WARM" "$STEPS" "$BLOCKS" "$OUT" >/dev/null
+# peer_stats LOG: warm-up rate, steady rate (all timed steps / their loop time), slowest and
+# fastest block, mean contacts and list neighbours per timed step, mean frame KE, fewest atoms
+peer_stats() {
+  awk -v n=1801 -v nb_=$BLOCKS '
+    /^Loop time of/ { t[++nl] = $4; st[nl] = $(NF-5) + 0; if ($0 ~ /for [0-9]+ steps/) { match($0, /for [0-9]+ steps/); st[nl] = substr($0, RSTART+4, RLENGTH-10) + 0 } next }
+    /^Total # of neighbors/ { if (nl > 1 && nl <= nb_ + 1) { nb += $NF; nnb++ } next }
+    /^ *[0-9]+ +[0-9]+ +[-+0-9.eE]+ +[-+0-9.eE]+ +[-+0-9.eE]+ *$/ {
+      if ($2 < atoms || atoms == "") atoms = $2
+      if (nl == nb_ + 1 && !($1 in seen)) { seen[$1] = 1; ke += $4; c += $5; ns++ }
+      next }
+    END {
+      if (nl < 2) { print "?"; exit }
+      tt = 0; mn = 1e30; mx = 0
+      for (k = 2; k <= nb_ + 1; k++) { tt += t[k]; r = n * st[k] / t[k]; if (r < mn) mn = r; if (r > mx) mx = r; ss += st[k] }
+      printf "%.4g %.4g %.4g %.4g %.4g %.4g %.4g %d\n", n * st[1] / t[1], n * ss / tt, mn, mx,
+             ns ? c / ns : 0, nnb ? nb / nnb : 0, ns ? ke / ns : 0, atoms
+    }' "$1"
+}
+row() { printf '%-34s %12s %12s %18s %9s %9s %10s %6s %6s\n' "$@"; }
+g3() { awk -v x="$1" 'BEGIN{printf "%.3g", x}'; }
+row "code (cycles after the warm-up)" "steady p-s/s" "from rest" "blocks min-max" "contacts" "list" "frame KE" "atoms" "reg/x"
+line=$($PIN "$B" steady "$BED" "$WARM" "$STEPS" "$BLOCKS" | awk '/^RATE/{print $2, $10, $12, $14, $6, $8, $16}')
+read -r R RW RMIN RMAX RCON RPAIR RKE <<<"$line"
+row "regolith ($("$B" isa "$BED") kernels)" "$(g3 "$R")" "$(g3 "$RW")" "$(g3 "$RMIN")-$(g3 "$RMAX")" "$(g3 "$RCON")" "$(g3 "$RPAIR")" "$(g3 "$RKE")" 1801 "1.00"
+best=0
 ratio() { awk -v a="$1" -v b="$2" 'BEGIN{printf "%.2f", a/b}'; }
-printf '%-30s %14s %10s %14s %10s\n' "code" "wall p-steps/s" "regolith/x" "CPU p-steps/s" "regolith/x"
-printf '%-30s %14.4g %10s %14.4g %10s\n' "regolith ($("$B" isa "$BED") kernels)" "$R" "1.00" "$RC" "1.00"
-best=0; bestc=0
-if [ ${#lmp_t[@]} -gt 0 ]; then
-  L=$(rate "$(printf '%s\n' "${lmp_t[@]}" | median)"); LC=$(rate "$(printf '%s\n' "${lmp_c[@]}" | median)")
-  printf '%-30s %14.4g %10s %14.4g %10s\n' "LAMMPS $(cd "$OUT" && lmp -h | awk '/^Large-scale/{print $(NF-5),$(NF-4),$(NF-3)}' | head -1)" "$L" "$(ratio "$R" "$L")" "$LC" "$(ratio "$RC" "$LC")"
-  best=$L; bestc=$LC
-fi
-if [ ${#lig_t[@]} -gt 0 ]; then
-  G=$(rate "$(printf '%s\n' "${lig_t[@]}" | median)"); GC=$(rate "$(printf '%s\n' "${lig_c[@]}" | median)")
-  printf '%-30s %14.4g %10s %14.4g %10s\n' "LIGGGHTS 3.8.0" "$G" "$(ratio "$R" "$G")" "$GC" "$(ratio "$RC" "$GC")"
-  best=$(awk -v a="$best" -v b="$G" 'BEGIN{print (a > b ? a : b)}')
-  bestc=$(awk -v a="$bestc" -v b="$GC" 'BEGIN{print (a > b ? a : b)}')
-fi
-echo "(CPU p-steps/s: particle-steps per CPU-second of the whole process, setup included for the"
-echo " peers; on a shared machine it is the steadier figure)"
-[ "$best" != 0 ] && echo "regolith / fastest peer: $(ratio "$R" "$best")x wall, $(ratio "$RC" "$bestc")x CPU   (goal >= 3x, aim 5x)"
-echo "(this is the first shaken cycle from rest, ~200 contacts a step on average; from the third"
-echo " cycle on the fluidised bed keeps ~450-520 and a step costs ~1.6x more: section 7 times the"
-echo " real 150-cycle run)"
+for peer in liggghts lammps; do
+  exe=$peer; in=in.$peer; [ $peer = lammps ] && exe=lmp
+  command -v $exe >/dev/null || continue
+  if ! (cd "$OUT" && OMP_NUM_THREADS=1 $PIN $exe -in $in -log $peer.log -screen none > $peer.out 2>&1); then
+    echo "$peer FAILED (a lost atom stops it: thermo_modify lost error): $(grep -m1 ERROR "$OUT/$peer.log" "$OUT/$peer.out" | head -1)"
+    continue
+  fi
+  read -r PW P PMIN PMAX PCON PNB PKE PATOMS <<<"$(peer_stats "$OUT/$peer.log")"
+  name="LIGGGHTS 3.8.0 (container frame)"
+  [ $peer = lammps ] && name="LAMMPS $(lmp -h | awk '/^Large-scale/{print $(NF-5),$(NF-4),$(NF-3)}' | head -1) (lab frame)"
+  row "$name" "$(g3 "$P")" "$(g3 "$PW")" "$(g3 "$PMIN")-$(g3 "$PMAX")" "$(g3 "$PCON")" "$(g3 "$PNB")" "$(g3 "$PKE")" "$PATOMS" "$(ratio "$R" "$P")"
+  best=$(awk -v a="$best" -v b="$P" 'BEGIN{print (a > b ? a : b)}')
+done
+[ "$best" != 0 ] && echo "regolith / fastest peer, steady state: $(ratio "$R" "$best")x   (goal >= 2x, aim 3x)"
+cat <<'TXT'
+(steady p-s/s: particle-steps per wall second over the timed runs; from rest: the untimed warm-up
+ from the settled bed, i.e. the first cycles, where a dense bed has few contacts; blocks: the
+ slowest and fastest timed run; contacts: particle-particle contacts per step (regolith: touching
+ at the last evaluation, sampled every 1000 timed steps; peers: compute contact/atom / 2, every
+ 1000 steps of one more untimed cycle, since a peer's sample costs a neighbour build); list:
+ neighbour-list pairs (peers: "Total # of neighbors" after each timed run); frame KE:
+ translational kinetic energy in the container's frame [erg], mean of the same samples. LAMMPS's wiggle lags regolith's drive by a quarter period and its
+ warm-up is a quarter period longer, so all blocks start at the same drive phase.)
+TXT
 cat <<'TXT'
 Peer settings: neighbour skin 0.05 cm (regolith's default 0.1 r_small), binned, rebuilt on
 demand (LAMMPS neigh_modify delay 0 every 1 check yes; LIGGGHTS delay 0); one MPI rank, one
@@ -100,8 +117,9 @@ Model differences not closed:
    once the spring saturates; regolith's constant-torque model has no spring.
  - LIGGGHTS `rolling_friction cdt` is the constant directional torque (same as regolith) but
    with the reduced radius as lever; walls are static primitives in the container's frame
-   (gravity g(t) = -g + A w^2 sin(w t), bed started at -A w): exact for the rigid container,
-   but every wall contact sees the frame's velocity, not the lab's.
+   (gravity g(t) = -g + A w^2 sin(w t) for a container at z = A sin(w t), bed started at -A w;
+   LIGGGHTS normalises `fix gravity`'s vector, so the time dependence is in its magnitude):
+   exact for the rigid container, but every wall contact sees the frame's velocity.
  - LIGGGHTS walls multiply gamma by the particle mass: exact for small spheres on a wall, the
    intruder-wall damping is 2.6x regolith's.
  - Both peers: velocity-Verlet with half-step velocities in the dashpot and no event
