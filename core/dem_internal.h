@@ -158,6 +158,7 @@ const struct dem_scene_derived *dem_run_derived(const struct dem_run *r);
 const struct dem_observation *dem_run_series(const struct dem_run *r, size_t *n);
 FILE *dem_run_spool(const struct dem_run *r, uint64_t *n_snap, size_t *record_size);
 const char *dem_run_spool_path(const struct dem_run *r);
+const struct dem_run_options *dem_run_options_of(const struct dem_run *r);
 enum dem_status dem_run_write_output(struct dem_run *r, char *err, size_t len);
 
 /* status.c */

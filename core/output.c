@@ -375,6 +375,14 @@ enum dem_status dem_run_write_output(struct dem_run *r, char *err, size_t len)
               write_observables(f, obs, n_obs) ||
               write_parameters(f, dem_run_scene(r), dem_run_derived(r)) ||
               write_summary(f, &sm);
+    const struct dem_run_options *ro = dem_run_options_of(r);
+    if (!bad && ro->bed_file) { /* which bed the run started from, and its material */
+        hid_t bg = h5io_group(f, "bed");
+        bad = bg < 0 || h5io_attr_string(bg, "file", ro->bed_file) ||
+              h5io_attr_string(bg, "material", ro->bed_material ? ro->bed_material : "");
+        if (bg >= 0)
+            H5Gclose(bg);
+    }
     if (H5Fclose(f) < 0)
         bad = 1;
     int fd = open(tmp, O_RDONLY);

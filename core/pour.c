@@ -403,10 +403,6 @@ enum dem_status dem_bed_write(const char *path, const struct dem_world *w,
     return DEM_OK;
 }
 
-/* Keys a bed must share with the scene that shakes it. */
-static const char *const bed_sections[] = {"container", "material", "wall_material",
-                                           "particles", "intruder", "numerics", NULL};
-
 struct cmp_ctx {
     const struct dem_scene *other;
     const char *path;
@@ -435,10 +431,9 @@ static int find_cb(void *ctx, const struct dem_scene_key *k)
 static int compare_cb(void *ctx, const struct dem_scene_key *k)
 {
     struct cmp_ctx *c = ctx;
-    int relevant = 0;
-    for (int i = 0; bed_sections[i]; i++)
-        relevant |= !strcmp(k->section, bed_sections[i]);
-    if (!relevant || !strcmp(k->key, "threads") || !strcmp(k->key, "skin"))
+    /* only the keys that define a bed (the scene's descriptor table says which); materials,
+     * shaking and gravity act during the run (a run may shake a bed poured with another mu_s) */
+    if (!k->defines_bed)
         return 0;
     struct key_value kv = {.section = k->section, .key = k->key};
     dem_scene_each(c->other, find_cb, &kv);

@@ -625,6 +625,11 @@ const struct dem_world *dem_run_world(const struct dem_run *r)
     return r->w;
 }
 
+const struct dem_run_options *dem_run_options_of(const struct dem_run *r)
+{
+    return &r->o;
+}
+
 const char *dem_run_checkpoint_path(const struct dem_run *r)
 {
     return r->checkpoint;

@@ -25,7 +25,7 @@
 
 enum key_type { K_DOUBLE, K_AUTO, K_U64, K_BOOL, K_STRING, K_ENUM, K_VEC3 };
 
-enum { LO_OPEN = 1, HI_OPEN = 2 };
+enum { LO_OPEN = 1, HI_OPEN = 2, BED = 4 }; /* BED: the key defines a poured bed */
 
 struct key_desc {
     const char *section, *key;
@@ -50,10 +50,12 @@ static const char *const gravity_names[] = {"vector", "body", "schedule", "jolt-
 #define A(sec, k, f, unit, lo, hi, fl, doc)                                             \
     {sec, k, K_AUTO, OFF(f), SZ(f), unit, "auto", lo, hi, fl, NULL, doc}
 #define U(sec, k, f, def, lo, hi, doc) {sec, k, K_U64, OFF(f), SZ(f), "-", def, lo, hi, 0, NULL, doc}
+#define UB(sec, k, f, def, lo, hi, doc) {sec, k, K_U64, OFF(f), SZ(f), "-", def, lo, hi, BED, NULL, doc}
 #define B(sec, k, f, def, doc) {sec, k, K_BOOL, OFF(f), SZ(f), "-", def, 0, 1, 0, NULL, doc}
 #define S(sec, k, f, def, doc) {sec, k, K_STRING, OFF(f), SZ(f), "-", def, 0, 0, 0, NULL, doc}
 #define E(sec, k, f, def, names, doc)                                                   \
     {sec, k, K_ENUM, OFF(f), SZ(f), "-", def, 0, 0, 0, names, doc}
+#define EB(sec, k, f, def, names, doc) {sec, k, K_ENUM, OFF(f), SZ(f), "-", def, 0, 0, BED, names, doc}
 #define V(sec, k, f, unit, def, doc) {sec, k, K_VEC3, OFF(f), SZ(f), unit, def, -INF, INF, 0, NULL, doc}
 #define MAT(sec, m)                                                                     \
     D(sec, "eps_n", m.eps_n, "-", "0.5", 0, 1, LO_OPEN, "normal coefficient of restitution"), \
@@ -67,41 +69,41 @@ static const struct key_desc keys[] = {
     S("scene", "name", name, "default", "name of the experiment, written into every output"),
     U("scene", "seed", seed, "1", 0, 1.8e19, "random seed of the pour and of gravity jolts"),
 
-    E("container", "kind", container.kind, "cylinder", container_names,
+    EB("container", "kind", container.kind, "cylinder", container_names,
       "cylinder, box, bowl or floor; all have a floor at z = 0 and are infinitely tall"),
-    D("container", "radius", container.radius, "cm", "5", 0, INF, LO_OPEN,
+    D("container", "radius", container.radius, "cm", "5", 0, INF, LO_OPEN | BED,
       "cylinder radius (M14: 10 cm across)"),
-    D("container", "size_x", container.size_x, "cm", "12", 0, INF, LO_OPEN, "box floor, x"),
-    D("container", "size_y", container.size_y, "cm", "12", 0, INF, LO_OPEN, "box floor, y"),
-    D("container", "bowl_radius", container.bowl_radius, "cm", "20", 0, INF, LO_OPEN,
+    D("container", "size_x", container.size_x, "cm", "12", 0, INF, LO_OPEN | BED, "box floor, x"),
+    D("container", "size_y", container.size_y, "cm", "12", 0, INF, LO_OPEN | BED, "box floor, y"),
+    D("container", "bowl_radius", container.bowl_radius, "cm", "20", 0, INF, LO_OPEN | BED,
       "bowl: radius of the spherical cap (its lowest point is the floor)"),
-    D("container", "bowl_cap", container.bowl_cap, "cm", "0", -INF, INF, 0,
+    D("container", "bowl_cap", container.bowl_cap, "cm", "0", -INF, INF, BED,
       "bowl: rim height above the sphere's centre (0 = hemisphere)"),
 
     MAT("material", material),
     MAT("wall_material", wall_material),
 
-    U("particles", "count", particles.count, "1800", 1, 1e7, "number of small particles"),
-    D("particles", "diameter", particles.diameter, "cm", "1", 0, INF, LO_OPEN,
+    UB("particles", "count", particles.count, "1800", 1, 1e7, "number of small particles"),
+    D("particles", "diameter", particles.diameter, "cm", "1", 0, INF, LO_OPEN | BED,
       "mean small-particle diameter d_s"),
-    D("particles", "diameter_sigma", particles.diameter_sigma, "cm", "0", 0, INF, 0,
+    D("particles", "diameter_sigma", particles.diameter_sigma, "cm", "0", 0, INF, BED,
       "standard deviation of a Gaussian diameter distribution (0 = all equal)"),
-    D("particles", "density", particles.density, "g cm^-3", "2.7", 0, INF, LO_OPEN,
+    D("particles", "density", particles.density, "g cm^-3", "2.7", 0, INF, LO_OPEN | BED,
       "particle density (M14: aluminium)"),
 
-    U("intruder", "count", intruder.count, "1", 0, 1, "0 or 1 intruder, starting on the floor"),
-    D("intruder", "diameter", intruder.diameter, "cm", "3", 0, INF, LO_OPEN,
+    UB("intruder", "count", intruder.count, "1", 0, 1, "0 or 1 intruder, starting on the floor"),
+    D("intruder", "diameter", intruder.diameter, "cm", "3", 0, INF, LO_OPEN | BED,
       "intruder diameter d_l (M14: 3 d_s)"),
-    D("intruder", "density", intruder.density, "g cm^-3", "2.7", 0, INF, LO_OPEN,
+    D("intruder", "density", intruder.density, "g cm^-3", "2.7", 0, INF, LO_OPEN | BED,
       "intruder density"),
 
-    D("pour", "z_min", pour.z_min, "cm", "10", 0, INF, 0, "lowest drop height above the floor"),
-    D("pour", "z_max", pour.z_max, "cm", "130", 0, INF, LO_OPEN, "highest drop height"),
-    A("pour", "rest_speed", pour.rest_speed, "cm/s", 0, INF, LO_OPEN,
+    D("pour", "z_min", pour.z_min, "cm", "10", 0, INF, BED, "lowest drop height above the floor"),
+    D("pour", "z_max", pour.z_max, "cm", "130", 0, INF, LO_OPEN | BED, "highest drop height"),
+    A("pour", "rest_speed", pour.rest_speed, "cm/s", 0, INF, LO_OPEN | BED,
       "rms speed below which the bed counts as at rest (auto = 0.01 sqrt(a_g d_s))"),
-    A("pour", "max_time", pour.max_time, "s", 0, INF, LO_OPEN,
+    A("pour", "max_time", pour.max_time, "s", 0, INF, LO_OPEN | BED,
       "give up pouring after this time (auto = 10 free-fall times from z_max)"),
-    U("pour", "layers", pour.n_layers, "11", 1, 1000,
+    UB("pour", "layers", pour.n_layers, "11", 1, 1000,
       "initial layers the bed is cut into for the mixing tags (M14: 11)"),
 
     A("shaking", "amplitude", shaking.amplitude, "cm", 0, INF, 0,
@@ -134,17 +136,17 @@ static const struct key_desc keys[] = {
     D("gravity", "ramp", gravity.ramp, "s", "0", 0, INF, 0,
       "jolt-vertical: smooth flip time (0 = instantaneous)"),
 
-    A("numerics", "k_n", numerics.k_n, "g s^-2", 0, INF, LO_OPEN,
+    A("numerics", "k_n", numerics.k_n, "g s^-2", 0, INF, LO_OPEN | BED,
       "normal spring (auto = m (v_max / (overlap r))^2)"),
-    A("numerics", "k_t", numerics.k_t, "g s^-2", 0, INF, LO_OPEN,
+    A("numerics", "k_t", numerics.k_t, "g s^-2", 0, INF, LO_OPEN | BED,
       "tangential spring (auto = 2/7 k_n)"),
-    A("numerics", "dt", numerics.dt, "s", 0, INF, LO_OPEN,
+    A("numerics", "dt", numerics.dt, "s", 0, INF, LO_OPEN | BED,
       "timestep (auto = pi sqrt((m/2)/k_n) / steps_per_contact)"),
-    D("numerics", "v_max", numerics.v_max, "cm/s", "200", 0, INF, LO_OPEN,
+    D("numerics", "v_max", numerics.v_max, "cm/s", "200", 0, INF, LO_OPEN | BED,
       "largest expected speed, for auto k_n (M14: 200)"),
-    D("numerics", "overlap", numerics.overlap, "-", "0.01", 0, 1, LO_OPEN,
+    D("numerics", "overlap", numerics.overlap, "-", "0.01", 0, 1, LO_OPEN | BED,
       "allowed overlap / small radius, for auto k_n (M14: 0.01)"),
-    D("numerics", "steps_per_contact", numerics.steps_per_contact, "-", "30", 1, INF, 0,
+    D("numerics", "steps_per_contact", numerics.steps_per_contact, "-", "30", 1, INF, BED,
       "steps per undamped small-small contact, for auto dt (M14: 30)"),
     A("numerics", "skin", numerics.skin, "cm", 0, INF, LO_OPEN,
       "neighbour-list skin (auto = 0.1 small radius)"),
@@ -355,7 +357,7 @@ int dem_scene_each(const struct dem_scene *s, int (*fn)(void *ctx, const struct 
         const struct key_desc *k = &keys[i];
         struct dem_scene_key out = {.section = k->section, .key = k->key,
                                     .type = type_name(k->type), .unit = k->unit,
-                                    .doc = k->doc};
+                                    .doc = k->doc, .defines_bed = (k->flags & BED) != 0};
         range_text(k, ranges[i], sizeof ranges[i]);
         out.range = ranges[i];
         snprintf(out.default_value, sizeof out.default_value, "%s", k->def);

@@ -17,6 +17,7 @@ enum { EXIT_OK = 0, EXIT_RUN_ERROR = 1, EXIT_USAGE = 2 };
     X(render, "render snapshots of a run as PNG frames or a movie (OSMesa, offscreen)")      \
     X(report, "write asteroid reports: impact shaking vs the Brazil-nut thresholds")         \
     X(scaling, "check M14's scaling laws: six gravities (gravity), the critical speed (critical-speed)") \
+    X(sweep, "sweep scene keys over a plan: local cores or a Slurm job array, one table") \
     X(version, "print the program version")
 
 #define X(name, summary) int cmd_##name(int argc, char **argv);

@@ -43,7 +43,7 @@ static double *read_vec(hid_t f, const char *name, size_t *n)
     return v;
 }
 
-static void free_result(struct sp_run_result *r)
+void sp_run_result_free(struct sp_run_result *r)
 {
     free(r->time);
     free(r->cycle);
@@ -70,7 +70,7 @@ static void series_of(const struct sp_run_result *r, struct scaling_series *s)
                                  .omega = r->omega};
 }
 
-static void read_run(const struct sp_job *j, struct sp_run_result *r)
+void sp_read_run(const struct sp_job *j, struct sp_run_result *r)
 {
     memset(r, 0, sizeof *r);
     struct dem_run_file_info info;
@@ -342,7 +342,7 @@ int sp_analyse(const struct sp_plan *p, struct sp_analysis *an)
             continue;
         an->n_runs++;
         if (p->jobs[k].state == SP_DONE)
-            read_run(&p->jobs[k], &an->runs[k]);
+            sp_read_run(&p->jobs[k], &an->runs[k]);
         else
             snprintf(an->runs[k].error, sizeof an->runs[k].error, "%s",
                      p->jobs[k].message[0] ? p->jobs[k].message : "did not finish");
@@ -399,7 +399,7 @@ void sp_analysis_free(struct sp_analysis *an)
 {
     if (an->runs)
         for (size_t k = 0; k < an->n_slots; k++)
-            free_result(&an->runs[k]);
+            sp_run_result_free(&an->runs[k]);
     free(an->runs);
     free(an->compares);
     an->runs = NULL;

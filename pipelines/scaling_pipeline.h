@@ -53,6 +53,7 @@ struct sp_job {
     size_t n_buf;
     double fraction, cycle, started, ended;
     char message[512];
+    int attempts;               /* starts in this invocation (a failed job is retried once) */
 };
 
 /* A group of runs that differ only in the seed: one gravity (and variant), or one (w~, A~). */
@@ -81,12 +82,23 @@ struct sp_plan {
     size_t n_groups;
     double a_ref;               /* gravity: the reference (Earth) gravity [cm s^-2] */
     double k_n_ref, dt_ref;     /* gravity: the reference springs and step */
+    const char *tag;            /* progress lines' prefix (NULL: "scaling") */
+    const char *state_dir;      /* if set: NAME.running while a job runs, NAME.failed after it
+                                   failed for good (its last error line and log) */
 };
 
 /* Run every job not already finished, n_workers at a time. Returns the number of jobs that
  * failed or were skipped; *interrupted = 1 if SIGINT/SIGTERM stopped the pool (the running jobs
  * checkpoint and the next invocation resumes them). */
 int sp_pool_run(struct sp_plan *plan, int *interrupted);
+
+/* Run job k in this process (a Slurm task): the same work a pool worker does, with the log
+ * going to the caller's stderr. 0 done, 1 failed (message in job->message), 3 interrupted by
+ * SIGINT/SIGTERM (the run checkpointed). */
+int sp_job_execute(struct sp_plan *plan, size_t k);
+
+/* Record a job's final failure in plan->state_dir (no-op without one); clear it on success. */
+void sp_job_record(const struct sp_plan *plan, const struct sp_job *job, int failed);
 
 /* Is the job's output there and readable (and made by the job's scene)? 1 yes, 0 no, -1 it is
  * there but made by another scene (message in why). */
@@ -159,6 +171,11 @@ struct sp_analysis {
 };
 
 int sp_analyse(const struct sp_plan *plan, struct sp_analysis *an);
+
+/* One run file read and measured (scaling_rise_measure at the scene's test phase); free with
+ * sp_run_result_free. */
+void sp_read_run(const struct sp_job *j, struct sp_run_result *r);
+void sp_run_result_free(struct sp_run_result *r);
 void sp_analysis_free(struct sp_analysis *an);
 
 /* summary.h5 (scaling_collect.c); plots, summary.json, summary.html (scaling_page.c). Each

@@ -28,6 +28,8 @@
 
 enum { CHILD_OK = 0, CHILD_FAILED = 1, CHILD_INTERRUPTED = 3 };
 
+#define SP_TAG(p) ((p)->tag ? (p)->tag : "scaling")
+
 
 static int exists(const char *p)
 {
@@ -97,6 +99,11 @@ static void say(int fd, const char *fmt, ...)
         if (line[i] == '\n')
             line[i] = ' ';
     line[n++] = '\n';
+    if (fd < 0) { /* in-process (a Slurm task): the lines go to the log */
+        if (line[0] == 'E')
+            fprintf(stderr, "error: %.*s", n - 2, line + 2);
+        return;
+    }
     ssize_t off = 0;
     while (off < n) {
         ssize_t w = write(fd, line + off, (size_t)(n - off));
@@ -112,7 +119,7 @@ static int child_progress(void *ctx, const struct dem_progress *p)
     if (pipeline_stop_requested())
         return 1;
     double t = pipeline_now();
-    if (t - c->last > 0.5) {
+    if (c->fd >= 0 && t - c->last > 0.5) {
         say(c->fd, "P %.6f %.4f", p->fraction, strcmp(p->phase, "pour") ? p->cycle : -1.0);
         c->last = t;
     }
@@ -141,13 +148,34 @@ static int child_pour(const struct sp_job *job, struct child_ctx *c)
     return CHILD_OK;
 }
 
+struct material_text {
+    char text[1024];
+    size_t used;
+};
+
+static int material_cb(void *ctx, const struct dem_scene_key *k)
+{
+    struct material_text *m = ctx;
+    if (strcmp(k->section, "material") && strcmp(k->section, "wall_material"))
+        return 0;
+    if (m->used < sizeof m->text)
+        m->used += (size_t)snprintf(m->text + m->used, sizeof m->text - m->used, "%s[%s] %s = %s",
+                                    m->used ? "; " : "", k->section, k->key, k->value);
+    return 0;
+}
+
 static int child_run(const struct sp_job *job, const struct sp_job *pour, struct child_ctx *c)
 {
     char err[4096], ckpt[SP_PATH + 8];
     snprintf(ckpt, sizeof ckpt, "%s.ckpt", job->out_path);
+    /* the run file says which bed it started from and the material that bed was poured with */
+    static struct material_text mat;
+    memset(&mat, 0, sizeof mat);
+    dem_scene_each(&pour->scene, material_cb, &mat);
     struct dem_run_options ro = {.output = job->out_path, .checkpoint_minutes = -1,
                                  .threads = 1, .progress = child_progress, .ctx = c,
-                                 .progress_every = 500};
+                                 .progress_every = 500, .bed_file = job->bed_path,
+                                 .bed_material = mat.text};
     struct dem_run *run = NULL;
     enum dem_status st;
     if (exists(ckpt)) {
@@ -193,7 +221,66 @@ static int child_run(const struct sp_job *job, const struct sp_job *pour, struct
     return CHILD_OK;
 }
 
-static void child_main(const struct sp_plan *plan, size_t k, int fd)
+static void state_path(const struct sp_plan *plan, const struct sp_job *job, const char *ext,
+                       char *out, size_t len)
+{
+    snprintf(out, len, "%s/%s.%s", plan->state_dir, job->name, ext);
+}
+
+void sp_job_record(const struct sp_plan *plan, const struct sp_job *job, int failed)
+{
+    if (!plan->state_dir)
+        return;
+    char p[SP_PATH + 128];
+    state_path(plan, job, "failed", p, sizeof p);
+    if (!failed) {
+        remove(p);
+        return;
+    }
+    FILE *f = fopen(p, "w");
+    if (f) {
+        fprintf(f, "%s\n%s/logs/%s.log\n", job->message[0] ? job->message : "failed",
+                plan->out_dir, job->name);
+        fclose(f);
+    }
+}
+
+static int run_job_here(struct sp_plan *plan, size_t k, int fd)
+{
+    const struct sp_job *job = &plan->jobs[k];
+    char run_mark[SP_PATH + 128];
+    if (plan->state_dir) {
+        state_path(plan, job, "running", run_mark, sizeof run_mark);
+        FILE *f = fopen(run_mark, "w");
+        if (f) {
+            char host[256] = "";
+            gethostname(host, sizeof host - 1);
+            fprintf(f, "%s %ld\n", host, (long)getpid());
+            fclose(f);
+        }
+    }
+    struct child_ctx c = {.fd = fd, .last = 0};
+    int rc = job->kind == SP_POUR ? child_pour(job, &c)
+                                  : child_run(job, &plan->jobs[job->dep], &c);
+    if (plan->state_dir)
+        remove(run_mark);
+    return rc;
+}
+
+int sp_job_execute(struct sp_plan *plan, size_t k)
+{
+    /* the message an in-process job gives comes through stderr (its log) */
+    struct sp_job *job = &plan->jobs[k];
+    job->message[0] = '\0';
+    int rc = run_job_here(plan, k, -1);
+    fflush(NULL);
+    if (rc == CHILD_FAILED && !job->message[0])
+        snprintf(job->message, sizeof job->message, "failed (see %s/logs/%s.log)",
+                 plan->out_dir, job->name);
+    return rc;
+}
+
+static void child_main(struct sp_plan *plan, size_t k, int fd)
 {
     const struct sp_job *job = &plan->jobs[k];
     pipeline_stop_reset();
@@ -205,9 +292,7 @@ static void child_main(const struct sp_plan *plan, size_t k, int fd)
         dup2(lf, 2);
         close(lf);
     }
-    struct child_ctx c = {.fd = fd, .last = 0};
-    int rc = job->kind == SP_POUR ? child_pour(job, &c)
-                                  : child_run(job, &plan->jobs[job->dep], &c);
+    int rc = run_job_here(plan, k, fd);
     fflush(NULL);
     _exit(rc);
 }
@@ -242,6 +327,7 @@ static int start_job(struct sp_plan *plan, size_t k)
     char ckpt[SP_PATH + 8];
     snprintf(ckpt, sizeof ckpt, "%s.ckpt", job->out_path);
     job->resumed = job->kind == SP_RUN && exists(ckpt);
+    job->attempts++;
     job->pid = pid;
     job->fd = p[0];
     job->n_buf = 0;
@@ -250,7 +336,7 @@ static int start_job(struct sp_plan *plan, size_t k)
     job->fraction = 0;
     job->cycle = -1;
     if (!plan->quiet)
-        fprintf(stderr, "scaling: start %s%s\n", job->name,
+        fprintf(stderr, "%s: start %s%s\n", SP_TAG(plan), job->name,
                 job->resumed ? " (resuming from its checkpoint)" : "");
     return 0;
 }
@@ -303,7 +389,6 @@ static void reap(struct sp_plan *plan, struct sp_job *job, int status, int *n_ba
         job->state = SP_QUEUED;
     } else {
         job->state = SP_FAILED;
-        ++*n_bad;
         if (!job->message[0]) {
             if (WIFSIGNALED(status))
                 snprintf(job->message, sizeof job->message, "killed by signal %d",
@@ -311,18 +396,28 @@ static void reap(struct sp_plan *plan, struct sp_job *job, int status, int *n_ba
             else
                 snprintf(job->message, sizeof job->message, "exited with status %d", code);
         }
+        if (job->attempts < 2 && !pipeline_stop_requested()) {
+            /* a failed job is retried once (a node or file-system hiccup), then reported */
+            fprintf(stderr, "%s: %s failed (%s); retrying it once\n", SP_TAG(plan), job->name,
+                    job->message);
+            job->state = SP_QUEUED;
+            job->message[0] = '\0';
+            return;
+        }
+        ++*n_bad;
     }
+    sp_job_record(plan, job, job->state == SP_FAILED);
     if (plan->quiet && job->state != SP_FAILED)
         return;
     char t[32];
     pipeline_format_duration(job->ended - job->started, t, sizeof t);
     if (job->state == SP_DONE)
-        fprintf(stderr, "scaling: done  %s in %s -> %s\n", job->name, t, job->out_path);
+        fprintf(stderr, "%s: done  %s in %s -> %s\n", SP_TAG(plan), job->name, t, job->out_path);
     else if (job->state == SP_QUEUED)
-        fprintf(stderr, "scaling: stopped %s after %s (checkpointed; rerun to resume)\n",
+        fprintf(stderr, "%s: stopped %s after %s (checkpointed; rerun to resume)\n", SP_TAG(plan),
                 job->name, t);
     else
-        fprintf(stderr, "scaling: FAILED %s: %s (log: %s/logs/%s.log)\n", job->name,
+        fprintf(stderr, "%s: FAILED %s: %s (log: %s/logs/%s.log)\n", SP_TAG(plan), job->name,
                 job->message, plan->out_dir, job->name);
 }
 
@@ -367,8 +462,8 @@ static void status_line(const struct sp_plan *plan, double t0, double work0)
     char eta[32], elapsed[32];
     pipeline_format_duration(rate > 0 ? remaining / rate : NAN, eta, sizeof eta);
     pipeline_format_duration(el, elapsed, sizeof elapsed);
-    fprintf(stderr, "scaling: %zu/%zu done, %zu running [%s], %zu queued%s%s; %s elapsed, "
-                    "ETA <= %s\n",
+    fprintf(stderr, "%s: %zu/%zu done, %zu running [%s], %zu queued%s%s; %s elapsed, "
+                    "ETA <= %s\n", SP_TAG(plan),
             n_done, plan->n_jobs, n_run, running, n_queue, n_bad ? ", failed: " : "",
             n_bad ? "see above" : "", elapsed, eta);
 }
@@ -418,7 +513,7 @@ int sp_pool_run(struct sp_plan *plan, int *interrupted)
             if (start_job(plan, k)) {
                 j->state = SP_FAILED;
                 n_bad++;
-                fprintf(stderr, "scaling: cannot start %s: %s\n", j->name, j->message);
+                fprintf(stderr, "%s: cannot start %s: %s\n", SP_TAG(plan), j->name, j->message);
                 continue;
             }
             n_running++;
@@ -432,7 +527,7 @@ int sp_pool_run(struct sp_plan *plan, int *interrupted)
                 if (plan->jobs[k].state == SP_RUNNING && plan->jobs[k].pid > 0)
                     kill(plan->jobs[k].pid, SIGTERM);
             forwarded = 1;
-            fprintf(stderr, "scaling: stopping: the running jobs checkpoint and exit\n");
+            fprintf(stderr, "%s: stopping: the running jobs checkpoint and exit\n", SP_TAG(plan));
         }
         struct pollfd pf[256];
         size_t idx[256], n_pf = 0;

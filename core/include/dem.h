@@ -399,6 +399,7 @@ struct dem_scene_key {
     const char *section, *key, *type, *unit, *range, *doc;
     char default_value[64];
     char value[DEM_TEXT_LEN];
+    int defines_bed; /* a poured bed depends on it (container, particles, intruder, pour, springs) */
 };
 
 /* Call fn for every key in file order (sections as in the tables). Stops when fn returns
@@ -518,6 +519,8 @@ struct dem_run_options {
     dem_progress_fn progress;
     void *ctx;
     uint64_t progress_every;    /* steps between progress calls; 0 = 2000 */
+    const char *bed_file;       /* if set, the run file's /bed group records the bed it started */
+    const char *bed_material;   /* from and the [material] text that bed was poured with */
 };
 
 struct dem_run_summary {

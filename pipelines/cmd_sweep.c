@@ -1,0 +1,939 @@
+/* SPDX-License-Identifier: MIT
+ * `regolith sweep` (issue 12): sweep any scene keys over a plan file, on local cores (the
+ * process pool of scaling_pool.c, the one engine) or as a Slurm job array, resumable, collected
+ * into one table.
+ *   sweep plan PLAN.ini              the expansion: runs, beds, estimated CPU-hours
+ *   sweep run PLAN.ini -o DIR        run it (-j N local processes, or --slurm)
+ *   sweep task DIR INDEX             one array task (what the Slurm script calls)
+ *   sweep status DIR                 done / running / failed / pending
+ *   sweep collect DIR                DIR/summary.csv, DIR/summary.h5
+ * Exit codes: 0 ok, 1 a run failed / not all done / interrupted, 2 usage or plan error. */
+#define _GNU_SOURCE
+#include <errno.h>
+#include <fcntl.h>
+#include <limits.h>
+#include <math.h>
+#include <sched.h>
+#include <signal.h>
+#include <stdarg.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+#include <sys/stat.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include "commands.h"
+#include "pipeline_util.h"
+#include "sweep_dir.h"
+
+static void help(FILE *f)
+{
+    fputs(
+        "usage: regolith sweep plan PLAN.ini [--test-size]\n"
+        "       regolith sweep run PLAN.ini -o DIR [-j N] [--test-size] [--quiet]\n"
+        "       regolith sweep run PLAN.ini -o DIR --slurm [--partition P] [--time T]\n"
+        "                          [--array-max M] [--chunk K] [--sbatch-arg ARG]... "
+        "[--slurm-dry-run]\n"
+        "       regolith sweep task DIR INDEX [--bed] [--chunk K]\n"
+        "       regolith sweep status DIR\n"
+        "       regolith sweep collect DIR\n"
+        "       regolith sweep --keys\n"
+        "\n"
+        "A plan (INI) names a base scene and axes of scene keys; every combination (product or\n"
+        "zip) and seed is a run with a stable id (a hash of its full scene). A bed is poured\n"
+        "once per seed and bed-defining values (container, particles, intruder, pour, springs,\n"
+        "gravity) and shared by the runs that change only material, shaking or stop keys.\n"
+        "\n"
+        "  plan     print the expansion without running anything\n"
+        "  run      local: -j processes at a time (default: the CPUs this process may use).\n"
+        "           Rerun to resume: finished runs are kept, interrupted ones continue from\n"
+        "           their checkpoints (Ctrl-C checkpoints them); a failed run is retried once.\n"
+        "           --slurm: write DIR/beds.sbatch and DIR/sweep.sbatch (job arrays: the\n"
+        "           pours, then the runs with --dependency=afterok), submit them with sbatch and\n"
+        "           print the job ids; --slurm-dry-run prints the scripts and submits nothing.\n"
+        "  task     one array task: the bed INDEX (--bed) or the runs INDEX*K .. INDEX*K+K-1\n"
+        "  status   exit 0 only when every run is done\n"
+        "  collect  one row per run and one per point (mean +- se of the rise cycle)\n"
+        "  --test-size  the tiny bed (120 spheres) and at most 3 cycles: seconds a run\n"
+        "\n"
+        "example plan:\n"
+        "  [plan]\n"
+        "  name = restitution\n"
+        "  scene = quick\n"
+        "  seeds = 1..3\n"
+        "  cycles = 60\n"
+        "  stop = surfaced\n"
+        "  [axis eps]\n"
+        "  keys = material.eps_n, material.eps_t\n"
+        "  values = 0.1:0.9:0.1\n"
+        "\n"
+        "examples:\n"
+        "  regolith sweep plan data/plans/restitution.ini\n"
+        "  regolith sweep run data/plans/restitution.ini -o results/eps -j 8\n"
+        "  regolith sweep run data/plans/restitution.ini -o /scratch/eps --slurm --partition "
+        "debug --time 2:00:00\n"
+        "  regolith sweep status results/eps && regolith sweep collect results/eps\n"
+        "\n"
+        "exit codes: 0 ok, 1 a run failed or not all done, 2 usage or plan error\n",
+        f);
+}
+
+__attribute__((format(printf, 1, 2))) static int usage_error(const char *fmt, ...)
+{
+    va_list ap;
+    va_start(ap, fmt);
+    fprintf(stderr, "regolith sweep: ");
+    vfprintf(stderr, fmt, ap);
+    fprintf(stderr, "\n(see regolith sweep --help)\n");
+    va_end(ap);
+    return EXIT_USAGE;
+}
+
+int sweep_default_jobs(void);
+int sweep_default_jobs(void)
+{
+    cpu_set_t set;
+    if (sched_getaffinity(0, sizeof set, &set) == 0) {
+        int n = CPU_COUNT(&set);
+        if (n > 0)
+            return n;
+    }
+    long n = sysconf(_SC_NPROCESSORS_ONLN);
+    return n > 0 ? (int)n : 1;
+}
+
+/* ------------------------------------------------------------------ sweep plan ----- */
+
+static int load_and_expand(const char *path, int test_size, struct sw_plan *p,
+                           struct sw_expansion *x)
+{
+    static char err[1 << 20];
+    int rc = sw_plan_load(p, path, test_size, err, sizeof err);
+    if (rc) {
+        fprintf(stderr, "%s", err);
+        if (rc == -1)
+            fprintf(stderr, "regolith sweep: the plan has errors (see `regolith sweep --keys`)\n");
+        sw_plan_free(p);
+        return EXIT_USAGE;
+    }
+    long bad = sw_expand(p, x, err, sizeof err);
+    if (bad < 0) {
+        fprintf(stderr, "regolith sweep: out of memory expanding %s\n", path);
+        sw_plan_free(p);
+        return EXIT_RUN_ERROR;
+    }
+    if (bad) {
+        fprintf(stderr, "%s", err);
+        fprintf(stderr, "regolith sweep: %ld combination%s of %s fail%s the scene's validation; "
+                        "nothing was run\n",
+                bad, bad == 1 ? "" : "s", path, bad == 1 ? "s" : "");
+        sw_expansion_free(x);
+        sw_plan_free(p);
+        return EXIT_USAGE;
+    }
+    return 0;
+}
+
+static int cmp_id(const void *a, const void *b)
+{
+    return strcmp(*(const char *const *)a, *(const char *const *)b);
+}
+
+static int check_unique(const struct sw_plan *p, const struct sw_expansion *x)
+{
+    const char **ids = malloc((x->n_runs ? x->n_runs : 1) * sizeof *ids);
+    if (!ids)
+        return -1;
+    for (size_t i = 0; i < x->n_runs; i++)
+        ids[i] = x->runs[i].id;
+    qsort(ids, x->n_runs, sizeof *ids, cmp_id);
+    int bad = 0;
+    for (size_t i = 0; i + 1 < x->n_runs && !bad; i++)
+        if (!strcmp(ids[i], ids[i + 1])) {
+            fprintf(stderr, "%s: two combinations give the same scene (run %s): an axis repeats a "
+                            "value in another spelling, or two axes cancel out\n",
+                    p->path, ids[i]);
+            bad = 1;
+        }
+    free(ids);
+    return bad;
+}
+
+static int sweep_cmd_plan(int argc, char **argv)
+{
+    const char *path = NULL;
+    int test_size = 0;
+    for (int i = 1; i < argc; i++) {
+        if (!strcmp(argv[i], "--test-size"))
+            test_size = 1;
+        else if (argv[i][0] == '-')
+            return usage_error("plan: unknown option '%s'", argv[i]);
+        else if (path)
+            return usage_error("plan: one plan file, got '%s' and '%s'", path, argv[i]);
+        else
+            path = argv[i];
+    }
+    if (!path)
+        return usage_error("plan: give a plan file");
+    double t0 = pipeline_now();
+    static struct sw_plan p;
+    struct sw_expansion x;
+    int rc = load_and_expand(path, test_size, &p, &x);
+    if (rc)
+        return rc;
+    if (check_unique(&p, &x)) {
+        sw_expansion_free(&x);
+        sw_plan_free(&p);
+        return EXIT_USAGE;
+    }
+    double t = pipeline_now() - t0;
+    printf("plan %s (%s): %zu point%s x %zu seed%s = %zu runs (%s), %zu bed%s to pour\n", p.name,
+           path, p.n_points, p.n_points == 1 ? "" : "s", p.n_seeds, p.n_seeds == 1 ? "" : "s",
+           x.n_runs, p.zip ? "zip" : "product", x.n_beds, x.n_beds == 1 ? "" : "s");
+    printf("base scene %s%s; %g cycles at most%s\n", p.scene_path,
+           test_size ? " (--test-size: the tiny bed)" : "", p.base.stop.cycles,
+           p.base.stop.on_surface ? ", stopping once the intruder has surfaced" : "");
+    for (size_t a = 0; a < p.n_axes; a++) {
+        printf("axis %s:", p.axes[a].name);
+        for (size_t k = 0; k < p.axes[a].n_keys; k++)
+            printf("%s %s.%s%s", k ? "," : "", p.axes[a].section[k], p.axes[a].key[k],
+                   p.axes[a].bed[k] ? " (defines the bed)" : "");
+        printf(" = ");
+        size_t n = p.axes[a].n_values;
+        for (size_t v = 0; v < n && v < 12; v++)
+            printf("%s%s", v ? ", " : "", p.axes[a].values[v]);
+        if (n > 12)
+            printf(", ... (%zu values)", n);
+        printf("\n");
+    }
+    double hours = (x.run_cost + x.bed_cost) / p.rate / 3600;
+    printf("estimated CPU time at most %.3g CPU-hours (%.3g particle-steps: runs %.3g, pours "
+           "%.3g, at %.3g particle-steps per CPU-second%s)\n",
+           hours, x.run_cost + x.bed_cost, x.run_cost, x.bed_cost, p.rate,
+           p.rate == SW_RATE_RECORDED ? ", recorded for the default run on one core" : "");
+    size_t show = x.n_runs < 5 ? x.n_runs : 5;
+    for (size_t i = 0; i < show; i++) {
+        printf("  run %s: point %zu, seed %llu, bed %s\n", x.runs[i].id, x.runs[i].point + 1,
+               (unsigned long long)x.runs[i].seed, x.beds[x.runs[i].bed].id);
+    }
+    if (x.n_runs > show)
+        printf("  ... %zu more\n", x.n_runs - show);
+    printf("expanded in %.3f s\n", t);
+    sw_expansion_free(&x);
+    sw_plan_free(&p);
+    return EXIT_OK;
+}
+
+/* ------------------------------------------------------------------ helpers ----- */
+
+/* Run argv, capture its stdout (and stderr) into out; returns the exit status, -1 when it
+ * could not start. */
+static int run_capture(char *const argv[], char *out, size_t len)
+{
+    int pfd[2];
+    if (pipe(pfd))
+        return -1;
+    fflush(NULL);
+    pid_t pid = fork();
+    if (pid < 0) {
+        close(pfd[0]);
+        close(pfd[1]);
+        return -1;
+    }
+    if (pid == 0) {
+        dup2(pfd[1], 1);
+        dup2(pfd[1], 2);
+        close(pfd[0]);
+        close(pfd[1]);
+        execvp(argv[0], argv);
+        _exit(127);
+    }
+    close(pfd[1]);
+    size_t used = 0;
+    for (;;) {
+        ssize_t n = read(pfd[0], out + used, len - 1 - used);
+        if (n < 0 && errno == EINTR)
+            continue;
+        if (n <= 0)
+            break;
+        used += (size_t)n;
+        if (used == len - 1)
+            break;
+    }
+    out[used] = '\0';
+    close(pfd[0]);
+    int st;
+    while (waitpid(pid, &st, 0) < 0 && errno == EINTR)
+        ;
+    return WIFEXITED(st) ? WEXITSTATUS(st) : -1;
+}
+
+static int in_path(const char *prog)
+{
+    const char *path = getenv("PATH");
+    if (!path)
+        return 0;
+    char buf[4096];
+    snprintf(buf, sizeof buf, "%s", path);
+    for (char *save = NULL, *d = strtok_r(buf, ":", &save); d; d = strtok_r(NULL, ":", &save)) {
+        char f[4200];
+        snprintf(f, sizeof f, "%s/%s", d, prog);
+        if (access(f, X_OK) == 0)
+            return 1;
+    }
+    return 0;
+}
+
+static void shell_quote(const char *s, char *out, size_t len)
+{
+    size_t u = 0;
+    if (u + 1 < len)
+        out[u++] = '\'';
+    for (; *s && u + 5 < len; s++) {
+        if (*s == '\'') {
+            memcpy(out + u, "'\\''", 4);
+            u += 4;
+        } else {
+            out[u++] = *s;
+        }
+    }
+    if (u + 1 < len)
+        out[u++] = '\'';
+    out[u] = '\0';
+}
+
+struct slurm_opts {
+    int on, dry;
+    const char *partition, *time;
+    uint64_t array_max, chunk;
+    const char *extra[32];
+    size_t n_extra;
+};
+
+static int write_sbatch(const char *path, const char *job, size_t n_tasks,
+                        const struct slurm_opts *so, const char *dir, const char *command,
+                        char *text, size_t len)
+{
+    char qdir[SP_PATH * 2];
+    shell_quote(dir, qdir, sizeof qdir);
+    size_t u = 0;
+#define OUT(...) u += (size_t)snprintf(text + u, u < len ? len - u : 0, __VA_ARGS__)
+    OUT("#!/bin/bash\n");
+    OUT("# written by regolith sweep run --slurm; each task resumes from its checkpoint after a\n"
+        "# requeue (SIGTERM, which Slurm sends before the kill, checkpoints the run)\n");
+    OUT("#SBATCH --job-name=%s\n", job);
+    if (so->array_max)
+        OUT("#SBATCH --array=0-%zu%%%llu\n", n_tasks - 1, (unsigned long long)so->array_max);
+    else
+        OUT("#SBATCH --array=0-%zu\n", n_tasks - 1);
+    OUT("#SBATCH --ntasks=1\n#SBATCH --cpus-per-task=1\n#SBATCH --requeue\n");
+    OUT("#SBATCH --output=%s/logs/slurm-%%A_%%a.out\n", dir);
+    if (so->partition)
+        OUT("#SBATCH --partition=%s\n", so->partition);
+    if (so->time)
+        OUT("#SBATCH --time=%s\n", so->time);
+    for (size_t i = 0; i < so->n_extra; i++)
+        OUT("#SBATCH %s\n", so->extra[i]);
+    OUT("exec %s\n", command);
+#undef OUT
+    (void)qdir;
+    if (u >= len)
+        return -1;
+    FILE *f = fopen(path, "w");
+    if (!f)
+        return -1;
+    int bad = fputs(text, f) < 0;
+    bad |= fclose(f) != 0;
+    chmod(path, 0755);
+    return bad ? -1 : 0;
+}
+
+static int submit_slurm(const char *dir, const struct sw_manifest *m, const struct slurm_opts *so)
+{
+    char self[PATH_MAX];
+    ssize_t n = readlink("/proc/self/exe", self, sizeof self - 1);
+    if (n <= 0)
+        return fprintf(stderr, "regolith sweep: cannot find this program's path\n"),
+               EXIT_RUN_ERROR;
+    self[n] = '\0';
+    char adir[PATH_MAX];
+    if (!realpath(dir, adir))
+        return fprintf(stderr, "regolith sweep: %s: %s\n", dir, strerror(errno)), EXIT_RUN_ERROR;
+    char qself[PATH_MAX * 2], qdir[PATH_MAX * 2];
+    shell_quote(self, qself, sizeof qself);
+    shell_quote(adir, qdir, sizeof qdir);
+    size_t k = so->chunk ? so->chunk : 1;
+    size_t n_tasks = (m->n_runs + k - 1) / k;
+    char cmd_beds[3 * PATH_MAX], cmd_runs[3 * PATH_MAX];
+    snprintf(cmd_beds, sizeof cmd_beds, "%s sweep task %s \"$SLURM_ARRAY_TASK_ID\" --bed", qself,
+             qdir);
+    snprintf(cmd_runs, sizeof cmd_runs, "%s sweep task %s \"$SLURM_ARRAY_TASK_ID\" --chunk %zu",
+             qself, qdir, k);
+    char beds_path[PATH_MAX + 32], runs_path[PATH_MAX + 32], job[96];
+    snprintf(beds_path, sizeof beds_path, "%s/beds.sbatch", adir);
+    snprintf(runs_path, sizeof runs_path, "%s/sweep.sbatch", adir);
+    static char t1[16384], t2[16384];
+    snprintf(job, sizeof job, "%.60s-beds", m->name);
+    if (write_sbatch(beds_path, job, m->n_beds, so, adir, cmd_beds, t1, sizeof t1))
+        return fprintf(stderr, "regolith sweep: cannot write %s\n", beds_path), EXIT_RUN_ERROR;
+    snprintf(job, sizeof job, "%.60s", m->name);
+    if (write_sbatch(runs_path, job, n_tasks, so, adir, cmd_runs, t2, sizeof t2))
+        return fprintf(stderr, "regolith sweep: cannot write %s\n", runs_path), EXIT_RUN_ERROR;
+    if (so->dry) {
+        printf("# %s (%zu pours; submitted first)\n%s\n", beds_path, m->n_beds, t1);
+        printf("# %s (%zu runs in %zu tasks; submitted with --dependency=afterok:BEDS_JOB)\n%s",
+               runs_path, m->n_runs, n_tasks, t2);
+        return EXIT_OK;
+    }
+    if (!in_path("sbatch")) {
+        fprintf(stderr, "regolith sweep: sbatch is not on PATH: is this a Slurm login node? "
+                        "(nothing was submitted; the scripts are %s and %s, and `regolith sweep "
+                        "run ... -j N` runs the plan on local cores)\n",
+                beds_path, runs_path);
+        return EXIT_RUN_ERROR;
+    }
+    char out[8192];
+    char *a1[] = {"sbatch", "--parsable", beds_path, NULL};
+    int rc = run_capture(a1, out, sizeof out);
+    long id1 = rc == 0 ? strtol(out, NULL, 10) : 0;
+    if (rc != 0 || id1 <= 0) {
+        fprintf(stderr, "regolith sweep: sbatch refused %s (exit %d): %s(nothing was submitted)\n",
+                beds_path, rc, out);
+        return EXIT_RUN_ERROR;
+    }
+    char dep[64];
+    snprintf(dep, sizeof dep, "--dependency=afterok:%ld", id1);
+    char *a2[] = {"sbatch", "--parsable", dep, runs_path, NULL};
+    rc = run_capture(a2, out, sizeof out);
+    long id2 = rc == 0 ? strtol(out, NULL, 10) : 0;
+    if (rc != 0 || id2 <= 0) {
+        char sid[32], o2[4096];
+        snprintf(sid, sizeof sid, "%ld", id1);
+        char *a3[] = {"scancel", sid, NULL};
+        int rc3 = run_capture(a3, o2, sizeof o2);
+        fprintf(stderr, "regolith sweep: sbatch refused %s (exit %d): %s%s\n", runs_path, rc, out,
+                rc3 == 0 ? "the beds job was cancelled: nothing is left submitted"
+                         : "and cancelling the beds job failed: scancel it by hand");
+        return EXIT_RUN_ERROR;
+    }
+    char jf[PATH_MAX + 32];
+    snprintf(jf, sizeof jf, "%s/slurm-jobs.txt", adir);
+    FILE *f = fopen(jf, "a");
+    if (f) {
+        fprintf(f, "%ld beds\n%ld runs\n", id1, id2);
+        fclose(f);
+    }
+    fprintf(stderr, "regolith sweep: submitted %zu pours as job %ld and %zu runs (%zu tasks) as "
+                    "job %ld (after the pours); follow with `squeue -j %ld,%ld` and `regolith "
+                    "sweep status %s`\n",
+            m->n_beds, id1, m->n_runs, n_tasks, id2, id1, id2, dir);
+    printf("%ld\n", id2);
+    return EXIT_OK;
+}
+
+/* ------------------------------------------------------------------ sweep run ----- */
+
+static int refuse_other_plan(const char *dir, const struct sw_plan *p,
+                             const struct sw_expansion *x)
+{
+    struct sw_manifest old;
+    char why[1024];
+    int rc = sw_manifest_read(dir, &old, why, sizeof why);
+    if (rc == -2)
+        return 0;
+    if (rc) {
+        fprintf(stderr, "regolith sweep: %s\n", why);
+        return 1;
+    }
+    const char **ids = malloc((x->n_runs ? x->n_runs : 1) * sizeof *ids);
+    if (!ids) {
+        sw_manifest_free(&old);
+        return 1;
+    }
+    for (size_t i = 0; i < x->n_runs; i++)
+        ids[i] = x->runs[i].id;
+    qsort(ids, x->n_runs, sizeof *ids, cmp_id);
+    int bad = 0;
+    for (size_t i = 0; i < old.n_runs && !bad; i++) {
+        const char *key = old.runs[i].id;
+        if (!bsearch(&key, ids, x->n_runs, sizeof *ids, cmp_id)) {
+            char vals[1024] = "";
+            size_t u = 0;
+            for (size_t a = 0; a < old.n_axes; a++)
+                u += (size_t)snprintf(vals + u, u < sizeof vals ? sizeof vals - u : 0, "%s%s = %s",
+                                      a ? ", " : "", old.axis_keys[a], old.runs[i].values[a]);
+            fprintf(stderr,
+                    "regolith sweep: %s holds another plan's runs (plan '%s' from %s): its run %s "
+                    "(%s, seed %llu) is not in %s; give another -o folder\n",
+                    dir, old.name, old.plan_path, key, vals,
+                    (unsigned long long)old.runs[i].seed, p->path);
+            bad = 1;
+        }
+    }
+    free(ids);
+    sw_manifest_free(&old);
+    return bad;
+}
+
+static int prepare_dir(const char *dir, const struct sw_plan *p, const struct sw_expansion *x)
+{
+    const char *sub[] = {"", "/runs", "/beds", "/scenes", "/logs", "/state"};
+    for (size_t i = 0; i < 6; i++) {
+        char d[SP_PATH + 16];
+        snprintf(d, sizeof d, "%s%s", dir, sub[i]);
+        if (sw_make_dir(d)) {
+            fprintf(stderr, "regolith sweep: cannot create the folder '%s': %s\n", d,
+                    strerror(errno));
+            return EXIT_RUN_ERROR;
+        }
+    }
+    if (refuse_other_plan(dir, p, x))
+        return EXIT_USAGE;
+    for (size_t b = 0; b < x->n_beds; b++) {
+        struct sw_paths ps;
+        sw_paths(dir, x->beds[b].id, 1, &ps);
+        if (sw_write_scene(ps.scene, &x->beds[b].scene)) {
+            fprintf(stderr, "regolith sweep: cannot write %s\n", ps.scene);
+            return EXIT_RUN_ERROR;
+        }
+    }
+    for (size_t i = 0; i < x->n_runs; i++) {
+        struct sw_paths ps;
+        sw_paths(dir, x->runs[i].id, 0, &ps);
+        if (sw_write_scene(ps.scene, &x->runs[i].scene)) {
+            fprintf(stderr, "regolith sweep: cannot write %s\n", ps.scene);
+            return EXIT_RUN_ERROR;
+        }
+    }
+    char why[1024];
+    if (sw_manifest_write(dir, p, x, why, sizeof why)) {
+        fprintf(stderr, "regolith sweep: %s\n", why);
+        return EXIT_RUN_ERROR;
+    }
+    return 0;
+}
+
+static int finished_states(struct sp_plan *plan, size_t *n_done)
+{
+    *n_done = 0;
+    for (size_t k = 0; k < plan->n_jobs; k++) {
+        struct sp_job *j = &plan->jobs[k];
+        char why[1200];
+        int f = sp_job_finished(j, why, sizeof why);
+        if (f < 0) {
+            fprintf(stderr, "regolith sweep: %s\n", why);
+            return -1;
+        }
+        j->state = f ? SP_DONE : SP_QUEUED;
+        j->was_done = f;
+        j->fraction = f;
+        *n_done += (size_t)f;
+    }
+    return 0;
+}
+
+int sweep_run_plan(const char *plan_path, const char *dir, int jobs, int test_size, int quiet,
+                   const struct slurm_opts *so);
+
+int sweep_run_plan(const char *plan_path, const char *dir, int jobs, int test_size, int quiet,
+                   const struct slurm_opts *so)
+{
+    static struct sw_plan p;
+    struct sw_expansion x;
+    int rc = load_and_expand(plan_path, test_size, &p, &x);
+    if (rc)
+        return rc;
+    if (check_unique(&p, &x)) {
+        rc = EXIT_USAGE;
+        goto out;
+    }
+    if ((rc = prepare_dir(dir, &p, &x)))
+        goto out;
+    struct sw_manifest m;
+    char why[2048];
+    if (sw_manifest_read(dir, &m, why, sizeof why)) {
+        fprintf(stderr, "regolith sweep: %s\n", why);
+        rc = EXIT_RUN_ERROR;
+        goto out;
+    }
+    if (so && so->on) {
+        rc = submit_slurm(dir, &m, so);
+        sw_manifest_free(&m);
+        goto out;
+    }
+    static struct sp_plan plan;
+    memset(&plan, 0, sizeof plan);
+    plan.out_dir = dir;
+    plan.quiet = quiet;
+    plan.n_workers = jobs > 0 ? jobs : sweep_default_jobs();
+    plan.tag = "sweep";
+    char state[SP_PATH + 16];
+    snprintf(state, sizeof state, "%s/state", dir);
+    plan.state_dir = state;
+    if (sw_plan_jobs(&m, 0, m.n_runs, 1, &plan, why, sizeof why)) {
+        fprintf(stderr, "regolith sweep: %s\n", why);
+        rc = EXIT_RUN_ERROR;
+        free(plan.jobs);
+        sw_manifest_free(&m);
+        goto out;
+    }
+    size_t n_done;
+    if (finished_states(&plan, &n_done)) {
+        rc = EXIT_USAGE;
+        free(plan.jobs);
+        sw_manifest_free(&m);
+        goto out;
+    }
+    if (!quiet)
+        fprintf(stderr, "sweep %s: %zu runs and %zu beds, %zu of them already finished; %d at a "
+                        "time; output in %s\n",
+                p.name, m.n_runs, m.n_beds, n_done, plan.n_workers, dir);
+    int interrupted = 0;
+    int n_bad = sp_pool_run(&plan, &interrupted);
+    size_t fin = 0;
+    for (size_t k = 0; k < plan.n_jobs; k++)
+        fin += plan.jobs[k].state == SP_DONE;
+    if (interrupted) {
+        fprintf(stderr, "regolith sweep: interrupted with %zu of %zu jobs finished; run the same "
+                        "command again to resume\n",
+                fin, plan.n_jobs);
+        rc = EXIT_RUN_ERROR;
+    } else if (n_bad) {
+        fprintf(stderr, "regolith sweep: %d job%s failed twice (see `regolith sweep status %s`); "
+                        "the others are finished\n",
+                n_bad, n_bad == 1 ? "" : "s", dir);
+        rc = EXIT_RUN_ERROR;
+    } else {
+        size_t missing = 0;
+        if (sw_collect(&m, &missing, why, sizeof why)) {
+            fprintf(stderr, "regolith sweep: %s\n", why);
+            rc = EXIT_RUN_ERROR;
+        } else if (!quiet) {
+            fprintf(stderr, "sweep %s: all %zu runs done; table in %s/summary.csv and "
+                            "%s/summary.h5\n",
+                    p.name, m.n_runs, dir, dir);
+        }
+    }
+    free(plan.jobs);
+    sw_manifest_free(&m);
+out:
+    sw_expansion_free(&x);
+    sw_plan_free(&p);
+    return rc;
+}
+
+static int sweep_cmd_run(int argc, char **argv)
+{
+    const char *path = NULL, *dir = NULL;
+    int test_size = 0, quiet = 0;
+    uint64_t jobs = 0;
+    static struct slurm_opts so;
+    memset(&so, 0, sizeof so);
+    char e[512];
+    for (int i = 1; i < argc; i++) {
+        const char *a = argv[i];
+        int has_next = i + 1 < argc;
+        if (!strcmp(a, "--test-size"))
+            test_size = 1;
+        else if (!strcmp(a, "--quiet"))
+            quiet = 1;
+        else if (!strcmp(a, "--slurm"))
+            so.on = 1;
+        else if (!strcmp(a, "--slurm-dry-run"))
+            so.on = so.dry = 1;
+        else if ((!strcmp(a, "-o") || !strcmp(a, "--output")) && has_next)
+            dir = argv[++i];
+        else if ((!strcmp(a, "-j") || !strcmp(a, "--jobs")) && has_next) {
+            if (pipeline_parse_u64(a, argv[++i], 1, 4096, &jobs, e, sizeof e))
+                return usage_error("%s", e);
+        } else if (!strcmp(a, "--partition") && has_next)
+            so.partition = argv[++i];
+        else if (!strcmp(a, "--time") && has_next)
+            so.time = argv[++i];
+        else if (!strcmp(a, "--array-max") && has_next) {
+            if (pipeline_parse_u64(a, argv[++i], 1, 1000000, &so.array_max, e, sizeof e))
+                return usage_error("%s", e);
+        } else if (!strcmp(a, "--chunk") && has_next) {
+            if (pipeline_parse_u64(a, argv[++i], 1, 1000000, &so.chunk, e, sizeof e))
+                return usage_error("%s", e);
+        } else if (!strcmp(a, "--sbatch-arg") && has_next) {
+            if (so.n_extra == 32)
+                return usage_error("at most 32 --sbatch-arg");
+            so.extra[so.n_extra++] = argv[++i];
+        } else if (a[0] == '-')
+            return usage_error("run: unknown option '%s'%s", a, has_next ? "" : " (or its value is "
+                                                                                "missing)");
+        else if (path)
+            return usage_error("run: one plan file, got '%s' and '%s'", path, a);
+        else
+            path = a;
+    }
+    if (!path)
+        return usage_error("run: give a plan file");
+    if (!dir)
+        return usage_error("run: give the output folder with -o DIR");
+    if (!so.on && (so.partition || so.time || so.array_max || so.chunk || so.n_extra))
+        return usage_error("run: --partition, --time, --array-max, --chunk and --sbatch-arg go "
+                           "with --slurm");
+    if (so.on && jobs)
+        return usage_error("run: -j is for local runs; with --slurm each task is one process");
+    return sweep_run_plan(path, dir, (int)jobs, test_size, quiet, &so);
+}
+
+/* ------------------------------------------------------------------ sweep task ----- */
+
+static int sweep_cmd_task(int argc, char **argv)
+{
+    const char *dir = NULL, *index_text = NULL;
+    int bed = 0;
+    uint64_t chunk = 1, index = 0;
+    char e[512];
+    for (int i = 1; i < argc; i++) {
+        if (!strcmp(argv[i], "--bed"))
+            bed = 1;
+        else if (!strcmp(argv[i], "--chunk") && i + 1 < argc) {
+            if (pipeline_parse_u64("--chunk", argv[++i], 1, 1000000, &chunk, e, sizeof e))
+                return usage_error("%s", e);
+        } else if (argv[i][0] == '-')
+            return usage_error("task: unknown option '%s'", argv[i]);
+        else if (!dir)
+            dir = argv[i];
+        else if (!index_text)
+            index_text = argv[i];
+        else
+            return usage_error("task: DIR INDEX, got a third argument '%s'", argv[i]);
+    }
+    if (!dir || !index_text)
+        return usage_error("task: give DIR and INDEX");
+    if (pipeline_parse_u64("INDEX", index_text, 0, UINT64_MAX / 2, &index, e, sizeof e))
+        return usage_error("%s", e);
+    struct sw_manifest m;
+    char why[2048];
+    if (sw_manifest_read(dir, &m, why, sizeof why)) {
+        fprintf(stderr, "regolith sweep: %s\n", why);
+        return EXIT_USAGE;
+    }
+    size_t lo = 0, hi = 0;
+    if (!bed) {
+        lo = (size_t)(index * chunk);
+        hi = lo + (size_t)chunk > m.n_runs ? m.n_runs : lo + (size_t)chunk;
+        if (lo >= m.n_runs) {
+            sw_manifest_free(&m);
+            return usage_error("task: INDEX %llu is past the %zu runs", (unsigned long long)index,
+                               m.n_runs);
+        }
+    } else if (index >= m.n_beds) {
+        size_t nb = m.n_beds;
+        sw_manifest_free(&m);
+        return usage_error("task: bed INDEX %llu is past the %zu beds", (unsigned long long)index,
+                           nb);
+    }
+    static struct sp_plan plan;
+    memset(&plan, 0, sizeof plan);
+    plan.out_dir = dir;
+    plan.tag = "sweep task";
+    char state[SP_PATH + 16];
+    snprintf(state, sizeof state, "%s/state", dir);
+    plan.state_dir = state;
+    if (sw_plan_jobs(&m, lo, hi, bed, &plan, why, sizeof why)) {
+        fprintf(stderr, "regolith sweep: %s\n", why);
+        sw_manifest_free(&m);
+        free(plan.jobs);
+        return EXIT_RUN_ERROR;
+    }
+    size_t n_done;
+    if (finished_states(&plan, &n_done)) {
+        sw_manifest_free(&m);
+        free(plan.jobs);
+        return EXIT_USAGE;
+    }
+    pipeline_stop_reset();
+    pipeline_catch_stop_signals();
+    int rc = EXIT_OK;
+    for (size_t k = 0; k < plan.n_jobs && !pipeline_stop_requested(); k++) {
+        struct sp_job *j = &plan.jobs[k];
+        if (bed ? (j->kind != SP_POUR || k != index) : j->kind != SP_RUN)
+            continue;
+        if (j->state == SP_DONE) {
+            fprintf(stderr, "sweep task: %s is finished (%s)\n", j->name, j->out_path);
+            continue;
+        }
+        if (j->kind == SP_RUN && plan.jobs[j->dep].state != SP_DONE) {
+            fprintf(stderr, "sweep task: %s: its bed %s is not poured (the beds job failed?)\n",
+                    j->name, plan.jobs[j->dep].out_path);
+            snprintf(j->message, sizeof j->message, "its bed %.400s is not poured",
+                     plan.jobs[j->dep].out_path);
+            sp_job_record(&plan, j, 1);
+            rc = EXIT_RUN_ERROR;
+            continue;
+        }
+        char log[SP_PATH + 64];
+        snprintf(log, sizeof log, "%s/logs/%s.log", dir, j->name);
+        int lf = open(log, O_WRONLY | O_CREAT | O_APPEND, 0666);
+        int saved = dup(2);
+        fprintf(stderr, "sweep task: start %s\n", j->name);
+        int st = -1;
+        for (int attempt = 0; attempt < 2 && st != 0 && st != 3; attempt++) {
+            if (lf >= 0) {
+                fflush(stderr);
+                dup2(lf, 2);
+            }
+            st = sp_job_execute(&plan, k);
+            fflush(stderr);
+            if (saved >= 0)
+                dup2(saved, 2);
+            if (st == 1 && attempt == 0)
+                fprintf(stderr, "sweep task: %s failed (%s); retrying it once\n", j->name,
+                        j->message);
+        }
+        if (lf >= 0)
+            close(lf);
+        if (saved >= 0)
+            close(saved);
+        if (st == 0) {
+            j->state = SP_DONE;
+            sp_job_record(&plan, j, 0);
+            fprintf(stderr, "sweep task: done %s -> %s\n", j->name, j->out_path);
+        } else if (st == 3) {
+            fprintf(stderr, "sweep task: %s stopped by a signal (checkpointed; a requeued task "
+                            "resumes it)\n",
+                    j->name);
+            rc = EXIT_RUN_ERROR;
+        } else {
+            sp_job_record(&plan, j, 1);
+            fprintf(stderr, "sweep task: FAILED %s: %s (log %s)\n", j->name, j->message, log);
+            rc = EXIT_RUN_ERROR;
+        }
+    }
+    if (pipeline_stop_requested())
+        rc = EXIT_RUN_ERROR;
+    free(plan.jobs);
+    sw_manifest_free(&m);
+    return rc;
+}
+
+/* ------------------------------------------------------------------ status, collect ----- */
+
+static int sweep_cmd_status(int argc, char **argv)
+{
+    if (argc != 2 || argv[1][0] == '-')
+        return usage_error("status: give DIR");
+    const char *dir = argv[1];
+    struct sw_manifest m;
+    char why[2048];
+    if (sw_manifest_read(dir, &m, why, sizeof why)) {
+        fprintf(stderr, "regolith sweep: %s\n", why);
+        return EXIT_USAGE;
+    }
+    static struct sp_plan plan;
+    memset(&plan, 0, sizeof plan);
+    plan.out_dir = dir;
+    if (sw_plan_jobs(&m, 0, m.n_runs, 1, &plan, why, sizeof why)) {
+        fprintf(stderr, "regolith sweep: %s\n", why);
+        free(plan.jobs);
+        sw_manifest_free(&m);
+        return EXIT_RUN_ERROR;
+    }
+    size_t n[2][4] = {{0}}; /* [bed/run][done, running, failed, pending] */
+    for (size_t k = 0; k < plan.n_jobs; k++) {
+        struct sp_job *j = &plan.jobs[k];
+        int r = j->kind == SP_RUN;
+        char w[1200], p[SP_PATH + 64];
+        int f = sp_job_finished(j, w, sizeof w);
+        if (f < 0)
+            printf("%s: %s\n", j->name, w);
+        if (f == 1) {
+            n[r][0]++;
+            continue;
+        }
+        snprintf(p, sizeof p, "%s/state/%s.failed", dir, j->name);
+        FILE *ff = fopen(p, "r");
+        if (ff) {
+            char msg[600] = "", log[SP_PATH] = "";
+            if (fgets(msg, sizeof msg, ff))
+                msg[strcspn(msg, "\n")] = '\0';
+            if (fgets(log, sizeof log, ff))
+                log[strcspn(log, "\n")] = '\0';
+            fclose(ff);
+            printf("failed  %s %s: %s (log %s)\n", r ? "run" : "bed", j->name, msg, log);
+            n[r][2]++;
+            continue;
+        }
+        snprintf(p, sizeof p, "%s/state/%s.running", dir, j->name);
+        FILE *fr = fopen(p, "r");
+        if (fr) {
+            char host[256] = "";
+            long pid = 0;
+            if (fscanf(fr, "%255s %ld", host, &pid) != 2)
+                host[0] = '\0';
+            fclose(fr);
+            char me[256] = "";
+            gethostname(me, sizeof me - 1);
+            if (!strcmp(host, me) && pid > 0 && kill((pid_t)pid, 0) && errno == ESRCH) {
+                n[r][3]++; /* a stale mark: its process is gone */
+                continue;
+            }
+            printf("running %s %s on %s (pid %ld)\n", r ? "run" : "bed", j->name, host, pid);
+            n[r][1]++;
+            continue;
+        }
+        n[r][3]++;
+    }
+    printf("sweep %s in %s: runs %zu done, %zu running, %zu failed, %zu pending (of %zu); beds "
+           "%zu done, %zu running, %zu failed, %zu pending (of %zu)\n",
+           m.name, dir, n[1][0], n[1][1], n[1][2], n[1][3], m.n_runs, n[0][0], n[0][1], n[0][2],
+           n[0][3], m.n_beds);
+    int all = n[1][0] == m.n_runs;
+    free(plan.jobs);
+    sw_manifest_free(&m);
+    return all ? EXIT_OK : EXIT_RUN_ERROR;
+}
+
+static int sweep_cmd_collect(int argc, char **argv)
+{
+    if (argc != 2 || argv[1][0] == '-')
+        return usage_error("collect: give DIR");
+    struct sw_manifest m;
+    char why[2048];
+    if (sw_manifest_read(argv[1], &m, why, sizeof why)) {
+        fprintf(stderr, "regolith sweep: %s\n", why);
+        return EXIT_USAGE;
+    }
+    size_t missing = 0;
+    int rc = sw_collect(&m, &missing, why, sizeof why);
+    if (rc)
+        fprintf(stderr, "regolith sweep: %s\n", why);
+    else
+        printf("%s/summary.csv, %s/summary.h5, %s/points.csv: %zu runs (%zu without a readable "
+               "run file), %zu points\n",
+               argv[1], argv[1], argv[1], m.n_runs, missing, m.n_points);
+    sw_manifest_free(&m);
+    return rc ? EXIT_RUN_ERROR : missing ? EXIT_RUN_ERROR : EXIT_OK;
+}
+
+int cmd_sweep(int argc, char **argv)
+{
+    if (argc < 2)
+        return usage_error("give a sub-command: plan, run, task, status or collect");
+    const char *s = argv[1];
+    if (!strcmp(s, "--help") || !strcmp(s, "-h")) {
+        help(stdout);
+        return EXIT_OK;
+    }
+    if (!strcmp(s, "--keys")) {
+        sw_print_keys();
+        return EXIT_OK;
+    }
+    if (!strcmp(s, "plan"))
+        return sweep_cmd_plan(argc - 1, argv + 1);
+    if (!strcmp(s, "run"))
+        return sweep_cmd_run(argc - 1, argv + 1);
+    if (!strcmp(s, "task"))
+        return sweep_cmd_task(argc - 1, argv + 1);
+    if (!strcmp(s, "status"))
+        return sweep_cmd_status(argc - 1, argv + 1);
+    if (!strcmp(s, "collect"))
+        return sweep_cmd_collect(argc - 1, argv + 1);
+    return usage_error("unknown sub-command '%s' (plan, run, task, status, collect)", s);
+}

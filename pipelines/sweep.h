@@ -1,0 +1,93 @@
+/* SPDX-License-Identifier: MIT
+ * `regolith sweep`, private to pipelines/: a plan file (INI, read with inih) names a base scene
+ * and axes of scene keys; sweep_plan.c expands it into runs with stable ids and the beds they
+ * share, sweep_dir.c keeps the output folder (manifest, scenes, run state), cmd_sweep.c drives
+ * the local pool (scaling_pool.c) or a Slurm job array, sweep_collect.c writes the table. */
+#ifndef REGOLITH_SWEEP_H
+#define REGOLITH_SWEEP_H
+
+#include <stddef.h>
+#include <stdint.h>
+
+#include "dem.h"
+#include "scaling_pipeline.h"
+
+#define SW_MAX_AXES 16
+#define SW_MAX_TIED 8
+#define SW_VALUE 64
+#define SW_ID 16                 /* "r" or "b" + 12 hex digits + NUL */
+#define SW_RATE_RECORDED 5.2e7   /* particle-steps per CPU-second: README, the full default run
+                                    on one core */
+
+struct sw_axis {
+    char name[64];
+    int line;                        /* of its `values` in the plan */
+    size_t n_keys;
+    char section[SW_MAX_TIED][32], key[SW_MAX_TIED][32];
+    int bed[SW_MAX_TIED];            /* the key defines the bed (or is a gravity key) */
+    size_t n_values;
+    char (*values)[SW_VALUE];
+};
+
+struct sw_plan {
+    char path[SP_PATH];              /* the plan file */
+    char name[64];
+    char scene_path[SP_PATH];        /* the base scene, resolved */
+    int zip;                         /* 0 product, 1 zip */
+    uint64_t *seeds;
+    size_t n_seeds;
+    double cycles;                   /* > 0 overrides [stop] cycles */
+    int on_surface;                  /* -1 the scene's, 0 cycles, 1 surfaced */
+    double checkpoint_minutes;       /* < 0 the scene's */
+    double rate;                     /* particle-steps per CPU-second for the estimate */
+    int test_size;                   /* the tiny bed, a few cycles */
+    size_t n_axes;
+    struct sw_axis axes[SW_MAX_AXES];
+    size_t n_points;
+    struct dem_scene base;           /* the base scene with the plan's common settings */
+};
+
+struct sw_bed {
+    char id[SW_ID];
+    uint64_t seed;
+    double a_g, cost;
+    struct dem_scene scene;          /* the pour's scene */
+};
+
+struct sw_run {
+    char id[SW_ID];
+    size_t point, seed_index, bed;
+    uint64_t seed;
+    double a_g, cost;
+    struct dem_scene scene;
+};
+
+struct sw_expansion {
+    struct sw_run *runs;
+    size_t n_runs;
+    struct sw_bed *beds;
+    size_t n_beds;
+    double run_cost, bed_cost;       /* planned particle-steps (runs: an upper bound) */
+};
+
+/* Read and check a plan; every problem as "FILE:LINE: [section] key: message" into err (one per
+ * line). test_size replaces the bed by the tiny one. 0 ok, -1 bad plan, -2 unreadable. */
+int sw_plan_load(struct sw_plan *p, const char *path, int test_size, char *err, size_t len);
+void sw_plan_free(struct sw_plan *p);
+
+/* The value index of axis a at point. */
+size_t sw_point_value(const struct sw_plan *p, size_t point, size_t a);
+
+/* Expand the plan: every run's scene, id and bed. Each combination that fails the scene's
+ * validation is reported (with its values) in err; returns the number of bad combinations
+ * (0 ok), or -1 out of memory. */
+long sw_expand(const struct sw_plan *p, struct sw_expansion *x, char *err, size_t len);
+void sw_expansion_free(struct sw_expansion *x);
+
+/* The descriptor table of plan keys, printed by `regolith sweep --keys`. */
+void sw_print_keys(void);
+
+/* FNV-1a 64-bit hash of text as 12 hex digits after prefix. */
+void sw_hash_id(const char *text, char prefix, char out[SW_ID]);
+
+#endif

@@ -1,0 +1,318 @@
+/* SPDX-License-Identifier: MIT
+ * `regolith sweep collect`: one row per run (DIR/summary.csv, /runs in DIR/summary.h5) and one
+ * per point (DIR/points.csv, /points). A run's rise cycles (at the test phase and the three
+ * others), bed depth, run time and rate come from its run file's /summary; rise time and speed
+ * and the final intruder height from the scaling library's measure of its observables
+ * (scaling_rise_measure, M14 D5-D6). A point's rise cycle is mean +- se over all its runs with
+ * each unsurfaced run entered at (cycles run + 1): a lower bound, so unsurfaced runs are
+ * counted, not dropped (scaling_stats_compute). Every number is printed with %.17g, and rows
+ * are in manifest order, so the same run files give the same table bit for bit whichever
+ * backend ran them (apart from the run time and rate columns, which are the runs' own
+ * wall-clock measurements). */
+#include <math.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include <hdf5.h>
+
+#include "regolith_revision.h"
+#include "sweep_dir.h"
+
+enum { C_SURF, C_RISE0, C_RISE1, C_RISE2, C_RISE3, C_TIME, C_SPEED, C_FINAL, C_DEPTH, C_CYCLES,
+       C_WALL, C_RATE, N_COLS };
+static const char *const col_names[N_COLS] = {
+    "surfaced", "rise_cycle", "rise_cycle_phase2", "rise_cycle_phase3", "rise_cycle_phase4",
+    "rise_time_s", "rise_speed_cm_s", "final_intruder_z_cm", "bed_depth_cm", "cycles_run",
+    "run_time_s", "particle_steps_per_s"};
+
+static void num(FILE *f, double v)
+{
+    if (isnan(v))
+        fputs(",nan", f);
+    else
+        fprintf(f, ",%.17g", v);
+}
+
+static int put_vec(hid_t g, const char *name, const double *v, size_t n)
+{
+    hsize_t d = n;
+    hid_t sp = H5Screate_simple(1, &d, NULL);
+    hid_t ds = H5Dcreate2(g, name, H5T_NATIVE_DOUBLE, sp, H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT);
+    int bad = ds < 0 || (n && H5Dwrite(ds, H5T_NATIVE_DOUBLE, H5S_ALL, H5S_ALL, H5P_DEFAULT, v) < 0);
+    if (ds >= 0)
+        H5Dclose(ds);
+    H5Sclose(sp);
+    return bad;
+}
+
+static int put_strings(hid_t g, const char *name, const char *base, size_t stride, size_t n)
+{
+    hsize_t d = n;
+    hid_t t = H5Tcopy(H5T_C_S1);
+    H5Tset_size(t, stride);
+    hid_t sp = H5Screate_simple(1, &d, NULL);
+    hid_t ds = H5Dcreate2(g, name, t, sp, H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT);
+    int bad = ds < 0 || (n && H5Dwrite(ds, t, H5S_ALL, H5S_ALL, H5P_DEFAULT, base) < 0);
+    if (ds >= 0)
+        H5Dclose(ds);
+    H5Sclose(sp);
+    H5Tclose(t);
+    return bad;
+}
+
+static int put_text(hid_t o, const char *name, const char *v)
+{
+    hid_t t = H5Tcopy(H5T_C_S1);
+    H5Tset_size(t, strlen(v) + 1);
+    hid_t sp = H5Screate(H5S_SCALAR);
+    hid_t a = H5Acreate2(o, name, t, sp, H5P_DEFAULT, H5P_DEFAULT);
+    int bad = a < 0 || H5Awrite(a, t, v) < 0;
+    if (a >= 0)
+        H5Aclose(a);
+    H5Sclose(sp);
+    H5Tclose(t);
+    return bad;
+}
+
+/* the axis key columns: every tied key gets its own column */
+static size_t key_columns(const struct sw_manifest *m, char (*name)[64], size_t *axis)
+{
+    size_t n = 0;
+    for (size_t a = 0; a < m->n_axes; a++) {
+        char buf[512];
+        snprintf(buf, sizeof buf, "%s", m->axis_keys[a]);
+        for (char *save = NULL, *t = strtok_r(buf, ",", &save); t && n < 64;
+             t = strtok_r(NULL, ",", &save)) {
+            snprintf(name[n], 64, "%s", t);
+            axis[n++] = a;
+        }
+    }
+    return n;
+}
+
+int sw_collect(const struct sw_manifest *m, size_t *n_missing, char *why, size_t len)
+{
+    *n_missing = 0;
+    static struct sp_plan plan;
+    memset(&plan, 0, sizeof plan);
+    plan.out_dir = m->dir;
+    if (sw_plan_jobs(m, 0, m->n_runs, 0, &plan, why, len)) {
+        free(plan.jobs);
+        return -1;
+    }
+    size_t nr = m->n_runs;
+    double *col = calloc((nr ? nr : 1) * N_COLS, sizeof *col);
+    double *seed = calloc(nr ? nr : 1, sizeof *seed);
+    if (!col || !seed) {
+        free(col);
+        free(seed);
+        free(plan.jobs);
+        snprintf(why, len, "out of memory");
+        return -1;
+    }
+    size_t r = 0;
+    for (size_t k = 0; k < plan.n_jobs; k++) {
+        const struct sp_job *j = &plan.jobs[k];
+        if (j->kind != SP_RUN)
+            continue;
+        double *row = col + r * N_COLS;
+        for (int c = 0; c < N_COLS; c++)
+            row[c] = NAN;
+        seed[r] = (double)m->runs[r].seed;
+        struct dem_run_file_info info;
+        char err[1024];
+        char w[1200];
+        if (sp_job_finished(j, w, sizeof w) != 1 ||
+            dem_run_file_read(j->out_path, &info, NULL, err, sizeof err)) {
+            ++*n_missing;
+            r++;
+            continue;
+        }
+        const struct dem_run_summary *s = &info.summary;
+        row[C_SURF] = !isnan(s->rise_cycle);
+        row[C_RISE0] = s->rise_cycle;
+        for (int q = 1; q < DEM_N_TEST_PHASES; q++)
+            row[C_RISE0 + q] = s->rise_cycle_phase[q];
+        row[C_DEPTH] = s->bed_depth;
+        row[C_CYCLES] = s->cycles;
+        row[C_WALL] = s->wall_seconds;
+        row[C_RATE] = s->particle_steps_per_second;
+        struct sp_run_result res;
+        sp_read_run(j, &res);
+        if (res.rise_ok) {
+            if (res.rise.verdict == SCALING_VERDICT_YES) {
+                row[C_TIME] = res.rise.rise_time;
+                row[C_SPEED] = res.rise.rise_speed;
+            }
+        }
+        if (res.have && res.n)
+            row[C_FINAL] = res.zl[res.n - 1];
+        sp_run_result_free(&res);
+        r++;
+    }
+    free(plan.jobs);
+    char keys[64][64];
+    size_t key_axis[64];
+    size_t nk = key_columns(m, keys, key_axis);
+    /* summary.csv */
+    char path[SP_PATH + 32], tmp[SP_PATH + 40];
+    snprintf(path, sizeof path, "%s/summary.csv", m->dir);
+    snprintf(tmp, sizeof tmp, "%s.tmp", path);
+    FILE *f = fopen(tmp, "w");
+    if (!f) {
+        free(col);
+        free(seed);
+        snprintf(why, len, "%s: cannot write", tmp);
+        return -1;
+    }
+    fprintf(f, "run_id,plan");
+    for (size_t c = 0; c < nk; c++)
+        fprintf(f, ",%s", keys[c]);
+    fprintf(f, ",seed,bed_id");
+    for (int c = 0; c < N_COLS; c++)
+        fprintf(f, ",%s", col_names[c]);
+    fprintf(f, ",regolith_version,git_revision\n");
+    for (size_t i = 0; i < nr; i++) {
+        fprintf(f, "%s,%s", m->runs[i].id, m->name);
+        for (size_t c = 0; c < nk; c++)
+            fprintf(f, ",%s", m->runs[i].values[key_axis[c]]);
+        fprintf(f, ",%llu,%s", (unsigned long long)m->runs[i].seed, m->beds[m->runs[i].bed].id);
+        for (int c = 0; c < N_COLS; c++)
+            num(f, col[i * N_COLS + c]);
+        fprintf(f, ",%s,%s\n", REGOLITH_VERSION, REGOLITH_GIT_REVISION);
+    }
+    int bad = fclose(f) != 0 || rename(tmp, path);
+    /* points.csv: mean +- se of the rise cycle, unsurfaced runs entered at cycles run + 1 */
+    size_t np = m->n_points;
+    double *pt = calloc((np ? np : 1) * 6, sizeof *pt); /* n_runs n_read n_surf mean se n_lower */
+    double *x = calloc(nr ? nr : 1, sizeof *x);
+    if (!pt || !x) {
+        free(pt);
+        free(x);
+        free(col);
+        free(seed);
+        snprintf(why, len, "out of memory");
+        return -1;
+    }
+    for (size_t p = 0; p < np; p++) {
+        size_t n = 0, nrun = 0, nsurf = 0, nlow = 0;
+        for (size_t i = 0; i < nr; i++) {
+            if (m->runs[i].point != p)
+                continue;
+            nrun++;
+            const double *row = col + i * N_COLS;
+            if (isnan(row[C_CYCLES]))
+                continue;
+            if (row[C_SURF] == 1) {
+                nsurf++;
+                x[n++] = row[C_RISE0];
+            } else {
+                nlow++;
+                x[n++] = floor(row[C_CYCLES]) + 1;
+            }
+        }
+        double mean = NAN, se = NAN;
+        struct scaling_stats st;
+        struct scaling_error e;
+        if (n >= 2 && !scaling_stats_compute(x, n, &st, &e))
+            mean = st.mean, se = st.se;
+        else if (n == 1)
+            mean = x[0];
+        double v[6] = {(double)nrun, (double)n, (double)nsurf, mean, se, (double)nlow};
+        memcpy(pt + 6 * p, v, sizeof v);
+    }
+    snprintf(path, sizeof path, "%s/points.csv", m->dir);
+    snprintf(tmp, sizeof tmp, "%s.tmp", path);
+    f = fopen(tmp, "w");
+    if (f) {
+        fprintf(f, "point,plan");
+        for (size_t c = 0; c < nk; c++)
+            fprintf(f, ",%s", keys[c]);
+        fprintf(f, ",n_runs,n_read,n_surfaced,rise_cycle_mean,rise_cycle_se,n_unsurfaced_at_"
+                   "cycles_plus_1\n");
+        for (size_t p = 0; p < np; p++) {
+            size_t first = 0;
+            while (first < nr && m->runs[first].point != p)
+                first++;
+            fprintf(f, "%zu,%s", p + 1, m->name);
+            for (size_t c = 0; c < nk; c++)
+                fprintf(f, ",%s", first < nr ? m->runs[first].values[key_axis[c]] : "");
+            fprintf(f, ",%.0f,%.0f,%.0f", pt[6 * p], pt[6 * p + 1], pt[6 * p + 2]);
+            num(f, pt[6 * p + 3]);
+            num(f, pt[6 * p + 4]);
+            fprintf(f, ",%.0f\n", pt[6 * p + 5]);
+        }
+        bad |= fclose(f) != 0 || rename(tmp, path);
+    } else {
+        bad = 1;
+    }
+    /* summary.h5 */
+    snprintf(path, sizeof path, "%s/summary.h5", m->dir);
+    snprintf(tmp, sizeof tmp, "%s.tmp", path);
+    H5Eset_auto2(H5E_DEFAULT, NULL, NULL);
+    hid_t h = H5Fcreate(tmp, H5F_ACC_TRUNC, H5P_DEFAULT, H5P_DEFAULT);
+    if (h < 0) {
+        bad = 1;
+    } else {
+        bad |= put_text(h, "kind", "regolith sweep") | put_text(h, "plan", m->name) |
+               put_text(h, "regolith_version", REGOLITH_VERSION) |
+               put_text(h, "git_revision", REGOLITH_GIT_REVISION);
+        hid_t g = H5Gcreate2(h, "runs", H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT);
+        char (*ids)[SW_ID] = calloc(nr ? nr : 1, sizeof *ids);
+        char (*vals)[SW_VALUE] = calloc(nr ? nr : 1, sizeof *vals);
+        double *v = calloc(nr ? nr : 1, sizeof *v);
+        bad |= g < 0 || !ids || !vals || !v;
+        if (!bad) {
+            for (size_t i = 0; i < nr; i++)
+                snprintf(ids[i], SW_ID, "%s", m->runs[i].id);
+            bad |= put_strings(g, "run_id", ids[0], SW_ID, nr);
+            for (size_t i = 0; i < nr; i++)
+                snprintf(ids[i], SW_ID, "%s", m->beds[m->runs[i].bed].id);
+            bad |= put_strings(g, "bed_id", ids[0], SW_ID, nr);
+            for (size_t c = 0; c < nk && !bad; c++) {
+                for (size_t i = 0; i < nr; i++)
+                    snprintf(vals[i], SW_VALUE, "%s", m->runs[i].values[key_axis[c]]);
+                bad |= put_strings(g, keys[c], vals[0], SW_VALUE, nr);
+            }
+            bad |= put_vec(g, "seed", seed, nr);
+            for (int c = 0; c < N_COLS && !bad; c++) {
+                for (size_t i = 0; i < nr; i++)
+                    v[i] = col[i * N_COLS + c];
+                bad |= put_vec(g, col_names[c], v, nr);
+            }
+        }
+        if (g >= 0)
+            H5Gclose(g);
+        free(ids);
+        free(vals);
+        free(v);
+        g = H5Gcreate2(h, "points", H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT);
+        static const char *const pn[6] = {"n_runs", "n_read", "n_surfaced", "rise_cycle_mean",
+                                          "rise_cycle_se", "n_unsurfaced_at_cycles_plus_1"};
+        double *pv = calloc(np ? np : 1, sizeof *pv);
+        bad |= g < 0 || !pv;
+        for (int c = 0; c < 6 && !bad; c++) {
+            for (size_t p = 0; p < np; p++)
+                pv[p] = pt[6 * p + c];
+            bad |= put_vec(g, pn[c], pv, np);
+        }
+        free(pv);
+        if (g >= 0)
+            H5Gclose(g);
+        bad |= H5Fclose(h) < 0;
+        if (!bad && rename(tmp, path))
+            bad = 1;
+        if (bad)
+            remove(tmp);
+    }
+    free(pt);
+    free(x);
+    free(col);
+    free(seed);
+    if (bad) {
+        snprintf(why, len, "%s: writing the table failed", m->dir);
+        return -1;
+    }
+    return 0;
+}

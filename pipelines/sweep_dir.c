@@ -1,0 +1,317 @@
+/* SPDX-License-Identifier: MIT
+ * A sweep's output folder. DIR/sweep.tsv (the manifest) lists the plan, its axes, every bed and
+ * every run (index, id, point, seed, bed, gravity, planned cost, axis values), so a Slurm task,
+ * `sweep status` and `sweep collect` need only DIR; DIR/scenes/ID.ini is each run's and bed's
+ * full scene (`regolith run DIR/scenes/ID.ini --bed DIR/beds/BED.h5` reruns it by hand);
+ * runs/, beds/, logs/, state/ (ID.running, ID.failed). */
+#include <errno.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+#include <sys/stat.h>
+
+#include "sweep_dir.h"
+
+int sw_make_dir(const char *path)
+{
+    char buf[SP_PATH + 64];
+    snprintf(buf, sizeof buf, "%s", path);
+    for (char *q = buf + 1; *q; q++)
+        if (*q == '/') {
+            *q = '\0';
+            if (mkdir(buf, 0777) && errno != EEXIST)
+                return -1;
+            *q = '/';
+        }
+    return mkdir(buf, 0777) && errno != EEXIST ? -1 : 0;
+}
+
+int sw_manifest_write(const char *dir, const struct sw_plan *p, const struct sw_expansion *x,
+                      char *why, size_t len)
+{
+    char path[SP_PATH + 32], tmp[SP_PATH + 40];
+    snprintf(path, sizeof path, "%s/sweep.tsv", dir);
+    snprintf(tmp, sizeof tmp, "%s.tmp", path);
+    FILE *f = fopen(tmp, "w");
+    if (!f) {
+        snprintf(why, len, "%s: cannot write: %s", tmp, strerror(errno));
+        return -1;
+    }
+    fprintf(f, "# regolith sweep manifest 1\n");
+    fprintf(f, "plan\t%s\t%s\t%d\n", p->name, p->path, p->test_size);
+    for (size_t a = 0; a < p->n_axes; a++) {
+        fprintf(f, "axis\t%s\t", p->axes[a].name);
+        for (size_t k = 0; k < p->axes[a].n_keys; k++)
+            fprintf(f, "%s%s.%s", k ? "," : "", p->axes[a].section[k], p->axes[a].key[k]);
+        fprintf(f, "\n");
+    }
+    for (size_t b = 0; b < x->n_beds; b++)
+        fprintf(f, "bed\t%zu\t%s\t%llu\t%.17g\t%.17g\n", b, x->beds[b].id,
+                (unsigned long long)x->beds[b].seed, x->beds[b].a_g, x->beds[b].cost);
+    for (size_t i = 0; i < x->n_runs; i++) {
+        const struct sw_run *r = &x->runs[i];
+        fprintf(f, "run\t%zu\t%s\t%zu\t%llu\t%zu\t%.17g\t%.17g", i, r->id, r->point,
+                (unsigned long long)r->seed, r->bed, r->a_g, r->cost);
+        for (size_t a = 0; a < p->n_axes; a++)
+            fprintf(f, "\t%s", p->axes[a].values[sw_point_value(p, r->point, a)]);
+        fprintf(f, "\n");
+    }
+    if (fclose(f) || rename(tmp, path)) {
+        remove(tmp);
+        snprintf(why, len, "%s: cannot write", path);
+        return -1;
+    }
+    return 0;
+}
+
+static char *field(char **s)
+{
+    char *f = *s;
+    if (!f)
+        return NULL;
+    char *t = strchr(f, '\t');
+    if (t) {
+        *t = '\0';
+        *s = t + 1;
+    } else {
+        *s = NULL;
+    }
+    return f;
+}
+
+int sw_manifest_read(const char *dir, struct sw_manifest *m, char *why, size_t len)
+{
+    memset(m, 0, sizeof *m);
+    snprintf(m->dir, sizeof m->dir, "%s", dir);
+    char path[SP_PATH + 32];
+    snprintf(path, sizeof path, "%s/sweep.tsv", dir);
+    FILE *f = fopen(path, "r");
+    if (!f) {
+        snprintf(why, len, "%s: cannot read (%s): not a sweep folder?", path, strerror(errno));
+        return -2;
+    }
+    size_t cap_r = 0, cap_b = 0;
+    static char line[65536];
+    int lineno = 0, bad = 0;
+    while (fgets(line, sizeof line, f)) {
+        lineno++;
+        line[strcspn(line, "\n")] = '\0';
+        if (line[0] == '#' || !line[0])
+            continue;
+        char *s = line, *kind = field(&s);
+        if (!strcmp(kind, "plan")) {
+            char *n = field(&s), *pp = field(&s), *ts = field(&s);
+            if (!n || !pp || !ts) {
+                bad = lineno;
+                break;
+            }
+            snprintf(m->name, sizeof m->name, "%s", n);
+            snprintf(m->plan_path, sizeof m->plan_path, "%s", pp);
+            m->test_size = atoi(ts);
+        } else if (!strcmp(kind, "axis")) {
+            char *n = field(&s), *k = field(&s);
+            if (!n || !k || m->n_axes == SW_MAX_AXES) {
+                bad = lineno;
+                break;
+            }
+            snprintf(m->axis_name[m->n_axes], 64, "%s", n);
+            snprintf(m->axis_keys[m->n_axes], 512, "%s", k);
+            m->n_axes++;
+        } else if (!strcmp(kind, "bed")) {
+            if (m->n_beds == cap_b) {
+                cap_b = cap_b ? 2 * cap_b : 64;
+                void *q = realloc(m->beds, cap_b * sizeof *m->beds);
+                if (!q) {
+                    bad = lineno;
+                    break;
+                }
+                m->beds = q;
+            }
+            struct sw_mbed *b = &m->beds[m->n_beds];
+            char *i = field(&s), *id = field(&s), *seed = field(&s), *ag = field(&s),
+                 *cost = field(&s);
+            if (!i || !id || !seed || !ag || !cost || strtoul(i, NULL, 10) != m->n_beds) {
+                bad = lineno;
+                break;
+            }
+            snprintf(b->id, sizeof b->id, "%s", id);
+            b->seed = strtoull(seed, NULL, 10);
+            b->a_g = strtod(ag, NULL);
+            b->cost = strtod(cost, NULL);
+            m->n_beds++;
+        } else if (!strcmp(kind, "run")) {
+            if (m->n_runs == cap_r) {
+                cap_r = cap_r ? 2 * cap_r : 64;
+                void *q = realloc(m->runs, cap_r * sizeof *m->runs);
+                if (!q) {
+                    bad = lineno;
+                    break;
+                }
+                m->runs = q;
+            }
+            struct sw_mrun *r = &m->runs[m->n_runs];
+            memset(r, 0, sizeof *r);
+            char *i = field(&s), *id = field(&s), *pt = field(&s), *seed = field(&s),
+                 *bed = field(&s), *ag = field(&s), *cost = field(&s);
+            if (!i || !id || !pt || !seed || !bed || !ag || !cost ||
+                strtoul(i, NULL, 10) != m->n_runs) {
+                bad = lineno;
+                break;
+            }
+            snprintf(r->id, sizeof r->id, "%s", id);
+            r->point = strtoul(pt, NULL, 10);
+            r->seed = strtoull(seed, NULL, 10);
+            r->bed = strtoul(bed, NULL, 10);
+            r->a_g = strtod(ag, NULL);
+            r->cost = strtod(cost, NULL);
+            for (size_t a = 0; a < m->n_axes; a++) {
+                char *v = field(&s);
+                if (!v) {
+                    bad = lineno;
+                    break;
+                }
+                snprintf(r->values[a], SW_VALUE, "%s", v);
+            }
+            if (bad)
+                break;
+            if (r->bed >= m->n_beds) {
+                bad = lineno;
+                break;
+            }
+            m->runs[m->n_runs].point = r->point;
+            m->n_runs++;
+        } else {
+            bad = lineno;
+            break;
+        }
+    }
+    fclose(f);
+    if (bad || !m->name[0]) {
+        snprintf(why, len, "%s:%d: malformed manifest line", path, bad);
+        sw_manifest_free(m);
+        return -1;
+    }
+    for (size_t i = 0; i < m->n_runs; i++)
+        if (m->runs[i].point + 1 > m->n_points)
+            m->n_points = m->runs[i].point + 1;
+    return 0;
+}
+
+void sw_manifest_free(struct sw_manifest *m)
+{
+    free(m->runs);
+    free(m->beds);
+    m->runs = NULL;
+    m->beds = NULL;
+}
+
+void sw_paths(const char *dir, const char *id, int bed, struct sw_paths *out)
+{
+    snprintf(out->scene, sizeof out->scene, "%.900s/scenes/%s.ini", dir, id);
+    snprintf(out->out, sizeof out->out, "%.900s/%s/%s.h5", dir, bed ? "beds" : "runs", id);
+}
+
+int sw_write_scene(const char *path, const struct dem_scene *s)
+{
+    size_t need = dem_scene_format(s, NULL, 0);
+    char *text = malloc(need);
+    if (!text)
+        return -1;
+    dem_scene_format(s, text, need);
+    int same = 0;
+    FILE *f = fopen(path, "r");
+    if (f) {
+        char *old = malloc(need + 1);
+        if (old) {
+            size_t n = fread(old, 1, need + 1, f);
+            same = n == need - 1 && !memcmp(old, text, need - 1);
+        }
+        free(old);
+        fclose(f);
+    }
+    int rc = 0;
+    if (!same) {
+        char tmp[SP_PATH + 16];
+        snprintf(tmp, sizeof tmp, "%s.tmp", path);
+        f = fopen(tmp, "w");
+        rc = !f || fputs(text, f) < 0;
+        if (f && fclose(f))
+            rc = 1;
+        if (!rc && rename(tmp, path))
+            rc = 1;
+    }
+    free(text);
+    return rc ? -1 : 0;
+}
+
+int sw_plan_jobs(const struct sw_manifest *m, size_t run_lo, size_t run_hi, int with_beds,
+                 struct sp_plan *plan, char *why, size_t len)
+{
+    /* beds first (every bed when with_beds, else those of the chosen runs), then the runs */
+    size_t n_beds = m->n_beds;
+    long *bed_job = malloc((n_beds ? n_beds : 1) * sizeof *bed_job);
+    size_t cap = (run_hi - run_lo) + n_beds;
+    plan->jobs = calloc(cap ? cap : 1, sizeof *plan->jobs);
+    plan->cap_jobs = cap;
+    plan->n_jobs = 0;
+    if (!bed_job || !plan->jobs) {
+        free(bed_job);
+        snprintf(why, len, "out of memory");
+        return -1;
+    }
+    for (size_t b = 0; b < n_beds; b++)
+        bed_job[b] = -1;
+    char err[16384];
+    for (size_t b = 0; b < n_beds; b++) {
+        int needed = with_beds;
+        for (size_t i = run_lo; i < run_hi && !needed; i++)
+            needed = m->runs[i].bed == b;
+        if (!needed)
+            continue;
+        struct sp_job *j = &plan->jobs[plan->n_jobs];
+        memset(j, 0, sizeof *j);
+        struct sw_paths ps;
+        sw_paths(m->dir, m->beds[b].id, 1, &ps);
+        snprintf(j->name, sizeof j->name, "%s", m->beds[b].id);
+        snprintf(j->scene_path, sizeof j->scene_path, "%s", ps.scene);
+        snprintf(j->out_path, sizeof j->out_path, "%s", ps.out);
+        j->kind = SP_POUR;
+        j->dep = -1;
+        j->group = -1;
+        j->fd = -1;
+        j->a_g = m->beds[b].a_g;
+        j->cost = m->beds[b].cost;
+        if (dem_scene_load(&j->scene, ps.scene, err, sizeof err)) {
+            snprintf(why, len, "bed %s: %.900s", m->beds[b].id, err);
+            free(bed_job);
+            return -1;
+        }
+        bed_job[b] = (long)plan->n_jobs++;
+    }
+    for (size_t i = run_lo; i < run_hi; i++) {
+        const struct sw_mrun *r = &m->runs[i];
+        struct sp_job *j = &plan->jobs[plan->n_jobs];
+        memset(j, 0, sizeof *j);
+        struct sw_paths ps, pb;
+        sw_paths(m->dir, r->id, 0, &ps);
+        sw_paths(m->dir, m->beds[r->bed].id, 1, &pb);
+        snprintf(j->name, sizeof j->name, "%s", r->id);
+        snprintf(j->scene_path, sizeof j->scene_path, "%s", ps.scene);
+        snprintf(j->out_path, sizeof j->out_path, "%s", ps.out);
+        snprintf(j->bed_path, sizeof j->bed_path, "%s", pb.out);
+        j->kind = SP_RUN;
+        j->dep = (int)bed_job[r->bed];
+        j->group = (int)r->point;
+        j->fd = -1;
+        j->a_g = r->a_g;
+        j->cost = r->cost;
+        if (dem_scene_load(&j->scene, ps.scene, err, sizeof err)) {
+            snprintf(why, len, "run %s: %.900s", r->id, err);
+            free(bed_job);
+            return -1;
+        }
+        plan->n_jobs++;
+    }
+    free(bed_job);
+    return 0;
+}

@@ -1,0 +1,58 @@
+/* SPDX-License-Identifier: MIT
+ * A sweep's output folder: the manifest DIR/sweep.tsv, scene files and the pool's jobs
+ * (sweep_dir.c); the table (sweep_collect.c). Private to pipelines/. */
+#ifndef REGOLITH_SWEEP_DIR_H
+#define REGOLITH_SWEEP_DIR_H
+
+#include "sweep.h"
+
+struct sw_mbed {
+    char id[SW_ID];
+    uint64_t seed;
+    double a_g, cost;
+};
+
+struct sw_mrun {
+    char id[SW_ID];
+    size_t point, bed;
+    uint64_t seed;
+    double a_g, cost;
+    char values[SW_MAX_AXES][SW_VALUE];
+};
+
+struct sw_manifest {
+    char dir[SP_PATH];
+    char name[64], plan_path[SP_PATH];
+    int test_size;
+    size_t n_axes;
+    char axis_name[SW_MAX_AXES][64], axis_keys[SW_MAX_AXES][512];
+    struct sw_mbed *beds;
+    size_t n_beds;
+    struct sw_mrun *runs;
+    size_t n_runs, n_points;
+};
+
+struct sw_paths {
+    char scene[SP_PATH], out[SP_PATH];
+};
+
+int sw_make_dir(const char *path);
+int sw_manifest_write(const char *dir, const struct sw_plan *p, const struct sw_expansion *x,
+                      char *why, size_t len);
+/* 0 ok, -1 malformed, -2 missing */
+int sw_manifest_read(const char *dir, struct sw_manifest *m, char *why, size_t len);
+void sw_manifest_free(struct sw_manifest *m);
+void sw_paths(const char *dir, const char *id, int bed, struct sw_paths *out);
+/* Write a scene as INI text (only if it differs from what is there). */
+int sw_write_scene(const char *path, const struct dem_scene *s);
+
+/* The pool's jobs for runs [run_lo, run_hi) and the beds they need (every bed if with_beds),
+ * scenes read back from DIR/scenes/. */
+int sw_plan_jobs(const struct sw_manifest *m, size_t run_lo, size_t run_hi, int with_beds,
+                 struct sp_plan *plan, char *why, size_t len);
+
+/* DIR/summary.csv, DIR/summary.h5 (runs and points). Returns 0, or -1 (why). n_missing: runs
+ * without a readable run file. */
+int sw_collect(const struct sw_manifest *m, size_t *n_missing, char *why, size_t len);
+
+#endif

@@ -1,0 +1,852 @@
+/* SPDX-License-Identifier: MIT
+ * Sweep plans: one descriptor table of plan keys ([plan] and [axis NAME] sections, read with
+ * inih like the scenes), every problem reported at once as "FILE:LINE: [section] key: message",
+ * and the expansion into runs. A run's scene is the base scene's INI text with the axis keys'
+ * lines replaced, loaded back through the scene's own parser and validation (so a bad value
+ * is reported exactly as `regolith run` would report it); its id is a hash of the formatted
+ * scene (which holds the seed), so the same plan gives the same ids and a value added to an
+ * axis adds runs without renaming the others. A run's bed is the base scene with only the
+ * bed-defining axis keys (the scene descriptor table's flag, dem_scene_key.defines_bed) and the
+ * gravity keys applied, poured once per seed and shared by every run that differs from it only
+ * in material, shaking, stop or output keys. */
+#include <errno.h>
+#include <math.h>
+#include <stdarg.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include <ini.h>
+
+#include "pipeline_util.h"
+#include "sweep.h"
+
+/* ------------------------------------------------------------------ the table ----- */
+
+enum sw_key_id {
+    PK_NAME, PK_SCENE, PK_COMBINE, PK_SEEDS, PK_CYCLES, PK_STOP, PK_CKPT, PK_RATE,
+    AK_KEYS, AK_VALUES, N_PK
+};
+
+struct plan_key {
+    const char *section, *key, *type, *def, *doc;
+};
+
+static const struct plan_key plan_keys[N_PK] = {
+    [PK_NAME] = {"plan", "name", "string", "(required)",
+                 "name of the sweep, written into every run's scene and the table"},
+    [PK_SCENE] = {"plan", "scene", "path", "(required)",
+                  "the base scene: a path relative to the plan file, or NAME for "
+                  "data/scenes/NAME.ini"},
+    [PK_COMBINE] = {"plan", "combine", "choice", "product",
+                    "product (every combination of the axes) or zip (the i-th values together; "
+                    "axes of equal length)"},
+    [PK_SEEDS] = {"plan", "seeds", "seeds", "the scene's",
+                  "seeds of every point: A..B, or a comma list (one bed per bed and seed)"},
+    [PK_CYCLES] = {"plan", "cycles", "number", "the scene's", "[stop] cycles of every run"},
+    [PK_STOP] = {"plan", "stop", "choice", "the scene's",
+                 "cycles (run them all) or surfaced (stop once the intruder has surfaced)"},
+    [PK_CKPT] = {"plan", "checkpoint_minutes", "number", "5",
+                 "[output] checkpoint_minutes of every run (0: only on SIGINT/SIGTERM)"},
+    [PK_RATE] = {"plan", "rate", "number", "5.2e7",
+                 "particle-steps per CPU-second for `sweep plan`'s estimate (recorded: the "
+                 "default run on one core)"},
+    [AK_KEYS] = {"axis NAME", "keys", "list", "(required)",
+                 "scene keys SECTION.KEY moved together (tied), e.g. material.eps_n, "
+                 "material.eps_t"},
+    [AK_VALUES] = {"axis NAME", "values", "list", "(required)",
+                   "a comma list (numbers or words) or a range FIRST:LAST:STEP"},
+};
+
+void sw_print_keys(void)
+{
+    printf("%-10s %-20s %-8s %-12s %s\n", "section", "key", "type", "default", "meaning");
+    for (int i = 0; i < N_PK; i++)
+        printf("%-10s %-20s %-8s %-12s %s\n", plan_keys[i].section, plan_keys[i].key,
+               plan_keys[i].type, plan_keys[i].def, plan_keys[i].doc);
+}
+
+/* ------------------------------------------------------------------ parsing ----- */
+
+struct scene_key_row {
+    char section[32], key[32];
+    int bed;
+};
+
+struct load_ctx {
+    struct sw_plan *p;
+    const char *file;
+    char *err;
+    size_t len;
+    int n_errors;
+    int line[N_PK];                        /* [plan] keys: line given */
+    int axis_keys_line[SW_MAX_AXES], axis_values_line[SW_MAX_AXES];
+    char axis_keys[SW_MAX_AXES][512], axis_values[SW_MAX_AXES][4096];
+    struct scene_key_row rows[256];
+    size_t n_rows;
+};
+
+__attribute__((format(printf, 5, 6))) static void add_error(struct load_ctx *c, int line,
+                                                             const char *section,
+                                                             const char *key, const char *fmt,
+                                                             ...)
+{
+    char msg[1024];
+    va_list ap;
+    va_start(ap, fmt);
+    vsnprintf(msg, sizeof msg, fmt, ap);
+    va_end(ap);
+    size_t used = strlen(c->err);
+    if (used + 1 < c->len)
+        snprintf(c->err + used, c->len - used, "%s:%d: [%s]%s%s: %s\n", c->file, line, section,
+                 key ? " " : "", key ? key : "", msg);
+    c->n_errors++;
+}
+
+static int row_cb(void *ctx, const struct dem_scene_key *k)
+{
+    struct load_ctx *c = ctx;
+    if (c->n_rows < sizeof c->rows / sizeof c->rows[0]) {
+        struct scene_key_row *r = &c->rows[c->n_rows++];
+        snprintf(r->section, sizeof r->section, "%s", k->section);
+        snprintf(r->key, sizeof r->key, "%s", k->key);
+        r->bed = k->defines_bed || !strcmp(k->section, "gravity");
+    }
+    return 0;
+}
+
+static char *trim(char *s)
+{
+    while (*s == ' ' || *s == '\t')
+        s++;
+    size_t n = strlen(s);
+    while (n && (s[n - 1] == ' ' || s[n - 1] == '\t'))
+        s[--n] = '\0';
+    return s;
+}
+
+static void section_start(struct load_ctx *c, const char *section, int line)
+{
+    struct sw_plan *p = c->p;
+    if (!strncmp(section, "axis ", 5)) {
+        const char *an = section + 5;
+        for (size_t a = 0; a < p->n_axes; a++)
+            if (!strcmp(p->axes[a].name, an)) {
+                add_error(c, line, section, NULL, "axis given twice (first on line %d)",
+                          p->axes[a].line);
+                return;
+            }
+        if (p->n_axes == SW_MAX_AXES) {
+            add_error(c, line, section, NULL, "at most %d axes", SW_MAX_AXES);
+            return;
+        }
+        if (!*an || strlen(an) >= sizeof p->axes[0].name) {
+            add_error(c, line, section, NULL, "an axis needs a name of 1-63 characters");
+            return;
+        }
+        struct sw_axis *ax = &p->axes[p->n_axes++];
+        snprintf(ax->name, sizeof ax->name, "%s", an);
+        ax->line = line;
+    } else if (strcmp(section, "plan")) {
+        add_error(c, line, section, NULL,
+                  "unknown section (a plan has [plan] and [axis NAME]; see `regolith sweep "
+                  "--keys`)");
+    }
+}
+
+static int handler(void *user, const char *section, const char *name, const char *value,
+                   int line)
+{
+    struct load_ctx *c = user;
+    struct sw_plan *p = c->p;
+    if (!name)
+        return 1;
+    if (!section[0]) {
+        add_error(c, line, "", name, "key outside any section");
+        return 1;
+    }
+    if (strcmp(section, "plan") && strncmp(section, "axis ", 5))
+        return 1; /* reported with the section header */
+    if (!strcmp(section, "plan")) {
+        int k = -1;
+        for (int i = 0; i < AK_KEYS; i++)
+            if (!strcmp(plan_keys[i].key, name))
+                k = i;
+        if (k < 0) {
+            add_error(c, line, section, name, "unknown key (see `regolith sweep --keys`)");
+            return 1;
+        }
+        if (c->line[k]) {
+            add_error(c, line, section, name, "given twice (first on line %d)", c->line[k]);
+            return 1;
+        }
+        c->line[k] = line;
+        char e[256];
+        switch (k) {
+        case PK_NAME:
+            if (!*value || strlen(value) >= sizeof p->name || strpbrk(value, "/ \t,"))
+                add_error(c, line, section, name,
+                          "expects a name of 1-63 characters without '/', ',' or blanks, got "
+                          "'%s'",
+                          value);
+            else
+                snprintf(p->name, sizeof p->name, "%s", value);
+            break;
+        case PK_SCENE:
+            if (!*value) {
+                add_error(c, line, section, name, "expects a scene file");
+            } else if (!strchr(value, '/') && !strstr(value, ".ini")) {
+                snprintf(p->scene_path, sizeof p->scene_path, "%s/scenes/%s.ini",
+                         pipeline_data_dir(), value);
+            } else if (value[0] == '/') {
+                snprintf(p->scene_path, sizeof p->scene_path, "%s", value);
+            } else {
+                const char *slash = strrchr(c->file, '/');
+                int dl = slash ? (int)(slash - c->file) : 1;
+                snprintf(p->scene_path, sizeof p->scene_path, "%.*s/%s", dl,
+                         slash ? c->file : ".", value);
+            }
+            break;
+        case PK_COMBINE:
+            if (!strcmp(value, "product"))
+                p->zip = 0;
+            else if (!strcmp(value, "zip"))
+                p->zip = 1;
+            else
+                add_error(c, line, section, name, "expects product or zip, got '%s'", value);
+            break;
+        case PK_SEEDS: {
+            char buf[4096];
+            snprintf(buf, sizeof buf, "%s", value);
+            char *dots = strstr(buf, "..");
+            uint64_t a, b;
+            free(p->seeds);
+            p->seeds = NULL;
+            p->n_seeds = 0;
+            if (dots) {
+                *dots = '\0';
+                if (pipeline_parse_u64("seeds", trim(buf), 0, UINT64_MAX, &a, e, sizeof e) ||
+                    pipeline_parse_u64("seeds", trim(dots + 2), 0, UINT64_MAX, &b, e,
+                                       sizeof e) ||
+                    b < a || b - a >= 1000000) {
+                    add_error(c, line, section, name,
+                              "expects A..B with whole numbers A <= B (at most 10^6 seeds), got "
+                              "'%s'",
+                              value);
+                    break;
+                }
+                p->n_seeds = (size_t)(b - a + 1);
+                p->seeds = malloc(p->n_seeds * sizeof *p->seeds);
+                for (size_t i = 0; p->seeds && i < p->n_seeds; i++)
+                    p->seeds[i] = a + i;
+            } else {
+                size_t cap = 1;
+                for (const char *q = buf; *q; q++)
+                    cap += *q == ',';
+                p->seeds = malloc(cap * sizeof *p->seeds);
+                for (char *save = NULL, *t = strtok_r(buf, ",", &save); t && p->seeds;
+                     t = strtok_r(NULL, ",", &save)) {
+                    if (pipeline_parse_u64("seeds", trim(t), 0, UINT64_MAX, &a, e, sizeof e)) {
+                        add_error(c, line, section, name, "%s", e);
+                        break;
+                    }
+                    for (size_t i = 0; i < p->n_seeds; i++)
+                        if (p->seeds[i] == a) {
+                            add_error(c, line, section, name, "seed %llu given twice",
+                                      (unsigned long long)a);
+                            break;
+                        }
+                    p->seeds[p->n_seeds++] = a;
+                }
+            }
+            if (!p->seeds)
+                add_error(c, line, section, name, "out of memory");
+            else if (!p->n_seeds)
+                add_error(c, line, section, name, "expects at least one seed");
+            break;
+        }
+        case PK_CYCLES:
+            if (pipeline_parse_double("cycles", value, 1e-9, 1e9, &p->cycles, e, sizeof e))
+                add_error(c, line, section, name, "%s", e);
+            break;
+        case PK_STOP:
+            if (!strcmp(value, "surfaced"))
+                p->on_surface = 1;
+            else if (!strcmp(value, "cycles"))
+                p->on_surface = 0;
+            else
+                add_error(c, line, section, name, "expects cycles or surfaced, got '%s'", value);
+            break;
+        case PK_CKPT:
+            if (pipeline_parse_double("checkpoint_minutes", value, 0, 1e9,
+                                      &p->checkpoint_minutes, e, sizeof e))
+                add_error(c, line, section, name, "%s", e);
+            break;
+        case PK_RATE:
+            if (pipeline_parse_double("rate", value, 1, 1e15, &p->rate, e, sizeof e))
+                add_error(c, line, section, name, "%s", e);
+            break;
+        }
+        return 1;
+    }
+    if (!strncmp(section, "axis ", 5) && p->n_axes) {
+        size_t a = p->n_axes - 1;
+        if (!strcmp(name, "keys")) {
+            if (c->axis_keys_line[a]) {
+                add_error(c, line, section, name, "given twice (first on line %d)",
+                          c->axis_keys_line[a]);
+                return 1;
+            }
+            c->axis_keys_line[a] = line;
+            snprintf(c->axis_keys[a], sizeof c->axis_keys[a], "%s", value);
+        } else if (!strcmp(name, "values")) {
+            if (c->axis_values_line[a]) {
+                add_error(c, line, section, name, "given twice (first on line %d)",
+                          c->axis_values_line[a]);
+                return 1;
+            }
+            c->axis_values_line[a] = line;
+            p->axes[a].line = line;
+            if (strlen(value) >= sizeof c->axis_values[a])
+                add_error(c, line, section, name, "longer than %zu characters",
+                          sizeof c->axis_values[a] - 1);
+            snprintf(c->axis_values[a], sizeof c->axis_values[a], "%s", value);
+        } else {
+            add_error(c, line, section, name,
+                      "unknown key (an axis has keys and values; see `regolith sweep --keys`)");
+        }
+    }
+    /* keys of unknown sections were reported with the section */
+    return 1;
+}
+
+/* inih's handler without line numbers: count them with a reader */
+struct reader {
+    FILE *f;
+    int line;
+    struct load_ctx *c;
+};
+
+static char *read_line(char *str, int num, void *stream)
+{
+    struct reader *r = stream;
+    char *s = fgets(str, num, r->f);
+    if (s) {
+        r->line++;
+        const char *q = s;
+        while (*q == ' ' || *q == '\t')
+            q++;
+        const char *e = *q == '[' ? strchr(q, ']') : NULL;
+        if (e) { /* a section header: axes are made here, so an empty one is seen too */
+            char sec[128];
+            snprintf(sec, sizeof sec, "%.*s", (int)(e - q - 1), q + 1);
+            section_start(r->c, sec, r->line);
+        }
+    }
+    return s;
+}
+
+static struct reader *the_reader;
+
+static int handler0(void *user, const char *section, const char *name, const char *value)
+{
+    return handler(user, section, name, value, the_reader->line);
+}
+
+static void parse_axis(struct load_ctx *c, size_t a)
+{
+    struct sw_axis *ax = &c->p->axes[a];
+    char sec[80];
+    snprintf(sec, sizeof sec, "axis %s", ax->name);
+    if (!c->axis_keys_line[a])
+        add_error(c, ax->line, sec, "keys", "missing: the scene keys this axis sets");
+    if (!c->axis_values_line[a])
+        add_error(c, ax->line, sec, "values", "missing: a list or a range FIRST:LAST:STEP");
+    if (!c->axis_keys_line[a] || !c->axis_values_line[a])
+        return;
+    char buf[512];
+    snprintf(buf, sizeof buf, "%s", c->axis_keys[a]);
+    for (char *save = NULL, *t = strtok_r(buf, ",", &save); t; t = strtok_r(NULL, ",", &save)) {
+        t = trim(t);
+        char *dot = strchr(t, '.');
+        if (!dot) {
+            add_error(c, c->axis_keys_line[a], sec, "keys", "'%s' is not SECTION.KEY", t);
+            continue;
+        }
+        *dot = '\0';
+        const char *s = t, *k = dot + 1;
+        int found = -1;
+        for (size_t i = 0; i < c->n_rows; i++)
+            if (!strcmp(c->rows[i].section, s) && !strcmp(c->rows[i].key, k))
+                found = (int)i;
+        if (found < 0) {
+            add_error(c, c->axis_keys_line[a], sec, "keys",
+                      "'%s.%s' is not a scene key (see `regolith scene --keys`)", s, k);
+            continue;
+        }
+        if (!strcmp(s, "scene")) {
+            add_error(c, c->axis_keys_line[a], sec, "keys",
+                      "'%s.%s' cannot be an axis (seeds are [plan] seeds; the name is the "
+                      "plan's)",
+                      s, k);
+            continue;
+        }
+        if (!strcmp(s, "numerics") && !strcmp(k, "threads")) {
+            add_error(c, c->axis_keys_line[a], sec, "keys",
+                      "'numerics.threads' cannot be an axis (results are identical on any "
+                      "count; each run uses one)");
+            continue;
+        }
+        for (size_t b = 0; b <= a; b++)
+            for (size_t i = 0; i < c->p->axes[b].n_keys; i++)
+                if (!strcmp(c->p->axes[b].section[i], s) && !strcmp(c->p->axes[b].key[i], k))
+                    add_error(c, c->axis_keys_line[a], sec, "keys",
+                              "'%s.%s' is already set by axis '%s'", s, k, c->p->axes[b].name);
+        if (ax->n_keys == SW_MAX_TIED) {
+            add_error(c, c->axis_keys_line[a], sec, "keys", "at most %d tied keys", SW_MAX_TIED);
+            break;
+        }
+        snprintf(ax->section[ax->n_keys], 32, "%s", s);
+        snprintf(ax->key[ax->n_keys], 32, "%s", k);
+        ax->bed[ax->n_keys] = c->rows[found].bed;
+        ax->n_keys++;
+    }
+    /* values: a range or a list */
+    const char *v = c->axis_values[a];
+    int line = c->axis_values_line[a];
+    char vb[4096];
+    snprintf(vb, sizeof vb, "%s", v);
+    char *c1 = strchr(vb, ':'), *c2 = c1 ? strchr(c1 + 1, ':') : NULL;
+    if (c1 && c2 && !strchr(c2 + 1, ':') && !strchr(vb, ',')) {
+        *c1 = *c2 = '\0';
+        double lo, hi, st;
+        char e[256];
+        if (pipeline_parse_double("first", trim(vb), -1e300, 1e300, &lo, e, sizeof e) ||
+            pipeline_parse_double("last", trim(c1 + 1), -1e300, 1e300, &hi, e, sizeof e) ||
+            pipeline_parse_double("step", trim(c2 + 1), 1e-300, 1e300, &st, e, sizeof e)) {
+            add_error(c, line, sec, "values", "range FIRST:LAST:STEP: %s", e);
+            return;
+        }
+        double n = floor((hi - lo) / st + 1e-9) + 1;
+        if (!(hi >= lo) || n > 1e6) {
+            add_error(c, line, sec, "values",
+                      "range %s needs FIRST <= LAST and at most 10^6 values", v);
+            return;
+        }
+        ax->n_values = (size_t)n;
+        ax->values = calloc(ax->n_values, sizeof *ax->values);
+        if (!ax->values) {
+            add_error(c, line, sec, "values", "out of memory");
+            return;
+        }
+        /* 12 significant digits: 0.1 + 2 x 0.1 is written (and runs) as 0.3, as if typed */
+        for (size_t i = 0; i < ax->n_values; i++)
+            snprintf(ax->values[i], SW_VALUE, "%.12g", lo + (double)i * st);
+        return;
+    }
+    size_t cap = 1;
+    for (const char *q = vb; *q; q++)
+        cap += *q == ',';
+    ax->values = calloc(cap, sizeof *ax->values);
+    if (!ax->values) {
+        add_error(c, line, sec, "values", "out of memory");
+        return;
+    }
+    for (char *save = NULL, *t = strtok_r(vb, ",", &save); t; t = strtok_r(NULL, ",", &save)) {
+        t = trim(t);
+        if (!*t || strlen(t) >= SW_VALUE) {
+            add_error(c, line, sec, "values", "a value must have 1-%d characters", SW_VALUE - 1);
+            continue;
+        }
+        for (size_t i = 0; i < ax->n_values; i++)
+            if (!strcmp(ax->values[i], t))
+                add_error(c, line, sec, "values", "'%s' given twice", t);
+        snprintf(ax->values[ax->n_values++], SW_VALUE, "%s", t);
+    }
+    if (!ax->n_values)
+        add_error(c, line, sec, "values", "the axis is empty");
+}
+
+int sw_plan_load(struct sw_plan *p, const char *path, int test_size, char *err, size_t len)
+{
+    memset(p, 0, sizeof *p);
+    err[0] = '\0';
+    p->on_surface = -1;
+    p->checkpoint_minutes = 5;
+    p->rate = SW_RATE_RECORDED;
+    p->test_size = test_size;
+    snprintf(p->path, sizeof p->path, "%s", path);
+    FILE *f = fopen(path, "r");
+    if (!f) {
+        snprintf(err, len, "%s: cannot read the plan: %s\n", path, strerror(errno));
+        return -2;
+    }
+    static struct load_ctx c;
+    memset(&c, 0, sizeof c);
+    c.p = p;
+    c.file = path;
+    c.err = err;
+    c.len = len;
+    struct dem_scene d;
+    dem_scene_defaults(&d);
+    dem_scene_each(&d, row_cb, &c);
+    struct reader r = {.f = f, .c = &c};
+    the_reader = &r;
+    int rc = ini_parse_stream(read_line, &r, handler0, &c);
+    fclose(f);
+    if (rc > 0)
+        add_error(&c, rc, "?", NULL, "syntax error (expected [section] or key = value)");
+    if (!c.line[PK_NAME])
+        add_error(&c, 1, "plan", "name", "missing: the sweep's name");
+    if (!c.line[PK_SCENE])
+        add_error(&c, 1, "plan", "scene", "missing: the base scene");
+    for (size_t a = 0; a < p->n_axes; a++)
+        parse_axis(&c, a);
+    if (!p->n_axes)
+        add_error(&c, 1, "plan", NULL, "no [axis NAME] section: nothing to sweep");
+    if (p->zip)
+        for (size_t a = 1; a < p->n_axes; a++)
+            if (p->axes[a].n_values && p->axes[0].n_values &&
+                p->axes[a].n_values != p->axes[0].n_values) {
+                char sec[80];
+                snprintf(sec, sizeof sec, "axis %s", p->axes[a].name);
+                add_error(&c, p->axes[a].line, sec, "values",
+                          "combine = zip needs axes of equal length: %zu values, axis '%s' has "
+                          "%zu",
+                          p->axes[a].n_values, p->axes[0].name, p->axes[0].n_values);
+            }
+    if (c.n_errors)
+        return -1;
+    /* the base scene */
+    char serr[16384];
+    if (dem_scene_load(&p->base, p->scene_path, serr, sizeof serr)) {
+        add_error(&c, c.line[PK_SCENE], "plan", "scene", "the base scene does not load:\n%s",
+                  serr);
+        return -1;
+    }
+    if (test_size) {
+        /* the tiny bed of `regolith scaling --test-size`: 120 spheres in a 6 cm cylinder */
+        p->base.particles.count = 120;
+        p->base.container.kind = DEM_CONTAINER_CYLINDER;
+        p->base.container.radius = 3;
+        p->base.pour.z_min = 5;
+        p->base.pour.z_max = 25;
+        if (!(p->cycles > 0 && p->cycles <= 3))
+            p->cycles = 3;
+    }
+    snprintf(p->base.name, sizeof p->base.name, "%s", p->name);
+    p->base.numerics.threads = 1;
+    p->base.output.snapshot_every = 0;
+    p->base.output.checkpoint_minutes = p->checkpoint_minutes;
+    if (p->cycles > 0)
+        p->base.stop.cycles = p->cycles;
+    if (p->on_surface >= 0)
+        p->base.stop.on_surface = p->on_surface;
+    if (!p->n_seeds) {
+        p->seeds = malloc(sizeof *p->seeds);
+        if (!p->seeds)
+            return -1;
+        p->seeds[0] = p->base.seed;
+        p->n_seeds = 1;
+    }
+    p->n_points = 1;
+    for (size_t a = 0; a < p->n_axes; a++) {
+        if (p->zip) {
+            p->n_points = p->axes[a].n_values;
+        } else {
+            if (p->n_points > 100000000 / p->axes[a].n_values) {
+                add_error(&c, p->axes[a].line, "plan", NULL, "more than 10^8 points");
+                return -1;
+            }
+            p->n_points *= p->axes[a].n_values;
+        }
+    }
+    if ((double)p->n_points * (double)p->n_seeds > 1e7) {
+        add_error(&c, 1, "plan", "seeds", "more than 10^7 runs (%zu points x %zu seeds)",
+                  p->n_points, p->n_seeds);
+        return -1;
+    }
+    return 0;
+}
+
+void sw_plan_free(struct sw_plan *p)
+{
+    for (size_t a = 0; a < p->n_axes; a++)
+        free(p->axes[a].values);
+    free(p->seeds);
+    p->seeds = NULL;
+    p->n_axes = 0;
+}
+
+size_t sw_point_value(const struct sw_plan *p, size_t point, size_t a)
+{
+    if (p->zip)
+        return point;
+    /* the last axis varies fastest */
+    for (size_t b = p->n_axes; b-- > a + 1;)
+        point /= p->axes[b].n_values;
+    return point % p->axes[a].n_values;
+}
+
+/* ------------------------------------------------------------------ expansion ----- */
+
+void sw_hash_id(const char *text, char prefix, char out[SW_ID])
+{
+    uint64_t h = 1469598103934665603ull;
+    for (const unsigned char *q = (const unsigned char *)text; *q; q++) {
+        h ^= *q;
+        h *= 1099511628211ull;
+    }
+    snprintf(out, SW_ID, "%c%012llx", prefix, (unsigned long long)(h >> 16));
+}
+
+/* The base scene text as lines, and where each axis key's line is. */
+struct template {
+    char *text;
+    char **line;
+    size_t n_lines;
+    size_t at[SW_MAX_AXES][SW_MAX_TIED];
+};
+
+static int make_template(const struct sw_plan *p, struct template *t)
+{
+    memset(t, 0, sizeof *t);
+    size_t need = dem_scene_format(&p->base, NULL, 0);
+    t->text = malloc(need);
+    if (!t->text)
+        return -1;
+    dem_scene_format(&p->base, t->text, need);
+    size_t cap = 1;
+    for (const char *q = t->text; *q; q++)
+        cap += *q == '\n';
+    t->line = calloc(cap, sizeof *t->line);
+    if (!t->line)
+        return -1;
+    char sec[64] = "";
+    for (char *save = NULL, *l = strtok_r(t->text, "\n", &save); l;
+         l = strtok_r(NULL, "\n", &save)) {
+        t->line[t->n_lines] = l;
+        if (l[0] == '[')
+            sscanf(l, "[%63[^]]", sec);
+        for (size_t a = 0; a < p->n_axes; a++)
+            for (size_t k = 0; k < p->axes[a].n_keys; k++) {
+                size_t kl = strlen(p->axes[a].key[k]);
+                if (!strcmp(sec, p->axes[a].section[k]) && !strncmp(l, p->axes[a].key[k], kl) &&
+                    (l[kl] == ' ' || l[kl] == '='))
+                    t->at[a][k] = t->n_lines + 1;
+            }
+        t->n_lines++;
+    }
+    for (size_t a = 0; a < p->n_axes; a++)
+        for (size_t k = 0; k < p->axes[a].n_keys; k++)
+            if (!t->at[a][k])
+                return -1;
+    return 0;
+}
+
+static void free_template(struct template *t)
+{
+    free(t->text);
+    free(t->line);
+}
+
+/* The text of the base scene with the axis values of point applied (only the bed's keys if
+ * bed_only), and seed. */
+static char *scene_text(const struct sw_plan *p, const struct template *t, size_t point,
+                        uint64_t seed, int bed_only)
+{
+    size_t cap = 8192;
+    for (size_t i = 0; i < t->n_lines; i++)
+        cap += strlen(t->line[i]) + 1;
+    char *out = malloc(cap);
+    if (!out)
+        return NULL;
+    size_t used = 0;
+    for (size_t i = 0; i < t->n_lines; i++) {
+        const char *l = t->line[i];
+        char repl[256];
+        if (!strncmp(l, "seed ", 5) || !strncmp(l, "seed=", 5)) {
+            snprintf(repl, sizeof repl, "seed = %llu", (unsigned long long)seed);
+            l = repl;
+        }
+        for (size_t a = 0; a < p->n_axes; a++)
+            for (size_t k = 0; k < p->axes[a].n_keys; k++)
+                if (t->at[a][k] == i + 1 && (!bed_only || p->axes[a].bed[k])) {
+                    snprintf(repl, sizeof repl, "%s = %s", p->axes[a].key[k],
+                             p->axes[a].values[sw_point_value(p, point, a)]);
+                    l = repl;
+                }
+        used += (size_t)snprintf(out + used, cap - used, "%s\n", l);
+    }
+    return out;
+}
+
+static double shake_cost(const struct dem_scene *s, double a_g)
+{
+    struct dem_scene_derived d;
+    char err[512];
+    if (dem_scene_derive(s, a_g, &d, err, sizeof err))
+        return 0;
+    return s->stop.cycles * d.period / d.dt * (double)(s->particles.count + s->intruder.count);
+}
+
+static double pour_cost(const struct dem_scene *s, double a_g)
+{
+    struct dem_scene_derived d;
+    char err[512];
+    if (dem_scene_derive(s, a_g, &d, err, sizeof err))
+        return 0;
+    double t = s->pour.max_time > 0 ? s->pour.max_time : 10 * sqrt(2 * s->pour.z_max / a_g);
+    return t / d.dt * (double)(s->particles.count + s->intruder.count);
+}
+
+/* A scene error "NAME:LINE: [sec] key: msg" without its NAME:LINE: (the generated text's) */
+static const char *strip_where(const char *e)
+{
+    const char *b = strstr(e, ": [");
+    return b ? b + 2 : e;
+}
+
+static void values_text(const struct sw_plan *p, size_t point, char *buf, size_t len)
+{
+    size_t used = 0;
+    buf[0] = '\0';
+    for (size_t a = 0; a < p->n_axes; a++)
+        for (size_t k = 0; k < p->axes[a].n_keys && used < len; k++)
+            used += (size_t)snprintf(buf + used, len - used, "%s%s.%s = %s", used ? ", " : "",
+                                     p->axes[a].section[k], p->axes[a].key[k],
+                                     p->axes[a].values[sw_point_value(p, point, a)]);
+}
+
+/* beds: a small open-addressing table id -> index */
+struct bed_table {
+    size_t cap;
+    long *slot;
+};
+
+static uint64_t id_hash(const char *id)
+{
+    return strtoull(id + 1, NULL, 16);
+}
+
+long sw_expand(const struct sw_plan *p, struct sw_expansion *x, char *err, size_t len)
+{
+    memset(x, 0, sizeof *x);
+    err[0] = '\0';
+    struct template t;
+    if (make_template(p, &t)) {
+        free_template(&t);
+        return -1;
+    }
+    size_t n = p->n_points * p->n_seeds;
+    x->runs = calloc(n ? n : 1, sizeof *x->runs);
+    x->beds = calloc(n ? n : 1, sizeof *x->beds);
+    struct bed_table bt = {.cap = 64};
+    while (bt.cap < 2 * n)
+        bt.cap *= 2;
+    bt.slot = malloc(bt.cap * sizeof *bt.slot);
+    if (!x->runs || !x->beds || !bt.slot) {
+        free(bt.slot);
+        free_template(&t);
+        return -1;
+    }
+    for (size_t i = 0; i < bt.cap; i++)
+        bt.slot[i] = -1;
+    long n_bad = 0;
+    size_t used = 0;
+    char e[8192];
+    /* the bed of a point depends only on its bed keys: points with the same bed values share
+     * one bed scene per seed */
+    for (size_t pt = 0; pt < p->n_points; pt++) {
+        int bad_point = 0;
+        for (size_t si = 0; si < p->n_seeds && !bad_point; si++) {
+            struct sw_run *r = &x->runs[x->n_runs];
+            char *text = scene_text(p, &t, pt, p->seeds[si], 0);
+            if (!text)
+                goto nomem;
+            e[0] = '\0';
+            enum dem_status st = dem_scene_load_string(&r->scene, text, p->name, e, sizeof e);
+            free(text);
+            char gerr[1024] = "";
+            if (!st && pipeline_gravity(&r->scene, &r->a_g, gerr, sizeof gerr))
+                st = DEM_ERR_INVALID, snprintf(e, sizeof e, "%s\n", gerr);
+            if (!st && dem_scene_check_numerics(&r->scene, r->a_g, p->name, e, sizeof e))
+                st = DEM_ERR_INVALID;
+            if (st) {
+                char vals[1024];
+                values_text(p, pt, vals, sizeof vals);
+                used += (size_t)snprintf(err + used, used < len ? len - used : 0,
+                                         "%s: point %zu (%s) fails the scene's validation:\n",
+                                         p->path, pt + 1, vals);
+                for (char *save = NULL, *l = strtok_r(e, "\n", &save); l;
+                     l = strtok_r(NULL, "\n", &save))
+                    used += (size_t)snprintf(err + used, used < len ? len - used : 0,
+                                             "  %s\n", strip_where(l));
+                n_bad++;
+                bad_point = 1;
+                break;
+            }
+            size_t need = dem_scene_format(&r->scene, NULL, 0);
+            char *canon = malloc(need);
+            if (!canon)
+                goto nomem;
+            dem_scene_format(&r->scene, canon, need);
+            sw_hash_id(canon, 'r', r->id);
+            free(canon);
+            r->point = pt;
+            r->seed_index = si;
+            r->seed = p->seeds[si];
+            r->cost = shake_cost(&r->scene, r->a_g);
+            /* its bed */
+            char *btext = scene_text(p, &t, pt, p->seeds[si], 1);
+            if (!btext)
+                goto nomem;
+            char bid[SW_ID];
+            sw_hash_id(btext, 'b', bid);
+            uint64_t h = id_hash(bid);
+            size_t s = (size_t)(h & (bt.cap - 1));
+            while (bt.slot[s] >= 0 && strcmp(x->beds[bt.slot[s]].id, bid))
+                s = (s + 1) & (bt.cap - 1);
+            if (bt.slot[s] < 0) {
+                struct sw_bed *b = &x->beds[x->n_beds];
+                if (dem_scene_load_string(&b->scene, btext, p->name, e, sizeof e) ||
+                    pipeline_gravity(&b->scene, &b->a_g, gerr, sizeof gerr)) {
+                    /* the bed's own scene (bed keys only) fails: report with the point */
+                    char vals[1024];
+                    values_text(p, pt, vals, sizeof vals);
+                    used += (size_t)snprintf(err + used, used < len ? len - used : 0,
+                                             "%s: point %zu (%s): its bed's scene fails: %s\n",
+                                             p->path, pt + 1, vals, strip_where(e));
+                    free(btext);
+                    n_bad++;
+                    bad_point = 1;
+                    break;
+                }
+                snprintf(b->id, sizeof b->id, "%s", bid);
+                b->seed = p->seeds[si];
+                b->cost = pour_cost(&b->scene, b->a_g);
+                x->bed_cost += b->cost;
+                bt.slot[s] = (long)x->n_beds++;
+            }
+            free(btext);
+            r->bed = (size_t)bt.slot[s];
+            x->run_cost += r->cost;
+            x->n_runs++;
+        }
+    }
+    free(bt.slot);
+    free_template(&t);
+    return n_bad;
+nomem:
+    free(bt.slot);
+    free_template(&t);
+    return -1;
+}
+
+void sw_expansion_free(struct sw_expansion *x)
+{
+    free(x->runs);
+    free(x->beds);
+    x->runs = NULL;
+    x->beds = NULL;
+}
