@@ -531,7 +531,7 @@ int sw_plan_load(struct sw_plan *p, const char *path, int test_size, char *err, 
         p->base.container.radius = 3;
         p->base.pour.z_min = 5;
         p->base.pour.z_max = 25;
-        if (!(p->cycles > 0 && p->cycles <= 3))
+        if (!(p->cycles > 0 && p->cycles <= 30)) /* a few cycles unless the plan asks for few */
             p->cycles = 3;
     }
     snprintf(p->base.name, sizeof p->base.name, "%s", p->name);
