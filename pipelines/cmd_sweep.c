@@ -30,7 +30,7 @@
 static void help(FILE *f)
 {
     fputs(
-        "usage: regolith sweep plan PLAN.ini [--test-size]\n"
+        "usage: regolith sweep plan PLAN.ini [--test-size] [--runs]\n"
         "       regolith sweep run PLAN.ini -o DIR [-j N] [--test-size] [--quiet]\n"
         "       regolith sweep run PLAN.ini -o DIR --slurm [--partition P] [--time T]\n"
         "                          [--array-max M] [--chunk K] [--sbatch-arg ARG]... "
@@ -163,10 +163,12 @@ static int check_unique(const struct sw_plan *p, const struct sw_expansion *x)
 static int sweep_cmd_plan(int argc, char **argv)
 {
     const char *path = NULL;
-    int test_size = 0;
+    int test_size = 0, all = 0;
     for (int i = 1; i < argc; i++) {
         if (!strcmp(argv[i], "--test-size"))
             test_size = 1;
+        else if (!strcmp(argv[i], "--runs"))
+            all = 1;
         else if (argv[i][0] == '-')
             return usage_error("plan: unknown option '%s'", argv[i]);
         else if (path)
@@ -212,13 +214,20 @@ static int sweep_cmd_plan(int argc, char **argv)
            "%.3g, at %.3g particle-steps per CPU-second%s)\n",
            hours, x.run_cost + x.bed_cost, x.run_cost, x.bed_cost, p.rate,
            p.rate == SW_RATE_RECORDED ? ", recorded for the default run on one core" : "");
-    size_t show = x.n_runs < 5 ? x.n_runs : 5;
+    size_t show = all || x.n_runs < 5 ? x.n_runs : 5;
     for (size_t i = 0; i < show; i++) {
-        printf("  run %s: point %zu, seed %llu, bed %s\n", x.runs[i].id, x.runs[i].point + 1,
-               (unsigned long long)x.runs[i].seed, x.beds[x.runs[i].bed].id);
+        char vals[1024] = "";
+        size_t u = 0;
+        for (size_t a = 0; a < p.n_axes; a++)
+            u += (size_t)snprintf(vals + u, u < sizeof vals ? sizeof vals - u : 0, "%s%s = %s",
+                                  a ? ", " : "", p.axes[a].name,
+                                  p.axes[a].values[sw_point_value(&p, x.runs[i].point, a)]);
+        printf("  run %s: point %zu (%s), seed %llu, bed %s\n", x.runs[i].id,
+               x.runs[i].point + 1, vals, (unsigned long long)x.runs[i].seed,
+               x.beds[x.runs[i].bed].id);
     }
     if (x.n_runs > show)
-        printf("  ... %zu more\n", x.n_runs - show);
+        printf("  ... %zu more (--runs lists them all)\n", x.n_runs - show);
     printf("expanded in %.3f s\n", t);
     sw_expansion_free(&x);
     sw_plan_free(&p);
@@ -261,7 +270,12 @@ static int run_capture(char *const argv[], char *out, size_t len)
         if (used == len - 1)
             break;
     }
+    while (used && (out[used - 1] == '\n' || out[used - 1] == ' '))
+        used--;
     out[used] = '\0';
+    for (char *q = out; *q; q++)
+        if (*q == '\n')
+            *q = ' ';
     close(pfd[0]);
     int st;
     while (waitpid(pid, &st, 0) < 0 && errno == EINTR)
@@ -398,7 +412,7 @@ static int submit_slurm(const char *dir, const struct sw_manifest *m, const stru
     int rc = run_capture(a1, out, sizeof out);
     long id1 = rc == 0 ? strtol(out, NULL, 10) : 0;
     if (rc != 0 || id1 <= 0) {
-        fprintf(stderr, "regolith sweep: sbatch refused %s (exit %d): %s(nothing was submitted)\n",
+        fprintf(stderr, "regolith sweep: sbatch refused %s (exit %d): %s (nothing was submitted)\n",
                 beds_path, rc, out);
         return EXIT_RUN_ERROR;
     }
@@ -412,7 +426,7 @@ static int submit_slurm(const char *dir, const struct sw_manifest *m, const stru
         snprintf(sid, sizeof sid, "%ld", id1);
         char *a3[] = {"scancel", sid, NULL};
         int rc3 = run_capture(a3, o2, sizeof o2);
-        fprintf(stderr, "regolith sweep: sbatch refused %s (exit %d): %s%s\n", runs_path, rc, out,
+        fprintf(stderr, "regolith sweep: sbatch refused %s (exit %d): %s; %s\n", runs_path, rc, out,
                 rc3 == 0 ? "the beds job was cancelled: nothing is left submitted"
                          : "and cancelling the beds job failed: scancel it by hand");
         return EXIT_RUN_ERROR;
@@ -657,10 +671,10 @@ static int sweep_cmd_run(int argc, char **argv)
         } else if (!strcmp(a, "--chunk") && has_next) {
             if (pipeline_parse_u64(a, argv[++i], 1, 1000000, &so.chunk, e, sizeof e))
                 return usage_error("%s", e);
-        } else if (!strcmp(a, "--sbatch-arg") && has_next) {
+        } else if ((!strcmp(a, "--sbatch-arg") && has_next) || !strncmp(a, "--sbatch-arg=", 13)) {
             if (so.n_extra == 32)
                 return usage_error("at most 32 --sbatch-arg");
-            so.extra[so.n_extra++] = argv[++i];
+            so.extra[so.n_extra++] = a[12] == '=' ? a + 13 : argv[++i];
         } else if (a[0] == '-')
             return usage_error("run: unknown option '%s'%s", a, has_next ? "" : " (or its value is "
                                                                                 "missing)");

@@ -590,6 +590,14 @@ size_t sw_point_value(const struct sw_plan *p, size_t point, size_t a)
 
 /* ------------------------------------------------------------------ expansion ----- */
 
+/* splitmix64's finaliser: every input bit reaches the 48 bits kept */
+static uint64_t mix(uint64_t z)
+{
+    z = (z ^ (z >> 30)) * 0xbf58476d1ce4e5b9ull;
+    z = (z ^ (z >> 27)) * 0x94d049bb133111ebull;
+    return z ^ (z >> 31);
+}
+
 void sw_hash_id(const char *text, char prefix, char out[SW_ID])
 {
     uint64_t h = 1469598103934665603ull;
@@ -597,7 +605,7 @@ void sw_hash_id(const char *text, char prefix, char out[SW_ID])
         h ^= *q;
         h *= 1099511628211ull;
     }
-    snprintf(out, SW_ID, "%c%012llx", prefix, (unsigned long long)(h >> 16));
+    snprintf(out, SW_ID, "%c%012llx", prefix, (unsigned long long)(mix(h) >> 16));
 }
 
 /* The base scene text as lines, and where each axis key's line is. */
@@ -757,82 +765,121 @@ long sw_expand(const struct sw_plan *p, struct sw_expansion *x, char *err, size_
     char e[8192];
     /* the bed of a point depends only on its bed keys: points with the same bed values share
      * one bed scene per seed */
+    /* a point's scene is loaded and validated once; its seeds only change [scene] seed */
+    static struct dem_scene ps, bs;
     for (size_t pt = 0; pt < p->n_points; pt++) {
-        int bad_point = 0;
-        for (size_t si = 0; si < p->n_seeds && !bad_point; si++) {
-            struct sw_run *r = &x->runs[x->n_runs];
-            char *text = scene_text(p, &t, pt, p->seeds[si], 0);
-            if (!text)
-                goto nomem;
-            e[0] = '\0';
-            enum dem_status st = dem_scene_load_string(&r->scene, text, p->name, e, sizeof e);
-            free(text);
-            char gerr[1024] = "";
-            if (!st && pipeline_gravity(&r->scene, &r->a_g, gerr, sizeof gerr))
-                st = DEM_ERR_INVALID, snprintf(e, sizeof e, "%s\n", gerr);
-            if (!st && dem_scene_check_numerics(&r->scene, r->a_g, p->name, e, sizeof e))
-                st = DEM_ERR_INVALID;
-            if (st) {
-                char vals[1024];
-                values_text(p, pt, vals, sizeof vals);
-                used += (size_t)snprintf(err + used, used < len ? len - used : 0,
-                                         "%s: point %zu (%s) fails the scene's validation:\n",
-                                         p->path, pt + 1, vals);
-                for (char *save = NULL, *l = strtok_r(e, "\n", &save); l;
-                     l = strtok_r(NULL, "\n", &save))
-                    used += (size_t)snprintf(err + used, used < len ? len - used : 0,
-                                             "  %s\n", strip_where(l));
-                n_bad++;
-                bad_point = 1;
-                break;
-            }
-            size_t need = dem_scene_format(&r->scene, NULL, 0);
-            char *canon = malloc(need);
-            if (!canon)
-                goto nomem;
-            dem_scene_format(&r->scene, canon, need);
-            sw_hash_id(canon, 'r', r->id);
+        char *text = scene_text(p, &t, pt, p->seeds[0], 0);
+        if (!text)
+            goto nomem;
+        e[0] = '\0';
+        enum dem_status st = dem_scene_load_string(&ps, text, p->name, e, sizeof e);
+        free(text);
+        char gerr[1024] = "";
+        double a_g = 0;
+        if (!st && pipeline_gravity(&ps, &a_g, gerr, sizeof gerr))
+            st = DEM_ERR_INVALID, snprintf(e, sizeof e, "%s\n", gerr);
+        if (!st && dem_scene_check_numerics(&ps, a_g, p->name, e, sizeof e))
+            st = DEM_ERR_INVALID;
+        if (st) {
+            char vals[1024];
+            values_text(p, pt, vals, sizeof vals);
+            used += (size_t)snprintf(err + used, used < len ? len - used : 0,
+                                     "%s: point %zu (%s) fails the scene's validation:\n",
+                                     p->path, pt + 1, vals);
+            for (char *save = NULL, *l = strtok_r(e, "\n", &save); l;
+                 l = strtok_r(NULL, "\n", &save))
+                used += (size_t)snprintf(err + used, used < len ? len - used : 0, "  %s\n",
+                                         strip_where(l));
+            n_bad++;
+            continue;
+        }
+        /* its bed: the base scene with the bed keys of this point only */
+        char *btext = scene_text(p, &t, pt, 0, 1); /* seed-free: the seed enters the id below */
+        if (!btext)
+            goto nomem;
+        int bed_loaded = 0;
+        double shake = shake_cost(&ps, a_g);
+        /* the point's formatted scene once; a seed's text differs only in its seed line, so
+         * the id hashes the text around that line with the seed's digits in it, exactly the
+         * text dem_scene_format gives for that seed (the [scene] seed line is "seed = %llu") */
+        size_t need = dem_scene_format(&ps, NULL, 0);
+        char *canon = malloc(need);
+        if (!canon) {
+            free(btext);
+            goto nomem;
+        }
+        dem_scene_format(&ps, canon, need);
+        char *sl = strstr(canon, "\nseed = ");
+        char *se = sl ? strchr(sl + 1, '\n') : NULL;
+        if (!se) {
             free(canon);
+            free(btext);
+            goto nomem;
+        }
+        size_t pre = (size_t)(sl - canon) + strlen("\nseed = ");
+        uint64_t h_pre = 1469598103934665603ull;
+        for (size_t i = 0; i < pre; i++)
+            h_pre = (h_pre ^ (unsigned char)canon[i]) * 1099511628211ull;
+        for (size_t si = 0; si < p->n_seeds; si++) {
+            struct sw_run *r = &x->runs[x->n_runs];
+            r->scene = ps;
+            r->scene.seed = p->seeds[si];
+            r->a_g = a_g;
+            char digits[32];
+            snprintf(digits, sizeof digits, "%llu", (unsigned long long)p->seeds[si]);
+            uint64_t h = h_pre;
+            for (const unsigned char *q = (const unsigned char *)digits; *q; q++)
+                h = (h ^ *q) * 1099511628211ull;
+            for (const unsigned char *q = (const unsigned char *)se; *q; q++)
+                h = (h ^ *q) * 1099511628211ull;
+            snprintf(r->id, sizeof r->id, "r%012llx", (unsigned long long)(mix(h) >> 16));
             r->point = pt;
             r->seed_index = si;
             r->seed = p->seeds[si];
-            r->cost = shake_cost(&r->scene, r->a_g);
-            /* its bed */
-            char *btext = scene_text(p, &t, pt, p->seeds[si], 1);
-            if (!btext)
-                goto nomem;
-            char bid[SW_ID];
-            sw_hash_id(btext, 'b', bid);
-            uint64_t h = id_hash(bid);
-            size_t s = (size_t)(h & (bt.cap - 1));
+            r->cost = shake;
+            /* the bed id: a hash of the bed scene's text and the seed */
+            char bid[SW_ID], sb[48];
+            snprintf(sb, sizeof sb, "%llu", (unsigned long long)p->seeds[si]);
+            uint64_t h0 = 1469598103934665603ull;
+            for (const unsigned char *q = (const unsigned char *)btext; *q; q++)
+                h0 = (h0 ^ *q) * 1099511628211ull;
+            for (const unsigned char *q = (const unsigned char *)sb; *q; q++)
+                h0 = (h0 ^ *q) * 1099511628211ull;
+            snprintf(bid, sizeof bid, "b%012llx", (unsigned long long)(mix(h0) >> 16));
+            size_t s = (size_t)(id_hash(bid) & (bt.cap - 1));
             while (bt.slot[s] >= 0 && strcmp(x->beds[bt.slot[s]].id, bid))
                 s = (s + 1) & (bt.cap - 1);
             if (bt.slot[s] < 0) {
                 struct sw_bed *b = &x->beds[x->n_beds];
-                if (dem_scene_load_string(&b->scene, btext, p->name, e, sizeof e) ||
-                    pipeline_gravity(&b->scene, &b->a_g, gerr, sizeof gerr)) {
-                    /* the bed's own scene (bed keys only) fails: report with the point */
-                    char vals[1024];
-                    values_text(p, pt, vals, sizeof vals);
-                    used += (size_t)snprintf(err + used, used < len ? len - used : 0,
-                                             "%s: point %zu (%s): its bed's scene fails: %s\n",
-                                             p->path, pt + 1, vals, strip_where(e));
-                    free(btext);
-                    n_bad++;
-                    bad_point = 1;
-                    break;
+                if (!bed_loaded) {
+                    /* the bed keys alone, valid since the point's whole scene is */
+                    if (dem_scene_load_string(&bs, btext, p->name, e, sizeof e) ||
+                        pipeline_gravity(&bs, &b->a_g, gerr, sizeof gerr)) {
+                        char vals[1024];
+                        values_text(p, pt, vals, sizeof vals);
+                        used += (size_t)snprintf(err + used, used < len ? len - used : 0,
+                                                 "%s: point %zu (%s): its bed's scene fails: %s\n",
+                                                 p->path, pt + 1, vals, strip_where(e));
+                        n_bad++;
+                        break;
+                    }
+                    bed_loaded = 1;
                 }
+                b->scene = bs;
+                b->scene.seed = p->seeds[si];
+                pipeline_gravity(&b->scene, &b->a_g, gerr, sizeof gerr);
                 snprintf(b->id, sizeof b->id, "%s", bid);
                 b->seed = p->seeds[si];
                 b->cost = pour_cost(&b->scene, b->a_g);
                 x->bed_cost += b->cost;
                 bt.slot[s] = (long)x->n_beds++;
             }
-            free(btext);
             r->bed = (size_t)bt.slot[s];
             x->run_cost += r->cost;
             x->n_runs++;
         }
+        free(canon);
+        free(btext);
     }
     free(bt.slot);
     free_template(&t);
