@@ -90,7 +90,6 @@ __attribute__((format(printf, 1, 2))) static int usage_error(const char *fmt, ..
     return EXIT_USAGE;
 }
 
-int sweep_default_jobs(void);
 int sweep_default_jobs(void)
 {
     cpu_set_t set;
@@ -317,16 +316,9 @@ static void shell_quote(const char *s, char *out, size_t len)
     out[u] = '\0';
 }
 
-struct slurm_opts {
-    int on, dry;
-    const char *partition, *time;
-    uint64_t array_max, chunk;
-    const char *extra[32];
-    size_t n_extra;
-};
 
 static int write_sbatch(const char *path, const char *job, size_t n_tasks,
-                        const struct slurm_opts *so, const char *dir, const char *command,
+                        const struct sw_slurm *so, const char *dir, const char *command,
                         char *text, size_t len)
 {
     char qdir[SP_PATH * 2];
@@ -363,7 +355,7 @@ static int write_sbatch(const char *path, const char *job, size_t n_tasks,
     return bad ? -1 : 0;
 }
 
-static int submit_slurm(const char *dir, const struct sw_manifest *m, const struct slurm_opts *so)
+static int submit_slurm(const char *dir, const struct sw_manifest *m, const struct sw_slurm *so)
 {
     char self[PATH_MAX];
     ssize_t n = readlink("/proc/self/exe", self, sizeof self - 1);
@@ -547,33 +539,33 @@ static int finished_states(struct sp_plan *plan, size_t *n_done)
     return 0;
 }
 
-int sweep_run_plan(const char *plan_path, const char *dir, int jobs, int test_size, int quiet,
-                   const struct slurm_opts *so);
-
-int sweep_run_plan(const char *plan_path, const char *dir, int jobs, int test_size, int quiet,
-                   const struct slurm_opts *so)
+int sweep_execute(const char *plan_path, const char *dir, int jobs, int test_size, int quiet,
+                  const struct sw_slurm *so, const char *tag, struct sw_manifest *m,
+                  int *submitted, int *n_bad)
 {
+    *submitted = 0;
+    *n_bad = 0;
+    memset(m, 0, sizeof *m);
     static struct sw_plan p;
     struct sw_expansion x;
     int rc = load_and_expand(plan_path, test_size, &p, &x);
     if (rc)
         return rc;
+    char why[2048];
     if (check_unique(&p, &x)) {
         rc = EXIT_USAGE;
         goto out;
     }
     if ((rc = prepare_dir(dir, &p, &x)))
         goto out;
-    struct sw_manifest m;
-    char why[2048];
-    if (sw_manifest_read(dir, &m, why, sizeof why)) {
+    if (sw_manifest_read(dir, m, why, sizeof why)) {
         fprintf(stderr, "regolith sweep: %s\n", why);
         rc = EXIT_RUN_ERROR;
         goto out;
     }
     if (so && so->on) {
-        rc = submit_slurm(dir, &m, so);
-        sw_manifest_free(&m);
+        rc = submit_slurm(dir, m, so);
+        *submitted = rc == EXIT_OK && !so->dry;
         goto out;
     }
     static struct sp_plan plan;
@@ -581,60 +573,117 @@ int sweep_run_plan(const char *plan_path, const char *dir, int jobs, int test_si
     plan.out_dir = dir;
     plan.quiet = quiet;
     plan.n_workers = jobs > 0 ? jobs : sweep_default_jobs();
-    plan.tag = "sweep";
-    char state[SP_PATH + 16];
+    plan.tag = tag;
+    static char state[SP_PATH + 16];
     snprintf(state, sizeof state, "%s/state", dir);
     plan.state_dir = state;
-    if (sw_plan_jobs(&m, 0, m.n_runs, 1, &plan, why, sizeof why)) {
+    if (sw_plan_jobs(m, 0, m->n_runs, 1, &plan, why, sizeof why)) {
         fprintf(stderr, "regolith sweep: %s\n", why);
         rc = EXIT_RUN_ERROR;
         free(plan.jobs);
-        sw_manifest_free(&m);
         goto out;
     }
     size_t n_done;
     if (finished_states(&plan, &n_done)) {
         rc = EXIT_USAGE;
         free(plan.jobs);
-        sw_manifest_free(&m);
         goto out;
     }
     if (!quiet)
-        fprintf(stderr, "sweep %s: %zu runs and %zu beds, %zu of them already finished; %d at a "
-                        "time; output in %s\n",
-                p.name, m.n_runs, m.n_beds, n_done, plan.n_workers, dir);
+        fprintf(stderr, "%s %s: %zu runs and %zu bed%s, %zu already finished; %d at a time; "
+                        "output in %s\n",
+                tag, p.name, m->n_runs, m->n_beds, m->n_beds == 1 ? "" : "s", n_done,
+                plan.n_workers, dir);
     int interrupted = 0;
-    int n_bad = sp_pool_run(&plan, &interrupted);
+    *n_bad = sp_pool_run(&plan, &interrupted);
     size_t fin = 0;
     for (size_t k = 0; k < plan.n_jobs; k++)
         fin += plan.jobs[k].state == SP_DONE;
     if (interrupted) {
-        fprintf(stderr, "regolith sweep: interrupted with %zu of %zu jobs finished; run the same "
+        fprintf(stderr, "regolith %s: interrupted with %zu of %zu jobs finished; run the same "
                         "command again to resume\n",
-                fin, plan.n_jobs);
+                tag, fin, plan.n_jobs);
         rc = EXIT_RUN_ERROR;
-    } else if (n_bad) {
-        fprintf(stderr, "regolith sweep: %d job%s failed twice (see `regolith sweep status %s`); "
+    } else if (*n_bad) {
+        fprintf(stderr, "regolith %s: %d job%s failed twice (see `regolith sweep status %s`); "
                         "the others are finished\n",
-                n_bad, n_bad == 1 ? "" : "s", dir);
+                tag, *n_bad, *n_bad == 1 ? "" : "s", dir);
         rc = EXIT_RUN_ERROR;
-    } else {
+    }
+    free(plan.jobs);
+out:
+    sw_expansion_free(&x);
+    sw_plan_free(&p);
+    return rc;
+}
+
+static int sweep_run_plan(const char *plan_path, const char *dir, int jobs, int test_size,
+                          int quiet, const struct sw_slurm *so)
+{
+    struct sw_manifest m;
+    int submitted, n_bad;
+    int rc = sweep_execute(plan_path, dir, jobs, test_size, quiet, so, "sweep", &m, &submitted,
+                           &n_bad);
+    if (rc == EXIT_OK && !(so && so->on)) {
         size_t missing = 0;
+        char why[2048];
         if (sw_collect(&m, &missing, why, sizeof why)) {
             fprintf(stderr, "regolith sweep: %s\n", why);
             rc = EXIT_RUN_ERROR;
         } else if (!quiet) {
             fprintf(stderr, "sweep %s: all %zu runs done; table in %s/summary.csv and "
                             "%s/summary.h5\n",
-                    p.name, m.n_runs, dir, dir);
+                    m.name, m.n_runs, dir, dir);
         }
     }
-    free(plan.jobs);
     sw_manifest_free(&m);
-out:
-    sw_expansion_free(&x);
-    sw_plan_free(&p);
     return rc;
+}
+
+int sw_backend_option(int argc, char **argv, int *i, uint64_t *jobs, struct sw_slurm *so,
+                      const char *prefix)
+{
+    const char *a = argv[*i];
+    int has_next = *i + 1 < argc;
+    char e[512];
+    uint64_t *target = NULL, lo = 1, hi = 1000000;
+    if (!strcmp(a, "--slurm")) {
+        so->on = 1;
+        return 1;
+    }
+    if (!strcmp(a, "--slurm-dry-run")) {
+        so->on = so->dry = 1;
+        return 1;
+    }
+    if (!strncmp(a, "--sbatch-arg=", 13) || (!strcmp(a, "--sbatch-arg") && has_next)) {
+        if (so->n_extra == 32) {
+            fprintf(stderr, "%s: at most 32 --sbatch-arg\n", prefix);
+            return -1;
+        }
+        so->extra[so->n_extra++] = a[12] == '=' ? a + 13 : argv[++*i];
+        return 1;
+    }
+    if (!strcmp(a, "--partition") && has_next) {
+        so->partition = argv[++*i];
+        return 1;
+    }
+    if (!strcmp(a, "--time") && has_next) {
+        so->time = argv[++*i];
+        return 1;
+    }
+    if ((!strcmp(a, "-j") || !strcmp(a, "--jobs")) && has_next)
+        target = jobs, hi = 4096;
+    else if (!strcmp(a, "--array-max") && has_next)
+        target = &so->array_max;
+    else if (!strcmp(a, "--chunk") && has_next)
+        target = &so->chunk;
+    if (!target)
+        return 0;
+    if (pipeline_parse_u64(a, argv[++*i], lo, hi, target, e, sizeof e)) {
+        fprintf(stderr, "%s: %s\n", prefix, e);
+        return -1;
+    }
+    return 1;
 }
 
 static int sweep_cmd_run(int argc, char **argv)
@@ -642,42 +691,24 @@ static int sweep_cmd_run(int argc, char **argv)
     const char *path = NULL, *dir = NULL;
     int test_size = 0, quiet = 0;
     uint64_t jobs = 0;
-    static struct slurm_opts so;
+    static struct sw_slurm so;
     memset(&so, 0, sizeof so);
-    char e[512];
     for (int i = 1; i < argc; i++) {
         const char *a = argv[i];
-        int has_next = i + 1 < argc;
+        int b = sw_backend_option(argc, argv, &i, &jobs, &so, "regolith sweep");
+        if (b < 0)
+            return usage_error("run: bad option value");
+        if (b)
+            continue;
         if (!strcmp(a, "--test-size"))
             test_size = 1;
         else if (!strcmp(a, "--quiet"))
             quiet = 1;
-        else if (!strcmp(a, "--slurm"))
-            so.on = 1;
-        else if (!strcmp(a, "--slurm-dry-run"))
-            so.on = so.dry = 1;
-        else if ((!strcmp(a, "-o") || !strcmp(a, "--output")) && has_next)
+        else if ((!strcmp(a, "-o") || !strcmp(a, "--output")) && i + 1 < argc)
             dir = argv[++i];
-        else if ((!strcmp(a, "-j") || !strcmp(a, "--jobs")) && has_next) {
-            if (pipeline_parse_u64(a, argv[++i], 1, 4096, &jobs, e, sizeof e))
-                return usage_error("%s", e);
-        } else if (!strcmp(a, "--partition") && has_next)
-            so.partition = argv[++i];
-        else if (!strcmp(a, "--time") && has_next)
-            so.time = argv[++i];
-        else if (!strcmp(a, "--array-max") && has_next) {
-            if (pipeline_parse_u64(a, argv[++i], 1, 1000000, &so.array_max, e, sizeof e))
-                return usage_error("%s", e);
-        } else if (!strcmp(a, "--chunk") && has_next) {
-            if (pipeline_parse_u64(a, argv[++i], 1, 1000000, &so.chunk, e, sizeof e))
-                return usage_error("%s", e);
-        } else if ((!strcmp(a, "--sbatch-arg") && has_next) || !strncmp(a, "--sbatch-arg=", 13)) {
-            if (so.n_extra == 32)
-                return usage_error("at most 32 --sbatch-arg");
-            so.extra[so.n_extra++] = a[12] == '=' ? a + 13 : argv[++i];
-        } else if (a[0] == '-')
-            return usage_error("run: unknown option '%s'%s", a, has_next ? "" : " (or its value is "
-                                                                                "missing)");
+        else if (a[0] == '-')
+            return usage_error("run: unknown option '%s'%s", a,
+                               i + 1 < argc ? "" : " (or its value is missing)");
         else if (path)
             return usage_error("run: one plan file, got '%s' and '%s'", path, a);
         else

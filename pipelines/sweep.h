@@ -25,6 +25,8 @@ struct sw_axis {
     size_t n_keys;
     char section[SW_MAX_TIED][32], key[SW_MAX_TIED][32];
     int bed[SW_MAX_TIED];            /* the key defines the bed (or is a gravity key) */
+    int resc[SW_MAX_TIED];           /* a gravity or spring key: with beds = rescaled the bed is
+                                        poured at the base value and rescaled to the run's */
     size_t n_values;
     char (*values)[SW_VALUE];
 };
@@ -41,6 +43,7 @@ struct sw_plan {
     double checkpoint_minutes;       /* < 0 the scene's */
     double rate;                     /* particle-steps per CPU-second for the estimate */
     int test_size;                   /* the tiny bed, a few cycles */
+    int rescaled;                    /* beds = rescaled: dem_bed_rescale to each run's gravity */
     size_t n_axes;
     struct sw_axis axes[SW_MAX_AXES];
     size_t n_points;
@@ -59,6 +62,7 @@ struct sw_run {
     size_t point, seed_index, bed;
     uint64_t seed;
     double a_g, cost;
+    int rescale;                     /* its bed is rescaled from the poured one (beds/ID.h5) */
     struct dem_scene scene;
 };
 
@@ -89,5 +93,32 @@ void sw_print_keys(void);
 
 /* FNV-1a 64-bit hash of text as 12 hex digits after prefix. */
 void sw_hash_id(const char *text, char prefix, char out[SW_ID]);
+
+/* Slurm options of `sweep run` and the scaling commands. */
+struct sw_slurm {
+    int on, dry;
+    const char *partition, *time;
+    uint64_t array_max, chunk;
+    const char *extra[32];
+    size_t n_extra;
+};
+
+/* Parse a backend option at argv[*i] (-j/--jobs, --slurm, --slurm-dry-run, --partition, --time,
+ * --array-max, --chunk, --sbatch-arg): 1 consumed (and *i advanced past its value), 0 not a
+ * backend option, -1 bad value (message printed with prefix). */
+int sw_backend_option(int argc, char **argv, int *i, uint64_t *jobs, struct sw_slurm *so,
+                      const char *prefix);
+
+/* The CPUs this process may use (sched_getaffinity), at least 1. */
+int sweep_default_jobs(void);
+
+/* Expand plan_path into dir and run it (local pool of jobs processes, or submit to Slurm when
+ * so->on). tag prefixes the progress lines. On return *submitted says the runs went to Slurm.
+ * Returns an exit code; the manifest is read into *m (free with sw_manifest_free) when the
+ * folder was prepared. n_bad: jobs that failed for good. */
+struct sw_manifest;
+int sweep_execute(const char *plan_path, const char *dir, int jobs, int test_size, int quiet,
+                  const struct sw_slurm *so, const char *tag, struct sw_manifest *m,
+                  int *submitted, int *n_bad);
 
 #endif

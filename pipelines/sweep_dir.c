@@ -50,8 +50,8 @@ int sw_manifest_write(const char *dir, const struct sw_plan *p, const struct sw_
                 (unsigned long long)x->beds[b].seed, x->beds[b].a_g, x->beds[b].cost);
     for (size_t i = 0; i < x->n_runs; i++) {
         const struct sw_run *r = &x->runs[i];
-        fprintf(f, "run\t%zu\t%s\t%zu\t%llu\t%zu\t%.17g\t%.17g", i, r->id, r->point,
-                (unsigned long long)r->seed, r->bed, r->a_g, r->cost);
+        fprintf(f, "run\t%zu\t%s\t%zu\t%llu\t%zu\t%.17g\t%.17g\t%d\t%zu", i, r->id, r->point,
+                (unsigned long long)r->seed, r->bed, r->a_g, r->cost, r->rescale, r->seed_index);
         for (size_t a = 0; a < p->n_axes; a++)
             fprintf(f, "\t%s", p->axes[a].values[sw_point_value(p, r->point, a)]);
         fprintf(f, "\n");
@@ -152,8 +152,9 @@ int sw_manifest_read(const char *dir, struct sw_manifest *m, char *why, size_t l
             struct sw_mrun *r = &m->runs[m->n_runs];
             memset(r, 0, sizeof *r);
             char *i = field(&s), *id = field(&s), *pt = field(&s), *seed = field(&s),
-                 *bed = field(&s), *ag = field(&s), *cost = field(&s);
-            if (!i || !id || !pt || !seed || !bed || !ag || !cost ||
+                 *bed = field(&s), *ag = field(&s), *cost = field(&s), *rs = field(&s),
+                 *si = field(&s);
+            if (!i || !id || !pt || !seed || !bed || !ag || !cost || !rs || !si ||
                 strtoul(i, NULL, 10) != m->n_runs) {
                 bad = lineno;
                 break;
@@ -164,6 +165,10 @@ int sw_manifest_read(const char *dir, struct sw_manifest *m, char *why, size_t l
             r->bed = strtoul(bed, NULL, 10);
             r->a_g = strtod(ag, NULL);
             r->cost = strtod(cost, NULL);
+            r->rescale = atoi(rs);
+            r->seed_index = strtoul(si, NULL, 10);
+            if (r->seed_index + 1 > m->n_seeds)
+                m->n_seeds = r->seed_index + 1;
             for (size_t a = 0; a < m->n_axes; a++) {
                 char *v = field(&s);
                 if (!v) {
@@ -299,6 +304,11 @@ int sw_plan_jobs(const struct sw_manifest *m, size_t run_lo, size_t run_hi, int 
         snprintf(j->scene_path, sizeof j->scene_path, "%s", ps.scene);
         snprintf(j->out_path, sizeof j->out_path, "%s", ps.out);
         snprintf(j->bed_path, sizeof j->bed_path, "%s", pb.out);
+        if (r->rescale) { /* its own copy of the bed in its gravity's units */
+            j->rescale = 1;
+            snprintf(j->bed_path, sizeof j->bed_path, "%.900s/beds/%s.h5", m->dir, r->id);
+        }
+        j->seed_index = (int)r->seed_index;
         j->kind = SP_RUN;
         j->dep = (int)bed_job[r->bed];
         j->group = (int)r->point;

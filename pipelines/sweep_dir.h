@@ -17,6 +17,8 @@ struct sw_mrun {
     size_t point, bed;
     uint64_t seed;
     double a_g, cost;
+    int rescale;
+    size_t seed_index;
     char values[SW_MAX_AXES][SW_VALUE];
 };
 
@@ -24,6 +26,7 @@ struct sw_manifest {
     char dir[SP_PATH];
     char name[64], plan_path[SP_PATH];
     int test_size;
+    size_t n_seeds;
     size_t n_axes;
     char axis_name[SW_MAX_AXES][64], axis_keys[SW_MAX_AXES][512];
     struct sw_mbed *beds;

@@ -24,7 +24,7 @@
 /* ------------------------------------------------------------------ the table ----- */
 
 enum sw_key_id {
-    PK_NAME, PK_SCENE, PK_COMBINE, PK_SEEDS, PK_CYCLES, PK_STOP, PK_CKPT, PK_RATE,
+    PK_NAME, PK_SCENE, PK_COMBINE, PK_SEEDS, PK_CYCLES, PK_STOP, PK_CKPT, PK_RATE, PK_BEDS,
     AK_KEYS, AK_VALUES, N_PK
 };
 
@@ -51,6 +51,10 @@ static const struct plan_key plan_keys[N_PK] = {
     [PK_RATE] = {"plan", "rate", "number", "5.2e7",
                  "particle-steps per CPU-second for `sweep plan`'s estimate (recorded: the "
                  "default run on one core)"},
+    [PK_BEDS] = {"plan", "beds", "choice", "poured",
+                 "poured (one pour per seed and bed-defining values) or rescaled (pour at the "
+                 "base scene's gravity and springs, then dem_bed_rescale to each run's: M14's "
+                 "scaling in other units)"},
     [AK_KEYS] = {"axis NAME", "keys", "list", "(required)",
                  "scene keys SECTION.KEY moved together (tied), e.g. material.eps_n, "
                  "material.eps_t"},
@@ -70,7 +74,7 @@ void sw_print_keys(void)
 
 struct scene_key_row {
     char section[32], key[32];
-    int bed;
+    int bed, resc;
 };
 
 struct load_ctx {
@@ -111,6 +115,9 @@ static int row_cb(void *ctx, const struct dem_scene_key *k)
         snprintf(r->section, sizeof r->section, "%s", k->section);
         snprintf(r->key, sizeof r->key, "%s", k->key);
         r->bed = k->defines_bed || !strcmp(k->section, "gravity");
+        r->resc = !strcmp(k->section, "gravity") ||
+                  (!strcmp(k->section, "numerics") &&
+                   (!strcmp(k->key, "k_n") || !strcmp(k->key, "k_t") || !strcmp(k->key, "dt")));
     }
     return 0;
 }
@@ -282,6 +289,14 @@ static int handler(void *user, const char *section, const char *name, const char
                                       &p->checkpoint_minutes, e, sizeof e))
                 add_error(c, line, section, name, "%s", e);
             break;
+        case PK_BEDS:
+            if (!strcmp(value, "poured"))
+                p->rescaled = 0;
+            else if (!strcmp(value, "rescaled"))
+                p->rescaled = 1;
+            else
+                add_error(c, line, section, name, "expects poured or rescaled, got '%s'", value);
+            break;
         case PK_RATE:
             if (pipeline_parse_double("rate", value, 1, 1e15, &p->rate, e, sizeof e))
                 add_error(c, line, section, name, "%s", e);
@@ -409,6 +424,7 @@ static void parse_axis(struct load_ctx *c, size_t a)
         snprintf(ax->section[ax->n_keys], 32, "%s", s);
         snprintf(ax->key[ax->n_keys], 32, "%s", k);
         ax->bed[ax->n_keys] = c->rows[found].bed;
+        ax->resc[ax->n_keys] = c->rows[found].resc;
         ax->n_keys++;
     }
     /* values: a range or a list */
@@ -679,7 +695,8 @@ static char *scene_text(const struct sw_plan *p, const struct template *t, size_
         }
         for (size_t a = 0; a < p->n_axes; a++)
             for (size_t k = 0; k < p->axes[a].n_keys; k++)
-                if (t->at[a][k] == i + 1 && (!bed_only || p->axes[a].bed[k])) {
+                if (t->at[a][k] == i + 1 &&
+                    (!bed_only || (p->axes[a].bed[k] && !(p->rescaled && p->axes[a].resc[k])))) {
                     snprintf(repl, sizeof repl, "%s = %s", p->axes[a].key[k],
                              p->axes[a].values[sw_point_value(p, point, a)]);
                     l = repl;
@@ -875,6 +892,15 @@ long sw_expand(const struct sw_plan *p, struct sw_expansion *x, char *err, size_
                 bt.slot[s] = (long)x->n_beds++;
             }
             r->bed = (size_t)bt.slot[s];
+            {
+                const struct dem_scene *bsc = &x->beds[r->bed].scene;
+                r->rescale = p->rescaled &&
+                             (r->a_g != x->beds[r->bed].a_g ||
+                              r->scene.gravity.kind != bsc->gravity.kind ||
+                              r->scene.numerics.k_n != bsc->numerics.k_n ||
+                              r->scene.numerics.k_t != bsc->numerics.k_t ||
+                              r->scene.numerics.dt != bsc->numerics.dt);
+            }
             x->run_cost += r->cost;
             x->n_runs++;
         }

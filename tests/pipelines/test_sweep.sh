@@ -137,7 +137,7 @@ grep -q "runs 4 done, 0 running, 0 failed, 0 pending" "$tmp/st" || fail "status:
 stat -c '%i %Y' "$tmp/a/runs"/*.h5 >"$tmp/stat1"
 "$regolith" sweep run "$plan" -o "$tmp/a" --test-size -j 2 >/dev/null 2>"$tmp/a2.err" || fail "rerun failed"
 stat -c '%i %Y' "$tmp/a/runs"/*.h5 >"$tmp/stat2"
-cmp -s "$tmp/stat1" "$tmp/stat2" && grep -q "6 of them already finished" "$tmp/a2.err" && ok "a rerun redoes nothing" \
+cmp -s "$tmp/stat1" "$tmp/stat2" && grep -q "6 already finished" "$tmp/a2.err" && ok "a rerun redoes nothing" \
   || fail "a rerun touched finished runs: $(head -2 "$tmp/a2.err")"
 cp "$tmp/a/summary.csv" "$tmp/a-summary.csv"
 "$regolith" sweep collect "$tmp/a" >/dev/null || fail "collect"
@@ -182,7 +182,7 @@ sed 's/^values = 0.5, 0.7$/values = 0.5, 0.9/' "$plan" | sed "s|^scene = .*|scen
 "$regolith" sweep run "$tmp/other.ini" -o "$tmp/a" --test-size >"$tmp/out" 2>"$tmp/err"; rc=$?
 [ $rc -eq 2 ] && grep -q "holds another plan's runs.*material.eps_n,material.eps_t = 0.7, seed" "$tmp/err" && ok "another plan's folder refused: $(head -1 "$tmp/err" | cut -c1-150)" \
   || fail "another plan's folder: exit $rc: $(cat "$tmp/err")"
-"$regolith" sweep run "$tmp/plus.ini" -o "$tmp/a" --test-size -j 2 >/dev/null 2>"$tmp/err" && grep -q "6 of them already finished" "$tmp/err" \
+"$regolith" sweep run "$tmp/plus.ini" -o "$tmp/a" --test-size -j 2 >/dev/null 2>"$tmp/err" && grep -q "6 already finished" "$tmp/err" \
   && ok "a value added to the axis adds runs and keeps the old ones" || fail "extended plan: $(head -3 "$tmp/err")"
 
 # 4. by hand, the bed record, the bed check
