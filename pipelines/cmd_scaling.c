@@ -25,6 +25,7 @@
 #include "commands.h"
 #include "pipeline_util.h"
 #include "scaling_pipeline.h"
+#include "sweep_dir.h"
 
 static const char *const default_bodies[] = {"earth", "moon", "ceres", "sylvia", "eros",
                                              "itokawa"};
@@ -48,6 +49,8 @@ static void help(FILE *f)
         "  A~ = 0.5..3, several seeds each (one Earth bed per seed), then v~_c +- se as the zero\n"
         "  crossing of the weighted straight line (scaling_fit_crossing).\n"
         "\n"
+        "The command writes its plan (DIR/plan.ini, DIR/base.ini) and runs it through the\n"
+        "`regolith sweep` engine: DIR also answers `regolith sweep status` and `sweep collect`.\n"
         "Runs are independent processes, --jobs at a time. Rerunning the same command resumes:\n"
         "finished runs (the run file reads back) are kept, interrupted ones continue from their\n"
         "checkpoints (Ctrl-C or SIGTERM checkpoints them), and the summary is rebuilt from the\n"
@@ -56,7 +59,12 @@ static void help(FILE *f)
         "\n"
         "options:\n"
         "  -o, --output DIR        output folder (default results/scaling-<command>[-quick])\n"
-        "  -j, --jobs N            processes at a time (default: the number of cores)\n"
+        "  -j, --jobs N            processes at a time (default: the CPUs this process may use)\n"
+        "  --slurm [--partition P] [--time T] [--array-max M] [--chunk K] [--sbatch-arg A]\n"
+        "                          submit the runs as Slurm job arrays instead (as `regolith\n"
+        "                          sweep run --slurm`); rerun the command without --slurm when\n"
+        "                          they are done to write the summary\n"
+        "  --slurm-dry-run         write and print the Slurm scripts, submit nothing\n"
         "  --quick                 a small bed (data/scenes/quick.ini: 300 spheres, 7 cm\n"
         "                          cylinder, at most 60 cycles, stop on surfacing): minutes\n"
         "  --test-size             a tiny bed (120 spheres) and a few cycles: seconds; what the\n"
@@ -97,6 +105,8 @@ struct opts {
     enum sp_mode mode;
     const char *out, *scene, *bed;
     int jobs, quick, test_size, quiet;
+    uint64_t jobs64;
+    struct sw_slurm slurm;
     long seeds;
     int have_seed;
     uint64_t seed;
@@ -194,6 +204,7 @@ static int parse_opts(int argc, char **argv, struct opts *o)
         }                                                                                      \
     } while (0)
         double x;
+        int b;
         if (!strcmp(name, "-h") || !strcmp(name, "--help")) {
             help(stdout);
             return -1;
@@ -202,11 +213,11 @@ static int parse_opts(int argc, char **argv, struct opts *o)
             if (!*val)
                 return usage_error("--output needs a folder");
             o->out = val;
-        } else if (!strcmp(name, "-j") || !strcmp(name, "--jobs")) {
-            VALUE();
-            if (!parse_number(val, &x) || x < 1 || x > 256 || x != floor(x))
-                return usage_error("--jobs must be a whole number in 1..256, got '%s'", val);
-            o->jobs = (int)x;
+        } else if (!eq && (b = sw_backend_option(argc, argv, &i, &o->jobs64, &o->slurm,
+                                                 "regolith scaling"))) {
+            if (b < 0)
+                return usage_error("bad backend option value (see above)");
+            o->jobs = (int)o->jobs64;
         } else if (!strcmp(name, "--quick")) {
             o->quick = 1;
         } else if (!strcmp(name, "--test-size")) {
@@ -282,6 +293,12 @@ static int parse_opts(int argc, char **argv, struct opts *o)
         return usage_error("--scene replaces the bed of --quick, --test-size and --bed");
     if (o->bed && (o->quick || o->test_size))
         return usage_error("--quick and --test-size use their own small bed; drop --bed");
+    if (!o->slurm.on && (o->slurm.partition || o->slurm.time || o->slurm.array_max ||
+                         o->slurm.chunk || o->slurm.n_extra))
+        return usage_error("--partition, --time, --array-max, --chunk and --sbatch-arg go with "
+                           "--slurm");
+    if (o->slurm.on && o->jobs)
+        return usage_error("-j is for local runs; with --slurm each task is one process");
     return 0;
 }
 
@@ -621,35 +638,6 @@ static int plan_critical(struct sp_plan *p, const struct opts *o, struct dem_sce
 
 /* ------------------------------------------------------------- the command ----- */
 
-static int write_scene_file(const struct sp_job *j)
-{
-    size_t need = dem_scene_format(&j->scene, NULL, 0);
-    char *text = malloc(need);
-    if (!text)
-        return -1;
-    dem_scene_format(&j->scene, text, need);
-    int same = 0;
-    FILE *f = fopen(j->scene_path, "r");
-    if (f) {
-        char *old = malloc(need + 1);
-        if (old) {
-            size_t n = fread(old, 1, need + 1, f);
-            same = n == need - 1 && !memcmp(old, text, need - 1);
-        }
-        free(old);
-        fclose(f);
-    }
-    int rc = 0;
-    if (!same) {
-        f = fopen(j->scene_path, "w");
-        rc = !f || fputs(text, f) < 0;
-        if (f && fclose(f))
-            rc = 1;
-    }
-    free(text);
-    return rc ? -1 : 0;
-}
-
 static int make_dir(const char *path)
 {
     char buf[SP_PATH + 64];
@@ -666,6 +654,95 @@ static int make_dir(const char *path)
 
 void sp_print_results(const struct sp_plan *plan, const struct sp_analysis *an);
 
+struct key_list {
+    char section[64][32], key[64][32], value[64][DEM_TEXT_LEN];
+    size_t n;
+};
+
+static int list_cb(void *ctx, const struct dem_scene_key *k)
+{
+    struct key_list *l = ctx;
+    if (!strcmp(k->section, "scene")) /* name and seed are the plan's */
+        return 0;
+    size_t i = l->n < 64 ? l->n++ : 63;
+    snprintf(l->section[i], 32, "%s", k->section);
+    snprintf(l->key[i], 32, "%s", k->key);
+    snprintf(l->value[i], DEM_TEXT_LEN, "%s", k->value);
+    return 0;
+}
+
+/* DIR/base.ini (the first run's scene) and DIR/plan.ini: a zip axis for every scene key whose
+ * value differs between the points (seed index 0's runs, one per group). */
+static int write_plan(const struct sp_plan *p, const struct opts *o, char *path, size_t len)
+{
+    size_t ng = p->n_groups;
+    static struct key_list lists[2 * SP_MAX_BODIES + 2 * SP_MAX_GRID];
+    const struct sp_job *first = NULL;
+    for (size_t g = 0; g < ng; g++) {
+        const struct sp_job *j = NULL;
+        for (size_t k = 0; k < p->n_jobs && !j; k++)
+            if (p->jobs[k].kind == SP_RUN && p->jobs[k].group == (int)g &&
+                p->jobs[k].seed_index == 0)
+                j = &p->jobs[k];
+        if (!j)
+            return -1;
+        if (!g)
+            first = j;
+        memset(&lists[g], 0, sizeof lists[g]);
+        dem_scene_each(&j->scene, list_cb, &lists[g]);
+    }
+    char base[SP_PATH + 32];
+    snprintf(base, sizeof base, "%s/base.ini", p->out_dir);
+    struct dem_scene b = first->scene;
+    b.seed = p->seed0;
+    snprintf(b.name, sizeof b.name, "scaling-%s", p->mode == SP_GRAVITY ? "gravity"
+                                                                         : "critical-speed");
+    size_t need = dem_scene_format(&b, NULL, 0);
+    char *text = malloc(need);
+    if (!text)
+        return -1;
+    dem_scene_format(&b, text, need);
+    FILE *f = fopen(base, "w");
+    int bad = !f || fputs(text, f) < 0;
+    if (f && fclose(f))
+        bad = 1;
+    free(text);
+    snprintf(path, len, "%s/plan.ini", p->out_dir);
+    f = bad ? NULL : fopen(path, "w");
+    if (!f) {
+        fprintf(stderr, "regolith scaling: cannot write %s and %s\n", base, path);
+        return -1;
+    }
+    fprintf(f, "# written by: %s\n# the same sweep by hand: regolith sweep run %s -o DIR\n",
+            p->command, path);
+    fprintf(f, "[plan]\nname = %s\nscene = base.ini\ncombine = zip\nseeds = %llu..%llu\n",
+            b.name, (unsigned long long)p->seed0,
+            (unsigned long long)(p->seed0 + p->n_seeds - 1));
+    fprintf(f, "cycles = %.17g\nstop = %s\ncheckpoint_minutes = %.17g\nbeds = %s\n", p->cycles,
+            p->on_surface ? "surfaced" : "cycles", o->ckpt_min,
+            p->mode == SP_GRAVITY ? "rescaled" : "poured");
+    size_t n_axes = 0;
+    for (size_t k = 0; k < lists[0].n; k++) {
+        int differs = 0;
+        for (size_t g = 1; g < ng; g++)
+            differs |= strcmp(lists[g].value[k], lists[0].value[k]) != 0;
+        if (!differs)
+            continue;
+        fprintf(f, "\n[axis %s_%s]\nkeys = %s.%s\nvalues = ", lists[0].section[k],
+                lists[0].key[k], lists[0].section[k], lists[0].key[k]);
+        for (size_t g = 0; g < ng; g++)
+            fprintf(f, "%s%s", g ? ",\n    " : "", /* one a line: inih reads 200 */
+                    lists[g].value[k][0] ? lists[g].value[k] : "\"\"");
+        fprintf(f, "\n");
+        n_axes++;
+    }
+    if (!n_axes) /* one point: an axis of one value */
+        fprintf(f, "\n[axis point]\nkeys = stop.persist\nvalues = %llu\n",
+                (unsigned long long)first->scene.stop.persist);
+    bad = fclose(f) != 0;
+    return bad ? -1 : 0;
+}
+
 int cmd_scaling(int argc, char **argv)
 {
     static struct opts o;
@@ -680,8 +757,7 @@ int cmd_scaling(int argc, char **argv)
     plan.quick = o.quick;
     plan.test_size = o.test_size;
     plan.quiet = o.quiet;
-    long cores = sysconf(_SC_NPROCESSORS_ONLN);
-    plan.n_workers = o.jobs ? o.jobs : cores > 0 ? (int)cores : 1;
+    plan.n_workers = o.jobs ? o.jobs : sweep_default_jobs();
     static char out_default[SP_PATH];
     snprintf(out_default, sizeof out_default, "results/scaling-%s%s",
              o.mode == SP_GRAVITY ? "gravity" : "critical-speed",
@@ -708,72 +784,66 @@ int cmd_scaling(int argc, char **argv)
         free(plan.jobs);
         return rc;
     }
-    const char *sub[] = {"", "/runs", "/beds", "/scenes", "/logs"};
-    for (size_t i = 0; i < 5; i++) {
-        char d[SP_PATH + 16];
-        snprintf(d, sizeof d, "%s%s", plan.out_dir, sub[i]);
-        if (make_dir(d)) {
-            fprintf(stderr, "regolith scaling: cannot create the folder '%s': %s\n", d,
-                    strerror(errno));
-            free(plan.jobs);
-            return EXIT_RUN_ERROR;
-        }
-    }
-    size_t n_done = 0, n_runs = 0;
-    for (size_t k = 0; k < plan.n_jobs; k++) {
-        struct sp_job *j = &plan.jobs[k];
-        snprintf(j->scene_path, sizeof j->scene_path, "%s/scenes/%s.ini", plan.out_dir, j->name);
-        char why[1200];
-        int f = sp_job_finished(j, why, sizeof why);
-        if (f < 0) {
-            fprintf(stderr, "regolith scaling: %s\n", why);
-            free(plan.jobs);
-            return EXIT_USAGE;
-        }
-        j->state = f ? SP_DONE : SP_QUEUED;
-        j->was_done = f;
-        j->fraction = f;
-        n_done += (size_t)f;
-        n_runs += j->kind == SP_RUN;
-    }
-    for (size_t k = 0; k < plan.n_jobs; k++) {
-        /* every job's scene as `regolith run` would check it (a body's gravity included) */
-        char err[2048];
-        if (dem_scene_check_numerics(&plan.jobs[k].scene, plan.jobs[k].a_g, plan.jobs[k].name,
-                                     err, sizeof err)) {
-            fprintf(stderr, "regolith scaling: %s", err);
-            free(plan.jobs);
-            return EXIT_USAGE;
-        }
-    }
-    for (size_t k = 0; k < plan.n_jobs; k++)
-        if (write_scene_file(&plan.jobs[k])) {
-            fprintf(stderr, "regolith scaling: cannot write %s\n", plan.jobs[k].scene_path);
-            free(plan.jobs);
-            return EXIT_RUN_ERROR;
-        }
-    if (!plan.quiet)
-        fprintf(stderr,
-                "scaling %s: %zu jobs (%zu pours, %zu runs of at most %g cycles, %zu seed%s), "
-                "%zu already finished; %d at a time; output in %s\n",
-                o.mode == SP_GRAVITY ? "gravity" : "critical-speed", plan.n_jobs,
-                plan.n_jobs - n_runs, n_runs, plan.cycles, plan.n_seeds,
-                plan.n_seeds == 1 ? "" : "s", n_done, plan.n_workers, plan.out_dir);
-    int interrupted = 0;
-    int n_bad = sp_pool_run(&plan, &interrupted);
-    if (interrupted) {
-        size_t fin = 0;
-        for (size_t k = 0; k < plan.n_jobs; k++)
-            fin += plan.jobs[k].state == SP_DONE;
-        fprintf(stderr, "regolith scaling: interrupted with %zu of %zu jobs finished; run the "
-                        "same command again to resume\n",
-                fin, plan.n_jobs);
+    /* the plan, run through the sweep engine: DIR/base.ini is the first run's scene, and one
+     * zip axis per scene key that differs between the points */
+    if (make_dir(plan.out_dir)) {
+        fprintf(stderr, "regolith scaling: cannot create the folder '%s': %s\n", plan.out_dir,
+                strerror(errno));
         free(plan.jobs);
         return EXIT_RUN_ERROR;
+    }
+    char plan_path[SP_PATH + 32];
+    if (write_plan(&plan, &o, plan_path, sizeof plan_path)) {
+        free(plan.jobs);
+        return EXIT_RUN_ERROR;
+    }
+    struct sw_manifest m;
+    int submitted = 0, n_bad = 0;
+    rc = sweep_execute(plan_path, plan.out_dir, o.jobs, 0, o.quiet, &o.slurm, "scaling", &m,
+                       &submitted, &n_bad);
+    if (o.slurm.on || (rc && rc != EXIT_RUN_ERROR) || !m.runs || (rc && !n_bad)) {
+        if (submitted)
+            fprintf(stderr, "regolith scaling: when the jobs are done, run the same command "
+                            "without --slurm (it finds every run finished) to write the summary; "
+                            "`regolith sweep status %s` follows them\n",
+                    plan.out_dir);
+        sw_manifest_free(&m);
+        free(plan.jobs);
+        return rc;
+    }
+    /* the analysis reads the runs the engine made: point i is group i */
+    free(plan.jobs);
+    plan.jobs = NULL;
+    plan.n_jobs = plan.cap_jobs = 0;
+    char mwhy[2048];
+    if (m.n_points != plan.n_groups ||
+        sw_plan_jobs(&m, 0, m.n_runs, 1, &plan, mwhy, sizeof mwhy)) {
+        fprintf(stderr, "regolith scaling: the sweep in %s does not match the plan: %s\n",
+                plan.out_dir, m.n_points != plan.n_groups ? "other points" : mwhy);
+        sw_manifest_free(&m);
+        free(plan.jobs);
+        return EXIT_RUN_ERROR;
+    }
+    sw_manifest_free(&m);
+    for (size_t k = 0; k < plan.n_jobs; k++) {
+        char w[1200];
+        plan.jobs[k].state = sp_job_finished(&plan.jobs[k], w, sizeof w) == 1 ? SP_DONE
+                                                                             : SP_FAILED;
     }
     static struct sp_analysis an;
     memset(&an, 0, sizeof an);
     int status = n_bad ? EXIT_RUN_ERROR : EXIT_OK;
+    if (!n_bad) {
+        struct sw_manifest mc;
+        size_t missing = 0;
+        char cwhy[2048];
+        if (sw_manifest_read(plan.out_dir, &mc, cwhy, sizeof cwhy) ||
+            sw_collect(&mc, &missing, cwhy, sizeof cwhy)) {
+            fprintf(stderr, "regolith scaling: the sweep table: %s\n", cwhy);
+            status = EXIT_RUN_ERROR;
+        }
+        sw_manifest_free(&mc);
+    }
     char why[1024], path[SP_PATH + 32];
     if (sp_analyse(&plan, &an)) {
         fprintf(stderr, "regolith scaling: out of memory in the analysis\n");

@@ -161,6 +161,8 @@ static void section_start(struct load_ctx *c, const char *section, int line)
     }
 }
 
+static int continued_line; /* the current line is an indented continuation */
+
 static int handler(void *user, const char *section, const char *name, const char *value,
                    int line)
 {
@@ -315,6 +317,16 @@ static int handler(void *user, const char *section, const char *name, const char
             c->axis_keys_line[a] = line;
             snprintf(c->axis_keys[a], sizeof c->axis_keys[a], "%s", value);
         } else if (!strcmp(name, "values")) {
+            if (c->axis_values_line[a] && continued_line) {
+                size_t u = strlen(c->axis_values[a]);
+                if (u + strlen(value) + 3 >= sizeof c->axis_values[a])
+                    add_error(c, line, section, name, "longer than %zu characters",
+                              sizeof c->axis_values[a] - 1);
+                else
+                    snprintf(c->axis_values[a] + u, sizeof c->axis_values[a] - u, "%s%s",
+                             u && c->axis_values[a][u - 1] != ',' ? ", " : " ", value);
+                return 1;
+            }
             if (c->axis_values_line[a]) {
                 add_error(c, line, section, name, "given twice (first on line %d)",
                           c->axis_values_line[a]);
@@ -339,6 +351,7 @@ static int handler(void *user, const char *section, const char *name, const char
 struct reader {
     FILE *f;
     int line;
+    int cont; /* the line starts with a blank: inih continues the previous key with it */
     struct load_ctx *c;
 };
 
@@ -348,6 +361,19 @@ static char *read_line(char *str, int num, void *stream)
     char *s = fgets(str, num, r->f);
     if (s) {
         r->line++;
+        size_t n = strlen(s);
+        if (n && s[n - 1] != '\n' && !feof(r->f)) {
+            /* longer than inih's line buffer: say so, and drop the rest of the line */
+            add_error(r->c, r->line, "?", NULL,
+                      "line longer than %d characters: continue a list on indented lines", num - 2);
+            int ch;
+            while ((ch = fgetc(r->f)) != EOF && ch != '\n')
+                ;
+            s[0] = '\0';
+            return s;
+        }
+        r->cont = s[0] == ' ' || s[0] == '\t';
+        continued_line = r->cont;
         const char *q = s;
         while (*q == ' ' || *q == '\t')
             q++;
@@ -471,10 +497,13 @@ static void parse_axis(struct load_ctx *c, size_t a)
     for (char *save = NULL, *t = strtok_r(vb, ",", &save); t; t = strtok_r(NULL, ",", &save)) {
         t = trim(t);
         if (!*t || strlen(t) >= SW_VALUE) {
-            add_error(c, line, sec, "values", "a value must have 1-%d characters", SW_VALUE - 1);
+            add_error(c, line, sec, "values", "a value must have 1-%d characters (\"\" is the "
+                      "empty text)", SW_VALUE - 1);
             continue;
         }
-        for (size_t i = 0; i < ax->n_values; i++)
+        if (!strcmp(t, "\"\""))
+            t[0] = '\0'; /* the empty text, e.g. [gravity] body when kind = vector */
+        for (size_t i = 0; i < ax->n_values && !c->p->zip; i++)
             if (!strcmp(ax->values[i], t))
                 add_error(c, line, sec, "values", "'%s' given twice", t);
         snprintf(ax->values[ax->n_values++], SW_VALUE, "%s", t);

@@ -14,7 +14,7 @@ test('run_resume', find_program('test_run.sh'),
   args : [regolith_exe, meson.project_source_root()],
   suite : 'pipelines', timeout : 300, is_parallel : false)
 test('scaling', find_program('test_scaling.sh'),
-  args : [regolith_exe, png_check],
+  args : [regolith_exe, png_check, meson.project_source_root()],
   env : report_env, suite : 'pipelines', timeout : 420, is_parallel : false)
 test('sweep', find_program('test_sweep.sh'),
   args : [regolith_exe, meson.project_source_root()],

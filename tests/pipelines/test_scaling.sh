@@ -14,10 +14,13 @@
 #  3. resume: a sweep interrupted with SIGINT keeps its finished run files (same inode and
 #     mtime after the rerun), resumes or redoes the rest, and every run is bit-identical in its
 #     observables to the uninterrupted sweep of test 2;
-#  4. critical-speed runs on the tiny bed and writes its summary.
-# usage: test_scaling.sh REGOLITH PNG_CHECK
+#  4. critical-speed runs on the tiny bed and writes its summary;
+#  5. both commands run the plans shipped in data/plans/ through the sweep engine (same run ids
+#     as `regolith sweep plan`), their folders answer `sweep status` and `sweep collect`, and they
+#     take the sweep's backend options (--slurm-dry-run writes the array scripts).
+# usage: test_scaling.sh REGOLITH PNG_CHECK [SOURCE_ROOT]
 set -u
-regolith=$1 png_check=$2
+regolith=$1 png_check=$2 src=${3:-$(cd "$(dirname "$0")/../.." && pwd)}
 tmp=$(mktemp -d)
 trap 'rm -rf "$tmp"' EXIT
 n_fail=0
@@ -151,6 +154,19 @@ for f in summary.h5 summary.json summary.html heights.png; do
   [ -s "$tmp/c/$f" ] || fail "critical-speed: $f missing or empty"
 done
 grep -q "critical oscillation speed" "$tmp/c.out" || fail "critical-speed prints no result line"
+
+# 5. the shipped plans, the sweep engine's folder, the backend options
+"$regolith" sweep status "$tmp/c" >"$tmp/st" && grep -q "runs 3 done, 0 running, 0 failed, 0 pending" "$tmp/st" || fail "sweep status of the critical-speed folder: $(cat "$tmp/st")"
+"$regolith" sweep collect "$tmp/c" >/dev/null && [ "$(wc -l <"$tmp/c/summary.csv")" -eq 4 ] || fail "sweep collect of the critical-speed folder"
+[ -s "$tmp/g/summary.csv" ] && [ "$(wc -l <"$tmp/g/summary.csv")" -eq 8 ] || fail "gravity wrote no sweep table (summary.csv)"
+for cmd in gravity critical-speed; do
+  "$regolith" scaling $cmd --slurm-dry-run --partition debug -o "$tmp/dry-$cmd" >"$tmp/dry.out" 2>&1 || fail "scaling $cmd --slurm-dry-run: $(tail -2 "$tmp/dry.out")"
+  grep -q "#SBATCH --partition=debug" "$tmp/dry-$cmd/sweep.sbatch" || fail "scaling $cmd: no sweep.sbatch"
+  "$regolith" sweep plan "$src/data/plans/$cmd.ini" --runs | awk '/^  run/ {sub(":", "", $2); print $2}' | sort >"$tmp/ids-shipped"
+  awk -F'\t' '$1 == "run" {print $3}' "$tmp/dry-$cmd/sweep.tsv" | sort >"$tmp/ids-cmd"
+  [ -s "$tmp/ids-cmd" ] && cmp -s "$tmp/ids-shipped" "$tmp/ids-cmd" && echo "ok: scaling $cmd runs data/plans/$cmd.ini ($(wc -l <"$tmp/ids-cmd") runs, same ids)" \
+    || fail "scaling $cmd does not run data/plans/$cmd.ini: $(diff "$tmp/ids-shipped" "$tmp/ids-cmd" | head -3)"
+done
 
 echo "$n_fail failure(s)"
 [ "$n_fail" -eq 0 ]
