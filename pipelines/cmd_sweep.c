@@ -371,7 +371,7 @@ static int submit_slurm(const char *dir, const struct sw_manifest *m, const stru
     shell_quote(adir, qdir, sizeof qdir);
     size_t k = so->chunk ? so->chunk : 1;
     size_t n_tasks = (m->n_runs + k - 1) / k;
-    char cmd_beds[3 * PATH_MAX], cmd_runs[3 * PATH_MAX];
+    char cmd_beds[5 * PATH_MAX], cmd_runs[5 * PATH_MAX];
     snprintf(cmd_beds, sizeof cmd_beds, "%s sweep task %s \"$SLURM_ARRAY_TASK_ID\" --bed", qself,
              qdir);
     snprintf(cmd_runs, sizeof cmd_runs, "%s sweep task %s \"$SLURM_ARRAY_TASK_ID\" --chunk %zu",

@@ -462,10 +462,11 @@ static void status_line(const struct sp_plan *plan, double t0, double work0)
     char eta[32], elapsed[32];
     pipeline_format_duration(rate > 0 ? remaining / rate : NAN, eta, sizeof eta);
     pipeline_format_duration(el, elapsed, sizeof elapsed);
-    fprintf(stderr, "%s: %zu/%zu done, %zu running [%s], %zu queued%s%s; %s elapsed, "
-                    "ETA <= %s\n", SP_TAG(plan),
-            n_done, plan->n_jobs, n_run, running, n_queue, n_bad ? ", failed: " : "",
-            n_bad ? "see above" : "", elapsed, eta);
+    char failed[64] = "";
+    if (n_bad)
+        snprintf(failed, sizeof failed, ", %zu failed (see above)", n_bad);
+    fprintf(stderr, "%s: %zu/%zu done, %zu running [%s], %zu queued%s; %s elapsed, ETA <= %s\n",
+            SP_TAG(plan), n_done, plan->n_jobs, n_run, running, n_queue, failed, elapsed, eta);
 }
 
 int sp_pool_run(struct sp_plan *plan, int *interrupted)

@@ -519,8 +519,9 @@ struct dem_run_options {
     dem_progress_fn progress;
     void *ctx;
     uint64_t progress_every;    /* steps between progress calls; 0 = 2000 */
-    const char *bed_file;       /* if set, the run file's /bed group records the bed it started */
-    const char *bed_material;   /* from and the [material] text that bed was poured with */
+    const char *bed_file;       /* if set, recorded in the run file's /bed group (file): the bed
+                                   the run started from */
+    const char *bed_material;   /* /bed material: the [material] keys that bed was poured with */
 };
 
 struct dem_run_summary {

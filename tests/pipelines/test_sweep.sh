@@ -157,6 +157,22 @@ echo garbage >"$victim"
 grep -q "start $(basename "$victim" .h5)" "$tmp/a3.err" && [ "$(grep -c 'sweep: start' "$tmp/a3.err")" -eq 1 ] \
   && ok "a broken run file (and only it) is rerun" || fail "broken run: $(cat "$tmp/a3.err")"
 
+# a run that fails is retried once, then reported (status names its error and log); the next
+# invocation runs it again. The fault: its run file's temporary name is taken by a folder.
+victim=$(ls "$tmp/a/runs"/*.h5 | tail -1)
+vid=$(basename "$victim" .h5)
+rm "$victim"; mkdir "$victim.tmp"
+"$regolith" sweep run "$plan" -o "$tmp/a" --test-size -j 2 >/dev/null 2>"$tmp/f.err"; rc=$?
+[ $rc -eq 1 ] && grep -q "$vid failed (.*); retrying it once" "$tmp/f.err" && grep -q "FAILED $vid" "$tmp/f.err" \
+  && [ "$(grep -c "start $vid" "$tmp/f.err")" -eq 2 ] && ok "a failing run is retried once, then reported" \
+  || fail "failing run: exit $rc: $(cat "$tmp/f.err")"
+"$regolith" sweep status "$tmp/a" >"$tmp/st"; rc=$?
+[ $rc -eq 1 ] && grep -q "^failed  run $vid: .*tmp.*(log .*logs/$vid.log)" "$tmp/st" && grep -q "3 done, 0 running, 1 failed" "$tmp/st" \
+  && ok "status: $(grep "^failed" "$tmp/st" | cut -c1-120)" || fail "status of a failed run: $(cat "$tmp/st")"
+rmdir "$victim.tmp"
+"$regolith" sweep run "$plan" -o "$tmp/a" --test-size -j 2 >/dev/null 2>&1 && "$regolith" sweep status "$tmp/a" >"$tmp/st" \
+  && grep -q "4 done, 0 running, 0 failed" "$tmp/st" || fail "the failed run did not recover: $(cat "$tmp/st")"
+
 # interrupted sweep resumes to the same bits
 sed 's/^cycles = .*/cycles = 20/; s/^checkpoint_minutes = .*/checkpoint_minutes = 0/' "$plan" | sed "s|^scene = .*|scene = $scene|" >"$tmp/long.ini"
 "$regolith" sweep run "$tmp/long.ini" -o "$tmp/full" --test-size -j 2 --quiet 2>/dev/null || fail "uninterrupted long sweep"
