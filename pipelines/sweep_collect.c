@@ -291,7 +291,19 @@ int sw_collect(const struct sw_manifest *m, size_t *n_missing, char *why, size_t
         static const char *const pn[6] = {"n_runs", "n_read", "n_surfaced", "rise_cycle_mean",
                                           "rise_cycle_se", "n_unsurfaced_at_cycles_plus_1"};
         double *pv = calloc(np ? np : 1, sizeof *pv);
-        bad |= g < 0 || !pv;
+        char (*pvals)[SW_VALUE] = calloc(np ? np : 1, sizeof *pvals);
+        bad |= g < 0 || !pv || !pvals;
+        for (size_t c = 0; c < nk && !bad; c++) { /* each point's axis values */
+            for (size_t p = 0; p < np; p++) {
+                size_t first = 0;
+                while (first < nr && m->runs[first].point != p)
+                    first++;
+                snprintf(pvals[p], SW_VALUE, "%s",
+                         first < nr ? m->runs[first].values[key_axis[c]] : "");
+            }
+            bad |= put_strings(g, keys[c], pvals[0], SW_VALUE, np);
+        }
+        free(pvals);
         for (int c = 0; c < 6 && !bad; c++) {
             for (size_t p = 0; p < np; p++)
                 pv[p] = pt[6 * p + c];

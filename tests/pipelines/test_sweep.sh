@@ -233,6 +233,21 @@ mkdir -p "$tmp/fake"; printf '#!/bin/sh\necho "sbatch: error: invalid partition 
 PATH=$tmp/fake:$PATH "$regolith" sweep run "$plan" -o "$tmp/s" --test-size --slurm --partition nope >"$tmp/out" 2>"$tmp/err"; rc=$?
 [ $rc -eq 1 ] && grep -q "sbatch refused.*invalid partition.*nothing was submitted" "$tmp/err" && ok "sbatch refusing: clear message" \
   || fail "sbatch refusing: exit $rc: $(cat "$tmp/err")"
+# the pours accepted, the runs refused: the pours job is cancelled, nothing is left submitted
+printf '#!/bin/sh\ncase "$*" in *beds.sbatch*) echo 4242;; *) echo "sbatch: error: QOSMaxSubmitJobPerUserLimit" >&2; exit 1;; esac\n' >"$tmp/fake/sbatch"
+printf '#!/bin/sh\necho "$*" >>"%s/scancelled"\n' "$tmp" >"$tmp/fake/scancel"; chmod +x "$tmp/fake/sbatch" "$tmp/fake/scancel"
+PATH=$tmp/fake:$PATH "$regolith" sweep run "$plan" -o "$tmp/s" --test-size --slurm >"$tmp/out" 2>"$tmp/err"; rc=$?
+[ $rc -eq 1 ] && grep -q "QOSMaxSubmitJobPerUserLimit.*the beds job was cancelled: nothing is left submitted" "$tmp/err" \
+  && grep -qx "4242" "$tmp/scancelled" && ok "runs refused after the pours: the pours job 4242 is cancelled" \
+  || fail "half submission: exit $rc: $(cat "$tmp/err") scancel: $(cat "$tmp/scancelled" 2>/dev/null)"
+# -j defaults to the CPUs this process may use
+if command -v taskset >/dev/null; then
+  taskset -c 0 "$regolith" sweep run "$tmp/plus.ini" -o "$tmp/a" --test-size 2>&1 | grep -q "; 1 at a time" \
+    && ok "-j defaults to the affinity mask (taskset -c 0: 1 at a time)" || fail "-j default ignores the affinity mask"
+fi
+h5dump -H "$tmp/a/summary.h5" | grep -q 'GROUP "points"' && h5dump -d /points/material.eps_n "$tmp/a/summary.h5" | grep -q '"0.5"' \
+  || fail "summary.h5 /points lacks the axis values"
+
 # tasks run by hand (what the arrays do), on the dry run's fresh folder: without its bed a task
 # fails and says why; after the pours it runs its chunk
 "$regolith" sweep task "$tmp/s" 1 --chunk 3 >/dev/null 2>"$tmp/err"; rc=$?
