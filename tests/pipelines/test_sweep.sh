@@ -8,12 +8,16 @@
 #     axis keeps the old ids); runs that only change material share a bed;
 #  3. `sweep run` locally; a rerun redoes nothing (same inode and mtime); an interrupted sweep
 #     (SIGINT) resumes and gives bit-identical observables; a run file that no longer reads back
-#     is rerun; another plan's folder is refused naming its first differing run;
+#     is rerun; a run that fails (its output's temporary name is taken) is retried once, reported
+#     by status with its error and log, and rerun by the next invocation; another plan's folder
+#     is refused naming its first differing run; -j follows the affinity mask (taskset);
 #  4. `regolith run DIR/scenes/ID.ini --bed DIR/beds/BED.h5` reproduces a run bit for bit, and the
 #     run file's /bed group names the bed and its material; `run --bed` accepts a bed poured with
 #     another mu_s and refuses one with another particle count;
-#  5. status / collect; --slurm-dry-run prints the array scripts; without sbatch on PATH --slurm
-#     fails with a clear message and submits nothing.
+#  5. status / collect; --slurm-dry-run prints the array scripts; without sbatch on PATH, or with
+#     an sbatch that refuses, --slurm fails with a clear message and leaves nothing submitted (a
+#     pours job accepted before the runs were refused is scancelled); tasks run by hand (what the
+#     arrays run) give the local pool's table.
 # usage: test_sweep.sh REGOLITH SOURCE_ROOT
 set -u
 regolith=$1 src=$2
