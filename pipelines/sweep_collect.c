@@ -4,7 +4,8 @@
  * others), bed depth, run time and rate come from its run file's /summary; rise time and speed
  * and the final intruder height from the scaling library's measure of its observables
  * (scaling_rise_measure, M14 D5-D6). A point's rise cycle is mean +- se over all its runs with
- * each unsurfaced run entered at (cycles run + 1): a lower bound, so unsurfaced runs are
+ * each unsurfaced run entered at its length in cycles (its rise, if any, comes later: a lower
+ * bound), so unsurfaced runs are
  * counted, not dropped (scaling_stats_compute). Every number is printed with %.17g, and rows
  * are in manifest order, so the same run files give the same table bit for bit whichever
  * backend ran them (apart from the run time and rate columns, which are the runs' own
@@ -104,9 +105,13 @@ int sw_collect(const struct sw_manifest *m, size_t *n_missing, char *why, size_t
     size_t nr = m->n_runs;
     double *col = calloc((nr ? nr : 1) * N_COLS, sizeof *col);
     double *seed = calloc(nr ? nr : 1, sizeof *seed);
-    if (!col || !seed) {
+    struct scaling_rise *rises = calloc(nr ? nr : 1, sizeof *rises);
+    unsigned char *measured = calloc(nr ? nr : 1, 1);
+    if (!col || !seed || !rises || !measured) {
         free(col);
         free(seed);
+        free(rises);
+        free(measured);
         free(plan.jobs);
         snprintf(why, len, "out of memory");
         return -1;
@@ -141,6 +146,8 @@ int sw_collect(const struct sw_manifest *m, size_t *n_missing, char *why, size_t
         struct sp_run_result res;
         sp_read_run(j, &res);
         if (res.rise_ok) {
+            rises[r] = res.rise;
+            measured[r] = 1;
             if (res.rise.verdict == SCALING_VERDICT_YES) {
                 row[C_TIME] = res.rise.rise_time;
                 row[C_SPEED] = res.rise.rise_speed;
@@ -183,45 +190,41 @@ int sw_collect(const struct sw_manifest *m, size_t *n_missing, char *why, size_t
         fprintf(f, ",%s,%s\n", REGOLITH_VERSION, REGOLITH_GIT_REVISION);
     }
     int bad = fclose(f) != 0 || rename(tmp, path);
-    /* points.csv: mean +- se of the rise cycle, unsurfaced runs entered at cycles run + 1 */
+    /* points.csv: mean +- se of the rise cycle over every measured run (censored) */
     size_t np = m->n_points;
-    double *pt = calloc((np ? np : 1) * 6, sizeof *pt); /* n_runs n_read n_surf mean se n_lower */
-    double *x = calloc(nr ? nr : 1, sizeof *x);
-    if (!pt || !x) {
+    double *pt = calloc((np ? np : 1) * 6, sizeof *pt); /* runs measured surf mean se unsurf */
+    struct scaling_rise *pr = calloc(nr ? nr : 1, sizeof *pr);
+    if (!pt || !pr) {
         free(pt);
-        free(x);
+        free(pr);
         free(col);
         free(seed);
+        free(rises);
+        free(measured);
         snprintf(why, len, "out of memory");
         return -1;
     }
     for (size_t p = 0; p < np; p++) {
-        size_t n = 0, nrun = 0, nsurf = 0, nlow = 0;
+        size_t n = 0, nrun = 0;
         for (size_t i = 0; i < nr; i++) {
             if (m->runs[i].point != p)
                 continue;
             nrun++;
-            const double *row = col + i * N_COLS;
-            if (isnan(row[C_CYCLES]))
-                continue;
-            if (row[C_SURF] == 1) {
-                nsurf++;
-                x[n++] = row[C_RISE0];
-            } else {
-                nlow++;
-                x[n++] = floor(row[C_CYCLES]) + 1;
-            }
+            if (measured[i])
+                pr[n++] = rises[i];
         }
-        double mean = NAN, se = NAN;
-        struct scaling_stats st;
+        struct scaling_ensemble ens;
         struct scaling_error e;
-        if (n >= 2 && !scaling_stats_compute(x, n, &st, &e))
-            mean = st.mean, se = st.se;
-        else if (n == 1)
-            mean = x[0];
-        double v[6] = {(double)nrun, (double)n, (double)nsurf, mean, se, (double)nlow};
+        double mean = NAN, se = NAN, nsurf = 0;
+        if (n && !scaling_ensemble_compute(pr, n, &ens, &e)) {
+            mean = ens.rise_cycle_censored.mean;
+            se = ens.rise_cycle_censored.se;
+            nsurf = (double)ens.n_surfaced;
+        }
+        double v[6] = {(double)nrun, (double)n, nsurf, mean, se, (double)n - nsurf};
         memcpy(pt + 6 * p, v, sizeof v);
     }
+    free(pr);
     snprintf(path, sizeof path, "%s/points.csv", m->dir);
     snprintf(tmp, sizeof tmp, "%s.tmp", path);
     f = fopen(tmp, "w");
@@ -229,8 +232,7 @@ int sw_collect(const struct sw_manifest *m, size_t *n_missing, char *why, size_t
         fprintf(f, "point,plan");
         for (size_t c = 0; c < nk; c++)
             fprintf(f, ",%s", keys[c]);
-        fprintf(f, ",n_runs,n_read,n_surfaced,rise_cycle_mean,rise_cycle_se,n_unsurfaced_at_"
-                   "cycles_plus_1\n");
+        fprintf(f, ",n_runs,n_measured,n_surfaced,rise_cycle_mean,rise_cycle_se,n_unsurfaced\n");
         for (size_t p = 0; p < np; p++) {
             size_t first = 0;
             while (first < nr && m->runs[first].point != p)
@@ -288,8 +290,8 @@ int sw_collect(const struct sw_manifest *m, size_t *n_missing, char *why, size_t
         free(vals);
         free(v);
         g = H5Gcreate2(h, "points", H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT);
-        static const char *const pn[6] = {"n_runs", "n_read", "n_surfaced", "rise_cycle_mean",
-                                          "rise_cycle_se", "n_unsurfaced_at_cycles_plus_1"};
+        static const char *const pn[6] = {"n_runs", "n_measured", "n_surfaced",
+                                          "rise_cycle_mean", "rise_cycle_se", "n_unsurfaced"};
         double *pv = calloc(np ? np : 1, sizeof *pv);
         char (*pvals)[SW_VALUE] = calloc(np ? np : 1, sizeof *pvals);
         bad |= g < 0 || !pv || !pvals;
@@ -319,9 +321,10 @@ int sw_collect(const struct sw_manifest *m, size_t *n_missing, char *why, size_t
             remove(tmp);
     }
     free(pt);
-    free(x);
     free(col);
     free(seed);
+    free(rises);
+    free(measured);
     if (bad) {
         snprintf(why, len, "%s: writing the table failed", m->dir);
         return -1;

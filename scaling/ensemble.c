@@ -64,10 +64,10 @@ enum scaling_status scaling_ensemble_compute(const struct scaling_rise *runs, si
                                  i);
     }
 
-    double *cyc = malloc(4 * n_runs * sizeof *cyc);
+    double *cyc = malloc(5 * n_runs * sizeof *cyc);
     if (!cyc)
         return scaling_fail_(err, SCALING_ERR_NOMEM, "ensemble: %zu runs", n_runs);
-    double *tim = cyc + n_runs, *spd = tim + n_runs, *fin = spd + n_runs;
+    double *tim = cyc + n_runs, *spd = tim + n_runs, *fin = spd + n_runs, *cens = fin + n_runs;
     size_t n_yes = 0, n_fin = 0;
     double lower_sum = 0;
     ensemble->n_runs = n_runs;
@@ -80,12 +80,14 @@ enum scaling_status scaling_ensemble_compute(const struct scaling_rise *runs, si
             spd[n_yes] = r->rise_speed;
             n_yes++;
             lower_sum += (double)r->rise_cycle;
+            cens[i] = (double)r->rise_cycle;
         } else {
             if (r->verdict == SCALING_VERDICT_NO)
                 ensemble->n_no++;
             else
                 ensemble->n_undecided++;
             lower_sum += (double)r->last_sampled + 1.0;
+            cens[i] = (double)r->last_sampled + 1.0;
         }
         if (r->has_final)
             fin[n_fin++] = r->final_ratio;
@@ -97,6 +99,7 @@ enum scaling_status scaling_ensemble_compute(const struct scaling_rise *runs, si
     stats_fill(spd, n_yes, &ensemble->rise_speed);
     stats_fill(fin, n_fin, &ensemble->final_ratio);
     ensemble->rise_cycle_lower = lower_sum / (double)n_runs;
+    stats_fill(cens, n_runs, &ensemble->rise_cycle_censored);
     free(cyc);
     return scaling_ok_(err);
 }

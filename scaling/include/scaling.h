@@ -212,6 +212,8 @@ struct scaling_ensemble {
     struct scaling_stats rise_speed;  /* [cm/s] over surfaced runs */
     struct scaling_stats final_ratio; /* [-] z_l / (2 z̄_s) at final_cycle, runs with has_final */
     double rise_cycle_lower;          /* [-] censored lower bound on the mean rise cycle */
+    struct scaling_stats rise_cycle_censored; /* [-] over every run, an unsurfaced one entered
+                                                 at last_sampled + 1 (mean = rise_cycle_lower) */
 };
 
 /* Summarise n_runs >= 1 results of scaling_rise_measure(). Statistics with fewer than two runs

@@ -74,6 +74,18 @@ static void test_ensemble(void)
         vs += 20.0 / (r[i].rise_cycle * TWO_PI / OMEGA) / 4.0;
     CHECK_REL(e.rise_speed.mean, vs, 1e-14);
     CHECK_REL(e.rise_cycle_lower, (90 + 92 + 94 + 100 + 151 + 151) / 6.0, 1e-14);
+    /* the same bound as statistics over every run: values 90 92 94 100 151 151 */
+    CHECK(e.rise_cycle_censored.n == 6);
+    CHECK_REL(e.rise_cycle_censored.mean, e.rise_cycle_lower, 1e-15);
+    {
+        const double v[6] = {90, 92, 94, 100, 151, 151};
+        double m = 678.0 / 6.0, ss = 0;
+        for (int i = 0; i < 6; i++)
+            ss += (v[i] - m) * (v[i] - m);
+        CHECK_REL(e.rise_cycle_censored.sd, sqrt(ss / 5.0), 1e-13);
+        CHECK_REL(e.rise_cycle_censored.se, sqrt(ss / 5.0) / sqrt(6.0), 1e-13);
+        CHECK(e.rise_cycle_censored.min == 90 && e.rise_cycle_censored.max == 151);
+    }
     CHECK(e.final_ratio.n == 6);
     CHECK_REL(e.final_ratio.mean, (5 * 1.25 + 0.75) / 6.0, 1e-14);
     MEASURE("ensemble: mean rise cycle of surfaced runs", e.rise_cycle.mean, "cycles");
@@ -86,6 +98,8 @@ static void test_ensemble(void)
     CHECK(scaling_ensemble_compute(r + 4, 2, &e, &err) == SCALING_OK);
     CHECK(e.n_surfaced == 0 && e.rise_cycle.n == 0 && isnan(e.rise_cycle.mean));
     CHECK(e.fraction_surfaced == 0 && e.rise_cycle_lower == 151);
+    CHECK(e.rise_cycle_censored.n == 2 && e.rise_cycle_censored.mean == 151 &&
+          e.rise_cycle_censored.sd == 0);
 
     /* Refusals. */
     CHECK(scaling_ensemble_compute(r, 0, &e, &err) == SCALING_ERR_TOO_FEW);
