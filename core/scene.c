@@ -50,12 +50,14 @@ static const char *const gravity_names[] = {"vector", "body", "schedule", "jolt-
 #define A(sec, k, f, unit, lo, hi, fl, doc)                                             \
     {sec, k, K_AUTO, OFF(f), SZ(f), unit, "auto", lo, hi, fl, NULL, doc}
 #define U(sec, k, f, def, lo, hi, doc) {sec, k, K_U64, OFF(f), SZ(f), "-", def, lo, hi, 0, NULL, doc}
-#define UB(sec, k, f, def, lo, hi, doc) {sec, k, K_U64, OFF(f), SZ(f), "-", def, lo, hi, BED, NULL, doc}
+#define UB(sec, k, f, def, lo, hi, doc)                                                 \
+    {sec, k, K_U64, OFF(f), SZ(f), "-", def, lo, hi, BED, NULL, doc}
 #define B(sec, k, f, def, doc) {sec, k, K_BOOL, OFF(f), SZ(f), "-", def, 0, 1, 0, NULL, doc}
 #define S(sec, k, f, def, doc) {sec, k, K_STRING, OFF(f), SZ(f), "-", def, 0, 0, 0, NULL, doc}
 #define E(sec, k, f, def, names, doc)                                                   \
     {sec, k, K_ENUM, OFF(f), SZ(f), "-", def, 0, 0, 0, names, doc}
-#define EB(sec, k, f, def, names, doc) {sec, k, K_ENUM, OFF(f), SZ(f), "-", def, 0, 0, BED, names, doc}
+#define EB(sec, k, f, def, names, doc)                                                  \
+    {sec, k, K_ENUM, OFF(f), SZ(f), "-", def, 0, 0, BED, names, doc}
 #define V(sec, k, f, unit, def, doc) {sec, k, K_VEC3, OFF(f), SZ(f), unit, def, -INF, INF, 0, NULL, doc}
 #define MAT(sec, m)                                                                     \
     D(sec, "eps_n", m.eps_n, "-", "0.5", 0, 1, LO_OPEN, "normal coefficient of restitution"), \
@@ -73,8 +75,10 @@ static const struct key_desc keys[] = {
       "cylinder, box, bowl or floor; all have a floor at z = 0 and are infinitely tall"),
     D("container", "radius", container.radius, "cm", "5", 0, INF, LO_OPEN | BED,
       "cylinder radius (M14: 10 cm across)"),
-    D("container", "size_x", container.size_x, "cm", "12", 0, INF, LO_OPEN | BED, "box floor, x"),
-    D("container", "size_y", container.size_y, "cm", "12", 0, INF, LO_OPEN | BED, "box floor, y"),
+    D("container", "size_x", container.size_x, "cm", "12", 0, INF, LO_OPEN | BED,
+      "box floor, x"),
+    D("container", "size_y", container.size_y, "cm", "12", 0, INF, LO_OPEN | BED,
+      "box floor, y"),
     D("container", "bowl_radius", container.bowl_radius, "cm", "20", 0, INF, LO_OPEN | BED,
       "bowl: radius of the spherical cap (its lowest point is the floor)"),
     D("container", "bowl_cap", container.bowl_cap, "cm", "0", -INF, INF, BED,

@@ -9,7 +9,7 @@ endif
 pipeline_sources += files('cmd_report.c', 'report_figures.c', 'report_html.c', 'report_json.c')
 pipeline_deps += [plplot_dep, cjson_dep]
 pipeline_sources += files('cmd_scaling.c', 'scaling_pool.c', 'scaling_collect.c',
-  'scaling_page.c', 'cmd_sweep.c', 'sweep_plan.c', 'sweep_dir.c', 'sweep_collect.c')
+  'scaling_page.c', 'cmd_sweep.c', 'sweep_plan.c', 'sweep_dir.c', 'sweep_collect.c', 'sweep_slurm.c')
 # the git revision for `regolith sweep collect`'s table ("unknown" outside git)
 pipeline_sources += vcs_tag(command : ['git', '-C', meson.project_source_root(), 'describe',
     '--always', '--dirty', '--abbrev=12'],

@@ -40,7 +40,8 @@ static int put_vec(hid_t g, const char *name, const double *v, size_t n)
     hsize_t d = n;
     hid_t sp = H5Screate_simple(1, &d, NULL);
     hid_t ds = H5Dcreate2(g, name, H5T_NATIVE_DOUBLE, sp, H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT);
-    int bad = ds < 0 || (n && H5Dwrite(ds, H5T_NATIVE_DOUBLE, H5S_ALL, H5S_ALL, H5P_DEFAULT, v) < 0);
+    int bad = ds < 0 ||
+              (n && H5Dwrite(ds, H5T_NATIVE_DOUBLE, H5S_ALL, H5S_ALL, H5P_DEFAULT, v) < 0);
     if (ds >= 0)
         H5Dclose(ds);
     H5Sclose(sp);

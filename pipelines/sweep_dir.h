@@ -58,4 +58,8 @@ int sw_plan_jobs(const struct sw_manifest *m, size_t run_lo, size_t run_hi, int 
  * without a readable run file. */
 int sw_collect(const struct sw_manifest *m, size_t *n_missing, char *why, size_t len);
 
+/* Write DIR/beds.sbatch and DIR/sweep.sbatch and submit them (sweep_slurm.c); with so->dry
+ * print them instead. Returns an exit code; messages on stderr, the runs' job id on stdout. */
+int sw_submit_slurm(const char *dir, const struct sw_manifest *m, const struct sw_slurm *so);
+
 #endif
