@@ -117,9 +117,12 @@ TIMEFORMAT='%U %S %R'
 read -r tu ts tr <"$tmp/time"
 grep -q "= 10000 runs" "$tmp/big.out" || fail "big plan: $(head -2 "$tmp/big.out")"
 grep -q "5 beds to pour" "$tmp/big.out" || fail "big plan: runs that only change material and shaking must share 5 beds: $(head -1 "$tmp/big.out")"
-# CPU time, not wall time: the machine may be shared (wall time is printed)
-awk -v u="$tu" -v s="$ts" 'BEGIN { exit !(u + s < 1.0) }' && ok "10^4-run plan expanded in $tu s user + $ts s system ($tr s wall)" \
-  || fail "10^4-run plan took $tu s user + $ts s system, want < 1 s"
+# CPU time, not wall time: the machine may be shared (wall time is printed). A sanitizer build
+# runs several times slower, so there the bound is 5 s.
+limit=1.0
+ldd "$regolith" 2>/dev/null | grep -q libasan && limit=5.0
+awk -v u="$tu" -v s="$ts" -v l="$limit" 'BEGIN { exit !(u + s < l) }' && ok "10^4-run plan expanded in $tu s user + $ts s system ($tr s wall; limit $limit s)" \
+  || fail "10^4-run plan took $tu s user + $ts s system, want < $limit s"
 
 plan=$src/data/plans/test-eps.ini
 "$regolith" sweep plan "$plan" --test-size --runs | grep "^  run" | awk '{print $2}' >"$tmp/ids1"
