@@ -16,7 +16,7 @@ test('run_resume', find_program('test_run.sh'),
   args : [regolith_exe, meson.project_source_root()],
   env : report_env, suite : 'pipelines', timeout : 300, is_parallel : false)
 test('scaling', find_program('test_scaling.sh'),
-  args : [regolith_exe, png_check],
+  args : [regolith_exe, png_check, meson.project_source_root()],
   env : report_env, suite : 'pipelines', timeout : 420, is_parallel : false)
 test_parse = executable('test_parse', 'test_parse.c',
   meson.project_source_root() / 'pipelines' / 'pipeline_util.c',
@@ -30,5 +30,8 @@ test('full_disk', find_program('test_full_disk.sh'),
   args : [regolith_exe, meson.project_source_root()],
   suite : 'pipelines', timeout : 120, is_parallel : false)
 test('kill_resume', find_program('test_kill_resume.sh'),
+  args : [regolith_exe, meson.project_source_root()],
+  suite : 'pipelines', timeout : 300, is_parallel : false)
+test('sweep', find_program('test_sweep.sh'),
   args : [regolith_exe, meson.project_source_root()],
   suite : 'pipelines', timeout : 300, is_parallel : false)

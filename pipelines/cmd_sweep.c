@@ -1,0 +1,781 @@
+/* SPDX-License-Identifier: MIT
+ * `regolith sweep` (issue 12): sweep any scene keys over a plan file, on local cores (the
+ * process pool of scaling_pool.c, the one engine) or as a Slurm job array, resumable, collected
+ * into one table.
+ *   sweep plan PLAN.ini              the expansion: runs, beds, estimated CPU-hours
+ *   sweep run PLAN.ini -o DIR        run it (-j N local processes, or --slurm)
+ *   sweep task DIR INDEX             one array task (what the Slurm script calls)
+ *   sweep status DIR                 done / running / failed / pending
+ *   sweep collect DIR                DIR/summary.csv, DIR/summary.h5
+ * Exit codes: 0 ok, 1 a run failed / not all done / interrupted, 2 usage or plan error. */
+#define _GNU_SOURCE
+#include <errno.h>
+#include <fcntl.h>
+#include <limits.h>
+#include <math.h>
+#include <sched.h>
+#include <signal.h>
+#include <stdarg.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+#include <sys/stat.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include "commands.h"
+#include "pipeline_util.h"
+#include "sweep_dir.h"
+
+static void help(FILE *f)
+{
+    fputs(
+        "usage: regolith sweep plan PLAN.ini [--test-size] [--runs]\n"
+        "       regolith sweep run PLAN.ini -o DIR [-j N] [--test-size] [--quiet]\n"
+        "       regolith sweep run PLAN.ini -o DIR --slurm [--partition P] [--time T]\n"
+        "                          [--array-max M] [--chunk K] [--sbatch-arg ARG]... "
+        "[--slurm-dry-run]\n"
+        "       regolith sweep task DIR INDEX [--bed] [--chunk K]\n"
+        "       regolith sweep status DIR\n"
+        "       regolith sweep collect DIR\n"
+        "       regolith sweep --keys\n"
+        "\n"
+        "A plan (INI) names a base scene and axes of scene keys; every combination (product or\n"
+        "zip) and seed is a run with a stable id (a hash of its full scene). A bed is poured\n"
+        "once per seed and bed-defining values (container, particles, intruder, pour, springs,\n"
+        "gravity) and shared by the runs that change only material, shaking or stop keys.\n"
+        "\n"
+        "  plan     print the expansion without running anything\n"
+        "  run      local: -j processes at a time (default: the CPUs this process may use).\n"
+        "           Rerun to resume: finished runs are kept, interrupted ones continue from\n"
+        "           their checkpoints (Ctrl-C checkpoints them); a failed run is retried once.\n"
+        "           --slurm: write DIR/beds.sbatch and DIR/sweep.sbatch (job arrays: the\n"
+        "           pours, then the runs with --dependency=afterok), submit them with sbatch and\n"
+        "           print the job ids; --slurm-dry-run prints the scripts and submits nothing.\n"
+        "  task     one array task: the bed INDEX (--bed) or the runs INDEX*K .. INDEX*K+K-1\n"
+        "  status   exit 0 only when every run is done\n"
+        "  collect  one row per run and one per point (mean +- se of the rise cycle)\n"
+        "  --test-size  the tiny bed (120 spheres) and at most 3 cycles: seconds a run\n"
+        "\n"
+        "example plan:\n"
+        "  [plan]\n"
+        "  name = restitution\n"
+        "  scene = quick\n"
+        "  seeds = 1..3\n"
+        "  cycles = 60\n"
+        "  stop = surfaced\n"
+        "  [axis eps]\n"
+        "  keys = material.eps_n, material.eps_t\n"
+        "  values = 0.1:0.9:0.1\n"
+        "\n"
+        "examples:\n"
+        "  regolith sweep plan data/plans/restitution.ini\n"
+        "  regolith sweep run data/plans/restitution.ini -o results/eps -j 8\n"
+        "  regolith sweep run data/plans/restitution.ini -o /scratch/eps --slurm --partition "
+        "debug --time 2:00:00\n"
+        "  regolith sweep status results/eps && regolith sweep collect results/eps\n"
+        "\n"
+        "exit codes: 0 ok, 1 a run failed or not all done, 2 usage or plan error\n",
+        f);
+}
+
+__attribute__((format(printf, 1, 2))) static int usage_error(const char *fmt, ...)
+{
+    va_list ap;
+    va_start(ap, fmt);
+    fprintf(stderr, "regolith sweep: ");
+    vfprintf(stderr, fmt, ap);
+    fprintf(stderr, "\n(see regolith sweep --help)\n");
+    va_end(ap);
+    return EXIT_USAGE;
+}
+
+int sweep_default_jobs(void)
+{
+    cpu_set_t set;
+    if (sched_getaffinity(0, sizeof set, &set) == 0) {
+        int n = CPU_COUNT(&set);
+        if (n > 0)
+            return n;
+    }
+    long n = sysconf(_SC_NPROCESSORS_ONLN);
+    return n > 0 ? (int)n : 1;
+}
+
+/* ------------------------------------------------------------------ sweep plan ----- */
+
+static int load_and_expand(const char *path, int test_size, struct sw_plan *p,
+                           struct sw_expansion *x)
+{
+    static char err[1 << 20];
+    int rc = sw_plan_load(p, path, test_size, err, sizeof err);
+    if (rc) {
+        fprintf(stderr, "%s", err);
+        if (rc == -1)
+            fprintf(stderr, "regolith sweep: the plan has errors (see `regolith sweep --keys`)\n");
+        sw_plan_free(p);
+        return EXIT_USAGE;
+    }
+    long bad = sw_expand(p, x, err, sizeof err);
+    if (bad < 0) {
+        fprintf(stderr, "regolith sweep: out of memory expanding %s\n", path);
+        sw_plan_free(p);
+        return EXIT_RUN_ERROR;
+    }
+    if (bad) {
+        fprintf(stderr, "%s", err);
+        fprintf(stderr, "regolith sweep: %ld combination%s of %s fail%s the scene's validation; "
+                        "nothing was run\n",
+                bad, bad == 1 ? "" : "s", path, bad == 1 ? "s" : "");
+        sw_expansion_free(x);
+        sw_plan_free(p);
+        return EXIT_USAGE;
+    }
+    return 0;
+}
+
+static int cmp_id(const void *a, const void *b)
+{
+    return strcmp(*(const char *const *)a, *(const char *const *)b);
+}
+
+static int check_unique(const struct sw_plan *p, const struct sw_expansion *x)
+{
+    const char **ids = malloc((x->n_runs ? x->n_runs : 1) * sizeof *ids);
+    if (!ids)
+        return -1;
+    for (size_t i = 0; i < x->n_runs; i++)
+        ids[i] = x->runs[i].id;
+    qsort(ids, x->n_runs, sizeof *ids, cmp_id);
+    int bad = 0;
+    for (size_t i = 0; i + 1 < x->n_runs && !bad; i++)
+        if (!strcmp(ids[i], ids[i + 1])) {
+            fprintf(stderr, "%s: two combinations give the same scene (run %s): an axis repeats a "
+                            "value in another spelling, or two axes cancel out\n",
+                    p->path, ids[i]);
+            bad = 1;
+        }
+    free(ids);
+    return bad;
+}
+
+static int sweep_cmd_plan(int argc, char **argv)
+{
+    const char *path = NULL;
+    int test_size = 0, all = 0;
+    for (int i = 1; i < argc; i++) {
+        if (!strcmp(argv[i], "--test-size"))
+            test_size = 1;
+        else if (!strcmp(argv[i], "--runs"))
+            all = 1;
+        else if (argv[i][0] == '-')
+            return usage_error("plan: unknown option '%s'", argv[i]);
+        else if (path)
+            return usage_error("plan: one plan file, got '%s' and '%s'", path, argv[i]);
+        else
+            path = argv[i];
+    }
+    if (!path)
+        return usage_error("plan: give a plan file");
+    double t0 = pipeline_now();
+    static struct sw_plan p;
+    struct sw_expansion x;
+    int rc = load_and_expand(path, test_size, &p, &x);
+    if (rc)
+        return rc;
+    if (check_unique(&p, &x)) {
+        sw_expansion_free(&x);
+        sw_plan_free(&p);
+        return EXIT_USAGE;
+    }
+    double t = pipeline_now() - t0;
+    printf("plan %s (%s): %zu point%s x %zu seed%s = %zu runs (%s), %zu bed%s to pour\n", p.name,
+           path, p.n_points, p.n_points == 1 ? "" : "s", p.n_seeds, p.n_seeds == 1 ? "" : "s",
+           x.n_runs, p.zip ? "zip" : "product", x.n_beds, x.n_beds == 1 ? "" : "s");
+    printf("base scene %s%s; %g cycles at most%s\n", p.scene_path,
+           test_size ? " (--test-size: the tiny bed)" : "", p.base.stop.cycles,
+           p.base.stop.on_surface ? ", stopping once the intruder has surfaced" : "");
+    for (size_t a = 0; a < p.n_axes; a++) {
+        printf("axis %s:", p.axes[a].name);
+        for (size_t k = 0; k < p.axes[a].n_keys; k++)
+            printf("%s %s.%s%s", k ? "," : "", p.axes[a].section[k], p.axes[a].key[k],
+                   p.axes[a].bed[k] ? " (defines the bed)" : "");
+        printf(" = ");
+        size_t n = p.axes[a].n_values;
+        for (size_t v = 0; v < n && v < 12; v++)
+            printf("%s%s", v ? ", " : "", p.axes[a].values[v]);
+        if (n > 12)
+            printf(", ... (%zu values)", n);
+        printf("\n");
+    }
+    double hours = (x.run_cost + x.bed_cost) / p.rate / 3600;
+    printf("estimated CPU time at most %.3g CPU-hours (%.3g particle-steps: runs %.3g, pours "
+           "%.3g, at %.3g particle-steps per CPU-second%s)\n",
+           hours, x.run_cost + x.bed_cost, x.run_cost, x.bed_cost, p.rate,
+           p.rate == SW_RATE_RECORDED ? ", recorded for the default run on one core" : "");
+    size_t show = all || x.n_runs < 5 ? x.n_runs : 5;
+    for (size_t i = 0; i < show; i++) {
+        char vals[1024] = "";
+        size_t u = 0;
+        for (size_t a = 0; a < p.n_axes; a++)
+            u += (size_t)snprintf(vals + u, u < sizeof vals ? sizeof vals - u : 0, "%s%s = %s",
+                                  a ? ", " : "", p.axes[a].name,
+                                  p.axes[a].values[sw_point_value(&p, x.runs[i].point, a)]);
+        printf("  run %s: point %zu (%s), seed %llu, bed %s\n", x.runs[i].id,
+               x.runs[i].point + 1, vals, (unsigned long long)x.runs[i].seed,
+               x.beds[x.runs[i].bed].id);
+    }
+    if (x.n_runs > show)
+        printf("  ... %zu more (--runs lists them all)\n", x.n_runs - show);
+    printf("expanded in %.3f s\n", t);
+    sw_expansion_free(&x);
+    sw_plan_free(&p);
+    return EXIT_OK;
+}
+
+/* ------------------------------------------------------------------ helpers ----- */
+
+/* ------------------------------------------------------------------ sweep run ----- */
+
+static int refuse_other_plan(const char *dir, const struct sw_plan *p,
+                             const struct sw_expansion *x)
+{
+    struct sw_manifest old;
+    char why[1024];
+    int rc = sw_manifest_read(dir, &old, why, sizeof why);
+    if (rc == -2)
+        return 0;
+    if (rc) {
+        fprintf(stderr, "regolith sweep: %s\n", why);
+        return 1;
+    }
+    const char **ids = malloc((x->n_runs ? x->n_runs : 1) * sizeof *ids);
+    if (!ids) {
+        sw_manifest_free(&old);
+        return 1;
+    }
+    for (size_t i = 0; i < x->n_runs; i++)
+        ids[i] = x->runs[i].id;
+    qsort(ids, x->n_runs, sizeof *ids, cmp_id);
+    int bad = 0;
+    for (size_t i = 0; i < old.n_runs && !bad; i++) {
+        const char *key = old.runs[i].id;
+        if (!bsearch(&key, ids, x->n_runs, sizeof *ids, cmp_id)) {
+            char vals[1024] = "";
+            size_t u = 0;
+            for (size_t a = 0; a < old.n_axes; a++)
+                u += (size_t)snprintf(vals + u, u < sizeof vals ? sizeof vals - u : 0, "%s%s = %s",
+                                      a ? ", " : "", old.axis_keys[a], old.runs[i].values[a]);
+            fprintf(stderr,
+                    "regolith sweep: %s holds another plan's runs (plan '%s' from %s): its run %s "
+                    "(%s, seed %llu) is not in %s; give another -o folder\n",
+                    dir, old.name, old.plan_path, key, vals,
+                    (unsigned long long)old.runs[i].seed, p->path);
+            bad = 1;
+        }
+    }
+    free(ids);
+    sw_manifest_free(&old);
+    return bad;
+}
+
+static int prepare_dir(const char *dir, const struct sw_plan *p, const struct sw_expansion *x)
+{
+    const char *sub[] = {"", "/runs", "/beds", "/scenes", "/logs", "/state"};
+    for (size_t i = 0; i < 6; i++) {
+        char d[SP_PATH + 16];
+        snprintf(d, sizeof d, "%s%s", dir, sub[i]);
+        if (sw_make_dir(d)) {
+            fprintf(stderr, "regolith sweep: cannot create the folder '%s': %s\n", d,
+                    strerror(errno));
+            return EXIT_RUN_ERROR;
+        }
+    }
+    if (refuse_other_plan(dir, p, x))
+        return EXIT_USAGE;
+    for (size_t b = 0; b < x->n_beds; b++) {
+        struct sw_paths ps;
+        sw_paths(dir, x->beds[b].id, 1, &ps);
+        if (sw_write_scene(ps.scene, &x->beds[b].scene)) {
+            fprintf(stderr, "regolith sweep: cannot write %s\n", ps.scene);
+            return EXIT_RUN_ERROR;
+        }
+    }
+    for (size_t i = 0; i < x->n_runs; i++) {
+        struct sw_paths ps;
+        sw_paths(dir, x->runs[i].id, 0, &ps);
+        if (sw_write_scene(ps.scene, &x->runs[i].scene)) {
+            fprintf(stderr, "regolith sweep: cannot write %s\n", ps.scene);
+            return EXIT_RUN_ERROR;
+        }
+    }
+    char why[1024];
+    if (sw_manifest_write(dir, p, x, why, sizeof why)) {
+        fprintf(stderr, "regolith sweep: %s\n", why);
+        return EXIT_RUN_ERROR;
+    }
+    return 0;
+}
+
+static int finished_states(struct sp_plan *plan, size_t *n_done)
+{
+    *n_done = 0;
+    for (size_t k = 0; k < plan->n_jobs; k++) {
+        struct sp_job *j = &plan->jobs[k];
+        char why[1200];
+        int f = sp_job_finished(j, why, sizeof why);
+        if (f < 0) {
+            fprintf(stderr, "regolith sweep: %s\n", why);
+            return -1;
+        }
+        j->state = f ? SP_DONE : SP_QUEUED;
+        j->was_done = f;
+        j->fraction = f;
+        *n_done += (size_t)f;
+    }
+    return 0;
+}
+
+int sweep_execute(const char *plan_path, const char *dir, int jobs, int test_size, int quiet,
+                  const struct sw_slurm *so, const char *tag, struct sw_manifest *m,
+                  int *submitted, int *n_bad)
+{
+    *submitted = 0;
+    *n_bad = 0;
+    memset(m, 0, sizeof *m);
+    static struct sw_plan p;
+    struct sw_expansion x;
+    int rc = load_and_expand(plan_path, test_size, &p, &x);
+    if (rc)
+        return rc;
+    char why[2048];
+    if (check_unique(&p, &x)) {
+        rc = EXIT_USAGE;
+        goto out;
+    }
+    if ((rc = prepare_dir(dir, &p, &x)))
+        goto out;
+    if (sw_manifest_read(dir, m, why, sizeof why)) {
+        fprintf(stderr, "regolith sweep: %s\n", why);
+        rc = EXIT_RUN_ERROR;
+        goto out;
+    }
+    if (so && so->on) {
+        rc = sw_submit_slurm(dir, m, so);
+        *submitted = rc == EXIT_OK && !so->dry;
+        goto out;
+    }
+    static struct sp_plan plan;
+    memset(&plan, 0, sizeof plan);
+    plan.out_dir = dir;
+    plan.quiet = quiet;
+    plan.n_workers = jobs > 0 ? jobs : sweep_default_jobs();
+    plan.tag = tag;
+    static char state[SP_PATH + 16];
+    snprintf(state, sizeof state, "%s/state", dir);
+    plan.state_dir = state;
+    if (sw_plan_jobs(m, 0, m->n_runs, 1, &plan, why, sizeof why)) {
+        fprintf(stderr, "regolith sweep: %s\n", why);
+        rc = EXIT_RUN_ERROR;
+        free(plan.jobs);
+        goto out;
+    }
+    size_t n_done;
+    if (finished_states(&plan, &n_done)) {
+        rc = EXIT_USAGE;
+        free(plan.jobs);
+        goto out;
+    }
+    if (!quiet)
+        fprintf(stderr, "%s %s: %zu runs and %zu bed%s, %zu already finished; %d at a time; "
+                        "output in %s\n",
+                tag, p.name, m->n_runs, m->n_beds, m->n_beds == 1 ? "" : "s", n_done,
+                plan.n_workers, dir);
+    int interrupted = 0;
+    *n_bad = sp_pool_run(&plan, &interrupted);
+    size_t fin = 0;
+    for (size_t k = 0; k < plan.n_jobs; k++)
+        fin += plan.jobs[k].state == SP_DONE;
+    if (interrupted) {
+        fprintf(stderr, "regolith %s: interrupted with %zu of %zu jobs finished; run the same "
+                        "command again to resume\n",
+                tag, fin, plan.n_jobs);
+        rc = EXIT_RUN_ERROR;
+    } else if (*n_bad) {
+        fprintf(stderr, "regolith %s: %d job%s failed twice (see `regolith sweep status %s`); "
+                        "the others are finished\n",
+                tag, *n_bad, *n_bad == 1 ? "" : "s", dir);
+        rc = EXIT_RUN_ERROR;
+    }
+    free(plan.jobs);
+out:
+    sw_expansion_free(&x);
+    sw_plan_free(&p);
+    return rc;
+}
+
+static int sweep_run_plan(const char *plan_path, const char *dir, int jobs, int test_size,
+                          int quiet, const struct sw_slurm *so)
+{
+    struct sw_manifest m;
+    int submitted, n_bad;
+    int rc = sweep_execute(plan_path, dir, jobs, test_size, quiet, so, "sweep", &m, &submitted,
+                           &n_bad);
+    if (rc == EXIT_OK && !(so && so->on)) {
+        size_t missing = 0;
+        char why[2048];
+        if (sw_collect(&m, &missing, why, sizeof why)) {
+            fprintf(stderr, "regolith sweep: %s\n", why);
+            rc = EXIT_RUN_ERROR;
+        } else if (!quiet) {
+            fprintf(stderr, "sweep %s: all %zu runs done; table in %s/summary.csv and "
+                            "%s/summary.h5\n",
+                    m.name, m.n_runs, dir, dir);
+        }
+    }
+    sw_manifest_free(&m);
+    return rc;
+}
+
+int sw_backend_option(int argc, char **argv, int *i, uint64_t *jobs, struct sw_slurm *so,
+                      const char *prefix)
+{
+    const char *a = argv[*i];
+    int has_next = *i + 1 < argc;
+    char e[512];
+    uint64_t *target = NULL, lo = 1, hi = 1000000;
+    if (!strcmp(a, "--slurm")) {
+        so->on = 1;
+        return 1;
+    }
+    if (!strcmp(a, "--slurm-dry-run")) {
+        so->on = so->dry = 1;
+        return 1;
+    }
+    if (!strncmp(a, "--sbatch-arg=", 13) || (!strcmp(a, "--sbatch-arg") && has_next)) {
+        if (so->n_extra == 32) {
+            fprintf(stderr, "%s: at most 32 --sbatch-arg\n", prefix);
+            return -1;
+        }
+        so->extra[so->n_extra++] = a[12] == '=' ? a + 13 : argv[++*i];
+        return 1;
+    }
+    if (!strcmp(a, "--partition") && has_next) {
+        so->partition = argv[++*i];
+        return 1;
+    }
+    if (!strcmp(a, "--time") && has_next) {
+        so->time = argv[++*i];
+        return 1;
+    }
+    if ((!strcmp(a, "-j") || !strcmp(a, "--jobs")) && has_next)
+        target = jobs, hi = 4096;
+    else if (!strcmp(a, "--array-max") && has_next)
+        target = &so->array_max;
+    else if (!strcmp(a, "--chunk") && has_next)
+        target = &so->chunk;
+    if (!target)
+        return 0;
+    if (pipeline_parse_u64(a, argv[++*i], lo, hi, target, e, sizeof e)) {
+        fprintf(stderr, "%s: %s\n", prefix, e);
+        return -1;
+    }
+    return 1;
+}
+
+static int sweep_cmd_run(int argc, char **argv)
+{
+    const char *path = NULL, *dir = NULL;
+    int test_size = 0, quiet = 0;
+    uint64_t jobs = 0;
+    static struct sw_slurm so;
+    memset(&so, 0, sizeof so);
+    for (int i = 1; i < argc; i++) {
+        const char *a = argv[i];
+        int b = sw_backend_option(argc, argv, &i, &jobs, &so, "regolith sweep");
+        if (b < 0)
+            return usage_error("run: bad option value");
+        if (b)
+            continue;
+        if (!strcmp(a, "--test-size"))
+            test_size = 1;
+        else if (!strcmp(a, "--quiet"))
+            quiet = 1;
+        else if ((!strcmp(a, "-o") || !strcmp(a, "--output")) && i + 1 < argc)
+            dir = argv[++i];
+        else if (a[0] == '-')
+            return usage_error("run: unknown option '%s'%s", a,
+                               i + 1 < argc ? "" : " (or its value is missing)");
+        else if (path)
+            return usage_error("run: one plan file, got '%s' and '%s'", path, a);
+        else
+            path = a;
+    }
+    if (!path)
+        return usage_error("run: give a plan file");
+    if (!dir)
+        return usage_error("run: give the output folder with -o DIR");
+    if (!so.on && (so.partition || so.time || so.array_max || so.chunk || so.n_extra))
+        return usage_error("run: --partition, --time, --array-max, --chunk and --sbatch-arg go "
+                           "with --slurm");
+    if (so.on && jobs)
+        return usage_error("run: -j is for local runs; with --slurm each task is one process");
+    return sweep_run_plan(path, dir, (int)jobs, test_size, quiet, &so);
+}
+
+/* ------------------------------------------------------------------ sweep task ----- */
+
+static int sweep_cmd_task(int argc, char **argv)
+{
+    const char *dir = NULL, *index_text = NULL;
+    int bed = 0;
+    uint64_t chunk = 1, index = 0;
+    char e[512];
+    for (int i = 1; i < argc; i++) {
+        if (!strcmp(argv[i], "--bed"))
+            bed = 1;
+        else if (!strcmp(argv[i], "--chunk") && i + 1 < argc) {
+            if (pipeline_parse_u64("--chunk", argv[++i], 1, 1000000, &chunk, e, sizeof e))
+                return usage_error("%s", e);
+        } else if (argv[i][0] == '-')
+            return usage_error("task: unknown option '%s'", argv[i]);
+        else if (!dir)
+            dir = argv[i];
+        else if (!index_text)
+            index_text = argv[i];
+        else
+            return usage_error("task: DIR INDEX, got a third argument '%s'", argv[i]);
+    }
+    if (!dir || !index_text)
+        return usage_error("task: give DIR and INDEX");
+    if (pipeline_parse_u64("INDEX", index_text, 0, UINT64_MAX / 2, &index, e, sizeof e))
+        return usage_error("%s", e);
+    struct sw_manifest m;
+    char why[2048];
+    if (sw_manifest_read(dir, &m, why, sizeof why)) {
+        fprintf(stderr, "regolith sweep: %s\n", why);
+        return EXIT_USAGE;
+    }
+    size_t lo = 0, hi = 0;
+    if (!bed) {
+        lo = (size_t)(index * chunk);
+        hi = lo + (size_t)chunk > m.n_runs ? m.n_runs : lo + (size_t)chunk;
+        if (lo >= m.n_runs) {
+            sw_manifest_free(&m);
+            return usage_error("task: INDEX %llu is past the %zu runs", (unsigned long long)index,
+                               m.n_runs);
+        }
+    } else if (index >= m.n_beds) {
+        size_t nb = m.n_beds;
+        sw_manifest_free(&m);
+        return usage_error("task: bed INDEX %llu is past the %zu beds", (unsigned long long)index,
+                           nb);
+    }
+    static struct sp_plan plan;
+    memset(&plan, 0, sizeof plan);
+    plan.out_dir = dir;
+    plan.tag = "sweep task";
+    char state[SP_PATH + 16];
+    snprintf(state, sizeof state, "%s/state", dir);
+    plan.state_dir = state;
+    if (sw_plan_jobs(&m, lo, hi, bed, &plan, why, sizeof why)) {
+        fprintf(stderr, "regolith sweep: %s\n", why);
+        sw_manifest_free(&m);
+        free(plan.jobs);
+        return EXIT_RUN_ERROR;
+    }
+    size_t n_done;
+    if (finished_states(&plan, &n_done)) {
+        sw_manifest_free(&m);
+        free(plan.jobs);
+        return EXIT_USAGE;
+    }
+    pipeline_stop_reset();
+    pipeline_catch_stop_signals();
+    int rc = EXIT_OK;
+    for (size_t k = 0; k < plan.n_jobs && !pipeline_stop_requested(); k++) {
+        struct sp_job *j = &plan.jobs[k];
+        if (bed ? (j->kind != SP_POUR || k != index) : j->kind != SP_RUN)
+            continue;
+        if (j->state == SP_DONE) {
+            fprintf(stderr, "sweep task: %s is finished (%s)\n", j->name, j->out_path);
+            continue;
+        }
+        if (j->kind == SP_RUN && plan.jobs[j->dep].state != SP_DONE) {
+            fprintf(stderr, "sweep task: %s: its bed %s is not poured (the beds job failed?)\n",
+                    j->name, plan.jobs[j->dep].out_path);
+            snprintf(j->message, sizeof j->message, "its bed %.400s is not poured",
+                     plan.jobs[j->dep].out_path);
+            sp_job_record(&plan, j, 1);
+            rc = EXIT_RUN_ERROR;
+            continue;
+        }
+        char log[SP_PATH + 64];
+        snprintf(log, sizeof log, "%s/logs/%s.log", dir, j->name);
+        int lf = open(log, O_WRONLY | O_CREAT | O_APPEND, 0666);
+        int saved = dup(2);
+        fprintf(stderr, "sweep task: start %s\n", j->name);
+        int st = -1;
+        for (int attempt = 0; attempt < 2 && st != 0 && st != 3; attempt++) {
+            if (lf >= 0) {
+                fflush(stderr);
+                dup2(lf, 2);
+            }
+            st = sp_job_execute(&plan, k);
+            fflush(stderr);
+            if (saved >= 0)
+                dup2(saved, 2);
+            if (st == 1 && attempt == 0)
+                fprintf(stderr, "sweep task: %s failed (%s); retrying it once\n", j->name,
+                        j->message);
+        }
+        if (lf >= 0)
+            close(lf);
+        if (saved >= 0)
+            close(saved);
+        if (st == 0) {
+            j->state = SP_DONE;
+            sp_job_record(&plan, j, 0);
+            fprintf(stderr, "sweep task: done %s -> %s\n", j->name, j->out_path);
+        } else if (st == 3) {
+            fprintf(stderr, "sweep task: %s stopped by a signal (checkpointed; a requeued task "
+                            "resumes it)\n",
+                    j->name);
+            rc = EXIT_RUN_ERROR;
+        } else {
+            sp_job_record(&plan, j, 1);
+            fprintf(stderr, "sweep task: FAILED %s: %s (log %s)\n", j->name, j->message, log);
+            rc = EXIT_RUN_ERROR;
+        }
+    }
+    if (pipeline_stop_requested())
+        rc = EXIT_RUN_ERROR;
+    free(plan.jobs);
+    sw_manifest_free(&m);
+    return rc;
+}
+
+/* ------------------------------------------------------------------ status, collect ----- */
+
+static int sweep_cmd_status(int argc, char **argv)
+{
+    if (argc != 2 || argv[1][0] == '-')
+        return usage_error("status: give DIR");
+    const char *dir = argv[1];
+    struct sw_manifest m;
+    char why[2048];
+    if (sw_manifest_read(dir, &m, why, sizeof why)) {
+        fprintf(stderr, "regolith sweep: %s\n", why);
+        return EXIT_USAGE;
+    }
+    static struct sp_plan plan;
+    memset(&plan, 0, sizeof plan);
+    plan.out_dir = dir;
+    if (sw_plan_jobs(&m, 0, m.n_runs, 1, &plan, why, sizeof why)) {
+        fprintf(stderr, "regolith sweep: %s\n", why);
+        free(plan.jobs);
+        sw_manifest_free(&m);
+        return EXIT_RUN_ERROR;
+    }
+    size_t n[2][4] = {{0}}; /* [bed/run][done, running, failed, pending] */
+    for (size_t k = 0; k < plan.n_jobs; k++) {
+        struct sp_job *j = &plan.jobs[k];
+        int r = j->kind == SP_RUN;
+        char w[1200], p[SP_PATH + 64];
+        int f = sp_job_finished(j, w, sizeof w);
+        if (f < 0)
+            printf("%s: %s\n", j->name, w);
+        if (f == 1) {
+            n[r][0]++;
+            continue;
+        }
+        snprintf(p, sizeof p, "%s/state/%s.failed", dir, j->name);
+        FILE *ff = fopen(p, "r");
+        if (ff) {
+            char msg[600] = "", log[SP_PATH] = "";
+            if (fgets(msg, sizeof msg, ff))
+                msg[strcspn(msg, "\n")] = '\0';
+            if (fgets(log, sizeof log, ff))
+                log[strcspn(log, "\n")] = '\0';
+            fclose(ff);
+            printf("failed  %s %s: %s (log %s)\n", r ? "run" : "bed", j->name, msg, log);
+            n[r][2]++;
+            continue;
+        }
+        snprintf(p, sizeof p, "%s/state/%s.running", dir, j->name);
+        FILE *fr = fopen(p, "r");
+        if (fr) {
+            char host[256] = "";
+            long pid = 0;
+            if (fscanf(fr, "%255s %ld", host, &pid) != 2)
+                host[0] = '\0';
+            fclose(fr);
+            char me[256] = "";
+            gethostname(me, sizeof me - 1);
+            if (!strcmp(host, me) && pid > 0 && kill((pid_t)pid, 0) && errno == ESRCH) {
+                n[r][3]++; /* a stale mark: its process is gone */
+                continue;
+            }
+            printf("running %s %s on %s (pid %ld)\n", r ? "run" : "bed", j->name, host, pid);
+            n[r][1]++;
+            continue;
+        }
+        n[r][3]++;
+    }
+    printf("sweep %s in %s: runs %zu done, %zu running, %zu failed, %zu pending (of %zu); beds "
+           "%zu done, %zu running, %zu failed, %zu pending (of %zu)\n",
+           m.name, dir, n[1][0], n[1][1], n[1][2], n[1][3], m.n_runs, n[0][0], n[0][1], n[0][2],
+           n[0][3], m.n_beds);
+    int all = n[1][0] == m.n_runs;
+    free(plan.jobs);
+    sw_manifest_free(&m);
+    return all ? EXIT_OK : EXIT_RUN_ERROR;
+}
+
+static int sweep_cmd_collect(int argc, char **argv)
+{
+    if (argc != 2 || argv[1][0] == '-')
+        return usage_error("collect: give DIR");
+    struct sw_manifest m;
+    char why[2048];
+    if (sw_manifest_read(argv[1], &m, why, sizeof why)) {
+        fprintf(stderr, "regolith sweep: %s\n", why);
+        return EXIT_USAGE;
+    }
+    size_t missing = 0;
+    int rc = sw_collect(&m, &missing, why, sizeof why);
+    if (rc)
+        fprintf(stderr, "regolith sweep: %s\n", why);
+    else
+        printf("%s/summary.csv, %s/summary.h5, %s/points.csv: %zu runs (%zu without a readable "
+               "run file), %zu points\n",
+               argv[1], argv[1], argv[1], m.n_runs, missing, m.n_points);
+    sw_manifest_free(&m);
+    return rc ? EXIT_RUN_ERROR : missing ? EXIT_RUN_ERROR : EXIT_OK;
+}
+
+int cmd_sweep(int argc, char **argv)
+{
+    if (argc < 2)
+        return usage_error("give a sub-command: plan, run, task, status or collect");
+    const char *s = argv[1];
+    if (!strcmp(s, "--help") || !strcmp(s, "-h")) {
+        help(stdout);
+        return EXIT_OK;
+    }
+    if (!strcmp(s, "--keys")) {
+        sw_print_keys();
+        return EXIT_OK;
+    }
+    if (!strcmp(s, "plan"))
+        return sweep_cmd_plan(argc - 1, argv + 1);
+    if (!strcmp(s, "run"))
+        return sweep_cmd_run(argc - 1, argv + 1);
+    if (!strcmp(s, "task"))
+        return sweep_cmd_task(argc - 1, argv + 1);
+    if (!strcmp(s, "status"))
+        return sweep_cmd_status(argc - 1, argv + 1);
+    if (!strcmp(s, "collect"))
+        return sweep_cmd_collect(argc - 1, argv + 1);
+    return usage_error("unknown sub-command '%s' (plan, run, task, status, collect)", s);
+}
