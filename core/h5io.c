@@ -4,12 +4,16 @@
  * translation of HDF5's error stack into our messages (HDF5's automatic printing is off). */
 #include <errno.h>
 #include <fcntl.h>
+#include <pwd.h>
 #include <math.h>
 #include <stdio.h>
 #include <string.h>
 #include <sys/statvfs.h>
+#include <time.h>
 #include <unistd.h>
 
+#include "dem.h"
+#include "git_revision.h"
 #include "h5io.h"
 
 void h5io_quiet(void)
@@ -81,18 +85,79 @@ fail:
     return -1;
 }
 
-int h5io_write_string(hid_t parent, const char *name, const char *text)
+/* Strings are written as variable-length UTF-8 (h5py reads them as str, not bytes); the
+ * readers below also take the fixed-length strings of run files written before. */
+static hid_t vlen_utf8(void)
 {
     hid_t t = H5Tcopy(H5T_C_S1);
-    H5Tset_size(t, strlen(text) + 1);
+    if (t >= 0 && (H5Tset_size(t, H5T_VARIABLE) < 0 || H5Tset_cset(t, H5T_CSET_UTF8) < 0)) {
+        H5Tclose(t);
+        return -1;
+    }
+    return t;
+}
+
+int h5io_write_string(hid_t parent, const char *name, const char *text)
+{
+    hid_t t = vlen_utf8();
     hid_t space = H5Screate(H5S_SCALAR);
-    hid_t d = H5Dcreate2(parent, name, t, space, H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT);
-    herr_t st = d >= 0 ? H5Dwrite(d, t, H5S_ALL, H5S_ALL, H5P_DEFAULT, text) : -1;
+    hid_t d = t >= 0 && space >= 0
+                  ? H5Dcreate2(parent, name, t, space, H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT)
+                  : -1;
+    herr_t st = d >= 0 ? H5Dwrite(d, t, H5S_ALL, H5S_ALL, H5P_DEFAULT, &text) : -1;
     if (d >= 0)
         H5Dclose(d);
-    H5Sclose(space);
-    H5Tclose(t);
+    if (space >= 0)
+        H5Sclose(space);
+    if (t >= 0)
+        H5Tclose(t);
     return st < 0 ? -1 : 0;
+}
+
+/* The string held by an attribute (is_attr) or scalar dataset of either string kind, in a
+ * malloc'd buffer; NULL if it is missing or not a string. */
+static char *read_any_string(hid_t obj, int is_attr)
+{
+    hid_t ft = is_attr ? H5Aget_type(obj) : H5Dget_type(obj);
+    if (ft < 0)
+        return NULL;
+    char *out = NULL;
+    if (H5Tget_class(ft) != H5T_STRING) {
+        H5Tclose(ft);
+        return NULL;
+    }
+    if (H5Tis_variable_str(ft) > 0) {
+        char *s = NULL;
+        hid_t mt = vlen_utf8();
+        H5Tset_cset(mt, H5Tget_cset(ft));
+        herr_t st = is_attr ? H5Aread(obj, mt, &s)
+                            : H5Dread(obj, mt, H5S_ALL, H5S_ALL, H5P_DEFAULT, &s);
+        if (st >= 0 && s) {
+            size_t n = strlen(s);
+            out = malloc(n + 1);
+            if (out)
+                memcpy(out, s, n + 1);
+        }
+        if (s)
+            H5free_memory(s);
+        H5Tclose(mt);
+    } else {
+        size_t n = H5Tget_size(ft);
+        out = calloc(n + 1, 1);
+        hid_t mt = H5Tcopy(H5T_C_S1);
+        H5Tset_size(mt, n + 1);
+        H5Tset_strpad(mt, H5T_STR_NULLTERM);
+        H5Tset_cset(mt, H5Tget_cset(ft));
+        herr_t st = is_attr ? H5Aread(obj, mt, out)
+                            : H5Dread(obj, mt, H5S_ALL, H5S_ALL, H5P_DEFAULT, out);
+        if (out && st < 0) {
+            free(out);
+            out = NULL;
+        }
+        H5Tclose(mt);
+    }
+    H5Tclose(ft);
+    return out;
 }
 
 char *h5io_read_string(hid_t parent, const char *name)
@@ -100,19 +165,26 @@ char *h5io_read_string(hid_t parent, const char *name)
     hid_t d = H5Dopen2(parent, name, H5P_DEFAULT);
     if (d < 0)
         return NULL;
-    hid_t t = H5Dget_type(d);
-    size_t n = H5Tget_size(t);
-    char *buf = calloc(n + 1, 1);
-    hid_t mt = H5Tcopy(H5T_C_S1);
-    H5Tset_size(mt, n);
-    if (!buf || H5Dread(d, mt, H5S_ALL, H5S_ALL, H5P_DEFAULT, buf) < 0) {
-        free(buf);
-        buf = NULL;
-    }
-    H5Tclose(mt);
-    H5Tclose(t);
+    char *s = read_any_string(d, 0);
     H5Dclose(d);
-    return buf;
+    return s;
+}
+
+int h5io_read_attr_string(hid_t obj, const char *name, char *buf, size_t cap)
+{
+    if (H5Aexists(obj, name) <= 0)
+        return -1;
+    hid_t a = H5Aopen(obj, name, H5P_DEFAULT);
+    char *s = a >= 0 ? read_any_string(a, 1) : NULL;
+    if (a >= 0)
+        H5Aclose(a);
+    if (!s)
+        return -1;
+    int fits = strlen(s) < cap;
+    if (fits)
+        memcpy(buf, s, strlen(s) + 1);
+    free(s);
+    return fits ? 0 : -1;
 }
 
 int h5io_attr(hid_t obj, const char *name, hid_t type, const void *value)
@@ -139,11 +211,23 @@ int h5io_attr_array(hid_t obj, const char *name, hid_t type, hsize_t n, const vo
 
 int h5io_attr_string(hid_t obj, const char *name, const char *text)
 {
-    hid_t t = H5Tcopy(H5T_C_S1);
-    H5Tset_size(t, strlen(text) + 1);
-    int rc = h5io_attr(obj, name, t, text);
-    H5Tclose(t);
-    return rc;
+    return h5io_attr_strings(obj, name, 0, &text);
+}
+
+int h5io_attr_strings(hid_t obj, const char *name, hsize_t n, const char *const *texts)
+{
+    hid_t t = vlen_utf8();
+    hid_t space = n ? H5Screate_simple(1, &n, NULL) : H5Screate(H5S_SCALAR);
+    hid_t a = t >= 0 && space >= 0 ? H5Acreate2(obj, name, t, space, H5P_DEFAULT, H5P_DEFAULT)
+                                   : -1;
+    herr_t st = a >= 0 ? H5Awrite(a, t, texts) : -1;
+    if (a >= 0)
+        H5Aclose(a);
+    if (space >= 0)
+        H5Sclose(space);
+    if (t >= 0)
+        H5Tclose(t);
+    return st < 0 ? -1 : 0;
 }
 
 int h5io_read_attr(hid_t obj, const char *name, hid_t type, void *value)
@@ -281,4 +365,77 @@ int h5io_mem_commit(hid_t f, const char *path, char *err, size_t len)
     else
         snprintf(err, len, "writing %s failed: %s", path, strerror(bad));
     return -1;
+}
+
+/* ---- units and provenance ---- */
+
+int h5io_unit(hid_t obj, const char *unit)
+{
+    /* H5MD 1.1 units module 1.0.0: "unit" is a scalar fixed-length ASCII string */
+    hid_t t = H5Tcopy(H5T_C_S1);
+    H5Tset_size(t, strlen(unit) + 1);
+    int rc = h5io_attr(obj, "unit", t, unit);
+    H5Tclose(t);
+    return rc;
+}
+
+static struct {
+    char author[256];
+    char *command_line;
+    char start[40];
+} prov;
+
+static void iso_now(char *buf, size_t n)
+{
+    time_t t = time(NULL);
+    struct tm tm;
+    if (!gmtime_r(&t, &tm) || !strftime(buf, n, "%Y-%m-%dT%H:%M:%SZ", &tm))
+        snprintf(buf, n, "unknown");
+}
+
+void dem_provenance_set(const char *author, const char *command_line)
+{
+    const char *a = author && *author ? author : getenv("USER");
+    if (!a || !*a) {
+        struct passwd *pw = getpwuid(getuid());
+        a = pw && pw->pw_name ? pw->pw_name : "unknown";
+    }
+    snprintf(prov.author, sizeof prov.author, "%s", a);
+    free(prov.command_line);
+    prov.command_line = NULL;
+    if (command_line) {
+        size_t n = strlen(command_line);
+        prov.command_line = malloc(n + 1);
+        if (prov.command_line)
+            memcpy(prov.command_line, command_line, n + 1);
+    }
+    iso_now(prov.start, sizeof prov.start);
+}
+
+const char *h5io_author(void)
+{
+    if (!prov.author[0])
+        dem_provenance_set(NULL, NULL);
+    return prov.author;
+}
+
+int h5io_provenance(hid_t file)
+{
+    char host[256] = "unknown", end[40];
+    if (gethostname(host, sizeof host - 1))
+        snprintf(host, sizeof host, "unknown");
+    host[sizeof host - 1] = 0;
+    const char *author = h5io_author();
+    iso_now(end, sizeof end);
+    hid_t g = h5io_group(file, "provenance");
+    int bad = g < 0 || h5io_attr_string(g, "author", author) ||
+              h5io_attr_string(g, "command_line", prov.command_line ? prov.command_line : "") ||
+              h5io_attr_string(g, "host", host) ||
+              h5io_attr_string(g, "start_time", prov.start) ||
+              h5io_attr_string(g, "end_time", end) ||
+              h5io_attr_string(g, "program_version", REGOLITH_VERSION) ||
+              h5io_attr_string(g, "git_revision", REGOLITH_GIT_REVISION);
+    if (g >= 0)
+        H5Gclose(g);
+    return bad ? -1 : 0;
 }

@@ -14,13 +14,27 @@ hid_t h5io_group(hid_t parent, const char *name);
 int h5io_write(hid_t parent, const char *name, hid_t type, int rank, const hsize_t *dims,
                const void *data, int compress);
 int h5io_write_string(hid_t parent, const char *name, const char *text);
+/* strings are written variable-length UTF-8; the readers take fixed-length ones too */
 char *h5io_read_string(hid_t parent, const char *name); /* caller frees */
 int h5io_attr(hid_t obj, const char *name, hid_t type, const void *value);
 int h5io_attr_array(hid_t obj, const char *name, hid_t type, hsize_t n, const void *value);
 int h5io_attr_string(hid_t obj, const char *name, const char *text);
+/* n strings as a 1-D attribute (n == 0: one scalar string) */
+int h5io_attr_strings(hid_t obj, const char *name, hsize_t n, const char *const *texts);
+/* -1 if missing, not a string, or longer than cap - 1 */
+int h5io_read_attr_string(hid_t obj, const char *name, char *buf, size_t cap);
 int h5io_read_attr(hid_t obj, const char *name, hid_t type, void *value);
 int h5io_read(hid_t parent, const char *name, hid_t type, size_t n_expected, void *data);
 long long h5io_count(hid_t parent, const char *name);
+
+/* The "unit" attribute of an H5MD element's dataset (fixed-length ASCII, as the H5MD units
+ * module requires; unit strings like "cm s-1"). */
+int h5io_unit(hid_t obj, const char *unit);
+/* The author set by dem_provenance_set (or the login name), and a /provenance group in `file`
+ * with author, command_line, host, start_time, end_time (ISO 8601 UTC), program_version and
+ * git_revision. */
+const char *h5io_author(void);
+int h5io_provenance(hid_t file);
 
 /* Files written whole: h5io_mem_create() opens an HDF5 file held in memory (the core driver,
  * no backing store); h5io_mem_commit() closes it (every object in it must be closed) and writes

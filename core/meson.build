@@ -23,7 +23,12 @@ core_sources = files(
   'world.c',
   'world_state.c',
 )
-core_lib = static_library('regolith_core', core_sources,
+# the git revision recorded in every run file's /provenance (see output.c)
+git_revision_h = vcs_tag(input : 'git_revision.h.in', output : 'git_revision.h',
+  command : ['git', '-C', meson.project_source_root(), 'describe', '--always', '--dirty',
+             '--abbrev=12'],
+  fallback : 'unknown')
+core_lib = static_library('regolith_core', core_sources, git_revision_h,
   include_directories : core_inc,
   dependencies : [m_dep, gsl_dep, inih_dep, hdf5_dep, openmp_dep])
 core_dep = declare_dependency(link_with : core_lib,

@@ -3,7 +3,9 @@
  * the end of a run to a temporary file, flushed and renamed; an XDMF sidecar lets ParaView open
  * the snapshots. Also reads a run file's summary back for `regolith info`.
  *
- *   /h5md                         version [1, 1], author, creator
+ *   /h5md                         version [1, 1], author (--author or the login name),
+ *                                 creator, modules/units (system "cgs")
+ *   /provenance                   author, command line, host, start/end time, version, git
  *   /particles/all/{position,velocity,angular_velocity}/{step,time,value}, id, species,
  *                   radius, mass, layer, box
  *   /observables/<name>/{step,time,value}
@@ -27,15 +29,19 @@ static const char *const obs_names[] = {
     "container_z",  "container_vz",  "intruder_z",      "median_small_z",
     "surfaced",     "kinetic_energy", "max_overlap_ratio", "top_layer_z",
     "bottom_layer_z"};
-static const char *const obs_units[] = {NULL,   "s",   "-",   "rad", "cm", "cm/s", "cm",
-                                        "cm",   "-",   "erg", "-",   "cm", "cm"};
+/* Unit strings of the H5MD units module (factors separated by spaces, signed powers); a
+ * dimensionless element carries no unit (NULL). The energy is in erg = g cm+2 s-2. */
+static const char *const obs_units[] = {NULL, "s",  NULL, "rad", "cm",         "cm s-1", "cm",
+                                        "cm", NULL, "g cm+2 s-2", NULL, "cm", "cm"};
 
 static int write_unit(hid_t parent, const char *name, const char *unit)
 {
+    if (!unit)
+        return 0;
     hid_t d = H5Dopen2(parent, name, H5P_DEFAULT);
     if (d < 0)
         return -1;
-    int rc = h5io_attr_string(d, "unit", unit);
+    int rc = h5io_unit(d, unit);
     H5Dclose(d);
     return rc;
 }
@@ -176,18 +182,29 @@ static int write_h5md_header(hid_t file)
     hid_t g = h5io_group(file, "h5md");
     if (g < 0)
         return -1;
-    int version[2] = {1, 1};
+    int version[2] = {1, 1}, units_version[2] = {1, 0};
     hid_t a = h5io_group(g, "author"), c = h5io_group(g, "creator");
+    hid_t m = h5io_group(g, "modules"), u = m >= 0 ? h5io_group(m, "units") : -1;
+    /* the units module (H5MD 1.1, module 1.0.0): "system" is fixed-length, like "unit" */
+    hid_t sys = H5Tcopy(H5T_C_S1);
+    H5Tset_size(sys, 4);
     int bad = h5io_attr_array(g, "version", H5T_NATIVE_INT, 2, version) || a < 0 || c < 0 ||
-              h5io_attr_string(a, "name", "regolith") ||
+              u < 0 || h5io_attr_string(a, "name", h5io_author()) ||
               h5io_attr_string(c, "name", "regolith") ||
-              h5io_attr_string(c, "version", REGOLITH_VERSION);
+              h5io_attr_string(c, "version", REGOLITH_VERSION) ||
+              h5io_attr_array(u, "version", H5T_NATIVE_INT, 2, units_version) ||
+              h5io_attr(u, "system", sys, "cgs");
+    H5Tclose(sys);
     if (a >= 0)
         H5Gclose(a);
     if (c >= 0)
         H5Gclose(c);
+    if (u >= 0)
+        H5Gclose(u);
+    if (m >= 0)
+        H5Gclose(m);
     H5Gclose(g);
-    return bad ? -1 : 0;
+    return bad || h5io_provenance(file) ? -1 : 0;
 }
 
 /* A time-dependent element [F][N][3] filled frame by frame from the spool. */
@@ -233,8 +250,10 @@ static int write_frames(hid_t all, const char *name, const char *unit, FILE *spo
     if (!bad)
         bad = h5io_write(g, "step", H5T_NATIVE_INT64, 1, &fs, step, 0) ||
               h5io_write(g, "time", H5T_NATIVE_DOUBLE, 1, &fs, time, 0);
+    if (!bad)
+        bad = write_unit(g, "time", "s");
     if (d >= 0) {
-        if (!bad && h5io_attr_string(d, "unit", unit))
+        if (!bad && h5io_unit(d, unit))
             bad = 1;
         H5Dclose(d);
     }
@@ -248,6 +267,58 @@ static int write_frames(hid_t all, const char *name, const char *unit, FILE *spo
     return bad ? -1 : 0;
 }
 
+/* /xdmf/<name>/<k>: frame k of /particles/all/<name>/value as an HDF5 virtual dataset [N][3]
+ * (a view, no copy: "." is this file). The XDMF sidecar names these plain datasets; XDMF 3
+ * readers as built into ParaView 5.11 load no points from a HyperSlab DataItem inside a
+ * Geometry or Attribute ("Skipping unrecognized array type [None]"), the legacy reader does. */
+static int write_frame_views(hid_t file, const char *name, uint64_t n_snap, size_t n)
+{
+    hid_t x = H5Lexists(file, "xdmf", H5P_DEFAULT) > 0 ? H5Gopen2(file, "xdmf", H5P_DEFAULT)
+                                                       : h5io_group(file, "xdmf");
+    hid_t g = x >= 0 ? h5io_group(x, name) : -1;
+    char src[96];
+    snprintf(src, sizeof src, "/particles/all/%s/value", name);
+    hsize_t dims[3] = {n_snap, n, 3}, vd[2] = {n, 3};
+    hid_t sspace = H5Screate_simple(3, dims, NULL), vspace = H5Screate_simple(2, vd, NULL);
+    int bad = g < 0 || sspace < 0 || vspace < 0;
+    for (uint64_t k = 0; k < n_snap && !bad && n; k++) {
+        hsize_t start[3] = {k, 0, 0}, count[3] = {1, n, 3};
+        hid_t dcpl = H5Pcreate(H5P_DATASET_CREATE);
+        bad = dcpl < 0 || H5Sselect_all(vspace) < 0 ||
+              H5Sselect_hyperslab(sspace, H5S_SELECT_SET, start, NULL, count, NULL) < 0 ||
+              H5Pset_virtual(dcpl, vspace, ".", src, sspace) < 0;
+        char kn[32];
+        snprintf(kn, sizeof kn, "%llu", (unsigned long long)k);
+        hid_t d = bad ? -1
+                      : H5Dcreate2(g, kn, H5T_NATIVE_DOUBLE, vspace, H5P_DEFAULT, dcpl,
+                                   H5P_DEFAULT);
+        bad = bad || d < 0;
+        if (d >= 0)
+            H5Dclose(d);
+        if (dcpl >= 0)
+            H5Pclose(dcpl);
+    }
+    /* the Polyvertex connectivity 0 .. N-1 (XDMF 3 readers make no cells without it) */
+    if (!bad && !strcmp(name, "position") && n) {
+        int64_t *ids = malloc(n * sizeof *ids);
+        hsize_t dn = n;
+        bad = !ids;
+        for (size_t i = 0; i < n && !bad; i++)
+            ids[i] = (int64_t)i;
+        bad = bad || h5io_write(x, "vertices", H5T_NATIVE_INT64, 1, &dn, ids, 1);
+        free(ids);
+    }
+    if (sspace >= 0)
+        H5Sclose(sspace);
+    if (vspace >= 0)
+        H5Sclose(vspace);
+    if (g >= 0)
+        H5Gclose(g);
+    if (x >= 0)
+        H5Gclose(x);
+    return bad ? -1 : 0;
+}
+
 static int write_particles(hid_t file, const struct dem_world *w, FILE *spool, uint64_t n_snap,
                            size_t record)
 {
@@ -258,12 +329,9 @@ static int write_particles(hid_t file, const struct dem_world *w, FILE *spool, u
         return -1;
     hid_t box = h5io_group(all, "box");
     int dim = 3;
-    hid_t st = H5Tcopy(H5T_C_S1);
-    H5Tset_size(st, 5);
-    const char bnd[3][5] = {"none", "none", "none"};
+    const char *const bnd[3] = {"none", "none", "none"};
     int bad = box < 0 || h5io_attr(box, "dimension", H5T_NATIVE_INT, &dim) ||
-              h5io_attr_array(box, "boundary", st, 3, bnd);
-    H5Tclose(st);
+              h5io_attr_strings(box, "boundary", 3, bnd);
     if (box >= 0)
         H5Gclose(box);
     int32_t *species = malloc((n ? n : 1) * sizeof *species);
@@ -281,8 +349,8 @@ static int write_particles(hid_t file, const struct dem_world *w, FILE *spool, u
           h5io_write(all, "layer", H5T_NATIVE_INT32, 1, &dn, p->layer, 1) ||
           write_unit(all, "radius", "cm") || write_unit(all, "mass", "g") ||
           write_frames(all, "position", "cm", spool, n_snap, n, 0, record) ||
-          write_frames(all, "velocity", "cm/s", spool, n_snap, n, 1, record) ||
-          write_frames(all, "angular_velocity", "rad/s", spool, n_snap, n, 2, record);
+          write_frames(all, "velocity", "cm s-1", spool, n_snap, n, 1, record) ||
+          write_frames(all, "angular_velocity", "rad s-1", spool, n_snap, n, 2, record);
     free(species);
     free(radius);
     H5Gclose(all);
@@ -312,7 +380,113 @@ static int write_summary(hid_t file, const struct dem_run_summary *s)
     return bad ? -1 : 0;
 }
 
-static int write_xdmf(const char *h5path, size_t n, const double *times, uint64_t n_snap)
+/* ---------------------------------------------------------------- XDMF sidecar ----- */
+
+/* The container as a triangle mesh at rest (floor at z = 0), for the sidecar: cylinder and
+ * box walls up to height h, the bowl's sphere (centre R above its lowest point) up to its rim,
+ * a floor alone as a square of side 2 h. Returns the number of points; *nt the triangles. */
+#define XDMF_SEG 48
+#define XDMF_RINGS 12
+static size_t container_mesh(const struct dem_scene *s, double h, double (*pt)[3],
+                             size_t (*tri)[3], size_t *nt)
+{
+    size_t np = 0, n = 0;
+    switch (s->container.kind) {
+    case DEM_CONTAINER_CYLINDER: {
+        double r = s->container.radius;
+        pt[np][0] = pt[np][1] = pt[np][2] = 0;
+        np++;
+        for (int k = 0; k < XDMF_SEG; k++) {
+            double a = 2 * M_PI * k / XDMF_SEG;
+            for (int up = 0; up < 2; up++) {
+                pt[np][0] = r * cos(a);
+                pt[np][1] = r * sin(a);
+                pt[np][2] = up ? h : 0;
+                np++;
+            }
+        }
+        for (size_t k = 0; k < XDMF_SEG; k++) {
+            size_t b0 = 1 + 2 * k, b1 = 1 + 2 * ((k + 1) % XDMF_SEG);
+            size_t t1[3] = {0, b0, b1}, t2[3] = {b0, b1, b1 + 1}, t3[3] = {b0, b1 + 1, b0 + 1};
+            memcpy(tri[n++], t1, sizeof t1);
+            memcpy(tri[n++], t2, sizeof t2);
+            memcpy(tri[n++], t3, sizeof t3);
+        }
+        break;
+    }
+    case DEM_CONTAINER_BOX:
+    case DEM_CONTAINER_FLOOR: {
+        int box = s->container.kind == DEM_CONTAINER_BOX;
+        double hx = box ? 0.5 * s->container.size_x : h, hy = box ? 0.5 * s->container.size_y : h;
+        const double c[4][2] = {{-hx, -hy}, {hx, -hy}, {hx, hy}, {-hx, hy}};
+        for (int k = 0; k < 4; k++)
+            for (int up = 0; up < 2; up++) {
+                pt[np][0] = c[k][0];
+                pt[np][1] = c[k][1];
+                pt[np][2] = up ? h : 0;
+                np++;
+            }
+        size_t f1[3] = {0, 2, 4}, f2[3] = {0, 4, 6};
+        memcpy(tri[n++], f1, sizeof f1);
+        memcpy(tri[n++], f2, sizeof f2);
+        for (size_t k = 0; k < 4 && box; k++) {
+            size_t b0 = 2 * k, b1 = 2 * ((k + 1) % 4);
+            size_t t2[3] = {b0, b1, b1 + 1}, t3[3] = {b0, b1 + 1, b0 + 1};
+            memcpy(tri[n++], t2, sizeof t2);
+            memcpy(tri[n++], t3, sizeof t3);
+        }
+        break;
+    }
+    case DEM_CONTAINER_BOWL: {
+        double r = s->container.bowl_radius, top = fmin(s->container.bowl_cap, r);
+        double th_max = acos(-top / r); /* polar angle from the lowest point up to the rim */
+        pt[np][0] = pt[np][1] = pt[np][2] = 0;
+        np++;
+        for (int j = 1; j <= XDMF_RINGS; j++) {
+            double th = th_max * j / XDMF_RINGS;
+            for (int k = 0; k < XDMF_SEG; k++) {
+                double a = 2 * M_PI * k / XDMF_SEG;
+                pt[np][0] = r * sin(th) * cos(a);
+                pt[np][1] = r * sin(th) * sin(a);
+                pt[np][2] = r - r * cos(th);
+                np++;
+            }
+        }
+        for (size_t j = 0; j < XDMF_RINGS; j++)
+            for (size_t k = 0; k < XDMF_SEG; k++) {
+                size_t k1 = (k + 1) % XDMF_SEG;
+                size_t a1 = 1 + j * XDMF_SEG + k, b1 = 1 + j * XDMF_SEG + k1;
+                if (j == 0) {
+                    size_t t[3] = {0, a1, b1};
+                    memcpy(tri[n++], t, sizeof t);
+                } else {
+                    size_t a0 = a1 - XDMF_SEG, b0 = b1 - XDMF_SEG;
+                    size_t t2[3] = {a0, b0, b1}, t3[3] = {a0, b1, a1};
+                    memcpy(tri[n++], t2, sizeof t2);
+                    memcpy(tri[n++], t3, sizeof t3);
+                }
+            }
+        break;
+    }
+    }
+    *nt = n;
+    return np;
+}
+
+/* Frame k of a [F][N][3] element: its view /xdmf/<name>/<k> (write_frame_views). */
+static void xdmf_frame(FILE *f, const char *base, const char *name, uint64_t k, size_t n)
+{
+    fprintf(f,
+            "     <DataItem Dimensions=\"%zu 3\" NumberType=\"Float\" Precision=\"8\" "
+            "Format=\"HDF\">%s:/xdmf/%s/%llu</DataItem>\n",
+            n, base, name, (unsigned long long)k);
+}
+
+/* The sidecar: two temporal collections, "bed" (the spheres as a Polyvertex grid with
+ * radius, species, layer and velocity) and "container" (its walls as triangles, at each
+ * snapshot's floor height container_z[k]). */
+static int write_xdmf(const char *h5path, size_t n, const double *times, const double *cz,
+                      uint64_t n_snap, const struct dem_scene *sc, double wall_h)
 {
     char path[4200];
     snprintf(path, sizeof path, "%.4090s", h5path);
@@ -322,22 +496,29 @@ static int write_xdmf(const char *h5path, size_t n, const double *times, uint64_
     strcat(path, ".xdmf");
     const char *base = strrchr(h5path, '/');
     base = base ? base + 1 : h5path;
-    FILE *f = fopen(path, "w");
-    if (!f)
+    enum { MAXP = 1 + XDMF_SEG * XDMF_RINGS + 8, MAXT = 2 * XDMF_SEG * XDMF_RINGS + 16 };
+    double(*pt)[3] = malloc(MAXP * sizeof *pt);
+    size_t(*tri)[3] = malloc(MAXT * sizeof *tri);
+    FILE *f = pt && tri ? fopen(path, "w") : NULL;
+    if (!f) {
+        free(pt);
+        free(tri);
         return -1;
+    }
+    size_t nt = 0, np = container_mesh(sc, wall_h, pt, tri, &nt);
     fprintf(f, "<?xml version=\"1.0\" ?>\n<Xdmf Version=\"3.0\">\n <Domain>\n"
                "  <Grid Name=\"bed\" GridType=\"Collection\" CollectionType=\"Temporal\">\n");
     for (uint64_t k = 0; k < n_snap; k++) {
-        fprintf(f, "   <Grid Name=\"frame%llu\" GridType=\"Uniform\">\n    <Time Value=\"%.9g\"/>\n",
+        fprintf(f, "   <Grid Name=\"frame%llu\" GridType=\"Uniform\">\n    <Time Value=\"%.17g\"/>\n",
                 (unsigned long long)k, times[k]);
-        fprintf(f, "    <Topology TopologyType=\"Polyvertex\" NumberOfElements=\"%zu\"/>\n", n);
-        fprintf(f, "    <Geometry GeometryType=\"XYZ\">\n"
-                   "     <DataItem ItemType=\"HyperSlab\" Dimensions=\"%zu 3\">\n"
-                   "      <DataItem Dimensions=\"3 3\" Format=\"XML\">%llu 0 0 1 1 1 1 %zu 3</DataItem>\n"
-                   "      <DataItem Dimensions=\"%llu %zu 3\" NumberType=\"Float\" Precision=\"8\" "
-                   "Format=\"HDF\">%s:/particles/all/position/value</DataItem>\n"
-                   "     </DataItem>\n    </Geometry>\n",
-                n, (unsigned long long)k, n, (unsigned long long)n_snap, n, base);
+        fprintf(f, "    <Topology TopologyType=\"Polyvertex\" NumberOfElements=\"%zu\" "
+                   "NodesPerElement=\"1\">\n"
+                   "     <DataItem Dimensions=\"%zu\" NumberType=\"Int\" Precision=\"8\" "
+                   "Format=\"HDF\">%s:/xdmf/vertices</DataItem>\n    </Topology>\n",
+                n, n, base);
+        fprintf(f, "    <Geometry GeometryType=\"XYZ\">\n");
+        xdmf_frame(f, base, "position", k, n);
+        fprintf(f, "    </Geometry>\n");
         const char *attrs[3][3] = {{"radius", "Float", "8"}, {"species", "Int", "4"},
                                    {"layer", "Int", "4"}};
         for (int a = 0; a < 3; a++)
@@ -345,9 +526,31 @@ static int write_xdmf(const char *h5path, size_t n, const double *times, uint64_
                        "     <DataItem Dimensions=\"%zu\" NumberType=\"%s\" Precision=\"%s\" "
                        "Format=\"HDF\">%s:/particles/all/%s</DataItem>\n    </Attribute>\n",
                     attrs[a][0], n, attrs[a][1], attrs[a][2], base, attrs[a][0]);
-        fprintf(f, "   </Grid>\n");
+        fprintf(f, "    <Attribute Name=\"velocity\" AttributeType=\"Vector\" Center=\"Node\">\n");
+        xdmf_frame(f, base, "velocity", k, n);
+        fprintf(f, "    </Attribute>\n   </Grid>\n");
+    }
+    fprintf(f, "  </Grid>\n"
+               "  <Grid Name=\"container\" GridType=\"Collection\" CollectionType=\"Temporal\">\n");
+    for (uint64_t k = 0; k < n_snap; k++) {
+        fprintf(f, "   <Grid Name=\"container%llu\" GridType=\"Uniform\">\n"
+                   "    <Time Value=\"%.17g\"/>\n"
+                   "    <Topology TopologyType=\"Triangle\" NumberOfElements=\"%zu\">\n"
+                   "     <DataItem Dimensions=\"%zu 3\" NumberType=\"Int\" Format=\"XML\">",
+                (unsigned long long)k, times[k], nt, nt);
+        for (size_t t = 0; t < nt; t++)
+            fprintf(f, "%s%zu %zu %zu", t ? " " : "", tri[t][0], tri[t][1], tri[t][2]);
+        fprintf(f, "</DataItem>\n    </Topology>\n    <Geometry GeometryType=\"XYZ\">\n"
+                   "     <DataItem Dimensions=\"%zu 3\" NumberType=\"Float\" Precision=\"8\" "
+                   "Format=\"XML\">",
+                np);
+        for (size_t q = 0; q < np; q++)
+            fprintf(f, "%s%.9g %.9g %.9g", q ? " " : "", pt[q][0], pt[q][1], pt[q][2] + cz[k]);
+        fprintf(f, "</DataItem>\n    </Geometry>\n   </Grid>\n");
     }
     fprintf(f, "  </Grid>\n </Domain>\n</Xdmf>\n");
+    free(pt);
+    free(tri);
     return fclose(f) ? -1 : 0;
 }
 
@@ -373,6 +576,8 @@ enum dem_status dem_run_write_output(struct dem_run *r, char *err, size_t len)
     dem_run_get_summary(r, &sm);
     const struct dem_world *w = dem_run_world(r);
     int bad = write_h5md_header(f) || write_particles(f, w, spool, n_snap, record) ||
+              write_frame_views(f, "position", n_snap, w->p.n) ||
+              write_frame_views(f, "velocity", n_snap, w->p.n) ||
               write_observables(f, obs, n_obs) ||
               write_parameters(f, dem_run_scene(r), dem_run_derived(r)) ||
               write_summary(f, &sm);
@@ -393,21 +598,31 @@ enum dem_status dem_run_write_output(struct dem_run *r, char *err, size_t len)
         return DEM_ERR_IO;
     }
     double *times = malloc((n_snap ? n_snap : 1) * sizeof *times);
-    if (times) {
+    double *cz = malloc((n_snap ? n_snap : 1) * sizeof *cz);
+    if (times && cz) {
+        size_t j = 0; /* every snapshot is taken with an observation of the same step */
         for (uint64_t k = 0; k < n_snap; k++) {
             double head[2] = {0, 0};
             if (fseek(spool, (long)(k * record), SEEK_SET) == 0 &&
                 fread(head, sizeof head, 1, spool) == 1)
                 times[k] = head[1];
+            while (j + 1 < n_obs && (double)obs[j].step < head[0])
+                j++;
+            cz[k] = n_obs ? obs[j].container_z : 0;
         }
-        if (write_xdmf(path, w->p.n, times, n_snap)) {
+        /* walls drawn a little above the bed's top, or the intruder's if that is higher */
+        const struct dem_scene *sc = dem_run_scene(r);
+        double wall_h = fmax(1.5 * sm.bed_surface, sm.bed_surface + sc->intruder.diameter);
+        if (write_xdmf(path, w->p.n, times, cz, n_snap, sc, wall_h)) {
             free(times);
+            free(cz);
             snprintf(err, len, "%s is written, but not its XDMF sidecar for ParaView: %s", path,
                      strerror(errno));
             return DEM_ERR_IO;
         }
-        free(times);
     }
+    free(times);
+    free(cz);
     /* the run is safe in its file: the spool and checkpoints are no longer needed */
     remove(dem_run_spool_path(r));
     char ck[4200];
@@ -437,8 +652,6 @@ enum dem_status dem_run_file_read(const char *path, struct dem_run_file_info *in
     }
     enum dem_status st = DEM_ERR_FORMAT;
     hid_t sg = H5Gopen2(f, "summary", H5P_DEFAULT), pg = H5Gopen2(f, "parameters", H5P_DEFAULT);
-    hid_t t32 = H5Tcopy(H5T_C_S1);
-    H5Tset_size(t32, 32);
     struct dem_run_summary *s = &info->summary;
     if (sg < 0 || pg < 0 || h5io_read_attr(sg, "rise_cycle", H5T_NATIVE_DOUBLE, &s->rise_cycle) ||
         h5io_read_attr(sg, "rise_cycle_phases", H5T_NATIVE_DOUBLE, s->rise_cycle_phase) ||
@@ -450,8 +663,9 @@ enum dem_status dem_run_file_read(const char *path, struct dem_run_file_info *in
                        &s->particle_steps_per_second) ||
         h5io_read_attr(sg, "steps", H5T_NATIVE_UINT64, &s->steps) ||
         h5io_read_attr(sg, "cycles", H5T_NATIVE_DOUBLE, &s->cycles) ||
-        h5io_read_attr(sg, "stopped_by", t32, s->stopped_by) ||
-        h5io_read_attr(pg, "program_version", t32, info->program_version) ||
+        h5io_read_attr_string(sg, "stopped_by", s->stopped_by, sizeof s->stopped_by) ||
+        h5io_read_attr_string(pg, "program_version", info->program_version,
+                              sizeof info->program_version) ||
         h5io_read_attr(pg, "seed", H5T_NATIVE_UINT64, &info->seed) ||
         h5io_read_attr(pg, "a_g", H5T_NATIVE_DOUBLE, &info->a_g)) {
         snprintf(err, len, "%s: not a regolith run file (no /summary or /parameters)", path);
@@ -471,7 +685,6 @@ enum dem_status dem_run_file_read(const char *path, struct dem_run_file_info *in
         *scene_text = h5io_read_string(pg, "scene_ini");
     st = DEM_OK;
 out:
-    H5Tclose(t32);
     if (sg >= 0)
         H5Gclose(sg);
     if (pg >= 0)

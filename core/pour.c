@@ -379,7 +379,7 @@ enum dem_status dem_bed_write(const char *path, const struct dem_world *w,
     hid_t g = h5io_group(f, "state");
     enum dem_status st = g >= 0 ? dem_world_save_state(w, g, err, errlen) : DEM_ERR_IO;
     int bad = st != DEM_OK || h5io_write_string(f, "scene", text) ||
-              h5io_attr_string(f, "kind", "regolith bed") ||
+              h5io_attr_string(f, "kind", "regolith bed") || h5io_provenance(f) ||
               h5io_attr_string(f, "program_version", REGOLITH_VERSION) ||
               h5io_attr(f, "seed", H5T_NATIVE_UINT64, &seed) ||
               h5io_attr(f, "a_g", H5T_NATIVE_DOUBLE, &a_g) ||
@@ -469,9 +469,7 @@ enum dem_status dem_bed_read(const char *path, const struct dem_scene *s, double
     char *text = h5io_read_string(f, "scene");
     double bed_ag = 0;
     char kind[32] = "";
-    hid_t ktype = H5Tcopy(H5T_C_S1);
-    H5Tset_size(ktype, sizeof kind);
-    if (!text || h5io_read_attr(f, "kind", ktype, kind) || strcmp(kind, "regolith bed") ||
+    if (!text || h5io_read_attr_string(f, "kind", kind, sizeof kind) || strcmp(kind, "regolith bed") ||
         h5io_read_attr(f, "a_g", H5T_NATIVE_DOUBLE, &bed_ag)) {
         snprintf(err, errlen, "%s: not a regolith bed file (no scene, kind or a_g)", path);
         goto out;
@@ -532,7 +530,6 @@ enum dem_status dem_bed_read(const char *path, const struct dem_scene *s, double
     *out = w;
     w = NULL;
 out:
-    H5Tclose(ktype);
     free(text);
     dem_world_free(w);
     H5Fclose(f);

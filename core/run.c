@@ -338,7 +338,7 @@ enum dem_status dem_run_checkpoint(struct dem_run *r, char *err, size_t len)
     hid_t gs = h5io_group(f, "state"), gr = h5io_group(f, "run");
     enum dem_status st = gs >= 0 ? dem_world_save_state(r->w, gs, err, len) : DEM_ERR_IO;
     int bad = st != DEM_OK || gr < 0 || h5io_write_string(f, "scene", text) ||
-              h5io_attr_string(f, "kind", "regolith checkpoint") ||
+              h5io_attr_string(f, "kind", "regolith checkpoint") || h5io_provenance(f) ||
               h5io_attr_string(f, "program_version", REGOLITH_VERSION) ||
               h5io_attr_string(f, "output", r->output) ||
               h5io_attr(f, "a_g", H5T_NATIVE_DOUBLE, &r->d.a_g) ||
@@ -580,8 +580,6 @@ enum dem_status dem_run_resume(struct dem_run **out, const char *checkpoint,
     int complete = 0;
     double a_g = 0;
     char output[4096] = "";
-    hid_t st_type = H5Tcopy(H5T_C_S1);
-    H5Tset_size(st_type, sizeof output);
     hid_t gs = -1, gr = -1;
     if (!r) {
         st = DEM_ERR_NOMEM;
@@ -589,7 +587,7 @@ enum dem_status dem_run_resume(struct dem_run **out, const char *checkpoint,
     }
     if (!text || h5io_read_attr(f, "complete", H5T_NATIVE_INT, &complete) || !complete ||
         h5io_read_attr(f, "a_g", H5T_NATIVE_DOUBLE, &a_g) ||
-        h5io_read_attr(f, "output", st_type, output)) {
+        h5io_read_attr_string(f, "output", output, sizeof output)) {
         snprintf(err, len, "%s: incomplete checkpoint (no scene, completion mark or output)",
                  checkpoint);
         goto out;
@@ -693,7 +691,6 @@ out:
         H5Gclose(gs);
     if (gr >= 0)
         H5Gclose(gr);
-    H5Tclose(st_type);
     free(text);
     H5Fclose(f);
     dem_run_free(r);

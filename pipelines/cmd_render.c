@@ -195,6 +195,7 @@ static int read_string_attr(struct run *r, const char *group, const char *name, 
         char *s = NULL;
         hid_t mt = H5Tcopy(H5T_C_S1);
         H5Tset_size(mt, H5T_VARIABLE);
+        H5Tset_cset(mt, H5Tget_cset(ft)); /* run files' strings are UTF-8 since issue 13 */
         ok = H5Aread(a, mt, &s) >= 0 && s;
         if (ok)
             snprintf(out, cap, "%s", s);
@@ -207,6 +208,7 @@ static int read_string_attr(struct run *r, const char *group, const char *name, 
         hid_t mt = H5Tcopy(H5T_C_S1);
         H5Tset_size(mt, len + 1);
         H5Tset_strpad(mt, H5T_STR_NULLTERM);
+        H5Tset_cset(mt, H5Tget_cset(ft));
         ok = s && H5Aread(a, mt, s) >= 0;
         if (ok)
             snprintf(out, cap, "%s", s);

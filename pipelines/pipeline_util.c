@@ -162,6 +162,8 @@ int pipeline_parse_double(const char *option, const char *text, double min, doub
     return 0;
 }
 
+/* Whether string attribute `name` equals `want`, for variable-length strings (written now)
+ * and the fixed-length ones of older files alike. */
 static int h5_attr_is(hid_t obj, const char *name, const char *want)
 {
     if (H5Aexists(obj, name) <= 0)
@@ -170,12 +172,26 @@ static int h5_attr_is(hid_t obj, const char *name, const char *want)
     if (a < 0)
         return 0;
     char buf[64] = "";
-    hid_t t = H5Tcopy(H5T_C_S1);
-    H5Tset_size(t, sizeof buf - 1);
     hid_t ft = H5Aget_type(a);
-    int ok = H5Tget_class(ft) == H5T_STRING && H5Aread(a, t, buf) >= 0 && !strcmp(buf, want);
-    H5Tclose(ft);
-    H5Tclose(t);
+    int ok = ft >= 0 && H5Tget_class(ft) == H5T_STRING;
+    if (ok && H5Tis_variable_str(ft) > 0) {
+        char *s = NULL;
+        hid_t t = H5Tcopy(H5T_C_S1);
+        H5Tset_size(t, H5T_VARIABLE);
+        H5Tset_cset(t, H5Tget_cset(ft)); /* HDF5 converts no character sets */
+        ok = H5Aread(a, t, &s) >= 0 && s && !strcmp(s, want);
+        if (s)
+            H5free_memory(s);
+        H5Tclose(t);
+    } else if (ok) {
+        hid_t t = H5Tcopy(H5T_C_S1);
+        H5Tset_size(t, sizeof buf - 1);
+        H5Tset_cset(t, H5Tget_cset(ft));
+        ok = H5Aread(a, t, buf) >= 0 && !strcmp(buf, want);
+        H5Tclose(t);
+    }
+    if (ft >= 0)
+        H5Tclose(ft);
     H5Aclose(a);
     return ok;
 }

@@ -569,6 +569,12 @@ struct dem_run_file_info {
 enum dem_status dem_run_file_read(const char *path, struct dem_run_file_info *info,
                                   char **scene_text, char *err, size_t errlen);
 
+/* Who made the files this process writes, recorded in run files (/h5md/author, /provenance),
+ * checkpoints and beds: author NULL or "" = the login name ($USER, else the password entry);
+ * command_line is the program's own command line as one string (may be NULL). The start time
+ * is taken at the call. Process-wide; call it once before pouring or running. */
+void dem_provenance_set(const char *author, const char *command_line);
+
 /* ============================================================================ build ===== */
 
 /* Computes a*b + c through volatile operands. With -ffp-contract=off the product is rounded
