@@ -371,10 +371,13 @@ int h5io_mem_commit(hid_t f, const char *path, char *err, size_t len)
 
 int h5io_unit(hid_t obj, const char *unit)
 {
-    /* H5MD 1.1 units module 1.0.0: "unit" is a scalar fixed-length ASCII string */
+    /* H5MD 1.1's units module asks for a scalar ASCII string; it is written variable-length
+     * (ASCII) like every other string here, because h5py returns fixed-length strings as bytes
+     * and H5MD readers that compare the attribute with str (MDAnalysis 2.4) then know no unit
+     * at all, not even "s". */
     hid_t t = H5Tcopy(H5T_C_S1);
-    H5Tset_size(t, strlen(unit) + 1);
-    int rc = h5io_attr(obj, "unit", t, unit);
+    H5Tset_size(t, H5T_VARIABLE);
+    int rc = h5io_attr(obj, "unit", t, &unit);
     H5Tclose(t);
     return rc;
 }

@@ -27,8 +27,8 @@ int h5io_read_attr(hid_t obj, const char *name, hid_t type, void *value);
 int h5io_read(hid_t parent, const char *name, hid_t type, size_t n_expected, void *data);
 long long h5io_count(hid_t parent, const char *name);
 
-/* The "unit" attribute of an H5MD element's dataset (fixed-length ASCII, as the H5MD units
- * module requires; unit strings like "cm s-1"). */
+/* The "unit" attribute of an H5MD element's dataset: an ASCII unit string of the H5MD units
+ * module ("cm s-1"), variable-length (see h5io.c). */
 int h5io_unit(hid_t obj, const char *unit);
 /* The author set by dem_provenance_set (or the login name), and a /provenance group in `file`
  * with author, command_line, host, start_time, end_time (ISO 8601 UTC), program_version and

@@ -185,15 +185,16 @@ static int write_h5md_header(hid_t file)
     int version[2] = {1, 1}, units_version[2] = {1, 0};
     hid_t a = h5io_group(g, "author"), c = h5io_group(g, "creator");
     hid_t m = h5io_group(g, "modules"), u = m >= 0 ? h5io_group(m, "units") : -1;
-    /* the units module (H5MD 1.1, module 1.0.0): "system" is fixed-length, like "unit" */
+    /* the units module (H5MD 1.1, module 1.0.0): unit strings of cm, g, s (h5io_unit) */
+    const char *cgs = "cgs";
     hid_t sys = H5Tcopy(H5T_C_S1);
-    H5Tset_size(sys, 4);
+    H5Tset_size(sys, H5T_VARIABLE);
     int bad = h5io_attr_array(g, "version", H5T_NATIVE_INT, 2, version) || a < 0 || c < 0 ||
               u < 0 || h5io_attr_string(a, "name", h5io_author()) ||
               h5io_attr_string(c, "name", "regolith") ||
               h5io_attr_string(c, "version", REGOLITH_VERSION) ||
               h5io_attr_array(u, "version", H5T_NATIVE_INT, 2, units_version) ||
-              h5io_attr(u, "system", sys, "cgs");
+              h5io_attr(u, "system", sys, &cgs);
     H5Tclose(sys);
     if (a >= 0)
         H5Gclose(a);

@@ -315,7 +315,7 @@ enum dem_status dem_pour(const struct dem_scene *s, double a_g, uint64_t seed,
                 .phase = "pour", .time = t, .fraction = fmin(1, t / t_max),
                 .rate = wall > 0 ? (double)v.n * (double)dem_world_step_count(w) / wall : 0,
                 .eta = NAN, .intruder_z = s->intruder.count ? v.x[0][2] : NAN, .v_rms = v_rms,
-                .rise_cycle = NAN};
+                .rise_cycle = NAN, .step = dem_world_step_count(w)};
             if (fn(ctx, &pr)) {
                 snprintf(err, errlen, "pour interrupted at t = %.4g s", t);
                 st = DEM_INTERRUPTED;

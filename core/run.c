@@ -849,7 +849,8 @@ enum dem_status dem_run_execute(struct dem_run *r, char *err, size_t len)
                 .phase = "shake", .time = shake_time(r),
                 .fraction = (double)done / (double)r->planned, .cycle = cyc, .rate = rate,
                 .eta = rate > 0 ? (double)(r->planned - done) * (double)r->w->p.n / rate : NAN,
-                .intruder_z = o->intruder_z, .v_rms = NAN, .rise_cycle = r->test[0].rise};
+                .intruder_z = o->intruder_z, .v_rms = NAN, .rise_cycle = r->test[0].rise,
+                .step = dem_world_step_count(r->w) - r->step0};
             if (r->o.progress(r->o.ctx, &pr)) {
                 /* everything this step does (tests, observation, snapshot) is done: the state
                  * checkpointed here resumes into exactly the uninterrupted run */

@@ -13,6 +13,8 @@
 #include <time.h>
 #include <unistd.h>
 
+#include <cjson/cJSON.h>
+
 #include "commands.h"
 #include "dem.h"
 #include "pipeline_util.h"
@@ -23,13 +25,84 @@ struct progress_ctx {
     int quiet, tty;
     double last_print, last_fraction;
     int printed;
+    FILE *json; /* --progress-json: one JSON object per progress call, NULL = none */
 };
+
+/* --progress-json: {"phase", "step", "time" [s], "cycle", "fraction", "rate"
+ * [particle-steps/s], "eta" [s], "intruder_z" [cm], "v_rms" [cm/s], "rise_cycle"}; numbers
+ * that are not known yet (eta while pouring, rise_cycle before surfacing) are null. */
+static void progress_json(FILE *f, const struct dem_progress *p)
+{
+    cJSON *o = cJSON_CreateObject();
+    cJSON_AddStringToObject(o, "phase", p->phase);
+    cJSON_AddNumberToObject(o, "step", (double)p->step);
+    const char *names[] = {"time", "cycle", "fraction", "rate", "eta", "intruder_z", "v_rms",
+                           "rise_cycle"};
+    const double v[] = {p->time, p->cycle,      p->fraction, p->rate,
+                        p->eta,  p->intruder_z, p->v_rms,    p->rise_cycle};
+    for (size_t i = 0; i < sizeof v / sizeof *v; i++) {
+        if (isfinite(v[i]))
+            cJSON_AddNumberToObject(o, names[i], v[i]);
+        else
+            cJSON_AddNullToObject(o, names[i]);
+    }
+    char *text = cJSON_PrintUnformatted(o);
+    if (text) {
+        fprintf(f, "%s\n", text);
+        fflush(f);
+    }
+    free(text);
+    cJSON_Delete(o);
+}
+
+/* Options shared by pour and run (--author, --progress-json): 0, or EXIT_USAGE after a
+ * message. "-" is stderr; a file is created (replaced) and closed by progress_json_close. */
+static int progress_json_open(const char *cmd, const char *path, struct progress_ctx *c)
+{
+    static FILE *file; /* reachable until exit, also on the early returns of a command */
+    if (!path)
+        return 0;
+    c->json = file = strcmp(path, "-") ? fopen(path, "w") : stderr;
+    if (!c->json) {
+        fprintf(stderr, "regolith %s: --progress-json %s: cannot create: %s\n", cmd, path,
+                strerror(errno));
+        return EXIT_USAGE;
+    }
+    return 0;
+}
+
+static void progress_json_close(struct progress_ctx *c)
+{
+    if (c->json && c->json != stderr)
+        fclose(c->json);
+    c->json = NULL;
+}
+
+/* The command line as one string for the run file's /provenance. */
+static void set_provenance(const char *author, int argc, char **argv)
+{
+    size_t n = 16;
+    for (int i = 0; i < argc; i++)
+        n += strlen(argv[i]) + 1;
+    char *line = malloc(n);
+    if (line) {
+        snprintf(line, n, "regolith");
+        for (int i = 0; i < argc; i++) {
+            strcat(line, " ");
+            strcat(line, argv[i]);
+        }
+    }
+    dem_provenance_set(author, line);
+    free(line);
+}
 
 static int progress(void *ctx, const struct dem_progress *p)
 {
     struct progress_ctx *c = ctx;
     if (pipeline_stop_requested())
         return 1;
+    if (c->json)
+        progress_json(c->json, p);
     if (c->quiet)
         return 0;
     double now = pipeline_now();
@@ -181,11 +254,14 @@ static void print_bed(const struct dem_world *w, const char *path)
 
 static void pour_usage(FILE *f)
 {
-    fprintf(f, "usage: regolith pour SCENE.ini -o BED.h5 [--seed S] [--force] [--quiet]\n\n"
+    fprintf(f, "usage: regolith pour SCENE.ini -o BED.h5 [--seed S] [--force] [--quiet]\n"
+               "                     [--author NAME] [--progress-json FILE|-]\n\n"
                "Pour the scene's bed: the intruder on the floor, the small particles dropped from\n"
                "random heights ([pour] z_min..z_max) until the bed is at rest. --seed overrides\n"
                "[scene] seed and gives an independent bed. An existing BED.h5 is replaced only\n"
-               "when it is a bed file (--force: any file; never the scene itself).\n\n"
+               "when it is a bed file (--force: any file; never the scene itself).\n"
+               "--author names the bed's author (default: the login name); --progress-json\n"
+               "writes one JSON object per progress line to FILE (- = stderr).\n\n"
                "example:\n  regolith pour data/scenes/default.ini -o default-bed.h5 --seed 3\n");
 }
 
@@ -196,8 +272,10 @@ int cmd_pour(int argc, char **argv)
                                          {"force", no_argument, 0, 'f'},
                                          {"quiet", no_argument, 0, 'q'},
                                          {"help", no_argument, 0, 'h'},
+                                         {"author", required_argument, 0, 'A'},
+                                         {"progress-json", required_argument, 0, 'J'},
                                          {0, 0, 0, 0}};
-    const char *out = NULL;
+    const char *out = NULL, *author = NULL, *pjson = NULL;
     uint64_t seed = 0;
     int have_seed = 0, quiet = 0, force = 0, c;
     optind = 1;
@@ -216,6 +294,12 @@ int cmd_pour(int argc, char **argv)
             break;
         case 'q':
             quiet = 1;
+            break;
+        case 'A':
+            author = optarg;
+            break;
+        case 'J':
+            pjson = optarg;
             break;
         case 'h':
             pour_usage(stdout);
@@ -251,10 +335,14 @@ int cmd_pour(int argc, char **argv)
         s.seed = seed;
     pipeline_catch_stop_signals();
     struct progress_ctx pc = {.quiet = quiet, .tty = isatty(2)};
+    set_provenance(author, argc, argv);
+    if (progress_json_open("pour", pjson, &pc))
+        return EXIT_USAGE;
     struct dem_world *w;
     char err[2048];
     enum dem_status st = dem_pour(&s, a_g, s.seed, progress, &pc, &w, err, sizeof err);
     progress_done(&pc);
+    progress_json_close(&pc);
     if (st) {
         fprintf(stderr, "regolith pour: %s\n", err);
         return st == DEM_ERR_INVALID ? EXIT_USAGE : EXIT_RUN_ERROR;
@@ -294,7 +382,11 @@ static void run_usage(FILE *f)
             "  --force                   replace an existing OUT.h5 that is not a run file, or\n"
             "                            start over where OUT.h5.ckpt holds an interrupted run\n"
             "                            (an input is never overwritten)\n"
-            "  --quiet                   no progress on stderr\n\n"
+            "  --quiet                   no progress on stderr\n"
+            "  --author NAME             the run file's /h5md/author (default: the login name)\n"
+            "  --progress-json FILE|-    also one JSON object per progress report to FILE (-:\n"
+            "                            stderr): phase, step, time, cycle, fraction, rate,\n"
+            "                            eta, intruder_z, v_rms, rise_cycle (null if unknown)\n\n"
             "examples:\n"
             "  regolith run data/scenes/quick.ini\n"
             "  regolith run data/scenes/default.ini --bed default-bed.h5 -o default.h5\n"
@@ -304,7 +396,7 @@ static void run_usage(FILE *f)
 int cmd_run(int argc, char **argv)
 {
     enum { O_BED = 256, O_CYCLES, O_STEPS, O_SEED, O_THREADS, O_RESUME, O_CKMIN, O_CKSTEPS,
-           O_FORCE };
+           O_FORCE, O_AUTHOR, O_PJSON };
     static const struct option opts[] = {{"output", required_argument, 0, 'o'},
                                          {"bed", required_argument, 0, O_BED},
                                          {"cycles", required_argument, 0, O_CYCLES},
@@ -317,8 +409,10 @@ int cmd_run(int argc, char **argv)
                                          {"force", no_argument, 0, O_FORCE},
                                          {"quiet", no_argument, 0, 'q'},
                                          {"help", no_argument, 0, 'h'},
+                                         {"author", required_argument, 0, O_AUTHOR},
+                                         {"progress-json", required_argument, 0, O_PJSON},
                                          {0, 0, 0, 0}};
-    const char *out = NULL, *bed_path = NULL, *resume = NULL;
+    const char *out = NULL, *bed_path = NULL, *resume = NULL, *author = NULL, *pjson = NULL;
     uint64_t seed = 0, threads = 0;
     int have_seed = 0, quiet = 0, force = 0, c;
     struct dem_run_options ro = {.checkpoint_minutes = -1};
@@ -363,6 +457,12 @@ int cmd_run(int argc, char **argv)
         case O_FORCE:
             force = 1;
             break;
+        case O_AUTHOR:
+            author = optarg;
+            break;
+        case O_PJSON:
+            pjson = optarg;
+            break;
         case 'q':
             quiet = 1;
             break;
@@ -389,6 +489,9 @@ int cmd_run(int argc, char **argv)
     }
     ro.threads = (int)threads;
     struct progress_ctx pc = {.quiet = quiet, .tty = isatty(2)};
+    set_provenance(author, argc, argv);
+    if (progress_json_open("run", pjson, &pc))
+        return EXIT_USAGE;
     ro.progress = progress;
     ro.ctx = &pc;
     pipeline_catch_stop_signals();
@@ -448,6 +551,7 @@ int cmd_run(int argc, char **argv)
     }
     st = dem_run_execute(run, err, sizeof err);
     progress_done(&pc);
+    progress_json_close(&pc);
     if (st) {
         fprintf(stderr, "regolith run: %s\n", err);
         dem_run_free(run);
@@ -474,11 +578,70 @@ int cmd_run(int argc, char **argv)
 
 /* ------------------------------------------------------------------------ info ----- */
 
+/* info --json: what `regolith info` prints, as one object (numbers not known are null). */
+static int info_json(const char *path, const struct dem_run_file_info *info, const char *scene)
+{
+    const struct dem_run_summary *s = &info->summary;
+    cJSON *o = cJSON_CreateObject(), *sm = cJSON_CreateObject();
+    cJSON_AddStringToObject(o, "file", path);
+    cJSON_AddStringToObject(o, "program_version", info->program_version);
+    char seed[32];
+    snprintf(seed, sizeof seed, "%llu", (unsigned long long)info->seed);
+    cJSON_AddNumberToObject(o, "seed", (double)info->seed); /* exact below 2^53 */
+    cJSON_AddStringToObject(o, "seed_text", seed);           /* exact always */
+    cJSON_AddNumberToObject(o, "particles", (double)info->n_particles);
+    cJSON_AddNumberToObject(o, "snapshots", (double)info->n_snapshots);
+    cJSON_AddNumberToObject(o, "observations", (double)info->n_observations);
+    cJSON_AddNumberToObject(o, "gravity_cm_s2", info->a_g);
+    const char *names[] = {"rise_cycle",   "bed_depth_cm", "bed_surface_cm",
+                           "wall_seconds", "particle_steps_per_second", "cycles"};
+    const double v[] = {s->rise_cycle,   s->bed_depth, s->bed_surface,
+                        s->wall_seconds, s->particle_steps_per_second, s->cycles};
+    for (size_t i = 0; i < sizeof v / sizeof *v; i++) {
+        if (isfinite(v[i]))
+            cJSON_AddNumberToObject(sm, names[i], v[i]);
+        else
+            cJSON_AddNullToObject(sm, names[i]);
+    }
+    cJSON_AddNumberToObject(sm, "steps", (double)s->steps);
+    cJSON_AddStringToObject(sm, "stopped_by", s->stopped_by);
+    cJSON *ph = cJSON_AddArrayToObject(sm, "test_phases");
+    for (int j = 0; j < DEM_N_TEST_PHASES; j++) {
+        cJSON *e = cJSON_CreateObject();
+        cJSON_AddNumberToObject(e, "phase_rad", s->test_phase[j]);
+        if (isfinite(s->rise_cycle_phase[j]))
+            cJSON_AddNumberToObject(e, "rise_cycle", s->rise_cycle_phase[j]);
+        else
+            cJSON_AddNullToObject(e, "rise_cycle");
+        cJSON_AddItemToArray(ph, e);
+    }
+    cJSON_AddItemToObject(o, "summary", sm);
+    if (scene)
+        cJSON_AddStringToObject(o, "scene_ini", scene);
+    else
+        cJSON_AddNullToObject(o, "scene_ini");
+    char *text = cJSON_Print(o);
+    cJSON_Delete(o);
+    if (!text) {
+        fprintf(stderr, "regolith info: out of memory\n");
+        return EXIT_RUN_ERROR;
+    }
+    printf("%s\n", text);
+    free(text);
+    return EXIT_OK;
+}
+
 int cmd_info(int argc, char **argv)
 {
+    int json = argc == 3 && !strcmp(argv[1], "--json");
+    if (json) {
+        argv++;
+        argc--;
+    }
     if (argc != 2 || !strcmp(argv[1], "--help") || !strcmp(argv[1], "-h")) {
         FILE *f = argc == 2 ? stdout : stderr;
-        fprintf(f, "usage: regolith info RUN.h5\n\nPrint a run file's parameters and results.\n"
+        fprintf(f, "usage: regolith info [--json] RUN.h5\n\nPrint a run file's parameters and "
+                   "results\n(--json: the same as one JSON object).\n"
                    "\nexample:\n  regolith info results/quick.h5\n");
         return argc == 2 ? EXIT_OK : EXIT_USAGE;
     }
@@ -487,6 +650,11 @@ int cmd_info(int argc, char **argv)
     if (dem_run_file_read(argv[1], &info, &scene, err, sizeof err)) {
         fprintf(stderr, "regolith info: %s\n", err);
         return EXIT_USAGE;
+    }
+    if (json) {
+        int rc = info_json(argv[1], &info, scene);
+        free(scene);
+        return rc;
     }
     const struct dem_run_summary *s = &info.summary;
     printf("file: %s (regolith %s, seed %llu)\n", argv[1], info.program_version,

@@ -448,6 +448,7 @@ struct dem_progress {
     double intruder_z;      /* intruder height above the floor [cm] */
     double v_rms;           /* rms particle speed [cm/s] */
     double rise_cycle;      /* NAN until the intruder has surfaced */
+    uint64_t step;          /* steps since the phase began */
 };
 
 /* Return non-zero to stop the run (it then checkpoints, if it can, and returns

@@ -24,7 +24,7 @@ check "uninterrupted run" "[ -f a.h5 ] && [ ! -f a.h5.ckpt ] && [ ! -f a.h5.snap
 check "run prints where the results are" "grep -q 'results: a.h5' a.out"
 "$regolith" info a.h5 > info.out 2>&1
 check "info prints the summary" "grep -q 'bed depth' info.out && grep -q 'rise cycle' info.out && grep -q 'particle-steps/s' info.out"
-check "xdmf sidecar" "grep -q 'a.h5:/particles/all/position/value' a.xdmf"
+check "xdmf sidecar" "grep -q 'a.h5:/xdmf/position/0<' a.xdmf && grep -q 'Name=\"velocity\"' a.xdmf && grep -q 'Name=\"container\"' a.xdmf"
 
 # the renderer reads the run file the engine wrote (issue: offscreen renderer)
 "$regolith" render a.h5 --frame 0 --color layer --width 320 --height 320 -o first.png > r1.out 2>&1
