@@ -15,3 +15,11 @@ pipeline_deps += [scaling_dep]
 regolith_exe = executable('regolith', pipeline_sources,
   dependencies : pipeline_deps,
   install : true)
+
+# The Python package `regolith` (pipelines/python/regolith: numpy + h5py), installed into the
+# site-packages of the python3 meson finds, under the install prefix.
+py_inst = import('python').find_installation('python3', required : false)
+if py_inst.found()
+  py_inst.install_sources(files('python/regolith/__init__.py'), subdir : 'regolith',
+    pure : true)
+endif

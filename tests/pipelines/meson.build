@@ -32,3 +32,12 @@ test('full_disk', find_program('test_full_disk.sh'),
 test('kill_resume', find_program('test_kill_resume.sh'),
   args : [regolith_exe, meson.project_source_root()],
   suite : 'pipelines', timeout : 300, is_parallel : false)
+# issue 13: what run, bed and checkpoint files say about themselves (strings, units, author,
+# provenance), info --json and --progress-json; the Python package (skips, 77, without numpy,
+# h5py and matplotlib).
+test('data', find_program('test_data.sh'),
+  args : [regolith_exe, meson.project_source_root()],
+  env : report_env, suite : 'pipelines', timeout : 120)
+test('python', find_program('test_python.sh'),
+  args : [regolith_exe, meson.project_source_root()],
+  suite : 'pipelines', timeout : 120)
