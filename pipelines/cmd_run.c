@@ -78,22 +78,34 @@ static void progress_json_close(struct progress_ctx *c)
     c->json = NULL;
 }
 
-/* The command line as one string for the run file's /provenance. */
-static void set_provenance(const char *author, int argc, char **argv)
+/* The command line as one string for the run file's /provenance, joined before getopt_long
+ * permutes argv (kept until the next call, so the early returns of a command need not free
+ * it; NULL when out of memory). */
+static char *join_argv(int argc, char **argv)
 {
+    static char *kept;
+    free(kept);
     size_t n = 16;
     for (int i = 0; i < argc; i++)
-        n += strlen(argv[i]) + 1;
+        n += strlen(argv[i]) + 3;
     char *line = malloc(n);
     if (line) {
         snprintf(line, n, "regolith");
         for (int i = 0; i < argc; i++) {
-            strcat(line, " ");
+            /* an argument with a blank is quoted, as a shell would need it */
+            int q = argv[i][strcspn(argv[i], " \t")] != 0 && !strchr(argv[i], '\'');
+            strcat(line, q ? " '" : " ");
             strcat(line, argv[i]);
+            if (q)
+                strcat(line, "'");
         }
     }
+    return kept = line;
+}
+
+static void set_provenance(const char *author, const char *line)
+{
     dem_provenance_set(author, line);
-    free(line);
 }
 
 static int progress(void *ctx, const struct dem_progress *p)
@@ -278,6 +290,7 @@ int cmd_pour(int argc, char **argv)
     const char *out = NULL, *author = NULL, *pjson = NULL;
     uint64_t seed = 0;
     int have_seed = 0, quiet = 0, force = 0, c;
+    char *cmdline = join_argv(argc, argv);
     optind = 1;
     while ((c = getopt_long(argc, argv, "o:s:qh", opts, NULL)) != -1) {
         switch (c) {
@@ -335,7 +348,7 @@ int cmd_pour(int argc, char **argv)
         s.seed = seed;
     pipeline_catch_stop_signals();
     struct progress_ctx pc = {.quiet = quiet, .tty = isatty(2)};
-    set_provenance(author, argc, argv);
+    set_provenance(author, cmdline);
     if (progress_json_open("pour", pjson, &pc))
         return EXIT_USAGE;
     struct dem_world *w;
@@ -416,6 +429,7 @@ int cmd_run(int argc, char **argv)
     uint64_t seed = 0, threads = 0;
     int have_seed = 0, quiet = 0, force = 0, c;
     struct dem_run_options ro = {.checkpoint_minutes = -1};
+    char *cmdline = join_argv(argc, argv);
     optind = 1;
     while ((c = getopt_long(argc, argv, "o:qh", opts, NULL)) != -1) {
         switch (c) {
@@ -489,7 +503,7 @@ int cmd_run(int argc, char **argv)
     }
     ro.threads = (int)threads;
     struct progress_ctx pc = {.quiet = quiet, .tty = isatty(2)};
-    set_provenance(author, argc, argv);
+    set_provenance(author, cmdline);
     if (progress_json_open("run", pjson, &pc))
         return EXIT_USAGE;
     ro.progress = progress;

@@ -40,7 +40,7 @@ for f in a.h5 bed.h5 k.h5.ckpt; do
     h5dump -a /provenance/host $f | grep -q \"\\\"\$(hostname)\\\"\" &&
     h5dump -a /provenance/start_time $f | grep -Eq '\"[0-9]{4}-[0-9]{2}-[0-9]{2}T[0-9]{2}:[0-9]{2}:[0-9]{2}Z\"' &&
     h5dump -a /provenance/end_time $f | grep -Eq '\"[0-9]{4}-[0-9]{2}-[0-9]{2}T[0-9]{2}:[0-9]{2}:[0-9]{2}Z\"' &&
-    h5dump -a /provenance/command_line $f | grep -q 'regolith .*--author Ada Lovelace'"
+    h5dump -a /provenance/command_line $f | grep -q \"^ *(0): \\\"regolith [a-z]* $scene .*--author 'Ada Lovelace'\""
 done
 check "/h5md/author/name is --author" "h5dump -a /h5md/author/name a.h5 | grep -q '\"Ada Lovelace\"'"
 unit() { h5dump -a "$1/unit" a.h5 2>/dev/null | grep -q "(0): \"$2\""; }
