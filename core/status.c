@@ -7,6 +7,7 @@
 #include <time.h>
 
 #include "dem_internal.h"
+#include "git_revision.h"
 
 const char *dem_status_str(enum dem_status status)
 {
@@ -50,4 +51,9 @@ double dem_build_fp_contract_probe(double a, double b, double c)
     volatile double va = a, vb = b, vc = c;
     double x = va, y = vb, z = vc;
     return x * y + z;
+}
+
+const char *dem_git_revision(void)
+{
+    return REGOLITH_GIT_REVISION;
 }

@@ -17,7 +17,6 @@
 
 #include <hdf5.h>
 
-#include "regolith_revision.h"
 #include "sweep_dir.h"
 
 enum { C_SURF, C_RISE0, C_RISE1, C_RISE2, C_RISE3, C_TIME, C_SPEED, C_FINAL, C_DEPTH, C_CYCLES,
@@ -188,7 +187,7 @@ int sw_collect(const struct sw_manifest *m, size_t *n_missing, char *why, size_t
         fprintf(f, ",%llu,%s", (unsigned long long)m->runs[i].seed, m->beds[m->runs[i].bed].id);
         for (int c = 0; c < N_COLS; c++)
             num(f, col[i * N_COLS + c]);
-        fprintf(f, ",%s,%s\n", REGOLITH_VERSION, REGOLITH_GIT_REVISION);
+        fprintf(f, ",%s,%s\n", REGOLITH_VERSION, dem_git_revision());
     }
     int bad = fclose(f) != 0 || rename(tmp, path);
     /* points.csv: mean +- se of the rise cycle over every measured run (censored) */
@@ -260,7 +259,7 @@ int sw_collect(const struct sw_manifest *m, size_t *n_missing, char *why, size_t
     } else {
         bad |= put_text(h, "kind", "regolith sweep") | put_text(h, "plan", m->name) |
                put_text(h, "regolith_version", REGOLITH_VERSION) |
-               put_text(h, "git_revision", REGOLITH_GIT_REVISION);
+               put_text(h, "git_revision", dem_git_revision());
         hid_t g = H5Gcreate2(h, "runs", H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT);
         char (*ids)[SW_ID] = calloc(nr ? nr : 1, sizeof *ids);
         char (*vals)[SW_VALUE] = calloc(nr ? nr : 1, sizeof *vals);

@@ -41,6 +41,10 @@ enum dem_status {
 /* A short, static description of a status code. */
 const char *dem_status_str(enum dem_status status);
 
+/* The git revision this program was built from (`git describe --always --dirty`, "unknown"
+ * outside a git checkout), as recorded in every run file's /provenance and sweep table. */
+const char *dem_git_revision(void);
+
 /* Length of every object's last-error buffer, including the terminating NUL. */
 #define DEM_ERRLEN 512
 
@@ -449,6 +453,7 @@ struct dem_progress {
     double intruder_z;      /* intruder height above the floor [cm] */
     double v_rms;           /* rms particle speed [cm/s] */
     double rise_cycle;      /* NAN until the intruder has surfaced */
+    uint64_t step;          /* steps since the phase began */
 };
 
 /* Return non-zero to stop the run (it then checkpoints, if it can, and returns
@@ -572,6 +577,12 @@ struct dem_run_file_info {
 };
 enum dem_status dem_run_file_read(const char *path, struct dem_run_file_info *info,
                                   char **scene_text, char *err, size_t errlen);
+
+/* Who made the files this process writes, recorded in run files (/h5md/author, /provenance),
+ * checkpoints and beds: author NULL or "" = the login name ($USER, else the password entry);
+ * command_line is the program's own command line as one string (may be NULL). The start time
+ * is taken at the call. Process-wide; call it once before pouring or running. */
+void dem_provenance_set(const char *author, const char *command_line);
 
 /* ============================================================================ build ===== */
 
