@@ -33,10 +33,13 @@ enum dem_status dem_gravity_validate(const struct dem_gravity *g, char err[DEM_E
                                  DEM_GRAVITY_MAX_SEGMENTS, g->n_segments);
         for (size_t i = 0; i < g->n_segments; i++) {
             const struct dem_gravity_segment *s = &g->segments[i];
-            if (!isfinite(s->t_start) || !(s->ramp >= 0))
+            if (!isfinite(s->t_start) || !(s->ramp >= 0) || !isfinite(s->ramp))
                 return dem_set_error(err, DEM_ERR_INVALID,
                                      "gravity: segment %zu needs a finite start and ramp >= 0",
                                      i);
+            if (!isfinite(s->g[0]) || !isfinite(s->g[1]) || !isfinite(s->g[2]))
+                return dem_set_error(err, DEM_ERR_INVALID,
+                                     "gravity: segment %zu: g must be finite", i);
             if (i > 0 && !(s->t_start >= g->segments[i - 1].t_start + g->segments[i - 1].ramp))
                 return dem_set_error(err, DEM_ERR_INVALID,
                                      "gravity: segment %zu starts at %g s, before segment %zu's "

@@ -12,6 +12,7 @@
  * k_n = m (v_max / (f r))^2 and dt = pi sqrt((m/2)/k_n) / N (S12 eqs. 4-5, physics.md sec. 7).
  */
 #include <assert.h>
+#include <ctype.h>
 #include <errno.h>
 #include <math.h>
 #include <stddef.h>
@@ -187,6 +188,95 @@ static int parse_double(const char *v, double *out)
     return 0;
 }
 
+/* A whole number: decimal digits read exactly as an integer (a seed of 2^53 + 1 survives), or
+ * failing that a number such as 1e4 that a double holds exactly (at most 2^53). */
+static int parse_u64(const char *v, uint64_t *out)
+{
+    const char *p = v;
+    while (*p == ' ' || *p == '\t')
+        p++;
+    if (*p >= '0' && *p <= '9') {
+        char *end;
+        errno = 0;
+        unsigned long long u = strtoull(p, &end, 10);
+        while (*end == ' ' || *end == '\t')
+            end++;
+        if (!*end) {
+            if (errno == ERANGE)
+                return -1;
+            *out = u;
+            return 0;
+        }
+    }
+    double x;
+    if (parse_double(v, &x) || x != floor(x) || !(x >= 0) || x > 9007199254740992.0)
+        return -1;
+    *out = (uint64_t)x;
+    return 0;
+}
+
+/* inih's line buffer (INI_MAX_LINE of the library in use, which Debian builds with fixed
+ * options): the size it passes to the reader, probed once. */
+static char *probe_reader(char *str, int num, void *stream)
+{
+    (void)str;
+    *(int *)stream = num;
+    return NULL;
+}
+
+static int probe_handler(void *user, const char *section, const char *name, const char *value)
+{
+    (void)user, (void)section, (void)name, (void)value;
+    return 1;
+}
+
+int dem_scene_max_line(void)
+{
+    static int max_line;
+    if (!max_line) {
+        int num = 0;
+        ini_parse_stream(probe_reader, &num, probe_handler, NULL);
+        max_line = num > 2 ? num : 200;
+    }
+    return max_line;
+}
+
+/* A string value must read back unchanged from the "key = value" line dem_scene_format writes:
+ * inih strips blanks around it, takes ';' after a blank as an inline comment, and reads at
+ * most dem_scene_max_line() - 1 characters of a line. */
+static int check_string(const struct key_desc *k, const char *v, char *msg, size_t len)
+{
+    size_t n = strlen(v);
+    if (n && (isspace((unsigned char)v[0]) || isspace((unsigned char)v[n - 1]))) {
+        snprintf(msg, len, "must not begin or end with a blank");
+        return -1;
+    }
+    if (v[0] == ';') {
+        snprintf(msg, len, "must not begin with ';' (it would read back as a comment), got '%.60s'",
+                 v);
+        return -1;
+    }
+    for (size_t i = 0; i < n; i++) {
+        unsigned char ch = (unsigned char)v[i];
+        if (ch < 0x20 || ch == 0x7f) {
+            snprintf(msg, len, "contains a control character (byte %u at column %zu)", ch,
+                     i + 1);
+            return -1;
+        }
+        if (ch == ';' && i > 0 && isspace((unsigned char)v[i - 1])) {
+            snprintf(msg, len, "' ;' at column %zu would read back as a comment", i);
+            return -1;
+        }
+    }
+    size_t line = strlen(k->key) + 3 + n + 1; /* "key = value\n" */
+    if (line > (size_t)dem_scene_max_line() - 1) {
+        snprintf(msg, len, "too long: the line 'key = value' must fit in %d characters, this one "
+                 "has %zu", dem_scene_max_line() - 1, line - 1);
+        return -1;
+    }
+    return 0;
+}
+
 /* Parse v into the scene field of key k; on error write a message into msg. */
 static int parse_value(const struct key_desc *k, const char *v, struct dem_scene *s, char *msg,
                        size_t len)
@@ -218,16 +308,17 @@ static int parse_value(const struct key_desc *k, const char *v, struct dem_scene
         return 0;
     }
     case K_U64: {
-        double x;
-        if (parse_double(v, &x) || x != floor(x)) {
+        uint64_t u;
+        if (parse_u64(v, &u)) {
             snprintf(msg, len, "expected a whole number, got '%s'", v);
             return -1;
         }
-        if (x < k->lo || x > k->hi) {
-            snprintf(msg, len, "value %g out of range [%g, %g]", x, k->lo, k->hi);
+        if (u < (uint64_t)k->lo || u > (uint64_t)k->hi) {
+            snprintf(msg, len, "value %llu out of range [%g, %g]", (unsigned long long)u,
+                     k->lo, k->hi);
             return -1;
         }
-        *(uint64_t *)f = (uint64_t)x;
+        *(uint64_t *)f = u;
         return 0;
     }
     case K_BOOL:
@@ -245,6 +336,8 @@ static int parse_value(const struct key_desc *k, const char *v, struct dem_scene
             snprintf(msg, len, "longer than %zu characters", k->size - 1);
             return -1;
         }
+        if (check_string(k, v, msg, len))
+            return -1;
         memcpy(f, v, strlen(v) + 1);
         return 0;
     case K_ENUM:
@@ -283,7 +376,7 @@ static void format_value(const struct key_desc *k, const struct dem_scene *s, ch
     const char *f = (const char *)s + k->offset;
     switch (k->type) {
     case K_AUTO:
-        if (*(const double *)f == 0) {
+        if (*(const double *)f == 0 && !signbit(*(const double *)f)) { /* "-0" reads back */
             snprintf(out, len, "auto");
             return;
         }
@@ -475,14 +568,21 @@ static int handler(void *user, const char *section, const char *name, const char
     return 1;
 }
 
-static char *reader_file(char *str, int num, void *stream)
+/* A line longer than inih's buffer: a comment is skipped whole, anything else is an error
+ * (inih would read the rest of the line as a line of its own). */
+static void long_line(struct load_ctx *c, const char *text, size_t n, int num)
 {
-    struct load_ctx *c = ((void **)stream)[0];
-    FILE *f = ((void **)stream)[1];
-    char *r = fgets(str, num, f);
-    if (r)
-        c->line++;
-    return r;
+    const char *p = text;
+    while (p < text + n && (*p == ' ' || *p == '\t'))
+        p++;
+    if (p < text + n && (*p == '#' || *p == ';'))
+        return;
+    size_t used = strlen(c->err);
+    if (used + 1 < c->errlen)
+        snprintf(c->err + used, c->errlen - used,
+                 "%s:%d: the line is %zu characters long; at most %d fit (write it shorter)\n",
+                 c->name, c->line, n - (text[n - 1] == '\n'), num - 2);
+    c->n_errors++;
 }
 
 static char *reader_string(char *str, int num, void *stream)
@@ -492,8 +592,14 @@ static char *reader_string(char *str, int num, void *stream)
         return NULL;
     const char *nl = strchr(c->text, '\n');
     size_t n = nl ? (size_t)(nl - c->text) + 1 : strlen(c->text);
-    if (n > (size_t)num - 1)
-        n = (size_t)num - 1;
+    if (n > (size_t)num - 1) { /* inih would split it and read its tail as a line of its own */
+        c->line++;
+        long_line(c, c->text, n, num);
+        c->text += n;
+        str[0] = '\n';
+        str[1] = 0;
+        return str;
+    }
     memcpy(str, c->text, n);
     str[n] = 0;
     c->text += n;
@@ -513,6 +619,8 @@ static int was_set(const struct load_ctx *c, const char *section, const char *ke
 }
 
 static void cross_checks(struct load_ctx *c);
+static int derived_checks(struct load_ctx *c, double a_g);
+static void size_checks(struct load_ctx *c);
 
 static enum dem_status finish_load(struct load_ctx *c, int rc)
 {
@@ -530,20 +638,29 @@ static enum dem_status finish_load(struct load_ctx *c, int rc)
     return c->n_errors ? DEM_ERR_INVALID : DEM_OK;
 }
 
+static enum dem_status read_scene_file(const char *path, char **out, size_t *n, char *err,
+                                       size_t errlen);
+static int has_content(const char *buf, size_t n);
+
 enum dem_status dem_scene_load(struct dem_scene *s, const char *path, char *err, size_t errlen)
 {
-    struct load_ctx c = {.s = s, .name = path, .err = err, .errlen = errlen};
     err[0] = 0;
     dem_scene_defaults(s);
-    FILE *f = fopen(path, "r");
-    if (!f) {
-        snprintf(err, errlen, "%s: cannot read: %s\n", path, strerror(errno));
-        return DEM_ERR_IO;
+    char *buf = NULL;
+    size_t n = 0;
+    enum dem_status st = read_scene_file(path, &buf, &n, err, errlen);
+    if (st)
+        return st;
+    if (!has_content(buf, n)) {
+        free(buf);
+        snprintf(err, errlen,
+                 "%s: %s: not a scene (see data/scenes/default.ini)\n", path,
+                 n ? "no section or key in it, only blanks and comments" : "the file is empty");
+        return DEM_ERR_INVALID;
     }
-    void *stream[2] = {&c, f};
-    int rc = ini_parse_stream(reader_file, stream, handler, &c);
-    fclose(f);
-    return finish_load(&c, rc);
+    st = dem_scene_load_buffer(s, buf, n, path, err, errlen);
+    free(buf);
+    return st;
 }
 
 enum dem_status dem_scene_load_string(struct dem_scene *s, const char *text, const char *name,
@@ -554,6 +671,97 @@ enum dem_status dem_scene_load_string(struct dem_scene *s, const char *text, con
     dem_scene_defaults(s);
     int rc = ini_parse_stream(reader_string, &c, handler, &c);
     return finish_load(&c, rc);
+}
+
+#define SCENE_MAX_BYTES (1 << 20)
+
+/* The whole of a scene file in memory (at most SCENE_MAX_BYTES), so that its bytes can be
+ * checked before inih sees them; refuses what is not a regular file's or a pipe's text. */
+static enum dem_status read_scene_file(const char *path, char **out, size_t *n, char *err,
+                                       size_t errlen)
+{
+    *out = NULL;
+    *n = 0;
+    FILE *f = fopen(path, "rb");
+    if (!f) {
+        snprintf(err, errlen, "%s: cannot read: %s\n", path, strerror(errno));
+        return DEM_ERR_IO;
+    }
+    char *buf = malloc(SCENE_MAX_BYTES + 1);
+    if (!buf) {
+        fclose(f);
+        snprintf(err, errlen, "%s: out of memory\n", path);
+        return DEM_ERR_NOMEM;
+    }
+    size_t got = fread(buf, 1, SCENE_MAX_BYTES + 1, f);
+    int bad = ferror(f), e = errno;
+    fclose(f);
+    if (bad) {
+        free(buf);
+        snprintf(err, errlen, "%s: cannot read: %s\n", path,
+                 e == EISDIR ? "it is a directory, not a scene file" : strerror(e));
+        return DEM_ERR_IO;
+    }
+    if (got > SCENE_MAX_BYTES) {
+        free(buf);
+        snprintf(err, errlen, "%s: larger than %d bytes: not a scene file\n", path,
+                 SCENE_MAX_BYTES);
+        return DEM_ERR_INVALID;
+    }
+    *out = buf;
+    *n = got;
+    return DEM_OK;
+}
+
+/* Is there a line that is neither blank nor a comment? */
+static int has_content(const char *buf, size_t n)
+{
+    int start = 1;
+    for (size_t i = 0; i < n; i++) {
+        char ch = buf[i];
+        if (ch == '\n') {
+            start = 1;
+        } else if (start && !isspace((unsigned char)ch)) {
+            if (ch != '#' && ch != ';')
+                return 1;
+            start = 0;
+        }
+    }
+    return 0;
+}
+
+enum dem_status dem_scene_load_buffer(struct dem_scene *s, const char *data, size_t n,
+                                      const char *name, char *err, size_t errlen)
+{
+    err[0] = 0;
+    dem_scene_defaults(s);
+    static const char hdf5_sig[8] = {'\211', 'H', 'D', 'F', '\r', '\n', '\032', '\n'};
+    if (n >= 8 && !memcmp(data, hdf5_sig, 8)) {
+        snprintf(err, errlen,
+                 "%s: this is an HDF5 file (a run or bed file), not a scene: give a scene and "
+                 "use --bed BED or --resume RUN\n",
+                 name);
+        return DEM_ERR_INVALID;
+    }
+    const char *nul = memchr(data, 0, n);
+    if (nul) {
+        int line = 1;
+        for (const char *p = data; p < nul; p++)
+            line += *p == '\n';
+        snprintf(err, errlen, "%s:%d: a NUL byte (at byte %zu): not a text scene file\n", name,
+                 line, (size_t)(nul - data) + 1);
+        return DEM_ERR_INVALID;
+    }
+    char *text = malloc(n + 1);
+    if (!text) {
+        snprintf(err, errlen, "%s: out of memory\n", name);
+        return DEM_ERR_NOMEM;
+    }
+    memcpy(text, data, n);
+    text[n] = 0;
+    enum dem_status st = dem_scene_load_string(s, text, name, err, errlen);
+    free(text);
+    return st;
 }
 
 /* ------------------------------------------------------------------- validation ----- */
@@ -579,6 +787,12 @@ static int parse_schedule(const char *text, struct dem_gravity *g, char *msg, si
             snprintf(msg, len,
                      "segment %zu: expected 't ramp gx gy gz' [s s cm s^-2 x3], got '%.40s'",
                      g->n_segments + 1, p);
+            return -1;
+        }
+        if (!isfinite(sg->t_start) || !isfinite(sg->ramp) || !isfinite(sg->g[0]) ||
+            !isfinite(sg->g[1]) || !isfinite(sg->g[2])) {
+            snprintf(msg, len, "segment %zu: every number must be finite, got '%.*s'",
+                     g->n_segments + 1, used, p);
             return -1;
         }
         p += used;
@@ -655,6 +869,16 @@ enum dem_status dem_scene_derive(const struct dem_scene *s, double a_g,
     d->dt = s->numerics.dt > 0
                 ? s->numerics.dt
                 : M_PI * sqrt(0.5 * small_mass(s) / d->k_n) / s->numerics.steps_per_contact;
+    if (!(isfinite(d->k_n) && d->k_n > 0 && isfinite(d->k_t) && d->k_t > 0 &&
+          isfinite(d->dt) && d->dt > 0 && isfinite(d->omega) && d->omega > 0 &&
+          isfinite(d->period) && d->period > 0 && isfinite(d->amplitude) &&
+          d->period / d->dt <= DEM_SCENE_MAX_STEPS_PER_CYCLE)) {
+        snprintf(err, errlen,
+                 "the derived numbers are out of range (k_n = %g g s^-2, k_t = %g g s^-2, "
+                 "dt = %g s, omega = %g rad/s, A = %g cm); see `regolith scene --check`\n",
+                 d->k_n, d->k_t, d->dt, d->omega, d->amplitude);
+        return DEM_ERR_INVALID;
+    }
     d->observe_every = s->output.observe_every;
     if (!d->observe_every) {
         double n = floor(d->period / d->dt / 100);
@@ -680,6 +904,170 @@ static double pour_area(const struct dem_scene *s)
     return 0;
 }
 
+/* The key a derived timestep comes from: dt if given, else k_n if given, else the auto rule's
+ * inputs (v_max, overlap and steps_per_contact as given, else the particle diameter). */
+static const char *dt_culprit(const struct load_ctx *c)
+{
+    const struct dem_scene *s = c->s;
+    if (s->numerics.dt > 0)
+        return "dt";
+    if (s->numerics.k_n > 0)
+        return "k_n";
+    static const char *const rule[] = {"steps_per_contact", "v_max", "overlap", NULL};
+    for (int i = 0; rule[i]; i++)
+        if (was_set(c, "numerics", rule[i]))
+            return rule[i];
+    return NULL;
+}
+
+static void add_culprit_error(struct load_ctx *c, const char *section, const char *key,
+                              const char *what)
+{
+    if (!key) {
+        section = "particles";
+        key = "diameter";
+    }
+    add_error(c, line_of(c, section, key), section, key, "%s", what);
+}
+
+/* The derived numbers (masses, k_n, k_t, dt, the shaking, the steps a cycle, the pour and the
+ * run take) checked like inputs, naming the key they come from. Returns the number of errors. */
+static int derived_checks(struct load_ctx *c, double a_g)
+{
+    const struct dem_scene *s = c->s;
+    int before = c->n_errors;
+    char m[400];
+    if (!isfinite(a_g) || !(a_g > 0)) {
+        add_error(c, line_of(c, "gravity", "kind"), "gravity", NULL,
+                  "the gravity magnitude is %g cm s^-2: it must be finite and > 0", a_g);
+        return c->n_errors - before;
+    }
+    double ms = small_mass(s);
+    if (!(isnormal(ms) && ms > 0)) {
+        snprintf(m, sizeof m, "a small particle's mass is %g g (diameter %g cm, density %g g cm^-3): "
+                 "it must be a finite, normal number", ms, s->particles.diameter,
+                 s->particles.density);
+        add_culprit_error(c, "particles",
+                          was_set(c, "particles", "density") &&
+                                  !was_set(c, "particles", "diameter") ? "density" : "diameter",
+                          m);
+        return c->n_errors - before;
+    }
+    if (s->intruder.count) {
+        double r = 0.5 * s->intruder.diameter;
+        double mi = 4.0 / 3.0 * M_PI * r * r * r * s->intruder.density;
+        if (!(isnormal(mi) && mi > 0)) {
+            snprintf(m, sizeof m, "the intruder's mass is %g g: it must be a finite, normal number",
+                     mi);
+            add_culprit_error(c, "intruder", "diameter", m);
+            return c->n_errors - before;
+        }
+    }
+    struct dem_scene_derived d;
+    char e[256];
+    enum dem_status st = dem_scene_derive(s, a_g, &d, e, sizeof e);
+    (void)st; /* the fields are checked one by one below */
+    if (!(isfinite(d.k_n) && d.k_n > 0)) {
+        snprintf(m, sizeof m, "k_n = %g g s^-2 (derived): it must be finite and > 0", d.k_n);
+        add_culprit_error(c, "numerics", s->numerics.k_n > 0 ? "k_n" : dt_culprit(c), m);
+    } else if (!(isfinite(d.k_t) && d.k_t > 0)) {
+        snprintf(m, sizeof m, "k_t = %g g s^-2 (derived): it must be finite and > 0", d.k_t);
+        add_culprit_error(c, "numerics", s->numerics.k_t > 0 ? "k_t" : "k_n", m);
+    } else if (!(isfinite(d.dt) && d.dt > 0)) {
+        snprintf(m, sizeof m, "dt = %g s (derived): it must be finite and > 0", d.dt);
+        add_culprit_error(c, "numerics", dt_culprit(c), m);
+    } else if (!(isfinite(d.omega) && d.omega > 0 && isfinite(d.period) && d.period > 0)) {
+        snprintf(m, sizeof m, "omega = %g rad/s (derived): it must be finite and > 0", d.omega);
+        add_culprit_error(c, "shaking", s->shaking.omega > 0 ? "omega" : "omega_ratio", m);
+    } else if (!isfinite(d.amplitude)) {
+        snprintf(m, sizeof m, "A = %g cm (derived): it must be finite", d.amplitude);
+        add_culprit_error(c, "shaking", s->shaking.amplitude > 0 ? "amplitude" : "amplitude_ratio",
+                          m);
+    }
+    if (c->n_errors > before)
+        return c->n_errors - before;
+    double per_cycle = d.period / d.dt;
+    if (!(per_cycle <= DEM_SCENE_MAX_STEPS_PER_CYCLE)) {
+        snprintf(m, sizeof m, "a shaking cycle would take %.3g steps (period %g s, dt %g s); at "
+                 "most %.0e", per_cycle, d.period, d.dt, DEM_SCENE_MAX_STEPS_PER_CYCLE);
+        const char *k = dt_culprit(c);
+        add_culprit_error(c, k ? "numerics" : "shaking", k ? k : (s->shaking.omega > 0 ? "omega"
+                                                                  : "omega_ratio"), m);
+        return c->n_errors - before;
+    }
+    double t_max = s->pour.max_time > 0 ? s->pour.max_time
+                                        : 10 * sqrt(2 * s->pour.z_max / a_g);
+    if (!(t_max / d.dt <= DEM_SCENE_MAX_STEPS)) {
+        snprintf(m, sizeof m, "the pour could take %.3g steps (max_time %g s, dt %g s); at most "
+                 "%.0e", t_max / d.dt, t_max, d.dt, DEM_SCENE_MAX_STEPS);
+        if (s->pour.max_time > 0)
+            add_culprit_error(c, "pour", "max_time", m);
+        else if (dt_culprit(c))
+            add_culprit_error(c, "numerics", dt_culprit(c), m);
+        else
+            add_culprit_error(c, "pour", "z_max", m);
+    }
+    if (!(s->stop.cycles * per_cycle <= DEM_SCENE_MAX_STEPS)) {
+        snprintf(m, sizeof m, "%g cycles would take %.3g steps; at most %.0e", s->stop.cycles,
+                 s->stop.cycles * per_cycle, DEM_SCENE_MAX_STEPS);
+        add_culprit_error(c, "stop", "cycles", m);
+    }
+    if (!(s->output.snapshot_every * per_cycle <= DEM_SCENE_MAX_STEPS)) {
+        snprintf(m, sizeof m, "%g cycles between snapshots would be %.3g steps; at most %.0e",
+                 s->output.snapshot_every, s->output.snapshot_every * per_cycle,
+                 DEM_SCENE_MAX_STEPS);
+        add_culprit_error(c, "output", "snapshot_every", m);
+    }
+    if (!(s->shaking.ramp_cycles * per_cycle <= DEM_SCENE_MAX_STEPS)) {
+        snprintf(m, sizeof m, "a ramp of %g cycles would be %.3g steps; at most %.0e",
+                 s->shaking.ramp_cycles, s->shaking.ramp_cycles * per_cycle, DEM_SCENE_MAX_STEPS);
+        add_culprit_error(c, "shaking", "ramp_cycles", m);
+    }
+    return c->n_errors - before;
+}
+
+/* Sizes the grids must index: the neighbour skin against the particle size (a skin of many
+ * diameters puts far-away pairs in the list, all of them at its extreme), and the pour's
+ * placement grid (cells of the largest diameter over the footprint and z_max), which must
+ * stay below DEM_POUR_MAX_CELLS. */
+static void size_checks(struct load_ctx *c)
+{
+    const struct dem_scene *s = c->s;
+    double ds = s->particles.diameter, dmax = ds + 4 * s->particles.diameter_sigma;
+    double dl = s->intruder.count ? s->intruder.diameter : 0;
+    double cell = fmax(dmax, dl);
+    if (s->gravity.kind == DEM_SCENE_GRAVITY_VECTOR && !isfinite(dem_scene_gravity_magnitude(s)))
+        add_error(c, line_of(c, "gravity", "vector"), "gravity", "vector",
+                  "its magnitude overflows (%g cm s^-2)", dem_scene_gravity_magnitude(s));
+    if (s->numerics.skin > ds)
+        add_error(c, line_of(c, "numerics", "skin"), "numerics", "skin",
+                  "%g cm is larger than the small particles' diameter (%g cm); the neighbour "
+                  "list would hold distant pairs (auto = 0.1 small radius)",
+                  s->numerics.skin, ds);
+    const char *kx = "radius", *ky = "radius";
+    double hx = s->container.radius, hy = hx;
+    if (s->container.kind == DEM_CONTAINER_BOWL) {
+        kx = ky = "bowl_radius";
+        hx = hy = s->container.bowl_radius;
+    } else if (s->container.kind == DEM_CONTAINER_BOX || s->container.kind == DEM_CONTAINER_FLOOR) {
+        kx = "size_x";
+        ky = "size_y";
+        hx = 0.5 * s->container.size_x;
+        hy = 0.5 * s->container.size_y;
+    }
+    double n[3] = {ceil(2 * hx / cell) + 1, ceil(2 * hy / cell) + 1,
+                   ceil((s->pour.z_max + cell) / cell) + 1};
+    double total = n[0] * n[1] * n[2];
+    if (!(total <= DEM_POUR_MAX_CELLS)) {
+        int k = n[0] >= n[1] && n[0] >= n[2] ? 0 : (n[1] >= n[2] ? 1 : 2);
+        const char *sec = k < 2 ? "container" : "pour", *key = k == 0 ? kx : (k == 1 ? ky : "z_max");
+        add_error(c, line_of(c, sec, key), sec, key,
+                  "too large for %g cm particles: the pour's grid would need %.3g cells "
+                  "(%.3g x %.3g x %.3g); at most %.3g",
+                  cell, total, n[0], n[1], n[2], (double)DEM_POUR_MAX_CELLS);
+    }
+}
+
 /* Is the scene's dt below the stability bound of its stiffest, lightest pair in gravity a_g? */
 static void check_dt(struct load_ctx *c, double a_g)
 {
@@ -687,7 +1075,7 @@ static void check_dt(struct load_ctx *c, double a_g)
     double ds = s->particles.diameter;
     struct dem_scene_derived d;
     char e[256];
-    if (dem_scene_derive(s, a_g, &d, e, sizeof e) != DEM_OK)
+    if (derived_checks(c, a_g) || dem_scene_derive(s, a_g, &d, e, sizeof e) != DEM_OK)
         return;
     double m_min = small_mass(s) *
                    pow(fmax(ds - 4 * s->particles.diameter_sigma, 0.5 * ds) / ds, 3);
@@ -714,6 +1102,7 @@ enum dem_status dem_scene_check_numerics(const struct dem_scene *s, double a_g, 
 static void cross_checks(struct load_ctx *c)
 {
     const struct dem_scene *s = c->s;
+    size_checks(c);
     double ds = s->particles.diameter, dmax = ds + 4 * s->particles.diameter_sigma;
     double dl = s->intruder.count ? s->intruder.diameter : 0;
     double dbig = fmax(dmax, dl);

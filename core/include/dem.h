@@ -389,6 +389,16 @@ enum dem_status dem_scene_load(struct dem_scene *s, const char *path, char *err,
 enum dem_status dem_scene_load_string(struct dem_scene *s, const char *text, const char *name,
                                       char *err, size_t errlen);
 
+/* The same from n bytes in memory (what dem_scene_load reads from a file): NUL bytes and an HDF5
+ * file's signature are refused. */
+enum dem_status dem_scene_load_buffer(struct dem_scene *s, const char *data, size_t n,
+                                      const char *name, char *err, size_t errlen);
+
+/* inih's line buffer, INI_MAX_LINE of the library in use: a line of more than this - 2
+ * characters (plus its newline) is an error (a longer comment is skipped whole), and every
+ * "key = value" line dem_scene_format writes must fit. */
+int dem_scene_max_line(void);
+
 /* Cross-key validation of a filled scene (also done by dem_scene_load). */
 enum dem_status dem_scene_validate(const struct dem_scene *s, const char *name, char *err,
                                    size_t errlen);
@@ -417,6 +427,13 @@ enum dem_status dem_scene_check_numerics(const struct dem_scene *s, double a_g, 
 
 /* Derived quantities of a scene, given the gravity magnitude a_g [cm s^-2] the caller resolved
  * (vector, body or jolt magnitude). */
+/* Bounds on what a scene may ask of the engine, checked by dem_scene_load and validate: steps
+ * in one shaking cycle, steps of the pour, of the run or between snapshots, and cells of the
+ * pour's placement grid. */
+#define DEM_SCENE_MAX_STEPS_PER_CYCLE 1e9
+#define DEM_SCENE_MAX_STEPS 1e13
+#define DEM_POUR_MAX_CELLS (1 << 26)
+
 struct dem_scene_derived {
     double a_g;               /* [cm s^-2] */
     double amplitude, omega;  /* A [cm], omega [rad/s] */
