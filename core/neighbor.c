@@ -74,19 +74,34 @@ static void cache_free(struct dem_neighbor_cache *c)
 }
 
 /* Cells at least 2 r_cell + skin wide spanning the bounding box of all n particles, widened
- * until there are at most 2n + 64 of them. */
-static void grid_init(struct grid *g, size_t n, const double (*x)[4], double skin, double r_cell)
+ * by factors of 1.5 until there are at most 2n + 64 of them. The widening starts where no single
+ * axis alone has more than that many cells, so it takes a few dozen steps at most whatever the
+ * extent; after DEM_GRID_MAX_WIDEN steps (which finite data never needs) the grid is one cell.
+ * Returns -1 when the box is not finite (a NaN or infinite coordinate). */
+#define DEM_GRID_MAX_WIDEN 200
+static int grid_init(struct grid *g, size_t n, const double (*x)[4], double skin, double r_cell)
 {
     double lo[3] = {INFINITY, INFINITY, INFINITY}, hi[3] = {-INFINITY, -INFINITY, -INFINITY};
+    int bad = 0;
     for (size_t i = 0; i < n; i++) {
         for (int k = 0; k < 3; k++) {
+            bad |= !isfinite(x[i][k]);
             lo[k] = x[i][k] < lo[k] ? x[i][k] : lo[k];
             hi[k] = x[i][k] > hi[k] ? x[i][k] : hi[k];
         }
     }
+    double ext_max = 0;
+    for (int k = 0; k < 3; k++)
+        ext_max = fmax(ext_max, hi[k] - lo[k]);
+    if (bad || !isfinite(ext_max) || !(2 * r_cell + skin > 0))
+        return -1;
     double cell = 2 * r_cell + skin;
     size_t max_cells = 2 * n + 64;
-    for (;;) {
+    double axis_max = max_cells < 1 << 20 ? (double)max_cells : (double)(1 << 20);
+    while (ext_max / cell >= axis_max + 1) /* at most ~log1.5(DBL_MAX / DBL_MIN) steps */
+        cell *= 1.5;
+    int it;
+    for (it = 0; it < DEM_GRID_MAX_WIDEN; it++) {
         size_t total = 1;
         for (int k = 0; k < 3; k++) {
             double ext = hi[k] - lo[k];
@@ -103,8 +118,15 @@ static void grid_init(struct grid *g, size_t n, const double (*x)[4], double ski
             break;
         cell *= 1.5;
     }
+    if (it == DEM_GRID_MAX_WIDEN)
+        for (int k = 0; k < 3; k++) {
+            double ext = hi[k] - lo[k];
+            g->n[k] = 1;
+            g->inv_cell[k] = 1.0 / (ext > 0 ? ext : 1.0);
+        }
     memcpy(g->lo, lo, sizeof lo);
     g->n_cells = (size_t)g->n[0] * g->n[1] * g->n[2];
+    return 0;
 }
 
 static void grid_coords(const struct grid *g, const double *x, int c[3])
@@ -195,7 +217,8 @@ static enum dem_status search(struct dem_neighbor_cache *c, size_t n, const doub
         n_big = 0;
     }
     struct grid g;
-    grid_init(&g, n, x, skin, r_cell);
+    if (grid_init(&g, n, x, skin, r_cell))
+        return DEM_ERR_INVALID;
     c->start = grow(c->start, &c->cap_start, g.n_cells + 2, sizeof *c->start, 0, &fail);
     c->cell = grow(c->cell, &c->cap_cell, n, sizeof *c->cell, 0, &fail);
     c->id = grow(c->id, &c->cap_id, n, sizeof *c->id, 0, &fail);
@@ -283,7 +306,9 @@ static enum dem_status search(struct dem_neighbor_cache *c, size_t n, const doub
         uint32_t b = big[q];
         int bc[3];
         grid_coords(&g, x[b], bc);
-        int reach = (int)ceil((x[b][3] + r_cell + skin) / cell_min);
+        double reach_cells = ceil((x[b][3] + r_cell + skin) / cell_min);
+        int n_max = nx > ny ? (nx > nz ? nx : nz) : (ny > nz ? ny : nz);
+        int reach = reach_cells < n_max ? (int)reach_cells : n_max; /* no overflow below */
         int z0 = bc[2] - reach > 0 ? bc[2] - reach : 0;
         int z1 = bc[2] + reach < nz - 1 ? bc[2] + reach : nz - 1;
         int y0 = bc[1] - reach > 0 ? bc[1] - reach : 0;
@@ -392,7 +417,12 @@ enum dem_status dem_pairlist_rebuild(struct dem_world *w)
     struct dem_neighbor_cache *c = pl->cache;
     size_t n;
     int fail = 0;
-    if (search(c, p->n, (const double (*)[4])p->x, w->skin, &n))
+    enum dem_status st = search(c, p->n, (const double (*)[4])p->x, w->skin, &n);
+    if (st == DEM_ERR_INVALID)
+        return dem_set_error(w->err, st,
+                             "neighbour list: a particle position is not finite (NaN or "
+                             "infinite), or the skin is not > 0");
+    if (st)
         return dem_set_error(w->err, DEM_ERR_NOMEM,
                              "neighbour list: out of memory for %zu particles", p->n);
     c->hist = grow(c->hist, &c->cap_hist, n ? n : 1, sizeof *c->hist, 0, &fail);

@@ -227,9 +227,19 @@ enum dem_status dem_pour(const struct dem_scene *s, double a_g, uint64_t seed,
     g.lo[0] = -hx;
     g.lo[1] = -hy;
     g.lo[2] = 0;
-    g.n[0] = (int)ceil(2 * hx / g.cell) + 1;
-    g.n[1] = (int)ceil(2 * hy / g.cell) + 1;
-    g.n[2] = (int)ceil((s->pour.z_max + g.cell) / g.cell) + 1;
+    double nd[3] = {ceil(2 * hx / g.cell) + 1, ceil(2 * hy / g.cell) + 1,
+                    ceil((s->pour.z_max + g.cell) / g.cell) + 1};
+    if (!(nd[0] * nd[1] * nd[2] <= DEM_POUR_MAX_CELLS)) { /* dem_scene_validate refuses it too */
+        snprintf(err, errlen,
+                 "[container] / [pour] z_max: the pour's grid would need %.3g cells of %g cm; at "
+                 "most %d",
+                 nd[0] * nd[1] * nd[2], g.cell, DEM_POUR_MAX_CELLS);
+        st = DEM_ERR_INVALID;
+        goto fail;
+    }
+    g.n[0] = (int)nd[0];
+    g.n[1] = (int)nd[1];
+    g.n[2] = (int)nd[2];
     size_t n_cells = (size_t)g.n[0] * g.n[1] * g.n[2];
     g.head = malloc(n_cells * sizeof *g.head);
     g.next = malloc(n * sizeof *g.next);
@@ -452,6 +462,57 @@ static int compare_cb(void *ctx, const struct dem_scene_key *k)
     return 0;
 }
 
+static int cmp_u64(const void *a, const void *b)
+{
+    uint64_t x = *(const uint64_t *)a, y = *(const uint64_t *)b;
+    return (x > y) - (x < y);
+}
+
+enum dem_status dem_bed_check_state(const struct dem_world *w, uint64_t n_layers, char *err,
+                                    size_t errlen)
+{
+    struct dem_particles_view v = dem_world_particles(w);
+    double t = dem_world_time(w);
+    if (!isfinite(t) || t < 0) {
+        snprintf(err, errlen, "state: the clock reads %g s (must be finite and >= 0)", t);
+        return DEM_ERR_FORMAT;
+    }
+    for (size_t i = 0; i < v.n; i++) {
+        int ok = isfinite(v.mass[i]) && isfinite(v.x[i][3]);
+        for (int k = 0; k < 3; k++)
+            ok &= isfinite(v.x[i][k]) && fabs(v.x[i][k]) <= DEM_MAX_COORD &&
+                  isfinite(v.v[i][k]) && isfinite(v.w[i][k]);
+        if (!ok) {
+            snprintf(err, errlen,
+                     "state: particle %zu has a non-finite or absurd position (%g, %g, %g cm; at "
+                     "most %g), velocity, spin, mass or radius",
+                     i, v.x[i][0], v.x[i][1], v.x[i][2], DEM_MAX_COORD);
+            return DEM_ERR_FORMAT;
+        }
+        if (v.layer[i] < -1 || (int64_t)v.layer[i] >= (int64_t)n_layers) {
+            snprintf(err, errlen, "state: particle %zu has layer tag %d, out of range [-1, %llu]",
+                     i, (int)v.layer[i], (unsigned long long)n_layers - 1);
+            return DEM_ERR_FORMAT;
+        }
+    }
+    uint64_t *ids = malloc((v.n ? v.n : 1) * sizeof *ids);
+    if (!ids) {
+        snprintf(err, errlen, "state: out of memory");
+        return DEM_ERR_NOMEM;
+    }
+    memcpy(ids, v.id, v.n * sizeof *ids);
+    qsort(ids, v.n, sizeof *ids, cmp_u64);
+    for (size_t i = 1; i < v.n; i++)
+        if (ids[i] == ids[i - 1]) {
+            snprintf(err, errlen, "state: particle id %llu is used twice",
+                     (unsigned long long)ids[i]);
+            free(ids);
+            return DEM_ERR_FORMAT;
+        }
+    free(ids);
+    return DEM_OK;
+}
+
 enum dem_status dem_bed_read(const char *path, const struct dem_scene *s, double a_g,
                              struct dem_world **out, char *err, size_t errlen)
 {
@@ -526,6 +587,10 @@ enum dem_status dem_bed_read(const char *path, const struct dem_scene *s, double
     st = dem_world_load_state(w, g, lerr, sizeof lerr);
     H5Gclose(g);
     if (st) {
+        snprintf(err, errlen, "%s: %s", path, lerr);
+        goto out;
+    }
+    if ((st = dem_bed_check_state(w, bed_scene.pour.n_layers, lerr, sizeof lerr))) {
         snprintf(err, errlen, "%s: %s", path, lerr);
         goto out;
     }

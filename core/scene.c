@@ -178,7 +178,7 @@ static int parse_double(const char *v, double *out)
     char *end;
     errno = 0;
     double x = strtod(v, &end);
-    if (end == v || errno == ERANGE)
+    if (end == v || errno == ERANGE || (x != 0 && !isnormal(x))) /* denormals do not read back */
         return -1;
     while (*end == ' ' || *end == '\t')
         end++;
@@ -359,7 +359,8 @@ static int parse_value(const struct key_desc *k, const char *v, struct dem_scene
         double a[3];
         char tail;
         if (sscanf(v, "%lf %lf %lf %c", &a[0], &a[1], &a[2], &tail) != 3 || !isfinite(a[0]) ||
-            !isfinite(a[1]) || !isfinite(a[2])) {
+            !isfinite(a[1]) || !isfinite(a[2]) || (a[0] != 0 && !isnormal(a[0])) ||
+            (a[1] != 0 && !isnormal(a[1])) || (a[2] != 0 && !isnormal(a[2]))) {
             snprintf(msg, len, "expected three numbers 'x y z' [%s], got '%s'", k->unit, v);
             return -1;
         }

@@ -433,6 +433,8 @@ enum dem_status dem_scene_check_numerics(const struct dem_scene *s, double a_g, 
 #define DEM_SCENE_MAX_STEPS_PER_CYCLE 1e9
 #define DEM_SCENE_MAX_STEPS 1e13
 #define DEM_POUR_MAX_CELLS (1 << 26)
+/* The largest coordinate a bed may hold [cm] (10^4 km: anything beyond is a corrupt file). */
+#define DEM_MAX_COORD 1e9
 
 struct dem_scene_derived {
     double a_g;               /* [cm s^-2] */
@@ -492,6 +494,12 @@ enum dem_status dem_bed_write(const char *path, const struct dem_world *w,
                               size_t errlen);
 enum dem_status dem_bed_read(const char *path, const struct dem_scene *s, double a_g,
                              struct dem_world **out, char *err, size_t errlen);
+
+/* The checks dem_bed_read makes of a loaded state: a finite clock >= 0; finite positions within
+ * DEM_MAX_COORD, velocities, spins, masses and radii; layer tags in [-1, n_layers); no id used
+ * twice. DEM_ERR_FORMAT with "state: ..." in err otherwise. */
+enum dem_status dem_bed_check_state(const struct dem_world *w, uint64_t n_layers, char *err,
+                                    size_t errlen);
 
 /* Write the bed `in` (poured for scene s_in in gravity a_g_in) as a bed `out` for scene s_out in
  * gravity a_g_out: the same configuration with the time unit stretched by 1/r,

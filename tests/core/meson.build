@@ -13,6 +13,8 @@ core_tests = {
   'scene' : 30,
   'walls' : 60,
   'golden' : 30,
+  'bed_inputs' : 30,
+  'scene_inputs' : 30,
 }
 foreach name, timeout : core_tests
   exe = executable('test_core_' + name, 'test_' + name + '.c',
