@@ -318,6 +318,14 @@ static inline void KFN(store_hist)(const struct dem_batch *restrict b, int l,
 static inline void KFN(transpose4)(v4d r0, v4d r1, v4d r2, v4d r3, v4d *c0, v4d *c1, v4d *c2,
                                    v4d *c3)
 {
+#ifdef __clang__ /* the fuzzing build (tests/fuzz): clang's spelling of the same moves */
+    v4d t0 = __builtin_shufflevector(r0, r1, 0, 4, 2, 6), t1 = __builtin_shufflevector(r0, r1, 1, 5, 3, 7);
+    v4d t2 = __builtin_shufflevector(r2, r3, 0, 4, 2, 6), t3 = __builtin_shufflevector(r2, r3, 1, 5, 3, 7);
+    *c0 = __builtin_shufflevector(t0, t2, 0, 1, 4, 5);
+    *c1 = __builtin_shufflevector(t1, t3, 0, 1, 4, 5);
+    *c2 = __builtin_shufflevector(t0, t2, 2, 3, 6, 7);
+    *c3 = __builtin_shufflevector(t1, t3, 2, 3, 6, 7);
+#else
     const v4i lo = {0, 4, 2, 6}, hi = {1, 5, 3, 7}, f = {0, 1, 4, 5}, g = {2, 3, 6, 7};
     v4d t0 = __builtin_shuffle(r0, r1, lo), t1 = __builtin_shuffle(r0, r1, hi);
     v4d t2 = __builtin_shuffle(r2, r3, lo), t3 = __builtin_shuffle(r2, r3, hi);
@@ -325,6 +333,7 @@ static inline void KFN(transpose4)(v4d r0, v4d r1, v4d r2, v4d r3, v4d *c0, v4d 
     *c1 = __builtin_shuffle(t1, t3, f);
     *c2 = __builtin_shuffle(t0, t2, g);
     *c3 = __builtin_shuffle(t1, t3, g);
+#endif
 }
 
 /* The lanes of a comparison as 4 bits (movmskpd). */

@@ -513,6 +513,10 @@ enum dem_status dem_bed_check_state(const struct dem_world *w, uint64_t n_layers
     return DEM_OK;
 }
 
+static enum dem_status bed_read_file(hid_t f, const char *path, const struct dem_scene *s,
+                                     double a_g, struct dem_world **out, char *err,
+                                     size_t errlen);
+
 enum dem_status dem_bed_read(const char *path, const struct dem_scene *s, double a_g,
                              struct dem_world **out, char *err, size_t errlen)
 {
@@ -525,6 +529,36 @@ enum dem_status dem_bed_read(const char *path, const struct dem_scene *s, double
                  h5io_last_error(e));
         return DEM_ERR_FORMAT;
     }
+    return bed_read_file(f, path, s, a_g, out, err, errlen);
+}
+
+enum dem_status dem_bed_read_image(const void *image, size_t len, const char *name,
+                                   const struct dem_scene *s, double a_g, struct dem_world **out,
+                                   char *err, size_t errlen)
+{
+    *out = NULL;
+    h5io_quiet();
+    char e[200];
+    hid_t fapl = H5Pcreate(H5P_FILE_ACCESS);
+    hid_t f = -1;
+    if (fapl >= 0 && H5Pset_fapl_core(fapl, 65536, 0) >= 0 &&
+        H5Pset_file_image(fapl, (void *)image, len) >= 0)
+        f = H5Fopen(name, H5F_ACC_RDONLY, fapl);
+    if (fapl >= 0)
+        H5Pclose(fapl);
+    if (f < 0) {
+        snprintf(err, errlen, "%s: not a readable HDF5 bed file (%s)", name,
+                 h5io_last_error(e));
+        return DEM_ERR_FORMAT;
+    }
+    return bed_read_file(f, name, s, a_g, out, err, errlen);
+}
+
+/* dem_bed_read on an open file, which it closes. */
+static enum dem_status bed_read_file(hid_t f, const char *path, const struct dem_scene *s,
+                                     double a_g, struct dem_world **out, char *err,
+                                     size_t errlen)
+{
     enum dem_status st = DEM_ERR_FORMAT;
     struct dem_world *w = NULL;
     char *text = h5io_read_string(f, "scene");

@@ -495,6 +495,11 @@ enum dem_status dem_bed_write(const char *path, const struct dem_world *w,
 enum dem_status dem_bed_read(const char *path, const struct dem_scene *s, double a_g,
                              struct dem_world **out, char *err, size_t errlen);
 
+/* dem_bed_read from a file image in memory (HDF5's core driver; name is used in messages). */
+enum dem_status dem_bed_read_image(const void *image, size_t len, const char *name,
+                                   const struct dem_scene *s, double a_g, struct dem_world **out,
+                                   char *err, size_t errlen);
+
 /* The checks dem_bed_read makes of a loaded state: a finite clock >= 0; finite positions within
  * DEM_MAX_COORD, velocities, spins, masses and radii; layer tags in [-1, n_layers); no id used
  * twice. DEM_ERR_FORMAT with "state: ..." in err otherwise. */

@@ -1,0 +1,31 @@
+# SPDX-License-Identifier: MIT
+# Fuzz harnesses (issue 11). Each harness is built twice:
+#  - always, with the compiler of the build (gcc), linked to a plain-main driver and registered
+#    in the normal suite "fuzz": it replays tests/fuzz/regressions/HARNESS/ (every input that
+#    ever crashed) and the seed corpus;
+#  - with -Dfuzz=true and CC=clang, as a libFuzzer binary fuzz-HARNESS with ASan + UBSan
+#    (see .ci/fuzz, which fuzzes each for a bounded time).
+fuzz_inc = include_directories('../../core')
+fuzz_harnesses = {
+  'scene' : [core_dep],
+  'body' : [seismic_dep],
+  'csv' : [seismic_dep],
+  'bed' : [core_dep],
+}
+foreach name, deps : fuzz_harnesses
+  exe = executable('fuzz_replay_' + name, 'fuzz_' + name + '.c', 'driver.c',
+    include_directories : [test_inc, fuzz_inc],
+    dependencies : deps)
+  test('replay_' + name, exe, suite : 'fuzz', timeout : 120,
+    args : [meson.current_source_dir() / 'regressions' / name,
+            meson.current_source_dir() / 'corpus' / name]
+           + (name == 'scene' ? [meson.project_source_root() / 'data' / 'scenes'] : [])
+           + (name == 'csv' ? [meson.project_source_root() / 'data'] : []))
+  if get_option('fuzz')
+    executable('fuzz-' + name, 'fuzz_' + name + '.c',
+      include_directories : [test_inc, fuzz_inc],
+      dependencies : deps,
+      c_args : ['-fsanitize=fuzzer,address,undefined', '-fno-sanitize-recover=undefined'],
+      link_args : ['-fsanitize=fuzzer,address,undefined'])
+  endif
+endforeach
