@@ -16,3 +16,6 @@ test('run_resume', find_program('test_run.sh'),
 test('scaling', find_program('test_scaling.sh'),
   args : [regolith_exe, png_check],
   env : report_env, suite : 'pipelines', timeout : 420, is_parallel : false)
+test('inputs', find_program('test_inputs.sh'),
+  args : [regolith_exe, meson.project_source_root()],
+  suite : 'pipelines', timeout : 180)
