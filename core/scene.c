@@ -1040,6 +1040,17 @@ static void size_checks(struct load_ctx *c)
     if (s->gravity.kind == DEM_SCENE_GRAVITY_VECTOR && !isfinite(dem_scene_gravity_magnitude(s)))
         add_error(c, line_of(c, "gravity", "vector"), "gravity", "vector",
                   "its magnitude overflows (%g cm s^-2)", dem_scene_gravity_magnitude(s));
+    if (s->gravity.kind == DEM_SCENE_GRAVITY_SCHEDULE) {
+        /* the bed is poured in the first segment's gravity (dem_pour) */
+        struct dem_gravity g;
+        char msg[DEM_ERRLEN];
+        double a_g = dem_scene_gravity_magnitude(s);
+        if (!parse_schedule(s->gravity.schedule, &g, msg, sizeof msg) &&
+            !(isfinite(a_g) && a_g > 0))
+            add_error(c, line_of(c, "gravity", "schedule"), "gravity", "schedule",
+                      "the first segment's gravity (%g cm s^-2) must be finite and > 0: the bed "
+                      "is poured in it", a_g);
+    }
     if (s->numerics.skin > ds)
         add_error(c, line_of(c, "numerics", "skin"), "numerics", "skin",
                   "%g cm is larger than the small particles' diameter (%g cm); the neighbour "

@@ -185,6 +185,10 @@ int main(void)
                   "bad.ini:3: [gravity] schedule", "segment 2"));
     CHECK(refused("[gravity]\nkind = schedule\nschedule = 0 0 inf 0 -980\n",
                   "bad.ini:3: [gravity] schedule", "finite"));
+    CHECK(refused("[gravity]\nkind = schedule\nschedule = 0 0 0 0 0; 1 0 0 0 -980\n",
+                  "bad.ini:3: [gravity] schedule", "first segment"));
+    CHECK(refused("[gravity]\nkind = schedule\nschedule = 0 0 0 0 -1e200\n",
+                  "bad.ini:3: [gravity] schedule", "first segment"));
     /* and the engine itself refuses them (dem_gravity_validate via dem_world_configure) */
     for (int c = 0; c < 2; c++) {
         struct dem_config cfg;

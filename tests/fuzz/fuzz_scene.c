@@ -1,7 +1,9 @@
 /* SPDX-License-Identifier: MIT
  * Fuzz harness: the scene loader, with a round-trip oracle. Whatever dem_scene_load_buffer
  * accepts must validate, and its dem_scene_format text must load back to the same scene bit for
- * bit and format to the same text (issue 11 item 7); anything else aborts. */
+ * bit and format to the same text (issue 11 item 7); its derived numbers must be usable (item
+ * 10) and its gravity law finite (item 9); anything else aborts. */
+#include <math.h>
 #include <stdint.h>
 #include <stdio.h>
 #include <stdlib.h>
@@ -33,11 +35,24 @@ int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size)
         fprintf(stderr, "the round trip changes the scene:\n%s\n---\n%s", t1, t2);
         abort();
     }
+    /* a scene that loads has usable derived numbers (item 10) and a finite gravity law (item 9) */
     double a_g = dem_scene_gravity_magnitude(&a);
+    if (a.gravity.kind == DEM_SCENE_GRAVITY_BODY)
+        return 0; /* resolved by the caller from data/bodies.csv */
     struct dem_scene_derived d;
-    if (a_g > 0 && dem_scene_derive(&a, a_g, &d, err, sizeof err) == DEM_OK) {
-        struct dem_config cfg;
-        (void)dem_scene_config(&a, &d, &cfg, err, sizeof err);
+    if (!(a_g > 0) || dem_scene_derive(&a, a_g, &d, err, sizeof err) != DEM_OK ||
+        !(d.dt > 0 && d.k_n > 0 && d.period / d.dt <= 1e9)) {
+        fprintf(stderr, "loads, but its derived numbers are unusable (a_g %g):\n%s", a_g, err);
+        abort();
     }
+    struct dem_config cfg;
+    if (dem_scene_config(&a, &d, &cfg, err, sizeof err) != DEM_OK) {
+        fprintf(stderr, "loads, but its engine configuration fails:\n%s", err);
+        abort();
+    }
+    for (size_t i = 0; i < cfg.gravity.n_segments; i++)
+        for (int k = 0; k < 3; k++)
+            if (!isfinite(cfg.gravity.segments[i].g[k]) || !isfinite(cfg.gravity.segments[i].ramp))
+                abort();
     return 0;
 }
