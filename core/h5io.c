@@ -141,15 +141,40 @@ int h5io_attr_string(hid_t obj, const char *name, const char *text)
     return rc;
 }
 
-int h5io_read_attr(hid_t obj, const char *name, hid_t type, void *value)
+/* Does a file's datatype convert to the memory type without surprises? The same class, and for
+ * numbers the same size: a corrupt file can declare a float of millions of bits, which HDF5
+ * converts by reading past its own buffers. */
+static int type_ok(hid_t ftype, hid_t mtype)
+{
+    H5T_class_t fc = H5Tget_class(ftype), mc = H5Tget_class(mtype);
+    if (fc != mc)
+        return 0;
+    return fc == H5T_STRING || H5Tget_size(ftype) == H5Tget_size(mtype);
+}
+
+int h5io_read_attr_n(hid_t obj, const char *name, hid_t type, size_t n_expected, void *value)
 {
     if (H5Aexists(obj, name) <= 0)
         return -1;
     hid_t a = H5Aopen(obj, name, H5P_DEFAULT);
-    herr_t st = a >= 0 ? H5Aread(a, type, value) : -1;
-    if (a >= 0)
-        H5Aclose(a);
+    if (a < 0)
+        return -1;
+    hid_t space = H5Aget_space(a), ftype = H5Aget_type(a);
+    hssize_t n = space >= 0 ? H5Sget_simple_extent_npoints(space) : -1;
+    herr_t st = -1;
+    if (n >= 0 && (size_t)n == n_expected && ftype >= 0 && type_ok(ftype, type))
+        st = H5Aread(a, type, value);
+    if (ftype >= 0)
+        H5Tclose(ftype);
+    if (space >= 0)
+        H5Sclose(space);
+    H5Aclose(a);
     return st < 0 ? -1 : 0;
+}
+
+int h5io_read_attr(hid_t obj, const char *name, hid_t type, void *value)
+{
+    return h5io_read_attr_n(obj, name, type, 1, value);
 }
 
 int h5io_read(hid_t parent, const char *name, hid_t type, size_t n_expected, void *data)
@@ -157,11 +182,13 @@ int h5io_read(hid_t parent, const char *name, hid_t type, size_t n_expected, voi
     hid_t d = H5Dopen2(parent, name, H5P_DEFAULT);
     if (d < 0)
         return -1;
-    hid_t space = H5Dget_space(d);
+    hid_t space = H5Dget_space(d), ftype = H5Dget_type(d);
     hssize_t n = H5Sget_simple_extent_npoints(space);
     herr_t st = -1;
-    if (n >= 0 && (size_t)n == n_expected)
+    if (n >= 0 && (size_t)n == n_expected && ftype >= 0 && type_ok(ftype, type))
         st = n ? H5Dread(d, type, H5S_ALL, H5S_ALL, H5P_DEFAULT, data) : 0;
+    if (ftype >= 0)
+        H5Tclose(ftype);
     H5Sclose(space);
     H5Dclose(d);
     return st < 0 ? -1 : 0;

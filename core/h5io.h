@@ -18,7 +18,8 @@ char *h5io_read_string(hid_t parent, const char *name); /* caller frees */
 int h5io_attr(hid_t obj, const char *name, hid_t type, const void *value);
 int h5io_attr_array(hid_t obj, const char *name, hid_t type, hsize_t n, const void *value);
 int h5io_attr_string(hid_t obj, const char *name, const char *text);
-int h5io_read_attr(hid_t obj, const char *name, hid_t type, void *value);
+int h5io_read_attr(hid_t obj, const char *name, hid_t type, void *value); /* one element */
+int h5io_read_attr_n(hid_t obj, const char *name, hid_t type, size_t n_expected, void *value);
 int h5io_read(hid_t parent, const char *name, hid_t type, size_t n_expected, void *data);
 long long h5io_count(hid_t parent, const char *name);
 

@@ -437,8 +437,9 @@ enum dem_status dem_run_file_read(const char *path, struct dem_run_file_info *in
     H5Tset_size(t32, 32);
     struct dem_run_summary *s = &info->summary;
     if (sg < 0 || pg < 0 || h5io_read_attr(sg, "rise_cycle", H5T_NATIVE_DOUBLE, &s->rise_cycle) ||
-        h5io_read_attr(sg, "rise_cycle_phases", H5T_NATIVE_DOUBLE, s->rise_cycle_phase) ||
-        h5io_read_attr(sg, "test_phases", H5T_NATIVE_DOUBLE, s->test_phase) ||
+        h5io_read_attr_n(sg, "rise_cycle_phases", H5T_NATIVE_DOUBLE, DEM_N_TEST_PHASES,
+                         s->rise_cycle_phase) ||
+        h5io_read_attr_n(sg, "test_phases", H5T_NATIVE_DOUBLE, DEM_N_TEST_PHASES, s->test_phase) ||
         h5io_read_attr(sg, "bed_depth", H5T_NATIVE_DOUBLE, &s->bed_depth) ||
         h5io_read_attr(sg, "bed_surface", H5T_NATIVE_DOUBLE, &s->bed_surface) ||
         h5io_read_attr(sg, "wall_seconds", H5T_NATIVE_DOUBLE, &s->wall_seconds) ||

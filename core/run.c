@@ -569,7 +569,7 @@ enum dem_status dem_run_resume(struct dem_run **out, const char *checkpoint,
         h5io_read_attr(gr, "wall_seconds", H5T_NATIVE_DOUBLE, &r->wall_before) ||
         h5io_read_attr(gr, "bed_depth", H5T_NATIVE_DOUBLE, &r->bed_depth) ||
         h5io_read_attr(gr, "bed_surface", H5T_NATIVE_DOUBLE, &r->bed_surface) ||
-        h5io_read_attr(gr, "tests", H5T_NATIVE_DOUBLE, tests) ||
+        h5io_read_attr_n(gr, "tests", H5T_NATIVE_DOUBLE, 4 * DEM_N_TEST_PHASES, tests) ||
         read_series(gr, r, (size_t)nobs)) {
         snprintf(err, len, "%s: the checkpoint's run record is incomplete or fails its checksum",
                  checkpoint);

@@ -218,10 +218,10 @@ enum dem_status dem_world_load_state(struct dem_world *w, hid_t g, char *err, si
     if (h5io_read_attr(g, "time", H5T_NATIVE_DOUBLE, &w->time) ||
         h5io_read_attr(g, "step", H5T_NATIVE_UINT64, &step) ||
         h5io_read_attr(g, "n_rebuilds", H5T_NATIVE_UINT64, &nreb) ||
-        h5io_read_attr(g, "g_now", H5T_NATIVE_DOUBLE, w->g_now) ||
+        h5io_read_attr_n(g, "g_now", H5T_NATIVE_DOUBLE, 3, w->g_now) ||
         h5io_read_attr(g, "max_overlap", H5T_NATIVE_DOUBLE, &w->max_overlap) ||
         h5io_read_attr(g, "elastic_energy", H5T_NATIVE_DOUBLE, &elastic) ||
-        h5io_read_attr(g, "gravity_segment", H5T_NATIVE_DOUBLE, seg)) {
+        h5io_read_attr_n(g, "gravity_segment", H5T_NATIVE_DOUBLE, 6, seg)) {
         snprintf(err, len, "state: missing clock, step or gravity attributes");
         goto fail_fmt;
     }

@@ -16,7 +16,9 @@ foreach name, deps : fuzz_harnesses
   exe = executable('fuzz_replay_' + name, 'fuzz_' + name + '.c', 'driver.c',
     include_directories : [test_inc, fuzz_inc],
     dependencies : deps)
-  test('replay_' + name, exe, suite : 'fuzz', timeout : 120,
+  # also in suite core, so that .ci/run replays them under ASan + UBSan too
+  test('replay_' + name, exe, suite : ['fuzz', 'core'], timeout : 120,
+    env : {'LSAN_OPTIONS' : 'suppressions=' + (meson.current_source_dir() / 'lsan.supp')},
     args : [meson.current_source_dir() / 'regressions' / name,
             meson.current_source_dir() / 'corpus' / name]
            + (name == 'scene' ? [meson.project_source_root() / 'data' / 'scenes'] : [])
