@@ -152,6 +152,39 @@ static int type_ok(hid_t ftype, hid_t mtype)
     return fc == H5T_STRING || H5Tget_size(ftype) == H5Tget_size(mtype);
 }
 
+/* Is the data stored as written? Every chunk went through every filter (a corrupt chunk index
+ * can mark deflate and the Fletcher-32 check as skipped for a chunk, and HDF5 then copies the
+ * compressed bytes as if they were the data, past their end); without filters the data must be
+ * stored whole. With every filter applied, Fletcher-32 checks what is decoded. */
+static int storage_ok(hid_t d, size_t bytes)
+{
+    hid_t dcpl = H5Dget_create_plist(d);
+    if (dcpl < 0)
+        return 0;
+    int nf = H5Pget_nfilters(dcpl);
+    H5D_layout_t layout = H5Pget_layout(dcpl);
+    H5Pclose(dcpl);
+    if (nf < 0)
+        return 0;
+    if (nf == 0)
+        return !bytes || (size_t)H5Dget_storage_size(d) >= bytes;
+    if (layout != H5D_CHUNKED)
+        return 0;
+    hid_t space = H5Dget_space(d);
+    hsize_t n_chunks = 0;
+    int ok = space >= 0 && H5Dget_num_chunks(d, space, &n_chunks) >= 0;
+    for (hsize_t i = 0; ok && i < n_chunks; i++) {
+        hsize_t offset[H5S_MAX_RANK];
+        unsigned mask = 1;
+        haddr_t addr;
+        hsize_t size;
+        ok = H5Dget_chunk_info(d, space, i, offset, &mask, &addr, &size) >= 0 && mask == 0;
+    }
+    if (space >= 0)
+        H5Sclose(space);
+    return ok;
+}
+
 int h5io_read_attr_n(hid_t obj, const char *name, hid_t type, size_t n_expected, void *value)
 {
     if (H5Aexists(obj, name) <= 0)
@@ -185,7 +218,8 @@ int h5io_read(hid_t parent, const char *name, hid_t type, size_t n_expected, voi
     hid_t space = H5Dget_space(d), ftype = H5Dget_type(d);
     hssize_t n = H5Sget_simple_extent_npoints(space);
     herr_t st = -1;
-    if (n >= 0 && (size_t)n == n_expected && ftype >= 0 && type_ok(ftype, type))
+    if (n >= 0 && (size_t)n == n_expected && ftype >= 0 && type_ok(ftype, type) &&
+        storage_ok(d, (size_t)n * H5Tget_size(ftype)))
         st = n ? H5Dread(d, type, H5S_ALL, H5S_ALL, H5P_DEFAULT, data) : 0;
     if (ftype >= 0)
         H5Tclose(ftype);
