@@ -18,7 +18,8 @@ foreach name, deps : fuzz_harnesses
     dependencies : deps)
   # also in suite core, so that .ci/run replays them under ASan + UBSan too
   test('replay_' + name, exe, suite : ['fuzz', 'core'], timeout : 120,
-    env : {'LSAN_OPTIONS' : 'suppressions=' + (meson.current_source_dir() / 'lsan.supp')},
+    env : {'LSAN_OPTIONS' : 'suppressions=' + (meson.current_source_dir() / 'lsan.supp'),
+           'ASAN_OPTIONS' : 'detect_leaks=1:suppressions=' + (meson.current_source_dir() / 'asan.supp')},
     args : [meson.current_source_dir() / 'regressions' / name,
             meson.current_source_dir() / 'corpus' / name]
            + (name == 'scene' ? [meson.project_source_root() / 'data' / 'scenes'] : [])
