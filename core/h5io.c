@@ -163,17 +163,25 @@ static int storage_ok(hid_t d, size_t bytes)
         return 0;
     int nf = H5Pget_nfilters(dcpl);
     H5D_layout_t layout = H5Pget_layout(dcpl);
+    hsize_t chunk[H5S_MAX_RANK], dims[H5S_MAX_RANK], maxdims[H5S_MAX_RANK];
+    int crank = layout == H5D_CHUNKED ? H5Pget_chunk(dcpl, H5S_MAX_RANK, chunk) : 0;
     H5Pclose(dcpl);
-    if (nf < 0)
-        return 0;
-    if (nf == 0)
-        return !bytes || (size_t)H5Dget_storage_size(d) >= bytes;
-    if (layout != H5D_CHUNKED)
+    if (nf < 0 || crank < 0)
         return 0;
     hid_t space = H5Dget_space(d);
+    int rank = space >= 0 ? H5Sget_simple_extent_dims(space, dims, maxdims) : -1;
+    /* HDF5 never writes a chunk larger than a fixed dimension; a corrupt one is read past */
+    int ok = rank >= 0 && (layout != H5D_CHUNKED || crank == rank);
+    for (int i = 0; ok && layout == H5D_CHUNKED && i < rank; i++)
+        ok = maxdims[i] == H5S_UNLIMITED || chunk[i] <= maxdims[i];
+    if (ok && nf == 0)
+        ok = !bytes || (size_t)H5Dget_storage_size(d) >= bytes;
+    else if (ok && layout != H5D_CHUNKED)
+        ok = 0;
     hsize_t n_chunks = 0;
-    int ok = space >= 0 && H5Dget_num_chunks(d, space, &n_chunks) >= 0;
-    for (hsize_t i = 0; ok && i < n_chunks; i++) {
+    if (ok && nf > 0)
+        ok = H5Dget_num_chunks(d, space, &n_chunks) >= 0;
+    for (hsize_t i = 0; ok && nf > 0 && i < n_chunks; i++) {
         hsize_t offset[H5S_MAX_RANK];
         unsigned mask = 1;
         haddr_t addr;
