@@ -229,15 +229,81 @@ int h5io_attr_strings(hid_t obj, const char *name, hsize_t n, const char *const 
     return st < 0 ? -1 : 0;
 }
 
-int h5io_read_attr(hid_t obj, const char *name, hid_t type, void *value)
+/* Does a file's datatype convert to the memory type without surprises? The same class, and for
+ * numbers the same size: a corrupt file can declare a float of millions of bits, which HDF5
+ * converts by reading past its own buffers. */
+static int type_ok(hid_t ftype, hid_t mtype)
+{
+    H5T_class_t fc = H5Tget_class(ftype), mc = H5Tget_class(mtype);
+    if (fc != mc)
+        return 0;
+    return fc == H5T_STRING || H5Tget_size(ftype) == H5Tget_size(mtype);
+}
+
+/* Is the data stored as written? Every chunk went through every filter (a corrupt chunk index
+ * can mark deflate and the Fletcher-32 check as skipped for a chunk, and HDF5 then copies the
+ * compressed bytes as if they were the data, past their end); without filters the data must be
+ * stored whole. With every filter applied, Fletcher-32 checks what is decoded. */
+static int storage_ok(hid_t d, size_t bytes)
+{
+    hid_t dcpl = H5Dget_create_plist(d);
+    if (dcpl < 0)
+        return 0;
+    int nf = H5Pget_nfilters(dcpl);
+    H5D_layout_t layout = H5Pget_layout(dcpl);
+    hsize_t chunk[H5S_MAX_RANK], dims[H5S_MAX_RANK], maxdims[H5S_MAX_RANK];
+    int crank = layout == H5D_CHUNKED ? H5Pget_chunk(dcpl, H5S_MAX_RANK, chunk) : 0;
+    H5Pclose(dcpl);
+    if (nf < 0 || crank < 0)
+        return 0;
+    hid_t space = H5Dget_space(d);
+    int rank = space >= 0 ? H5Sget_simple_extent_dims(space, dims, maxdims) : -1;
+    /* HDF5 never writes a chunk larger than a fixed dimension; a corrupt one is read past */
+    int ok = rank >= 0 && (layout != H5D_CHUNKED || crank == rank);
+    for (int i = 0; ok && layout == H5D_CHUNKED && i < rank; i++)
+        ok = maxdims[i] == H5S_UNLIMITED || chunk[i] <= maxdims[i];
+    if (ok && nf == 0)
+        ok = !bytes || (size_t)H5Dget_storage_size(d) >= bytes;
+    else if (ok && layout != H5D_CHUNKED)
+        ok = 0;
+    hsize_t n_chunks = 0;
+    if (ok && nf > 0)
+        ok = H5Dget_num_chunks(d, space, &n_chunks) >= 0;
+    for (hsize_t i = 0; ok && nf > 0 && i < n_chunks; i++) {
+        hsize_t offset[H5S_MAX_RANK];
+        unsigned mask = 1;
+        haddr_t addr;
+        hsize_t size;
+        ok = H5Dget_chunk_info(d, space, i, offset, &mask, &addr, &size) >= 0 && mask == 0;
+    }
+    if (space >= 0)
+        H5Sclose(space);
+    return ok;
+}
+
+int h5io_read_attr_n(hid_t obj, const char *name, hid_t type, size_t n_expected, void *value)
 {
     if (H5Aexists(obj, name) <= 0)
         return -1;
     hid_t a = H5Aopen(obj, name, H5P_DEFAULT);
-    herr_t st = a >= 0 ? H5Aread(a, type, value) : -1;
-    if (a >= 0)
-        H5Aclose(a);
+    if (a < 0)
+        return -1;
+    hid_t space = H5Aget_space(a), ftype = H5Aget_type(a);
+    hssize_t n = space >= 0 ? H5Sget_simple_extent_npoints(space) : -1;
+    herr_t st = -1;
+    if (n >= 0 && (size_t)n == n_expected && ftype >= 0 && type_ok(ftype, type))
+        st = H5Aread(a, type, value);
+    if (ftype >= 0)
+        H5Tclose(ftype);
+    if (space >= 0)
+        H5Sclose(space);
+    H5Aclose(a);
     return st < 0 ? -1 : 0;
+}
+
+int h5io_read_attr(hid_t obj, const char *name, hid_t type, void *value)
+{
+    return h5io_read_attr_n(obj, name, type, 1, value);
 }
 
 int h5io_read(hid_t parent, const char *name, hid_t type, size_t n_expected, void *data)
@@ -245,11 +311,14 @@ int h5io_read(hid_t parent, const char *name, hid_t type, size_t n_expected, voi
     hid_t d = H5Dopen2(parent, name, H5P_DEFAULT);
     if (d < 0)
         return -1;
-    hid_t space = H5Dget_space(d);
+    hid_t space = H5Dget_space(d), ftype = H5Dget_type(d);
     hssize_t n = H5Sget_simple_extent_npoints(space);
     herr_t st = -1;
-    if (n >= 0 && (size_t)n == n_expected)
+    if (n >= 0 && (size_t)n == n_expected && ftype >= 0 && type_ok(ftype, type) &&
+        storage_ok(d, (size_t)n * H5Tget_size(ftype)))
         st = n ? H5Dread(d, type, H5S_ALL, H5S_ALL, H5P_DEFAULT, data) : 0;
+    if (ftype >= 0)
+        H5Tclose(ftype);
     H5Sclose(space);
     H5Dclose(d);
     return st < 0 ? -1 : 0;

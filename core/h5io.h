@@ -24,6 +24,8 @@ int h5io_attr_strings(hid_t obj, const char *name, hsize_t n, const char *const 
 /* -1 if missing, not a string, or longer than cap - 1 */
 int h5io_read_attr_string(hid_t obj, const char *name, char *buf, size_t cap);
 int h5io_read_attr(hid_t obj, const char *name, hid_t type, void *value);
+int h5io_read_attr(hid_t obj, const char *name, hid_t type, void *value); /* one element */
+int h5io_read_attr_n(hid_t obj, const char *name, hid_t type, size_t n_expected, void *value);
 int h5io_read(hid_t parent, const char *name, hid_t type, size_t n_expected, void *data);
 long long h5io_count(hid_t parent, const char *name);
 

@@ -14,6 +14,8 @@ core_tests = {
   'walls' : 60,
   'golden' : 30,
   'disk_full' : 60,
+  'bed_inputs' : 30,
+  'scene_inputs' : 30,
 }
 foreach name, timeout : core_tests
   exe = executable('test_core_' + name, 'test_' + name + '.c',

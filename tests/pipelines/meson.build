@@ -44,3 +44,6 @@ test('data', find_program('test_data.sh'),
 test('python', find_program('test_python.sh'),
   args : [regolith_exe, meson.project_source_root()],
   suite : 'pipelines', timeout : 120)
+test('inputs', find_program('test_inputs.sh'),
+  args : [regolith_exe, meson.project_source_root()],
+  suite : 'pipelines', timeout : 180)
