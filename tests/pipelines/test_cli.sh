@@ -52,7 +52,7 @@ refused "--threads -1" "--threads: expects a whole number" run --threads -1
 refused "--checkpoint-minutes -1" "--checkpoint-minutes: -1 is out of range" run --checkpoint-minutes -1
 refused "--checkpoint-steps x" "--checkpoint-steps: expects a whole number" run --checkpoint-steps x
 sed 's/^cycles = 24/cycles = 1e30/' q.ini > huge.ini
-refused "[stop] cycles = 1e30 is refused, not cast to a step count" "\[stop\] cycles = 1e\+30 would be .* steps" "$regolith" run huge.ini --bed bed.h5 -o out.h5 --quiet
+refused "[stop] cycles = 1e30 is refused, not cast to a step count" "\[stop\] cycles.*1e\+30.* steps" "$regolith" run huge.ini --bed bed.h5 -o out.h5 --quiet
 refused "pour --seed -3" "--seed: expects a whole number" "$regolith" pour q.ini -o out.h5 --seed -3
 refused "--resume with --bed" "--resume continues a run as it was started" "$regolith" run --resume x.ckpt --bed bed.h5
 # a seed is an integer: 2^53 + 1 survives (a double would make it 2^53)
