@@ -5,9 +5,11 @@
  * [F][N][3]}, radius, species, layer, velocity (for --color speed), /observables/container_z (the
  * floor's offset, matched to each snapshot by step), /observables/cycle (else omega t / 2 pi),
  * /parameters/container and /parameters/shaking attributes. Hands each snapshot to render/ and
- * writes it with render_png_write(). The window is the same for every frame of a run (the
- * container's width; from below the lowest floor position to above the first snapshot's bed plus
- * twice the shaking amplitude), so a movie does not jitter.
+ * writes it with render_png_write(). The window is the same for every frame of a run, so a movie
+ * does not jitter: the container's width, from below the lowest floor position to above the
+ * highest sphere top of every snapshot (--window auto, the default: a dilating bed and a rising
+ * intruder are never cut off) or of the first snapshot plus twice the shaking amplitude
+ * (--window first, the old default).
  * Exit codes: 0 ok, 1 run error (rendering, writing), 2 usage or input error. */
 #include <errno.h>
 #include <float.h>
@@ -374,7 +376,9 @@ struct args {
     double sel_value;   /* --time, --cycle */
     uint64_t sel_frame; /* --frame */
     long width, height, fps, level;
-    int rgba, timing, quiet, have_window;
+    double duration;    /* --duration [s]; 0 = not given */
+    int rgba, timing, quiet, have_window, have_fps;
+    enum { WIN_AUTO, WIN_FIRST } win_mode; /* without explicit --window XLO,XHI,ZLO,ZHI */
     double window[4];
     struct render_options opt;
 };
@@ -385,7 +389,8 @@ static void usage(FILE *out)
             "usage: regolith render RUN.h5 [-o DIR|FILE.png] [--time T | --cycle C | --frame K | --all]\n"
             "                       [--width W] [--height H] [--slab CM] [--color kind|layer|speed]\n"
             "                       [--view section|perspective] [--vmax CM_PER_S]\n"
-            "                       [--window XLO,XHI,ZLO,ZHI] [--movie OUT.mp4] [--fps N]\n"
+            "                       [--window auto|first|XLO,XHI,ZLO,ZHI] [--movie OUT.mp4]\n"
+            "                       [--duration SECONDS | --fps N]\n"
             "                       [--rgba] [--level 0-9] [--font FILE.ttf] [--timing] [--quiet]\n"
             "\n"
             "Render snapshots of a run file as PNG: a cross-section through the container's axis\n"
@@ -403,10 +408,14 @@ static void usage(FILE *out)
             "  --color MODE     kind (intruder cyan, default), layer (initial top red, bottom blue),\n"
             "                   speed (viridis, 0 to --vmax; default vmax = amplitude * omega)\n"
             "  --view VIEW      section (orthographic, default) or perspective\n"
-            "  --window ...     the section's window [cm]; default fixed for the run: the container's\n"
-            "                   width, from the lowest floor to the first snapshot's top + 2 amplitudes\n"
+            "  --window W       the section's window, the same for every frame: auto (default: the\n"
+            "                   container's width, from the lowest floor to the highest sphere top\n"
+            "                   of all snapshots), first (from the first snapshot's top + 2\n"
+            "                   amplitudes), or XLO,XHI,ZLO,ZHI [cm]\n"
             "  --movie OUT.mp4  implies --all; runs ffmpeg if installed, else prints its command\n"
-            "  --fps N          movie frame rate (default 25)\n"
+            "  --duration S     movie length [s]; default: 25 frames/s, stretched to at least 10 s\n"
+            "                   (a 35-snapshot run plays in 10 s at 3.5 frames/s)\n"
+            "  --fps N          movie frame rate instead of a duration\n"
             "  --rgba           write RGBA instead of RGB PNG\n"
             "  --level Z        PNG zlib level (default 3)\n"
             "  --font FILE      TrueType font for the caption (default DejaVu Sans)\n"
@@ -484,6 +493,10 @@ static int parse_args(int argc, char **argv, struct args *a)
         } else if (!strcmp(o, "--fps")) {
             WHOLE(1, 1000);
             a->fps = (long)u;
+            a->have_fps = 1;
+        } else if (!strcmp(o, "--duration")) {
+            NUMBER(0.01, 86400);
+            a->duration = x;
         } else if (!strcmp(o, "--level")) {
             WHOLE(0, 9);
             a->level = (long)u;
@@ -509,6 +522,9 @@ static int parse_args(int argc, char **argv, struct args *a)
                 fprintf(stderr, "regolith render: --view: '%s' is not section or perspective\n", v);
                 return -1;
             }
+        } else if (!strcmp(o, "--window") && v && (!strcmp(v, "auto") || !strcmp(v, "first"))) {
+            a->win_mode = v[0] == 'a' ? WIN_AUTO : WIN_FIRST;
+            a->have_window = 0;
         } else if (!strcmp(o, "--window")) {
             NEED_VALUE;
             double *w = a->window;
@@ -521,8 +537,8 @@ static int parse_args(int argc, char **argv, struct args *a)
                                                        perr, sizeof perr);
             if (bad || nw != 4 || strstr(v, ",,") || v[0] == ',' || v[strlen(v) - 1] == ',' ||
                 !(w[1] > w[0]) || !(w[3] > w[2])) {
-                fprintf(stderr, "regolith render: --window wants XLO,XHI,ZLO,ZHI with XLO < XHI "
-                                "and ZLO < ZHI, got '%s'\n", v);
+                fprintf(stderr, "regolith render: --window wants auto, first or XLO,XHI,ZLO,ZHI "
+                                "with XLO < XHI and ZLO < ZHI, got '%s'\n", v);
                 return -1;
             }
             a->have_window = 1;
@@ -561,6 +577,14 @@ static int parse_args(int argc, char **argv, struct args *a)
     }
     if (a->movie && a->sel != SEL_ALL && n_sel) {
         fprintf(stderr, "regolith render: --movie renders every snapshot; drop --time/--cycle/--frame\n");
+        return -1;
+    }
+    if (a->have_fps && a->duration > 0) {
+        fprintf(stderr, "regolith render: give --fps or --duration, not both\n");
+        return -1;
+    }
+    if ((a->have_fps || a->duration > 0) && !a->movie) {
+        fprintf(stderr, "regolith render: --fps and --duration set the movie's pace: add --movie OUT.mp4\n");
         return -1;
     }
     if (a->movie)
@@ -614,29 +638,45 @@ static double cpu_now(void)
     return ts.tv_sec + 1e-9 * ts.tv_nsec;
 }
 
-/* The section window every frame of the run shares (see the file's comment). */
-static void run_window(const struct run *r, const double *x0, double win[4])
+/* The extent [xl, xh, bottom, top] of one snapshot's spheres [cm], merged into e. */
+static void extent_add(const struct run *r, const double *x, double e[4])
+{
+    for (size_t i = 0; i < r->n; i++) {
+        e[0] = fmin(e[0], x[3 * i] - r->radius[i]);
+        e[1] = fmax(e[1], x[3 * i] + r->radius[i]);
+        e[2] = fmin(e[2], x[3 * i + 2] - r->radius[i]);
+        e[3] = fmax(e[3], x[3 * i + 2] + r->radius[i]);
+    }
+}
+
+/* The section window every frame of the run shares (see the file's comment). x is scratch space
+ * for one snapshot. Returns -1 with r->err set if a snapshot cannot be read. */
+static int run_window(struct run *r, int mode, double *x, double win[4])
 {
     const struct render_container *b = &r->box;
-    double xl = DBL_MAX, xh = -DBL_MAX, top = -DBL_MAX, bottom = DBL_MAX;
-    for (size_t i = 0; i < r->n; i++) {
-        xl = fmin(xl, x0[3 * i] - r->radius[i]);
-        xh = fmax(xh, x0[3 * i] + r->radius[i]);
-        top = fmax(top, x0[3 * i + 2] + r->radius[i]);
-        bottom = fmin(bottom, x0[3 * i + 2] - r->radius[i]);
+    double e[4] = {DBL_MAX, -DBL_MAX, DBL_MAX, -DBL_MAX};
+    size_t n_scan = mode == WIN_FIRST ? 1 : r->n_frames;
+    for (size_t k = 0; k < n_scan; k++) {
+        if (read_block(r, r->pos, k, x))
+            return -1;
+        extent_add(r, x, e);
     }
+    double xl = e[0], xh = e[1], bottom = e[2], top = e[3];
     if (b->kind == RENDER_CONTAINER_CYLINDER)
         xl = b->axis_x - b->radius, xh = b->axis_x + b->radius;
     else if (b->kind == RENDER_CONTAINER_BOX)
         xl = b->axis_x - 0.5 * b->size_x, xh = b->axis_x + 0.5 * b->size_x;
-    bottom = fmin(bottom, b->floor_z) - fabs(r->amplitude);
-    top += 2.0 * fabs(r->amplitude);
+    bottom = fmin(bottom, b->floor_z) - fabs(r->amplitude); /* the floor at its lowest */
+    /* first: the bed may still rise by about two amplitudes; auto has seen every snapshot, and
+     * between two snapshots a sphere moves by less than the amplitude's worth of margin kept */
+    top += (mode == WIN_FIRST ? 2.0 : 1.0) * fabs(r->amplitude);
     if (!(xh > xl))
         xl = -1, xh = 1;
     if (!(top > bottom))
         bottom = -1, top = 1;
     double m = 0.05 * fmax(xh - xl, top - bottom);
     win[0] = xl - m, win[1] = xh + m, win[2] = bottom - m, win[3] = top + m;
+    return 0;
 }
 
 static size_t nearest(const struct run *r, int by_cycle, double want)
@@ -726,16 +766,18 @@ int cmd_render(int argc, char **argv)
         memcpy(&a.opt.z_lo, a.window + 2, 2 * sizeof(double));
     } else {
         double win[4];
-        if (read_block(&r, r.pos, 0, x)) {
+        if (run_window(&r, a.win_mode, x, win)) {
             fprintf(stderr, "regolith render: %s\n", r.err);
             rc = EXIT_USAGE;
             goto done;
         }
-        run_window(&r, x, win);
         a.opt.x_lo = win[0], a.opt.x_hi = win[1], a.opt.z_lo = win[2], a.opt.z_hi = win[3];
     }
-    if (a.opt.color == RENDER_COLOR_SPEED && !(a.opt.speed_max > 0))
+    if (a.opt.color == RENDER_COLOR_SPEED && !(a.opt.speed_max > 0)) {
         a.opt.speed_max = fabs(r.amplitude * r.omega); /* still 0 = per-frame maximum */
+        if (a.opt.speed_max > 0)
+            a.opt.speed_max_label = "A*omega (shaking speed)";
+    }
 
     char dir[4096] = ".", file[4096 + 64];
     size_t lo = a.output ? strlen(a.output) : 0;
@@ -833,12 +875,17 @@ int cmd_render(int argc, char **argv)
         }
     }
     if (a.movie) {
+        /* Pace: --fps; else --duration; else 25 frames/s unless that plays for under 10 s, when
+         * the frames are stretched over 10 s (players get 25 frames/s either way: -r 25). */
         char pattern[4096 + 32], rate[32];
+        double fps = a.have_fps ? (double)a.fps
+                     : a.duration > 0 ? (double)n_out / a.duration
+                                      : fmin(25.0, (double)n_out / 10.0);
         snprintf(pattern, sizeof pattern, "%s/frame_%%05d.png", dir);
-        snprintf(rate, sizeof rate, "%ld", a.fps);
+        snprintf(rate, sizeof rate, "%.6g", fps);
         char *cmd[] = {"ffmpeg", "-y", "-loglevel", "error", "-framerate", rate, "-i", pattern,
-                       "-vf", "pad=ceil(iw/2)*2:ceil(ih/2)*2", "-c:v", "libx264", "-pix_fmt",
-                       "yuv420p", (char *)a.movie, NULL};
+                       "-vf", "pad=ceil(iw/2)*2:ceil(ih/2)*2", "-r", "25", "-c:v", "libx264",
+                       "-pix_fmt", "yuv420p", (char *)a.movie, NULL};
         if (!find_in_path("ffmpeg")) {
             printf("ffmpeg is not installed (Debian: apt install ffmpeg); to make the movie run:\n ");
             for (char **c = cmd; *c; c++)
@@ -855,7 +902,9 @@ int cmd_render(int argc, char **argv)
                 goto done;
             }
             if (!a.quiet)
-                fprintf(stderr, "render: movie %s (%zu frames at %ld fps)\n", a.movie, n_out, a.fps);
+                fprintf(stderr, "render: movie %s (%zu frames at %.3g frames/s: %.3g s; "
+                                "--duration S or --fps N to change)\n",
+                        a.movie, n_out, fps, n_out / fps);
         }
     }
 done:

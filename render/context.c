@@ -4,8 +4,11 @@
  * A context owns an OSMesa (llvmpipe) compatibility-profile context rendering into our own RGBA
  * buffer (rows top to bottom, OSMESA_Y_UP = 0), a 24-bit depth buffer, the impostor shader and a
  * FreeType face. A frame is drawn in four passes:
- *   1. cull: keep the spheres whose centres lie in the slab |y - axis_y| <= slab/2 (section) or
- *      behind the slab's front face y - axis_y >= -slab/2 (perspective, the bed cut open);
+ *   1. cull: keep the spheres that intersect the slab |y - axis_y| <= slab/2 (section; a sphere
+ *      whose centre lies outside the slab is drawn as the largest circle of it inside the slab,
+ *      radius sqrt(r^2 - (|dy| - slab/2)^2), which is its silhouette clipped to the slab seen
+ *      along y) or whose centres lie behind the slab's front face y - axis_y >= -slab/2
+ *      (perspective, the bed cut open);
  *   2. camera: section = orthographic along +y over a window fitted to the plot area with square
  *      pixels; perspective = 30 degree field of view from 30 degrees azimuth, 20 elevation;
  *   3. OpenGL: the spheres as ray-cast impostors (impostor.c) lit per pixel by one directional
@@ -33,7 +36,9 @@ struct render_context {
     struct render_impostor imp;
     float *sph;                      /* [cap_drawn][7] drawn spheres for impostor.c */
     size_t *drawn;                   /* indices of the spheres that survive culling */
+    double *rdrawn;                  /* [cap_drawn] their drawn radii [cm] (clipped to the slab) */
     size_t cap_drawn, n_drawn;
+    size_t n_visible;                /* drawn spheres that reach into the window */
     double pv[16];                   /* projection * view, column-major */
     int vp_w, vp_h;                  /* viewport (bottom-left at 0, 0) */
     int have_camera;
@@ -102,6 +107,7 @@ void render_context_free(struct render_context *c)
     render_impostor_release(&c->imp);
     free(c->sph);
     free(c->drawn);
+    free(c->rdrawn);
     free(c->pixels);
     free(c);
 }
@@ -117,7 +123,7 @@ const uint8_t *render_context_pixels(const struct render_context *c, size_t *wid
     return c->pixels;
 }
 
-size_t render_context_n_drawn(const struct render_context *c) { return c->n_drawn; }
+size_t render_context_n_drawn(const struct render_context *c) { return c->n_visible; }
 
 int render_context_project(const struct render_context *c, const double p[3], double *px,
                            double *py)
@@ -188,7 +194,10 @@ static enum render_status check_input(struct render_context *c, const struct ren
         float *q = p ? realloc(c->sph, f->n * 7 * sizeof *q) : NULL;
         if (q)
             c->sph = q;
-        if (!p || !q) {
+        double *rd = q ? realloc(c->rdrawn, f->n * sizeof *rd) : NULL;
+        if (rd)
+            c->rdrawn = rd;
+        if (!p || !q || !rd) {
             render_set_msg(c->err, sizeof c->err, "draw: out of memory for %zu spheres", f->n);
             return RENDER_ERR_NOMEM;
         }
@@ -224,11 +233,31 @@ static void cull(struct render_context *c, const struct render_frame *f, int vie
     double ay = f->container.axis_y, h = 0.5 * slab;
     size_t n = 0;
     for (size_t i = 0; i < f->n; i++) {
-        double dy = f->x[3 * i + 1] - ay;
-        if (view == RENDER_VIEW_SECTION ? fabs(dy) <= h : dy >= -h)
+        double dy = f->x[3 * i + 1] - ay, r = f->r[i], out = fabs(dy) - h; /* [cm] */
+        if (view == RENDER_VIEW_SECTION) {
+            if (out >= r)
+                continue; /* misses the slab (or only touches it) */
+            c->rdrawn[n] = out <= 0 ? r : sqrt(r * r - out * out);
             c->drawn[n++] = i;
+        } else if (dy >= -h) {
+            c->rdrawn[n] = r;
+            c->drawn[n++] = i;
+        }
     }
     c->n_drawn = n;
+}
+
+/* How many drawn spheres reach into the window [xl, xh] x [zl, zh] (section view). */
+static size_t count_visible(const struct render_context *c, const struct render_frame *f,
+                            const double win[4])
+{
+    size_t n = 0;
+    for (size_t k = 0; k < c->n_drawn; k++) {
+        size_t i = c->drawn[k];
+        double x = f->x[3 * i], z = f->x[3 * i + 2], r = c->rdrawn[k];
+        n += x + r > win[0] && x - r < win[1] && z + r > win[2] && z - r < win[3];
+    }
+    return n;
 }
 
 static void sphere_color(const struct render_frame *f, const struct render_options *o,
@@ -275,7 +304,7 @@ static struct bounds scene_bounds(const struct render_context *c, const struct r
     struct bounds b = {{DBL_MAX, DBL_MAX, DBL_MAX}, {-DBL_MAX, -DBL_MAX, -DBL_MAX}};
     for (size_t k = 0; k < c->n_drawn; k++) {
         size_t i = c->drawn[k];
-        bounds_add(&b, f->x[3 * i], f->x[3 * i + 1], f->x[3 * i + 2], f->r[i]);
+        bounds_add(&b, f->x[3 * i], f->x[3 * i + 1], f->x[3 * i + 2], c->rdrawn[k]);
     }
     const struct render_container *w = &f->container;
     double fz = w->floor_z + w->offset_z, hx = 0, hy = 0;
@@ -535,7 +564,7 @@ static enum render_status draw_spheres(struct render_context *c, const struct re
         double rgb[3];
         sphere_color(f, o, speed_max, n_layers, i, rgb);
         s[0] = (float)f->x[3 * i], s[1] = (float)f->x[3 * i + 1], s[2] = (float)f->x[3 * i + 2];
-        s[3] = (float)f->r[i];
+        s[3] = (float)c->rdrawn[k];
         s[4] = (float)rgb[0], s[5] = (float)rgb[1], s[6] = (float)rgb[2];
     }
     return render_impostor_draw(&c->imp, c->n_drawn, c->sph, o->view == RENDER_VIEW_PERSPECTIVE);
@@ -548,7 +577,7 @@ enum render_status render_context_draw(struct render_context *c, const struct re
         return RENDER_ERR_ARG;
     c->err[0] = 0;
     c->have_camera = 0;
-    c->n_drawn = 0;
+    c->n_drawn = c->n_visible = 0;
     enum render_status st = check_input(c, f, o);
     if (st != RENDER_OK)
         return st;
@@ -588,10 +617,13 @@ enum render_status render_context_draw(struct render_context *c, const struct re
                             {o->x_hi, f->container.axis_y + hw, o->z_hi}};
     }
     double proj[16], view[16], win[4] = {0}, eye[3], scale = 1; /* [px/cm], section only */
-    if (o->view == RENDER_VIEW_SECTION)
+    if (o->view == RENDER_VIEW_SECTION) {
         scale = camera_section(f, o, &b, lay.plot_w, lay.plot_h, proj, view, win);
-    else
+        c->n_visible = count_visible(c, f, win);
+    } else {
         camera_perspective(&b, lay.plot_w, lay.plot_h, proj, view, eye);
+        c->n_visible = c->n_drawn; /* the perspective camera frames every drawn sphere */
+    }
     mat_mul(proj, view, c->pv);
     c->vp_w = lay.plot_w;
     c->vp_h = lay.plot_h;

@@ -48,6 +48,19 @@ static int legend_entries(const struct render_options *opt, int has_intruder, st
 
 static const char *speed_title = "speed [cm/s]";
 
+/* The line under the colour bar that says what its top value is; "" if nothing to say. */
+static void speed_note(const struct render_options *opt, char *out, size_t cap)
+{
+    if (opt->speed_max_label)
+        snprintf(out, cap, "top = %s", opt->speed_max_label);
+    else if (!(opt->speed_max > 0))
+        snprintf(out, cap, "top = fastest");
+    else
+        out[0] = 0;
+}
+
+enum { SPEED_TICKS = 5 }; /* ticks at 0, 1/4, 1/2, 3/4 and 1 of the top value */
+
 void render_overlay_layout(struct render_text *text, size_t width, size_t height,
                            const struct render_options *opt, struct render_layout *lay)
 {
@@ -68,6 +81,11 @@ void render_overlay_layout(struct render_text *text, size_t width, size_t height
             int wtitle = render_text_width(text, speed_title);
             if (wtitle > wmax)
                 wmax = wtitle;
+            char note[96];
+            speed_note(opt, note, sizeof note);
+            int wnote = render_text_width(text, note);
+            if (wnote > wmax)
+                wmax = wnote;
         } else {
             struct entry e[4];
             int n = legend_entries(opt, lay->has_intruder, e);
@@ -134,12 +152,24 @@ static void legend(struct render_text *text, uint8_t *rgba, size_t width, size_t
             to_u8(rgb, c);
             render_fill_rect(rgba, width, height, x0, bar_top + i, x0 + fs, bar_top + i + 1, c);
         }
-        char top[32];
-        snprintf(top, sizeof top, "%.3g", lay->speed_max);
-        int mid = (asc + desc) / 2;
-        render_text_draw(text, rgba, width, height, x0 + fs + pad, bar_top + mid, top, ink);
-        render_text_draw(text, rgba, width, height, x0 + fs + pad, bar_top + bar_h - 1 + mid, "0",
-                         ink);
+        /* Ticks right of the bar; every tick labelled when there is room, else the two ends. */
+        int mid = (asc + desc) / 2, tick = fs / 3 + 1, line = asc - desc;
+        int all = bar_h >= (SPEED_TICKS - 1) * (line + 2) * 2;
+        for (int k = 0; k < SPEED_TICKS; k++) {
+            double s = (double)k / (SPEED_TICKS - 1);
+            int ty = bar_top + (int)lround((1.0 - s) * (bar_h - 1));
+            render_fill_rect(rgba, width, height, x0 + fs, ty, x0 + fs + tick, ty + 1, ink);
+            if (!all && k != 0 && k != SPEED_TICKS - 1)
+                continue;
+            char label[32];
+            snprintf(label, sizeof label, "%.3g", s * lay->speed_max);
+            render_text_draw(text, rgba, width, height, x0 + fs + pad, ty + mid, label, ink);
+        }
+        char note[96];
+        speed_note(opt, note, sizeof note);
+        if (note[0])
+            render_text_draw(text, rgba, width, height, x0, bar_top + bar_h + pad + asc, note,
+                             ink);
         return;
     }
     struct entry e[4];

@@ -3,8 +3,8 @@
  * and written as PNG with libpng. The library knows nothing of the DEM engine: a caller hands it
  * one snapshot as borrowed arrays (struct render_frame) and gets back an RGBA image.
  *
- * Views: a cross-section (only spheres whose centres lie in a slab through the container's axis,
- * seen orthographically along the slab's normal, as in the schematic of Matsumura et al. 2014,
+ * Views: a cross-section (every sphere that intersects a slab through the container's axis, clipped
+ * to the slab, seen orthographically along the slab's normal, as in the schematic of Matsumura et al. 2014,
  * "M14"), or a perspective view of the bed cut open along the same plane. Colour modes: by kind
  * (the intruder in M14's cyan), by initial layer (top red, bottom blue, as in M14's mixing
  * figure), by speed (viridis colour map and a colour bar). The caption (scene name, time, cycle)
@@ -94,6 +94,9 @@ struct render_options {
     enum render_color color; /* default RENDER_COLOR_KIND */
     double slab;             /* [cm] slab thickness; 0 = one small diameter (default 0) */
     double speed_max;        /* [cm/s] top of the speed map; 0 = fastest drawn sphere (default 0) */
+    const char *speed_max_label; /* what speed_max is, printed under the colour bar as
+                              * "top = LABEL" (e.g. "A*omega"); NULL = "top = fastest" when
+                              * speed_max is 0, else nothing (default NULL) */
     double x_lo, x_hi;       /* [cm] horizontal extent of the section window; both 0 = auto */
     double z_lo, z_hi;       /* [cm] vertical extent of the window; both 0 = auto (default).
                               * With both extents set, the perspective camera frames this box
@@ -158,7 +161,8 @@ enum render_status render_context_draw(struct render_context *ctx, const struct 
 const uint8_t *render_context_pixels(const struct render_context *ctx, size_t *width,
                                      size_t *height);
 
-/* Spheres the last draw sent to OpenGL (those that survived slab culling). */
+/* Spheres the last draw showed: those that intersect the slab (section) or lie behind its front
+ * face (perspective) and, in the section view, reach into the window. */
 size_t render_context_n_drawn(const struct render_context *ctx);
 
 /* Project a lab-frame point [cm] with the last draw's camera to pixel coordinates (px right,

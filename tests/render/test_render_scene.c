@@ -5,7 +5,9 @@
  *  - every pixel inside the container farther than 2 px from every drawn sphere's disc is exactly
  *    the background;
  *  - the sphere outside the slab is culled (not sent to OpenGL) and leaves no trace: the frame is
- *    byte-identical to the frame without it;
+ *    byte-identical to the frame without it; a sphere whose centre is outside the slab but which
+ *    cuts it is drawn as its largest circle inside the slab; the count of drawn spheres is of
+ *    those in the window;
  *  - the walls and floor are drawn at the container's shaken offset;
  *  - the caption is drawn (dark text pixels in the caption strip), the speed colour bar holds the
  *    ends of the viridis map, the same input gives the same bytes, and bad input is an error. */
@@ -59,6 +61,16 @@ static double max_dev(const uint8_t *p, const uint8_t want[3])
 }
 
 static int is_bg(const uint8_t *p) { return p[0] == 255 && p[1] == 255 && p[2] == 255; }
+
+/* Dark grey: text and ticks (ink 25, 25, 30), not a colour of the viridis bar. */
+static int is_ink(const uint8_t *p)
+{
+    static const double wall[3] = RENDER_RGB_WALL;
+    int is_wall = 1;
+    for (int c = 0; c < 3; c++)
+        is_wall &= abs(p[c] - (int)lround(wall[c] * 255)) <= 1;
+    return !is_wall && p[0] < 128 && abs(p[0] - p[1]) <= 8 && abs(p[2] - p[1]) <= 12;
+}
 
 static double centre_dev(const uint8_t *img, double cx, double cy, double rpx, const double base[3],
                          const char *what)
@@ -258,6 +270,37 @@ int main(void)
     CHECK(centre_dev(img, px[0], py[0], rpx[0], sand, "kind, small") <= SHADE_TOL);
     CHECK(centre_dev(img, px[2], py[2], rpx[2], cyan, "kind, intruder") <= SHADE_TOL);
 
+    /* The intruder 1 cm off the plane has its centre outside the slab (|y| <= 0.5 cm) but cuts
+     * it: it is drawn as its largest circle inside the slab, of radius sqrt(1.5^2 - 0.5^2) cm,
+     * shaded as a sphere of that radius (before: it vanished). */
+    fx.x[2][1] = 1.0;
+    CHECK(render_context_draw(ctx, &fx.frame, &opt) == RENDER_OK);
+    CHECK(render_context_n_drawn(ctx) == FIX_N - 1);
+    project_all(ctx, &fx, px, py, rpx);
+    double rclip = sqrt(1.5 * 1.5 - 0.5 * 0.5) / 1.5 * rpx[2]; /* [px] */
+    CHECK(centre_dev(img, px[2], py[2], rclip, cyan, "clipped intruder") <= SHADE_TOL);
+    int n_clip_bad = 0;
+    for (int k = 0; k < 16; k++) {
+        double a = k * acos(-1.0) / 8, ca = cos(a), sa = sin(a);
+        int xo = (int)floor(px[2] + (rclip + 1.5) * ca), yo = (int)floor(py[2] - (rclip + 1.5) * sa);
+        int xi = (int)floor(px[2] + (rclip - 1.5) * ca), yi = (int)floor(py[2] - (rclip - 1.5) * sa);
+        n_clip_bad += !is_bg(pixel(img, xo, yo)) || is_bg(pixel(img, xi, yi));
+    }
+    CHECK(n_clip_bad == 0);
+    MEASURE("clipped intruder: outline pixels off the circle of radius sqrt(r^2 - (|dy| - h)^2)",
+            (double)n_clip_bad, "of 16");
+    /* 1.6 cm off the plane it misses the slab (1.6 - 0.5 > 1.5 cm) and is not drawn. */
+    fx.x[2][1] = 2.1;
+    CHECK(render_context_draw(ctx, &fx.frame, &opt) == RENDER_OK);
+    CHECK(render_context_n_drawn(ctx) == FIX_N - 2);
+    CHECK(is_bg(pixel(img, (int)px[2], (int)py[2])));
+    fx.x[2][1] = 0.0;
+    /* The count is of what is in the picture: a window around sphere 1 alone shows one sphere. */
+    opt.x_lo = 1.9, opt.x_hi = 2.1, opt.z_lo = 2.9, opt.z_hi = 3.1;
+    CHECK(render_context_draw(ctx, &fx.frame, &opt) == RENDER_OK);
+    CHECK(render_context_n_drawn(ctx) == 1);
+    opt.x_lo = opt.x_hi = opt.z_lo = opt.z_hi = 0;
+
     /* Speed mode with a fixed top of 10 cm/s: sphere 3 at 2.5 cm/s is viridis(0.25). */
     opt.color = RENDER_COLOR_SPEED;
     opt.speed_max = 10.0;
@@ -283,6 +326,23 @@ int main(void)
             found_hi |= max_dev(pixel(img, x, y), hi8) <= 1;
         }
     CHECK(found_lo && found_hi);
+    /* The colour bar says what its top is: "top = A*omega" adds text (the image has no other
+     * text-coloured pixels but the caption, the bar's tick labels and the container's walls,
+     * which are excluded). */
+    int n_dark_plain = 0, n_dark_label = 0;
+    for (int y = 0; y < H; y++)
+        for (int x = 0; x < W; x++)
+            n_dark_plain += is_ink(pixel(img, x, y));
+    opt.speed_max_label = "A*omega";
+    CHECK(render_context_draw(ctx, &fx.frame, &opt) == RENDER_OK);
+    for (int y = 0; y < H; y++)
+        for (int x = 0; x < W; x++)
+            n_dark_label += is_ink(pixel(img, x, y));
+    MEASURE("colour bar: text pixels in the legend without the top's label", (double)n_dark_plain,
+            "px");
+    MEASURE("colour bar: text pixels in the legend with it", (double)n_dark_label, "px");
+    CHECK(n_dark_label > n_dark_plain + 20);
+    opt.speed_max_label = NULL;
     /* The colour map itself: ends and monotone lightness (luma) along it. */
     render_colormap_viridis(0.0, v);
     CHECK_ABS(v[0], 0x44 / 255.0, 1e-12);
