@@ -446,6 +446,47 @@ static int known_section(const char *section)
     return 0;
 }
 
+/* For an unknown key: "; did you mean radius?" (the key of the same section nearest by edit
+ * distance, within a third of its length, at least 2) or "; radius belongs in [intruder]" (the
+ * same name in another section); "" when nothing is near. Plain Levenshtein distance. */
+static void suggest_key(const char *section, const char *name, char *out, size_t cap)
+{
+    size_t ln = strlen(name);
+    int best = -1, bd = 1 << 30;
+    out[0] = 0;
+    if (ln > 63)
+        return;
+    for (size_t i = 0; i < N_KEYS; i++) {
+        if (strcmp(keys[i].section, section)) {
+            if (!strcmp(keys[i].key, name) && best < 0) {
+                snprintf(out, cap, "; %s belongs in [%s]", name, keys[i].section);
+                return;
+            }
+            continue;
+        }
+        const char *k = keys[i].key;
+        size_t lk = strlen(k);
+        if (lk > 63)
+            continue;
+        int d[64][64];
+        for (size_t a = 0; a <= ln; a++)
+            d[a][0] = (int)a;
+        for (size_t b = 0; b <= lk; b++)
+            d[0][b] = (int)b;
+        for (size_t a = 1; a <= ln; a++)
+            for (size_t b = 1; b <= lk; b++) {
+                int sub = d[a - 1][b - 1] + (name[a - 1] != k[b - 1]);
+                int del = d[a - 1][b] + 1, ins = d[a][b - 1] + 1;
+                d[a][b] = sub < del ? (sub < ins ? sub : ins) : (del < ins ? del : ins);
+            }
+        if (d[ln][lk] < bd)
+            bd = d[ln][lk], best = (int)i;
+    }
+    int limit = (int)strlen(best >= 0 ? keys[best].key : "") / 3;
+    if (best >= 0 && bd <= (limit > 2 ? limit : 2))
+        snprintf(out, cap, "; did you mean %s?", keys[best].key);
+}
+
 static int handler(void *user, const char *section, const char *name, const char *value)
 {
     struct load_ctx *c = user;
@@ -461,7 +502,9 @@ static int handler(void *user, const char *section, const char *name, const char
     }
     int k = find_key(section, name);
     if (k < 0) {
-        add_error(c, c->line, section, name, "unknown key (see `regolith scene --keys`)");
+        char hint[128];
+        suggest_key(section, name, hint, sizeof hint);
+        add_error(c, c->line, section, name, "unknown key%s (see `regolith scene --keys`)", hint);
         return 1;
     }
     if (c->key_line[k]) {

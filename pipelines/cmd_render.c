@@ -25,6 +25,7 @@
 
 #include <hdf5.h>
 
+#include "cli.h"
 #include "commands.h"
 #include "pipeline_util.h"
 #include "render.h"
@@ -420,6 +421,9 @@ static void usage(FILE *out)
             "  --level Z        PNG zlib level (default 3)\n"
             "  --font FILE      TrueType font for the caption (default DejaVu Sans)\n"
             "  --timing         print where the time went: reading, drawing, PNG encoding\n"
+            "  -q, --quiet      no progress or summary line on stderr\n"
+            "  -h, --help       this help\n"
+            "Options take --opt VALUE or --opt=VALUE, spelled out in full.\n"
             "\n"
             "examples:\n"
             "  regolith render bed.h5 --cycle 0 -o before.png\n"
@@ -437,33 +441,43 @@ static int parse_args(int argc, char **argv, struct args *a)
     a->fps = 25;
     a->level = 3;
     render_options_init(&a->opt);
-    int n_sel = 0;
-    for (int i = 1; i < argc; i++) {
-        const char *o = argv[i], *v = i + 1 < argc ? argv[i + 1] : NULL;
+    int n_sel = 0, c;
+    const char *v;
+    struct cli_parser cp;
+    const struct cli_command *table = cli_find("render");
+    cli_begin(&cp, "render", argc, argv);
+    while ((c = cli_next(&cp, &v)) != CLI_END) {
+        char o[64] = "";
+        for (const struct cli_option *t = table->opts; t->name; t++)
+            if (t->id == c)
+                snprintf(o, sizeof o, "--%s", t->name);
         double x = 0;
         uint64_t u = 0;
         char perr[512];
-        int takes = 1;
-#define NEED_VALUE                                                                      \
-    if (!v) {                                                                           \
-        fprintf(stderr, "regolith render: %s needs a value\n", o);                      \
+        if (c == CLI_ERROR) {
+            cli_end(&cp);
+            return -1;
+        }
+#define FAIL_PARSE                                                                      \
+    do {                                                                                \
+        cli_end(&cp);                                                                   \
         return -1;                                                                      \
-    }
+    } while (0)
+#define NEED_VALUE
 #define NUMBER(lo, hi)                                                                  \
-    NEED_VALUE;                                                                         \
     if (pipeline_parse_double(o, v, (lo), (hi), &x, perr, sizeof perr)) {               \
         fprintf(stderr, "regolith render: %s\n", perr);                                 \
-        return -1;                                                                      \
+        FAIL_PARSE;                                                                     \
     }
 #define WHOLE(lo, hi)                                                                   \
-    NEED_VALUE;                                                                         \
     if (pipeline_parse_u64(o, v, (lo), (hi), &u, perr, sizeof perr)) {                  \
         fprintf(stderr, "regolith render: %s\n", perr);                                 \
-        return -1;                                                                      \
+        FAIL_PARSE;                                                                     \
     }
-        if (!strcmp(o, "-h") || !strcmp(o, "--help")) {
+        if (!strcmp(o, "--help")) {
+            cli_end(&cp);
             usage(stdout);
-            exit(EXIT_OK); /* pipelines may exit; the library never does */
+            return 1;
         } else if (!strcmp(o, "-o") || !strcmp(o, "--output")) {
             NEED_VALUE;
             a->output = v;
@@ -480,7 +494,6 @@ static int parse_args(int argc, char **argv, struct args *a)
         } else if (!strcmp(o, "--all")) {
             a->sel = SEL_ALL;
             n_sel++;
-            takes = 0;
         } else if (!strcmp(o, "--width") || !strcmp(o, "--height")) {
             WHOLE(1, 16384);
             *(o[2] == 'w' ? &a->width : &a->height) = (long)u;
@@ -510,7 +523,7 @@ static int parse_args(int argc, char **argv, struct args *a)
                 a->opt.color = RENDER_COLOR_SPEED;
             else {
                 fprintf(stderr, "regolith render: --color: '%s' is not kind, layer or speed\n", v);
-                return -1;
+                FAIL_PARSE;
             }
         } else if (!strcmp(o, "--view")) {
             NEED_VALUE;
@@ -520,7 +533,7 @@ static int parse_args(int argc, char **argv, struct args *a)
                 a->opt.view = RENDER_VIEW_PERSPECTIVE;
             else {
                 fprintf(stderr, "regolith render: --view: '%s' is not section or perspective\n", v);
-                return -1;
+                FAIL_PARSE;
             }
         } else if (!strcmp(o, "--window") && v && (!strcmp(v, "auto") || !strcmp(v, "first"))) {
             a->win_mode = v[0] == 'a' ? WIN_AUTO : WIN_FIRST;
@@ -539,7 +552,7 @@ static int parse_args(int argc, char **argv, struct args *a)
                 !(w[1] > w[0]) || !(w[3] > w[2])) {
                 fprintf(stderr, "regolith render: --window wants auto, first or XLO,XHI,ZLO,ZHI "
                                 "with XLO < XHI and ZLO < ZHI, got '%s'\n", v);
-                return -1;
+                FAIL_PARSE;
             }
             a->have_window = 1;
         } else if (!strcmp(o, "--movie")) {
@@ -550,25 +563,22 @@ static int parse_args(int argc, char **argv, struct args *a)
             a->font = v;
         } else if (!strcmp(o, "--rgba") || !strcmp(o, "--timing") || !strcmp(o, "--quiet")) {
             *(o[2] == 'r' ? &a->rgba : o[2] == 't' ? &a->timing : &a->quiet) = 1;
-            takes = 0;
-        } else if (o[0] == '-' && o[1]) {
-            fprintf(stderr, "regolith render: unknown option '%s' (see regolith render --help)\n", o);
-            return -1;
-        } else if (!a->input) {
-            a->input = o;
-            takes = 0;
-        } else {
-            fprintf(stderr, "regolith render: one run file at a time ('%s' and '%s')\n", a->input, o);
-            return -1;
         }
 #undef NUMBER
 #undef WHOLE
 #undef NEED_VALUE
-        i += takes;
+#undef FAIL_PARSE
+    }
+    cli_end(&cp);
+    if (optind < argc)
+        a->input = argv[optind];
+    if (optind + 1 < argc) {
+        fprintf(stderr, "regolith render: one run file at a time ('%s' and '%s')\n", a->input,
+                argv[optind + 1]);
+        return -1;
     }
     if (!a->input) {
-        fprintf(stderr, "regolith render: no run file given\n\n");
-        usage(stderr);
+        fprintf(stderr, "regolith render: no run file given; see regolith render --help\n");
         return -1;
     }
     if (n_sel > 1) {
@@ -694,8 +704,9 @@ static size_t nearest(const struct run *r, int by_cycle, double want)
 int cmd_render(int argc, char **argv)
 {
     struct args a;
-    if (parse_args(argc, argv, &a))
-        return EXIT_USAGE;
+    int pa = parse_args(argc, argv, &a);
+    if (pa)
+        return pa > 0 ? EXIT_OK : EXIT_USAGE;
     struct run r;
     int rc = EXIT_OK;
     struct render_context *ctx = NULL;

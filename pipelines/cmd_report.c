@@ -17,6 +17,7 @@
 #include <unistd.h>
 
 #include "commands.h"
+#include "cli.h"
 #include "pipeline_util.h"
 #include "report.h"
 #include "seismic.h"
@@ -137,31 +138,21 @@ static int parse_args(int argc, char **argv, struct args *a)
     memset(a, 0, sizeof *a);
     a->out_dir = "results/reports";
     seismic_report_options_init(&a->opt);
-    int grains_given = 0;
-    for (int i = 1; i < argc; i++) {
-        const char *arg = argv[i];
-        const char *val = NULL;
-        char name[64];
-        /* --opt=value or --opt value. */
-        const char *eq = arg[0] == '-' && arg[1] == '-' ? strchr(arg, '=') : NULL;
-        if (eq) {
-            size_t n = (size_t)(eq - arg);
-            if (n >= sizeof name)
-                return usage_error("unknown option '%s'", arg);
-            memcpy(name, arg, n);
-            name[n] = '\0';
-            val = eq + 1;
-        } else {
-            snprintf(name, sizeof name, "%s", arg);
+    int grains_given = 0, c, rc = 0; /* the parser holds no memory: returning early is fine */
+    const char *val;
+    struct cli_parser cp;
+    const struct cli_command *table = cli_find("report");
+    cli_begin(&cp, "report", argc, argv);
+    while (!rc && (c = cli_next(&cp, &val)) != CLI_END) {
+        char name[64] = "";
+        if (c == CLI_ERROR) {
+            rc = EXIT_USAGE;
+            break;
         }
-#define NEEDS_VALUE()                                                                          \
-    do {                                                                                       \
-        if (!val) {                                                                            \
-            if (i + 1 >= argc)                                                                 \
-                return usage_error("option %s needs a value", name);                     \
-            val = argv[++i];                                                                   \
-        }                                                                                      \
-    } while (0)
+        for (const struct cli_option *t = table->opts; t->name; t++)
+            if (t->id == c)
+                snprintf(name, sizeof name, "--%s", t->name);
+#define NEEDS_VALUE()
         if (!strcmp(name, "-h") || !strcmp(name, "--help")) {
             help(stdout);
             return -1;
@@ -254,14 +245,16 @@ static int parse_args(int argc, char **argv, struct args *a)
             a->have_rule = 1;
         } else if (!strcmp(name, "--list")) {
             a->list = 1;
-        } else if (arg[0] == '-' && arg[1] != '\0') {
-            return usage_error("unknown option '%s'", arg);
-        } else {
-            if (a->n_names == MAX_BODIES)
-                return usage_error("too many bodies (at most 32)");
-            a->names[a->n_names++] = arg;
         }
 #undef NEEDS_VALUE
+    }
+    cli_end(&cp);
+    if (rc)
+        return rc;
+    for (int i = optind; i < argc; i++) {
+        if (a->n_names == MAX_BODIES)
+            return usage_error("too many bodies (at most 32)");
+        a->names[a->n_names++] = argv[i];
     }
     if (!a->list && a->n_names == 0 && a->n_user == 0)
         return usage_error("name at least one body, e.g. regolith report itokawa eros");
@@ -274,22 +267,11 @@ static int is_dir(const char *p)
     return stat(p, &st) == 0 && S_ISDIR(st.st_mode);
 }
 
+/* --data, else the data folder every command uses (pipeline_data_dir: $REGOLITH_DATA, the
+ * source tree for a build tree's binary, the installed copy). */
 static const char *find_data_dir(const char *given)
 {
-    if (given)
-        return given;
-    const char *env = getenv("REGOLITH_DATA");
-    if (env && *env)
-        return env;
-#ifdef SEISMIC_DATA_DIR
-    if (is_dir(SEISMIC_DATA_DIR))
-        return SEISMIC_DATA_DIR;
-#endif
-#ifdef SEISMIC_INSTALL_DATA_DIR
-    if (is_dir(SEISMIC_INSTALL_DATA_DIR))
-        return SEISMIC_INSTALL_DATA_DIR;
-#endif
-    return "data";
+    return given ? given : pipeline_data_dir();
 }
 
 /* mkdir -p. Returns 0 on success. */

@@ -15,6 +15,7 @@
 
 #include "commands.h"
 #include "dem.h"
+#include "cli.h"
 #include "pipeline_util.h"
 
 /* ------------------------------------------------------------------- progress ----- */
@@ -71,9 +72,10 @@ static void progress_done(struct progress_ctx *c)
 
 /* --------------------------------------------------------------------- helpers ----- */
 
-static int load_scene(const char *path, struct dem_scene *s, double *a_g)
+static int load_scene(const char *name, struct dem_scene *s, double *a_g)
 {
-    static char err[16384];
+    static char err[16384], found[4400];
+    const char *path = pipeline_find_scene(name, found, sizeof found);
     enum dem_status st = dem_scene_load(s, path, err, sizeof err);
     if (st) {
         fprintf(stderr, "%s", err);
@@ -186,47 +188,57 @@ static void pour_usage(FILE *f)
                "random heights ([pour] z_min..z_max) until the bed is at rest. --seed overrides\n"
                "[scene] seed and gives an independent bed. An existing BED.h5 is replaced only\n"
                "when it is a bed file (--force: any file; never the scene itself).\n\n"
-               "example:\n  regolith pour data/scenes/default.ini -o default-bed.h5 --seed 3\n");
+               "options:\n"
+               "  -o, --output BED.h5   the bed file to write (required)\n"
+               "  -s, --seed S          override [scene] seed\n"
+               "  --force               replace an existing file that is not a bed file\n"
+               "  -q, --quiet           no progress on stderr\n"
+               "  -h, --help            this help\n\n"
+               "A scene named without a folder (default) is found in the data folders (regolith\n"
+               "scene --list).\n\n"
+               "example:\n  regolith pour data/scenes/default.ini -o default-bed.h5 --seed 3\n"
+               "\nexit codes: 0 ok, 1 run error (pouring or writing failed, or interrupted),\n"
+               "2 usage or scene error\n");
 }
 
 int cmd_pour(int argc, char **argv)
 {
-    static const struct option opts[] = {{"output", required_argument, 0, 'o'},
-                                         {"seed", required_argument, 0, 's'},
-                                         {"force", no_argument, 0, 'f'},
-                                         {"quiet", no_argument, 0, 'q'},
-                                         {"help", no_argument, 0, 'h'},
-                                         {0, 0, 0, 0}};
-    const char *out = NULL;
+    const char *out = NULL, *v;
     uint64_t seed = 0;
     int have_seed = 0, quiet = 0, force = 0, c;
-    optind = 1;
-    while ((c = getopt_long(argc, argv, "o:s:qh", opts, NULL)) != -1) {
+    struct cli_parser cp;
+    cli_begin(&cp, "pour", argc, argv);
+    while ((c = cli_next(&cp, &v)) != CLI_END) {
         switch (c) {
         case 'o':
-            out = optarg;
+            out = v;
             break;
         case 's':
-            if (opt_u64("pour", "--seed", optarg, 0, UINT64_MAX, &seed))
-                return EXIT_USAGE;
+            if (opt_u64("pour", "--seed", v, 0, UINT64_MAX, &seed))
+                c = CLI_ERROR;
             have_seed = 1;
             break;
-        case 'f':
+        case OPT_POUR_FORCE:
             force = 1;
             break;
         case 'q':
             quiet = 1;
             break;
         case 'h':
+            cli_end(&cp);
             pour_usage(stdout);
             return EXIT_OK;
-        default:
-            pour_usage(stderr);
+        }
+        if (c == CLI_ERROR) {
+            cli_end(&cp);
             return EXIT_USAGE;
         }
     }
+    cli_end(&cp);
     if (optind != argc - 1 || !out) {
-        pour_usage(stderr);
+        fprintf(stderr, "regolith pour: %s; see regolith pour --help\n",
+                !out ? "-o BED.h5 is required" : optind == argc ? "no scene file given"
+                                                               : "one scene file at a time");
         return EXIT_USAGE;
     }
     {
@@ -294,88 +306,87 @@ static void run_usage(FILE *f)
             "  --force                   replace an existing OUT.h5 that is not a run file, or\n"
             "                            start over where OUT.h5.ckpt holds an interrupted run\n"
             "                            (an input is never overwritten)\n"
-            "  --quiet                   no progress on stderr\n\n"
+            "  -q, --quiet               no progress on stderr\n"
+            "  -h, --help                this help\n\n"
+            "Options take --opt VALUE or --opt=VALUE, spelled out in full (--cycle is not\n"
+            "--cycles). A scene named without a folder (quick, default.ini) is found in the data\n"
+            "folders: $REGOLITH_DATA/scenes, the source tree, the installed copy (regolith scene\n"
+            "--list).\n\n"
             "examples:\n"
+            "  regolith run quick\n"
             "  regolith run data/scenes/quick.ini\n"
             "  regolith run data/scenes/default.ini --bed default-bed.h5 -o default.h5\n"
-            "  regolith run --resume default.h5.ckpt\n");
+            "  regolith run --resume default.h5.ckpt\n"
+            "\nexit codes: 0 ok, 1 run error (the run or writing failed, or it was interrupted:\n"
+            "resume from the checkpoint), 2 usage or scene error\n");
 }
 
 int cmd_run(int argc, char **argv)
 {
-    enum { O_BED = 256, O_CYCLES, O_STEPS, O_SEED, O_THREADS, O_RESUME, O_CKMIN, O_CKSTEPS,
-           O_FORCE };
-    static const struct option opts[] = {{"output", required_argument, 0, 'o'},
-                                         {"bed", required_argument, 0, O_BED},
-                                         {"cycles", required_argument, 0, O_CYCLES},
-                                         {"steps", required_argument, 0, O_STEPS},
-                                         {"seed", required_argument, 0, O_SEED},
-                                         {"threads", required_argument, 0, O_THREADS},
-                                         {"resume", required_argument, 0, O_RESUME},
-                                         {"checkpoint-minutes", required_argument, 0, O_CKMIN},
-                                         {"checkpoint-steps", required_argument, 0, O_CKSTEPS},
-                                         {"force", no_argument, 0, O_FORCE},
-                                         {"quiet", no_argument, 0, 'q'},
-                                         {"help", no_argument, 0, 'h'},
-                                         {0, 0, 0, 0}};
-    const char *out = NULL, *bed_path = NULL, *resume = NULL;
+    const char *out = NULL, *bed_path = NULL, *resume = NULL, *optarg;
     uint64_t seed = 0, threads = 0;
-    int have_seed = 0, quiet = 0, force = 0, c;
+    int have_seed = 0, quiet = 0, force = 0, c, bad = 0;
     struct dem_run_options ro = {.checkpoint_minutes = -1};
-    optind = 1;
-    while ((c = getopt_long(argc, argv, "o:qh", opts, NULL)) != -1) {
+    struct cli_parser cp;
+    cli_begin(&cp, "run", argc, argv);
+    while (!bad && (c = cli_next(&cp, &optarg)) != CLI_END) {
+        bad = c == CLI_ERROR;
         switch (c) {
         case 'o':
             out = optarg;
             break;
-        case O_BED:
+        case OPT_RUN_BED:
             bed_path = optarg;
             break;
-        case O_CYCLES:
+        case OPT_RUN_CYCLES:
             if (opt_double("run", "--cycles", optarg, 0, 1e9, 1, &ro.cycles))
-                return EXIT_USAGE;
+                bad = 1;
             break;
-        case O_STEPS:
+        case OPT_RUN_STEPS:
             if (opt_u64("run", "--steps", optarg, 1, UINT64_MAX / 2, &ro.steps))
-                return EXIT_USAGE;
+                bad = 1;
             break;
-        case O_SEED:
+        case OPT_RUN_SEED:
             if (opt_u64("run", "--seed", optarg, 0, UINT64_MAX, &seed))
-                return EXIT_USAGE;
+                bad = 1;
             have_seed = 1;
             break;
-        case O_THREADS:
+        case OPT_RUN_THREADS:
             if (opt_u64("run", "--threads", optarg, 0, 1024, &threads))
-                return EXIT_USAGE;
+                bad = 1;
             break;
-        case O_RESUME:
+        case OPT_RUN_RESUME:
             resume = optarg;
             break;
-        case O_CKMIN:
+        case OPT_RUN_CHECKPOINT_MINUTES:
             if (opt_double("run", "--checkpoint-minutes", optarg, 0, 1e9, 0,
                            &ro.checkpoint_minutes))
-                return EXIT_USAGE;
+                bad = 1;
             break;
-        case O_CKSTEPS:
+        case OPT_RUN_CHECKPOINT_STEPS:
             if (opt_u64("run", "--checkpoint-steps", optarg, 0, UINT64_MAX, &ro.checkpoint_steps))
-                return EXIT_USAGE;
+                bad = 1;
             break;
-        case O_FORCE:
+        case OPT_RUN_FORCE:
             force = 1;
             break;
         case 'q':
             quiet = 1;
             break;
         case 'h':
+            cli_end(&cp);
             run_usage(stdout);
             return EXIT_OK;
-        default:
-            run_usage(stderr);
-            return EXIT_USAGE;
         }
     }
+    cli_end(&cp);
+    if (bad)
+        return EXIT_USAGE;
     if ((resume && optind != argc) || (!resume && optind != argc - 1)) {
-        run_usage(stderr);
+        fprintf(stderr, "regolith run: %s; see regolith run --help\n",
+                resume ? "--resume takes no scene file"
+                : optind == argc ? "no scene file given (e.g. regolith run quick)"
+                                 : "one scene file at a time");
         return EXIT_USAGE;
     }
     if (resume && (bed_path || have_seed)) {
@@ -474,14 +485,33 @@ int cmd_run(int argc, char **argv)
 
 /* ------------------------------------------------------------------------ info ----- */
 
+static void info_usage(FILE *f)
+{
+    fprintf(f, "usage: regolith info RUN.h5\n\nPrint a run file's parameters and results.\n"
+               "\noptions:\n  -h, --help  this help\n"
+               "\nexample:\n  regolith info results/quick.h5\n"
+               "\nexit codes: 0 ok, 2 usage error or a file that is not a readable run file\n");
+}
+
 int cmd_info(int argc, char **argv)
 {
-    if (argc != 2 || !strcmp(argv[1], "--help") || !strcmp(argv[1], "-h")) {
-        FILE *f = argc == 2 ? stdout : stderr;
-        fprintf(f, "usage: regolith info RUN.h5\n\nPrint a run file's parameters and results.\n"
-                   "\nexample:\n  regolith info results/quick.h5\n");
-        return argc == 2 ? EXIT_OK : EXIT_USAGE;
+    struct cli_parser cp;
+    const char *v;
+    int c;
+    cli_begin(&cp, "info", argc, argv);
+    while ((c = cli_next(&cp, &v)) != CLI_END) {
+        cli_end(&cp);
+        if (c == 'h')
+            info_usage(stdout);
+        return c == 'h' ? EXIT_OK : EXIT_USAGE;
     }
+    cli_end(&cp);
+    if (optind != argc - 1) {
+        fprintf(stderr, "regolith info: %s; see regolith info --help\n",
+                optind == argc ? "no run file given" : "one run file at a time");
+        return EXIT_USAGE;
+    }
+    argv += optind - 1;
     struct dem_run_file_info info;
     char *scene = NULL, err[1024];
     if (dem_run_file_read(argv[1], &info, &scene, err, sizeof err)) {
@@ -524,9 +554,48 @@ static int print_key(void *ctx, const struct dem_scene_key *k)
     return 0;
 }
 
+static void scene_usage(FILE *f)
+{
+    fprintf(f, "usage: regolith scene --keys          every scene key with type, unit, default "
+               "and range\n"
+               "       regolith scene --check FILE    load and validate a scene\n"
+               "       regolith scene --list          the scenes found (name, first comment "
+               "line)\n\n"
+               "A scene named without a folder (quick, default.ini) is looked up in\n"
+               "$REGOLITH_DATA/scenes, the source tree's data/scenes and the installed data\n"
+               "folder, in that order; --list shows which folder is used.\n\n"
+               "example:\n  regolith scene --check data/scenes/default.ini\n"
+               "\nexit codes: 0 ok, 2 usage error or a scene that does not load\n");
+}
+
 int cmd_scene(int argc, char **argv)
 {
-    if (argc == 2 && !strcmp(argv[1], "--keys")) {
+    struct cli_parser cp;
+    const char *v, *check = NULL;
+    int c, keys = 0, list = 0, n = 0;
+    cli_begin(&cp, "scene", argc, argv);
+    while ((c = cli_next(&cp, &v)) != CLI_END) {
+        if (c == CLI_ERROR || c == 'h') {
+            cli_end(&cp);
+            if (c == 'h')
+                scene_usage(stdout);
+            return c == 'h' ? EXIT_OK : EXIT_USAGE;
+        }
+        n++;
+        keys |= c == OPT_SCENE_KEYS;
+        list |= c == OPT_SCENE_LIST;
+        if (c == OPT_SCENE_CHECK)
+            check = v;
+    }
+    cli_end(&cp);
+    if (n != 1 || optind != argc) {
+        fprintf(stderr, "regolith scene: give one of --keys, --check FILE, --list; see "
+                        "regolith scene --help\n");
+        return EXIT_USAGE;
+    }
+    if (list)
+        return pipeline_list_scenes(stdout) ? EXIT_USAGE : EXIT_OK;
+    if (keys) {
         struct dem_scene s;
         dem_scene_defaults(&s);
         const char *last = NULL;
@@ -534,24 +603,19 @@ int cmd_scene(int argc, char **argv)
         dem_scene_each(&s, print_key, &last);
         return EXIT_OK;
     }
-    if (argc == 3 && !strcmp(argv[1], "--check")) {
+    {
         struct dem_scene s;
         double a_g;
-        int rc = load_scene(argv[2], &s, &a_g);
+        int rc = load_scene(check, &s, &a_g);
         if (rc)
             return rc;
         struct dem_scene_derived d;
         char err[512];
         dem_scene_derive(&s, a_g, &d, err, sizeof err);
+        char found[4400];
         printf("%s: ok (a_g = %.6g cm s^-2, A = %.4g cm, omega = %.6g rad/s, k_n = %.7g g s^-2, "
                "dt = %.7g s)\n",
-               argv[2], a_g, d.amplitude, d.omega, d.k_n, d.dt);
+               pipeline_find_scene(check, found, sizeof found), a_g, d.amplitude, d.omega, d.k_n, d.dt);
         return EXIT_OK;
     }
-    FILE *f = argc == 2 && !strcmp(argv[1], "--help") ? stdout : stderr;
-    fprintf(f, "usage: regolith scene --keys          every scene key with type, unit, default "
-               "and range\n"
-               "       regolith scene --check FILE    load and validate a scene\n\n"
-               "example:\n  regolith scene --check data/scenes/default.ini\n");
-    return f == stdout ? EXIT_OK : EXIT_USAGE;
 }

@@ -18,10 +18,160 @@
 #include "pipeline_util.h"
 #include "seismic.h"
 
+#include <dirent.h>
+#include <limits.h>
+
+/* <prefix>/share/regolith, where `meson install` puts data/ (seismic/meson.build) */
+#define REGOLITH_INSTALL_DATADIR SEISMIC_INSTALL_DATA_DIR
+/* pipelines/meson.build sets these for the regolith binary; a test program that compiles this
+ * file alone counts as a build-tree binary */
+#ifndef REGOLITH_BUILD_ROOT
+#define REGOLITH_BUILD_ROOT ""
+#endif
+#ifndef REGOLITH_EXE_TO_DATADIR
+#define REGOLITH_EXE_TO_DATADIR "../share/regolith"
+#endif
+
+static int is_file(const char *path)
+{
+    struct stat st;
+    return stat(path, &st) == 0 && S_ISREG(st.st_mode);
+}
+
+/* The folder of the running executable ("" if unknown), into buf. */
+static const char *exe_dir(char *buf, size_t cap)
+{
+    ssize_t n = readlink("/proc/self/exe", buf, cap - 1);
+    buf[n > 0 ? n : 0] = 0;
+    char *slash = strrchr(buf, '/');
+    if (slash)
+        *slash = 0;
+    else
+        buf[0] = 0;
+    return buf;
+}
+
+/* The data folders in search order; NULL entries are skipped:
+ *  0. $REGOLITH_DATA;
+ *  1. the source tree's data/, when this is the binary of its build tree (an installed copy
+ *     uses its installed data, even while the source tree is still there);
+ *  2. <folder of the executable>/REGOLITH_EXE_TO_DATADIR: the installed data of a prefix that
+ *     was moved, or installed with DESTDIR (bin/../share/regolith);
+ *  3. the install datadir compiled in (<prefix>/share/regolith). */
+static void data_dirs(const char *dirs[4])
+{
+    static char rel[4200];
+    char exe[4096];
+    const char *env = getenv("REGOLITH_DATA");
+    dirs[0] = env && env[0] ? env : NULL;
+    exe_dir(exe, sizeof exe);
+    size_t nb = strlen(REGOLITH_BUILD_ROOT);
+    dirs[1] = !strncmp(exe, REGOLITH_BUILD_ROOT, nb) && (exe[nb] == '/' || !exe[nb])
+                  ? SEISMIC_DATA_DIR : NULL;
+    dirs[2] = NULL;
+    if (exe[0] && !dirs[1]) {
+        snprintf(rel, sizeof rel, "%.3900s/%s", exe, REGOLITH_EXE_TO_DATADIR);
+        dirs[2] = rel;
+    }
+    dirs[3] = REGOLITH_INSTALL_DATADIR;
+}
+
 const char *pipeline_data_dir(void)
 {
-    const char *env = getenv("REGOLITH_DATA");
-    return env && env[0] ? env : SEISMIC_DATA_DIR;
+    const char *dirs[4];
+    data_dirs(dirs);
+    if (dirs[0])
+        return dirs[0];
+    for (int k = 1; k < 4; k++) {
+        char path[4200];
+        snprintf(path, sizeof path, "%s/bodies.csv", dirs[k] ? dirs[k] : "");
+        if (dirs[k] && is_file(path))
+            return dirs[k];
+    }
+    return dirs[1] ? dirs[1] : dirs[3]; /* the error will name this one */
+}
+
+const char *pipeline_find_scene(const char *name, char *buf, size_t cap)
+{
+    if (is_file(name) || strchr(name, '/'))
+        return name;
+    const char *dirs[4];
+    data_dirs(dirs);
+    size_t n = strlen(name);
+    int has_ini = n > 4 && !strcmp(name + n - 4, ".ini");
+    for (int k = 0; k < 4; k++) {
+        if (!dirs[k])
+            continue;
+        snprintf(buf, cap, "%s/scenes/%s%s", dirs[k], name, has_ini ? "" : ".ini");
+        if (is_file(buf))
+            return buf;
+    }
+    return name;
+}
+
+static int by_name(const void *a, const void *b)
+{
+    return strcmp(*(char *const *)a, *(char *const *)b);
+}
+
+int pipeline_list_scenes(FILE *out)
+{
+    const char *dirs[4];
+    data_dirs(dirs);
+    int found = 0;
+    for (int k = 0; k < 4 && !found; k++) {
+        char dir[4096];
+        if (!dirs[k])
+            continue;
+        snprintf(dir, sizeof dir, "%s/scenes", dirs[k]);
+        char canon[PATH_MAX];
+        if (realpath(dir, canon) && strlen(canon) < sizeof dir)
+            memcpy(dir, canon, strlen(canon) + 1); /* bin/../share/regolith -> share/regolith */
+        DIR *d = opendir(dir);
+        if (!d)
+            continue;
+        char *names[256];
+        size_t n = 0;
+        for (struct dirent *e; (e = readdir(d)) && n < 256;) {
+            size_t len = strlen(e->d_name);
+            if (len > 4 && !strcmp(e->d_name + len - 4, ".ini") && (names[n] = strdup(e->d_name)))
+                n++;
+        }
+        closedir(d);
+        if (!n)
+            continue;
+        found = 1;
+        qsort(names, n, sizeof *names, by_name);
+        fprintf(out, "scenes in %s (regolith run NAME finds them from any folder):\n", dir);
+        for (size_t i = 0; i < n; i++) {
+            char path[4400], line[512], first[512] = "";
+            snprintf(path, sizeof path, "%s/%s", dir, names[i]);
+            FILE *f = fopen(path, "r");
+            while (f && fgets(line, sizeof line, f)) {
+                char *t = line + strspn(line, " \t");
+                if (*t == '#' || *t == ';') {
+                    t += 1 + strspn(t + 1, " \t#;");
+                    t[strcspn(t, "\r\n")] = 0;
+                    if (*t) {
+                        snprintf(first, sizeof first, "%s", t);
+                        break;
+                    }
+                } else if (*t != '\n' && *t != '\r') {
+                    break; /* the first non-comment line: no description */
+                }
+            }
+            if (f)
+                fclose(f);
+            names[i][strlen(names[i]) - 4] = 0;
+            fprintf(out, "  %-14s %s\n", names[i], first);
+            free(names[i]);
+        }
+    }
+    if (!found)
+        fprintf(stderr, "regolith scene: no scenes found in $REGOLITH_DATA/scenes, the source "
+                        "tree's or the installed data folder (%s/scenes)\n",
+                REGOLITH_INSTALL_DATADIR);
+    return found ? 0 : -1;
 }
 
 int pipeline_gravity(const struct dem_scene *s, double *a_g, char *err, size_t len)

@@ -5,12 +5,24 @@
 #define REGOLITH_PIPELINE_UTIL_H
 
 #include <stddef.h>
+#include <stdio.h>
 #include <stdint.h>
 
 #include "dem.h"
 
-/* The data directory: $REGOLITH_DATA, else the source tree's data/. */
+/* The data directory: $REGOLITH_DATA; else, for the binary of a build tree, the source tree's
+ * data/; else the installed one: <executable's folder>/../share/regolith (a moved or DESTDIR
+ * prefix), then <prefix>/share/regolith as configured. The first that holds bodies.csv. */
 const char *pipeline_data_dir(void);
+
+/* A scene file: NAME itself when it exists or names a folder; else NAME or NAME.ini in the
+ * scenes/ folder of the data folders above, in that order (first found, written into buf);
+ * else NAME (so the error names what the user typed). */
+const char *pipeline_find_scene(const char *name, char *buf, size_t cap);
+
+/* Print the scenes of the first data folder that has any, each with its first comment line.
+ * Returns -1 (after a message on stderr) when none is found. */
+int pipeline_list_scenes(FILE *out);
 
 /* The gravity magnitude a_g [cm s^-2] of a scene; a body is looked up in bodies.csv.
  * Returns 0, or -1 with a message (naming the known bodies for an unknown one). */

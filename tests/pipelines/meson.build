@@ -32,3 +32,7 @@ test('full_disk', find_program('test_full_disk.sh'),
 test('kill_resume', find_program('test_kill_resume.sh'),
   args : [regolith_exe, meson.project_source_root()],
   suite : 'pipelines', timeout : 300, is_parallel : false)
+test('install', find_program('test_install.sh'),
+  args : [meson.project_build_root()],
+  depends : [regolith_exe, regolith_completion],
+  suite : 'pipelines', timeout : 120)

@@ -121,5 +121,24 @@ refused "report --eta ' 1e-4'" "--eta must be a number" rep --eta ' 1e-4'
 refused "report --grain 1e400m" "--grain must be a positive length" rep --grain 1e400m
 refused "report --rise-law 0.1,nan" "--rise-law needs" rep --rise-law 0.1,nan
 
+# one parser for every command (issue 13): --opt=value everywhere, no abbreviations, one line
+# for an unknown option with a hint (before: run --cycle 3 ran as --cycles 3, render rejected
+# --frame=1, an unknown option printed the whole usage)
+refused "run --cycle is not taken for --cycles" "unknown option '--cycle' \(did you mean --cycles\?\); see regolith run --help" run --cycle 3
+check "an unknown option is one line" "[ \$(wc -l < msg.out) = 1 ]"
+refused "render --cycl is not taken for --cycle" "unknown option '--cycl' \(did you mean --cycle\?\)" rend --cycl 3
+refused "report --grains" "unknown option '--grains' \(did you mean --grain\?\)" rep --grains 1cm
+refused "pour --sed" "unknown option '--sed' \(did you mean --seed\?\)" "$regolith" pour q.ini -o out.h5 --sed 3
+refused "a flag given a value" "option --quiet takes no value" run --quiet=1
+refused "a missing value" "option --threads needs a value" run --threads
+refused "--cycles=abc is parsed strictly too" "--cycles: expects a number" run --cycles=abc
+refused "an unknown scene key suggests the nearest" "\[intruder\] diamter: unknown key; did you mean diameter\?" bash -c "printf '[intruder]\ndiamter = 3\n' > typo.ini; \"$regolith\" scene --check typo.ini"
+rend --frame=1 --width=64 > /dev/null 2>&1; rc=$?
+check "render --frame=1 --width=64 (--opt=value)" "[ $rc = 0 ] && [ -s out.png ]"
+rm -f out.png
+for c in run pour info scene render report; do
+  check "$c --help states the exit codes" "\"$regolith\" $c --help | grep -q '^exit codes: 0 ok'"
+done
+
 echo "$fails failed"
 [ "$fails" = 0 ]

@@ -1,0 +1,47 @@
+#!/usr/bin/env bash
+# SPDX-License-Identifier: MIT
+# An installed regolith works without the source tree (issue 13): `meson install --destdir` into
+# a temporary folder, then the installed binary, run from another folder with no REGOLITH_DATA,
+#  - finds its installed scenes and tables (<bin>/../share/regolith, as a moved prefix would):
+#    `scene --list` lists them with their first comment line, `scene --check quick` and a short
+#    `run quick` work by name;
+#  - has its man page (regolith.1, with every command's options and exit codes) and its bash
+#    completion, which offers --cycles for `regolith run --cy<TAB>`.
+# (Before: nothing but the binary and the three tables was installed; scenes had to be named by
+# their path in the source tree.)
+set -u
+build=$(readlink -f "$1")
+tmp=$(mktemp -d); trap 'rm -rf "$tmp"' EXIT
+fails=0
+check() { if eval "$2"; then echo "ok: $1"; else echo "FAIL: $1"; fails=$((fails+1)); fi; }
+meson install -C "$build" --destdir "$tmp/dest" --no-rebuild --quiet > "$tmp/install.log" 2>&1 \
+  || { echo "FAIL: meson install"; cat "$tmp/install.log"; exit 1; }
+bin=$(find "$tmp/dest" -path '*/bin/regolith' -type f | head -1)
+share=$(dirname "$(dirname "$bin")")/share
+check "the binary is installed" "[ -x \"$bin\" ]"
+check "data/scenes are installed" "[ -f \"$share/regolith/scenes/quick.ini\" ] && [ -f \"$share/regolith/bodies.csv\" ]"
+mkdir "$tmp/elsewhere"; cd "$tmp/elsewhere"
+unset REGOLITH_DATA
+"$bin" scene --list > list.out 2>&1; rc=$?
+check "scene --list lists the installed scenes" "[ $rc = 0 ] && grep -q \"$share/regolith/scenes\" list.out && grep -Eq '^  quick +quick: a small embedded default' list.out"
+check "scene --list lists every installed scene" "[ \$(grep -c '^  ' list.out) = \$(ls \"$share/regolith/scenes\"/*.ini | wc -l) ]"
+"$bin" scene --check quick > check.out 2>&1; rc=$?
+check "scene --check quick finds the installed quick.ini" "[ $rc = 0 ] && grep -q 'scenes/quick.ini: ok' check.out"
+"$bin" run quick --steps 300 -o q.h5 --quiet > run.out 2>&1; rc=$?
+check "run quick works from another folder (and finds bodies.csv)" "[ $rc = 0 ] && [ -s q.h5 ]"
+man=$(find "$tmp/dest" -name regolith.1 | head -1)
+check "the man page is installed" "[ -s \"$man\" ]"
+check "the man page has every command's options and the exit codes" "grep -q 'checkpoint\\\\-minutes' \"$man\" && grep -q 'regolith render' \"$man\" && grep -q 'EXIT STATUS' \"$man\""
+if command -v man > /dev/null 2>&1; then
+  check "man renders it" "MANWIDTH=80 man -l \"$man\" 2>/dev/null | grep -q 'soft-sphere DEM'"
+fi
+comp=$(find "$tmp/dest" -path '*bash-completion/completions/regolith' | head -1)
+check "the bash completion is installed" "[ -s \"$comp\" ]"
+got=$(bash -c 'source "$1"; COMP_WORDS=(regolith run --cy); COMP_CWORD=2; _regolith; echo "${COMPREPLY[*]}"' bash "$comp")
+check "completion offers --cycles for 'regolith run --cy' (got '$got')" "[ \"$got\" = --cycles ]"
+got=$(bash -c 'source "$1"; COMP_WORDS=(regolith render x.h5 --color ""); COMP_CWORD=4; _regolith; echo "${COMPREPLY[*]}"' bash "$comp")
+check "completion offers the --color modes (got '$got')" "[ \"$got\" = 'kind layer speed' ]"
+got=$(bash -c 'source "$1"; complete -p regolith' bash "$comp")
+check "complete -p regolith names _regolith" "[ \"$got\" = 'complete -F _regolith regolith' ]"
+echo "$fails failed"
+[ "$fails" = 0 ]
