@@ -471,10 +471,15 @@ int cmd_run(int argc, char **argv)
            sm.particle_steps_per_second, sm.stopped_by);
     printf("bed depth (2 x median small height) %.2f cm\n", sm.bed_depth);
     if (isfinite(sm.rise_cycle))
+    {
+        char ph[3][16];
+        for (int j = 1; j < 4; j++)
+            snprintf(ph[j - 1], sizeof ph[j - 1], isfinite(sm.rise_cycle_phase[j]) ? "%.2f" : "never",
+                     sm.rise_cycle_phase[j]);
         printf("intruder surfaced (z_l > 2 median z_s) at cycle %.2f (test phase %.3f rad); "
-               "at the other phases: %.2f, %.2f, %.2f\n",
-               sm.rise_cycle, sm.test_phase[0], sm.rise_cycle_phase[1], sm.rise_cycle_phase[2],
-               sm.rise_cycle_phase[3]);
+               "at the other phases: %s, %s, %s\n",
+               sm.rise_cycle, sm.test_phase[0], ph[0], ph[1], ph[2]);
+    }
     else
         printf("the intruder did not surface in this run\n");
     printf("results: %s (H5MD; ParaView: the .xdmf beside it; `regolith info %s`)\n",
@@ -535,8 +540,16 @@ int cmd_info(int argc, char **argv)
         printf("rise cycle: the intruder did not surface\n");
     printf("rise cycle at the four test phases:");
     for (int j = 0; j < DEM_N_TEST_PHASES; j++)
-        printf(" %.3f rad: %.2f;", s->test_phase[j], s->rise_cycle_phase[j]);
-    printf("\n\nparameters:\n%s", scene ? scene : "(none)\n");
+        if (isfinite(s->rise_cycle_phase[j]))
+            printf(" %.3f rad: %.2f;", s->test_phase[j], s->rise_cycle_phase[j]);
+        else
+            printf(" %.3f rad: never;", s->test_phase[j]);
+    /* the stored text keeps every digit (%.17g); people get the shortest text of each number
+     * that reads back to the same double (mu_s = 0.7, not 0.69999999999999996) */
+    char *shown = scene ? pipeline_scene_text_for_people(scene) : NULL;
+    printf("\n\nparameters (numbers shortened, the same doubles as in the file):\n%s",
+           shown ? shown : scene ? scene : "(none)\n");
+    free(shown);
     free(scene);
     return EXIT_OK;
 }

@@ -435,3 +435,60 @@ int pipeline_check_output(const char *option, const char *path,
     }
     return 0;
 }
+
+void pipeline_format_shortest(double x, char *buf, size_t n)
+{
+    /* no fewer digits than the integer part has, so 20 is "20", not "2e+01" */
+    int prec = fabs(x) >= 1 && fabs(x) < 1e15 ? (int)floor(log10(fabs(x))) + 1 : 1;
+    for (; prec <= 17; prec++) {
+        snprintf(buf, n, "%.*g", prec, x);
+        if (strtod(buf, NULL) == x || !isfinite(x))
+            return;
+    }
+}
+
+char *pipeline_scene_text_for_people(const char *text)
+{
+    size_t cap = 2 * strlen(text) + 64, used = 0;
+    char *out = malloc(cap);
+    if (!out)
+        return NULL;
+    for (const char *line = text; *line;) {
+        size_t len = strcspn(line, "\n");
+        char buf[512];
+        const char *eq = memchr(line, '=', len);
+        int done = 0;
+        if (eq && len < sizeof buf) {
+            /* "key = value": a value that is one whole finite number is rewritten */
+            const char *v = eq + 1;
+            while (*v == ' ')
+                v++;
+            size_t vl = len - (size_t)(v - line);
+            char num[64];
+            if (vl > 0 && vl < sizeof num) {
+                memcpy(num, v, vl);
+                num[vl] = 0;
+                char *end;
+                double x = strtod(num, &end);
+                /* only decimals: a whole number (a seed such as 2^53 + 1) is shown as stored */
+                if (end != num && !*end && isfinite(x) && strpbrk(num, ".eE") &&
+                    strspn(num, "0123456789+-.eE") == vl) {
+                    char shortest[40];
+                    pipeline_format_shortest(x, shortest, sizeof shortest);
+                    used += (size_t)snprintf(out + used, cap - used, "%.*s%s", (int)(v - line),
+                                             line, shortest);
+                    done = 1;
+                }
+            }
+        }
+        if (!done) {
+            memcpy(out + used, line, len);
+            used += len;
+        }
+        if (line[len] == '\n')
+            out[used++] = '\n';
+        out[used] = 0;
+        line += len + (line[len] == '\n');
+    }
+    return out;
+}

@@ -48,6 +48,14 @@ int pipeline_parse_u64(const char *option, const char *text, uint64_t min, uint6
 int pipeline_parse_double(const char *option, const char *text, double min, double max,
                           double *out, char *err, size_t len);
 
+/* The shortest decimal text that reads back (strtod) to exactly x: "0.7" for the double nearest
+ * 0.7, never "0.69999999999999996". For scene values shown to people; files keep %.17g. */
+void pipeline_format_shortest(double x, char *buf, size_t n);
+
+/* A scene text (dem_scene_format's "key = value" lines) with every plain number rewritten by
+ * pipeline_format_shortest, for printing; returns a new string (NULL if out of memory). */
+char *pipeline_scene_text_for_people(const char *text);
+
 /* What an existing path holds, so a command never replaces a file it did not write. */
 enum pipeline_file_kind {
     PIPELINE_FILE_NONE,        /* nothing there */

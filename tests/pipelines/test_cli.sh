@@ -136,6 +136,13 @@ refused "an unknown scene key suggests the nearest" "\[intruder\] diamter: unkno
 rend --frame=1 --width=64 > /dev/null 2>&1; rc=$?
 check "render --frame=1 --width=64 (--opt=value)" "[ $rc = 0 ] && [ -s out.png ]"
 rm -f out.png
+# numbers for people (issue 13): info shows each scene value as the shortest text that reads back
+# to the stored double (before: mu_s = 0.69999999999999996), and "never" where a phase never
+# surfaced (before: nan); the file itself keeps %.17g
+"$regolith" info run.h5 > info.out 2>&1
+check "info shows mu_s = 0.7" "grep -q '^mu_s = 0.7$' info.out && ! grep -q '0.6999' info.out"
+check "info never prints nan" "! grep -qi 'nan' info.out"
+check "the file keeps every digit" "h5dump -d /parameters/scene_ini run.h5 | grep -q 0.69999999999999996"
 for c in run pour info scene render report; do
   check "$c --help states the exit codes" "\"$regolith\" $c --help | grep -q '^exit codes: 0 ok'"
 done
