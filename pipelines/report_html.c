@@ -210,8 +210,20 @@ static void rise_table(FILE *f, const struct seismic_report *rep)
 {
     char s1[64], s2[64], s3[64];
     fputs("<h2>Rise-time estimates</h2>\n<p>t = depth / v<sub>rise</sub>.</p>\n"
+          "<p id=\"rise-basis\"><b>What these rise speeds are based on:</b> the rise speeds given "
+          "on the command line (<code>--rise-speed</code>, <code>--rise-fraction</code>, "
+          "<code>--rise-law</code>) and M14's own estimates (<code>rise_estimates.csv</code>), as "
+          "the last column says for each row. They are <b>not</b> taken from a run of "
+          "<code>regolith run</code>, not even one made just before this report. To use a "
+          "run's measured rise speed v<sub>lab</sub> = bed depth / (rise cycle &times; 2&pi;/&omega;) "
+          "at its gravity a<sub>lab</sub> (<code>regolith info</code> prints the bed depth, the "
+          "rise cycle and a<sub>g</sub>), scale it by the gravity law v<sub>rise</sub> "
+          "&prop; a<sub>g</sub><sup>1/2</sup> at fixed dimensionless shaking and pass "
+          "<code>--rise-law C,0.5</code> with C = v<sub>lab</sub> / a<sub>lab</sub><sup>1/2</sup> "
+          "(the derivation: <code>seismic/README.md</code>, section &ldquo;Rise speed at another "
+          "gravity&rdquo;).</p>\n"
           "<table id=\"rise\"><tr><th>depth</th><th>rise speed</th><th>rise time</th>"
-          "<th>[s]</th><th>M14 quoted</th><th>rise speed from</th></tr>\n",
+          "<th>rise time [s]</th><th>M14 quoted</th><th>rise speed from</th></tr>\n",
           f);
     for (size_t i = 0; i < rep->n_rise; i++) {
         const struct seismic_report_rise *r = &rep->rise[i];
@@ -249,9 +261,9 @@ int report_write_html(const struct seismic_report *rep, const struct report_meta
           "<code>regolith</code> ",
           f);
     report_html_escape(f, m->version);
-    fprintf(f, ", generated %s UTC, following Matsumura et al. 2014 (MNRAS, &ldquo;M14&rdquo;) "
-               "&sect;3.5. Command: <code>",
-            m->generated);
+    fprintf(f, ", generated <time datetime=\"%s\">%s</time>, following Matsumura et al. "
+               "2014 (MNRAS, &ldquo;M14&rdquo;) &sect;3.5. Command: <code>",
+            m->generated, m->generated);
     report_html_escape(f, m->command);
     fputs("</code>. Tables from <code>", f);
     report_html_escape(f, m->data_dir);

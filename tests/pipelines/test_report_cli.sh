@@ -48,6 +48,16 @@ for b in itokawa eros; do
   grep -q 'src="rise_time.png"' "$tmp/r/$b/report.html" || fail "$b: html lacks the rise chart"
   grep -q 'ba99-basalt' "$tmp/r/$b/report.html" || fail "$b: html does not name the set"
   grep -q 'stand-in' "$tmp/r/$b/report.html" || fail "$b: html does not say the set is a stand-in"
+  # issue 13: cite only what a reader can open, units on every number, plain ISO 8601 stamps,
+  # and say what the rise speeds are based on (before: "physics.md 10.4", "(rho 2.7)", a bare
+  # "[s]" column, "...Z UTC", nothing about the rise speeds' source)
+  ! grep -q 'physics\.md' "$tmp/r/$b/report.html" || fail "$b: html cites physics.md, not in the repository"
+  grep -q 'seismic/README.md' "$tmp/r/$b/report.html" || fail "$b: html does not cite seismic/README.md"
+  ! grep -q 'rho 2\.7)' "$tmp/r/$b/report.html" || fail "$b: a density without its unit"
+  grep -q '<th>rise time \[s\]</th>' "$tmp/r/$b/report.html" || fail "$b: the rise time column has no name"
+  grep -Eq '<time datetime="[0-9]{4}-[0-9]{2}-[0-9]{2}T[0-9:]{8}Z">' "$tmp/r/$b/report.html" || fail "$b: no ISO 8601 time stamp"
+  ! grep -q 'Z UTC' "$tmp/r/$b/report.html" || fail "$b: 'Z UTC' in the time stamp"
+  grep -q 'id="rise-basis"' "$tmp/r/$b/report.html" && grep -q 'not</b> taken from a run' "$tmp/r/$b/report.html" || fail "$b: the page does not say what the rise speeds are based on"
   grep -q 'UNCONFIRMED' "$tmp/r/$b/report.html" || fail "$b: html does not give the Jutzi status"
   if grep -Eq '(src|href)="(https?:)?//' "$tmp/r/$b/report.html"; then fail "$b: html refers to the network"; fi
 done

@@ -84,7 +84,7 @@ int main(void)
     CHECK_REL(seismic_body_volume(eros), 3.1415926535 / 6 * 3.44e6 * 1.12e6 * 1.12e6, 1e-9);
 
     /* The optional note column: Itokawa's says where M14's text disagrees with its gravity. */
-    CHECK(strstr(ito->note, "physics.md 10.4") != NULL);
+    CHECK(strstr(ito->note, "seismic/README.md, section Quoted numbers") != NULL); /* a citation a reader can open */
     CHECK(get(&t, "moon") && get(&t, "moon")->note[0] == '\0');
 
     /* Unknown body: the message lists the known ones. */
