@@ -133,6 +133,12 @@ refused "a flag given a value" "option --quiet takes no value" run --quiet=1
 refused "a missing value" "option --threads needs a value" run --threads
 refused "--cycles=abc is parsed strictly too" "--cycles: expects a number" run --cycles=abc
 refused "an unknown scene key suggests the nearest" "\[intruder\] diamter: unknown key; did you mean diameter\?" bash -c "printf '[intruder]\ndiamter = 3\n' > typo.ini; \"$regolith\" scene --check typo.ini"
+refused "render --duration without --movie" "--fps and --duration set the movie's pace: add --movie" rend --duration 5
+refused "render --fps with --duration" "give --fps or --duration, not both" "$regolith" render run.h5 --movie m.mp4 --fps 5 --duration 3 -o mv --quiet
+refused "render --window nonsense" "--window wants auto, first or XLO,XHI,ZLO,ZHI" rend --window middle
+rend --window first > /dev/null 2>&1; rc=$?
+check "render --window first" "[ $rc = 0 ] && [ -s out.png ]"
+rm -f out.png
 rend --frame=1 --width=64 > /dev/null 2>&1; rc=$?
 check "render --frame=1 --width=64 (--opt=value)" "[ $rc = 0 ] && [ -s out.png ]"
 rm -f out.png
