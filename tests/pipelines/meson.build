@@ -47,3 +47,7 @@ test('python', find_program('test_python.sh'),
 test('inputs', find_program('test_inputs.sh'),
   args : [regolith_exe, meson.project_source_root()],
   suite : 'pipelines', timeout : 180)
+test('install', find_program('test_install.sh'),
+  args : [meson.project_build_root()],
+  depends : [regolith_exe, regolith_completion],
+  suite : 'pipelines', timeout : 120)
