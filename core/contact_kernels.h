@@ -255,6 +255,23 @@ static inline unsigned KFN(mask4)(v4i t)
 #endif
 }
 
+/* Lane-wise sqrt, correctly rounded as sqrt() (vsqrtpd / sqrtpd). */
+static inline v4d KFN(vsqrt)(v4d x)
+{
+#ifdef __AVX__
+    return (v4d)_mm256_sqrt_pd((__m256d)x);
+#else
+    __m128d lo, hi;
+    memcpy(&lo, &x, sizeof lo);
+    memcpy(&hi, (const char *)&x + sizeof lo, sizeof hi);
+    lo = _mm_sqrt_pd(lo);
+    hi = _mm_sqrt_pd(hi);
+    memcpy(&x, &lo, sizeof lo);
+    memcpy((char *)&x + sizeof lo, &hi, sizeof hi);
+    return x;
+#endif
+}
+
 /* rows[idx[q]] for q = 0..3 -> four columns stored at d0 .. d3 (lanes l .. l+3) */
 static inline void KFN(gather4)(const double (*rows)[4], const uint32_t *idx, double *d0,
                                 double *d1, double *d2, double *d3)
@@ -597,46 +614,53 @@ void KFN(dem_kernel_particles)(const struct dem_kernel_args *a, size_t i0, size_
     struct dem_batch b;
     uint32_t touch[DEM_PART_BLOCK];
     double dist[DEM_PART_BLOCK], nrm[DEM_PART_BLOCK][3];
-    int64_t far[DEM_PART_BLOCK];
     for (size_t wi = 0; wi < a->n_walls; wi++) {
         const struct dem_kernel_wall *wl = &a->walls[wi];
-        /* distances in a vector loop (one per wall kind), then the touching ones listed */
-        size_t m = i1 - i0, nt = 0;
+        /* the touching ones listed in ascending order: four rows at a time, transposed to
+         * columns, each lane doing the scalar test's operations (dem_law_plane_height and _out,
+         * dem_law_cylinder_rho and _out) exactly; then the remainder one by one */
+        size_t m = i1 - i0, nt = 0, qd = 0;
         const double o[3] = {wl->o[0], wl->o[1], wl->o[2]}, ax[3] = {wl->a[0], wl->a[1], wl->a[2]};
         const double R = wl->radius;
-        if (wl->kind == DEM_WALL_PLANE) {
-            for (size_t q = 0; q < m; q++) {
-                const double *x = p->x[i0 + q];
-                dist[q] = dem_law_plane_height(o, ax, x);
-                far[q] = dem_law_plane_out(dist[q], x[3]);
-            }
-        } else if (wl->kind == DEM_WALL_CYLINDER) {
-            for (size_t q = 0; q < m; q++) {
-                const double *x = p->x[i0 + q];
-                struct dem_vec3 pr;
-                double rho = dem_law_cylinder_rho(o, ax, x, &pr);
-                dist[q] = R - rho;
-                far[q] = dem_law_cylinder_out(rho, R, x[3]);
-            }
-        } else {
-            for (size_t q = 0; q < m; q++) {
-                const double *x = p->x[i0 + q];
-                struct dem_vec3 nn;
-                dist[q] = KFN(wall_dist)(wl, x, x[3], &nn);
-                far[q] = !(dist[q] < x[3]);
+        if (wl->kind == DEM_WALL_PLANE || wl->kind == DEM_WALL_CYLINDER) {
+            const int plane = wl->kind == DEM_WALL_PLANE;
+            for (; qd + 4 <= m; qd += 4) {
+                const double(*x)[4] = (const double(*)[4])p->x + i0 + qd;
+                v4d cx, cy, cz, cs;
+                KFN(transpose4)(ld4(x[0]), ld4(x[1]), ld4(x[2]), ld4(x[3]), &cx, &cy, &cz, &cs);
+                v4d rx = cx - o[0], ry = cy - o[1], rz = cz - o[2];
+                v4d ra = rx * ax[0] + ry * ax[1] + rz * ax[2];
+                unsigned near;
+                if (plane) {
+                    near = ~KFN(mask4)(ra >= cs) & 15u; /* ra is the height */
+                } else {
+                    v4d px = rx - ra * ax[0], py = ry - ra * ax[1], pz = rz - ra * ax[2];
+                    v4d rho = KFN(vsqrt)(px * px + py * py + pz * pz);
+                    const v4d zero = {0, 0, 0, 0};
+                    near = ~KFN(mask4)((rho <= R - cs) | (rho == zero)) & 15u;
+                }
+                if (!near) /* most groups touch nothing */
+                    continue;
+                for (unsigned l = 0; l < 4; l++) {
+                    touch[nt] = (uint32_t)(i0 + qd + l);
+                    nt += (near >> l) & 1u;
+                }
             }
         }
-        for (size_t q0 = 0; q0 < m; q0 += 16) { /* most chunks touch nothing */
-            size_t q1 = q0 + 16 < m ? q0 + 16 : m;
-            int64_t any = 0;
-            for (size_t q = q0; q < q1; q++)
-                any |= far[q] ^ 1;
-            if (!any)
-                continue;
-            for (size_t q = q0; q < q1; q++) {
-                touch[nt] = (uint32_t)(i0 + q);
-                nt += (size_t)!far[q];
+        for (; qd < m; qd++) {
+            const double *x = p->x[i0 + qd];
+            int64_t far;
+            if (wl->kind == DEM_WALL_PLANE) {
+                far = dem_law_plane_out(dem_law_plane_height(o, ax, x), x[3]);
+            } else if (wl->kind == DEM_WALL_CYLINDER) {
+                struct dem_vec3 pr;
+                far = dem_law_cylinder_out(dem_law_cylinder_rho(o, ax, x, &pr), R, x[3]);
+            } else {
+                struct dem_vec3 nn;
+                far = !(KFN(wall_dist)(wl, x, x[3], &nn) < x[3]);
             }
+            touch[nt] = (uint32_t)(i0 + qd);
+            nt += (size_t)!far;
         }
         for (size_t t = 0; t < nt; t++) {
             size_t i = touch[t];

@@ -19,6 +19,15 @@
 
 #include "bench.h"
 
+#if defined(__has_include)
+#if __has_include(<valgrind/callgrind.h>)
+#include <valgrind/callgrind.h> /* no-op outside callgrind: profile the timed blocks only */
+#endif
+#endif
+#ifndef CALLGRIND_START_INSTRUMENTATION
+#define CALLGRIND_START_INSTRUMENTATION
+#endif
+
 static int cmp_double(const void *a, const void *b)
 {
     double x = *(const double *)a, y = *(const double *)b;
@@ -167,6 +176,7 @@ static int cmd_steady(int argc, char **argv)
     struct dem_diagnostics d;
     dem_world_diagnostics(w, &d);
     rebuilds0 = d.n_rebuilds;
+    CALLGRIND_START_INSTRUMENTATION;
     for (int k = 0; k < blocks; k++) {
         double t0 = bench_now(), c0 = bench_cpu();
         for (uint64_t done = 0; done < steps;) {
