@@ -507,17 +507,27 @@ static inline double KFN(wall_dist)(const struct dem_kernel_wall *wl, const doub
     return dem_law_wall_distance(wl->kind, wl->o, wl->a, wl->radius, wl->cap, x, s, n);
 }
 
-/* Lane-wise min and max as selects (the box lo[0..2], hi[0..2] of displacements). */
+/* Lane-wise min and max of the box lo[0..2], hi[0..2] of displacements: a < b ? a : b and
+ * a > b ? a : b, which is exactly what vminpd / vmaxpd (minpd / maxpd) do, NaN and signed zeros
+ * included (the second operand unless the comparison holds): one instruction, not a select. */
 static inline v4d KFN(vmin)(v4d a, v4d b)
 {
+#ifdef __AVX__
+    return (v4d)_mm256_min_pd((__m256d)a, (__m256d)b);
+#else
     v4i m = a < b;
     return (v4d)(((v4i)a & m) | ((v4i)b & ~m));
+#endif
 }
 
 static inline v4d KFN(vmax)(v4d a, v4d b)
 {
+#ifdef __AVX__
+    return (v4d)_mm256_max_pd((__m256d)a, (__m256d)b);
+#else
     v4i m = a > b;
     return (v4d)(((v4i)a & m) | ((v4i)b & ~m));
+#endif
 }
 
 static inline void KFN(box_store)(double box[6], v4d lo, v4d hi)
