@@ -338,11 +338,7 @@ static void KFN(pp_batch)(const struct dem_kernel_args *a, struct dem_batch *res
             b->has_hist[lq] = hs->stamp == stamp - 1;
         }
     }
-    if (a->single_material) {
-        const struct dem_pair_params *pr = &a->pp[0][0];
-        for (int l = 0; l < n; l++)
-            KFN(load_params)(b, l, pr);
-    } else {
+    if (!a->single_material) { /* else dem_kernel_pairs filled every lane once */
         for (int l = 0; l < n; l++) {
             uint32_t k = ks[l], i = a->ij[k][0], j = a->ij[k][1];
             KFN(load_params)(b, l, &a->pp[p->material[i]][p->material[j]]);
@@ -469,6 +465,9 @@ void KFN(dem_kernel_pairs)(const struct dem_kernel_args *a, size_t k0, size_t k1
     }
     res->n_touch = nt;
     struct dem_batch b;
+    if (a->single_material && nt) /* the same parameters in every lane of every batch */
+        for (int l = 0; l < DEM_BATCH; l++)
+            KFN(load_params)(&b, l, &a->pp[0][0]);
     for (size_t s = 0; s < nt; s += DEM_BATCH) {
         b.n = (int)(nt - s < DEM_BATCH ? nt - s : DEM_BATCH);
         KFN(pp_batch)(a, &b, touch + s, k0 + s, stamp, res);
