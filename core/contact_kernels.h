@@ -437,15 +437,14 @@ void KFN(dem_kernel_pairs)(const struct dem_kernel_args *a, size_t k0, size_t k1
     /* four pairs at a time: row differences and sums, transposed to columns; the lanes do the
      * operations of the remainder loop below exactly (x_j - x_i; r_i + r_j == r_j + r_i) */
     for (; k + 4 <= k1; k += 4) {
-        v4d d[4], sm[4];
+        v4d d[4];
+        const v4i pick = {0, 1, 2, 7}; /* x_j - x_i in lanes 0..2, r_j + r_i in lane 3 */
         for (int q = 0; q < 4; q++) {
             v4d xi = ld4(X[ij[k + (size_t)q][0]]), xj = ld4(X[ij[k + (size_t)q][1]]);
-            d[q] = xj - xi;
-            sm[q] = xj + xi;
+            d[q] = __builtin_shuffle(xj - xi, xj + xi, pick);
         }
-        v4d dx, dy, dz, dr;
-        KFN(transpose4)(d[0], d[1], d[2], d[3], &dx, &dy, &dz, &dr);
-        v4d rs = {sm[0][3], sm[1][3], sm[2][3], sm[3][3]};
+        v4d dx, dy, dz, rs;
+        KFN(transpose4)(d[0], d[1], d[2], d[3], &dx, &dy, &dz, &rs);
         unsigned m = KFN(mask4)(dx * dx + dy * dy + dz * dz < rs * rs);
         if (!m) /* most groups: ~5 % of the list pairs touch in a shaken bed */
             continue;
