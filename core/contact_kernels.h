@@ -255,6 +255,30 @@ static inline unsigned KFN(mask4)(v4i t)
 #endif
 }
 
+/* Lane-wise min and max (the displacement box; the overlap ratio's smaller radius):
+ * a < b ? a : b and a > b ? a : b, which is exactly what vminpd / vmaxpd (minpd / maxpd) do, NaN
+ * and signed zeros included (the second operand unless the comparison holds): one instruction,
+ * not a select. */
+static inline v4d KFN(vmin)(v4d a, v4d b)
+{
+#ifdef __AVX__
+    return (v4d)_mm256_min_pd((__m256d)a, (__m256d)b);
+#else
+    v4i m = a < b;
+    return (v4d)(((v4i)a & m) | ((v4i)b & ~m));
+#endif
+}
+
+static inline v4d KFN(vmax)(v4d a, v4d b)
+{
+#ifdef __AVX__
+    return (v4d)_mm256_max_pd((__m256d)a, (__m256d)b);
+#else
+    v4i m = a > b;
+    return (v4d)(((v4i)a & m) | ((v4i)b & ~m));
+#endif
+}
+
 /* Lane-wise sqrt, correctly rounded as sqrt() (vsqrtpd / sqrtpd). */
 static inline v4d KFN(vsqrt)(v4d x)
 {
@@ -325,6 +349,12 @@ static void KFN(pp_batch)(const struct dem_kernel_args *a, struct dem_batch *res
             uint32_t r1[4] = {r0[0] + 1, r0[1] + 1, r0[2] + 1, r0[3] + 1};
             KFN(gather4)(h0, r0, b->sx + l, b->sy + l, b->sz + l, b->ox + l);
             KFN(gather4)(h0, r1, b->oy + l, b->oz + l, b->claim + l, pad);
+            /* the rows' 4th column is the stamp: has_hist = (stamp of the row == stamp - 1) */
+            v4d sp;
+            memcpy(&sp, pad, sizeof sp);
+            const v4i prev = {stamp - 1, stamp - 1, stamp - 1, stamp - 1}, one = {1, 1, 1, 1};
+            const v4i hh = ((v4i)sp == prev) & one;
+            memcpy(b->has_hist + l, &hh, sizeof hh);
         }
         for (int q = 0; q < 4; q++) {
             int lq = l + q;
@@ -333,9 +363,11 @@ static void KFN(pp_batch)(const struct dem_kernel_args *a, struct dem_batch *res
             b->mj[lq] = p->m[j];
             b->inv_ip[lq] = p->inv_i[i];
             b->inv_in[lq] = p->inv_i[j];
-            const struct dem_tangent_hist *hs = &a->hist[kk[q]];
-            b->claim[lq] = hs->claim;
-            b->has_hist[lq] = hs->stamp == stamp - 1;
+            if (!tang) { /* else gathered with the history rows above */
+                const struct dem_tangent_hist *hs = &a->hist[kk[q]];
+                b->claim[lq] = hs->claim;
+                b->has_hist[lq] = hs->stamp == stamp - 1;
+            }
         }
     }
     if (!a->single_material) { /* else dem_kernel_pairs filled every lane once */
@@ -409,7 +441,25 @@ static void KFN(pp_batch)(const struct dem_kernel_args *a, struct dem_batch *res
             }
         }
     }
-    for (int l = 0; l < n; l++) {
+    /* the largest overlap ratio, first lane first: four ratios at a time (the scalar division,
+     * vmin being si < sj ? si : sj), and only a group with a lane above the running maximum
+     * goes through the lanes in order; the maximum only grows, so the result is the same */
+    int l = 0;
+    for (; l + 4 <= n; l += 4) {
+        const v4d ratio = ld4(b->ov + l) / KFN(vmin)(ld4(b->si + l), ld4(b->sj + l));
+        const double mo = res->max_overlap;
+        if (!KFN(mask4)(ratio > (v4d){mo, mo, mo, mo}))
+            continue;
+        for (int q = 0; q < 4; q++)
+            if (ratio[q] > res->max_overlap) {
+                uint32_t k = ks[l + q];
+                res->max_overlap = ratio[q];
+                res->max_i = a->ij[k][0];
+                res->max_j = a->ij[k][1];
+                res->max_wall = -1;
+            }
+    }
+    for (; l < n; l++) {
         double si = b->si[l], sj = b->sj[l];
         double ratio = b->ov[l] / (si < sj ? si : sj);
         if (ratio > res->max_overlap) {
@@ -503,29 +553,6 @@ static inline double KFN(wall_dist)(const struct dem_kernel_wall *wl, const doub
                                     struct dem_vec3 *n)
 {
     return dem_law_wall_distance(wl->kind, wl->o, wl->a, wl->radius, wl->cap, x, s, n);
-}
-
-/* Lane-wise min and max of the box lo[0..2], hi[0..2] of displacements: a < b ? a : b and
- * a > b ? a : b, which is exactly what vminpd / vmaxpd (minpd / maxpd) do, NaN and signed zeros
- * included (the second operand unless the comparison holds): one instruction, not a select. */
-static inline v4d KFN(vmin)(v4d a, v4d b)
-{
-#ifdef __AVX__
-    return (v4d)_mm256_min_pd((__m256d)a, (__m256d)b);
-#else
-    v4i m = a < b;
-    return (v4d)(((v4i)a & m) | ((v4i)b & ~m));
-#endif
-}
-
-static inline v4d KFN(vmax)(v4d a, v4d b)
-{
-#ifdef __AVX__
-    return (v4d)_mm256_max_pd((__m256d)a, (__m256d)b);
-#else
-    v4i m = a > b;
-    return (v4d)(((v4i)a & m) | ((v4i)b & ~m));
-#endif
 }
 
 static inline void KFN(box_store)(double box[6], v4d lo, v4d hi)
