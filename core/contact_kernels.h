@@ -370,14 +370,21 @@ static void KFN(pp_batch)(const struct dem_kernel_args *a, struct dem_batch *res
             }
         }
     }
+    /* The geometry and the law run over whole groups of 4 lanes: the gathers above filled the
+     * lanes past n with copies of the last contact, whose results are never used. A lane's
+     * result does not depend on the lanes beside it, so this changes no bit; it only keeps the
+     * last lanes out of the compiler's scalar remainder loop. */
+    const int n4 = (n + 3) & ~3;
     if (!a->single_material) { /* else dem_kernel_pairs filled every lane once */
-        for (int l = 0; l < n; l++) {
-            uint32_t k = ks[l], i = a->ij[k][0], j = a->ij[k][1];
+        for (int l = 0; l < n4; l++) {
+            uint32_t k = ks[l < n ? l : n - 1], i = a->ij[k][0], j = a->ij[k][1];
             KFN(load_params)(b, l, &a->pp[p->material[i]][p->material[j]]);
         }
     }
+    b->n = n4;
     KFN(pp_geometry)(b);
     KFN(law_dispatch)(b, a->h, a->first, a->flags_pp);
+    b->n = n;
     const double stamp_bits = ((union {
                                   int64_t i;
                                   double d;
