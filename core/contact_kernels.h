@@ -264,6 +264,47 @@ static inline unsigned KFN(mask4)(v4i t)
 #endif
 }
 
+/* Lane-wise min and max (the displacement box; the overlap ratio's smaller radius):
+ * a < b ? a : b and a > b ? a : b, which is exactly what vminpd / vmaxpd (minpd / maxpd) do, NaN
+ * and signed zeros included (the second operand unless the comparison holds): one instruction,
+ * not a select. */
+static inline v4d KFN(vmin)(v4d a, v4d b)
+{
+#ifdef __AVX__
+    return (v4d)_mm256_min_pd((__m256d)a, (__m256d)b);
+#else
+    v4i m = a < b;
+    return (v4d)(((v4i)a & m) | ((v4i)b & ~m));
+#endif
+}
+
+static inline v4d KFN(vmax)(v4d a, v4d b)
+{
+#ifdef __AVX__
+    return (v4d)_mm256_max_pd((__m256d)a, (__m256d)b);
+#else
+    v4i m = a > b;
+    return (v4d)(((v4i)a & m) | ((v4i)b & ~m));
+#endif
+}
+
+/* Lane-wise sqrt, correctly rounded as sqrt() (vsqrtpd / sqrtpd). */
+static inline v4d KFN(vsqrt)(v4d x)
+{
+#ifdef __AVX__
+    return (v4d)_mm256_sqrt_pd((__m256d)x);
+#else
+    __m128d lo, hi;
+    memcpy(&lo, &x, sizeof lo);
+    memcpy(&hi, (const char *)&x + sizeof lo, sizeof hi);
+    lo = _mm_sqrt_pd(lo);
+    hi = _mm_sqrt_pd(hi);
+    memcpy(&x, &lo, sizeof lo);
+    memcpy((char *)&x + sizeof lo, &hi, sizeof hi);
+    return x;
+#endif
+}
+
 /* rows[idx[q]] for q = 0..3 -> four columns stored at d0 .. d3 (lanes l .. l+3) */
 static inline void KFN(gather4)(const double (*rows)[4], const uint32_t *idx, double *d0,
                                 double *d1, double *d2, double *d3)
@@ -317,6 +358,12 @@ static void KFN(pp_batch)(const struct dem_kernel_args *a, struct dem_batch *res
             uint32_t r1[4] = {r0[0] + 1, r0[1] + 1, r0[2] + 1, r0[3] + 1};
             KFN(gather4)(h0, r0, b->sx + l, b->sy + l, b->sz + l, b->ox + l);
             KFN(gather4)(h0, r1, b->oy + l, b->oz + l, b->claim + l, pad);
+            /* the rows' 4th column is the stamp: has_hist = (stamp of the row == stamp - 1) */
+            v4d sp;
+            memcpy(&sp, pad, sizeof sp);
+            const v4i prev = {stamp - 1, stamp - 1, stamp - 1, stamp - 1}, one = {1, 1, 1, 1};
+            const v4i hh = ((v4i)sp == prev) & one;
+            memcpy(b->has_hist + l, &hh, sizeof hh);
         }
         for (int q = 0; q < 4; q++) {
             int lq = l + q;
@@ -325,23 +372,28 @@ static void KFN(pp_batch)(const struct dem_kernel_args *a, struct dem_batch *res
             b->mj[lq] = p->m[j];
             b->inv_ip[lq] = p->inv_i[i];
             b->inv_in[lq] = p->inv_i[j];
-            const struct dem_tangent_hist *hs = &a->hist[kk[q]];
-            b->claim[lq] = hs->claim;
-            b->has_hist[lq] = hs->stamp == stamp - 1;
+            if (!tang) { /* else gathered with the history rows above */
+                const struct dem_tangent_hist *hs = &a->hist[kk[q]];
+                b->claim[lq] = hs->claim;
+                b->has_hist[lq] = hs->stamp == stamp - 1;
+            }
         }
     }
-    if (a->single_material) {
-        const struct dem_pair_params *pr = &a->pp[0][0];
-        for (int l = 0; l < n; l++)
-            KFN(load_params)(b, l, pr);
-    } else {
-        for (int l = 0; l < n; l++) {
-            uint32_t k = ks[l], i = a->ij[k][0], j = a->ij[k][1];
+    /* The geometry and the law run over whole groups of 4 lanes: the gathers above filled the
+     * lanes past n with copies of the last contact, whose results are never used. A lane's
+     * result does not depend on the lanes beside it, so this changes no bit; it only keeps the
+     * last lanes out of the compiler's scalar remainder loop. */
+    const int n4 = (n + 3) & ~3;
+    if (!a->single_material) { /* else dem_kernel_pairs filled every lane once */
+        for (int l = 0; l < n4; l++) {
+            uint32_t k = ks[l < n ? l : n - 1], i = a->ij[k][0], j = a->ij[k][1];
             KFN(load_params)(b, l, &a->pp[p->material[i]][p->material[j]]);
         }
     }
+    b->n = n4;
     KFN(pp_geometry)(b);
     KFN(law_dispatch)(b, a->h, a->first, a->flags_pp);
+    b->n = n;
     const double stamp_bits = ((union {
                                   int64_t i;
                                   double d;
@@ -405,7 +457,25 @@ static void KFN(pp_batch)(const struct dem_kernel_args *a, struct dem_batch *res
             }
         }
     }
-    for (int l = 0; l < n; l++) {
+    /* the largest overlap ratio, first lane first: four ratios at a time (the scalar division,
+     * vmin being si < sj ? si : sj), and only a group with a lane above the running maximum
+     * goes through the lanes in order; the maximum only grows, so the result is the same */
+    int l = 0;
+    for (; l + 4 <= n; l += 4) {
+        const v4d ratio = ld4(b->ov + l) / KFN(vmin)(ld4(b->si + l), ld4(b->sj + l));
+        const double mo = res->max_overlap;
+        if (!KFN(mask4)(ratio > (v4d){mo, mo, mo, mo}))
+            continue;
+        for (int q = 0; q < 4; q++)
+            if (ratio[q] > res->max_overlap) {
+                uint32_t k = ks[l + q];
+                res->max_overlap = ratio[q];
+                res->max_i = a->ij[k][0];
+                res->max_j = a->ij[k][1];
+                res->max_wall = -1;
+            }
+    }
+    for (; l < n; l++) {
         double si = b->si[l], sj = b->sj[l];
         double ratio = b->ov[l] / (si < sj ? si : sj);
         if (ratio > res->max_overlap) {
@@ -433,15 +503,14 @@ void KFN(dem_kernel_pairs)(const struct dem_kernel_args *a, size_t k0, size_t k1
     /* four pairs at a time: row differences and sums, transposed to columns; the lanes do the
      * operations of the remainder loop below exactly (x_j - x_i; r_i + r_j == r_j + r_i) */
     for (; k + 4 <= k1; k += 4) {
-        v4d d[4], sm[4];
+        v4d d[4];
+        const v4i pick = {0, 1, 2, 7}; /* x_j - x_i in lanes 0..2, r_j + r_i in lane 3 */
         for (int q = 0; q < 4; q++) {
             v4d xi = ld4(X[ij[k + (size_t)q][0]]), xj = ld4(X[ij[k + (size_t)q][1]]);
-            d[q] = xj - xi;
-            sm[q] = xj + xi;
+            d[q] = __builtin_shuffle(xj - xi, xj + xi, pick);
         }
-        v4d dx, dy, dz, dr;
-        KFN(transpose4)(d[0], d[1], d[2], d[3], &dx, &dy, &dz, &dr);
-        v4d rs = {sm[0][3], sm[1][3], sm[2][3], sm[3][3]};
+        v4d dx, dy, dz, rs;
+        KFN(transpose4)(d[0], d[1], d[2], d[3], &dx, &dy, &dz, &rs);
         unsigned m = KFN(mask4)(dx * dx + dy * dy + dz * dz < rs * rs);
         if (!m) /* most groups: ~5 % of the list pairs touch in a shaken bed */
             continue;
@@ -461,6 +530,9 @@ void KFN(dem_kernel_pairs)(const struct dem_kernel_args *a, size_t k0, size_t k1
     }
     res->n_touch = nt;
     struct dem_batch b;
+    if (a->single_material && nt) /* the same parameters in every lane of every batch */
+        for (int l = 0; l < DEM_BATCH; l++)
+            KFN(load_params)(&b, l, &a->pp[0][0]);
     for (size_t s = 0; s < nt; s += DEM_BATCH) {
         b.n = (int)(nt - s < DEM_BATCH ? nt - s : DEM_BATCH);
         KFN(pp_batch)(a, &b, touch + s, k0 + s, stamp, res);
@@ -497,19 +569,6 @@ static inline double KFN(wall_dist)(const struct dem_kernel_wall *wl, const doub
                                     struct dem_vec3 *n)
 {
     return dem_law_wall_distance(wl->kind, wl->o, wl->a, wl->radius, wl->cap, x, s, n);
-}
-
-/* Lane-wise min and max as selects (the box lo[0..2], hi[0..2] of displacements). */
-static inline v4d KFN(vmin)(v4d a, v4d b)
-{
-    v4i m = a < b;
-    return (v4d)(((v4i)a & m) | ((v4i)b & ~m));
-}
-
-static inline v4d KFN(vmax)(v4d a, v4d b)
-{
-    v4i m = a > b;
-    return (v4d)(((v4i)a & m) | ((v4i)b & ~m));
 }
 
 static inline void KFN(box_store)(double box[6], v4d lo, v4d hi)
@@ -606,46 +665,53 @@ void KFN(dem_kernel_particles)(const struct dem_kernel_args *a, size_t i0, size_
     struct dem_batch b;
     uint32_t touch[DEM_PART_BLOCK];
     double dist[DEM_PART_BLOCK], nrm[DEM_PART_BLOCK][3];
-    int64_t far[DEM_PART_BLOCK];
     for (size_t wi = 0; wi < a->n_walls; wi++) {
         const struct dem_kernel_wall *wl = &a->walls[wi];
-        /* distances in a vector loop (one per wall kind), then the touching ones listed */
-        size_t m = i1 - i0, nt = 0;
+        /* the touching ones listed in ascending order: four rows at a time, transposed to
+         * columns, each lane doing the scalar test's operations (dem_law_plane_height and _out,
+         * dem_law_cylinder_rho and _out) exactly; then the remainder one by one */
+        size_t m = i1 - i0, nt = 0, qd = 0;
         const double o[3] = {wl->o[0], wl->o[1], wl->o[2]}, ax[3] = {wl->a[0], wl->a[1], wl->a[2]};
         const double R = wl->radius;
-        if (wl->kind == DEM_WALL_PLANE) {
-            for (size_t q = 0; q < m; q++) {
-                const double *x = p->x[i0 + q];
-                dist[q] = dem_law_plane_height(o, ax, x);
-                far[q] = dem_law_plane_out(dist[q], x[3]);
-            }
-        } else if (wl->kind == DEM_WALL_CYLINDER) {
-            for (size_t q = 0; q < m; q++) {
-                const double *x = p->x[i0 + q];
-                struct dem_vec3 pr;
-                double rho = dem_law_cylinder_rho(o, ax, x, &pr);
-                dist[q] = R - rho;
-                far[q] = dem_law_cylinder_out(rho, R, x[3]);
-            }
-        } else {
-            for (size_t q = 0; q < m; q++) {
-                const double *x = p->x[i0 + q];
-                struct dem_vec3 nn;
-                dist[q] = KFN(wall_dist)(wl, x, x[3], &nn);
-                far[q] = !(dist[q] < x[3]);
+        if (wl->kind == DEM_WALL_PLANE || wl->kind == DEM_WALL_CYLINDER) {
+            const int plane = wl->kind == DEM_WALL_PLANE;
+            for (; qd + 4 <= m; qd += 4) {
+                const double(*x)[4] = (const double(*)[4])p->x + i0 + qd;
+                v4d cx, cy, cz, cs;
+                KFN(transpose4)(ld4(x[0]), ld4(x[1]), ld4(x[2]), ld4(x[3]), &cx, &cy, &cz, &cs);
+                v4d rx = cx - o[0], ry = cy - o[1], rz = cz - o[2];
+                v4d ra = rx * ax[0] + ry * ax[1] + rz * ax[2];
+                unsigned near;
+                if (plane) {
+                    near = ~KFN(mask4)(ra >= cs) & 15u; /* ra is the height */
+                } else {
+                    v4d px = rx - ra * ax[0], py = ry - ra * ax[1], pz = rz - ra * ax[2];
+                    v4d rho = KFN(vsqrt)(px * px + py * py + pz * pz);
+                    const v4d zero = {0, 0, 0, 0};
+                    near = ~KFN(mask4)((rho <= R - cs) | (rho == zero)) & 15u;
+                }
+                if (!near) /* most groups touch nothing */
+                    continue;
+                for (unsigned l = 0; l < 4; l++) {
+                    touch[nt] = (uint32_t)(i0 + qd + l);
+                    nt += (near >> l) & 1u;
+                }
             }
         }
-        for (size_t q0 = 0; q0 < m; q0 += 16) { /* most chunks touch nothing */
-            size_t q1 = q0 + 16 < m ? q0 + 16 : m;
-            int64_t any = 0;
-            for (size_t q = q0; q < q1; q++)
-                any |= far[q] ^ 1;
-            if (!any)
-                continue;
-            for (size_t q = q0; q < q1; q++) {
-                touch[nt] = (uint32_t)(i0 + q);
-                nt += (size_t)!far[q];
+        for (; qd < m; qd++) {
+            const double *x = p->x[i0 + qd];
+            int64_t far;
+            if (wl->kind == DEM_WALL_PLANE) {
+                far = dem_law_plane_out(dem_law_plane_height(o, ax, x), x[3]);
+            } else if (wl->kind == DEM_WALL_CYLINDER) {
+                struct dem_vec3 pr;
+                far = dem_law_cylinder_out(dem_law_cylinder_rho(o, ax, x, &pr), R, x[3]);
+            } else {
+                struct dem_vec3 nn;
+                far = !(KFN(wall_dist)(wl, x, x[3], &nn) < x[3]);
             }
+            touch[nt] = (uint32_t)(i0 + qd);
+            nt += (size_t)!far;
         }
         for (size_t t = 0; t < nt; t++) {
             size_t i = touch[t];
