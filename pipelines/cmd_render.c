@@ -610,23 +610,6 @@ static int parse_args(int argc, char **argv, struct args *a)
     return 0;
 }
 
-/* mkdir -p */
-static int make_dirs(const char *path)
-{
-    char buf[4096];
-    snprintf(buf, sizeof buf, "%s", path);
-    for (char *p = buf + 1;; p++)
-        if (*p == '/' || !*p) {
-            char c = *p;
-            *p = 0;
-            if (mkdir(buf, 0777) != 0 && errno != EEXIST)
-                return -1;
-            if (!c)
-                return 0;
-            *p = c;
-        }
-}
-
 static int find_in_path(const char *exe)
 {
     const char *path = getenv("PATH");
@@ -799,7 +782,7 @@ int cmd_render(int argc, char **argv)
         snprintf(dir, sizeof dir, "%s", a.output);
     else if (a.sel == SEL_ALL)
         snprintf(dir, sizeof dir, "%s_frames", r.name);
-    if (!single_file && make_dirs(dir)) {
+    if (!single_file && pipeline_make_dirs(dir)) {
         fprintf(stderr, "regolith render: cannot create folder '%s': %s\n", dir, strerror(errno));
         rc = EXIT_RUN_ERROR;
         goto done;

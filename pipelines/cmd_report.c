@@ -261,35 +261,11 @@ static int parse_args(int argc, char **argv, struct args *a)
     return 0;
 }
 
-static int is_dir(const char *p)
-{
-    struct stat st;
-    return stat(p, &st) == 0 && S_ISDIR(st.st_mode);
-}
-
 /* --data, else the data folder every command uses (pipeline_data_dir: $REGOLITH_DATA, the
  * source tree for a build tree's binary, the installed copy). */
 static const char *find_data_dir(const char *given)
 {
     return given ? given : pipeline_data_dir();
-}
-
-/* mkdir -p. Returns 0 on success. */
-static int make_dirs(const char *path)
-{
-    char buf[4096];
-    if (snprintf(buf, sizeof buf, "%s", path) >= (int)sizeof buf)
-        return -1;
-    for (char *p = buf + 1; *p; p++)
-        if (*p == '/') {
-            *p = '\0';
-            if (mkdir(buf, 0777) != 0 && errno != EEXIST)
-                return -1;
-            *p = '/';
-        }
-    if (mkdir(buf, 0777) != 0 && errno != EEXIST)
-        return -1;
-    return is_dir(buf) ? 0 : -1;
 }
 
 static void list_tables(const struct seismic_bodies *bodies,
@@ -389,7 +365,7 @@ int cmd_report(int argc, char **argv)
             goto input_error;
         char dir[3072], why[1024];
         if (snprintf(dir, sizeof dir, "%s/%s", a.out_dir, body.key) >= (int)sizeof dir ||
-            make_dirs(dir) != 0) {
+            pipeline_make_dirs(dir) != 0) {
             fprintf(stderr, "regolith report: cannot create the folder '%s': %s\n", dir,
                     strerror(errno));
             status = EXIT_RUN_ERROR;

@@ -366,25 +366,6 @@ static void set_shaking(struct dem_scene *s, double omega_t, double amplitude_t)
     s->shaking.omega_ratio = omega_t;
 }
 
-static double run_cost(const struct dem_scene *s, double a_g)
-{
-    struct dem_scene_derived d;
-    char err[512];
-    if (dem_scene_derive(s, a_g, &d, err, sizeof err))
-        return 0;
-    return s->stop.cycles * d.period / d.dt * (double)(s->particles.count + s->intruder.count);
-}
-
-static double pour_cost(const struct dem_scene *s, double a_g)
-{
-    struct dem_scene_derived d;
-    char err[512];
-    if (dem_scene_derive(s, a_g, &d, err, sizeof err))
-        return 0;
-    double t = s->pour.max_time > 0 ? s->pour.max_time : 10 * sqrt(2 * s->pour.z_max / a_g);
-    return t / d.dt * (double)(s->particles.count + s->intruder.count);
-}
-
 /* A body of bodies.csv by key, or NAME:A_G for a gravity of one's own [cm s^-2]. */
 static int body_gravity(char *key, double *a_g, char *label, size_t len)
 {
@@ -426,7 +407,7 @@ static struct sp_job *add_pour(struct sp_plan *p, const struct opts *o,
     j->scene = *base;
     job_scene_common(p, o, &j->scene, seed, j->name);
     j->a_g = a_g;
-    j->cost = pour_cost(&j->scene, a_g);
+    j->cost = sp_pour_cost(&j->scene, a_g);
     snprintf(j->out_path, sizeof j->out_path, "%s/beds/%s.h5", p->out_dir, j->name);
     return j;
 }
@@ -555,7 +536,7 @@ static int plan_gravity(struct sp_plan *p, const struct opts *o, struct dem_scen
                 }
             }
             job_scene_common(p, o, &j->scene, seed, j->name);
-            j->cost = run_cost(&j->scene, j->a_g);
+            j->cost = sp_run_cost(&j->scene, j->a_g);
             snprintf(j->out_path, sizeof j->out_path, "%s/runs/%s.h5", p->out_dir, j->name);
             if (gi == 0) {
                 snprintf(j->bed_path, sizeof j->bed_path, "%s", p->jobs[pour_index].out_path);
@@ -628,7 +609,7 @@ static int plan_critical(struct sp_plan *p, const struct opts *o, struct dem_sce
             set_shaking(&j->scene, g->omega_t, g->amplitude_t);
             job_scene_common(p, o, &j->scene, seed, j->name);
             j->a_g = a_g;
-            j->cost = run_cost(&j->scene, a_g);
+            j->cost = sp_run_cost(&j->scene, a_g);
             snprintf(j->out_path, sizeof j->out_path, "%s/runs/%s.h5", p->out_dir, j->name);
             snprintf(j->bed_path, sizeof j->bed_path, "%s", p->jobs[pour_index].out_path);
         }
@@ -637,20 +618,6 @@ static int plan_critical(struct sp_plan *p, const struct opts *o, struct dem_sce
 }
 
 /* ------------------------------------------------------------- the command ----- */
-
-static int make_dir(const char *path)
-{
-    char buf[SP_PATH + 64];
-    snprintf(buf, sizeof buf, "%s", path);
-    for (char *q = buf + 1; *q; q++)
-        if (*q == '/') {
-            *q = '\0';
-            if (mkdir(buf, 0777) && errno != EEXIST)
-                return -1;
-            *q = '/';
-        }
-    return mkdir(buf, 0777) && errno != EEXIST ? -1 : 0;
-}
 
 void sp_print_results(const struct sp_plan *plan, const struct sp_analysis *an);
 
@@ -786,7 +753,7 @@ int cmd_scaling(int argc, char **argv)
     }
     /* the plan, run through the sweep engine: DIR/base.ini is the first run's scene, and one
      * zip axis per scene key that differs between the points */
-    if (make_dir(plan.out_dir)) {
+    if (pipeline_make_dirs(plan.out_dir)) {
         fprintf(stderr, "regolith scaling: cannot create the folder '%s': %s\n", plan.out_dir,
                 strerror(errno));
         free(plan.jobs);

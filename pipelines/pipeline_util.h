@@ -80,4 +80,8 @@ int pipeline_check_output(const char *option, const char *path,
                           enum pipeline_file_kind replaceable, int force,
                           const char *const *inputs, size_t n_inputs, char *err, size_t len);
 
+/* mkdir -p: path and every missing parent (0777 before the umask). 0 when path is a folder
+ * afterwards, -1 otherwise (errno from the failing mkdir, or ENOTDIR / ENAMETOOLONG). */
+int pipeline_make_dirs(const char *path);
+
 #endif

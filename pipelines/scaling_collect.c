@@ -23,6 +23,8 @@
 
 #include <hdf5.h>
 
+#include "pipeline_h5.h"
+
 #include "scaling_pipeline.h"
 
 static double *read_vec(hid_t f, const char *name, size_t *n)
@@ -408,58 +410,6 @@ void sp_analysis_free(struct sp_analysis *an)
 
 /* ---------------------------------------------------------------- summary.h5 ----- */
 
-static int put_vec(hid_t g, const char *name, const double *v, size_t n)
-{
-    hsize_t d = n;
-    hid_t sp = H5Screate_simple(1, &d, NULL);
-    hid_t ds = H5Dcreate2(g, name, H5T_NATIVE_DOUBLE, sp, H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT);
-    int bad = ds < 0 || H5Dwrite(ds, H5T_NATIVE_DOUBLE, H5S_ALL, H5S_ALL, H5P_DEFAULT, v) < 0;
-    if (ds >= 0)
-        H5Dclose(ds);
-    H5Sclose(sp);
-    return bad;
-}
-
-static int put_strings(hid_t g, const char *name, const char *base, size_t stride, size_t n)
-{
-    hsize_t d = n;
-    hid_t t = H5Tcopy(H5T_C_S1);
-    H5Tset_size(t, stride);
-    hid_t sp = H5Screate_simple(1, &d, NULL);
-    hid_t ds = H5Dcreate2(g, name, t, sp, H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT);
-    int bad = ds < 0 || H5Dwrite(ds, t, H5S_ALL, H5S_ALL, H5P_DEFAULT, base) < 0;
-    if (ds >= 0)
-        H5Dclose(ds);
-    H5Sclose(sp);
-    H5Tclose(t);
-    return bad;
-}
-
-static int put_attr(hid_t o, const char *name, double v)
-{
-    hid_t sp = H5Screate(H5S_SCALAR);
-    hid_t a = H5Acreate2(o, name, H5T_NATIVE_DOUBLE, sp, H5P_DEFAULT, H5P_DEFAULT);
-    int bad = a < 0 || H5Awrite(a, H5T_NATIVE_DOUBLE, &v) < 0;
-    if (a >= 0)
-        H5Aclose(a);
-    H5Sclose(sp);
-    return bad;
-}
-
-static int put_text(hid_t o, const char *name, const char *v)
-{
-    hid_t t = H5Tcopy(H5T_C_S1);
-    H5Tset_size(t, strlen(v) + 1);
-    hid_t sp = H5Screate(H5S_SCALAR);
-    hid_t a = H5Acreate2(o, name, t, sp, H5P_DEFAULT, H5P_DEFAULT);
-    int bad = a < 0 || H5Awrite(a, t, v) < 0;
-    if (a >= 0)
-        H5Aclose(a);
-    H5Sclose(sp);
-    H5Tclose(t);
-    return bad;
-}
-
 int sp_write_summary_h5(const struct sp_plan *p, const struct sp_analysis *an, const char *path,
                         char *why, size_t len)
 {
@@ -471,12 +421,12 @@ int sp_write_summary_h5(const struct sp_plan *p, const struct sp_analysis *an, c
         snprintf(why, len, "%s: cannot create", tmp);
         return -1;
     }
-    int bad = put_text(f, "kind", p->mode == SP_GRAVITY ? "regolith scaling gravity"
+    int bad = pipeline_h5_put_text(f, "kind", p->mode == SP_GRAVITY ? "regolith scaling gravity"
                                                         : "regolith scaling critical-speed");
-    bad |= put_text(f, "command", p->command) | put_text(f, "program_version", REGOLITH_VERSION) |
-           put_text(f, "bed", p->base_name) | put_attr(f, "cycles_max", p->cycles) |
-           put_attr(f, "n_seeds", (double)p->n_seeds) | put_attr(f, "n_runs", (double)an->n_runs) |
-           put_attr(f, "n_runs_read", (double)an->n_read);
+    bad |= pipeline_h5_put_text(f, "command", p->command) | pipeline_h5_put_text(f, "program_version", REGOLITH_VERSION) |
+           pipeline_h5_put_text(f, "bed", p->base_name) | pipeline_h5_put_attr(f, "cycles_max", p->cycles) |
+           pipeline_h5_put_attr(f, "n_seeds", (double)p->n_seeds) | pipeline_h5_put_attr(f, "n_runs", (double)an->n_runs) |
+           pipeline_h5_put_attr(f, "n_runs_read", (double)an->n_read);
     /* one row per run */
     size_t n = an->n_runs, r = 0;
     char (*names)[SP_NAME] = calloc(n ? n : 1, sizeof *names);
@@ -516,12 +466,12 @@ int sp_write_summary_h5(const struct sp_plan *p, const struct sp_analysis *an, c
         "fixed_k",     "measured",       "verdict",  "rise_cycle", "rise_speed", "max_ratio",
         "cycles_run",  "wall_seconds"};
     hid_t g = H5Gcreate2(f, "runs", H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT);
-    bad |= g < 0 || put_strings(g, "name", names[0], SP_NAME, n) ||
-           put_strings(g, "run_file", files[0], SP_PATH, n) ||
-           put_text(g, "units", "a_g cm s^-2, rise_speed cm/s, wall_seconds s; verdict 0 no BNE, "
+    bad |= g < 0 || pipeline_h5_put_strings(g, "name", names[0], SP_NAME, n) ||
+           pipeline_h5_put_strings(g, "run_file", files[0], SP_PATH, n) ||
+           pipeline_h5_put_text(g, "units", "a_g cm s^-2, rise_speed cm/s, wall_seconds s; verdict 0 no BNE, "
                                 "1 BNE, 2 undecided; fixed_k 1 = Earth's k_n and dt");
     for (int c = 0; c < 14 && !bad; c++)
-        bad |= put_vec(g, cols[c], col + (size_t)c * n, n);
+        bad |= pipeline_h5_put_vec(g, cols[c], col + (size_t)c * n, n);
     if (g >= 0)
         H5Gclose(g);
     free(names);
@@ -547,9 +497,9 @@ int sp_write_summary_h5(const struct sp_plan *p, const struct sp_analysis *an, c
                                               "rise_speed_floor", "sigma", "in_fit",
                                               "rise_cycle_mean"};
         g = H5Gcreate2(f, "points", H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT);
-        bad |= g < 0 || put_strings(g, "label", labels[0], 64, ng);
+        bad |= g < 0 || pipeline_h5_put_strings(g, "label", labels[0], 64, ng);
         for (int c = 0; c < 11 && !bad; c++)
-            bad |= put_vec(g, pcols[c], pc + (size_t)c * ng, ng);
+            bad |= pipeline_h5_put_vec(g, pcols[c], pc + (size_t)c * ng, ng);
         if (g >= 0)
             H5Gclose(g);
     } else {
@@ -563,23 +513,23 @@ int sp_write_summary_h5(const struct sp_plan *p, const struct sp_analysis *an, c
         snprintf(name, sizeof name, p->mode == SP_GRAVITY ? (i ? "/fit_beta_fixed_k" : "/fit_beta")
                                                           : "/fit_critical_speed");
         g = H5Gcreate2(f, name, H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT);
-        bad |= g < 0 || put_text(g, "rule", ft->rule) || put_attr(g, "ok", ft->ok) ||
-               put_attr(g, "n_points", (double)ft->n_points) || put_text(g, "error", ft->error);
+        bad |= g < 0 || pipeline_h5_put_text(g, "rule", ft->rule) || pipeline_h5_put_attr(g, "ok", ft->ok) ||
+               pipeline_h5_put_attr(g, "n_points", (double)ft->n_points) || pipeline_h5_put_text(g, "error", ft->error);
         const struct scaling_line *l = p->mode == SP_GRAVITY ? &ft->law.line : &ft->crossing.line;
         if (ft->ok && p->mode == SP_GRAVITY)
-            bad |= put_attr(g, "beta", ft->law.beta) | put_attr(g, "beta_se", ft->law.beta_se) |
-                   put_attr(g, "beta_se_scaled", ft->law.beta_se_scaled) |
-                   put_attr(g, "prefactor_cm_s", ft->law.prefactor) |
-                   put_attr(g, "a_ref", ft->law.a_ref) | put_attr(g, "rise_law_c", ft->rise_law_c);
+            bad |= pipeline_h5_put_attr(g, "beta", ft->law.beta) | pipeline_h5_put_attr(g, "beta_se", ft->law.beta_se) |
+                   pipeline_h5_put_attr(g, "beta_se_scaled", ft->law.beta_se_scaled) |
+                   pipeline_h5_put_attr(g, "prefactor_cm_s", ft->law.prefactor) |
+                   pipeline_h5_put_attr(g, "a_ref", ft->law.a_ref) | pipeline_h5_put_attr(g, "rise_law_c", ft->rise_law_c);
         if (ft->ok && p->mode == SP_CRITICAL)
-            bad |= put_attr(g, "v_c", ft->crossing.value) | put_attr(g, "v_c_se", ft->crossing.se) |
-                   put_attr(g, "v_c_se_scaled", ft->crossing.se_scaled) |
-                   put_attr(g, "weak_slope", ft->crossing.weak_slope);
+            bad |= pipeline_h5_put_attr(g, "v_c", ft->crossing.value) | pipeline_h5_put_attr(g, "v_c_se", ft->crossing.se) |
+                   pipeline_h5_put_attr(g, "v_c_se_scaled", ft->crossing.se_scaled) |
+                   pipeline_h5_put_attr(g, "weak_slope", ft->crossing.weak_slope);
         if (ft->ok)
-            bad |= put_attr(g, "c0", l->c0) | put_attr(g, "c1", l->c1) |
-                   put_attr(g, "cov00", l->cov00) | put_attr(g, "cov01", l->cov01) |
-                   put_attr(g, "cov11", l->cov11) | put_attr(g, "chisq_dof", l->chisq_dof) |
-                   put_attr(g, "chisq_q", l->chisq_q);
+            bad |= pipeline_h5_put_attr(g, "c0", l->c0) | pipeline_h5_put_attr(g, "c1", l->c1) |
+                   pipeline_h5_put_attr(g, "cov00", l->cov00) | pipeline_h5_put_attr(g, "cov01", l->cov01) |
+                   pipeline_h5_put_attr(g, "cov11", l->cov11) | pipeline_h5_put_attr(g, "chisq_dof", l->chisq_dof) |
+                   pipeline_h5_put_attr(g, "chisq_q", l->chisq_q);
         if (g >= 0)
             H5Gclose(g);
     }
@@ -601,12 +551,12 @@ int sp_write_summary_h5(const struct sp_plan *p, const struct sp_analysis *an, c
                                                  "max_dz_median_ds", "horizon_1e-9_ds",
                                                  "horizon_0.01_ds", "rise_cycle_b_minus_a"};
             g = H5Gcreate2(f, "comparisons", H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT);
-            bad |= g < 0 || put_attr(g, "max_deviation_ds", an->max_dev_ds) ||
-                   put_text(g, "what", "scaled runs against the Earth run of the same seed, fixed-k "
+            bad |= g < 0 || pipeline_h5_put_attr(g, "max_deviation_ds", an->max_dev_ds) ||
+                   pipeline_h5_put_text(g, "what", "scaled runs against the Earth run of the same seed, fixed-k "
                                        "runs against the scaled run of the same body; heights in "
                                        "d_s against cycle");
             for (int k = 0; k < 9 && !bad; k++)
-                bad |= put_vec(g, ccols[k], cc + (size_t)k * nc, nc);
+                bad |= pipeline_h5_put_vec(g, ccols[k], cc + (size_t)k * nc, nc);
             if (g >= 0)
                 H5Gclose(g);
         } else {
@@ -614,7 +564,7 @@ int sp_write_summary_h5(const struct sp_plan *p, const struct sp_analysis *an, c
         }
         free(cc);
         if (an->report_command[0])
-            bad |= put_text(f, "report_command", an->report_command);
+            bad |= pipeline_h5_put_text(f, "report_command", an->report_command);
     }
     if (H5Fclose(f) < 0)
         bad = 1;

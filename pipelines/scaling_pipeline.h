@@ -196,4 +196,10 @@ int sp_write_html(const struct sp_plan *plan, const struct sp_analysis *an, cons
 #define SP_PNG_GRAVITY_FIXED "speed_gravity_fixed_k.png"
 #define SP_PNG_VOSC "speed_vosc.png"
 
+/* The work a job costs, in particle-steps (the pool starts the dearest first and the estimates
+ * of `sweep plan` use it): a run's [stop] cycles of shaking, and a pour's time (its [pour]
+ * max_time, else 10 free-fall times from z_max). 0 when the scene's numbers do not derive. */
+double sp_run_cost(const struct dem_scene *s, double a_g);
+double sp_pour_cost(const struct dem_scene *s, double a_g);
+
 #endif

@@ -561,3 +561,22 @@ int sp_pool_run(struct sp_plan *plan, int *interrupted)
     *interrupted = pipeline_stop_requested() ? 1 : 0;
     return n_bad;
 }
+
+double sp_run_cost(const struct dem_scene *s, double a_g)
+{
+    struct dem_scene_derived d;
+    char err[512];
+    if (dem_scene_derive(s, a_g, &d, err, sizeof err))
+        return 0;
+    return s->stop.cycles * d.period / d.dt * (double)(s->particles.count + s->intruder.count);
+}
+
+double sp_pour_cost(const struct dem_scene *s, double a_g)
+{
+    struct dem_scene_derived d;
+    char err[512];
+    if (dem_scene_derive(s, a_g, &d, err, sizeof err))
+        return 0;
+    double t = s->pour.max_time > 0 ? s->pour.max_time : 10 * sqrt(2 * s->pour.z_max / a_g);
+    return t / d.dt * (double)(s->particles.count + s->intruder.count);
+}

@@ -17,6 +17,8 @@
 
 #include <hdf5.h>
 
+#include "pipeline_h5.h"
+
 #include "sweep_dir.h"
 
 enum { C_SURF, C_RISE0, C_RISE1, C_RISE2, C_RISE3, C_TIME, C_SPEED, C_FINAL, C_DEPTH, C_CYCLES,
@@ -32,48 +34,6 @@ static void num(FILE *f, double v)
         fputs(",nan", f);
     else
         fprintf(f, ",%.17g", v);
-}
-
-static int put_vec(hid_t g, const char *name, const double *v, size_t n)
-{
-    hsize_t d = n;
-    hid_t sp = H5Screate_simple(1, &d, NULL);
-    hid_t ds = H5Dcreate2(g, name, H5T_NATIVE_DOUBLE, sp, H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT);
-    int bad = ds < 0 ||
-              (n && H5Dwrite(ds, H5T_NATIVE_DOUBLE, H5S_ALL, H5S_ALL, H5P_DEFAULT, v) < 0);
-    if (ds >= 0)
-        H5Dclose(ds);
-    H5Sclose(sp);
-    return bad;
-}
-
-static int put_strings(hid_t g, const char *name, const char *base, size_t stride, size_t n)
-{
-    hsize_t d = n;
-    hid_t t = H5Tcopy(H5T_C_S1);
-    H5Tset_size(t, stride);
-    hid_t sp = H5Screate_simple(1, &d, NULL);
-    hid_t ds = H5Dcreate2(g, name, t, sp, H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT);
-    int bad = ds < 0 || (n && H5Dwrite(ds, t, H5S_ALL, H5S_ALL, H5P_DEFAULT, base) < 0);
-    if (ds >= 0)
-        H5Dclose(ds);
-    H5Sclose(sp);
-    H5Tclose(t);
-    return bad;
-}
-
-static int put_text(hid_t o, const char *name, const char *v)
-{
-    hid_t t = H5Tcopy(H5T_C_S1);
-    H5Tset_size(t, strlen(v) + 1);
-    hid_t sp = H5Screate(H5S_SCALAR);
-    hid_t a = H5Acreate2(o, name, t, sp, H5P_DEFAULT, H5P_DEFAULT);
-    int bad = a < 0 || H5Awrite(a, t, v) < 0;
-    if (a >= 0)
-        H5Aclose(a);
-    H5Sclose(sp);
-    H5Tclose(t);
-    return bad;
 }
 
 /* the axis key columns: every tied key gets its own column */
@@ -257,9 +217,9 @@ int sw_collect(const struct sw_manifest *m, size_t *n_missing, char *why, size_t
     if (h < 0) {
         bad = 1;
     } else {
-        bad |= put_text(h, "kind", "regolith sweep") | put_text(h, "plan", m->name) |
-               put_text(h, "regolith_version", REGOLITH_VERSION) |
-               put_text(h, "git_revision", dem_git_revision());
+        bad |= pipeline_h5_put_text(h, "kind", "regolith sweep") | pipeline_h5_put_text(h, "plan", m->name) |
+               pipeline_h5_put_text(h, "regolith_version", REGOLITH_VERSION) |
+               pipeline_h5_put_text(h, "git_revision", dem_git_revision());
         hid_t g = H5Gcreate2(h, "runs", H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT);
         char (*ids)[SW_ID] = calloc(nr ? nr : 1, sizeof *ids);
         char (*vals)[SW_VALUE] = calloc(nr ? nr : 1, sizeof *vals);
@@ -268,20 +228,20 @@ int sw_collect(const struct sw_manifest *m, size_t *n_missing, char *why, size_t
         if (!bad) {
             for (size_t i = 0; i < nr; i++)
                 snprintf(ids[i], SW_ID, "%s", m->runs[i].id);
-            bad |= put_strings(g, "run_id", ids[0], SW_ID, nr);
+            bad |= pipeline_h5_put_strings(g, "run_id", ids[0], SW_ID, nr);
             for (size_t i = 0; i < nr; i++)
                 snprintf(ids[i], SW_ID, "%s", m->beds[m->runs[i].bed].id);
-            bad |= put_strings(g, "bed_id", ids[0], SW_ID, nr);
+            bad |= pipeline_h5_put_strings(g, "bed_id", ids[0], SW_ID, nr);
             for (size_t c = 0; c < nk && !bad; c++) {
                 for (size_t i = 0; i < nr; i++)
                     snprintf(vals[i], SW_VALUE, "%s", m->runs[i].values[key_axis[c]]);
-                bad |= put_strings(g, keys[c], vals[0], SW_VALUE, nr);
+                bad |= pipeline_h5_put_strings(g, keys[c], vals[0], SW_VALUE, nr);
             }
-            bad |= put_vec(g, "seed", seed, nr);
+            bad |= pipeline_h5_put_vec(g, "seed", seed, nr);
             for (int c = 0; c < N_COLS && !bad; c++) {
                 for (size_t i = 0; i < nr; i++)
                     v[i] = col[i * N_COLS + c];
-                bad |= put_vec(g, col_names[c], v, nr);
+                bad |= pipeline_h5_put_vec(g, col_names[c], v, nr);
             }
         }
         if (g >= 0)
@@ -303,13 +263,13 @@ int sw_collect(const struct sw_manifest *m, size_t *n_missing, char *why, size_t
                 snprintf(pvals[p], SW_VALUE, "%s",
                          first < nr ? m->runs[first].values[key_axis[c]] : "");
             }
-            bad |= put_strings(g, keys[c], pvals[0], SW_VALUE, np);
+            bad |= pipeline_h5_put_strings(g, keys[c], pvals[0], SW_VALUE, np);
         }
         free(pvals);
         for (int c = 0; c < 6 && !bad; c++) {
             for (size_t p = 0; p < np; p++)
                 pv[p] = pt[6 * p + c];
-            bad |= put_vec(g, pn[c], pv, np);
+            bad |= pipeline_h5_put_vec(g, pn[c], pv, np);
         }
         free(pv);
         if (g >= 0)

@@ -10,20 +10,12 @@
 #include <string.h>
 #include <sys/stat.h>
 
+#include "pipeline_util.h"
 #include "sweep_dir.h"
 
 int sw_make_dir(const char *path)
 {
-    char buf[SP_PATH + 64];
-    snprintf(buf, sizeof buf, "%s", path);
-    for (char *q = buf + 1; *q; q++)
-        if (*q == '/') {
-            *q = '\0';
-            if (mkdir(buf, 0777) && errno != EEXIST)
-                return -1;
-            *q = '/';
-        }
-    return mkdir(buf, 0777) && errno != EEXIST ? -1 : 0;
+    return pipeline_make_dirs(path);
 }
 
 int sw_manifest_write(const char *dir, const struct sw_plan *p, const struct sw_expansion *x,

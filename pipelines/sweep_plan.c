@@ -735,25 +735,6 @@ static char *scene_text(const struct sw_plan *p, const struct template *t, size_
     return out;
 }
 
-static double shake_cost(const struct dem_scene *s, double a_g)
-{
-    struct dem_scene_derived d;
-    char err[512];
-    if (dem_scene_derive(s, a_g, &d, err, sizeof err))
-        return 0;
-    return s->stop.cycles * d.period / d.dt * (double)(s->particles.count + s->intruder.count);
-}
-
-static double pour_cost(const struct dem_scene *s, double a_g)
-{
-    struct dem_scene_derived d;
-    char err[512];
-    if (dem_scene_derive(s, a_g, &d, err, sizeof err))
-        return 0;
-    double t = s->pour.max_time > 0 ? s->pour.max_time : 10 * sqrt(2 * s->pour.z_max / a_g);
-    return t / d.dt * (double)(s->particles.count + s->intruder.count);
-}
-
 /* A scene error "NAME:LINE: [sec] key: msg" without its NAME:LINE: (the generated text's) */
 static const char *strip_where(const char *e)
 {
@@ -844,7 +825,7 @@ long sw_expand(const struct sw_plan *p, struct sw_expansion *x, char *err, size_
         if (!btext)
             goto nomem;
         int bed_loaded = 0;
-        double shake = shake_cost(&ps, a_g);
+        double shake = sp_run_cost(&ps, a_g);
         /* the point's formatted scene once; a seed's text differs only in its seed line, so
          * the id hashes the text around that line with the seed's digits in it, exactly the
          * text dem_scene_format gives for that seed (the [scene] seed line is "seed = %llu") */
@@ -916,7 +897,7 @@ long sw_expand(const struct sw_plan *p, struct sw_expansion *x, char *err, size_
                 pipeline_gravity(&b->scene, &b->a_g, gerr, sizeof gerr);
                 snprintf(b->id, sizeof b->id, "%s", bid);
                 b->seed = p->seeds[si];
-                b->cost = pour_cost(&b->scene, b->a_g);
+                b->cost = sp_pour_cost(&b->scene, b->a_g);
                 x->bed_cost += b->cost;
                 bt.slot[s] = (long)x->n_beds++;
             }
