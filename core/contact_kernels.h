@@ -504,10 +504,18 @@ void KFN(dem_kernel_pairs)(const struct dem_kernel_args *a, size_t k0, size_t k1
      * operations of the remainder loop below exactly (x_j - x_i; r_i + r_j == r_j + r_i) */
     for (; k + 4 <= k1; k += 4) {
         v4d d[4];
-        const v4i pick = {0, 1, 2, 7}; /* x_j - x_i in lanes 0..2, r_j + r_i in lane 3 */
+        /* x_j - x_i in lanes 0..2, r_j + r_i in lane 3 (clang, the fuzzing build, spells the
+         * same move __builtin_shufflevector) */
+#ifndef __clang__
+        const v4i pick = {0, 1, 2, 7};
+#endif
         for (int q = 0; q < 4; q++) {
             v4d xi = ld4(X[ij[k + (size_t)q][0]]), xj = ld4(X[ij[k + (size_t)q][1]]);
+#ifdef __clang__
+            d[q] = __builtin_shufflevector(xj - xi, xj + xi, 0, 1, 2, 7);
+#else
             d[q] = __builtin_shuffle(xj - xi, xj + xi, pick);
+#endif
         }
         v4d dx, dy, dz, rs;
         KFN(transpose4)(d[0], d[1], d[2], d[3], &dx, &dy, &dz, &rs);
