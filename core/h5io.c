@@ -351,15 +351,20 @@ hid_t h5io_mem_create(void)
     return f;
 }
 
+void h5io_dir_of(const char *path, char *dir, size_t n)
+{
+    snprintf(dir, n, "%s", path);
+    char *slash = strrchr(dir, '/');
+    if (slash)
+        slash[slash == dir ? 1 : 0] = 0; /* "/x" -> "/" */
+    else
+        snprintf(dir, n, ".");
+}
+
 static double free_bytes_of_dir(const char *path)
 {
     char dir[4096];
-    snprintf(dir, sizeof dir, "%s", path);
-    char *slash = strrchr(dir, '/');
-    if (slash)
-        slash[slash == dir ? 1 : 0] = 0;
-    else
-        snprintf(dir, sizeof dir, ".");
+    h5io_dir_of(path, dir, sizeof dir);
     struct statvfs v;
     if (statvfs(dir, &v))
         return 0;

@@ -48,4 +48,7 @@ int h5io_provenance(hid_t file);
 hid_t h5io_mem_create(void);
 int h5io_mem_commit(hid_t f, const char *path, char *err, size_t len);
 
+/* The folder of a file path into dir: "a/b.h5" -> "a", "/b.h5" -> "/", "b.h5" -> ".". */
+void h5io_dir_of(const char *path, char *dir, size_t n);
+
 #endif

@@ -255,12 +255,7 @@ static int fsync_path(const char *path)
 static void fsync_dir_of(const char *path)
 {
     char dir[4096];
-    snprintf(dir, sizeof dir, "%s", path);
-    char *slash = strrchr(dir, '/');
-    if (slash)
-        *slash = 0;
-    else
-        snprintf(dir, sizeof dir, ".");
+    h5io_dir_of(path, dir, sizeof dir);
     fsync_path(dir);
 }
 
