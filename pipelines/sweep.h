@@ -40,7 +40,9 @@ struct sw_plan {
     size_t n_seeds;
     double cycles;                   /* > 0 overrides [stop] cycles */
     int on_surface;                  /* -1 the scene's, 0 cycles, 1 surfaced */
+    int persist;                     /* > 0 overrides [stop] persist */
     double checkpoint_minutes;       /* < 0 the scene's */
+    double snapshot_every;           /* [output] snapshot_every of every run, cycles (0 none) */
     double rate;                     /* particle-steps per CPU-second for the estimate */
     int test_size;                   /* the tiny bed, a few cycles */
     int rescaled;                    /* beds = rescaled: dem_bed_rescale to each run's gravity */

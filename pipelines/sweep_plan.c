@@ -24,7 +24,8 @@
 /* ------------------------------------------------------------------ the table ----- */
 
 enum sw_key_id {
-    PK_NAME, PK_SCENE, PK_COMBINE, PK_SEEDS, PK_CYCLES, PK_STOP, PK_CKPT, PK_RATE, PK_BEDS,
+    PK_NAME, PK_SCENE, PK_COMBINE, PK_SEEDS, PK_CYCLES, PK_STOP, PK_PERSIST, PK_CKPT, PK_SNAP, PK_RATE,
+    PK_BEDS,
     AK_KEYS, AK_VALUES, N_PK
 };
 
@@ -46,8 +47,13 @@ static const struct plan_key plan_keys[N_PK] = {
     [PK_CYCLES] = {"plan", "cycles", "number", "the scene's", "[stop] cycles of every run"},
     [PK_STOP] = {"plan", "stop", "choice", "the scene's",
                  "cycles (run them all) or surfaced (stop once the intruder has surfaced)"},
+    [PK_PERSIST] = {"plan", "persist", "integer", "the scene's",
+                    "[stop] persist of every run: cycles in a row the surfacing test must hold"},
     [PK_CKPT] = {"plan", "checkpoint_minutes", "number", "5",
                  "[output] checkpoint_minutes of every run (0: only on SIGINT/SIGTERM)"},
+    [PK_SNAP] = {"plan", "snapshots", "number", "0",
+                 "[output] snapshot_every of every run, in cycles (0: no snapshots; the "
+                 "convection measure needs them)"},
     [PK_RATE] = {"plan", "rate", "number", "5.2e7",
                  "particle-steps per CPU-second for `sweep plan`'s estimate (recorded: the "
                  "default run on one core)"},
@@ -298,6 +304,19 @@ static int handler(void *user, const char *section, const char *name, const char
                 p->rescaled = 1;
             else
                 add_error(c, line, section, name, "expects poured or rescaled, got '%s'", value);
+            break;
+        case PK_PERSIST: {
+            uint64_t n;
+            if (pipeline_parse_u64("persist", value, 1, 1000000, &n, e, sizeof e))
+                add_error(c, line, section, name, "%s", e);
+            else
+                p->persist = (int)n;
+            break;
+        }
+        case PK_SNAP:
+            if (pipeline_parse_double("snapshots", value, 0, 1e9, &p->snapshot_every, e,
+                                      sizeof e))
+                add_error(c, line, section, name, "%s", e);
             break;
         case PK_RATE:
             if (pipeline_parse_double("rate", value, 1, 1e15, &p->rate, e, sizeof e))
@@ -581,7 +600,9 @@ int sw_plan_load(struct sw_plan *p, const char *path, int test_size, char *err, 
     }
     snprintf(p->base.name, sizeof p->base.name, "%s", p->name);
     p->base.numerics.threads = 1;
-    p->base.output.snapshot_every = 0;
+    p->base.output.snapshot_every = p->snapshot_every;
+    if (p->persist > 0)
+        p->base.stop.persist = p->persist;
     p->base.output.checkpoint_minutes = p->checkpoint_minutes;
     if (p->cycles > 0)
         p->base.stop.cycles = p->cycles;
