@@ -38,6 +38,7 @@ static void help(FILE *f)
         "       regolith sweep task DIR INDEX [--bed] [--chunk K]\n"
         "       regolith sweep status DIR\n"
         "       regolith sweep collect DIR\n"
+        "       regolith sweep plot DIR [-o FILE.png] [--x AXIS] [--y COLUMN] [--z COLUMN]\n"
         "       regolith sweep --keys\n"
         "\n"
         "A plan (INI) names a base scene and axes of scene keys; every combination (product or\n"
@@ -55,6 +56,7 @@ static void help(FILE *f)
         "  task     one array task: the bed INDEX (--bed) or the runs INDEX*K .. INDEX*K+K-1\n"
         "  status   exit 0 only when every run is done\n"
         "  collect  one row per run and one per point (mean +- se of the rise cycle)\n"
+        "  plot     a PNG figure of the table (see regolith sweep plot --help)\n"
         "  --test-size  the tiny bed (120 spheres) and at most 3 cycles: seconds a run\n"
         "\n"
         "example plan:\n"
@@ -777,5 +779,7 @@ int cmd_sweep(int argc, char **argv)
         return sweep_cmd_status(argc - 1, argv + 1);
     if (!strcmp(s, "collect"))
         return sweep_cmd_collect(argc - 1, argv + 1);
-    return usage_error("unknown sub-command '%s' (plan, run, task, status, collect)", s);
+    if (!strcmp(s, "plot")) /* sweep_plot.c */
+        return sweep_cmd_plot(argc - 1, argv + 1);
+    return usage_error("unknown sub-command '%s' (plan, run, task, status, collect, plot)", s);
 }

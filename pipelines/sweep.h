@@ -123,4 +123,7 @@ int sweep_execute(const char *plan_path, const char *dir, int jobs, int test_siz
                   const struct sw_slurm *so, const char *tag, struct sw_manifest *m,
                   int *submitted, int *n_bad);
 
+/* `regolith sweep plot DIR ...` (sweep_plot.c): argv[0] is "plot". Returns an exit code. */
+int sweep_cmd_plot(int argc, char **argv);
+
 #endif

@@ -1,0 +1,992 @@
+/* SPDX-License-Identifier: MIT
+ * `regolith sweep plot DIR`: one PNG figure of a collected sweep (DIR/sweep.tsv, the manifest,
+ * and DIR/summary.csv, the table `regolith sweep collect` writes), drawn with PLplot's pngcairo
+ * driver. What is drawn follows from the manifest:
+ *   - one axis that varies (or a zip plan, whose tied axes move together: the first one that
+ *     varies is the x axis): the column against the axis value, each seed's run as a small
+ *     point and the mean +- se over the point's runs (se = sd/sqrt(n), sd with n - 1) as a
+ *     marker with an error bar; with a second independent axis, one series per value of it;
+ *   - two axes that vary independently (a product plan): a map, one coloured cell per pair of
+ *     values with the mean printed in it, a colour bar with the column's units; cells whose
+ *     runs all did not surface are grey and say so, cells without a readable run say "—".
+ * The default column is the rise cycle (M14 D5), or the final intruder height when the plan
+ * stops by cycles ([stop] on_surface = false, M14 Fig. 5). A cycle column (any name with
+ * "cycle" in it but cycles_run) is censored: a run whose value is nan has not reached it and
+ * enters at its cycles run, a lower bound (drawn as an open triangle; a mean that contains one is
+ * a lower bound too, drawn open) - the same convention as points.csv (scaling_ensemble_compute's
+ * rise_cycle_censored). Other nan values (a column a run does not have) are left out.
+ * PLplot reports fatal errors through plexit(), which would exit(): the exit handler longjmps
+ * back here (the jump never leaves this file) and abort messages become our error text, as
+ * scaling/plot.c does for its own figures. Options follow cmd_sweep.c's style (one table below,
+ * parsed by cli.c's parser). */
+#include <errno.h>
+#include <math.h>
+#include <setjmp.h>
+#include <stdarg.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+#include <sys/stat.h>
+
+#include <plplot.h>
+
+#include "cli.h"
+#include "commands.h"
+#include "pipeline_util.h"
+#include "sweep_dir.h"
+
+_Static_assert(sizeof(PLFLT) == sizeof(double), "PLplot must be built with double PLFLT");
+
+/* ------------------------------------------------------------------ the table ----- */
+
+#define PT_MAX_COLS 128
+
+struct pt_table {
+    size_t n_cols, n_rows;
+    char names[PT_MAX_COLS][64];
+    int numeric[PT_MAX_COLS];       /* every value parses as a number (or nan) */
+    double *v;                      /* n_rows x n_cols, nan where not a number */
+    size_t *run;                    /* the manifest run of each row */
+    char version[64], revision[64]; /* regolith_version, git_revision of the first row */
+};
+
+static void pt_table_free(struct pt_table *t)
+{
+    free(t->v);
+    free(t->run);
+    memset(t, 0, sizeof *t);
+}
+
+static int pt_column(const struct pt_table *t, const char *name)
+{
+    for (size_t c = 0; c < t->n_cols; c++)
+        if (!strcmp(t->names[c], name))
+            return (int)c;
+    return -1;
+}
+
+static size_t split_csv(char *line, char **f, size_t cap)
+{
+    size_t n = 0;
+    line[strcspn(line, "\r\n")] = '\0';
+    for (char *s = line;; s++) {
+        char *e = strchr(s, ',');
+        if (n < cap)
+            f[n++] = s;
+        if (!e)
+            break;
+        *e = '\0';
+        s = e;
+    }
+    return n;
+}
+
+/* DIR/summary.csv, rows matched to the manifest's runs by run_id. 0 ok, else why. */
+static int pt_table_read(const struct sw_manifest *m, struct pt_table *t, char *why, size_t len)
+{
+    memset(t, 0, sizeof *t);
+    char path[SP_PATH + 32];
+    snprintf(path, sizeof path, "%s/summary.csv", m->dir);
+    FILE *f = fopen(path, "r");
+    if (!f) {
+        snprintf(why, len, "%s: cannot read (%s); run `regolith sweep collect %s` first", path,
+                 strerror(errno), m->dir);
+        return -1;
+    }
+    char *line = NULL;
+    size_t cap = 0;
+    char *fld[PT_MAX_COLS];
+    int rc = -1, c_id = -1, c_ver = -1, c_rev = -1;
+    if (getline(&line, &cap, f) < 0) {
+        snprintf(why, len, "%s: empty", path);
+        goto out;
+    }
+    t->n_cols = split_csv(line, fld, PT_MAX_COLS);
+    for (size_t c = 0; c < t->n_cols; c++) {
+        snprintf(t->names[c], sizeof t->names[c], "%s", fld[c]);
+        t->numeric[c] = 1;
+        if (!strcmp(fld[c], "run_id"))
+            c_id = (int)c;
+        else if (!strcmp(fld[c], "regolith_version"))
+            c_ver = (int)c;
+        else if (!strcmp(fld[c], "git_revision"))
+            c_rev = (int)c;
+    }
+    if (c_id < 0) {
+        snprintf(why, len, "%s: no run_id column: not a sweep table", path);
+        goto out;
+    }
+    size_t nr = m->n_runs ? m->n_runs : 1;
+    t->v = malloc(nr * t->n_cols * sizeof *t->v);
+    t->run = malloc(nr * sizeof *t->run);
+    if (!t->v || !t->run) {
+        snprintf(why, len, "out of memory");
+        goto out;
+    }
+    size_t lineno = 1;
+    while (getline(&line, &cap, f) > 0) {
+        lineno++;
+        if (line[0] == '\n' || line[0] == '\0')
+            continue;
+        size_t n = split_csv(line, fld, PT_MAX_COLS);
+        if (n != t->n_cols) {
+            snprintf(why, len, "%s:%zu: %zu fields, the header has %zu", path, lineno, n,
+                     t->n_cols);
+            goto out;
+        }
+        size_t r = t->n_rows;
+        if (r >= m->n_runs) {
+            snprintf(why, len, "%s:%zu: more rows than the manifest's %zu runs", path, lineno,
+                     m->n_runs);
+            goto out;
+        }
+        size_t k = r; /* rows are in manifest order; search only when they are not */
+        if (strcmp(m->runs[k].id, fld[c_id]))
+            for (k = 0; k < m->n_runs && strcmp(m->runs[k].id, fld[c_id]); k++)
+                ;
+        if (k == m->n_runs) {
+            snprintf(why, len, "%s:%zu: run %s is not in %s/sweep.tsv", path, lineno, fld[c_id],
+                     m->dir);
+            goto out;
+        }
+        t->run[r] = k;
+        for (size_t c = 0; c < n; c++) {
+            char *end;
+            errno = 0;
+            double x = strtod(fld[c], &end);
+            if (end == fld[c] || *end) {
+                x = NAN;
+                if (fld[c][0])
+                    t->numeric[c] = 0;
+            }
+            t->v[r * t->n_cols + c] = x;
+        }
+        if (!r && c_ver >= 0)
+            snprintf(t->version, sizeof t->version, "%s", fld[c_ver]);
+        if (!r && c_rev >= 0)
+            snprintf(t->revision, sizeof t->revision, "%s", fld[c_rev]);
+        t->n_rows++;
+    }
+    if (!t->n_rows) {
+        snprintf(why, len, "%s: no rows", path);
+        goto out;
+    }
+    rc = 0;
+out:
+    free(line);
+    fclose(f);
+    return rc;
+}
+
+/* ------------------------------------------------------------------ axes, columns ----- */
+
+struct pt_axis {
+    size_t index;          /* manifest axis */
+    size_t n;              /* distinct values, in plan order */
+    const char *value[4096];
+    double x[4096];        /* the value as a number, or its position 1..n */
+    int numeric;
+    char label[256];
+};
+
+static size_t value_index(const struct pt_axis *a, const char *v)
+{
+    for (size_t i = 0; i < a->n; i++)
+        if (!strcmp(a->value[i], v))
+            return i;
+    return (size_t)-1;
+}
+
+struct unit_ctx {
+    char key[64];
+    char unit[32];
+};
+
+static int find_unit(void *ctx, const struct dem_scene_key *k)
+{
+    struct unit_ctx *u = ctx;
+    char full[96];
+    snprintf(full, sizeof full, "%s.%s", k->section, k->key);
+    if (strcmp(full, u->key))
+        return 0;
+    snprintf(u->unit, sizeof u->unit, "%s", k->unit ? k->unit : "");
+    return 1;
+}
+
+static void axis_fill(const struct sw_manifest *m, size_t a, const struct dem_scene *s,
+                      struct pt_axis *ax)
+{
+    memset(ax, 0, sizeof *ax);
+    ax->index = a;
+    for (size_t i = 0; i < m->n_runs && ax->n < 4096; i++)
+        if (value_index(ax, m->runs[i].values[a]) == (size_t)-1)
+            ax->value[ax->n++] = m->runs[i].values[a];
+    ax->numeric = 1;
+    for (size_t i = 0; i < ax->n; i++) {
+        char *end;
+        ax->x[i] = strtod(ax->value[i], &end);
+        if (end == ax->value[i] || *end || !isfinite(ax->x[i]))
+            ax->numeric = 0;
+    }
+    if (!ax->numeric)
+        for (size_t i = 0; i < ax->n; i++)
+            ax->x[i] = (double)(i + 1);
+    struct unit_ctx u = {.unit = ""};
+    const char *keys = m->axis_keys[a];
+    size_t n_keys = 1;
+    for (const char *c = keys; *c; c++)
+        n_keys += *c == ',';
+    snprintf(u.key, sizeof u.key, "%.*s", (int)strcspn(keys, ","), keys);
+    if (s)
+        dem_scene_each(s, find_unit, &u);
+    char more[32] = "";
+    if (n_keys > 1)
+        snprintf(more, sizeof more, " (+%zu tied)", n_keys - 1);
+    snprintf(ax->label, sizeof ax->label, "%s: %s%s [%s]", m->axis_name[a], u.key, more,
+             u.unit[0] && strcmp(u.unit, "-") ? u.unit : "-");
+}
+
+/* The axis named by text: its name in the plan, or one of its keys. -1 if none. */
+static int axis_find(const struct sw_manifest *m, const char *text)
+{
+    for (size_t a = 0; a < m->n_axes; a++) {
+        if (!strcmp(m->axis_name[a], text))
+            return (int)a;
+        char buf[512];
+        snprintf(buf, sizeof buf, "%s", m->axis_keys[a]);
+        for (char *sv = NULL, *k = strtok_r(buf, ",", &sv); k; k = strtok_r(NULL, ",", &sv))
+            if (!strcmp(k, text))
+                return (int)a;
+    }
+    return -1;
+}
+
+static size_t axis_distinct(const struct sw_manifest *m, size_t a)
+{
+    struct pt_axis *ax = malloc(sizeof *ax);
+    if (!ax)
+        return 0;
+    axis_fill(m, a, NULL, ax);
+    size_t n = ax->n;
+    free(ax);
+    return n;
+}
+
+/* Axes a and b vary independently: every pair of their values occurs (a product plan). */
+static int axes_independent(const struct sw_manifest *m, size_t a, size_t b)
+{
+    size_t na = axis_distinct(m, a), nb = axis_distinct(m, b);
+    if (na < 2 || nb < 2)
+        return 0;
+    size_t pairs = 0;
+    for (size_t i = 0; i < m->n_runs; i++) {
+        size_t j = 0;
+        while (j < i && (strcmp(m->runs[j].values[a], m->runs[i].values[a]) ||
+                         strcmp(m->runs[j].values[b], m->runs[i].values[b])))
+            j++;
+        pairs += j == i;
+    }
+    return pairs == na * nb;
+}
+
+struct pt_colinfo {
+    const char *name, *label, *unit;
+};
+
+static const struct pt_colinfo known_cols[] = {
+    {"rise_cycle", "rise cycle", "cycles"},
+    {"rise_cycle_phase2", "rise cycle at test phase 2", "cycles"},
+    {"rise_cycle_phase3", "rise cycle at test phase 3", "cycles"},
+    {"rise_cycle_phase4", "rise cycle at test phase 4", "cycles"},
+    {"rise_time_s", "rise time", "s"},
+    {"rise_speed_cm_s", "rise speed", "cm/s"},
+    {"final_intruder_z_cm", "final intruder height z_l", "cm"},
+    {"bed_depth_cm", "bed depth", "cm"},
+    {"cycles_run", "cycles run", "cycles"},
+    {"run_time_s", "run time", "s"},
+    {"particle_steps_per_s", "particle-steps per second", "1/s"},
+    {"surfaced", "surfaced fraction", "-"},
+};
+
+static void column_label(const char *name, char *out, size_t len)
+{
+    for (size_t i = 0; i < sizeof known_cols / sizeof known_cols[0]; i++)
+        if (!strcmp(known_cols[i].name, name)) {
+            snprintf(out, len, "%s [%s]", known_cols[i].label, known_cols[i].unit);
+            return;
+        }
+    /* another family of columns: the unit from the name's CGS suffix */
+    size_t n = strlen(name);
+    const char *unit = "-";
+    if (n > 5 && !strcmp(name + n - 5, "_cm_s"))
+        unit = "cm/s";
+    else if (n > 6 && !strcmp(name + n - 6, "_cm_s2"))
+        unit = "cm/s²";
+    else if (n > 3 && !strcmp(name + n - 3, "_cm"))
+        unit = "cm";
+    else if (n > 2 && !strcmp(name + n - 2, "_s"))
+        unit = "s";
+    else if (strstr(name, "cycle"))
+        unit = "cycles";
+    snprintf(out, len, "%.63s [%s]", name, unit);
+}
+
+/* A cycle column whose nan means "not reached": entered at cycles_run, a lower bound. */
+static int censored_column(const char *name)
+{
+    return strstr(name, "cycle") && strcmp(name, "cycles_run");
+}
+
+/* ------------------------------------------------------------------ PLplot guard ----- */
+
+static jmp_buf plot_jump;
+static char plot_message[256];
+
+static int on_plexit(PLCHAR_VECTOR message)
+{
+    snprintf(plot_message, sizeof plot_message, "%s", message ? message : "");
+    longjmp(plot_jump, 1);
+}
+
+static void on_plabort(PLCHAR_VECTOR message)
+{
+    if (!plot_message[0])
+        snprintf(plot_message, sizeof plot_message, "%s", message ? message : "");
+}
+
+/* ------------------------------------------------------------------ the figure ----- */
+
+enum { COL_BG = 0, COL_FG = 1, COL_GRID = 2, COL_GREY = 3, COL_NOSURF = 4, COL_SERIES = 5,
+       N_SERIES = 8 };
+static const unsigned char series_rgb[N_SERIES][3] = {
+    {31, 119, 180}, {214, 39, 40}, {44, 160, 44},   {148, 103, 189},
+    {255, 127, 14}, {23, 190, 207}, {140, 86, 75}, {227, 119, 194}};
+
+struct pt_cell {            /* the runs of one point (1-D) or one cell (map) */
+    size_t n, n_cens, n_missing;
+    double mean, se, lo, hi;
+};
+
+struct pt_figure {
+    const struct sw_manifest *m;
+    const struct pt_table *t;
+    int col, c_cycles, c_surf, censor;
+    int map;
+    struct pt_axis *xa, *ya;        /* ya: the map's vertical axis, or the series axis (1-D) */
+    char col_label[160], title[200], footer[400], note[200];
+    int width, height;
+};
+
+static double run_value(const struct pt_figure *F, size_t r, int *cens, int *missing)
+{
+    const struct pt_table *t = F->t;
+    double v = t->v[r * t->n_cols + (size_t)F->col];
+    double cyc = F->c_cycles >= 0 ? t->v[r * t->n_cols + (size_t)F->c_cycles] : NAN;
+    *cens = 0;
+    *missing = 0;
+    if (F->c_cycles >= 0 && isnan(cyc)) { /* no readable run file */
+        *missing = 1;
+        return NAN;
+    }
+    if (isnan(v) && F->censor) {
+        *cens = 1;
+        return cyc;
+    }
+    if (isnan(v))
+        *missing = 1;
+    return v;
+}
+
+/* The runs r with xa value ix and (when ya) ya value iy, pooled. */
+static void cell_stats(const struct pt_figure *F, size_t ix, size_t iy, int use_y,
+                       struct pt_cell *c)
+{
+    memset(c, 0, sizeof *c);
+    double sum = 0, sum2 = 0;
+    c->lo = INFINITY;
+    c->hi = -INFINITY;
+    for (size_t r = 0; r < F->t->n_rows; r++) {
+        const struct sw_mrun *run = &F->m->runs[F->t->run[r]];
+        if (value_index(F->xa, run->values[F->xa->index]) != ix)
+            continue;
+        if (use_y && value_index(F->ya, run->values[F->ya->index]) != iy)
+            continue;
+        int cens, miss;
+        double v = run_value(F, r, &cens, &miss);
+        if (miss) {
+            c->n_missing++;
+            continue;
+        }
+        c->n++;
+        c->n_cens += (size_t)cens;
+        sum += v;
+        if (v < c->lo)
+            c->lo = v;
+        if (v > c->hi)
+            c->hi = v;
+    }
+    c->mean = c->n ? sum / (double)c->n : NAN;
+    for (size_t r = 0; r < F->t->n_rows && c->n > 1; r++) {
+        const struct sw_mrun *run = &F->m->runs[F->t->run[r]];
+        if (value_index(F->xa, run->values[F->xa->index]) != ix ||
+            (use_y && value_index(F->ya, run->values[F->ya->index]) != iy))
+            continue;
+        int cens, miss;
+        double v = run_value(F, r, &cens, &miss);
+        if (!miss)
+            sum2 += (v - c->mean) * (v - c->mean);
+    }
+    c->se = c->n > 1 ? sqrt(sum2 / (double)(c->n - 1)) / sqrt((double)c->n) : NAN;
+}
+
+static void page_begin(const char *path, int w, int h)
+{
+    char geometry[32];
+    snprintf(geometry, sizeof geometry, "%dx%d", w, h);
+    PLINT strm;
+    plmkstrm(&strm);
+    plsdev("pngcairo");
+    plsfnam(path);
+    plsetopt("geometry", geometry);
+    plscmap0n(16);
+    plscol0(COL_BG, 255, 255, 255);
+    plscol0(COL_FG, 0, 0, 0);
+    plscol0(COL_GRID, 215, 215, 215);
+    plscol0(COL_GREY, 120, 120, 120);
+    plscol0(COL_NOSURF, 200, 200, 200);
+    for (int i = 0; i < N_SERIES; i++)
+        plscol0(COL_SERIES + i, series_rgb[i][0], series_rgb[i][1], series_rgb[i][2]);
+    /* cmap1 for the map: dark blue - teal - green - yellow (readable in grey scale too) */
+    PLFLT pos[4] = {0, 0.35, 0.7, 1}, r[4] = {0.27, 0.13, 0.37, 0.99},
+          g[4] = {0.0, 0.57, 0.79, 0.91}, b[4] = {0.33, 0.55, 0.35, 0.14};
+    plscmap1n(256);
+    plscmap1l(1, 4, pos, r, g, b, NULL);
+    plinit();
+    pladv(0);
+}
+
+static void page_text(const struct pt_figure *F)
+{
+    plvpor(0, 1, 0, 1);
+    plwind(0, 1, 0, 1);
+    plcol0(COL_FG);
+    plschr(0, 1.25);
+    plptex(0.5, 0.955, 1, 0, 0.5, F->title);
+    plschr(0, 0.75);
+    plcol0(COL_GREY);
+    plptex(0.01, 0.015, 1, 0, 0, F->footer);
+    if (F->note[0])
+        plptex(0.99, 0.015, 1, 0, 1, F->note);
+    plcol0(COL_FG);
+    plschr(0, 1.0);
+}
+
+static void symbol_at(double x, double y, PLINT code, double scale)
+{
+    plssym(0, scale);
+    plpoin(1, &x, &y, code);
+}
+
+static void draw_line_plot(const struct pt_figure *F)
+{
+    const struct pt_axis *xa = F->xa, *sa = F->ya;
+    size_t ns = sa ? sa->n : 1;
+    double x0 = INFINITY, x1 = -INFINITY, y0 = INFINITY, y1 = -INFINITY;
+    for (size_t i = 0; i < xa->n; i++) {
+        x0 = fmin(x0, xa->x[i]);
+        x1 = fmax(x1, xa->x[i]);
+    }
+    for (size_t r = 0; r < F->t->n_rows; r++) {
+        int cens, miss;
+        double v = run_value(F, r, &cens, &miss);
+        if (!miss) {
+            y0 = fmin(y0, v);
+            y1 = fmax(y1, v);
+        }
+    }
+    if (!isfinite(y0)) /* nothing to draw: an empty frame that says so */
+        y0 = 0, y1 = 1;
+    double dx = x1 > x0 ? x1 - x0 : 1, dy = y1 > y0 ? y1 - y0 : fabs(y0) > 0 ? fabs(y0) : 1;
+    double step = xa->n > 1 ? dx / (double)(xa->n - 1) : dx;
+    double mx = 0.08 * dx + (ns > 1 ? 0.2 * step : 0);
+    plvpor(0.10, ns > 1 ? 0.84 : 0.95, 0.14, 0.89);
+    plwind(x0 - mx, x1 + mx, y0 - 0.1 * dy, y1 + 0.12 * dy);
+    plcol0(COL_GRID);
+    plbox("g", 0, 0, "g", 0, 0);
+    plcol0(COL_FG);
+    plbox(xa->numeric ? "bcnst" : "bc", 0, 0, "bcnstv", 0, 0);
+    if (!xa->numeric)
+        for (size_t i = 0; i < xa->n; i++) {
+            double pos = (xa->x[i] - (x0 - mx)) / (dx + 2 * mx);
+            plmtex("b", 1.6, pos, 0.5, xa->value[i][0] ? xa->value[i] : "\"\"");
+        }
+    pllab(xa->label, F->col_label, "");
+    for (size_t s = 0; s < ns; s++) {
+        PLINT colour = COL_SERIES + (PLINT)(s % N_SERIES);
+        double off = ns > 1 ? (((double)s + 0.5) / (double)ns - 0.5) * 0.3 * step : 0;
+        double lx[4096], ly[4096];
+        size_t nl = 0;
+        /* each run */
+        for (size_t r = 0; r < F->t->n_rows; r++) {
+            const struct sw_mrun *run = &F->m->runs[F->t->run[r]];
+            if (sa && value_index(sa, run->values[sa->index]) != s)
+                continue;
+            size_t ix = value_index(xa, run->values[xa->index]);
+            int cens, miss;
+            double v = run_value(F, r, &cens, &miss);
+            if (miss || ix == (size_t)-1)
+                continue;
+            double jit = ((double)(run->seed_index % 7) - 3) * 0.012 * step;
+            plcol0(cens ? COL_GREY : colour);
+            symbol_at(xa->x[ix] + off + jit, v, cens ? 7 : 17, cens ? 1.3 : 1.0);
+        }
+        /* mean +- se per point */
+        for (size_t ix = 0; ix < xa->n; ix++) {
+            struct pt_cell c;
+            cell_stats(F, ix, s, sa != NULL, &c);
+            if (!c.n)
+                continue;
+            double x = xa->x[ix] + off;
+            plcol0(colour);
+            if (isfinite(c.se) && c.se > 0) {
+                double ylo = c.mean - c.se, yhi = c.mean + c.se;
+                plwidth(1.6);
+                plerry(1, &x, &ylo, &yhi);
+                plwidth(1.0);
+            }
+            symbol_at(x, c.mean, c.n_cens ? 4 : 9, c.n_cens ? 1.6 : 1.3);
+            lx[nl] = x;
+            ly[nl++] = c.mean;
+        }
+        if (nl > 1) {
+            plcol0(colour);
+            pllsty(2);
+            plline((PLINT)nl, lx, ly);
+            pllsty(1);
+        }
+    }
+    /* legend: symbols, then the series */
+    plvpor(0, 1, 0, 1);
+    plwind(0, 1, 0, 1);
+    plschr(0, 0.8);
+    double lx0 = 0.11, ly0 = 0.915;
+    plcol0(COL_FG);
+    symbol_at(lx0, ly0, 9, 1.3);
+    plptex(lx0 + 0.02, ly0 - 0.005, 1, 0, 0, "mean ± se");
+    symbol_at(lx0 + 0.14, ly0, 17, 1.0);
+    plptex(lx0 + 0.16, ly0 - 0.005, 1, 0, 0, "each run (seed)");
+    if (F->censor) {
+        plcol0(COL_GREY);
+        symbol_at(lx0 + 0.33, ly0, 7, 1.3);
+        plcol0(COL_FG);
+        plptex(lx0 + 0.35, ly0 - 0.005, 1, 0, 0, "not surfaced (≥ cycles run)");
+        symbol_at(lx0 + 0.62, ly0, 4, 1.3);
+        plptex(lx0 + 0.64, ly0 - 0.005, 1, 0, 0, "mean is a lower bound");
+    }
+    if (ns > 1) {
+        plptex(0.86, 0.87, 1, 0, 0, F->m->axis_name[sa->index]);
+        for (size_t s = 0; s < ns && s < 24; s++) {
+            double y = 0.83 - 0.035 * (double)s;
+            plcol0(COL_SERIES + (PLINT)(s % N_SERIES));
+            symbol_at(0.87, y + 0.005, 9, 1.3);
+            plcol0(COL_FG);
+            plptex(0.885, y, 1, 0, 0, sa->value[s][0] ? sa->value[s] : "\"\"");
+        }
+    }
+    plschr(0, 1.0);
+}
+
+static void draw_map(const struct pt_figure *F)
+{
+    const struct pt_axis *xa = F->xa, *ya = F->ya;
+    size_t nx = xa->n, ny = ya->n;
+    struct pt_cell *cells = calloc(nx * ny, sizeof *cells);
+    if (!cells) {
+        snprintf(plot_message, sizeof plot_message, "out of memory");
+        return;
+    }
+    double z0 = INFINITY, z1 = -INFINITY;
+    for (size_t i = 0; i < nx; i++)
+        for (size_t j = 0; j < ny; j++) {
+            struct pt_cell *c = &cells[i * ny + j];
+            cell_stats(F, i, j, 1, c);
+            if (c->n && c->n_cens < c->n) {
+                z0 = fmin(z0, c->mean);
+                z1 = fmax(z1, c->mean);
+            }
+        }
+    if (!isfinite(z0))
+        z0 = 0, z1 = 1;
+    if (z1 <= z0)
+        z1 = z0 + (fabs(z0) > 0 ? 0.05 * fabs(z0) : 1), z0 -= z1 - z0 - (z1 - z0) / 2;
+    plvpor(0.12, 0.82, 0.13, 0.89);
+    plwind(0.5, (double)nx + 0.5, 0.5, (double)ny + 0.5);
+    double csize = fmin(1.0, 7.0 / (double)(nx > ny ? nx : ny) + 0.3);
+    for (size_t i = 0; i < nx; i++)
+        for (size_t j = 0; j < ny; j++) {
+            const struct pt_cell *c = &cells[i * ny + j];
+            double x = (double)i + 1, y = (double)j + 1;
+            double px[4] = {x - 0.5, x + 0.5, x + 0.5, x - 0.5},
+                   py[4] = {y - 0.5, y - 0.5, y + 0.5, y + 0.5};
+            char text[96], text2[96] = "";
+            int dark = 0;
+            if (!c->n) {
+                plcol0(COL_BG);
+                snprintf(text, sizeof text, "—");
+                snprintf(text2, sizeof text2, "no run file");
+            } else if (c->n_cens == c->n) {
+                plcol0(COL_NOSURF);
+                snprintf(text, sizeof text, "not surfaced");
+                snprintf(text2, sizeof text2, "(≥ %.4g)", c->mean);
+            } else {
+                double frac = (c->mean - z0) / (z1 - z0);
+                plcol1(frac);
+                dark = frac < 0.45;
+                snprintf(text, sizeof text, "%s%.4g", c->n_cens ? "≥ " : "", c->mean);
+                if (c->n > 1 && isfinite(c->se))
+                    snprintf(text2, sizeof text2, "± %.2g (n = %zu)", c->se, c->n);
+            }
+            plfill(4, px, py);
+            plcol0(COL_GREY);
+            plline(4, px, py);
+            plcol0(dark ? COL_BG : COL_FG);
+            plschr(0, csize);
+            plptex(x, y + (text2[0] ? 0.08 : -0.03), 1, 0, 0.5, text);
+            if (text2[0]) {
+                plschr(0, 0.75 * csize);
+                plptex(x, y - 0.18, 1, 0, 0.5, text2);
+            }
+        }
+    plschr(0, 1.0);
+    plcol0(COL_FG);
+    plbox("bc", 0, 0, "bc", 0, 0);
+    for (size_t i = 0; i < nx; i++)
+        plmtex("b", 1.5, ((double)i + 0.5) / (double)nx, 0.5,
+               xa->value[i][0] ? xa->value[i] : "\"\"");
+    for (size_t j = 0; j < ny; j++)
+        plmtex("lv", 0.8, ((double)j + 0.5) / (double)ny, 1.0,
+               ya->value[j][0] ? ya->value[j] : "\"\"");
+    plmtex("b", 3.2, 0.5, 0.5, xa->label);
+    plmtex("l", 5.0, 0.5, 0.5, ya->label);
+    /* colour bar */
+    plvpor(0.86, 0.885, 0.13, 0.89);
+    plwind(0, 1, z0, z1);
+    for (int k = 0; k < 128; k++) {
+        double a = z0 + (z1 - z0) * k / 128.0, b = z0 + (z1 - z0) * (k + 1) / 128.0;
+        double px[4] = {0, 1, 1, 0}, py[4] = {a, a, b, b};
+        plcol1((k + 0.5) / 128.0);
+        plfill(4, px, py);
+    }
+    plcol0(COL_FG);
+    plbox("bc", 0, 0, "bcmstv", 0, 0);
+    plmtex("r", 5.0, 0.5, 0.5, F->col_label);
+    free(cells);
+}
+
+static int draw_figure(const char *path, const struct pt_figure *F, char *why, size_t len)
+{
+    if (!scaling_plot_available()) {
+        snprintf(why, len, "PLplot has no pngcairo driver (Debian package plplot-driver-cairo; "
+                           ".ci/install-deps installs it)");
+        return -1;
+    }
+    plot_message[0] = '\0';
+    plsexit(on_plexit);
+    plsabort(on_plabort);
+    if (setjmp(plot_jump)) {
+        snprintf(why, len, "%s: PLplot: %s", path, plot_message);
+        return -1;
+    }
+    page_begin(path, F->width, F->height);
+    if (F->map)
+        draw_map(F);
+    else
+        draw_line_plot(F);
+    page_text(F);
+    plend1();
+    if (plot_message[0]) {
+        snprintf(why, len, "%s: PLplot: %s", path, plot_message);
+        return -1;
+    }
+    return 0;
+}
+
+/* ------------------------------------------------------------------ the command ----- */
+
+enum { OPT_PLOT_X = 256, OPT_PLOT_Y, OPT_PLOT_Z, OPT_PLOT_WIDTH, OPT_PLOT_HEIGHT };
+static const struct cli_option plot_opts[] = {
+    {"output", 'o', "FILE.png", 'o', "@file"},
+    {"x", 0, "AXIS", OPT_PLOT_X, NULL},
+    {"y", 0, "COLUMN|AXIS", OPT_PLOT_Y, NULL},
+    {"z", 0, "COLUMN", OPT_PLOT_Z, NULL},
+    {"width", 0, "W", OPT_PLOT_WIDTH, NULL},
+    {"height", 0, "H", OPT_PLOT_HEIGHT, NULL},
+    {"help", 'h', NULL, 'h', NULL},
+    {0},
+};
+/* Kept here until `sweep`'s sub-commands have their tables in cli.c; it is then one entry there. */
+static const struct cli_command plot_command = {"sweep plot", plot_opts, "@file"};
+
+static void plot_help(FILE *f)
+{
+    fputs("usage: regolith sweep plot DIR [-o FILE.png] [--x AXIS] [--y COLUMN|AXIS] [--z COLUMN]\n"
+          "                           [--width W] [--height H]\n"
+          "\n"
+          "One PNG figure of a collected sweep (DIR/sweep.tsv and DIR/summary.csv; run\n"
+          "`regolith sweep collect DIR` first). Default: DIR/plot.png, 1000 x 750 pixels.\n"
+          "  one axis varies (or a zip plan: the first tied axis that varies): COLUMN against\n"
+          "      the axis value, each run a small point, mean +- se over the runs an error bar\n"
+          "  two axes vary independently: a map of COLUMN (the mean in each cell, a colour bar)\n"
+          "  --x AXIS       the horizontal axis: an axis name of the plan or one of its keys\n"
+          "  --y COLUMN     plot this column of summary.csv against --x (with a second\n"
+          "                 independent axis: one series per value of it)\n"
+          "  --y AXIS       the map's vertical axis\n"
+          "  --z COLUMN     the map's value (forces a map)\n"
+          "The default column is rise_cycle, or final_intruder_z_cm when the plan stops by\n"
+          "cycles. A cycle column's nan (did not surface) enters at the run's cycles_run, a\n"
+          "lower bound, drawn open.\n"
+          "\n"
+          "example: regolith sweep plot results/eps -o eps.png --y rise_speed_cm_s\n"
+          "exit codes: 0 ok, 1 the figure could not be drawn, 2 usage error (an unknown axis or\n"
+          "column is named with the ones there are)\n",
+          f);
+}
+
+__attribute__((format(printf, 1, 2))) static int plot_usage(const char *fmt, ...)
+{
+    va_list ap;
+    va_start(ap, fmt);
+    fprintf(stderr, "regolith sweep plot: ");
+    vfprintf(stderr, fmt, ap);
+    fprintf(stderr, "\n(see regolith sweep plot --help)\n");
+    va_end(ap);
+    return EXIT_USAGE;
+}
+
+static void list_axes(const struct sw_manifest *m, char *out, size_t len)
+{
+    size_t u = 0;
+    out[0] = '\0';
+    for (size_t a = 0; a < m->n_axes && u < len; a++)
+        u += (size_t)snprintf(out + u, len - u, "%s%s (%s)", a ? ", " : "", m->axis_name[a],
+                              m->axis_keys[a]);
+}
+
+static void list_columns(const struct pt_table *t, char *out, size_t len)
+{
+    size_t u = 0;
+    out[0] = '\0';
+    for (size_t c = 0; c < t->n_cols && u < len; c++)
+        if (t->numeric[c] && strcmp(t->names[c], "seed") && !strchr(t->names[c], '.'))
+            u += (size_t)snprintf(out + u, len - u, "%s%s", u ? ", " : "", t->names[c]);
+}
+
+static int parse_size(const char *opt, const char *v, int *out)
+{
+    uint64_t n;
+    char e[256];
+    if (pipeline_parse_u64(opt, v, 150, 10000, &n, e, sizeof e)) {
+        fprintf(stderr, "regolith sweep plot: %s\n", e);
+        return -1;
+    }
+    *out = (int)n;
+    return 0;
+}
+
+int sweep_cmd_plot(int argc, char **argv)
+{
+    const char *out = NULL, *xo = NULL, *yo = NULL, *zo = NULL, *val;
+    int width = 1000, height = 750;
+    struct cli_parser cp;
+    cli_begin(&cp, "sweep", argc, argv);
+    cp.cmd = &plot_command;
+    for (int id; (id = cli_next(&cp, &val)) != CLI_END;) {
+        switch (id) {
+        case 'h':
+            plot_help(stdout);
+            return EXIT_OK;
+        case 'o': out = val; break;
+        case OPT_PLOT_X: xo = val; break;
+        case OPT_PLOT_Y: yo = val; break;
+        case OPT_PLOT_Z: zo = val; break;
+        case OPT_PLOT_WIDTH:
+            if (parse_size("--width", val, &width))
+                return EXIT_USAGE;
+            break;
+        case OPT_PLOT_HEIGHT:
+            if (parse_size("--height", val, &height))
+                return EXIT_USAGE;
+            break;
+        default:
+            return EXIT_USAGE;
+        }
+    }
+    if (optind != argc - 1)
+        return plot_usage("give one sweep folder%s%s", optind < argc ? ", got more: " : "",
+                          optind < argc ? argv[argc - 1] : "");
+    const char *dir = argv[optind];
+    static char out_buf[SP_PATH + 16];
+    if (!out) {
+        snprintf(out_buf, sizeof out_buf, "%s/plot.png", dir);
+        out = out_buf;
+    }
+    size_t ol = strlen(out);
+    if (ol < 5 || strcmp(out + ol - 4, ".png"))
+        return plot_usage("-o %s: the figure is a PNG file (FILE.png)", out);
+    FILE *of = fopen(out, "rb");
+    if (of) { /* replace only a PNG file: never a table or a run file given by mistake */
+        unsigned char sig[8] = {0};
+        size_t got = fread(sig, 1, 8, of);
+        fclose(of);
+        if (got && (got < 8 || memcmp(sig, "\x89PNG\r\n\x1a\n", 8)))
+            return plot_usage("-o %s exists and is not a PNG file; not replacing it", out);
+    }
+    static struct sw_manifest m;
+    char why[4096];
+    int rc = sw_manifest_read(dir, &m, why, sizeof why);
+    if (rc) {
+        fprintf(stderr, "regolith sweep plot: %s\n", why);
+        return EXIT_USAGE;
+    }
+    static struct pt_table t;
+    static struct pt_axis xa, ya;
+    static struct pt_figure F;
+    memset(&F, 0, sizeof F);
+    int ret = EXIT_USAGE;
+    if (pt_table_read(&m, &t, why, sizeof why)) {
+        fprintf(stderr, "regolith sweep plot: %s\n", why);
+        sw_manifest_free(&m);
+        return EXIT_USAGE;
+    }
+    /* the first run's scene: units of the axis keys and the stop rule */
+    static struct dem_scene scene;
+    int have_scene = 0, on_surface = 1;
+    {
+        struct sw_paths ps;
+        sw_paths(dir, m.runs[0].id, 0, &ps);
+        char err[2048];
+        if (dem_scene_load(&scene, ps.scene, err, sizeof err) == DEM_OK) {
+            have_scene = 1;
+            on_surface = scene.stop.on_surface;
+        }
+    }
+    char names[4096];
+    int ax = -1, ay = -1;
+    if (xo && (ax = axis_find(&m, xo)) < 0) {
+        list_axes(&m, names, sizeof names);
+        ret = plot_usage("--x %s: not an axis of this sweep (axes: %s)", xo, names);
+        goto out;
+    }
+    int ycol = -1;
+    if (yo) {
+        ycol = pt_column(&t, yo);
+        if (ycol < 0 || !t.numeric[ycol] || strchr(yo, '.'))
+            ycol = -1;
+        if (ycol < 0 && (ay = axis_find(&m, yo)) < 0) {
+            list_columns(&t, names, sizeof names);
+            size_t u = strlen(names);
+            snprintf(names + u, sizeof names - u, "; or for a map's vertical axis: ");
+            u = strlen(names);
+            list_axes(&m, names + u, sizeof names - u);
+            ret = plot_usage("--y %s: not a numeric column of summary.csv nor an axis (columns: "
+                             "%s)",
+                             yo, names);
+            goto out;
+        }
+    }
+    if (zo) {
+        int zc = pt_column(&t, zo);
+        if (zc < 0 || !t.numeric[zc] || strchr(zo, '.')) {
+            list_columns(&t, names, sizeof names);
+            ret = plot_usage("--z %s: not a numeric column of summary.csv (columns: %s)", zo,
+                             names);
+            goto out;
+        }
+        if (ycol >= 0) {
+            ret = plot_usage("--y %s is a column and --z %s another: a map's --y is an axis", yo,
+                             zo);
+            goto out;
+        }
+        ycol = zc;
+    }
+    /* the horizontal axis: the first that varies */
+    if (ax < 0)
+        for (size_t a = 0; a < m.n_axes && ax < 0; a++)
+            if (axis_distinct(&m, a) > 1)
+                ax = (int)a;
+    if (ax < 0)
+        ax = 0;
+    if (ay == ax) {
+        ret = plot_usage("--x %s and --y %s are the same axis", xo ? xo : "", yo);
+        goto out;
+    }
+    /* the second independent axis, for a map or for series */
+    if (ay >= 0 && !axes_independent(&m, (size_t)ax, (size_t)ay)) {
+        ret = plot_usage("--y %s does not vary independently of %s (a zip plan's tied axes, or "
+                         "one value): no map",
+                         yo, m.axis_name[ax]);
+        goto out;
+    }
+    if (ay < 0)
+        for (size_t a = 0; a < m.n_axes && ay < 0; a++)
+            if ((int)a != ax && axes_independent(&m, (size_t)ax, a))
+                ay = (int)a;
+    if (zo && ay < 0) {
+        ret = plot_usage("--z %s: a map needs two axes that vary independently; this sweep has "
+                         "one",
+                         zo);
+        goto out;
+    }
+    F.map = ay >= 0 && (zo || !yo || ycol < 0);
+    if (ycol < 0) {
+        const char *def = on_surface ? "rise_cycle" : "final_intruder_z_cm";
+        ycol = pt_column(&t, def);
+        if (ycol < 0) {
+            fprintf(stderr, "regolith sweep plot: %s/summary.csv has no %s column\n", dir, def);
+            ret = EXIT_USAGE;
+            goto out;
+        }
+    }
+    axis_fill(&m, (size_t)ax, have_scene ? &scene : NULL, &xa);
+    if (ay >= 0)
+        axis_fill(&m, (size_t)ay, have_scene ? &scene : NULL, &ya);
+    F.m = &m;
+    F.t = &t;
+    F.col = ycol;
+    F.c_cycles = pt_column(&t, "cycles_run");
+    F.c_surf = pt_column(&t, "surfaced");
+    F.censor = censored_column(t.names[ycol]) && F.c_cycles >= 0;
+    F.xa = &xa;
+    F.ya = ay >= 0 ? &ya : NULL;
+    F.width = width;
+    F.height = height;
+    column_label(t.names[ycol], F.col_label, sizeof F.col_label);
+    snprintf(F.title, sizeof F.title, "%s: %.*s", m.name,
+             (int)strcspn(F.col_label, "["), F.col_label);
+    snprintf(F.footer, sizeof F.footer, "%zu runs, %zu points, %zu seed%s; table: regolith %s, "
+             "git %s; figure: regolith %s, git %s",
+             m.n_runs, m.n_points, m.n_seeds, m.n_seeds == 1 ? "" : "s",
+             t.version[0] ? t.version : "?", t.revision[0] ? t.revision : "?", REGOLITH_VERSION,
+             dem_git_revision());
+    size_t others = 0;
+    for (size_t a = 0; a < m.n_axes; a++)
+        if ((int)a != ax && (int)a != ay && axes_independent(&m, (size_t)ax, a))
+            others++;
+    if (others)
+        snprintf(F.note, sizeof F.note, "pooled over %zu more axis value set%s", others,
+                 others == 1 ? "" : "s");
+    if (draw_figure(out, &F, why, sizeof why)) {
+        fprintf(stderr, "regolith sweep plot: %s\n", why);
+        remove(out);
+        ret = EXIT_RUN_ERROR;
+        goto out;
+    }
+    printf("%s: %s (%d x %d pixels): %s %s %s%s%s\n", dir, out, width, height, t.names[ycol],
+           F.map ? "map over" : "against", m.axis_name[ax], F.map || F.ya ? " and " : "",
+           F.ya ? m.axis_name[ay] : "");
+    ret = EXIT_OK;
+out:
+    pt_table_free(&t);
+    sw_manifest_free(&m);
+    return ret;
+}
