@@ -192,7 +192,8 @@ int sw_collect(const struct sw_manifest *m, size_t *n_missing, char *why, size_t
         fprintf(f, "point,plan");
         for (size_t c = 0; c < nk; c++)
             fprintf(f, ",%s", keys[c]);
-        fprintf(f, ",n_runs,n_measured,n_surfaced,rise_cycle_mean,rise_cycle_se,n_unsurfaced\n");
+        fprintf(f, ",n_runs,n_measured,n_surfaced,rise_cycle_mean,rise_cycle_se,n_unsurfaced,"
+                   "regolith_version,git_revision\n");
         for (size_t p = 0; p < np; p++) {
             size_t first = 0;
             while (first < nr && m->runs[first].point != p)
@@ -203,7 +204,7 @@ int sw_collect(const struct sw_manifest *m, size_t *n_missing, char *why, size_t
             fprintf(f, ",%.0f,%.0f,%.0f", pt[6 * p], pt[6 * p + 1], pt[6 * p + 2]);
             num(f, pt[6 * p + 3]);
             num(f, pt[6 * p + 4]);
-            fprintf(f, ",%.0f\n", pt[6 * p + 5]);
+            fprintf(f, ",%.0f,%s,%s\n", pt[6 * p + 5], REGOLITH_VERSION, dem_git_revision());
         }
         bad |= fclose(f) != 0 || rename(tmp, path);
     } else {

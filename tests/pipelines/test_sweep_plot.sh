@@ -53,6 +53,13 @@ for p in map zip; do
     || { fail "sweep run $p: $(tail -5 "$tmp/run.out")"; echo "$n_fail failure(s)"; exit 1; }
 done
 ok "two sweeps of 8 runs each run and collected"
+# the collected tables carry regolith's version and git revision on every row
+ver=$("$regolith" version | awk '{print $NF}')
+for t in summary points; do
+  awk -F, -v v="$ver" 'NR==1 { for (i = 1; i <= NF; i++) { if ($i=="regolith_version") a=i; if ($i=="git_revision") b=i } next }
+       !(a && b && $a==v && $b!="") { bad=1 } END { exit bad || !a }' "$tmp/map/$t.csv" \
+    && ok "$t.csv: regolith_version ($ver) and git_revision on every row" || fail "$t.csv lacks the version columns: $(head -2 "$tmp/map/$t.csv")"
+done
 
 # size: the PNG's IHDR says W x H
 png_size() { "$png_check" --min-ink 0 "$1" | sed -n 's/^measure: .*: \([0-9]*\) x \([0-9]*\),.*/\1x\2/p'; }
