@@ -2,8 +2,8 @@
  * `regolith sweep plot DIR`: one PNG figure of a collected sweep (DIR/sweep.tsv, the manifest,
  * and DIR/summary.csv, the table `regolith sweep collect` writes), drawn with PLplot's pngcairo
  * driver. What is drawn follows from the manifest:
- *   - one axis that varies (or a zip plan, whose tied axes move together: the first one that
- *     varies is the x axis): the column against the axis value, each seed's run as a small
+ *   - one axis that varies (or a zip plan, whose tied axes move together: the first one with
+ *     the most distinct values is the x axis): the column against the axis value, each seed's run as a small
  *     point and the mean +- se over the point's runs (se = sd/sqrt(n), sd with n - 1) as a
  *     marker with an error bar; with a second independent axis, one series per value of it;
  *   - two axes that vary independently (a product plan): a map, one coloured cell per pair of
@@ -518,7 +518,7 @@ static void draw_line_plot(const struct pt_figure *F)
     if (!xa->numeric)
         for (size_t i = 0; i < xa->n; i++) {
             double pos = (xa->x[i] - (x0 - mx)) / (dx + 2 * mx);
-            plmtex("b", 1.6, pos, 0.5, xa->value[i][0] ? xa->value[i] : "\"\"");
+            plmtex("b", 1.6, pos, 0.5, xa->value[i][0] ? xa->value[i] : "(empty)");
         }
     pllab(xa->label, F->col_label, "");
     for (size_t s = 0; s < ns; s++) {
@@ -590,7 +590,7 @@ static void draw_line_plot(const struct pt_figure *F)
             plcol0(COL_SERIES + (PLINT)(s % N_SERIES));
             symbol_at(0.87, y + 0.005, 9, 1.3);
             plcol0(COL_FG);
-            plptex(0.885, y, 1, 0, 0, sa->value[s][0] ? sa->value[s] : "\"\"");
+            plptex(0.885, y, 1, 0, 0, sa->value[s][0] ? sa->value[s] : "(empty)");
         }
     }
     plschr(0, 1.0);
@@ -662,10 +662,10 @@ static void draw_map(const struct pt_figure *F)
     plbox("bc", 0, 0, "bc", 0, 0);
     for (size_t i = 0; i < nx; i++)
         plmtex("b", 1.5, ((double)i + 0.5) / (double)nx, 0.5,
-               xa->value[i][0] ? xa->value[i] : "\"\"");
+               xa->value[i][0] ? xa->value[i] : "(empty)");
     for (size_t j = 0; j < ny; j++)
         plmtex("lv", 0.8, ((double)j + 0.5) / (double)ny, 1.0,
-               ya->value[j][0] ? ya->value[j] : "\"\"");
+               ya->value[j][0] ? ya->value[j] : "(empty)");
     plmtex("b", 3.2, 0.5, 0.5, xa->label);
     plmtex("l", 5.0, 0.5, 0.5, ya->label);
     /* colour bar */
@@ -734,7 +734,7 @@ static void plot_help(FILE *f)
           "\n"
           "One PNG figure of a collected sweep (DIR/sweep.tsv and DIR/summary.csv; run\n"
           "`regolith sweep collect DIR` first). Default: DIR/plot.png, 1000 x 750 pixels.\n"
-          "  one axis varies (or a zip plan: the first tied axis that varies): COLUMN against\n"
+          "  one axis varies (or a zip plan: the tied axis with most values): COLUMN against\n"
           "      the axis value, each run a small point, mean +- se over the runs an error bar\n"
           "  two axes vary independently: a map of COLUMN (the mean in each cell, a colour bar)\n"
           "  --x AXIS       the horizontal axis: an axis name of the plan or one of its keys\n"
@@ -909,11 +909,16 @@ int sweep_cmd_plot(int argc, char **argv)
         }
         ycol = zc;
     }
-    /* the horizontal axis: the first that varies */
-    if (ax < 0)
-        for (size_t a = 0; a < m.n_axes && ax < 0; a++)
-            if (axis_distinct(&m, a) > 1)
-                ax = (int)a;
+    /* the horizontal axis: the first that tells most points apart (in a zip plan a tied axis
+     * may repeat a value, as gravity.kind = vector, body, body does) */
+    if (ax < 0) {
+        size_t best = 1;
+        for (size_t a = 0; a < m.n_axes; a++) {
+            size_t n = axis_distinct(&m, a);
+            if (n > best)
+                best = n, ax = (int)a;
+        }
+    }
     if (ax < 0)
         ax = 0;
     if (ay == ax) {
