@@ -60,3 +60,6 @@ test('sweep_plot', find_program('test_sweep_plot.sh'),
 test('m14_plans', find_program('test_m14_plans.sh'),
   args : [regolith_exe, meson.project_source_root()],
   suite : 'pipelines', timeout : 60)
+test('m14_page', find_program('test_m14_page.sh'),
+  args : [regolith_exe, png_check, meson.project_source_root()],
+  env : report_env, suite : 'pipelines', timeout : 120)
