@@ -472,7 +472,7 @@ static void page_text(const struct pt_figure *F)
     plcol0(COL_FG);
     plschr(0, 1.25);
     plptex(0.5, 0.955, 1, 0, 0.5, F->title);
-    plschr(0, 0.75);
+    plschr(0, 0.68);
     plcol0(COL_GREY);
     plptex(0.01, 0.015, 1, 0, 0, F->footer);
     if (F->note[0])
@@ -504,9 +504,19 @@ static void draw_line_plot(const struct pt_figure *F)
             y1 = fmax(y1, v);
         }
     }
-    if (!isfinite(y0)) /* nothing to draw: an empty frame that says so */
+    if (!isfinite(y0)) /* nothing to draw: an empty frame */
         y0 = 0, y1 = 1;
-    double dx = x1 > x0 ? x1 - x0 : 1, dy = y1 > y0 ? y1 - y0 : fabs(y0) > 0 ? fabs(y0) : 1;
+    if (y0 >= 0 && y0 < 0.4 * y1) /* positive quantities close to zero: from zero */
+        y0 = 0;
+    /* at least 10 % of the values' size, so equal values do not give a frame of rounding */
+    double dy = fmax(y1 - y0, 0.1 * fmax(fabs(y0), fabs(y1)));
+    if (!(dy > 0))
+        dy = 1;
+    if (y1 - y0 < dy) {
+        double mid = 0.5 * (y0 + y1);
+        y0 = mid - 0.5 * dy, y1 = mid + 0.5 * dy;
+    }
+    double dx = x1 > x0 ? x1 - x0 : 1;
     double step = xa->n > 1 ? dx / (double)(xa->n - 1) : dx;
     double mx = 0.08 * dx + (ns > 1 ? 0.2 * step : 0);
     plvpor(0.10, ns > 1 ? 0.84 : 0.95, 0.14, 0.89);
@@ -580,8 +590,8 @@ static void draw_line_plot(const struct pt_figure *F)
         symbol_at(lx0 + 0.33, ly0, 7, 1.3);
         plcol0(COL_FG);
         plptex(lx0 + 0.35, ly0 - 0.005, 1, 0, 0, "not surfaced (≥ cycles run)");
-        symbol_at(lx0 + 0.62, ly0, 4, 1.3);
-        plptex(lx0 + 0.64, ly0 - 0.005, 1, 0, 0, "mean is a lower bound");
+        symbol_at(lx0 + 0.65, ly0, 4, 1.3);
+        plptex(lx0 + 0.67, ly0 - 0.005, 1, 0, 0, "mean: a lower bound");
     }
     if (ns > 1) {
         plptex(0.86, 0.87, 1, 0, 0, F->m->axis_name[sa->index]);
@@ -615,7 +625,8 @@ static void draw_map(const struct pt_figure *F)
                 z1 = fmax(z1, c->mean);
             }
         }
-    if (!isfinite(z0))
+    int no_colour = !isfinite(z0);
+    if (no_colour)
         z0 = 0, z1 = 1;
     if (z1 <= z0)
         z1 = z0 + (fabs(z0) > 0 ? 0.05 * fabs(z0) : 1), z0 -= z1 - z0 - (z1 - z0) / 2;
@@ -668,7 +679,14 @@ static void draw_map(const struct pt_figure *F)
                ya->value[j][0] ? ya->value[j] : "(empty)");
     plmtex("b", 3.2, 0.5, 0.5, xa->label);
     plmtex("l", 5.0, 0.5, 0.5, ya->label);
-    /* colour bar */
+    /* colour bar (none when no cell has a value to colour) */
+    if (no_colour) {
+        plvpor(0.86, 0.885, 0.13, 0.89);
+        plwind(0, 1, 0, 1);
+        plptex(0.5, 0.5, 0, 1, 0.5, "no cell to colour: every run did not surface");
+        free(cells);
+        return;
+    }
     plvpor(0.86, 0.885, 0.13, 0.89);
     plwind(0, 1, z0, z1);
     for (int k = 0; k < 128; k++) {
@@ -968,11 +986,14 @@ int sweep_cmd_plot(int argc, char **argv)
     column_label(t.names[ycol], F.col_label, sizeof F.col_label);
     snprintf(F.title, sizeof F.title, "%s: %.*s", m.name,
              (int)strcspn(F.col_label, "["), F.col_label);
-    snprintf(F.footer, sizeof F.footer, "%zu runs, %zu points, %zu seed%s; table: regolith %s, "
-             "git %s; figure: regolith %s, git %s",
-             m.n_runs, m.n_points, m.n_seeds, m.n_seeds == 1 ? "" : "s",
-             t.version[0] ? t.version : "?", t.revision[0] ? t.revision : "?", REGOLITH_VERSION,
-             dem_git_revision());
+    const char *tv = t.version[0] ? t.version : "?", *tr = t.revision[0] ? t.revision : "?";
+    if (!strcmp(tv, REGOLITH_VERSION) && !strcmp(tr, dem_git_revision()))
+        snprintf(F.footer, sizeof F.footer, "%zu runs, %zu points, %zu seed%s · regolith %s, "
+                 "git %s", m.n_runs, m.n_points, m.n_seeds, m.n_seeds == 1 ? "" : "s", tv, tr);
+    else
+        snprintf(F.footer, sizeof F.footer, "%zu runs, %zu points, %zu seed%s · table: regolith "
+                 "%s, git %s · figure: regolith %s, git %s", m.n_runs, m.n_points, m.n_seeds,
+                 m.n_seeds == 1 ? "" : "s", tv, tr, REGOLITH_VERSION, dem_git_revision());
     size_t others = 0;
     for (size_t a = 0; a < m.n_axes; a++)
         if ((int)a != ax && (int)a != ay && axes_independent(&m, (size_t)ax, a))
