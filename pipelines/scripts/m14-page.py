@@ -96,9 +96,13 @@ def paper_point(plan, scene):
         if not g:
             return None
         a, w, gam, v = g
-        expect = "BNE" if gam >= 1 and v >= 1 else "no BNE or marginal"
-        return ("O7: BNE needs Γ̃ ≳ 1 and ṽ_osc ≳ 1; here Ã = %g, ω̃ = %g: Γ̃ = %.3g, "
-                "ṽ_osc = %.3g → %s" % (a, w, gam, v, expect))
+        if gam >= 1.2 and v >= 1.2:
+            expect = "BNE expected"
+        elif gam < 0.8 or v < 0.8:
+            expect = "no BNE expected"
+        else:
+            expect = "marginal"
+        return "Γ̃ = %.3g, ṽ_osc = %.3g: %s (O7: Γ̃ ≳ 1 and ṽ_osc ≳ 1)" % (gam, v, expect)
     if plan in ("fig12-gravity-w3-a1", "fig13-gravity-w3-a3"):
         return "L2: BNE at every gravity for (ω̃, Ã) = (3, 1) and (3, 3)"
     if plan == "sec35-jolt-vertical":
@@ -176,6 +180,14 @@ def plan_header(path):
     return " ".join(title), " ".join(reduced)
 
 
+def short(value):
+    """An axis value for a table cell: numbers with 4 significant digits, text as it is."""
+    x = _num(value)
+    if math.isnan(x) or value.strip() == "":
+        return value if value != "" else "(empty)"
+    return "%.4g" % x
+
+
 def mean_se(xs):
     xs = [x for x in xs if not math.isnan(x)]
     if not xs:
@@ -209,6 +221,20 @@ def wall_times(log_paths):
         except OSError:
             pass
     return out
+
+
+def full_estimate(regolith, plan):
+    """'N runs, at most X CPU-hours' from `regolith sweep plan` of the full form."""
+    r = subprocess.run([regolith, "sweep", "plan", plan], stdout=subprocess.PIPE,
+                       stderr=subprocess.PIPE, text=True)
+    runs = re.search(r" = (\d+) runs \((\w+)\), (\d+) beds? to pour", r.stdout)
+    hours = re.search(r"estimated CPU time at most (\S+) CPU-hours", r.stdout)
+    if r.returncode or not runs or not hours:
+        return None
+    return ("%s runs and %s pour%s, at most %s CPU-hours by `regolith sweep plan` (for a "
+            "cluster: `regolith sweep run %s -o DIR --slurm`)" %
+            (runs.group(1), runs.group(3), "" if runs.group(3) == "1" else "s", hours.group(1),
+             plan[plan.find("data/plans/"):]))
 
 
 def read_reference(path):
@@ -292,6 +318,10 @@ def experiment(page, plan, d, out, args, times, ref):
         " (the full form for a cluster: [`%s`](%s))" %
         (full, os.path.relpath(os.path.join(args.source, full), out)))
         if full != rel_plan and os.path.exists(os.path.join(args.source, full)) else ""))
+    if full != rel_plan and os.path.exists(os.path.join(args.source, full)):
+        est = full_estimate(args.regolith, os.path.join(args.source, full))
+        if est:
+            page.w("- **Full form:** %s" % est)
     if reduction:
         page.w("- **Reduced:** %s" % reduction.replace("REDUCED form, run on 2 cores for "
                                                        "data/results/m14/: ", ""))
@@ -382,7 +412,7 @@ def experiment(page, plan, d, out, args, times, ref):
             rise = ("≥ " if len(surf) < len(read) else "") + fmt(m, se)
         t, tse, _ = mean_se([v(r, "rise_time_s") for r in surf])
         z, zse, _ = mean_se([v(r, "final_intruder_z_cm") for r in read])
-        cells = [r0 for k, r0 in zip([k for k in keys if k in col], vals) if k in shown]
+        cells = [short(r0) for k, r0 in zip([k for k in keys if k in col], vals) if k in shown]
         cells += ["%d" % len(rs), rise, "%d/%d" % (len(surf), len(read)), fmt(t, tse),
                   fmt(z, zse)]
         if with_paper:
@@ -408,7 +438,8 @@ def experiment(page, plan, d, out, args, times, ref):
         page.w("| " + " | ".join(shown + extra) + " |")
         page.w("|" + "---|" * (len(shown) + len(extra)))
         for vals, rs in pts.items():
-            cells = [r0 for k, r0 in zip([k for k in keys if k in col], vals) if k in shown]
+            cells = [short(r0) for k, r0 in zip([k for k in keys if k in col], vals)
+                     if k in shown]
             for h in extra:
                 m, se, _ = mean_se([v(r, h) for r in rs])
                 cells.append(fmt(m, se))
@@ -429,7 +460,18 @@ def experiment(page, plan, d, out, args, times, ref):
     page.hand("discussion-" + plan, "the lead's discussion of %s: where we agree with M14, where "
               "not and why" % plan)
     page.w()
+    means = []
+    for rs in pts.values():
+        read = [r for r in rs if not math.isnan(v(r, "cycles_run"))]
+        if any(v(r, "surfaced") == 1 for r in read):
+            means.append(mean_se([v(r, "rise_cycle") if v(r, "surfaced") == 1
+                                  else v(r, "cycles_run") for r in read]))
     headline = "%d/%d surfaced" % (n_surf, n_read)
+    if len(pts) == 1 and means:
+        headline += "; rise cycle %s" % fmt(means[0][0], means[0][1])
+    elif means:
+        headline += "; point means %.3g to %.3g cycles" % (min(m[0] for m in means),
+                                                          max(m[0] for m in means))
     return [plan, "%d" % n_runs, headline, (("%d s" % wt[0]) if wt and wt[1] else "—"),
             "%.0f s" % run_time]
 
