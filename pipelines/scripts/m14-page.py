@@ -59,6 +59,15 @@ PAPER_ROWS = {
     "sec4-bowl": ["J4", "C1"],
 }
 
+# The figure's column where M14's figure shows another quantity than the default (the rise
+# cycle, or the final height for plans that stop by cycles): regular expressions tried on
+# summary.csv's header in order; a column that is not there (yet) is skipped.
+FIGURE_Y = {
+    "fig06-": [r"mix"],                  # Fig. 6: layer mixing
+    "fig07-": [r"convect", r"mix"],      # Fig. 7: the convection pattern
+    "fig09-": [r"^rise_speed_cm_s$"],    # Fig. 9: rise speed against v~_osc
+}
+
 M14_DEFAULT = "92.0 ± 6.7 cycles (R1, R2)"
 
 
@@ -363,14 +372,20 @@ def experiment(page, plan, d, out, args, times, ref):
     # the figure
     png = os.path.join(out, plan + ".png")
     cmd = [args.regolith, "sweep", "plot", d, "-o", png]
+    for prefix, pats in FIGURE_Y.items():
+        if plan.startswith(prefix):
+            hit = [h for pat in pats for h in head if re.search(pat, h)]
+            if hit:
+                cmd += ["--y", hit[0]]
+                break
     r = subprocess.run(cmd, stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
     if r.returncode:
         sys.stderr.write("m14-page: %s: %s" % (plan, r.stderr))
         args.failed += 1
         page.w("- **Figure:** `regolith sweep plot` failed: %s" % r.stderr.strip())
     else:
-        page.w("- **Figure:** `regolith sweep plot OUT/%s -o data/results/m14/%s.png`" %
-               (plan, plan))
+        page.w("- **Figure:** `regolith sweep plot OUT/%s -o data/results/m14/%s.png%s`" %
+               (plan, plan, "".join(" " + a for a in cmd[6:])))
         page.w()
         page.w("![%s](%s.png)" % (plan, plan))
     page.w()
