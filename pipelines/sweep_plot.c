@@ -261,15 +261,41 @@ static int axis_find(const struct sw_manifest *m, const char *text)
     return -1;
 }
 
+/* Each run's value index on every axis (the order of axis_fill: first appearance), computed
+ * once, so grouping runs into points and cells costs O(runs). */
+static struct {
+    size_t *vi;                      /* run i, axis a: vi[i * SW_MAX_AXES + a] */
+    size_t n_distinct[SW_MAX_AXES];
+} idx;
+
+static int index_runs(const struct sw_manifest *m)
+{
+    free(idx.vi);
+    idx.vi = malloc((m->n_runs ? m->n_runs : 1) * SW_MAX_AXES * sizeof *idx.vi);
+    struct pt_axis *ax = malloc(sizeof *ax);
+    if (!idx.vi || !ax) {
+        free(ax);
+        return -1;
+    }
+    for (size_t a = 0; a < m->n_axes; a++) {
+        axis_fill(m, a, NULL, ax);
+        idx.n_distinct[a] = ax->n;
+        for (size_t i = 0; i < m->n_runs; i++)
+            idx.vi[i * SW_MAX_AXES + a] = value_index(ax, m->runs[i].values[a]);
+    }
+    free(ax);
+    return 0;
+}
+
+static size_t run_vi(size_t run, size_t a)
+{
+    return idx.vi[run * SW_MAX_AXES + a];
+}
+
 static size_t axis_distinct(const struct sw_manifest *m, size_t a)
 {
-    struct pt_axis *ax = malloc(sizeof *ax);
-    if (!ax)
-        return 0;
-    axis_fill(m, a, NULL, ax);
-    size_t n = ax->n;
-    free(ax);
-    return n;
+    (void)m;
+    return idx.n_distinct[a];
 }
 
 /* Axes a and b vary independently: every pair of their values occurs (a product plan). */
@@ -278,14 +304,18 @@ static int axes_independent(const struct sw_manifest *m, size_t a, size_t b)
     size_t na = axis_distinct(m, a), nb = axis_distinct(m, b);
     if (na < 2 || nb < 2)
         return 0;
+    unsigned char *seen = calloc(na * nb, 1);
+    if (!seen)
+        return 0;
     size_t pairs = 0;
     for (size_t i = 0; i < m->n_runs; i++) {
-        size_t j = 0;
-        while (j < i && (strcmp(m->runs[j].values[a], m->runs[i].values[a]) ||
-                         strcmp(m->runs[j].values[b], m->runs[i].values[b])))
-            j++;
-        pairs += j == i;
+        size_t ia = run_vi(i, a), ib = run_vi(i, b);
+        if (ia < na && ib < nb && !seen[ia * nb + ib]) {
+            seen[ia * nb + ib] = 1;
+            pairs++;
+        }
     }
+    free(seen);
     return pairs == na * nb;
 }
 
@@ -406,10 +436,8 @@ static void cell_stats(const struct pt_figure *F, size_t ix, size_t iy, int use_
     c->lo = INFINITY;
     c->hi = -INFINITY;
     for (size_t r = 0; r < F->t->n_rows; r++) {
-        const struct sw_mrun *run = &F->m->runs[F->t->run[r]];
-        if (value_index(F->xa, run->values[F->xa->index]) != ix)
-            continue;
-        if (use_y && value_index(F->ya, run->values[F->ya->index]) != iy)
+        size_t run = F->t->run[r];
+        if (run_vi(run, F->xa->index) != ix || (use_y && run_vi(run, F->ya->index) != iy))
             continue;
         int cens, miss;
         double v = run_value(F, r, &cens, &miss);
@@ -427,9 +455,8 @@ static void cell_stats(const struct pt_figure *F, size_t ix, size_t iy, int use_
     }
     c->mean = c->n ? sum / (double)c->n : NAN;
     for (size_t r = 0; r < F->t->n_rows && c->n > 1; r++) {
-        const struct sw_mrun *run = &F->m->runs[F->t->run[r]];
-        if (value_index(F->xa, run->values[F->xa->index]) != ix ||
-            (use_y && value_index(F->ya, run->values[F->ya->index]) != iy))
+        size_t run = F->t->run[r];
+        if (run_vi(run, F->xa->index) != ix || (use_y && run_vi(run, F->ya->index) != iy))
             continue;
         int cens, miss;
         double v = run_value(F, r, &cens, &miss);
@@ -539,9 +566,9 @@ static void draw_line_plot(const struct pt_figure *F)
         /* each run */
         for (size_t r = 0; r < F->t->n_rows; r++) {
             const struct sw_mrun *run = &F->m->runs[F->t->run[r]];
-            if (sa && value_index(sa, run->values[sa->index]) != s)
+            if (sa && run_vi(F->t->run[r], sa->index) != s)
                 continue;
-            size_t ix = value_index(xa, run->values[xa->index]);
+            size_t ix = run_vi(F->t->run[r], xa->index);
             int cens, miss;
             double v = run_value(F, r, &cens, &miss);
             if (miss || ix == (size_t)-1)
@@ -876,6 +903,12 @@ int sweep_cmd_plot(int argc, char **argv)
         sw_manifest_free(&m);
         return EXIT_USAGE;
     }
+    if (index_runs(&m)) {
+        fprintf(stderr, "regolith sweep plot: out of memory\n");
+        pt_table_free(&t);
+        sw_manifest_free(&m);
+        return EXIT_RUN_ERROR;
+    }
     /* the first run's scene: units of the axis keys and the stop rule */
     static struct dem_scene scene;
     int have_scene = 0, on_surface = 1;
@@ -1012,6 +1045,8 @@ int sweep_cmd_plot(int argc, char **argv)
            F.ya ? m.axis_name[ay] : "");
     ret = EXIT_OK;
 out:
+    free(idx.vi);
+    idx.vi = NULL;
     pt_table_free(&t);
     sw_manifest_free(&m);
     return ret;
