@@ -660,6 +660,11 @@ static void draw_map(const struct pt_figure *F)
     plvpor(0.12, 0.82, 0.13, 0.89);
     plwind(0.5, (double)nx + 0.5, 0.5, (double)ny + 0.5);
     double csize = fmin(1.0, 7.0 / (double)(nx > ny ? nx : ny) + 0.3);
+    /* text in a cell only when it fits (a cell of at least ~70 x 36 pixels); labels on at
+     * most ~12 values of an axis; cell borders only while they leave the colour visible */
+    double cw = 0.70 * F->width / (double)nx, ch = 0.76 * F->height / (double)ny;
+    int with_text = cw >= 70 && ch >= 36, with_border = cw >= 8 && ch >= 8;
+    size_t lx = nx > 12 ? (nx + 11) / 12 : 1, ly = ny > 12 ? (ny + 11) / 12 : 1;
     for (size_t i = 0; i < nx; i++)
         for (size_t j = 0; j < ny; j++) {
             const struct pt_cell *c = &cells[i * ny + j];
@@ -685,8 +690,12 @@ static void draw_map(const struct pt_figure *F)
                     snprintf(text2, sizeof text2, "± %.2g (n = %zu)", c->se, c->n);
             }
             plfill(4, px, py);
-            plcol0(COL_GREY);
-            plline(4, px, py);
+            if (with_border) {
+                plcol0(COL_GREY);
+                plline(4, px, py);
+            }
+            if (!with_text)
+                continue;
             plcol0(dark ? COL_BG : COL_FG);
             plschr(0, csize);
             plptex(x, y + (text2[0] ? 0.08 : -0.03), 1, 0, 0.5, text);
@@ -698,12 +707,18 @@ static void draw_map(const struct pt_figure *F)
     plschr(0, 1.0);
     plcol0(COL_FG);
     plbox("bc", 0, 0, "bc", 0, 0);
-    for (size_t i = 0; i < nx; i++)
+    for (size_t i = 0; i < nx; i += lx)
         plmtex("b", 1.5, ((double)i + 0.5) / (double)nx, 0.5,
                xa->value[i][0] ? xa->value[i] : "(empty)");
-    for (size_t j = 0; j < ny; j++)
+    for (size_t j = 0; j < ny; j += ly)
         plmtex("lv", 0.8, ((double)j + 0.5) / (double)ny, 1.0,
                ya->value[j][0] ? ya->value[j] : "(empty)");
+    if (!with_text) {
+        plschr(0, 0.8);
+        plmtex("t", 0.6, 1.0, 1.0, "cells too small for their values: grey, no run surfaced; "
+                                   "white, no run file");
+        plschr(0, 1.0);
+    }
     plmtex("b", 3.2, 0.5, 0.5, xa->label);
     plmtex("l", 5.0, 0.5, 0.5, ya->label);
     /* colour bar (none when no cell has a value to colour) */

@@ -142,7 +142,7 @@ def read_manifest(d):
                 plan["axes"].append((p[1], p[2].split(",")))
             elif p[0] == "run":
                 plan["runs"].append({"id": p[2], "point": int(p[3]), "seed": p[4],
-                                     "values": p[11:]})
+                                     "values": p[10:]})
     return plan
 
 
