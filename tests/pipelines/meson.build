@@ -54,12 +54,13 @@ test('install', find_program('test_install.sh'),
 # issue 14: `regolith sweep plot` (PNG size, defaults from the manifest, bad --x/--y/--z names
 # exit 2) on two small --test-size sweeps; the M14 campaign's plans all expand, two full plans'
 # Slurm scripts (--slurm-dry-run), the plan keys persist and snapshots.
+# (about 20 s each on an idle machine; the timeouts leave room for ASan on a loaded one)
 test('sweep_plot', find_program('test_sweep_plot.sh'),
   args : [regolith_exe, png_check, meson.project_source_root()],
-  env : report_env, suite : 'pipelines', timeout : 120)
+  env : report_env, suite : 'pipelines', timeout : 300)
 test('m14_plans', find_program('test_m14_plans.sh'),
   args : [regolith_exe, meson.project_source_root()],
-  suite : 'pipelines', timeout : 60)
+  suite : 'pipelines', timeout : 120)
 test('m14_page', find_program('test_m14_page.sh'),
   args : [regolith_exe, png_check, meson.project_source_root()],
-  env : report_env, suite : 'pipelines', timeout : 120)
+  env : report_env, suite : 'pipelines', timeout : 300)

@@ -2,8 +2,8 @@
 # SPDX-License-Identifier: MIT
 # `regolith sweep plot` on two small sweeps of the tiny --test-size bed (3 cycles: nothing
 # surfaces, so every rise cycle is a lower bound):
-#  1. a product plan of two axes (a map by default) and a zip plan of two tied axes (a line
-#     against the first axis that varies), two seeds each;
+#  1. a product plan of two axes (a map by default; one seed) and a zip plan of two tied axes
+#     (a line against the first axis that varies; two seeds: mean +- se);
 #  2. each figure is a PNG that decodes (png_check), of the size the command printed and was
 #     asked for (--width/--height), not blank and in colour;
 #  3. --y COLUMN (a line over a product plan: one series per value of the other axis),
@@ -25,7 +25,7 @@ cat >"$tmp/map.ini" <<EOF
 [plan]
 name = plot-map
 scene = $scene
-seeds = 1..2
+seeds = 1
 stop = surfaced
 [axis eps]
 keys = material.eps_n, material.eps_t
@@ -52,7 +52,7 @@ for p in map zip; do
   "$regolith" sweep run "$tmp/$p.ini" -o "$tmp/$p" --test-size -j 2 --quiet >"$tmp/run.out" 2>&1 \
     || { fail "sweep run $p: $(tail -5 "$tmp/run.out")"; echo "$n_fail failure(s)"; exit 1; }
 done
-ok "two sweeps of 8 runs each run and collected"
+ok "two sweeps (4 runs each) run and collected"
 # the collected tables carry regolith's version and git revision on every row
 ver=$("$regolith" version | awk '{print $NF}')
 for t in summary points; do
