@@ -22,7 +22,8 @@ Figures come from PLplot through `regolith sweep plot`; this script needs only P
 library.
 
 usage: m14-page.py CAMPAIGN [--out DIR] [--regolith EXE] [--log DRIVER.log] [--reference CSV]
-                            [--source ROOT] [PLAN...]
+                            [--source ROOT] [--form reduced|full] [PLAN...]
+Every plan of data/plans/m14/reduced/ (or the full ones) gets a section, started or not.
 exit codes: 0 ok, 1 a figure or a copy failed, 2 usage error
 """
 import argparse
@@ -310,7 +311,11 @@ def copy_tables(src, dst):
 
 def experiment(page, plan, d, out, args, times, ref):
     """One plan's section. Returns a row of the overview table."""
-    man = read_manifest(d)
+    started = os.path.isfile(os.path.join(d, "sweep.tsv"))
+    man = read_manifest(d) if started else {
+        "path": os.path.join("data", "plans", "m14", *(["reduced"] if args.form == "reduced"
+                                                        else []), plan + ".ini"),
+        "axes": [], "runs": []}
     rel_plan = man["path"]
     i = rel_plan.find("data/plans/")
     rel_plan = rel_plan[i:] if i >= 0 else rel_plan
@@ -338,6 +343,13 @@ def experiment(page, plan, d, out, args, times, ref):
     page.w("- **Command:** `pipelines/scripts/m14-campaign.sh %s OUT 2 %s`, which runs "
            "`regolith sweep run %s -o OUT/%s -j 1 && regolith sweep collect OUT/%s`" %
            (form, plan, rel_plan, plan, plan))
+    if not started:
+        page.w("- **Status:** not started")
+        page.w()
+        page.hand("discussion-" + plan, "the lead's discussion of %s: where we agree with M14, "
+                  "where not and why" % plan)
+        page.w()
+        return [plan, "—", "—", "not started", "—"]
     n_runs = len(man["runs"])
     wt = times.get(plan)
     collected = os.path.exists(os.path.join(d, "summary.csv"))
@@ -504,6 +516,8 @@ def main():
     ap.add_argument("--reference", default=os.path.join(ROOT, "..", "shared", "reference",
                                                         "data", "paper_setup.csv"))
     ap.add_argument("--source", default=ROOT, help="the source tree (plan files)")
+    ap.add_argument("--form", choices=("reduced", "full"), default="reduced",
+                    help="which plans of data/plans/m14/ the page lists (default reduced)")
     args = ap.parse_args()
     args.failed = 0
     camp = os.path.abspath(args.campaign)
@@ -514,11 +528,18 @@ def main():
     out = os.path.abspath(args.out)
     if out == camp or out.startswith(camp + os.sep):
         ap.error("--out %s is inside the campaign folder, which is only read" % args.out)
-    plans = args.plans or sorted(p for p in os.listdir(camp)
-                                 if os.path.isfile(os.path.join(camp, p, "sweep.tsv")))
-    for p in plans:
-        if not os.path.isfile(os.path.join(camp, p, "sweep.tsv")):
-            ap.error("%s/%s is not a sweep folder (no sweep.tsv)" % (args.campaign, p))
+    # every plan of the form (those not started too), and any other sweep folder of the campaign
+    pdir = os.path.join(args.source, "data", "plans", "m14",
+                        *(["reduced"] if args.form == "reduced" else []))
+    known = sorted(f[:-4] for f in os.listdir(pdir) if f.endswith(".ini")) \
+        if os.path.isdir(pdir) else []
+    plans = args.plans or sorted(set(known) | {p for p in os.listdir(camp)
+                                               if os.path.isfile(os.path.join(camp, p,
+                                                                              "sweep.tsv"))})
+    for p in args.plans:
+        if p not in known and not os.path.isfile(os.path.join(camp, p, "sweep.tsv")):
+            ap.error("%s: neither a plan of %s nor a sweep folder of %s" % (p, pdir,
+                                                                           args.campaign))
     os.makedirs(out, exist_ok=True)
     logs = args.log or [os.path.join(camp, "driver.log"),
                         os.path.join(os.path.dirname(camp), "driver.log")]
@@ -565,7 +586,8 @@ def main():
         f.write(page.out.getvalue())
     os.replace(tmp, readme)
     print("m14-page: %s: %d experiments (%d collected)" %
-          (readme, len(plans), sum(1 for r in overview if r[3] != "not collected")))
+          (readme, len(plans), sum(1 for r in overview
+                                   if r[3] not in ("not collected", "not started"))))
     return 1 if args.failed else 0
 
 

@@ -1,8 +1,8 @@
 #!/usr/bin/env bash
 # SPDX-License-Identifier: MIT
 # pipelines/scripts/m14-page.py (issue 14) on a small fake campaign: two --test-size sweeps named
-# as M14 plans, one collected from an older build (points.csv without the version columns), and
-# one sweep folder not run yet:
+# as M14 plans, one collected from an older build (points.csv without the version columns), one
+# sweep folder not run yet (not a plan's name), and the other M14 plans not started:
 #  1. the page: one section per plan with the plan, the command, the figure (a PNG that decodes),
 #     the per-point table (rise cycle, surfaced fraction, final height) and M14's number beside
 #     ours where paper_setup.csv has it (92.0 +- 6.7 at the default eps = 0.5); the wall time from
@@ -45,7 +45,7 @@ values = 0.3, 0.7
 EOF
 "$regolith" sweep run "$tmp/eps.ini" -o "$camp/fig04-rise-vs-restitution" --test-size -j 2 --quiet >"$tmp/log" 2>&1 \
   && "$regolith" sweep run "$tmp/mu.ini" -o "$camp/fig05-friction-map" --test-size -j 2 --quiet >>"$tmp/log" 2>&1 \
-  && "$regolith" sweep run "$tmp/mu.ini" -o "$camp/fig06-layer-mixing" --test-size --slurm-dry-run >>"$tmp/log" 2>&1 \
+  && "$regolith" sweep run "$tmp/mu.ini" -o "$camp/extra-sweep" --test-size --slurm-dry-run >>"$tmp/log" 2>&1 \
   || { fail "sweeps: $(tail -5 "$tmp/log")"; exit 1; }
 # an older collect: points.csv without regolith_version, git_revision
 f=$camp/fig05-friction-map/points.csv
@@ -54,12 +54,15 @@ printf '[18:20:00] worker 1: fig04-rise-vs-restitution\n[18:21:40] worker 1: fig
 before=$(cd "$camp" && find . -type f -exec sha1sum {} + | sort)
 
 out=$tmp/results
+n_plans=$(ls "$src"/data/plans/m14/reduced/*.ini | wc -l)
 python3 "$page" "$camp" --out "$out" --regolith "$regolith" --source "$src" >"$tmp/out" 2>"$tmp/err"; rc=$?
-[ $rc -eq 0 ] && grep -q "3 experiments (2 collected)" "$tmp/out" && ok "page: $(cat "$tmp/out" | sed "s|$tmp/||")" \
+[ $rc -eq 0 ] && grep -q "$((n_plans + 1)) experiments (2 collected)" "$tmp/out" && ok "page: $(cat "$tmp/out" | sed "s|$tmp/||")" \
   || fail "m14-page exit $rc: $(cat "$tmp/out" "$tmp/err")"
 R=$out/README.md
-for want in "^## fig04-rise-vs-restitution" "^## fig05-friction-map" "^## fig06-layer-mixing" \
+for want in "^## fig04-rise-vs-restitution" "^## fig05-friction-map" "^## extra-sweep" \
             "^- \*\*Status:\*\* not collected yet: 0 of 2 runs" \
+            "^## fig06-layer-mixing" "^- \*\*Status:\*\* not started" \
+            "^- \*\*Plan:\*\* \[\`data/plans/m14/reduced/sec4-bowl.ini\`\]" \
             "^!\[fig04-rise-vs-restitution\](fig04-rise-vs-restitution.png)" \
             "^- \*\*Wall time:\*\* 100 s (0.028 h) by the campaign driver's log" \
             "^| 0.5 | 2 | not surfaced (≥ 3) | 0/2 | — | .* ± .* | 92.0 ± 6.7 cycles (R1, R2) at M14's default ε = 0.5 |" \
@@ -71,7 +74,7 @@ for want in "^## fig04-rise-vs-restitution" "^## fig05-friction-map" "^## fig06-
 done
 [ $n_fail -eq 0 ] && ok "README.md: sections, per-point tables, M14's R1/R2 beside the eps = 0.5 point, wall time, status"
 "$png_check" --min-ink 0.02 "$out/fig04-rise-vs-restitution.png" "$out/fig05-friction-map.png" >/dev/null \
-  && [ ! -e "$out/fig06-layer-mixing.png" ] && ok "figures: two PNGs, none for the plan not collected" \
+  && [ ! -e "$out/extra-sweep.png" ] && ok "figures: two PNGs, none for the plan not collected" \
   || fail "figures: $(ls "$out")"
 for t in fig04-rise-vs-restitution/summary.csv fig04-rise-vs-restitution/points.csv \
          fig05-friction-map/summary.csv fig05-friction-map/points.csv; do
@@ -92,9 +95,9 @@ s = s.replace("*(the lead's introduction: what was run, on what machine, what is
 old = s[s.index("<!-- hand: discussion-fig05-friction-map begin -->"):]
 old = old[:old.index("<!-- hand: discussion-fig05-friction-map end -->")]
 s = s.replace(old, "<!-- hand: discussion-fig05-friction-map begin -->\nWe disagree with Fig. 5 because ...\n")
-old = s[s.index("<!-- hand: discussion-fig06-layer-mixing begin -->"):]
-old = old[:old.index("<!-- hand: discussion-fig06-layer-mixing end -->")]
-s = s.replace(old, "<!-- hand: discussion-fig06-layer-mixing begin -->\nMixing notes.\n")
+old = s[s.index("<!-- hand: discussion-extra-sweep begin -->"):]
+old = old[:old.index("<!-- hand: discussion-extra-sweep end -->")]
+s = s.replace(old, "<!-- hand: discussion-extra-sweep begin -->\nMixing notes.\n")
 open(p, "w").write(s)
 EOF
 python3 "$page" "$camp" --out "$out" --regolith "$regolith" --source "$src" >/dev/null 2>"$tmp/err" || fail "rerun: $(cat "$tmp/err")"
@@ -102,12 +105,12 @@ grep -q "^Our intro, with | pipes and \`code\`.$" "$R" && grep -q "^Second parag
   && grep -q "^We disagree with Fig. 5 because ...$" "$R" && grep -q "^Mixing notes.$" "$R" \
   && [ "$(grep -c "the lead's introduction" "$R")" -eq 0 ] \
   && ok "a rerun keeps the hand-written text between the markers" || fail "hand text lost: $(cat "$R")"
-rm -rf "$camp/fig06-layer-mixing"
-before=$(printf '%s\n' "$before" | grep -v "fig06-layer-mixing")
+rm -rf "$camp/extra-sweep"
+before=$(printf '%s\n' "$before" | grep -v "extra-sweep")
 python3 "$page" "$camp" --out "$out" --regolith "$regolith" --source "$src" >/dev/null 2>"$tmp/err" || fail "rerun 2: $(cat "$tmp/err")"
 python3 "$page" "$camp" --out "$out" --regolith "$regolith" --source "$src" >/dev/null 2>"$tmp/err" || fail "rerun 3: $(cat "$tmp/err")"
 awk '/^## Hand-written text without a place/{s=1} s' "$R" | grep -q "^Mixing notes.$" \
-  && [ "$(grep -c "^Mixing notes.$" "$R")" -eq 1 ] && ! grep -q "^## fig06-layer-mixing" "$R" \
+  && [ "$(grep -c "^Mixing notes.$" "$R")" -eq 1 ] && ! grep -q "^## extra-sweep" "$R" \
   && ok "a plan's discussion without its plan is kept under 'without a place' (once)" \
   || fail "orphaned hand text: $(tail -20 "$R")"
 
