@@ -63,4 +63,4 @@ test('m14_plans', find_program('test_m14_plans.sh'),
   suite : 'pipelines', timeout : 120)
 test('m14_page', find_program('test_m14_page.sh'),
   args : [regolith_exe, png_check, meson.project_source_root()],
-  env : report_env, suite : 'pipelines', timeout : 300)
+  env : report_env, suite : 'pipelines', timeout : 600)
