@@ -29,8 +29,8 @@
 #include "test.h"
 
 /* core's private headers (the kernels' batch layout and the scalar law) */
-#include "../../core/contact_batch.h"
-#include "../../core/contact_law.h"
+#include "../../core/engine/contact_batch.h"
+#include "../../core/engine/contact_law.h"
 
 #include "golden_values.h"
 

@@ -34,7 +34,7 @@ LAYERS = {
 # Symbol-level cycles known and being removed elsewhere (issue 15 item 6: run.c <-> output.c is
 # another branch's). Delete a line when its fix lands; the check then keeps it fixed.
 KNOWN_CYCLES = [
-    {"core/run.c", "core/output.c"},
+    {"core/sim/run.c", "core/sim/output.c"},
 ]
 
 INCLUDE = re.compile(r'^\s*#\s*include\s*([<"])([^>"]+)[>"]', re.M)
