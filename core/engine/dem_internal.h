@@ -1,6 +1,7 @@
 /* SPDX-License-Identifier: MIT
- * Private declarations of the regolith core: the world's layout and the functions the core's
- * files share. Nothing here is part of the public API (core/include/dem.h). */
+ * Private declarations of the regolith engine: the world's layout and the functions the
+ * engine's files share (core/sim reads the layout too: pour, beds, checkpoints). Nothing here is
+ * part of the public API (core/engine/include/dem_engine.h). */
 #ifndef REGOLITH_DEM_INTERNAL_H
 #define REGOLITH_DEM_INTERNAL_H
 
@@ -9,7 +10,7 @@
 
 #include <gsl/gsl_rng.h>
 
-#include "dem.h"
+#include "dem_engine.h"
 
 #define DEM_ALIGN 64
 
@@ -141,25 +142,6 @@ struct dem_world {
 /* world.c */
 enum dem_status dem_world_prepare(struct dem_world *w); /* pair tables, skin, wall history */
 void dem_world_advance_fields(struct dem_world *w);     /* walls and gravity at w->time */
-
-/* world_state.c (hid_t is HDF5's int64_t handle) */
-enum dem_status dem_world_save_state(const struct dem_world *w, int64_t group, char *err,
-                                     size_t len);
-enum dem_status dem_world_load_state(struct dem_world *w, int64_t group, char *err, size_t len);
-long long dem_state_particle_count(int64_t group);
-
-/* pour.c */
-double dem_median(double *a, size_t n); /* reorders a; NAN when n = 0 */
-
-/* run.c accessors for output.c, which writes the run file */
-#include <stdio.h>
-const struct dem_scene *dem_run_scene(const struct dem_run *r);
-const struct dem_scene_derived *dem_run_derived(const struct dem_run *r);
-const struct dem_observation *dem_run_series(const struct dem_run *r, size_t *n);
-FILE *dem_run_spool(const struct dem_run *r, uint64_t *n_snap, size_t *record_size);
-const char *dem_run_spool_path(const struct dem_run *r);
-const struct dem_run_options *dem_run_options_of(const struct dem_run *r);
-enum dem_status dem_run_write_output(struct dem_run *r, char *err, size_t len);
 
 /* status.c */
 enum dem_status dem_set_error(char err[DEM_ERRLEN], enum dem_status s, const char *fmt, ...)

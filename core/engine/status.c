@@ -1,13 +1,12 @@
 /* SPDX-License-Identifier: MIT
  * Status codes (one X-macro list makes the enum and the strings), the last-error buffer helper
- * and aligned allocation shared by the core's objects. */
+ * and aligned allocation shared by the engine's objects. */
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
 #include <time.h>
 
 #include "dem_internal.h"
-#include "git_revision.h"
 
 const char *dem_status_str(enum dem_status status)
 {
@@ -51,9 +50,4 @@ double dem_build_fp_contract_probe(double a, double b, double c)
     volatile double va = a, vb = b, vc = c;
     double x = va, y = vb, z = vc;
     return x * y + z;
-}
-
-const char *dem_git_revision(void)
-{
-    return REGOLITH_GIT_REVISION;
 }

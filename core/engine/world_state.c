@@ -9,7 +9,7 @@
  * Every dataset carries a Fletcher-32 checksum, so a corrupted file fails to read. */
 #include <string.h>
 
-#include "dem_internal.h"
+#include "sim_internal.h"
 #include "h5io.h"
 
 /* A history as 7 doubles (s[3], n_old[3], claim) and its stamp. */

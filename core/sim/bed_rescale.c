@@ -13,7 +13,7 @@
 #include <stdio.h>
 #include <string.h>
 
-#include "dem_internal.h"
+#include "sim_internal.h"
 
 enum dem_status dem_bed_rescale(const char *in, const struct dem_scene *s_in, double a_g_in,
                                 const char *out, const struct dem_scene *s_out,

@@ -12,7 +12,7 @@
 #include <time.h>
 #include <unistd.h>
 
-#include "dem.h"
+#include "dem_sim.h"
 #include "h5io.h"
 
 void h5io_quiet(void)

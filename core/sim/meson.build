@@ -8,12 +8,18 @@ sim_sources = files(
   'output.c',
   'pour.c',
   'run.c',
+  'revision.c',
   'scene.c',
   '../engine/world_state.c', # for now: its HDF5 half moves here
 )
-sim_lib = static_library('regolith_sim', sim_sources,
+# the git revision recorded in every run file's /provenance and sweep table (dem_git_revision)
+git_revision_h = vcs_tag(input : 'git_revision.h.in', output : 'git_revision.h',
+  command : ['git', '-C', meson.project_source_root(), 'describe', '--always', '--dirty',
+             '--abbrev=12'],
+  fallback : 'unknown')
+sim_lib = static_library('regolith_sim', sim_sources, git_revision_h,
   include_directories : sim_inc,
   dependencies : [engine_dep, inih_dep, hdf5_dep])
 core_dep = declare_dependency(link_with : [sim_lib, engine_lib],
-  include_directories : include_directories('include'),
+  include_directories : [include_directories('include'), include_directories('../engine/include')],
   dependencies : [m_dep, gsl_dep, inih_dep, hdf5_dep, openmp_dep])

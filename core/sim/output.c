@@ -21,7 +21,7 @@
 #include <string.h>
 #include <unistd.h>
 
-#include "dem_internal.h"
+#include "sim_internal.h"
 #include "h5io.h"
 
 static const char *const obs_names[] = {

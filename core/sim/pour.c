@@ -16,7 +16,7 @@
 
 #include <gsl/gsl_randist.h>
 
-#include "dem_internal.h"
+#include "sim_internal.h"
 #include "h5io.h"
 
 /* Is (x, y, z) with radius r inside the container (touching no wall)? */

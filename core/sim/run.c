@@ -29,7 +29,7 @@
 #include <time.h>
 #include <unistd.h>
 
-#include "dem_internal.h"
+#include "sim_internal.h"
 #include "h5io.h"
 
 #define N_OBS_FIELDS 13

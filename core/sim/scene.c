@@ -22,7 +22,7 @@
 
 #include <ini.h>
 
-#include "dem_internal.h"
+#include "sim_internal.h"
 
 enum key_type { K_DOUBLE, K_AUTO, K_U64, K_BOOL, K_STRING, K_ENUM, K_VEC3 };
 

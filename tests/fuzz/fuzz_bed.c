@@ -11,7 +11,7 @@
 #include <hdf5.h>
 
 #include "dem.h"
-#include "dem_internal.h" /* dem_world_load_state, dem_state_particle_count */
+#include "sim_internal.h" /* dem_world_load_state, dem_state_particle_count */
 
 int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size);
 

@@ -5,7 +5,7 @@
 #    ever crashed) and the seed corpus;
 #  - with -Dfuzz=true and CC=clang, as a libFuzzer binary fuzz-HARNESS with ASan + UBSan
 #    (see .ci/fuzz, which fuzzes each for a bounded time).
-fuzz_inc = include_directories('../../core/engine')
+fuzz_inc = include_directories('../../core/engine', '../../core/sim')
 fuzz_harnesses = {
   'scene' : [core_dep],
   'body' : [seismic_dep],
