@@ -143,6 +143,23 @@ struct dem_world {
 enum dem_status dem_world_prepare(struct dem_world *w); /* pair tables, skin, wall history */
 void dem_world_advance_fields(struct dem_world *w);     /* walls and gravity at w->time */
 
+/* world_state.c: the state as plain arrays, for the files that store it (core/sim's
+ * world_state_h5.c); the file's head gives the order of the restore calls. Histories are rows
+ * of 7 doubles (s, n_old, claim) and a stamp; pairs first, then walls x particles. */
+void dem_world_pack_pair_hist(const struct dem_world *w, double *rows, int64_t *stamps);
+void dem_world_pack_wall_hist(const struct dem_world *w, double *rows, int64_t *stamps);
+void dem_world_gravity_segment(const struct dem_world *w, double seg[6]); /* t0, t1, on, target */
+enum dem_status dem_world_restore_check(const struct dem_world *w, long long n, char *err,
+                                        size_t len);
+enum dem_status dem_world_restore_particles(struct dem_world *w, char *err, size_t len);
+enum dem_status dem_world_restore_pairs_alloc(struct dem_world *w, size_t n_pairs);
+enum dem_status dem_world_restore_pairs(struct dem_world *w, const double *rows,
+                                        const int64_t *stamps, char *err, size_t len);
+void dem_world_restore_wall_hist(struct dem_world *w, const double *rows, const int64_t *stamps);
+enum dem_status dem_world_restore_clock(struct dem_world *w, uint64_t step, uint64_t n_rebuilds,
+                                        const double seg[6], char *err, size_t len);
+enum dem_status dem_world_restore_finish(struct dem_world *w, char *err, size_t len);
+
 /* status.c */
 enum dem_status dem_set_error(char err[DEM_ERRLEN], enum dem_status s, const char *fmt, ...)
     __attribute__((format(printf, 3, 4)));

@@ -18,6 +18,7 @@ engine_sources = files(
   'team.c',
   'wall.c',
   'world.c',
+  'world_state.c',
 )
 engine_lib = static_library('regolith_engine', engine_sources,
   include_directories : engine_inc,

@@ -1,16 +1,24 @@
 /* SPDX-License-Identifier: MIT
- * The full state of a world in an HDF5 group, for checkpoints and bed files: every particle
+ * The full state of a world as plain arrays, for the files that store it (checkpoints and bed
+ * files: core/sim/world_state_h5.c writes and reads them in HDF5). The state is every particle
  * array the next step reads (positions, full-step velocities and spins, the forces and torques
  * of the last evaluation, which the next half kick uses, and the neighbour-list reference
  * positions), the neighbour pairs with their tangential histories, the particle-wall
  * histories, the gravity law's random stream and jolt segment, the clock and the step count.
  * Restoring it and stepping gives the same bits as never having stopped. The configuration is
- * not stored: the caller rebuilds it from the scene, which is deterministic.
- * Every dataset carries a Fletcher-32 checksum, so a corrupted file fails to read. */
+ * not part of it: the caller configures the world first.
+ *
+ * Restoring, in order: dem_world_restore_check (a configured, empty world with room), fill
+ * w->p's stored arrays and set w->p.n, dem_world_restore_particles (checks them, derives the
+ * inverse masses and inertias, prepares the pair tables), dem_world_restore_pairs_alloc, fill
+ * w->pairs.ij, dem_world_restore_pairs and dem_world_restore_wall_hist (the histories), set
+ * w->time, dem_world_restore_clock (then fill the gravity RNG's state), and
+ * dem_world_restore_finish. */
+#include <stdio.h>
+#include <stdlib.h>
 #include <string.h>
 
-#include "sim_internal.h"
-#include "h5io.h"
+#include "dem_internal.h"
 
 /* A history as 7 doubles (s[3], n_old[3], claim) and its stamp. */
 static void pack_hist(const struct dem_tangent_hist *h, double *row, int64_t *stamp)
@@ -29,205 +37,106 @@ static void unpack_hist(struct dem_tangent_hist *h, const double *row, int64_t s
     h->stamp = stamp;
 }
 
-#define W(name, type, rank, dims, data)                                                   \
-    do {                                                                                \
-        if (h5io_write(g, name, type, rank, dims, data, 1))                              \
-            goto fail;                                                                  \
-    } while (0)
+void dem_world_pack_pair_hist(const struct dem_world *w, double *rows, int64_t *stamps)
+{
+    for (size_t k = 0; k < w->pairs.n; k++)
+        pack_hist(&w->pairs.hist[k], rows + 7 * k, stamps + k);
+}
 
-enum dem_status dem_world_save_state(const struct dem_world *w, hid_t g, char *err, size_t len)
+void dem_world_pack_wall_hist(const struct dem_world *w, double *rows, int64_t *stamps)
 {
     const struct dem_particles *p = &w->p;
-    hsize_t n = p->n, rows[2] = {n, 4}, np = w->pairs.n;
-    size_t nw = w->cfg.n_walls;
-    double *buf = NULL;
-    W("x", H5T_NATIVE_DOUBLE, 2, rows, p->x);
-    W("v", H5T_NATIVE_DOUBLE, 2, rows, p->v);
-    W("w", H5T_NATIVE_DOUBLE, 2, rows, p->w);
-    W("f", H5T_NATIVE_DOUBLE, 2, rows, p->f);
-    W("t", H5T_NATIVE_DOUBLE, 2, rows, p->t);
-    W("x0", H5T_NATIVE_DOUBLE, 2, rows, p->x0);
-    W("mass", H5T_NATIVE_DOUBLE, 1, &n, p->m);
-    W("id", H5T_NATIVE_UINT64, 1, &n, p->id);
-    W("tags", H5T_NATIVE_UINT32, 1, &n, p->tags);
-    W("layer", H5T_NATIVE_INT32, 1, &n, p->layer);
-    W("material", H5T_NATIVE_INT32, 1, &n, p->material);
-    hsize_t pdims[2] = {np, 2};
-    W("pairs", H5T_NATIVE_UINT32, 2, pdims, w->pairs.ij);
-    /* histories as doubles: s[3], n_old[3], claim, and the stamp separately */
-    size_t nh = np > nw * n ? np : nw * n;
-    buf = malloc((nh ? nh : 1) * 7 * sizeof *buf);
-    int64_t *stamp = malloc((nh ? nh : 1) * sizeof *stamp);
-    if (!buf || !stamp) {
-        free(buf);
-        free(stamp);
-        snprintf(err, len, "checkpoint: out of memory");
-        return DEM_ERR_NOMEM;
-    }
-    for (size_t k = 0; k < np; k++)
-        pack_hist(&w->pairs.hist[k], buf + 7 * k, stamp + k);
-    hsize_t hd[2] = {np, 7};
-    if (h5io_write(g, "pair_hist", H5T_NATIVE_DOUBLE, 2, hd, buf, 1) ||
-        h5io_write(g, "pair_stamp", H5T_NATIVE_INT64, 1, &np, stamp, 1))
-        goto fail_free;
-    for (size_t wi = 0; wi < nw; wi++)
+    size_t n = p->n;
+    for (size_t wi = 0; wi < w->cfg.n_walls; wi++)
         for (size_t i = 0; i < n; i++)
-            pack_hist(&w->wall_hist[wi * p->cap + i], buf + 7 * (wi * n + i), stamp + wi * n + i);
-    hsize_t wd[2] = {nw * n, 7}, wn = nw * n;
-    if (h5io_write(g, "wall_hist", H5T_NATIVE_DOUBLE, 2, wd, buf, 1) ||
-        h5io_write(g, "wall_stamp", H5T_NATIVE_INT64, 1, &wn, stamp, 1))
-        goto fail_free;
-    free(buf);
-    free(stamp);
-    buf = NULL;
-    uint64_t step = w->step, nreb = w->n_rebuilds, nwalls = nw;
-    double elastic = dem_contacts_elastic_energy(w); /* computed on request, not stored */
-    if (h5io_attr(g, "time", H5T_NATIVE_DOUBLE, &w->time) ||
-        h5io_attr(g, "step", H5T_NATIVE_UINT64, &step) ||
-        h5io_attr(g, "n_rebuilds", H5T_NATIVE_UINT64, &nreb) ||
-        h5io_attr(g, "n_walls", H5T_NATIVE_UINT64, &nwalls) ||
-        h5io_attr_array(g, "g_now", H5T_NATIVE_DOUBLE, 3, w->g_now) ||
-        h5io_attr(g, "max_overlap", H5T_NATIVE_DOUBLE, &w->max_overlap) ||
-        h5io_attr(g, "elastic_energy", H5T_NATIVE_DOUBLE, &elastic))
-        goto fail;
+            pack_hist(&w->wall_hist[wi * p->cap + i], rows + 7 * (wi * n + i), stamps + wi * n + i);
+}
+
+void dem_world_gravity_segment(const struct dem_world *w, double seg[6])
+{
     const struct dem_gravity_state *gs = &w->grav;
-    double seg[6] = {gs->seg_t0, gs->seg_t1, gs->seg_on, gs->target[0], gs->target[1],
-                     gs->target[2]};
-    if (h5io_attr_array(g, "gravity_segment", H5T_NATIVE_DOUBLE, 6, seg))
-        goto fail;
-    if (gs->rng) {
-        hsize_t rs = gsl_rng_size(gs->rng);
-        if (h5io_write(g, "gravity_rng", H5T_NATIVE_UCHAR, 1, &rs, gsl_rng_state(gs->rng), 0))
-            goto fail;
-    }
-    return DEM_OK;
-fail_free:
-    free(buf);
-    free(stamp);
-fail: {
-    char e[200];
-    snprintf(err, len, "writing the world state: %s", h5io_last_error(e));
-    return DEM_ERR_IO;
-}
+    seg[0] = gs->seg_t0;
+    seg[1] = gs->seg_t1;
+    seg[2] = gs->seg_on;
+    seg[3] = gs->target[0];
+    seg[4] = gs->target[1];
+    seg[5] = gs->target[2];
 }
 
-#define R(name, type, count, data)                                                        \
-    do {                                                                                \
-        if (h5io_read(g, name, type, count, data)) {                                     \
-            snprintf(err, len, "state dataset '%s' is missing, of the wrong size or fails " \
-                     "its checksum", name);                                              \
-            goto fail;                                                                  \
-        }                                                                               \
-    } while (0)
-
-long long dem_state_particle_count(hid_t g)
+enum dem_status dem_world_restore_check(const struct dem_world *w, long long n, char *err,
+                                        size_t len)
 {
-    return h5io_count(g, "mass");
-}
-
-enum dem_status dem_world_load_state(struct dem_world *w, hid_t g, char *err, size_t len)
-{
-    struct dem_particles *p = &w->p;
-    long long n = h5io_count(g, "mass");
-    double *buf = NULL;
-    int64_t *stamp = NULL;
-    if (!w->configured || w->started || p->n) {
+    if (!w->configured || w->started || w->p.n) {
         snprintf(err, len, "load_state: needs a configured, empty world");
         return DEM_ERR_STATE;
     }
-    if (n < 0 || (size_t)n > p->cap) {
-        snprintf(err, len, "state holds %lld particles, the world has room for %zu", n, p->cap);
+    if (n < 0 || (size_t)n > w->p.cap) {
+        snprintf(err, len, "state holds %lld particles, the world has room for %zu", n, w->p.cap);
         return DEM_ERR_FORMAT;
     }
-    uint64_t nwalls = 0;
-    if (h5io_read_attr(g, "n_walls", H5T_NATIVE_UINT64, &nwalls) ||
-        nwalls != w->cfg.n_walls) {
-        snprintf(err, len, "state was saved with %llu walls, the scene has %zu",
-                 (unsigned long long)nwalls, w->cfg.n_walls);
-        return DEM_ERR_FORMAT;
-    }
-    p->n = (size_t)n;
-    size_t un = (size_t)n;
-    R("x", H5T_NATIVE_DOUBLE, 4 * un, p->x);
-    R("v", H5T_NATIVE_DOUBLE, 4 * un, p->v);
-    R("w", H5T_NATIVE_DOUBLE, 4 * un, p->w);
-    R("f", H5T_NATIVE_DOUBLE, 4 * un, p->f);
-    R("t", H5T_NATIVE_DOUBLE, 4 * un, p->t);
-    R("x0", H5T_NATIVE_DOUBLE, 4 * un, p->x0);
-    R("mass", H5T_NATIVE_DOUBLE, un, p->m);
-    R("id", H5T_NATIVE_UINT64, un, p->id);
-    R("tags", H5T_NATIVE_UINT32, un, p->tags);
-    R("layer", H5T_NATIVE_INT32, un, p->layer);
-    R("material", H5T_NATIVE_INT32, un, p->material);
-    for (size_t i = 0; i < un; i++) {
+    return DEM_OK;
+}
+
+enum dem_status dem_world_restore_particles(struct dem_world *w, char *err, size_t len)
+{
+    struct dem_particles *p = &w->p;
+    for (size_t i = 0; i < p->n; i++) {
         if (!(p->m[i] > 0) || !(p->x[i][3] > 0) || p->material[i] < 0 ||
             (size_t)p->material[i] >= w->cfg.n_materials) {
             snprintf(err, len, "state: particle %zu has an invalid mass, radius or material", i);
-            goto fail_fmt;
+            p->n = 0;
+            return DEM_ERR_FORMAT;
         }
         p->inv_m[i] = 1.0 / p->m[i];
         p->inv_i[i] = 1.0 / (0.4 * p->m[i] * p->x[i][3] * p->x[i][3]);
     }
     enum dem_status s = dem_world_prepare(w);
-    if (s) {
+    if (s)
         snprintf(err, len, "%s", w->err);
-        return s;
-    }
-    long long np = h5io_count(g, "pair_stamp");
-    if (np < 0) {
-        snprintf(err, len, "state dataset 'pair_stamp' is missing");
-        goto fail_fmt;
-    }
-    size_t unp = (size_t)np, nh = unp > nwalls * un ? unp : nwalls * un;
+    return s;
+}
+
+enum dem_status dem_world_restore_pairs_alloc(struct dem_world *w, size_t n_pairs)
+{
     free(w->pairs.ij);
     free(w->pairs.hist);
-    w->pairs.ij = malloc((unp ? unp : 1) * sizeof *w->pairs.ij);
-    w->pairs.hist = malloc((unp ? unp : 1) * sizeof *w->pairs.hist);
-    w->pairs.n = w->pairs.cap = unp;
-    buf = malloc((nh ? nh : 1) * 7 * sizeof *buf);
-    stamp = malloc((nh ? nh : 1) * sizeof *stamp);
-    if (!w->pairs.ij || !w->pairs.hist || !buf || !stamp) {
-        snprintf(err, len, "load_state: out of memory");
-        free(buf);
-        free(stamp);
-        return DEM_ERR_NOMEM;
-    }
-    R("pairs", H5T_NATIVE_UINT32, 2 * unp, w->pairs.ij);
-    R("pair_hist", H5T_NATIVE_DOUBLE, 7 * unp, buf);
-    R("pair_stamp", H5T_NATIVE_INT64, unp, stamp);
-    for (size_t k = 0; k < unp; k++) {
+    w->pairs.ij = malloc((n_pairs ? n_pairs : 1) * sizeof *w->pairs.ij);
+    w->pairs.hist = malloc((n_pairs ? n_pairs : 1) * sizeof *w->pairs.hist);
+    w->pairs.n = w->pairs.cap = n_pairs;
+    return w->pairs.ij && w->pairs.hist ? DEM_OK : DEM_ERR_NOMEM;
+}
+
+enum dem_status dem_world_restore_pairs(struct dem_world *w, const double *rows,
+                                        const int64_t *stamps, char *err, size_t len)
+{
+    size_t un = w->p.n;
+    for (size_t k = 0; k < w->pairs.n; k++) {
         struct dem_tangent_hist *h = &w->pairs.hist[k];
         if (w->pairs.ij[k][0] >= un || w->pairs.ij[k][1] >= un ||
             w->pairs.ij[k][0] >= w->pairs.ij[k][1]) {
             snprintf(err, len, "state: neighbour pair %zu is invalid", k);
-            goto fail_fmt;
+            return DEM_ERR_FORMAT;
         }
-        unpack_hist(h, buf + 7 * k, stamp[k]);
+        unpack_hist(h, rows + 7 * k, stamps[k]);
     }
-    R("wall_hist", H5T_NATIVE_DOUBLE, 7 * nwalls * un, buf);
-    R("wall_stamp", H5T_NATIVE_INT64, nwalls * un, stamp);
-    for (size_t wi = 0; wi < nwalls; wi++)
+    return DEM_OK;
+}
+
+void dem_world_restore_wall_hist(struct dem_world *w, const double *rows, const int64_t *stamps)
+{
+    struct dem_particles *p = &w->p;
+    size_t un = p->n;
+    for (size_t wi = 0; wi < w->cfg.n_walls; wi++)
         for (size_t i = 0; i < un; i++)
-            unpack_hist(&w->wall_hist[wi * p->cap + i], buf + 7 * (wi * un + i), stamp[wi * un + i]);
-    free(buf);
-    free(stamp);
-    buf = NULL;
-    stamp = NULL;
-    uint64_t step = 0, nreb = 0;
-    double seg[6], elastic; /* informative: the world recomputes it from the state */
-    if (h5io_read_attr(g, "time", H5T_NATIVE_DOUBLE, &w->time) ||
-        h5io_read_attr(g, "step", H5T_NATIVE_UINT64, &step) ||
-        h5io_read_attr(g, "n_rebuilds", H5T_NATIVE_UINT64, &nreb) ||
-        h5io_read_attr_n(g, "g_now", H5T_NATIVE_DOUBLE, 3, w->g_now) ||
-        h5io_read_attr(g, "max_overlap", H5T_NATIVE_DOUBLE, &w->max_overlap) ||
-        h5io_read_attr(g, "elastic_energy", H5T_NATIVE_DOUBLE, &elastic) ||
-        h5io_read_attr_n(g, "gravity_segment", H5T_NATIVE_DOUBLE, 6, seg)) {
-        snprintf(err, len, "state: missing clock, step or gravity attributes");
-        goto fail_fmt;
-    }
+            unpack_hist(&w->wall_hist[wi * p->cap + i], rows + 7 * (wi * un + i), stamps[wi * un + i]);
+}
+
+enum dem_status dem_world_restore_clock(struct dem_world *w, uint64_t step, uint64_t n_rebuilds,
+                                        const double seg[6], char *err, size_t len)
+{
     w->step = step;
-    w->n_rebuilds = nreb;
-    s = dem_gravity_state_init(&w->grav, &w->cfg.gravity, w->time);
+    w->n_rebuilds = n_rebuilds;
+    enum dem_status s = dem_gravity_state_init(&w->grav, &w->cfg.gravity, w->time);
     if (s) {
         snprintf(err, len, "load_state: out of memory");
         return s;
@@ -237,14 +146,11 @@ enum dem_status dem_world_load_state(struct dem_world *w, hid_t g, char *err, si
     gs->seg_t1 = seg[1];
     gs->seg_on = (int)seg[2];
     memcpy(gs->target, seg + 3, 3 * sizeof(double));
-    if (gs->rng) {
-        size_t rs = gsl_rng_size(gs->rng);
-        if (h5io_count(g, "gravity_rng") != (long long)rs) {
-            snprintf(err, len, "state: the gravity random stream is missing or of another kind");
-            goto fail_fmt;
-        }
-        R("gravity_rng", H5T_NATIVE_UCHAR, rs, gsl_rng_state(gs->rng));
-    }
+    return DEM_OK;
+}
+
+enum dem_status dem_world_restore_finish(struct dem_world *w, char *err, size_t len)
+{
     /* walls at the restored time; gravity is g_now as saved (the next kick uses it) */
     double keep[3];
     memcpy(keep, w->g_now, sizeof keep);
@@ -252,21 +158,11 @@ enum dem_status dem_world_load_state(struct dem_world *w, hid_t g, char *err, si
         dem_motion_eval(&w->cfg.walls[i].motion, w->time, w->wall_off[i], w->wall_vel[i]);
     memcpy(w->g_now, keep, sizeof keep);
     /* the contact index (where each particle's pairs are) is derived from the pair list */
-    s = dem_pairlist_reindex(w);
+    enum dem_status s = dem_pairlist_reindex(w);
     if (s) {
         snprintf(err, len, "load_state: %s", w->err);
         return s;
     }
     w->started = true;
     return DEM_OK;
-fail:
-    free(buf);
-    free(stamp);
-    p->n = 0;
-    return DEM_ERR_FORMAT;
-fail_fmt:
-    free(buf);
-    free(stamp);
-    p->n = 0;
-    return DEM_ERR_FORMAT;
 }

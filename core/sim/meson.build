@@ -10,7 +10,7 @@ sim_sources = files(
   'run.c',
   'revision.c',
   'scene.c',
-  '../engine/world_state.c', # for now: its HDF5 half moves here
+  'world_state_h5.c',
 )
 # the git revision recorded in every run file's /provenance and sweep table (dem_git_revision)
 git_revision_h = vcs_tag(input : 'git_revision.h.in', output : 'git_revision.h',

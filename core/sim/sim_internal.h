@@ -10,7 +10,7 @@
 #include "dem_internal.h"
 #include "dem_sim.h"
 
-/* world_state.c (hid_t is HDF5's int64_t handle) */
+/* world_state_h5.c: a world's state in an HDF5 group (hid_t is HDF5's int64_t handle) */
 enum dem_status dem_world_save_state(const struct dem_world *w, int64_t group, char *err,
                                      size_t len);
 enum dem_status dem_world_load_state(struct dem_world *w, int64_t group, char *err, size_t len);
