@@ -21,14 +21,21 @@ import sys
 import tempfile
 
 # The layers, bottom first: folder, and the folders its files may include besides their own.
-# When core is split into an engine and an experiment library, each gets its line here.
+# core is two libraries: the engine (core/engine: the DEM physics, libm, GSL and OpenMP only)
+# and the experiment on it (core/sim: scenes, pour, runs, beds, run files; HDF5 and inih).
 LAYERS = {
-    "core": [],
+    "core/engine": [],
+    "core/sim": ["core/engine"],
     "seismic": [],  # needs nothing from core
-    "scaling": ["core"],
-    "render": ["core"],
-    "pipelines": ["core", "scaling", "seismic", "render"],
+    "scaling": ["core/engine", "core/sim"],
+    "render": ["core/engine", "core/sim"],
+    "pipelines": ["core/engine", "core/sim", "scaling", "seismic", "render"],
     "tests": None,  # None: may include anything
+}
+
+# Library headers a layer may not include (the engine knows nothing of HDF5 or scene files).
+FORBIDDEN_SYSTEM = {
+    "core/engine": re.compile(r"^(hdf5.*|H5.*|ini|INIReader)\.h$"),
 }
 
 # Symbol-level cycles known and being removed elsewhere (issue 15 item 6: run.c <-> output.c is
@@ -42,8 +49,12 @@ SOURCE_EXT = (".c", ".h")
 
 
 def layer_of(rel):
-    top = rel.split("/", 1)[0]
-    return top if top in LAYERS else None
+    """The longest folder of LAYERS that holds rel (core/engine/x.c -> core/engine)."""
+    best = None
+    for layer in LAYERS:
+        if rel.startswith(layer + "/") and (best is None or len(layer) > len(best)):
+            best = layer
+    return best
 
 
 def sources(root):
@@ -136,8 +147,18 @@ def cycles(graph):
 def check_includes(root):
     problems = []
     graph = include_graph(root)
+    for f in sources(root):
+        banned = FORBIDDEN_SYSTEM.get(layer_of(f))
+        if not banned:
+            continue
+        with open(os.path.join(root, f), encoding="utf-8", errors="replace") as fh:
+            for _, name in INCLUDE.findall(fh.read()):
+                if banned.match(os.path.basename(name)):
+                    problems.append(f"{f}: includes {name}, which {layer_of(f)} may not use")
     for f, deps in sorted(graph.items()):
         la = layer_of(f)
+        if la is None:
+            continue
         allowed = LAYERS[la]
         if allowed is None:
             continue
@@ -196,15 +217,24 @@ def check_symbols(root, build):
 def self_test():
     """Each bad tree must be refused, the good one accepted."""
     trees = {
-        "good": {"core/include/dem.h": "", "core/a.c": '#include "dem.h"\n',
+        "good": {"core/sim/include/dem.h": '#include "dem_engine.h"\n',
+                 "core/engine/include/dem_engine.h": "",
+                 "core/engine/a.c": '#include "dem_engine.h"\n#include <math.h>\n',
+                 "core/sim/b.c": '#include "dem.h"\n#include <hdf5.h>\n#include <ini.h>\n',
                  "pipelines/p.c": '#include "dem.h"\n#include "seismic.h"\n',
-                 "seismic/include/seismic.h": "", "tests/t.c": '#include "../core/a.c"\n'},
-        "cycle": {"core/a.h": '#include "b.h"\n', "core/b.h": '#include "c.h"\n',
-                  "core/c.h": '#include "a.h"\n'},
-        "upward": {"core/a.c": '#include "commands.h"\n', "pipelines/commands.h": ""},
-        "seismic_core": {"seismic/s.c": "#include <dem.h>\n", "core/include/dem.h": ""},
+                 "seismic/include/seismic.h": "", "tests/t.c": '#include "../core/engine/a.c"\n'},
+        "cycle": {"core/engine/a.h": '#include "b.h"\n', "core/engine/b.h": '#include "c.h"\n',
+                  "core/engine/c.h": '#include "a.h"\n'},
+        "upward": {"core/engine/a.c": '#include "commands.h"\n', "pipelines/commands.h": ""},
+        "seismic_core": {"seismic/s.c": "#include <dem.h>\n", "core/sim/include/dem.h": ""},
         "library_pipelines": {"scaling/s.c": '#include "../pipelines/report.h"\n',
                               "pipelines/report.h": ""},
+        "engine_sim": {"core/engine/world.c": '#include "dem_sim.h"\n',
+                       "core/sim/include/dem_sim.h": ""},
+        "engine_umbrella": {"core/engine/world.c": "#include <dem.h>\n",
+                            "core/sim/include/dem.h": ""},
+        "engine_hdf5": {"core/engine/world_state.c": "#include <hdf5.h>\n"},
+        "engine_ini": {"core/engine/scene.c": '#include "ini.h"\n'},
     }
     failures = 0
     for name, files in trees.items():
