@@ -1,6 +1,7 @@
 /* SPDX-License-Identifier: MIT
- * Private declarations of the regolith core: the world's layout and the functions the core's
- * files share. Nothing here is part of the public API (core/include/dem.h). */
+ * Private declarations of the regolith engine: the world's layout and the functions the
+ * engine's files share (core/sim reads the layout too: pour, beds, checkpoints). Nothing here is
+ * part of the public API (core/engine/include/dem_engine.h). */
 #ifndef REGOLITH_DEM_INTERNAL_H
 #define REGOLITH_DEM_INTERNAL_H
 
@@ -9,7 +10,7 @@
 
 #include <gsl/gsl_rng.h>
 
-#include "dem.h"
+#include "dem_engine.h"
 
 #define DEM_ALIGN 64
 
@@ -142,24 +143,22 @@ struct dem_world {
 enum dem_status dem_world_prepare(struct dem_world *w); /* pair tables, skin, wall history */
 void dem_world_advance_fields(struct dem_world *w);     /* walls and gravity at w->time */
 
-/* world_state.c (hid_t is HDF5's int64_t handle) */
-enum dem_status dem_world_save_state(const struct dem_world *w, int64_t group, char *err,
-                                     size_t len);
-enum dem_status dem_world_load_state(struct dem_world *w, int64_t group, char *err, size_t len);
-long long dem_state_particle_count(int64_t group);
-
-/* pour.c */
-double dem_median(double *a, size_t n); /* reorders a; NAN when n = 0 */
-
-/* run.c accessors for output.c, which writes the run file */
-#include <stdio.h>
-const struct dem_scene *dem_run_scene(const struct dem_run *r);
-const struct dem_scene_derived *dem_run_derived(const struct dem_run *r);
-const struct dem_observation *dem_run_series(const struct dem_run *r, size_t *n);
-FILE *dem_run_spool(const struct dem_run *r, uint64_t *n_snap, size_t *record_size);
-const char *dem_run_spool_path(const struct dem_run *r);
-const struct dem_run_options *dem_run_options_of(const struct dem_run *r);
-enum dem_status dem_run_write_output(struct dem_run *r, char *err, size_t len);
+/* world_state.c: the state as plain arrays, for the files that store it (core/sim's
+ * world_state_h5.c); the file's head gives the order of the restore calls. Histories are rows
+ * of 7 doubles (s, n_old, claim) and a stamp; pairs first, then walls x particles. */
+void dem_world_pack_pair_hist(const struct dem_world *w, double *rows, int64_t *stamps);
+void dem_world_pack_wall_hist(const struct dem_world *w, double *rows, int64_t *stamps);
+void dem_world_gravity_segment(const struct dem_world *w, double seg[6]); /* t0, t1, on, target */
+enum dem_status dem_world_restore_check(const struct dem_world *w, long long n, char *err,
+                                        size_t len);
+enum dem_status dem_world_restore_particles(struct dem_world *w, char *err, size_t len);
+enum dem_status dem_world_restore_pairs_alloc(struct dem_world *w, size_t n_pairs);
+enum dem_status dem_world_restore_pairs(struct dem_world *w, const double *rows,
+                                        const int64_t *stamps, char *err, size_t len);
+void dem_world_restore_wall_hist(struct dem_world *w, const double *rows, const int64_t *stamps);
+enum dem_status dem_world_restore_clock(struct dem_world *w, uint64_t step, uint64_t n_rebuilds,
+                                        const double seg[6], char *err, size_t len);
+enum dem_status dem_world_restore_finish(struct dem_world *w, char *err, size_t len);
 
 /* status.c */
 enum dem_status dem_set_error(char err[DEM_ERRLEN], enum dem_status s, const char *fmt, ...)
