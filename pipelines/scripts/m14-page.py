@@ -316,6 +316,9 @@ def experiment(page, plan, d, out, args, times, ref):
         "path": os.path.join("data", "plans", "m14", *(["reduced"] if args.form == "reduced"
                                                         else []), plan + ".ini"),
         "axes": [], "runs": []}
+    full_only = not started and not os.path.exists(os.path.join(args.source, man["path"]))
+    if full_only:
+        man["path"] = os.path.join("data", "plans", "m14", plan + ".ini")
     rel_plan = man["path"]
     i = rel_plan.find("data/plans/")
     rel_plan = rel_plan[i:] if i >= 0 else rel_plan
@@ -343,6 +346,13 @@ def experiment(page, plan, d, out, args, times, ref):
     page.w("- **Command:** `pipelines/scripts/m14-campaign.sh %s OUT 2 %s`, which runs "
            "`regolith sweep run %s -o OUT/%s -j 1 && regolith sweep collect OUT/%s`" %
            (form, plan, rel_plan, plan, plan))
+    if full_only:
+        page.w("- **Status:** not in the %s campaign (no %s form of this plan): the full plan "
+               "is for a cluster" % (args.form, args.form))
+        page.w()
+        page.hand("discussion-" + plan, "the lead's note on %s" % plan)
+        page.w()
+        return [plan, "—", "—", "full plan only", "—"]
     if not started:
         page.w("- **Status:** not started")
         page.w()
@@ -531,8 +541,9 @@ def main():
     # every plan of the form (those not started too), and any other sweep folder of the campaign
     pdir = os.path.join(args.source, "data", "plans", "m14",
                         *(["reduced"] if args.form == "reduced" else []))
-    known = sorted(f[:-4] for f in os.listdir(pdir) if f.endswith(".ini")) \
-        if os.path.isdir(pdir) else []
+    fdir = os.path.join(args.source, "data", "plans", "m14")
+    known = sorted({f[:-4] for d in (pdir, fdir) if os.path.isdir(d)
+                    for f in os.listdir(d) if f.endswith(".ini")})
     plans = args.plans or sorted(set(known) | {p for p in os.listdir(camp)
                                                if os.path.isfile(os.path.join(camp, p,
                                                                               "sweep.tsv"))})
@@ -587,7 +598,8 @@ def main():
     os.replace(tmp, readme)
     print("m14-page: %s: %d experiments (%d collected)" %
           (readme, len(plans), sum(1 for r in overview
-                                   if r[3] not in ("not collected", "not started"))))
+                                   if r[3] not in ("not collected", "not started",
+                                                   "full plan only"))))
     return 1 if args.failed else 0
 
 

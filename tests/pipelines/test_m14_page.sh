@@ -54,7 +54,7 @@ printf '[18:20:00] worker 1: fig04-rise-vs-restitution\n[18:21:40] worker 1: fig
 before=$(cd "$camp" && find . -type f -exec sha1sum {} + | sort)
 
 out=$tmp/results
-n_plans=$(ls "$src"/data/plans/m14/reduced/*.ini | wc -l)
+n_plans=$(ls "$src"/data/plans/m14/*.ini "$src"/data/plans/m14/reduced/*.ini | xargs -n1 basename | sort -u | wc -l)
 python3 "$page" "$camp" --out "$out" --regolith "$regolith" --source "$src" >"$tmp/out" 2>"$tmp/err"; rc=$?
 [ $rc -eq 0 ] && grep -q "$((n_plans + 1)) experiments (2 collected)" "$tmp/out" && ok "page: $(cat "$tmp/out" | sed "s|$tmp/||")" \
   || fail "m14-page exit $rc: $(cat "$tmp/out" "$tmp/err")"

@@ -2,7 +2,8 @@
 # SPDX-License-Identifier: MIT
 # The M14 campaign's plans (issue 14), without running anything:
 #  1. every data/plans/m14/*.ini and reduced/*.ini expands with `regolith sweep plan` (exit 0,
-#     no error line), and each full plan has its reduced form and the other way round;
+#     no error line), and each reduced plan has its full form (a full plan may have none: it is
+#     left to a cluster);
 #  2. `sweep run PLAN -o TMP --slurm-dry-run` for the full restitution grid (fig03) and the full
 #     rise-against-restitution plan (fig04, with --chunk 4) prints the two array scripts: the
 #     runs array has one task per run (per K runs with --chunk K), the pours array one task per
@@ -33,13 +34,10 @@ for f in "$plans"/*.ini "$plans"/reduced/*.ini; do
 done
 [ $n -ge 2 ] || fail "no plans under $plans"
 ok "$n M14 plans expand with sweep plan"
-for f in "$plans"/*.ini; do
-  [ -f "$plans/reduced/$(basename "$f")" ] || fail "$(basename "$f") has no reduced form"
-done
 for f in "$plans"/reduced/*.ini; do
   [ -f "$plans/$(basename "$f")" ] || fail "reduced/$(basename "$f") has no full form"
 done
-ok "each full plan has its reduced form"
+ok "each reduced plan has its full form$(for f in "$plans"/*.ini; do [ -f "$plans/reduced/$(basename "$f")" ] || printf ' (%s: full only)' "$(basename "$f" .ini)"; done)"
 
 # 2. the Slurm scripts of two full plans
 dry() { # PLAN CHUNK
