@@ -23,6 +23,13 @@
 
 /* ------------------------------------------------------------------ the table ----- */
 
+/* pipeline_parse_* messages start with "OPTION: "; the plan's error already names the key */
+static const char *unkeyed(const char *e, const char *key)
+{
+    size_t n = strlen(key);
+    return !strncmp(e, key, n) && e[n] == ':' && e[n + 1] == ' ' ? e + n + 2 : e;
+}
+
 enum sw_key_id {
     PK_NAME, PK_SCENE, PK_COMBINE, PK_SEEDS, PK_CYCLES, PK_STOP, PK_PERSIST, PK_CKPT, PK_SNAP, PK_RATE,
     PK_BEDS,
@@ -262,7 +269,7 @@ static int handler(void *user, const char *section, const char *name, const char
                 for (char *save = NULL, *t = strtok_r(buf, ",", &save); t && p->seeds;
                      t = strtok_r(NULL, ",", &save)) {
                     if (pipeline_parse_u64("seeds", trim(t), 0, UINT64_MAX, &a, e, sizeof e)) {
-                        add_error(c, line, section, name, "%s", e);
+                        add_error(c, line, section, name, "%s", unkeyed(e, name));
                         break;
                     }
                     for (size_t i = 0; i < p->n_seeds; i++)
@@ -282,7 +289,7 @@ static int handler(void *user, const char *section, const char *name, const char
         }
         case PK_CYCLES:
             if (pipeline_parse_double("cycles", value, 1e-9, 1e9, &p->cycles, e, sizeof e))
-                add_error(c, line, section, name, "%s", e);
+                add_error(c, line, section, name, "%s", unkeyed(e, name));
             break;
         case PK_STOP:
             if (!strcmp(value, "surfaced"))
@@ -295,7 +302,7 @@ static int handler(void *user, const char *section, const char *name, const char
         case PK_CKPT:
             if (pipeline_parse_double("checkpoint_minutes", value, 0, 1e9,
                                       &p->checkpoint_minutes, e, sizeof e))
-                add_error(c, line, section, name, "%s", e);
+                add_error(c, line, section, name, "%s", unkeyed(e, name));
             break;
         case PK_BEDS:
             if (!strcmp(value, "poured"))
@@ -308,7 +315,7 @@ static int handler(void *user, const char *section, const char *name, const char
         case PK_PERSIST: {
             uint64_t n;
             if (pipeline_parse_u64("persist", value, 1, 1000000, &n, e, sizeof e))
-                add_error(c, line, section, name, "%s", e);
+                add_error(c, line, section, name, "%s", unkeyed(e, name));
             else
                 p->persist = (int)n;
             break;
@@ -316,11 +323,11 @@ static int handler(void *user, const char *section, const char *name, const char
         case PK_SNAP:
             if (pipeline_parse_double("snapshots", value, 0, 1e9, &p->snapshot_every, e,
                                       sizeof e))
-                add_error(c, line, section, name, "%s", e);
+                add_error(c, line, section, name, "%s", unkeyed(e, name));
             break;
         case PK_RATE:
             if (pipeline_parse_double("rate", value, 1, 1e15, &p->rate, e, sizeof e))
-                add_error(c, line, section, name, "%s", e);
+                add_error(c, line, section, name, "%s", unkeyed(e, name));
             break;
         }
         return 1;
