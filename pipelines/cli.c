@@ -98,6 +98,67 @@ static const struct cli_option report_opts[] = {
     {0},
 };
 
+/* The backend options `sweep run` and the scaling commands share (sw_backend_take). */
+#define BACKEND_OPTS                                                                            \
+    VAL("jobs", 'j', "N", 'j', NULL), FLAG("slurm", 0, OPT_BK_SLURM),                           \
+        FLAG("slurm-dry-run", 0, OPT_BK_SLURM_DRY_RUN),                                         \
+        VAL("partition", 0, "P", OPT_BK_PARTITION, NULL), VAL("time", 0, "T", OPT_BK_TIME, NULL), \
+        VAL("array-max", 0, "M", OPT_BK_ARRAY_MAX, NULL),                                       \
+        VAL("chunk", 0, "K", OPT_BK_CHUNK, NULL), VAL("sbatch-arg", 0, "ARG", OPT_BK_SBATCH_ARG, NULL)
+
+static const struct cli_option sweep_plan_opts[] = {
+    FLAG("test-size", 0, OPT_SWEEP_TEST_SIZE),
+    FLAG("runs", 0, OPT_SWEEP_RUNS),
+    FLAG("estimate", 0, OPT_SWEEP_ESTIMATE),
+    FLAG("help", 'h', 'h'),
+    {0},
+};
+
+static const struct cli_option sweep_run_opts[] = {
+    VAL("output", 'o', "DIR", 'o', "@file"),
+    BACKEND_OPTS,
+    FLAG("test-size", 0, OPT_SWEEP_TEST_SIZE),
+    FLAG("quiet", 'q', 'q'),
+    FLAG("help", 'h', 'h'),
+    {0},
+};
+
+static const struct cli_option sweep_task_opts[] = {
+    FLAG("bed", 0, OPT_SWEEP_BED),
+    VAL("chunk", 0, "K", OPT_SWEEP_CHUNK, NULL),
+    FLAG("help", 'h', 'h'),
+    {0},
+};
+
+static const struct cli_option help_only_opts[] = {
+    FLAG("help", 'h', 'h'),
+    {0},
+};
+
+#define SCALING_COMMON_OPTS                                                                      \
+    VAL("output", 'o', "DIR", 'o', "@file"), BACKEND_OPTS, FLAG("quick", 0, OPT_SCALING_QUICK),    \
+        FLAG("test-size", 0, OPT_SCALING_TEST_SIZE), VAL("seeds", 0, "N", OPT_SCALING_SEEDS, NULL), \
+        VAL("seed", 0, "S", OPT_SCALING_SEED, NULL),                                             \
+        VAL("cycles", 0, "N", OPT_SCALING_CYCLES, NULL),                                         \
+        VAL("checkpoint-minutes", 0, "M", OPT_SCALING_CHECKPOINT_MINUTES, NULL),                 \
+        VAL("scene", 0, "FILE", OPT_SCALING_SCENE, "@file"), FLAG("quiet", 'q', 'q'),            \
+        FLAG("help", 'h', 'h')
+
+static const struct cli_option scaling_gravity_opts[] = {
+    SCALING_COMMON_OPTS,
+    VAL("bodies", 0, "LIST", OPT_SCALING_BODIES, NULL),
+    VAL("fixed-k", 0, "LIST|none", OPT_SCALING_FIXED_K, "none"),
+    {0},
+};
+
+static const struct cli_option scaling_critical_opts[] = {
+    SCALING_COMMON_OPTS,
+    VAL("bed", 0, "NAME", OPT_SCALING_BED, "default shallow deep wide"),
+    VAL("omegas", 0, "LIST", OPT_SCALING_OMEGAS, NULL),
+    VAL("amplitudes", 0, "LIST", OPT_SCALING_AMPLITUDES, NULL),
+    {0},
+};
+
 const struct cli_command cli_commands[] = {
     {"run", run_opts, "@file"},
     {"pour", pour_opts, "@file"},
@@ -105,8 +166,32 @@ const struct cli_command cli_commands[] = {
     {"scene", scene_opts, NULL},
     {"render", render_opts, "@file"},
     {"report", report_opts, "itokawa eros moon ceres sylvia earth"},
+    {"scaling gravity", scaling_gravity_opts, NULL},
+    {"scaling critical-speed", scaling_critical_opts, NULL},
+    {"sweep plan", sweep_plan_opts, "@file"},
+    {"sweep run", sweep_run_opts, "@file"},
+    {"sweep task", sweep_task_opts, "@file"},
+    {"sweep status", help_only_opts, "@file"},
+    {"sweep collect", help_only_opts, "@file"},
     {0},
 };
+
+/* The length of a table name's first word ("sweep" of "sweep run"). */
+static size_t first_word(const char *name) { return strcspn(name, " "); }
+
+int cli_subcommands(const char *command, char *out, size_t cap)
+{
+    size_t n = strlen(command), used = 0;
+    int k = 0;
+    if (cap)
+        out[0] = 0;
+    for (const struct cli_command *c = cli_commands; c->name; c++)
+        if (!strncmp(c->name, command, n) && c->name[n] == ' ' && used < cap) {
+            used += (size_t)snprintf(out + used, cap - used, "%s%s", k ? " " : "", c->name + n + 1);
+            k++;
+        }
+    return k;
+}
 
 const struct cli_command *cli_find(const char *name)
 {
@@ -327,12 +412,17 @@ void cli_write_man(FILE *out, const char *version, void (*help)(const char *cmd,
                  "is an unknown option). Scenes and plans are looked up in $REGOLITH_DATA, the "
                  "source tree's data/ and the installed data folder.\n");
     for (const struct cli_command *c = cli_commands; c->name; c++) {
-        fprintf(out, ".SH \"regolith %s\"\n.nf\n", c->name);
+        size_t w = first_word(c->name);
+        if (c > cli_commands && first_word(c[-1].name) == w && !strncmp(c[-1].name, c->name, w))
+            continue; /* one section per command: "sweep", not each sub-command */
+        char name[64];
+        snprintf(name, sizeof name, "%.*s", (int)w, c->name);
+        fprintf(out, ".SH \"regolith %s\"\n.nf\n", name);
         char *buf = NULL;
         size_t len = 0;
         FILE *m = open_memstream(&buf, &len);
         if (m) {
-            help(c->name, m);
+            help(name, m);
             fclose(m);
             roff_text(out, buf);
             free(buf);
@@ -344,6 +434,37 @@ void cli_write_man(FILE *out, const char *version, void (*help)(const char *cmd,
                  ".B REGOLITH_DATA\nthe data folder (scenes/, bodies.csv, ...), searched first\n");
 }
 
+/* One `case` arm: the options of table c, the values after those that take one, and the
+ * positional words. */
+static void completion_arm(FILE *out, const struct cli_command *c)
+{
+    fprintf(out, "    \"%s\")\n        opts=\"", c->name);
+    for (const struct cli_option *o = c->opts; o->name; o++)
+        fprintf(out, "--%s ", o->name);
+    fprintf(out, "\"\n        case $prev in\n");
+    for (const struct cli_option *o = c->opts; o->name; o++) {
+        if (!o->metavar)
+            continue;
+        fprintf(out, "        --%s", o->name);
+        if (o->short_name)
+            fprintf(out, "|-%c", o->short_name);
+        if (o->values && !strcmp(o->values, "@file"))
+            fprintf(out, ") COMPREPLY=($(compgen -f -- \"$cur\")); return ;;\n");
+        else if (o->values)
+            fprintf(out, ") COMPREPLY=($(compgen -W \"%s\" -- \"$cur\")); return ;;\n", o->values);
+        else
+            fprintf(out, ") return ;;\n");
+    }
+    fprintf(out, "        esac\n");
+    if (c->positional && !strcmp(c->positional, "@file"))
+        fprintf(out, "        [[ $cur != -* ]] && { COMPREPLY=($(compgen -f -- \"$cur\")); "
+                     "return; }\n");
+    else if (c->positional)
+        fprintf(out, "        [[ $cur != -* ]] && { COMPREPLY=($(compgen -W \"%s\" -- "
+                     "\"$cur\")); return; }\n", c->positional);
+    fprintf(out, "        ;;\n");
+}
+
 void cli_write_completion(FILE *out)
 {
     fprintf(out, "# bash completion for regolith, generated by `regolith help --bash-completion`\n"
@@ -351,38 +472,29 @@ void cli_write_completion(FILE *out)
                  "    local cur=${COMP_WORDS[COMP_CWORD]} prev=${COMP_WORDS[COMP_CWORD-1]}\n"
                  "    if [ \"$COMP_CWORD\" -eq 1 ]; then\n"
                  "        COMPREPLY=($(compgen -W \"");
-    for (const struct cli_command *c = cli_commands; c->name; c++)
-        fprintf(out, "%s ", c->name);
-    fprintf(out, "scaling sweep version help --help --version\" -- \"$cur\"))\n        return\n"
-                 "    fi\n    local opts= \n    case ${COMP_WORDS[1]} in\n");
     for (const struct cli_command *c = cli_commands; c->name; c++) {
-        fprintf(out, "    %s)\n        opts=\"", c->name);
-        for (const struct cli_option *o = c->opts; o->name; o++)
-            fprintf(out, "--%s%s ", o->name, o->short_name ? "" : "");
-        fprintf(out, "\"\n        case $prev in\n");
-        for (const struct cli_option *o = c->opts; o->name; o++) {
-            if (!o->metavar)
-                continue;
-            fprintf(out, "        --%s", o->name);
-            if (o->short_name)
-                fprintf(out, "|-%c", o->short_name);
-            if (o->values && !strcmp(o->values, "@file"))
-                fprintf(out, ") COMPREPLY=($(compgen -f -- \"$cur\")); return ;;\n");
-            else if (o->values)
-                fprintf(out, ") COMPREPLY=($(compgen -W \"%s\" -- \"$cur\")); return ;;\n",
-                        o->values);
-            else
-                fprintf(out, ") return ;;\n");
-        }
-        fprintf(out, "        esac\n");
-        if (c->positional && !strcmp(c->positional, "@file"))
-            fprintf(out, "        [[ $cur != -* ]] && { COMPREPLY=($(compgen -f -- \"$cur\")); "
-                         "return; }\n");
-        else if (c->positional)
-            fprintf(out, "        [[ $cur != -* ]] && { COMPREPLY=($(compgen -W \"%s\" -- "
-                         "\"$cur\")); return; }\n", c->positional);
-        fprintf(out, "        ;;\n");
+        size_t w = first_word(c->name);
+        if (c == cli_commands || first_word(c[-1].name) != w || strncmp(c[-1].name, c->name, w))
+            fprintf(out, "%.*s ", (int)w, c->name);
     }
+    fprintf(out, "version help --help --version\" -- \"$cur\"))\n        return\n"
+                 "    fi\n    local opts= key=${COMP_WORDS[1]}\n    case $key in\n");
+    /* a command with sub-commands: complete them second, then key on both words */
+    for (const struct cli_command *c = cli_commands; c->name; c++) {
+        size_t w = first_word(c->name);
+        if (!c->name[w] || (c > cli_commands && !strncmp(c[-1].name, c->name, w + 1)))
+            continue;
+        char name[64], subs[512];
+        snprintf(name, sizeof name, "%.*s", (int)w, c->name);
+        cli_subcommands(name, subs, sizeof subs);
+        fprintf(out, "    %s)\n        if [ \"$COMP_CWORD\" -eq 2 ]; then\n"
+                     "            COMPREPLY=($(compgen -W \"%s --help%s\" -- \"$cur\"))\n"
+                     "            return\n        fi\n        key=\"$key ${COMP_WORDS[2]}\" ;;\n",
+                name, subs, !strcmp(name, "sweep") ? " --keys" : "");
+    }
+    fprintf(out, "    esac\n    case $key in\n");
+    for (const struct cli_command *c = cli_commands; c->name; c++)
+        completion_arm(out, c);
     fprintf(out, "    esac\n    COMPREPLY=($(compgen -W \"$opts\" -- \"$cur\"))\n}\n"
                  "complete -F _regolith regolith\n");
 }

@@ -1,5 +1,6 @@
 /* SPDX-License-Identifier: MIT
- * The option tables of the commands run, pour, info, scene, render and report, and the one
+ * The option tables of the commands run, pour, info, scene, render, report and the
+ * sub-commands of sweep and scaling ("sweep run", "scaling gravity", ...), and the one
  * parser they share (getopt_long underneath). The same tables generate the man page and the bash
  * completion (`regolith help --man`, `regolith help --bash-completion`, run at build time).
  *
@@ -26,7 +27,7 @@ struct cli_option {
 };
 
 struct cli_command {
-    const char *name;
+    const char *name;              /* "run", or a sub-command: "sweep run" */
     const struct cli_option *opts; /* ends with {0} */
     const char *positional;        /* completion of non-option words: "@file" or NULL */
 };
@@ -97,6 +98,39 @@ enum {
     OPT_REPORT_LIST = 267,
 };
 
+/* The backend options of `sweep run` and both scaling commands (-j is 'j'). */
+enum {
+    OPT_BK_SLURM = 256,
+    OPT_BK_SLURM_DRY_RUN = 257,
+    OPT_BK_PARTITION = 258,
+    OPT_BK_TIME = 259,
+    OPT_BK_ARRAY_MAX = 260,
+    OPT_BK_CHUNK = 261,
+    OPT_BK_SBATCH_ARG = 262,
+    OPT_BK_END = 263,
+};
+enum {
+    OPT_SWEEP_TEST_SIZE = OPT_BK_END,
+    OPT_SWEEP_RUNS,
+    OPT_SWEEP_ESTIMATE,
+    OPT_SWEEP_BED,
+    OPT_SWEEP_CHUNK, /* sweep task --chunk */
+};
+enum {
+    OPT_SCALING_QUICK = OPT_BK_END,
+    OPT_SCALING_TEST_SIZE,
+    OPT_SCALING_SEEDS,
+    OPT_SCALING_SEED,
+    OPT_SCALING_CYCLES,
+    OPT_SCALING_CHECKPOINT_MINUTES,
+    OPT_SCALING_SCENE,
+    OPT_SCALING_BODIES,
+    OPT_SCALING_FIXED_K,
+    OPT_SCALING_BED,
+    OPT_SCALING_OMEGAS,
+    OPT_SCALING_AMPLITUDES,
+};
+
 enum { CLI_END = -1, CLI_ERROR = -2 };
 
 struct cli_parser {
@@ -108,7 +142,8 @@ struct cli_parser {
     char optstring[64];
 };
 
-/* Start parsing argv (argv[0] = the command's name). */
+/* Start parsing argv (argv[0] = the command's or sub-command's name; command is the table's
+ * name, "run" or "sweep run"). */
 void cli_begin(struct cli_parser *p, const char *command, int argc, char **argv);
 /* The next option's id with its value in *value (NULL for a flag); CLI_END when done (the
  * positional words are then argv[optind ... argc-1], GNU order: options may follow them);
@@ -116,11 +151,16 @@ void cli_begin(struct cli_parser *p, const char *command, int argc, char **argv)
 int cli_next(struct cli_parser *p, const char **value);
 void cli_end(struct cli_parser *p); /* nothing to release today; kept for symmetry */
 
+/* The sub-commands of a command with sub-command tables ("sweep": "plan run task ..."),
+ * space-separated into out; 0 if it has none. */
+int cli_subcommands(const char *command, char *out, size_t cap);
+
 /* The Levenshtein distance between a and b, at most 99. */
 int cli_edit_distance(const char *a, const char *b);
 
 /* `regolith help --man` and `regolith help --bash-completion`: write the man page (roff, with
- * each command's --help text, got by calling help(name, stream)) or the completion script. */
+ * each command's --help text, got by calling help(name, stream) once per command: "sweep", not
+ * "sweep run") or the completion script (sub-commands complete after their command). */
 void cli_write_man(FILE *out, const char *version, void (*help)(const char *cmd, FILE *out));
 void cli_write_completion(FILE *out);
 

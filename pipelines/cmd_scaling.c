@@ -22,6 +22,7 @@
 #include <time.h>
 #include <unistd.h>
 
+#include "cli.h"
 #include "commands.h"
 #include "pipeline_util.h"
 #include "scaling_pipeline.h"
@@ -167,6 +168,80 @@ static int parse_number(const char *v, double *x)
     return end != v && !*end && !errno && isfinite(*x);
 }
 
+/* One option of either sub-command (id from cli_next, value val): 0 taken, else an exit code. */
+static int take_option(struct opts *o, int id, const char *val)
+{
+    double x;
+    int b = sw_backend_take(id, val, &o->jobs64, &o->slurm, "regolith scaling");
+    if (b < 0)
+        return EXIT_USAGE;
+    if (b) {
+        o->jobs = (int)o->jobs64;
+        return 0;
+    }
+    switch (id) {
+    case 'o':
+        if (!*val)
+            return usage_error("--output needs a folder");
+        o->out = val;
+        return 0;
+    case OPT_SCALING_QUICK: o->quick = 1; return 0;
+    case OPT_SCALING_TEST_SIZE: o->test_size = 1; return 0;
+    case 'q': o->quiet = 1; return 0;
+    case OPT_SCALING_SEEDS:
+        if (!parse_number(val, &x) || x < 1 || x > 1000 || x != floor(x))
+            return usage_error("--seeds must be a whole number in 1..1000, got '%s'", val);
+        o->seeds = (long)x;
+        return 0;
+    case OPT_SCALING_SEED:
+        if (!parse_number(val, &x) || x < 0 || x > 1e15 || x != floor(x))
+            return usage_error("--seed must be a whole number >= 0, got '%s'", val);
+        o->seed = (uint64_t)x;
+        o->have_seed = 1;
+        return 0;
+    case OPT_SCALING_CYCLES:
+        if (!parse_number(val, &o->cycles) || !(o->cycles >= 1) || o->cycles > 1e6)
+            return usage_error("--cycles must be a number in 1..1e6, got '%s'", val);
+        return 0;
+    case OPT_SCALING_CHECKPOINT_MINUTES:
+        if (!parse_number(val, &o->ckpt_min) || !(o->ckpt_min > 0))
+            return usage_error("--checkpoint-minutes must be > 0, got '%s'", val);
+        return 0;
+    case OPT_SCALING_SCENE: o->scene = val; return 0;
+    case OPT_SCALING_BODIES:
+        if (parse_list_names(val, o->bodies, &o->n_bodies))
+            return usage_error("--bodies needs a comma-separated list of body keys, got '%s'",
+                               val);
+        return 0;
+    case OPT_SCALING_FIXED_K:
+        o->fixed_given = 1;
+        if (!strcmp(val, "none"))
+            o->n_fixed = 0;
+        else if (parse_list_names(val, o->fixed, &o->n_fixed))
+            return usage_error("--fixed-k needs a comma-separated list of bodies or 'none', got "
+                               "'%s'", val);
+        return 0;
+    case OPT_SCALING_BED:
+        if (strcmp(val, "default") && strcmp(val, "shallow") && strcmp(val, "deep") &&
+            strcmp(val, "wide"))
+            return usage_error("--bed must be default, shallow, deep or wide, got '%s'", val);
+        o->bed = val;
+        return 0;
+    case OPT_SCALING_OMEGAS:
+        if (parse_list_numbers(val, o->omegas, &o->n_omegas))
+            return usage_error("--omegas needs positive numbers separated by commas, got '%s'",
+                               val);
+        return 0;
+    case OPT_SCALING_AMPLITUDES:
+        if (parse_list_numbers(val, o->amps, &o->n_amps))
+            return usage_error("--amplitudes needs positive numbers separated by commas, got "
+                               "'%s'", val);
+        return 0;
+    }
+    return EXIT_USAGE;
+}
+
+/* 0 parsed, -1 --help printed, else an exit code. */
 static int parse_opts(int argc, char **argv, struct opts *o)
 {
     memset(o, 0, sizeof *o);
@@ -184,121 +259,29 @@ static int parse_opts(int argc, char **argv, struct opts *o)
         o->mode = SP_CRITICAL;
     else
         return usage_error("unknown sub-command '%s' (gravity or critical-speed)", argv[1]);
-    for (int i = 2; i < argc; i++) {
-        const char *a = argv[i], *val = NULL;
-        char name[64];
-        const char *eq = a[0] == '-' && a[1] == '-' ? strchr(a, '=') : NULL;
-        if (eq && (size_t)(eq - a) < sizeof name) {
-            memcpy(name, a, (size_t)(eq - a));
-            name[eq - a] = '\0';
-            val = eq + 1;
-        } else {
-            snprintf(name, sizeof name, "%s", a);
-        }
-#define VALUE()                                                                                \
-    do {                                                                                       \
-        if (!val) {                                                                            \
-            if (i + 1 >= argc)                                                                 \
-                return usage_error("%s needs a value", name);                                  \
-            val = argv[++i];                                                                   \
-        }                                                                                      \
-    } while (0)
-        double x;
-        int b;
-        if (!strcmp(name, "-h") || !strcmp(name, "--help")) {
+    struct cli_parser cp;
+    cli_begin(&cp, o->mode == SP_GRAVITY ? "scaling gravity" : "scaling critical-speed", argc - 1,
+              argv + 1);
+    const char *val;
+    for (int c; (c = cli_next(&cp, &val)) != CLI_END;) {
+        if (c == 'h') {
             help(stdout);
             return -1;
-        } else if (!strcmp(name, "-o") || !strcmp(name, "--output")) {
-            VALUE();
-            if (!*val)
-                return usage_error("--output needs a folder");
-            o->out = val;
-        } else if (!eq && (b = sw_backend_option(argc, argv, &i, &o->jobs64, &o->slurm,
-                                                 "regolith scaling"))) {
-            if (b < 0)
-                return usage_error("bad backend option value (see above)");
-            o->jobs = (int)o->jobs64;
-        } else if (!strcmp(name, "--quick")) {
-            o->quick = 1;
-        } else if (!strcmp(name, "--test-size")) {
-            o->test_size = 1;
-        } else if (!strcmp(name, "--quiet")) {
-            o->quiet = 1;
-        } else if (!strcmp(name, "--seeds")) {
-            VALUE();
-            if (!parse_number(val, &x) || x < 1 || x > 1000 || x != floor(x))
-                return usage_error("--seeds must be a whole number in 1..1000, got '%s'", val);
-            o->seeds = (long)x;
-        } else if (!strcmp(name, "--seed")) {
-            VALUE();
-            if (!parse_number(val, &x) || x < 0 || x > 1e15 || x != floor(x))
-                return usage_error("--seed must be a whole number >= 0, got '%s'", val);
-            o->seed = (uint64_t)x;
-            o->have_seed = 1;
-        } else if (!strcmp(name, "--cycles")) {
-            VALUE();
-            if (!parse_number(val, &o->cycles) || !(o->cycles >= 1) || o->cycles > 1e6)
-                return usage_error("--cycles must be a number in 1..1e6, got '%s'", val);
-        } else if (!strcmp(name, "--checkpoint-minutes")) {
-            VALUE();
-            if (!parse_number(val, &o->ckpt_min) || !(o->ckpt_min > 0))
-                return usage_error("--checkpoint-minutes must be > 0, got '%s'", val);
-        } else if (!strcmp(name, "--scene")) {
-            VALUE();
-            o->scene = val;
-        } else if (!strcmp(name, "--bodies") && o->mode == SP_GRAVITY) {
-            VALUE();
-            if (parse_list_names(val, o->bodies, &o->n_bodies))
-                return usage_error("--bodies needs a comma-separated list of body keys, got "
-                                   "'%s'",
-                                   val);
-        } else if (!strcmp(name, "--fixed-k") && o->mode == SP_GRAVITY) {
-            VALUE();
-            o->fixed_given = 1;
-            if (!strcmp(val, "none"))
-                o->n_fixed = 0;
-            else if (parse_list_names(val, o->fixed, &o->n_fixed))
-                return usage_error("--fixed-k needs a comma-separated list of bodies or "
-                                   "'none', got '%s'",
-                                   val);
-        } else if (!strcmp(name, "--bed") && o->mode == SP_CRITICAL) {
-            VALUE();
-            if (strcmp(val, "default") && strcmp(val, "shallow") && strcmp(val, "deep") &&
-                strcmp(val, "wide"))
-                return usage_error("--bed must be default, shallow, deep or wide, got '%s'",
-                                   val);
-            o->bed = val;
-        } else if (!strcmp(name, "--omegas") && o->mode == SP_CRITICAL) {
-            VALUE();
-            if (parse_list_numbers(val, o->omegas, &o->n_omegas))
-                return usage_error("--omegas needs positive numbers separated by commas, got "
-                                   "'%s'",
-                                   val);
-        } else if (!strcmp(name, "--amplitudes") && o->mode == SP_CRITICAL) {
-            VALUE();
-            if (parse_list_numbers(val, o->amps, &o->n_amps))
-                return usage_error("--amplitudes needs positive numbers separated by commas, "
-                                   "got '%s'",
-                                   val);
-        } else if (a[0] == '-') {
-            return usage_error("unknown option '%s' for `regolith scaling %s`", a, argv[1]);
-        } else {
-            return usage_error("unexpected argument '%s'", a);
         }
-#undef VALUE
+        int rc = c == CLI_ERROR ? EXIT_USAGE : take_option(o, c, val);
+        if (rc)
+            return rc;
     }
+    if (optind + 1 < argc)
+        return usage_error("unexpected argument '%s'", argv[optind + 1]);
     if (o->quick && o->test_size)
         return usage_error("give --quick or --test-size, not both");
     if (o->scene && (o->quick || o->test_size || o->bed))
         return usage_error("--scene replaces the bed of --quick, --test-size and --bed");
     if (o->bed && (o->quick || o->test_size))
         return usage_error("--quick and --test-size use their own small bed; drop --bed");
-    if (!o->slurm.on && (o->slurm.partition || o->slurm.time || o->slurm.array_max ||
-                         o->slurm.chunk || o->slurm.n_extra))
-        return usage_error("--partition, --time, --array-max, --chunk and --sbatch-arg go with "
-                           "--slurm");
-    if (o->slurm.on && o->jobs)
-        return usage_error("-j is for local runs; with --slurm each task is one process");
+    if (sw_backend_check(&o->slurm, o->jobs64, "regolith scaling"))
+        return EXIT_USAGE;
     return 0;
 }
 

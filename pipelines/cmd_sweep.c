@@ -23,6 +23,7 @@
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include "cli.h"
 #include "commands.h"
 #include "pipeline_util.h"
 #include "sweep_dir.h"
@@ -31,6 +32,7 @@ static void help(FILE *f)
 {
     fputs(
         "usage: regolith sweep plan PLAN.ini [--test-size] [--runs]\n"
+        "       regolith sweep plan --estimate PLAN.ini [PLAN.ini...] [--test-size]\n"
         "       regolith sweep run PLAN.ini -o DIR [-j N] [--test-size] [--quiet]\n"
         "       regolith sweep run PLAN.ini -o DIR --slurm [--partition P] [--time T]\n"
         "                          [--array-max M] [--chunk K] [--sbatch-arg ARG]... "
@@ -45,7 +47,9 @@ static void help(FILE *f)
         "once per seed and bed-defining values (container, particles, intruder, pour, springs,\n"
         "gravity) and shared by the runs that change only material, shaking or stop keys.\n"
         "\n"
-        "  plan     print the expansion without running anything\n"
+        "  plan     print the expansion without running anything; --estimate: one line per\n"
+        "           plan (runs, beds, CPU-hours at the plan's rate) and the total, for a\n"
+        "           campaign of plans (e.g. data/plans/m14/*.ini)\n"
         "  run      local: -j processes at a time (default: the CPUs this process may use).\n"
         "           Rerun to resume: finished runs are kept, interrupted ones continue from\n"
         "           their checkpoints (Ctrl-C checkpoints them); a failed run is retried once.\n"
@@ -70,6 +74,7 @@ static void help(FILE *f)
         "\n"
         "examples:\n"
         "  regolith sweep plan data/plans/restitution.ini\n"
+        "  regolith sweep plan --estimate data/plans/*.ini\n"
         "  regolith sweep run data/plans/restitution.ini -o results/eps -j 8\n"
         "  regolith sweep run data/plans/restitution.ini -o /scratch/eps --slurm --partition "
         "debug --time 2:00:00\n"
@@ -159,24 +164,70 @@ static int check_unique(const struct sw_plan *p, const struct sw_expansion *x)
     return bad;
 }
 
+/* One line per plan and the total: what a campaign of plans costs. */
+static int sweep_estimate(char **paths, int n, int test_size)
+{
+    size_t runs = 0, beds = 0, n_ok = 0;
+    double hours = 0;
+    int rc = EXIT_OK;
+    for (int i = 0; i < n; i++) {
+        static struct sw_plan p;
+        struct sw_expansion x;
+        int r = load_and_expand(paths[i], test_size, &p, &x);
+        if (!r && check_unique(&p, &x))
+            r = EXIT_USAGE, sw_expansion_free(&x), sw_plan_free(&p);
+        if (r) {
+            rc = rc == EXIT_OK || r == EXIT_USAGE ? r : rc;
+            continue;
+        }
+        double h = (x.run_cost + x.bed_cost) / p.rate / 3600;
+        printf("%s: plan %s: %zu runs, %zu bed%s, at most %.3g CPU-hours (%.3g particle-steps "
+               "at %.3g per CPU-second)\n",
+               paths[i], p.name, x.n_runs, x.n_beds, x.n_beds == 1 ? "" : "s", h,
+               x.run_cost + x.bed_cost, p.rate);
+        runs += x.n_runs;
+        beds += x.n_beds;
+        hours += h;
+        n_ok++;
+        sw_expansion_free(&x);
+        sw_plan_free(&p);
+    }
+    printf("total: %zu plan%s, %zu runs, %zu beds, at most %.3g CPU-hours", n_ok,
+           n_ok == 1 ? "" : "s", runs, beds, hours);
+    if (n_ok < (size_t)n)
+        printf(" (%zu of %d plans have errors, see stderr; not counted)", (size_t)n - n_ok, n);
+    printf("\n");
+    return rc;
+}
+
 static int sweep_cmd_plan(int argc, char **argv)
 {
-    const char *path = NULL;
-    int test_size = 0, all = 0;
-    for (int i = 1; i < argc; i++) {
-        if (!strcmp(argv[i], "--test-size"))
-            test_size = 1;
-        else if (!strcmp(argv[i], "--runs"))
-            all = 1;
-        else if (argv[i][0] == '-')
-            return usage_error("plan: unknown option '%s'", argv[i]);
-        else if (path)
-            return usage_error("plan: one plan file, got '%s' and '%s'", path, argv[i]);
-        else
-            path = argv[i];
+    int test_size = 0, all = 0, estimate = 0;
+    struct cli_parser cp;
+    cli_begin(&cp, "sweep plan", argc, argv);
+    const char *val;
+    for (int c; (c = cli_next(&cp, &val)) != CLI_END;) {
+        switch (c) {
+        case OPT_SWEEP_TEST_SIZE: test_size = 1; break;
+        case OPT_SWEEP_RUNS: all = 1; break;
+        case OPT_SWEEP_ESTIMATE: estimate = 1; break;
+        case 'h': help(stdout); return EXIT_OK;
+        default: return EXIT_USAGE;
+        }
     }
-    if (!path)
+    int n_paths = argc - optind;
+    char **paths = argv + optind;
+    if (!n_paths)
         return usage_error("plan: give a plan file");
+    if (estimate) {
+        if (all)
+            return usage_error("plan: --runs lists one plan's runs; drop it with --estimate");
+        return sweep_estimate(paths, n_paths, test_size);
+    }
+    if (n_paths > 1)
+        return usage_error("plan: one plan file, got '%s' and '%s' (--estimate takes several)",
+                           paths[0], paths[1]);
+    const char *path = paths[0];
     double t0 = pipeline_now();
     static struct sw_plan p;
     struct sw_expansion x;
@@ -437,117 +488,114 @@ static int sweep_run_plan(const char *plan_path, const char *dir, int jobs, int 
     return rc;
 }
 
-int sw_backend_option(int argc, char **argv, int *i, uint64_t *jobs, struct sw_slurm *so,
-                      const char *prefix)
+int sw_backend_take(int id, const char *value, uint64_t *jobs, struct sw_slurm *so,
+                    const char *prefix)
 {
-    const char *a = argv[*i];
-    int has_next = *i + 1 < argc;
     char e[512];
-    uint64_t *target = NULL, lo = 1, hi = 1000000;
-    if (!strcmp(a, "--slurm")) {
-        so->on = 1;
-        return 1;
-    }
-    if (!strcmp(a, "--slurm-dry-run")) {
-        so->on = so->dry = 1;
-        return 1;
-    }
-    if (!strncmp(a, "--sbatch-arg=", 13) || (!strcmp(a, "--sbatch-arg") && has_next)) {
-        if (so->n_extra == 32) {
-            fprintf(stderr, "%s: at most 32 --sbatch-arg\n", prefix);
+    uint64_t *target = NULL, hi = 1000000;
+    const char *name = NULL;
+    switch (id) {
+    case OPT_BK_SLURM: so->on = 1; return 1;
+    case OPT_BK_SLURM_DRY_RUN: so->on = so->dry = 1; return 1;
+    case OPT_BK_PARTITION: so->partition = value; return 1;
+    case OPT_BK_TIME: so->time = value; return 1;
+    case OPT_BK_SBATCH_ARG:
+        if (so->n_extra == sizeof so->extra / sizeof so->extra[0]) {
+            fprintf(stderr, "%s: at most %zu --sbatch-arg\n", prefix,
+                    sizeof so->extra / sizeof so->extra[0]);
             return -1;
         }
-        so->extra[so->n_extra++] = a[12] == '=' ? a + 13 : argv[++*i];
+        so->extra[so->n_extra++] = value;
         return 1;
+    case 'j': target = jobs, hi = SW_MAX_JOBS, name = "--jobs"; break;
+    case OPT_BK_ARRAY_MAX: target = &so->array_max, name = "--array-max"; break;
+    case OPT_BK_CHUNK: target = &so->chunk, name = "--chunk"; break;
+    default: return 0;
     }
-    if (!strcmp(a, "--partition") && has_next) {
-        so->partition = argv[++*i];
-        return 1;
-    }
-    if (!strcmp(a, "--time") && has_next) {
-        so->time = argv[++*i];
-        return 1;
-    }
-    if ((!strcmp(a, "-j") || !strcmp(a, "--jobs")) && has_next)
-        target = jobs, hi = 4096;
-    else if (!strcmp(a, "--array-max") && has_next)
-        target = &so->array_max;
-    else if (!strcmp(a, "--chunk") && has_next)
-        target = &so->chunk;
-    if (!target)
-        return 0;
-    if (pipeline_parse_u64(a, argv[++*i], lo, hi, target, e, sizeof e)) {
+    if (pipeline_parse_u64(name, value, 1, hi, target, e, sizeof e)) {
         fprintf(stderr, "%s: %s\n", prefix, e);
         return -1;
     }
     return 1;
 }
 
+int sw_backend_check(const struct sw_slurm *so, uint64_t jobs, const char *prefix)
+{
+    if (!so->on && (so->partition || so->time || so->array_max || so->chunk || so->n_extra)) {
+        fprintf(stderr, "%s: --partition, --time, --array-max, --chunk and --sbatch-arg go with "
+                        "--slurm\n", prefix);
+        return -1;
+    }
+    if (so->on && jobs) {
+        fprintf(stderr, "%s: -j is for local runs; with --slurm each task is one process\n",
+                prefix);
+        return -1;
+    }
+    return 0;
+}
+
 static int sweep_cmd_run(int argc, char **argv)
 {
-    const char *path = NULL, *dir = NULL;
+    const char *dir = NULL;
     int test_size = 0, quiet = 0;
     uint64_t jobs = 0;
     static struct sw_slurm so;
     memset(&so, 0, sizeof so);
-    for (int i = 1; i < argc; i++) {
-        const char *a = argv[i];
-        int b = sw_backend_option(argc, argv, &i, &jobs, &so, "regolith sweep");
+    struct cli_parser cp;
+    cli_begin(&cp, "sweep run", argc, argv);
+    const char *v;
+    for (int c; (c = cli_next(&cp, &v)) != CLI_END;) {
+        int b = c == CLI_ERROR ? 0 : sw_backend_take(c, v, &jobs, &so, "regolith sweep run");
         if (b < 0)
-            return usage_error("run: bad option value");
+            return EXIT_USAGE;
         if (b)
             continue;
-        if (!strcmp(a, "--test-size"))
-            test_size = 1;
-        else if (!strcmp(a, "--quiet"))
-            quiet = 1;
-        else if ((!strcmp(a, "-o") || !strcmp(a, "--output")) && i + 1 < argc)
-            dir = argv[++i];
-        else if (a[0] == '-')
-            return usage_error("run: unknown option '%s'%s", a,
-                               i + 1 < argc ? "" : " (or its value is missing)");
-        else if (path)
-            return usage_error("run: one plan file, got '%s' and '%s'", path, a);
-        else
-            path = a;
+        switch (c) {
+        case 'o': dir = v; break;
+        case OPT_SWEEP_TEST_SIZE: test_size = 1; break;
+        case 'q': quiet = 1; break;
+        case 'h': help(stdout); return EXIT_OK;
+        default: return EXIT_USAGE;
+        }
     }
-    if (!path)
+    if (optind >= argc)
         return usage_error("run: give a plan file");
-    if (!dir)
+    if (argc - optind > 1)
+        return usage_error("run: one plan file, got '%s' and '%s'", argv[optind],
+                           argv[optind + 1]);
+    if (!dir || !*dir)
         return usage_error("run: give the output folder with -o DIR");
-    if (!so.on && (so.partition || so.time || so.array_max || so.chunk || so.n_extra))
-        return usage_error("run: --partition, --time, --array-max, --chunk and --sbatch-arg go "
-                           "with --slurm");
-    if (so.on && jobs)
-        return usage_error("run: -j is for local runs; with --slurm each task is one process");
-    return sweep_run_plan(path, dir, (int)jobs, test_size, quiet, &so);
+    if (sw_backend_check(&so, jobs, "regolith sweep run"))
+        return EXIT_USAGE;
+    return sweep_run_plan(argv[optind], dir, (int)jobs, test_size, quiet, &so);
 }
 
 /* ------------------------------------------------------------------ sweep task ----- */
 
 static int sweep_cmd_task(int argc, char **argv)
 {
-    const char *dir = NULL, *index_text = NULL;
     int bed = 0;
     uint64_t chunk = 1, index = 0;
     char e[512];
-    for (int i = 1; i < argc; i++) {
-        if (!strcmp(argv[i], "--bed"))
-            bed = 1;
-        else if (!strcmp(argv[i], "--chunk") && i + 1 < argc) {
-            if (pipeline_parse_u64("--chunk", argv[++i], 1, 1000000, &chunk, e, sizeof e))
+    struct cli_parser cp;
+    cli_begin(&cp, "sweep task", argc, argv);
+    const char *v;
+    for (int c; (c = cli_next(&cp, &v)) != CLI_END;) {
+        switch (c) {
+        case OPT_SWEEP_BED: bed = 1; break;
+        case OPT_SWEEP_CHUNK:
+            if (pipeline_parse_u64("--chunk", v, 1, 1000000, &chunk, e, sizeof e))
                 return usage_error("%s", e);
-        } else if (argv[i][0] == '-')
-            return usage_error("task: unknown option '%s'", argv[i]);
-        else if (!dir)
-            dir = argv[i];
-        else if (!index_text)
-            index_text = argv[i];
-        else
-            return usage_error("task: DIR INDEX, got a third argument '%s'", argv[i]);
+            break;
+        case 'h': help(stdout); return EXIT_OK;
+        default: return EXIT_USAGE;
+        }
     }
-    if (!dir || !index_text)
+    if (argc - optind > 2)
+        return usage_error("task: DIR INDEX, got a third argument '%s'", argv[optind + 2]);
+    if (argc - optind < 2)
         return usage_error("task: give DIR and INDEX");
+    const char *dir = argv[optind], *index_text = argv[optind + 1];
     if (pipeline_parse_u64("INDEX", index_text, 0, UINT64_MAX / 2, &index, e, sizeof e))
         return usage_error("%s", e);
     struct sw_manifest m;
@@ -657,11 +705,31 @@ static int sweep_cmd_task(int argc, char **argv)
 
 /* ------------------------------------------------------------------ status, collect ----- */
 
+/* DIR, the one positional word of status and collect: NULL after a usage error (rc set). */
+static const char *dir_argument(const char *sub, int argc, char **argv, int *rc)
+{
+    char table[32];
+    snprintf(table, sizeof table, "sweep %s", sub);
+    struct cli_parser cp;
+    cli_begin(&cp, table, argc, argv);
+    const char *v;
+    for (int c; (c = cli_next(&cp, &v)) != CLI_END;) {
+        *rc = c == 'h' ? (help(stdout), EXIT_OK) : EXIT_USAGE;
+        return NULL;
+    }
+    if (argc - optind != 1) {
+        *rc = usage_error("%s: give DIR%s", sub, argc - optind > 1 ? " (one folder)" : "");
+        return NULL;
+    }
+    return argv[optind];
+}
+
 static int sweep_cmd_status(int argc, char **argv)
 {
-    if (argc != 2 || argv[1][0] == '-')
-        return usage_error("status: give DIR");
-    const char *dir = argv[1];
+    int rc = EXIT_USAGE;
+    const char *dir = dir_argument("status", argc, argv, &rc);
+    if (!dir)
+        return rc;
     struct sw_manifest m;
     char why[2048];
     if (sw_manifest_read(dir, &m, why, sizeof why)) {
@@ -734,11 +802,13 @@ static int sweep_cmd_status(int argc, char **argv)
 
 static int sweep_cmd_collect(int argc, char **argv)
 {
-    if (argc != 2 || argv[1][0] == '-')
-        return usage_error("collect: give DIR");
+    int rc0 = EXIT_USAGE;
+    const char *dir = dir_argument("collect", argc, argv, &rc0);
+    if (!dir)
+        return rc0;
     struct sw_manifest m;
     char why[2048];
-    if (sw_manifest_read(argv[1], &m, why, sizeof why)) {
+    if (sw_manifest_read(dir, &m, why, sizeof why)) {
         fprintf(stderr, "regolith sweep: %s\n", why);
         return EXIT_USAGE;
     }
@@ -749,7 +819,7 @@ static int sweep_cmd_collect(int argc, char **argv)
     else
         printf("%s/summary.csv, %s/summary.h5, %s/points.csv: %zu runs (%zu without a readable "
                "run file), %zu points\n",
-               argv[1], argv[1], argv[1], m.n_runs, missing, m.n_points);
+               dir, dir, dir, m.n_runs, missing, m.n_points);
     sw_manifest_free(&m);
     return rc ? EXIT_RUN_ERROR : missing ? EXIT_RUN_ERROR : EXIT_OK;
 }

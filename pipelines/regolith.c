@@ -76,7 +76,8 @@ static int cmd_help(int argc, char **argv)
         cli_write_completion(stdout);
         return EXIT_OK;
     }
-    if (argc == 2 && cli_find(argv[1])) {
+    char subs[256];
+    if (argc == 2 && (cli_find(argv[1]) || cli_subcommands(argv[1], subs, sizeof subs))) {
         command_help(argv[1], stdout);
         return EXIT_OK;
     }

@@ -103,11 +103,14 @@ struct sw_slurm {
     size_t n_extra;
 };
 
-/* Parse a backend option at argv[*i] (-j/--jobs, --slurm, --slurm-dry-run, --partition, --time,
- * --array-max, --chunk, --sbatch-arg): 1 consumed (and *i advanced past its value), 0 not a
- * backend option, -1 bad value (message printed with prefix). */
-int sw_backend_option(int argc, char **argv, int *i, uint64_t *jobs, struct sw_slurm *so,
-                      const char *prefix);
+#define SW_MAX_JOBS 4096       /* -j at most */
+
+/* Take a backend option that cli_next returned (id 'j' or OPT_BK_*, cli.h) with its value:
+ * 1 taken, 0 not a backend option, -1 bad value (message printed with prefix). */
+int sw_backend_take(int id, const char *value, uint64_t *jobs, struct sw_slurm *so,
+                    const char *prefix);
+/* The Slurm-only options without --slurm, or -j with it: -1 with a message. */
+int sw_backend_check(const struct sw_slurm *so, uint64_t jobs, const char *prefix);
 
 /* The CPUs this process may use (sched_getaffinity), at least 1. */
 int sweep_default_jobs(void);

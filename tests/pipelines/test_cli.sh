@@ -149,6 +149,24 @@ rm -f out.png
 check "info shows mu_s = 0.7" "grep -q '^mu_s = 0.7$' info.out && ! grep -q '0.6999' info.out"
 check "info never prints nan" "! grep -qi 'nan' info.out"
 check "the file keeps every digit" "h5dump -d /parameters/scene_ini run.h5 | grep -q 0.69999999999999996"
+# sweep and scaling on the same parser (issues 12, 13): before, `sweep run --slrum` said only
+# "unknown option", `scaling gravity --bodie` named no option, and --opt=value failed in sweep
+refused "sweep run --slrum" "regolith sweep run: unknown option '--slrum' \(did you mean --slurm\?\); see regolith sweep run --help" "$regolith" sweep run p.ini -o d --slrum
+check "sweep's unknown option is one line" "[ \$(wc -l < msg.out) = 1 ]"
+refused "sweep plan --estimat" "unknown option '--estimat' \(did you mean --estimate\?\)" "$regolith" sweep plan --estimat p.ini
+refused "sweep task --chunk needs a value" "option --chunk needs a value" "$regolith" sweep task d 0 --chunk
+refused "sweep status --quiet" "regolith sweep status: unknown option '--quiet'" "$regolith" sweep status --quiet d
+refused "scaling gravity --bodie" "regolith scaling gravity: unknown option '--bodie' \(did you mean --bodies\?\)" "$regolith" scaling gravity --bodie moon
+refused "scaling critical-speed --amplitude" "unknown option '--amplitude' \(did you mean --amplitudes\?\)" "$regolith" scaling critical-speed --amplitude 1
+refused "scaling gravity --quick=1" "option --quick takes no value" "$regolith" scaling gravity --quick=1
+refused "scaling --jobs=0 (--opt=value, read strictly)" "--jobs: 0 is out of range" "$regolith" scaling gravity --jobs=0
+"$regolith" sweep plan --estimate="$src/data/plans/test-eps.ini" > msg.out 2>&1; rc=$?
+check "a flag given a value in sweep plan" "[ $rc = 2 ] && grep -q 'option --estimate takes no value' msg.out"
+"$regolith" sweep plan --test-size "$src/data/plans/test-eps.ini" --runs > msg.out 2>&1; rc=$?
+check "sweep plan takes options after the plan (GNU order)" "[ $rc = 0 ] && grep -q '^  run r' msg.out"
+for c in "sweep plan" "sweep run" "sweep task" "sweep status" "sweep collect" "scaling gravity" "scaling critical-speed"; do
+  check "$c --help states the exit codes" "\"$regolith\" $c --help | grep -q '^exit codes: 0 ok'"
+done
 for c in run pour info scene render report; do
   check "$c --help states the exit codes" "\"$regolith\" $c --help | grep -q '^exit codes: 0 ok'"
 done

@@ -41,6 +41,28 @@ got=$(bash -c 'source "$1"; COMP_WORDS=(regolith run --cy); COMP_CWORD=2; _regol
 check "completion offers --cycles for 'regolith run --cy' (got '$got')" "[ \"$got\" = --cycles ]"
 got=$(bash -c 'source "$1"; COMP_WORDS=(regolith render x.h5 --color ""); COMP_CWORD=4; _regolith; echo "${COMPREPLY[*]}"' bash "$comp")
 check "completion offers the --color modes (got '$got')" "[ \"$got\" = 'kind layer speed' ]"
+# sweep and scaling complete their sub-commands and each sub-command's own options (issue 13:
+# before, the completion offered no option for them)
+comp_of() { bash -c 'source "$1"; shift; COMP_WORDS=(regolith "$@"); COMP_CWORD=$((${#COMP_WORDS[@]} - 1)); _regolith; echo "${COMPREPLY[*]}"' bash "$comp" "$@"; }
+got=$(comp_of sweep "")
+check "completion offers sweep's sub-commands (got '$got')" "[ \"$got\" = 'plan run task status collect --help --keys' ]"
+got=$(comp_of sweep run p.ini --sl)
+check "completion offers --slurm, --slurm-dry-run for 'sweep run --sl' (got '$got')" "[ \"$got\" = '--slurm --slurm-dry-run' ]"
+got=$(comp_of sweep plan --es)
+check "completion offers --estimate for 'sweep plan --es' (got '$got')" "[ \"$got\" = --estimate ]"
+got=$(comp_of sweep task --ch)
+check "completion offers --chunk for 'sweep task --ch' (got '$got')" "[ \"$got\" = --chunk ]"
+got=$(comp_of scaling "")
+check "completion offers scaling's sub-commands (got '$got')" "[ \"$got\" = 'gravity critical-speed --help' ]"
+got=$(comp_of scaling critical-speed --am)
+check "completion offers --amplitudes for 'scaling critical-speed --am' (got '$got')" "[ \"$got\" = --amplitudes ]"
+got=$(comp_of scaling gravity --am)
+check "no --amplitudes for 'scaling gravity' (got '$got')" "[ -z \"$got\" ]"
+got=$(comp_of scaling critical-speed --bed "")
+check "completion offers the --bed names (got '$got')" "[ \"$got\" = 'default shallow deep wide' ]"
+got=$(comp_of scaling gravity --fix)
+check "completion offers --fixed-k (got '$got')" "[ \"$got\" = --fixed-k ]"
+check "the man page has sweep's and scaling's options" "grep -q 'regolith sweep run' \"$man\" && grep -q 'slurm\\\\-dry\\\\-run' \"$man\" && grep -q 'regolith scaling critical\\\\-speed' \"$man\" && grep -q 'amplitudes' \"$man\" && grep -q 'estimate' \"$man\""
 got=$(bash -c 'source "$1"; complete -p regolith' bash "$comp")
 check "complete -p regolith names _regolith" "[ \"$got\" = 'complete -F _regolith regolith' ]"
 echo "$fails failed"

@@ -93,6 +93,29 @@ expect2 run "$src/data/plans/test-eps.ini" -o "$tmp/x" -j 0
 expect2 run "$src/data/plans/test-eps.ini" -o "$tmp/x" --chunk 2
 expect2 task "$tmp/nowhere" 0
 expect2 status
+# sweep plan --estimate (issue 14): one line per plan and a total, the same numbers as each
+# plan's own `sweep plan`; a bad plan among them is reported, left out of the total, exit 2
+plans="$src/data/plans/test-eps.ini $src/data/plans/restitution.ini $src/data/plans/critical-speed.ini"
+"$regolith" sweep plan --estimate $plans >"$tmp/est" 2>"$tmp/est.err" || fail "sweep plan --estimate exited $?: $(cat "$tmp/est.err")"
+[ "$(wc -l <"$tmp/est")" -eq 4 ] || fail "--estimate: want 3 plan lines and a total: $(cat "$tmp/est")"
+want_runs=0 want_hours=0
+for p in $plans; do
+  line=$("$regolith" sweep plan "$p" | head -n 1)
+  n=$(echo "$line" | sed -E 's/.* = ([0-9]+) runs.*/\1/')
+  grep -q "^$p: plan .*: $n runs" "$tmp/est" || fail "--estimate: no line '$p: ... $n runs' in $(cat "$tmp/est")"
+  h=$("$regolith" sweep plan "$p" | sed -nE 's/^estimated CPU time at most ([^ ]+) CPU-hours.*/\1/p')
+  grep -q "^$p: .* at most $h CPU-hours" "$tmp/est" || fail "--estimate: $p's CPU-hours differ from sweep plan's $h"
+  want_runs=$((want_runs + n))
+done
+grep -Eq "^total: 3 plans, $want_runs runs, [0-9]+ beds, at most [0-9.e+]+ CPU-hours$" "$tmp/est" || fail "--estimate total: $(tail -n 1 "$tmp/est"), want $want_runs runs"
+tot=$(awk -F'at most ' '/^total/ {split($2, a, " "); print a[1]}' "$tmp/est")
+sum=$(awk -F'at most ' '!/^total/ {split($2, a, " "); s += a[1]} END {printf "%.3g", s}' "$tmp/est")
+[ "$tot" = "$sum" ] || fail "--estimate total $tot CPU-hours is not the sum $sum of the lines"
+printf '[plan]\nname = x\n' >"$tmp/half.ini"
+"$regolith" sweep plan --estimate "$src/data/plans/test-eps.ini" "$tmp/half.ini" >"$tmp/est2" 2>"$tmp/est2.err"; rc=$?
+[ $rc -eq 2 ] && grep -q "half.ini:.* scene: missing" "$tmp/est2.err" && grep -q "^total: 1 plan, 4 runs, 2 beds.*1 of 2 plans have errors" "$tmp/est2" \
+  || fail "--estimate with a bad plan: rc $rc, $(cat "$tmp/est2" "$tmp/est2.err")"
+ok "sweep plan --estimate: one line per plan, the total, a bad plan named and not counted"
 "$regolith" sweep --keys | grep -q "^axis NAME  values" || fail "--keys lists no axis values"
 "$regolith" sweep --help | grep -q "exit codes" || fail "--help gives no exit codes"
 
