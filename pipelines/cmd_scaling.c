@@ -783,19 +783,22 @@ int cmd_scaling(int argc, char **argv)
     static struct sp_analysis an;
     memset(&an, 0, sizeof an);
     int status = n_bad ? EXIT_RUN_ERROR : EXIT_OK;
-    if (!n_bad) {
-        struct sw_manifest mc;
-        size_t missing = 0;
-        char cwhy[2048];
-        if (sw_manifest_read(plan.out_dir, &mc, cwhy, sizeof cwhy) ||
-            sw_collect(&mc, &missing, cwhy, sizeof cwhy)) {
-            fprintf(stderr, "regolith scaling: the sweep table: %s\n", cwhy);
-            status = EXIT_RUN_ERROR;
-        }
+    /* the sweep's table of every run (the finished ones measured, the others empty rows) is
+     * what the fits read: one path from the run files to the numbers */
+    struct sw_manifest mc;
+    static struct sw_table table;
+    size_t missing = 0;
+    char why[2048], path[SP_PATH + 32];
+    if (sw_manifest_read(plan.out_dir, &mc, why, sizeof why) ||
+        sw_collect(&mc, &missing, why, sizeof why) ||
+        sw_table_read(plan.out_dir, &table, why, sizeof why)) {
+        fprintf(stderr, "regolith scaling: the sweep table: %s\n", why);
         sw_manifest_free(&mc);
+        status = EXIT_RUN_ERROR;
+        goto done;
     }
-    char why[1024], path[SP_PATH + 32];
-    if (sp_analyse(&plan, &an)) {
+    sw_manifest_free(&mc);
+    if (sp_analyse(&plan, &table, &an)) {
         fprintf(stderr, "regolith scaling: out of memory in the analysis\n");
         status = EXIT_RUN_ERROR;
         goto done;
@@ -831,6 +834,7 @@ int cmd_scaling(int argc, char **argv)
                 n_bad, n_bad == 1 ? "" : "s");
 done:
     sp_analysis_free(&an);
+    sw_table_free(&table);
     free(plan.jobs);
     return status;
 }

@@ -26,6 +26,7 @@
 #include "pipeline_h5.h"
 
 #include "scaling_pipeline.h"
+#include "sweep_dir.h"
 
 static double *read_vec(hid_t f, const char *name, size_t *n)
 {
@@ -72,7 +73,9 @@ static void series_of(const struct sp_run_result *r, struct scaling_series *s)
                                  .omega = r->omega};
 }
 
-void sp_read_run(const struct sp_job *j, struct sp_run_result *r)
+/* The run file's series (and the strobe at the test phase, for the plots); r->have = 1 once the
+ * series is there. */
+static void read_series(const struct sp_job *j, struct sp_run_result *r, int measure)
 {
     memset(r, 0, sizeof *r);
     struct dem_run_file_info info;
@@ -119,21 +122,37 @@ void sp_read_run(const struct sp_job *j, struct sp_run_result *r)
     rise_options(&j->scene, &o);
     struct scaling_error e;
     r->have = 1; /* the series is there: trajectories can be compared */
-    if (scaling_rise_measure(&s, &o, &r->rise, &e)) {
+    if (measure && scaling_rise_measure(&s, &o, &r->rise, &e)) {
         snprintf(r->error, sizeof r->error, "%.200s: no rise measured: %s", j->out_path,
                  e.message);
         return;
     }
-    r->rise_ok = 1;
+    r->rise_ok = measure;
     size_t cap = (size_t)ceil(r->cycles) + 2;
     r->s_cycle = malloc(cap * sizeof(double));
     r->s_zl = malloc(cap * sizeof(double));
     r->s_zs = malloc(cap * sizeof(double));
     if (!r->s_cycle || !r->s_zl || !r->s_zs ||
         scaling_series_strobe(&s, &o, cap, r->s_cycle, r->s_zl, r->s_zs, &r->n_strobe, &e)) {
-        snprintf(r->error, sizeof r->error, "%.200s: strobe: %s", j->out_path, e.message);
+        snprintf(r->error, sizeof r->error, "%.200s: %s%s", j->out_path,
+                 measure ? "strobe: " : "no rise measured: ", e.message);
         r->n_strobe = 0;
     }
+}
+
+void sp_read_run(const struct sp_job *j, struct sp_run_result *r) { read_series(j, r, 1); }
+
+/* A run's rise as the sweep's table holds it (sw_collect's measure, read back bit for bit). */
+static void rise_from_table(const struct sp_job *j, const struct sw_table *t, size_t hint,
+                            struct sp_run_result *r)
+{
+    long row = sw_table_find(t, j->name, hint);
+    struct scaling_rise_options o;
+    rise_options(&j->scene, &o);
+    r->rise_ok = row >= 0 && sw_table_rise(t, (size_t)row, &o, &r->rise);
+    if (!r->rise_ok && !r->error[0])
+        snprintf(r->error, sizeof r->error, "%.200s: %s", j->out_path,
+                 row < 0 ? "not in the sweep's table" : "no rise measured in the sweep's table");
 }
 
 /* The point of one group: ensemble over its runs, the fit's sigma, and whether it may enter. */
@@ -331,7 +350,7 @@ static void fit_critical(const struct sp_plan *p, struct sp_analysis *an, struct
     fit->ok = 1;
 }
 
-int sp_analyse(const struct sp_plan *p, struct sp_analysis *an)
+int sp_analyse(const struct sp_plan *p, const struct sw_table *t, struct sp_analysis *an)
 {
     memset(an, 0, sizeof *an);
     an->runs = calloc(p->n_jobs ? p->n_jobs : 1, sizeof *an->runs);
@@ -343,9 +362,10 @@ int sp_analyse(const struct sp_plan *p, struct sp_analysis *an)
         if (p->jobs[k].kind != SP_RUN)
             continue;
         an->n_runs++;
-        if (p->jobs[k].state == SP_DONE)
-            sp_read_run(&p->jobs[k], &an->runs[k]);
-        else
+        if (p->jobs[k].state == SP_DONE) {
+            read_series(&p->jobs[k], &an->runs[k], 0); /* the curves: plots, comparisons */
+            rise_from_table(&p->jobs[k], t, an->n_runs - 1, &an->runs[k]); /* the numbers */
+        } else
             snprintf(an->runs[k].error, sizeof an->runs[k].error, "%s",
                      p->jobs[k].message[0] ? p->jobs[k].message : "did not finish");
         an->n_read += an->runs[k].rise_ok;

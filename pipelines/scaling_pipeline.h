@@ -170,10 +170,14 @@ struct sp_analysis {
     char report_command[1024];        /* gravity: the regolith report command */
 };
 
-int sp_analyse(const struct sp_plan *plan, struct sp_analysis *an);
+/* The analysis: each finished run's rise (verdict, rise cycle and speed, ...) from the sweep's
+ * table t (DIR/summary.h5, sw_table_read), its curves from its run file; then the points, the
+ * comparisons and the fits. -1 out of memory. */
+struct sw_table;
+int sp_analyse(const struct sp_plan *plan, const struct sw_table *t, struct sp_analysis *an);
 
-/* One run file read and measured (scaling_rise_measure at the scene's test phase); free with
- * sp_run_result_free. */
+/* One run file read and measured (scaling_rise_measure at the scene's test phase): what the
+ * sweep's table holds (sw_collect); free with sp_run_result_free. */
 void sp_read_run(const struct sp_job *j, struct sp_run_result *r);
 void sp_run_result_free(struct sp_run_result *r);
 void sp_analysis_free(struct sp_analysis *an);

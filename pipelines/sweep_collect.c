@@ -21,12 +21,32 @@
 
 #include "sweep_dir.h"
 
+/* The columns after the run's keys (sweep_dir.h names the ones `regolith scaling` reads back).
+ * The scaling measure's own columns (verdict ... pending_from_cycle) are what a fit needs to
+ * rebuild each run's struct scaling_rise from the table: NaN where the run was not measured. */
 enum { C_SURF, C_RISE0, C_RISE1, C_RISE2, C_RISE3, C_TIME, C_SPEED, C_FINAL, C_DEPTH, C_CYCLES,
-       C_WALL, C_RATE, N_COLS };
+       C_WALL, C_RATE, C_VERDICT, C_KRISE, C_FIRST_X, C_FALLBACKS, C_FIRST_S, C_LAST_S,
+       C_MAX_RATIO, C_FINAL_RATIO, C_PENDING, N_COLS };
 static const char *const col_names[N_COLS] = {
     "surfaced", "rise_cycle", "rise_cycle_phase2", "rise_cycle_phase3", "rise_cycle_phase4",
     "rise_time_s", "rise_speed_cm_s", "final_intruder_z_cm", "bed_depth_cm", "cycles_run",
-    "run_time_s", "particle_steps_per_s"};
+    "run_time_s", "particle_steps_per_s", SW_COL_VERDICT, SW_COL_SAMPLED_RISE,
+    SW_COL_FIRST_CROSSING, SW_COL_FALLBACKS, SW_COL_FIRST_SAMPLED, SW_COL_LAST_SAMPLED,
+    SW_COL_MAX_RATIO, SW_COL_FINAL_RATIO, SW_COL_PENDING_FROM};
+
+/* The scaling measure's columns of one measured run (NaN stands for -1, "none"). */
+static void measure_columns(const struct scaling_rise *r, double *row)
+{
+    row[C_VERDICT] = (double)r->verdict;
+    row[C_KRISE] = r->rise_cycle >= 0 ? (double)r->rise_cycle : NAN;
+    row[C_FIRST_X] = r->first_crossing >= 0 ? (double)r->first_crossing : NAN;
+    row[C_FALLBACKS] = (double)r->n_fallbacks;
+    row[C_FIRST_S] = (double)r->first_sampled;
+    row[C_LAST_S] = (double)r->last_sampled;
+    row[C_MAX_RATIO] = r->max_ratio;
+    row[C_FINAL_RATIO] = r->has_final ? r->final_ratio : NAN;
+    row[C_PENDING] = r->pending_from >= 0 ? (double)r->pending_from : NAN;
+}
 
 static void num(FILE *f, double v)
 {
@@ -108,6 +128,7 @@ int sw_collect(const struct sw_manifest *m, size_t *n_missing, char *why, size_t
         if (res.rise_ok) {
             rises[r] = res.rise;
             measured[r] = 1;
+            measure_columns(&res.rise, row);
             if (res.rise.verdict == SCALING_VERDICT_YES) {
                 row[C_TIME] = res.rise.rise_time;
                 row[C_SPEED] = res.rise.rise_speed;

@@ -58,6 +58,41 @@ int sw_plan_jobs(const struct sw_manifest *m, size_t run_lo, size_t run_hi, int 
  * without a readable run file. */
 int sw_collect(const struct sw_manifest *m, size_t *n_missing, char *why, size_t len);
 
+/* The columns of the table's scaling measure (scaling_rise_measure at the scene's test phase):
+ * what `regolith scaling` reads back to rebuild each run's struct scaling_rise. NaN: not
+ * measured, or -1 ("none") for the cycle columns. */
+#define SW_COL_RISE_TIME "rise_time_s"
+#define SW_COL_RISE_SPEED "rise_speed_cm_s"
+#define SW_COL_VERDICT "verdict"                  /* 0 no BNE, 1 BNE, 2 undecided */
+#define SW_COL_SAMPLED_RISE "sampled_rise_cycle"  /* k_rise of the stroboscopic measure */
+#define SW_COL_FIRST_CROSSING "first_crossing_cycle"
+#define SW_COL_FALLBACKS "fallbacks"
+#define SW_COL_FIRST_SAMPLED "first_sampled_cycle"
+#define SW_COL_LAST_SAMPLED "last_sampled_cycle"
+#define SW_COL_MAX_RATIO "max_ratio"
+#define SW_COL_FINAL_RATIO "final_ratio"          /* at [stop] cycles; NaN if not reached */
+#define SW_COL_PENDING_FROM "pending_from_cycle"  /* undecided: the unfinished run's start */
+
+enum { SW_T_RISE_TIME, SW_T_RISE_SPEED, SW_T_VERDICT, SW_T_SAMPLED_RISE, SW_T_FIRST_CROSSING,
+       SW_T_FALLBACKS, SW_T_FIRST_SAMPLED, SW_T_LAST_SAMPLED, SW_T_MAX_RATIO, SW_T_FINAL_RATIO,
+       SW_T_PENDING_FROM, SW_T_N };
+
+/* DIR/summary.h5's /runs as written by sw_collect (sweep_table.c): run ids and the columns
+ * above, row i of each. */
+struct sw_table {
+    size_t n;
+    char (*id)[SW_ID];
+    double *col[SW_T_N];
+};
+int sw_table_read(const char *dir, struct sw_table *t, char *why, size_t len);
+void sw_table_free(struct sw_table *t);
+/* The row of run id, or -1 (hint: the row expected, tried first). */
+long sw_table_find(const struct sw_table *t, const char *id, size_t hint);
+/* Row i as the struct scaling_rise the measure gave (sample_phase and n_persist from o):
+ * 1, or 0 if the run was not measured. */
+int sw_table_rise(const struct sw_table *t, size_t i, const struct scaling_rise_options *o,
+                  struct scaling_rise *r);
+
 /* Write DIR/beds.sbatch and DIR/sweep.sbatch and submit them (sweep_slurm.c); with so->dry
  * print them instead. Returns an exit code; messages on stderr, the runs' job id on stdout. */
 int sw_submit_slurm(const char *dir, const struct sw_manifest *m, const struct sw_slurm *so);

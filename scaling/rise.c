@@ -110,8 +110,9 @@ const char *scaling_verdict_str(enum scaling_verdict verdict)
     return "unknown verdict";
 }
 
-static void write_verdict(struct scaling_rise *r, long pending_start)
+void scaling_rise_describe(struct scaling_rise *r)
 {
+    long pending_start = r->pending_from;
     char *t = r->verdict_text;
     size_t cap = sizeof r->verdict_text;
     switch (r->verdict) {
@@ -151,7 +152,7 @@ enum scaling_status scaling_rise_measure(const struct scaling_series *series,
     if (!rise)
         return scaling_fail_(err, SCALING_ERR_NULL, "rise is NULL");
     memset(rise, 0, sizeof *rise);
-    rise->first_crossing = rise->rise_cycle = rise->final_cycle = -1;
+    rise->first_crossing = rise->rise_cycle = rise->final_cycle = rise->pending_from = -1;
     enum scaling_status rc = open_strobe(&st, series, options, err);
     if (rc)
         return rc;
@@ -206,9 +207,10 @@ enum scaling_status scaling_rise_measure(const struct scaling_series *series,
         rise->rise_speed = 2.0 * rise->median_small_z_at_rise / rise->rise_time;
     } else if (run_len > 0) {
         rise->verdict = SCALING_VERDICT_UNDECIDED;
+        rise->pending_from = run_start;
     } else {
         rise->verdict = SCALING_VERDICT_NO;
     }
-    write_verdict(rise, run_start);
+    scaling_rise_describe(rise);
     return scaling_ok_(err);
 }

@@ -127,8 +127,13 @@ struct scaling_rise {
     double final_intruder_z;       /* [cm] z_l at final_cycle */
     double final_median_small_z;   /* [cm] z̄_s at final_cycle */
     double final_ratio;            /* [-] z_l / (2 z̄_s) at final_cycle */
+    long pending_from;             /* [-] undecided: first k of the unfinished run, else -1 */
     char verdict_text[256];        /* the verdict and the rule that gave it, in words */
 };
+
+/* Write rise->verdict_text from the other fields (what scaling_rise_measure does last): for a
+ * rise rebuilt from a table of its numbers. */
+void scaling_rise_describe(struct scaling_rise *rise);
 
 /* Measure rise cycle, rise time, rise speed, final height and the verdict of one run. options may
  * be NULL for the defaults. Returns SCALING_OK, SCALING_ERR_NULL, SCALING_ERR_INVALID (an option

@@ -15,6 +15,9 @@
 #     mtime after the rerun), resumes or redoes the rest, and every run is bit-identical in its
 #     observables to the uninterrupted sweep of test 2;
 #  4. critical-speed runs on the tiny bed and writes its summary;
+#  4b. the fits read the sweep's table (issue 12): summary.h5 /runs holds the scaling measure's
+#     columns (verdict, sampled_rise_cycle, ...), and every run of summary.json (what the fits
+#     and the page used) has the table's verdict, rise cycle, rise speed and max ratio;
 #  5. both commands run the plans shipped in data/plans/ through the sweep engine (same run ids
 #     as `regolith sweep plan`), their folders answer `sweep status` and `sweep collect`, and they
 #     take the sweep's backend options (--slurm-dry-run writes the array scripts).
@@ -154,6 +157,35 @@ for f in summary.h5 summary.json summary.html heights.png; do
   [ -s "$tmp/c/$f" ] || fail "critical-speed: $f missing or empty"
 done
 grep -q "critical oscillation speed" "$tmp/c.out" || fail "critical-speed prints no result line"
+
+# 4b. the numbers come from the sweep's table (summary.csv holds what summary.h5 held when
+# the fits read it; the command then writes its own summary.h5 over it)
+for d in "$tmp/g" "$tmp/c"; do
+  python3 - "$d/summary.json" "$d/summary.csv" <<'PY' || fail "$d: summary.json's runs differ from the sweep table"
+import csv, json, math, sys
+runs = {r["name"]: r for r in json.load(open(sys.argv[1]))["runs"]}
+rows = list(csv.DictReader(open(sys.argv[2])))
+names = {0: "no BNE", 1: "BNE", 2: "undecided"}
+def same(a, b):  # JSON null is the table's nan; the JSON has 15 significant digits
+    return (a is None and b != b) or (a is not None and math.isclose(float(a), b, rel_tol=1e-14))
+bad = 0
+for t in rows:
+    need = ("verdict", "sampled_rise_cycle", "rise_speed_cm_s", "max_ratio", "first_sampled_cycle",
+            "last_sampled_cycle", "final_ratio", "pending_from_cycle")
+    if any(c not in t for c in need):
+        print("the table lacks", [c for c in need if c not in t]); sys.exit(1)
+    r = runs.get(t["run_id"])
+    if r is None or not r["measured"] or r["verdict"] != names[int(float(t["verdict"]))] \
+       or not same(r.get("rise_cycle"), float(t["sampled_rise_cycle"])) \
+       or not same(r.get("rise_speed_cm_s"), float(t["rise_speed_cm_s"])) \
+       or not same(r["max_ratio"], float(t["max_ratio"])):
+        print("run", t["run_id"], "table", {c: t[c] for c in need}, "json", r)
+        bad += 1
+if not bad:
+    print("ok: %d runs of %s have the table's verdict, rise cycle, speed and max ratio" % (len(rows), sys.argv[1]))
+sys.exit(1 if bad or not rows else 0)
+PY
+done
 
 # 5. the shipped plans, the sweep engine's folder, the backend options
 "$regolith" sweep status "$tmp/c" >"$tmp/st" && grep -q "runs 3 done, 0 running, 0 failed, 0 pending" "$tmp/st" || fail "sweep status of the critical-speed folder: $(cat "$tmp/st")"
