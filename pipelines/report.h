@@ -8,6 +8,7 @@
 #define REGOLITH_REPORT_H
 
 #include <stddef.h>
+#include <stdio.h>
 
 #include "seismic.h"
 
@@ -41,15 +42,7 @@ extern const char report_html_script[];
 int report_write_html(const struct seismic_report *rep, const struct report_meta *meta,
                       const char *path, char *why, size_t len);
 
-/* Depth range [cm] of the rise-time chart: 1 m to the shortest semi-axis, widened to hold every
- * depth of the report. */
 /* Write text to an HTML page with &, <, >, " escaped. */
 void report_html_escape(FILE *f, const char *s);
-
-void report_depth_range(const struct seismic_report *rep, double *lo, double *hi);
-
-/* Distinct rise speeds of the report, in order of first appearance, with their labels. */
-size_t report_rise_speeds(const struct seismic_report *rep, double *speeds, const char **labels,
-                          size_t cap);
 
 #endif

@@ -220,41 +220,13 @@ static int fig13(const struct seismic_report *rep, const char *path, char *why, 
     return 0;
 }
 
-void report_depth_range(const struct seismic_report *rep, double *lo, double *hi)
-{
-    double a = 100.0, b = seismic_body_shortest_semiaxis(&rep->body);
-    for (size_t i = 0; i < rep->n_rise; i++) {
-        a = fmin(a, rep->rise[i].depth);
-        b = fmax(b, rep->rise[i].depth);
-    }
-    *lo = decade_floor(a);
-    *hi = decade_ceil(b);
-}
-
-size_t report_rise_speeds(const struct seismic_report *rep, double *speeds, const char **labels,
-                          size_t cap)
-{
-    size_t n = 0;
-    for (size_t i = 0; i < rep->n_rise; i++) {
-        size_t k;
-        for (k = 0; k < n && speeds[k] != rep->rise[i].speed; k++)
-            ;
-        if (k == n && n < cap) {
-            speeds[n] = rep->rise[i].speed;
-            labels[n] = rep->rise[i].label;
-            n++;
-        }
-    }
-    return n;
-}
-
 static int figrise(const struct seismic_report *rep, const char *path, char *why, size_t len)
 {
     double d0, d1;
-    report_depth_range(rep, &d0, &d1);
+    seismic_report_depth_range(rep, &d0, &d1);
     double speeds[SEISMIC_MAX_RISE];
     const char *labels[SEISMIC_MAX_RISE];
-    size_t n = report_rise_speeds(rep, speeds, labels, SEISMIC_MAX_RISE);
+    size_t n = seismic_report_rise_speeds(rep, speeds, labels, SEISMIC_MAX_RISE);
     const double h = 3600.0;
     double t0 = INFINITY, t1 = 0;
     for (size_t k = 0; k < n; k++) {

@@ -1,5 +1,8 @@
 /* SPDX-License-Identifier: MIT
- * `regolith scaling`: from the finished run files to laws, and summary.h5.
+ * `regolith scaling`: from the sweep's table and the run files' curves to laws, and summary.h5.
+ * The analysis itself is the scaling library's (scaling_point_compute, scaling_compare_horizon,
+ * scaling_compare_window, scaling_fit_rise_law, scaling_fit_crossing); this file gathers the
+ * points, picks the pairs of runs to compare and writes the notes and the HDF5 summary.
  *
  * Each run file's /observables/{cycle,intruder_z,median_small_z} (heights above the moving floor)
  * becomes a scaling_series with cycle = ω t/2π + phase/2π, read stroboscopically at the scene's
@@ -155,80 +158,58 @@ static void rise_from_table(const struct sp_job *j, const struct sw_table *t, si
                  row < 0 ? "not in the sweep's table" : "no rise measured in the sweep's table");
 }
 
-/* The point of one group: ensemble over its runs, the fit's sigma, and whether it may enter. */
+/* The point of one group: its runs' rises summarised by scaling_point_compute, and the note
+ * that says why it is (not) fitted. */
 static void summarise_point(const struct sp_plan *p, const struct sp_analysis *an, int group,
                             struct sp_point *pt)
 {
     memset(pt, 0, sizeof *pt);
-    struct scaling_rise rises[1024];
-    double floor2 = 0;
-    for (size_t k = 0; k < p->n_jobs; k++) {
-        if (p->jobs[k].kind != SP_RUN || p->jobs[k].group != group)
-            continue;
-        pt->n_runs++;
-        const struct sp_run_result *r = &an->runs[k];
-        if (!r->rise_ok || pt->n_read == 1024)
-            continue;
-        rises[pt->n_read++] = r->rise;
-        if (r->rise.verdict == SCALING_VERDICT_YES) {
-            pt->n_surfaced++;
-            double fl = r->rise.rise_speed / ((double)r->rise.rise_cycle * sqrt(12.0));
-            floor2 += fl * fl;
-        }
-    }
-    if (pt->n_read && scaling_ensemble_compute(rises, pt->n_read, &pt->ens, NULL) == SCALING_OK)
-        pt->have_ens = 1;
-    if (pt->n_surfaced) {
-        pt->mean = pt->ens.rise_speed.mean;
-        pt->se = pt->n_surfaced >= 2 ? pt->ens.rise_speed.se : 0;
-        pt->floor = sqrt(floor2) / (double)pt->n_surfaced;
-        pt->sigma = sqrt(pt->se * pt->se + pt->floor * pt->floor);
-    } else {
+    size_t n_runs = 0, n_read = 0;
+    for (size_t k = 0; k < p->n_jobs; k++)
+        n_runs += p->jobs[k].kind == SP_RUN && p->jobs[k].group == group;
+    struct scaling_rise *rises = malloc((n_runs ? n_runs : 1) * sizeof *rises);
+    for (size_t k = 0; k < p->n_jobs && rises; k++)
+        if (p->jobs[k].kind == SP_RUN && p->jobs[k].group == group && an->runs[k].rise_ok)
+            rises[n_read++] = an->runs[k].rise;
+    struct scaling_point sp;
+    if (!rises || scaling_point_compute(rises, n_read, n_runs, &sp, NULL)) {
+        free(rises);
+        pt->n_runs = n_runs;
         pt->mean = pt->se = pt->floor = pt->sigma = NAN;
+        snprintf(pt->note, sizeof pt->note, "out of memory: not fitted");
+        return;
     }
-    if (pt->n_runs == 0)
-        snprintf(pt->note, sizeof pt->note, "no runs");
-    else if (pt->n_read < pt->n_runs)
+    free(rises);
+    pt->n_runs = sp.n_runs;
+    pt->n_read = sp.n_measured;
+    pt->n_surfaced = sp.n_surfaced;
+    pt->ens = sp.ens;
+    pt->have_ens = sp.have_ens;
+    pt->mean = sp.mean;
+    pt->se = sp.se;
+    pt->floor = sp.floor;
+    pt->sigma = sp.sigma;
+    pt->in_fit = sp.use == SCALING_POINT_FITTED;
+    switch (sp.use) {
+    case SCALING_POINT_NO_RUNS: snprintf(pt->note, sizeof pt->note, "no runs"); break;
+    case SCALING_POINT_MISSING:
         snprintf(pt->note, sizeof pt->note, "%zu of %zu runs missing or not measured: not fitted",
                  pt->n_runs - pt->n_read, pt->n_runs);
-    else if (pt->n_surfaced == pt->n_runs)
-        pt->in_fit = 1;
-    else if (pt->n_surfaced == 0)
+        break;
+    case SCALING_POINT_NONE_SURFACED:
         snprintf(pt->note, sizeof pt->note, "no run surfaced (no BNE within %g cycles): not fitted",
                  p->cycles);
-    else
+        break;
+    case SCALING_POINT_SOME_SURFACED:
         snprintf(pt->note, sizeof pt->note,
                  "%zu of %zu runs surfaced: not fitted (a mean over the surfaced runs is biased "
                  "high)",
                  pt->n_surfaced, pt->n_runs);
+        break;
+    case SCALING_POINT_FITTED: break;
+    }
     if (pt->in_fit && pt->n_surfaced < 2)
         snprintf(pt->note, sizeof pt->note, "one seed: sigma is the counting floor alone");
-}
-
-static double worst(const struct scaling_comparison *c)
-{
-    return fmax(c->max_dz_intruder, c->max_dz_median);
-}
-
-/* The first cycle at which the largest |dz_l| or |dz_s| over the cycles so far exceeds tol [cm]
- * (the maximum over a prefix grows with the prefix, so bisect on its length); NAN if never. */
-static double horizon(const struct scaling_series *a, const struct scaling_series *b,
-                      double tol)
-{
-    struct scaling_comparison c;
-    if (scaling_series_compare(a, b, 0.25, &c, NULL) || !(worst(&c) > tol))
-        return NAN;
-    size_t lo = 2, hi = a->n; /* prefix hi exceeds, find the shortest that does */
-    while (lo < hi) {
-        size_t mid = lo + (hi - lo) / 2;
-        struct scaling_series pre = *a;
-        pre.n = mid;
-        if (scaling_series_compare(&pre, b, 0.25, &c, NULL) == SCALING_OK && worst(&c) > tol)
-            hi = mid;
-        else
-            lo = mid + 1;
-    }
-    return a->cycle[hi - 1];
 }
 
 const double sp_windows[SP_N_WINDOWS] = {0.25, 0.5, 1, 2, 5, 10, 20, 50, 100, 150};
@@ -239,29 +220,19 @@ static void compare_runs(const struct sp_run_result *ra, const struct sp_run_res
     struct scaling_series a, b;
     series_of(ra, &a);
     series_of(rb, &b);
-    c->ok = scaling_series_compare(&a, &b, 0.25, &c->c, NULL) == SCALING_OK;
+    const double gap = SCALING_MAX_GAP_DEFAULT;
+    c->ok = scaling_series_compare(&a, &b, gap, &c->c, NULL) == SCALING_OK;
     if (!c->ok)
         return;
     double ds = ra->d_s;
     c->max_intruder_ds = c->c.max_dz_intruder / ds;
     c->rms_intruder_ds = c->c.rms_dz_intruder / ds;
     c->max_median_ds = c->c.max_dz_median / ds;
-    c->horizon_roundoff = horizon(&a, &b, 1e-9 * ds);
-    c->horizon_visible = horizon(&a, &b, 0.01 * ds);
+    scaling_compare_horizon(&a, &b, gap, SCALING_HORIZON_ROUNDOFF_DS * ds, &c->horizon_roundoff);
+    scaling_compare_horizon(&a, &b, gap, SCALING_HORIZON_VISIBLE_DS * ds, &c->horizon_visible);
     for (int w = 0; w < SP_N_WINDOWS; w++) {
-        c->win_dev[w] = NAN;
-        size_t n = 0;
-        while (n < a.n && a.cycle[n] <= a.cycle[0] + sp_windows[w] + 1e-9)
-            n++;
-        if (n < a.n)
-            n++; /* and the first sample past the window, so it is covered */
-        struct scaling_series pre = a;
-        pre.n = n;
-        struct scaling_comparison cw;
-        if (n >= 2 && a.cycle[n - 1] >= a.cycle[0] + sp_windows[w] - 1e-9 &&
-            scaling_series_compare(&pre, &b, 0.25, &cw, NULL) == SCALING_OK &&
-            cw.last_cycle >= a.cycle[0] + sp_windows[w] - 1e-9)
-            c->win_dev[w] = fmax(cw.max_dz_intruder, cw.max_dz_median) / ds;
+        scaling_compare_window(&a, &b, gap, sp_windows[w], &c->win_dev[w]);
+        c->win_dev[w] /= ds; /* NaN stays NaN */
     }
     c->rise_diff = ra->rise.verdict == SCALING_VERDICT_YES && rb->rise.verdict == SCALING_VERDICT_YES
                        ? (double)(rb->rise.rise_cycle - ra->rise.rise_cycle)
@@ -305,17 +276,16 @@ static void fit_gravity(const struct sp_plan *p, struct sp_analysis *an, enum sp
                  "%zu gravities with every seed surfaced: a fit needs 3", n);
         return;
     }
-    double lsum = 0;
-    for (size_t i = 0; i < n; i++)
-        lsum += log(a[i]);
     struct scaling_error e;
-    if (scaling_fit_power_law(a, y, s, n, exp(lsum / (double)n), &fit->law, &e)) {
+    struct scaling_rise_law rl;
+    if (scaling_fit_rise_law(a, y, s, n, &rl, &e)) {
         snprintf(fit->error, sizeof fit->error, "%s", e.message);
         return;
     }
     fit->ok = 1;
-    fit->rise_law_c = fit->law.prefactor / pow(fit->law.a_ref, fit->law.beta);
-    fit->rise_law_c_half = fit->law.prefactor / sqrt(fit->law.a_ref);
+    fit->law = rl.law;
+    fit->rise_law_c = rl.c;
+    fit->rise_law_c_half = rl.c_half;
 }
 
 static void fit_critical(const struct sp_plan *p, struct sp_analysis *an, struct sp_fit *fit)

@@ -16,6 +16,7 @@
  * x without an error); GSL's own codes are translated by scaling_from_gsl_(). */
 #include <math.h>
 #include <stdlib.h>
+#include <string.h>
 
 #include <gsl/gsl_cdf.h>
 #include <gsl/gsl_errno.h>
@@ -217,5 +218,29 @@ enum scaling_status scaling_fit_power_law(const double *a, const double *v, cons
     law->prefactor_se = law->prefactor * law->ln_prefactor_se;
     law->cov_lnk_beta = law->line.cov01;
     law->a_ref = a_ref;
+    return scaling_ok_(err);
+}
+
+enum scaling_status scaling_fit_rise_law(const double *a_g, const double *v, const double *sigma,
+                                         size_t n, struct scaling_rise_law *out,
+                                         struct scaling_error *err)
+{
+    if (!a_g || !v || !out)
+        return scaling_fail_(err, SCALING_ERR_NULL, "fit_rise_law: a_g, v and out must not be NULL");
+    memset(out, 0, sizeof *out);
+    double lsum = 0;
+    for (size_t i = 0; i < n; i++) {
+        if (!isfinite(a_g[i]) || !(a_g[i] > 0))
+            return scaling_fail_(err, SCALING_ERR_DOMAIN,
+                                 "fit_rise_law: a_g[%zu] must be finite and > 0, got %g", i,
+                                 a_g[i]);
+        lsum += log(a_g[i]);
+    }
+    double a_ref = n ? exp(lsum / (double)n) : 1; /* the geometric mean */
+    enum scaling_status rc = scaling_fit_power_law(a_g, v, sigma, n, a_ref, &out->law, err);
+    if (rc)
+        return rc;
+    out->c = out->law.prefactor / pow(out->law.a_ref, out->law.beta);
+    out->c_half = out->law.prefactor / sqrt(out->law.a_ref);
     return scaling_ok_(err);
 }

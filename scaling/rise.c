@@ -24,7 +24,7 @@
 void scaling_rise_options_init(struct scaling_rise_options *options)
 {
     options->sample_phase = 0.0;
-    options->max_gap = 0.25;
+    options->max_gap = SCALING_MAX_GAP_DEFAULT;
     options->n_persist = 1;
     options->first_cycle = 1;
     options->final_cycle = 150;

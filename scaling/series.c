@@ -18,7 +18,7 @@
 #include "scaling_internal.h"
 
 #define TWO_PI 6.283185307179586476925286766559
-#define CYCLE_EPS 1e-9  /* [cycles] a sample this close to c_k is used without interpolating */
+#define CYCLE_EPS SCALING_CYCLE_EPS /* [cycles] a sample this close to c_k is used as it is */
 #define CYCLE_RTOL 1e-6 /* [cycles per cycle] allowed drift between cycle and ω t/2π */
 
 enum scaling_status scaling_series_check_(const struct scaling_series *s, struct scaling_error *err)

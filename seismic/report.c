@@ -330,3 +330,31 @@ enum seismic_status seismic_report_compute(const struct seismic_body *body,
     write_verdict(rep);
     return SEISMIC_OK;
 }
+
+void seismic_report_depth_range(const struct seismic_report *rep, double *lo, double *hi)
+{
+    double a = SEISMIC_RISE_DEPTH_MIN, b = seismic_body_shortest_semiaxis(&rep->body);
+    for (size_t i = 0; i < rep->n_rise; i++) {
+        a = fmin(a, rep->rise[i].depth);
+        b = fmax(b, rep->rise[i].depth);
+    }
+    *lo = pow(10.0, floor(log10(a)));
+    *hi = pow(10.0, ceil(log10(b)));
+}
+
+size_t seismic_report_rise_speeds(const struct seismic_report *rep, double *speeds,
+                                  const char **labels, size_t cap)
+{
+    size_t n = 0;
+    for (size_t i = 0; i < rep->n_rise; i++) {
+        size_t k;
+        for (k = 0; k < n && speeds[k] != rep->rise[i].speed; k++)
+            ;
+        if (k == n && n < cap) {
+            speeds[n] = rep->rise[i].speed;
+            labels[n] = rep->rise[i].label;
+            n++;
+        }
+    }
+    return n;
+}

@@ -180,6 +180,29 @@ enum scaling_status scaling_series_compare(const struct scaling_series *a,
                                            struct scaling_comparison *comparison,
                                            struct scaling_error *err);
 
+/* The default largest sample gap [cycles] of the stroboscopic reader and of the comparisons:
+ * a series written at least 4 times a cycle is read without averaging over an oscillation. */
+#define SCALING_MAX_GAP_DEFAULT 0.25
+/* [cycles] a sample this close to a cycle boundary counts as on it (the reader's tolerance). */
+#define SCALING_CYCLE_EPS 1e-9
+/* The deviation thresholds of scaling_compare_horizon the gravity check reports, in units of
+ * d_s: round-off (the runs are the same numbers) and visible (a picture would show it). */
+#define SCALING_HORIZON_ROUNDOFF_DS 1e-9
+#define SCALING_HORIZON_VISIBLE_DS 0.01
+
+/* The first cycle of a at which the largest |Δz_l| or |Δz̄_s| over the samples so far exceeds
+ * tol [cm] (the maximum over a prefix grows with the prefix, so the prefix length is bisected),
+ * into *cycle; NaN if it never does (or the runs cannot be compared). Never fails on a
+ * malformed series: it then reports NaN, as "never". */
+void scaling_compare_horizon(const struct scaling_series *a, const struct scaling_series *b,
+                             double max_gap, double tol, double *cycle);
+
+/* The largest |Δz_l| or |Δz̄_s| [cm] over the first `window` cycles of a (from a's first sample,
+ * the first sample past the window included so that it is covered), into *dev; NaN if either run
+ * is shorter than the window. */
+void scaling_compare_window(const struct scaling_series *a, const struct scaling_series *b,
+                            double max_gap, double window, double *dev);
+
 /* ==== Statistics over seeds =================================================================== */
 
 /* Sample statistics of n values: mean, standard deviation (n - 1 in the denominator) and the
@@ -296,6 +319,54 @@ struct scaling_power_law {
  * and any a or v <= 0 with SCALING_ERR_DOMAIN. */
 enum scaling_status scaling_fit_power_law(const double *a, const double *v, const double *sigma,
                                           size_t n, double a_ref, struct scaling_power_law *law,
+                                          struct scaling_error *err);
+
+/* A rise-speed law v = C a_g^β fitted as scaling_fit_power_law does, read at a_ref = the
+ * geometric mean of the a_g (where ln k and β are uncorrelated), with C = k / a_ref^β and the
+ * β = 1/2 law through the same point, C_half = k / sqrt(a_ref) (M14 §3.5: v ∝ a_g^½). */
+struct scaling_rise_law {
+    struct scaling_power_law law; /* the fit; law.a_ref is the geometric mean */
+    double c;                     /* [unit of v / (unit of a)^β] C */
+    double c_half;                /* [unit of v / (unit of a)^½] C_half */
+};
+
+/* Fit a rise-speed law to n points (a_g[i] > 0, v[i] > 0, sigma[i] as for
+ * scaling_fit_power_law, or NULL). Returns as scaling_fit_power_law. */
+enum scaling_status scaling_fit_rise_law(const double *a_g, const double *v, const double *sigma,
+                                         size_t n, struct scaling_rise_law *out,
+                                         struct scaling_error *err);
+
+/* ==== One point of a scaling check ============================================================ */
+
+/* Why a point is in a fit or not (the rule of both scaling checks, scaling/README.md): a point
+ * is fitted only if every one of its runs was measured and surfaced. A mean over the surfaced
+ * runs alone is biased high, and an unsurfaced run has no rise speed. */
+enum scaling_point_use {
+    SCALING_POINT_FITTED = 0,   /* every run measured and surfaced */
+    SCALING_POINT_NO_RUNS,      /* the point has no runs */
+    SCALING_POINT_MISSING,      /* some runs are missing or were not measured */
+    SCALING_POINT_NONE_SURFACED,/* no run surfaced (no BNE within the runs' length) */
+    SCALING_POINT_SOME_SURFACED,/* some but not all surfaced */
+};
+
+/* The rise speed a point brings to a fit: the mean over its surfaced runs with
+ *     sigma = sqrt(se² + floor²),   floor = sqrt(Σ_j (v_j / (k_j √12))²) / n_surfaced,
+ * the counting resolution of a whole rise cycle (a uniform error of one cycle, σ_k = 1/√12, so
+ * σ_v ≈ v/(k√12)), and se the standard error over the surfaced runs (0 if fewer than two). */
+struct scaling_point {
+    size_t n_runs;                /* runs of the point */
+    size_t n_measured;            /* of them measured (rises given) */
+    size_t n_surfaced;            /* of them surfaced */
+    struct scaling_ensemble ens;  /* over the measured runs (valid if have_ens) */
+    int have_ens;
+    double mean, se, floor, sigma; /* [unit of rise_speed] NaN when none surfaced */
+    enum scaling_point_use use;
+};
+
+/* Summarise a point of n_runs runs of which the n_measured in rises[] were measured. Returns
+ * SCALING_OK, SCALING_ERR_NULL or SCALING_ERR_INVALID (n_measured > n_runs). */
+enum scaling_status scaling_point_compute(const struct scaling_rise *rises, size_t n_measured,
+                                          size_t n_runs, struct scaling_point *point,
                                           struct scaling_error *err);
 
 /* ==== Dimensionless groups ==================================================================== */

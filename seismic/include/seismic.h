@@ -393,6 +393,19 @@ enum seismic_status seismic_report_compute(const struct seismic_body *body,
                                            struct seismic_report *report,
                                            struct seismic_err *err);
 
+/* The shallowest depth [cm] of a report's rise-time range: 1 m. */
+#define SEISMIC_RISE_DEPTH_MIN 100.0
+
+/* The depth range [cm] of a report's rise times: from SEISMIC_RISE_DEPTH_MIN to the body's
+ * shortest semi-axis, widened to hold every depth of the report, each end out to a whole
+ * decade (10^floor(log10 lo), 10^ceil(log10 hi)). */
+void seismic_report_depth_range(const struct seismic_report *report, double *lo, double *hi);
+
+/* The distinct rise speeds [cm s⁻¹] of a report, in order of first appearance, with the label
+ * of the first rise that has each (borrowed from report); at most cap. Returns how many. */
+size_t seismic_report_rise_speeds(const struct seismic_report *report, double *speeds,
+                                  const char **labels, size_t cap);
+
 /* ------------------------------------------------------------------------------------------ */
 /* Formatting helpers shared by the report writers                                            */
 /* ------------------------------------------------------------------------------------------ */

@@ -8,8 +8,46 @@
 #include "seismic.h"
 #include "test.h"
 
+/* seismic_report_depth_range and seismic_report_rise_speeds on hand-made reports (known
+ * answers: decades around 1 m and the shortest semi-axis, widened by the rise depths; the
+ * distinct speeds in order with their first labels). */
+static void test_rise_table(void)
+{
+    static struct seismic_report r;
+    memset(&r, 0, sizeof r);
+    r.body.radius = 3.7e4; /* no axes: the radius is the shortest semi-axis */
+    static const struct { double depth, speed; const char *label; } rows[] = {
+        {1e4, 1, "a"}, {5.5e5, 100, "b"}, {1e4, 1, "c"}, {30, 0.1, "d"}, {2e3, 100, "e"}};
+    static const struct { size_t n; double lo, hi; size_t n_speeds; } want[] = {
+        {0, 100, 1e5, 0}, {1, 100, 1e5, 1}, {2, 100, 1e6, 2}, {3, 100, 1e6, 2},
+        {4, 10, 1e6, 3},  {5, 10, 1e6, 3}};
+    for (size_t k = 0; k < sizeof want / sizeof want[0]; k++) {
+        r.n_rise = want[k].n;
+        for (size_t i = 0; i < r.n_rise; i++) {
+            r.rise[i].depth = rows[i].depth;
+            r.rise[i].speed = rows[i].speed;
+            snprintf(r.rise[i].label, sizeof r.rise[i].label, "%s", rows[i].label);
+        }
+        double lo, hi, sp[SEISMIC_MAX_RISE];
+        const char *lab[SEISMIC_MAX_RISE];
+        seismic_report_depth_range(&r, &lo, &hi);
+        CHECK_REL(lo, want[k].lo, 1e-15);
+        CHECK_REL(hi, want[k].hi, 1e-15);
+        size_t n = seismic_report_rise_speeds(&r, sp, lab, SEISMIC_MAX_RISE);
+        CHECK(n == want[k].n_speeds);
+        static const double speeds[3] = {1, 100, 0.1};
+        static const char *const labels[3] = {"a", "b", "d"};
+        for (size_t i = 0; i < n && i < 3; i++)
+            CHECK(sp[i] == speeds[i] && !strcmp(lab[i], labels[i]));
+    }
+    double sp[1];
+    const char *lab[1];
+    CHECK(seismic_report_rise_speeds(&r, sp, lab, 1) == 1 && sp[0] == 1); /* at most cap */
+}
+
 int main(void)
 {
+    test_rise_table();
     struct seismic_bodies bodies = {0};
     struct seismic_threshold_sets sets = {0};
     struct seismic_rise_cases cases = {0};
