@@ -613,7 +613,7 @@ static int parse_args(int argc, char **argv, struct args *a)
 static int find_in_path(const char *exe)
 {
     const char *path = getenv("PATH");
-    char buf[4096];
+    char buf[PIPELINE_MSG];
     while (path && *path) {
         const char *colon = strchr(path, ':');
         size_t len = colon ? (size_t)(colon - path) : strlen(path);
@@ -775,7 +775,7 @@ int cmd_render(int argc, char **argv)
             a.opt.speed_max_label = "A*omega (shaking speed)";
     }
 
-    char dir[4096] = ".", file[4096 + 64];
+    char dir[PIPELINE_PATH] = ".", file[PIPELINE_PATH + 64];
     size_t lo = a.output ? strlen(a.output) : 0;
     int single_file = a.sel != SEL_ALL && lo > 4 && !strcmp(a.output + lo - 4, ".png");
     if (a.output && !single_file)
@@ -873,7 +873,7 @@ int cmd_render(int argc, char **argv)
     if (a.movie) {
         /* Pace: --fps; else --duration; else 25 frames/s unless that plays for under 10 s, when
          * the frames are stretched over 10 s (players get 25 frames/s either way: -r 25). */
-        char pattern[4096 + 32], rate[32];
+        char pattern[PIPELINE_PATH + 32], rate[32];
         double fps = a.have_fps ? (double)a.fps
                      : a.duration > 0 ? (double)n_out / a.duration
                                       : fmin(25.0, (double)n_out / 10.0);

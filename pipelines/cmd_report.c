@@ -298,7 +298,7 @@ int cmd_report(int argc, char **argv)
         return rc;
 
     const char *data = find_data_dir(a.data_dir);
-    char path[4096];
+    char path[PIPELINE_PATH];
     struct seismic_err err;
     struct seismic_bodies bodies = {0};
     struct seismic_threshold_sets sets = {0};

@@ -602,8 +602,6 @@ static int plan_critical(struct sp_plan *p, const struct opts *o, struct dem_sce
 
 /* ------------------------------------------------------------- the command ----- */
 
-void sp_print_results(const struct sp_plan *plan, const struct sp_analysis *an);
-
 struct key_list {
     char section[64][32], key[64][32], value[64][DEM_TEXT_LEN];
     size_t n;

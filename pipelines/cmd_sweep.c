@@ -6,7 +6,8 @@
  *   sweep run PLAN.ini -o DIR        run it (-j N local processes, or --slurm)
  *   sweep task DIR INDEX             one array task (what the Slurm script calls)
  *   sweep status DIR                 done / running / failed / pending
- *   sweep collect DIR                DIR/summary.csv, DIR/summary.h5
+ *   sweep collect DIR                DIR/summary.csv, DIR/summary.h5 (status and collect:
+ *                                    sweep_status.c)
  * Exit codes: 0 ok, 1 a run failed / not all done / interrupted, 2 usage or plan error. */
 #define _GNU_SOURCE
 #include <errno.h>
@@ -28,7 +29,7 @@
 #include "pipeline_util.h"
 #include "sweep_dir.h"
 
-static void help(FILE *f)
+void sweep_help(FILE *f)
 {
     fputs(
         "usage: regolith sweep plan PLAN.ini [--test-size] [--runs]\n"
@@ -84,7 +85,7 @@ static void help(FILE *f)
         f);
 }
 
-__attribute__((format(printf, 1, 2))) static int usage_error(const char *fmt, ...)
+int sweep_usage_error(const char *fmt, ...)
 {
     va_list ap;
     va_start(ap, fmt);
@@ -211,21 +212,21 @@ static int sweep_cmd_plan(int argc, char **argv)
         case OPT_SWEEP_TEST_SIZE: test_size = 1; break;
         case OPT_SWEEP_RUNS: all = 1; break;
         case OPT_SWEEP_ESTIMATE: estimate = 1; break;
-        case 'h': help(stdout); return EXIT_OK;
+        case 'h': sweep_help(stdout); return EXIT_OK;
         default: return EXIT_USAGE;
         }
     }
     int n_paths = argc - optind;
     char **paths = argv + optind;
     if (!n_paths)
-        return usage_error("plan: give a plan file");
+        return sweep_usage_error("plan: give a plan file");
     if (estimate) {
         if (all)
-            return usage_error("plan: --runs lists one plan's runs; drop it with --estimate");
+            return sweep_usage_error("plan: --runs lists one plan's runs; drop it with --estimate");
         return sweep_estimate(paths, n_paths, test_size);
     }
     if (n_paths > 1)
-        return usage_error("plan: one plan file, got '%s' and '%s' (--estimate takes several)",
+        return sweep_usage_error("plan: one plan file, got '%s' and '%s' (--estimate takes several)",
                            paths[0], paths[1]);
     const char *path = paths[0];
     double t0 = pipeline_now();
@@ -554,17 +555,17 @@ static int sweep_cmd_run(int argc, char **argv)
         case 'o': dir = v; break;
         case OPT_SWEEP_TEST_SIZE: test_size = 1; break;
         case 'q': quiet = 1; break;
-        case 'h': help(stdout); return EXIT_OK;
+        case 'h': sweep_help(stdout); return EXIT_OK;
         default: return EXIT_USAGE;
         }
     }
     if (optind >= argc)
-        return usage_error("run: give a plan file");
+        return sweep_usage_error("run: give a plan file");
     if (argc - optind > 1)
-        return usage_error("run: one plan file, got '%s' and '%s'", argv[optind],
+        return sweep_usage_error("run: one plan file, got '%s' and '%s'", argv[optind],
                            argv[optind + 1]);
     if (!dir || !*dir)
-        return usage_error("run: give the output folder with -o DIR");
+        return sweep_usage_error("run: give the output folder with -o DIR");
     if (sw_backend_check(&so, jobs, "regolith sweep run"))
         return EXIT_USAGE;
     return sweep_run_plan(argv[optind], dir, (int)jobs, test_size, quiet, &so);
@@ -585,19 +586,19 @@ static int sweep_cmd_task(int argc, char **argv)
         case OPT_SWEEP_BED: bed = 1; break;
         case OPT_SWEEP_CHUNK:
             if (pipeline_parse_u64("--chunk", v, 1, 1000000, &chunk, e, sizeof e))
-                return usage_error("%s", e);
+                return sweep_usage_error("%s", e);
             break;
-        case 'h': help(stdout); return EXIT_OK;
+        case 'h': sweep_help(stdout); return EXIT_OK;
         default: return EXIT_USAGE;
         }
     }
     if (argc - optind > 2)
-        return usage_error("task: DIR INDEX, got a third argument '%s'", argv[optind + 2]);
+        return sweep_usage_error("task: DIR INDEX, got a third argument '%s'", argv[optind + 2]);
     if (argc - optind < 2)
-        return usage_error("task: give DIR and INDEX");
+        return sweep_usage_error("task: give DIR and INDEX");
     const char *dir = argv[optind], *index_text = argv[optind + 1];
     if (pipeline_parse_u64("INDEX", index_text, 0, UINT64_MAX / 2, &index, e, sizeof e))
-        return usage_error("%s", e);
+        return sweep_usage_error("%s", e);
     struct sw_manifest m;
     char why[2048];
     if (sw_manifest_read(dir, &m, why, sizeof why)) {
@@ -610,13 +611,13 @@ static int sweep_cmd_task(int argc, char **argv)
         hi = lo + (size_t)chunk > m.n_runs ? m.n_runs : lo + (size_t)chunk;
         if (lo >= m.n_runs) {
             sw_manifest_free(&m);
-            return usage_error("task: INDEX %llu is past the %zu runs", (unsigned long long)index,
+            return sweep_usage_error("task: INDEX %llu is past the %zu runs", (unsigned long long)index,
                                m.n_runs);
         }
     } else if (index >= m.n_beds) {
         size_t nb = m.n_beds;
         sw_manifest_free(&m);
-        return usage_error("task: bed INDEX %llu is past the %zu beds", (unsigned long long)index,
+        return sweep_usage_error("task: bed INDEX %llu is past the %zu beds", (unsigned long long)index,
                            nb);
     }
     static struct sp_plan plan;
@@ -703,134 +704,13 @@ static int sweep_cmd_task(int argc, char **argv)
     return rc;
 }
 
-/* ------------------------------------------------------------------ status, collect ----- */
-
-/* DIR, the one positional word of status and collect: NULL after a usage error (rc set). */
-static const char *dir_argument(const char *sub, int argc, char **argv, int *rc)
-{
-    char table[32];
-    snprintf(table, sizeof table, "sweep %s", sub);
-    struct cli_parser cp;
-    cli_begin(&cp, table, argc, argv);
-    const char *v;
-    for (int c; (c = cli_next(&cp, &v)) != CLI_END;) {
-        *rc = c == 'h' ? (help(stdout), EXIT_OK) : EXIT_USAGE;
-        return NULL;
-    }
-    if (argc - optind != 1) {
-        *rc = usage_error("%s: give DIR%s", sub, argc - optind > 1 ? " (one folder)" : "");
-        return NULL;
-    }
-    return argv[optind];
-}
-
-static int sweep_cmd_status(int argc, char **argv)
-{
-    int rc = EXIT_USAGE;
-    const char *dir = dir_argument("status", argc, argv, &rc);
-    if (!dir)
-        return rc;
-    struct sw_manifest m;
-    char why[2048];
-    if (sw_manifest_read(dir, &m, why, sizeof why)) {
-        fprintf(stderr, "regolith sweep: %s\n", why);
-        return EXIT_USAGE;
-    }
-    static struct sp_plan plan;
-    memset(&plan, 0, sizeof plan);
-    plan.out_dir = dir;
-    if (sw_plan_jobs(&m, 0, m.n_runs, 1, &plan, why, sizeof why)) {
-        fprintf(stderr, "regolith sweep: %s\n", why);
-        free(plan.jobs);
-        sw_manifest_free(&m);
-        return EXIT_RUN_ERROR;
-    }
-    size_t n[2][4] = {{0}}; /* [bed/run][done, running, failed, pending] */
-    for (size_t k = 0; k < plan.n_jobs; k++) {
-        struct sp_job *j = &plan.jobs[k];
-        int r = j->kind == SP_RUN;
-        char w[1200], p[SP_PATH + 64];
-        int f = sp_job_finished(j, w, sizeof w);
-        if (f < 0)
-            printf("%s: %s\n", j->name, w);
-        if (f == 1) {
-            n[r][0]++;
-            continue;
-        }
-        snprintf(p, sizeof p, "%s/state/%s.failed", dir, j->name);
-        FILE *ff = fopen(p, "r");
-        if (ff) {
-            char msg[600] = "", log[SP_PATH] = "";
-            if (fgets(msg, sizeof msg, ff))
-                msg[strcspn(msg, "\n")] = '\0';
-            if (fgets(log, sizeof log, ff))
-                log[strcspn(log, "\n")] = '\0';
-            fclose(ff);
-            printf("failed  %s %s: %s (log %s)\n", r ? "run" : "bed", j->name, msg, log);
-            n[r][2]++;
-            continue;
-        }
-        snprintf(p, sizeof p, "%s/state/%s.running", dir, j->name);
-        FILE *fr = fopen(p, "r");
-        if (fr) {
-            char host[256] = "";
-            long pid = 0;
-            if (fscanf(fr, "%255s %ld", host, &pid) != 2)
-                host[0] = '\0';
-            fclose(fr);
-            char me[256] = "";
-            gethostname(me, sizeof me - 1);
-            if (!strcmp(host, me) && pid > 0 && kill((pid_t)pid, 0) && errno == ESRCH) {
-                n[r][3]++; /* a stale mark: its process is gone */
-                continue;
-            }
-            printf("running %s %s on %s (pid %ld)\n", r ? "run" : "bed", j->name, host, pid);
-            n[r][1]++;
-            continue;
-        }
-        n[r][3]++;
-    }
-    printf("sweep %s in %s: runs %zu done, %zu running, %zu failed, %zu pending (of %zu); beds "
-           "%zu done, %zu running, %zu failed, %zu pending (of %zu)\n",
-           m.name, dir, n[1][0], n[1][1], n[1][2], n[1][3], m.n_runs, n[0][0], n[0][1], n[0][2],
-           n[0][3], m.n_beds);
-    int all = n[1][0] == m.n_runs;
-    free(plan.jobs);
-    sw_manifest_free(&m);
-    return all ? EXIT_OK : EXIT_RUN_ERROR;
-}
-
-static int sweep_cmd_collect(int argc, char **argv)
-{
-    int rc0 = EXIT_USAGE;
-    const char *dir = dir_argument("collect", argc, argv, &rc0);
-    if (!dir)
-        return rc0;
-    struct sw_manifest m;
-    char why[2048];
-    if (sw_manifest_read(dir, &m, why, sizeof why)) {
-        fprintf(stderr, "regolith sweep: %s\n", why);
-        return EXIT_USAGE;
-    }
-    size_t missing = 0;
-    int rc = sw_collect(&m, &missing, why, sizeof why);
-    if (rc)
-        fprintf(stderr, "regolith sweep: %s\n", why);
-    else
-        printf("%s/summary.csv, %s/summary.h5, %s/points.csv: %zu runs (%zu without a readable "
-               "run file), %zu points\n",
-               dir, dir, dir, m.n_runs, missing, m.n_points);
-    sw_manifest_free(&m);
-    return rc ? EXIT_RUN_ERROR : missing ? EXIT_RUN_ERROR : EXIT_OK;
-}
-
 int cmd_sweep(int argc, char **argv)
 {
     if (argc < 2)
-        return usage_error("give a sub-command: plan, run, task, status or collect");
+        return sweep_usage_error("give a sub-command: plan, run, task, status or collect");
     const char *s = argv[1];
     if (!strcmp(s, "--help") || !strcmp(s, "-h")) {
-        help(stdout);
+        sweep_help(stdout);
         return EXIT_OK;
     }
     if (!strcmp(s, "--keys")) {
@@ -847,5 +727,5 @@ int cmd_sweep(int argc, char **argv)
         return sweep_cmd_status(argc - 1, argv + 1);
     if (!strcmp(s, "collect"))
         return sweep_cmd_collect(argc - 1, argv + 1);
-    return usage_error("unknown sub-command '%s' (plan, run, task, status, collect)", s);
+    return sweep_usage_error("unknown sub-command '%s' (plan, run, task, status, collect)", s);
 }

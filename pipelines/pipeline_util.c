@@ -15,6 +15,7 @@
 
 #include <hdf5.h>
 
+#include "commands.h"
 #include "pipeline_util.h"
 #include "seismic.h"
 
@@ -60,8 +61,8 @@ static const char *exe_dir(char *buf, size_t cap)
  *  3. the install datadir compiled in (<prefix>/share/regolith). */
 static void data_dirs(const char *dirs[4])
 {
-    static char rel[4200];
-    char exe[4096];
+    static char rel[PIPELINE_PATH_EXT];
+    char exe[PIPELINE_PATH];
     const char *env = getenv("REGOLITH_DATA");
     dirs[0] = env && env[0] ? env : NULL;
     exe_dir(exe, sizeof exe);
@@ -83,7 +84,7 @@ const char *pipeline_data_dir(void)
     if (dirs[0])
         return dirs[0];
     for (int k = 1; k < 4; k++) {
-        char path[4200];
+        char path[PIPELINE_PATH_EXT];
         snprintf(path, sizeof path, "%s/bodies.csv", dirs[k] ? dirs[k] : "");
         if (dirs[k] && is_file(path))
             return dirs[k];
@@ -120,7 +121,7 @@ int pipeline_list_scenes(FILE *out)
     data_dirs(dirs);
     int found = 0;
     for (int k = 0; k < 4 && !found; k++) {
-        char dir[4096];
+        char dir[PIPELINE_PATH];
         if (!dirs[k])
             continue;
         snprintf(dir, sizeof dir, "%s/scenes", dirs[k]);
@@ -184,7 +185,7 @@ int pipeline_gravity(const struct dem_scene *s, double *a_g, char *err, size_t l
         }
         return 0;
     }
-    char path[4096];
+    char path[PIPELINE_PATH];
     snprintf(path, sizeof path, "%s/bodies.csv", pipeline_data_dir());
     struct seismic_bodies table = {0};
     struct seismic_err e;
@@ -417,7 +418,7 @@ int pipeline_check_output(const char *option, const char *path,
         snprintf(err, len, "%s %s: is a folder; give a file name in it", option, path);
         return -1;
     }
-    char dir[4096];
+    char dir[PIPELINE_PATH];
     snprintf(dir, sizeof dir, "%s", path);
     char *slash = strrchr(dir, '/');
     if (slash)
@@ -511,7 +512,7 @@ char *pipeline_scene_text_for_people(const char *text)
 
 int pipeline_make_dirs(const char *path)
 {
-    char buf[4096];
+    char buf[PIPELINE_MSG];
     if (snprintf(buf, sizeof buf, "%s", path) >= (int)sizeof buf) {
         errno = ENAMETOOLONG;
         return -1;
@@ -532,3 +533,74 @@ int pipeline_make_dirs(const char *path)
     }
     return 0;
 }
+
+/* ------------------------------------------------- shared by pour, run and scene ----- */
+
+int pipeline_load_scene(const char *name, struct dem_scene *s, double *a_g)
+{
+    static char err[16384], found[4400];
+    const char *path = pipeline_find_scene(name, found, sizeof found);
+    enum dem_status st = dem_scene_load(s, path, err, sizeof err);
+    if (st) {
+        fprintf(stderr, "%s", err);
+        return EXIT_USAGE;
+    }
+    char gerr[1024];
+    if (pipeline_gravity(s, a_g, gerr, sizeof gerr)) {
+        fprintf(stderr, "%s: %s\n", path, gerr);
+        return EXIT_USAGE;
+    }
+    struct dem_scene_derived d;
+    if (dem_scene_derive(s, *a_g, &d, err, sizeof err)) {
+        fprintf(stderr, "%s: %s", path, err);
+        return EXIT_USAGE;
+    }
+    if (s->gravity.kind == DEM_SCENE_GRAVITY_BODY &&
+        dem_scene_check_numerics(s, *a_g, path, err, sizeof err)) {
+        fprintf(stderr, "%s", err);
+        return EXIT_USAGE;
+    }
+    return EXIT_OK;
+}
+
+/* Strict option values (pipeline_parse_*), the message prefixed with the command. */
+int pipeline_opt_u64(const char *cmd, const char *opt, const char *v, uint64_t min,
+                     uint64_t max, uint64_t *out)
+{
+    char err[512];
+    if (pipeline_parse_u64(opt, v, min, max, out, err, sizeof err)) {
+        fprintf(stderr, "regolith %s: %s\n", cmd, err);
+        return -1;
+    }
+    return 0;
+}
+
+/* A number in [min, max], or in (0, max] when positive is set. */
+int pipeline_opt_double(const char *cmd, const char *opt, const char *v, double min,
+                        double max, int positive, double *out)
+{
+    char err[512];
+    double x;
+    if (pipeline_parse_double(opt, v, min, max, &x, err, sizeof err)) {
+        fprintf(stderr, "regolith %s: %s\n", cmd, err);
+        return -1;
+    }
+    if (positive && !(x > 0)) {
+        fprintf(stderr, "regolith %s: %s: must be > 0, got '%s'\n", cmd, opt, v);
+        return -1;
+    }
+    *out = x;
+    return 0;
+}
+
+void pipeline_print_bed(const struct dem_world *w, const char *path)
+{
+    double depth, surface;
+    dem_bed_depth(w, &depth, &surface);
+    printf("bed: %zu particles at rest after %.3f s; depth 2 x median height = %.2f cm, "
+           "top surface %.2f cm (M14: just under 22 cm for the default)\n",
+           dem_world_particles(w).n, dem_world_time(w), depth, surface);
+    if (path)
+        printf("bed written to %s\n", path);
+}
+

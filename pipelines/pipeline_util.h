@@ -4,11 +4,18 @@
 #ifndef REGOLITH_PIPELINE_UTIL_H
 #define REGOLITH_PIPELINE_UTIL_H
 
+#include <limits.h>
 #include <stddef.h>
 #include <stdio.h>
 #include <stdint.h>
 
 #include "dem.h"
+
+/* Buffer sizes: a file name (PATH_MAX), one with room for a suffix or a file name beside it
+ * (".ckpt.prev", "/scenes/NAME.ini"), and a message or a line of text. */
+#define PIPELINE_PATH PATH_MAX
+#define PIPELINE_PATH_EXT (PIPELINE_PATH + 104)
+#define PIPELINE_MSG 4096
 
 /* The data directory: $REGOLITH_DATA; else, for the binary of a build tree, the source tree's
  * data/; else the installed one: <executable's folder>/../share/regolith (a moved or DESTDIR
@@ -84,4 +91,17 @@ int pipeline_check_output(const char *option, const char *path,
  * afterwards, -1 otherwise (errno from the failing mkdir, or ENOTDIR / ENAMETOOLONG). */
 int pipeline_make_dirs(const char *path);
 
+/* Load and check a scene by name (pipeline_find_scene), with its gravity a_g [cm s^-2]: 0, or
+ * EXIT_USAGE after printing every problem. */
+int pipeline_load_scene(const char *name, struct dem_scene *s, double *a_g);
+
+/* Strict option values (pipeline_parse_*), a message prefixed with "regolith CMD: " on stderr:
+ * 0, or -1. pipeline_opt_double takes [min, max], or (0, max] when positive is set. */
+int pipeline_opt_u64(const char *cmd, const char *opt, const char *v, uint64_t min,
+                     uint64_t max, uint64_t *out);
+int pipeline_opt_double(const char *cmd, const char *opt, const char *v, double min,
+                        double max, int positive, double *out);
+
+/* "bed: N particles at rest after T s; depth ..." on stdout (and where it was written). */
+void pipeline_print_bed(const struct dem_world *w, const char *path);
 #endif

@@ -7,6 +7,7 @@
 #include <unistd.h>
 
 #include "cli.h"
+#include "pipeline_util.h"
 #include "commands.h"
 
 struct command {
@@ -58,7 +59,7 @@ static void command_help(const char *name, FILE *out)
         dup2(saved, 1);
         close(saved);
         rewind(tmp);
-        char buf[4096];
+        char buf[PIPELINE_MSG];
         size_t n;
         while ((n = fread(buf, 1, sizeof buf, tmp)) > 0)
             fwrite(buf, 1, n, out);

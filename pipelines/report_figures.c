@@ -15,22 +15,11 @@
 
 #include <plplot.h>
 
+#include "pipeline_util.h"
 #include "report.h"
+#include "scaling.h"
 
 enum { C_BG, C_FG, C_GRID, C_G1, C_G2, C_G3, C_VS1, C_VS2, C_ESC, C_LAW, N_COLOURS };
-
-static char plplot_msg[512];
-
-static void on_abort(PLCHAR_VECTOR msg)
-{
-    snprintf(plplot_msg, sizeof plplot_msg, "%s", msg);
-}
-
-static int on_exit_handler(PLCHAR_VECTOR msg)
-{
-    fprintf(stderr, "regolith report: plotting failed: %s\n", msg);
-    return 1;
-}
 
 static void palette(void)
 {
@@ -44,9 +33,6 @@ static void palette(void)
 
 static int begin(const char *path, const char *geometry)
 {
-    plplot_msg[0] = '\0';
-    plsabort(on_abort);
-    plsexit(on_exit_handler);
     plsdev("pngcairo");
     plsfnam(path);
     plsetopt("geometry", geometry);
@@ -213,10 +199,6 @@ static int fig13(const struct seismic_report *rep, const char *path, char *why, 
     plmtex("b", 6.2, 0.0, 0.0, note);
     plschr(0.0, 1.0);
     plend();
-    if (plplot_msg[0]) {
-        snprintf(why, len, "%s: PLplot: %s", path, plplot_msg);
-        return 1;
-    }
     return 0;
 }
 
@@ -274,10 +256,6 @@ static int figrise(const struct seismic_report *rep, const char *path, char *why
     if (leg.n)
         leg_draw(&leg);
     plend();
-    if (plplot_msg[0]) {
-        snprintf(why, len, "%s: PLplot: %s", path, plplot_msg);
-        return 1;
-    }
     return 0;
 }
 
@@ -295,21 +273,56 @@ static int have_pngcairo(void)
     return 0;
 }
 
+static void check_driver(void *have) { *(int *)have = have_pngcairo(); }
+
+/* One figure under the scaling library's PLplot guard (its one error handler): a fatal
+ * PLplot error or a plabort message becomes why, "PATH: PLplot: ...". */
+struct figure_job {
+    int (*fig)(const struct seismic_report *, const char *, char *, size_t);
+    const struct seismic_report *rep;
+    const char *path;
+    char *why;
+    size_t len;
+    int rc;
+};
+
+static void figure_run(void *c)
+{
+    struct figure_job *j = c;
+    j->rc = j->fig(j->rep, j->path, j->why, j->len);
+}
+
+static int guarded(int (*fig)(const struct seismic_report *, const char *, char *, size_t),
+                   const struct seismic_report *rep, const char *path, char *why, size_t len)
+{
+    struct figure_job j = {fig, rep, path, why, len, 1};
+    char msg[512];
+    int stopped = scaling_plot_guard(figure_run, &j, msg, sizeof msg);
+    if (stopped || msg[0]) {
+        snprintf(why, len, "%s: PLplot: %s", path, msg[0] ? msg : "failed");
+        return 1;
+    }
+    return j.rc;
+}
+
 int report_write_figures(const struct seismic_report *rep, const char *dir, char *why,
                          size_t len)
 {
-    char path[4096];
-    plsabort(on_abort);
-    plsexit(on_exit_handler);
-    if (!have_pngcairo()) {
+    char path[PIPELINE_PATH], msg[512];
+    int have = 0;
+    if (scaling_plot_guard(check_driver, &have, msg, sizeof msg)) { /* no drivers at all */
+        snprintf(why, len, "plotting failed: %s", msg);
+        return 1;
+    }
+    if (!have) {
         snprintf(why, len, "PLplot's pngcairo driver is not installed (Debian package "
                            "plplot-driver-cairo; .ci/install-deps installs it)");
         return 1;
     }
     if (snprintf(path, sizeof path, "%s/%s", dir, REPORT_FIG13) >= (int)sizeof path ||
-        fig13(rep, path, why, len))
+        guarded(fig13, rep, path, why, len))
         return 1;
     if (snprintf(path, sizeof path, "%s/%s", dir, REPORT_FIGRISE) >= (int)sizeof path)
         return 1;
-    return figrise(rep, path, why, len);
+    return guarded(figrise, rep, path, why, len);
 }

@@ -579,7 +579,6 @@ int sp_write_html(const struct sp_plan *p, const struct sp_analysis *an, const c
 
 /* ---------------------------------------------------------------------- stdout ----- */
 
-void sp_print_results(const struct sp_plan *p, const struct sp_analysis *an);
 void sp_print_results(const struct sp_plan *p, const struct sp_analysis *an)
 {
     for (size_t k = 0; k < p->n_jobs; k++)

@@ -16,6 +16,7 @@
 
 #define SP_PATH 1024
 #define SP_NAME 96
+#define SP_COMMAND 4096 /* the command line as typed */
 #define SP_MAX_BODIES 16
 #define SP_MAX_GRID 32
 #define SP_N_WINDOWS 10
@@ -69,7 +70,7 @@ struct sp_group {
 struct sp_plan {
     enum sp_mode mode;
     const char *out_dir;
-    char command[4096];
+    char command[SP_COMMAND];
     char base_name[64];         /* the bed: quick, default, ... */
     int quick, test_size, quiet, n_workers;
     size_t n_seeds;
@@ -192,6 +193,9 @@ int sp_write_json(const struct sp_plan *plan, const struct sp_analysis *an, cons
                   char *why, size_t len);
 int sp_write_html(const struct sp_plan *plan, const struct sp_analysis *an, const char *path,
                   char *why, size_t len);
+
+/* The points, the comparisons and the fits on stdout (scaling_page.c). */
+void sp_print_results(const struct sp_plan *plan, const struct sp_analysis *an);
 
 /* PNG names in the output folder. */
 #define SP_PNG_HEIGHTS "heights.png"

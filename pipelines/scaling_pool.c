@@ -128,7 +128,7 @@ static int child_progress(void *ctx, const struct dem_progress *p)
 
 static int child_pour(const struct sp_job *job, struct child_ctx *c)
 {
-    char err[4096];
+    char err[PIPELINE_MSG];
     struct dem_world *w = NULL;
     enum dem_status st = dem_pour(&job->scene, job->a_g, job->scene.seed, child_progress, c, &w,
                                   err, sizeof err);
@@ -166,7 +166,7 @@ static int material_cb(void *ctx, const struct dem_scene_key *k)
 
 static int child_run(const struct sp_job *job, const struct sp_job *pour, struct child_ctx *c)
 {
-    char err[4096], ckpt[SP_PATH + 8];
+    char err[PIPELINE_MSG], ckpt[SP_PATH + 8];
     snprintf(ckpt, sizeof ckpt, "%s.ckpt", job->out_path);
     /* the run file says which bed it started from and the material that bed was poured with */
     static struct material_text mat;

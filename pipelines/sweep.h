@@ -7,6 +7,7 @@
 #define REGOLITH_SWEEP_H
 
 #include <stddef.h>
+#include <stdio.h>
 #include <stdint.h>
 
 #include "dem.h"
@@ -111,6 +112,13 @@ int sw_backend_take(int id, const char *value, uint64_t *jobs, struct sw_slurm *
                     const char *prefix);
 /* The Slurm-only options without --slurm, or -j with it: -1 with a message. */
 int sw_backend_check(const struct sw_slurm *so, uint64_t jobs, const char *prefix);
+
+/* `regolith sweep`'s --help text; a usage error "regolith sweep: ..." with the --help hint
+ * (returns EXIT_USAGE); status and collect (sweep_status.c, argv[0] the sub-command). */
+void sweep_help(FILE *f);
+__attribute__((format(printf, 1, 2))) int sweep_usage_error(const char *fmt, ...);
+int sweep_cmd_status(int argc, char **argv);
+int sweep_cmd_collect(int argc, char **argv);
 
 /* The CPUs this process may use (sched_getaffinity), at least 1. */
 int sweep_default_jobs(void);

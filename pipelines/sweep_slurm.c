@@ -16,6 +16,7 @@
 #include <unistd.h>
 
 #include "commands.h"
+#include "pipeline_util.h"
 #include "sweep_dir.h"
 
 /* Run argv, capture its stdout (and stderr) into out; returns the exit status, -1 when it
@@ -70,10 +71,10 @@ static int in_path(const char *prog)
     const char *path = getenv("PATH");
     if (!path)
         return 0;
-    char buf[4096];
+    char buf[PIPELINE_MSG];
     snprintf(buf, sizeof buf, "%s", path);
     for (char *save = NULL, *d = strtok_r(buf, ":", &save); d; d = strtok_r(NULL, ":", &save)) {
-        char f[4200];
+        char f[PIPELINE_PATH_EXT];
         snprintf(f, sizeof f, "%s/%s", d, prog);
         if (access(f, X_OK) == 0)
             return 1;
@@ -182,7 +183,7 @@ int sw_submit_slurm(const char *dir, const struct sw_manifest *m, const struct s
                 beds_path, runs_path);
         return EXIT_RUN_ERROR;
     }
-    char out[8192];
+    char out[2 * PIPELINE_MSG];
     char *a1[] = {"sbatch", "--parsable", beds_path, NULL};
     int rc = run_capture(a1, out, sizeof out);
     long id1 = rc == 0 ? strtol(out, NULL, 10) : 0;
@@ -197,7 +198,7 @@ int sw_submit_slurm(const char *dir, const struct sw_manifest *m, const struct s
     rc = run_capture(a2, out, sizeof out);
     long id2 = rc == 0 ? strtol(out, NULL, 10) : 0;
     if (rc != 0 || id2 <= 0) {
-        char sid[32], o2[4096];
+        char sid[32], o2[PIPELINE_MSG];
         snprintf(sid, sizeof sid, "%ld", id1);
         char *a3[] = {"scancel", sid, NULL};
         int rc3 = run_capture(a3, o2, sizeof o2);

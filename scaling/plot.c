@@ -43,7 +43,7 @@ static void on_plabort(PLCHAR_VECTOR message)
         snprintf(plot_message, sizeof plot_message, "%s", message ? message : "");
 }
 
-int scaling_plot_available(void)
+static void find_pngcairo(void *found)
 {
     PLCHAR_VECTOR menu[128], names[128];
     PLCHAR_VECTOR *pm = menu, *pn = names;
@@ -51,8 +51,16 @@ int scaling_plot_available(void)
     plgDevs(&pm, &pn, &n);
     for (int i = 0; i < n; i++)
         if (names[i] && strcmp(names[i], "pngcairo") == 0)
-            return 1;
-    return 0;
+            *(int *)found = 1;
+}
+
+int scaling_plot_available(void)
+{
+    int found = 0;
+    char msg[200]; /* PLplot exits when it finds no drivers at all: caught, "not available" */
+    if (scaling_plot_guard(find_pngcairo, &found, msg, sizeof msg))
+        return 0;
+    return found;
 }
 
 /* Line colours (cmap0 1..MAX_CURVES), readable on white. */
@@ -112,8 +120,36 @@ static void plot_begin(const char *path, int width, int height)
     plvpor(0.11, 0.96, 0.11, 0.92);
 }
 
-/* Run draw(ctx) on a fresh stream under the exit guard. Only unmodified parameters live across
- * setjmp, so nothing can be clobbered by the longjmp. */
+int scaling_plot_guard(void (*draw)(void *ctx), void *ctx, char *message, size_t cap)
+{
+    plot_message[0] = '\0';
+    plsexit(on_plexit);
+    plsabort(on_plabort);
+    if (setjmp(plot_jump)) { /* only unmodified parameters live across setjmp */
+        snprintf(message, cap, "%s", plot_message);
+        return 1;
+    }
+    draw(ctx);
+    snprintf(message, cap, "%s", plot_message);
+    return 0;
+}
+
+struct plot_job {
+    const char *path;
+    int width, height;
+    void (*draw)(const void *ctx);
+    const void *ctx;
+};
+
+static void plot_job_run(void *c)
+{
+    const struct plot_job *j = c;
+    plot_begin(j->path, j->width, j->height);
+    j->draw(j->ctx);
+    plend1();
+}
+
+/* Run draw(ctx) on a fresh stream under the exit guard. */
 static enum scaling_status plot_run(const char *path, int width, int height,
                                     void (*draw)(const void *ctx), const void *ctx,
                                     struct scaling_error *err)
@@ -121,17 +157,13 @@ static enum scaling_status plot_run(const char *path, int width, int height,
     enum scaling_status rc = plot_check(path, width, height, err);
     if (rc)
         return rc;
-    plot_message[0] = '\0';
-    plsexit(on_plexit);
-    plsabort(on_plabort);
-    if (setjmp(plot_jump))
-        return scaling_fail_(err, SCALING_ERR_PLOT, "plot %s: PLplot: %s", path, plot_message);
-    plot_begin(path, width, height);
-    draw(ctx);
-    plend1();
-    if (plot_message[0] || plot_errcode)
+    struct plot_job job = {path, width, height, draw, ctx};
+    char message[sizeof plot_message];
+    if (scaling_plot_guard(plot_job_run, &job, message, sizeof message))
+        return scaling_fail_(err, SCALING_ERR_PLOT, "plot %s: PLplot: %s", path, message);
+    if (message[0] || plot_errcode)
         return scaling_fail_(err, SCALING_ERR_PLOT, "plot %s: %s", path,
-                             plot_message[0] ? plot_message : plot_errmsg);
+                             message[0] ? message : plot_errmsg);
     return scaling_ok_(err);
 }
 

@@ -13,6 +13,8 @@
 
 #include "seismic_internal.h"
 
+#define CSV_FIRST_CAP 4096 /* [bytes] first size of the line buffer; it grows as needed */
+
 int seismic_parse_double(const char *text, double *value)
 {
     char *end;
@@ -38,7 +40,7 @@ static enum seismic_status read_file(const char *path, char **text, struct seism
     FILE *f = fopen(path, "rb");
     if (!f)
         return seismic_fail(err, SEISMIC_ERR_IO, "%s: cannot open: %s", path, strerror(errno));
-    size_t cap = 4096, n = 0;
+    size_t cap = CSV_FIRST_CAP, n = 0;
     char *buf = malloc(cap);
     if (!buf) {
         fclose(f);

@@ -401,6 +401,14 @@ enum scaling_status scaling_shaking_from_groups(double amplitude_t, double omega
  * pixels (0, 0 = 1000 x 750), overwriting path. */
 int scaling_plot_available(void);
 
+/* Run draw(ctx), which makes one PLplot stream (plinit ... plend), with PLplot's fatal errors
+ * caught: plexit(), which would exit the process, longjmps back here instead, and plabort()
+ * messages are kept rather than printed. The one PLplot error handler of the program (the
+ * report's figures use it too). Returns 0 when draw ran to its end (message: the first plabort
+ * text, "" if none), 1 when PLplot stopped it (message: plexit's text), -1 in a build without
+ * PLplot. PLplot has global state: one thread at a time. */
+int scaling_plot_guard(void (*draw)(void *ctx), void *ctx, char *message, size_t cap);
+
 /* One curve of intruder height against cycle (borrowed arrays). */
 struct scaling_plot_curve {
     const char *label;            /* legend text, e.g. "Moon" */

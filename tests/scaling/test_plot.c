@@ -8,6 +8,7 @@
 #include <string.h>
 
 #include <png.h>
+#include <plplotP.h> /* plexit(), exported by libplplot but declared only in its private header */
 
 #include "scaling.h"
 #include "test.h"
@@ -185,6 +186,28 @@ static void test_refusals(const char *dir)
     remove(p);
 }
 
+/* scaling_plot_guard, the program's one PLplot error handler: plexit() (which would exit the
+ * process) comes back as 1 with its message, the rest of draw is not run, and the next guarded
+ * call works. */
+static void boom(void *c)
+{
+    (*(int *)c)++;
+    plexit("boom from test_plot");
+    (*(int *)c)++;
+}
+
+static void calm(void *c) { (*(int *)c) = 7; }
+
+static void test_guard(void)
+{
+    int n = 0;
+    char msg[200];
+    CHECK(scaling_plot_guard(boom, &n, msg, sizeof msg) == 1);
+    CHECK(n == 1 && strstr(msg, "boom from test_plot") != NULL);
+    n = 0;
+    CHECK(scaling_plot_guard(calm, &n, msg, sizeof msg) == 0 && n == 7 && msg[0] == '\0');
+}
+
 int main(int argc, char **argv)
 {
     const char *dir = argc > 1 ? argv[1] : ".";
@@ -200,6 +223,7 @@ int main(int argc, char **argv)
     test_speed_gravity(dir);
     test_speed_vosc(dir);
     test_refusals(dir);
+    test_guard(); /* last: it leaves PLplot after a plexit */
     for (int i = 0; i < 3; i++)
         printf("wrote %s\n", path_[i]);
     return test_exit();
