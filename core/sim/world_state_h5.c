@@ -1,33 +1,15 @@
 /* SPDX-License-Identifier: MIT
- * The full state of a world in an HDF5 group, for checkpoints and bed files: every particle
- * array the next step reads (positions, full-step velocities and spins, the forces and torques
- * of the last evaluation, which the next half kick uses, and the neighbour-list reference
- * positions), the neighbour pairs with their tangential histories, the particle-wall
- * histories, the gravity law's random stream and jolt segment, the clock and the step count.
- * Restoring it and stepping gives the same bits as never having stopped. The configuration is
- * not stored: the caller rebuilds it from the scene, which is deterministic.
+ * The full state of a world in an HDF5 group, for checkpoints and bed files: the arrays the
+ * engine's world_state.c names (core/engine/world_state.c says what they are and why they
+ * suffice), one dataset each, the histories as rows of 7 doubles with their stamps apart, and
+ * the clock, step count and gravity segment as attributes. Restoring it and stepping gives the
+ * same bits as never having stopped. The configuration is not stored: the caller rebuilds it
+ * from the scene, which is deterministic.
  * Every dataset carries a Fletcher-32 checksum, so a corrupted file fails to read. */
 #include <string.h>
 
-#include "dem_internal.h"
+#include "sim_internal.h"
 #include "h5io.h"
-
-/* A history as 7 doubles (s[3], n_old[3], claim) and its stamp. */
-static void pack_hist(const struct dem_tangent_hist *h, double *row, int64_t *stamp)
-{
-    memcpy(row, h->s, 3 * sizeof(double));
-    memcpy(row + 3, h->n_old, 3 * sizeof(double));
-    row[6] = h->claim;
-    *stamp = h->stamp;
-}
-
-static void unpack_hist(struct dem_tangent_hist *h, const double *row, int64_t stamp)
-{
-    memcpy(h->s, row, 3 * sizeof(double));
-    memcpy(h->n_old, row + 3, 3 * sizeof(double));
-    h->claim = row[6];
-    h->stamp = stamp;
-}
 
 #define W(name, type, rank, dims, data)                                                   \
     do {                                                                                \
@@ -64,15 +46,12 @@ enum dem_status dem_world_save_state(const struct dem_world *w, hid_t g, char *e
         snprintf(err, len, "checkpoint: out of memory");
         return DEM_ERR_NOMEM;
     }
-    for (size_t k = 0; k < np; k++)
-        pack_hist(&w->pairs.hist[k], buf + 7 * k, stamp + k);
+    dem_world_pack_pair_hist(w, buf, stamp);
     hsize_t hd[2] = {np, 7};
     if (h5io_write(g, "pair_hist", H5T_NATIVE_DOUBLE, 2, hd, buf, 1) ||
         h5io_write(g, "pair_stamp", H5T_NATIVE_INT64, 1, &np, stamp, 1))
         goto fail_free;
-    for (size_t wi = 0; wi < nw; wi++)
-        for (size_t i = 0; i < n; i++)
-            pack_hist(&w->wall_hist[wi * p->cap + i], buf + 7 * (wi * n + i), stamp + wi * n + i);
+    dem_world_pack_wall_hist(w, buf, stamp);
     hsize_t wd[2] = {nw * n, 7}, wn = nw * n;
     if (h5io_write(g, "wall_hist", H5T_NATIVE_DOUBLE, 2, wd, buf, 1) ||
         h5io_write(g, "wall_stamp", H5T_NATIVE_INT64, 1, &wn, stamp, 1))
@@ -90,11 +69,11 @@ enum dem_status dem_world_save_state(const struct dem_world *w, hid_t g, char *e
         h5io_attr(g, "max_overlap", H5T_NATIVE_DOUBLE, &w->max_overlap) ||
         h5io_attr(g, "elastic_energy", H5T_NATIVE_DOUBLE, &elastic))
         goto fail;
-    const struct dem_gravity_state *gs = &w->grav;
-    double seg[6] = {gs->seg_t0, gs->seg_t1, gs->seg_on, gs->target[0], gs->target[1],
-                     gs->target[2]};
+    double seg[6];
+    dem_world_gravity_segment(w, seg);
     if (h5io_attr_array(g, "gravity_segment", H5T_NATIVE_DOUBLE, 6, seg))
         goto fail;
+    const struct dem_gravity_state *gs = &w->grav;
     if (gs->rng) {
         hsize_t rs = gsl_rng_size(gs->rng);
         if (h5io_write(g, "gravity_rng", H5T_NATIVE_UCHAR, 1, &rs, gsl_rng_state(gs->rng), 0))
@@ -131,14 +110,9 @@ enum dem_status dem_world_load_state(struct dem_world *w, hid_t g, char *err, si
     long long n = h5io_count(g, "mass");
     double *buf = NULL;
     int64_t *stamp = NULL;
-    if (!w->configured || w->started || p->n) {
-        snprintf(err, len, "load_state: needs a configured, empty world");
-        return DEM_ERR_STATE;
-    }
-    if (n < 0 || (size_t)n > p->cap) {
-        snprintf(err, len, "state holds %lld particles, the world has room for %zu", n, p->cap);
-        return DEM_ERR_FORMAT;
-    }
+    enum dem_status s = dem_world_restore_check(w, n, err, len);
+    if (s)
+        return s;
     uint64_t nwalls = 0;
     if (h5io_read_attr(g, "n_walls", H5T_NATIVE_UINT64, &nwalls) ||
         nwalls != w->cfg.n_walls) {
@@ -159,34 +133,18 @@ enum dem_status dem_world_load_state(struct dem_world *w, hid_t g, char *err, si
     R("tags", H5T_NATIVE_UINT32, un, p->tags);
     R("layer", H5T_NATIVE_INT32, un, p->layer);
     R("material", H5T_NATIVE_INT32, un, p->material);
-    for (size_t i = 0; i < un; i++) {
-        if (!(p->m[i] > 0) || !(p->x[i][3] > 0) || p->material[i] < 0 ||
-            (size_t)p->material[i] >= w->cfg.n_materials) {
-            snprintf(err, len, "state: particle %zu has an invalid mass, radius or material", i);
-            goto fail_fmt;
-        }
-        p->inv_m[i] = 1.0 / p->m[i];
-        p->inv_i[i] = 1.0 / (0.4 * p->m[i] * p->x[i][3] * p->x[i][3]);
-    }
-    enum dem_status s = dem_world_prepare(w);
-    if (s) {
-        snprintf(err, len, "%s", w->err);
+    if ((s = dem_world_restore_particles(w, err, len)))
         return s;
-    }
     long long np = h5io_count(g, "pair_stamp");
     if (np < 0) {
         snprintf(err, len, "state dataset 'pair_stamp' is missing");
         goto fail_fmt;
     }
     size_t unp = (size_t)np, nh = unp > nwalls * un ? unp : nwalls * un;
-    free(w->pairs.ij);
-    free(w->pairs.hist);
-    w->pairs.ij = malloc((unp ? unp : 1) * sizeof *w->pairs.ij);
-    w->pairs.hist = malloc((unp ? unp : 1) * sizeof *w->pairs.hist);
-    w->pairs.n = w->pairs.cap = unp;
+    s = dem_world_restore_pairs_alloc(w, unp);
     buf = malloc((nh ? nh : 1) * 7 * sizeof *buf);
     stamp = malloc((nh ? nh : 1) * sizeof *stamp);
-    if (!w->pairs.ij || !w->pairs.hist || !buf || !stamp) {
+    if (s || !buf || !stamp) {
         snprintf(err, len, "load_state: out of memory");
         free(buf);
         free(stamp);
@@ -195,20 +153,11 @@ enum dem_status dem_world_load_state(struct dem_world *w, hid_t g, char *err, si
     R("pairs", H5T_NATIVE_UINT32, 2 * unp, w->pairs.ij);
     R("pair_hist", H5T_NATIVE_DOUBLE, 7 * unp, buf);
     R("pair_stamp", H5T_NATIVE_INT64, unp, stamp);
-    for (size_t k = 0; k < unp; k++) {
-        struct dem_tangent_hist *h = &w->pairs.hist[k];
-        if (w->pairs.ij[k][0] >= un || w->pairs.ij[k][1] >= un ||
-            w->pairs.ij[k][0] >= w->pairs.ij[k][1]) {
-            snprintf(err, len, "state: neighbour pair %zu is invalid", k);
-            goto fail_fmt;
-        }
-        unpack_hist(h, buf + 7 * k, stamp[k]);
-    }
+    if (dem_world_restore_pairs(w, buf, stamp, err, len))
+        goto fail_fmt;
     R("wall_hist", H5T_NATIVE_DOUBLE, 7 * nwalls * un, buf);
     R("wall_stamp", H5T_NATIVE_INT64, nwalls * un, stamp);
-    for (size_t wi = 0; wi < nwalls; wi++)
-        for (size_t i = 0; i < un; i++)
-            unpack_hist(&w->wall_hist[wi * p->cap + i], buf + 7 * (wi * un + i), stamp[wi * un + i]);
+    dem_world_restore_wall_hist(w, buf, stamp);
     free(buf);
     free(stamp);
     buf = NULL;
@@ -225,18 +174,9 @@ enum dem_status dem_world_load_state(struct dem_world *w, hid_t g, char *err, si
         snprintf(err, len, "state: missing clock, step or gravity attributes");
         goto fail_fmt;
     }
-    w->step = step;
-    w->n_rebuilds = nreb;
-    s = dem_gravity_state_init(&w->grav, &w->cfg.gravity, w->time);
-    if (s) {
-        snprintf(err, len, "load_state: out of memory");
+    if ((s = dem_world_restore_clock(w, step, nreb, seg, err, len)))
         return s;
-    }
     struct dem_gravity_state *gs = &w->grav;
-    gs->seg_t0 = seg[0];
-    gs->seg_t1 = seg[1];
-    gs->seg_on = (int)seg[2];
-    memcpy(gs->target, seg + 3, 3 * sizeof(double));
     if (gs->rng) {
         size_t rs = gsl_rng_size(gs->rng);
         if (h5io_count(g, "gravity_rng") != (long long)rs) {
@@ -245,20 +185,7 @@ enum dem_status dem_world_load_state(struct dem_world *w, hid_t g, char *err, si
         }
         R("gravity_rng", H5T_NATIVE_UCHAR, rs, gsl_rng_state(gs->rng));
     }
-    /* walls at the restored time; gravity is g_now as saved (the next kick uses it) */
-    double keep[3];
-    memcpy(keep, w->g_now, sizeof keep);
-    for (size_t i = 0; i < w->cfg.n_walls; i++)
-        dem_motion_eval(&w->cfg.walls[i].motion, w->time, w->wall_off[i], w->wall_vel[i]);
-    memcpy(w->g_now, keep, sizeof keep);
-    /* the contact index (where each particle's pairs are) is derived from the pair list */
-    s = dem_pairlist_reindex(w);
-    if (s) {
-        snprintf(err, len, "load_state: %s", w->err);
-        return s;
-    }
-    w->started = true;
-    return DEM_OK;
+    return dem_world_restore_finish(w, err, len);
 fail:
     free(buf);
     free(stamp);
