@@ -99,152 +99,202 @@ static void run_usage(FILE *f)
             "resume from the checkpoint), 2 usage or scene error\n");
 }
 
-int cmd_run(int argc, char **argv)
+struct run_args {
+    const char *out, *bed_path, *resume, *author, *pjson, *scene;
+    uint64_t seed, threads;
+    int have_seed, quiet, force;
+    struct dem_run_options ro;
+};
+
+/* 0 parsed, -1 --help printed, else EXIT_USAGE after a message. */
+static int parse_run_args(int argc, char **argv, struct run_args *a)
 {
-    const char *out = NULL, *bed_path = NULL, *resume = NULL, *optarg, *author = NULL,
-               *pjson = NULL;
-    char *cmdline = progress_join_argv(argc, argv);
-    uint64_t seed = 0, threads = 0;
-    int have_seed = 0, quiet = 0, force = 0, c, bad = 0;
-    struct dem_run_options ro = {.checkpoint_minutes = -1};
+    const char *optarg;
+    int c, bad = 0;
     struct cli_parser cp;
     cli_begin(&cp, "run", argc, argv);
     while (!bad && (c = cli_next(&cp, &optarg)) != CLI_END) {
         bad = c == CLI_ERROR;
         switch (c) {
         case 'o':
-            out = optarg;
+            a->out = optarg;
             break;
         case OPT_RUN_BED:
-            bed_path = optarg;
+            a->bed_path = optarg;
             break;
         case OPT_RUN_CYCLES:
-            if (pipeline_opt_double("run", "--cycles", optarg, 0, 1e9, 1, &ro.cycles))
+            if (pipeline_opt_double("run", "--cycles", optarg, 0, 1e9, 1, &a->ro.cycles))
                 bad = 1;
             break;
         case OPT_RUN_STEPS:
-            if (pipeline_opt_u64("run", "--steps", optarg, 1, UINT64_MAX / 2, &ro.steps))
+            if (pipeline_opt_u64("run", "--steps", optarg, 1, UINT64_MAX / 2, &a->ro.steps))
                 bad = 1;
             break;
         case OPT_RUN_SEED:
-            if (pipeline_opt_u64("run", "--seed", optarg, 0, UINT64_MAX, &seed))
+            if (pipeline_opt_u64("run", "--seed", optarg, 0, UINT64_MAX, &a->seed))
                 bad = 1;
-            have_seed = 1;
+            a->have_seed = 1;
             break;
         case OPT_RUN_THREADS:
-            if (pipeline_opt_u64("run", "--threads", optarg, 0, 1024, &threads))
+            if (pipeline_opt_u64("run", "--threads", optarg, 0, 1024, &a->threads))
                 bad = 1;
             break;
         case OPT_RUN_RESUME:
-            resume = optarg;
+            a->resume = optarg;
             break;
         case OPT_RUN_CHECKPOINT_MINUTES:
             if (pipeline_opt_double("run", "--checkpoint-minutes", optarg, 0, 1e9, 0,
-                           &ro.checkpoint_minutes))
+                                    &a->ro.checkpoint_minutes))
                 bad = 1;
             break;
         case OPT_RUN_CHECKPOINT_STEPS:
-            if (pipeline_opt_u64("run", "--checkpoint-steps", optarg, 0, UINT64_MAX, &ro.checkpoint_steps))
+            if (pipeline_opt_u64("run", "--checkpoint-steps", optarg, 0, UINT64_MAX,
+                                 &a->ro.checkpoint_steps))
                 bad = 1;
             break;
         case OPT_RUN_FORCE:
-            force = 1;
+            a->force = 1;
             break;
         case OPT_RUN_AUTHOR:
-            author = optarg;
+            a->author = optarg;
             break;
         case OPT_RUN_PROGRESS_JSON:
-            pjson = optarg;
+            a->pjson = optarg;
             break;
         case 'q':
-            quiet = 1;
+            a->quiet = 1;
             break;
         case 'h':
             cli_end(&cp);
             run_usage(stdout);
-            return EXIT_OK;
+            return -1;
         }
     }
     cli_end(&cp);
     if (bad)
         return EXIT_USAGE;
-    if ((resume && optind != argc) || (!resume && optind != argc - 1)) {
+    if ((a->resume && optind != argc) || (!a->resume && optind != argc - 1)) {
         fprintf(stderr, "regolith run: %s; see regolith run --help\n",
-                resume ? "--resume takes no scene file"
+                a->resume ? "--resume takes no scene file"
                 : optind == argc ? "no scene file given (e.g. regolith run quick)"
                                  : "one scene file at a time");
         return EXIT_USAGE;
     }
-    if (resume && (bed_path || have_seed)) {
+    if (a->resume && (a->bed_path || a->have_seed)) {
         fprintf(stderr, "regolith run: --resume continues a run as it was started: no --bed or "
                         "--seed\n");
         return EXIT_USAGE;
     }
-    if (ro.cycles > 0 && ro.steps) {
+    if (a->ro.cycles > 0 && a->ro.steps) {
         fprintf(stderr, "regolith run: give --cycles or --steps, not both\n");
         return EXIT_USAGE;
     }
-    ro.threads = (int)threads;
-    struct progress_ctx pc = {.quiet = quiet, .tty = isatty(2)};
-    ro.progress = progress_report;
-    ro.ctx = &pc;
-    dem_provenance_set(author, cmdline);
-    if (progress_json_open("run", pjson, &pc))
+    a->scene = a->resume ? NULL : argv[optind];
+    a->ro.threads = (int)a->threads;
+    return 0;
+}
+
+/* A new run of a->scene: its bed read (--bed) or poured, then created; an exit code. */
+static int create_run(struct run_args *a, struct progress_ctx *pc, struct dem_run **run,
+                      char *err, size_t len)
+{
+    static char default_out[512];
+    struct dem_scene s;
+    double a_g;
+    int rc = pipeline_load_scene(a->scene, &s, &a_g);
+    if (rc)
+        return rc;
+    if (a->have_seed)
+        s.seed = a->seed;
+    if (!a->out) {
+        mkdir("results", 0777);
+        snprintf(default_out, sizeof default_out, "results/%.400s.h5", s.name);
+        a->out = default_out;
+    }
+    const char *inputs[] = {a->scene, a->bed_path};
+    if (check_run_output("run", a->out, 0, a->force, inputs, 2))
+        return EXIT_USAGE;
+    a->ro.output = a->out;
+    struct dem_world *bed = NULL;
+    enum dem_status st;
+    if (a->bed_path) {
+        st = dem_bed_read(a->bed_path, &s, a_g, &bed, err, len);
+        if (st) {
+            fprintf(stderr, "regolith run: %s\n", err);
+            return EXIT_USAGE;
+        }
+    } else {
+        st = dem_pour(&s, a_g, s.seed, progress_report, pc, &bed, err, len);
+        progress_done(pc);
+        if (st) {
+            fprintf(stderr, "regolith run: pouring: %s\n", err);
+            return st == DEM_ERR_INVALID ? EXIT_USAGE : EXIT_RUN_ERROR;
+        }
+        if (!a->quiet)
+            pipeline_print_bed(bed, NULL);
+    }
+    st = dem_run_create(run, &s, a_g, bed, &a->ro, err, len);
+    if (st) {
+        fprintf(stderr, "regolith run: %s\n", err);
+        return st == DEM_ERR_INVALID ? EXIT_USAGE : EXIT_RUN_ERROR;
+    }
+    return EXIT_OK;
+}
+
+static void print_summary(const struct dem_run *run)
+{
+    struct dem_run_summary sm;
+    dem_run_get_summary(run, &sm);
+    printf("run: %.2f cycles (%llu steps) in %.1f s, %.3g particle-steps/s; stopped by %s\n",
+           sm.cycles, (unsigned long long)sm.steps, sm.wall_seconds,
+           sm.particle_steps_per_second, sm.stopped_by);
+    printf("bed depth (2 x median small height) %.2f cm\n", sm.bed_depth);
+    if (isfinite(sm.rise_cycle)) {
+        char ph[3][16];
+        for (int j = 1; j < 4; j++)
+            snprintf(ph[j - 1], sizeof ph[j - 1],
+                     isfinite(sm.rise_cycle_phase[j]) ? "%.2f" : "never", sm.rise_cycle_phase[j]);
+        printf("intruder surfaced (z_l > 2 median z_s) at cycle %.2f (test phase %.3f rad); "
+               "at the other phases: %s, %s, %s\n",
+               sm.rise_cycle, sm.test_phase[0], ph[0], ph[1], ph[2]);
+    } else {
+        printf("the intruder did not surface in this run\n");
+    }
+    printf("results: %s (H5MD; ParaView: the .xdmf beside it; `regolith info %s`)\n",
+           dem_run_output_path(run), dem_run_output_path(run));
+}
+
+int cmd_run(int argc, char **argv)
+{
+    char *cmdline = progress_join_argv(argc, argv);
+    static struct run_args a;
+    memset(&a, 0, sizeof a);
+    a.ro.checkpoint_minutes = -1;
+    int rc = parse_run_args(argc, argv, &a);
+    if (rc)
+        return rc < 0 ? EXIT_OK : rc;
+    struct progress_ctx pc = {.quiet = a.quiet, .tty = isatty(2)};
+    a.ro.progress = progress_report;
+    a.ro.ctx = &pc;
+    dem_provenance_set(a.author, cmdline);
+    if (progress_json_open("run", a.pjson, &pc))
         return EXIT_USAGE;
     pipeline_catch_stop_signals();
     char err[PIPELINE_MSG];
     struct dem_run *run = NULL;
     enum dem_status st;
-    char default_out[512];
-    if (resume) {
-        const char *inputs[] = {resume};
-        if (out && check_run_output("run", out, 1, force, inputs, 1))
+    if (a.resume) {
+        const char *inputs[] = {a.resume};
+        if (a.out && check_run_output("run", a.out, 1, a.force, inputs, 1))
             return EXIT_USAGE;
-        ro.output = out;
-        st = dem_run_resume(&run, resume, &ro, err, sizeof err);
+        a.ro.output = a.out;
+        st = dem_run_resume(&run, a.resume, &a.ro, err, sizeof err);
         if (st) {
             fprintf(stderr, "regolith run: %s\n", err);
             return st == DEM_ERR_INVALID || st == DEM_ERR_FORMAT ? EXIT_USAGE : EXIT_RUN_ERROR;
         }
-    } else {
-        struct dem_scene s;
-        double a_g;
-        int rc = pipeline_load_scene(argv[optind], &s, &a_g);
-        if (rc)
-            return rc;
-        if (have_seed)
-            s.seed = seed;
-        if (!out) {
-            mkdir("results", 0777);
-            snprintf(default_out, sizeof default_out, "results/%.400s.h5", s.name);
-            out = default_out;
-        }
-        const char *inputs[] = {argv[optind], bed_path};
-        if (check_run_output("run", out, 0, force, inputs, 2))
-            return EXIT_USAGE;
-        ro.output = out;
-        struct dem_world *bed = NULL;
-        if (bed_path) {
-            st = dem_bed_read(bed_path, &s, a_g, &bed, err, sizeof err);
-            if (st) {
-                fprintf(stderr, "regolith run: %s\n", err);
-                return EXIT_USAGE;
-            }
-        } else {
-            st = dem_pour(&s, a_g, s.seed, progress_report, &pc, &bed, err, sizeof err);
-            progress_done(&pc);
-            if (st) {
-                fprintf(stderr, "regolith run: pouring: %s\n", err);
-                return st == DEM_ERR_INVALID ? EXIT_USAGE : EXIT_RUN_ERROR;
-            }
-            if (!quiet)
-                pipeline_print_bed(bed, NULL);
-        }
-        st = dem_run_create(&run, &s, a_g, bed, &ro, err, sizeof err);
-        if (st) {
-            fprintf(stderr, "regolith run: %s\n", err);
-            return st == DEM_ERR_INVALID ? EXIT_USAGE : EXIT_RUN_ERROR;
-        }
+    } else if ((rc = create_run(&a, &pc, &run, err, sizeof err))) {
+        return rc;
     }
     st = dem_run_execute(run, err, sizeof err);
     progress_done(&pc);
@@ -254,27 +304,7 @@ int cmd_run(int argc, char **argv)
         dem_run_free(run);
         return EXIT_RUN_ERROR;
     }
-    struct dem_run_summary sm;
-    dem_run_get_summary(run, &sm);
-    printf("run: %.2f cycles (%llu steps) in %.1f s, %.3g particle-steps/s; stopped by %s\n",
-           sm.cycles, (unsigned long long)sm.steps, sm.wall_seconds,
-           sm.particle_steps_per_second, sm.stopped_by);
-    printf("bed depth (2 x median small height) %.2f cm\n", sm.bed_depth);
-    if (isfinite(sm.rise_cycle))
-    {
-        char ph[3][16];
-        for (int j = 1; j < 4; j++)
-            snprintf(ph[j - 1], sizeof ph[j - 1], isfinite(sm.rise_cycle_phase[j]) ? "%.2f" : "never",
-                     sm.rise_cycle_phase[j]);
-        printf("intruder surfaced (z_l > 2 median z_s) at cycle %.2f (test phase %.3f rad); "
-               "at the other phases: %s, %s, %s\n",
-               sm.rise_cycle, sm.test_phase[0], ph[0], ph[1], ph[2]);
-    }
-    else
-        printf("the intruder did not surface in this run\n");
-    printf("results: %s (H5MD; ParaView: the .xdmf beside it; `regolith info %s`)\n",
-           dem_run_output_path(run), dem_run_output_path(run));
+    print_summary(run);
     dem_run_free(run);
     return EXIT_OK;
 }
-
