@@ -6,7 +6,8 @@
  *   sweep run PLAN.ini -o DIR        run it (-j N local processes, or --slurm)
  *   sweep task DIR INDEX             one array task (what the Slurm script calls)
  *   sweep status DIR                 done / running / failed / pending
- *   sweep collect DIR                DIR/summary.csv, DIR/summary.h5
+ *   sweep collect DIR                DIR/summary.csv, DIR/summary.h5 (status and collect:
+ *                                    sweep_status.c)
  * Exit codes: 0 ok, 1 a run failed / not all done / interrupted, 2 usage or plan error. */
 #define _GNU_SOURCE
 #include <errno.h>
@@ -23,14 +24,16 @@
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include "cli.h"
 #include "commands.h"
 #include "pipeline_util.h"
 #include "sweep_dir.h"
 
-static void help(FILE *f)
+void sweep_help(FILE *f)
 {
     fputs(
         "usage: regolith sweep plan PLAN.ini [--test-size] [--runs]\n"
+        "       regolith sweep plan --estimate PLAN.ini [PLAN.ini...] [--test-size]\n"
         "       regolith sweep run PLAN.ini -o DIR [-j N] [--test-size] [--quiet]\n"
         "       regolith sweep run PLAN.ini -o DIR --slurm [--partition P] [--time T]\n"
         "                          [--array-max M] [--chunk K] [--sbatch-arg ARG]... "
@@ -46,7 +49,9 @@ static void help(FILE *f)
         "once per seed and bed-defining values (container, particles, intruder, pour, springs,\n"
         "gravity) and shared by the runs that change only material, shaking or stop keys.\n"
         "\n"
-        "  plan     print the expansion without running anything\n"
+        "  plan     print the expansion without running anything; --estimate: one line per\n"
+        "           plan (runs, beds, CPU-hours at the plan's rate) and the total, for a\n"
+        "           campaign of plans (e.g. data/plans/m14/*.ini)\n"
         "  run      local: -j processes at a time (default: the CPUs this process may use).\n"
         "           Rerun to resume: finished runs are kept, interrupted ones continue from\n"
         "           their checkpoints (Ctrl-C checkpoints them); a failed run is retried once.\n"
@@ -72,6 +77,7 @@ static void help(FILE *f)
         "\n"
         "examples:\n"
         "  regolith sweep plan data/plans/restitution.ini\n"
+        "  regolith sweep plan --estimate data/plans/*.ini\n"
         "  regolith sweep run data/plans/restitution.ini -o results/eps -j 8\n"
         "  regolith sweep run data/plans/restitution.ini -o /scratch/eps --slurm --partition "
         "debug --time 2:00:00\n"
@@ -81,7 +87,7 @@ static void help(FILE *f)
         f);
 }
 
-__attribute__((format(printf, 1, 2))) static int usage_error(const char *fmt, ...)
+int sweep_usage_error(const char *fmt, ...)
 {
     va_list ap;
     va_start(ap, fmt);
@@ -161,24 +167,70 @@ static int check_unique(const struct sw_plan *p, const struct sw_expansion *x)
     return bad;
 }
 
+/* One line per plan and the total: what a campaign of plans costs. */
+static int sweep_estimate(char **paths, int n, int test_size)
+{
+    size_t runs = 0, beds = 0, n_ok = 0;
+    double hours = 0;
+    int rc = EXIT_OK;
+    for (int i = 0; i < n; i++) {
+        static struct sw_plan p;
+        struct sw_expansion x;
+        int r = load_and_expand(paths[i], test_size, &p, &x);
+        if (!r && check_unique(&p, &x))
+            r = EXIT_USAGE, sw_expansion_free(&x), sw_plan_free(&p);
+        if (r) {
+            rc = rc == EXIT_OK || r == EXIT_USAGE ? r : rc;
+            continue;
+        }
+        double h = (x.run_cost + x.bed_cost) / p.rate / 3600;
+        printf("%s: plan %s: %zu runs, %zu bed%s, at most %.3g CPU-hours (%.3g particle-steps "
+               "at %.3g per CPU-second)\n",
+               paths[i], p.name, x.n_runs, x.n_beds, x.n_beds == 1 ? "" : "s", h,
+               x.run_cost + x.bed_cost, p.rate);
+        runs += x.n_runs;
+        beds += x.n_beds;
+        hours += h;
+        n_ok++;
+        sw_expansion_free(&x);
+        sw_plan_free(&p);
+    }
+    printf("total: %zu plan%s, %zu runs, %zu beds, at most %.3g CPU-hours", n_ok,
+           n_ok == 1 ? "" : "s", runs, beds, hours);
+    if (n_ok < (size_t)n)
+        printf(" (%zu of %d plans have errors, see stderr; not counted)", (size_t)n - n_ok, n);
+    printf("\n");
+    return rc;
+}
+
 static int sweep_cmd_plan(int argc, char **argv)
 {
-    const char *path = NULL;
-    int test_size = 0, all = 0;
-    for (int i = 1; i < argc; i++) {
-        if (!strcmp(argv[i], "--test-size"))
-            test_size = 1;
-        else if (!strcmp(argv[i], "--runs"))
-            all = 1;
-        else if (argv[i][0] == '-')
-            return usage_error("plan: unknown option '%s'", argv[i]);
-        else if (path)
-            return usage_error("plan: one plan file, got '%s' and '%s'", path, argv[i]);
-        else
-            path = argv[i];
+    int test_size = 0, all = 0, estimate = 0;
+    struct cli_parser cp;
+    cli_begin(&cp, "sweep plan", argc, argv);
+    const char *val;
+    for (int c; (c = cli_next(&cp, &val)) != CLI_END;) {
+        switch (c) {
+        case OPT_SWEEP_TEST_SIZE: test_size = 1; break;
+        case OPT_SWEEP_RUNS: all = 1; break;
+        case OPT_SWEEP_ESTIMATE: estimate = 1; break;
+        case 'h': sweep_help(stdout); return EXIT_OK;
+        default: return EXIT_USAGE;
+        }
     }
-    if (!path)
-        return usage_error("plan: give a plan file");
+    int n_paths = argc - optind;
+    char **paths = argv + optind;
+    if (!n_paths)
+        return sweep_usage_error("plan: give a plan file");
+    if (estimate) {
+        if (all)
+            return sweep_usage_error("plan: --runs lists one plan's runs; drop it with --estimate");
+        return sweep_estimate(paths, n_paths, test_size);
+    }
+    if (n_paths > 1)
+        return sweep_usage_error("plan: one plan file, got '%s' and '%s' (--estimate takes several)",
+                           paths[0], paths[1]);
+    const char *path = paths[0];
     double t0 = pipeline_now();
     static struct sw_plan p;
     struct sw_expansion x;
@@ -439,119 +491,116 @@ static int sweep_run_plan(const char *plan_path, const char *dir, int jobs, int 
     return rc;
 }
 
-int sw_backend_option(int argc, char **argv, int *i, uint64_t *jobs, struct sw_slurm *so,
-                      const char *prefix)
+int sw_backend_take(int id, const char *value, uint64_t *jobs, struct sw_slurm *so,
+                    const char *prefix)
 {
-    const char *a = argv[*i];
-    int has_next = *i + 1 < argc;
     char e[512];
-    uint64_t *target = NULL, lo = 1, hi = 1000000;
-    if (!strcmp(a, "--slurm")) {
-        so->on = 1;
-        return 1;
-    }
-    if (!strcmp(a, "--slurm-dry-run")) {
-        so->on = so->dry = 1;
-        return 1;
-    }
-    if (!strncmp(a, "--sbatch-arg=", 13) || (!strcmp(a, "--sbatch-arg") && has_next)) {
-        if (so->n_extra == 32) {
-            fprintf(stderr, "%s: at most 32 --sbatch-arg\n", prefix);
+    uint64_t *target = NULL, hi = 1000000;
+    const char *name = NULL;
+    switch (id) {
+    case OPT_BK_SLURM: so->on = 1; return 1;
+    case OPT_BK_SLURM_DRY_RUN: so->on = so->dry = 1; return 1;
+    case OPT_BK_PARTITION: so->partition = value; return 1;
+    case OPT_BK_TIME: so->time = value; return 1;
+    case OPT_BK_SBATCH_ARG:
+        if (so->n_extra == sizeof so->extra / sizeof so->extra[0]) {
+            fprintf(stderr, "%s: at most %zu --sbatch-arg\n", prefix,
+                    sizeof so->extra / sizeof so->extra[0]);
             return -1;
         }
-        so->extra[so->n_extra++] = a[12] == '=' ? a + 13 : argv[++*i];
+        so->extra[so->n_extra++] = value;
         return 1;
+    case 'j': target = jobs, hi = SW_MAX_JOBS, name = "--jobs"; break;
+    case OPT_BK_ARRAY_MAX: target = &so->array_max, name = "--array-max"; break;
+    case OPT_BK_CHUNK: target = &so->chunk, name = "--chunk"; break;
+    default: return 0;
     }
-    if (!strcmp(a, "--partition") && has_next) {
-        so->partition = argv[++*i];
-        return 1;
-    }
-    if (!strcmp(a, "--time") && has_next) {
-        so->time = argv[++*i];
-        return 1;
-    }
-    if ((!strcmp(a, "-j") || !strcmp(a, "--jobs")) && has_next)
-        target = jobs, hi = 4096;
-    else if (!strcmp(a, "--array-max") && has_next)
-        target = &so->array_max;
-    else if (!strcmp(a, "--chunk") && has_next)
-        target = &so->chunk;
-    if (!target)
-        return 0;
-    if (pipeline_parse_u64(a, argv[++*i], lo, hi, target, e, sizeof e)) {
+    if (pipeline_parse_u64(name, value, 1, hi, target, e, sizeof e)) {
         fprintf(stderr, "%s: %s\n", prefix, e);
         return -1;
     }
     return 1;
 }
 
+int sw_backend_check(const struct sw_slurm *so, uint64_t jobs, const char *prefix)
+{
+    if (!so->on && (so->partition || so->time || so->array_max || so->chunk || so->n_extra)) {
+        fprintf(stderr, "%s: --partition, --time, --array-max, --chunk and --sbatch-arg go with "
+                        "--slurm\n", prefix);
+        return -1;
+    }
+    if (so->on && jobs) {
+        fprintf(stderr, "%s: -j is for local runs; with --slurm each task is one process\n",
+                prefix);
+        return -1;
+    }
+    return 0;
+}
+
 static int sweep_cmd_run(int argc, char **argv)
 {
-    const char *path = NULL, *dir = NULL;
+    const char *dir = NULL;
     int test_size = 0, quiet = 0;
     uint64_t jobs = 0;
     static struct sw_slurm so;
     memset(&so, 0, sizeof so);
-    for (int i = 1; i < argc; i++) {
-        const char *a = argv[i];
-        int b = sw_backend_option(argc, argv, &i, &jobs, &so, "regolith sweep");
+    struct cli_parser cp;
+    cli_begin(&cp, "sweep run", argc, argv);
+    const char *v;
+    for (int c; (c = cli_next(&cp, &v)) != CLI_END;) {
+        int b = c == CLI_ERROR ? 0 : sw_backend_take(c, v, &jobs, &so, "regolith sweep run");
         if (b < 0)
-            return usage_error("run: bad option value");
+            return EXIT_USAGE;
         if (b)
             continue;
-        if (!strcmp(a, "--test-size"))
-            test_size = 1;
-        else if (!strcmp(a, "--quiet"))
-            quiet = 1;
-        else if ((!strcmp(a, "-o") || !strcmp(a, "--output")) && i + 1 < argc)
-            dir = argv[++i];
-        else if (a[0] == '-')
-            return usage_error("run: unknown option '%s'%s", a,
-                               i + 1 < argc ? "" : " (or its value is missing)");
-        else if (path)
-            return usage_error("run: one plan file, got '%s' and '%s'", path, a);
-        else
-            path = a;
+        switch (c) {
+        case 'o': dir = v; break;
+        case OPT_SWEEP_TEST_SIZE: test_size = 1; break;
+        case 'q': quiet = 1; break;
+        case 'h': sweep_help(stdout); return EXIT_OK;
+        default: return EXIT_USAGE;
+        }
     }
-    if (!path)
-        return usage_error("run: give a plan file");
-    if (!dir)
-        return usage_error("run: give the output folder with -o DIR");
-    if (!so.on && (so.partition || so.time || so.array_max || so.chunk || so.n_extra))
-        return usage_error("run: --partition, --time, --array-max, --chunk and --sbatch-arg go "
-                           "with --slurm");
-    if (so.on && jobs)
-        return usage_error("run: -j is for local runs; with --slurm each task is one process");
-    return sweep_run_plan(path, dir, (int)jobs, test_size, quiet, &so);
+    if (optind >= argc)
+        return sweep_usage_error("run: give a plan file");
+    if (argc - optind > 1)
+        return sweep_usage_error("run: one plan file, got '%s' and '%s'", argv[optind],
+                           argv[optind + 1]);
+    if (!dir || !*dir)
+        return sweep_usage_error("run: give the output folder with -o DIR");
+    if (sw_backend_check(&so, jobs, "regolith sweep run"))
+        return EXIT_USAGE;
+    return sweep_run_plan(argv[optind], dir, (int)jobs, test_size, quiet, &so);
 }
 
 /* ------------------------------------------------------------------ sweep task ----- */
 
 static int sweep_cmd_task(int argc, char **argv)
 {
-    const char *dir = NULL, *index_text = NULL;
     int bed = 0;
     uint64_t chunk = 1, index = 0;
     char e[512];
-    for (int i = 1; i < argc; i++) {
-        if (!strcmp(argv[i], "--bed"))
-            bed = 1;
-        else if (!strcmp(argv[i], "--chunk") && i + 1 < argc) {
-            if (pipeline_parse_u64("--chunk", argv[++i], 1, 1000000, &chunk, e, sizeof e))
-                return usage_error("%s", e);
-        } else if (argv[i][0] == '-')
-            return usage_error("task: unknown option '%s'", argv[i]);
-        else if (!dir)
-            dir = argv[i];
-        else if (!index_text)
-            index_text = argv[i];
-        else
-            return usage_error("task: DIR INDEX, got a third argument '%s'", argv[i]);
+    struct cli_parser cp;
+    cli_begin(&cp, "sweep task", argc, argv);
+    const char *v;
+    for (int c; (c = cli_next(&cp, &v)) != CLI_END;) {
+        switch (c) {
+        case OPT_SWEEP_BED: bed = 1; break;
+        case OPT_SWEEP_CHUNK:
+            if (pipeline_parse_u64("--chunk", v, 1, 1000000, &chunk, e, sizeof e))
+                return sweep_usage_error("%s", e);
+            break;
+        case 'h': sweep_help(stdout); return EXIT_OK;
+        default: return EXIT_USAGE;
+        }
     }
-    if (!dir || !index_text)
-        return usage_error("task: give DIR and INDEX");
+    if (argc - optind > 2)
+        return sweep_usage_error("task: DIR INDEX, got a third argument '%s'", argv[optind + 2]);
+    if (argc - optind < 2)
+        return sweep_usage_error("task: give DIR and INDEX");
+    const char *dir = argv[optind], *index_text = argv[optind + 1];
     if (pipeline_parse_u64("INDEX", index_text, 0, UINT64_MAX / 2, &index, e, sizeof e))
-        return usage_error("%s", e);
+        return sweep_usage_error("%s", e);
     struct sw_manifest m;
     char why[2048];
     if (sw_manifest_read(dir, &m, why, sizeof why)) {
@@ -564,13 +613,13 @@ static int sweep_cmd_task(int argc, char **argv)
         hi = lo + (size_t)chunk > m.n_runs ? m.n_runs : lo + (size_t)chunk;
         if (lo >= m.n_runs) {
             sw_manifest_free(&m);
-            return usage_error("task: INDEX %llu is past the %zu runs", (unsigned long long)index,
+            return sweep_usage_error("task: INDEX %llu is past the %zu runs", (unsigned long long)index,
                                m.n_runs);
         }
     } else if (index >= m.n_beds) {
         size_t nb = m.n_beds;
         sw_manifest_free(&m);
-        return usage_error("task: bed INDEX %llu is past the %zu beds", (unsigned long long)index,
+        return sweep_usage_error("task: bed INDEX %llu is past the %zu beds", (unsigned long long)index,
                            nb);
     }
     static struct sp_plan plan;
@@ -657,112 +706,13 @@ static int sweep_cmd_task(int argc, char **argv)
     return rc;
 }
 
-/* ------------------------------------------------------------------ status, collect ----- */
-
-static int sweep_cmd_status(int argc, char **argv)
-{
-    if (argc != 2 || argv[1][0] == '-')
-        return usage_error("status: give DIR");
-    const char *dir = argv[1];
-    struct sw_manifest m;
-    char why[2048];
-    if (sw_manifest_read(dir, &m, why, sizeof why)) {
-        fprintf(stderr, "regolith sweep: %s\n", why);
-        return EXIT_USAGE;
-    }
-    static struct sp_plan plan;
-    memset(&plan, 0, sizeof plan);
-    plan.out_dir = dir;
-    if (sw_plan_jobs(&m, 0, m.n_runs, 1, &plan, why, sizeof why)) {
-        fprintf(stderr, "regolith sweep: %s\n", why);
-        free(plan.jobs);
-        sw_manifest_free(&m);
-        return EXIT_RUN_ERROR;
-    }
-    size_t n[2][4] = {{0}}; /* [bed/run][done, running, failed, pending] */
-    for (size_t k = 0; k < plan.n_jobs; k++) {
-        struct sp_job *j = &plan.jobs[k];
-        int r = j->kind == SP_RUN;
-        char w[1200], p[SP_PATH + 64];
-        int f = sp_job_finished(j, w, sizeof w);
-        if (f < 0)
-            printf("%s: %s\n", j->name, w);
-        if (f == 1) {
-            n[r][0]++;
-            continue;
-        }
-        snprintf(p, sizeof p, "%s/state/%s.failed", dir, j->name);
-        FILE *ff = fopen(p, "r");
-        if (ff) {
-            char msg[600] = "", log[SP_PATH] = "";
-            if (fgets(msg, sizeof msg, ff))
-                msg[strcspn(msg, "\n")] = '\0';
-            if (fgets(log, sizeof log, ff))
-                log[strcspn(log, "\n")] = '\0';
-            fclose(ff);
-            printf("failed  %s %s: %s (log %s)\n", r ? "run" : "bed", j->name, msg, log);
-            n[r][2]++;
-            continue;
-        }
-        snprintf(p, sizeof p, "%s/state/%s.running", dir, j->name);
-        FILE *fr = fopen(p, "r");
-        if (fr) {
-            char host[256] = "";
-            long pid = 0;
-            if (fscanf(fr, "%255s %ld", host, &pid) != 2)
-                host[0] = '\0';
-            fclose(fr);
-            char me[256] = "";
-            gethostname(me, sizeof me - 1);
-            if (!strcmp(host, me) && pid > 0 && kill((pid_t)pid, 0) && errno == ESRCH) {
-                n[r][3]++; /* a stale mark: its process is gone */
-                continue;
-            }
-            printf("running %s %s on %s (pid %ld)\n", r ? "run" : "bed", j->name, host, pid);
-            n[r][1]++;
-            continue;
-        }
-        n[r][3]++;
-    }
-    printf("sweep %s in %s: runs %zu done, %zu running, %zu failed, %zu pending (of %zu); beds "
-           "%zu done, %zu running, %zu failed, %zu pending (of %zu)\n",
-           m.name, dir, n[1][0], n[1][1], n[1][2], n[1][3], m.n_runs, n[0][0], n[0][1], n[0][2],
-           n[0][3], m.n_beds);
-    int all = n[1][0] == m.n_runs;
-    free(plan.jobs);
-    sw_manifest_free(&m);
-    return all ? EXIT_OK : EXIT_RUN_ERROR;
-}
-
-static int sweep_cmd_collect(int argc, char **argv)
-{
-    if (argc != 2 || argv[1][0] == '-')
-        return usage_error("collect: give DIR");
-    struct sw_manifest m;
-    char why[2048];
-    if (sw_manifest_read(argv[1], &m, why, sizeof why)) {
-        fprintf(stderr, "regolith sweep: %s\n", why);
-        return EXIT_USAGE;
-    }
-    size_t missing = 0;
-    int rc = sw_collect(&m, &missing, why, sizeof why);
-    if (rc)
-        fprintf(stderr, "regolith sweep: %s\n", why);
-    else
-        printf("%s/summary.csv, %s/summary.h5, %s/points.csv: %zu runs (%zu without a readable "
-               "run file), %zu points\n",
-               argv[1], argv[1], argv[1], m.n_runs, missing, m.n_points);
-    sw_manifest_free(&m);
-    return rc ? EXIT_RUN_ERROR : missing ? EXIT_RUN_ERROR : EXIT_OK;
-}
-
 int cmd_sweep(int argc, char **argv)
 {
     if (argc < 2)
-        return usage_error("give a sub-command: plan, run, task, status or collect");
+        return sweep_usage_error("give a sub-command: plan, run, task, status or collect");
     const char *s = argv[1];
     if (!strcmp(s, "--help") || !strcmp(s, "-h")) {
-        help(stdout);
+        sweep_help(stdout);
         return EXIT_OK;
     }
     if (!strcmp(s, "--keys")) {
@@ -781,5 +731,5 @@ int cmd_sweep(int argc, char **argv)
         return sweep_cmd_collect(argc - 1, argv + 1);
     if (!strcmp(s, "plot")) /* sweep_plot.c */
         return sweep_cmd_plot(argc - 1, argv + 1);
-    return usage_error("unknown sub-command '%s' (plan, run, task, status, collect, plot)", s);
+    return sweep_usage_error("unknown sub-command '%s' (plan, run, task, status, collect, plot)", s);
 }

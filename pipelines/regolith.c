@@ -7,6 +7,7 @@
 #include <unistd.h>
 
 #include "cli.h"
+#include "pipeline_util.h"
 #include "commands.h"
 
 struct command {
@@ -58,7 +59,7 @@ static void command_help(const char *name, FILE *out)
         dup2(saved, 1);
         close(saved);
         rewind(tmp);
-        char buf[4096];
+        char buf[PIPELINE_MSG];
         size_t n;
         while ((n = fread(buf, 1, sizeof buf, tmp)) > 0)
             fwrite(buf, 1, n, out);
@@ -76,7 +77,8 @@ static int cmd_help(int argc, char **argv)
         cli_write_completion(stdout);
         return EXIT_OK;
     }
-    if (argc == 2 && cli_find(argv[1])) {
+    char subs[256];
+    if (argc == 2 && (cli_find(argv[1]) || cli_subcommands(argv[1], subs, sizeof subs))) {
         command_help(argv[1], stdout);
         return EXIT_OK;
     }

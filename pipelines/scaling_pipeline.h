@@ -16,6 +16,7 @@
 
 #define SP_PATH 1024
 #define SP_NAME 96
+#define SP_COMMAND 4096 /* the command line as typed */
 #define SP_MAX_BODIES 16
 #define SP_MAX_GRID 32
 #define SP_N_WINDOWS 10
@@ -69,7 +70,7 @@ struct sp_group {
 struct sp_plan {
     enum sp_mode mode;
     const char *out_dir;
-    char command[4096];
+    char command[SP_COMMAND];
     char base_name[64];         /* the bed: quick, default, ... */
     int quick, test_size, quiet, n_workers;
     size_t n_seeds;
@@ -170,10 +171,14 @@ struct sp_analysis {
     char report_command[1024];        /* gravity: the regolith report command */
 };
 
-int sp_analyse(const struct sp_plan *plan, struct sp_analysis *an);
+/* The analysis: each finished run's rise (verdict, rise cycle and speed, ...) from the sweep's
+ * table t (DIR/summary.h5, sw_table_read), its curves from its run file; then the points, the
+ * comparisons and the fits. -1 out of memory. */
+struct sw_table;
+int sp_analyse(const struct sp_plan *plan, const struct sw_table *t, struct sp_analysis *an);
 
-/* One run file read and measured (scaling_rise_measure at the scene's test phase); free with
- * sp_run_result_free. */
+/* One run file read and measured (scaling_rise_measure at the scene's test phase): what the
+ * sweep's table holds (sw_collect); free with sp_run_result_free. */
 void sp_read_run(const struct sp_job *j, struct sp_run_result *r);
 void sp_run_result_free(struct sp_run_result *r);
 void sp_analysis_free(struct sp_analysis *an);
@@ -188,6 +193,9 @@ int sp_write_json(const struct sp_plan *plan, const struct sp_analysis *an, cons
                   char *why, size_t len);
 int sp_write_html(const struct sp_plan *plan, const struct sp_analysis *an, const char *path,
                   char *why, size_t len);
+
+/* The points, the comparisons and the fits on stdout (scaling_page.c). */
+void sp_print_results(const struct sp_plan *plan, const struct sp_analysis *an);
 
 /* PNG names in the output folder. */
 #define SP_PNG_HEIGHTS "heights.png"
