@@ -151,16 +151,6 @@ long long dem_state_particle_count(int64_t group);
 /* pour.c */
 double dem_median(double *a, size_t n); /* reorders a; NAN when n = 0 */
 
-/* run.c accessors for output.c, which writes the run file */
-#include <stdio.h>
-const struct dem_scene *dem_run_scene(const struct dem_run *r);
-const struct dem_scene_derived *dem_run_derived(const struct dem_run *r);
-const struct dem_observation *dem_run_series(const struct dem_run *r, size_t *n);
-FILE *dem_run_spool(const struct dem_run *r, uint64_t *n_snap, size_t *record_size);
-const char *dem_run_spool_path(const struct dem_run *r);
-const struct dem_run_options *dem_run_options_of(const struct dem_run *r);
-enum dem_status dem_run_write_output(struct dem_run *r, char *err, size_t len);
-
 /* status.c */
 enum dem_status dem_set_error(char err[DEM_ERRLEN], enum dem_status s, const char *fmt, ...)
     __attribute__((format(printf, 3, 4)));

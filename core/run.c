@@ -30,9 +30,11 @@
 #include <unistd.h>
 
 #include "dem_internal.h"
+#include "dem_runfile.h"
 #include "h5io.h"
 
-#define N_OBS_FIELDS 13
+/* a checkpoint's series row: step, time, then the observables in dem_observables' order */
+#define N_OBS_FIELDS (2 + DEM_N_OBSERVABLES)
 
 struct phase_test {
     double next_time; /* time of the next test at this phase [s] */
@@ -61,12 +63,14 @@ struct dem_run {
     double last_ckpt_wall;
     uint64_t last_ckpt_step;
     double bed_depth, bed_surface;
-    char stopped_by[32];
+    char stopped_by[sizeof ((struct dem_run_summary *)0)->stopped_by];
     int finished;
     int have_ckpt;        /* a checkpoint of this session (or the one resumed) is on disk */
     double ckpt_cycle;    /* its cycle */
     size_t n_small;
     double *scratch;      /* heights for medians */
+    int have_bed;         /* the run started from a bed file: */
+    struct dem_bed_record bed; /* which (the run file's /bed) */
 };
 
 static double shake_time(const struct dem_run *r)
@@ -265,15 +269,11 @@ static int write_series(hid_t g, const struct dem_observation *obs, size_t n)
     if (!buf)
         return -1;
     for (size_t i = 0; i < n; i++) {
-        const struct dem_observation *o = &obs[i];
-        double row[N_OBS_FIELDS] = {(double)o->step,       o->time,
-                                    o->cycle,              o->phase,
-                                    o->container_z,        o->container_vz,
-                                    o->intruder_z,         o->median_small_z,
-                                    o->surfaced,           o->kinetic_energy,
-                                    o->max_overlap_ratio,  o->top_layer_z,
-                                    o->bottom_layer_z};
-        memcpy(buf + i * N_OBS_FIELDS, row, sizeof row);
+        double *row = buf + i * N_OBS_FIELDS;
+        row[0] = (double)obs[i].step;
+        row[1] = obs[i].time;
+        for (size_t j = 0; j < DEM_N_OBSERVABLES; j++)
+            row[2 + j] = dem_observable_value(&dem_observables[j], &obs[i]);
     }
     hsize_t dims[2] = {n, N_OBS_FIELDS};
     int rc = h5io_write(g, "series", H5T_NATIVE_DOUBLE, 2, dims, buf, 1);
@@ -291,13 +291,36 @@ static int read_series(hid_t g, struct dem_run *r, size_t n)
     }
     for (size_t i = 0; i < n; i++) {
         const double *b = buf + i * N_OBS_FIELDS;
-        r->obs[i] = (struct dem_observation){(uint64_t)b[0], b[1], b[2],  b[3], b[4],
-                                             b[5],           b[6], b[7],  b[8], b[9],
-                                             b[10],          b[11], b[12]};
+        struct dem_observation *o = &r->obs[i];
+        o->step = (uint64_t)b[0];
+        o->time = b[1];
+        for (size_t j = 0; j < DEM_N_OBSERVABLES; j++)
+            memcpy((char *)o + dem_observables[j].offset, &b[2 + j], sizeof(double));
     }
     r->n_obs = r->cap_obs = n;
     free(buf);
     return 0;
+}
+
+/* The bed record in a checkpoint's run group (absent: the run did not start from a bed file,
+ * or the checkpoint is older than the record). */
+static int write_bed_record(hid_t gr, const struct dem_run *r)
+{
+    if (!r->have_bed)
+        return 0;
+    return h5io_attr_string(gr, "bed_file", r->bed.file) ||
+           h5io_attr_string(gr, "bed_material", r->bed.material) ||
+           h5io_attr(gr, "bed_seed", H5T_NATIVE_UINT64, &r->bed.seed) ||
+           h5io_attr_string(gr, "bed_hash", r->bed.hash);
+}
+
+static void read_bed_record(hid_t gr, struct dem_run *r)
+{
+    struct dem_bed_record *b = &r->bed;
+    r->have_bed = !h5io_read_attr_string(gr, "bed_file", b->file, sizeof b->file) &&
+                  !h5io_read_attr_string(gr, "bed_material", b->material, sizeof b->material) &&
+                  !h5io_read_attr(gr, "bed_seed", H5T_NATIVE_UINT64, &b->seed) &&
+                  !h5io_read_attr_string(gr, "bed_hash", b->hash, sizeof b->hash);
 }
 
 enum dem_status dem_run_checkpoint(struct dem_run *r, char *err, size_t len)
@@ -348,7 +371,8 @@ enum dem_status dem_run_checkpoint(struct dem_run *r, char *err, size_t len)
               h5io_attr(gr, "wall_seconds", H5T_NATIVE_DOUBLE, &wall) ||
               h5io_attr(gr, "bed_depth", H5T_NATIVE_DOUBLE, &r->bed_depth) ||
               h5io_attr(gr, "bed_surface", H5T_NATIVE_DOUBLE, &r->bed_surface) ||
-              h5io_attr_array(gr, "tests", H5T_NATIVE_DOUBLE, DEM_N_TEST_PHASES * 4, tests);
+              h5io_attr_array(gr, "tests", H5T_NATIVE_DOUBLE, DEM_N_TEST_PHASES * 4, tests) ||
+              write_bed_record(gr, r);
     free(text);
     /* written last: a checkpoint without it is incomplete */
     int one = 1;
@@ -484,6 +508,11 @@ enum dem_status dem_run_create(struct dem_run **out, const struct dem_scene *s, 
     enum dem_status st = dem_scene_derive(s, a_g, &r->d, err, len);
     if (st)
         goto fail;
+    if (o->bed_file) { /* which bed the run starts from, for its run file */
+        if ((st = dem_bed_record_read(o->bed_file, o->bed_material, &r->bed, err, len)))
+            goto fail;
+        r->have_bed = 1;
+    }
     struct dem_config cfg;
     if ((st = run_config(r, &cfg, err, len)))
         goto fail;
@@ -640,6 +669,12 @@ enum dem_status dem_run_resume(struct dem_run **out, const char *checkpoint,
     for (int j = 0; j < DEM_N_TEST_PHASES; j++)
         r->test[j] = (struct phase_test){tests[4 * j], (uint64_t)tests[4 * j + 1],
                                          tests[4 * j + 2], tests[4 * j + 3]};
+    read_bed_record(gr, r);
+    if (!r->have_bed && o->bed_file) { /* a checkpoint from before the record */
+        if ((st = dem_bed_record_read(o->bed_file, o->bed_material, &r->bed, err, len)))
+            goto out;
+        r->have_bed = 1;
+    }
     if ((st = common_init(r, err, len)))
         goto out;
     if (!(o->cycles > 0) && !o->steps) {
@@ -709,11 +744,6 @@ const struct dem_world *dem_run_world(const struct dem_run *r)
     return r->w;
 }
 
-const struct dem_run_options *dem_run_options_of(const struct dem_run *r)
-{
-    return &r->o;
-}
-
 const char *dem_run_checkpoint_path(const struct dem_run *r)
 {
     return r->checkpoint;
@@ -759,6 +789,91 @@ static void append_resume_hint(const struct dem_run *r, char *err, size_t len)
                     r->ckpt_cycle, r->checkpoint, r->checkpoint);
     else
         append_note(err, len, "; no checkpoint of this run was written yet");
+}
+
+/* ------------------------------------------------------------------- the run file ----- */
+
+/* Snapshot k from the spool: its step and time, and one element's rows. */
+static int spool_frame(void *ctx, uint64_t k, enum dem_runfile_element which, int64_t *step,
+                       double *time, double (*rows)[3])
+{
+    struct dem_run *r = ctx;
+    size_t n = r->w->p.n;
+    long off = (long)(k * snap_record_size(r));
+    double head[2];
+    if (fseek(r->spool, off, SEEK_SET) || fread(head, sizeof head, 1, r->spool) != 1 ||
+        fseek(r->spool, off + (long)(sizeof head + (size_t)which * 3 * n * sizeof(double)),
+              SEEK_SET) ||
+        fread(rows, 3 * sizeof(double), n, r->spool) != n)
+        return -1;
+    *step = (int64_t)head[0];
+    *time = head[1];
+    return 0;
+}
+
+/* The run file (dem_runfile_write) of everything the run has. */
+static enum dem_status write_run_file(struct dem_run *r, char *err, size_t len)
+{
+    if (fflush(r->spool)) {
+        snprintf(err, len, "%s: cannot write the snapshot spool: %s", r->spool_path,
+                 strerror(errno));
+        return DEM_ERR_IO;
+    }
+    struct dem_run_summary sm;
+    dem_run_get_summary(r, &sm);
+    struct dem_runfile_content c = {
+        .scene = &r->scene, .derived = &r->d, .particles = dem_world_particles(r->w),
+        .obs = r->obs, .n_obs = r->n_obs, .n_snapshots = r->n_snap, .frame = spool_frame,
+        .frame_ctx = r, .summary = &sm, .bed = r->have_bed ? &r->bed : NULL};
+    return dem_runfile_write(r->output, &c, err, len);
+}
+
+/* The run file of a finished run; then the run is safe in it, and the spool and checkpoints
+ * are no longer needed. */
+static enum dem_status write_output(struct dem_run *r, char *err, size_t len)
+{
+    enum dem_status st = write_run_file(r, err, len);
+    if (st)
+        return st;
+    remove(r->spool_path);
+    char ck[4200];
+    snprintf(ck, sizeof ck, "%s", r->checkpoint);
+    remove(ck);
+    size_t cl = strlen(ck);
+    strncat(ck, ".prev", sizeof ck - cl - 1);
+    remove(ck);
+    ck[cl] = 0; /* a checkpoint write that was killed half-way leaves its temporary file */
+    strncat(ck, ".tmp", sizeof ck - cl - 1);
+    remove(ck);
+    return DEM_OK;
+}
+
+/* The engine stopped the run with an error (a fatal overlap, a non-finite particle): the run
+ * file is written with what the run had, the state at the error (possibly part-way into the
+ * failed step, dem_world_advance) as its last observation and, when snapshots are on, its
+ * last snapshot; stopped_by is "error: " and the engine's message. The last checkpoint and
+ * the spool it needs are kept (resuming it repeats the run up to the error); without a
+ * checkpoint the spool goes, the run file holding its snapshots. Returns the engine's status
+ * with the message in err. */
+static enum dem_status stop_on_error(struct dem_run *r, enum dem_status st, char *err, size_t len)
+{
+    char msg[DEM_ERRLEN], werr[1024] = "";
+    snprintf(msg, sizeof msg, "%s", dem_world_error(r->w));
+    snprintf(r->stopped_by, sizeof r->stopped_by, DEM_STOPPED_BY_ERROR "%s", msg);
+    snprintf(err, len, "%s", msg);
+    if (record(r, r->scene.output.snapshot_every > 0, werr, sizeof werr) ||
+        write_run_file(r, werr, sizeof werr)) {
+        append_note(err, len, "; the run file could not be written either (%s)", werr);
+        append_resume_hint(r, err, len);
+        return st;
+    }
+    append_note(err, len, "; the run up to this error is in %s", r->output);
+    if (r->have_ckpt && access(r->checkpoint, R_OK) == 0)
+        append_note(err, len, ", its last checkpoint (cycle %.2f) in %s", r->ckpt_cycle,
+                    r->checkpoint);
+    else
+        remove(r->spool_path);
+    return st;
 }
 
 /* --------------------------------------------------------------------- the loop ----- */
@@ -815,10 +930,8 @@ enum dem_status dem_run_execute(struct dem_run *r, char *err, size_t len)
             break;
         }
         uint64_t n = chunk_steps(r, done, K, every);
-        if ((st = dem_world_advance(r->w, n))) {
-            snprintf(err, len, "%s", dem_world_error(r->w));
-            return st;
-        }
+        if ((st = dem_world_advance(r->w, n)))
+            return stop_on_error(r, st, err, len);
         done += n;
         run_tests(r);
         double cyc = cycle_of(r, shake_time(r));
@@ -876,7 +989,7 @@ enum dem_status dem_run_execute(struct dem_run *r, char *err, size_t len)
      * the file. Its failure alone is not fatal (the file may still fit). */
     char cerr[1024] = "";
     enum dem_status cst = dem_run_checkpoint(r, cerr, sizeof cerr);
-    st = dem_run_write_output(r, err, len);
+    st = write_output(r, err, len);
     if (st && cst == DEM_OK)
         append_note(err, len, "; the finished run is kept in its checkpoint: free some space "
                               "and run regolith run --resume %s to write the file",
@@ -888,37 +1001,7 @@ enum dem_status dem_run_execute(struct dem_run *r, char *err, size_t len)
     return st;
 }
 
-/* Accessors for output.c */
-
-const struct dem_scene *dem_run_scene(const struct dem_run *r)
-{
-    return &r->scene;
-}
-
-const struct dem_scene_derived *dem_run_derived(const struct dem_run *r)
-{
-    return &r->d;
-}
-
-const struct dem_observation *dem_run_series(const struct dem_run *r, size_t *n)
-{
-    *n = r->n_obs;
-    return r->obs;
-}
-
-FILE *dem_run_spool(const struct dem_run *r, uint64_t *n_snap, size_t *record_size)
-{
-    *n_snap = r->n_snap;
-    *record_size = snap_record_size(r);
-    return r->spool;
-}
-
 const char *dem_run_output_path(const struct dem_run *r)
 {
     return r->output;
-}
-
-const char *dem_run_spool_path(const struct dem_run *r)
-{
-    return r->spool_path;
 }

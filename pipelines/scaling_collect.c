@@ -23,27 +23,10 @@
 
 #include <hdf5.h>
 
+#include "dem_runfile.h"
 #include "pipeline_h5.h"
 
 #include "scaling_pipeline.h"
-
-static double *read_vec(hid_t f, const char *name, size_t *n)
-{
-    hid_t d = H5Dopen2(f, name, H5P_DEFAULT);
-    if (d < 0)
-        return NULL;
-    hid_t sp = H5Dget_space(d);
-    hssize_t m = H5Sget_simple_extent_npoints(sp);
-    double *v = m > 0 ? malloc((size_t)m * sizeof *v) : NULL;
-    if (v && H5Dread(d, H5T_NATIVE_DOUBLE, H5S_ALL, H5S_ALL, H5P_DEFAULT, v) < 0) {
-        free(v);
-        v = NULL;
-    }
-    H5Sclose(sp);
-    H5Dclose(d);
-    *n = v ? (size_t)m : 0;
-    return v;
-}
 
 void sp_run_result_free(struct sp_run_result *r)
 {
@@ -93,19 +76,29 @@ void sp_read_run(const struct sp_job *j, struct sp_run_result *r)
     r->bed_depth = info.summary.bed_depth;
     r->cycles = info.summary.cycles;
     r->wall_seconds = info.summary.wall_seconds;
-    snprintf(r->stopped_by, sizeof r->stopped_by, "%s", info.summary.stopped_by);
-    hid_t f = H5Fopen(j->out_path, H5F_ACC_RDONLY, H5P_DEFAULT);
-    if (f < 0) {
-        snprintf(r->error, sizeof r->error, "%.200s: cannot open", j->out_path);
+    snprintf(r->stopped_by, sizeof r->stopped_by, "%.*s", (int)sizeof r->stopped_by - 1,
+             info.summary.stopped_by);
+    struct dem_runfile *f;
+    if (dem_runfile_open(&f, j->out_path, err, sizeof err)) {
+        snprintf(r->error, sizeof r->error, "%.250s", err);
         return;
     }
-    size_t n1, n2, n3, n4;
-    r->time = read_vec(f, "/observables/cycle/time", &n1);
-    r->cycle = read_vec(f, "/observables/cycle/value", &n2);
-    r->zl = read_vec(f, "/observables/intruder_z/value", &n3);
-    r->zs = read_vec(f, "/observables/median_small_z/value", &n4);
-    H5Fclose(f);
-    if (!r->time || !r->cycle || !r->zl || !r->zs || n1 != n2 || n2 != n3 || n3 != n4) {
+    struct dem_runfile_series cy = {0}, zl = {0}, zs = {0};
+    int ok = !dem_runfile_observable(f, "cycle", &cy) &&
+             !dem_runfile_observable(f, "intruder_z", &zl) &&
+             !dem_runfile_observable(f, "median_small_z", &zs);
+    dem_runfile_close(f);
+    size_t n1 = cy.n, n3 = zl.n, n4 = zs.n;
+    r->time = cy.time; /* the arrays are r's now */
+    r->cycle = cy.value;
+    r->zl = zl.value;
+    r->zs = zs.value;
+    free(cy.step);
+    free(zl.step);
+    free(zl.time);
+    free(zs.step);
+    free(zs.time);
+    if (!ok || n1 != n3 || n3 != n4) {
         snprintf(r->error, sizeof r->error, "%.200s: observables missing or of unequal length",
                  j->out_path);
         return;

@@ -554,9 +554,10 @@ struct dem_run_options {
     dem_progress_fn progress;
     void *ctx;
     uint64_t progress_every;    /* steps between progress calls; 0 = 2000 */
-    const char *bed_file;       /* if set, recorded in the run file's /bed group (file): the bed
-                                   the run started from */
-    const char *bed_material;   /* /bed material: the [material] keys that bed was poured with */
+    const char *bed_file;       /* the bed file the run starts from, recorded in the run file's
+                                   /bed group (dem_bed_record_read; kept across --resume) */
+    const char *bed_material;   /* /bed material: the [material] keys that bed was poured with;
+                                   NULL = those of the bed file's own scene */
 };
 
 struct dem_run_summary {
@@ -568,8 +569,12 @@ struct dem_run_summary {
     double particle_steps_per_second;
     uint64_t steps;
     double cycles;
-    char stopped_by[32];                          /* "cycles", "steps", "surfaced" */
+    char stopped_by[DEM_ERRLEN + 8];              /* "cycles", "steps", "surfaced", or
+                                                     "error: " and the engine's message */
 };
+/* stopped_by of a run that stopped on an engine error (DEM_ERR_UNSTABLE: a fatal overlap, a
+ * non-finite particle): its run file holds what it had up to the error */
+#define DEM_STOPPED_BY_ERROR "error: "
 
 struct dem_run;
 
@@ -583,7 +588,11 @@ enum dem_status dem_run_resume(struct dem_run **out, const char *checkpoint,
 
 /* Shake until a stop rule holds, then write the run file. DEM_INTERRUPTED when the progress
  * callback asked to stop (a checkpoint has been written); DEM_ERR_UNSTABLE and others with the
- * detail in err. */
+ * detail in err. A run the engine stops with an error (DEM_ERR_UNSTABLE: a fatal overlap, a
+ * non-finite particle) still writes its run file, with everything up to the error (the state
+ * at the error as the last observation and snapshot; /summary stopped_by = "error: " and the
+ * message), keeps its last checkpoint (and the snapshot spool that goes with it) and returns
+ * the error, saying so in err. */
 enum dem_status dem_run_execute(struct dem_run *r, char *err, size_t errlen);
 
 /* Write a checkpoint now (atomically: temporary file, flush, rename; the previous one is kept
@@ -604,6 +613,7 @@ struct dem_run_file_info {
     uint64_t seed;
     uint64_t n_particles, n_snapshots, n_observations;
     double a_g;
+    int failed; /* the run stopped on an engine error (summary.stopped_by says which) */
 };
 enum dem_status dem_run_file_read(const char *path, struct dem_run_file_info *info,
                                   char **scene_text, char *err, size_t errlen);

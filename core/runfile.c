@@ -1,17 +1,20 @@
 /* SPDX-License-Identifier: MIT
- * The run file: HDF5 laid out as H5MD 1.1 (core/README.md gives the layout), written once at
- * the end of a run to a temporary file, flushed and renamed; an XDMF sidecar lets ParaView open
- * the snapshots. Also reads a run file's summary back for `regolith info`.
+ * The run file's writer (the reader is runfile_read.c; the layout is known to these two files
+ * only, core/README.md documents it): HDF5 laid out as H5MD 1.1, assembled in memory and
+ * written once, whole, to a temporary file, flushed and renamed; an XDMF sidecar lets ParaView
+ * open the snapshots.
  *
  *   /h5md                         version [1, 1], author (--author or the login name),
  *                                 creator, modules/units (system "cgs")
  *   /provenance                   author, command line, host, start/end time, version, git
  *   /particles/all/{position,velocity,angular_velocity}/{step,time,value}, id, species,
  *                   radius, mass, layer, box
- *   /observables/<name>/{step,time,value}
+ *   /observables/<name>/{step,time,value}   one group per row of dem_observables
  *   /parameters                   program_version, seed, a_g, the scene as INI text, one
  *                                 group per section with one attribute per key
  *   /summary                      rise cycle(s), bed depth, run time, particle-steps/s
+ *   /bed                          the bed the run started from (file, seed, material, hash)
+ *   /xdmf                         frame views and the vertex list for the sidecar
  */
 #include <errno.h>
 #include <fcntl.h>
@@ -22,17 +25,51 @@
 #include <unistd.h>
 
 #include "dem_internal.h"
+#include "dem_runfile.h"
 #include "h5io.h"
+#include "runfile_layout.h"
 
-static const char *const obs_names[] = {
-    NULL,           "time_",         "cycle",           "phase",
-    "container_z",  "container_vz",  "intruder_z",      "median_small_z",
-    "surfaced",     "kinetic_energy", "max_overlap_ratio", "top_layer_z",
-    "bottom_layer_z"};
-/* Unit strings of the H5MD units module (factors separated by spaces, signed powers); a
- * dimensionless element carries no unit (NULL). The energy is in erg = g cm+2 s-2. */
-static const char *const obs_units[] = {NULL, "s",  NULL, "rad", "cm",         "cm s-1", "cm",
-                                        "cm", NULL, "g cm+2 s-2", NULL, "cm", "cm"};
+/* The observables: names, H5MD unit strings (factors separated by spaces, signed powers; NULL
+ * for a dimensionless one, which carries no unit) and fields. The energy is in erg =
+ * g cm+2 s-2. In the order of struct dem_observation's fields. */
+#define OBS(name, unit) {#name, unit, offsetof(struct dem_observation, name)}
+const struct dem_observable_desc dem_observables[DEM_N_OBSERVABLES] = {
+    OBS(cycle, NULL),
+    OBS(phase, "rad"),
+    OBS(container_z, "cm"),
+    OBS(container_vz, "cm s-1"),
+    OBS(intruder_z, "cm"),
+    OBS(median_small_z, "cm"),
+    OBS(surfaced, NULL),
+    OBS(kinetic_energy, "g cm+2 s-2"),
+    OBS(max_overlap_ratio, NULL),
+    OBS(top_layer_z, "cm"),
+    OBS(bottom_layer_z, "cm"),
+};
+#undef OBS
+/* every field after step and time is a double of the table, in order */
+_Static_assert(sizeof(struct dem_observation) ==
+                   sizeof(uint64_t) + (1 + DEM_N_OBSERVABLES) * sizeof(double),
+               "struct dem_observation and dem_observables must list the same fields");
+_Static_assert(offsetof(struct dem_observation, cycle) == 2 * sizeof(double) &&
+                   offsetof(struct dem_observation, bottom_layer_z) ==
+                       (1 + DEM_N_OBSERVABLES) * sizeof(double),
+               "dem_observables follows the struct's field order");
+
+const struct dem_observable_desc *dem_observable_find(const char *name)
+{
+    for (size_t i = 0; i < DEM_N_OBSERVABLES; i++)
+        if (!strcmp(dem_observables[i].name, name))
+            return &dem_observables[i];
+    return NULL;
+}
+
+double dem_observable_value(const struct dem_observable_desc *d, const struct dem_observation *o)
+{
+    double v;
+    memcpy(&v, (const char *)o + d->offset, sizeof v);
+    return v;
+}
 
 static int write_unit(hid_t parent, const char *name, const char *unit)
 {
@@ -46,10 +83,10 @@ static int write_unit(hid_t parent, const char *name, const char *unit)
     return rc;
 }
 
-/* /observables/<name>/{step, time, value} from the series. */
+/* /observables/<name>/{step, time, value} from the series, one group per dem_observables row. */
 static int write_observables(hid_t file, const struct dem_observation *o, size_t n)
 {
-    hid_t g = h5io_group(file, "observables");
+    hid_t g = h5io_group(file, RF_OBSERVABLES);
     if (g < 0)
         return -1;
     int64_t *step = malloc((n ? n : 1) * sizeof *step);
@@ -60,28 +97,15 @@ static int write_observables(hid_t file, const struct dem_observation *o, size_t
         time[i] = o[i].time;
     }
     hsize_t dn = n;
-    for (int f = 2; f < 13 && !bad; f++) {
-        for (size_t i = 0; i < n; i++) {
-            const double row[13] = {0,
-                                    o[i].time,
-                                    o[i].cycle,
-                                    o[i].phase,
-                                    o[i].container_z,
-                                    o[i].container_vz,
-                                    o[i].intruder_z,
-                                    o[i].median_small_z,
-                                    o[i].surfaced,
-                                    o[i].kinetic_energy,
-                                    o[i].max_overlap_ratio,
-                                    o[i].top_layer_z,
-                                    o[i].bottom_layer_z};
-            val[i] = row[f];
-        }
-        hid_t og = h5io_group(g, obs_names[f]);
-        bad = og < 0 || h5io_write(og, "step", H5T_NATIVE_INT64, 1, &dn, step, 1) ||
-              h5io_write(og, "time", H5T_NATIVE_DOUBLE, 1, &dn, time, 1) ||
-              h5io_write(og, "value", H5T_NATIVE_DOUBLE, 1, &dn, val, 1) ||
-              write_unit(og, "value", obs_units[f]) || write_unit(og, "time", "s");
+    for (size_t f = 0; f < DEM_N_OBSERVABLES && !bad; f++) {
+        const struct dem_observable_desc *d = &dem_observables[f];
+        for (size_t i = 0; i < n; i++)
+            val[i] = dem_observable_value(d, &o[i]);
+        hid_t og = h5io_group(g, d->name);
+        bad = og < 0 || h5io_write(og, RF_STEP, H5T_NATIVE_INT64, 1, &dn, step, 1) ||
+              h5io_write(og, RF_TIME, H5T_NATIVE_DOUBLE, 1, &dn, time, 1) ||
+              h5io_write(og, RF_VALUE, H5T_NATIVE_DOUBLE, 1, &dn, val, 1) ||
+              write_unit(og, RF_VALUE, d->unit) || write_unit(og, RF_TIME, "s");
         if (og >= 0)
             H5Gclose(og);
     }
@@ -146,7 +170,7 @@ static int param_cb(void *ctx, const struct dem_scene_key *k)
 static int write_parameters(hid_t file, const struct dem_scene *s,
                             const struct dem_scene_derived *d)
 {
-    hid_t g = h5io_group(file, "parameters");
+    hid_t g = h5io_group(file, RF_PARAMETERS);
     if (g < 0)
         return -1;
     size_t tl = dem_scene_format(s, NULL, 0);
@@ -154,7 +178,7 @@ static int write_parameters(hid_t file, const struct dem_scene *s,
     int bad = !text;
     if (text) {
         dem_scene_format(s, text, tl);
-        bad = h5io_write_string(g, "scene_ini", text);
+        bad = h5io_write_string(g, RF_SCENE_INI, text);
     }
     free(text);
     bad = bad || h5io_attr_string(g, "program_version", REGOLITH_VERSION) ||
@@ -169,7 +193,7 @@ static int write_parameters(hid_t file, const struct dem_scene *s,
     if (!bad) {
         hid_t cg = H5Gopen2(g, "container", H5P_DEFAULT);
         double zero = 0;
-        bad = cg < 0 || h5io_attr(cg, "floor_z", H5T_NATIVE_DOUBLE, &zero);
+        bad = cg < 0 || h5io_attr(cg, RF_FLOOR_Z, H5T_NATIVE_DOUBLE, &zero);
         if (cg >= 0)
             H5Gclose(cg);
     }
@@ -179,7 +203,7 @@ static int write_parameters(hid_t file, const struct dem_scene *s,
 
 static int write_h5md_header(hid_t file)
 {
-    hid_t g = h5io_group(file, "h5md");
+    hid_t g = h5io_group(file, RF_H5MD);
     if (g < 0)
         return -1;
     int version[2] = {1, 1}, units_version[2] = {1, 0};
@@ -208,13 +232,34 @@ static int write_h5md_header(hid_t file)
     return bad || h5io_provenance(file) ? -1 : 0;
 }
 
-/* A time-dependent element [F][N][3] filled frame by frame from the spool. */
-static int write_frames(hid_t all, const char *name, const char *unit, FILE *spool,
-                        uint64_t n_snap, size_t n, int which, size_t record)
+/* The frames as the caller gives them, keeping each snapshot's step and time for the
+ * sidecar. */
+struct frame_tap {
+    const struct dem_runfile_content *c;
+    int64_t *step;
+    double *time;
+};
+
+static int tap_frame(void *ctx, uint64_t k, enum dem_runfile_element which, int64_t *step,
+                     double *time, double (*rows)[3])
 {
-    hid_t g = h5io_group(all, name);
+    struct frame_tap *t = ctx;
+    if (t->c->frame(t->c->frame_ctx, k, which, step, time, rows))
+        return -1;
+    t->step[k] = *step;
+    t->time[k] = *time;
+    return 0;
+}
+
+/* A time-dependent element [F][N][3] filled frame by frame from the content's frames. */
+static int write_frames(hid_t all, const struct dem_runfile_content *c,
+                        enum dem_runfile_element which)
+{
+    hid_t g = h5io_group(all, rf_elements[which].name);
     if (g < 0)
         return -1;
+    uint64_t n_snap = c->n_snapshots;
+    size_t n = c->particles.n;
     hsize_t dims[3] = {n_snap, n, 3}, chunk[3] = {1, n ? n : 1, 3};
     hid_t space = H5Screate_simple(3, dims, NULL), dcpl = H5Pcreate(H5P_DATASET_CREATE);
     int bad = 0;
@@ -223,25 +268,18 @@ static int write_frames(hid_t all, const char *name, const char *unit, FILE *spo
         H5Pset_shuffle(dcpl);
         H5Pset_deflate(dcpl, 4);
     }
-    hid_t d = H5Dcreate2(g, "value", H5T_NATIVE_DOUBLE, space, H5P_DEFAULT, dcpl, H5P_DEFAULT);
-    double *frame = malloc((n ? n : 1) * 3 * sizeof *frame);
+    hid_t d = H5Dcreate2(g, RF_VALUE, H5T_NATIVE_DOUBLE, space, H5P_DEFAULT, dcpl, H5P_DEFAULT);
+    double(*frame)[3] = malloc((n ? n : 1) * sizeof *frame);
     int64_t *step = malloc((n_snap ? n_snap : 1) * sizeof *step);
     double *time = malloc((n_snap ? n_snap : 1) * sizeof *time);
     bad = d < 0 || !frame || !step || !time;
     hsize_t mdims[3] = {1, n, 3};
     hid_t mspace = H5Screate_simple(3, mdims, NULL);
     for (uint64_t k = 0; k < n_snap && !bad; k++) {
-        double head[2];
-        long off = (long)(k * record);
-        if (fseek(spool, off, SEEK_SET) || fread(head, sizeof head, 1, spool) != 1 ||
-            fseek(spool, off + (long)(2 * sizeof(double) + (size_t)which * 3 * n * sizeof(double)),
-                  SEEK_SET) ||
-            fread(frame, 3 * sizeof(double), n, spool) != n) {
+        if (c->frame(c->frame_ctx, k, which, &step[k], &time[k], frame)) {
             bad = 1;
             break;
         }
-        step[k] = (int64_t)head[0];
-        time[k] = head[1];
         hsize_t start[3] = {k, 0, 0};
         H5Sselect_hyperslab(space, H5S_SELECT_SET, start, NULL, mdims, NULL);
         if (H5Dwrite(d, H5T_NATIVE_DOUBLE, mspace, space, H5P_DEFAULT, frame) < 0)
@@ -249,12 +287,12 @@ static int write_frames(hid_t all, const char *name, const char *unit, FILE *spo
     }
     hsize_t fs = n_snap;
     if (!bad)
-        bad = h5io_write(g, "step", H5T_NATIVE_INT64, 1, &fs, step, 0) ||
-              h5io_write(g, "time", H5T_NATIVE_DOUBLE, 1, &fs, time, 0);
+        bad = h5io_write(g, RF_STEP, H5T_NATIVE_INT64, 1, &fs, step, 0) ||
+              h5io_write(g, RF_TIME, H5T_NATIVE_DOUBLE, 1, &fs, time, 0);
     if (!bad)
-        bad = write_unit(g, "time", "s");
+        bad = write_unit(g, RF_TIME, "s");
     if (d >= 0) {
-        if (!bad && h5io_unit(d, unit))
+        if (!bad && h5io_unit(d, rf_elements[which].unit))
             bad = 1;
         H5Dclose(d);
     }
@@ -272,13 +310,15 @@ static int write_frames(hid_t all, const char *name, const char *unit, FILE *spo
  * (a view, no copy: "." is this file). The XDMF sidecar names these plain datasets; XDMF 3
  * readers as built into ParaView 5.11 load no points from a HyperSlab DataItem inside a
  * Geometry or Attribute ("Skipping unrecognized array type [None]"), the legacy reader does. */
-static int write_frame_views(hid_t file, const char *name, uint64_t n_snap, size_t n)
+static int write_frame_views(hid_t file, enum dem_runfile_element which, uint64_t n_snap,
+                             size_t n)
 {
-    hid_t x = H5Lexists(file, "xdmf", H5P_DEFAULT) > 0 ? H5Gopen2(file, "xdmf", H5P_DEFAULT)
-                                                       : h5io_group(file, "xdmf");
+    const char *name = rf_elements[which].name;
+    hid_t x = H5Lexists(file, RF_XDMF, H5P_DEFAULT) > 0 ? H5Gopen2(file, RF_XDMF, H5P_DEFAULT)
+                                                         : h5io_group(file, RF_XDMF);
     hid_t g = x >= 0 ? h5io_group(x, name) : -1;
     char src[96];
-    snprintf(src, sizeof src, "/particles/all/%s/value", name);
+    snprintf(src, sizeof src, RF_ALL_PATH "/%s/" RF_VALUE, name);
     hsize_t dims[3] = {n_snap, n, 3}, vd[2] = {n, 3};
     hid_t sspace = H5Screate_simple(3, dims, NULL), vspace = H5Screate_simple(2, vd, NULL);
     int bad = g < 0 || sspace < 0 || vspace < 0;
@@ -300,7 +340,7 @@ static int write_frame_views(hid_t file, const char *name, uint64_t n_snap, size
             H5Pclose(dcpl);
     }
     /* the Polyvertex connectivity 0 .. N-1 (XDMF 3 readers make no cells without it) */
-    if (!bad && !strcmp(name, "position") && n) {
+    if (!bad && which == DEM_RUNFILE_POSITION && n) {
         int64_t *ids = malloc(n * sizeof *ids);
         hsize_t dn = n;
         bad = !ids;
@@ -320,12 +360,12 @@ static int write_frame_views(hid_t file, const char *name, uint64_t n_snap, size
     return bad ? -1 : 0;
 }
 
-static int write_particles(hid_t file, const struct dem_world *w, FILE *spool, uint64_t n_snap,
-                           size_t record)
+static int write_particles(hid_t file, const struct dem_runfile_content *c)
 {
-    const struct dem_particles *p = &w->p;
+    const struct dem_particles_view *p = &c->particles;
     size_t n = p->n;
-    hid_t parts = h5io_group(file, "particles"), all = parts >= 0 ? h5io_group(parts, "all") : -1;
+    hid_t parts = h5io_group(file, RF_PARTICLES);
+    hid_t all = parts >= 0 ? h5io_group(parts, RF_ALL) : -1;
     if (all < 0)
         return -1;
     hid_t box = h5io_group(all, "box");
@@ -346,12 +386,11 @@ static int write_particles(hid_t file, const struct dem_world *w, FILE *spool, u
     bad = bad || h5io_write(all, "id", H5T_NATIVE_UINT64, 1, &dn, p->id, 1) ||
           h5io_write(all, "species", H5T_NATIVE_INT32, 1, &dn, species, 1) ||
           h5io_write(all, "radius", H5T_NATIVE_DOUBLE, 1, &dn, radius, 1) ||
-          h5io_write(all, "mass", H5T_NATIVE_DOUBLE, 1, &dn, p->m, 1) ||
+          h5io_write(all, "mass", H5T_NATIVE_DOUBLE, 1, &dn, p->mass, 1) ||
           h5io_write(all, "layer", H5T_NATIVE_INT32, 1, &dn, p->layer, 1) ||
-          write_unit(all, "radius", "cm") || write_unit(all, "mass", "g") ||
-          write_frames(all, "position", "cm", spool, n_snap, n, 0, record) ||
-          write_frames(all, "velocity", "cm s-1", spool, n_snap, n, 1, record) ||
-          write_frames(all, "angular_velocity", "rad s-1", spool, n_snap, n, 2, record);
+          write_unit(all, "radius", "cm") || write_unit(all, "mass", "g");
+    for (int e = 0; e < DEM_RUNFILE_N_ELEMENTS && !bad; e++)
+        bad = write_frames(all, c, (enum dem_runfile_element)e);
     free(species);
     free(radius);
     H5Gclose(all);
@@ -359,26 +398,123 @@ static int write_particles(hid_t file, const struct dem_world *w, FILE *spool, u
     return bad ? -1 : 0;
 }
 
+/* /summary: one attribute per rf_summary row. */
 static int write_summary(hid_t file, const struct dem_run_summary *s)
 {
-    hid_t g = h5io_group(file, "summary");
+    hid_t g = h5io_group(file, RF_SUMMARY);
     if (g < 0)
         return -1;
-    int bad = h5io_attr(g, "rise_cycle", H5T_NATIVE_DOUBLE, &s->rise_cycle) ||
-              h5io_attr_array(g, "rise_cycle_phases", H5T_NATIVE_DOUBLE, DEM_N_TEST_PHASES,
-                              s->rise_cycle_phase) ||
-              h5io_attr_array(g, "test_phases", H5T_NATIVE_DOUBLE, DEM_N_TEST_PHASES,
-                              s->test_phase) ||
-              h5io_attr(g, "bed_depth", H5T_NATIVE_DOUBLE, &s->bed_depth) ||
-              h5io_attr(g, "bed_surface", H5T_NATIVE_DOUBLE, &s->bed_surface) ||
-              h5io_attr(g, "wall_seconds", H5T_NATIVE_DOUBLE, &s->wall_seconds) ||
-              h5io_attr(g, "particle_steps_per_second", H5T_NATIVE_DOUBLE,
-                        &s->particle_steps_per_second) ||
-              h5io_attr(g, "steps", H5T_NATIVE_UINT64, &s->steps) ||
-              h5io_attr(g, "cycles", H5T_NATIVE_DOUBLE, &s->cycles) ||
-              h5io_attr_string(g, "stopped_by", s->stopped_by);
+    int bad = 0;
+    for (size_t i = 0; i < RF_N_SUMMARY && !bad; i++) {
+        const void *v = (const char *)s + rf_summary[i].offset;
+        if (rf_summary[i].type == 's')
+            bad = h5io_attr_string(g, rf_summary[i].name, v);
+        else if (rf_summary[i].type == 'u')
+            bad = h5io_attr(g, rf_summary[i].name, H5T_NATIVE_UINT64, v);
+        else if (rf_summary[i].n == 1)
+            bad = h5io_attr(g, rf_summary[i].name, H5T_NATIVE_DOUBLE, v);
+        else
+            bad = h5io_attr_array(g, rf_summary[i].name, H5T_NATIVE_DOUBLE, rf_summary[i].n, v);
+    }
     H5Gclose(g);
     return bad ? -1 : 0;
+}
+
+/* /bed: which bed the run started from. */
+static int write_bed(hid_t file, const struct dem_bed_record *b)
+{
+    hid_t g = h5io_group(file, RF_BED);
+    int bad = g < 0 || h5io_attr_string(g, RF_BED_FILE, b->file) ||
+              h5io_attr_string(g, RF_BED_MATERIAL, b->material) ||
+              h5io_attr(g, RF_BED_SEED, H5T_NATIVE_UINT64, &b->seed) ||
+              h5io_attr_string(g, RF_BED_HASH, b->hash);
+    if (g >= 0)
+        H5Gclose(g);
+    return bad ? -1 : 0;
+}
+
+struct material_text {
+    char *buf;
+    size_t len, used;
+};
+
+static int material_cb(void *ctx, const struct dem_scene_key *k)
+{
+    struct material_text *m = ctx;
+    if (strcmp(k->section, "material") && strcmp(k->section, "wall_material"))
+        return 0;
+    if (m->used < m->len)
+        m->used += (size_t)snprintf(m->buf + m->used, m->len - m->used, "%s[%s] %s = %s",
+                                    m->used ? "; " : "", k->section, k->key, k->value);
+    return 0;
+}
+
+void dem_scene_material_text(const struct dem_scene *s, char *buf, size_t len)
+{
+    struct material_text m = {.buf = buf, .len = len};
+    if (len)
+        buf[0] = 0;
+    dem_scene_each(s, material_cb, &m);
+}
+
+/* FNV-1a (64 bits) of a file's bytes as 16 hex digits; -1 if it cannot be read. */
+static int hash_file(const char *path, char out[24])
+{
+    FILE *fp = fopen(path, "rb");
+    if (!fp)
+        return -1;
+    uint64_t h = 1469598103934665603ull;
+    unsigned char buf[65536];
+    size_t got;
+    while ((got = fread(buf, 1, sizeof buf, fp)) > 0)
+        for (size_t i = 0; i < got; i++)
+            h = (h ^ buf[i]) * 1099511628211ull;
+    int bad = ferror(fp);
+    fclose(fp);
+    snprintf(out, 24, "%016llx", (unsigned long long)h);
+    return bad ? -1 : 0;
+}
+
+enum dem_status dem_bed_record_read(const char *bed_file, const char *material,
+                                    struct dem_bed_record *rec, char *err, size_t len)
+{
+    memset(rec, 0, sizeof *rec);
+    h5io_quiet();
+    if (strlen(bed_file) >= sizeof rec->file) {
+        snprintf(err, len, "%.200s...: bed file name too long", bed_file);
+        return DEM_ERR_INVALID;
+    }
+    snprintf(rec->file, sizeof rec->file, "%s", bed_file);
+    if (hash_file(bed_file, rec->hash)) {
+        snprintf(err, len, "%s: cannot read the bed file: %s", bed_file, strerror(errno));
+        return DEM_ERR_IO;
+    }
+    char e[200];
+    hid_t f = H5Fopen(bed_file, H5F_ACC_RDONLY, H5P_DEFAULT);
+    if (f < 0) {
+        snprintf(err, len, "%s: not a readable HDF5 file (%s)", bed_file, h5io_last_error(e));
+        return DEM_ERR_FORMAT;
+    }
+    /* a bed file (dem_bed_write) holds the scene it was poured with and its seed */
+    char *text = h5io_read_string(f, "scene");
+    int bad = !text || h5io_read_attr(f, "seed", H5T_NATIVE_UINT64, &rec->seed);
+    H5Fclose(f);
+    enum dem_status st = DEM_OK;
+    struct dem_scene bs;
+    char msg[1024];
+    if (bad) {
+        snprintf(err, len, "%s: not a regolith bed file (no scene or seed)", bed_file);
+        st = DEM_ERR_FORMAT;
+    } else if (material) {
+        snprintf(rec->material, sizeof rec->material, "%s", material);
+    } else if (dem_scene_load_string(&bs, text, bed_file, msg, sizeof msg)) {
+        snprintf(err, len, "%s: the bed's own scene does not load: %.400s", bed_file, msg);
+        st = DEM_ERR_FORMAT;
+    } else {
+        dem_scene_material_text(&bs, rec->material, sizeof rec->material);
+    }
+    free(text);
+    return st;
 }
 
 /* ---------------------------------------------------------------- XDMF sidecar ----- */
@@ -479,7 +615,7 @@ static void xdmf_frame(FILE *f, const char *base, const char *name, uint64_t k, 
 {
     fprintf(f,
             "     <DataItem Dimensions=\"%zu 3\" NumberType=\"Float\" Precision=\"8\" "
-            "Format=\"HDF\">%s:/xdmf/%s/%llu</DataItem>\n",
+            "Format=\"HDF\">%s:/" RF_XDMF "/%s/%llu</DataItem>\n",
             n, base, name, (unsigned long long)k);
 }
 
@@ -515,20 +651,20 @@ static int write_xdmf(const char *h5path, size_t n, const double *times, const d
         fprintf(f, "    <Topology TopologyType=\"Polyvertex\" NumberOfElements=\"%zu\" "
                    "NodesPerElement=\"1\">\n"
                    "     <DataItem Dimensions=\"%zu\" NumberType=\"Int\" Precision=\"8\" "
-                   "Format=\"HDF\">%s:/xdmf/vertices</DataItem>\n    </Topology>\n",
+                   "Format=\"HDF\">%s:/" RF_XDMF "/vertices</DataItem>\n    </Topology>\n",
                 n, n, base);
         fprintf(f, "    <Geometry GeometryType=\"XYZ\">\n");
-        xdmf_frame(f, base, "position", k, n);
+        xdmf_frame(f, base, rf_elements[DEM_RUNFILE_POSITION].name, k, n);
         fprintf(f, "    </Geometry>\n");
         const char *attrs[3][3] = {{"radius", "Float", "8"}, {"species", "Int", "4"},
                                    {"layer", "Int", "4"}};
         for (int a = 0; a < 3; a++)
             fprintf(f, "    <Attribute Name=\"%s\" AttributeType=\"Scalar\" Center=\"Node\">\n"
                        "     <DataItem Dimensions=\"%zu\" NumberType=\"%s\" Precision=\"%s\" "
-                       "Format=\"HDF\">%s:/particles/all/%s</DataItem>\n    </Attribute>\n",
+                       "Format=\"HDF\">%s:" RF_ALL_PATH "/%s</DataItem>\n    </Attribute>\n",
                     attrs[a][0], n, attrs[a][1], attrs[a][2], base, attrs[a][0]);
         fprintf(f, "    <Attribute Name=\"velocity\" AttributeType=\"Vector\" Center=\"Node\">\n");
-        xdmf_frame(f, base, "velocity", k, n);
+        xdmf_frame(f, base, rf_elements[DEM_RUNFILE_VELOCITY].name, k, n);
         fprintf(f, "    </Attribute>\n   </Grid>\n");
     }
     fprintf(f, "  </Grid>\n"
@@ -555,150 +691,77 @@ static int write_xdmf(const char *h5path, size_t n, const double *times, const d
     return fclose(f) ? -1 : 0;
 }
 
-enum dem_status dem_run_write_output(struct dem_run *r, char *err, size_t len)
+/* The sidecar's frame times and container heights: every snapshot is taken with an
+ * observation of the same step, whose container_z is the floor's offset. */
+static int write_sidecar(const char *path, const struct dem_runfile_content *c,
+                         const int64_t *fstep, const double *ftime)
+{
+    uint64_t n_snap = c->n_snapshots;
+    double *cz = malloc((n_snap ? n_snap : 1) * sizeof *cz);
+    if (!cz)
+        return -1;
+    size_t j = 0;
+    for (uint64_t k = 0; k < n_snap; k++) {
+        while (j + 1 < c->n_obs && (int64_t)c->obs[j].step < fstep[k])
+            j++;
+        cz[k] = c->n_obs ? c->obs[j].container_z : 0;
+    }
+    /* walls drawn a little above the bed's top, or the intruder's if that is higher */
+    const struct dem_run_summary *sm = c->summary;
+    double wall_h = fmax(1.5 * sm->bed_surface, sm->bed_surface + c->scene->intruder.diameter);
+    int rc = write_xdmf(path, c->particles.n, ftime, cz, n_snap, c->scene, wall_h);
+    free(cz);
+    return rc;
+}
+
+enum dem_status dem_runfile_write(const char *path, const struct dem_runfile_content *c,
+                                  char *err, size_t len)
 {
     h5io_quiet();
-    const char *path = dem_run_output_path(r);
     char tmp[4200], e[200];
     snprintf(tmp, sizeof tmp, "%s.tmp", path);
+    uint64_t n_snap = c->n_snapshots;
+    int64_t *fstep = calloc(n_snap ? n_snap : 1, sizeof *fstep);
+    double *ftime = calloc(n_snap ? n_snap : 1, sizeof *ftime);
     /* assembled in memory and written whole (h5io_mem_commit): a full disk is a clean error */
-    hid_t f = h5io_mem_create();
+    hid_t f = fstep && ftime ? h5io_mem_create() : -1;
     if (f < 0) {
-        snprintf(err, len, "%s: cannot create the run file: %s", tmp, h5io_last_error(e));
+        snprintf(err, len, "%s: cannot create the run file: %s", tmp,
+                 fstep && ftime ? h5io_last_error(e) : "out of memory");
+        free(fstep);
+        free(ftime);
         return DEM_ERR_IO;
     }
-    size_t n_obs;
-    const struct dem_observation *obs = dem_run_series(r, &n_obs);
-    uint64_t n_snap;
-    size_t record;
-    FILE *spool = dem_run_spool(r, &n_snap, &record);
-    fflush(spool);
-    struct dem_run_summary sm;
-    dem_run_get_summary(r, &sm);
-    const struct dem_world *w = dem_run_world(r);
-    int bad = write_h5md_header(f) || write_particles(f, w, spool, n_snap, record) ||
-              write_frame_views(f, "position", n_snap, w->p.n) ||
-              write_frame_views(f, "velocity", n_snap, w->p.n) ||
-              write_observables(f, obs, n_obs) ||
-              write_parameters(f, dem_run_scene(r), dem_run_derived(r)) ||
-              write_summary(f, &sm);
-    const struct dem_run_options *ro = dem_run_options_of(r);
-    if (!bad && ro->bed_file) { /* which bed the run started from, and its material */
-        hid_t bg = h5io_group(f, "bed");
-        bad = bg < 0 || h5io_attr_string(bg, "file", ro->bed_file) ||
-              h5io_attr_string(bg, "material", ro->bed_material ? ro->bed_material : "");
-        if (bg >= 0)
-            H5Gclose(bg);
-    }
+    struct frame_tap tap = {.c = c, .step = fstep, .time = ftime};
+    struct dem_runfile_content tapped = *c;
+    tapped.frame = tap_frame;
+    tapped.frame_ctx = &tap;
+    int bad = write_h5md_header(f) || write_particles(f, &tapped) ||
+              write_frame_views(f, DEM_RUNFILE_POSITION, n_snap, c->particles.n) ||
+              write_frame_views(f, DEM_RUNFILE_VELOCITY, n_snap, c->particles.n) ||
+              write_observables(f, c->obs, c->n_obs) ||
+              write_parameters(f, c->scene, c->derived) || write_summary(f, c->summary) ||
+              (c->bed && write_bed(f, c->bed));
+    enum dem_status st = DEM_OK;
+    char werr[1024];
     if (bad) {
         snprintf(err, len, "%s: writing the run file failed: %s", tmp, h5io_last_error(e));
         H5Fclose(f);
-        return DEM_ERR_IO;
-    }
-    char werr[1024];
-    if (h5io_mem_commit(f, tmp, werr, sizeof werr)) {
+        st = DEM_ERR_IO;
+    } else if (h5io_mem_commit(f, tmp, werr, sizeof werr)) {
         snprintf(err, len, "%s", werr);
-        return DEM_ERR_IO;
-    }
-    if (rename(tmp, path)) {
+        st = DEM_ERR_IO;
+    } else if (rename(tmp, path)) {
         snprintf(err, len, "%s: cannot rename the run file into place: %s", path,
                  strerror(errno));
         remove(tmp);
-        return DEM_ERR_IO;
+        st = DEM_ERR_IO;
+    } else if (write_sidecar(path, c, fstep, ftime)) {
+        snprintf(err, len, "%s is written, but not its XDMF sidecar for ParaView: %s", path,
+                 strerror(errno));
+        st = DEM_ERR_IO;
     }
-    double *times = malloc((n_snap ? n_snap : 1) * sizeof *times);
-    double *cz = malloc((n_snap ? n_snap : 1) * sizeof *cz);
-    if (times && cz) {
-        size_t j = 0; /* every snapshot is taken with an observation of the same step */
-        for (uint64_t k = 0; k < n_snap; k++) {
-            double head[2] = {0, 0};
-            if (fseek(spool, (long)(k * record), SEEK_SET) == 0 &&
-                fread(head, sizeof head, 1, spool) == 1)
-                times[k] = head[1];
-            while (j + 1 < n_obs && (double)obs[j].step < head[0])
-                j++;
-            cz[k] = n_obs ? obs[j].container_z : 0;
-        }
-        /* walls drawn a little above the bed's top, or the intruder's if that is higher */
-        const struct dem_scene *sc = dem_run_scene(r);
-        double wall_h = fmax(1.5 * sm.bed_surface, sm.bed_surface + sc->intruder.diameter);
-        if (write_xdmf(path, w->p.n, times, cz, n_snap, sc, wall_h)) {
-            free(times);
-            free(cz);
-            snprintf(err, len, "%s is written, but not its XDMF sidecar for ParaView: %s", path,
-                     strerror(errno));
-            return DEM_ERR_IO;
-        }
-    }
-    free(times);
-    free(cz);
-    /* the run is safe in its file: the spool and checkpoints are no longer needed */
-    remove(dem_run_spool_path(r));
-    char ck[4200];
-    snprintf(ck, sizeof ck, "%s", dem_run_checkpoint_path(r));
-    remove(ck);
-    size_t cl = strlen(ck);
-    strncat(ck, ".prev", sizeof ck - cl - 1);
-    remove(ck);
-    ck[cl] = 0; /* a checkpoint write that was killed half-way leaves its temporary file */
-    strncat(ck, ".tmp", sizeof ck - cl - 1);
-    remove(ck);
-    return DEM_OK;
-}
-
-enum dem_status dem_run_file_read(const char *path, struct dem_run_file_info *info,
-                                  char **scene_text, char *err, size_t len)
-{
-    memset(info, 0, sizeof *info);
-    if (scene_text)
-        *scene_text = NULL;
-    h5io_quiet();
-    char e[200];
-    hid_t f = H5Fopen(path, H5F_ACC_RDONLY, H5P_DEFAULT);
-    if (f < 0) {
-        snprintf(err, len, "%s: not a readable HDF5 file (%s)", path, h5io_last_error(e));
-        return DEM_ERR_FORMAT;
-    }
-    enum dem_status st = DEM_ERR_FORMAT;
-    hid_t sg = H5Gopen2(f, "summary", H5P_DEFAULT), pg = H5Gopen2(f, "parameters", H5P_DEFAULT);
-    struct dem_run_summary *s = &info->summary;
-    if (sg < 0 || pg < 0 || h5io_read_attr(sg, "rise_cycle", H5T_NATIVE_DOUBLE, &s->rise_cycle) ||
-        h5io_read_attr_n(sg, "rise_cycle_phases", H5T_NATIVE_DOUBLE, DEM_N_TEST_PHASES,
-                         s->rise_cycle_phase) ||
-        h5io_read_attr_n(sg, "test_phases", H5T_NATIVE_DOUBLE, DEM_N_TEST_PHASES, s->test_phase) ||
-        h5io_read_attr(sg, "bed_depth", H5T_NATIVE_DOUBLE, &s->bed_depth) ||
-        h5io_read_attr(sg, "bed_surface", H5T_NATIVE_DOUBLE, &s->bed_surface) ||
-        h5io_read_attr(sg, "wall_seconds", H5T_NATIVE_DOUBLE, &s->wall_seconds) ||
-        h5io_read_attr(sg, "particle_steps_per_second", H5T_NATIVE_DOUBLE,
-                       &s->particle_steps_per_second) ||
-        h5io_read_attr(sg, "steps", H5T_NATIVE_UINT64, &s->steps) ||
-        h5io_read_attr(sg, "cycles", H5T_NATIVE_DOUBLE, &s->cycles) ||
-        h5io_read_attr_string(sg, "stopped_by", s->stopped_by, sizeof s->stopped_by) ||
-        h5io_read_attr_string(pg, "program_version", info->program_version,
-                              sizeof info->program_version) ||
-        h5io_read_attr(pg, "seed", H5T_NATIVE_UINT64, &info->seed) ||
-        h5io_read_attr(pg, "a_g", H5T_NATIVE_DOUBLE, &info->a_g)) {
-        snprintf(err, len, "%s: not a regolith run file (no /summary or /parameters)", path);
-        goto out;
-    }
-    long long np = h5io_count(f, "/particles/all/radius");
-    long long ns = h5io_count(f, "/particles/all/position/step");
-    long long no = h5io_count(f, "/observables/cycle/step");
-    if (np < 0 || ns < 0 || no < 0) {
-        snprintf(err, len, "%s: the particle or observable groups are missing", path);
-        goto out;
-    }
-    info->n_particles = (uint64_t)np;
-    info->n_snapshots = (uint64_t)ns;
-    info->n_observations = (uint64_t)no;
-    if (scene_text)
-        *scene_text = h5io_read_string(pg, "scene_ini");
-    st = DEM_OK;
-out:
-    if (sg >= 0)
-        H5Gclose(sg);
-    if (pg >= 0)
-        H5Gclose(pg);
-    H5Fclose(f);
+    free(fstep);
+    free(ftime);
     return st;
 }

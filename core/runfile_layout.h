@@ -1,0 +1,65 @@
+/* SPDX-License-Identifier: MIT
+ * Where things are in a run file: the names of its groups, datasets and attributes, shared by
+ * its writer (runfile.c) and reader (runfile_read.c) and by nothing else. core/README.md
+ * documents the layout; the observables are dem_observables (runfile.c). */
+#ifndef REGOLITH_RUNFILE_LAYOUT_H
+#define REGOLITH_RUNFILE_LAYOUT_H
+
+#include <stddef.h>
+
+#include "dem.h"
+
+/* top-level groups */
+#define RF_H5MD "h5md"
+#define RF_PARTICLES "particles"
+#define RF_ALL "all" /* the one particle group: /particles/all */
+#define RF_ALL_PATH "/" RF_PARTICLES "/" RF_ALL
+#define RF_OBSERVABLES "observables"
+#define RF_PARAMETERS "parameters"
+#define RF_SUMMARY "summary"
+#define RF_BED "bed"
+#define RF_XDMF "xdmf"
+
+/* an H5MD time-dependent element's datasets */
+#define RF_STEP "step"
+#define RF_TIME "time"
+#define RF_VALUE "value"
+
+/* /parameters: the scene text, and the attribute the writer adds to [container] */
+#define RF_SCENE_INI "scene_ini"
+#define RF_FLOOR_Z "floor_z"
+
+/* /particles/all's time-dependent elements, by enum dem_runfile_element, with their units */
+static const struct {
+    const char *name, *unit;
+} rf_elements[3] = {{"position", "cm"}, {"velocity", "cm s-1"}, {"angular_velocity", "rad s-1"}};
+
+/* /summary's attributes: the fields of struct dem_run_summary, written and read by this
+ * table (n: elements of a double array; type 's' = string, 'u' = uint64, 'd' = double). */
+static const struct {
+    const char *name;
+    char type;
+    size_t n, offset;
+} rf_summary[] = {
+    {"rise_cycle", 'd', 1, offsetof(struct dem_run_summary, rise_cycle)},
+    {"rise_cycle_phases", 'd', DEM_N_TEST_PHASES,
+     offsetof(struct dem_run_summary, rise_cycle_phase)},
+    {"test_phases", 'd', DEM_N_TEST_PHASES, offsetof(struct dem_run_summary, test_phase)},
+    {"bed_depth", 'd', 1, offsetof(struct dem_run_summary, bed_depth)},
+    {"bed_surface", 'd', 1, offsetof(struct dem_run_summary, bed_surface)},
+    {"wall_seconds", 'd', 1, offsetof(struct dem_run_summary, wall_seconds)},
+    {"particle_steps_per_second", 'd', 1,
+     offsetof(struct dem_run_summary, particle_steps_per_second)},
+    {"steps", 'u', 1, offsetof(struct dem_run_summary, steps)},
+    {"cycles", 'd', 1, offsetof(struct dem_run_summary, cycles)},
+    {"stopped_by", 's', 1, offsetof(struct dem_run_summary, stopped_by)},
+};
+#define RF_N_SUMMARY (sizeof rf_summary / sizeof rf_summary[0])
+
+/* /bed's attributes */
+#define RF_BED_FILE "file"
+#define RF_BED_MATERIAL "material"
+#define RF_BED_SEED "seed"
+#define RF_BED_HASH "hash"
+
+#endif
