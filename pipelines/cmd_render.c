@@ -1,10 +1,10 @@
 /* SPDX-License-Identifier: MIT
  * `regolith render RUN.h5`: PNG frames (and an ffmpeg movie) of a run's snapshots.
  *
- * Reads the run file layout of core/README.md (H5MD 1.1): /particles/all/position/{step,time,value
- * [F][N][3]}, radius, species, layer, velocity (for --color speed), /observables/container_z (the
- * floor's offset, matched to each snapshot by step), /observables/cycle (else omega t / 2 pi),
- * /parameters/container and /parameters/shaking attributes. Hands each snapshot to render/ and
+ * Reads the run file through core's reader (dem_runfile.h): the snapshots' positions, radius,
+ * species, layer, velocity (for --color speed), the observables container_z (the floor's offset,
+ * matched to each snapshot by step) and cycle (else omega t / 2 pi), and the [container] and
+ * [shaking] parameters. Hands each snapshot to render/ and
  * writes it with render_png_write(). The window is the same for every frame of a run, so a movie
  * does not jitter: the container's width, from below the lowest floor position to above the
  * highest sphere top of every snapshot (--window auto, the default: a dilating bed and a rising
@@ -23,10 +23,9 @@
 #include <time.h>
 #include <unistd.h>
 
-#include <hdf5.h>
-
 #include "cli.h"
 #include "commands.h"
+#include "dem_runfile.h"
 #include "pipeline_util.h"
 #include "render.h"
 
@@ -43,28 +42,25 @@ struct series {
 struct run {
     const char *path;
     char name[256];        /* the file's stem: names frame files */
-    char title[256];       /* the caption's scene name: /parameters/scene name, else the stem */
-    hid_t file, pos, vel;  /* open datasets; vel < 0 if absent */
+    char title[256];       /* the caption's scene name: [scene] name, else the stem */
+    struct dem_runfile *f; /* read through core's run-file reader */
+    int have_vel;          /* velocities are read (--color speed) */
     size_t n, n_frames;
     int64_t *step;         /* [F] snapshot steps */
     double *time;          /* [F] [s] */
     double *radius;        /* [N] [cm] */
     int32_t *species;      /* [N] */
     int32_t *layer;        /* [N] or NULL if absent */
+    char no_layer[1024];   /* why there are no layers */
     struct series cz, cycle;
     struct render_container box;
     double amplitude, omega; /* [cm], [rad/s] */
-    char err[768];
+    char err[1024 + 4096];
 };
 
 static void run_close(struct run *r)
 {
-    if (r->pos >= 0)
-        H5Dclose(r->pos);
-    if (r->vel >= 0)
-        H5Dclose(r->vel);
-    if (r->file >= 0)
-        H5Fclose(r->file);
+    dem_runfile_close(r->f);
     free(r->step);
     free(r->time);
     free(r->radius);
@@ -76,238 +72,81 @@ static void run_close(struct run *r)
     free(r->cycle.value);
 }
 
-/* Append HDF5's innermost error description to r->err. */
-static herr_t h5_walk(unsigned n, const H5E_error2_t *e, void *data)
+/* The reader's message into r->err; returns -1. */
+static int fail(struct run *r, const char *also)
 {
-    char *last = data;
-    (void)n;
-    if (e->desc)
-        snprintf(last, 256, "%s", e->desc);
-    return 0;
-}
-
-static int fail(struct run *r, const char *what)
-{
-    char last[256] = "";
-    H5Ewalk2(H5E_DEFAULT, H5E_WALK_DOWNWARD, h5_walk, last);
-    H5Eclear2(H5E_DEFAULT);
-    snprintf(r->err, sizeof r->err, "%s: %s%s%s", r->path, what, last[0] ? " (HDF5: " : "",
-             last[0] ? last : "");
-    if (last[0])
-        strncat(r->err, ")", sizeof r->err - strlen(r->err) - 1);
+    snprintf(r->err, sizeof r->err, "%s%s", dem_runfile_error(r->f), also);
     return -1;
 }
 
-static int exists(hid_t file, const char *path)
+/* An observable's steps and values. */
+static int read_series(struct run *r, const char *name, struct series *s)
 {
-    /* H5Lexists needs every parent to exist: check each prefix. */
-    char buf[256];
-    snprintf(buf, sizeof buf, "%s", path);
-    for (char *p = buf + 1;; p++)
-        if (*p == '/' || *p == 0) {
-            char c = *p;
-            *p = 0;
-            if (H5Lexists(file, buf, H5P_DEFAULT) <= 0)
-                return 0;
-            if (!c)
-                return 1;
-            *p = c;
-        }
-}
-
-/* Read a whole 1-D dataset of n elements (n = 0: take its length) as mem_type into a new array. */
-static void *read_1d(struct run *r, const char *path, hid_t mem_type, size_t size, size_t *n)
-{
-    char what[320];
-    if (!exists(r->file, path)) {
-        snprintf(what, sizeof what, "missing dataset %s", path);
-        fail(r, what);
-        return NULL;
-    }
-    hid_t ds = H5Dopen2(r->file, path, H5P_DEFAULT), sp = ds >= 0 ? H5Dget_space(ds) : -1;
-    hsize_t dims[2] = {0, 0};
-    int rank = sp >= 0 ? H5Sget_simple_extent_dims(sp, dims, NULL) : -1;
-    void *buf = NULL;
-    if (rank != 1 || (*n && dims[0] != *n)) {
-        snprintf(what, sizeof what, "%s must be 1-D of length %zu, has rank %d and length %llu",
-                 path, *n, rank, (unsigned long long)dims[0]);
-        fail(r, what);
-    } else if (!(buf = malloc((dims[0] ? dims[0] : 1) * size))) {
-        fail(r, "out of memory");
-    } else if (H5Dread(ds, mem_type, H5S_ALL, H5S_ALL, H5P_DEFAULT, buf) < 0) {
-        snprintf(what, sizeof what, "cannot read %s", path);
-        fail(r, what);
-        free(buf);
-        buf = NULL;
-    } else {
-        *n = dims[0];
-    }
-    if (sp >= 0)
-        H5Sclose(sp);
-    if (ds >= 0)
-        H5Dclose(ds);
-    return buf;
-}
-
-static int read_series(struct run *r, const char *group, struct series *s)
-{
-    char p_step[160], p_value[160];
-    snprintf(p_step, sizeof p_step, "%s/step", group);
-    snprintf(p_value, sizeof p_value, "%s/value", group);
-    size_t n = 0;
-    s->step = read_1d(r, p_step, H5T_NATIVE_INT64, sizeof *s->step, &n);
-    if (!s->step)
-        return -1;
-    s->value = read_1d(r, p_value, H5T_NATIVE_DOUBLE, sizeof *s->value, &n);
-    s->n = n;
-    return s->value ? 0 : -1;
-}
-
-/* A numeric attribute of a group; required or defaulting to *out's value. */
-static int read_attr(struct run *r, const char *group, const char *name, double *out, int required)
-{
-    char what[320];
-    if (!exists(r->file, group) || H5Aexists_by_name(r->file, group, name, H5P_DEFAULT) <= 0) {
-        if (!required)
-            return 0;
-        snprintf(what, sizeof what, "missing attribute %s of %s", name, group);
-        return fail(r, what);
-    }
-    hid_t a = H5Aopen_by_name(r->file, group, name, H5P_DEFAULT, H5P_DEFAULT);
-    herr_t e = a >= 0 ? H5Aread(a, H5T_NATIVE_DOUBLE, out) : -1;
-    if (a >= 0)
-        H5Aclose(a);
-    if (e < 0) {
-        snprintf(what, sizeof what, "attribute %s of %s is not a number", name, group);
-        return fail(r, what);
-    }
+    struct dem_runfile_series rs;
+    if (dem_runfile_observable(r->f, name, &rs))
+        return fail(r, "");
+    free(rs.time);
+    *s = (struct series){.n = rs.n, .step = rs.step, .value = rs.value};
     return 0;
 }
 
-static int read_string_attr(struct run *r, const char *group, const char *name, char *out,
-                            size_t cap)
+/* A numeric /parameters value; required or defaulting to *out's value. */
+static int read_attr(struct run *r, const char *section, const char *key, double *out,
+                     int required)
 {
-    char what[320];
-    snprintf(what, sizeof what, "missing or unreadable string attribute %s of %s", name, group);
-    if (!exists(r->file, group) || H5Aexists_by_name(r->file, group, name, H5P_DEFAULT) <= 0)
-        return fail(r, what);
-    hid_t a = H5Aopen_by_name(r->file, group, name, H5P_DEFAULT, H5P_DEFAULT);
-    hid_t ft = a >= 0 ? H5Aget_type(a) : -1;
-    int ok = ft >= 0 && H5Tget_class(ft) == H5T_STRING;
-    if (ok && H5Tis_variable_str(ft) > 0) {
-        char *s = NULL;
-        hid_t mt = H5Tcopy(H5T_C_S1);
-        H5Tset_size(mt, H5T_VARIABLE);
-        H5Tset_cset(mt, H5Tget_cset(ft)); /* run files' strings are UTF-8 since issue 13 */
-        ok = H5Aread(a, mt, &s) >= 0 && s;
-        if (ok)
-            snprintf(out, cap, "%s", s);
-        if (s)
-            H5free_memory(s);
-        H5Tclose(mt);
-    } else if (ok) {
-        size_t len = H5Tget_size(ft);
-        char *s = calloc(len + 1, 1);
-        hid_t mt = H5Tcopy(H5T_C_S1);
-        H5Tset_size(mt, len + 1);
-        H5Tset_strpad(mt, H5T_STR_NULLTERM);
-        H5Tset_cset(mt, H5Tget_cset(ft));
-        ok = s && H5Aread(a, mt, s) >= 0;
-        if (ok)
-            snprintf(out, cap, "%s", s);
-        free(s);
-        H5Tclose(mt);
-    }
-    if (ft >= 0)
-        H5Tclose(ft);
-    if (a >= 0)
-        H5Aclose(a);
-    return ok ? 0 : fail(r, what);
-}
-
-/* Open a [F][N][3] dataset, checking its shape against n_frames and n. */
-static hid_t open_frames(struct run *r, const char *path)
-{
-    char what[320];
-    hid_t ds = H5Dopen2(r->file, path, H5P_DEFAULT);
-    if (ds < 0) {
-        snprintf(what, sizeof what, "missing dataset %s", path);
-        fail(r, what);
-        return -1;
-    }
-    hid_t sp = H5Dget_space(ds);
-    hsize_t d[3] = {0, 0, 0};
-    int rank = H5Sget_simple_extent_ndims(sp);
-    if (rank == 3)
-        H5Sget_simple_extent_dims(sp, d, NULL);
-    H5Sclose(sp);
-    if (rank != 3 || d[0] != r->n_frames || d[1] != r->n || d[2] != 3) {
-        snprintf(what, sizeof what, "%s must be [%zu][%zu][3] (frames, particles, xyz), is rank %d "
-                 "[%llu][%llu][%llu]", path, r->n_frames, r->n, rank, (unsigned long long)d[0],
-                 (unsigned long long)d[1], (unsigned long long)d[2]);
-        fail(r, what);
-        H5Dclose(ds);
-        return -1;
-    }
-    return ds;
+    if (!required && !dem_runfile_has_parameter(r->f, section, key))
+        return 0;
+    return dem_runfile_parameter(r->f, section, key, out) ? fail(r, "") : 0;
 }
 
 static int run_open(struct run *r, const char *path, int need_velocity)
 {
     memset(r, 0, sizeof *r);
     r->path = path;
-    r->file = r->pos = r->vel = -1;
     const char *base = strrchr(path, '/');
     snprintf(r->name, sizeof r->name, "%s", base ? base + 1 : path);
     char *dot = strrchr(r->name, '.');
     if (dot && dot != r->name)
         *dot = 0;
-    H5Eset_auto2(H5E_DEFAULT, NULL, NULL);
-    if (access(path, R_OK) != 0) {
-        snprintf(r->err, sizeof r->err, "%s: cannot read: %s", path, strerror(errno));
+    if (dem_runfile_open(&r->f, path, r->err, sizeof r->err))
         return -1;
-    }
-    if (H5Fis_hdf5(path) <= 0)
-        return fail(r, "not an HDF5 file");
-    r->file = H5Fopen(path, H5F_ACC_RDONLY, H5P_DEFAULT);
-    if (r->file < 0)
-        return fail(r, "cannot open as HDF5");
     snprintf(r->title, sizeof r->title, "%s", r->name);
-    if (exists(r->file, "/parameters/scene") &&
-        H5Aexists_by_name(r->file, "/parameters/scene", "name", H5P_DEFAULT) > 0 &&
-        read_string_attr(r, "/parameters/scene", "name", r->title, sizeof r->title))
+    if (dem_runfile_has_parameter(r->f, "scene", "name") &&
+        dem_runfile_parameter_text(r->f, "scene", "name", r->title, sizeof r->title))
+        return fail(r, "");
+    if (dem_runfile_snapshots(r->f, &r->step, &r->time, &r->n_frames))
+        return fail(r, "");
+    struct dem_runfile_particles p;
+    if (dem_runfile_read_particles(r->f, &p))
+        return fail(r, "");
+    r->n = p.n;
+    r->radius = p.radius;
+    r->species = p.species;
+    r->layer = p.layer;
+    if (!r->layer)
+        snprintf(r->no_layer, sizeof r->no_layer, "%s", dem_runfile_error(r->f));
+    /* the snapshots' shape, checked on the first one */
+    double(*rows)[3] = malloc((r->n ? r->n : 1) * sizeof *rows);
+    if (!rows) {
+        snprintf(r->err, sizeof r->err, "%s: out of memory", path);
         return -1;
-    size_t n = 0, f = 0;
-    if (!(r->step = read_1d(r, "/particles/all/position/step", H5T_NATIVE_INT64, 8, &f)) ||
-        !(r->time = read_1d(r, "/particles/all/position/time", H5T_NATIVE_DOUBLE, 8, &f)))
-        return -1;
-    if (f == 0)
-        return fail(r, "no snapshots in /particles/all/position");
-    r->n_frames = f;
-    if (!(r->radius = read_1d(r, "/particles/all/radius", H5T_NATIVE_DOUBLE, 8, &n)) ||
-        !(r->species = read_1d(r, "/particles/all/species", H5T_NATIVE_INT32, 4, &n)))
-        return -1;
-    r->n = n;
-    if (exists(r->file, "/particles/all/layer") &&
-        !(r->layer = read_1d(r, "/particles/all/layer", H5T_NATIVE_INT32, 4, &n)))
-        return -1;
-    if ((r->pos = open_frames(r, "/particles/all/position/value")) < 0)
-        return -1;
-    if (need_velocity) {
-        if (!exists(r->file, "/particles/all/velocity/value"))
-            return fail(r, "missing dataset /particles/all/velocity/value (needed by --color speed)");
-        if ((r->vel = open_frames(r, "/particles/all/velocity/value")) < 0)
-            return -1;
     }
-    if (read_series(r, "/observables/container_z", &r->cz))
+    int bad = dem_runfile_snapshot(r->f, DEM_RUNFILE_POSITION, 0, r->n, rows) ? fail(r, "") : 0;
+    if (!bad && need_velocity) {
+        bad = dem_runfile_snapshot(r->f, DEM_RUNFILE_VELOCITY, 0, r->n, rows)
+                  ? fail(r, " (needed by --color speed)")
+                  : 0;
+        r->have_vel = !bad;
+    }
+    free(rows);
+    if (bad || read_series(r, "container_z", &r->cz))
         return -1;
-    if (exists(r->file, "/observables/cycle") && read_series(r, "/observables/cycle", &r->cycle))
+    if (dem_runfile_has_observable(r->f, "cycle") && read_series(r, "cycle", &r->cycle))
         return -1;
 
     char kind[32];
-    const char *pc = "/parameters/container";
-    if (read_string_attr(r, pc, "kind", kind, sizeof kind))
-        return -1;
+    if (dem_runfile_parameter_text(r->f, "container", "kind", kind, sizeof kind))
+        return fail(r, "");
     struct render_container *b = &r->box;
     b->kind = !strcmp(kind, "cylinder") ? RENDER_CONTAINER_CYLINDER
               : !strcmp(kind, "box")    ? RENDER_CONTAINER_BOX
@@ -315,17 +154,18 @@ static int run_open(struct run *r, const char *path, int need_velocity)
               : !strcmp(kind, "floor")  ? RENDER_CONTAINER_FLOOR
                                         : RENDER_CONTAINER_NONE;
     if (b->kind == RENDER_CONTAINER_NONE) {
-        char what[96];
-        snprintf(what, sizeof what, "unknown container kind '%s' in %s", kind, pc);
-        return fail(r, what);
+        snprintf(r->err, sizeof r->err, "%s: unknown container kind '%s' in the run's [container]",
+                 path, kind);
+        return -1;
     }
+    const char *pc = "container";
     if (read_attr(r, pc, "floor_z", &b->floor_z, 1) ||
         read_attr(r, pc, "radius", &b->radius, b->kind == RENDER_CONTAINER_CYLINDER) ||
         read_attr(r, pc, "size_x", &b->size_x, b->kind == RENDER_CONTAINER_BOX) ||
         read_attr(r, pc, "size_y", &b->size_y, b->kind == RENDER_CONTAINER_BOX) ||
         read_attr(r, pc, "bowl_radius", &b->bowl_radius, b->kind == RENDER_CONTAINER_BOWL) ||
-        read_attr(r, "/parameters/shaking", "amplitude", &r->amplitude, 0) ||
-        read_attr(r, "/parameters/shaking", "omega", &r->omega, 0))
+        read_attr(r, "shaking", "amplitude", &r->amplitude, 0) ||
+        read_attr(r, "shaking", "omega", &r->omega, 0))
         return -1;
     return 0;
 }
@@ -353,22 +193,10 @@ static double frame_cycle(const struct run *r, size_t k)
     return c;
 }
 
-/* Read snapshot k's [N][3] block of ds into buf. */
-static int read_block(struct run *r, hid_t ds, size_t k, double *buf)
+/* Read snapshot k of an element into buf [N][3]. */
+static int read_block(struct run *r, enum dem_runfile_element which, size_t k, double *buf)
 {
-    hsize_t start[3] = {k, 0, 0}, count[3] = {1, r->n, 3}, mdim[2] = {r->n, 3};
-    hid_t fs = H5Dget_space(ds), ms = H5Screate_simple(2, mdim, NULL);
-    herr_t e = H5Sselect_hyperslab(fs, H5S_SELECT_SET, start, NULL, count, NULL);
-    if (e >= 0)
-        e = H5Dread(ds, H5T_NATIVE_DOUBLE, ms, fs, H5P_DEFAULT, buf);
-    H5Sclose(ms);
-    H5Sclose(fs);
-    if (e < 0) {
-        char what[64];
-        snprintf(what, sizeof what, "cannot read snapshot %zu", k);
-        return fail(r, what);
-    }
-    return 0;
+    return dem_runfile_snapshot(r->f, which, k, r->n, (double(*)[3])buf) ? fail(r, "") : 0;
 }
 
 /* ---------------------------------------------------------------- the command */
@@ -652,7 +480,7 @@ static int run_window(struct run *r, int mode, double *x, double win[4])
     double e[4] = {DBL_MAX, -DBL_MAX, DBL_MAX, -DBL_MAX};
     size_t n_scan = mode == WIN_FIRST ? 1 : r->n_frames;
     for (size_t k = 0; k < n_scan; k++) {
-        if (read_block(r, r->pos, k, x))
+        if (read_block(r, DEM_RUNFILE_POSITION, k, x))
             return -1;
         extent_add(r, x, e);
     }
@@ -702,8 +530,7 @@ int cmd_render(int argc, char **argv)
         goto done;
     }
     if (a.opt.color == RENDER_COLOR_LAYER && !r.layer) {
-        fprintf(stderr, "regolith render: %s: missing dataset /particles/all/layer (needed by "
-                        "--color layer)\n", r.path);
+        fprintf(stderr, "regolith render: %s (needed by --color layer)\n", r.no_layer);
         rc = EXIT_USAGE;
         goto done;
     }
@@ -794,23 +621,24 @@ int cmd_render(int argc, char **argv)
     int tty = isatty(2);
     for (size_t k = first; k <= last; k++) {
         double t0 = pipeline_now();
-        if (read_block(&r, r.pos, k, x) || (r.vel >= 0 && read_block(&r, r.vel, k, v))) {
+        if (read_block(&r, DEM_RUNFILE_POSITION, k, x) ||
+            (r.have_vel && read_block(&r, DEM_RUNFILE_VELOCITY, k, v))) {
             fprintf(stderr, "regolith render: %s\n", r.err);
             rc = EXIT_USAGE;
             goto done;
         }
-        if (r.vel >= 0)
+        if (r.have_vel)
             for (size_t i = 0; i < r.n; i++)
                 speed[i] = sqrt(v[3 * i] * v[3 * i] + v[3 * i + 1] * v[3 * i + 1] +
                                 v[3 * i + 2] * v[3 * i + 2]);
         struct render_frame fr = {
             .n = r.n, .x = x, .r = r.radius, .species = r.species, .layer = r.layer,
-            .speed = r.vel >= 0 ? speed : NULL, .container = r.box, .time = r.time[k],
+            .speed = r.have_vel ? speed : NULL, .container = r.box, .time = r.time[k],
             .cycle = frame_cycle(&r, k), .name = r.title,
         };
         fr.container.offset_z = series_at(&r.cz, r.step[k]);
         if (isnan(fr.container.offset_z)) {
-            fprintf(stderr, "regolith render: %s: /observables/container_z has no value at or "
+            fprintf(stderr, "regolith render: %s: the observable container_z has no value at or "
                             "before step %lld (snapshot %zu)\n", r.path, (long long)r.step[k], k);
             rc = EXIT_USAGE;
             goto done;
