@@ -2,7 +2,7 @@
  * Frame-rate benchmark of `regolith render` on the 1801-sphere bed of M14's default setup:
  * 1800 spheres of 1 cm and one 3 cm intruder in a 10 cm cylinder (bed.h5, about 22 cm deep),
  * F snapshots in which the intruder climbs from the floor to the surface while the container
- * shakes. It writes the run file (runfile.h layout), then runs the command at 1024 x 1024 with
+ * shakes. It writes the run file (with core's writer, runfile.h), then runs the command at 1024 x 1024 with
  * --timing, which splits the time per frame into reading (HDF5 hyperslab), drawing (cull, OpenGL
  * on llvmpipe, caption) and PNG encoding. Not a test: it prints figures and fails only if a run
  * fails. Usage: bench_render REGOLITH_EXE WORK_DIR [FRAMES]   (default 40 frames) */

@@ -1,6 +1,6 @@
 # SPDX-License-Identifier: MIT
 # The render suite: pixel checks on a known scene, PNG round trip, and `regolith render` end to
-# end on an HDF5 run file the test writes itself. The frame-rate benchmark is a benchmark() target.
+# end on run files the test writes with core's run-file writer (runfile.h). The frame-rate benchmark is a benchmark() target.
 # Under AddressSanitizer, ignore the few hundred bytes OSMesa itself never frees (see lsan.supp).
 render_test_env = environment()
 render_test_env.set('LSAN_OPTIONS', 'suppressions=' + meson.current_source_dir() / 'lsan.supp')
@@ -18,12 +18,12 @@ test('png', test_render_png, args : [meson.current_build_dir()], suite : 'render
 
 test_render_cmd = executable('test_render_cmd', files('test_render_cmd.c'),
   include_directories : test_inc,
-  dependencies : [render_dep, png_dep, hdf5_dep])
+  dependencies : [render_dep, png_dep, core_dep, hdf5_dep])
 test('command', test_render_cmd, args : [regolith_exe, meson.current_build_dir()],
   depends : regolith_exe, suite : 'render', env : render_test_env, timeout : 120)
 
 bench_render = executable('bench_render', files('bench_render.c'),
   include_directories : test_inc,
-  dependencies : [hdf5_dep, m_dep])
+  dependencies : [core_dep, hdf5_dep, m_dep])
 benchmark('render-fps', bench_render, args : [regolith_exe, meson.current_build_dir()],
   depends : regolith_exe, suite : 'render', timeout : 600)

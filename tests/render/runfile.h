@@ -1,21 +1,25 @@
 /* SPDX-License-Identifier: MIT
- * Writes a run file laid out as core/README.md documents it (H5MD 1.1), with the HDF5 C API, for
- * the render tests and the frame-rate benchmark: /h5md (version, author, creator),
- * /particles/all/{box, position, velocity, angular_velocity, id, species, radius, mass, layer},
- * /observables/<name>/{step, time, value} for every documented observable, /parameters (program
- * version, seed, scene text, container and shaking groups). Observations are taken every
- * steps_per_obs steps and snapshots every obs_per_frame observations, so that a reader matching
- * container_z to a snapshot by index instead of by step would get it wrong. The container shakes
- * as z = A sin(omega t). `omit` leaves out one part, to test the reader's error messages. */
+ * Writes a run file with core's own writer (dem_runfile_write, the one `regolith run` uses) from
+ * made-up data, for the render tests and the frame-rate benchmark: the given snapshots, and
+ * every observable sampled every steps_per_obs steps with snapshots every obs_per_frame
+ * observations, so that a reader matching container_z to a snapshot by index instead of by step
+ * would get it wrong. The container shakes as z = A sin(omega t). Then, to test the reader's
+ * messages and its reading of older files, the file is altered with the HDF5 C API: `omit`
+ * deletes one part, an unknown `kind` replaces the container kind, and vlen_strings = 0
+ * rewrites the string attributes the renderer reads as fixed-length strings (files written
+ * before issue 13). */
 #ifndef REGOLITH_TEST_RENDER_RUNFILE_H
 #define REGOLITH_TEST_RENDER_RUNFILE_H
 
 #include <math.h>
 #include <stdint.h>
+#include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
 
 #include <hdf5.h>
+
+#include "dem_runfile.h"
 
 enum { OMIT_NONE = 0, OMIT_CONTAINER_Z = 1, OMIT_LAYER = 2, OMIT_CONTAINER_KIND = 4 };
 
@@ -32,72 +36,42 @@ struct runfile_spec {
     const char *kind;       /* container kind; NULL = "cylinder" */
     double container_radius, floor_z, amplitude, omega; /* cm, cm, cm, rad/s; a box is
                                                          * 2R x 2R, a bowl has radius 4R */
-    int vlen_strings;       /* string attributes as variable-length (else fixed-length) */
+    int vlen_strings;       /* string attributes as written (else rewritten fixed-length) */
     unsigned omit;
 };
 
-static hid_t runfile_str_type(int vlen, const char *s)
+static int runfile_frame(void *ctx, uint64_t k, enum dem_runfile_element which, int64_t *step,
+                         double *time, double (*rows)[3])
 {
-    hid_t t = H5Tcopy(H5T_C_S1);
-    H5Tset_size(t, vlen ? H5T_VARIABLE : strlen(s) + 1);
-    return t;
+    const struct runfile_spec *s = ctx;
+    *step = (int64_t)(k * s->obs_per_frame) * s->steps_per_obs;
+    *time = (double)*step * s->dt;
+    const double *src = which == DEM_RUNFILE_POSITION   ? s->pos
+                        : which == DEM_RUNFILE_VELOCITY ? s->vel
+                                                        : NULL;
+    for (size_t i = 0; i < s->n; i++)
+        for (int c = 0; c < 3; c++)
+            rows[i][c] = src ? src[(k * s->n + i) * 3 + c] : 0.0;
+    return 0;
 }
 
-static void runfile_attr_str(hid_t obj, const char *name, const char *value, int vlen)
+/* Replace a string attribute by a fixed-length one of the same text. */
+static int runfile_fixed_string(hid_t file, const char *obj, const char *name, const char *text)
 {
-    hid_t t = runfile_str_type(vlen, value), sp = H5Screate(H5S_SCALAR);
-    hid_t a = H5Acreate2(obj, name, t, sp, H5P_DEFAULT, H5P_DEFAULT);
-    if (vlen)
-        H5Awrite(a, t, &value);
-    else
-        H5Awrite(a, t, value);
-    H5Aclose(a);
+    hid_t o = H5Oopen(file, obj, H5P_DEFAULT);
+    if (o < 0)
+        return -1;
+    H5Adelete(o, name);
+    hid_t t = H5Tcopy(H5T_C_S1), sp = H5Screate(H5S_SCALAR);
+    H5Tset_size(t, strlen(text) + 1);
+    hid_t a = H5Acreate2(o, name, t, sp, H5P_DEFAULT, H5P_DEFAULT);
+    int bad = a < 0 || H5Awrite(a, t, text) < 0;
+    if (a >= 0)
+        H5Aclose(a);
     H5Sclose(sp);
     H5Tclose(t);
-}
-
-static void runfile_attr_num(hid_t obj, const char *name, hid_t type, const void *v, hsize_t n)
-{
-    hid_t sp = n ? H5Screate_simple(1, &n, NULL) : H5Screate(H5S_SCALAR);
-    hid_t a = H5Acreate2(obj, name, type, sp, H5P_DEFAULT, H5P_DEFAULT);
-    H5Awrite(a, type, v);
-    H5Aclose(a);
-    H5Sclose(sp);
-}
-
-static void runfile_attr_double(hid_t obj, const char *name, double v)
-{
-    runfile_attr_num(obj, name, H5T_NATIVE_DOUBLE, &v, 0);
-}
-
-static void runfile_dataset(hid_t loc, const char *name, hid_t file_type, hid_t mem_type, int rank,
-                            const hsize_t *dims, const void *data, const char *unit)
-{
-    hid_t sp = H5Screate_simple(rank, dims, NULL);
-    hid_t ds = H5Dcreate2(loc, name, file_type, sp, H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT);
-    H5Dwrite(ds, mem_type, H5S_ALL, H5S_ALL, H5P_DEFAULT, data);
-    if (unit)
-        runfile_attr_str(ds, "unit", unit, 0);
-    H5Dclose(ds);
-    H5Sclose(sp);
-}
-
-/* One H5MD time-dependent group: step [K], time [K], value [K](...). */
-static void runfile_timegroup(hid_t parent, const char *name, size_t k, const int64_t *step,
-                              const double *time, const double *value, int rank,
-                              const hsize_t *vdims, const char *unit)
-{
-    hid_t g = H5Gcreate2(parent, name, H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT);
-    hsize_t dk = k;
-    runfile_dataset(g, "step", H5T_STD_I64LE, H5T_NATIVE_INT64, 1, &dk, step, NULL);
-    runfile_dataset(g, "time", H5T_IEEE_F64LE, H5T_NATIVE_DOUBLE, 1, &dk, time, "s");
-    runfile_dataset(g, "value", H5T_IEEE_F64LE, H5T_NATIVE_DOUBLE, rank, vdims, value, unit);
-    H5Gclose(g);
-}
-
-static hid_t runfile_group(hid_t parent, const char *name)
-{
-    return H5Gcreate2(parent, name, H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT);
+    H5Oclose(o);
+    return bad ? -1 : 0;
 }
 
 /* Returns 0 on success. */
@@ -105,134 +79,87 @@ static int runfile_write(const char *path, const struct runfile_spec *s)
 {
     const double pi = acos(-1.0);
     size_t n = s->n, f = s->n_frames, k = (f - 1) * s->obs_per_frame + 1;
-    hid_t file = H5Fcreate(path, H5F_ACC_TRUNC, H5P_DEFAULT, H5P_DEFAULT);
-    if (file < 0)
-        return -1;
-    /* /h5md */
-    hid_t h5md = runfile_group(file, "h5md"), g;
-    const int version[2] = {1, 1};
-    runfile_attr_num(h5md, "version", H5T_NATIVE_INT, version, 2);
-    g = runfile_group(h5md, "author");
-    runfile_attr_str(g, "name", "regolith render tests", s->vlen_strings);
-    H5Gclose(g);
-    g = runfile_group(h5md, "creator");
-    runfile_attr_str(g, "name", "regolith", s->vlen_strings);
-    runfile_attr_str(g, "version", REGOLITH_VERSION, s->vlen_strings);
-    H5Gclose(g);
-    H5Gclose(h5md);
-
-    /* /particles/all */
-    hid_t parts = runfile_group(file, "particles"), all = runfile_group(parts, "all");
-    g = runfile_group(all, "box");
-    const int dim = 3;
-    runfile_attr_num(g, "dimension", H5T_NATIVE_INT, &dim, 0);
-    {
-        const char *none[3] = {"none", "none", "none"};
-        hid_t t = runfile_str_type(1, "");
-        hsize_t three = 3;
-        hid_t sp = H5Screate_simple(1, &three, NULL);
-        hid_t a = H5Acreate2(g, "boundary", t, sp, H5P_DEFAULT, H5P_DEFAULT);
-        H5Awrite(a, t, none);
-        H5Aclose(a);
-        H5Sclose(sp);
-        H5Tclose(t);
-    }
-    H5Gclose(g);
-    int64_t *fstep = malloc(f * sizeof *fstep), *ostep = malloc(k * sizeof *ostep);
-    double *ftime = malloc(f * sizeof *ftime), *otime = malloc(k * sizeof *otime);
-    for (size_t i = 0; i < f; i++) {
-        fstep[i] = (int64_t)(i * s->obs_per_frame) * s->steps_per_obs;
-        ftime[i] = fstep[i] * s->dt;
-    }
-    for (size_t i = 0; i < k; i++) {
-        ostep[i] = (int64_t)i * s->steps_per_obs;
-        otime[i] = ostep[i] * s->dt;
-    }
-    hsize_t d3[3] = {f, n, 3}, dn = n;
-    runfile_timegroup(all, "position", f, fstep, ftime, s->pos, 3, d3, "cm");
-    runfile_timegroup(all, "velocity", f, fstep, ftime, s->vel, 3, d3, "cm s-1");
-    double *zeros = calloc(f * n * 3, sizeof *zeros), *mass = malloc(n * sizeof *mass);
-    int64_t *id = malloc(n * sizeof *id);
-    runfile_timegroup(all, "angular_velocity", f, fstep, ftime, zeros, 3, d3, "rad s-1");
+    const char *kind = s->kind ? s->kind : "cylinder";
+    struct dem_scene sc;
+    dem_scene_defaults(&sc);
+    snprintf(sc.name, sizeof sc.name, "run");
+    sc.container.kind = !strcmp(kind, "box")     ? DEM_CONTAINER_BOX
+                        : !strcmp(kind, "bowl")  ? DEM_CONTAINER_BOWL
+                        : !strcmp(kind, "floor") ? DEM_CONTAINER_FLOOR
+                                                 : DEM_CONTAINER_CYLINDER;
+    sc.container.radius = s->container_radius;
+    sc.container.size_x = sc.container.size_y = 2.0 * s->container_radius;
+    sc.container.bowl_radius = 4.0 * s->container_radius;
+    struct dem_scene_derived d = {.a_g = 980, .amplitude = s->amplitude, .omega = s->omega,
+                                  .dt = s->dt, .period = 2 * pi / s->omega,
+                                  .observe_every = (uint64_t)s->steps_per_obs};
+    double(*x)[4] = calloc(n, sizeof *x);
+    double *mass = malloc(n * sizeof *mass);
+    uint64_t *id = malloc(n * sizeof *id);
+    uint32_t *tags = malloc(n * sizeof *tags);
+    struct dem_observation *obs = calloc(k, sizeof *obs);
+    int rc = -1;
+    if (!x || !mass || !id || !tags || !obs)
+        goto out;
     for (size_t i = 0; i < n; i++) {
-        id[i] = (int64_t)i;
+        x[i][3] = s->radius[i];
+        id[i] = i;
+        tags[i] = s->species[i] == 1 ? DEM_TAG_INTRUDER : 0;
         mass[i] = 2.6 * 4.0 / 3.0 * pi * pow(s->radius[i], 3);
     }
-    runfile_dataset(all, "id", H5T_STD_I64LE, H5T_NATIVE_INT64, 1, &dn, id, NULL);
-    runfile_dataset(all, "species", H5T_STD_I32LE, H5T_NATIVE_INT32, 1, &dn, s->species, NULL);
-    runfile_dataset(all, "radius", H5T_IEEE_F64LE, H5T_NATIVE_DOUBLE, 1, &dn, s->radius, "cm");
-    runfile_dataset(all, "mass", H5T_IEEE_F64LE, H5T_NATIVE_DOUBLE, 1, &dn, mass, "g");
-    if (!(s->omit & OMIT_LAYER))
-        runfile_dataset(all, "layer", H5T_STD_I32LE, H5T_NATIVE_INT32, 1, &dn, s->layer, NULL);
-    H5Gclose(all);
-    H5Gclose(parts);
-
-    /* /observables: every documented series, sampled at every observation step. */
-    hid_t obs = runfile_group(file, "observables");
-    static const char *names[] = {"cycle",          "phase",          "container_z",
-                                  "container_vz",   "intruder_z",     "median_small_z",
-                                  "surfaced",       "kinetic_energy", "max_overlap_ratio",
-                                  "top_layer_z",    "bottom_layer_z"};
-    static const char *units[] = {"1", "rad", "cm", "cm s-1", "cm", "cm", "1", "erg", "1", "cm",
-                                  "cm"};
-    double *val = malloc(k * sizeof *val);
-    hsize_t dk = k;
-    for (size_t q = 0; q < sizeof names / sizeof names[0]; q++) {
-        if (!strcmp(names[q], "container_z") && (s->omit & OMIT_CONTAINER_Z))
-            continue;
-        for (size_t i = 0; i < k; i++) {
-            double t = otime[i], wt = s->omega * t;
-            val[i] = q == 0   ? wt / (2 * pi)
-                     : q == 1 ? fmod(wt, 2 * pi)
-                     : q == 2 ? s->amplitude * sin(wt)
-                     : q == 3 ? s->amplitude * s->omega * cos(wt)
-                     : q == 6 ? 0.0
-                     : q == 8 ? 1e-3
-                              : 1.0 + 0.01 * (double)i;
-        }
-        runfile_timegroup(obs, names[q], k, ostep, otime, val, 1, &dk, units[q]);
+    for (size_t i = 0; i < k; i++) {
+        struct dem_observation *o = &obs[i];
+        o->step = (uint64_t)i * (uint64_t)s->steps_per_obs;
+        o->time = (double)o->step * s->dt;
+        double wt = s->omega * o->time;
+        o->cycle = wt / (2 * pi);
+        o->phase = fmod(wt, 2 * pi);
+        o->container_z = s->amplitude * sin(wt);
+        o->container_vz = s->amplitude * s->omega * cos(wt);
+        o->intruder_z = o->median_small_z = o->kinetic_energy = 1.0 + 0.01 * (double)i;
+        o->top_layer_z = o->bottom_layer_z = 1.0 + 0.01 * (double)i;
+        o->surfaced = 0.0;
+        o->max_overlap_ratio = 1e-3;
     }
-    H5Gclose(obs);
-
-    /* /parameters */
-    hid_t par = runfile_group(file, "parameters");
-    runfile_attr_str(par, "program_version", REGOLITH_VERSION, s->vlen_strings);
-    const uint64_t seed = 42;
-    runfile_attr_num(par, "seed", H5T_NATIVE_UINT64, &seed, 0);
-    {
-        const char *scene = "[container]\nkind = cylinder\n[shaking]\n";
-        hid_t t = runfile_str_type(0, scene), sp = H5Screate(H5S_SCALAR);
-        hid_t ds = H5Dcreate2(par, "scene", t, sp, H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT);
-        H5Dwrite(ds, t, H5S_ALL, H5S_ALL, H5P_DEFAULT, scene);
-        H5Dclose(ds);
-        H5Sclose(sp);
-        H5Tclose(t);
+    struct dem_run_summary sm = {.rise_cycle = NAN, .bed_depth = 5, .bed_surface = 5};
+    snprintf(sm.stopped_by, sizeof sm.stopped_by, "cycles");
+    struct dem_runfile_content c = {
+        .scene = &sc, .derived = &d,
+        .particles = {.n = n, .x = (const double(*)[4])x, .mass = mass, .id = id, .tags = tags,
+                      .layer = s->layer},
+        .obs = obs, .n_obs = k, .n_snapshots = f, .frame = runfile_frame,
+        .frame_ctx = (void *)s, .summary = &sm};
+    char err[1024];
+    if (dem_runfile_write(path, &c, err, sizeof err)) {
+        fprintf(stderr, "runfile_write: %s\n", err);
+        goto out;
     }
-    g = runfile_group(par, "container");
-    if (!(s->omit & OMIT_CONTAINER_KIND))
-        runfile_attr_str(g, "kind", s->kind ? s->kind : "cylinder", s->vlen_strings);
-    runfile_attr_double(g, "radius", s->container_radius);
-    runfile_attr_double(g, "size_x", 2.0 * s->container_radius);
-    runfile_attr_double(g, "size_y", 2.0 * s->container_radius);
-    runfile_attr_double(g, "bowl_radius", 4.0 * s->container_radius);
-    runfile_attr_double(g, "floor_z", s->floor_z);
-    H5Gclose(g);
-    g = runfile_group(par, "shaking");
-    runfile_attr_double(g, "amplitude", s->amplitude);
-    runfile_attr_double(g, "omega", s->omega);
-    runfile_attr_double(g, "phase", 0.0);
-    runfile_attr_double(g, "ramp_cycles", 0.0);
-    H5Gclose(g);
-    H5Gclose(par);
-    free(val);
-    free(zeros);
+    /* the alterations */
+    hid_t file = H5Fopen(path, H5F_ACC_RDWR, H5P_DEFAULT);
+    if (file < 0)
+        goto out;
+    int bad = 0;
+    if (s->omit & OMIT_CONTAINER_Z)
+        bad |= H5Ldelete(file, "/observables/container_z", H5P_DEFAULT) < 0;
+    if (s->omit & OMIT_LAYER)
+        bad |= H5Ldelete(file, "/particles/all/layer", H5P_DEFAULT) < 0;
+    if (s->omit & OMIT_CONTAINER_KIND)
+        bad |= H5Adelete_by_name(file, "/parameters/container", "kind", H5P_DEFAULT) < 0;
+    else if (strcmp(kind, "cylinder") && sc.container.kind == DEM_CONTAINER_CYLINDER)
+        bad |= runfile_fixed_string(file, "/parameters/container", "kind", kind); /* unknown */
+    if (!s->vlen_strings) {
+        if (!(s->omit & OMIT_CONTAINER_KIND))
+            bad |= runfile_fixed_string(file, "/parameters/container", "kind", kind);
+        bad |= runfile_fixed_string(file, "/parameters/scene", "name", "run");
+    }
+    rc = H5Fclose(file) < 0 || bad ? -1 : 0;
+out:
+    free(x);
     free(mass);
     free(id);
-    free(fstep);
-    free(ostep);
-    free(ftime);
-    free(otime);
-    return H5Fclose(file) < 0 ? -1 : 0;
+    free(tags);
+    free(obs);
+    return rc;
 }
 
 #endif

@@ -1,7 +1,7 @@
 /* SPDX-License-Identifier: MIT
- * `regolith render` end to end on run files this test writes with the HDF5 C API in the layout of
- * core/README.md (runfile.h): a small packed bed whose intruder rises over three snapshots while
- * the container shakes, observations four times as often as snapshots.
+ * `regolith render` end to end on run files this test writes with core's run-file writer
+ * (runfile.h, the writer `regolith run` uses): a small packed bed whose intruder rises over three
+ * snapshots while the container shakes, observations four times as often as snapshots.
  *  - --all writes one PNG per snapshot and each is pixel-identical to rendering that snapshot
  *    straight through render/ with the positions, radii, species, layers, the container offset
  *    at the snapshot's step, time and cycle: so the reader read all of them correctly;
