@@ -488,6 +488,9 @@ static enum dem_status common_init(struct dem_run *r, char *err, size_t len)
         return st;
     r->wall_start = dem_monotonic_seconds();
     r->last_ckpt_wall = r->wall_start;
+    /* --checkpoint-steps counts from here, not from the bed's own steps (a bed poured for
+     * 10^5 steps made the first observation checkpoint) */
+    r->last_ckpt_step = dem_world_step_count(r->w);
     return DEM_OK;
 }
 

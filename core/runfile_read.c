@@ -430,3 +430,32 @@ enum dem_status dem_runfile_bed(struct dem_runfile *f, struct dem_bed_record *re
         H5Gclose(g);
     return bad ? fail(f, "/%s has no file or material attribute", RF_BED) : DEM_OK;
 }
+
+/* ----------------------------------------------------------------- file kind ----- */
+
+enum dem_file_kind dem_file_kind(const char *path)
+{
+    h5io_quiet();
+    if (H5Fis_hdf5(path) <= 0)
+        return DEM_FILE_OTHER;
+    hid_t f = H5Fopen(path, H5F_ACC_RDONLY, H5P_DEFAULT);
+    if (f < 0)
+        return DEM_FILE_OTHER;
+    char kind[64] = "", creator[64] = "";
+    enum dem_file_kind k = DEM_FILE_OTHER;
+    /* beds and checkpoints say what they are in a root attribute (pour.c, run.c) */
+    if (!h5io_read_attr_string(f, "kind", kind, sizeof kind) && !strcmp(kind, "regolith bed"))
+        k = DEM_FILE_BED;
+    else if (!strcmp(kind, "regolith checkpoint"))
+        k = DEM_FILE_CHECKPOINT;
+    else if (H5Lexists(f, RF_SUMMARY, H5P_DEFAULT) > 0 && exists(f, "/" RF_H5MD "/creator")) {
+        hid_t c = H5Gopen2(f, "/" RF_H5MD "/creator", H5P_DEFAULT);
+        if (c >= 0 && !h5io_read_attr_string(c, "name", creator, sizeof creator) &&
+            !strcmp(creator, "regolith"))
+            k = DEM_FILE_RUN;
+        if (c >= 0)
+            H5Gclose(c);
+    }
+    H5Fclose(f);
+    return k;
+}

@@ -551,6 +551,7 @@ int cmd_run(int argc, char **argv)
         ro.output = out;
         struct dem_world *bed = NULL;
         if (bed_path) {
+            ro.bed_file = bed_path; /* recorded in the run file's /bed */
             st = dem_bed_read(bed_path, &s, a_g, &bed, err, sizeof err);
             if (st) {
                 fprintf(stderr, "regolith run: %s\n", err);

@@ -13,7 +13,7 @@
 #include <time.h>
 #include <unistd.h>
 
-#include <hdf5.h>
+#include "dem_runfile.h"
 
 #include "pipeline_util.h"
 #include "seismic.h"
@@ -312,40 +312,6 @@ int pipeline_parse_double(const char *option, const char *text, double min, doub
     return 0;
 }
 
-/* Whether string attribute `name` equals `want`, for variable-length strings (written now)
- * and the fixed-length ones of older files alike. */
-static int h5_attr_is(hid_t obj, const char *name, const char *want)
-{
-    if (H5Aexists(obj, name) <= 0)
-        return 0;
-    hid_t a = H5Aopen(obj, name, H5P_DEFAULT);
-    if (a < 0)
-        return 0;
-    char buf[64] = "";
-    hid_t ft = H5Aget_type(a);
-    int ok = ft >= 0 && H5Tget_class(ft) == H5T_STRING;
-    if (ok && H5Tis_variable_str(ft) > 0) {
-        char *s = NULL;
-        hid_t t = H5Tcopy(H5T_C_S1);
-        H5Tset_size(t, H5T_VARIABLE);
-        H5Tset_cset(t, H5Tget_cset(ft)); /* HDF5 converts no character sets */
-        ok = H5Aread(a, t, &s) >= 0 && s && !strcmp(s, want);
-        if (s)
-            H5free_memory(s);
-        H5Tclose(t);
-    } else if (ok) {
-        hid_t t = H5Tcopy(H5T_C_S1);
-        H5Tset_size(t, sizeof buf - 1);
-        H5Tset_cset(t, H5Tget_cset(ft));
-        ok = H5Aread(a, t, buf) >= 0 && !strcmp(buf, want);
-        H5Tclose(t);
-    }
-    if (ft >= 0)
-        H5Tclose(ft);
-    H5Aclose(a);
-    return ok;
-}
-
 enum pipeline_file_kind pipeline_file_kind(const char *path)
 {
     struct stat st;
@@ -353,29 +319,16 @@ enum pipeline_file_kind pipeline_file_kind(const char *path)
         return lstat(path, &st) ? PIPELINE_FILE_NONE : PIPELINE_FILE_NOT_REGULAR;
     if (!S_ISREG(st.st_mode))
         return PIPELINE_FILE_NOT_REGULAR;
-    H5Eset_auto2(H5E_DEFAULT, NULL, NULL);
-    if (H5Fis_hdf5(path) <= 0)
+    switch (dem_file_kind(path)) { /* core's files: core knows their layout */
+    case DEM_FILE_RUN:
+        return PIPELINE_FILE_RUN;
+    case DEM_FILE_BED:
+        return PIPELINE_FILE_BED;
+    case DEM_FILE_CHECKPOINT:
+        return PIPELINE_FILE_CHECKPOINT;
+    default:
         return PIPELINE_FILE_OTHER;
-    hid_t f = H5Fopen(path, H5F_ACC_RDONLY, H5P_DEFAULT);
-    if (f < 0)
-        return PIPELINE_FILE_OTHER;
-    enum pipeline_file_kind k = PIPELINE_FILE_OTHER;
-    if (h5_attr_is(f, "kind", "regolith bed"))
-        k = PIPELINE_FILE_BED;
-    else if (h5_attr_is(f, "kind", "regolith checkpoint"))
-        k = PIPELINE_FILE_CHECKPOINT;
-    else if (H5Lexists(f, "summary", H5P_DEFAULT) > 0 &&
-             H5Lexists(f, "h5md", H5P_DEFAULT) > 0 &&
-             H5Lexists(f, "h5md/creator", H5P_DEFAULT) > 0) {
-        hid_t c = H5Gopen2(f, "h5md/creator", H5P_DEFAULT);
-        if (c >= 0) {
-            if (h5_attr_is(c, "name", "regolith"))
-                k = PIPELINE_FILE_RUN;
-            H5Gclose(c);
-        }
     }
-    H5Fclose(f);
-    return k;
 }
 
 const char *pipeline_file_kind_name(enum pipeline_file_kind k)

@@ -23,6 +23,7 @@
 #include <time.h>
 #include <unistd.h>
 
+#include "dem_runfile.h"
 #include "pipeline_util.h"
 #include "scaling_pipeline.h"
 
@@ -57,6 +58,10 @@ int sp_job_finished(const struct sp_job *job, char *why, size_t len)
     char *text = NULL;
     if (dem_run_file_read(job->out_path, &info, &text, err, sizeof err))
         return 0; /* unreadable: an interrupted write never renames into place, so redo it */
+    if (info.failed) { /* the file of a run the engine stopped with an error: not done */
+        free(text);
+        return 0;
+    }
     size_t need = dem_scene_format(&job->scene, NULL, 0);
     char *mine = malloc(need);
     int same = 0;
@@ -148,34 +153,17 @@ static int child_pour(const struct sp_job *job, struct child_ctx *c)
     return CHILD_OK;
 }
 
-struct material_text {
-    char text[1024];
-    size_t used;
-};
-
-static int material_cb(void *ctx, const struct dem_scene_key *k)
-{
-    struct material_text *m = ctx;
-    if (strcmp(k->section, "material") && strcmp(k->section, "wall_material"))
-        return 0;
-    if (m->used < sizeof m->text)
-        m->used += (size_t)snprintf(m->text + m->used, sizeof m->text - m->used, "%s[%s] %s = %s",
-                                    m->used ? "; " : "", k->section, k->key, k->value);
-    return 0;
-}
-
 static int child_run(const struct sp_job *job, const struct sp_job *pour, struct child_ctx *c)
 {
     char err[4096], ckpt[SP_PATH + 8];
     snprintf(ckpt, sizeof ckpt, "%s.ckpt", job->out_path);
     /* the run file says which bed it started from and the material that bed was poured with */
-    static struct material_text mat;
-    memset(&mat, 0, sizeof mat);
-    dem_scene_each(&pour->scene, material_cb, &mat);
+    static char mat[2048];
+    dem_scene_material_text(&pour->scene, mat, sizeof mat);
     struct dem_run_options ro = {.output = job->out_path, .checkpoint_minutes = -1,
                                  .threads = 1, .progress = child_progress, .ctx = c,
                                  .progress_every = 500, .bed_file = job->bed_path,
-                                 .bed_material = mat.text};
+                                 .bed_material = mat};
     struct dem_run *run = NULL;
     enum dem_status st;
     if (exists(ckpt)) {

@@ -162,6 +162,12 @@ int dem_runfile_has_element(struct dem_runfile *f, enum dem_runfile_element whic
 enum dem_status dem_runfile_snapshot(struct dem_runfile *f, enum dem_runfile_element which,
                                      size_t k, size_t n_particles, double (*rows)[3]);
 
+/* Which of core's files an HDF5 file is: a run file (/summary and /h5md/creator "regolith"), a
+ * bed (dem_bed_write) or a checkpoint (dem_run_checkpoint); DEM_FILE_OTHER for anything else,
+ * an unreadable file or one that is not HDF5. */
+enum dem_file_kind { DEM_FILE_OTHER, DEM_FILE_RUN, DEM_FILE_BED, DEM_FILE_CHECKPOINT };
+enum dem_file_kind dem_file_kind(const char *path);
+
 /* The run's /bed record; DEM_ERR_FORMAT when the run did not start from a bed file. */
 enum dem_status dem_runfile_bed(struct dem_runfile *f, struct dem_bed_record *rec);
 
