@@ -7,7 +7,9 @@
 #  - a truncated checkpoint is refused (exit 2) with a clear message, the previous good one is
 #    still there and resumes to the same bits;
 #  - a bed poured for another scene, an unreadable bed file and a malformed scene exit 2 with
-#    messages naming the file, line and key.
+#    messages naming the file, line and key;
+#  - a run from a bed records it (/bed); a run stopped by a fatal overlap leaves a run file
+#    that info and render read.
 set -u
 regolith=$(readlink -f "$1"); src=$(readlink -f "$2")
 scene=$src/tests/pipelines/tiny.ini
@@ -122,6 +124,18 @@ printf '[particles]\ncount = -3\n[shaking]\nomega = fast\n' > bad.ini
 check "a malformed scene exits 2 naming file, line and key" "[ $rc = 2 ] && grep -q 'bad.ini:2: \[particles\] count' bad.out && grep -q 'bad.ini:4: \[shaking\] omega' bad.out"
 "$regolith" run "$scene" --cycles 2 --steps 5 > both.out 2>&1; rc=$?
 check "--cycles with --steps is a usage error" "[ $rc = 2 ]"
+
+# a run from a bed records it (issue 12): /bed file, seed, material and hash, as sweeps do
+check "run --bed records its bed in /bed" "h5dump -a /bed/file a.h5 | grep -q '\"bed.h5\"' && h5dump -a /bed/material a.h5 | grep -q 'material\] mu_s = 0.69999' && h5dump -a /bed/hash a.h5 | grep -q '\"[0-9a-f]\{16\}\"'"
+# a run the engine stops with a fatal overlap leaves its run file (issue 14): shaken at
+# w~ = 400 a sphere overlaps the floor by more than half its radius within a few steps
+sed 's/^\[stop\]/[shaking]\nomega_ratio = 400\n\n[stop]/' "$scene" > crash.ini
+"$regolith" run crash.ini --bed bed.h5 -o crash.h5 --quiet > crash.out 2>&1; rc=$?
+check "a crashed run exits 1 and says where its run file is" "[ $rc = 1 ] && grep -q 'overlaps wall 0 by' crash.out && grep -q 'the run up to this error is in crash.h5' crash.out"
+"$regolith" info crash.h5 > crash_info.out 2>&1
+check "the crashed run's file reads back, stopped by the error" "grep -q 'stopped by error: step' crash_info.out && [ ! -f crash.h5.snapshots ]"
+"$regolith" render crash.h5 -o crash.png --quiet > crash_r.out 2>&1
+check "the crashed run's last snapshot renders" "[ -s crash.png ]"
 
 echo "$fails failed"
 [ "$fails" = 0 ]
