@@ -31,11 +31,10 @@ LAYERS = {
     "tests": None,  # None: may include anything
 }
 
-# Symbol-level cycles known and being removed elsewhere (issue 15 item 6: run.c <-> output.c is
-# another branch's). Delete a line when its fix lands; the check then keeps it fixed.
-KNOWN_CYCLES = [
-    {"core/run.c", "core/output.c"},
-]
+# Symbol-level cycles known and being removed elsewhere. Delete a line when its fix lands; the
+# check then keeps it fixed. (Issue 15 item 6's run.c <-> output.c is gone: run.c calls the
+# run-file module, runfile.c, which calls nothing of run.c.)
+KNOWN_CYCLES = []
 
 INCLUDE = re.compile(r'^\s*#\s*include\s*([<"])([^>"]+)[>"]', re.M)
 SOURCE_EXT = (".c", ".h")
