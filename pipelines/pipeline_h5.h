@@ -2,7 +2,8 @@
  * The few HDF5 writers the pipelines' own tables use (regolith sweep collect's summary.h5 and
  * regolith scaling's summary.h5): a 1-D double dataset, a 1-D dataset of fixed-width strings, a
  * double and a text attribute. Each returns 0, or non-zero when HDF5 refused (its message is
- * on HDF5's error stack). Run, bed and checkpoint files are core's (core/output.c), not these. */
+ * on HDF5's error stack). Run, bed and checkpoint files are core's (core/runfile.c, pour.c,
+ * run.c), not these. */
 #ifndef REGOLITH_PIPELINE_H5_H
 #define REGOLITH_PIPELINE_H5_H
 
