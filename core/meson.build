@@ -16,6 +16,7 @@ core_sources = files(
   'neighbor.c',
   'pour.c',
   'run.c',
+  'run_checkpoint.c',
   'runfile.c',
   'runfile_read.c',
   'scene.c',

@@ -1,0 +1,218 @@
+/* SPDX-License-Identifier: MIT
+ * A shaking run's checkpoints (run.c says when): the world state with contact history and RNG
+ * (world_state.c), the time series so far, the spool length, the run's counters and surfacing
+ * tests, the stop rule and the /bed record, written to a temporary file that is flushed (fsync)
+ * and renamed over the previous one, which is kept as ".prev"; and the run record read back on
+ * resume (dem_run_load_record). The series rows are step, time and the observables in
+ * dem_observables' order. */
+#include <errno.h>
+#include <fcntl.h>
+#include <math.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+#include <unistd.h>
+
+#include "h5io.h"
+#include "run_internal.h"
+
+static int fsync_path(const char *path)
+{
+    int fd = open(path, O_RDONLY);
+    if (fd < 0)
+        return -1;
+    int rc = fsync(fd);
+    close(fd);
+    return rc;
+}
+
+static void fsync_dir_of(const char *path)
+{
+    char dir[4096];
+    h5io_dir_of(path, dir, sizeof dir);
+    fsync_path(dir);
+}
+
+static int write_series(hid_t g, const struct dem_observation *obs, size_t n)
+{
+    double *buf = malloc((n ? n : 1) * N_OBS_FIELDS * sizeof *buf);
+    if (!buf)
+        return -1;
+    for (size_t i = 0; i < n; i++) {
+        double *row = buf + i * N_OBS_FIELDS;
+        row[0] = (double)obs[i].step;
+        row[1] = obs[i].time;
+        for (size_t j = 0; j < DEM_N_OBSERVABLES; j++)
+            row[2 + j] = dem_observable_value(&dem_observables[j], &obs[i]);
+    }
+    hsize_t dims[2] = {n, N_OBS_FIELDS};
+    int rc = h5io_write(g, "series", H5T_NATIVE_DOUBLE, 2, dims, buf, 1);
+    free(buf);
+    return rc;
+}
+
+static int read_series(hid_t g, struct dem_run *r, size_t n)
+{
+    double *buf = malloc((n ? n : 1) * N_OBS_FIELDS * sizeof *buf);
+    r->obs = malloc((n ? n : 1) * sizeof *r->obs);
+    if (!buf || !r->obs || h5io_read(g, "series", H5T_NATIVE_DOUBLE, n * N_OBS_FIELDS, buf)) {
+        free(buf);
+        return -1;
+    }
+    for (size_t i = 0; i < n; i++) {
+        const double *b = buf + i * N_OBS_FIELDS;
+        struct dem_observation *o = &r->obs[i];
+        o->step = (uint64_t)b[0];
+        o->time = b[1];
+        for (size_t j = 0; j < DEM_N_OBSERVABLES; j++)
+            memcpy((char *)o + dem_observables[j].offset, &b[2 + j], sizeof(double));
+    }
+    r->n_obs = r->cap_obs = n;
+    free(buf);
+    return 0;
+}
+
+/* The bed record in a checkpoint's run group (absent: the run did not start from a bed file,
+ * or the checkpoint is older than the record). */
+static int write_bed_record(hid_t gr, const struct dem_run *r)
+{
+    if (!r->have_bed)
+        return 0;
+    return h5io_attr_string(gr, "bed_file", r->bed.file) ||
+           h5io_attr_string(gr, "bed_material", r->bed.material) ||
+           h5io_attr(gr, "bed_seed", H5T_NATIVE_UINT64, &r->bed.seed) ||
+           h5io_attr_string(gr, "bed_hash", r->bed.hash);
+}
+
+static void read_bed_record(hid_t gr, struct dem_run *r)
+{
+    struct dem_bed_record *b = &r->bed;
+    r->have_bed = !h5io_read_attr_string(gr, "bed_file", b->file, sizeof b->file) &&
+                  !h5io_read_attr_string(gr, "bed_material", b->material, sizeof b->material) &&
+                  !h5io_read_attr(gr, "bed_seed", H5T_NATIVE_UINT64, &b->seed) &&
+                  !h5io_read_attr_string(gr, "bed_hash", b->hash, sizeof b->hash);
+}
+
+enum dem_status dem_run_checkpoint(struct dem_run *r, char *err, size_t len)
+{
+    h5io_quiet();
+    char tmp[4200], prev[4200], e[200];
+    snprintf(tmp, sizeof tmp, "%s.tmp", r->checkpoint);
+    snprintf(prev, sizeof prev, "%s.prev", r->checkpoint);
+    /* assembled in memory and written whole (h5io_mem_commit): a full disk fails the write
+     * cleanly and leaves the previous checkpoint as it was */
+    hid_t f = h5io_mem_create();
+    if (f < 0) {
+        snprintf(err, len, "%s: cannot create the checkpoint: %s", tmp, h5io_last_error(e));
+        return DEM_ERR_IO;
+    }
+    size_t tl = dem_scene_format(&r->scene, NULL, 0);
+    char *text = malloc(tl);
+    if (!text) {
+        H5Fclose(f);
+        snprintf(err, len, "checkpoint: out of memory");
+        return DEM_ERR_NOMEM;
+    }
+    dem_scene_format(&r->scene, text, tl);
+    double wall = r->wall_before + dem_monotonic_seconds() - r->wall_start;
+    uint64_t nobs = r->n_obs;
+    double tests[DEM_N_TEST_PHASES * 4];
+    for (int j = 0; j < DEM_N_TEST_PHASES; j++) {
+        tests[4 * j] = r->test[j].next_time;
+        tests[4 * j + 1] = (double)r->test[j].streak;
+        tests[4 * j + 2] = r->test[j].first;
+        tests[4 * j + 3] = r->test[j].rise;
+    }
+    hid_t gs = h5io_group(f, "state"), gr = h5io_group(f, "run");
+    enum dem_status st = gs >= 0 ? dem_world_save_state(r->w, gs, err, len) : DEM_ERR_IO;
+    int bad = st != DEM_OK || gr < 0 || h5io_write_string(f, "scene", text) ||
+              h5io_attr_string(f, "kind", "regolith checkpoint") || h5io_provenance(f) ||
+              h5io_attr_string(f, "program_version", REGOLITH_VERSION) ||
+              h5io_attr_string(f, "output", r->output) ||
+              h5io_attr(f, "a_g", H5T_NATIVE_DOUBLE, &r->d.a_g) ||
+              write_series(gr, r->obs, r->n_obs) ||
+              h5io_attr(gr, "n_obs", H5T_NATIVE_UINT64, &nobs) ||
+              h5io_attr(gr, "n_snap", H5T_NATIVE_UINT64, &r->n_snap) ||
+              h5io_attr(gr, "next_snap_cycle", H5T_NATIVE_DOUBLE, &r->next_snap_cycle) ||
+              h5io_attr(gr, "step0", H5T_NATIVE_UINT64, &r->step0) ||
+              h5io_attr(gr, "planned", H5T_NATIVE_UINT64, &r->planned) ||
+              /* the stop rule the run was started with (--steps N), restored on resume */
+              h5io_attr(gr, "stop_steps", H5T_NATIVE_UINT64, &r->o.steps) ||
+              h5io_attr(gr, "wall_seconds", H5T_NATIVE_DOUBLE, &wall) ||
+              h5io_attr(gr, "bed_depth", H5T_NATIVE_DOUBLE, &r->bed_depth) ||
+              h5io_attr(gr, "bed_surface", H5T_NATIVE_DOUBLE, &r->bed_surface) ||
+              h5io_attr_array(gr, "tests", H5T_NATIVE_DOUBLE, DEM_N_TEST_PHASES * 4, tests) ||
+              write_bed_record(gr, r);
+    free(text);
+    /* written last: a checkpoint without it is incomplete */
+    int one = 1;
+    if (!bad && h5io_attr(f, "complete", H5T_NATIVE_INT, &one))
+        bad = 1;
+    if (gs >= 0)
+        H5Gclose(gs);
+    if (gr >= 0)
+        H5Gclose(gr);
+    if (bad) {
+        if (st == DEM_OK)
+            snprintf(err, len, "%s: writing the checkpoint failed: %s", tmp,
+                     h5io_last_error(e));
+        H5Fclose(f);
+        return st ? st : DEM_ERR_IO;
+    }
+    char werr[1024];
+    if (h5io_mem_commit(f, tmp, werr, sizeof werr)) {
+        snprintf(err, len, "checkpoint: %s", werr);
+        return DEM_ERR_IO;
+    }
+    /* the previous checkpoint becomes .prev by a hard link, so that a checkpoint is at its
+     * name at every moment (the rename below replaces it atomically); where the file system
+     * has no hard links, by a rename */
+    if (access(r->checkpoint, F_OK) == 0) {
+        remove(prev);
+        if (link(r->checkpoint, prev) && rename(r->checkpoint, prev)) {
+            snprintf(err, len, "%s: cannot keep the previous checkpoint: %s", prev,
+                     strerror(errno));
+            remove(tmp);
+            return DEM_ERR_IO;
+        }
+    }
+    if (rename(tmp, r->checkpoint)) {
+        snprintf(err, len, "%s: cannot rename the checkpoint into place: %s", r->checkpoint,
+                 strerror(errno));
+        return DEM_ERR_IO;
+    }
+    fsync_dir_of(r->checkpoint);
+    r->last_ckpt_wall = dem_monotonic_seconds();
+    r->last_ckpt_step = dem_world_step_count(r->w);
+    r->have_ckpt = 1;
+    r->ckpt_cycle = cycle_of(r, shake_time(r));
+    return DEM_OK;
+}
+
+int dem_run_load_record(struct dem_run *r, int64_t group, uint64_t *planned,
+                        uint64_t *stop_steps)
+{
+    hid_t gr = group;
+    uint64_t nobs = 0;
+    double tests[DEM_N_TEST_PHASES * 4];
+    *planned = *stop_steps = 0;
+    if (h5io_read_attr(gr, "n_obs", H5T_NATIVE_UINT64, &nobs) ||
+        h5io_read_attr(gr, "n_snap", H5T_NATIVE_UINT64, &r->n_snap) ||
+        h5io_read_attr(gr, "next_snap_cycle", H5T_NATIVE_DOUBLE, &r->next_snap_cycle) ||
+        h5io_read_attr(gr, "step0", H5T_NATIVE_UINT64, &r->step0) ||
+        h5io_read_attr(gr, "planned", H5T_NATIVE_UINT64, planned) ||
+        h5io_read_attr(gr, "wall_seconds", H5T_NATIVE_DOUBLE, &r->wall_before) ||
+        h5io_read_attr(gr, "bed_depth", H5T_NATIVE_DOUBLE, &r->bed_depth) ||
+        h5io_read_attr(gr, "bed_surface", H5T_NATIVE_DOUBLE, &r->bed_surface) ||
+        h5io_read_attr_n(gr, "tests", H5T_NATIVE_DOUBLE, 4 * DEM_N_TEST_PHASES, tests) ||
+        read_series(gr, r, (size_t)nobs))
+        return -1;
+    for (int j = 0; j < DEM_N_TEST_PHASES; j++)
+        r->test[j] = (struct phase_test){tests[4 * j], (uint64_t)tests[4 * j + 1],
+                                         tests[4 * j + 2], tests[4 * j + 3]};
+    read_bed_record(gr, r);
+    /* the stop rule the run was started with: --steps N (absent in older checkpoints) */
+    if (h5io_read_attr(gr, "stop_steps", H5T_NATIVE_UINT64, stop_steps))
+        *stop_steps = 0;
+    return 0;
+}
