@@ -17,7 +17,10 @@
  * progress callback asks to stop (SIGINT/SIGTERM in the command line), to a temporary file that
  * is flushed (fsync) and renamed over the previous one, which is kept as ".prev". A resumed run
  * truncates the spool to the checkpoint's length and continues; its results are bit-identical
- * to an uninterrupted run. The run file itself is written once, at the end, the same way.
+ * to an uninterrupted run. The run file itself is written once, at the end, the same way,
+ * through the run-file module (runfile.c); checkpoints are run_checkpoint.c's. A run the engine
+ * stops with an error (a fatal overlap, a non-finite particle) writes its run file too, with
+ * everything up to the error, and keeps its last checkpoint (stop_on_error).
  */
 #include <errno.h>
 #include <fcntl.h>
