@@ -250,12 +250,9 @@ static void check_run(const struct dem_scene *s, double a_g, const char *dir, co
           !strcmp(b.material, "[material] mu_s = 0.3")); /* a given material wins */
     dem_runfile_close(f);
 
-    /* a run without a bed file has no /bed */
-    struct dem_world *w = NULL;
-    CHECK(dem_pour(s, a_g, s->seed, NULL, NULL, &w, err, sizeof err) == DEM_OK);
+    /* a run not told of a bed file (one poured in-process) has no /bed */
     struct dem_run_options o4 = {.output = out2, .checkpoint_minutes = -1, .steps = 100};
-    r = NULL;
-    CHECK(w && dem_run_create(&r, s, a_g, w, &o4, err, sizeof err) == DEM_OK);
+    r = start(s, a_g, bed, &o4);
     CHECK(r && dem_run_execute(r, err, sizeof err) == DEM_OK);
     dem_run_free(r);
     f = NULL;
@@ -265,8 +262,8 @@ static void check_run(const struct dem_scene *s, double a_g, const char *dir, co
     /* a missing bed file is refused at the start, naming it */
     struct dem_run_options o5 = {.output = out2, .checkpoint_minutes = -1, .steps = 100,
                                  .bed_file = "/nonexistent/bed.h5"};
-    w = NULL;
-    CHECK(dem_pour(s, a_g, s->seed, NULL, NULL, &w, err, sizeof err) == DEM_OK);
+    struct dem_world *w = NULL;
+    CHECK(dem_bed_read(bed, s, a_g, &w, err, sizeof err) == DEM_OK);
     r = NULL;
     CHECK(dem_run_create(&r, s, a_g, w, &o5, err, sizeof err) == DEM_ERR_IO &&
           strstr(err, "/nonexistent/bed.h5"));
