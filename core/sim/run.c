@@ -32,7 +32,7 @@
 #include <time.h>
 #include <unistd.h>
 
-#include "dem_internal.h"
+#include "sim_internal.h"
 #include "dem_runfile.h"
 #include "h5io.h"
 #include "run_internal.h"

@@ -8,7 +8,7 @@
 #include <math.h>
 #include <stdio.h>
 
-#include "dem_internal.h"
+#include "sim_internal.h"
 #include "dem_runfile.h"
 
 /* a checkpoint's series row: step, time, then the observables in dem_observables' order */

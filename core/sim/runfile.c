@@ -24,7 +24,7 @@
 #include <string.h>
 #include <unistd.h>
 
-#include "dem_internal.h"
+#include "sim_internal.h"
 #include "dem_runfile.h"
 #include "h5io.h"
 #include "runfile_layout.h"
