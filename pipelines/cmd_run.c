@@ -218,6 +218,7 @@ static int create_run(struct run_args *a, struct progress_ctx *pc, struct dem_ru
     struct dem_world *bed = NULL;
     enum dem_status st;
     if (a->bed_path) {
+        a->ro.bed_file = a->bed_path; /* recorded in the run file's /bed */
         st = dem_bed_read(a->bed_path, &s, a_g, &bed, err, len);
         if (st) {
             fprintf(stderr, "regolith run: %s\n", err);

@@ -5,9 +5,11 @@ sim_inc = include_directories('include', '.')
 sim_sources = files(
   'bed_rescale.c',
   'h5io.c',
-  'output.c',
   'pour.c',
   'run.c',
+  'run_checkpoint.c',
+  'runfile.c',
+  'runfile_read.c',
   'revision.c',
   'scene.c',
   'world_state_h5.c',

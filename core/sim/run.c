@@ -17,7 +17,10 @@
  * progress callback asks to stop (SIGINT/SIGTERM in the command line), to a temporary file that
  * is flushed (fsync) and renamed over the previous one, which is kept as ".prev". A resumed run
  * truncates the spool to the checkpoint's length and continues; its results are bit-identical
- * to an uninterrupted run. The run file itself is written once, at the end, the same way.
+ * to an uninterrupted run. The run file itself is written once, at the end, the same way,
+ * through the run-file module (runfile.c); checkpoints are run_checkpoint.c's. A run the engine
+ * stops with an error (a fatal overlap, a non-finite particle) writes its run file too, with
+ * everything up to the error, and keeps its last checkpoint (stop_on_error).
  */
 #include <errno.h>
 #include <fcntl.h>
@@ -30,54 +33,9 @@
 #include <unistd.h>
 
 #include "sim_internal.h"
+#include "dem_runfile.h"
 #include "h5io.h"
-
-#define N_OBS_FIELDS 13
-
-struct phase_test {
-    double next_time; /* time of the next test at this phase [s] */
-    uint64_t streak;  /* consecutive cycles it held */
-    double first;     /* cycle of the first test of the current streak */
-    double rise;      /* rise cycle, NAN until found */
-};
-
-struct dem_run {
-    struct dem_scene scene;
-    struct dem_scene_derived d;
-    struct dem_world *w;
-    struct dem_run_options o;
-    char output[4096], checkpoint[4096], spool_path[4096];
-    struct dem_observation *obs;
-    size_t n_obs, cap_obs;
-    FILE *spool;
-    uint64_t n_snap;
-    uint64_t last_snap_step;
-    double next_snap_cycle;
-    struct phase_test test[DEM_N_TEST_PHASES];
-    uint64_t step0;       /* world step when shaking began */
-    uint64_t planned;     /* steps the run is planned for */
-    double wall_before;   /* wall seconds of earlier sessions */
-    double wall_start;    /* this session's start */
-    double last_ckpt_wall;
-    uint64_t last_ckpt_step;
-    double bed_depth, bed_surface;
-    char stopped_by[32];
-    int finished;
-    int have_ckpt;        /* a checkpoint of this session (or the one resumed) is on disk */
-    double ckpt_cycle;    /* its cycle */
-    size_t n_small;
-    double *scratch;      /* heights for medians */
-};
-
-static double shake_time(const struct dem_run *r)
-{
-    return dem_world_time(r->w);
-}
-
-static double cycle_of(const struct dem_run *r, double t)
-{
-    return t * r->d.omega / (2 * M_PI);
-}
+#include "run_internal.h"
 
 /* ----------------------------------------------------------------- observation ----- */
 
@@ -240,161 +198,6 @@ static int surfaced_everywhere(const struct dem_run *r)
     return all || cycle_of(r, shake_time(r)) >= r->test[0].rise + 1.0;
 }
 
-/* ------------------------------------------------------------------ checkpoints ----- */
-
-static int fsync_path(const char *path)
-{
-    int fd = open(path, O_RDONLY);
-    if (fd < 0)
-        return -1;
-    int rc = fsync(fd);
-    close(fd);
-    return rc;
-}
-
-static void fsync_dir_of(const char *path)
-{
-    char dir[4096];
-    h5io_dir_of(path, dir, sizeof dir);
-    fsync_path(dir);
-}
-
-static int write_series(hid_t g, const struct dem_observation *obs, size_t n)
-{
-    double *buf = malloc((n ? n : 1) * N_OBS_FIELDS * sizeof *buf);
-    if (!buf)
-        return -1;
-    for (size_t i = 0; i < n; i++) {
-        const struct dem_observation *o = &obs[i];
-        double row[N_OBS_FIELDS] = {(double)o->step,       o->time,
-                                    o->cycle,              o->phase,
-                                    o->container_z,        o->container_vz,
-                                    o->intruder_z,         o->median_small_z,
-                                    o->surfaced,           o->kinetic_energy,
-                                    o->max_overlap_ratio,  o->top_layer_z,
-                                    o->bottom_layer_z};
-        memcpy(buf + i * N_OBS_FIELDS, row, sizeof row);
-    }
-    hsize_t dims[2] = {n, N_OBS_FIELDS};
-    int rc = h5io_write(g, "series", H5T_NATIVE_DOUBLE, 2, dims, buf, 1);
-    free(buf);
-    return rc;
-}
-
-static int read_series(hid_t g, struct dem_run *r, size_t n)
-{
-    double *buf = malloc((n ? n : 1) * N_OBS_FIELDS * sizeof *buf);
-    r->obs = malloc((n ? n : 1) * sizeof *r->obs);
-    if (!buf || !r->obs || h5io_read(g, "series", H5T_NATIVE_DOUBLE, n * N_OBS_FIELDS, buf)) {
-        free(buf);
-        return -1;
-    }
-    for (size_t i = 0; i < n; i++) {
-        const double *b = buf + i * N_OBS_FIELDS;
-        r->obs[i] = (struct dem_observation){(uint64_t)b[0], b[1], b[2],  b[3], b[4],
-                                             b[5],           b[6], b[7],  b[8], b[9],
-                                             b[10],          b[11], b[12]};
-    }
-    r->n_obs = r->cap_obs = n;
-    free(buf);
-    return 0;
-}
-
-enum dem_status dem_run_checkpoint(struct dem_run *r, char *err, size_t len)
-{
-    h5io_quiet();
-    char tmp[4200], prev[4200], e[200];
-    snprintf(tmp, sizeof tmp, "%s.tmp", r->checkpoint);
-    snprintf(prev, sizeof prev, "%s.prev", r->checkpoint);
-    /* assembled in memory and written whole (h5io_mem_commit): a full disk fails the write
-     * cleanly and leaves the previous checkpoint as it was */
-    hid_t f = h5io_mem_create();
-    if (f < 0) {
-        snprintf(err, len, "%s: cannot create the checkpoint: %s", tmp, h5io_last_error(e));
-        return DEM_ERR_IO;
-    }
-    size_t tl = dem_scene_format(&r->scene, NULL, 0);
-    char *text = malloc(tl);
-    if (!text) {
-        H5Fclose(f);
-        snprintf(err, len, "checkpoint: out of memory");
-        return DEM_ERR_NOMEM;
-    }
-    dem_scene_format(&r->scene, text, tl);
-    double wall = r->wall_before + dem_monotonic_seconds() - r->wall_start;
-    uint64_t nobs = r->n_obs;
-    double tests[DEM_N_TEST_PHASES * 4];
-    for (int j = 0; j < DEM_N_TEST_PHASES; j++) {
-        tests[4 * j] = r->test[j].next_time;
-        tests[4 * j + 1] = (double)r->test[j].streak;
-        tests[4 * j + 2] = r->test[j].first;
-        tests[4 * j + 3] = r->test[j].rise;
-    }
-    hid_t gs = h5io_group(f, "state"), gr = h5io_group(f, "run");
-    enum dem_status st = gs >= 0 ? dem_world_save_state(r->w, gs, err, len) : DEM_ERR_IO;
-    int bad = st != DEM_OK || gr < 0 || h5io_write_string(f, "scene", text) ||
-              h5io_attr_string(f, "kind", "regolith checkpoint") || h5io_provenance(f) ||
-              h5io_attr_string(f, "program_version", REGOLITH_VERSION) ||
-              h5io_attr_string(f, "output", r->output) ||
-              h5io_attr(f, "a_g", H5T_NATIVE_DOUBLE, &r->d.a_g) ||
-              write_series(gr, r->obs, r->n_obs) ||
-              h5io_attr(gr, "n_obs", H5T_NATIVE_UINT64, &nobs) ||
-              h5io_attr(gr, "n_snap", H5T_NATIVE_UINT64, &r->n_snap) ||
-              h5io_attr(gr, "next_snap_cycle", H5T_NATIVE_DOUBLE, &r->next_snap_cycle) ||
-              h5io_attr(gr, "step0", H5T_NATIVE_UINT64, &r->step0) ||
-              h5io_attr(gr, "planned", H5T_NATIVE_UINT64, &r->planned) ||
-              /* the stop rule the run was started with (--steps N), restored on resume */
-              h5io_attr(gr, "stop_steps", H5T_NATIVE_UINT64, &r->o.steps) ||
-              h5io_attr(gr, "wall_seconds", H5T_NATIVE_DOUBLE, &wall) ||
-              h5io_attr(gr, "bed_depth", H5T_NATIVE_DOUBLE, &r->bed_depth) ||
-              h5io_attr(gr, "bed_surface", H5T_NATIVE_DOUBLE, &r->bed_surface) ||
-              h5io_attr_array(gr, "tests", H5T_NATIVE_DOUBLE, DEM_N_TEST_PHASES * 4, tests);
-    free(text);
-    /* written last: a checkpoint without it is incomplete */
-    int one = 1;
-    if (!bad && h5io_attr(f, "complete", H5T_NATIVE_INT, &one))
-        bad = 1;
-    if (gs >= 0)
-        H5Gclose(gs);
-    if (gr >= 0)
-        H5Gclose(gr);
-    if (bad) {
-        if (st == DEM_OK)
-            snprintf(err, len, "%s: writing the checkpoint failed: %s", tmp,
-                     h5io_last_error(e));
-        H5Fclose(f);
-        return st ? st : DEM_ERR_IO;
-    }
-    char werr[1024];
-    if (h5io_mem_commit(f, tmp, werr, sizeof werr)) {
-        snprintf(err, len, "checkpoint: %s", werr);
-        return DEM_ERR_IO;
-    }
-    /* the previous checkpoint becomes .prev by a hard link, so that a checkpoint is at its
-     * name at every moment (the rename below replaces it atomically); where the file system
-     * has no hard links, by a rename */
-    if (access(r->checkpoint, F_OK) == 0) {
-        remove(prev);
-        if (link(r->checkpoint, prev) && rename(r->checkpoint, prev)) {
-            snprintf(err, len, "%s: cannot keep the previous checkpoint: %s", prev,
-                     strerror(errno));
-            remove(tmp);
-            return DEM_ERR_IO;
-        }
-    }
-    if (rename(tmp, r->checkpoint)) {
-        snprintf(err, len, "%s: cannot rename the checkpoint into place: %s", r->checkpoint,
-                 strerror(errno));
-        return DEM_ERR_IO;
-    }
-    fsync_dir_of(r->checkpoint);
-    r->last_ckpt_wall = dem_monotonic_seconds();
-    r->last_ckpt_step = dem_world_step_count(r->w);
-    r->have_ckpt = 1;
-    r->ckpt_cycle = cycle_of(r, shake_time(r));
-    return DEM_OK;
-}
-
 /* ------------------------------------------------------------------- setting up ----- */
 
 static void set_paths(struct dem_run *r, const char *output, const char *checkpoint)
@@ -464,6 +267,9 @@ static enum dem_status common_init(struct dem_run *r, char *err, size_t len)
         return st;
     r->wall_start = dem_monotonic_seconds();
     r->last_ckpt_wall = r->wall_start;
+    /* --checkpoint-steps counts from here, not from the bed's own steps (a bed poured for
+     * 10^5 steps made the first observation checkpoint) */
+    r->last_ckpt_step = dem_world_step_count(r->w);
     return DEM_OK;
 }
 
@@ -484,6 +290,11 @@ enum dem_status dem_run_create(struct dem_run **out, const struct dem_scene *s, 
     enum dem_status st = dem_scene_derive(s, a_g, &r->d, err, len);
     if (st)
         goto fail;
+    if (o->bed_file) { /* which bed the run starts from, for its run file */
+        if ((st = dem_bed_record_read(o->bed_file, o->bed_material, &r->bed, err, len)))
+            goto fail;
+        r->have_bed = 1;
+    }
     struct dem_config cfg;
     if ((st = run_config(r, &cfg, err, len)))
         goto fail;
@@ -620,33 +431,22 @@ enum dem_status dem_run_resume(struct dem_run **out, const char *checkpoint,
         snprintf(err, len, "%s: %s", checkpoint, lerr);
         goto out;
     }
-    uint64_t nobs = 0, planned = 0;
-    double tests[DEM_N_TEST_PHASES * 4];
+    uint64_t planned = 0, stop_steps = 0;
     st = DEM_ERR_FORMAT;
-    if (h5io_read_attr(gr, "n_obs", H5T_NATIVE_UINT64, &nobs) ||
-        h5io_read_attr(gr, "n_snap", H5T_NATIVE_UINT64, &r->n_snap) ||
-        h5io_read_attr(gr, "next_snap_cycle", H5T_NATIVE_DOUBLE, &r->next_snap_cycle) ||
-        h5io_read_attr(gr, "step0", H5T_NATIVE_UINT64, &r->step0) ||
-        h5io_read_attr(gr, "planned", H5T_NATIVE_UINT64, &planned) ||
-        h5io_read_attr(gr, "wall_seconds", H5T_NATIVE_DOUBLE, &r->wall_before) ||
-        h5io_read_attr(gr, "bed_depth", H5T_NATIVE_DOUBLE, &r->bed_depth) ||
-        h5io_read_attr(gr, "bed_surface", H5T_NATIVE_DOUBLE, &r->bed_surface) ||
-        h5io_read_attr_n(gr, "tests", H5T_NATIVE_DOUBLE, 4 * DEM_N_TEST_PHASES, tests) ||
-        read_series(gr, r, (size_t)nobs)) {
+    if (dem_run_load_record(r, gr, &planned, &stop_steps)) {
         snprintf(err, len, "%s: the checkpoint's run record is incomplete or fails its checksum",
                  checkpoint);
         goto out;
     }
-    for (int j = 0; j < DEM_N_TEST_PHASES; j++)
-        r->test[j] = (struct phase_test){tests[4 * j], (uint64_t)tests[4 * j + 1],
-                                         tests[4 * j + 2], tests[4 * j + 3]};
+    if (!r->have_bed && o->bed_file) { /* a checkpoint from before the record */
+        if ((st = dem_bed_record_read(o->bed_file, o->bed_material, &r->bed, err, len)))
+            goto out;
+        r->have_bed = 1;
+    }
     if ((st = common_init(r, err, len)))
         goto out;
     if (!(o->cycles > 0) && !o->steps) {
         /* the stop rule the run was started with: --steps N (absent in older checkpoints) */
-        uint64_t stop_steps = 0;
-        if (h5io_read_attr(gr, "stop_steps", H5T_NATIVE_UINT64, &stop_steps))
-            stop_steps = 0;
         r->o.steps = stop_steps;
         r->planned = planned;
     }
@@ -709,11 +509,6 @@ const struct dem_world *dem_run_world(const struct dem_run *r)
     return r->w;
 }
 
-const struct dem_run_options *dem_run_options_of(const struct dem_run *r)
-{
-    return &r->o;
-}
-
 const char *dem_run_checkpoint_path(const struct dem_run *r)
 {
     return r->checkpoint;
@@ -759,6 +554,91 @@ static void append_resume_hint(const struct dem_run *r, char *err, size_t len)
                     r->ckpt_cycle, r->checkpoint, r->checkpoint);
     else
         append_note(err, len, "; no checkpoint of this run was written yet");
+}
+
+/* ------------------------------------------------------------------- the run file ----- */
+
+/* Snapshot k from the spool: its step and time, and one element's rows. */
+static int spool_frame(void *ctx, uint64_t k, enum dem_runfile_element which, int64_t *step,
+                       double *time, double (*rows)[3])
+{
+    struct dem_run *r = ctx;
+    size_t n = r->w->p.n;
+    long off = (long)(k * snap_record_size(r));
+    double head[2];
+    if (fseek(r->spool, off, SEEK_SET) || fread(head, sizeof head, 1, r->spool) != 1 ||
+        fseek(r->spool, off + (long)(sizeof head + (size_t)which * 3 * n * sizeof(double)),
+              SEEK_SET) ||
+        fread(rows, 3 * sizeof(double), n, r->spool) != n)
+        return -1;
+    *step = (int64_t)head[0];
+    *time = head[1];
+    return 0;
+}
+
+/* The run file (dem_runfile_write) of everything the run has. */
+static enum dem_status write_run_file(struct dem_run *r, char *err, size_t len)
+{
+    if (fflush(r->spool)) {
+        snprintf(err, len, "%s: cannot write the snapshot spool: %s", r->spool_path,
+                 strerror(errno));
+        return DEM_ERR_IO;
+    }
+    struct dem_run_summary sm;
+    dem_run_get_summary(r, &sm);
+    struct dem_runfile_content c = {
+        .scene = &r->scene, .derived = &r->d, .particles = dem_world_particles(r->w),
+        .obs = r->obs, .n_obs = r->n_obs, .n_snapshots = r->n_snap, .frame = spool_frame,
+        .frame_ctx = r, .summary = &sm, .bed = r->have_bed ? &r->bed : NULL};
+    return dem_runfile_write(r->output, &c, err, len);
+}
+
+/* The run file of a finished run; then the run is safe in it, and the spool and checkpoints
+ * are no longer needed. */
+static enum dem_status write_output(struct dem_run *r, char *err, size_t len)
+{
+    enum dem_status st = write_run_file(r, err, len);
+    if (st)
+        return st;
+    remove(r->spool_path);
+    char ck[4200];
+    snprintf(ck, sizeof ck, "%s", r->checkpoint);
+    remove(ck);
+    size_t cl = strlen(ck);
+    strncat(ck, ".prev", sizeof ck - cl - 1);
+    remove(ck);
+    ck[cl] = 0; /* a checkpoint write that was killed half-way leaves its temporary file */
+    strncat(ck, ".tmp", sizeof ck - cl - 1);
+    remove(ck);
+    return DEM_OK;
+}
+
+/* The engine stopped the run with an error (a fatal overlap, a non-finite particle): the run
+ * file is written with what the run had, the state at the error (possibly part-way into the
+ * failed step, dem_world_advance) as its last observation and, when snapshots are on, its
+ * last snapshot; stopped_by is "error: " and the engine's message. The last checkpoint and
+ * the spool it needs are kept (resuming it repeats the run up to the error); without a
+ * checkpoint the spool goes, the run file holding its snapshots. Returns the engine's status
+ * with the message in err. */
+static enum dem_status stop_on_error(struct dem_run *r, enum dem_status st, char *err, size_t len)
+{
+    char msg[DEM_ERRLEN], werr[1024] = "";
+    snprintf(msg, sizeof msg, "%s", dem_world_error(r->w));
+    snprintf(r->stopped_by, sizeof r->stopped_by, DEM_STOPPED_BY_ERROR "%s", msg);
+    snprintf(err, len, "%s", msg);
+    if (record(r, r->scene.output.snapshot_every > 0, werr, sizeof werr) ||
+        write_run_file(r, werr, sizeof werr)) {
+        append_note(err, len, "; the run file could not be written either (%s)", werr);
+        append_resume_hint(r, err, len);
+        return st;
+    }
+    append_note(err, len, "; the run up to this error is in %s", r->output);
+    if (r->have_ckpt && access(r->checkpoint, R_OK) == 0)
+        append_note(err, len, ", its last checkpoint (cycle %.2f) in %s", r->ckpt_cycle,
+                    r->checkpoint);
+    else
+        remove(r->spool_path);
+    return st;
 }
 
 /* --------------------------------------------------------------------- the loop ----- */
@@ -815,10 +695,8 @@ enum dem_status dem_run_execute(struct dem_run *r, char *err, size_t len)
             break;
         }
         uint64_t n = chunk_steps(r, done, K, every);
-        if ((st = dem_world_advance(r->w, n))) {
-            snprintf(err, len, "%s", dem_world_error(r->w));
-            return st;
-        }
+        if ((st = dem_world_advance(r->w, n)))
+            return stop_on_error(r, st, err, len);
         done += n;
         run_tests(r);
         double cyc = cycle_of(r, shake_time(r));
@@ -876,7 +754,7 @@ enum dem_status dem_run_execute(struct dem_run *r, char *err, size_t len)
      * the file. Its failure alone is not fatal (the file may still fit). */
     char cerr[1024] = "";
     enum dem_status cst = dem_run_checkpoint(r, cerr, sizeof cerr);
-    st = dem_run_write_output(r, err, len);
+    st = write_output(r, err, len);
     if (st && cst == DEM_OK)
         append_note(err, len, "; the finished run is kept in its checkpoint: free some space "
                               "and run regolith run --resume %s to write the file",
@@ -888,37 +766,7 @@ enum dem_status dem_run_execute(struct dem_run *r, char *err, size_t len)
     return st;
 }
 
-/* Accessors for output.c */
-
-const struct dem_scene *dem_run_scene(const struct dem_run *r)
-{
-    return &r->scene;
-}
-
-const struct dem_scene_derived *dem_run_derived(const struct dem_run *r)
-{
-    return &r->d;
-}
-
-const struct dem_observation *dem_run_series(const struct dem_run *r, size_t *n)
-{
-    *n = r->n_obs;
-    return r->obs;
-}
-
-FILE *dem_run_spool(const struct dem_run *r, uint64_t *n_snap, size_t *record_size)
-{
-    *n_snap = r->n_snap;
-    *record_size = snap_record_size(r);
-    return r->spool;
-}
-
 const char *dem_run_output_path(const struct dem_run *r)
 {
     return r->output;
-}
-
-const char *dem_run_spool_path(const struct dem_run *r)
-{
-    return r->spool_path;
 }
