@@ -217,11 +217,62 @@ DEM_LAW int64_t dem_law_cylinder_out(double rho, double radius, double s)
     return (rho <= radius - s) | (rho == 0);
 }
 
+/* Bowl of centre o, radius R, axis a (up) and rim plane at height cap above o: the inside of
+ * the sphere up to the rim, continued above the rim by a vertical cylinder of the rim's radius
+ * r_rim = sqrt(R^2 - cap^2) (so the bowl, like every container, is infinitely tall; a bed
+ * thrown above the rim falls back inside it). For cap >= R the sphere is closed (no rim, no
+ * cylinder). The surface has three pieces and the contact is with the nearest point of their
+ * union, one contact, never two:
+ *   cap      the radial projection o + R n of x, n = (x - o)/|x - o|, where n.a R <= cap;
+ *            distance R - |x - o|
+ *   cylinder x's own projection onto the cylinder, where (x - o).a >= cap; distance r_rim - rho
+ *            (rho = distance of x from the axis)
+ *   rim      the circle where they meet, nearest point o + cap a + r_rim p/rho (p = x's part
+ *            perpendicular to the axis); distance |that point - x|
+ * A piece's own nearest point is never farther than the rim (the rim lies on it), so the rim
+ * wins only where neither projection is on its piece: under the lip of a bowl deeper than a
+ * hemisphere (cap > 0). Ties go to the cap, then the cylinder. At the hemisphere (cap = 0,
+ * r_rim = R exactly) the two pieces meet with the same tangent plane, and the rule is simply:
+ * below the centre the sphere, at or above it the cylinder, with distance R - rho = R - |x - o|
+ * on the seam itself (no gap, no double contact, the normal continuous). */
+DEM_LAW double dem_law_bowl_distance(const double o[3], const double a[3], double radius, double cap,
+                                     const double x[3], double s, struct dem_vec3 *n)
+{
+    double rx = x[0] - o[0], ry = x[1] - o[1], rz = x[2] - o[2];
+    double dist = sqrt(rx * rx + ry * ry + rz * rz);
+    double id = dist == 0 ? 1.0 : dist;
+    *n = (struct dem_vec3){rx / id, ry / id, rz / id};
+    double best = INFINITY;
+    if ((dist != 0) & ((n->x * a[0] + n->y * a[1] + n->z * a[2]) * radius <= cap))
+        best = radius - dist;
+    if (cap < radius) {
+        double ra = rx * a[0] + ry * a[1] + rz * a[2];
+        struct dem_vec3 p = {rx - ra * a[0], ry - ra * a[1], rz - ra * a[2]};
+        double rho = sqrt(p.x * p.x + p.y * p.y + p.z * p.z);
+        if (rho != 0) {
+            double rr = sqrt(radius * radius - cap * cap);
+            struct dem_vec3 u = {p.x / rho, p.y / rho, p.z / rho};
+            if (ra >= cap && rr - rho < best) {
+                best = rr - rho;
+                *n = u;
+            }
+            struct dem_vec3 q = {cap * a[0] + rr * u.x - rx, cap * a[1] + rr * u.y - ry,
+                                 cap * a[2] + rr * u.z - rz};
+            double dq = sqrt(q.x * q.x + q.y * q.y + q.z * q.z);
+            if (dq < best && dq > 0) {
+                best = dq;
+                *n = (struct dem_vec3){q.x / dq, q.y / dq, q.z / dq};
+            }
+        }
+    }
+    return best < s ? best : INFINITY;
+}
+
 /* The distance from the centre x of a sphere of radius s to the closest point of the wall
  * (kind, origin o with the motion offset, unit normal or axis a, radius, cap height), and the
  * unit normal n from the centre towards that point; INFINITY when the sphere is out of reach.
- * Plane: closest point x - dd a. Cylinder: on the radius through x. Bowl (inside of a sphere
- * of centre o, cut where n.a R > cap): on the radius through x. */
+ * Plane: closest point x - dd a. Cylinder: on the radius through x. Bowl: the nearest point of
+ * its cap, rim and the cylinder above the rim (dem_law_bowl_distance). */
 DEM_LAW double dem_law_wall_distance(enum dem_wall_kind kind, const double o[3], const double a[3],
                                      double radius, double cap, const double x[3], double s,
                                      struct dem_vec3 *n)
@@ -238,13 +289,7 @@ DEM_LAW double dem_law_wall_distance(enum dem_wall_kind kind, const double o[3],
         *n = (struct dem_vec3){p.x / irho, p.y / irho, p.z / irho};
         return dem_law_cylinder_out(rho, radius, s) ? INFINITY : radius - rho;
     }
-    double rx = x[0] - o[0], ry = x[1] - o[1], rz = x[2] - o[2];
-    double dist = sqrt(rx * rx + ry * ry + rz * rz);
-    double id = dist == 0 ? 1.0 : dist;
-    *n = (struct dem_vec3){rx / id, ry / id, rz / id};
-    int out = (dist <= radius - s) | (dist == 0) |
-              ((n->x * a[0] + n->y * a[1] + n->z * a[2]) * radius > cap);
-    return out ? INFINITY : radius - dist;
+    return dem_law_bowl_distance(o, a, radius, cap, x, s, n);
 }
 
 /* ---- the law ------------------------------------------------------------------------------ */

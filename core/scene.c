@@ -73,7 +73,8 @@ static const struct key_desc keys[] = {
     U("scene", "seed", seed, "1", 0, 1.8e19, "random seed of the pour and of gravity jolts"),
 
     EB("container", "kind", container.kind, "cylinder", container_names,
-      "cylinder, box, bowl or floor; all have a floor at z = 0 and are infinitely tall"),
+      "cylinder, box, bowl or floor; all have a floor at z = 0 (the bowl: its lowest point) and "
+      "are infinitely tall (the bowl continues above its rim as a cylinder of the rim's radius)"),
     D("container", "radius", container.radius, "cm", "5", 0, INF, LO_OPEN | BED,
       "cylinder radius (M14: 10 cm across)"),
     D("container", "size_x", container.size_x, "cm", "12", 0, INF, LO_OPEN | BED,
@@ -83,7 +84,8 @@ static const struct key_desc keys[] = {
     D("container", "bowl_radius", container.bowl_radius, "cm", "20", 0, INF, LO_OPEN | BED,
       "bowl: radius of the spherical cap (its lowest point is the floor)"),
     D("container", "bowl_cap", container.bowl_cap, "cm", "0", -INF, INF, BED,
-      "bowl: rim height above the sphere's centre (0 = hemisphere)"),
+      "bowl: rim height above the sphere's centre (0 = hemisphere); above the rim the wall is "
+      "a vertical cylinder of the rim's radius"),
 
     MAT("material", material),
     MAT("wall_material", wall_material),

@@ -2,7 +2,10 @@
  * Walls and their motion laws. Walls use the particle contact law with infinite mass and
  * radius (S12 Appendix): the contact point Q is the closest point of the wall's surface to the
  * particle centre, the normal points from the centre towards Q, the lever is |Q - x| and the
- * reduced mass is the particle's. The wall's velocity enters the relative velocity.
+ * reduced mass is the particle's. The wall's velocity enters the relative velocity. The
+ * closest points themselves (plane, cylinder, and the bowl: spherical cap, rim circle and the
+ * cylinder above the rim) are computed in contact_law.h (dem_law_wall_distance), the one copy
+ * the kernels and the diagnostics share.
  *
  * Motion (S12 Appendix; M14 sec. 2.2): offset(t) = A(t) sin(omega t + phase) d, with
  * A(t) = A min(1, t / (N T)) for an amplitude ramp over N cycles of period T = 2 pi / omega, and
@@ -53,6 +56,10 @@ enum dem_status dem_wall_validate(const struct dem_wall *wl, size_t index, size_
     if (wl->kind != DEM_WALL_PLANE && !(wl->radius > 0))
         return dem_set_error(err, DEM_ERR_INVALID, "walls[%zu]: radius must be > 0, got %g",
                              index, wl->radius);
+    if (wl->kind == DEM_WALL_BOWL && !(wl->cap > -wl->radius))
+        return dem_set_error(err, DEM_ERR_INVALID,
+                             "walls[%zu]: bowl rim height cap must be > -radius (%g), got %g",
+                             index, -wl->radius, wl->cap);
     if (wl->material < 0 || (size_t)wl->material >= n_materials)
         return dem_set_error(err, DEM_ERR_INVALID,
                              "walls[%zu]: material %d does not exist (%zu defined)", index,

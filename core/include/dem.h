@@ -88,7 +88,9 @@ double dem_damping_coefficient(double eps, double k, double reduced_mass);
 enum dem_wall_kind {
     DEM_WALL_PLANE,    /* infinite plane; particles on the side `normal` points to */
     DEM_WALL_CYLINDER, /* inner surface of an infinite cylinder along `normal` */
-    DEM_WALL_BOWL,     /* inner surface of a sphere, only where (Q - point).normal <= cap */
+    DEM_WALL_BOWL,     /* inner surface of a sphere up to the rim plane (Q - point).normal = cap,
+                          continued above it by a cylinder of the rim's radius
+                          sqrt(radius^2 - cap^2) (cap >= radius: a closed sphere) */
 };
 
 enum dem_motion_kind {
@@ -110,7 +112,7 @@ struct dem_wall {
     double point[3];  /* plane: a point on it; cylinder: a point on the axis; bowl: centre [cm] */
     double normal[3]; /* plane: unit normal into the domain; cylinder: axis; bowl: cap axis (up) */
     double radius;    /* cylinder and bowl radius [cm] */
-    double cap;       /* bowl: contact only where (Q - point).normal <= cap [cm] */
+    double cap;       /* bowl: rim height above the centre along normal, > -radius [cm] */
     int material;     /* index into dem_config.materials */
     struct dem_motion motion;
 };

@@ -16,6 +16,7 @@ core_tests = {
   'disk_full' : 60,
   'bed_inputs' : 30,
   'scene_inputs' : 30,
+  'bowl' : 120,
 }
 foreach name, timeout : core_tests
   exe = executable('test_core_' + name, 'test_' + name + '.c',
