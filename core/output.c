@@ -28,11 +28,11 @@ static const char *const obs_names[] = {
     NULL,           "time_",         "cycle",           "phase",
     "container_z",  "container_vz",  "intruder_z",      "median_small_z",
     "surfaced",     "kinetic_energy", "max_overlap_ratio", "top_layer_z",
-    "bottom_layer_z"};
+    "bottom_layer_z", "local_surface_z"};
 /* Unit strings of the H5MD units module (factors separated by spaces, signed powers); a
  * dimensionless element carries no unit (NULL). The energy is in erg = g cm+2 s-2. */
 static const char *const obs_units[] = {NULL, "s",  NULL, "rad", "cm",         "cm s-1", "cm",
-                                        "cm", NULL, "g cm+2 s-2", NULL, "cm", "cm"};
+                                        "cm", NULL, "g cm+2 s-2", NULL, "cm", "cm", "cm"};
 
 static int write_unit(hid_t parent, const char *name, const char *unit)
 {
@@ -46,8 +46,9 @@ static int write_unit(hid_t parent, const char *name, const char *unit)
     return rc;
 }
 
-/* /observables/<name>/{step, time, value} from the series. */
-static int write_observables(hid_t file, const struct dem_observation *o, size_t n)
+/* /observables/<name>/{step, time, value} from the series; local_surface_z only with
+ * [stop] surface_rule = local. */
+static int write_observables(hid_t file, const struct dem_observation *o, size_t n, int local)
 {
     hid_t g = h5io_group(file, "observables");
     if (g < 0)
@@ -60,9 +61,9 @@ static int write_observables(hid_t file, const struct dem_observation *o, size_t
         time[i] = o[i].time;
     }
     hsize_t dn = n;
-    for (int f = 2; f < 13 && !bad; f++) {
+    for (int f = 2; f < 13 + local && !bad; f++) {
         for (size_t i = 0; i < n; i++) {
-            const double row[13] = {0,
+            const double row[14] = {0,
                                     o[i].time,
                                     o[i].cycle,
                                     o[i].phase,
@@ -74,7 +75,8 @@ static int write_observables(hid_t file, const struct dem_observation *o, size_t
                                     o[i].kinetic_energy,
                                     o[i].max_overlap_ratio,
                                     o[i].top_layer_z,
-                                    o[i].bottom_layer_z};
+                                    o[i].bottom_layer_z,
+                                    o[i].local_surface_z};
             val[i] = row[f];
         }
         hid_t og = h5io_group(g, obs_names[f]);
@@ -579,7 +581,8 @@ enum dem_status dem_run_write_output(struct dem_run *r, char *err, size_t len)
     int bad = write_h5md_header(f) || write_particles(f, w, spool, n_snap, record) ||
               write_frame_views(f, "position", n_snap, w->p.n) ||
               write_frame_views(f, "velocity", n_snap, w->p.n) ||
-              write_observables(f, obs, n_obs) ||
+              write_observables(f, obs, n_obs,
+                                dem_run_scene(r)->stop.surface_rule == DEM_SURFACE_LOCAL) ||
               write_parameters(f, dem_run_scene(r), dem_run_derived(r)) ||
               write_summary(f, &sm);
     const struct dem_run_options *ro = dem_run_options_of(r);

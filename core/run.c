@@ -10,6 +10,8 @@
  * fixed container phase ([stop] test_phase), and also at the three phases a quarter, half and
  * three quarters of a cycle later, to show the rise cycle does not hinge on the phase chosen.
  * The rise cycle is omega t / 2 pi at the first test that holds for [stop] persist cycles.
+ * [stop] surface_rule = local replaces z_l > 2 z_s by z_l > h_loc, the local free surface above
+ * the intruder (local_surface below; for curved floors, where 2 z_s is not the surface).
  *
  * Never lose a run: snapshots go to an append-only spool file as they are taken; checkpoints
  * (world state with contact history and RNG, the time series so far, the spool length and the
@@ -107,6 +109,60 @@ static void heights(struct dem_run *r, double floor_z, double *zl, double *zs, d
     *bottom = dem_median(r->scratch, mb);
 }
 
+/* The local free-surface height above the intruder, relative to the floor ([stop] surface_rule
+ * = local, enum dem_surface_rule): the small spheres whose centres lie within a horizontal
+ * distance r_l + d_s of the intruder's centre form its column (its own cross-section and one
+ * small diameter around it: a few tens of spheres per layer, so the column's top is the bed's
+ * top there, not a neighbour's heap); h_loc is the third-highest top z_i + r_i among them. The
+ * third, not the highest, so one or two spheres still in flight above the bed do not set the
+ * surface; with fewer than three in the column the lowest of them, with none 0 (nothing above
+ * or beside the intruder). On a flat floor with a level bed h_loc is the bed's top, about
+ * 2 median z_s (M14's depth), so both rules ask the same question; in a bowl 2 median z_s lies
+ * above the real surface (8.2 cm against ~7 cm for bowl.ini), h_loc does not. NAN without an
+ * intruder. */
+static double local_surface(const struct dem_run *r, double floor_z)
+{
+    const struct dem_particles *p = &r->w->p;
+    size_t li = p->n;
+    for (size_t i = 0; i < p->n && li == p->n; i++)
+        if (p->tags[i] & DEM_TAG_INTRUDER)
+            li = i;
+    if (li == p->n)
+        return NAN;
+    double reach = p->x[li][3] + r->scene.particles.diameter, reach2 = reach * reach;
+    double top[3] = {-INFINITY, -INFINITY, -INFINITY}; /* the three highest, descending */
+    size_t m = 0;
+    for (size_t i = 0; i < p->n; i++) {
+        if (i == li)
+            continue;
+        double dx = p->x[i][0] - p->x[li][0], dy = p->x[i][1] - p->x[li][1];
+        if (dx * dx + dy * dy > reach2)
+            continue;
+        double h = p->x[i][2] + p->x[i][3] - floor_z;
+        m++;
+        if (h > top[2]) {
+            top[2] = h;
+            if (top[2] > top[1]) {
+                double t = top[1];
+                top[1] = top[2];
+                top[2] = t;
+            }
+            if (top[1] > top[0]) {
+                double t = top[0];
+                top[0] = top[1];
+                top[1] = t;
+            }
+        }
+    }
+    return m == 0 ? 0.0 : top[m < 3 ? m - 1 : 2];
+}
+
+/* The scene's surfacing test on heights above the floor (h_loc: local_surface's value). */
+static int surfaced_test(const struct dem_run *r, double zl, double zs, double h_loc)
+{
+    return r->scene.stop.surface_rule == DEM_SURFACE_LOCAL ? zl > h_loc : zl > 2 * zs;
+}
+
 static void observe(struct dem_run *r, struct dem_observation *o)
 {
     struct dem_world *w = r->w;
@@ -121,7 +177,9 @@ static void observe(struct dem_run *r, struct dem_observation *o)
     o->container_z = off[2];
     o->container_vz = vel[2];
     heights(r, off[2], &o->intruder_z, &o->median_small_z, &o->top_layer_z, &o->bottom_layer_z);
-    o->surfaced = o->intruder_z > 2 * o->median_small_z ? 1 : 0;
+    o->local_surface_z =
+        r->scene.stop.surface_rule == DEM_SURFACE_LOCAL ? local_surface(r, off[2]) : NAN;
+    o->surfaced = surfaced_test(r, o->intruder_z, o->median_small_z, o->local_surface_z) ? 1 : 0;
     struct dem_diagnostics d;
     dem_world_diagnostics(w, &d);
     o->kinetic_energy = d.kinetic_energy;
@@ -214,7 +272,9 @@ static void run_tests(struct dem_run *r)
         double off[3], vel[3], zl, zs, top, bot;
         dem_world_wall_state(r->w, 0, off, vel);
         heights(r, off[2], &zl, &zs, &top, &bot);
-        if (zl > 2 * zs) {
+        double h_loc =
+            r->scene.stop.surface_rule == DEM_SURFACE_LOCAL ? local_surface(r, off[2]) : NAN;
+        if (surfaced_test(r, zl, zs, h_loc)) {
             if (!pt->streak)
                 pt->first = cycle_of(r, t);
             pt->streak++;
@@ -259,7 +319,9 @@ static void fsync_dir_of(const char *path)
     fsync_path(dir);
 }
 
-static int write_series(hid_t g, const struct dem_observation *obs, size_t n)
+/* The checkpoint's time series: "series" [n][N_OBS_FIELDS], and with the local surfacing rule
+ * "local_surface" [n] (absent otherwise, so the checkpoints of every other run are unchanged). */
+static int write_series(hid_t g, const struct dem_observation *obs, size_t n, int local)
 {
     double *buf = malloc((n ? n : 1) * N_OBS_FIELDS * sizeof *buf);
     if (!buf)
@@ -277,11 +339,17 @@ static int write_series(hid_t g, const struct dem_observation *obs, size_t n)
     }
     hsize_t dims[2] = {n, N_OBS_FIELDS};
     int rc = h5io_write(g, "series", H5T_NATIVE_DOUBLE, 2, dims, buf, 1);
+    if (!rc && local) {
+        for (size_t i = 0; i < n; i++)
+            buf[i] = obs[i].local_surface_z;
+        hsize_t d1 = n;
+        rc = h5io_write(g, "local_surface", H5T_NATIVE_DOUBLE, 1, &d1, buf, 1);
+    }
     free(buf);
     return rc;
 }
 
-static int read_series(hid_t g, struct dem_run *r, size_t n)
+static int read_series(hid_t g, struct dem_run *r, size_t n, int local)
 {
     double *buf = malloc((n ? n : 1) * N_OBS_FIELDS * sizeof *buf);
     r->obs = malloc((n ? n : 1) * sizeof *r->obs);
@@ -293,7 +361,15 @@ static int read_series(hid_t g, struct dem_run *r, size_t n)
         const double *b = buf + i * N_OBS_FIELDS;
         r->obs[i] = (struct dem_observation){(uint64_t)b[0], b[1], b[2],  b[3], b[4],
                                              b[5],           b[6], b[7],  b[8], b[9],
-                                             b[10],          b[11], b[12]};
+                                             b[10],          b[11], b[12], NAN};
+    }
+    if (local) {
+        if (h5io_read(g, "local_surface", H5T_NATIVE_DOUBLE, n, buf)) {
+            free(buf);
+            return -1;
+        }
+        for (size_t i = 0; i < n; i++)
+            r->obs[i].local_surface_z = buf[i];
     }
     r->n_obs = r->cap_obs = n;
     free(buf);
@@ -337,7 +413,8 @@ enum dem_status dem_run_checkpoint(struct dem_run *r, char *err, size_t len)
               h5io_attr_string(f, "program_version", REGOLITH_VERSION) ||
               h5io_attr_string(f, "output", r->output) ||
               h5io_attr(f, "a_g", H5T_NATIVE_DOUBLE, &r->d.a_g) ||
-              write_series(gr, r->obs, r->n_obs) ||
+              write_series(gr, r->obs, r->n_obs,
+                           r->scene.stop.surface_rule == DEM_SURFACE_LOCAL) ||
               h5io_attr(gr, "n_obs", H5T_NATIVE_UINT64, &nobs) ||
               h5io_attr(gr, "n_snap", H5T_NATIVE_UINT64, &r->n_snap) ||
               h5io_attr(gr, "next_snap_cycle", H5T_NATIVE_DOUBLE, &r->next_snap_cycle) ||
@@ -632,7 +709,7 @@ enum dem_status dem_run_resume(struct dem_run **out, const char *checkpoint,
         h5io_read_attr(gr, "bed_depth", H5T_NATIVE_DOUBLE, &r->bed_depth) ||
         h5io_read_attr(gr, "bed_surface", H5T_NATIVE_DOUBLE, &r->bed_surface) ||
         h5io_read_attr_n(gr, "tests", H5T_NATIVE_DOUBLE, 4 * DEM_N_TEST_PHASES, tests) ||
-        read_series(gr, r, (size_t)nobs)) {
+        read_series(gr, r, (size_t)nobs, r->scene.stop.surface_rule == DEM_SURFACE_LOCAL)) {
         snprintf(err, len, "%s: the checkpoint's run record is incomplete or fails its checksum",
                  checkpoint);
         goto out;

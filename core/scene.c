@@ -40,6 +40,7 @@ struct key_desc {
 };
 
 static const char *const container_names[] = {"cylinder", "box", "bowl", "floor", NULL};
+static const char *const surface_rule_names[] = {"median", "local", NULL};
 static const char *const gravity_names[] = {"vector", "body", "schedule", "jolt-vertical",
                                             "jolt-random", NULL};
 
@@ -170,11 +171,15 @@ static const struct key_desc keys[] = {
     D("stop", "cycles", stop.cycles, "cycles", "150", 0, INF, LO_OPEN,
       "length of the shaking run (M14: 150)"),
     B("stop", "on_surface", stop.on_surface, "false",
-      "stop as soon as the intruder has surfaced (z_l > 2 median z_s)"),
+      "stop as soon as the intruder has surfaced (the surface_rule test)"),
     U("stop", "persist", stop.persist, "1", 1, 1e6,
       "cycles in a row the surfacing test must hold"),
     D("stop", "test_phase", stop.test_phase, "rad", "4.71238898038469", -INF, INF, 0,
       "container phase of the once-per-cycle surfacing test (3 pi/2: floor at its lowest)"),
+    E("stop", "surface_rule", stop.surface_rule, "median", surface_rule_names,
+      "surfaced means: median = z_l > 2 median z_s (M14); local = z_l above the local free "
+      "surface, the third-highest small-sphere top within r_l + d_s of the intruder's axis "
+      "(curved floors: bowl)"),
 };
 
 #define N_KEYS (sizeof keys / sizeof keys[0])
@@ -480,6 +485,10 @@ size_t dem_scene_format(const struct dem_scene *s, char *buf, size_t len)
         /* a dimensional amplitude or frequency replaces its ratio: write only the one in force */
         if ((k->offset == OFF(shaking.amplitude_ratio) && s->shaking.amplitude > 0) ||
             (k->offset == OFF(shaking.omega_ratio) && s->shaking.omega > 0))
+            continue;
+        /* written only when not the default, so every scene text (and sweep run id) from
+         * before the key existed stays the same */
+        if (k->offset == OFF(stop.surface_rule) && s->stop.surface_rule == DEM_SURFACE_MEDIAN)
             continue;
         if (!sec || strcmp(sec, k->section)) {
             n = snprintf(buf ? buf + (used < len ? used : len) : NULL,

@@ -51,6 +51,7 @@ void sp_run_result_free(struct sp_run_result *r)
     free(r->cycle);
     free(r->zl);
     free(r->zs);
+    free(r->h_loc);
     free(r->s_cycle);
     free(r->s_zl);
     free(r->s_zs);
@@ -63,13 +64,15 @@ static void rise_options(const struct dem_scene *s, struct scaling_rise_options 
     o->sample_phase = ph < 0 ? ph + 2 * M_PI : ph;
     o->n_persist = (unsigned)(s->stop.persist ? s->stop.persist : 1);
     o->final_cycle = (long)floor(s->stop.cycles);
+    o->surface_rule = s->stop.surface_rule == DEM_SURFACE_LOCAL ? SCALING_SURFACE_LOCAL
+                                                                : SCALING_SURFACE_MEDIAN;
 }
 
 static void series_of(const struct sp_run_result *r, struct scaling_series *s)
 {
     *s = (struct scaling_series){.n = r->n, .time = r->time, .cycle = r->cycle,
                                  .intruder_z = r->zl, .median_small_z = r->zs,
-                                 .omega = r->omega};
+                                 .omega = r->omega, .surface_z = r->h_loc};
 }
 
 void sp_read_run(const struct sp_job *j, struct sp_run_result *r)
@@ -104,8 +107,12 @@ void sp_read_run(const struct sp_job *j, struct sp_run_result *r)
     r->cycle = read_vec(f, "/observables/cycle/value", &n2);
     r->zl = read_vec(f, "/observables/intruder_z/value", &n3);
     r->zs = read_vec(f, "/observables/median_small_z/value", &n4);
+    size_t n5 = n4;
+    if (j->scene.stop.surface_rule == DEM_SURFACE_LOCAL) /* the local surfacing rule's h_loc */
+        r->h_loc = read_vec(f, "/observables/local_surface_z/value", &n5);
     H5Fclose(f);
-    if (!r->time || !r->cycle || !r->zl || !r->zs || n1 != n2 || n2 != n3 || n3 != n4) {
+    if (!r->time || !r->cycle || !r->zl || !r->zs || n1 != n2 || n2 != n3 || n3 != n4 ||
+        n4 != n5 || (j->scene.stop.surface_rule == DEM_SURFACE_LOCAL && !r->h_loc)) {
         snprintf(r->error, sizeof r->error, "%.200s: observables missing or of unequal length",
                  j->out_path);
         return;

@@ -115,6 +115,7 @@ struct sp_run_result {
     char stopped_by[32];
     size_t n;                   /* full series */
     double *time, *cycle, *zl, *zs;
+    double *h_loc;              /* local_surface_z, with [stop] surface_rule = local; else NULL */
     size_t n_strobe;            /* once per cycle at the test phase */
     double *s_cycle, *s_zl, *s_zs;
 };

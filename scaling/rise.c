@@ -12,7 +12,12 @@
  *   rise time                      T = k_rise · 2π/ω                          (D6)
  *   rise speed                     v = 2 z̄_s(c_{k_rise}) / T                   (D6)
  *   final height                   z_l(c_{k_final}) and z_l / (2 z̄_s) there (F1: after 150 cycles)
- * The verdict rule is the one documented at enum scaling_verdict in scaling.h. */
+ * The verdict rule is the one documented at enum scaling_verdict in scaling.h.
+ * With surface_rule = SCALING_SURFACE_LOCAL the test is z_l(c_k) > h_loc(c_k), the series'
+ * local free-surface height sampled the same way, and h_loc replaces 2 z̄_s in the rise speed
+ * and the ratios (a curved floor, where 2 z̄_s is not the surface: enum scaling_surface_rule).
+ * Persistence: first_crossing is the first k whose test holds, rise_cycle the first k that
+ * starts n_persist consecutive ones; both are reported. */
 #include <math.h>
 #include <stdio.h>
 #include <string.h>
@@ -28,6 +33,7 @@ void scaling_rise_options_init(struct scaling_rise_options *options)
     options->n_persist = 1;
     options->first_cycle = 1;
     options->final_cycle = 150;
+    options->surface_rule = SCALING_SURFACE_MEDIAN;
 }
 
 enum scaling_status scaling_rise_options_check_(const struct scaling_rise_options *o,
@@ -45,6 +51,9 @@ enum scaling_status scaling_rise_options_check_(const struct scaling_rise_option
     if (o->first_cycle < 1)
         return scaling_fail_(err, SCALING_ERR_INVALID, "first_cycle must be >= 1, got %ld",
                              o->first_cycle);
+    if (o->surface_rule != SCALING_SURFACE_MEDIAN && o->surface_rule != SCALING_SURFACE_LOCAL)
+        return scaling_fail_(err, SCALING_ERR_INVALID, "surface_rule must be MEDIAN or LOCAL, got %d",
+                             (int)o->surface_rule);
     if (o->final_cycle < 0)
         return scaling_fail_(err, SCALING_ERR_INVALID,
                              "final_cycle must be >= 0 (0 = last sampled), got %ld",
@@ -112,28 +121,31 @@ const char *scaling_verdict_str(enum scaling_verdict verdict)
 
 static void write_verdict(struct scaling_rise *r, long pending_start)
 {
+    const char *test = r->surface_rule == SCALING_SURFACE_LOCAL ? "z_l > h_loc (local surface)"
+                                                                 : "z_l > 2*median(z_s)";
+    const char *ratio = r->surface_rule == SCALING_SURFACE_LOCAL ? "z_l/h_loc" : "z_l/(2 median z_s)";
     char *t = r->verdict_text;
     size_t cap = sizeof r->verdict_text;
     switch (r->verdict) {
     case SCALING_VERDICT_YES:
         snprintf(t, cap,
-                 "BNE: z_l > 2*median(z_s) from cycle %ld for %u consecutive cycle(s) (sampled at "
+                 "BNE: %s from cycle %ld for %u consecutive cycle(s) (sampled at "
                  "phase %.3g rad, cycles %ld-%ld); rise time %.4g s, rise speed %.4g cm/s",
-                 r->rise_cycle, r->n_persist, r->sample_phase, r->first_sampled, r->last_sampled,
+                 test, r->rise_cycle, r->n_persist, r->sample_phase, r->first_sampled, r->last_sampled,
                  r->rise_time, r->rise_speed);
         break;
     case SCALING_VERDICT_UNDECIDED:
         snprintf(t, cap,
-                 "undecided: z_l > 2*median(z_s) at the last cycle(s) from %ld, fewer than the %u "
+                 "undecided: %s at the last cycle(s) from %ld, fewer than the %u "
                  "required (sampled at phase %.3g rad, cycles %ld-%ld)",
-                 pending_start, r->n_persist, r->sample_phase, r->first_sampled, r->last_sampled);
+                 test, pending_start, r->n_persist, r->sample_phase, r->first_sampled, r->last_sampled);
         break;
     case SCALING_VERDICT_NO:
         snprintf(t, cap,
-                 "no BNE: z_l > 2*median(z_s) never held for %u consecutive cycle(s) (sampled at "
-                 "phase %.3g rad, cycles %ld-%ld; %zu fall-back(s); max z_l/(2 median z_s) = %.3g)",
-                 r->n_persist, r->sample_phase, r->first_sampled, r->last_sampled, r->n_fallbacks,
-                 r->max_ratio);
+                 "no BNE: %s never held for %u consecutive cycle(s) (sampled at "
+                 "phase %.3g rad, cycles %ld-%ld; %zu fall-back(s); max %s = %.3g)",
+                 test, r->n_persist, r->sample_phase, r->first_sampled, r->last_sampled,
+                 r->n_fallbacks, ratio, r->max_ratio);
         break;
     }
 }
@@ -155,21 +167,43 @@ enum scaling_status scaling_rise_measure(const struct scaling_series *series,
     enum scaling_status rc = open_strobe(&st, series, options, err);
     if (rc)
         return rc;
+    /* the local rule reads h_loc with a second reader over the same cycles */
+    const int local = options->surface_rule == SCALING_SURFACE_LOCAL;
+    struct scaling_series hs;
+    struct scaling_strobe_ sth;
+    if (local) {
+        if (!series->surface_z)
+            return scaling_fail_(err, SCALING_ERR_NULL,
+                                 "series: surface_z must not be NULL with the local surface rule");
+        for (size_t i = 0; i < series->n; i++)
+            if (!isfinite(series->surface_z[i]))
+                return scaling_fail_(err, SCALING_ERR_SERIES,
+                                     "series: surface_z[%zu] is not finite", i);
+        hs = *series;
+        hs.median_small_z = series->surface_z;
+        if ((rc = scaling_strobe_init_(&sth, &hs, options->sample_phase, options->max_gap,
+                                       options->first_cycle, err)))
+            return rc;
+    }
+    rise->surface_rule = options->surface_rule;
 
     long final = options->final_cycle == 0 ? st.k_hi : options->final_cycle;
     long run_start = -1;
     unsigned long run_len = 0;
-    double run_zl = 0, run_zs = 0;
+    double run_zl = 0, run_zs = 0, run_thr = 0;
     rise->sample_phase = options->sample_phase;
     rise->n_persist = options->n_persist;
     rise->first_sampled = st.k_lo;
     rise->last_sampled = st.k_hi;
     rise->max_ratio = -INFINITY;
     for (long k = st.k_lo; k <= st.k_hi; k++) {
-        double zl, zs;
+        double zl, zs, zl_h, thr;
         if ((rc = scaling_strobe_at_(&st, k, &zl, &zs, err)))
             return rc;
-        double ratio = zl / (2.0 * zs);
+        thr = 2.0 * zs;
+        if (local && (rc = scaling_strobe_at_(&sth, k, &zl_h, &thr, err)))
+            return rc;
+        double ratio = zl / thr;
         if (ratio > rise->max_ratio)
             rise->max_ratio = ratio;
         if (k == final) {
@@ -178,12 +212,14 @@ enum scaling_status scaling_rise_measure(const struct scaling_series *series,
             rise->final_intruder_z = zl;
             rise->final_median_small_z = zs;
             rise->final_ratio = ratio;
+            rise->final_threshold = thr;
         }
-        if (zl > 2.0 * zs) {
+        if (zl > thr) {
             if (run_len == 0) {
                 run_start = k;
                 run_zl = zl;
                 run_zs = zs;
+                run_thr = thr;
                 if (rise->first_crossing < 0)
                     rise->first_crossing = k;
             }
@@ -192,6 +228,7 @@ enum scaling_status scaling_rise_measure(const struct scaling_series *series,
                 rise->rise_cycle = run_start;
                 rise->intruder_z_at_rise = run_zl;
                 rise->median_small_z_at_rise = run_zs;
+                rise->threshold_at_rise = run_thr;
             }
         } else {
             if (run_len > 0 && rise->rise_cycle < 0)
@@ -203,7 +240,7 @@ enum scaling_status scaling_rise_measure(const struct scaling_series *series,
     if (rise->rise_cycle >= 0) {
         rise->verdict = SCALING_VERDICT_YES;
         rise->rise_time = (double)rise->rise_cycle * TWO_PI / series->omega;
-        rise->rise_speed = 2.0 * rise->median_small_z_at_rise / rise->rise_time;
+        rise->rise_speed = rise->threshold_at_rise / rise->rise_time;
     } else if (run_len > 0) {
         rise->verdict = SCALING_VERDICT_UNDECIDED;
     } else {

@@ -299,6 +299,17 @@ enum dem_status dem_neighbor_pairs_brute(size_t n, const double (*x)[4], double 
 #define DEM_NAME_LEN 64
 #define DEM_TEXT_LEN 1024
 
+/* The surfacing test ([stop] surface_rule). MEDIAN: z_l > 2 median z_s (M14 sec. 3.1, D5; for
+ * a flat floor and a level bed, 2 median z_s is the bed's depth). LOCAL: z_l > h_loc, the local
+ * free-surface height above the intruder (for a curved floor, where 2 median z_s is not the
+ * surface): among the small spheres whose centres lie within a horizontal distance r_l + d_s of
+ * the intruder's centre, the third-highest top z_i + r_i (fewer than three: the lowest of
+ * them; none: 0), heights above the floor (run.c, local_surface). */
+enum dem_surface_rule {
+    DEM_SURFACE_MEDIAN,
+    DEM_SURFACE_LOCAL,
+};
+
 enum dem_container_kind {
     DEM_CONTAINER_CYLINDER, /* infinitely tall cylinder of `radius` with a floor */
     DEM_CONTAINER_BOX,      /* rectangular box size_x x size_y, infinitely tall, with a floor */
@@ -379,6 +390,7 @@ struct dem_scene {
         int on_surface;           /* stop once the intruder has surfaced */
         uint64_t persist;         /* surfacing must hold this many cycles in a row */
         double test_phase;        /* container phase of the once-per-cycle surfacing test [rad] */
+        enum dem_surface_rule surface_rule; /* what "surfaced" means (DEM_SURFACE_MEDIAN) */
     } stop;
 };
 
@@ -536,11 +548,13 @@ struct dem_observation {
     double container_vz;      /* floor velocity [cm/s] */
     double intruder_z;        /* [cm]; NAN without an intruder */
     double median_small_z;    /* [cm] */
-    double surfaced;          /* 1 when z_l > 2 median z_s, else 0 */
+    double surfaced;          /* 1 when the scene's surfacing test holds (z_l > 2 median z_s,
+                                 or z_l > local_surface_z), else 0 */
     double kinetic_energy;    /* [erg] */
     double max_overlap_ratio; /* overlap / smaller radius */
     double top_layer_z;       /* median height of the initial top layer [cm] */
     double bottom_layer_z;    /* median height of the initial bottom layer [cm] */
+    double local_surface_z;   /* [cm] h_loc (enum dem_surface_rule); NAN unless the rule is LOCAL */
 };
 
 #define DEM_N_TEST_PHASES 4

@@ -71,9 +71,24 @@ struct scaling_series {
     const double *intruder_z;     /* [cm] intruder centre height above the floor, z_l */
     const double *median_small_z; /* [cm] median small-particle height above the floor, z̄_s */
     double omega;                 /* [rad/s] drive angular frequency ω, > 0 */
+    const double *surface_z;      /* [cm] optional (NULL): the local free-surface height h_loc
+                                     above the intruder (a run file's
+                                     /observables/local_surface_z, written with [stop]
+                                     surface_rule = local), finite; needed by
+                                     SCALING_SURFACE_LOCAL */
 };
 
 /* ==== Rise detection ========================================================================== */
+
+/* What "surfaced" means. MEDIAN: z_l > 2 z̄_s (M14 §3.1, D5: on a flat floor with a level bed
+ * 2 z̄_s is the bed's depth). LOCAL: z_l > h_loc, the series' surface_z, the local free surface
+ * above the intruder (core's [stop] surface_rule = local: the third-highest small-sphere top
+ * within r_l + d_s of the intruder's axis), for a curved floor (a bowl), where 2 z̄_s lies
+ * above the real surface. The threshold (2 z̄_s or h_loc) is also the depth in the rise speed. */
+enum scaling_surface_rule {
+    SCALING_SURFACE_MEDIAN = 0,
+    SCALING_SURFACE_LOCAL,
+};
 
 /* How a series is read. Sampling is stroboscopic: the series is evaluated once per cycle k at the
  * fixed drive phase φ, i.e. at the continuous cycle count c_k = k + φ/2π, by linear interpolation
@@ -88,6 +103,7 @@ struct scaling_rise_options {
     long first_cycle;    /* [-] first cycle k considered, >= 1; default 1 */
     long final_cycle;    /* [-] cycle of the "final height"; 0 = the last sampled cycle;
                             default 150 (M14's run length, paper_setup.csv S17) */
+    enum scaling_surface_rule surface_rule; /* the surfacing test; default MEDIAN */
 };
 
 /* Fill *options with the defaults above. */
@@ -114,19 +130,22 @@ struct scaling_rise {
     unsigned n_persist;            /* [cycles] persistence used */
     long first_sampled;            /* [-] first cycle k sampled */
     long last_sampled;             /* [-] last cycle k sampled */
-    long first_crossing;           /* [-] first k with z_l > 2 z̄_s (no persistence), or -1 */
+    long first_crossing;           /* [-] first k whose test holds (no persistence), or -1 */
     long rise_cycle;               /* [-] k_rise, first k of a persistent run, or -1 */
     size_t n_fallbacks;            /* [-] crossings that fell back before the rise was confirmed */
-    double max_ratio;              /* [-] largest z_l / (2 z̄_s) over the sampled cycles */
+    double max_ratio;              /* [-] largest z_l / threshold (2 z̄_s, or h_loc for LOCAL) */
     double intruder_z_at_rise;     /* [cm] z_l at k_rise */
     double median_small_z_at_rise; /* [cm] z̄_s at k_rise */
     double rise_time;              /* [s] k_rise · 2π/ω */
-    double rise_speed;             /* [cm/s] 2 z̄_s(k_rise) / rise_time */
+    double rise_speed;             /* [cm/s] threshold(k_rise) / rise_time (2 z̄_s: D6) */
+    enum scaling_surface_rule surface_rule; /* the surfacing test used */
+    double threshold_at_rise;      /* [cm] the test's surface at k_rise: 2 z̄_s or h_loc */
+    double final_threshold;        /* [cm] the same at final_cycle */
     int has_final;                 /* 1 if final_cycle was sampled, else 0 (fields below are 0) */
     long final_cycle;              /* [-] cycle of the final height */
     double final_intruder_z;       /* [cm] z_l at final_cycle */
     double final_median_small_z;   /* [cm] z̄_s at final_cycle */
-    double final_ratio;            /* [-] z_l / (2 z̄_s) at final_cycle */
+    double final_ratio;            /* [-] z_l / threshold at final_cycle (z_l / (2 z̄_s) for MEDIAN) */
     char verdict_text[256];        /* the verdict and the rule that gave it, in words */
 };
 

@@ -17,6 +17,7 @@ core_tests = {
   'bed_inputs' : 30,
   'scene_inputs' : 30,
   'bowl' : 120,
+  'surface' : 60,
 }
 foreach name, timeout : core_tests
   exe = executable('test_core_' + name, 'test_' + name + '.c',

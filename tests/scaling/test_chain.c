@@ -33,7 +33,7 @@ static void run(double omega, double rise_s, struct scaling_rise *r)
         zs_s[i] = 10.0;
         zl_s[i] = 1.5 + 18.5 * t_s[i] / rise_s;
     }
-    struct scaling_series s = {NS, t_s, c_s, zl_s, zs_s, omega};
+    struct scaling_series s = {NS, t_s, c_s, zl_s, zs_s, omega, NULL};
     struct scaling_rise_options o;
     scaling_rise_options_init(&o);
     o.final_cycle = 0;

@@ -39,7 +39,7 @@ static void fill(struct run *r, double a_g, double c0, double c1, int per_cycle)
         r->zl[i] = zl_of(r->c[i]);
         r->zs[i] = zs_of(r->c[i]);
     }
-    r->s = (struct scaling_series){n, r->t, r->c, r->zl, r->zs, omega};
+    r->s = (struct scaling_series){n, r->t, r->c, r->zl, r->zs, omega, NULL};
 }
 
 static void test_known(void)

@@ -23,7 +23,7 @@ static void run(long rise_at, unsigned persist, struct scaling_rise *r)
         zsv_[i] = 10.0;
         zlv_[i] = (rise_at >= 0 && cyc_[i] >= (double)rise_at - 1e-9) ? 25.0 : 15.0;
     }
-    struct scaling_series s = {N, time_, cyc_, zlv_, zsv_, OMEGA};
+    struct scaling_series s = {N, time_, cyc_, zlv_, zsv_, OMEGA, NULL};
     struct scaling_rise_options o;
     scaling_rise_options_init(&o);
     o.n_persist = persist;

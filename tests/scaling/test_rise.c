@@ -31,7 +31,7 @@ static struct scaling_series make(double c0, double c1, size_t per_cycle, height
         zlv_[i] = zl(cyc_[i]);
         zsv_[i] = zs(cyc_[i]);
     }
-    struct scaling_series s = {n, time_, cyc_, zlv_, zsv_, OMEGA};
+    struct scaling_series s = {n, time_, cyc_, zlv_, zsv_, OMEGA, NULL};
     return s;
 }
 
