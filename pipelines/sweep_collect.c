@@ -21,12 +21,15 @@
 
 #include "sweep_dir.h"
 
+/* rise_cycle_first, rise_cycle_persist: the scaling measure's first cycle k whose surfacing
+ * test holds at the test phase, and the first k starting [stop] persist consecutive ones (whole
+ * cycles; nan when none), under the run's [stop] surface_rule */
 enum { C_SURF, C_RISE0, C_RISE1, C_RISE2, C_RISE3, C_TIME, C_SPEED, C_FINAL, C_DEPTH, C_CYCLES,
-       C_WALL, C_RATE, N_COLS };
+       C_WALL, C_RATE, C_RISE_FIRST, C_RISE_PERSIST, N_COLS };
 static const char *const col_names[N_COLS] = {
     "surfaced", "rise_cycle", "rise_cycle_phase2", "rise_cycle_phase3", "rise_cycle_phase4",
     "rise_time_s", "rise_speed_cm_s", "final_intruder_z_cm", "bed_depth_cm", "cycles_run",
-    "run_time_s", "particle_steps_per_s"};
+    "run_time_s", "particle_steps_per_s", "rise_cycle_first", "rise_cycle_persist"};
 
 static void num(FILE *f, double v)
 {
@@ -108,6 +111,10 @@ int sw_collect(const struct sw_manifest *m, size_t *n_missing, char *why, size_t
         if (res.rise_ok) {
             rises[r] = res.rise;
             measured[r] = 1;
+            if (res.rise.first_crossing >= 0)
+                row[C_RISE_FIRST] = (double)res.rise.first_crossing;
+            if (res.rise.rise_cycle >= 0)
+                row[C_RISE_PERSIST] = (double)res.rise.rise_cycle;
             if (res.rise.verdict == SCALING_VERDICT_YES) {
                 row[C_TIME] = res.rise.rise_time;
                 row[C_SPEED] = res.rise.rise_speed;
