@@ -475,3 +475,25 @@ enum scaling_status scaling_plot_speed_vosc(const char *path, int width, int hei
     c.Y1 = y1 + 4 * ypad;
     return plot_run(path, width, height, draw_vosc, &c, err);
 }
+
+/* ---- for scaling's other plotting files (convection_plot.c): the same guard, frame and
+ * legend, so every PNG of the library is drawn alike (scaling_internal.h) */
+
+enum scaling_status scaling_plot_run_(const char *path, int width, int height,
+                                      void (*draw)(const void *ctx), const void *ctx,
+                                      struct scaling_error *err)
+{
+    return plot_run(path, width, height, draw, ctx, err);
+}
+
+void scaling_plot_frame_(double x0, double x1, double y0, double y1, const char *xopt,
+                         const char *yopt, const char *xlabel, const char *ylabel,
+                         const char *title)
+{
+    plot_frame(x0, x1, y0, y1, xopt, yopt, xlabel, ylabel, title);
+}
+
+void scaling_plot_legend_(int row, int colour, int style, int with_symbol, const char *text)
+{
+    legend_entry(row, colour, style, with_symbol, text);
+}

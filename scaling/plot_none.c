@@ -32,3 +32,11 @@ enum scaling_status scaling_plot_speed_vosc(const char *path, int width, int hei
 {
     return scaling_fail_(err, SCALING_ERR_UNSUPPORTED, "%s: built without PLplot", path);
 }
+
+enum scaling_status scaling_plot_convection(const char *path, int width, int height,
+                                            const struct scaling_convection *convection,
+                                            const double *cycle, const double *mixing, size_t n,
+                                            const char *title, struct scaling_error *err)
+{
+    return scaling_fail_(err, SCALING_ERR_UNSUPPORTED, "%s: built without PLplot", path);
+}

@@ -194,6 +194,85 @@ enum scaling_status scaling_series_compare(const struct scaling_series *a,
                                            struct scaling_comparison *comparison,
                                            struct scaling_error *err);
 
+/* ==== Convection and layer mixing (convection.c; issue 14) ================================== */
+
+/* A run's snapshots (borrowed, read during the call only): positions of every particle at F
+ * frames, the frames' drive cycles and floor heights, and per particle its species and initial
+ * layer. The container's axis is vertical through axis[]. */
+struct scaling_snapshots {
+    size_t n_frames;          /* F >= 1 */
+    size_t n_particles;       /* N >= 2 */
+    const double *cycle;      /* [F] continuous drive cycle ω t/2π (+ phase/2π), increasing */
+    const double *position;   /* [F][N][3] [cm] lab frame */
+    const double *floor_z;    /* [F] [cm] the floor's height (a run's container_z); NULL = 0 */
+    const int *species;       /* [N] 0 = small sphere (measured), anything else is skipped */
+    const int *layer;         /* [N] initial layer (0 = bottom) */
+    double axis[2];           /* [cm] (x, y) of the container's axis; (0, 0) in regolith */
+    double container_radius;  /* [cm] R: cylinder radius, bowl (rim) radius */
+    double d_s;               /* [cm] small diameter */
+};
+
+#define SCALING_CONVECTION_MAX_BINS 16
+
+struct scaling_convection_options {
+    double wall_band; /* [d_s] the wall band is r > R - wall_band d_s; default 2 */
+    double axis_band; /* [R] the axis band is r < axis_band R, in (0, 1]; default 0.5 */
+    unsigned n_bins;  /* rings of equal width over [0, R] for the profile, 1..16; default 5 */
+    double phase_tol; /* [cycles] frames a whole number of cycles apart within this are at the
+                         same phase, in (0, 0.5); default 0.02 (a run observes 100 times a cycle) */
+    double min_cycle; /* [cycles] frames before this are not used for transport; default 1 */
+};
+
+/* Fill *options with the defaults above. */
+void scaling_convection_options_init(struct scaling_convection_options *options);
+
+/* What scaling_convection_measure() found. Speeds are net vertical displacements per cycle of
+ * small spheres between frames at the same phase (heights above the floor), up > 0; each is the
+ * mean over K intervals of the interval's band mean, se = sd/√K (NAN with K < 2, and every value
+ * NAN with K = 0). convection = v_axis − v_wall (> 0: up in the middle, down at the walls). */
+struct scaling_convection {
+    size_t n_intervals;        /* K: same-phase frame pairs used */
+    double cycles_covered;     /* [cycles] their total length */
+    double wall_r0;            /* [cm] the wall band is r > wall_r0 */
+    double axis_r1;            /* [cm] the axis band is r < axis_r1 */
+    double v_wall, v_wall_se;  /* [cm/cycle] wall band */
+    double v_axis, v_axis_se;  /* [cm/cycle] axis band */
+    size_t n_wall, n_axis;     /* sphere-intervals in each band */
+    double v_all;              /* [cm/cycle] all small spheres (≈ 0 when the depth is steady) */
+    double convection, convection_se; /* [cm/cycle] v_axis − v_wall, per-interval differences */
+    unsigned n_bins;
+    double bin_lo[SCALING_CONVECTION_MAX_BINS], bin_hi[SCALING_CONVECTION_MAX_BINS]; /* [cm] */
+    double bin_v[SCALING_CONVECTION_MAX_BINS], bin_se[SCALING_CONVECTION_MAX_BINS]; /* [cm/cycle] */
+    size_t bin_n[SCALING_CONVECTION_MAX_BINS]; /* sphere-intervals */
+    double mixing_first;       /* [-] mixing index at the first frame */
+    double mixing_final;       /* [-] at the last frame */
+    double mixing_half_cycle;  /* [cycles] first frame with mixing >= 0.5, NAN if none */
+};
+
+/* The convection pattern and the layer mixing of one run (definitions in convection.c: bands,
+ * per-interval statistics, Spearman mixing index). mixing, if not NULL, receives the index at
+ * every frame ([F]; NAN where heights or layers are all equal). options may be NULL for the
+ * defaults. Returns SCALING_OK, SCALING_ERR_NULL, SCALING_ERR_TOO_FEW, SCALING_ERR_INVALID,
+ * SCALING_ERR_SERIES (frame cycles not increasing) or SCALING_ERR_NOMEM. */
+enum scaling_status scaling_convection_measure(const struct scaling_snapshots *snapshots,
+                                               const struct scaling_convection_options *options,
+                                               struct scaling_convection *convection,
+                                               double *mixing, struct scaling_error *err);
+
+/* The mixing index M = 1 − |Spearman ρ(layer, z)| of n spheres (midranks for ties): 0 when
+ * height order is layer order (stratified), → 1 when height tells nothing of the initial layer
+ * (mixed). SCALING_ERR_DEGENERATE if every z or every layer is equal. */
+enum scaling_status scaling_mixing_index(const double *z, const int *layer, size_t n,
+                                         double *index, struct scaling_error *err);
+
+/* PNG (PLplot pngcairo, 1000 x 750 when width = height = 0): left, the mean vertical
+ * displacement per cycle against radius (bins with ±se bars, the wall and axis bands shaded);
+ * right, the mixing index against cycle (n frames). SCALING_ERR_UNSUPPORTED without PLplot. */
+enum scaling_status scaling_plot_convection(const char *path, int width, int height,
+                                            const struct scaling_convection *convection,
+                                            const double *cycle, const double *mixing, size_t n,
+                                            const char *title, struct scaling_error *err);
+
 /* ==== Statistics over seeds =================================================================== */
 
 /* Sample statistics of n values: mean, standard deviation (n - 1 in the denominator) and the
