@@ -15,6 +15,7 @@
 
 #include <cjson/cJSON.h>
 
+#include "convection_run.h"
 #include "commands.h"
 #include "dem.h"
 #include "cli.h"
@@ -644,6 +645,7 @@ static int info_json(const char *path, const struct dem_run_file_info *info, con
         cJSON_AddItemToArray(ph, e);
     }
     cJSON_AddItemToObject(o, "summary", sm);
+    pc_convection_json(path, o); /* from the snapshots (convection_run.c) */
     if (scene)
         cJSON_AddStringToObject(o, "scene_ini", scene);
     else
@@ -723,10 +725,12 @@ int cmd_info(int argc, char **argv)
             printf(" %.3f rad: %.2f;", s->test_phase[j], s->rise_cycle_phase[j]);
         else
             printf(" %.3f rad: never;", s->test_phase[j]);
+    printf("\n");
+    pc_convection_print(argv[1]); /* from the snapshots (convection_run.c) */
     /* the stored text keeps every digit (%.17g); people get the shortest text of each number
      * that reads back to the same double (mu_s = 0.7, not 0.69999999999999996) */
     char *shown = scene ? pipeline_scene_text_for_people(scene) : NULL;
-    printf("\n\nparameters (numbers shortened, the same doubles as in the file):\n%s",
+    printf("\nparameters (numbers shortened, the same doubles as in the file):\n%s",
            shown ? shown : scene ? scene : "(none)\n");
     free(shown);
     free(scene);

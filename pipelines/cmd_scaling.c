@@ -23,6 +23,7 @@
 #include <unistd.h>
 
 #include "commands.h"
+#include "convection_run.h"
 #include "pipeline_util.h"
 #include "scaling_pipeline.h"
 #include "sweep_dir.h"
@@ -35,6 +36,8 @@ static void help(FILE *f)
     fputs(
         "usage: regolith scaling gravity [OPTIONS]\n"
         "       regolith scaling critical-speed [--bed default|shallow|deep|wide] [OPTIONS]\n"
+        "       regolith scaling convection RUN.h5 [-o DIR]   (one run's convection and mixing;\n"
+        "                                                     see its --help)\n"
         "\n"
         "gravity: the Brazil-nut experiment at (w~, A~) = (3, 1) under the gravity of Earth (the\n"
         "  bed scene's, 980 cm/s^2 as in M14), the Moon, Ceres, Sylvia, Eros and Itokawa\n"
@@ -712,6 +715,8 @@ static int write_plan(const struct sp_plan *p, const struct opts *o, char *path,
 
 int cmd_scaling(int argc, char **argv)
 {
+    if (argc >= 2 && !strcmp(argv[1], "convection")) /* one run's convection (convection_run.c) */
+        return cmd_scaling_convection(argc - 1, argv + 1);
     static struct opts o;
     int rc = parse_opts(argc, argv, &o);
     if (rc < 0)

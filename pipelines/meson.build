@@ -9,7 +9,8 @@ endif
 pipeline_sources += files('cmd_report.c', 'report_figures.c', 'report_html.c', 'report_json.c')
 pipeline_deps += [plplot_dep, cjson_dep]
 pipeline_sources += files('cmd_scaling.c', 'scaling_pool.c', 'scaling_collect.c', 'pipeline_h5.c',
-  'scaling_page.c', 'cmd_sweep.c', 'sweep_plan.c', 'sweep_dir.c', 'sweep_collect.c', 'sweep_slurm.c')
+  'scaling_page.c', 'cmd_sweep.c', 'sweep_plan.c', 'sweep_dir.c', 'sweep_collect.c', 'sweep_slurm.c',
+  'convection_run.c')
 pipeline_deps += [scaling_dep]
 
 # Where the program looks for data/ (pipeline_util.c): the build root tells the build tree's

@@ -17,6 +17,7 @@
 
 #include <hdf5.h>
 
+#include "convection_run.h"
 #include "pipeline_h5.h"
 
 #include "sweep_dir.h"
@@ -25,11 +26,17 @@
  * test holds at the test phase, and the first k starting [stop] persist consecutive ones (whole
  * cycles; nan when none), under the run's [stop] surface_rule */
 enum { C_SURF, C_RISE0, C_RISE1, C_RISE2, C_RISE3, C_TIME, C_SPEED, C_FINAL, C_DEPTH, C_CYCLES,
-       C_WALL, C_RATE, C_RISE_FIRST, C_RISE_PERSIST, N_COLS };
+       C_WALL, C_RATE, C_RISE_FIRST, C_RISE_PERSIST, C_CONV, C_CONV_SE, C_V_AXIS, C_V_WALL,
+       C_MIX_FINAL, C_MIX_HALF, N_COLS };
 static const char *const col_names[N_COLS] = {
     "surfaced", "rise_cycle", "rise_cycle_phase2", "rise_cycle_phase3", "rise_cycle_phase4",
     "rise_time_s", "rise_speed_cm_s", "final_intruder_z_cm", "bed_depth_cm", "cycles_run",
-    "run_time_s", "particle_steps_per_s", "rise_cycle_first", "rise_cycle_persist"};
+    "run_time_s", "particle_steps_per_s", "rise_cycle_first", "rise_cycle_persist",
+    /* the convection pattern from the run's snapshots (convection_run.c; nan without two
+     * snapshots a whole number of cycles apart): axis - wall band net vertical displacement
+     * per cycle with its se, each band's, the final mixing index and the first cycle >= 0.5 */
+    "convection_cm_cycle", "convection_se_cm_cycle", "v_axis_cm_cycle", "v_wall_cm_cycle",
+    "mixing_final", "mixing_half_cycle"};
 
 static void num(FILE *f, double v)
 {
@@ -123,6 +130,13 @@ int sw_collect(const struct sw_manifest *m, size_t *n_missing, char *why, size_t
         if (res.have && res.n)
             row[C_FINAL] = res.zl[res.n - 1];
         sp_run_result_free(&res);
+        struct pc_convection pc;
+        if (!pc_convection_of_run(j->out_path, &pc)) {
+            const double cv[] = {pc.c.convection, pc.c.convection_se, pc.c.v_axis, pc.c.v_wall,
+                                 pc.c.mixing_final, pc.c.mixing_half_cycle};
+            memcpy(row + C_CONV, cv, sizeof cv);
+            pc_convection_free(&pc);
+        }
         r++;
     }
     free(plan.jobs);

@@ -32,6 +32,9 @@ test('full_disk', find_program('test_full_disk.sh'),
 test('kill_resume', find_program('test_kill_resume.sh'),
   args : [regolith_exe, meson.project_source_root()],
   suite : 'pipelines', timeout : 300, is_parallel : false)
+test('convection', find_program('test_convection.sh'),
+  args : [regolith_exe, png_check, meson.project_source_root()],
+  env : report_env, suite : 'pipelines', timeout : 120)
 test('sweep', find_program('test_sweep.sh'),
   args : [regolith_exe, meson.project_source_root()],
   suite : 'pipelines', timeout : 300, is_parallel : false)

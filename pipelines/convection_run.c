@@ -1,0 +1,345 @@
+/* SPDX-License-Identifier: MIT
+ * The convection pattern of one run file (issue 14): /particles/all/position (every snapshot),
+ * species and layer, each snapshot's cycle and floor height from /observables/{cycle,
+ * container_z} at the same step (a snapshot is always taken on an observation step), and the
+ * container from the run's scene: R is the cylinder's radius, the bowl's rim radius
+ * sqrt(R_b^2 - cap^2) (the cylinder above its rim; R_b for a closed sphere), half the smaller
+ * side of a box; a floor alone has no axis and is not measured. scaling_convection_measure
+ * does the rest (its bands and statistics are documented in scaling/convection.c).
+ * `regolith scaling convection RUN.h5 [-o DIR]` prints the numbers and writes
+ * DIR/convection.png; `regolith info` prints them; `regolith sweep collect` tabulates them. */
+#include <errno.h>
+#include <math.h>
+#include <stdint.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include <cjson/cJSON.h>
+#include <hdf5.h>
+
+#include "commands.h"
+#include "convection_run.h"
+#include "dem.h"
+#include "pipeline_util.h"
+
+/* the whole dataset name of f as n values of type t (n checked against its size) */
+static void *read_all(hid_t f, const char *name, hid_t t, size_t el, size_t *n)
+{
+    *n = 0;
+    if (H5Lexists(f, name, H5P_DEFAULT) <= 0)
+        return NULL;
+    hid_t d = H5Dopen2(f, name, H5P_DEFAULT);
+    if (d < 0)
+        return NULL;
+    hid_t sp = H5Dget_space(d);
+    hssize_t m = H5Sget_simple_extent_npoints(sp);
+    void *v = m > 0 ? malloc((size_t)m * el) : NULL;
+    if (v && H5Dread(d, t, H5S_ALL, H5S_ALL, H5P_DEFAULT, v) < 0) {
+        free(v);
+        v = NULL;
+    }
+    H5Sclose(sp);
+    H5Dclose(d);
+    *n = v ? (size_t)m : 0;
+    return v;
+}
+
+void pc_convection_free(struct pc_convection *p)
+{
+    free(p->cycle);
+    free(p->mixing);
+    p->cycle = p->mixing = NULL;
+}
+
+int pc_convection_of_run(const char *path, struct pc_convection *out)
+{
+    memset(out, 0, sizeof *out);
+    struct dem_run_file_info info;
+    char *text = NULL, err[1024];
+    if (dem_run_file_read(path, &info, &text, err, sizeof err)) {
+        snprintf(out->why, sizeof out->why, "%.500s", err);
+        return -1;
+    }
+    struct dem_scene s;
+    enum dem_status st = text ? dem_scene_load_string(&s, text, path, err, sizeof err)
+                              : DEM_ERR_FORMAT;
+    free(text);
+    if (st) {
+        snprintf(out->why, sizeof out->why, "%.200s: its scene does not load", path);
+        return -1;
+    }
+    double R = NAN;
+    switch (s.container.kind) {
+    case DEM_CONTAINER_CYLINDER:
+        R = s.container.radius;
+        break;
+    case DEM_CONTAINER_BOWL: {
+        double rb = s.container.bowl_radius, cap = s.container.bowl_cap;
+        R = cap < rb ? sqrt(rb * rb - cap * cap) : rb;
+        break;
+    }
+    case DEM_CONTAINER_BOX:
+        R = 0.5 * fmin(s.container.size_x, s.container.size_y);
+        break;
+    case DEM_CONTAINER_FLOOR:
+        snprintf(out->why, sizeof out->why, "a floor alone has no axis or wall");
+        return -1;
+    }
+    out->container_radius = R;
+    if (info.n_snapshots < 2) {
+        snprintf(out->why, sizeof out->why, "%llu snapshot(s): needs two at the same phase",
+                 (unsigned long long)info.n_snapshots);
+        return -1;
+    }
+    H5Eset_auto2(H5E_DEFAULT, NULL, NULL);
+    hid_t f = H5Fopen(path, H5F_ACC_RDONLY, H5P_DEFAULT);
+    if (f < 0) {
+        snprintf(out->why, sizeof out->why, "%.200s: cannot open", path);
+        return -1;
+    }
+    size_t nx, nstep, nsp, nl, no, noz, noc;
+    double *x = read_all(f, "/particles/all/position/value", H5T_NATIVE_DOUBLE, sizeof(double),
+                         &nx);
+    int64_t *step = read_all(f, "/particles/all/position/step", H5T_NATIVE_INT64,
+                             sizeof(int64_t), &nstep);
+    int *species = read_all(f, "/particles/all/species", H5T_NATIVE_INT, sizeof(int), &nsp);
+    int *layer = read_all(f, "/particles/all/layer", H5T_NATIVE_INT, sizeof(int), &nl);
+    int64_t *ostep = read_all(f, "/observables/cycle/step", H5T_NATIVE_INT64, sizeof(int64_t),
+                              &no);
+    double *ocyc = read_all(f, "/observables/cycle/value", H5T_NATIVE_DOUBLE, sizeof(double),
+                            &noc);
+    double *oz = read_all(f, "/observables/container_z/value", H5T_NATIVE_DOUBLE,
+                          sizeof(double), &noz);
+    H5Fclose(f);
+    size_t F = nstep, N = nsp;
+    double *floor_z = F ? malloc(F * sizeof *floor_z) : NULL;
+    out->cycle = F ? malloc(F * sizeof *out->cycle) : NULL;
+    out->mixing = F ? malloc(F * sizeof *out->mixing) : NULL;
+    int rc = -1;
+    if (!x || !step || !species || !layer || !ostep || !ocyc || !oz || !floor_z ||
+        !out->cycle || !out->mixing || nl != N || nx != F * N * 3 || noc != no || noz != no) {
+        snprintf(out->why, sizeof out->why, "%.200s: snapshots or observables missing or of "
+                                            "inconsistent sizes", path);
+        goto done;
+    }
+    /* each snapshot's observation (both series are in step order) */
+    size_t j = 0;
+    for (size_t k = 0; k < F; k++) {
+        while (j < no && ostep[j] < step[k])
+            j++;
+        if (j == no || ostep[j] != step[k]) {
+            snprintf(out->why, sizeof out->why,
+                     "%.200s: snapshot %zu (step %lld) has no observation", path, k,
+                     (long long)step[k]);
+            goto done;
+        }
+        out->cycle[k] = ocyc[j];
+        floor_z[k] = oz[j];
+    }
+    struct scaling_snapshots sn = {.n_frames = F, .n_particles = N, .cycle = out->cycle,
+                                   .position = x, .floor_z = floor_z, .species = species,
+                                   .layer = layer, .axis = {0, 0}, .container_radius = R,
+                                   .d_s = s.particles.diameter};
+    struct scaling_error e;
+    if (scaling_convection_measure(&sn, NULL, &out->c, out->mixing, &e)) {
+        snprintf(out->why, sizeof out->why, "%.250s", e.message);
+        goto done;
+    }
+    if (out->c.n_intervals == 0) {
+        snprintf(out->why, sizeof out->why, "no two snapshots a whole number of cycles apart "
+                                            "(from cycle 1 on)");
+        goto done;
+    }
+    out->n_frames = F;
+    out->have = 1;
+    rc = 0;
+done:
+    free(x);
+    free(step);
+    free(species);
+    free(layer);
+    free(ostep);
+    free(ocyc);
+    free(oz);
+    free(floor_z);
+    if (rc)
+        pc_convection_free(out);
+    return rc;
+}
+
+/* "0.123 ± 0.045" or "nan" */
+static const char *pm(char *buf, size_t len, double v, double se)
+{
+    if (!isfinite(v))
+        snprintf(buf, len, "n/a");
+    else if (isfinite(se))
+        snprintf(buf, len, "%.3g ± %.2g", v, se);
+    else
+        snprintf(buf, len, "%.3g", v);
+    return buf;
+}
+
+static const char *verdict(const struct scaling_convection *c)
+{
+    if (!isfinite(c->convection) || !isfinite(c->convection_se))
+        return "undetermined (fewer than two intervals)";
+    if (fabs(c->convection) <= 2 * c->convection_se)
+        return "no convection measured (|axis - wall| <= 2 se)";
+    return c->convection > 0 ? "up at the axis, down at the wall"
+                             : "down at the axis, up at the wall (reversed)";
+}
+
+static void print_of(const struct pc_convection *pp)
+{
+    const struct pc_convection *p = pp;
+    const struct scaling_convection *c = &p->c;
+    char a[64], b[64], d[64];
+    printf("convection (same-phase snapshots, %zu intervals over %.4g cycles): axis - wall %s "
+           "cm/cycle: %s\n",
+           c->n_intervals, c->cycles_covered, pm(d, sizeof d, c->convection, c->convection_se),
+           verdict(c));
+    printf("  net vertical displacement of small spheres per cycle: axis band r < %.3g cm %s, "
+           "wall band r > %.3g cm %s\n",
+           c->axis_r1, pm(a, sizeof a, c->v_axis, c->v_axis_se), c->wall_r0,
+           pm(b, sizeof b, c->v_wall, c->v_wall_se));
+    printf("layer mixing 1 - |Spearman rho(layer, height)|: %.3f at cycle %.4g, %.3f at cycle "
+           "%.4g",
+           c->mixing_first, p->cycle[0], c->mixing_final, p->cycle[p->n_frames - 1]);
+    if (isfinite(c->mixing_half_cycle))
+        printf("; first >= 0.5 at cycle %.4g\n", c->mixing_half_cycle);
+    else
+        printf("; never >= 0.5\n");
+}
+
+void pc_convection_print(const char *path)
+{
+    struct pc_convection p;
+    if (pc_convection_of_run(path, &p)) {
+        printf("convection: not measured (%s)\n", p.why);
+        return;
+    }
+    print_of(&p);
+    pc_convection_free(&p);
+}
+
+static void num(cJSON *o, const char *name, double v)
+{
+    if (isfinite(v))
+        cJSON_AddNumberToObject(o, name, v);
+    else
+        cJSON_AddNullToObject(o, name);
+}
+
+void pc_convection_json(const char *path, void *cjson_object)
+{
+    cJSON *o = cjson_object, *c = cJSON_CreateObject();
+    struct pc_convection p;
+    if (pc_convection_of_run(path, &p)) {
+        cJSON_AddNullToObject(c, "intervals");
+        cJSON_AddStringToObject(c, "not_measured", p.why);
+    } else {
+        const struct scaling_convection *v = &p.c;
+        cJSON_AddNumberToObject(c, "intervals", (double)v->n_intervals);
+        num(c, "axis_band_r_max_cm", v->axis_r1);
+        num(c, "wall_band_r_min_cm", v->wall_r0);
+        num(c, "v_axis_cm_per_cycle", v->v_axis);
+        num(c, "v_axis_se_cm_per_cycle", v->v_axis_se);
+        num(c, "v_wall_cm_per_cycle", v->v_wall);
+        num(c, "v_wall_se_cm_per_cycle", v->v_wall_se);
+        num(c, "axis_minus_wall_cm_per_cycle", v->convection);
+        num(c, "axis_minus_wall_se_cm_per_cycle", v->convection_se);
+        num(c, "mixing_first", v->mixing_first);
+        num(c, "mixing_final", v->mixing_final);
+        num(c, "mixing_half_cycle", v->mixing_half_cycle);
+        cJSON_AddStringToObject(c, "verdict", verdict(v));
+        pc_convection_free(&p);
+    }
+    cJSON_AddItemToObject(o, "convection", c);
+}
+
+static void usage(FILE *f)
+{
+    fprintf(f,
+            "usage: regolith scaling convection RUN.h5 [-o DIR]\n\n"
+            "The convection pattern of one run, from its snapshots: the net vertical\n"
+            "displacement per cycle of small spheres between snapshots a whole number of cycles\n"
+            "apart, in the axis band (r < R/2), the wall band (r > R - 2 d_s) and five rings,\n"
+            "axis - wall with its standard error over the intervals, and the mixing index\n"
+            "1 - |Spearman rho(initial layer, height)| at every snapshot. Writes\n"
+            "DIR/convection.png (default DIR: results/scaling-convection).\n\n"
+            "options:\n  -o, --output DIR  folder of the figure\n  -h, --help        this help\n"
+            "\nexample:\n  regolith scaling convection results/quick.h5 -o results\n"
+            "\nexit codes: 0 ok, 1 the run cannot be measured or the figure not written,\n"
+            "2 usage error\n");
+}
+
+int cmd_scaling_convection(int argc, char **argv)
+{
+    const char *run = NULL, *dir = "results/scaling-convection";
+    for (int i = 1; i < argc; i++) {
+        const char *a = argv[i];
+        if (!strcmp(a, "-h") || !strcmp(a, "--help")) {
+            usage(stdout);
+            return EXIT_OK;
+        }
+        if (!strcmp(a, "-o") || !strcmp(a, "--output")) {
+            if (i + 1 >= argc || !argv[i + 1][0]) {
+                fprintf(stderr, "regolith scaling convection: %s needs a folder\n", a);
+                return EXIT_USAGE;
+            }
+            dir = argv[++i];
+        } else if (!strncmp(a, "--output=", 9) && a[9]) {
+            dir = a + 9;
+        } else if (a[0] == '-' && a[1]) {
+            fprintf(stderr, "regolith scaling convection: unknown option '%s'; see regolith "
+                            "scaling convection --help\n", a);
+            return EXIT_USAGE;
+        } else if (run) {
+            fprintf(stderr, "regolith scaling convection: one run file at a time\n");
+            return EXIT_USAGE;
+        } else {
+            run = a;
+        }
+    }
+    if (!run) {
+        fprintf(stderr, "regolith scaling convection: no run file given; see regolith scaling "
+                        "convection --help\n");
+        return EXIT_USAGE;
+    }
+    if (pipeline_file_kind(run) != PIPELINE_FILE_RUN) {
+        fprintf(stderr, "regolith scaling convection: %s is not a regolith run file\n", run);
+        return EXIT_USAGE;
+    }
+    struct pc_convection p;
+    if (pc_convection_of_run(run, &p)) {
+        fprintf(stderr, "regolith scaling convection: %s: not measured: %s\n", run, p.why);
+        return EXIT_RUN_ERROR;
+    }
+    print_of(&p);
+    const struct scaling_convection *c = &p.c;
+    printf("rings (r from - to [cm]: cm/cycle ± se):");
+    for (unsigned b = 0; b < c->n_bins; b++)
+        printf(" %.3g-%.3g: %.3g ± %.2g;", c->bin_lo[b], c->bin_hi[b], c->bin_v[b], c->bin_se[b]);
+    printf("\n");
+    if (pipeline_make_dirs(dir)) {
+        fprintf(stderr, "regolith scaling convection: cannot create %s: %s\n", dir,
+                strerror(errno));
+        pc_convection_free(&p);
+        return EXIT_RUN_ERROR;
+    }
+    char png[4200], title[128];
+    snprintf(png, sizeof png, "%s/convection.png", dir);
+    const char *base = strrchr(run, '/');
+    snprintf(title, sizeof title, "Vertical transport, %.100s", base ? base + 1 : run);
+    struct scaling_error e;
+    int rc = EXIT_OK;
+    if (scaling_plot_convection(png, 0, 0, c, p.cycle, p.mixing, p.n_frames, title, &e)) {
+        fprintf(stderr, "regolith scaling convection: %s\n", e.message);
+        rc = EXIT_RUN_ERROR;
+    } else {
+        printf("figure: %s\n", png);
+    }
+    pc_convection_free(&p);
+    return rc;
+}
