@@ -17,7 +17,7 @@
 #include "dem.h"
 #include "test.h"
 
-#include "../../core/contact_law.h"
+#include "../../core/engine/contact_law.h"
 
 static const double O[3] = {0, 0, 5}, AX[3] = {0, 0, 1};
 

@@ -18,7 +18,9 @@
 #include "dem.h"
 #include "test.h"
 
-#include "../../core/dem_internal.h"
+/* run.c's accessor of the time series (core/sim/sim_internal.h, which needs the engine's private
+ * include path; this is its one declaration the test uses) */
+const struct dem_observation *dem_run_series(const struct dem_run *r, size_t *n);
 
 static const char base[] = "[scene]\nname = surface\n"
                            "[container]\nkind = cylinder\nradius = 10\n"
