@@ -38,6 +38,7 @@ void sp_run_result_free(struct sp_run_result *r)
     free(r->cycle);
     free(r->zl);
     free(r->zs);
+    free(r->h_loc);
     free(r->s_cycle);
     free(r->s_zl);
     free(r->s_zs);
@@ -50,13 +51,15 @@ static void rise_options(const struct dem_scene *s, struct scaling_rise_options 
     o->sample_phase = ph < 0 ? ph + 2 * M_PI : ph;
     o->n_persist = (unsigned)(s->stop.persist ? s->stop.persist : 1);
     o->final_cycle = (long)floor(s->stop.cycles);
+    o->surface_rule = s->stop.surface_rule == DEM_SURFACE_LOCAL ? SCALING_SURFACE_LOCAL
+                                                                : SCALING_SURFACE_MEDIAN;
 }
 
 static void series_of(const struct sp_run_result *r, struct scaling_series *s)
 {
     *s = (struct scaling_series){.n = r->n, .time = r->time, .cycle = r->cycle,
                                  .intruder_z = r->zl, .median_small_z = r->zs,
-                                 .omega = r->omega};
+                                 .omega = r->omega, .surface_z = r->h_loc};
 }
 
 /* The run file's series (and the strobe at the test phase, for the plots); r->have = 1 once the
@@ -89,22 +92,28 @@ static void read_series(const struct sp_job *j, struct sp_run_result *r, int mea
         snprintf(r->error, sizeof r->error, "%.250s", err);
         return;
     }
-    struct dem_runfile_series cy = {0}, zl = {0}, zs = {0};
+    struct dem_runfile_series cy = {0}, zl = {0}, zs = {0}, hl = {0};
     int ok = !dem_runfile_observable(f, "cycle", &cy) &&
              !dem_runfile_observable(f, "intruder_z", &zl) &&
              !dem_runfile_observable(f, "median_small_z", &zs);
+    int local = j->scene.stop.surface_rule == DEM_SURFACE_LOCAL; /* the local rule's h_loc */
+    if (ok && local)
+        ok = !dem_runfile_observable(f, "local_surface_z", &hl);
     dem_runfile_close(f);
-    size_t n1 = cy.n, n3 = zl.n, n4 = zs.n;
+    size_t n1 = cy.n, n3 = zl.n, n4 = zs.n, n5 = local ? hl.n : zs.n;
     r->time = cy.time; /* the arrays are r's now */
     r->cycle = cy.value;
     r->zl = zl.value;
     r->zs = zs.value;
+    r->h_loc = hl.value;
     free(cy.step);
     free(zl.step);
     free(zl.time);
     free(zs.step);
     free(zs.time);
-    if (!ok || n1 != n3 || n3 != n4) {
+    free(hl.step);
+    free(hl.time);
+    if (!ok || n1 != n3 || n3 != n4 || n4 != n5 || (local && !r->h_loc)) {
         snprintf(r->error, sizeof r->error, "%.200s: observables missing or of unequal length",
                  j->out_path);
         return;

@@ -17,22 +17,32 @@
 
 #include <hdf5.h>
 
+#include "convection_run.h"
 #include "pipeline_h5.h"
 
 #include "sweep_dir.h"
 
 /* The columns after the run's keys (sweep_dir.h names the ones `regolith scaling` reads back).
  * The scaling measure's own columns (verdict ... pending_from_cycle) are what a fit needs to
- * rebuild each run's struct scaling_rise from the table: NaN where the run was not measured. */
+ * rebuild each run's struct scaling_rise from the table: NaN where the run was not measured.
+ * rise_cycle_first and rise_cycle_persist are its first cycle k whose surfacing test holds at
+ * the test phase and the first k starting [stop] persist consecutive ones (whole cycles; nan
+ * when none), under the run's [stop] surface_rule. */
 enum { C_SURF, C_RISE0, C_RISE1, C_RISE2, C_RISE3, C_TIME, C_SPEED, C_FINAL, C_DEPTH, C_CYCLES,
        C_WALL, C_RATE, C_VERDICT, C_KRISE, C_FIRST_X, C_FALLBACKS, C_FIRST_S, C_LAST_S,
-       C_MAX_RATIO, C_FINAL_RATIO, C_PENDING, N_COLS };
+       C_MAX_RATIO, C_FINAL_RATIO, C_PENDING, C_CONV, C_CONV_SE, C_V_AXIS, C_V_WALL,
+       C_MIX_FINAL, C_MIX_HALF, N_COLS };
 static const char *const col_names[N_COLS] = {
     "surfaced", "rise_cycle", "rise_cycle_phase2", "rise_cycle_phase3", "rise_cycle_phase4",
     "rise_time_s", "rise_speed_cm_s", "final_intruder_z_cm", "bed_depth_cm", "cycles_run",
     "run_time_s", "particle_steps_per_s", SW_COL_VERDICT, SW_COL_SAMPLED_RISE,
     SW_COL_FIRST_CROSSING, SW_COL_FALLBACKS, SW_COL_FIRST_SAMPLED, SW_COL_LAST_SAMPLED,
-    SW_COL_MAX_RATIO, SW_COL_FINAL_RATIO, SW_COL_PENDING_FROM};
+    SW_COL_MAX_RATIO, SW_COL_FINAL_RATIO, SW_COL_PENDING_FROM,
+    /* the convection pattern from the run's snapshots (convection_run.c; nan without two
+     * snapshots a whole number of cycles apart): axis - wall band net vertical displacement
+     * per cycle with its se, each band's, the final mixing index and the first cycle >= 0.5 */
+    "convection_cm_cycle", "convection_se_cm_cycle", "v_axis_cm_cycle", "v_wall_cm_cycle",
+    "mixing_final", "mixing_half_cycle"};
 
 /* The scaling measure's columns of one measured run (NaN stands for -1, "none"). */
 static void measure_columns(const struct scaling_rise *r, double *row)
@@ -137,6 +147,13 @@ int sw_collect(const struct sw_manifest *m, size_t *n_missing, char *why, size_t
         if (res.have && res.n)
             row[C_FINAL] = res.zl[res.n - 1];
         sp_run_result_free(&res);
+        struct pc_convection pc;
+        if (!pc_convection_of_run(j->out_path, &pc)) {
+            const double cv[] = {pc.c.convection, pc.c.convection_se, pc.c.v_axis, pc.c.v_wall,
+                                 pc.c.mixing_final, pc.c.mixing_half_cycle};
+            memcpy(row + C_CONV, cv, sizeof cv);
+            pc_convection_free(&pc);
+        }
         r++;
     }
     free(plan.jobs);

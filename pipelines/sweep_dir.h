@@ -64,8 +64,8 @@ int sw_collect(const struct sw_manifest *m, size_t *n_missing, char *why, size_t
 #define SW_COL_RISE_TIME "rise_time_s"
 #define SW_COL_RISE_SPEED "rise_speed_cm_s"
 #define SW_COL_VERDICT "verdict"                  /* 0 no BNE, 1 BNE, 2 undecided */
-#define SW_COL_SAMPLED_RISE "sampled_rise_cycle"  /* k_rise of the stroboscopic measure */
-#define SW_COL_FIRST_CROSSING "first_crossing_cycle"
+#define SW_COL_SAMPLED_RISE "rise_cycle_persist"  /* k_rise of the stroboscopic measure */
+#define SW_COL_FIRST_CROSSING "rise_cycle_first"
 #define SW_COL_FALLBACKS "fallbacks"
 #define SW_COL_FIRST_SAMPLED "first_sampled_cycle"
 #define SW_COL_LAST_SAMPLED "last_sampled_cycle"

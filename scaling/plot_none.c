@@ -38,3 +38,11 @@ int scaling_plot_guard(void (*draw)(void *ctx), void *ctx, char *message, size_t
     snprintf(message, cap, "built without PLplot");
     return -1;
 }
+
+enum scaling_status scaling_plot_convection(const char *path, int width, int height,
+                                            const struct scaling_convection *convection,
+                                            const double *cycle, const double *mixing, size_t n,
+                                            const char *title, struct scaling_error *err)
+{
+    return scaling_fail_(err, SCALING_ERR_UNSUPPORTED, "%s: built without PLplot", path);
+}

@@ -33,7 +33,9 @@ static void fsync_dir_of(const char *path)
     fsync_path(dir);
 }
 
-static int write_series(hid_t g, const struct dem_observation *obs, size_t n)
+/* "series" [n][N_OBS_FIELDS], and with the local surfacing rule "local_surface" [n]
+ * (local_surface_z; absent otherwise, so the checkpoints of every other run are unchanged) */
+static int write_series(hid_t g, const struct dem_observation *obs, size_t n, int local)
 {
     double *buf = malloc((n ? n : 1) * N_OBS_FIELDS * sizeof *buf);
     if (!buf)
@@ -47,11 +49,17 @@ static int write_series(hid_t g, const struct dem_observation *obs, size_t n)
     }
     hsize_t dims[2] = {n, N_OBS_FIELDS};
     int rc = h5io_write(g, "series", H5T_NATIVE_DOUBLE, 2, dims, buf, 1);
+    if (!rc && local) {
+        for (size_t i = 0; i < n; i++)
+            buf[i] = obs[i].local_surface_z;
+        hsize_t d1 = n;
+        rc = h5io_write(g, "local_surface", H5T_NATIVE_DOUBLE, 1, &d1, buf, 1);
+    }
     free(buf);
     return rc;
 }
 
-static int read_series(hid_t g, struct dem_run *r, size_t n)
+static int read_series(hid_t g, struct dem_run *r, size_t n, int local)
 {
     double *buf = malloc((n ? n : 1) * N_OBS_FIELDS * sizeof *buf);
     r->obs = malloc((n ? n : 1) * sizeof *r->obs);
@@ -66,6 +74,15 @@ static int read_series(hid_t g, struct dem_run *r, size_t n)
         o->time = b[1];
         for (size_t j = 0; j < DEM_N_OBSERVABLES; j++)
             memcpy((char *)o + dem_observables[j].offset, &b[2 + j], sizeof(double));
+        o->local_surface_z = NAN;
+    }
+    if (local) {
+        if (h5io_read(g, "local_surface", H5T_NATIVE_DOUBLE, n, buf)) {
+            free(buf);
+            return -1;
+        }
+        for (size_t i = 0; i < n; i++)
+            r->obs[i].local_surface_z = buf[i];
     }
     r->n_obs = r->cap_obs = n;
     free(buf);
@@ -130,7 +147,8 @@ enum dem_status dem_run_checkpoint(struct dem_run *r, char *err, size_t len)
               h5io_attr_string(f, "program_version", REGOLITH_VERSION) ||
               h5io_attr_string(f, "output", r->output) ||
               h5io_attr(f, "a_g", H5T_NATIVE_DOUBLE, &r->d.a_g) ||
-              write_series(gr, r->obs, r->n_obs) ||
+              write_series(gr, r->obs, r->n_obs,
+                           r->scene.stop.surface_rule == DEM_SURFACE_LOCAL) ||
               h5io_attr(gr, "n_obs", H5T_NATIVE_UINT64, &nobs) ||
               h5io_attr(gr, "n_snap", H5T_NATIVE_UINT64, &r->n_snap) ||
               h5io_attr(gr, "next_snap_cycle", H5T_NATIVE_DOUBLE, &r->next_snap_cycle) ||
@@ -205,7 +223,7 @@ int dem_run_load_record(struct dem_run *r, int64_t group, uint64_t *planned,
         h5io_read_attr(gr, "bed_depth", H5T_NATIVE_DOUBLE, &r->bed_depth) ||
         h5io_read_attr(gr, "bed_surface", H5T_NATIVE_DOUBLE, &r->bed_surface) ||
         h5io_read_attr_n(gr, "tests", H5T_NATIVE_DOUBLE, 4 * DEM_N_TEST_PHASES, tests) ||
-        read_series(gr, r, (size_t)nobs))
+        read_series(gr, r, (size_t)nobs, r->scene.stop.surface_rule == DEM_SURFACE_LOCAL))
         return -1;
     for (int j = 0; j < DEM_N_TEST_PHASES; j++)
         r->test[j] = (struct phase_test){tests[4 * j], (uint64_t)tests[4 * j + 1],

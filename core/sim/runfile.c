@@ -47,10 +47,18 @@ const struct dem_observable_desc dem_observables[DEM_N_OBSERVABLES] = {
     OBS(bottom_layer_z, "cm"),
 };
 #undef OBS
-/* every field after step and time is a double of the table, in order */
+/* The local surfacing rule's h_loc ([stop] surface_rule = local): the struct's last field,
+ * written (and kept in a checkpoint) only under that rule, so every other run's files are
+ * unchanged. */
+const struct dem_observable_desc dem_observable_local_surface = {
+    "local_surface_z", "cm", offsetof(struct dem_observation, local_surface_z)};
+/* every field after step and time is a double of the table, in order, then local_surface_z */
 _Static_assert(sizeof(struct dem_observation) ==
-                   sizeof(uint64_t) + (1 + DEM_N_OBSERVABLES) * sizeof(double),
+                   sizeof(uint64_t) + (2 + DEM_N_OBSERVABLES) * sizeof(double),
                "struct dem_observation and dem_observables must list the same fields");
+_Static_assert(offsetof(struct dem_observation, local_surface_z) ==
+                   (2 + DEM_N_OBSERVABLES) * sizeof(double),
+               "local_surface_z is the struct's last field");
 _Static_assert(offsetof(struct dem_observation, cycle) == 2 * sizeof(double) &&
                    offsetof(struct dem_observation, bottom_layer_z) ==
                        (1 + DEM_N_OBSERVABLES) * sizeof(double),
@@ -61,6 +69,8 @@ const struct dem_observable_desc *dem_observable_find(const char *name)
     for (size_t i = 0; i < DEM_N_OBSERVABLES; i++)
         if (!strcmp(dem_observables[i].name, name))
             return &dem_observables[i];
+    if (!strcmp(dem_observable_local_surface.name, name))
+        return &dem_observable_local_surface;
     return NULL;
 }
 
@@ -83,8 +93,9 @@ static int write_unit(hid_t parent, const char *name, const char *unit)
     return rc;
 }
 
-/* /observables/<name>/{step, time, value} from the series, one group per dem_observables row. */
-static int write_observables(hid_t file, const struct dem_observation *o, size_t n)
+/* /observables/<name>/{step, time, value} from the series, one group per dem_observables row,
+ * and local_surface_z only with [stop] surface_rule = local. */
+static int write_observables(hid_t file, const struct dem_observation *o, size_t n, int local)
 {
     hid_t g = h5io_group(file, RF_OBSERVABLES);
     if (g < 0)
@@ -97,8 +108,9 @@ static int write_observables(hid_t file, const struct dem_observation *o, size_t
         time[i] = o[i].time;
     }
     hsize_t dn = n;
-    for (size_t f = 0; f < DEM_N_OBSERVABLES && !bad; f++) {
-        const struct dem_observable_desc *d = &dem_observables[f];
+    for (size_t f = 0; f < DEM_N_OBSERVABLES + (local != 0) && !bad; f++) {
+        const struct dem_observable_desc *d =
+            f < DEM_N_OBSERVABLES ? &dem_observables[f] : &dem_observable_local_surface;
         for (size_t i = 0; i < n; i++)
             val[i] = dem_observable_value(d, &o[i]);
         hid_t og = h5io_group(g, d->name);
@@ -739,7 +751,8 @@ enum dem_status dem_runfile_write(const char *path, const struct dem_runfile_con
     int bad = write_h5md_header(f) || write_particles(f, &tapped) ||
               write_frame_views(f, DEM_RUNFILE_POSITION, n_snap, c->particles.n) ||
               write_frame_views(f, DEM_RUNFILE_VELOCITY, n_snap, c->particles.n) ||
-              write_observables(f, c->obs, c->n_obs) ||
+              write_observables(f, c->obs, c->n_obs,
+                                c->scene->stop.surface_rule == DEM_SURFACE_LOCAL) ||
               write_parameters(f, c->scene, c->derived) || write_summary(f, c->summary) ||
               (c->bed && write_bed(f, c->bed));
     enum dem_status st = DEM_OK;

@@ -71,9 +71,24 @@ struct scaling_series {
     const double *intruder_z;     /* [cm] intruder centre height above the floor, z_l */
     const double *median_small_z; /* [cm] median small-particle height above the floor, z̄_s */
     double omega;                 /* [rad/s] drive angular frequency ω, > 0 */
+    const double *surface_z;      /* [cm] optional (NULL): the local free-surface height h_loc
+                                     above the intruder (a run file's
+                                     /observables/local_surface_z, written with [stop]
+                                     surface_rule = local), finite; needed by
+                                     SCALING_SURFACE_LOCAL */
 };
 
 /* ==== Rise detection ========================================================================== */
+
+/* What "surfaced" means. MEDIAN: z_l > 2 z̄_s (M14 §3.1, D5: on a flat floor with a level bed
+ * 2 z̄_s is the bed's depth). LOCAL: z_l > h_loc, the series' surface_z, the local free surface
+ * above the intruder (core's [stop] surface_rule = local: the third-highest small-sphere top
+ * within r_l + d_s of the intruder's axis), for a curved floor (a bowl), where 2 z̄_s lies
+ * above the real surface. The threshold (2 z̄_s or h_loc) is also the depth in the rise speed. */
+enum scaling_surface_rule {
+    SCALING_SURFACE_MEDIAN = 0,
+    SCALING_SURFACE_LOCAL,
+};
 
 /* How a series is read. Sampling is stroboscopic: the series is evaluated once per cycle k at the
  * fixed drive phase φ, i.e. at the continuous cycle count c_k = k + φ/2π, by linear interpolation
@@ -88,6 +103,7 @@ struct scaling_rise_options {
     long first_cycle;    /* [-] first cycle k considered, >= 1; default 1 */
     long final_cycle;    /* [-] cycle of the "final height"; 0 = the last sampled cycle;
                             default 150 (M14's run length, paper_setup.csv S17) */
+    enum scaling_surface_rule surface_rule; /* the surfacing test; default MEDIAN */
 };
 
 /* Fill *options with the defaults above. */
@@ -114,19 +130,22 @@ struct scaling_rise {
     unsigned n_persist;            /* [cycles] persistence used */
     long first_sampled;            /* [-] first cycle k sampled */
     long last_sampled;             /* [-] last cycle k sampled */
-    long first_crossing;           /* [-] first k with z_l > 2 z̄_s (no persistence), or -1 */
+    long first_crossing;           /* [-] first k whose test holds (no persistence), or -1 */
     long rise_cycle;               /* [-] k_rise, first k of a persistent run, or -1 */
     size_t n_fallbacks;            /* [-] crossings that fell back before the rise was confirmed */
-    double max_ratio;              /* [-] largest z_l / (2 z̄_s) over the sampled cycles */
+    double max_ratio;              /* [-] largest z_l / threshold (2 z̄_s, or h_loc for LOCAL) */
     double intruder_z_at_rise;     /* [cm] z_l at k_rise */
     double median_small_z_at_rise; /* [cm] z̄_s at k_rise */
     double rise_time;              /* [s] k_rise · 2π/ω */
-    double rise_speed;             /* [cm/s] 2 z̄_s(k_rise) / rise_time */
+    double rise_speed;             /* [cm/s] threshold(k_rise) / rise_time (2 z̄_s: D6) */
+    enum scaling_surface_rule surface_rule; /* the surfacing test used */
+    double threshold_at_rise;      /* [cm] the test's surface at k_rise: 2 z̄_s or h_loc */
+    double final_threshold;        /* [cm] the same at final_cycle */
     int has_final;                 /* 1 if final_cycle was sampled, else 0 (fields below are 0) */
     long final_cycle;              /* [-] cycle of the final height */
     double final_intruder_z;       /* [cm] z_l at final_cycle */
     double final_median_small_z;   /* [cm] z̄_s at final_cycle */
-    double final_ratio;            /* [-] z_l / (2 z̄_s) at final_cycle */
+    double final_ratio;            /* [-] z_l / threshold at final_cycle (z_l / (2 z̄_s) for MEDIAN) */
     long pending_from;             /* [-] undecided: first k of the unfinished run, else -1 */
     char verdict_text[256];        /* the verdict and the rule that gave it, in words */
 };
@@ -202,6 +221,85 @@ void scaling_compare_horizon(const struct scaling_series *a, const struct scalin
  * is shorter than the window. */
 void scaling_compare_window(const struct scaling_series *a, const struct scaling_series *b,
                             double max_gap, double window, double *dev);
+
+/* ==== Convection and layer mixing (convection.c; issue 14) ================================== */
+
+/* A run's snapshots (borrowed, read during the call only): positions of every particle at F
+ * frames, the frames' drive cycles and floor heights, and per particle its species and initial
+ * layer. The container's axis is vertical through axis[]. */
+struct scaling_snapshots {
+    size_t n_frames;          /* F >= 1 */
+    size_t n_particles;       /* N >= 2 */
+    const double *cycle;      /* [F] continuous drive cycle ω t/2π (+ phase/2π), increasing */
+    const double *position;   /* [F][N][3] [cm] lab frame */
+    const double *floor_z;    /* [F] [cm] the floor's height (a run's container_z); NULL = 0 */
+    const int *species;       /* [N] 0 = small sphere (measured), anything else is skipped */
+    const int *layer;         /* [N] initial layer (0 = bottom) */
+    double axis[2];           /* [cm] (x, y) of the container's axis; (0, 0) in regolith */
+    double container_radius;  /* [cm] R: cylinder radius, bowl (rim) radius */
+    double d_s;               /* [cm] small diameter */
+};
+
+#define SCALING_CONVECTION_MAX_BINS 16
+
+struct scaling_convection_options {
+    double wall_band; /* [d_s] the wall band is r > R - wall_band d_s; default 2 */
+    double axis_band; /* [R] the axis band is r < axis_band R, in (0, 1]; default 0.5 */
+    unsigned n_bins;  /* rings of equal width over [0, R] for the profile, 1..16; default 5 */
+    double phase_tol; /* [cycles] frames a whole number of cycles apart within this are at the
+                         same phase, in (0, 0.5); default 0.02 (a run observes 100 times a cycle) */
+    double min_cycle; /* [cycles] frames before this are not used for transport; default 1 */
+};
+
+/* Fill *options with the defaults above. */
+void scaling_convection_options_init(struct scaling_convection_options *options);
+
+/* What scaling_convection_measure() found. Speeds are net vertical displacements per cycle of
+ * small spheres between frames at the same phase (heights above the floor), up > 0; each is the
+ * mean over K intervals of the interval's band mean, se = sd/√K (NAN with K < 2, and every value
+ * NAN with K = 0). convection = v_axis − v_wall (> 0: up in the middle, down at the walls). */
+struct scaling_convection {
+    size_t n_intervals;        /* K: same-phase frame pairs used */
+    double cycles_covered;     /* [cycles] their total length */
+    double wall_r0;            /* [cm] the wall band is r > wall_r0 */
+    double axis_r1;            /* [cm] the axis band is r < axis_r1 */
+    double v_wall, v_wall_se;  /* [cm/cycle] wall band */
+    double v_axis, v_axis_se;  /* [cm/cycle] axis band */
+    size_t n_wall, n_axis;     /* sphere-intervals in each band */
+    double v_all;              /* [cm/cycle] all small spheres (≈ 0 when the depth is steady) */
+    double convection, convection_se; /* [cm/cycle] v_axis − v_wall, per-interval differences */
+    unsigned n_bins;
+    double bin_lo[SCALING_CONVECTION_MAX_BINS], bin_hi[SCALING_CONVECTION_MAX_BINS]; /* [cm] */
+    double bin_v[SCALING_CONVECTION_MAX_BINS], bin_se[SCALING_CONVECTION_MAX_BINS]; /* [cm/cycle] */
+    size_t bin_n[SCALING_CONVECTION_MAX_BINS]; /* sphere-intervals */
+    double mixing_first;       /* [-] mixing index at the first frame */
+    double mixing_final;       /* [-] at the last frame */
+    double mixing_half_cycle;  /* [cycles] first frame with mixing >= 0.5, NAN if none */
+};
+
+/* The convection pattern and the layer mixing of one run (definitions in convection.c: bands,
+ * per-interval statistics, Spearman mixing index). mixing, if not NULL, receives the index at
+ * every frame ([F]; NAN where heights or layers are all equal). options may be NULL for the
+ * defaults. Returns SCALING_OK, SCALING_ERR_NULL, SCALING_ERR_TOO_FEW, SCALING_ERR_INVALID,
+ * SCALING_ERR_SERIES (frame cycles not increasing) or SCALING_ERR_NOMEM. */
+enum scaling_status scaling_convection_measure(const struct scaling_snapshots *snapshots,
+                                               const struct scaling_convection_options *options,
+                                               struct scaling_convection *convection,
+                                               double *mixing, struct scaling_error *err);
+
+/* The mixing index M = 1 − |Spearman ρ(layer, z)| of n spheres (midranks for ties): 0 when
+ * height order is layer order (stratified), → 1 when height tells nothing of the initial layer
+ * (mixed). SCALING_ERR_DEGENERATE if every z or every layer is equal. */
+enum scaling_status scaling_mixing_index(const double *z, const int *layer, size_t n,
+                                         double *index, struct scaling_error *err);
+
+/* PNG (PLplot pngcairo, 1000 x 750 when width = height = 0): left, the mean vertical
+ * displacement per cycle against radius (bins with ±se bars, the wall and axis bands shaded);
+ * right, the mixing index against cycle (n frames). SCALING_ERR_UNSUPPORTED without PLplot. */
+enum scaling_status scaling_plot_convection(const char *path, int width, int height,
+                                            const struct scaling_convection *convection,
+                                            const double *cycle, const double *mixing, size_t n,
+                                            const char *title, struct scaling_error *err);
 
 /* ==== Statistics over seeds =================================================================== */
 

@@ -31,7 +31,7 @@ static void fill(struct run *r, double cycles)
         r->zl[i] = 2.0 + sin(TWO_PI * r->c[i]);
         r->zs[i] = 5.0;
     }
-    r->s = (struct scaling_series){n, r->t, r->c, r->zl, r->zs, 10.0};
+    r->s = (struct scaling_series){n, r->t, r->c, r->zl, r->zs, 10.0, NULL};
 }
 
 static void test_step(void)

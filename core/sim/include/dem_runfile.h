@@ -35,6 +35,8 @@ struct dem_observable_desc {
 };
 #define DEM_N_OBSERVABLES 11
 extern const struct dem_observable_desc dem_observables[DEM_N_OBSERVABLES];
+/* local_surface_z, the struct's last field: in a run file only with [stop] surface_rule = local */
+extern const struct dem_observable_desc dem_observable_local_surface;
 
 /* The descriptor of an observable by name; NULL if there is none. */
 const struct dem_observable_desc *dem_observable_find(const char *name);
