@@ -130,6 +130,16 @@ static const struct cli_option sweep_task_opts[] = {
     {0},
 };
 
+static const struct cli_option sweep_plot_opts[] = {
+    VAL("output", 'o', "FILE.png", 'o', "@file"),
+    VAL("x", 0, "AXIS", OPT_PLOT_X, NULL),
+    VAL("y", 0, "COLUMN|AXIS", OPT_PLOT_Y, NULL),
+    VAL("z", 0, "COLUMN", OPT_PLOT_Z, NULL),
+    VAL("width", 0, "W", OPT_PLOT_WIDTH, NULL),
+    VAL("height", 0, "H", OPT_PLOT_HEIGHT, NULL),
+    FLAG("help", 'h', 'h'),
+    {0},
+};
 static const struct cli_option help_only_opts[] = {
     FLAG("help", 'h', 'h'),
     {0},
@@ -173,6 +183,7 @@ const struct cli_command cli_commands[] = {
     {"sweep task", sweep_task_opts, "@file"},
     {"sweep status", help_only_opts, "@file"},
     {"sweep collect", help_only_opts, "@file"},
+    {"sweep plot", sweep_plot_opts, "@file"},
     {0},
 };
 

@@ -116,6 +116,13 @@ enum {
     OPT_SWEEP_BED,
     OPT_SWEEP_CHUNK, /* sweep task --chunk */
 };
+enum { /* sweep plot (sweep_plot.c) */
+    OPT_PLOT_X = 256,
+    OPT_PLOT_Y,
+    OPT_PLOT_Z,
+    OPT_PLOT_WIDTH,
+    OPT_PLOT_HEIGHT,
+};
 enum {
     OPT_SCALING_QUICK = OPT_BK_END,
     OPT_SCALING_TEST_SIZE,

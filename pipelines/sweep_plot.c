@@ -773,20 +773,6 @@ static int draw_figure(const char *path, const struct pt_figure *F, char *why, s
 
 /* ------------------------------------------------------------------ the command ----- */
 
-enum { OPT_PLOT_X = 256, OPT_PLOT_Y, OPT_PLOT_Z, OPT_PLOT_WIDTH, OPT_PLOT_HEIGHT };
-static const struct cli_option plot_opts[] = {
-    {"output", 'o', "FILE.png", 'o', "@file"},
-    {"x", 0, "AXIS", OPT_PLOT_X, NULL},
-    {"y", 0, "COLUMN|AXIS", OPT_PLOT_Y, NULL},
-    {"z", 0, "COLUMN", OPT_PLOT_Z, NULL},
-    {"width", 0, "W", OPT_PLOT_WIDTH, NULL},
-    {"height", 0, "H", OPT_PLOT_HEIGHT, NULL},
-    {"help", 'h', NULL, 'h', NULL},
-    {0},
-};
-/* Kept here until `sweep`'s sub-commands have their tables in cli.c; it is then one entry there. */
-static const struct cli_command plot_command = {"sweep plot", plot_opts, "@file"};
-
 static void plot_help(FILE *f)
 {
     fputs("usage: regolith sweep plot DIR [-o FILE.png] [--x AXIS] [--y COLUMN|AXIS] [--z COLUMN]\n"
@@ -858,8 +844,7 @@ int sweep_cmd_plot(int argc, char **argv)
     const char *out = NULL, *xo = NULL, *yo = NULL, *zo = NULL, *val;
     int width = 1000, height = 750;
     struct cli_parser cp;
-    cli_begin(&cp, "sweep", argc, argv);
-    cp.cmd = &plot_command;
+    cli_begin(&cp, "sweep plot", argc, argv);
     for (int id; (id = cli_next(&cp, &val)) != CLI_END;) {
         switch (id) {
         case 'h':
