@@ -45,7 +45,7 @@ check "completion offers the --color modes (got '$got')" "[ \"$got\" = 'kind lay
 # before, the completion offered no option for them)
 comp_of() { bash -c 'source "$1"; shift; COMP_WORDS=(regolith "$@"); COMP_CWORD=$((${#COMP_WORDS[@]} - 1)); _regolith; echo "${COMPREPLY[*]}"' bash "$comp" "$@"; }
 got=$(comp_of sweep "")
-check "completion offers sweep's sub-commands (got '$got')" "[ \"$got\" = 'plan run task status collect --help --keys' ]"
+check "completion offers sweep's sub-commands (got '$got')" "[ \"$got\" = 'plan run task status collect plot --help --keys' ]"
 got=$(comp_of sweep run p.ini --sl)
 check "completion offers --slurm, --slurm-dry-run for 'sweep run --sl' (got '$got')" "[ \"$got\" = '--slurm --slurm-dry-run' ]"
 got=$(comp_of sweep plan --es)
