@@ -64,17 +64,4 @@ void scaling_plot_frame_(double x0, double x1, double y0, double y1, const char 
                          const char *title);
 void scaling_plot_legend_(int row, int colour, int style, int with_symbol, const char *text);
 
-/* plot.c's guard (path and driver checks, PLplot's exit caught), frame and legend, for the
- * other plotting files (convection_plot.c). Colours: 1..12 the curve palette, 13 black, 14 a
- * translucent orange band, 15 the grid grey. PLplot builds only. */
-#define SCALING_PLOT_FG_ 13
-#define SCALING_PLOT_BAND_ 14
-enum scaling_status scaling_plot_run_(const char *path, int width, int height,
-                                      void (*draw)(const void *ctx), const void *ctx,
-                                      struct scaling_error *err);
-void scaling_plot_frame_(double x0, double x1, double y0, double y1, const char *xopt,
-                         const char *yopt, const char *xlabel, const char *ylabel,
-                         const char *title);
-void scaling_plot_legend_(int row, int colour, int style, int with_symbol, const char *text);
-
 #endif
