@@ -55,7 +55,13 @@ before=$(cd "$camp" && find . -type f -exec sha1sum {} + | sort)
 
 out=$tmp/results
 n_plans=$(ls "$src"/data/plans/m14/*.ini "$src"/data/plans/m14/reduced/*.ini | xargs -n1 basename | sort -u | wc -l)
-python3 "$page" "$camp" --out "$out" --regolith "$regolith" --source "$src" >"$tmp/out" 2>"$tmp/err"; rc=$?
+# the reference rows the page quotes (../shared/reference is not in a clone: CI has none)
+cat > "$tmp/paper_setup.csv" <<'CSV'
+id,quantity,value,units,where_in_paper,status_notes
+R1,"mean rise cycle, default (10 realisations)",92.0,cycles,§3.1,sigma = 6.7; intruder reaches top after ~90 cycles
+R2,"std dev of rise cycle, default",6.7,cycles,§3.1,
+CSV
+python3 "$page" "$camp" --out "$out" --regolith "$regolith" --source "$src" --reference "$tmp/paper_setup.csv" >"$tmp/out" 2>"$tmp/err"; rc=$?
 [ $rc -eq 0 ] && grep -q "$((n_plans + 1)) experiments (2 collected)" "$tmp/out" && ok "page: $(cat "$tmp/out" | sed "s|$tmp/||")" \
   || fail "m14-page exit $rc: $(cat "$tmp/out" "$tmp/err")"
 R=$out/README.md
@@ -100,15 +106,15 @@ old = old[:old.index("<!-- hand: discussion-extra-sweep end -->")]
 s = s.replace(old, "<!-- hand: discussion-extra-sweep begin -->\nMixing notes.\n")
 open(p, "w").write(s)
 EOF
-python3 "$page" "$camp" --out "$out" --regolith "$regolith" --source "$src" >/dev/null 2>"$tmp/err" || fail "rerun: $(cat "$tmp/err")"
+python3 "$page" "$camp" --out "$out" --regolith "$regolith" --source "$src" --reference "$tmp/paper_setup.csv" >/dev/null 2>"$tmp/err" || fail "rerun: $(cat "$tmp/err")"
 grep -q "^Our intro, with | pipes and \`code\`.$" "$R" && grep -q "^Second paragraph.$" "$R" \
   && grep -q "^We disagree with Fig. 5 because ...$" "$R" && grep -q "^Mixing notes.$" "$R" \
   && [ "$(grep -c "the lead's introduction" "$R")" -eq 0 ] \
   && ok "a rerun keeps the hand-written text between the markers" || fail "hand text lost: $(cat "$R")"
 rm -rf "$camp/extra-sweep"
 before=$(printf '%s\n' "$before" | grep -v "extra-sweep")
-python3 "$page" "$camp" --out "$out" --regolith "$regolith" --source "$src" >/dev/null 2>"$tmp/err" || fail "rerun 2: $(cat "$tmp/err")"
-python3 "$page" "$camp" --out "$out" --regolith "$regolith" --source "$src" >/dev/null 2>"$tmp/err" || fail "rerun 3: $(cat "$tmp/err")"
+python3 "$page" "$camp" --out "$out" --regolith "$regolith" --source "$src" --reference "$tmp/paper_setup.csv" >/dev/null 2>"$tmp/err" || fail "rerun 2: $(cat "$tmp/err")"
+python3 "$page" "$camp" --out "$out" --regolith "$regolith" --source "$src" --reference "$tmp/paper_setup.csv" >/dev/null 2>"$tmp/err" || fail "rerun 3: $(cat "$tmp/err")"
 awk '/^## Hand-written text without a place/{s=1} s' "$R" | grep -q "^Mixing notes.$" \
   && [ "$(grep -c "^Mixing notes.$" "$R")" -eq 1 ] && ! grep -q "^## extra-sweep" "$R" \
   && ok "a plan's discussion without its plan is kept under 'without a place' (once)" \
@@ -117,7 +123,7 @@ awk '/^## Hand-written text without a place/{s=1} s' "$R" | grep -q "^Mixing not
 # 3. the campaign folder is only read
 after=$(cd "$camp" && find . -type f -exec sha1sum {} + | sort)
 [ "$before" = "$after" ] && ok "the campaign folder is unchanged" || fail "the campaign folder was written: $(diff <(echo "$before") <(echo "$after") | head)"
-python3 "$page" "$camp" --out "$camp/res" --regolith "$regolith" --source "$src" >/dev/null 2>"$tmp/err"; rc=$?
+python3 "$page" "$camp" --out "$camp/res" --regolith "$regolith" --source "$src" --reference "$tmp/paper_setup.csv" >/dev/null 2>"$tmp/err"; rc=$?
 [ $rc -eq 2 ] && grep -q "inside the campaign folder" "$tmp/err" && [ ! -e "$camp/res" ] \
   && ok "--out inside the campaign -> 2" || fail "--out inside: exit $rc: $(cat "$tmp/err")"
 
