@@ -3,10 +3,10 @@
 # PNG plots the `regolith scaling` pipeline draws (PLplot, when found). Builds regolith_scaling
 # and declares scaling_dep (public header scaling/include/scaling.h).
 scaling_sources = files('status.c', 'series.c', 'compare.c', 'rise.c', 'ensemble.c', 'point.c',
-  'fit.c', 'groups.c', 'convection.c')
+  'fit.c', 'groups.c', 'convection.c', 'critical.c')
 scaling_deps = [gsl_dep, m_dep]
 if plplot_dep.found()
-  scaling_sources += files('plot.c', 'convection_plot.c')
+  scaling_sources += files('plot.c', 'convection_plot.c', 'critical_plot.c')
   scaling_deps += plplot_dep
 else
   scaling_sources += files('plot_none.c')

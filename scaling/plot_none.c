@@ -46,3 +46,11 @@ enum scaling_status scaling_plot_convection(const char *path, int width, int hei
 {
     return scaling_fail_(err, SCALING_ERR_UNSUPPORTED, "%s: built without PLplot", path);
 }
+
+enum scaling_status scaling_plot_critical_speed(const char *path, int width, int height,
+                                                const struct scaling_plot_bed *beds,
+                                                size_t n_beds, unsigned n_persist,
+                                                struct scaling_error *err)
+{
+    return scaling_fail_(err, SCALING_ERR_UNSUPPORTED, "%s: built without PLplot", path);
+}

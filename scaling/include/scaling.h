@@ -434,6 +434,39 @@ enum scaling_status scaling_fit_rise_law(const double *a_g, const double *v, con
                                          size_t n, struct scaling_rise_law *out,
                                          struct scaling_error *err);
 
+/* ==== The critical speed of a bed from its runs (M14 Fig. 9; scaling/critical.c) ============== */
+
+/* A run's rise speed from a rise cycle: v = depth / (cycle · 2π/ω), ω = ω̃ sqrt(a_g/d_s)
+ * (physics.md §8, D6). depth [cm] (2 z̄_s), cycle [-] the rise cycle k, a_g [cm/s²], d_s [cm].
+ * NaN unless every input is finite and > 0 (a run without a rise passes NaN and gets NaN). */
+double scaling_rise_speed_of_cycle(double depth, double cycle, double omega_t, double a_g,
+                                   double d_s);
+
+/* One (Ã, ω̃) of a bed from its runs' rise speeds of one kind (first crossing or persistent):
+ * mean over the runs that rose, sigma = sqrt(se² + floor²) with the counting floor
+ * sqrt(Σ (v_j/(k_j √12))²)/n_rose, as struct scaling_point; fitted only if every run rose. */
+struct scaling_speed_point {
+    size_t n_runs, n_rose;        /* runs; of them with a rise (speed not NaN) */
+    double mean, se, floor, sigma; /* [cm/s] NaN when none rose; se = 0 for one run */
+    int fitted;                   /* 1 if n_rose == n_runs >= 1 */
+};
+
+/* speed[i] (NaN: run i did not rise) at rise cycle cycle[i] for n_runs runs. Returns SCALING_OK,
+ * SCALING_ERR_NULL, or SCALING_ERR_INVALID for a speed or cycle that is not finite and > 0. */
+enum scaling_status scaling_speed_point_compute(const double *speed, const double *cycle,
+                                                size_t n_runs, struct scaling_speed_point *point,
+                                                struct scaling_error *err);
+
+/* ṽ_c ± se of a bed: the zero crossing of the weighted line of rise speed against ṽ_osc through
+ * n >= 2 points. n >= 3 is scaling_fit_crossing; n = 2 (sigma required) is the line through
+ * both points with the covariance (XᵀWX)⁻¹ of their sigma, line.dof = 0, chisq_dof and chisq_q
+ * NaN and se_scaled = se (no residual checks the line). Refuses n < 2 with SCALING_ERR_TOO_FEW,
+ * else what scaling_fit_crossing refuses. */
+enum scaling_status scaling_fit_critical_speed(const double *v_osc, const double *speed,
+                                               const double *sigma, size_t n,
+                                               struct scaling_crossing *crossing,
+                                               struct scaling_error *err);
+
 /* ==== One point of a scaling check ============================================================ */
 
 /* Why a point is in a fit or not (the rule of both scaling checks, scaling/README.md): a point
@@ -537,5 +570,26 @@ enum scaling_status scaling_plot_speed_vosc(const char *path, int width, int hei
                                             const double *sigma, size_t n,
                                             const struct scaling_crossing *crossing,
                                             struct scaling_error *err);
+
+/* One bed of the critical-speed figure (borrowed arrays of n points). Kind 0 is the first
+ * crossing, kind 1 the persistent rise; speed NaN = no rise of that kind at the point. */
+struct scaling_plot_bed {
+    const char *label;                          /* legend text, e.g. "default" */
+    size_t n;                                   /* points */
+    const double *v_osc;                        /* [-] ṽ_osc = Ã ω̃ */
+    const double *omega_t;                      /* [-] ω̃ (Γ̃ = 1 lies at ṽ_osc = 1/ω̃) */
+    const double *speed[2], *sigma[2];          /* [cm/s] point mean and its sigma */
+    const int *fitted[2];                       /* 1 if the point is in the bed's fit */
+    const struct scaling_crossing *crossing[2]; /* the bed's fit, NULL if none */
+};
+
+/* Two panels, rise speed [cm/s] against ṽ_osc: left the first crossing (M14's definition),
+ * right the rise holding for n_persist sampled cycles. Each bed its own symbol and colour (a
+ * point outside the fit hollow), its fitted line and ṽ_c; the Γ̃ = 1 line ṽ_osc = 1/ω̃ for each
+ * ω̃ among the points (dotted) and M14's ṽ_c ≈ 1 (dashed). At most 8 beds. */
+enum scaling_status scaling_plot_critical_speed(const char *path, int width, int height,
+                                                const struct scaling_plot_bed *beds,
+                                                size_t n_beds, unsigned n_persist,
+                                                struct scaling_error *err);
 
 #endif
