@@ -37,6 +37,8 @@ static void help(FILE *f)
     fputs(
         "usage: regolith scaling gravity [OPTIONS]\n"
         "       regolith scaling critical-speed [--bed default|shallow|deep|wide] [OPTIONS]\n"
+        "       regolith scaling critical-speed --from DIR [DIR options] -o FIG.png\n"
+        "                                   (refit Fig. 9 from sweep tables; see its --help)\n"
         "       regolith scaling convection RUN.h5 [-o DIR]   (one run's convection and mixing;\n"
         "                                                     see its --help)\n"
         "\n"
@@ -698,6 +700,10 @@ int cmd_scaling(int argc, char **argv)
 {
     if (argc >= 2 && !strcmp(argv[1], "convection")) /* one run's convection (convection_run.c) */
         return cmd_scaling_convection(argc - 1, argv + 1);
+    if (argc >= 2 && !strcmp(argv[1], "critical-speed")) /* refit from tables (scaling_critical.c) */
+        for (int i = 2; i < argc; i++)
+            if (!strcmp(argv[i], "--from"))
+                return cmd_scaling_critical_from(argc - 1, argv + 1);
     static struct opts o;
     int rc = parse_opts(argc, argv, &o);
     if (rc < 0)

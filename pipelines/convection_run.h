@@ -31,4 +31,8 @@ void pc_convection_json(const char *path, void *cjson_object);
 /* regolith scaling convection RUN.h5 [-o DIR]: print, write DIR/convection.png */
 int cmd_scaling_convection(int argc, char **argv);
 
+/* regolith scaling critical-speed --from DIR ... -o FIG.png (scaling_critical.c): M14 Fig. 9
+ * refitted from collected sweep tables; argv[0] is "critical-speed" */
+int cmd_scaling_critical_from(int argc, char **argv);
+
 #endif

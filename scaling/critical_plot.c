@@ -42,24 +42,22 @@ static void panel(const struct crit_ctx *c, int kind)
     char title[128];
     if (kind == 0)
         snprintf(title, sizeof title, "first crossing z#dl#u > 2 z#ds#u (M14)");
-    else
-        snprintf(title, sizeof title, "persistent: %u sampled cycles in a row", c->n_persist);
-    scaling_plot_frame_(c->x0, c->x1, y0, y1, "bcnst", "bcnstv",
-                        "ṽ#dosc#u = Ã ω̃ [-]", "rise speed [cm s#u-1#d]", title);
+    else {
+        if (c->n_persist)
+            snprintf(title, sizeof title, "persistent: %u sampled cycles in a row", c->n_persist);
+        else
+            snprintf(title, sizeof title, "persistent rise ([stop] persist)");
+    }
+    scaling_plot_frame_(c->x0, c->x1, y0, y1, "bcnst", "bcnstv", "ṽ#dosc#u = Ã ω̃ [-]",
+                        "rise speed [cm s#u-1#d]", title);
     PLFLT zx[2] = {c->x0, c->x1}, zy[2] = {0, 0};
     plcol0(SCALING_PLOT_FG_);
     plwidth(1);
     plline(2, zx, zy);
     for (size_t k = 0; k < c->n_omegas; k++) {
         double x = 1.0 / c->omegas[k];
-        if (x < c->x0 || x > c->x1)
-            continue;
-        vline(x, y0, y1, 9, 3);
-        char t[48];
-        snprintf(t, sizeof t, "Γ̃=1 (ω̃=%g)", c->omegas[k]);
-        plschr(0, 0.7);
-        plptex(x, y1 - (0.05 + 0.05 * (double)k) * (y1 - y0), 0, 1, 0, t);
-        plschr(0, 0.85);
+        if (x >= c->x0 && x <= c->x1)
+            vline(x, y0, y1, 9, 4);
     }
     if (1.0 >= c->x0 && 1.0 <= c->x1)
         vline(1.0, y0, y1, SCALING_PLOT_FG_, 2);
@@ -81,8 +79,8 @@ static void panel(const struct crit_ctx *c, int kind)
                 PLFLT px = cr->value, py = 0;
                 plstring(1, &px, &py, "|");
             }
-            snprintf(text, sizeof text, "%s: ṽ#dc#u = %.2f ± %.2f (%zu pts)", bed->label,
-                     cr->value, cr->se_scaled, cr->line.n);
+            snprintf(text, sizeof text, "%s: ṽ#dc#u = %.2f ± %.2f (%zu pts)", bed->label, cr->value,
+                     cr->se_scaled, cr->line.n);
         } else {
             snprintf(text, sizeof text, "%s: no fit", bed->label);
         }
@@ -93,8 +91,7 @@ static void panel(const struct crit_ctx *c, int kind)
             if (!isfinite(v))
                 continue;
             PLFLT px = bed->v_osc[i], py = v;
-            double s = bed->sigma[kind] && isfinite(bed->sigma[kind][i]) ? bed->sigma[kind][i]
-                                                                           : 0;
+            double s = bed->sigma[kind] && isfinite(bed->sigma[kind][i]) ? bed->sigma[kind][i] : 0;
             if (s > 0) {
                 PLFLT lo = v - s, hi = v + s;
                 plerry(1, &px, &lo, &hi);
@@ -109,25 +106,33 @@ static void panel(const struct crit_ctx *c, int kind)
         plptex(lx + 0.04 * dx, ly, 1, 0, 0, text);
         row++;
     }
-    PLFLT lx = c->x0 + 0.03 * dx, ly = y1 - (0.06 + 0.06 * row) * dy;
+    char omegas[96] = "";
+    size_t used = 0;
+    for (size_t k = 0; k < c->n_omegas && used < sizeof omegas; k++)
+        used += (size_t)snprintf(omegas + used, sizeof omegas - used, "%s%g", k ? ", " : "",
+                                 c->omegas[k]);
+    char note[160];
+    snprintf(note, sizeof note, "dotted: Γ̃ = 1, ṽ#dosc#u = 1/ω̃ (ω̃ = %s)", omegas);
+    const char *notes[3] = {"hollow: not every run rose (not fitted)", "dashed: ṽ#dc#u = 1 (M14)",
+                            note};
     plcol0(SCALING_PLOT_FG_);
-    plptex(lx, ly, 1, 0, 0, "hollow: not every run rose (not fitted); dashed: ṽ#dc#u = 1 (M14)");
+    for (int i = 0; i < 3; i++, row++)
+        plptex(c->x0 + 0.03 * dx, y1 - (0.06 + 0.06 * row) * dy, 1, 0, 0, notes[i]);
 }
 
 static void draw_critical(const void *p)
 {
     const struct crit_ctx *c = p;
-    plschr(0, 0.85);
-    plvpor(0.07, 0.485, 0.10, 0.90);
+    plschr(0, 0.75);
+    plvpor(0.07, 0.485, 0.14, 0.91);
     panel(c, 0);
-    plvpor(0.565, 0.98, 0.10, 0.90);
+    plvpor(0.565, 0.98, 0.14, 0.91);
     panel(c, 1);
 }
 
 enum scaling_status scaling_plot_critical_speed(const char *path, int width, int height,
-                                                const struct scaling_plot_bed *beds,
-                                                size_t n_beds, unsigned n_persist,
-                                                struct scaling_error *err)
+                                                const struct scaling_plot_bed *beds, size_t n_beds,
+                                                unsigned n_persist, struct scaling_error *err)
 {
     if (!beds)
         return scaling_fail_(err, SCALING_ERR_NULL, "plot_critical_speed: beds is NULL");
@@ -156,8 +161,8 @@ enum scaling_status scaling_plot_critical_speed(const char *path, int width, int
                 c.omegas[c.n_omegas++] = bed->omega_t[i];
             for (int kind = 0; kind < 2; kind++) {
                 double v = bed->speed[kind][i];
-                double s = bed->sigma[kind] && isfinite(bed->sigma[kind][i])
-                               ? bed->sigma[kind][i] : 0;
+                double s =
+                    bed->sigma[kind] && isfinite(bed->sigma[kind][i]) ? bed->sigma[kind][i] : 0;
                 if (isfinite(v))
                     c.y1[kind] = fmax(c.y1[kind], v + s);
             }
@@ -190,7 +195,7 @@ enum scaling_status scaling_plot_critical_speed(const char *path, int width, int
             c.y1[kind] = c.y0[kind] + 1;
         double yp = 0.06 * (c.y1[kind] - c.y0[kind]);
         c.y0[kind] -= yp;
-        c.y1[kind] += (3.0 + 1.2 * (double)n_beds) * yp;
+        c.y1[kind] += (6.0 + 1.2 * (double)n_beds) * yp;
     }
     return scaling_plot_run_(path, width ? width : 1400, height ? height : 650, draw_critical, &c,
                              err);

@@ -61,6 +61,9 @@ test('install', find_program('test_install.sh'),
 test('sweep_plot', find_program('test_sweep_plot.sh'),
   args : [regolith_exe, png_check, meson.project_source_root()],
   env : report_env, suite : 'pipelines', timeout : 300)
+test('critical_speed', find_program('test_critical_speed.sh'),
+  args : [regolith_exe, png_check],
+  env : report_env, suite : 'pipelines', timeout : 60)
 test('m14_plans', find_program('test_m14_plans.sh'),
   args : [regolith_exe, meson.project_source_root()],
   suite : 'pipelines', timeout : 120)
