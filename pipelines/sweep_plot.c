@@ -9,6 +9,9 @@
  *   - two axes that vary independently (a product plan): a map, one coloured cell per pair of
  *     values with the mean printed in it, a colour bar with the column's units; cells whose
  *     runs all did not surface are grey and say so, cells without a readable run say "—".
+ *   - --x COLUMN (a numeric column such as run_time_s): each point of the plan at its runs' mean
+ *     of that column (+- se), against the y column's mean +- se, each run at its own (x, y),
+ *     labelled by its axis values and n/N surfaced: what a saving in cost gives up.
  * The default column is the rise cycle (M14 D5), or the final intruder height when the plan
  * stops by cycles ([stop] on_surface = false, M14 Fig. 5). A cycle column (any name with
  * "cycle" in it but cycles_run) is censored: a run whose value is nan has not reached it and
@@ -401,6 +404,7 @@ struct pt_figure {
     const struct sw_manifest *m;
     const struct pt_table *t;
     int col, c_cycles, c_surf, censor;
+    int xcol;                       /* --x COLUMN: per-point means of it (else -1) */
     int map;
     struct pt_axis *xa, *ya;        /* ya: the map's vertical axis, or the series axis (1-D) */
     char col_label[160], title[200], footer[400], note[200];
@@ -633,6 +637,196 @@ static void draw_line_plot(const struct pt_figure *F)
     plschr(0, 1.0);
 }
 
+/* --x COLUMN (e.g. run_time_s): each manifest point at the mean of the column over its runs
+ * (± se, horizontal bar), against the y column's mean ± se (vertical bar), each run at its own
+ * (x, y); the point named by its varying axis values and, for a surfacing plan, how many of its
+ * runs surfaced. */
+static void point_label(const struct pt_figure *F, size_t p, char *out, size_t len)
+{
+    const struct sw_manifest *m = F->m;
+    size_t u = 0, shown = 0;
+    out[0] = '\0';
+    size_t r0 = 0;
+    while (r0 < m->n_runs && m->runs[r0].point != p)
+        r0++;
+    if (r0 == m->n_runs)
+        return;
+    size_t on[SW_MAX_AXES];
+    for (size_t a = 0; a < m->n_axes && shown < 3 && u < len; a++) {
+        if (axis_distinct(m, a) < 2)
+            continue;
+        /* skip an axis that tells no two points apart that the shown ones do not (a tied
+         * key, as k_t beside k_n) */
+        int tells = !shown;
+        for (size_t i = 0; i < m->n_runs && !tells; i++)
+            for (size_t j = i + 1; j < m->n_runs && !tells; j++) {
+                int same = 1;
+                for (size_t k = 0; k < shown; k++)
+                    same &= run_vi(i, on[k]) == run_vi(j, on[k]);
+                tells = same && run_vi(i, a) != run_vi(j, a);
+            }
+        if (!tells)
+            continue;
+        on[shown] = a;
+        const char *v = m->runs[r0].values[a];
+        char *end;
+        double x = strtod(v, &end);
+        if (end != v && !*end)
+            u += (size_t)snprintf(out + u, len - u, "%s%s %.3g", shown ? ", " : "",
+                                  m->axis_name[a], x);
+        else
+            u += (size_t)snprintf(out + u, len - u, "%s%s %s", shown ? ", " : "",
+                                  m->axis_name[a], v[0] ? v : "(empty)");
+        shown++;
+    }
+}
+
+/* One point's runs in --x COLUMN mode: n runs with both values, means and se of x and y
+ * (se NaN for one run), n_cens lower bounds among them, n_surf of n_read surfaced. */
+struct pt_xstat {
+    size_t n, n_cens, n_surf, n_read;
+    double mx, my, sex, sey;
+};
+
+static void xcol_stats(const struct pt_figure *F, size_t p, struct pt_xstat *st)
+{
+    const struct pt_table *t = F->t;
+    const struct sw_manifest *m = F->m;
+    memset(st, 0, sizeof *st);
+    double sx = 0, sy = 0, sx2 = 0, sy2 = 0;
+    for (size_t r = 0; r < t->n_rows; r++) {
+        if (m->runs[t->run[r]].point != p)
+            continue;
+        int cens, miss;
+        double v = run_value(F, r, &cens, &miss);
+        double x = t->v[r * t->n_cols + (size_t)F->xcol];
+        if (F->c_surf >= 0 && !isnan(t->v[r * t->n_cols + (size_t)F->c_surf])) {
+            st->n_read++;
+            st->n_surf += t->v[r * t->n_cols + (size_t)F->c_surf] == 1;
+        }
+        if (miss || !isfinite(x))
+            continue;
+        st->n++;
+        st->n_cens += (size_t)cens;
+        sx += x;
+        sy += v;
+    }
+    st->mx = st->n ? sx / (double)st->n : NAN;
+    st->my = st->n ? sy / (double)st->n : NAN;
+    for (size_t r = 0; r < t->n_rows && st->n > 1; r++) {
+        if (m->runs[t->run[r]].point != p)
+            continue;
+        int cens, miss;
+        double v = run_value(F, r, &cens, &miss);
+        double x = t->v[r * t->n_cols + (size_t)F->xcol];
+        if (miss || !isfinite(x))
+            continue;
+        sx2 += (x - st->mx) * (x - st->mx);
+        sy2 += (v - st->my) * (v - st->my);
+    }
+    st->sex = st->n > 1 ? sqrt(sx2 / (double)(st->n - 1) / (double)st->n) : NAN;
+    st->sey = st->n > 1 ? sqrt(sy2 / (double)(st->n - 1) / (double)st->n) : NAN;
+}
+
+static void draw_xcol_plot(const struct pt_figure *F)
+{
+    const struct pt_table *t = F->t;
+    const struct sw_manifest *m = F->m;
+    size_t np = m->n_points;
+    double x0 = INFINITY, x1 = -INFINITY, y0 = INFINITY, y1 = -INFINITY;
+    for (size_t r = 0; r < t->n_rows; r++) {
+        int cens, miss;
+        double v = run_value(F, r, &cens, &miss);
+        double x = t->v[r * t->n_cols + (size_t)F->xcol];
+        if (miss || !isfinite(x))
+            continue;
+        x0 = fmin(x0, x);
+        x1 = fmax(x1, x);
+        y0 = fmin(y0, v);
+        y1 = fmax(y1, v);
+    }
+    if (!isfinite(x0))
+        x0 = 0, x1 = 1, y0 = 0, y1 = 1;
+    if (x0 >= 0 && x0 < 0.4 * x1)
+        x0 = 0;
+    if (y0 >= 0 && y0 < 0.4 * y1)
+        y0 = 0;
+    double dy = fmax(y1 - y0, 0.1 * fmax(fabs(y0), fabs(y1)));
+    double dx = fmax(x1 - x0, 0.1 * fmax(fabs(x0), fabs(x1)));
+    if (!(dy > 0))
+        dy = 1;
+    if (!(dx > 0))
+        dx = 1;
+    plvpor(0.10, 0.95, 0.14, 0.89);
+    plwind(x0 - 0.05 * dx, x1 + 0.25 * dx, y0 - 0.1 * dy, y1 + 0.12 * dy);
+    plcol0(COL_GRID);
+    plbox("g", 0, 0, "g", 0, 0);
+    plcol0(COL_FG);
+    plbox("bcnst", 0, 0, "bcnstv", 0, 0);
+    char xl[160];
+    column_label(t->names[F->xcol], xl, sizeof xl);
+    char xlab[200];
+    snprintf(xlab, sizeof xlab, "%s, mean over the point's runs", xl);
+    pllab(xlab, F->col_label, "");
+    for (size_t p = 0; p < np; p++) {
+        PLINT colour = COL_SERIES + (PLINT)(p % N_SERIES);
+        for (size_t r = 0; r < t->n_rows; r++) {
+            if (m->runs[t->run[r]].point != p)
+                continue;
+            int cens, miss;
+            double v = run_value(F, r, &cens, &miss);
+            double x = t->v[r * t->n_cols + (size_t)F->xcol];
+            if (miss || !isfinite(x))
+                continue;
+            plcol0(cens ? COL_GREY : colour);
+            symbol_at(x, v, cens ? 7 : 17, cens ? 1.3 : 1.0);
+        }
+        struct pt_xstat st;
+        xcol_stats(F, p, &st);
+        if (!st.n)
+            continue;
+        double mx = st.mx, my = st.my;
+        size_t n = st.n, n_cens = st.n_cens, n_surf = st.n_surf, n_read = st.n_read;
+        plcol0(colour);
+        plwidth(1.6);
+        if (n > 1) {
+            double xlo = mx - st.sex, xhi = mx + st.sex, ylo = my - st.sey, yhi = my + st.sey;
+            plerrx(1, &xlo, &xhi, &my);
+            plerry(1, &mx, &ylo, &yhi);
+        }
+        plwidth(1.0);
+        symbol_at(mx, my, n_cens ? 4 : 9, n_cens ? 1.6 : 1.3);
+        char lab[200], text[260];
+        point_label(F, p, lab, sizeof lab);
+        if (F->censor && F->c_surf >= 0)
+            snprintf(text, sizeof text, "%s: %zu/%zu surfaced", lab, n_surf, n_read);
+        else
+            snprintf(text, sizeof text, "%s", lab);
+        plschr(0, 0.7);
+        int right = mx > x0 + 0.6 * dx; /* labels of the right-hand points go to their left */
+        plptex(mx + (right ? -0.02 : 0.02) * dx, my + 0.025 * dy, 1, 0, right ? 1 : 0, text);
+        plschr(0, 1.0);
+    }
+    plvpor(0, 1, 0, 1);
+    plwind(0, 1, 0, 1);
+    plschr(0, 0.8);
+    double lx0 = 0.11, ly0 = 0.915;
+    plcol0(COL_FG);
+    symbol_at(lx0, ly0, 9, 1.3);
+    plptex(lx0 + 0.02, ly0 - 0.005, 1, 0, 0, "point: mean ± se (x, y)");
+    symbol_at(lx0 + 0.26, ly0, 17, 1.0);
+    plptex(lx0 + 0.28, ly0 - 0.005, 1, 0, 0, "each run");
+    if (F->censor) {
+        plcol0(COL_GREY);
+        symbol_at(lx0 + 0.38, ly0, 7, 1.3);
+        plcol0(COL_FG);
+        plptex(lx0 + 0.40, ly0 - 0.005, 1, 0, 0, "not surfaced (≥ cycles run)");
+        symbol_at(lx0 + 0.64, ly0, 4, 1.3);
+        plptex(lx0 + 0.66, ly0 - 0.005, 1, 0, 0, "mean: a lower bound");
+    }
+    plschr(0, 1.0);
+}
+
 static void draw_map(const struct pt_figure *F)
 {
     const struct pt_axis *xa = F->xa, *ya = F->ya;
@@ -758,7 +952,9 @@ static int draw_figure(const char *path, const struct pt_figure *F, char *why, s
         return -1;
     }
     page_begin(path, F->width, F->height);
-    if (F->map)
+    if (F->xcol >= 0)
+        draw_xcol_plot(F);
+    else if (F->map)
         draw_map(F);
     else
         draw_line_plot(F);
@@ -784,6 +980,9 @@ static void plot_help(FILE *f)
           "      the axis value, each run a small point, mean +- se over the runs an error bar\n"
           "  two axes vary independently: a map of COLUMN (the mean in each cell, a colour bar)\n"
           "  --x AXIS       the horizontal axis: an axis name of the plan or one of its keys\n"
+          "  --x COLUMN     or a numeric column of summary.csv (e.g. run_time_s): each point\n"
+          "                 at its runs' mean of it (+- se), each run at its own value, the\n"
+          "                 point named by its axis values (and its runs surfaced, n/N)\n"
           "  --y COLUMN     plot this column of summary.csv against --x (with a second\n"
           "                 independent axis: one series per value of it)\n"
           "  --y AXIS       the map's vertical axis\n"
@@ -793,6 +992,7 @@ static void plot_help(FILE *f)
           "lower bound, drawn open.\n"
           "\n"
           "example: regolith sweep plot results/eps -o eps.png --y rise_speed_cm_s\n"
+          "         regolith sweep plot results/cost -o cost.png --x run_time_s\n"
           "exit codes: 0 ok, 1 the figure could not be drawn, 2 usage error (an unknown axis or\n"
           "column is named with the ones there are)\n",
           f);
@@ -923,16 +1123,36 @@ int sweep_cmd_plot(int argc, char **argv)
     }
     char names[4096];
     int ax = -1, ay = -1;
+    int xcol = -1;
     if (xo && (ax = axis_find(&m, xo)) < 0) {
-        list_axes(&m, names, sizeof names);
-        ret = plot_usage("--x %s: not an axis of this sweep (axes: %s)", xo, names);
-        goto out;
+        xcol = pt_column(&t, xo);
+        if (xcol < 0 || !t.numeric[xcol] || strchr(xo, '.')) {
+            list_axes(&m, names, sizeof names);
+            size_t u = strlen(names);
+            snprintf(names + u, sizeof names - u, "; or a numeric column of summary.csv: ");
+            u = strlen(names);
+            list_columns(&t, names + u, sizeof names - u);
+            ret = plot_usage("--x %s: not an axis of this sweep (axes: %s)", xo, names);
+            goto out;
+        }
+        if (zo) {
+            ret = plot_usage("--x %s is a column: each point at its mean, no map (drop --z %s)",
+                             xo, zo);
+            goto out;
+        }
     }
     int ycol = -1;
     if (yo) {
         ycol = pt_column(&t, yo);
         if (ycol < 0 || !t.numeric[ycol] || strchr(yo, '.'))
             ycol = -1;
+        if (ycol < 0 && xcol >= 0) {
+            list_columns(&t, names, sizeof names);
+            ret = plot_usage("--y %s: with --x %s (a column), --y is a numeric column "
+                             "(columns: %s)",
+                             yo, xo, names);
+            goto out;
+        }
         if (ycol < 0 && (ay = axis_find(&m, yo)) < 0) {
             list_columns(&t, names, sizeof names);
             size_t u = strlen(names);
@@ -983,7 +1203,7 @@ int sweep_cmd_plot(int argc, char **argv)
                          yo, m.axis_name[ax]);
         goto out;
     }
-    if (ay < 0)
+    if (ay < 0 && xcol < 0)
         for (size_t a = 0; a < m.n_axes && ay < 0; a++)
             if ((int)a != ax && axes_independent(&m, (size_t)ax, a))
                 ay = (int)a;
@@ -993,7 +1213,8 @@ int sweep_cmd_plot(int argc, char **argv)
                          zo);
         goto out;
     }
-    F.map = ay >= 0 && (zo || !yo || ycol < 0);
+    F.map = xcol < 0 && ay >= 0 && (zo || !yo || ycol < 0);
+    F.xcol = xcol;
     if (ycol < 0) {
         const char *def = on_surface ? "rise_cycle" : "final_intruder_z_cm";
         ycol = pt_column(&t, def);
@@ -1040,7 +1261,24 @@ int sweep_cmd_plot(int argc, char **argv)
         ret = EXIT_RUN_ERROR;
         goto out;
     }
-    printf("%s: %s (%d x %d pixels): %s %s %s%s%s\n", dir, out, width, height, t.names[ycol],
+    if (xcol >= 0) {
+        printf("%s: %s (%d x %d pixels): %s against %s (mean per point)\n", dir, out, width,
+               height, t.names[ycol], t.names[xcol]);
+        for (size_t p = 0; p < m.n_points; p++) { /* the numbers drawn */
+            struct pt_xstat st;
+            char lab[200];
+            xcol_stats(&F, p, &st);
+            point_label(&F, p, lab, sizeof lab);
+            printf("  point %zu (%s): %s %.6g +- %.3g, %s %s%.6g +- %.3g over %zu run%s", p + 1,
+                   lab, t.names[xcol], st.mx, st.sex, t.names[ycol], st.n_cens ? ">= " : "",
+                   st.my, st.sey, st.n, st.n == 1 ? "" : "s");
+            if (F.censor && F.c_surf >= 0)
+                printf(", %zu/%zu surfaced", st.n_surf, st.n_read);
+            putchar('\n');
+        }
+    }
+    else
+        printf("%s: %s (%d x %d pixels): %s %s %s%s%s\n", dir, out, width, height, t.names[ycol],
            F.map ? "map over" : "against", m.axis_name[ax], F.map || F.ya ? " and " : "",
            F.ya ? m.axis_name[ay] : "");
     ret = EXIT_OK;

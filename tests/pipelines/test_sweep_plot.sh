@@ -84,6 +84,16 @@ png_size() { "$png_check" --min-ink 0 "$1" | sed -n 's/^measure: .*: \([0-9]*\) 
 [ $rc -eq 0 ] && grep -q "final_intruder_z_cm map over mu_s and eps" "$tmp/out" && "$png_check" --min-colours 50 "$tmp/z.png" >/dev/null \
   && ok "--z COLUMN --x AXIS --y AXIS: a map" || fail "--z map: exit $rc: $(cat "$tmp/out" "$tmp/err")"
 
+# 3b. --x COLUMN: each point at its runs' mean of the column; the numbers printed are the
+# table's means (checked here against awk over summary.csv)
+"$regolith" sweep plot "$tmp/zip" -o "$tmp/xcol.png" --x run_time_s --y final_intruder_z_cm >"$tmp/out" 2>"$tmp/err"; rc=$?
+want=$(awk -F, 'NR==1 { for (i = 1; i <= NF; i++) { if ($i=="run_time_s") t=i; if ($i=="final_intruder_z_cm") z=i; if ($i=="material.eps_n") e=i } next }
+  $e==0.3 { n++; st+=$t; sz+=$z } END { printf "run_time_s %.6g +- .*, final_intruder_z_cm %.6g +- .* over %d runs", st/n, sz/n, n }' "$tmp/zip/summary.csv")
+[ $rc -eq 0 ] && grep -q "xcol.png (1000 x 750 pixels): final_intruder_z_cm against run_time_s (mean per point)" "$tmp/out" \
+  && grep -q "^  point 1 (eps 0.3): $want\$" "$tmp/out" && "$png_check" --min-ink 0.02 --min-colours 4 "$tmp/xcol.png" >/dev/null \
+  && ok "--x run_time_s: per-point means as the table's ($(grep 'point 1' "$tmp/out"))" \
+  || fail "--x COLUMN: exit $rc, want '$want': $(cat "$tmp/out" "$tmp/err")"
+
 # 4. bad names and files: exit 2, a clear message, nothing written
 bad() { # WANT-IN-MESSAGE ARGS...
   local want=$1; shift
@@ -93,7 +103,7 @@ bad() { # WANT-IN-MESSAGE ARGS...
     && ok "$* -> 2: $(head -1 "$tmp/err" | sed "s|$tmp/||g" | cut -c1-150)" \
     || fail "$*: exit $rc, want 2 and '$want': $(cat "$tmp/err")"
 }
-bad "--x nope: not an axis of this sweep (axes: eps (material.eps_n,material.eps_t), mu_s (material.mu_s))" \
+bad "--x nope: not an axis of this sweep (axes: eps (material.eps_n,material.eps_t), mu_s (material.mu_s); or a numeric column of summary.csv: surfaced," \
   "$tmp/map" -o "$tmp/bad.png" --x nope
 bad "--y rise_cycles: not a numeric column of summary.csv nor an axis (columns: surfaced, rise_cycle," \
   "$tmp/map" -o "$tmp/bad.png" --y rise_cycles
@@ -101,6 +111,8 @@ bad "--y run_id: not a numeric column" "$tmp/map" -o "$tmp/bad.png" --y run_id
 bad "--z nope: not a numeric column of summary.csv (columns: " "$tmp/map" -o "$tmp/bad.png" --z nope
 bad "--y mu does not vary independently of eps" "$tmp/zip" -o "$tmp/bad.png" --y mu
 bad "--z rise_cycle: a map needs two axes that vary independently" "$tmp/zip" -o "$tmp/bad.png" --z rise_cycle
+bad "--x run_time_s is a column: each point at its mean, no map" "$tmp/map" -o "$tmp/bad.png" --x run_time_s --z rise_cycle
+bad "--y mu_s: with --x run_time_s (a column), --y is a numeric column" "$tmp/map" -o "$tmp/bad.png" --x run_time_s --y mu_s
 bad "unknown option '--colour'" "$tmp/map" -o "$tmp/bad.png" --colour
 bad "--width: " "$tmp/map" -o "$tmp/bad.png" --width 10
 bad "not a sweep folder" "$tmp" -o "$tmp/bad.png"
