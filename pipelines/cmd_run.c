@@ -13,6 +13,7 @@
 #include <unistd.h>
 
 #include "cli.h"
+#include "convection_run.h"
 #include "commands.h"
 #include "dem.h"
 #include "pipeline_util.h"
@@ -306,6 +307,20 @@ int cmd_run(int argc, char **argv)
         return EXIT_RUN_ERROR;
     }
     print_summary(run);
+    /* the convection pattern into /summary/convection (convection_run.c) */
+    char why[1200];
+    struct pc_convection cv;
+    int kept = pc_convection_store(dem_run_output_path(run), &cv, why, sizeof why);
+    if (kept < 0)
+        fprintf(stderr, "regolith run: warning: the convection pattern is not in /summary: %s\n",
+                why);
+    else if (kept > 0) {
+        if (!a.quiet)
+            printf("convection (axis - wall) %.3g ± %.2g cm/cycle, layer mixing %.3f at the end: "
+                   "in /summary/convection\n",
+                   cv.c.convection, cv.c.convection_se, cv.c.mixing_final);
+        pc_convection_free(&cv);
+    }
     dem_run_free(run);
     return EXIT_OK;
 }

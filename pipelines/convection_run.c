@@ -7,9 +7,14 @@
  * side of a box; a floor alone has no axis and is not measured. scaling_convection_measure
  * does the rest (its bands and statistics are documented in scaling/convection.c).
  * `regolith scaling convection RUN.h5 [-o DIR]` prints the numbers and writes
- * DIR/convection.png; `regolith info` prints them; `regolith sweep collect` tabulates them. */
+ * DIR/convection.png. `regolith run` and the sweep's workers keep the numbers in the finished
+ * run file's /summary/convection (pc_convection_store: measured here, written by core's
+ * dem_runfile_put_summary_group, which copies the file, adds the group and renames the copy
+ * over it); `regolith info` prints them and `regolith sweep collect` tabulates them from there,
+ * or measure the snapshots when a run file made before has no such group. */
 #include <errno.h>
 #include <math.h>
+#include <stddef.h>
 #include <stdint.h>
 #include <stdio.h>
 #include <stdlib.h>
@@ -21,6 +26,7 @@
 #include "commands.h"
 #include "convection_run.h"
 #include "dem.h"
+#include "dem_runfile.h"
 #include "pipeline_util.h"
 
 /* the whole dataset name of f as n values of type t (n checked against its size) */
@@ -152,6 +158,8 @@ int pc_convection_of_run(const char *path, struct pc_convection *out)
         goto done;
     }
     out->n_frames = F;
+    out->first_cycle = out->cycle[0];
+    out->final_cycle = out->cycle[F - 1];
     out->have = 1;
     rc = 0;
 done:
@@ -166,6 +174,111 @@ done:
     if (rc)
         pc_convection_free(out);
     return rc;
+}
+
+/* /summary/convection: the attribute names and the fields they hold, in one table for the
+ * writer and the reader */
+#define PC_F(name, field) {name, offsetof(struct pc_convection, field)}
+static const struct {
+    const char *name;
+    size_t offset;
+} pc_fields[] = {
+    PC_F("container_radius_cm", container_radius),
+    PC_F("first_cycle", first_cycle),
+    PC_F("final_cycle", final_cycle),
+    PC_F("cycles_covered", c.cycles_covered),
+    PC_F("axis_band_r_max_cm", c.axis_r1),
+    PC_F("wall_band_r_min_cm", c.wall_r0),
+    PC_F("v_axis_cm_cycle", c.v_axis),
+    PC_F("v_axis_se_cm_cycle", c.v_axis_se),
+    PC_F("v_wall_cm_cycle", c.v_wall),
+    PC_F("v_wall_se_cm_cycle", c.v_wall_se),
+    PC_F("convection_cm_cycle", c.convection),
+    PC_F("convection_se_cm_cycle", c.convection_se),
+    PC_F("mixing_first", c.mixing_first),
+    PC_F("mixing_final", c.mixing_final),
+    PC_F("mixing_half_cycle", c.mixing_half_cycle),
+};
+#define PC_N_FIELDS (sizeof pc_fields / sizeof pc_fields[0])
+
+int pc_convection_store(const char *path, struct pc_convection *out, char *why, size_t len)
+{
+    struct pc_convection p;
+    if (pc_convection_of_run(path, &p)) {
+        snprintf(why, len, "%s", p.why);
+        return 0;
+    }
+    const char *names[PC_N_FIELDS + 1];
+    double values[PC_N_FIELDS + 1];
+    for (size_t i = 0; i < PC_N_FIELDS; i++) {
+        names[i] = pc_fields[i].name;
+        memcpy(&values[i], (const char *)&p + pc_fields[i].offset, sizeof(double));
+    }
+    names[PC_N_FIELDS] = "intervals";
+    values[PC_N_FIELDS] = (double)p.c.n_intervals;
+    char err[1024];
+    enum dem_status st = dem_runfile_put_summary_group(
+        path, "convection", PC_N_FIELDS + 1, names, values,
+        "the convection pattern and layer mixing, measured from this file's snapshots after the "
+        "run by regolith (pipelines/convection_run.c, scaling_convection_measure)",
+        err, sizeof err);
+    if (st) {
+        snprintf(why, len, "%.1000s", err);
+        pc_convection_free(&p);
+        return -1;
+    }
+    if (out)
+        *out = p;
+    else
+        pc_convection_free(&p);
+    return 1;
+}
+
+int pc_convection_of_summary(const char *path, struct pc_convection *out)
+{
+    memset(out, 0, sizeof *out);
+    H5Eset_auto2(H5E_DEFAULT, NULL, NULL);
+    hid_t f = H5Fopen(path, H5F_ACC_RDONLY, H5P_DEFAULT);
+    if (f < 0)
+        return -1;
+    int bad = H5Lexists(f, "/summary", H5P_DEFAULT) <= 0 ||
+              H5Lexists(f, "/summary/convection", H5P_DEFAULT) <= 0;
+    hid_t g = bad ? -1 : H5Gopen2(f, "/summary/convection", H5P_DEFAULT);
+    bad |= g < 0;
+    double n_int = NAN;
+    for (size_t i = 0; i <= PC_N_FIELDS && !bad; i++) {
+        const char *name = i < PC_N_FIELDS ? pc_fields[i].name : "intervals";
+        double v;
+        hid_t a = H5Aexists(g, name) > 0 ? H5Aopen(g, name, H5P_DEFAULT) : -1;
+        bad = a < 0 || H5Aread(a, H5T_NATIVE_DOUBLE, &v) < 0;
+        if (a >= 0)
+            H5Aclose(a);
+        if (bad)
+            break;
+        if (i < PC_N_FIELDS)
+            memcpy((char *)out + pc_fields[i].offset, &v, sizeof v);
+        else
+            n_int = v;
+    }
+    if (g >= 0)
+        H5Gclose(g);
+    H5Fclose(f);
+    if (bad || !(n_int >= 1)) {
+        memset(out, 0, sizeof *out);
+        snprintf(out->why, sizeof out->why, "no /summary/convection");
+        return -1;
+    }
+    out->c.n_intervals = (size_t)n_int;
+    out->have = 1;
+    out->from_summary = 1;
+    return 0;
+}
+
+int pc_convection_read(const char *path, struct pc_convection *out)
+{
+    if (!pc_convection_of_summary(path, out))
+        return 0;
+    return pc_convection_of_run(path, out);
 }
 
 /* "0.123 ± 0.045" or "nan" */
@@ -195,17 +308,18 @@ static void print_of(const struct pc_convection *pp)
     const struct pc_convection *p = pp;
     const struct scaling_convection *c = &p->c;
     char a[64], b[64], d[64];
-    printf("convection (same-phase snapshots, %zu intervals over %.4g cycles): axis - wall %s "
-           "cm/cycle: %s\n",
-           c->n_intervals, c->cycles_covered, pm(d, sizeof d, c->convection, c->convection_se),
-           verdict(c));
+    printf("convection (same-phase snapshots, %zu intervals over %.4g cycles; %s): axis - "
+           "wall %s cm/cycle: %s\n",
+           c->n_intervals, c->cycles_covered,
+           p->from_summary ? "from /summary/convection" : "measured now from the snapshots",
+           pm(d, sizeof d, c->convection, c->convection_se), verdict(c));
     printf("  net vertical displacement of small spheres per cycle: axis band r < %.3g cm %s, "
            "wall band r > %.3g cm %s\n",
            c->axis_r1, pm(a, sizeof a, c->v_axis, c->v_axis_se), c->wall_r0,
            pm(b, sizeof b, c->v_wall, c->v_wall_se));
     printf("layer mixing 1 - |Spearman rho(layer, height)|: %.3f at cycle %.4g, %.3f at cycle "
            "%.4g",
-           c->mixing_first, p->cycle[0], c->mixing_final, p->cycle[p->n_frames - 1]);
+           c->mixing_first, p->first_cycle, c->mixing_final, p->final_cycle);
     if (isfinite(c->mixing_half_cycle))
         printf("; first >= 0.5 at cycle %.4g\n", c->mixing_half_cycle);
     else
@@ -215,7 +329,7 @@ static void print_of(const struct pc_convection *pp)
 void pc_convection_print(const char *path)
 {
     struct pc_convection p;
-    if (pc_convection_of_run(path, &p)) {
+    if (pc_convection_read(path, &p)) {
         printf("convection: not measured (%s)\n", p.why);
         return;
     }
@@ -235,7 +349,7 @@ void pc_convection_json(const char *path, void *cjson_object)
 {
     cJSON *o = cjson_object, *c = cJSON_CreateObject();
     struct pc_convection p;
-    if (pc_convection_of_run(path, &p)) {
+    if (pc_convection_read(path, &p)) {
         cJSON_AddNullToObject(c, "intervals");
         cJSON_AddStringToObject(c, "not_measured", p.why);
     } else {
@@ -253,6 +367,7 @@ void pc_convection_json(const char *path, void *cjson_object)
         num(c, "mixing_final", v->mixing_final);
         num(c, "mixing_half_cycle", v->mixing_half_cycle);
         cJSON_AddStringToObject(c, "verdict", verdict(v));
+        cJSON_AddStringToObject(c, "source", p.from_summary ? "summary" : "snapshots");
         pc_convection_free(&p);
     }
     cJSON_AddItemToObject(o, "convection", c);

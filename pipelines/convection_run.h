@@ -16,12 +16,28 @@ struct pc_convection {
     size_t n_frames;
     double *cycle, *mixing;     /* [n_frames] each frame's cycle and mixing index */
     double container_radius;    /* [cm] R used for the bands */
+    double first_cycle, final_cycle; /* [-] of the first and last snapshot */
+    int from_summary;           /* 1: read from the run file's /summary/convection (then
+                                   cycle, mixing and the rings are not filled) */
 };
 
 /* Read and measure (default options). Returns 0 (have = 1), or -1 with why set: no snapshots,
  * a container without an axis (floor), a file that does not read. Free with pc_convection_free. */
 int pc_convection_of_run(const char *path, struct pc_convection *out);
 void pc_convection_free(struct pc_convection *p);
+
+/* The numbers a run file keeps in /summary/convection (what pc_convection_store wrote):
+ * 0 and out filled (from_summary = 1), or -1 when the group is absent or incomplete. */
+int pc_convection_of_summary(const char *path, struct pc_convection *out);
+
+/* /summary/convection when the run file has it, else measured from its snapshots. */
+int pc_convection_read(const char *path, struct pc_convection *out);
+
+/* After a run: measure the finished run file (pc_convection_of_run) and keep the numbers in its
+ * /summary/convection (dem_runfile_put_summary_group: the file is replaced atomically). Returns
+ * 1 stored (out, if not NULL, filled), 0 nothing to measure (no two same-phase snapshots, a
+ * floor alone: why says so), -1 the file could not be changed (why says why; it is unchanged). */
+int pc_convection_store(const char *path, struct pc_convection *out, char *why, size_t len);
 
 /* For `regolith info`: the numbers as text lines (stdout), or as a "convection" member of a
  * cJSON object (void * to keep cJSON out of this header). */

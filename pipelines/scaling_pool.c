@@ -25,6 +25,7 @@
 
 #include "dem_runfile.h"
 #include "pipeline_util.h"
+#include "convection_run.h"
 #include "scaling_pipeline.h"
 
 enum { CHILD_OK = 0, CHILD_FAILED = 1, CHILD_INTERRUPTED = 3 };
@@ -202,6 +203,10 @@ static int child_run(const struct sp_job *job, const struct sp_job *pour, struct
         say(c->fd, "E %.700s", err);
         return CHILD_FAILED;
     }
+    /* the convection pattern into the run file's /summary (convection_run.c); a file that
+     * cannot take it stays as it is, and collect measures its snapshots instead */
+    char why[1200];
+    pc_convection_store(job->out_path, NULL, why, sizeof why);
     remove(ckpt);
     char prev[SP_PATH + 16];
     snprintf(prev, sizeof prev, "%s.prev", ckpt);

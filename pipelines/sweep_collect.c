@@ -148,7 +148,7 @@ int sw_collect(const struct sw_manifest *m, size_t *n_missing, char *why, size_t
             row[C_FINAL] = res.zl[res.n - 1];
         sp_run_result_free(&res);
         struct pc_convection pc;
-        if (!pc_convection_of_run(j->out_path, &pc)) {
+        if (!pc_convection_read(j->out_path, &pc)) { /* /summary/convection, or measured */
             const double cv[] = {pc.c.convection, pc.c.convection_se, pc.c.v_axis, pc.c.v_wall,
                                  pc.c.mixing_final, pc.c.mixing_half_cycle};
             memcpy(row + C_CONV, cv, sizeof cv);

@@ -10,6 +10,7 @@ sim_sources = files(
   'run_checkpoint.c',
   'runfile.c',
   'runfile_read.c',
+  'runfile_summary.c',
   'revision.c',
   'scene.c',
   'world_state_h5.c',

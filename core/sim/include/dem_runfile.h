@@ -102,6 +102,15 @@ struct dem_runfile_content {
 enum dem_status dem_runfile_write(const char *path, const struct dem_runfile_content *c,
                                   char *err, size_t len);
 
+/* Add (or replace) the group /summary/GROUP of a finished run file: one double attribute per
+ * names[i] = values[i] (i < n) and, if note is not NULL, a text attribute "note". For numbers
+ * a caller measured from the file (core does not interpret them). Atomic: the file is copied to
+ * "<path>.tmp", changed there, flushed and renamed over path; on an error path is untouched.
+ * Returns DEM_OK, DEM_ERR_INVALID (no path or group, a '/' in group) or DEM_ERR_IO. */
+enum dem_status dem_runfile_put_summary_group(const char *path, const char *group, size_t n,
+                                              const char *const *names, const double *values,
+                                              const char *note, char *err, size_t len);
+
 /* ======================================================================== reading ===== */
 
 struct dem_runfile;
