@@ -821,8 +821,8 @@ static void draw_xcol_plot(const struct pt_figure *F)
         symbol_at(lx0 + 0.38, ly0, 7, 1.3);
         plcol0(COL_FG);
         plptex(lx0 + 0.40, ly0 - 0.005, 1, 0, 0, "not surfaced (≥ cycles run)");
-        symbol_at(lx0 + 0.64, ly0, 4, 1.3);
-        plptex(lx0 + 0.66, ly0 - 0.005, 1, 0, 0, "mean: a lower bound");
+        symbol_at(lx0 + 0.67, ly0, 4, 1.3);
+        plptex(lx0 + 0.69, ly0 - 0.005, 1, 0, 0, "mean: a lower bound");
     }
     plschr(0, 1.0);
 }

@@ -69,6 +69,24 @@ FIGURE_Y = {
     "fig09-": [r"^rise_speed_cm_s$"],    # Fig. 9: rise speed against v~_osc
 }
 
+# The figure's horizontal axis where it is a column (per-point means: `sweep plot --x COLUMN`)
+# rather than the plan's axis: what each saving in k_n or dt costs, against CPU time.
+FIGURE_X = {
+    "cost-vs-science-error": "run_time_s",
+}
+
+# M14 Fig. 9 across beds (`regolith scaling critical-speed --from ...` on the copied tables):
+# (plan, bed, rows kept). A key that is not a column of the plan's table (Ã or ω̃ held at the
+# plan's scene value) is set from data/scenes/SCENE.ini.
+FIG9_SOURCES = [
+    ("fig08-oscillation-map", "default", []),
+    ("fig04-rise-vs-restitution", "default", ["material.eps_n=0.5"]),
+    ("fig09-rise-speed-shallow", "shallow", []),
+    ("fig09-rise-speed-deep", "deep", []),
+    ("fig09-rise-speed-wide", "wide", []),
+]
+FIG9_ROWS = ["O6", "O7", "D3", "D4", "D6"]
+
 M14_DEFAULT = "92.0 ± 6.7 cycles (R1, R2)"
 
 
@@ -394,6 +412,8 @@ def experiment(page, plan, d, out, args, times, ref):
     # the figure
     png = os.path.join(out, plan + ".png")
     cmd = [args.regolith, "sweep", "plot", d, "-o", png]
+    if plan in FIGURE_X and FIGURE_X[plan] in head:
+        cmd += ["--x", FIGURE_X[plan]]
     for prefix, pats in FIGURE_Y.items():
         if plan.startswith(prefix):
             hit = [h for pat in pats for h in head if re.search(pat, h)]
@@ -513,6 +533,153 @@ def experiment(page, plan, d, out, args, times, ref):
             "%.0f s" % run_time]
 
 
+def plan_scene_keys(args, plan):
+    """(persist, {shaking.KEY: value}) of a plan: its [plan] persist and its scene's [shaking]."""
+    rel = os.path.join("data", "plans", "m14", *(["reduced"] if args.form == "reduced" else []),
+                       plan + ".ini")
+    persist, scene = None, None
+    try:
+        with open(os.path.join(args.source, rel)) as f:
+            for line in f:
+                m = re.match(r"\s*(persist|scene)\s*=\s*(\S+)", line)
+                if m and m.group(1) == "persist":
+                    persist = m.group(2)
+                elif m:
+                    scene = m.group(2)
+    except OSError:
+        pass
+    keys = read_scene(os.path.join(args.source, "data", "scenes", (scene or "default") + ".ini"))
+    return persist, {k: v for k, v in keys.items() if k.startswith("shaking.")}
+
+
+def fig9_section(page, out, args, ref):
+    """M14 Fig. 9 over every bed with a table: `regolith scaling critical-speed --from ...`."""
+    cmd = [args.regolith, "scaling", "critical-speed"]
+    shown = []
+    persist = None
+    for plan, bed, where in FIG9_SOURCES:
+        table = os.path.join(out, plan, "summary.csv")
+        if not os.path.isfile(table):
+            continue
+        head, _ = read_csv(table)
+        p, shaking = plan_scene_keys(args, plan)
+        persist = persist or p
+        part = ["--from", os.path.join(out, plan), "--bed", bed]
+        for w in where:
+            part += ["--where", w]
+        for k in ("shaking.amplitude_ratio", "shaking.omega_ratio"):
+            if k not in head and k in shaking:
+                part += ["--set", "%s=%s" % (k, shaking[k])]
+        cmd += part
+        shown.append((plan, bed, part))
+    page.w("## fig09-critical-speed")
+    page.w()
+    page.w("M14 Fig. 9 across the beds: the rise speed of every run against ṽ_osc = Ã ω̃, the "
+           "Γ̃ = 1 line and ṽ_c ± se per bed, refitted from the tables above (nothing is run).")
+    page.w()
+    if not shown:
+        page.w("- **Status:** no fig08, fig04 or fig09 table collected yet")
+        page.w()
+        page.hand("discussion-fig09-critical-speed", "the lead's discussion of Fig. 9")
+        page.w()
+        return
+    d = os.path.join(out, "fig09-critical-speed")
+    os.makedirs(d, exist_ok=True)
+    png = os.path.join(out, "fig09-critical-speed.png")
+    pts, fits = os.path.join(d, "points.csv"), os.path.join(d, "fits.csv")
+    cmd += ["-o", png, "--points", pts, "--fits", fits]
+    if persist:
+        cmd += ["--persist", persist]
+    r = subprocess.run(cmd, stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
+
+    def rel(x):
+        return x.replace(out, "data/results/m14") if x.startswith(out) else x
+    page.w("- **Tables read:** %s" % ", ".join("[`%s`](%s/summary.csv) as bed %s%s" % (
+        plan, plan, bed, " (%s)" % " ".join(part[4:]) if len(part) > 4 else "")
+        for plan, bed, part in shown))
+    page.w("- **Command:** `regolith %s`" % " ".join(rel(a) for a in cmd[1:]))
+    if r.returncode:
+        sys.stderr.write("m14-page: fig09-critical-speed: %s" % r.stderr)
+        args.failed += 1
+        page.w("- **Figure:** the command failed: %s" % r.stderr.strip())
+        page.w()
+        page.hand("discussion-fig09-critical-speed", "the lead's discussion of Fig. 9")
+        page.w()
+        return
+    page.w("- **Tables:** [`fig09-critical-speed/points.csv`](fig09-critical-speed/points.csv) "
+           "(one row per bed and (Ã, ω̃)), [`fig09-critical-speed/fits.csv`]"
+           "(fig09-critical-speed/fits.csv) (ṽ_c per bed and kind)")
+    page.w()
+    page.w("![fig09-critical-speed](fig09-critical-speed.png)")
+    page.w()
+    page.w("Left: the first crossing z_l > 2 z̄_s (M14's definition, `rise_cycle_first`); right: "
+           "the persistent rise (`rise_cycle_persist`%s). A run's rise speed is its bed depth "
+           "(`bed_depth_cm`, 2 z̄_s of the poured bed) over k · 2π/ω at its rise cycle k; the "
+           "table's `rise_speed_cm_s` divides 2 z̄_s at the rise instead, which the shaken bed has "
+           "dilated. A point's σ is the se over its runs and the counting resolution of a whole "
+           "cycle, so a one-seed point carries no seed-to-seed scatter. A point enters its bed's "
+           "fit only if every one of its runs rose; ṽ_c is the zero crossing of the weighted "
+           "line (with two points the line through both, its se from their σ alone). Dotted: "
+           "Γ̃ = 1, i.e. ṽ_osc = 1/ω̃ at each ω̃ shown; dashed: M14's ṽ_c ≈ 1." %
+           (", %s sampled cycles in a row" % persist if persist else ""))
+    page.w()
+    ph, prow = read_csv(pts)
+    pc = {h: k for k, h in enumerate(ph)}
+    page.w("| bed | Ã | ω̃ | ṽ_osc | Γ̃ | Γ' (Godoy) | ζ' (Godoy) | runs | first crossing "
+           "[cm/s] | persistent [cm/s] |")
+    page.w("|---|---|---|---|---|---|---|---|---|---|")
+
+    def speed(row, kind):
+        n = int(row[pc[kind + "_rose"]])
+        if not n:
+            return "no rise"
+        m, se = _num(row[pc[kind + "_speed_cm_s"]]), _num(row[pc[kind + "_se_cm_s"]])
+        sig = _num(row[pc[kind + "_sigma_cm_s"]])
+        txt = "%.3g ± %.2g" % (m, sig)
+        if n < int(row[pc["runs"]]):
+            txt += " (%d of %s rose; not fitted)" % (n, row[pc["runs"]])
+        return txt
+    for row in prow:
+        page.w("| %s | %s | %s | %s | %s | %s | %s | %s | %s | %s |" % (
+            row[pc["bed"]], short(row[pc["amplitude_ratio"]]), short(row[pc["omega_ratio"]]),
+            short(row[pc["v_osc"]]), short(row[pc["gamma"]]), short(row[pc["gamma_godoy"]]),
+            short(row[pc["zeta_godoy"]]), row[pc["runs"]], speed(row, "first"),
+            speed(row, "persist")))
+    page.w()
+    fh, frow = read_csv(fits)
+    fc = {h: k for k, h in enumerate(fh)}
+    page.w("| bed | rise | ṽ_c ± se | points fitted | χ²/dof | |")
+    page.w("|---|---|---|---|---|---|")
+    for row in frow:
+        kind = {"first": "first crossing", "persist": "persistent"}.get(row[fc["kind"]],
+                                                                        row[fc["kind"]])
+        v = _num(row[fc["v_c"]])
+        if math.isnan(v):
+            page.w("| %s | %s | none | %s | — | %s |" % (row[fc["bed"]], kind,
+                                                         row[fc["points"]], row[fc["why"]]))
+        else:
+            chi = _num(row[fc["chisq_dof"]])
+            page.w("| %s | %s | %.3g ± %.2g | %s | %s | %s |" % (
+                row[fc["bed"]], kind, v, _num(row[fc["se_scaled"]]), row[fc["points"]],
+                "—" if math.isnan(chi) else "%.3g" % chi,
+                "a line through 2 points: se from their σ only" if row[fc["points"]] == "2"
+                else ("se Birge-scaled" if not math.isnan(chi) and chi > 1 else "")))
+    rows_ref = [ref[i] for i in FIG9_ROWS if i in ref]
+    if rows_ref:
+        page.w()
+        page.w("M14's set-up and numbers (`../shared/reference/data/paper_setup.csv`):")
+        page.w()
+        page.w("| id | quantity | M14 | units | where | notes |")
+        page.w("|---|---|---|---|---|---|")
+        for rr in rows_ref:
+            page.w("| %s | %s | %s | %s | %s | %s |" % tuple(
+                (rr.get(k) or "").replace("|", "/") for k in
+                ("id", "quantity", "value", "units", "where_in_paper", "status_notes")))
+    page.w()
+    page.hand("discussion-fig09-critical-speed", "the lead's discussion of Fig. 9")
+    page.w()
+
+
 def main():
     ap = argparse.ArgumentParser(description=__doc__.split("\n\n")[0],
                                  formatter_class=argparse.RawDescriptionHelpFormatter)
@@ -560,8 +727,12 @@ def main():
     page = Page(hand_blocks(readme))
     body = Page(page.old)
     overview = []
-    for p in plans:
+    last9 = max([i for i, p in enumerate(plans) if p.startswith(("fig08-", "fig09-"))],
+                default=-1)
+    for i, p in enumerate(plans):
         overview.append(experiment(body, p, os.path.join(camp, p), out, args, times, ref))
+        if i == last9:
+            fig9_section(body, out, args, ref)
     page.used |= body.used
     page.w("# M14 reproduced: the reduced campaign")
     page.w()
