@@ -78,9 +78,15 @@ for want in "^## fig04-rise-vs-restitution" "^## fig05-friction-map" "^## extra-
             "^| \[fig04-rise-vs-restitution\](#fig04-rise-vs-restitution) | 4 | 0/4 surfaced | 100 s |"; do
   grep -q -- "$want" "$R" || fail "README.md has no line matching '$want'"
 done
-[ $n_fail -eq 0 ] && ok "README.md: sections, per-point tables, M14's R1/R2 beside the eps = 0.5 point, wall time, status"
-"$png_check" --min-ink 0.02 "$out/fig04-rise-vs-restitution.png" "$out/fig05-friction-map.png" >/dev/null \
-  && [ ! -e "$out/extra-sweep.png" ] && ok "figures: two PNGs, none for the plan not collected" \
+# Fig. 9 across the beds: refitted from the copied fig04 table (its eps = 0.5 rows, A~ and w~ from
+# the plan's scene), one point, so no v~_c, said so
+for want in "^## fig09-critical-speed" "^- \*\*Command:\*\* \`regolith scaling critical-speed --from data/results/m14/fig04-rise-vs-restitution --bed default --where material.eps_n=0.5 --set shaking.amplitude_ratio=1 --set shaking.omega_ratio=3 -o data/results/m14/fig09-critical-speed.png" \
+            "^| default | 1 | 3 | 3 | 9 | 7.295 | 4.243 | 2 | " "^| default | first crossing | none | "; do
+  grep -q -- "$want" "$R" || fail "README.md has no Fig. 9 line matching '$want'"
+done
+[ $n_fail -eq 0 ] && ok "README.md: sections, per-point tables, M14's R1/R2 beside the eps = 0.5 point, wall time, status, Fig. 9"
+"$png_check" --min-ink 0.02 "$out/fig04-rise-vs-restitution.png" "$out/fig05-friction-map.png" "$out/fig09-critical-speed.png" >/dev/null \
+  && [ ! -e "$out/extra-sweep.png" ] && ok "figures: three PNGs (Fig. 9 too), none for the plan not collected" \
   || fail "figures: $(ls "$out")"
 for t in fig04-rise-vs-restitution/summary.csv fig04-rise-vs-restitution/points.csv \
          fig05-friction-map/summary.csv fig05-friction-map/points.csv; do
