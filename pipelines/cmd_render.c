@@ -164,6 +164,7 @@ static int run_open(struct run *r, const char *path, int need_velocity)
         read_attr(r, pc, "size_x", &b->size_x, b->kind == RENDER_CONTAINER_BOX) ||
         read_attr(r, pc, "size_y", &b->size_y, b->kind == RENDER_CONTAINER_BOX) ||
         read_attr(r, pc, "bowl_radius", &b->bowl_radius, b->kind == RENDER_CONTAINER_BOWL) ||
+        read_attr(r, pc, "bowl_cap", &b->bowl_cap, 0) ||
         read_attr(r, "shaking", "amplitude", &r->amplitude, 0) ||
         read_attr(r, "shaking", "omega", &r->omega, 0))
         return -1;

@@ -463,8 +463,12 @@ static void draw_container_section(const struct render_container *w, const doubl
     double top = w->height > 0 ? fz + w->height : win[3];
     glColor3dv(wall);
     if (w->kind == RENDER_CONTAINER_BOWL) {
+        /* the spherical cap (polar angle from the lowest point up to the rim's), then the
+         * cylinder of the rim's radius above the rim (core/engine/wall.c) */
         double b = w->bowl_radius, half = 0.5 * (win[1] - win[0]);
-        double th = fmin(acos(fmin(1.0, fmax(-1.0, 1.0 - (top - fz) / b))), asin(fmin(1.0, half / b)));
+        double th_rim = acos(fmin(1.0, fmax(-1.0, -w->bowl_cap / b)));
+        double th = fmin(fmin(acos(fmin(1.0, fmax(-1.0, 1.0 - (top - fz) / b))), th_rim),
+                         asin(fmin(1.0, half / b)));
         int n = 96;
         glBegin(GL_TRIANGLE_STRIP);
         for (int i = 0; i <= n; i++) {
@@ -473,6 +477,13 @@ static void draw_container_section(const struct render_container *w, const doubl
             glVertex3d(ax + (b + t) * sa, ay, fz + b - (b + t) * ca);
         }
         glEnd();
+        double z_rim = fz + b + w->bowl_cap, rho = b * sin(th_rim);
+        if (top > z_rim) {
+            glBegin(GL_QUADS);
+            wall_rect(ay, ax - rho - t, ax - rho, z_rim, top);
+            wall_rect(ay, ax + rho, ax + rho + t, z_rim, top);
+            glEnd();
+        }
         (void)pi;
         return;
     }
@@ -534,8 +545,20 @@ static void draw_container_perspective(const struct render_container *w, const s
             glVertex3d(ax + s * hx, ay + hy, top), glVertex3d(ax + s * hx, ay, top);
         }
         glEnd();
-    } else { /* bowl: back half of the spherical cap up to the rim */
-        double r = w->bowl_radius, th = acos(fmin(1.0, fmax(-1.0, 1.0 - (top - fz) / r)));
+    } else { /* bowl: back half of the spherical cap up to the rim, and of the cylinder above */
+        double r = w->bowl_radius, th_rim = acos(fmin(1.0, fmax(-1.0, -w->bowl_cap / r)));
+        double th = fmin(acos(fmin(1.0, fmax(-1.0, 1.0 - (top - fz) / r))), th_rim);
+        double z_rim = fz + r + w->bowl_cap, rho = r * sin(th_rim);
+        if (top > z_rim) {
+            glBegin(GL_QUAD_STRIP);
+            for (int i = 0; i <= n; i++) {
+                double a = pi * i / n, ca = cos(a), sa = sin(a);
+                glNormal3d(-ca, -sa, 0);
+                glVertex3d(ax + rho * ca, ay + rho * sa, z_rim);
+                glVertex3d(ax + rho * ca, ay + rho * sa, top);
+            }
+            glEnd();
+        }
         int m = 32;
         for (int i = 0; i < m; i++) {
             glBegin(GL_QUAD_STRIP);

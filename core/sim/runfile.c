@@ -532,8 +532,9 @@ enum dem_status dem_bed_record_read(const char *bed_file, const char *material,
 /* ---------------------------------------------------------------- XDMF sidecar ----- */
 
 /* The container as a triangle mesh at rest (floor at z = 0), for the sidecar: cylinder and
- * box walls up to height h, the bowl's sphere (centre R above its lowest point) up to its rim,
- * a floor alone as a square of side 2 h. Returns the number of points; *nt the triangles. */
+ * box walls up to height h, the bowl's sphere (centre R above its lowest point) up to its rim
+ * and the cylinder above the rim up to h, a floor alone as a square of side 2 h. Returns the
+ * number of points; *nt the triangles. */
 #define XDMF_SEG 48
 #define XDMF_RINGS 12
 static size_t container_mesh(const struct dem_scene *s, double h, double (*pt)[3],
@@ -615,6 +616,24 @@ static size_t container_mesh(const struct dem_scene *s, double h, double (*pt)[3
                     memcpy(tri[n++], t3, sizeof t3);
                 }
             }
+        /* above the rim the wall is a vertical cylinder of the rim's radius (wall.c), up to h */
+        double z_rim = r + top, rho = r * sin(th_max);
+        if (h > z_rim) {
+            size_t rim0 = 1 + (XDMF_RINGS - 1) * XDMF_SEG, up0 = np;
+            for (int k = 0; k < XDMF_SEG; k++) {
+                double a = 2 * M_PI * k / XDMF_SEG;
+                pt[np][0] = rho * cos(a);
+                pt[np][1] = rho * sin(a);
+                pt[np][2] = h;
+                np++;
+            }
+            for (size_t k = 0; k < XDMF_SEG; k++) {
+                size_t k1 = (k + 1) % XDMF_SEG;
+                size_t t2[3] = {rim0 + k, rim0 + k1, up0 + k1}, t3[3] = {rim0 + k, up0 + k1, up0 + k};
+                memcpy(tri[n++], t2, sizeof t2);
+                memcpy(tri[n++], t3, sizeof t3);
+            }
+        }
         break;
     }
     }
@@ -645,7 +664,7 @@ static int write_xdmf(const char *h5path, size_t n, const double *times, const d
     strcat(path, ".xdmf");
     const char *base = strrchr(h5path, '/');
     base = base ? base + 1 : h5path;
-    enum { MAXP = 1 + XDMF_SEG * XDMF_RINGS + 8, MAXT = 2 * XDMF_SEG * XDMF_RINGS + 16 };
+    enum { MAXP = 1 + XDMF_SEG * (XDMF_RINGS + 1) + 8, MAXT = 2 * XDMF_SEG * (XDMF_RINGS + 1) + 16 };
     double(*pt)[3] = malloc(MAXP * sizeof *pt);
     size_t(*tri)[3] = malloc(MAXT * sizeof *tri);
     FILE *f = pt && tri ? fopen(path, "w") : NULL;

@@ -55,6 +55,8 @@ struct render_container {
     double radius;                   /* [cm] cylinder radius */
     double size_x, size_y;           /* [cm] box inner sizes */
     double bowl_radius;              /* [cm] bowl radius of curvature */
+    double bowl_cap;                 /* [cm] bowl rim height above the sphere's centre (0 = hemisphere);
+                                      * above the rim the wall is a cylinder of the rim's radius */
     double floor_z;                  /* [cm] floor height at rest */
     double height;                   /* [cm] wall height above the floor; 0 = up to the view's top */
     double offset_z;                 /* [cm] the shaken container's offset at this snapshot */

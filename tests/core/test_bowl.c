@@ -134,8 +134,59 @@ static const char scene_text[] = "[scene]\nname = bowl-escape\nseed = 1\n"
                                  "[intruder]\ncount = 1\ndiameter = 3\n"
                                  "[pour]\nz_min = 4\nz_max = 40\n"
                                  "[shaking]\namplitude_ratio = 1\nomega_ratio = 3\n"
-                                 "[output]\nsnapshot_every = 0\ncheckpoint_minutes = 0\n"
+                                 "[output]\nsnapshot_every = 1\ncheckpoint_minutes = 0\n"
                                  "[stop]\ncycles = 4\n";
+
+/* The XDMF sidecar draws the wall as the run had it: the first frame's container points are the
+ * hemisphere (radius 5, rim at z = 5) and, up to the drawn height h above the bed, the cylinder
+ * of the rim's radius: every point higher than the rim lies at radius 5 and the highest is at h. */
+static void xdmf_walls(const char *dir, const struct dem_run_summary *sum)
+{
+    char path[320];
+    snprintf(path, sizeof path, "%s/run.xdmf", dir);
+    FILE *f = fopen(path, "r");
+    CHECK(f != NULL);
+    if (!f)
+        return;
+    static char text[1 << 20];
+    size_t n = fread(text, 1, sizeof text - 1, f);
+    fclose(f);
+    text[n] = 0;
+    const char *g = strstr(text, "Name=\"container0\"");
+    g = g ? strstr(g, "GeometryType=\"XYZ\"") : NULL;
+    g = g ? strstr(g, "Format=\"XML\">") : NULL;
+    CHECK(g != NULL);
+    if (!g)
+        return;
+    g += strlen("Format=\"XML\">");
+    double p[3], zmin = INFINITY, zmax = -INFINITY, worst = 0;
+    size_t n_pt = 0, n_above = 0;
+    double (*pts)[3] = malloc(4096 * sizeof *pts);
+    char *end;
+    while (pts && n_pt < 4096) {
+        for (int k = 0; k < 3; k++, g = end) {
+            p[k] = strtod(g, &end);
+            if (end == g)
+                goto done;
+        }
+        memcpy(pts[n_pt++], p, sizeof p);
+        zmin = fmin(zmin, p[2]), zmax = fmax(zmax, p[2]);
+    }
+done:
+    for (size_t i = 0; i < n_pt; i++)
+        if (pts[i][2] - zmin > 5 + 1e-6) {
+            n_above++;
+            worst = fmax(worst, fabs(hypot(pts[i][0], pts[i][1]) - 5));
+        }
+    free(pts);
+    double h = fmax(1.5 * sum->bed_surface, sum->bed_surface + 3);
+    MEASURE("XDMF wall points above the rim", (double)n_above, "");
+    MEASURE("their largest distance from the rim's radius", worst, "cm");
+    CHECK(h > 5);                       /* the drawn walls reach above the rim here */
+    CHECK(n_above > 0);                 /* the cylinder is drawn */
+    CHECK(worst < 1e-6);                /* at the rim's radius */
+    CHECK_ABS(zmax - zmin, h, 1e-6);    /* up to the drawn height */
+}
 
 static void escape_run(void)
 {
@@ -175,6 +226,7 @@ static void escape_run(void)
     CHECK(wt.rmax > 5 - 0.05);    /* and pressed on the cylinder */
     CHECK(wt.rmax < 5 + 0.5 * 0.5); /* never through it */
     dem_run_free(r);
+    xdmf_walls(dir, &sum);
     remove(out);
     remove(ck);
     char p2[320];

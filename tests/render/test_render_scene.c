@@ -252,6 +252,23 @@ int main(void)
     CHECK(max_dev(pixel(img, (int)qx, (int)qy), wall8) == 0);
     render_context_project(ctx, ba, &qx, &qy);
     CHECK(is_bg(pixel(img, (int)qx, (int)qy)));
+    /* Above its rim the bowl is a cylinder of the rim's radius (core/engine/wall.c): a 3 cm
+     * sphere cut 1 cm below its centre has its rim at z = 2 cm (+0.3 shaken), radius sqrt(8). */
+    fx.frame.container.bowl_radius = 3.0, fx.frame.container.bowl_cap = -1.0;
+    CHECK(render_context_draw(ctx, &fx.frame, &opt) == RENDER_OK);
+    scale = px_per_cm(ctx), t = fmax(2.0, W / 256.0) / scale;
+    for (int side = -1; side <= 1; side += 2) {
+        double rho = sqrt(8.0), cw[3] = {side * (rho + 0.5 * t), 0, 5.0};
+        double ci[3] = {side * (rho - 2.0 / scale), 0, 5.0};
+        render_context_project(ctx, cw, &qx, &qy);
+        CHECK(qx >= 0 && qx < W && qy >= 0 && qy < H);
+        if (qx >= 0 && qx < W && qy >= 0 && qy < H)
+            CHECK(max_dev(pixel(img, (int)qx, (int)qy), wall8) == 0);
+        render_context_project(ctx, ci, &qx, &qy);
+        if (qx >= 0 && qx < W && qy >= 0 && qy < H)
+            CHECK(is_bg(pixel(img, (int)qx, (int)qy)));
+    }
+    fx.frame.container.bowl_cap = 0.0;
     fx.frame.container.kind = RENDER_CONTAINER_CYLINDER;
 
     /* Caption: text pixels in the top strip, left of the legend. */
