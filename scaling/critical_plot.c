@@ -57,10 +57,10 @@ static void panel(const struct crit_ctx *c, int kind)
     for (size_t k = 0; k < c->n_omegas; k++) {
         double x = 1.0 / c->omegas[k];
         if (x >= c->x0 && x <= c->x1)
-            vline(x, y0, y1, 9, 4);
+            vline(x, y0, y1, 9, 2); /* short dashes: "dotted" */
     }
     if (1.0 >= c->x0 && 1.0 <= c->x1)
-        vline(1.0, y0, y1, SCALING_PLOT_FG_, 2);
+        vline(1.0, y0, y1, SCALING_PLOT_FG_, 4); /* long dashes: "dashed" */
     double dx = c->x1 - c->x0, dy = y1 - y0;
     int row = 0;
     for (size_t b = 0; b < c->n_beds; b++) {
@@ -157,8 +157,15 @@ enum scaling_status scaling_plot_critical_speed(const char *path, int width, int
             size_t k = 0;
             while (k < c.n_omegas && c.omegas[k] != bed->omega_t[i])
                 k++;
-            if (k == c.n_omegas && c.n_omegas < MAX_OMEGAS)
-                c.omegas[c.n_omegas++] = bed->omega_t[i];
+            if (k == c.n_omegas && c.n_omegas < MAX_OMEGAS) {
+                /* kept ascending, so the note lists them in order */
+                while (k > 0 && c.omegas[k - 1] > bed->omega_t[i]) {
+                    c.omegas[k] = c.omegas[k - 1];
+                    k--;
+                }
+                c.omegas[k] = bed->omega_t[i];
+                c.n_omegas++;
+            }
             for (int kind = 0; kind < 2; kind++) {
                 double v = bed->speed[kind][i];
                 double s =
