@@ -137,6 +137,7 @@ struct dem_world {
     struct dem_contact_index index;
     const struct dem_kernels *kern; /* instruction set of the contact kernels */
     struct dem_kernel_args *args;   /* the kernels' arguments, kept between steps */
+    struct dem_team_prof *prof;     /* team.c: per-thread phase seconds, or NULL (not profiled) */
 };
 
 /* world.c */
@@ -198,7 +199,21 @@ struct dem_thread_sum;
 struct dem_team {
     int tid, nt;
     size_t sp[DEM_MAX_THREADS + 1], sq[DEM_MAX_THREADS + 1];
+    struct dem_team_prof *prof; /* this thread's row of w->prof, or NULL */
 };
+/* Where a thread's step time goes (seconds, summed over the profiled steps; one 64-byte row per
+ * thread; the thread's CPU time, CLOCK_THREAD_CPUTIME_ID): its pairs, its scatter (the contact rows added into its particles, more than one
+ * thread), its particle blocks, the master's fields and neighbour rebuilds, and the waits at
+ * the step's barriers (after the list, after the pairs, after the particles). Filled only when
+ * w->prof is set (dem_team_profile), for diagnosis; never changes a result. */
+#define DEM_TEAM_PROF_MAX 8
+struct dem_team_prof {
+    double pairs, scatter, parts, master, wait_list, wait_pairs, wait_parts, steps;
+};
+_Static_assert(sizeof(struct dem_team_prof) == 64, "one cache line per thread");
+/* Turn the profile on (a zeroed row per thread, up to DEM_TEAM_PROF_MAX) or off (NULL rows). */
+enum dem_status dem_team_profile(struct dem_world *w, int on);
+double dem_team_prof_clock(void); /* the calling thread's CPU time [s] */
 int dem_team_size(const struct dem_world *w); /* threads for the next steps (>= 1) */
 void dem_team_init(struct dem_team *tm, const struct dem_world *w, int nt); /* even shares */
 void dem_team_adapt(struct dem_team *tm, const struct dem_thread_sum *ts);  /* after a step */

@@ -12,6 +12,8 @@
  * the thread summaries that every thread reads.
  */
 #include <stdlib.h>
+#include <string.h>
+#include <time.h>
 
 #include "contact_batch.h"
 
@@ -49,6 +51,17 @@ int dem_team_size(const struct dem_world *w)
 #endif
 }
 
+enum dem_status dem_team_profile(struct dem_world *w, int on)
+{
+    free(w->prof);
+    w->prof = NULL;
+    if (on && !(w->prof = dem_alloc_aligned(DEM_TEAM_PROF_MAX * sizeof *w->prof)))
+        return dem_set_error(w->err, DEM_ERR_NOMEM, "team profile: out of memory");
+    if (on)
+        memset(w->prof, 0, DEM_TEAM_PROF_MAX * sizeof *w->prof);
+    return DEM_OK;
+}
+
 void dem_team_init(struct dem_team *tm, const struct dem_world *w, int nt)
 {
     tm->nt = nt;
@@ -56,6 +69,7 @@ void dem_team_init(struct dem_team *tm, const struct dem_world *w, int nt)
 #ifdef _OPENMP
     tm->tid = omp_get_thread_num();
 #endif
+    tm->prof = w->prof && tm->tid < DEM_TEAM_PROF_MAX ? &w->prof[tm->tid] : NULL;
     const size_t nbq = w->index.nb_parts;
     for (int t = 0; t <= nt; t++) {
         tm->sq[t] = nbq * (size_t)t / (size_t)nt;
@@ -78,6 +92,13 @@ void dem_team_adapt(struct dem_team *tm, const struct dem_thread_sum *ts)
         else if (hi > 1.2 * lo && tm->sq[t] + 1 < tm->sq[t + 1])
             tm->sq[t]++;
     }
+}
+
+double dem_team_prof_clock(void)
+{
+    struct timespec ts;
+    clock_gettime(CLOCK_THREAD_CPUTIME_ID, &ts);
+    return (double)ts.tv_sec + 1e-9 * (double)ts.tv_nsec;
 }
 
 double dem_team_clock(const struct dem_team *tm)

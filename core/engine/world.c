@@ -104,6 +104,7 @@ void dem_world_free(struct dem_world *w)
     free(w->wall_hist);
     dem_contact_index_free(&w->index);
     free(w->args);
+    free(w->prof);
     dem_gravity_state_free(&w->grav);
     free(w);
 }
@@ -432,9 +433,11 @@ static void phase_walls_and_kick(struct dem_world *w, const struct dem_kernel_ar
                                  const struct dem_team *tm, int64_t stamp, double t_pairs, int fuse)
 {
     const size_t q0 = tm->sq[tm->tid], q1 = tm->sq[tm->tid + 1];
-    double t0 = dem_team_clock(tm);
+    double t0 = dem_team_clock(tm), ts0 = tm->prof ? dem_team_prof_clock() : 0;
     if (tm->nt > 1)
         dem_forces_scatter(w, a, q0, q1, dem_pair_chunks(w, tm->nt), stamp);
+    if (tm->prof)
+        tm->prof->scatter += dem_team_prof_clock() - ts0;
     for (size_t b = q0; b < q1; b++)
         dem_forces_particle_block(w, a, b, stamp, fuse);
     double t_parts = dem_team_clock(tm) - t0;
@@ -478,26 +481,54 @@ static int stability_scan(struct dem_world *w, int nt, int64_t stamp, int last, 
  * kernels' gravity and walls, which the other threads read only after the next barrier; the
  * pair results alternate between two sets by step parity, so a thread may start the next
  * step's pairs while another still reads this step's summaries. */
+/* The team profile (w->prof, team.c): the thread's CPU seconds since *t added to *acc, *t
+ * moved to now (CPU time, not wall: on a shared machine a descheduled thread's wall clock
+ * runs on). */
+static void prof_lap(const struct dem_team *tm, double *acc, double *t)
+{
+    if (!tm->prof)
+        return;
+    double now = dem_team_prof_clock();
+    *acc += now - *t;
+    *t = now;
+}
+
 static int step_body(struct dem_world *w, struct dem_kernel_args *a, uint64_t k, uint64_t n,
                      uint64_t step0, struct dem_team *tm, enum dem_status *st)
 {
     const int64_t stamp = (int64_t)(step0 + k + 1);
+    struct dem_team_prof *pf = tm->prof, dummy = {0};
+    if (!pf)
+        pf = &dummy;
+    double tp = tm->prof ? dem_team_prof_clock() : 0;
     if (k == 0) { /* the later steps' kick and drift: fused into the step before */
         phase_kick_drift(w, a, tm, stamp - 1);
+        prof_lap(tm, &pf->parts, &tp);
         DEM_OMP(omp barrier)
+        prof_lap(tm, &pf->wait_parts, &tp);
     }
     const int rebuild = needs_rebuild(w, tm->nt, stamp); /* read by every thread alike */
     DEM_OMP(omp master)
-    phase_fields_and_list(w, a, rebuild, tm->nt, st);
+    {
+        phase_fields_and_list(w, a, rebuild, tm->nt, st);
+        prof_lap(tm, &pf->master, &tp);
+    }
     if (rebuild) {
         DEM_OMP(omp barrier)
+        prof_lap(tm, &pf->wait_list, &tp);
         if (*st)
             return 1;
     }
     const double t_pairs = phase_pair_forces(w, a, tm, stamp);
+    prof_lap(tm, &pf->pairs, &tp);
     DEM_OMP(omp barrier)
+    prof_lap(tm, &pf->wait_pairs, &tp);
     phase_walls_and_kick(w, a, tm, stamp, t_pairs, k + 1 < n);
+    prof_lap(tm, &pf->parts, &tp); /* the scatter included (its own share: pf->scatter) */
     DEM_OMP(omp barrier)
+    prof_lap(tm, &pf->wait_parts, &tp);
+    if (tm->prof)
+        pf->steps += 1;
     const int stop = stability_scan(w, tm->nt, stamp, k + 1 == n, st);
     if (tm->nt > 1)
         dem_team_adapt(tm, dem_thread_sums(w, stamp)); /* the next step's balance */

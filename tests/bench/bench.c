@@ -7,6 +7,8 @@
  *   regolith-bench skip BED STEPS                   what a scene does not need
  *   regolith-bench steady BED WARM STEPS BLOCKS [THREADS]  steady state: WARM steps untimed, then
  *                                                   BLOCKS timed blocks of STEPS (median)
+ *   regolith-bench team BED WARM STEPS [BLOCKS]      per-thread busy time and barrier waits, 1 vs 2
+ *   regolith-bench locality BED WARM STEPS [R]     the same state in three row orders (CPU time)
  *   regolith-bench export BED WARM STEPS BLOCKS DIR LAMMPS and LIGGGHTS inputs (the same schedule)
  *   regolith-bench error BED PNG [quick]            run time against error (+ PNG plot)
  *   regolith-bench stress BED                       stability stress table
@@ -18,6 +20,7 @@
 #include <sys/stat.h>
 
 #include "bench.h"
+#include "dem_internal.h" /* team: the thread profile (bench only) */
 
 #if defined(__has_include)
 #if __has_include(<valgrind/callgrind.h>)
@@ -27,6 +30,27 @@
 #ifndef CALLGRIND_START_INSTRUMENTATION
 #define CALLGRIND_START_INSTRUMENTATION
 #endif
+
+/* BENCH_PERF_CTL=FIFO: `perf record -D -1 --control fifo:FIFO,ACK` samples the timed blocks only
+ * (this writes "enable" to FIFO when they start and waits for perf's ack on ACK if given as
+ * BENCH_PERF_ACK). No-op when unset. */
+static void perf_enable(void)
+{
+    const char *ctl = getenv("BENCH_PERF_CTL"), *ack = getenv("BENCH_PERF_ACK");
+    if (!ctl || !*ctl)
+        return;
+    FILE *f = fopen(ctl, "w");
+    if (!f)
+        return;
+    fputs("enable\n", f);
+    fclose(f);
+    if (ack && *ack && (f = fopen(ack, "r"))) {
+        char buf[16];
+        if (!fgets(buf, sizeof buf, f))
+            buf[0] = 0;
+        fclose(f);
+    }
+}
 
 static int cmp_double(const void *a, const void *b)
 {
@@ -177,6 +201,7 @@ static int cmd_steady(int argc, char **argv)
     dem_world_diagnostics(w, &d);
     rebuilds0 = d.n_rebuilds;
     CALLGRIND_START_INSTRUMENTATION;
+    perf_enable();
     for (int k = 0; k < blocks; k++) {
         double t0 = bench_now(), c0 = bench_cpu();
         for (uint64_t done = 0; done < steps;) {
@@ -333,6 +358,223 @@ static int cmd_skip(int argc, char **argv)
     return 0;
 }
 
+
+/* Locality of a particle order: mean |i - j| over the pairs closer than skin, the share within
+ * 32 rows of each other, and the share crossing the middle row (two threads' halves). */
+static void order_locality(size_t n, const double (*x)[4], double skin, double out[3])
+{
+    uint32_t(*pr)[2] = NULL;
+    size_t np = 0;
+    out[0] = out[1] = out[2] = 0;
+    if (dem_neighbor_pairs(n, x, skin, &pr, &np) || !np) {
+        free(pr);
+        return;
+    }
+    for (size_t k = 0; k < np; k++) {
+        double d = (double)pr[k][1] - (double)pr[k][0];
+        out[0] += d;
+        out[1] += d <= 32;
+        out[2] += pr[k][0] < n / 2 && pr[k][1] >= n / 2;
+    }
+    for (int q = 0; q < 3; q++)
+        out[q] /= (double)np;
+    free(pr);
+}
+
+static const double (*sort_x)[4];
+static int cmp_spatial(const void *a, const void *b)
+{
+    /* slabs of 1 cm in z, rows of 1 cm in y, then x: rows of a cell grid in memory order */
+    const double *p = sort_x[*(const uint32_t *)a], *q = sort_x[*(const uint32_t *)b];
+    for (int k = 2; k >= 0; k--) {
+        double cp = floor(p[k]), cq = floor(q[k]);
+        if (k == 0)
+            cp = p[0], cq = q[0];
+        if (cp != cq)
+            return (cp > cq) - (cp < cq);
+    }
+    return 0;
+}
+
+/* regolith-bench locality BED WARM STEPS [REPEAT]: why a mixed bed costs more. WARM steps from
+ * the settled bed, then the state (positions, velocities, spins; contact histories are not
+ * copied) restarted as three worlds that differ only in the order of the particle rows: as it
+ * is, sorted by space (1 cm cells), shuffled; each shaken STEPS steps, CPU time, median. */
+static int cmd_locality(int argc, char **argv)
+{
+    struct bench_bed b;
+    if (argc < 3 || load(&b, argv[0]))
+        return 2;
+    struct bench_model m;
+    bench_model_default(&m);
+    uint64_t warm = strtoull(argv[1], NULL, 10), steps = strtoull(argv[2], NULL, 10);
+    int repeat = argc > 3 ? atoi(argv[3]) : 3;
+    if (repeat < 1 || repeat > 16)
+        repeat = 3;
+    struct dem_world *w0 = bench_world(&b, &m);
+    if (!w0 || dem_world_advance(w0, warm)) {
+        fprintf(stderr, "bench: locality: %s\n", w0 ? dem_world_error(w0) : "no world");
+        return 1;
+    }
+    struct dem_particles_view v = dem_world_particles(w0);
+    const size_t n = v.n;
+    const double t0 = dem_world_time(w0);
+    uint32_t *ord[3];
+    for (int o = 0; o < 3; o++) {
+        ord[o] = malloc(n * sizeof *ord[o]);
+        for (size_t i = 0; i < n; i++)
+            ord[o][i] = (uint32_t)i;
+    }
+    sort_x = v.x;
+    qsort(ord[1], n, sizeof *ord[1], cmp_spatial);
+    uint64_t r = 88172645463325252ull;
+    for (size_t i = n - 1; i > 0; i--) { /* Fisher-Yates, xorshift64 */
+        r ^= r << 13, r ^= r >> 7, r ^= r << 17;
+        size_t j = (size_t)(r % (i + 1));
+        uint32_t t = ord[2][i];
+        ord[2][i] = ord[2][j];
+        ord[2][j] = t;
+    }
+    const char *names[3] = {"as it is (after the warm-up)", "sorted by space", "shuffled"};
+    struct bench_bed pb[3];
+    double(*pv[3])[4], (*pw[3])[4];
+    double cpu[3][16];
+    size_t cont[3] = {0, 0, 0}, pairs[3] = {0, 0, 0};
+    for (int o = 0; o < 3; o++) {
+        pb[o] = (struct bench_bed){.n = n, .r_cyl = b.r_cyl};
+        pb[o].x = malloc(n * sizeof *pb[o].x);
+        pb[o].mass = malloc(n * sizeof *pb[o].mass);
+        pb[o].tags = malloc(n * sizeof *pb[o].tags);
+        pv[o] = malloc(n * sizeof *pv[o]);
+        pw[o] = malloc(n * sizeof *pw[o]);
+        for (size_t i = 0; i < n; i++) {
+            uint32_t s = ord[o][i];
+            memcpy(pb[o].x[i], v.x[s], sizeof pb[o].x[i]);
+            memcpy(pv[o][i], v.v[s], sizeof pv[o][i]);
+            memcpy(pw[o][i], v.w[s], sizeof pw[o][i]);
+            pb[o].mass[i] = v.mass[s];
+            pb[o].tags[i] = v.tags[s];
+        }
+    }
+    for (int k = 0; k < repeat; k++)
+        for (int o = 0; o < 3; o++) {
+            struct dem_world *w = bench_world_at(&pb[o], &m, (const double(*)[4])pv[o],
+                                                 (const double(*)[4])pw[o], t0);
+            if (!w)
+                return 1;
+            double c0 = bench_cpu();
+            if (dem_world_advance(w, steps)) {
+                fprintf(stderr, "bench: locality: %s\n", dem_world_error(w));
+                return 1;
+            }
+            cpu[o][k] = bench_cpu() - c0;
+            struct dem_diagnostics d;
+            dem_world_diagnostics(w, &d);
+            cont[o] = d.n_contacts;
+            pairs[o] = d.n_pairs;
+            dem_world_free(w);
+        }
+    printf("%-30s %16s %10s %10s %12s %12s %12s\n", "row order", "p-steps/CPU-s", "contacts",
+           "list", "mean |i-j|", "|i-j| <= 32", "cross half");
+    for (int o = 0; o < 3; o++) {
+        qsort(cpu[o], (size_t)repeat, sizeof cpu[o][0], cmp_double);
+        double loc[3];
+        order_locality(n, (const double(*)[4])pb[o].x, 0.05, loc);
+        printf("%-30s %16.4g %10zu %10zu %12.1f %11.1f%% %11.1f%%\n", names[o],
+               (double)n * (double)steps / cpu[o][repeat / 2], cont[o], pairs[o], loc[0],
+               100 * loc[1], 100 * loc[2]);
+    }
+    double loc[3];
+    order_locality(n, (const double(*)[4])b.x, 0.05, loc);
+    printf("%-30s %16s %10s %10s %12.1f %11.1f%% %11.1f%%\n", "(the settled bed, from rest)", "",
+           "", "", loc[0], 100 * loc[1], 100 * loc[2]);
+    for (int o = 0; o < 3; o++) {
+        bench_bed_free(&pb[o]);
+        free(pv[o]);
+        free(pw[o]);
+        free(ord[o]);
+    }
+    dem_world_free(w0);
+    bench_bed_free(&b);
+    return 0;
+}
+
+
+/* regolith-bench team BED WARM STEPS [BLOCKS]: where the threads of a step spend it. WARM
+ * steps on one thread from the settled bed, then BLOCKS blocks of STEPS steps alternately on
+ * one and two threads (the same trajectory: the thread count never changes a bit), each with
+ * the team profile (dem_team_profile, team.c): per thread the seconds in its pairs, its scatter,
+ * its particles, the master's fields and rebuilds, and the waits at the barriers. Busy time is
+ * what a thread computed; on a shared machine the waits also hold the time the other thread
+ * was descheduled, so the best speed-up the work allows is 1-thread busy / slowest thread's busy. */
+static int cmd_team(int argc, char **argv)
+{
+    struct bench_bed b;
+    if (argc < 3 || load(&b, argv[0]))
+        return 2;
+    struct bench_model m;
+    bench_model_default(&m);
+    uint64_t warm = strtoull(argv[1], NULL, 10), steps = strtoull(argv[2], NULL, 10);
+    int blocks = argc > 3 ? atoi(argv[3]) : 4;
+    m.n_threads = 1;
+    struct dem_world *w = bench_world(&b, &m);
+    if (!w || dem_world_advance(w, warm)) {
+        fprintf(stderr, "bench: team: %s\n", w ? dem_world_error(w) : "no world");
+        return 1;
+    }
+    struct dem_team_prof sum[3][DEM_TEAM_PROF_MAX];
+    memset(sum, 0, sizeof sum);
+    double wall[3] = {0, 0, 0};
+    for (int k = 0; k < blocks; k++) {
+        int nt = 1 + (k & 1);
+        w->cfg.n_threads = nt; /* bench only: the next steps' team (never changes a bit) */
+        if (dem_team_profile(w, 1))
+            return 1;
+        double t0 = bench_now();
+        for (uint64_t done = 0; done < steps;) {
+            uint64_t c = steps - done < 1000 ? steps - done : 1000;
+            if (dem_world_advance(w, c)) {
+                fprintf(stderr, "bench: team: %s\n", dem_world_error(w));
+                return 1;
+            }
+            done += c;
+        }
+        wall[nt] += bench_now() - t0;
+        for (int t = 0; t < nt; t++) {
+            const double *src = (const double *)&w->prof[t];
+            double *dst = (double *)&sum[nt][t];
+            for (size_t q = 0; q < sizeof sum[0][0] / sizeof(double); q++)
+                dst[q] += src[q];
+        }
+    }
+    dem_team_profile(w, 0);
+    printf("%-10s %7s %9s %9s %9s %9s %9s %9s %9s %9s  [us per step]\n", "threads", "thread",
+           "pairs", "scatter", "particles", "master", "busy", "wait list", "wait pairs",
+           "wait parts");
+    double busy[3][2] = {{0}};
+    for (int nt = 1; nt <= 2; nt++)
+        for (int t = 0; t < nt; t++) {
+            const struct dem_team_prof *q = &sum[nt][t];
+            double u = q->steps > 0 ? 1e6 / q->steps : 0;
+            busy[nt][t] = (q->pairs + q->parts + q->master) * u;
+            printf("%-10d %7d %9.2f %9.2f %9.2f %9.2f %9.2f %9.2f %9.2f %9.2f\n", nt, t,
+                   q->pairs * u, q->scatter * u, (q->parts - q->scatter) * u, q->master * u,
+                   busy[nt][t], q->wait_list * u, q->wait_pairs * u,
+                   q->wait_parts * u);
+        }
+    double slow = busy[2][0] > busy[2][1] ? busy[2][0] : busy[2][1];
+    printf("wall per step: 1 thread %.2f us, 2 threads %.2f us (this machine's load: %s)\n",
+           wall[1] * 1e6 / (steps * (double)((blocks + 1) / 2)),
+           wall[2] * 1e6 / (steps * (double)(blocks / 2 ? blocks / 2 : 1)), "see uptime");
+    printf("best 2-thread speed-up the work allows (1-thread busy / slower thread's busy): %.2fx; "
+           "extra work of 2 threads: %+.1f %%; imbalance: %.1f %%\n",
+           busy[1][0] / slow, 100 * ((busy[2][0] + busy[2][1]) / busy[1][0] - 1),
+           100 * (slow / (0.5 * (busy[2][0] + busy[2][1])) - 1));
+    dem_world_free(w);
+    bench_bed_free(&b);
+    return 0;
+}
+
 static int cmd_export(int argc, char **argv)
 {
     struct bench_bed b;
@@ -381,6 +623,10 @@ int main(int argc, char **argv)
         return cmd_size(argc - 2, argv + 2);
     if (!strcmp(cmd, "skip"))
         return cmd_skip(argc - 2, argv + 2);
+    if (!strcmp(cmd, "team"))
+        return cmd_team(argc - 2, argv + 2);
+    if (!strcmp(cmd, "locality"))
+        return cmd_locality(argc - 2, argv + 2);
     if (!strcmp(cmd, "export"))
         return cmd_export(argc - 2, argv + 2);
     if (!strcmp(cmd, "error"))

@@ -53,6 +53,9 @@ int bench_bed_cached(struct bench_bed *b, const char *path, size_t n_small, doub
 
 /* A world holding the bed at rest, floor + cylinder shaking with z = A sin(omega t). */
 struct dem_world *bench_world(const struct bench_bed *b, const struct bench_model *m);
+/* The same with velocities v and spins om (rows of 4; NULL: at rest), started at time t0. */
+struct dem_world *bench_world_at(const struct bench_bed *b, const struct bench_model *m,
+                                 const double (*v)[4], const double (*om)[4], double t0);
 
 /* Peers' inputs: a LAMMPS data file + input script, a LIGGGHTS input + data file, each running
  * WARM steps, then BLOCKS runs of STEPS (the schedule of `regolith-bench steady`). */

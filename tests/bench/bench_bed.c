@@ -60,10 +60,19 @@ static int bed_alloc(struct bench_bed *b, size_t n)
 
 struct dem_world *bench_world(const struct bench_bed *b, const struct bench_model *m)
 {
+    return bench_world_at(b, m, NULL, NULL, 0);
+}
+
+struct dem_world *bench_world_at(const struct bench_bed *b, const struct bench_model *m,
+                                 const double (*v)[4], const double (*om)[4], double t0)
+{
     struct dem_config cfg;
     dem_config_init(&cfg);
     cfg.dt = m->dt;
     cfg.n_threads = m->n_threads;
+    const char *skin = getenv("BENCH_SKIN"); /* [cm]; unset: the engine's default (0.1 r_min) */
+    if (skin && *skin)
+        cfg.skin = atof(skin);
     cfg.materials[0] = (struct dem_material){.eps_n = m->eps, .eps_t = m->eps, .mu_s = m->mu_s,
                                              .mu_r = m->mu_r, .mu_t = m->mu_t, .k_n = m->k_n};
     cfg.gravity = (struct dem_gravity){.kind = DEM_GRAVITY_CONSTANT, .g = {0, 0, -BENCH_G}};
@@ -88,13 +97,17 @@ struct dem_world *bench_world(const struct bench_bed *b, const struct bench_mode
         struct dem_particle p = {.x = {b->x[i][0], b->x[i][1], b->x[i][2]},
                                  .radius = b->x[i][3], .mass = mass, .tags = b->tags[i],
                                  .layer = -1};
+        for (int k = 0; k < 3 && v; k++) {
+            p.v[k] = v[i][k];
+            p.w[k] = om[i][k];
+        }
         if (dem_world_add_particle(w, &p)) {
             fprintf(stderr, "bench: %s\n", dem_world_error(w));
             dem_world_free(w);
             return NULL;
         }
     }
-    if (dem_world_start(w, 0)) {
+    if (dem_world_start(w, t0)) {
         fprintf(stderr, "bench: %s\n", dem_world_error(w));
         dem_world_free(w);
         return NULL;
