@@ -550,7 +550,9 @@ void KFN(dem_kernel_pairs)(const struct dem_kernel_args *a, size_t k0, size_t k1
 /* The contacts of pair blocks 0 .. nb (rows written by dem_kernel_pairs without a->scatter)
  * added into f and t of particles i0 .. i1 only: block by block, contact by contact, i.e. by
  * ascending pair index, the order of the direct scatter. Threads owning disjoint particle
- * ranges run this side by side; every particle's sum is the same bits as with one thread. */
+ * ranges run this side by side; every particle's sum is the same bits as with one thread.
+ * The chunks' rows are in list order (by i, and j > i), so the scan stops at the first contact
+ * with i >= i1: the thread of the first particles reads only its own rows. */
 void KFN(dem_kernel_scatter)(const struct dem_kernel_args *a, size_t i0, size_t i1,
                              const uint32_t (*chunk)[2], size_t nb)
 {
@@ -559,7 +561,9 @@ void KFN(dem_kernel_scatter)(const struct dem_kernel_args *a, size_t i0, size_t 
         size_t c0 = chunk[bk][0], c1 = c0 + chunk[bk][1];
         for (size_t c = c0; c < c1; c++) {
             uint32_t k = a->cpair[c], i = a->ij[k][0], j = a->ij[k][1];
-            if (i >= i0 && i < i1) {
+            if (i >= i1) /* the rows follow the list (by i) and j > i: none of the rest is ours */
+                return;
+            if (i >= i0) {
                 st4(p->f[i], ld4(p->f[i]) + ld4(a->cf[c]));
                 st4(p->t[i], ld4(p->t[i]) + ld4(a->cti[c]));
             }

@@ -189,6 +189,11 @@ enum dem_status dem_wall_validate(const struct dem_wall *wl, size_t index, size_
 
 /* neighbor.c */
 enum dem_status dem_pairlist_rebuild(struct dem_world *w);
+/* the same in three parts, for a team: _begin on one thread, then _slab(w, q) for q = 0 ..
+ * nt - 1 side by side, then _end on one thread (the list is the same bits for any nt) */
+enum dem_status dem_pairlist_search_begin(struct dem_world *w, int nt);
+void dem_pairlist_search_slab(struct dem_world *w, int q);
+enum dem_status dem_pairlist_search_end(struct dem_world *w);
 void dem_pairlist_free(struct dem_pairlist *pl); /* the list, its histories and the cache */
 
 /* team.c: the threads of a step. Thread tid of nt takes the particle blocks sq[tid] ..

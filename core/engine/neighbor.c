@@ -26,6 +26,8 @@ struct grid {
     size_t n_cells;
 };
 
+#define DEM_SEARCH_SLABS 8 /* at most this many threads scan the cells of one rebuild */
+
 /* The buffers of one search, grown as needed and reused by the next (never shrunk): the grid,
  * the small particles' rows copied out in cell order, the pairs in the order found, and the
  * sorted list. dem_pairlist_rebuild keeps one in the world's pair list, with a spare history
@@ -40,6 +42,17 @@ struct dem_neighbor_cache {
     uint32_t (*ij)[2];    /* the sorted list (for a rebuild: the spare one) */
     struct dem_tangent_hist *hist; /* the spare list's histories (rebuilds only) */
     size_t cap_start, cap_cell, cap_id, cap_xs, cap_row, cap_found, cap_ij, cap_hist;
+    /* the search under way (search_begin .. search_end): its grid, the large particles, and
+     * the pairs found per slab of cell planes (slab 0 in found; a team scans them side by side) */
+    struct grid g;
+    size_t n, n_big, n_slabs;
+    const double (*x)[4];
+    double skin, r_cell;
+    uint32_t big[64];
+    int zs[DEM_SEARCH_SLABS + 1]; /* slab s: cell planes zs[s] .. zs[s + 1] */
+    uint32_t (*fs[DEM_SEARCH_SLABS])[2];
+    size_t n_fs[DEM_SEARCH_SLABS], cap_fs[DEM_SEARCH_SLABS];
+    int fail_fs[DEM_SEARCH_SLABS];
 };
 
 /* Makes p hold at least `need` items of `size` bytes. The contents are kept only if `keep`
@@ -71,6 +84,8 @@ static void cache_free(struct dem_neighbor_cache *c)
     free(c->found);
     free(c->ij);
     free(c->hist);
+    for (int q = 1; q < DEM_SEARCH_SLABS; q++)
+        free(c->fs[q]);
 }
 
 /* Cells at least 2 r_cell + skin wide spanning the bounding box of all n particles, widened
@@ -183,17 +198,22 @@ static size_t scan(const struct dem_neighbor_cache *c, size_t s, size_t e, const
     return m;
 }
 
-/* The search behind dem_neighbor_pairs and dem_pairlist_rebuild: the *n_pairs sorted pairs
- * are left in c->ij. Small particles are counting-sorted into cells and their rows copied out
- * in cell order, so a cell and its two x neighbours are one contiguous run; each cell is
- * tested once against itself and the half shell of 13 neighbours above it (dz > 0, or dz = 0
- * and dy > 0, or dz = dy = 0 and dx > 0), which meets every pair once. The pairs are then
- * counting-sorted by their first index and each (short) row sorted by the second. */
-static enum dem_status search(struct dem_neighbor_cache *c, size_t n, const double (*x)[4],
-                              double skin, size_t *n_pairs)
+/* The search behind dem_neighbor_pairs and dem_pairlist_rebuild: the sorted pairs are left in
+ * c->ij. Small particles are counting-sorted into cells and their rows copied out in cell
+ * order, so a cell and its two x neighbours are one contiguous run; each cell is tested once
+ * against itself and the half shell of 13 neighbours above it (dz > 0, or dz = 0 and dy > 0,
+ * or dz = dy = 0 and dx > 0), which meets every pair once. The pairs are then counting-sorted
+ * by their first index and each (short) row sorted by the second.
+ * Three parts, so that a team of threads can share the bulk of a rebuild: search_begin (one
+ * thread: the cells, and the cell planes cut into n_slabs slabs of about equal particle
+ * counts), search_slab (the pairs of one slab's cells; the slabs side by side, each into its
+ * own buffer), search_end (one thread: the large particles and the sorted list). The order in
+ * which pairs are found does not matter: the list is sorted by (i, j) in the end, so any
+ * number of slabs gives the same list, bit for bit. */
+static enum dem_status search_begin(struct dem_neighbor_cache *c, size_t n, const double (*x)[4],
+                                    double skin, size_t n_slabs)
 {
     int fail = 0;
-    *n_pairs = 0;
     double rmin = INFINITY, rmax = 0;
     for (size_t i = 0; i < n; i++) {
         rmin = x[i][3] < rmin ? x[i][3] : rmin;
@@ -219,6 +239,13 @@ static enum dem_status search(struct dem_neighbor_cache *c, size_t n, const doub
     struct grid g;
     if (grid_init(&g, n, x, skin, r_cell))
         return DEM_ERR_INVALID;
+    c->g = g;
+    c->n = n;
+    c->x = x;
+    c->skin = skin;
+    c->r_cell = r_cell;
+    c->n_big = n_big;
+    memcpy(c->big, big, n_big * sizeof big[0]);
     c->start = grow(c->start, &c->cap_start, g.n_cells + 2, sizeof *c->start, 0, &fail);
     c->cell = grow(c->cell, &c->cap_cell, n, sizeof *c->cell, 0, &fail);
     c->id = grow(c->id, &c->cap_id, n, sizeof *c->id, 0, &fail);
@@ -252,9 +279,39 @@ static enum dem_status search(struct dem_neighbor_cache *c, size_t n, const doub
         memcpy(c->xs[k], x[i], sizeof c->xs[k]);
     }
 
+    /* slabs of whole cell planes with about equal shares of the small particles */
+    n_slabs = n_slabs < 1 ? 1 : n_slabs > DEM_SEARCH_SLABS ? DEM_SEARCH_SLABS : n_slabs;
+    const size_t plane = (size_t)g.n[0] * g.n[1], total = start[g.n_cells];
+    c->n_slabs = n_slabs;
+    c->zs[0] = 0;
+    for (size_t q = 1, z = 0; q < n_slabs; q++) {
+        while ((int)z < g.n[2] && start[z * plane] < total * q / n_slabs)
+            z++;
+        c->zs[q] = (int)z;
+    }
+    c->zs[n_slabs] = g.n[2];
+    for (size_t q = 0; q < n_slabs; q++) {
+        c->n_fs[q] = 0;
+        c->fail_fs[q] = 0;
+    }
+    return DEM_OK;
+}
+
+/* The pairs among the small particles whose cells lie in slab q (cell planes zs[q] ..
+ * zs[q + 1]) against their half shells, into slab q's own buffer (slab 0: c->found). */
+static void search_slab(struct dem_neighbor_cache *c, size_t q)
+{
+    if (q >= c->n_slabs)
+        return;
+    int fail = 0;
+    const struct grid g = c->g;
+    const double skin = c->skin;
+    const uint32_t *start = c->start;
+    uint32_t(**buf)[2] = q ? &c->fs[q] : &c->found;
+    size_t *cap = q ? &c->cap_fs[q] : &c->cap_found;
     const int nx = g.n[0], ny = g.n[1], nz = g.n[2];
     size_t np = 0;
-    for (int z = 0; z < nz; z++) {
+    for (int z = c->zs[q]; z < c->zs[q + 1]; z++) {
         for (int y = 0; y < ny; y++) {
             for (int xx = 0; xx < nx; xx++) {
                 size_t cc = ((size_t)z * ny + y) * nx + xx;
@@ -280,25 +337,44 @@ static enum dem_status search(struct dem_neighbor_cache *c, size_t n, const doub
                 for (size_t r = 0; r < n_run; r++)
                     n_cand += run[r][1] - run[r][0];
                 for (size_t k = s0; k < e0; k++) {
-                    c->found = grow(c->found, &c->cap_found, np + n_cand, sizeof *c->found, 1,
-                                    &fail);
-                    if (fail)
-                        return DEM_ERR_NOMEM;
-                    np += scan(c, k + 1, e_same, c->xs[k], c->id[k], skin, c->found + np);
+                    *buf = grow(*buf, cap, np + n_cand, sizeof **buf, 1, &fail);
+                    if (fail) {
+                        c->fail_fs[q] = 1;
+                        return;
+                    }
+                    np += scan(c, k + 1, e_same, c->xs[k], c->id[k], skin, *buf + np);
                     for (size_t r = 0; r < n_run; r++)
-                        np += scan(c, run[r][0], run[r][1], c->xs[k], c->id[k], skin,
-                                   c->found + np);
+                        np += scan(c, run[r][0], run[r][1], c->xs[k], c->id[k], skin, *buf + np);
                 }
             }
         }
     }
 
+    c->n_fs[q] = np;
+}
+
+/* The large particles' pairs (into slab 0's buffer), then all slabs' pairs as the sorted
+ * list in c->ij (*n_pairs of them). */
+static enum dem_status search_end(struct dem_neighbor_cache *c, size_t *n_pairs)
+{
+    *n_pairs = 0;
     /* "Large" particles (radius > 2 x the smallest, e.g. M14's 3:1 intruder) would inflate
      * every cell to their size and multiply the candidates ~27-fold; instead the cells are
      * sized for the small ones and the few large ones are kept in a side list: a large
      * particle b finds the small j > b in as many cells as its reach needs, and every i < b
      * is tested against it directly. With many large particles (more than 64, or 1/16 of
      * all) the cells are simply sized for the largest. */
+    int fail = 0;
+    for (size_t q = 0; q < c->n_slabs; q++)
+        if (c->fail_fs[q])
+            return DEM_ERR_NOMEM;
+    const struct grid g = c->g;
+    const size_t n = c->n, n_big = c->n_big;
+    const double(*x)[4] = c->x;
+    const double skin = c->skin, r_cell = c->r_cell;
+    const uint32_t *start = c->start, *big = c->big;
+    const int nx = g.n[0], ny = g.n[1], nz = g.n[2];
+    size_t np = c->n_fs[0]; /* the large particles' pairs go after slab 0's */
     double cell_min = INFINITY;
     for (int k = 0; k < 3; k++)
         cell_min = fmin(cell_min, 1.0 / g.inv_cell[k]);
@@ -342,19 +418,29 @@ static enum dem_status search(struct dem_neighbor_cache *c, size_t n, const doub
     }
 
     /* rows in order of i, each sorted by j */
+    c->n_fs[0] = np;
+    np = 0;
+    for (size_t q = 0; q < c->n_slabs; q++)
+        np += c->n_fs[q];
     c->ij = grow(c->ij, &c->cap_ij, np ? np : 1, sizeof *c->ij, 0, &fail);
     if (fail)
         return DEM_ERR_NOMEM;
     uint32_t *row = c->row;
     memset(row, 0, (n + 1) * sizeof *row);
-    for (size_t k = 0; k < np; k++)
-        row[c->found[k][0] + 1]++;
+    for (size_t q = 0; q < c->n_slabs; q++) {
+        const uint32_t(*f)[2] = q ? c->fs[q] : c->found;
+        for (size_t k = 0; k < c->n_fs[q]; k++)
+            row[f[k][0] + 1]++;
+    }
     for (size_t i = 0; i < n; i++)
         row[i + 1] += row[i];
-    for (size_t k = 0; k < np; k++) { /* afterwards row[i] is where row i ends */
-        uint32_t slot = row[c->found[k][0]]++;
-        c->ij[slot][0] = c->found[k][0];
-        c->ij[slot][1] = c->found[k][1];
+    for (size_t q = 0; q < c->n_slabs; q++) { /* afterwards row[i] is where row i ends */
+        const uint32_t(*f)[2] = q ? c->fs[q] : c->found;
+        for (size_t k = 0; k < c->n_fs[q]; k++) {
+            uint32_t slot = row[f[k][0]]++;
+            c->ij[slot][0] = f[k][0];
+            c->ij[slot][1] = f[k][1];
+        }
     }
     for (size_t i = 0, s = 0; i < n; s = row[i++]) {
         for (size_t a = s + 1; a < row[i]; a++) {
@@ -369,6 +455,18 @@ static enum dem_status search(struct dem_neighbor_cache *c, size_t n, const doub
     }
     *n_pairs = np;
     return DEM_OK;
+}
+
+/* The whole search on the calling thread. */
+static enum dem_status search(struct dem_neighbor_cache *c, size_t n, const double (*x)[4],
+                              double skin, size_t *n_pairs)
+{
+    *n_pairs = 0;
+    enum dem_status st = search_begin(c, n, x, skin, 1);
+    if (st)
+        return st;
+    search_slab(c, 0);
+    return search_end(c, n_pairs);
 }
 
 enum dem_status dem_neighbor_pairs(size_t n, const double (*x)[4], double skin,
@@ -408,23 +506,55 @@ static uint64_t pair_key(const uint32_t ij[2])
     return (uint64_t)ij[0] << 32 | ij[1];
 }
 
-enum dem_status dem_pairlist_rebuild(struct dem_world *w)
+/* A rebuild in three parts (search_begin, _slab, _end above): dem_pairlist_search_begin on one
+ * thread, then dem_pairlist_search_slab(w, q) for every slab q < nt (any threads, side by
+ * side), then dem_pairlist_search_end on one thread: the list, its histories carried over,
+ * the contact index. dem_pairlist_rebuild runs the three on the calling thread. */
+static enum dem_status search_error(struct dem_world *w, enum dem_status st)
 {
-    struct dem_particles *p = &w->p;
-    struct dem_pairlist *pl = &w->pairs;
-    if (!pl->cache && !(pl->cache = calloc(1, sizeof *pl->cache)))
-        return dem_set_error(w->err, DEM_ERR_NOMEM, "neighbour list: out of memory");
-    struct dem_neighbor_cache *c = pl->cache;
-    size_t n;
-    int fail = 0;
-    enum dem_status st = search(c, p->n, (const double (*)[4])p->x, w->skin, &n);
     if (st == DEM_ERR_INVALID)
         return dem_set_error(w->err, st,
                              "neighbour list: a particle position is not finite (NaN or "
                              "infinite), or the skin is not > 0");
+    return dem_set_error(w->err, DEM_ERR_NOMEM, "neighbour list: out of memory for %zu particles",
+                         w->p.n);
+}
+
+enum dem_status dem_pairlist_search_begin(struct dem_world *w, int nt)
+{
+    struct dem_pairlist *pl = &w->pairs;
+    if (!pl->cache && !(pl->cache = calloc(1, sizeof *pl->cache)))
+        return dem_set_error(w->err, DEM_ERR_NOMEM, "neighbour list: out of memory");
+    enum dem_status st = search_begin(pl->cache, w->p.n, (const double (*)[4])w->p.x, w->skin,
+                                      nt < 1 ? 1 : (size_t)nt);
+    return st ? search_error(w, st) : DEM_OK;
+}
+
+void dem_pairlist_search_slab(struct dem_world *w, int q)
+{
+    if (q >= 0)
+        search_slab(w->pairs.cache, (size_t)q);
+}
+
+enum dem_status dem_pairlist_rebuild(struct dem_world *w)
+{
+    enum dem_status st = dem_pairlist_search_begin(w, 1);
     if (st)
-        return dem_set_error(w->err, DEM_ERR_NOMEM,
-                             "neighbour list: out of memory for %zu particles", p->n);
+        return st;
+    dem_pairlist_search_slab(w, 0);
+    return dem_pairlist_search_end(w);
+}
+
+enum dem_status dem_pairlist_search_end(struct dem_world *w)
+{
+    struct dem_particles *p = &w->p;
+    struct dem_pairlist *pl = &w->pairs;
+    struct dem_neighbor_cache *c = pl->cache;
+    size_t n;
+    int fail = 0;
+    enum dem_status st = search_end(c, &n);
+    if (st)
+        return search_error(w, st);
     c->hist = grow(c->hist, &c->cap_hist, n ? n : 1, sizeof *c->hist, 0, &fail);
     if (fail)
         return dem_set_error(w->err, DEM_ERR_NOMEM, "neighbour list: out of memory");

@@ -409,7 +409,22 @@ static void phase_fields_and_list(struct dem_world *w, struct dem_kernel_args *a
         dem_forces_fields(w, a);
         return;
     }
-    *st = dem_pairlist_rebuild(w);
+    *st = dem_pairlist_search_begin(w, nt); /* the threads scan its slabs (phase_list) */
+}
+
+/* A rebuild's bulk, after phase_fields_and_list began it: every thread scans its slab of the
+ * cells (neighbor.c), then (after a barrier) the master makes the list, carries the histories
+ * over and rebuilds the kernels' arguments in full (phase_list_end). The list is the same bits
+ * on any number of threads. */
+static void phase_list_scan(struct dem_world *w, const struct dem_team *tm)
+{
+    dem_pairlist_search_slab(w, tm->tid);
+}
+
+static void phase_list_end(struct dem_world *w, struct dem_kernel_args *a, int nt,
+                           enum dem_status *st)
+{
+    *st = dem_pairlist_search_end(w);
     if (!*st)
         *st = dem_forces_prepare(w, a, 1);
     a->scatter = nt == 1;
@@ -475,9 +490,9 @@ static int stability_scan(struct dem_world *w, int nt, int64_t stamp, int last, 
  * must stop (*st set by the master).
  * Run by every thread of the team, or by one thread alone: the worksharing constructs are
  * orphaned and bind to the caller's parallel region. Two barriers a step (after the pairs,
- * after the particles), a third only when the list is rebuilt. Each particle's sum is the
- * same sequence of additions on any number of threads (contact.c), so the trajectory is the
- * same bits. Between the barriers only the master writes the world's clock, fields and the
+ * after the particles), three more when the list is rebuilt (all threads scan its cells).
+ * Each particle's sum is the same sequence of additions on any number of threads (contact.c),
+ * so the trajectory is the same bits. Between the barriers only the master writes the world's clock, fields and the
  * kernels' gravity and walls, which the other threads read only after the next barrier; the
  * pair results alternate between two sets by step parity, so a thread may start the next
  * step's pairs while another still reads this step's summaries. */
@@ -514,6 +529,19 @@ static int step_body(struct dem_world *w, struct dem_kernel_args *a, uint64_t k,
         prof_lap(tm, &pf->master, &tp);
     }
     if (rebuild) {
+        DEM_OMP(omp barrier)
+        prof_lap(tm, &pf->wait_list, &tp);
+        if (*st)
+            return 1;
+        phase_list_scan(w, tm);
+        prof_lap(tm, &pf->master, &tp);
+        DEM_OMP(omp barrier)
+        prof_lap(tm, &pf->wait_list, &tp);
+        DEM_OMP(omp master)
+        {
+            phase_list_end(w, a, tm->nt, st);
+            prof_lap(tm, &pf->master, &tp);
+        }
         DEM_OMP(omp barrier)
         prof_lap(tm, &pf->wait_list, &tp);
         if (*st)

@@ -30,6 +30,9 @@
 #ifndef CALLGRIND_START_INSTRUMENTATION
 #define CALLGRIND_START_INSTRUMENTATION
 #endif
+#ifndef CALLGRIND_DUMP_STATS
+#define CALLGRIND_DUMP_STATS
+#endif
 
 /* BENCH_PERF_CTL=FIFO: `perf record -D -1 --control fifo:FIFO,ACK` samples the timed blocks only
  * (this writes "enable" to FIFO when they start and waits for perf's ack on ACK if given as
@@ -50,6 +53,18 @@ static void perf_enable(void)
             buf[0] = 0;
         fclose(f);
     }
+}
+
+static double bench_loadavg(void)
+{
+    double l = -1;
+    FILE *f = fopen("/proc/loadavg", "r");
+    if (f) {
+        if (fscanf(f, "%lf", &l) != 1)
+            l = -1;
+        fclose(f);
+    }
+    return l;
 }
 
 static int cmp_double(const void *a, const void *b)
@@ -500,13 +515,15 @@ static int cmd_locality(int argc, char **argv)
 }
 
 
-/* regolith-bench team BED WARM STEPS [BLOCKS]: where the threads of a step spend it. WARM
- * steps on one thread from the settled bed, then BLOCKS blocks of STEPS steps alternately on
- * one and two threads (the same trajectory: the thread count never changes a bit), each with
- * the team profile (dem_team_profile, team.c): per thread the seconds in its pairs, its scatter,
- * its particles, the master's fields and rebuilds, and the waits at the barriers. Busy time is
- * what a thread computed; on a shared machine the waits also hold the time the other thread
- * was descheduled, so the best speed-up the work allows is 1-thread busy / slowest thread's busy. */
+/* regolith-bench team BED WARM STEPS [BLOCKS]: where the threads of a step spend it. Two
+ * worlds from the settled bed, each WARM steps on one thread (the same bits), then BLOCKS blocks
+ * of STEPS steps: the first world on one thread, the second on two, so each block is the same
+ * stretch of trajectory on both (checked: the state hashes must agree at the end). The team
+ * profile (dem_team_profile, team.c) gives per thread the CPU seconds of its pairs, scatter,
+ * particles, the master's fields and rebuilds, and the barrier waits (under callgrind
+ * --separate-threads=yes --instr-atstart=no, one dump per block and thread: the
+ * instructions). Busy is what a thread computed; the best speed-up the work allows is the one
+ * thread's busy time over the slower thread's. */
 static int cmd_team(int argc, char **argv)
 {
     struct bench_bed b;
@@ -515,42 +532,47 @@ static int cmd_team(int argc, char **argv)
     struct bench_model m;
     bench_model_default(&m);
     uint64_t warm = strtoull(argv[1], NULL, 10), steps = strtoull(argv[2], NULL, 10);
-    int blocks = argc > 3 ? atoi(argv[3]) : 4;
+    int blocks = argc > 3 ? atoi(argv[3]) : 2;
     m.n_threads = 1;
-    struct dem_world *w = bench_world(&b, &m);
-    if (!w || dem_world_advance(w, warm)) {
-        fprintf(stderr, "bench: team: %s\n", w ? dem_world_error(w) : "no world");
-        return 1;
-    }
+    struct dem_world *ws[3] = {NULL, bench_world(&b, &m), bench_world(&b, &m)};
+    for (int nt = 1; nt <= 2; nt++)
+        if (!ws[nt] || dem_world_advance(ws[nt], warm)) {
+            fprintf(stderr, "bench: team: %s\n", ws[nt] ? dem_world_error(ws[nt]) : "no world");
+            return 1;
+        }
+    ws[2]->cfg.n_threads = 2; /* bench only: the team of the next steps (never changes a bit) */
     struct dem_team_prof sum[3][DEM_TEAM_PROF_MAX];
     memset(sum, 0, sizeof sum);
     double wall[3] = {0, 0, 0};
-    for (int k = 0; k < blocks; k++) {
-        int nt = 1 + (k & 1);
-        w->cfg.n_threads = nt; /* bench only: the next steps' team (never changes a bit) */
-        if (dem_team_profile(w, 1))
-            return 1;
-        double t0 = bench_now();
-        for (uint64_t done = 0; done < steps;) {
-            uint64_t c = steps - done < 1000 ? steps - done : 1000;
-            if (dem_world_advance(w, c)) {
-                fprintf(stderr, "bench: team: %s\n", dem_world_error(w));
+    /* under callgrind (--instr-atstart=no --separate-threads=yes): one dump per run of a block */
+    CALLGRIND_START_INSTRUMENTATION;
+    for (int k = 0; k < blocks; k++)
+        for (int nt = 1; nt <= 2; nt++) {
+            struct dem_world *w = ws[nt];
+            if (dem_team_profile(w, 1))
                 return 1;
+            double t0 = bench_now();
+            for (uint64_t done = 0; done < steps;) {
+                uint64_t c = steps - done < 1000 ? steps - done : 1000;
+                if (dem_world_advance(w, c)) {
+                    fprintf(stderr, "bench: team: %s\n", dem_world_error(w));
+                    return 1;
+                }
+                done += c;
             }
-            done += c;
+            wall[nt] += bench_now() - t0;
+            CALLGRIND_DUMP_STATS;
+            for (int t = 0; t < nt; t++) {
+                const double *src = (const double *)&w->prof[t];
+                double *dst = (double *)&sum[nt][t];
+                for (size_t q = 0; q < sizeof sum[0][0] / sizeof(double); q++)
+                    dst[q] += src[q];
+            }
+            dem_team_profile(w, 0);
         }
-        wall[nt] += bench_now() - t0;
-        for (int t = 0; t < nt; t++) {
-            const double *src = (const double *)&w->prof[t];
-            double *dst = (double *)&sum[nt][t];
-            for (size_t q = 0; q < sizeof sum[0][0] / sizeof(double); q++)
-                dst[q] += src[q];
-        }
-    }
-    dem_team_profile(w, 0);
-    printf("%-10s %7s %9s %9s %9s %9s %9s %9s %9s %9s  [us per step]\n", "threads", "thread",
-           "pairs", "scatter", "particles", "master", "busy", "wait list", "wait pairs",
-           "wait parts");
+    printf("%-10s %7s %9s %9s %9s %9s %9s %9s %9s %9s  [CPU us per step]\n", "threads",
+           "thread", "pairs", "scatter", "particles", "master", "busy", "wait list",
+           "wait pairs", "wait parts");
     double busy[3][2] = {{0}};
     for (int nt = 1; nt <= 2; nt++)
         for (int t = 0; t < nt; t++) {
@@ -559,20 +581,22 @@ static int cmd_team(int argc, char **argv)
             busy[nt][t] = (q->pairs + q->parts + q->master) * u;
             printf("%-10d %7d %9.2f %9.2f %9.2f %9.2f %9.2f %9.2f %9.2f %9.2f\n", nt, t,
                    q->pairs * u, q->scatter * u, (q->parts - q->scatter) * u, q->master * u,
-                   busy[nt][t], q->wait_list * u, q->wait_pairs * u,
-                   q->wait_parts * u);
+                   busy[nt][t], q->wait_list * u, q->wait_pairs * u, q->wait_parts * u);
         }
     double slow = busy[2][0] > busy[2][1] ? busy[2][0] : busy[2][1];
-    printf("wall per step: 1 thread %.2f us, 2 threads %.2f us (this machine's load: %s)\n",
-           wall[1] * 1e6 / (steps * (double)((blocks + 1) / 2)),
-           wall[2] * 1e6 / (steps * (double)(blocks / 2 ? blocks / 2 : 1)), "see uptime");
+    double n_steps = (double)steps * blocks;
+    printf("wall per step: 1 thread %.2f us, 2 threads %.2f us (load average %.2f)\n",
+           wall[1] * 1e6 / n_steps, wall[2] * 1e6 / n_steps, bench_loadavg());
     printf("best 2-thread speed-up the work allows (1-thread busy / slower thread's busy): %.2fx; "
-           "extra work of 2 threads: %+.1f %%; imbalance: %.1f %%\n",
+           "extra work of 2 threads: %+.1f %%; imbalance: %.1f %%; trajectories %s\n",
            busy[1][0] / slow, 100 * ((busy[2][0] + busy[2][1]) / busy[1][0] - 1),
-           100 * (slow / (0.5 * (busy[2][0] + busy[2][1])) - 1));
-    dem_world_free(w);
+           100 * (slow / (0.5 * (busy[2][0] + busy[2][1])) - 1),
+           state_hash(ws[1]) == state_hash(ws[2]) ? "bit-identical" : "DIFFER");
+    int same = state_hash(ws[1]) == state_hash(ws[2]);
+    dem_world_free(ws[1]);
+    dem_world_free(ws[2]);
     bench_bed_free(&b);
-    return 0;
+    return same ? 0 : 1;
 }
 
 static int cmd_export(int argc, char **argv)
