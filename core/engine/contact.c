@@ -141,7 +141,60 @@ void dem_contact_index_free(struct dem_contact_index *x)
     free(x->dbox);
     free(x->chunk);
     free(x->tsum);
+    free(x->cand);
+    free(x->cand_off);
     memset(x, 0, sizeof *x);
+}
+
+/* The unit axis a is coordinate axis k (+ or -, the other two components exactly 0): k, else -1. */
+static int axis_of(const double a[3])
+{
+    for (int k = 0; k < 3; k++)
+        if (a[(k + 1) % 3] == 0 && a[(k + 2) % 3] == 0)
+            return k;
+    return -1;
+}
+
+/* Wall candidates (the kernels' wall tests only for particles near a wall): for each cylinder
+ * whose axis is a coordinate axis, the particles whose rebuild position x0 lies within
+ * m = 2 skin of touching it, i.e. not (rho <= R - s - m). Such a wall moving only along its
+ * axis keeps each particle's distance from the axis a function of the particle's position
+ * alone; a particle that moved by less than m across the axis since the rebuild (the block's
+ * displacement box bounds it, contact_kernels.h) and was not a candidate cannot touch it:
+ * rho <= rho0 + |dx_perp| < R - s. So the kernels test only the candidates of such a block
+ * and find the same touching particles, in the same order, as the full test. A NaN x0 makes a
+ * particle a candidate. */
+static void wall_candidates(struct dem_world *w)
+{
+    struct dem_contact_index *x = &w->index;
+    const struct dem_particles *p = &w->p;
+    const size_t n = p->n, nbq = x->nb_parts;
+    for (size_t wi = 0; wi < w->cfg.n_walls; wi++) {
+        const struct dem_wall *wl = &w->cfg.walls[wi];
+        x->cand_m[wi] = 0;
+        const int k = axis_of(wl->normal);
+        if (wl->kind != DEM_WALL_CYLINDER || k < 0 || !(w->skin > 0) || !x->cand)
+            continue;
+        const double m = 2 * w->skin, R = wl->radius;
+        /* moving along its axis only (the kernels use the list only then), the wall's offset
+         * across the axis is 0: rho is taken from the wall's point whatever its motion now */
+        const double *o = wl->point;
+        uint32_t *c = x->cand + wi * n, *off = x->cand_off + wi * (nbq + 1);
+        size_t nc = 0;
+        for (size_t b = 0; b < nbq; b++) {
+            off[b] = (uint32_t)nc;
+            size_t i1 = (b + 1) * DEM_PART_BLOCK < n ? (b + 1) * DEM_PART_BLOCK : n;
+            for (size_t i = b * DEM_PART_BLOCK; i < i1; i++) {
+                struct dem_vec3 pr;
+                const double rho = dem_law_cylinder_rho(o, wl->normal, p->x0[i], &pr);
+                c[nc] = (uint32_t)i;
+                nc += !(rho <= R - p->x0[i][3] - m);
+            }
+        }
+        off[nbq] = (uint32_t)nc;
+        x->cand_m[wi] = m;
+        x->cand_ax[wi] = k;
+    }
 }
 
 enum dem_status dem_pairlist_reindex(struct dem_world *w)
@@ -158,8 +211,14 @@ enum dem_status dem_pairlist_reindex(struct dem_world *w)
     x->ctj = grow(x->ctj, &x->cap_ctj, np + 1, sizeof *x->ctj, &fail);
     x->pres = grow(x->pres, &x->cap_pres, 2 * (nb_p + nb_q), sizeof *x->pres, &fail);
     x->qres = grow(x->qres, &x->cap_qres, nb_q, sizeof *x->qres, &fail);
+    const size_t old_dbox = x->cap_dbox;
     x->dbox = grow(x->dbox, &x->cap_dbox, nb_q, sizeof *x->dbox, &fail);
+    if (x->cap_dbox > old_dbox) /* a box never drifted is no displacement (wall candidates) */
+        memset(x->dbox + old_dbox, 0, (x->cap_dbox - old_dbox) * sizeof *x->dbox);
     x->chunk = grow(x->chunk, &x->cap_chunk, 2 * (nb_p + nb_q), sizeof *x->chunk, &fail);
+    size_t nw = w->cfg.n_walls ? w->cfg.n_walls : 1;
+    x->cand = grow(x->cand, &x->cap_cand, nw * (n ? n : 1), sizeof *x->cand, &fail);
+    x->cand_off = grow(x->cand_off, &x->cap_cand_off, nw * nb_q, sizeof *x->cand_off, &fail);
     if (!fail && x->cap_tsum < 2 * nb_q) { /* aligned: one cache line per thread */
         free(x->tsum);
         x->tsum = dem_alloc_aligned(2 * nb_q * sizeof *x->tsum);
@@ -177,6 +236,7 @@ enum dem_status dem_pairlist_reindex(struct dem_world *w)
     x->nb_pairs = (np + DEM_PAIR_BLOCK - 1) / DEM_PAIR_BLOCK;
     x->nb_parts = (n + DEM_PART_BLOCK - 1) / DEM_PART_BLOCK;
     x->pres_stride = nb_p + nb_q; /* chunk ids: n_pairs / DEM_PAIR_BLOCK + threads (< nb_q) */
+    wall_candidates(w);
     return DEM_OK;
 }
 
@@ -196,7 +256,18 @@ void dem_forces_fields(const struct dem_world *w, struct dem_kernel_args *a)
         }
         kw->radius = wl->radius;
         kw->cap = wl->cap;
+        /* the candidates hold while the wall moves only along its axis */
+        const struct dem_motion *mo = &wl->motion;
+        const int k = w->index.cand_ax[i];
+        const int axial = mo->kind == DEM_MOTION_STATIC ||
+                          (mo->direction[(k + 1) % 3] == 0 && mo->direction[(k + 2) % 3] == 0);
+        a->cand_m[i] = axial ? w->index.cand_m[i] : 0;
+        a->cand_ax[i] = k;
     }
+    a->cand = w->index.cand;
+    a->cand_off = w->index.cand_off;
+    a->cand_n = w->p.n;
+    a->cand_nb = w->index.nb_parts + 1;
 }
 
 /* The kernels' arguments: rebuilt in full when the pair list changed, otherwise only what

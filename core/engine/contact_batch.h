@@ -81,6 +81,12 @@ struct dem_kernel_args {
     char pad_[64];
     double g[3];
     struct dem_kernel_wall walls[DEM_MAX_WALLS];
+    /* the wall candidates (struct dem_contact_index): wall wi's are used while cand_m[wi] > 0,
+     * i.e. its list exists and the wall moves only along its axis (dem_forces_fields) */
+    const uint32_t *cand, *cand_off;
+    size_t cand_n, cand_nb; /* strides: particles, blocks + 1 */
+    double cand_m[DEM_MAX_WALLS];
+    int cand_ax[DEM_MAX_WALLS];
 };
 
 struct dem_block_result {

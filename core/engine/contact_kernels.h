@@ -628,6 +628,20 @@ static inline void KFN(kick_drift)(const struct KFN(rows) *r, size_t i, v4d v, v
     *hi = KFN(vmax)(dx, *hi);
 }
 
+/* Whether wall wi's candidates hold for the block whose displacement box since the rebuild is
+ * box (lo[3], hi[3]): every particle moved less than cand_m across the axis, with a margin of
+ * 1e-9 (R + cand_m) for the rounding of rho (a NaN box fails). */
+static inline int KFN(cand_valid)(const struct dem_kernel_args *a, size_t wi, const double box[6])
+{
+    const int k = a->cand_ax[wi], j1 = (k + 1) % 3, j2 = (k + 2) % 3;
+    const double l1 = fabs(box[j1]), h1 = fabs(box[3 + j1]), l2 = fabs(box[j2]),
+                 h2 = fabs(box[3 + j2]);
+    if (!(l1 + h1 + l2 + h2 < INFINITY)) /* NaN or infinite: test them all */
+        return 0;
+    const double m1 = l1 > h1 ? l1 : h1, m2 = l2 > h2 ? l2 : h2, mg = a->cand_m[wi];
+    return sqrt(m1 * m1 + m2 * m2) < mg - 1e-9 * (a->walls[wi].radius + mg);
+}
+
 /* Lane l of a wall batch: particle i at distance d from the wall (moving with velocity vw), n
  * towards it; dem_law_wall_geometry's parts, each stored as soon as it is known. */
 static inline __attribute__((always_inline)) void KFN(wall_lane)(struct dem_batch *restrict b,
@@ -685,6 +699,19 @@ void KFN(dem_kernel_particles)(const struct dem_kernel_args *a, size_t i0, size_
         size_t m = i1 - i0, nt = 0, qd = 0;
         const double o[3] = {wl->o[0], wl->o[1], wl->o[2]}, ax[3] = {wl->a[0], wl->a[1], wl->a[2]};
         const double R = wl->radius;
+        if (wl->kind == DEM_WALL_CYLINDER && a->cand_m[wi] > 0 && KFN(cand_valid)(a, wi, box)) {
+            /* only the block's candidates (contact.c, wall_candidates): the others cannot
+             * touch; each tested as the loops below test it, in ascending order */
+            const uint32_t *cl = a->cand + wi * a->cand_n;
+            const uint32_t *off = a->cand_off + wi * a->cand_nb + i0 / DEM_PART_BLOCK;
+            for (uint32_t c = off[0]; c < off[1]; c++) {
+                const double *x = p->x[cl[c]];
+                struct dem_vec3 pr;
+                touch[nt] = cl[c];
+                nt += (size_t)!dem_law_cylinder_out(dem_law_cylinder_rho(o, ax, x, &pr), R, x[3]);
+            }
+            qd = m;
+        }
         if (wl->kind == DEM_WALL_PLANE || wl->kind == DEM_WALL_CYLINDER) {
             const int plane = wl->kind == DEM_WALL_PLANE;
             for (; qd + 4 <= m; qd += 4) {

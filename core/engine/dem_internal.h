@@ -104,6 +104,14 @@ struct dem_contact_index {
     size_t cap_chunk, cap_tsum;
     double (*dbox)[6]; /* per particle block: box of the displacements since the rebuild */
     size_t cap_dbox, cap_cpair, cap_cf, cap_cti, cap_ctj, cap_pres, cap_qres;
+    /* wall candidates (contact.c, wall_candidates): for a cylinder wall wi that can move only
+     * along its axis (axis cand_ax[wi] = 0, 1 or 2; cand_m[wi] > 0), the particles that were
+     * within cand_m[wi] of touching it at the rebuild positions x0, block by block: block b's
+     * are cand[wi * n + cand_off[wi * (nb_parts + 1) + b] ...] up to the next block's offset */
+    uint32_t *cand, *cand_off;
+    size_t cap_cand, cap_cand_off;
+    double cand_m[DEM_MAX_WALLS];
+    int cand_ax[DEM_MAX_WALLS];
 };
 
 struct dem_world {

@@ -19,6 +19,7 @@ core_tests = {
   'runfile' : 120,
   'bowl' : 120,
   'surface' : 60,
+  'wall_candidates' : 60,
 }
 foreach name, timeout : core_tests
   exe = executable('test_core_' + name, 'test_' + name + '.c',
