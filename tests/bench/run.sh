@@ -1,7 +1,8 @@
 #!/usr/bin/env bash
 # SPDX-License-Identifier: MIT
 # regolith's benchmarks (issue 7), one command from a clean clone:
-#   bash tests/bench/run.sh [quick|peers|rise]    (peers: section 1 only)
+#   bash tests/bench/run.sh [quick|peers|rise|profile]    (peers: section 1 only; profile: the
+#   per-thread phase profile and the row-order experiment of core/README.md, issue 16)
 # Builds (build/, default options) if needed, installs lammps and liggghts from Debian if
 # missing, pours and caches M14's default bed (build/tests/bench/bed1800.txt), then prints:
 #   1. steady-state throughput against LAMMPS and LIGGGHTS: the same settled bed shaken 6 cycles
@@ -45,6 +46,17 @@ median() { sort -g | awk '{a[NR]=$1} END {print a[int((NR+1)/2)]}'; }
 cpu=$(grep -m1 'model name' /proc/cpuinfo | cut -d: -f2 | sed 's/^ *//')
 echo "== machine: $cpu, $(nproc) cores, load average $(cut -d' ' -f1-3 /proc/loadavg)"
 echo "== kernels: $("$B" isa "$BED" 2>/dev/null || echo '?'), build: $BUILD ($(meson configure "$BUILD" 2>/dev/null | awk '$1=="native"{print "native="$2}'))"
+
+if [ "$QUICK" = profile ]; then
+  # the steady state's profile (core/README.md, "The steady state, phase by phase"): where two
+  # threads spend a step, and what the order of the particle rows costs
+  echo "== profile: 1 vs 2 threads on the same stretch of the steady bed (thread CPU time per phase)"
+  "$B" team "$BED" 216840 10000 2
+  echo
+  echo "== profile: the bed after 6 cycles restarted in three row orders (CPU time, median of 3)"
+  "$B" locality "$BED" 216840 36140 3
+  exit 0
+fi
 
 echo
 WARM=${BENCH_WARM:-216840}   # 6 cycles of 36140 steps: the bed is fluidised from cycle ~3 on
