@@ -319,9 +319,124 @@ static inline void KFN(gather4)(const double (*rows)[4], const uint32_t *idx, do
     st4(d3, c3);
 }
 
+/* The results of a computed batch (pp_batch): forces and torques by MODE (0: straight into f
+ * and t, one thread; 1: a thread of several, see lowh; 2: every contact to a row), then the
+ * histories. MODE is a constant after inlining: each path is its own loop. */
+static inline __attribute__((always_inline)) void KFN(pp_out)(const struct dem_kernel_args *a,
+                                                              const struct dem_batch *restrict b,
+                                                              const uint32_t *ks, size_t slot0,
+                                                              int64_t stamp,
+                                                              struct dem_block_result *res,
+                                                              const int MODE)
+{
+    const struct dem_particles *p = a->p;
+    const int n = b->n;
+    const int tang = (int)(a->flags_pp & DEM_TERM_TANG);
+    const double stamp_bits = ((union {
+                                  int64_t i;
+                                  double d;
+                              }){.i = stamp})
+                                  .d;
+    const v4d zero = {0, 0, 0, 0}, stampv = {stamp_bits, stamp_bits, stamp_bits, stamp_bits};
+    for (int l = 0; l < n; l += 4) {
+        int m = n - l < 4 ? n - l : 4;
+        v4d r[4];
+        double(*rows[3])[4] = {a->cf, a->cti, a->ctj};
+        const double *src[3][3] = {
+            {b->fx, b->fy, b->fz}, {b->tpx, b->tpy, b->tpz}, {b->tnx, b->tny, b->tnz}};
+        if (MODE == 0) {
+            /* in pair order: for each particle its contacts arrive by ascending pair index,
+             * exactly the order dem_kernel_scatter adds them in */
+            v4d rf[4], ri[4], rj[4];
+            KFN(transpose4)
+            (ld4(b->fx + l), ld4(b->fy + l), ld4(b->fz + l), zero, &rf[0], &rf[1], &rf[2], &rf[3]);
+            KFN(transpose4)
+            (ld4(b->tpx + l), ld4(b->tpy + l), ld4(b->tpz + l), zero, &ri[0], &ri[1], &ri[2],
+             &ri[3]);
+            KFN(transpose4)
+            (ld4(b->tnx + l), ld4(b->tny + l), ld4(b->tnz + l), zero, &rj[0], &rj[1], &rj[2],
+             &rj[3]);
+            for (int q = 0; q < m; q++) {
+                uint32_t i = a->ij[ks[l + q]][0], j = a->ij[ks[l + q]][1];
+                st4(p->f[i], ld4(p->f[i]) + rf[q]);
+                st4(p->t[i], ld4(p->t[i]) + ri[q]);
+                st4(p->f[j], ld4(p->f[j]) - rf[q]);
+                st4(p->t[j], ld4(p->t[j]) + rj[q]);
+            }
+        } else if (MODE == 1) {
+            /* a thread of several (see struct dem_kernel_args, lowh): the sides of its own
+             * particles without an earlier thread's neighbour straight into f and t, as above;
+             * a row for the others, in pair order, with the sides dem_kernel_scatter adds */
+            v4d rf[4], ri[4], rj[4];
+            KFN(transpose4)
+            (ld4(b->fx + l), ld4(b->fy + l), ld4(b->fz + l), zero, &rf[0], &rf[1], &rf[2], &rf[3]);
+            KFN(transpose4)
+            (ld4(b->tpx + l), ld4(b->tpy + l), ld4(b->tpz + l), zero, &ri[0], &ri[1], &ri[2],
+             &ri[3]);
+            KFN(transpose4)
+            (ld4(b->tnx + l), ld4(b->tny + l), ld4(b->tnz + l), zero, &rj[0], &rj[1], &rj[2],
+             &rj[3]);
+            const size_t p0 = res->p0, p1 = res->p1;
+            for (int q = 0; q < m; q++) {
+                const uint32_t k = ks[l + q], i = a->ij[k][0], j = a->ij[k][1];
+                const unsigned si = a->lowh[i] < p0, sj = j >= p1 || a->lowh[j] < p0;
+                if (!si) {
+                    st4(p->f[i], ld4(p->f[i]) + rf[q]);
+                    st4(p->t[i], ld4(p->t[i]) + ri[q]);
+                }
+                if (!sj) {
+                    st4(p->f[j], ld4(p->f[j]) - rf[q]);
+                    st4(p->t[j], ld4(p->t[j]) + rj[q]);
+                }
+                if (si | sj) {
+                    const size_t c = slot0 + res->n_rows++;
+                    st4(a->cf[c], rf[q]);
+                    st4(a->cti[c], ri[q]);
+                    st4(a->ctj[c], rj[q]);
+                    a->cpair[c] = k;
+                    a->cside[c] = (uint8_t)(si | sj << 1);
+                }
+            }
+        } else {
+            for (int o = 0; o < 3; o++) {
+                KFN(transpose4)
+                (ld4(src[o][0] + l), ld4(src[o][1] + l), ld4(src[o][2] + l), zero, &r[0], &r[1],
+                 &r[2], &r[3]);
+                for (int q = 0; q < m; q++)
+                    st4(rows[o][slot0 + res->n_rows + (size_t)q], r[q]);
+            }
+            for (int q = 0; q < m; q++)
+                a->cpair[slot0 + res->n_rows + (size_t)q] = ks[l + q];
+            res->n_rows += (size_t)m;
+        }
+        if (tang) {
+            v4d h[4], g2[4];
+            KFN(transpose4)
+            (ld4(b->sx + l), ld4(b->sy + l), ld4(b->sz + l), ld4(b->ox + l), &h[0], &h[1], &h[2],
+             &h[3]);
+            KFN(transpose4)
+            (ld4(b->oy + l), ld4(b->oz + l), ld4(b->claim + l), stampv, &g2[0], &g2[1], &g2[2],
+             &g2[3]);
+            for (int q = 0; q < m; q++) {
+                double *hr = (double *)(void *)&a->hist[ks[l + q]];
+                st4(hr, h[q]);
+                st4(hr + 4, g2[q]);
+            }
+        } else {
+            for (int q = 0; q < m; q++) {
+                struct dem_tangent_hist *hs = &a->hist[ks[l + q]];
+                hs->claim = b->claim[l + q];
+                hs->stamp = stamp;
+            }
+        }
+    }
+}
+
 /* One batch of touching pairs ks[0 .. b->n): gather, geometry, law; then the results are added
- * straight into f and t in pair order (a->scatter, one thread) or written to the contact rows
- * slot0 .. slot0 + n of cpair, cf, cti, ctj for dem_kernel_scatter. */
+ * straight into f and t in pair order (a->scatter, one thread), or (more threads, a->lowh) so
+ * for the sides of the thread's own particles without an earlier thread's neighbour and to
+ * contact rows for the others, or (no lowh) all to contact rows: the block's rows are slot0 +
+ * res->n_rows onwards (cpair, cf, cti, ctj, cside) for dem_kernel_scatter. */
 static void KFN(pp_batch)(const struct dem_kernel_args *a, struct dem_batch *restrict b,
                           const uint32_t *ks, size_t slot0, int64_t stamp,
                           struct dem_block_result *res)
@@ -394,69 +509,12 @@ static void KFN(pp_batch)(const struct dem_kernel_args *a, struct dem_batch *res
     KFN(pp_geometry)(b);
     KFN(law_dispatch)(b, a->h, a->first, a->flags_pp);
     b->n = n;
-    const double stamp_bits = ((union {
-                                  int64_t i;
-                                  double d;
-                              }){.i = stamp})
-                                  .d;
-    const v4d zero = {0, 0, 0, 0}, stampv = {stamp_bits, stamp_bits, stamp_bits, stamp_bits};
-    for (int l = 0; l < n; l += 4) {
-        int m = n - l < 4 ? n - l : 4;
-        v4d r[4];
-        double(*rows[3])[4] = {a->cf, a->cti, a->ctj};
-        const double *src[3][3] = {
-            {b->fx, b->fy, b->fz}, {b->tpx, b->tpy, b->tpz}, {b->tnx, b->tny, b->tnz}};
-        if (a->scatter) {
-            /* in pair order: for each particle its contacts arrive by ascending pair index,
-             * exactly the order dem_kernel_scatter adds them in */
-            v4d rf[4], ri[4], rj[4];
-            KFN(transpose4)
-            (ld4(b->fx + l), ld4(b->fy + l), ld4(b->fz + l), zero, &rf[0], &rf[1], &rf[2], &rf[3]);
-            KFN(transpose4)
-            (ld4(b->tpx + l), ld4(b->tpy + l), ld4(b->tpz + l), zero, &ri[0], &ri[1], &ri[2],
-             &ri[3]);
-            KFN(transpose4)
-            (ld4(b->tnx + l), ld4(b->tny + l), ld4(b->tnz + l), zero, &rj[0], &rj[1], &rj[2],
-             &rj[3]);
-            for (int q = 0; q < m; q++) {
-                uint32_t i = a->ij[ks[l + q]][0], j = a->ij[ks[l + q]][1];
-                st4(p->f[i], ld4(p->f[i]) + rf[q]);
-                st4(p->t[i], ld4(p->t[i]) + ri[q]);
-                st4(p->f[j], ld4(p->f[j]) - rf[q]);
-                st4(p->t[j], ld4(p->t[j]) + rj[q]);
-            }
-        } else {
-            for (int o = 0; o < 3; o++) {
-                KFN(transpose4)
-                (ld4(src[o][0] + l), ld4(src[o][1] + l), ld4(src[o][2] + l), zero, &r[0], &r[1],
-                 &r[2], &r[3]);
-                for (int q = 0; q < m; q++)
-                    st4(rows[o][slot0 + (size_t)(l + q)], r[q]);
-            }
-            for (int q = 0; q < m; q++)
-                a->cpair[slot0 + (size_t)(l + q)] = ks[l + q];
-        }
-        if (tang) {
-            v4d h[4], g2[4];
-            KFN(transpose4)
-            (ld4(b->sx + l), ld4(b->sy + l), ld4(b->sz + l), ld4(b->ox + l), &h[0], &h[1], &h[2],
-             &h[3]);
-            KFN(transpose4)
-            (ld4(b->oy + l), ld4(b->oz + l), ld4(b->claim + l), stampv, &g2[0], &g2[1], &g2[2],
-             &g2[3]);
-            for (int q = 0; q < m; q++) {
-                double *hr = (double *)(void *)&a->hist[ks[l + q]];
-                st4(hr, h[q]);
-                st4(hr + 4, g2[q]);
-            }
-        } else {
-            for (int q = 0; q < m; q++) {
-                struct dem_tangent_hist *hs = &a->hist[ks[l + q]];
-                hs->claim = b->claim[l + q];
-                hs->stamp = stamp;
-            }
-        }
-    }
+    if (a->scatter)
+        KFN(pp_out)(a, b, ks, slot0, stamp, res, 0);
+    else if (a->lowh)
+        KFN(pp_out)(a, b, ks, slot0, stamp, res, 1);
+    else
+        KFN(pp_out)(a, b, ks, slot0, stamp, res, 2);
     /* the largest overlap ratio, first lane first: four ratios at a time (the scalar division,
      * vmin being si < sj ? si : sj), and only a group with a lane above the running maximum
      * goes through the lanes in order; the maximum only grows, so the result is the same */
@@ -489,14 +547,15 @@ static void KFN(pp_batch)(const struct dem_kernel_args *a, struct dem_batch *res
 }
 
 /* Pairs k0 .. k1 of the list: detect the touching ones and compute them in batches (see
- * pp_batch for where the results go; the block's contact rows start at k0). */
-void KFN(dem_kernel_pairs)(const struct dem_kernel_args *a, size_t k0, size_t k1, int64_t stamp,
-                           struct dem_block_result *res)
+ * pp_batch for where the results go; the block's contact rows start at k0). p0 .. p1: the
+ * particles whose pairs this thread computes (with more than one thread; see lowh). */
+void KFN(dem_kernel_pairs_own)(const struct dem_kernel_args *a, size_t k0, size_t k1, size_t p0,
+                               size_t p1, int64_t stamp, struct dem_block_result *res)
 {
     const struct dem_particles *p = a->p;
     uint32_t touch[DEM_PAIR_BLOCK];
     size_t nt = 0;
-    *res = (struct dem_block_result){.max_overlap = 0, .max_wall = -1};
+    *res = (struct dem_block_result){.max_overlap = 0, .max_wall = -1, .p0 = p0, .p1 = p1};
     const double (*restrict X)[4] = (const double (*)[4])p->x;
     const uint32_t (*restrict ij)[2] = a->ij;
     size_t k = k0;
@@ -543,8 +602,14 @@ void KFN(dem_kernel_pairs)(const struct dem_kernel_args *a, size_t k0, size_t k1
             KFN(load_params)(&b, l, &a->pp[0][0]);
     for (size_t s = 0; s < nt; s += DEM_BATCH) {
         b.n = (int)(nt - s < DEM_BATCH ? nt - s : DEM_BATCH);
-        KFN(pp_batch)(a, &b, touch + s, k0 + s, stamp, res);
+        KFN(pp_batch)(a, &b, touch + s, k0, stamp, res);
     }
+}
+
+void KFN(dem_kernel_pairs)(const struct dem_kernel_args *a, size_t k0, size_t k1, int64_t stamp,
+                           struct dem_block_result *res)
+{
+    KFN(dem_kernel_pairs_own)(a, k0, k1, 0, SIZE_MAX, stamp, res);
 }
 
 /* The contacts of pair blocks 0 .. nb (rows written by dem_kernel_pairs without a->scatter)
@@ -561,13 +626,14 @@ void KFN(dem_kernel_scatter)(const struct dem_kernel_args *a, size_t i0, size_t 
         size_t c0 = chunk[bk][0], c1 = c0 + chunk[bk][1];
         for (size_t c = c0; c < c1; c++) {
             uint32_t k = a->cpair[c], i = a->ij[k][0], j = a->ij[k][1];
+            const unsigned side = a->cside ? a->cside[c] : 3u; /* the sides left to us */
             if (i >= i1) /* the rows follow the list (by i) and j > i: none of the rest is ours */
                 return;
-            if (i >= i0) {
+            if ((side & 1u) && i >= i0) {
                 st4(p->f[i], ld4(p->f[i]) + ld4(a->cf[c]));
                 st4(p->t[i], ld4(p->t[i]) + ld4(a->cti[c]));
             }
-            if (j >= i0 && j < i1) {
+            if ((side & 2u) && j >= i0 && j < i1) {
                 st4(p->f[j], ld4(p->f[j]) - ld4(a->cf[c]));
                 st4(p->t[j], ld4(p->t[j]) + ld4(a->ctj[c]));
             }

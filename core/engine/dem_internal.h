@@ -110,6 +110,11 @@ struct dem_contact_index {
      * are cand[wi * n + cand_off[wi * (nb_parts + 1) + b] ...] up to the next block's offset */
     uint32_t *cand, *cand_off;
     size_t cap_cand, cap_cand_off;
+    /* more than one thread: per particle the smallest i of its list pairs (i, p), UINT32_MAX
+     * if none; per contact row the sides the scatter adds (contact_batch.h, lowh) */
+    uint32_t *lowh;
+    uint8_t *cside;
+    size_t cap_lowh, cap_cside;
     double cand_m[DEM_MAX_WALLS];
     int cand_ax[DEM_MAX_WALLS];
 };
