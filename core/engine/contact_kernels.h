@@ -376,27 +376,37 @@ static inline __attribute__((always_inline)) void KFN(pp_out)(const struct dem_k
             KFN(transpose4)
             (ld4(b->tnx + l), ld4(b->tny + l), ld4(b->tnz + l), zero, &rj[0], &rj[1], &rj[2],
              &rj[3]);
+            /* locals: the byte and row stores below may alias anything the compiler cannot
+             * see through, so nothing is reloaded from a or res per contact */
             const size_t p0 = res->p0, p1 = res->p1;
+            const uint32_t *restrict lowh = a->lowh;
+            const uint32_t(*restrict ij)[2] = a->ij;
+            double(*restrict F)[4] = p->f, (*restrict T)[4] = p->t;
+            double(*restrict CF)[4] = a->cf, (*restrict CI)[4] = a->cti, (*restrict CJ)[4] = a->ctj;
+            uint32_t *restrict cpair = a->cpair;
+            uint8_t *restrict cside = a->cside;
+            size_t c = slot0 + res->n_rows;
             for (int q = 0; q < m; q++) {
-                const uint32_t k = ks[l + q], i = a->ij[k][0], j = a->ij[k][1];
-                const unsigned si = a->lowh[i] < p0, sj = j >= p1 || a->lowh[j] < p0;
+                const uint32_t k = ks[l + q], i = ij[k][0], j = ij[k][1];
+                const unsigned si = lowh[i] < p0, sj = j >= p1 || lowh[j] < p0;
                 if (!si) {
-                    st4(p->f[i], ld4(p->f[i]) + rf[q]);
-                    st4(p->t[i], ld4(p->t[i]) + ri[q]);
+                    st4(F[i], ld4(F[i]) + rf[q]);
+                    st4(T[i], ld4(T[i]) + ri[q]);
                 }
                 if (!sj) {
-                    st4(p->f[j], ld4(p->f[j]) - rf[q]);
-                    st4(p->t[j], ld4(p->t[j]) + rj[q]);
+                    st4(F[j], ld4(F[j]) - rf[q]);
+                    st4(T[j], ld4(T[j]) + rj[q]);
                 }
                 if (si | sj) {
-                    const size_t c = slot0 + res->n_rows++;
-                    st4(a->cf[c], rf[q]);
-                    st4(a->cti[c], ri[q]);
-                    st4(a->ctj[c], rj[q]);
-                    a->cpair[c] = k;
-                    a->cside[c] = (uint8_t)(si | sj << 1);
+                    st4(CF[c], rf[q]);
+                    st4(CI[c], ri[q]);
+                    st4(CJ[c], rj[q]);
+                    cpair[c] = k;
+                    cside[c] = (uint8_t)(si | sj << 1);
+                    c++;
                 }
             }
+            res->n_rows = c - slot0;
         } else {
             for (int o = 0; o < 3; o++) {
                 KFN(transpose4)
