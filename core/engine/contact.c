@@ -71,11 +71,11 @@
 
 static const struct dem_kernels kernels[] = {
     {"portable", dem_kernel_pairs_portable, dem_kernel_scatter_portable,
-     dem_kernel_particles_portable, dem_kernel_drift_portable},
+     dem_kernel_particles_portable, dem_kernel_drift_portable, dem_kernel_pairs_own_portable},
     {"avx2", dem_kernel_pairs_avx2, dem_kernel_scatter_avx2, dem_kernel_particles_avx2,
-     dem_kernel_drift_avx2},
+     dem_kernel_drift_avx2, dem_kernel_pairs_own_avx2},
     {"avx512", dem_kernel_pairs_avx512, dem_kernel_scatter_avx512, dem_kernel_particles_avx512,
-     dem_kernel_drift_avx512},
+     dem_kernel_drift_avx512, dem_kernel_pairs_own_avx512},
 };
 
 static int cpu_runs(int k)
@@ -141,7 +141,62 @@ void dem_contact_index_free(struct dem_contact_index *x)
     free(x->dbox);
     free(x->chunk);
     free(x->tsum);
+    free(x->cand);
+    free(x->cand_off);
+    free(x->lowh);
+    free(x->cside);
     memset(x, 0, sizeof *x);
+}
+
+/* The unit axis a is coordinate axis k (+ or -, the other two components exactly 0): k, else -1. */
+static int axis_of(const double a[3])
+{
+    for (int k = 0; k < 3; k++)
+        if (a[(k + 1) % 3] == 0 && a[(k + 2) % 3] == 0)
+            return k;
+    return -1;
+}
+
+/* Wall candidates (the kernels' wall tests only for particles near a wall): for each cylinder
+ * whose axis is a coordinate axis, the particles whose rebuild position x0 lies within
+ * m = 2 skin of touching it, i.e. not (rho <= R - s - m). Such a wall moving only along its
+ * axis keeps each particle's distance from the axis a function of the particle's position
+ * alone; a particle that moved by less than m across the axis since the rebuild (the block's
+ * displacement box bounds it, contact_kernels.h) and was not a candidate cannot touch it:
+ * rho <= rho0 + |dx_perp| < R - s. So the kernels test only the candidates of such a block
+ * and find the same touching particles, in the same order, as the full test. A NaN x0 makes a
+ * particle a candidate. */
+static void wall_candidates(struct dem_world *w)
+{
+    struct dem_contact_index *x = &w->index;
+    const struct dem_particles *p = &w->p;
+    const size_t n = p->n, nbq = x->nb_parts;
+    for (size_t wi = 0; wi < w->cfg.n_walls; wi++) {
+        const struct dem_wall *wl = &w->cfg.walls[wi];
+        x->cand_m[wi] = 0;
+        const int k = axis_of(wl->normal);
+        if (wl->kind != DEM_WALL_CYLINDER || k < 0 || !(w->skin > 0) || !x->cand)
+            continue;
+        const double m = 2 * w->skin, R = wl->radius;
+        /* moving along its axis only (the kernels use the list only then), the wall's offset
+         * across the axis is 0: rho is taken from the wall's point whatever its motion now */
+        const double *o = wl->point;
+        uint32_t *c = x->cand + wi * n, *off = x->cand_off + wi * (nbq + 1);
+        size_t nc = 0;
+        for (size_t b = 0; b < nbq; b++) {
+            off[b] = (uint32_t)nc;
+            size_t i1 = (b + 1) * DEM_PART_BLOCK < n ? (b + 1) * DEM_PART_BLOCK : n;
+            for (size_t i = b * DEM_PART_BLOCK; i < i1; i++) {
+                struct dem_vec3 pr;
+                const double rho = dem_law_cylinder_rho(o, wl->normal, p->x0[i], &pr);
+                c[nc] = (uint32_t)i;
+                nc += !(rho <= R - p->x0[i][3] - m);
+            }
+        }
+        off[nbq] = (uint32_t)nc;
+        x->cand_m[wi] = m;
+        x->cand_ax[wi] = k;
+    }
 }
 
 enum dem_status dem_pairlist_reindex(struct dem_world *w)
@@ -158,8 +213,16 @@ enum dem_status dem_pairlist_reindex(struct dem_world *w)
     x->ctj = grow(x->ctj, &x->cap_ctj, np + 1, sizeof *x->ctj, &fail);
     x->pres = grow(x->pres, &x->cap_pres, 2 * (nb_p + nb_q), sizeof *x->pres, &fail);
     x->qres = grow(x->qres, &x->cap_qres, nb_q, sizeof *x->qres, &fail);
+    const size_t old_dbox = x->cap_dbox;
     x->dbox = grow(x->dbox, &x->cap_dbox, nb_q, sizeof *x->dbox, &fail);
+    if (x->cap_dbox > old_dbox) /* a box never drifted is no displacement (wall candidates) */
+        memset(x->dbox + old_dbox, 0, (x->cap_dbox - old_dbox) * sizeof *x->dbox);
     x->chunk = grow(x->chunk, &x->cap_chunk, 2 * (nb_p + nb_q), sizeof *x->chunk, &fail);
+    x->lowh = grow(x->lowh, &x->cap_lowh, n + 1, sizeof *x->lowh, &fail);
+    x->cside = grow(x->cside, &x->cap_cside, np + 1, sizeof *x->cside, &fail);
+    size_t nw = w->cfg.n_walls ? w->cfg.n_walls : 1;
+    x->cand = grow(x->cand, &x->cap_cand, nw * (n ? n : 1), sizeof *x->cand, &fail);
+    x->cand_off = grow(x->cand_off, &x->cap_cand_off, nw * nb_q, sizeof *x->cand_off, &fail);
     if (!fail && x->cap_tsum < 2 * nb_q) { /* aligned: one cache line per thread */
         free(x->tsum);
         x->tsum = dem_alloc_aligned(2 * nb_q * sizeof *x->tsum);
@@ -177,6 +240,14 @@ enum dem_status dem_pairlist_reindex(struct dem_world *w)
     x->nb_pairs = (np + DEM_PAIR_BLOCK - 1) / DEM_PAIR_BLOCK;
     x->nb_parts = (n + DEM_PART_BLOCK - 1) / DEM_PART_BLOCK;
     x->pres_stride = nb_p + nb_q; /* chunk ids: n_pairs / DEM_PAIR_BLOCK + threads (< nb_q) */
+    wall_candidates(w);
+    /* each particle's smallest lower neighbour in the list (sorted by i: the first one met) */
+    for (size_t i = 0; i < n; i++)
+        x->lowh[i] = UINT32_MAX;
+    for (size_t k = 0; k < np; k++) {
+        const uint32_t j = pl->ij[k][1];
+        x->lowh[j] = x->lowh[j] == UINT32_MAX ? pl->ij[k][0] : x->lowh[j];
+    }
     return DEM_OK;
 }
 
@@ -196,7 +267,18 @@ void dem_forces_fields(const struct dem_world *w, struct dem_kernel_args *a)
         }
         kw->radius = wl->radius;
         kw->cap = wl->cap;
+        /* the candidates hold while the wall moves only along its axis */
+        const struct dem_motion *mo = &wl->motion;
+        const int k = w->index.cand_ax[i];
+        const int axial = mo->kind == DEM_MOTION_STATIC ||
+                          (mo->direction[(k + 1) % 3] == 0 && mo->direction[(k + 2) % 3] == 0);
+        a->cand_m[i] = axial ? w->index.cand_m[i] : 0;
+        a->cand_ax[i] = k;
     }
+    a->cand = w->index.cand;
+    a->cand_off = w->index.cand_off;
+    a->cand_n = w->p.n;
+    a->cand_nb = w->index.nb_parts + 1;
 }
 
 /* The kernels' arguments: rebuilt in full when the pair list changed, otherwise only what
@@ -212,6 +294,7 @@ enum dem_status dem_forces_prepare(struct dem_world *w, struct dem_kernel_args *
     if (!w->kern && !(w->kern = dem_kernels_get(NULL)))
         w->kern = dem_kernels_get(""); /* REGOLITH_ISA asks for more than the CPU has */
     if (a->ij != (const uint32_t(*)[2])w->pairs.ij || a->cf != x->cf || a->cpair != x->cpair ||
+        a->lowh != x->lowh || a->cside != x->cside ||
         a->hist != w->pairs.hist || a->wall_hist != w->wall_hist || a->p != &w->p) {
         unsigned fpp = 0, fpw = 0;
         for (size_t m = 0; m < w->cfg.n_materials; m++) {
@@ -227,6 +310,8 @@ enum dem_status dem_forces_prepare(struct dem_world *w, struct dem_kernel_args *
             .wall_hist = w->wall_hist,
             .cap = w->p.cap,
             .cpair = x->cpair,
+            .lowh = x->lowh,
+            .cside = x->cside,
             .cf = x->cf,
             .cti = x->cti,
             .ctj = x->ctj,
@@ -293,10 +378,10 @@ void dem_forces_pair_range(struct dem_world *w, const struct dem_kernel_args *a,
     uint32_t(*chunk)[2] = w->index.chunk + (size_t)(stamp & 1) * w->index.pres_stride;
     for (size_t k = k0; k < k1; k += DEM_PAIR_BLOCK, id++) {
         size_t ke = k1 - k < DEM_PAIR_BLOCK ? k1 : k + DEM_PAIR_BLOCK;
-        w->kern->pairs(a, k, ke, stamp, &res[id]);
+        w->kern->pairs_own(a, k, ke, i0, i1 >= w->p.n ? w->p.n : i1, stamp, &res[id]);
         res[id].k0 = k;
         chunk[id][0] = (uint32_t)k;
-        chunk[id][1] = (uint32_t)res[id].n_touch;
+        chunk[id][1] = (uint32_t)res[id].n_rows;
     }
     for (; id < id1; id++) {
         res[id] = (struct dem_block_result){.k0 = 0, .max_overlap = 0, .max_wall = -1};

@@ -104,6 +104,19 @@ struct dem_contact_index {
     size_t cap_chunk, cap_tsum;
     double (*dbox)[6]; /* per particle block: box of the displacements since the rebuild */
     size_t cap_dbox, cap_cpair, cap_cf, cap_cti, cap_ctj, cap_pres, cap_qres;
+    /* wall candidates (contact.c, wall_candidates): for a cylinder wall wi that can move only
+     * along its axis (axis cand_ax[wi] = 0, 1 or 2; cand_m[wi] > 0), the particles that were
+     * within cand_m[wi] of touching it at the rebuild positions x0, block by block: block b's
+     * are cand[wi * n + cand_off[wi * (nb_parts + 1) + b] ...] up to the next block's offset */
+    uint32_t *cand, *cand_off;
+    size_t cap_cand, cap_cand_off;
+    /* more than one thread: per particle the smallest i of its list pairs (i, p), UINT32_MAX
+     * if none; per contact row the sides the scatter adds (contact_batch.h, lowh) */
+    uint32_t *lowh;
+    uint8_t *cside;
+    size_t cap_lowh, cap_cside;
+    double cand_m[DEM_MAX_WALLS];
+    int cand_ax[DEM_MAX_WALLS];
 };
 
 struct dem_world {
@@ -137,6 +150,7 @@ struct dem_world {
     struct dem_contact_index index;
     const struct dem_kernels *kern; /* instruction set of the contact kernels */
     struct dem_kernel_args *args;   /* the kernels' arguments, kept between steps */
+    struct dem_team_prof *prof;     /* team.c: per-thread phase seconds, or NULL (not profiled) */
 };
 
 /* world.c */
@@ -188,6 +202,11 @@ enum dem_status dem_wall_validate(const struct dem_wall *wl, size_t index, size_
 
 /* neighbor.c */
 enum dem_status dem_pairlist_rebuild(struct dem_world *w);
+/* the same in three parts, for a team: _begin on one thread, then _slab(w, q) for q = 0 ..
+ * nt - 1 side by side, then _end on one thread (the list is the same bits for any nt) */
+enum dem_status dem_pairlist_search_begin(struct dem_world *w, int nt);
+void dem_pairlist_search_slab(struct dem_world *w, int q);
+enum dem_status dem_pairlist_search_end(struct dem_world *w);
 void dem_pairlist_free(struct dem_pairlist *pl); /* the list, its histories and the cache */
 
 /* team.c: the threads of a step. Thread tid of nt takes the particle blocks sq[tid] ..
@@ -198,7 +217,21 @@ struct dem_thread_sum;
 struct dem_team {
     int tid, nt;
     size_t sp[DEM_MAX_THREADS + 1], sq[DEM_MAX_THREADS + 1];
+    struct dem_team_prof *prof; /* this thread's row of w->prof, or NULL */
 };
+/* Where a thread's step time goes (seconds, summed over the profiled steps; one 64-byte row per
+ * thread; the thread's CPU time, CLOCK_THREAD_CPUTIME_ID): its pairs, its scatter (the contact rows added into its particles, more than one
+ * thread), its particle blocks, the master's fields and neighbour rebuilds, and the waits at
+ * the step's barriers (after the list, after the pairs, after the particles). Filled only when
+ * w->prof is set (dem_team_profile), for diagnosis; never changes a result. */
+#define DEM_TEAM_PROF_MAX 8
+struct dem_team_prof {
+    double pairs, scatter, parts, master, wait_list, wait_pairs, wait_parts, steps;
+};
+_Static_assert(sizeof(struct dem_team_prof) == 64, "one cache line per thread");
+/* Turn the profile on (a zeroed row per thread, up to DEM_TEAM_PROF_MAX) or off (NULL rows). */
+enum dem_status dem_team_profile(struct dem_world *w, int on);
+double dem_team_prof_clock(void); /* the calling thread's CPU time [s] */
 int dem_team_size(const struct dem_world *w); /* threads for the next steps (>= 1) */
 void dem_team_init(struct dem_team *tm, const struct dem_world *w, int nt); /* even shares */
 void dem_team_adapt(struct dem_team *tm, const struct dem_thread_sum *ts);  /* after a step */
