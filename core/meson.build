@@ -4,6 +4,7 @@
 #  - sim/ (regolith_sim): the Brazil-nut experiment on it (scenes, pour, runs, beds, run files);
 #    the engine, HDF5 and inih.
 # core_dep is both (what scaling/, render/, pipelines/ and the tests link); engine_dep the
-# engine alone.
+# engine alone. error/ (regolith_error, error_dep) is the one error mechanism under them all.
+subdir('error')
 subdir('engine')
 subdir('sim')

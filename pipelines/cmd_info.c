@@ -108,9 +108,10 @@ int cmd_info(int argc, char **argv)
     }
     argv += optind - 1;
     struct dem_run_file_info info;
-    char *scene = NULL, err[1024];
-    if (dem_run_file_read(argv[1], &info, &scene, err, sizeof err)) {
-        fprintf(stderr, "regolith info: %s\n", err);
+    char *scene = NULL;
+    struct dem_error err = {0};
+    if (dem_run_file_read(argv[1], &info, &scene, &err)) {
+        fprintf(stderr, "regolith info: %s\n", err.message);
         return EXIT_USAGE;
     }
     if (json) {

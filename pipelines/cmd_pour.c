@@ -89,21 +89,21 @@ int cmd_pour(int argc, char **argv)
         return EXIT_USAGE;
     }
     {
-        char perr[2 * PIPELINE_MSG], tmp[PIPELINE_PATH_EXT];
+        char tmp[PIPELINE_PATH_EXT];
+        struct dem_error perr = {0};
         const char *inputs[] = {argv[optind]};
         snprintf(tmp, sizeof tmp, "%.4000s.tmp", out);
-        if (pipeline_check_output("-o", out, PIPELINE_FILE_BED, force, inputs, 1, perr,
-                                  sizeof perr) ||
+        if (pipeline_check_output("-o", out, PIPELINE_FILE_BED, force, inputs, 1, &perr) ||
             (pipeline_same_file(tmp, argv[optind]) &&
-             snprintf(perr, sizeof perr, "-o %s: its file %s is the input %s", out, tmp,
-                      argv[optind]) > 0)) {
-            fprintf(stderr, "regolith pour: %s\n", perr);
+             snprintf(perr.message, sizeof perr.message, "-o %s: its file %s is the input %s", out,
+                      tmp, argv[optind]) > 0)) {
+            fprintf(stderr, "regolith pour: %s\n", perr.message);
             return EXIT_USAGE;
         }
     }
     struct dem_scene s;
-    double a_g;
-    int rc = pipeline_load_scene(argv[optind], &s, &a_g);
+    struct dem_scene_derived d;
+    int rc = pipeline_load_scene(argv[optind], &s, &d);
     if (rc)
         return rc;
     if (have_seed)
@@ -114,17 +114,17 @@ int cmd_pour(int argc, char **argv)
     if (progress_json_open("pour", pjson, &pc))
         return EXIT_USAGE;
     struct dem_world *w;
-    char err[2048];
-    enum dem_status st = dem_pour(&s, a_g, s.seed, progress_report, &pc, &w, err, sizeof err);
+    struct dem_error err = {0};
+    enum dem_status st = dem_pour(&s, &d, s.seed, progress_report, &pc, &w, &err);
     progress_done(&pc);
     progress_json_close(&pc);
     if (st) {
-        fprintf(stderr, "regolith pour: %s\n", err);
+        fprintf(stderr, "regolith pour: %s\n", err.message);
         return st == DEM_ERR_INVALID ? EXIT_USAGE : EXIT_RUN_ERROR;
     }
-    st = dem_bed_write(out, w, &s, a_g, s.seed, err, sizeof err);
+    st = dem_bed_write(out, w, &s, &d, s.seed, &err);
     if (st) {
-        fprintf(stderr, "regolith pour: %s\n", err);
+        fprintf(stderr, "regolith pour: %s\n", err.message);
         dem_world_free(w);
         return EXIT_RUN_ERROR;
     }

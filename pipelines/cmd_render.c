@@ -55,7 +55,7 @@ struct run {
     struct series cz, cycle;
     struct render_container box;
     double amplitude, omega; /* [cm], [rad/s] */
-    char err[1024 + 4096];
+    struct dem_error err;    /* the last failure */
 };
 
 static void run_close(struct run *r)
@@ -75,7 +75,7 @@ static void run_close(struct run *r)
 /* The reader's message into r->err; returns -1. */
 static int fail(struct run *r, const char *also)
 {
-    snprintf(r->err, sizeof r->err, "%s%s", dem_runfile_error(r->f), also);
+    dem_error_set(&r->err, DEM_ERR_FORMAT, "%s%s", dem_runfile_error(r->f), also);
     return -1;
 }
 
@@ -108,7 +108,7 @@ static int run_open(struct run *r, const char *path, int need_velocity)
     char *dot = strrchr(r->name, '.');
     if (dot && dot != r->name)
         *dot = 0;
-    if (dem_runfile_open(&r->f, path, r->err, sizeof r->err))
+    if (dem_runfile_open(&r->f, path, &r->err))
         return -1;
     snprintf(r->title, sizeof r->title, "%s", r->name);
     if (dem_runfile_has_parameter(r->f, "scene", "name") &&
@@ -128,7 +128,7 @@ static int run_open(struct run *r, const char *path, int need_velocity)
     /* the snapshots' shape, checked on the first one */
     double(*rows)[3] = malloc((r->n ? r->n : 1) * sizeof *rows);
     if (!rows) {
-        snprintf(r->err, sizeof r->err, "%s: out of memory", path);
+        dem_error_set(&r->err, DEM_ERR_NOMEM, "%s: out of memory", path);
         return -1;
     }
     int bad = dem_runfile_snapshot(r->f, DEM_RUNFILE_POSITION, 0, r->n, rows) ? fail(r, "") : 0;
@@ -154,8 +154,8 @@ static int run_open(struct run *r, const char *path, int need_velocity)
               : !strcmp(kind, "floor")  ? RENDER_CONTAINER_FLOOR
                                         : RENDER_CONTAINER_NONE;
     if (b->kind == RENDER_CONTAINER_NONE) {
-        snprintf(r->err, sizeof r->err, "%s: unknown container kind '%s' in the run's [container]",
-                 path, kind);
+        dem_error_set(&r->err, DEM_ERR_FORMAT,
+                      "%s: unknown container kind '%s' in the run's [container]", path, kind);
         return -1;
     }
     const char *pc = "container";
@@ -283,7 +283,7 @@ static int parse_args(int argc, char **argv, struct args *a)
                 snprintf(o, sizeof o, "--%s", t->name);
         double x = 0;
         uint64_t u = 0;
-        char perr[512];
+        struct dem_error perr = {0};
         if (c == CLI_ERROR) {
             cli_end(&cp);
             return -1;
@@ -294,15 +294,15 @@ static int parse_args(int argc, char **argv, struct args *a)
         return -1;                                                                      \
     } while (0)
 #define NEED_VALUE
-#define NUMBER(lo, hi)                                                                  \
-    if (pipeline_parse_double(o, v, (lo), (hi), &x, perr, sizeof perr)) {               \
-        fprintf(stderr, "regolith render: %s\n", perr);                                 \
-        FAIL_PARSE;                                                                     \
+#define NUMBER(lo, hi)                                                                             \
+    if (pipeline_parse_double(o, v, (lo), (hi), &x, &perr)) {                                      \
+        fprintf(stderr, "regolith render: %s\n", perr.message);                                    \
+        FAIL_PARSE;                                                                                \
     }
-#define WHOLE(lo, hi)                                                                   \
-    if (pipeline_parse_u64(o, v, (lo), (hi), &u, perr, sizeof perr)) {                  \
-        fprintf(stderr, "regolith render: %s\n", perr);                                 \
-        FAIL_PARSE;                                                                     \
+#define WHOLE(lo, hi)                                                                              \
+    if (pipeline_parse_u64(o, v, (lo), (hi), &u, &perr)) {                                         \
+        fprintf(stderr, "regolith render: %s\n", perr.message);                                    \
+        FAIL_PARSE;                                                                                \
     }
         if (!strcmp(o, "--help")) {
             cli_end(&cp);
@@ -376,8 +376,8 @@ static int parse_args(int argc, char **argv, struct args *a)
             int nw = 0, bad = strlen(v) >= sizeof buf;
             for (char *save = NULL, *t = strtok_r(buf, ",", &save); t && !bad;
                  t = strtok_r(NULL, ",", &save))
-                bad = nw == 4 || pipeline_parse_double("--window", t, -DBL_MAX, DBL_MAX, &w[nw++],
-                                                       perr, sizeof perr);
+                bad = nw == 4 ||
+                      pipeline_parse_double("--window", t, -DBL_MAX, DBL_MAX, &w[nw++], &perr);
             if (bad || nw != 4 || strstr(v, ",,") || v[0] == ',' || v[strlen(v) - 1] == ',' ||
                 !(w[1] > w[0]) || !(w[3] > w[2])) {
                 fprintf(stderr, "regolith render: --window wants auto, first or XLO,XHI,ZLO,ZHI "
@@ -520,12 +520,12 @@ int cmd_render(int argc, char **argv)
     int pa = parse_args(argc, argv, &a);
     if (pa)
         return pa > 0 ? EXIT_OK : EXIT_USAGE;
-    struct run r;
+    struct run r = {0};
     int rc = EXIT_OK;
     struct render_context *ctx = NULL;
     double *x = NULL, *v = NULL, *speed = NULL;
     if (run_open(&r, a.input, a.opt.color == RENDER_COLOR_SPEED)) {
-        fprintf(stderr, "regolith render: %s\n", r.err);
+        fprintf(stderr, "regolith render: %s\n", r.err.message);
         rc = EXIT_USAGE;
         goto done;
     }
@@ -576,11 +576,11 @@ int cmd_render(int argc, char **argv)
         rc = EXIT_RUN_ERROR;
         goto done;
     }
-    char msg[512];
+    struct dem_error msg = {0};
     enum render_status st =
-        render_context_create((size_t)a.width, (size_t)a.height, a.font, &ctx, msg, sizeof msg);
+        render_context_create((size_t)a.width, (size_t)a.height, a.font, &ctx, &msg);
     if (st != RENDER_OK) {
-        fprintf(stderr, "regolith render: %s\n", msg);
+        fprintf(stderr, "regolith render: %s\n", msg.message);
         rc = st == RENDER_ERR_ARG || st == RENDER_ERR_FONT ? EXIT_USAGE : EXIT_RUN_ERROR;
         goto done;
     }
@@ -590,7 +590,7 @@ int cmd_render(int argc, char **argv)
     } else {
         double win[4];
         if (run_window(&r, a.win_mode, x, win)) {
-            fprintf(stderr, "regolith render: %s\n", r.err);
+            fprintf(stderr, "regolith render: %s\n", r.err.message);
             rc = EXIT_USAGE;
             goto done;
         }
@@ -623,7 +623,7 @@ int cmd_render(int argc, char **argv)
         double t0 = pipeline_now();
         if (read_block(&r, DEM_RUNFILE_POSITION, k, x) ||
             (r.have_vel && read_block(&r, DEM_RUNFILE_VELOCITY, k, v))) {
-            fprintf(stderr, "regolith render: %s\n", r.err);
+            fprintf(stderr, "regolith render: %s\n", r.err.message);
             rc = EXIT_USAGE;
             goto done;
         }
@@ -660,10 +660,9 @@ int cmd_render(int argc, char **argv)
             snprintf(file, sizeof file, "%s/%s_%05zu.png", dir, r.name, k);
         struct render_png_meta meta = {r.title, "regolith " REGOLITH_VERSION, fr.time, fr.cycle};
         st = render_png_write(file, render_context_pixels(ctx, NULL, NULL), (size_t)a.width,
-                              (size_t)a.height, a.rgba ? 4 : 3, (int)a.level, &meta, msg,
-                              sizeof msg);
+                              (size_t)a.height, a.rgba ? 4 : 3, (int)a.level, &meta, &msg);
         if (st != RENDER_OK) {
-            fprintf(stderr, "regolith render: %s\n", msg);
+            fprintf(stderr, "regolith render: %s\n", msg.message);
             rc = EXIT_RUN_ERROR;
             goto done;
         }

@@ -100,8 +100,8 @@ __attribute__((format(printf, 1, 2))) static int usage_error(const char *fmt, ..
 /* A finite number, the whole string (pipeline_parse_double); 1 on success. */
 static int parse_number(const char *text, double *v)
 {
-    char err[256];
-    return pipeline_parse_double("value", text, -DBL_MAX, DBL_MAX, v, err, sizeof err) == 0;
+    struct dem_error err = {0};
+    return pipeline_parse_double("value", text, -DBL_MAX, DBL_MAX, v, &err) == 0;
 }
 
 /* A length with optional unit: "5.5km", "100m", "10cm", "250" (cm). */
@@ -233,15 +233,15 @@ static int parse_args(int argc, char **argv, struct args *a)
             NEEDS_VALUE();
             if (a->n_user == MAX_BODIES)
                 return usage_error("too many --body definitions");
-            struct seismic_err err;
+            struct dem_error err = {0};
             if (seismic_body_parse(val, &a->user[a->n_user], &err) != SEISMIC_OK)
-                return usage_error("--body: %s", err.msg);
+                return usage_error("--body: %s", err.message);
             a->n_user++;
         } else if (!strcmp(name, "--radius-rule")) {
             NEEDS_VALUE();
-            struct seismic_err err;
+            struct dem_error err = {0};
             if (seismic_radius_rule_parse(val, &a->rule, &err) != SEISMIC_OK)
-                return usage_error("--radius-rule: %s", err.msg);
+                return usage_error("--radius-rule: %s", err.message);
             a->have_rule = 1;
         } else if (!strcmp(name, "--list")) {
             a->list = 1;
@@ -299,7 +299,7 @@ int cmd_report(int argc, char **argv)
 
     const char *data = find_data_dir(a.data_dir);
     char path[PIPELINE_PATH];
-    struct seismic_err err;
+    struct dem_error err = {0};
     struct seismic_bodies bodies = {0};
     struct seismic_threshold_sets sets = {0};
     struct seismic_rise_cases cases = {0};
@@ -397,7 +397,7 @@ int cmd_report(int argc, char **argv)
     goto done;
 
 input_error:
-    fprintf(stderr, "regolith report: %s\n", err.msg);
+    fprintf(stderr, "regolith report: %s\n", err.message);
     status = EXIT_USAGE;
 done:
     seismic_bodies_free(&bodies);

@@ -24,10 +24,9 @@
 static int check_run_output(const char *cmd, const char *out, int resume, int force,
                             const char *const *inputs, size_t n_inputs)
 {
-    char err[2 * PIPELINE_MSG];
-    if (pipeline_check_output("-o", out, PIPELINE_FILE_RUN, force, inputs, n_inputs, err,
-                              sizeof err)) {
-        fprintf(stderr, "regolith %s: %s\n", cmd, err);
+    struct dem_error err = {0};
+    if (pipeline_check_output("-o", out, PIPELINE_FILE_RUN, force, inputs, n_inputs, &err)) {
+        fprintf(stderr, "regolith %s: %s\n", cmd, err.message);
         return -1;
     }
     char side[PIPELINE_PATH_EXT];
@@ -196,12 +195,12 @@ static int parse_run_args(int argc, char **argv, struct run_args *a)
 
 /* A new run of a->scene: its bed read (--bed) or poured, then created; an exit code. */
 static int create_run(struct run_args *a, struct progress_ctx *pc, struct dem_run **run,
-                      char *err, size_t len)
+                      struct dem_error *err)
 {
     static char default_out[512];
     struct dem_scene s;
-    double a_g;
-    int rc = pipeline_load_scene(a->scene, &s, &a_g);
+    struct dem_scene_derived d;
+    int rc = pipeline_load_scene(a->scene, &s, &d);
     if (rc)
         return rc;
     if (a->have_seed)
@@ -219,24 +218,24 @@ static int create_run(struct run_args *a, struct progress_ctx *pc, struct dem_ru
     enum dem_status st;
     if (a->bed_path) {
         a->ro.bed_file = a->bed_path; /* recorded in the run file's /bed */
-        st = dem_bed_read(a->bed_path, &s, a_g, &bed, err, len);
+        st = dem_bed_read(a->bed_path, &s, &d, &bed, err);
         if (st) {
-            fprintf(stderr, "regolith run: %s\n", err);
+            fprintf(stderr, "regolith run: %s\n", err->message);
             return EXIT_USAGE;
         }
     } else {
-        st = dem_pour(&s, a_g, s.seed, progress_report, pc, &bed, err, len);
+        st = dem_pour(&s, &d, s.seed, progress_report, pc, &bed, err);
         progress_done(pc);
         if (st) {
-            fprintf(stderr, "regolith run: pouring: %s\n", err);
+            fprintf(stderr, "regolith run: pouring: %s\n", err->message);
             return st == DEM_ERR_INVALID ? EXIT_USAGE : EXIT_RUN_ERROR;
         }
         if (!a->quiet)
             pipeline_print_bed(bed, NULL);
     }
-    st = dem_run_create(run, &s, a_g, bed, &a->ro, err, len);
+    st = dem_run_create(run, &s, &d, bed, &a->ro, err);
     if (st) {
-        fprintf(stderr, "regolith run: %s\n", err);
+        fprintf(stderr, "regolith run: %s\n", err->message);
         return st == DEM_ERR_INVALID ? EXIT_USAGE : EXIT_RUN_ERROR;
     }
     return EXIT_OK;
@@ -281,7 +280,7 @@ int cmd_run(int argc, char **argv)
     if (progress_json_open("run", a.pjson, &pc))
         return EXIT_USAGE;
     pipeline_catch_stop_signals();
-    char err[PIPELINE_MSG];
+    struct dem_error err = {0};
     struct dem_run *run = NULL;
     enum dem_status st;
     if (a.resume) {
@@ -289,19 +288,19 @@ int cmd_run(int argc, char **argv)
         if (a.out && check_run_output("run", a.out, 1, a.force, inputs, 1))
             return EXIT_USAGE;
         a.ro.output = a.out;
-        st = dem_run_resume(&run, a.resume, &a.ro, err, sizeof err);
+        st = dem_run_resume(&run, a.resume, &a.ro, &err);
         if (st) {
-            fprintf(stderr, "regolith run: %s\n", err);
+            fprintf(stderr, "regolith run: %s\n", err.message);
             return st == DEM_ERR_INVALID || st == DEM_ERR_FORMAT ? EXIT_USAGE : EXIT_RUN_ERROR;
         }
-    } else if ((rc = create_run(&a, &pc, &run, err, sizeof err))) {
+    } else if ((rc = create_run(&a, &pc, &run, &err))) {
         return rc;
     }
-    st = dem_run_execute(run, err, sizeof err);
+    st = dem_run_execute(run);
     progress_done(&pc);
     progress_json_close(&pc);
     if (st) {
-        fprintf(stderr, "regolith run: %s\n", err);
+        fprintf(stderr, "regolith run: %s\n", dem_run_error(run));
         dem_run_free(run);
         return EXIT_RUN_ERROR;
     }

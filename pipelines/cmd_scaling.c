@@ -292,14 +292,15 @@ static int parse_opts(int argc, char **argv, struct opts *o)
 
 static int load_base(const struct opts *o, struct dem_scene *s)
 {
-    char path[SP_PATH], err[16384];
+    char path[SP_PATH];
+    struct dem_error err = {0};
     if (o->scene)
         snprintf(path, sizeof path, "%s", o->scene);
     else
         snprintf(path, sizeof path, "%s/scenes/%s.ini", pipeline_data_dir(),
                  o->quick || o->test_size ? "quick" : o->bed ? o->bed : "default");
-    if (dem_scene_load(s, path, err, sizeof err)) {
-        fprintf(stderr, "regolith scaling: %s", err);
+    if (dem_scene_load(s, path, &err)) {
+        fprintf(stderr, "regolith scaling: %s", err.message);
         return -1;
     }
     if (o->test_size) {
@@ -371,9 +372,9 @@ static int body_gravity(char *key, double *a_g, char *label, size_t len)
     dem_scene_defaults(&s);
     s.gravity.kind = DEM_SCENE_GRAVITY_BODY;
     snprintf(s.gravity.body, sizeof s.gravity.body, "%.31s", key);
-    char err[1024];
-    if (pipeline_gravity(&s, a_g, err, sizeof err)) {
-        fprintf(stderr, "regolith scaling: --bodies: %s\n", err);
+    struct dem_error err = {0};
+    if (pipeline_gravity(&s, a_g, &err)) {
+        fprintf(stderr, "regolith scaling: --bodies: %s\n", err.message);
         return -1;
     }
     snprintf(label, len, "%.31s", key);
@@ -428,9 +429,8 @@ static int plan_gravity(struct sp_plan *p, const struct opts *o, struct dem_scen
             return EXIT_USAGE;
     /* Earth is the bed's own gravity: 980 cm/s^2 in every scene of data/scenes, M14's value
      * (bodies.csv's GM/R^2 is 982), so the Earth run is the scene's own run */
-    char gerr[1024];
-    if (base->gravity.kind != DEM_SCENE_GRAVITY_VECTOR ||
-        pipeline_gravity(base, &a_g[0], gerr, sizeof gerr))
+    struct dem_error gerr = {0};
+    if (base->gravity.kind != DEM_SCENE_GRAVITY_VECTOR || pipeline_gravity(base, &a_g[0], &gerr))
         return usage_error("the bed's scene must have a constant gravity vector (Earth's)");
     custom[0] = 1;
     snprintf(label[0], sizeof label[0], "Earth");
@@ -447,9 +447,9 @@ static int plan_gravity(struct sp_plan *p, const struct opts *o, struct dem_scen
     struct dem_scene earth = *base;
     set_shaking(&earth, 3, 1);
     struct dem_scene_derived d;
-    char err[1024];
-    if (dem_scene_derive(&earth, p->a_ref, &d, err, sizeof err)) {
-        fprintf(stderr, "regolith scaling: %s", err);
+    struct dem_error err = {0};
+    if (dem_scene_derive(&earth, p->a_ref, &d, &err)) {
+        fprintf(stderr, "regolith scaling: %s", err.message);
         return EXIT_USAGE;
     }
     p->k_n_ref = d.k_n;
@@ -551,9 +551,9 @@ static int plan_critical(struct sp_plan *p, const struct opts *o, struct dem_sce
     if (o->n_amps)
         a = o->amps, na = o->n_amps;
     double a_g;
-    char err[1024];
-    if (pipeline_gravity(base, &a_g, err, sizeof err)) {
-        fprintf(stderr, "regolith scaling: %s\n", err);
+    struct dem_error err = {0};
+    if (pipeline_gravity(base, &a_g, &err)) {
+        fprintf(stderr, "regolith scaling: %s\n", err.message);
         return EXIT_USAGE;
     }
     p->a_ref = a_g;

@@ -80,17 +80,15 @@ int cmd_scene(int argc, char **argv)
     }
     {
         struct dem_scene s;
-        double a_g;
-        int rc = pipeline_load_scene(check, &s, &a_g);
+        struct dem_scene_derived d;
+        int rc = pipeline_load_scene(check, &s, &d);
         if (rc)
             return rc;
-        struct dem_scene_derived d;
-        char err[512];
-        dem_scene_derive(&s, a_g, &d, err, sizeof err);
-        char found[4400];
+        char found[PIPELINE_PATH_EXT];
         printf("%s: ok (a_g = %.6g cm s^-2, A = %.4g cm, omega = %.6g rad/s, k_n = %.7g g s^-2, "
                "dt = %.7g s)\n",
-               pipeline_find_scene(check, found, sizeof found), a_g, d.amplitude, d.omega, d.k_n, d.dt);
+               pipeline_find_scene(check, found, sizeof found), d.a_g, d.amplitude, d.omega, d.k_n,
+               d.dt);
         return EXIT_OK;
     }
 }

@@ -115,23 +115,23 @@ int sweep_default_jobs(void)
 static int load_and_expand(const char *path, int test_size, struct sw_plan *p,
                            struct sw_expansion *x)
 {
-    static char err[1 << 20];
-    int rc = sw_plan_load(p, path, test_size, err, sizeof err);
+    static struct dem_error err;
+    int rc = sw_plan_load(p, path, test_size, &err);
     if (rc) {
-        fprintf(stderr, "%s", err);
+        fprintf(stderr, "%s", err.message);
         if (rc == -1)
             fprintf(stderr, "regolith sweep: the plan has errors (see `regolith sweep --keys`)\n");
         sw_plan_free(p);
         return EXIT_USAGE;
     }
-    long bad = sw_expand(p, x, err, sizeof err);
+    long bad = sw_expand(p, x, &err);
     if (bad < 0) {
         fprintf(stderr, "regolith sweep: out of memory expanding %s\n", path);
         sw_plan_free(p);
         return EXIT_RUN_ERROR;
     }
     if (bad) {
-        fprintf(stderr, "%s", err);
+        fprintf(stderr, "%s", err.message);
         fprintf(stderr, "regolith sweep: %ld combination%s of %s fail%s the scene's validation; "
                         "nothing was run\n",
                 bad, bad == 1 ? "" : "s", path, bad == 1 ? "s" : "");
@@ -494,7 +494,7 @@ static int sweep_run_plan(const char *plan_path, const char *dir, int jobs, int 
 int sw_backend_take(int id, const char *value, uint64_t *jobs, struct sw_slurm *so,
                     const char *prefix)
 {
-    char e[512];
+    struct dem_error e = {0};
     uint64_t *target = NULL, hi = 1000000;
     const char *name = NULL;
     switch (id) {
@@ -515,8 +515,8 @@ int sw_backend_take(int id, const char *value, uint64_t *jobs, struct sw_slurm *
     case OPT_BK_CHUNK: target = &so->chunk, name = "--chunk"; break;
     default: return 0;
     }
-    if (pipeline_parse_u64(name, value, 1, hi, target, e, sizeof e)) {
-        fprintf(stderr, "%s: %s\n", prefix, e);
+    if (pipeline_parse_u64(name, value, 1, hi, target, &e)) {
+        fprintf(stderr, "%s: %s\n", prefix, e.message);
         return -1;
     }
     return 1;
@@ -579,7 +579,7 @@ static int sweep_cmd_task(int argc, char **argv)
 {
     int bed = 0;
     uint64_t chunk = 1, index = 0;
-    char e[512];
+    struct dem_error e = {0};
     struct cli_parser cp;
     cli_begin(&cp, "sweep task", argc, argv);
     const char *v;
@@ -587,8 +587,8 @@ static int sweep_cmd_task(int argc, char **argv)
         switch (c) {
         case OPT_SWEEP_BED: bed = 1; break;
         case OPT_SWEEP_CHUNK:
-            if (pipeline_parse_u64("--chunk", v, 1, 1000000, &chunk, e, sizeof e))
-                return sweep_usage_error("%s", e);
+            if (pipeline_parse_u64("--chunk", v, 1, 1000000, &chunk, &e))
+                return sweep_usage_error("%s", e.message);
             break;
         case 'h': sweep_help(stdout); return EXIT_OK;
         default: return EXIT_USAGE;
@@ -599,8 +599,8 @@ static int sweep_cmd_task(int argc, char **argv)
     if (argc - optind < 2)
         return sweep_usage_error("task: give DIR and INDEX");
     const char *dir = argv[optind], *index_text = argv[optind + 1];
-    if (pipeline_parse_u64("INDEX", index_text, 0, UINT64_MAX / 2, &index, e, sizeof e))
-        return sweep_usage_error("%s", e);
+    if (pipeline_parse_u64("INDEX", index_text, 0, UINT64_MAX / 2, &index, &e))
+        return sweep_usage_error("%s", e.message);
     struct sw_manifest m;
     char why[2048];
     if (sw_manifest_read(dir, &m, why, sizeof why)) {

@@ -56,14 +56,14 @@ int pc_convection_of_run(const char *path, struct pc_convection *out)
 {
     memset(out, 0, sizeof *out);
     struct dem_run_file_info info;
-    char *text = NULL, err[1024];
-    if (dem_run_file_read(path, &info, &text, err, sizeof err)) {
-        snprintf(out->why, sizeof out->why, "%.500s", err);
+    char *text = NULL;
+    struct dem_error err = {0};
+    if (dem_run_file_read(path, &info, &text, &err)) {
+        snprintf(out->why, sizeof out->why, "%.500s", err.message);
         return -1;
     }
     struct dem_scene s;
-    enum dem_status st = text ? dem_scene_load_string(&s, text, path, err, sizeof err)
-                              : DEM_ERR_FORMAT;
+    enum dem_status st = text ? dem_scene_load_string(&s, text, path, &err) : DEM_ERR_FORMAT;
     free(text);
     if (st) {
         snprintf(out->why, sizeof out->why, "%.200s: its scene does not load", path);
@@ -141,7 +141,7 @@ int pc_convection_of_run(const char *path, struct pc_convection *out)
                                    .position = x, .floor_z = floor_z, .species = species,
                                    .layer = layer, .axis = {0, 0}, .container_radius = R,
                                    .d_s = s.particles.diameter};
-    struct scaling_error e;
+    struct dem_error e = {0};
     if (scaling_convection_measure(&sn, NULL, &out->c, out->mixing, &e)) {
         snprintf(out->why, sizeof out->why, "%.250s", e.message);
         goto done;
@@ -332,7 +332,7 @@ int cmd_scaling_convection(int argc, char **argv)
     snprintf(png, sizeof png, "%s/convection.png", dir);
     const char *base = strrchr(run, '/');
     snprintf(title, sizeof title, "Vertical transport, %.100s", base ? base + 1 : run);
-    struct scaling_error e;
+    struct dem_error e = {0};
     int rc = EXIT_OK;
     if (scaling_plot_convection(png, 0, 0, c, p.cycle, p.mixing, p.n_frames, title, &e)) {
         fprintf(stderr, "regolith scaling convection: %s\n", e.message);

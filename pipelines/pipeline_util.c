@@ -175,12 +175,12 @@ int pipeline_list_scenes(FILE *out)
     return found ? 0 : -1;
 }
 
-int pipeline_gravity(const struct dem_scene *s, double *a_g, char *err, size_t len)
+int pipeline_gravity(const struct dem_scene *s, double *a_g, struct dem_error *err)
 {
     if (s->gravity.kind != DEM_SCENE_GRAVITY_BODY) {
         *a_g = dem_scene_gravity_magnitude(s);
         if (!(*a_g > 0) || !isfinite(*a_g)) {
-            snprintf(err, len, "[gravity]: the gravity magnitude must be > 0");
+            dem_error_set(err, DEM_ERR_INVALID, "[gravity]: the gravity magnitude must be > 0");
             return -1;
         }
         return 0;
@@ -188,11 +188,11 @@ int pipeline_gravity(const struct dem_scene *s, double *a_g, char *err, size_t l
     char path[PIPELINE_PATH];
     snprintf(path, sizeof path, "%s/bodies.csv", pipeline_data_dir());
     struct seismic_bodies table = {0};
-    struct seismic_err e;
+    struct dem_error e = {0};
     const struct seismic_body *b;
     if (seismic_bodies_load(&table, path, &e) ||
         seismic_bodies_find(&table, s->gravity.body, &b, &e)) {
-        snprintf(err, len, "[gravity] body: %s", e.msg);
+        dem_error_set(err, DEM_ERR_INVALID, "[gravity] body: %s", e.message);
         seismic_bodies_free(&table);
         return -1;
     }
@@ -249,7 +249,7 @@ void pipeline_format_duration(double s, char *buf, size_t n)
 }
 
 int pipeline_parse_u64(const char *option, const char *text, uint64_t min, uint64_t max,
-                       uint64_t *out, char *err, size_t len)
+                       uint64_t *out, struct dem_error *err)
 {
     const char *t = text ? text : "";
     /* digits only: strtoull itself would skip blanks and take "-1" as 2^64 - 1 */
@@ -259,24 +259,25 @@ int pipeline_parse_u64(const char *option, const char *text, uint64_t min, uint6
     unsigned long long x = nd ? strtoull(t, &end, 10) : 0;
     if (!nd || t[nd] || end != t + nd || errno == ERANGE) {
         if (nd && !t[nd])
-            snprintf(err, len, "%s: %s is too large (at most %" PRIu64 ")", option, t, max);
+            dem_error_set(err, DEM_ERR_INVALID, "%s: %s is too large (at most %" PRIu64 ")", option,
+                          t, max);
         else
-            snprintf(err, len,
-                     "%s: expects a whole number from %" PRIu64 " to %" PRIu64 ", got '%s'",
-                     option, min, max, t);
+            dem_error_set(err, DEM_ERR_INVALID,
+                          "%s: expects a whole number from %" PRIu64 " to %" PRIu64 ", got '%s'",
+                          option, min, max, t);
         return -1;
     }
     if (x < min || x > max) {
-        snprintf(err, len, "%s: %llu is out of range (%" PRIu64 " to %" PRIu64 ")", option, x, min,
-                 max);
+        dem_error_set(err, DEM_ERR_INVALID, "%s: %llu is out of range (%" PRIu64 " to %" PRIu64 ")",
+                      option, x, min, max);
         return -1;
     }
     *out = (uint64_t)x;
     return 0;
 }
 
-int pipeline_parse_double(const char *option, const char *text, double min, double max,
-                          double *out, char *err, size_t len)
+int pipeline_parse_double(const char *option, const char *text, double min, double max, double *out,
+                          struct dem_error *err)
 {
     const char *t = text ? text : "";
     /* a decimal number: optional sign, digits with at most one point (at least one digit),
@@ -299,14 +300,16 @@ int pipeline_parse_double(const char *option, const char *text, double min, doub
     double x = ok ? strtod(t, &end) : 0.0;
     if (!ok || *end || !isfinite(x) || (errno == ERANGE && fabs(x) > 1)) {
         if (ok)
-            snprintf(err, len, "%s: %s is too large (%g to %g)", option, t, min, max);
+            dem_error_set(err, DEM_ERR_INVALID, "%s: %s is too large (%g to %g)", option, t, min,
+                          max);
         else
-            snprintf(err, len, "%s: expects a number from %g to %g, got '%s'", option, min, max,
-                     t);
+            dem_error_set(err, DEM_ERR_INVALID, "%s: expects a number from %g to %g, got '%s'",
+                          option, min, max, t);
         return -1;
     }
     if (!(x >= min && x <= max)) {
-        snprintf(err, len, "%s: %s is out of range (%g to %g)", option, t, min, max);
+        dem_error_set(err, DEM_ERR_INVALID, "%s: %s is out of range (%g to %g)", option, t, min,
+                      max);
         return -1;
     }
     *out = x;
@@ -357,18 +360,19 @@ int pipeline_same_file(const char *a, const char *b)
            sa.st_ino == sb.st_ino;
 }
 
-int pipeline_check_output(const char *option, const char *path,
-                          enum pipeline_file_kind replaceable, int force,
-                          const char *const *inputs, size_t n_inputs, char *err, size_t len)
+int pipeline_check_output(const char *option, const char *path, enum pipeline_file_kind replaceable,
+                          int force, const char *const *inputs, size_t n_inputs,
+                          struct dem_error *err)
 {
     if (!path || !path[0]) {
-        snprintf(err, len, "%s: the output path is empty", option);
+        dem_error_set(err, DEM_ERR_INVALID, "%s: the output path is empty", option);
         return -1;
     }
     size_t n = strlen(path);
     struct stat st;
     if (path[n - 1] == '/' || (!stat(path, &st) && S_ISDIR(st.st_mode))) {
-        snprintf(err, len, "%s %s: is a folder; give a file name in it", option, path);
+        dem_error_set(err, DEM_ERR_INVALID, "%s %s: is a folder; give a file name in it", option,
+                      path);
         return -1;
     }
     char dir[PIPELINE_PATH];
@@ -379,28 +383,32 @@ int pipeline_check_output(const char *option, const char *path,
     else
         snprintf(dir, sizeof dir, ".");
     if (stat(dir, &st) || !S_ISDIR(st.st_mode)) {
-        snprintf(err, len, "%s %s: the folder %s does not exist", option, path, dir);
+        dem_error_set(err, DEM_ERR_INVALID, "%s %s: the folder %s does not exist", option, path,
+                      dir);
         return -1;
     }
     if (access(dir, W_OK | X_OK)) {
-        snprintf(err, len, "%s %s: the folder %s cannot be written (%s)", option, path, dir,
-                 strerror(errno));
+        dem_error_set(err, DEM_ERR_INVALID, "%s %s: the folder %s cannot be written (%s)", option,
+                      path, dir, strerror(errno));
         return -1;
     }
     for (size_t i = 0; i < n_inputs; i++)
         if (inputs[i] && pipeline_same_file(path, inputs[i])) {
-            snprintf(err, len, "%s %s: is the input %s; writing it would destroy it", option,
-                     path, inputs[i]);
+            dem_error_set(err, DEM_ERR_INVALID,
+                          "%s %s: is the input %s; writing it would destroy it", option, path,
+                          inputs[i]);
             return -1;
         }
     enum pipeline_file_kind k = pipeline_file_kind(path);
     if (k == PIPELINE_FILE_NOT_REGULAR) {
-        snprintf(err, len, "%s %s: exists and is not a regular file", option, path);
+        dem_error_set(err, DEM_ERR_INVALID, "%s %s: exists and is not a regular file", option,
+                      path);
         return -1;
     }
     if (k != PIPELINE_FILE_NONE && k != replaceable && !force) {
-        snprintf(err, len, "%s %s: exists and is %s; it is not replaced without --force", option,
-                 path, pipeline_file_kind_name(k));
+        dem_error_set(err, DEM_ERR_INVALID,
+                      "%s %s: exists and is %s; it is not replaced without --force", option, path,
+                      pipeline_file_kind_name(k));
         return -1;
     }
     return 0;
@@ -489,28 +497,28 @@ int pipeline_make_dirs(const char *path)
 
 /* ------------------------------------------------- shared by pour, run and scene ----- */
 
-int pipeline_load_scene(const char *name, struct dem_scene *s, double *a_g)
+int pipeline_load_scene(const char *name, struct dem_scene *s, struct dem_scene_derived *d)
 {
-    static char err[16384], found[4400];
+    static struct dem_error err;
+    static char found[PIPELINE_PATH_EXT];
+    dem_error_clear(&err);
     const char *path = pipeline_find_scene(name, found, sizeof found);
-    enum dem_status st = dem_scene_load(s, path, err, sizeof err);
+    enum dem_status st = dem_scene_load(s, path, &err);
     if (st) {
-        fprintf(stderr, "%s", err);
+        fprintf(stderr, "%s", err.message);
         return EXIT_USAGE;
     }
-    char gerr[1024];
-    if (pipeline_gravity(s, a_g, gerr, sizeof gerr)) {
-        fprintf(stderr, "%s: %s\n", path, gerr);
+    double a_g;
+    if (pipeline_gravity(s, &a_g, &err)) {
+        fprintf(stderr, "%s: %s\n", path, err.message);
         return EXIT_USAGE;
     }
-    struct dem_scene_derived d;
-    if (dem_scene_derive(s, *a_g, &d, err, sizeof err)) {
-        fprintf(stderr, "%s: %s", path, err);
+    if (dem_scene_derive(s, a_g, d, &err)) {
+        fprintf(stderr, "%s: %s", path, err.message);
         return EXIT_USAGE;
     }
-    if (s->gravity.kind == DEM_SCENE_GRAVITY_BODY &&
-        dem_scene_check_numerics(s, *a_g, path, err, sizeof err)) {
-        fprintf(stderr, "%s", err);
+    if (s->gravity.kind == DEM_SCENE_GRAVITY_BODY && dem_scene_check_numerics(s, a_g, path, &err)) {
+        fprintf(stderr, "%s", err.message);
         return EXIT_USAGE;
     }
     return EXIT_OK;
@@ -520,9 +528,9 @@ int pipeline_load_scene(const char *name, struct dem_scene *s, double *a_g)
 int pipeline_opt_u64(const char *cmd, const char *opt, const char *v, uint64_t min,
                      uint64_t max, uint64_t *out)
 {
-    char err[512];
-    if (pipeline_parse_u64(opt, v, min, max, out, err, sizeof err)) {
-        fprintf(stderr, "regolith %s: %s\n", cmd, err);
+    struct dem_error err = {0};
+    if (pipeline_parse_u64(opt, v, min, max, out, &err)) {
+        fprintf(stderr, "regolith %s: %s\n", cmd, err.message);
         return -1;
     }
     return 0;
@@ -532,10 +540,10 @@ int pipeline_opt_u64(const char *cmd, const char *opt, const char *v, uint64_t m
 int pipeline_opt_double(const char *cmd, const char *opt, const char *v, double min,
                         double max, int positive, double *out)
 {
-    char err[512];
+    struct dem_error err = {0};
     double x;
-    if (pipeline_parse_double(opt, v, min, max, &x, err, sizeof err)) {
-        fprintf(stderr, "regolith %s: %s\n", cmd, err);
+    if (pipeline_parse_double(opt, v, min, max, &x, &err)) {
+        fprintf(stderr, "regolith %s: %s\n", cmd, err.message);
         return -1;
     }
     if (positive && !(x > 0)) {

@@ -33,7 +33,7 @@ int pipeline_list_scenes(FILE *out);
 
 /* The gravity magnitude a_g [cm s^-2] of a scene; a body is looked up in bodies.csv.
  * Returns 0, or -1 with a message (naming the known bodies for an unknown one). */
-int pipeline_gravity(const struct dem_scene *s, double *a_g, char *err, size_t len);
+int pipeline_gravity(const struct dem_scene *s, double *a_g, struct dem_error *err);
 
 /* SIGINT and SIGTERM set a flag the long-running commands poll (they then checkpoint and stop);
  * reset clears it (a forked worker starts clean). */
@@ -51,9 +51,9 @@ void pipeline_format_duration(double seconds, char *buf, size_t n);
  * "OPTION: expects ..., got 'TEXT'" into err and returns -1; 0 on success (out untouched on failure).
  * Whole numbers are read as integers (never through a double), so 2^53 + 1 survives. */
 int pipeline_parse_u64(const char *option, const char *text, uint64_t min, uint64_t max,
-                       uint64_t *out, char *err, size_t len);
-int pipeline_parse_double(const char *option, const char *text, double min, double max,
-                          double *out, char *err, size_t len);
+                       uint64_t *out, struct dem_error *err);
+int pipeline_parse_double(const char *option, const char *text, double min, double max, double *out,
+                          struct dem_error *err);
 
 /* The shortest decimal text that reads back (strtod) to exactly x: "0.7" for the double nearest
  * 0.7, never "0.69999999999999996". For scene values shown to people; files keep %.17g. */
@@ -83,17 +83,18 @@ int pipeline_same_file(const char *a, const char *b);
  * that can be written, never the same file as one of the inputs (n_inputs paths, NULL entries
  * skipped), and an existing file there only replaced when it is of kind `replaceable` or
  * `force` is set. Returns 0, or -1 with "OPTION PATH: why" in err. */
-int pipeline_check_output(const char *option, const char *path,
-                          enum pipeline_file_kind replaceable, int force,
-                          const char *const *inputs, size_t n_inputs, char *err, size_t len);
+int pipeline_check_output(const char *option, const char *path, enum pipeline_file_kind replaceable,
+                          int force, const char *const *inputs, size_t n_inputs,
+                          struct dem_error *err);
 
 /* mkdir -p: path and every missing parent (0777 before the umask). 0 when path is a folder
  * afterwards, -1 otherwise (errno from the failing mkdir, or ENOTDIR / ENAMETOOLONG). */
 int pipeline_make_dirs(const char *path);
 
-/* Load and check a scene by name (pipeline_find_scene), with its gravity a_g [cm s^-2]: 0, or
- * EXIT_USAGE after printing every problem. */
-int pipeline_load_scene(const char *name, struct dem_scene *s, double *a_g);
+/* Load and check a scene by name (pipeline_find_scene) and derive it, with its gravity resolved
+ * (d->a_g [cm s^-2], a body's from data/bodies.csv): 0, or EXIT_USAGE after printing every
+ * problem. */
+int pipeline_load_scene(const char *name, struct dem_scene *s, struct dem_scene_derived *d);
 
 /* Strict option values (pipeline_parse_*), a message prefixed with "regolith CMD: " on stderr:
  * 0, or -1. pipeline_opt_double takes [min, max], or (0, max] when positive is set. */

@@ -68,14 +68,14 @@ static void read_series(const struct sp_job *j, struct sp_run_result *r, int mea
 {
     memset(r, 0, sizeof *r);
     struct dem_run_file_info info;
-    char err[1024];
-    if (dem_run_file_read(j->out_path, &info, NULL, err, sizeof err)) {
-        snprintf(r->error, sizeof r->error, "%.250s", err);
+    struct dem_error err = {0};
+    if (dem_run_file_read(j->out_path, &info, NULL, &err)) {
+        snprintf(r->error, sizeof r->error, "%.250s", err.message);
         return;
     }
     struct dem_scene_derived d;
-    if (dem_scene_derive(&j->scene, info.a_g, &d, err, sizeof err)) {
-        snprintf(r->error, sizeof r->error, "%.250s", err);
+    if (dem_scene_derive(&j->scene, info.a_g, &d, &err)) {
+        snprintf(r->error, sizeof r->error, "%.250s", err.message);
         return;
     }
     r->a_g = info.a_g;
@@ -88,8 +88,8 @@ static void read_series(const struct sp_job *j, struct sp_run_result *r, int mea
     snprintf(r->stopped_by, sizeof r->stopped_by, "%.*s", (int)sizeof r->stopped_by - 1,
              info.summary.stopped_by);
     struct dem_runfile *f;
-    if (dem_runfile_open(&f, j->out_path, err, sizeof err)) {
-        snprintf(r->error, sizeof r->error, "%.250s", err);
+    if (dem_runfile_open(&f, j->out_path, &err)) {
+        snprintf(r->error, sizeof r->error, "%.250s", err.message);
         return;
     }
     struct dem_runfile_series cy = {0}, zl = {0}, zs = {0}, hl = {0};
@@ -125,10 +125,10 @@ static void read_series(const struct sp_job *j, struct sp_run_result *r, int mea
     series_of(r, &s);
     struct scaling_rise_options o;
     rise_options(&j->scene, &o);
-    struct scaling_error e;
+    struct dem_error e = {0};
     r->have = 1; /* the series is there: trajectories can be compared */
     if (measure && scaling_rise_measure(&s, &o, &r->rise, &e)) {
-        snprintf(r->error, sizeof r->error, "%.200s: no rise measured: %s", j->out_path,
+        snprintf(r->error, sizeof r->error, "%.200s: no rise measured: %.700s", j->out_path,
                  e.message);
         return;
     }
@@ -139,7 +139,7 @@ static void read_series(const struct sp_job *j, struct sp_run_result *r, int mea
     r->s_zs = malloc(cap * sizeof(double));
     if (!r->s_cycle || !r->s_zl || !r->s_zs ||
         scaling_series_strobe(&s, &o, cap, r->s_cycle, r->s_zl, r->s_zs, &r->n_strobe, &e)) {
-        snprintf(r->error, sizeof r->error, "%.200s: %s%s", j->out_path,
+        snprintf(r->error, sizeof r->error, "%.200s: %s%.700s", j->out_path,
                  measure ? "strobe: " : "no rise measured: ", e.message);
         r->n_strobe = 0;
     }
@@ -278,10 +278,10 @@ static void fit_gravity(const struct sp_plan *p, struct sp_analysis *an, enum sp
                  "%zu gravities with every seed surfaced: a fit needs 3", n);
         return;
     }
-    struct scaling_error e;
+    struct dem_error e = {0};
     struct scaling_rise_law rl;
     if (scaling_fit_rise_law(a, y, s, n, &rl, &e)) {
-        snprintf(fit->error, sizeof fit->error, "%s", e.message);
+        snprintf(fit->error, sizeof fit->error, "%.250s", e.message);
         return;
     }
     fit->ok = 1;
@@ -314,9 +314,9 @@ static void fit_critical(const struct sp_plan *p, struct sp_analysis *an, struct
                  "%zu points with every seed surfaced: the line needs 3", n);
         return;
     }
-    struct scaling_error e;
+    struct dem_error e = {0};
     if (scaling_fit_crossing(x, y, s, n, &fit->crossing, &e)) {
-        snprintf(fit->error, sizeof fit->error, "%s", e.message);
+        snprintf(fit->error, sizeof fit->error, "%.250s", e.message);
         return;
     }
     fit->ok = 1;

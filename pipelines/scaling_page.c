@@ -48,7 +48,7 @@ static int plot_heights(const struct sp_plan *p, const struct sp_analysis *an, i
         return 0;
     char path[SP_PATH + 64];
     snprintf(path, sizeof path, "%s/%s", p->out_dir, name);
-    struct scaling_error e;
+    struct dem_error e = {0};
     if (scaling_plot_heights(path, 0, 0, c, n, &e)) {
         snprintf(why, len, "%s: %s", path, e.message);
         return -1;
@@ -65,7 +65,7 @@ int sp_write_plots(const struct sp_plan *p, const struct sp_analysis *an, char *
     if (plot_heights(p, an, 0, SP_PNG_HEIGHTS, why, len))
         return -1;
     char path[SP_PATH + 64];
-    struct scaling_error e;
+    struct dem_error e = {0};
     if (p->mode == SP_GRAVITY) {
         int have_fixed = 0;
         for (size_t g = 0; g < p->n_groups; g++)

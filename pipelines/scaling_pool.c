@@ -38,25 +38,34 @@ static int exists(const char *p)
     return stat(p, &st) == 0;
 }
 
+/* A job's derived scene, with the gravity resolved when the plan was made. */
+static enum dem_status job_derived(const struct sp_job *job, struct dem_scene_derived *d,
+                                   struct dem_error *err)
+{
+    return dem_scene_derive(&job->scene, job->a_g, d, err);
+}
+
 int sp_job_finished(const struct sp_job *job, char *why, size_t len)
 {
     if (!exists(job->out_path))
         return 0;
-    char err[2048];
+    struct dem_error err = {0};
     if (job->kind == SP_POUR) {
         /* beds are written to a temporary name and renamed: one that exists is complete */
         struct dem_world *w = NULL;
-        enum dem_status st = dem_bed_read(job->out_path, &job->scene, job->a_g, &w, err,
-                                          sizeof err);
+        struct dem_scene_derived d;
+        enum dem_status st = job_derived(job, &d, &err);
+        if (!st)
+            st = dem_bed_read(job->out_path, &job->scene, &d, &w, &err);
         dem_world_free(w);
         if (st == DEM_OK)
             return 1;
-        snprintf(why, len, "%.900s (give another --output folder or remove the file)", err);
+        snprintf(why, len, "%.900s (give another --output folder or remove the file)", err.message);
         return -1;
     }
     struct dem_run_file_info info;
     char *text = NULL;
-    if (dem_run_file_read(job->out_path, &info, &text, err, sizeof err))
+    if (dem_run_file_read(job->out_path, &info, &text, &err))
         return 0; /* unreadable: an interrupted write never renames into place, so redo it */
     if (info.failed) { /* the file of a run the engine stopped with an error: not done */
         free(text);
@@ -133,21 +142,22 @@ static int child_progress(void *ctx, const struct dem_progress *p)
 
 static int child_pour(const struct sp_job *job, struct child_ctx *c)
 {
-    char err[PIPELINE_MSG];
+    struct dem_error err = {0};
     struct dem_world *w = NULL;
-    enum dem_status st = dem_pour(&job->scene, job->a_g, job->scene.seed, child_progress, c, &w,
-                                  err, sizeof err);
+    struct dem_scene_derived d;
+    enum dem_status st = job_derived(job, &d, &err);
+    if (!st)
+        st = dem_pour(&job->scene, &d, job->scene.seed, child_progress, c, &w, &err);
     if (st == DEM_INTERRUPTED)
         return CHILD_INTERRUPTED;
     if (st) {
-        say(c->fd, "E pouring: %.600s", err);
+        say(c->fd, "E pouring: %.600s", err.message);
         return CHILD_FAILED;
     }
-    st = dem_bed_write(job->out_path, w, &job->scene, job->a_g, job->scene.seed, err,
-                       sizeof err);
+    st = dem_bed_write(job->out_path, w, &job->scene, &d, job->scene.seed, &err);
     dem_world_free(w);
     if (st) {
-        say(c->fd, "E %.600s", err);
+        say(c->fd, "E %.600s", err.message);
         return CHILD_FAILED;
     }
     return CHILD_OK;
@@ -155,7 +165,8 @@ static int child_pour(const struct sp_job *job, struct child_ctx *c)
 
 static int child_run(const struct sp_job *job, const struct sp_job *pour, struct child_ctx *c)
 {
-    char err[PIPELINE_MSG], ckpt[SP_PATH + 8];
+    char ckpt[SP_PATH + 8];
+    struct dem_error err = {0};
     snprintf(ckpt, sizeof ckpt, "%s.ckpt", job->out_path);
     /* the run file says which bed it started from and the material that bed was poured with */
     static char mat[2048];
@@ -167,41 +178,46 @@ static int child_run(const struct sp_job *job, const struct sp_job *pour, struct
     struct dem_run *run = NULL;
     enum dem_status st;
     if (exists(ckpt)) {
-        st = dem_run_resume(&run, ckpt, &ro, err, sizeof err);
+        st = dem_run_resume(&run, ckpt, &ro, &err);
         if (st) {
-            say(c->fd, "E resuming from %s: %.600s", ckpt, err);
+            say(c->fd, "E resuming from %s: %.600s", ckpt, err.message);
             return CHILD_FAILED;
         }
         fprintf(stderr, "resumed from %s\n", ckpt);
     } else {
+        struct dem_scene_derived d, d_pour;
+        if ((st = job_derived(job, &d, &err)) || (st = job_derived(pour, &d_pour, &err))) {
+            say(c->fd, "E %.700s", err.message);
+            return CHILD_FAILED;
+        }
         if (job->rescale) {
-            st = dem_bed_rescale(pour->out_path, &pour->scene, pour->a_g, job->bed_path,
-                                 &job->scene, job->a_g, err, sizeof err);
+            st = dem_bed_rescale(pour->out_path, &pour->scene, &d_pour, job->bed_path, &job->scene,
+                                 &d, &err);
             if (st) {
-                say(c->fd, "E rescaling the bed %s: %.600s", pour->out_path, err);
+                say(c->fd, "E rescaling the bed %s: %.600s", pour->out_path, err.message);
                 return CHILD_FAILED;
             }
         }
         struct dem_world *bed = NULL;
-        st = dem_bed_read(job->bed_path, &job->scene, job->a_g, &bed, err, sizeof err);
+        st = dem_bed_read(job->bed_path, &job->scene, &d, &bed, &err);
         if (st) {
-            say(c->fd, "E %.700s", err);
+            say(c->fd, "E %.700s", err.message);
             return CHILD_FAILED;
         }
-        st = dem_run_create(&run, &job->scene, job->a_g, bed, &ro, err, sizeof err);
+        st = dem_run_create(&run, &job->scene, &d, bed, &ro, &err);
         if (st) {
-            say(c->fd, "E %.700s", err);
+            say(c->fd, "E %.700s", err.message);
             return CHILD_FAILED;
         }
     }
-    st = dem_run_execute(run, err, sizeof err);
+    st = dem_run_execute(run);
+    if (st && st != DEM_INTERRUPTED)
+        say(c->fd, "E %.700s", dem_run_error(run));
     dem_run_free(run);
     if (st == DEM_INTERRUPTED)
         return CHILD_INTERRUPTED;
-    if (st) {
-        say(c->fd, "E %.700s", err);
+    if (st)
         return CHILD_FAILED;
-    }
     remove(ckpt);
     char prev[SP_PATH + 16];
     snprintf(prev, sizeof prev, "%s.prev", ckpt);
@@ -553,8 +569,8 @@ int sp_pool_run(struct sp_plan *plan, int *interrupted)
 double sp_run_cost(const struct dem_scene *s, double a_g)
 {
     struct dem_scene_derived d;
-    char err[512];
-    if (dem_scene_derive(s, a_g, &d, err, sizeof err))
+    struct dem_error err = {0};
+    if (dem_scene_derive(s, a_g, &d, &err))
         return 0;
     return s->stop.cycles * d.period / d.dt * (double)(s->particles.count + s->intruder.count);
 }
@@ -562,8 +578,8 @@ double sp_run_cost(const struct dem_scene *s, double a_g)
 double sp_pour_cost(const struct dem_scene *s, double a_g)
 {
     struct dem_scene_derived d;
-    char err[512];
-    if (dem_scene_derive(s, a_g, &d, err, sizeof err))
+    struct dem_error err = {0};
+    if (dem_scene_derive(s, a_g, &d, &err))
         return 0;
     double t = s->pour.max_time > 0 ? s->pour.max_time : 10 * sqrt(2 * s->pour.z_max / a_g);
     return t / d.dt * (double)(s->particles.count + s->intruder.count);

@@ -79,7 +79,7 @@ struct sw_expansion {
 
 /* Read and check a plan; every problem as "FILE:LINE: [section] key: message" into err (one per
  * line). test_size replaces the bed by the tiny one. 0 ok, -1 bad plan, -2 unreadable. */
-int sw_plan_load(struct sw_plan *p, const char *path, int test_size, char *err, size_t len);
+int sw_plan_load(struct sw_plan *p, const char *path, int test_size, struct dem_error *err);
 void sw_plan_free(struct sw_plan *p);
 
 /* The value index of axis a at point. */
@@ -88,7 +88,7 @@ size_t sw_point_value(const struct sw_plan *p, size_t point, size_t a);
 /* Expand the plan: every run's scene, id and bed. Each combination that fails the scene's
  * validation is reported (with its values) in err; returns the number of bad combinations
  * (0 ok), or -1 out of memory. */
-long sw_expand(const struct sw_plan *p, struct sw_expansion *x, char *err, size_t len);
+long sw_expand(const struct sw_plan *p, struct sw_expansion *x, struct dem_error *err);
 void sw_expansion_free(struct sw_expansion *x);
 
 /* The descriptor table of plan keys, printed by `regolith sweep --keys`. */

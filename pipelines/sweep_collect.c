@@ -116,10 +116,10 @@ int sw_collect(const struct sw_manifest *m, size_t *n_missing, char *why, size_t
             row[c] = NAN;
         seed[r] = (double)m->runs[r].seed;
         struct dem_run_file_info info;
-        char err[1024];
+        struct dem_error err = {0};
         char w[1200];
         if (sp_job_finished(j, w, sizeof w) != 1 ||
-            dem_run_file_read(j->out_path, &info, NULL, err, sizeof err)) {
+            dem_run_file_read(j->out_path, &info, NULL, &err)) {
             ++*n_missing;
             r++;
             continue;
@@ -212,7 +212,7 @@ int sw_collect(const struct sw_manifest *m, size_t *n_missing, char *why, size_t
                 pr[n++] = rises[i];
         }
         struct scaling_ensemble ens;
-        struct scaling_error e;
+        struct dem_error e = {0};
         double mean = NAN, se = NAN, nsurf = 0;
         if (n && !scaling_ensemble_compute(pr, n, &ens, &e)) {
             mean = ens.rise_cycle_censored.mean;

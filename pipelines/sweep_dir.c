@@ -258,7 +258,7 @@ int sw_plan_jobs(const struct sw_manifest *m, size_t run_lo, size_t run_hi, int 
     }
     for (size_t b = 0; b < n_beds; b++)
         bed_job[b] = -1;
-    char err[16384];
+    struct dem_error err = {0};
     for (size_t b = 0; b < n_beds; b++) {
         int needed = with_beds;
         for (size_t i = run_lo; i < run_hi && !needed; i++)
@@ -278,8 +278,8 @@ int sw_plan_jobs(const struct sw_manifest *m, size_t run_lo, size_t run_hi, int 
         j->fd = -1;
         j->a_g = m->beds[b].a_g;
         j->cost = m->beds[b].cost;
-        if (dem_scene_load(&j->scene, ps.scene, err, sizeof err)) {
-            snprintf(why, len, "bed %s: %.900s", m->beds[b].id, err);
+        if (dem_scene_load(&j->scene, ps.scene, &err)) {
+            snprintf(why, len, "bed %s: %.900s", m->beds[b].id, err.message);
             free(bed_job);
             return -1;
         }
@@ -307,8 +307,8 @@ int sw_plan_jobs(const struct sw_manifest *m, size_t run_lo, size_t run_hi, int 
         j->fd = -1;
         j->a_g = r->a_g;
         j->cost = r->cost;
-        if (dem_scene_load(&j->scene, ps.scene, err, sizeof err)) {
-            snprintf(why, len, "run %s: %.900s", r->id, err);
+        if (dem_scene_load(&j->scene, ps.scene, &err)) {
+            snprintf(why, len, "run %s: %.900s", r->id, err.message);
             free(bed_job);
             return -1;
         }

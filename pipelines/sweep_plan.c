@@ -93,8 +93,7 @@ struct scene_key_row {
 struct load_ctx {
     struct sw_plan *p;
     const char *file;
-    char *err;
-    size_t len;
+    struct dem_error *err; /* every problem, one line each */
     int n_errors;
     int line[N_PK];                        /* [plan] keys: line given */
     int axis_keys_line[SW_MAX_AXES], axis_values_line[SW_MAX_AXES];
@@ -113,10 +112,8 @@ __attribute__((format(printf, 5, 6))) static void add_error(struct load_ctx *c, 
     va_start(ap, fmt);
     vsnprintf(msg, sizeof msg, fmt, ap);
     va_end(ap);
-    size_t used = strlen(c->err);
-    if (used + 1 < c->len)
-        snprintf(c->err + used, c->len - used, "%s:%d: [%s]%s%s: %s\n", c->file, line, section,
-                 key ? " " : "", key ? key : "", msg);
+    dem_error_append(c->err, DEM_ERR_INVALID, "%s:%d: [%s]%s%s: %s\n", c->file, line, section,
+                     key ? " " : "", key ? key : "", msg);
     c->n_errors++;
 }
 
@@ -203,7 +200,7 @@ static int handler(void *user, const char *section, const char *name, const char
             return 1;
         }
         c->line[k] = line;
-        char e[256];
+        struct dem_error e = {0};
         switch (k) {
         case PK_NAME:
             if (!*value || strlen(value) >= sizeof p->name || strpbrk(value, "/ \t,"))
@@ -247,10 +244,9 @@ static int handler(void *user, const char *section, const char *name, const char
             p->n_seeds = 0;
             if (dots) {
                 *dots = '\0';
-                if (pipeline_parse_u64("seeds", trim(buf), 0, UINT64_MAX, &a, e, sizeof e) ||
-                    pipeline_parse_u64("seeds", trim(dots + 2), 0, UINT64_MAX, &b, e,
-                                       sizeof e) ||
-                    b < a || b - a >= 1000000) {
+                if (pipeline_parse_u64("seeds", trim(buf), 0, UINT64_MAX, &a, &e) ||
+                    pipeline_parse_u64("seeds", trim(dots + 2), 0, UINT64_MAX, &b, &e) || b < a ||
+                    b - a >= 1000000) {
                     add_error(c, line, section, name,
                               "expects A..B with whole numbers A <= B (at most 10^6 seeds), got "
                               "'%s'",
@@ -268,8 +264,8 @@ static int handler(void *user, const char *section, const char *name, const char
                 p->seeds = malloc(cap * sizeof *p->seeds);
                 for (char *save = NULL, *t = strtok_r(buf, ",", &save); t && p->seeds;
                      t = strtok_r(NULL, ",", &save)) {
-                    if (pipeline_parse_u64("seeds", trim(t), 0, UINT64_MAX, &a, e, sizeof e)) {
-                        add_error(c, line, section, name, "%s", unkeyed(e, name));
+                    if (pipeline_parse_u64("seeds", trim(t), 0, UINT64_MAX, &a, &e)) {
+                        add_error(c, line, section, name, "%s", unkeyed(e.message, name));
                         break;
                     }
                     for (size_t i = 0; i < p->n_seeds; i++)
@@ -288,8 +284,8 @@ static int handler(void *user, const char *section, const char *name, const char
             break;
         }
         case PK_CYCLES:
-            if (pipeline_parse_double("cycles", value, 1e-9, 1e9, &p->cycles, e, sizeof e))
-                add_error(c, line, section, name, "%s", unkeyed(e, name));
+            if (pipeline_parse_double("cycles", value, 1e-9, 1e9, &p->cycles, &e))
+                add_error(c, line, section, name, "%s", unkeyed(e.message, name));
             break;
         case PK_STOP:
             if (!strcmp(value, "surfaced"))
@@ -300,9 +296,9 @@ static int handler(void *user, const char *section, const char *name, const char
                 add_error(c, line, section, name, "expects cycles or surfaced, got '%s'", value);
             break;
         case PK_CKPT:
-            if (pipeline_parse_double("checkpoint_minutes", value, 0, 1e9,
-                                      &p->checkpoint_minutes, e, sizeof e))
-                add_error(c, line, section, name, "%s", unkeyed(e, name));
+            if (pipeline_parse_double("checkpoint_minutes", value, 0, 1e9, &p->checkpoint_minutes,
+                                      &e))
+                add_error(c, line, section, name, "%s", unkeyed(e.message, name));
             break;
         case PK_BEDS:
             if (!strcmp(value, "poured"))
@@ -314,20 +310,19 @@ static int handler(void *user, const char *section, const char *name, const char
             break;
         case PK_PERSIST: {
             uint64_t n;
-            if (pipeline_parse_u64("persist", value, 1, 1000000, &n, e, sizeof e))
-                add_error(c, line, section, name, "%s", unkeyed(e, name));
+            if (pipeline_parse_u64("persist", value, 1, 1000000, &n, &e))
+                add_error(c, line, section, name, "%s", unkeyed(e.message, name));
             else
                 p->persist = (int)n;
             break;
         }
         case PK_SNAP:
-            if (pipeline_parse_double("snapshots", value, 0, 1e9, &p->snapshot_every, e,
-                                      sizeof e))
-                add_error(c, line, section, name, "%s", unkeyed(e, name));
+            if (pipeline_parse_double("snapshots", value, 0, 1e9, &p->snapshot_every, &e))
+                add_error(c, line, section, name, "%s", unkeyed(e.message, name));
             break;
         case PK_RATE:
-            if (pipeline_parse_double("rate", value, 1, 1e15, &p->rate, e, sizeof e))
-                add_error(c, line, section, name, "%s", unkeyed(e, name));
+            if (pipeline_parse_double("rate", value, 1, 1e15, &p->rate, &e))
+                add_error(c, line, section, name, "%s", unkeyed(e.message, name));
             break;
         }
         return 1;
@@ -488,11 +483,11 @@ static void parse_axis(struct load_ctx *c, size_t a)
     if (c1 && c2 && !strchr(c2 + 1, ':') && !strchr(vb, ',')) {
         *c1 = *c2 = '\0';
         double lo, hi, st;
-        char e[256];
-        if (pipeline_parse_double("first", trim(vb), -1e300, 1e300, &lo, e, sizeof e) ||
-            pipeline_parse_double("last", trim(c1 + 1), -1e300, 1e300, &hi, e, sizeof e) ||
-            pipeline_parse_double("step", trim(c2 + 1), 1e-300, 1e300, &st, e, sizeof e)) {
-            add_error(c, line, sec, "values", "range FIRST:LAST:STEP: %s", e);
+        struct dem_error e = {0};
+        if (pipeline_parse_double("first", trim(vb), -1e300, 1e300, &lo, &e) ||
+            pipeline_parse_double("last", trim(c1 + 1), -1e300, 1e300, &hi, &e) ||
+            pipeline_parse_double("step", trim(c2 + 1), 1e-300, 1e300, &st, &e)) {
+            add_error(c, line, sec, "values", "range FIRST:LAST:STEP: %s", e.message);
             return;
         }
         double n = floor((hi - lo) / st + 1e-9) + 1;
@@ -538,10 +533,10 @@ static void parse_axis(struct load_ctx *c, size_t a)
         add_error(c, line, sec, "values", "the axis is empty");
 }
 
-int sw_plan_load(struct sw_plan *p, const char *path, int test_size, char *err, size_t len)
+int sw_plan_load(struct sw_plan *p, const char *path, int test_size, struct dem_error *err)
 {
     memset(p, 0, sizeof *p);
-    err[0] = '\0';
+    dem_error_clear(err);
     p->on_surface = -1;
     p->checkpoint_minutes = 5;
     p->rate = SW_RATE_RECORDED;
@@ -549,7 +544,7 @@ int sw_plan_load(struct sw_plan *p, const char *path, int test_size, char *err, 
     snprintf(p->path, sizeof p->path, "%s", path);
     FILE *f = fopen(path, "r");
     if (!f) {
-        snprintf(err, len, "%s: cannot read the plan: %s\n", path, strerror(errno));
+        dem_error_set(err, DEM_ERR_IO, "%s: cannot read the plan: %s\n", path, strerror(errno));
         return -2;
     }
     static struct load_ctx c;
@@ -557,7 +552,6 @@ int sw_plan_load(struct sw_plan *p, const char *path, int test_size, char *err, 
     c.p = p;
     c.file = path;
     c.err = err;
-    c.len = len;
     struct dem_scene d;
     dem_scene_defaults(&d);
     dem_scene_each(&d, row_cb, &c);
@@ -589,10 +583,10 @@ int sw_plan_load(struct sw_plan *p, const char *path, int test_size, char *err, 
     if (c.n_errors)
         return -1;
     /* the base scene */
-    char serr[16384];
-    if (dem_scene_load(&p->base, p->scene_path, serr, sizeof serr)) {
+    struct dem_error serr = {0};
+    if (dem_scene_load(&p->base, p->scene_path, &serr)) {
         add_error(&c, c.line[PK_SCENE], "plan", "scene", "the base scene does not load:\n%s",
-                  serr);
+                  serr.message);
         return -1;
     }
     if (test_size) {
@@ -792,10 +786,10 @@ static uint64_t id_hash(const char *id)
     return strtoull(id + 1, NULL, 16);
 }
 
-long sw_expand(const struct sw_plan *p, struct sw_expansion *x, char *err, size_t len)
+long sw_expand(const struct sw_plan *p, struct sw_expansion *x, struct dem_error *err)
 {
     memset(x, 0, sizeof *x);
-    err[0] = '\0';
+    dem_error_clear(err);
     struct template t;
     if (make_template(p, &t)) {
         free_template(&t);
@@ -816,8 +810,7 @@ long sw_expand(const struct sw_plan *p, struct sw_expansion *x, char *err, size_
     for (size_t i = 0; i < bt.cap; i++)
         bt.slot[i] = -1;
     long n_bad = 0;
-    size_t used = 0;
-    char e[8192];
+    static struct dem_error e; /* one point's problems (static: sw_expand is not re-entered) */
     /* the bed of a point depends only on its bed keys: points with the same bed values share
      * one bed scene per seed */
     /* a point's scene is loaded and validated once; its seeds only change [scene] seed */
@@ -826,25 +819,23 @@ long sw_expand(const struct sw_plan *p, struct sw_expansion *x, char *err, size_
         char *text = scene_text(p, &t, pt, p->seeds[0], 0);
         if (!text)
             goto nomem;
-        e[0] = '\0';
-        enum dem_status st = dem_scene_load_string(&ps, text, p->name, e, sizeof e);
+        dem_error_clear(&e);
+        enum dem_status st = dem_scene_load_string(&ps, text, p->name, &e);
         free(text);
-        char gerr[1024] = "";
         double a_g = 0;
-        if (!st && pipeline_gravity(&ps, &a_g, gerr, sizeof gerr))
-            st = DEM_ERR_INVALID, snprintf(e, sizeof e, "%s\n", gerr);
-        if (!st && dem_scene_check_numerics(&ps, a_g, p->name, e, sizeof e))
+        if (!st && pipeline_gravity(&ps, &a_g, &e))
+            st = dem_error_append(&e, DEM_ERR_INVALID, "\n");
+        if (!st && dem_scene_check_numerics(&ps, a_g, p->name, &e))
             st = DEM_ERR_INVALID;
         if (st) {
             char vals[1024];
             values_text(p, pt, vals, sizeof vals);
-            used += (size_t)snprintf(err + used, used < len ? len - used : 0,
-                                     "%s: point %zu (%s) fails the scene's validation:\n",
-                                     p->path, pt + 1, vals);
-            for (char *save = NULL, *l = strtok_r(e, "\n", &save); l;
+            dem_error_append(err, DEM_ERR_INVALID,
+                             "%s: point %zu (%s) fails the scene's validation:\n", p->path, pt + 1,
+                             vals);
+            for (char *save = NULL, *l = strtok_r(e.message, "\n", &save); l;
                  l = strtok_r(NULL, "\n", &save))
-                used += (size_t)snprintf(err + used, used < len ? len - used : 0, "  %s\n",
-                                         strip_where(l));
+                dem_error_append(err, DEM_ERR_INVALID, "  %s\n", strip_where(l));
             n_bad++;
             continue;
         }
@@ -908,13 +899,13 @@ long sw_expand(const struct sw_plan *p, struct sw_expansion *x, char *err, size_
                 struct sw_bed *b = &x->beds[x->n_beds];
                 if (!bed_loaded) {
                     /* the bed keys alone, valid since the point's whole scene is */
-                    if (dem_scene_load_string(&bs, btext, p->name, e, sizeof e) ||
-                        pipeline_gravity(&bs, &b->a_g, gerr, sizeof gerr)) {
+                    if (dem_scene_load_string(&bs, btext, p->name, &e) ||
+                        pipeline_gravity(&bs, &b->a_g, &e)) {
                         char vals[1024];
                         values_text(p, pt, vals, sizeof vals);
-                        used += (size_t)snprintf(err + used, used < len ? len - used : 0,
-                                                 "%s: point %zu (%s): its bed's scene fails: %s\n",
-                                                 p->path, pt + 1, vals, strip_where(e));
+                        dem_error_append(err, DEM_ERR_INVALID,
+                                         "%s: point %zu (%s): its bed's scene fails: %s\n", p->path,
+                                         pt + 1, vals, strip_where(e.message));
                         n_bad++;
                         break;
                     }
@@ -922,7 +913,7 @@ long sw_expand(const struct sw_plan *p, struct sw_expansion *x, char *err, size_
                 }
                 b->scene = bs;
                 b->scene.seed = p->seeds[si];
-                pipeline_gravity(&b->scene, &b->a_g, gerr, sizeof gerr);
+                pipeline_gravity(&b->scene, &b->a_g, NULL);
                 snprintf(b->id, sizeof b->id, "%s", bid);
                 b->seed = p->seeds[si];
                 b->cost = sp_pour_cost(&b->scene, b->a_g);

@@ -830,9 +830,9 @@ static void list_columns(const struct pt_table *t, char *out, size_t len)
 static int parse_size(const char *opt, const char *v, int *out)
 {
     uint64_t n;
-    char e[256];
-    if (pipeline_parse_u64(opt, v, 150, 10000, &n, e, sizeof e)) {
-        fprintf(stderr, "regolith sweep plot: %s\n", e);
+    struct dem_error e = {0};
+    if (pipeline_parse_u64(opt, v, 150, 10000, &n, &e)) {
+        fprintf(stderr, "regolith sweep plot: %s\n", e.message);
         return -1;
     }
     *out = (int)n;
@@ -915,8 +915,8 @@ int sweep_cmd_plot(int argc, char **argv)
     {
         struct sw_paths ps;
         sw_paths(dir, m.runs[0].id, 0, &ps);
-        char err[2048];
-        if (dem_scene_load(&scene, ps.scene, err, sizeof err) == DEM_OK) {
+        struct dem_error err = {0};
+        if (dem_scene_load(&scene, ps.scene, &err) == DEM_OK) {
             have_scene = 1;
             on_surface = scene.stop.on_surface;
         }

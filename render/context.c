@@ -42,33 +42,33 @@ struct render_context {
     double pv[16];                   /* projection * view, column-major */
     int vp_w, vp_h;                  /* viewport (bottom-left at 0, 0) */
     int have_camera;
-    char err[512];
+    struct dem_error err[1]; /* the last error (render_context_error) */
 };
 
 enum render_status render_context_create(size_t width, size_t height, const char *font_path,
-                                         struct render_context **out, char *msg, size_t cap_msg)
+                                         struct render_context **out, struct dem_error *err)
 {
     enum render_status st = RENDER_ERR_NOMEM;
     *out = NULL;
     if (width < 1 || height < 1 || width > MAX_SIDE || height > MAX_SIDE) {
-        render_set_msg(msg, cap_msg, "context: size %zux%zu outside 1x1 ... %dx%d", width, height,
-                       MAX_SIDE, MAX_SIDE);
+        dem_error_set(err, RENDER_ERR_ARG, "context: size %zux%zu outside 1x1 ... %dx%d", width,
+                      height, MAX_SIDE, MAX_SIDE);
         return RENDER_ERR_ARG;
     }
     struct render_context *c = calloc(1, sizeof *c);
     if (!c) {
-        render_set_msg(msg, cap_msg, "context: out of memory");
+        dem_error_set(err, RENDER_ERR_NOMEM, "context: out of memory");
         return RENDER_ERR_NOMEM;
     }
     c->width = width;
     c->height = height;
     c->pixels = malloc(width * height * 4);
     if (!c->pixels) {
-        render_set_msg(msg, cap_msg, "context: out of memory for a %zux%zu framebuffer", width,
-                       height);
+        dem_error_set(err, RENDER_ERR_GL, "context: out of memory for a %zux%zu framebuffer", width,
+                      height);
         goto fail;
     }
-    st = render_text_create(font_path, &c->text, msg, cap_msg);
+    st = render_text_create(font_path, &c->text, err);
     if (st != RENDER_OK)
         goto fail;
     st = RENDER_ERR_GL;
@@ -77,17 +77,18 @@ enum render_status render_context_create(size_t width, size_t height, const char
                         OSMESA_PROFILE,      OSMESA_COMPAT_PROFILE, 0};
     c->gl = OSMesaCreateContextAttribs(attr, NULL);
     if (!c->gl) {
-        render_set_msg(msg, cap_msg, "context: OSMesaCreateContextAttribs failed (RGBA, 24-bit "
-                                     "depth, compatibility profile)");
+        dem_error_set(err, RENDER_ERR_GL,
+                      "context: OSMesaCreateContextAttribs failed (RGBA, 24-bit "
+                      "depth, compatibility profile)");
         goto fail;
     }
     if (!OSMesaMakeCurrent(c->gl, c->pixels, GL_UNSIGNED_BYTE, (GLsizei)width, (GLsizei)height)) {
-        render_set_msg(msg, cap_msg, "context: OSMesaMakeCurrent failed for %zux%zu", width,
-                       height);
+        dem_error_set(err, RENDER_ERR_GL, "context: OSMesaMakeCurrent failed for %zux%zu", width,
+                      height);
         goto fail;
     }
     OSMesaPixelStore(OSMESA_Y_UP, 0);
-    st = render_impostor_init(&c->imp, msg, cap_msg);
+    st = render_impostor_init(&c->imp, err);
     if (st != RENDER_OK)
         goto fail;
     *out = c;
@@ -112,7 +113,10 @@ void render_context_free(struct render_context *c)
     free(c);
 }
 
-const char *render_context_error(const struct render_context *c) { return c ? c->err : ""; }
+const char *render_context_error(const struct render_context *c)
+{
+    return c ? dem_error_message(c->err) : "";
+}
 
 const uint8_t *render_context_pixels(const struct render_context *c, size_t *width, size_t *height)
 {
@@ -156,7 +160,7 @@ void render_options_init(struct render_options *opt)
 
 static int fail_arg(struct render_context *c, const char *what)
 {
-    render_set_msg(c->err, sizeof c->err, "%s", what);
+    dem_error_set(c->err, RENDER_ERR_ARG, "%s", what);
     return RENDER_ERR_ARG;
 }
 
@@ -182,10 +186,10 @@ static enum render_status check_input(struct render_context *c, const struct ren
     for (size_t i = 0; i < f->n; i++)
         if (!isfinite(f->x[3 * i]) || !isfinite(f->x[3 * i + 1]) || !isfinite(f->x[3 * i + 2]) ||
             !(f->r[i] > 0) || !isfinite(f->r[i])) {
-            render_set_msg(c->err, sizeof c->err,
-                           "frame: sphere %zu has a non-finite centre or a radius that is not > 0",
-                           i);
-            return RENDER_ERR_ARG;
+            return dem_error_set(c->err, RENDER_ERR_ARG,
+                                 "frame: sphere %zu has a non-finite centre or a radius that is "
+                                 "not > 0",
+                                 i);
         }
     if (c->cap_drawn < f->n) {
         size_t *p = realloc(c->drawn, f->n * sizeof *p);
@@ -198,7 +202,7 @@ static enum render_status check_input(struct render_context *c, const struct ren
         if (rd)
             c->rdrawn = rd;
         if (!p || !q || !rd) {
-            render_set_msg(c->err, sizeof c->err, "draw: out of memory for %zu spheres", f->n);
+            dem_error_set(c->err, RENDER_ERR_NOMEM, "draw: out of memory for %zu spheres", f->n);
             return RENDER_ERR_NOMEM;
         }
         c->cap_drawn = f->n;
@@ -575,7 +579,7 @@ enum render_status render_context_draw(struct render_context *c, const struct re
 {
     if (!c)
         return RENDER_ERR_ARG;
-    c->err[0] = 0;
+    dem_error_clear(c->err);
     c->have_camera = 0;
     c->n_drawn = c->n_visible = 0;
     enum render_status st = check_input(c, f, o);
@@ -584,7 +588,7 @@ enum render_status render_context_draw(struct render_context *c, const struct re
     if (OSMesaGetCurrentContext() != c->gl &&
         !OSMesaMakeCurrent(c->gl, c->pixels, GL_UNSIGNED_BYTE, (GLsizei)c->width,
                            (GLsizei)c->height)) {
-        render_set_msg(c->err, sizeof c->err, "draw: OSMesaMakeCurrent failed");
+        dem_error_set(c->err, RENDER_ERR_GL, "draw: OSMesaMakeCurrent failed");
         return RENDER_ERR_GL;
     }
     OSMesaPixelStore(OSMESA_Y_UP, 0);
@@ -651,7 +655,8 @@ enum render_status render_context_draw(struct render_context *c, const struct re
     if (o->view == RENDER_VIEW_PERSPECTIVE)
         draw_container_perspective(&f->container, &b);
     if (draw_spheres(c, f, o, lay.speed_max, n_layers) != RENDER_OK) {
-        render_set_msg(c->err, sizeof c->err, "draw: out of memory for %zu impostors", c->n_drawn);
+        dem_error_set(c->err, RENDER_ERR_NOMEM, "draw: out of memory for %zu impostors",
+                      c->n_drawn);
         return RENDER_ERR_NOMEM;
     }
     if (o->view == RENDER_VIEW_SECTION) {
@@ -663,7 +668,7 @@ enum render_status render_context_draw(struct render_context *c, const struct re
     glFinish();
     GLenum e = glGetError();
     if (e != GL_NO_ERROR) {
-        render_set_msg(c->err, sizeof c->err, "draw: OpenGL error 0x%04x", (unsigned)e);
+        dem_error_set(c->err, RENDER_ERR_GL, "draw: OpenGL error 0x%04x", (unsigned)e);
         return RENDER_ERR_GL;
     }
     render_overlay_draw(c->text, c->pixels, c->width, c->height, f, o, &lay);

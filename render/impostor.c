@@ -65,7 +65,7 @@ static const char *fragment_fmt =
     "    gl_FragDepth = 0.5 * (clip.z / clip.w) + 0.5;\n"
     "}\n";
 
-static GLuint compile(GLenum kind, const char *src, char *msg, size_t cap_msg)
+static GLuint compile(GLenum kind, const char *src, struct dem_error *err)
 {
     GLuint s = glCreateShader(kind);
     GLint ok = 0;
@@ -75,15 +75,15 @@ static GLuint compile(GLenum kind, const char *src, char *msg, size_t cap_msg)
     if (!ok) {
         char log[512] = "";
         glGetShaderInfoLog(s, sizeof log, NULL, log);
-        render_set_msg(msg, cap_msg, "impostor: %s shader does not compile: %s",
-                       kind == GL_VERTEX_SHADER ? "vertex" : "fragment", log);
+        dem_error_set(err, RENDER_ERR_GL, "impostor: %s shader does not compile: %s",
+                      kind == GL_VERTEX_SHADER ? "vertex" : "fragment", log);
         glDeleteShader(s);
         return 0;
     }
     return s;
 }
 
-enum render_status render_impostor_init(struct render_impostor *im, char *msg, size_t cap_msg)
+enum render_status render_impostor_init(struct render_impostor *im, struct dem_error *err)
 {
     im->buf = NULL;
     im->cap = 0;
@@ -92,8 +92,8 @@ enum render_status render_impostor_init(struct render_impostor *im, char *msg, s
     snprintf(fragment_src, sizeof fragment_src, fragment_fmt, l[0], l[1], l[2],
              RENDER_LIGHT_AMBIENT, RENDER_LIGHT_DIFFUSE, RENDER_LIGHT_SPECULAR,
              RENDER_LIGHT_SHININESS);
-    GLuint vs = compile(GL_VERTEX_SHADER, vertex_src, msg, cap_msg);
-    GLuint fs = vs ? compile(GL_FRAGMENT_SHADER, fragment_src, msg, cap_msg) : 0;
+    GLuint vs = compile(GL_VERTEX_SHADER, vertex_src, err);
+    GLuint fs = vs ? compile(GL_FRAGMENT_SHADER, fragment_src, err) : 0;
     if (!fs) {
         if (vs)
             glDeleteShader(vs);
@@ -110,7 +110,7 @@ enum render_status render_impostor_init(struct render_impostor *im, char *msg, s
     if (!ok) {
         char log[512] = "";
         glGetProgramInfoLog(im->prog, sizeof log, NULL, log);
-        render_set_msg(msg, cap_msg, "impostor: shaders do not link: %s", log);
+        dem_error_set(err, RENDER_ERR_GL, "impostor: shaders do not link: %s", log);
         glDeleteProgram(im->prog);
         im->prog = 0;
         return RENDER_ERR_GL;

@@ -5,7 +5,7 @@ render_inc = include_directories('include')
 render_lib = static_library('regolith_render',
   files('colormap.c', 'context.c', 'impostor.c', 'overlay.c', 'png.c', 'status.c', 'text.c'),
   include_directories : render_inc,
-  dependencies : [m_dep, png_dep, osmesa_dep, freetype_dep])
+  dependencies : [error_dep, m_dep, png_dep, osmesa_dep, freetype_dep])
 render_dep = declare_dependency(link_with : render_lib,
   include_directories : render_inc,
-  dependencies : [m_dep, png_dep, osmesa_dep, freetype_dep])
+  dependencies : [error_dep, m_dep, png_dep, osmesa_dep, freetype_dep])

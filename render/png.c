@@ -86,12 +86,13 @@ static void add_text(struct job *j, const char *key, const char *value)
 
 enum render_status render_png_write(const char *path, const uint8_t *rgba, size_t width,
                                     size_t height, int channels, int level,
-                                    const struct render_png_meta *meta, char *msg, size_t cap_msg)
+                                    const struct render_png_meta *meta, struct dem_error *err)
 {
     if (!path || !rgba || width == 0 || height == 0 || width > 0x7fffffff ||
         height > 0x7fffffff || (channels != 3 && channels != 4) || level < -1 || level > 9) {
-        render_set_msg(msg, cap_msg, "png: bad arguments (path %s, %zux%zu, %d channels, level %d)",
-                       path ? path : "NULL", width, height, channels, level);
+        dem_error_set(err, RENDER_ERR_ARG,
+                      "png: bad arguments (path %s, %zux%zu, %d channels, level %d)",
+                      path ? path : "NULL", width, height, channels, level);
         return RENDER_ERR_ARG;
     }
     struct job j;
@@ -117,7 +118,7 @@ enum render_status render_png_write(const char *path, const uint8_t *rgba, size_
     }
     j.rows = malloc(height * sizeof *j.rows);
     if (!j.rows) {
-        render_set_msg(msg, cap_msg, "png: out of memory");
+        dem_error_set(err, RENDER_ERR_NOMEM, "png: out of memory");
         return RENDER_ERR_NOMEM;
     }
     for (size_t y = 0; y < height; y++)
@@ -125,7 +126,8 @@ enum render_status render_png_write(const char *path, const uint8_t *rgba, size_
     j.fp = fopen(path, "wb");
     if (!j.fp) {
         free(j.rows);
-        render_set_msg(msg, cap_msg, "png: cannot open '%s' for writing: %s", path, strerror(errno));
+        dem_error_set(err, RENDER_ERR_IO, "png: cannot open '%s' for writing: %s", path,
+                      strerror(errno));
         return RENDER_ERR_IO;
     }
     int bad = encode(&j);
@@ -133,11 +135,11 @@ enum render_status render_png_write(const char *path, const uint8_t *rgba, size_
     int closed = fclose(j.fp);
     if (bad) {
         remove(path);
-        render_set_msg(msg, cap_msg, "png: writing '%s': %s", path, j.err.text);
+        dem_error_set(err, RENDER_ERR_PNG, "png: writing '%s': %s", path, j.err.text);
         return RENDER_ERR_PNG;
     }
     if (closed != 0) {
-        render_set_msg(msg, cap_msg, "png: closing '%s': %s", path, strerror(errno));
+        dem_error_set(err, RENDER_ERR_IO, "png: closing '%s': %s", path, strerror(errno));
         return RENDER_ERR_IO;
     }
     return RENDER_OK;

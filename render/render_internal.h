@@ -10,15 +10,13 @@
 #include "render.h"
 
 /* printf-style message into buf (truncated, always terminated); a NULL buf is ignored. */
-void render_set_msg(char *buf, size_t cap, const char *fmt, ...)
-    __attribute__((format(printf, 3, 4)));
 
 /* A FreeType library handle and one face. */
 struct render_text;
 
 /* Open the font at path (NULL: the Debian DejaVu Sans paths). */
-enum render_status render_text_create(const char *path, struct render_text **out, char *msg,
-                                      size_t cap_msg);
+enum render_status render_text_create(const char *path, struct render_text **out,
+                                      struct dem_error *err);
 void render_text_free(struct render_text *text);
 
 /* Set the pixel height of the em square. */
@@ -73,7 +71,7 @@ struct render_impostor {
 };
 
 /* Compile and link the impostor shaders in the current context. RENDER_ERR_GL with the log. */
-enum render_status render_impostor_init(struct render_impostor *im, char *msg, size_t cap_msg);
+enum render_status render_impostor_init(struct render_impostor *im, struct dem_error *err);
 void render_impostor_release(struct render_impostor *im);
 
 /* Draw n spheres given as [n][7] floats (centre x, y, z [cm], radius [cm], sRGB colour) with the

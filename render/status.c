@@ -1,6 +1,6 @@
 /* SPDX-License-Identifier: MIT
- * render/status.c: names of render's status codes (from the X-macro list in render.h) and the
- * message helper every file of render/ uses to fill its error buffers. */
+ * render/status.c: names of render's status codes (from the X-macro list in render.h); the
+ * messages go into struct dem_error (core/error's dem_error.h). */
 #include <stdarg.h>
 #include <stdio.h>
 
@@ -16,14 +16,4 @@ const char *render_status_str(enum render_status status)
 #undef X
     }
     return "unknown status";
-}
-
-void render_set_msg(char *buf, size_t cap, const char *fmt, ...)
-{
-    if (!buf || !cap)
-        return;
-    va_list ap;
-    va_start(ap, fmt);
-    vsnprintf(buf, cap, fmt, ap);
-    va_end(ap);
 }

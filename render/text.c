@@ -24,24 +24,25 @@ static const char *const default_fonts[] = {
     "/usr/local/share/fonts/DejaVuSans.ttf",
 };
 
-enum render_status render_text_create(const char *path, struct render_text **out, char *msg,
-                                      size_t cap_msg)
+enum render_status render_text_create(const char *path, struct render_text **out,
+                                      struct dem_error *err)
 {
     *out = NULL;
     struct render_text *t = calloc(1, sizeof *t);
     if (!t) {
-        render_set_msg(msg, cap_msg, "font: out of memory");
+        dem_error_set(err, RENDER_ERR_NOMEM, "font: out of memory");
         return RENDER_ERR_NOMEM;
     }
     FT_Error e = FT_Init_FreeType(&t->lib);
     if (e) {
-        render_set_msg(msg, cap_msg, "font: FreeType initialisation failed (error %d)", e);
+        dem_error_set(err, RENDER_ERR_FONT, "font: FreeType initialisation failed (error %d)", e);
         goto fail;
     }
     if (path) {
         e = FT_New_Face(t->lib, path, 0, &t->face);
         if (e) {
-            render_set_msg(msg, cap_msg, "font: cannot open '%s' (FreeType error %d)", path, e);
+            dem_error_set(err, RENDER_ERR_FONT, "font: cannot open '%s' (FreeType error %d)", path,
+                          e);
             goto fail;
         }
     } else {
@@ -49,10 +50,10 @@ enum render_status render_text_create(const char *path, struct render_text **out
             if (FT_New_Face(t->lib, default_fonts[i], 0, &t->face))
                 t->face = NULL;
         if (!t->face) {
-            render_set_msg(msg, cap_msg,
-                           "font: DejaVu Sans not found (install fonts-dejavu-core, looked in %s "
-                           "and 3 other places) and no font path given",
-                           default_fonts[0]);
+            dem_error_set(err, RENDER_ERR_FONT,
+                          "font: DejaVu Sans not found (install fonts-dejavu-core, looked in %s "
+                          "and 3 other places) and no font path given",
+                          default_fonts[0]);
             goto fail;
         }
     }

@@ -103,8 +103,8 @@ static double mixing_of(const double *z, const double *layer, size_t n, double *
     return isnan(rho) ? NAN : 1.0 - fabs(rho);
 }
 
-enum scaling_status scaling_mixing_index(const double *z, const int *layer, size_t n,
-                                         double *index, struct scaling_error *err)
+enum scaling_status scaling_mixing_index(const double *z, const int *layer, size_t n, double *index,
+                                         struct dem_error *err)
 {
     if (!z || !layer || !index)
         return scaling_fail_(err, SCALING_ERR_NULL, "mixing_index: z, layer and index must not "
@@ -161,8 +161,7 @@ static void acc_get(const struct acc *a, double *mean, double *se)
 }
 
 static enum scaling_status check(const struct scaling_snapshots *s,
-                                 const struct scaling_convection_options *o,
-                                 struct scaling_error *err)
+                                 const struct scaling_convection_options *o, struct dem_error *err)
 {
     if (!s || !s->cycle || !s->position || !s->species || !s->layer)
         return scaling_fail_(err, SCALING_ERR_NULL,
@@ -210,7 +209,7 @@ static enum scaling_status check(const struct scaling_snapshots *s,
 enum scaling_status scaling_convection_measure(const struct scaling_snapshots *s,
                                                const struct scaling_convection_options *options,
                                                struct scaling_convection *c, double *mixing,
-                                               struct scaling_error *err)
+                                               struct dem_error *err)
 {
     struct scaling_convection_options def;
     if (!options) {

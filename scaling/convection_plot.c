@@ -97,7 +97,7 @@ static void draw_convection(const void *p)
 enum scaling_status scaling_plot_convection(const char *path, int width, int height,
                                             const struct scaling_convection *convection,
                                             const double *cycle, const double *mixing, size_t n,
-                                            const char *title, struct scaling_error *err)
+                                            const char *title, struct dem_error *err)
 {
     if (!convection || (n && (!cycle || !mixing)))
         return scaling_fail_(err, SCALING_ERR_NULL,

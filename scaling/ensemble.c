@@ -28,7 +28,7 @@ static void stats_fill(const double *x, size_t n, struct scaling_stats *st)
 }
 
 enum scaling_status scaling_stats_compute(const double *x, size_t n, struct scaling_stats *stats,
-                                          struct scaling_error *err)
+                                          struct dem_error *err)
 {
     if (!x || !stats)
         return scaling_fail_(err, SCALING_ERR_NULL, "stats: x and stats must not be NULL");
@@ -45,7 +45,7 @@ enum scaling_status scaling_stats_compute(const double *x, size_t n, struct scal
 
 enum scaling_status scaling_ensemble_compute(const struct scaling_rise *runs, size_t n_runs,
                                              struct scaling_ensemble *ensemble,
-                                             struct scaling_error *err)
+                                             struct dem_error *err)
 {
     if (!runs || !ensemble)
         return scaling_fail_(err, SCALING_ERR_NULL, "ensemble: runs and ensemble must not be NULL");

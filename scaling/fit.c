@@ -35,7 +35,7 @@ void scaling_line_eval(const struct scaling_line *line, double x, double *y, dou
 }
 
 static enum scaling_status check_points(const char *who, const double *x, const double *y,
-                                        const double *sigma, size_t n, struct scaling_error *err)
+                                        const double *sigma, size_t n, struct dem_error *err)
 {
     if (!x || !y)
         return scaling_fail_(err, SCALING_ERR_NULL, "%s: x and y must not be NULL", who);
@@ -66,7 +66,7 @@ static enum scaling_status check_points(const char *who, const double *x, const 
 /* The fit proper, on checked points. */
 static enum scaling_status fit_line_checked(const char *who, const double *x, const double *y,
                                             const double *sigma, size_t n,
-                                            struct scaling_line *line, struct scaling_error *err)
+                                            struct scaling_line *line, struct dem_error *err)
 {
     double *w = NULL;
     int g;
@@ -123,7 +123,7 @@ static double birge(const struct scaling_line *l)
 }
 
 enum scaling_status scaling_fit_line(const double *x, const double *y, const double *sigma,
-                                     size_t n, struct scaling_line *line, struct scaling_error *err)
+                                     size_t n, struct scaling_line *line, struct dem_error *err)
 {
     if (!line)
         return scaling_fail_(err, SCALING_ERR_NULL, "fit_line: line is NULL");
@@ -135,8 +135,7 @@ enum scaling_status scaling_fit_line(const double *x, const double *y, const dou
 
 enum scaling_status scaling_fit_crossing(const double *v_osc, const double *speed,
                                          const double *sigma, size_t n,
-                                         struct scaling_crossing *crossing,
-                                         struct scaling_error *err)
+                                         struct scaling_crossing *crossing, struct dem_error *err)
 {
     if (!crossing)
         return scaling_fail_(err, SCALING_ERR_NULL, "fit_crossing: crossing is NULL");
@@ -169,7 +168,7 @@ enum scaling_status scaling_fit_crossing(const double *v_osc, const double *spee
 
 enum scaling_status scaling_fit_power_law(const double *a, const double *v, const double *sigma,
                                           size_t n, double a_ref, struct scaling_power_law *law,
-                                          struct scaling_error *err)
+                                          struct dem_error *err)
 {
     if (!a || !v || !law)
         return scaling_fail_(err, SCALING_ERR_NULL, "fit_power_law: a, v and law must not be NULL");
@@ -223,7 +222,7 @@ enum scaling_status scaling_fit_power_law(const double *a, const double *v, cons
 
 enum scaling_status scaling_fit_rise_law(const double *a_g, const double *v, const double *sigma,
                                          size_t n, struct scaling_rise_law *out,
-                                         struct scaling_error *err)
+                                         struct dem_error *err)
 {
     if (!a_g || !v || !out)
         return scaling_fail_(err, SCALING_ERR_NULL, "fit_rise_law: a_g, v and out must not be NULL");

@@ -9,7 +9,7 @@
 
 #define PI 3.14159265358979323846264338328
 
-static enum scaling_status check_positive(const char *name, double v, struct scaling_error *err)
+static enum scaling_status check_positive(const char *name, double v, struct dem_error *err)
 {
     if (!isfinite(v) || !(v > 0))
         return scaling_fail_(err, SCALING_ERR_INVALID, "%s must be finite and > 0, got %g", name,
@@ -18,7 +18,7 @@ static enum scaling_status check_positive(const char *name, double v, struct sca
 }
 
 enum scaling_status scaling_groups_compute(double amplitude, double omega, double a_g, double d_s,
-                                           struct scaling_groups *groups, struct scaling_error *err)
+                                           struct scaling_groups *groups, struct dem_error *err)
 {
     enum scaling_status rc;
     if (!groups)
@@ -46,7 +46,7 @@ enum scaling_status scaling_groups_compute(double amplitude, double omega, doubl
 
 enum scaling_status scaling_shaking_from_groups(double amplitude_t, double omega_t, double a_g,
                                                 double d_s, double *amplitude, double *omega,
-                                                struct scaling_error *err)
+                                                struct dem_error *err)
 {
     enum scaling_status rc;
     if (!amplitude || !omega)

@@ -4,7 +4,7 @@
 # and declares scaling_dep (public header scaling/include/scaling.h).
 scaling_sources = files('status.c', 'series.c', 'compare.c', 'rise.c', 'ensemble.c', 'point.c',
   'fit.c', 'groups.c', 'convection.c')
-scaling_deps = [gsl_dep, m_dep]
+scaling_deps = [error_dep, gsl_dep, m_dep]
 if plplot_dep.found()
   scaling_sources += files('plot.c', 'convection_plot.c')
   scaling_deps += plplot_dep

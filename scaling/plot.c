@@ -74,7 +74,7 @@ enum { COL_BG = 0, COL_FG = 13, COL_BAND = 14, COL_GRID = 15 };
 /* Checks made before PLplot sees anything: PLplot would exit on a bad file or prompt on stdin for
  * a missing driver. */
 static enum scaling_status plot_check(const char *path, int width, int height,
-                                      struct scaling_error *err)
+                                      struct dem_error *err)
 {
     if (!path)
         return scaling_fail_(err, SCALING_ERR_NULL, "plot: path is NULL");
@@ -152,7 +152,7 @@ static void plot_job_run(void *c)
 /* Run draw(ctx) on a fresh stream under the exit guard. */
 static enum scaling_status plot_run(const char *path, int width, int height,
                                     void (*draw)(const void *ctx), const void *ctx,
-                                    struct scaling_error *err)
+                                    struct dem_error *err)
 {
     enum scaling_status rc = plot_check(path, width, height, err);
     if (rc)
@@ -255,7 +255,7 @@ static void draw_heights(const void *p)
 
 enum scaling_status scaling_plot_heights(const char *path, int width, int height,
                                          const struct scaling_plot_curve *curves, size_t n_curves,
-                                         struct scaling_error *err)
+                                         struct dem_error *err)
 {
     if (!curves)
         return scaling_fail_(err, SCALING_ERR_NULL, "plot_heights: curves is NULL");
@@ -355,7 +355,7 @@ enum scaling_status scaling_plot_speed_gravity(const char *path, int width, int 
                                                const double *a_g, const double *speed,
                                                const double *sigma, size_t n,
                                                const struct scaling_power_law *law,
-                                               struct scaling_error *err)
+                                               struct dem_error *err)
 {
     if (!a_g || !speed)
         return scaling_fail_(err, SCALING_ERR_NULL, "plot_speed_gravity: a_g and speed are NULL");
@@ -464,7 +464,7 @@ enum scaling_status scaling_plot_speed_vosc(const char *path, int width, int hei
                                             const double *v_osc, const double *speed,
                                             const double *sigma, size_t n,
                                             const struct scaling_crossing *crossing,
-                                            struct scaling_error *err)
+                                            struct dem_error *err)
 {
     if (!v_osc || !speed)
         return scaling_fail_(err, SCALING_ERR_NULL, "plot_speed_vosc: v_osc and speed are NULL");
@@ -513,7 +513,7 @@ enum scaling_status scaling_plot_speed_vosc(const char *path, int width, int hei
 
 enum scaling_status scaling_plot_run_(const char *path, int width, int height,
                                       void (*draw)(const void *ctx), const void *ctx,
-                                      struct scaling_error *err)
+                                      struct dem_error *err)
 {
     return plot_run(path, width, height, draw, ctx, err);
 }

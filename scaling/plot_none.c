@@ -10,7 +10,7 @@ int scaling_plot_available(void)
 
 enum scaling_status scaling_plot_heights(const char *path, int width, int height,
                                          const struct scaling_plot_curve *curves, size_t n_curves,
-                                         struct scaling_error *err)
+                                         struct dem_error *err)
 {
     return scaling_fail_(err, SCALING_ERR_UNSUPPORTED, "%s: built without PLplot", path);
 }
@@ -19,7 +19,7 @@ enum scaling_status scaling_plot_speed_gravity(const char *path, int width, int 
                                                const double *a_g, const double *speed,
                                                const double *sigma, size_t n,
                                                const struct scaling_power_law *law,
-                                               struct scaling_error *err)
+                                               struct dem_error *err)
 {
     return scaling_fail_(err, SCALING_ERR_UNSUPPORTED, "%s: built without PLplot", path);
 }
@@ -28,7 +28,7 @@ enum scaling_status scaling_plot_speed_vosc(const char *path, int width, int hei
                                             const double *v_osc, const double *speed,
                                             const double *sigma, size_t n,
                                             const struct scaling_crossing *crossing,
-                                            struct scaling_error *err)
+                                            struct dem_error *err)
 {
     return scaling_fail_(err, SCALING_ERR_UNSUPPORTED, "%s: built without PLplot", path);
 }
@@ -42,7 +42,7 @@ int scaling_plot_guard(void (*draw)(void *ctx), void *ctx, char *message, size_t
 enum scaling_status scaling_plot_convection(const char *path, int width, int height,
                                             const struct scaling_convection *convection,
                                             const double *cycle, const double *mixing, size_t n,
-                                            const char *title, struct scaling_error *err)
+                                            const char *title, struct dem_error *err)
 {
     return scaling_fail_(err, SCALING_ERR_UNSUPPORTED, "%s: built without PLplot", path);
 }

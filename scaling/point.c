@@ -10,7 +10,7 @@
 
 enum scaling_status scaling_point_compute(const struct scaling_rise *rises, size_t n_measured,
                                           size_t n_runs, struct scaling_point *pt,
-                                          struct scaling_error *err)
+                                          struct dem_error *err)
 {
     if (!pt || (n_measured && !rises))
         return scaling_fail_(err, SCALING_ERR_NULL, "point_compute: rises or point is NULL");

@@ -37,7 +37,7 @@ void scaling_rise_options_init(struct scaling_rise_options *options)
 }
 
 enum scaling_status scaling_rise_options_check_(const struct scaling_rise_options *o,
-                                                struct scaling_error *err)
+                                                struct dem_error *err)
 {
     if (!isfinite(o->sample_phase) || o->sample_phase < 0 || o->sample_phase >= TWO_PI)
         return scaling_fail_(err, SCALING_ERR_INVALID,
@@ -64,8 +64,7 @@ enum scaling_status scaling_rise_options_check_(const struct scaling_rise_option
 /* The reader over the series at the options' phase and cycles: series first, then options
  * checked (in that order, so the first problem reported is the same whatever the caller). */
 static enum scaling_status open_strobe(struct scaling_strobe_ *st, const struct scaling_series *s,
-                                       const struct scaling_rise_options *o,
-                                       struct scaling_error *err)
+                                       const struct scaling_rise_options *o, struct dem_error *err)
 {
     enum scaling_status rc = scaling_series_check_(s, err);
     if (rc)
@@ -79,7 +78,7 @@ enum scaling_status scaling_series_strobe(const struct scaling_series *series,
                                           const struct scaling_rise_options *options, size_t cap,
                                           double *cycle_out, double *intruder_z_out,
                                           double *median_small_z_out, size_t *n_out,
-                                          struct scaling_error *err)
+                                          struct dem_error *err)
 {
     struct scaling_rise_options def;
     struct scaling_strobe_ st;
@@ -153,7 +152,7 @@ void scaling_rise_describe(struct scaling_rise *r)
 
 enum scaling_status scaling_rise_measure(const struct scaling_series *series,
                                          const struct scaling_rise_options *options,
-                                         struct scaling_rise *rise, struct scaling_error *err)
+                                         struct scaling_rise *rise, struct dem_error *err)
 {
     struct scaling_rise_options def;
     struct scaling_strobe_ st;

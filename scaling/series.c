@@ -21,7 +21,7 @@
 #define CYCLE_EPS SCALING_CYCLE_EPS /* [cycles] a sample this close to c_k is used as it is */
 #define CYCLE_RTOL 1e-6 /* [cycles per cycle] allowed drift between cycle and ω t/2π */
 
-enum scaling_status scaling_series_check_(const struct scaling_series *s, struct scaling_error *err)
+enum scaling_status scaling_series_check_(const struct scaling_series *s, struct dem_error *err)
 {
     if (!s)
         return scaling_fail_(err, SCALING_ERR_NULL, "series is NULL");
@@ -66,7 +66,7 @@ enum scaling_status scaling_series_check_(const struct scaling_series *s, struct
 
 enum scaling_status scaling_strobe_init_(struct scaling_strobe_ *st, const struct scaling_series *s,
                                          double sample_phase, double max_gap, long first_cycle,
-                                         struct scaling_error *err)
+                                         struct dem_error *err)
 {
     st->s = s;
     st->phase_frac = sample_phase / TWO_PI;
@@ -87,7 +87,7 @@ enum scaling_status scaling_strobe_init_(struct scaling_strobe_ *st, const struc
 
 /* z_l and z̄_s at c_k = k + φ/2π; k must not decrease between calls. */
 enum scaling_status scaling_strobe_at_(struct scaling_strobe_ *st, long k, double *zl, double *zs,
-                                       struct scaling_error *err)
+                                       struct dem_error *err)
 {
     const struct scaling_series *s = st->s;
     double c = (double)k + st->phase_frac;
@@ -115,7 +115,7 @@ enum scaling_status scaling_strobe_at_(struct scaling_strobe_ *st, long k, doubl
 enum scaling_status scaling_series_compare(const struct scaling_series *a,
                                            const struct scaling_series *b, double max_gap,
                                            struct scaling_comparison *comparison,
-                                           struct scaling_error *err)
+                                           struct dem_error *err)
 {
     enum scaling_status rc;
     if (!comparison)

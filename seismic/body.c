@@ -26,7 +26,7 @@ const char *seismic_radius_rule_name(enum seismic_radius_rule rule)
 }
 
 enum seismic_status seismic_radius_rule_parse(const char *text, enum seismic_radius_rule *rule,
-                                              struct seismic_err *err)
+                                              struct dem_error *err)
 {
     for (unsigned i = 0; i < sizeof rule_names / sizeof rule_names[0]; i++)
         if (seismic_streq_ci(text, rule_names[i])) {
@@ -59,7 +59,7 @@ static int valid_key(const char *k)
     return 1;
 }
 
-enum seismic_status seismic_body_validate(const struct seismic_body *b, struct seismic_err *err)
+enum seismic_status seismic_body_validate(const struct seismic_body *b, struct dem_error *err)
 {
     const char *who = b->key[0] ? b->key : "body";
     if (!valid_key(b->key))
@@ -161,7 +161,7 @@ void seismic_bodies_free(struct seismic_bodies *t)
 }
 
 enum seismic_status seismic_bodies_add(struct seismic_bodies *t, const struct seismic_body *b,
-                                       struct seismic_err *err)
+                                       struct dem_error *err)
 {
     enum seismic_status st = seismic_body_validate(b, err);
     if (st != SEISMIC_OK)
@@ -201,7 +201,7 @@ static const char *const body_cols[N_COLS] = {
     "status", "source", "note"};
 
 enum seismic_status seismic_bodies_load(struct seismic_bodies *t, const char *path,
-                                        struct seismic_err *err)
+                                        struct dem_error *err)
 {
     struct seismic_csv csv;
     enum seismic_status st = seismic_csv_read(&csv, path, body_cols, N_COLS, COL_NOTE, err);
@@ -237,9 +237,10 @@ enum seismic_status seismic_bodies_load(struct seismic_bodies *t, const char *pa
                 goto fail;
             }
         }
-        struct seismic_err rule_err;
+        struct dem_error rule_err = {0};
         if (seismic_radius_rule_parse(seismic_csv_get(&csv, r, COL_RULE), &b.rule, &rule_err)) {
-            st = seismic_csv_fail(&csv, r, COL_RULE, err, SEISMIC_ERR_PARSE, "%s", rule_err.msg);
+            st =
+                seismic_csv_fail(&csv, r, COL_RULE, err, SEISMIC_ERR_PARSE, "%s", rule_err.message);
             goto fail;
         }
         if (!is_status(b.status)) {
@@ -248,10 +249,10 @@ enum seismic_status seismic_bodies_load(struct seismic_bodies *t, const char *pa
                                   b.status);
             goto fail;
         }
-        struct seismic_err why;
+        struct dem_error why = {0};
         st = seismic_bodies_add(t, &b, &why);
         if (st != SEISMIC_OK) {
-            st = seismic_fail(err, st, "%s:%zu: %s", path, csv.row_line[r], why.msg);
+            st = seismic_fail(err, st, "%s:%zu: %s", path, csv.row_line[r], why.message);
             goto fail;
         }
     }
@@ -264,8 +265,7 @@ fail:
 }
 
 enum seismic_status seismic_bodies_find(const struct seismic_bodies *t, const char *name,
-                                        const struct seismic_body **body,
-                                        struct seismic_err *err)
+                                        const struct seismic_body **body, struct dem_error *err)
 {
     for (size_t i = 0; i < t->n_bodies; i++)
         if (seismic_streq_ci(t->bodies[i].key, name) || seismic_streq_ci(t->bodies[i].name, name)) {
@@ -298,7 +298,7 @@ static const struct unit_key unit_keys[] = {
 };
 
 enum seismic_status seismic_body_parse(const char *spec, struct seismic_body *b,
-                                       struct seismic_err *err)
+                                       struct dem_error *err)
 {
     memset(b, 0, sizeof *b);
     char buf[2048];

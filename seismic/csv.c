@@ -35,7 +35,7 @@ int seismic_parse_double(const char *text, double *value)
     return 1;
 }
 
-static enum seismic_status read_file(const char *path, char **text, struct seismic_err *err)
+static enum seismic_status read_file(const char *path, char **text, struct dem_error *err)
 {
     FILE *f = fopen(path, "rb");
     if (!f)
@@ -146,7 +146,7 @@ void seismic_csv_free(struct seismic_csv *csv)
 
 enum seismic_status seismic_csv_read(struct seismic_csv *csv, const char *path,
                                      const char *const *expected, size_t n_expected,
-                                     size_t n_required, struct seismic_err *err)
+                                     size_t n_required, struct dem_error *err)
 {
     enum seismic_status st;
     memset(csv, 0, sizeof *csv);
@@ -288,7 +288,7 @@ const char *seismic_csv_get(const struct seismic_csv *csv, size_t r, size_t e)
 }
 
 enum seismic_status seismic_csv_fail(const struct seismic_csv *csv, size_t r, size_t e,
-                                     struct seismic_err *err, enum seismic_status status,
+                                     struct dem_error *err, enum seismic_status status,
                                      const char *fmt, ...)
 {
     if (err) {
@@ -298,17 +298,17 @@ enum seismic_status seismic_csv_fail(const struct seismic_csv *csv, size_t r, si
         vsnprintf(detail, sizeof detail, fmt, ap);
         va_end(ap);
         size_t c = csv->col_of[e];
-        int n = snprintf(err->msg, sizeof err->msg, "%s:%zu: column %zu (%s): %s", csv->path,
-                         csv->row_line[r], c + 1, csv->header[c], detail);
-        if (n >= (int)sizeof err->msg) /* truncated: say so */
-            memcpy(err->msg + sizeof err->msg - 4, "...", 4);
+        int n = snprintf(err->message, sizeof err->message, "%s:%zu: column %zu (%s): %s",
+                         csv->path, csv->row_line[r], c + 1, csv->header[c], detail);
+        if (n >= (int)sizeof err->message) /* truncated: say so */
+            memcpy(err->message + sizeof err->message - 4, "...", 4);
     }
     return status;
 }
 
 enum seismic_status seismic_csv_number(const struct seismic_csv *csv, size_t r, size_t e,
                                        int allow_empty, double *value, int *present,
-                                       struct seismic_err *err)
+                                       struct dem_error *err)
 {
     const char *t = seismic_csv_get(csv, r, e);
     const char *q = t;
@@ -331,7 +331,7 @@ enum seismic_status seismic_csv_number(const struct seismic_csv *csv, size_t r, 
 }
 
 enum seismic_status seismic_csv_text(const struct seismic_csv *csv, size_t r, size_t e, char *dst,
-                                     size_t len, int required, struct seismic_err *err)
+                                     size_t len, int required, struct dem_error *err)
 {
     const char *t = seismic_csv_get(csv, r, e);
     if (required && !*t)

@@ -1,6 +1,7 @@
 /* SPDX-License-Identifier: MIT
- * seismic: status codes (one X-macro list makes the enum and its strings), the error-detail
- * helper, and small string utilities shared by the module. */
+ * seismic: status codes (one X-macro list makes the enum and its strings; the detail goes into
+ * a struct dem_error, core/error's dem_error.h) and small string utilities shared by the
+ * module. */
 #include <ctype.h>
 #include <stdarg.h>
 #include <stdio.h>
@@ -18,18 +19,6 @@ const char *seismic_status_str(enum seismic_status status)
 #undef X
     }
     return "unknown status";
-}
-
-enum seismic_status seismic_fail(struct seismic_err *err, enum seismic_status status,
-                                 const char *fmt, ...)
-{
-    if (err) {
-        va_list ap;
-        va_start(ap, fmt);
-        vsnprintf(err->msg, sizeof err->msg, fmt, ap);
-        va_end(ap);
-    }
-    return status;
 }
 
 void seismic_format(char *buf, size_t len, const char *fmt, ...)

@@ -19,7 +19,7 @@ static int positive(double x)
     return isfinite(x) && x > 0;
 }
 
-static enum seismic_status check_eta(double eta, struct seismic_err *err)
+static enum seismic_status check_eta(double eta, struct dem_error *err)
 {
     if (!isfinite(eta) || !(eta > 0) || eta > 1)
         return seismic_fail(err, SEISMIC_ERR_INVALID,
@@ -35,7 +35,7 @@ static enum seismic_status check_eta(double eta, struct seismic_err *err)
     } while (0)
 
 enum seismic_status seismic_impact_energy(double rho_p, double r_p, double v_p, double *energy,
-                                          struct seismic_err *err)
+                                          struct dem_error *err)
 {
     REQUIRE_POSITIVE(rho_p, "projectile density", "g/cm^3");
     REQUIRE_POSITIVE(r_p, "projectile radius", "cm");
@@ -45,7 +45,7 @@ enum seismic_status seismic_impact_energy(double rho_p, double r_p, double v_p, 
 }
 
 enum seismic_status seismic_seismic_energy(double eta, double impact_energy, double *energy,
-                                           struct seismic_err *err)
+                                           struct dem_error *err)
 {
     enum seismic_status st = check_eta(eta, err);
     if (st != SEISMIC_OK)
@@ -58,7 +58,7 @@ enum seismic_status seismic_seismic_energy(double eta, double impact_energy, dou
 }
 
 enum seismic_status seismic_specific_energy(double rho_p, double r_p, double v_p, double rho_t,
-                                            double r_t, double *q, struct seismic_err *err)
+                                            double r_t, double *q, struct dem_error *err)
 {
     REQUIRE_POSITIVE(rho_p, "projectile density", "g/cm^3");
     REQUIRE_POSITIVE(r_p, "projectile radius", "cm");
@@ -70,8 +70,7 @@ enum seismic_status seismic_specific_energy(double rho_p, double r_p, double v_p
     return SEISMIC_OK;
 }
 
-enum seismic_status seismic_speed_from_q(double eta, double q, double *v_s,
-                                         struct seismic_err *err)
+enum seismic_status seismic_speed_from_q(double eta, double q, double *v_s, struct dem_error *err)
 {
     enum seismic_status st = check_eta(eta, err);
     if (st != SEISMIC_OK)
@@ -83,9 +82,9 @@ enum seismic_status seismic_speed_from_q(double eta, double q, double *v_s,
     return SEISMIC_OK;
 }
 
-enum seismic_status seismic_speed_from_projectile(double eta, double rho_p, double r_p,
-                                                  double v_p, double rho_t, double r_t,
-                                                  double *v_s, struct seismic_err *err)
+enum seismic_status seismic_speed_from_projectile(double eta, double rho_p, double r_p, double v_p,
+                                                  double rho_t, double r_t, double *v_s,
+                                                  struct dem_error *err)
 {
     double q;
     enum seismic_status st = check_eta(eta, err);
@@ -97,7 +96,7 @@ enum seismic_status seismic_speed_from_projectile(double eta, double rho_p, doub
     return seismic_speed_from_q(eta, q, v_s, err);
 }
 
-enum seismic_status seismic_vc_grain(double d_s, double a_g, double *v, struct seismic_err *err)
+enum seismic_status seismic_vc_grain(double d_s, double a_g, double *v, struct dem_error *err)
 {
     REQUIRE_POSITIVE(d_s, "grain diameter", "cm");
     REQUIRE_POSITIVE(a_g, "gravity", "cm/s^2");
@@ -106,7 +105,7 @@ enum seismic_status seismic_vc_grain(double d_s, double a_g, double *v, struct s
 }
 
 enum seismic_status seismic_vc_amplitude(double amplitude, double a_g, double *v,
-                                         struct seismic_err *err)
+                                         struct dem_error *err)
 {
     REQUIRE_POSITIVE(amplitude, "amplitude", "cm");
     REQUIRE_POSITIVE(a_g, "gravity", "cm/s^2");
@@ -114,7 +113,7 @@ enum seismic_status seismic_vc_amplitude(double amplitude, double a_g, double *v
     return SEISMIC_OK;
 }
 
-enum seismic_status seismic_vc_tancredi(double a_g, double *v, struct seismic_err *err)
+enum seismic_status seismic_vc_tancredi(double a_g, double *v, struct dem_error *err)
 {
     REQUIRE_POSITIVE(a_g, "gravity", "cm/s^2");
     *v = 100.0 * 1.12 * pow(a_g / 100.0, 0.42); /* SI law, converted from and to CGS */
@@ -122,7 +121,7 @@ enum seismic_status seismic_vc_tancredi(double a_g, double *v, struct seismic_er
 }
 
 enum seismic_status seismic_escape_speed(double mass, double radius, double *v,
-                                         struct seismic_err *err)
+                                         struct dem_error *err)
 {
     REQUIRE_POSITIVE(mass, "mass", "g");
     REQUIRE_POSITIVE(radius, "radius", "cm");
@@ -131,7 +130,7 @@ enum seismic_status seismic_escape_speed(double mass, double radius, double *v,
 }
 
 enum seismic_status seismic_amplitude_max(double v, double a_g, double *amplitude,
-                                          struct seismic_err *err)
+                                          struct dem_error *err)
 {
     REQUIRE_POSITIVE(v, "speed", "cm/s");
     REQUIRE_POSITIVE(a_g, "gravity", "cm/s^2");

@@ -44,7 +44,7 @@ static void append(char *buf, size_t len, const char *fmt, ...)
 
 static enum seismic_status add_rise(struct seismic_report *rep, double depth, double speed,
                                     double quoted, const char *quoted_text, const char *label,
-                                    struct seismic_err *err)
+                                    struct dem_error *err)
 {
     if (rep->n_rise == SEISMIC_MAX_RISE)
         return seismic_fail(err, SEISMIC_ERR_INVALID,
@@ -66,7 +66,7 @@ static enum seismic_status add_rise(struct seismic_report *rep, double depth, do
 
 static enum seismic_status compute_rise(const struct seismic_report_options *opt,
                                         const struct seismic_rise_cases *cases,
-                                        struct seismic_report *rep, struct seismic_err *err)
+                                        struct seismic_report *rep, struct dem_error *err)
 {
     enum seismic_status st;
     double depths[SEISMIC_MAX_RISE];
@@ -266,7 +266,7 @@ enum seismic_status seismic_report_compute(const struct seismic_body *body,
                                            const struct seismic_threshold_sets *sets,
                                            const struct seismic_rise_cases *cases,
                                            const struct seismic_report_options *opt,
-                                           struct seismic_report *rep, struct seismic_err *err)
+                                           struct seismic_report *rep, struct dem_error *err)
 {
     enum seismic_status st;
     memset(rep, 0, sizeof *rep);

@@ -13,8 +13,8 @@
 
 #include "seismic_internal.h"
 
-enum seismic_status seismic_rise_speed(const struct seismic_rise_law *law, double a_g,
-                                       double v_osc, double *speed, struct seismic_err *err)
+enum seismic_status seismic_rise_speed(const struct seismic_rise_law *law, double a_g, double v_osc,
+                                       double *speed, struct dem_error *err)
 {
     switch (law->kind) {
     case SEISMIC_RISE_GIVEN:
@@ -50,7 +50,7 @@ enum seismic_status seismic_rise_speed(const struct seismic_rise_law *law, doubl
 }
 
 enum seismic_status seismic_rise_time(double depth, double speed, double *time,
-                                      struct seismic_err *err)
+                                      struct dem_error *err)
 {
     if (!isfinite(depth) || !(depth > 0))
         return seismic_fail(err, SEISMIC_ERR_INVALID, "depth must be > 0 cm, got %g", depth);
@@ -74,7 +74,7 @@ void seismic_rise_cases_free(struct seismic_rise_cases *t)
 }
 
 enum seismic_status seismic_rise_cases_load(struct seismic_rise_cases *t, const char *path,
-                                            struct seismic_err *err)
+                                            struct dem_error *err)
 {
     struct seismic_csv csv;
     enum seismic_status st = seismic_csv_read(&csv, path, rise_cols, N_COLS, N_COLS, err);

@@ -16,9 +16,10 @@
 
 #define SEISMIC_PI 3.14159265358979323846
 
-/* Write the detail of a failure into err (if not NULL) and return status. */
-enum seismic_status seismic_fail(struct seismic_err *err, enum seismic_status status,
-                                 const char *fmt, ...) SEISMIC_PRINTF(3, 4);
+/* seismic's spelling of dem_error_set (dem_error.h): the detail of a failure into err (if not
+ * NULL), status returned. */
+#define seismic_fail(err, status, ...)                                                             \
+    ((enum seismic_status)dem_error_set((err), (int)(status), __VA_ARGS__))
 
 /* snprintf that marks a truncated result with a trailing "..." (len >= 4). */
 void seismic_format(char *buf, size_t len, const char *fmt, ...) SEISMIC_PRINTF(3, 4);
@@ -48,7 +49,7 @@ struct seismic_csv {
  * column is an error naming it. Every row must have n_cols fields. */
 enum seismic_status seismic_csv_read(struct seismic_csv *csv, const char *path,
                                      const char *const *expected, size_t n_expected,
-                                     size_t n_required, struct seismic_err *err);
+                                     size_t n_required, struct dem_error *err);
 void seismic_csv_free(struct seismic_csv *csv);
 
 /* The field of row r for expected column e (never NULL; "" when empty). */
@@ -58,16 +59,16 @@ const char *seismic_csv_get(const struct seismic_csv *csv, size_t r, size_t e);
  * allow_empty, else an error. Errors read "FILE:LINE: column N (NAME): ...". */
 enum seismic_status seismic_csv_number(const struct seismic_csv *csv, size_t r, size_t e,
                                        int allow_empty, double *value, int *present,
-                                       struct seismic_err *err);
+                                       struct dem_error *err);
 
 /* Copy the field as text into dst (size len); an empty field is an error when required, a field
  * longer than len - 1 always is. */
 enum seismic_status seismic_csv_text(const struct seismic_csv *csv, size_t r, size_t e, char *dst,
-                                     size_t len, int required, struct seismic_err *err);
+                                     size_t len, int required, struct dem_error *err);
 
 /* Fail with "FILE:LINE: column N (NAME): <message>". */
 enum seismic_status seismic_csv_fail(const struct seismic_csv *csv, size_t r, size_t e,
-                                     struct seismic_err *err, enum seismic_status status,
+                                     struct dem_error *err, enum seismic_status status,
                                      const char *fmt, ...) SEISMIC_PRINTF(6, 7);
 
 /* Parse a whole string as a finite double (no trailing junk). Returns 1 on success. */

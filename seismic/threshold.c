@@ -84,8 +84,8 @@ seismic_threshold_sets_get(const struct seismic_threshold_sets *t, const char *n
     return NULL;
 }
 
-enum seismic_status seismic_threshold_sets_load(struct seismic_threshold_sets *t,
-                                                const char *path, struct seismic_err *err)
+enum seismic_status seismic_threshold_sets_load(struct seismic_threshold_sets *t, const char *path,
+                                                struct dem_error *err)
 {
     struct seismic_csv csv;
     enum seismic_status st = seismic_csv_read(&csv, path, set_cols, N_COLS, N_COLS, err);
@@ -246,7 +246,7 @@ static void usable_list(const struct seismic_threshold_sets *t, char *buf, size_
 enum seismic_status seismic_threshold_sets_find(const struct seismic_threshold_sets *t,
                                                 const char *name,
                                                 const struct seismic_threshold_set **set,
-                                                struct seismic_err *err)
+                                                struct dem_error *err)
 {
     char usable[SEISMIC_ERR_LEN / 2];
     if (!name) {
@@ -274,7 +274,7 @@ enum seismic_status seismic_threshold_sets_find(const struct seismic_threshold_s
 }
 
 enum seismic_status seismic_qstar(const struct seismic_threshold *row, double radius, double rho,
-                                  double *qstar, struct seismic_err *err)
+                                  double *qstar, struct dem_error *err)
 {
     if (!row->has_constants)
         return seismic_fail(err, SEISMIC_ERR_NO_CONSTANTS,
@@ -291,7 +291,7 @@ enum seismic_status seismic_qstar(const struct seismic_threshold *row, double ra
 }
 
 enum seismic_status seismic_qstar_min_radius(const struct seismic_threshold *row, double rho,
-                                             double *radius, struct seismic_err *err)
+                                             double *radius, struct dem_error *err)
 {
     if (!row->has_constants)
         return seismic_fail(err, SEISMIC_ERR_NO_CONSTANTS,

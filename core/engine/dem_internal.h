@@ -107,7 +107,7 @@ struct dem_contact_index {
 };
 
 struct dem_world {
-    char err[DEM_ERRLEN];
+    struct dem_error err[1]; /* the last error (an array, so w->err is the pointer) */
     struct dem_config cfg;
     bool configured, started;
     struct dem_particles p;
@@ -149,33 +149,34 @@ void dem_world_advance_fields(struct dem_world *w);     /* walls and gravity at 
 void dem_world_pack_pair_hist(const struct dem_world *w, double *rows, int64_t *stamps);
 void dem_world_pack_wall_hist(const struct dem_world *w, double *rows, int64_t *stamps);
 void dem_world_gravity_segment(const struct dem_world *w, double seg[6]); /* t0, t1, on, target */
-enum dem_status dem_world_restore_check(const struct dem_world *w, long long n, char *err,
-                                        size_t len);
-enum dem_status dem_world_restore_particles(struct dem_world *w, char *err, size_t len);
+enum dem_status dem_world_restore_check(const struct dem_world *w, long long n,
+                                        struct dem_error *err);
+enum dem_status dem_world_restore_particles(struct dem_world *w, struct dem_error *err);
 enum dem_status dem_world_restore_pairs_alloc(struct dem_world *w, size_t n_pairs);
 enum dem_status dem_world_restore_pairs(struct dem_world *w, const double *rows,
-                                        const int64_t *stamps, char *err, size_t len);
+                                        const int64_t *stamps, struct dem_error *err);
 void dem_world_restore_wall_hist(struct dem_world *w, const double *rows, const int64_t *stamps);
 enum dem_status dem_world_restore_clock(struct dem_world *w, uint64_t step, uint64_t n_rebuilds,
-                                        const double seg[6], char *err, size_t len);
-enum dem_status dem_world_restore_finish(struct dem_world *w, char *err, size_t len);
+                                        const double seg[6], struct dem_error *err);
+enum dem_status dem_world_restore_finish(struct dem_world *w, struct dem_error *err);
 
 /* status.c */
-enum dem_status dem_set_error(char err[DEM_ERRLEN], enum dem_status s, const char *fmt, ...)
-    __attribute__((format(printf, 3, 4)));
+/* The engine's spelling of dem_error_set (dem_error.h): the message into e, the status back as
+ * an enum dem_status. */
+#define dem_set_error(e, s, ...) ((enum dem_status)dem_error_set((e), (int)(s), __VA_ARGS__))
 void *dem_alloc_aligned(size_t bytes);
 double dem_monotonic_seconds(void); /* CLOCK_MONOTONIC [s] */
 
 /* material.c */
 enum dem_status dem_material_validate(const struct dem_material *m, int is_wall, size_t index,
-                                      char err[DEM_ERRLEN]);
+                                      struct dem_error *err);
 void dem_pair_params_mix(const struct dem_material *a, const struct dem_material *b,
                          struct dem_pair_params *out);
 void dem_pair_params_wall(const struct dem_material *particle, const struct dem_material *wall,
                           struct dem_pair_params *out);
 
 /* gravity.c */
-enum dem_status dem_gravity_validate(const struct dem_gravity *g, char err[DEM_ERRLEN]);
+enum dem_status dem_gravity_validate(const struct dem_gravity *g, struct dem_error *err);
 enum dem_status dem_gravity_state_init(struct dem_gravity_state *s, const struct dem_gravity *g,
                                        double t0);
 void dem_gravity_state_free(struct dem_gravity_state *s);
@@ -184,7 +185,7 @@ void dem_gravity_state_eval(struct dem_gravity_state *s, double t, double g[3]);
 
 /* wall.c */
 enum dem_status dem_wall_validate(const struct dem_wall *wl, size_t index, size_t n_materials,
-                                  char err[DEM_ERRLEN]);
+                                  struct dem_error *err);
 
 /* neighbor.c */
 enum dem_status dem_pairlist_rebuild(struct dem_world *w);

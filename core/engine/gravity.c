@@ -18,7 +18,7 @@
 
 #include "dem_internal.h"
 
-enum dem_status dem_gravity_validate(const struct dem_gravity *g, char err[DEM_ERRLEN])
+enum dem_status dem_gravity_validate(const struct dem_gravity *g, struct dem_error *err)
 {
     for (int k = 0; k < 3; k++)
         if (!isfinite(g->g[k]))

@@ -48,7 +48,7 @@ enum dem_status dem_stiffness_rule(double radius, double density, double v_max,
 }
 
 enum dem_status dem_material_validate(const struct dem_material *m, int is_wall, size_t index,
-                                      char err[DEM_ERRLEN])
+                                      struct dem_error *err)
 {
     const char *what = is_wall ? "wall material" : "materials";
     if (!(m->eps_n > 0 && m->eps_n <= 1))

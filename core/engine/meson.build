@@ -22,7 +22,7 @@ engine_sources = files(
 )
 engine_lib = static_library('regolith_engine', engine_sources,
   include_directories : engine_inc,
-  dependencies : [m_dep, gsl_dep, openmp_dep])
+  dependencies : [error_dep, m_dep, gsl_dep, openmp_dep])
 engine_dep = declare_dependency(link_with : engine_lib,
   include_directories : engine_inc,
-  dependencies : [m_dep, gsl_dep, openmp_dep])
+  dependencies : [error_dep, m_dep, gsl_dep, openmp_dep])

@@ -1,6 +1,6 @@
 /* SPDX-License-Identifier: MIT
- * Status codes (one X-macro list makes the enum and the strings), the last-error buffer helper
- * and aligned allocation shared by the engine's objects. */
+ * Status codes (one X-macro list makes the enum and the strings; the message mechanism is
+ * core/error's dem_error.h) and aligned allocation shared by the engine's objects. */
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
@@ -18,15 +18,6 @@ const char *dem_status_str(enum dem_status status)
 #undef X
     }
     return "unknown status";
-}
-
-enum dem_status dem_set_error(char err[DEM_ERRLEN], enum dem_status s, const char *fmt, ...)
-{
-    va_list ap;
-    va_start(ap, fmt);
-    vsnprintf(err, DEM_ERRLEN, fmt, ap);
-    va_end(ap);
-    return s;
 }
 
 void *dem_alloc_aligned(size_t bytes)

@@ -44,7 +44,7 @@ static int is_unit(const double v[3])
 }
 
 enum dem_status dem_wall_validate(const struct dem_wall *wl, size_t index, size_t n_materials,
-                                  char err[DEM_ERRLEN])
+                                  struct dem_error *err)
 {
     if (wl->kind != DEM_WALL_PLANE && wl->kind != DEM_WALL_CYLINDER && wl->kind != DEM_WALL_BOWL)
         return dem_set_error(err, DEM_ERR_INVALID, "walls[%zu]: unknown kind %d", index,

@@ -110,7 +110,7 @@ void dem_world_free(struct dem_world *w)
 
 const char *dem_world_error(const struct dem_world *w)
 {
-    return w ? w->err : "no world (out of memory)";
+    return w ? dem_error_message(w->err) : "no world (out of memory)";
 }
 
 enum dem_status dem_world_configure(struct dem_world *w, const struct dem_config *cfg)

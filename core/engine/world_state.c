@@ -63,27 +63,25 @@ void dem_world_gravity_segment(const struct dem_world *w, double seg[6])
     seg[5] = gs->target[2];
 }
 
-enum dem_status dem_world_restore_check(const struct dem_world *w, long long n, char *err,
-                                        size_t len)
+enum dem_status dem_world_restore_check(const struct dem_world *w, long long n,
+                                        struct dem_error *err)
 {
-    if (!w->configured || w->started || w->p.n) {
-        snprintf(err, len, "load_state: needs a configured, empty world");
-        return DEM_ERR_STATE;
-    }
-    if (n < 0 || (size_t)n > w->p.cap) {
-        snprintf(err, len, "state holds %lld particles, the world has room for %zu", n, w->p.cap);
-        return DEM_ERR_FORMAT;
-    }
+    if (!w->configured || w->started || w->p.n)
+        return dem_set_error(err, DEM_ERR_STATE, "load_state: needs a configured, empty world");
+    if (n < 0 || (size_t)n > w->p.cap)
+        return dem_set_error(err, DEM_ERR_FORMAT,
+                             "state holds %lld particles, the world has room for %zu", n, w->p.cap);
     return DEM_OK;
 }
 
-enum dem_status dem_world_restore_particles(struct dem_world *w, char *err, size_t len)
+enum dem_status dem_world_restore_particles(struct dem_world *w, struct dem_error *err)
 {
     struct dem_particles *p = &w->p;
     for (size_t i = 0; i < p->n; i++) {
         if (!(p->m[i] > 0) || !(p->x[i][3] > 0) || p->material[i] < 0 ||
             (size_t)p->material[i] >= w->cfg.n_materials) {
-            snprintf(err, len, "state: particle %zu has an invalid mass, radius or material", i);
+            dem_set_error(err, DEM_ERR_FORMAT,
+                          "state: particle %zu has an invalid mass, radius or material", i);
             p->n = 0;
             return DEM_ERR_FORMAT;
         }
@@ -92,7 +90,7 @@ enum dem_status dem_world_restore_particles(struct dem_world *w, char *err, size
     }
     enum dem_status s = dem_world_prepare(w);
     if (s)
-        snprintf(err, len, "%s", w->err);
+        dem_error_copy(err, w->err);
     return s;
 }
 
@@ -107,15 +105,14 @@ enum dem_status dem_world_restore_pairs_alloc(struct dem_world *w, size_t n_pair
 }
 
 enum dem_status dem_world_restore_pairs(struct dem_world *w, const double *rows,
-                                        const int64_t *stamps, char *err, size_t len)
+                                        const int64_t *stamps, struct dem_error *err)
 {
     size_t un = w->p.n;
     for (size_t k = 0; k < w->pairs.n; k++) {
         struct dem_tangent_hist *h = &w->pairs.hist[k];
         if (w->pairs.ij[k][0] >= un || w->pairs.ij[k][1] >= un ||
             w->pairs.ij[k][0] >= w->pairs.ij[k][1]) {
-            snprintf(err, len, "state: neighbour pair %zu is invalid", k);
-            return DEM_ERR_FORMAT;
+            return dem_set_error(err, DEM_ERR_FORMAT, "state: neighbour pair %zu is invalid", k);
         }
         unpack_hist(h, rows + 7 * k, stamps[k]);
     }
@@ -132,14 +129,13 @@ void dem_world_restore_wall_hist(struct dem_world *w, const double *rows, const 
 }
 
 enum dem_status dem_world_restore_clock(struct dem_world *w, uint64_t step, uint64_t n_rebuilds,
-                                        const double seg[6], char *err, size_t len)
+                                        const double seg[6], struct dem_error *err)
 {
     w->step = step;
     w->n_rebuilds = n_rebuilds;
     enum dem_status s = dem_gravity_state_init(&w->grav, &w->cfg.gravity, w->time);
     if (s) {
-        snprintf(err, len, "load_state: out of memory");
-        return s;
+        return dem_set_error(err, s, "load_state: out of memory");
     }
     struct dem_gravity_state *gs = &w->grav;
     gs->seg_t0 = seg[0];
@@ -149,7 +145,7 @@ enum dem_status dem_world_restore_clock(struct dem_world *w, uint64_t step, uint
     return DEM_OK;
 }
 
-enum dem_status dem_world_restore_finish(struct dem_world *w, char *err, size_t len)
+enum dem_status dem_world_restore_finish(struct dem_world *w, struct dem_error *err)
 {
     /* walls at the restored time; gravity is g_now as saved (the next kick uses it) */
     double keep[3];
@@ -160,8 +156,7 @@ enum dem_status dem_world_restore_finish(struct dem_world *w, char *err, size_t 
     /* the contact index (where each particle's pairs are) is derived from the pair list */
     enum dem_status s = dem_pairlist_reindex(w);
     if (s) {
-        snprintf(err, len, "load_state: %s", w->err);
-        return s;
+        return dem_set_error(err, s, "load_state: %s", dem_error_message(w->err));
     }
     w->started = true;
     return DEM_OK;

@@ -15,17 +15,19 @@
 
 #include "sim_internal.h"
 
-enum dem_status dem_bed_rescale(const char *in, const struct dem_scene *s_in, double a_g_in,
-                                const char *out, const struct dem_scene *s_out,
-                                double a_g_out, char *err, size_t errlen)
+enum dem_status dem_bed_rescale(const char *in, const struct dem_scene *s_in,
+                                const struct dem_scene_derived *d_in, const char *out,
+                                const struct dem_scene *s_out,
+                                const struct dem_scene_derived *d_out, struct dem_error *err)
 {
+    const double a_g_in = d_in->a_g, a_g_out = d_out->a_g;
     if (!(a_g_in > 0) || !(a_g_out > 0) || !isfinite(a_g_in) || !isfinite(a_g_out)) {
-        snprintf(err, errlen, "bed rescale: gravities must be finite and > 0, got %g and %g",
-                 a_g_in, a_g_out);
-        return DEM_ERR_INVALID;
+        return dem_error_set(err, DEM_ERR_INVALID,
+                             "bed rescale: gravities must be finite and > 0, got %g and %g", a_g_in,
+                             a_g_out);
     }
     struct dem_world *w = NULL;
-    enum dem_status st = dem_bed_read(in, s_in, a_g_in, &w, err, errlen);
+    enum dem_status st = dem_bed_read(in, s_in, d_in, &w, err);
     if (st)
         return st;
     const double r = sqrt(a_g_out / a_g_in), r2 = a_g_out / a_g_in;
@@ -48,7 +50,7 @@ enum dem_status dem_bed_rescale(const char *in, const struct dem_scene *s_in, do
     w->grav.seg_t0 /= r;
     w->grav.seg_t1 /= r;
     uint64_t seed = s_out->seed;
-    st = dem_bed_write(out, w, s_out, a_g_out, seed, err, errlen);
+    st = dem_bed_write(out, w, s_out, d_out, seed, err);
     dem_world_free(w);
     return st;
 }

@@ -39,6 +39,16 @@ const char *h5io_last_error(char buf[200])
     return buf;
 }
 
+int h5io_append_detail(struct dem_error *e)
+{
+    char buf[200];
+    h5io_last_error(buf);
+    H5Eclear2(H5E_DEFAULT);
+    if (strcmp(buf, "unknown HDF5 error") != 0)
+        dem_error_append(e, e ? e->status : 0, " (HDF5: %s)", buf);
+    return e ? e->status : 0;
+}
+
 hid_t h5io_group(hid_t parent, const char *name)
 {
     return H5Gcreate2(parent, name, H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT);
@@ -379,7 +389,7 @@ static void fmt_size(double bytes, char *buf, size_t n)
         snprintf(buf, n, "%.1f MB", bytes / 1e6);
 }
 
-int h5io_mem_commit(hid_t f, const char *path, char *err, size_t len)
+int h5io_mem_commit(hid_t f, const char *path, struct dem_error *err)
 {
     char e[200];
     /* the flush writes the superblock's end-of-file address into the image */
@@ -387,10 +397,11 @@ int h5io_mem_commit(hid_t f, const char *path, char *err, size_t len)
     void *image = size > 0 ? malloc((size_t)size) : NULL;
     int got = image && H5Fget_file_image(f, image, (size_t)size) == size;
     if (!got)
-        snprintf(err, len, "%s: assembling the file failed: %s", path,
-                 image || size <= 0 ? h5io_last_error(e) : "out of memory");
+        dem_error_set(err, DEM_ERR_IO, "%s: assembling the file failed: %s", path,
+                      image || size <= 0 ? h5io_last_error(e) : "out of memory");
     if (H5Fclose(f) < 0 && got) {
-        snprintf(err, len, "%s: assembling the file failed: %s", path, h5io_last_error(e));
+        dem_error_set(err, DEM_ERR_IO, "%s: assembling the file failed: %s", path,
+                      h5io_last_error(e));
         got = 0;
     }
     if (!got) {
@@ -399,7 +410,7 @@ int h5io_mem_commit(hid_t f, const char *path, char *err, size_t len)
     }
     int fd = open(path, O_WRONLY | O_CREAT | O_TRUNC, 0666);
     if (fd < 0) {
-        snprintf(err, len, "%s: cannot create: %s", path, strerror(errno));
+        dem_error_set(err, DEM_ERR_IO, "%s: cannot create: %s", path, strerror(errno));
         free(image);
         return -1;
     }
@@ -429,14 +440,14 @@ int h5io_mem_commit(hid_t f, const char *path, char *err, size_t len)
     fmt_size((double)size, need, sizeof need);
     fmt_size(free_bytes_of_dir(path), avail, sizeof avail);
     if (bad == ENOSPC || bad == EDQUOT)
-        snprintf(err, len, "%s writing %s (needs ~%s, %s free)",
-                 bad == ENOSPC ? "no space left on device" : "disk quota exceeded", path, need,
-                 avail);
+        dem_error_set(err, DEM_ERR_IO, "%s writing %s (needs ~%s, %s free)",
+                      bad == ENOSPC ? "no space left on device" : "disk quota exceeded", path, need,
+                      avail);
     else if (bad == EFBIG)
-        snprintf(err, len, "file size limit exceeded writing %s (needs ~%s; see ulimit -f)",
-                 path, need);
+        dem_error_set(err, DEM_ERR_IO,
+                      "file size limit exceeded writing %s (needs ~%s; see ulimit -f)", path, need);
     else
-        snprintf(err, len, "writing %s failed: %s", path, strerror(bad));
+        dem_error_set(err, DEM_ERR_IO, "writing %s failed: %s", path, strerror(bad));
     return -1;
 }
 

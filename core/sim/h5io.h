@@ -8,8 +8,14 @@
 
 #include <hdf5.h>
 
+#include "dem_error.h"
+
 void h5io_quiet(void);
 const char *h5io_last_error(char buf[200]);
+/* HDF5's own message for the last failure, appended to e as " (HDF5: ...)" (nothing when HDF5
+ * has none), and HDF5's error stack cleared: the one place HDF5's text joins ours. Returns
+ * e's status. */
+int h5io_append_detail(struct dem_error *e);
 hid_t h5io_group(hid_t parent, const char *name);
 int h5io_write(hid_t parent, const char *name, hid_t type, int rank, const hsize_t *dims,
                const void *data, int compress);
@@ -46,7 +52,7 @@ int h5io_provenance(hid_t file);
  * is removed and err says why, for a full disk as "no space left on device writing PATH (needs
  * ~N MB, M MB free)". f is closed in every case. */
 hid_t h5io_mem_create(void);
-int h5io_mem_commit(hid_t f, const char *path, char *err, size_t len);
+int h5io_mem_commit(hid_t f, const char *path, struct dem_error *err);
 
 /* The folder of a file path into dir: "a/b.h5" -> "a", "/b.h5" -> "/", "b.h5" -> ".". */
 void h5io_dir_of(const char *path, char *dir, size_t n);

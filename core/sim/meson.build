@@ -24,4 +24,4 @@ sim_lib = static_library('regolith_sim', sim_sources, git_revision_h,
   dependencies : [engine_dep, inih_dep, hdf5_dep])
 core_dep = declare_dependency(link_with : [sim_lib, engine_lib],
   include_directories : [include_directories('include'), include_directories('../engine/include')],
-  dependencies : [m_dep, gsl_dep, inih_dep, hdf5_dep, openmp_dep])
+  dependencies : [error_dep, m_dep, gsl_dep, inih_dep, hdf5_dep, openmp_dep])

@@ -189,17 +189,15 @@ static void assign_layers(struct dem_world *w, uint64_t n_layers)
     }
 }
 
-enum dem_status dem_pour(const struct dem_scene *s, double a_g, uint64_t seed,
-                         dem_progress_fn fn, void *ctx, struct dem_world **out, char *err,
-                         size_t errlen)
+enum dem_status dem_pour(const struct dem_scene *s, const struct dem_scene_derived *d,
+                         uint64_t seed, dem_progress_fn fn, void *ctx, struct dem_world **out,
+                         struct dem_error *err)
 {
     *out = NULL;
-    struct dem_scene_derived d;
-    enum dem_status st = dem_scene_derive(s, a_g, &d, err, errlen);
-    if (st)
-        return st;
+    const double a_g = d->a_g;
     struct dem_config cfg;
-    if ((st = dem_scene_config(s, &d, &cfg, err, errlen)))
+    enum dem_status st = dem_scene_derived_check(s, d, err);
+    if (st || (st = dem_scene_config(s, d, &cfg, err)))
         return st;
     /* pour under steady gravity: the scene's vector, or |g| downwards for the other laws */
     if (s->gravity.kind != DEM_SCENE_GRAVITY_VECTOR) {
@@ -216,7 +214,7 @@ enum dem_status dem_pour(const struct dem_scene *s, double a_g, uint64_t seed,
         goto nomem;
     gsl_rng_set(rng, (unsigned long)seed);
     if ((st = dem_world_configure(w, &cfg))) {
-        snprintf(err, errlen, "%s", dem_world_error(w));
+        dem_error_set(err, st, "%s", dem_world_error(w));
         goto fail;
     }
     double hx, hy;
@@ -230,10 +228,11 @@ enum dem_status dem_pour(const struct dem_scene *s, double a_g, uint64_t seed,
     double nd[3] = {ceil(2 * hx / g.cell) + 1, ceil(2 * hy / g.cell) + 1,
                     ceil((s->pour.z_max + g.cell) / g.cell) + 1};
     if (!(nd[0] * nd[1] * nd[2] <= DEM_POUR_MAX_CELLS)) { /* dem_scene_validate refuses it too */
-        snprintf(err, errlen,
-                 "[container] / [pour] z_max: the pour's grid would need %.3g cells of %g cm; at "
-                 "most %d",
-                 nd[0] * nd[1] * nd[2], g.cell, DEM_POUR_MAX_CELLS);
+        dem_error_set(
+            err, DEM_ERR_INVALID,
+            "[container] / [pour] z_max: the pour's grid would need %.3g cells of %g cm; at "
+            "most %d",
+            nd[0] * nd[1] * nd[2], g.cell, DEM_POUR_MAX_CELLS);
         st = DEM_ERR_INVALID;
         goto fail;
     }
@@ -276,11 +275,11 @@ enum dem_status dem_pour(const struct dem_scene *s, double a_g, uint64_t seed,
             ok = inside(s, x, r) && !overlaps(&g, pos, x, r);
         }
         if (!ok) {
-            snprintf(err, errlen,
-                     "[pour]: could not place particle %llu of %llu without overlap between "
-                     "z_min = %g and z_max = %g cm; raise z_max",
-                     (unsigned long long)k + 1, (unsigned long long)s->particles.count,
-                     s->pour.z_min, s->pour.z_max);
+            dem_error_set(err, DEM_ERR_INVALID,
+                          "[pour]: could not place particle %llu of %llu without overlap between "
+                          "z_min = %g and z_max = %g cm; raise z_max",
+                          (unsigned long long)k + 1, (unsigned long long)s->particles.count,
+                          s->pour.z_min, s->pour.z_max);
             st = DEM_ERR_INVALID;
             goto fail;
         }
@@ -327,7 +326,7 @@ enum dem_status dem_pour(const struct dem_scene *s, double a_g, uint64_t seed,
                 .eta = NAN, .intruder_z = s->intruder.count ? v.x[0][2] : NAN, .v_rms = v_rms,
                 .rise_cycle = NAN, .step = dem_world_step_count(w)};
             if (fn(ctx, &pr)) {
-                snprintf(err, errlen, "pour interrupted at t = %.4g s", t);
+                dem_error_set(err, DEM_INTERRUPTED, "pour interrupted at t = %.4g s", t);
                 st = DEM_INTERRUPTED;
                 goto fail;
             }
@@ -335,10 +334,10 @@ enum dem_status dem_pour(const struct dem_scene *s, double a_g, uint64_t seed,
         if (t > t_fall && v_rms < rest)
             break;
         if (t > t_max) {
-            snprintf(err, errlen,
-                     "[pour] max_time: the bed did not come to rest within %.4g s (rms speed "
-                     "%.4g cm/s, rest_speed %.4g cm/s)",
-                     t_max, v_rms, rest);
+            dem_error_set(err, DEM_ERR_UNSTABLE,
+                          "[pour] max_time: the bed did not come to rest within %.4g s (rms speed "
+                          "%.4g cm/s, rest_speed %.4g cm/s)",
+                          t_max, v_rms, rest);
             st = DEM_ERR_UNSTABLE;
             goto fail;
         }
@@ -347,11 +346,11 @@ enum dem_status dem_pour(const struct dem_scene *s, double a_g, uint64_t seed,
     *out = w;
     return DEM_OK;
 nomem:
-    snprintf(err, errlen, "pour: out of memory for %zu particles", n);
+    dem_error_set(err, DEM_ERR_NOMEM, "pour: out of memory for %zu particles", n);
     st = DEM_ERR_NOMEM;
     goto fail;
 world_err:
-    snprintf(err, errlen, "%s", dem_world_error(w));
+    dem_error_set(err, st, "%s", dem_world_error(w));
 fail:
     free(g.head);
     free(g.next);
@@ -365,8 +364,8 @@ fail:
 /* ---------------------------------------------------------------------- bed files ----- */
 
 enum dem_status dem_bed_write(const char *path, const struct dem_world *w,
-                              const struct dem_scene *s, double a_g, uint64_t seed, char *err,
-                              size_t errlen)
+                              const struct dem_scene *s, const struct dem_scene_derived *d,
+                              uint64_t seed, struct dem_error *err)
 {
     h5io_quiet();
     char tmp[4096];
@@ -374,8 +373,7 @@ enum dem_status dem_bed_write(const char *path, const struct dem_world *w,
     hid_t f = h5io_mem_create(); /* written whole by h5io_mem_commit: a full disk is clean */
     char e[200];
     if (f < 0) {
-        snprintf(err, errlen, "%s: cannot create: %s", tmp, h5io_last_error(e));
-        return DEM_ERR_IO;
+        return dem_error_set(err, DEM_ERR_IO, "%s: cannot create: %s", tmp, h5io_last_error(e));
     }
     size_t len = dem_scene_format(s, NULL, 0);
     char *text = malloc(len);
@@ -387,12 +385,12 @@ enum dem_status dem_bed_write(const char *path, const struct dem_world *w,
     double depth, surface;
     dem_bed_depth(w, &depth, &surface);
     hid_t g = h5io_group(f, "state");
-    enum dem_status st = g >= 0 ? dem_world_save_state(w, g, err, errlen) : DEM_ERR_IO;
+    enum dem_status st = g >= 0 ? dem_world_save_state(w, g, err) : DEM_ERR_IO;
     int bad = st != DEM_OK || h5io_write_string(f, "scene", text) ||
               h5io_attr_string(f, "kind", "regolith bed") || h5io_provenance(f) ||
               h5io_attr_string(f, "program_version", REGOLITH_VERSION) ||
               h5io_attr(f, "seed", H5T_NATIVE_UINT64, &seed) ||
-              h5io_attr(f, "a_g", H5T_NATIVE_DOUBLE, &a_g) ||
+              h5io_attr(f, "a_g", H5T_NATIVE_DOUBLE, &d->a_g) ||
               h5io_attr(f, "bed_depth", H5T_NATIVE_DOUBLE, &depth) ||
               h5io_attr(f, "bed_surface", H5T_NATIVE_DOUBLE, &surface);
     free(text);
@@ -400,15 +398,15 @@ enum dem_status dem_bed_write(const char *path, const struct dem_world *w,
         H5Gclose(g);
     if (bad) {
         if (st == DEM_OK)
-            snprintf(err, errlen, "%s: writing failed: %s", tmp, h5io_last_error(e));
+            dem_error_set(err, DEM_ERR_IO, "%s: writing failed: %s", tmp, h5io_last_error(e));
         H5Fclose(f);
         return st ? st : DEM_ERR_IO;
     }
-    if (h5io_mem_commit(f, tmp, err, errlen))
+    if (h5io_mem_commit(f, tmp, err))
         return DEM_ERR_IO;
     if (rename(tmp, path)) {
-        snprintf(err, errlen, "%s: cannot rename the finished bed into place", path);
-        return DEM_ERR_IO;
+        return dem_error_set(err, DEM_ERR_IO, "%s: cannot rename the finished bed into place",
+                             path);
     }
     return DEM_OK;
 }
@@ -416,8 +414,7 @@ enum dem_status dem_bed_write(const char *path, const struct dem_world *w,
 struct cmp_ctx {
     const struct dem_scene *other;
     const char *path;
-    char *err;
-    size_t errlen;
+    struct dem_error *err;
     int mismatch;
 };
 
@@ -448,9 +445,9 @@ static int compare_cb(void *ctx, const struct dem_scene_key *k)
     struct key_value kv = {.section = k->section, .key = k->key};
     dem_scene_each(c->other, find_cb, &kv);
     if (strcmp(kv.value, k->value)) {
-        snprintf(c->err, c->errlen,
-                 "%s: the bed was poured with [%s] %s = %s, the scene has %s; pour a new bed",
-                 c->path, k->section, k->key, kv.value, k->value);
+        dem_error_set(c->err, DEM_ERR_IO,
+                      "%s: the bed was poured with [%s] %s = %s, the scene has %s; pour a new bed",
+                      c->path, k->section, k->key, kv.value, k->value);
         c->mismatch = 1;
         return 1;
     }
@@ -463,14 +460,14 @@ static int cmp_u64(const void *a, const void *b)
     return (x > y) - (x < y);
 }
 
-enum dem_status dem_bed_check_state(const struct dem_world *w, uint64_t n_layers, char *err,
-                                    size_t errlen)
+enum dem_status dem_bed_check_state(const struct dem_world *w, uint64_t n_layers,
+                                    struct dem_error *err)
 {
     struct dem_particles_view v = dem_world_particles(w);
     double t = dem_world_time(w);
     if (!isfinite(t) || t < 0) {
-        snprintf(err, errlen, "state: the clock reads %g s (must be finite and >= 0)", t);
-        return DEM_ERR_FORMAT;
+        return dem_error_set(err, DEM_ERR_FORMAT,
+                             "state: the clock reads %g s (must be finite and >= 0)", t);
     }
     for (size_t i = 0; i < v.n; i++) {
         int ok = isfinite(v.mass[i]) && isfinite(v.x[i][3]);
@@ -478,29 +475,28 @@ enum dem_status dem_bed_check_state(const struct dem_world *w, uint64_t n_layers
             ok &= isfinite(v.x[i][k]) && fabs(v.x[i][k]) <= DEM_MAX_COORD &&
                   isfinite(v.v[i][k]) && isfinite(v.w[i][k]);
         if (!ok) {
-            snprintf(err, errlen,
-                     "state: particle %zu has a non-finite or absurd position (%g, %g, %g cm; at "
-                     "most %g), velocity, spin, mass or radius",
-                     i, v.x[i][0], v.x[i][1], v.x[i][2], DEM_MAX_COORD);
-            return DEM_ERR_FORMAT;
+            return dem_error_set(
+                err, DEM_ERR_FORMAT,
+                "state: particle %zu has a non-finite or absurd position (%g, %g, %g cm; at "
+                "most %g), velocity, spin, mass or radius",
+                i, v.x[i][0], v.x[i][1], v.x[i][2], DEM_MAX_COORD);
         }
         if (v.layer[i] < -1 || (int64_t)v.layer[i] >= (int64_t)n_layers) {
-            snprintf(err, errlen, "state: particle %zu has layer tag %d, out of range [-1, %llu]",
-                     i, (int)v.layer[i], (unsigned long long)n_layers - 1);
-            return DEM_ERR_FORMAT;
+            return dem_error_set(err, DEM_ERR_FORMAT,
+                                 "state: particle %zu has layer tag %d, out of range [-1, %llu]", i,
+                                 (int)v.layer[i], (unsigned long long)n_layers - 1);
         }
     }
     uint64_t *ids = malloc((v.n ? v.n : 1) * sizeof *ids);
     if (!ids) {
-        snprintf(err, errlen, "state: out of memory");
-        return DEM_ERR_NOMEM;
+        return dem_error_set(err, DEM_ERR_NOMEM, "state: out of memory");
     }
     memcpy(ids, v.id, v.n * sizeof *ids);
     qsort(ids, v.n, sizeof *ids, cmp_u64);
     for (size_t i = 1; i < v.n; i++)
         if (ids[i] == ids[i - 1]) {
-            snprintf(err, errlen, "state: particle id %llu is used twice",
-                     (unsigned long long)ids[i]);
+            dem_error_set(err, DEM_ERR_FORMAT, "state: particle id %llu is used twice",
+                          (unsigned long long)ids[i]);
             free(ids);
             return DEM_ERR_FORMAT;
         }
@@ -509,27 +505,27 @@ enum dem_status dem_bed_check_state(const struct dem_world *w, uint64_t n_layers
 }
 
 static enum dem_status bed_read_file(hid_t f, const char *path, const struct dem_scene *s,
-                                     double a_g, struct dem_world **out, char *err,
-                                     size_t errlen);
+                                     const struct dem_scene_derived *d, struct dem_world **out,
+                                     struct dem_error *err);
 
-enum dem_status dem_bed_read(const char *path, const struct dem_scene *s, double a_g,
-                             struct dem_world **out, char *err, size_t errlen)
+enum dem_status dem_bed_read(const char *path, const struct dem_scene *s,
+                             const struct dem_scene_derived *d, struct dem_world **out,
+                             struct dem_error *err)
 {
     *out = NULL;
     h5io_quiet();
     char e[200];
     hid_t f = H5Fopen(path, H5F_ACC_RDONLY, H5P_DEFAULT);
     if (f < 0) {
-        snprintf(err, errlen, "%s: not a readable HDF5 bed file (%s)", path,
-                 h5io_last_error(e));
-        return DEM_ERR_FORMAT;
+        return dem_error_set(err, DEM_ERR_FORMAT, "%s: not a readable HDF5 bed file (%s)", path,
+                             h5io_last_error(e));
     }
-    return bed_read_file(f, path, s, a_g, out, err, errlen);
+    return bed_read_file(f, path, s, d, out, err);
 }
 
 enum dem_status dem_bed_read_image(const void *image, size_t len, const char *name,
-                                   const struct dem_scene *s, double a_g, struct dem_world **out,
-                                   char *err, size_t errlen)
+                                   const struct dem_scene *s, const struct dem_scene_derived *d,
+                                   struct dem_world **out, struct dem_error *err)
 {
     *out = NULL;
     h5io_quiet();
@@ -542,18 +538,18 @@ enum dem_status dem_bed_read_image(const void *image, size_t len, const char *na
     if (fapl >= 0)
         H5Pclose(fapl);
     if (f < 0) {
-        snprintf(err, errlen, "%s: not a readable HDF5 bed file (%s)", name,
-                 h5io_last_error(e));
-        return DEM_ERR_FORMAT;
+        return dem_error_set(err, DEM_ERR_FORMAT, "%s: not a readable HDF5 bed file (%s)", name,
+                             h5io_last_error(e));
     }
-    return bed_read_file(f, name, s, a_g, out, err, errlen);
+    return bed_read_file(f, name, s, d, out, err);
 }
 
 /* dem_bed_read on an open file, which it closes. */
 static enum dem_status bed_read_file(hid_t f, const char *path, const struct dem_scene *s,
-                                     double a_g, struct dem_world **out, char *err,
-                                     size_t errlen)
+                                     const struct dem_scene_derived *d, struct dem_world **out,
+                                     struct dem_error *err)
 {
+    const double a_g = d->a_g;
     enum dem_status st = DEM_ERR_FORMAT;
     struct dem_world *w = NULL;
     char *text = h5io_read_string(f, "scene");
@@ -561,28 +557,29 @@ static enum dem_status bed_read_file(hid_t f, const char *path, const struct dem
     char kind[32] = "";
     if (!text || h5io_read_attr_string(f, "kind", kind, sizeof kind) || strcmp(kind, "regolith bed") ||
         h5io_read_attr(f, "a_g", H5T_NATIVE_DOUBLE, &bed_ag)) {
-        snprintf(err, errlen, "%s: not a regolith bed file (no scene, kind or a_g)", path);
+        dem_error_set(err, DEM_ERR_FORMAT, "%s: not a regolith bed file (no scene, kind or a_g)",
+                      path);
         goto out;
     }
     struct dem_scene bed_scene;
-    char msg[2048];
-    if (dem_scene_load_string(&bed_scene, text, path, msg, sizeof msg)) {
-        snprintf(err, errlen, "%s: the bed's own scene does not load: %.400s", path, msg);
+    struct dem_error msg = {0};
+    if (dem_scene_load_string(&bed_scene, text, path, &msg)) {
+        dem_error_set(err, DEM_ERR_FORMAT, "%s: the bed's own scene does not load: %.400s", path,
+                      msg.message);
         goto out;
     }
-    struct cmp_ctx c = {.other = &bed_scene, .path = path, .err = err, .errlen = errlen};
+    struct cmp_ctx c = {.other = &bed_scene, .path = path, .err = err};
     dem_scene_each(s, compare_cb, &c);
     if (c.mismatch)
         goto out;
     if (fabs(bed_ag / a_g - 1) > 1e-12) {
-        snprintf(err, errlen, "%s: the bed was poured in gravity %g cm s^-2, the scene has %g",
-                 path, bed_ag, a_g);
+        dem_error_set(err, DEM_ERR_FORMAT,
+                      "%s: the bed was poured in gravity %g cm s^-2, the scene has %g", path,
+                      bed_ag, a_g);
         goto out;
     }
-    struct dem_scene_derived d;
     struct dem_config cfg;
-    if ((st = dem_scene_derive(s, a_g, &d, err, errlen)) ||
-        (st = dem_scene_config(s, &d, &cfg, err, errlen)))
+    if ((st = dem_scene_derived_check(s, d, err)) || (st = dem_scene_config(s, d, &cfg, err)))
         goto out;
     if (s->gravity.kind != DEM_SCENE_GRAVITY_VECTOR) {
         /* the state was poured under steady gravity; the run installs its own law */
@@ -593,7 +590,7 @@ static enum dem_status bed_read_file(hid_t f, const char *path, const struct dem
     hid_t g = H5Gopen2(f, "state", H5P_DEFAULT);
     long long n = g >= 0 ? dem_state_particle_count(g) : -1;
     if (n < 0) {
-        snprintf(err, errlen, "%s: no particle state in the bed file", path);
+        dem_error_set(err, DEM_ERR_FORMAT, "%s: no particle state in the bed file", path);
         st = DEM_ERR_FORMAT;
         if (g >= 0)
             H5Gclose(g);
@@ -606,19 +603,14 @@ static enum dem_status bed_read_file(hid_t f, const char *path, const struct dem
         goto out;
     }
     if ((st = dem_world_configure(w, &cfg))) {
-        snprintf(err, errlen, "%s", dem_world_error(w));
+        dem_error_set(err, st, "%s", dem_world_error(w));
         H5Gclose(g);
         goto out;
     }
-    char lerr[512];
-    st = dem_world_load_state(w, g, lerr, sizeof lerr);
+    st = dem_world_load_state(w, g, err);
     H5Gclose(g);
-    if (st) {
-        snprintf(err, errlen, "%s: %s", path, lerr);
-        goto out;
-    }
-    if ((st = dem_bed_check_state(w, bed_scene.pour.n_layers, lerr, sizeof lerr))) {
-        snprintf(err, errlen, "%s: %s", path, lerr);
+    if (st || (st = dem_bed_check_state(w, bed_scene.pour.n_layers, err))) {
+        dem_error_prefix(err, "%s: ", path);
         goto out;
     }
     *out = w;

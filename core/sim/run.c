@@ -188,17 +188,17 @@ static int write_snapshot(struct dem_run *r)
 }
 
 /* Take an observation (and a snapshot when asked). */
-static int record(struct dem_run *r, int snapshot, char *err, size_t len)
+static int record(struct dem_run *r, int snapshot, struct dem_error *err)
 {
     struct dem_observation o;
     observe(r, &o);
     if (push_obs(r, &o)) {
-        snprintf(err, len, "run: out of memory for the time series");
+        dem_error_set(err, DEM_ERR_NOMEM, "run: out of memory for the time series");
         return -1;
     }
     if (snapshot && write_snapshot(r)) {
-        snprintf(err, len, "%s: cannot write the snapshot spool: %s", r->spool_path,
-                 strerror(errno));
+        dem_error_set(err, DEM_ERR_IO, "%s: cannot write the snapshot spool: %s", r->spool_path,
+                      strerror(errno));
         return -1;
     }
     return 0;
@@ -270,7 +270,7 @@ static void set_paths(struct dem_run *r, const char *output, const char *checkpo
     snprintf(r->spool_path, sizeof r->spool_path, "%.4000s.snapshots", output);
 }
 
-static enum dem_status plan(struct dem_run *r, char *err, size_t len)
+static enum dem_status plan(struct dem_run *r, struct dem_error *err)
 {
     double cycles = r->o.cycles > 0 ? r->o.cycles : r->scene.stop.cycles;
     if (r->o.steps > 0) {
@@ -280,9 +280,10 @@ static enum dem_status plan(struct dem_run *r, char *err, size_t len)
     double steps = ceil(cycles * r->d.period / r->d.dt - 1e-9);
     /* a double of 2^63 or more (or not finite) has no uint64 value: refuse it, naming it */
     if (!(steps >= 0 && steps < 9.2e18)) {
-        snprintf(err, len, "%s %.6g would be %.3g steps of %.4g s: more than a run can count",
-                 r->o.cycles > 0 ? "--cycles" : "[stop] cycles =", cycles, steps, r->d.dt);
-        return DEM_ERR_INVALID;
+        return dem_error_set(err, DEM_ERR_INVALID,
+                             "%s %.6g would be %.3g steps of %.4g s: more than a run can count",
+                             r->o.cycles > 0 ? "--cycles" : "[stop] cycles =", cycles, steps,
+                             r->d.dt);
     }
     r->planned = (uint64_t)steps;
     return DEM_OK;
@@ -297,10 +298,9 @@ static struct dem_motion shaking_motion(const struct dem_run *r)
 }
 
 /* The engine configuration of a shaking run: the scene's walls in motion, its gravity law. */
-static enum dem_status run_config(struct dem_run *r, struct dem_config *cfg, char *err,
-                                  size_t len)
+static enum dem_status run_config(struct dem_run *r, struct dem_config *cfg, struct dem_error *err)
 {
-    enum dem_status st = dem_scene_config(&r->scene, &r->d, cfg, err, len);
+    enum dem_status st = dem_scene_config(&r->scene, &r->d, cfg, err);
     if (st)
         return st;
     struct dem_motion m = shaking_motion(r);
@@ -311,7 +311,7 @@ static enum dem_status run_config(struct dem_run *r, struct dem_config *cfg, cha
     return DEM_OK;
 }
 
-static enum dem_status common_init(struct dem_run *r, char *err, size_t len)
+static enum dem_status common_init(struct dem_run *r, struct dem_error *err)
 {
     const struct dem_particles *p = &r->w->p;
     r->n_small = 0;
@@ -319,10 +319,9 @@ static enum dem_status common_init(struct dem_run *r, char *err, size_t len)
         r->n_small += !(p->tags[i] & DEM_TAG_INTRUDER);
     r->scratch = malloc((p->n ? p->n : 1) * sizeof *r->scratch);
     if (!r->scratch) {
-        snprintf(err, len, "run: out of memory");
-        return DEM_ERR_NOMEM;
+        return dem_error_set(err, DEM_ERR_NOMEM, "run: out of memory");
     }
-    enum dem_status st = plan(r, err, len);
+    enum dem_status st = plan(r, err);
     if (st)
         return st;
     r->wall_start = dem_monotonic_seconds();
@@ -333,9 +332,9 @@ static enum dem_status common_init(struct dem_run *r, char *err, size_t len)
     return DEM_OK;
 }
 
-enum dem_status dem_run_create(struct dem_run **out, const struct dem_scene *s, double a_g,
-                               struct dem_world *bed, const struct dem_run_options *o,
-                               char *err, size_t len)
+enum dem_status dem_run_create(struct dem_run **out, const struct dem_scene *s,
+                               const struct dem_scene_derived *d, struct dem_world *bed,
+                               const struct dem_run_options *o, struct dem_error *err)
 {
     *out = NULL;
     struct dem_run *r = calloc(1, sizeof *r);
@@ -347,16 +346,17 @@ enum dem_status dem_run_create(struct dem_run **out, const struct dem_scene *s, 
     r->o = *o;
     r->w = bed;
     set_paths(r, o->output, o->checkpoint);
-    enum dem_status st = dem_scene_derive(s, a_g, &r->d, err, len);
+    r->d = *d;
+    enum dem_status st = dem_scene_derived_check(s, d, err);
     if (st)
         goto fail;
     if (o->bed_file) { /* which bed the run starts from, for its run file */
-        if ((st = dem_bed_record_read(o->bed_file, o->bed_material, &r->bed, err, len)))
+        if ((st = dem_bed_record_read(o->bed_file, o->bed_material, &r->bed, err)))
             goto fail;
         r->have_bed = 1;
     }
     struct dem_config cfg;
-    if ((st = run_config(r, &cfg, err, len)))
+    if ((st = run_config(r, &cfg, err)))
         goto fail;
     /* from the bed: the clock starts at 0 with the container in motion and the scene's law */
     struct dem_motion m = shaking_motion(r);
@@ -368,31 +368,31 @@ enum dem_status dem_run_create(struct dem_run **out, const struct dem_scene *s, 
     bed->cfg.n_threads = cfg.n_threads;
     r->step0 = dem_world_step_count(bed);
     dem_bed_depth(bed, &r->bed_depth, &r->bed_surface);
-    if ((st = common_init(r, err, len)))
+    if ((st = common_init(r, err)))
         goto fail;
     r->spool = fopen(r->spool_path, "w+b");
     if (!r->spool) {
-        snprintf(err, len, "%s: cannot create: %s", r->spool_path, strerror(errno));
+        dem_error_set(err, DEM_ERR_IO, "%s: cannot create: %s", r->spool_path, strerror(errno));
         st = DEM_ERR_IO;
         goto fail;
     }
     init_tests(r);
     r->next_snap_cycle = r->scene.output.snapshot_every;
-    if (record(r, r->scene.output.snapshot_every > 0, err, len)) {
+    if (record(r, r->scene.output.snapshot_every > 0, err)) {
         st = DEM_ERR_IO;
         goto fail;
     }
     *out = r;
     return DEM_OK;
 world_err:
-    snprintf(err, len, "%s", dem_world_error(bed));
+    dem_error_set(err, st, "%s", dem_world_error(bed));
 fail:
     dem_run_free(r);
     return st;
 }
 
 /* A checkpoint that fails to load: name the previous one when it is there and complete. */
-static void prev_note(const char *checkpoint, char *err, size_t len)
+static void prev_note(const char *checkpoint, struct dem_error *err)
 {
     char prev[4200];
     snprintf(prev, sizeof prev, "%s.prev", checkpoint);
@@ -407,10 +407,8 @@ static void prev_note(const char *checkpoint, char *err, size_t len)
     }
     if (!complete)
         return;
-    size_t used = strnlen(err, len);
-    if (used + 1 < len)
-        snprintf(err + used, len - used,
-                 "; the previous checkpoint is still there: regolith run --resume %s", prev);
+    dem_error_append(err, err ? err->status : DEM_ERR_FORMAT,
+                     "; the previous checkpoint is still there: regolith run --resume %s", prev);
 }
 
 /* On resume the run's files are found beside the checkpoint (it may have been copied to
@@ -427,17 +425,17 @@ static void beside(const char *checkpoint, const char *name, char *out, size_t n
 }
 
 enum dem_status dem_run_resume(struct dem_run **out, const char *checkpoint,
-                               const struct dem_run_options *o, char *err, size_t len)
+                               const struct dem_run_options *o, struct dem_error *err)
 {
     *out = NULL;
     h5io_quiet();
     char e[200];
     hid_t f = H5Fopen(checkpoint, H5F_ACC_RDONLY, H5P_DEFAULT);
     if (f < 0) {
-        snprintf(err, len,
-                 "%s: not a readable checkpoint: the file is truncated or corrupt (HDF5: %s)",
-                 checkpoint, h5io_last_error(e));
-        prev_note(checkpoint, err, len);
+        dem_error_set(err, DEM_ERR_FORMAT,
+                      "%s: not a readable checkpoint: the file is truncated or corrupt (HDF5: %s)",
+                      checkpoint, h5io_last_error(e));
+        prev_note(checkpoint, err);
         return DEM_ERR_FORMAT;
     }
     enum dem_status st = DEM_ERR_FORMAT;
@@ -454,13 +452,15 @@ enum dem_status dem_run_resume(struct dem_run **out, const char *checkpoint,
     if (!text || h5io_read_attr(f, "complete", H5T_NATIVE_INT, &complete) || !complete ||
         h5io_read_attr(f, "a_g", H5T_NATIVE_DOUBLE, &a_g) ||
         h5io_read_attr_string(f, "output", output, sizeof output)) {
-        snprintf(err, len, "%s: incomplete checkpoint (no scene, completion mark or output)",
-                 checkpoint);
+        dem_error_set(err, DEM_ERR_FORMAT,
+                      "%s: incomplete checkpoint (no scene, completion mark or output)",
+                      checkpoint);
         goto out;
     }
-    char msg[2048];
-    if (dem_scene_load_string(&r->scene, text, checkpoint, msg, sizeof msg)) {
-        snprintf(err, len, "%s: the checkpoint's scene does not load: %.400s", checkpoint, msg);
+    struct dem_error msg = {0};
+    if (dem_scene_load_string(&r->scene, text, checkpoint, &msg)) {
+        dem_error_set(err, DEM_ERR_FORMAT, "%s: the checkpoint's scene does not load: %.400s",
+                      checkpoint, msg.message);
         goto out;
     }
     r->o = *o;
@@ -468,42 +468,43 @@ enum dem_status dem_run_resume(struct dem_run **out, const char *checkpoint,
     beside(checkpoint, output, here, sizeof here);
     set_paths(r, o->output && o->output[0] ? o->output : here, checkpoint);
     snprintf(r->spool_path, sizeof r->spool_path, "%.4000s.snapshots", here);
-    if ((st = dem_scene_derive(&r->scene, a_g, &r->d, err, len)))
+    if ((st = dem_scene_derive(&r->scene, a_g, &r->d, err)))
         goto out;
     struct dem_config cfg;
-    if ((st = run_config(r, &cfg, err, len)))
+    if ((st = run_config(r, &cfg, err)))
         goto out;
     gs = H5Gopen2(f, "state", H5P_DEFAULT);
     gr = H5Gopen2(f, "run", H5P_DEFAULT);
     long long n = gs >= 0 ? dem_state_particle_count(gs) : -1;
     st = DEM_ERR_FORMAT;
     if (n < 0 || gr < 0) {
-        snprintf(err, len, "%s: the checkpoint has no state or run group", checkpoint);
+        dem_error_set(err, DEM_ERR_FORMAT, "%s: the checkpoint has no state or run group",
+                      checkpoint);
         goto out;
     }
     r->w = dem_world_create((size_t)n);
     if (!r->w || dem_world_configure(r->w, &cfg)) {
-        snprintf(err, len, "%s: %s", checkpoint, dem_world_error(r->w));
+        dem_error_set(err, DEM_ERR_FORMAT, "%s: %s", checkpoint, dem_world_error(r->w));
         goto out;
     }
-    char lerr[512];
-    if ((st = dem_world_load_state(r->w, gs, lerr, sizeof lerr))) {
-        snprintf(err, len, "%s: %s", checkpoint, lerr);
+    if ((st = dem_world_load_state(r->w, gs, err))) {
+        dem_error_prefix(err, "%s: ", checkpoint);
         goto out;
     }
     uint64_t planned = 0, stop_steps = 0;
     st = DEM_ERR_FORMAT;
     if (dem_run_load_record(r, gr, &planned, &stop_steps)) {
-        snprintf(err, len, "%s: the checkpoint's run record is incomplete or fails its checksum",
-                 checkpoint);
+        dem_error_set(err, DEM_ERR_FORMAT,
+                      "%s: the checkpoint's run record is incomplete or fails its checksum",
+                      checkpoint);
         goto out;
     }
     if (!r->have_bed && o->bed_file) { /* a checkpoint from before the record */
-        if ((st = dem_bed_record_read(o->bed_file, o->bed_material, &r->bed, err, len)))
+        if ((st = dem_bed_record_read(o->bed_file, o->bed_material, &r->bed, err)))
             goto out;
         r->have_bed = 1;
     }
-    if ((st = common_init(r, err, len)))
+    if ((st = common_init(r, err)))
         goto out;
     if (!(o->cycles > 0) && !o->steps) {
         /* the stop rule the run was started with: --steps N (absent in older checkpoints) */
@@ -517,9 +518,10 @@ enum dem_status dem_run_resume(struct dem_run **out, const char *checkpoint,
     long want = (long)(r->n_snap * snap_record_size(r));
     if (!r->spool || fseek(r->spool, 0, SEEK_END) || ftell(r->spool) < want ||
         ftruncate(fileno(r->spool), want) || fseek(r->spool, want, SEEK_SET)) {
-        snprintf(err, len, "%s: the snapshot spool is missing or shorter than the checkpoint "
-                 "says (%llu snapshots)",
-                 r->spool_path, (unsigned long long)r->n_snap);
+        dem_error_set(err, DEM_ERR_FORMAT,
+                      "%s: the snapshot spool is missing or shorter than the checkpoint "
+                      "says (%llu snapshots)",
+                      r->spool_path, (unsigned long long)r->n_snap);
         st = DEM_ERR_FORMAT;
         goto out;
     }
@@ -530,7 +532,7 @@ enum dem_status dem_run_resume(struct dem_run **out, const char *checkpoint,
         long last = (long)((r->n_snap - 1) * snap_record_size(r));
         if (fseek(r->spool, last, SEEK_SET) || fread(head, sizeof head, 1, r->spool) != 1 ||
             fseek(r->spool, want, SEEK_SET)) {
-            snprintf(err, len, "%s: cannot read the snapshot spool", r->spool_path);
+            dem_error_set(err, DEM_ERR_FORMAT, "%s: cannot read the snapshot spool", r->spool_path);
             st = DEM_ERR_FORMAT;
             goto out;
         }
@@ -541,7 +543,7 @@ enum dem_status dem_run_resume(struct dem_run **out, const char *checkpoint,
     st = DEM_OK;
 out:
     if (st != DEM_OK)
-        prev_note(checkpoint, err, len);
+        prev_note(checkpoint, err);
     if (gs >= 0)
         H5Gclose(gs);
     if (gr >= 0)
@@ -598,28 +600,26 @@ void dem_run_get_summary(const struct dem_run *r, struct dem_run_summary *s)
     snprintf(s->stopped_by, sizeof s->stopped_by, "%s", r->stopped_by);
 }
 
-/* Append to a message (printf-style), keeping it terminated within len. */
-__attribute__((format(printf, 3, 4))) static void append_note(char *err, size_t len,
+/* Append to the message (printf-style), keeping its status. */
+__attribute__((format(printf, 2, 3))) static void append_note(struct dem_error *err,
                                                               const char *fmt, ...)
 {
-    size_t used = strnlen(err, len);
-    if (used + 1 >= len)
-        return;
     va_list ap;
     va_start(ap, fmt);
-    vsnprintf(err + used, len - used, fmt, ap);
+    dem_error_vappend(err, err->status, fmt, ap);
     va_end(ap);
 }
 
 /* After a failure that stops the run: where it can be resumed from. */
-static void append_resume_hint(const struct dem_run *r, char *err, size_t len)
+static void append_resume_hint(const struct dem_run *r, struct dem_error *err)
 {
     if (r->have_ckpt && access(r->checkpoint, R_OK) == 0)
-        append_note(err, len, "; the run is kept up to cycle %.2f in %s: free some space and "
-                              "continue with regolith run --resume %s",
+        append_note(err,
+                    "; the run is kept up to cycle %.2f in %s: free some space and "
+                    "continue with regolith run --resume %s",
                     r->ckpt_cycle, r->checkpoint, r->checkpoint);
     else
-        append_note(err, len, "; no checkpoint of this run was written yet");
+        append_note(err, "; no checkpoint of this run was written yet");
 }
 
 /* ------------------------------------------------------------------- the run file ----- */
@@ -643,12 +643,11 @@ static int spool_frame(void *ctx, uint64_t k, enum dem_runfile_element which, in
 }
 
 /* The run file (dem_runfile_write) of everything the run has. */
-static enum dem_status write_run_file(struct dem_run *r, char *err, size_t len)
+static enum dem_status write_run_file(struct dem_run *r, struct dem_error *err)
 {
     if (fflush(r->spool)) {
-        snprintf(err, len, "%s: cannot write the snapshot spool: %s", r->spool_path,
-                 strerror(errno));
-        return DEM_ERR_IO;
+        return dem_error_set(err, DEM_ERR_IO, "%s: cannot write the snapshot spool: %s",
+                             r->spool_path, strerror(errno));
     }
     struct dem_run_summary sm;
     dem_run_get_summary(r, &sm);
@@ -656,14 +655,14 @@ static enum dem_status write_run_file(struct dem_run *r, char *err, size_t len)
         .scene = &r->scene, .derived = &r->d, .particles = dem_world_particles(r->w),
         .obs = r->obs, .n_obs = r->n_obs, .n_snapshots = r->n_snap, .frame = spool_frame,
         .frame_ctx = r, .summary = &sm, .bed = r->have_bed ? &r->bed : NULL};
-    return dem_runfile_write(r->output, &c, err, len);
+    return dem_runfile_write(r->output, &c, err);
 }
 
 /* The run file of a finished run; then the run is safe in it, and the spool and checkpoints
  * are no longer needed. */
-static enum dem_status write_output(struct dem_run *r, char *err, size_t len)
+static enum dem_status write_output(struct dem_run *r, struct dem_error *err)
 {
-    enum dem_status st = write_run_file(r, err, len);
+    enum dem_status st = write_run_file(r, err);
     if (st)
         return st;
     remove(r->spool_path);
@@ -686,22 +685,19 @@ static enum dem_status write_output(struct dem_run *r, char *err, size_t len)
  * the spool it needs are kept (resuming it repeats the run up to the error); without a
  * checkpoint the spool goes, the run file holding its snapshots. Returns the engine's status
  * with the message in err. */
-static enum dem_status stop_on_error(struct dem_run *r, enum dem_status st, char *err, size_t len)
+static enum dem_status stop_on_error(struct dem_run *r, enum dem_status st, struct dem_error *err)
 {
-    char msg[DEM_ERRLEN], werr[1024] = "";
-    snprintf(msg, sizeof msg, "%s", dem_world_error(r->w));
-    snprintf(r->stopped_by, sizeof r->stopped_by, DEM_STOPPED_BY_ERROR "%s", msg);
-    snprintf(err, len, "%s", msg);
-    if (record(r, r->scene.output.snapshot_every > 0, werr, sizeof werr) ||
-        write_run_file(r, werr, sizeof werr)) {
-        append_note(err, len, "; the run file could not be written either (%s)", werr);
-        append_resume_hint(r, err, len);
+    struct dem_error werr = {0};
+    snprintf(r->stopped_by, sizeof r->stopped_by, DEM_STOPPED_BY_ERROR "%s", dem_world_error(r->w));
+    dem_error_set(err, st, "%s", dem_world_error(r->w));
+    if (record(r, r->scene.output.snapshot_every > 0, &werr) || write_run_file(r, &werr)) {
+        append_note(err, "; the run file could not be written either (%s)", werr.message);
+        append_resume_hint(r, err);
         return st;
     }
-    append_note(err, len, "; the run up to this error is in %s", r->output);
+    append_note(err, "; the run up to this error is in %s", r->output);
     if (r->have_ckpt && access(r->checkpoint, R_OK) == 0)
-        append_note(err, len, ", its last checkpoint (cycle %.2f) in %s", r->ckpt_cycle,
-                    r->checkpoint);
+        append_note(err, ", its last checkpoint (cycle %.2f) in %s", r->ckpt_cycle, r->checkpoint);
     else
         remove(r->spool_path);
     return st;
@@ -742,8 +738,15 @@ static uint64_t chunk_steps(const struct dem_run *r, uint64_t done, uint64_t K, 
     return n;
 }
 
-enum dem_status dem_run_execute(struct dem_run *r, char *err, size_t len)
+const char *dem_run_error(const struct dem_run *r)
 {
+    return r ? dem_error_message(r->err) : "no run (out of memory)";
+}
+
+enum dem_status dem_run_execute(struct dem_run *r)
+{
+    struct dem_error *err = r->err;
+    dem_error_clear(err);
     uint64_t K = r->d.observe_every;
     uint64_t every = r->o.progress_every ? r->o.progress_every : 2000;
     double ckpt_min = r->o.checkpoint_minutes >= 0 ? r->o.checkpoint_minutes
@@ -762,7 +765,7 @@ enum dem_status dem_run_execute(struct dem_run *r, char *err, size_t len)
         }
         uint64_t n = chunk_steps(r, done, K, every);
         if ((st = dem_world_advance(r->w, n)))
-            return stop_on_error(r, st, err, len);
+            return stop_on_error(r, st, err);
         done += n;
         run_tests(r);
         double cyc = cycle_of(r, shake_time(r));
@@ -771,15 +774,15 @@ enum dem_status dem_run_execute(struct dem_run *r, char *err, size_t len)
             while (r->next_snap_cycle <= cyc + 1e-12)
                 r->next_snap_cycle += snap_every;
         if (done % K == 0 || snap) {
-            if (record(r, snap, err, len)) {
-                append_resume_hint(r, err, len);
+            if (record(r, snap, err)) {
+                append_resume_hint(r, err);
                 return DEM_ERR_IO;
             }
             int due = (ckpt_min > 0 && dem_monotonic_seconds() - r->last_ckpt_wall > 60 * ckpt_min) ||
                       (r->o.checkpoint_steps &&
                        dem_world_step_count(r->w) - r->last_ckpt_step >= r->o.checkpoint_steps);
-            if (due && (st = dem_run_checkpoint(r, err, len))) {
-                append_resume_hint(r, err, len);
+            if (due && (st = dem_run_checkpoint_into(r, err))) {
+                append_resume_hint(r, err);
                 return st;
             }
         }
@@ -798,13 +801,13 @@ enum dem_status dem_run_execute(struct dem_run *r, char *err, size_t len)
             if (r->o.progress(r->o.ctx, &pr)) {
                 /* everything this step does (tests, observation, snapshot) is done: the state
                  * checkpointed here resumes into exactly the uninterrupted run */
-                if ((st = dem_run_checkpoint(r, err, len))) {
-                    append_resume_hint(r, err, len);
+                if ((st = dem_run_checkpoint_into(r, err))) {
+                    append_resume_hint(r, err);
                     return st;
                 }
-                snprintf(err, len, "interrupted at cycle %.2f; resume with --resume %s", cyc,
-                         r->checkpoint);
-                return DEM_INTERRUPTED;
+                return dem_error_set(err, DEM_INTERRUPTED,
+                                     "interrupted at cycle %.2f; resume with --resume %s", cyc,
+                                     r->checkpoint);
             }
         }
     }
@@ -812,22 +815,23 @@ enum dem_status dem_run_execute(struct dem_run *r, char *err, size_t len)
     uint64_t final_step = dem_world_step_count(r->w) - r->step0;
     int need_obs = r->n_obs == 0 || r->obs[r->n_obs - 1].step != final_step;
     int need_snap = snap_every > 0 && r->last_snap_step != final_step;
-    if ((need_obs || need_snap) && record(r, need_snap, err, len))
+    if ((need_obs || need_snap) && record(r, need_snap, err))
         return DEM_ERR_IO;
     r->finished = 1;
     /* The finished state is checkpointed before the run file is written, so that a run file
      * that cannot be written (a full disk) loses nothing: resuming this checkpoint only writes
      * the file. Its failure alone is not fatal (the file may still fit). */
-    char cerr[1024] = "";
-    enum dem_status cst = dem_run_checkpoint(r, cerr, sizeof cerr);
-    st = write_output(r, err, len);
+    struct dem_error cerr = {0};
+    enum dem_status cst = dem_run_checkpoint_into(r, &cerr);
+    st = write_output(r, err);
     if (st && cst == DEM_OK)
-        append_note(err, len, "; the finished run is kept in its checkpoint: free some space "
-                              "and run regolith run --resume %s to write the file",
+        append_note(err,
+                    "; the finished run is kept in its checkpoint: free some space "
+                    "and run regolith run --resume %s to write the file",
                     r->checkpoint);
     else if (st) {
-        append_note(err, len, "; the final checkpoint could not be written either (%s)", cerr);
-        append_resume_hint(r, err, len);
+        append_note(err, "; the final checkpoint could not be written either (%s)", cerr.message);
+        append_resume_hint(r, err);
     }
     return st;
 }

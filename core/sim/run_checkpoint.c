@@ -110,7 +110,13 @@ static void read_bed_record(hid_t gr, struct dem_run *r)
                   !h5io_read_attr_string(gr, "bed_hash", b->hash, sizeof b->hash);
 }
 
-enum dem_status dem_run_checkpoint(struct dem_run *r, char *err, size_t len)
+enum dem_status dem_run_checkpoint(struct dem_run *r)
+{
+    dem_error_clear(r->err);
+    return dem_run_checkpoint_into(r, r->err);
+}
+
+enum dem_status dem_run_checkpoint_into(struct dem_run *r, struct dem_error *err)
 {
     h5io_quiet();
     char tmp[4200], prev[4200], e[200];
@@ -120,15 +126,14 @@ enum dem_status dem_run_checkpoint(struct dem_run *r, char *err, size_t len)
      * cleanly and leaves the previous checkpoint as it was */
     hid_t f = h5io_mem_create();
     if (f < 0) {
-        snprintf(err, len, "%s: cannot create the checkpoint: %s", tmp, h5io_last_error(e));
-        return DEM_ERR_IO;
+        return dem_error_set(err, DEM_ERR_IO, "%s: cannot create the checkpoint: %s", tmp,
+                             h5io_last_error(e));
     }
     size_t tl = dem_scene_format(&r->scene, NULL, 0);
     char *text = malloc(tl);
     if (!text) {
         H5Fclose(f);
-        snprintf(err, len, "checkpoint: out of memory");
-        return DEM_ERR_NOMEM;
+        return dem_error_set(err, DEM_ERR_NOMEM, "checkpoint: out of memory");
     }
     dem_scene_format(&r->scene, text, tl);
     double wall = r->wall_before + dem_monotonic_seconds() - r->wall_start;
@@ -141,7 +146,7 @@ enum dem_status dem_run_checkpoint(struct dem_run *r, char *err, size_t len)
         tests[4 * j + 3] = r->test[j].rise;
     }
     hid_t gs = h5io_group(f, "state"), gr = h5io_group(f, "run");
-    enum dem_status st = gs >= 0 ? dem_world_save_state(r->w, gs, err, len) : DEM_ERR_IO;
+    enum dem_status st = gs >= 0 ? dem_world_save_state(r->w, gs, err) : DEM_ERR_IO;
     int bad = st != DEM_OK || gr < 0 || h5io_write_string(f, "scene", text) ||
               h5io_attr_string(f, "kind", "regolith checkpoint") || h5io_provenance(f) ||
               h5io_attr_string(f, "program_version", REGOLITH_VERSION) ||
@@ -172,32 +177,28 @@ enum dem_status dem_run_checkpoint(struct dem_run *r, char *err, size_t len)
         H5Gclose(gr);
     if (bad) {
         if (st == DEM_OK)
-            snprintf(err, len, "%s: writing the checkpoint failed: %s", tmp,
-                     h5io_last_error(e));
+            dem_error_set(err, DEM_ERR_IO, "%s: writing the checkpoint failed: %s", tmp,
+                          h5io_last_error(e));
         H5Fclose(f);
         return st ? st : DEM_ERR_IO;
     }
-    char werr[1024];
-    if (h5io_mem_commit(f, tmp, werr, sizeof werr)) {
-        snprintf(err, len, "checkpoint: %s", werr);
-        return DEM_ERR_IO;
-    }
+    if (h5io_mem_commit(f, tmp, err))
+        return dem_error_prefix(err, "checkpoint: ");
     /* the previous checkpoint becomes .prev by a hard link, so that a checkpoint is at its
      * name at every moment (the rename below replaces it atomically); where the file system
      * has no hard links, by a rename */
     if (access(r->checkpoint, F_OK) == 0) {
         remove(prev);
         if (link(r->checkpoint, prev) && rename(r->checkpoint, prev)) {
-            snprintf(err, len, "%s: cannot keep the previous checkpoint: %s", prev,
-                     strerror(errno));
+            dem_error_set(err, DEM_ERR_IO, "%s: cannot keep the previous checkpoint: %s", prev,
+                          strerror(errno));
             remove(tmp);
             return DEM_ERR_IO;
         }
     }
     if (rename(tmp, r->checkpoint)) {
-        snprintf(err, len, "%s: cannot rename the checkpoint into place: %s", r->checkpoint,
-                 strerror(errno));
-        return DEM_ERR_IO;
+        return dem_error_set(err, DEM_ERR_IO, "%s: cannot rename the checkpoint into place: %s",
+                             r->checkpoint, strerror(errno));
     }
     fsync_dir_of(r->checkpoint);
     r->last_ckpt_wall = dem_monotonic_seconds();

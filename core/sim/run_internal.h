@@ -22,6 +22,7 @@ struct phase_test {
 };
 
 struct dem_run {
+    struct dem_error err[1]; /* the last error of execute and checkpoint (dem_run_error) */
     struct dem_scene scene;
     struct dem_scene_derived d;
     struct dem_world *w;
@@ -65,6 +66,10 @@ static inline double cycle_of(const struct dem_run *r, double t)
  * surfacing tests, the series and the /bed record (if the checkpoint has one); *planned and
  * *stop_steps are the plan and the --steps stop rule it was started with (0 when absent).
  * Returns 0, or -1 when the record is incomplete or fails its checksum. */
+/* run_checkpoint.c: dem_run_checkpoint with the message into err (the run's own, or the
+ * caller's when a failure must not replace the run's message). */
+enum dem_status dem_run_checkpoint_into(struct dem_run *r, struct dem_error *err);
+
 int dem_run_load_record(struct dem_run *r, int64_t group, uint64_t *planned,
                         uint64_t *stop_steps);
 

@@ -488,24 +488,23 @@ static int hash_file(const char *path, char out[24])
 }
 
 enum dem_status dem_bed_record_read(const char *bed_file, const char *material,
-                                    struct dem_bed_record *rec, char *err, size_t len)
+                                    struct dem_bed_record *rec, struct dem_error *err)
 {
     memset(rec, 0, sizeof *rec);
     h5io_quiet();
     if (strlen(bed_file) >= sizeof rec->file) {
-        snprintf(err, len, "%.200s...: bed file name too long", bed_file);
-        return DEM_ERR_INVALID;
+        return dem_error_set(err, DEM_ERR_INVALID, "%.200s...: bed file name too long", bed_file);
     }
     snprintf(rec->file, sizeof rec->file, "%s", bed_file);
     if (hash_file(bed_file, rec->hash)) {
-        snprintf(err, len, "%s: cannot read the bed file: %s", bed_file, strerror(errno));
-        return DEM_ERR_IO;
+        return dem_error_set(err, DEM_ERR_IO, "%s: cannot read the bed file: %s", bed_file,
+                             strerror(errno));
     }
     char e[200];
     hid_t f = H5Fopen(bed_file, H5F_ACC_RDONLY, H5P_DEFAULT);
     if (f < 0) {
-        snprintf(err, len, "%s: not a readable HDF5 file (%s)", bed_file, h5io_last_error(e));
-        return DEM_ERR_FORMAT;
+        return dem_error_set(err, DEM_ERR_FORMAT, "%s: not a readable HDF5 file (%s)", bed_file,
+                             h5io_last_error(e));
     }
     /* a bed file (dem_bed_write) holds the scene it was poured with and its seed */
     char *text = h5io_read_string(f, "scene");
@@ -513,14 +512,16 @@ enum dem_status dem_bed_record_read(const char *bed_file, const char *material,
     H5Fclose(f);
     enum dem_status st = DEM_OK;
     struct dem_scene bs;
-    char msg[1024];
+    struct dem_error msg = {0};
     if (bad) {
-        snprintf(err, len, "%s: not a regolith bed file (no scene or seed)", bed_file);
+        dem_error_set(err, DEM_ERR_FORMAT, "%s: not a regolith bed file (no scene or seed)",
+                      bed_file);
         st = DEM_ERR_FORMAT;
     } else if (material) {
         snprintf(rec->material, sizeof rec->material, "%s", material);
-    } else if (dem_scene_load_string(&bs, text, bed_file, msg, sizeof msg)) {
-        snprintf(err, len, "%s: the bed's own scene does not load: %.400s", bed_file, msg);
+    } else if (dem_scene_load_string(&bs, text, bed_file, &msg)) {
+        dem_error_set(err, DEM_ERR_FORMAT, "%s: the bed's own scene does not load: %.400s",
+                      bed_file, msg.message);
         st = DEM_ERR_FORMAT;
     } else {
         dem_scene_material_text(&bs, rec->material, sizeof rec->material);
@@ -727,7 +728,7 @@ static int write_sidecar(const char *path, const struct dem_runfile_content *c,
 }
 
 enum dem_status dem_runfile_write(const char *path, const struct dem_runfile_content *c,
-                                  char *err, size_t len)
+                                  struct dem_error *err)
 {
     h5io_quiet();
     char tmp[4200], e[200];
@@ -738,8 +739,8 @@ enum dem_status dem_runfile_write(const char *path, const struct dem_runfile_con
     /* assembled in memory and written whole (h5io_mem_commit): a full disk is a clean error */
     hid_t f = fstep && ftime ? h5io_mem_create() : -1;
     if (f < 0) {
-        snprintf(err, len, "%s: cannot create the run file: %s", tmp,
-                 fstep && ftime ? h5io_last_error(e) : "out of memory");
+        dem_error_set(err, DEM_ERR_IO, "%s: cannot create the run file: %s", tmp,
+                      fstep && ftime ? h5io_last_error(e) : "out of memory");
         free(fstep);
         free(ftime);
         return DEM_ERR_IO;
@@ -756,22 +757,21 @@ enum dem_status dem_runfile_write(const char *path, const struct dem_runfile_con
               write_parameters(f, c->scene, c->derived) || write_summary(f, c->summary) ||
               (c->bed && write_bed(f, c->bed));
     enum dem_status st = DEM_OK;
-    char werr[1024];
     if (bad) {
-        snprintf(err, len, "%s: writing the run file failed: %s", tmp, h5io_last_error(e));
+        dem_error_set(err, DEM_ERR_IO, "%s: writing the run file failed: %s", tmp,
+                      h5io_last_error(e));
         H5Fclose(f);
         st = DEM_ERR_IO;
-    } else if (h5io_mem_commit(f, tmp, werr, sizeof werr)) {
-        snprintf(err, len, "%s", werr);
+    } else if (h5io_mem_commit(f, tmp, err)) {
         st = DEM_ERR_IO;
     } else if (rename(tmp, path)) {
-        snprintf(err, len, "%s: cannot rename the run file into place: %s", path,
-                 strerror(errno));
+        dem_error_set(err, DEM_ERR_IO, "%s: cannot rename the run file into place: %s", path,
+                      strerror(errno));
         remove(tmp);
         st = DEM_ERR_IO;
     } else if (write_sidecar(path, c, fstep, ftime)) {
-        snprintf(err, len, "%s is written, but not its XDMF sidecar for ParaView: %s", path,
-                 strerror(errno));
+        dem_error_set(err, DEM_ERR_IO, "%s is written, but not its XDMF sidecar for ParaView: %s",
+                      path, strerror(errno));
         st = DEM_ERR_IO;
     }
     free(fstep);

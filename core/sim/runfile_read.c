@@ -20,24 +20,19 @@ struct dem_runfile {
     char path[4096];
     hid_t file;
     hid_t elem[DEM_RUNFILE_N_ELEMENTS]; /* open [F][N][3] datasets, -1 until first use */
-    char err[4096 + DEM_ERRLEN + 256];
+    struct dem_error err[1];            /* the last failure (dem_runfile_error) */
 };
 
 /* "PATH: what (HDF5: detail)" into f->err; returns DEM_ERR_FORMAT. */
 __attribute__((format(printf, 2, 3))) static enum dem_status fail(struct dem_runfile *f,
                                                                  const char *fmt, ...)
 {
-    char what[DEM_ERRLEN], e[200];
     va_list ap;
     va_start(ap, fmt);
-    vsnprintf(what, sizeof what, fmt, ap);
+    dem_error_vset(f->err, DEM_ERR_FORMAT, fmt, ap);
     va_end(ap);
-    h5io_last_error(e);
-    int detail = strcmp(e, "unknown HDF5 error") != 0;
-    H5Eclear2(H5E_DEFAULT);
-    snprintf(f->err, sizeof f->err, "%s: %s%s%s%s", f->path, what, detail ? " (HDF5: " : "",
-             detail ? e : "", detail ? ")" : "");
-    return DEM_ERR_FORMAT;
+    dem_error_prefix(f->err, "%s: ", f->path);
+    return h5io_append_detail(f->err);
 }
 
 /* Does an object exist at this absolute path? (H5Lexists needs every parent to exist.) */
@@ -88,19 +83,16 @@ static void *read_1d(struct dem_runfile *f, const char *path, hid_t mem_type, si
     return buf;
 }
 
-enum dem_status dem_runfile_open(struct dem_runfile **out, const char *path, char *err,
-                                 size_t len)
+enum dem_status dem_runfile_open(struct dem_runfile **out, const char *path, struct dem_error *err)
 {
     *out = NULL;
     h5io_quiet();
     if (access(path, R_OK) != 0) {
-        snprintf(err, len, "%s: cannot read: %s", path, strerror(errno));
-        return DEM_ERR_IO;
+        return dem_error_set(err, DEM_ERR_IO, "%s: cannot read: %s", path, strerror(errno));
     }
     struct dem_runfile *f = calloc(1, sizeof *f);
     if (!f) {
-        snprintf(err, len, "%s: out of memory", path);
-        return DEM_ERR_NOMEM;
+        return dem_error_set(err, DEM_ERR_NOMEM, "%s: out of memory", path);
     }
     snprintf(f->path, sizeof f->path, "%s", path);
     for (int e = 0; e < DEM_RUNFILE_N_ELEMENTS; e++)
@@ -108,7 +100,7 @@ enum dem_status dem_runfile_open(struct dem_runfile **out, const char *path, cha
     f->file = H5Fis_hdf5(path) > 0 ? H5Fopen(path, H5F_ACC_RDONLY, H5P_DEFAULT) : -1;
     if (f->file < 0) {
         fail(f, "not an HDF5 file");
-        snprintf(err, len, "%s", f->err);
+        dem_error_copy(err, f->err);
         free(f);
         return DEM_ERR_FORMAT;
     }
@@ -129,7 +121,7 @@ void dem_runfile_close(struct dem_runfile *f)
 
 const char *dem_runfile_error(const struct dem_runfile *f)
 {
-    return f->err;
+    return dem_error_message(f->err);
 }
 
 /* ------------------------------------------------------------ summary, scene ----- */
@@ -192,17 +184,17 @@ char *dem_runfile_scene_text(struct dem_runfile *f)
 }
 
 enum dem_status dem_run_file_read(const char *path, struct dem_run_file_info *info,
-                                  char **scene_text, char *err, size_t len)
+                                  char **scene_text, struct dem_error *err)
 {
     memset(info, 0, sizeof *info);
     if (scene_text)
         *scene_text = NULL;
     struct dem_runfile *f;
-    enum dem_status st = dem_runfile_open(&f, path, err, len);
+    enum dem_status st = dem_runfile_open(&f, path, err);
     if (st)
         return st == DEM_ERR_IO ? DEM_ERR_FORMAT : st;
     if ((st = dem_runfile_info(f, info)))
-        snprintf(err, len, "%s", f->err);
+        dem_error_copy(err, f->err);
     else if (scene_text)
         *scene_text = dem_runfile_scene_text(f);
     dem_runfile_close(f);

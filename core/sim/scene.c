@@ -512,8 +512,7 @@ size_t dem_scene_format(const struct dem_scene *s, char *buf, size_t len)
 struct load_ctx {
     struct dem_scene *s;
     const char *name;
-    char *err;
-    size_t errlen;
+    struct dem_error *err; /* every problem, one line each "FILE:LINE: [section] key: ..." */
     int n_errors;
     int line;
     int key_line[N_KEYS];
@@ -531,13 +530,11 @@ static void add_error(struct load_ctx *c, int line, const char *section, const c
     va_start(ap, fmt);
     vsnprintf(msg, sizeof msg, fmt, ap);
     va_end(ap);
-    size_t used = strlen(c->err);
     char where[64] = "";
     if (line > 0)
         snprintf(where, sizeof where, "%d:", line);
-    if (used + 1 < c->errlen)
-        snprintf(c->err + used, c->errlen - used, "%s:%s [%s]%s%s: %s\n", c->name, where,
-                 section, key ? " " : "", key ? key : "", msg);
+    dem_error_append(c->err, DEM_ERR_INVALID, "%s:%s [%s]%s%s: %s\n", c->name, where, section,
+                     key ? " " : "", key ? key : "", msg);
     c->n_errors++;
 }
 
@@ -638,11 +635,9 @@ static void long_line(struct load_ctx *c, const char *text, size_t n, int num)
         p++;
     if (p < text + n && (*p == '#' || *p == ';'))
         return;
-    size_t used = strlen(c->err);
-    if (used + 1 < c->errlen)
-        snprintf(c->err + used, c->errlen - used,
-                 "%s:%d: the line is %zu characters long; at most %d fit (write it shorter)\n",
-                 c->name, c->line, n - (text[n - 1] == '\n'), num - 2);
+    dem_error_append(c->err, DEM_ERR_INVALID,
+                     "%s:%d: the line is %zu characters long; at most %d fit (write it shorter)\n",
+                     c->name, c->line, n - (text[n - 1] == '\n'), num - 2);
     c->n_errors++;
 }
 
@@ -699,36 +694,35 @@ static enum dem_status finish_load(struct load_ctx *c, int rc)
     return c->n_errors ? DEM_ERR_INVALID : DEM_OK;
 }
 
-static enum dem_status read_scene_file(const char *path, char **out, size_t *n, char *err,
-                                       size_t errlen);
+static enum dem_status read_scene_file(const char *path, char **out, size_t *n,
+                                       struct dem_error *err);
 static int has_content(const char *buf, size_t n);
 
-enum dem_status dem_scene_load(struct dem_scene *s, const char *path, char *err, size_t errlen)
+enum dem_status dem_scene_load(struct dem_scene *s, const char *path, struct dem_error *err)
 {
-    err[0] = 0;
+    dem_error_clear(err);
     dem_scene_defaults(s);
     char *buf = NULL;
     size_t n = 0;
-    enum dem_status st = read_scene_file(path, &buf, &n, err, errlen);
+    enum dem_status st = read_scene_file(path, &buf, &n, err);
     if (st)
         return st;
     if (!has_content(buf, n)) {
         free(buf);
-        snprintf(err, errlen,
-                 "%s: %s: not a scene (see data/scenes/default.ini)\n", path,
-                 n ? "no section or key in it, only blanks and comments" : "the file is empty");
-        return DEM_ERR_INVALID;
+        return dem_error_set(
+            err, DEM_ERR_INVALID, "%s: %s: not a scene (see data/scenes/default.ini)\n", path,
+            n ? "no section or key in it, only blanks and comments" : "the file is empty");
     }
-    st = dem_scene_load_buffer(s, buf, n, path, err, errlen);
+    st = dem_scene_load_buffer(s, buf, n, path, err);
     free(buf);
     return st;
 }
 
 enum dem_status dem_scene_load_string(struct dem_scene *s, const char *text, const char *name,
-                                      char *err, size_t errlen)
+                                      struct dem_error *err)
 {
-    struct load_ctx c = {.s = s, .name = name, .err = err, .errlen = errlen, .text = text};
-    err[0] = 0;
+    struct load_ctx c = {.s = s, .name = name, .err = err, .text = text};
+    dem_error_clear(err);
     dem_scene_defaults(s);
     int rc = ini_parse_stream(reader_string, &c, handler, &c);
     return finish_load(&c, rc);
@@ -738,36 +732,32 @@ enum dem_status dem_scene_load_string(struct dem_scene *s, const char *text, con
 
 /* The whole of a scene file in memory (at most SCENE_MAX_BYTES), so that its bytes can be
  * checked before inih sees them; refuses what is not a regular file's or a pipe's text. */
-static enum dem_status read_scene_file(const char *path, char **out, size_t *n, char *err,
-                                       size_t errlen)
+static enum dem_status read_scene_file(const char *path, char **out, size_t *n,
+                                       struct dem_error *err)
 {
     *out = NULL;
     *n = 0;
     FILE *f = fopen(path, "rb");
     if (!f) {
-        snprintf(err, errlen, "%s: cannot read: %s\n", path, strerror(errno));
-        return DEM_ERR_IO;
+        return dem_error_set(err, DEM_ERR_IO, "%s: cannot read: %s\n", path, strerror(errno));
     }
     char *buf = malloc(SCENE_MAX_BYTES + 1);
     if (!buf) {
         fclose(f);
-        snprintf(err, errlen, "%s: out of memory\n", path);
-        return DEM_ERR_NOMEM;
+        return dem_error_set(err, DEM_ERR_NOMEM, "%s: out of memory\n", path);
     }
     size_t got = fread(buf, 1, SCENE_MAX_BYTES + 1, f);
     int bad = ferror(f), e = errno;
     fclose(f);
     if (bad) {
         free(buf);
-        snprintf(err, errlen, "%s: cannot read: %s\n", path,
-                 e == EISDIR ? "it is a directory, not a scene file" : strerror(e));
-        return DEM_ERR_IO;
+        return dem_error_set(err, DEM_ERR_IO, "%s: cannot read: %s\n", path,
+                             e == EISDIR ? "it is a directory, not a scene file" : strerror(e));
     }
     if (got > SCENE_MAX_BYTES) {
         free(buf);
-        snprintf(err, errlen, "%s: larger than %d bytes: not a scene file\n", path,
-                 SCENE_MAX_BYTES);
-        return DEM_ERR_INVALID;
+        return dem_error_set(err, DEM_ERR_INVALID, "%s: larger than %d bytes: not a scene file\n",
+                             path, SCENE_MAX_BYTES);
     }
     *out = buf;
     *n = got;
@@ -792,35 +782,34 @@ static int has_content(const char *buf, size_t n)
 }
 
 enum dem_status dem_scene_load_buffer(struct dem_scene *s, const char *data, size_t n,
-                                      const char *name, char *err, size_t errlen)
+                                      const char *name, struct dem_error *err)
 {
-    err[0] = 0;
+    dem_error_clear(err);
     dem_scene_defaults(s);
     static const char hdf5_sig[8] = {'\211', 'H', 'D', 'F', '\r', '\n', '\032', '\n'};
     if (n >= 8 && !memcmp(data, hdf5_sig, 8)) {
-        snprintf(err, errlen,
-                 "%s: this is an HDF5 file (a run or bed file), not a scene: give a scene and "
-                 "use --bed BED or --resume RUN\n",
-                 name);
-        return DEM_ERR_INVALID;
+        return dem_error_set(
+            err, DEM_ERR_INVALID,
+            "%s: this is an HDF5 file (a run or bed file), not a scene: give a scene and "
+            "use --bed BED or --resume RUN\n",
+            name);
     }
     const char *nul = memchr(data, 0, n);
     if (nul) {
         int line = 1;
         for (const char *p = data; p < nul; p++)
             line += *p == '\n';
-        snprintf(err, errlen, "%s:%d: a NUL byte (at byte %zu): not a text scene file\n", name,
-                 line, (size_t)(nul - data) + 1);
-        return DEM_ERR_INVALID;
+        return dem_error_set(err, DEM_ERR_INVALID,
+                             "%s:%d: a NUL byte (at byte %zu): not a text scene file\n", name, line,
+                             (size_t)(nul - data) + 1);
     }
     char *text = malloc(n + 1);
     if (!text) {
-        snprintf(err, errlen, "%s: out of memory\n", name);
-        return DEM_ERR_NOMEM;
+        return dem_error_set(err, DEM_ERR_NOMEM, "%s: out of memory\n", name);
     }
     memcpy(text, data, n);
     text[n] = 0;
-    enum dem_status st = dem_scene_load_string(s, text, name, err, errlen);
+    enum dem_status st = dem_scene_load_string(s, text, name, err);
     free(text);
     return st;
 }
@@ -869,9 +858,9 @@ static int parse_schedule(const char *text, struct dem_gravity *g, char *msg, si
         snprintf(msg, len, "no segments (expected 't ramp gx gy gz; ...')");
         return -1;
     }
-    char e[DEM_ERRLEN];
-    if (dem_gravity_validate(g, e)) {
-        snprintf(msg, len, "%.400s", e);
+    struct dem_error e = {0};
+    if (dem_gravity_validate(g, &e)) {
+        snprintf(msg, len, "%.400s", e.message);
         return -1;
     }
     return 0;
@@ -907,14 +896,13 @@ static double small_mass(const struct dem_scene *s)
     return 4.0 / 3.0 * M_PI * r * r * r * s->particles.density;
 }
 
-enum dem_status dem_scene_derive(const struct dem_scene *s, double a_g,
-                                 struct dem_scene_derived *d, char *err, size_t errlen)
+enum dem_status dem_scene_derive(const struct dem_scene *s, double a_g, struct dem_scene_derived *d,
+                                 struct dem_error *err)
 {
     memset(d, 0, sizeof *d);
     if (!(a_g > 0)) {
-        snprintf(err, errlen, "[gravity]: the gravity magnitude must be > 0, got %g cm s^-2\n",
-                 a_g);
-        return DEM_ERR_INVALID;
+        return dem_error_set(err, DEM_ERR_INVALID,
+                             "[gravity]: the gravity magnitude must be > 0, got %g cm s^-2\n", a_g);
     }
     double ds = s->particles.diameter;
     d->a_g = a_g;
@@ -934,17 +922,40 @@ enum dem_status dem_scene_derive(const struct dem_scene *s, double a_g,
           isfinite(d->dt) && d->dt > 0 && isfinite(d->omega) && d->omega > 0 &&
           isfinite(d->period) && d->period > 0 && isfinite(d->amplitude) &&
           d->period / d->dt <= DEM_SCENE_MAX_STEPS_PER_CYCLE)) {
-        snprintf(err, errlen,
-                 "the derived numbers are out of range (k_n = %g g s^-2, k_t = %g g s^-2, "
-                 "dt = %g s, omega = %g rad/s, A = %g cm); see `regolith scene --check`\n",
-                 d->k_n, d->k_t, d->dt, d->omega, d->amplitude);
-        return DEM_ERR_INVALID;
+        return dem_error_set(
+            err, DEM_ERR_INVALID,
+            "the derived numbers are out of range (k_n = %g g s^-2, k_t = %g g s^-2, "
+            "dt = %g s, omega = %g rad/s, A = %g cm); see `regolith scene --check`\n",
+            d->k_n, d->k_t, d->dt, d->omega, d->amplitude);
     }
     d->observe_every = s->output.observe_every;
     if (!d->observe_every) {
         double n = floor(d->period / d->dt / 100);
         d->observe_every = n < 1 ? 1 : (uint64_t)n;
     }
+    return DEM_OK;
+}
+
+enum dem_status dem_scene_derived_check(const struct dem_scene *s,
+                                        const struct dem_scene_derived *d, struct dem_error *err)
+{
+    struct dem_scene_derived own;
+    enum dem_status st = dem_scene_derive(s, d->a_g, &own, err);
+    if (st)
+        return st;
+    const char *field = own.amplitude != d->amplitude           ? "amplitude"
+                        : own.omega != d->omega                 ? "omega"
+                        : own.k_n != d->k_n                     ? "k_n"
+                        : own.k_t != d->k_t                     ? "k_t"
+                        : own.dt != d->dt                       ? "dt"
+                        : own.period != d->period               ? "period"
+                        : own.observe_every != d->observe_every ? "observe_every"
+                                                                : NULL;
+    if (field)
+        return dem_error_set(err, DEM_ERR_INVALID,
+                             "the derived scene does not belong to scene '%s' (%s differs): "
+                             "derive it from the scene with dem_scene_derive",
+                             s->name, field);
     return DEM_OK;
 }
 
@@ -1025,8 +1036,7 @@ static int derived_checks(struct load_ctx *c, double a_g)
         }
     }
     struct dem_scene_derived d;
-    char e[256];
-    enum dem_status st = dem_scene_derive(s, a_g, &d, e, sizeof e);
+    enum dem_status st = dem_scene_derive(s, a_g, &d, NULL);
     (void)st; /* the fields are checked one by one below */
     if (!(isfinite(d.k_n) && d.k_n > 0)) {
         snprintf(m, sizeof m, "k_n = %g g s^-2 (derived): it must be finite and > 0", d.k_n);
@@ -1146,8 +1156,7 @@ static void check_dt(struct load_ctx *c, double a_g)
     const struct dem_scene *s = c->s;
     double ds = s->particles.diameter;
     struct dem_scene_derived d;
-    char e[256];
-    if (derived_checks(c, a_g) || dem_scene_derive(s, a_g, &d, e, sizeof e) != DEM_OK)
+    if (derived_checks(c, a_g) || dem_scene_derive(s, a_g, &d, NULL) != DEM_OK)
         return;
     double m_min = small_mass(s) *
                    pow(fmax(ds - 4 * s->particles.diameter_sigma, 0.5 * ds) / ds, 3);
@@ -1162,11 +1171,10 @@ static void check_dt(struct load_ctx *c, double a_g)
 }
 
 enum dem_status dem_scene_check_numerics(const struct dem_scene *s, double a_g, const char *name,
-                                         char *err, size_t errlen)
+                                         struct dem_error *err)
 {
-    struct load_ctx c = {.s = (struct dem_scene *)s, .name = name, .err = err,
-                         .errlen = errlen};
-    err[0] = 0;
+    struct load_ctx c = {.s = (struct dem_scene *)s, .name = name, .err = err};
+    dem_error_clear(err);
     check_dt(&c, a_g);
     return c.n_errors ? DEM_ERR_INVALID : DEM_OK;
 }
@@ -1258,12 +1266,11 @@ static void cross_checks(struct load_ctx *c)
         check_dt(c, a_g);
 }
 
-enum dem_status dem_scene_validate(const struct dem_scene *s, const char *name, char *err,
-                                   size_t errlen)
+enum dem_status dem_scene_validate(const struct dem_scene *s, const char *name,
+                                   struct dem_error *err)
 {
-    struct load_ctx c = {.s = (struct dem_scene *)s, .name = name, .err = err,
-                         .errlen = errlen};
-    err[0] = 0;
+    struct load_ctx c = {.s = (struct dem_scene *)s, .name = name, .err = err};
+    dem_error_clear(err);
     char msg[512];
     char v[DEM_TEXT_LEN];
     for (size_t i = 0; i < N_KEYS; i++) {
@@ -1280,7 +1287,7 @@ enum dem_status dem_scene_validate(const struct dem_scene *s, const char *name, 
 /* -------------------------------------------------------------- engine config ----- */
 
 enum dem_status dem_scene_config(const struct dem_scene *s, const struct dem_scene_derived *d,
-                                 struct dem_config *cfg, char *err, size_t errlen)
+                                 struct dem_config *cfg, struct dem_error *err)
 {
     dem_config_init(cfg);
     cfg->dt = d->dt;
@@ -1343,8 +1350,7 @@ enum dem_status dem_scene_config(const struct dem_scene *s, const struct dem_sce
     case DEM_SCENE_GRAVITY_SCHEDULE: {
         char msg[DEM_ERRLEN];
         if (parse_schedule(s->gravity.schedule, g, msg, sizeof msg)) {
-            snprintf(err, errlen, "[gravity] schedule: %s\n", msg);
-            return DEM_ERR_INVALID;
+            return dem_error_set(err, DEM_ERR_INVALID, "[gravity] schedule: %s\n", msg);
         }
         break;
     }

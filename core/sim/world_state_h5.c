@@ -17,7 +17,7 @@
             goto fail;                                                                  \
     } while (0)
 
-enum dem_status dem_world_save_state(const struct dem_world *w, hid_t g, char *err, size_t len)
+enum dem_status dem_world_save_state(const struct dem_world *w, hid_t g, struct dem_error *err)
 {
     const struct dem_particles *p = &w->p;
     hsize_t n = p->n, rows[2] = {n, 4}, np = w->pairs.n;
@@ -43,8 +43,7 @@ enum dem_status dem_world_save_state(const struct dem_world *w, hid_t g, char *e
     if (!buf || !stamp) {
         free(buf);
         free(stamp);
-        snprintf(err, len, "checkpoint: out of memory");
-        return DEM_ERR_NOMEM;
+        return dem_error_set(err, DEM_ERR_NOMEM, "checkpoint: out of memory");
     }
     dem_world_pack_pair_hist(w, buf, stamp);
     hsize_t hd[2] = {np, 7};
@@ -85,18 +84,19 @@ fail_free:
     free(stamp);
 fail: {
     char e[200];
-    snprintf(err, len, "writing the world state: %s", h5io_last_error(e));
-    return DEM_ERR_IO;
+    return dem_error_set(err, DEM_ERR_IO, "writing the world state: %s", h5io_last_error(e));
 }
 }
 
-#define R(name, type, count, data)                                                        \
-    do {                                                                                \
-        if (h5io_read(g, name, type, count, data)) {                                     \
-            snprintf(err, len, "state dataset '%s' is missing, of the wrong size or fails " \
-                     "its checksum", name);                                              \
-            goto fail;                                                                  \
-        }                                                                               \
+#define R(name, type, count, data)                                                                 \
+    do {                                                                                           \
+        if (h5io_read(g, name, type, count, data)) {                                               \
+            dem_error_set(err, DEM_ERR_FORMAT,                                                     \
+                          "state dataset '%s' is missing, of the wrong size or fails "             \
+                          "its checksum",                                                          \
+                          name);                                                                   \
+            goto fail;                                                                             \
+        }                                                                                          \
     } while (0)
 
 long long dem_state_particle_count(hid_t g)
@@ -104,21 +104,21 @@ long long dem_state_particle_count(hid_t g)
     return h5io_count(g, "mass");
 }
 
-enum dem_status dem_world_load_state(struct dem_world *w, hid_t g, char *err, size_t len)
+enum dem_status dem_world_load_state(struct dem_world *w, hid_t g, struct dem_error *err)
 {
     struct dem_particles *p = &w->p;
     long long n = h5io_count(g, "mass");
     double *buf = NULL;
     int64_t *stamp = NULL;
-    enum dem_status s = dem_world_restore_check(w, n, err, len);
+    enum dem_status s = dem_world_restore_check(w, n, err);
     if (s)
         return s;
     uint64_t nwalls = 0;
     if (h5io_read_attr(g, "n_walls", H5T_NATIVE_UINT64, &nwalls) ||
         nwalls != w->cfg.n_walls) {
-        snprintf(err, len, "state was saved with %llu walls, the scene has %zu",
-                 (unsigned long long)nwalls, w->cfg.n_walls);
-        return DEM_ERR_FORMAT;
+        return dem_error_set(err, DEM_ERR_FORMAT,
+                             "state was saved with %llu walls, the scene has %zu",
+                             (unsigned long long)nwalls, w->cfg.n_walls);
     }
     p->n = (size_t)n;
     size_t un = (size_t)n;
@@ -133,11 +133,11 @@ enum dem_status dem_world_load_state(struct dem_world *w, hid_t g, char *err, si
     R("tags", H5T_NATIVE_UINT32, un, p->tags);
     R("layer", H5T_NATIVE_INT32, un, p->layer);
     R("material", H5T_NATIVE_INT32, un, p->material);
-    if ((s = dem_world_restore_particles(w, err, len)))
+    if ((s = dem_world_restore_particles(w, err)))
         return s;
     long long np = h5io_count(g, "pair_stamp");
     if (np < 0) {
-        snprintf(err, len, "state dataset 'pair_stamp' is missing");
+        dem_error_set(err, DEM_ERR_FORMAT, "state dataset 'pair_stamp' is missing");
         goto fail_fmt;
     }
     size_t unp = (size_t)np, nh = unp > nwalls * un ? unp : nwalls * un;
@@ -145,7 +145,7 @@ enum dem_status dem_world_load_state(struct dem_world *w, hid_t g, char *err, si
     buf = malloc((nh ? nh : 1) * 7 * sizeof *buf);
     stamp = malloc((nh ? nh : 1) * sizeof *stamp);
     if (s || !buf || !stamp) {
-        snprintf(err, len, "load_state: out of memory");
+        dem_error_set(err, DEM_ERR_NOMEM, "load_state: out of memory");
         free(buf);
         free(stamp);
         return DEM_ERR_NOMEM;
@@ -153,7 +153,7 @@ enum dem_status dem_world_load_state(struct dem_world *w, hid_t g, char *err, si
     R("pairs", H5T_NATIVE_UINT32, 2 * unp, w->pairs.ij);
     R("pair_hist", H5T_NATIVE_DOUBLE, 7 * unp, buf);
     R("pair_stamp", H5T_NATIVE_INT64, unp, stamp);
-    if (dem_world_restore_pairs(w, buf, stamp, err, len))
+    if (dem_world_restore_pairs(w, buf, stamp, err))
         goto fail_fmt;
     R("wall_hist", H5T_NATIVE_DOUBLE, 7 * nwalls * un, buf);
     R("wall_stamp", H5T_NATIVE_INT64, nwalls * un, stamp);
@@ -171,21 +171,22 @@ enum dem_status dem_world_load_state(struct dem_world *w, hid_t g, char *err, si
         h5io_read_attr(g, "max_overlap", H5T_NATIVE_DOUBLE, &w->max_overlap) ||
         h5io_read_attr(g, "elastic_energy", H5T_NATIVE_DOUBLE, &elastic) ||
         h5io_read_attr_n(g, "gravity_segment", H5T_NATIVE_DOUBLE, 6, seg)) {
-        snprintf(err, len, "state: missing clock, step or gravity attributes");
+        dem_error_set(err, DEM_ERR_FORMAT, "state: missing clock, step or gravity attributes");
         goto fail_fmt;
     }
-    if ((s = dem_world_restore_clock(w, step, nreb, seg, err, len)))
+    if ((s = dem_world_restore_clock(w, step, nreb, seg, err)))
         return s;
     struct dem_gravity_state *gs = &w->grav;
     if (gs->rng) {
         size_t rs = gsl_rng_size(gs->rng);
         if (h5io_count(g, "gravity_rng") != (long long)rs) {
-            snprintf(err, len, "state: the gravity random stream is missing or of another kind");
+            dem_error_set(err, DEM_ERR_FORMAT,
+                          "state: the gravity random stream is missing or of another kind");
             goto fail_fmt;
         }
         R("gravity_rng", H5T_NATIVE_UCHAR, rs, gsl_rng_state(gs->rng));
     }
-    return dem_world_restore_finish(w, err, len);
+    return dem_world_restore_finish(w, err);
 fail:
     free(buf);
     free(stamp);

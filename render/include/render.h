@@ -19,6 +19,8 @@
 #include <stddef.h>
 #include <stdint.h>
 
+#include "dem_error.h"
+
 /* ---------------------------------------------------------------- status codes */
 
 #define RENDER_STATUS_LIST(X)                                                           \
@@ -139,10 +141,10 @@ struct render_context;
 
 /* Create a context of width x height pixels (1 ... OSMesa's maximum, 16384 with llvmpipe).
  * font_path: a TrueType/OpenType file for captions; NULL tries the DejaVu Sans paths of Debian.
- * On success *out owns the context; on failure *out = NULL and msg (if not NULL) holds the
- * reason. Returns RENDER_ERR_ARG, RENDER_ERR_NOMEM, RENDER_ERR_GL or RENDER_ERR_FONT. */
+ * On success *out owns the context; on failure *out = NULL and err (dem_error.h; may be NULL)
+ * holds the reason. Returns RENDER_ERR_ARG, RENDER_ERR_NOMEM, RENDER_ERR_GL or RENDER_ERR_FONT. */
 enum render_status render_context_create(size_t width, size_t height, const char *font_path,
-                                         struct render_context **out, char *msg, size_t cap_msg);
+                                         struct render_context **out, struct dem_error *err);
 
 /* Release a context and everything it owns; NULL is a no-op. */
 void render_context_free(struct render_context *ctx);
@@ -182,9 +184,10 @@ struct render_png_meta {
 
 /* Write an 8-bit RGBA (channels = 4) or RGB (channels = 3, alpha dropped) PNG of a top-down RGBA
  * buffer. level: zlib level 0-9 (-1 = 3, fast and compact for frames with flat backgrounds).
- * Returns RENDER_OK, RENDER_ERR_ARG, RENDER_ERR_IO (with errno text) or RENDER_ERR_PNG. */
+ * Returns RENDER_OK, RENDER_ERR_ARG, RENDER_ERR_IO (with errno text) or RENDER_ERR_PNG (with
+ * libpng's message), the detail in err (may be NULL). */
 enum render_status render_png_write(const char *path, const uint8_t *rgba, size_t width,
                                     size_t height, int channels, int level,
-                                    const struct render_png_meta *meta, char *msg, size_t cap_msg);
+                                    const struct render_png_meta *meta, struct dem_error *err);
 
 #endif

@@ -13,13 +13,15 @@
  *
  * Everything a user of the module needs is in this header. Units are CGS (cm, s). Library code
  * never prints and never exits: fallible functions return an enum scaling_status and, when the
- * caller passes a struct scaling_error, a message naming the offending input. The fit functions
- * switch GSL's abort-on-error handler off (gsl_set_error_handler_off(), process-wide) and
+ * caller passes a struct dem_error (dem_error.h), a message naming the offending input. The fit
+ * functions switch GSL's abort-on-error handler off (gsl_set_error_handler_off(), process-wide) and
  * translate GSL's codes into ours. */
 #ifndef REGOLITH_SCALING_H
 #define REGOLITH_SCALING_H
 
 #include <stddef.h>
+
+#include "dem_error.h"
 
 /* ==== Status and errors ======================================================================= */
 
@@ -48,12 +50,9 @@ enum scaling_status { SCALING_STATUS_LIST(SCALING_X_ENUM_) SCALING_STATUS_COUNT 
 /* The fixed text of a status ("ok", "too few points", ...); never NULL. */
 const char *scaling_status_str(enum scaling_status status);
 
-/* Where a fallible function puts its detail. Pass NULL if the detail is not wanted. On success
- * status = SCALING_OK and message = "". */
-struct scaling_error {
-    enum scaling_status status; /* the value the function returned */
-    char message[256];          /* e.g. "sigma[3] must be finite and > 0, got 0" */
-};
+/* A fallible function puts its detail in the caller's struct dem_error (core/error's
+ * dem_error.h; NULL if the detail is not wanted): status is the value it returned, message
+ * e.g. "sigma[3] must be finite and > 0, got 0". On success status = SCALING_OK, message "". */
 
 /* ==== A run's time series (borrowed) ========================================================== */
 
@@ -160,7 +159,7 @@ void scaling_rise_describe(struct scaling_rise *rise);
  * SCALING_ERR_SAMPLING. */
 enum scaling_status scaling_rise_measure(const struct scaling_series *series,
                                          const struct scaling_rise_options *options,
-                                         struct scaling_rise *rise, struct scaling_error *err);
+                                         struct scaling_rise *rise, struct dem_error *err);
 
 /* The stroboscopic samples themselves (for plots): cycles k = first_cycle ... last sampled, at
  * most cap of them, into cycle_out[i], intruder_z_out[i], median_small_z_out[i] (each of
@@ -170,7 +169,7 @@ enum scaling_status scaling_series_strobe(const struct scaling_series *series,
                                           const struct scaling_rise_options *options, size_t cap,
                                           double *cycle_out, double *intruder_z_out,
                                           double *median_small_z_out, size_t *n_out,
-                                          struct scaling_error *err);
+                                          struct dem_error *err);
 
 /* ==== Comparing two runs ====================================================================== */
 
@@ -197,7 +196,7 @@ struct scaling_comparison {
 enum scaling_status scaling_series_compare(const struct scaling_series *a,
                                            const struct scaling_series *b, double max_gap,
                                            struct scaling_comparison *comparison,
-                                           struct scaling_error *err);
+                                           struct dem_error *err);
 
 /* The default largest sample gap [cycles] of the stroboscopic reader and of the comparisons:
  * a series written at least 4 times a cycle is read without averaging over an oscillation. */
@@ -285,13 +284,13 @@ struct scaling_convection {
 enum scaling_status scaling_convection_measure(const struct scaling_snapshots *snapshots,
                                                const struct scaling_convection_options *options,
                                                struct scaling_convection *convection,
-                                               double *mixing, struct scaling_error *err);
+                                               double *mixing, struct dem_error *err);
 
 /* The mixing index M = 1 − |Spearman ρ(layer, z)| of n spheres (midranks for ties): 0 when
  * height order is layer order (stratified), → 1 when height tells nothing of the initial layer
  * (mixed). SCALING_ERR_DEGENERATE if every z or every layer is equal. */
-enum scaling_status scaling_mixing_index(const double *z, const int *layer, size_t n,
-                                         double *index, struct scaling_error *err);
+enum scaling_status scaling_mixing_index(const double *z, const int *layer, size_t n, double *index,
+                                         struct dem_error *err);
 
 /* PNG (PLplot pngcairo, 1000 x 750 when width = height = 0): left, the mean vertical
  * displacement per cycle against radius (bins with ±se bars, the wall and axis bands shaded);
@@ -299,7 +298,7 @@ enum scaling_status scaling_mixing_index(const double *z, const int *layer, size
 enum scaling_status scaling_plot_convection(const char *path, int width, int height,
                                             const struct scaling_convection *convection,
                                             const double *cycle, const double *mixing, size_t n,
-                                            const char *title, struct scaling_error *err);
+                                            const char *title, struct dem_error *err);
 
 /* ==== Statistics over seeds =================================================================== */
 
@@ -318,7 +317,7 @@ struct scaling_stats {
 /* Statistics of x[0..n-1]; n >= 2 and every value finite, else SCALING_ERR_TOO_FEW or
  * SCALING_ERR_INVALID. */
 enum scaling_status scaling_stats_compute(const double *x, size_t n, struct scaling_stats *stats,
-                                          struct scaling_error *err);
+                                          struct dem_error *err);
 
 /* An ensemble of runs that differ only in their seed. How runs that did not surface enter:
  * they are counted (n_no, n_undecided) and kept out of rise_cycle, rise_time and rise_speed,
@@ -346,7 +345,7 @@ struct scaling_ensemble {
  * carry NaN where undefined (see struct scaling_stats). */
 enum scaling_status scaling_ensemble_compute(const struct scaling_rise *runs, size_t n_runs,
                                              struct scaling_ensemble *ensemble,
-                                             struct scaling_error *err);
+                                             struct dem_error *err);
 
 /* ==== Fits ==================================================================================== */
 
@@ -374,8 +373,7 @@ void scaling_line_eval(const struct scaling_line *line, double x, double *y, dou
  * NULL for an unweighted fit. Refuses NULL x or y, fewer than 3 points, non-finite values,
  * all-equal x, and bad sigma, with SCALING_ERR_NULL, _TOO_FEW, _INVALID, _DEGENERATE, _WEIGHT. */
 enum scaling_status scaling_fit_line(const double *x, const double *y, const double *sigma,
-                                     size_t n, struct scaling_line *line,
-                                     struct scaling_error *err);
+                                     size_t n, struct scaling_line *line, struct dem_error *err);
 
 /* The critical oscillation speed: the zero crossing x0 = -c0/c1 of the line of rise speed against
  * ṽ_osc, with se from the delta method including the c0–c1 covariance. weak_slope flags
@@ -394,8 +392,7 @@ struct scaling_crossing {
  * crossing with SCALING_ERR_NO_CROSSING. */
 enum scaling_status scaling_fit_crossing(const double *v_osc, const double *speed,
                                          const double *sigma, size_t n,
-                                         struct scaling_crossing *crossing,
-                                         struct scaling_error *err);
+                                         struct scaling_crossing *crossing, struct dem_error *err);
 
 /* A fitted power law v = prefactor · (a/a_ref)^beta. */
 struct scaling_power_law {
@@ -417,7 +414,7 @@ struct scaling_power_law {
  * and any a or v <= 0 with SCALING_ERR_DOMAIN. */
 enum scaling_status scaling_fit_power_law(const double *a, const double *v, const double *sigma,
                                           size_t n, double a_ref, struct scaling_power_law *law,
-                                          struct scaling_error *err);
+                                          struct dem_error *err);
 
 /* A rise-speed law v = C a_g^β fitted as scaling_fit_power_law does, read at a_ref = the
  * geometric mean of the a_g (where ln k and β are uncorrelated), with C = k / a_ref^β and the
@@ -432,7 +429,7 @@ struct scaling_rise_law {
  * scaling_fit_power_law, or NULL). Returns as scaling_fit_power_law. */
 enum scaling_status scaling_fit_rise_law(const double *a_g, const double *v, const double *sigma,
                                          size_t n, struct scaling_rise_law *out,
-                                         struct scaling_error *err);
+                                         struct dem_error *err);
 
 /* ==== One point of a scaling check ============================================================ */
 
@@ -465,7 +462,7 @@ struct scaling_point {
  * SCALING_OK, SCALING_ERR_NULL or SCALING_ERR_INVALID (n_measured > n_runs). */
 enum scaling_status scaling_point_compute(const struct scaling_rise *rises, size_t n_measured,
                                           size_t n_runs, struct scaling_point *point,
-                                          struct scaling_error *err);
+                                          struct dem_error *err);
 
 /* ==== Dimensionless groups ==================================================================== */
 
@@ -482,14 +479,13 @@ struct scaling_groups {
 /* Groups from A [cm], ω [rad/s], a_g [cm/s²], d_s [cm]; each must be finite and > 0
  * (SCALING_ERR_INVALID names the first that is not). */
 enum scaling_status scaling_groups_compute(double amplitude, double omega, double a_g, double d_s,
-                                           struct scaling_groups *groups,
-                                           struct scaling_error *err);
+                                           struct scaling_groups *groups, struct dem_error *err);
 
 /* The inverse: the shaking that gives (Ã, ω̃) in gravity a_g with diameter d_s:
  * A = Ã d_s [cm], ω = ω̃ sqrt(a_g/d_s) [rad/s]. All inputs finite and > 0. */
 enum scaling_status scaling_shaking_from_groups(double amplitude_t, double omega_t, double a_g,
                                                 double d_s, double *amplitude, double *omega,
-                                                struct scaling_error *err);
+                                                struct dem_error *err);
 
 /* ==== Plots (PNG through PLplot's pngcairo driver) ============================================ */
 
@@ -519,7 +515,7 @@ struct scaling_plot_curve {
 /* Intruder height [cm] against cycle for n_curves >= 1 runs, one colour each. */
 enum scaling_status scaling_plot_heights(const char *path, int width, int height,
                                          const struct scaling_plot_curve *curves, size_t n_curves,
-                                         struct scaling_error *err);
+                                         struct dem_error *err);
 
 /* Rise speed [cm/s] against a_g [cm/s²] on log axes, points with ±sigma bars (sigma may be NULL),
  * the fitted law (law may be NULL) and the lines v ∝ a_g^(1/2) and v ∝ a_g, both through the
@@ -528,7 +524,7 @@ enum scaling_status scaling_plot_speed_gravity(const char *path, int width, int 
                                                const double *a_g, const double *speed,
                                                const double *sigma, size_t n,
                                                const struct scaling_power_law *law,
-                                               struct scaling_error *err);
+                                               struct dem_error *err);
 
 /* Rise speed [cm/s] against ṽ_osc, points with ±sigma bars (sigma may be NULL), the fitted line
  * and ṽ_c with its ±1 se band (crossing may be NULL for points only). */
@@ -536,6 +532,6 @@ enum scaling_status scaling_plot_speed_vosc(const char *path, int width, int hei
                                             const double *v_osc, const double *speed,
                                             const double *sigma, size_t n,
                                             const struct scaling_crossing *crossing,
-                                            struct scaling_error *err);
+                                            struct dem_error *err);
 
 #endif

@@ -18,11 +18,14 @@
  * Units: CGS throughout (cm, g, s, erg); every field says its unit. Bodies and disruption-threshold
  * sets are data (data/bodies.csv, data/disruption_thresholds.csv); nothing here is hard-coded.
  * Errors: fallible functions return enum seismic_status and write the detail into the caller's
- * struct seismic_err (which may be NULL). Nothing here prints or exits. Depends only on libm. */
+ * struct dem_error (dem_error.h; may be NULL). Nothing here prints or exits. Depends only on libm
+ * and core/error. */
 #ifndef SEISMIC_H
 #define SEISMIC_H
 
 #include <stddef.h>
+
+#include "dem_error.h"
 
 /* ------------------------------------------------------------------------------------------ */
 /* Status codes and error detail                                                              */
@@ -46,13 +49,13 @@ enum seismic_status {
 /* A short fixed text for a status code (never NULL). */
 const char *seismic_status_str(enum seismic_status status);
 
+/* Room for a message fragment (a list of known names, a detail) inside a struct dem_error's
+ * message (DEM_ERROR_LEN). */
 #define SEISMIC_ERR_LEN 1024
 
 /* The detail of the last failure, e.g. "data/bodies.csv:4: column 8 (mass_g): expected a number,
- * got '3.5e1x'". Owned by the caller; a function that succeeds leaves it untouched. */
-struct seismic_err {
-    char msg[SEISMIC_ERR_LEN];
-};
+ * got '3.5e1x'", goes into the caller's struct dem_error (core/error's dem_error.h; may be
+ * NULL); a function that succeeds leaves it untouched. */
 
 /* ------------------------------------------------------------------------------------------ */
 /* Physical constant                                                                          */
@@ -73,7 +76,7 @@ enum seismic_radius_rule {
 /* "mean_semiaxes", "volume_equivalent", "given". */
 const char *seismic_radius_rule_name(enum seismic_radius_rule rule);
 enum seismic_status seismic_radius_rule_parse(const char *text, enum seismic_radius_rule *rule,
-                                              struct seismic_err *err);
+                                              struct dem_error *err);
 
 #define SEISMIC_KEY_LEN 32
 #define SEISMIC_NAME_LEN 64
@@ -107,17 +110,16 @@ struct seismic_bodies {
  * Every row is validated; the first problem is reported as "FILE:LINE: column N (NAME): ...".
  * Returns SEISMIC_ERR_IO, SEISMIC_ERR_PARSE or SEISMIC_ERR_INVALID on failure (table unchanged). */
 enum seismic_status seismic_bodies_load(struct seismic_bodies *table, const char *path,
-                                        struct seismic_err *err);
+                                        struct dem_error *err);
 
 /* Append one body (validated with seismic_body_validate). A key already present is an error. */
 enum seismic_status seismic_bodies_add(struct seismic_bodies *table,
-                                       const struct seismic_body *body, struct seismic_err *err);
+                                       const struct seismic_body *body, struct dem_error *err);
 
 /* Find a body by key or display name (case-insensitive). On failure the message lists the known
  * keys. The returned pointer is borrowed: it is invalidated by the next add/load/free. */
 enum seismic_status seismic_bodies_find(const struct seismic_bodies *table, const char *name,
-                                        const struct seismic_body **body,
-                                        struct seismic_err *err);
+                                        const struct seismic_body **body, struct dem_error *err);
 
 /* Release the table's array (a zeroed or freed table is a no-op). */
 void seismic_bodies_free(struct seismic_bodies *table);
@@ -127,11 +129,10 @@ void seismic_bodies_free(struct seismic_bodies *table);
  * density is derived from the other and the volume (ellipsoid π abc/6, or sphere). Example:
  * "name=Dimorphos,a_m=177,b_m=174,c_m=116,density_g_cm3=2.4". */
 enum seismic_status seismic_body_parse(const char *spec, struct seismic_body *body,
-                                       struct seismic_err *err);
+                                       struct dem_error *err);
 
 /* Check a body's fields (finite, positive, rule consistent with axes/radius). */
-enum seismic_status seismic_body_validate(const struct seismic_body *body,
-                                          struct seismic_err *err);
+enum seismic_status seismic_body_validate(const struct seismic_body *body, struct dem_error *err);
 
 /* Derived quantities of a valid body (results undefined for an invalid one). */
 double seismic_body_radius(const struct seismic_body *body);         /* [cm], per body->rule */
@@ -180,7 +181,7 @@ struct seismic_threshold_sets {
  * stands_in_for,source,note). A row's four constants are all given or all empty; empty is allowed
  * only with status UNCONFIRMED. Errors name file, line and column. */
 enum seismic_status seismic_threshold_sets_load(struct seismic_threshold_sets *table,
-                                                const char *path, struct seismic_err *err);
+                                                const char *path, struct dem_error *err);
 
 /* Find a usable set by name (case-insensitive). A set without constants gives
  * SEISMIC_ERR_NO_CONSTANTS naming its status and the usable sets; an unknown name lists them.
@@ -189,7 +190,7 @@ enum seismic_status seismic_threshold_sets_load(struct seismic_threshold_sets *t
 enum seismic_status seismic_threshold_sets_find(const struct seismic_threshold_sets *table,
                                                 const char *name,
                                                 const struct seismic_threshold_set **set,
-                                                struct seismic_err *err);
+                                                struct dem_error *err);
 
 /* Find any set by name, usable or not (NULL when absent). */
 const struct seismic_threshold_set *
@@ -205,12 +206,12 @@ int seismic_threshold_set_usable(const struct seismic_threshold_set *set);
 
 /* Q*_D [erg g⁻¹] of a target of radius R [cm] and density rho [g cm⁻³] for one row. */
 enum seismic_status seismic_qstar(const struct seismic_threshold *row, double radius, double rho,
-                                  double *qstar, struct seismic_err *err);
+                                  double *qstar, struct dem_error *err);
 
 /* The radius [cm] where Q*_D is smallest (dQ/dR = 0, strength-gravity transition):
  * R* = (-α Q0 / (β B ρ))^(1/(β-α)); requires α < 0 < β. */
 enum seismic_status seismic_qstar_min_radius(const struct seismic_threshold *row, double rho,
-                                             double *radius, struct seismic_err *err);
+                                             double *radius, struct dem_error *err);
 
 /* ------------------------------------------------------------------------------------------ */
 /* Impact energies and seismic speeds (M14 eqs. 4-7)                                          */
@@ -219,49 +220,48 @@ enum seismic_status seismic_qstar_min_radius(const struct seismic_threshold *row
 /* E_i = (2π/3) ρ_p R_p³ v_p² [erg] for a projectile of density rho_p [g cm⁻³], radius r_p [cm]
  * and speed v_p [cm s⁻¹]. */
 enum seismic_status seismic_impact_energy(double rho_p, double r_p, double v_p, double *energy,
-                                          struct seismic_err *err);
+                                          struct dem_error *err);
 
 /* E_s = η E_i [erg], with seismic efficiency eta in (0, 1]. */
 enum seismic_status seismic_seismic_energy(double eta, double impact_energy, double *energy,
-                                           struct seismic_err *err);
+                                           struct dem_error *err);
 
 /* Q_s = ½ (ρ_p/ρ_t)(R_p/R_t)³ v_p² [erg g⁻¹]: impact energy per unit target mass. */
 enum seismic_status seismic_specific_energy(double rho_p, double r_p, double v_p, double rho_t,
-                                            double r_t, double *q, struct seismic_err *err);
+                                            double r_t, double *q, struct dem_error *err);
 
 /* v_s = sqrt(2 η Q) [cm s⁻¹] for a specific energy Q [erg g⁻¹] >= 0 and eta in (0, 1]. */
-enum seismic_status seismic_speed_from_q(double eta, double q, double *v_s,
-                                         struct seismic_err *err);
+enum seismic_status seismic_speed_from_q(double eta, double q, double *v_s, struct dem_error *err);
 
 /* v_s = sqrt(η (ρ_p/ρ_t)(R_p/R_t)³) v_p [cm s⁻¹] from a projectile (same as via Q_s). */
-enum seismic_status seismic_speed_from_projectile(double eta, double rho_p, double r_p,
-                                                  double v_p, double rho_t, double r_t,
-                                                  double *v_s, struct seismic_err *err);
+enum seismic_status seismic_speed_from_projectile(double eta, double rho_p, double r_p, double v_p,
+                                                  double rho_t, double r_t, double *v_s,
+                                                  struct dem_error *err);
 
 /* ------------------------------------------------------------------------------------------ */
 /* Brazil-nut conditions (M14 eqs. 2-3)                                                       */
 /* ------------------------------------------------------------------------------------------ */
 
 /* sqrt(d_s a_g) [cm s⁻¹]: grain-size condition (ṽ_osc = 1) for grain diameter d_s [cm]. */
-enum seismic_status seismic_vc_grain(double d_s, double a_g, double *v, struct seismic_err *err);
+enum seismic_status seismic_vc_grain(double d_s, double a_g, double *v, struct dem_error *err);
 
 /* sqrt(A a_g) [cm s⁻¹]: amplitude condition (Γ̃ = 1) for oscillation amplitude A [cm]. */
 enum seismic_status seismic_vc_amplitude(double amplitude, double a_g, double *v,
-                                         struct seismic_err *err);
+                                         struct dem_error *err);
 
 /* Tancredi et al. 2012's floor-speed threshold for size segregation, v = 1.12 a_g^0.42 in SI
  * units (m/s with a_g in m/s²; physics.md §8), returned in [cm s⁻¹] for a_g in [cm s⁻²]. M14
  * §3.5 sets it against sqrt(d_s a_g). */
-enum seismic_status seismic_vc_tancredi(double a_g, double *v, struct seismic_err *err);
+enum seismic_status seismic_vc_tancredi(double a_g, double *v, struct dem_error *err);
 
 /* sqrt(2 G M / R) [cm s⁻¹] for mass [g] and radius [cm]. */
 enum seismic_status seismic_escape_speed(double mass, double radius, double *v,
-                                         struct seismic_err *err);
+                                         struct dem_error *err);
 
 /* The largest amplitude [cm] at which a shaking speed v [cm s⁻¹] still meets the amplitude
  * condition, v²/a_g. With v = v_esc this is A_max, the largest amplitude below escape. */
 enum seismic_status seismic_amplitude_max(double v, double a_g, double *amplitude,
-                                          struct seismic_err *err);
+                                          struct dem_error *err);
 
 /* ------------------------------------------------------------------------------------------ */
 /* Rise-time estimates                                                                        */
@@ -286,12 +286,12 @@ struct seismic_rise_law {
 
 /* The rise speed [cm s⁻¹] for gravity a_g [cm s⁻²] and oscillation speed v_osc [cm s⁻¹]
  * (v_osc is used only by SEISMIC_RISE_FRACTION). */
-enum seismic_status seismic_rise_speed(const struct seismic_rise_law *law, double a_g,
-                                       double v_osc, double *speed, struct seismic_err *err);
+enum seismic_status seismic_rise_speed(const struct seismic_rise_law *law, double a_g, double v_osc,
+                                       double *speed, struct dem_error *err);
 
 /* depth / speed [s] for depth [cm] > 0 and speed [cm s⁻¹] > 0. */
 enum seismic_status seismic_rise_time(double depth, double speed, double *time,
-                                      struct seismic_err *err);
+                                      struct dem_error *err);
 
 /* M14's rise-time estimates as data (data/rise_estimates.csv: body,depth_cm,rise_speed_cm_s,
  * quoted_value,quoted_unit,source). quoted_* is M14's rounded figure (unit s, min or h). */
@@ -311,7 +311,7 @@ struct seismic_rise_cases {
 };
 
 enum seismic_status seismic_rise_cases_load(struct seismic_rise_cases *table, const char *path,
-                                            struct seismic_err *err);
+                                            struct dem_error *err);
 void seismic_rise_cases_free(struct seismic_rise_cases *table);
 
 /* ------------------------------------------------------------------------------------------ */
@@ -390,8 +390,7 @@ enum seismic_status seismic_report_compute(const struct seismic_body *body,
                                            const struct seismic_threshold_sets *sets,
                                            const struct seismic_rise_cases *cases,
                                            const struct seismic_report_options *opt,
-                                           struct seismic_report *report,
-                                           struct seismic_err *err);
+                                           struct seismic_report *report, struct dem_error *err);
 
 /* The shallowest depth [cm] of a report's rise-time range: 1 m. */
 #define SEISMIC_RISE_DEPTH_MIN 100.0

@@ -83,26 +83,28 @@ static int copy(const char *from, const char *to)
 
 int main(void)
 {
-    char err[4096];
+    struct dem_error err = {0};
     struct dem_scene s;
-    CHECK(dem_scene_load_string(&s, scene_text, "bedtest.ini", err, sizeof err) == DEM_OK);
-    printf("%s", err);
+    CHECK(dem_scene_load_string(&s, scene_text, "bedtest.ini", &err) == DEM_OK);
+    printf("%s", err.message);
     double a_g = dem_scene_gravity_magnitude(&s);
+    struct dem_scene_derived dg;
+    CHECK(dem_scene_derive(&s, a_g, &dg, NULL) == DEM_OK);
     struct dem_world *w = NULL;
-    CHECK(dem_pour(&s, a_g, s.seed, NULL, NULL, &w, err, sizeof err) == DEM_OK);
+    CHECK(dem_pour(&s, &dg, s.seed, NULL, NULL, &w, &err) == DEM_OK);
     if (!w) {
-        printf("pour: %s\n", err);
+        printf("pour: %s\n", err.message);
         return test_exit();
     }
     char dir[] = "/tmp/regolith-bedtest-XXXXXX", bed[512], bad[512];
     CHECK(mkdtemp(dir) != NULL);
     snprintf(bed, sizeof bed, "%s/bed.h5", dir);
     snprintf(bad, sizeof bad, "%s/bad.h5", dir);
-    CHECK(dem_bed_write(bed, w, &s, a_g, s.seed, err, sizeof err) == DEM_OK);
+    CHECK(dem_bed_write(bed, w, &s, &dg, s.seed, &err) == DEM_OK);
     dem_world_free(w);
 
     struct dem_world *r = NULL;
-    CHECK(dem_bed_read(bed, &s, a_g, &r, err, sizeof err) == DEM_OK);
+    CHECK(dem_bed_read(bed, &s, &dg, &r, &err) == DEM_OK);
     dem_world_free(r);
 
     static const struct {
@@ -115,12 +117,12 @@ int main(void)
         CHECK(copy(bed, bad) == 0);
         CHECK(corrupt(bad, cases[i].what) == 0);
         r = NULL;
-        err[0] = 0;
-        enum dem_status st = dem_bed_read(bad, &s, a_g, &r, err, sizeof err);
-        int ok = st == DEM_ERR_FORMAT && r == NULL && strstr(err, cases[i].want) &&
-                 strstr(err, bad);
+        dem_error_clear(&err);
+        enum dem_status st = dem_bed_read(bad, &s, &dg, &r, &err);
+        int ok = st == DEM_ERR_FORMAT && r == NULL && strstr(err.message, cases[i].want) &&
+                 strstr(err.message, bad);
         CHECK(ok);
-        printf("case %zu: %s\n", i, err);
+        printf("case %zu: %s\n", i, err.message);
         if (r) {
             /* the old code accepted it: one step shows the hang/failure it leads to */
             dem_world_free(r);

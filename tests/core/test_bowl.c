@@ -148,23 +148,26 @@ static void escape_run(void)
     snprintf(out, sizeof out, "%s/run.h5", dir);
     snprintf(ck, sizeof ck, "%s.ckpt", out);
     struct dem_scene s;
-    char err[4096] = "";
-    CHECK(dem_scene_load_string(&s, scene_text, "bowl-escape", err, sizeof err) == DEM_OK);
+    struct dem_error err = {0};
+    CHECK(dem_scene_load_string(&s, scene_text, "bowl-escape", &err) == DEM_OK);
     double a_g = dem_scene_gravity_magnitude(&s);
+    struct dem_scene_derived dg;
+    CHECK(dem_scene_derive(&s, a_g, &dg, NULL) == DEM_OK);
     struct dem_world *w = NULL;
-    CHECK(dem_pour(&s, a_g, s.seed, NULL, NULL, &w, err, sizeof err) == DEM_OK);
+    CHECK(dem_pour(&s, &dg, s.seed, NULL, NULL, &w, &err) == DEM_OK);
     if (!w)
         return;
     struct watch wt = {0};
     struct dem_run_options o = {.output = out, .checkpoint_minutes = -1, .progress = watch_cb,
                                 .ctx = &wt, .progress_every = 500};
     struct dem_run *r = NULL;
-    CHECK(dem_run_create(&r, &s, a_g, w, &o, err, sizeof err) == DEM_OK);
+    CHECK(dem_run_create(&r, &s, &dg, w, &o, &err) == DEM_OK);
     if (!r)
         return;
     wt.r = r;
-    enum dem_status st = dem_run_execute(r, err, sizeof err);
-    printf("4 cycles in a 5 cm hemisphere: %s%s%s\n", dem_status_str(st), *err ? ": " : "", err);
+    enum dem_status st = dem_run_execute(r);
+    printf("4 cycles in a 5 cm hemisphere: %s%s%s\n", dem_status_str(st),
+           *dem_run_error(r) ? ": " : "", dem_run_error(r));
     CHECK(st == DEM_OK);
     struct dem_run_summary sum;
     dem_run_get_summary(r, &sum);

@@ -73,65 +73,69 @@ int main(void)
     snprintf(tmp, sizeof tmp, "%s.tmp", out);
     snprintf(bed, sizeof bed, "%s/bed.h5", dir);
     struct dem_scene s;
-    char err[4096];
-    CHECK(dem_scene_load_string(&s, scene_text, "tiny", err, sizeof err) == DEM_OK);
+    struct dem_error err = {0};
+    CHECK(dem_scene_load_string(&s, scene_text, "tiny", &err) == DEM_OK);
     double a_g = dem_scene_gravity_magnitude(&s);
+    struct dem_scene_derived dg;
+    CHECK(dem_scene_derive(&s, a_g, &dg, NULL) == DEM_OK);
     struct dem_world *w = NULL;
-    CHECK(dem_pour(&s, a_g, s.seed, NULL, NULL, &w, err, sizeof err) == DEM_OK);
+    CHECK(dem_pour(&s, &dg, s.seed, NULL, NULL, &w, &err) == DEM_OK);
     if (!w)
         return test_exit();
 
     /* a bed file that does not fit */
     limit_file_size(20000);
-    enum dem_status st = dem_bed_write(bed, w, &s, a_g, s.seed, err, sizeof err);
+    enum dem_status st = dem_bed_write(bed, w, &s, &dg, s.seed, &err);
     unlimit();
-    printf("bed over the limit: %s\n", err);
+    printf("bed over the limit: %s\n", err.message);
     CHECK(st == DEM_ERR_IO);
-    CHECK(strstr(err, "file size limit exceeded") && strstr(err, "needs ~"));
+    CHECK(strstr(err.message, "file size limit exceeded") && strstr(err.message, "needs ~"));
     CHECK(open_objects() == 0);
     CHECK(!exists(bed));
     char bedtmp[320];
     snprintf(bedtmp, sizeof bedtmp, "%s.tmp", bed);
     CHECK(!exists(bedtmp));
-    CHECK(dem_bed_write(bed, w, &s, a_g, s.seed, err, sizeof err) == DEM_OK);
+    CHECK(dem_bed_write(bed, w, &s, &dg, s.seed, &err) == DEM_OK);
 
     /* the reference: the same run with no limit */
     struct dem_run_options o = {.output = out, .checkpoint_minutes = -1, .steps = 20000};
     struct dem_run *r = NULL;
     struct dem_world *w2 = NULL;
-    CHECK(dem_bed_read(bed, &s, a_g, &w2, err, sizeof err) == DEM_OK);
-    CHECK(dem_run_create(&r, &s, a_g, w2, &o, err, sizeof err) == DEM_OK);
-    CHECK(r && dem_run_execute(r, err, sizeof err) == DEM_OK);
+    CHECK(dem_bed_read(bed, &s, &dg, &w2, &err) == DEM_OK);
+    CHECK(dem_run_create(&r, &s, &dg, w2, &o, &err) == DEM_OK);
+    CHECK(r && dem_run_execute(r) == DEM_OK);
     struct dem_run_summary ref;
     dem_run_get_summary(r, &ref);
     dem_run_free(r);
     struct dem_run_file_info info_ref;
-    CHECK(dem_run_file_read(out, &info_ref, NULL, err, sizeof err) == DEM_OK);
+    CHECK(dem_run_file_read(out, &info_ref, NULL, &err) == DEM_OK);
     remove(out);
 
     /* the run file does not fit (it is ~190 kB, the final checkpoint ~100 kB) */
-    CHECK(dem_bed_read(bed, &s, a_g, &w2, err, sizeof err) == DEM_OK);
-    CHECK(dem_run_create(&r, &s, a_g, w2, &o, err, sizeof err) == DEM_OK);
+    CHECK(dem_bed_read(bed, &s, &dg, &w2, &err) == DEM_OK);
+    CHECK(dem_run_create(&r, &s, &dg, w2, &o, &err) == DEM_OK);
     limit_file_size(150000);
-    st = r ? dem_run_execute(r, err, sizeof err) : DEM_ERR_STATE;
+    st = r ? dem_run_execute(r) : DEM_ERR_STATE;
     unlimit();
-    printf("run file over the limit: %s\n", err);
+    printf("run file over the limit: %s\n", dem_run_error(r));
     CHECK(st == DEM_ERR_IO);
-    CHECK(strstr(err, "file size limit exceeded writing") && strstr(err, "run.h5.tmp"));
-    CHECK(strstr(err, "needs ~"));
-    CHECK(strstr(err, "kept in its checkpoint") && strstr(err, "--resume"));
+    CHECK(strstr(dem_run_error(r), "file size limit exceeded writing") &&
+          strstr(dem_run_error(r), "run.h5.tmp"));
+    CHECK(strstr(dem_run_error(r), "needs ~"));
+    CHECK(strstr(dem_run_error(r), "kept in its checkpoint") &&
+          strstr(dem_run_error(r), "--resume"));
     dem_run_free(r);
     CHECK(open_objects() == 0);
     CHECK(!exists(out) && !exists(tmp) && exists(ckpt));
     /* space is back: the checkpoint finishes the run */
     r = NULL;
-    CHECK(dem_run_resume(&r, ckpt, &(struct dem_run_options){.checkpoint_minutes = -1}, err,
-                         sizeof err) == DEM_OK);
-    CHECK(r && dem_run_execute(r, err, sizeof err) == DEM_OK);
+    CHECK(dem_run_resume(&r, ckpt, &(struct dem_run_options){.checkpoint_minutes = -1}, &err) ==
+          DEM_OK);
+    CHECK(r && dem_run_execute(r) == DEM_OK);
     dem_run_free(r);
     CHECK(open_objects() == 0);
     struct dem_run_file_info info;
-    CHECK(dem_run_file_read(out, &info, NULL, err, sizeof err) == DEM_OK);
+    CHECK(dem_run_file_read(out, &info, NULL, &err) == DEM_OK);
     CHECK(info.summary.steps == ref.steps && info.summary.cycles == info_ref.summary.cycles);
     CHECK(!strcmp(info.summary.stopped_by, "steps"));
     CHECK(info.n_snapshots == info_ref.n_snapshots);
@@ -140,15 +144,15 @@ int main(void)
     remove(out);
 
     /* neither the final checkpoint nor the run file fits */
-    CHECK(dem_bed_read(bed, &s, a_g, &w2, err, sizeof err) == DEM_OK);
-    CHECK(dem_run_create(&r, &s, a_g, w2, &o, err, sizeof err) == DEM_OK);
+    CHECK(dem_bed_read(bed, &s, &dg, &w2, &err) == DEM_OK);
+    CHECK(dem_run_create(&r, &s, &dg, w2, &o, &err) == DEM_OK);
     limit_file_size(30000);
-    st = r ? dem_run_execute(r, err, sizeof err) : DEM_ERR_STATE;
+    st = r ? dem_run_execute(r) : DEM_ERR_STATE;
     unlimit();
-    printf("both over the limit: %s\n", err);
+    printf("both over the limit: %s\n", dem_run_error(r));
     CHECK(st == DEM_ERR_IO);
-    CHECK(strstr(err, "file size limit exceeded writing") &&
-          strstr(err, "the final checkpoint could not be written either"));
+    CHECK(strstr(dem_run_error(r), "file size limit exceeded writing") &&
+          strstr(dem_run_error(r), "the final checkpoint could not be written either"));
     dem_run_free(r);
     CHECK(open_objects() == 0);
     CHECK(!exists(out) && !exists(tmp));

@@ -52,15 +52,14 @@ static void fnv_file(const char *path, char out[24])
     snprintf(out, 24, "%016llx", (unsigned long long)h);
 }
 
-static struct dem_run *start(const struct dem_scene *s, double a_g, const char *bed,
-                             const struct dem_run_options *o)
+static struct dem_run *start(const struct dem_scene *s, const struct dem_scene_derived *dg,
+                             const char *bed, const struct dem_run_options *o)
 {
-    char err[4096];
+    struct dem_error err = {0};
     struct dem_world *w = NULL;
     struct dem_run *r = NULL;
-    if (dem_bed_read(bed, s, a_g, &w, err, sizeof err) ||
-        dem_run_create(&r, s, a_g, w, o, err, sizeof err)) {
-        fprintf(stderr, "start: %s\n", err);
+    if (dem_bed_read(bed, s, dg, &w, &err) || dem_run_create(&r, s, dg, w, o, &err)) {
+        fprintf(stderr, "start: %s\n", err.message);
         return NULL;
     }
     return r;
@@ -89,10 +88,9 @@ static int same_observables(struct dem_runfile *f, const struct dem_observation 
 /* Two run files' observables, bit for bit. */
 static int same_files(const char *a, const char *b)
 {
-    char err[4096];
+    struct dem_error err = {0};
     struct dem_runfile *fa = NULL, *fb = NULL;
-    int same = !dem_runfile_open(&fa, a, err, sizeof err) &&
-               !dem_runfile_open(&fb, b, err, sizeof err);
+    int same = !dem_runfile_open(&fa, a, &err) && !dem_runfile_open(&fb, b, &err);
     for (size_t j = 0; same && j < DEM_N_OBSERVABLES; j++) {
         struct dem_runfile_series x, y;
         same = !dem_runfile_observable(fa, dem_observables[j].name, &x) &&
@@ -128,14 +126,16 @@ static void check_table(void)
 }
 
 /* A finished run from a bed: read back through every reader call; its /bed record. */
-static void check_run(const struct dem_scene *s, double a_g, const char *dir, const char *bed)
+static void check_run(const struct dem_scene *s, const struct dem_scene_derived *dg,
+                      const char *dir, const char *bed)
 {
-    char out[256], err[4096];
+    char out[256];
+    struct dem_error err = {0};
     snprintf(out, sizeof out, "%s/run.h5", dir);
     struct dem_run_options o = {.output = out, .checkpoint_minutes = -1, .cycles = 2,
                                 .bed_file = bed};
-    struct dem_run *r = start(s, a_g, bed, &o);
-    CHECK(r && dem_run_execute(r, err, sizeof err) == DEM_OK);
+    struct dem_run *r = start(s, dg, bed, &o);
+    CHECK(r && dem_run_execute(r) == DEM_OK);
     if (!r)
         return;
     struct dem_run_summary sm;
@@ -147,7 +147,7 @@ static void check_run(const struct dem_scene *s, double a_g, const char *dir, co
         memcpy(last[i], pv.x[i], sizeof last[i]);
 
     struct dem_runfile *f = NULL;
-    CHECK(dem_runfile_open(&f, out, err, sizeof err) == DEM_OK);
+    CHECK(dem_runfile_open(&f, out, &err) == DEM_OK);
     if (!f) {
         dem_run_free(r);
         free(last);
@@ -157,7 +157,7 @@ static void check_run(const struct dem_scene *s, double a_g, const char *dir, co
     CHECK(dem_runfile_info(f, &info) == DEM_OK);
     CHECK(!info.failed && !strcmp(info.summary.stopped_by, "cycles"));
     CHECK(info.summary.steps == sm.steps && info.summary.cycles == sm.cycles);
-    CHECK(info.n_particles == pv.n && info.seed == 7 && info.a_g == a_g);
+    CHECK(info.n_particles == pv.n && info.seed == 7 && info.a_g == dg->a_g);
     CHECK(info.n_snapshots == 5); /* 0, 0.5, ..., 2 cycles */
     char *text = dem_runfile_scene_text(f);
     CHECK(text && strstr(text, "name = tiny"));
@@ -234,73 +234,88 @@ static void check_run(const struct dem_scene *s, double a_g, const char *dir, co
     snprintf(out2, sizeof out2, "%s/run2.h5", dir);
     struct dem_run_options o2 = {.output = out2, .checkpoint_minutes = -1, .cycles = 1,
                                  .bed_file = bed, .bed_material = "[material] mu_s = 0.3"};
-    r = start(s, a_g, bed, &o2);
-    CHECK(r && dem_run_checkpoint(r, err, sizeof err) == DEM_OK);
+    r = start(s, dg, bed, &o2);
+    CHECK(r && dem_run_checkpoint(r) == DEM_OK);
     char ck[300];
     snprintf(ck, sizeof ck, "%s", r ? dem_run_checkpoint_path(r) : "");
     dem_run_free(r);
     struct dem_run_options o3 = {.checkpoint_minutes = -1};
     r = NULL;
-    CHECK(dem_run_resume(&r, ck, &o3, err, sizeof err) == DEM_OK);
-    CHECK(r && dem_run_execute(r, err, sizeof err) == DEM_OK);
+    CHECK(dem_run_resume(&r, ck, &o3, &err) == DEM_OK);
+    CHECK(r && dem_run_execute(r) == DEM_OK);
     dem_run_free(r);
     f = NULL;
-    CHECK(dem_runfile_open(&f, out2, err, sizeof err) == DEM_OK);
+    CHECK(dem_runfile_open(&f, out2, &err) == DEM_OK);
     CHECK(f && dem_runfile_bed(f, &b) == DEM_OK && !strcmp(b.hash, hash) &&
           !strcmp(b.material, "[material] mu_s = 0.3")); /* a given material wins */
     dem_runfile_close(f);
 
     /* a run not told of a bed file (one poured in-process) has no /bed */
     struct dem_run_options o4 = {.output = out2, .checkpoint_minutes = -1, .steps = 100};
-    r = start(s, a_g, bed, &o4);
-    CHECK(r && dem_run_execute(r, err, sizeof err) == DEM_OK);
+    r = start(s, dg, bed, &o4);
+    CHECK(r && dem_run_execute(r) == DEM_OK);
     dem_run_free(r);
     f = NULL;
-    CHECK(dem_runfile_open(&f, out2, err, sizeof err) == DEM_OK);
+    CHECK(dem_runfile_open(&f, out2, &err) == DEM_OK);
     CHECK(f && dem_runfile_bed(f, &b) == DEM_ERR_FORMAT && strstr(dem_runfile_error(f), "/bed"));
     dem_runfile_close(f);
     /* a missing bed file is refused at the start, naming it */
     struct dem_run_options o5 = {.output = out2, .checkpoint_minutes = -1, .steps = 100,
                                  .bed_file = "/nonexistent/bed.h5"};
     struct dem_world *w = NULL;
-    CHECK(dem_bed_read(bed, s, a_g, &w, err, sizeof err) == DEM_OK);
+    CHECK(dem_bed_read(bed, s, dg, &w, &err) == DEM_OK);
     r = NULL;
-    CHECK(dem_run_create(&r, s, a_g, w, &o5, err, sizeof err) == DEM_ERR_IO &&
-          strstr(err, "/nonexistent/bed.h5"));
+    CHECK(dem_run_create(&r, s, dg, w, &o5, &err) == DEM_ERR_IO &&
+          strstr(err.message, "/nonexistent/bed.h5"));
     dem_run_free(r);
 }
 
 /* A run the engine stops: shaken at w~ = 400 the floor hits the bed at ~12 m/s, and a sphere
  * overlaps the wall by more than half its radius within a few steps. */
-static void check_crash(const struct dem_scene *base, double a_g, const char *dir,
-                        const char *bed)
+static void check_crash(const struct dem_scene *base, const struct dem_scene_derived *dg,
+                        const char *dir, const char *bed)
 {
+    char out[256], ck[300], spool[300];
+    struct dem_error err = {0};
     struct dem_scene s = *base;
     s.shaking.omega_ratio = 400;
-    char out[256], err[4096], ck[300], spool[300];
+    struct dem_scene_derived d_base = *dg, d_crash;
+    CHECK(dem_scene_derive(&s, d_base.a_g, &d_crash, NULL) == DEM_OK);
+    dg = &d_crash;
+    /* a derived scene that is not the scene's own is refused, naming the field */
+    struct dem_world *w0 = NULL;
+    struct dem_run *r0 = NULL;
+    CHECK(dem_bed_read(bed, base, dg, &w0, &err) == DEM_ERR_INVALID &&
+          strstr(err.message, "omega differs"));
+    CHECK(dem_bed_read(bed, &s, dg, &w0, &err) == DEM_OK);
+    CHECK(dem_run_create(&r0, &s, &d_base, w0, &(struct dem_run_options){.output = "x.h5"}, &err) ==
+              DEM_ERR_INVALID &&
+          strstr(err.message, "does not belong to scene"));
+    CHECK(r0 == NULL);
     snprintf(out, sizeof out, "%s/crash.h5", dir);
     snprintf(ck, sizeof ck, "%s.ckpt", out);
     snprintf(spool, sizeof spool, "%s.snapshots", out);
     s.output.snapshot_every = 0.01; /* a snapshot before the failure, and one at it */
     struct dem_run_options o = {.output = out, .checkpoint_minutes = -1, .checkpoint_steps = 3,
                                 .bed_file = bed};
-    struct dem_run *r = start(&s, a_g, bed, &o);
-    enum dem_status st = r ? dem_run_execute(r, err, sizeof err) : DEM_ERR_STATE;
-    printf("crash: %s\n", err);
+    struct dem_run *r = start(&s, dg, bed, &o);
+    enum dem_status st = r ? dem_run_execute(r) : DEM_ERR_STATE;
+    printf("crash: %s\n", dem_run_error(r));
     CHECK(st == DEM_ERR_UNSTABLE);
-    CHECK(strstr(err, "overlaps wall") && strstr(err, "crash.h5") && strstr(err, ".ckpt"));
+    CHECK(strstr(dem_run_error(r), "overlaps wall") && strstr(dem_run_error(r), "crash.h5") &&
+          strstr(dem_run_error(r), ".ckpt"));
     dem_run_free(r);
     CHECK(exists(out)); /* crash: run file */
     CHECK(exists(ck) && exists(spool)); /* its checkpoint, and the spool that goes with it */
     CHECK(dem_file_kind(ck) == DEM_FILE_CHECKPOINT);
     struct dem_run_file_info info;
-    CHECK(dem_run_file_read(out, &info, NULL, err, sizeof err) == DEM_OK);
+    CHECK(dem_run_file_read(out, &info, NULL, &err) == DEM_OK);
     CHECK(info.failed && !strncmp(info.summary.stopped_by, "error: step ", 12) &&
           strstr(info.summary.stopped_by, "fatal limit 0.5"));
     CHECK(info.n_observations >= 2 && info.n_snapshots >= 2);
     MEASURE("steps before the fatal overlap", info.summary.steps, "");
     struct dem_runfile *f = NULL;
-    CHECK(dem_runfile_open(&f, out, err, sizeof err) == DEM_OK);
+    CHECK(dem_runfile_open(&f, out, &err) == DEM_OK);
     struct dem_runfile_series mo;
     CHECK(f && dem_runfile_observable(f, "max_overlap_ratio", &mo) == DEM_OK);
     CHECK(mo.n && mo.value[mo.n - 1] > 0.5 && (uint64_t)mo.step[mo.n - 1] == info.summary.steps);
@@ -323,8 +338,8 @@ static void check_crash(const struct dem_scene *base, double a_g, const char *di
     snprintf(out2, sizeof out2, "%s/crash2.h5", dir);
     struct dem_run_options o2 = {.output = out2, .checkpoint_minutes = -1};
     r = NULL;
-    CHECK(dem_run_resume(&r, ck, &o2, err, sizeof err) == DEM_OK);
-    CHECK(r && dem_run_execute(r, err, sizeof err) == DEM_ERR_UNSTABLE);
+    CHECK(dem_run_resume(&r, ck, &o2, &err) == DEM_OK);
+    CHECK(r && dem_run_execute(r) == DEM_ERR_UNSTABLE);
     dem_run_free(r);
     CHECK(same_files(out, out2));
 
@@ -335,8 +350,8 @@ static void check_crash(const struct dem_scene *base, double a_g, const char *di
     remove(spool);
     remove(out);
     struct dem_run_options o3 = {.output = out, .checkpoint_minutes = -1};
-    r = start(&s, a_g, bed, &o3);
-    CHECK(r && dem_run_execute(r, err, sizeof err) == DEM_ERR_UNSTABLE);
+    r = start(&s, dg, bed, &o3);
+    CHECK(r && dem_run_execute(r) == DEM_ERR_UNSTABLE);
     dem_run_free(r);
     CHECK(exists(out) && !exists(spool));
     snprintf(ck, sizeof ck, "%s.ckpt", out);
@@ -350,32 +365,35 @@ int main(void)
     char dir[] = "/tmp/regolith-runfile-XXXXXX";
     if (!mkdtemp(dir))
         return 1;
-    char bed[300], err[4096];
+    char bed[300];
+    struct dem_error err = {0};
     snprintf(bed, sizeof bed, "%s/bed.h5", dir);
     struct dem_scene s;
-    CHECK(dem_scene_load_string(&s, scene_text, "tiny", err, sizeof err) == DEM_OK);
+    CHECK(dem_scene_load_string(&s, scene_text, "tiny", &err) == DEM_OK);
     double a_g = dem_scene_gravity_magnitude(&s);
+    struct dem_scene_derived dg;
+    CHECK(dem_scene_derive(&s, a_g, &dg, NULL) == DEM_OK);
     struct dem_world *w = NULL;
-    CHECK(dem_pour(&s, a_g, s.seed, NULL, NULL, &w, err, sizeof err) == DEM_OK);
-    CHECK(w && dem_bed_write(bed, w, &s, a_g, s.seed, err, sizeof err) == DEM_OK);
+    CHECK(dem_pour(&s, &dg, s.seed, NULL, NULL, &w, &err) == DEM_OK);
+    CHECK(w && dem_bed_write(bed, w, &s, &dg, s.seed, &err) == DEM_OK);
     dem_world_free(w);
-    check_run(&s, a_g, dir, bed);
-    check_crash(&s, a_g, dir, bed);
+    check_run(&s, &dg, dir, bed);
+    check_crash(&s, &dg, dir, bed);
 
     /* the reader on what is not a run file */
     struct dem_runfile *f = NULL;
-    CHECK(dem_runfile_open(&f, "/nonexistent.h5", err, sizeof err) == DEM_ERR_IO &&
-          strstr(err, "/nonexistent.h5"));
+    CHECK(dem_runfile_open(&f, "/nonexistent.h5", &err) == DEM_ERR_IO &&
+          strstr(err.message, "/nonexistent.h5"));
     char junk[320];
     snprintf(junk, sizeof junk, "%s/junk.h5", dir);
     FILE *j = fopen(junk, "w");
     fputs("not HDF5\n", j);
     fclose(j);
-    CHECK(dem_runfile_open(&f, junk, err, sizeof err) == DEM_ERR_FORMAT &&
-          strstr(err, "not an HDF5 file"));
+    CHECK(dem_runfile_open(&f, junk, &err) == DEM_ERR_FORMAT &&
+          strstr(err.message, "not an HDF5 file"));
     CHECK(dem_file_kind(junk) == DEM_FILE_OTHER && dem_file_kind(bed) == DEM_FILE_BED);
     f = NULL;
-    CHECK(dem_runfile_open(&f, bed, err, sizeof err) == DEM_OK); /* HDF5, but a bed */
+    CHECK(dem_runfile_open(&f, bed, &err) == DEM_OK); /* HDF5, but a bed */
     struct dem_run_file_info info;
     CHECK(f && dem_runfile_info(f, &info) == DEM_ERR_FORMAT &&
           strstr(dem_runfile_error(f), "not a regolith run file"));

@@ -60,7 +60,7 @@ static int n_lines(const char *s)
 
 int main(void)
 {
-    char err[8192];
+    struct dem_error err = {0};
     struct dem_scene s;
 
     /* every scene in data/scenes */
@@ -74,16 +74,16 @@ int main(void)
             continue;
         char path[1024];
         snprintf(path, sizeof path, "%s/%s", REGOLITH_SCENES, e->d_name);
-        enum dem_status st = dem_scene_load(&s, path, err, sizeof err);
+        enum dem_status st = dem_scene_load(&s, path, &err);
         if (st)
-            printf("%s", err);
+            printf("%s", err.message);
         CHECK(st == DEM_OK);
-        CHECK(dem_scene_validate(&s, path, err, sizeof err) == DEM_OK);
+        CHECK(dem_scene_validate(&s, path, &err) == DEM_OK);
         /* the formatted text reads back to the same scene */
         static char text[16384], text2[16384];
         dem_scene_format(&s, text, sizeof text);
         struct dem_scene s2;
-        CHECK(dem_scene_load_string(&s2, text, path, err, sizeof err) == DEM_OK);
+        CHECK(dem_scene_load_string(&s2, text, path, &err) == DEM_OK);
         dem_scene_format(&s2, text2, sizeof text2);
         CHECK(strcmp(text, text2) == 0);
         n_scenes++;
@@ -96,9 +96,9 @@ int main(void)
     /* M14's derived numbers from the default scene */
     char path[1024];
     snprintf(path, sizeof path, "%s/default.ini", REGOLITH_SCENES);
-    CHECK(dem_scene_load(&s, path, err, sizeof err) == DEM_OK);
+    CHECK(dem_scene_load(&s, path, &err) == DEM_OK);
     struct dem_scene_derived dv;
-    CHECK(dem_scene_derive(&s, dem_scene_gravity_magnitude(&s), &dv, err, sizeof err) == DEM_OK);
+    CHECK(dem_scene_derive(&s, dem_scene_gravity_magnitude(&s), &dv, &err) == DEM_OK);
     CHECK_REL(dv.amplitude, 1.0, 1e-15);
     CHECK_REL(dv.omega, 93.9148550549912, 1e-12);
     CHECK_REL(dv.k_n, 2.261947e9, 5e-7);
@@ -107,25 +107,27 @@ int main(void)
 
     /* malformed scenes */
     for (size_t i = 0; i < sizeof bad / sizeof bad[0]; i++) {
-        enum dem_status st = dem_scene_load_string(&s, bad[i].text, "bad.ini", err, sizeof err);
-        int ok = st == DEM_ERR_INVALID && strstr(err, bad[i].want1) && strstr(err, bad[i].want2);
+        enum dem_status st = dem_scene_load_string(&s, bad[i].text, "bad.ini", &err);
+        int ok = st == DEM_ERR_INVALID && strstr(err.message, bad[i].want1) &&
+                 strstr(err.message, bad[i].want2);
         CHECK(ok);
         if (!ok)
-            printf("case %zu: got '%s', want '%s' ... '%s'\n", i, err, bad[i].want1, bad[i].want2);
+            printf("case %zu: got '%s', want '%s' ... '%s'\n", i, err.message, bad[i].want1,
+                   bad[i].want2);
     }
     printf("%zu malformed scenes refused with file, line and key\n", sizeof bad / sizeof bad[0]);
 
     /* several problems at once: all reported */
     const char *many = "[container]\nradius = -2\n[material]\nmu_r = -1\nbogus = 1\n"
                        "[particles]\ncount = x\n";
-    CHECK(dem_scene_load_string(&s, many, "many.ini", err, sizeof err) == DEM_ERR_INVALID);
-    CHECK(n_lines(err) == 4);
-    CHECK(strstr(err, "many.ini:2:") && strstr(err, "many.ini:4:") && strstr(err, "many.ini:5:") &&
-          strstr(err, "many.ini:7:"));
-    printf("all at once:\n%s", err);
+    CHECK(dem_scene_load_string(&s, many, "many.ini", &err) == DEM_ERR_INVALID);
+    CHECK(n_lines(err.message) == 4);
+    CHECK(strstr(err.message, "many.ini:2:") && strstr(err.message, "many.ini:4:") &&
+          strstr(err.message, "many.ini:5:") && strstr(err.message, "many.ini:7:"));
+    printf("all at once:\n%s", err.message);
 
     /* an unreadable file */
-    CHECK(dem_scene_load(&s, "/nonexistent/scene.ini", err, sizeof err) == DEM_ERR_IO);
-    CHECK(strstr(err, "/nonexistent/scene.ini: cannot read") != NULL);
+    CHECK(dem_scene_load(&s, "/nonexistent/scene.ini", &err) == DEM_ERR_IO);
+    CHECK(strstr(err.message, "/nonexistent/scene.ini: cannot read") != NULL);
     return test_exit();
 }

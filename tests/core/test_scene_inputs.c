@@ -15,7 +15,7 @@
 #include "dem.h"
 #include "test.h"
 
-static char err[16384];
+static struct dem_error err;
 
 struct key_list {
     const char *section[128], *key[128];
@@ -37,13 +37,13 @@ static int round_trip(const char *text, int *loaded)
     static struct dem_scene a, b;
     static char t1[32768], t2[32768];
     *loaded = 0;
-    if (dem_scene_load_string(&a, text, "rt.ini", err, sizeof err) != DEM_OK)
+    if (dem_scene_load_string(&a, text, "rt.ini", &err) != DEM_OK)
         return 1;
     *loaded = 1;
     dem_scene_format(&a, t1, sizeof t1);
-    if (dem_scene_load_string(&b, t1, "rt2.ini", err, sizeof err) != DEM_OK) {
-        printf("loads but its formatted text does not:\n--- in\n%s--- out\n%s--- error\n%s",
-               text, t1, err);
+    if (dem_scene_load_string(&b, t1, "rt2.ini", &err) != DEM_OK) {
+        printf("loads but its formatted text does not:\n--- in\n%s--- out\n%s--- error\n%s", text,
+               t1, err.message);
         return 0;
     }
     dem_scene_format(&b, t2, sizeof t2);
@@ -51,8 +51,8 @@ static int round_trip(const char *text, int *loaded)
         printf("round trip differs for:\n%s", text);
         return 0;
     }
-    if (dem_scene_validate(&a, "rt.ini", err, sizeof err) != DEM_OK) {
-        printf("loads but does not validate:\n%s%s", text, err);
+    if (dem_scene_validate(&a, "rt.ini", &err) != DEM_OK) {
+        printf("loads but does not validate:\n%s%s", text, err.message);
         return 0;
     }
     return 1;
@@ -61,11 +61,11 @@ static int round_trip(const char *text, int *loaded)
 static int refused(const char *text, const char *want1, const char *want2)
 {
     struct dem_scene s;
-    enum dem_status st = dem_scene_load_string(&s, text, "bad.ini", err, sizeof err);
-    int ok = st != DEM_OK && strstr(err, want1) && (!want2 || strstr(err, want2));
+    enum dem_status st = dem_scene_load_string(&s, text, "bad.ini", &err);
+    int ok = st != DEM_OK && strstr(err.message, want1) && (!want2 || strstr(err.message, want2));
     if (!ok)
-        printf("want '%s' ... '%s' for:\n%sgot (status %d):\n%s\n", want1, want2 ? want2 : "",
-               text, (int)st, err);
+        printf("want '%s' ... '%s' for:\n%sgot (status %d):\n%s\n", want1, want2 ? want2 : "", text,
+               (int)st, err.message);
     return ok;
 }
 
@@ -130,7 +130,7 @@ int main(void)
     /* a long comment is skipped whole: its tail 'seed = 7' is not a key */
     char big[1024];
     snprintf(big, sizeof big, "[scene]\n# %0300d seed = 7\nname = long\n", 0);
-    CHECK(dem_scene_load_string(&s, big, "long.ini", err, sizeof err) == DEM_OK);
+    CHECK(dem_scene_load_string(&s, big, "long.ini", &err) == DEM_OK);
     CHECK(s.seed == 1);
     /* a long key line is an error naming file and line */
     snprintf(big, sizeof big, "[scene]\nname = %0250d\n", 0);
@@ -140,41 +140,39 @@ int main(void)
     CHECK(dem_scene_max_line() >= 80);
 
     /* seeds are exact integers */
-    CHECK(dem_scene_load_string(&s, "[scene]\nseed = 9007199254740993\n", "seed.ini", err,
-                                sizeof err) == DEM_OK);
-    CHECK(s.seed == 9007199254740993ull);
-    CHECK(dem_scene_load_string(&s, "[scene]\nseed = 17999999999999999999\n", "seed.ini", err,
-                                sizeof err) == DEM_OK);
-    CHECK(s.seed == 17999999999999999999ull);
-    CHECK(dem_scene_load_string(&s, "[particles]\ncount = 1e3\n", "c.ini", err, sizeof err) ==
+    CHECK(dem_scene_load_string(&s, "[scene]\nseed = 9007199254740993\n", "seed.ini", &err) ==
           DEM_OK);
+    CHECK(s.seed == 9007199254740993ull);
+    CHECK(dem_scene_load_string(&s, "[scene]\nseed = 17999999999999999999\n", "seed.ini", &err) ==
+          DEM_OK);
+    CHECK(s.seed == 17999999999999999999ull);
+    CHECK(dem_scene_load_string(&s, "[particles]\ncount = 1e3\n", "c.ini", &err) == DEM_OK);
     CHECK(s.particles.count == 1000);
     CHECK(refused("[scene]\nseed = 1e17\n", "[scene] seed", "whole number"));
     CHECK(refused("[scene]\nseed = -1\n", "[scene] seed", "whole number"));
 
     /* NUL bytes and HDF5 files */
     static const char with_nul[] = "[scene]\nna\0me = x\n";
-    CHECK(dem_scene_load_buffer(&s, with_nul, sizeof with_nul - 1, "nul.ini", err, sizeof err) !=
-          DEM_OK);
-    CHECK(strstr(err, "nul.ini:2: a NUL byte") != NULL);
+    CHECK(dem_scene_load_buffer(&s, with_nul, sizeof with_nul - 1, "nul.ini", &err) != DEM_OK);
+    CHECK(strstr(err.message, "nul.ini:2: a NUL byte") != NULL);
     static const char h5[] = "\211HDF\r\n\032\n\0\0\0\0";
-    CHECK(dem_scene_load_buffer(&s, h5, sizeof h5 - 1, "run.h5", err, sizeof err) != DEM_OK);
-    CHECK(strstr(err, "run.h5: this is an HDF5 file") && strstr(err, "--bed") &&
-          strstr(err, "--resume"));
+    CHECK(dem_scene_load_buffer(&s, h5, sizeof h5 - 1, "run.h5", &err) != DEM_OK);
+    CHECK(strstr(err.message, "run.h5: this is an HDF5 file") && strstr(err.message, "--bed") &&
+          strstr(err.message, "--resume"));
 
     /* a directory, /dev/null, an empty file, a file of comments */
-    CHECK(dem_scene_load(&s, REGOLITH_SCENES, err, sizeof err) != DEM_OK);
-    CHECK(strstr(err, "directory") != NULL);
-    CHECK(dem_scene_load(&s, "/dev/null", err, sizeof err) != DEM_OK);
-    CHECK(strstr(err, "/dev/null: the file is empty") != NULL);
+    CHECK(dem_scene_load(&s, REGOLITH_SCENES, &err) != DEM_OK);
+    CHECK(strstr(err.message, "directory") != NULL);
+    CHECK(dem_scene_load(&s, "/dev/null", &err) != DEM_OK);
+    CHECK(strstr(err.message, "/dev/null: the file is empty") != NULL);
     char path[] = "/tmp/regolith-empty-XXXXXX";
     int fd = mkstemp(path);
     CHECK(fd >= 0);
-    CHECK(dem_scene_load(&s, path, err, sizeof err) != DEM_OK);
-    CHECK(strstr(err, "empty") != NULL);
+    CHECK(dem_scene_load(&s, path, &err) != DEM_OK);
+    CHECK(strstr(err.message, "empty") != NULL);
     CHECK(write(fd, "# only\n\n; comments\n", 19) == 19);
-    CHECK(dem_scene_load(&s, path, err, sizeof err) != DEM_OK);
-    CHECK(strstr(err, "no section or key") != NULL);
+    CHECK(dem_scene_load(&s, path, &err) != DEM_OK);
+    CHECK(strstr(err.message, "no section or key") != NULL);
     close(fd);
     remove(path);
 
@@ -218,10 +216,10 @@ int main(void)
     struct dem_scene_derived dv;
     dem_scene_defaults(&s);
     s.numerics.dt = 1e-300;
-    CHECK(dem_scene_derive(&s, 980, &dv, err, sizeof err) != DEM_OK);
+    CHECK(dem_scene_derive(&s, 980, &dv, &err) != DEM_OK);
     dem_scene_defaults(&s);
     s.particles.diameter = 1e-300;
-    CHECK(dem_scene_derive(&s, 980, &dv, err, sizeof err) != DEM_OK);
+    CHECK(dem_scene_derive(&s, 980, &dv, &err) != DEM_OK);
 
     /* a signed zero given for an 'auto' key reads back as itself */
     int loaded;

@@ -54,13 +54,15 @@ static struct dem_observation observe(const char *rule, double zl, const struct 
     char text[1024];
     snprintf(text, sizeof text, "%s[stop]\nsurface_rule = %s\n", base, rule);
     struct dem_scene s;
-    char err[2048];
-    CHECK(dem_scene_load_string(&s, text, "surface", err, sizeof err) == DEM_OK);
+    struct dem_error err = {0};
+    CHECK(dem_scene_load_string(&s, text, "surface", &err) == DEM_OK);
     double a_g = dem_scene_gravity_magnitude(&s);
+    struct dem_scene_derived dg;
+    CHECK(dem_scene_derive(&s, a_g, &dg, NULL) == DEM_OK);
     struct dem_scene_derived d;
     struct dem_config cfg;
-    CHECK(dem_scene_derive(&s, a_g, &d, err, sizeof err) == DEM_OK);
-    CHECK(dem_scene_config(&s, &d, &cfg, err, sizeof err) == DEM_OK);
+    CHECK(dem_scene_derive(&s, a_g, &d, &err) == DEM_OK);
+    CHECK(dem_scene_config(&s, &d, &cfg, &err) == DEM_OK);
     struct dem_world *w = dem_world_create(n + 1);
     CHECK(dem_world_configure(w, &cfg) == DEM_OK);
     struct dem_particle in = {.x = {0, 0, zl}, .radius = 1.5, .mass = 38.17,
@@ -80,7 +82,7 @@ static struct dem_observation observe(const char *rule, double zl, const struct 
     snprintf(ck, sizeof ck, "%s.ckpt", out);
     struct dem_run_options ro = {.output = out, .checkpoint_minutes = -1, .steps = 2};
     struct dem_run *r = NULL;
-    CHECK(dem_run_create(&r, &s, a_g, w, &ro, err, sizeof err) == DEM_OK);
+    CHECK(dem_run_create(&r, &s, &dg, w, &ro, &err) == DEM_OK);
     if (!r) {
         clean(dir, out);
         return o0;
@@ -90,11 +92,11 @@ static struct dem_observation observe(const char *rule, double zl, const struct 
     CHECK(nobs == 1);
     o0 = obs[0];
     if (resume) { /* the checkpoint carries local_surface_z */
-        CHECK(dem_run_checkpoint(r, err, sizeof err) == DEM_OK);
+        CHECK(dem_run_checkpoint(r) == DEM_OK);
         dem_run_free(r);
         r = NULL;
         struct dem_run_options rr = {.checkpoint_minutes = -1};
-        CHECK(dem_run_resume(&r, ck, &rr, err, sizeof err) == DEM_OK);
+        CHECK(dem_run_resume(&r, ck, &rr, &err) == DEM_OK);
         if (r) {
             obs = dem_run_observations(r, &nobs);
             CHECK(nobs == 1);
@@ -102,9 +104,9 @@ static struct dem_observation observe(const char *rule, double zl, const struct 
         }
     }
     if (r && has_ds) {
-        enum dem_status st = dem_run_execute(r, err, sizeof err);
+        enum dem_status st = dem_run_execute(r);
         if (st)
-            printf("run: %s\n", err);
+            printf("run: %s\n", dem_run_error(r));
         CHECK(st == DEM_OK);
         hid_t f = H5Fopen(out, H5F_ACC_RDONLY, H5P_DEFAULT);
         CHECK(f >= 0);
@@ -167,19 +169,20 @@ int main(void)
 
     /* the scene text: the key only when not the default */
     struct dem_scene s;
-    char err[1024], text[16384];
-    CHECK(dem_scene_load_string(&s, base, "surface", err, sizeof err) == DEM_OK);
+    char text[16384];
+    struct dem_error err = {0};
+    CHECK(dem_scene_load_string(&s, base, "surface", &err) == DEM_OK);
     dem_scene_format(&s, text, sizeof text);
     CHECK(!strstr(text, "surface_rule"));
     s.stop.surface_rule = DEM_SURFACE_LOCAL;
     dem_scene_format(&s, text, sizeof text);
     CHECK(strstr(text, "surface_rule = local\n") != NULL);
     struct dem_scene back;
-    CHECK(dem_scene_load_string(&back, text, "formatted", err, sizeof err) == DEM_OK);
+    CHECK(dem_scene_load_string(&back, text, "formatted", &err) == DEM_OK);
     CHECK(back.stop.surface_rule == DEM_SURFACE_LOCAL);
-    CHECK(dem_scene_load_string(&back, "[stop]\nsurface_rule = top\n", "bad", err, sizeof err) ==
+    CHECK(dem_scene_load_string(&back, "[stop]\nsurface_rule = top\n", "bad", &err) ==
           DEM_ERR_INVALID);
-    printf("bad rule: %s\n", err);
-    CHECK(strstr(err, "surface_rule") != NULL);
+    printf("bad rule: %s\n", err.message);
+    CHECK(strstr(err.message, "surface_rule") != NULL);
     return test_exit();
 }

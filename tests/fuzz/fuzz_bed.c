@@ -25,16 +25,19 @@ int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size)
 {
     static struct dem_scene s;
     static int ready;
-    static char err[4096];
+    static struct dem_error err;
     if (!ready) {
         H5Eset_auto2(H5E_DEFAULT, NULL, NULL);
-        if (dem_scene_load_string(&s, bed_scene, "bed.ini", err, sizeof err))
+        if (dem_scene_load_string(&s, bed_scene, "bed.ini", &err))
             return 0;
         ready = 1;
     }
     double a_g = dem_scene_gravity_magnitude(&s);
+    struct dem_scene_derived dg;
+    if (dem_scene_derive(&s, a_g, &dg, NULL))
+        return 0;
     struct dem_world *w = NULL;
-    if (dem_bed_read_image(data, size, "fuzz.h5", &s, a_g, &w, err, sizeof err) == DEM_OK) {
+    if (dem_bed_read_image(data, size, "fuzz.h5", &s, &dg, &w, &err) == DEM_OK) {
         (void)dem_world_advance(w, 1);
         dem_world_free(w);
     }
@@ -51,12 +54,11 @@ int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size)
         struct dem_scene_derived d;
         struct dem_config cfg;
         long long n = dem_state_particle_count(g);
-        if (n >= 0 && n < 100000 && !dem_scene_derive(&s, a_g, &d, err, sizeof err) &&
-            !dem_scene_config(&s, &d, &cfg, err, sizeof err)) {
+        if (n >= 0 && n < 100000 && !dem_scene_derive(&s, a_g, &d, &err) &&
+            !dem_scene_config(&s, &d, &cfg, &err)) {
             struct dem_world *v = dem_world_create((size_t)n);
-            if (v && !dem_world_configure(v, &cfg) &&
-                !dem_world_load_state(v, g, err, sizeof err) &&
-                !dem_bed_check_state(v, s.pour.n_layers, err, sizeof err))
+            if (v && !dem_world_configure(v, &cfg) && !dem_world_load_state(v, g, &err) &&
+                !dem_bed_check_state(v, s.pour.n_layers, &err))
                 (void)dem_world_advance(v, 1);
             dem_world_free(v);
         }

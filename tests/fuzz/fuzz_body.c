@@ -17,7 +17,7 @@ int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size)
     memcpy(spec, data, size);
     spec[size] = 0;
     struct seismic_body b;
-    struct seismic_err err;
+    struct dem_error err = {0};
     if (seismic_body_parse(spec, &b, &err) == SEISMIC_OK &&
         seismic_body_validate(&b, &err) == SEISMIC_OK) {
         volatile double sink = seismic_body_radius(&b) + seismic_body_volume(&b) +

@@ -27,7 +27,7 @@ int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size)
     }
     char path[64];
     snprintf(path, sizeof path, "/proc/self/fd/%d", fd);
-    struct seismic_err err;
+    struct dem_error err = {0};
     struct seismic_bodies bodies;
     memset(&bodies, 0, sizeof bodies);
     if (seismic_bodies_load(&bodies, path, &err) == SEISMIC_OK) {

@@ -16,18 +16,19 @@ int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size);
 int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size)
 {
     static struct dem_scene a, b;
-    static char err[16384], t1[65536], t2[65536];
-    if (dem_scene_load_buffer(&a, (const char *)data, size, "fuzz.ini", err, sizeof err))
+    static char t1[65536], t2[65536];
+    static struct dem_error err;
+    if (dem_scene_load_buffer(&a, (const char *)data, size, "fuzz.ini", &err))
         return 0;
-    if (dem_scene_validate(&a, "fuzz.ini", err, sizeof err)) {
-        fprintf(stderr, "loads but does not validate:\n%s", err);
+    if (dem_scene_validate(&a, "fuzz.ini", &err)) {
+        fprintf(stderr, "loads but does not validate:\n%s", err.message);
         abort();
     }
     size_t need = dem_scene_format(&a, t1, sizeof t1);
     if (need > sizeof t1)
         abort();
-    if (dem_scene_load_string(&b, t1, "formatted.ini", err, sizeof err)) {
-        fprintf(stderr, "loads, but its formatted text does not:\n%s\n%s", t1, err);
+    if (dem_scene_load_string(&b, t1, "formatted.ini", &err)) {
+        fprintf(stderr, "loads, but its formatted text does not:\n%s\n%s", t1, err.message);
         abort();
     }
     dem_scene_format(&b, t2, sizeof t2);
@@ -40,14 +41,15 @@ int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size)
     if (a.gravity.kind == DEM_SCENE_GRAVITY_BODY)
         return 0; /* resolved by the caller from data/bodies.csv */
     struct dem_scene_derived d;
-    if (!(a_g > 0) || dem_scene_derive(&a, a_g, &d, err, sizeof err) != DEM_OK ||
+    if (!(a_g > 0) || dem_scene_derive(&a, a_g, &d, &err) != DEM_OK ||
         !(d.dt > 0 && d.k_n > 0 && d.period / d.dt <= 1e9)) {
-        fprintf(stderr, "loads, but its derived numbers are unusable (a_g %g):\n%s", a_g, err);
+        fprintf(stderr, "loads, but its derived numbers are unusable (a_g %g):\n%s", a_g,
+                err.message);
         abort();
     }
     struct dem_config cfg;
-    if (dem_scene_config(&a, &d, &cfg, err, sizeof err) != DEM_OK) {
-        fprintf(stderr, "loads, but its engine configuration fails:\n%s", err);
+    if (dem_scene_config(&a, &d, &cfg, &err) != DEM_OK) {
+        fprintf(stderr, "loads, but its engine configuration fails:\n%s", err.message);
         abort();
     }
     for (size_t i = 0; i < cfg.gravity.n_segments; i++)

@@ -4,6 +4,7 @@
  * Each rejected case is one a command once took silently (issue 11, item 6): " -1" read as
  * 2^64 - 1, "" as 0, "1e30" cycles cast to a uint64, a value past the range with no message. */
 #include <float.h>
+#include <stdio.h>
 #include <stdint.h>
 #include <string.h>
 
@@ -12,14 +13,18 @@
 
 static int u64(const char *text, uint64_t min, uint64_t max, uint64_t *out, char *err)
 {
-    err[0] = 0;
-    return pipeline_parse_u64("--opt", text, min, max, out, err, 256);
+    struct dem_error e = {0};
+    int rc = pipeline_parse_u64("--opt", text, min, max, out, &e);
+    snprintf(err, 256, "%.255s", e.message);
+    return rc;
 }
 
 static int dbl(const char *text, double min, double max, double *out, char *err)
 {
-    err[0] = 0;
-    return pipeline_parse_double("--opt", text, min, max, out, err, 256);
+    struct dem_error e = {0};
+    int rc = pipeline_parse_double("--opt", text, min, max, out, &e);
+    snprintf(err, 256, "%.255s", e.message);
+    return rc;
 }
 
 int main(void)

@@ -129,9 +129,9 @@ static int runfile_write(const char *path, const struct runfile_spec *s)
                       .layer = s->layer},
         .obs = obs, .n_obs = k, .n_snapshots = f, .frame = runfile_frame,
         .frame_ctx = (void *)s, .summary = &sm};
-    char err[1024];
-    if (dem_runfile_write(path, &c, err, sizeof err)) {
-        fprintf(stderr, "runfile_write: %s\n", err);
+    struct dem_error err = {0};
+    if (dem_runfile_write(path, &c, &err)) {
+        fprintf(stderr, "runfile_write: %s\n", err.message);
         goto out;
     }
     /* the alterations */

@@ -106,8 +106,8 @@ int main(int argc, char **argv)
     if (rc)
         fprintf(stderr, "%s", out_text);
     struct render_context *ctx = NULL;
-    char msg[256];
-    CHECK(render_context_create(W, H, NULL, &ctx, msg, sizeof msg) == RENDER_OK);
+    struct dem_error msg = {0};
+    CHECK(render_context_create(W, H, NULL, &ctx, &msg) == RENDER_OK);
     struct render_options opt;
     render_options_init(&opt);
     opt.color = RENDER_COLOR_LAYER;

@@ -36,15 +36,16 @@ static unsigned char *slurp(const char *path, size_t *n)
 int main(int argc, char **argv)
 {
     const char *dir = argc > 1 ? argv[1] : ".";
-    char p_rgba[512], p_rgb[512], p_again[512], msg[256];
+    char p_rgba[512], p_rgb[512], p_again[512];
+    struct dem_error msg = {0};
     snprintf(p_rgba, sizeof p_rgba, "%s/test_png_rgba.png", dir);
     snprintf(p_rgb, sizeof p_rgb, "%s/test_png_rgb.png", dir);
     snprintf(p_again, sizeof p_again, "%s/test_png_again.png", dir);
 
     struct render_context *ctx = NULL;
-    enum render_status st = render_context_create(W, H, NULL, &ctx, msg, sizeof msg);
+    enum render_status st = render_context_create(W, H, NULL, &ctx, &msg);
     if (st != RENDER_OK) {
-        fprintf(stderr, "%s\n", msg);
+        fprintf(stderr, "%s\n", msg.message);
         return 1;
     }
     struct fixture fx;
@@ -55,8 +56,8 @@ int main(int argc, char **argv)
     CHECK(render_context_draw(ctx, &fx.frame, &opt) == RENDER_OK);
     const uint8_t *img = render_context_pixels(ctx, NULL, NULL);
     struct render_png_meta meta = {"five spheres", "regolith " REGOLITH_VERSION, 1.25, 2.5};
-    CHECK(render_png_write(p_rgba, img, W, H, 4, -1, &meta, msg, sizeof msg) == RENDER_OK);
-    CHECK(render_png_write(p_rgb, img, W, H, 3, 9, &meta, msg, sizeof msg) == RENDER_OK);
+    CHECK(render_png_write(p_rgba, img, W, H, 4, -1, &meta, &msg) == RENDER_OK);
+    CHECK(render_png_write(p_rgb, img, W, H, 3, 9, &meta, &msg) == RENDER_OK);
 
     struct decoded d;
     CHECK(read_png(p_rgba, &d) == 0);
@@ -79,7 +80,7 @@ int main(int argc, char **argv)
 
     /* Without metadata no text chunk is written. */
     struct render_png_meta none = {NULL, NULL, NAN, NAN};
-    CHECK(render_png_write(p_again, img, W, H, 4, 1, &none, msg, sizeof msg) == RENDER_OK);
+    CHECK(render_png_write(p_again, img, W, H, 4, 1, &none, &msg) == RENDER_OK);
     CHECK(read_png(p_again, &d) == 0);
     CHECK(!d.title[0] && !d.software[0] && !d.time[0] && !d.cycle[0]);
     free(d.rows);
@@ -87,10 +88,10 @@ int main(int argc, char **argv)
     /* Render again from scratch in a fresh context: the same file, byte for byte. */
     render_context_free(ctx);
     ctx = NULL;
-    CHECK(render_context_create(W, H, NULL, &ctx, msg, sizeof msg) == RENDER_OK);
+    CHECK(render_context_create(W, H, NULL, &ctx, &msg) == RENDER_OK);
     CHECK(render_context_draw(ctx, &fx.frame, &opt) == RENDER_OK);
-    CHECK(render_png_write(p_again, render_context_pixels(ctx, NULL, NULL), W, H, 4, -1, &meta, msg,
-                           sizeof msg) == RENDER_OK);
+    CHECK(render_png_write(p_again, render_context_pixels(ctx, NULL, NULL), W, H, 4, -1, &meta,
+                           &msg) == RENDER_OK);
     size_t n1 = 0, n2 = 0;
     unsigned char *b1 = slurp(p_rgba, &n1), *b2 = slurp(p_again, &n2);
     MEASURE("RGBA PNG size", n1, "bytes");
@@ -99,11 +100,11 @@ int main(int argc, char **argv)
     free(b2);
 
     /* Errors carry the path and the reason; nothing is printed. */
-    CHECK(render_png_write("/nonexistent-dir/x.png", img, W, H, 4, -1, &meta, msg, sizeof msg) ==
+    CHECK(render_png_write("/nonexistent-dir/x.png", img, W, H, 4, -1, &meta, &msg) ==
           RENDER_ERR_IO);
-    CHECK(strstr(msg, "/nonexistent-dir/x.png") && strstr(msg, strerror(ENOENT)));
-    CHECK(render_png_write(p_again, img, W, H, 2, -1, &meta, msg, sizeof msg) == RENDER_ERR_ARG);
-    CHECK(render_png_write(p_again, img, 0, H, 4, -1, &meta, msg, sizeof msg) == RENDER_ERR_ARG);
+    CHECK(strstr(msg.message, "/nonexistent-dir/x.png") && strstr(msg.message, strerror(ENOENT)));
+    CHECK(render_png_write(p_again, img, W, H, 2, -1, &meta, &msg) == RENDER_ERR_ARG);
+    CHECK(render_png_write(p_again, img, 0, H, 4, -1, &meta, &msg) == RENDER_ERR_ARG);
     render_context_free(ctx);
     return test_exit();
 }

@@ -112,10 +112,10 @@ static void project_all(const struct render_context *ctx, const struct fixture *
 int main(void)
 {
     struct render_context *ctx = NULL;
-    char msg[256];
-    enum render_status st = render_context_create(W, H, NULL, &ctx, msg, sizeof msg);
+    struct dem_error msg = {0};
+    enum render_status st = render_context_create(W, H, NULL, &ctx, &msg);
     if (st != RENDER_OK) {
-        fprintf(stderr, "render_context_create: %s: %s\n", render_status_str(st), msg);
+        fprintf(stderr, "render_context_create: %s: %s\n", render_status_str(st), msg.message);
         return 1;
     }
     struct fixture fx;
@@ -166,7 +166,7 @@ int main(void)
     CHECK(n_rim_bad == 0);
     const char *dump = getenv("RENDER_TEST_PNG"); /* look at the picture: RENDER_TEST_PNG=x.png */
     if (dump)
-        render_png_write(dump, img, W, H, 3, -1, NULL, NULL, 0);
+        render_png_write(dump, img, W, H, 3, -1, NULL, NULL);
 
     /* Background everywhere well away from the spheres, inside the container. */
     double in_lo[3] = {-4.8, 0, 0.5}, in_hi[3] = {4.8, 0, 8.8}, x0, y0, x1, y1;
@@ -384,11 +384,10 @@ int main(void)
     CHECK(strstr(render_context_error(ctx), "sphere 1") != NULL);
     fx.r[1] = 0.5;
     struct render_context *bad = (struct render_context *)1;
-    CHECK(render_context_create(0, 10, NULL, &bad, msg, sizeof msg) == RENDER_ERR_ARG && !bad);
-    CHECK(render_context_create(20000, 10, NULL, &bad, msg, sizeof msg) == RENDER_ERR_ARG);
-    CHECK(render_context_create(10, 10, "/nonexistent/font.ttf", &bad, msg, sizeof msg) ==
-          RENDER_ERR_FONT);
-    CHECK(strstr(msg, "/nonexistent/font.ttf") != NULL);
+    CHECK(render_context_create(0, 10, NULL, &bad, &msg) == RENDER_ERR_ARG && !bad);
+    CHECK(render_context_create(20000, 10, NULL, &bad, &msg) == RENDER_ERR_ARG);
+    CHECK(render_context_create(10, 10, "/nonexistent/font.ttf", &bad, &msg) == RENDER_ERR_FONT);
+    CHECK(strstr(msg.message, "/nonexistent/font.ttf") != NULL);
     render_context_free(NULL);
 
     /* An empty frame is just the container; odd and extreme sizes work. */
@@ -396,17 +395,17 @@ int main(void)
     CHECK(render_context_draw(ctx, &fx.frame, &opt) == RENDER_OK && render_context_n_drawn(ctx) == 0);
     fx.frame.n = FIX_N;
     struct render_context *odd = NULL;
-    CHECK(render_context_create(333, 77, NULL, &odd, msg, sizeof msg) == RENDER_OK);
+    CHECK(render_context_create(333, 77, NULL, &odd, &msg) == RENDER_OK);
     CHECK(odd && render_context_draw(odd, &fx.frame, &opt) == RENDER_OK);
     render_context_free(odd);
     odd = NULL;
-    CHECK(render_context_create(16384, 2, NULL, &odd, msg, sizeof msg) == RENDER_OK);
+    CHECK(render_context_create(16384, 2, NULL, &odd, &msg) == RENDER_OK);
     CHECK(odd && render_context_draw(odd, &fx.frame, &opt) == RENDER_OK);
     render_context_free(odd);
 
     /* Two contexts of different sizes live side by side. */
     struct render_context *tiny = NULL;
-    CHECK(render_context_create(1, 1, NULL, &tiny, msg, sizeof msg) == RENDER_OK);
+    CHECK(render_context_create(1, 1, NULL, &tiny, &msg) == RENDER_OK);
     opt.color = RENDER_COLOR_KIND;
     CHECK(tiny && render_context_draw(tiny, &fx.frame, &opt) == RENDER_OK);
     CHECK(render_context_draw(ctx, &fx.frame, &opt) == RENDER_OK);

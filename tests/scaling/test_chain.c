@@ -81,7 +81,7 @@ static void test_critical_speed(gsl_rng *rng)
     CHECK(unsurfaced >= 3);
     CHECK(m == NV - 1);
     struct scaling_crossing cr;
-    struct scaling_error err;
+    struct dem_error err = {0};
     CHECK(scaling_fit_crossing(x, y, se, m, &cr, &err) == SCALING_OK);
     MEASURE("chain: fitted v_c (truth 1)", cr.value, "");
     MEASURE("chain: se(v_c)", cr.se, "");

@@ -45,7 +45,7 @@ static void fill(struct run *r, double a_g, double c0, double c1, int per_cycle)
 static void test_known(void)
 {
     struct scaling_comparison cmp;
-    struct scaling_error err;
+    struct dem_error err = {0};
 
     /* Earth and Itokawa, written at the same cycles: identical against cycle. */
     fill(&ra, 980.0, 0, 150, 10);
@@ -90,7 +90,7 @@ static void test_known(void)
 static void test_refusals(void)
 {
     struct scaling_comparison cmp;
-    struct scaling_error err;
+    struct dem_error err = {0};
     fill(&ra, 980.0, 0, 40, 10);
     fill(&rb, 980.0, 50, 90, 10);
     CHECK(scaling_series_compare(&ra.s, &rb.s, 0.25, &cmp, &err) == SCALING_ERR_RANGE);

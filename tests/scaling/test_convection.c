@@ -75,7 +75,7 @@ int main(int argc, char **argv)
     struct scaling_snapshots s = build(c1, 6, NULL);
     struct scaling_convection c;
     double mix[MAXF];
-    struct scaling_error e;
+    struct dem_error e = {0};
     CHECK(scaling_convection_measure(&s, NULL, &c, mix, &e) == SCALING_OK);
     printf("imposed flow: axis %.6g, wall %.6g, convection %.6g +- %.3g cm/cycle over %zu "
            "intervals\n",

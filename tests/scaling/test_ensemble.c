@@ -34,7 +34,7 @@ static void test_stats(void)
 {
     const double x[] = {2, 4, 4, 4, 5, 5, 7, 9};
     struct scaling_stats st;
-    struct scaling_error err;
+    struct dem_error err = {0};
     CHECK(scaling_stats_compute(x, 8, &st, &err) == SCALING_OK);
     CHECK(st.n == 8);
     CHECK_REL(st.mean, 5.0, 1e-15);
@@ -59,7 +59,7 @@ static void test_ensemble(void)
     run(149, 3, &r[5]); /* 149, 150: two of three cycles */
     CHECK(r[4].verdict == SCALING_VERDICT_NO && r[5].verdict == SCALING_VERDICT_UNDECIDED);
     struct scaling_ensemble e;
-    struct scaling_error err;
+    struct dem_error err = {0};
     CHECK(scaling_ensemble_compute(r, 6, &e, &err) == SCALING_OK);
     CHECK(e.n_runs == 6 && e.n_surfaced == 4 && e.n_no == 1 && e.n_undecided == 1);
     CHECK_REL(e.fraction_surfaced, 4.0 / 6.0, 1e-15);

@@ -47,7 +47,7 @@ static void test_exact_lines(void)
         for (size_t i = 0; i < lc->n; i++)
             y[i] = lc->c0 + lc->c1 * lc->x[i];
         struct scaling_crossing cr;
-        struct scaling_error err;
+        struct dem_error err = {0};
         enum scaling_status rc =
             scaling_fit_crossing(lc->x, y, weighted ? lc->sigma : NULL, lc->n, &cr, &err);
         CHECK(rc == SCALING_OK);
@@ -115,7 +115,7 @@ static void test_exact_power_laws(void)
             s[i] = 0.03 * v[i];
         }
         struct scaling_power_law law;
-        struct scaling_error err;
+        struct dem_error err = {0};
         CHECK(scaling_fit_power_law(pc->a, v, s, pc->n, pc->a_ref, &law, &err) == SCALING_OK);
         CHECK_REL(law.beta, pc->beta, 1e-10);
         CHECK_REL(law.prefactor, pc->k, 1e-10);
@@ -351,7 +351,7 @@ static void test_refusals(void)
 {
     for (size_t c = 0; c < sizeof bad_cases / sizeof bad_cases[0]; c++) {
         const struct bad_case *b = &bad_cases[c];
-        struct scaling_error err;
+        struct dem_error err = {0};
         struct scaling_line line;
         struct scaling_crossing cr;
         struct scaling_power_law law;
@@ -370,7 +370,7 @@ static void test_refusals(void)
             break;
         }
         CHECK(rc == b->want);
-        CHECK(err.status == rc);
+        CHECK(err.status == (int)rc);
         CHECK(strlen(err.message) > 10);
         if (rc != b->want)
             fprintf(stderr, "  case '%s': got %s (%s), want %s\n", b->name, scaling_status_str(rc),

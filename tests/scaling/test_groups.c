@@ -11,7 +11,7 @@
 static void test_default_drive(void)
 {
     struct scaling_groups g;
-    struct scaling_error err;
+    struct dem_error err = {0};
     CHECK(scaling_groups_compute(1.0, 3 * sqrt(980.0), 980.0, 1.0, &g, &err) == SCALING_OK);
     CHECK_REL(g.amplitude_t, 1.0, 1e-15);
     CHECK_REL(g.omega_t, 3.0, 1e-15);
@@ -55,7 +55,7 @@ static void test_refusals(void)
 {
     const double bad[] = {0.0, -1.0, NAN, INFINITY};
     struct scaling_groups g;
-    struct scaling_error err;
+    struct dem_error err = {0};
     for (size_t i = 0; i < sizeof bad / sizeof bad[0]; i++) {
         CHECK(scaling_groups_compute(bad[i], 90, 980, 1, &g, &err) == SCALING_ERR_INVALID);
         CHECK(strstr(err.message, "amplitude") != NULL);

@@ -58,7 +58,7 @@ static struct scaling_rise measure(const struct scaling_series *s, enum scaling_
     o.surface_rule = rule;
     o.final_cycle = 0;
     struct scaling_rise r;
-    struct scaling_error e;
+    struct dem_error e = {0};
     enum scaling_status st = scaling_rise_measure(s, &o, &r, &e);
     if (st)
         printf("measure: %s\n", e.message);
@@ -125,7 +125,7 @@ int main(void)
     scaling_rise_options_init(&o);
     CHECK(o.surface_rule == SCALING_SURFACE_MEDIAN);
     o.surface_rule = SCALING_SURFACE_LOCAL;
-    struct scaling_error e;
+    struct dem_error e = {0};
     lin.surface_z = NULL;
     CHECK(scaling_rise_measure(&lin, &o, &r, &e) == SCALING_ERR_NULL);
     printf("no surface_z: %s\n", e.message);

@@ -75,7 +75,7 @@ static void test_heights(const char *dir)
     }
     snprintf(path_[0], sizeof path_[0], "%s/scaling_plot_heights.png", dir);
     remove(path_[0]);
-    struct scaling_error err;
+    struct dem_error err = {0};
     enum scaling_status rc = scaling_plot_heights(path_[0], 0, 0, curves, 3, &err);
     CHECK(rc == SCALING_OK);
     if (rc)
@@ -107,7 +107,7 @@ static void test_speed_gravity(const char *dir)
     CHECK(scaling_fit_power_law(a, v, s, 6, 1.0, &law, NULL) == SCALING_OK);
     snprintf(path_[1], sizeof path_[1], "%s/scaling_plot_speed_gravity.png", dir);
     remove(path_[1]);
-    struct scaling_error err;
+    struct dem_error err = {0};
     enum scaling_status rc = scaling_plot_speed_gravity(path_[1], 800, 600, a, v, s, 6, &law, &err);
     CHECK(rc == SCALING_OK);
     if (rc)
@@ -145,7 +145,7 @@ static void test_speed_vosc(const char *dir)
     CHECK(scaling_fit_crossing(x, y, s, 7, &cr, NULL) == SCALING_OK);
     snprintf(path_[2], sizeof path_[2], "%s/scaling_plot_speed_vosc.png", dir);
     remove(path_[2]);
-    struct scaling_error err;
+    struct dem_error err = {0};
     enum scaling_status rc = scaling_plot_speed_vosc(path_[2], 0, 0, x, y, s, 7, &cr, &err);
     CHECK(rc == SCALING_OK);
     if (rc)
@@ -167,7 +167,7 @@ static void test_speed_vosc(const char *dir)
 static void test_refusals(const char *dir)
 {
     double x[3] = {1, 2, 3}, y[3] = {1, 2, 3}, bad[3] = {1, NAN, 3}, zero[3] = {1, 0, 3};
-    struct scaling_error err;
+    struct dem_error err = {0};
     char p[512];
     snprintf(p, sizeof p, "%s/scaling_plot_refused.png", dir);
     CHECK(scaling_plot_speed_vosc("/nonexistent-dir/x.png", 0, 0, x, y, NULL, 3, NULL, &err) ==
@@ -213,7 +213,7 @@ int main(int argc, char **argv)
     const char *dir = argc > 1 ? argv[1] : ".";
     if (!scaling_plot_available()) {
         double x[3] = {1, 2, 3};
-        struct scaling_error err;
+        struct dem_error err = {0};
         CHECK(scaling_plot_speed_vosc("/tmp/x.png", 0, 0, x, x, NULL, 3, NULL, &err) ==
               SCALING_ERR_UNSUPPORTED);
         printf("PLplot with the pngcairo driver is not available: skipped\n");

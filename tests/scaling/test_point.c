@@ -37,7 +37,7 @@ static struct scaling_rise unsurfaced(long last)
 static void test_points(void)
 {
     struct scaling_point p;
-    struct scaling_error e;
+    struct dem_error e = {0};
     const double s12 = sqrt(12.0);
     /* two seeds: v 3 and 5 at k 10 and 20: mean 4, sd sqrt(2), se 1; floor
      * sqrt((3/(10√12))² + (5/(20√12))²)/2 */
@@ -89,7 +89,7 @@ static void test_rise_law(void)
             s[i] = 0.05 * v[i];
         }
         struct scaling_rise_law r;
-        struct scaling_error e;
+        struct dem_error e = {0};
         CHECK(scaling_fit_rise_law(a, v, s, 6, &r, &e) == SCALING_OK);
         double lsum = 0;
         for (int i = 0; i < 6; i++)
@@ -104,7 +104,7 @@ static void test_rise_law(void)
     }
     double a3[3] = {1, 2, 4}, v3[3] = {1, 2, 3};
     struct scaling_rise_law r;
-    struct scaling_error e;
+    struct dem_error e = {0};
     a3[1] = -2;
     CHECK(scaling_fit_rise_law(a3, v3, NULL, 3, &r, &e) == SCALING_ERR_DOMAIN);
     a3[1] = 2;

@@ -68,7 +68,7 @@ static void test_phases(void)
         scaling_rise_options_init(&o);
         o.sample_phase = phi;
         struct scaling_rise r;
-        struct scaling_error err;
+        struct dem_error err = {0};
         CHECK(scaling_rise_measure(&s, &o, &r, &err) == SCALING_OK);
         CHECK(r.verdict == SCALING_VERDICT_YES);
         CHECK(r.rise_cycle == want);
@@ -232,7 +232,7 @@ static void test_coarse_sampling_and_ranges(void)
     struct scaling_rise_options o;
     scaling_rise_options_init(&o);
     struct scaling_rise r;
-    struct scaling_error err;
+    struct dem_error err = {0};
     CHECK(scaling_rise_measure(&s, &o, &r, &err) == SCALING_OK && r.rise_cycle == 63);
     o.sample_phase = TWO_PI / 2;
     CHECK(scaling_rise_measure(&s, &o, &r, &err) == SCALING_ERR_SAMPLING);
@@ -262,7 +262,7 @@ static void test_refusals(void)
 {
     struct scaling_series s = make(0, 20, 10, zl_lin, zs_compact);
     struct scaling_rise r;
-    struct scaling_error err;
+    struct dem_error err = {0};
     struct scaling_rise_options o;
 
     /* Options out of range. */

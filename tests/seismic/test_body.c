@@ -10,9 +10,9 @@
 static const struct seismic_body *get(const struct seismic_bodies *t, const char *name)
 {
     const struct seismic_body *b = NULL;
-    struct seismic_err err;
+    struct dem_error err = {0};
     if (seismic_bodies_find(t, name, &b, &err) != SEISMIC_OK) {
-        fprintf(stderr, "%s\n", err.msg);
+        fprintf(stderr, "%s\n", err.message);
         return NULL;
     }
     return b;
@@ -21,11 +21,11 @@ static const struct seismic_body *get(const struct seismic_bodies *t, const char
 int main(void)
 {
     struct seismic_bodies t = {0};
-    struct seismic_err err;
+    struct dem_error err = {0};
     enum seismic_status st = seismic_bodies_load(&t, SEISMIC_TEST_DATA "/bodies.csv", &err);
     CHECK(st == SEISMIC_OK);
     if (st != SEISMIC_OK) {
-        fprintf(stderr, "%s\n", err.msg);
+        fprintf(stderr, "%s\n", err.message);
         return test_exit();
     }
     CHECK(t.n_bodies == 6);
@@ -91,8 +91,9 @@ int main(void)
     const struct seismic_body *none = NULL;
     st = seismic_bodies_find(&t, "vesta", &none, &err);
     CHECK(st == SEISMIC_ERR_NOT_FOUND);
-    CHECK(strstr(err.msg, "vesta") && strstr(err.msg, "itokawa") && strstr(err.msg, "earth"));
-    printf("message: %s\n", err.msg);
+    CHECK(strstr(err.message, "vesta") && strstr(err.message, "itokawa") &&
+          strstr(err.message, "earth"));
+    printf("message: %s\n", err.message);
 
     /* A user body: Dimorphos-like, density given, mass derived from the ellipsoid volume. */
     struct seismic_body u;
@@ -124,11 +125,11 @@ int main(void)
         "name=x,radius_m=10,mass_kg=1,rule=mean_semiaxes", "name=x,radius",
     };
     for (size_t i = 0; i < sizeof bad / sizeof bad[0]; i++) {
-        err.msg[0] = '\0';
+        err.message[0] = '\0';
         st = seismic_body_parse(bad[i], &u, &err);
         CHECK(st != SEISMIC_OK);
-        CHECK(err.msg[0] != '\0');
-        printf("refused '%s': %s\n", bad[i], err.msg);
+        CHECK(err.message[0] != '\0');
+        printf("refused '%s': %s\n", bad[i], err.message);
     }
     struct seismic_body neg = *ito;
     neg.a = -1;

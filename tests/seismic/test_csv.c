@@ -32,17 +32,17 @@ static const char *write_tmp(const char *name, const char *text)
 static void bad_bodies(const char *text, const char *const *want, size_t n_want)
 {
     struct seismic_bodies t = {0};
-    struct seismic_err err = {{0}};
+    struct dem_error err = {0};
     const char *path = write_tmp("bodies.csv", text);
     enum seismic_status st = seismic_bodies_load(&t, path, &err);
     CHECK(st != SEISMIC_OK);
     CHECK(t.n_bodies == 0);
-    printf("refused: %s\n", err.msg);
-    CHECK(strstr(err.msg, path) != NULL);
+    printf("refused: %s\n", err.message);
+    CHECK(strstr(err.message, path) != NULL);
     for (size_t i = 0; i < n_want; i++) {
-        if (!strstr(err.msg, want[i]))
+        if (!strstr(err.message, want[i]))
             fprintf(stderr, "  message lacks '%s'\n", want[i]);
-        CHECK(strstr(err.msg, want[i]) != NULL);
+        CHECK(strstr(err.message, want[i]) != NULL);
     }
     seismic_bodies_free(&t);
 }
@@ -50,15 +50,15 @@ static void bad_bodies(const char *text, const char *const *want, size_t n_want)
 static void bad_sets(const char *text, const char *const *want, size_t n_want)
 {
     struct seismic_threshold_sets t = {0};
-    struct seismic_err err = {{0}};
+    struct dem_error err = {0};
     const char *path = write_tmp("sets.csv", text);
     CHECK(seismic_threshold_sets_load(&t, path, &err) != SEISMIC_OK);
     CHECK(t.n_sets == 0);
-    printf("refused: %s\n", err.msg);
+    printf("refused: %s\n", err.message);
     for (size_t i = 0; i < n_want; i++) {
-        if (!strstr(err.msg, want[i]))
+        if (!strstr(err.message, want[i]))
             fprintf(stderr, "  message lacks '%s'\n", want[i]);
-        CHECK(strstr(err.msg, want[i]) != NULL);
+        CHECK(strstr(err.message, want[i]) != NULL);
     }
     seismic_threshold_sets_free(&t);
 }
@@ -77,7 +77,7 @@ int main(void)
     /* A good table: comments, blank lines, CRLF, quotes with a comma and an escaped quote. */
     {
         struct seismic_bodies t = {0};
-        struct seismic_err err;
+        struct dem_error err = {0};
         const char *path = write_tmp("good.csv", "# comment\r\n" BODY_HEADER "\r\n"
                                      "rock,\"Rock, the \"\"first\"\"\",,,,1e4,given,1e13,2.0,"
                                      "CONFIRMED,\"a, b\"\r\n"
@@ -85,7 +85,7 @@ int main(void)
         enum seismic_status st = seismic_bodies_load(&t, path, &err);
         CHECK(st == SEISMIC_OK);
         if (st)
-            fprintf(stderr, "%s\n", err.msg);
+            fprintf(stderr, "%s\n", err.message);
         CHECK(t.n_bodies == 2);
         if (t.n_bodies == 2) {
             CHECK(!strcmp(t.bodies[0].name, "Rock, the \"first\""));
@@ -129,10 +129,10 @@ int main(void)
     bad_bodies("", W("empty file"));
     {
         struct seismic_bodies t = {0};
-        struct seismic_err err;
+        struct dem_error err = {0};
         CHECK(seismic_bodies_load(&t, "/nonexistent/bodies.csv", &err) == SEISMIC_ERR_IO);
-        CHECK(strstr(err.msg, "/nonexistent/bodies.csv") != NULL);
-        printf("refused: %s\n", err.msg);
+        CHECK(strstr(err.message, "/nonexistent/bodies.csv") != NULL);
+        printf("refused: %s\n", err.message);
     }
 
     /* Threshold sets. */
@@ -156,7 +156,7 @@ int main(void)
     /* A data-only change: filling in an UNCONFIRMED set's constants makes it the default. */
     {
         struct seismic_threshold_sets t = {0};
-        struct seismic_err err;
+        struct dem_error err = {0};
         const struct seismic_threshold_set *s = NULL;
         const char *path = write_tmp("sets2.csv", SET_HEADER
                                      "j,porous,3,,,,,UNCONFIRMED,,J10,\n"
@@ -177,17 +177,17 @@ int main(void)
     /* Rise estimates. */
     {
         struct seismic_rise_cases t = {0};
-        struct seismic_err err;
+        struct dem_error err = {0};
         const char *path = write_tmp("rise.csv",
                                      "body,depth_cm,rise_speed_cm_s,quoted_value,quoted_unit,"
                                      "source\nitokawa,1e4,1,2.8,hours,M14\n");
         CHECK(seismic_rise_cases_load(&t, path, &err) == SEISMIC_ERR_PARSE);
-        CHECK(strstr(err.msg, ":2: column 5 (quoted_unit)") != NULL);
-        printf("refused: %s\n", err.msg);
+        CHECK(strstr(err.message, ":2: column 5 (quoted_unit)") != NULL);
+        printf("refused: %s\n", err.message);
         path = write_tmp("rise.csv", "body,depth_cm,rise_speed_cm_s,quoted_value,quoted_unit,"
                                      "source\nitokawa,1e4,0,2.8,h,M14\n");
         CHECK(seismic_rise_cases_load(&t, path, &err) == SEISMIC_ERR_PARSE);
-        CHECK(strstr(err.msg, ":2: column 3 (rise_speed_cm_s)") != NULL);
+        CHECK(strstr(err.message, ":2: column 3 (rise_speed_cm_s)") != NULL);
         seismic_rise_cases_free(&t);
     }
 

@@ -10,7 +10,7 @@
 
 int main(void)
 {
-    struct seismic_err err;
+    struct dem_error err = {0};
     const double pi = 3.14159265358979323846;
     double e_i, e_s, q, vs1, vs2, v;
 
@@ -60,9 +60,9 @@ int main(void)
     /* Nonsense. */
     double etas[] = {0.0, -1e-4, 1.5, NAN, INFINITY};
     for (size_t i = 0; i < 5; i++) {
-        err.msg[0] = '\0';
+        err.message[0] = '\0';
         CHECK(seismic_speed_from_q(etas[i], 1e6, &v, &err) == SEISMIC_ERR_INVALID);
-        CHECK(strstr(err.msg, "(0, 1]") != NULL);
+        CHECK(strstr(err.message, "(0, 1]") != NULL);
         CHECK(seismic_seismic_energy(etas[i], 1.0, &v, &err) == SEISMIC_ERR_INVALID);
         CHECK(seismic_speed_from_projectile(etas[i], 1, 1, 1, 1, 1, &v, &err) ==
               SEISMIC_ERR_INVALID);
@@ -71,7 +71,7 @@ int main(void)
     CHECK(seismic_speed_from_q(1e-4, -1.0, &v, &err) == SEISMIC_ERR_INVALID);
     CHECK(seismic_impact_energy(-2.7, 50, 5e5, &v, &err) == SEISMIC_ERR_INVALID);
     CHECK(seismic_impact_energy(2.7, -50, 5e5, &v, &err) == SEISMIC_ERR_INVALID);
-    CHECK(strstr(err.msg, "projectile radius") != NULL);
+    CHECK(strstr(err.message, "projectile radius") != NULL);
     CHECK(seismic_specific_energy(2.7, 50, 5e5, 1.9, 0, &v, &err) == SEISMIC_ERR_INVALID);
     CHECK(seismic_vc_grain(-1, 0.5, &v, &err) == SEISMIC_ERR_INVALID);
     CHECK(seismic_vc_grain(1, 0, &v, &err) == SEISMIC_ERR_INVALID);

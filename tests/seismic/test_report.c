@@ -51,12 +51,12 @@ int main(void)
     struct seismic_bodies bodies = {0};
     struct seismic_threshold_sets sets = {0};
     struct seismic_rise_cases cases = {0};
-    struct seismic_err err;
+    struct dem_error err = {0};
     if (seismic_bodies_load(&bodies, SEISMIC_TEST_DATA "/bodies.csv", &err) ||
         seismic_threshold_sets_load(&sets, SEISMIC_TEST_DATA "/disruption_thresholds.csv",
                                     &err) ||
         seismic_rise_cases_load(&cases, SEISMIC_TEST_DATA "/rise_estimates.csv", &err)) {
-        fprintf(stderr, "%s\n", err.msg);
+        fprintf(stderr, "%s\n", err.message);
         return 1;
     }
     const struct seismic_threshold_set *set = NULL;

@@ -11,7 +11,7 @@
 
 int main(void)
 {
-    struct seismic_err err;
+    struct dem_error err = {0};
     struct {
         const char *what;
         double depth, speed, quoted_s;
@@ -34,7 +34,7 @@ int main(void)
         seismic_rise_cases_load(&cases, SEISMIC_TEST_DATA "/rise_estimates.csv", &err);
     CHECK(st == SEISMIC_OK);
     if (st != SEISMIC_OK)
-        fprintf(stderr, "%s\n", err.msg);
+        fprintf(stderr, "%s\n", err.message);
     CHECK(cases.n_cases == 4);
     for (size_t i = 0; i < cases.n_cases && i < 4; i++) {
         double t;
@@ -62,7 +62,7 @@ int main(void)
 
     /* Nonsense. */
     CHECK(seismic_rise_time(-1e4, 1.0, &v, &err) == SEISMIC_ERR_INVALID);
-    CHECK(strstr(err.msg, "depth") != NULL);
+    CHECK(strstr(err.message, "depth") != NULL);
     CHECK(seismic_rise_time(1e4, 0.0, &v, &err) == SEISMIC_ERR_INVALID);
     law = (struct seismic_rise_law){.kind = SEISMIC_RISE_FRACTION, .fraction = 1.5};
     CHECK(seismic_rise_speed(&law, 0.5, 25.0, &v, &err) == SEISMIC_ERR_INVALID);

@@ -21,12 +21,12 @@ static const struct seismic_threshold *row_at(const struct seismic_threshold_set
 int main(void)
 {
     struct seismic_threshold_sets t = {0};
-    struct seismic_err err;
+    struct dem_error err = {0};
     enum seismic_status st =
         seismic_threshold_sets_load(&t, SEISMIC_TEST_DATA "/disruption_thresholds.csv", &err);
     CHECK(st == SEISMIC_OK);
     if (st != SEISMIC_OK) {
-        fprintf(stderr, "%s\n", err.msg);
+        fprintf(stderr, "%s\n", err.message);
         return test_exit();
     }
     CHECK(t.n_sets == 4);
@@ -44,11 +44,11 @@ int main(void)
     CHECK(jp && !strcmp(seismic_threshold_set_status(jp), "UNCONFIRMED"));
     const struct seismic_threshold_set *tmp = NULL;
     st = seismic_threshold_sets_find(&t, "jutzi2010-porous", &tmp, &err);
-    CHECK(st == SEISMIC_ERR_NO_CONSTANTS && strstr(err.msg, "UNCONFIRMED") &&
-          strstr(err.msg, "ba99-basalt"));
-    printf("message: %s\n", err.msg);
+    CHECK(st == SEISMIC_ERR_NO_CONSTANTS && strstr(err.message, "UNCONFIRMED") &&
+          strstr(err.message, "ba99-basalt"));
+    printf("message: %s\n", err.message);
     st = seismic_threshold_sets_find(&t, "jutzi2011", &tmp, &err);
-    CHECK(st == SEISMIC_ERR_NOT_FOUND && strstr(err.msg, "ba99-basalt"));
+    CHECK(st == SEISMIC_ERR_NOT_FOUND && strstr(err.message, "ba99-basalt"));
     double q;
     CHECK(seismic_qstar(&jp->rows[0], 1e4, 2.0, &q, &err) == SEISMIC_ERR_NO_CONSTANTS);
     /* The ice set mixes a CONFIRMED and an UNCONFIRMED row: the set is UNCONFIRMED. */

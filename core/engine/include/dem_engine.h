@@ -20,6 +20,8 @@
 #include <stddef.h>
 #include <stdint.h>
 
+#include "dem_error.h"
+
 #ifdef __cplusplus
 extern "C" {
 #endif
@@ -45,7 +47,9 @@ enum dem_status {
 /* A short, static description of a status code. */
 const char *dem_status_str(enum dem_status status);
 
-/* Length of every object's last-error buffer, including the terminating NUL. */
+/* Every object's last error is a struct dem_error (dem_error.h). DEM_ERRLEN is the length of
+ * an engine message where it is kept in fixed fields (a run summary's stopped_by), including
+ * the terminating NUL. */
 #define DEM_ERRLEN 512
 
 /* ======================================================================= materials ===== */

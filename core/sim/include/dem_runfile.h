@@ -61,7 +61,7 @@ struct dem_bed_record {
  * material read from the bed's own scene (a bed rescaled from another one keeps the material
  * that one was poured with). DEM_ERR_IO / DEM_ERR_FORMAT with the reason in err. */
 enum dem_status dem_bed_record_read(const char *bed_file, const char *material,
-                                    struct dem_bed_record *rec, char *err, size_t len);
+                                    struct dem_bed_record *rec, struct dem_error *err);
 
 /* The [material] and [wall_material] keys of a scene as one line, "[material] eps_n = 0.5; ...",
  * into buf (NUL-terminated, cut at len - 1). */
@@ -100,7 +100,7 @@ struct dem_runfile_content {
  * path, then the XDMF sidecar "<stem>.xdmf" beside it. A full disk is an ordinary
  * DEM_ERR_IO with the sizes in err, leaving no partial file. */
 enum dem_status dem_runfile_write(const char *path, const struct dem_runfile_content *c,
-                                  char *err, size_t len);
+                                  struct dem_error *err);
 
 /* ======================================================================== reading ===== */
 
@@ -109,8 +109,7 @@ struct dem_runfile;
 /* Open a run file for reading (any file of the layout: only what a reader asks for must be
  * there). DEM_ERR_IO when it cannot be read, DEM_ERR_FORMAT when it is not HDF5; the reason,
  * naming the file, in err. */
-enum dem_status dem_runfile_open(struct dem_runfile **out, const char *path, char *err,
-                                 size_t len);
+enum dem_status dem_runfile_open(struct dem_runfile **out, const char *path, struct dem_error *err);
 void dem_runfile_close(struct dem_runfile *f);
 
 /* The last failure's message, "PATH: what (HDF5: detail)", naming the missing or malformed

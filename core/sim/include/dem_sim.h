@@ -137,19 +137,23 @@ struct dem_scene {
  * cylinder, eps 0.5, mu_s 0.7, mu_r 0.1, A = 1 cm, w~ = 3, 150 cycles, Earth gravity). */
 void dem_scene_defaults(struct dem_scene *s);
 
+/* Errors: a function that fails returns its status with the detail in a struct dem_error
+ * (dem_error.h): an object's own (dem_run_error, dem_runfile_error, dem_world_error) or, where
+ * there is no object, the caller's `err`, the last argument (NULL: status only). */
+
 /* Read an INI scene file over the defaults and validate it. Every problem is reported, one per
- * line, as "FILE:LINE: [section] key: message" in err (size errlen); returns DEM_ERR_INVALID
- * (or DEM_ERR_IO for an unreadable file). */
-enum dem_status dem_scene_load(struct dem_scene *s, const char *path, char *err, size_t errlen);
+ * line, as "FILE:LINE: [section] key: message" in err (the scene loader's load context collects
+ * them all); returns DEM_ERR_INVALID (or DEM_ERR_IO for an unreadable file). */
+enum dem_status dem_scene_load(struct dem_scene *s, const char *path, struct dem_error *err);
 
 /* The same from a string (name is used in messages). */
 enum dem_status dem_scene_load_string(struct dem_scene *s, const char *text, const char *name,
-                                      char *err, size_t errlen);
+                                      struct dem_error *err);
 
 /* The same from n bytes in memory (what dem_scene_load reads from a file): NUL bytes and an HDF5
  * file's signature are refused. */
 enum dem_status dem_scene_load_buffer(struct dem_scene *s, const char *data, size_t n,
-                                      const char *name, char *err, size_t errlen);
+                                      const char *name, struct dem_error *err);
 
 /* inih's line buffer, INI_MAX_LINE of the library in use: a line of more than this - 2
  * characters (plus its newline) is an error (a longer comment is skipped whole), and every
@@ -157,8 +161,8 @@ enum dem_status dem_scene_load_buffer(struct dem_scene *s, const char *data, siz
 int dem_scene_max_line(void);
 
 /* Cross-key validation of a filled scene (also done by dem_scene_load). */
-enum dem_status dem_scene_validate(const struct dem_scene *s, const char *name, char *err,
-                                   size_t errlen);
+enum dem_status dem_scene_validate(const struct dem_scene *s, const char *name,
+                                   struct dem_error *err);
 
 /* One key of a scene: its section, name, type, unit, default, range and doc, and its current
  * value formatted as INI text. */
@@ -181,10 +185,8 @@ size_t dem_scene_format(const struct dem_scene *s, char *buf, size_t len);
 /* The timestep check for a gravity magnitude the caller resolved (a named body): DEM_ERR_INVALID
  * with "NAME: [numerics] dt: ..." when dt is above the stability bound. */
 enum dem_status dem_scene_check_numerics(const struct dem_scene *s, double a_g, const char *name,
-                                         char *err, size_t errlen);
+                                         struct dem_error *err);
 
-/* Derived quantities of a scene, given the gravity magnitude a_g [cm s^-2] the caller resolved
- * (vector, body or jolt magnitude). */
 /* Bounds on what a scene may ask of the engine, checked by dem_scene_load and validate: steps
  * in one shaking cycle, steps of the pour, of the run or between snapshots, and cells of the
  * pour's placement grid. */
@@ -194,15 +196,18 @@ enum dem_status dem_scene_check_numerics(const struct dem_scene *s, double a_g, 
 /* The largest coordinate a bed may hold [cm] (10^4 km: anything beyond is a corrupt file). */
 #define DEM_MAX_COORD 1e9
 
+/* Derived quantities of a scene, with the gravity magnitude the caller resolved (vector, body
+ * or jolt magnitude): a_g enters here, through dem_scene_derive, and everything after (pour,
+ * beds, runs) reads it from the derived scene. */
 struct dem_scene_derived {
-    double a_g;               /* [cm s^-2] */
+    double a_g;               /* surface gravity magnitude [cm s^-2] */
     double amplitude, omega;  /* A [cm], omega [rad/s] */
     double k_n, k_t, dt;      /* [g s^-2], [s] */
     double period;            /* 2 pi / omega [s] */
     uint64_t observe_every;   /* steps */
 };
-enum dem_status dem_scene_derive(const struct dem_scene *s, double a_g,
-                                 struct dem_scene_derived *d, char *err, size_t errlen);
+enum dem_status dem_scene_derive(const struct dem_scene *s, double a_g, struct dem_scene_derived *d,
+                                 struct dem_error *err);
 
 /* The gravity magnitude of a scene that does not name a body (vector length, or magnitude for
  * jolts); NAN for a body, which the caller must resolve. */
@@ -210,7 +215,7 @@ double dem_scene_gravity_magnitude(const struct dem_scene *s);
 
 /* Build the engine configuration (materials, walls, gravity) of a scene. */
 enum dem_status dem_scene_config(const struct dem_scene *s, const struct dem_scene_derived *d,
-                                 struct dem_config *cfg, char *err, size_t errlen);
+                                 struct dem_config *cfg, struct dem_error *err);
 
 /* ============================================================================ runs ===== */
 
@@ -233,49 +238,52 @@ struct dem_progress {
 typedef int (*dem_progress_fn)(void *ctx, const struct dem_progress *p);
 
 /* Pour a bed: the intruder on the floor at the centre, the small particles placed without
- * overlap at random between [pour] z_min and z_max (seeded), falling under gravity until the
- * rms speed is below rest_speed. a_g is the gravity magnitude [cm s^-2] (the caller resolves a
- * named body). The bed is then cut into [pour] layers initial layers. On success *out is a
- * started world at rest; free it with dem_world_free(). */
-enum dem_status dem_pour(const struct dem_scene *s, double a_g, uint64_t seed,
-                         dem_progress_fn fn, void *ctx, struct dem_world **out, char *err,
-                         size_t errlen);
+ * overlap at random between [pour] z_min and z_max (seeded), falling under gravity d->a_g
+ * until the rms speed is below rest_speed (d = dem_scene_derive of s). The bed is then cut
+ * into [pour] layers initial layers. On success *out is a started world at rest; free it with
+ * dem_world_free(). */
+enum dem_status dem_pour(const struct dem_scene *s, const struct dem_scene_derived *d,
+                         uint64_t seed, dem_progress_fn fn, void *ctx, struct dem_world **out,
+                         struct dem_error *err);
 
 /* Bed depth measures of a world: 2 x the median height of the small particles above the
  * floor (M14's depth) and the height of the highest small-particle top [cm]. */
 void dem_bed_depth(const struct dem_world *w, double *depth, double *surface);
 
 /* Bed files (HDF5): the full state of a poured bed, with the scene that made it, its seed and
- * the gravity magnitude. dem_bed_read checks that the bed matches the scene (particles,
- * intruder, container, materials, numerics) and names the first key that differs. */
+ * the gravity magnitude (d->a_g; d = dem_scene_derive of s). dem_bed_read checks that the bed
+ * matches the scene (particles, intruder, container, materials, numerics, gravity) and names
+ * the first key that differs. */
 enum dem_status dem_bed_write(const char *path, const struct dem_world *w,
-                              const struct dem_scene *s, double a_g, uint64_t seed, char *err,
-                              size_t errlen);
-enum dem_status dem_bed_read(const char *path, const struct dem_scene *s, double a_g,
-                             struct dem_world **out, char *err, size_t errlen);
+                              const struct dem_scene *s, const struct dem_scene_derived *d,
+                              uint64_t seed, struct dem_error *err);
+enum dem_status dem_bed_read(const char *path, const struct dem_scene *s,
+                             const struct dem_scene_derived *d, struct dem_world **out,
+                             struct dem_error *err);
 
 /* dem_bed_read from a file image in memory (HDF5's core driver; name is used in messages). */
 enum dem_status dem_bed_read_image(const void *image, size_t len, const char *name,
-                                   const struct dem_scene *s, double a_g, struct dem_world **out,
-                                   char *err, size_t errlen);
+                                   const struct dem_scene *s, const struct dem_scene_derived *d,
+                                   struct dem_world **out, struct dem_error *err);
 
 /* The checks dem_bed_read makes of a loaded state: a finite clock >= 0; finite positions within
  * DEM_MAX_COORD, velocities, spins, masses and radii; layer tags in [-1, n_layers); no id used
  * twice. DEM_ERR_FORMAT with "state: ..." in err otherwise. */
-enum dem_status dem_bed_check_state(const struct dem_world *w, uint64_t n_layers, char *err,
-                                    size_t errlen);
+enum dem_status dem_bed_check_state(const struct dem_world *w, uint64_t n_layers,
+                                    struct dem_error *err);
 
-/* Write the bed `in` (poured for scene s_in in gravity a_g_in) as a bed `out` for scene s_out in
- * gravity a_g_out: the same configuration with the time unit stretched by 1/r,
- * r = sqrt(a_g_out / a_g_in). Positions and contact-spring stretches are kept; velocities and
- * spins are multiplied by r, forces, torques, gravity and stored energy by r^2, times divided by
- * r. If s_out's k_n and k_t are r^2 times and its dt 1/r times those of s_in (M14's scaling at
+/* Write the bed `in` (poured for scene s_in in gravity a_g_in = d_in->a_g) as a bed `out` for
+ * scene s_out in gravity a_g_out = d_out->a_g: the same configuration with the time unit stretched
+ * by 1/r, r = sqrt(a_g_out / a_g_in). Positions and contact-spring stretches are kept; velocities
+ * and spins are multiplied by r, forces, torques, gravity and stored energy by r^2, times divided
+ * by r. If s_out's k_n and k_t are r^2 times and its dt 1/r times those of s_in (M14's scaling at
  * fixed A~, w~), shaking `out` repeats a run of `in` in the new units up to round-off. With other
  * springs it is the same configuration, not a rest state of them: the overlaps still carry the
  * loads of a_g_in. s_out must otherwise describe the same bed (dem_bed_read checks `out`). */
-enum dem_status dem_bed_rescale(const char *in, const struct dem_scene *s_in, double a_g_in,
-                                const char *out, const struct dem_scene *s_out,
-                                double a_g_out, char *err, size_t errlen);
+enum dem_status dem_bed_rescale(const char *in, const struct dem_scene *s_in,
+                                const struct dem_scene_derived *d_in, const char *out,
+                                const struct dem_scene *s_out,
+                                const struct dem_scene_derived *d_out, struct dem_error *err);
 
 /* One row of a run's time series (heights relative to the moving floor). */
 struct dem_observation {
@@ -333,26 +341,31 @@ struct dem_run_summary {
 
 struct dem_run;
 
-/* Create a shaking run from a poured bed (the run takes ownership of `bed`, a started world)
- * or resume one from its checkpoint (then s and bed are NULL). */
-enum dem_status dem_run_create(struct dem_run **out, const struct dem_scene *s, double a_g,
-                               struct dem_world *bed, const struct dem_run_options *o,
-                               char *err, size_t errlen);
+/* Create a shaking run of scene s (d = dem_scene_derive of s, with its gravity) from a poured
+ * bed (the run takes ownership of `bed`, a started world), or resume one from its checkpoint
+ * (which holds its scene and gravity). Failures of create and resume go to err (there is no
+ * run yet); those of a run, to the run (dem_run_error). */
+enum dem_status dem_run_create(struct dem_run **out, const struct dem_scene *s,
+                               const struct dem_scene_derived *d, struct dem_world *bed,
+                               const struct dem_run_options *o, struct dem_error *err);
 enum dem_status dem_run_resume(struct dem_run **out, const char *checkpoint,
-                               const struct dem_run_options *o, char *err, size_t errlen);
+                               const struct dem_run_options *o, struct dem_error *err);
 
 /* Shake until a stop rule holds, then write the run file. DEM_INTERRUPTED when the progress
  * callback asked to stop (a checkpoint has been written); DEM_ERR_UNSTABLE and others with the
- * detail in err. A run the engine stops with an error (DEM_ERR_UNSTABLE: a fatal overlap, a
- * non-finite particle) still writes its run file, with everything up to the error (the state
- * at the error as the last observation and snapshot; /summary stopped_by = "error: " and the
+ * detail in dem_run_error(r). A run the engine stops with an error (DEM_ERR_UNSTABLE: a fatal
+ * overlap, a non-finite particle) still writes its run file, with everything up to the error (the
+ * state at the error as the last observation and snapshot; /summary stopped_by = "error: " and the
  * message), keeps its last checkpoint (and the snapshot spool that goes with it) and returns
- * the error, saying so in err. */
-enum dem_status dem_run_execute(struct dem_run *r, char *err, size_t errlen);
+ * the error, saying so in its message. */
+enum dem_status dem_run_execute(struct dem_run *r);
 
 /* Write a checkpoint now (atomically: temporary file, flush, rename; the previous one is kept
  * as "<checkpoint>.prev"). */
-enum dem_status dem_run_checkpoint(struct dem_run *r, char *err, size_t errlen);
+enum dem_status dem_run_checkpoint(struct dem_run *r);
+
+/* The last error of dem_run_execute or dem_run_checkpoint ("" when none). Never NULL. */
+const char *dem_run_error(const struct dem_run *r);
 
 void dem_run_get_summary(const struct dem_run *r, struct dem_run_summary *out);
 const struct dem_world *dem_run_world(const struct dem_run *r);
@@ -373,7 +386,7 @@ struct dem_run_file_info {
     int failed; /* the run stopped on an engine error (summary.stopped_by says which) */
 };
 enum dem_status dem_run_file_read(const char *path, struct dem_run_file_info *info,
-                                  char **scene_text, char *err, size_t errlen);
+                                  char **scene_text, struct dem_error *err);
 
 /* Who made the files this process writes, recorded in run files (/h5md/author, /provenance),
  * checkpoints and beds: author NULL or "" = the login name ($USER, else the password entry);
