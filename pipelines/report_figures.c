@@ -296,10 +296,10 @@ static int guarded(int (*fig)(const struct seismic_report *, const char *, char 
                    const struct seismic_report *rep, const char *path, char *why, size_t len)
 {
     struct figure_job j = {fig, rep, path, why, len, 1};
-    char msg[512];
-    int stopped = scaling_plot_guard(figure_run, &j, msg, sizeof msg);
-    if (stopped || msg[0]) {
-        snprintf(why, len, "%s: PLplot: %s", path, msg[0] ? msg : "failed");
+    struct dem_error msg = {0};
+    int stopped = scaling_plot_guard(figure_run, &j, &msg);
+    if (stopped || msg.message[0]) {
+        snprintf(why, len, "%s: PLplot: %s", path, msg.message[0] ? msg.message : "failed");
         return 1;
     }
     return j.rc;
@@ -308,10 +308,11 @@ static int guarded(int (*fig)(const struct seismic_report *, const char *, char 
 int report_write_figures(const struct seismic_report *rep, const char *dir, char *why,
                          size_t len)
 {
-    char path[PIPELINE_PATH], msg[512];
+    char path[PIPELINE_PATH];
+    struct dem_error msg = {0};
     int have = 0;
-    if (scaling_plot_guard(check_driver, &have, msg, sizeof msg)) { /* no drivers at all */
-        snprintf(why, len, "plotting failed: %s", msg);
+    if (scaling_plot_guard(check_driver, &have, &msg)) { /* no drivers at all */
+        snprintf(why, len, "plotting failed: %s", msg.message);
         return 1;
     }
     if (!have) {

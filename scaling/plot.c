@@ -57,8 +57,8 @@ static void find_pngcairo(void *found)
 int scaling_plot_available(void)
 {
     int found = 0;
-    char msg[200]; /* PLplot exits when it finds no drivers at all: caught, "not available" */
-    if (scaling_plot_guard(find_pngcairo, &found, msg, sizeof msg))
+    /* PLplot exits when it finds no drivers at all: caught, "not available" */
+    if (scaling_plot_guard(find_pngcairo, &found, NULL))
         return 0;
     return found;
 }
@@ -120,17 +120,17 @@ static void plot_begin(const char *path, int width, int height)
     plvpor(0.11, 0.96, 0.11, 0.92);
 }
 
-int scaling_plot_guard(void (*draw)(void *ctx), void *ctx, char *message, size_t cap)
+int scaling_plot_guard(void (*draw)(void *ctx), void *ctx, struct dem_error *err)
 {
     plot_message[0] = '\0';
     plsexit(on_plexit);
     plsabort(on_plabort);
     if (setjmp(plot_jump)) { /* only unmodified parameters live across setjmp */
-        snprintf(message, cap, "%s", plot_message);
+        dem_error_set(err, SCALING_ERR_PLOT, "%s", plot_message);
         return 1;
     }
     draw(ctx);
-    snprintf(message, cap, "%s", plot_message);
+    dem_error_set(err, SCALING_OK, "%s", plot_message);
     return 0;
 }
 
@@ -158,12 +158,12 @@ static enum scaling_status plot_run(const char *path, int width, int height,
     if (rc)
         return rc;
     struct plot_job job = {path, width, height, draw, ctx};
-    char message[sizeof plot_message];
-    if (scaling_plot_guard(plot_job_run, &job, message, sizeof message))
-        return scaling_fail_(err, SCALING_ERR_PLOT, "plot %s: PLplot: %s", path, message);
-    if (message[0] || plot_errcode)
+    struct dem_error guard = {0};
+    if (scaling_plot_guard(plot_job_run, &job, &guard))
+        return scaling_fail_(err, SCALING_ERR_PLOT, "plot %s: PLplot: %s", path, guard.message);
+    if (guard.message[0] || plot_errcode)
         return scaling_fail_(err, SCALING_ERR_PLOT, "plot %s: %s", path,
-                             message[0] ? message : plot_errmsg);
+                             guard.message[0] ? guard.message : plot_errmsg);
     return scaling_ok_(err);
 }
 

@@ -33,9 +33,9 @@ enum scaling_status scaling_plot_speed_vosc(const char *path, int width, int hei
     return scaling_fail_(err, SCALING_ERR_UNSUPPORTED, "%s: built without PLplot", path);
 }
 
-int scaling_plot_guard(void (*draw)(void *ctx), void *ctx, char *message, size_t cap)
+int scaling_plot_guard(void (*draw)(void *ctx), void *ctx, struct dem_error *err)
 {
-    snprintf(message, cap, "built without PLplot");
+    dem_error_set(err, SCALING_ERR_UNSUPPORTED, "built without PLplot");
     return -1;
 }
 

@@ -498,10 +498,11 @@ int scaling_plot_available(void);
 /* Run draw(ctx), which makes one PLplot stream (plinit ... plend), with PLplot's fatal errors
  * caught: plexit(), which would exit the process, longjmps back here instead, and plabort()
  * messages are kept rather than printed. The one PLplot error handler of the program (the
- * report's figures use it too). Returns 0 when draw ran to its end (message: the first plabort
- * text, "" if none), 1 when PLplot stopped it (message: plexit's text), -1 in a build without
- * PLplot. PLplot has global state: one thread at a time. */
-int scaling_plot_guard(void (*draw)(void *ctx), void *ctx, char *message, size_t cap);
+ * report's figures use it too). Returns 0 when draw ran to its end (err: status SCALING_OK and
+ * the first plabort text, "" if none), 1 when PLplot stopped it (err: SCALING_ERR_PLOT and
+ * plexit's text), -1 in a build without PLplot (SCALING_ERR_UNSUPPORTED). err may be NULL.
+ * PLplot has global state: one thread at a time. */
+int scaling_plot_guard(void (*draw)(void *ctx), void *ctx, struct dem_error *err);
 
 /* One curve of intruder height against cycle (borrowed arrays). */
 struct scaling_plot_curve {

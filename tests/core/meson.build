@@ -3,6 +3,7 @@
 # convergence order, the stiffness rule and the build itself.
 core_tests = {
   'build' : 30,
+  'error' : 30,
   'normal_impact' : 120,
   'friction' : 60,
   'gas' : 120,

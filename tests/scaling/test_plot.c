@@ -201,11 +201,12 @@ static void calm(void *c) { (*(int *)c) = 7; }
 static void test_guard(void)
 {
     int n = 0;
-    char msg[200];
-    CHECK(scaling_plot_guard(boom, &n, msg, sizeof msg) == 1);
-    CHECK(n == 1 && strstr(msg, "boom from test_plot") != NULL);
+    struct dem_error msg = {0};
+    CHECK(scaling_plot_guard(boom, &n, &msg) == 1);
+    CHECK(n == 1 && strstr(msg.message, "boom from test_plot") != NULL);
     n = 0;
-    CHECK(scaling_plot_guard(calm, &n, msg, sizeof msg) == 0 && n == 7 && msg[0] == '\0');
+    CHECK(scaling_plot_guard(calm, &n, &msg) == 0 && n == 7 && msg.message[0] == '\0' &&
+          msg.status == 0);
 }
 
 int main(int argc, char **argv)

@@ -21,15 +21,17 @@ import sys
 import tempfile
 
 # The layers, bottom first: folder, and the folders its files may include besides their own.
+# core/error (regolith_error) is the error mechanism every library shares.
 # core is two libraries: the engine (core/engine: the DEM physics, libm, GSL and OpenMP only)
 # and the experiment on it (core/sim: scenes, pour, runs, beds, run files; HDF5 and inih).
 LAYERS = {
-    "core/engine": [],
-    "core/sim": ["core/engine"],
-    "seismic": [],  # needs nothing from core
-    "scaling": ["core/engine", "core/sim"],
-    "render": ["core/engine", "core/sim"],
-    "pipelines": ["core/engine", "core/sim", "scaling", "seismic", "render"],
+    "core/error": [],  # the one error mechanism (dem_error.h): libc only, under everything
+    "core/engine": ["core/error"],
+    "core/sim": ["core/error", "core/engine"],
+    "seismic": ["core/error"],  # needs nothing else of core
+    "scaling": ["core/error", "core/engine", "core/sim"],
+    "render": ["core/error", "core/engine", "core/sim"],
+    "pipelines": ["core/error", "core/engine", "core/sim", "scaling", "seismic", "render"],
     "tests": None,  # None: may include anything
 }
 

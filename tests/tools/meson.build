@@ -8,3 +8,9 @@ test('includes', python3,
   suite : 'tools', timeout : 60)
 test('includes_self_test', python3, args : [check_includes, '--self-test'],
   suite : 'tools', timeout : 60)
+# One error convention: no header takes a caller's char *err, size_t len (check_errors.py).
+check_errors = files('check_errors.py')
+test('errors', python3, args : [check_errors, meson.project_source_root()],
+  suite : 'tools', timeout : 30)
+test('errors_self_test', python3, args : [check_errors, '--self-test'],
+  suite : 'tools', timeout : 30)
