@@ -11,6 +11,8 @@
  * intruder are never cut off) or of the first snapshot plus twice the shaking amplitude
  * (--window first, the old default).
  * Exit codes: 0 ok, 1 run error (rendering, writing), 2 usage or input error. */
+/* environ, for posix_spawnp: <unistd.h> declares it with _GNU_SOURCE (glibc's documented way) */
+#define _GNU_SOURCE
 #include <errno.h>
 #include <float.h>
 #include <math.h>
@@ -28,8 +30,6 @@
 #include "dem_runfile.h"
 #include "pipeline_util.h"
 #include "render.h"
-
-extern char **environ;
 
 /* ---------------------------------------------------------------- the run file */
 

@@ -328,8 +328,12 @@ int cmd_scaling_convection(int argc, char **argv)
         pc_convection_free(&p);
         return EXIT_RUN_ERROR;
     }
-    char png[4200], title[128];
-    snprintf(png, sizeof png, "%s/convection.png", dir);
+    char png[PIPELINE_PATH_EXT], title[128];
+    if (dem_format(png, sizeof png, "%s/convection.png", dir)) {
+        fprintf(stderr, "regolith scaling convection: %.200s...: path too long\n", dir);
+        pc_convection_free(&p);
+        return EXIT_USAGE;
+    }
     const char *base = strrchr(run, '/');
     snprintf(title, sizeof title, "Vertical transport, %.100s", base ? base + 1 : run);
     struct dem_error e = {0};

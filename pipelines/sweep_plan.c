@@ -90,6 +90,13 @@ struct scene_key_row {
     int bed, resc;
 };
 
+/* A [plan] value, an axis' value list (its lines joined) and its key list [characters, with
+ * the NUL]; a longer one is an error naming the key. A scene line the plan rewrites ("key =
+ * value", "seed = N") is cut to SW_REPL_LEN - 1 characters. */
+#define SW_VALUES_LEN 4096
+#define SW_KEYS_LEN 512
+#define SW_REPL_LEN 256
+
 struct load_ctx {
     struct sw_plan *p;
     const char *file;
@@ -97,7 +104,7 @@ struct load_ctx {
     int n_errors;
     int line[N_PK];                        /* [plan] keys: line given */
     int axis_keys_line[SW_MAX_AXES], axis_values_line[SW_MAX_AXES];
-    char axis_keys[SW_MAX_AXES][512], axis_values[SW_MAX_AXES][4096];
+    char axis_keys[SW_MAX_AXES][SW_KEYS_LEN], axis_values[SW_MAX_AXES][SW_VALUES_LEN];
     struct scene_key_row rows[256];
     size_t n_rows;
 };
@@ -235,8 +242,11 @@ static int handler(void *user, const char *section, const char *name, const char
                 add_error(c, line, section, name, "expects product or zip, got '%s'", value);
             break;
         case PK_SEEDS: {
-            char buf[4096];
-            snprintf(buf, sizeof buf, "%s", value);
+            char buf[SW_VALUES_LEN];
+            if (dem_format(buf, sizeof buf, "%s", value)) {
+                add_error(c, line, section, name, "longer than %d characters", SW_VALUES_LEN - 1);
+                break;
+            }
             char *dots = strstr(buf, "..");
             uint64_t a, b;
             free(p->seeds);
@@ -477,7 +487,7 @@ static void parse_axis(struct load_ctx *c, size_t a)
     /* values: a range or a list */
     const char *v = c->axis_values[a];
     int line = c->axis_values_line[a];
-    char vb[4096];
+    char vb[SW_VALUES_LEN]; /* v is an axis_values entry: it fits */
     snprintf(vb, sizeof vb, "%s", v);
     char *c1 = strchr(vb, ':'), *c2 = c1 ? strchr(c1 + 1, ':') : NULL;
     if (c1 && c2 && !strchr(c2 + 1, ':') && !strchr(vb, ',')) {
@@ -730,16 +740,19 @@ static void free_template(struct template *t)
 static char *scene_text(const struct sw_plan *p, const struct template *t, size_t point,
                         uint64_t seed, int bed_only)
 {
-    size_t cap = 8192;
-    for (size_t i = 0; i < t->n_lines; i++)
-        cap += strlen(t->line[i]) + 1;
+    /* each line is the template's, or a replacement of at most SW_REPL_LEN - 1 characters */
+    size_t cap = 1;
+    for (size_t i = 0; i < t->n_lines; i++) {
+        size_t n = strlen(t->line[i]);
+        cap += (n > SW_REPL_LEN ? n : SW_REPL_LEN) + 1;
+    }
     char *out = malloc(cap);
     if (!out)
         return NULL;
     size_t used = 0;
     for (size_t i = 0; i < t->n_lines; i++) {
         const char *l = t->line[i];
-        char repl[256];
+        char repl[SW_REPL_LEN];
         if (!strncmp(l, "seed ", 5) || !strncmp(l, "seed=", 5)) {
             snprintf(repl, sizeof repl, "seed = %llu", (unsigned long long)seed);
             l = repl;

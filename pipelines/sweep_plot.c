@@ -180,11 +180,14 @@ out:
 
 /* ------------------------------------------------------------------ axes, columns ----- */
 
+/* distinct values an axis of a plot may have (its points and the lines through them) */
+#define PT_MAX_VALUES 4096
+
 struct pt_axis {
     size_t index;          /* manifest axis */
     size_t n;              /* distinct values, in plan order */
-    const char *value[4096];
-    double x[4096];        /* the value as a number, or its position 1..n */
+    const char *value[PT_MAX_VALUES];
+    double x[PT_MAX_VALUES]; /* the value as a number, or its position 1..n */
     int numeric;
     char label[256];
 };
@@ -218,7 +221,7 @@ static void axis_fill(const struct sw_manifest *m, size_t a, const struct dem_sc
 {
     memset(ax, 0, sizeof *ax);
     ax->index = a;
-    for (size_t i = 0; i < m->n_runs && ax->n < 4096; i++)
+    for (size_t i = 0; i < m->n_runs && ax->n < PT_MAX_VALUES; i++)
         if (value_index(ax, m->runs[i].values[a]) == (size_t)-1)
             ax->value[ax->n++] = m->runs[i].values[a];
     ax->numeric = 1;
@@ -561,7 +564,7 @@ static void draw_line_plot(const struct pt_figure *F)
     for (size_t s = 0; s < ns; s++) {
         PLINT colour = COL_SERIES + (PLINT)(s % N_SERIES);
         double off = ns > 1 ? (((double)s + 0.5) / (double)ns - 0.5) * 0.3 * step : 0;
-        double lx[4096], ly[4096];
+        double lx[PT_MAX_VALUES], ly[PT_MAX_VALUES];
         size_t nl = 0;
         /* each run */
         for (size_t r = 0; r < F->t->n_rows; r++) {
@@ -887,7 +890,7 @@ int sweep_cmd_plot(int argc, char **argv)
             return plot_usage("-o %s exists and is not a PNG file; not replacing it", out);
     }
     static struct sw_manifest m;
-    char why[4096];
+    char why[PIPELINE_MSG];
     int rc = sw_manifest_read(dir, &m, why, sizeof why);
     if (rc) {
         fprintf(stderr, "regolith sweep plot: %s\n", why);
@@ -921,7 +924,7 @@ int sweep_cmd_plot(int argc, char **argv)
             on_surface = scene.stop.on_surface;
         }
     }
-    char names[4096];
+    char names[PIPELINE_MSG];
     int ax = -1, ay = -1;
     if (xo && (ax = axis_find(&m, xo)) < 0) {
         list_axes(&m, names, sizeof names);

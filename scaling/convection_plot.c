@@ -20,6 +20,9 @@ struct conv_ctx {
     double y0, y1, c0, c1;
 };
 
+/* points of the mixing curve drawn per plline call */
+#define CONV_BATCH 4096
+
 static void draw_convection(const void *p)
 {
     const struct conv_ctx *x = p;
@@ -73,13 +76,13 @@ static void draw_convection(const void *p)
     plvpor(0.61, 0.97, 0.11, 0.88);
     scaling_plot_frame_(x->c0, x->c1, 0, 1.05, "bcnst", "bcnstv", "cycle",
                         "mixing index 1 − |#gr#ds#u(layer, z)| [-]", "Mixing of the layers");
-    PLFLT cx[4096], cy[4096];
+    PLFLT cx[CONV_BATCH], cy[CONV_BATCH];
     size_t done = 0;
     plcol0(2);
     plwidth(2);
     while (done < x->n) { /* in batches, skipping frames without an index */
         PLINT k = 0;
-        while (done < x->n && k < 4096) {
+        while (done < x->n && k < CONV_BATCH) {
             if (isfinite(x->mixing[done])) {
                 cx[k] = x->cycle[done];
                 cy[k] = x->mixing[done];

@@ -373,7 +373,7 @@ void h5io_dir_of(const char *path, char *dir, size_t n)
 
 static double free_bytes_of_dir(const char *path)
 {
-    char dir[4096];
+    char dir[DEM_PATH_EXT_LEN];
     h5io_dir_of(path, dir, sizeof dir);
     struct statvfs v;
     if (statvfs(dir, &v))

@@ -368,8 +368,9 @@ enum dem_status dem_bed_write(const char *path, const struct dem_world *w,
                               uint64_t seed, struct dem_error *err)
 {
     h5io_quiet();
-    char tmp[4096];
-    snprintf(tmp, sizeof tmp, "%s.tmp", path);
+    char tmp[DEM_PATH_EXT_LEN];
+    if (strlen(path) >= DEM_PATH_LEN || dem_format(tmp, sizeof tmp, "%s.tmp", path))
+        return dem_error_set(err, DEM_ERR_INVALID, "%.200s...: path too long", path);
     hid_t f = h5io_mem_create(); /* written whole by h5io_mem_commit: a full disk is clean */
     char e[200];
     if (f < 0) {

@@ -260,14 +260,20 @@ static int surfaced_everywhere(const struct dem_run *r)
 
 /* ------------------------------------------------------------------- setting up ----- */
 
-static void set_paths(struct dem_run *r, const char *output, const char *checkpoint)
+/* The run file, its checkpoint (given, or OUTPUT.ckpt) and its snapshot spool (SPOOL.snapshots,
+ * SPOOL = the output); DEM_ERR_INVALID when a path does not fit (DEM_PATH_LEN). */
+static enum dem_status set_paths(struct dem_run *r, const char *output, const char *checkpoint,
+                                 const char *spool, struct dem_error *err)
 {
-    snprintf(r->output, sizeof r->output, "%s", output);
-    if (checkpoint && checkpoint[0])
-        snprintf(r->checkpoint, sizeof r->checkpoint, "%s", checkpoint);
-    else
-        snprintf(r->checkpoint, sizeof r->checkpoint, "%.4000s.ckpt", output);
-    snprintf(r->spool_path, sizeof r->spool_path, "%.4000s.snapshots", output);
+    int bad = dem_format(r->output, sizeof r->output, "%s", output) ||
+              (checkpoint && checkpoint[0]
+                   ? dem_format(r->checkpoint, DEM_PATH_LEN, "%s", checkpoint)
+                   : dem_format(r->checkpoint, sizeof r->checkpoint, "%s.ckpt", output)) ||
+              strlen(spool) >= DEM_PATH_LEN ||
+              dem_format(r->spool_path, sizeof r->spool_path, "%s.snapshots", spool);
+    if (bad)
+        return dem_error_set(err, DEM_ERR_INVALID, "%.200s...: path too long", output);
+    return DEM_OK;
 }
 
 static enum dem_status plan(struct dem_run *r, struct dem_error *err)
@@ -345,10 +351,9 @@ enum dem_status dem_run_create(struct dem_run **out, const struct dem_scene *s,
     r->scene = *s;
     r->o = *o;
     r->w = bed;
-    set_paths(r, o->output, o->checkpoint);
     r->d = *d;
-    enum dem_status st = dem_scene_derived_check(s, d, err);
-    if (st)
+    enum dem_status st = set_paths(r, o->output, o->checkpoint, o->output, err);
+    if (st || (st = dem_scene_derived_check(s, d, err)))
         goto fail;
     if (o->bed_file) { /* which bed the run starts from, for its run file */
         if ((st = dem_bed_record_read(o->bed_file, o->bed_material, &r->bed, err)))
@@ -394,7 +399,7 @@ fail:
 /* A checkpoint that fails to load: name the previous one when it is there and complete. */
 static void prev_note(const char *checkpoint, struct dem_error *err)
 {
-    char prev[4200];
+    char prev[DEM_PATH_EXT_LEN + 8];
     snprintf(prev, sizeof prev, "%s.prev", checkpoint);
     if (access(prev, R_OK))
         return;
@@ -413,15 +418,14 @@ static void prev_note(const char *checkpoint, struct dem_error *err)
 
 /* On resume the run's files are found beside the checkpoint (it may have been copied to
  * another folder with its snapshot spool): DIR(checkpoint)/BASENAME(the output it names). */
-static void beside(const char *checkpoint, const char *name, char *out, size_t n)
+static int beside(const char *checkpoint, const char *name, char *out, size_t n)
 {
     const char *base = strrchr(name, '/');
     base = base ? base + 1 : name;
     const char *slash = strrchr(checkpoint, '/');
     if (slash)
-        snprintf(out, n, "%.*s/%s", (int)(slash - checkpoint), checkpoint, base);
-    else
-        snprintf(out, n, "%s", base);
+        return dem_format(out, n, "%.*s/%s", (int)(slash - checkpoint), checkpoint, base);
+    return dem_format(out, n, "%s", base);
 }
 
 enum dem_status dem_run_resume(struct dem_run **out, const char *checkpoint,
@@ -443,7 +447,7 @@ enum dem_status dem_run_resume(struct dem_run **out, const char *checkpoint,
     char *text = h5io_read_string(f, "scene");
     int complete = 0;
     double a_g = 0;
-    char output[4096] = "";
+    char output[DEM_PATH_LEN] = "";
     hid_t gs = -1, gr = -1;
     if (!r) {
         st = DEM_ERR_NOMEM;
@@ -464,11 +468,13 @@ enum dem_status dem_run_resume(struct dem_run **out, const char *checkpoint,
         goto out;
     }
     r->o = *o;
-    char here[4096];
-    beside(checkpoint, output, here, sizeof here);
-    set_paths(r, o->output && o->output[0] ? o->output : here, checkpoint);
-    snprintf(r->spool_path, sizeof r->spool_path, "%.4000s.snapshots", here);
-    if ((st = dem_scene_derive(&r->scene, a_g, &r->d, err)))
+    char here[DEM_PATH_LEN];
+    if (beside(checkpoint, output, here, sizeof here)) {
+        st = dem_error_set(err, DEM_ERR_INVALID, "%.200s...: path too long", checkpoint);
+        goto out;
+    }
+    if ((st = set_paths(r, o->output && o->output[0] ? o->output : here, checkpoint, here, err)) ||
+        (st = dem_scene_derive(&r->scene, a_g, &r->d, err)))
         goto out;
     struct dem_config cfg;
     if ((st = run_config(r, &cfg, err)))
@@ -666,7 +672,7 @@ static enum dem_status write_output(struct dem_run *r, struct dem_error *err)
     if (st)
         return st;
     remove(r->spool_path);
-    char ck[4200];
+    char ck[DEM_PATH_EXT_LEN + 8];
     snprintf(ck, sizeof ck, "%s", r->checkpoint);
     remove(ck);
     size_t cl = strlen(ck);

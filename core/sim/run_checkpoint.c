@@ -28,7 +28,7 @@ static int fsync_path(const char *path)
 
 static void fsync_dir_of(const char *path)
 {
-    char dir[4096];
+    char dir[DEM_PATH_EXT_LEN];
     h5io_dir_of(path, dir, sizeof dir);
     fsync_path(dir);
 }
@@ -119,9 +119,10 @@ enum dem_status dem_run_checkpoint(struct dem_run *r)
 enum dem_status dem_run_checkpoint_into(struct dem_run *r, struct dem_error *err)
 {
     h5io_quiet();
-    char tmp[4200], prev[4200], e[200];
-    snprintf(tmp, sizeof tmp, "%s.tmp", r->checkpoint);
-    snprintf(prev, sizeof prev, "%s.prev", r->checkpoint);
+    char tmp[DEM_PATH_EXT_LEN + 8], prev[DEM_PATH_EXT_LEN + 8], e[200];
+    if (dem_format(tmp, sizeof tmp, "%s.tmp", r->checkpoint) ||
+        dem_format(prev, sizeof prev, "%s.prev", r->checkpoint))
+        return dem_error_set(err, DEM_ERR_INVALID, "%.200s...: path too long", r->checkpoint);
     /* assembled in memory and written whole (h5io_mem_commit): a full disk fails the write
      * cleanly and leaves the previous checkpoint as it was */
     hid_t f = h5io_mem_create();

@@ -27,7 +27,7 @@ struct dem_run {
     struct dem_scene_derived d;
     struct dem_world *w;
     struct dem_run_options o;
-    char output[4096], checkpoint[4096], spool_path[4096];
+    char output[DEM_PATH_LEN], checkpoint[DEM_PATH_EXT_LEN], spool_path[DEM_PATH_EXT_LEN];
     struct dem_observation *obs;
     size_t n_obs, cap_obs;
     FILE *spool;

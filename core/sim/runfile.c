@@ -638,8 +638,11 @@ static void xdmf_frame(FILE *f, const char *base, const char *name, uint64_t k, 
 static int write_xdmf(const char *h5path, size_t n, const double *times, const double *cz,
                       uint64_t n_snap, const struct dem_scene *sc, double wall_h)
 {
-    char path[4200];
-    snprintf(path, sizeof path, "%.4090s", h5path);
+    char path[DEM_PATH_EXT_LEN];
+    if (dem_format(path, DEM_PATH_LEN, "%s", h5path)) {
+        errno = ENAMETOOLONG;
+        return -1;
+    }
     char *dot = strrchr(path, '.');
     if (dot && !strcmp(dot, ".h5"))
         *dot = 0;
@@ -731,8 +734,9 @@ enum dem_status dem_runfile_write(const char *path, const struct dem_runfile_con
                                   struct dem_error *err)
 {
     h5io_quiet();
-    char tmp[4200], e[200];
-    snprintf(tmp, sizeof tmp, "%s.tmp", path);
+    char tmp[DEM_PATH_EXT_LEN], e[200];
+    if (strlen(path) >= DEM_PATH_LEN || dem_format(tmp, sizeof tmp, "%s.tmp", path))
+        return dem_error_set(err, DEM_ERR_INVALID, "%.200s...: path too long", path);
     uint64_t n_snap = c->n_snapshots;
     int64_t *fstep = calloc(n_snap ? n_snap : 1, sizeof *fstep);
     double *ftime = calloc(n_snap ? n_snap : 1, sizeof *ftime);

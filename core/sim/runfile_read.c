@@ -17,7 +17,7 @@
 #include "runfile_layout.h"
 
 struct dem_runfile {
-    char path[4096];
+    char path[DEM_PATH_LEN];
     hid_t file;
     hid_t elem[DEM_RUNFILE_N_ELEMENTS]; /* open [F][N][3] datasets, -1 until first use */
     struct dem_error err[1];            /* the last failure (dem_runfile_error) */
@@ -94,7 +94,10 @@ enum dem_status dem_runfile_open(struct dem_runfile **out, const char *path, str
     if (!f) {
         return dem_error_set(err, DEM_ERR_NOMEM, "%s: out of memory", path);
     }
-    snprintf(f->path, sizeof f->path, "%s", path);
+    if (dem_format(f->path, sizeof f->path, "%s", path)) {
+        free(f);
+        return dem_error_set(err, DEM_ERR_INVALID, "%.200s...: path too long", path);
+    }
     for (int e = 0; e < DEM_RUNFILE_N_ELEMENTS; e++)
         f->elem[e] = -1;
     f->file = H5Fis_hdf5(path) > 0 ? H5Fopen(path, H5F_ACC_RDONLY, H5P_DEFAULT) : -1;

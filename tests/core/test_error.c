@@ -2,7 +2,8 @@
  * The one error mechanism (core/error/include/dem_error.h): set replaces, append adds, prefix
  * goes before, a message too long is cut and says so, copy hands an object's message on, the
  * log callback sees every message, NULL is a valid "status only" target; dem_format reports a
- * cut path. And the objects use it: a world's and a run file reader's message. */
+ * cut path. And the objects use it: a world's and a run file reader's message; a path too long
+ * for DEM_PATH_LEN is an error. */
 #include <string.h>
 
 #include "dem.h"
@@ -79,5 +80,18 @@ int main(void)
     CHECK(dem_runfile_open(&f, "/nonexistent/run.h5", &e) == DEM_ERR_IO && !f &&
           strstr(e.message, "/nonexistent/run.h5") && e.status == DEM_ERR_IO);
     printf("runfile: %s\n", e.message);
+    /* a path longer than DEM_PATH_LEN is refused, never cut into another file's name */
+    static char long_path[DEM_PATH_LEN + 100];
+    memset(long_path, 'a', sizeof long_path - 1);
+    CHECK(dem_runfile_open(&f, long_path, &e) != DEM_OK && !f);
+    long_path[0] = '/';
+    struct dem_scene sc;
+    dem_scene_defaults(&sc);
+    struct dem_scene_derived d;
+    CHECK(dem_scene_derive(&sc, 981, &d, &e) == DEM_OK);
+    struct dem_world *w2 = dem_world_create(1);
+    CHECK(dem_bed_write(long_path, w2, &sc, &d, 1, &e) == DEM_ERR_INVALID &&
+          strstr(e.message, "path too long"));
+    dem_world_free(w2);
     return test_exit();
 }

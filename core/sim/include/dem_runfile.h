@@ -51,7 +51,7 @@ double dem_observable_value(const struct dem_observable_desc *d, const struct de
  * poured with ("[material] eps_n = 0.5; ..."), and a hash of the file's bytes (FNV-1a, 64 bits,
  * as 16 hex digits) that tells two beds of the same name apart. */
 struct dem_bed_record {
-    char file[4096];
+    char file[DEM_PATH_LEN];
     char material[2048];
     uint64_t seed;
     char hash[24];

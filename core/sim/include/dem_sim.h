@@ -10,6 +10,7 @@
 #ifndef REGOLITH_DEM_SIM_H
 #define REGOLITH_DEM_SIM_H
 
+#include <limits.h>
 #include <stddef.h>
 #include <stdint.h>
 
@@ -37,6 +38,12 @@ const char *dem_git_revision(void);
 
 #define DEM_NAME_LEN 64
 #define DEM_TEXT_LEN 1024
+
+/* Room for a file path with its NUL (PATH_MAX), and for one with the sim's suffixes appended
+ * (".tmp", ".ckpt.prev", ".snapshots", ".xdmf"). A path that does not fit is refused
+ * ("path too long"), never cut into another file's name. */
+#define DEM_PATH_LEN PATH_MAX
+#define DEM_PATH_EXT_LEN (DEM_PATH_LEN + 64)
 
 /* The surfacing test ([stop] surface_rule). MEDIAN: z_l > 2 median z_s (M14 sec. 3.1, D5; for
  * a flat floor and a level bed, 2 median z_s is the bed's depth). LOCAL: z_l > h_loc, the local
