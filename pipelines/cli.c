@@ -43,6 +43,7 @@ static const struct cli_option pour_opts[] = {
 
 static const struct cli_option info_opts[] = {
     FLAG("json", 0, OPT_INFO_JSON),
+    FLAG("layout", 0, OPT_INFO_LAYOUT),
     FLAG("help", 'h', 'h'),
     {0},
 };

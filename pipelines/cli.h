@@ -57,6 +57,7 @@ enum {
 };
 enum {
     OPT_INFO_JSON = 256,
+    OPT_INFO_LAYOUT = 257,
 };
 enum {
     OPT_SCENE_KEYS = 256,

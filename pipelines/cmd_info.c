@@ -17,6 +17,7 @@
 #include "cli.h"
 #include "convection_run.h"
 #include "commands.h"
+#include "dem_runfile.h"
 #include "dem.h"
 #include "pipeline_util.h"
 #include "progress.h"
@@ -77,9 +78,12 @@ static int info_json(const char *path, const struct dem_run_file_info *info, con
 
 static void info_usage(FILE *f)
 {
-    fprintf(f, "usage: regolith info [--json] RUN.h5\n\nPrint a run file's parameters and "
-               "results\n(--json: the same as one JSON object).\n"
-               "\noptions:\n  --json      one JSON object instead of text\n  -h, --help  this help\n"
+    fprintf(f, "usage: regolith info [--json] RUN.h5\n       regolith info --layout\n\nPrint a run "
+               "file's parameters and results\n(--json: the same as one JSON object).\n"
+               "\noptions:\n  --json      one JSON object instead of text\n"
+               "  --layout    the run file layout (groups, datasets, attributes, observables and\n"
+               "              their units) as JSON, no file needed: what the Python package reads\n"
+               "  -h, --help  this help\n"
                "\nexample:\n  regolith info results/quick.h5\n"
                "\nexit codes: 0 ok, 2 usage error or a file that is not a readable run file\n");
 }
@@ -88,11 +92,12 @@ int cmd_info(int argc, char **argv)
 {
     struct cli_parser cp;
     const char *v;
-    int c, json = 0;
+    int c, json = 0, layout = 0;
     cli_begin(&cp, "info", argc, argv);
     while ((c = cli_next(&cp, &v)) != CLI_END) {
-        if (c == OPT_INFO_JSON) {
-            json = 1;
+        if (c == OPT_INFO_JSON || c == OPT_INFO_LAYOUT) {
+            json |= c == OPT_INFO_JSON;
+            layout |= c == OPT_INFO_LAYOUT;
             continue;
         }
         cli_end(&cp);
@@ -101,6 +106,22 @@ int cmd_info(int argc, char **argv)
         return c == 'h' ? EXIT_OK : EXIT_USAGE;
     }
     cli_end(&cp);
+    if (layout) {
+        if (json || optind != argc) {
+            fprintf(stderr, "regolith info: --layout takes no run file and no --json\n");
+            return EXIT_USAGE;
+        }
+        size_t n = dem_runfile_layout_json(NULL, 0);
+        char *text = malloc(n);
+        if (!text) {
+            fprintf(stderr, "regolith info: out of memory\n");
+            return EXIT_RUN_ERROR;
+        }
+        dem_runfile_layout_json(text, n);
+        fputs(text, stdout);
+        free(text);
+        return EXIT_OK;
+    }
     if (optind != argc - 1) {
         fprintf(stderr, "regolith info: %s; see regolith info --help\n",
                 optind == argc ? "no run file given" : "one run file at a time");

@@ -1,13 +1,14 @@
 /* SPDX-License-Identifier: MIT
- * The convection pattern of one run file (issue 14): /particles/all/position (every snapshot),
- * species and layer, each snapshot's cycle and floor height from /observables/{cycle,
- * container_z} at the same step (a snapshot is always taken on an observation step), and the
- * container from the run's scene: R is the cylinder's radius, the bowl's rim radius
- * sqrt(R_b^2 - cap^2) (the cylinder above its rim; R_b for a closed sphere), half the smaller
- * side of a box; a floor alone has no axis and is not measured. scaling_convection_measure
- * does the rest (its bands and statistics are documented in scaling/convection.c).
- * `regolith scaling convection RUN.h5 [-o DIR]` prints the numbers and writes
- * DIR/convection.png; `regolith info` prints them; `regolith sweep collect` tabulates them. */
+ * The convection pattern of one run file (issue 14), read through the run file's reader
+ * (dem_runfile.h): every snapshot's positions, species and layer, each snapshot's cycle and
+ * floor height from the observables cycle and container_z at the same step (a snapshot is always
+ * taken on an observation step), and the container from the run's scene: R is the cylinder's
+ * radius, the bowl's rim radius sqrt(R_b^2 - cap^2) (the cylinder above its rim; R_b for a closed
+ * sphere), half the smaller side of a box; a floor alone has no axis and is not measured.
+ * scaling_convection_measure does the rest (its bands and statistics are documented in
+ * scaling/convection.c). `regolith scaling convection RUN.h5 [-o DIR]` prints the numbers and
+ * writes DIR/convection.png; `regolith info` prints them; `regolith sweep collect` tabulates them.
+ */
 #include <errno.h>
 #include <math.h>
 #include <stdint.h>
@@ -16,34 +17,12 @@
 #include <string.h>
 
 #include <cjson/cJSON.h>
-#include <hdf5.h>
 
 #include "commands.h"
 #include "convection_run.h"
 #include "dem.h"
+#include "dem_runfile.h"
 #include "pipeline_util.h"
-
-/* the whole dataset name of f as n values of type t (n checked against its size) */
-static void *read_all(hid_t f, const char *name, hid_t t, size_t el, size_t *n)
-{
-    *n = 0;
-    if (H5Lexists(f, name, H5P_DEFAULT) <= 0)
-        return NULL;
-    hid_t d = H5Dopen2(f, name, H5P_DEFAULT);
-    if (d < 0)
-        return NULL;
-    hid_t sp = H5Dget_space(d);
-    hssize_t m = H5Sget_simple_extent_npoints(sp);
-    void *v = m > 0 ? malloc((size_t)m * el) : NULL;
-    if (v && H5Dread(d, t, H5S_ALL, H5S_ALL, H5P_DEFAULT, v) < 0) {
-        free(v);
-        v = NULL;
-    }
-    H5Sclose(sp);
-    H5Dclose(d);
-    *n = v ? (size_t)m : 0;
-    return v;
-}
 
 void pc_convection_free(struct pc_convection *p)
 {
@@ -92,37 +71,42 @@ int pc_convection_of_run(const char *path, struct pc_convection *out)
                  (unsigned long long)info.n_snapshots);
         return -1;
     }
-    H5Eset_auto2(H5E_DEFAULT, NULL, NULL);
-    hid_t f = H5Fopen(path, H5F_ACC_RDONLY, H5P_DEFAULT);
-    if (f < 0) {
-        snprintf(out->why, sizeof out->why, "%.200s: cannot open", path);
+    /* through the run file's reader (dem_runfile.h): the layout is its business */
+    struct dem_runfile *f = NULL;
+    if (dem_runfile_open(&f, path, &err)) {
+        snprintf(out->why, sizeof out->why, "%.500s", err.message);
         return -1;
     }
-    size_t nx, nstep, nsp, nl, no, noz, noc;
-    double *x = read_all(f, "/particles/all/position/value", H5T_NATIVE_DOUBLE, sizeof(double),
-                         &nx);
-    int64_t *step = read_all(f, "/particles/all/position/step", H5T_NATIVE_INT64,
-                             sizeof(int64_t), &nstep);
-    int *species = read_all(f, "/particles/all/species", H5T_NATIVE_INT, sizeof(int), &nsp);
-    int *layer = read_all(f, "/particles/all/layer", H5T_NATIVE_INT, sizeof(int), &nl);
-    int64_t *ostep = read_all(f, "/observables/cycle/step", H5T_NATIVE_INT64, sizeof(int64_t),
-                              &no);
-    double *ocyc = read_all(f, "/observables/cycle/value", H5T_NATIVE_DOUBLE, sizeof(double),
-                            &noc);
-    double *oz = read_all(f, "/observables/container_z/value", H5T_NATIVE_DOUBLE,
-                          sizeof(double), &noz);
-    H5Fclose(f);
-    size_t F = nstep, N = nsp;
-    double *floor_z = F ? malloc(F * sizeof *floor_z) : NULL;
-    out->cycle = F ? malloc(F * sizeof *out->cycle) : NULL;
-    out->mixing = F ? malloc(F * sizeof *out->mixing) : NULL;
-    int rc = -1;
-    if (!x || !step || !species || !layer || !ostep || !ocyc || !oz || !floor_z ||
-        !out->cycle || !out->mixing || nl != N || nx != F * N * 3 || noc != no || noz != no) {
-        snprintf(out->why, sizeof out->why, "%.200s: snapshots or observables missing or of "
-                                            "inconsistent sizes", path);
+    struct dem_runfile_particles pp = {0};
+    struct dem_runfile_series cyc = {0}, cz = {0};
+    int64_t *step = NULL;
+    double *time = NULL, *x = NULL, *floor_z = NULL;
+    size_t F = 0, N = 0;
+    int rc = -1, bad = dem_runfile_read_particles(f, &pp) ||
+                       dem_runfile_snapshots(f, &step, &time, &F) ||
+                       dem_runfile_observable(f, "cycle", &cyc) ||
+                       dem_runfile_observable(f, "container_z", &cz) || cz.n != cyc.n;
+    N = pp.n;
+    if (!bad) {
+        x = malloc((F && N ? F * N : 1) * 3 * sizeof *x);
+        floor_z = malloc((F ? F : 1) * sizeof *floor_z);
+        out->cycle = malloc((F ? F : 1) * sizeof *out->cycle);
+        out->mixing = malloc((F ? F : 1) * sizeof *out->mixing);
+        bad = !x || !floor_z || !out->cycle || !out->mixing || !pp.layer;
+    }
+    for (size_t k = 0; k < F && !bad; k++)
+        bad = dem_runfile_snapshot(f, DEM_RUNFILE_POSITION, k, N, (double(*)[3])(x + 3 * N * k)) !=
+              DEM_OK;
+    if (bad) {
+        snprintf(out->why, sizeof out->why, "%.500s",
+                 dem_runfile_error(f)[0] ? dem_runfile_error(f)
+                                         : "snapshots or observables missing or of "
+                                           "inconsistent sizes");
         goto done;
     }
+    const int64_t *ostep = cyc.step;
+    const double *ocyc = cyc.value, *oz = cz.value;
+    size_t no = cyc.n;
     /* each snapshot's observation (both series are in step order) */
     size_t j = 0;
     for (size_t k = 0; k < F; k++) {
@@ -137,9 +121,15 @@ int pc_convection_of_run(const char *path, struct pc_convection *out)
         out->cycle[k] = ocyc[j];
         floor_z[k] = oz[j];
     }
-    struct scaling_snapshots sn = {.n_frames = F, .n_particles = N, .cycle = out->cycle,
-                                   .position = x, .floor_z = floor_z, .species = species,
-                                   .layer = layer, .axis = {0, 0}, .container_radius = R,
+    struct scaling_snapshots sn = {.n_frames = F,
+                                   .n_particles = N,
+                                   .cycle = out->cycle,
+                                   .position = x,
+                                   .floor_z = floor_z,
+                                   .species = pp.species,
+                                   .layer = pp.layer,
+                                   .axis = {0, 0},
+                                   .container_radius = R,
                                    .d_s = s.particles.diameter};
     struct dem_error e = {0};
     if (scaling_convection_measure(&sn, NULL, &out->c, out->mixing, &e)) {
@@ -157,12 +147,12 @@ int pc_convection_of_run(const char *path, struct pc_convection *out)
 done:
     free(x);
     free(step);
-    free(species);
-    free(layer);
-    free(ostep);
-    free(ocyc);
-    free(oz);
+    free(time);
     free(floor_z);
+    dem_runfile_particles_free(&pp);
+    dem_runfile_series_free(&cyc);
+    dem_runfile_series_free(&cz);
+    dem_runfile_close(f);
     if (rc)
         pc_convection_free(out);
     return rc;

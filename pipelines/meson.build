@@ -32,6 +32,13 @@ if py_inst.found()
   py_inst.install_sources(files('python/regolith/__init__.py'), subdir : 'regolith',
     pure : true)
 endif
+# The run file's layout as JSON (`regolith info --layout`, from core/sim/runfile_layout.h),
+# generated at build time and installed beside the package, which reads every group and
+# dataset name from it rather than spelling them itself.
+layout_json = custom_target('layout.json', output : 'layout.json',
+  command : [regolith_exe, 'info', '--layout'], capture : true, build_by_default : true,
+  install : py_inst.found(),
+  install_dir : py_inst.found() ? py_inst.get_install_dir(pure : true) / 'regolith' : '')
 
 # Installed data: the scenes (and plans, where there are any) beside the tables that
 # seismic/meson.build installs, so `regolith run quick` works without the source tree; the

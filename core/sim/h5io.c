@@ -14,6 +14,7 @@
 
 #include "dem_sim.h"
 #include "h5io.h"
+#include "runfile_layout.h"
 
 void h5io_quiet(void)
 {
@@ -461,7 +462,7 @@ int h5io_unit(hid_t obj, const char *unit)
      * at all, not even "s". */
     hid_t t = H5Tcopy(H5T_C_S1);
     H5Tset_size(t, H5T_VARIABLE);
-    int rc = h5io_attr(obj, "unit", t, &unit);
+    int rc = h5io_attr(obj, RF_UNIT, t, &unit);
     H5Tclose(t);
     return rc;
 }
@@ -514,11 +515,10 @@ int h5io_provenance(hid_t file)
     host[sizeof host - 1] = 0;
     const char *author = h5io_author();
     iso_now(end, sizeof end);
-    hid_t g = h5io_group(file, "provenance");
-    int bad = g < 0 || h5io_attr_string(g, "author", author) ||
+    hid_t g = h5io_group(file, RF_PROVENANCE);
+    int bad = g < 0 || h5io_attr_string(g, RF_AUTHOR, author) ||
               h5io_attr_string(g, "command_line", prov.command_line ? prov.command_line : "") ||
-              h5io_attr_string(g, "host", host) ||
-              h5io_attr_string(g, "start_time", prov.start) ||
+              h5io_attr_string(g, "host", host) || h5io_attr_string(g, "start_time", prov.start) ||
               h5io_attr_string(g, "end_time", end) ||
               h5io_attr_string(g, "program_version", REGOLITH_VERSION) ||
               h5io_attr_string(g, "git_revision", dem_git_revision());

@@ -9,6 +9,7 @@ sim_sources = files(
   'run.c',
   'run_checkpoint.c',
   'runfile.c',
+  'runfile_layout.c',
   'runfile_read.c',
   'revision.c',
   'scene.c',

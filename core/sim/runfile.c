@@ -219,15 +219,15 @@ static int write_h5md_header(hid_t file)
     if (g < 0)
         return -1;
     int version[2] = {1, 1}, units_version[2] = {1, 0};
-    hid_t a = h5io_group(g, "author"), c = h5io_group(g, "creator");
+    hid_t a = h5io_group(g, RF_AUTHOR), c = h5io_group(g, RF_CREATOR);
     hid_t m = h5io_group(g, "modules"), u = m >= 0 ? h5io_group(m, "units") : -1;
     /* the units module (H5MD 1.1, module 1.0.0): unit strings of cm, g, s (h5io_unit) */
     const char *cgs = "cgs";
     hid_t sys = H5Tcopy(H5T_C_S1);
     H5Tset_size(sys, H5T_VARIABLE);
     int bad = h5io_attr_array(g, "version", H5T_NATIVE_INT, 2, version) || a < 0 || c < 0 ||
-              u < 0 || h5io_attr_string(a, "name", h5io_author()) ||
-              h5io_attr_string(c, "name", "regolith") ||
+              u < 0 || h5io_attr_string(a, RF_NAME, h5io_author()) ||
+              h5io_attr_string(c, RF_NAME, "regolith") ||
               h5io_attr_string(c, "version", REGOLITH_VERSION) ||
               h5io_attr_array(u, "version", H5T_NATIVE_INT, 2, units_version) ||
               h5io_attr(u, "system", sys, &cgs);
@@ -395,12 +395,12 @@ static int write_particles(hid_t file, const struct dem_runfile_content *c)
         radius[i] = p->x[i][3];
     }
     hsize_t dn = n;
-    bad = bad || h5io_write(all, "id", H5T_NATIVE_UINT64, 1, &dn, p->id, 1) ||
-          h5io_write(all, "species", H5T_NATIVE_INT32, 1, &dn, species, 1) ||
-          h5io_write(all, "radius", H5T_NATIVE_DOUBLE, 1, &dn, radius, 1) ||
-          h5io_write(all, "mass", H5T_NATIVE_DOUBLE, 1, &dn, p->mass, 1) ||
-          h5io_write(all, "layer", H5T_NATIVE_INT32, 1, &dn, p->layer, 1) ||
-          write_unit(all, "radius", "cm") || write_unit(all, "mass", "g");
+    bad = bad || h5io_write(all, RF_ID, H5T_NATIVE_UINT64, 1, &dn, p->id, 1) ||
+          h5io_write(all, RF_SPECIES, H5T_NATIVE_INT32, 1, &dn, species, 1) ||
+          h5io_write(all, RF_RADIUS, H5T_NATIVE_DOUBLE, 1, &dn, radius, 1) ||
+          h5io_write(all, RF_MASS, H5T_NATIVE_DOUBLE, 1, &dn, p->mass, 1) ||
+          h5io_write(all, RF_LAYER, H5T_NATIVE_INT32, 1, &dn, p->layer, 1) ||
+          write_unit(all, RF_RADIUS, "cm") || write_unit(all, RF_MASS, "g");
     for (int e = 0; e < DEM_RUNFILE_N_ELEMENTS && !bad; e++)
         bad = write_frames(all, c, (enum dem_runfile_element)e);
     free(species);
@@ -672,8 +672,8 @@ static int write_xdmf(const char *h5path, size_t n, const double *times, const d
         fprintf(f, "    <Geometry GeometryType=\"XYZ\">\n");
         xdmf_frame(f, base, rf_elements[DEM_RUNFILE_POSITION].name, k, n);
         fprintf(f, "    </Geometry>\n");
-        const char *attrs[3][3] = {{"radius", "Float", "8"}, {"species", "Int", "4"},
-                                   {"layer", "Int", "4"}};
+        const char *attrs[3][3] = {
+            {RF_RADIUS, "Float", "8"}, {RF_SPECIES, "Int", "4"}, {RF_LAYER, "Int", "4"}};
         for (int a = 0; a < 3; a++)
             fprintf(f, "    <Attribute Name=\"%s\" AttributeType=\"Scalar\" Center=\"Node\">\n"
                        "     <DataItem Dimensions=\"%zu\" NumberType=\"%s\" Precision=\"%s\" "

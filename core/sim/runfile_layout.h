@@ -1,6 +1,7 @@
 /* SPDX-License-Identifier: MIT
  * Where things are in a run file: the names of its groups, datasets and attributes, shared by
- * its writer (runfile.c) and reader (runfile_read.c) and by nothing else. core/README.md
+ * its writer (runfile.c) and reader (runfile_read.c) and by nothing else; runfile_layout.c
+ * hands them to the Python package as JSON (`regolith info --layout`, layout.json). core/README.md
  * documents the layout; the observables are dem_observables (runfile.c). */
 #ifndef REGOLITH_RUNFILE_LAYOUT_H
 #define REGOLITH_RUNFILE_LAYOUT_H
@@ -19,6 +20,21 @@
 #define RF_SUMMARY "summary"
 #define RF_BED "bed"
 #define RF_XDMF "xdmf"
+
+/* /h5md's author and creator groups and their name attribute; /provenance (also in beds and
+ * checkpoints, h5io.c) */
+#define RF_AUTHOR "author"
+#define RF_CREATOR "creator"
+#define RF_NAME "name"
+#define RF_PROVENANCE "provenance"
+
+/* /particles/all's per-particle datasets, and the unit attribute of a dimensionful dataset */
+#define RF_ID "id"
+#define RF_SPECIES "species"
+#define RF_RADIUS "radius"
+#define RF_MASS "mass"
+#define RF_LAYER "layer"
+#define RF_UNIT "unit"
 
 /* an H5MD time-dependent element's datasets */
 #define RF_STEP "step"

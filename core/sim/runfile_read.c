@@ -159,7 +159,7 @@ enum dem_status dem_runfile_info(struct dem_runfile *f, struct dem_run_file_info
         h5io_read_attr(pg, "a_g", H5T_NATIVE_DOUBLE, &info->a_g)) {
         st = fail(f, "not a regolith run file (no /%s or /%s)", RF_SUMMARY, RF_PARAMETERS);
     } else {
-        long long np = h5io_count(f->file, RF_ALL_PATH "/radius");
+        long long np = h5io_count(f->file, RF_ALL_PATH "/" RF_RADIUS);
         long long ns = h5io_count(f->file, RF_ALL_PATH "/position/" RF_STEP);
         char obs[96];
         snprintf(obs, sizeof obs, "/" RF_OBSERVABLES "/%s/" RF_STEP, dem_observables[0].name);
@@ -300,15 +300,18 @@ enum dem_status dem_runfile_read_particles(struct dem_runfile *f, struct dem_run
 {
     memset(p, 0, sizeof *p);
     size_t n = 0;
-    if (!(p->radius = read_1d(f, RF_ALL_PATH "/radius", H5T_NATIVE_DOUBLE, sizeof(double), &n)) ||
-        !(p->species = read_1d(f, RF_ALL_PATH "/species", H5T_NATIVE_INT32, sizeof(int32_t), &n)) ||
-        (exists(f->file, RF_ALL_PATH "/layer") &&
-         !(p->layer = read_1d(f, RF_ALL_PATH "/layer", H5T_NATIVE_INT32, sizeof(int32_t), &n)))) {
+    if (!(p->radius =
+              read_1d(f, RF_ALL_PATH "/" RF_RADIUS, H5T_NATIVE_DOUBLE, sizeof(double), &n)) ||
+        !(p->species =
+              read_1d(f, RF_ALL_PATH "/" RF_SPECIES, H5T_NATIVE_INT32, sizeof(int32_t), &n)) ||
+        (exists(f->file, RF_ALL_PATH "/" RF_LAYER) &&
+         !(p->layer =
+               read_1d(f, RF_ALL_PATH "/" RF_LAYER, H5T_NATIVE_INT32, sizeof(int32_t), &n)))) {
         dem_runfile_particles_free(p);
         return DEM_ERR_FORMAT;
     }
     if (!p->layer) /* say what is missing, should a caller need the layers */
-        fail(f, "missing dataset %s", RF_ALL_PATH "/layer");
+        fail(f, "missing dataset %s", RF_ALL_PATH "/" RF_LAYER);
     p->n = n;
     return DEM_OK;
 }
@@ -443,9 +446,9 @@ enum dem_file_kind dem_file_kind(const char *path)
         k = DEM_FILE_BED;
     else if (!strcmp(kind, "regolith checkpoint"))
         k = DEM_FILE_CHECKPOINT;
-    else if (H5Lexists(f, RF_SUMMARY, H5P_DEFAULT) > 0 && exists(f, "/" RF_H5MD "/creator")) {
-        hid_t c = H5Gopen2(f, "/" RF_H5MD "/creator", H5P_DEFAULT);
-        if (c >= 0 && !h5io_read_attr_string(c, "name", creator, sizeof creator) &&
+    else if (H5Lexists(f, RF_SUMMARY, H5P_DEFAULT) > 0 && exists(f, "/" RF_H5MD "/" RF_CREATOR)) {
+        hid_t c = H5Gopen2(f, "/" RF_H5MD "/" RF_CREATOR, H5P_DEFAULT);
+        if (c >= 0 && !h5io_read_attr_string(c, RF_NAME, creator, sizeof creator) &&
             !strcmp(creator, "regolith"))
             k = DEM_FILE_RUN;
         if (c >= 0)

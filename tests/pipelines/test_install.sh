@@ -35,6 +35,11 @@ check "the man page has every command's options and the exit codes" "grep -q 'ch
 if command -v man > /dev/null 2>&1; then
   check "man renders it" "MANWIDTH=80 man -l \"$man\" 2>/dev/null | grep -q 'soft-sphere DEM'"
 fi
+pkg=$(find "$tmp/dest" -path '*/regolith/__init__.py' | head -1)
+if [ -n "$pkg" ]; then
+  lay="$(dirname "$pkg")/layout.json"
+  check "the Python package is installed with the run file's layout beside it" "[ -s \"$lay\" ] && \"$bin\" info --layout | cmp -s - \"$lay\""
+fi
 comp=$(find "$tmp/dest" -path '*bash-completion/completions/regolith' | head -1)
 check "the bash completion is installed" "[ -s \"$comp\" ]"
 got=$(bash -c 'source "$1"; COMP_WORDS=(regolith run --cy); COMP_CWORD=2; _regolith; echo "${COMPREPLY[*]}"' bash "$comp")

@@ -19,6 +19,8 @@ for p in ${PYTHON:-} python3 /usr/bin/python3; do
 done
 [ -n "$py" ] || { echo "skip: no python3 with numpy, h5py and matplotlib (.ci/install-deps --test)"; exit 77; }
 export PYTHONPATH=$src/pipelines/python${PYTHONPATH:+:$PYTHONPATH}
+# the source tree's package has no layout.json beside it: it asks the program (info --layout)
+export REGOLITH=$regolith; unset REGOLITH_LAYOUT
 tmp=$(mktemp -d); trap 'rm -rf "$tmp"' EXIT
 cd "$tmp"
 fails=0
@@ -102,6 +104,43 @@ PY"
 "$py" "$src/pipelines/python/examples/rise_curve.py" a.h5 rise.png > ex.out 2>&1
 check "the README's worked example writes the rise-cycle curve" \
   "[ -s rise.png ] && head -c 8 rise.png | od -An -c | grep -q 'P   N   G' && grep -q 'author Ada Lovelace' ex.out"
+
+# The package spells no group or dataset name itself: it reads the layout the program gives
+# (regolith info --layout, from core/sim/runfile_layout.h). With a layout that moves /summary
+# and /particles/all, it reads a file moved the same way, and refuses the original.
+"$regolith" info --layout > layout.json
+check "info --layout: the run file's names and observables with units, as JSON" "$py - <<'PY'
+import json, regolith
+L = json.load(open('layout.json'))
+assert L == regolith.layout(), 'the package reads the program layout'
+assert L['groups']['particles'] == 'particles/all' and L['element']['value'] == 'value'
+assert {'name': 'intruder_z', 'unit': 'cm'} in L['observables'] and {'name': 'cycle', 'unit': None} in L['observables']
+assert 'stopped_by' in L['summary_attributes']
+PY"
+cat > open_moved.py <<'PY'
+import sys
+import regolith
+run = regolith.open(sys.argv[1])
+s = run.snapshot(-1)
+print(run.summary["stopped_by"], run.n_particles, s.positions.shape)
+PY
+check "the package follows a changed layout (REGOLITH_LAYOUT), names from nowhere else" "$py - <<'PY'
+import json, os, shutil, subprocess, sys
+import h5py
+shutil.copy('a.h5', 'moved.h5')
+with h5py.File('moved.h5', 'a') as f:
+    f.move('summary', 'summary_moved')
+    f.create_group('parts')
+    f.move('particles/all', 'parts/every')
+L = json.load(open('layout.json'))
+L['groups']['summary'] = 'summary_moved'; L['groups']['particles'] = 'parts/every'
+json.dump(L, open('moved.json', 'w'))
+env = dict(os.environ, REGOLITH_LAYOUT='moved.json')
+out = subprocess.run([sys.executable, 'open_moved.py', 'moved.h5'], env=env, capture_output=True, text=True)
+assert out.returncode == 0 and out.stdout.split()[0] == 'cycles', (out.stdout, out.stderr)
+bad = subprocess.run([sys.executable, 'open_moved.py', 'a.h5'], env=env, capture_output=True, text=True)
+assert bad.returncode != 0 and 'not a regolith run file' in bad.stderr, bad.stderr
+PY"
 
 if "$py" -c 'import MDAnalysis' 2>/dev/null; then
   check "MDAnalysis 2.4: refuses the unit cm itself (not bytes), with or without convert_units" "$py - <<'PY' 2>/dev/null

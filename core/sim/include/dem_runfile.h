@@ -35,6 +35,10 @@ struct dem_observable_desc {
 };
 #define DEM_N_OBSERVABLES 11
 extern const struct dem_observable_desc dem_observables[DEM_N_OBSERVABLES];
+/* The run file's layout as JSON: every group, dataset and attribute name, the observables and
+ * their units (runfile_layout.c). Written into buf (len, NUL-terminated); returns the length
+ * needed. `regolith info --layout` prints it; the Python package reads it (layout.json). */
+size_t dem_runfile_layout_json(char *buf, size_t len);
 /* local_surface_z, the struct's last field: in a run file only with [stop] surface_rule = local */
 extern const struct dem_observable_desc dem_observable_local_surface;
 

@@ -11,15 +11,24 @@
 
 Strings come back as str for run files of every regolith version (older ones stored
 fixed-length strings, which h5py returns as bytes).
+
+The file's layout (group, dataset and attribute names) is not spelled here: it is the
+program's, read from layout.json beside this file (generated at build time by
+`regolith info --layout` and installed with the package), else from $REGOLITH_LAYOUT (a file),
+else, in the source tree, from build/pipelines/layout.json (unless $REGOLITH is set), else
+from `regolith info --layout` itself ($REGOLITH, else regolith on the PATH).
 """
 import builtins as _builtins
 import csv as _csv
+import json as _json
 import math as _math
+import os as _os
+import subprocess as _subprocess
 
 import h5py as _h5py
 import numpy as _np
 
-__all__ = ["open", "read_table", "Run", "Series", "Snapshot"]
+__all__ = ["open", "read_table", "layout", "Run", "Series", "Snapshot"]
 
 
 def _text(v):
@@ -36,6 +45,36 @@ def _text(v):
     if isinstance(v, _np.generic):
         return v.item()
     return v
+
+
+_LAYOUT = None
+
+
+def layout():
+    """The run file's layout as the program describes it (`regolith info --layout`)."""
+    global _LAYOUT
+    if _LAYOUT is None:
+        pkg = _os.path.dirname(_os.path.abspath(__file__))
+        here = _os.path.join(pkg, "layout.json")
+        # the source tree (PYTHONPATH=pipelines/python): the build folder's layout.json
+        tree = _os.path.join(pkg, "..", "..", "..", "build", "pipelines", "layout.json")
+        path = here if _os.path.exists(here) else _os.environ.get("REGOLITH_LAYOUT")
+        if not path and _os.path.exists(tree) and not _os.environ.get("REGOLITH"):
+            path = tree
+        if path:
+            with _builtins.open(path) as fh:
+                _LAYOUT = _json.load(fh)
+        else:
+            exe = _os.environ.get("REGOLITH", "regolith")
+            try:
+                out = _subprocess.run([exe, "info", "--layout"], check=True,
+                                      capture_output=True, text=True).stdout
+            except (OSError, _subprocess.CalledProcessError) as e:
+                raise RuntimeError(f"regolith: no layout.json beside {__file__} and "
+                                   f"`{exe} info --layout` failed ({e}); set $REGOLITH to the "
+                                   "program or $REGOLITH_LAYOUT to its layout.json") from None
+            _LAYOUT = _json.loads(out)
+    return _LAYOUT
 
 
 def _attrs(obj):
@@ -76,32 +115,37 @@ class Run:
         self.path = str(path)
         self._f = _h5py.File(self.path, "r")
         f = self._f
-        if "summary" not in f or "parameters" not in f or "particles/all" not in f:
+        L = self._L = layout()
+        G, E, P = L["groups"], L["element"], L["per_particle"]
+        if G["summary"] not in f or G["parameters"] not in f or G["particles"] not in f:
             self._f.close()
-            raise ValueError(f"{self.path}: not a regolith run file (no /summary, "
-                             "/parameters or /particles/all)")
-        self.parameters = self._read_parameters(f["parameters"])
-        self.summary = _attrs(f["summary"])
-        self.author = _text(f["h5md/author"].attrs.get("name", "")) if "h5md/author" in f \
-            else ""
-        self.provenance = _attrs(f["provenance"]) if "provenance" in f else {}
+            raise ValueError(f"{self.path}: not a regolith run file (no /{G['summary']}, "
+                             f"/{G['parameters']} or /{G['particles']})")
+        self.parameters = self._read_parameters(f[G["parameters"]])
+        self.summary = _attrs(f[G["summary"]])
+        self.author = _text(f[G["author"]].attrs.get(L["attributes"]["name"], "")) \
+            if G["author"] in f else ""
+        self.provenance = _attrs(f[G["provenance"]]) if G["provenance"] in f else {}
         self.observables = {}
-        cycle = f["observables/cycle/value"][()] if "observables/cycle" in f else None
-        for name, g in f["observables"].items():
-            v = g["value"]
-            unit = _text(v.attrs["unit"]) if "unit" in v.attrs else None
+        unit_attr = L["attributes"]["unit"]
+        obs = f[G["observables"]]
+        cycle = obs["cycle"][E["value"]][()] if "cycle" in obs else None
+        for name, g in obs.items():
+            v = g[E["value"]]
+            unit = _text(v.attrs[unit_attr]) if unit_attr in v.attrs else None
             if unit == "-":  # files before the H5MD units strings
                 unit = None
-            self.observables[name] = Series(name, g["step"][()], g["time"][()], v[()], unit,
-                                            cycle)
-        a = f["particles/all"]
-        self.radius = a["radius"][()]
-        self.species = a["species"][()]
-        self.layer = a["layer"][()]
-        self.mass = a["mass"][()]
-        self.id = a["id"][()]
-        self.snapshot_time = a["position/time"][()]
-        self.snapshot_step = a["position/step"][()]
+            self.observables[name] = Series(name, g[E["step"]][()], g[E["time"]][()], v[()],
+                                            unit, cycle)
+        a = f[G["particles"]]
+        self.radius = a[P["radius"]][()]
+        self.species = a[P["species"]][()]
+        self.layer = a[P["layer"]][()]
+        self.mass = a[P["mass"]][()]
+        self.id = a[P["id"]][()]
+        pos = a[L["elements"]["position"]["name"]]
+        self.snapshot_time = pos[E["time"]][()]
+        self.snapshot_step = pos[E["step"]][()]
 
     @staticmethod
     def _read_parameters(g):
@@ -127,11 +171,13 @@ class Run:
         if not -n <= k < n:
             raise IndexError(f"{self.path}: snapshot {k} of {n}")
         k %= n
-        a = self._f["particles/all"]
+        L = self._L
+        a, el, value = self._f[L["groups"]["particles"]], L["elements"], L["element"]["value"]
+        frame = {name: a[el[name]["name"]][value][k] for name in el}
         return Snapshot(k=k, time=float(self.snapshot_time[k]),
                         step=int(self.snapshot_step[k]),
-                        positions=a["position/value"][k], velocities=a["velocity/value"][k],
-                        angular_velocities=a["angular_velocity/value"][k],
+                        positions=frame["position"], velocities=frame["velocity"],
+                        angular_velocities=frame["angular_velocity"],
                         radius=self.radius, species=self.species, layer=self.layer, id=self.id)
 
     def snapshots(self):
