@@ -874,7 +874,7 @@ double dem_scene_gravity_magnitude(const struct dem_scene *s)
         return sqrt(v[0] * v[0] + v[1] * v[1] + v[2] * v[2]);
     }
     case DEM_SCENE_GRAVITY_SCHEDULE: {
-        struct dem_gravity g;
+        struct dem_gravity g = {0}; /* parse_schedule fills the segments, validate reads g too */
         char msg[DEM_ERRLEN];
         if (parse_schedule(s->gravity.schedule, &g, msg, sizeof msg))
             return NAN;
@@ -1112,7 +1112,7 @@ static void size_checks(struct load_ctx *c)
                   "its magnitude overflows (%g cm s^-2)", dem_scene_gravity_magnitude(s));
     if (s->gravity.kind == DEM_SCENE_GRAVITY_SCHEDULE) {
         /* the bed is poured in the first segment's gravity (dem_pour) */
-        struct dem_gravity g;
+        struct dem_gravity g = {0};
         char msg[DEM_ERRLEN];
         double a_g = dem_scene_gravity_magnitude(s);
         if (!parse_schedule(s->gravity.schedule, &g, msg, sizeof msg) &&
@@ -1238,7 +1238,7 @@ static void cross_checks(struct load_ctx *c)
         add_error(c, line_of(c, "gravity", "kind"), "gravity", "body",
                   "kind = body needs a body name");
     if (s->gravity.kind == DEM_SCENE_GRAVITY_SCHEDULE) {
-        struct dem_gravity g;
+        struct dem_gravity g = {0};
         char msg[DEM_ERRLEN];
         if (parse_schedule(s->gravity.schedule, &g, msg, sizeof msg))
             add_error(c, line_of(c, "gravity", "schedule"), "gravity", "schedule", "%s", msg);
