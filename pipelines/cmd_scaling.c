@@ -37,6 +37,8 @@ static void help(FILE *f)
     fputs(
         "usage: regolith scaling gravity [OPTIONS]\n"
         "       regolith scaling critical-speed [--bed default|shallow|deep|wide] [OPTIONS]\n"
+        "       regolith scaling critical-speed --from DIR [DIR options] -o FIG.png\n"
+        "                                   (refit Fig. 9 from sweep tables; see its --help)\n"
         "       regolith scaling convection RUN.h5 [-o DIR]   (one run's convection and mixing;\n"
         "                                                     see its --help)\n"
         "\n"
@@ -86,7 +88,8 @@ static void help(FILE *f)
         "                          of your own in cm/s^2, e.g. mars:371\n"
         "  --fixed-k LIST|none     bodies of the fixed-k_n variant (default moon,ceres,sylvia;\n"
         "                          --quick moon,ceres; --test-size moon); its cost per cycle\n"
-        "                          grows as 1/sqrt(a_g): Sylvia's is 14 x, Itokawa's 350 x Earth's\n"
+        "                          grows as 1/sqrt(a_g): Sylvia's is 14 x, Itokawa's 350 x "
+        "Earth's\n"
         "critical-speed:\n"
         "  --bed NAME              default, shallow, deep or wide (data/scenes/NAME.ini)\n"
         "  --omegas LIST           w~ values at A~ = 1 (default 1,1.5,2,2.5,3,3.5,4; --quick\n"
@@ -698,6 +701,11 @@ int cmd_scaling(int argc, char **argv)
 {
     if (argc >= 2 && !strcmp(argv[1], "convection")) /* one run's convection (convection_run.c) */
         return cmd_scaling_convection(argc - 1, argv + 1);
+    if (argc >= 2 &&
+        !strcmp(argv[1], "critical-speed")) /* refit from tables (scaling_critical.c) */
+        for (int i = 2; i < argc; i++)
+            if (!strcmp(argv[i], "--from"))
+                return cmd_scaling_critical_from(argc - 1, argv + 1);
     static struct opts o;
     int rc = parse_opts(argc, argv, &o);
     if (rc < 0)

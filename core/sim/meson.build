@@ -11,6 +11,7 @@ sim_sources = files(
   'runfile.c',
   'runfile_layout.c',
   'runfile_read.c',
+  'runfile_summary.c',
   'revision.c',
   'scene.c',
   'world_state_h5.c',

@@ -457,3 +457,20 @@ enum dem_file_kind dem_file_kind(const char *path)
     H5Fclose(f);
     return k;
 }
+
+enum dem_status dem_runfile_summary_group(struct dem_runfile *f, const char *group, size_t n,
+                                          const char *const *names, double *values)
+{
+    char path[512];
+    if (dem_format(path, sizeof path, "/" RF_SUMMARY "/%s", group) || !exists(f->file, path))
+        return fail(f, "missing group /" RF_SUMMARY "/%.200s", group);
+    hid_t g = H5Gopen2(f->file, path, H5P_DEFAULT);
+    if (g < 0)
+        return fail(f, "cannot open %s", path);
+    enum dem_status st = DEM_OK;
+    for (size_t i = 0; i < n && !st; i++)
+        if (h5io_read_attr(g, names[i], H5T_NATIVE_DOUBLE, &values[i]))
+            st = fail(f, "%s: missing or unreadable attribute %s", path, names[i]);
+    H5Gclose(g);
+    return st;
+}
