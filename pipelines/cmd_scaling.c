@@ -88,7 +88,8 @@ static void help(FILE *f)
         "                          of your own in cm/s^2, e.g. mars:371\n"
         "  --fixed-k LIST|none     bodies of the fixed-k_n variant (default moon,ceres,sylvia;\n"
         "                          --quick moon,ceres; --test-size moon); its cost per cycle\n"
-        "                          grows as 1/sqrt(a_g): Sylvia's is 14 x, Itokawa's 350 x Earth's\n"
+        "                          grows as 1/sqrt(a_g): Sylvia's is 14 x, Itokawa's 350 x "
+        "Earth's\n"
         "critical-speed:\n"
         "  --bed NAME              default, shallow, deep or wide (data/scenes/NAME.ini)\n"
         "  --omegas LIST           w~ values at A~ = 1 (default 1,1.5,2,2.5,3,3.5,4; --quick\n"
@@ -294,14 +295,15 @@ static int parse_opts(int argc, char **argv, struct opts *o)
 
 static int load_base(const struct opts *o, struct dem_scene *s)
 {
-    char path[SP_PATH], err[16384];
+    char path[SP_PATH];
+    struct dem_error err = {0};
     if (o->scene)
         snprintf(path, sizeof path, "%s", o->scene);
     else
         snprintf(path, sizeof path, "%s/scenes/%s.ini", pipeline_data_dir(),
                  o->quick || o->test_size ? "quick" : o->bed ? o->bed : "default");
-    if (dem_scene_load(s, path, err, sizeof err)) {
-        fprintf(stderr, "regolith scaling: %s", err);
+    if (dem_scene_load(s, path, &err)) {
+        fprintf(stderr, "regolith scaling: %s", err.message);
         return -1;
     }
     if (o->test_size) {
@@ -373,9 +375,9 @@ static int body_gravity(char *key, double *a_g, char *label, size_t len)
     dem_scene_defaults(&s);
     s.gravity.kind = DEM_SCENE_GRAVITY_BODY;
     snprintf(s.gravity.body, sizeof s.gravity.body, "%.31s", key);
-    char err[1024];
-    if (pipeline_gravity(&s, a_g, err, sizeof err)) {
-        fprintf(stderr, "regolith scaling: --bodies: %s\n", err);
+    struct dem_error err = {0};
+    if (pipeline_gravity(&s, a_g, &err)) {
+        fprintf(stderr, "regolith scaling: --bodies: %s\n", err.message);
         return -1;
     }
     snprintf(label, len, "%.31s", key);
@@ -430,9 +432,8 @@ static int plan_gravity(struct sp_plan *p, const struct opts *o, struct dem_scen
             return EXIT_USAGE;
     /* Earth is the bed's own gravity: 980 cm/s^2 in every scene of data/scenes, M14's value
      * (bodies.csv's GM/R^2 is 982), so the Earth run is the scene's own run */
-    char gerr[1024];
-    if (base->gravity.kind != DEM_SCENE_GRAVITY_VECTOR ||
-        pipeline_gravity(base, &a_g[0], gerr, sizeof gerr))
+    struct dem_error gerr = {0};
+    if (base->gravity.kind != DEM_SCENE_GRAVITY_VECTOR || pipeline_gravity(base, &a_g[0], &gerr))
         return usage_error("the bed's scene must have a constant gravity vector (Earth's)");
     custom[0] = 1;
     snprintf(label[0], sizeof label[0], "Earth");
@@ -449,9 +450,9 @@ static int plan_gravity(struct sp_plan *p, const struct opts *o, struct dem_scen
     struct dem_scene earth = *base;
     set_shaking(&earth, 3, 1);
     struct dem_scene_derived d;
-    char err[1024];
-    if (dem_scene_derive(&earth, p->a_ref, &d, err, sizeof err)) {
-        fprintf(stderr, "regolith scaling: %s", err);
+    struct dem_error err = {0};
+    if (dem_scene_derive(&earth, p->a_ref, &d, &err)) {
+        fprintf(stderr, "regolith scaling: %s", err.message);
         return EXIT_USAGE;
     }
     p->k_n_ref = d.k_n;
@@ -553,9 +554,9 @@ static int plan_critical(struct sp_plan *p, const struct opts *o, struct dem_sce
     if (o->n_amps)
         a = o->amps, na = o->n_amps;
     double a_g;
-    char err[1024];
-    if (pipeline_gravity(base, &a_g, err, sizeof err)) {
-        fprintf(stderr, "regolith scaling: %s\n", err);
+    struct dem_error err = {0};
+    if (pipeline_gravity(base, &a_g, &err)) {
+        fprintf(stderr, "regolith scaling: %s\n", err.message);
         return EXIT_USAGE;
     }
     p->a_ref = a_g;
@@ -700,7 +701,8 @@ int cmd_scaling(int argc, char **argv)
 {
     if (argc >= 2 && !strcmp(argv[1], "convection")) /* one run's convection (convection_run.c) */
         return cmd_scaling_convection(argc - 1, argv + 1);
-    if (argc >= 2 && !strcmp(argv[1], "critical-speed")) /* refit from tables (scaling_critical.c) */
+    if (argc >= 2 &&
+        !strcmp(argv[1], "critical-speed")) /* refit from tables (scaling_critical.c) */
         for (int i = 2; i < argc; i++)
             if (!strcmp(argv[i], "--from"))
                 return cmd_scaling_critical_from(argc - 1, argv + 1);

@@ -17,8 +17,8 @@ struct pc_convection {
     double *cycle, *mixing;     /* [n_frames] each frame's cycle and mixing index */
     double container_radius;    /* [cm] R used for the bands */
     double first_cycle, final_cycle; /* [-] of the first and last snapshot */
-    int from_summary;           /* 1: read from the run file's /summary/convection (then
-                                   cycle, mixing and the rings are not filled) */
+    int from_summary;                /* 1: read from the run file's /summary/convection (then
+                                        cycle, mixing and the rings are not filled) */
 };
 
 /* Read and measure (default options). Returns 0 (have = 1), or -1 with why set: no snapshots,

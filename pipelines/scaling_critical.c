@@ -17,6 +17,7 @@
 
 #include "commands.h"
 #include "convection_run.h"
+#include "pipeline_util.h"
 #include "scaling.h"
 
 #define CS_MAX_DIRS 16
@@ -187,8 +188,11 @@ static int add_run(struct point *p, const double speed[2], const double cycle[2]
 static int read_source(const struct source *src, size_t bed, struct point **pts, size_t *n_pts,
                        size_t *n_rows)
 {
-    char path[4096];
-    snprintf(path, sizeof path, "%s/summary.csv", src->dir);
+    char path[PIPELINE_PATH_EXT];
+    if (dem_format(path, sizeof path, "%s/summary.csv", src->dir)) {
+        fprintf(stderr, "regolith scaling critical-speed: %.200s...: path too long\n", src->dir);
+        return EXIT_USAGE;
+    }
     FILE *f = fopen(path, "r");
     if (!f) {
         fprintf(stderr,
@@ -413,7 +417,7 @@ int cmd_scaling_critical_from(int argc, char **argv)
         vosc[i] = pts[i].a * pts[i].w;
         omg[i] = pts[i].w;
         for (int k = 0; k < 2; k++) {
-            struct scaling_error e;
+            struct dem_error e = {0};
             if (scaling_speed_point_compute(pts[i].speed[k], pts[i].cycle[k], pts[i].n,
                                             &sp[2 * i + k], &e)) {
                 fprintf(stderr, "regolith scaling critical-speed: bed %s, A~ %g w~ %g: %s\n",
@@ -451,7 +455,7 @@ int cmd_scaling_critical_from(int argc, char **argv)
                 m++;
             }
             n_fit[b][k] = m;
-            struct scaling_error e;
+            struct dem_error e = {0};
             if (m >= 2 && !scaling_fit_critical_speed(fx, fy, fs, m, &cross[b][k], &e)) {
                 have[b][k] = 1;
                 why[b][k][0] = '\0';
@@ -462,7 +466,7 @@ int cmd_scaling_critical_from(int argc, char **argv)
                                                         : "");
             } else {
                 if (m >= 2)
-                    snprintf(why[b][k], sizeof why[b][k], "the fit failed: %s", e.message);
+                    snprintf(why[b][k], sizeof why[b][k], "the fit failed: %.250s", e.message);
                 else
                     snprintf(why[b][k], sizeof why[b][k],
                              "%zu point%s where every run rose (%zu with any rise); a line "
@@ -505,7 +509,7 @@ int cmd_scaling_critical_from(int argc, char **argv)
             for (int k = 0; k < 2; k++)
                 pb[b].crossing[k] = have[b][k] ? &cross[b][k] : NULL;
         }
-        struct scaling_error e;
+        struct dem_error e = {0};
         if (!bx || !bf) {
             fprintf(stderr, "regolith scaling critical-speed: out of memory\n");
             rc = EXIT_RUN_ERROR;

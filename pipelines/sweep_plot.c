@@ -3,8 +3,8 @@
  * and DIR/summary.csv, the table `regolith sweep collect` writes), drawn with PLplot's pngcairo
  * driver. What is drawn follows from the manifest:
  *   - one axis that varies (or a zip plan, whose tied axes move together: the first one with
- *     the most distinct values is the x axis): the column against the axis value, each seed's run as a small
- *     point and the mean +- se over the point's runs (se = sd/sqrt(n), sd with n - 1) as a
+ *     the most distinct values is the x axis): the column against the axis value, each seed's run
+ * as a small point and the mean +- se over the point's runs (se = sd/sqrt(n), sd with n - 1) as a
  *     marker with an error bar; with a second independent axis, one series per value of it;
  *   - two axes that vary independently (a product plan): a map, one coloured cell per pair of
  *     values with the mean printed in it, a colour bar with the column's units; cells whose
@@ -183,11 +183,14 @@ out:
 
 /* ------------------------------------------------------------------ axes, columns ----- */
 
+/* distinct values an axis of a plot may have (its points and the lines through them) */
+#define PT_MAX_VALUES 4096
+
 struct pt_axis {
     size_t index;          /* manifest axis */
     size_t n;              /* distinct values, in plan order */
-    const char *value[4096];
-    double x[4096];        /* the value as a number, or its position 1..n */
+    const char *value[PT_MAX_VALUES];
+    double x[PT_MAX_VALUES]; /* the value as a number, or its position 1..n */
     int numeric;
     char label[256];
 };
@@ -221,7 +224,7 @@ static void axis_fill(const struct sw_manifest *m, size_t a, const struct dem_sc
 {
     memset(ax, 0, sizeof *ax);
     ax->index = a;
-    for (size_t i = 0; i < m->n_runs && ax->n < 4096; i++)
+    for (size_t i = 0; i < m->n_runs && ax->n < PT_MAX_VALUES; i++)
         if (value_index(ax, m->runs[i].values[a]) == (size_t)-1)
             ax->value[ax->n++] = m->runs[i].values[a];
     ax->numeric = 1;
@@ -404,7 +407,7 @@ struct pt_figure {
     const struct sw_manifest *m;
     const struct pt_table *t;
     int col, c_cycles, c_surf, censor;
-    int xcol;                       /* --x COLUMN: per-point means of it (else -1) */
+    int xcol; /* --x COLUMN: per-point means of it (else -1) */
     int map;
     struct pt_axis *xa, *ya;        /* ya: the map's vertical axis, or the series axis (1-D) */
     char col_label[160], title[200], footer[400], note[200];
@@ -565,7 +568,7 @@ static void draw_line_plot(const struct pt_figure *F)
     for (size_t s = 0; s < ns; s++) {
         PLINT colour = COL_SERIES + (PLINT)(s % N_SERIES);
         double off = ns > 1 ? (((double)s + 0.5) / (double)ns - 0.5) * 0.3 * step : 0;
-        double lx[4096], ly[4096];
+        double lx[PT_MAX_VALUES], ly[PT_MAX_VALUES];
         size_t nl = 0;
         /* each run */
         for (size_t r = 0; r < F->t->n_rows; r++) {
@@ -672,11 +675,11 @@ static void point_label(const struct pt_figure *F, size_t p, char *out, size_t l
         char *end;
         double x = strtod(v, &end);
         if (end != v && !*end)
-            u += (size_t)snprintf(out + u, len - u, "%s%s %.3g", shown ? ", " : "",
-                                  m->axis_name[a], x);
+            u += (size_t)snprintf(out + u, len - u, "%s%s %.3g", shown ? ", " : "", m->axis_name[a],
+                                  x);
         else
-            u += (size_t)snprintf(out + u, len - u, "%s%s %s", shown ? ", " : "",
-                                  m->axis_name[a], v[0] ? v : "(empty)");
+            u += (size_t)snprintf(out + u, len - u, "%s%s %s", shown ? ", " : "", m->axis_name[a],
+                                  v[0] ? v : "(empty)");
         shown++;
     }
 }
@@ -1030,9 +1033,9 @@ static void list_columns(const struct pt_table *t, char *out, size_t len)
 static int parse_size(const char *opt, const char *v, int *out)
 {
     uint64_t n;
-    char e[256];
-    if (pipeline_parse_u64(opt, v, 150, 10000, &n, e, sizeof e)) {
-        fprintf(stderr, "regolith sweep plot: %s\n", e);
+    struct dem_error e = {0};
+    if (pipeline_parse_u64(opt, v, 150, 10000, &n, &e)) {
+        fprintf(stderr, "regolith sweep plot: %s\n", e.message);
         return -1;
     }
     *out = (int)n;
@@ -1087,7 +1090,7 @@ int sweep_cmd_plot(int argc, char **argv)
             return plot_usage("-o %s exists and is not a PNG file; not replacing it", out);
     }
     static struct sw_manifest m;
-    char why[4096];
+    char why[PIPELINE_MSG];
     int rc = sw_manifest_read(dir, &m, why, sizeof why);
     if (rc) {
         fprintf(stderr, "regolith sweep plot: %s\n", why);
@@ -1115,13 +1118,13 @@ int sweep_cmd_plot(int argc, char **argv)
     {
         struct sw_paths ps;
         sw_paths(dir, m.runs[0].id, 0, &ps);
-        char err[2048];
-        if (dem_scene_load(&scene, ps.scene, err, sizeof err) == DEM_OK) {
+        struct dem_error err = {0};
+        if (dem_scene_load(&scene, ps.scene, &err) == DEM_OK) {
             have_scene = 1;
             on_surface = scene.stop.on_surface;
         }
     }
-    char names[4096];
+    char names[PIPELINE_MSG];
     int ax = -1, ay = -1;
     int xcol = -1;
     if (xo && (ax = axis_find(&m, xo)) < 0) {
@@ -1136,8 +1139,8 @@ int sweep_cmd_plot(int argc, char **argv)
             goto out;
         }
         if (zo) {
-            ret = plot_usage("--x %s is a column: each point at its mean, no map (drop --z %s)",
-                             xo, zo);
+            ret = plot_usage("--x %s is a column: each point at its mean, no map (drop --z %s)", xo,
+                             zo);
             goto out;
         }
     }
@@ -1262,25 +1265,24 @@ int sweep_cmd_plot(int argc, char **argv)
         goto out;
     }
     if (xcol >= 0) {
-        printf("%s: %s (%d x %d pixels): %s against %s (mean per point)\n", dir, out, width,
-               height, t.names[ycol], t.names[xcol]);
+        printf("%s: %s (%d x %d pixels): %s against %s (mean per point)\n", dir, out, width, height,
+               t.names[ycol], t.names[xcol]);
         for (size_t p = 0; p < m.n_points; p++) { /* the numbers drawn */
             struct pt_xstat st;
             char lab[200];
             xcol_stats(&F, p, &st);
             point_label(&F, p, lab, sizeof lab);
             printf("  point %zu (%s): %s %.6g +- %.3g, %s %s%.6g +- %.3g over %zu run%s", p + 1,
-                   lab, t.names[xcol], st.mx, st.sex, t.names[ycol], st.n_cens ? ">= " : "",
-                   st.my, st.sey, st.n, st.n == 1 ? "" : "s");
+                   lab, t.names[xcol], st.mx, st.sex, t.names[ycol], st.n_cens ? ">= " : "", st.my,
+                   st.sey, st.n, st.n == 1 ? "" : "s");
             if (F.censor && F.c_surf >= 0)
                 printf(", %zu/%zu surfaced", st.n_surf, st.n_read);
             putchar('\n');
         }
-    }
-    else
+    } else
         printf("%s: %s (%d x %d pixels): %s %s %s%s%s\n", dir, out, width, height, t.names[ycol],
-           F.map ? "map over" : "against", m.axis_name[ax], F.map || F.ya ? " and " : "",
-           F.ya ? m.axis_name[ay] : "");
+               F.map ? "map over" : "against", m.axis_name[ax], F.map || F.ya ? " and " : "",
+               F.ya ? m.axis_name[ay] : "");
     ret = EXIT_OK;
 out:
     free(idx.vi);

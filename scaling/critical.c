@@ -29,7 +29,7 @@ double scaling_rise_speed_of_cycle(double depth, double cycle, double omega_t, d
 
 enum scaling_status scaling_speed_point_compute(const double *speed, const double *cycle,
                                                 size_t n_runs, struct scaling_speed_point *pt,
-                                                struct scaling_error *err)
+                                                struct dem_error *err)
 {
     if (!pt || (n_runs && (!speed || !cycle)))
         return scaling_fail_(err, SCALING_ERR_NULL, "speed_point: speed, cycle or point is NULL");
@@ -68,7 +68,7 @@ enum scaling_status scaling_speed_point_compute(const double *speed, const doubl
 
 /* The line through two weighted points and its zero crossing (see the file's comment). */
 static enum scaling_status crossing_of_two(const double *x, const double *y, const double *sigma,
-                                           struct scaling_crossing *cr, struct scaling_error *err)
+                                           struct scaling_crossing *cr, struct dem_error *err)
 {
     if (!sigma)
         return scaling_fail_(err, SCALING_ERR_TOO_FEW,
@@ -119,7 +119,7 @@ static enum scaling_status crossing_of_two(const double *x, const double *y, con
 enum scaling_status scaling_fit_critical_speed(const double *v_osc, const double *speed,
                                                const double *sigma, size_t n,
                                                struct scaling_crossing *crossing,
-                                               struct scaling_error *err)
+                                               struct dem_error *err)
 {
     if (!crossing || !v_osc || !speed)
         return scaling_fail_(err, SCALING_ERR_NULL,

@@ -132,7 +132,7 @@ static void draw_critical(const void *p)
 
 enum scaling_status scaling_plot_critical_speed(const char *path, int width, int height,
                                                 const struct scaling_plot_bed *beds, size_t n_beds,
-                                                unsigned n_persist, struct scaling_error *err)
+                                                unsigned n_persist, struct dem_error *err)
 {
     if (!beds)
         return scaling_fail_(err, SCALING_ERR_NULL, "plot_critical_speed: beds is NULL");

@@ -14,6 +14,7 @@
 
 #include "dem_sim.h"
 #include "h5io.h"
+#include "runfile_layout.h"
 
 void h5io_quiet(void)
 {
@@ -37,6 +38,16 @@ const char *h5io_last_error(char buf[200])
     if (!buf[0])
         snprintf(buf, 200, "unknown HDF5 error");
     return buf;
+}
+
+int h5io_append_detail(struct dem_error *e)
+{
+    char buf[200];
+    h5io_last_error(buf);
+    H5Eclear2(H5E_DEFAULT);
+    if (strcmp(buf, "unknown HDF5 error") != 0)
+        dem_error_append(e, e ? e->status : 0, " (HDF5: %s)", buf);
+    return e ? e->status : 0;
 }
 
 hid_t h5io_group(hid_t parent, const char *name)
@@ -363,7 +374,7 @@ void h5io_dir_of(const char *path, char *dir, size_t n)
 
 static double free_bytes_of_dir(const char *path)
 {
-    char dir[4096];
+    char dir[DEM_PATH_EXT_LEN];
     h5io_dir_of(path, dir, sizeof dir);
     struct statvfs v;
     if (statvfs(dir, &v))
@@ -379,7 +390,7 @@ static void fmt_size(double bytes, char *buf, size_t n)
         snprintf(buf, n, "%.1f MB", bytes / 1e6);
 }
 
-int h5io_mem_commit(hid_t f, const char *path, char *err, size_t len)
+int h5io_mem_commit(hid_t f, const char *path, struct dem_error *err)
 {
     char e[200];
     /* the flush writes the superblock's end-of-file address into the image */
@@ -387,10 +398,11 @@ int h5io_mem_commit(hid_t f, const char *path, char *err, size_t len)
     void *image = size > 0 ? malloc((size_t)size) : NULL;
     int got = image && H5Fget_file_image(f, image, (size_t)size) == size;
     if (!got)
-        snprintf(err, len, "%s: assembling the file failed: %s", path,
-                 image || size <= 0 ? h5io_last_error(e) : "out of memory");
+        dem_error_set(err, DEM_ERR_IO, "%s: assembling the file failed: %s", path,
+                      image || size <= 0 ? h5io_last_error(e) : "out of memory");
     if (H5Fclose(f) < 0 && got) {
-        snprintf(err, len, "%s: assembling the file failed: %s", path, h5io_last_error(e));
+        dem_error_set(err, DEM_ERR_IO, "%s: assembling the file failed: %s", path,
+                      h5io_last_error(e));
         got = 0;
     }
     if (!got) {
@@ -399,7 +411,7 @@ int h5io_mem_commit(hid_t f, const char *path, char *err, size_t len)
     }
     int fd = open(path, O_WRONLY | O_CREAT | O_TRUNC, 0666);
     if (fd < 0) {
-        snprintf(err, len, "%s: cannot create: %s", path, strerror(errno));
+        dem_error_set(err, DEM_ERR_IO, "%s: cannot create: %s", path, strerror(errno));
         free(image);
         return -1;
     }
@@ -429,14 +441,14 @@ int h5io_mem_commit(hid_t f, const char *path, char *err, size_t len)
     fmt_size((double)size, need, sizeof need);
     fmt_size(free_bytes_of_dir(path), avail, sizeof avail);
     if (bad == ENOSPC || bad == EDQUOT)
-        snprintf(err, len, "%s writing %s (needs ~%s, %s free)",
-                 bad == ENOSPC ? "no space left on device" : "disk quota exceeded", path, need,
-                 avail);
+        dem_error_set(err, DEM_ERR_IO, "%s writing %s (needs ~%s, %s free)",
+                      bad == ENOSPC ? "no space left on device" : "disk quota exceeded", path, need,
+                      avail);
     else if (bad == EFBIG)
-        snprintf(err, len, "file size limit exceeded writing %s (needs ~%s; see ulimit -f)",
-                 path, need);
+        dem_error_set(err, DEM_ERR_IO,
+                      "file size limit exceeded writing %s (needs ~%s; see ulimit -f)", path, need);
     else
-        snprintf(err, len, "writing %s failed: %s", path, strerror(bad));
+        dem_error_set(err, DEM_ERR_IO, "writing %s failed: %s", path, strerror(bad));
     return -1;
 }
 
@@ -450,7 +462,7 @@ int h5io_unit(hid_t obj, const char *unit)
      * at all, not even "s". */
     hid_t t = H5Tcopy(H5T_C_S1);
     H5Tset_size(t, H5T_VARIABLE);
-    int rc = h5io_attr(obj, "unit", t, &unit);
+    int rc = h5io_attr(obj, RF_UNIT, t, &unit);
     H5Tclose(t);
     return rc;
 }
@@ -503,11 +515,10 @@ int h5io_provenance(hid_t file)
     host[sizeof host - 1] = 0;
     const char *author = h5io_author();
     iso_now(end, sizeof end);
-    hid_t g = h5io_group(file, "provenance");
-    int bad = g < 0 || h5io_attr_string(g, "author", author) ||
+    hid_t g = h5io_group(file, RF_PROVENANCE);
+    int bad = g < 0 || h5io_attr_string(g, RF_AUTHOR, author) ||
               h5io_attr_string(g, "command_line", prov.command_line ? prov.command_line : "") ||
-              h5io_attr_string(g, "host", host) ||
-              h5io_attr_string(g, "start_time", prov.start) ||
+              h5io_attr_string(g, "host", host) || h5io_attr_string(g, "start_time", prov.start) ||
               h5io_attr_string(g, "end_time", end) ||
               h5io_attr_string(g, "program_version", REGOLITH_VERSION) ||
               h5io_attr_string(g, "git_revision", dem_git_revision());

@@ -9,6 +9,7 @@ sim_sources = files(
   'run.c',
   'run_checkpoint.c',
   'runfile.c',
+  'runfile_layout.c',
   'runfile_read.c',
   'runfile_summary.c',
   'revision.c',
@@ -25,4 +26,4 @@ sim_lib = static_library('regolith_sim', sim_sources, git_revision_h,
   dependencies : [engine_dep, inih_dep, hdf5_dep])
 core_dep = declare_dependency(link_with : [sim_lib, engine_lib],
   include_directories : [include_directories('include'), include_directories('../engine/include')],
-  dependencies : [m_dep, gsl_dep, inih_dep, hdf5_dep, openmp_dep])
+  dependencies : [error_dep, m_dep, gsl_dep, inih_dep, hdf5_dep, openmp_dep])

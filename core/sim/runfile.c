@@ -219,15 +219,15 @@ static int write_h5md_header(hid_t file)
     if (g < 0)
         return -1;
     int version[2] = {1, 1}, units_version[2] = {1, 0};
-    hid_t a = h5io_group(g, "author"), c = h5io_group(g, "creator");
+    hid_t a = h5io_group(g, RF_AUTHOR), c = h5io_group(g, RF_CREATOR);
     hid_t m = h5io_group(g, "modules"), u = m >= 0 ? h5io_group(m, "units") : -1;
     /* the units module (H5MD 1.1, module 1.0.0): unit strings of cm, g, s (h5io_unit) */
     const char *cgs = "cgs";
     hid_t sys = H5Tcopy(H5T_C_S1);
     H5Tset_size(sys, H5T_VARIABLE);
     int bad = h5io_attr_array(g, "version", H5T_NATIVE_INT, 2, version) || a < 0 || c < 0 ||
-              u < 0 || h5io_attr_string(a, "name", h5io_author()) ||
-              h5io_attr_string(c, "name", "regolith") ||
+              u < 0 || h5io_attr_string(a, RF_NAME, h5io_author()) ||
+              h5io_attr_string(c, RF_NAME, "regolith") ||
               h5io_attr_string(c, "version", REGOLITH_VERSION) ||
               h5io_attr_array(u, "version", H5T_NATIVE_INT, 2, units_version) ||
               h5io_attr(u, "system", sys, &cgs);
@@ -395,12 +395,12 @@ static int write_particles(hid_t file, const struct dem_runfile_content *c)
         radius[i] = p->x[i][3];
     }
     hsize_t dn = n;
-    bad = bad || h5io_write(all, "id", H5T_NATIVE_UINT64, 1, &dn, p->id, 1) ||
-          h5io_write(all, "species", H5T_NATIVE_INT32, 1, &dn, species, 1) ||
-          h5io_write(all, "radius", H5T_NATIVE_DOUBLE, 1, &dn, radius, 1) ||
-          h5io_write(all, "mass", H5T_NATIVE_DOUBLE, 1, &dn, p->mass, 1) ||
-          h5io_write(all, "layer", H5T_NATIVE_INT32, 1, &dn, p->layer, 1) ||
-          write_unit(all, "radius", "cm") || write_unit(all, "mass", "g");
+    bad = bad || h5io_write(all, RF_ID, H5T_NATIVE_UINT64, 1, &dn, p->id, 1) ||
+          h5io_write(all, RF_SPECIES, H5T_NATIVE_INT32, 1, &dn, species, 1) ||
+          h5io_write(all, RF_RADIUS, H5T_NATIVE_DOUBLE, 1, &dn, radius, 1) ||
+          h5io_write(all, RF_MASS, H5T_NATIVE_DOUBLE, 1, &dn, p->mass, 1) ||
+          h5io_write(all, RF_LAYER, H5T_NATIVE_INT32, 1, &dn, p->layer, 1) ||
+          write_unit(all, RF_RADIUS, "cm") || write_unit(all, RF_MASS, "g");
     for (int e = 0; e < DEM_RUNFILE_N_ELEMENTS && !bad; e++)
         bad = write_frames(all, c, (enum dem_runfile_element)e);
     free(species);
@@ -488,24 +488,23 @@ static int hash_file(const char *path, char out[24])
 }
 
 enum dem_status dem_bed_record_read(const char *bed_file, const char *material,
-                                    struct dem_bed_record *rec, char *err, size_t len)
+                                    struct dem_bed_record *rec, struct dem_error *err)
 {
     memset(rec, 0, sizeof *rec);
     h5io_quiet();
     if (strlen(bed_file) >= sizeof rec->file) {
-        snprintf(err, len, "%.200s...: bed file name too long", bed_file);
-        return DEM_ERR_INVALID;
+        return dem_error_set(err, DEM_ERR_INVALID, "%.200s...: bed file name too long", bed_file);
     }
     snprintf(rec->file, sizeof rec->file, "%s", bed_file);
     if (hash_file(bed_file, rec->hash)) {
-        snprintf(err, len, "%s: cannot read the bed file: %s", bed_file, strerror(errno));
-        return DEM_ERR_IO;
+        return dem_error_set(err, DEM_ERR_IO, "%s: cannot read the bed file: %s", bed_file,
+                             strerror(errno));
     }
     char e[200];
     hid_t f = H5Fopen(bed_file, H5F_ACC_RDONLY, H5P_DEFAULT);
     if (f < 0) {
-        snprintf(err, len, "%s: not a readable HDF5 file (%s)", bed_file, h5io_last_error(e));
-        return DEM_ERR_FORMAT;
+        return dem_error_set(err, DEM_ERR_FORMAT, "%s: not a readable HDF5 file (%s)", bed_file,
+                             h5io_last_error(e));
     }
     /* a bed file (dem_bed_write) holds the scene it was poured with and its seed */
     char *text = h5io_read_string(f, "scene");
@@ -513,14 +512,16 @@ enum dem_status dem_bed_record_read(const char *bed_file, const char *material,
     H5Fclose(f);
     enum dem_status st = DEM_OK;
     struct dem_scene bs;
-    char msg[1024];
+    struct dem_error msg = {0};
     if (bad) {
-        snprintf(err, len, "%s: not a regolith bed file (no scene or seed)", bed_file);
+        dem_error_set(err, DEM_ERR_FORMAT, "%s: not a regolith bed file (no scene or seed)",
+                      bed_file);
         st = DEM_ERR_FORMAT;
     } else if (material) {
         snprintf(rec->material, sizeof rec->material, "%s", material);
-    } else if (dem_scene_load_string(&bs, text, bed_file, msg, sizeof msg)) {
-        snprintf(err, len, "%s: the bed's own scene does not load: %.400s", bed_file, msg);
+    } else if (dem_scene_load_string(&bs, text, bed_file, &msg)) {
+        dem_error_set(err, DEM_ERR_FORMAT, "%s: the bed's own scene does not load: %.400s",
+                      bed_file, msg.message);
         st = DEM_ERR_FORMAT;
     } else {
         dem_scene_material_text(&bs, rec->material, sizeof rec->material);
@@ -656,8 +657,11 @@ static void xdmf_frame(FILE *f, const char *base, const char *name, uint64_t k, 
 static int write_xdmf(const char *h5path, size_t n, const double *times, const double *cz,
                       uint64_t n_snap, const struct dem_scene *sc, double wall_h)
 {
-    char path[4200];
-    snprintf(path, sizeof path, "%.4090s", h5path);
+    char path[DEM_PATH_EXT_LEN];
+    if (dem_format(path, DEM_PATH_LEN, "%s", h5path)) {
+        errno = ENAMETOOLONG;
+        return -1;
+    }
     char *dot = strrchr(path, '.');
     if (dot && !strcmp(dot, ".h5"))
         *dot = 0;
@@ -687,8 +691,8 @@ static int write_xdmf(const char *h5path, size_t n, const double *times, const d
         fprintf(f, "    <Geometry GeometryType=\"XYZ\">\n");
         xdmf_frame(f, base, rf_elements[DEM_RUNFILE_POSITION].name, k, n);
         fprintf(f, "    </Geometry>\n");
-        const char *attrs[3][3] = {{"radius", "Float", "8"}, {"species", "Int", "4"},
-                                   {"layer", "Int", "4"}};
+        const char *attrs[3][3] = {
+            {RF_RADIUS, "Float", "8"}, {RF_SPECIES, "Int", "4"}, {RF_LAYER, "Int", "4"}};
         for (int a = 0; a < 3; a++)
             fprintf(f, "    <Attribute Name=\"%s\" AttributeType=\"Scalar\" Center=\"Node\">\n"
                        "     <DataItem Dimensions=\"%zu\" NumberType=\"%s\" Precision=\"%s\" "
@@ -746,19 +750,20 @@ static int write_sidecar(const char *path, const struct dem_runfile_content *c,
 }
 
 enum dem_status dem_runfile_write(const char *path, const struct dem_runfile_content *c,
-                                  char *err, size_t len)
+                                  struct dem_error *err)
 {
     h5io_quiet();
-    char tmp[4200], e[200];
-    snprintf(tmp, sizeof tmp, "%s.tmp", path);
+    char tmp[DEM_PATH_EXT_LEN], e[200];
+    if (strlen(path) >= DEM_PATH_LEN || dem_format(tmp, sizeof tmp, "%s.tmp", path))
+        return dem_error_set(err, DEM_ERR_INVALID, "%.200s...: path too long", path);
     uint64_t n_snap = c->n_snapshots;
     int64_t *fstep = calloc(n_snap ? n_snap : 1, sizeof *fstep);
     double *ftime = calloc(n_snap ? n_snap : 1, sizeof *ftime);
     /* assembled in memory and written whole (h5io_mem_commit): a full disk is a clean error */
     hid_t f = fstep && ftime ? h5io_mem_create() : -1;
     if (f < 0) {
-        snprintf(err, len, "%s: cannot create the run file: %s", tmp,
-                 fstep && ftime ? h5io_last_error(e) : "out of memory");
+        dem_error_set(err, DEM_ERR_IO, "%s: cannot create the run file: %s", tmp,
+                      fstep && ftime ? h5io_last_error(e) : "out of memory");
         free(fstep);
         free(ftime);
         return DEM_ERR_IO;
@@ -775,22 +780,21 @@ enum dem_status dem_runfile_write(const char *path, const struct dem_runfile_con
               write_parameters(f, c->scene, c->derived) || write_summary(f, c->summary) ||
               (c->bed && write_bed(f, c->bed));
     enum dem_status st = DEM_OK;
-    char werr[1024];
     if (bad) {
-        snprintf(err, len, "%s: writing the run file failed: %s", tmp, h5io_last_error(e));
+        dem_error_set(err, DEM_ERR_IO, "%s: writing the run file failed: %s", tmp,
+                      h5io_last_error(e));
         H5Fclose(f);
         st = DEM_ERR_IO;
-    } else if (h5io_mem_commit(f, tmp, werr, sizeof werr)) {
-        snprintf(err, len, "%s", werr);
+    } else if (h5io_mem_commit(f, tmp, err)) {
         st = DEM_ERR_IO;
     } else if (rename(tmp, path)) {
-        snprintf(err, len, "%s: cannot rename the run file into place: %s", path,
-                 strerror(errno));
+        dem_error_set(err, DEM_ERR_IO, "%s: cannot rename the run file into place: %s", path,
+                      strerror(errno));
         remove(tmp);
         st = DEM_ERR_IO;
     } else if (write_sidecar(path, c, fstep, ftime)) {
-        snprintf(err, len, "%s is written, but not its XDMF sidecar for ParaView: %s", path,
-                 strerror(errno));
+        dem_error_set(err, DEM_ERR_IO, "%s is written, but not its XDMF sidecar for ParaView: %s",
+                      path, strerror(errno));
         st = DEM_ERR_IO;
     }
     free(fstep);

@@ -17,27 +17,22 @@
 #include "runfile_layout.h"
 
 struct dem_runfile {
-    char path[4096];
+    char path[DEM_PATH_LEN];
     hid_t file;
     hid_t elem[DEM_RUNFILE_N_ELEMENTS]; /* open [F][N][3] datasets, -1 until first use */
-    char err[4096 + DEM_ERRLEN + 256];
+    struct dem_error err[1];            /* the last failure (dem_runfile_error) */
 };
 
 /* "PATH: what (HDF5: detail)" into f->err; returns DEM_ERR_FORMAT. */
 __attribute__((format(printf, 2, 3))) static enum dem_status fail(struct dem_runfile *f,
                                                                  const char *fmt, ...)
 {
-    char what[DEM_ERRLEN], e[200];
     va_list ap;
     va_start(ap, fmt);
-    vsnprintf(what, sizeof what, fmt, ap);
+    dem_error_vset(f->err, DEM_ERR_FORMAT, fmt, ap);
     va_end(ap);
-    h5io_last_error(e);
-    int detail = strcmp(e, "unknown HDF5 error") != 0;
-    H5Eclear2(H5E_DEFAULT);
-    snprintf(f->err, sizeof f->err, "%s: %s%s%s%s", f->path, what, detail ? " (HDF5: " : "",
-             detail ? e : "", detail ? ")" : "");
-    return DEM_ERR_FORMAT;
+    dem_error_prefix(f->err, "%s: ", f->path);
+    return h5io_append_detail(f->err);
 }
 
 /* Does an object exist at this absolute path? (H5Lexists needs every parent to exist.) */
@@ -88,27 +83,27 @@ static void *read_1d(struct dem_runfile *f, const char *path, hid_t mem_type, si
     return buf;
 }
 
-enum dem_status dem_runfile_open(struct dem_runfile **out, const char *path, char *err,
-                                 size_t len)
+enum dem_status dem_runfile_open(struct dem_runfile **out, const char *path, struct dem_error *err)
 {
     *out = NULL;
     h5io_quiet();
     if (access(path, R_OK) != 0) {
-        snprintf(err, len, "%s: cannot read: %s", path, strerror(errno));
-        return DEM_ERR_IO;
+        return dem_error_set(err, DEM_ERR_IO, "%s: cannot read: %s", path, strerror(errno));
     }
     struct dem_runfile *f = calloc(1, sizeof *f);
     if (!f) {
-        snprintf(err, len, "%s: out of memory", path);
-        return DEM_ERR_NOMEM;
+        return dem_error_set(err, DEM_ERR_NOMEM, "%s: out of memory", path);
     }
-    snprintf(f->path, sizeof f->path, "%s", path);
+    if (dem_format(f->path, sizeof f->path, "%s", path)) {
+        free(f);
+        return dem_error_set(err, DEM_ERR_INVALID, "%.200s...: path too long", path);
+    }
     for (int e = 0; e < DEM_RUNFILE_N_ELEMENTS; e++)
         f->elem[e] = -1;
     f->file = H5Fis_hdf5(path) > 0 ? H5Fopen(path, H5F_ACC_RDONLY, H5P_DEFAULT) : -1;
     if (f->file < 0) {
         fail(f, "not an HDF5 file");
-        snprintf(err, len, "%s", f->err);
+        dem_error_copy(err, f->err);
         free(f);
         return DEM_ERR_FORMAT;
     }
@@ -129,7 +124,7 @@ void dem_runfile_close(struct dem_runfile *f)
 
 const char *dem_runfile_error(const struct dem_runfile *f)
 {
-    return f->err;
+    return dem_error_message(f->err);
 }
 
 /* ------------------------------------------------------------ summary, scene ----- */
@@ -164,7 +159,7 @@ enum dem_status dem_runfile_info(struct dem_runfile *f, struct dem_run_file_info
         h5io_read_attr(pg, "a_g", H5T_NATIVE_DOUBLE, &info->a_g)) {
         st = fail(f, "not a regolith run file (no /%s or /%s)", RF_SUMMARY, RF_PARAMETERS);
     } else {
-        long long np = h5io_count(f->file, RF_ALL_PATH "/radius");
+        long long np = h5io_count(f->file, RF_ALL_PATH "/" RF_RADIUS);
         long long ns = h5io_count(f->file, RF_ALL_PATH "/position/" RF_STEP);
         char obs[96];
         snprintf(obs, sizeof obs, "/" RF_OBSERVABLES "/%s/" RF_STEP, dem_observables[0].name);
@@ -192,17 +187,17 @@ char *dem_runfile_scene_text(struct dem_runfile *f)
 }
 
 enum dem_status dem_run_file_read(const char *path, struct dem_run_file_info *info,
-                                  char **scene_text, char *err, size_t len)
+                                  char **scene_text, struct dem_error *err)
 {
     memset(info, 0, sizeof *info);
     if (scene_text)
         *scene_text = NULL;
     struct dem_runfile *f;
-    enum dem_status st = dem_runfile_open(&f, path, err, len);
+    enum dem_status st = dem_runfile_open(&f, path, err);
     if (st)
         return st == DEM_ERR_IO ? DEM_ERR_FORMAT : st;
     if ((st = dem_runfile_info(f, info)))
-        snprintf(err, len, "%s", f->err);
+        dem_error_copy(err, f->err);
     else if (scene_text)
         *scene_text = dem_runfile_scene_text(f);
     dem_runfile_close(f);
@@ -305,15 +300,18 @@ enum dem_status dem_runfile_read_particles(struct dem_runfile *f, struct dem_run
 {
     memset(p, 0, sizeof *p);
     size_t n = 0;
-    if (!(p->radius = read_1d(f, RF_ALL_PATH "/radius", H5T_NATIVE_DOUBLE, sizeof(double), &n)) ||
-        !(p->species = read_1d(f, RF_ALL_PATH "/species", H5T_NATIVE_INT32, sizeof(int32_t), &n)) ||
-        (exists(f->file, RF_ALL_PATH "/layer") &&
-         !(p->layer = read_1d(f, RF_ALL_PATH "/layer", H5T_NATIVE_INT32, sizeof(int32_t), &n)))) {
+    if (!(p->radius =
+              read_1d(f, RF_ALL_PATH "/" RF_RADIUS, H5T_NATIVE_DOUBLE, sizeof(double), &n)) ||
+        !(p->species =
+              read_1d(f, RF_ALL_PATH "/" RF_SPECIES, H5T_NATIVE_INT32, sizeof(int32_t), &n)) ||
+        (exists(f->file, RF_ALL_PATH "/" RF_LAYER) &&
+         !(p->layer =
+               read_1d(f, RF_ALL_PATH "/" RF_LAYER, H5T_NATIVE_INT32, sizeof(int32_t), &n)))) {
         dem_runfile_particles_free(p);
         return DEM_ERR_FORMAT;
     }
     if (!p->layer) /* say what is missing, should a caller need the layers */
-        fail(f, "missing dataset %s", RF_ALL_PATH "/layer");
+        fail(f, "missing dataset %s", RF_ALL_PATH "/" RF_LAYER);
     p->n = n;
     return DEM_OK;
 }
@@ -448,9 +446,9 @@ enum dem_file_kind dem_file_kind(const char *path)
         k = DEM_FILE_BED;
     else if (!strcmp(kind, "regolith checkpoint"))
         k = DEM_FILE_CHECKPOINT;
-    else if (H5Lexists(f, RF_SUMMARY, H5P_DEFAULT) > 0 && exists(f, "/" RF_H5MD "/creator")) {
-        hid_t c = H5Gopen2(f, "/" RF_H5MD "/creator", H5P_DEFAULT);
-        if (c >= 0 && !h5io_read_attr_string(c, "name", creator, sizeof creator) &&
+    else if (H5Lexists(f, RF_SUMMARY, H5P_DEFAULT) > 0 && exists(f, "/" RF_H5MD "/" RF_CREATOR)) {
+        hid_t c = H5Gopen2(f, "/" RF_H5MD "/" RF_CREATOR, H5P_DEFAULT);
+        if (c >= 0 && !h5io_read_attr_string(c, RF_NAME, creator, sizeof creator) &&
             !strcmp(creator, "regolith"))
             k = DEM_FILE_RUN;
         if (c >= 0)
@@ -458,4 +456,21 @@ enum dem_file_kind dem_file_kind(const char *path)
     }
     H5Fclose(f);
     return k;
+}
+
+enum dem_status dem_runfile_summary_group(struct dem_runfile *f, const char *group, size_t n,
+                                          const char *const *names, double *values)
+{
+    char path[512];
+    if (dem_format(path, sizeof path, "/" RF_SUMMARY "/%s", group) || !exists(f->file, path))
+        return fail(f, "missing group /" RF_SUMMARY "/%.200s", group);
+    hid_t g = H5Gopen2(f->file, path, H5P_DEFAULT);
+    if (g < 0)
+        return fail(f, "cannot open %s", path);
+    enum dem_status st = DEM_OK;
+    for (size_t i = 0; i < n && !st; i++)
+        if (h5io_read_attr(g, names[i], H5T_NATIVE_DOUBLE, &values[i]))
+            st = fail(f, "%s: missing or unreadable attribute %s", path, names[i]);
+    H5Gclose(g);
+    return st;
 }

@@ -55,20 +55,21 @@ static int copy_file(const char *src, const char *dst)
 
 enum dem_status dem_runfile_put_summary_group(const char *path, const char *group, size_t n,
                                               const char *const *names, const double *values,
-                                              const char *note, char *err, size_t len)
+                                              const char *note, struct dem_error *err)
 {
     if (!path || !group || !*group || strchr(group, '/') || (n && (!names || !values))) {
-        snprintf(err, len,
-                 "put_summary_group: a path, a group name without '/', and n names "
-                 "and values are needed");
-        return DEM_ERR_INVALID;
+        return dem_error_set(err, DEM_ERR_INVALID,
+                             "put_summary_group: a path, a group name without '/', and n names "
+                             "and values are needed");
     }
     h5io_quiet();
-    char tmp[4200], e[200];
-    snprintf(tmp, sizeof tmp, "%s.tmp", path);
+    char tmp[DEM_PATH_EXT_LEN], e[200];
+    if (strlen(path) >= DEM_PATH_LEN || dem_format(tmp, sizeof tmp, "%s.tmp", path))
+        return dem_error_set(err, DEM_ERR_INVALID, "%.200s...: path too long", path);
     int ce = copy_file(path, tmp);
     if (ce) {
-        snprintf(err, len, "%s: cannot copy the run file to %s: %s", path, tmp, strerror(ce));
+        dem_error_set(err, DEM_ERR_IO, "%s: cannot copy the run file to %s: %s", path, tmp,
+                      strerror(ce));
         remove(tmp);
         return DEM_ERR_IO;
     }
@@ -90,7 +91,8 @@ enum dem_status dem_runfile_put_summary_group(const char *path, const char *grou
     if (f >= 0 && H5Fclose(f) < 0)
         bad = 1;
     if (bad) {
-        snprintf(err, len, "%s: cannot write /summary/%s: %s", path, group, h5io_last_error(e));
+        dem_error_set(err, DEM_ERR_IO, "%s: cannot write /summary/%s: %s", path, group,
+                      h5io_last_error(e));
         remove(tmp);
         return DEM_ERR_IO;
     }
@@ -99,8 +101,8 @@ enum dem_status dem_runfile_put_summary_group(const char *path, const char *grou
     if (fd >= 0)
         close(fd);
     if (!synced || rename(tmp, path)) {
-        snprintf(err, len, "%s: cannot put the run file with /summary/%s in place: %s", path, group,
-                 strerror(errno));
+        dem_error_set(err, DEM_ERR_IO, "%s: cannot put the run file with /summary/%s in place: %s",
+                      path, group, strerror(errno));
         remove(tmp);
         return DEM_ERR_IO;
     }

@@ -30,7 +30,7 @@ static void test_speed(void)
 static void test_point(void)
 {
     struct scaling_speed_point p;
-    struct scaling_error e;
+    struct dem_error e = {0};
     double v[3] = {2, 4, NAN}, k[3] = {10, 20, NAN};
     CHECK(scaling_speed_point_compute(v, k, 2, &p, &e) == SCALING_OK);
     CHECK(p.n_rose == 2 && p.fitted == 1);
@@ -55,7 +55,7 @@ static void test_point(void)
 static void test_crossing(void)
 {
     struct scaling_crossing c;
-    struct scaling_error e;
+    struct dem_error e = {0};
     double x[3] = {1, 3, 2}, y[3] = {1, 5, 3}, s11[2] = {1, 1}, s12[2] = {1, 2};
     CHECK(scaling_fit_critical_speed(x, y, s11, 2, &c, &e) == SCALING_OK);
     CHECK_ABS(c.value, 0.5, 1e-14);

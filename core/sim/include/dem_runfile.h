@@ -35,6 +35,10 @@ struct dem_observable_desc {
 };
 #define DEM_N_OBSERVABLES 11
 extern const struct dem_observable_desc dem_observables[DEM_N_OBSERVABLES];
+/* The run file's layout as JSON: every group, dataset and attribute name, the observables and
+ * their units (runfile_layout.c). Written into buf (len, NUL-terminated); returns the length
+ * needed. `regolith info --layout` prints it; the Python package reads it (layout.json). */
+size_t dem_runfile_layout_json(char *buf, size_t len);
 /* local_surface_z, the struct's last field: in a run file only with [stop] surface_rule = local */
 extern const struct dem_observable_desc dem_observable_local_surface;
 
@@ -51,7 +55,7 @@ double dem_observable_value(const struct dem_observable_desc *d, const struct de
  * poured with ("[material] eps_n = 0.5; ..."), and a hash of the file's bytes (FNV-1a, 64 bits,
  * as 16 hex digits) that tells two beds of the same name apart. */
 struct dem_bed_record {
-    char file[4096];
+    char file[DEM_PATH_LEN];
     char material[2048];
     uint64_t seed;
     char hash[24];
@@ -61,7 +65,7 @@ struct dem_bed_record {
  * material read from the bed's own scene (a bed rescaled from another one keeps the material
  * that one was poured with). DEM_ERR_IO / DEM_ERR_FORMAT with the reason in err. */
 enum dem_status dem_bed_record_read(const char *bed_file, const char *material,
-                                    struct dem_bed_record *rec, char *err, size_t len);
+                                    struct dem_bed_record *rec, struct dem_error *err);
 
 /* The [material] and [wall_material] keys of a scene as one line, "[material] eps_n = 0.5; ...",
  * into buf (NUL-terminated, cut at len - 1). */
@@ -100,7 +104,7 @@ struct dem_runfile_content {
  * path, then the XDMF sidecar "<stem>.xdmf" beside it. A full disk is an ordinary
  * DEM_ERR_IO with the sizes in err, leaving no partial file. */
 enum dem_status dem_runfile_write(const char *path, const struct dem_runfile_content *c,
-                                  char *err, size_t len);
+                                  struct dem_error *err);
 
 /* Add (or replace) the group /summary/GROUP of a finished run file: one double attribute per
  * names[i] = values[i] (i < n) and, if note is not NULL, a text attribute "note". For numbers
@@ -109,17 +113,22 @@ enum dem_status dem_runfile_write(const char *path, const struct dem_runfile_con
  * Returns DEM_OK, DEM_ERR_INVALID (no path or group, a '/' in group) or DEM_ERR_IO. */
 enum dem_status dem_runfile_put_summary_group(const char *path, const char *group, size_t n,
                                               const char *const *names, const double *values,
-                                              const char *note, char *err, size_t len);
+                                              const char *note, struct dem_error *err);
 
 /* ======================================================================== reading ===== */
+
+struct dem_runfile;
+/* The double attributes names[i] (i < n) of /summary/GROUP (dem_runfile_put_summary_group)
+ * into values; DEM_ERR_FORMAT naming the first missing one (dem_runfile_error). */
+enum dem_status dem_runfile_summary_group(struct dem_runfile *f, const char *group, size_t n,
+                                          const char *const *names, double *values);
 
 struct dem_runfile;
 
 /* Open a run file for reading (any file of the layout: only what a reader asks for must be
  * there). DEM_ERR_IO when it cannot be read, DEM_ERR_FORMAT when it is not HDF5; the reason,
  * naming the file, in err. */
-enum dem_status dem_runfile_open(struct dem_runfile **out, const char *path, char *err,
-                                 size_t len);
+enum dem_status dem_runfile_open(struct dem_runfile **out, const char *path, struct dem_error *err);
 void dem_runfile_close(struct dem_runfile *f);
 
 /* The last failure's message, "PATH: what (HDF5: detail)", naming the missing or malformed
