@@ -508,19 +508,43 @@ static void prof_lap(const struct dem_team *tm, double *acc, double *t)
     *t = now;
 }
 
+/* A barrier, with the profile's laps: the thread's work up to it into *work, its wait into *wait.
+ * Every thread of the team calls it (an orphaned barrier binds to the enclosing team). */
+static void lap_barrier(const struct dem_team *tm, double *work, double *wait, double *tp)
+{
+    prof_lap(tm, work, tp);
+    DEM_OMP(omp barrier)
+    prof_lap(tm, wait, tp);
+}
+
+/* The rebuild's parallel part: the cell scan shared by the team between the master's list
+ * start and end (neighbor.c). Returns 1 if the master stopped the step with *st. */
+static int phase_rebuild(struct dem_world *w, struct dem_kernel_args *a, struct dem_team *tm,
+                         struct dem_team_prof *pf, double *tp, enum dem_status *st)
+{
+    lap_barrier(tm, &pf->wait_list, &pf->wait_list, tp); /* the master's fields and list start */
+    if (*st)
+        return 1;
+    phase_list_scan(w, tm);
+    lap_barrier(tm, &pf->master, &pf->wait_list, tp);
+    DEM_OMP(omp master)
+    {
+        phase_list_end(w, a, tm->nt, st);
+        prof_lap(tm, &pf->master, tp);
+    }
+    lap_barrier(tm, &pf->wait_list, &pf->wait_list, tp);
+    return *st ? 1 : 0;
+}
+
 static int step_body(struct dem_world *w, struct dem_kernel_args *a, uint64_t k, uint64_t n,
                      uint64_t step0, struct dem_team *tm, enum dem_status *st)
 {
     const int64_t stamp = (int64_t)(step0 + k + 1);
-    struct dem_team_prof *pf = tm->prof, dummy = {0};
-    if (!pf)
-        pf = &dummy;
+    struct dem_team_prof dummy = {0}, *pf = tm->prof ? tm->prof : &dummy;
     double tp = tm->prof ? dem_team_prof_clock() : 0;
     if (k == 0) { /* the later steps' kick and drift: fused into the step before */
         phase_kick_drift(w, a, tm, stamp - 1);
-        prof_lap(tm, &pf->parts, &tp);
-        DEM_OMP(omp barrier)
-        prof_lap(tm, &pf->wait_parts, &tp);
+        lap_barrier(tm, &pf->parts, &pf->wait_parts, &tp);
     }
     const int rebuild = needs_rebuild(w, tm->nt, stamp); /* read by every thread alike */
     DEM_OMP(omp master)
@@ -528,35 +552,13 @@ static int step_body(struct dem_world *w, struct dem_kernel_args *a, uint64_t k,
         phase_fields_and_list(w, a, rebuild, tm->nt, st);
         prof_lap(tm, &pf->master, &tp);
     }
-    if (rebuild) {
-        DEM_OMP(omp barrier)
-        prof_lap(tm, &pf->wait_list, &tp);
-        if (*st)
-            return 1;
-        phase_list_scan(w, tm);
-        prof_lap(tm, &pf->master, &tp);
-        DEM_OMP(omp barrier)
-        prof_lap(tm, &pf->wait_list, &tp);
-        DEM_OMP(omp master)
-        {
-            phase_list_end(w, a, tm->nt, st);
-            prof_lap(tm, &pf->master, &tp);
-        }
-        DEM_OMP(omp barrier)
-        prof_lap(tm, &pf->wait_list, &tp);
-        if (*st)
-            return 1;
-    }
+    if (rebuild && phase_rebuild(w, a, tm, pf, &tp, st))
+        return 1;
     const double t_pairs = phase_pair_forces(w, a, tm, stamp);
-    prof_lap(tm, &pf->pairs, &tp);
-    DEM_OMP(omp barrier)
-    prof_lap(tm, &pf->wait_pairs, &tp);
+    lap_barrier(tm, &pf->pairs, &pf->wait_pairs, &tp);
     phase_walls_and_kick(w, a, tm, stamp, t_pairs, k + 1 < n);
-    prof_lap(tm, &pf->parts, &tp); /* the scatter included (its own share: pf->scatter) */
-    DEM_OMP(omp barrier)
-    prof_lap(tm, &pf->wait_parts, &tp);
-    if (tm->prof)
-        pf->steps += 1;
+    lap_barrier(tm, &pf->parts, &pf->wait_parts, &tp); /* the scatter: its own share too */
+    pf->steps += 1;
     const int stop = stability_scan(w, tm->nt, stamp, k + 1 == n, st);
     if (tm->nt > 1)
         dem_team_adapt(tm, dem_thread_sums(w, stamp)); /* the next step's balance */
