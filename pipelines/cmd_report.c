@@ -363,7 +363,7 @@ int cmd_report(int argc, char **argv)
             body.rule = a.rule;
         if (seismic_report_compute(&body, set, &sets, &cases, &a.opt, &rep, &err) != SEISMIC_OK)
             goto input_error;
-        char dir[3072], why[1024];
+        char dir[3072];
         if (snprintf(dir, sizeof dir, "%s/%s", a.out_dir, body.key) >= (int)sizeof dir ||
             pipeline_make_dirs(dir) != 0) {
             fprintf(stderr, "regolith report: cannot create the folder '%s': %s\n", dir,
@@ -371,20 +371,20 @@ int cmd_report(int argc, char **argv)
             status = EXIT_RUN_ERROR;
             goto done;
         }
-        if (report_write_figures(&rep, dir, why, sizeof why)) {
-            fprintf(stderr, "regolith report: %s\n", why);
+        if (report_write_figures(&rep, dir, &err)) {
+            fprintf(stderr, "regolith report: %s\n", dem_error_message(&err));
             status = EXIT_RUN_ERROR;
             goto done;
         }
         snprintf(path, sizeof path, "%s/%s", dir, REPORT_JSON);
-        if (report_write_json(&rep, &meta, path, why, sizeof why)) {
-            fprintf(stderr, "regolith report: %s\n", why);
+        if (report_write_json(&rep, &meta, path, &err)) {
+            fprintf(stderr, "regolith report: %s\n", dem_error_message(&err));
             status = EXIT_RUN_ERROR;
             goto done;
         }
         snprintf(path, sizeof path, "%s/%s", dir, REPORT_HTML);
-        if (report_write_html(&rep, &meta, path, why, sizeof why)) {
-            fprintf(stderr, "regolith report: %s\n", why);
+        if (report_write_html(&rep, &meta, path, &err)) {
+            fprintf(stderr, "regolith report: %s\n", dem_error_message(&err));
             status = EXIT_RUN_ERROR;
             goto done;
         }

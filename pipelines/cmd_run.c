@@ -307,12 +307,12 @@ int cmd_run(int argc, char **argv)
     }
     print_summary(run);
     /* the convection pattern into /summary/convection (convection_run.c) */
-    char why[1200];
+    dem_error_clear(&err);
     struct pc_convection cv;
-    int kept = pc_convection_store(dem_run_output_path(run), &cv, why, sizeof why);
+    int kept = pc_convection_store(dem_run_output_path(run), &cv, &err);
     if (kept < 0)
         fprintf(stderr, "regolith run: warning: the convection pattern is not in /summary: %s\n",
-                why);
+                dem_error_message(&err));
     else if (kept > 0) {
         if (!a.quiet)
             printf("convection (axis - wall) %.3g ± %.2g cm/cycle, layer mixing %.3f at the end: "

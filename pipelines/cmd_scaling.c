@@ -776,21 +776,18 @@ int cmd_scaling(int argc, char **argv)
     free(plan.jobs);
     plan.jobs = NULL;
     plan.n_jobs = plan.cap_jobs = 0;
-    char mwhy[2048];
-    if (m.n_points != plan.n_groups ||
-        sw_plan_jobs(&m, 0, m.n_runs, 1, &plan, mwhy, sizeof mwhy)) {
+    struct dem_error merr = {0};
+    if (m.n_points != plan.n_groups || sw_plan_jobs(&m, 0, m.n_runs, 1, &plan, &merr)) {
         fprintf(stderr, "regolith scaling: the sweep in %s does not match the plan: %s\n",
-                plan.out_dir, m.n_points != plan.n_groups ? "other points" : mwhy);
+                plan.out_dir,
+                m.n_points != plan.n_groups ? "other points" : dem_error_message(&merr));
         sw_manifest_free(&m);
         free(plan.jobs);
         return EXIT_RUN_ERROR;
     }
     sw_manifest_free(&m);
-    for (size_t k = 0; k < plan.n_jobs; k++) {
-        char w[1200];
-        plan.jobs[k].state = sp_job_finished(&plan.jobs[k], w, sizeof w) == 1 ? SP_DONE
-                                                                             : SP_FAILED;
-    }
+    for (size_t k = 0; k < plan.n_jobs; k++)
+        plan.jobs[k].state = sp_job_finished(&plan.jobs[k], NULL) == 1 ? SP_DONE : SP_FAILED;
     static struct sp_analysis an;
     memset(&an, 0, sizeof an);
     int status = n_bad ? EXIT_RUN_ERROR : EXIT_OK;
@@ -799,11 +796,11 @@ int cmd_scaling(int argc, char **argv)
     struct sw_manifest mc;
     static struct sw_table table;
     size_t missing = 0;
-    char why[2048], path[SP_PATH + 32];
-    if (sw_manifest_read(plan.out_dir, &mc, why, sizeof why) ||
-        sw_collect(&mc, &missing, why, sizeof why) ||
-        sw_table_read(plan.out_dir, &table, why, sizeof why)) {
-        fprintf(stderr, "regolith scaling: the sweep table: %s\n", why);
+    char path[SP_PATH + 32];
+    struct dem_error err = {0};
+    if (sw_manifest_read(plan.out_dir, &mc, &err) || sw_collect(&mc, &missing, &err) ||
+        sw_table_read(plan.out_dir, &table, &err)) {
+        fprintf(stderr, "regolith scaling: the sweep table: %s\n", dem_error_message(&err));
         sw_manifest_free(&mc);
         status = EXIT_RUN_ERROR;
         goto done;
@@ -815,22 +812,22 @@ int cmd_scaling(int argc, char **argv)
         goto done;
     }
     snprintf(path, sizeof path, "%s/summary.h5", plan.out_dir);
-    if (sp_write_summary_h5(&plan, &an, path, why, sizeof why)) {
-        fprintf(stderr, "regolith scaling: %s\n", why);
+    if (sp_write_summary_h5(&plan, &an, path, &err)) {
+        fprintf(stderr, "regolith scaling: %s\n", dem_error_message(&err));
         status = EXIT_RUN_ERROR;
     }
-    if (sp_write_plots(&plan, &an, why, sizeof why)) {
-        fprintf(stderr, "regolith scaling: plots: %s\n", why);
+    if (sp_write_plots(&plan, &an, &err)) {
+        fprintf(stderr, "regolith scaling: plots: %s\n", dem_error_message(&err));
         status = EXIT_RUN_ERROR;
     }
     snprintf(path, sizeof path, "%s/summary.json", plan.out_dir);
-    if (sp_write_json(&plan, &an, path, why, sizeof why)) {
-        fprintf(stderr, "regolith scaling: %s\n", why);
+    if (sp_write_json(&plan, &an, path, &err)) {
+        fprintf(stderr, "regolith scaling: %s\n", dem_error_message(&err));
         status = EXIT_RUN_ERROR;
     }
     snprintf(path, sizeof path, "%s/summary.html", plan.out_dir);
-    if (sp_write_html(&plan, &an, path, why, sizeof why)) {
-        fprintf(stderr, "regolith scaling: %s\n", why);
+    if (sp_write_html(&plan, &an, path, &err)) {
+        fprintf(stderr, "regolith scaling: %s\n", dem_error_message(&err));
         status = EXIT_RUN_ERROR;
     }
     sp_print_results(&plan, &an);

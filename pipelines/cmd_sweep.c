@@ -295,12 +295,12 @@ static int refuse_other_plan(const char *dir, const struct sw_plan *p,
                              const struct sw_expansion *x)
 {
     struct sw_manifest old;
-    char why[1024];
-    int rc = sw_manifest_read(dir, &old, why, sizeof why);
+    struct dem_error err = {0};
+    int rc = sw_manifest_read(dir, &old, &err);
     if (rc == -2)
         return 0;
     if (rc) {
-        fprintf(stderr, "regolith sweep: %s\n", why);
+        fprintf(stderr, "regolith sweep: %s\n", dem_error_message(&err));
         return 1;
     }
     const char **ids = malloc((x->n_runs ? x->n_runs : 1) * sizeof *ids);
@@ -363,9 +363,9 @@ static int prepare_dir(const char *dir, const struct sw_plan *p, const struct sw
             return EXIT_RUN_ERROR;
         }
     }
-    char why[1024];
-    if (sw_manifest_write(dir, p, x, why, sizeof why)) {
-        fprintf(stderr, "regolith sweep: %s\n", why);
+    struct dem_error err = {0};
+    if (sw_manifest_write(dir, p, x, &err)) {
+        fprintf(stderr, "regolith sweep: %s\n", dem_error_message(&err));
         return EXIT_RUN_ERROR;
     }
     return 0;
@@ -376,10 +376,10 @@ static int finished_states(struct sp_plan *plan, size_t *n_done)
     *n_done = 0;
     for (size_t k = 0; k < plan->n_jobs; k++) {
         struct sp_job *j = &plan->jobs[k];
-        char why[1200];
-        int f = sp_job_finished(j, why, sizeof why);
+        struct dem_error err = {0};
+        int f = sp_job_finished(j, &err);
         if (f < 0) {
-            fprintf(stderr, "regolith sweep: %s\n", why);
+            fprintf(stderr, "regolith sweep: %s\n", dem_error_message(&err));
             return -1;
         }
         j->state = f ? SP_DONE : SP_QUEUED;
@@ -402,15 +402,15 @@ int sweep_execute(const char *plan_path, const char *dir, int jobs, int test_siz
     int rc = load_and_expand(plan_path, test_size, &p, &x);
     if (rc)
         return rc;
-    char why[2048];
+    struct dem_error err = {0};
     if (check_unique(&p, &x)) {
         rc = EXIT_USAGE;
         goto out;
     }
     if ((rc = prepare_dir(dir, &p, &x)))
         goto out;
-    if (sw_manifest_read(dir, m, why, sizeof why)) {
-        fprintf(stderr, "regolith sweep: %s\n", why);
+    if (sw_manifest_read(dir, m, &err)) {
+        fprintf(stderr, "regolith sweep: %s\n", dem_error_message(&err));
         rc = EXIT_RUN_ERROR;
         goto out;
     }
@@ -428,8 +428,8 @@ int sweep_execute(const char *plan_path, const char *dir, int jobs, int test_siz
     static char state[SP_PATH + 16];
     snprintf(state, sizeof state, "%s/state", dir);
     plan.state_dir = state;
-    if (sw_plan_jobs(m, 0, m->n_runs, 1, &plan, why, sizeof why)) {
-        fprintf(stderr, "regolith sweep: %s\n", why);
+    if (sw_plan_jobs(m, 0, m->n_runs, 1, &plan, &err)) {
+        fprintf(stderr, "regolith sweep: %s\n", dem_error_message(&err));
         rc = EXIT_RUN_ERROR;
         free(plan.jobs);
         goto out;
@@ -477,9 +477,9 @@ static int sweep_run_plan(const char *plan_path, const char *dir, int jobs, int 
                            &n_bad);
     if (rc == EXIT_OK && !(so && so->on)) {
         size_t missing = 0;
-        char why[2048];
-        if (sw_collect(&m, &missing, why, sizeof why)) {
-            fprintf(stderr, "regolith sweep: %s\n", why);
+        struct dem_error err = {0};
+        if (sw_collect(&m, &missing, &err)) {
+            fprintf(stderr, "regolith sweep: %s\n", dem_error_message(&err));
             rc = EXIT_RUN_ERROR;
         } else if (!quiet) {
             fprintf(stderr, "sweep %s: all %zu runs done; table in %s/summary.csv and "
@@ -602,9 +602,9 @@ static int sweep_cmd_task(int argc, char **argv)
     if (pipeline_parse_u64("INDEX", index_text, 0, UINT64_MAX / 2, &index, &e))
         return sweep_usage_error("%s", e.message);
     struct sw_manifest m;
-    char why[2048];
-    if (sw_manifest_read(dir, &m, why, sizeof why)) {
-        fprintf(stderr, "regolith sweep: %s\n", why);
+    struct dem_error err = {0};
+    if (sw_manifest_read(dir, &m, &err)) {
+        fprintf(stderr, "regolith sweep: %s\n", dem_error_message(&err));
         return EXIT_USAGE;
     }
     size_t lo = 0, hi = 0;
@@ -629,8 +629,8 @@ static int sweep_cmd_task(int argc, char **argv)
     char state[SP_PATH + 16];
     snprintf(state, sizeof state, "%s/state", dir);
     plan.state_dir = state;
-    if (sw_plan_jobs(&m, lo, hi, bed, &plan, why, sizeof why)) {
-        fprintf(stderr, "regolith sweep: %s\n", why);
+    if (sw_plan_jobs(&m, lo, hi, bed, &plan, &err)) {
+        fprintf(stderr, "regolith sweep: %s\n", dem_error_message(&err));
         sw_manifest_free(&m);
         free(plan.jobs);
         return EXIT_RUN_ERROR;

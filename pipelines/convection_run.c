@@ -192,11 +192,11 @@ static const struct {
 };
 #define PC_N_FIELDS (sizeof pc_fields / sizeof pc_fields[0])
 
-int pc_convection_store(const char *path, struct pc_convection *out, char *why, size_t len)
+int pc_convection_store(const char *path, struct pc_convection *out, struct dem_error *err)
 {
     struct pc_convection p;
     if (pc_convection_of_run(path, &p)) {
-        snprintf(why, len, "%s", p.why);
+        dem_error_set(err, DEM_ERR_FORMAT, "%s", p.why);
         return 0;
     }
     const char *names[PC_N_FIELDS + 1];
@@ -207,14 +207,14 @@ int pc_convection_store(const char *path, struct pc_convection *out, char *why, 
     }
     names[PC_N_FIELDS] = "intervals";
     values[PC_N_FIELDS] = (double)p.c.n_intervals;
-    struct dem_error err = {0};
+    struct dem_error e = {0};
     enum dem_status st = dem_runfile_put_summary_group(
         path, "convection", PC_N_FIELDS + 1, names, values,
         "the convection pattern and layer mixing, measured from this file's snapshots after the "
         "run by regolith (pipelines/convection_run.c, scaling_convection_measure)",
-        &err);
+        &e);
     if (st) {
-        snprintf(why, len, "%.1000s", err.message);
+        dem_error_copy(err, &e);
         pc_convection_free(&p);
         return -1;
     }

@@ -7,6 +7,7 @@
 
 #include <stddef.h>
 
+#include "dem_error.h"
 #include "scaling.h"
 
 struct pc_convection {
@@ -36,8 +37,9 @@ int pc_convection_read(const char *path, struct pc_convection *out);
 /* After a run: measure the finished run file (pc_convection_of_run) and keep the numbers in its
  * /summary/convection (dem_runfile_put_summary_group: the file is replaced atomically). Returns
  * 1 stored (out, if not NULL, filled), 0 nothing to measure (no two same-phase snapshots, a
- * floor alone: why says so), -1 the file could not be changed (why says why; it is unchanged). */
-int pc_convection_store(const char *path, struct pc_convection *out, char *why, size_t len);
+ * floor alone: err says so), -1 the file could not be changed (err says why; it is unchanged).
+ * err may be NULL. */
+int pc_convection_store(const char *path, struct pc_convection *out, struct dem_error *err);
 
 /* For `regolith info`: the numbers as text lines (stdout), or as a "convection" member of a
  * cJSON object (void * to keep cJSON out of this header). */

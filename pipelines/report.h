@@ -3,13 +3,14 @@
  * report.html, each from one computed struct seismic_report. Private to pipelines/: the report
  * command is split over cmd_report.c (command line) and report_*.c (one file per output) to keep
  * each under the style guide's length. All return 0 on success, or non-zero with the reason in
- * `why` (a buffer of `len` bytes). */
+ * err (struct dem_error, the caller's; NULL: the status only). */
 #ifndef REGOLITH_REPORT_H
 #define REGOLITH_REPORT_H
 
 #include <stddef.h>
 #include <stdio.h>
 
+#include "dem_error.h"
 #include "seismic.h"
 
 /* File names inside a body's report folder. */
@@ -28,11 +29,10 @@ struct report_meta {
 };
 
 /* M14 Fig. 13 for the body and the rise-time chart, as PNG files in dir. */
-int report_write_figures(const struct seismic_report *rep, const char *dir, char *why,
-                         size_t len);
+int report_write_figures(const struct seismic_report *rep, const char *dir, struct dem_error *err);
 
 int report_write_json(const struct seismic_report *rep, const struct report_meta *meta,
-                      const char *path, char *why, size_t len);
+                      const char *path, struct dem_error *err);
 
 /* The page style (CSS) and the figure-check script of report.html, shared with the summary page
  * of `regolith scaling` so both look alike. */
@@ -40,7 +40,7 @@ extern const char report_html_style[];
 extern const char report_html_script[];
 
 int report_write_html(const struct seismic_report *rep, const struct report_meta *meta,
-                      const char *path, char *why, size_t len);
+                      const char *path, struct dem_error *err);
 
 /* Write text to an HTML page with &, <, >, " escaped. */
 void report_html_escape(FILE *f, const char *s);

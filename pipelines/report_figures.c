@@ -128,7 +128,7 @@ static double decade_ceil(double x)
 
 static const int grain_colour[3] = {C_G1, C_G2, C_G3};
 
-static int fig13(const struct seismic_report *rep, const char *path, char *why, size_t len)
+static int fig13(const struct seismic_report *rep, const char *path, struct dem_error *err)
 {
     double a_g = rep->gravity;
     double x0 = 0.1, x1 = decade_ceil(10.0 * rep->amplitude_max);
@@ -202,7 +202,7 @@ static int fig13(const struct seismic_report *rep, const char *path, char *why, 
     return 0;
 }
 
-static int figrise(const struct seismic_report *rep, const char *path, char *why, size_t len)
+static int figrise(const struct seismic_report *rep, const char *path, struct dem_error *err)
 {
     double d0, d1;
     seismic_report_depth_range(rep, &d0, &d1);
@@ -276,54 +276,60 @@ static int have_pngcairo(void)
 static void check_driver(void *have) { *(int *)have = have_pngcairo(); }
 
 /* One figure under the scaling library's PLplot guard (its one error handler): a fatal
- * PLplot error or a plabort message becomes why, "PATH: PLplot: ...". */
+ * PLplot error or a plabort message becomes err's message, "PATH: PLplot: ...". */
 struct figure_job {
-    int (*fig)(const struct seismic_report *, const char *, char *, size_t);
+    int (*fig)(const struct seismic_report *, const char *, struct dem_error *);
     const struct seismic_report *rep;
     const char *path;
-    char *why;
-    size_t len;
+    struct dem_error *err;
     int rc;
 };
 
 static void figure_run(void *c)
 {
     struct figure_job *j = c;
-    j->rc = j->fig(j->rep, j->path, j->why, j->len);
+    j->rc = j->fig(j->rep, j->path, j->err);
 }
 
-static int guarded(int (*fig)(const struct seismic_report *, const char *, char *, size_t),
-                   const struct seismic_report *rep, const char *path, char *why, size_t len)
+static int guarded(int (*fig)(const struct seismic_report *, const char *, struct dem_error *),
+                   const struct seismic_report *rep, const char *path, struct dem_error *err)
 {
-    struct figure_job j = {fig, rep, path, why, len, 1};
+    struct figure_job j = {fig, rep, path, err, 1};
     struct dem_error msg = {0};
     int stopped = scaling_plot_guard(figure_run, &j, &msg);
     if (stopped || msg.message[0]) {
-        snprintf(why, len, "%s: PLplot: %s", path, msg.message[0] ? msg.message : "failed");
+        dem_error_set(err, DEM_ERR_IO, "%s: PLplot: %s", path,
+                      msg.message[0] ? msg.message : "failed");
         return 1;
     }
     return j.rc;
 }
 
-int report_write_figures(const struct seismic_report *rep, const char *dir, char *why,
-                         size_t len)
+int report_write_figures(const struct seismic_report *rep, const char *dir, struct dem_error *err)
 {
     char path[PIPELINE_PATH];
     struct dem_error msg = {0};
     int have = 0;
     if (scaling_plot_guard(check_driver, &have, &msg)) { /* no drivers at all */
-        snprintf(why, len, "plotting failed: %s", msg.message);
+        dem_error_set(err, DEM_ERR_IO, "plotting failed: %s", msg.message);
         return 1;
     }
     if (!have) {
-        snprintf(why, len, "PLplot's pngcairo driver is not installed (Debian package "
-                           "plplot-driver-cairo; .ci/install-deps installs it)");
+        dem_error_set(err, DEM_ERR_IO,
+                      "PLplot's pngcairo driver is not installed (Debian package "
+                      "plplot-driver-cairo; .ci/install-deps installs it)");
         return 1;
     }
-    if (snprintf(path, sizeof path, "%s/%s", dir, REPORT_FIG13) >= (int)sizeof path ||
-        guarded(fig13, rep, path, why, len))
-        return 1;
-    if (snprintf(path, sizeof path, "%s/%s", dir, REPORT_FIGRISE) >= (int)sizeof path)
-        return 1;
-    return guarded(figrise, rep, path, why, len);
+    const char *name[2] = {REPORT_FIG13, REPORT_FIGRISE};
+    int (*fig[2])(const struct seismic_report *, const char *, struct dem_error *) = {fig13,
+                                                                                      figrise};
+    for (int i = 0; i < 2; i++) {
+        if (dem_format(path, sizeof path, "%s/%s", dir, name[i])) {
+            dem_error_set(err, DEM_ERR_INVALID, "%s: the folder's name is too long", dir);
+            return 1;
+        }
+        if (guarded(fig[i], rep, path, err))
+            return 1;
+    }
+    return 0;
 }

@@ -8,6 +8,7 @@
 #include <stdio.h>
 #include <string.h>
 
+#include "pipeline_util.h"
 #include "report.h"
 
 /* Write text with &, <, >, " escaped. */
@@ -243,11 +244,11 @@ static void rise_table(FILE *f, const struct seismic_report *rep)
 }
 
 int report_write_html(const struct seismic_report *rep, const struct report_meta *m,
-                      const char *path, char *why, size_t len)
+                      const char *path, struct dem_error *err)
 {
     FILE *f = fopen(path, "w");
     if (!f) {
-        snprintf(why, len, "%s: cannot write", path);
+        dem_error_set(err, DEM_ERR_IO, "%s: cannot write", path);
         return 1;
     }
     const struct seismic_body *b = &rep->body;
@@ -316,7 +317,7 @@ int report_write_html(const struct seismic_report *rep, const struct report_meta
           f);
     fprintf(f, "<script>%s</script>\n</body></html>\n", report_html_script);
     if (fclose(f) != 0) {
-        snprintf(why, len, "%s: cannot write", path);
+        dem_error_set(err, DEM_ERR_IO, "%s: cannot write", path);
         return 1;
     }
     return 0;

@@ -9,6 +9,7 @@
 
 #include <cjson/cJSON.h>
 
+#include "pipeline_util.h"
 #include "report.h"
 
 static cJSON *set_json(const struct seismic_threshold_set *s)
@@ -45,12 +46,12 @@ static cJSON *set_json(const struct seismic_threshold_set *s)
 }
 
 int report_write_json(const struct seismic_report *rep, const struct report_meta *meta,
-                      const char *path, char *why, size_t len)
+                      const char *path, struct dem_error *err)
 {
     const struct seismic_body *b = &rep->body;
     cJSON *root = cJSON_CreateObject();
     if (!root) {
-        snprintf(why, len, "%s: out of memory", path);
+        dem_error_set(err, DEM_ERR_NOMEM, "%s: out of memory", path);
         return 1;
     }
     cJSON *prog = cJSON_AddObjectToObject(root, "program");
@@ -154,7 +155,7 @@ int report_write_json(const struct seismic_report *rep, const struct report_meta
     char *text = cJSON_Print(root);
     cJSON_Delete(root);
     if (!text) {
-        snprintf(why, len, "%s: cannot serialise (out of memory)", path);
+        dem_error_set(err, DEM_ERR_NOMEM, "%s: cannot serialise (out of memory)", path);
         return 1;
     }
     FILE *f = fopen(path, "w");
@@ -166,7 +167,7 @@ int report_write_json(const struct seismic_report *rep, const struct report_meta
     }
     cJSON_free(text);
     if (bad) {
-        snprintf(why, len, "%s: cannot write", path);
+        dem_error_set(err, DEM_ERR_IO, "%s: cannot write", path);
         return 1;
     }
     return 0;

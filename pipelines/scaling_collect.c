@@ -403,14 +403,14 @@ void sp_analysis_free(struct sp_analysis *an)
 /* ---------------------------------------------------------------- summary.h5 ----- */
 
 int sp_write_summary_h5(const struct sp_plan *p, const struct sp_analysis *an, const char *path,
-                        char *why, size_t len)
+                        struct dem_error *err)
 {
     char tmp[SP_PATH + 64];
     snprintf(tmp, sizeof tmp, "%s.tmp", path);
     H5Eset_auto2(H5E_DEFAULT, NULL, NULL);
     hid_t f = H5Fcreate(tmp, H5F_ACC_TRUNC, H5P_DEFAULT, H5P_DEFAULT);
     if (f < 0) {
-        snprintf(why, len, "%s: cannot create", tmp);
+        dem_error_set(err, DEM_ERR_IO, "%s: cannot create", tmp);
         return -1;
     }
     int bad = pipeline_h5_put_text(f, "kind", p->mode == SP_GRAVITY ? "regolith scaling gravity"
@@ -430,7 +430,7 @@ int sp_write_summary_h5(const struct sp_plan *p, const struct sp_analysis *an, c
         free(col);
         H5Fclose(f);
         remove(tmp);
-        snprintf(why, len, "summary: out of memory");
+        dem_error_set(err, DEM_ERR_NOMEM, "summary: out of memory");
         return -1;
     }
     for (size_t k = 0; k < p->n_jobs; k++) {
@@ -562,7 +562,7 @@ int sp_write_summary_h5(const struct sp_plan *p, const struct sp_analysis *an, c
         bad = 1;
     if (bad || rename(tmp, path)) {
         remove(tmp);
-        snprintf(why, len, "%s: writing the summary failed", path);
+        dem_error_set(err, DEM_ERR_IO, "%s: writing the summary failed", path);
         return -1;
     }
     return 0;

@@ -24,7 +24,7 @@ static int first_run(const struct sp_plan *p, int group, int seed_index)
 /* ------------------------------------------------------------------------ plots ----- */
 
 static int plot_heights(const struct sp_plan *p, const struct sp_analysis *an, int fixed,
-                        const char *name, char *why, size_t len)
+                        const char *name, struct dem_error *err)
 {
     struct scaling_plot_curve c[12];
     size_t n = 0;
@@ -50,19 +50,20 @@ static int plot_heights(const struct sp_plan *p, const struct sp_analysis *an, i
     snprintf(path, sizeof path, "%s/%s", p->out_dir, name);
     struct dem_error e = {0};
     if (scaling_plot_heights(path, 0, 0, c, n, &e)) {
-        snprintf(why, len, "%s: %s", path, e.message);
+        dem_error_copy(err, &e);
+        dem_error_prefix(err, "%s: ", path);
         return -1;
     }
     return 0;
 }
 
-int sp_write_plots(const struct sp_plan *p, const struct sp_analysis *an, char *why, size_t len)
+int sp_write_plots(const struct sp_plan *p, const struct sp_analysis *an, struct dem_error *err)
 {
     if (!scaling_plot_available()) {
-        snprintf(why, len, "this build has no PLplot pngcairo driver");
+        dem_error_set(err, DEM_ERR_IO, "this build has no PLplot pngcairo driver");
         return -1;
     }
-    if (plot_heights(p, an, 0, SP_PNG_HEIGHTS, why, len))
+    if (plot_heights(p, an, 0, SP_PNG_HEIGHTS, err))
         return -1;
     char path[SP_PATH + 64];
     struct dem_error e = {0};
@@ -70,7 +71,7 @@ int sp_write_plots(const struct sp_plan *p, const struct sp_analysis *an, char *
         int have_fixed = 0;
         for (size_t g = 0; g < p->n_groups; g++)
             have_fixed |= p->groups[g].variant == SP_FIXED_K;
-        if (have_fixed && plot_heights(p, an, 1, SP_PNG_HEIGHTS_FIXED, why, len))
+        if (have_fixed && plot_heights(p, an, 1, SP_PNG_HEIGHTS_FIXED, err))
             return -1;
         for (int v = 0; v < 2; v++) {
             double a[64], y[64], s[64];
@@ -90,7 +91,8 @@ int sp_write_plots(const struct sp_plan *p, const struct sp_analysis *an, char *
                      v == SP_SCALED ? SP_PNG_GRAVITY : SP_PNG_GRAVITY_FIXED);
             if (scaling_plot_speed_gravity(path, 0, 0, a, y, s, n,
                                            an->fits[v].ok ? &an->fits[v].law : NULL, &e)) {
-                snprintf(why, len, "%s: %s", path, e.message);
+                dem_error_copy(err, &e);
+                dem_error_prefix(err, "%s: ", path);
                 return -1;
             }
         }
@@ -112,7 +114,8 @@ int sp_write_plots(const struct sp_plan *p, const struct sp_analysis *an, char *
     snprintf(path, sizeof path, "%s/%s", p->out_dir, SP_PNG_VOSC);
     if (scaling_plot_speed_vosc(path, 0, 0, x, y, s, n,
                                 an->fits[0].ok ? &an->fits[0].crossing : NULL, &e)) {
-        snprintf(why, len, "%s: %s", path, e.message);
+        dem_error_copy(err, &e);
+        dem_error_prefix(err, "%s: ", path);
         return -1;
     }
     return 0;
@@ -147,7 +150,7 @@ static cJSON *line_json(const struct scaling_line *l)
 }
 
 int sp_write_json(const struct sp_plan *p, const struct sp_analysis *an, const char *path,
-                  char *why, size_t len)
+                  struct dem_error *err)
 {
     cJSON *root = cJSON_CreateObject();
     cJSON *prog = cJSON_AddObjectToObject(root, "program");
@@ -303,7 +306,7 @@ int sp_write_json(const struct sp_plan *p, const struct sp_analysis *an, const c
         bad = 1;
     free(text);
     if (bad) {
-        snprintf(why, len, "%s: cannot write", path);
+        dem_error_set(err, DEM_ERR_IO, "%s: cannot write", path);
         return -1;
     }
     return 0;
@@ -527,11 +530,11 @@ static void critical_body(FILE *f, const struct sp_plan *p, const struct sp_anal
 }
 
 int sp_write_html(const struct sp_plan *p, const struct sp_analysis *an, const char *path,
-                  char *why, size_t len)
+                  struct dem_error *err)
 {
     FILE *f = fopen(path, "w");
     if (!f) {
-        snprintf(why, len, "%s: cannot write", path);
+        dem_error_set(err, DEM_ERR_IO, "%s: cannot write", path);
         return -1;
     }
     const char *title = p->mode == SP_GRAVITY ? "The Brazil-nut effect in six gravities"
@@ -571,7 +574,7 @@ int sp_write_html(const struct sp_plan *p, const struct sp_analysis *an, const c
           f);
     fprintf(f, "<script>%s</script>\n</body></html>\n", report_html_script);
     if (fclose(f)) {
-        snprintf(why, len, "%s: cannot write", path);
+        dem_error_set(err, DEM_ERR_IO, "%s: cannot write", path);
         return -1;
     }
     return 0;

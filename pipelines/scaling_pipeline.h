@@ -11,6 +11,7 @@
 #include <stdint.h>
 #include <sys/types.h>
 
+#include "dem_error.h"
 #include "dem.h"
 #include "scaling.h"
 
@@ -102,8 +103,8 @@ int sp_job_execute(struct sp_plan *plan, size_t k);
 void sp_job_record(const struct sp_plan *plan, const struct sp_job *job, int failed);
 
 /* Is the job's output there and readable (and made by the job's scene)? 1 yes, 0 no, -1 it is
- * there but made by another scene (message in why). */
-int sp_job_finished(const struct sp_job *job, char *why, size_t len);
+ * there but made by another scene (message in err; NULL: the status only). */
+int sp_job_finished(const struct sp_job *job, struct dem_error *err);
 
 /* ==== analysis ==== */
 
@@ -185,15 +186,14 @@ void sp_run_result_free(struct sp_run_result *r);
 void sp_analysis_free(struct sp_analysis *an);
 
 /* summary.h5 (scaling_collect.c); plots, summary.json, summary.html (scaling_page.c). Each
- * returns 0 or -1 with the reason in why. */
-int sp_write_summary_h5(const struct sp_plan *plan, const struct sp_analysis *an,
-                        const char *path, char *why, size_t len);
-int sp_write_plots(const struct sp_plan *plan, const struct sp_analysis *an, char *why,
-                   size_t len);
+ * returns 0 or -1 with the reason in err. */
+int sp_write_summary_h5(const struct sp_plan *plan, const struct sp_analysis *an, const char *path,
+                        struct dem_error *err);
+int sp_write_plots(const struct sp_plan *plan, const struct sp_analysis *an, struct dem_error *err);
 int sp_write_json(const struct sp_plan *plan, const struct sp_analysis *an, const char *path,
-                  char *why, size_t len);
+                  struct dem_error *err);
 int sp_write_html(const struct sp_plan *plan, const struct sp_analysis *an, const char *path,
-                  char *why, size_t len);
+                  struct dem_error *err);
 
 /* The points, the comparisons and the fits on stdout (scaling_page.c). */
 void sp_print_results(const struct sp_plan *plan, const struct sp_analysis *an);

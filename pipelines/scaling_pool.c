@@ -46,27 +46,28 @@ static enum dem_status job_derived(const struct sp_job *job, struct dem_scene_de
     return dem_scene_derive(&job->scene, job->a_g, d, err);
 }
 
-int sp_job_finished(const struct sp_job *job, char *why, size_t len)
+int sp_job_finished(const struct sp_job *job, struct dem_error *err)
 {
     if (!exists(job->out_path))
         return 0;
-    struct dem_error err = {0};
+    struct dem_error e = {0};
     if (job->kind == SP_POUR) {
         /* beds are written to a temporary name and renamed: one that exists is complete */
         struct dem_world *w = NULL;
         struct dem_scene_derived d;
-        enum dem_status st = job_derived(job, &d, &err);
+        enum dem_status st = job_derived(job, &d, &e);
         if (!st)
-            st = dem_bed_read(job->out_path, &job->scene, &d, &w, &err);
+            st = dem_bed_read(job->out_path, &job->scene, &d, &w, &e);
         dem_world_free(w);
         if (st == DEM_OK)
             return 1;
-        snprintf(why, len, "%.900s (give another --output folder or remove the file)", err.message);
+        dem_error_copy(err, &e);
+        dem_error_append(err, st, " (give another --output folder or remove the file)");
         return -1;
     }
     struct dem_run_file_info info;
     char *text = NULL;
-    if (dem_run_file_read(job->out_path, &info, &text, &err))
+    if (dem_run_file_read(job->out_path, &info, &text, &e))
         return 0; /* unreadable: an interrupted write never renames into place, so redo it */
     if (info.failed) { /* the file of a run the engine stopped with an error: not done */
         free(text);
@@ -82,10 +83,10 @@ int sp_job_finished(const struct sp_job *job, char *why, size_t len)
     free(mine);
     free(text);
     if (!same) {
-        snprintf(why, len,
-                 "%s was made by another scene than this plan's %s (other options or another "
-                 "version): give another --output folder or remove the file",
-                 job->out_path, job->scene_path);
+        dem_error_set(err, DEM_ERR_FORMAT,
+                      "%s was made by another scene than this plan's %s (other options or "
+                      "another version): give another --output folder or remove the file",
+                      job->out_path, job->scene_path);
         return -1;
     }
     return 1;
@@ -221,8 +222,7 @@ static int child_run(const struct sp_job *job, const struct sp_job *pour, struct
         return CHILD_FAILED;
     /* the convection pattern into the run file's /summary (convection_run.c); a file that
      * cannot take it stays as it is, and collect measures its snapshots instead */
-    char why[1200];
-    pc_convection_store(job->out_path, NULL, why, sizeof why);
+    pc_convection_store(job->out_path, NULL, NULL);
     remove(ckpt);
     char prev[SP_PATH + 16];
     snprintf(prev, sizeof prev, "%s.prev", ckpt);

@@ -82,13 +82,13 @@ static size_t key_columns(const struct sw_manifest *m, char (*name)[64], size_t 
     return n;
 }
 
-int sw_collect(const struct sw_manifest *m, size_t *n_missing, char *why, size_t len)
+int sw_collect(const struct sw_manifest *m, size_t *n_missing, struct dem_error *err)
 {
     *n_missing = 0;
     static struct sp_plan plan;
     memset(&plan, 0, sizeof plan);
     plan.out_dir = m->dir;
-    if (sw_plan_jobs(m, 0, m->n_runs, 0, &plan, why, len)) {
+    if (sw_plan_jobs(m, 0, m->n_runs, 0, &plan, err)) {
         free(plan.jobs);
         return -1;
     }
@@ -103,7 +103,7 @@ int sw_collect(const struct sw_manifest *m, size_t *n_missing, char *why, size_t
         free(rises);
         free(measured);
         free(plan.jobs);
-        snprintf(why, len, "out of memory");
+        dem_error_set(err, DEM_ERR_NOMEM, "out of memory");
         return -1;
     }
     size_t r = 0;
@@ -116,10 +116,7 @@ int sw_collect(const struct sw_manifest *m, size_t *n_missing, char *why, size_t
             row[c] = NAN;
         seed[r] = (double)m->runs[r].seed;
         struct dem_run_file_info info;
-        struct dem_error err = {0};
-        char w[1200];
-        if (sp_job_finished(j, w, sizeof w) != 1 ||
-            dem_run_file_read(j->out_path, &info, NULL, &err)) {
+        if (sp_job_finished(j, NULL) != 1 || dem_run_file_read(j->out_path, &info, NULL, NULL)) {
             ++*n_missing;
             r++;
             continue;
@@ -168,7 +165,7 @@ int sw_collect(const struct sw_manifest *m, size_t *n_missing, char *why, size_t
     if (!f) {
         free(col);
         free(seed);
-        snprintf(why, len, "%s: cannot write", tmp);
+        dem_error_set(err, DEM_ERR_IO, "%s: cannot write", tmp);
         return -1;
     }
     fprintf(f, "run_id,plan");
@@ -199,7 +196,7 @@ int sw_collect(const struct sw_manifest *m, size_t *n_missing, char *why, size_t
         free(seed);
         free(rises);
         free(measured);
-        snprintf(why, len, "out of memory");
+        dem_error_set(err, DEM_ERR_NOMEM, "out of memory");
         return -1;
     }
     for (size_t p = 0; p < np; p++) {
@@ -325,7 +322,7 @@ int sw_collect(const struct sw_manifest *m, size_t *n_missing, char *why, size_t
     free(rises);
     free(measured);
     if (bad) {
-        snprintf(why, len, "%s: writing the table failed", m->dir);
+        dem_error_set(err, DEM_ERR_IO, "%s: writing the table failed", m->dir);
         return -1;
     }
     return 0;

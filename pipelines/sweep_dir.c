@@ -19,14 +19,14 @@ int sw_make_dir(const char *path)
 }
 
 int sw_manifest_write(const char *dir, const struct sw_plan *p, const struct sw_expansion *x,
-                      char *why, size_t len)
+                      struct dem_error *err)
 {
     char path[SP_PATH + 32], tmp[SP_PATH + 40];
     snprintf(path, sizeof path, "%s/sweep.tsv", dir);
     snprintf(tmp, sizeof tmp, "%s.tmp", path);
     FILE *f = fopen(tmp, "w");
     if (!f) {
-        snprintf(why, len, "%s: cannot write: %s", tmp, strerror(errno));
+        dem_error_set(err, DEM_ERR_IO, "%s: cannot write: %s", tmp, strerror(errno));
         return -1;
     }
     fprintf(f, "# regolith sweep manifest 1\n");
@@ -50,7 +50,7 @@ int sw_manifest_write(const char *dir, const struct sw_plan *p, const struct sw_
     }
     if (fclose(f) || rename(tmp, path)) {
         remove(tmp);
-        snprintf(why, len, "%s: cannot write", path);
+        dem_error_set(err, DEM_ERR_IO, "%s: cannot write", path);
         return -1;
     }
     return 0;
@@ -71,7 +71,7 @@ static char *field(char **s)
     return f;
 }
 
-int sw_manifest_read(const char *dir, struct sw_manifest *m, char *why, size_t len)
+int sw_manifest_read(const char *dir, struct sw_manifest *m, struct dem_error *err)
 {
     memset(m, 0, sizeof *m);
     snprintf(m->dir, sizeof m->dir, "%s", dir);
@@ -79,7 +79,8 @@ int sw_manifest_read(const char *dir, struct sw_manifest *m, char *why, size_t l
     snprintf(path, sizeof path, "%s/sweep.tsv", dir);
     FILE *f = fopen(path, "r");
     if (!f) {
-        snprintf(why, len, "%s: cannot read (%s): not a sweep folder?", path, strerror(errno));
+        dem_error_set(err, DEM_ERR_IO, "%s: cannot read (%s): not a sweep folder?", path,
+                      strerror(errno));
         return -2;
     }
     size_t cap_r = 0, cap_b = 0;
@@ -184,7 +185,7 @@ int sw_manifest_read(const char *dir, struct sw_manifest *m, char *why, size_t l
     }
     fclose(f);
     if (bad || !m->name[0]) {
-        snprintf(why, len, "%s:%d: malformed manifest line", path, bad);
+        dem_error_set(err, DEM_ERR_FORMAT, "%s:%d: malformed manifest line", path, bad);
         sw_manifest_free(m);
         return -1;
     }
@@ -242,7 +243,7 @@ int sw_write_scene(const char *path, const struct dem_scene *s)
 }
 
 int sw_plan_jobs(const struct sw_manifest *m, size_t run_lo, size_t run_hi, int with_beds,
-                 struct sp_plan *plan, char *why, size_t len)
+                 struct sp_plan *plan, struct dem_error *err)
 {
     /* beds first (every bed when with_beds, else those of the chosen runs), then the runs */
     size_t n_beds = m->n_beds;
@@ -253,12 +254,12 @@ int sw_plan_jobs(const struct sw_manifest *m, size_t run_lo, size_t run_hi, int 
     plan->n_jobs = 0;
     if (!bed_job || !plan->jobs) {
         free(bed_job);
-        snprintf(why, len, "out of memory");
+        dem_error_set(err, DEM_ERR_NOMEM, "out of memory");
         return -1;
     }
     for (size_t b = 0; b < n_beds; b++)
         bed_job[b] = -1;
-    struct dem_error err = {0};
+    struct dem_error e = {0};
     for (size_t b = 0; b < n_beds; b++) {
         int needed = with_beds;
         for (size_t i = run_lo; i < run_hi && !needed; i++)
@@ -278,8 +279,9 @@ int sw_plan_jobs(const struct sw_manifest *m, size_t run_lo, size_t run_hi, int 
         j->fd = -1;
         j->a_g = m->beds[b].a_g;
         j->cost = m->beds[b].cost;
-        if (dem_scene_load(&j->scene, ps.scene, &err)) {
-            snprintf(why, len, "bed %s: %.900s", m->beds[b].id, err.message);
+        if (dem_scene_load(&j->scene, ps.scene, &e)) {
+            dem_error_copy(err, &e);
+            dem_error_prefix(err, "bed %s: ", m->beds[b].id);
             free(bed_job);
             return -1;
         }
@@ -307,8 +309,9 @@ int sw_plan_jobs(const struct sw_manifest *m, size_t run_lo, size_t run_hi, int 
         j->fd = -1;
         j->a_g = r->a_g;
         j->cost = r->cost;
-        if (dem_scene_load(&j->scene, ps.scene, &err)) {
-            snprintf(why, len, "run %s: %.900s", r->id, err.message);
+        if (dem_scene_load(&j->scene, ps.scene, &e)) {
+            dem_error_copy(err, &e);
+            dem_error_prefix(err, "run %s: ", r->id);
             free(bed_job);
             return -1;
         }

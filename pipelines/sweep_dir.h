@@ -4,6 +4,7 @@
 #ifndef REGOLITH_SWEEP_DIR_H
 #define REGOLITH_SWEEP_DIR_H
 
+#include "dem_error.h"
 #include "sweep.h"
 
 struct sw_mbed {
@@ -41,9 +42,9 @@ struct sw_paths {
 
 int sw_make_dir(const char *path);
 int sw_manifest_write(const char *dir, const struct sw_plan *p, const struct sw_expansion *x,
-                      char *why, size_t len);
+                      struct dem_error *err);
 /* 0 ok, -1 malformed, -2 missing */
-int sw_manifest_read(const char *dir, struct sw_manifest *m, char *why, size_t len);
+int sw_manifest_read(const char *dir, struct sw_manifest *m, struct dem_error *err);
 void sw_manifest_free(struct sw_manifest *m);
 void sw_paths(const char *dir, const char *id, int bed, struct sw_paths *out);
 /* Write a scene as INI text (only if it differs from what is there). */
@@ -52,11 +53,11 @@ int sw_write_scene(const char *path, const struct dem_scene *s);
 /* The pool's jobs for runs [run_lo, run_hi) and the beds they need (every bed if with_beds),
  * scenes read back from DIR/scenes/. */
 int sw_plan_jobs(const struct sw_manifest *m, size_t run_lo, size_t run_hi, int with_beds,
-                 struct sp_plan *plan, char *why, size_t len);
+                 struct sp_plan *plan, struct dem_error *err);
 
-/* DIR/summary.csv, DIR/summary.h5 (runs and points). Returns 0, or -1 (why). n_missing: runs
+/* DIR/summary.csv, DIR/summary.h5 (runs and points). Returns 0, or -1 (the reason in err). n_missing: runs
  * without a readable run file. */
-int sw_collect(const struct sw_manifest *m, size_t *n_missing, char *why, size_t len);
+int sw_collect(const struct sw_manifest *m, size_t *n_missing, struct dem_error *err);
 
 /* The columns of the table's scaling measure (scaling_rise_measure at the scene's test phase):
  * what `regolith scaling` reads back to rebuild each run's struct scaling_rise. NaN: not
@@ -84,7 +85,7 @@ struct sw_table {
     char (*id)[SW_ID];
     double *col[SW_T_N];
 };
-int sw_table_read(const char *dir, struct sw_table *t, char *why, size_t len);
+int sw_table_read(const char *dir, struct sw_table *t, struct dem_error *err);
 void sw_table_free(struct sw_table *t);
 /* The row of run id, or -1 (hint: the row expected, tried first). */
 long sw_table_find(const struct sw_table *t, const char *id, size_t hint);

@@ -84,16 +84,17 @@ static size_t split_csv(char *line, char **f, size_t cap)
     return n;
 }
 
-/* DIR/summary.csv, rows matched to the manifest's runs by run_id. 0 ok, else why. */
-static int pt_table_read(const struct sw_manifest *m, struct pt_table *t, char *why, size_t len)
+/* DIR/summary.csv, rows matched to the manifest's runs by run_id. 0 ok, else the reason in err. */
+static int pt_table_read(const struct sw_manifest *m, struct pt_table *t, struct dem_error *err)
 {
     memset(t, 0, sizeof *t);
     char path[SP_PATH + 32];
     snprintf(path, sizeof path, "%s/summary.csv", m->dir);
     FILE *f = fopen(path, "r");
     if (!f) {
-        snprintf(why, len, "%s: cannot read (%s); run `regolith sweep collect %s` first", path,
-                 strerror(errno), m->dir);
+        dem_error_set(err, DEM_ERR_IO,
+                      "%s: cannot read (%s); run `regolith sweep collect %s` first", path,
+                      strerror(errno), m->dir);
         return -1;
     }
     char *line = NULL;
@@ -101,7 +102,7 @@ static int pt_table_read(const struct sw_manifest *m, struct pt_table *t, char *
     char *fld[PT_MAX_COLS];
     int rc = -1, c_id = -1, c_ver = -1, c_rev = -1;
     if (getline(&line, &cap, f) < 0) {
-        snprintf(why, len, "%s: empty", path);
+        dem_error_set(err, DEM_ERR_FORMAT, "%s: empty", path);
         goto out;
     }
     t->n_cols = split_csv(line, fld, PT_MAX_COLS);
@@ -116,14 +117,14 @@ static int pt_table_read(const struct sw_manifest *m, struct pt_table *t, char *
             c_rev = (int)c;
     }
     if (c_id < 0) {
-        snprintf(why, len, "%s: no run_id column: not a sweep table", path);
+        dem_error_set(err, DEM_ERR_FORMAT, "%s: no run_id column: not a sweep table", path);
         goto out;
     }
     size_t nr = m->n_runs ? m->n_runs : 1;
     t->v = malloc(nr * t->n_cols * sizeof *t->v);
     t->run = malloc(nr * sizeof *t->run);
     if (!t->v || !t->run) {
-        snprintf(why, len, "out of memory");
+        dem_error_set(err, DEM_ERR_NOMEM, "out of memory");
         goto out;
     }
     size_t lineno = 1;
@@ -133,14 +134,14 @@ static int pt_table_read(const struct sw_manifest *m, struct pt_table *t, char *
             continue;
         size_t n = split_csv(line, fld, PT_MAX_COLS);
         if (n != t->n_cols) {
-            snprintf(why, len, "%s:%zu: %zu fields, the header has %zu", path, lineno, n,
-                     t->n_cols);
+            dem_error_set(err, DEM_ERR_FORMAT, "%s:%zu: %zu fields, the header has %zu", path,
+                          lineno, n, t->n_cols);
             goto out;
         }
         size_t r = t->n_rows;
         if (r >= m->n_runs) {
-            snprintf(why, len, "%s:%zu: more rows than the manifest's %zu runs", path, lineno,
-                     m->n_runs);
+            dem_error_set(err, DEM_ERR_FORMAT, "%s:%zu: more rows than the manifest's %zu runs",
+                          path, lineno, m->n_runs);
             goto out;
         }
         size_t k = r; /* rows are in manifest order; search only when they are not */
@@ -148,8 +149,8 @@ static int pt_table_read(const struct sw_manifest *m, struct pt_table *t, char *
             for (k = 0; k < m->n_runs && strcmp(m->runs[k].id, fld[c_id]); k++)
                 ;
         if (k == m->n_runs) {
-            snprintf(why, len, "%s:%zu: run %s is not in %s/sweep.tsv", path, lineno, fld[c_id],
-                     m->dir);
+            dem_error_set(err, DEM_ERR_FORMAT, "%s:%zu: run %s is not in %s/sweep.tsv", path,
+                          lineno, fld[c_id], m->dir);
             goto out;
         }
         t->run[r] = k;
@@ -171,7 +172,7 @@ static int pt_table_read(const struct sw_manifest *m, struct pt_table *t, char *
         t->n_rows++;
     }
     if (!t->n_rows) {
-        snprintf(why, len, "%s: no rows", path);
+        dem_error_set(err, DEM_ERR_FORMAT, "%s: no rows", path);
         goto out;
     }
     rc = 0;
@@ -940,18 +941,19 @@ static void draw_map(const struct pt_figure *F)
     free(cells);
 }
 
-static int draw_figure(const char *path, const struct pt_figure *F, char *why, size_t len)
+static int draw_figure(const char *path, const struct pt_figure *F, struct dem_error *err)
 {
     if (!scaling_plot_available()) {
-        snprintf(why, len, "PLplot has no pngcairo driver (Debian package plplot-driver-cairo; "
-                           ".ci/install-deps installs it)");
+        dem_error_set(err, DEM_ERR_IO,
+                      "PLplot has no pngcairo driver (Debian package plplot-driver-cairo; "
+                      ".ci/install-deps installs it)");
         return -1;
     }
     plot_message[0] = '\0';
     plsexit(on_plexit);
     plsabort(on_plabort);
     if (setjmp(plot_jump)) {
-        snprintf(why, len, "%s: PLplot: %s", path, plot_message);
+        dem_error_set(err, DEM_ERR_IO, "%s: PLplot: %s", path, plot_message);
         return -1;
     }
     page_begin(path, F->width, F->height);
@@ -964,7 +966,7 @@ static int draw_figure(const char *path, const struct pt_figure *F, char *why, s
     page_text(F);
     plend1();
     if (plot_message[0]) {
-        snprintf(why, len, "%s: PLplot: %s", path, plot_message);
+        dem_error_set(err, DEM_ERR_IO, "%s: PLplot: %s", path, plot_message);
         return -1;
     }
     return 0;
@@ -1090,10 +1092,10 @@ int sweep_cmd_plot(int argc, char **argv)
             return plot_usage("-o %s exists and is not a PNG file; not replacing it", out);
     }
     static struct sw_manifest m;
-    char why[PIPELINE_MSG];
-    int rc = sw_manifest_read(dir, &m, why, sizeof why);
+    struct dem_error err = {0};
+    int rc = sw_manifest_read(dir, &m, &err);
     if (rc) {
-        fprintf(stderr, "regolith sweep plot: %s\n", why);
+        fprintf(stderr, "regolith sweep plot: %s\n", dem_error_message(&err));
         return EXIT_USAGE;
     }
     static struct pt_table t;
@@ -1101,8 +1103,8 @@ int sweep_cmd_plot(int argc, char **argv)
     static struct pt_figure F;
     memset(&F, 0, sizeof F);
     int ret = EXIT_USAGE;
-    if (pt_table_read(&m, &t, why, sizeof why)) {
-        fprintf(stderr, "regolith sweep plot: %s\n", why);
+    if (pt_table_read(&m, &t, &err)) {
+        fprintf(stderr, "regolith sweep plot: %s\n", dem_error_message(&err));
         sw_manifest_free(&m);
         return EXIT_USAGE;
     }
@@ -1118,8 +1120,7 @@ int sweep_cmd_plot(int argc, char **argv)
     {
         struct sw_paths ps;
         sw_paths(dir, m.runs[0].id, 0, &ps);
-        struct dem_error err = {0};
-        if (dem_scene_load(&scene, ps.scene, &err) == DEM_OK) {
+        if (dem_scene_load(&scene, ps.scene, NULL) == DEM_OK) {
             have_scene = 1;
             on_surface = scene.stop.on_surface;
         }
@@ -1258,8 +1259,8 @@ int sweep_cmd_plot(int argc, char **argv)
     if (others)
         snprintf(F.note, sizeof F.note, "pooled over %zu more axis value set%s", others,
                  others == 1 ? "" : "s");
-    if (draw_figure(out, &F, why, sizeof why)) {
-        fprintf(stderr, "regolith sweep plot: %s\n", why);
+    if (draw_figure(out, &F, &err)) {
+        fprintf(stderr, "regolith sweep plot: %s\n", dem_error_message(&err));
         remove(out);
         ret = EXIT_RUN_ERROR;
         goto out;

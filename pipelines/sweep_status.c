@@ -40,16 +40,16 @@ int sweep_cmd_status(int argc, char **argv)
     if (!dir)
         return rc;
     struct sw_manifest m;
-    char why[2048];
-    if (sw_manifest_read(dir, &m, why, sizeof why)) {
-        fprintf(stderr, "regolith sweep: %s\n", why);
+    struct dem_error err = {0};
+    if (sw_manifest_read(dir, &m, &err)) {
+        fprintf(stderr, "regolith sweep: %s\n", dem_error_message(&err));
         return EXIT_USAGE;
     }
     static struct sp_plan plan;
     memset(&plan, 0, sizeof plan);
     plan.out_dir = dir;
-    if (sw_plan_jobs(&m, 0, m.n_runs, 1, &plan, why, sizeof why)) {
-        fprintf(stderr, "regolith sweep: %s\n", why);
+    if (sw_plan_jobs(&m, 0, m.n_runs, 1, &plan, &err)) {
+        fprintf(stderr, "regolith sweep: %s\n", dem_error_message(&err));
         free(plan.jobs);
         sw_manifest_free(&m);
         return EXIT_RUN_ERROR;
@@ -58,10 +58,10 @@ int sweep_cmd_status(int argc, char **argv)
     for (size_t k = 0; k < plan.n_jobs; k++) {
         struct sp_job *j = &plan.jobs[k];
         int r = j->kind == SP_RUN;
-        char w[1200], p[SP_PATH + 64];
-        int f = sp_job_finished(j, w, sizeof w);
+        char p[SP_PATH + 64];
+        int f = sp_job_finished(j, &err);
         if (f < 0)
-            printf("%s: %s\n", j->name, w);
+            printf("%s: %s\n", j->name, dem_error_message(&err));
         if (f == 1) {
             n[r][0]++;
             continue;
@@ -116,15 +116,15 @@ int sweep_cmd_collect(int argc, char **argv)
     if (!dir)
         return rc0;
     struct sw_manifest m;
-    char why[2048];
-    if (sw_manifest_read(dir, &m, why, sizeof why)) {
-        fprintf(stderr, "regolith sweep: %s\n", why);
+    struct dem_error err = {0};
+    if (sw_manifest_read(dir, &m, &err)) {
+        fprintf(stderr, "regolith sweep: %s\n", dem_error_message(&err));
         return EXIT_USAGE;
     }
     size_t missing = 0;
-    int rc = sw_collect(&m, &missing, why, sizeof why);
+    int rc = sw_collect(&m, &missing, &err);
     if (rc)
-        fprintf(stderr, "regolith sweep: %s\n", why);
+        fprintf(stderr, "regolith sweep: %s\n", dem_error_message(&err));
     else
         printf("%s/summary.csv, %s/summary.h5, %s/points.csv: %zu runs (%zu without a readable "
                "run file), %zu points\n",

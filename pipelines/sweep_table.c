@@ -32,7 +32,7 @@ static int read_column(hid_t g, const char *name, hid_t t, size_t n, void *buf)
     return bad ? -1 : 0;
 }
 
-int sw_table_read(const char *dir, struct sw_table *t, char *why, size_t len)
+int sw_table_read(const char *dir, struct sw_table *t, struct dem_error *err)
 {
     memset(t, 0, sizeof *t);
     char path[SP_PATH + 32];
@@ -40,8 +40,9 @@ int sw_table_read(const char *dir, struct sw_table *t, char *why, size_t len)
     H5Eset_auto2(H5E_DEFAULT, NULL, NULL);
     hid_t f = H5Fopen(path, H5F_ACC_RDONLY, H5P_DEFAULT);
     if (f < 0) {
-        snprintf(why, len, "%s: cannot open the sweep's table (run `regolith sweep collect %s`)",
-                 path, dir);
+        dem_error_set(err, DEM_ERR_IO,
+                      "%s: cannot open the sweep's table (run `regolith sweep collect %s`)", path,
+                      dir);
         return -1;
     }
     hid_t g = H5Gopen2(f, "runs", H5P_DEFAULT);
@@ -72,8 +73,10 @@ int sw_table_read(const char *dir, struct sw_table *t, char *why, size_t len)
         H5Gclose(g);
     H5Fclose(f);
     if (bad) {
-        snprintf(why, len, "%s: /runs/%s is missing or not one value per run (an older table? run "
-                 "`regolith sweep collect %s`)", path, what, dir);
+        dem_error_set(err, DEM_ERR_FORMAT,
+                      "%s: /runs/%s is missing or not one value per run (an older table? run "
+                      "`regolith sweep collect %s`)",
+                      path, what, dir);
         sw_table_free(t);
         return -1;
     }
