@@ -16,6 +16,7 @@
  * dem_world_restore_finish. */
 #include <stdio.h>
 #include <stdlib.h>
+#include <math.h>
 #include <string.h>
 
 #include "dem_internal.h"
@@ -131,6 +132,15 @@ void dem_world_restore_wall_hist(struct dem_world *w, const double *rows, const 
 enum dem_status dem_world_restore_clock(struct dem_world *w, uint64_t step, uint64_t n_rebuilds,
                                         const double seg[6], struct dem_error *err)
 {
+    /* the jolt law's current segment [seg_t0, seg_t1) and whether it is a jolt (1) or a break
+     * (0): a file's NaN, an infinity or a reversed segment would be UB or an endless redraw */
+    if (!isfinite(seg[0]) || !isfinite(seg[1]) || !(seg[0] <= seg[1]) ||
+        !(seg[2] == 0.0 || seg[2] == 1.0)) {
+        return dem_set_error(err, DEM_ERR_FORMAT,
+                             "state: gravity segment [%g, %g] s, flag %g: need finite t0 <= t1 "
+                             "and a flag of 0 or 1",
+                             seg[0], seg[1], seg[2]);
+    }
     w->step = step;
     w->n_rebuilds = n_rebuilds;
     enum dem_status s = dem_gravity_state_init(&w->grav, &w->cfg.gravity, w->time);
