@@ -503,6 +503,21 @@ static void draw_container_section(const struct render_container *w, const doubl
     glEnd();
 }
 
+/* The back half (y >= ay) of a vertical cylinder of radius r [cm] from z0 to z1, its normals
+ * pointing inwards, in n quads: the cylinder's wall, and the bowl's above its rim. */
+static void back_half_cylinder(double ax, double ay, double r, double z0, double z1, int n)
+{
+    const double pi = acos(-1.0);
+    glBegin(GL_QUAD_STRIP);
+    for (int i = 0; i <= n; i++) {
+        double a = pi * i / n, ca = cos(a), sa = sin(a);
+        glNormal3d(-ca, -sa, 0);
+        glVertex3d(ax + r * ca, ay + r * sa, z0);
+        glVertex3d(ax + r * ca, ay + r * sa, z1);
+    }
+    glEnd();
+}
+
 /* The back half (y >= axis_y) of the container as lit surfaces, seen from inside. */
 static void draw_container_perspective(const struct render_container *w, const struct bounds *b)
 {
@@ -519,14 +534,7 @@ static void draw_container_perspective(const struct render_container *w, const s
                        ? w->radius
                        : 0.5 * fmax(b->hi[0] - b->lo[0], b->hi[1] - b->lo[1]);
         if (w->kind == RENDER_CONTAINER_CYLINDER) {
-            glBegin(GL_QUAD_STRIP);
-            for (int i = 0; i <= n; i++) {
-                double a = pi * i / n, ca = cos(a), sa = sin(a);
-                glNormal3d(-ca, -sa, 0);
-                glVertex3d(ax + r * ca, ay + r * sa, fz);
-                glVertex3d(ax + r * ca, ay + r * sa, top);
-            }
-            glEnd();
+            back_half_cylinder(ax, ay, r, fz, top, n);
         }
         glBegin(GL_TRIANGLE_FAN);
         glNormal3d(0, 0, 1);
@@ -554,14 +562,7 @@ static void draw_container_perspective(const struct render_container *w, const s
         double th = fmin(acos(fmin(1.0, fmax(-1.0, 1.0 - (top - fz) / r))), th_rim);
         double z_rim = fz + r + w->bowl_cap, rho = r * sin(th_rim);
         if (top > z_rim) {
-            glBegin(GL_QUAD_STRIP);
-            for (int i = 0; i <= n; i++) {
-                double a = pi * i / n, ca = cos(a), sa = sin(a);
-                glNormal3d(-ca, -sa, 0);
-                glVertex3d(ax + rho * ca, ay + rho * sa, z_rim);
-                glVertex3d(ax + rho * ca, ay + rho * sa, top);
-            }
-            glEnd();
+            back_half_cylinder(ax, ay, rho, z_rim, top, n);
         }
         int m = 32;
         for (int i = 0; i < m; i++) {
