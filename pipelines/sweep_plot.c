@@ -522,6 +522,31 @@ static void symbol_at(double x, double y, PLINT code, double scale)
     plpoin(1, &x, &y, code);
 }
 
+/* The symbols' legend along the figure's top (whole-page coordinates): the mean, each run and,
+ * for a censored measure, the not-surfaced run and the lower-bound mean, each symbol at
+ * 0.11 + its offset with its label just right of it. Leaves the page window and size 0.8. */
+static void symbol_legend(int censor, const char *mean_label, const char *run_label, double x_run,
+                          double x_cens, double x_bound)
+{
+    plvpor(0, 1, 0, 1);
+    plwind(0, 1, 0, 1);
+    plschr(0, 0.8);
+    double lx0 = 0.11, ly0 = 0.915;
+    plcol0(COL_FG);
+    symbol_at(lx0, ly0, 9, 1.3);
+    plptex(lx0 + 0.02, ly0 - 0.005, 1, 0, 0, mean_label);
+    symbol_at(lx0 + x_run, ly0, 17, 1.0);
+    plptex(lx0 + x_run + 0.02, ly0 - 0.005, 1, 0, 0, run_label);
+    if (censor) {
+        plcol0(COL_GREY);
+        symbol_at(lx0 + x_cens, ly0, 7, 1.3);
+        plcol0(COL_FG);
+        plptex(lx0 + x_cens + 0.02, ly0 - 0.005, 1, 0, 0, "not surfaced (≥ cycles run)");
+        symbol_at(lx0 + x_bound, ly0, 4, 1.3);
+        plptex(lx0 + x_bound + 0.02, ly0 - 0.005, 1, 0, 0, "mean: a lower bound");
+    }
+}
+
 static void draw_line_plot(const struct pt_figure *F)
 {
     const struct pt_axis *xa = F->xa, *sa = F->ya;
@@ -611,23 +636,7 @@ static void draw_line_plot(const struct pt_figure *F)
         }
     }
     /* legend: symbols, then the series */
-    plvpor(0, 1, 0, 1);
-    plwind(0, 1, 0, 1);
-    plschr(0, 0.8);
-    double lx0 = 0.11, ly0 = 0.915;
-    plcol0(COL_FG);
-    symbol_at(lx0, ly0, 9, 1.3);
-    plptex(lx0 + 0.02, ly0 - 0.005, 1, 0, 0, "mean ± se");
-    symbol_at(lx0 + 0.14, ly0, 17, 1.0);
-    plptex(lx0 + 0.16, ly0 - 0.005, 1, 0, 0, "each run (seed)");
-    if (F->censor) {
-        plcol0(COL_GREY);
-        symbol_at(lx0 + 0.33, ly0, 7, 1.3);
-        plcol0(COL_FG);
-        plptex(lx0 + 0.35, ly0 - 0.005, 1, 0, 0, "not surfaced (≥ cycles run)");
-        symbol_at(lx0 + 0.65, ly0, 4, 1.3);
-        plptex(lx0 + 0.67, ly0 - 0.005, 1, 0, 0, "mean: a lower bound");
-    }
+    symbol_legend(F->censor, "mean ± se", "each run (seed)", 0.14, 0.33, 0.65);
     if (ns > 1) {
         plptex(0.86, 0.87, 1, 0, 0, F->m->axis_name[sa->index]);
         for (size_t s = 0; s < ns && s < 24; s++) {
@@ -811,23 +820,7 @@ static void draw_xcol_plot(const struct pt_figure *F)
         plptex(mx + (right ? -0.02 : 0.02) * dx, my + 0.025 * dy, 1, 0, right ? 1 : 0, text);
         plschr(0, 1.0);
     }
-    plvpor(0, 1, 0, 1);
-    plwind(0, 1, 0, 1);
-    plschr(0, 0.8);
-    double lx0 = 0.11, ly0 = 0.915;
-    plcol0(COL_FG);
-    symbol_at(lx0, ly0, 9, 1.3);
-    plptex(lx0 + 0.02, ly0 - 0.005, 1, 0, 0, "point: mean ± se (x, y)");
-    symbol_at(lx0 + 0.26, ly0, 17, 1.0);
-    plptex(lx0 + 0.28, ly0 - 0.005, 1, 0, 0, "each run");
-    if (F->censor) {
-        plcol0(COL_GREY);
-        symbol_at(lx0 + 0.38, ly0, 7, 1.3);
-        plcol0(COL_FG);
-        plptex(lx0 + 0.40, ly0 - 0.005, 1, 0, 0, "not surfaced (≥ cycles run)");
-        symbol_at(lx0 + 0.67, ly0, 4, 1.3);
-        plptex(lx0 + 0.69, ly0 - 0.005, 1, 0, 0, "mean: a lower bound");
-    }
+    symbol_legend(F->censor, "point: mean ± se (x, y)", "each run", 0.26, 0.38, 0.67);
     plschr(0, 1.0);
 }
 
