@@ -151,6 +151,7 @@ struct dem_world {
     const struct dem_kernels *kern; /* instruction set of the contact kernels */
     struct dem_kernel_args *args;   /* the kernels' arguments, kept between steps */
     struct dem_team_prof *prof;     /* team.c: per-thread phase seconds, or NULL (not profiled) */
+    struct dem_domains *dom;        /* domain.c: the team's copies of the bed, or NULL */
 };
 
 /* world.c */
@@ -210,33 +211,31 @@ void dem_pairlist_search_slab(struct dem_world *w, int q);
 enum dem_status dem_pairlist_search_end(struct dem_world *w);
 void dem_pairlist_free(struct dem_pairlist *pl); /* the list, its histories and the cache */
 
-/* team.c: the threads of a step. Thread tid of nt takes the particle blocks sq[tid] ..
- * sq[tid+1] and the list pairs (i, j) with sp[tid] <= i < sp[tid+1]; every thread keeps its own
- * copy (in its stack), and all copies move alike (dem_team_adapt, from the thread summaries). */
+/* team.c: how many threads take a world's steps (their work: domain.c), and the profile. */
 #define DEM_MAX_THREADS 256 /* a step's team at most */
-struct dem_thread_sum;
-struct dem_team {
-    int tid, nt;
-    size_t sp[DEM_MAX_THREADS + 1], sq[DEM_MAX_THREADS + 1];
-    struct dem_team_prof *prof; /* this thread's row of w->prof, or NULL */
-};
-/* Where a thread's step time goes (seconds, summed over the profiled steps; one 64-byte row per
- * thread; the thread's CPU time, CLOCK_THREAD_CPUTIME_ID): its pairs, its scatter (the contact rows added into its particles, more than one
- * thread), its particle blocks, the master's fields and neighbour rebuilds, and the waits at
- * the step's barriers (after the list, after the pairs, after the particles). Filled only when
- * w->prof is set (dem_team_profile), for diagnosis; never changes a result. */
+/* Where a thread's steps' time goes (wall seconds, CLOCK_MONOTONIC, summed over the profiled
+ * steps; one 64-byte row per thread): its pairs, the copy of its ghosts' rows (a team),
+ * its particles (walls, kick, drift), the clock and fields (one thread: with the neighbour
+ * rebuilds), the rebuilds (a team: write-back, the list, the copies built again, with their
+ * waits), and the waits at the step's two barriers (after the pairs, after the particles).
+ * Filled only when w->prof is set (dem_team_profile), for diagnosis; never changes a result. */
 #define DEM_TEAM_PROF_MAX 8
 struct dem_team_prof {
-    double pairs, scatter, parts, master, wait_list, wait_pairs, wait_parts, steps;
+    double pairs, ghosts, parts, fields, rebuild, wait_pairs, wait_parts, steps;
 };
 _Static_assert(sizeof(struct dem_team_prof) == 64, "one cache line per thread");
 /* Turn the profile on (a zeroed row per thread, up to DEM_TEAM_PROF_MAX) or off (NULL rows). */
 enum dem_status dem_team_profile(struct dem_world *w, int on);
-double dem_team_prof_clock(void); /* the calling thread's CPU time [s] */
+double dem_team_prof_clock(void); /* the profile's clock [s] (monotonic) */
 int dem_team_size(const struct dem_world *w); /* threads for the next steps (>= 1) */
-void dem_team_init(struct dem_team *tm, const struct dem_world *w, int nt); /* even shares */
-void dem_team_adapt(struct dem_team *tm, const struct dem_thread_sum *ts);  /* after a step */
-double dem_team_clock(const struct dem_team *tm); /* [s] for the phase timings; 0 alone */
+
+/* domain.c: m steps (the last unfused) by a team of nt threads, each on its own copy of a slab
+ * of the bed; the same bits as one thread. *stopped: a step was unstable (w->max_overlap and
+ * its particles set; *bad: a non-finite value). */
+struct dem_domains;
+enum dem_status dem_domains_advance(struct dem_world *w, uint64_t m, int nt, int *stopped,
+                                    int *bad);
+void dem_domains_free(struct dem_domains *d);
 
 /* contact.c: one force evaluation is dem_forces_prepare, then every pair block (with
  * args->scatter they add their contacts into f and t; else they write contact rows that

@@ -11,6 +11,7 @@ engine_sources = files(
   'contact_portable.c',
   'contact_avx2.c',
   'contact_avx512.c',
+  'domain.c',
   'gravity.c',
   'material.c',
   'neighbor.c',

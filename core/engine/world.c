@@ -30,13 +30,6 @@
 
 #include "contact_batch.h"
 
-#ifdef _OPENMP
-#include <omp.h>
-#define DEM_OMP(x) _Pragma(#x)
-#else
-#define DEM_OMP(x)
-#endif
-
 void dem_config_init(struct dem_config *cfg)
 {
     memset(cfg, 0, sizeof *cfg);
@@ -105,6 +98,7 @@ void dem_world_free(struct dem_world *w)
     dem_contact_index_free(&w->index);
     free(w->args);
     free(w->prof);
+    dem_domains_free(w->dom);
     dem_gravity_state_free(&w->grav);
     free(w);
 }
@@ -365,203 +359,98 @@ static size_t first_bad(const struct dem_world *w)
 /* Rebuild when two particles may have closed the skin: |dx_i - dx_j| <= 2 max_k |dx_k - c| for
  * any common shift c; with c the centre of the box enclosing all the displacements that is at
  * most the box's diagonal. A bed moving as one (in flight, with the shaking container) needs no
- * rebuild. Read-only: every thread takes the same decision. */
-static int needs_rebuild(struct dem_world *w, int nt, int64_t stamp)
+ * rebuild. The box is the summary's of the evaluation before stamp (domain.c takes the same
+ * decision from its threads' boxes). */
+static int needs_rebuild(struct dem_world *w, int64_t stamp)
 {
     const struct dem_thread_sum *ts = dem_thread_sums(w, stamp - 1);
-    double lo[3] = {INFINITY, INFINITY, INFINITY}, hi[3] = {-INFINITY, -INFINITY, -INFINITY};
-    for (int t = 0; t < nt; t++)
-        for (int k = 0; k < 3; k++) {
-            lo[k] = ts[t].box[k] < lo[k] ? ts[t].box[k] : lo[k];
-            hi[k] = ts[t].box[3 + k] > hi[k] ? ts[t].box[3 + k] : hi[k];
-        }
     double dmax2 = 0;
     for (int k = 0; k < 3; k++)
-        dmax2 += w->index.nb_parts ? 0.25 * (hi[k] - lo[k]) * (hi[k] - lo[k]) : 0;
+        dmax2 += w->index.nb_parts ? 0.25 * (ts->box[3 + k] - ts->box[k]) * (ts->box[3 + k] - ts->box[k])
+                                   : 0;
     return dmax2 > 0.25 * w->skin * w->skin;
 }
 
-/* The phases of a step (step_body below). Each runs in every thread of the team, on the
- * thread's share of the work (team.c), except where it says master. */
-
-/* Half kick, drift and predicted velocities of the thread's particles, and the box of their
- * displacements since the last rebuild (the summary of the evaluation before stamp). Only
- * the first step of a call runs it: later steps' are fused into the previous step's last
- * pass over the particles (phase_walls_and_kick), which does the same arithmetic. */
-static void phase_kick_drift(struct dem_world *w, const struct dem_kernel_args *a,
-                             const struct dem_team *tm, int64_t stamp)
+/* The profile (w->prof, team.c): the seconds since *t added to *acc, *t moved to now. */
+static void prof_lap(struct dem_team_prof *pf, double *acc, double *t)
 {
-    for (size_t b = tm->sq[tm->tid]; b < tm->sq[tm->tid + 1]; b++)
-        dem_forces_drift_block(w, a, b);
-    dem_forces_summarize(w, tm->sq[tm->tid], tm->sq[tm->tid + 1], 0, 0, tm->tid, stamp, 0, 0, 0);
-}
-
-/* Master: the clock, the walls and gravity to t + h; the neighbour list rebuilt if asked,
- * then the kernels' arguments in full (the pair list changed), else only gravity and the
- * walls (written off the cache lines the pair kernels read). */
-static void phase_fields_and_list(struct dem_world *w, struct dem_kernel_args *a, int rebuild,
-                                  int nt, enum dem_status *st)
-{
-    w->step++;
-    w->time += w->cfg.dt;
-    dem_world_advance_fields(w);
-    if (!rebuild) {
-        dem_forces_fields(w, a);
-        return;
-    }
-    *st = dem_pairlist_search_begin(w, nt); /* the threads scan its slabs (phase_list) */
-}
-
-/* A rebuild's bulk, after phase_fields_and_list began it: every thread scans its slab of the
- * cells (neighbor.c), then (after a barrier) the master makes the list, carries the histories
- * over and rebuilds the kernels' arguments in full (phase_list_end). The list is the same bits
- * on any number of threads. */
-static void phase_list_scan(struct dem_world *w, const struct dem_team *tm)
-{
-    dem_pairlist_search_slab(w, tm->tid);
-}
-
-static void phase_list_end(struct dem_world *w, struct dem_kernel_args *a, int nt,
-                           enum dem_status *st)
-{
-    *st = dem_pairlist_search_end(w);
-    if (!*st)
-        *st = dem_forces_prepare(w, a, 1);
-    a->scatter = nt == 1;
-}
-
-/* Particle-particle contacts of the thread's pairs: into f and t (one thread) or into the
- * contact rows (more). Returns the seconds they took (with more than one thread). */
-static double phase_pair_forces(struct dem_world *w, const struct dem_kernel_args *a,
-                                const struct dem_team *tm, int64_t stamp)
-{
-    double t0 = dem_team_clock(tm);
-    dem_forces_pair_range(w, a, tm->sp[tm->tid], tm->sp[tm->tid + 1], tm->tid, stamp);
-    return dem_team_clock(tm) - t0;
-}
-
-/* The thread's particles: their pair contacts added in pair order (more than one thread),
- * the walls in order, the second half kick and, unless this is the last step of the call
- * (fuse 0), the next step's first half kick and drift; then the thread's summary (largest
- * overlap, non-finite flag, displacement box, phase timings). */
-static void phase_walls_and_kick(struct dem_world *w, const struct dem_kernel_args *a,
-                                 const struct dem_team *tm, int64_t stamp, double t_pairs, int fuse)
-{
-    const size_t q0 = tm->sq[tm->tid], q1 = tm->sq[tm->tid + 1];
-    double t0 = dem_team_clock(tm), ts0 = tm->prof ? dem_team_prof_clock() : 0;
-    if (tm->nt > 1)
-        dem_forces_scatter(w, a, q0, q1, dem_pair_chunks(w, tm->nt), stamp);
-    if (tm->prof)
-        tm->prof->scatter += dem_team_prof_clock() - ts0;
-    for (size_t b = q0; b < q1; b++)
-        dem_forces_particle_block(w, a, b, stamp, fuse);
-    double t_parts = dem_team_clock(tm) - t0;
-    dem_forces_summarize(w, q0, q1, tm->sp[tm->tid], tm->sp[tm->tid + 1], tm->tid, stamp, 1,
-                         t_pairs, t_parts);
-}
-
-/* The O(N) stability scan, alike in every thread (from the nt summaries): a non-finite
- * particle or an overlap over the fatal limit stops the steps with DEM_ERR_UNSTABLE naming
- * the particle(s). The block results are combined in full (diagnostics, the error's
- * particles) once per call, by the master, at the last step or the stop. */
-static int stability_scan(struct dem_world *w, int nt, int64_t stamp, int last, enum dem_status *st)
-{
-    const struct dem_thread_sum *ts = dem_thread_sums(w, stamp);
-    int bad = 0;
-    double mo = 0;
-    for (int t = 0; t < nt; t++) {
-        mo = ts[t].max_overlap > mo ? ts[t].max_overlap : mo;
-        bad |= ts[t].bad;
-    }
-    int stop = bad || mo > w->fatal;
-    if (stop || last) {
-        DEM_OMP(omp master)
-        {
-            dem_forces_combine(w, dem_pair_chunks(w, nt), stamp);
-            if (stop)
-                *st = unstable(w, bad ? first_bad(w) : SIZE_MAX);
-        }
-    }
-    return stop;
-}
-
-/* Step k (0-based) of a run of n steps starting after step step0, in the order of the
- * algorithm (the file comment; ../shared/STYLE.md "The step"). Returns nonzero when the steps
- * must stop (*st set by the master).
- * Run by every thread of the team, or by one thread alone: the worksharing constructs are
- * orphaned and bind to the caller's parallel region. Two barriers a step (after the pairs,
- * after the particles), three more when the list is rebuilt (all threads scan its cells).
- * Each particle's sum is the same sequence of additions on any number of threads (contact.c),
- * so the trajectory is the same bits. Between the barriers only the master writes the world's clock, fields and the
- * kernels' gravity and walls, which the other threads read only after the next barrier; the
- * pair results alternate between two sets by step parity, so a thread may start the next
- * step's pairs while another still reads this step's summaries. */
-/* The team profile (w->prof, team.c): the thread's CPU seconds since *t added to *acc, *t
- * moved to now (CPU time, not wall: on a shared machine a descheduled thread's wall clock
- * runs on). */
-static void prof_lap(const struct dem_team *tm, double *acc, double *t)
-{
-    if (!tm->prof)
+    if (!pf)
         return;
     double now = dem_team_prof_clock();
     *acc += now - *t;
     *t = now;
 }
 
-/* A barrier, with the profile's laps: the thread's work up to it into *work, its wait into *wait.
- * Every thread of the team calls it (an orphaned barrier binds to the enclosing team). */
-static void lap_barrier(const struct dem_team *tm, double *work, double *wait, double *tp)
+/* The phases of a step on one thread (a team's step is domain.c's), in the order of the
+ * algorithm (the file comment; ../shared/STYLE.md "The step"). Step k (0-based) of a call of n
+ * steps after step step0; returns nonzero when the steps must stop (*st set).
+ * Half kick, drift and predicted velocities of all particles and the box of their
+ * displacements since the last rebuild: only the first step of a call runs it, later steps'
+ * are fused into the previous step's pass over the particles, which does the same arithmetic. */
+static void phase_kick_drift(struct dem_world *w, const struct dem_kernel_args *a, int64_t stamp)
 {
-    prof_lap(tm, work, tp);
-    DEM_OMP(omp barrier)
-    prof_lap(tm, wait, tp);
+    for (size_t b = 0; b < w->index.nb_parts; b++)
+        dem_forces_drift_block(w, a, b);
+    dem_forces_summarize(w, 0, w->index.nb_parts, 0, 0, 0, stamp, 0, 0, 0);
 }
 
-/* The rebuild's parallel part: the cell scan shared by the team between the master's list
- * start and end (neighbor.c). Returns 1 if the master stopped the step with *st. */
-static int phase_rebuild(struct dem_world *w, struct dem_kernel_args *a, struct dem_team *tm,
-                         struct dem_team_prof *pf, double *tp, enum dem_status *st)
+/* The clock, the walls and gravity to t + h; the neighbour list rebuilt if asked, then the
+ * kernels' arguments in full (the pair list changed), else only gravity and the walls. */
+static enum dem_status phase_fields_and_list(struct dem_world *w, struct dem_kernel_args *a,
+                                             int rebuild)
 {
-    lap_barrier(tm, &pf->wait_list, &pf->wait_list, tp); /* the master's fields and list start */
-    if (*st)
-        return 1;
-    phase_list_scan(w, tm);
-    lap_barrier(tm, &pf->master, &pf->wait_list, tp);
-    DEM_OMP(omp master)
-    {
-        phase_list_end(w, a, tm->nt, st);
-        prof_lap(tm, &pf->master, tp);
+    w->step++;
+    w->time += w->cfg.dt;
+    dem_world_advance_fields(w);
+    if (!rebuild) {
+        dem_forces_fields(w, a);
+        return DEM_OK;
     }
-    lap_barrier(tm, &pf->wait_list, &pf->wait_list, tp);
-    return *st ? 1 : 0;
+    enum dem_status st = dem_pairlist_rebuild(w);
+    return st ? st : dem_forces_prepare(w, a, 1);
+}
+
+/* The pairs into f and t; the walls in order, the second half kick and, unless this is the
+ * last step of the call (fuse 0), the next step's first half kick and drift; the summary
+ * (largest overlap, non-finite flag, displacement box). Then the stability scan: a non-finite
+ * particle or an overlap over the fatal limit stops the steps with DEM_ERR_UNSTABLE naming the
+ * particle(s); the block results are combined in full (diagnostics) at the last step or the
+ * stop. Returns nonzero to stop. */
+static int phase_forces(struct dem_world *w, struct dem_kernel_args *a, int64_t stamp, int last,
+                        struct dem_team_prof *pf, double *tp, enum dem_status *st)
+{
+    dem_forces_pair_range(w, a, 0, w->p.n, 0, stamp);
+    prof_lap(pf, pf ? &pf->pairs : NULL, tp);
+    for (size_t b = 0; b < w->index.nb_parts; b++)
+        dem_forces_particle_block(w, a, b, stamp, !last);
+    dem_forces_summarize(w, 0, w->index.nb_parts, 0, w->p.n, 0, stamp, 1, 0, 0);
+    prof_lap(pf, pf ? &pf->parts : NULL, tp);
+    const struct dem_thread_sum *ts = dem_thread_sums(w, stamp);
+    int stop = ts->bad || ts->max_overlap > w->fatal;
+    if (stop || last) {
+        dem_forces_combine(w, dem_pair_chunks(w, 1), stamp);
+        if (stop)
+            *st = unstable(w, ts->bad ? first_bad(w) : SIZE_MAX);
+    }
+    return stop;
 }
 
 static int step_body(struct dem_world *w, struct dem_kernel_args *a, uint64_t k, uint64_t n,
-                     uint64_t step0, struct dem_team *tm, enum dem_status *st)
+                     uint64_t step0, enum dem_status *st)
 {
     const int64_t stamp = (int64_t)(step0 + k + 1);
-    struct dem_team_prof dummy = {0}, *pf = tm->prof ? tm->prof : &dummy;
-    double tp = tm->prof ? dem_team_prof_clock() : 0;
-    if (k == 0) { /* the later steps' kick and drift: fused into the step before */
-        phase_kick_drift(w, a, tm, stamp - 1);
-        lap_barrier(tm, &pf->parts, &pf->wait_parts, &tp);
+    struct dem_team_prof *pf = w->prof;
+    double tp = pf ? dem_team_prof_clock() : 0;
+    if (k == 0) {
+        phase_kick_drift(w, a, stamp - 1);
+        prof_lap(pf, pf ? &pf->parts : NULL, &tp);
     }
-    const int rebuild = needs_rebuild(w, tm->nt, stamp); /* read by every thread alike */
-    DEM_OMP(omp master)
-    {
-        phase_fields_and_list(w, a, rebuild, tm->nt, st);
-        prof_lap(tm, &pf->master, &tp);
-    }
-    if (rebuild && phase_rebuild(w, a, tm, pf, &tp, st))
+    if ((*st = phase_fields_and_list(w, a, needs_rebuild(w, stamp))))
         return 1;
-    const double t_pairs = phase_pair_forces(w, a, tm, stamp);
-    lap_barrier(tm, &pf->pairs, &pf->wait_pairs, &tp);
-    phase_walls_and_kick(w, a, tm, stamp, t_pairs, k + 1 < n);
-    lap_barrier(tm, &pf->parts, &pf->wait_parts, &tp); /* the scatter: its own share too */
-    pf->steps += 1;
-    const int stop = stability_scan(w, tm->nt, stamp, k + 1 == n, st);
-    if (tm->nt > 1)
-        dem_team_adapt(tm, dem_thread_sums(w, stamp)); /* the next step's balance */
+    prof_lap(pf, pf ? &pf->fields : NULL, &tp);
+    const int stop = phase_forces(w, a, stamp, k + 1 == n, pf, &tp, st);
+    if (pf)
+        pf->steps += 1;
     return stop;
 }
 
@@ -570,8 +459,10 @@ enum dem_status dem_world_step(struct dem_world *w)
     return dem_world_advance(w, 1);
 }
 
-/* All n steps inside one parallel region: threads meet at barriers, not at a fork per step.
- * A step that stops with DEM_ERR_UNSTABLE may leave the state part-way into the next step. */
+/* One thread: the steps here, one after the other (no OpenMP construct, so a caller's parallel
+ * region may hold one world per thread). A team (dem_team_size): the first n - 1 steps on the
+ * threads' slabs (domain.c), the last one here. The same bits either way. A step that stops
+ * with DEM_ERR_UNSTABLE may leave the state part-way into the next step. */
 enum dem_status dem_world_advance(struct dem_world *w, uint64_t n_steps)
 {
     if (!w->started)
@@ -582,38 +473,21 @@ enum dem_status dem_world_advance(struct dem_world *w, uint64_t n_steps)
     if (st)
         return st;
     const int nt = n_steps > 1 ? dem_team_size(w) : 1;
+    if (nt > 1) {
+        int stopped = 0, bad = 0;
+        st = dem_domains_advance(w, n_steps - 1, nt, &stopped, &bad);
+        if (st)
+            return st;
+        if (stopped)
+            return unstable(w, bad ? first_bad(w) : SIZE_MAX);
+        return dem_world_advance(w, 1);
+    }
     struct dem_kernel_args *a = w->args;
+    a->scatter = 1;
     const uint64_t step0 = w->step;
-    a->scatter = nt == 1;
-    int in_region = 0;
-#ifdef _OPENMP
-    in_region = omp_in_parallel();
-#endif
-    if (nt <= 1 && !in_region) { /* outside any region the orphaned constructs run serially */
-        struct dem_team tm;
-        dem_team_init(&tm, w, 1);
-        for (uint64_t k = 0; k < n_steps; k++)
-            if (step_body(w, a, k, n_steps, step0, &tm, &st))
-                break;
-        return st;
-    }
-    /* a region of its own, also for one thread inside the caller's region (one world per
-     * thread, say): the orphaned constructs in step_body must bind to it, not to the caller's */
-    DEM_OMP(omp parallel num_threads(nt))
-    {
-        int team = 1; /* what OpenMP gave: fewer than asked inside another region */
-#ifdef _OPENMP
-        team = omp_get_num_threads();
-#endif
-        DEM_OMP(omp master)
-        a->scatter = team == 1;
-        DEM_OMP(omp barrier)
-        struct dem_team tm; /* each thread's own copy */
-        dem_team_init(&tm, w, team);
-        for (uint64_t k = 0; k < n_steps; k++)
-            if (step_body(w, a, k, n_steps, step0, &tm, &st))
-                break;
-    }
+    for (uint64_t k = 0; k < n_steps; k++)
+        if (step_body(w, a, k, n_steps, step0, &st))
+            break;
     return st;
 }
 

@@ -519,8 +519,9 @@ static int cmd_locality(int argc, char **argv)
  * worlds from the settled bed, each WARM steps on one thread (the same bits), then BLOCKS blocks
  * of STEPS steps: the first world on one thread, the second on two, so each block is the same
  * stretch of trajectory on both (checked: the state hashes must agree at the end). The team
- * profile (dem_team_profile, team.c) gives per thread the CPU seconds of its pairs, scatter,
- * particles, the master's fields and rebuilds, and the barrier waits (under callgrind
+ * profile (dem_team_profile, team.c) gives per thread the wall seconds of its pairs, its
+ * ghosts' copy (with the master's fields), its particles, the fields and rebuilds of one
+ * thread, a team's rebuilds, and the barrier waits (under callgrind
  * --separate-threads=yes --instr-atstart=no, one dump per block and thread: the
  * instructions). Busy is what a thread computed; the best speed-up the work allows is the one
  * thread's busy time over the slower thread's. */
@@ -570,18 +571,18 @@ static int cmd_team(int argc, char **argv)
             }
             dem_team_profile(w, 0);
         }
-    printf("%-10s %7s %9s %9s %9s %9s %9s %9s %9s %9s  [CPU us per step]\n", "threads",
-           "thread", "pairs", "scatter", "particles", "master", "busy", "wait list",
-           "wait pairs", "wait parts");
+    printf("%-10s %7s %9s %9s %9s %9s %9s %9s %9s %9s  [us per step]\n", "threads", "thread",
+           "pairs", "ghosts", "particles", "fields", "rebuild", "busy", "wait pairs",
+           "wait parts");
     double busy[3][2] = {{0}};
     for (int nt = 1; nt <= 2; nt++)
         for (int t = 0; t < nt; t++) {
             const struct dem_team_prof *q = &sum[nt][t];
             double u = q->steps > 0 ? 1e6 / q->steps : 0;
-            busy[nt][t] = (q->pairs + q->parts + q->master) * u;
+            busy[nt][t] = (q->pairs + q->ghosts + q->parts + q->fields + q->rebuild) * u;
             printf("%-10d %7d %9.2f %9.2f %9.2f %9.2f %9.2f %9.2f %9.2f %9.2f\n", nt, t,
-                   q->pairs * u, q->scatter * u, (q->parts - q->scatter) * u, q->master * u,
-                   busy[nt][t], q->wait_list * u, q->wait_pairs * u, q->wait_parts * u);
+                   q->pairs * u, q->ghosts * u, q->parts * u, q->fields * u, q->rebuild * u,
+                   busy[nt][t], q->wait_pairs * u, q->wait_parts * u);
         }
     double slow = busy[2][0] > busy[2][1] ? busy[2][0] : busy[2][1];
     double n_steps = (double)steps * blocks;
