@@ -51,15 +51,13 @@
  * run time; all three give the scalar functions' bits (tests/core/test_golden.c). One
  * evaluation is two passes of fixed-size blocks:
  *   pairs:     each block of DEM_PAIR_BLOCK list pairs finds its touching pairs and computes
- *              them in branch-free batches; with one thread the results are added straight into
- *              f and t in pair order, with more each contact's force on i and torques on i and
- *              j go to a per-contact row (blocks are independent) that dem_forces_scatter adds,
- *              per range of particles, in the same pair order;
+ *              them in branch-free batches, whose results are added straight into f and t in
+ *              pair order (or, for tests/core/test_golden.c, go to a row per contact);
  *   particles: each block of DEM_PART_BLOCK particles adds the walls in order, then the second
  *              half kick (and, fused, the next step's first half kick and drift).
- * Blocks are fixed by the data, not by the thread count, and the per-block results (largest
- * overlap, counts, wall forces) are combined in block order: the same bits on any number of
- * threads. The elastic energy is a diagnostic and is computed on request
+ * The per-block results (largest overlap, counts, wall forces) are combined in block order.
+ * A team of threads runs the same kernels, each on its copy of a slab (domain.c): the same
+ * bits on any number of threads. The elastic energy is a diagnostic and is computed on request
  * (dem_contacts_elastic_energy) from the positions and the histories.
  */
 #include <math.h>
@@ -70,12 +68,10 @@
 #include "contact_law.h"
 
 static const struct dem_kernels kernels[] = {
-    {"portable", dem_kernel_pairs_portable, dem_kernel_scatter_portable,
-     dem_kernel_particles_portable, dem_kernel_drift_portable, dem_kernel_pairs_own_portable},
-    {"avx2", dem_kernel_pairs_avx2, dem_kernel_scatter_avx2, dem_kernel_particles_avx2,
-     dem_kernel_drift_avx2, dem_kernel_pairs_own_avx2},
-    {"avx512", dem_kernel_pairs_avx512, dem_kernel_scatter_avx512, dem_kernel_particles_avx512,
-     dem_kernel_drift_avx512, dem_kernel_pairs_own_avx512},
+    {"portable", dem_kernel_pairs_portable, dem_kernel_particles_portable,
+     dem_kernel_drift_portable},
+    {"avx2", dem_kernel_pairs_avx2, dem_kernel_particles_avx2, dem_kernel_drift_avx2},
+    {"avx512", dem_kernel_pairs_avx512, dem_kernel_particles_avx512, dem_kernel_drift_avx512},
 };
 
 static int cpu_runs(int k)
@@ -143,8 +139,6 @@ void dem_contact_index_free(struct dem_contact_index *x)
     free(x->tsum);
     free(x->cand);
     free(x->cand_off);
-    free(x->lowh);
-    free(x->cside);
     memset(x, 0, sizeof *x);
 }
 
@@ -218,8 +212,6 @@ enum dem_status dem_pairlist_reindex(struct dem_world *w)
     if (x->cap_dbox > old_dbox) /* a box never drifted is no displacement (wall candidates) */
         memset(x->dbox + old_dbox, 0, (x->cap_dbox - old_dbox) * sizeof *x->dbox);
     x->chunk = grow(x->chunk, &x->cap_chunk, 2 * (nb_p + nb_q), sizeof *x->chunk, &fail);
-    x->lowh = grow(x->lowh, &x->cap_lowh, n + 1, sizeof *x->lowh, &fail);
-    x->cside = grow(x->cside, &x->cap_cside, np + 1, sizeof *x->cside, &fail);
     size_t nw = w->cfg.n_walls ? w->cfg.n_walls : 1;
     x->cand = grow(x->cand, &x->cap_cand, nw * (n ? n : 1), sizeof *x->cand, &fail);
     x->cand_off = grow(x->cand_off, &x->cap_cand_off, nw * nb_q, sizeof *x->cand_off, &fail);
@@ -241,13 +233,6 @@ enum dem_status dem_pairlist_reindex(struct dem_world *w)
     x->nb_parts = (n + DEM_PART_BLOCK - 1) / DEM_PART_BLOCK;
     x->pres_stride = nb_p + nb_q; /* chunk ids: n_pairs / DEM_PAIR_BLOCK + threads (< nb_q) */
     wall_candidates(w);
-    /* each particle's smallest lower neighbour in the list (sorted by i: the first one met) */
-    for (size_t i = 0; i < n; i++)
-        x->lowh[i] = UINT32_MAX;
-    for (size_t k = 0; k < np; k++) {
-        const uint32_t j = pl->ij[k][1];
-        x->lowh[j] = x->lowh[j] == UINT32_MAX ? pl->ij[k][0] : x->lowh[j];
-    }
     return DEM_OK;
 }
 
@@ -294,7 +279,6 @@ enum dem_status dem_forces_prepare(struct dem_world *w, struct dem_kernel_args *
     if (!w->kern && !(w->kern = dem_kernels_get(NULL)))
         w->kern = dem_kernels_get(""); /* REGOLITH_ISA asks for more than the CPU has */
     if (a->ij != (const uint32_t(*)[2])w->pairs.ij || a->cf != x->cf || a->cpair != x->cpair ||
-        a->lowh != x->lowh || a->cside != x->cside ||
         a->hist != w->pairs.hist || a->wall_hist != w->wall_hist || a->p != &w->p) {
         unsigned fpp = 0, fpw = 0;
         for (size_t m = 0; m < w->cfg.n_materials; m++) {
@@ -310,8 +294,6 @@ enum dem_status dem_forces_prepare(struct dem_world *w, struct dem_kernel_args *
             .wall_hist = w->wall_hist,
             .cap = w->p.cap,
             .cpair = x->cpair,
-            .lowh = x->lowh,
-            .cside = x->cside,
             .cf = x->cf,
             .cti = x->cti,
             .ctj = x->ctj,
@@ -378,7 +360,7 @@ void dem_forces_pair_range(struct dem_world *w, const struct dem_kernel_args *a,
     uint32_t(*chunk)[2] = w->index.chunk + (size_t)(stamp & 1) * w->index.pres_stride;
     for (size_t k = k0; k < k1; k += DEM_PAIR_BLOCK, id++) {
         size_t ke = k1 - k < DEM_PAIR_BLOCK ? k1 : k + DEM_PAIR_BLOCK;
-        w->kern->pairs_own(a, k, ke, i0, i1 >= w->p.n ? w->p.n : i1, stamp, &res[id]);
+        w->kern->pairs(a, k, ke, stamp, &res[id]);
         res[id].k0 = k;
         chunk[id][0] = (uint32_t)k;
         chunk[id][1] = (uint32_t)res[id].n_rows;
@@ -422,18 +404,6 @@ void dem_forces_summarize(struct dem_world *w, size_t b0, size_t b1, size_t i0, 
         }
     }
     dem_thread_sums(w, stamp)[t] = s;
-}
-
-void dem_forces_scatter(struct dem_world *w, const struct dem_kernel_args *a, size_t b0, size_t b1,
-                        size_t n_chunks, int64_t stamp)
-{
-    size_t i0 = b0 * DEM_PART_BLOCK, i1 = b1 * DEM_PART_BLOCK;
-    if (i1 > w->p.n)
-        i1 = w->p.n;
-    w->kern->scatter(
-        a, i0, i1,
-        (const uint32_t(*)[2])(w->index.chunk + (size_t)(stamp & 1) * w->index.pres_stride),
-        n_chunks);
 }
 
 void dem_forces_particle_block(struct dem_world *w, const struct dem_kernel_args *a, size_t b,

@@ -68,21 +68,13 @@ struct dem_kernel_args {
     uint32_t *cpair;
     double (*cf)[4];
     double (*cti)[4], (*ctj)[4];
-    /* more than one thread (not a->scatter), when lowh is set: lowh[p] is the smallest i of the
-     * list pairs (i, p) (UINT32_MAX if none). A thread computing the pairs of particles p0 .. p1
-     * adds a contact's side straight into f and t when that particle is its own and has no list
-     * pair with an earlier thread's particle (lowh >= p0); else it writes a contact row with
-     * the sides left to dem_kernel_scatter in cside (bit 0: i, bit 1: j). Without lowh every
-     * contact gets a row with both sides (tests/core/test_golden.c reads them). */
-    const uint32_t *lowh;
-    uint8_t *cside;
     const struct dem_pair_params (*pp)[DEM_MAX_MATERIALS];
     const struct dem_pair_params (*pw)[DEM_MAX_WALLS];
     size_t n_walls;
     unsigned flags_pp, flags_pw;
     double h;
     int first, kick;
-    int scatter; /* pairs add straight into f, t (one thread); else they fill cpair, cf, ... */
+    int scatter; /* pairs add straight into f, t; else they fill cpair, cf, ... (test_golden) */
     int single_material; /* one material: the pair parameters are the same for every lane */
     /* written by the master every step, read by the particle blocks: kept off the lines the
      * pair kernels read (a line written on one core and read on another costs ~0.5 us here) */
@@ -104,8 +96,6 @@ struct dem_block_result {
     int max_wall;
     size_t n_touch, n_wall_touch;
     size_t n_rows; /* pair blocks: the contact rows written (from the block's first pair on) */
-    size_t p0, p1; /* pair blocks: the computing thread's particles (lowh; kept in memory, off
-                      the registers of the one-thread path) */
     int bad;
     double dmax2;
     double wall_force[DEM_MAX_WALLS][3];
@@ -116,29 +106,19 @@ struct dem_kernels {
     const char *name;
     void (*pairs)(const struct dem_kernel_args *a, size_t k0, size_t k1, int64_t stamp,
                   struct dem_block_result *res);
-    void (*scatter)(const struct dem_kernel_args *a, size_t i0, size_t i1,
-                    const uint32_t (*chunk)[2], size_t nb);
     void (*particles)(const struct dem_kernel_args *a, size_t i0, size_t i1, int64_t stamp,
                       int fuse, struct dem_block_result *res, double box[6]);
     void (*drift)(const struct dem_kernel_args *a, size_t i0, size_t i1, double box[6]);
-    /* pairs of a thread that owns the particles p0 .. p1 (see lowh); pairs = p0 0, p1 max */
-    void (*pairs_own)(const struct dem_kernel_args *a, size_t k0, size_t k1, size_t p0, size_t p1,
-                      int64_t stamp, struct dem_block_result *res);
 };
 
 #define DEM_KERNEL_DECL(isa)                                                                       \
     void dem_kernel_pairs_##isa(const struct dem_kernel_args *a, size_t k0, size_t k1,             \
                                 int64_t stamp, struct dem_block_result *res);                      \
-    void dem_kernel_scatter_##isa(const struct dem_kernel_args *a, size_t i0, size_t i1,           \
-                                  const uint32_t (*chunk)[2], size_t nb);                          \
     void dem_kernel_particles_##isa(const struct dem_kernel_args *a, size_t i0, size_t i1,         \
                                     int64_t stamp, int fuse, struct dem_block_result *res,         \
                                     double box[6]);                                                \
     void dem_kernel_drift_##isa(const struct dem_kernel_args *a, size_t i0, size_t i1,             \
-                                double box[6]);                                                    \
-    void dem_kernel_pairs_own_##isa(const struct dem_kernel_args *a, size_t k0, size_t k1,         \
-                                    size_t p0, size_t p1, int64_t stamp,                           \
-                                    struct dem_block_result *res);
+                                double box[6]);
 DEM_KERNEL_DECL(portable)
 DEM_KERNEL_DECL(avx2)
 DEM_KERNEL_DECL(avx512)

@@ -320,8 +320,7 @@ static inline void KFN(gather4)(const double (*rows)[4], const uint32_t *idx, do
 }
 
 /* The results of a computed batch (pp_batch): forces and torques by MODE (0: straight into f
- * and t, one thread; 1: a thread of several, see lowh; 2: every contact to a row), then the
- * histories. MODE is a constant after inlining: each path is its own loop. */
+ * and t; 2: every contact to a row, for tests/core/test_golden.c), then the histories. MODE is a constant after inlining: each path is its own loop. */
 static inline __attribute__((always_inline)) void KFN(pp_out)(const struct dem_kernel_args *a,
                                                               const struct dem_batch *restrict b,
                                                               const uint32_t *ks, size_t slot0,
@@ -345,8 +344,8 @@ static inline __attribute__((always_inline)) void KFN(pp_out)(const struct dem_k
         const double *src[3][3] = {
             {b->fx, b->fy, b->fz}, {b->tpx, b->tpy, b->tpz}, {b->tnx, b->tny, b->tnz}};
         if (MODE == 0) {
-            /* in pair order: for each particle its contacts arrive by ascending pair index,
-             * exactly the order dem_kernel_scatter adds them in */
+            /* in pair order: for each particle its contacts arrive by ascending pair index
+             * (domain.c: a thread's copy keeps that order) */
             v4d rf[4], ri[4], rj[4];
             KFN(transpose4)
             (ld4(b->fx + l), ld4(b->fy + l), ld4(b->fz + l), zero, &rf[0], &rf[1], &rf[2], &rf[3]);
@@ -363,50 +362,6 @@ static inline __attribute__((always_inline)) void KFN(pp_out)(const struct dem_k
                 st4(p->f[j], ld4(p->f[j]) - rf[q]);
                 st4(p->t[j], ld4(p->t[j]) + rj[q]);
             }
-        } else if (MODE == 1) {
-            /* a thread of several (see struct dem_kernel_args, lowh): the sides of its own
-             * particles without an earlier thread's neighbour straight into f and t, as above;
-             * a row for the others, in pair order, with the sides dem_kernel_scatter adds */
-            v4d rf[4], ri[4], rj[4];
-            KFN(transpose4)
-            (ld4(b->fx + l), ld4(b->fy + l), ld4(b->fz + l), zero, &rf[0], &rf[1], &rf[2], &rf[3]);
-            KFN(transpose4)
-            (ld4(b->tpx + l), ld4(b->tpy + l), ld4(b->tpz + l), zero, &ri[0], &ri[1], &ri[2],
-             &ri[3]);
-            KFN(transpose4)
-            (ld4(b->tnx + l), ld4(b->tny + l), ld4(b->tnz + l), zero, &rj[0], &rj[1], &rj[2],
-             &rj[3]);
-            /* locals: the byte and row stores below may alias anything the compiler cannot
-             * see through, so nothing is reloaded from a or res per contact */
-            const size_t p0 = res->p0, p1 = res->p1;
-            const uint32_t *restrict lowh = a->lowh;
-            const uint32_t(*restrict ij)[2] = a->ij;
-            double(*restrict F)[4] = p->f, (*restrict T)[4] = p->t;
-            double(*restrict CF)[4] = a->cf, (*restrict CI)[4] = a->cti, (*restrict CJ)[4] = a->ctj;
-            uint32_t *restrict cpair = a->cpair;
-            uint8_t *restrict cside = a->cside;
-            size_t c = slot0 + res->n_rows;
-            for (int q = 0; q < m; q++) {
-                const uint32_t k = ks[l + q], i = ij[k][0], j = ij[k][1];
-                const unsigned si = lowh[i] < p0, sj = j >= p1 || lowh[j] < p0;
-                if (!si) {
-                    st4(F[i], ld4(F[i]) + rf[q]);
-                    st4(T[i], ld4(T[i]) + ri[q]);
-                }
-                if (!sj) {
-                    st4(F[j], ld4(F[j]) - rf[q]);
-                    st4(T[j], ld4(T[j]) + rj[q]);
-                }
-                if (si | sj) {
-                    st4(CF[c], rf[q]);
-                    st4(CI[c], ri[q]);
-                    st4(CJ[c], rj[q]);
-                    cpair[c] = k;
-                    cside[c] = (uint8_t)(si | sj << 1);
-                    c++;
-                }
-            }
-            res->n_rows = c - slot0;
         } else {
             for (int o = 0; o < 3; o++) {
                 KFN(transpose4)
@@ -443,10 +398,8 @@ static inline __attribute__((always_inline)) void KFN(pp_out)(const struct dem_k
 }
 
 /* One batch of touching pairs ks[0 .. b->n): gather, geometry, law; then the results are added
- * straight into f and t in pair order (a->scatter, one thread), or (more threads, a->lowh) so
- * for the sides of the thread's own particles without an earlier thread's neighbour and to
- * contact rows for the others, or (no lowh) all to contact rows: the block's rows are slot0 +
- * res->n_rows onwards (cpair, cf, cti, ctj, cside) for dem_kernel_scatter. */
+ * straight into f and t in pair order (a->scatter), or all go to contact rows: the block's
+ * rows are slot0 + res->n_rows onwards (cpair, cf, cti, ctj). */
 static void KFN(pp_batch)(const struct dem_kernel_args *a, struct dem_batch *restrict b,
                           const uint32_t *ks, size_t slot0, int64_t stamp,
                           struct dem_block_result *res)
@@ -521,8 +474,6 @@ static void KFN(pp_batch)(const struct dem_kernel_args *a, struct dem_batch *res
     b->n = n;
     if (a->scatter)
         KFN(pp_out)(a, b, ks, slot0, stamp, res, 0);
-    else if (a->lowh)
-        KFN(pp_out)(a, b, ks, slot0, stamp, res, 1);
     else
         KFN(pp_out)(a, b, ks, slot0, stamp, res, 2);
     /* the largest overlap ratio, first lane first: four ratios at a time (the scalar division,
@@ -557,15 +508,14 @@ static void KFN(pp_batch)(const struct dem_kernel_args *a, struct dem_batch *res
 }
 
 /* Pairs k0 .. k1 of the list: detect the touching ones and compute them in batches (see
- * pp_batch for where the results go; the block's contact rows start at k0). p0 .. p1: the
- * particles whose pairs this thread computes (with more than one thread; see lowh). */
-void KFN(dem_kernel_pairs_own)(const struct dem_kernel_args *a, size_t k0, size_t k1, size_t p0,
-                               size_t p1, int64_t stamp, struct dem_block_result *res)
+ * pp_batch for where the results go; the block's contact rows start at k0). */
+void KFN(dem_kernel_pairs)(const struct dem_kernel_args *a, size_t k0, size_t k1, int64_t stamp,
+                           struct dem_block_result *res)
 {
     const struct dem_particles *p = a->p;
     uint32_t touch[DEM_PAIR_BLOCK];
     size_t nt = 0;
-    *res = (struct dem_block_result){.max_overlap = 0, .max_wall = -1, .p0 = p0, .p1 = p1};
+    *res = (struct dem_block_result){.max_overlap = 0, .max_wall = -1};
     const double (*restrict X)[4] = (const double (*)[4])p->x;
     const uint32_t (*restrict ij)[2] = a->ij;
     size_t k = k0;
@@ -616,40 +566,6 @@ void KFN(dem_kernel_pairs_own)(const struct dem_kernel_args *a, size_t k0, size_
     }
 }
 
-void KFN(dem_kernel_pairs)(const struct dem_kernel_args *a, size_t k0, size_t k1, int64_t stamp,
-                           struct dem_block_result *res)
-{
-    KFN(dem_kernel_pairs_own)(a, k0, k1, 0, SIZE_MAX, stamp, res);
-}
-
-/* The contacts of pair blocks 0 .. nb (rows written by dem_kernel_pairs without a->scatter)
- * added into f and t of particles i0 .. i1 only: block by block, contact by contact, i.e. by
- * ascending pair index, the order of the direct scatter. Threads owning disjoint particle
- * ranges run this side by side; every particle's sum is the same bits as with one thread.
- * The chunks' rows are in list order (by i, and j > i), so the scan stops at the first contact
- * with i >= i1: the thread of the first particles reads only its own rows. */
-void KFN(dem_kernel_scatter)(const struct dem_kernel_args *a, size_t i0, size_t i1,
-                             const uint32_t (*chunk)[2], size_t nb)
-{
-    struct dem_particles *p = a->p;
-    for (size_t bk = 0; bk < nb; bk++) {
-        size_t c0 = chunk[bk][0], c1 = c0 + chunk[bk][1];
-        for (size_t c = c0; c < c1; c++) {
-            uint32_t k = a->cpair[c], i = a->ij[k][0], j = a->ij[k][1];
-            const unsigned side = a->cside ? a->cside[c] : 3u; /* the sides left to us */
-            if (i >= i1) /* the rows follow the list (by i) and j > i: none of the rest is ours */
-                return;
-            if ((side & 1u) && i >= i0) {
-                st4(p->f[i], ld4(p->f[i]) + ld4(a->cf[c]));
-                st4(p->t[i], ld4(p->t[i]) + ld4(a->cti[c]));
-            }
-            if ((side & 2u) && j >= i0 && j < i1) {
-                st4(p->f[j], ld4(p->f[j]) - ld4(a->cf[c]));
-                st4(p->t[j], ld4(p->t[j]) + ld4(a->ctj[c]));
-            }
-        }
-    }
-}
 
 /* Distance from the centre x (radius s) to wall wl and the unit normal towards it
  * (dem_law_wall_distance: INFINITY when out of reach). */

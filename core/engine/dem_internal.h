@@ -110,11 +110,6 @@ struct dem_contact_index {
      * are cand[wi * n + cand_off[wi * (nb_parts + 1) + b] ...] up to the next block's offset */
     uint32_t *cand, *cand_off;
     size_t cap_cand, cap_cand_off;
-    /* more than one thread: per particle the smallest i of its list pairs (i, p), UINT32_MAX
-     * if none; per contact row the sides the scatter adds (contact_batch.h, lowh) */
-    uint32_t *lowh;
-    uint8_t *cside;
-    size_t cap_lowh, cap_cside;
     double cand_m[DEM_MAX_WALLS];
     int cand_ax[DEM_MAX_WALLS];
 };
@@ -238,9 +233,9 @@ enum dem_status dem_domains_advance(struct dem_world *w, uint64_t m, int nt, int
 void dem_domains_free(struct dem_domains *d);
 
 /* contact.c: one force evaluation is dem_forces_prepare, then every pair block (with
- * args->scatter they add their contacts into f and t; else they write contact rows that
- * dem_forces_scatter then adds, per range of particle blocks), then every particle block, then
- * dem_forces_combine. Any thread may run any block; world.c gives the order. */
+ * args->scatter they add their contacts into f and t; else they write contact rows, which
+ * tests/core/test_golden.c reads), then every particle block, then dem_forces_combine, in
+ * the order world.c gives (a team's threads: domain.c). */
 struct dem_kernel_args;
 enum dem_status dem_pairlist_reindex(struct dem_world *w);
 void dem_contact_index_free(struct dem_contact_index *x);
@@ -250,8 +245,6 @@ struct dem_block_result *dem_pair_results(struct dem_world *w, int64_t stamp);
 size_t dem_pair_chunks(const struct dem_world *w, int nt); /* result ids with nt threads */
 void dem_forces_pair_range(struct dem_world *w, const struct dem_kernel_args *a, size_t i0,
                            size_t i1, int t, int64_t stamp);
-void dem_forces_scatter(struct dem_world *w, const struct dem_kernel_args *a, size_t b0, size_t b1,
-                        size_t n_chunks, int64_t stamp);
 void dem_forces_particle_block(struct dem_world *w, const struct dem_kernel_args *a, size_t b,
                                int64_t stamp, int fuse);
 /* thread t's summary of the evaluation with this stamp (its particle blocks b0 .. b1 and the

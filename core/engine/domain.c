@@ -403,8 +403,6 @@ static void domain_build(struct dem_world *w, int t)
     d->a.cap = d->cap_rows;
     d->a.cpair = NULL;
     d->a.cf = d->a.cti = d->a.ctj = NULL;
-    d->a.lowh = NULL;
-    d->a.cside = NULL;
     d->a.scatter = 1;
     d->a.cand = d->a.cand_off = NULL;
     for (size_t wi = 0; wi < DEM_MAX_WALLS; wi++)
