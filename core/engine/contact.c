@@ -239,16 +239,24 @@ enum dem_status dem_pairlist_reindex(struct dem_world *w)
 /* Gravity and the walls at the evaluation time (w's fields). */
 void dem_forces_fields(const struct dem_world *w, struct dem_kernel_args *a)
 {
+    dem_forces_fields_at(w, a, w->g_now, (const double(*)[3])w->wall_off,
+                         (const double(*)[3])w->wall_vel);
+}
+
+/* The same for gravity g and wall offsets and velocities off, vel (domain.c: a thread's own). */
+void dem_forces_fields_at(const struct dem_world *w, struct dem_kernel_args *a, const double g[3],
+                          const double (*off)[3], const double (*vel)[3])
+{
     for (int k = 0; k < 3; k++)
-        a->g[k] = w->g_now[k];
+        a->g[k] = g[k];
     for (size_t i = 0; i < w->cfg.n_walls; i++) {
         const struct dem_wall *wl = &w->cfg.walls[i];
         struct dem_kernel_wall *kw = &a->walls[i];
         kw->kind = wl->kind;
         for (int k = 0; k < 3; k++) {
-            kw->o[k] = wl->point[k] + w->wall_off[i][k];
+            kw->o[k] = wl->point[k] + off[i][k];
             kw->a[k] = wl->normal[k];
-            kw->v[k] = w->wall_vel[i][k];
+            kw->v[k] = vel[i][k];
         }
         kw->radius = wl->radius;
         kw->cap = wl->cap;

@@ -241,6 +241,8 @@ enum dem_status dem_pairlist_reindex(struct dem_world *w);
 void dem_contact_index_free(struct dem_contact_index *x);
 enum dem_status dem_forces_prepare(struct dem_world *w, struct dem_kernel_args *a, int kick);
 void dem_forces_fields(const struct dem_world *w, struct dem_kernel_args *a);
+void dem_forces_fields_at(const struct dem_world *w, struct dem_kernel_args *a, const double g[3],
+                          const double (*off)[3], const double (*vel)[3]);
 struct dem_block_result *dem_pair_results(struct dem_world *w, int64_t stamp);
 size_t dem_pair_chunks(const struct dem_world *w, int nt); /* result ids with nt threads */
 void dem_forces_pair_range(struct dem_world *w, const struct dem_kernel_args *a, size_t i0,

@@ -63,8 +63,15 @@ struct dem_domain {
     struct dem_particles p;
     size_t n_own, n_rows, cap_rows;
     uint32_t *gid;   /* [cap_rows] the world row of each row */
-    uint32_t *src;   /* [cap_rows] a ghost's row in its owner's copy */
+    uint32_t *src;   /* [cap_rows] a ghost's row in its owner's copy, then in its export rows */
     uint16_t *src_t; /* [cap_rows] a ghost's owner */
+    /* the rows other threads hold as ghosts, and their copies (x, w, v_pred, w_pred) that
+     * the owner writes after each drift and the others read: the working rows stay on
+     * their core (a row another core has read must be won back before it is written) */
+    uint32_t *exp_row; /* [cap_rows] own rows exported, in export order */
+    uint32_t *exp_of;  /* [cap_rows] own row -> export index, UINT32_MAX if none */
+    double (*exp)[4][4]; /* two sets of cap_rows, by stamp parity */
+    size_t n_exp;
     uint32_t *map;   /* [world rows] the row here, UINT32_MAX if none */
     size_t cap_map;
     uint32_t (*ij)[2];
@@ -140,6 +147,9 @@ static void domain_free(struct dem_domain *d)
     free(d->gid);
     free(d->src);
     free(d->src_t);
+    free(d->exp_row);
+    free(d->exp_of);
+    free(d->exp);
     free(d->map);
     free(d->ij);
     free(d->hist);
@@ -189,6 +199,16 @@ static int domain_reserve(struct dem_domain *d, size_t n, size_t np, size_t n_wa
         d->gid = grow(d->gid, &cs, c, sizeof *d->gid, &fail);
         d->src = grow(d->src, &ct, c, sizeof *d->src, &fail);
         d->src_t = grow(d->src_t, &cw, c, sizeof *d->src_t, &fail);
+        size_t ce = d->cap_rows, co = d->cap_rows;
+        d->exp_row = grow(d->exp_row, &ce, c, sizeof *d->exp_row, &fail);
+        d->exp_of = grow(d->exp_of, &co, c, sizeof *d->exp_of, &fail);
+        if (!fail)
+            for (size_t i = 0; i < c; i++)
+                d->exp_of[i] = UINT32_MAX;
+        d->n_exp = 0;
+        free(d->exp);
+        d->exp = dem_alloc_aligned(2 * c * sizeof *d->exp);
+        fail |= !d->exp;
         size_t nw = n_walls ? n_walls : 1;
         free(d->wall_hist);
         d->wall_hist = malloc(nw * c * sizeof *d->wall_hist);
@@ -436,18 +456,79 @@ static void domain_write_back(struct dem_world *w, int t)
 
 /* Thread t: its ghosts' moving rows from their owners' copies (as the owners left them at
  * the end of the last step). */
-static void domain_import(struct dem_domains *D, int t)
+static void domain_import(struct dem_domains *D, int t, int64_t stamp)
 {
     struct dem_domain *d = &D->d[t];
     struct dem_particles *q = &d->p;
+    const size_t set = (size_t)(stamp & 1);
     for (size_t s = d->n_own; s < d->n_rows; s++) {
-        const struct dem_particles *o = &D->d[d->src_t[s]].p;
-        const size_t r = d->src[s];
-        copy_row(q->x, s, (const double(*)[4])o->x, r);
-        copy_row(q->w, s, (const double(*)[4])o->w, r);
-        copy_row(q->vp, s, (const double(*)[4])o->vp, r);
-        copy_row(q->wp, s, (const double(*)[4])o->wp, r);
+        const struct dem_domain *o = &D->d[d->src_t[s]];
+        const double(*e)[4] = (const double(*)[4])o->exp[set * o->cap_rows + d->src[s]];
+        memcpy(q->x[s], e[0], sizeof q->x[s]);
+        memcpy(q->w[s], e[1], sizeof q->w[s]);
+        memcpy(q->vp[s], e[2], sizeof q->vp[s]);
+        memcpy(q->wp[s], e[3], sizeof q->wp[s]);
     }
+}
+
+/* Owner t, after the other threads' domain_build: the export list of its rows they hold as
+ * ghosts, each ghost pointed at its export index. Each ghost has one owner, so the threads
+ * write different ghosts. */
+static void domain_exports(struct dem_domains *D, int t, int nt)
+{
+    struct dem_domain *d = &D->d[t];
+    for (size_t e = 0; e < d->n_exp; e++)
+        d->exp_of[d->exp_row[e]] = UINT32_MAX;
+    d->n_exp = 0;
+    for (int u = 0; u < nt; u++) {
+        struct dem_domain *r = &D->d[u];
+        for (size_t s = r->n_own; s < r->n_rows; s++) {
+            if (r->src_t[s] != t)
+                continue;
+            const uint32_t row = r->src[s];
+            if (d->exp_of[row] == UINT32_MAX) {
+                d->exp_of[row] = (uint32_t)d->n_exp;
+                d->exp_row[d->n_exp++] = row;
+            }
+            r->src[s] = d->exp_of[row];
+        }
+    }
+}
+
+/* Owner t: its exported rows as they are now (after the drift to the evaluation stamp + 1),
+ * into the set the others import at that evaluation. The two sets alternate, so an owner
+ * writes one while the others still read the other: the step needs no barrier between the
+ * imports and the drift. */
+static void domain_export(struct dem_domain *d, int64_t stamp)
+{
+    const struct dem_particles *q = &d->p;
+    double(*x)[4][4] = d->exp + (size_t)(stamp & 1) * d->cap_rows;
+    for (size_t e = 0; e < d->n_exp; e++) {
+        const size_t r = d->exp_row[e];
+        memcpy(x[e][0], q->x[r], sizeof q->x[r]);
+        memcpy(x[e][1], q->w[r], sizeof q->w[r]);
+        memcpy(x[e][2], q->vp[r], sizeof q->vp[r]);
+        memcpy(x[e][3], q->wp[r], sizeof q->wp[r]);
+    }
+}
+
+/* Thread t's gravity and walls at time (its own: the walls' motions and a gravity without a
+ * jolt sequence are functions of time, the world's arithmetic); with a jolt sequence, the
+ * world's fields as the master advanced them (local 0). */
+static void domain_fields(struct dem_world *w, struct dem_domain *d, int local, double time)
+{
+    if (!local) {
+        dem_forces_fields(w, &d->a);
+    } else {
+        double g[3], off[DEM_MAX_WALLS][3], vel[DEM_MAX_WALLS][3];
+        for (size_t i = 0; i < w->cfg.n_walls; i++)
+            dem_motion_eval(&w->cfg.walls[i].motion, time, off[i], vel[i]);
+        dem_gravity_state_eval(&w->grav, time, g); /* no state to advance: read only */
+        dem_forces_fields_at(w, &d->a, g, (const double(*)[3])off, (const double(*)[3])vel);
+    }
+    d->a.cand = d->a.cand_off = NULL;
+    for (size_t wi = 0; wi < DEM_MAX_WALLS; wi++)
+        d->a.cand_m[wi] = 0;
 }
 
 static void box_grow(double box[6], const double b[6])
@@ -522,10 +603,6 @@ static void domain_particles(struct dem_world *w, int t, int64_t stamp, int fuse
                              struct dom_sum *s)
 {
     struct dem_domain *d = &w->dom->d[t];
-    dem_forces_fields(w, &d->a); /* gravity and walls as the master left them */
-    d->a.cand = d->a.cand_off = NULL;
-    for (size_t wi = 0; wi < DEM_MAX_WALLS; wi++)
-        d->a.cand_m[wi] = 0;
     box_empty(s->box);
     for (size_t i0 = 0, b = 0; i0 < d->n_own; i0 += DEM_PART_BLOCK, b++) {
         size_t i1 = i0 + DEM_PART_BLOCK < d->n_own ? i0 + DEM_PART_BLOCK : d->n_own;
@@ -536,76 +613,106 @@ static void domain_particles(struct dem_world *w, int t, int64_t stamp, int fuse
     }
 }
 
-/* Every thread, inside the team's region: steps 1 .. m of the call (the last unfused). A
- * neighbour-list rebuild writes the copies back, lets the world rebuild (its master part and
- * the team's cell scan, neighbor.c) and builds them again. Returns 1 if the steps stopped. */
-static int domain_steps(struct dem_world *w, uint64_t m, uint64_t step0, int t, int nt,
-                        enum dem_status *st, int *stopped)
+/* Thread t's part of a neighbour-list rebuild at the step's start: its copy written back, the
+ * world's list (the master's parts and the team's cell scan, neighbor.c), the slabs cut again
+ * and the copy built again. Returns 1 if the master stopped with *st. */
+static int domain_rebuild(struct dem_world *w, int t, int nt, enum dem_status *st)
+{
+    domain_write_back(w, t);
+    DEM_OMP(omp barrier)
+    DEM_OMP(omp master)
+    *st = dem_pairlist_search_begin(w, nt);
+    DEM_OMP(omp barrier)
+    if (*st)
+        return 1;
+    dem_pairlist_search_slab(w, t);
+    DEM_OMP(omp barrier)
+    DEM_OMP(omp master)
+    {
+        *st = dem_pairlist_search_end(w);
+        if (!*st)
+            *st = dem_forces_prepare(w, w->args, 1);
+        if (!*st)
+            *st = domains_reserve(w, nt);
+        if (!*st)
+            domains_split(w, nt);
+    }
+    DEM_OMP(omp barrier)
+    if (*st)
+        return 1;
+    domain_build(w, t);
+    DEM_OMP(omp barrier) /* every copy's ghosts known */
+    domain_exports(w->dom, t, nt);
+    return 0;
+}
+
+/* The profile's laps (w->prof, team.c) and the balance's busy time of one step. */
+static void domain_lap(struct dem_world *w, int t, int rebuild, const double c[6])
+{
+    w->dom->d[t].busy += (c[2] - c[1]) + (c[4] - c[3]);
+    if (!w->prof || t >= DEM_TEAM_PROF_MAX)
+        return;
+    struct dem_team_prof *pf = &w->prof[t];
+    *(rebuild ? &pf->rebuild : &pf->ghosts) += c[1] - c[0];
+    pf->pairs += c[2] - c[1];
+    pf->wait_pairs += c[3] - c[2];
+    pf->parts += c[4] - c[3];
+    pf->wait_parts += c[5] - c[4];
+    pf->steps += 1;
+}
+
+/* Every thread, inside the team's region: steps 1 .. m of the call (the last unfused), from
+ * the world's time t0. One barrier a step, after the particles (every thread then takes the
+ * same stop and rebuild decisions from the summaries, and the ghosts have moved); a second,
+ * after the pairs, only under a jolt sequence, whose gravity the master draws. A rebuild has
+ * its own (domain_rebuild). The master also keeps the world's clock and fields, which the
+ * others read only then. Returns 1 if the steps stopped. */
+static int domain_steps(struct dem_world *w, uint64_t m, uint64_t step0, double t0, int t,
+                        int nt, enum dem_status *st, int *stopped)
 {
     struct dem_domains *D = w->dom;
+    const int local = w->cfg.gravity.kind == DEM_GRAVITY_CONSTANT ||
+                      w->cfg.gravity.kind == DEM_GRAVITY_SCHEDULE;
+    double time = t0;
     for (uint64_t k = 0; k < m; k++) {
         const int64_t stamp = (int64_t)(step0 + k + 1);
         struct dom_sum *prev = D->sum + (size_t)((stamp - 1) & 1) * (size_t)nt,
                        *cur = D->sum + (size_t)(stamp & 1) * (size_t)nt;
         if (k == 0) {
             domain_drift(w, t, &prev[t]);
+            domain_export(&D->d[t], stamp - 1);
             DEM_OMP(omp barrier)
         }
         const int rebuild = needs_rebuild(w, prev, nt); /* alike in every thread */
-        struct dem_team_prof *pf = w->prof && t < DEM_TEAM_PROF_MAX ? &w->prof[t] : NULL;
-        double c0 = dem_monotonic_seconds();
+        double c[6];
+        c[0] = dem_monotonic_seconds();
+        time += w->cfg.dt; /* the world's clock, the same sum */
         DEM_OMP(omp master)
         {
             w->step++;
             w->time += w->cfg.dt;
             dem_world_advance_fields(w);
         }
-        if (rebuild) {
-            domain_write_back(w, t);
-            DEM_OMP(omp barrier)
-            DEM_OMP(omp master)
-            *st = dem_pairlist_search_begin(w, nt);
-            DEM_OMP(omp barrier)
-            if (*st)
-                return 1;
-            dem_pairlist_search_slab(w, t);
-            DEM_OMP(omp barrier)
-            DEM_OMP(omp master)
-            {
-                *st = dem_pairlist_search_end(w);
-                if (!*st)
-                    *st = dem_forces_prepare(w, w->args, 1);
-                if (!*st)
-                    *st = domains_reserve(w, nt);
-                if (!*st)
-                    domains_split(w, nt);
-            }
-            DEM_OMP(omp barrier)
-            if (*st)
-                return 1;
-            domain_build(w, t);
-        } else {
-            domain_import(D, t);
-        }
+        if (rebuild && domain_rebuild(w, t, nt, st))
+            return 1;
+        if (!rebuild)
+            domain_import(D, t, stamp - 1);
         cur[t] = (struct dom_sum){.max_overlap = 0, .max_wall = -1};
-        double c1 = dem_monotonic_seconds();
+        c[1] = dem_monotonic_seconds();
         domain_pairs(w, t, stamp, &cur[t]);
-        double c2 = dem_monotonic_seconds();
-        DEM_OMP(omp barrier) /* the master's clock and fields; the ghosts read */
-        double c3 = dem_monotonic_seconds();
-        domain_particles(w, t, stamp, k + 1 < m, &cur[t]);
-        double c4 = dem_monotonic_seconds();
-        DEM_OMP(omp barrier) /* every particle moved: the next step's ghosts */
-        D->d[t].busy += (c2 - c1) + (c4 - c3);
-        if (pf) {
-            double c5 = dem_monotonic_seconds();
-            *(rebuild ? &pf->rebuild : &pf->ghosts) += c1 - c0;
-            pf->pairs += c2 - c1;
-            pf->wait_pairs += c3 - c2;
-            pf->parts += c4 - c3;
-            pf->wait_parts += c5 - c4;
-            pf->steps += 1;
+        c[2] = dem_monotonic_seconds();
+        if (!local) {
+            DEM_OMP(omp barrier) /* the master's gravity */
         }
+        domain_fields(w, &D->d[t], local, time);
+        c[3] = dem_monotonic_seconds();
+        domain_particles(w, t, stamp, k + 1 < m, &cur[t]);
+        if (k + 1 < m)
+            domain_export(&D->d[t], stamp);
+        c[4] = dem_monotonic_seconds();
+        DEM_OMP(omp barrier) /* every particle moved */
+        c[5] = dem_monotonic_seconds();
+        domain_lap(w, t, rebuild, c);
         int bad = 0;
         double mo = 0;
         for (int u = 0; u < nt; u++) {
@@ -649,6 +756,7 @@ enum dem_status dem_domains_advance(struct dem_world *w, uint64_t m, int nt, int
     if (st)
         return st;
     const uint64_t step0 = w->step;
+    const double t0 = w->time;
     int team_size = nt;
     DEM_OMP(omp parallel num_threads(nt))
     {
@@ -664,7 +772,9 @@ enum dem_status dem_domains_advance(struct dem_world *w, uint64_t m, int nt, int
         }
         DEM_OMP(omp barrier)
         domain_build(w, t);
-        domain_steps(w, m, step0, t, team, &st, stopped);
+        DEM_OMP(omp barrier)
+        domain_exports(w->dom, t, team);
+        domain_steps(w, m, step0, t0, t, team, &st, stopped);
         if (!st)
             domain_write_back(w, t);
     }

@@ -3,7 +3,8 @@
  *  - a dense, shaken bed (600 spheres of two materials and a 3:1 intruder in a shaking cylinder
  *    on a shaking floor, all friction terms on, ~400 contacts) gives bit-identical positions, velocities and
  *    spins after 600 steps on 1 and on 2 threads (one call, step by step, or in chunks from
- *    inside the caller's own OpenMP region, one world per thread);
+ *    inside the caller's own OpenMP region, one world per thread), and on 3 threads under
+ *    random jolts (whose gravity the team's master draws: core/engine/domain.c);
  *  - the contact kernels compiled for each instruction set this CPU runs (portable SSE2, AVX2,
  *    AVX-512) give bit-identical trajectories, also in a bowl;
  *  - the elastic energy computed on request equals what the kernels' state implies (sanity:
@@ -20,6 +21,8 @@
 #include "dem.h"
 #include "test.h"
 
+static int jolts; /* bed(): random jolts of gravity instead of a constant vector */
+
 static struct dem_world *bed(int n_threads, int bowl)
 {
     struct dem_config cfg;
@@ -32,6 +35,10 @@ static struct dem_world *bed(int n_threads, int bowl)
     cfg.materials[1] = (struct dem_material){.eps_n = 0.8, .eps_t = 0.6, .mu_s = 0.4,
                                              .mu_r = 0.05, .mu_t = 0, .k_n = 1e7};
     cfg.gravity = (struct dem_gravity){.kind = DEM_GRAVITY_CONSTANT, .g = {0, 0, -980}};
+    if (jolts) /* jolts of 2-4 ms with breaks of 1-3 ms: several in the test's 11 ms */
+        cfg.gravity = (struct dem_gravity){.kind = DEM_GRAVITY_JOLT_RANDOM, .g = {0, 0, -980},
+                                           .on_min = 0.002, .on_max = 0.004,
+                                           .break_min = 0.001, .break_max = 0.003, .seed = 5};
     struct dem_motion mo = {.kind = DEM_MOTION_SINE, .amplitude = 0.05, .omega = 93.915,
                             .direction = {0, 0, 1}};
     if (bowl) {
@@ -138,6 +145,14 @@ int main(void)
     dem_world_free(ws[0]);
     dem_world_free(ws[1]);
 #endif
+    jolts = 1;
+    struct dem_world *j1 = run(1, 0, NULL, steps), *j3 = run(3, 0, NULL, steps);
+    CHECK(same_state(j1, j3));
+    CHECK(!same_state(j1, w1)); /* the jolts changed the trajectory */
+    printf("random jolts, 1 vs 3 threads: %s\n", same_state(j1, j3) ? "bit-identical" : "DIFFERENT");
+    dem_world_free(j1);
+    dem_world_free(j3);
+    jolts = 0;
     static const char *isas[] = {"portable", "avx2", "avx512"};
     for (int bowl = 0; bowl < 2; bowl++) {
         struct dem_world *ref = bowl ? run(1, 1, "portable", steps) : NULL;
