@@ -184,7 +184,102 @@ static int add_run(struct point *p, const double speed[2], const double cycle[2]
     return 0;
 }
 
-/* Read one source's rows into the points. 0, or EXIT_USAGE after a message. */
+/* The columns every table needs, and the scene keys a run's point is made of: a column, else
+ * --set, else M14's value (gravity, diameter only). */
+static const char *const need_cols[4] = {"run_id", "rise_cycle_first", "rise_cycle_persist",
+                                         "bed_depth_cm"};
+static const char *const scene_keys[4] = {"shaking.amplitude_ratio", "shaking.omega_ratio",
+                                          "gravity.magnitude", "particles.diameter"};
+
+/* Where one table keeps what read_source needs. */
+struct columns {
+    int need[4];          /* of need_cols */
+    int key[4];           /* of scene_keys, -1 if not a column ... */
+    double fixed[4];      /* ... and then its value */
+    int where[CS_MAX_KV]; /* of the source's --where keys */
+};
+
+/* Find src's columns in the header of path. 0, or EXIT_USAGE after a message. */
+static int find_columns(const struct source *src, const char *path, char **head, size_t nh,
+                        struct columns *c)
+{
+    for (int i = 0; i < 4; i++)
+        if ((c->need[i] = col_of(head, nh, need_cols[i])) < 0) {
+            fprintf(stderr,
+                    "regolith scaling critical-speed: %s:1: no column '%s' (a table of "
+                    "`regolith sweep collect` has it)\n",
+                    path, need_cols[i]);
+            return EXIT_USAGE;
+        }
+    const double m14[4] = {NAN, NAN, 980, 1};
+    for (int i = 0; i < 4; i++) {
+        c->key[i] = col_of(head, nh, scene_keys[i]);
+        c->fixed[i] = m14[i];
+        for (size_t s = 0; s < src->n_set; s++)
+            if (!strcmp(src->set[s].key, scene_keys[i]))
+                c->fixed[i] = src->set[s].value;
+        if (c->key[i] >= 0 && !isnan(c->fixed[i]) && i < 2)
+            for (size_t s = 0; s < src->n_set; s++)
+                if (!strcmp(src->set[s].key, scene_keys[i])) {
+                    fprintf(stderr,
+                            "regolith scaling critical-speed: %s: --set %s: it is a "
+                            "column of the table (use --where to pick rows)\n",
+                            path, scene_keys[i]);
+                    return EXIT_USAGE;
+                }
+        if (c->key[i] < 0 && isnan(c->fixed[i])) {
+            fprintf(stderr,
+                    "regolith scaling critical-speed: %s: no column '%s': give "
+                    "--set %s=VALUE after --from %s\n",
+                    path, scene_keys[i], scene_keys[i], src->dir);
+            return EXIT_USAGE;
+        }
+    }
+    for (size_t i = 0; i < src->n_where; i++)
+        if ((c->where[i] = col_of(head, nh, src->where[i].key)) < 0) {
+            fprintf(stderr, "regolith scaling critical-speed: %s: --where %s: no such column\n",
+                    path, src->where[i].key);
+            return EXIT_USAGE;
+        }
+    return 0;
+}
+
+/* One row (line lineno of path, already split) into its point of bed, unless --where drops it;
+ * counts it in *n_rows. 0, or the exit code after a message. */
+static int take_row(const struct source *src, const struct columns *c, size_t bed,
+                    const char *path, unsigned lineno, char **field, struct point **pts,
+                    size_t *n_pts, size_t *n_rows)
+{
+    int keep = 1;
+    for (size_t i = 0; i < src->n_where; i++)
+        keep &= num(field[c->where[i]]) == src->where[i].value;
+    if (!keep)
+        return 0;
+    double v[4];
+    for (int i = 0; i < 4; i++) {
+        v[i] = c->key[i] >= 0 ? num(field[c->key[i]]) : c->fixed[i];
+        if (!(isfinite(v[i]) && v[i] > 0)) {
+            fprintf(stderr,
+                    "regolith scaling critical-speed: %s:%u: %s = '%s' (a number > 0 needed)\n",
+                    path, lineno, scene_keys[i], c->key[i] >= 0 ? field[c->key[i]] : "?");
+            return EXIT_USAGE;
+        }
+    }
+    double depth = num(field[c->need[3]]), cycle[2], speed[2];
+    for (int k = 0; k < 2; k++) {
+        cycle[k] = num(field[c->need[1 + k]]);
+        speed[k] = scaling_rise_speed_of_cycle(depth, cycle[k], v[1], v[2], v[3]);
+    }
+    struct point *p = point_of(pts, n_pts, bed, v[0], v[1], v[2], v[3]);
+    if (!p || add_run(p, speed, cycle)) {
+        fprintf(stderr, "regolith scaling critical-speed: out of memory\n");
+        return EXIT_RUN_ERROR;
+    }
+    ++*n_rows;
+    return 0;
+}
+
+/* Read one source's rows into the points. 0, or the exit code after a message. */
 static int read_source(const struct source *src, size_t bed, struct point **pts, size_t *n_pts,
                        size_t *n_rows)
 {
@@ -204,113 +299,93 @@ static int read_source(const struct source *src, size_t bed, struct point **pts,
     static char hline[CS_LINE], line[CS_LINE];
     char *head[CS_MAX_COLS], *field[CS_MAX_COLS];
     size_t nh = fgets(hline, sizeof hline, f) ? split(hline, head, CS_MAX_COLS) : 0;
-    static const char *const need[] = {"run_id", "rise_cycle_first", "rise_cycle_persist",
-                                       "bed_depth_cm"};
-    int c_need[4];
-    for (int i = 0; i < 4; i++)
-        if ((c_need[i] = col_of(head, nh, need[i])) < 0) {
-            fprintf(stderr,
-                    "regolith scaling critical-speed: %s:1: no column '%s' (a table of "
-                    "`regolith sweep collect` has it)\n",
-                    path, need[i]);
-            fclose(f);
-            return EXIT_USAGE;
-        }
-    /* the scene keys: a column, else --set, else M14's value (gravity, diameter only) */
-    static const char *const keys[4] = {"shaking.amplitude_ratio", "shaking.omega_ratio",
-                                        "gravity.magnitude", "particles.diameter"};
-    const double m14[4] = {NAN, NAN, 980, 1};
-    int c_key[4];
-    double fixed[4];
-    for (int i = 0; i < 4; i++) {
-        c_key[i] = col_of(head, nh, keys[i]);
-        fixed[i] = m14[i];
-        for (size_t s = 0; s < src->n_set; s++)
-            if (!strcmp(src->set[s].key, keys[i]))
-                fixed[i] = src->set[s].value;
-        if (c_key[i] >= 0 && !isnan(fixed[i]) && i < 2)
-            for (size_t s = 0; s < src->n_set; s++)
-                if (!strcmp(src->set[s].key, keys[i])) {
-                    fprintf(stderr,
-                            "regolith scaling critical-speed: %s: --set %s: it is a "
-                            "column of the table (use --where to pick rows)\n",
-                            path, keys[i]);
-                    fclose(f);
-                    return EXIT_USAGE;
-                }
-        if (c_key[i] < 0 && isnan(fixed[i])) {
-            fprintf(stderr,
-                    "regolith scaling critical-speed: %s: no column '%s': give "
-                    "--set %s=VALUE after --from %s\n",
-                    path, keys[i], keys[i], src->dir);
-            fclose(f);
-            return EXIT_USAGE;
-        }
-    }
-    int c_where[CS_MAX_KV];
-    for (size_t i = 0; i < src->n_where; i++)
-        if ((c_where[i] = col_of(head, nh, src->where[i].key)) < 0) {
-            fprintf(stderr, "regolith scaling critical-speed: %s: --where %s: no such column\n",
-                    path, src->where[i].key);
-            fclose(f);
-            return EXIT_USAGE;
-        }
-    for (unsigned lineno = 2; fgets(line, sizeof line, f); lineno++) {
+    struct columns c;
+    int rc = find_columns(src, path, head, nh, &c);
+    for (unsigned lineno = 2; !rc && fgets(line, sizeof line, f); lineno++) {
         if (line[0] == '\n' || line[0] == '\0')
             continue;
         size_t nf = split(line, field, CS_MAX_COLS);
         if (nf != nh) {
             fprintf(stderr,
-                    "regolith scaling critical-speed: %s:%u: %zu fields, the header has "
-                    "%zu\n",
+                    "regolith scaling critical-speed: %s:%u: %zu fields, the header has %zu\n",
                     path, lineno, nf, nh);
-            fclose(f);
-            return EXIT_USAGE;
+            rc = EXIT_USAGE;
+        } else {
+            rc = take_row(src, &c, bed, path, lineno, field, pts, n_pts, n_rows);
         }
-        int keep = 1;
-        for (size_t i = 0; i < src->n_where; i++)
-            keep &= num(field[c_where[i]]) == src->where[i].value;
-        if (!keep)
-            continue;
-        double v[4];
-        for (int i = 0; i < 4; i++) {
-            v[i] = c_key[i] >= 0 ? num(field[c_key[i]]) : fixed[i];
-            if (!(isfinite(v[i]) && v[i] > 0)) {
-                fprintf(stderr,
-                        "regolith scaling critical-speed: %s:%u: %s = '%s' (a number > 0 "
-                        "needed)\n",
-                        path, lineno, keys[i], c_key[i] >= 0 ? field[c_key[i]] : "?");
-                fclose(f);
-                return EXIT_USAGE;
-            }
-        }
-        double depth = num(field[c_need[3]]), cycle[2], speed[2];
-        for (int k = 0; k < 2; k++) {
-            cycle[k] = num(field[c_need[1 + k]]);
-            speed[k] = scaling_rise_speed_of_cycle(depth, cycle[k], v[1], v[2], v[3]);
-        }
-        struct point *p = point_of(pts, n_pts, bed, v[0], v[1], v[2], v[3]);
-        if (!p || add_run(p, speed, cycle)) {
-            fprintf(stderr, "regolith scaling critical-speed: out of memory\n");
-            fclose(f);
-            return EXIT_RUN_ERROR;
-        }
-        ++*n_rows;
     }
     fclose(f);
-    return 0;
+    return rc;
 }
 
 static const char *const kind_name[2] = {"first crossing", "persistent rise"};
 static const char *const kind_key[2] = {"first", "persist"};
 
-int cmd_scaling_critical_from(int argc, char **argv)
+/* Everything the command reads and works out, from the options to the fits. */
+struct cs_run {
+    struct source src[CS_MAX_DIRS]; /* the --from folders, each with its --bed/--where/--set */
+    size_t n_src;
+    const char *out, *points_csv, *fits_csv;
+    unsigned persist;
+    char beds[CS_MAX_BEDS][64]; /* in order of first appearance */
+    size_t n_beds, src_bed[CS_MAX_DIRS];
+    struct point *pts;
+    size_t n_pts, n_rows;
+    /* point i, kind k: sp[2 i + k] and fitted[k n_pts + i]; arr holds the columns below */
+    struct scaling_speed_point *sp;
+    int *fitted;
+    double *arr, *vosc, *omg, *spd[2], *sig[2];
+    struct scaling_crossing cross[CS_MAX_BEDS][2]; /* valid where have[b][k] */
+    int have[CS_MAX_BEDS][2];
+    size_t n_fit[CS_MAX_BEDS][2];
+    char why[CS_MAX_BEDS][2][320]; /* why bed b has no fit of kind k */
+};
+
+/* parse_args' "go on" (any other value is the exit code) */
+#define CS_GO (-1)
+
+/* A folder's default bed name: its last component, trailing slashes dropped. */
+static void default_bed(const char *dir, char *bed, size_t cap)
 {
-    static struct source src[CS_MAX_DIRS];
-    size_t n_src = 0;
-    const char *out = NULL, *points_csv = NULL, *fits_csv = NULL;
-    unsigned persist = 0;
-    memset(src, 0, sizeof src);
+    const char *base = strrchr(dir, '/');
+    while (base && !base[1] && base > dir) { /* a trailing slash */
+        const char *q = base - 1;
+        while (q > dir && *q != '/')
+            q--;
+        base = q;
+    }
+    snprintf(bed, cap, "%s",
+             base && *base == '/' ? base + 1
+             : base               ? base
+                                  : dir);
+    bed[strcspn(bed, "/")] = '\0';
+}
+
+/* --bed, --where or --set VAL: applies to the last --from. 0, or EXIT_USAGE after a message. */
+static int take_source_option(struct cs_run *r, const char *a, const char *val)
+{
+    if (!r->n_src)
+        return usage("%s '%s' must follow the --from it applies to", a, val);
+    struct source *s = &r->src[r->n_src - 1];
+    if (!strcmp(a, "--bed")) {
+        if (!*val || strlen(val) >= sizeof s->bed)
+            return usage("--bed needs a name of 1 to 63 characters, got '%s'%s", val, "");
+        snprintf(s->bed, sizeof s->bed, "%s", val);
+        return 0;
+    }
+    int w = !strcmp(a, "--where");
+    size_t *n = w ? &s->n_where : &s->n_set;
+    if (*n == CS_MAX_KV)
+        return usage("at most 8 %s per --from (at '%s')", a, val);
+    if (parse_kv(val, (w ? s->where : s->set) + *n))
+        return usage("%s needs KEY=NUMBER, got '%s'", a, val);
+    ++*n;
+    return 0;
+}
+
+/* The command line into r. CS_GO, or the exit code (EXIT_OK after --help). */
+static int parse_args(int argc, char **argv, struct cs_run *r)
+{
     for (int i = 1; i < argc; i++) {
         const char *a = argv[i];
         if (!strcmp(a, "-h") || !strcmp(a, "--help")) {
@@ -321,276 +396,313 @@ int cmd_scaling_critical_from(int argc, char **argv)
         if (!val)
             return usage("%s needs a value%s", a, "");
         i++;
+        int rc = 0;
         if (!strcmp(a, "--from")) {
-            if (n_src == CS_MAX_DIRS)
+            if (r->n_src == CS_MAX_DIRS)
                 return usage("at most 16 --from folders (got more at '%s')%s", val, "");
-            src[n_src].dir = val;
-            const char *base = strrchr(val, '/');
-            while (base && !base[1] && base > val) { /* a trailing slash */
-                const char *q = base - 1;
-                while (q > val && *q != '/')
-                    q--;
-                base = q;
-            }
-            snprintf(src[n_src].bed, sizeof src[n_src].bed, "%s",
-                     base && *base == '/' ? base + 1
-                     : base               ? base
-                                          : val);
-            src[n_src].bed[strcspn(src[n_src].bed, "/")] = '\0';
-            n_src++;
+            r->src[r->n_src].dir = val;
+            default_bed(val, r->src[r->n_src].bed, sizeof r->src[r->n_src].bed);
+            r->n_src++;
         } else if (!strcmp(a, "--bed") || !strcmp(a, "--where") || !strcmp(a, "--set")) {
-            if (!n_src)
-                return usage("%s '%s' must follow the --from it applies to", a, val);
-            struct source *s = &src[n_src - 1];
-            if (!strcmp(a, "--bed")) {
-                if (!*val || strlen(val) >= sizeof s->bed)
-                    return usage("--bed needs a name of 1 to 63 characters, got '%s'%s", val, "");
-                snprintf(s->bed, sizeof s->bed, "%s", val);
-            } else {
-                int w = !strcmp(a, "--where");
-                size_t *n = w ? &s->n_where : &s->n_set;
-                if (*n == CS_MAX_KV)
-                    return usage("at most 8 %s per --from (at '%s')", a, val);
-                if (parse_kv(val, (w ? s->where : s->set) + *n))
-                    return usage("%s needs KEY=NUMBER, got '%s'", a, val);
-                ++*n;
-            }
+            rc = take_source_option(r, a, val);
         } else if (!strcmp(a, "-o") || !strcmp(a, "--output")) {
-            out = val;
+            r->out = val;
         } else if (!strcmp(a, "--points")) {
-            points_csv = val;
+            r->points_csv = val;
         } else if (!strcmp(a, "--fits")) {
-            fits_csv = val;
+            r->fits_csv = val;
         } else if (!strcmp(a, "--persist")) {
             char *end;
             long p = strtol(val, &end, 10);
             if (*end || p < 1 || p > 1000)
                 return usage("--persist needs a whole number in 1..1000, got '%s'%s", val, "");
-            persist = (unsigned)p;
+            r->persist = (unsigned)p;
         } else {
             return usage("unknown option '%s'%s", a, "");
         }
+        if (rc)
+            return rc;
     }
-    if (!n_src)
+    if (!r->n_src)
         return usage("give at least one --from DIR%s%s", "", "");
-    if (!out)
+    if (!r->out)
         return usage("give -o FIG.png%s%s", "", "");
-    /* beds, in order of first appearance */
-    char beds[CS_MAX_BEDS][64];
-    size_t n_beds = 0, src_bed[CS_MAX_DIRS];
-    for (size_t s = 0; s < n_src; s++) {
+    return CS_GO;
+}
+
+/* The beds, in order of first appearance, and each source's. 0, or EXIT_USAGE. */
+static int assign_beds(struct cs_run *r)
+{
+    for (size_t s = 0; s < r->n_src; s++) {
         size_t b = 0;
-        while (b < n_beds && strcmp(beds[b], src[s].bed))
+        while (b < r->n_beds && strcmp(r->beds[b], r->src[s].bed))
             b++;
-        if (b == n_beds) {
-            if (n_beds == CS_MAX_BEDS)
-                return usage("at most 8 beds (at '%s')%s", src[s].bed, "");
-            snprintf(beds[n_beds++], 64, "%s", src[s].bed);
+        if (b == r->n_beds) {
+            if (r->n_beds == CS_MAX_BEDS)
+                return usage("at most 8 beds (at '%s')%s", r->src[s].bed, "");
+            snprintf(r->beds[r->n_beds++], 64, "%s", r->src[s].bed);
         }
-        src_bed[s] = b;
+        r->src_bed[s] = b;
     }
-    struct point *pts = NULL;
-    size_t n_pts = 0, n_rows = 0;
+    return 0;
+}
+
+/* Read every source's rows and make each (bed, Ã, ω̃) a point of both kinds
+ * (scaling_speed_point_compute). 0, or the exit code after a message. */
+static int compute_points(struct cs_run *r)
+{
     int rc = 0;
-    for (size_t s = 0; s < n_src && !rc; s++)
-        rc = read_source(&src[s], src_bed[s], &pts, &n_pts, &n_rows);
-    /* points and fits */
-    struct scaling_speed_point *sp = calloc(n_pts ? 2 * n_pts : 1, sizeof *sp);
-    double *arr = calloc(n_pts ? 7 * n_pts : 1, sizeof *arr);
-    int *fitted = calloc(n_pts ? 2 * n_pts : 1, sizeof *fitted);
-    static struct scaling_crossing cross[CS_MAX_BEDS][2];
-    int have[CS_MAX_BEDS][2] = {{0}};
-    size_t n_fit[CS_MAX_BEDS][2] = {{0}};
-    char why[CS_MAX_BEDS][2][320];
-    if (!rc && (!sp || !arr || !fitted)) {
+    for (size_t s = 0; s < r->n_src && !rc; s++)
+        rc = read_source(&r->src[s], r->src_bed[s], &r->pts, &r->n_pts, &r->n_rows);
+    if (rc)
+        return rc;
+    size_t n = r->n_pts;
+    r->sp = calloc(n ? 2 * n : 1, sizeof *r->sp);
+    r->arr = calloc(n ? 6 * n : 1, sizeof *r->arr);
+    r->fitted = calloc(n ? 2 * n : 1, sizeof *r->fitted);
+    if (!r->sp || !r->arr || !r->fitted) {
         fprintf(stderr, "regolith scaling critical-speed: out of memory\n");
-        rc = EXIT_RUN_ERROR;
+        return EXIT_RUN_ERROR;
     }
-    if (!rc && !n_rows) {
+    if (!r->n_rows) {
         fprintf(stderr, "regolith scaling critical-speed: no rows in the tables (check --where)\n");
-        rc = EXIT_USAGE;
+        return EXIT_USAGE;
     }
-    /* arr: v_osc, omega, speed[2], sigma[2], scratch */
-    double *vosc = arr, *omg = arr + n_pts, *spd[2] = {arr + 2 * n_pts, arr + 3 * n_pts},
-           *sig[2] = {arr + 4 * n_pts, arr + 5 * n_pts};
-    for (size_t i = 0; !rc && i < n_pts; i++) {
-        vosc[i] = pts[i].a * pts[i].w;
-        omg[i] = pts[i].w;
+    r->vosc = r->arr;
+    r->omg = r->arr + n;
+    for (int k = 0; k < 2; k++) {
+        r->spd[k] = r->arr + (2 + k) * n;
+        r->sig[k] = r->arr + (4 + k) * n;
+    }
+    for (size_t i = 0; i < n; i++) {
+        const struct point *p = &r->pts[i];
+        r->vosc[i] = p->a * p->w;
+        r->omg[i] = p->w;
         for (int k = 0; k < 2; k++) {
+            struct scaling_speed_point *q = &r->sp[2 * i + k];
             struct dem_error e = {0};
-            if (scaling_speed_point_compute(pts[i].speed[k], pts[i].cycle[k], pts[i].n,
-                                            &sp[2 * i + k], &e)) {
+            if (scaling_speed_point_compute(p->speed[k], p->cycle[k], p->n, q, &e)) {
                 fprintf(stderr, "regolith scaling critical-speed: bed %s, A~ %g w~ %g: %s\n",
-                        beds[pts[i].bed], pts[i].a, pts[i].w, e.message);
-                rc = EXIT_USAGE;
-                break;
+                        r->beds[p->bed], p->a, p->w, e.message);
+                return EXIT_USAGE;
             }
-            spd[k][i] = sp[2 * i + k].mean;
-            sig[k][i] = sp[2 * i + k].sigma;
-            fitted[k * n_pts + i] = sp[2 * i + k].fitted;
+            r->spd[k][i] = q->mean;
+            r->sig[k][i] = q->sigma;
+            r->fitted[k * n + i] = q->fitted;
         }
     }
-    double *fx = malloc((n_pts ? n_pts : 1) * sizeof *fx),
-           *fy = malloc((n_pts ? n_pts : 1) * sizeof *fy),
-           *fs = malloc((n_pts ? n_pts : 1) * sizeof *fs);
-    if (!rc && (!fx || !fy || !fs))
-        rc = EXIT_RUN_ERROR;
-    if (!rc)
-        printf(
-            "critical speed from %zu runs in %zu folder%s: rise speed = bed_depth_cm / (k 2 pi / "
-            "omega)\n",
-            n_rows, n_src, n_src == 1 ? "" : "s");
-    for (size_t b = 0; !rc && b < n_beds; b++)
-        for (int k = 0; k < 2; k++) {
-            size_t m = 0, n_with = 0;
-            for (size_t i = 0; i < n_pts; i++) {
-                if (pts[i].bed != b)
-                    continue;
-                n_with += sp[2 * i + k].n_rose > 0;
-                if (!fitted[k * n_pts + i])
-                    continue;
-                fx[m] = vosc[i];
-                fy[m] = spd[k][i];
-                fs[m] = sig[k][i];
-                m++;
-            }
-            n_fit[b][k] = m;
-            struct dem_error e = {0};
-            if (m >= 2 && !scaling_fit_critical_speed(fx, fy, fs, m, &cross[b][k], &e)) {
-                have[b][k] = 1;
-                why[b][k][0] = '\0';
-                printf("  %s, %s: v~_c = %.4g +- %.2g (%zu points%s)\n", beds[b], kind_name[k],
-                       cross[b][k].value, cross[b][k].se_scaled, m,
-                       m == 2 ? "; a line through 2 points, se from their sigma only"
-                       : cross[b][k].line.chisq_dof > 1 ? "; se Birge-scaled"
-                                                        : "");
-            } else {
-                if (m >= 2)
-                    snprintf(why[b][k], sizeof why[b][k], "the fit failed: %.250s", e.message);
-                else
-                    snprintf(why[b][k], sizeof why[b][k],
-                             "%zu point%s where every run rose (%zu with any rise); a line "
-                             "needs 2",
-                             m, m == 1 ? "" : "s", n_with);
-                printf("  %s, %s: no v~_c: %s\n", beds[b], kind_name[k], why[b][k]);
-            }
-        }
-    /* the figure */
+    return 0;
+}
+
+/* Bed b's v~_c of kind k (scaling_fit_critical_speed) through its fitted points, or why none;
+ * one line on stdout. fx, fy, fs: scratch of n_pts each. */
+static void fit_bed(struct cs_run *r, size_t b, int k, double *fx, double *fy, double *fs)
+{
+    size_t m = 0, n_with = 0;
+    for (size_t i = 0; i < r->n_pts; i++) {
+        if (r->pts[i].bed != b)
+            continue;
+        n_with += r->sp[2 * i + k].n_rose > 0;
+        if (!r->fitted[k * r->n_pts + i])
+            continue;
+        fx[m] = r->vosc[i];
+        fy[m] = r->spd[k][i];
+        fs[m] = r->sig[k][i];
+        m++;
+    }
+    r->n_fit[b][k] = m;
+    struct scaling_crossing *c = &r->cross[b][k];
+    char *why = r->why[b][k];
+    struct dem_error e = {0};
+    if (m >= 2 && !scaling_fit_critical_speed(fx, fy, fs, m, c, &e)) {
+        r->have[b][k] = 1;
+        why[0] = '\0';
+        printf("  %s, %s: v~_c = %.4g +- %.2g (%zu points%s)\n", r->beds[b], kind_name[k],
+               c->value, c->se_scaled, m,
+               m == 2                 ? "; a line through 2 points, se from their sigma only"
+               : c->line.chisq_dof > 1 ? "; se Birge-scaled"
+                                       : "");
+        return;
+    }
+    if (m >= 2)
+        snprintf(why, sizeof r->why[b][k], "the fit failed: %.250s", e.message);
+    else
+        snprintf(why, sizeof r->why[b][k],
+                 "%zu point%s where every run rose (%zu with any rise); a line needs 2", m,
+                 m == 1 ? "" : "s", n_with);
+    printf("  %s, %s: no v~_c: %s\n", r->beds[b], kind_name[k], why);
+}
+
+/* The summary line and every bed's fits of both kinds. 0, or EXIT_RUN_ERROR. */
+static int fit_beds(struct cs_run *r)
+{
+    size_t cap = r->n_pts ? r->n_pts : 1;
+    double *fx = malloc(cap * sizeof *fx), *fy = malloc(cap * sizeof *fy),
+           *fs = malloc(cap * sizeof *fs);
+    int rc = fx && fy && fs ? 0 : EXIT_RUN_ERROR;
     if (!rc) {
-        struct scaling_plot_bed pb[CS_MAX_BEDS];
-        double *bx = malloc((n_pts ? n_pts : 1) * 7 * sizeof *bx);
-        int *bf = malloc((n_pts ? n_pts : 1) * 2 * sizeof *bf);
-        /* lay each bed's points out contiguously: columns of n_pts each */
-        size_t at = 0;
-        for (size_t b = 0; bx && bf && b < n_beds; b++) {
-            pb[b].label = beds[b];
-            pb[b].n = 0;
-            pb[b].v_osc = bx + at;
-            pb[b].omega_t = bx + n_pts + at;
-            pb[b].speed[0] = bx + 2 * n_pts + at;
-            pb[b].speed[1] = bx + 3 * n_pts + at;
-            pb[b].sigma[0] = bx + 4 * n_pts + at;
-            pb[b].sigma[1] = bx + 5 * n_pts + at;
-            pb[b].fitted[0] = bf + at;
-            pb[b].fitted[1] = bf + n_pts + at;
-            for (size_t i = 0; i < n_pts; i++) {
-                if (pts[i].bed != b)
-                    continue;
-                bx[at] = vosc[i];
-                bx[n_pts + at] = omg[i];
-                for (int k = 0; k < 2; k++) {
-                    bx[(2 + k) * n_pts + at] = spd[k][i];
-                    bx[(4 + k) * n_pts + at] = sig[k][i];
-                    bf[k * n_pts + at] = fitted[k * n_pts + i];
-                }
-                at++;
-                pb[b].n++;
-            }
+        printf("critical speed from %zu runs in %zu folder%s: rise speed = bed_depth_cm / (k 2 "
+               "pi / omega)\n",
+               r->n_rows, r->n_src, r->n_src == 1 ? "" : "s");
+        for (size_t b = 0; b < r->n_beds; b++)
             for (int k = 0; k < 2; k++)
-                pb[b].crossing[k] = have[b][k] ? &cross[b][k] : NULL;
-        }
-        struct dem_error e = {0};
-        if (!bx || !bf) {
-            fprintf(stderr, "regolith scaling critical-speed: out of memory\n");
-            rc = EXIT_RUN_ERROR;
-        } else if (scaling_plot_critical_speed(out, 0, 0, pb, n_beds, persist, &e)) {
-            fprintf(stderr, "regolith scaling critical-speed: %s\n", e.message);
-            rc = EXIT_RUN_ERROR;
-        } else {
-            printf("figure: %s\n", out);
-        }
-        free(bx);
-        free(bf);
+                fit_bed(r, b, k, fx, fy, fs);
     }
-    if (!rc && points_csv) {
-        FILE *f = fopen(points_csv, "w");
-        if (!f) {
-            fprintf(stderr, "regolith scaling critical-speed: %s: cannot write: %s\n", points_csv,
-                    strerror(errno));
-            rc = EXIT_RUN_ERROR;
-        } else {
-            fputs("bed,amplitude_ratio,omega_ratio,v_osc,gamma,gamma_godoy,zeta_godoy,runs", f);
-            for (int k = 0; k < 2; k++)
-                fprintf(f, ",%s_rose,%s_speed_cm_s,%s_se_cm_s,%s_sigma_cm_s,%s_fitted", kind_key[k],
-                        kind_key[k], kind_key[k], kind_key[k], kind_key[k]);
-            fputc('\n', f);
-            for (size_t i = 0; i < n_pts; i++) {
-                struct scaling_groups g;
-                const struct point *p = &pts[i];
-                if (scaling_groups_compute(p->a * p->d_s, p->w * sqrt(p->a_g / p->d_s), p->a_g,
-                                           p->d_s, &g, NULL))
-                    g.gamma_t = g.gamma_godoy = g.zeta_godoy = NAN;
-                fprintf(f, "%s,%.17g,%.17g,%.17g,%.17g,%.17g,%.17g,%zu", beds[p->bed], p->a, p->w,
-                        vosc[i], g.gamma_t, g.gamma_godoy, g.zeta_godoy, p->n);
-                for (int k = 0; k < 2; k++) {
-                    const struct scaling_speed_point *q = &sp[2 * i + k];
-                    fprintf(f, ",%zu,%.17g,%.17g,%.17g,%d", q->n_rose, q->mean, q->se, q->sigma,
-                            q->fitted);
-                }
-                fputc('\n', f);
-            }
-            if (fclose(f)) {
-                fprintf(stderr, "regolith scaling critical-speed: %s: write failed\n", points_csv);
-                rc = EXIT_RUN_ERROR;
-            }
-        }
-    }
-    if (!rc && fits_csv) {
-        FILE *f = fopen(fits_csv, "w");
-        if (!f) {
-            fprintf(stderr, "regolith scaling critical-speed: %s: cannot write: %s\n", fits_csv,
-                    strerror(errno));
-            rc = EXIT_RUN_ERROR;
-        } else {
-            fputs("bed,kind,points,v_c,se,se_scaled,c0,c1,chisq_dof,weak_slope,why\n", f);
-            for (size_t b = 0; b < n_beds; b++)
-                for (int k = 0; k < 2; k++) {
-                    const struct scaling_crossing *c = &cross[b][k];
-                    if (have[b][k])
-                        fprintf(f, "%s,%s,%zu,%.17g,%.17g,%.17g,%.17g,%.17g,%.17g,%d,\n", beds[b],
-                                kind_key[k], c->line.n, c->value, c->se, c->se_scaled, c->line.c0,
-                                c->line.c1, c->line.chisq_dof, c->weak_slope);
-                    else
-                        fprintf(f, "%s,%s,%zu,nan,nan,nan,nan,nan,nan,0,\"%s\"\n", beds[b],
-                                kind_key[k], n_fit[b][k], why[b][k]);
-                }
-            if (fclose(f)) {
-                fprintf(stderr, "regolith scaling critical-speed: %s: write failed\n", fits_csv);
-                rc = EXIT_RUN_ERROR;
-            }
-        }
-    }
-    for (size_t i = 0; i < n_pts; i++)
-        for (int k = 0; k < 2; k++) {
-            free(pts[i].speed[k]);
-            free(pts[i].cycle[k]);
-        }
-    free(pts);
-    free(sp);
-    free(arr);
-    free(fitted);
     free(fx);
     free(fy);
     free(fs);
+    return rc;
+}
+
+/* Each bed's points copied contiguously into bx (6 columns of n_pts) and bf (2 of n_pts), and
+ * pb[b] pointed at them. */
+static void lay_out_beds(const struct cs_run *r, struct scaling_plot_bed *pb, double *bx, int *bf)
+{
+    size_t n = r->n_pts, at = 0;
+    for (size_t b = 0; b < r->n_beds; b++) {
+        pb[b].label = r->beds[b];
+        pb[b].n = 0;
+        pb[b].v_osc = bx + at;
+        pb[b].omega_t = bx + n + at;
+        for (int k = 0; k < 2; k++) {
+            pb[b].speed[k] = bx + (2 + k) * n + at;
+            pb[b].sigma[k] = bx + (4 + k) * n + at;
+            pb[b].fitted[k] = bf + k * n + at;
+        }
+        for (size_t i = 0; i < n; i++) {
+            if (r->pts[i].bed != b)
+                continue;
+            bx[at] = r->vosc[i];
+            bx[n + at] = r->omg[i];
+            for (int k = 0; k < 2; k++) {
+                bx[(2 + k) * n + at] = r->spd[k][i];
+                bx[(4 + k) * n + at] = r->sig[k][i];
+                bf[k * n + at] = r->fitted[k * n + i];
+            }
+            at++;
+            pb[b].n++;
+        }
+        for (int k = 0; k < 2; k++)
+            pb[b].crossing[k] = r->have[b][k] ? &r->cross[b][k] : NULL;
+    }
+}
+
+/* The figure (scaling_plot_critical_speed) at r->out. 0, or EXIT_RUN_ERROR after a message. */
+static int draw_figure(const struct cs_run *r)
+{
+    size_t cap = r->n_pts ? r->n_pts : 1;
+    struct scaling_plot_bed pb[CS_MAX_BEDS];
+    double *bx = malloc(cap * 6 * sizeof *bx);
+    int *bf = malloc(cap * 2 * sizeof *bf);
+    struct dem_error e = {0};
+    int rc = EXIT_RUN_ERROR;
+    if (!bx || !bf) {
+        fprintf(stderr, "regolith scaling critical-speed: out of memory\n");
+    } else {
+        lay_out_beds(r, pb, bx, bf);
+        if (scaling_plot_critical_speed(r->out, 0, 0, pb, r->n_beds, r->persist, &e)) {
+            fprintf(stderr, "regolith scaling critical-speed: %s\n", e.message);
+        } else {
+            printf("figure: %s\n", r->out);
+            rc = 0;
+        }
+    }
+    free(bx);
+    free(bf);
+    return rc;
+}
+
+/* --points: one row per point, its groups (scaling_groups_compute) and both kinds' speeds. */
+static void write_points(FILE *f, const struct cs_run *r)
+{
+    fputs("bed,amplitude_ratio,omega_ratio,v_osc,gamma,gamma_godoy,zeta_godoy,runs", f);
+    for (int k = 0; k < 2; k++)
+        fprintf(f, ",%s_rose,%s_speed_cm_s,%s_se_cm_s,%s_sigma_cm_s,%s_fitted", kind_key[k],
+                kind_key[k], kind_key[k], kind_key[k], kind_key[k]);
+    fputc('\n', f);
+    for (size_t i = 0; i < r->n_pts; i++) {
+        struct scaling_groups g;
+        const struct point *p = &r->pts[i];
+        if (scaling_groups_compute(p->a * p->d_s, p->w * sqrt(p->a_g / p->d_s), p->a_g, p->d_s,
+                                   &g, NULL))
+            g.gamma_t = g.gamma_godoy = g.zeta_godoy = NAN;
+        fprintf(f, "%s,%.17g,%.17g,%.17g,%.17g,%.17g,%.17g,%zu", r->beds[p->bed], p->a, p->w,
+                r->vosc[i], g.gamma_t, g.gamma_godoy, g.zeta_godoy, p->n);
+        for (int k = 0; k < 2; k++) {
+            const struct scaling_speed_point *q = &r->sp[2 * i + k];
+            fprintf(f, ",%zu,%.17g,%.17g,%.17g,%d", q->n_rose, q->mean, q->se, q->sigma,
+                    q->fitted);
+        }
+        fputc('\n', f);
+    }
+}
+
+/* --fits: one row per bed and kind, the fit or why there is none. */
+static void write_fits(FILE *f, const struct cs_run *r)
+{
+    fputs("bed,kind,points,v_c,se,se_scaled,c0,c1,chisq_dof,weak_slope,why\n", f);
+    for (size_t b = 0; b < r->n_beds; b++)
+        for (int k = 0; k < 2; k++) {
+            const struct scaling_crossing *c = &r->cross[b][k];
+            if (r->have[b][k])
+                fprintf(f, "%s,%s,%zu,%.17g,%.17g,%.17g,%.17g,%.17g,%.17g,%d,\n", r->beds[b],
+                        kind_key[k], c->line.n, c->value, c->se, c->se_scaled, c->line.c0,
+                        c->line.c1, c->line.chisq_dof, c->weak_slope);
+            else
+                fprintf(f, "%s,%s,%zu,nan,nan,nan,nan,nan,nan,0,\"%s\"\n", r->beds[b],
+                        kind_key[k], r->n_fit[b][k], r->why[b][k]);
+        }
+}
+
+/* One table written by body at path. 0, or EXIT_RUN_ERROR after a message. */
+static int write_table(const char *path, void (*body)(FILE *, const struct cs_run *),
+                       const struct cs_run *r)
+{
+    FILE *f = fopen(path, "w");
+    if (!f) {
+        fprintf(stderr, "regolith scaling critical-speed: %s: cannot write: %s\n", path,
+                strerror(errno));
+        return EXIT_RUN_ERROR;
+    }
+    body(f, r);
+    if (fclose(f)) {
+        fprintf(stderr, "regolith scaling critical-speed: %s: write failed\n", path);
+        return EXIT_RUN_ERROR;
+    }
+    return 0;
+}
+
+static void cs_run_free(struct cs_run *r)
+{
+    for (size_t i = 0; i < r->n_pts; i++)
+        for (int k = 0; k < 2; k++) {
+            free(r->pts[i].speed[k]);
+            free(r->pts[i].cycle[k]);
+        }
+    free(r->pts);
+    free(r->sp);
+    free(r->arr);
+    free(r->fitted);
+}
+
+int cmd_scaling_critical_from(int argc, char **argv)
+{
+    static struct cs_run r; /* large (the sources' keys, the beds' fits): not on the stack */
+    memset(&r, 0, sizeof r);
+    int rc = parse_args(argc, argv, &r);
+    if (rc != CS_GO)
+        return rc;
+    rc = assign_beds(&r);
+    if (!rc)
+        rc = compute_points(&r);
+    if (!rc)
+        rc = fit_beds(&r);
+    if (!rc)
+        rc = draw_figure(&r);
+    if (!rc && r.points_csv)
+        rc = write_table(r.points_csv, write_points, &r);
+    if (!rc && r.fits_csv)
+        rc = write_table(r.fits_csv, write_fits, &r);
+    cs_run_free(&r);
     return rc;
 }
