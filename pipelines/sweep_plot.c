@@ -1037,10 +1037,28 @@ static int parse_size(const char *opt, const char *v, int *out)
     return 0;
 }
 
-int sweep_cmd_plot(int argc, char **argv)
+/* What the command line asks for. */
+struct plot_args {
+    const char *dir, *out;    /* the sweep folder; the figure (default DIR/plot.png) */
+    const char *xo, *yo, *zo; /* --x, --y, --z as given, or NULL */
+    int width, height;        /* [pixels] */
+};
+
+/* What the figure draws, picked from the options and the sweep. */
+struct plot_pick {
+    int ax, ay; /* the horizontal axis; the map's vertical or the series axis (-1: none) */
+    int xcol;   /* --x COLUMN: per-point means of it (else -1) */
+    int ycol;   /* the column drawn (-1 until picked) */
+    int map;    /* a map rather than a line plot */
+};
+
+/* plot_parse_args' "go on" (any other value is the exit code) */
+#define PLOT_GO (-1)
+
+/* The command line into a. PLOT_GO, or the exit code (EXIT_OK after --help). */
+static int plot_parse_args(int argc, char **argv, struct plot_args *a)
 {
-    const char *out = NULL, *xo = NULL, *yo = NULL, *zo = NULL, *val;
-    int width = 1000, height = 750;
+    const char *val;
     struct cli_parser cp;
     cli_begin(&cp, "sweep plot", argc, argv);
     for (int id; (id = cli_next(&cp, &val)) != CLI_END;) {
@@ -1048,16 +1066,16 @@ int sweep_cmd_plot(int argc, char **argv)
         case 'h':
             plot_help(stdout);
             return EXIT_OK;
-        case 'o': out = val; break;
-        case OPT_PLOT_X: xo = val; break;
-        case OPT_PLOT_Y: yo = val; break;
-        case OPT_PLOT_Z: zo = val; break;
+        case 'o': a->out = val; break;
+        case OPT_PLOT_X: a->xo = val; break;
+        case OPT_PLOT_Y: a->yo = val; break;
+        case OPT_PLOT_Z: a->zo = val; break;
         case OPT_PLOT_WIDTH:
-            if (parse_size("--width", val, &width))
+            if (parse_size("--width", val, &a->width))
                 return EXIT_USAGE;
             break;
         case OPT_PLOT_HEIGHT:
-            if (parse_size("--height", val, &height))
+            if (parse_size("--height", val, &a->height))
                 return EXIT_USAGE;
             break;
         default:
@@ -1067,218 +1085,308 @@ int sweep_cmd_plot(int argc, char **argv)
     if (optind != argc - 1)
         return plot_usage("give one sweep folder%s%s", optind < argc ? ", got more: " : "",
                           optind < argc ? argv[argc - 1] : "");
-    const char *dir = argv[optind];
+    a->dir = argv[optind];
     static char out_buf[SP_PATH + 16];
-    if (!out) {
-        snprintf(out_buf, sizeof out_buf, "%s/plot.png", dir);
-        out = out_buf;
+    if (!a->out) {
+        snprintf(out_buf, sizeof out_buf, "%s/plot.png", a->dir);
+        a->out = out_buf;
     }
+    return PLOT_GO;
+}
+
+/* -o names a .png file and, if it exists, a PNG file: never replace a table or a run file given
+ * by mistake. 0, or EXIT_USAGE after a message. */
+static int check_output(const char *out)
+{
     size_t ol = strlen(out);
     if (ol < 5 || strcmp(out + ol - 4, ".png"))
         return plot_usage("-o %s: the figure is a PNG file (FILE.png)", out);
     FILE *of = fopen(out, "rb");
-    if (of) { /* replace only a PNG file: never a table or a run file given by mistake */
+    if (of) {
         unsigned char sig[8] = {0};
         size_t got = fread(sig, 1, 8, of);
         fclose(of);
         if (got && (got < 8 || memcmp(sig, "\x89PNG\r\n\x1a\n", 8)))
             return plot_usage("-o %s exists and is not a PNG file; not replacing it", out);
     }
-    static struct sw_manifest m;
+    return 0;
+}
+
+/* The sweep in dir: its manifest, its table (rows matched to runs, idx), and the first run's
+ * scene (the units of the axis keys and the stop rule; *have_scene 0 if it does not load). 0, or
+ * the exit code after a message, with nothing left to free. */
+static int plot_load(const char *dir, struct sw_manifest *m, struct pt_table *t,
+                     struct dem_scene *scene, int *have_scene, int *on_surface)
+{
     struct dem_error err = {0};
-    int rc = sw_manifest_read(dir, &m, &err);
-    if (rc) {
+    if (sw_manifest_read(dir, m, &err)) {
         fprintf(stderr, "regolith sweep plot: %s\n", dem_error_message(&err));
         return EXIT_USAGE;
     }
-    static struct pt_table t;
-    static struct pt_axis xa, ya;
-    static struct pt_figure F;
-    memset(&F, 0, sizeof F);
-    int ret = EXIT_USAGE;
-    if (pt_table_read(&m, &t, &err)) {
+    if (pt_table_read(m, t, &err)) {
         fprintf(stderr, "regolith sweep plot: %s\n", dem_error_message(&err));
-        sw_manifest_free(&m);
+        sw_manifest_free(m);
         return EXIT_USAGE;
     }
-    if (index_runs(&m)) {
+    if (index_runs(m)) {
         fprintf(stderr, "regolith sweep plot: out of memory\n");
-        pt_table_free(&t);
-        sw_manifest_free(&m);
+        pt_table_free(t);
+        sw_manifest_free(m);
         return EXIT_RUN_ERROR;
     }
-    /* the first run's scene: units of the axis keys and the stop rule */
-    static struct dem_scene scene;
-    int have_scene = 0, on_surface = 1;
-    {
-        struct sw_paths ps;
-        sw_paths(dir, m.runs[0].id, 0, &ps);
-        if (dem_scene_load(&scene, ps.scene, NULL) == DEM_OK) {
-            have_scene = 1;
-            on_surface = scene.stop.on_surface;
-        }
+    struct sw_paths ps;
+    sw_paths(dir, m->runs[0].id, 0, &ps);
+    *have_scene = 0;
+    *on_surface = 1;
+    if (dem_scene_load(scene, ps.scene, NULL) == DEM_OK) {
+        *have_scene = 1;
+        *on_surface = scene->stop.on_surface;
     }
+    return 0;
+}
+
+/* A numeric column usable as --x, --y or --z: not a scene key (a name with a dot). */
+static int value_column(const struct pt_table *t, const char *name)
+{
+    int c = pt_column(t, name);
+    return c >= 0 && t->numeric[c] && !strchr(name, '.') ? c : -1;
+}
+
+/* --x: an axis (p->ax) or else a numeric column (p->xcol). 0, or EXIT_USAGE after a message. */
+static int pick_x(const struct sw_manifest *m, const struct pt_table *t,
+                  const struct plot_args *a, struct plot_pick *p)
+{
+    if (!a->xo || (p->ax = axis_find(m, a->xo)) >= 0)
+        return 0;
     char names[PIPELINE_MSG];
-    int ax = -1, ay = -1;
-    int xcol = -1;
-    if (xo && (ax = axis_find(&m, xo)) < 0) {
-        xcol = pt_column(&t, xo);
-        if (xcol < 0 || !t.numeric[xcol] || strchr(xo, '.')) {
-            list_axes(&m, names, sizeof names);
-            size_t u = strlen(names);
-            snprintf(names + u, sizeof names - u, "; or a numeric column of summary.csv: ");
-            u = strlen(names);
-            list_columns(&t, names + u, sizeof names - u);
-            ret = plot_usage("--x %s: not an axis of this sweep (axes: %s)", xo, names);
-            goto out;
-        }
-        if (zo) {
-            ret = plot_usage("--x %s is a column: each point at its mean, no map (drop --z %s)", xo,
-                             zo);
-            goto out;
-        }
+    if ((p->xcol = value_column(t, a->xo)) < 0) {
+        list_axes(m, names, sizeof names);
+        size_t u = strlen(names);
+        snprintf(names + u, sizeof names - u, "; or a numeric column of summary.csv: ");
+        u = strlen(names);
+        list_columns(t, names + u, sizeof names - u);
+        return plot_usage("--x %s: not an axis of this sweep (axes: %s)", a->xo, names);
     }
-    int ycol = -1;
-    if (yo) {
-        ycol = pt_column(&t, yo);
-        if (ycol < 0 || !t.numeric[ycol] || strchr(yo, '.'))
-            ycol = -1;
-        if (ycol < 0 && xcol >= 0) {
-            list_columns(&t, names, sizeof names);
-            ret = plot_usage("--y %s: with --x %s (a column), --y is a numeric column "
-                             "(columns: %s)",
-                             yo, xo, names);
-            goto out;
-        }
-        if (ycol < 0 && (ay = axis_find(&m, yo)) < 0) {
-            list_columns(&t, names, sizeof names);
-            size_t u = strlen(names);
-            snprintf(names + u, sizeof names - u, "; or for a map's vertical axis: ");
-            u = strlen(names);
-            list_axes(&m, names + u, sizeof names - u);
-            ret = plot_usage("--y %s: not a numeric column of summary.csv nor an axis (columns: "
-                             "%s)",
-                             yo, names);
-            goto out;
-        }
+    if (a->zo)
+        return plot_usage("--x %s is a column: each point at its mean, no map (drop --z %s)",
+                          a->xo, a->zo);
+    return 0;
+}
+
+/* --y: a numeric column (p->ycol) or else the map's vertical axis (p->ay). 0, or EXIT_USAGE. */
+static int pick_y(const struct sw_manifest *m, const struct pt_table *t,
+                  const struct plot_args *a, struct plot_pick *p)
+{
+    if (!a->yo)
+        return 0;
+    char names[PIPELINE_MSG];
+    p->ycol = value_column(t, a->yo);
+    if (p->ycol < 0 && p->xcol >= 0) {
+        list_columns(t, names, sizeof names);
+        return plot_usage("--y %s: with --x %s (a column), --y is a numeric column "
+                          "(columns: %s)",
+                          a->yo, a->xo, names);
     }
-    if (zo) {
-        int zc = pt_column(&t, zo);
-        if (zc < 0 || !t.numeric[zc] || strchr(zo, '.')) {
-            list_columns(&t, names, sizeof names);
-            ret = plot_usage("--z %s: not a numeric column of summary.csv (columns: %s)", zo,
-                             names);
-            goto out;
-        }
-        if (ycol >= 0) {
-            ret = plot_usage("--y %s is a column and --z %s another: a map's --y is an axis", yo,
-                             zo);
-            goto out;
-        }
-        ycol = zc;
+    if (p->ycol < 0 && (p->ay = axis_find(m, a->yo)) < 0) {
+        list_columns(t, names, sizeof names);
+        size_t u = strlen(names);
+        snprintf(names + u, sizeof names - u, "; or for a map's vertical axis: ");
+        u = strlen(names);
+        list_axes(m, names + u, sizeof names - u);
+        return plot_usage("--y %s: not a numeric column of summary.csv nor an axis (columns: "
+                          "%s)",
+                          a->yo, names);
     }
-    /* the horizontal axis: the first that tells most points apart (in a zip plan a tied axis
-     * may repeat a value, as gravity.kind = vector, body, body does) */
-    if (ax < 0) {
+    return 0;
+}
+
+/* --z: the map's column (p->ycol; --y is then an axis). 0, or EXIT_USAGE after a message. */
+static int pick_z(const struct pt_table *t, const struct plot_args *a, struct plot_pick *p)
+{
+    if (!a->zo)
+        return 0;
+    int zc = value_column(t, a->zo);
+    if (zc < 0) {
+        char names[PIPELINE_MSG];
+        list_columns(t, names, sizeof names);
+        return plot_usage("--z %s: not a numeric column of summary.csv (columns: %s)", a->zo,
+                          names);
+    }
+    if (p->ycol >= 0)
+        return plot_usage("--y %s is a column and --z %s another: a map's --y is an axis", a->yo,
+                          a->zo);
+    p->ycol = zc;
+    return 0;
+}
+
+/* The horizontal axis (unless --x named one), the second independent axis (for a map or for
+ * series), and whether it is a map. 0, or EXIT_USAGE after a message. */
+static int pick_axes(const struct sw_manifest *m, const struct plot_args *a, struct plot_pick *p)
+{
+    /* the first that tells most points apart (in a zip plan a tied axis may repeat a value, as
+     * gravity.kind = vector, body, body does) */
+    if (p->ax < 0) {
         size_t best = 1;
-        for (size_t a = 0; a < m.n_axes; a++) {
-            size_t n = axis_distinct(&m, a);
+        for (size_t k = 0; k < m->n_axes; k++) {
+            size_t n = axis_distinct(m, k);
             if (n > best)
-                best = n, ax = (int)a;
+                best = n, p->ax = (int)k;
         }
     }
-    if (ax < 0)
-        ax = 0;
-    if (ay == ax) {
-        ret = plot_usage("--x %s and --y %s are the same axis", xo ? xo : "", yo);
-        goto out;
+    if (p->ax < 0)
+        p->ax = 0;
+    if (p->ay == p->ax)
+        return plot_usage("--x %s and --y %s are the same axis", a->xo ? a->xo : "", a->yo);
+    if (p->ay >= 0 && !axes_independent(m, (size_t)p->ax, (size_t)p->ay))
+        return plot_usage("--y %s does not vary independently of %s (a zip plan's tied axes, or "
+                          "one value): no map",
+                          a->yo, m->axis_name[p->ax]);
+    if (p->ay < 0 && p->xcol < 0)
+        for (size_t k = 0; k < m->n_axes && p->ay < 0; k++)
+            if ((int)k != p->ax && axes_independent(m, (size_t)p->ax, k))
+                p->ay = (int)k;
+    if (a->zo && p->ay < 0)
+        return plot_usage("--z %s: a map needs two axes that vary independently; this sweep has "
+                          "one",
+                          a->zo);
+    p->map = p->xcol < 0 && p->ay >= 0 && (a->zo || !a->yo || p->ycol < 0);
+    return 0;
+}
+
+/* Without --y or --z: the rise cycle, or the final intruder height when the plan stops by
+ * cycles. 0, or EXIT_USAGE after a message. */
+static int pick_default_column(const struct pt_table *t, const char *dir, int on_surface,
+                               struct plot_pick *p)
+{
+    if (p->ycol >= 0)
+        return 0;
+    const char *def = on_surface ? "rise_cycle" : "final_intruder_z_cm";
+    p->ycol = pt_column(t, def);
+    if (p->ycol < 0) {
+        fprintf(stderr, "regolith sweep plot: %s/summary.csv has no %s column\n", dir, def);
+        return EXIT_USAGE;
     }
-    /* the second independent axis, for a map or for series */
-    if (ay >= 0 && !axes_independent(&m, (size_t)ax, (size_t)ay)) {
-        ret = plot_usage("--y %s does not vary independently of %s (a zip plan's tied axes, or "
-                         "one value): no map",
-                         yo, m.axis_name[ax]);
-        goto out;
-    }
-    if (ay < 0 && xcol < 0)
-        for (size_t a = 0; a < m.n_axes && ay < 0; a++)
-            if ((int)a != ax && axes_independent(&m, (size_t)ax, a))
-                ay = (int)a;
-    if (zo && ay < 0) {
-        ret = plot_usage("--z %s: a map needs two axes that vary independently; this sweep has "
-                         "one",
-                         zo);
-        goto out;
-    }
-    F.map = xcol < 0 && ay >= 0 && (zo || !yo || ycol < 0);
-    F.xcol = xcol;
-    if (ycol < 0) {
-        const char *def = on_surface ? "rise_cycle" : "final_intruder_z_cm";
-        ycol = pt_column(&t, def);
-        if (ycol < 0) {
-            fprintf(stderr, "regolith sweep plot: %s/summary.csv has no %s column\n", dir, def);
-            ret = EXIT_USAGE;
-            goto out;
-        }
-    }
-    axis_fill(&m, (size_t)ax, have_scene ? &scene : NULL, &xa);
-    if (ay >= 0)
-        axis_fill(&m, (size_t)ay, have_scene ? &scene : NULL, &ya);
-    F.m = &m;
-    F.t = &t;
-    F.col = ycol;
-    F.c_cycles = pt_column(&t, "cycles_run");
-    F.c_surf = pt_column(&t, "surfaced");
-    F.censor = censored_column(t.names[ycol]) && F.c_cycles >= 0;
-    F.xa = &xa;
-    F.ya = ay >= 0 ? &ya : NULL;
-    F.width = width;
-    F.height = height;
-    column_label(t.names[ycol], F.col_label, sizeof F.col_label);
-    snprintf(F.title, sizeof F.title, "%s: %.*s", m.name,
-             (int)strcspn(F.col_label, "["), F.col_label);
-    const char *tv = t.version[0] ? t.version : "?", *tr = t.revision[0] ? t.revision : "?";
+    return 0;
+}
+
+/* The figure's title, its footer (runs, points, seeds; the table's regolith and, when it is
+ * not this one, the figure's) and the note of the axes pooled over. */
+static void figure_texts(struct pt_figure *F, const struct plot_pick *p)
+{
+    const struct sw_manifest *m = F->m;
+    const struct pt_table *t = F->t;
+    column_label(t->names[p->ycol], F->col_label, sizeof F->col_label);
+    /* %.63s: the name is a char[64], said so for gcc's truncation check */
+    snprintf(F->title, sizeof F->title, "%.63s: %.*s", m->name,
+             (int)strcspn(F->col_label, "["), F->col_label);
+    const char *tv = t->version[0] ? t->version : "?", *tr = t->revision[0] ? t->revision : "?";
     if (!strcmp(tv, REGOLITH_VERSION) && !strcmp(tr, dem_git_revision()))
-        snprintf(F.footer, sizeof F.footer, "%zu runs, %zu points, %zu seed%s · regolith %s, "
-                 "git %s", m.n_runs, m.n_points, m.n_seeds, m.n_seeds == 1 ? "" : "s", tv, tr);
+        snprintf(F->footer, sizeof F->footer, "%zu runs, %zu points, %zu seed%s · regolith %s, "
+                 "git %s", m->n_runs, m->n_points, m->n_seeds, m->n_seeds == 1 ? "" : "s", tv,
+                 tr);
     else
-        snprintf(F.footer, sizeof F.footer, "%zu runs, %zu points, %zu seed%s · table: regolith "
-                 "%s, git %s · figure: regolith %s, git %s", m.n_runs, m.n_points, m.n_seeds,
-                 m.n_seeds == 1 ? "" : "s", tv, tr, REGOLITH_VERSION, dem_git_revision());
+        snprintf(F->footer, sizeof F->footer, "%zu runs, %zu points, %zu seed%s · table: "
+                 "regolith %s, git %s · figure: regolith %s, git %s", m->n_runs, m->n_points,
+                 m->n_seeds, m->n_seeds == 1 ? "" : "s", tv, tr, REGOLITH_VERSION,
+                 dem_git_revision());
     size_t others = 0;
-    for (size_t a = 0; a < m.n_axes; a++)
-        if ((int)a != ax && (int)a != ay && axes_independent(&m, (size_t)ax, a))
+    for (size_t a = 0; a < m->n_axes; a++)
+        if ((int)a != p->ax && (int)a != p->ay && axes_independent(m, (size_t)p->ax, a))
             others++;
     if (others)
-        snprintf(F.note, sizeof F.note, "pooled over %zu more axis value set%s", others,
+        snprintf(F->note, sizeof F->note, "pooled over %zu more axis value set%s", others,
                  others == 1 ? "" : "s");
-    if (draw_figure(out, &F, &err)) {
-        fprintf(stderr, "regolith sweep plot: %s\n", dem_error_message(&err));
-        remove(out);
-        ret = EXIT_RUN_ERROR;
-        goto out;
+}
+
+/* F for the picks: the column, its censoring (a cycle column with cycles_run), the axes. */
+static void fill_figure(struct pt_figure *F, const struct sw_manifest *m, const struct pt_table *t,
+                        const struct dem_scene *scene, const struct plot_args *a,
+                        const struct plot_pick *p, struct pt_axis *xa, struct pt_axis *ya)
+{
+    memset(F, 0, sizeof *F);
+    F->map = p->map;
+    F->xcol = p->xcol;
+    axis_fill(m, (size_t)p->ax, scene, xa);
+    if (p->ay >= 0)
+        axis_fill(m, (size_t)p->ay, scene, ya);
+    F->m = m;
+    F->t = t;
+    F->col = p->ycol;
+    F->c_cycles = pt_column(t, "cycles_run");
+    F->c_surf = pt_column(t, "surfaced");
+    F->censor = censored_column(t->names[p->ycol]) && F->c_cycles >= 0;
+    F->xa = xa;
+    F->ya = p->ay >= 0 ? ya : NULL;
+    F->width = a->width;
+    F->height = a->height;
+    figure_texts(F, p);
+}
+
+/* What was drawn, on stdout: one line, and with --x COLUMN the numbers of every point. */
+static void print_drawn(const struct pt_figure *F, const struct plot_args *a,
+                        const struct plot_pick *p)
+{
+    const struct sw_manifest *m = F->m;
+    const struct pt_table *t = F->t;
+    if (p->xcol < 0) {
+        printf("%s: %s (%d x %d pixels): %s %s %s%s%s\n", a->dir, a->out, a->width, a->height,
+               t->names[p->ycol], F->map ? "map over" : "against", m->axis_name[p->ax],
+               F->map || F->ya ? " and " : "", F->ya ? m->axis_name[p->ay] : "");
+        return;
     }
-    if (xcol >= 0) {
-        printf("%s: %s (%d x %d pixels): %s against %s (mean per point)\n", dir, out, width, height,
-               t.names[ycol], t.names[xcol]);
-        for (size_t p = 0; p < m.n_points; p++) { /* the numbers drawn */
-            struct pt_xstat st;
-            char lab[200];
-            xcol_stats(&F, p, &st);
-            point_label(&F, p, lab, sizeof lab);
-            printf("  point %zu (%s): %s %.6g +- %.3g, %s %s%.6g +- %.3g over %zu run%s", p + 1,
-                   lab, t.names[xcol], st.mx, st.sex, t.names[ycol], st.n_cens ? ">= " : "", st.my,
-                   st.sey, st.n, st.n == 1 ? "" : "s");
-            if (F.censor && F.c_surf >= 0)
-                printf(", %zu/%zu surfaced", st.n_surf, st.n_read);
-            putchar('\n');
+    printf("%s: %s (%d x %d pixels): %s against %s (mean per point)\n", a->dir, a->out, a->width,
+           a->height, t->names[p->ycol], t->names[p->xcol]);
+    for (size_t k = 0; k < m->n_points; k++) {
+        struct pt_xstat st;
+        char lab[200];
+        xcol_stats(F, k, &st);
+        point_label(F, k, lab, sizeof lab);
+        printf("  point %zu (%s): %s %.6g +- %.3g, %s %s%.6g +- %.3g over %zu run%s", k + 1, lab,
+               t->names[p->xcol], st.mx, st.sex, t->names[p->ycol], st.n_cens ? ">= " : "",
+               st.my, st.sey, st.n, st.n == 1 ? "" : "s");
+        if (F->censor && F->c_surf >= 0)
+            printf(", %zu/%zu surfaced", st.n_surf, st.n_read);
+        putchar('\n');
+    }
+}
+
+int sweep_cmd_plot(int argc, char **argv)
+{
+    struct plot_args a = {.width = 1000, .height = 750};
+    int ret = plot_parse_args(argc, argv, &a);
+    if (ret != PLOT_GO)
+        return ret;
+    if ((ret = check_output(a.out)))
+        return ret;
+    static struct sw_manifest m;
+    static struct pt_table t;
+    static struct dem_scene scene;
+    int have_scene, on_surface;
+    if ((ret = plot_load(a.dir, &m, &t, &scene, &have_scene, &on_surface)))
+        return ret;
+    struct plot_pick p = {.ax = -1, .ay = -1, .xcol = -1, .ycol = -1};
+    ret = pick_x(&m, &t, &a, &p);
+    if (!ret)
+        ret = pick_y(&m, &t, &a, &p);
+    if (!ret)
+        ret = pick_z(&t, &a, &p);
+    if (!ret)
+        ret = pick_axes(&m, &a, &p);
+    if (!ret)
+        ret = pick_default_column(&t, a.dir, on_surface, &p);
+    if (!ret) {
+        static struct pt_axis xa, ya;
+        static struct pt_figure F;
+        struct dem_error err = {0};
+        fill_figure(&F, &m, &t, have_scene ? &scene : NULL, &a, &p, &xa, &ya);
+        if (draw_figure(a.out, &F, &err)) {
+            fprintf(stderr, "regolith sweep plot: %s\n", dem_error_message(&err));
+            remove(a.out);
+            ret = EXIT_RUN_ERROR;
+        } else {
+            print_drawn(&F, &a, &p);
         }
-    } else
-        printf("%s: %s (%d x %d pixels): %s %s %s%s%s\n", dir, out, width, height, t.names[ycol],
-               F.map ? "map over" : "against", m.axis_name[ax], F.map || F.ya ? " and " : "",
-               F.ya ? m.axis_name[ay] : "");
-    ret = EXIT_OK;
-out:
+    }
     free(idx.vi);
     idx.vi = NULL;
     pt_table_free(&t);
