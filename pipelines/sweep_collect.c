@@ -82,7 +82,84 @@ static size_t key_columns(const struct sw_manifest *m, char (*name)[64], size_t 
     return n;
 }
 
-int sw_collect(const struct sw_manifest *m, size_t *n_missing, struct dem_error *err)
+/* What collect gathers from the run files and writes into the three tables. */
+struct collect_table {
+    size_t nr, np;               /* runs, points */
+    double *col;                 /* nr x N_COLS, NaN where not known */
+    double *seed;                /* nr */
+    struct scaling_rise *rises;  /* nr: each measured run's rise ... */
+    unsigned char *measured;     /* ... where this is 1 */
+    double *pt;                  /* np x 6: runs measured surfaced mean se unsurfaced */
+    char keys[64][64];           /* the axis key columns (key_columns) ... */
+    size_t key_axis[64], nk;     /* ... each one's axis */
+};
+
+static void collect_table_free(struct collect_table *t)
+{
+    free(t->col);
+    free(t->seed);
+    free(t->rises);
+    free(t->measured);
+    free(t->pt);
+}
+
+/* The first run of point p (m->n_runs if none). */
+static size_t first_run_of(const struct sw_manifest *m, size_t p)
+{
+    size_t first = 0;
+    while (first < m->n_runs && m->runs[first].point != p)
+        first++;
+    return first;
+}
+
+/* Run r's columns from its finished run file j->out_path: its /summary, the scaling measure of
+ * its observables, the convection pattern. 1 if it is missing or unreadable (its row stays
+ * NaN), else 0. */
+static int read_run_row(const struct sp_job *j, size_t r, struct collect_table *t)
+{
+    double *row = t->col + r * N_COLS;
+    for (int c = 0; c < N_COLS; c++)
+        row[c] = NAN;
+    struct dem_run_file_info info;
+    if (sp_job_finished(j, NULL) != 1 || dem_run_file_read(j->out_path, &info, NULL, NULL))
+        return 1;
+    const struct dem_run_summary *s = &info.summary;
+    row[C_SURF] = !isnan(s->rise_cycle);
+    row[C_RISE0] = s->rise_cycle;
+    for (int q = 1; q < DEM_N_TEST_PHASES; q++)
+        row[C_RISE0 + q] = s->rise_cycle_phase[q];
+    row[C_DEPTH] = s->bed_depth;
+    row[C_CYCLES] = s->cycles;
+    row[C_WALL] = s->wall_seconds;
+    row[C_RATE] = s->particle_steps_per_second;
+    struct sp_run_result res;
+    sp_read_run(j, &res);
+    if (res.rise_ok) {
+        t->rises[r] = res.rise;
+        t->measured[r] = 1;
+        measure_columns(&res.rise, row);
+        if (res.rise.verdict == SCALING_VERDICT_YES) {
+            row[C_TIME] = res.rise.rise_time;
+            row[C_SPEED] = res.rise.rise_speed;
+        }
+    }
+    if (res.have && res.n)
+        row[C_FINAL] = res.zl[res.n - 1];
+    sp_run_result_free(&res);
+    struct pc_convection pc;
+    if (!pc_convection_read(j->out_path, &pc)) { /* /summary/convection, or measured */
+        const double cv[] = {pc.c.convection, pc.c.convection_se, pc.c.v_axis, pc.c.v_wall,
+                             pc.c.mixing_final, pc.c.mixing_half_cycle};
+        memcpy(row + C_CONV, cv, sizeof cv);
+        pc_convection_free(&pc);
+    }
+    return 0;
+}
+
+/* Every run's row, in manifest order; *n_missing counts the runs without a readable file.
+ * 0, or -1 with the reason in err. */
+static int gather_runs(const struct sw_manifest *m, struct collect_table *t, size_t *n_missing,
+                       struct dem_error *err)
 {
     *n_missing = 0;
     static struct sp_plan plan;
@@ -92,111 +169,76 @@ int sw_collect(const struct sw_manifest *m, size_t *n_missing, struct dem_error 
         free(plan.jobs);
         return -1;
     }
-    size_t nr = m->n_runs;
-    double *col = calloc((nr ? nr : 1) * N_COLS, sizeof *col);
-    double *seed = calloc(nr ? nr : 1, sizeof *seed);
-    struct scaling_rise *rises = calloc(nr ? nr : 1, sizeof *rises);
-    unsigned char *measured = calloc(nr ? nr : 1, 1);
-    if (!col || !seed || !rises || !measured) {
-        free(col);
-        free(seed);
-        free(rises);
-        free(measured);
+    size_t nr = t->nr = m->n_runs;
+    t->col = calloc((nr ? nr : 1) * N_COLS, sizeof *t->col);
+    t->seed = calloc(nr ? nr : 1, sizeof *t->seed);
+    t->rises = calloc(nr ? nr : 1, sizeof *t->rises);
+    t->measured = calloc(nr ? nr : 1, 1);
+    if (!t->col || !t->seed || !t->rises || !t->measured) {
         free(plan.jobs);
         dem_error_set(err, DEM_ERR_NOMEM, "out of memory");
         return -1;
     }
     size_t r = 0;
     for (size_t k = 0; k < plan.n_jobs; k++) {
-        const struct sp_job *j = &plan.jobs[k];
-        if (j->kind != SP_RUN)
+        if (plan.jobs[k].kind != SP_RUN)
             continue;
-        double *row = col + r * N_COLS;
-        for (int c = 0; c < N_COLS; c++)
-            row[c] = NAN;
-        seed[r] = (double)m->runs[r].seed;
-        struct dem_run_file_info info;
-        if (sp_job_finished(j, NULL) != 1 || dem_run_file_read(j->out_path, &info, NULL, NULL)) {
-            ++*n_missing;
-            r++;
-            continue;
-        }
-        const struct dem_run_summary *s = &info.summary;
-        row[C_SURF] = !isnan(s->rise_cycle);
-        row[C_RISE0] = s->rise_cycle;
-        for (int q = 1; q < DEM_N_TEST_PHASES; q++)
-            row[C_RISE0 + q] = s->rise_cycle_phase[q];
-        row[C_DEPTH] = s->bed_depth;
-        row[C_CYCLES] = s->cycles;
-        row[C_WALL] = s->wall_seconds;
-        row[C_RATE] = s->particle_steps_per_second;
-        struct sp_run_result res;
-        sp_read_run(j, &res);
-        if (res.rise_ok) {
-            rises[r] = res.rise;
-            measured[r] = 1;
-            measure_columns(&res.rise, row);
-            if (res.rise.verdict == SCALING_VERDICT_YES) {
-                row[C_TIME] = res.rise.rise_time;
-                row[C_SPEED] = res.rise.rise_speed;
-            }
-        }
-        if (res.have && res.n)
-            row[C_FINAL] = res.zl[res.n - 1];
-        sp_run_result_free(&res);
-        struct pc_convection pc;
-        if (!pc_convection_read(j->out_path, &pc)) { /* /summary/convection, or measured */
-            const double cv[] = {pc.c.convection, pc.c.convection_se, pc.c.v_axis, pc.c.v_wall,
-                                 pc.c.mixing_final, pc.c.mixing_half_cycle};
-            memcpy(row + C_CONV, cv, sizeof cv);
-            pc_convection_free(&pc);
-        }
+        t->seed[r] = (double)m->runs[r].seed;
+        *n_missing += (size_t)read_run_row(&plan.jobs[k], r, t);
         r++;
     }
     free(plan.jobs);
-    char keys[64][64];
-    size_t key_axis[64];
-    size_t nk = key_columns(m, keys, key_axis);
-    /* summary.csv */
+    return 0;
+}
+
+/* Open path's .tmp for writing (tmp: its name). NULL if it cannot be opened. */
+static FILE *open_tmp(const struct sw_manifest *m, const char *name, char *path, size_t n_path,
+                      char *tmp, size_t n_tmp)
+{
+    snprintf(path, n_path, "%s/%s", m->dir, name);
+    snprintf(tmp, n_tmp, "%s.tmp", path);
+    return fopen(tmp, "w");
+}
+
+/* DIR/summary.csv, one row per run, written to a .tmp file and renamed into place. 0 ok, 1 if
+ * closing or renaming failed, -1 (with err) if it could not be opened. */
+static int write_summary_csv(const struct sw_manifest *m, const struct collect_table *t,
+                             struct dem_error *err)
+{
     char path[SP_PATH + 32], tmp[SP_PATH + 40];
-    snprintf(path, sizeof path, "%s/summary.csv", m->dir);
-    snprintf(tmp, sizeof tmp, "%s.tmp", path);
-    FILE *f = fopen(tmp, "w");
+    FILE *f = open_tmp(m, "summary.csv", path, sizeof path, tmp, sizeof tmp);
     if (!f) {
-        free(col);
-        free(seed);
         dem_error_set(err, DEM_ERR_IO, "%s: cannot write", tmp);
         return -1;
     }
     fprintf(f, "run_id,plan");
-    for (size_t c = 0; c < nk; c++)
-        fprintf(f, ",%s", keys[c]);
+    for (size_t c = 0; c < t->nk; c++)
+        fprintf(f, ",%s", t->keys[c]);
     fprintf(f, ",seed,bed_id");
     for (int c = 0; c < N_COLS; c++)
         fprintf(f, ",%s", col_names[c]);
     fprintf(f, ",regolith_version,git_revision\n");
-    for (size_t i = 0; i < nr; i++) {
+    for (size_t i = 0; i < t->nr; i++) {
         fprintf(f, "%s,%s", m->runs[i].id, m->name);
-        for (size_t c = 0; c < nk; c++)
-            fprintf(f, ",%s", m->runs[i].values[key_axis[c]]);
+        for (size_t c = 0; c < t->nk; c++)
+            fprintf(f, ",%s", m->runs[i].values[t->key_axis[c]]);
         fprintf(f, ",%llu,%s", (unsigned long long)m->runs[i].seed, m->beds[m->runs[i].bed].id);
         for (int c = 0; c < N_COLS; c++)
-            num(f, col[i * N_COLS + c]);
+            num(f, t->col[i * N_COLS + c]);
         fprintf(f, ",%s,%s\n", REGOLITH_VERSION, dem_git_revision());
     }
-    int bad = fclose(f) != 0 || rename(tmp, path);
-    /* points.csv: mean +- se of the rise cycle over every measured run (censored) */
-    size_t np = m->n_points;
-    double *pt = calloc((np ? np : 1) * 6, sizeof *pt); /* runs measured surf mean se unsurf */
+    return fclose(f) != 0 || rename(tmp, path);
+}
+
+/* Each point's rise cycle, mean +- se over its measured runs with the unsurfaced ones censored
+ * (scaling_ensemble_compute), into t->pt. 0, or -1 out of memory. */
+static int point_stats(const struct sw_manifest *m, struct collect_table *t)
+{
+    size_t np = t->np = m->n_points, nr = t->nr;
+    t->pt = calloc((np ? np : 1) * 6, sizeof *t->pt);
     struct scaling_rise *pr = calloc(nr ? nr : 1, sizeof *pr);
-    if (!pt || !pr) {
-        free(pt);
+    if (!t->pt || !pr) {
         free(pr);
-        free(col);
-        free(seed);
-        free(rises);
-        free(measured);
-        dem_error_set(err, DEM_ERR_NOMEM, "out of memory");
         return -1;
     }
     for (size_t p = 0; p < np; p++) {
@@ -205,8 +247,8 @@ int sw_collect(const struct sw_manifest *m, size_t *n_missing, struct dem_error 
             if (m->runs[i].point != p)
                 continue;
             nrun++;
-            if (measured[i])
-                pr[n++] = rises[i];
+            if (t->measured[i])
+                pr[n++] = t->rises[i];
         }
         struct scaling_ensemble ens;
         struct dem_error e = {0};
@@ -217,113 +259,153 @@ int sw_collect(const struct sw_manifest *m, size_t *n_missing, struct dem_error 
             nsurf = (double)ens.n_surfaced;
         }
         double v[6] = {(double)nrun, (double)n, nsurf, mean, se, (double)n - nsurf};
-        memcpy(pt + 6 * p, v, sizeof v);
+        memcpy(t->pt + 6 * p, v, sizeof v);
     }
     free(pr);
-    snprintf(path, sizeof path, "%s/points.csv", m->dir);
-    snprintf(tmp, sizeof tmp, "%s.tmp", path);
-    f = fopen(tmp, "w");
-    if (f) {
-        fprintf(f, "point,plan");
-        for (size_t c = 0; c < nk; c++)
-            fprintf(f, ",%s", keys[c]);
-        fprintf(f, ",n_runs,n_measured,n_surfaced,rise_cycle_mean,rise_cycle_se,n_unsurfaced,"
-                   "regolith_version,git_revision\n");
-        for (size_t p = 0; p < np; p++) {
-            size_t first = 0;
-            while (first < nr && m->runs[first].point != p)
-                first++;
-            fprintf(f, "%zu,%s", p + 1, m->name);
-            for (size_t c = 0; c < nk; c++)
-                fprintf(f, ",%s", first < nr ? m->runs[first].values[key_axis[c]] : "");
-            fprintf(f, ",%.0f,%.0f,%.0f", pt[6 * p], pt[6 * p + 1], pt[6 * p + 2]);
-            num(f, pt[6 * p + 3]);
-            num(f, pt[6 * p + 4]);
-            fprintf(f, ",%.0f,%s,%s\n", pt[6 * p + 5], REGOLITH_VERSION, dem_git_revision());
-        }
-        bad |= fclose(f) != 0 || rename(tmp, path);
-    } else {
-        bad = 1;
+    return 0;
+}
+
+/* DIR/points.csv, one row per point. 0 ok, 1 if it could not be written. */
+static int write_points_csv(const struct sw_manifest *m, const struct collect_table *t)
+{
+    char path[SP_PATH + 32], tmp[SP_PATH + 40];
+    FILE *f = open_tmp(m, "points.csv", path, sizeof path, tmp, sizeof tmp);
+    if (!f)
+        return 1;
+    fprintf(f, "point,plan");
+    for (size_t c = 0; c < t->nk; c++)
+        fprintf(f, ",%s", t->keys[c]);
+    fprintf(f, ",n_runs,n_measured,n_surfaced,rise_cycle_mean,rise_cycle_se,n_unsurfaced,"
+               "regolith_version,git_revision\n");
+    for (size_t p = 0; p < t->np; p++) {
+        size_t first = first_run_of(m, p);
+        const double *pt = t->pt + 6 * p;
+        fprintf(f, "%zu,%s", p + 1, m->name);
+        for (size_t c = 0; c < t->nk; c++)
+            fprintf(f, ",%s", first < t->nr ? m->runs[first].values[t->key_axis[c]] : "");
+        fprintf(f, ",%.0f,%.0f,%.0f", pt[0], pt[1], pt[2]);
+        num(f, pt[3]);
+        num(f, pt[4]);
+        fprintf(f, ",%.0f,%s,%s\n", pt[5], REGOLITH_VERSION, dem_git_revision());
     }
-    /* summary.h5 */
+    return fclose(f) != 0 || rename(tmp, path);
+}
+
+/* summary.h5 /runs: run and bed ids, the key columns, the seed and every column. bad: an
+ * earlier failure, after which no dataset is written; returns it, or 1 on a failure here. */
+static int h5_runs(hid_t h, const struct sw_manifest *m, const struct collect_table *t, int bad)
+{
+    size_t nr = t->nr;
+    hid_t g = H5Gcreate2(h, "runs", H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT);
+    char (*ids)[SW_ID] = calloc(nr ? nr : 1, sizeof *ids);
+    char (*vals)[SW_VALUE] = calloc(nr ? nr : 1, sizeof *vals);
+    double *v = calloc(nr ? nr : 1, sizeof *v);
+    bad |= g < 0 || !ids || !vals || !v;
+    if (!bad) {
+        for (size_t i = 0; i < nr; i++)
+            snprintf(ids[i], SW_ID, "%s", m->runs[i].id);
+        bad |= pipeline_h5_put_strings(g, "run_id", ids[0], SW_ID, nr);
+        for (size_t i = 0; i < nr; i++)
+            snprintf(ids[i], SW_ID, "%s", m->beds[m->runs[i].bed].id);
+        bad |= pipeline_h5_put_strings(g, "bed_id", ids[0], SW_ID, nr);
+        for (size_t c = 0; c < t->nk && !bad; c++) {
+            for (size_t i = 0; i < nr; i++)
+                snprintf(vals[i], SW_VALUE, "%s", m->runs[i].values[t->key_axis[c]]);
+            bad |= pipeline_h5_put_strings(g, t->keys[c], vals[0], SW_VALUE, nr);
+        }
+        bad |= pipeline_h5_put_vec(g, "seed", t->seed, nr);
+        for (int c = 0; c < N_COLS && !bad; c++) {
+            for (size_t i = 0; i < nr; i++)
+                v[i] = t->col[i * N_COLS + c];
+            bad |= pipeline_h5_put_vec(g, col_names[c], v, nr);
+        }
+    }
+    if (g >= 0)
+        H5Gclose(g);
+    free(ids);
+    free(vals);
+    free(v);
+    return bad;
+}
+
+/* summary.h5 /points: each point's axis values and its six numbers; bad as h5_runs. */
+static int h5_points(hid_t h, const struct sw_manifest *m, const struct collect_table *t, int bad)
+{
+    size_t np = t->np;
+    hid_t g = H5Gcreate2(h, "points", H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT);
+    static const char *const pn[6] = {"n_runs", "n_measured", "n_surfaced",
+                                      "rise_cycle_mean", "rise_cycle_se", "n_unsurfaced"};
+    double *pv = calloc(np ? np : 1, sizeof *pv);
+    char (*pvals)[SW_VALUE] = calloc(np ? np : 1, sizeof *pvals);
+    bad |= g < 0 || !pv || !pvals;
+    for (size_t c = 0; c < t->nk && !bad; c++) { /* each point's axis values */
+        for (size_t p = 0; p < np; p++) {
+            size_t first = first_run_of(m, p);
+            snprintf(pvals[p], SW_VALUE, "%s",
+                     first < t->nr ? m->runs[first].values[t->key_axis[c]] : "");
+        }
+        bad |= pipeline_h5_put_strings(g, t->keys[c], pvals[0], SW_VALUE, np);
+    }
+    free(pvals);
+    for (int c = 0; c < 6 && !bad; c++) {
+        for (size_t p = 0; p < np; p++)
+            pv[p] = t->pt[6 * p + c];
+        bad |= pipeline_h5_put_vec(g, pn[c], pv, np);
+    }
+    free(pv);
+    if (g >= 0)
+        H5Gclose(g);
+    return bad;
+}
+
+/* DIR/summary.h5 (/runs and /points), written to a .tmp file and renamed into place only if
+ * nothing failed, here or before (bad: the CSV tables' failure), else removed. Returns bad, or
+ * 1 on a failure here. */
+static int write_summary_h5(const struct sw_manifest *m, const struct collect_table *t, int bad)
+{
+    char path[SP_PATH + 32], tmp[SP_PATH + 40];
     snprintf(path, sizeof path, "%s/summary.h5", m->dir);
     snprintf(tmp, sizeof tmp, "%s.tmp", path);
     H5Eset_auto2(H5E_DEFAULT, NULL, NULL);
     hid_t h = H5Fcreate(tmp, H5F_ACC_TRUNC, H5P_DEFAULT, H5P_DEFAULT);
-    if (h < 0) {
+    if (h < 0)
+        return 1;
+    bad |= pipeline_h5_put_text(h, "kind", "regolith sweep") |
+           pipeline_h5_put_text(h, "plan", m->name) |
+           pipeline_h5_put_text(h, "regolith_version", REGOLITH_VERSION) |
+           pipeline_h5_put_text(h, "git_revision", dem_git_revision());
+    bad = h5_runs(h, m, t, bad);
+    bad = h5_points(h, m, t, bad);
+    bad |= H5Fclose(h) < 0;
+    if (!bad && rename(tmp, path))
         bad = 1;
-    } else {
-        bad |= pipeline_h5_put_text(h, "kind", "regolith sweep") | pipeline_h5_put_text(h, "plan", m->name) |
-               pipeline_h5_put_text(h, "regolith_version", REGOLITH_VERSION) |
-               pipeline_h5_put_text(h, "git_revision", dem_git_revision());
-        hid_t g = H5Gcreate2(h, "runs", H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT);
-        char (*ids)[SW_ID] = calloc(nr ? nr : 1, sizeof *ids);
-        char (*vals)[SW_VALUE] = calloc(nr ? nr : 1, sizeof *vals);
-        double *v = calloc(nr ? nr : 1, sizeof *v);
-        bad |= g < 0 || !ids || !vals || !v;
-        if (!bad) {
-            for (size_t i = 0; i < nr; i++)
-                snprintf(ids[i], SW_ID, "%s", m->runs[i].id);
-            bad |= pipeline_h5_put_strings(g, "run_id", ids[0], SW_ID, nr);
-            for (size_t i = 0; i < nr; i++)
-                snprintf(ids[i], SW_ID, "%s", m->beds[m->runs[i].bed].id);
-            bad |= pipeline_h5_put_strings(g, "bed_id", ids[0], SW_ID, nr);
-            for (size_t c = 0; c < nk && !bad; c++) {
-                for (size_t i = 0; i < nr; i++)
-                    snprintf(vals[i], SW_VALUE, "%s", m->runs[i].values[key_axis[c]]);
-                bad |= pipeline_h5_put_strings(g, keys[c], vals[0], SW_VALUE, nr);
-            }
-            bad |= pipeline_h5_put_vec(g, "seed", seed, nr);
-            for (int c = 0; c < N_COLS && !bad; c++) {
-                for (size_t i = 0; i < nr; i++)
-                    v[i] = col[i * N_COLS + c];
-                bad |= pipeline_h5_put_vec(g, col_names[c], v, nr);
-            }
-        }
-        if (g >= 0)
-            H5Gclose(g);
-        free(ids);
-        free(vals);
-        free(v);
-        g = H5Gcreate2(h, "points", H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT);
-        static const char *const pn[6] = {"n_runs", "n_measured", "n_surfaced",
-                                          "rise_cycle_mean", "rise_cycle_se", "n_unsurfaced"};
-        double *pv = calloc(np ? np : 1, sizeof *pv);
-        char (*pvals)[SW_VALUE] = calloc(np ? np : 1, sizeof *pvals);
-        bad |= g < 0 || !pv || !pvals;
-        for (size_t c = 0; c < nk && !bad; c++) { /* each point's axis values */
-            for (size_t p = 0; p < np; p++) {
-                size_t first = 0;
-                while (first < nr && m->runs[first].point != p)
-                    first++;
-                snprintf(pvals[p], SW_VALUE, "%s",
-                         first < nr ? m->runs[first].values[key_axis[c]] : "");
-            }
-            bad |= pipeline_h5_put_strings(g, keys[c], pvals[0], SW_VALUE, np);
-        }
-        free(pvals);
-        for (int c = 0; c < 6 && !bad; c++) {
-            for (size_t p = 0; p < np; p++)
-                pv[p] = pt[6 * p + c];
-            bad |= pipeline_h5_put_vec(g, pn[c], pv, np);
-        }
-        free(pv);
-        if (g >= 0)
-            H5Gclose(g);
-        bad |= H5Fclose(h) < 0;
-        if (!bad && rename(tmp, path))
-            bad = 1;
-        if (bad)
-            remove(tmp);
+    if (bad)
+        remove(tmp);
+    return bad;
+}
+
+int sw_collect(const struct sw_manifest *m, size_t *n_missing, struct dem_error *err)
+{
+    static struct collect_table t;
+    memset(&t, 0, sizeof t);
+    int rc = -1, bad;
+    if (gather_runs(m, &t, n_missing, err))
+        goto out;
+    t.nk = key_columns(m, t.keys, t.key_axis);
+    bad = write_summary_csv(m, &t, err);
+    if (bad < 0)
+        goto out;
+    if (point_stats(m, &t)) {
+        dem_error_set(err, DEM_ERR_NOMEM, "out of memory");
+        goto out;
     }
-    free(pt);
-    free(col);
-    free(seed);
-    free(rises);
-    free(measured);
-    if (bad) {
+    bad |= write_points_csv(m, &t);
+    if (write_summary_h5(m, &t, bad)) {
         dem_error_set(err, DEM_ERR_IO, "%s: writing the table failed", m->dir);
-        return -1;
+        goto out;
     }
-    return 0;
+    rc = 0;
+out:
+    collect_table_free(&t);
+    return rc;
 }
