@@ -170,6 +170,40 @@ static const struct cli_option scaling_critical_opts[] = {
     {0},
 };
 
+/* `scaling critical-speed --from DIR ...` and `scaling convection RUN.h5` parse their own
+ * command lines (scaling_critical.c, convection_run.c; cli_next never sees these tables): the
+ * tables are here for the man page and the completion, and name the options their --help
+ * lists. The ids are unused. */
+enum { OPT_CSF_FROM = 256, OPT_CSF_BED, OPT_CSF_WHERE, OPT_CSF_SET, OPT_CSF_POINTS, OPT_CSF_FITS,
+       OPT_CSF_PERSIST };
+static const struct cli_option scaling_critical_from_opts[] = {
+    VAL("from", 0, "DIR", OPT_CSF_FROM, "@file"),
+    VAL("bed", 0, "NAME", OPT_CSF_BED, "default shallow deep wide"),
+    VAL("where", 0, "KEY=VALUE", OPT_CSF_WHERE, NULL),
+    VAL("set", 0, "KEY=VALUE", OPT_CSF_SET, NULL),
+    VAL("output", 'o', "FIG.png", 'o', "@file"),
+    VAL("points", 0, "CSV", OPT_CSF_POINTS, "@file"),
+    VAL("fits", 0, "CSV", OPT_CSF_FITS, "@file"),
+    VAL("persist", 0, "N", OPT_CSF_PERSIST, NULL),
+    FLAG("help", 'h', 'h'),
+    {0},
+};
+
+static const struct cli_option scaling_convection_opts[] = {
+    VAL("output", 'o', "DIR", 'o', "@file"),
+    FLAG("help", 'h', 'h'),
+    {0},
+};
+
+/* A command's options in a second mode, offered with its table's (each name once). */
+static const struct {
+    const char *command;
+    const struct cli_option *opts;
+} cli_more[] = {
+    {"scaling critical-speed", scaling_critical_from_opts},
+    {0},
+};
+
 const struct cli_command cli_commands[] = {
     {"run", run_opts, "@file"},
     {"pour", pour_opts, "@file"},
@@ -179,6 +213,7 @@ const struct cli_command cli_commands[] = {
     {"report", report_opts, "itokawa eros moon ceres sylvia earth"},
     {"scaling gravity", scaling_gravity_opts, NULL},
     {"scaling critical-speed", scaling_critical_opts, NULL},
+    {"scaling convection", scaling_convection_opts, "@file"},
     {"sweep plan", sweep_plan_opts, "@file"},
     {"sweep run", sweep_run_opts, "@file"},
     {"sweep task", sweep_task_opts, "@file"},
@@ -245,6 +280,22 @@ static const struct cli_option *find_short(const struct cli_command *c, int ch)
     for (const struct cli_option *o = c->opts; o->name; o++)
         if (o->short_name && o->short_name == ch)
             return o;
+    return NULL;
+}
+
+/* The k-th option of c for the man page and the completion: its table's, then those of its
+ * second mode (cli_more) whose name the table does not have; NULL after the last. */
+static const struct cli_option *documented_option(const struct cli_command *c, size_t k)
+{
+    const struct cli_option *o = c->opts;
+    for (; o->name; o++)
+        if (!k--)
+            return o;
+    for (size_t m = 0; cli_more[m].command; m++)
+        if (!strcmp(cli_more[m].command, c->name))
+            for (o = cli_more[m].opts; o->name; o++)
+                if (!find_long(c, o->name, strlen(o->name)) && !k--)
+                    return o;
     return NULL;
 }
 
@@ -406,7 +457,8 @@ void cli_write_man(FILE *out, const char *version, void (*help)(const char *cmd,
                  "gravity\n.SH SYNOPSIS\n", version);
     for (const struct cli_command *c = cli_commands; c->name; c++) {
         fprintf(out, ".B regolith %s\n", c->name);
-        for (const struct cli_option *o = c->opts; o->name; o++) {
+        const struct cli_option *o;
+        for (size_t k = 0; (o = documented_option(c, k)); k++) {
             fprintf(out, "[\\fB\\-\\-");
             roff_text(out, o->name);
             fprintf(out, "\\fR");
@@ -451,10 +503,11 @@ void cli_write_man(FILE *out, const char *version, void (*help)(const char *cmd,
 static void completion_arm(FILE *out, const struct cli_command *c)
 {
     fprintf(out, "    \"%s\")\n        opts=\"", c->name);
-    for (const struct cli_option *o = c->opts; o->name; o++)
+    const struct cli_option *o;
+    for (size_t k = 0; (o = documented_option(c, k)); k++)
         fprintf(out, "--%s ", o->name);
     fprintf(out, "\"\n        case $prev in\n");
-    for (const struct cli_option *o = c->opts; o->name; o++) {
+    for (size_t k = 0; (o = documented_option(c, k)); k++) {
         if (!o->metavar)
             continue;
         fprintf(out, "        --%s", o->name);

@@ -54,6 +54,11 @@ test('install', find_program('test_install.sh'),
   args : [meson.project_build_root()],
   depends : [regolith_exe, regolith_completion],
   suite : 'pipelines', timeout : 120)
+# the bash completion, sourced from the build tree: `scaling critical-speed --from`'s options,
+# `scaling convection`, and every option each --help lists is offered (a second)
+test('completion', find_program('test_completion.sh'),
+  args : [regolith_exe, regolith_completion],
+  suite : 'pipelines', timeout : 60)
 # issue 14: `regolith sweep plot` (PNG size, defaults from the manifest, bad --x/--y/--z names
 # exit 2) on two small --test-size sweeps; the M14 campaign's plans all expand, two full plans'
 # Slurm scripts (--slurm-dry-run), the plan keys persist and snapshots.

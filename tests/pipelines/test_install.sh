@@ -58,7 +58,7 @@ check "completion offers --estimate for 'sweep plan --es' (got '$got')" "[ \"$go
 got=$(comp_of sweep task --ch)
 check "completion offers --chunk for 'sweep task --ch' (got '$got')" "[ \"$got\" = --chunk ]"
 got=$(comp_of scaling "")
-check "completion offers scaling's sub-commands (got '$got')" "[ \"$got\" = 'gravity critical-speed --help' ]"
+check "completion offers scaling's sub-commands (got '$got')" "[ \"$got\" = 'gravity critical-speed convection --help' ]"
 got=$(comp_of scaling critical-speed --am)
 check "completion offers --amplitudes for 'scaling critical-speed --am' (got '$got')" "[ \"$got\" = --amplitudes ]"
 got=$(comp_of scaling gravity --am)
