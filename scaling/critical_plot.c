@@ -2,7 +2,10 @@
  * The critical-speed figure (M14 Fig. 9; scaling.h, scaling_plot_critical_speed): rise speed
  * against ṽ_osc for several beds, first crossing (left) and persistent rise (right), with each
  * bed's fitted line and ṽ_c, the Γ̃ = 1 line ṽ_osc = 1/ω̃ (Γ̃ = Ã ω̃² = ṽ_osc ω̃ at fixed ω̃) and
- * M14's ṽ_c ≈ 1. PLplot pngcairo through plot.c's guard. */
+ * M14's ṽ_c ≈ 1. PLplot pngcairo through plot.c's guard. The legend is outside the plot
+ * areas, so it never covers a point or a line: each panel's beds (symbol, ṽ_c or "no fit")
+ * under its x label, and one line of notes (hollow, dashed, dotted) under both; the figure's
+ * default height grows by a row per bed to make room. */
 #include <math.h>
 #include <stdio.h>
 
@@ -17,6 +20,14 @@
 static const char *const glyph_fill[MAX_BEDS] = {"●", "■", "▲", "◆", "▼", "★", "⬟", "⬢"};
 static const char *const glyph_open[MAX_BEDS] = {"○", "□", "△", "◇", "▽", "☆", "⬠", "⬡"};
 
+/* the layout in pixels, from the top: title, plot, tick labels and x label, one legend row per
+ * bed, the notes line */
+#define PX_TOP 58.5
+#define PX_PLOT 500.0
+#define PX_XLABEL 91.0
+#define PX_ROW 30.0
+#define PX_NOTES 46.0
+
 struct crit_ctx {
     const struct scaling_plot_bed *beds;
     size_t n_beds;
@@ -24,6 +35,7 @@ struct crit_ctx {
     double omegas[MAX_OMEGAS];
     size_t n_omegas;
     double x0, x1, y0[2], y1[2];
+    int height; /* [pixels] */
 };
 
 static void vline(double x, double y0, double y1, int colour, int style)
@@ -61,13 +73,10 @@ static void panel(const struct crit_ctx *c, int kind)
     }
     if (1.0 >= c->x0 && 1.0 <= c->x1)
         vline(1.0, y0, y1, SCALING_PLOT_FG_, 4); /* long dashes: "dashed" */
-    double dx = c->x1 - c->x0, dy = y1 - y0;
-    int row = 0;
     for (size_t b = 0; b < c->n_beds; b++) {
         const struct scaling_plot_bed *bed = &c->beds[b];
         int colour = 1 + (int)b;
         const struct scaling_crossing *cr = bed->crossing[kind];
-        char text[128];
         if (cr) {
             PLFLT ly[2];
             scaling_line_eval(&cr->line, c->x0, &ly[0], NULL);
@@ -79,10 +88,6 @@ static void panel(const struct crit_ctx *c, int kind)
                 PLFLT px = cr->value, py = 0;
                 plstring(1, &px, &py, "|");
             }
-            snprintf(text, sizeof text, "%s: ṽ#dc#u = %.2f ± %.2f (%zu pts)", bed->label, cr->value,
-                     cr->se_scaled, cr->line.n);
-        } else {
-            snprintf(text, sizeof text, "%s: no fit", bed->label);
         }
         plcol0(colour);
         plwidth(1.2);
@@ -99,35 +104,63 @@ static void panel(const struct crit_ctx *c, int kind)
             int in = bed->fitted[kind] && bed->fitted[kind][i];
             plstring(1, &px, &py, in ? glyph_fill[b] : glyph_open[b]);
         }
-        /* legend, top left */
-        PLFLT lx = c->x0 + 0.03 * dx, ly = y1 - (0.06 + 0.06 * row) * dy;
+    }
+}
+
+/* Panel kind's legend, in the current viewport (under the panel's x label): one row per bed,
+ * its symbol and ṽ_c ± se or "no fit". */
+static void panel_legend(const struct crit_ctx *c, int kind)
+{
+    plwind(0, 1, 0, (double)c->n_beds);
+    for (size_t b = 0; b < c->n_beds; b++) {
+        const struct scaling_plot_bed *bed = &c->beds[b];
+        const struct scaling_crossing *cr = bed->crossing[kind];
+        char text[128];
+        if (cr)
+            snprintf(text, sizeof text, "%s: ṽ#dc#u = %.2f ± %.2f (%zu pts)", bed->label,
+                     cr->value, cr->se_scaled, cr->line.n);
+        else
+            snprintf(text, sizeof text, "%s: no fit", bed->label);
+        PLFLT lx = 0.02, ly = (double)(c->n_beds - b) - 0.5;
+        plcol0(1 + (int)b);
+        plwidth(1.2);
         plstring(1, &lx, &ly, glyph_fill[b]);
         plcol0(SCALING_PLOT_FG_);
-        plptex(lx + 0.04 * dx, ly, 1, 0, 0, text);
-        row++;
+        plptex(lx + 0.04, ly, 1, 0, 0, text);
     }
+}
+
+/* The notes both panels share, on one line in the current viewport. */
+static void notes_line(const struct crit_ctx *c)
+{
     char omegas[96] = "";
     size_t used = 0;
     for (size_t k = 0; k < c->n_omegas && used < sizeof omegas; k++)
         used += (size_t)snprintf(omegas + used, sizeof omegas - used, "%s%g", k ? ", " : "",
                                  c->omegas[k]);
-    char note[160];
-    snprintf(note, sizeof note, "dotted: Γ̃ = 1, ṽ#dosc#u = 1/ω̃ (ω̃ = %s)", omegas);
-    const char *notes[3] = {"hollow: not every run rose (not fitted)", "dashed: ṽ#dc#u = 1 (M14)",
-                            note};
+    char note[320];
+    snprintf(note, sizeof note, "hollow: not every run rose (not fitted)     dashed: ṽ#dc#u = 1 "
+                                "(M14)     dotted: Γ̃ = 1, ṽ#dosc#u = 1/ω̃ (ω̃ = %s)", omegas);
+    plwind(0, 1, 0, 1);
     plcol0(SCALING_PLOT_FG_);
-    for (int i = 0; i < 3; i++, row++)
-        plptex(c->x0 + 0.03 * dx, y1 - (0.06 + 0.06 * row) * dy, 1, 0, 0, notes[i]);
+    plptex(0, 0.6, 1, 0, 0, note);
 }
 
 static void draw_critical(const void *p)
 {
     const struct crit_ctx *c = p;
+    const double h = c->height, rows = PX_ROW * (double)c->n_beds;
+    const double left[2] = {0.07, 0.565}, right[2] = {0.485, 0.98};
+    const double plot_bottom = (PX_NOTES + rows + PX_XLABEL) / h, plot_top = 1 - PX_TOP / h;
     plschr(0, 0.75);
-    plvpor(0.07, 0.485, 0.14, 0.91);
-    panel(c, 0);
-    plvpor(0.565, 0.98, 0.14, 0.91);
-    panel(c, 1);
+    for (int kind = 0; kind < 2; kind++) {
+        plvpor(left[kind], right[kind], plot_bottom, plot_top);
+        panel(c, kind);
+        plvpor(left[kind], right[kind], PX_NOTES / h, (PX_NOTES + rows) / h);
+        panel_legend(c, kind);
+    }
+    plvpor(left[0], right[1], 0, PX_NOTES / h);
+    notes_line(c);
 }
 
 enum scaling_status scaling_plot_critical_speed(const char *path, int width, int height,
@@ -139,7 +172,7 @@ enum scaling_status scaling_plot_critical_speed(const char *path, int width, int
     if (n_beds < 1 || n_beds > MAX_BEDS)
         return scaling_fail_(err, SCALING_ERR_INVALID, "plot_critical_speed: %zu beds (1 to %d)",
                              n_beds, MAX_BEDS);
-    struct crit_ctx c = {beds, n_beds, n_persist, {0}, 0, 0, 0, {0, 0}, {0, 0}};
+    struct crit_ctx c = {beds, n_beds, n_persist, {0}, 0, 0, 0, {0, 0}, {0, 0}, 0};
     double xmax = 1.2;
     for (size_t b = 0; b < n_beds; b++) {
         const struct scaling_plot_bed *bed = &beds[b];
@@ -202,8 +235,15 @@ enum scaling_status scaling_plot_critical_speed(const char *path, int width, int
             c.y1[kind] = c.y0[kind] + 1;
         double yp = 0.06 * (c.y1[kind] - c.y0[kind]);
         c.y0[kind] -= yp;
-        c.y1[kind] += (6.0 + 1.2 * (double)n_beds) * yp;
+        c.y1[kind] += yp; /* no headroom for a legend: it is below the plot */
     }
-    return scaling_plot_run_(path, width ? width : 1400, height ? height : 650, draw_critical, &c,
-                             err);
+    /* the default height fits a 500-pixel plot above the legend's rows */
+    double fixed = PX_TOP + PX_XLABEL + PX_ROW * (double)n_beds + PX_NOTES;
+    c.height = height ? height : (int)ceil(fixed + PX_PLOT);
+    if (c.height < fixed + 150)
+        return scaling_fail_(err, SCALING_ERR_INVALID,
+                             "plot_critical_speed: height %d pixels: %.0f needed for %zu beds' "
+                             "legend and a 150-pixel plot",
+                             c.height, ceil(fixed + 150), n_beds);
+    return scaling_plot_run_(path, width ? width : 1400, c.height, draw_critical, &c, err);
 }

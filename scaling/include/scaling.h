@@ -583,7 +583,9 @@ struct scaling_plot_bed {
 /* Two panels, rise speed [cm/s] against ṽ_osc: left the first crossing (M14's definition),
  * right the rise holding for n_persist sampled cycles. Each bed its own symbol and colour (a
  * point outside the fit hollow), its fitted line and ṽ_c; the Γ̃ = 1 line ṽ_osc = 1/ω̃ for each
- * ω̃ among the points (dotted) and M14's ṽ_c ≈ 1 (dashed). At most 8 beds. */
+ * ω̃ among the points (dotted) and M14's ṽ_c ≈ 1 (dashed). At most 8 beds. The legend is
+ * below the panels, never over them; width 0 is 1400 pixels, height 0 is 500-pixel panels plus
+ * 30 pixels a bed for the legend (SCALING_ERR_INVALID if a height leaves under 150). */
 enum scaling_status scaling_plot_critical_speed(const char *path, int width, int height,
                                                 const struct scaling_plot_bed *beds, size_t n_beds,
                                                 unsigned n_persist, struct dem_error *err);
