@@ -704,7 +704,7 @@ int cmd_scaling(int argc, char **argv)
     if (argc >= 2 &&
         !strcmp(argv[1], "critical-speed")) /* refit from tables (scaling_critical.c) */
         for (int i = 2; i < argc; i++)
-            if (!strcmp(argv[i], "--from"))
+            if (!strcmp(argv[i], "--from") || !strncmp(argv[i], "--from=", 7))
                 return cmd_scaling_critical_from(argc - 1, argv + 1);
     static struct opts o;
     int rc = parse_opts(argc, argv, &o);

@@ -383,7 +383,8 @@ static int take_source_option(struct cs_run *r, const char *a, const char *val)
     return 0;
 }
 
-/* The command line into r. CS_GO, or the exit code (EXIT_OK after --help). */
+/* The command line into r: `--opt VALUE` or `--opt=VALUE`. CS_GO, or the exit code (EXIT_OK
+ * after --help). */
 static int parse_args(int argc, char **argv, struct cs_run *r)
 {
     for (int i = 1; i < argc; i++) {
@@ -392,10 +393,19 @@ static int parse_args(int argc, char **argv, struct cs_run *r)
             help(stdout);
             return EXIT_OK;
         }
-        const char *val = i + 1 < argc ? argv[i + 1] : NULL;
-        if (!val)
-            return usage("%s needs a value%s", a, "");
-        i++;
+        const char *val, *eq = !strncmp(a, "--", 2) ? strchr(a, '=') : NULL;
+        char name[32];
+        if (eq) { /* --opt=VALUE, as cli.c's commands take it */
+            if ((size_t)(eq - a) >= sizeof name)
+                return usage("unknown option '%s'%s", a, "");
+            snprintf(name, sizeof name, "%.*s", (int)(eq - a), a);
+            a = name;
+            val = eq + 1;
+        } else {
+            if (!(val = i + 1 < argc ? argv[i + 1] : NULL))
+                return usage("%s needs a value%s", a, "");
+            i++;
+        }
         int rc = 0;
         if (!strcmp(a, "--from")) {
             if (r->n_src == CS_MAX_DIRS)

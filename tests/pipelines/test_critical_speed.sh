@@ -14,7 +14,8 @@
 #     gives its A~ and w~: one point, so no v~_c, said plainly.
 #  3. the figure is a PNG that decodes; the tables have the Godoy columns (Gamma' = 8/pi^2 A~
 #     w~^2, zeta' = sqrt 2 A~ w~).
-#  4. bad input: a missing table, a missing column, --set of a column, --where of no column,
+#  4. --opt=VALUE reads as --opt VALUE (--from=DIR ... gives the same fits);
+#  5. bad input: a missing table, a missing column, --set of a column, --where of no column,
 #     --bed before --from: exit 2 and a message naming it.
 # usage: test_critical_speed.sh REGOLITH PNG_CHECK
 set -u
@@ -80,6 +81,13 @@ if [ -x "$png_check" ]; then
     "$png_check" --min-size 1400x650 --min-colours 4 "$tmp/fig.png" >/dev/null 2>&1 && ok "figure decodes, 1400 x 650, in colour" ||
         fail "figure: $("$png_check" --min-size 1400x650 --min-colours 4 "$tmp/fig.png" 2>&1)"
 fi
+# --opt=VALUE is --opt VALUE, as for every other command (before: "unknown option '--from'")
+eq_args=()
+for ((i = 2; i < ${#args[@]}; i += 2)); do eq_args+=("${args[i]}=${args[i + 1]}"); done
+"$regolith" scaling critical-speed "${eq_args[@]}" --output="$tmp/fig-eq.png" --fits="$tmp/f-eq.csv" \
+    --persist=3 >/dev/null 2>"$tmp/err" && cmp -s "$tmp/f.csv" "$tmp/f-eq.csv" &&
+    ok "--from=DIR --bed=a ... --fits=CSV: the same fits" ||
+    fail "--opt=VALUE: $(cat "$tmp/err")"
 bad() { # want-text args...
     local want=$1
     shift
