@@ -174,8 +174,15 @@ static const struct cli_option scaling_critical_opts[] = {
  * command lines (scaling_critical.c, convection_run.c; cli_next never sees these tables): the
  * tables are here for the man page and the completion, and name the options their --help
  * lists. The ids are unused. */
-enum { OPT_CSF_FROM = 256, OPT_CSF_BED, OPT_CSF_WHERE, OPT_CSF_SET, OPT_CSF_POINTS, OPT_CSF_FITS,
-       OPT_CSF_PERSIST };
+enum {
+    OPT_CSF_FROM = 256,
+    OPT_CSF_BED,
+    OPT_CSF_WHERE,
+    OPT_CSF_SET,
+    OPT_CSF_POINTS,
+    OPT_CSF_FITS,
+    OPT_CSF_PERSIST
+};
 static const struct cli_option scaling_critical_from_opts[] = {
     VAL("from", 0, "DIR", OPT_CSF_FROM, "@file"),
     VAL("bed", 0, "NAME", OPT_CSF_BED, "default shallow deep wide"),

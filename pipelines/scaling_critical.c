@@ -246,9 +246,9 @@ static int find_columns(const struct source *src, const char *path, char **head,
 
 /* One row (line lineno of path, already split) into its point of bed, unless --where drops it;
  * counts it in *n_rows. 0, or the exit code after a message. */
-static int take_row(const struct source *src, const struct columns *c, size_t bed,
-                    const char *path, unsigned lineno, char **field, struct point **pts,
-                    size_t *n_pts, size_t *n_rows)
+static int take_row(const struct source *src, const struct columns *c, size_t bed, const char *path,
+                    unsigned lineno, char **field, struct point **pts, size_t *n_pts,
+                    size_t *n_rows)
 {
     int keep = 1;
     for (size_t i = 0; i < src->n_where; i++)
@@ -354,10 +354,7 @@ static void default_bed(const char *dir, char *bed, size_t cap)
             q--;
         base = q;
     }
-    snprintf(bed, cap, "%s",
-             base && *base == '/' ? base + 1
-             : base               ? base
-                                  : dir);
+    snprintf(bed, cap, "%s", base && *base == '/' ? base + 1 : base ? base : dir);
     bed[strcspn(bed, "/")] = '\0';
 }
 
@@ -527,9 +524,9 @@ static void fit_bed(struct cs_run *r, size_t b, int k, double *fx, double *fy, d
     if (m >= 2 && !scaling_fit_critical_speed(fx, fy, fs, m, c, &e)) {
         r->have[b][k] = 1;
         why[0] = '\0';
-        printf("  %s, %s: v~_c = %.4g +- %.2g (%zu points%s)\n", r->beds[b], kind_name[k],
-               c->value, c->se_scaled, m,
-               m == 2                 ? "; a line through 2 points, se from their sigma only"
+        printf("  %s, %s: v~_c = %.4g +- %.2g (%zu points%s)\n", r->beds[b], kind_name[k], c->value,
+               c->se_scaled, m,
+               m == 2                  ? "; a line through 2 points, se from their sigma only"
                : c->line.chisq_dof > 1 ? "; se Birge-scaled"
                                        : "");
         return;
@@ -633,15 +630,14 @@ static void write_points(FILE *f, const struct cs_run *r)
     for (size_t i = 0; i < r->n_pts; i++) {
         struct scaling_groups g;
         const struct point *p = &r->pts[i];
-        if (scaling_groups_compute(p->a * p->d_s, p->w * sqrt(p->a_g / p->d_s), p->a_g, p->d_s,
-                                   &g, NULL))
+        if (scaling_groups_compute(p->a * p->d_s, p->w * sqrt(p->a_g / p->d_s), p->a_g, p->d_s, &g,
+                                   NULL))
             g.gamma_t = g.gamma_godoy = g.zeta_godoy = NAN;
         fprintf(f, "%s,%.17g,%.17g,%.17g,%.17g,%.17g,%.17g,%zu", r->beds[p->bed], p->a, p->w,
                 r->vosc[i], g.gamma_t, g.gamma_godoy, g.zeta_godoy, p->n);
         for (int k = 0; k < 2; k++) {
             const struct scaling_speed_point *q = &r->sp[2 * i + k];
-            fprintf(f, ",%zu,%.17g,%.17g,%.17g,%d", q->n_rose, q->mean, q->se, q->sigma,
-                    q->fitted);
+            fprintf(f, ",%zu,%.17g,%.17g,%.17g,%d", q->n_rose, q->mean, q->se, q->sigma, q->fitted);
         }
         fputc('\n', f);
     }
@@ -659,8 +655,8 @@ static void write_fits(FILE *f, const struct cs_run *r)
                         kind_key[k], c->line.n, c->value, c->se, c->se_scaled, c->line.c0,
                         c->line.c1, c->line.chisq_dof, c->weak_slope);
             else
-                fprintf(f, "%s,%s,%zu,nan,nan,nan,nan,nan,nan,0,\"%s\"\n", r->beds[b],
-                        kind_key[k], r->n_fit[b][k], r->why[b][k]);
+                fprintf(f, "%s,%s,%zu,nan,nan,nan,nan,nan,nan,0,\"%s\"\n", r->beds[b], kind_key[k],
+                        r->n_fit[b][k], r->why[b][k]);
         }
 }
 

@@ -84,14 +84,14 @@ static size_t key_columns(const struct sw_manifest *m, char (*name)[64], size_t 
 
 /* What collect gathers from the run files and writes into the three tables. */
 struct collect_table {
-    size_t nr, np;               /* runs, points */
-    double *col;                 /* nr x N_COLS, NaN where not known */
-    double *seed;                /* nr */
-    struct scaling_rise *rises;  /* nr: each measured run's rise ... */
-    unsigned char *measured;     /* ... where this is 1 */
-    double *pt;                  /* np x 6: runs measured surfaced mean se unsurfaced */
-    char keys[64][64];           /* the axis key columns (key_columns) ... */
-    size_t key_axis[64], nk;     /* ... each one's axis */
+    size_t nr, np;              /* runs, points */
+    double *col;                /* nr x N_COLS, NaN where not known */
+    double *seed;               /* nr */
+    struct scaling_rise *rises; /* nr: each measured run's rise ... */
+    unsigned char *measured;    /* ... where this is 1 */
+    double *pt;                 /* np x 6: runs measured surfaced mean se unsurfaced */
+    char keys[64][64];          /* the axis key columns (key_columns) ... */
+    size_t key_axis[64], nk;    /* ... each one's axis */
 };
 
 static void collect_table_free(struct collect_table *t)
@@ -148,8 +148,8 @@ static int read_run_row(const struct sp_job *j, size_t r, struct collect_table *
     sp_run_result_free(&res);
     struct pc_convection pc;
     if (!pc_convection_read(j->out_path, &pc)) { /* /summary/convection, or measured */
-        const double cv[] = {pc.c.convection, pc.c.convection_se, pc.c.v_axis, pc.c.v_wall,
-                             pc.c.mixing_final, pc.c.mixing_half_cycle};
+        const double cv[] = {pc.c.convection, pc.c.convection_se, pc.c.v_axis,
+                             pc.c.v_wall,     pc.c.mixing_final,  pc.c.mixing_half_cycle};
         memcpy(row + C_CONV, cv, sizeof cv);
         pc_convection_free(&pc);
     }
@@ -333,7 +333,7 @@ static int h5_points(hid_t h, const struct sw_manifest *m, const struct collect_
 {
     size_t np = t->np;
     hid_t g = H5Gcreate2(h, "points", H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT);
-    static const char *const pn[6] = {"n_runs", "n_measured", "n_surfaced",
+    static const char *const pn[6] = {"n_runs",          "n_measured",    "n_surfaced",
                                       "rise_cycle_mean", "rise_cycle_se", "n_unsurfaced"};
     double *pv = calloc(np ? np : 1, sizeof *pv);
     char (*pvals)[SW_VALUE] = calloc(np ? np : 1, sizeof *pvals);

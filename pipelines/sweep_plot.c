@@ -1153,8 +1153,8 @@ static int value_column(const struct pt_table *t, const char *name)
 }
 
 /* --x: an axis (p->ax) or else a numeric column (p->xcol). 0, or EXIT_USAGE after a message. */
-static int pick_x(const struct sw_manifest *m, const struct pt_table *t,
-                  const struct plot_args *a, struct plot_pick *p)
+static int pick_x(const struct sw_manifest *m, const struct pt_table *t, const struct plot_args *a,
+                  struct plot_pick *p)
 {
     if (!a->xo || (p->ax = axis_find(m, a->xo)) >= 0)
         return 0;
@@ -1168,14 +1168,14 @@ static int pick_x(const struct sw_manifest *m, const struct pt_table *t,
         return plot_usage("--x %s: not an axis of this sweep (axes: %s)", a->xo, names);
     }
     if (a->zo)
-        return plot_usage("--x %s is a column: each point at its mean, no map (drop --z %s)",
-                          a->xo, a->zo);
+        return plot_usage("--x %s is a column: each point at its mean, no map (drop --z %s)", a->xo,
+                          a->zo);
     return 0;
 }
 
 /* --y: a numeric column (p->ycol) or else the map's vertical axis (p->ay). 0, or EXIT_USAGE. */
-static int pick_y(const struct sw_manifest *m, const struct pt_table *t,
-                  const struct plot_args *a, struct plot_pick *p)
+static int pick_y(const struct sw_manifest *m, const struct pt_table *t, const struct plot_args *a,
+                  struct plot_pick *p)
 {
     if (!a->yo)
         return 0;
@@ -1277,18 +1277,20 @@ static void figure_texts(struct pt_figure *F, const struct plot_pick *p)
     const struct pt_table *t = F->t;
     column_label(t->names[p->ycol], F->col_label, sizeof F->col_label);
     /* %.63s: the name is a char[64], said so for gcc's truncation check */
-    snprintf(F->title, sizeof F->title, "%.63s: %.*s", m->name,
-             (int)strcspn(F->col_label, "["), F->col_label);
+    snprintf(F->title, sizeof F->title, "%.63s: %.*s", m->name, (int)strcspn(F->col_label, "["),
+             F->col_label);
     const char *tv = t->version[0] ? t->version : "?", *tr = t->revision[0] ? t->revision : "?";
     if (!strcmp(tv, REGOLITH_VERSION) && !strcmp(tr, dem_git_revision()))
-        snprintf(F->footer, sizeof F->footer, "%zu runs, %zu points, %zu seed%s · regolith %s, "
-                 "git %s", m->n_runs, m->n_points, m->n_seeds, m->n_seeds == 1 ? "" : "s", tv,
-                 tr);
+        snprintf(F->footer, sizeof F->footer,
+                 "%zu runs, %zu points, %zu seed%s · regolith %s, "
+                 "git %s",
+                 m->n_runs, m->n_points, m->n_seeds, m->n_seeds == 1 ? "" : "s", tv, tr);
     else
-        snprintf(F->footer, sizeof F->footer, "%zu runs, %zu points, %zu seed%s · table: "
-                 "regolith %s, git %s · figure: regolith %s, git %s", m->n_runs, m->n_points,
-                 m->n_seeds, m->n_seeds == 1 ? "" : "s", tv, tr, REGOLITH_VERSION,
-                 dem_git_revision());
+        snprintf(F->footer, sizeof F->footer,
+                 "%zu runs, %zu points, %zu seed%s · table: "
+                 "regolith %s, git %s · figure: regolith %s, git %s",
+                 m->n_runs, m->n_points, m->n_seeds, m->n_seeds == 1 ? "" : "s", tv, tr,
+                 REGOLITH_VERSION, dem_git_revision());
     size_t others = 0;
     for (size_t a = 0; a < m->n_axes; a++)
         if ((int)a != p->ax && (int)a != p->ay && axes_independent(m, (size_t)p->ax, a))
@@ -1342,8 +1344,8 @@ static void print_drawn(const struct pt_figure *F, const struct plot_args *a,
         xcol_stats(F, k, &st);
         point_label(F, k, lab, sizeof lab);
         printf("  point %zu (%s): %s %.6g +- %.3g, %s %s%.6g +- %.3g over %zu run%s", k + 1, lab,
-               t->names[p->xcol], st.mx, st.sex, t->names[p->ycol], st.n_cens ? ">= " : "",
-               st.my, st.sey, st.n, st.n == 1 ? "" : "s");
+               t->names[p->xcol], st.mx, st.sex, t->names[p->ycol], st.n_cens ? ">= " : "", st.my,
+               st.sey, st.n, st.n == 1 ? "" : "s");
         if (F->censor && F->c_surf >= 0)
             printf(", %zu/%zu surfaced", st.n_surf, st.n_read);
         putchar('\n');

@@ -117,8 +117,8 @@ static void panel_legend(const struct crit_ctx *c, int kind)
         const struct scaling_crossing *cr = bed->crossing[kind];
         char text[128];
         if (cr)
-            snprintf(text, sizeof text, "%s: ṽ#dc#u = %.2f ± %.2f (%zu pts)", bed->label,
-                     cr->value, cr->se_scaled, cr->line.n);
+            snprintf(text, sizeof text, "%s: ṽ#dc#u = %.2f ± %.2f (%zu pts)", bed->label, cr->value,
+                     cr->se_scaled, cr->line.n);
         else
             snprintf(text, sizeof text, "%s: no fit", bed->label);
         PLFLT lx = 0.02, ly = (double)(c->n_beds - b) - 0.5;
@@ -139,8 +139,10 @@ static void notes_line(const struct crit_ctx *c)
         used += (size_t)snprintf(omegas + used, sizeof omegas - used, "%s%g", k ? ", " : "",
                                  c->omegas[k]);
     char note[320];
-    snprintf(note, sizeof note, "hollow: not every run rose (not fitted)     dashed: ṽ#dc#u = 1 "
-                                "(M14)     dotted: Γ̃ = 1, ṽ#dosc#u = 1/ω̃ (ω̃ = %s)", omegas);
+    snprintf(note, sizeof note,
+             "hollow: not every run rose (not fitted)     dashed: ṽ#dc#u = 1 "
+             "(M14)     dotted: Γ̃ = 1, ṽ#dosc#u = 1/ω̃ (ω̃ = %s)",
+             omegas);
     plwind(0, 1, 0, 1);
     plcol0(SCALING_PLOT_FG_);
     plptex(0, 0.6, 1, 0, 0, note);
