@@ -942,6 +942,14 @@ static int draw_figure(const char *path, const struct pt_figure *F, struct dem_e
                       ".ci/install-deps installs it)");
         return -1;
     }
+    /* a path that cannot be written is said once, before PLplot's driver retries it (eleven
+     * "Can't open" lines, then an abort whose longjmp leaks the driver's buffers) */
+    FILE *f = fopen(path, "wb");
+    if (!f) {
+        dem_error_set(err, DEM_ERR_IO, "%s: cannot write: %s", path, strerror(errno));
+        return -1;
+    }
+    fclose(f);
     plot_message[0] = '\0';
     plsexit(on_plexit);
     plsabort(on_plabort);

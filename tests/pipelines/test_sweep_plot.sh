@@ -10,7 +10,8 @@
 #     --z COLUMN (a map), --x by key name;
 #  4. bad names: --x, --y, --z naming no axis or column, a map asked of a zip plan, a folder
 #     that is not a sweep, a sweep not collected, -o that is not .png or is an existing
-#     non-PNG file: a clear one-line error naming what there is, exit 2, no file written.
+#     non-PNG file: a clear one-line error naming what there is, exit 2, no file written; -o in
+#     a folder that does not exist: one line, exit 1.
 # usage: test_sweep_plot.sh REGOLITH PNG_CHECK SOURCE_ROOT
 set -u
 regolith=$1 png_check=$2 src=$3
@@ -122,6 +123,12 @@ bad "the figure is a PNG file" "$tmp/map" -o "$tmp/bad.csv"
 cp "$tmp/map/summary.csv" "$tmp/table.png"
 bad "exists and is not a PNG file; not replacing it" "$tmp/map" -o "$tmp/table.png"
 cmp -s "$tmp/map/summary.csv" "$tmp/table.png" && ok "the non-PNG file is untouched" || fail "a non-PNG -o was overwritten"
+# -o in a folder that does not exist: one line naming it, exit 1 (before: PLplot's driver said
+# "Can't open" eleven times, then "Too many tries", and its buffers leaked under ASan)
+"$regolith" sweep plot "$tmp/map" -o "$tmp/nowhere/x.png" >"$tmp/out" 2>"$tmp/err"; rc=$?
+[ $rc -eq 1 ] && [ "$(wc -l <"$tmp/err")" -eq 1 ] && grep -q "nowhere/x.png: cannot write: No such file" "$tmp/err" \
+  && ok "-o in a missing folder -> 1: $(sed "s|$tmp/||g" "$tmp/err")" \
+  || fail "-o in a missing folder: exit $rc, want 1 and one line: $(head -3 "$tmp/err")"
 # an existing PNG is replaced
 "$regolith" sweep plot "$tmp/map" -o "$tmp/zip.png" >/dev/null 2>&1 && [ "$(png_size "$tmp/zip.png")" = 1000x750 ] \
   && ok "an existing PNG is replaced" || fail "replacing a PNG"
