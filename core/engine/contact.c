@@ -236,6 +236,14 @@ enum dem_status dem_pairlist_reindex(struct dem_world *w)
     return DEM_OK;
 }
 
+/* The world's walls and gravity at w->time (its fields; the jolt sequence advances). */
+void dem_world_advance_fields(struct dem_world *w)
+{
+    for (size_t i = 0; i < w->cfg.n_walls; i++)
+        dem_motion_eval(&w->cfg.walls[i].motion, w->time, w->wall_off[i], w->wall_vel[i]);
+    dem_gravity_state_eval(&w->grav, w->time, w->g_now);
+}
+
 /* Gravity and the walls at the evaluation time (w's fields). */
 void dem_forces_fields(const struct dem_world *w, struct dem_kernel_args *a)
 {

@@ -151,7 +151,7 @@ struct dem_world {
 
 /* world.c */
 enum dem_status dem_world_prepare(struct dem_world *w); /* pair tables, skin, wall history */
-void dem_world_advance_fields(struct dem_world *w);     /* walls and gravity at w->time */
+void dem_world_advance_fields(struct dem_world *w);     /* walls and gravity at w->time (contact.c) */
 
 /* world_state.c: the state as plain arrays, for the files that store it (core/sim's
  * world_state_h5.c); the file's head gives the order of the restore calls. Histories are rows

@@ -15,7 +15,7 @@
 /* Threads for the next steps: cfg.n_threads if set (at most one per block); else, if the user
  * set OMP_NUM_THREADS, what OpenMP offers, but only with at least 4 particle blocks per thread
  * (small worlds run on one); else one. Threads are opt-in because a step is
- * short (~30 us for M14's bed) and meets its threads at 2 barriers: on a machine whose cores
+ * short (~30-50 us for M14's bed) and meets its threads at a barrier: on a machine whose cores
  * are busy with other work, a descheduled thread stalls every barrier (measured: 2 threads
  * 10-20x slower than 1 under a load average of 5 on 2 cores). The count never changes the
  * results. */

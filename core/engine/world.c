@@ -225,13 +225,6 @@ static double stability_bound(const struct dem_world *w, double *k_out, double *
     return bound;
 }
 
-void dem_world_advance_fields(struct dem_world *w)
-{
-    for (size_t i = 0; i < w->cfg.n_walls; i++)
-        dem_motion_eval(&w->cfg.walls[i].motion, w->time, w->wall_off[i], w->wall_vel[i]);
-    dem_gravity_state_eval(&w->grav, w->time, w->g_now);
-}
-
 /* One force evaluation at the current positions (no kick): used by dem_world_start. */
 static enum dem_status evaluate_forces(struct dem_world *w)
 {

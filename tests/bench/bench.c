@@ -9,6 +9,7 @@
  *                                                   BLOCKS timed blocks of STEPS (median)
  *   regolith-bench team BED WARM STEPS [BLOCKS]      per-thread busy time and barrier waits, 1 vs 2
  *   regolith-bench locality BED WARM STEPS [R]     the same state in three row orders (CPU time)
+ *   regolith-bench latency                          the two cores' cache-line round trip and barrier
  *   regolith-bench export BED WARM STEPS BLOCKS DIR LAMMPS and LIGGGHTS inputs (the same schedule)
  *   regolith-bench error BED PNG [quick]            run time against error (+ PNG plot)
  *   regolith-bench stress BED                       stability stress table
@@ -18,6 +19,10 @@
 #include <stdlib.h>
 #include <string.h>
 #include <sys/stat.h>
+
+#ifdef _OPENMP
+#include <omp.h>
+#endif
 
 #include "bench.h"
 #include "dem_internal.h" /* team: the thread profile (bench only) */
@@ -515,6 +520,53 @@ static int cmd_locality(int argc, char **argv)
 }
 
 
+/* regolith-bench latency: what a team's step pays per crossing between the cores, measured
+ * now: two threads hand a counter back and forth through one cache line (a round trip is two
+ * line transfers), then meet at N OpenMP barriers. On this VM both vary by 5x from hour to hour
+ * (the host places the two vCPUs), so the thread figures are printed with them. */
+static int cmd_latency(void)
+{
+#ifdef _OPENMP
+    enum { N = 200000 };
+    static _Alignas(64) _Atomic long flag;
+    double t0 = 0, t1 = 0, t2 = 0;
+    flag = 0;
+#pragma omp parallel num_threads(2)
+    {
+        const long me = omp_get_thread_num();
+        if (omp_get_num_threads() == 2) {
+#pragma omp barrier
+#pragma omp master
+            t0 = bench_now();
+            for (long i = 0; i < N; i++) {
+                while (flag != 2 * i + me)
+                    ;
+                flag = 2 * i + me + 1;
+            }
+#pragma omp barrier
+#pragma omp master
+            t1 = bench_now();
+            for (long i = 0; i < N; i++) {
+#pragma omp barrier
+            }
+#pragma omp master
+            t2 = bench_now();
+        }
+    }
+    if (t1 <= t0) {
+        fprintf(stderr, "bench: latency: two threads are needed\n");
+        return 1;
+    }
+    printf("cross-core round trip %.0f ns (two cache-line transfers), barrier %.0f ns (%s)\n",
+           1e9 * (t1 - t0) / N, 1e9 * (t2 - t1) / N,
+           getenv("OMP_WAIT_POLICY") ? getenv("OMP_WAIT_POLICY") : "default wait policy");
+    return 0;
+#else
+    fprintf(stderr, "bench: latency: built without OpenMP\n");
+    return 1;
+#endif
+}
+
 /* regolith-bench team BED WARM STEPS [BLOCKS]: where the threads of a step spend it. Two
  * worlds from the settled bed, each WARM steps on one thread (the same bits), then BLOCKS blocks
  * of STEPS steps: the first world on one thread, the second on two, so each block is the same
@@ -618,9 +670,11 @@ static int cmd_export(int argc, char **argv)
 
 int main(int argc, char **argv)
 {
+    if (argc == 2 && !strcmp(argv[1], "latency"))
+        return cmd_latency();
     if (argc < 3) {
-        fprintf(stderr, "usage: regolith-bench pour|shake|steady|threads|size|skip|export|error|stress "
-                        "BED ...\n");
+        fprintf(stderr, "usage: regolith-bench pour|shake|steady|threads|size|skip|team|locality|"
+                        "export|error|stress BED ...\n       regolith-bench latency\n");
         return 2;
     }
     const char *cmd = argv[1];

@@ -1,8 +1,9 @@
 #!/usr/bin/env bash
 # SPDX-License-Identifier: MIT
 # regolith's benchmarks (issue 7), one command from a clean clone:
-#   bash tests/bench/run.sh [quick|peers|rise|profile]    (peers: section 1 only; profile: the
-#   per-thread phase profile and the row-order experiment of core/README.md, issue 16)
+#   bash tests/bench/run.sh [quick|peers|rise|profile|threads]    (peers: section 1 only;
+#   profile: the per-thread phase profile and the row-order experiment of core/README.md, issue
+#   16; threads: the cores' latency, the 2-thread profile of the steady bed and section 7)
 # Builds (build/, default options) if needed, installs lammps and liggghts from Debian if
 # missing, pours and caches M14's default bed (build/tests/bench/bed1800.txt), then prints:
 #   1. steady-state throughput against LAMMPS and LIGGGHTS: the same settled bed shaken 6 cycles
@@ -46,6 +47,46 @@ median() { sort -g | awk '{a[NR]=$1} END {print a[int((NR+1)/2)]}'; }
 cpu=$(grep -m1 'model name' /proc/cpuinfo | cut -d: -f2 | sed 's/^ *//')
 echo "== machine: $cpu, $(nproc) cores, load average $(cut -d' ' -f1-3 /proc/loadavg)"
 echo "== kernels: $("$B" isa "$BED" 2>/dev/null || echo '?'), build: $BUILD ($(meson configure "$BUILD" 2>/dev/null | awk '$1=="native"{print "native="$2}'))"
+
+latency() { echo "== the two cores now: $("$B" latency 2>&1)"; }
+
+# section 7: the full default run on 1 and 2 threads (bit-identity checked), between two
+# readings of the cores' latency
+full_runs() {
+  REG="$BUILD/pipelines/regolith"
+  [ -f "$OUT/default-bed.h5" ] || "$REG" pour data/scenes/default.ini -o "$OUT/default-bed.h5" --quiet >/dev/null
+  echo
+  echo "== 7. the full default run: regolith run data/scenes/default.ini (150 cycles, 5.42e6 steps,"
+  echo "   observations, a snapshot every cycle, checkpoints every 10 min) from the poured bed of section 4"
+  latency
+  for th in 1 2; do
+    pin=""; [ "$th" = 1 ] && pin=$PIN
+    log="$OUT/full-$th.log"
+    /usr/bin/time -f "%e s wall, %U s user" -o "$OUT/full-$th.time" $pin "$REG" run data/scenes/default.ini \
+      --bed "$OUT/default-bed.h5" --threads "$th" -o "$OUT/full-$th.h5" --quiet > "$log" 2>&1 || true
+    echo "threads $th: $(sed -n 's/^run: //p' "$log")   [$(cat "$OUT/full-$th.time")]"
+    sed -n 's/^intruder surfaced/  intruder surfaced/p' "$log"
+  done
+  if command -v h5diff >/dev/null; then
+    if h5diff -q "$OUT/full-1.h5" "$OUT/full-2.h5" /particles >/dev/null 2>&1; then
+      echo "1 and 2 threads: /particles bit-identical (h5diff)"
+    else
+      echo "1 and 2 threads: /particles DIFFER"
+    fi
+  fi
+  latency
+  echo "(goal: under 120 s on 2 cores of the AVX-512 kind)"
+}
+
+
+if [ "$QUICK" = threads ]; then
+  # where 2 threads stand (core/README.md, "Threads"): the cores' latency, the steady bed's
+  # profile on 1 and 2 threads, then the full default run on 1 and 2 threads (section 7)
+  latency
+  "$B" team "$BED" 216840 18070 2
+  [ -x "$BUILD/pipelines/regolith" ] && full_runs
+  exit 0
+fi
 
 if [ "$QUICK" = profile ]; then
   # the steady state's profile (core/README.md, "The steady state, phase by phase"): where two
@@ -145,6 +186,7 @@ echo
 TSTEPS=$((STEPS / 4))
 echo "== 2. threads ($TSTEPS steps, a quarter cycle from the settled bed; median of 3 each)"
 echo "load average now: $(cut -d' ' -f1-3 /proc/loadavg) (2 threads need both cores idle)"
+latency
 "$B" threads "$BED" "$TSTEPS" || true
 
 echo
@@ -202,24 +244,5 @@ echo "== 6. stability stress"
 "$B" stress "$BED"
 
 if [ "$QUICK" != quick ] && [ -x "$BUILD/pipelines/regolith" ]; then
-  echo
-  echo "== 7. the full default run: regolith run data/scenes/default.ini (150 cycles, 5.42e6 steps,"
-  echo "   observations, a snapshot every cycle, checkpoints every 10 min) from the poured bed of section 4"
-  REG="$BUILD/pipelines/regolith"
-  for th in 1 2; do
-    pin=""; [ "$th" = 1 ] && pin=$PIN
-    log="$OUT/full-$th.log"
-    /usr/bin/time -f "%e s wall, %U s user" -o "$OUT/full-$th.time" $pin "$REG" run data/scenes/default.ini \
-      --bed "$OUT/default-bed.h5" --threads "$th" -o "$OUT/full-$th.h5" --quiet > "$log" 2>&1 || true
-    echo "threads $th: $(sed -n 's/^run: //p' "$log")   [$(cat "$OUT/full-$th.time")]"
-    sed -n 's/^intruder surfaced/  intruder surfaced/p' "$log"
-  done
-  if command -v h5diff >/dev/null; then
-    if h5diff -q "$OUT/full-1.h5" "$OUT/full-2.h5" /particles >/dev/null 2>&1; then
-      echo "1 and 2 threads: /particles bit-identical (h5diff)"
-    else
-      echo "1 and 2 threads: /particles DIFFER"
-    fi
-  fi
-  echo "(goal: under 120 s on this 2-core machine)"
+  full_runs
 fi

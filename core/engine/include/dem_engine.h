@@ -168,10 +168,10 @@ struct dem_config {
     struct dem_wall walls[DEM_MAX_WALLS];
     struct dem_gravity gravity;
     int n_threads; /* OpenMP threads; 0 = one, or, if OMP_NUM_THREADS is set, that many when
-                      the world is big enough (>= 4 blocks of 256 pairs and of 128 particles
-                      per thread). The results are the same bits on any count. Use threads
-                      only on cores that are otherwise idle: a step is ~50 us and waits for
-                      every thread at 4 barriers */
+                      the world is big enough (>= 4 blocks of 128 particles per thread). Each
+                      thread steps a slab of the bed. The results are the same bits on any
+                      count. Use threads only on cores that are otherwise idle: a step is
+                      ~30-50 us and waits for every thread at a barrier (two under jolts) */
 };
 
 /* Fill a config with defaults: no walls, zero gravity, skin and fatal overlap automatic,
