@@ -647,17 +647,19 @@ static int domain_rebuild(struct dem_world *w, int t, int nt, enum dem_status *s
 }
 
 /* The profile's laps (w->prof, team.c) and the balance's busy time of one step. */
-static void domain_lap(struct dem_world *w, int t, int rebuild, const double c[6])
+static void domain_lap(struct dem_world *w, int t, int rebuild, const double c[8])
 {
     w->dom->d[t].busy += (c[2] - c[1]) + (c[4] - c[3]);
     if (!w->prof || t >= DEM_TEAM_PROF_MAX)
         return;
     struct dem_team_prof *pf = &w->prof[t];
-    *(rebuild ? &pf->rebuild : &pf->ghosts) += c[1] - c[0];
+    pf->fields += c[6] - c[0]; /* the master's world clock and fields */
+    *(rebuild ? &pf->rebuild : &pf->ghosts) += c[1] - c[6];
+    pf->ghosts += c[7] - c[4]; /* the export rows */
     pf->pairs += c[2] - c[1];
     pf->wait_pairs += c[3] - c[2];
     pf->parts += c[4] - c[3];
-    pf->wait_parts += c[5] - c[4];
+    pf->wait_parts += c[5] - c[7];
     pf->steps += 1;
 }
 
@@ -684,14 +686,16 @@ static int domain_steps(struct dem_world *w, uint64_t m, uint64_t step0, double 
             DEM_OMP(omp barrier)
         }
         const int rebuild = needs_rebuild(w, prev, nt); /* alike in every thread */
-        double c[6];
+        double c[8]; /* start, pairs, pairs end, particles, end, barrier end, master end, export end */
         c[0] = dem_monotonic_seconds();
         time += w->cfg.dt; /* the world's clock, the same sum */
+        c[6] = c[0];
         DEM_OMP(omp master)
         {
             w->step++;
             w->time += w->cfg.dt;
             dem_world_advance_fields(w);
+            c[6] = dem_monotonic_seconds();
         }
         if (rebuild && domain_rebuild(w, t, nt, st))
             return 1;
@@ -707,9 +711,10 @@ static int domain_steps(struct dem_world *w, uint64_t m, uint64_t step0, double 
         domain_fields(w, &D->d[t], local, time);
         c[3] = dem_monotonic_seconds();
         domain_particles(w, t, stamp, k + 1 < m, &cur[t]);
+        c[4] = dem_monotonic_seconds();
         if (k + 1 < m)
             domain_export(&D->d[t], stamp);
-        c[4] = dem_monotonic_seconds();
+        c[7] = dem_monotonic_seconds();
         DEM_OMP(omp barrier) /* every particle moved */
         c[5] = dem_monotonic_seconds();
         domain_lap(w, t, rebuild, c);
