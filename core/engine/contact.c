@@ -112,20 +112,6 @@ static unsigned term_flags(const struct dem_pair_params *pr)
            (pr->mu_t > 0 ? DEM_TERM_TWIST : 0u);
 }
 
-static void *grow(void *p, size_t *cap, size_t need, size_t size, int *fail)
-{
-    if (need <= *cap)
-        return p;
-    size_t c = need + need / 2 + 16;
-    void *q = realloc(p, c * size);
-    if (!q) {
-        *fail = 1;
-        return p;
-    }
-    *cap = c;
-    return q;
-}
-
 void dem_contact_index_free(struct dem_contact_index *x)
 {
     free(x->cpair);
@@ -201,20 +187,20 @@ enum dem_status dem_pairlist_reindex(struct dem_world *w)
     size_t nb_p = (np + DEM_PAIR_BLOCK - 1) / DEM_PAIR_BLOCK + 1;
     size_t nb_q = (n + DEM_PART_BLOCK - 1) / DEM_PART_BLOCK + 1;
     int fail = 0;
-    x->cpair = grow(x->cpair, &x->cap_cpair, np + 1, sizeof *x->cpair, &fail);
-    x->cf = grow(x->cf, &x->cap_cf, np + 1, sizeof *x->cf, &fail);
-    x->cti = grow(x->cti, &x->cap_cti, np + 1, sizeof *x->cti, &fail);
-    x->ctj = grow(x->ctj, &x->cap_ctj, np + 1, sizeof *x->ctj, &fail);
-    x->pres = grow(x->pres, &x->cap_pres, 2 * (nb_p + nb_q), sizeof *x->pres, &fail);
-    x->qres = grow(x->qres, &x->cap_qres, nb_q, sizeof *x->qres, &fail);
+    x->cpair = dem_grow(x->cpair, &x->cap_cpair, np + 1, sizeof *x->cpair, &fail);
+    x->cf = dem_grow(x->cf, &x->cap_cf, np + 1, sizeof *x->cf, &fail);
+    x->cti = dem_grow(x->cti, &x->cap_cti, np + 1, sizeof *x->cti, &fail);
+    x->ctj = dem_grow(x->ctj, &x->cap_ctj, np + 1, sizeof *x->ctj, &fail);
+    x->pres = dem_grow(x->pres, &x->cap_pres, 2 * (nb_p + nb_q), sizeof *x->pres, &fail);
+    x->qres = dem_grow(x->qres, &x->cap_qres, nb_q, sizeof *x->qres, &fail);
     const size_t old_dbox = x->cap_dbox;
-    x->dbox = grow(x->dbox, &x->cap_dbox, nb_q, sizeof *x->dbox, &fail);
+    x->dbox = dem_grow(x->dbox, &x->cap_dbox, nb_q, sizeof *x->dbox, &fail);
     if (x->cap_dbox > old_dbox) /* a box never drifted is no displacement (wall candidates) */
         memset(x->dbox + old_dbox, 0, (x->cap_dbox - old_dbox) * sizeof *x->dbox);
-    x->chunk = grow(x->chunk, &x->cap_chunk, 2 * (nb_p + nb_q), sizeof *x->chunk, &fail);
+    x->chunk = dem_grow(x->chunk, &x->cap_chunk, 2 * (nb_p + nb_q), sizeof *x->chunk, &fail);
     size_t nw = w->cfg.n_walls ? w->cfg.n_walls : 1;
-    x->cand = grow(x->cand, &x->cap_cand, nw * (n ? n : 1), sizeof *x->cand, &fail);
-    x->cand_off = grow(x->cand_off, &x->cap_cand_off, nw * nb_q, sizeof *x->cand_off, &fail);
+    x->cand = dem_grow(x->cand, &x->cap_cand, nw * (n ? n : 1), sizeof *x->cand, &fail);
+    x->cand_off = dem_grow(x->cand_off, &x->cap_cand_off, nw * nb_q, sizeof *x->cand_off, &fail);
     if (!fail && x->cap_tsum < 2 * nb_q) { /* aligned: one cache line per thread */
         free(x->tsum);
         x->tsum = dem_alloc_aligned(2 * nb_q * sizeof *x->tsum);

@@ -175,6 +175,10 @@ enum dem_status dem_world_restore_finish(struct dem_world *w, struct dem_error *
  * an enum dem_status. */
 #define dem_set_error(e, s, ...) ((enum dem_status)dem_error_set((e), (int)(s), __VA_ARGS__))
 void *dem_alloc_aligned(size_t bytes);
+/* p holding at least need items of size bytes (realloc, 1.5x; contents kept); on failure p is
+ * returned unchanged and *fail set */
+void *dem_grow(void *p, size_t *cap, size_t need, size_t size, int *fail);
+void dem_particles_free(struct dem_particles *p); /* every row array (the struct itself stays) */
 double dem_monotonic_seconds(void); /* CLOCK_MONOTONIC [s] */
 
 /* material.c */

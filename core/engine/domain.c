@@ -102,20 +102,6 @@ struct dem_domains {
     struct dom_sum *sum;             /* [2][cap_t], by stamp parity */
 };
 
-static void *grow(void *p, size_t *cap, size_t need, size_t size, int *fail)
-{
-    if (need <= *cap)
-        return p;
-    size_t c = need + need / 4 + 16;
-    void *q = realloc(p, c * size);
-    if (!q) {
-        *fail = 1;
-        return p;
-    }
-    *cap = c;
-    return q;
-}
-
 /* Rows of 4 doubles, 64-byte aligned (dem_alloc_aligned; contents not kept). */
 static double (*rows4(double (*p)[4], size_t n, int *fail))[4]
 {
@@ -125,25 +111,9 @@ static double (*rows4(double (*p)[4], size_t n, int *fail))[4]
     return q;
 }
 
-static void particles_free(struct dem_particles *p)
-{
-    free(p->x);
-    free(p->v);
-    free(p->w);
-    free(p->vp);
-    free(p->wp);
-    free(p->f);
-    free(p->t);
-    free(p->x0);
-    free(p->m);
-    free(p->inv_m);
-    free(p->inv_i);
-    free(p->material);
-}
-
 static void domain_free(struct dem_domain *d)
 {
-    particles_free(&d->p);
+    dem_particles_free(&d->p);
     free(d->gid);
     free(d->src);
     free(d->src_t);
@@ -192,16 +162,16 @@ static int domain_reserve(struct dem_domain *d, size_t n, size_t np, size_t n_wa
         p->x0 = rows4(p->x0, c, &fail);
         size_t cm = d->cap_rows, ci = d->cap_rows, cr = d->cap_rows, cs = d->cap_rows,
                ct = d->cap_rows, cw = d->cap_rows, cmat = d->cap_rows;
-        p->m = grow(p->m, &cm, c, sizeof *p->m, &fail);
-        p->inv_m = grow(p->inv_m, &ci, c, sizeof *p->inv_m, &fail);
-        p->inv_i = grow(p->inv_i, &cr, c, sizeof *p->inv_i, &fail);
-        p->material = grow(p->material, &cmat, c, sizeof *p->material, &fail);
-        d->gid = grow(d->gid, &cs, c, sizeof *d->gid, &fail);
-        d->src = grow(d->src, &ct, c, sizeof *d->src, &fail);
-        d->src_t = grow(d->src_t, &cw, c, sizeof *d->src_t, &fail);
+        p->m = dem_grow(p->m, &cm, c, sizeof *p->m, &fail);
+        p->inv_m = dem_grow(p->inv_m, &ci, c, sizeof *p->inv_m, &fail);
+        p->inv_i = dem_grow(p->inv_i, &cr, c, sizeof *p->inv_i, &fail);
+        p->material = dem_grow(p->material, &cmat, c, sizeof *p->material, &fail);
+        d->gid = dem_grow(d->gid, &cs, c, sizeof *d->gid, &fail);
+        d->src = dem_grow(d->src, &ct, c, sizeof *d->src, &fail);
+        d->src_t = dem_grow(d->src_t, &cw, c, sizeof *d->src_t, &fail);
         size_t ce = d->cap_rows, co = d->cap_rows;
-        d->exp_row = grow(d->exp_row, &ce, c, sizeof *d->exp_row, &fail);
-        d->exp_of = grow(d->exp_of, &co, c, sizeof *d->exp_of, &fail);
+        d->exp_row = dem_grow(d->exp_row, &ce, c, sizeof *d->exp_row, &fail);
+        d->exp_of = dem_grow(d->exp_of, &co, c, sizeof *d->exp_of, &fail);
         if (!fail)
             for (size_t i = 0; i < c; i++)
                 d->exp_of[i] = UINT32_MAX;
@@ -225,17 +195,17 @@ static int domain_reserve(struct dem_domain *d, size_t n, size_t np, size_t n_wa
     }
     if (n > d->cap_map) {
         size_t old = d->cap_map;
-        d->map = grow(d->map, &d->cap_map, n, sizeof *d->map, &fail);
+        d->map = dem_grow(d->map, &d->cap_map, n, sizeof *d->map, &fail);
         if (!fail)
             for (size_t i = old; i < d->cap_map; i++)
                 d->map[i] = UINT32_MAX;
     }
     if (np > d->cap_pairs) {
         size_t ci = d->cap_pairs, ch = d->cap_pairs, ck = d->cap_pairs, cb = d->cap_pairs;
-        d->ij = grow(d->ij, &ci, np, sizeof *d->ij, &fail);
-        d->hist = grow(d->hist, &ch, np, sizeof *d->hist, &fail);
-        d->gk = grow(d->gk, &ck, np, sizeof *d->gk, &fail);
-        d->wb = grow(d->wb, &cb, np, sizeof *d->wb, &fail);
+        d->ij = dem_grow(d->ij, &ci, np, sizeof *d->ij, &fail);
+        d->hist = dem_grow(d->hist, &ch, np, sizeof *d->hist, &fail);
+        d->gk = dem_grow(d->gk, &ck, np, sizeof *d->gk, &fail);
+        d->wb = dem_grow(d->wb, &cb, np, sizeof *d->wb, &fail);
         d->cap_pairs = fail ? 0 : ci;
     }
     return fail;
@@ -267,10 +237,10 @@ static enum dem_status domains_reserve(struct dem_world *w, int nt)
     }
     const size_t n = w->p.n;
     size_t c0 = D->cap, c1 = D->cap, c2 = D->cap, c3 = D->cap;
-    D->owner = grow(D->owner, &c0, n, sizeof *D->owner, &fail);
-    D->row = grow(D->row, &c1, n, sizeof *D->row, &fail);
-    D->order = grow(D->order, &c2, n, sizeof *D->order, &fail);
-    D->bin = grow(D->bin, &c3, n, sizeof *D->bin, &fail);
+    D->owner = dem_grow(D->owner, &c0, n, sizeof *D->owner, &fail);
+    D->row = dem_grow(D->row, &c1, n, sizeof *D->row, &fail);
+    D->order = dem_grow(D->order, &c2, n, sizeof *D->order, &fail);
+    D->bin = dem_grow(D->bin, &c3, n, sizeof *D->bin, &fail);
     D->cap = fail ? D->cap : c0;
     for (int t = 0; t < nt && !fail; t++)
         fail |= domain_reserve(&D->d[t], n, w->pairs.n, w->cfg.n_walls);

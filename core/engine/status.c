@@ -29,6 +29,39 @@ void *dem_alloc_aligned(size_t bytes)
     return p;
 }
 
+void *dem_grow(void *p, size_t *cap, size_t need, size_t size, int *fail)
+{
+    if (need <= *cap)
+        return p;
+    size_t c = need + need / 2 + 16;
+    void *q = realloc(p, c * size);
+    if (!q) {
+        *fail = 1;
+        return p;
+    }
+    *cap = c;
+    return q;
+}
+
+void dem_particles_free(struct dem_particles *p)
+{
+    free(p->x);
+    free(p->v);
+    free(p->w);
+    free(p->vp);
+    free(p->wp);
+    free(p->f);
+    free(p->t);
+    free(p->x0);
+    free(p->m);
+    free(p->inv_m);
+    free(p->inv_i);
+    free(p->id);
+    free(p->tags);
+    free(p->layer);
+    free(p->material);
+}
+
 double dem_monotonic_seconds(void)
 {
     struct timespec ts;

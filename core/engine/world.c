@@ -77,22 +77,7 @@ void dem_world_free(struct dem_world *w)
 {
     if (!w)
         return;
-    struct dem_particles *p = &w->p;
-    free(p->x);
-    free(p->v);
-    free(p->w);
-    free(p->vp);
-    free(p->wp);
-    free(p->f);
-    free(p->t);
-    free(p->x0);
-    free(p->m);
-    free(p->inv_m);
-    free(p->inv_i);
-    free(p->id);
-    free(p->tags);
-    free(p->layer);
-    free(p->material);
+    dem_particles_free(&w->p);
     dem_pairlist_free(&w->pairs);
     free(w->wall_hist);
     dem_contact_index_free(&w->index);
