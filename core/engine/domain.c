@@ -531,13 +531,35 @@ static int needs_rebuild(const struct dem_world *w, const struct dom_sum *s, int
 }
 
 /* The result r of a block of this copy into the thread's summary (rows -> world rows). */
+/* Whether the overlap ov of particles i, j (a wall: wall >= 0, j unused) goes before the one s
+ * holds as the largest: larger first; among equal ones, in the order one thread meets them
+ * (contact.c, dem_forces_combine): the pairs by list order, i.e. by (i, j), then the walls by
+ * particle block, wall and particle. So a stop names the same particles on any thread count
+ * (but for ties within one block of a copy, whose rows are in height order). */
+static int overlap_before(double ov, uint32_t i, uint32_t j, int wall, const struct dom_sum *s)
+{
+    if (ov != s->max_overlap)
+        return ov > s->max_overlap;
+    if (!(ov > 0))
+        return 0;
+    if ((wall >= 0) != (s->max_wall >= 0))
+        return wall < 0;
+    if (wall < 0)
+        return i != s->max_i ? i < s->max_i : j < s->max_j;
+    const uint32_t b = i / DEM_PART_BLOCK, sb = s->max_i / DEM_PART_BLOCK;
+    if (b != sb)
+        return b < sb;
+    return wall != s->max_wall ? wall < s->max_wall : i < s->max_i;
+}
+
 static void sum_result(struct dom_sum *s, const struct dem_domain *d,
                        const struct dem_block_result *r)
 {
-    if (r->max_overlap > s->max_overlap) {
+    const uint32_t i = d->gid[r->max_i], j = r->max_wall >= 0 ? UINT32_MAX : d->gid[r->max_j];
+    if (r->max_overlap > 0 && overlap_before(r->max_overlap, i, j, r->max_wall, s)) {
         s->max_overlap = r->max_overlap;
-        s->max_i = d->gid[r->max_i];
-        s->max_j = r->max_wall >= 0 ? UINT32_MAX : d->gid[r->max_j];
+        s->max_i = i;
+        s->max_j = j;
         s->max_wall = r->max_wall;
     }
     s->bad |= r->bad;
@@ -707,18 +729,17 @@ static int domain_steps(struct dem_world *w, uint64_t m, uint64_t step0, double 
 static int domains_stop_report(struct dem_world *w, int64_t stamp, int nt)
 {
     const struct dom_sum *s = w->dom->sum + (size_t)(stamp & 1) * (size_t)nt;
+    struct dom_sum best = {.max_overlap = 0, .max_wall = -1};
     int bad = 0;
-    w->max_overlap = 0;
-    w->max_overlap_wall = -1;
     for (int t = 0; t < nt; t++) {
         bad |= s[t].bad;
-        if (s[t].max_overlap > w->max_overlap) {
-            w->max_overlap = s[t].max_overlap;
-            w->max_overlap_i = s[t].max_i;
-            w->max_overlap_j = s[t].max_j;
-            w->max_overlap_wall = s[t].max_wall;
-        }
+        if (overlap_before(s[t].max_overlap, s[t].max_i, s[t].max_j, s[t].max_wall, &best))
+            best = s[t];
     }
+    w->max_overlap = best.max_overlap;
+    w->max_overlap_i = best.max_i;
+    w->max_overlap_j = best.max_j;
+    w->max_overlap_wall = best.max_wall;
     return bad;
 }
 

@@ -4,7 +4,8 @@
  *    on a shaking floor, all friction terms on, ~400 contacts) gives bit-identical positions, velocities and
  *    spins after 600 steps on 1 and on 2 threads (one call, step by step, or in chunks from
  *    inside the caller's own OpenMP region, one world per thread), and on 3 threads under
- *    random jolts (whose gravity the team's master draws: core/engine/domain.c);
+ *    random jolts (whose gravity the team's master draws: core/engine/domain.c); a bed thrown
+ *    at the floor stops as unstable at the same step with the same message on 1 and 2 threads;
  *  - the contact kernels compiled for each instruction set this CPU runs (portable SSE2, AVX2,
  *    AVX-512) give bit-identical trajectories, also in a bowl;
  *  - the elastic energy computed on request equals what the kernels' state implies (sanity:
@@ -22,6 +23,7 @@
 #include "test.h"
 
 static int jolts; /* bed(): random jolts of gravity instead of a constant vector */
+static int crash; /* bed(): every sphere thrown down at 30-40 m/s (the run must stop) */
 
 static struct dem_world *bed(int n_threads, int bowl)
 {
@@ -73,7 +75,8 @@ static struct dem_world *bed(int n_threads, int bowl)
                 /* columns of touching spheres: gravity and the shaking load every contact */
                 struct dem_particle p = {.x = {x, y, z},
                                          .v = {4 * (gsl_rng_uniform(rng) - 0.5),
-                                               4 * (gsl_rng_uniform(rng) - 0.5), 0},
+                                               4 * (gsl_rng_uniform(rng) - 0.5),
+                                               crash ? -3000 - 1000 * gsl_rng_uniform(rng) : 0},
                                          .w = {20 * (gsl_rng_uniform(rng) - 0.5), 0,
                                                20 * (gsl_rng_uniform(rng) - 0.5)},
                                          .radius = 0.49, .mass = 1.3,
@@ -153,6 +156,17 @@ int main(void)
     dem_world_free(j1);
     dem_world_free(j3);
     jolts = 0;
+    crash = 1;
+    struct dem_world *c1 = bed(1, 0), *c2 = bed(2, 0);
+    enum dem_status s1 = dem_world_advance(c1, steps), s2 = dem_world_advance(c2, steps);
+    CHECK(s1 == DEM_ERR_UNSTABLE && s2 == DEM_ERR_UNSTABLE);
+    CHECK(dem_world_step_count(c1) == dem_world_step_count(c2));
+    CHECK(!strcmp(dem_world_error(c1), dem_world_error(c2)));
+    printf("thrown bed, 1 thread: %s\n           2 threads: %s\n", dem_world_error(c1),
+           dem_world_error(c2));
+    dem_world_free(c1);
+    dem_world_free(c2);
+    crash = 0;
     static const char *isas[] = {"portable", "avx2", "avx512"};
     for (int bowl = 0; bowl < 2; bowl++) {
         struct dem_world *ref = bowl ? run(1, 1, "portable", steps) : NULL;
