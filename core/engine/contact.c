@@ -145,38 +145,45 @@ static int axis_of(const double a[3])
  * displacement box bounds it, contact_kernels.h) and was not a candidate cannot touch it:
  * rho <= rho0 + |dx_perp| < R - s. So the kernels test only the candidates of such a block
  * and find the same touching particles, in the same order, as the full test. A NaN x0 makes a
- * particle a candidate. */
-static void wall_candidates(struct dem_world *w)
+ * particle a candidate. Rows x0[0 .. n) in blocks of DEM_PART_BLOCK: wall wi's candidates of
+ * block b are cand[wi * n + cand_off[wi * (nb + 1) + b] ...] (world's rows, or a slab's copy). */
+void dem_wall_candidates(const struct dem_world *w, const double (*x0)[4], size_t n,
+                         uint32_t *cand, uint32_t *cand_off, double *cand_m, int *cand_ax)
 {
-    struct dem_contact_index *x = &w->index;
-    const struct dem_particles *p = &w->p;
-    const size_t n = p->n, nbq = x->nb_parts;
+    const size_t nbq = (n + DEM_PART_BLOCK - 1) / DEM_PART_BLOCK;
     for (size_t wi = 0; wi < w->cfg.n_walls; wi++) {
         const struct dem_wall *wl = &w->cfg.walls[wi];
-        x->cand_m[wi] = 0;
+        cand_m[wi] = 0;
         const int k = axis_of(wl->normal);
-        if (wl->kind != DEM_WALL_CYLINDER || k < 0 || !(w->skin > 0) || !x->cand)
+        if (wl->kind != DEM_WALL_CYLINDER || k < 0 || !(w->skin > 0) || !cand)
             continue;
         const double m = 2 * w->skin, R = wl->radius;
         /* moving along its axis only (the kernels use the list only then), the wall's offset
          * across the axis is 0: rho is taken from the wall's point whatever its motion now */
         const double *o = wl->point;
-        uint32_t *c = x->cand + wi * n, *off = x->cand_off + wi * (nbq + 1);
+        uint32_t *c = cand + wi * n, *off = cand_off + wi * (nbq + 1);
         size_t nc = 0;
         for (size_t b = 0; b < nbq; b++) {
             off[b] = (uint32_t)nc;
             size_t i1 = (b + 1) * DEM_PART_BLOCK < n ? (b + 1) * DEM_PART_BLOCK : n;
             for (size_t i = b * DEM_PART_BLOCK; i < i1; i++) {
                 struct dem_vec3 pr;
-                const double rho = dem_law_cylinder_rho(o, wl->normal, p->x0[i], &pr);
+                const double rho = dem_law_cylinder_rho(o, wl->normal, x0[i], &pr);
                 c[nc] = (uint32_t)i;
-                nc += !(rho <= R - p->x0[i][3] - m);
+                nc += !(rho <= R - x0[i][3] - m);
             }
         }
         off[nbq] = (uint32_t)nc;
-        x->cand_m[wi] = m;
-        x->cand_ax[wi] = k;
+        cand_m[wi] = m;
+        cand_ax[wi] = k;
     }
+}
+
+static void wall_candidates(struct dem_world *w)
+{
+    struct dem_contact_index *x = &w->index;
+    dem_wall_candidates(w, (const double(*)[4])w->p.x0, w->p.n, x->cand, x->cand_off, x->cand_m,
+                        x->cand_ax);
 }
 
 enum dem_status dem_pairlist_reindex(struct dem_world *w)

@@ -245,6 +245,8 @@ enum dem_status dem_pairlist_reindex(struct dem_world *w);
 void dem_contact_index_free(struct dem_contact_index *x);
 enum dem_status dem_forces_prepare(struct dem_world *w, struct dem_kernel_args *a, int kick);
 void dem_forces_fields(const struct dem_world *w, struct dem_kernel_args *a);
+void dem_wall_candidates(const struct dem_world *w, const double (*x0)[4], size_t n,
+                         uint32_t *cand, uint32_t *cand_off, double *cand_m, int *cand_ax);
 void dem_forces_fields_at(const struct dem_world *w, struct dem_kernel_args *a, const double g[3],
                           const double (*off)[3], const double (*vel)[3]);
 struct dem_block_result *dem_pair_results(struct dem_world *w, int64_t stamp);

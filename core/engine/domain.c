@@ -83,6 +83,10 @@ struct dem_domain {
     struct dem_block_result *qres;
     double (*dbox)[6];
     size_t cap_blocks;
+    /* the wall candidates of its own rows (contact.c, dem_wall_candidates) */
+    uint32_t *cand, *cand_off;
+    double cand_m[DEM_MAX_WALLS];
+    int cand_ax[DEM_MAX_WALLS];
     struct dem_kernel_args a;
     double busy; /* seconds of pairs and particles since the last split (the balance) */
     char pad_[64];
@@ -128,6 +132,8 @@ static void domain_free(struct dem_domain *d)
     free(d->wall_hist);
     free(d->qres);
     free(d->dbox);
+    free(d->cand);
+    free(d->cand_off);
 }
 
 void dem_domains_free(struct dem_domains *D)
@@ -190,6 +196,11 @@ static int domain_reserve(struct dem_domain *d, size_t n, size_t np, size_t n_wa
         d->dbox = malloc(nb * sizeof *d->dbox);
         fail |= !d->qres || !d->dbox;
         d->cap_blocks = nb;
+        free(d->cand);
+        free(d->cand_off);
+        d->cand = malloc(nw * c * sizeof *d->cand);
+        d->cand_off = malloc(nw * (nb + 1) * sizeof *d->cand_off);
+        fail |= !d->cand || !d->cand_off;
         d->cap_rows = fail ? 0 : c;
         p->cap = d->cap_rows;
     }
@@ -328,6 +339,18 @@ static void copy_row(double (*dst)[4], size_t s, const double (*src)[4], size_t 
     memcpy(dst[s], src[g], sizeof dst[s]);
 }
 
+/* The kernels' wall candidates: the copy's own, where the fields would use the world's
+ * (dem_forces_fields_at: a wall moving only along its axis). */
+static void domain_candidates(const struct dem_world *w, struct dem_domain *d)
+{
+    d->a.cand = d->cand;
+    d->a.cand_off = d->cand_off;
+    d->a.cand_n = d->n_own;
+    d->a.cand_nb = (d->n_own + DEM_PART_BLOCK - 1) / DEM_PART_BLOCK + 1;
+    for (size_t wi = 0; wi < w->cfg.n_walls; wi++)
+        d->a.cand_m[wi] = d->a.cand_m[wi] > 0 ? d->cand_m[wi] : 0;
+}
+
 /* Thread t: its copy from the world's rows, list and histories (after domains_split). */
 static void domain_build(struct dem_world *w, int t)
 {
@@ -385,6 +408,8 @@ static void domain_build(struct dem_world *w, int t)
     for (size_t wi = 0; wi < w->cfg.n_walls; wi++)
         for (size_t s = 0; s < d->n_own; s++)
             d->wall_hist[wi * d->cap_rows + s] = w->wall_hist[wi * p->cap + d->gid[s]];
+    dem_wall_candidates(w, (const double(*)[4])q->x0, d->n_own, d->cand, d->cand_off, d->cand_m,
+                        d->cand_ax);
     d->a = *w->args; /* the world's parameters, flags and fields; then this copy's rows */
     d->a.p = q;
     d->a.ij = (const uint32_t(*)[2])d->ij;
@@ -394,9 +419,7 @@ static void domain_build(struct dem_world *w, int t)
     d->a.cpair = NULL;
     d->a.cf = d->a.cti = d->a.ctj = NULL;
     d->a.scatter = 1;
-    d->a.cand = d->a.cand_off = NULL;
-    for (size_t wi = 0; wi < DEM_MAX_WALLS; wi++)
-        d->a.cand_m[wi] = 0;
+    domain_candidates(w, d);
 }
 
 /* Thread t: its particles' rows, wall histories and (for the pairs whose i it owns) pair
@@ -496,9 +519,7 @@ static void domain_fields(struct dem_world *w, struct dem_domain *d, int local, 
         dem_gravity_state_eval(&w->grav, time, g); /* no state to advance: read only */
         dem_forces_fields_at(w, &d->a, g, (const double(*)[3])off, (const double(*)[3])vel);
     }
-    d->a.cand = d->a.cand_off = NULL;
-    for (size_t wi = 0; wi < DEM_MAX_WALLS; wi++)
-        d->a.cand_m[wi] = 0;
+    domain_candidates(w, d);
 }
 
 static void box_grow(double box[6], const double b[6])

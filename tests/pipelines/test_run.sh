@@ -9,7 +9,8 @@
 #  - a bed poured for another scene, an unreadable bed file and a malformed scene exit 2 with
 #    messages naming the file, line and key;
 #  - a run from a bed records it (/bed); a run stopped by a fatal overlap leaves a run file
-#    that info and render read.
+#    that info and render read;
+#  - a run on 2 threads gives the same run file, bit for bit.
 set -u
 regolith=$(readlink -f "$1"); src=$(readlink -f "$2")
 scene=$src/tests/pipelines/tiny.ini
@@ -43,6 +44,10 @@ same() { # every group bit for bit: /particles, /observables, /parameters (every
 # the comparison can fail: a run of another seed differs
 "$regolith" run "$scene" --bed bed.h5 -o other.h5 --quiet --steps 20000 > /dev/null 2>&1
 check "the comparison tells runs apart (a shorter run is not the same)" "! same a.h5 other.h5"
+# two threads, each on a slab of the bed (core/engine/domain.c): the same bits
+OMP_WAIT_POLICY=passive "$regolith" run "$scene" --bed bed.h5 -o t2.h5 --quiet --threads 2 \
+  --checkpoint-steps 40000 > t2.out 2>&1
+check "2 threads give the same run file as 1, bit for bit" "same a.h5 t2.h5"
 
 # wait until the run's checkpoint and the one before it exist, then kill it
 run_until_prev() { # $1 = output name, $2 = signal
