@@ -75,7 +75,7 @@ static void run_usage(FILE *f)
             "  --threads T               threads, each on a slab of the bed (results are\n"
             "                            identical on any count). Only on idle cores, with\n"
             "                            OMP_WAIT_POLICY=active: 2 threads ran the default bed\n"
-            "                            1.47x faster. For many seeds, run them side by side.\n"
+            "                            1.5x faster. For many seeds, run them side by side.\n"
             "  --checkpoint-minutes M    override [output] checkpoint_minutes\n"
             "  --checkpoint-steps N      also checkpoint every N steps\n"
             "  --force                   replace an existing OUT.h5 that is not a run file, or\n"
