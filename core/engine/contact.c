@@ -386,10 +386,10 @@ struct dem_thread_sum *dem_thread_sums(struct dem_world *w, int64_t stamp)
 }
 
 void dem_forces_summarize(struct dem_world *w, size_t b0, size_t b1, size_t i0, size_t i1, int t,
-                          int64_t stamp, int with_results, double t_pairs, double t_parts)
+                          int64_t stamp, int with_results)
 {
     const struct dem_contact_index *x = &w->index;
-    struct dem_thread_sum s = {.max_overlap = 0, .bad = 0, .t_pairs = t_pairs, .t_parts = t_parts};
+    struct dem_thread_sum s = {.max_overlap = 0, .bad = 0};
     for (int k = 0; k < 3; k++) {
         s.box[k] = INFINITY;
         s.box[3 + k] = -INFINITY;

@@ -79,16 +79,16 @@ struct dem_gravity_state {
  * the step also notices a changed pair pointer or count). */
 struct dem_block_result;
 struct dem_kernels;
-/* What the other threads need of one thread's step, on one cache line: the largest overlap
- * ratio and the non-finite flag of its pair chunks and particle blocks, and the box of its
- * particles' displacements since the last rebuild (for the next step's rebuild decision). */
+/* The summary of a step's evaluation (world.c, one thread; a team's threads keep their own,
+ * domain.c): the largest overlap ratio and the non-finite flag of the pair chunks and
+ * particle blocks, and the box of the particles' displacements since the last rebuild (for the
+ * next step's rebuild decision). */
 struct dem_thread_sum {
     double max_overlap;
     double box[6];
     int bad;
     int pad_;
-    double t_pairs, t_parts; /* seconds this thread spent on its pairs and its particles */
-    double pad2_[6];
+    double pad2_[8];
 };
 _Static_assert(sizeof(struct dem_thread_sum) == 128, "two cache lines per thread");
 struct dem_contact_index {
@@ -259,7 +259,7 @@ void dem_forces_particle_block(struct dem_world *w, const struct dem_kernel_args
  * pairs of particles i0 .. i1; with_results 0: only the displacement box, after a drift) */
 struct dem_thread_sum *dem_thread_sums(struct dem_world *w, int64_t stamp);
 void dem_forces_summarize(struct dem_world *w, size_t b0, size_t b1, size_t i0, size_t i1, int t,
-                          int64_t stamp, int with_results, double t_pairs, double t_parts);
+                          int64_t stamp, int with_results);
 void dem_forces_drift_block(struct dem_world *w, const struct dem_kernel_args *a, size_t b);
 int dem_forces_combine(struct dem_world *w, size_t n_chunks, int64_t stamp);
 double dem_contacts_elastic_energy(const struct dem_world *w);

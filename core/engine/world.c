@@ -369,7 +369,7 @@ static void phase_kick_drift(struct dem_world *w, const struct dem_kernel_args *
 {
     for (size_t b = 0; b < w->index.nb_parts; b++)
         dem_forces_drift_block(w, a, b);
-    dem_forces_summarize(w, 0, w->index.nb_parts, 0, 0, 0, stamp, 0, 0, 0);
+    dem_forces_summarize(w, 0, w->index.nb_parts, 0, 0, 0, stamp, 0);
 }
 
 /* The clock, the walls and gravity to t + h; the neighbour list rebuilt if asked, then the
@@ -401,7 +401,7 @@ static int phase_forces(struct dem_world *w, struct dem_kernel_args *a, int64_t 
     prof_lap(pf, pf ? &pf->pairs : NULL, tp);
     for (size_t b = 0; b < w->index.nb_parts; b++)
         dem_forces_particle_block(w, a, b, stamp, !last);
-    dem_forces_summarize(w, 0, w->index.nb_parts, 0, w->p.n, 0, stamp, 1, 0, 0);
+    dem_forces_summarize(w, 0, w->index.nb_parts, 0, w->p.n, 0, stamp, 1);
     prof_lap(pf, pf ? &pf->parts : NULL, tp);
     const struct dem_thread_sum *ts = dem_thread_sums(w, stamp);
     int stop = ts->bad || ts->max_overlap > w->fatal;
