@@ -13,6 +13,8 @@ sim_sources = files(
   'runfile_read.c',
   'runfile_summary.c',
   'revision.c',
+  'rise.c',
+  'rise_runfile.c',
   'scene.c',
   'world_state_h5.c',
 )

@@ -5,11 +5,11 @@
  * Observations every K steps: time, cycle = omega t / 2 pi, container phase, intruder height
  * z_l and median small-particle height z_s (both relative to the moving floor), the surfacing
  * test z_l > 2 z_s (M14 sec. 3.1), kinetic energy, maximum overlap / radius and the median
- * heights of the initial top and bottom layers. Because the bed breathes within each cycle at
- * Gamma~ = 9, the surfacing test that decides the rise cycle is evaluated once per cycle at a
- * fixed container phase ([stop] test_phase), and also at the three phases a quarter, half and
- * three quarters of a cycle later, to show the rise cycle does not hinge on the phase chosen.
- * The rise cycle is omega t / 2 pi at the first test that holds for [stop] persist cycles.
+ * heights of the initial top and bottom layers. Every observation is fed, as it is taken, to the
+ * rise detector (dem_rise.h): the surfacing test at the container phase [stop] test_phase and
+ * the three phases a quarter, half and three quarters of a cycle later, on the first observation
+ * at or after each; the rise cycle is the first test at test_phase that holds (M14's criterion),
+ * and the tables run the same detector over the run file's /observables.
  * [stop] surface_rule = local replaces z_l > 2 z_s by z_l > h_loc, the local free surface above
  * the intruder (local_surface below; for curved floors, where 2 z_s is not the surface).
  *
@@ -196,6 +196,8 @@ static int record(struct dem_run *r, int snapshot, struct dem_error *err)
         dem_error_set(err, DEM_ERR_NOMEM, "run: out of memory for the time series");
         return -1;
     }
+    struct dem_rise_sample rs = dem_rise_sample_of(&o);
+    dem_rise_feed(&r->rise, &rs);
     if (snapshot && write_snapshot(r)) {
         dem_error_set(err, DEM_ERR_IO, "%s: cannot write the snapshot spool: %s", r->spool_path,
                       strerror(errno));
@@ -208,54 +210,9 @@ static int record(struct dem_run *r, int snapshot, struct dem_error *err)
 
 static void init_tests(struct dem_run *r)
 {
-    double T = r->d.period;
-    for (int j = 0; j < DEM_N_TEST_PHASES; j++) {
-        double phi = r->scene.stop.test_phase + j * 0.5 * M_PI;
-        /* first t > 0 with omega t + phase = phi (mod 2 pi) */
-        double t = fmod(phi - r->scene.shaking.phase, 2 * M_PI);
-        if (t <= 0)
-            t += 2 * M_PI;
-        r->test[j] = (struct phase_test){.next_time = t / r->d.omega, .rise = NAN};
-        (void)T;
-    }
-}
-
-static void run_tests(struct dem_run *r)
-{
-    double t = shake_time(r);
-    for (int j = 0; j < DEM_N_TEST_PHASES; j++) {
-        struct phase_test *pt = &r->test[j];
-        if (t < pt->next_time)
-            continue;
-        double off[3], vel[3], zl, zs, top, bot;
-        dem_world_wall_state(r->w, 0, off, vel);
-        heights(r, off[2], &zl, &zs, &top, &bot);
-        double h_loc =
-            r->scene.stop.surface_rule == DEM_SURFACE_LOCAL ? local_surface(r, off[2]) : NAN;
-        if (surfaced_test(r, zl, zs, h_loc)) {
-            if (!pt->streak)
-                pt->first = cycle_of(r, t);
-            pt->streak++;
-            if (isnan(pt->rise) && pt->streak >= r->scene.stop.persist)
-                pt->rise = pt->first;
-        } else {
-            pt->streak = 0;
-        }
-        while (pt->next_time <= t)
-            pt->next_time += r->d.period;
-    }
-}
-
-/* Stop-on-surfacing waits, after the test phase has surfaced, until the other three phases
- * have surfaced too or one more cycle has passed, so all four rise cycles are reported. */
-static int surfaced_everywhere(const struct dem_run *r)
-{
-    if (isnan(r->test[0].rise))
-        return 0;
-    int all = 1;
-    for (int j = 1; j < DEM_N_TEST_PHASES; j++)
-        all &= !isnan(r->test[j].rise);
-    return all || cycle_of(r, shake_time(r)) >= r->test[0].rise + 1.0;
+    struct dem_rise_config c;
+    dem_rise_config_of_scene(&r->scene, &c);
+    dem_rise_init(&r->rise, &c);
 }
 
 /* ------------------------------------------------------------------- setting up ----- */
@@ -588,14 +545,33 @@ const char *dem_run_checkpoint_path(const struct dem_run *r)
     return r->checkpoint;
 }
 
+/* The intruder's mean height over the last half of the observations (dem_rise_mean_last_half,
+ * as the tables compute it from the run file); NAN out of memory. */
+static double mean_last_half(const struct dem_run *r)
+{
+    double *t = malloc((r->n_obs ? r->n_obs : 1) * sizeof *t);
+    double *z = malloc((r->n_obs ? r->n_obs : 1) * sizeof *z);
+    double m = NAN;
+    if (t && z) {
+        for (size_t i = 0; i < r->n_obs; i++) {
+            t[i] = r->obs[i].time;
+            z[i] = r->obs[i].intruder_z;
+        }
+        m = dem_rise_mean_last_half(t, z, r->n_obs);
+    }
+    free(t);
+    free(z);
+    return m;
+}
+
 void dem_run_get_summary(const struct dem_run *r, struct dem_run_summary *s)
 {
     memset(s, 0, sizeof *s);
-    s->rise_cycle = r->test[0].rise;
-    for (int j = 0; j < DEM_N_TEST_PHASES; j++) {
-        s->rise_cycle_phase[j] = r->test[j].rise;
+    struct dem_rise_result rr;
+    dem_rise_get(&r->rise, &rr);
+    dem_rise_to_summary(&rr, mean_last_half(r), s);
+    for (int j = 0; j < DEM_N_TEST_PHASES; j++)
         s->test_phase[j] = fmod(r->scene.stop.test_phase + j * 0.5 * M_PI, 2 * M_PI);
-    }
     s->bed_depth = r->bed_depth;
     s->bed_surface = r->bed_surface;
     s->wall_seconds = r->wall_before + dem_monotonic_seconds() - r->wall_start;
@@ -720,8 +696,8 @@ static uint64_t steps_before(const struct dem_run *r, double t_event)
 }
 
 /* How many steps the loop may take in one dem_world_advance: up to the next step at which
- * anything is looked at (an observation, progress report, phase test, snapshot, the end or
- * the stop-on-surfacing clock). Between those steps the loop would only have stepped, so the
+ * anything is looked at (an observation, which also feeds the surfacing tests, a progress
+ * report, a snapshot or the end). Between those steps the loop would only have stepped, so the
  * run is the same bits whatever the chunks (the engine's steps do not depend on them). */
 static uint64_t chunk_steps(const struct dem_run *r, uint64_t done, uint64_t K, uint64_t every)
 {
@@ -729,16 +705,8 @@ static uint64_t chunk_steps(const struct dem_run *r, uint64_t done, uint64_t K, 
     n = n < K - done % K ? n : K - done % K;
     if (r->o.progress)
         n = n < every - done % every ? n : every - done % every;
-    for (int j = 0; j < DEM_N_TEST_PHASES; j++) {
-        uint64_t m = steps_before(r, r->test[j].next_time);
-        n = m < n ? m : n;
-    }
     if (r->scene.output.snapshot_every > 0) {
         uint64_t m = steps_before(r, (r->next_snap_cycle - 1e-12) * r->d.period);
-        n = m < n ? m : n;
-    }
-    if (r->scene.stop.on_surface && !isnan(r->test[0].rise)) {
-        uint64_t m = steps_before(r, (r->test[0].rise + 1.0) * r->d.period);
         n = m < n ? m : n;
     }
     return n;
@@ -765,7 +733,7 @@ enum dem_status dem_run_execute(struct dem_run *r)
             snprintf(r->stopped_by, sizeof r->stopped_by, "%s", r->o.steps ? "steps" : "cycles");
             break;
         }
-        if (r->scene.stop.on_surface && surfaced_everywhere(r)) {
+        if (r->scene.stop.on_surface && dem_rise_settled(&r->rise)) {
             snprintf(r->stopped_by, sizeof r->stopped_by, "surfaced");
             break;
         }
@@ -773,7 +741,6 @@ enum dem_status dem_run_execute(struct dem_run *r)
         if ((st = dem_world_advance(r->w, n)))
             return stop_on_error(r, st, err);
         done += n;
-        run_tests(r);
         double cyc = cycle_of(r, shake_time(r));
         int snap = snap_every > 0 && cyc >= r->next_snap_cycle - 1e-12;
         if (snap)
@@ -802,7 +769,7 @@ enum dem_status dem_run_execute(struct dem_run *r)
                 .phase = "shake", .time = shake_time(r),
                 .fraction = (double)done / (double)r->planned, .cycle = cyc, .rate = rate,
                 .eta = rate > 0 ? (double)(r->planned - done) * (double)r->w->p.n / rate : NAN,
-                .intruder_z = o->intruder_z, .v_rms = NAN, .rise_cycle = r->test[0].rise,
+                .intruder_z = o->intruder_z, .v_rms = NAN, .rise_cycle = r->rise.r.rise_cycle,
                 .step = dem_world_step_count(r->w) - r->step0};
             if (r->o.progress(r->o.ctx, &pr)) {
                 /* everything this step does (tests, observation, snapshot) is done: the state

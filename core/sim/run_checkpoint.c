@@ -139,12 +139,15 @@ enum dem_status dem_run_checkpoint_into(struct dem_run *r, struct dem_error *err
     dem_scene_format(&r->scene, text, tl);
     double wall = r->wall_before + dem_monotonic_seconds() - r->wall_start;
     uint64_t nobs = r->n_obs;
+    /* the surfacing tests as checkpoints before the rise detector had them (next test [s],
+     * streak, its first cycle, rise cycle): for the record only, since a resumed run rebuilds
+     * its detector from the series (dem_run_load_record) */
     double tests[DEM_N_TEST_PHASES * 4];
     for (int j = 0; j < DEM_N_TEST_PHASES; j++) {
-        tests[4 * j] = r->test[j].next_time;
-        tests[4 * j + 1] = (double)r->test[j].streak;
-        tests[4 * j + 2] = r->test[j].first;
-        tests[4 * j + 3] = r->test[j].rise;
+        tests[4 * j] = r->rise.next[j] * r->d.period;
+        tests[4 * j + 1] = j == 0 ? (double)r->rise.streak : 0;
+        tests[4 * j + 2] = j == 0 ? r->rise.streak_start : NAN;
+        tests[4 * j + 3] = r->rise.r.rise_cycle_phase[j];
     }
     hid_t gs = h5io_group(f, "state"), gr = h5io_group(f, "run");
     enum dem_status st = gs >= 0 ? dem_world_save_state(r->w, gs, err) : DEM_ERR_IO;
@@ -227,9 +230,15 @@ int dem_run_load_record(struct dem_run *r, int64_t group, uint64_t *planned,
         h5io_read_attr_n(gr, "tests", H5T_NATIVE_DOUBLE, 4 * DEM_N_TEST_PHASES, tests) ||
         read_series(gr, r, (size_t)nobs, r->scene.stop.surface_rule == DEM_SURFACE_LOCAL))
         return -1;
-    for (int j = 0; j < DEM_N_TEST_PHASES; j++)
-        r->test[j] = (struct phase_test){tests[4 * j], (uint64_t)tests[4 * j + 1],
-                                         tests[4 * j + 2], tests[4 * j + 3]};
+    /* the rise detector fed the series again: the state it had, by construction (and the
+     * same from a checkpoint of an older version, whose tests followed another rule) */
+    struct dem_rise_config c;
+    dem_rise_config_of_scene(&r->scene, &c);
+    dem_rise_init(&r->rise, &c);
+    for (size_t i = 0; i < r->n_obs; i++) {
+        struct dem_rise_sample x = dem_rise_sample_of(&r->obs[i]);
+        dem_rise_feed(&r->rise, &x);
+    }
     read_bed_record(gr, r);
     /* the stop rule the run was started with: --steps N (absent in older checkpoints) */
     if (h5io_read_attr(gr, "stop_steps", H5T_NATIVE_UINT64, stop_steps))

@@ -9,17 +9,11 @@
 #include <stdio.h>
 
 #include "sim_internal.h"
+#include "dem_rise.h"
 #include "dem_runfile.h"
 
 /* a checkpoint's series row: step, time, then the observables in dem_observables' order */
 #define N_OBS_FIELDS (2 + DEM_N_OBSERVABLES)
-
-struct phase_test {
-    double next_time; /* time of the next test at this phase [s] */
-    uint64_t streak;  /* consecutive cycles it held */
-    double first;     /* cycle of the first test of the current streak */
-    double rise;      /* rise cycle, NAN until found */
-};
 
 struct dem_run {
     struct dem_error err[1]; /* the last error of execute and checkpoint (dem_run_error) */
@@ -34,7 +28,7 @@ struct dem_run {
     uint64_t n_snap;
     uint64_t last_snap_step;
     double next_snap_cycle;
-    struct phase_test test[DEM_N_TEST_PHASES];
+    struct dem_rise rise; /* the rise detector, fed every observation (record) */
     uint64_t step0;       /* world step when shaking began */
     uint64_t planned;     /* steps the run is planned for */
     double wall_before;   /* wall seconds of earlier sessions */

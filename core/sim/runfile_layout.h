@@ -56,19 +56,36 @@ static const struct {
     const char *name;
     char type;
     size_t n, offset;
+    int optional; /* 1: absent in older files, read as NAN */
 } rf_summary[] = {
-    {"rise_cycle", 'd', 1, offsetof(struct dem_run_summary, rise_cycle)},
+    {"rise_cycle", 'd', 1, offsetof(struct dem_run_summary, rise_cycle), 0},
     {"rise_cycle_phases", 'd', DEM_N_TEST_PHASES,
-     offsetof(struct dem_run_summary, rise_cycle_phase)},
-    {"test_phases", 'd', DEM_N_TEST_PHASES, offsetof(struct dem_run_summary, test_phase)},
-    {"bed_depth", 'd', 1, offsetof(struct dem_run_summary, bed_depth)},
-    {"bed_surface", 'd', 1, offsetof(struct dem_run_summary, bed_surface)},
-    {"wall_seconds", 'd', 1, offsetof(struct dem_run_summary, wall_seconds)},
+     offsetof(struct dem_run_summary, rise_cycle_phase), 0},
+    {"test_phases", 'd', DEM_N_TEST_PHASES, offsetof(struct dem_run_summary, test_phase), 0},
+    {"bed_depth", 'd', 1, offsetof(struct dem_run_summary, bed_depth), 0},
+    {"bed_surface", 'd', 1, offsetof(struct dem_run_summary, bed_surface), 0},
+    {"wall_seconds", 'd', 1, offsetof(struct dem_run_summary, wall_seconds), 0},
     {"particle_steps_per_second", 'd', 1,
-     offsetof(struct dem_run_summary, particle_steps_per_second)},
-    {"steps", 'u', 1, offsetof(struct dem_run_summary, steps)},
-    {"cycles", 'd', 1, offsetof(struct dem_run_summary, cycles)},
-    {"stopped_by", 's', 1, offsetof(struct dem_run_summary, stopped_by)},
+     offsetof(struct dem_run_summary, particle_steps_per_second), 0},
+    {"steps", 'u', 1, offsetof(struct dem_run_summary, steps), 0},
+    {"cycles", 'd', 1, offsetof(struct dem_run_summary, cycles), 0},
+    {"stopped_by", 's', 1, offsetof(struct dem_run_summary, stopped_by), 0},
+    /* the rise detector's (dem_rise.h): optional, NAN when a file from before it lacks them */
+#define RF_RISE(name, field) {name, 'd', 1, offsetof(struct dem_run_summary, field), 1}
+    RF_RISE("rise_time_s", rise_time),
+    RF_RISE("rise_speed_cm_s", rise_speed),
+    RF_RISE("threshold_at_rise_cm", threshold_at_rise),
+    RF_RISE("rise_cycle_persist", rise_cycle_persist),
+    RF_RISE("rise_cycle_median", rise_cycle_median),
+    RF_RISE("frac_above_after_rise", frac_above_after),
+    RF_RISE("frac_at_surface", frac_at_surface),
+    RF_RISE("max_ratio", max_ratio),
+    RF_RISE("final_ratio", final_ratio),
+    RF_RISE("n_tests", n_tests),
+    RF_RISE("n_sparse_tests", n_sparse),
+    RF_RISE("t_end_s", t_end),
+    RF_RISE("z_l_mean_last_half_cm", z_l_mean_last_half),
+#undef RF_RISE
 };
 #define RF_N_SUMMARY (sizeof rf_summary / sizeof rf_summary[0])
 

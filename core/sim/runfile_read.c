@@ -6,6 +6,7 @@
  * read variable-length or fixed-length (files written before issue 13), numbers converted
  * by HDF5 from any size of the same class as long as h5io's checks pass. */
 #include <errno.h>
+#include <math.h>
 #include <stdarg.h>
 #include <stdio.h>
 #include <stdlib.h>
@@ -133,6 +134,10 @@ static int read_summary(hid_t g, struct dem_run_summary *s)
 {
     for (size_t i = 0; i < RF_N_SUMMARY; i++) {
         void *v = (char *)s + rf_summary[i].offset;
+        if (rf_summary[i].optional && H5Aexists(g, rf_summary[i].name) <= 0) {
+            *(double *)v = NAN;
+            continue;
+        }
         int bad = rf_summary[i].type == 's'
                       ? h5io_read_attr_string(g, rf_summary[i].name, v, sizeof s->stopped_by)
                   : rf_summary[i].type == 'u'

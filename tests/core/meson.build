@@ -21,6 +21,7 @@ core_tests = {
   'bowl' : 120,
   'surface' : 60,
   'wall_candidates' : 60,
+  'rise' : 30,
 }
 foreach name, timeout : core_tests
   exe = executable('test_core_' + name, 'test_' + name + '.c',

@@ -7,5 +7,6 @@
 
 #include "dem_engine.h"
 #include "dem_sim.h"
+#include "dem_rise.h"
 
 #endif

@@ -341,6 +341,13 @@ struct dem_run_summary {
     double cycles;
     char stopped_by[DEM_ERRLEN + 8];              /* "cycles", "steps", "surfaced", or
                                                      "error: " and the engine's message */
+    /* The rise detector's measures (dem_rise.h, struct dem_rise_result; rise_cycle and
+     * rise_cycle_phase above are its too): NAN in run files written before it */
+    double rise_time, rise_speed, threshold_at_rise;      /* [s], [cm/s], [cm] */
+    double rise_cycle_persist, rise_cycle_median;         /* [-] */
+    double frac_above_after, frac_at_surface;             /* [-] */
+    double max_ratio, final_ratio, n_tests, n_sparse;     /* [-] */
+    double t_end, z_l_mean_last_half;                     /* [s], [cm] */
 };
 /* stopped_by of a run that stopped on an engine error (DEM_ERR_UNSTABLE: a fatal overlap, a
  * non-finite particle): its run file holds what it had up to the error */
