@@ -1,6 +1,9 @@
 /* SPDX-License-Identifier: MIT
  * `regolith info [--json] RUN.h5`: what a run file holds (parameters, bed depth, rise cycle,
- * run time, speed), for people or as one JSON object. Exit codes: 0 ok, 1 unreadable file, 2
+ * run time, speed), for people or as one JSON object. The rise is core's rise detector's
+ * (dem_rise.h) over the file's /observables, as every table has it (for a file of this version
+ * the same numbers as its /summary; for an older one, whose /summary followed the rule of its
+ * time, the detector's). Exit codes: 0 ok, 1 unreadable file, 2
  * usage error. */
 #include <errno.h>
 #include <getopt.h>
@@ -22,8 +25,54 @@
 #include "pipeline_util.h"
 #include "progress.h"
 
+static void add_num(cJSON *o, const char *name, double v)
+{
+    if (isfinite(v))
+        cJSON_AddNumberToObject(o, name, v);
+    else
+        cJSON_AddNullToObject(o, name);
+}
+
+/* The detector's measures as info --json's "rise" object. */
+static void rise_json(cJSON *o, const struct dem_rise_result *d, double z_mean)
+{
+    cJSON *r = cJSON_AddObjectToObject(o, "rise");
+    const char *names[] = {"rise_cycle",        "rise_time_s",       "rise_speed_cm_s",
+                           "threshold_at_rise_cm", "rise_cycle_persist", "rise_cycle_median",
+                           "frac_above_after_rise", "frac_at_surface", "max_ratio",
+                           "final_ratio",       "n_tests",           "n_sparse_tests",
+                           "t_end_s",           "z_l_mean_last_half_cm"};
+    const double v[] = {d->rise_cycle,       d->rise_time,          d->rise_speed,
+                        d->threshold_at_rise, d->rise_cycle_persist, d->rise_cycle_median,
+                        d->frac_above_after, d->frac_at_surface,    d->max_ratio,
+                        d->final_ratio,      d->n_tests,            d->n_sparse,
+                        d->t_end,            z_mean};
+    for (size_t i = 0; i < sizeof v / sizeof *v; i++)
+        add_num(r, names[i], v[i]);
+}
+
+/* The detector over path's /observables into info's summary rise cycles, *d and *z_mean; the
+ * file's /summary values when that fails (a message on stderr). */
+static void detect(const char *path, struct dem_run_file_info *info, struct dem_rise_result *d,
+                   double *z_mean)
+{
+    struct dem_error err = {0};
+    struct dem_runfile *f = NULL;
+    if (dem_runfile_open(&f, path, &err) || dem_rise_of_runfile(f, path, d, z_mean, &err)) {
+        fprintf(stderr, "regolith info: %s (the rise shown is the file's /summary)\n",
+                err.message);
+        dem_rise_from_summary(&info->summary, d, z_mean);
+    } else {
+        info->summary.rise_cycle = d->rise_cycle;
+        for (int j = 0; j < DEM_N_TEST_PHASES; j++)
+            info->summary.rise_cycle_phase[j] = d->rise_cycle_phase[j];
+    }
+    dem_runfile_close(f);
+}
+
 /* info --json: what `regolith info` prints, as one object (numbers not known are null). */
-static int info_json(const char *path, const struct dem_run_file_info *info, const char *scene)
+static int info_json(const char *path, const struct dem_run_file_info *info, const char *scene,
+                     const struct dem_rise_result *d, double z_mean)
 {
     const struct dem_run_summary *s = &info->summary;
     cJSON *o = cJSON_CreateObject(), *sm = cJSON_CreateObject();
@@ -60,6 +109,7 @@ static int info_json(const char *path, const struct dem_run_file_info *info, con
         cJSON_AddItemToArray(ph, e);
     }
     cJSON_AddItemToObject(o, "summary", sm);
+    rise_json(o, d, z_mean);
     pc_convection_json(path, o); /* from the snapshots (convection_run.c) */
     if (scene)
         cJSON_AddStringToObject(o, "scene_ini", scene);
@@ -135,8 +185,11 @@ int cmd_info(int argc, char **argv)
         fprintf(stderr, "regolith info: %s\n", err.message);
         return EXIT_USAGE;
     }
+    struct dem_rise_result d;
+    double z_mean;
+    detect(argv[1], &info, &d, &z_mean);
     if (json) {
-        int rc = info_json(argv[1], &info, scene);
+        int rc = info_json(argv[1], &info, scene, &d, z_mean);
         free(scene);
         return rc;
     }
@@ -162,6 +215,14 @@ int cmd_info(int argc, char **argv)
         else
             printf(" %.3f rad: never;", s->test_phase[j]);
     printf("\n");
+    printf("rise (M14's first crossing at the test phase): time %.4g s, speed %.4g cm/s; "
+           "persistent at %.2f; running median at %.2f; above the surface in %.3g "
+           "of the test cycles after it, %.3g of all; max z_l/threshold %.3g, last %.3g; "
+           "%.0f tests, %.0f too sparse to decide; mean z_l over the last half %.3g cm; "
+           "shaken %.4g s\n",
+           d.rise_time, d.rise_speed, d.rise_cycle_persist,
+           d.rise_cycle_median, d.frac_above_after, d.frac_at_surface, d.max_ratio, d.final_ratio,
+           d.n_tests, d.n_sparse, z_mean, d.t_end);
     pc_convection_print(argv[1]); /* from the snapshots (convection_run.c) */
     /* the stored text keeps every digit (%.17g); people get the shortest text of each number
      * that reads back to the same double (mu_s = 0.7, not 0.69999999999999996) */

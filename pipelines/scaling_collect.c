@@ -62,36 +62,53 @@ static void series_of(const struct sp_run_result *r, struct scaling_series *s)
                                  .omega = r->omega, .surface_z = r->h_loc};
 }
 
-/* The run file's series (and the strobe at the test phase, for the plots); r->have = 1 once the
- * series is there. */
-static void read_series(const struct sp_job *j, struct sp_run_result *r, int measure)
+/* The detector's result as the scaling library's struct scaling_rise (what its ensembles,
+ * points and fits take): surfaced = M14's first crossing, censored at the cycles run. */
+void sp_rise_of_detector(const struct dem_rise_result *d, double cycles_run,
+                         const struct scaling_rise_options *o, struct scaling_rise *r)
 {
     memset(r, 0, sizeof *r);
-    struct dem_run_file_info info;
+    r->first_crossing = r->final_cycle = r->pending_from = -1;
+    r->rise_cycle = -1;
+    r->sample_phase = o->sample_phase;
+    r->n_persist = 1;
+    r->surface_rule = o->surface_rule;
+    r->first_sampled = 0;
+    r->last_sampled = isfinite(cycles_run) ? (long)floor(cycles_run) : 0;
+    r->max_ratio = d->max_ratio;
+    if (!isnan(d->final_ratio)) {
+        r->has_final = 1;
+        r->final_ratio = d->final_ratio;
+        r->final_cycle = r->last_sampled;
+    }
+    r->verdict = isnan(d->rise_cycle) ? SCALING_VERDICT_NO : SCALING_VERDICT_YES;
+    if (r->verdict == SCALING_VERDICT_YES) {
+        r->rise_cycle = d->rise_cycle;
+        r->first_crossing = (long)floor(d->rise_cycle);
+        r->rise_time = d->rise_time;
+        r->rise_speed = d->rise_speed;
+        r->threshold_at_rise = d->threshold_at_rise;
+    }
+    scaling_rise_describe(r);
+}
+
+/* The run file's summary and series into r (opened once); r->have = 1 once the series is
+ * there. measure: also run the rise detector over it. */
+static int read_file(const struct sp_job *j, struct sp_run_result *r, int measure)
+{
     struct dem_error err = {0};
-    if (dem_run_file_read(j->out_path, &info, NULL, &err)) {
-        snprintf(r->error, sizeof r->error, "%.250s", err.message);
-        return;
-    }
-    struct dem_scene_derived d;
-    if (dem_scene_derive(&j->scene, info.a_g, &d, &err)) {
-        snprintf(r->error, sizeof r->error, "%.250s", err.message);
-        return;
-    }
-    r->a_g = info.a_g;
-    r->omega = d.omega;
-    r->amplitude = d.amplitude;
-    r->d_s = j->scene.particles.diameter;
-    r->bed_depth = info.summary.bed_depth;
-    r->cycles = info.summary.cycles;
-    r->wall_seconds = info.summary.wall_seconds;
-    snprintf(r->stopped_by, sizeof r->stopped_by, "%.*s", (int)sizeof r->stopped_by - 1,
-             info.summary.stopped_by);
     struct dem_runfile *f;
-    if (dem_runfile_open(&f, j->out_path, &err)) {
+    struct dem_run_file_info info;
+    if (dem_runfile_open(&f, j->out_path, &err) ||
+        (dem_runfile_info(f, &info) && (dem_error_set(&err, DEM_ERR_FORMAT, "%s: %s", j->out_path,
+                                                      dem_runfile_error(f)), 1))) {
+        if (f)
+            dem_runfile_close(f);
         snprintf(r->error, sizeof r->error, "%.250s", err.message);
-        return;
+        return -1;
     }
+    r->summary = info.summary;
+    r->a_g = info.a_g;
     struct dem_runfile_series cy = {0}, zl = {0}, zs = {0}, hl = {0};
     int ok = !dem_runfile_observable(f, "cycle", &cy) &&
              !dem_runfile_observable(f, "intruder_z", &zl) &&
@@ -99,6 +116,13 @@ static void read_series(const struct sp_job *j, struct sp_run_result *r, int mea
     int local = j->scene.stop.surface_rule == DEM_SURFACE_LOCAL; /* the local rule's h_loc */
     if (ok && local)
         ok = !dem_runfile_observable(f, "local_surface_z", &hl);
+    if (ok && measure) {
+        if (dem_rise_of_runfile(f, j->out_path, &r->det, &r->z_l_mean_last_half, &err))
+            snprintf(r->error, sizeof r->error, "%.200s: no rise measured: %.700s", j->out_path,
+                     err.message);
+        else
+            r->rise_ok = 1;
+    }
     dem_runfile_close(f);
     size_t n1 = cy.n, n3 = zl.n, n4 = zs.n, n5 = local ? hl.n : zs.n;
     r->time = cy.time; /* the arrays are r's now */
@@ -114,33 +138,53 @@ static void read_series(const struct sp_job *j, struct sp_run_result *r, int mea
     free(hl.step);
     free(hl.time);
     if (!ok || n1 != n3 || n3 != n4 || n4 != n5 || (local && !r->h_loc)) {
+        r->rise_ok = 0;
         snprintf(r->error, sizeof r->error, "%.200s: observables missing or of unequal length",
                  j->out_path);
-        return;
+        return -1;
     }
     r->n = n1;
+    return 0;
+}
+
+/* The run file's series, its rise (measure) and the strobe at the test phase, for the plots. */
+static void read_series(const struct sp_job *j, struct sp_run_result *r, int measure)
+{
+    memset(r, 0, sizeof *r);
+    if (read_file(j, r, measure))
+        return;
+    struct dem_scene_derived d;
+    struct dem_error e = {0};
+    if (dem_scene_derive(&j->scene, r->a_g, &d, &e)) {
+        r->rise_ok = 0;
+        snprintf(r->error, sizeof r->error, "%.250s", e.message);
+        return;
+    }
+    r->omega = d.omega;
+    r->amplitude = d.amplitude;
+    r->d_s = j->scene.particles.diameter;
+    r->bed_depth = r->summary.bed_depth;
+    r->cycles = r->summary.cycles;
+    r->wall_seconds = r->summary.wall_seconds;
+    snprintf(r->stopped_by, sizeof r->stopped_by, "%.*s", (int)sizeof r->stopped_by - 1,
+             r->summary.stopped_by);
     for (size_t i = 0; i < r->n; i++)
         r->cycle[i] += j->scene.shaking.phase / (2 * M_PI);
     struct scaling_series s;
     series_of(r, &s);
     struct scaling_rise_options o;
     rise_options(&j->scene, &o);
-    struct dem_error e = {0};
     r->have = 1; /* the series is there: trajectories can be compared */
-    if (measure && scaling_rise_measure(&s, &o, &r->rise, &e)) {
-        snprintf(r->error, sizeof r->error, "%.200s: no rise measured: %.700s", j->out_path,
-                 e.message);
-        return;
-    }
-    r->rise_ok = measure;
+    if (r->rise_ok)
+        sp_rise_of_detector(&r->det, r->cycles, &o, &r->rise);
     size_t cap = (size_t)ceil(r->cycles) + 2;
     r->s_cycle = malloc(cap * sizeof(double));
     r->s_zl = malloc(cap * sizeof(double));
     r->s_zs = malloc(cap * sizeof(double));
     if (!r->s_cycle || !r->s_zl || !r->s_zs ||
         scaling_series_strobe(&s, &o, cap, r->s_cycle, r->s_zl, r->s_zs, &r->n_strobe, &e)) {
-        snprintf(r->error, sizeof r->error, "%.200s: %s%.700s", j->out_path,
-                 measure ? "strobe: " : "no rise measured: ", e.message);
+        if (!r->error[0])
+            snprintf(r->error, sizeof r->error, "%.200s: strobe: %.700s", j->out_path, e.message);
         r->n_strobe = 0;
     }
 }

@@ -1,8 +1,8 @@
 /* SPDX-License-Identifier: MIT
  * `regolith scaling critical-speed --from DIR [DIR...] -o FIG.png`: M14 Fig. 9 refitted from
  * collected sweep tables, no runs. Each DIR's summary.csv (what `regolith sweep collect` writes,
- * and what data/results/m14/PLAN/ keeps) gives every run's rise_cycle_first, rise_cycle_persist
- * and bed_depth_cm; the run's Ã and ω̃ come from its shaking.amplitude_ratio and
+ * and what data/results/m14/PLAN/ keeps) gives every run's rise_cycle (M14's first crossing, core's
+ * rise detector; rise_cycle_first in older tables), rise_cycle_persist and bed_depth_cm; the run's Ã and ω̃ come from its shaking.amplitude_ratio and
  * shaking.omega_ratio columns, or --set when the plan did not vary them. Rise speed of each kind
  * v = D ω / (2π k) with D = bed_depth_cm (2 z̄_s of the poured bed, M14 D6) and k the rise cycle
  * (scaling_rise_speed_of_cycle); the runs of one (bed, Ã, ω̃) make a point
@@ -49,7 +49,8 @@ static void help(FILE *f)
           "                    amplitude_ratio and shaking.omega_ratio must be a column or set;\n"
           "                    gravity.magnitude (cm/s^2) and particles.diameter (cm) default\n"
           "                    to M14's 980 and 1\n"
-          "A run's rise speed is bed_depth_cm / (k 2 pi / omega), k its rise_cycle_first or\n"
+          "A run's rise speed is bed_depth_cm / (k 2 pi / omega), k its rise_cycle (or an older\n"
+          "table's rise_cycle_first) or\n"
           "rise_cycle_persist. A point (one bed, A~, w~) is the mean over its runs with\n"
           "sigma = sqrt(se^2 + floor^2), floor the counting resolution of a whole cycle; it is\n"
           "fitted only if every one of its runs rose (drawn hollow otherwise).\n"
@@ -186,8 +187,11 @@ static int add_run(struct point *p, const double speed[2], const double cycle[2]
 
 /* The columns every table needs, and the scene keys a run's point is made of: a column, else
  * --set, else M14's value (gravity, diameter only). */
-static const char *const need_cols[4] = {"run_id", "rise_cycle_first", "rise_cycle_persist",
+static const char *const need_cols[4] = {"run_id", "rise_cycle", "rise_cycle_persist",
                                          "bed_depth_cm"};
+/* M14's first crossing was rise_cycle_first in tables collected before the rise detector (whose
+ * rise_cycle was the persistent rise of the online test then): read that where it is there */
+#define OLD_FIRST_CROSSING "rise_cycle_first"
 static const char *const scene_keys[4] = {"shaking.amplitude_ratio", "shaking.omega_ratio",
                                           "gravity.magnitude", "particles.diameter"};
 
@@ -204,7 +208,9 @@ static int find_columns(const struct source *src, const char *path, char **head,
                         struct columns *c)
 {
     for (int i = 0; i < 4; i++)
-        if ((c->need[i] = col_of(head, nh, need_cols[i])) < 0) {
+        if ((c->need[i] = i == 1 && col_of(head, nh, OLD_FIRST_CROSSING) >= 0
+                              ? col_of(head, nh, OLD_FIRST_CROSSING)
+                              : col_of(head, nh, need_cols[i])) < 0) {
             fprintf(stderr,
                     "regolith scaling critical-speed: %s:1: no column '%s' (a table of "
                     "`regolith sweep collect` has it)\n",

@@ -112,7 +112,10 @@ struct sp_run_result {
     int have;                   /* the run file and its series were read */
     int rise_ok;                /* and the rise was measured (error says why not) */
     char error[1024];
-    struct scaling_rise rise;
+    struct scaling_rise rise;   /* the detector's numbers as the scaling library takes them */
+    struct dem_rise_result det; /* core's rise detector over the run's /observables (dem_rise.h) */
+    double z_l_mean_last_half;  /* [cm] dem_rise_mean_last_half of the same series */
+    struct dem_run_summary summary; /* the run file's /summary */
     double a_g, omega, amplitude, d_s, bed_depth, cycles, wall_seconds;
     char stopped_by[32];
     size_t n;                   /* full series */
@@ -179,10 +182,14 @@ struct sp_analysis {
 struct sw_table;
 int sp_analyse(const struct sp_plan *plan, const struct sw_table *t, struct sp_analysis *an);
 
-/* One run file read and measured (scaling_rise_measure at the scene's test phase): what the
- * sweep's table holds (sw_collect); free with sp_run_result_free. */
+/* One run file, opened once, read and measured (core's rise detector, dem_rise_of_runfile, over
+ * its /observables): what the sweep's table holds (sw_collect); free with sp_run_result_free. */
 void sp_read_run(const struct sp_job *j, struct sp_run_result *r);
 void sp_run_result_free(struct sp_run_result *r);
+/* The detector's result d of a run that ran cycles_run cycles as the scaling library's rise:
+ * verdict YES at M14's first crossing (d->rise_cycle), else NO, censored at cycles_run. */
+void sp_rise_of_detector(const struct dem_rise_result *d, double cycles_run,
+                         const struct scaling_rise_options *o, struct scaling_rise *r);
 void sp_analysis_free(struct sp_analysis *an);
 
 /* summary.h5 (scaling_collect.c); plots, summary.json, summary.html (scaling_page.c). Each

@@ -1,9 +1,8 @@
 /* SPDX-License-Identifier: MIT
  * `regolith sweep collect`: one row per run (DIR/summary.csv, /runs in DIR/summary.h5) and one
- * per point (DIR/points.csv, /points). A run's rise cycles (at the test phase and the three
- * others), bed depth, run time and rate come from its run file's /summary; rise time and speed
- * and the final intruder height from the scaling library's measure of its observables
- * (scaling_rise_measure, M14 D5-D6). A point's rise cycle is mean +- se over all its runs with
+ * per point (DIR/points.csv, /points). A run's rise columns are core's rise detector's
+ * (dem_rise.h, M14 D5-D6) over its run file's /observables, the one detector its online stop
+ * used, so they equal its /summary; bed depth, run time and rate come from its /summary. A point's rise cycle is mean +- se over all its runs with
  * each unsurfaced run entered at its length in cycles (its rise, if any, comes later: a lower
  * bound), so unsurfaced runs are
  * counted, not dropped (scaling_stats_compute). Every number is printed with %.17g, and rows
@@ -23,39 +22,50 @@
 #include "sweep_dir.h"
 
 /* The columns after the run's keys (sweep_dir.h names the ones `regolith scaling` reads back).
- * The scaling measure's own columns (verdict ... pending_from_cycle) are what a fit needs to
- * rebuild each run's struct scaling_rise from the table: NaN where the run was not measured.
- * rise_cycle_first and rise_cycle_persist are its first cycle k whose surfacing test holds at
- * the test phase and the first k starting [stop] persist consecutive ones (whole cycles; nan
- * when none), under the run's [stop] surface_rule. */
+ * The rise columns are core's rise detector's (dem_rise.h) over the run file's /observables,
+ * the same numbers the run's own /summary holds: surfaced, rise_cycle, rise_time_s and
+ * rise_speed_cm_s are M14's criterion (the first test at [stop] test_phase that holds);
+ * rise_cycle_phase2..4 the first crossings at the other three test phases; rise_cycle_persist
+ * the first one holding [stop] persist test cycles in a row (= rise_cycle for persist 1);
+ * rise_cycle_median the crossing of the running median of z_l / threshold over the last 12 tests
+ * (4 phases x 3 cycles); frac_above_after_rise and frac_at_surface the fraction of test-phase
+ * cycles above the surface from the first crossing on and over the whole run; max_ratio and
+ * final_ratio z_l / threshold, largest and at the last test; z_l_mean_last_half_cm the mean
+ * intruder height above the floor over the last half of the run; t_end_s the shaking time run;
+ * n_tests and n_sparse_tests the tests at the test phase and those of any phase that the
+ * observations were too sparse to decide (never guessed). */
 enum { C_SURF, C_RISE0, C_RISE1, C_RISE2, C_RISE3, C_TIME, C_SPEED, C_FINAL, C_DEPTH, C_CYCLES,
-       C_WALL, C_RATE, C_VERDICT, C_KRISE, C_FIRST_X, C_FALLBACKS, C_FIRST_S, C_LAST_S,
-       C_MAX_RATIO, C_FINAL_RATIO, C_PENDING, C_CONV, C_CONV_SE, C_V_AXIS, C_V_WALL,
-       C_MIX_FINAL, C_MIX_HALF, N_COLS };
+       C_T_END, C_WALL, C_RATE, C_THRESH, C_PERSIST, C_MEDIAN, C_FRAC_AFTER, C_FRAC_SURF,
+       C_MAX_RATIO, C_FINAL_RATIO, C_ZMEAN, C_N_TESTS, C_N_SPARSE, C_CONV, C_CONV_SE, C_V_AXIS,
+       C_V_WALL, C_MIX_FINAL, C_MIX_HALF, N_COLS };
 static const char *const col_names[N_COLS] = {
-    "surfaced", "rise_cycle", "rise_cycle_phase2", "rise_cycle_phase3", "rise_cycle_phase4",
-    "rise_time_s", "rise_speed_cm_s", "final_intruder_z_cm", "bed_depth_cm", "cycles_run",
-    "run_time_s", "particle_steps_per_s", SW_COL_VERDICT, SW_COL_SAMPLED_RISE,
-    SW_COL_FIRST_CROSSING, SW_COL_FALLBACKS, SW_COL_FIRST_SAMPLED, SW_COL_LAST_SAMPLED,
-    SW_COL_MAX_RATIO, SW_COL_FINAL_RATIO, SW_COL_PENDING_FROM,
+    SW_COL_SURFACED, SW_COL_RISE_CYCLE, "rise_cycle_phase2", "rise_cycle_phase3",
+    "rise_cycle_phase4", SW_COL_RISE_TIME, SW_COL_RISE_SPEED, "final_intruder_z_cm",
+    "bed_depth_cm", SW_COL_CYCLES_RUN, "t_end_s", "run_time_s", "particle_steps_per_s",
+    SW_COL_THRESHOLD, "rise_cycle_persist", "rise_cycle_median", "frac_above_after_rise",
+    "frac_at_surface", SW_COL_MAX_RATIO, SW_COL_FINAL_RATIO, "z_l_mean_last_half_cm", "n_tests",
+    "n_sparse_tests",
     /* the convection pattern from the run's snapshots (convection_run.c; nan without two
      * snapshots a whole number of cycles apart): axis - wall band net vertical displacement
      * per cycle with its se, each band's, the final mixing index and the first cycle >= 0.5 */
     "convection_cm_cycle", "convection_se_cm_cycle", "v_axis_cm_cycle", "v_wall_cm_cycle",
     "mixing_final", "mixing_half_cycle"};
 
-/* The scaling measure's columns of one measured run (NaN stands for -1, "none"). */
-static void measure_columns(const struct scaling_rise *r, double *row)
+/* The detector's columns of one measured run. */
+static void rise_columns(const struct dem_rise_result *d, double z_mean, double *row)
 {
-    row[C_VERDICT] = (double)r->verdict;
-    row[C_KRISE] = r->rise_cycle >= 0 ? (double)r->rise_cycle : NAN;
-    row[C_FIRST_X] = r->first_crossing >= 0 ? (double)r->first_crossing : NAN;
-    row[C_FALLBACKS] = (double)r->n_fallbacks;
-    row[C_FIRST_S] = (double)r->first_sampled;
-    row[C_LAST_S] = (double)r->last_sampled;
-    row[C_MAX_RATIO] = r->max_ratio;
-    row[C_FINAL_RATIO] = r->has_final ? r->final_ratio : NAN;
-    row[C_PENDING] = r->pending_from >= 0 ? (double)r->pending_from : NAN;
+    row[C_SURF] = !isnan(d->rise_cycle);
+    for (int q = 0; q < DEM_N_TEST_PHASES; q++)
+        row[C_RISE0 + q] = d->rise_cycle_phase[q];
+    const double v[] = {d->rise_time, d->rise_speed};
+    memcpy(row + C_TIME, v, sizeof v);
+    row[C_T_END] = d->t_end;
+    const double w[] = {d->threshold_at_rise, d->rise_cycle_persist, d->rise_cycle_median,
+                        d->frac_above_after,  d->frac_at_surface,    d->max_ratio,
+                        d->final_ratio,       z_mean,                d->n_tests,
+                        d->n_sparse};
+    _Static_assert(sizeof w / sizeof w[0] == C_N_SPARSE - C_THRESH + 1, "rise columns");
+    memcpy(row + C_THRESH, w, sizeof w);
 }
 
 static void num(FILE *f, double v)
@@ -112,38 +122,33 @@ static size_t first_run_of(const struct sw_manifest *m, size_t p)
     return first;
 }
 
-/* Run r's columns from its finished run file j->out_path: its /summary, the scaling measure of
- * its observables, the convection pattern. 1 if it is missing or unreadable (its row stays
- * NaN), else 0. */
+/* Run r's columns from its finished run file j->out_path, opened once for the rise (its
+ * /summary and core's rise detector over its /observables, sp_read_run), then the convection
+ * pattern. 1 if it is missing or unreadable (its row stays NaN), else 0. */
 static int read_run_row(const struct sp_job *j, size_t r, struct collect_table *t)
 {
     double *row = t->col + r * N_COLS;
     for (int c = 0; c < N_COLS; c++)
         row[c] = NAN;
-    struct dem_run_file_info info;
-    if (sp_job_finished(j, NULL) != 1 || dem_run_file_read(j->out_path, &info, NULL, NULL))
+    if (sp_job_finished(j, NULL) != 1)
         return 1;
-    const struct dem_run_summary *s = &info.summary;
-    row[C_SURF] = !isnan(s->rise_cycle);
-    row[C_RISE0] = s->rise_cycle;
-    for (int q = 1; q < DEM_N_TEST_PHASES; q++)
-        row[C_RISE0 + q] = s->rise_cycle_phase[q];
+    struct sp_run_result res;
+    sp_read_run(j, &res);
+    if (!res.have) {
+        sp_run_result_free(&res);
+        return 1;
+    }
+    const struct dem_run_summary *s = &res.summary;
     row[C_DEPTH] = s->bed_depth;
     row[C_CYCLES] = s->cycles;
     row[C_WALL] = s->wall_seconds;
     row[C_RATE] = s->particle_steps_per_second;
-    struct sp_run_result res;
-    sp_read_run(j, &res);
     if (res.rise_ok) {
         t->rises[r] = res.rise;
         t->measured[r] = 1;
-        measure_columns(&res.rise, row);
-        if (res.rise.verdict == SCALING_VERDICT_YES) {
-            row[C_TIME] = res.rise.rise_time;
-            row[C_SPEED] = res.rise.rise_speed;
-        }
+        rise_columns(&res.det, res.z_l_mean_last_half, row);
     }
-    if (res.have && res.n)
+    if (res.n)
         row[C_FINAL] = res.zl[res.n - 1];
     sp_run_result_free(&res);
     struct pc_convection pc;

@@ -59,24 +59,20 @@ int sw_plan_jobs(const struct sw_manifest *m, size_t run_lo, size_t run_hi, int 
  * without a readable run file. */
 int sw_collect(const struct sw_manifest *m, size_t *n_missing, struct dem_error *err);
 
-/* The columns of the table's scaling measure (scaling_rise_measure at the scene's test phase):
- * what `regolith scaling` reads back to rebuild each run's struct scaling_rise. NaN: not
- * measured, or -1 ("none") for the cycle columns. */
+/* The columns `regolith scaling` reads back to rebuild each run's struct scaling_rise
+ * (sp_rise_of_detector of core's rise detector, dem_rise.h): M14's first crossing and what the
+ * fits and ensembles take. NaN: not surfaced, or not measured (surfaced NaN). */
+#define SW_COL_SURFACED "surfaced"                 /* 1 first crossing at the test phase, 0 none */
+#define SW_COL_RISE_CYCLE "rise_cycle"             /* its cycle */
 #define SW_COL_RISE_TIME "rise_time_s"
 #define SW_COL_RISE_SPEED "rise_speed_cm_s"
-#define SW_COL_VERDICT "verdict"                  /* 0 no BNE, 1 BNE, 2 undecided */
-#define SW_COL_SAMPLED_RISE "rise_cycle_persist"  /* k_rise of the stroboscopic measure */
-#define SW_COL_FIRST_CROSSING "rise_cycle_first"
-#define SW_COL_FALLBACKS "fallbacks"
-#define SW_COL_FIRST_SAMPLED "first_sampled_cycle"
-#define SW_COL_LAST_SAMPLED "last_sampled_cycle"
+#define SW_COL_THRESHOLD "threshold_at_rise_cm"
 #define SW_COL_MAX_RATIO "max_ratio"
-#define SW_COL_FINAL_RATIO "final_ratio"          /* at [stop] cycles; NaN if not reached */
-#define SW_COL_PENDING_FROM "pending_from_cycle"  /* undecided: the unfinished run's start */
+#define SW_COL_FINAL_RATIO "final_ratio"           /* at the last test-phase test */
+#define SW_COL_CYCLES_RUN "cycles_run"
 
-enum { SW_T_RISE_TIME, SW_T_RISE_SPEED, SW_T_VERDICT, SW_T_SAMPLED_RISE, SW_T_FIRST_CROSSING,
-       SW_T_FALLBACKS, SW_T_FIRST_SAMPLED, SW_T_LAST_SAMPLED, SW_T_MAX_RATIO, SW_T_FINAL_RATIO,
-       SW_T_PENDING_FROM, SW_T_N };
+enum { SW_T_SURFACED, SW_T_RISE_CYCLE, SW_T_RISE_TIME, SW_T_RISE_SPEED, SW_T_THRESHOLD,
+       SW_T_MAX_RATIO, SW_T_FINAL_RATIO, SW_T_CYCLES_RUN, SW_T_N };
 
 /* DIR/summary.h5's /runs as written by sw_collect (sweep_table.c): run ids and the columns
  * above, row i of each. */
@@ -89,8 +85,8 @@ int sw_table_read(const char *dir, struct sw_table *t, struct dem_error *err);
 void sw_table_free(struct sw_table *t);
 /* The row of run id, or -1 (hint: the row expected, tried first). */
 long sw_table_find(const struct sw_table *t, const char *id, size_t hint);
-/* Row i as the struct scaling_rise the measure gave (sample_phase and n_persist from o):
- * 1, or 0 if the run was not measured. */
+/* Row i as the struct scaling_rise collect gave (sp_rise_of_detector; sample_phase and the
+ * surface rule from o): 1, or 0 if the run was not measured. */
 int sw_table_rise(const struct sw_table *t, size_t i, const struct scaling_rise_options *o,
                   struct scaling_rise *r);
 

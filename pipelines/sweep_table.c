@@ -1,8 +1,8 @@
 /* SPDX-License-Identifier: MIT
  * Reading back the sweep's table (DIR/summary.h5 /runs, written by sw_collect in
  * sweep_collect.c): what `regolith scaling` fits, so that the runs' numbers have one path from
- * the run files to the laws (issue 12). Doubles are read as written, so a rise rebuilt here is
- * the measure's own, bit for bit. */
+ * the run files to the laws (issue 12). Doubles are read as written, and a rise is rebuilt
+ * with collect's own sp_rise_of_detector, so it is collect's, bit for bit. */
 #include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
@@ -13,9 +13,8 @@
 #include "sweep_dir.h"
 
 static const char *const table_cols[SW_T_N] = {
-    SW_COL_RISE_TIME, SW_COL_RISE_SPEED, SW_COL_VERDICT, SW_COL_SAMPLED_RISE,
-    SW_COL_FIRST_CROSSING, SW_COL_FALLBACKS, SW_COL_FIRST_SAMPLED, SW_COL_LAST_SAMPLED,
-    SW_COL_MAX_RATIO, SW_COL_FINAL_RATIO, SW_COL_PENDING_FROM};
+    SW_COL_SURFACED,  SW_COL_RISE_CYCLE, SW_COL_RISE_TIME,   SW_COL_RISE_SPEED,
+    SW_COL_THRESHOLD, SW_COL_MAX_RATIO,  SW_COL_FINAL_RATIO, SW_COL_CYCLES_RUN};
 
 /* A 1-D dataset of n elements read as type t into buf; 0 ok. */
 static int read_column(hid_t g, const char *name, hid_t t, size_t n, void *buf)
@@ -103,37 +102,23 @@ long sw_table_find(const struct sw_table *t, const char *id, size_t hint)
     return -1;
 }
 
-/* A cycle column: NaN is -1 ("none"). */
-static long cycle_of(double v) { return isnan(v) ? -1 : (long)v; }
-
 int sw_table_rise(const struct sw_table *t, size_t i, const struct scaling_rise_options *o,
                   struct scaling_rise *r)
 {
     memset(r, 0, sizeof *r);
-    r->first_crossing = r->rise_cycle = r->final_cycle = r->pending_from = -1;
-    double v = t->col[SW_T_VERDICT][i];
-    if (isnan(v))
+    r->rise_cycle = -1;
+    r->first_crossing = r->final_cycle = r->pending_from = -1;
+    if (isnan(t->col[SW_T_SURFACED][i]))
         return 0;
-    r->verdict = (enum scaling_verdict)v;
-    r->sample_phase = o->sample_phase;
-    r->n_persist = o->n_persist;
-    r->rise_cycle = cycle_of(t->col[SW_T_SAMPLED_RISE][i]);
-    r->first_crossing = cycle_of(t->col[SW_T_FIRST_CROSSING][i]);
-    r->n_fallbacks = (size_t)t->col[SW_T_FALLBACKS][i];
-    r->first_sampled = cycle_of(t->col[SW_T_FIRST_SAMPLED][i]);
-    r->last_sampled = cycle_of(t->col[SW_T_LAST_SAMPLED][i]);
-    r->max_ratio = t->col[SW_T_MAX_RATIO][i];
-    r->pending_from = cycle_of(t->col[SW_T_PENDING_FROM][i]);
-    double fr = t->col[SW_T_FINAL_RATIO][i];
-    if (!isnan(fr)) {
-        r->has_final = 1;
-        r->final_ratio = fr;
-        r->final_cycle = o->final_cycle;
+    struct dem_rise_result d = {.rise_cycle = NAN};
+    if (t->col[SW_T_SURFACED][i] == 1) {
+        d.rise_cycle = t->col[SW_T_RISE_CYCLE][i];
+        d.rise_time = t->col[SW_T_RISE_TIME][i];
+        d.rise_speed = t->col[SW_T_RISE_SPEED][i];
+        d.threshold_at_rise = t->col[SW_T_THRESHOLD][i];
     }
-    if (r->verdict == SCALING_VERDICT_YES) {
-        r->rise_time = t->col[SW_T_RISE_TIME][i];
-        r->rise_speed = t->col[SW_T_RISE_SPEED][i];
-    }
-    scaling_rise_describe(r);
+    d.max_ratio = t->col[SW_T_MAX_RATIO][i];
+    d.final_ratio = t->col[SW_T_FINAL_RATIO][i];
+    sp_rise_of_detector(&d, t->col[SW_T_CYCLES_RUN][i], o, r);
     return 1;
 }

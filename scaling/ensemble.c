@@ -56,7 +56,7 @@ enum scaling_status scaling_ensemble_compute(const struct scaling_rise *runs, si
         if (r->verdict != SCALING_VERDICT_YES && r->verdict != SCALING_VERDICT_NO &&
             r->verdict != SCALING_VERDICT_UNDECIDED)
             return scaling_fail_(err, SCALING_ERR_INVALID, "ensemble: runs[%zu] has no verdict", i);
-        if (r->verdict == SCALING_VERDICT_YES && (r->rise_cycle < 1 || !isfinite(r->rise_time) ||
+        if (r->verdict == SCALING_VERDICT_YES && (!(r->rise_cycle > 0) || !isfinite(r->rise_time) ||
                                                   !(r->rise_time > 0) || !isfinite(r->rise_speed)))
             return scaling_fail_(err, SCALING_ERR_INVALID,
                                  "ensemble: runs[%zu] surfaced but its rise cycle, time or speed "

@@ -129,7 +129,7 @@ void scaling_rise_describe(struct scaling_rise *r)
     switch (r->verdict) {
     case SCALING_VERDICT_YES:
         snprintf(t, cap,
-                 "BNE: %s from cycle %ld for %u consecutive cycle(s) (sampled at "
+                 "BNE: %s from cycle %.6g for %u consecutive cycle(s) (sampled at "
                  "phase %.3g rad, cycles %ld-%ld); rise time %.4g s, rise speed %.4g cm/s",
                  test, r->rise_cycle, r->n_persist, r->sample_phase, r->first_sampled, r->last_sampled,
                  r->rise_time, r->rise_speed);
@@ -225,7 +225,7 @@ enum scaling_status scaling_rise_measure(const struct scaling_series *series,
             }
             run_len++;
             if (rise->rise_cycle < 0 && run_len >= options->n_persist) {
-                rise->rise_cycle = run_start;
+                rise->rise_cycle = (double)run_start;
                 rise->intruder_z_at_rise = run_zl;
                 rise->median_small_z_at_rise = run_zs;
                 rise->threshold_at_rise = run_thr;

@@ -130,7 +130,9 @@ struct scaling_rise {
     long first_sampled;            /* [-] first cycle k sampled */
     long last_sampled;             /* [-] last cycle k sampled */
     long first_crossing;           /* [-] first k whose test holds (no persistence), or -1 */
-    long rise_cycle;               /* [-] k_rise, first k of a persistent run, or -1 */
+    double rise_cycle;             /* [-] the rise cycle, or -1: k_rise of scaling_rise_measure;
+                                      from the pipelines, core's detector's (dem_rise.h) first
+                                      crossing, a continuous cycle */
     size_t n_fallbacks;            /* [-] crossings that fell back before the rise was confirmed */
     double max_ratio;              /* [-] largest z_l / threshold (2 z̄_s, or h_loc for LOCAL) */
     double intruder_z_at_rise;     /* [cm] z_l at k_rise */

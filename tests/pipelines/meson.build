@@ -75,3 +75,7 @@ test('m14_plans', find_program('test_m14_plans.sh'),
 test('m14_page', find_program('test_m14_page.sh'),
   args : [regolith_exe, png_check, meson.project_source_root()],
   env : report_env, suite : 'pipelines', timeout : 600)
+# issue 22: the rise detector online (the run's /summary) = offline (the table from /observables)
+test('rise_online', find_program('test_rise_online.sh'),
+  args : [regolith_exe, meson.project_source_root()],
+  env : report_env, suite : 'pipelines', timeout : 300, is_parallel : false)
