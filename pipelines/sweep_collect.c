@@ -35,13 +35,13 @@
  * n_tests and n_sparse_tests the tests at the test phase and those of any phase that the
  * observations were too sparse to decide (never guessed). */
 enum { C_SURF, C_RISE0, C_RISE1, C_RISE2, C_RISE3, C_TIME, C_SPEED, C_FINAL, C_DEPTH, C_CYCLES,
-       C_T_END, C_WALL, C_RATE, C_THRESH, C_PERSIST, C_MEDIAN, C_FRAC_AFTER, C_FRAC_SURF,
+       C_WALL, C_RATE, C_T_END, C_THRESH, C_PERSIST, C_MEDIAN, C_FRAC_AFTER, C_FRAC_SURF,
        C_MAX_RATIO, C_FINAL_RATIO, C_ZMEAN, C_N_TESTS, C_N_SPARSE, C_CONV, C_CONV_SE, C_V_AXIS,
        C_V_WALL, C_MIX_FINAL, C_MIX_HALF, N_COLS };
 static const char *const col_names[N_COLS] = {
     SW_COL_SURFACED, SW_COL_RISE_CYCLE, "rise_cycle_phase2", "rise_cycle_phase3",
     "rise_cycle_phase4", SW_COL_RISE_TIME, SW_COL_RISE_SPEED, "final_intruder_z_cm",
-    "bed_depth_cm", SW_COL_CYCLES_RUN, "t_end_s", "run_time_s", "particle_steps_per_s",
+    "bed_depth_cm", SW_COL_CYCLES_RUN, "run_time_s", "particle_steps_per_s", "t_end_s",
     SW_COL_THRESHOLD, "rise_cycle_persist", "rise_cycle_median", "frac_above_after_rise",
     "frac_at_surface", SW_COL_MAX_RATIO, SW_COL_FINAL_RATIO, "z_l_mean_last_half_cm", "n_tests",
     "n_sparse_tests",

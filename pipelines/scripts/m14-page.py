@@ -612,7 +612,8 @@ def fig9_section(page, out, args, ref):
     page.w()
     page.w("![fig09-critical-speed](fig09-critical-speed.png)")
     page.w()
-    page.w("Left: the first crossing z_l > 2 z̄_s (M14's definition, `rise_cycle_first`); right: "
+    page.w("Left: the first crossing z_l > 2 z̄_s at the test phase (M14's criterion, `rise_cycle`, "
+           "core's rise detector; `rise_cycle_first` in tables collected before it); right: "
            "the persistent rise (`rise_cycle_persist`%s). A run's rise speed is its bed depth "
            "(`bed_depth_cm`, 2 z̄_s of the poured bed) over k · 2π/ω at its rise cycle k; the "
            "table's `rise_speed_cm_s` divides 2 z̄_s at the rise instead, which the shaken bed has "

@@ -102,6 +102,6 @@ bad "it is a column" --from "$tmp/a1" --set shaking.omega_ratio=1 --set shaking.
 bad "no such column" --from "$tmp/a1" --set shaking.omega_ratio=1 --where nothing=1
 bad "must follow the --from" --bed x --from "$tmp/a1"
 printf 'run_id,bed_depth_cm\nr,1\n' >"$tmp/b1/summary.csv"
-bad "no column 'rise_cycle_first'" --from "$tmp/b1"
+bad "no column 'rise_cycle'" --from "$tmp/b1"
 [ $n_fail = 0 ] && echo "all passed" || echo "$n_fail failed"
 exit $((n_fail > 0))

@@ -16,7 +16,7 @@
 #     observables to the uninterrupted sweep of test 2;
 #  4. critical-speed runs on the tiny bed and writes its summary;
 #  4b. the fits read the sweep's table (issue 12): summary.h5 /runs holds the scaling measure's
-#     columns (verdict, rise_cycle_persist, ...), and every run of summary.json (what the fits
+#     columns (surfaced, rise_cycle, ...), and every run of summary.json (what the fits
 #     and the page used) has the table's verdict, rise cycle, rise speed and max ratio;
 #  5. both commands run the plans shipped in data/plans/ through the sweep engine (same run ids
 #     as `regolith sweep plan`), their folders answer `sweep status` and `sweep collect`, and they
@@ -165,18 +165,17 @@ for d in "$tmp/g" "$tmp/c"; do
 import csv, json, math, sys
 runs = {r["name"]: r for r in json.load(open(sys.argv[1]))["runs"]}
 rows = list(csv.DictReader(open(sys.argv[2])))
-names = {0: "no BNE", 1: "BNE", 2: "undecided"}
+names = {0: "no BNE", 1: "BNE"}
 def same(a, b):  # JSON null is the table's nan; the JSON has 15 significant digits
     return (a is None and b != b) or (a is not None and math.isclose(float(a), b, rel_tol=1e-14))
 bad = 0
 for t in rows:
-    need = ("verdict", "rise_cycle_persist", "rise_speed_cm_s", "max_ratio", "first_sampled_cycle",
-            "last_sampled_cycle", "final_ratio", "pending_from_cycle")
+    need = ("surfaced", "rise_cycle", "rise_speed_cm_s", "max_ratio", "final_ratio", "cycles_run")
     if any(c not in t for c in need):
         print("the table lacks", [c for c in need if c not in t]); sys.exit(1)
     r = runs.get(t["run_id"])
-    if r is None or not r["measured"] or r["verdict"] != names[int(float(t["verdict"]))] \
-       or not same(r.get("rise_cycle"), float(t["rise_cycle_persist"])) \
+    if r is None or not r["measured"] or r["verdict"] != names[int(float(t["surfaced"]))] \
+       or not same(r.get("rise_cycle"), float(t["rise_cycle"])) \
        or not same(r.get("rise_speed_cm_s"), float(t["rise_speed_cm_s"])) \
        or not same(r["max_ratio"], float(t["max_ratio"])):
         print("run", t["run_id"], "table", {c: t[c] for c in need}, "json", r)

@@ -173,7 +173,7 @@ cp "$tmp/a/summary.csv" "$tmp/a-summary.csv"
 "$regolith" sweep collect "$tmp/a" >/dev/null || fail "collect"
 cut -d, -f1-16,19- "$tmp/a/summary.csv" >"$tmp/c1"; cut -d, -f1-16,19- "$tmp/a-summary.csv" >"$tmp/c2"
 cmp -s "$tmp/c1" "$tmp/c2" || fail "collect twice gives different tables"
-head -1 "$tmp/a/summary.csv" | grep -q "^run_id,plan,material.eps_n,material.eps_t,seed,bed_id,surfaced,rise_cycle,rise_cycle_phase2,rise_cycle_phase3,rise_cycle_phase4,rise_time_s,rise_speed_cm_s,final_intruder_z_cm,bed_depth_cm,cycles_run,run_time_s,particle_steps_per_s,verdict,rise_cycle_persist,rise_cycle_first,fallbacks,first_sampled_cycle,last_sampled_cycle,max_ratio,final_ratio,pending_from_cycle,convection_cm_cycle,convection_se_cm_cycle,v_axis_cm_cycle,v_wall_cm_cycle,mixing_final,mixing_half_cycle,regolith_version,git_revision$" \
+head -1 "$tmp/a/summary.csv" | grep -q "^run_id,plan,material.eps_n,material.eps_t,seed,bed_id,surfaced,rise_cycle,rise_cycle_phase2,rise_cycle_phase3,rise_cycle_phase4,rise_time_s,rise_speed_cm_s,final_intruder_z_cm,bed_depth_cm,cycles_run,run_time_s,particle_steps_per_s,t_end_s,threshold_at_rise_cm,rise_cycle_persist,rise_cycle_median,frac_above_after_rise,frac_at_surface,max_ratio,final_ratio,z_l_mean_last_half_cm,n_tests,n_sparse_tests,convection_cm_cycle,convection_se_cm_cycle,v_axis_cm_cycle,v_wall_cm_cycle,mixing_final,mixing_half_cycle,regolith_version,git_revision$" \
   || fail "summary.csv columns: $(head -1 "$tmp/a/summary.csv")"
 h5dump -H "$tmp/a/summary.h5" | grep -q 'DATASET "rise_cycle"' || fail "summary.h5 has no /runs/rise_cycle"
 h5dump -H "$tmp/a/summary.h5" | grep -q 'DATASET "rise_cycle_persist"' || fail "summary.h5 has no /runs/rise_cycle_persist"

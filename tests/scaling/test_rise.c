@@ -79,7 +79,7 @@ static void test_phases(void)
         CHECK_ABS(r.intruder_z_at_rise, zl_wiggle((double)want + frac), 0.01);
         CHECK(r.sample_phase == phi && r.first_sampled == 1);
         CHECK(strncmp(r.verdict_text, "BNE:", 4) == 0);
-        printf("phase %.4f rad: rise cycle %ld (%s)\n", phi, r.rise_cycle, r.verdict_text);
+        printf("phase %.4f rad: rise cycle %g (%s)\n", phi, r.rise_cycle, r.verdict_text);
     }
     /* The analytic answers at the four quarter phases, 1.3 + 0.25 (k + φ/2π) + 3 sin φ > 20. */
     const long quarter[] = {75, 63, 75, 87};
