@@ -4,9 +4,11 @@
  * scaling_compare_window, scaling_fit_rise_law, scaling_fit_crossing); this file gathers the
  * points, picks the pairs of runs to compare and writes the notes and the HDF5 summary.
  *
- * Each run file's /observables/{cycle,intruder_z,median_small_z} (heights above the moving floor)
- * becomes a scaling_series with cycle = ω t/2π + phase/2π, read stroboscopically at the scene's
- * surfacing-test phase ([stop] test_phase, as the run's own stop rule) with [stop] persist.
+ * Each run's rise is core's rise detector's over its run file's /observables (dem_rise_of_runfile,
+ * M14's first crossing at [stop] test_phase, as the run's own stop rule), handed to the library as
+ * a struct scaling_rise (sp_rise_of_detector). The /observables/{cycle,intruder_z,median_small_z}
+ * (heights above the moving floor) also become a scaling_series with cycle = ω t/2π + phase/2π,
+ * sampled stroboscopically at the test phase for the plots and compared between runs.
  * Points (runs that differ only in the seed) are summarised with scaling_ensemble_compute; the
  * rise speed that enters a fit is the mean over the seeds with
  *     sigma = sqrt(se^2 + floor^2),  floor = sqrt(Σ_j (v_j / (k_j √12))^2) / n
@@ -49,8 +51,6 @@ static void rise_options(const struct dem_scene *s, struct scaling_rise_options 
     scaling_rise_options_init(o);
     double ph = fmod(s->stop.test_phase, 2 * M_PI);
     o->sample_phase = ph < 0 ? ph + 2 * M_PI : ph;
-    o->n_persist = (unsigned)(s->stop.persist ? s->stop.persist : 1);
-    o->final_cycle = (long)floor(s->stop.cycles);
     o->surface_rule = s->stop.surface_rule == DEM_SURFACE_LOCAL ? SCALING_SURFACE_LOCAL
                                                                 : SCALING_SURFACE_MEDIAN;
 }
@@ -68,7 +68,7 @@ void sp_rise_of_detector(const struct dem_rise_result *d, double cycles_run,
                          const struct scaling_rise_options *o, struct scaling_rise *r)
 {
     memset(r, 0, sizeof *r);
-    r->first_crossing = r->final_cycle = r->pending_from = -1;
+    r->final_cycle = r->pending_from = -1;
     r->rise_cycle = -1;
     r->sample_phase = o->sample_phase;
     r->n_persist = 1;
@@ -84,7 +84,6 @@ void sp_rise_of_detector(const struct dem_rise_result *d, double cycles_run,
     r->verdict = isnan(d->rise_cycle) ? SCALING_VERDICT_NO : SCALING_VERDICT_YES;
     if (r->verdict == SCALING_VERDICT_YES) {
         r->rise_cycle = d->rise_cycle;
-        r->first_crossing = (long)floor(d->rise_cycle);
         r->rise_time = d->rise_time;
         r->rise_speed = d->rise_speed;
         r->threshold_at_rise = d->threshold_at_rise;

@@ -107,7 +107,7 @@ int sw_table_rise(const struct sw_table *t, size_t i, const struct scaling_rise_
 {
     memset(r, 0, sizeof *r);
     r->rise_cycle = -1;
-    r->first_crossing = r->final_cycle = r->pending_from = -1;
+    r->final_cycle = r->pending_from = -1;
     if (isnan(t->col[SW_T_SURFACED][i]))
         return 0;
     struct dem_rise_result d = {.rise_cycle = NAN};

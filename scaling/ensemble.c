@@ -60,7 +60,7 @@ enum scaling_status scaling_ensemble_compute(const struct scaling_rise *runs, si
                                                   !(r->rise_time > 0) || !isfinite(r->rise_speed)))
             return scaling_fail_(err, SCALING_ERR_INVALID,
                                  "ensemble: runs[%zu] surfaced but its rise cycle, time or speed "
-                                 "is invalid (was it filled by scaling_rise_measure()?)",
+                                 "is invalid (was it filled from the rise detector, sp_rise_of_detector?)",
                                  i);
     }
 

@@ -97,21 +97,17 @@ enum scaling_surface_rule {
 struct scaling_rise_options {
     double sample_phase; /* [rad] φ in [0, 2π); default 0 (floor at its mid position, rising) */
     double max_gap;      /* [cycles] largest bracket allowed for interpolation, > 0; default 0.25 */
-    unsigned n_persist;  /* [cycles] z_l > 2 z̄_s must hold at n_persist consecutive sampled
-                            cycles, >= 1; default 1 (the first crossing, as M14) */
     long first_cycle;    /* [-] first cycle k considered, >= 1; default 1 */
-    long final_cycle;    /* [-] cycle of the "final height"; 0 = the last sampled cycle;
-                            default 150 (M14's run length, paper_setup.csv S17) */
     enum scaling_surface_rule surface_rule; /* the surfacing test; default MEDIAN */
 };
 
 /* Fill *options with the defaults above. */
 void scaling_rise_options_init(struct scaling_rise_options *options);
 
-/* The BNE verdict. Rule: BNE if and only if some cycle k >= first_cycle starts n_persist
- * consecutive sampled cycles at which z_l > 2 z̄_s; UNDECIDED if that does not happen but the
- * condition holds at each of the last m < n_persist sampled cycles (the run ended too early to
- * tell); NO otherwise. The rise cycle is that k. */
+/* The BNE verdict. From core's rise detector: BNE if the surfacing test held at some test-phase
+ * test (M14's first crossing), NO otherwise. UNDECIDED (a rise asked to persist n_persist cycles
+ * whose streak the run's end cut short) is kept for rises built by hand; the detector reports
+ * persistence in its own column instead. */
 enum scaling_verdict {
     SCALING_VERDICT_NO = 0,    /* no BNE within the sampled cycles */
     SCALING_VERDICT_YES,       /* BNE: surfaced, persistence satisfied */
@@ -121,52 +117,37 @@ enum scaling_verdict {
 /* "BNE", "no BNE", "undecided"; never NULL. */
 const char *scaling_verdict_str(enum scaling_verdict verdict);
 
-/* What scaling_rise_measure() found in one run. Cycle fields are -1 when absent; the speed and
- * time fields are 0 unless verdict == SCALING_VERDICT_YES. */
+/* One run's rise as the library's ensembles, points and fits take it: in the pipelines, core's
+ * rise detector's numbers (dem_rise.h: M14's first crossing at the test phase; verdict YES when
+ * it crossed, NO when not, censored at last_sampled; sp_rise_of_detector). Cycle fields are -1
+ * when absent; the speed and time fields are 0 unless verdict == SCALING_VERDICT_YES. */
 struct scaling_rise {
-    enum scaling_verdict verdict;  /* see enum scaling_verdict for the rule */
-    double sample_phase;           /* [rad] phase at which the series was sampled */
-    unsigned n_persist;            /* [cycles] persistence used */
-    long first_sampled;            /* [-] first cycle k sampled */
-    long last_sampled;             /* [-] last cycle k sampled */
-    long first_crossing;           /* [-] first k whose test holds (no persistence), or -1 */
-    double rise_cycle;             /* [-] the rise cycle, or -1: k_rise of scaling_rise_measure;
-                                      from the pipelines, core's detector's (dem_rise.h) first
-                                      crossing, a continuous cycle */
-    size_t n_fallbacks;            /* [-] crossings that fell back before the rise was confirmed */
+    enum scaling_verdict verdict;  /* see enum scaling_verdict */
+    double sample_phase;           /* [rad] the test phase */
+    unsigned n_persist;            /* [cycles] persistence the verdict asked (1: M14) */
+    long first_sampled;            /* [-] first cycle tested */
+    long last_sampled;             /* [-] last whole cycle run (the censoring point) */
+    double rise_cycle;             /* [-] the rise cycle (a continuous cycle count), or -1 */
     double max_ratio;              /* [-] largest z_l / threshold (2 z̄_s, or h_loc for LOCAL) */
-    double intruder_z_at_rise;     /* [cm] z_l at k_rise */
-    double median_small_z_at_rise; /* [cm] z̄_s at k_rise */
-    double rise_time;              /* [s] k_rise · 2π/ω */
-    double rise_speed;             /* [cm/s] threshold(k_rise) / rise_time (2 z̄_s: D6) */
+    double rise_time;              /* [s] rise_cycle · 2π/ω */
+    double rise_speed;             /* [cm/s] threshold at the rise / rise_time (D6) */
     enum scaling_surface_rule surface_rule; /* the surfacing test used */
-    double threshold_at_rise;      /* [cm] the test's surface at k_rise: 2 z̄_s or h_loc */
-    double final_threshold;        /* [cm] the same at final_cycle */
-    int has_final;                 /* 1 if final_cycle was sampled, else 0 (fields below are 0) */
-    long final_cycle;              /* [-] cycle of the final height */
-    double final_intruder_z;       /* [cm] z_l at final_cycle */
-    double final_median_small_z;   /* [cm] z̄_s at final_cycle */
-    double final_ratio;            /* [-] z_l / threshold at final_cycle (z_l / (2 z̄_s) for MEDIAN) */
+    double threshold_at_rise;      /* [cm] the test's surface at the rise: 2 z̄_s or h_loc */
+    int has_final;                 /* 1 if final_ratio is known, else 0 */
+    long final_cycle;              /* [-] cycle of the final ratio */
+    double final_ratio;            /* [-] z_l / threshold at the last test */
     long pending_from;             /* [-] undecided: first k of the unfinished run, else -1 */
     char verdict_text[256];        /* the verdict and the rule that gave it, in words */
 };
 
-/* Write rise->verdict_text from the other fields (what scaling_rise_measure does last): for a
- * rise rebuilt from a table of its numbers. */
+/* Write rise->verdict_text from the other fields (for a rise built from a detector's or a
+ * table's numbers). */
 void scaling_rise_describe(struct scaling_rise *rise);
-
-/* Measure rise cycle, rise time, rise speed, final height and the verdict of one run. options may
- * be NULL for the defaults. Returns SCALING_OK, SCALING_ERR_NULL, SCALING_ERR_INVALID (an option
- * out of range), SCALING_ERR_SERIES, SCALING_ERR_RANGE (no sampled cycle >= first_cycle) or
- * SCALING_ERR_SAMPLING. */
-enum scaling_status scaling_rise_measure(const struct scaling_series *series,
-                                         const struct scaling_rise_options *options,
-                                         struct scaling_rise *rise, struct dem_error *err);
 
 /* The stroboscopic samples themselves (for plots): cycles k = first_cycle ... last sampled, at
  * most cap of them, into cycle_out[i], intruder_z_out[i], median_small_z_out[i] (each of
- * capacity cap; median_small_z_out may be NULL). *n_out receives the number written. Returns as
- * scaling_rise_measure(). */
+ * capacity cap; median_small_z_out may be NULL). *n_out receives the number written. Returns
+ * SCALING_OK, or SCALING_ERR_NULL, _INVALID (options), _SERIES, _RANGE or _SAMPLING. */
 enum scaling_status scaling_series_strobe(const struct scaling_series *series,
                                           const struct scaling_rise_options *options, size_t cap,
                                           double *cycle_out, double *intruder_z_out,
@@ -194,7 +175,7 @@ struct scaling_comparison {
  * in cycle between its two samples around each point, and the call is refused
  * (SCALING_ERR_SAMPLING) when they are more than max_gap cycles apart (> 0). Runs written at the
  * same cycles are compared exactly. Returns SCALING_ERR_RANGE if the cycle ranges do not overlap,
- * and otherwise what scaling_rise_measure() returns for a malformed series. */
+ * and otherwise what scaling_series_strobe() returns for a malformed series. */
 enum scaling_status scaling_series_compare(const struct scaling_series *a,
                                            const struct scaling_series *b, double max_gap,
                                            struct scaling_comparison *comparison,
@@ -343,7 +324,7 @@ struct scaling_ensemble {
                                                  at last_sampled + 1 (mean = rise_cycle_lower) */
 };
 
-/* Summarise n_runs >= 1 results of scaling_rise_measure(). Statistics with fewer than two runs
+/* Summarise n_runs >= 1 rises (struct scaling_rise). Statistics with fewer than two runs
  * carry NaN where undefined (see struct scaling_stats). */
 enum scaling_status scaling_ensemble_compute(const struct scaling_rise *runs, size_t n_runs,
                                              struct scaling_ensemble *ensemble,

@@ -1,6 +1,6 @@
 /* SPDX-License-Identifier: MIT
  * The whole analysis chain the `regolith scaling` pipeline will run, on synthetic runs with a known
- * law: series -> scaling_rise_measure -> scaling_ensemble_compute -> fits.
+ * law: rises (as core's rise detector hands them over) -> scaling_ensemble_compute -> fits.
  *  - critical speed: at Ã = 1 and ṽ_osc = 1.2 ... 4 (ω = ṽ sqrt(a_g/d_s)), five seeds each, the
  *    intruder rises at v = 0.8 (ṽ - 1) cm/s · (1 + 0.1 ε) through a bed of 2 z̄_s = 20 cm; at
  *    ṽ = 1.2 some runs do not surface within 600 cycles and must be counted, not averaged; the
@@ -17,27 +17,37 @@
 #include "test.h"
 
 #define TWO_PI 6.283185307179586476925286766559
-#define PER_CYCLE 10
 #define CYCLES 600
-#define NS (CYCLES * PER_CYCLE + 1)
 #define SEEDS 5
 
-static double t_s[NS], c_s[NS], zl_s[NS], zs_s[NS];
-
-/* One run: the intruder climbs linearly from 1.5 cm to 2 z̄_s = 20 cm in rise_s seconds. */
+/* One run: the intruder climbs linearly from 1.5 cm to 2 z̄_s = 20 cm in rise_s seconds, tested
+ * once a cycle (cycles k = 1 .. CYCLES at phase 0): the rise the pipelines hand the library
+ * (core's detector's first crossing, sp_rise_of_detector) is the first k with k 2 pi / omega >
+ * rise_s, the rise speed 20 cm over that time; none within CYCLES: not surfaced. */
 static void run(double omega, double rise_s, struct scaling_rise *r)
 {
-    for (size_t i = 0; i < NS; i++) {
-        c_s[i] = (double)i / PER_CYCLE;
-        t_s[i] = c_s[i] * TWO_PI / omega;
-        zs_s[i] = 10.0;
-        zl_s[i] = 1.5 + 18.5 * t_s[i] / rise_s;
+    memset(r, 0, sizeof *r);
+    r->final_cycle = r->pending_from = -1;
+    r->rise_cycle = -1;
+    r->n_persist = 1;
+    r->first_sampled = 1;
+    r->last_sampled = CYCLES;
+    r->has_final = 1;
+    r->final_cycle = CYCLES;
+    r->final_ratio = (1.5 + 18.5 * (CYCLES * TWO_PI / omega) / rise_s) / 20.0;
+    double k = floor(rise_s * omega / TWO_PI) + 1;
+    if (k > CYCLES) {
+        r->verdict = SCALING_VERDICT_NO;
+        r->max_ratio = r->final_ratio;
+    } else {
+        r->verdict = SCALING_VERDICT_YES;
+        r->rise_cycle = k;
+        r->rise_time = k * TWO_PI / omega;
+        r->threshold_at_rise = 20;
+        r->rise_speed = 20 / r->rise_time;
+        r->max_ratio = r->final_ratio;
     }
-    struct scaling_series s = {NS, t_s, c_s, zl_s, zs_s, omega, NULL};
-    struct scaling_rise_options o;
-    scaling_rise_options_init(&o);
-    o.final_cycle = 0;
-    CHECK(scaling_rise_measure(&s, &o, r, NULL) == SCALING_OK);
+    scaling_rise_describe(r);
 }
 
 static void test_critical_speed(gsl_rng *rng)

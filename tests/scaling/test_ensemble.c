@@ -10,24 +10,36 @@
 
 #define TWO_PI 6.283185307179586476925286766559
 #define OMEGA 93.915
-#define N 3001 /* 150 cycles at 20 samples per cycle */
 
-static double time_[N], cyc_[N], zlv_[N], zsv_[N];
-
-/* A run whose intruder jumps above 2 z̄_s = 20 cm at cycle rise_at (never if rise_at < 0). */
+/* A run whose intruder jumps above 2 z̄_s = 20 cm (15 -> 25 cm) at cycle rise_at (never if
+ * rise_at < 0), sampled once a cycle to cycle 150, as the rise the pipelines hand the library
+ * (core's detector's numbers, sp_rise_of_detector); persist 3 with a jump at 149 leaves the
+ * rise undecided (two of three cycles). */
 static void run(long rise_at, unsigned persist, struct scaling_rise *r)
 {
-    for (size_t i = 0; i < N; i++) {
-        cyc_[i] = (double)i / 20.0;
-        time_[i] = cyc_[i] * TWO_PI / OMEGA;
-        zsv_[i] = 10.0;
-        zlv_[i] = (rise_at >= 0 && cyc_[i] >= (double)rise_at - 1e-9) ? 25.0 : 15.0;
+    memset(r, 0, sizeof *r);
+    r->final_cycle = r->pending_from = -1;
+    r->rise_cycle = -1;
+    r->n_persist = persist;
+    r->first_sampled = 1;
+    r->last_sampled = 150;
+    r->has_final = 1;
+    r->final_cycle = 150;
+    int rose = rise_at >= 0;
+    r->max_ratio = r->final_ratio = rose ? 1.25 : 0.75;
+    if (!rose) {
+        r->verdict = SCALING_VERDICT_NO;
+    } else if (rise_at + (long)persist - 1 > 150) {
+        r->verdict = SCALING_VERDICT_UNDECIDED;
+        r->pending_from = rise_at;
+    } else {
+        r->verdict = SCALING_VERDICT_YES;
+        r->rise_cycle = (double)rise_at;
+        r->rise_time = (double)rise_at * TWO_PI / OMEGA;
+        r->threshold_at_rise = 20;
+        r->rise_speed = 20 / r->rise_time;
     }
-    struct scaling_series s = {N, time_, cyc_, zlv_, zsv_, OMEGA, NULL};
-    struct scaling_rise_options o;
-    scaling_rise_options_init(&o);
-    o.n_persist = persist;
-    CHECK(scaling_rise_measure(&s, &o, r, NULL) == SCALING_OK);
+    scaling_rise_describe(r);
 }
 
 static void test_stats(void)

@@ -15,7 +15,7 @@ static struct scaling_rise surfaced(long k, double v)
     struct scaling_rise r;
     memset(&r, 0, sizeof r);
     r.verdict = SCALING_VERDICT_YES;
-    r.rise_cycle = r.first_crossing = k;
+    r.rise_cycle = k;
     r.first_sampled = 1;
     r.last_sampled = k + 3;
     r.rise_time = (double)k * 0.1;
@@ -28,7 +28,7 @@ static struct scaling_rise unsurfaced(long last)
     struct scaling_rise r;
     memset(&r, 0, sizeof r);
     r.verdict = SCALING_VERDICT_NO;
-    r.rise_cycle = r.first_crossing = -1;
+    r.rise_cycle = -1;
     r.first_sampled = 1;
     r.last_sampled = last;
     return r;
