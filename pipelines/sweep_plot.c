@@ -343,6 +343,13 @@ static const struct pt_colinfo known_cols[] = {
     {"run_time_s", "run time", "s"},
     {"particle_steps_per_s", "particle-steps per second", "1/s"},
     {"surfaced", "surfaced fraction", "-"},
+    {"t_end_s", "shaking time run", "s"},
+    {"rise_cycle_persist", "persistent rise cycle", "cycles"},
+    {"rise_cycle_median", "running-median rise cycle", "cycles"},
+    {"frac_above_after_rise", "fraction of cycles above the surface after the rise", "-"},
+    {"frac_at_surface", "fraction of cycles above the surface", "-"},
+    {"max_ratio", "max z_l / threshold", "-"},
+    {"z_l_mean_last_half_cm", "mean intruder height, last half", "cm"},
 };
 
 static void column_label(const char *name, char *out, size_t len)

@@ -303,7 +303,8 @@ class Page:
 
 KNOWN = {"surfaced", "rise_cycle", "rise_cycle_phase2", "rise_cycle_phase3", "rise_cycle_phase4",
          "rise_time_s", "rise_speed_cm_s", "final_intruder_z_cm", "bed_depth_cm", "cycles_run",
-         "run_time_s", "particle_steps_per_s", "seed"}
+         "run_time_s", "particle_steps_per_s", "seed", "t_end_s", "threshold_at_rise_cm",
+         "n_tests", "n_sparse_tests"}
 
 
 def copy_tables(src, dst):
