@@ -1,7 +1,7 @@
 #!/usr/bin/env bash
 # SPDX-License-Identifier: MIT
 # The M14 campaign's plans (issue 14), without running anything:
-#  1. every data/plans/m14/*.ini and reduced/*.ini expands with `regolith sweep plan` (exit 0,
+#  1. every data/plans/m14/*.ini, reduced/*.ini and campaign/*.ini expands with `regolith sweep plan` (exit 0,
 #     no error line), and each reduced plan has its full form (a full plan may have none: it is
 #     left to a cluster);
 #  2. `sweep run PLAN -o TMP --slurm-dry-run` for the full restitution grid (fig03) and the full
@@ -24,7 +24,7 @@ plans=$src/data/plans/m14
 
 # 1. every plan expands
 n=0
-for f in "$plans"/*.ini "$plans"/reduced/*.ini; do
+for f in "$plans"/*.ini "$plans"/reduced/*.ini "$plans"/campaign/*.ini; do
   [ -f "$f" ] || continue
   n=$((n + 1))
   "$regolith" sweep plan "$f" >"$tmp/out" 2>"$tmp/err"; rc=$?
