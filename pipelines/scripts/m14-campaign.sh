@@ -1,12 +1,13 @@
 #!/usr/bin/env bash
 # SPDX-License-Identifier: MIT
-# The M14 campaign: every plan of data/plans/m14/ (or its reduced/ forms) run with
+# The M14 campaign: every plan of data/plans/m14/ (or its reduced/ forms, or the science-grade
+# campaign/ of issue 22) run with
 # `regolith sweep run`, then `regolith sweep collect`, one sweep folder per plan under OUT.
 # JOBS workers (default: the CPUs this process may use) each take the next plan not yet
 # taken and run it on one core, so a plan of one or two runs never leaves a core idle.
 # Resumable: run it again with the same arguments and every finished run and bed is kept
 # (sweep run resumes), an interrupted run continues from its checkpoint.
-# usage: pipelines/scripts/m14-campaign.sh [full|reduced] [OUT] [JOBS] [PLAN-NAME...]
+# usage: pipelines/scripts/m14-campaign.sh [full|reduced|campaign] [OUT] [JOBS] [PLAN-NAME...]
 #   PLAN-NAME (e.g. fig03-restitution-grid) limits the campaign to those plans, in that order.
 set -uo pipefail
 here=$(cd "$(dirname "$0")/../.." && pwd)
@@ -17,7 +18,8 @@ regolith=${REGOLITH:-$here/build/pipelines/regolith}
 case $form in
 full) dir=$here/data/plans/m14 ;;
 reduced) dir=$here/data/plans/m14/reduced ;;
-*) echo "m14-campaign: the form is 'full' or 'reduced', not '$form'" >&2; exit 2 ;;
+campaign) dir=$here/data/plans/m14/campaign ;;
+*) echo "m14-campaign: the form is full, reduced or campaign, not '$form'" >&2; exit 2 ;;
 esac
 if [ $# -gt 0 ]; then plans=("$@"); else
     plans=(); for f in "$dir"/*.ini; do plans+=("$(basename "$f" .ini)"); done
