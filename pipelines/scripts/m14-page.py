@@ -480,11 +480,13 @@ def experiment(page, plan, d, out, args, times, ref):
     page.w()
     sc = read_scene(os.path.join(d, "scenes", man["runs"][0]["id"] + ".ini"))
     persist = sc.get("stop.persist", "1")
-    page.w("Rise cycle: M14's test z_l > 2 z̄_s (D5)%s, mean ± se over the point's runs; a run "
+    page.w("Rise cycle: the first time M14's test z_l > 2 z̄_s (D5) holds at the test phase "
+           "(core's rise detector)%s, mean ± se over the point's runs; a run "
            "that did not surface enters at its cycles run, so a mean marked ≥ is a lower "
            "bound. Final z_l: the intruder height above the floor at the run's last sample. "
            "The runs stop %s." %
-           (" holding for %s sampled cycles in a row ([stop] persist)" % persist
+           ("; the rise holding for %s test cycles in a row ([stop] persist) is the column "
+            "rise_cycle_persist, and the online stop waits for it" % persist
             if persist not in ("", "1") else "",
             "once the intruder has surfaced or after %s cycles" % sc.get("stop.cycles", "?")
             if sc.get("stop.on_surface") == "true" else
