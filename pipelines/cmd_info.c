@@ -70,6 +70,35 @@ static void detect(const char *path, struct dem_run_file_info *info, struct dem_
     dem_runfile_close(f);
 }
 
+/* One number for people: "never" where it is not known (NaN); fractions and means "none". */
+static void show(const char *what, const char *fmt, double v)
+{
+    printf("%s", what);
+    if (isfinite(v))
+        printf(fmt, v);
+    else
+        printf("%s%s", strstr(what, "cycle") || strstr(what, "time") ? "never" : "none",
+               fmt[strlen(fmt) - 1] == '\n' ? "\n" : "");
+}
+
+/* The detector's other measures, in words. */
+static void print_rise(const struct dem_rise_result *d, double z_mean)
+{
+    show("rise (M14's first crossing at the test phase): time ", "%.4g s", d->rise_time);
+    show(", speed ", "%.4g cm/s", d->rise_speed);
+    show("; persistent rise at cycle ", "%.2f", d->rise_cycle_persist);
+    show("; running median above the surface at cycle ", "%.2f", d->rise_cycle_median);
+    show("\nfraction of test cycles above the surface after the first crossing: ", "%.3g",
+         d->frac_above_after);
+    show(", over the run: ", "%.3g", d->frac_at_surface);
+    show("; z_l / threshold at most ", "%.3g", d->max_ratio);
+    show(", at the last test ", "%.3g", d->final_ratio);
+    printf("\n%.0f tests at the test phase, %.0f tests too sparse to decide", d->n_tests,
+           d->n_sparse);
+    show("; mean z_l over the last half ", "%.3g cm", z_mean);
+    show("; shaken ", "%.4g s\n", d->t_end);
+}
+
 /* info --json: what `regolith info` prints, as one object (numbers not known are null). */
 static int info_json(const char *path, const struct dem_run_file_info *info, const char *scene,
                      const struct dem_rise_result *d, double z_mean)
@@ -215,14 +244,7 @@ int cmd_info(int argc, char **argv)
         else
             printf(" %.3f rad: never;", s->test_phase[j]);
     printf("\n");
-    printf("rise (M14's first crossing at the test phase): time %.4g s, speed %.4g cm/s; "
-           "persistent at %.2f; running median at %.2f; above the surface in %.3g "
-           "of the test cycles after it, %.3g of all; max z_l/threshold %.3g, last %.3g; "
-           "%.0f tests, %.0f too sparse to decide; mean z_l over the last half %.3g cm; "
-           "shaken %.4g s\n",
-           d.rise_time, d.rise_speed, d.rise_cycle_persist,
-           d.rise_cycle_median, d.frac_above_after, d.frac_at_surface, d.max_ratio, d.final_ratio,
-           d.n_tests, d.n_sparse, z_mean, d.t_end);
+    print_rise(&d, z_mean);
     pc_convection_print(argv[1]); /* from the snapshots (convection_run.c) */
     /* the stored text keeps every digit (%.17g); people get the shortest text of each number
      * that reads back to the same double (mu_s = 0.7, not 0.69999999999999996) */

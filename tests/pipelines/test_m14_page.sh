@@ -74,7 +74,7 @@ for want in "^## fig04-rise-vs-restitution" "^## fig05-friction-map" "^## extra-
             "^| 0.5 | 2 | not surfaced (≥ 3) | 0/2 | — | .* ± .* | 92.0 ± 6.7 cycles (R1, R2) at M14's default ε = 0.5 |" \
             "^| 0.7 | 2 | not surfaced (≥ 3) | 0/2 | — | .* |  |" \
             "^| R1 | mean rise cycle, default (10 realisations) | 92.0 | cycles |" \
-            "holding for 2 sampled cycles in a row" \
+            "holding for 2 test cycles in a row" \
             "^| \[fig04-rise-vs-restitution\](#fig04-rise-vs-restitution) | 4 | 0/4 surfaced | 100 s |"; do
   grep -q -- "$want" "$R" || fail "README.md has no line matching '$want'"
 done
