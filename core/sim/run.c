@@ -206,6 +206,17 @@ static int record(struct dem_run *r, int snapshot, struct dem_error *err)
     return 0;
 }
 
+/* A snapshot of a state already observed. */
+static int snapshot_only(struct dem_run *r, struct dem_error *err)
+{
+    if (write_snapshot(r)) {
+        dem_error_set(err, DEM_ERR_IO, "%s: cannot write the snapshot spool: %s", r->spool_path,
+                      strerror(errno));
+        return -1;
+    }
+    return 0;
+}
+
 /* ---------------------------------------------------------------- surfacing test ----- */
 
 static void init_tests(struct dem_run *r)
@@ -788,7 +799,9 @@ enum dem_status dem_run_execute(struct dem_run *r)
     uint64_t final_step = dem_world_step_count(r->w) - r->step0;
     int need_obs = r->n_obs == 0 || r->obs[r->n_obs - 1].step != final_step;
     int need_snap = snap_every > 0 && r->last_snap_step != final_step;
-    if ((need_obs || need_snap) && record(r, need_snap, err))
+    /* a run that stops on surfacing stops at an observation (the rise detector decides on
+     * observations), which must not be taken twice: the series' cycles increase strictly */
+    if (need_obs ? record(r, need_snap, err) : need_snap ? snapshot_only(r, err) : 0)
         return DEM_ERR_IO;
     r->finished = 1;
     /* The finished state is checkpointed before the run file is written, so that a run file

@@ -6,7 +6,9 @@
 # the quick scene (300 spheres; it surfaces near cycle 34): the median and the local rule, each
 # stopping on surfacing and running 40 cycles (a plan per stop rule, a scene per surface rule,
 # since [stop] surface_rule cannot be a sweep axis). `regolith info --json`'s "rise" (the same
-# detector from /observables) is checked against /summary too, to cJSON's 15 digits.
+# detector from /observables) is checked against /summary too, to cJSON's 15 digits, and the
+# observables' cycles increase strictly (a run stopping on surfacing stops at an observation,
+# which the final snapshot must not observe again).
 set -u
 regolith=$1 src=$2
 tmp=$(mktemp -d)
@@ -27,6 +29,7 @@ seeds = 1
 cycles = 40
 stop = $stop
 checkpoint_minutes = 0
+snapshots = 1
 [axis e]
 keys = material.eps_t
 values = 0.5
@@ -73,6 +76,12 @@ for name, want in pairs.items():
             bad.append("%s: info %r, /summary %r" % (name, gi, want))
 if float(r["surfaced"]) != (0.0 if math.isnan(pairs["rise_cycle"]) else 1.0):
     bad.append("surfaced %s but rise_cycle %r" % (r["surfaced"], pairs["rise_cycle"]))
+# the run stops at an observation (the detector decides on observations): it is taken once
+out = subprocess.run(["h5dump", "-m", "%.17g", "-y", "-d", "/observables/cycle/value", run[0]],
+                     capture_output=True, text=True, check=True).stdout
+cyc = [float(v) for v in out.split("DATA {", 1)[1].split("}", 1)[0].replace(",", " ").split()]
+if any(b <= a for a, b in zip(cyc, cyc[1:])):
+    bad.append("/observables/cycle does not increase strictly (an observation taken twice)")
 if bad:
     print("\n".join(bad), file=sys.stderr)
     sys.exit(1)
