@@ -81,6 +81,19 @@ static const struct cli_option render_opts[] = {
     {0},
 };
 
+static const struct cli_option export_opts[] = {
+    VAL("format", 0, "FORMAT", OPT_EXPORT_FORMAT, "lammps-dump vtk"),
+    VAL("output", 'o', "FILE|DIR", 'o', "@file"),
+    VAL("time", 0, "T", OPT_EXPORT_TIME, NULL),
+    VAL("cycle", 0, "C", OPT_EXPORT_CYCLE, NULL),
+    VAL("frame", 0, "K", OPT_EXPORT_FRAME, NULL),
+    FLAG("all", 0, OPT_EXPORT_ALL),
+    FLAG("force", 0, OPT_EXPORT_FORCE),
+    FLAG("quiet", 'q', 'q'),
+    FLAG("help", 'h', 'h'),
+    {0},
+};
+
 static const struct cli_option report_opts[] = {
     VAL("output", 'o', "DIR", 'o', "@file"),
     VAL("set", 0, "NAME", OPT_REPORT_SET, NULL),
@@ -217,6 +230,7 @@ const struct cli_command cli_commands[] = {
     {"info", info_opts, "@file"},
     {"scene", scene_opts, NULL},
     {"render", render_opts, "@file"},
+    {"export", export_opts, "@file"},
     {"report", report_opts, "itokawa eros moon ceres sylvia earth"},
     {"scaling gravity", scaling_gravity_opts, NULL},
     {"scaling critical-speed", scaling_critical_opts, NULL},

@@ -1,5 +1,5 @@
 /* SPDX-License-Identifier: MIT
- * The option tables of the commands run, pour, info, scene, render, report and the
+ * The option tables of the commands run, pour, info, scene, render, export, report and the
  * sub-commands of sweep and scaling ("sweep run", "scaling gravity", ...), and the one
  * parser they share (getopt_long underneath). The same tables generate the man page and the bash
  * completion (`regolith help --man`, `regolith help --bash-completion`, run at build time).
@@ -83,6 +83,14 @@ enum {
     OPT_RENDER_LEVEL = 271,
     OPT_RENDER_FONT = 272,
     OPT_RENDER_TIMING = 273,
+};
+enum {
+    OPT_EXPORT_FORMAT = 256,
+    OPT_EXPORT_TIME = 257,
+    OPT_EXPORT_CYCLE = 258,
+    OPT_EXPORT_FRAME = 259,
+    OPT_EXPORT_ALL = 260,
+    OPT_EXPORT_FORCE = 261,
 };
 enum {
     OPT_REPORT_SET = 256,

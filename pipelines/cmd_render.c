@@ -28,16 +28,11 @@
 #include "cli.h"
 #include "commands.h"
 #include "dem_runfile.h"
+#include "frames.h"
 #include "pipeline_util.h"
 #include "render.h"
 
 /* ---------------------------------------------------------------- the run file */
-
-struct series {
-    size_t n;
-    int64_t *step;
-    double *value;
-};
 
 struct run {
     const char *path;
@@ -52,7 +47,8 @@ struct run {
     int32_t *species;      /* [N] */
     int32_t *layer;        /* [N] or NULL if absent */
     char no_layer[1024];   /* why there are no layers */
-    struct series cz, cycle;
+    double *cycles;        /* [F] each snapshot's shaking cycle (frames_cycles) */
+    struct frames_series cz;
     struct render_container box;
     double amplitude, omega; /* [cm], [rad/s] */
     struct dem_error err;    /* the last failure */
@@ -66,10 +62,8 @@ static void run_close(struct run *r)
     free(r->radius);
     free(r->species);
     free(r->layer);
-    free(r->cz.step);
-    free(r->cz.value);
-    free(r->cycle.step);
-    free(r->cycle.value);
+    free(r->cycles);
+    frames_series_free(&r->cz);
 }
 
 /* The reader's message into r->err; returns -1. */
@@ -77,17 +71,6 @@ static int fail(struct run *r, const char *also)
 {
     dem_error_set(&r->err, DEM_ERR_FORMAT, "%s%s", dem_runfile_error(r->f), also);
     return -1;
-}
-
-/* An observable's steps and values. */
-static int read_series(struct run *r, const char *name, struct series *s)
-{
-    struct dem_runfile_series rs;
-    if (dem_runfile_observable(r->f, name, &rs))
-        return fail(r, "");
-    free(rs.time);
-    *s = (struct series){.n = rs.n, .step = rs.step, .value = rs.value};
-    return 0;
 }
 
 /* A numeric /parameters value; required or defaulting to *out's value. */
@@ -123,6 +106,7 @@ static int run_open(struct run *r, const char *path, int need_velocity)
     r->radius = p.radius;
     r->species = p.species;
     r->layer = p.layer;
+    free(p.id); /* rows are drawn by index */
     if (!r->layer)
         snprintf(r->no_layer, sizeof r->no_layer, "%s", dem_runfile_error(r->f));
     /* the snapshots' shape, checked on the first one */
@@ -139,9 +123,7 @@ static int run_open(struct run *r, const char *path, int need_velocity)
         r->have_vel = !bad;
     }
     free(rows);
-    if (bad || read_series(r, "container_z", &r->cz))
-        return -1;
-    if (dem_runfile_has_observable(r->f, "cycle") && read_series(r, "cycle", &r->cycle))
+    if (bad || frames_series_read(r->f, "container_z", &r->cz, &r->err))
         return -1;
 
     char kind[32];
@@ -168,30 +150,11 @@ static int run_open(struct run *r, const char *path, int need_velocity)
         read_attr(r, "shaking", "amplitude", &r->amplitude, 0) ||
         read_attr(r, "shaking", "omega", &r->omega, 0))
         return -1;
-    return 0;
-}
-
-/* The value of a series at a step: the last sample at or before it (H5MD steps increase), found
- * by bisection; NAN if the series starts later. */
-static double series_at(const struct series *s, int64_t step)
-{
-    size_t lo = 0, hi = s->n; /* first index with step[i] > step, in [lo, hi] */
-    while (lo < hi) {
-        size_t mid = lo + (hi - lo) / 2;
-        if (s->step[mid] <= step)
-            lo = mid + 1;
-        else
-            hi = mid;
+    if (!(r->cycles = malloc(r->n_frames * sizeof *r->cycles))) {
+        dem_error_set(&r->err, DEM_ERR_NOMEM, "%s: out of memory", path);
+        return -1;
     }
-    return lo ? s->value[lo - 1] : NAN;
-}
-
-static double frame_cycle(const struct run *r, size_t k)
-{
-    double c = r->cycle.n ? series_at(&r->cycle, r->step[k]) : NAN;
-    if (isnan(c))
-        c = r->omega > 0 ? r->omega * r->time[k] / (2.0 * acos(-1.0)) : 0.0;
-    return c;
+    return frames_cycles(r->f, r->n_frames, r->step, r->time, r->omega, r->cycles, &r->err);
 }
 
 /* Read snapshot k of an element into buf [N][3]. */
@@ -204,9 +167,7 @@ static int read_block(struct run *r, enum dem_runfile_element which, size_t k, d
 
 struct args {
     const char *input, *output, *movie, *font;
-    enum { SEL_LAST, SEL_TIME, SEL_CYCLE, SEL_FRAME, SEL_ALL } sel;
-    double sel_value;   /* --time, --cycle */
-    uint64_t sel_frame; /* --frame */
+    struct frames_selection sel; /* --time, --cycle, --frame, --all (frames.h) */
     long width, height, fps, level;
     double duration;    /* --duration [s]; 0 = not given */
     int rgba, timing, quiet, have_window, have_fps;
@@ -272,7 +233,7 @@ static int parse_args(int argc, char **argv, struct args *a)
     a->fps = 25;
     a->level = 3;
     render_options_init(&a->opt);
-    int n_sel = 0, c;
+    int took, c;
     const char *v;
     struct cli_parser cp;
     const struct cli_command *table = cli_find("render");
@@ -312,19 +273,11 @@ static int parse_args(int argc, char **argv, struct args *a)
         } else if (!strcmp(o, "-o") || !strcmp(o, "--output")) {
             NEED_VALUE;
             a->output = v;
-        } else if (!strcmp(o, "--time") || !strcmp(o, "--cycle")) {
-            NUMBER(o[2] == 't' ? -DBL_MAX : 0, DBL_MAX);
-            a->sel = o[2] == 't' ? SEL_TIME : SEL_CYCLE;
-            a->sel_value = x;
-            n_sel++;
-        } else if (!strcmp(o, "--frame")) {
-            WHOLE(0, UINT64_MAX);
-            a->sel = SEL_FRAME;
-            a->sel_frame = u;
-            n_sel++;
-        } else if (!strcmp(o, "--all")) {
-            a->sel = SEL_ALL;
-            n_sel++;
+        } else if ((took = frames_take_option(&a->sel, o, v, &perr)) != 0) {
+            if (took < 0) {
+                fprintf(stderr, "regolith render: %s\n", perr.message);
+                FAIL_PARSE;
+            }
         } else if (!strcmp(o, "--width") || !strcmp(o, "--height")) {
             WHOLE(1, 16384);
             *(o[2] == 'w' ? &a->width : &a->height) = (long)u;
@@ -412,11 +365,11 @@ static int parse_args(int argc, char **argv, struct args *a)
         fprintf(stderr, "regolith render: no run file given; see regolith render --help\n");
         return -1;
     }
-    if (n_sel > 1) {
+    if (a->sel.n_given > 1) {
         fprintf(stderr, "regolith render: choose one of --time, --cycle, --frame, --all\n");
         return -1;
     }
-    if (a->movie && a->sel != SEL_ALL && n_sel) {
+    if (a->movie && a->sel.kind != FRAMES_ALL && a->sel.n_given) {
         fprintf(stderr, "regolith render: --movie renders every snapshot; drop --time/--cycle/--frame\n");
         return -1;
     }
@@ -429,9 +382,9 @@ static int parse_args(int argc, char **argv, struct args *a)
         return -1;
     }
     if (a->movie)
-        a->sel = SEL_ALL;
+        a->sel.kind = FRAMES_ALL;
     size_t lo = a->output ? strlen(a->output) : 0;
-    if (a->sel == SEL_ALL && lo > 4 && !strcmp(a->output + lo - 4, ".png")) {
+    if (a->sel.kind == FRAMES_ALL && lo > 4 && !strcmp(a->output + lo - 4, ".png")) {
         fprintf(stderr, "regolith render: --all writes numbered frames: -o takes a folder, not '%s'\n",
                 a->output);
         return -1;
@@ -503,18 +456,6 @@ static int run_window(struct run *r, int mode, double *x, double win[4])
     return 0;
 }
 
-static size_t nearest(const struct run *r, int by_cycle, double want)
-{
-    size_t best = 0;
-    double bd = DBL_MAX;
-    for (size_t k = 0; k < r->n_frames; k++) {
-        double d = fabs((by_cycle ? frame_cycle(r, k) : r->time[k]) - want);
-        if (d < bd)
-            bd = d, best = k;
-    }
-    return best;
-}
-
 int cmd_render(int argc, char **argv)
 {
     struct args a;
@@ -535,38 +476,13 @@ int cmd_render(int argc, char **argv)
         rc = EXIT_USAGE;
         goto done;
     }
-    size_t first = r.n_frames - 1, last = first;
-    if (a.sel == SEL_ALL)
-        first = 0;
-    else if (a.sel == SEL_FRAME) {
-        if (a.sel_frame >= r.n_frames) {
-            fprintf(stderr, "regolith render: %s: --frame %llu: past the end; the file has "
-                            "snapshots 0 ... %zu\n",
-                    r.path, (unsigned long long)a.sel_frame, r.n_frames - 1);
-            rc = EXIT_USAGE;
-            goto done;
-        }
-        first = last = (size_t)a.sel_frame;
-    } else if (a.sel == SEL_TIME || a.sel == SEL_CYCLE) {
-        int by_cycle = a.sel == SEL_CYCLE;
-        double lo = by_cycle ? frame_cycle(&r, 0) : r.time[0];
-        double hi = by_cycle ? frame_cycle(&r, r.n_frames - 1) : r.time[r.n_frames - 1];
-        /* within half a snapshot interval of the first or last snapshot (half a cycle when
-         * there is one snapshot) is near enough; beyond, the run has no such snapshot */
-        double tol = r.n_frames > 1 ? 0.5 * (hi - lo) / (double)(r.n_frames - 1)
-                     : by_cycle      ? 0.5
-                     : r.omega > 0   ? 0.5 * 2.0 * acos(-1.0) / r.omega
-                                     : 0.0;
-        if (a.sel_value < lo - tol || a.sel_value > hi + tol) {
-            fprintf(stderr, "regolith render: %s: --%s %g: %s the run; its %zu snapshot%s cover "
-                            "%s %.6g ... %.6g\n",
-                    r.path, by_cycle ? "cycle" : "time", a.sel_value,
-                    a.sel_value > hi ? "past the end of" : "before the start of", r.n_frames,
-                    r.n_frames == 1 ? "" : "s", by_cycle ? "cycles" : "times [s]", lo, hi);
-            rc = EXIT_USAGE;
-            goto done;
-        }
-        first = last = nearest(&r, by_cycle, a.sel_value);
+    size_t first, last;
+    struct dem_error serr = {0};
+    if (frames_resolve(&a.sel, r.path, r.n_frames, r.time, r.cycles, r.omega, 0, &first, &last,
+                       &serr)) {
+        fprintf(stderr, "regolith render: %s\n", serr.message);
+        rc = EXIT_USAGE;
+        goto done;
     }
 
     x = malloc((r.n ? r.n : 1) * 3 * sizeof *x);
@@ -605,10 +521,10 @@ int cmd_render(int argc, char **argv)
 
     char dir[PIPELINE_PATH] = ".", file[PIPELINE_PATH + 64];
     size_t lo = a.output ? strlen(a.output) : 0;
-    int single_file = a.sel != SEL_ALL && lo > 4 && !strcmp(a.output + lo - 4, ".png");
+    int single_file = a.sel.kind != FRAMES_ALL && lo > 4 && !strcmp(a.output + lo - 4, ".png");
     if (a.output && !single_file)
         snprintf(dir, sizeof dir, "%s", a.output);
-    else if (a.sel == SEL_ALL)
+    else if (a.sel.kind == FRAMES_ALL)
         snprintf(dir, sizeof dir, "%s_frames", r.name);
     if (!single_file && pipeline_make_dirs(dir)) {
         fprintf(stderr, "regolith render: cannot create folder '%s': %s\n", dir, strerror(errno));
@@ -635,9 +551,9 @@ int cmd_render(int argc, char **argv)
         struct render_frame fr = {
             .n = r.n, .x = x, .r = r.radius, .species = r.species, .layer = r.layer,
             .speed = r.have_vel ? speed : NULL, .container = r.box, .time = r.time[k],
-            .cycle = frame_cycle(&r, k), .name = r.title,
+            .cycle = r.cycles[k], .name = r.title,
         };
-        fr.container.offset_z = series_at(&r.cz, r.step[k]);
+        fr.container.offset_z = frames_series_at(&r.cz, r.step[k]);
         if (isnan(fr.container.offset_z)) {
             fprintf(stderr, "regolith render: %s: the observable container_z has no value at or "
                             "before step %lld (snapshot %zu)\n", r.path, (long long)r.step[k], k);
@@ -655,7 +571,7 @@ int cmd_render(int argc, char **argv)
         double t2 = pipeline_now();
         if (single_file)
             snprintf(file, sizeof file, "%s", a.output);
-        else if (a.sel == SEL_ALL)
+        else if (a.sel.kind == FRAMES_ALL)
             snprintf(file, sizeof file, "%s/frame_%05zu.png", dir, k - first);
         else
             snprintf(file, sizeof file, "%s/%s_%05zu.png", dir, r.name, k);

@@ -15,6 +15,7 @@ enum { EXIT_OK = 0, EXIT_RUN_ERROR = 1, EXIT_USAGE = 2 };
     X(info, "print what a run file holds: parameters, bed depth, rise cycle, run time")       \
     X(scene, "list every scene key (--keys) or check a scene file (--check)")                 \
     X(render, "render snapshots of a run as PNG frames or a movie (OSMesa, offscreen)")      \
+    X(export, "write a run's snapshots as LAMMPS dump (OVITO) or VTK (ParaView) files")          \
     X(report, "write asteroid reports: impact shaking vs the Brazil-nut thresholds")         \
     X(scaling, "check M14's scaling laws: six gravities (gravity), the critical speed (critical-speed)") \
     X(sweep, "sweep scene keys over a plan: local cores or a Slurm job array, one table") \

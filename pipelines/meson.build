@@ -2,7 +2,7 @@
 # The `regolith` executable. Each sub-command adds its source file and the module dependency it
 # needs (core_dep, seismic_dep, ...) here, plus one X(...) line in commands.h.
 pipeline_sources = files('regolith.c', 'cli.c', 'pipeline_util.c', 'progress.c', 'cmd_run.c',
-  'cmd_pour.c', 'cmd_info.c', 'cmd_scene.c', 'cmd_render.c')
+  'cmd_pour.c', 'cmd_info.c', 'cmd_scene.c', 'cmd_render.c', 'frames.c', 'cmd_export.c')
 pipeline_deps = [m_dep, core_dep, seismic_dep, render_dep, hdf5_dep]
 if not plplot_dep.found()
   error('regolith report needs PLplot: Debian libplplot-dev plplot-driver-cairo (.ci/install-deps)')

@@ -293,6 +293,7 @@ void dem_runfile_particles_free(struct dem_runfile_particles *p)
     free(p->radius);
     free(p->species);
     free(p->layer);
+    free(p->id);
     memset(p, 0, sizeof *p);
 }
 
@@ -306,7 +307,9 @@ enum dem_status dem_runfile_read_particles(struct dem_runfile *f, struct dem_run
               read_1d(f, RF_ALL_PATH "/" RF_SPECIES, H5T_NATIVE_INT32, sizeof(int32_t), &n)) ||
         (exists(f->file, RF_ALL_PATH "/" RF_LAYER) &&
          !(p->layer =
-               read_1d(f, RF_ALL_PATH "/" RF_LAYER, H5T_NATIVE_INT32, sizeof(int32_t), &n)))) {
+               read_1d(f, RF_ALL_PATH "/" RF_LAYER, H5T_NATIVE_INT32, sizeof(int32_t), &n))) ||
+        (exists(f->file, RF_ALL_PATH "/" RF_ID) &&
+         !(p->id = read_1d(f, RF_ALL_PATH "/" RF_ID, H5T_NATIVE_UINT64, sizeof(uint64_t), &n)))) {
         dem_runfile_particles_free(p);
         return DEM_ERR_FORMAT;
     }

@@ -208,7 +208,8 @@ static void check_run(const struct dem_scene *s, const struct dem_scene_derived 
     CHECK(dem_runfile_snapshot(f, DEM_RUNFILE_VELOCITY, nf, pv.n, rows) == DEM_ERR_FORMAT);
     CHECK(dem_runfile_snapshot(f, DEM_RUNFILE_VELOCITY, 0, pv.n + 1, rows) == DEM_ERR_FORMAT);
     for (size_t i = 0; i < p.n; i++)
-        CHECK(p.radius[i] == pv.x[i][3] && p.layer[i] == pv.layer[i] &&
+        CHECK(p.radius[i] == pv.x[i][3] && p.layer[i] == pv.layer[i] && p.id &&
+              p.id[i] == pv.id[i] &&
               p.species[i] == ((pv.tags[i] & DEM_TAG_INTRUDER) ? 1 : 0));
     dem_runfile_particles_free(&p);
     free(step);

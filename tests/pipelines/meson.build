@@ -75,3 +75,8 @@ test('m14_plans', find_program('test_m14_plans.sh'),
 test('m14_page', find_program('test_m14_page.sh'),
   args : [regolith_exe, png_check, meson.project_source_root()],
   env : report_env, suite : 'pipelines', timeout : 600)
+# issue 25 item 8: `regolith export` (LAMMPS dump and VTK) read back by independent parsers and
+# compared with the run file (h5py), its frame selection, output checks and bad input.
+test('export', find_program('test_export.sh'),
+  args : [regolith_exe, meson.project_source_root()],
+  suite : 'pipelines', timeout : 120)

@@ -162,13 +162,15 @@ enum dem_status dem_runfile_observable(struct dem_runfile *f, const char *name,
                                        struct dem_runfile_series *s);
 void dem_runfile_series_free(struct dem_runfile_series *s);
 
-/* The per-particle data (malloc'd arrays of n; layer NULL when the file has none; free with
- * dem_runfile_particles_free). species: 0 small, 1 intruder; radius [cm]. */
+/* The per-particle data (malloc'd arrays of n; layer and id NULL when the file has none; free
+ * with dem_runfile_particles_free). species: 0 small, 1 intruder; radius [cm]; id: the stable
+ * particle id of /particles/all/id (row i of every snapshot is particle id[i]). */
 struct dem_runfile_particles {
     size_t n;
     double *radius;
     int32_t *species;
     int32_t *layer;
+    uint64_t *id;
 };
 enum dem_status dem_runfile_read_particles(struct dem_runfile *f, struct dem_runfile_particles *p);
 void dem_runfile_particles_free(struct dem_runfile_particles *p);
