@@ -651,6 +651,28 @@ static void xdmf_frame(FILE *f, const char *base, const char *name, uint64_t k, 
             n, base, name, (unsigned long long)k);
 }
 
+/* text with XML's five special characters (& < > " ') replaced by their entities, for every
+ * text the sidecar writes into an attribute or an element (malloc'd; NULL if out of memory). */
+static char *xml_escaped(const char *text)
+{
+    char *out = malloc(6 * strlen(text) + 1), *o = out;
+    for (const char *c = text; out && *c; c++) {
+        const char *e = *c == '&'    ? "&amp;"
+                        : *c == '<'  ? "&lt;"
+                        : *c == '>'  ? "&gt;"
+                        : *c == '"'  ? "&quot;"
+                        : *c == '\'' ? "&apos;"
+                                     : NULL;
+        if (e)
+            o += strlen(strcpy(o, e));
+        else
+            *o++ = *c;
+    }
+    if (out)
+        *o = 0;
+    return out;
+}
+
 /* The sidecar: two temporal collections, "bed" (the spheres as a Polyvertex grid with
  * radius, species, layer and velocity) and "container" (its walls as triangles, at each
  * snapshot's floor height container_z[k]). */
@@ -666,15 +688,16 @@ static int write_xdmf(const char *h5path, size_t n, const double *times, const d
     if (dot && !strcmp(dot, ".h5"))
         *dot = 0;
     strcat(path, ".xdmf");
-    const char *base = strrchr(h5path, '/');
-    base = base ? base + 1 : h5path;
+    const char *slash = strrchr(h5path, '/');
+    char *base = xml_escaped(slash ? slash + 1 : h5path); /* the run file, as the views name it */
     enum { MAXP = 1 + XDMF_SEG * (XDMF_RINGS + 1) + 8, MAXT = 2 * XDMF_SEG * (XDMF_RINGS + 1) + 16 };
     double(*pt)[3] = malloc(MAXP * sizeof *pt);
     size_t(*tri)[3] = malloc(MAXT * sizeof *tri);
-    FILE *f = pt && tri ? fopen(path, "w") : NULL;
+    FILE *f = pt && tri && base ? fopen(path, "w") : NULL;
     if (!f) {
         free(pt);
         free(tri);
+        free(base);
         return -1;
     }
     size_t nt = 0, np = container_mesh(sc, wall_h, pt, tri, &nt);
@@ -723,6 +746,7 @@ static int write_xdmf(const char *h5path, size_t n, const double *times, const d
     fprintf(f, "  </Grid>\n </Domain>\n</Xdmf>\n");
     free(pt);
     free(tri);
+    free(base);
     return fclose(f) ? -1 : 0;
 }
 

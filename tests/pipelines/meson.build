@@ -80,3 +80,7 @@ test('m14_page', find_program('test_m14_page.sh'),
 test('export', find_program('test_export.sh'),
   args : [regolith_exe, meson.project_source_root()],
   suite : 'pipelines', timeout : 120)
+# issue 25 item 1: the XDMF sidecar of a run file with & < > " ' in its name is well-formed XML.
+test('sidecar', find_program('test_sidecar.sh'),
+  args : [regolith_exe, meson.project_source_root()],
+  suite : 'pipelines', timeout : 60)
