@@ -116,6 +116,10 @@ static int load_and_expand(const char *path, int test_size, struct sw_plan *p,
                            struct sw_expansion *x)
 {
     static struct dem_error err;
+    if (pipeline_explain_missing("plan", path, "plans", 0, &err)) {
+        fprintf(stderr, "regolith sweep: %s\n", err.message);
+        return EXIT_USAGE;
+    }
     int rc = sw_plan_load(p, path, test_size, &err);
     if (rc) {
         fprintf(stderr, "%s", err.message);

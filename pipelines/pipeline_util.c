@@ -15,6 +15,7 @@
 
 #include "dem_runfile.h"
 
+#include "cli.h"
 #include "commands.h"
 #include "pipeline_util.h"
 #include "seismic.h"
@@ -173,6 +174,82 @@ int pipeline_list_scenes(FILE *out)
                         "tree's or the installed data folder (%s/scenes)\n",
                 REGOLITH_INSTALL_DATADIR);
     return found ? 0 : -1;
+}
+
+/* The name in folder dir (and, with depth 1, in its subfolders: "m14/gravity") nearest to want
+ * by edit distance, without ".ini", into best if nearer than *bd. */
+static void nearest_ini(const char *dir, const char *prefix, int depth, const char *want,
+                        int *bd, char *best, size_t cap)
+{
+    DIR *d = opendir(dir);
+    for (struct dirent *e; d && (e = readdir(d));) {
+        char name[512], sub[PIPELINE_PATH_EXT];
+        size_t len = strlen(e->d_name);
+        snprintf(sub, sizeof sub, "%.4000s/%.90s", dir, e->d_name);
+        struct stat st;
+        if (e->d_name[0] == '.' || stat(sub, &st))
+            continue;
+        if (S_ISDIR(st.st_mode) && depth > 0) {
+            snprintf(name, sizeof name, "%s%.200s/", prefix, e->d_name);
+            nearest_ini(sub, name, depth - 1, want, bd, best, cap);
+            continue;
+        }
+        if (len <= 4 || strcmp(e->d_name + len - 4, ".ini") || !S_ISREG(st.st_mode))
+            continue;
+        snprintf(name, sizeof name, "%.*s", (int)(len - 4), e->d_name);
+        int dist = cli_edit_distance(want, name);
+        if (dist < *bd)
+            *bd = dist, snprintf(best, cap, "%.100s%.150s", prefix, name);
+    }
+    if (d)
+        closedir(d);
+}
+
+int pipeline_explain_missing(const char *what, const char *name, const char *subdir,
+                             int searched, struct dem_error *err)
+{
+    if (!name || access(name, F_OK) == 0)
+        return 0;
+    size_t n = strlen(name), used = 0;
+    char where[2048] = "", best[600] = "", shipped[600] = "", want[256];
+    char sub[PIPELINE_PATH_EXT];
+    const char *slash = strrchr(name, '/');
+    snprintf(want, sizeof want, "%s", slash ? slash + 1 : name);
+    if (strlen(want) > 4 && !strcmp(want + strlen(want) - 4, ".ini"))
+        want[strlen(want) - 4] = 0;
+    int bd = 99, has_ini = n > 4 && !strcmp(name + n - 4, ".ini");
+    const char *dirs[4];
+    data_dirs(dirs);
+    for (int k = 0; k < 4; k++) {
+        char canon[PATH_MAX];
+        snprintf(sub, sizeof sub, "%s/%s", dirs[k] ? dirs[k] : "", subdir);
+        if (!dirs[k] || !realpath(sub, canon) || strstr(where, canon))
+            continue; /* bin/../share/regolith -> share/regolith, each folder once */
+        if (searched && !strchr(name, '/'))
+            used += (size_t)snprintf(where + used, used < sizeof where ? sizeof where - used : 0,
+                                     "%s%s/%s%s", used ? ", " : "", canon, name,
+                                     has_ini ? "" : ".ini");
+        char cand[300] = "";
+        int before = bd;
+        nearest_ini(canon, "", 1, want, &bd, cand, sizeof cand);
+        if (bd < before && searched) /* found by name: suggest the name */
+            snprintf(best, sizeof best, "%s", cand);
+        else if (bd < before) /* given by path: suggest the path */
+            snprintf(best, sizeof best, "%.290s/%s.ini", canon, cand);
+        if (!shipped[0])
+            snprintf(shipped, sizeof shipped, "%.590s", canon);
+    }
+    int limit = (int)strlen(want) / 3 < 2 ? 2 : (int)strlen(want) / 3;
+    char near[700] = "", more[700] = "";
+    if (best[0] && bd <= limit)
+        snprintf(near, sizeof near, "; did you mean %s?", best);
+    if (searched)
+        snprintf(more, sizeof more, " (regolith scene --list lists them)");
+    else if (shipped[0])
+        snprintf(more, sizeof more, " (the %ss shipped with regolith are in %s)", what, shipped);
+    dem_error_set(err, DEM_ERR_IO, "%s '%s' not found: looked for %s%s%s%s%s%s", what, name,
+                  slash ? "" : "./", name, where[0] ? " and " : "", where, near, more);
+    return 1;
 }
 
 int pipeline_gravity(const struct dem_scene *s, double *a_g, struct dem_error *err)
@@ -503,6 +580,10 @@ int pipeline_load_scene(const char *name, struct dem_scene *s, struct dem_scene_
     static char found[PIPELINE_PATH_EXT];
     dem_error_clear(&err);
     const char *path = pipeline_find_scene(name, found, sizeof found);
+    if (pipeline_explain_missing("scene", path, "scenes", 1, &err)) {
+        fprintf(stderr, "%s\n", err.message);
+        return EXIT_USAGE;
+    }
     enum dem_status st = dem_scene_load(s, path, &err);
     if (st) {
         fprintf(stderr, "%s", err.message);

@@ -27,6 +27,14 @@ const char *pipeline_data_dir(void);
  * else NAME (so the error names what the user typed). */
 const char *pipeline_find_scene(const char *name, char *buf, size_t cap);
 
+/* When name (a path; what: "scene" or "plan") does not exist: 1 and a message in err naming
+ * where it was looked for (with searched set, NAME.ini in every data folder's subdir, as
+ * pipeline_find_scene looks) and the nearest .ini name found there (edit distance, as the scene
+ * loader suggests keys), "scene 'quik' not found: no such file, nor .../scenes/quik.ini; did
+ * you mean quick? ...". 0 when name exists (its loader reports anything else). */
+int pipeline_explain_missing(const char *what, const char *name, const char *subdir,
+                             int searched, struct dem_error *err);
+
 /* Print the scenes of the first data folder that has any, each with its first comment line.
  * Returns -1 (after a message on stderr) when none is found. */
 int pipeline_list_scenes(FILE *out);

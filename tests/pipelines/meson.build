@@ -20,6 +20,7 @@ test('scaling', find_program('test_scaling.sh'),
   env : report_env, suite : 'pipelines', timeout : 420, is_parallel : false)
 test_parse = executable('test_parse', 'test_parse.c',
   meson.project_source_root() / 'pipelines' / 'pipeline_util.c',
+  meson.project_source_root() / 'pipelines' / 'cli.c',
   include_directories : [test_inc, include_directories('../../pipelines')],
   dependencies : [core_dep, seismic_dep, m_dep])
 test('parse', test_parse, suite : 'pipelines', timeout : 30)
@@ -82,5 +83,9 @@ test('export', find_program('test_export.sh'),
   suite : 'pipelines', timeout : 120)
 # issue 25 item 1: the XDMF sidecar of a run file with & < > " ' in its name is well-formed XML.
 test('sidecar', find_program('test_sidecar.sh'),
+  args : [regolith_exe, meson.project_source_root()],
+  suite : 'pipelines', timeout : 60)
+# issue 25 item 5: a mistyped scene or plan name names the places looked in and the nearest name.
+test('lookup', find_program('test_lookup.sh'),
   args : [regolith_exe, meson.project_source_root()],
   suite : 'pipelines', timeout : 60)
