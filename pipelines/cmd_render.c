@@ -171,6 +171,7 @@ struct args {
     long width, height, fps, level;
     double duration;    /* --duration [s]; 0 = not given */
     int rgba, timing, quiet, have_window, have_fps;
+    int have_size; /* --width or --height given */
     enum { WIN_AUTO, WIN_FIRST } win_mode; /* without explicit --window XLO,XHI,ZLO,ZHI */
     double window[4];
     struct render_options opt;
@@ -196,7 +197,9 @@ static void usage(FILE *out)
             "  --cycle C        the snapshot nearest to shaking cycle C\n"
             "  --frame K        snapshot number K (0 = first; default: the last snapshot)\n"
             "  --all            every snapshot, as numbered frames (progress on stderr)\n"
-            "  --width, --height  image size in pixels (default 1024 x 1024)\n"
+            "  --width, --height  image size in pixels (default: 1024 along the section window's\n"
+            "                   longer side, the other side in its proportion, so a tall bed fills\n"
+            "                   the frame; 1024 x 1024 with --view perspective or XLO,XHI,ZLO,ZHI)\n"
             "  --slab CM        slab thickness [cm] (default: one small-sphere diameter)\n"
             "  --color MODE     kind (intruder cyan, default), layer (initial top red, bottom blue),\n"
             "                   speed (viridis, 0 to --vmax; default vmax = amplitude * omega)\n"
@@ -281,6 +284,7 @@ static int parse_args(int argc, char **argv, struct args *a)
         } else if (!strcmp(o, "--width") || !strcmp(o, "--height")) {
             WHOLE(1, 16384);
             *(o[2] == 'w' ? &a->width : &a->height) = (long)u;
+            a->have_size = 1;
         } else if (!strcmp(o, "--slab")) {
             NUMBER(0, DBL_MAX);
             a->opt.slab = x;
@@ -456,6 +460,21 @@ static int run_window(struct run *r, int mode, double *x, double win[4])
     return 0;
 }
 
+/* The picture's size when neither --width nor --height nor an explicit window is given: 1024
+ * pixels along the section window's longer side and the other side in the window's proportion
+ * (even, for the movie's encoder; at least 384, so the caption fits), so a tall bed fills the
+ * frame instead of a quarter of a square. */
+static void fit_size(const struct render_options *o, long *width, long *height)
+{
+    double w = o->x_hi - o->x_lo, h = o->z_hi - o->z_lo;
+    if (!(w > 0) || !(h > 0))
+        return;
+    long side = 1024, other = 2 * lround(0.5 * side * fmin(w, h) / fmax(w, h));
+    other = other < 384 ? 384 : other;
+    *width = w >= h ? side : other;
+    *height = w >= h ? other : side;
+}
+
 int cmd_render(int argc, char **argv)
 {
     struct args a;
@@ -493,14 +512,6 @@ int cmd_render(int argc, char **argv)
         rc = EXIT_RUN_ERROR;
         goto done;
     }
-    struct dem_error msg = {0};
-    enum render_status st =
-        render_context_create((size_t)a.width, (size_t)a.height, a.font, &ctx, &msg);
-    if (st != RENDER_OK) {
-        fprintf(stderr, "regolith render: %s\n", msg.message);
-        rc = st == RENDER_ERR_ARG || st == RENDER_ERR_FONT ? EXIT_USAGE : EXIT_RUN_ERROR;
-        goto done;
-    }
     if (a.have_window) {
         memcpy(&a.opt.x_lo, a.window, 2 * sizeof(double));
         memcpy(&a.opt.z_lo, a.window + 2, 2 * sizeof(double));
@@ -512,6 +523,16 @@ int cmd_render(int argc, char **argv)
             goto done;
         }
         a.opt.x_lo = win[0], a.opt.x_hi = win[1], a.opt.z_lo = win[2], a.opt.z_hi = win[3];
+    }
+    if (!a.have_size && !a.have_window && a.opt.view == RENDER_VIEW_SECTION)
+        fit_size(&a.opt, &a.width, &a.height);
+    struct dem_error msg = {0};
+    enum render_status st =
+        render_context_create((size_t)a.width, (size_t)a.height, a.font, &ctx, &msg);
+    if (st != RENDER_OK) {
+        fprintf(stderr, "regolith render: %s\n", msg.message);
+        rc = st == RENDER_ERR_ARG || st == RENDER_ERR_FONT ? EXIT_USAGE : EXIT_RUN_ERROR;
+        goto done;
     }
     if (a.opt.color == RENDER_COLOR_SPEED && !(a.opt.speed_max > 0)) {
         a.opt.speed_max = fabs(r.amplitude * r.omega); /* still 0 = per-frame maximum */
@@ -597,6 +618,10 @@ int cmd_render(int argc, char **argv)
             fprintf(stderr, "render: %s (t = %.4g s, cycle %.3g, %zu of %zu spheres in view)\n",
                     file, fr.time, fr.cycle, render_context_n_drawn(ctx), r.n);
     }
+    if (!a.quiet && a.sel.kind == FRAMES_ALL)
+        fprintf(stderr, "render: %zu frame%s (%ldx%ld) in %s/: frame_00000.png ... "
+                        "frame_%05zu.png\n", n_out, n_out == 1 ? "" : "s", a.width, a.height,
+                dir, n_out ? n_out - 1 : 0);
     if (a.timing) {
         /* The first frame pays for llvmpipe compiling its shaders; the rest is the steady state. */
         double all = pipeline_now() - t_start;

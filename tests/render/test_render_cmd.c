@@ -105,6 +105,12 @@ int main(int argc, char **argv)
     CHECK(rc == 0);
     if (rc)
         fprintf(stderr, "%s", out_text);
+    /* issue 25 item 6: --all says where the frames went and how many */
+    char said[128];
+    snprintf(said, sizeof said, "%d frames (%dx%d) in cmd_frames/", F, W, H);
+    CHECK(strstr(out_text, said) != NULL);
+    if (!strstr(out_text, said))
+        fprintf(stderr, "--all did not print '%s':\n%s", said, out_text);
     struct render_context *ctx = NULL;
     struct dem_error msg = {0};
     CHECK(render_context_create(W, H, NULL, &ctx, &msg) == RENDER_OK);
@@ -164,6 +170,29 @@ int main(int argc, char **argv)
     CHECK(run("run.h5 -o cmd_default --width 96 --height 128 --quiet") == 0);
     snprintf(png_path, sizeof png_path, "%s/cmd_default/run_%05d.png", work, F - 1);
     CHECK(file_exists(png_path));
+
+    /* issue 25 item 6: without --width/--height the picture takes the section window's
+     * proportion, 1024 pixels along its longer side (the same bed in a cylinder 2 cm across
+     * makes a window about three times as tall as wide); a given size or an explicit window
+     * keep the square default. */
+    struct decoded fit = {0}, sq = {0};
+    struct runfile_spec tall = spec;
+    tall.container_radius = 1.0;
+    snprintf(png_path, sizeof png_path, "%s/tall.h5", work);
+    CHECK(runfile_write(png_path, &tall) == 0);
+    CHECK(run("tall.h5 -o cmd_fit.png --quiet") == 0);
+    snprintf(png_path, sizeof png_path, "%s/cmd_fit.png", work);
+    CHECK(read_png(png_path, &fit) == 0 && fit.h == 1024 && fit.w < 1024 && fit.w >= 384 &&
+          fit.w % 2 == 0);
+    fprintf(stderr, "default frame of a tall bed: %u x %u\n", (unsigned)fit.w, (unsigned)fit.h);
+    CHECK(run("tall.h5 -o cmd_sq.png --height 1024 --quiet") == 0);
+    snprintf(png_path, sizeof png_path, "%s/cmd_sq.png", work);
+    CHECK(read_png(png_path, &sq) == 0 && sq.w == 1024 && sq.h == 1024);
+    free(sq.rows);
+    CHECK(run("tall.h5 -o cmd_sq.png --window -4,4,-1,9 --quiet") == 0);
+    CHECK(read_png(png_path, &sq) == 0 && sq.w == 1024 && sq.h == 1024);
+    free(fit.rows);
+    free(sq.rows);
 
     /* The other container kinds of the layout. */
     static const char *kinds[] = {"box", "bowl", "floor"};
