@@ -6,7 +6,8 @@
 #    vy vz omegax omegay omegaz) equal the run file's snapshots read with h5py, exactly (17
 #    significant digits read back to the same doubles);
 #  - --format vtk: every .vtp parsed with Python's xml module equals the run file likewise, and
-#    the .pvd lists each file with its snapshot's time;
+#    the .pvd lists each file with its snapshot's time; where pvbatch is installed, ParaView's
+#    PVD reader reads the same (pvd_check.py, shared with .ci/paraview-test);
 #  - --frame/--cycle/--time pick snapshots as render does; a second export replaces its own
 #    files, never another's without --force;
 #  - bad input (not a run file, a bed file, a run without snapshots, an unknown format, -o onto
@@ -99,6 +100,15 @@ print("vtk ok", len(sets), "files")
 PY
 /usr/bin/python3 cmp_vtk.py vtk > cmp_vtk.out 2>&1
 check "every .vtp (xml.etree) equals the run file's snapshots exactly ($(tail -1 cmp_vtk.out))" "grep -q 'vtk ok' cmp_vtk.out"
+
+# ParaView's own reader, where it is installed (.ci/paraview-test installs it in CI)
+if command -v pvbatch > /dev/null && /usr/bin/python3 -c 'import paraview' 2> /dev/null; then
+  pvbatch --force-offscreen-rendering "$src/tests/pipelines/pvd_check.py" vtk/run.pvd run.h5 > pv.out 2> pv.err
+  pv=$?
+  check "ParaView's PVD reader loads the export as the run file holds it ($(head -1 pv.out))" "[ $pv = 0 ]"
+else
+  echo "skip: ParaView's PVD reader (no pvbatch here)"
+fi
 
 # the selection render uses
 "$regolith" export run.h5 --format lammps-dump --frame 1 -o one.dump --quiet
