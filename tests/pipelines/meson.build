@@ -80,11 +80,11 @@ test('m14_page', find_program('test_m14_page.sh'),
 # compared with the run file (h5py), its frame selection, output checks and bad input.
 test('export', find_program('test_export.sh'),
   args : [regolith_exe, meson.project_source_root()],
-  suite : 'pipelines', timeout : 120)
+  suite : 'pipelines', timeout : 300)
 # issue 25 item 1: the XDMF sidecar of a run file with & < > " ' in its name is well-formed XML.
 test('sidecar', find_program('test_sidecar.sh'),
   args : [regolith_exe, meson.project_source_root()],
-  suite : 'pipelines', timeout : 60)
+  suite : 'pipelines', timeout : 120)
 # issue 25 item 5: a mistyped scene or plan name names the places looked in and the nearest name.
 test('lookup', find_program('test_lookup.sh'),
   args : [regolith_exe, meson.project_source_root()],

@@ -11,8 +11,10 @@ cd "$tmp"
 fails=0
 check() { if eval "$2"; then echo "ok: $1"; else echo "FAIL: $1"; fails=$((fails+1)); fi; }
 mkdir odd
+scene=$src/tests/pipelines/tiny.ini
+"$regolith" pour "$scene" -o bed.h5 --quiet > pour.out 2>&1 || { cat pour.out; echo "FAIL: pour"; exit 1; }
 for name in "a&b c" "x<y>z" "q\"uo'te" "plain"; do
-  "$regolith" run "$src/tests/pipelines/tiny.ini" --cycles 2 -o "odd/$name.h5" --quiet > run.out 2>&1
+  "$regolith" run "$scene" --bed bed.h5 --steps 2000 -o "odd/$name.h5" --quiet > run.out 2>&1
   side="odd/$name.xdmf"
   check "run -o 'odd/$name.h5' writes its sidecar" '[ -s "$side" ]'
   /usr/bin/python3 - "odd/$name.xdmf" "$name.h5" > parse.out 2>&1 <<'PY'
