@@ -1,8 +1,9 @@
 /* SPDX-License-Identifier: MIT
  * The convection figure of one run (issue 14): left, the net vertical displacement per cycle of
- * small spheres against distance from the axis (scaling_convection_measure's rings, ±se bars),
- * with the axis and wall bands shaded and the verdict number in the legend; right, the mixing
- * index 1 - |Spearman rho(layer, height)| against cycle. PLplot pngcairo through plot.c's guard. */
+ * small spheres relative to the bed's own vertical motion (issue 22) against distance from the
+ * axis (scaling_convection_measure's rings, ±se bars), with the axis and wall bands shaded, the
+ * verdict number and the bed's own motion in the legend; right, the mixing index
+ * 1 - |Spearman rho(layer, height)| against cycle. PLplot pngcairo through plot.c's guard. */
 #include <math.h>
 #include <stdio.h>
 
@@ -34,7 +35,7 @@ static void draw_convection(const void *p)
     plvpor(0.10, 0.46, 0.11, 0.88);
     snprintf(title, sizeof title, "%s", x->title ? x->title : "Vertical transport");
     scaling_plot_frame_(0, R, x->y0, x->y1, "bcnst", "bcnstv", "distance from the axis r [cm]",
-                        "net vertical displacement [cm/cycle]", title);
+                        "displacement relative to the bed [cm/cycle]", title);
     PLFLT ax[4] = {0, c->axis_r1, c->axis_r1, 0}, wx[4] = {c->wall_r0, R, R, c->wall_r0};
     PLFLT by[4] = {x->y0, x->y0, x->y1, x->y1};
     plcol0(SCALING_PLOT_BAND_);
@@ -72,6 +73,8 @@ static void draw_convection(const void *p)
     snprintf(text, sizeof text, "axis − wall %.3g ± %.2g", c->convection,
              c->convection_se);
     scaling_plot_legend_(1, SCALING_PLOT_BAND_, 0, 0, text);
+    snprintf(text, sizeof text, "bed's own motion %.3g ± %.2g", c->v_bed, c->v_bed_se);
+    scaling_plot_legend_(2, SCALING_PLOT_FG_, 0, 0, text);
     /* right: mixing against cycle */
     plvpor(0.61, 0.97, 0.11, 0.88);
     scaling_plot_frame_(x->c0, x->c1, 0, 1.05, "bcnst", "bcnstv", "cycle",
@@ -132,6 +135,6 @@ enum scaling_status scaling_plot_convection(const char *path, int width, int hei
         c0 = isfinite(c0) ? c0 - 1 : 0;
         c1 = c0 + 2;
     }
-    struct conv_ctx x = {convection, cycle, mixing, n, title, y0 - pad, y1 + 3 * pad, c0, c1};
+    struct conv_ctx x = {convection, cycle, mixing, n, title, y0 - pad, y1 + 4 * pad, c0, c1};
     return scaling_plot_run_(path, width, height, draw_convection, &x, err);
 }

@@ -254,32 +254,40 @@ struct scaling_convection_options {
 void scaling_convection_options_init(struct scaling_convection_options *options);
 
 /* What scaling_convection_measure() found. Speeds are net vertical displacements per cycle of
- * small spheres between frames at the same phase (heights above the floor), up > 0; each is the
- * mean over K intervals of the interval's band mean, se = sd/√K (NAN with K < 2, and every value
- * NAN with K = 0). convection = v_axis − v_wall (> 0: up in the middle, down at the walls). */
+ * small spheres between frames at the same phase (heights above the floor), up > 0, relative to
+ * the bed's own vertical motion (compaction, lift: the order-preserving map T that carries the
+ * heights' distribution at the first frame into the second's, convection.c), so that they carry
+ * no net mass; each is the mean over K intervals of the interval's band mean, se = sd/√K (NAN
+ * with K < 2, and every value NAN with K = 0). convection = v_axis − v_wall (> 0: up in the
+ * middle, down at the walls). The _abs values are the displacements as they are, without T
+ * (the measure before issue 22). */
 struct scaling_convection {
     size_t n_intervals;        /* K: same-phase frame pairs used */
     double cycles_covered;     /* [cycles] their total length */
     double wall_r0;            /* [cm] the wall band is r > wall_r0 */
     double axis_r1;            /* [cm] the axis band is r < axis_r1 */
-    double v_wall, v_wall_se;  /* [cm/cycle] wall band */
-    double v_axis, v_axis_se;  /* [cm/cycle] axis band */
+    double v_wall, v_wall_se;  /* [cm/cycle] wall band, relative to the bed's own motion */
+    double v_axis, v_axis_se;  /* [cm/cycle] axis band, relative to the bed's own motion */
     size_t n_wall, n_axis;     /* sphere-intervals in each band */
-    double v_all;              /* [cm/cycle] all small spheres (≈ 0 when the depth is steady) */
+    double v_bed, v_bed_se;    /* [cm/cycle] the bed's own motion: mean displacement of all small
+                                  spheres (its centre of mass; 0 in a steady bed) */
     double convection, convection_se; /* [cm/cycle] v_axis − v_wall, per-interval differences */
+    double v_axis_abs, v_wall_abs;    /* [cm/cycle] the bands' displacements as they are */
+    double convection_abs, convection_abs_se; /* [cm/cycle] v_axis_abs − v_wall_abs */
     unsigned n_bins;
     double bin_lo[SCALING_CONVECTION_MAX_BINS], bin_hi[SCALING_CONVECTION_MAX_BINS]; /* [cm] */
-    double bin_v[SCALING_CONVECTION_MAX_BINS], bin_se[SCALING_CONVECTION_MAX_BINS]; /* [cm/cycle] */
+    double bin_v[SCALING_CONVECTION_MAX_BINS], bin_se[SCALING_CONVECTION_MAX_BINS]; /* [cm/cycle]
+                                                               relative, as v_axis */
     size_t bin_n[SCALING_CONVECTION_MAX_BINS]; /* sphere-intervals */
     double mixing_first;       /* [-] mixing index at the first frame */
     double mixing_final;       /* [-] at the last frame */
     double mixing_half_cycle;  /* [cycles] first frame with mixing >= 0.5, NAN if none */
 };
 
-/* The convection pattern and the layer mixing of one run (definitions in convection.c: bands,
- * per-interval statistics, Spearman mixing index). mixing, if not NULL, receives the index at
- * every frame ([F]; NAN where heights or layers are all equal). options may be NULL for the
- * defaults. Returns SCALING_OK, SCALING_ERR_NULL, SCALING_ERR_TOO_FEW, SCALING_ERR_INVALID,
+/* The convection pattern and the layer mixing of one run (definitions in convection.c: the
+ * bed's own motion T, bands, per-interval statistics, Spearman mixing index). mixing, if not
+ * NULL, receives the index at every frame ([F]; NAN where heights or layers are all equal).
+ * options may be NULL for the defaults. Returns SCALING_OK, SCALING_ERR_NULL, SCALING_ERR_TOO_FEW, SCALING_ERR_INVALID,
  * SCALING_ERR_SERIES (frame cycles not increasing) or SCALING_ERR_NOMEM. */
 enum scaling_status scaling_convection_measure(const struct scaling_snapshots *snapshots,
                                                const struct scaling_convection_options *options,
