@@ -35,9 +35,10 @@ void pc_convection_free(struct pc_convection *p)
     p->cycle = p->mixing = NULL;
 }
 
-int pc_convection_of_run(const char *path, struct pc_convection *out)
+/* The container's R (cylinder radius, the bowl's rim, half a box's smaller side) and d_s from
+ * the run's scene, with at least two snapshots: 0, or -1 with out->why set. */
+static int scene_of(const char *path, struct pc_convection *out, double *d_s)
 {
-    memset(out, 0, sizeof *out);
     struct dem_run_file_info info;
     char *text = NULL;
     struct dem_error err = {0};
@@ -70,11 +71,45 @@ int pc_convection_of_run(const char *path, struct pc_convection *out)
         return -1;
     }
     out->container_radius = R;
+    *d_s = s.particles.diameter;
     if (info.n_snapshots < 2) {
         snprintf(out->why, sizeof out->why, "%llu snapshot(s): needs two at the same phase",
                  (unsigned long long)info.n_snapshots);
         return -1;
     }
+    return 0;
+}
+
+/* each snapshot's cycle (into out->cycle) and floor height from the observation at its step
+ * (both series in step order): 0, or -1 with out->why set */
+static int frames_of(const char *path, const int64_t *step, size_t F,
+                     const struct dem_runfile_series *cyc, const struct dem_runfile_series *cz,
+                     struct pc_convection *out, double *floor_z)
+{
+    size_t j = 0;
+    for (size_t k = 0; k < F; k++) {
+        while (j < cyc->n && cyc->step[j] < step[k])
+            j++;
+        if (j == cyc->n || cyc->step[j] != step[k]) {
+            snprintf(out->why, sizeof out->why,
+                     "%.200s: snapshot %zu (step %lld) has no observation", path, k,
+                     (long long)step[k]);
+            return -1;
+        }
+        out->cycle[k] = cyc->value[j];
+        floor_z[k] = cz->value[j];
+    }
+    return 0;
+}
+
+int pc_convection_of_run(const char *path, struct pc_convection *out)
+{
+    memset(out, 0, sizeof *out);
+    double d_s = NAN;
+    if (scene_of(path, out, &d_s))
+        return -1;
+    const double R = out->container_radius;
+    struct dem_error err = {0};
     /* through the run file's reader (dem_runfile.h): the layout is its business */
     struct dem_runfile *f = NULL;
     if (dem_runfile_open(&f, path, &err)) {
@@ -108,23 +143,8 @@ int pc_convection_of_run(const char *path, struct pc_convection *out)
                                            "inconsistent sizes");
         goto done;
     }
-    const int64_t *ostep = cyc.step;
-    const double *ocyc = cyc.value, *oz = cz.value;
-    size_t no = cyc.n;
-    /* each snapshot's observation (both series are in step order) */
-    size_t j = 0;
-    for (size_t k = 0; k < F; k++) {
-        while (j < no && ostep[j] < step[k])
-            j++;
-        if (j == no || ostep[j] != step[k]) {
-            snprintf(out->why, sizeof out->why,
-                     "%.200s: snapshot %zu (step %lld) has no observation", path, k,
-                     (long long)step[k]);
-            goto done;
-        }
-        out->cycle[k] = ocyc[j];
-        floor_z[k] = oz[j];
-    }
+    if (frames_of(path, step, F, &cyc, &cz, out, floor_z))
+        goto done;
     struct scaling_snapshots sn = {.n_frames = F,
                                    .n_particles = N,
                                    .cycle = out->cycle,
@@ -134,7 +154,7 @@ int pc_convection_of_run(const char *path, struct pc_convection *out)
                                    .layer = pp.layer,
                                    .axis = {0, 0},
                                    .container_radius = R,
-                                   .d_s = s.particles.diameter};
+                                   .d_s = d_s};
     struct dem_error e = {0};
     if (scaling_convection_measure(&sn, NULL, &out->c, out->mixing, &e)) {
         snprintf(out->why, sizeof out->why, "%.250s", e.message);
@@ -165,7 +185,9 @@ done:
 }
 
 /* /summary/convection: the attribute names and the fields they hold, in one table for the
- * writer and the reader */
+ * writer and the reader. The reader needs every one: a group written before issue 22 (band
+ * speeds not yet relative to the bed's own motion) lacks v_bed_cm_cycle, so its numbers are
+ * not taken, the snapshots are measured again. */
 #define PC_F(name, field)                                                                          \
     {                                                                                              \
         name, offsetof(struct pc_convection, field)                                                \
@@ -186,6 +208,10 @@ static const struct {
     PC_F("v_wall_se_cm_cycle", c.v_wall_se),
     PC_F("convection_cm_cycle", c.convection),
     PC_F("convection_se_cm_cycle", c.convection_se),
+    PC_F("v_bed_cm_cycle", c.v_bed),
+    PC_F("v_bed_se_cm_cycle", c.v_bed_se),
+    PC_F("convection_abs_cm_cycle", c.convection_abs),
+    PC_F("convection_abs_se_cm_cycle", c.convection_abs_se),
     PC_F("mixing_first", c.mixing_first),
     PC_F("mixing_final", c.mixing_final),
     PC_F("mixing_half_cycle", c.mixing_half_cycle),
@@ -211,7 +237,8 @@ int pc_convection_store(const char *path, struct pc_convection *out, struct dem_
     enum dem_status st = dem_runfile_put_summary_group(
         path, "convection", PC_N_FIELDS + 1, names, values,
         "the convection pattern and layer mixing, measured from this file's snapshots after the "
-        "run by regolith (pipelines/convection_run.c, scaling_convection_measure)",
+        "run by regolith (pipelines/convection_run.c, scaling_convection_measure): band speeds "
+        "relative to the bed's own vertical motion (v_bed), the _abs values without it",
         &e);
     if (st) {
         dem_error_copy(err, &e);
@@ -281,9 +308,8 @@ static const char *verdict(const struct scaling_convection *c)
                              : "down at the axis, up at the wall (reversed)";
 }
 
-static void print_of(const struct pc_convection *pp)
+static void print_of(const struct pc_convection *p)
 {
-    const struct pc_convection *p = pp;
     const struct scaling_convection *c = &p->c;
     char a[64], b[64], d[64];
     printf("convection (same-phase snapshots, %zu intervals over %.4g cycles; %s): axis - "
@@ -291,10 +317,14 @@ static void print_of(const struct pc_convection *pp)
            c->n_intervals, c->cycles_covered,
            p->from_summary ? "from /summary/convection" : "measured now from the snapshots",
            pm(d, sizeof d, c->convection, c->convection_se), verdict(c));
-    printf("  net vertical displacement of small spheres per cycle: axis band r < %.3g cm %s, "
-           "wall band r > %.3g cm %s\n",
+    printf("  small spheres' net vertical displacement per cycle relative to the bed's own "
+           "motion: axis band r < %.3g cm %s, wall band r > %.3g cm %s\n",
            c->axis_r1, pm(a, sizeof a, c->v_axis, c->v_axis_se), c->wall_r0,
            pm(b, sizeof b, c->v_wall, c->v_wall_se));
+    printf("  the bed's own motion (mean of all small spheres) %s cm/cycle; without removing it "
+           "axis - wall %s\n",
+           pm(a, sizeof a, c->v_bed, c->v_bed_se),
+           pm(b, sizeof b, c->convection_abs, c->convection_abs_se));
     printf("layer mixing 1 - |Spearman rho(layer, height)|: %.3f at cycle %.4g, %.3f at cycle "
            "%.4g",
            c->mixing_first, p->first_cycle, c->mixing_final, p->final_cycle);
@@ -341,6 +371,9 @@ void pc_convection_json(const char *path, void *cjson_object)
         num(c, "v_wall_se_cm_per_cycle", v->v_wall_se);
         num(c, "axis_minus_wall_cm_per_cycle", v->convection);
         num(c, "axis_minus_wall_se_cm_per_cycle", v->convection_se);
+        num(c, "v_bed_cm_per_cycle", v->v_bed);
+        num(c, "v_bed_se_cm_per_cycle", v->v_bed_se);
+        num(c, "axis_minus_wall_abs_cm_per_cycle", v->convection_abs);
         num(c, "mixing_first", v->mixing_first);
         num(c, "mixing_final", v->mixing_final);
         num(c, "mixing_half_cycle", v->mixing_half_cycle);
@@ -357,10 +390,12 @@ static void usage(FILE *f)
             "usage: regolith scaling convection RUN.h5 [-o DIR]\n\n"
             "The convection pattern of one run, from its snapshots: the net vertical\n"
             "displacement per cycle of small spheres between snapshots a whole number of cycles\n"
-            "apart, in the axis band (r < R/2), the wall band (r > R - 2 d_s) and five rings,\n"
-            "axis - wall with its standard error over the intervals, and the mixing index\n"
-            "1 - |Spearman rho(initial layer, height)| at every snapshot. Writes\n"
-            "DIR/convection.png (default DIR: results/scaling-convection).\n\n"
+            "apart, relative to the bed's own vertical motion (compaction, lift: the order-\n"
+            "preserving map of the heights at one snapshot onto the next's), in the axis band\n"
+            "(r < R/2), the wall band (r > R - 2 d_s) and five rings, axis - wall with its\n"
+            "standard error over the intervals, and the mixing index 1 - |Spearman rho(initial\n"
+            "layer, height)| at every snapshot. Writes DIR/convection.png (default DIR:\n"
+            "results/scaling-convection).\n\n"
             "options:\n  -o, --output DIR  folder of the figure\n  -h, --help        this help\n"
             "\nexample:\n  regolith scaling convection results/quick.h5 -o results\n"
             "\nexit codes: 0 ok, 1 the run cannot be measured or the figure not written,\n"

@@ -1,8 +1,9 @@
 #!/usr/bin/env bash
 # SPDX-License-Identifier: MIT
 # The convection pattern of a run from its snapshots (issue 14), end to end on the tiny bed:
-#  - `regolith scaling convection RUN -o DIR` prints the bands, axis - wall with its se, the
-#    rings and the mixing index, and writes DIR/convection.png (decoded by png_check);
+#  - `regolith scaling convection RUN -o DIR` prints the bands (relative to the bed's own
+#    motion), axis - wall with its se, the bed's own motion and the raw axis - wall, the rings
+#    and the mixing index, and writes DIR/convection.png (decoded by png_check);
 #  - `regolith run` keeps them in the run file's /summary/convection; `regolith info` prints them
 #    from there (the same numbers as measured now), `info --json` has them under "convection"
 #    with "source": "summary";
@@ -23,6 +24,8 @@ cat c.out
 check "scaling convection exits 0" "[ $rc = 0 ]"
 check "axis - wall and the verdict" "grep -q 'same-phase snapshots, 5 intervals over 5 cycles; measured now from the snapshots): axis - wall' c.out"
 check "the bands (R = 3: wall r > R - 2 d_s = 1, axis r < R/2)" "grep -q 'axis band r < 1.5 cm .*wall band r > 1 cm' c.out"
+check "the bands relative to the bed's own motion" "grep -q \"^  small spheres' net vertical displacement per cycle relative to the bed's own motion: axis band\" c.out"
+check "the bed's own motion and the raw axis - wall beside it" "grep -q '^  the bed.s own motion (mean of all small spheres) .* cm/cycle; without removing it axis - wall ' c.out"
 check "the rings" "grep -q '^rings (r from - to \[cm\]: cm/cycle ± se): 0-0.6: ' c.out"
 check "the mixing index" "grep -q '^layer mixing 1 - |Spearman rho(layer, height)|: 0\.[0-9]* at cycle 0, ' c.out"
 check "the figure decodes and is drawn" "'$png_check' --min-ink 0.05 --min-colours 4 --min-size 1000x750 fig/convection.png"
@@ -32,12 +35,14 @@ check "info prints the convection" "grep -q '^convection (same-phase snapshots, 
 # numbers the snapshots give now
 check "the run file has /summary/convection" "h5ls a.h5/summary | grep -q '^convection *Group'"
 check "info reads /summary/convection" "grep -q '^convection (same-phase snapshots, 5 intervals over 5 cycles; from /summary/convection): axis - wall' i.out"
-strip() { sed -n -e 's/^convection (.*): axis - wall/axis - wall/p' -e '/^  net vertical/p' -e '/^layer mixing/p' "$1"; }
+strip() { sed -n -e 's/^convection (.*): axis - wall/axis - wall/p' -e '/^  /p' -e '/^layer mixing/p' "$1"; }
 check "the same numbers from /summary as from the snapshots" "[ \"\$(strip i.out)\" = \"\$(strip c.out)\" ] && [ -n \"\$(strip i.out)\" ]"
 h5dump -m %.17g -a /summary/convection/convection_cm_cycle a.h5 > h.out 2>&1
 check "convection_cm_cycle stored as a double" "grep -q '(0): [-0-9]' h.out"
+h5dump -m %.17g -a /summary/convection/v_bed_cm_cycle a.h5 > hb.out 2>&1
+check "v_bed_cm_cycle stored (a group without it is from before issue 22 and is measured again)" "grep -q '(0): [-0-9]' hb.out"
 "$regolith" info --json a.h5 > i.json
-check "info --json has it" "python3 -c 'import json,sys; c=json.load(open(\"i.json\"))[\"convection\"]; assert c[\"intervals\"] == 5 and c[\"axis_minus_wall_se_cm_per_cycle\"] > 0 and c[\"source\"] == \"summary\", c' "
+check "info --json has it" "python3 -c 'import json,sys; c=json.load(open(\"i.json\"))[\"convection\"]; assert c[\"intervals\"] == 5 and c[\"axis_minus_wall_se_cm_per_cycle\"] > 0 and c[\"source\"] == \"summary\" and \"v_bed_cm_per_cycle\" in c, c' "
 # a sweep's worker keeps them too, and collect tabulates them from /summary/convection (bit for
 # bit: the table's %.17g against the attribute's)
 cat > sw.ini <<PLAN
