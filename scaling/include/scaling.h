@@ -41,7 +41,8 @@
     X(SCALING_ERR_NOMEM, "out of memory")                                                          \
     X(SCALING_ERR_IO, "a file could not be written")                                               \
     X(SCALING_ERR_PLOT, "PLplot reported an error")                                                \
-    X(SCALING_ERR_UNSUPPORTED, "this build has no PLplot: plotting is unavailable")
+    X(SCALING_ERR_UNSUPPORTED, "this build has no PLplot: plotting is unavailable")             \
+    X(SCALING_ERR_NO_MAXIMUM, "the likelihood has no maximum: the data do not determine the fit")
 
 #define SCALING_X_ENUM_(name, text) name,
 enum scaling_status { SCALING_STATUS_LIST(SCALING_X_ENUM_) SCALING_STATUS_COUNT };
@@ -463,6 +464,75 @@ enum scaling_status scaling_fit_critical_speed(const double *v_osc, const double
                                                const double *sigma, size_t n,
                                                struct scaling_crossing *crossing,
                                                struct dem_error *err);
+
+/* ==== ṽ_c from every run: the censored fit and its seed bootstrap (scaling/censored.c) ======= */
+
+/* One run of a series (fixed Ã or fixed ω̃) for scaling_fit_censored(): a surfaced run's rise
+ * speed, or a run that did not surface by its end and so bounds its speed from above. */
+struct scaling_censored_run {
+    double x;      /* [-] ṽ_osc = Ã ω̃ */
+    int surfaced;  /* 1: v is the rise speed D/t_rise; 0: v is the bound D/t_end */
+    double v;      /* [cm/s] finite and > 0; for the convection crossing any finite value */
+    long seed;     /* the run's seed: runs of one seed share a bed (M14 §2.2), the bootstrap's
+                      unit */
+};
+
+/* The Tobit-type maximum-likelihood fit of v = b (ṽ_osc − ṽ_c) + N(0, σ²) (censored.c's header
+ * says why). cov is the inverse observed information, mapped to (ṽ_c, b, ln σ). */
+struct scaling_censored_fit {
+    double v_c, v_c_se;        /* [-] ṽ_c and its ML standard error (contains σ) */
+    double b, b_se;            /* [cm/s per unit ṽ_osc] slope */
+    double sigma, ln_sigma_se; /* [cm/s] the scatter of v about the line (seeds, realisations) */
+    double c0, c1;             /* [cm/s] the line v = c0 + c1 ṽ_osc (c0 = −b ṽ_c, c1 = b) */
+    double cov[3][3];          /* covariance of (ṽ_c, b, ln σ) */
+    double log_likelihood;     /* at the maximum */
+    size_t n, n_censored, n_seeds; /* runs, of them not surfaced, distinct seeds */
+    int weak_slope;            /* 1 if b < 3 b_se: the first-order ṽ_c error is unreliable */
+    unsigned iterations;       /* of the minimiser */
+};
+
+/* Fit n runs. Refuses NULL (SCALING_ERR_NULL), a non-finite x or v, or v <= 0
+ * (SCALING_ERR_INVALID), every run censored or fewer than 3 surfaced runs (SCALING_ERR_TOO_FEW:
+ * a line through 2 surfaced runs with σ → 0 makes the likelihood unbounded), surfaced runs at a
+ * single ṽ_osc (SCALING_ERR_DEGENERATE: the bounds alone cannot fix the slope), and data whose
+ * likelihood grows without bound or has no interior maximum (SCALING_ERR_NO_MAXIMUM, e.g.
+ * surfaced runs exactly on a line). */
+enum scaling_status scaling_fit_censored(const struct scaling_censored_run *runs, size_t n,
+                                         struct scaling_censored_fit *fit, struct dem_error *err);
+
+/* The convection twin of ṽ_c: the zero crossing of the ordinary least-squares line of the
+ * convection speed (runs[i].v, cm per cycle, any sign; surfaced ignored: every run feeds it)
+ * against ṽ_osc, its se from the residual scatter (scaling_fit_crossing with sigma NULL).
+ * Refuses what scaling_fit_crossing refuses (n >= 3, >= 2 distinct x). */
+enum scaling_status scaling_fit_convection_crossing(const struct scaling_censored_run *runs,
+                                                    size_t n, struct scaling_crossing *crossing,
+                                                    struct dem_error *err);
+
+/* What the bootstrap over seeds refits. */
+enum scaling_bootstrap_kind {
+    SCALING_BOOT_CENSORED,   /* ṽ_c of scaling_fit_censored */
+    SCALING_BOOT_CONVECTION  /* ṽ_c of scaling_fit_convection_crossing */
+};
+
+/* The spread of an estimate over resamples of whole seeds (with replacement, as many seeds as
+ * the series has; every run of a drawn seed enters, once per draw). */
+struct scaling_bootstrap {
+    double se;              /* [-] standard deviation (n−1) of the resampled estimates */
+    double p16, p84;        /* [-] their 15.87 % and 84.13 % quantiles (a ±1σ interval) */
+    double mean;            /* [-] their mean (mean − full-sample value: the bias) */
+    size_t n_resamples;     /* asked for */
+    size_t n_failed;        /* resamples the fit refused (left out of se, quantiles, mean) */
+    size_t n_seeds;
+};
+
+/* Bootstrap kind's ṽ_c over seeds: n_resamples >= 10 draws from a Mersenne twister seeded with
+ * rng_seed (gsl_rng_mt19937; the same seed gives the same answer). Refuses fewer than 3
+ * distinct seeds (SCALING_ERR_TOO_FEW), what the fit refuses on the full sample, and more than
+ * half the resamples refused (SCALING_ERR_NO_MAXIMUM). */
+enum scaling_status scaling_bootstrap_seeds(const struct scaling_censored_run *runs, size_t n,
+                                            enum scaling_bootstrap_kind kind, size_t n_resamples,
+                                            unsigned long rng_seed, struct scaling_bootstrap *out,
+                                            struct dem_error *err);
 
 /* ==== One point of a scaling check ============================================================ */
 
