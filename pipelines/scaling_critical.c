@@ -1,14 +1,15 @@
 /* SPDX-License-Identifier: MIT
  * `regolith scaling critical-speed --from DIR [DIR...] -o FIG.png`: M14 Fig. 9 refitted from
  * collected sweep tables, no runs. Each DIR's summary.csv (what `regolith sweep collect` writes,
- * and what data/results/m14/PLAN/ keeps) gives every run's rise_cycle_first, rise_cycle_persist
- * and bed_depth_cm; the run's Ã and ω̃ come from its shaking.amplitude_ratio and
- * shaking.omega_ratio columns, or --set when the plan did not vary them. Rise speed of each kind
- * v = D ω / (2π k) with D = bed_depth_cm (2 z̄_s of the poured bed, M14 D6) and k the rise cycle
- * (scaling_rise_speed_of_cycle); the runs of one (bed, Ã, ω̃) make a point
- * (scaling_speed_point_compute) and each bed with >= 2 fitted points a ṽ_c ± se
- * (scaling_fit_critical_speed). The summary.csv is read rather than summary.h5 because the
- * published results keep only the CSV: a clean clone can refit the page's figure. */
+ * and what data/results/m14/PLAN/ keeps) gives every run's `surfaced`, rise time
+ * (`rise_time_s`, else `rise_cycle` · 2π/ω), end (`t_end_s`, else `cycles_run` · 2π/ω),
+ * `bed_depth_cm` D, `seed` and `convection_cm_cycle`; the run's Ã and ω̃ come from its
+ * shaking.amplitude_ratio and shaking.omega_ratio columns, or --set. A surfaced run's speed is
+ * D/t_rise, a censored run's bound D/t_end (the same D: scaling/censored.c says why). Every run
+ * enters: per series (a bed at fixed Ã over >= 2 ω̃, or at fixed ω̃ over >= 2 Ã) the censored
+ * ML fit (scaling_fit_censored) and its seed bootstrap, and the convection zero crossing beside
+ * it (scaling_fit_convection_crossing). The summary.csv is read rather than summary.h5 because
+ * the published results keep only the CSV: a clean clone can refit the page's figure. */
 #include <errno.h>
 #include <math.h>
 #include <stdio.h>
@@ -31,14 +32,16 @@ static void help(FILE *f)
 {
     fputs("usage: regolith scaling critical-speed --from DIR [--bed NAME] [--where KEY=VALUE]\n"
           "           [--set KEY=VALUE] [--from DIR ...] -o FIG.png [--points CSV] [--fits CSV]\n"
-          "           [--persist N]\n"
           "\n"
-          "M14 Fig. 9 from collected sweep tables: the rise speed of every run against\n"
-          "v~_osc = A~ w~, one symbol per bed, in two panels (left the first crossing\n"
-          "z_l > 2 z_s, M14's definition; right the persistent rise), the Gamma~ = 1 line\n"
-          "v~_osc = 1/w~ for each w~ shown and M14's v~_c = 1, and per bed v~_c +- se, the zero\n"
-          "crossing of the weighted straight line through its points (2 or more; with 2 the\n"
-          "se comes from the points' sigma alone). Nothing is run.\n"
+          "M14 Fig. 9 from collected sweep tables, every run used: the rise speed of each run\n"
+          "against v~_osc = A~ w~ (a run that did not surface as an upper limit), and per\n"
+          "series -- one bed at a fixed A~ over 2 or more w~, or at a fixed w~ over 2 or more\n"
+          "A~ -- v~_c from a censored (Tobit) maximum-likelihood fit of v = b (v~_osc - v~_c)\n"
+          "with a fitted scatter sigma: a surfaced run contributes the normal density of its\n"
+          "speed, one that did not surface P(v < depth / t_end). Its error is the larger of\n"
+          "the ML standard error and a bootstrap over whole seeds (1000 resamples; with 3 or\n"
+          "more seeds). Beside it, the zero crossing of the least-squares line of every run's\n"
+          "convection speed against v~_osc, with the same bootstrap. Nothing is run.\n"
           "\n"
           "Each --from DIR reads DIR/summary.csv (`regolith sweep collect DIR`, or a folder of\n"
           "data/results/m14/). The options after it apply to it:\n"
@@ -49,17 +52,18 @@ static void help(FILE *f)
           "                    amplitude_ratio and shaking.omega_ratio must be a column or set;\n"
           "                    gravity.magnitude (cm/s^2) and particles.diameter (cm) default\n"
           "                    to M14's 980 and 1\n"
-          "A run's rise speed is bed_depth_cm / (k 2 pi / omega), k its rise_cycle_first or\n"
-          "rise_cycle_persist. A point (one bed, A~, w~) is the mean over its runs with\n"
-          "sigma = sqrt(se^2 + floor^2), floor the counting resolution of a whole cycle; it is\n"
-          "fitted only if every one of its runs rose (drawn hollow otherwise).\n"
+          "Columns read: surfaced (0/1), bed_depth_cm D, seed, rise_time_s (or rise_cycle),\n"
+          "t_end_s (or cycles_run), convection_cm_cycle (optional). A surfaced run's speed is\n"
+          "D / rise time, a censored run's bound D / t_end, t = cycles * 2 pi / omega.\n"
           "\n"
           "output:\n"
           "  -o, --output FIG.png  the figure (PLplot)\n"
-          "  --points CSV          one row per point: groups (Gamma~, Godoy's Gamma' and zeta'),\n"
-          "                        speeds and sigma of both kinds\n"
-          "  --fits CSV            one row per bed and kind: v~_c, se, the line, or why none\n"
-          "  --persist N           the persistence the runs used, for the right panel's title\n"
+          "  --points CSV          one row per (bed, A~, w~): groups (Gamma~, Godoy's Gamma'\n"
+          "                        and zeta'), runs, surfaced, mean speed, tightest bound,\n"
+          "                        mean convection\n"
+          "  --fits CSV            one row per series: v~_c, its error and method, the ML and\n"
+          "                        bootstrap se, b, sigma, runs / censored / seeds, and the\n"
+          "                        convection v~_c beside it, or why none\n"
           "\n"
           "exit codes: 0 ok, 1 a file could not be written, 2 usage error or a bad table\n",
           f);
@@ -77,13 +81,14 @@ struct source {
     size_t n_where, n_set;
 };
 
-/* the points of all beds */
-struct point {
+/* one row of a table: a run */
+struct run {
     size_t bed;
-    double a, w, a_g, d_s;
-    size_t n;
-    double *speed[2], *cycle[2]; /* per run */
-    size_t cap;
+    double a, w, a_g, d_s; /* Ã, ω̃, [cm/s²], [cm] */
+    long seed;
+    int surfaced;
+    double v;    /* [cm/s] D/t_rise if surfaced, else the bound D/t_end */
+    double conv; /* [cm/cycle] convection_cm_cycle, NaN if none */
 };
 
 static int usage(const char *fmt, const char *a, const char *b)
@@ -138,62 +143,19 @@ static int col_of(char **head, size_t n, const char *name)
     return -1;
 }
 
-static struct point *point_of(struct point **pts, size_t *n_pts, size_t bed, double a, double w,
-                              double a_g, double d_s)
-{
-    for (size_t i = 0; i < *n_pts; i++) {
-        struct point *p = &(*pts)[i];
-        if (p->bed == bed && p->a == a && p->w == w && p->a_g == a_g && p->d_s == d_s)
-            return p;
-    }
-    struct point *grown = realloc(*pts, (*n_pts + 1) * sizeof *grown);
-    if (!grown)
-        return NULL;
-    *pts = grown;
-    struct point *p = &grown[(*n_pts)++];
-    memset(p, 0, sizeof *p);
-    p->bed = bed;
-    p->a = a;
-    p->w = w;
-    p->a_g = a_g;
-    p->d_s = d_s;
-    return p;
-}
-
-static int add_run(struct point *p, const double speed[2], const double cycle[2])
-{
-    if (p->n == p->cap) {
-        size_t cap = p->cap ? 2 * p->cap : 4;
-        for (int k = 0; k < 2; k++) {
-            double *s = realloc(p->speed[k], cap * sizeof *s);
-            if (s)
-                p->speed[k] = s;
-            double *c = realloc(p->cycle[k], cap * sizeof *c);
-            if (c)
-                p->cycle[k] = c;
-            if (!s || !c)
-                return -1;
-        }
-        p->cap = cap;
-    }
-    for (int k = 0; k < 2; k++) {
-        p->speed[k][p->n] = speed[k];
-        p->cycle[k][p->n] = cycle[k];
-    }
-    p->n++;
-    return 0;
-}
-
-/* The columns every table needs, and the scene keys a run's point is made of: a column, else
- * --set, else M14's value (gravity, diameter only). */
-static const char *const need_cols[4] = {"run_id", "rise_cycle_first", "rise_cycle_persist",
-                                         "bed_depth_cm"};
+/* The columns every table needs, the ones read when present (-1 if not), and the scene keys a
+ * run's point is made of: a column, else --set, else M14's value (gravity, diameter only). */
+static const char *const need_cols[4] = {"run_id", "surfaced", "bed_depth_cm", "seed"};
+enum { OPT_RISE_TIME, OPT_RISE_CYCLE, OPT_T_END, OPT_CYCLES_RUN, OPT_CONVECTION, N_OPT };
+static const char *const opt_cols[N_OPT] = {"rise_time_s", "rise_cycle", "t_end_s", "cycles_run",
+                                            "convection_cm_cycle"};
 static const char *const scene_keys[4] = {"shaking.amplitude_ratio", "shaking.omega_ratio",
                                           "gravity.magnitude", "particles.diameter"};
 
 /* Where one table keeps what read_source needs. */
 struct columns {
     int need[4];          /* of need_cols */
+    int opt[N_OPT];       /* of opt_cols, -1 if absent */
     int key[4];           /* of scene_keys, -1 if not a column ... */
     double fixed[4];      /* ... and then its value */
     int where[CS_MAX_KV]; /* of the source's --where keys */
@@ -211,6 +173,19 @@ static int find_columns(const struct source *src, const char *path, char **head,
                     path, need_cols[i]);
             return EXIT_USAGE;
         }
+    for (int i = 0; i < N_OPT; i++)
+        c->opt[i] = col_of(head, nh, opt_cols[i]);
+    const char *missing =
+        c->opt[OPT_RISE_TIME] < 0 && c->opt[OPT_RISE_CYCLE] < 0 ? "rise_time_s or rise_cycle"
+        : c->opt[OPT_T_END] < 0 && c->opt[OPT_CYCLES_RUN] < 0   ? "t_end_s or cycles_run"
+                                                                : NULL;
+    if (missing) {
+        fprintf(stderr,
+                "regolith scaling critical-speed: %s:1: no column %s (a table of `regolith "
+                "sweep collect` has it)\n",
+                path, missing);
+        return EXIT_USAGE;
+    }
     const double m14[4] = {NAN, NAN, 980, 1};
     for (int i = 0; i < 4; i++) {
         c->key[i] = col_of(head, nh, scene_keys[i]);
@@ -244,10 +219,18 @@ static int find_columns(const struct source *src, const char *path, char **head,
     return 0;
 }
 
-/* One row (line lineno of path, already split) into its point of bed, unless --where drops it;
- * counts it in *n_rows. 0, or the exit code after a message. */
+/* A time column's value in seconds: col_s [s] if present and finite, else col_c [cycles] times
+ * the period. */
+static double seconds_of(char **field, int col_s, int col_c, double period)
+{
+    double t = col_s >= 0 ? num(field[col_s]) : NAN;
+    return isfinite(t) || col_c < 0 ? t : num(field[col_c]) * period;
+}
+
+/* One row (line lineno of path, already split) into *runs, unless --where drops it; counts it in
+ * *n_rows. 0, or the exit code after a message. */
 static int take_row(const struct source *src, const struct columns *c, size_t bed, const char *path,
-                    unsigned lineno, char **field, struct point **pts, size_t *n_pts,
+                    unsigned lineno, char **field, struct run **runs, size_t *n_runs,
                     size_t *n_rows)
 {
     int keep = 1;
@@ -265,22 +248,41 @@ static int take_row(const struct source *src, const struct columns *c, size_t be
             return EXIT_USAGE;
         }
     }
-    double depth = num(field[c->need[3]]), cycle[2], speed[2];
-    for (int k = 0; k < 2; k++) {
-        cycle[k] = num(field[c->need[1 + k]]);
-        speed[k] = scaling_rise_speed_of_cycle(depth, cycle[k], v[1], v[2], v[3]);
+    double up = num(field[c->need[1]]), depth = num(field[c->need[2]]),
+           seed = num(field[c->need[3]]);
+    double period = 2 * M_PI / (v[1] * sqrt(v[2] / v[3]));
+    double t = up == 1 ? seconds_of(field, c->opt[OPT_RISE_TIME], c->opt[OPT_RISE_CYCLE], period)
+                       : seconds_of(field, c->opt[OPT_T_END], c->opt[OPT_CYCLES_RUN], period);
+    const char *bad =
+        up != 0 && up != 1                        ? "surfaced must be 0 or 1"
+        : !(isfinite(depth) && depth > 0)         ? "bed_depth_cm must be > 0"
+        : !(isfinite(seed) && seed == (long)seed) ? "seed must be a whole number"
+        : !(isfinite(t) && t > 0)
+            ? (up == 1 ? "a surfaced run needs rise_time_s (or rise_cycle) > 0"
+                       : "a run that did not surface needs t_end_s (or cycles_run) > 0")
+            : NULL;
+    if (bad) {
+        fprintf(stderr, "regolith scaling critical-speed: %s:%u: run %s: %s\n", path, lineno,
+                field[c->need[0]], bad);
+        return EXIT_USAGE;
     }
-    struct point *p = point_of(pts, n_pts, bed, v[0], v[1], v[2], v[3]);
-    if (!p || add_run(p, speed, cycle)) {
-        fprintf(stderr, "regolith scaling critical-speed: out of memory\n");
-        return EXIT_RUN_ERROR;
+    if (*n_runs % 64 == 0) {
+        struct run *grown = realloc(*runs, (*n_runs + 64) * sizeof *grown);
+        if (!grown) {
+            fprintf(stderr, "regolith scaling critical-speed: out of memory\n");
+            return EXIT_RUN_ERROR;
+        }
+        *runs = grown;
     }
+    double conv = c->opt[OPT_CONVECTION] >= 0 ? num(field[c->opt[OPT_CONVECTION]]) : NAN;
+    (*runs)[(*n_runs)++] = (struct run){
+        bed, v[0], v[1], v[2], v[3], (long)seed, up == 1, depth / t, isfinite(conv) ? conv : NAN};
     ++*n_rows;
     return 0;
 }
 
 /* Read one source's rows into the points. 0, or the exit code after a message. */
-static int read_source(const struct source *src, size_t bed, struct point **pts, size_t *n_pts,
+static int read_source(const struct source *src, size_t bed, struct run **runs, size_t *n_runs,
                        size_t *n_rows)
 {
     char path[PIPELINE_PATH_EXT];
@@ -311,34 +313,43 @@ static int read_source(const struct source *src, size_t bed, struct point **pts,
                     path, lineno, nf, nh);
             rc = EXIT_USAGE;
         } else {
-            rc = take_row(src, &c, bed, path, lineno, field, pts, n_pts, n_rows);
+            rc = take_row(src, &c, bed, path, lineno, field, runs, n_runs, n_rows);
         }
     }
     fclose(f);
     return rc;
 }
 
-static const char *const kind_name[2] = {"first crossing", "persistent rise"};
-static const char *const kind_key[2] = {"first", "persist"};
+#define CS_MAX_SERIES 16
+#define CS_BOOT_RESAMPLES 1000
+#define CS_BOOT_RNG_SEED 22 /* issue 22: the same tables give the same errors */
+
+/* One series of a bed: fixed Ã (key 0) or fixed ω̃ (key 1) at value, its fits. */
+struct series {
+    size_t bed;
+    int key;
+    double value;
+    struct scaling_censored_fit fit;
+    int have_fit, have_boot, have_conv, have_conv_boot;
+    struct scaling_bootstrap boot, conv_boot;
+    struct scaling_crossing conv;
+    size_t n_conv;
+    double err, conv_err; /* the reported errors: max(ML or least squares, bootstrap) */
+    char why[240], conv_why[240];
+    struct scaling_plot_series plot;
+};
 
 /* Everything the command reads and works out, from the options to the fits. */
 struct cs_run {
     struct source src[CS_MAX_DIRS]; /* the --from folders, each with its --bed/--where/--set */
     size_t n_src;
     const char *out, *points_csv, *fits_csv;
-    unsigned persist;
     char beds[CS_MAX_BEDS][64]; /* in order of first appearance */
     size_t n_beds, src_bed[CS_MAX_DIRS];
-    struct point *pts;
-    size_t n_pts, n_rows;
-    /* point i, kind k: sp[2 i + k] and fitted[k n_pts + i]; arr holds the columns below */
-    struct scaling_speed_point *sp;
-    int *fitted;
-    double *arr, *vosc, *omg, *spd[2], *sig[2];
-    struct scaling_crossing cross[CS_MAX_BEDS][2]; /* valid where have[b][k] */
-    int have[CS_MAX_BEDS][2];
-    size_t n_fit[CS_MAX_BEDS][2];
-    char why[CS_MAX_BEDS][2][320]; /* why bed b has no fit of kind k */
+    struct run *runs;
+    size_t n_runs, n_rows;
+    struct series ser[CS_MAX_SERIES];
+    size_t n_ser;
 };
 
 /* parse_args' "go on" (any other value is the exit code) */
@@ -418,12 +429,6 @@ static int parse_args(int argc, char **argv, struct cs_run *r)
             r->points_csv = val;
         } else if (!strcmp(a, "--fits")) {
             r->fits_csv = val;
-        } else if (!strcmp(a, "--persist")) {
-            char *end;
-            long p = strtol(val, &end, 10);
-            if (*end || p < 1 || p > 1000)
-                return usage("--persist needs a whole number in 1..1000, got '%s'%s", val, "");
-            r->persist = (unsigned)p;
         } else {
             return usage("unknown option '%s'%s", a, "");
         }
@@ -454,210 +459,295 @@ static int assign_beds(struct cs_run *r)
     return 0;
 }
 
-/* Read every source's rows and make each (bed, Ã, ω̃) a point of both kinds
- * (scaling_speed_point_compute). 0, or the exit code after a message. */
-static int compute_points(struct cs_run *r)
+/* Read every source's rows into r->runs. 0, or the exit code after a message. */
+static int read_all(struct cs_run *r)
 {
     int rc = 0;
     for (size_t s = 0; s < r->n_src && !rc; s++)
-        rc = read_source(&r->src[s], r->src_bed[s], &r->pts, &r->n_pts, &r->n_rows);
-    if (rc)
-        return rc;
-    size_t n = r->n_pts;
-    r->sp = calloc(n ? 2 * n : 1, sizeof *r->sp);
-    r->arr = calloc(n ? 6 * n : 1, sizeof *r->arr);
-    r->fitted = calloc(n ? 2 * n : 1, sizeof *r->fitted);
-    if (!r->sp || !r->arr || !r->fitted) {
-        fprintf(stderr, "regolith scaling critical-speed: out of memory\n");
-        return EXIT_RUN_ERROR;
-    }
-    if (!r->n_rows) {
+        rc = read_source(&r->src[s], r->src_bed[s], &r->runs, &r->n_runs, &r->n_rows);
+    if (!rc && !r->n_rows) {
         fprintf(stderr, "regolith scaling critical-speed: no rows in the tables (check --where)\n");
         return EXIT_USAGE;
     }
-    r->vosc = r->arr;
-    r->omg = r->arr + n;
-    for (int k = 0; k < 2; k++) {
-        r->spd[k] = r->arr + (2 + k) * n;
-        r->sig[k] = r->arr + (4 + k) * n;
-    }
-    for (size_t i = 0; i < n; i++) {
-        const struct point *p = &r->pts[i];
-        r->vosc[i] = p->a * p->w;
-        r->omg[i] = p->w;
-        for (int k = 0; k < 2; k++) {
-            struct scaling_speed_point *q = &r->sp[2 * i + k];
-            struct dem_error e = {0};
-            if (scaling_speed_point_compute(p->speed[k], p->cycle[k], p->n, q, &e)) {
-                fprintf(stderr, "regolith scaling critical-speed: bed %s, A~ %g w~ %g: %s\n",
-                        r->beds[p->bed], p->a, p->w, e.message);
-                return EXIT_USAGE;
-            }
-            r->spd[k][i] = q->mean;
-            r->sig[k][i] = q->sigma;
-            r->fitted[k * n + i] = q->fitted;
-        }
+    return rc;
+}
+
+/* The value of run i's key (0 Ã, 1 ω̃), and of the other key. */
+static double key_of(const struct run *u, int key)
+{
+    return key ? u->w : u->a;
+}
+
+/* Is (bed, key = value) a series: runs at 2 or more values of the other key? */
+static int is_series(const struct cs_run *r, size_t bed, int key, double value)
+{
+    double other = NAN;
+    for (size_t i = 0; i < r->n_runs; i++) {
+        const struct run *u = &r->runs[i];
+        if (u->bed != bed || key_of(u, key) != value)
+            continue;
+        if (isnan(other))
+            other = key_of(u, !key);
+        else if (key_of(u, !key) != other)
+            return 1;
     }
     return 0;
 }
 
-/* Bed b's v~_c of kind k (scaling_fit_critical_speed) through its fitted points, or why none;
- * one line on stdout. fx, fy, fs: scratch of n_pts each. */
-static void fit_bed(struct cs_run *r, size_t b, int k, double *fx, double *fy, double *fs)
+/* Every bed's series: each Ã, then each ω̃, in order of first appearance. */
+static void find_series(struct cs_run *r)
 {
-    size_t m = 0, n_with = 0;
-    for (size_t i = 0; i < r->n_pts; i++) {
-        if (r->pts[i].bed != b)
+    for (size_t b = 0; b < r->n_beds; b++)
+        for (int key = 0; key < 2; key++)
+            for (size_t i = 0; i < r->n_runs; i++) {
+                const struct run *u = &r->runs[i];
+                double value = key_of(u, key);
+                size_t j = 0;
+                while (j < i && !(r->runs[j].bed == b && key_of(&r->runs[j], key) == value))
+                    j++;
+                if (u->bed != b || j < i || !is_series(r, b, key, value))
+                    continue;
+                if (r->n_ser == CS_MAX_SERIES) {
+                    fprintf(stderr,
+                            "regolith scaling critical-speed: more than %d series; bed %s, %s = "
+                            "%g and later ones are left out\n",
+                            CS_MAX_SERIES, r->beds[b], key ? "w~" : "A~", value);
+                    return;
+                }
+                struct series *s = &r->ser[r->n_ser++];
+                memset(s, 0, sizeof *s);
+                s->bed = b;
+                s->key = key;
+                s->value = value;
+            }
+}
+
+/* Series s's runs into cr (censored fit: every run; convection: those with a value). */
+static size_t series_runs(const struct cs_run *r, const struct series *s, int convection,
+                          struct scaling_censored_run *cr)
+{
+    size_t m = 0;
+    for (size_t i = 0; i < r->n_runs; i++) {
+        const struct run *u = &r->runs[i];
+        if (u->bed != s->bed || key_of(u, s->key) != s->value || (convection && isnan(u->conv)))
             continue;
-        n_with += r->sp[2 * i + k].n_rose > 0;
-        if (!r->fitted[k * r->n_pts + i])
-            continue;
-        fx[m] = r->vosc[i];
-        fy[m] = r->spd[k][i];
-        fs[m] = r->sig[k][i];
-        m++;
+        cr[m++] = (struct scaling_censored_run){u->a * u->w, u->surfaced,
+                                                convection ? u->conv : u->v, u->seed};
     }
-    r->n_fit[b][k] = m;
-    struct scaling_crossing *c = &r->cross[b][k];
-    char *why = r->why[b][k];
+    return m;
+}
+
+/* The censored fit of series s and its seed bootstrap. */
+static void fit_censored(struct series *s, const struct scaling_censored_run *cr, size_t m)
+{
     struct dem_error e = {0};
-    if (m >= 2 && !scaling_fit_critical_speed(fx, fy, fs, m, c, &e)) {
-        r->have[b][k] = 1;
-        why[0] = '\0';
-        printf("  %s, %s: v~_c = %.4g +- %.2g (%zu points%s)\n", r->beds[b], kind_name[k], c->value,
-               c->se_scaled, m,
-               m == 2                  ? "; a line through 2 points, se from their sigma only"
-               : c->line.chisq_dof > 1 ? "; se Birge-scaled"
-                                       : "");
+    if (scaling_fit_censored(cr, m, &s->fit, &e)) {
+        snprintf(s->why, sizeof s->why, "%.230s", e.message);
         return;
     }
-    if (m >= 2)
-        snprintf(why, sizeof r->why[b][k], "the fit failed: %.250s", e.message);
+    s->have_fit = 1;
+    s->err = s->fit.v_c_se;
+    s->have_boot = !scaling_bootstrap_seeds(cr, m, SCALING_BOOT_CENSORED, CS_BOOT_RESAMPLES,
+                                            CS_BOOT_RNG_SEED, &s->boot, &e);
+    if (s->have_boot)
+        s->err = fmax(s->err, s->boot.se);
     else
-        snprintf(why, sizeof r->why[b][k],
-                 "%zu point%s where every run rose (%zu with any rise); a line needs 2", m,
-                 m == 1 ? "" : "s", n_with);
-    printf("  %s, %s: no v~_c: %s\n", r->beds[b], kind_name[k], why);
+        snprintf(s->why, sizeof s->why, "no bootstrap: %.210s", e.message);
 }
 
-/* The summary line and every bed's fits of both kinds. 0, or EXIT_RUN_ERROR. */
-static int fit_beds(struct cs_run *r)
+/* The convection twin of series s and its seed bootstrap. */
+static void fit_convection(struct series *s, const struct scaling_censored_run *cr, size_t m)
 {
-    size_t cap = r->n_pts ? r->n_pts : 1;
-    double *fx = malloc(cap * sizeof *fx), *fy = malloc(cap * sizeof *fy),
-           *fs = malloc(cap * sizeof *fs);
-    int rc = fx && fy && fs ? 0 : EXIT_RUN_ERROR;
-    if (!rc) {
-        printf("critical speed from %zu runs in %zu folder%s: rise speed = bed_depth_cm / (k 2 "
-               "pi / omega)\n",
-               r->n_rows, r->n_src, r->n_src == 1 ? "" : "s");
-        for (size_t b = 0; b < r->n_beds; b++)
-            for (int k = 0; k < 2; k++)
-                fit_bed(r, b, k, fx, fy, fs);
+    struct dem_error e = {0};
+    s->n_conv = m;
+    if (scaling_fit_convection_crossing(cr, m, &s->conv, &e)) {
+        snprintf(s->conv_why, sizeof s->conv_why, "%.230s", e.message);
+        return;
     }
-    free(fx);
-    free(fy);
-    free(fs);
-    return rc;
+    s->have_conv = 1;
+    s->conv_err = s->conv.se;
+    s->have_conv_boot = !scaling_bootstrap_seeds(cr, m, SCALING_BOOT_CONVECTION, CS_BOOT_RESAMPLES,
+                                                 CS_BOOT_RNG_SEED, &s->conv_boot, &e);
+    if (s->have_conv_boot)
+        s->conv_err = fmax(s->conv_err, s->conv_boot.se);
+    else
+        snprintf(s->conv_why, sizeof s->conv_why, "no bootstrap: %.210s", e.message);
 }
 
-/* Each bed's points copied contiguously into bx (6 columns of n_pts) and bf (2 of n_pts), and
- * pb[b] pointed at them. */
-static void lay_out_beds(const struct cs_run *r, struct scaling_plot_bed *pb, double *bx, int *bf)
+static const char *err_method(int have, int boot)
 {
-    size_t n = r->n_pts, at = 0;
-    for (size_t b = 0; b < r->n_beds; b++) {
-        pb[b].label = r->beds[b];
-        pb[b].n = 0;
-        pb[b].v_osc = bx + at;
-        pb[b].omega_t = bx + n + at;
-        for (int k = 0; k < 2; k++) {
-            pb[b].speed[k] = bx + (2 + k) * n + at;
-            pb[b].sigma[k] = bx + (4 + k) * n + at;
-            pb[b].fitted[k] = bf + k * n + at;
-        }
-        for (size_t i = 0; i < n; i++) {
-            if (r->pts[i].bed != b)
-                continue;
-            bx[at] = r->vosc[i];
-            bx[n + at] = r->omg[i];
-            for (int k = 0; k < 2; k++) {
-                bx[(2 + k) * n + at] = r->spd[k][i];
-                bx[(4 + k) * n + at] = r->sig[k][i];
-                bf[k * n + at] = r->fitted[k * n + i];
-            }
-            at++;
-            pb[b].n++;
-        }
-        for (int k = 0; k < 2; k++)
-            pb[b].crossing[k] = r->have[b][k] ? &r->cross[b][k] : NULL;
+    return !have ? "" : boot ? "max(ml, seed bootstrap)" : "ml";
+}
+
+/* One line on stdout for series s. */
+static void print_series(const struct cs_run *r, const struct series *s)
+{
+    printf("  %s, %s = %g: ", r->beds[s->bed], s->key ? "w~" : "A~", s->value);
+    if (s->have_fit)
+        printf("v~_c = %.4g +- %.2g (%s; ML se %.2g, bootstrap se %s%.2g), b = %.3g cm/s, "
+               "sigma = %.3g cm/s; %zu runs, %zu censored, %zu seeds",
+               s->fit.v_c, s->err, err_method(1, s->have_boot), s->fit.v_c_se,
+               s->have_boot ? "" : "n/a ", s->have_boot ? s->boot.se : NAN, s->fit.b, s->fit.sigma,
+               s->fit.n, s->fit.n_censored, s->fit.n_seeds);
+    else
+        printf("no censored v~_c: %s", s->why);
+    if (s->have_conv)
+        printf("; convection zero %.4g +- %.2g (%s)\n", s->conv.value, s->conv_err,
+               s->have_conv_boot ? "max(least squares, seed bootstrap)" : "least squares");
+    else
+        printf("; no convection zero: %s\n", s->conv_why);
+}
+
+/* Every series' fits, printed. 0, or EXIT_RUN_ERROR. */
+static int fit_all(struct cs_run *r)
+{
+    find_series(r);
+    struct scaling_censored_run *cr = malloc((r->n_runs ? r->n_runs : 1) * sizeof *cr);
+    if (!cr) {
+        fprintf(stderr, "regolith scaling critical-speed: out of memory\n");
+        return EXIT_RUN_ERROR;
     }
+    printf("critical speed from %zu runs in %zu folder%s, %zu series: censored ML fits of "
+           "v = b (v~_osc - v~_c)\n",
+           r->n_rows, r->n_src, r->n_src == 1 ? "" : "s", r->n_ser);
+    for (size_t k = 0; k < r->n_ser; k++) {
+        struct series *s = &r->ser[k];
+        fit_censored(s, cr, series_runs(r, s, 0, cr));
+        fit_convection(s, cr, series_runs(r, s, 1, cr));
+        print_series(r, s);
+        struct scaling_plot_series *p = &s->plot;
+        snprintf(p->label, sizeof p->label, "%s, %s = %g", r->beds[s->bed], s->key ? "ω̃" : "Ã",
+                 s->value);
+        p->bed = s->bed;
+        p->have = s->have_fit;
+        p->c0 = s->fit.c0;
+        p->c1 = s->fit.c1;
+        p->v_c = s->fit.v_c;
+        p->v_c_err = s->err;
+        p->conv_v_c = s->have_conv ? s->conv.value : NAN;
+        p->conv_err = s->conv_err;
+    }
+    if (!r->n_ser)
+        printf("  no series: no bed has runs at 2 or more w~ of one A~, or A~ of one w~\n");
+    free(cr);
+    return 0;
 }
 
 /* The figure (scaling_plot_critical_speed) at r->out. 0, or EXIT_RUN_ERROR after a message. */
 static int draw_figure(const struct cs_run *r)
 {
-    size_t cap = r->n_pts ? r->n_pts : 1;
+    size_t n = r->n_runs ? r->n_runs : 1;
     struct scaling_plot_bed pb[CS_MAX_BEDS];
-    double *bx = malloc(cap * 6 * sizeof *bx);
-    int *bf = malloc(cap * 2 * sizeof *bf);
+    struct scaling_plot_series ps[CS_MAX_SERIES];
+    double *buf = malloc(3 * n * sizeof *buf);
+    int *up = malloc(n * sizeof *up);
     struct dem_error e = {0};
     int rc = EXIT_RUN_ERROR;
-    if (!bx || !bf) {
+    if (!buf || !up) {
         fprintf(stderr, "regolith scaling critical-speed: out of memory\n");
-    } else {
-        lay_out_beds(r, pb, bx, bf);
-        if (scaling_plot_critical_speed(r->out, 0, 0, pb, r->n_beds, r->persist, &e)) {
-            fprintf(stderr, "regolith scaling critical-speed: %s\n", e.message);
-        } else {
-            printf("figure: %s\n", r->out);
-            rc = 0;
-        }
+        goto done;
     }
-    free(bx);
-    free(bf);
+    size_t at = 0;
+    for (size_t b = 0; b < r->n_beds; b++) {
+        pb[b] = (struct scaling_plot_bed){r->beds[b],       0,      buf + at, buf + n + at,
+                                          buf + 2 * n + at, up + at};
+        for (size_t i = 0; i < r->n_runs; i++)
+            if (r->runs[i].bed == b) {
+                buf[at] = r->runs[i].a * r->runs[i].w;
+                buf[n + at] = r->runs[i].w;
+                buf[2 * n + at] = r->runs[i].v;
+                up[at++] = r->runs[i].surfaced;
+                pb[b].n++;
+            }
+    }
+    for (size_t k = 0; k < r->n_ser; k++)
+        ps[k] = r->ser[k].plot;
+    if (scaling_plot_critical_speed(r->out, 0, 0, pb, r->n_beds, ps, r->n_ser, &e)) {
+        fprintf(stderr, "regolith scaling critical-speed: %s\n", e.message);
+    } else {
+        printf("figure: %s\n", r->out);
+        rc = 0;
+    }
+done:
+    free(buf);
+    free(up);
     return rc;
 }
 
-/* --points: one row per point, its groups (scaling_groups_compute) and both kinds' speeds. */
+/* --points: one row per (bed, Ã, ω̃), its groups (scaling_groups_compute) and its runs. */
 static void write_points(FILE *f, const struct cs_run *r)
 {
-    fputs("bed,amplitude_ratio,omega_ratio,v_osc,gamma,gamma_godoy,zeta_godoy,runs", f);
-    for (int k = 0; k < 2; k++)
-        fprintf(f, ",%s_rose,%s_speed_cm_s,%s_se_cm_s,%s_sigma_cm_s,%s_fitted", kind_key[k],
-                kind_key[k], kind_key[k], kind_key[k], kind_key[k]);
-    fputc('\n', f);
-    for (size_t i = 0; i < r->n_pts; i++) {
+    fputs("bed,amplitude_ratio,omega_ratio,v_osc,gamma,gamma_godoy,zeta_godoy,runs,surfaced,"
+          "speed_cm_s,speed_sd_cm_s,bound_cm_s,convection_cm_cycle\n",
+          f);
+    for (size_t i = 0; i < r->n_runs; i++) {
+        const struct run *p = &r->runs[i];
+        size_t j = 0;
+        while (j < i && !(r->runs[j].bed == p->bed && r->runs[j].a == p->a &&
+                          r->runs[j].w == p->w && r->runs[j].a_g == p->a_g))
+            j++;
+        if (j < i)
+            continue; /* not the point's first run */
+        size_t n = 0, n_up = 0, n_conv = 0;
+        double sum = 0, sum2 = 0, bound = INFINITY, conv = 0;
+        for (size_t k = i; k < r->n_runs; k++) {
+            const struct run *u = &r->runs[k];
+            if (!(u->bed == p->bed && u->a == p->a && u->w == p->w && u->a_g == p->a_g))
+                continue;
+            n++;
+            if (u->surfaced) {
+                n_up++;
+                sum += u->v;
+                sum2 += u->v * u->v;
+            } else {
+                bound = fmin(bound, u->v);
+            }
+            if (!isnan(u->conv)) {
+                n_conv++;
+                conv += u->conv;
+            }
+        }
+        double mean = n_up ? sum / (double)n_up : NAN;
+        double sd = n_up > 1
+                        ? sqrt(fmax(0, (sum2 - (double)n_up * mean * mean) / (double)(n_up - 1)))
+                        : NAN;
         struct scaling_groups g;
-        const struct point *p = &r->pts[i];
         if (scaling_groups_compute(p->a * p->d_s, p->w * sqrt(p->a_g / p->d_s), p->a_g, p->d_s, &g,
                                    NULL))
             g.gamma_t = g.gamma_godoy = g.zeta_godoy = NAN;
-        fprintf(f, "%s,%.17g,%.17g,%.17g,%.17g,%.17g,%.17g,%zu", r->beds[p->bed], p->a, p->w,
-                r->vosc[i], g.gamma_t, g.gamma_godoy, g.zeta_godoy, p->n);
-        for (int k = 0; k < 2; k++) {
-            const struct scaling_speed_point *q = &r->sp[2 * i + k];
-            fprintf(f, ",%zu,%.17g,%.17g,%.17g,%d", q->n_rose, q->mean, q->se, q->sigma, q->fitted);
-        }
-        fputc('\n', f);
+        fprintf(f, "%s,%.17g,%.17g,%.17g,%.17g,%.17g,%.17g,%zu,%zu,%.17g,%.17g,%.17g,%.17g\n",
+                r->beds[p->bed], p->a, p->w, p->a * p->w, g.gamma_t, g.gamma_godoy, g.zeta_godoy, n,
+                n_up, mean, sd, isfinite(bound) ? bound : NAN,
+                n_conv ? conv / (double)n_conv : NAN);
     }
 }
 
-/* --fits: one row per bed and kind, the fit or why there is none. */
+/* --fits: one row per series, the censored fit and the convection twin, or why none. */
 static void write_fits(FILE *f, const struct cs_run *r)
 {
-    fputs("bed,kind,points,v_c,se,se_scaled,c0,c1,chisq_dof,weak_slope,why\n", f);
-    for (size_t b = 0; b < r->n_beds; b++)
-        for (int k = 0; k < 2; k++) {
-            const struct scaling_crossing *c = &r->cross[b][k];
-            if (r->have[b][k])
-                fprintf(f, "%s,%s,%zu,%.17g,%.17g,%.17g,%.17g,%.17g,%.17g,%d,\n", r->beds[b],
-                        kind_key[k], c->line.n, c->value, c->se, c->se_scaled, c->line.c0,
-                        c->line.c1, c->line.chisq_dof, c->weak_slope);
-            else
-                fprintf(f, "%s,%s,%zu,nan,nan,nan,nan,nan,nan,0,\"%s\"\n", r->beds[b], kind_key[k],
-                        r->n_fit[b][k], r->why[b][k]);
-        }
+    fputs("bed,series_key,series_value,runs,censored,seeds,v_c,v_c_err,err_method,v_c_se_ml,"
+          "v_c_se_boot,boot_failed,b_cm_s,b_se_cm_s,sigma_cm_s,weak_slope,conv_runs,conv_v_c,"
+          "conv_err,conv_err_method,conv_se_ls,conv_se_boot,why,conv_why\n",
+          f);
+    for (size_t k = 0; k < r->n_ser; k++) {
+        const struct series *s = &r->ser[k];
+        const struct scaling_censored_fit *t = &s->fit;
+        double nan = NAN;
+        fprintf(f, "%s,%s,%.17g,%zu,%zu,%zu,%.17g,%.17g,%s,%.17g,%.17g,%zu,%.17g,%.17g,%.17g,%d,",
+                r->beds[s->bed], s->key ? "omega_ratio" : "amplitude_ratio", s->value, t->n,
+                t->n_censored, t->n_seeds, s->have_fit ? t->v_c : nan, s->have_fit ? s->err : nan,
+                err_method(s->have_fit, s->have_boot), s->have_fit ? t->v_c_se : nan,
+                s->have_boot ? s->boot.se : nan, s->have_boot ? s->boot.n_failed : 0,
+                s->have_fit ? t->b : nan, s->have_fit ? t->b_se : nan, s->have_fit ? t->sigma : nan,
+                t->weak_slope);
+        fprintf(f, "%zu,%.17g,%.17g,%s,%.17g,%.17g,\"%s\",\"%s\"\n", s->n_conv,
+                s->have_conv ? s->conv.value : nan, s->have_conv ? s->conv_err : nan,
+                !s->have_conv       ? ""
+                : s->have_conv_boot ? "max(least squares, seed bootstrap)"
+                                    : "least squares",
+                s->have_conv ? s->conv.se : nan, s->have_conv_boot ? s->conv_boot.se : nan, s->why,
+                s->conv_why);
+    }
 }
 
 /* One table written by body at path. 0, or EXIT_RUN_ERROR after a message. */
@@ -678,37 +768,24 @@ static int write_table(const char *path, void (*body)(FILE *, const struct cs_ru
     return 0;
 }
 
-static void cs_run_free(struct cs_run *r)
-{
-    for (size_t i = 0; i < r->n_pts; i++)
-        for (int k = 0; k < 2; k++) {
-            free(r->pts[i].speed[k]);
-            free(r->pts[i].cycle[k]);
-        }
-    free(r->pts);
-    free(r->sp);
-    free(r->arr);
-    free(r->fitted);
-}
-
 int cmd_scaling_critical_from(int argc, char **argv)
 {
-    static struct cs_run r; /* large (the sources' keys, the beds' fits): not on the stack */
+    static struct cs_run r; /* large (the sources' keys, the series' fits): not on the stack */
     memset(&r, 0, sizeof r);
     int rc = parse_args(argc, argv, &r);
     if (rc != CS_GO)
         return rc;
     rc = assign_beds(&r);
     if (!rc)
-        rc = compute_points(&r);
+        rc = read_all(&r);
     if (!rc)
-        rc = fit_beds(&r);
+        rc = fit_all(&r);
     if (!rc)
         rc = draw_figure(&r);
     if (!rc && r.points_csv)
         rc = write_table(r.points_csv, write_points, &r);
     if (!rc && r.fits_csv)
         rc = write_table(r.fits_csv, write_fits, &r);
-    cs_run_free(&r);
+    free(r.runs);
     return rc;
 }

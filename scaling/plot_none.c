@@ -49,7 +49,8 @@ enum scaling_status scaling_plot_convection(const char *path, int width, int hei
 
 enum scaling_status scaling_plot_critical_speed(const char *path, int width, int height,
                                                 const struct scaling_plot_bed *beds, size_t n_beds,
-                                                unsigned n_persist, struct dem_error *err)
+                                                const struct scaling_plot_series *series,
+                                                size_t n_series, struct dem_error *err)
 {
     return scaling_fail_(err, SCALING_ERR_UNSUPPORTED, "%s: built without PLplot", path);
 }

@@ -638,26 +638,36 @@ enum scaling_status scaling_plot_speed_vosc(const char *path, int width, int hei
                                             const struct scaling_crossing *crossing,
                                             struct dem_error *err);
 
-/* One bed of the critical-speed figure (borrowed arrays of n points). Kind 0 is the first
- * crossing, kind 1 the persistent rise; speed NaN = no rise of that kind at the point. */
+/* One bed of the critical-speed figure: its runs (borrowed arrays of n). */
 struct scaling_plot_bed {
-    const char *label;                          /* legend text, e.g. "default" */
-    size_t n;                                   /* points */
-    const double *v_osc;                        /* [-] ṽ_osc = Ã ω̃ */
-    const double *omega_t;                      /* [-] ω̃ (Γ̃ = 1 lies at ṽ_osc = 1/ω̃) */
-    const double *speed[2], *sigma[2];          /* [cm/s] point mean and its sigma */
-    const int *fitted[2];                       /* 1 if the point is in the bed's fit */
-    const struct scaling_crossing *crossing[2]; /* the bed's fit, NULL if none */
+    const char *label;      /* legend text, e.g. "default" */
+    size_t n;               /* runs */
+    const double *v_osc;    /* [-] ṽ_osc = Ã ω̃ */
+    const double *omega_t;  /* [-] ω̃ (Γ̃ = 1 lies at ṽ_osc = 1/ω̃) */
+    const double *speed;    /* [cm/s] a surfaced run's D/t_rise, or a censored run's D/t_end */
+    const int *surfaced;    /* 1 surfaced, 0 censored (drawn as an upper limit) */
 };
 
-/* Two panels, rise speed [cm/s] against ṽ_osc: left the first crossing (M14's definition),
- * right the rise holding for n_persist sampled cycles. Each bed its own symbol and colour (a
- * point outside the fit hollow), its fitted line and ṽ_c; the Γ̃ = 1 line ṽ_osc = 1/ω̃ for each
- * ω̃ among the points (dotted) and M14's ṽ_c ≈ 1 (dashed). At most 8 beds. The legend is
- * below the panels, never over them; width 0 is 1400 pixels, height 0 is 500-pixel panels plus
- * 30 pixels a bed for the legend (SCALING_ERR_INVALID if a height leaves under 150). */
+/* One series' fitted line v = c0 + c1 ṽ_osc of the figure (have = 0: listed, no line). */
+struct scaling_plot_series {
+    char label[96];         /* e.g. "default, A~ = 1" */
+    size_t bed;             /* index into the beds */
+    int have;               /* 1 if the censored fit exists */
+    double c0, c1;          /* [cm/s], [cm/s per unit ṽ_osc] */
+    double v_c, v_c_err;    /* [-] */
+    double conv_v_c, conv_err; /* [-] the convection twin (NaN: none) */
+};
+
+/* Rise speed [cm/s] against ṽ_osc: every run, surfaced ones filled, censored ones as upper
+ * limits (a hollow glyph at D/t_end with an arrow down), each bed its own symbol and colour,
+ * each series its line (its bed's colour, its own dash) from ṽ_c up and ṽ_c marked on the axis;
+ * the Γ̃ = 1 line ṽ_osc = 1/ω̃ for each ω̃ among the runs (dotted) and M14's ṽ_c ≈ 1 (dashed).
+ * At most 8 beds and 16 series. The legend (one row per bed and per series) is below the plot;
+ * width 0 is 1100 pixels, height 0 a 500-pixel plot plus the legend (SCALING_ERR_INVALID if a
+ * height leaves under 150). */
 enum scaling_status scaling_plot_critical_speed(const char *path, int width, int height,
                                                 const struct scaling_plot_bed *beds, size_t n_beds,
-                                                unsigned n_persist, struct dem_error *err);
+                                                const struct scaling_plot_series *series,
+                                                size_t n_series, struct dem_error *err);
 
 #endif
