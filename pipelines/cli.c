@@ -180,8 +180,7 @@ enum {
     OPT_CSF_WHERE,
     OPT_CSF_SET,
     OPT_CSF_POINTS,
-    OPT_CSF_FITS,
-    OPT_CSF_PERSIST
+    OPT_CSF_FITS
 };
 static const struct cli_option scaling_critical_from_opts[] = {
     VAL("from", 0, "DIR", OPT_CSF_FROM, "@file"),
@@ -191,7 +190,6 @@ static const struct cli_option scaling_critical_from_opts[] = {
     VAL("output", 'o', "FIG.png", 'o', "@file"),
     VAL("points", 0, "CSV", OPT_CSF_POINTS, "@file"),
     VAL("fits", 0, "CSV", OPT_CSF_FITS, "@file"),
-    VAL("persist", 0, "N", OPT_CSF_PERSIST, NULL),
     FLAG("help", 'h', 'h'),
     {0},
 };

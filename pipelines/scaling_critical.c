@@ -576,7 +576,7 @@ static void fit_convection(struct series *s, const struct scaling_censored_run *
 
 static const char *err_method(int have, int boot)
 {
-    return !have ? "" : boot ? "max(ml, seed bootstrap)" : "ml";
+    return !have ? "" : boot ? "max_ml_seed_bootstrap" : "ml";
 }
 
 /* One line on stdout for series s. */
@@ -593,7 +593,7 @@ static void print_series(const struct cs_run *r, const struct series *s)
         printf("no censored v~_c: %s", s->why);
     if (s->have_conv)
         printf("; convection zero %.4g +- %.2g (%s)\n", s->conv.value, s->conv_err,
-               s->have_conv_boot ? "max(least squares, seed bootstrap)" : "least squares");
+               s->have_conv_boot ? "max_ls_seed_bootstrap" : "least_squares");
     else
         printf("; no convection zero: %s\n", s->conv_why);
 }
@@ -743,8 +743,8 @@ static void write_fits(FILE *f, const struct cs_run *r)
         fprintf(f, "%zu,%.17g,%.17g,%s,%.17g,%.17g,\"%s\",\"%s\"\n", s->n_conv,
                 s->have_conv ? s->conv.value : nan, s->have_conv ? s->conv_err : nan,
                 !s->have_conv       ? ""
-                : s->have_conv_boot ? "max(least squares, seed bootstrap)"
-                                    : "least squares",
+                : s->have_conv_boot ? "max_ls_seed_bootstrap"
+                                    : "least_squares",
                 s->have_conv ? s->conv.se : nan, s->have_conv_boot ? s->conv_boot.se : nan, s->why,
                 s->conv_why);
     }

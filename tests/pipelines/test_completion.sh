@@ -3,9 +3,9 @@
 # The bash completion (pipelines/completion, generated from pipelines/cli.c's tables) sourced
 # as bash-completion would, _regolith called with COMP_WORDS/COMP_CWORD set, COMPREPLY checked:
 #  1. `scaling critical-speed` offers the --from mode's options (--from --where --set --points
-#     --fits --persist; before, none of them: its own parser, scaling_critical.c, has no table)
+#     --fits; before, none of them: its own parser, scaling_critical.c, has no table)
 #     beside its campaign options, files after --from/-o/--points/--fits, the bed names after
-#     --bed, nothing after --where/--set/--persist (a value to type);
+#     --bed, nothing after --where/--set (a value to type);
 #  2. `scaling` offers convection, whose -o and run file complete as files (before: no
 #     convection, and no option for it);
 #  3. no drift: every option an --help text lists as its own (in its usage lines, or an
@@ -43,7 +43,6 @@ want "critical-speed --from DIR --s" "--slurm --slurm-dry-run --sbatch-arg --see
     scaling critical-speed --from fig08 --s
 want "critical-speed --po" "--points" scaling critical-speed --from fig08 --po
 want "critical-speed --fi" "--fits" scaling critical-speed --from fig08 --fi
-want "critical-speed --pe" "--persist" scaling critical-speed --from fig08 --pe
 want "critical-speed --from <TAB> (folders)" "fig08" scaling critical-speed --from fig
 want "critical-speed --from DIR --bed <TAB>" "default shallow deep wide" \
     scaling critical-speed --from fig08 --bed ""
