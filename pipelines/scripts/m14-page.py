@@ -556,14 +556,12 @@ def fig9_section(page, out, args, ref):
     """M14 Fig. 9 over every bed with a table: `regolith scaling critical-speed --from ...`."""
     cmd = [args.regolith, "scaling", "critical-speed"]
     shown = []
-    persist = None
     for plan, bed, where in FIG9_SOURCES:
         table = os.path.join(out, plan, "summary.csv")
         if not os.path.isfile(table):
             continue
         head, _ = read_csv(table)
-        p, shaking = plan_scene_keys(args, plan)
-        persist = persist or p
+        _, shaking = plan_scene_keys(args, plan)
         part = ["--from", os.path.join(out, plan), "--bed", bed]
         for w in where:
             part += ["--where", w]
@@ -574,8 +572,9 @@ def fig9_section(page, out, args, ref):
         shown.append((plan, bed, part))
     page.w("## fig09-critical-speed")
     page.w()
-    page.w("M14 Fig. 9 across the beds: the rise speed of every run against ṽ_osc = Ã ω̃, the "
-           "Γ̃ = 1 line and ṽ_c ± se per bed, refitted from the tables above (nothing is run).")
+    page.w("M14 Fig. 9 across the beds: the rise speed of every run against ṽ_osc = Ã ω̃ (runs "
+           "that did not surface as upper limits), the Γ̃ = 1 line and ṽ_c per series from a "
+           "censored fit of every run, refitted from the tables above (nothing is run).")
     page.w()
     if not shown:
         page.w("- **Status:** no fig08, fig04 or fig09 table collected yet")
@@ -588,8 +587,6 @@ def fig9_section(page, out, args, ref):
     png = os.path.join(out, "fig09-critical-speed.png")
     pts, fits = os.path.join(d, "points.csv"), os.path.join(d, "fits.csv")
     cmd += ["-o", png, "--points", pts, "--fits", fits]
-    if persist:
-        cmd += ["--persist", persist]
     r = subprocess.run(cmd, stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
 
     def rel(x):
@@ -608,62 +605,55 @@ def fig9_section(page, out, args, ref):
         return
     page.w("- **Tables:** [`fig09-critical-speed/points.csv`](fig09-critical-speed/points.csv) "
            "(one row per bed and (Ã, ω̃)), [`fig09-critical-speed/fits.csv`]"
-           "(fig09-critical-speed/fits.csv) (ṽ_c per bed and kind)")
+           "(fig09-critical-speed/fits.csv) (ṽ_c per series)")
     page.w()
     page.w("![fig09-critical-speed](fig09-critical-speed.png)")
     page.w()
-    page.w("Left: the first crossing z_l > 2 z̄_s (M14's definition, `rise_cycle_first`); right: "
-           "the persistent rise (`rise_cycle_persist`%s). A run's rise speed is its bed depth "
-           "(`bed_depth_cm`, 2 z̄_s of the poured bed) over k · 2π/ω at its rise cycle k; the "
-           "table's `rise_speed_cm_s` divides 2 z̄_s at the rise instead, which the shaken bed has "
-           "dilated. A point's σ is the se over its runs and the counting resolution of a whole "
-           "cycle, so a one-seed point carries no seed-to-seed scatter. A point enters its bed's "
-           "fit only if every one of its runs rose; ṽ_c is the zero crossing of the weighted "
-           "line (with two points the line through both, its se from their σ alone). Dotted: "
-           "Γ̃ = 1, i.e. ṽ_osc = 1/ω̃ at each ω̃ shown; dashed: M14's ṽ_c ≈ 1." %
-           (", %s sampled cycles in a row" % persist if persist else ""))
+    page.w("Every run enters (`scaling/censored.c`). A surfaced run's speed is its bed depth D "
+           "(`bed_depth_cm`, 2 z̄_s of the poured bed, M14 D6) over its rise time; a run that did "
+           "not surface says its speed is below D/t_end. Per series (a bed at a fixed Ã over "
+           "several ω̃, or at a fixed ω̃ over several Ã), ṽ_c is the maximum-likelihood fit of "
+           "v = b (ṽ_osc − ṽ_c) with a fitted scatter σ (Tobit: the normal density of a surfaced "
+           "run's speed, P(v < D/t_end) for the others); its error is the larger of the ML se "
+           "and a bootstrap over whole seeds (3 or more seeds). Beside it, the zero crossing of "
+           "the least-squares line of every run's convection speed. A fit needs 3 surfaced runs "
+           "at 2 or more ṽ_osc. Dotted: Γ̃ = 1, i.e. ṽ_osc = 1/ω̃ at each ω̃ shown; dashed: "
+           "M14's ṽ_c ≈ 1.")
     page.w()
     ph, prow = read_csv(pts)
     pc = {h: k for k, h in enumerate(ph)}
-    page.w("| bed | Ã | ω̃ | ṽ_osc | Γ̃ | Γ' (Godoy) | ζ' (Godoy) | runs | first crossing "
-           "[cm/s] | persistent [cm/s] |")
-    page.w("|---|---|---|---|---|---|---|---|---|---|")
-
-    def speed(row, kind):
-        n = int(row[pc[kind + "_rose"]])
-        if not n:
-            return "no rise"
-        m, se = _num(row[pc[kind + "_speed_cm_s"]]), _num(row[pc[kind + "_se_cm_s"]])
-        sig = _num(row[pc[kind + "_sigma_cm_s"]])
-        txt = "%.3g ± %.2g" % (m, sig)
-        if n < int(row[pc["runs"]]):
-            txt += " (%d of %s rose; not fitted)" % (n, row[pc["runs"]])
-        return txt
+    page.w("| bed | Ã | ω̃ | ṽ_osc | Γ̃ | Γ' (Godoy) | ζ' (Godoy) | runs | surfaced | "
+           "speed [cm/s] | bound [cm/s] |")
+    page.w("|---|---|---|---|---|---|---|---|---|---|---|")
     for row in prow:
-        page.w("| %s | %s | %s | %s | %s | %s | %s | %s | %s | %s |" % (
+        sp, bound = _num(row[pc["speed_cm_s"]]), _num(row[pc["bound_cm_s"]])
+        page.w("| %s | %s | %s | %s | %s | %s | %s | %s | %s | %s | %s |" % (
             row[pc["bed"]], short(row[pc["amplitude_ratio"]]), short(row[pc["omega_ratio"]]),
             short(row[pc["v_osc"]]), short(row[pc["gamma"]]), short(row[pc["gamma_godoy"]]),
-            short(row[pc["zeta_godoy"]]), row[pc["runs"]], speed(row, "first"),
-            speed(row, "persist")))
+            short(row[pc["zeta_godoy"]]), row[pc["runs"]], row[pc["surfaced"]],
+            "—" if math.isnan(sp) else "%.3g" % sp,
+            "—" if math.isnan(bound) else "< %.3g" % bound))
     page.w()
     fh, frow = read_csv(fits)
     fc = {h: k for k, h in enumerate(fh)}
-    page.w("| bed | rise | ṽ_c ± se | points fitted | χ²/dof | |")
-    page.w("|---|---|---|---|---|---|")
+    if not frow:
+        page.w("No series: no bed has runs at 2 or more ω̃ of one Ã, or 2 or more Ã of one ω̃, "
+               "so no ṽ_c.")
+    else:
+        page.w("| bed | series | runs / censored / seeds | ṽ_c (censored fit) | error | "
+               "ṽ_c (convection) | |")
+        page.w("|---|---|---|---|---|---|---|")
     for row in frow:
-        kind = {"first": "first crossing", "persist": "persistent"}.get(row[fc["kind"]],
-                                                                        row[fc["kind"]])
-        v = _num(row[fc["v_c"]])
-        if math.isnan(v):
-            page.w("| %s | %s | none | %s | — | %s |" % (row[fc["bed"]], kind,
-                                                         row[fc["points"]], row[fc["why"]]))
-        else:
-            chi = _num(row[fc["chisq_dof"]])
-            page.w("| %s | %s | %.3g ± %.2g | %s | %s | %s |" % (
-                row[fc["bed"]], kind, v, _num(row[fc["se_scaled"]]), row[fc["points"]],
-                "—" if math.isnan(chi) else "%.3g" % chi,
-                "a line through 2 points: se from their σ only" if row[fc["points"]] == "2"
-                else ("se Birge-scaled" if not math.isnan(chi) and chi > 1 else "")))
+        v, conv = _num(row[fc["v_c"]]), _num(row[fc["conv_v_c"]])
+        key = {"amplitude_ratio": "Ã", "omega_ratio": "ω̃"}.get(row[fc["series_key"]], "?")
+        note = "; ".join(x for x in (row[fc["why"]], row[fc["conv_why"]]) if x)
+        page.w("| %s | %s = %s | %s / %s / %s | %s | %s | %s | %s |" % (
+            row[fc["bed"]], key, short(row[fc["series_value"]]), row[fc["runs"]],
+            row[fc["censored"]], row[fc["seeds"]],
+            "none" if math.isnan(v) else "%.3g ± %.2g" % (v, _num(row[fc["v_c_err"]])),
+            row[fc["err_method"]] or "—",
+            "none" if math.isnan(conv) else "%.3g ± %.2g" % (conv, _num(row[fc["conv_err"]])),
+            note.replace("|", "/")))
     rows_ref = [ref[i] for i in FIG9_ROWS if i in ref]
     if rows_ref:
         page.w()

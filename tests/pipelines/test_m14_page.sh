@@ -79,9 +79,9 @@ for want in "^## fig04-rise-vs-restitution" "^## fig05-friction-map" "^## extra-
   grep -q -- "$want" "$R" || fail "README.md has no line matching '$want'"
 done
 # Fig. 9 across the beds: refitted from the copied fig04 table (its eps = 0.5 rows, A~ and w~ from
-# the plan's scene), one point, so no v~_c, said so
+# the plan's scene), one point, so no series and no v~_c, said so
 for want in "^## fig09-critical-speed" "^- \*\*Command:\*\* \`regolith scaling critical-speed --from data/results/m14/fig04-rise-vs-restitution --bed default --where material.eps_n=0.5 --set shaking.amplitude_ratio=1 --set shaking.omega_ratio=3 -o data/results/m14/fig09-critical-speed.png" \
-            "^| default | 1 | 3 | 3 | 9 | 7.295 | 4.243 | 2 | " "^| default | first crossing | none | "; do
+            "^| default | 1 | 3 | 3 | 9 | 7.295 | 4.243 | 2 | " "^No series: no bed has runs at 2 or more"; do
   grep -q -- "$want" "$R" || fail "README.md has no Fig. 9 line matching '$want'"
 done
 [ $n_fail -eq 0 ] && ok "README.md: sections, per-point tables, M14's R1/R2 beside the eps = 0.5 point, wall time, status, Fig. 9"
