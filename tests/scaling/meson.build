@@ -3,8 +3,7 @@
 # style), rise detection on synthetic series, statistics over seeds, dimensionless groups, and
 # (with PLplot) the PNG plots.
 foreach t : ['test_fit', 'test_rise', 'test_ensemble', 'test_groups', 'test_chain', 'test_compare',
-    'test_horizon', 'test_point', 'test_persist', 'test_convection', 'test_critical',
-    'test_censored']
+    'test_horizon', 'test_point', 'test_persist', 'test_convection', 'test_critical']
   test(t, executable(t, t + '.c',
       include_directories : test_inc,
       dependencies : [scaling_dep, m_dep]),
@@ -18,3 +17,8 @@ test('test_plot', executable('test_plot', 'test_plot.c',
   args : [meson.current_build_dir()],
   env : ['LSAN_OPTIONS=suppressions=' + meson.current_source_dir() / 'lsan.supp'],
   suite : 'scaling', timeout : 60)
+# 500 synthetic censored fits and 10^4 bootstrap refits: ~3 s of CPU, more under ASan
+test('test_censored', executable('test_censored', 'test_censored.c',
+    include_directories : test_inc,
+    dependencies : [scaling_dep, m_dep]),
+  suite : 'scaling', timeout : 300)

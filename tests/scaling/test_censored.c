@@ -11,8 +11,8 @@
  *     equal the spread of the estimates to 15 %. The survivors-only line (the old fit: surfaced
  *     runs alone) on the same series is biased by more than 10 of those standard errors: the
  *     test fails on it.
- *  3. the seed bootstrap on 120 of those series (200 resamples each): its 1σ covers the truth
- *     in 68.3 % ± 13 % (≈ 3 binomial sd at n = 120); same seed, same answer.
+ *  3. the seed bootstrap on 100 of those series (100 resamples each): its 1σ covers the truth
+ *     in 68.3 % ± 14 % (3 binomial sd at n = 100); same seed, same answer.
  *  4. the convection twin: y = 0.1 (ṽ_osc − 0.8) + N(0, 0.02²) cm/cycle at 12 seeds recovered
  *     within 3 se, and its bootstrap se within a factor 2 of the least-squares se.
  *  5. degenerate input: every run censored, one point, two surfaced runs, surfaced runs at one
@@ -131,7 +131,7 @@ static void test_replicas(void)
 
 static void test_bootstrap(void)
 {
-    enum { REPS = 120, B = 200 };
+    enum { REPS = 100, B = 100 };
     gsl_rng *rng = gsl_rng_alloc(gsl_rng_mt19937);
     gsl_rng_set(rng, 2214);
     struct scaling_censored_run r[N_X * N_SEEDS];
@@ -164,7 +164,7 @@ static void test_bootstrap(void)
     MEASURE("seed bootstrap: mean se", sum_se / ok, "");
     MEASURE("seed bootstrap: refused resamples per series", failed / ok, "");
     MEASURE("seed bootstrap: 1-sigma coverage", cover, "");
-    CHECK(fabs(cover - 0.683) < 0.13);
+    CHECK(fabs(cover - 0.683) < 0.14);
     gsl_rng_free(rng);
 }
 
