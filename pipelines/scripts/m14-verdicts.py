@@ -216,8 +216,12 @@ def statement(c, sid, row):
         parts = []
         for f in fits:
             name = f.get("bed") or f.get("series") or "?"
+            if f.get("series_key"):  # critical-speed --from's per-series censored fits
+                name += " %s = %s" % ({"amplitude_ratio": "Ã", "omega_ratio": "ω̃"}.get(
+                    f["series_key"], f["series_key"]), f.get("series_value"))
             v = num(f.get("v_c") or f.get("vc") or f.get("v_c_censored"))
-            e = num(f.get("v_c_se") or f.get("vc_se") or f.get("v_c_censored_se"))
+            e = num(f.get("v_c_err") or f.get("v_c_se") or f.get("vc_se") or
+                    f.get("v_c_censored_se"))
             parts.append(f"{name}: {pm(v, e)}")
         return "; ".join(parts), "see the fits", "ṽ_c ~ 1 agrees when 1 lies within 2 se"
     if sid == "L2":
