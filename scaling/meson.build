@@ -3,7 +3,7 @@
 # PNG plots the `regolith scaling` pipeline draws (PLplot, when found). Builds regolith_scaling
 # and declares scaling_dep (public header scaling/include/scaling.h).
 scaling_sources = files('status.c', 'series.c', 'compare.c', 'rise.c', 'ensemble.c', 'point.c',
-  'fit.c', 'groups.c', 'convection.c', 'critical.c', 'censored.c')
+  'fit.c', 'groups.c', 'convection.c', 'censored.c')
 scaling_deps = [error_dep, gsl_dep, m_dep]
 if plplot_dep.found()
   scaling_sources += files('plot.c', 'convection_plot.c', 'critical_plot.c')

@@ -7,7 +7,9 @@
  *   groups            Ã = A/d_s, ω̃ = ω/sqrt(a_g/d_s), Γ̃ = Ãω̃², ṽ_osc = Ãω̃   (D1–D3)
  *                     Godoy: Γ' = (8/π²)Ãω̃², ζ' = √2 Ãω̃                   (D4)
  *   critical speed    v_rise = c0 + c1 ṽ_osc, ṽ_c = −c0/c1 (weighted least squares), with
- *                     var ṽ_c = J Σ Jᵀ, J = (−1/c1, c0/c1²), Σ the (c0, c1) covariance (O7)
+ *                     var ṽ_c = J Σ Jᵀ, J = (−1/c1, c0/c1²), Σ the (c0, c1) covariance (O7);
+ *                     from every run: v = b (ṽ_osc − ṽ_c) + N(0, σ²) by censored (Tobit) maximum
+ *                     likelihood, a run that did not surface giving v < D/t_end (censored.c)
  *   gravity law       v_rise = k (a_g/a_ref)^β, fitted as ln v = ln k + β ln(a_g/a_ref) with
  *                     σ_ln v = σ_v / v; M14 §3.5 expects β = 1/2 at fixed (ω̃, Ã)
  *
@@ -431,39 +433,6 @@ struct scaling_rise_law {
 enum scaling_status scaling_fit_rise_law(const double *a_g, const double *v, const double *sigma,
                                          size_t n, struct scaling_rise_law *out,
                                          struct dem_error *err);
-
-/* ==== The critical speed of a bed from its runs (M14 Fig. 9; scaling/critical.c) ============== */
-
-/* A run's rise speed from a rise cycle: v = depth / (cycle · 2π/ω), ω = ω̃ sqrt(a_g/d_s)
- * (physics.md §8, D6). depth [cm] (2 z̄_s), cycle [-] the rise cycle k, a_g [cm/s²], d_s [cm].
- * NaN unless every input is finite and > 0 (a run without a rise passes NaN and gets NaN). */
-double scaling_rise_speed_of_cycle(double depth, double cycle, double omega_t, double a_g,
-                                   double d_s);
-
-/* One (Ã, ω̃) of a bed from its runs' rise speeds of one kind (first crossing or persistent):
- * mean over the runs that rose, sigma = sqrt(se² + floor²) with the counting floor
- * sqrt(Σ (v_j/(k_j √12))²)/n_rose, as struct scaling_point; fitted only if every run rose. */
-struct scaling_speed_point {
-    size_t n_runs, n_rose;         /* runs; of them with a rise (speed not NaN) */
-    double mean, se, floor, sigma; /* [cm/s] NaN when none rose; se = 0 for one run */
-    int fitted;                    /* 1 if n_rose == n_runs >= 1 */
-};
-
-/* speed[i] (NaN: run i did not rise) at rise cycle cycle[i] for n_runs runs. Returns SCALING_OK,
- * SCALING_ERR_NULL, or SCALING_ERR_INVALID for a speed or cycle that is not finite and > 0. */
-enum scaling_status scaling_speed_point_compute(const double *speed, const double *cycle,
-                                                size_t n_runs, struct scaling_speed_point *point,
-                                                struct dem_error *err);
-
-/* ṽ_c ± se of a bed: the zero crossing of the weighted line of rise speed against ṽ_osc through
- * n >= 2 points. n >= 3 is scaling_fit_crossing; n = 2 (sigma required) is the line through
- * both points with the covariance (XᵀWX)⁻¹ of their sigma, line.dof = 0, chisq_dof and chisq_q
- * NaN and se_scaled = se (no residual checks the line). Refuses n < 2 with SCALING_ERR_TOO_FEW,
- * else what scaling_fit_crossing refuses. */
-enum scaling_status scaling_fit_critical_speed(const double *v_osc, const double *speed,
-                                               const double *sigma, size_t n,
-                                               struct scaling_crossing *crossing,
-                                               struct dem_error *err);
 
 /* ==== ṽ_c from every run: the censored fit and its seed bootstrap (scaling/censored.c) ======= */
 

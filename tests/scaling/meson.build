@@ -3,7 +3,7 @@
 # style), rise detection on synthetic series, statistics over seeds, dimensionless groups, and
 # (with PLplot) the PNG plots.
 foreach t : ['test_fit', 'test_rise', 'test_ensemble', 'test_groups', 'test_chain', 'test_compare',
-    'test_horizon', 'test_point', 'test_persist', 'test_convection', 'test_critical']
+    'test_horizon', 'test_point', 'test_persist', 'test_convection']
   test(t, executable(t, t + '.c',
       include_directories : test_inc,
       dependencies : [scaling_dep, m_dep]),
