@@ -7,7 +7,9 @@
  *   groups            Ã = A/d_s, ω̃ = ω/sqrt(a_g/d_s), Γ̃ = Ãω̃², ṽ_osc = Ãω̃   (D1–D3)
  *                     Godoy: Γ' = (8/π²)Ãω̃², ζ' = √2 Ãω̃                   (D4)
  *   critical speed    v_rise = c0 + c1 ṽ_osc, ṽ_c = −c0/c1 (weighted least squares), with
- *                     var ṽ_c = J Σ Jᵀ, J = (−1/c1, c0/c1²), Σ the (c0, c1) covariance (O7)
+ *                     var ṽ_c = J Σ Jᵀ, J = (−1/c1, c0/c1²), Σ the (c0, c1) covariance (O7);
+ *                     from every run: v = b (ṽ_osc − ṽ_c) + N(0, σ²) by censored (Tobit) maximum
+ *                     likelihood, a run that did not surface giving v < D/t_end (censored.c)
  *   gravity law       v_rise = k (a_g/a_ref)^β, fitted as ln v = ln k + β ln(a_g/a_ref) with
  *                     σ_ln v = σ_v / v; M14 §3.5 expects β = 1/2 at fixed (ω̃, Ã)
  *
@@ -41,7 +43,8 @@
     X(SCALING_ERR_NOMEM, "out of memory")                                                          \
     X(SCALING_ERR_IO, "a file could not be written")                                               \
     X(SCALING_ERR_PLOT, "PLplot reported an error")                                                \
-    X(SCALING_ERR_UNSUPPORTED, "this build has no PLplot: plotting is unavailable")
+    X(SCALING_ERR_UNSUPPORTED, "this build has no PLplot: plotting is unavailable")             \
+    X(SCALING_ERR_NO_MAXIMUM, "the likelihood has no maximum: the data do not determine the fit")
 
 #define SCALING_X_ENUM_(name, text) name,
 enum scaling_status { SCALING_STATUS_LIST(SCALING_X_ENUM_) SCALING_STATUS_COUNT };
@@ -254,32 +257,40 @@ struct scaling_convection_options {
 void scaling_convection_options_init(struct scaling_convection_options *options);
 
 /* What scaling_convection_measure() found. Speeds are net vertical displacements per cycle of
- * small spheres between frames at the same phase (heights above the floor), up > 0; each is the
- * mean over K intervals of the interval's band mean, se = sd/√K (NAN with K < 2, and every value
- * NAN with K = 0). convection = v_axis − v_wall (> 0: up in the middle, down at the walls). */
+ * small spheres between frames at the same phase (heights above the floor), up > 0, relative to
+ * the bed's own vertical motion (compaction, lift: the order-preserving map T that carries the
+ * heights' distribution at the first frame into the second's, convection.c), so that they carry
+ * no net mass; each is the mean over K intervals of the interval's band mean, se = sd/√K (NAN
+ * with K < 2, and every value NAN with K = 0). convection = v_axis − v_wall (> 0: up in the
+ * middle, down at the walls). The _abs values are the displacements as they are, without T
+ * (the measure before issue 22). */
 struct scaling_convection {
     size_t n_intervals;        /* K: same-phase frame pairs used */
     double cycles_covered;     /* [cycles] their total length */
     double wall_r0;            /* [cm] the wall band is r > wall_r0 */
     double axis_r1;            /* [cm] the axis band is r < axis_r1 */
-    double v_wall, v_wall_se;  /* [cm/cycle] wall band */
-    double v_axis, v_axis_se;  /* [cm/cycle] axis band */
+    double v_wall, v_wall_se;  /* [cm/cycle] wall band, relative to the bed's own motion */
+    double v_axis, v_axis_se;  /* [cm/cycle] axis band, relative to the bed's own motion */
     size_t n_wall, n_axis;     /* sphere-intervals in each band */
-    double v_all;              /* [cm/cycle] all small spheres (≈ 0 when the depth is steady) */
+    double v_bed, v_bed_se;    /* [cm/cycle] the bed's own motion: mean displacement of all small
+                                  spheres (its centre of mass; 0 in a steady bed) */
     double convection, convection_se; /* [cm/cycle] v_axis − v_wall, per-interval differences */
+    double v_axis_abs, v_wall_abs;    /* [cm/cycle] the bands' displacements as they are */
+    double convection_abs, convection_abs_se; /* [cm/cycle] v_axis_abs − v_wall_abs */
     unsigned n_bins;
     double bin_lo[SCALING_CONVECTION_MAX_BINS], bin_hi[SCALING_CONVECTION_MAX_BINS]; /* [cm] */
-    double bin_v[SCALING_CONVECTION_MAX_BINS], bin_se[SCALING_CONVECTION_MAX_BINS]; /* [cm/cycle] */
+    double bin_v[SCALING_CONVECTION_MAX_BINS], bin_se[SCALING_CONVECTION_MAX_BINS]; /* [cm/cycle]
+                                                               relative, as v_axis */
     size_t bin_n[SCALING_CONVECTION_MAX_BINS]; /* sphere-intervals */
     double mixing_first;       /* [-] mixing index at the first frame */
     double mixing_final;       /* [-] at the last frame */
     double mixing_half_cycle;  /* [cycles] first frame with mixing >= 0.5, NAN if none */
 };
 
-/* The convection pattern and the layer mixing of one run (definitions in convection.c: bands,
- * per-interval statistics, Spearman mixing index). mixing, if not NULL, receives the index at
- * every frame ([F]; NAN where heights or layers are all equal). options may be NULL for the
- * defaults. Returns SCALING_OK, SCALING_ERR_NULL, SCALING_ERR_TOO_FEW, SCALING_ERR_INVALID,
+/* The convection pattern and the layer mixing of one run (definitions in convection.c: the
+ * bed's own motion T, bands, per-interval statistics, Spearman mixing index). mixing, if not
+ * NULL, receives the index at every frame ([F]; NAN where heights or layers are all equal).
+ * options may be NULL for the defaults. Returns SCALING_OK, SCALING_ERR_NULL, SCALING_ERR_TOO_FEW, SCALING_ERR_INVALID,
  * SCALING_ERR_SERIES (frame cycles not increasing) or SCALING_ERR_NOMEM. */
 enum scaling_status scaling_convection_measure(const struct scaling_snapshots *snapshots,
                                                const struct scaling_convection_options *options,
@@ -431,38 +442,74 @@ enum scaling_status scaling_fit_rise_law(const double *a_g, const double *v, con
                                          size_t n, struct scaling_rise_law *out,
                                          struct dem_error *err);
 
-/* ==== The critical speed of a bed from its runs (M14 Fig. 9; scaling/critical.c) ============== */
+/* ==== ṽ_c from every run: the censored fit and its seed bootstrap (scaling/censored.c) ======= */
 
-/* A run's rise speed from a rise cycle: v = depth / (cycle · 2π/ω), ω = ω̃ sqrt(a_g/d_s)
- * (physics.md §8, D6). depth [cm] (2 z̄_s), cycle [-] the rise cycle k, a_g [cm/s²], d_s [cm].
- * NaN unless every input is finite and > 0 (a run without a rise passes NaN and gets NaN). */
-double scaling_rise_speed_of_cycle(double depth, double cycle, double omega_t, double a_g,
-                                   double d_s);
-
-/* One (Ã, ω̃) of a bed from its runs' rise speeds of one kind (first crossing or persistent):
- * mean over the runs that rose, sigma = sqrt(se² + floor²) with the counting floor
- * sqrt(Σ (v_j/(k_j √12))²)/n_rose, as struct scaling_point; fitted only if every run rose. */
-struct scaling_speed_point {
-    size_t n_runs, n_rose;         /* runs; of them with a rise (speed not NaN) */
-    double mean, se, floor, sigma; /* [cm/s] NaN when none rose; se = 0 for one run */
-    int fitted;                    /* 1 if n_rose == n_runs >= 1 */
+/* One run of a series (fixed Ã or fixed ω̃) for scaling_fit_censored(): a surfaced run's rise
+ * speed, or a run that did not surface by its end and so bounds its speed from above. */
+struct scaling_censored_run {
+    double x;      /* [-] ṽ_osc = Ã ω̃ */
+    int surfaced;  /* 1: v is the rise speed D/t_rise; 0: v is the bound D/t_end */
+    double v;      /* [cm/s] finite and > 0; for the convection crossing any finite value */
+    long seed;     /* the run's seed: runs of one seed share a bed (M14 §2.2), the bootstrap's
+                      unit */
 };
 
-/* speed[i] (NaN: run i did not rise) at rise cycle cycle[i] for n_runs runs. Returns SCALING_OK,
- * SCALING_ERR_NULL, or SCALING_ERR_INVALID for a speed or cycle that is not finite and > 0. */
-enum scaling_status scaling_speed_point_compute(const double *speed, const double *cycle,
-                                                size_t n_runs, struct scaling_speed_point *point,
-                                                struct dem_error *err);
+/* The Tobit-type maximum-likelihood fit of v = b (ṽ_osc − ṽ_c) + N(0, σ²) (censored.c's header
+ * says why). cov is the inverse observed information, mapped to (ṽ_c, b, ln σ). */
+struct scaling_censored_fit {
+    double v_c, v_c_se;        /* [-] ṽ_c and its ML standard error (contains σ) */
+    double b, b_se;            /* [cm/s per unit ṽ_osc] slope */
+    double sigma, ln_sigma_se; /* [cm/s] the scatter of v about the line (seeds, realisations) */
+    double c0, c1;             /* [cm/s] the line v = c0 + c1 ṽ_osc (c0 = −b ṽ_c, c1 = b) */
+    double cov[3][3];          /* covariance of (ṽ_c, b, ln σ) */
+    double log_likelihood;     /* at the maximum */
+    size_t n, n_censored, n_seeds; /* runs, of them not surfaced, distinct seeds */
+    int weak_slope;            /* 1 if b < 3 b_se: the first-order ṽ_c error is unreliable */
+    unsigned iterations;       /* of the minimiser */
+};
 
-/* ṽ_c ± se of a bed: the zero crossing of the weighted line of rise speed against ṽ_osc through
- * n >= 2 points. n >= 3 is scaling_fit_crossing; n = 2 (sigma required) is the line through
- * both points with the covariance (XᵀWX)⁻¹ of their sigma, line.dof = 0, chisq_dof and chisq_q
- * NaN and se_scaled = se (no residual checks the line). Refuses n < 2 with SCALING_ERR_TOO_FEW,
- * else what scaling_fit_crossing refuses. */
-enum scaling_status scaling_fit_critical_speed(const double *v_osc, const double *speed,
-                                               const double *sigma, size_t n,
-                                               struct scaling_crossing *crossing,
-                                               struct dem_error *err);
+/* Fit n runs. Refuses NULL (SCALING_ERR_NULL), a non-finite x or v, or v <= 0
+ * (SCALING_ERR_INVALID), every run censored or fewer than 3 surfaced runs (SCALING_ERR_TOO_FEW:
+ * a line through 2 surfaced runs with σ → 0 makes the likelihood unbounded), surfaced runs at a
+ * single ṽ_osc (SCALING_ERR_DEGENERATE: the bounds alone cannot fix the slope), and data whose
+ * likelihood grows without bound or has no interior maximum (SCALING_ERR_NO_MAXIMUM, e.g.
+ * surfaced runs exactly on a line). */
+enum scaling_status scaling_fit_censored(const struct scaling_censored_run *runs, size_t n,
+                                         struct scaling_censored_fit *fit, struct dem_error *err);
+
+/* The convection twin of ṽ_c: the zero crossing of the ordinary least-squares line of the
+ * convection speed (runs[i].v, cm per cycle, any sign; surfaced ignored: every run feeds it)
+ * against ṽ_osc, its se from the residual scatter (scaling_fit_crossing with sigma NULL).
+ * Refuses what scaling_fit_crossing refuses (n >= 3, >= 2 distinct x). */
+enum scaling_status scaling_fit_convection_crossing(const struct scaling_censored_run *runs,
+                                                    size_t n, struct scaling_crossing *crossing,
+                                                    struct dem_error *err);
+
+/* What the bootstrap over seeds refits. */
+enum scaling_bootstrap_kind {
+    SCALING_BOOT_CENSORED,   /* ṽ_c of scaling_fit_censored */
+    SCALING_BOOT_CONVECTION  /* ṽ_c of scaling_fit_convection_crossing */
+};
+
+/* The spread of an estimate over resamples of whole seeds (with replacement, as many seeds as
+ * the series has; every run of a drawn seed enters, once per draw). */
+struct scaling_bootstrap {
+    double se;              /* [-] standard deviation (n−1) of the resampled estimates */
+    double p16, p84;        /* [-] their 15.87 % and 84.13 % quantiles (a ±1σ interval) */
+    double mean;            /* [-] their mean (mean − full-sample value: the bias) */
+    size_t n_resamples;     /* asked for */
+    size_t n_failed;        /* resamples the fit refused (left out of se, quantiles, mean) */
+    size_t n_seeds;
+};
+
+/* Bootstrap kind's ṽ_c over seeds: n_resamples >= 10 draws from a Mersenne twister seeded with
+ * rng_seed (gsl_rng_mt19937; the same seed gives the same answer). Refuses fewer than 3
+ * distinct seeds (SCALING_ERR_TOO_FEW), what the fit refuses on the full sample, and more than
+ * half the resamples refused (SCALING_ERR_NO_MAXIMUM). */
+enum scaling_status scaling_bootstrap_seeds(const struct scaling_censored_run *runs, size_t n,
+                                            enum scaling_bootstrap_kind kind, size_t n_resamples,
+                                            unsigned long rng_seed, struct scaling_bootstrap *out,
+                                            struct dem_error *err);
 
 /* ==== One point of a scaling check ============================================================ */
 
@@ -568,26 +615,36 @@ enum scaling_status scaling_plot_speed_vosc(const char *path, int width, int hei
                                             const struct scaling_crossing *crossing,
                                             struct dem_error *err);
 
-/* One bed of the critical-speed figure (borrowed arrays of n points). Kind 0 is the first
- * crossing, kind 1 the persistent rise; speed NaN = no rise of that kind at the point. */
+/* One bed of the critical-speed figure: its runs (borrowed arrays of n). */
 struct scaling_plot_bed {
-    const char *label;                          /* legend text, e.g. "default" */
-    size_t n;                                   /* points */
-    const double *v_osc;                        /* [-] ṽ_osc = Ã ω̃ */
-    const double *omega_t;                      /* [-] ω̃ (Γ̃ = 1 lies at ṽ_osc = 1/ω̃) */
-    const double *speed[2], *sigma[2];          /* [cm/s] point mean and its sigma */
-    const int *fitted[2];                       /* 1 if the point is in the bed's fit */
-    const struct scaling_crossing *crossing[2]; /* the bed's fit, NULL if none */
+    const char *label;      /* legend text, e.g. "default" */
+    size_t n;               /* runs */
+    const double *v_osc;    /* [-] ṽ_osc = Ã ω̃ */
+    const double *omega_t;  /* [-] ω̃ (Γ̃ = 1 lies at ṽ_osc = 1/ω̃) */
+    const double *speed;    /* [cm/s] a surfaced run's D/t_rise, or a censored run's D/t_end */
+    const int *surfaced;    /* 1 surfaced, 0 censored (drawn as an upper limit) */
 };
 
-/* Two panels, rise speed [cm/s] against ṽ_osc: left the first crossing (M14's definition),
- * right the rise holding for n_persist sampled cycles. Each bed its own symbol and colour (a
- * point outside the fit hollow), its fitted line and ṽ_c; the Γ̃ = 1 line ṽ_osc = 1/ω̃ for each
- * ω̃ among the points (dotted) and M14's ṽ_c ≈ 1 (dashed). At most 8 beds. The legend is
- * below the panels, never over them; width 0 is 1400 pixels, height 0 is 500-pixel panels plus
- * 30 pixels a bed for the legend (SCALING_ERR_INVALID if a height leaves under 150). */
+/* One series' fitted line v = c0 + c1 ṽ_osc of the figure (have = 0: listed, no line). */
+struct scaling_plot_series {
+    char label[96];         /* e.g. "default, A~ = 1" */
+    size_t bed;             /* index into the beds */
+    int have;               /* 1 if the censored fit exists */
+    double c0, c1;          /* [cm/s], [cm/s per unit ṽ_osc] */
+    double v_c, v_c_err;    /* [-] */
+    double conv_v_c, conv_err; /* [-] the convection twin (NaN: none) */
+};
+
+/* Rise speed [cm/s] against ṽ_osc: every run, surfaced ones filled, censored ones as upper
+ * limits (a hollow glyph at D/t_end with an arrow down), each bed its own symbol and colour,
+ * each series its line (its bed's colour, its own dash) from ṽ_c up and ṽ_c marked on the axis;
+ * the Γ̃ = 1 line ṽ_osc = 1/ω̃ for each ω̃ among the runs (dotted) and M14's ṽ_c ≈ 1 (dashed).
+ * At most 8 beds and 16 series. The legend (one row per bed and per series) is below the plot;
+ * width 0 is 1100 pixels, height 0 a 500-pixel plot plus the legend (SCALING_ERR_INVALID if a
+ * height leaves under 150). */
 enum scaling_status scaling_plot_critical_speed(const char *path, int width, int height,
                                                 const struct scaling_plot_bed *beds, size_t n_beds,
-                                                unsigned n_persist, struct dem_error *err);
+                                                const struct scaling_plot_series *series,
+                                                size_t n_series, struct dem_error *err);
 
 #endif
