@@ -81,6 +81,19 @@ static const struct cli_option render_opts[] = {
     {0},
 };
 
+static const struct cli_option export_opts[] = {
+    VAL("format", 0, "FORMAT", OPT_EXPORT_FORMAT, "lammps-dump vtk"),
+    VAL("output", 'o', "FILE|DIR", 'o', "@file"),
+    VAL("time", 0, "T", OPT_EXPORT_TIME, NULL),
+    VAL("cycle", 0, "C", OPT_EXPORT_CYCLE, NULL),
+    VAL("frame", 0, "K", OPT_EXPORT_FRAME, NULL),
+    FLAG("all", 0, OPT_EXPORT_ALL),
+    FLAG("force", 0, OPT_EXPORT_FORCE),
+    FLAG("quiet", 'q', 'q'),
+    FLAG("help", 'h', 'h'),
+    {0},
+};
+
 static const struct cli_option report_opts[] = {
     VAL("output", 'o', "DIR", 'o', "@file"),
     VAL("set", 0, "NAME", OPT_REPORT_SET, NULL),
@@ -180,8 +193,7 @@ enum {
     OPT_CSF_WHERE,
     OPT_CSF_SET,
     OPT_CSF_POINTS,
-    OPT_CSF_FITS,
-    OPT_CSF_PERSIST
+    OPT_CSF_FITS
 };
 static const struct cli_option scaling_critical_from_opts[] = {
     VAL("from", 0, "DIR", OPT_CSF_FROM, "@file"),
@@ -191,7 +203,6 @@ static const struct cli_option scaling_critical_from_opts[] = {
     VAL("output", 'o', "FIG.png", 'o', "@file"),
     VAL("points", 0, "CSV", OPT_CSF_POINTS, "@file"),
     VAL("fits", 0, "CSV", OPT_CSF_FITS, "@file"),
-    VAL("persist", 0, "N", OPT_CSF_PERSIST, NULL),
     FLAG("help", 'h', 'h'),
     {0},
 };
@@ -217,6 +228,7 @@ const struct cli_command cli_commands[] = {
     {"info", info_opts, "@file"},
     {"scene", scene_opts, NULL},
     {"render", render_opts, "@file"},
+    {"export", export_opts, "@file"},
     {"report", report_opts, "itokawa eros moon ceres sylvia earth"},
     {"scaling gravity", scaling_gravity_opts, NULL},
     {"scaling critical-speed", scaling_critical_opts, NULL},
