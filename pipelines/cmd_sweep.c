@@ -16,6 +16,7 @@
 #include <math.h>
 #include <sched.h>
 #include <signal.h>
+#include <stddef.h>
 #include <stdarg.h>
 #include <stdio.h>
 #include <stdlib.h>
@@ -147,6 +148,13 @@ static int cmp_id(const void *a, const void *b)
     return strcmp(*(const char *const *)a, *(const char *const *)b);
 }
 
+/* The run whose id is at id (an x->runs[].id). */
+static size_t run_of(const struct sw_expansion *x, const char *id)
+{
+    const void *r = id - offsetof(struct sw_run, id);
+    return (size_t)((const struct sw_run *)r - x->runs);
+}
+
 static int check_unique(const struct sw_plan *p, const struct sw_expansion *x)
 {
     const char **ids = malloc((x->n_runs ? x->n_runs : 1) * sizeof *ids);
@@ -158,9 +166,16 @@ static int check_unique(const struct sw_plan *p, const struct sw_expansion *x)
     int bad = 0;
     for (size_t i = 0; i + 1 < x->n_runs && !bad; i++)
         if (!strcmp(ids[i], ids[i + 1])) {
-            fprintf(stderr, "%s: two combinations give the same scene (run %s): an axis repeats a "
-                            "value in another spelling, or two axes cancel out\n",
-                    p->path, ids[i]);
+            /* the plan's line: the values of the first axis where the two points differ */
+            size_t r0 = run_of(x, ids[i]), r1 = run_of(x, ids[i + 1]), a = 0;
+            while (a + 1 < p->n_axes && sw_point_value(p, x->runs[r0].point, a) ==
+                                            sw_point_value(p, x->runs[r1].point, a))
+                a++;
+            fprintf(stderr, "%s:%d: [axis %s] values: points %zu and %zu give the same scene (run "
+                            "%s): an axis repeats a value in another spelling, or two axes cancel "
+                            "out\n",
+                    p->path, p->axes[a].line, p->axes[a].name, x->runs[r0].point + 1,
+                    x->runs[r1].point + 1, ids[i]);
             bad = 1;
         }
     free(ids);
@@ -609,13 +624,16 @@ static int sweep_cmd_task(int argc, char **argv)
     }
     size_t lo = 0, hi = 0;
     if (!bed) {
+        /* INDEX * K could wrap past 2^64 (to runs 0..K-1): compare INDEX with the task count */
+        if (index >= (m.n_runs + chunk - 1) / chunk) {
+            sw_manifest_free(&m);
+            return sweep_usage_error("task: INDEX %llu is past the %zu runs (%llu tasks of %llu)",
+                                     (unsigned long long)index, m.n_runs,
+                                     (unsigned long long)((m.n_runs + chunk - 1) / chunk),
+                                     (unsigned long long)chunk);
+        }
         lo = (size_t)(index * chunk);
         hi = lo + (size_t)chunk > m.n_runs ? m.n_runs : lo + (size_t)chunk;
-        if (lo >= m.n_runs) {
-            sw_manifest_free(&m);
-            return sweep_usage_error("task: INDEX %llu is past the %zu runs", (unsigned long long)index,
-                               m.n_runs);
-        }
     } else if (index >= m.n_beds) {
         size_t nb = m.n_beds;
         sw_manifest_free(&m);

@@ -11,7 +11,7 @@ pipeline_sources += files('cmd_report.c', 'report_figures.c', 'report_html.c', '
 pipeline_deps += [plplot_dep, cjson_dep]
 pipeline_sources += files('cmd_scaling.c', 'scaling_pool.c', 'scaling_collect.c', 'pipeline_h5.c',
   'scaling_page.c', 'cmd_sweep.c', 'sweep_plan.c', 'sweep_dir.c', 'sweep_collect.c', 'sweep_table.c',
-  'sweep_status.c', 'sweep_slurm.c', 'sweep_plot.c', 'convection_run.c', 'scaling_critical.c')
+  'sweep_status.c', 'sweep_slurm.c', 'sweep_plot.c', 'sweep_text.c', 'convection_run.c', 'scaling_critical.c')
 pipeline_deps += [scaling_dep]
 
 # Where the program looks for data/ (pipeline_util.c): the build root tells the build tree's

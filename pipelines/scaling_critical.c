@@ -374,8 +374,21 @@ static int take_source_option(struct cs_run *r, const char *a, const char *val)
     size_t *n = w ? &s->n_where : &s->n_set;
     if (*n == CS_MAX_KV)
         return usage("at most 8 %s per --from (at '%s')", a, val);
-    if (parse_kv(val, (w ? s->where : s->set) + *n))
+    struct kv *kv = (w ? s->where : s->set) + *n;
+    if (parse_kv(val, kv))
         return usage("%s needs KEY=NUMBER, got '%s'", a, val);
+    if (!w) { /* a --set key is a scene key the fit reads, given once */
+        int known = 0;
+        for (int i = 0; i < 4; i++)
+            known |= !strcmp(kv->key, scene_keys[i]);
+        if (!known)
+            return usage("--set %s: not a key the fit reads (shaking.amplitude_ratio, "
+                         "shaking.omega_ratio, gravity.magnitude or particles.diameter)%s",
+                         kv->key, "");
+        for (size_t i = 0; i < *n; i++)
+            if (!strcmp(s->set[i].key, kv->key))
+                return usage("--set %s given twice for --from %s", kv->key, s->dir);
+    }
     ++*n;
     return 0;
 }

@@ -16,6 +16,7 @@
 #define SW_MAX_AXES 16
 #define SW_MAX_TIED 8
 #define SW_VALUE 64
+#define SW_MAX_RUNS 1000000     /* runs of a plan: its expansion holds each one's scene (1.7 kB) */
 #define SW_ID 16                 /* "r" or "b" + 12 hex digits + NUL */
 #define SW_RATE_RECORDED 5.2e7   /* particle-steps per CPU-second: README, the full default run
                                     on one core */
@@ -136,5 +137,21 @@ int sweep_execute(const char *plan_path, const char *dir, int jobs, int test_siz
 
 /* `regolith sweep plot DIR ...` (sweep_plot.c): argv[0] is "plot". Returns an exit code. */
 int sweep_cmd_plot(int argc, char **argv);
+
+/* Text copied from the inputs into tables, file names and scripts (sweep_text.c). */
+/* The first control character (TAB, newline, ...; a NUL ends s) or character of also in s, or
+ * NULL. */
+const char *sw_text_bad(const char *s, const char *also);
+/* A character for a message: TAB, newline, \xHH or 'c'. */
+void sw_text_char(char ch, char out[8]);
+/* s as one CSV field (RFC 4180: quoted, with "" for ", when it holds a comma, quote, CR or LF).
+ * 0, or -1 on a write error. */
+int sw_csv_put(FILE *f, const char *s);
+/* s as one argument of an #SBATCH line: in double quotes, with " and \ escaped by \ (sbatch's
+ * own parsing of its directives) and, if percent, % as %% (not a filename pattern). s must have
+ * no control characters (sw_text_bad). 0, or -1 if it does not fit in len. */
+int sw_sbatch_arg(const char *s, int percent, char *out, size_t len);
+/* s for a terminal: at most max characters, each control or non-ASCII byte and \ as \xHH. */
+void sw_text_escape(const char *s, size_t max, char *out, size_t len);
 
 #endif

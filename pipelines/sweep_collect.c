@@ -66,6 +66,14 @@ static void num(FILE *f, double v)
         fprintf(f, ",%.17g", v);
 }
 
+/* A text field after a comma, quoted per RFC 4180 where it needs it (sw_csv_put): the plan
+ * refuses quotes and control characters in names and values, this keeps any other text whole. */
+static void text(FILE *f, const char *s)
+{
+    fputc(',', f);
+    sw_csv_put(f, s);
+}
+
 /* the axis key columns: every tied key gets its own column */
 static size_t key_columns(const struct sw_manifest *m, char (*name)[64], size_t *axis)
 {
@@ -213,15 +221,16 @@ static int write_summary_csv(const struct sw_manifest *m, const struct collect_t
     }
     fprintf(f, "run_id,plan");
     for (size_t c = 0; c < t->nk; c++)
-        fprintf(f, ",%s", t->keys[c]);
+        text(f, t->keys[c]);
     fprintf(f, ",seed,bed_id");
     for (int c = 0; c < N_COLS; c++)
         fprintf(f, ",%s", col_names[c]);
     fprintf(f, ",regolith_version,git_revision\n");
     for (size_t i = 0; i < t->nr; i++) {
-        fprintf(f, "%s,%s", m->runs[i].id, m->name);
+        fprintf(f, "%s", m->runs[i].id);
+        text(f, m->name);
         for (size_t c = 0; c < t->nk; c++)
-            fprintf(f, ",%s", m->runs[i].values[t->key_axis[c]]);
+            text(f, m->runs[i].values[t->key_axis[c]]);
         fprintf(f, ",%llu,%s", (unsigned long long)m->runs[i].seed, m->beds[m->runs[i].bed].id);
         for (int c = 0; c < N_COLS; c++)
             num(f, t->col[i * N_COLS + c]);
@@ -274,15 +283,16 @@ static int write_points_csv(const struct sw_manifest *m, const struct collect_ta
         return 1;
     fprintf(f, "point,plan");
     for (size_t c = 0; c < t->nk; c++)
-        fprintf(f, ",%s", t->keys[c]);
+        text(f, t->keys[c]);
     fprintf(f, ",n_runs,n_measured,n_surfaced,rise_cycle_mean,rise_cycle_se,n_unsurfaced,"
                "regolith_version,git_revision\n");
     for (size_t p = 0; p < t->np; p++) {
         size_t first = first_run_of(m, p);
         const double *pt = t->pt + 6 * p;
-        fprintf(f, "%zu,%s", p + 1, m->name);
+        fprintf(f, "%zu", p + 1);
+        text(f, m->name);
         for (size_t c = 0; c < t->nk; c++)
-            fprintf(f, ",%s", first < t->nr ? m->runs[first].values[t->key_axis[c]] : "");
+            text(f, first < t->nr ? m->runs[first].values[t->key_axis[c]] : "");
         fprintf(f, ",%.0f,%.0f,%.0f", pt[0], pt[1], pt[2]);
         num(f, pt[3]);
         num(f, pt[4]);

@@ -71,6 +71,48 @@ static char *field(char **s)
     return f;
 }
 
+/* A manifest index: digits only, at most max. 0 ok. */
+static int index_field(const char *s, uint64_t max, size_t *out)
+{
+    if (!s || !*s || strspn(s, "0123456789") != strlen(s) || strlen(s) > 19)
+        return -1;
+    uint64_t v = strtoull(s, NULL, 10);
+    if (v > max)
+        return -1;
+    *out = (size_t)v;
+    return 0;
+}
+
+/* A run or bed id as sw_hash_id makes them: prefix and 12 lower-case hex digits (it names
+ * files: never a '/' or ".."). */
+static int id_field(const char *s, char prefix)
+{
+    return s && s[0] == prefix && strlen(s) == SW_ID - 3 &&
+                   strspn(s + 1, "0123456789abcdef") == SW_ID - 4
+               ? 0
+               : -1;
+}
+
+/* What a manifest line must hold beyond its count of fields (issue 24 item 4): ids, indices in
+ * range, names and values without control characters or quotes. NULL ok, else the reason. */
+static const char *check_run(const struct sw_manifest *m, const char *i, const char *id,
+                             const char *pt, const char *si, const char *bed, struct sw_mrun *r)
+{
+    size_t idx;
+    if (index_field(i, SW_MAX_RUNS, &idx) || idx != m->n_runs)
+        return "the run index is not the next one";
+    if (id_field(id, 'r'))
+        return "the run id is not r and 12 hex digits";
+    /* a point's runs are consecutive: point <= index */
+    if (index_field(pt, idx, &r->point))
+        return "the point index is not a whole number up to the run index";
+    if (index_field(si, idx, &r->seed_index))
+        return "the seed index is not a whole number up to the run index";
+    if (index_field(bed, m->n_beds ? m->n_beds - 1 : 0, &r->bed) || !m->n_beds)
+        return "the bed index names no bed above";
+    return NULL;
+}
+
 int sw_manifest_read(const char *dir, struct sw_manifest *m, struct dem_error *err)
 {
     memset(m, 0, sizeof *m);
@@ -86,6 +128,7 @@ int sw_manifest_read(const char *dir, struct sw_manifest *m, struct dem_error *e
     size_t cap_r = 0, cap_b = 0;
     static char line[65536];
     int lineno = 0, bad = 0;
+    const char *why = "too few fields or an unknown kind";
     while (fgets(line, sizeof line, f)) {
         lineno++;
         line[strcspn(line, "\n")] = '\0';
@@ -94,8 +137,10 @@ int sw_manifest_read(const char *dir, struct sw_manifest *m, struct dem_error *e
         char *s = line, *kind = field(&s);
         if (!strcmp(kind, "plan")) {
             char *n = field(&s), *pp = field(&s), *ts = field(&s);
-            if (!n || !pp || !ts) {
+            if (!n || !pp || !ts || !*n || sw_text_bad(n, "\"'/,")) {
                 bad = lineno;
+                if (n && pp && ts)
+                    why = "the plan name is empty or has a control character, quote, '/' or ','";
                 break;
             }
             snprintf(m->name, sizeof m->name, "%s", n);
@@ -103,8 +148,11 @@ int sw_manifest_read(const char *dir, struct sw_manifest *m, struct dem_error *e
             m->test_size = atoi(ts);
         } else if (!strcmp(kind, "axis")) {
             char *n = field(&s), *k = field(&s);
-            if (!n || !k || m->n_axes == SW_MAX_AXES) {
+            if (!n || !k || m->n_axes == SW_MAX_AXES || sw_text_bad(n, "\"'") ||
+                sw_text_bad(k, "\"' ")) {
                 bad = lineno;
+                why = "an axis name or key list with a control character, quote or blank, or "
+                      "too many axes";
                 break;
             }
             snprintf(m->axis_name[m->n_axes], 64, "%s", n);
@@ -123,8 +171,13 @@ int sw_manifest_read(const char *dir, struct sw_manifest *m, struct dem_error *e
             struct sw_mbed *b = &m->beds[m->n_beds];
             char *i = field(&s), *id = field(&s), *seed = field(&s), *ag = field(&s),
                  *cost = field(&s);
-            if (!i || !id || !seed || !ag || !cost || strtoul(i, NULL, 10) != m->n_beds) {
+            size_t bi;
+            if (!i || !id || !seed || !ag || !cost || index_field(i, SW_MAX_RUNS, &bi) ||
+                bi != m->n_beds || id_field(id, 'b')) {
                 bad = lineno;
+                if (i && id && seed && ag && cost)
+                    why = "the bed index is not the next one, or its id is not b and 12 hex "
+                          "digits";
                 break;
             }
             snprintf(b->id, sizeof b->id, "%s", id);
@@ -148,34 +201,31 @@ int sw_manifest_read(const char *dir, struct sw_manifest *m, struct dem_error *e
                  *bed = field(&s), *ag = field(&s), *cost = field(&s), *rs = field(&s),
                  *si = field(&s);
             if (!i || !id || !pt || !seed || !bed || !ag || !cost || !rs || !si ||
-                strtoul(i, NULL, 10) != m->n_runs) {
+                (why = check_run(m, i, id, pt, si, bed, r))) {
                 bad = lineno;
+                if (!why)
+                    why = "too few fields";
                 break;
             }
             snprintf(r->id, sizeof r->id, "%s", id);
-            r->point = strtoul(pt, NULL, 10);
             r->seed = strtoull(seed, NULL, 10);
-            r->bed = strtoul(bed, NULL, 10);
             r->a_g = strtod(ag, NULL);
             r->cost = strtod(cost, NULL);
             r->rescale = atoi(rs);
-            r->seed_index = strtoul(si, NULL, 10);
             if (r->seed_index + 1 > m->n_seeds)
                 m->n_seeds = r->seed_index + 1;
             for (size_t a = 0; a < m->n_axes; a++) {
                 char *v = field(&s);
-                if (!v) {
+                if (!v || sw_text_bad(v, "\"")) {
                     bad = lineno;
+                    why = v ? "an axis value with a control character or quote"
+                            : "fewer values than axes";
                     break;
                 }
                 snprintf(r->values[a], SW_VALUE, "%s", v);
             }
             if (bad)
                 break;
-            if (r->bed >= m->n_beds) {
-                bad = lineno;
-                break;
-            }
             m->runs[m->n_runs].point = r->point;
             m->n_runs++;
         } else {
@@ -185,7 +235,11 @@ int sw_manifest_read(const char *dir, struct sw_manifest *m, struct dem_error *e
     }
     fclose(f);
     if (bad || !m->name[0]) {
-        dem_error_set(err, DEM_ERR_FORMAT, "%s:%d: malformed manifest line", path, bad);
+        if (!bad)
+            dem_error_set(err, DEM_ERR_FORMAT, "%s: malformed manifest: no plan line", path);
+        else
+            dem_error_set(err, DEM_ERR_FORMAT, "%s:%d: malformed manifest line: %s", path, bad,
+                          why);
         sw_manifest_free(m);
         return -1;
     }

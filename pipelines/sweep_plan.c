@@ -139,6 +139,35 @@ static int row_cb(void *ctx, const struct dem_scene_key *k)
     return 0;
 }
 
+/* The next comma-separated field of *s (an empty one too, so that "0.5,,0.7" is refused), or
+ * NULL after the last. */
+static char *next_field(char **s)
+{
+    char *f = *s;
+    if (!f)
+        return NULL;
+    char *e = strchr(f, ',');
+    if (e)
+        *e = '\0';
+    *s = e ? e + 1 : NULL;
+    return f;
+}
+
+/* Names and values become manifest fields, table columns and cells and file names: no control
+ * characters (a TAB shifts the manifest) and no quotes (CSV). 0 ok, else 1 with the message in
+ * msg. */
+static int bad_text(const char *s, const char *also, char *msg, size_t len)
+{
+    const char *b = sw_text_bad(s, also);
+    if (!b)
+        return 0;
+    char ch[8];
+    sw_text_char(*b, ch);
+    snprintf(msg, len, "%s at character %zu is not allowed here (no control characters%s)", ch,
+             (size_t)(b - s) + 1, also && strchr(also, '"') ? " or quotes" : "");
+    return 1;
+}
+
 static char *trim(char *s)
 {
     while (*s == ' ' || *s == '\t')
@@ -164,8 +193,13 @@ static void section_start(struct load_ctx *c, const char *section, int line)
             add_error(c, line, section, NULL, "at most %d axes", SW_MAX_AXES);
             return;
         }
+        char why[160];
         if (!*an || strlen(an) >= sizeof p->axes[0].name) {
             add_error(c, line, section, NULL, "an axis needs a name of 1-63 characters");
+            return;
+        }
+        if (bad_text(an, "\"'", why, sizeof why)) {
+            add_error(c, line, "axis ?", NULL, "the axis name: %s", why);
             return;
         }
         struct sw_axis *ax = &p->axes[p->n_axes++];
@@ -210,11 +244,12 @@ static int handler(void *user, const char *section, const char *name, const char
         struct dem_error e = {0};
         switch (k) {
         case PK_NAME:
-            if (!*value || strlen(value) >= sizeof p->name || strpbrk(value, "/ \t,"))
+            if (!*value || strlen(value) >= sizeof p->name || strpbrk(value, "/ \t,") ||
+                sw_text_bad(value, "\"'"))
                 add_error(c, line, section, name,
-                          "expects a name of 1-63 characters without '/', ',' or blanks, got "
-                          "'%s'",
-                          value);
+                          "expects a name of 1-63 characters without '/', ',', quotes, blanks or "
+                          "control characters, got '%s'",
+                          sw_text_bad(value, NULL) ? "(unprintable)" : value);
             else
                 snprintf(p->name, sizeof p->name, "%s", value);
             break;
@@ -272,8 +307,8 @@ static int handler(void *user, const char *section, const char *name, const char
                 for (const char *q = buf; *q; q++)
                     cap += *q == ',';
                 p->seeds = malloc(cap * sizeof *p->seeds);
-                for (char *save = NULL, *t = strtok_r(buf, ",", &save); t && p->seeds;
-                     t = strtok_r(NULL, ",", &save)) {
+                for (char *rest = buf, *t = next_field(&rest); t && p->seeds;
+                     t = next_field(&rest)) {
                     if (pipeline_parse_u64("seeds", trim(t), 0, UINT64_MAX, &a, &e)) {
                         add_error(c, line, section, name, "%s", unkeyed(e.message, name));
                         break;
@@ -386,20 +421,42 @@ struct reader {
     struct load_ctx *c;
 };
 
+/* One line of at most num - 1 bytes with its newline, read byte by byte so that a NUL byte is
+ * seen (fgets would hide the rest of its line and the line check below would then swallow the
+ * next one); NULL at the end. *nul: the line held a NUL byte. */
+static char *get_line(char *str, int num, FILE *f, int *nul, int *too_long)
+{
+    int n = 0, ch = EOF;
+    *nul = *too_long = 0;
+    while (n < num - 1 && (ch = getc(f)) != EOF) {
+        *nul |= ch == '\0';
+        str[n++] = ch ? (char)ch : ' ';
+        if (ch == '\n')
+            break;
+    }
+    str[n] = '\0';
+    if (n == num - 1 && str[n - 1] != '\n' && (ch = getc(f)) != EOF && ch != '\n') {
+        *too_long = 1; /* drop the rest of the line */
+        while ((ch = getc(f)) != EOF && ch != '\n')
+            ;
+    }
+    return n || ch != EOF ? str : NULL;
+}
+
 static char *read_line(char *str, int num, void *stream)
 {
     struct reader *r = stream;
-    char *s = fgets(str, num, r->f);
+    int nul, too_long;
+    char *s = get_line(str, num, r->f, &nul, &too_long);
     if (s) {
         r->line++;
-        size_t n = strlen(s);
-        if (n && s[n - 1] != '\n' && !feof(r->f)) {
-            /* longer than inih's line buffer: say so, and drop the rest of the line */
-            add_error(r->c, r->line, "?", NULL,
-                      "line longer than %d characters: continue a list on indented lines", num - 2);
-            int ch;
-            while ((ch = fgetc(r->f)) != EOF && ch != '\n')
-                ;
+        if (nul || too_long) {
+            if (nul)
+                add_error(r->c, r->line, "?", NULL, "a NUL byte: a plan is text");
+            else
+                add_error(r->c, r->line, "?", NULL,
+                          "line longer than %d characters: continue a list on indented lines",
+                          num - 2);
             s[0] = '\0';
             return s;
         }
@@ -438,7 +495,7 @@ static void parse_axis(struct load_ctx *c, size_t a)
         return;
     char buf[512];
     snprintf(buf, sizeof buf, "%s", c->axis_keys[a]);
-    for (char *save = NULL, *t = strtok_r(buf, ",", &save); t; t = strtok_r(NULL, ",", &save)) {
+    for (char *rest = buf, *t = next_field(&rest); t; t = next_field(&rest)) {
         t = trim(t);
         char *dot = strchr(t, '.');
         if (!dot) {
@@ -525,8 +582,9 @@ static void parse_axis(struct load_ctx *c, size_t a)
         add_error(c, line, sec, "values", "out of memory");
         return;
     }
-    for (char *save = NULL, *t = strtok_r(vb, ",", &save); t; t = strtok_r(NULL, ",", &save)) {
+    for (char *rest = vb, *t = next_field(&rest); t; t = next_field(&rest)) {
         t = trim(t);
+        char why[160];
         if (!*t || strlen(t) >= SW_VALUE) {
             add_error(c, line, sec, "values", "a value must have 1-%d characters (\"\" is the "
                       "empty text)", SW_VALUE - 1);
@@ -534,6 +592,10 @@ static void parse_axis(struct load_ctx *c, size_t a)
         }
         if (!strcmp(t, "\"\""))
             t[0] = '\0'; /* the empty text, e.g. [gravity] body when kind = vector */
+        else if (bad_text(t, "\"", why, sizeof why)) {
+            add_error(c, line, sec, "values", "value %zu: %s", ax->n_values + 1, why);
+            continue;
+        }
         for (size_t i = 0; i < ax->n_values && !c->p->zip; i++)
             if (!strcmp(ax->values[i], t))
                 add_error(c, line, sec, "values", "'%s' given twice", t);
@@ -541,6 +603,31 @@ static void parse_axis(struct load_ctx *c, size_t a)
     }
     if (!ax->n_values)
         add_error(c, line, sec, "values", "the axis is empty");
+}
+
+/* An axis of a ratio the base scene replaces by its dimensional key ([shaking] amplitude in
+ * cm, omega in rad/s) cannot apply: each run would give both (issue 24 item 9). */
+static int ratio_axes(struct load_ctx *c, const struct sw_plan *p)
+{
+    int bad = 0;
+    for (size_t a = 0; a < p->n_axes; a++)
+        for (size_t k = 0; k < p->axes[a].n_keys; k++) {
+            const char *key = p->axes[a].key[k];
+            int amp = !strcmp(key, "amplitude_ratio") && p->base.shaking.amplitude > 0;
+            int om = !strcmp(key, "omega_ratio") && p->base.shaking.omega > 0;
+            if (strcmp(p->axes[a].section[k], "shaking") || (!amp && !om))
+                continue;
+            char sec[80];
+            snprintf(sec, sizeof sec, "axis %s", p->axes[a].name);
+            add_error(c, c->axis_keys_line[a], sec, "keys",
+                      "'shaking.%s' cannot apply: the base scene %s sets [shaking] %s = %g %s, "
+                      "which replaces the ratio (sweep shaking.%s instead)",
+                      key, p->scene_path, amp ? "amplitude" : "omega",
+                      amp ? p->base.shaking.amplitude : p->base.shaking.omega,
+                      amp ? "cm" : "rad/s", amp ? "amplitude" : "omega");
+            bad = 1;
+        }
+    return bad;
 }
 
 int sw_plan_load(struct sw_plan *p, const char *path, int test_size, struct dem_error *err)
@@ -609,6 +696,8 @@ int sw_plan_load(struct sw_plan *p, const char *path, int test_size, struct dem_
         if (!(p->cycles > 0 && p->cycles <= 30)) /* a few cycles unless the plan asks for few */
             p->cycles = 3;
     }
+    if (ratio_axes(&c, p))
+        return -1;
     snprintf(p->base.name, sizeof p->base.name, "%s", p->name);
     p->base.numerics.threads = 1;
     p->base.output.snapshot_every = p->snapshot_every;
@@ -638,9 +727,12 @@ int sw_plan_load(struct sw_plan *p, const char *path, int test_size, struct dem_
             p->n_points *= p->axes[a].n_values;
         }
     }
-    if ((double)p->n_points * (double)p->n_seeds > 1e7) {
-        add_error(&c, 1, "plan", "seeds", "more than 10^7 runs (%zu points x %zu seeds)",
-                  p->n_points, p->n_seeds);
+    if ((double)p->n_points * (double)p->n_seeds > SW_MAX_RUNS) {
+        add_error(&c, c.line[PK_SEEDS] ? c.line[PK_SEEDS] : p->axes[0].line, "plan", NULL,
+                  "%.0f runs (%zu points x %zu seeds): more than the %d a plan may have (the "
+                  "expansion holds every run's scene, %zu bytes each)",
+                  (double)p->n_points * (double)p->n_seeds, p->n_points, p->n_seeds,
+                  SW_MAX_RUNS, sizeof(struct sw_run));
         return -1;
     }
     return 0;
@@ -690,8 +782,37 @@ struct template {
     char *text;
     char **line;
     size_t n_lines;
+    size_t *end, n_sections; /* the line of each section's header; end[n_sections] = n_lines */
     size_t at[SW_MAX_AXES][SW_MAX_TIED];
 };
+
+/* A key the formatter leaves out at its default (stop.surface_rule): an empty line at the end
+ * of its section, which the axis' values replace (issue 24 item 9). 0, or -1 if the scene has
+ * no such section. */
+static int add_line(const struct sw_plan *p, struct template *t, size_t a, size_t k)
+{
+    static char empty[1];
+    size_t at = 0;
+    for (size_t i = 0; i < t->n_sections && !at; i++) {
+        char sec[64] = "";
+        sscanf(t->line[t->end[i]], "[%63[^]]", sec);
+        if (!strcmp(sec, p->axes[a].section[k]))
+            at = t->end[i + 1]; /* the next section's header, or the end */
+    }
+    if (!at)
+        return -1;
+    memmove(t->line + at + 1, t->line + at, (t->n_lines - at) * sizeof *t->line);
+    t->line[at] = empty;
+    t->n_lines++;
+    for (size_t i = 0; i <= t->n_sections; i++)
+        t->end[i] += t->end[i] >= at;
+    for (size_t b = 0; b < SW_MAX_AXES; b++)
+        for (size_t j = 0; j < SW_MAX_TIED; j++)
+            if (t->at[b][j] > at)
+                t->at[b][j]++;
+    t->at[a][k] = at + 1;
+    return 0;
+}
 
 static int make_template(const struct sw_plan *p, struct template *t)
 {
@@ -701,16 +822,21 @@ static int make_template(const struct sw_plan *p, struct template *t)
     if (!t->text)
         return -1;
     dem_scene_format(&p->base, t->text, need);
-    size_t cap = 1;
+    size_t cap = 1 + SW_MAX_AXES * SW_MAX_TIED; /* and the lines add_line inserts */
     for (const char *q = t->text; *q; q++)
         cap += *q == '\n';
     t->line = calloc(cap, sizeof *t->line);
+    t->end = calloc(cap + 1, sizeof *t->end);
+    if (!t->end)
+        return -1;
     if (!t->line)
         return -1;
     char sec[64] = "";
     for (char *save = NULL, *l = strtok_r(t->text, "\n", &save); l;
          l = strtok_r(NULL, "\n", &save)) {
         t->line[t->n_lines] = l;
+        if (l[0] == '[')
+            t->end[t->n_sections++] = t->n_lines;
         if (l[0] == '[')
             sscanf(l, "[%63[^]]", sec);
         for (size_t a = 0; a < p->n_axes; a++)
@@ -722,15 +848,17 @@ static int make_template(const struct sw_plan *p, struct template *t)
             }
         t->n_lines++;
     }
+    t->end[t->n_sections] = t->n_lines;
     for (size_t a = 0; a < p->n_axes; a++)
         for (size_t k = 0; k < p->axes[a].n_keys; k++)
-            if (!t->at[a][k])
+            if (!t->at[a][k] && add_line(p, t, a, k))
                 return -1;
     return 0;
 }
 
 static void free_template(struct template *t)
 {
+    free(t->end);
     free(t->text);
     free(t->line);
 }
@@ -777,6 +905,21 @@ static const char *strip_where(const char *e)
     return b ? b + 2 : e;
 }
 
+/* The axis a scene error names ("... [section] key: ..." on its first line), else the first:
+ * its values line is where the plan went wrong. */
+static size_t culprit_axis(const struct sw_plan *p, const char *msg)
+{
+    const char *b = strstr(msg, "[");
+    for (size_t a = 0; b && a < p->n_axes; a++)
+        for (size_t k = 0; k < p->axes[a].n_keys; k++) {
+            char want[72];
+            snprintf(want, sizeof want, "[%s] %s", p->axes[a].section[k], p->axes[a].key[k]);
+            if (!strncmp(b, want, strlen(want)))
+                return a;
+        }
+    return 0;
+}
+
 static void values_text(const struct sw_plan *p, size_t point, char *buf, size_t len)
 {
     size_t used = 0;
@@ -810,7 +953,8 @@ long sw_expand(const struct sw_plan *p, struct sw_expansion *x, struct dem_error
     }
     size_t n = p->n_points * p->n_seeds;
     x->runs = calloc(n ? n : 1, sizeof *x->runs);
-    x->beds = calloc(n ? n : 1, sizeof *x->beds);
+    size_t cap_beds = 64; /* beds grow: most plans share a few */
+    x->beds = calloc(cap_beds, sizeof *x->beds);
     struct bed_table bt = {.cap = 64};
     while (bt.cap < 2 * n)
         bt.cap *= 2;
@@ -843,9 +987,11 @@ long sw_expand(const struct sw_plan *p, struct sw_expansion *x, struct dem_error
         if (st) {
             char vals[1024];
             values_text(p, pt, vals, sizeof vals);
+            size_t ca = culprit_axis(p, e.message);
             dem_error_append(err, DEM_ERR_INVALID,
-                             "%s: point %zu (%s) fails the scene's validation:\n", p->path, pt + 1,
-                             vals);
+                             "%s:%d: [axis %s] values: point %zu (%s) fails the scene's "
+                             "validation:\n",
+                             p->path, p->axes[ca].line, p->axes[ca].name, pt + 1, vals);
             for (char *save = NULL, *l = strtok_r(e.message, "\n", &save); l;
                  l = strtok_r(NULL, "\n", &save))
                 dem_error_append(err, DEM_ERR_INVALID, "  %s\n", strip_where(l));
@@ -908,6 +1054,16 @@ long sw_expand(const struct sw_plan *p, struct sw_expansion *x, struct dem_error
             size_t s = (size_t)(id_hash(bid) & (bt.cap - 1));
             while (bt.slot[s] >= 0 && strcmp(x->beds[bt.slot[s]].id, bid))
                 s = (s + 1) & (bt.cap - 1);
+            if (bt.slot[s] < 0 && x->n_beds == cap_beds) {
+                void *q = realloc(x->beds, 2 * cap_beds * sizeof *x->beds);
+                if (!q) {
+                    free(canon);
+                    free(btext);
+                    goto nomem;
+                }
+                x->beds = q;
+                cap_beds *= 2;
+            }
             if (bt.slot[s] < 0) {
                 struct sw_bed *b = &x->beds[x->n_beds];
                 if (!bed_loaded) {
@@ -916,9 +1072,12 @@ long sw_expand(const struct sw_plan *p, struct sw_expansion *x, struct dem_error
                         pipeline_gravity(&bs, &b->a_g, &e)) {
                         char vals[1024];
                         values_text(p, pt, vals, sizeof vals);
+                        size_t ca = culprit_axis(p, e.message);
                         dem_error_append(err, DEM_ERR_INVALID,
-                                         "%s: point %zu (%s): its bed's scene fails: %s\n", p->path,
-                                         pt + 1, vals, strip_where(e.message));
+                                         "%s:%d: [axis %s] values: point %zu (%s): its bed's scene "
+                                         "fails: %s\n",
+                                         p->path, p->axes[ca].line, p->axes[ca].name, pt + 1, vals,
+                                         strip_where(e.message));
                         n_bad++;
                         break;
                     }

@@ -1360,6 +1360,19 @@ static void print_drawn(const struct pt_figure *F, const struct plot_args *a,
     }
 }
 
+/* Does any row have a value to draw: the column (or, censored, the cycles run) and --x's? */
+static int any_value(const struct pt_figure *F)
+{
+    const struct pt_table *t = F->t;
+    for (size_t r = 0; r < t->n_rows; r++) {
+        const double *row = t->v + r * t->n_cols;
+        int y = isfinite(row[F->col]) || (F->censor && isfinite(row[F->c_cycles]));
+        if (y && (F->xcol < 0 || isfinite(row[F->xcol])))
+            return 1;
+    }
+    return 0;
+}
+
 int sweep_cmd_plot(int argc, char **argv)
 {
     struct plot_args a = {.width = 1000, .height = 750};
@@ -1389,7 +1402,13 @@ int sweep_cmd_plot(int argc, char **argv)
         static struct pt_figure F;
         struct dem_error err = {0};
         fill_figure(&F, &m, &t, have_scene ? &scene : NULL, &a, &p, &xa, &ya);
-        if (draw_figure(a.out, &F, &err)) {
+        if (!any_value(&F)) {
+            fprintf(stderr, "regolith sweep plot: no run of %s has a value of %s%s%s: nothing to "
+                            "draw (see `regolith sweep status %s`)\n",
+                    a.dir, t.names[p.ycol], p.xcol >= 0 ? " and " : "",
+                    p.xcol >= 0 ? t.names[p.xcol] : "", a.dir);
+            ret = EXIT_RUN_ERROR;
+        } else if (draw_figure(a.out, &F, &err)) {
             fprintf(stderr, "regolith sweep plot: %s\n", dem_error_message(&err));
             remove(a.out);
             ret = EXIT_RUN_ERROR;

@@ -101,33 +101,70 @@ static void shell_quote(const char *s, char *out, size_t len)
 }
 
 
+/* Every value that reaches a script is one line of it: a newline or other control character
+ * would start a line of its own (a command, issue 24 item 7). 0, or -1 with a message. */
+static int refuse_control(const char *dir, const char *name, const struct sw_slurm *so)
+{
+    const char *what[4 + 32], *val[4 + 32];
+    size_t n = 0;
+    what[n] = "the output folder", val[n++] = dir;
+    what[n] = "the plan name", val[n++] = name;
+    what[n] = "--partition", val[n++] = so->partition;
+    what[n] = "--time", val[n++] = so->time;
+    for (size_t i = 0; i < so->n_extra && n < sizeof val / sizeof val[0]; i++)
+        what[n] = "--sbatch-arg", val[n++] = so->extra[i];
+    for (size_t i = 0; i < n; i++) {
+        const char *b = val[i] ? sw_text_bad(val[i], NULL) : NULL;
+        if (b) {
+            char ch[8];
+            sw_text_char(*b, ch);
+            fprintf(stderr, "regolith sweep: %s has a %s at character %zu: it would become a "
+                            "line of the Slurm script; nothing was submitted\n",
+                    what[i], ch, (size_t)(b - val[i]) + 1);
+            return -1;
+        }
+    }
+    return 0;
+}
+
+/* "#SBATCH --OPTION=VALUE" with the value quoted for sbatch (sw_sbatch_arg); tail is appended
+ * inside the quotes unescaped (the log name's %A_%a patterns). */
+static size_t sbatch_line(char *text, size_t len, const char *option, const char *value,
+                          const char *tail)
+{
+    char q[2 * PATH_MAX];
+    if (sw_sbatch_arg(value, tail != NULL, q, sizeof q - 64))
+        return len; /* does not fit: the caller's check fails */
+    q[strlen(q) - 1] = '\0';
+    return (size_t)snprintf(text, len, "#SBATCH --%s=%s%s\"\n", option, q, tail ? tail : "");
+}
+
 static int write_sbatch(const char *path, const char *job, size_t n_tasks,
                         const struct sw_slurm *so, const char *dir, const char *command,
                         char *text, size_t len)
 {
-    char qdir[SP_PATH * 2];
-    shell_quote(dir, qdir, sizeof qdir);
     size_t u = 0;
 #define OUT(...) u += (size_t)snprintf(text + u, u < len ? len - u : 0, __VA_ARGS__)
     OUT("#!/bin/bash\n");
     OUT("# written by regolith sweep run --slurm; each task resumes from its checkpoint after a\n"
         "# requeue (SIGTERM, which Slurm sends before the kill, checkpoints the run)\n");
-    OUT("#SBATCH --job-name=%s\n", job);
+#define LINE(opt, val, tail) u += sbatch_line(text + u, u < len ? len - u : 0, opt, val, tail)
+    LINE("job-name", job, NULL);
     if (so->array_max)
         OUT("#SBATCH --array=0-%zu%%%llu\n", n_tasks - 1, (unsigned long long)so->array_max);
     else
         OUT("#SBATCH --array=0-%zu\n", n_tasks - 1);
     OUT("#SBATCH --ntasks=1\n#SBATCH --cpus-per-task=1\n#SBATCH --requeue\n");
-    OUT("#SBATCH --output=%s/logs/slurm-%%A_%%a.out\n", dir);
+    LINE("output", dir, "/logs/slurm-%A_%a.out");
     if (so->partition)
-        OUT("#SBATCH --partition=%s\n", so->partition);
+        LINE("partition", so->partition, NULL);
     if (so->time)
-        OUT("#SBATCH --time=%s\n", so->time);
+        LINE("time", so->time, NULL);
     for (size_t i = 0; i < so->n_extra; i++)
         OUT("#SBATCH %s\n", so->extra[i]);
     OUT("exec %s\n", command);
 #undef OUT
-    (void)qdir;
+#undef LINE
     if (u >= len)
         return -1;
     FILE *f = fopen(path, "w");
@@ -150,6 +187,8 @@ int sw_submit_slurm(const char *dir, const struct sw_manifest *m, const struct s
     char adir[PATH_MAX];
     if (!realpath(dir, adir))
         return fprintf(stderr, "regolith sweep: %s: %s\n", dir, strerror(errno)), EXIT_RUN_ERROR;
+    if (refuse_control(adir, m->name, so))
+        return EXIT_USAGE;
     char qself[PATH_MAX * 2], qdir[PATH_MAX * 2];
     shell_quote(self, qself, sizeof qself);
     shell_quote(adir, qdir, sizeof qdir);

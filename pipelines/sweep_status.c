@@ -75,7 +75,11 @@ int sweep_cmd_status(int argc, char **argv)
             if (fgets(log, sizeof log, ff))
                 log[strcspn(log, "\n")] = '\0';
             fclose(ff);
-            printf("failed  %s %s: %s (log %s)\n", r ? "run" : "bed", j->name, msg, log);
+            /* the file is the run's, but may hold anything: never its raw bytes on a terminal */
+            char emsg[4 * 300 + 8], elog[4 * 300 + 8];
+            sw_text_escape(msg, 300, emsg, sizeof emsg);
+            sw_text_escape(log, 300, elog, sizeof elog);
+            printf("failed  %s %s: %s (log %s)\n", r ? "run" : "bed", j->name, emsg, elog);
             n[r][2]++;
             continue;
         }
