@@ -124,15 +124,76 @@ int h5io_write_string(hid_t parent, const char *name, const char *text)
     return st < 0 ? -1 : 0;
 }
 
+/* A string of n bytes (its NUL apart) stored in obj's file: it must fit in the file and under
+ * H5IO_MAX_STRING (issue 24 item 8: a corrupt size of 4 GB was allocated and filled). */
+static int string_size_ok(hid_t obj, size_t n, struct dem_error *err)
+{
+    hid_t f = H5Iget_file_id(obj);
+    hsize_t fsize = 0;
+    if (f < 0 || H5Fget_filesize(f, &fsize) < 0)
+        fsize = 0;
+    if (f >= 0)
+        H5Fclose(f);
+    if (n > H5IO_MAX_STRING || n > fsize) {
+        dem_error_set(err, DEM_ERR_FORMAT, "a string of %zu bytes: more than %s (%llu bytes)", n,
+                     n > H5IO_MAX_STRING ? "the limit for a string" : "the file holds",
+                     n > H5IO_MAX_STRING ? (unsigned long long)H5IO_MAX_STRING
+                                         : (unsigned long long)fsize);
+        return 0;
+    }
+    return 1;
+}
+
+int h5io_extent_ok(hid_t parent, const char *name, unsigned long long n, size_t size,
+                   struct dem_error *err)
+{
+    hid_t d = H5Dopen2(parent, name, H5P_DEFAULT);
+    if (d < 0)
+        return dem_error_set(err, DEM_ERR_FORMAT, "%s: missing", name), 0;
+    hid_t dcpl = H5Dget_create_plist(d);
+    int nf = dcpl >= 0 ? H5Pget_nfilters(dcpl) : -1;
+    if (dcpl >= 0)
+        H5Pclose(dcpl);
+    double stored = (double)H5Dget_storage_size(d);
+    H5Dclose(d);
+    double bytes = (double)n * (double)size, can = nf > 0 ? stored * H5IO_MAX_RATIO : stored;
+    if (nf < 0 || bytes > can || bytes > (double)H5IO_MAX_BYTES) {
+        dem_error_set(err, DEM_ERR_FORMAT,
+                      "%s: %llu elements of %zu bytes: more than %s (%.0f bytes)", name, n, size,
+                      bytes > (double)H5IO_MAX_BYTES ? "the limit for one dataset"
+                      : nf > 0 ? "its stored bytes can hold, deflated at most 1032:1"
+                               : "it stores",
+                      bytes > (double)H5IO_MAX_BYTES ? (double)H5IO_MAX_BYTES : can);
+        return 0;
+    }
+    return 1;
+}
+
 /* The string held by an attribute (is_attr) or scalar dataset of either string kind, in a
- * malloc'd buffer; NULL if it is missing or not a string. */
-static char *read_any_string(hid_t obj, int is_attr)
+ * malloc'd buffer; NULL if it is missing, not a string or longer than the file or
+ * H5IO_MAX_STRING (err, if not NULL, says which). */
+static char *read_any_string(hid_t obj, int is_attr, struct dem_error *err)
 {
     hid_t ft = is_attr ? H5Aget_type(obj) : H5Dget_type(obj);
     if (ft < 0)
         return NULL;
     char *out = NULL;
     if (H5Tget_class(ft) != H5T_STRING) {
+        H5Tclose(ft);
+        return NULL;
+    }
+    hsize_t vlen = 0;
+    hid_t space = is_attr ? -1 : H5Dget_space(obj);
+    if (H5Tis_variable_str(ft) > 0 && !is_attr && space >= 0) {
+        /* HDF5 allocates what the file's heap says a variable-length string holds */
+        hid_t mt = vlen_utf8();
+        if (H5Dvlen_get_buf_size(obj, mt, space, &vlen) < 0 || !string_size_ok(obj, vlen, err))
+            vlen = (hsize_t)-1;
+        H5Tclose(mt);
+    }
+    if (space >= 0)
+        H5Sclose(space);
+    if (vlen == (hsize_t)-1) {
         H5Tclose(ft);
         return NULL;
     }
@@ -153,6 +214,10 @@ static char *read_any_string(hid_t obj, int is_attr)
         H5Tclose(mt);
     } else {
         size_t n = H5Tget_size(ft);
+        if (!string_size_ok(obj, n, err)) {
+            H5Tclose(ft);
+            return NULL;
+        }
         out = calloc(n + 1, 1);
         hid_t mt = H5Tcopy(H5T_C_S1);
         H5Tset_size(mt, n + 1);
@@ -170,14 +235,21 @@ static char *read_any_string(hid_t obj, int is_attr)
     return out;
 }
 
-char *h5io_read_string(hid_t parent, const char *name)
+char *h5io_read_string_e(hid_t parent, const char *name, struct dem_error *err)
 {
     hid_t d = H5Dopen2(parent, name, H5P_DEFAULT);
     if (d < 0)
         return NULL;
-    char *s = read_any_string(d, 0);
+    char *s = read_any_string(d, 0, err);
     H5Dclose(d);
+    if (!s && err && err->message[0])
+        dem_error_prefix(err, "%s: ", name);
     return s;
+}
+
+char *h5io_read_string(hid_t parent, const char *name)
+{
+    return h5io_read_string_e(parent, name, NULL);
 }
 
 int h5io_read_attr_string(hid_t obj, const char *name, char *buf, size_t cap)
@@ -185,7 +257,7 @@ int h5io_read_attr_string(hid_t obj, const char *name, char *buf, size_t cap)
     if (H5Aexists(obj, name) <= 0)
         return -1;
     hid_t a = H5Aopen(obj, name, H5P_DEFAULT);
-    char *s = a >= 0 ? read_any_string(a, 1) : NULL;
+    char *s = a >= 0 ? read_any_string(a, 1, NULL) : NULL;
     if (a >= 0)
         H5Aclose(a);
     if (!s)

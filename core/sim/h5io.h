@@ -22,6 +22,8 @@ int h5io_write(hid_t parent, const char *name, hid_t type, int rank, const hsize
 int h5io_write_string(hid_t parent, const char *name, const char *text);
 /* strings are written variable-length UTF-8; the readers take fixed-length ones too */
 char *h5io_read_string(hid_t parent, const char *name); /* caller frees */
+/* the same; err (if not NULL) says why a string's size was refused (H5IO_MAX_STRING below) */
+char *h5io_read_string_e(hid_t parent, const char *name, struct dem_error *err);
 int h5io_attr(hid_t obj, const char *name, hid_t type, const void *value);
 int h5io_attr_array(hid_t obj, const char *name, hid_t type, hsize_t n, const void *value);
 int h5io_attr_string(hid_t obj, const char *name, const char *text);
@@ -34,6 +36,19 @@ int h5io_read_attr(hid_t obj, const char *name, hid_t type, void *value); /* one
 int h5io_read_attr_n(hid_t obj, const char *name, hid_t type, size_t n_expected, void *value);
 int h5io_read(hid_t parent, const char *name, hid_t type, size_t n_expected, void *data);
 long long h5io_count(hid_t parent, const char *name);
+
+/* Bounds on sizes read from a file (issue 24 item 8), so that a corrupt size is refused before
+ * anything is allocated: a string at most H5IO_MAX_STRING bytes and the file's size (the
+ * string readers above return NULL, with HDF5's last error saying which); a dataset read whole
+ * at most H5IO_MAX_BYTES, and what its stored bytes hold (times H5IO_MAX_RATIO, deflate's
+ * largest ratio, when filtered). */
+#define H5IO_MAX_STRING ((size_t)1 << 24)       /* 16 MiB: a scene text is a few kB */
+#define H5IO_MAX_BYTES ((unsigned long long)1 << 34) /* 16 GiB */
+#define H5IO_MAX_RATIO 1032.0
+/* Can dataset name of parent hold n elements of size bytes? 1 yes, else 0 with the limit
+ * exceeded in err. */
+int h5io_extent_ok(hid_t parent, const char *name, unsigned long long n, size_t size,
+                   struct dem_error *err);
 
 /* The "unit" attribute of an H5MD element's dataset: an ASCII unit string of the H5MD units
  * module ("cm s-1"), variable-length (see h5io.c). */

@@ -553,13 +553,16 @@ static enum dem_status bed_read_file(hid_t f, const char *path, const struct dem
     const double a_g = d->a_g;
     enum dem_status st = DEM_ERR_FORMAT;
     struct dem_world *w = NULL;
-    char *text = h5io_read_string(f, "scene");
+    struct dem_error why = {0}; /* a refused size */
+    char *text = h5io_read_string_e(f, "scene", &why);
     double bed_ag = 0;
     char kind[32] = "";
     if (!text || h5io_read_attr_string(f, "kind", kind, sizeof kind) || strcmp(kind, "regolith bed") ||
         h5io_read_attr(f, "a_g", H5T_NATIVE_DOUBLE, &bed_ag)) {
         dem_error_set(err, DEM_ERR_FORMAT, "%s: not a regolith bed file (no scene, kind or a_g)",
                       path);
+        if (why.message[0])
+            dem_error_append(err, DEM_ERR_FORMAT, ": /%s", why.message);
         goto out;
     }
     struct dem_scene bed_scene;

@@ -68,9 +68,12 @@ static void *read_1d(struct dem_runfile *f, const char *path, hid_t mem_type, si
     if (ds >= 0)
         H5Dclose(ds);
     void *buf = NULL;
+    struct dem_error e = {0};
     if (rank != 1 || (*n && dims[0] != *n))
         fail(f, "%s must be 1-D of length %zu, has rank %d and length %llu", path, *n, rank,
              (unsigned long long)dims[0]);
+    else if (!h5io_extent_ok(f->file, path, (unsigned long long)dims[0], size, &e))
+        fail(f, "%s", e.message); /* a corrupt length, not allocated */
     else if (!(buf = malloc((dims[0] ? dims[0] : 1) * size)))
         fail(f, "out of memory reading %s", path);
     else if (h5io_read(f->file, path, mem_type, (size_t)dims[0], buf)) {

@@ -140,6 +140,12 @@ enum dem_status dem_world_load_state(struct dem_world *w, hid_t g, struct dem_er
         dem_error_set(err, DEM_ERR_FORMAT, "state dataset 'pair_stamp' is missing");
         goto fail_fmt;
     }
+    /* a pair's row: 2 indices, 7 history doubles, a stamp (what pairs, pair_hist and
+     * pair_stamp hold); a corrupt count must not be allocated */
+    if (!h5io_extent_ok(g, "pair_stamp", (unsigned long long)np, 2 * 4 + 7 * 8 + 8, err)) {
+        dem_error_prefix(err, "state dataset ");
+        goto fail_fmt;
+    }
     size_t unp = (size_t)np, nh = unp > nwalls * un ? unp : nwalls * un;
     s = dem_world_restore_pairs_alloc(w, unp);
     buf = malloc((nh ? nh : 1) * 7 * sizeof *buf);

@@ -29,10 +29,10 @@ test_sweep_text = executable('test_sweep_text', 'test_sweep_text.c',
   include_directories : [test_inc, include_directories('../../pipelines')],
   dependencies : [core_dep, scaling_dep, m_dep])
 test('sweep_text', test_sweep_text, suite : 'pipelines', timeout : 30)
-# issue 24 items 4, 7, 9, 10, 11: what a sweep takes from its plan, folder name, Slurm options
-# and manifest (no simulation: about 2 s)
+# issue 24 items 4, 7, 8, 9, 10, 11: what a sweep takes from its plan, folder name, Slurm
+# options and manifest, and a bed's string size (no simulation: a few seconds)
 test('sweep_input', find_program('test_sweep_input.sh'),
-  args : [regolith_exe], suite : 'pipelines', timeout : 120)
+  args : [regolith_exe, meson.project_source_root()], suite : 'pipelines', timeout : 120)
 test('cli', find_program('test_cli.sh'),
   args : [regolith_exe, meson.project_source_root()],
   env : report_env, suite : 'pipelines', timeout : 120)

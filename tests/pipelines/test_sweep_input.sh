@@ -17,10 +17,13 @@
 #  4. the manifest: a run id that is a path (../../x) and a point index of 2^64-1 are refused
 #     naming the line; `sweep task D 2^62 --chunk 4` is out of range (it wrapped to runs 0-3);
 #     status prints a .failed file's control bytes escaped; `sweep plot` with nothing measured
-#     exits 1; critical-speed --set refuses a repeated and an unknown key.
-# usage: test_sweep_input.sh REGOLITH
+#     exits 1; critical-speed --set refuses a repeated and an unknown key;
+#  5. (item 8) a bed whose scene string says 4 GB (tests/fuzz/regressions/bed/
+#     string-length-4gib.h5, the seed bed with one size field changed) is refused naming the
+#     limit, under a 1 GB address-space limit (it was allocated and filled: 4.2 GB of RSS).
+# usage: test_sweep_input.sh REGOLITH SOURCE_ROOT
 set -u
-regolith=$1
+regolith=$1 src=$2
 tmp=$(mktemp -d)
 trap 'rm -rf "$tmp"' EXIT
 n_fail=0
@@ -123,5 +126,10 @@ expect 2 'given twice' "critical-speed --set twice" -- "$regolith" scaling criti
   --set shaking.omega_ratio=3 --set shaking.omega_ratio=4 -o "$tmp/c.png"
 expect 2 'not a key the fit reads' "critical-speed --set unknown" -- "$regolith" scaling critical-speed --from "$d" \
   --set shaking.omga_ratio=3 -o "$tmp/c.png"
+
+# 5. sizes read from a file
+expect 2 'scene: a string of 4294967040 bytes: more than the limit for a string (16777216 bytes)' \
+  "a bed's 4 GB string length" -- bash -c 'ulimit -v 1000000; exec "$@"' - "$regolith" run quick \
+  --bed "$src/tests/fuzz/regressions/bed/string-length-4gib.h5" -o "$tmp/run.h5"
 
 [ $n_fail -eq 0 ] || { echo "$n_fail failure(s)" >&2; exit 1; }
