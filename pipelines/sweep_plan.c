@@ -962,6 +962,7 @@ long sw_expand(const struct sw_plan *p, struct sw_expansion *x, struct dem_error
     if (!x->runs || !x->beds || !bt.slot) {
         free(bt.slot);
         free_template(&t);
+        sw_expansion_free(x);
         return -1;
     }
     for (size_t i = 0; i < bt.cap; i++)
@@ -1114,6 +1115,7 @@ long sw_expand(const struct sw_plan *p, struct sw_expansion *x, struct dem_error
 nomem:
     free(bt.slot);
     free_template(&t);
+    sw_expansion_free(x);
     return -1;
 }
 

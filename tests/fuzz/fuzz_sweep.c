@@ -46,11 +46,11 @@ static void plan_case(const char *path)
         }
         check(p.n_points * p.n_seeds <= SW_MAX_RUNS, "more runs than the cap");
         struct sw_expansion x;
-        if (p.n_points * p.n_seeds <= 64 && sw_expand(&p, &x, &err) == 0) {
-            for (size_t i = 0; i < x.n_runs; i++)
-                check(id_ok(x.runs[i].id, 'r') && x.runs[i].bed < x.n_beds, "a bad run");
+        long bad = p.n_points * p.n_seeds <= 64 ? sw_expand(&p, &x, &err) : -1;
+        for (size_t i = 0; bad == 0 && i < x.n_runs; i++)
+            check(id_ok(x.runs[i].id, 'r') && x.runs[i].bed < x.n_beds, "a bad run");
+        if (bad >= 0)
             sw_expansion_free(&x);
-        }
     }
     sw_plan_free(&p);
 }
