@@ -39,6 +39,10 @@ expect() {
   elif ! grep -q -- "$want" "$tmp/err"; then fail "$what: no '$want' in: $(head -c 600 "$tmp/err")"
   else ok "$what"; fi
 }
+# limited KB CMD...: CMD under an address-space limit (not under ASan, which reserves terabytes
+# of shadow memory; the sanitized build checks the same messages without it)
+if grep -q __asan_init "$regolith" 2>/dev/null; then limited() { shift; "$@"; }
+else limited() { (ulimit -v "$1"; shift; exec "$@"); }; fi
 plan() { # FILE NAME AXIS-NAME VALUES [SEEDS]
   printf '[plan]\nname = %s\nscene = quick\n%s[axis %s]\nkeys = material.eps_n\nvalues = %s\n' \
     "$2" "${5:+seeds = $5
@@ -75,7 +79,7 @@ expect 2 'dup.ini:7: \[axis e\] values: points 1 and 2 give the same scene' "dup
   -- "$regolith" sweep plan "$tmp/dup.ini" --test-size
 printf '[plan]\nname = big\nscene = quick\nseeds = 1..2\n[axis e]\nkeys = material.eps_n\nvalues = 0.000001:1:0.000001\n[axis m]\nkeys = material.mu_s\nvalues = 0.1, 0.2\n' >"$tmp/big.ini"
 expect 2 'big.ini:4: \[plan\]: 4000000 runs .*more than the 1000000 a plan may have' "10^6 points x 2 values x 2 seeds" \
-  -- bash -c 'ulimit -v 1500000; exec "$@"' - "$regolith" sweep plan "$tmp/big.ini"
+  -- limited 1500000 "$regolith" sweep plan "$tmp/big.ini"
 
 # 3. Slurm scripts
 plan "$tmp/p.ini" sl e '0.5, 0.7'
@@ -129,7 +133,7 @@ expect 2 'not a key the fit reads' "critical-speed --set unknown" -- "$regolith"
 
 # 5. sizes read from a file
 expect 2 'scene: a string of 4294967040 bytes: more than the limit for a string (16777216 bytes)' \
-  "a bed's 4 GB string length" -- bash -c 'ulimit -v 1000000; exec "$@"' - "$regolith" run quick \
+  "a bed's 4 GB string length" -- limited 1000000 "$regolith" run quick \
   --bed "$src/tests/fuzz/regressions/bed/string-length-4gib.h5" -o "$tmp/run.h5"
 
 [ $n_fail -eq 0 ] || { echo "$n_fail failure(s)" >&2; exit 1; }
