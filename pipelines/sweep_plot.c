@@ -1360,14 +1360,14 @@ static void print_drawn(const struct pt_figure *F, const struct plot_args *a,
     }
 }
 
-/* Does any row have a value to draw: the column (or, censored, the cycles run) and --x's? */
+/* Did any run measure anything: a row with the column's value, or with cycles_run (its run
+ * file was read; a run that never surfaced leaves a rise column empty, and that is a result)? */
 static int any_value(const struct pt_figure *F)
 {
     const struct pt_table *t = F->t;
     for (size_t r = 0; r < t->n_rows; r++) {
         const double *row = t->v + r * t->n_cols;
-        int y = isfinite(row[F->col]) || (F->censor && isfinite(row[F->c_cycles]));
-        if (y && (F->xcol < 0 || isfinite(row[F->xcol])))
+        if (isfinite(row[F->col]) || (F->c_cycles >= 0 && isfinite(row[F->c_cycles])))
             return 1;
     }
     return 0;
@@ -1403,10 +1403,9 @@ int sweep_cmd_plot(int argc, char **argv)
         struct dem_error err = {0};
         fill_figure(&F, &m, &t, have_scene ? &scene : NULL, &a, &p, &xa, &ya);
         if (!any_value(&F)) {
-            fprintf(stderr, "regolith sweep plot: no run of %s has a value of %s%s%s: nothing to "
-                            "draw (see `regolith sweep status %s`)\n",
-                    a.dir, t.names[p.ycol], p.xcol >= 0 ? " and " : "",
-                    p.xcol >= 0 ? t.names[p.xcol] : "", a.dir);
+            fprintf(stderr, "regolith sweep plot: no run of %s measured anything (no %s, no "
+                            "cycles_run): nothing to draw (see `regolith sweep status %s`)\n",
+                    a.dir, t.names[p.ycol], a.dir);
             ret = EXIT_RUN_ERROR;
         } else if (draw_figure(a.out, &F, &err)) {
             fprintf(stderr, "regolith sweep plot: %s\n", dem_error_message(&err));

@@ -182,28 +182,17 @@ static char *read_any_string(hid_t obj, int is_attr, struct dem_error *err)
         H5Tclose(ft);
         return NULL;
     }
-    hsize_t vlen = 0;
-    hid_t space = is_attr ? -1 : H5Dget_space(obj);
-    if (H5Tis_variable_str(ft) > 0 && !is_attr && space >= 0) {
-        /* HDF5 allocates what the file's heap says a variable-length string holds */
-        hid_t mt = vlen_utf8();
-        if (H5Dvlen_get_buf_size(obj, mt, space, &vlen) < 0 || !string_size_ok(obj, vlen, err))
-            vlen = (hsize_t)-1;
-        H5Tclose(mt);
-    }
-    if (space >= 0)
-        H5Sclose(space);
-    if (vlen == (hsize_t)-1) {
-        H5Tclose(ft);
-        return NULL;
-    }
+    /* a variable-length string is read from the file's global heap, whose objects HDF5 bounds
+     * by their collection in the file (H5Dvlen_get_buf_size, which could tell its size first,
+     * writes past its own buffer on a scalar string in HDF5 1.10.8); a fixed-length one has
+     * the size its type says, checked below before the allocation */
     if (H5Tis_variable_str(ft) > 0) {
         char *s = NULL;
         hid_t mt = vlen_utf8();
         H5Tset_cset(mt, H5Tget_cset(ft));
         herr_t st = is_attr ? H5Aread(obj, mt, &s)
                             : H5Dread(obj, mt, H5S_ALL, H5S_ALL, H5P_DEFAULT, &s);
-        if (st >= 0 && s) {
+        if (st >= 0 && s && string_size_ok(obj, strlen(s), err)) {
             size_t n = strlen(s);
             out = malloc(n + 1);
             if (out)

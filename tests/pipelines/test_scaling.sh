@@ -193,7 +193,7 @@ done
 [ -s "$tmp/g/summary.csv" ] && [ "$(wc -l <"$tmp/g/summary.csv")" -eq 8 ] || fail "gravity wrote no sweep table (summary.csv)"
 for cmd in gravity critical-speed; do
   "$regolith" scaling $cmd --slurm-dry-run --partition debug -o "$tmp/dry-$cmd" >"$tmp/dry.out" 2>&1 || fail "scaling $cmd --slurm-dry-run: $(tail -2 "$tmp/dry.out")"
-  grep -q "#SBATCH --partition=debug" "$tmp/dry-$cmd/sweep.sbatch" || fail "scaling $cmd: no sweep.sbatch"
+  grep -q '#SBATCH --partition="debug"' "$tmp/dry-$cmd/sweep.sbatch" || fail "scaling $cmd: no sweep.sbatch"
   "$regolith" sweep plan "$src/data/plans/$cmd.ini" --runs | awk '/^  run/ {sub(":", "", $2); print $2}' | sort >"$tmp/ids-shipped"
   awk -F'\t' '$1 == "run" {print $3}' "$tmp/dry-$cmd/sweep.tsv" | sort >"$tmp/ids-cmd"
   [ -s "$tmp/ids-cmd" ] && cmp -s "$tmp/ids-shipped" "$tmp/ids-cmd" && echo "ok: scaling $cmd runs data/plans/$cmd.ini ($(wc -l <"$tmp/ids-cmd") runs, same ids)" \

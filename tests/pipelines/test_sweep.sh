@@ -254,7 +254,7 @@ awk '/^\[particles\]/ {p=1} p && /^count/ {print "count = 119"; p=0; next} {prin
 "$regolith" sweep run "$plan" -o "$tmp/s" --test-size --slurm-dry-run --partition debug --time 1:00:00 --array-max 2 --chunk 3 --sbatch-arg=--mem=1G >"$tmp/dry" 2>&1 \
   || fail "dry run: $(cat "$tmp/dry")"
 grep -q "#SBATCH --array=0-1%2" "$tmp/dry" && grep -q "sweep task .* --chunk 3" "$tmp/dry" && grep -q "#SBATCH --requeue" "$tmp/dry" \
-  && grep -q "#SBATCH --partition=debug" "$tmp/dry" && grep -q "#SBATCH --array=0-1%2" "$tmp/s/sweep.sbatch" \
+  && grep -q '#SBATCH --partition="debug"' "$tmp/dry" && grep -q "#SBATCH --array=0-1%2" "$tmp/s/sweep.sbatch" \
   && grep -q "sweep task .* --bed" "$tmp/s/beds.sbatch" && ok "--slurm-dry-run writes and prints the two array scripts" \
   || fail "dry run script: $(cat "$tmp/dry")"
 PATH=/nonexistent "$regolith" sweep run "$plan" -o "$tmp/s" --test-size --slurm >"$tmp/out" 2>"$tmp/err"; rc=$?

@@ -124,7 +124,7 @@ elif grep -q 'boom\\x1b\[2J\\x1b\]0;owned\\x07 \\xff' "$tmp/out"; then ok "statu
 else fail "status: $(grep failed "$tmp/out")"; fi
 rm "$d/state/$id.failed"
 "$regolith" sweep collect "$d" >/dev/null 2>&1
-expect 1 'no run of .* has a value of rise_cycle' "sweep plot with nothing measured" -- "$regolith" sweep plot "$d" -o "$tmp/f.png"
+expect 1 'no run of .* measured anything' "sweep plot with nothing measured" -- "$regolith" sweep plot "$d" -o "$tmp/f.png"
 [ -e "$tmp/f.png" ] && fail "sweep plot left a figure of nothing"
 expect 2 'given twice' "critical-speed --set twice" -- "$regolith" scaling critical-speed --from "$d" \
   --set shaking.omega_ratio=3 --set shaking.omega_ratio=4 -o "$tmp/c.png"
