@@ -113,6 +113,67 @@ static const char *check_run(const struct sw_manifest *m, const char *i, const c
     return NULL;
 }
 
+/* A "bed" line's fields after its kind (s) into m. NULL, or what is wrong with it. */
+static const char *read_bed(struct sw_manifest *m, char *s, size_t *cap)
+{
+    if (m->n_beds == *cap) {
+        void *q = realloc(m->beds, (*cap ? 2 * *cap : 64) * sizeof *m->beds);
+        if (!q)
+            return "out of memory";
+        m->beds = q;
+        *cap = *cap ? 2 * *cap : 64;
+    }
+    struct sw_mbed *b = &m->beds[m->n_beds];
+    char *i = field(&s), *id = field(&s), *seed = field(&s), *ag = field(&s), *cost = field(&s);
+    size_t bi;
+    if (!i || !id || !seed || !ag || !cost)
+        return "too few fields";
+    if (index_field(i, SW_MAX_RUNS, &bi) || bi != m->n_beds || id_field(id, 'b'))
+        return "the bed index is not the next one, or its id is not b and 12 hex digits";
+    snprintf(b->id, sizeof b->id, "%s", id);
+    b->seed = strtoull(seed, NULL, 10);
+    b->a_g = strtod(ag, NULL);
+    b->cost = strtod(cost, NULL);
+    m->n_beds++;
+    return NULL;
+}
+
+/* A "run" line's fields after its kind (s) into m. NULL, or what is wrong with it. */
+static const char *read_run(struct sw_manifest *m, char *s, size_t *cap)
+{
+    if (m->n_runs == *cap) {
+        void *q = realloc(m->runs, (*cap ? 2 * *cap : 64) * sizeof *m->runs);
+        if (!q)
+            return "out of memory";
+        m->runs = q;
+        *cap = *cap ? 2 * *cap : 64;
+    }
+    struct sw_mrun *r = &m->runs[m->n_runs];
+    memset(r, 0, sizeof *r);
+    char *i = field(&s), *id = field(&s), *pt = field(&s), *seed = field(&s), *bed = field(&s),
+         *ag = field(&s), *cost = field(&s), *rs = field(&s), *si = field(&s);
+    if (!i || !id || !pt || !seed || !bed || !ag || !cost || !rs || !si)
+        return "too few fields";
+    const char *why = check_run(m, i, id, pt, si, bed, r);
+    if (why)
+        return why;
+    snprintf(r->id, sizeof r->id, "%s", id);
+    r->seed = strtoull(seed, NULL, 10);
+    r->a_g = strtod(ag, NULL);
+    r->cost = strtod(cost, NULL);
+    r->rescale = atoi(rs);
+    for (size_t a = 0; a < m->n_axes; a++) {
+        char *v = field(&s);
+        if (!v || sw_text_bad(v, "\""))
+            return v ? "an axis value with a control character or quote" : "fewer values than axes";
+        snprintf(r->values[a], SW_VALUE, "%s", v);
+    }
+    if (r->seed_index + 1 > m->n_seeds)
+        m->n_seeds = r->seed_index + 1;
+    m->n_runs++;
+    return NULL;
+}
+
 int sw_manifest_read(const char *dir, struct sw_manifest *m, struct dem_error *err)
 {
     memset(m, 0, sizeof *m);
@@ -158,76 +219,13 @@ int sw_manifest_read(const char *dir, struct sw_manifest *m, struct dem_error *e
             snprintf(m->axis_name[m->n_axes], 64, "%s", n);
             snprintf(m->axis_keys[m->n_axes], 512, "%s", k);
             m->n_axes++;
-        } else if (!strcmp(kind, "bed")) {
-            if (m->n_beds == cap_b) {
-                cap_b = cap_b ? 2 * cap_b : 64;
-                void *q = realloc(m->beds, cap_b * sizeof *m->beds);
-                if (!q) {
-                    bad = lineno;
-                    break;
-                }
-                m->beds = q;
-            }
-            struct sw_mbed *b = &m->beds[m->n_beds];
-            char *i = field(&s), *id = field(&s), *seed = field(&s), *ag = field(&s),
-                 *cost = field(&s);
-            size_t bi;
-            if (!i || !id || !seed || !ag || !cost || index_field(i, SW_MAX_RUNS, &bi) ||
-                bi != m->n_beds || id_field(id, 'b')) {
+        } else if (!strcmp(kind, "bed") || !strcmp(kind, "run")) {
+            const char *w = kind[0] == 'b' ? read_bed(m, s, &cap_b) : read_run(m, s, &cap_r);
+            if (w) {
                 bad = lineno;
-                if (i && id && seed && ag && cost)
-                    why = "the bed index is not the next one, or its id is not b and 12 hex "
-                          "digits";
+                why = w;
                 break;
             }
-            snprintf(b->id, sizeof b->id, "%s", id);
-            b->seed = strtoull(seed, NULL, 10);
-            b->a_g = strtod(ag, NULL);
-            b->cost = strtod(cost, NULL);
-            m->n_beds++;
-        } else if (!strcmp(kind, "run")) {
-            if (m->n_runs == cap_r) {
-                cap_r = cap_r ? 2 * cap_r : 64;
-                void *q = realloc(m->runs, cap_r * sizeof *m->runs);
-                if (!q) {
-                    bad = lineno;
-                    break;
-                }
-                m->runs = q;
-            }
-            struct sw_mrun *r = &m->runs[m->n_runs];
-            memset(r, 0, sizeof *r);
-            char *i = field(&s), *id = field(&s), *pt = field(&s), *seed = field(&s),
-                 *bed = field(&s), *ag = field(&s), *cost = field(&s), *rs = field(&s),
-                 *si = field(&s);
-            if (!i || !id || !pt || !seed || !bed || !ag || !cost || !rs || !si ||
-                (why = check_run(m, i, id, pt, si, bed, r))) {
-                bad = lineno;
-                if (!why)
-                    why = "too few fields";
-                break;
-            }
-            snprintf(r->id, sizeof r->id, "%s", id);
-            r->seed = strtoull(seed, NULL, 10);
-            r->a_g = strtod(ag, NULL);
-            r->cost = strtod(cost, NULL);
-            r->rescale = atoi(rs);
-            if (r->seed_index + 1 > m->n_seeds)
-                m->n_seeds = r->seed_index + 1;
-            for (size_t a = 0; a < m->n_axes; a++) {
-                char *v = field(&s);
-                if (!v || sw_text_bad(v, "\"")) {
-                    bad = lineno;
-                    why = v ? "an axis value with a control character or quote"
-                            : "fewer values than axes";
-                    break;
-                }
-                snprintf(r->values[a], SW_VALUE, "%s", v);
-            }
-            if (bad)
-                break;
-            m->runs[m->n_runs].point = r->point;
-            m->n_runs++;
         } else {
             bad = lineno;
             break;
