@@ -372,7 +372,9 @@ static int handler(void *user, const char *section, const char *name, const char
         }
         return 1;
     }
-    if (!strncmp(section, "axis ", 5) && p->n_axes) {
+    /* keys of a refused [axis ...] header (a bad name, too many axes) belong to no axis */
+    if (!strncmp(section, "axis ", 5) && p->n_axes &&
+        !strcmp(p->axes[p->n_axes - 1].name, section + 5)) {
         size_t a = p->n_axes - 1;
         if (!strcmp(name, "keys")) {
             if (c->axis_keys_line[a]) {
