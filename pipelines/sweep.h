@@ -149,9 +149,10 @@ void sw_text_char(char ch, char out[8]);
 int sw_csv_put(FILE *f, const char *s);
 /* s as one argument of an #SBATCH line: in double quotes, with " and \ escaped by \ (sbatch's
  * own parsing of its directives) and, if percent, % as %% (not a filename pattern). s must have
- * no control characters (sw_text_bad). 0, or -1 if it does not fit in len. */
-int sw_sbatch_arg(const char *s, int percent, char *out, size_t len);
-/* s for a terminal: at most max characters, each control or non-ASCII byte and \ as \xHH. */
-void sw_text_escape(const char *s, size_t max, char *out, size_t len);
+ * no control characters (sw_text_bad). A new string (the caller frees it), NULL out of memory. */
+char *sw_sbatch_arg(const char *s, int percent);
+/* s onto f for a terminal: at most max characters ("..." after), each control or non-ASCII
+ * byte and \ as \xHH. 0, or -1 on a write error. */
+int sw_text_escape(FILE *f, const char *s, size_t max);
 
 #endif

@@ -132,11 +132,13 @@ static int refuse_control(const char *dir, const char *name, const struct sw_slu
 static size_t sbatch_line(char *text, size_t len, const char *option, const char *value,
                           const char *tail)
 {
-    char q[2 * PATH_MAX];
-    if (sw_sbatch_arg(value, tail != NULL, q, sizeof q - 64))
-        return len; /* does not fit: the caller's check fails */
+    char *q = sw_sbatch_arg(value, tail != NULL);
+    if (!q)
+        return len; /* out of memory: the caller's check fails */
     q[strlen(q) - 1] = '\0';
-    return (size_t)snprintf(text, len, "#SBATCH --%s=%s%s\"\n", option, q, tail ? tail : "");
+    size_t n = (size_t)snprintf(text, len, "#SBATCH --%s=%s%s\"\n", option, q, tail ? tail : "");
+    free(q);
+    return n;
 }
 
 static int write_sbatch(const char *path, const char *job, size_t n_tasks,

@@ -76,10 +76,11 @@ int sweep_cmd_status(int argc, char **argv)
                 log[strcspn(log, "\n")] = '\0';
             fclose(ff);
             /* the file is the run's, but may hold anything: never its raw bytes on a terminal */
-            char emsg[4 * 300 + 8], elog[4 * 300 + 8];
-            sw_text_escape(msg, 300, emsg, sizeof emsg);
-            sw_text_escape(log, 300, elog, sizeof elog);
-            printf("failed  %s %s: %s (log %s)\n", r ? "run" : "bed", j->name, emsg, elog);
+            printf("failed  %s %s: ", r ? "run" : "bed", j->name);
+            sw_text_escape(stdout, msg, 300);
+            printf(" (log ");
+            sw_text_escape(stdout, log, 300);
+            printf(")\n");
             n[r][2]++;
             continue;
         }

@@ -4,6 +4,7 @@
  * in it, an RFC 4180 CSV field, a Slurm #SBATCH argument, and a safe one-line view of a file's
  * bytes for the terminal. */
 #include <stdio.h>
+#include <stdlib.h>
 #include <string.h>
 
 #include "sweep.h"
@@ -39,15 +40,14 @@ int sw_csv_put(FILE *f, const char *s)
     return bad || fputc('"', f) == EOF ? -1 : 0;
 }
 
-int sw_sbatch_arg(const char *s, int percent, char *out, size_t len)
+char *sw_sbatch_arg(const char *s, int percent)
 {
     size_t u = 0;
-    if (len < 3)
-        return -1;
+    char *out = malloc(2 * strlen(s) + 3); /* each character escaped, the quotes, the NUL */
+    if (!out)
+        return NULL;
     out[u++] = '"';
     for (const char *q = s; *q; q++) {
-        if (u + 4 >= len)
-            return -1;
         if (*q == '"' || *q == '\\')
             out[u++] = '\\';
         else if (*q == '%' && percent)
@@ -56,21 +56,22 @@ int sw_sbatch_arg(const char *s, int percent, char *out, size_t len)
     }
     out[u++] = '"';
     out[u] = '\0';
-    return 0;
+    return out;
 }
 
-void sw_text_escape(const char *s, size_t max, char *out, size_t len)
+int sw_text_escape(FILE *f, const char *s, size_t max)
 {
-    size_t u = 0, n = 0;
-    for (const unsigned char *q = (const unsigned char *)s; *q && u + 8 < len; q++, n++) {
+    int bad = 0;
+    size_t n = 0;
+    for (const unsigned char *q = (const unsigned char *)s; *q && !bad; q++, n++) {
         if (n == max) {
-            u += (size_t)snprintf(out + u, len - u, "...");
+            bad = fputs("...", f) < 0;
             break;
         }
         if (*q < 0x20 || *q >= 0x7f || *q == '\\')
-            u += (size_t)snprintf(out + u, len - u, "\\x%02x", *q);
+            bad = fprintf(f, "\\x%02x", *q) < 0;
         else
-            out[u++] = (char)*q;
+            bad = fputc(*q, f) == EOF;
     }
-    out[u] = '\0';
+    return bad ? -1 : 0;
 }

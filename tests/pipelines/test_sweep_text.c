@@ -4,6 +4,7 @@
  * #SBATCH value is double-quoted with " and \ escaped and, for a file name, % doubled; a
  * terminal view escapes every control byte, \ and non-ASCII byte and stops at its limit. */
 #include <stdio.h>
+#include <stdlib.h>
 #include <string.h>
 
 #include "sweep.h"
@@ -19,6 +20,16 @@ static const char *csv(const char *s)
     return buf;
 }
 
+static const char *esc(const char *s, size_t max)
+{
+    static char buf[256];
+    memset(buf, 0, sizeof buf);
+    FILE *f = fmemopen(buf, sizeof buf, "w");
+    CHECK(f && !sw_text_escape(f, s, max));
+    fclose(f);
+    return buf;
+}
+
 int main(void)
 {
     CHECK(!strcmp(csv("plain"), "plain"));
@@ -28,12 +39,12 @@ int main(void)
     CHECK(!strcmp(csv("two\nlines"), "\"two\nlines\""));
     CHECK(!strcmp(csv("cr\r"), "\"cr\r\""));
 
-    char q[64];
-    CHECK(!sw_sbatch_arg("a b\"c\\d%e", 1, q, sizeof q));
-    CHECK(!strcmp(q, "\"a b\\\"c\\\\d%%e\""));
-    CHECK(!sw_sbatch_arg("50%", 0, q, sizeof q));
-    CHECK(!strcmp(q, "\"50%\""));
-    CHECK(sw_sbatch_arg("too long for it", 0, q, 8) == -1);
+    char *q = sw_sbatch_arg("a b\"c\\d%e", 1);
+    CHECK(q && !strcmp(q, "\"a b\\\"c\\\\d%%e\""));
+    free(q);
+    q = sw_sbatch_arg("50%", 0);
+    CHECK(q && !strcmp(q, "\"50%\""));
+    free(q);
 
     CHECK(sw_text_bad("ok name", NULL) == NULL);
     const char *t = "a\tb";
@@ -42,10 +53,7 @@ int main(void)
     CHECK(sw_text_bad(t, NULL) == NULL && sw_text_bad(t, "\"") == t + 1);
     CHECK(sw_text_bad("del\x7f", NULL) != NULL);
 
-    char e[64];
-    sw_text_escape("x\033[2J\\\xff", 100, e, sizeof e);
-    CHECK(!strcmp(e, "x\\x1b[2J\\x5c\\xff"));
-    sw_text_escape("abcdef", 3, e, sizeof e);
-    CHECK(!strcmp(e, "abc..."));
+    CHECK(!strcmp(esc("x\033[2J\\\xff", 100), "x\\x1b[2J\\x5c\\xff"));
+    CHECK(!strcmp(esc("abcdef", 3), "abc..."));
     return test_exit();
 }
