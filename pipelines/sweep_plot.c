@@ -1367,6 +1367,19 @@ static void print_drawn(const struct pt_figure *F, const struct plot_args *a,
     }
 }
 
+/* Did any run measure anything: a row with the column's value, or with cycles_run (its run
+ * file was read; a run that never surfaced leaves a rise column empty, and that is a result)? */
+static int any_value(const struct pt_figure *F)
+{
+    const struct pt_table *t = F->t;
+    for (size_t r = 0; r < t->n_rows; r++) {
+        const double *row = t->v + r * t->n_cols;
+        if (isfinite(row[F->col]) || (F->c_cycles >= 0 && isfinite(row[F->c_cycles])))
+            return 1;
+    }
+    return 0;
+}
+
 int sweep_cmd_plot(int argc, char **argv)
 {
     struct plot_args a = {.width = 1000, .height = 750};
@@ -1396,7 +1409,12 @@ int sweep_cmd_plot(int argc, char **argv)
         static struct pt_figure F;
         struct dem_error err = {0};
         fill_figure(&F, &m, &t, have_scene ? &scene : NULL, &a, &p, &xa, &ya);
-        if (draw_figure(a.out, &F, &err)) {
+        if (!any_value(&F)) {
+            fprintf(stderr, "regolith sweep plot: no run of %s measured anything (no %s, no "
+                            "cycles_run): nothing to draw (see `regolith sweep status %s`)\n",
+                    a.dir, t.names[p.ycol], a.dir);
+            ret = EXIT_RUN_ERROR;
+        } else if (draw_figure(a.out, &F, &err)) {
             fprintf(stderr, "regolith sweep plot: %s\n", dem_error_message(&err));
             remove(a.out);
             ret = EXIT_RUN_ERROR;

@@ -75,7 +75,12 @@ int sweep_cmd_status(int argc, char **argv)
             if (fgets(log, sizeof log, ff))
                 log[strcspn(log, "\n")] = '\0';
             fclose(ff);
-            printf("failed  %s %s: %s (log %s)\n", r ? "run" : "bed", j->name, msg, log);
+            /* the file is the run's, but may hold anything: never its raw bytes on a terminal */
+            printf("failed  %s %s: ", r ? "run" : "bed", j->name);
+            sw_text_escape(stdout, msg, 300);
+            printf(" (log ");
+            sw_text_escape(stdout, log, 300);
+            printf(")\n");
             n[r][2]++;
             continue;
         }
