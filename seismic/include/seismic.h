@@ -416,4 +416,55 @@ void seismic_format_length(double x, char *buf, size_t len);
 /* Write a time [s] as "92 min", "2.78 h", "3.1 d". */
 void seismic_format_time(double t, char *buf, size_t len);
 
+/* ------------------------------------------------------------------------------------------ */
+/* The CSV reader (RFC 4180 quoting): the tables of data/ and the sweep's committed rows      */
+/* ------------------------------------------------------------------------------------------ */
+
+#if defined(__GNUC__) || defined(__clang__)
+#define SEISMIC_CSV_PRINTF __attribute__((format(printf, 6, 7)))
+#else
+#define SEISMIC_CSV_PRINTF
+#endif
+
+/* A CSV table read whole into memory: a header naming the columns, then rows. Fields may be
+ * quoted with "..." ("" inside a quoted field is one quote). Blank lines and lines starting
+ * with '#' are skipped. Each row remembers its line number for error messages. */
+struct seismic_csv {
+    char path[SEISMIC_TEXT_LEN];
+    size_t n_cols;     /* columns in the header */
+    char **header;     /* [n_cols] */
+    size_t n_rows;
+    size_t *row_line;  /* [n_rows] 1-based line of each row in the file */
+    char ***rows;      /* [n_rows][n_cols] */
+    size_t *col_of;    /* [n_expected] file column of each expected column, SIZE_MAX if absent */
+    char *storage;     /* the file text, fields point into it */
+};
+
+/* Read `path`; the header must hold the names in `expected` (any order): the first n_required
+ * are required, the rest optional (an absent one reads as ""). A missing required or an unknown
+ * column is an error naming it. Every row must have n_cols fields. */
+enum seismic_status seismic_csv_read(struct seismic_csv *csv, const char *path,
+                                     const char *const *expected, size_t n_expected,
+                                     size_t n_required, struct dem_error *err);
+void seismic_csv_free(struct seismic_csv *csv);
+
+/* The field of row r for expected column e (never NULL; "" when empty). */
+const char *seismic_csv_get(const struct seismic_csv *csv, size_t r, size_t e);
+
+/* Parse the field as a finite number. An empty field gives *present = 0 and SEISMIC_OK when
+ * allow_empty, else an error. Errors read "FILE:LINE: column N (NAME): ...". */
+enum seismic_status seismic_csv_number(const struct seismic_csv *csv, size_t r, size_t e,
+                                       int allow_empty, double *value, int *present,
+                                       struct dem_error *err);
+
+/* Copy the field as text into dst (size len); an empty field is an error when required, a field
+ * longer than len - 1 always is. */
+enum seismic_status seismic_csv_text(const struct seismic_csv *csv, size_t r, size_t e, char *dst,
+                                     size_t len, int required, struct dem_error *err);
+
+/* Fail with "FILE:LINE: column N (NAME): <message>". */
+enum seismic_status seismic_csv_fail(const struct seismic_csv *csv, size_t r, size_t e,
+                                     struct dem_error *err, enum seismic_status status,
+                                     const char *fmt, ...) SEISMIC_CSV_PRINTF;
+
 #endif
