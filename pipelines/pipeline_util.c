@@ -360,6 +360,48 @@ int pipeline_same_file(const char *a, const char *b)
            sa.st_ino == sb.st_ino;
 }
 
+/* path's folder made absolute (realpath) and its last component beside it: the name a file would
+ * have, whether or not it exists. 0, or -1 when the folder cannot be resolved. */
+static int canonical_name(const char *path, char *out, size_t cap)
+{
+    char dir[PIPELINE_PATH], real[PIPELINE_PATH];
+    snprintf(dir, sizeof dir, "%s", path);
+    char *slash = strrchr(dir, '/');
+    const char *base = slash ? path + (slash - dir) + 1 : path;
+    if (slash)
+        slash[slash == dir ? 1 : 0] = 0;
+    else
+        snprintf(dir, sizeof dir, ".");
+    if (!*base || !realpath(dir, real))
+        return -1;
+    return dem_format(out, cap, "%s/%s", strcmp(real, "/") ? real : "", base) ? -1 : 0;
+}
+
+long pipeline_input_of(const char *path, const char *const *inputs, size_t n_inputs)
+{
+    char a[PIPELINE_PATH_EXT], b[PIPELINE_PATH_EXT];
+    int have_a = path && !canonical_name(path, a, sizeof a);
+    for (size_t i = 0; i < n_inputs; i++) {
+        if (!inputs[i] || !path)
+            continue;
+        if (pipeline_same_file(path, inputs[i]) ||
+            (have_a && !canonical_name(inputs[i], b, sizeof b) && !strcmp(a, b)))
+            return (long)i;
+    }
+    return -1;
+}
+
+int pipeline_check_not_input(const char *option, const char *path, const char *const *inputs,
+                             size_t n_inputs, struct dem_error *err)
+{
+    long i = pipeline_input_of(path, inputs, n_inputs);
+    if (i < 0)
+        return 0;
+    dem_error_set(err, DEM_ERR_INVALID, "%s %s: is the input %s; writing it would destroy it",
+                  option, path, inputs[i]);
+    return -1;
+}
+
 int pipeline_check_output(const char *option, const char *path, enum pipeline_file_kind replaceable,
                           int force, const char *const *inputs, size_t n_inputs,
                           struct dem_error *err)
@@ -392,13 +434,8 @@ int pipeline_check_output(const char *option, const char *path, enum pipeline_fi
                       path, dir, strerror(errno));
         return -1;
     }
-    for (size_t i = 0; i < n_inputs; i++)
-        if (inputs[i] && pipeline_same_file(path, inputs[i])) {
-            dem_error_set(err, DEM_ERR_INVALID,
-                          "%s %s: is the input %s; writing it would destroy it", option, path,
-                          inputs[i]);
-            return -1;
-        }
+    if (pipeline_check_not_input(option, path, inputs, n_inputs, err))
+        return -1;
     enum pipeline_file_kind k = pipeline_file_kind(path);
     if (k == PIPELINE_FILE_NOT_REGULAR) {
         dem_error_set(err, DEM_ERR_INVALID, "%s %s: exists and is not a regular file", option,

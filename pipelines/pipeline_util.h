@@ -79,6 +79,14 @@ const char *pipeline_file_kind_name(enum pipeline_file_kind k);
  * included). */
 int pipeline_same_file(const char *a, const char *b);
 
+/* The first of n_inputs paths (NULL entries skipped) that path would overwrite: the same file
+ * (pipeline_same_file: through any link), or the same name once both folders are resolved (so
+ * an output not written yet is caught too). Its index, or -1. */
+long pipeline_input_of(const char *path, const char *const *inputs, size_t n_inputs);
+/* pipeline_input_of as a check: 0, or -1 with "OPTION PATH: is the input IN; ..." in err. */
+int pipeline_check_not_input(const char *option, const char *path, const char *const *inputs,
+                             size_t n_inputs, struct dem_error *err);
+
 /* Check an output path before any work starts: not empty, not a folder, in an existing folder
  * that can be written, never the same file as one of the inputs (n_inputs paths, NULL entries
  * skipped), and an existing file there only replaced when it is of kind `replaceable` or

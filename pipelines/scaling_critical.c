@@ -77,6 +77,18 @@ struct source {
     size_t n_where, n_set;
 };
 
+/* A row read: its run id and where it came from (source, line), to refuse a run counted twice. */
+struct seen_row {
+    char id[64];
+    size_t src;
+    unsigned line;
+};
+
+struct seen_rows {
+    struct seen_row *row;
+    size_t n, cap;
+};
+
 /* the points of all beds */
 struct point {
     size_t bed;
@@ -279,9 +291,62 @@ static int take_row(const struct source *src, const struct columns *c, size_t be
     return 0;
 }
 
-/* Read one source's rows into the points. 0, or the exit code after a message. */
-static int read_source(const struct source *src, size_t bed, struct point **pts, size_t *n_pts,
-                       size_t *n_rows)
+/* Note run id of source s, line lineno, in seen. 0, or EXIT_RUN_ERROR out of memory. */
+static int note_row(struct seen_rows *seen, const char *id, size_t s, unsigned lineno)
+{
+    if (seen->n == seen->cap) {
+        size_t cap = seen->cap ? 2 * seen->cap : 256;
+        struct seen_row *g = realloc(seen->row, cap * sizeof *g);
+        if (!g) {
+            fprintf(stderr, "regolith scaling critical-speed: out of memory\n");
+            return EXIT_RUN_ERROR;
+        }
+        seen->row = g;
+        seen->cap = cap;
+    }
+    struct seen_row *w = &seen->row[seen->n++];
+    snprintf(w->id, sizeof w->id, "%s", id);
+    w->src = s;
+    w->line = lineno;
+    return 0;
+}
+
+static int by_id(const void *a, const void *b)
+{
+    const struct seen_row *x = a, *y = b;
+    int c = strcmp(x->id, y->id);
+    if (c)
+        return c;
+    if (x->src != y->src)
+        return x->src < y->src ? -1 : 1;
+    return (x->line > y->line) - (x->line < y->line);
+}
+
+/* Every run once: a run id in two rows (the same folder given twice, a copy of it, a link to it,
+ * or a table with a repeated row) would count its run twice and shrink the se. 0, or
+ * EXIT_USAGE after a message naming the run and both rows. */
+static int refuse_duplicates(struct seen_rows *seen, const struct source *src)
+{
+    if (seen->n > 1)
+        qsort(seen->row, seen->n, sizeof *seen->row, by_id);
+    for (size_t i = 0; i + 1 < seen->n; i++) {
+        const struct seen_row *a = &seen->row[i], *b = &seen->row[i + 1];
+        if (strcmp(a->id, b->id))
+            continue;
+        fprintf(stderr,
+                "regolith scaling critical-speed: run %s is counted twice: %s/summary.csv:%u and "
+                "%s/summary.csv:%u (the same folder twice, a copy or a link?); give each run "
+                "once\n",
+                a->id, src[a->src].dir, a->line, src[b->src].dir, b->line);
+        return EXIT_USAGE;
+    }
+    return 0;
+}
+
+/* Read one source's rows into the points (each kept row's run id noted in seen, as source s).
+ * 0, or the exit code after a message. */
+static int read_source(const struct source *src, size_t s, size_t bed, struct seen_rows *seen,
+                       struct point **pts, size_t *n_pts, size_t *n_rows)
 {
     char path[PIPELINE_PATH_EXT];
     if (dem_format(path, sizeof path, "%s/summary.csv", src->dir)) {
@@ -311,7 +376,10 @@ static int read_source(const struct source *src, size_t bed, struct point **pts,
                     path, lineno, nf, nh);
             rc = EXIT_USAGE;
         } else {
+            size_t before = *n_rows;
             rc = take_row(src, &c, bed, path, lineno, field, pts, n_pts, n_rows);
+            if (!rc && *n_rows > before)
+                rc = note_row(seen, field[c.need[0]], s, lineno);
         }
     }
     fclose(f);
@@ -380,6 +448,42 @@ static int take_source_option(struct cs_run *r, const char *a, const char *val)
     return 0;
 }
 
+/* The tables of a --from folder that no output may replace. */
+static const char *const cs_folder_tables[4] = {"summary.csv", "summary.h5", "points.csv",
+                                                "sweep.tsv"};
+
+/* -o is a .png, and no output is an input (a --from folder's table, by name or through a link)
+ * or another output. CS_GO, or EXIT_USAGE after a message. */
+static int check_outputs(const struct cs_run *r)
+{
+    size_t ol = strlen(r->out);
+    if (ol < 5 || strcmp(r->out + ol - 4, ".png"))
+        return usage("-o %s: the figure is a PNG file (FIG.png)%s", r->out, "");
+    static char names[CS_MAX_DIRS * 4 + 2][PIPELINE_PATH_EXT];
+    const char *inputs[CS_MAX_DIRS * 4 + 2];
+    size_t n = 0;
+    for (size_t s = 0; s < r->n_src; s++)
+        for (size_t t = 0; t < 4; t++) {
+            if (dem_format(names[n], sizeof names[n], "%s/%s", r->src[s].dir, cs_folder_tables[t]))
+                return usage("--from %.200s...: path too long%s", r->src[s].dir, "");
+            inputs[n] = names[n];
+            n++;
+        }
+    const char *outs[3] = {r->out, r->points_csv, r->fits_csv};
+    static const char *const opts[3] = {"-o", "--points", "--fits"};
+    for (int o = 0; o < 3; o++) {
+        struct dem_error e = {0};
+        if (!outs[o])
+            continue;
+        if (pipeline_check_not_input(opts[o], outs[o], inputs, n, &e))
+            return usage("%s%s", e.message, "");
+        for (int q = 0; q < o; q++)
+            if (outs[q] && pipeline_input_of(outs[o], &outs[q], 1) == 0)
+                return usage("%s and %s name one file; give each its own", opts[q], opts[o]);
+    }
+    return CS_GO;
+}
+
 /* The command line into r: `--opt VALUE` or `--opt=VALUE`. CS_GO, or the exit code (EXIT_OK
  * after --help). */
 static int parse_args(int argc, char **argv, struct cs_run *r)
@@ -434,7 +538,7 @@ static int parse_args(int argc, char **argv, struct cs_run *r)
         return usage("give at least one --from DIR%s%s", "", "");
     if (!r->out)
         return usage("give -o FIG.png%s%s", "", "");
-    return CS_GO;
+    return check_outputs(r);
 }
 
 /* The beds, in order of first appearance, and each source's. 0, or EXIT_USAGE. */
@@ -459,8 +563,12 @@ static int assign_beds(struct cs_run *r)
 static int compute_points(struct cs_run *r)
 {
     int rc = 0;
+    struct seen_rows seen = {0};
     for (size_t s = 0; s < r->n_src && !rc; s++)
-        rc = read_source(&r->src[s], r->src_bed[s], &r->pts, &r->n_pts, &r->n_rows);
+        rc = read_source(&r->src[s], s, r->src_bed[s], &seen, &r->pts, &r->n_pts, &r->n_rows);
+    if (!rc)
+        rc = refuse_duplicates(&seen, r->src);
+    free(seen.row);
     if (rc)
         return rc;
     size_t n = r->n_pts;

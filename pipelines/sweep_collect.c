@@ -384,8 +384,42 @@ static int write_summary_h5(const struct sw_manifest *m, const struct collect_ta
     return bad;
 }
 
+static int by_run_id(const void *a, const void *b)
+{
+    const struct sw_mrun *const *x = a, *const *y = b;
+    return strcmp((*x)->id, (*y)->id);
+}
+
+/* A run id twice in the manifest would make two rows of one run: -1 with both runs' lines of
+ * the manifest in err, or 0. */
+static int refuse_duplicate_ids(const struct sw_manifest *m, struct dem_error *err)
+{
+    const struct sw_mrun **r = malloc((m->n_runs ? m->n_runs : 1) * sizeof *r);
+    if (!r) {
+        dem_error_set(err, DEM_ERR_NOMEM, "out of memory");
+        return -1;
+    }
+    for (size_t i = 0; i < m->n_runs; i++)
+        r[i] = &m->runs[i];
+    qsort(r, m->n_runs, sizeof *r, by_run_id);
+    int bad = 0;
+    for (size_t i = 0; i + 1 < m->n_runs && !bad; i++)
+        if (!strcmp(r[i]->id, r[i + 1]->id)) {
+            size_t a = (size_t)(r[i] - m->runs), b = (size_t)(r[i + 1] - m->runs);
+            dem_error_set(err, DEM_ERR_FORMAT,
+                          "%s/sweep.tsv: run %s is listed twice (runs %zu and %zu); its rows "
+                          "would count it twice",
+                          m->dir, r[i]->id, a < b ? a : b, a < b ? b : a);
+            bad = 1;
+        }
+    free(r);
+    return bad ? -1 : 0;
+}
+
 int sw_collect(const struct sw_manifest *m, size_t *n_missing, struct dem_error *err)
 {
+    if (refuse_duplicate_ids(m, err))
+        return -1;
     static struct collect_table t;
     memset(&t, 0, sizeof t);
     int rc = -1, bad;

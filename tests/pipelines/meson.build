@@ -75,3 +75,8 @@ test('m14_plans', find_program('test_m14_plans.sh'),
 test('m14_page', find_program('test_m14_page.sh'),
   args : [regolith_exe, png_check, meson.project_source_root()],
   env : report_env, suite : 'pipelines', timeout : 600)
+# issue 24: a sweep folder's inputs never written over (critical-speed's outputs, a plan inside
+# -o), the same runs never counted twice, writes never through links (one tiny sweep, seconds)
+test('sweep_safe', find_program('test_sweep_safe.sh'),
+  args : [regolith_exe, meson.project_source_root()],
+  suite : 'pipelines', timeout : 120)
