@@ -120,6 +120,13 @@ static const struct cli_option sweep_run_opts[] = {
     BACKEND_OPTS,
     FLAG("test-size", 0, OPT_SWEEP_TEST_SIZE),
     FLAG("quiet", 'q', 'q'),
+    FLAG("wait", 0, OPT_SWEEP_WAIT),
+    FLAG("help", 'h', 'h'),
+    {0},
+};
+
+static const struct cli_option sweep_collect_opts[] = {
+    FLAG("wait", 0, OPT_SWEEP_WAIT),
     FLAG("help", 'h', 'h'),
     {0},
 };
@@ -225,7 +232,7 @@ const struct cli_command cli_commands[] = {
     {"sweep run", sweep_run_opts, "@file"},
     {"sweep task", sweep_task_opts, "@file"},
     {"sweep status", help_only_opts, "@file"},
-    {"sweep collect", help_only_opts, "@file"},
+    {"sweep collect", sweep_collect_opts, "@file"},
     {"sweep plot", sweep_plot_opts, "@file"},
     {0},
 };

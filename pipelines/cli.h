@@ -116,6 +116,7 @@ enum {
     OPT_SWEEP_ESTIMATE,
     OPT_SWEEP_BED,
     OPT_SWEEP_CHUNK, /* sweep task --chunk */
+    OPT_SWEEP_WAIT,  /* sweep run / collect --wait: queue behind the folder's lock */
 };
 enum { /* sweep plot (sweep_plot.c) */
     OPT_PLOT_X = 256,

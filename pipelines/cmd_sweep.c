@@ -27,6 +27,7 @@
 #include "cli.h"
 #include "commands.h"
 #include "pipeline_util.h"
+#include "pipeline_write.h"
 #include "sweep_dir.h"
 
 void sweep_help(FILE *f)
@@ -34,13 +35,13 @@ void sweep_help(FILE *f)
     fputs(
         "usage: regolith sweep plan PLAN.ini [--test-size] [--runs]\n"
         "       regolith sweep plan --estimate PLAN.ini [PLAN.ini...] [--test-size]\n"
-        "       regolith sweep run PLAN.ini -o DIR [-j N] [--test-size] [--quiet]\n"
+        "       regolith sweep run PLAN.ini -o DIR [-j N] [--test-size] [--quiet] [--wait]\n"
         "       regolith sweep run PLAN.ini -o DIR --slurm [--partition P] [--time T]\n"
         "                          [--array-max M] [--chunk K] [--sbatch-arg ARG]... "
         "[--slurm-dry-run]\n"
         "       regolith sweep task DIR INDEX [--bed] [--chunk K]\n"
         "       regolith sweep status DIR\n"
-        "       regolith sweep collect DIR\n"
+        "       regolith sweep collect DIR [--wait]\n"
         "       regolith sweep plot DIR [-o FILE.png] [--x AXIS] [--y COLUMN] [--z COLUMN]\n"
         "       regolith sweep --keys\n"
         "\n"
@@ -59,6 +60,8 @@ void sweep_help(FILE *f)
         "           pours, then the runs with --dependency=afterok), submit them with sbatch and\n"
         "           print the job ids; --slurm-dry-run prints the scripts and submits nothing.\n"
         "  task     one array task: the bed INDEX (--bed) or the runs INDEX*K .. INDEX*K+K-1\n"
+        "           One process writes a folder at a time (DIR/sweep.lock): another run or\n"
+        "           collect on it is refused naming the holder; --wait queues behind it.\n"
         "  status   exit 0 only when every run is done\n"
         "  collect  one row per run and one per point (mean +- se of the rise cycle)\n"
         "  plot     a PNG figure of the table (see regolith sweep plot --help)\n"
@@ -443,6 +446,16 @@ int sweep_execute(const char *plan_path, const char *dir, int jobs, int test_siz
         rc = EXIT_USAGE;
         goto out;
     }
+    int took;
+    if (sw_make_dir(dir) || sw_lock_take(dir, SW_LOCK_RUN, &took, &err)) {
+        if (err.message[0])
+            fprintf(stderr, "regolith %s: %s\n", tag, dem_error_message(&err));
+        else
+            fprintf(stderr, "regolith %s: cannot create the folder '%s': %s\n", tag, dir,
+                    strerror(errno));
+        rc = err.status == DEM_ERR_INVALID ? EXIT_USAGE : EXIT_RUN_ERROR;
+        goto out;
+    }
     if ((rc = prepare_dir(dir, &p, &x)))
         goto out;
     if (sw_manifest_read(dir, m, &err)) {
@@ -593,6 +606,7 @@ static int sweep_cmd_run(int argc, char **argv)
         case 'o': dir = v; break;
         case OPT_SWEEP_TEST_SIZE: test_size = 1; break;
         case 'q': quiet = 1; break;
+        case OPT_SWEEP_WAIT: sw_lock_set_wait(1); break;
         case 'h': sweep_help(stdout); return EXIT_OK;
         default: return EXIT_USAGE;
         }
@@ -642,6 +656,12 @@ static int sweep_cmd_task(int argc, char **argv)
     if (sw_manifest_read(dir, &m, &err)) {
         fprintf(stderr, "regolith sweep: %s\n", dem_error_message(&err));
         return EXIT_USAGE;
+    }
+    int took;
+    if (sw_lock_take(dir, SW_LOCK_TASK, &took, &err)) {
+        fprintf(stderr, "regolith sweep task: %s\n", dem_error_message(&err));
+        sw_manifest_free(&m);
+        return EXIT_RUN_ERROR;
     }
     size_t lo = 0, hi = 0;
     if (!bed) {
@@ -697,9 +717,16 @@ static int sweep_cmd_task(int argc, char **argv)
             rc = EXIT_RUN_ERROR;
             continue;
         }
+        char who[320];
+        if (sp_job_busy(&plan, j, who, sizeof who)) {
+            fprintf(stderr, "sweep task: not starting %s: it is being run by %s (its "
+                            "%s/%s.running)\n", j->name, who, state, j->name);
+            rc = EXIT_RUN_ERROR;
+            continue;
+        }
         char log[SP_PATH + 64];
         snprintf(log, sizeof log, "%s/logs/%s.log", dir, j->name);
-        int lf = open(log, O_WRONLY | O_CREAT | O_APPEND, 0666);
+        int lf = pipeline_open_nofollow(log, 1);
         int saved = dup(2);
         fprintf(stderr, "sweep task: start %s\n", j->name);
         int st = -1;

@@ -1,5 +1,7 @@
 /* SPDX-License-Identifier: MIT
  * HDF5 writers of the pipelines' own summary tables (pipeline_h5.h). */
+#include <stdio.h>
+#include <stdlib.h>
 #include <string.h>
 
 #include "pipeline_h5.h"
@@ -55,4 +57,36 @@ int pipeline_h5_put_text(hid_t o, const char *name, const char *v)
     H5Sclose(sp);
     H5Tclose(t);
     return bad;
+}
+
+hid_t pipeline_h5_mem_create(void)
+{
+    static unsigned serial;
+    char name[64];
+    snprintf(name, sizeof name, "regolith-table-in-memory-%u", serial++);
+    hid_t fapl = H5Pcreate(H5P_FILE_ACCESS);
+    if (fapl < 0)
+        return -1;
+    hid_t f = -1;
+    if (H5Pset_fapl_core(fapl, (size_t)1 << 20, 0) >= 0) /* no backing store */
+        f = H5Fcreate(name, H5F_ACC_TRUNC, H5P_DEFAULT, fapl);
+    H5Pclose(fapl);
+    return f;
+}
+
+void *pipeline_h5_mem_image(hid_t f, size_t *n)
+{
+    *n = 0;
+    /* the flush writes the superblock's end-of-file address into the image */
+    ssize_t size = H5Fflush(f, H5F_SCOPE_GLOBAL) < 0 ? -1 : H5Fget_file_image(f, NULL, 0);
+    void *image = size > 0 ? malloc((size_t)size) : NULL;
+    int ok = image && H5Fget_file_image(f, image, (size_t)size) == size;
+    if (H5Fclose(f) < 0)
+        ok = 0;
+    if (!ok) {
+        free(image);
+        return NULL;
+    }
+    *n = (size_t)size;
+    return image;
 }

@@ -28,6 +28,7 @@
 
 #include "dem_runfile.h"
 #include "pipeline_h5.h"
+#include "pipeline_write.h"
 
 #include "scaling_pipeline.h"
 #include "sweep_dir.h"
@@ -406,11 +407,11 @@ int sp_write_summary_h5(const struct sp_plan *p, const struct sp_analysis *an, c
                         struct dem_error *err)
 {
     char tmp[SP_PATH + 64];
-    snprintf(tmp, sizeof tmp, "%s.tmp", path);
     H5Eset_auto2(H5E_DEFAULT, NULL, NULL);
-    hid_t f = H5Fcreate(tmp, H5F_ACC_TRUNC, H5P_DEFAULT, H5P_DEFAULT);
+    /* built in memory and written whole: a full disk never fails inside HDF5 */
+    hid_t f = pipeline_h5_mem_create();
     if (f < 0) {
-        dem_error_set(err, DEM_ERR_IO, "%s: cannot create", tmp);
+        dem_error_set(err, DEM_ERR_IO, "%s: HDF5 cannot make the table", path);
         return -1;
     }
     int bad = pipeline_h5_put_text(f, "kind", p->mode == SP_GRAVITY ? "regolith scaling gravity"
@@ -429,7 +430,6 @@ int sp_write_summary_h5(const struct sp_plan *p, const struct sp_analysis *an, c
         free(files);
         free(col);
         H5Fclose(f);
-        remove(tmp);
         dem_error_set(err, DEM_ERR_NOMEM, "summary: out of memory");
         return -1;
     }
@@ -558,12 +558,17 @@ int sp_write_summary_h5(const struct sp_plan *p, const struct sp_analysis *an, c
         if (an->report_command[0])
             bad |= pipeline_h5_put_text(f, "report_command", an->report_command);
     }
-    if (H5Fclose(f) < 0)
-        bad = 1;
-    if (bad || rename(tmp, path)) {
-        remove(tmp);
-        dem_error_set(err, DEM_ERR_IO, "%s: writing the summary failed", path);
+    size_t n_image = 0;
+    void *image = pipeline_h5_mem_image(f, &n_image); /* closes f */
+    if (bad || !image) {
+        free(image);
+        dem_error_set(err, DEM_ERR_IO, "%s: HDF5 could not build the summary (out of memory?)",
+                      path);
         return -1;
     }
-    return 0;
+    int rc = pipeline_write_tmp(path, tmp, sizeof tmp, image, n_image, err);
+    free(image);
+    if (!rc)
+        rc = pipeline_tmp_rename(tmp, path, err);
+    return rc;
 }

@@ -102,6 +102,10 @@ int sp_job_execute(struct sp_plan *plan, size_t k);
 /* Record a job's final failure in plan->state_dir (no-op without one); clear it on success. */
 void sp_job_record(const struct sp_plan *plan, const struct sp_job *job, int failed);
 
+/* Is the job being run by another live process on this host (its NAME.running mark names it:
+ * an orphaned worker, or a task of this host)? 1 (who: "pid N on HOST"), else 0. */
+int sp_job_busy(const struct sp_plan *plan, const struct sp_job *job, char *who, size_t n);
+
 /* Is the job's output there and readable (and made by the job's scene)? 1 yes, 0 no, -1 it is
  * there but made by another scene (message in err; NULL: the status only). */
 int sp_job_finished(const struct sp_job *job, struct dem_error *err);

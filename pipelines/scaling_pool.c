@@ -18,6 +18,7 @@
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
+#include <sys/prctl.h>
 #include <sys/stat.h>
 #include <sys/wait.h>
 #include <time.h>
@@ -25,6 +26,7 @@
 
 #include "dem_runfile.h"
 #include "pipeline_util.h"
+#include "pipeline_write.h"
 #include "convection_run.h"
 #include "scaling_pipeline.h"
 
@@ -236,22 +238,69 @@ static void state_path(const struct sp_plan *plan, const struct sp_job *job, con
     snprintf(out, len, "%s/%s.%s", plan->state_dir, job->name, ext);
 }
 
+/* A state file's text (never through a link at its name: pipeline_open_nofollow). */
+static void write_state(const char *path, const char *text)
+{
+    int fd = pipeline_open_nofollow(path, 0);
+    if (fd < 0)
+        return;
+    size_t n = strlen(text);
+    if (write(fd, text, n) != (ssize_t)n)
+        fprintf(stderr, "warning: %s: %s\n", path, strerror(errno));
+    close(fd);
+}
+
 void sp_job_record(const struct sp_plan *plan, const struct sp_job *job, int failed)
 {
     if (!plan->state_dir)
         return;
-    char p[SP_PATH + 128];
+    char p[SP_PATH + 128], text[SP_PATH + 700];
     state_path(plan, job, "failed", p, sizeof p);
     if (!failed) {
         remove(p);
         return;
     }
-    FILE *f = fopen(p, "w");
-    if (f) {
-        fprintf(f, "%s\n%s/logs/%s.log\n", job->message[0] ? job->message : "failed",
-                plan->out_dir, job->name);
-        fclose(f);
-    }
+    snprintf(text, sizeof text, "%s\n%s/logs/%s.log\n", job->message[0] ? job->message : "failed",
+             plan->out_dir, job->name);
+    write_state(p, text);
+}
+
+/* Is pid a live regolith process (not one that reused a dead worker's pid)? */
+static int live_regolith(long pid)
+{
+    if (pid <= 0 || (kill((pid_t)pid, 0) && errno == ESRCH))
+        return 0;
+    char p[64], comm[64] = "";
+    snprintf(p, sizeof p, "/proc/%ld/comm", pid);
+    FILE *f = fopen(p, "r");
+    if (!f)
+        return 1; /* no /proc: trust kill */
+    int got = fgets(comm, sizeof comm, f) != NULL;
+    fclose(f);
+    return !got || !strncmp(comm, "regolith", 8);
+}
+
+int sp_job_busy(const struct sp_plan *plan, const struct sp_job *job, char *who, size_t n)
+{
+    if (!plan->state_dir)
+        return 0;
+    char p[SP_PATH + 128], host[256] = "", me[256] = "";
+    state_path(plan, job, "running", p, sizeof p);
+    int fd = open(p, O_RDONLY | O_NOFOLLOW | O_CLOEXEC);
+    if (fd < 0)
+        return 0;
+    char text[320];
+    ssize_t got = read(fd, text, sizeof text - 1);
+    close(fd);
+    text[got > 0 ? got : 0] = '\0';
+    long pid = 0;
+    if (sscanf(text, "%255s %ld", host, &pid) != 2)
+        return 0;
+    gethostname(me, sizeof me - 1);
+    if (strcmp(host, me) || pid == (long)getpid() || !live_regolith(pid))
+        return 0; /* another host's mark cannot be checked; a dead one is stale */
+    snprintf(who, n, "pid %ld on %s", pid, host);
+    return 1;
 }
 
 static int run_job_here(struct sp_plan *plan, size_t k, int fd)
@@ -259,14 +308,11 @@ static int run_job_here(struct sp_plan *plan, size_t k, int fd)
     const struct sp_job *job = &plan->jobs[k];
     char run_mark[SP_PATH + 128];
     if (plan->state_dir) {
+        char host[256] = "", text[320];
         state_path(plan, job, "running", run_mark, sizeof run_mark);
-        FILE *f = fopen(run_mark, "w");
-        if (f) {
-            char host[256] = "";
-            gethostname(host, sizeof host - 1);
-            fprintf(f, "%s %ld\n", host, (long)getpid());
-            fclose(f);
-        }
+        gethostname(host, sizeof host - 1);
+        snprintf(text, sizeof text, "%s %ld\n", host, (long)getpid());
+        write_state(run_mark, text);
     }
     struct child_ctx c = {.fd = fd, .last = 0};
     int rc = job->kind == SP_POUR ? child_pour(job, &c)
@@ -295,7 +341,7 @@ static void child_main(struct sp_plan *plan, size_t k, int fd)
     pipeline_stop_reset();
     char log[SP_PATH + 64];
     snprintf(log, sizeof log, "%s/logs/%s.log", plan->out_dir, job->name);
-    int lf = open(log, O_WRONLY | O_CREAT | O_APPEND, 0666);
+    int lf = pipeline_open_nofollow(log, 1);
     if (lf >= 0) {
         dup2(lf, 1);
         dup2(lf, 2);
@@ -317,6 +363,7 @@ static int start_job(struct sp_plan *plan, size_t k)
         return -1;
     }
     fflush(NULL);
+    pid_t parent = getpid();
     pid_t pid = fork();
     if (pid < 0) {
         snprintf(job->message, sizeof job->message, "fork: %s", strerror(errno));
@@ -325,6 +372,10 @@ static int start_job(struct sp_plan *plan, size_t k)
         return -1;
     }
     if (pid == 0) {
+        /* a worker dies with the pool: SIGTERM when the parent goes (SIGKILL included), so it
+         * checkpoints and stops instead of running on as an orphan beside the next resume */
+        if (prctl(PR_SET_PDEATHSIG, SIGTERM) || getppid() != parent)
+            _exit(CHILD_INTERRUPTED);
         close(p[0]);
         /* the other jobs' pipes are the parent's business */
         for (size_t j = 0; j < plan->n_jobs; j++)
@@ -520,6 +571,16 @@ int sp_pool_run(struct sp_plan *plan, int *interrupted)
             if (k == plan->n_jobs)
                 break;
             struct sp_job *j = &plan->jobs[k];
+            char who[320];
+            if (sp_job_busy(plan, j, who, sizeof who)) { /* never two processes on one run */
+                j->state = SP_SKIPPED;
+                snprintf(j->message, sizeof j->message, "is being run by %.300s", who);
+                n_bad++;
+                fprintf(stderr, "%s: not starting %s: it %s (its %s/%s.running); rerun once "
+                                "that process has ended\n",
+                        SP_TAG(plan), j->name, j->message, plan->state_dir, j->name);
+                continue;
+            }
             if (start_job(plan, k)) {
                 j->state = SP_FAILED;
                 n_bad++;

@@ -14,11 +14,13 @@
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
+#include <unistd.h>
 
 #include <hdf5.h>
 
 #include "convection_run.h"
 #include "pipeline_h5.h"
+#include "pipeline_write.h"
 
 #include "sweep_dir.h"
 
@@ -191,26 +193,41 @@ static int gather_runs(const struct sw_manifest *m, struct collect_table *t, siz
     return 0;
 }
 
-/* Open path's .tmp for writing (tmp: its name). NULL if it cannot be opened. */
-static FILE *open_tmp(const struct sw_manifest *m, const char *name, char *path, size_t n_path,
-                      char *tmp, size_t n_tmp)
+/* The three tables of a folder, each first written whole to its temporary file (tmp, set when
+ * it exists) and renamed into place only when all three are written. */
+enum { T_CSV, T_POINTS, T_H5, N_TABLES };
+static const char *const table_name[N_TABLES] = {"summary.csv", "points.csv", "summary.h5"};
+struct staged {
+    char path[N_TABLES][SP_PATH + 32], tmp[N_TABLES][SP_PATH + 40];
+    int have[N_TABLES];
+};
+
+/* Open table k's temporary file. NULL with err set. */
+static FILE *open_tmp(const struct sw_manifest *m, struct staged *st, int k, struct dem_error *err)
 {
-    snprintf(path, n_path, "%s/%s", m->dir, name);
-    snprintf(tmp, n_tmp, "%s.tmp", path);
-    return fopen(tmp, "w");
+    snprintf(st->path[k], sizeof st->path[k], "%.*s/%s", SP_PATH, m->dir, table_name[k]);
+    FILE *f = pipeline_tmp_open(st->path[k], st->tmp[k], sizeof st->tmp[k], err);
+    st->have[k] = f != NULL;
+    return f;
 }
 
-/* DIR/summary.csv, one row per run, written to a .tmp file and renamed into place. 0 ok, 1 if
- * closing or renaming failed, -1 (with err) if it could not be opened. */
-static int write_summary_csv(const struct sw_manifest *m, const struct collect_table *t,
-                             struct dem_error *err)
+/* Close table k's temporary file (written by the caller through f). 0, or -1 with err. */
+static int close_tmp(struct staged *st, int k, FILE *f, struct dem_error *err)
 {
-    char path[SP_PATH + 32], tmp[SP_PATH + 40];
-    FILE *f = open_tmp(m, "summary.csv", path, sizeof path, tmp, sizeof tmp);
-    if (!f) {
-        dem_error_set(err, DEM_ERR_IO, "%s: cannot write", tmp);
+    if (pipeline_tmp_close(f, st->tmp[k], err)) {
+        st->have[k] = 0;
         return -1;
     }
+    return 0;
+}
+
+/* DIR/summary.csv's temporary file, one row per run. 0, or -1 with err. */
+static int write_summary_csv(const struct sw_manifest *m, const struct collect_table *t,
+                             struct staged *st, struct dem_error *err)
+{
+    FILE *f = open_tmp(m, st, T_CSV, err);
+    if (!f)
+        return -1;
     fprintf(f, "run_id,plan");
     for (size_t c = 0; c < t->nk; c++)
         fprintf(f, ",%s", t->keys[c]);
@@ -227,7 +244,7 @@ static int write_summary_csv(const struct sw_manifest *m, const struct collect_t
             num(f, t->col[i * N_COLS + c]);
         fprintf(f, ",%s,%s\n", REGOLITH_VERSION, dem_git_revision());
     }
-    return fclose(f) != 0 || rename(tmp, path);
+    return close_tmp(st, T_CSV, f, err);
 }
 
 /* Each point's rise cycle, mean +- se over its measured runs with the unsurfaced ones censored
@@ -265,13 +282,13 @@ static int point_stats(const struct sw_manifest *m, struct collect_table *t)
     return 0;
 }
 
-/* DIR/points.csv, one row per point. 0 ok, 1 if it could not be written. */
-static int write_points_csv(const struct sw_manifest *m, const struct collect_table *t)
+/* DIR/points.csv's temporary file, one row per point. 0, or -1 with err. */
+static int write_points_csv(const struct sw_manifest *m, const struct collect_table *t,
+                            struct staged *st, struct dem_error *err)
 {
-    char path[SP_PATH + 32], tmp[SP_PATH + 40];
-    FILE *f = open_tmp(m, "points.csv", path, sizeof path, tmp, sizeof tmp);
+    FILE *f = open_tmp(m, st, T_POINTS, err);
     if (!f)
-        return 1;
+        return -1;
     fprintf(f, "point,plan");
     for (size_t c = 0; c < t->nk; c++)
         fprintf(f, ",%s", t->keys[c]);
@@ -288,7 +305,7 @@ static int write_points_csv(const struct sw_manifest *m, const struct collect_ta
         num(f, pt[4]);
         fprintf(f, ",%.0f,%s,%s\n", pt[5], REGOLITH_VERSION, dem_git_revision());
     }
-    return fclose(f) != 0 || rename(tmp, path);
+    return close_tmp(st, T_POINTS, f, err);
 }
 
 /* summary.h5 /runs: run and bed ids, the key columns, the seed and every column. bad: an
@@ -358,30 +375,65 @@ static int h5_points(hid_t h, const struct sw_manifest *m, const struct collect_
     return bad;
 }
 
-/* DIR/summary.h5 (/runs and /points), written to a .tmp file and renamed into place only if
- * nothing failed, here or before (bad: the CSV tables' failure), else removed. Returns bad, or
- * 1 on a failure here. */
-static int write_summary_h5(const struct sw_manifest *m, const struct collect_table *t, int bad)
+/* DIR/summary.h5's temporary file (/runs and /points), built in memory (pipeline_h5_mem_create:
+ * HDF5 never writes the disk itself) and written whole. 0, or -1 with err. */
+static int write_summary_h5(const struct sw_manifest *m, const struct collect_table *t,
+                            struct staged *st, struct dem_error *err)
 {
-    char path[SP_PATH + 32], tmp[SP_PATH + 40];
-    snprintf(path, sizeof path, "%s/summary.h5", m->dir);
-    snprintf(tmp, sizeof tmp, "%s.tmp", path);
+    snprintf(st->path[T_H5], sizeof st->path[T_H5], "%.*s/summary.h5", SP_PATH, m->dir);
     H5Eset_auto2(H5E_DEFAULT, NULL, NULL);
-    hid_t h = H5Fcreate(tmp, H5F_ACC_TRUNC, H5P_DEFAULT, H5P_DEFAULT);
-    if (h < 0)
-        return 1;
-    bad |= pipeline_h5_put_text(h, "kind", "regolith sweep") |
-           pipeline_h5_put_text(h, "plan", m->name) |
-           pipeline_h5_put_text(h, "regolith_version", REGOLITH_VERSION) |
-           pipeline_h5_put_text(h, "git_revision", dem_git_revision());
+    hid_t h = pipeline_h5_mem_create();
+    if (h < 0) {
+        dem_error_set(err, DEM_ERR_IO, "%s: HDF5 cannot make the table", st->path[T_H5]);
+        return -1;
+    }
+    int bad = pipeline_h5_put_text(h, "kind", "regolith sweep") |
+              pipeline_h5_put_text(h, "plan", m->name) |
+              pipeline_h5_put_text(h, "regolith_version", REGOLITH_VERSION) |
+              pipeline_h5_put_text(h, "git_revision", dem_git_revision());
     bad = h5_runs(h, m, t, bad);
     bad = h5_points(h, m, t, bad);
-    bad |= H5Fclose(h) < 0;
-    if (!bad && rename(tmp, path))
-        bad = 1;
-    if (bad)
-        remove(tmp);
-    return bad;
+    size_t n = 0;
+    void *image = pipeline_h5_mem_image(h, &n); /* closes h */
+    if (bad || !image) {
+        free(image);
+        dem_error_set(err, DEM_ERR_IO, "%s: HDF5 could not build the table (out of memory?)",
+                      st->path[T_H5]);
+        return -1;
+    }
+    int rc = pipeline_write_tmp(st->path[T_H5], st->tmp[T_H5], sizeof st->tmp[T_H5], image, n,
+                                err);
+    free(image);
+    st->have[T_H5] = rc == 0;
+    return rc;
+}
+
+/* After a failure that is about space, what to do; nothing is lost (the run files are kept). */
+static void space_hint(const struct sw_manifest *m, struct dem_error *err)
+{
+    if (strstr(err->message, "no space left") || strstr(err->message, "quota exceeded") ||
+        strstr(err->message, "size limit exceeded"))
+        dem_error_append(err, err->status,
+                         "; the runs are kept, the old tables left as they were: free some space "
+                         "and run regolith sweep collect %s",
+                         m->dir);
+}
+
+/* All three tables into place, or (after a failure) none: every temporary file removed. */
+static int publish(const struct sw_manifest *m, struct staged *st, int ok, struct dem_error *err)
+{
+    for (int k = 0; k < N_TABLES; k++) {
+        if (!st->have[k])
+            continue;
+        if (ok && pipeline_tmp_rename(st->tmp[k], st->path[k], err))
+            ok = 0;
+        else if (!ok)
+            unlink(st->tmp[k]);
+        st->have[k] = 0;
+    }
+    if (!ok)
+        space_hint(m, err);
+    return ok ? 0 : -1;
 }
 
 static int by_run_id(const void *a, const void *b)
@@ -420,26 +472,26 @@ int sw_collect(const struct sw_manifest *m, size_t *n_missing, struct dem_error 
 {
     if (refuse_duplicate_ids(m, err))
         return -1;
+    int took;
+    if (sw_lock_take(m->dir, SW_LOCK_COLLECT, &took, err))
+        return -1;
     static struct collect_table t;
     memset(&t, 0, sizeof t);
-    int rc = -1, bad;
+    int rc = -1;
     if (gather_runs(m, &t, n_missing, err))
         goto out;
     t.nk = key_columns(m, t.keys, t.key_axis);
-    bad = write_summary_csv(m, &t, err);
-    if (bad < 0)
-        goto out;
-    if (point_stats(m, &t)) {
+    struct staged st;
+    memset(&st, 0, sizeof st);
+    int ok = !write_summary_csv(m, &t, &st, err);
+    if (ok && point_stats(m, &t)) {
         dem_error_set(err, DEM_ERR_NOMEM, "out of memory");
-        goto out;
+        ok = 0;
     }
-    bad |= write_points_csv(m, &t);
-    if (write_summary_h5(m, &t, bad)) {
-        dem_error_set(err, DEM_ERR_IO, "%s: writing the table failed", m->dir);
-        goto out;
-    }
-    rc = 0;
+    ok = ok && !write_points_csv(m, &t, &st, err) && !write_summary_h5(m, &t, &st, err);
+    rc = publish(m, &st, ok, err);
 out:
     collect_table_free(&t);
+    sw_lock_release(took);
     return rc;
 }

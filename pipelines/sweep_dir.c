@@ -11,6 +11,7 @@
 #include <sys/stat.h>
 
 #include "pipeline_util.h"
+#include "pipeline_write.h"
 #include "sweep_dir.h"
 
 int sw_make_dir(const char *path)
@@ -22,13 +23,10 @@ int sw_manifest_write(const char *dir, const struct sw_plan *p, const struct sw_
                       struct dem_error *err)
 {
     char path[SP_PATH + 32], tmp[SP_PATH + 40];
-    snprintf(path, sizeof path, "%s/sweep.tsv", dir);
-    snprintf(tmp, sizeof tmp, "%s.tmp", path);
-    FILE *f = fopen(tmp, "w");
-    if (!f) {
-        dem_error_set(err, DEM_ERR_IO, "%s: cannot write: %s", tmp, strerror(errno));
+    snprintf(path, sizeof path, "%.*s/sweep.tsv", SP_PATH, dir);
+    FILE *f = pipeline_tmp_open(path, tmp, sizeof tmp, err);
+    if (!f)
         return -1;
-    }
     fprintf(f, "# regolith sweep manifest 1\n");
     fprintf(f, "plan\t%s\t%s\t%d\n", p->name, p->path, p->test_size);
     for (size_t a = 0; a < p->n_axes; a++) {
@@ -48,12 +46,7 @@ int sw_manifest_write(const char *dir, const struct sw_plan *p, const struct sw_
             fprintf(f, "\t%s", p->axes[a].values[sw_point_value(p, r->point, a)]);
         fprintf(f, "\n");
     }
-    if (fclose(f) || rename(tmp, path)) {
-        remove(tmp);
-        dem_error_set(err, DEM_ERR_IO, "%s: cannot write", path);
-        return -1;
-    }
-    return 0;
+    return pipeline_tmp_commit(f, tmp, path, err);
 }
 
 static char *field(char **s)
@@ -230,13 +223,11 @@ int sw_write_scene(const char *path, const struct dem_scene *s)
     int rc = 0;
     if (!same) {
         char tmp[SP_PATH + 16];
-        snprintf(tmp, sizeof tmp, "%s.tmp", path);
-        f = fopen(tmp, "w");
-        rc = !f || fputs(text, f) < 0;
-        if (f && fclose(f))
-            rc = 1;
-        if (!rc && rename(tmp, path))
-            rc = 1;
+        struct dem_error e = {0};
+        rc = pipeline_write_tmp(path, tmp, sizeof tmp, text, need - 1, &e) ||
+             pipeline_tmp_rename(tmp, path, &e);
+        if (rc)
+            fprintf(stderr, "regolith sweep: %s\n", e.message);
     }
     free(text);
     return rc ? -1 : 0;

@@ -55,6 +55,15 @@ int sw_write_scene(const char *path, const struct dem_scene *s);
 int sw_plan_jobs(const struct sw_manifest *m, size_t run_lo, size_t run_hi, int with_beds,
                  struct sp_plan *plan, struct dem_error *err);
 
+/* The folder's lock, DIR/sweep.lock (sweep_lock.c): `sweep run` holds the runs and the tables,
+ * each `sweep task` shares the runs, `sweep collect` holds the tables. took: what this call
+ * locked (for sw_lock_release; 0 when this process held it already). 0, or -1 with the holder
+ * named in err. With sw_lock_set_wait(1) a call waits for the holder instead of refusing. */
+enum sw_lock_mode { SW_LOCK_RUN, SW_LOCK_TASK, SW_LOCK_COLLECT };
+int sw_lock_take(const char *dir, enum sw_lock_mode mode, int *took, struct dem_error *err);
+void sw_lock_release(int took);
+void sw_lock_set_wait(int wait);
+
 /* DIR/summary.csv, DIR/summary.h5 (runs and points). Returns 0, or -1 (the reason in err). n_missing: runs
  * without a readable run file. */
 int sw_collect(const struct sw_manifest *m, size_t *n_missing, struct dem_error *err);

@@ -23,6 +23,10 @@ static const char *dir_argument(const char *sub, int argc, char **argv, int *rc)
     cli_begin(&cp, table, argc, argv);
     const char *v;
     for (int c; (c = cli_next(&cp, &v)) != CLI_END;) {
+        if (c == OPT_SWEEP_WAIT) { /* collect's only option */
+            sw_lock_set_wait(1);
+            continue;
+        }
         *rc = c == 'h' ? (sweep_help(stdout), EXIT_OK) : EXIT_USAGE;
         return NULL;
     }
