@@ -453,7 +453,7 @@ int sweep_execute(const char *plan_path, const char *dir, int jobs, int test_siz
         else
             fprintf(stderr, "regolith %s: cannot create the folder '%s': %s\n", tag, dir,
                     strerror(errno));
-        rc = err.status == DEM_ERR_INVALID ? EXIT_USAGE : EXIT_RUN_ERROR;
+        rc = EXIT_RUN_ERROR; /* in use, or the folder cannot be made: not a usage error */
         goto out;
     }
     if ((rc = prepare_dir(dir, &p, &x)))

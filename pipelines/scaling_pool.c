@@ -265,19 +265,25 @@ void sp_job_record(const struct sp_plan *plan, const struct sp_job *job, int fai
     write_state(p, text);
 }
 
-/* Is pid a live regolith process (not one that reused a dead worker's pid)? */
+/* Is pid a live regolith process: not a dead one waiting to be reaped (a zombie), nor one that
+ * reused a dead worker's pid? /proc/PID/stat is "PID (COMM) STATE ...". */
 static int live_regolith(long pid)
 {
     if (pid <= 0 || (kill((pid_t)pid, 0) && errno == ESRCH))
         return 0;
-    char p[64], comm[64] = "";
-    snprintf(p, sizeof p, "/proc/%ld/comm", pid);
+    char p[64], stat[512] = "";
+    snprintf(p, sizeof p, "/proc/%ld/stat", pid);
     FILE *f = fopen(p, "r");
     if (!f)
         return 1; /* no /proc: trust kill */
-    int got = fgets(comm, sizeof comm, f) != NULL;
+    int got = fgets(stat, sizeof stat, f) != NULL;
     fclose(f);
-    return !got || !strncmp(comm, "regolith", 8);
+    const char *lp = strchr(stat, '('), *rp = strrchr(stat, ')');
+    if (!got || !lp || !rp || rp < lp)
+        return 1;
+    char state = rp[1] == ' ' ? rp[2] : '?';
+    int named = rp - lp - 1 == 8 && !strncmp(lp + 1, "regolith", 8);
+    return named && state != 'Z' && state != 'X';
 }
 
 int sp_job_busy(const struct sp_plan *plan, const struct sp_job *job, char *who, size_t n)

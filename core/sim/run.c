@@ -616,14 +616,25 @@ __attribute__((format(printf, 2, 3))) static void append_note(struct dem_error *
     va_end(ap);
 }
 
+/* "free some space and " when err is about space (h5io_mem_commit's words), else "": the
+ * advice only where it helps. */
+static const char *space_advice(const struct dem_error *err)
+{
+    const char *m = err->message;
+    return strstr(m, "no space left on device") || strstr(m, "disk quota exceeded") ||
+                   strstr(m, "file size limit exceeded")
+               ? "free some space and "
+               : "";
+}
+
 /* After a failure that stops the run: where it can be resumed from. */
 static void append_resume_hint(const struct dem_run *r, struct dem_error *err)
 {
     if (r->have_ckpt && access(r->checkpoint, R_OK) == 0)
         append_note(err,
-                    "; the run is kept up to cycle %.2f in %s: free some space and "
-                    "continue with regolith run --resume %s",
-                    r->ckpt_cycle, r->checkpoint, r->checkpoint);
+                    "; the run is kept up to cycle %.2f in %s: %scontinue with regolith run "
+                    "--resume %s",
+                    r->ckpt_cycle, r->checkpoint, space_advice(err), r->checkpoint);
     else
         append_note(err, "; no checkpoint of this run was written yet");
 }
@@ -832,9 +843,9 @@ enum dem_status dem_run_execute(struct dem_run *r)
     st = write_output(r, err);
     if (st && cst == DEM_OK)
         append_note(err,
-                    "; the finished run is kept in its checkpoint: free some space "
-                    "and run regolith run --resume %s to write the file",
-                    r->checkpoint);
+                    "; the finished run is kept in its checkpoint: %srun regolith run --resume "
+                    "%s to write the file",
+                    space_advice(err), r->checkpoint);
     else if (st) {
         append_note(err, "; the final checkpoint could not be written either (%s)", cerr.message);
         append_resume_hint(r, err);

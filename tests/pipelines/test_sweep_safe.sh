@@ -10,7 +10,9 @@
 #     repeated run_id row are refused, exit 2, naming the run id and both rows;
 #  3. writes never follow links: a state/ID.running symlink to a file outside the folder, and a
 #     logs/ID.log and a summary.csv.tmp symlink, are not written through; the tables are written
-#     by a temporary file and a rename (a summary.csv that is a link is replaced, not followed).
+#     by a temporary file and a rename (a summary.csv that is a link is replaced, not followed);
+#     a sweep.lock that is a link is refused; a manifest listing a run twice is refused by
+#     collect, naming the run and both of its lines.
 # usage: test_sweep_safe.sh REGOLITH SOURCE_ROOT
 set -u
 regolith=$(readlink -f "$1") src=$(readlink -f "$2")
@@ -84,6 +86,39 @@ dup "a repeated run_id row" "run r2 is counted twice: rep/summary.csv:3 and rep/
     --from a1copy "${set_a[@]}" --bed a1 --where shaking.amplitude_ratio=2 -o d.png >out 2>err &&
     grep -q "from 2 runs in 2 folders" out && ok "one folder's disjoint rows (--where) from two --from" ||
     fail "disjoint --where rows refused: $(cat err)"
+
+# 3. writes never follow links (one tiny sweep)
+ids=$("$regolith" sweep plan "$plan" --test-size --runs | awk '/^  run /{sub(":", "", $2); print $2}')
+run1=$(echo "$ids" | head -n 1)
+mkdir -p L/state L/logs
+for f in running log tmp csv; do echo precious >"outside_$f"; done
+ln -s "$tmp/outside_running" "L/state/$run1.running"
+ln -s "$tmp/outside_log" "L/logs/$run1.log"
+ln -s "$tmp/outside_tmp" L/summary.csv.tmp
+ln -s "$tmp/outside_csv" L/summary.csv
+"$regolith" sweep run "$plan" -o L --test-size -j 2 --quiet >out 2>err || fail "sweep run with links: $(cat err)"
+for f in running log tmp csv; do
+  [ "$(cat "outside_$f")" = precious ] && ok "a link at its $f file is not written through" ||
+      fail "the $f link was written through: $(cat "outside_$f")"
+done
+[ -f L/summary.csv ] && [ ! -L L/summary.csv ] && [ ! -e L/summary.csv.tmp ] && [ ! -L L/summary.csv.tmp ] &&
+    ok "summary.csv is a file of its own, no .tmp left" || fail "summary.csv: $(ls -l L/)"
+[ -f "L/logs/$run1.log" ] && [ ! -L "L/logs/$run1.log" ] && ok "the log is a file of its own (the link replaced)" ||
+    fail "the log link is kept: $(ls -l L/logs)"
+[ ! -e "L/state/$run1.running" ] && [ ! -L "L/state/$run1.running" ] && ok "no running mark left" ||
+    fail "a running mark is left: $(ls -l L/state)"
+mkdir -p L2; ln -s "$tmp/outside_lock" L2/sweep.lock
+"$regolith" sweep run "$plan" -o L2 --test-size >out 2>err; rc=$?
+[ $rc = 1 ] && [ ! -e outside_lock ] && grep -q "L2/sweep.lock: cannot open the folder's lock" err &&
+    ok "a link at sweep.lock is refused, not followed" || fail "sweep.lock link: exit $rc: $(cat err)"
+# a manifest that lists a run twice is refused by collect, naming it
+cp -r L L3
+awk -F'\t' -v OFS='\t' '{ print } $1 == "run" { n = $2 + 1; if ($2 == "0") { first = $0 } }
+    END { split(first, a, "\t"); a[2] = n; line = a[1]; for (i = 2; i in a; i++) line = line "\t" a[i]; print line }' \
+    L/sweep.tsv >L3/sweep.tsv
+"$regolith" sweep collect L3 >out 2>err; rc=$?
+[ $rc = 1 ] && grep -q "sweep.tsv: run $run1 is listed twice (runs 0 and 4)" err &&
+    ok "collect: a run listed twice in the manifest -> 1, named" || fail "collect of a duplicated run: exit $rc: $(cat err)"
 
 echo "$n_fail failed"
 [ $n_fail = 0 ]
