@@ -393,39 +393,6 @@ static int finished_states(struct sp_plan *plan, size_t *n_done)
     return 0;
 }
 
-/* The plan is not a file the sweep writes in dir: its tables, scripts, manifest, or anything in
- * its sub-folders (by name or through a link). 0, or EXIT_USAGE after a message. */
-static int refuse_plan_inside(const char *plan_path, const char *dir)
-{
-    static const char *const files[] = {"sweep.tsv", "sweep.tsv.tmp", "summary.csv",
-                                        "summary.h5", "points.csv", "plot.png", "sweep.sbatch",
-                                        "beds.sbatch", "sweep.lock"};
-    static const char *const subs[] = {"runs", "beds", "scenes", "logs", "state"};
-    enum { NF = sizeof files / sizeof files[0], NS = sizeof subs / sizeof subs[0] };
-    static char names[NF + NS][PIPELINE_PATH_EXT];
-    const char *in[NF + NS];
-    for (size_t i = 0; i < NF + NS; i++) {
-        if (dem_format(names[i], sizeof names[i], "%s/%s", dir, i < NF ? files[i] : subs[i - NF]))
-            return sweep_usage_error("run: -o %.200s...: path too long", dir);
-        in[i] = names[i];
-    }
-    long hit = pipeline_input_of(plan_path, in, NF);
-    char plan_dir[PIPELINE_PATH];
-    snprintf(plan_dir, sizeof plan_dir, "%s", plan_path);
-    char *slash = strrchr(plan_dir, '/');
-    if (slash)
-        slash[slash == plan_dir ? 1 : 0] = '\0';
-    else
-        snprintf(plan_dir, sizeof plan_dir, ".");
-    long sub = hit < 0 ? pipeline_input_of(plan_dir, in + NF, NS) : -1;
-    if (hit < 0 && sub < 0)
-        return 0;
-    return sweep_usage_error("run: the plan %s is %s %s, which the sweep writes; keep the plan "
-                             "outside its output folder (or give another -o)",
-                             plan_path, hit >= 0 ? "the file" : "in the folder",
-                             hit >= 0 ? in[hit] : in[NF + sub]);
-}
-
 int sweep_execute(const char *plan_path, const char *dir, int jobs, int test_size, int quiet,
                   const struct sw_slurm *so, const char *tag, struct sw_manifest *m,
                   int *submitted, int *n_bad)
@@ -433,10 +400,11 @@ int sweep_execute(const char *plan_path, const char *dir, int jobs, int test_siz
     *submitted = 0;
     *n_bad = 0;
     memset(m, 0, sizeof *m);
-    int rc = refuse_plan_inside(plan_path, dir);
-    if (rc)
-        return rc;
+    struct dem_error perr = {0};
+    if (sw_refuse_plan_inside(plan_path, dir, &perr))
+        return sweep_usage_error("run: %s", dem_error_message(&perr));
     static struct sw_plan p;
+    int rc;
     struct sw_expansion x;
     rc = load_and_expand(plan_path, test_size, &p, &x);
     if (rc)

@@ -1,8 +1,8 @@
 # SPDX-License-Identifier: MIT
 # The `regolith` executable. Each sub-command adds its source file and the module dependency it
 # needs (core_dep, seismic_dep, ...) here, plus one X(...) line in commands.h.
-pipeline_sources = files('regolith.c', 'cli.c', 'pipeline_util.c', 'pipeline_write.c',
-  'progress.c', 'cmd_run.c', 'cmd_pour.c', 'cmd_info.c', 'cmd_scene.c', 'cmd_render.c')
+pipeline_sources = files('regolith.c', 'cli.c', 'pipeline_util.c', 'progress.c', 'cmd_run.c',
+  'cmd_pour.c', 'cmd_info.c', 'cmd_scene.c', 'cmd_render.c')
 pipeline_deps = [m_dep, core_dep, seismic_dep, render_dep, hdf5_dep]
 if not plplot_dep.found()
   error('regolith report needs PLplot: Debian libplplot-dev plplot-driver-cairo (.ci/install-deps)')
@@ -11,8 +11,10 @@ pipeline_sources += files('cmd_report.c', 'report_figures.c', 'report_html.c', '
 pipeline_deps += [plplot_dep, cjson_dep]
 pipeline_sources += files('cmd_scaling.c', 'scaling_pool.c', 'scaling_collect.c', 'pipeline_h5.c',
   'scaling_page.c', 'cmd_sweep.c', 'sweep_plan.c', 'sweep_dir.c', 'sweep_collect.c', 'sweep_table.c',
-  'sweep_status.c', 'sweep_lock.c', 'sweep_slurm.c', 'sweep_plot.c', 'convection_run.c', 'scaling_critical.c')
+  'sweep_status.c', 'sweep_slurm.c', 'sweep_plot.c', 'convection_run.c', 'scaling_critical.c')
 pipeline_deps += [scaling_dep]
+# a sweep folder's safety (issue 24): its lock, writes never through links, runs counted once
+pipeline_sources += files('sweep_lock.c', 'pipeline_write.c', 'pipeline_ids.c')
 
 # Where the program looks for data/ (pipeline_util.c): the build root tells the build tree's
 # binary from an installed one; bin/../share/regolith finds a moved or DESTDIR prefix.

@@ -17,6 +17,7 @@
 
 #include "commands.h"
 #include "convection_run.h"
+#include "pipeline_ids.h"
 #include "pipeline_util.h"
 #include "scaling.h"
 
@@ -75,18 +76,6 @@ struct source {
     char bed[64];
     struct kv where[CS_MAX_KV], set[CS_MAX_KV];
     size_t n_where, n_set;
-};
-
-/* A row read: its run id and where it came from (source, line), to refuse a run counted twice. */
-struct seen_row {
-    char id[64];
-    size_t src;
-    unsigned line;
-};
-
-struct seen_rows {
-    struct seen_row *row;
-    size_t n, cap;
 };
 
 /* the points of all beds */
@@ -291,61 +280,24 @@ static int take_row(const struct source *src, const struct columns *c, size_t be
     return 0;
 }
 
-/* Note run id of source s, line lineno, in seen. 0, or EXIT_RUN_ERROR out of memory. */
-static int note_row(struct seen_rows *seen, const char *id, size_t s, unsigned lineno)
-{
-    if (seen->n == seen->cap) {
-        size_t cap = seen->cap ? 2 * seen->cap : 256;
-        struct seen_row *g = realloc(seen->row, cap * sizeof *g);
-        if (!g) {
-            fprintf(stderr, "regolith scaling critical-speed: out of memory\n");
-            return EXIT_RUN_ERROR;
-        }
-        seen->row = g;
-        seen->cap = cap;
-    }
-    struct seen_row *w = &seen->row[seen->n++];
-    snprintf(w->id, sizeof w->id, "%s", id);
-    w->src = s;
-    w->line = lineno;
-    return 0;
-}
-
-static int by_id(const void *a, const void *b)
-{
-    const struct seen_row *x = a, *y = b;
-    int c = strcmp(x->id, y->id);
-    if (c)
-        return c;
-    if (x->src != y->src)
-        return x->src < y->src ? -1 : 1;
-    return (x->line > y->line) - (x->line < y->line);
-}
-
 /* Every run once: a run id in two rows (the same folder given twice, a copy of it, a link to it,
  * or a table with a repeated row) would count its run twice and shrink the se. 0, or
  * EXIT_USAGE after a message naming the run and both rows. */
-static int refuse_duplicates(struct seen_rows *seen, const struct source *src)
+static int refuse_duplicates(struct pipeline_ids *seen, const struct source *src)
 {
-    if (seen->n > 1)
-        qsort(seen->row, seen->n, sizeof *seen->row, by_id);
-    for (size_t i = 0; i + 1 < seen->n; i++) {
-        const struct seen_row *a = &seen->row[i], *b = &seen->row[i + 1];
-        if (strcmp(a->id, b->id))
-            continue;
-        fprintf(stderr,
-                "regolith scaling critical-speed: run %s is counted twice: %s/summary.csv:%u and "
-                "%s/summary.csv:%u (the same folder twice, a copy or a link?); give each run "
-                "once\n",
-                a->id, src[a->src].dir, a->line, src[b->src].dir, b->line);
-        return EXIT_USAGE;
-    }
-    return 0;
+    const struct pipeline_id_row *a, *b;
+    if (!pipeline_ids_duplicate(seen, &a, &b))
+        return 0;
+    fprintf(stderr,
+            "regolith scaling critical-speed: run %s is counted twice: %s/summary.csv:%zu and "
+            "%s/summary.csv:%zu (the same folder twice, a copy or a link?); give each run once\n",
+            a->id, src[a->src].dir, a->line, src[b->src].dir, b->line);
+    return EXIT_USAGE;
 }
 
 /* Read one source's rows into the points (each kept row's run id noted in seen, as source s).
  * 0, or the exit code after a message. */
-static int read_source(const struct source *src, size_t s, size_t bed, struct seen_rows *seen,
+static int read_source(const struct source *src, size_t s, size_t bed, struct pipeline_ids *seen,
                        struct point **pts, size_t *n_pts, size_t *n_rows)
 {
     char path[PIPELINE_PATH_EXT];
@@ -378,8 +330,10 @@ static int read_source(const struct source *src, size_t s, size_t bed, struct se
         } else {
             size_t before = *n_rows;
             rc = take_row(src, &c, bed, path, lineno, field, pts, n_pts, n_rows);
-            if (!rc && *n_rows > before)
-                rc = note_row(seen, field[c.need[0]], s, lineno);
+            if (!rc && *n_rows > before && pipeline_ids_add(seen, field[c.need[0]], s, lineno)) {
+                fprintf(stderr, "regolith scaling critical-speed: out of memory\n");
+                rc = EXIT_RUN_ERROR;
+            }
         }
     }
     fclose(f);
@@ -563,12 +517,12 @@ static int assign_beds(struct cs_run *r)
 static int compute_points(struct cs_run *r)
 {
     int rc = 0;
-    struct seen_rows seen = {0};
+    struct pipeline_ids seen = {0};
     for (size_t s = 0; s < r->n_src && !rc; s++)
         rc = read_source(&r->src[s], s, r->src_bed[s], &seen, &r->pts, &r->n_pts, &r->n_rows);
     if (!rc)
         rc = refuse_duplicates(&seen, r->src);
-    free(seen.row);
+    pipeline_ids_free(&seen);
     if (rc)
         return rc;
     size_t n = r->n_pts;

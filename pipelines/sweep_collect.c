@@ -20,6 +20,7 @@
 
 #include "convection_run.h"
 #include "pipeline_h5.h"
+#include "pipeline_ids.h"
 #include "pipeline_write.h"
 
 #include "sweep_dir.h"
@@ -436,35 +437,23 @@ static int publish(const struct sw_manifest *m, struct staged *st, int ok, struc
     return ok ? 0 : -1;
 }
 
-static int by_run_id(const void *a, const void *b)
-{
-    const struct sw_mrun *const *x = a, *const *y = b;
-    return strcmp((*x)->id, (*y)->id);
-}
-
-/* A run id twice in the manifest would make two rows of one run: -1 with both runs' lines of
- * the manifest in err, or 0. */
+/* A run id twice in the manifest would make two rows of one run: -1 with both runs named in
+ * err, or 0. */
 static int refuse_duplicate_ids(const struct sw_manifest *m, struct dem_error *err)
 {
-    const struct sw_mrun **r = malloc((m->n_runs ? m->n_runs : 1) * sizeof *r);
-    if (!r) {
-        dem_error_set(err, DEM_ERR_NOMEM, "out of memory");
-        return -1;
-    }
-    for (size_t i = 0; i < m->n_runs; i++)
-        r[i] = &m->runs[i];
-    qsort(r, m->n_runs, sizeof *r, by_run_id);
+    struct pipeline_ids ids = {0};
     int bad = 0;
-    for (size_t i = 0; i + 1 < m->n_runs && !bad; i++)
-        if (!strcmp(r[i]->id, r[i + 1]->id)) {
-            size_t a = (size_t)(r[i] - m->runs), b = (size_t)(r[i + 1] - m->runs);
-            dem_error_set(err, DEM_ERR_FORMAT,
-                          "%s/sweep.tsv: run %s is listed twice (runs %zu and %zu); its rows "
-                          "would count it twice",
-                          m->dir, r[i]->id, a < b ? a : b, a < b ? b : a);
-            bad = 1;
-        }
-    free(r);
+    for (size_t i = 0; i < m->n_runs && !bad; i++)
+        bad = pipeline_ids_add(&ids, m->runs[i].id, 0, i);
+    const struct pipeline_id_row *a, *b;
+    if (bad)
+        dem_error_set(err, DEM_ERR_NOMEM, "out of memory");
+    else if ((bad = pipeline_ids_duplicate(&ids, &a, &b)))
+        dem_error_set(err, DEM_ERR_FORMAT,
+                      "%s/sweep.tsv: run %s is listed twice (runs %zu and %zu); its rows "
+                      "would count it twice",
+                      m->dir, a->id, a->line, b->line);
+    pipeline_ids_free(&ids);
     return bad ? -1 : 0;
 }
 

@@ -19,6 +19,41 @@ int sw_make_dir(const char *path)
     return pipeline_make_dirs(path);
 }
 
+int sw_refuse_plan_inside(const char *plan_path, const char *dir, struct dem_error *err)
+{
+    static const char *const files[] = {"sweep.tsv", "sweep.tsv.tmp", "summary.csv",
+                                        "summary.h5", "points.csv", "plot.png", "sweep.sbatch",
+                                        "beds.sbatch", "slurm-jobs.txt", "sweep.lock"};
+    static const char *const subs[] = {"runs", "beds", "scenes", "logs", "state"};
+    enum { NF = sizeof files / sizeof files[0], NS = sizeof subs / sizeof subs[0] };
+    static char names[NF + NS][PIPELINE_PATH_EXT];
+    const char *in[NF + NS];
+    for (size_t i = 0; i < NF + NS; i++) {
+        if (dem_format(names[i], sizeof names[i], "%s/%s", dir, i < NF ? files[i] : subs[i - NF])) {
+            dem_error_set(err, DEM_ERR_INVALID, "-o %.200s...: path too long", dir);
+            return -1;
+        }
+        in[i] = names[i];
+    }
+    long hit = pipeline_input_of(plan_path, in, NF);
+    char plan_dir[PIPELINE_PATH];
+    snprintf(plan_dir, sizeof plan_dir, "%s", plan_path);
+    char *slash = strrchr(plan_dir, '/');
+    if (slash)
+        slash[slash == plan_dir ? 1 : 0] = '\0';
+    else
+        snprintf(plan_dir, sizeof plan_dir, ".");
+    long sub = hit < 0 ? pipeline_input_of(plan_dir, in + NF, NS) : -1;
+    if (hit < 0 && sub < 0)
+        return 0;
+    dem_error_set(err, DEM_ERR_INVALID,
+                  "the plan %s is %s %s, which the sweep writes; keep the plan outside its "
+                  "output folder (or give another -o)",
+                  plan_path, hit >= 0 ? "the file" : "in the folder",
+                  hit >= 0 ? in[hit] : in[NF + sub]);
+    return -1;
+}
+
 int sw_manifest_write(const char *dir, const struct sw_plan *p, const struct sw_expansion *x,
                       struct dem_error *err)
 {

@@ -41,6 +41,10 @@ struct sw_paths {
 };
 
 int sw_make_dir(const char *path);
+/* The plan file is not one the sweep writes in dir (its manifest, tables, scripts, lock, or
+ * anything in runs/, beds/, scenes/, logs/, state/), by name or through a link: 0, or -1 with
+ * the file named in err. */
+int sw_refuse_plan_inside(const char *plan_path, const char *dir, struct dem_error *err);
 int sw_manifest_write(const char *dir, const struct sw_plan *p, const struct sw_expansion *x,
                       struct dem_error *err);
 /* 0 ok, -1 malformed, -2 missing */
