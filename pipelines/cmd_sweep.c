@@ -432,6 +432,7 @@ int sweep_execute(const char *plan_path, const char *dir, int jobs, int test_siz
         goto out;
     }
     if (so && so->on) {
+        sw_lock_release(took); /* the folder is ready: its tasks may start at once */
         rc = sw_submit_slurm(dir, m, so);
         *submitted = rc == EXIT_OK && !so->dry;
         goto out;

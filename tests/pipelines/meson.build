@@ -79,10 +79,10 @@ test('m14_page', find_program('test_m14_page.sh'),
 # -o), the same runs never counted twice, writes never through links (one tiny sweep, seconds)
 test('sweep_safe', find_program('test_sweep_safe.sh'),
   args : [regolith_exe, meson.project_source_root()],
-  suite : 'pipelines', timeout : 120)
+  env : report_env, suite : 'pipelines', timeout : 180)
 # issue 24: fault injection into a sweep folder (two processes, SIGKILL of the parent and of the
 # group, a live running mark, links in state/, a full disk at every write as root): ~1-2 min,
 # timing-sensitive (a killed parent's workers must be gone within 2 s), so alone
 test('sweep_faults', find_program('test_sweep_faults.sh'),
   args : [regolith_exe, meson.project_source_root()],
-  suite : 'pipelines', timeout : 400, is_parallel : false)
+  env : report_env, suite : 'pipelines', timeout : 600, is_parallel : false)

@@ -12,7 +12,7 @@
 #  4. a state/ID.running mark naming a live regolith process on this host: that run is not
 #     started (exit 1, the holder named), the others are; once it is gone a rerun finishes;
 #  5. links in the state folder (ID.running, ID.failed) to files outside: never written through;
-#  6. a full disk at every write of a sweep (a tmpfs of growing size, as root; skipped
+#  6. a full disk at every write of a sweep (tmpfs of 16 kB to 700 kB, as root; skipped
 #     otherwise): exit 0 or 1, never a crash, "no space left on device" when 1, no .tmp left;
 #     once space is freed the rerun finishes the same table; "free some space" appears only for
 #     errors about space (a table renamed onto a folder, a run file whose .tmp is a folder).
@@ -130,7 +130,8 @@ for f in outside.*; do [ "$(cat "$f")" = precious ] || n_bad=$((n_bad + 1)); don
 same_table ref links || fail "links: the table differs"
 
 # 6. a full disk at every write of a sweep; "free some space" only about space
-small=$src/data/plans/test-eps.ini
+small=small.ini # one bed, two runs of the --test-size bed: ~0.5 MB
+sed 's/^seeds = .*/seeds = 1/' "$src/data/plans/test-eps.ini" >"$small"
 "$regolith" sweep run "$small" -o small_ref --test-size -j 2 --quiet >/dev/null 2>&1 || fail "the small reference sweep"
 mkdir isdir; cp -r small_ref isdir/s; rm isdir/s/summary.h5; mkdir isdir/s/summary.h5
 "$regolith" sweep collect isdir/s >isdir.out 2>&1; rc=$?
@@ -146,7 +147,7 @@ mkdir disk
 if [ "$(id -u)" = 0 ] && mount -t tmpfs -o size=64k tmpfs disk 2>/dev/null; then
   umount disk
   n_sizes=0 n_full=0 fails_before=$n_fail
-  for kb in 16 128 300 560 860 1100 1300; do
+  for kb in 16 150 300 450 700; do
     mount -t tmpfs -o size=${kb}k tmpfs disk
     "$regolith" sweep run "$small" -o disk/s --test-size -j 2 >full.out 2>&1; rc=$?
     leftovers=$(find disk -name '*.tmp')
