@@ -4,9 +4,10 @@
 #include <stdlib.h>
 #include <string.h>
 
+#include "dem.h"
 #include "pipeline_ids.h"
 
-int pipeline_ids_add(struct pipeline_ids *s, const char *id, size_t src, size_t line)
+int pipeline_ids_add(struct pipeline_ids *s, const char *id, const char *src, size_t line)
 {
     if (s->n == s->cap) {
         size_t cap = s->cap ? 2 * s->cap : 256;
@@ -20,19 +21,16 @@ int pipeline_ids_add(struct pipeline_ids *s, const char *id, size_t src, size_t 
     snprintf(w->id, sizeof w->id, "%s", id);
     w->src = src;
     w->line = line;
+    w->seq = s->n - 1;
     return 0;
 }
 
-/* by id, then in reading order (source, line) */
+/* by id, then in reading order (the row noted first) */
 static int by_id(const void *a, const void *b)
 {
     const struct pipeline_id_row *x = a, *y = b;
     int c = strcmp(x->id, y->id);
-    if (c)
-        return c;
-    if (x->src != y->src)
-        return x->src < y->src ? -1 : 1;
-    return (x->line > y->line) - (x->line < y->line);
+    return c ? c : (x->seq > y->seq) - (x->seq < y->seq);
 }
 
 int pipeline_ids_duplicate(struct pipeline_ids *s, const struct pipeline_id_row **a,
@@ -47,6 +45,18 @@ int pipeline_ids_duplicate(struct pipeline_ids *s, const struct pipeline_id_row 
             return 1;
         }
     return 0;
+}
+
+int pipeline_ids_check(struct pipeline_ids *s, const char *suffix, struct dem_error *err)
+{
+    const struct pipeline_id_row *a, *b;
+    if (!pipeline_ids_duplicate(s, &a, &b))
+        return 0;
+    dem_error_set(err, DEM_ERR_FORMAT,
+                  "run %s is counted twice: %s%s:%zu and %s%s:%zu (the same folder twice, a "
+                  "copy or a link?); give each run once",
+                  a->id, a->src, suffix, a->line, b->src, suffix, b->line);
+    return -1;
 }
 
 void pipeline_ids_free(struct pipeline_ids *s)

@@ -7,9 +7,12 @@
 
 #include <stddef.h>
 
+#include "dem_error.h"
+
 struct pipeline_id_row {
     char id[64];
-    size_t src, line;
+    const char *src; /* the caller's name of its source (kept as given, not copied) */
+    size_t line, seq; /* seq: the order noted */
 };
 
 struct pipeline_ids {
@@ -17,12 +20,15 @@ struct pipeline_ids {
     size_t n, cap;
 };
 
-/* Note id from source src, line line. 0, or -1 out of memory. */
-int pipeline_ids_add(struct pipeline_ids *s, const char *id, size_t src, size_t line);
+/* Note id from source src (a name that outlives s), line line. 0, or -1 out of memory. */
+int pipeline_ids_add(struct pipeline_ids *s, const char *id, const char *src, size_t line);
 /* The first id noted twice (sorting the rows): 1 with *a and *b its two rows in reading order,
  * or 0 when every id is noted once. */
 int pipeline_ids_duplicate(struct pipeline_ids *s, const struct pipeline_id_row **a,
                            const struct pipeline_id_row **b);
+/* pipeline_ids_duplicate as a check: 0, or -1 with "run ID is counted twice: SRC{suffix}:LINE
+ * and SRC{suffix}:LINE (...); give each run once" in err. */
+int pipeline_ids_check(struct pipeline_ids *s, const char *suffix, struct dem_error *err);
 void pipeline_ids_free(struct pipeline_ids *s);
 
 #endif

@@ -444,7 +444,7 @@ static int refuse_duplicate_ids(const struct sw_manifest *m, struct dem_error *e
     struct pipeline_ids ids = {0};
     int bad = 0;
     for (size_t i = 0; i < m->n_runs && !bad; i++)
-        bad = pipeline_ids_add(&ids, m->runs[i].id, 0, i);
+        bad = pipeline_ids_add(&ids, m->runs[i].id, m->dir, i);
     const struct pipeline_id_row *a, *b;
     if (bad)
         dem_error_set(err, DEM_ERR_NOMEM, "out of memory");

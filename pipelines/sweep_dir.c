@@ -54,6 +54,36 @@ int sw_refuse_plan_inside(const char *plan_path, const char *dir, struct dem_err
     return -1;
 }
 
+int sw_check_outputs(const char *const *opts, const char *const *outs, size_t n_outs,
+                     const char *const *dirs, size_t n_dirs, struct dem_error *err)
+{
+    static const char *const tables[4] = {"summary.csv", "summary.h5", "points.csv", "sweep.tsv"};
+    static char names[4 * SW_MAX_FOLDERS][PIPELINE_PATH_EXT];
+    const char *in[4 * SW_MAX_FOLDERS];
+    size_t n = 0;
+    for (size_t d = 0; d < n_dirs && d < SW_MAX_FOLDERS; d++)
+        for (size_t t = 0; t < 4; t++, n++) {
+            if (dem_format(names[n], sizeof names[n], "%s/%s", dirs[d], tables[t])) {
+                dem_error_set(err, DEM_ERR_INVALID, "%.200s...: path too long", dirs[d]);
+                return -1;
+            }
+            in[n] = names[n];
+        }
+    for (size_t o = 0; o < n_outs; o++) {
+        if (!outs[o])
+            continue;
+        if (pipeline_check_not_input(opts[o], outs[o], in, n, err))
+            return -1;
+        for (size_t q = 0; q < o; q++)
+            if (outs[q] && pipeline_input_of(outs[o], &outs[q], 1) == 0) {
+                dem_error_set(err, DEM_ERR_INVALID, "%s and %s name one file; give each its own",
+                              opts[q], opts[o]);
+                return -1;
+            }
+    }
+    return 0;
+}
+
 int sw_manifest_write(const char *dir, const struct sw_plan *p, const struct sw_expansion *x,
                       struct dem_error *err)
 {

@@ -45,6 +45,13 @@ int sw_make_dir(const char *path);
  * anything in runs/, beds/, scenes/, logs/, state/), by name or through a link: 0, or -1 with
  * the file named in err. */
 int sw_refuse_plan_inside(const char *plan_path, const char *dir, struct dem_error *err);
+/* A command that reads sweep folders' tables (dirs, at most SW_MAX_FOLDERS) and writes outs
+ * (NULL entries skipped; opts: their options): no out is one of those tables (summary.csv,
+ * summary.h5, points.csv, sweep.tsv; by name or through a link) or an earlier out. 0, or -1
+ * with "OPTION PATH: is the input ..." in err. */
+#define SW_MAX_FOLDERS 64
+int sw_check_outputs(const char *const *opts, const char *const *outs, size_t n_outs,
+                     const char *const *dirs, size_t n_dirs, struct dem_error *err);
 int sw_manifest_write(const char *dir, const struct sw_plan *p, const struct sw_expansion *x,
                       struct dem_error *err);
 /* 0 ok, -1 malformed, -2 missing */

@@ -26,8 +26,8 @@ cd "$tmp" || exit 1
 # 1. outputs onto inputs
 g=39.478417604357432
 mkdir a1
-printf '%s\n' "run_id,plan,shaking.amplitude_ratio,seed,bed_depth_cm,rise_cycle_first,rise_cycle_persist,cycles_run" \
-    r1,p,1,1,10,10,20,30 r2,p,2,1,30,10,20,30 r3,p,3,1,50,10,nan,30 >a1/summary.csv
+printf '%s\n' "run_id,plan,shaking.amplitude_ratio,seed,surfaced,rise_cycle,cycles_run,bed_depth_cm" \
+    r1,p,1,1,1,10,30,10 r2,p,2,1,1,10,30,30 r3,p,3,1,0,nan,30,50 >a1/summary.csv
 cp a1/summary.csv keep.csv
 ln -s a1/summary.csv link.csv
 set_a=(--set shaking.omega_ratio=1 --set gravity.magnitude=$g)
@@ -79,7 +79,7 @@ dup "a copy of D" "run r1 is counted twice: a1/summary.csv:2 and a1copy/summary.
     --from a1 "${set_a[@]}" --from a1copy "${set_a[@]}"
 dup "a link to D" "run r1 is counted twice: a1/summary.csv:2 and a1link/summary.csv:2" \
     --from a1 "${set_a[@]}" --from a1link "${set_a[@]}"
-mkdir rep; { cat a1/summary.csv; echo r2,p,2,1,30,10,20,30; } >rep/summary.csv
+mkdir rep; { cat a1/summary.csv; echo r2,p,2,1,1,10,30,30; } >rep/summary.csv
 dup "a repeated run_id row" "run r2 is counted twice: rep/summary.csv:3 and rep/summary.csv:5" \
     --from rep "${set_a[@]}"
 "$regolith" scaling critical-speed --from a1 "${set_a[@]}" --where shaking.amplitude_ratio=1 \
