@@ -690,10 +690,10 @@ static int sweep_cmd_task(int argc, char **argv)
             rc = EXIT_RUN_ERROR;
             continue;
         }
-        char who[320];
-        if (sp_job_busy(&plan, j, who, sizeof who)) {
-            fprintf(stderr, "sweep task: not starting %s: it is being run by %s (its "
-                            "%s/%s.running)\n", j->name, who, state, j->name);
+        long holder = sp_job_busy(&plan, j);
+        if (holder) {
+            fprintf(stderr, "sweep task: not starting %s: it is being run by pid %ld on this "
+                            "host (its %s/%s.running)\n", j->name, holder, state, j->name);
             rc = EXIT_RUN_ERROR;
             continue;
         }

@@ -40,9 +40,16 @@ void pipeline_write_error(struct dem_error *err, const char *path, int e)
         dem_error_set(err, DEM_ERR_IO, "writing %s failed: %s", path, strerror(e ? e : EIO));
 }
 
-FILE *pipeline_tmp_open(const char *path, char *tmp, size_t cap, struct dem_error *err)
+/* PATH.tmp into tmp (PIPELINE_PATH_EXT bytes): 0, or -1 if too long */
+static int tmp_name(const char *path, char tmp[PIPELINE_PATH_EXT])
 {
-    if (dem_format(tmp, cap, "%s.tmp", path)) {
+    return dem_format(tmp, PIPELINE_PATH_EXT, "%s.tmp", path) ? -1 : 0;
+}
+
+FILE *pipeline_tmp_open(const char *path, struct dem_error *err)
+{
+    char tmp[PIPELINE_PATH_EXT];
+    if (tmp_name(path, tmp)) {
         dem_error_set(err, DEM_ERR_INVALID, "%s: path too long", path);
         return NULL;
     }
@@ -67,11 +74,13 @@ FILE *pipeline_tmp_open(const char *path, char *tmp, size_t cap, struct dem_erro
     return f;
 }
 
-void pipeline_tmp_abort(FILE *f, const char *tmp)
+void pipeline_tmp_abort(FILE *f, const char *path)
 {
+    char tmp[PIPELINE_PATH_EXT];
     if (f)
         fclose(f);
-    unlink(tmp);
+    if (!tmp_name(path, tmp))
+        unlink(tmp);
 }
 
 /* fsync path's folder, so the rename survives a crash; failures are not errors (some file
@@ -92,11 +101,12 @@ static void sync_folder(const char *path)
     }
 }
 
-int pipeline_tmp_close(FILE *f, const char *tmp, struct dem_error *err)
+int pipeline_tmp_close(FILE *f, const char *path, struct dem_error *err)
 {
-    int e = 0;
+    char tmp[PIPELINE_PATH_EXT];
+    int e = tmp_name(path, tmp) ? ENAMETOOLONG : 0;
     errno = 0;
-    if (fflush(f) || ferror(f))
+    if (!e && (fflush(f) || ferror(f)))
         e = errno ? errno : EIO;
     if (!e && fsync(fileno(f)))
         e = errno;
@@ -109,9 +119,10 @@ int pipeline_tmp_close(FILE *f, const char *tmp, struct dem_error *err)
     return -1;
 }
 
-int pipeline_tmp_rename(const char *tmp, const char *path, struct dem_error *err)
+int pipeline_tmp_rename(const char *path, struct dem_error *err)
 {
-    if (rename(tmp, path)) {
+    char tmp[PIPELINE_PATH_EXT];
+    if (tmp_name(path, tmp) || rename(tmp, path)) {
         int e = errno;
         unlink(tmp);
         dem_error_set(err, DEM_ERR_IO, "cannot rename %s to %s: %s", tmp, path, strerror(e));
@@ -121,25 +132,25 @@ int pipeline_tmp_rename(const char *tmp, const char *path, struct dem_error *err
     return 0;
 }
 
-int pipeline_tmp_commit(FILE *f, const char *tmp, const char *path, struct dem_error *err)
+int pipeline_tmp_commit(FILE *f, const char *path, struct dem_error *err)
 {
-    if (pipeline_tmp_close(f, tmp, err))
+    if (pipeline_tmp_close(f, path, err))
         return -1;
-    return pipeline_tmp_rename(tmp, path, err);
+    return pipeline_tmp_rename(path, err);
 }
 
-int pipeline_write_tmp(const char *path, char *tmp, size_t cap, const void *data, size_t n,
-                       struct dem_error *err)
+int pipeline_write_tmp(const char *path, const void *data, size_t n, struct dem_error *err)
 {
-    FILE *f = pipeline_tmp_open(path, tmp, cap, err);
+    FILE *f = pipeline_tmp_open(path, err);
     if (!f)
         return -1;
     errno = 0;
     if (n && fwrite(data, 1, n, f) != n) {
         int e = errno ? errno : EIO;
-        pipeline_tmp_abort(f, tmp);
-        pipeline_write_error(err, tmp, e);
+        char tmp[PIPELINE_PATH_EXT];
+        pipeline_tmp_abort(f, path);
+        pipeline_write_error(err, tmp_name(path, tmp) ? path : tmp, e);
         return -1;
     }
-    return pipeline_tmp_close(f, tmp, err);
+    return pipeline_tmp_close(f, path, err);
 }

@@ -16,22 +16,21 @@
  * written. A descriptor, or -1 (errno set). */
 int pipeline_open_nofollow(const char *path, int append);
 
-/* Start writing path through its temporary file PATH.tmp (tmp, cap bytes: its name): any stale
- * file or link of that name is removed, the new one created exclusively. NULL with err set. */
-FILE *pipeline_tmp_open(const char *path, char *tmp, size_t cap, struct dem_error *err);
-/* Finish it: flush, fsync, close, rename onto path (and fsync the folder). On any failure the
- * temporary file is removed and err says why (pipeline_write_error). 0, or -1. */
-int pipeline_tmp_commit(FILE *f, const char *tmp, const char *path, struct dem_error *err);
+/* Start writing path through its temporary file PATH.tmp: any stale file or link of that name
+ * is removed, the new one created exclusively. NULL with err set. */
+FILE *pipeline_tmp_open(const char *path, struct dem_error *err);
+/* Finish it: flush, fsync, close, rename PATH.tmp onto path (and fsync the folder). On any
+ * failure the temporary file is removed and err says why (pipeline_write_error). 0, or -1. */
+int pipeline_tmp_commit(FILE *f, const char *path, struct dem_error *err);
 /* The two halves of pipeline_tmp_commit, for files that appear together: flush, fsync and close
- * (the temporary file removed on failure); rename it onto path. 0, or -1 with err. */
-int pipeline_tmp_close(FILE *f, const char *tmp, struct dem_error *err);
-int pipeline_tmp_rename(const char *tmp, const char *path, struct dem_error *err);
-/* Drop it (an error before the end): close and remove the temporary file. */
-void pipeline_tmp_abort(FILE *f, const char *tmp);
-/* n bytes as the whole of path's temporary file (tmp: its name), closed and synced but not
- * renamed (pipeline_tmp_rename). 0, or -1 with err (nothing left behind). */
-int pipeline_write_tmp(const char *path, char *tmp, size_t cap, const void *data, size_t n,
-                       struct dem_error *err);
+ * (PATH.tmp removed on failure); rename PATH.tmp onto path. 0, or -1 with err. */
+int pipeline_tmp_close(FILE *f, const char *path, struct dem_error *err);
+int pipeline_tmp_rename(const char *path, struct dem_error *err);
+/* Drop it (an error before the end): close f and remove PATH.tmp. */
+void pipeline_tmp_abort(FILE *f, const char *path);
+/* n bytes as the whole of PATH.tmp, closed and synced but not renamed (pipeline_tmp_rename). 0,
+ * or -1 with err (nothing left behind). */
+int pipeline_write_tmp(const char *path, const void *data, size_t n, struct dem_error *err);
 
 /* err for a write of path that failed with errno e: "no space left on device writing PATH",
  * "disk quota exceeded ...", "file size limit exceeded ... (see ulimit -f)", else "writing

@@ -406,7 +406,6 @@ void sp_analysis_free(struct sp_analysis *an)
 int sp_write_summary_h5(const struct sp_plan *p, const struct sp_analysis *an, const char *path,
                         struct dem_error *err)
 {
-    char tmp[SP_PATH + 64];
     H5Eset_auto2(H5E_DEFAULT, NULL, NULL);
     /* built in memory and written whole: a full disk never fails inside HDF5 */
     hid_t f = pipeline_h5_mem_create();
@@ -566,9 +565,9 @@ int sp_write_summary_h5(const struct sp_plan *p, const struct sp_analysis *an, c
                       path);
         return -1;
     }
-    int rc = pipeline_write_tmp(path, tmp, sizeof tmp, image, n_image, err);
+    int rc = pipeline_write_tmp(path, image, n_image, err);
     free(image);
     if (!rc)
-        rc = pipeline_tmp_rename(tmp, path, err);
+        rc = pipeline_tmp_rename(path, err);
     return rc;
 }

@@ -103,8 +103,8 @@ int sp_job_execute(struct sp_plan *plan, size_t k);
 void sp_job_record(const struct sp_plan *plan, const struct sp_job *job, int failed);
 
 /* Is the job being run by another live process on this host (its NAME.running mark names it:
- * an orphaned worker, or a task of this host)? 1 (who: "pid N on HOST"), else 0. */
-int sp_job_busy(const struct sp_plan *plan, const struct sp_job *job, char *who, size_t n);
+ * an orphaned worker, or a task of this host)? That process's pid, else 0. */
+long sp_job_busy(const struct sp_plan *plan, const struct sp_job *job);
 
 /* Is the job's output there and readable (and made by the job's scene)? 1 yes, 0 no, -1 it is
  * there but made by another scene (message in err; NULL: the status only). */

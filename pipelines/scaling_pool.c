@@ -286,7 +286,7 @@ static int live_regolith(long pid)
     return named && state != 'Z' && state != 'X';
 }
 
-int sp_job_busy(const struct sp_plan *plan, const struct sp_job *job, char *who, size_t n)
+long sp_job_busy(const struct sp_plan *plan, const struct sp_job *job)
 {
     if (!plan->state_dir)
         return 0;
@@ -305,8 +305,7 @@ int sp_job_busy(const struct sp_plan *plan, const struct sp_job *job, char *who,
     gethostname(me, sizeof me - 1);
     if (strcmp(host, me) || pid == (long)getpid() || !live_regolith(pid))
         return 0; /* another host's mark cannot be checked; a dead one is stale */
-    snprintf(who, n, "pid %ld on %s", pid, host);
-    return 1;
+    return pid;
 }
 
 static int run_job_here(struct sp_plan *plan, size_t k, int fd)
@@ -577,10 +576,13 @@ int sp_pool_run(struct sp_plan *plan, int *interrupted)
             if (k == plan->n_jobs)
                 break;
             struct sp_job *j = &plan->jobs[k];
-            char who[320];
-            if (sp_job_busy(plan, j, who, sizeof who)) { /* never two processes on one run */
+            long holder = sp_job_busy(plan, j);
+            if (holder) { /* never two processes on one run */
+                char host[256] = "";
+                gethostname(host, sizeof host - 1);
                 j->state = SP_SKIPPED;
-                snprintf(j->message, sizeof j->message, "is being run by %.300s", who);
+                snprintf(j->message, sizeof j->message, "is being run by pid %ld on %.250s",
+                         holder, host);
                 n_bad++;
                 fprintf(stderr, "%s: not starting %s: it %s (its %s/%s.running); rerun once "
                                 "that process has ended\n",

@@ -194,12 +194,12 @@ static int gather_runs(const struct sw_manifest *m, struct collect_table *t, siz
     return 0;
 }
 
-/* The three tables of a folder, each first written whole to its temporary file (tmp, set when
+/* The three tables of a folder, each first written whole to its temporary file PATH.tmp (have:
  * it exists) and renamed into place only when all three are written. */
 enum { T_CSV, T_POINTS, T_H5, N_TABLES };
 static const char *const table_name[N_TABLES] = {"summary.csv", "points.csv", "summary.h5"};
 struct staged {
-    char path[N_TABLES][SP_PATH + 32], tmp[N_TABLES][SP_PATH + 40];
+    char path[N_TABLES][SP_PATH + 32];
     int have[N_TABLES];
 };
 
@@ -207,7 +207,7 @@ struct staged {
 static FILE *open_tmp(const struct sw_manifest *m, struct staged *st, int k, struct dem_error *err)
 {
     snprintf(st->path[k], sizeof st->path[k], "%.*s/%s", SP_PATH, m->dir, table_name[k]);
-    FILE *f = pipeline_tmp_open(st->path[k], st->tmp[k], sizeof st->tmp[k], err);
+    FILE *f = pipeline_tmp_open(st->path[k], err);
     st->have[k] = f != NULL;
     return f;
 }
@@ -215,7 +215,7 @@ static FILE *open_tmp(const struct sw_manifest *m, struct staged *st, int k, str
 /* Close table k's temporary file (written by the caller through f). 0, or -1 with err. */
 static int close_tmp(struct staged *st, int k, FILE *f, struct dem_error *err)
 {
-    if (pipeline_tmp_close(f, st->tmp[k], err)) {
+    if (pipeline_tmp_close(f, st->path[k], err)) {
         st->have[k] = 0;
         return -1;
     }
@@ -402,8 +402,7 @@ static int write_summary_h5(const struct sw_manifest *m, const struct collect_ta
                       st->path[T_H5]);
         return -1;
     }
-    int rc = pipeline_write_tmp(st->path[T_H5], st->tmp[T_H5], sizeof st->tmp[T_H5], image, n,
-                                err);
+    int rc = pipeline_write_tmp(st->path[T_H5], image, n, err);
     free(image);
     st->have[T_H5] = rc == 0;
     return rc;
@@ -426,10 +425,10 @@ static int publish(const struct sw_manifest *m, struct staged *st, int ok, struc
     for (int k = 0; k < N_TABLES; k++) {
         if (!st->have[k])
             continue;
-        if (ok && pipeline_tmp_rename(st->tmp[k], st->path[k], err))
+        if (ok && pipeline_tmp_rename(st->path[k], err))
             ok = 0;
         else if (!ok)
-            unlink(st->tmp[k]);
+            pipeline_tmp_abort(NULL, st->path[k]);
         st->have[k] = 0;
     }
     if (!ok)

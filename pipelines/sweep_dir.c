@@ -87,9 +87,9 @@ int sw_check_outputs(const char *const *opts, const char *const *outs, size_t n_
 int sw_manifest_write(const char *dir, const struct sw_plan *p, const struct sw_expansion *x,
                       struct dem_error *err)
 {
-    char path[SP_PATH + 32], tmp[SP_PATH + 40];
+    char path[SP_PATH + 32];
     snprintf(path, sizeof path, "%.*s/sweep.tsv", SP_PATH, dir);
-    FILE *f = pipeline_tmp_open(path, tmp, sizeof tmp, err);
+    FILE *f = pipeline_tmp_open(path, err);
     if (!f)
         return -1;
     fprintf(f, "# regolith sweep manifest 1\n");
@@ -111,7 +111,7 @@ int sw_manifest_write(const char *dir, const struct sw_plan *p, const struct sw_
             fprintf(f, "\t%s", p->axes[a].values[sw_point_value(p, r->point, a)]);
         fprintf(f, "\n");
     }
-    return pipeline_tmp_commit(f, tmp, path, err);
+    return pipeline_tmp_commit(f, path, err);
 }
 
 static char *field(char **s)
@@ -287,10 +287,8 @@ int sw_write_scene(const char *path, const struct dem_scene *s)
     }
     int rc = 0;
     if (!same) {
-        char tmp[SP_PATH + 16];
         struct dem_error e = {0};
-        rc = pipeline_write_tmp(path, tmp, sizeof tmp, text, need - 1, &e) ||
-             pipeline_tmp_rename(tmp, path, &e);
+        rc = pipeline_write_tmp(path, text, need - 1, &e) || pipeline_tmp_rename(path, &e);
         if (rc)
             fprintf(stderr, "regolith sweep: %s\n", e.message);
     }
