@@ -13,6 +13,8 @@ pipeline_sources += files('cmd_scaling.c', 'scaling_pool.c', 'scaling_collect.c'
   'scaling_page.c', 'cmd_sweep.c', 'sweep_plan.c', 'sweep_dir.c', 'sweep_collect.c', 'sweep_table.c',
   'sweep_status.c', 'sweep_slurm.c', 'sweep_plot.c', 'sweep_text.c', 'convection_run.c', 'scaling_critical.c')
 pipeline_deps += [scaling_dep]
+# a sweep folder's safety (issue 24): its lock, writes never through links, runs counted once
+pipeline_sources += files('sweep_lock.c', 'pipeline_write.c', 'pipeline_ids.c')
 
 # Where the program looks for data/ (pipeline_util.c): the build root tells the build tree's
 # binary from an installed one; bin/../share/regolith finds a moved or DESTDIR prefix.

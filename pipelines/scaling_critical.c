@@ -18,8 +18,10 @@
 
 #include "commands.h"
 #include "convection_run.h"
+#include "pipeline_ids.h"
 #include "pipeline_util.h"
 #include "scaling.h"
+#include "sweep_dir.h"
 
 #define CS_MAX_DIRS 16
 #define CS_MAX_BEDS 8
@@ -281,9 +283,10 @@ static int take_row(const struct source *src, const struct columns *c, size_t be
     return 0;
 }
 
-/* Read one source's rows into the points. 0, or the exit code after a message. */
-static int read_source(const struct source *src, size_t bed, struct run **runs, size_t *n_runs,
-                       size_t *n_rows)
+/* Read one source's rows into *runs (each kept row's run id noted in seen). 0, or the exit code
+ * after a message. */
+static int read_source(const struct source *src, size_t bed, struct pipeline_ids *seen,
+                       struct run **runs, size_t *n_runs, size_t *n_rows)
 {
     char path[PIPELINE_PATH_EXT];
     if (dem_format(path, sizeof path, "%s/summary.csv", src->dir)) {
@@ -313,7 +316,13 @@ static int read_source(const struct source *src, size_t bed, struct run **runs, 
                     path, lineno, nf, nh);
             rc = EXIT_USAGE;
         } else {
+            size_t kept = *n_rows;
+            const char *id = field[c.need[0]];
             rc = take_row(src, &c, bed, path, lineno, field, runs, n_runs, n_rows);
+            if (!rc && *n_rows > kept && pipeline_ids_add(seen, id, src->dir, lineno)) {
+                fprintf(stderr, "regolith scaling critical-speed: out of memory\n");
+                rc = EXIT_RUN_ERROR;
+            }
         }
     }
     fclose(f);
@@ -404,6 +413,22 @@ static int take_source_option(struct cs_run *r, const char *a, const char *val)
     return 0;
 }
 
+/* -o is a .png, and no output is a --from folder's table or another output (sw_check_outputs).
+ * CS_GO, or EXIT_USAGE after a message. */
+static int check_outputs(const struct cs_run *r)
+{
+    const char *dirs[CS_MAX_DIRS], *outs[3] = {r->out, r->points_csv, r->fits_csv};
+    static const char *const opts[3] = {"-o", "--points", "--fits"};
+    for (size_t s = 0; s < r->n_src; s++)
+        dirs[s] = r->src[s].dir;
+    struct dem_error e = {0};
+    if (strlen(r->out) < 5 || strcmp(r->out + strlen(r->out) - 4, ".png"))
+        return usage("-o %s: the figure is a PNG file (FIG.png)%s", r->out, "");
+    if (sw_check_outputs(opts, outs, 3, dirs, r->n_src, &e))
+        return usage("%s%s", e.message, "");
+    return CS_GO;
+}
+
 /* The command line into r: `--opt VALUE` or `--opt=VALUE`. CS_GO, or the exit code (EXIT_OK
  * after --help). */
 static int parse_args(int argc, char **argv, struct cs_run *r)
@@ -452,7 +477,7 @@ static int parse_args(int argc, char **argv, struct cs_run *r)
         return usage("give at least one --from DIR%s%s", "", "");
     if (!r->out)
         return usage("give -o FIG.png%s%s", "", "");
-    return CS_GO;
+    return check_outputs(r);
 }
 
 /* The beds, in order of first appearance, and each source's. 0, or EXIT_USAGE. */
@@ -476,8 +501,13 @@ static int assign_beds(struct cs_run *r)
 static int read_all(struct cs_run *r)
 {
     int rc = 0;
+    struct pipeline_ids seen = {0};
     for (size_t s = 0; s < r->n_src && !rc; s++)
-        rc = read_source(&r->src[s], r->src_bed[s], &r->runs, &r->n_runs, &r->n_rows);
+        rc = read_source(&r->src[s], r->src_bed[s], &seen, &r->runs, &r->n_runs, &r->n_rows);
+    struct dem_error e = {0}; /* every run once: the same folder twice, a copy, a link, a row */
+    if (!rc && pipeline_ids_check(&seen, "/summary.csv", &e))
+        rc = usage("%s%s", e.message, "");
+    pipeline_ids_free(&seen);
     if (!rc && !r->n_rows) {
         fprintf(stderr, "regolith scaling critical-speed: no rows in the tables (check --where)\n");
         return EXIT_USAGE;

@@ -11,6 +11,7 @@
 #include <sys/stat.h>
 
 #include "pipeline_util.h"
+#include "pipeline_write.h"
 #include "sweep_dir.h"
 
 int sw_make_dir(const char *path)
@@ -18,17 +19,79 @@ int sw_make_dir(const char *path)
     return pipeline_make_dirs(path);
 }
 
+int sw_refuse_plan_inside(const char *plan_path, const char *dir, struct dem_error *err)
+{
+    static const char *const files[] = {"sweep.tsv", "sweep.tsv.tmp", "summary.csv",
+                                        "summary.h5", "points.csv", "plot.png", "sweep.sbatch",
+                                        "beds.sbatch", "slurm-jobs.txt", "sweep.lock"};
+    static const char *const subs[] = {"runs", "beds", "scenes", "logs", "state"};
+    enum { NF = sizeof files / sizeof files[0], NS = sizeof subs / sizeof subs[0] };
+    static char names[NF + NS][PIPELINE_PATH_EXT];
+    const char *in[NF + NS];
+    for (size_t i = 0; i < NF + NS; i++) {
+        if (dem_format(names[i], sizeof names[i], "%s/%s", dir, i < NF ? files[i] : subs[i - NF])) {
+            dem_error_set(err, DEM_ERR_INVALID, "-o %.200s...: path too long", dir);
+            return -1;
+        }
+        in[i] = names[i];
+    }
+    long hit = pipeline_input_of(plan_path, in, NF);
+    char plan_dir[PIPELINE_PATH];
+    snprintf(plan_dir, sizeof plan_dir, "%s", plan_path);
+    char *slash = strrchr(plan_dir, '/');
+    if (slash)
+        slash[slash == plan_dir ? 1 : 0] = '\0';
+    else
+        snprintf(plan_dir, sizeof plan_dir, ".");
+    long sub = hit < 0 ? pipeline_input_of(plan_dir, in + NF, NS) : -1;
+    if (hit < 0 && sub < 0)
+        return 0;
+    dem_error_set(err, DEM_ERR_INVALID,
+                  "the plan %s is %s %s, which the sweep writes; keep the plan outside its "
+                  "output folder (or give another -o)",
+                  plan_path, hit >= 0 ? "the file" : "in the folder",
+                  hit >= 0 ? in[hit] : in[NF + sub]);
+    return -1;
+}
+
+int sw_check_outputs(const char *const *opts, const char *const *outs, size_t n_outs,
+                     const char *const *dirs, size_t n_dirs, struct dem_error *err)
+{
+    static const char *const tables[4] = {"summary.csv", "summary.h5", "points.csv", "sweep.tsv"};
+    static char names[4 * SW_MAX_FOLDERS][PIPELINE_PATH_EXT];
+    const char *in[4 * SW_MAX_FOLDERS];
+    size_t n = 0;
+    for (size_t d = 0; d < n_dirs && d < SW_MAX_FOLDERS; d++)
+        for (size_t t = 0; t < 4; t++, n++) {
+            if (dem_format(names[n], sizeof names[n], "%s/%s", dirs[d], tables[t])) {
+                dem_error_set(err, DEM_ERR_INVALID, "%.200s...: path too long", dirs[d]);
+                return -1;
+            }
+            in[n] = names[n];
+        }
+    for (size_t o = 0; o < n_outs; o++) {
+        if (!outs[o])
+            continue;
+        if (pipeline_check_not_input(opts[o], outs[o], in, n, err))
+            return -1;
+        for (size_t q = 0; q < o; q++)
+            if (outs[q] && pipeline_input_of(outs[o], &outs[q], 1) == 0) {
+                dem_error_set(err, DEM_ERR_INVALID, "%s and %s name one file; give each its own",
+                              opts[q], opts[o]);
+                return -1;
+            }
+    }
+    return 0;
+}
+
 int sw_manifest_write(const char *dir, const struct sw_plan *p, const struct sw_expansion *x,
                       struct dem_error *err)
 {
-    char path[SP_PATH + 32], tmp[SP_PATH + 40];
-    snprintf(path, sizeof path, "%s/sweep.tsv", dir);
-    snprintf(tmp, sizeof tmp, "%s.tmp", path);
-    FILE *f = fopen(tmp, "w");
-    if (!f) {
-        dem_error_set(err, DEM_ERR_IO, "%s: cannot write: %s", tmp, strerror(errno));
+    char path[SP_PATH + 32];
+    snprintf(path, sizeof path, "%.*s/sweep.tsv", SP_PATH, dir);
+    FILE *f = pipeline_tmp_open(path, err);
+    if (!f)
         return -1;
-    }
     fprintf(f, "# regolith sweep manifest 1\n");
     fprintf(f, "plan\t%s\t%s\t%d\n", p->name, p->path, p->test_size);
     for (size_t a = 0; a < p->n_axes; a++) {
@@ -48,12 +111,7 @@ int sw_manifest_write(const char *dir, const struct sw_plan *p, const struct sw_
             fprintf(f, "\t%s", p->axes[a].values[sw_point_value(p, r->point, a)]);
         fprintf(f, "\n");
     }
-    if (fclose(f) || rename(tmp, path)) {
-        remove(tmp);
-        dem_error_set(err, DEM_ERR_IO, "%s: cannot write", path);
-        return -1;
-    }
-    return 0;
+    return pipeline_tmp_commit(f, path, err);
 }
 
 static char *field(char **s)
@@ -281,14 +339,10 @@ int sw_write_scene(const char *path, const struct dem_scene *s)
     }
     int rc = 0;
     if (!same) {
-        char tmp[SP_PATH + 16];
-        snprintf(tmp, sizeof tmp, "%s.tmp", path);
-        f = fopen(tmp, "w");
-        rc = !f || fputs(text, f) < 0;
-        if (f && fclose(f))
-            rc = 1;
-        if (!rc && rename(tmp, path))
-            rc = 1;
+        struct dem_error e = {0};
+        rc = pipeline_write_tmp(path, text, need - 1, &e) || pipeline_tmp_rename(path, &e);
+        if (rc)
+            fprintf(stderr, "regolith sweep: %s\n", e.message);
     }
     free(text);
     return rc ? -1 : 0;

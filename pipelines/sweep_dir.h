@@ -41,6 +41,17 @@ struct sw_paths {
 };
 
 int sw_make_dir(const char *path);
+/* The plan file is not one the sweep writes in dir (its manifest, tables, scripts, lock, or
+ * anything in runs/, beds/, scenes/, logs/, state/), by name or through a link: 0, or -1 with
+ * the file named in err. */
+int sw_refuse_plan_inside(const char *plan_path, const char *dir, struct dem_error *err);
+/* A command that reads sweep folders' tables (dirs, at most SW_MAX_FOLDERS) and writes outs
+ * (NULL entries skipped; opts: their options): no out is one of those tables (summary.csv,
+ * summary.h5, points.csv, sweep.tsv; by name or through a link) or an earlier out. 0, or -1
+ * with "OPTION PATH: is the input ..." in err. */
+#define SW_MAX_FOLDERS 64
+int sw_check_outputs(const char *const *opts, const char *const *outs, size_t n_outs,
+                     const char *const *dirs, size_t n_dirs, struct dem_error *err);
 int sw_manifest_write(const char *dir, const struct sw_plan *p, const struct sw_expansion *x,
                       struct dem_error *err);
 /* 0 ok, -1 malformed, -2 missing */
@@ -54,6 +65,15 @@ int sw_write_scene(const char *path, const struct dem_scene *s);
  * scenes read back from DIR/scenes/. */
 int sw_plan_jobs(const struct sw_manifest *m, size_t run_lo, size_t run_hi, int with_beds,
                  struct sp_plan *plan, struct dem_error *err);
+
+/* The folder's lock, DIR/sweep.lock (sweep_lock.c): `sweep run` holds the runs and the tables,
+ * each `sweep task` shares the runs, `sweep collect` holds the tables. took: what this call
+ * locked (for sw_lock_release; 0 when this process held it already). 0, or -1 with the holder
+ * named in err. With sw_lock_set_wait(1) a call waits for the holder instead of refusing. */
+enum sw_lock_mode { SW_LOCK_RUN, SW_LOCK_TASK, SW_LOCK_COLLECT };
+int sw_lock_take(const char *dir, enum sw_lock_mode mode, int *took, struct dem_error *err);
+void sw_lock_release(int took);
+void sw_lock_set_wait(int wait);
 
 /* DIR/summary.csv, DIR/summary.h5 (runs and points). Returns 0, or -1 (the reason in err). n_missing: runs
  * without a readable run file. */

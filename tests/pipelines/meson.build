@@ -90,6 +90,17 @@ test('m14_page', find_program('test_m14_page.sh'),
 test('rise_online', find_program('test_rise_online.sh'),
   args : [regolith_exe, meson.project_source_root()],
   env : report_env, suite : 'pipelines', timeout : 300, is_parallel : false)
+# issue 24: a sweep folder's inputs never written over (critical-speed's outputs, a plan inside
+# -o), the same runs never counted twice, writes never through links (one tiny sweep, seconds)
+test('sweep_safe', find_program('test_sweep_safe.sh'),
+  args : [regolith_exe, meson.project_source_root()],
+  env : report_env, suite : 'pipelines', timeout : 180)
+# issue 24: fault injection into a sweep folder (two processes, SIGKILL of the parent and of the
+# group, a live running mark, links in state/, a full disk at every write as root): ~1-2 min,
+# timing-sensitive (a killed parent's workers must be gone within 2 s), so alone
+test('sweep_faults', find_program('test_sweep_faults.sh'),
+  args : [regolith_exe, meson.project_source_root()],
+  env : report_env, suite : 'pipelines', timeout : 600, is_parallel : false)
 # issue 25 item 8: `regolith export` (LAMMPS dump and VTK) read back by independent parsers and
 # compared with the run file (h5py), its frame selection, output checks and bad input.
 test('export', find_program('test_export.sh'),
