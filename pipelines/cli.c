@@ -134,6 +134,7 @@ static const struct cli_option sweep_run_opts[] = {
     FLAG("test-size", 0, OPT_SWEEP_TEST_SIZE),
     FLAG("quiet", 'q', 'q'),
     FLAG("wait", 0, OPT_SWEEP_WAIT),
+    VAL("rows", 0, "TABLE.csv", OPT_SWEEP_ROWS, "@file"),
     FLAG("help", 'h', 'h'),
     {0},
 };

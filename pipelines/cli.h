@@ -125,6 +125,7 @@ enum {
     OPT_SWEEP_BED,
     OPT_SWEEP_CHUNK, /* sweep task --chunk */
     OPT_SWEEP_WAIT,  /* sweep run / collect --wait: queue behind the folder's lock */
+    OPT_SWEEP_ROWS,  /* sweep run --rows TABLE.csv: continue from a committed table's rows */
 };
 enum { /* sweep plot (sweep_plot.c) */
     OPT_PLOT_X = 256,

@@ -37,6 +37,7 @@ void sweep_help(FILE *f)
         "usage: regolith sweep plan PLAN.ini [--test-size] [--runs]\n"
         "       regolith sweep plan --estimate PLAN.ini [PLAN.ini...] [--test-size]\n"
         "       regolith sweep run PLAN.ini -o DIR [-j N] [--test-size] [--quiet] [--wait]\n"
+        "                          [--rows TABLE.csv]\n"
         "       regolith sweep run PLAN.ini -o DIR --slurm [--partition P] [--time T]\n"
         "                          [--array-max M] [--chunk K] [--sbatch-arg ARG]... "
         "[--slurm-dry-run]\n"
@@ -60,6 +61,9 @@ void sweep_help(FILE *f)
         "           --slurm: write DIR/beds.sbatch and DIR/sweep.sbatch (job arrays: the\n"
         "           pours, then the runs with --dependency=afterok), submit them with sbatch and\n"
         "           print the job ids; --slurm-dry-run prints the scripts and submits nothing.\n"
+        "           --rows TABLE.csv: the runs with a row in TABLE (a summary.csv that collect\n"
+        "           wrote for this plan, committed: data/results/m14/campaign/) count as done\n"
+        "           and keep their row; a campaign continues on a fresh machine from its rows.\n"
         "  task     one array task: the bed INDEX (--bed) or the runs INDEX*K .. INDEX*K+K-1\n"
         "           One process writes a folder at a time (DIR/sweep.lock): another run or\n"
         "           collect on it is refused naming the holder; --wait queues behind it.\n"
@@ -311,6 +315,28 @@ static int sweep_cmd_plan(int argc, char **argv)
 
 /* ------------------------------------------------------------------ helpers ----- */
 
+/* `sweep run --rows TABLE.csv`: the committed rows that stand for their runs (sweep_rows.c).
+ * Set by the option; read by sweep_execute, which the scaling commands share without it. */
+static const char *rows_from;
+
+static int import_rows(const struct sw_manifest *m, int quiet)
+{
+    struct dem_error err = {0};
+    size_t n_in, n_other;
+    if (sw_rows_import(m, rows_from, &n_in, &n_other, &err)) {
+        fprintf(stderr, "regolith sweep run: --rows: %s\n", dem_error_message(&err));
+        return EXIT_USAGE;
+    }
+    if (!quiet)
+        fprintf(stderr, "sweep %s: %zu run%s continued from the committed rows of %s\n", m->name,
+                n_in, n_in == 1 ? "" : "s", rows_from);
+    if (n_other)
+        fprintf(stderr, "sweep %s: %zu row%s of %s name no run of this plan (another form of "
+                        "the plan, or another version of regolith): not used\n",
+                m->name, n_other, n_other == 1 ? "" : "s", rows_from);
+    return EXIT_OK;
+}
+
 /* ------------------------------------------------------------------ sweep run ----- */
 
 static int refuse_other_plan(const char *dir, const struct sw_plan *p,
@@ -450,6 +476,8 @@ int sweep_execute(const char *plan_path, const char *dir, int jobs, int test_siz
         rc = EXIT_RUN_ERROR;
         goto out;
     }
+    if (rows_from && (rc = import_rows(m, quiet)))
+        goto out;
     if (so && so->on) {
         sw_lock_release(took); /* the folder is ready: its tasks may start at once */
         rc = sw_submit_slurm(dir, m, so);
@@ -595,6 +623,7 @@ static int sweep_cmd_run(int argc, char **argv)
         case OPT_SWEEP_TEST_SIZE: test_size = 1; break;
         case 'q': quiet = 1; break;
         case OPT_SWEEP_WAIT: sw_lock_set_wait(1); break;
+        case OPT_SWEEP_ROWS: rows_from = v; break;
         case 'h': sweep_help(stdout); return EXIT_OK;
         default: return EXIT_USAGE;
         }

@@ -10,7 +10,7 @@ endif
 pipeline_sources += files('cmd_report.c', 'report_figures.c', 'report_html.c', 'report_json.c')
 pipeline_deps += [plplot_dep, cjson_dep]
 pipeline_sources += files('cmd_scaling.c', 'scaling_pool.c', 'scaling_collect.c', 'pipeline_h5.c',
-  'scaling_page.c', 'cmd_sweep.c', 'sweep_plan.c', 'sweep_dir.c', 'sweep_collect.c', 'sweep_table.c',
+  'scaling_page.c', 'cmd_sweep.c', 'sweep_plan.c', 'sweep_dir.c', 'sweep_rows.c', 'sweep_collect.c', 'sweep_table.c',
   'sweep_status.c', 'sweep_slurm.c', 'sweep_plot.c', 'sweep_text.c', 'convection_run.c', 'scaling_critical.c')
 pipeline_deps += [scaling_dep]
 # a sweep folder's safety (issue 24): its lock, writes never through links, runs counted once

@@ -92,6 +92,14 @@ void sp_rise_of_detector(const struct dem_rise_result *d, double cycles_run,
     scaling_rise_describe(r);
 }
 
+void sp_rise_of_job(const struct sp_job *j, const struct dem_rise_result *d, double cycles_run,
+                    struct scaling_rise *r)
+{
+    struct scaling_rise_options o;
+    rise_options(&j->scene, &o);
+    sp_rise_of_detector(d, cycles_run, &o, r);
+}
+
 /* The run file's summary and series into r (opened once); r->have = 1 once the series is
  * there. measure: also run the rise detector over it. */
 static int read_file(const struct sp_job *j, struct sp_run_result *r, int measure)

@@ -194,6 +194,10 @@ void sp_run_result_free(struct sp_run_result *r);
  * verdict YES at M14's first crossing (d->rise_cycle), else NO, censored at cycles_run. */
 void sp_rise_of_detector(const struct dem_rise_result *d, double cycles_run,
                          const struct scaling_rise_options *o, struct scaling_rise *r);
+/* The same with the options of job j's scene (its test phase and surface rule): the rise of a
+ * sweep row whose detector columns were read back (sweep_rows.c). */
+void sp_rise_of_job(const struct sp_job *j, const struct dem_rise_result *d, double cycles_run,
+                    struct scaling_rise *r);
 void sp_analysis_free(struct sp_analysis *an);
 
 /* summary.h5 (scaling_collect.c); plots, summary.json, summary.html (scaling_page.c). Each

@@ -29,6 +29,7 @@
 #include "pipeline_write.h"
 #include "convection_run.h"
 #include "scaling_pipeline.h"
+#include "sweep_dir.h"
 
 enum { CHILD_OK = 0, CHILD_FAILED = 1, CHILD_INTERRUPTED = 3 };
 
@@ -50,8 +51,8 @@ static enum dem_status job_derived(const struct sp_job *job, struct dem_scene_de
 
 int sp_job_finished(const struct sp_job *job, struct dem_error *err)
 {
-    if (!exists(job->out_path))
-        return 0;
+    if (!exists(job->out_path)) /* a sweep run's committed row stands for it (sweep_rows.c) */
+        return job->kind == SP_RUN && sw_row_exists(job->out_path);
     struct dem_error e = {0};
     if (job->kind == SP_POUR) {
         /* beds are written to a temporary name and renamed: one that exists is complete */

@@ -103,6 +103,48 @@ static size_t key_columns(const struct sw_manifest *m, char (*name)[64], size_t 
     return n;
 }
 
+int sw_table_header(const struct sw_manifest *m, char ***names, size_t *n_names,
+                    struct dem_error *err)
+{
+    static char keys[64][64];
+    size_t axis[64], nk = key_columns(m, keys, axis), n = 0;
+    char **v = calloc(nk + N_COLS + 6, sizeof *v);
+    if (!v) {
+        dem_error_set(err, DEM_ERR_NOMEM, "out of memory");
+        return -1;
+    }
+    const char *head[] = {"run_id", "plan"}, *mid[] = {"seed", "bed_id"},
+               *tail[] = {"regolith_version", "git_revision"};
+    int bad = 0;
+#define PUT(x) (bad |= !(v[n++] = strdup(x)))
+    for (size_t c = 0; c < 2; c++)
+        PUT(head[c]);
+    for (size_t c = 0; c < nk; c++)
+        PUT(keys[c]);
+    for (size_t c = 0; c < 2; c++)
+        PUT(mid[c]);
+    for (size_t c = 0; c < N_COLS; c++)
+        PUT(col_names[c]);
+    for (size_t c = 0; c < 2; c++)
+        PUT(tail[c]);
+#undef PUT
+    *names = v;
+    *n_names = n;
+    if (bad) {
+        sw_table_header_free(v, n);
+        dem_error_set(err, DEM_ERR_NOMEM, "out of memory");
+        return -1;
+    }
+    return 0;
+}
+
+void sw_table_header_free(char **names, size_t n_names)
+{
+    for (size_t c = 0; names && c < n_names; c++)
+        free(names[c]);
+    free(names);
+}
+
 /* What collect gathers from the run files and writes into the three tables. */
 struct collect_table {
     size_t nr, np;              /* runs, points */
@@ -113,6 +155,8 @@ struct collect_table {
     double *pt;                 /* np x 6: runs measured surfaced mean se unsurfaced */
     char keys[64][64];          /* the axis key columns (key_columns) ... */
     size_t key_axis[64], nk;    /* ... each one's axis */
+    struct sw_row_origin *origin; /* nr: who made a row imported from a committed table
+                                     (version[0] == 0: this binary, from the run file) */
 };
 
 static void collect_table_free(struct collect_table *t)
@@ -122,6 +166,7 @@ static void collect_table_free(struct collect_table *t)
     free(t->rises);
     free(t->measured);
     free(t->pt);
+    free(t->origin);
 }
 
 /* The first run of point p (m->n_runs if none). */
@@ -133,16 +178,46 @@ static size_t first_run_of(const struct sw_manifest *m, size_t p)
     return first;
 }
 
+/* Run r's columns from its committed row (sweep run --rows: DIR/state/ID.row), its rise rebuilt
+ * from the detector's columns for the point statistics. 1 if the row cannot be read. */
+static int row_of_committed(const struct sw_manifest *m, const struct sp_job *j, size_t r,
+                            struct collect_table *t)
+{
+    double *row = t->col + r * N_COLS;
+    struct dem_error e = {0};
+    if (sw_row_read(m, j->out_path, col_names, N_COLS, row, &t->origin[r], &e)) {
+        fprintf(stderr, "regolith sweep collect: %s\n", e.message);
+        return 1;
+    }
+    struct dem_rise_result d = {.rise_cycle = row[C_RISE0], .rise_time = row[C_TIME],
+                                .rise_speed = row[C_SPEED], .threshold_at_rise = row[C_THRESH],
+                                .rise_cycle_persist = row[C_PERSIST],
+                                .rise_cycle_median = row[C_MEDIAN],
+                                .frac_above_after = row[C_FRAC_AFTER],
+                                .frac_at_surface = row[C_FRAC_SURF],
+                                .max_ratio = row[C_MAX_RATIO], .final_ratio = row[C_FINAL_RATIO],
+                                .n_tests = row[C_N_TESTS], .n_sparse = row[C_N_SPARSE],
+                                .t_end = row[C_T_END], .cycle_end = row[C_CYCLES]};
+    for (int q = 0; q < DEM_N_TEST_PHASES; q++)
+        d.rise_cycle_phase[q] = row[C_RISE0 + q];
+    sp_rise_of_job(j, &d, row[C_CYCLES], &t->rises[r]);
+    t->measured[r] = 1;
+    return 0;
+}
+
 /* Run r's columns from its finished run file j->out_path, opened once for the rise (its
  * /summary and core's rise detector over its /observables, sp_read_run), then the convection
  * pattern. 1 if it is missing or unreadable (its row stays NaN), else 0. */
-static int read_run_row(const struct sp_job *j, size_t r, struct collect_table *t)
+static int read_run_row(const struct sw_manifest *m, const struct sp_job *j, size_t r,
+                        struct collect_table *t)
 {
     double *row = t->col + r * N_COLS;
     for (int c = 0; c < N_COLS; c++)
         row[c] = NAN;
     if (sp_job_finished(j, NULL) != 1)
         return 1;
+    if (sw_row_exists(j->out_path) && access(j->out_path, F_OK))
+        return row_of_committed(m, j, r, t);
     struct sp_run_result res;
     sp_read_run(j, &res);
     if (!res.have) {
@@ -190,7 +265,8 @@ static int gather_runs(const struct sw_manifest *m, struct collect_table *t, siz
     t->seed = calloc(nr ? nr : 1, sizeof *t->seed);
     t->rises = calloc(nr ? nr : 1, sizeof *t->rises);
     t->measured = calloc(nr ? nr : 1, 1);
-    if (!t->col || !t->seed || !t->rises || !t->measured) {
+    t->origin = calloc(nr ? nr : 1, sizeof *t->origin);
+    if (!t->col || !t->seed || !t->rises || !t->measured || !t->origin) {
         free(plan.jobs);
         dem_error_set(err, DEM_ERR_NOMEM, "out of memory");
         return -1;
@@ -200,7 +276,7 @@ static int gather_runs(const struct sw_manifest *m, struct collect_table *t, siz
         if (plan.jobs[k].kind != SP_RUN)
             continue;
         t->seed[r] = (double)m->runs[r].seed;
-        *n_missing += (size_t)read_run_row(&plan.jobs[k], r, t);
+        *n_missing += (size_t)read_run_row(m, &plan.jobs[k], r, t);
         r++;
     }
     free(plan.jobs);
@@ -257,7 +333,10 @@ static int write_summary_csv(const struct sw_manifest *m, const struct collect_t
         fprintf(f, ",%llu,%s", (unsigned long long)m->runs[i].seed, m->beds[m->runs[i].bed].id);
         for (int c = 0; c < N_COLS; c++)
             num(f, t->col[i * N_COLS + c]);
-        fprintf(f, ",%s,%s\n", REGOLITH_VERSION, dem_git_revision());
+        const struct sw_row_origin *o = &t->origin[i]; /* an imported row keeps its maker */
+        text(f, o->version[0] ? o->version : REGOLITH_VERSION);
+        text(f, o->version[0] ? o->revision : dem_git_revision());
+        fputc('\n', f);
     }
     return close_tmp(st, T_CSV, f, err);
 }

@@ -426,3 +426,24 @@ int sw_plan_jobs(const struct sw_manifest *m, size_t run_lo, size_t run_hi, int 
     free(bed_job);
     return 0;
 }
+
+/* DIR/state/ID.row of the run whose output is DIR/runs/ID.h5; 0, or -1 if run_out is not of
+ * that form. */
+int sw_row_path(const char *run_out, char (*out)[SP_PATH + 16])
+{
+    const char *slash = strrchr(run_out, '/');
+    size_t n = strlen(run_out);
+    if (!slash || n < 3 || strcmp(run_out + n - 3, ".h5") || slash - run_out < 5 ||
+        strncmp(slash - 5, "/runs", 5))
+        return -1;
+    int dir_len = (int)(slash - 5 - run_out), id_len = (int)(n - 3 - (size_t)(slash + 1 - run_out));
+    int w = snprintf(*out, sizeof *out, "%.*s/state/%.*s.row", dir_len, run_out, id_len, slash + 1);
+    return w < 0 || (size_t)w >= sizeof *out ? -1 : 0;
+}
+
+int sw_row_exists(const char *run_out)
+{
+    char p[SP_PATH + 16];
+    struct stat st;
+    return !sw_row_path(run_out, &p) && lstat(p, &st) == 0 && S_ISREG(st.st_mode);
+}

@@ -114,4 +114,36 @@ int sw_table_rise(const struct sw_table *t, size_t i, const struct scaling_rise_
  * print them instead. Returns an exit code; messages on stderr, the runs' job id on stdout. */
 int sw_submit_slurm(const char *dir, const struct sw_manifest *m, const struct sw_slurm *so);
 
+/* ---- committed rows (sweep_rows.c; issue 22 item 6) ---- */
+
+/* The columns `sweep collect` writes for m's table, in order (run_id, plan, the axes' keys,
+ * seed, bed_id, the measures, regolith_version, git_revision): *names (n_names strings)
+ * allocated, freed by sw_table_header_free. 0, or -1 out of memory. */
+int sw_table_header(const struct sw_manifest *m, char ***names, size_t *n_names,
+                    struct dem_error *err);
+void sw_table_header_free(char **names, size_t n_names);
+
+/* Import a committed table's rows into m's folder as DIR/state/ID.row (see sweep_rows.c):
+ * *n_imported rows written, *n_other rows of runs the plan does not have. 0, or -1 with err
+ * (the table unreadable, of other columns, a row repeated or of another seed or bed). */
+int sw_rows_import(const struct sw_manifest *m, const char *table, size_t *n_imported,
+                   size_t *n_other, struct dem_error *err);
+
+/* DIR/state/ID.row of the run whose output is DIR/runs/ID.h5; 0, or -1 if run_out is not of
+ * that form (sweep_dir.c, as is sw_row_exists). */
+int sw_row_path(const char *run_out, char (*out)[SP_PATH + 16]);
+/* 1 if the run whose output is run_out (DIR/runs/ID.h5) has an imported row. */
+int sw_row_exists(const char *run_out);
+
+/* Who made an imported row. */
+struct sw_row_origin {
+    char version[32], revision[64];
+};
+
+/* The imported row of run_out: values[k] the number under column cols[k] (NaN: "nan" or not a
+ * number). 0, or -1 with err. */
+int sw_row_read(const struct sw_manifest *m, const char *run_out, const char *const *cols,
+                size_t n_cols, double *values, struct sw_row_origin *origin,
+                struct dem_error *err);
+
 #endif

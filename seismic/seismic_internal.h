@@ -30,7 +30,5 @@ int seismic_copy(char *dst, size_t len, const char *src);
 /* Case-insensitive ASCII string equality. */
 int seismic_streq_ci(const char *a, const char *b);
 
-/* Parse a whole string as a finite double (no trailing junk). Returns 1 on success. */
-int seismic_parse_double(const char *text, double *value);
 
 #endif

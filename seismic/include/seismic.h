@@ -467,4 +467,7 @@ enum seismic_status seismic_csv_fail(const struct seismic_csv *csv, size_t r, si
                                      struct dem_error *err, enum seismic_status status,
                                      const char *fmt, ...) SEISMIC_CSV_PRINTF;
 
+/* Parse a whole string as a finite double (no trailing junk). Returns 1 on success. */
+int seismic_parse_double(const char *text, double *value);
+
 #endif

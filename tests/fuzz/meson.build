@@ -18,7 +18,8 @@ sweep_src = meson.project_source_root() / 'pipelines'
 fuzz_sources = {
   'sweep' : [sweep_src / 'sweep_plan.c', sweep_src / 'sweep_dir.c', sweep_src / 'sweep_text.c',
              sweep_src / 'pipeline_util.c', sweep_src / 'scaling_pool.c',
-             sweep_src / 'convection_run.c', sweep_src / 'cli.c'],
+             sweep_src / 'convection_run.c', sweep_src / 'cli.c', sweep_src / 'pipeline_write.c',
+             sweep_src / 'sweep_lock.c', sweep_src / 'pipeline_ids.c'],
 }
 fuzz_pipelines_inc = include_directories('../../pipelines')
 foreach name, deps : fuzz_harnesses

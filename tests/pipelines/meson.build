@@ -114,3 +114,8 @@ test('sidecar', find_program('test_sidecar.sh'),
 test('lookup', find_program('test_lookup.sh'),
   args : [regolith_exe, meson.project_source_root()],
   suite : 'pipelines', timeout : 60)
+# issue 22 item 6: a campaign continues on a fresh machine from its committed rows (sweep run
+# --rows): nothing reruns, the tables are the same bytes, bad tables refused (tiny sweeps)
+test('sweep_rows', find_program('test_sweep_rows.sh'),
+  args : [regolith_exe],
+  env : report_env, suite : 'pipelines', timeout : 180)
