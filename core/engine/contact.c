@@ -121,8 +121,6 @@ void dem_contact_index_free(struct dem_contact_index *x)
     free(x->pres);
     free(x->qres);
     free(x->dbox);
-    free(x->chunk);
-    free(x->tsum);
     free(x->cand);
     free(x->cand_off);
     memset(x, 0, sizeof *x);
@@ -198,22 +196,15 @@ enum dem_status dem_pairlist_reindex(struct dem_world *w)
     x->cf = dem_grow(x->cf, &x->cap_cf, np + 1, sizeof *x->cf, &fail);
     x->cti = dem_grow(x->cti, &x->cap_cti, np + 1, sizeof *x->cti, &fail);
     x->ctj = dem_grow(x->ctj, &x->cap_ctj, np + 1, sizeof *x->ctj, &fail);
-    x->pres = dem_grow(x->pres, &x->cap_pres, 2 * (nb_p + nb_q), sizeof *x->pres, &fail);
+    x->pres = dem_grow(x->pres, &x->cap_pres, nb_p, sizeof *x->pres, &fail);
     x->qres = dem_grow(x->qres, &x->cap_qres, nb_q, sizeof *x->qres, &fail);
     const size_t old_dbox = x->cap_dbox;
     x->dbox = dem_grow(x->dbox, &x->cap_dbox, nb_q, sizeof *x->dbox, &fail);
     if (x->cap_dbox > old_dbox) /* a box never drifted is no displacement (wall candidates) */
         memset(x->dbox + old_dbox, 0, (x->cap_dbox - old_dbox) * sizeof *x->dbox);
-    x->chunk = dem_grow(x->chunk, &x->cap_chunk, 2 * (nb_p + nb_q), sizeof *x->chunk, &fail);
     size_t nw = w->cfg.n_walls ? w->cfg.n_walls : 1;
     x->cand = dem_grow(x->cand, &x->cap_cand, nw * (n ? n : 1), sizeof *x->cand, &fail);
     x->cand_off = dem_grow(x->cand_off, &x->cap_cand_off, nw * nb_q, sizeof *x->cand_off, &fail);
-    if (!fail && x->cap_tsum < 2 * nb_q) { /* aligned: one cache line per thread */
-        free(x->tsum);
-        x->tsum = dem_alloc_aligned(2 * nb_q * sizeof *x->tsum);
-        x->cap_tsum = x->tsum ? 2 * nb_q : 0;
-        fail = !x->tsum;
-    }
     if (fail)
         return dem_set_error(w->err, DEM_ERR_NOMEM, "contact index: out of memory for %zu pairs",
                              np);
@@ -224,7 +215,6 @@ enum dem_status dem_pairlist_reindex(struct dem_world *w)
     x->n = n;
     x->nb_pairs = (np + DEM_PAIR_BLOCK - 1) / DEM_PAIR_BLOCK;
     x->nb_parts = (n + DEM_PART_BLOCK - 1) / DEM_PART_BLOCK;
-    x->pres_stride = nb_p + nb_q; /* chunk ids: n_pairs / DEM_PAIR_BLOCK + threads (< nb_q) */
     wall_candidates(w);
     return DEM_OK;
 }
@@ -329,112 +319,10 @@ enum dem_status dem_forces_prepare(struct dem_world *w, struct dem_kernel_args *
     return DEM_OK;
 }
 
-/* The result rows of the pair blocks of the evaluation with this stamp (two sets, so that a
- * thread can start the next step's pairs while another still reads this step's results). */
-struct dem_block_result *dem_pair_results(struct dem_world *w, int64_t stamp)
-{
-    return w->index.pres + (size_t)(stamp & 1) * w->index.pres_stride;
-}
-
-size_t dem_pair_chunks(const struct dem_world *w, int nt)
-{
-    return w->index.n_pairs / DEM_PAIR_BLOCK + (size_t)nt;
-}
-
-/* The first list pair (i, j) with i >= i0 (the list is sorted by i). */
-static size_t first_pair_of(const struct dem_world *w, size_t i0)
-{
-    size_t lo = 0, hi = w->pairs.n;
-    while (lo < hi) {
-        size_t mid = lo + (hi - lo) / 2;
-        if (w->pairs.ij[mid][0] < i0)
-            lo = mid + 1;
-        else
-            hi = mid;
-    }
-    return lo;
-}
-
-/* Thread t of nt computes the list pairs (i, j) with i0 <= i < i1 (the ranges of the threads
- * follow each other), in chunks of DEM_PAIR_BLOCK pairs whose results go to chunk ids
- * k0 / DEM_PAIR_BLOCK + t onwards; the ids up to the next thread's are left empty. So the
- * chunks cover the list in order (ids ascend with the pairs) whatever the ranges, and with
- * ranges near the thread's particle blocks it mostly reads rows it wrote itself. */
-void dem_forces_pair_range(struct dem_world *w, const struct dem_kernel_args *a, size_t i0,
-                           size_t i1, int t, int64_t stamp)
-{
-    size_t k0 = first_pair_of(w, i0), k1 = i1 >= w->p.n ? w->pairs.n : first_pair_of(w, i1);
-    size_t id = k0 / DEM_PAIR_BLOCK + (size_t)t, id1 = k1 / DEM_PAIR_BLOCK + (size_t)t + 1;
-    struct dem_block_result *res = dem_pair_results(w, stamp);
-    uint32_t(*chunk)[2] = w->index.chunk + (size_t)(stamp & 1) * w->index.pres_stride;
-    for (size_t k = k0; k < k1; k += DEM_PAIR_BLOCK, id++) {
-        size_t ke = k1 - k < DEM_PAIR_BLOCK ? k1 : k + DEM_PAIR_BLOCK;
-        w->kern->pairs(a, k, ke, stamp, &res[id]);
-        res[id].k0 = k;
-        chunk[id][0] = (uint32_t)k;
-        chunk[id][1] = (uint32_t)res[id].n_rows;
-    }
-    for (; id < id1; id++) {
-        res[id] = (struct dem_block_result){.k0 = 0, .max_overlap = 0, .max_wall = -1};
-        chunk[id][0] = chunk[id][1] = 0;
-    }
-}
-
-struct dem_thread_sum *dem_thread_sums(struct dem_world *w, int64_t stamp)
-{
-    return w->index.tsum + (size_t)(stamp & 1) * w->index.nb_parts;
-}
-
-void dem_forces_summarize(struct dem_world *w, size_t b0, size_t b1, size_t i0, size_t i1, int t,
-                          int64_t stamp, int with_results)
-{
-    const struct dem_contact_index *x = &w->index;
-    struct dem_thread_sum s = {.max_overlap = 0, .bad = 0};
-    for (int k = 0; k < 3; k++) {
-        s.box[k] = INFINITY;
-        s.box[3 + k] = -INFINITY;
-    }
-    for (size_t b = b0; b < b1; b++)
-        for (int k = 0; k < 3; k++) {
-            s.box[k] = x->dbox[b][k] < s.box[k] ? x->dbox[b][k] : s.box[k];
-            s.box[3 + k] = x->dbox[b][3 + k] > s.box[3 + k] ? x->dbox[b][3 + k] : s.box[3 + k];
-        }
-    if (with_results) {
-        size_t k0 = first_pair_of(w, i0), k1 = i1 >= w->p.n ? w->pairs.n : first_pair_of(w, i1);
-        size_t id0 = k0 / DEM_PAIR_BLOCK + (size_t)t, id1 = k1 / DEM_PAIR_BLOCK + (size_t)t + 1;
-        const struct dem_block_result *pres = dem_pair_results(w, stamp);
-        for (size_t id = id0; id < id1; id++)
-            s.max_overlap =
-                pres[id].max_overlap > s.max_overlap ? pres[id].max_overlap : s.max_overlap;
-        for (size_t b = b0; b < b1; b++) {
-            s.max_overlap =
-                x->qres[b].max_overlap > s.max_overlap ? x->qres[b].max_overlap : s.max_overlap;
-            s.bad |= x->qres[b].bad;
-        }
-    }
-    dem_thread_sums(w, stamp)[t] = s;
-}
-
-void dem_forces_particle_block(struct dem_world *w, const struct dem_kernel_args *a, size_t b,
-                               int64_t stamp, int fuse)
-{
-    size_t i0 = b * DEM_PART_BLOCK, i1 = i0 + DEM_PART_BLOCK;
-    if (i1 > w->p.n)
-        i1 = w->p.n;
-    w->kern->particles(a, i0, i1, stamp, fuse, &w->index.qres[b], w->index.dbox[b]);
-}
-
-void dem_forces_drift_block(struct dem_world *w, const struct dem_kernel_args *a, size_t b)
-{
-    size_t i0 = b * DEM_PART_BLOCK, i1 = i0 + DEM_PART_BLOCK;
-    if (i1 > w->p.n)
-        i1 = w->p.n;
-    w->kern->drift(a, i0, i1, w->index.dbox[b]);
-}
-
-/* Combine the blocks' results of the evaluation with this stamp in block order: pairs, then
- * particles (walls). Returns 1 if a particle block saw a non-finite value. */
-int dem_forces_combine(struct dem_world *w, size_t n_chunks, int64_t stamp)
+/* The diagnostics of an evaluation on the world's own rows (step.c, the team of one): the
+ * results of its n_pres pair blocks pres, then of the particle blocks (walls), combined in
+ * block order. Returns 1 if a particle block saw a non-finite value. */
+int dem_forces_combine(struct dem_world *w, const struct dem_block_result *pres, size_t n_pres)
 {
     struct dem_contact_index *x = &w->index;
     w->max_overlap = 0;
@@ -445,8 +333,8 @@ int dem_forces_combine(struct dem_world *w, size_t n_chunks, int64_t stamp)
     memset(w->wall_force, 0, sizeof w->wall_force);
     int bad = 0;
     for (int pass = 0; pass < 2; pass++) {
-        size_t nb = pass ? x->nb_parts : n_chunks;
-        const struct dem_block_result *r = pass ? x->qres : dem_pair_results(w, stamp);
+        size_t nb = pass ? x->nb_parts : n_pres;
+        const struct dem_block_result *r = pass ? x->qres : pres;
         for (size_t b = 0; b < nb; b++) {
             if (r[b].max_overlap > w->max_overlap) {
                 w->max_overlap = r[b].max_overlap;

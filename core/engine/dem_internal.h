@@ -79,29 +79,13 @@ struct dem_gravity_state {
  * the step also notices a changed pair pointer or count). */
 struct dem_block_result;
 struct dem_kernels;
-/* The summary of a step's evaluation (world.c, one thread; a team's threads keep their own,
- * domain.c): the largest overlap ratio and the non-finite flag of the pair chunks and
- * particle blocks, and the box of the particles' displacements since the last rebuild (for the
- * next step's rebuild decision). */
-struct dem_thread_sum {
-    double max_overlap;
-    double box[6];
-    int bad;
-    int pad_;
-    double pad2_[8];
-};
-_Static_assert(sizeof(struct dem_thread_sum) == 128, "two cache lines per thread");
 struct dem_contact_index {
     const uint32_t (*ij)[2]; /* the pair list this index was built for */
     size_t n_pairs, n;
     size_t nb_pairs, nb_parts; /* blocks of work */
     uint32_t *cpair;           /* per contact row: its pair (see struct dem_kernel_args) */
     double (*cf)[4], (*cti)[4], (*ctj)[4];
-    struct dem_block_result *pres, *qres; /* pres: two sets of pres_stride, by stamp parity */
-    size_t pres_stride;
-    uint32_t (*chunk)[2];        /* per pair chunk id (two sets): first pair, contacts */
-    struct dem_thread_sum *tsum; /* per thread (two sets of nb_parts + 1), 64-byte aligned */
-    size_t cap_chunk, cap_tsum;
+    struct dem_block_result *pres, *qres; /* per pair block, per particle block */
     double (*dbox)[6]; /* per particle block: box of the displacements since the rebuild */
     size_t cap_dbox, cap_cpair, cap_cf, cap_cti, cap_ctj, cap_pres, cap_qres;
     /* wall candidates (contact.c, wall_candidates): for a cylinder wall wi that can move only
@@ -151,6 +135,8 @@ struct dem_world {
 
 /* world.c */
 enum dem_status dem_world_prepare(struct dem_world *w); /* pair tables, skin, wall history */
+/* step.c: one force evaluation at the current positions, no kick (dem_world_start) */
+enum dem_status dem_world_evaluate(struct dem_world *w);
 void dem_world_advance_fields(struct dem_world *w);     /* walls and gravity at w->time (contact.c) */
 
 /* world_state.c: the state as plain arrays, for the files that store it (core/sim's
@@ -210,12 +196,12 @@ void dem_pairlist_search_slab(struct dem_world *w, int q);
 enum dem_status dem_pairlist_search_end(struct dem_world *w);
 void dem_pairlist_free(struct dem_pairlist *pl); /* the list, its histories and the cache */
 
-/* team.c: how many threads take a world's steps (their work: domain.c), and the profile. */
+/* team.c: how many threads take a world's steps (the step: step.c), and the profile. */
 #define DEM_MAX_THREADS 256 /* a step's team at most */
 /* Where a thread's steps' time goes (wall seconds, CLOCK_MONOTONIC, summed over the profiled
- * steps; one 64-byte row per thread): its pairs, the copy of its ghosts' rows (a team),
- * its particles (walls, kick, drift), the clock and fields (one thread: with the neighbour
- * rebuilds), the rebuilds (a team: write-back, the list, the copies built again, with their
+ * steps; one 64-byte row per thread; step.c's hooks between phases): its pairs, the copies
+ * of its ghosts' and export rows (a team), its particles (walls, kick, drift), the clock and
+ * fields, the rebuilds (a team's with the write-back, the copies built again and their
  * waits), and the waits at the step's two barriers (after the pairs, after the particles).
  * Filled only when w->prof is set (dem_team_profile), for diagnosis; never changes a result. */
 #define DEM_TEAM_PROF_MAX 8
@@ -228,19 +214,16 @@ enum dem_status dem_team_profile(struct dem_world *w, int on);
 double dem_team_prof_clock(void); /* the profile's clock [s] (monotonic) */
 int dem_team_size(const struct dem_world *w); /* threads for the next steps (>= 1) */
 
-/* domain.c: m steps (the last unfused) by a team of nt threads, each on its own copy of a slab
- * of the bed; the same bits as one thread. *stopped: a step was unstable (w->max_overlap and
- * its particles set; *bad: a non-finite value). */
+/* domain.c: a team's copies of the bed (domain.h) */
 struct dem_domains;
-enum dem_status dem_domains_advance(struct dem_world *w, uint64_t m, int nt, int *stopped,
-                                    int *bad);
 void dem_domains_free(struct dem_domains *d);
 
 /* contact.c: one force evaluation is dem_forces_prepare, then every pair block (with
  * args->scatter they add their contacts into f and t; else they write contact rows, which
- * tests/core/test_golden.c reads), then every particle block, then dem_forces_combine, in
- * the order world.c gives (a team's threads: domain.c). */
+ * tests/core/test_golden.c reads), then every particle block, in the order step.c gives, then
+ * (on the world's own rows) dem_forces_combine. */
 struct dem_kernel_args;
+struct dem_block_result;
 enum dem_status dem_pairlist_reindex(struct dem_world *w);
 void dem_contact_index_free(struct dem_contact_index *x);
 enum dem_status dem_forces_prepare(struct dem_world *w, struct dem_kernel_args *a, int kick);
@@ -249,19 +232,7 @@ void dem_wall_candidates(const struct dem_world *w, const double (*x0)[4], size_
                          uint32_t *cand, uint32_t *cand_off, double *cand_m, int *cand_ax);
 void dem_forces_fields_at(const struct dem_world *w, struct dem_kernel_args *a, const double g[3],
                           const double (*off)[3], const double (*vel)[3]);
-struct dem_block_result *dem_pair_results(struct dem_world *w, int64_t stamp);
-size_t dem_pair_chunks(const struct dem_world *w, int nt); /* result ids with nt threads */
-void dem_forces_pair_range(struct dem_world *w, const struct dem_kernel_args *a, size_t i0,
-                           size_t i1, int t, int64_t stamp);
-void dem_forces_particle_block(struct dem_world *w, const struct dem_kernel_args *a, size_t b,
-                               int64_t stamp, int fuse);
-/* thread t's summary of the evaluation with this stamp (its particle blocks b0 .. b1 and the
- * pairs of particles i0 .. i1; with_results 0: only the displacement box, after a drift) */
-struct dem_thread_sum *dem_thread_sums(struct dem_world *w, int64_t stamp);
-void dem_forces_summarize(struct dem_world *w, size_t b0, size_t b1, size_t i0, size_t i1, int t,
-                          int64_t stamp, int with_results);
-void dem_forces_drift_block(struct dem_world *w, const struct dem_kernel_args *a, size_t b);
-int dem_forces_combine(struct dem_world *w, size_t n_chunks, int64_t stamp);
+int dem_forces_combine(struct dem_world *w, const struct dem_block_result *pres, size_t n_pres);
 double dem_contacts_elastic_energy(const struct dem_world *w);
 
 #endif

@@ -20,91 +20,27 @@
  * by both threads of a pair across slabs. The rebuild decision, the stability scan and the
  * displacement box are maxima and minima over all particles, which no split changes. The
  * world's own rows are brought up to date (written back) before a neighbour-list rebuild,
- * which is the world's (neighbor.c), and at the end; the last step of a call is the world's
- * own one-thread step (world.c), so the diagnostics of the last evaluation (contacts, wall
+ * which is the world's (neighbor.c), and at the end; the last step of a call is the team of
+ * one's (step.c), on the world's own rows, so the diagnostics of the last evaluation (contacts, wall
  * forces, largest overlap) are summed over the world's blocks in their order, as always.
  * A stop (an unstable step) reports the largest overlap over the slabs.
  *
  * What crosses cores per step: the ghosts' rows (x, w, v_pred, w_pred: ~ one layer of spheres
  * at each slab face) and one summary line per thread; two barriers, after the pairs (the
  * master's clock and fields are then read) and after the particles (the ghosts' owners have
- * moved them). The wall candidate lists (contact.c) are the world's rows' and are not used
- * here: every wall is tested for every particle, which finds the same touching particles.
+ * moved them). A copy has the wall candidates of its own rows (dem_wall_candidates).
+ *
+ * One thread is the team of one domain, the alias (dem_domain_alias): the world's own rows,
+ * list, histories and block results, no copy, no ghosts. The step's phases (step.c) are the
+ * same for both.
  */
 #include <math.h>
 #include <stdlib.h>
 #include <string.h>
 
-#include "contact_batch.h"
-
-#ifdef _OPENMP
-#include <omp.h>
-#define DEM_OMP(x) _Pragma(#x)
-#else
-#define DEM_OMP(x)
-#endif
+#include "domain.h"
 
 #define DOM_BINS 1024 /* height bins of the split (a bin is ~0.03 cm of M14's bed) */
-
-/* One thread's summary of a step, on its own two cache lines: the box of its particles'
- * displacements since the rebuild, the largest overlap ratio (particles i, j in world rows;
- * j = UINT32_MAX and wall >= 0 for a wall) and the non-finite flag. */
-struct dom_sum {
-    double box[6];
-    double max_overlap;
-    uint32_t max_i, max_j;
-    int max_wall, bad;
-    double pad_[7];
-};
-_Static_assert(sizeof(struct dom_sum) == 128, "two cache lines per thread");
-
-/* One thread's copy: rows [0, n_own) its particles, [n_own, n_rows) the ghosts. */
-struct dem_domain {
-    struct dem_particles p;
-    size_t n_own, n_rows, cap_rows;
-    uint32_t *gid;   /* [cap_rows] the world row of each row */
-    uint32_t *src;   /* [cap_rows] a ghost's row in its owner's copy, then in its export rows */
-    uint16_t *src_t; /* [cap_rows] a ghost's owner */
-    /* the rows other threads hold as ghosts, and their copies (x, w, v_pred, w_pred) that
-     * the owner writes after each drift and the others read: the working rows stay on
-     * their core (a row another core has read must be won back before it is written) */
-    uint32_t *exp_row; /* [cap_rows] own rows exported, in export order */
-    uint32_t *exp_of;  /* [cap_rows] own row -> export index, UINT32_MAX if none */
-    double (*exp)[4][4]; /* two sets of cap_rows, by stamp parity */
-    size_t n_exp;
-    uint32_t *map;   /* [world rows] the row here, UINT32_MAX if none */
-    size_t cap_map;
-    uint32_t (*ij)[2];
-    struct dem_tangent_hist *hist;
-    uint32_t *gk; /* [cap_pairs] the world's list index of each pair */
-    uint8_t *wb;  /* [cap_pairs] 1: this thread writes the pair's history back (owns i) */
-    size_t np, cap_pairs;
-    struct dem_tangent_hist *wall_hist; /* [n_walls][cap_rows] own rows only */
-    struct dem_block_result *qres;
-    double (*dbox)[6];
-    size_t cap_blocks;
-    /* the wall candidates of its own rows (contact.c, dem_wall_candidates) */
-    uint32_t *cand, *cand_off;
-    double cand_m[DEM_MAX_WALLS];
-    int cand_ax[DEM_MAX_WALLS];
-    struct dem_kernel_args a;
-    double busy; /* seconds of pairs and particles since the last split (the balance) */
-    char pad_[64];
-};
-
-struct dem_domains {
-    struct dem_domain *d; /* [cap_t] */
-    int cap_t;
-    uint16_t *owner; /* [cap] per world row: its thread */
-    uint32_t *row;   /* [cap] per world row: its row in its thread's copy */
-    uint32_t *order; /* [cap] world rows by height, thread by thread */
-    uint32_t *bin;   /* [cap] scratch: each row's height bin */
-    size_t cap;
-    size_t off[DEM_MAX_THREADS + 1]; /* thread t owns order[off[t] .. off[t+1]) */
-    double share[DEM_MAX_THREADS];   /* the balance: thread t's share of the particles */
-    int share_nt;                    /* the team the shares are for (0: none yet) */
-    struct dom_sum *sum;             /* [2][cap_t], by stamp parity */
-};
 
 /* Rows of 4 doubles, 64-byte aligned (dem_alloc_aligned; contents not kept). */
 static double (*rows4(double (*p)[4], size_t n, int *fail))[4]
@@ -130,6 +66,7 @@ static void domain_free(struct dem_domain *d)
     free(d->gk);
     free(d->wb);
     free(d->wall_hist);
+    free(d->pres);
     free(d->qres);
     free(d->dbox);
     free(d->cand);
@@ -219,14 +156,23 @@ static int domain_reserve(struct dem_domain *d, size_t n, size_t np, size_t n_wa
         d->wb = dem_grow(d->wb, &cb, np, sizeof *d->wb, &fail);
         d->cap_pairs = fail ? 0 : ci;
     }
+    const size_t nbp = np / DEM_PAIR_BLOCK + 1;
+    d->pres = dem_grow(d->pres, &d->cap_pres, nbp, sizeof *d->pres, &fail);
     return fail;
 }
 
-/* The domains for nt threads over the world's rows as they are now. */
-static enum dem_status domains_reserve(struct dem_world *w, int nt)
+struct dem_domains *dem_domains_get(struct dem_world *w)
 {
-    struct dem_domains *D = w->dom;
-    if (!D && !(D = w->dom = calloc(1, sizeof *D)))
+    if (!w->dom)
+        w->dom = calloc(1, sizeof *w->dom);
+    return w->dom;
+}
+
+/* The domains for nt threads over the world's rows as they are now. */
+enum dem_status dem_domains_reserve(struct dem_world *w, int nt)
+{
+    struct dem_domains *D = dem_domains_get(w);
+    if (!D)
         return dem_set_error(w->err, DEM_ERR_NOMEM, "domains: out of memory");
     int fail = 0;
     if (nt > D->cap_t) {
@@ -296,7 +242,7 @@ static void balance(struct dem_domains *D, int nt)
 
 /* Master: the slabs. The rows counting-sorted by height bin (ties by row), then cut into nt
  * runs of equal count; owner and row of every world row. O(n). */
-static void domains_split(struct dem_world *w, int nt)
+void dem_domains_split(struct dem_world *w, int nt)
 {
     struct dem_domains *D = w->dom;
     const struct dem_particles *p = &w->p;
@@ -351,8 +297,30 @@ static void domain_candidates(const struct dem_world *w, struct dem_domain *d)
         d->a.cand_m[wi] = d->a.cand_m[wi] > 0 ? d->cand_m[wi] : 0;
 }
 
-/* Thread t: its copy from the world's rows, list and histories (after domains_split). */
-static void domain_build(struct dem_world *w, int t)
+/* The team of one: the world's own rows, list, histories, block results and wall candidates
+ * (no copy, no ghosts, no exports), with the kernels' arguments as dem_forces_prepare left
+ * them. Called again after every change of the list (a rebuild) or of the arguments. */
+void dem_domain_alias(struct dem_world *w, struct dem_domain *d)
+{
+    struct dem_contact_index *x = &w->index;
+    d->alias = 1;
+    d->n_own = d->n_rows = w->p.n;
+    d->np = w->pairs.n;
+    d->n_exp = 0;
+    d->gid = NULL;
+    d->pres = x->pres;
+    d->qres = x->qres;
+    d->dbox = x->dbox;
+    d->cand = x->cand;
+    d->cand_off = x->cand_off;
+    memcpy(d->cand_m, x->cand_m, sizeof d->cand_m);
+    memcpy(d->cand_ax, x->cand_ax, sizeof d->cand_ax);
+    d->a = *w->args;
+    domain_candidates(w, d);
+}
+
+/* Thread t: its copy from the world's rows, list and histories (after dem_domains_split). */
+void dem_domain_build(struct dem_world *w, int t)
 {
     struct dem_domains *D = w->dom;
     struct dem_domain *d = &D->d[t];
@@ -424,7 +392,7 @@ static void domain_build(struct dem_world *w, int t)
 
 /* Thread t: its particles' rows, wall histories and (for the pairs whose i it owns) pair
  * histories back into the world's. */
-static void domain_write_back(struct dem_world *w, int t)
+void dem_domain_write_back(struct dem_world *w, int t)
 {
     struct dem_domain *d = &w->dom->d[t];
     struct dem_particles *p = &w->p;
@@ -449,7 +417,7 @@ static void domain_write_back(struct dem_world *w, int t)
 
 /* Thread t: its ghosts' moving rows from their owners' copies (as the owners left them at
  * the end of the last step). */
-static void domain_import(struct dem_domains *D, int t, int64_t stamp)
+void dem_domain_import(struct dem_domains *D, int t, int64_t stamp)
 {
     struct dem_domain *d = &D->d[t];
     struct dem_particles *q = &d->p;
@@ -467,7 +435,7 @@ static void domain_import(struct dem_domains *D, int t, int64_t stamp)
 /* Owner t, after the other threads' domain_build: the export list of its rows they hold as
  * ghosts, each ghost pointed at its export index. Each ghost has one owner, so the threads
  * write different ghosts. */
-static void domain_exports(struct dem_domains *D, int t, int nt)
+void dem_domain_exports(struct dem_domains *D, int t, int nt)
 {
     struct dem_domain *d = &D->d[t];
     for (size_t e = 0; e < d->n_exp; e++)
@@ -492,7 +460,7 @@ static void domain_exports(struct dem_domains *D, int t, int nt)
  * into the set the others import at that evaluation. The two sets alternate, so an owner
  * writes one while the others still read the other: the step needs no barrier between the
  * imports and the drift. */
-static void domain_export(struct dem_domain *d, int64_t stamp)
+void dem_domain_export(struct dem_domain *d, int64_t stamp)
 {
     const struct dem_particles *q = &d->p;
     double(*x)[4][4] = d->exp + (size_t)(stamp & 1) * d->cap_rows;
@@ -508,7 +476,7 @@ static void domain_export(struct dem_domain *d, int64_t stamp)
 /* Thread t's gravity and walls at time (its own: the walls' motions and a gravity without a
  * jolt sequence are functions of time, the world's arithmetic); with a jolt sequence, the
  * world's fields as the master advanced them (local 0). */
-static void domain_fields(struct dem_world *w, struct dem_domain *d, int local, double time)
+void dem_domain_fields(struct dem_world *w, struct dem_domain *d, int local, double time)
 {
     if (!local) {
         dem_forces_fields(w, &d->a);
@@ -522,7 +490,7 @@ static void domain_fields(struct dem_world *w, struct dem_domain *d, int local, 
     domain_candidates(w, d);
 }
 
-static void box_grow(double box[6], const double b[6])
+void dem_dom_box_grow(double box[6], const double b[6])
 {
     for (int k = 0; k < 3; k++) {
         box[k] = b[k] < box[k] ? b[k] : box[k];
@@ -530,7 +498,7 @@ static void box_grow(double box[6], const double b[6])
     }
 }
 
-static void box_empty(double box[6])
+void dem_dom_box_empty(double box[6])
 {
     for (int k = 0; k < 3; k++) {
         box[k] = INFINITY;
@@ -538,20 +506,7 @@ static void box_empty(double box[6])
     }
 }
 
-/* world.c's needs_rebuild over the threads' boxes (the same union, so the same decision). */
-static int needs_rebuild(const struct dem_world *w, const struct dom_sum *s, int nt)
-{
-    double box[6];
-    box_empty(box);
-    for (int t = 0; t < nt; t++)
-        box_grow(box, s[t].box);
-    double dmax2 = 0;
-    for (int k = 0; k < 3; k++)
-        dmax2 += w->index.nb_parts ? 0.25 * (box[3 + k] - box[k]) * (box[3 + k] - box[k]) : 0;
-    return dmax2 > 0.25 * w->skin * w->skin;
-}
 
-/* The result r of a block of this copy into the thread's summary (rows -> world rows). */
 /* Whether the overlap ov of particles i, j (a wall: wall >= 0, j unused) goes before the one s
  * holds as the largest: larger first; among equal ones, in the order one thread meets them
  * (contact.c, dem_forces_combine): the pairs by list order, i.e. by (i, j), then the walls by
@@ -573,10 +528,13 @@ static int overlap_before(double ov, uint32_t i, uint32_t j, int wall, const str
     return wall != s->max_wall ? wall < s->max_wall : i < s->max_i;
 }
 
-static void sum_result(struct dom_sum *s, const struct dem_domain *d,
-                       const struct dem_block_result *r)
+/* The result r of a block of this domain into the thread's summary (rows -> world rows). */
+void dem_dom_sum_result(struct dom_sum *s, const struct dem_domain *d,
+                        const struct dem_block_result *r)
 {
-    const uint32_t i = d->gid[r->max_i], j = r->max_wall >= 0 ? UINT32_MAX : d->gid[r->max_j];
+    const uint32_t *g = d->gid;
+    const uint32_t i = g ? g[r->max_i] : r->max_i,
+                   j = r->max_wall >= 0 ? UINT32_MAX : g ? g[r->max_j] : r->max_j;
     if (r->max_overlap > 0 && overlap_before(r->max_overlap, i, j, r->max_wall, s)) {
         s->max_overlap = r->max_overlap;
         s->max_i = i;
@@ -586,170 +544,10 @@ static void sum_result(struct dom_sum *s, const struct dem_domain *d,
     s->bad |= r->bad;
 }
 
-/* Thread t's first half kick and drift of a call (world.c phase_kick_drift). */
-static void domain_drift(struct dem_world *w, int t, struct dom_sum *s)
+/* The largest overlap of a step over the threads' summaries s[0 .. nt), into the world (for
+ * the stop's message); returns the non-finite flag. */
+int dem_domains_stop_report(struct dem_world *w, const struct dom_sum *s, int nt)
 {
-    struct dem_domain *d = &w->dom->d[t];
-    box_empty(s->box);
-    for (size_t i0 = 0, b = 0; i0 < d->n_own; i0 += DEM_PART_BLOCK, b++) {
-        size_t i1 = i0 + DEM_PART_BLOCK < d->n_own ? i0 + DEM_PART_BLOCK : d->n_own;
-        w->kern->drift(&d->a, i0, i1, d->dbox[b]);
-        box_grow(s->box, d->dbox[b]);
-    }
-}
-
-/* Thread t's pairs of the evaluation stamp, into its rows in list order. */
-static void domain_pairs(struct dem_world *w, int t, int64_t stamp, struct dom_sum *s)
-{
-    struct dem_domain *d = &w->dom->d[t];
-    for (size_t k0 = 0; k0 < d->np; k0 += DEM_PAIR_BLOCK) {
-        size_t k1 = k0 + DEM_PAIR_BLOCK < d->np ? k0 + DEM_PAIR_BLOCK : d->np;
-        struct dem_block_result r;
-        w->kern->pairs(&d->a, k0, k1, stamp, &r);
-        sum_result(s, d, &r);
-    }
-}
-
-/* Thread t's particles: the walls at the new fields, the second half kick and (fuse) the next
- * step's first half kick and drift. */
-static void domain_particles(struct dem_world *w, int t, int64_t stamp, int fuse,
-                             struct dom_sum *s)
-{
-    struct dem_domain *d = &w->dom->d[t];
-    box_empty(s->box);
-    for (size_t i0 = 0, b = 0; i0 < d->n_own; i0 += DEM_PART_BLOCK, b++) {
-        size_t i1 = i0 + DEM_PART_BLOCK < d->n_own ? i0 + DEM_PART_BLOCK : d->n_own;
-        w->kern->particles(&d->a, i0, i1, stamp, fuse, &d->qres[b], d->dbox[b]);
-        sum_result(s, d, &d->qres[b]);
-        if (fuse)
-            box_grow(s->box, d->dbox[b]);
-    }
-}
-
-/* Thread t's part of a neighbour-list rebuild at the step's start: its copy written back, the
- * world's list (the master's parts and the team's cell scan, neighbor.c), the slabs cut again
- * and the copy built again. Returns 1 if the master stopped with *st. */
-static int domain_rebuild(struct dem_world *w, int t, int nt, enum dem_status *st)
-{
-    domain_write_back(w, t);
-    DEM_OMP(omp barrier)
-    DEM_OMP(omp master)
-    *st = dem_pairlist_search_begin(w, nt);
-    DEM_OMP(omp barrier)
-    if (*st)
-        return 1;
-    dem_pairlist_search_slab(w, t);
-    DEM_OMP(omp barrier)
-    DEM_OMP(omp master)
-    {
-        *st = dem_pairlist_search_end(w);
-        if (!*st)
-            *st = dem_forces_prepare(w, w->args, 1);
-        if (!*st)
-            *st = domains_reserve(w, nt);
-        if (!*st)
-            domains_split(w, nt);
-    }
-    DEM_OMP(omp barrier)
-    if (*st)
-        return 1;
-    domain_build(w, t);
-    DEM_OMP(omp barrier) /* every copy's ghosts known */
-    domain_exports(w->dom, t, nt);
-    return 0;
-}
-
-/* The profile's laps (w->prof, team.c) and the balance's busy time of one step. */
-static void domain_lap(struct dem_world *w, int t, int rebuild, const double c[8])
-{
-    w->dom->d[t].busy += (c[2] - c[1]) + (c[4] - c[3]);
-    if (!w->prof || t >= DEM_TEAM_PROF_MAX)
-        return;
-    struct dem_team_prof *pf = &w->prof[t];
-    pf->fields += c[6] - c[0]; /* the master's world clock and fields */
-    *(rebuild ? &pf->rebuild : &pf->ghosts) += c[1] - c[6];
-    pf->ghosts += c[7] - c[4]; /* the export rows */
-    pf->pairs += c[2] - c[1];
-    pf->wait_pairs += c[3] - c[2];
-    pf->parts += c[4] - c[3];
-    pf->wait_parts += c[5] - c[7];
-    pf->steps += 1;
-}
-
-/* Every thread, inside the team's region: steps 1 .. m of the call (the last unfused), from
- * the world's time t0. One barrier a step, after the particles (every thread then takes the
- * same stop and rebuild decisions from the summaries, and the ghosts have moved); a second,
- * after the pairs, only under a jolt sequence, whose gravity the master draws. A rebuild has
- * its own (domain_rebuild). The master also keeps the world's clock and fields, which the
- * others read only then. Returns 1 if the steps stopped. */
-static int domain_steps(struct dem_world *w, uint64_t m, uint64_t step0, double t0, int t,
-                        int nt, enum dem_status *st, int *stopped)
-{
-    struct dem_domains *D = w->dom;
-    const int local = w->cfg.gravity.kind == DEM_GRAVITY_CONSTANT ||
-                      w->cfg.gravity.kind == DEM_GRAVITY_SCHEDULE;
-    double time = t0;
-    for (uint64_t k = 0; k < m; k++) {
-        const int64_t stamp = (int64_t)(step0 + k + 1);
-        struct dom_sum *prev = D->sum + (size_t)((stamp - 1) & 1) * (size_t)nt,
-                       *cur = D->sum + (size_t)(stamp & 1) * (size_t)nt;
-        if (k == 0) {
-            domain_drift(w, t, &prev[t]);
-            domain_export(&D->d[t], stamp - 1);
-            DEM_OMP(omp barrier)
-        }
-        const int rebuild = needs_rebuild(w, prev, nt); /* alike in every thread */
-        double c[8]; /* start, pairs, pairs end, particles, end, barrier end, master end, export end */
-        c[0] = dem_monotonic_seconds();
-        time += w->cfg.dt; /* the world's clock, the same sum */
-        c[6] = c[0];
-        DEM_OMP(omp master)
-        {
-            w->step++;
-            w->time += w->cfg.dt;
-            dem_world_advance_fields(w);
-            c[6] = dem_monotonic_seconds();
-        }
-        if (rebuild && domain_rebuild(w, t, nt, st))
-            return 1;
-        if (!rebuild)
-            domain_import(D, t, stamp - 1);
-        cur[t] = (struct dom_sum){.max_overlap = 0, .max_wall = -1};
-        c[1] = dem_monotonic_seconds();
-        domain_pairs(w, t, stamp, &cur[t]);
-        c[2] = dem_monotonic_seconds();
-        if (!local) {
-            DEM_OMP(omp barrier) /* the master's gravity */
-        }
-        domain_fields(w, &D->d[t], local, time);
-        c[3] = dem_monotonic_seconds();
-        domain_particles(w, t, stamp, k + 1 < m, &cur[t]);
-        c[4] = dem_monotonic_seconds();
-        if (k + 1 < m)
-            domain_export(&D->d[t], stamp);
-        c[7] = dem_monotonic_seconds();
-        DEM_OMP(omp barrier) /* every particle moved */
-        c[5] = dem_monotonic_seconds();
-        domain_lap(w, t, rebuild, c);
-        int bad = 0;
-        double mo = 0;
-        for (int u = 0; u < nt; u++) {
-            bad |= cur[u].bad;
-            mo = cur[u].max_overlap > mo ? cur[u].max_overlap : mo;
-        }
-        if (bad || mo > w->fatal) {
-            *stopped = 1;
-            return 1;
-        }
-    }
-    return 0;
-}
-
-/* The largest overlap of the evaluation stamp over the threads' summaries, into the world
- * (for the stop's message); returns the non-finite flag. */
-static int domains_stop_report(struct dem_world *w, int64_t stamp, int nt)
-{
-    const struct dom_sum *s = w->dom->sum + (size_t)(stamp & 1) * (size_t)nt;
     struct dom_sum best = {.max_overlap = 0, .max_wall = -1};
     int bad = 0;
     for (int t = 0; t < nt; t++) {
@@ -762,40 +560,4 @@ static int domains_stop_report(struct dem_world *w, int64_t stamp, int nt)
     w->max_overlap_j = best.max_j;
     w->max_overlap_wall = best.max_wall;
     return bad;
-}
-
-enum dem_status dem_domains_advance(struct dem_world *w, uint64_t m, int nt, int *stopped,
-                                    int *bad)
-{
-    *stopped = 0;
-    *bad = 0;
-    enum dem_status st = domains_reserve(w, nt);
-    if (st)
-        return st;
-    const uint64_t step0 = w->step;
-    const double t0 = w->time;
-    int team_size = nt;
-    DEM_OMP(omp parallel num_threads(nt))
-    {
-        int t = 0, team = 1;
-#ifdef _OPENMP
-        t = omp_get_thread_num();
-        team = omp_get_num_threads(); /* fewer than asked inside another region */
-#endif
-        DEM_OMP(omp master)
-        {
-            team_size = team;
-            domains_split(w, team);
-        }
-        DEM_OMP(omp barrier)
-        domain_build(w, t);
-        DEM_OMP(omp barrier)
-        domain_exports(w->dom, t, team);
-        domain_steps(w, m, step0, t0, t, team, &st, stopped);
-        if (!st)
-            domain_write_back(w, t);
-    }
-    if (*stopped)
-        *bad = domains_stop_report(w, (int64_t)w->step, team_size);
-    return st;
 }

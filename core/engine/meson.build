@@ -16,6 +16,7 @@ engine_sources = files(
   'material.c',
   'neighbor.c',
   'status.c',
+  'step.c',
   'team.c',
   'wall.c',
   'world.c',

@@ -1,23 +1,8 @@
 /* SPDX-License-Identifier: MIT
- * The world: particles, walls, gravity, materials and contact history, and the step.
+ * The world: particles, walls, gravity, materials and contact history; configure, start,
+ * observe.
  *
- * Integration is the kick-drift-kick leapfrog of S12 eq. 1 for translation and rotation:
- *   v += (h/2) a(t);  x += h v;  [forces at t + h];  v += (h/2) a(t + h)
- * with a = F/m + g and dw/dt = torque / I, I = 0.4 m r^2 (solid sphere). The damping terms are
- * evaluated with S12's predicted velocities v_pred = v(t) + h a(t) (PKDGRAV vPred, wPred),
- * i.e. the half-step velocity plus another half kick with the previous acceleration, so that
- * velocities are consistent with positions to second order.
- *
- * The step (step_body), phase by phase:
- *   kick + drift       v += (h/2) a, x += h v, v_pred = v + (h/2) a     (phase_kick_drift)
- *   walls and gravity  the clock, wall offsets and velocities, g at t + h
- *   rebuild if needed  the neighbour list, when two particles may have closed the skin
- *   pair forces        particle-particle contacts into f and t          (contact_law.h)
- *   walls + kick       particle-wall contacts (the same law, the wall's mass and radius
- *                      infinite), v += (h/2) a(t + h); fused with the next step's kick + drift
- *   stability scan     non-finite values, overlap over the fatal limit -> DEM_ERR_UNSTABLE
- * Stale contact histories need no sweep: a history whose stamp is not the previous
- * evaluation's is a new contact (contact.c). Threads: team.c.
+ * The step and its integration: step.c (one list of phases for one thread and a team).
  *
  * Stability (leapfrog with a linear damped spring): h < 2 (sqrt(1 + xi^2) - xi) / w0 with
  * w0^2 = k/mu for the stiffest spring (k_n, or 7/2 k_t for the tangential mode, S12 eq. 30) and
@@ -210,25 +195,6 @@ static double stability_bound(const struct dem_world *w, double *k_out, double *
     return bound;
 }
 
-/* One force evaluation at the current positions (no kick): used by dem_world_start. */
-static enum dem_status evaluate_forces(struct dem_world *w)
-{
-    if (!w->args && !(w->args = calloc(1, sizeof *w->args)))
-        return dem_set_error(w->err, DEM_ERR_NOMEM, "start: out of memory");
-    enum dem_status s = dem_forces_prepare(w, w->args, 0);
-    if (s)
-        return s;
-    memset(w->p.f, 0, w->p.n * sizeof w->p.f[0]);
-    memset(w->p.t, 0, w->p.n * sizeof w->p.t[0]);
-    w->args->scatter = 1;
-    const int64_t stamp = (int64_t)w->step;
-    dem_forces_pair_range(w, w->args, 0, w->p.n, 0, stamp);
-    for (size_t b = 0; b < w->index.nb_parts; b++)
-        dem_forces_particle_block(w, w->args, b, stamp, 0);
-    dem_forces_combine(w, dem_pair_chunks(w, 1), stamp);
-    return DEM_OK;
-}
-
 enum dem_status dem_world_prepare(struct dem_world *w)
 {
     struct dem_particles *p = &w->p;
@@ -283,7 +249,7 @@ enum dem_status dem_world_start(struct dem_world *w, double time)
     memcpy(p->vp, p->v, p->n * sizeof p->v[0]);
     memcpy(p->wp, p->w, p->n * sizeof p->w[0]);
     w->first_eval = true;
-    s = evaluate_forces(w);
+    s = dem_world_evaluate(w);
     w->first_eval = false;
     if (s)
         return s;
@@ -301,172 +267,6 @@ enum dem_status dem_world_reset_time(struct dem_world *w, double time)
         return dem_set_error(w->err, s, "reset_time: out of memory");
     dem_world_advance_fields(w);
     return DEM_OK;
-}
-
-static enum dem_status unstable(struct dem_world *w, size_t bad)
-{
-    if (bad != SIZE_MAX)
-        return dem_set_error(w->err, DEM_ERR_UNSTABLE,
-                             "step %llu (t = %.9g s): particle %zu has a non-finite position, "
-                             "velocity or spin",
-                             (unsigned long long)w->step, w->time, bad);
-    if (w->max_overlap_wall >= 0)
-        return dem_set_error(w->err, DEM_ERR_UNSTABLE,
-                             "step %llu (t = %.9g s): particle %u overlaps wall %d by %.4g "
-                             "of its radius (fatal limit %.4g)",
-                             (unsigned long long)w->step, w->time, w->max_overlap_i,
-                             w->max_overlap_wall, w->max_overlap, w->fatal);
-    return dem_set_error(w->err, DEM_ERR_UNSTABLE,
-                         "step %llu (t = %.9g s): particles %u and %u overlap by %.4g of "
-                         "the smaller radius (fatal limit %.4g)",
-                         (unsigned long long)w->step, w->time, w->max_overlap_i, w->max_overlap_j,
-                         w->max_overlap, w->fatal);
-}
-
-/* The first non-finite particle (the kick's probe only says that there is one). */
-static size_t first_bad(const struct dem_world *w)
-{
-    const struct dem_particles *p = &w->p;
-    for (size_t i = 0; i < p->n; i++)
-        for (int k = 0; k < 3; k++)
-            if (!isfinite(p->x[i][k]) || !isfinite(p->v[i][k]) || !isfinite(p->w[i][k]))
-                return i;
-    return 0;
-}
-
-/* Rebuild when two particles may have closed the skin: |dx_i - dx_j| <= 2 max_k |dx_k - c| for
- * any common shift c; with c the centre of the box enclosing all the displacements that is at
- * most the box's diagonal. A bed moving as one (in flight, with the shaking container) needs no
- * rebuild. The box is the summary's of the evaluation before stamp (domain.c takes the same
- * decision from its threads' boxes). */
-static int needs_rebuild(struct dem_world *w, int64_t stamp)
-{
-    const struct dem_thread_sum *ts = dem_thread_sums(w, stamp - 1);
-    double dmax2 = 0;
-    for (int k = 0; k < 3; k++)
-        dmax2 += w->index.nb_parts ? 0.25 * (ts->box[3 + k] - ts->box[k]) * (ts->box[3 + k] - ts->box[k])
-                                   : 0;
-    return dmax2 > 0.25 * w->skin * w->skin;
-}
-
-/* The profile (w->prof, team.c): the seconds since *t added to *acc, *t moved to now. */
-static void prof_lap(struct dem_team_prof *pf, double *acc, double *t)
-{
-    if (!pf)
-        return;
-    double now = dem_team_prof_clock();
-    *acc += now - *t;
-    *t = now;
-}
-
-/* The phases of a step on one thread (a team's step is domain.c's), in the order of the
- * algorithm (the file comment; ../shared/STYLE.md "The step"). Step k (0-based) of a call of n
- * steps after step step0; returns nonzero when the steps must stop (*st set).
- * Half kick, drift and predicted velocities of all particles and the box of their
- * displacements since the last rebuild: only the first step of a call runs it, later steps'
- * are fused into the previous step's pass over the particles, which does the same arithmetic. */
-static void phase_kick_drift(struct dem_world *w, const struct dem_kernel_args *a, int64_t stamp)
-{
-    for (size_t b = 0; b < w->index.nb_parts; b++)
-        dem_forces_drift_block(w, a, b);
-    dem_forces_summarize(w, 0, w->index.nb_parts, 0, 0, 0, stamp, 0);
-}
-
-/* The clock, the walls and gravity to t + h; the neighbour list rebuilt if asked, then the
- * kernels' arguments in full (the pair list changed), else only gravity and the walls. */
-static enum dem_status phase_fields_and_list(struct dem_world *w, struct dem_kernel_args *a,
-                                             int rebuild)
-{
-    w->step++;
-    w->time += w->cfg.dt;
-    dem_world_advance_fields(w);
-    if (!rebuild) {
-        dem_forces_fields(w, a);
-        return DEM_OK;
-    }
-    enum dem_status st = dem_pairlist_rebuild(w);
-    return st ? st : dem_forces_prepare(w, a, 1);
-}
-
-/* The pairs into f and t; the walls in order, the second half kick and, unless this is the
- * last step of the call (fuse 0), the next step's first half kick and drift; the summary
- * (largest overlap, non-finite flag, displacement box). Then the stability scan: a non-finite
- * particle or an overlap over the fatal limit stops the steps with DEM_ERR_UNSTABLE naming the
- * particle(s); the block results are combined in full (diagnostics) at the last step or the
- * stop. Returns nonzero to stop. */
-static int phase_forces(struct dem_world *w, struct dem_kernel_args *a, int64_t stamp, int last,
-                        struct dem_team_prof *pf, double *tp, enum dem_status *st)
-{
-    dem_forces_pair_range(w, a, 0, w->p.n, 0, stamp);
-    prof_lap(pf, pf ? &pf->pairs : NULL, tp);
-    for (size_t b = 0; b < w->index.nb_parts; b++)
-        dem_forces_particle_block(w, a, b, stamp, !last);
-    dem_forces_summarize(w, 0, w->index.nb_parts, 0, w->p.n, 0, stamp, 1);
-    prof_lap(pf, pf ? &pf->parts : NULL, tp);
-    const struct dem_thread_sum *ts = dem_thread_sums(w, stamp);
-    int stop = ts->bad || ts->max_overlap > w->fatal;
-    if (stop || last) {
-        dem_forces_combine(w, dem_pair_chunks(w, 1), stamp);
-        if (stop)
-            *st = unstable(w, ts->bad ? first_bad(w) : SIZE_MAX);
-    }
-    return stop;
-}
-
-static int step_body(struct dem_world *w, struct dem_kernel_args *a, uint64_t k, uint64_t n,
-                     uint64_t step0, enum dem_status *st)
-{
-    const int64_t stamp = (int64_t)(step0 + k + 1);
-    struct dem_team_prof *pf = w->prof;
-    double tp = pf ? dem_team_prof_clock() : 0;
-    if (k == 0) {
-        phase_kick_drift(w, a, stamp - 1);
-        prof_lap(pf, pf ? &pf->parts : NULL, &tp);
-    }
-    if ((*st = phase_fields_and_list(w, a, needs_rebuild(w, stamp))))
-        return 1;
-    prof_lap(pf, pf ? &pf->fields : NULL, &tp);
-    const int stop = phase_forces(w, a, stamp, k + 1 == n, pf, &tp, st);
-    if (pf)
-        pf->steps += 1;
-    return stop;
-}
-
-enum dem_status dem_world_step(struct dem_world *w)
-{
-    return dem_world_advance(w, 1);
-}
-
-/* One thread: the steps here, one after the other (no OpenMP construct, so a caller's parallel
- * region may hold one world per thread). A team (dem_team_size): the first n - 1 steps on the
- * threads' slabs (domain.c), the last one here. The same bits either way. A step that stops
- * with DEM_ERR_UNSTABLE may leave the state part-way into the next step. */
-enum dem_status dem_world_advance(struct dem_world *w, uint64_t n_steps)
-{
-    if (!w->started)
-        return dem_set_error(w->err, DEM_ERR_STATE, "step: the world has not started");
-    if (!w->args && !(w->args = calloc(1, sizeof *w->args))) /* e.g. after dem_world_load_state */
-        return dem_set_error(w->err, DEM_ERR_NOMEM, "step: out of memory");
-    enum dem_status st = dem_forces_prepare(w, w->args, 1);
-    if (st)
-        return st;
-    const int nt = n_steps > 1 ? dem_team_size(w) : 1;
-    if (nt > 1) {
-        int stopped = 0, bad = 0;
-        st = dem_domains_advance(w, n_steps - 1, nt, &stopped, &bad);
-        if (st)
-            return st;
-        if (stopped)
-            return unstable(w, bad ? first_bad(w) : SIZE_MAX);
-        return dem_world_advance(w, 1);
-    }
-    struct dem_kernel_args *a = w->args;
-    a->scatter = 1;
-    const uint64_t step0 = w->step;
-    for (uint64_t k = 0; k < n_steps; k++)
-        if (step_body(w, a, k, n_steps, step0, &st))
-            break;
-    return st;
 }
 
 enum dem_status dem_world_set_gravity(struct dem_world *w, const struct dem_gravity *g)

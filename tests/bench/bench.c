@@ -571,9 +571,9 @@ static int cmd_latency(void)
  * worlds from the settled bed, each WARM steps on one thread (the same bits), then BLOCKS blocks
  * of STEPS steps: the first world on one thread, the second on two, so each block is the same
  * stretch of trajectory on both (checked: the state hashes must agree at the end). The team
- * profile (dem_team_profile, team.c) gives per thread the wall seconds of its pairs, its
- * ghosts' copy (with the master's fields), its particles, the fields and rebuilds of one
- * thread, a team's rebuilds, and the barrier waits (under callgrind
+ * profile (dem_team_profile, team.c; the step's hooks between its phases, step.c) gives per
+ * thread the wall seconds of its pairs, its ghosts' and export rows, its particles, the clock
+ * and fields, the rebuilds, and the barrier waits (under callgrind
  * --separate-threads=yes --instr-atstart=no, one dump per block and thread: the
  * instructions). Busy is what a thread computed; the best speed-up the work allows is the one
  * thread's busy time over the slower thread's. */
