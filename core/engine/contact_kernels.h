@@ -49,90 +49,17 @@ static inline void st4(double *r, v4d v)
 #define KPASTE(a, b) KPASTE2(a, b)
 #define KFN(name) KPASTE(name, KERNEL_NAME)
 
-/* The law over one batch: contact inputs -> forces and torques, history updated in place.
- * The terms are contact_law.h's functions, called per lane in dem_law_force's order (the
- * scalar reference tests/core/test_golden.c checks these lanes against, bit for bit); each
- * lane's inputs are loaded where a term needs them and its history stored as soon as it is
- * known, which keeps the vectorised loop's registers free (2 % fewer instructions than a call
- * of dem_law_force per lane). TANG, ROLL, TWIST are compile-time constants after inlining
- * (one specialisation each). */
+/* The law over one batch: contact inputs -> forces and torques, history updated in place,
+ * lane by lane (contact_law.h's dem_law_lane, the one composition of the law's terms, which
+ * loads each input where a term needs it and stores the history as soon as it is known).
+ * TANG, ROLL, TWIST are compile-time constants after inlining (one specialisation each). */
 static inline __attribute__((always_inline)) void KFN(law)(struct dem_batch *restrict b, double h,
                                                            int first, int TANG, int ROLL, int TWIST)
 {
     const double inv_h = 1.0 / h;
     const int n = b->n;
-    for (int l = 0; l < n; l++) {
-        const struct dem_vec3 nrm = {b->nx[l], b->ny[l], b->nz[l]};
-        const struct dem_vec3 u = {b->ux[l], b->uy[l], b->uz[l]};
-        const double sqmu = sqrt(b->mu[l]), un = dem_vec3_dot(u, nrm);
-        /* contacts present at the first evaluation are not onsets: they start with no past */
-        const int64_t has_hist = b->has_hist[l], onset = (!has_hist) & (!first);
-        const struct dem_law_window win =
-            dem_law_event_window(b->ov[l], -un, h, inv_h, b->claim[l], has_hist, onset);
-        b->claim[l] = win.claim;
-        const double fn =
-            dem_law_normal_force(b->k_n[l], b->cn_fac[l] * sqmu, b->ov[l], -un, un, win, inv_h);
-        const double big_n = fabs(fn);
-        double fx = fn * nrm.x, fy = fn * nrm.y, fz = fn * nrm.z;
-        double tpx = 0, tpy = 0, tpz = 0, tnx = 0, tny = 0, tnz = 0;
-        const double lp = b->lp[l], ln = b->ln[l];
-        if (TANG) {
-            const struct dem_vec3 ut = dem_law_tangential_velocity(u, un, nrm);
-            struct dem_vec3 s = dem_law_spring_rotate(
-                (struct dem_vec3){b->sx[l], b->sy[l], b->sz[l]},
-                (struct dem_vec3){b->ox[l], b->oy[l], b->oz[l]}, nrm,
-                (struct dem_vec3){b->wsx[l], b->wsy[l], b->wsz[l]}, h);
-            s = dem_law_spring_stretch(s, ut, has_hist, onset, win.lo, h);
-            b->ox[l] = nrm.x;
-            b->oy[l] = nrm.y;
-            b->oz[l] = nrm.z;
-            const struct dem_law_tangential t = dem_law_tangential_force(
-                b->k_t[l], b->ct_fac[l] * sqmu, win.wd, ut, s, b->mu_s[l], big_n);
-            b->sx[l] = t.spring.x;
-            b->sy[l] = t.spring.y;
-            b->sz[l] = t.spring.z;
-            const struct dem_law_torques tq = dem_law_tangential_torques(nrm, t.force, lp, ln);
-            fx += t.force.x;
-            fy += t.force.y;
-            fz += t.force.z;
-            tpx = tq.p.x;
-            tpy = tq.p.y;
-            tpz = tq.p.z;
-            tnx = tq.n.x;
-            tny = tq.n.y;
-            tnz = tq.n.z;
-        }
-        if (ROLL) {
-            const struct dem_law_torques tq = dem_law_rolling_torques(
-                (struct dem_vec3){b->vrx[l], b->vry[l], b->vrz[l]}, nrm, b->mu_r[l], big_n, lp,
-                ln, b->inv_ip[l], b->inv_in[l], h);
-            tpx += tq.p.x;
-            tpy += tq.p.y;
-            tpz += tq.p.z;
-            tnx += tq.n.x;
-            tny += tq.n.y;
-            tnz += tq.n.z;
-        }
-        if (TWIST) {
-            const double q = dem_law_twisting_torque(b->twist[l], b->mu_t[l], b->rc[l], big_n,
-                                                     b->inv_ip[l], b->inv_in[l], h);
-            tpx += q * nrm.x;
-            tpy += q * nrm.y;
-            tpz += q * nrm.z;
-            tnx -= q * nrm.x;
-            tny -= q * nrm.y;
-            tnz -= q * nrm.z;
-        }
-        b->fx[l] = fx;
-        b->fy[l] = fy;
-        b->fz[l] = fz;
-        b->tpx[l] = tpx;
-        b->tpy[l] = tpy;
-        b->tpz[l] = tpz;
-        b->tnx[l] = tnx;
-        b->tny[l] = tny;
-        b->tnz[l] = tnz;
-    }
+    for (int l = 0; l < n; l++)
+        dem_law_lane(b, l, h, inv_h, first, TANG, ROLL, TWIST);
 }
 
 static void KFN(law_dispatch)(struct dem_batch *b, double h, int first, unsigned flags)

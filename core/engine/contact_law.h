@@ -24,7 +24,7 @@
 #include <stdint.h>
 #include <string.h>
 
-#include "dem_internal.h"
+#include "contact_batch.h"
 
 /* Forced inline: the vectoriser sees the whole law as one loop body. */
 #define DEM_LAW static inline __attribute__((always_inline))
@@ -503,57 +503,125 @@ struct dem_law_result {
     struct dem_law_history hist;
 };
 
-/* The whole law for one contact c with pair parameters pr, at step h (inv_h = 1/h); ws is
- * w_p + w_n (half-step spins, for the spring's frame), inv_ip, inv_in the inverse moments of
+/* The whole law for lane l of batch b (contact_batch.h): from the contact's geometry (n, ov,
+ * lp, ln, u, vrot, twist, rc, mu), its pair parameters, its history (s, n_old, claim,
+ * has_hist) and ws = w_p + w_n (half-step spins, for the spring's frame) to the force on p and
+ * the torques on p and n (f*, tp*, tn*) and the history for the next evaluation (in place; with
+ * tang off only the claim), at step h (inv_h = 1/h); inv_ip, inv_in the inverse moments of
  * inertia (0 for a wall); first: the evaluation of dem_world_start; tang, roll, twist: which
- * terms to compute (the kernels skip a term whose coefficient is zero for every pair). The
- * result's history is hs updated (with tang off only its claim).
- * The batched kernels (contact_kernels.h, KFN(law)) make these same calls in this order, lane
- * by lane, but load each input where a term needs it and store the history as soon as it is
- * known: a call of this function per lane keeps every input live across the whole law and
- * costs 2-3 % more instructions in the vectorised loop (callgrind). tests/core/test_golden.c
- * checks that the kernels and this function agree to the bit. */
-DEM_LAW struct dem_law_result dem_law_force(const struct dem_law_contact *c,
-                                            const struct dem_pair_params *pr,
-                                            struct dem_law_history hs, struct dem_vec3 ws,
-                                            double inv_ip, double inv_in, double h, double inv_h,
-                                            int first, int tang, int roll, int twist)
+ * terms to compute (the kernels skip a term whose coefficient is zero for every pair). The one
+ * composition of the terms above: the batched kernels (contact_kernels.h, KFN(law)) run it
+ * over their lanes, where each input is loaded where a term needs it and the history stored as
+ * soon as it is known (the vectorised loop's registers stay free), and dem_law_force below on
+ * one contact. */
+DEM_LAW void dem_law_lane(struct dem_batch *restrict b, int l, double h, double inv_h, int first,
+                          int tang, int roll, int twist)
 {
-    const double sqmu = sqrt(c->mu), un = dem_vec3_dot(c->u, c->n);
+    const struct dem_vec3 nrm = {b->nx[l], b->ny[l], b->nz[l]};
+    const struct dem_vec3 u = {b->ux[l], b->uy[l], b->uz[l]};
+    const double sqmu = sqrt(b->mu[l]), un = dem_vec3_dot(u, nrm);
     /* contacts present at the first evaluation are not onsets: they start with no past */
-    const int64_t onset = (!hs.has_hist) & (!first);
+    const int64_t has_hist = b->has_hist[l], onset = (!has_hist) & (!first);
     const struct dem_law_window win =
-        dem_law_event_window(c->ov, -un, h, inv_h, hs.claim, hs.has_hist, onset);
-    const double fn = dem_law_normal_force(pr->k_n, pr->cn_fac * sqmu, c->ov, -un, un, win, inv_h);
+        dem_law_event_window(b->ov[l], -un, h, inv_h, b->claim[l], has_hist, onset);
+    b->claim[l] = win.claim;
+    const double fn =
+        dem_law_normal_force(b->k_n[l], b->cn_fac[l] * sqmu, b->ov[l], -un, un, win, inv_h);
     const double big_n = fabs(fn);
-    struct dem_law_result r = {dem_vec3_scale(fn, c->n), {0, 0, 0}, {0, 0, 0}, hs};
-    r.hist.claim = win.claim;
+    double fx = fn * nrm.x, fy = fn * nrm.y, fz = fn * nrm.z;
+    double tpx = 0, tpy = 0, tpz = 0, tnx = 0, tny = 0, tnz = 0;
+    const double lp = b->lp[l], ln = b->ln[l];
     if (tang) {
-        const struct dem_vec3 ut = dem_law_tangential_velocity(c->u, un, c->n);
-        struct dem_vec3 s = dem_law_spring_rotate(hs.s, hs.n_old, c->n, ws, h);
-        s = dem_law_spring_stretch(s, ut, hs.has_hist, onset, win.lo, h);
-        const struct dem_law_tangential t =
-            dem_law_tangential_force(pr->k_t, pr->ct_fac * sqmu, win.wd, ut, s, pr->mu_s, big_n);
-        r.hist.s = t.spring;
-        r.hist.n_old = c->n;
-        r.f = (struct dem_vec3){r.f.x + t.force.x, r.f.y + t.force.y, r.f.z + t.force.z};
-        const struct dem_law_torques tq = dem_law_tangential_torques(c->n, t.force, c->lp, c->ln);
-        r.tp = tq.p;
-        r.tn = tq.n;
+        const struct dem_vec3 ut = dem_law_tangential_velocity(u, un, nrm);
+        struct dem_vec3 s = dem_law_spring_rotate(
+            (struct dem_vec3){b->sx[l], b->sy[l], b->sz[l]},
+            (struct dem_vec3){b->ox[l], b->oy[l], b->oz[l]}, nrm,
+            (struct dem_vec3){b->wsx[l], b->wsy[l], b->wsz[l]}, h);
+        s = dem_law_spring_stretch(s, ut, has_hist, onset, win.lo, h);
+        b->ox[l] = nrm.x;
+        b->oy[l] = nrm.y;
+        b->oz[l] = nrm.z;
+        const struct dem_law_tangential t = dem_law_tangential_force(
+            b->k_t[l], b->ct_fac[l] * sqmu, win.wd, ut, s, b->mu_s[l], big_n);
+        b->sx[l] = t.spring.x;
+        b->sy[l] = t.spring.y;
+        b->sz[l] = t.spring.z;
+        const struct dem_law_torques tq = dem_law_tangential_torques(nrm, t.force, lp, ln);
+        fx += t.force.x;
+        fy += t.force.y;
+        fz += t.force.z;
+        tpx = tq.p.x;
+        tpy = tq.p.y;
+        tpz = tq.p.z;
+        tnx = tq.n.x;
+        tny = tq.n.y;
+        tnz = tq.n.z;
     }
     if (roll) {
-        const struct dem_law_torques tq = dem_law_rolling_torques(c->vrot, c->n, pr->mu_r, big_n,
-                                                                  c->lp, c->ln, inv_ip, inv_in, h);
-        r.tp = (struct dem_vec3){r.tp.x + tq.p.x, r.tp.y + tq.p.y, r.tp.z + tq.p.z};
-        r.tn = (struct dem_vec3){r.tn.x + tq.n.x, r.tn.y + tq.n.y, r.tn.z + tq.n.z};
+        const struct dem_law_torques tq = dem_law_rolling_torques(
+            (struct dem_vec3){b->vrx[l], b->vry[l], b->vrz[l]}, nrm, b->mu_r[l], big_n, lp, ln,
+            b->inv_ip[l], b->inv_in[l], h);
+        tpx += tq.p.x;
+        tpy += tq.p.y;
+        tpz += tq.p.z;
+        tnx += tq.n.x;
+        tny += tq.n.y;
+        tnz += tq.n.z;
     }
     if (twist) {
-        const double q =
-            dem_law_twisting_torque(c->twist, pr->mu_t, c->rc, big_n, inv_ip, inv_in, h);
-        r.tp = (struct dem_vec3){r.tp.x + q * c->n.x, r.tp.y + q * c->n.y, r.tp.z + q * c->n.z};
-        r.tn = (struct dem_vec3){r.tn.x - q * c->n.x, r.tn.y - q * c->n.y, r.tn.z - q * c->n.z};
+        const double q = dem_law_twisting_torque(b->twist[l], b->mu_t[l], b->rc[l], big_n,
+                                                 b->inv_ip[l], b->inv_in[l], h);
+        tpx += q * nrm.x;
+        tpy += q * nrm.y;
+        tpz += q * nrm.z;
+        tnx -= q * nrm.x;
+        tny -= q * nrm.y;
+        tnz -= q * nrm.z;
     }
-    return r;
+    b->fx[l] = fx;
+    b->fy[l] = fy;
+    b->fz[l] = fz;
+    b->tpx[l] = tpx;
+    b->tpy[l] = tpy;
+    b->tpz[l] = tpz;
+    b->tnx[l] = tnx;
+    b->tny[l] = tny;
+    b->tnz[l] = tnz;
+}
+
+/* The whole law for one contact c with pair parameters pr and history hs (the arguments of
+ * dem_law_lane): dem_law_lane on a batch of one. tests/core/test_golden.c calls it as the
+ * scalar reference the vectorised kernels must match bit for bit. */
+static inline struct dem_law_result dem_law_force(const struct dem_law_contact *c,
+                                                  const struct dem_pair_params *pr,
+                                                  struct dem_law_history hs, struct dem_vec3 ws,
+                                                  double inv_ip, double inv_in, double h,
+                                                  double inv_h, int first, int tang, int roll,
+                                                  int twist)
+{
+    struct dem_batch b;
+    b.n = 1;
+    b.nx[0] = c->n.x, b.ny[0] = c->n.y, b.nz[0] = c->n.z, b.ov[0] = c->ov;
+    b.lp[0] = c->lp, b.ln[0] = c->ln, b.mu[0] = c->mu;
+    b.ux[0] = c->u.x, b.uy[0] = c->u.y, b.uz[0] = c->u.z;
+    b.vrx[0] = c->vrot.x, b.vry[0] = c->vrot.y, b.vrz[0] = c->vrot.z;
+    b.twist[0] = c->twist, b.rc[0] = c->rc, b.inv_ip[0] = inv_ip, b.inv_in[0] = inv_in;
+    b.wsx[0] = ws.x, b.wsy[0] = ws.y, b.wsz[0] = ws.z;
+    b.k_n[0] = pr->k_n, b.k_t[0] = pr->k_t, b.cn_fac[0] = pr->cn_fac, b.ct_fac[0] = pr->ct_fac;
+    b.mu_s[0] = pr->mu_s, b.mu_r[0] = pr->mu_r, b.mu_t[0] = pr->mu_t;
+    b.sx[0] = hs.s.x, b.sy[0] = hs.s.y, b.sz[0] = hs.s.z;
+    b.ox[0] = hs.n_old.x, b.oy[0] = hs.n_old.y, b.oz[0] = hs.n_old.z;
+    b.claim[0] = hs.claim, b.has_hist[0] = hs.has_hist;
+    dem_law_lane(&b, 0, h, inv_h, first, tang, roll, twist);
+    return (struct dem_law_result){
+        .f = {b.fx[0], b.fy[0], b.fz[0]},
+        .tp = {b.tpx[0], b.tpy[0], b.tpz[0]},
+        .tn = {b.tnx[0], b.tny[0], b.tnz[0]},
+        .hist = {.s = {b.sx[0], b.sy[0], b.sz[0]},
+                 .n_old = {b.ox[0], b.oy[0], b.oz[0]},
+                 .claim = b.claim[0],
+                 .has_hist = hs.has_hist},
+    };
 }
 
 #endif

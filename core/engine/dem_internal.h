@@ -170,10 +170,8 @@ double dem_monotonic_seconds(void); /* CLOCK_MONOTONIC [s] */
 /* material.c */
 enum dem_status dem_material_validate(const struct dem_material *m, int is_wall, size_t index,
                                       struct dem_error *err);
-void dem_pair_params_mix(const struct dem_material *a, const struct dem_material *b,
-                         struct dem_pair_params *out);
-void dem_pair_params_wall(const struct dem_material *particle, const struct dem_material *wall,
-                          struct dem_pair_params *out);
+/* the kernels' parameters of a mixed material (dem_material_mix, dem_material_wall_mix) */
+void dem_pair_params_of(const struct dem_material *m, struct dem_pair_params *out);
 
 /* gravity.c */
 enum dem_status dem_gravity_validate(const struct dem_gravity *g, struct dem_error *err);

@@ -31,11 +31,11 @@ struct dem_domain {
     /* the rows other threads hold as ghosts, and their copies (x, w, v_pred, w_pred) that
      * the owner writes after each drift and the others read: the working rows stay on
      * their core (a row another core has read must be won back before it is written) */
-    uint32_t *exp_row; /* [cap_rows] own rows exported, in export order */
-    uint32_t *exp_of;  /* [cap_rows] own row -> export index, UINT32_MAX if none */
+    uint32_t *exp_row;   /* [cap_rows] own rows exported, in export order */
+    uint32_t *exp_of;    /* [cap_rows] own row -> export index, UINT32_MAX if none */
     double (*exp)[4][4]; /* two sets of cap_rows, by stamp parity */
     size_t n_exp;
-    uint32_t *map;   /* [world rows] the row here, UINT32_MAX if none */
+    uint32_t *map; /* [world rows] the row here, UINT32_MAX if none */
     size_t cap_map;
     uint32_t (*ij)[2];
     struct dem_tangent_hist *hist;
@@ -43,9 +43,9 @@ struct dem_domain {
     uint8_t *wb;  /* [cap_pairs] 1: this thread writes the pair's history back (owns i) */
     size_t np, cap_pairs;
     struct dem_tangent_hist *wall_hist; /* [n_walls][cap_rows] own rows only */
-    struct dem_block_result *pres; /* [pair blocks] the results of the last pairs phase */
-    struct dem_block_result *qres; /* [particle blocks] those of the last particles phase */
-    double (*dbox)[6];             /* [particle blocks] displacement boxes since the rebuild */
+    struct dem_block_result *pres;      /* [pair blocks] the results of the last pairs phase */
+    struct dem_block_result *qres;      /* [particle blocks] those of the last particles phase */
+    double (*dbox)[6];                  /* [particle blocks] displacement boxes since the rebuild */
     size_t cap_blocks, cap_pres;
     /* the wall candidates of its own rows (contact.c, dem_wall_candidates) */
     uint32_t *cand, *cand_off;
@@ -76,7 +76,7 @@ struct dem_domains {
 };
 
 /* domain.c */
-struct dem_domains *dem_domains_get(struct dem_world *w); /* w->dom, created if needed */
+struct dem_domains *dem_domains_get(struct dem_world *w);         /* w->dom, created if needed */
 enum dem_status dem_domains_reserve(struct dem_world *w, int nt); /* copies for nt threads */
 void dem_domains_split(struct dem_world *w, int nt); /* one thread: the slabs, balanced */
 void dem_domain_alias(struct dem_world *w, struct dem_domain *d); /* the team of one */

@@ -7,7 +7,9 @@
  *   k_n = m (v_max / (f r))^2, dt = pi sqrt((m/2)/k_n) / N     S12 eqs. 4-5; physics.md sec. 7
  *
  * The dashpots depend on the reduced mass of each pair, so the table stores
- * cn_fac = -2 ln(eps_n) sqrt(k_n / (pi^2 + ln^2 eps_n)) and C_n = cn_fac sqrt(mu) per contact.
+ * cn_fac = -2 ln(eps_n) sqrt(k_n / (pi^2 + ln^2 eps_n)), the coefficient at mu = 1 g (k_n * 1
+ * is k_n exactly: the same bits as the formula without mu), and C_n = cn_fac sqrt(mu) per
+ * contact. Mixing a pair of materials is dem_material_mix (particles) and _wall_mix (walls).
  */
 #include <math.h>
 
@@ -24,12 +26,6 @@ double dem_stability_bound(double k_n, double k_t, double reduced_mass, double e
     double k = k_n > 3.5 * k_t ? k_n : 3.5 * k_t;
     double le = log(eps), xi = -le / sqrt(M_PI * M_PI + le * le);
     return 2.0 * (sqrt(1.0 + xi * xi) - xi) / sqrt(k / reduced_mass);
-}
-
-static double damping_factor(double eps, double k)
-{
-    double le = log(eps);
-    return -2.0 * le * sqrt(k / (M_PI * M_PI + le * le));
 }
 
 enum dem_status dem_stiffness_rule(double radius, double density, double v_max,
@@ -77,32 +73,38 @@ static double kt_of(const struct dem_material *m)
     return m->k_t > 0 ? m->k_t : 2.0 / 7.0 * m->k_n;
 }
 
-static void fill(double k_n, double k_t, double eps_n, double eps_t, double mu_s, double mu_r,
-                 double mu_t, struct dem_pair_params *o)
-{
-    o->k_n = k_n;
-    o->k_t = k_t;
-    o->cn_fac = damping_factor(eps_n, k_n);
-    o->ct_fac = damping_factor(eps_t, k_t);
-    o->mu_s = mu_s;
-    o->mu_r = mu_r;
-    o->mu_t = mu_t;
-}
-
-void dem_pair_params_mix(const struct dem_material *a, const struct dem_material *b,
-                         struct dem_pair_params *out)
+struct dem_material dem_material_mix(const struct dem_material *a, const struct dem_material *b)
 {
     double kna = a->k_n, knb = b->k_n, kta = kt_of(a), ktb = kt_of(b);
-    double k_n = a == b ? kna : kna * knb / (kna + knb) * 2.0;
-    double k_t = a == b ? kta : kta * ktb / (kta + ktb) * 2.0;
-    fill(k_n, k_t, 0.5 * (a->eps_n + b->eps_n), 0.5 * (a->eps_t + b->eps_t),
-         0.5 * (a->mu_s + b->mu_s), 0.5 * (a->mu_r + b->mu_r), 0.5 * (a->mu_t + b->mu_t), out);
+    return (struct dem_material){
+        .k_n = a == b ? kna : kna * knb / (kna + knb) * 2.0,
+        .k_t = a == b ? kta : kta * ktb / (kta + ktb) * 2.0,
+        .eps_n = 0.5 * (a->eps_n + b->eps_n),
+        .eps_t = 0.5 * (a->eps_t + b->eps_t),
+        .mu_s = 0.5 * (a->mu_s + b->mu_s),
+        .mu_r = 0.5 * (a->mu_r + b->mu_r),
+        .mu_t = 0.5 * (a->mu_t + b->mu_t),
+    };
 }
 
-void dem_pair_params_wall(const struct dem_material *particle, const struct dem_material *wall,
-                          struct dem_pair_params *out)
+struct dem_material dem_material_wall_mix(const struct dem_material *particle,
+                                          const struct dem_material *wall)
 {
-    double k_n = wall->k_n > 0 ? wall->k_n : particle->k_n;
-    double k_t = wall->k_n > 0 ? kt_of(wall) : kt_of(particle);
-    fill(k_n, k_t, wall->eps_n, wall->eps_t, wall->mu_s, wall->mu_r, wall->mu_t, out);
+    struct dem_material m = *wall;
+    m.k_n = wall->k_n > 0 ? wall->k_n : particle->k_n;
+    m.k_t = wall->k_n > 0 ? kt_of(wall) : kt_of(particle);
+    return m;
+}
+
+/* The kernels' parameters of a contact's material m (dem_material_mix or _wall_mix): the
+ * dashpot factors are the damping coefficients per unit reduced mass, C = fac sqrt(mu). */
+void dem_pair_params_of(const struct dem_material *m, struct dem_pair_params *o)
+{
+    o->k_n = m->k_n;
+    o->k_t = m->k_t;
+    o->cn_fac = dem_damping_coefficient(m->eps_n, m->k_n, 1.0);
+    o->ct_fac = dem_damping_coefficient(m->eps_t, m->k_t, 1.0);
+    o->mu_s = m->mu_s;
+    o->mu_r = m->mu_r;
+    o->mu_t = m->mu_t;
 }

@@ -79,7 +79,7 @@ static void hook(const struct dem_world *w, struct dem_domain *d, int t, enum ph
         d->busy += s;
     if (w->prof && t < DEM_TEAM_PROF_MAX) {
         struct dem_team_prof *pf = &w->prof[t];
-        double *acc[] = {&pf->pairs,  &pf->ghosts,     &pf->parts,     &pf->fields,
+        double *acc[] = {&pf->pairs,   &pf->ghosts,     &pf->parts,     &pf->fields,
                          &pf->rebuild, &pf->wait_pairs, &pf->wait_parts};
         *acc[ph] += s;
     }
@@ -178,8 +178,7 @@ static void phase_ghosts(struct dem_world *w, const struct dem_domain *d, int t,
 
 /* The domain's pairs of the evaluation stamp into its rows' f and t in list order, one result
  * per block of DEM_PAIR_BLOCK pairs; the largest overlap into its summary (reset here). */
-static void phase_pairs(struct dem_world *w, struct dem_domain *d, int64_t stamp,
-                        struct dom_sum *s)
+static void phase_pairs(struct dem_world *w, struct dem_domain *d, int64_t stamp, struct dom_sum *s)
 {
     *s = (struct dom_sum){.max_overlap = 0, .max_wall = -1};
     for (size_t k0 = 0, b = 0; k0 < d->np; k0 += DEM_PAIR_BLOCK, b++) {
@@ -320,8 +319,8 @@ static int step(struct dem_world *w, const struct team *T, int t, uint64_t k, ui
 }
 
 /* Thread t's m steps (the last unfused) from the world's step step0 and time t0. */
-static void run_steps(struct dem_world *w, const struct team *T, int t, uint64_t m,
-                      uint64_t step0, double t0, enum dem_status *st, int *stopped)
+static void run_steps(struct dem_world *w, const struct team *T, int t, uint64_t m, uint64_t step0,
+                      double t0, enum dem_status *st, int *stopped)
 {
     struct dem_domain *d = &T->d[t];
     d->time = t0;
@@ -344,8 +343,8 @@ static enum dem_status team_advance(struct dem_world *w, uint64_t m, int nt)
     struct dem_domains *D = w->dom;
     const uint64_t step0 = w->step;
     const double t0 = w->time;
-    const int local = w->cfg.gravity.kind == DEM_GRAVITY_CONSTANT ||
-                      w->cfg.gravity.kind == DEM_GRAVITY_SCHEDULE;
+    const int local =
+        w->cfg.gravity.kind == DEM_GRAVITY_CONSTANT || w->cfg.gravity.kind == DEM_GRAVITY_SCHEDULE;
     int team_size = nt, stopped = 0;
     DEM_OMP(omp parallel num_threads(nt))
     {

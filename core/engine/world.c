@@ -153,6 +153,16 @@ enum dem_status dem_world_add_particle(struct dem_world *w, const struct dem_par
     return DEM_OK;
 }
 
+/* The material of the contacts of particle material a with particle material b < n_materials,
+ * or with wall b - n_materials (material.c's one mixing rule). */
+static struct dem_material pair_material(const struct dem_world *w, size_t a, size_t b)
+{
+    const struct dem_material *m = w->cfg.materials;
+    if (b < w->cfg.n_materials)
+        return dem_material_mix(&m[a], &m[b]);
+    return dem_material_wall_mix(&m[a], &m[w->cfg.walls[b - w->cfg.n_materials].material]);
+}
+
 /* The largest stable dt of the world's stiffest, lightest pair (see the file comment). */
 static double stability_bound(const struct dem_world *w, double *k_out, double *mu_out)
 {
@@ -170,19 +180,16 @@ static double stability_bound(const struct dem_world *w, double *k_out, double *
         for (size_t b = 0; b < w->cfg.n_materials + w->cfg.n_walls; b++) {
             const struct dem_pair_params *pr;
             double mu;
-            double eps;
             if (b < w->cfg.n_materials) {
                 if (!used[b] || p->n < 2)
                     continue;
                 pr = &w->pp[a][b];
                 mu = 0.5 * m_min;
-                eps = 0.5 * (w->cfg.materials[a].eps_n + w->cfg.materials[b].eps_n);
             } else {
-                size_t wi = b - w->cfg.n_materials;
-                pr = &w->pw[a][wi];
+                pr = &w->pw[a][b - w->cfg.n_materials];
                 mu = m_min;
-                eps = w->cfg.materials[w->cfg.walls[wi].material].eps_n;
             }
+            const double eps = pair_material(w, a, b).eps_n;
             double k = fmax(pr->k_n, 3.5 * pr->k_t);
             double hb = dem_stability_bound(pr->k_n, pr->k_t, mu, eps);
             if (hb < bound) {
@@ -199,11 +206,11 @@ enum dem_status dem_world_prepare(struct dem_world *w)
 {
     struct dem_particles *p = &w->p;
     for (size_t a = 0; a < w->cfg.n_materials; a++) {
-        for (size_t b = 0; b < w->cfg.n_materials; b++)
-            dem_pair_params_mix(&w->cfg.materials[a], &w->cfg.materials[b], &w->pp[a][b]);
-        for (size_t wi = 0; wi < w->cfg.n_walls; wi++)
-            dem_pair_params_wall(&w->cfg.materials[a], &w->cfg.materials[w->cfg.walls[wi].material],
-                                 &w->pw[a][wi]);
+        for (size_t b = 0; b < w->cfg.n_materials + w->cfg.n_walls; b++) {
+            const struct dem_material m = pair_material(w, a, b);
+            dem_pair_params_of(&m, b < w->cfg.n_materials ? &w->pp[a][b]
+                                                          : &w->pw[a][b - w->cfg.n_materials]);
+        }
     }
     double k = 0, mu = 0, bound = stability_bound(w, &k, &mu);
     if (w->cfg.dt > bound)

@@ -1160,14 +1160,22 @@ static void check_dt(struct load_ctx *c, double a_g)
         return;
     double m_min = small_mass(s) *
                    pow(fmax(ds - 4 * s->particles.diameter_sigma, 0.5 * ds) / ds, 3);
-    double eps = fmin(s->material.eps_n, s->wall_material.eps_n);
-    double bound = dem_stability_bound(d.k_n, d.k_t, 0.5 * m_min, eps);
+    /* the contacts as the run configures them (the walls use the particles' springs), mixed by
+     * the engine's rule; the particle pair's springs and reduced mass with the lower eps of the
+     * two contacts: a bound at or below the engine's own (dem_world_start's, per pair) */
+    struct dem_material mp = s->material, mw = s->wall_material;
+    mp.k_n = d.k_n;
+    mp.k_t = d.k_t;
+    mw.k_n = mw.k_t = 0;
+    const struct dem_material pp = dem_material_mix(&mp, &mp), pw = dem_material_wall_mix(&mp, &mw);
+    double eps = fmin(pp.eps_n, pw.eps_n);
+    double bound = dem_stability_bound(pp.k_n, pp.k_t, 0.5 * m_min, eps);
     if (d.dt > bound)
         add_error(c, line_of(c, "numerics", "dt"), "numerics",
                   was_set(c, "numerics", "dt") || s->numerics.dt > 0 ? "dt" : "steps_per_contact",
                   "dt = %.6g s is above the stability bound %.6g s of the stiffest, lightest pair "
                   "(k = %.6g g s^-2)",
-                  d.dt, bound, fmax(d.k_n, 3.5 * d.k_t));
+                  d.dt, bound, fmax(pp.k_n, 3.5 * pp.k_t));
 }
 
 enum dem_status dem_scene_check_numerics(const struct dem_scene *s, double a_g, const char *name,

@@ -120,9 +120,11 @@ static void fixture_init(struct fixture *fx, int64_t stamp)
         .eps_n = 0.5, .eps_t = 0.5, .mu_s = 0.7, .mu_r = 0.1, .mu_t = 0.05, .k_n = 2.261947e9};
     struct dem_material wmat = {
         .eps_n = 0.4, .eps_t = 0.6, .mu_s = 0.5, .mu_r = 0.2, .mu_t = 0.1, .k_n = 0};
-    dem_pair_params_mix(&mat, &mat, &fx->pp[0][0]);
+    const struct dem_material pp = dem_material_mix(&mat, &mat),
+                              pw = dem_material_wall_mix(&mat, &wmat);
+    dem_pair_params_of(&pp, &fx->pp[0][0]);
     for (int wi = 0; wi < NW; wi++)
-        dem_pair_params_wall(&mat, &wmat, &fx->pw[0][wi]);
+        dem_pair_params_of(&pw, &fx->pw[0][wi]);
     /* floor, cylinder (touching the corner columns), bowl (touching the lower corners);
      * the walls move */
     fx->walls[0] = (struct dem_kernel_wall){

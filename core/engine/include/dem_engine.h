@@ -58,7 +58,8 @@ const char *dem_status_str(enum dem_status status);
 
 /* Contact parameters of one material kind. A pair of kinds uses the mean of the two kinds'
  * eps_n, eps_t, mu_s, mu_r, mu_t and the harmonic mean of their springs; a
- * particle-wall pair uses the wall material's eps and mu and the particle's springs. */
+ * particle-wall pair uses the wall material's eps and mu and the particle's springs unless the
+ * wall has its own (dem_material_mix, dem_material_wall_mix). */
 struct dem_material {
     double eps_n; /* normal coefficient of restitution, (0, 1]  [-] */
     double eps_t; /* tangential damping parameter, (0, 1] (S12: not a true restitution) [-] */
@@ -68,6 +69,16 @@ struct dem_material {
     double k_n;   /* normal spring constant, > 0 [g s^-2] (walls: 0 = use the particle's) */
     double k_t;   /* tangential spring constant [g s^-2]; 0 = 2/7 k_n (PKDGRAV default) */
 };
+
+/* The material of a contact, the one mixing rule (the engine's pair tables, its stability
+ * bound and the scene's dt check all use it): between particles of materials a and b, the
+ * harmonic mean of their springs (k_t = 2/7 k_n where unset) and the mean of their eps_n, eps_t,
+ * mu_s, mu_r, mu_t (a and b the same pointer: a's own values); k_t of the result is never 0. */
+struct dem_material dem_material_mix(const struct dem_material *a, const struct dem_material *b);
+/* Between a particle of material particle and a wall of material wall: the wall's eps and mu,
+ * the wall's springs (k_t = 2/7 k_n where unset), or the particle's when the wall's k_n is 0. */
+struct dem_material dem_material_wall_mix(const struct dem_material *particle,
+                                          const struct dem_material *wall);
 
 /* k_n and dt by M14's rule (S12 eqs. 4-5, PKDGRAV demparams): put the kinetic energy of a
  * particle of mass m at speed v_max into a spring compressed to overlap_frac * radius,
