@@ -343,6 +343,13 @@ static const struct pt_colinfo known_cols[] = {
     {"run_time_s", "run time", "s"},
     {"particle_steps_per_s", "particle-steps per second", "1/s"},
     {"surfaced", "surfaced fraction", "-"},
+    {"t_end_s", "shaking time run", "s"},
+    {"rise_cycle_persist", "persistent rise cycle", "cycles"},
+    {"rise_cycle_median", "running-median rise cycle", "cycles"},
+    {"frac_above_after_rise", "fraction of cycles above the surface after the rise", "-"},
+    {"frac_at_surface", "fraction of cycles above the surface", "-"},
+    {"max_ratio", "max z_l / threshold", "-"},
+    {"z_l_mean_last_half_cm", "mean intruder height, last half", "cm"},
 };
 
 static void column_label(const char *name, char *out, size_t len)
@@ -1360,6 +1367,19 @@ static void print_drawn(const struct pt_figure *F, const struct plot_args *a,
     }
 }
 
+/* Did any run measure anything: a row with the column's value, or with cycles_run (its run
+ * file was read; a run that never surfaced leaves a rise column empty, and that is a result)? */
+static int any_value(const struct pt_figure *F)
+{
+    const struct pt_table *t = F->t;
+    for (size_t r = 0; r < t->n_rows; r++) {
+        const double *row = t->v + r * t->n_cols;
+        if (isfinite(row[F->col]) || (F->c_cycles >= 0 && isfinite(row[F->c_cycles])))
+            return 1;
+    }
+    return 0;
+}
+
 int sweep_cmd_plot(int argc, char **argv)
 {
     struct plot_args a = {.width = 1000, .height = 750};
@@ -1389,7 +1409,12 @@ int sweep_cmd_plot(int argc, char **argv)
         static struct pt_figure F;
         struct dem_error err = {0};
         fill_figure(&F, &m, &t, have_scene ? &scene : NULL, &a, &p, &xa, &ya);
-        if (draw_figure(a.out, &F, &err)) {
+        if (!any_value(&F)) {
+            fprintf(stderr, "regolith sweep plot: no run of %s measured anything (no %s, no "
+                            "cycles_run): nothing to draw (see `regolith sweep status %s`)\n",
+                    a.dir, t.names[p.ycol], a.dir);
+            ret = EXIT_RUN_ERROR;
+        } else if (draw_figure(a.out, &F, &err)) {
             fprintf(stderr, "regolith sweep plot: %s\n", dem_error_message(&err));
             remove(a.out);
             ret = EXIT_RUN_ERROR;

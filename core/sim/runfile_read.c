@@ -6,6 +6,7 @@
  * read variable-length or fixed-length (files written before issue 13), numbers converted
  * by HDF5 from any size of the same class as long as h5io's checks pass. */
 #include <errno.h>
+#include <math.h>
 #include <stdarg.h>
 #include <stdio.h>
 #include <stdlib.h>
@@ -68,9 +69,12 @@ static void *read_1d(struct dem_runfile *f, const char *path, hid_t mem_type, si
     if (ds >= 0)
         H5Dclose(ds);
     void *buf = NULL;
+    struct dem_error e = {0};
     if (rank != 1 || (*n && dims[0] != *n))
         fail(f, "%s must be 1-D of length %zu, has rank %d and length %llu", path, *n, rank,
              (unsigned long long)dims[0]);
+    else if (!h5io_extent_ok(f->file, path, (unsigned long long)dims[0], size, &e))
+        fail(f, "%s", e.message); /* a corrupt length, not allocated */
     else if (!(buf = malloc((dims[0] ? dims[0] : 1) * size)))
         fail(f, "out of memory reading %s", path);
     else if (h5io_read(f->file, path, mem_type, (size_t)dims[0], buf)) {
@@ -133,6 +137,10 @@ static int read_summary(hid_t g, struct dem_run_summary *s)
 {
     for (size_t i = 0; i < RF_N_SUMMARY; i++) {
         void *v = (char *)s + rf_summary[i].offset;
+        if (rf_summary[i].optional && H5Aexists(g, rf_summary[i].name) <= 0) {
+            *(double *)v = NAN;
+            continue;
+        }
         int bad = rf_summary[i].type == 's'
                       ? h5io_read_attr_string(g, rf_summary[i].name, v, sizeof s->stopped_by)
                   : rf_summary[i].type == 'u'

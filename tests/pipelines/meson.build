@@ -24,6 +24,16 @@ test_parse = executable('test_parse', 'test_parse.c',
   include_directories : [test_inc, include_directories('../../pipelines')],
   dependencies : [core_dep, seismic_dep, m_dep])
 test('parse', test_parse, suite : 'pipelines', timeout : 30)
+# issue 24 items 4 and 7: the CSV, #SBATCH and terminal quoting of pipelines/sweep_text.c
+test_sweep_text = executable('test_sweep_text', 'test_sweep_text.c',
+  meson.project_source_root() / 'pipelines' / 'sweep_text.c',
+  include_directories : [test_inc, include_directories('../../pipelines')],
+  dependencies : [core_dep, scaling_dep, m_dep])
+test('sweep_text', test_sweep_text, suite : 'pipelines', timeout : 30)
+# issue 24 items 4, 7, 8, 9, 10, 11: what a sweep takes from its plan, folder name, Slurm
+# options and manifest, and a bed's string size (no simulation: a few seconds)
+test('sweep_input', find_program('test_sweep_input.sh'),
+  args : [regolith_exe, meson.project_source_root()], suite : 'pipelines', timeout : 120)
 test('cli', find_program('test_cli.sh'),
   args : [regolith_exe, meson.project_source_root()],
   env : report_env, suite : 'pipelines', timeout : 120)
@@ -76,6 +86,10 @@ test('m14_plans', find_program('test_m14_plans.sh'),
 test('m14_page', find_program('test_m14_page.sh'),
   args : [regolith_exe, png_check, meson.project_source_root()],
   env : report_env, suite : 'pipelines', timeout : 600)
+# issue 22: the rise detector online (the run's /summary) = offline (the table from /observables)
+test('rise_online', find_program('test_rise_online.sh'),
+  args : [regolith_exe, meson.project_source_root()],
+  env : report_env, suite : 'pipelines', timeout : 300, is_parallel : false)
 # issue 25 item 8: `regolith export` (LAMMPS dump and VTK) read back by independent parsers and
 # compared with the run file (h5py), its frame selection, output checks and bad input.
 test('export', find_program('test_export.sh'),
