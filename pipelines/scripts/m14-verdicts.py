@@ -213,7 +213,7 @@ def statement(c, sid, row):
         if not fits:
             return "no fit yet", "not decided", ("the four fig09-*-a1 plans and `regolith scaling "
                                                  "critical-speed --from` their tables")
-        parts = []
+        parts, verdicts = [], []
         for f in fits:
             name = f.get("bed") or f.get("series") or "?"
             if f.get("series_key"):  # critical-speed --from's per-series censored fits
@@ -222,8 +222,20 @@ def statement(c, sid, row):
             v = num(f.get("v_c") or f.get("vc") or f.get("v_c_censored"))
             e = num(f.get("v_c_err") or f.get("v_c_se") or f.get("vc_se") or
                     f.get("v_c_censored_se"))
-            parts.append(f"{name}: {pm(v, e)}")
-        return "; ".join(parts), "see the fits", "ṽ_c ~ 1 agrees when 1 lies within 2 se"
+            n = f.get("seeds", "?")
+            parts.append(f"{name}: {pm(v, e)} ({n} seeds, {f.get('runs', '?')} runs, "
+                         f"{f.get('censored', '?')} censored)")
+            if math.isfinite(v) and math.isfinite(e):
+                verdicts.append(abs(v - 1.0) <= 2 * e)
+        if not verdicts:
+            verdict = "not decided"
+        elif all(verdicts):
+            verdict = "agree" if len(verdicts) == len(fits) else "not decided"
+        else:
+            verdict = "disagree"
+        return ("; ".join(parts), verdict,
+                "ṽ_c ~ 1 agrees when 1 lies within 2 errors (censored ML, seed bootstrap) of every "
+                "series' fit; a series without a fit leaves it undecided")
     if sid == "L2":
         sets = {"fig12-gravity-w1-a0p5": False, "fig12-gravity-w1-a1": False,
                 "fig12-gravity-w3-a1": True, "fig12-gravity-w3-a3": True}

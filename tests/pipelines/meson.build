@@ -119,3 +119,6 @@ test('lookup', find_program('test_lookup.sh'),
 test('sweep_rows', find_program('test_sweep_rows.sh'),
   args : [regolith_exe],
   env : report_env, suite : 'pipelines', timeout : 180)
+# issue 22 item 8: M14's statements against fake committed rows with known verdicts
+test('m14_verdicts', find_program('test_m14_verdicts.sh'),
+  args : [meson.project_source_root()], suite : 'pipelines', timeout : 60)
