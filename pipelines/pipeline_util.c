@@ -437,18 +437,24 @@ int pipeline_same_file(const char *a, const char *b)
            sa.st_ino == sb.st_ino;
 }
 
+void pipeline_folder_of(const char *path, char (*dir)[PIPELINE_PATH])
+{
+    snprintf(*dir, sizeof *dir, "%s", path);
+    char *slash = strrchr(*dir, '/');
+    if (slash)
+        slash[slash == *dir ? 1 : 0] = '\0';
+    else
+        snprintf(*dir, sizeof *dir, ".");
+}
+
 /* path's folder made absolute (realpath) and its last component beside it: the name a file would
  * have, whether or not it exists. 0, or -1 when the folder cannot be resolved. */
 static int canonical_name(const char *path, char *out, size_t cap)
 {
     char dir[PIPELINE_PATH], real[PIPELINE_PATH];
-    snprintf(dir, sizeof dir, "%s", path);
-    char *slash = strrchr(dir, '/');
-    const char *base = slash ? path + (slash - dir) + 1 : path;
-    if (slash)
-        slash[slash == dir ? 1 : 0] = 0;
-    else
-        snprintf(dir, sizeof dir, ".");
+    const char *slash = strrchr(path, '/');
+    const char *base = slash ? slash + 1 : path;
+    pipeline_folder_of(path, &dir);
     if (!*base || !realpath(dir, real))
         return -1;
     return dem_format(out, cap, "%s/%s", strcmp(real, "/") ? real : "", base) ? -1 : 0;
@@ -495,12 +501,7 @@ int pipeline_check_output(const char *option, const char *path, enum pipeline_fi
         return -1;
     }
     char dir[PIPELINE_PATH];
-    snprintf(dir, sizeof dir, "%s", path);
-    char *slash = strrchr(dir, '/');
-    if (slash)
-        slash[slash == dir ? 1 : 0] = 0;
-    else
-        snprintf(dir, sizeof dir, ".");
+    pipeline_folder_of(path, &dir);
     if (stat(dir, &st) || !S_ISDIR(st.st_mode)) {
         dem_error_set(err, DEM_ERR_INVALID, "%s %s: the folder %s does not exist", option, path,
                       dir);

@@ -121,4 +121,8 @@ int pipeline_opt_double(const char *cmd, const char *opt, const char *v, double 
 
 /* "bed: N particles at rest after T s; depth ..." on stdout (and where it was written). */
 void pipeline_print_bed(const struct dem_world *w, const char *path);
+/* The folder of path: what comes before its last '/' ("/" for a file in the root, "." for a
+ * bare name), cut at PIPELINE_PATH. */
+void pipeline_folder_of(const char *path, char (*dir)[PIPELINE_PATH]);
+
 #endif

@@ -88,12 +88,7 @@ void pipeline_tmp_abort(FILE *f, const char *path)
 static void sync_folder(const char *path)
 {
     char dir[PIPELINE_PATH];
-    snprintf(dir, sizeof dir, "%s", path);
-    char *slash = strrchr(dir, '/');
-    if (slash)
-        slash[slash == dir ? 1 : 0] = '\0';
-    else
-        snprintf(dir, sizeof dir, ".");
+    pipeline_folder_of(path, &dir);
     int fd = open(dir, O_RDONLY | O_DIRECTORY | O_CLOEXEC);
     if (fd >= 0) {
         (void)fsync(fd);

@@ -37,12 +37,7 @@ int sw_refuse_plan_inside(const char *plan_path, const char *dir, struct dem_err
     }
     long hit = pipeline_input_of(plan_path, in, NF);
     char plan_dir[PIPELINE_PATH];
-    snprintf(plan_dir, sizeof plan_dir, "%s", plan_path);
-    char *slash = strrchr(plan_dir, '/');
-    if (slash)
-        slash[slash == plan_dir ? 1 : 0] = '\0';
-    else
-        snprintf(plan_dir, sizeof plan_dir, ".");
+    pipeline_folder_of(plan_path, &plan_dir);
     long sub = hit < 0 ? pipeline_input_of(plan_dir, in + NF, NS) : -1;
     if (hit < 0 && sub < 0)
         return 0;
