@@ -76,6 +76,7 @@ void sp_rise_of_detector(const struct dem_rise_result *d, double cycles_run,
     r->surface_rule = o->surface_rule;
     r->first_sampled = 0;
     r->last_sampled = isfinite(cycles_run) ? (long)floor(cycles_run) : 0;
+    r->cycles_run = isfinite(cycles_run) && cycles_run > 0 ? cycles_run : 0;
     r->max_ratio = d->max_ratio;
     if (!isnan(d->final_ratio)) {
         r->has_final = 1;

@@ -447,38 +447,30 @@ static void cell_stats(const struct pt_figure *F, size_t ix, size_t iy, int use_
                        struct pt_cell *c)
 {
     memset(c, 0, sizeof *c);
-    double sum = 0, sum2 = 0;
-    c->lo = INFINITY;
-    c->hi = -INFINITY;
+    double *v = malloc((F->t->n_rows ? F->t->n_rows : 1) * sizeof *v);
+    size_t n = 0;
     for (size_t r = 0; r < F->t->n_rows; r++) {
         size_t run = F->t->run[r];
         if (run_vi(run, F->xa->index) != ix || (use_y && run_vi(run, F->ya->index) != iy))
             continue;
         int cens, miss;
-        double v = run_value(F, r, &cens, &miss);
+        double x = run_value(F, r, &cens, &miss);
         if (miss) {
             c->n_missing++;
             continue;
         }
-        c->n++;
         c->n_cens += (size_t)cens;
-        sum += v;
-        if (v < c->lo)
-            c->lo = v;
-        if (v > c->hi)
-            c->hi = v;
+        if (v)
+            v[n++] = x;
     }
-    c->mean = c->n ? sum / (double)c->n : NAN;
-    for (size_t r = 0; r < F->t->n_rows && c->n > 1; r++) {
-        size_t run = F->t->run[r];
-        if (run_vi(run, F->xa->index) != ix || (use_y && run_vi(run, F->ya->index) != iy))
-            continue;
-        int cens, miss;
-        double v = run_value(F, r, &cens, &miss);
-        if (!miss)
-            sum2 += (v - c->mean) * (v - c->mean);
-    }
-    c->se = c->n > 1 ? sqrt(sum2 / (double)(c->n - 1)) / sqrt((double)c->n) : NAN;
+    struct scaling_stats st; /* the one point statistics, as points.csv's (scaling/ensemble.c) */
+    scaling_point_stats(v, n, &st);
+    free(v);
+    c->n = n;
+    c->mean = st.mean;
+    c->se = st.se;
+    c->lo = n ? st.min : INFINITY;
+    c->hi = n ? st.max : -INFINITY;
 }
 
 static void page_begin(const char *path, int w, int h)
@@ -713,7 +705,7 @@ static void xcol_stats(const struct pt_figure *F, size_t p, struct pt_xstat *st)
     const struct pt_table *t = F->t;
     const struct sw_manifest *m = F->m;
     memset(st, 0, sizeof *st);
-    double sx = 0, sy = 0, sx2 = 0, sy2 = 0;
+    double *xs = malloc(2 * (t->n_rows ? t->n_rows : 1) * sizeof *xs), *ys = xs ? xs + t->n_rows : NULL;
     for (size_t r = 0; r < t->n_rows; r++) {
         if (m->runs[t->run[r]].point != p)
             continue;
@@ -724,28 +716,20 @@ static void xcol_stats(const struct pt_figure *F, size_t p, struct pt_xstat *st)
             st->n_read++;
             st->n_surf += t->v[r * t->n_cols + (size_t)F->c_surf] == 1;
         }
-        if (miss || !isfinite(x))
+        if (miss || !isfinite(x) || !xs)
             continue;
-        st->n++;
         st->n_cens += (size_t)cens;
-        sx += x;
-        sy += v;
+        xs[st->n] = x;
+        ys[st->n++] = v;
     }
-    st->mx = st->n ? sx / (double)st->n : NAN;
-    st->my = st->n ? sy / (double)st->n : NAN;
-    for (size_t r = 0; r < t->n_rows && st->n > 1; r++) {
-        if (m->runs[t->run[r]].point != p)
-            continue;
-        int cens, miss;
-        double v = run_value(F, r, &cens, &miss);
-        double x = t->v[r * t->n_cols + (size_t)F->xcol];
-        if (miss || !isfinite(x))
-            continue;
-        sx2 += (x - st->mx) * (x - st->mx);
-        sy2 += (v - st->my) * (v - st->my);
-    }
-    st->sex = st->n > 1 ? sqrt(sx2 / (double)(st->n - 1) / (double)st->n) : NAN;
-    st->sey = st->n > 1 ? sqrt(sy2 / (double)(st->n - 1) / (double)st->n) : NAN;
+    struct scaling_stats sx, sy; /* the one point statistics (scaling/ensemble.c) */
+    scaling_point_stats(xs, st->n, &sx);
+    scaling_point_stats(ys, st->n, &sy);
+    free(xs);
+    st->mx = sx.mean;
+    st->my = sy.mean;
+    st->sex = sx.se;
+    st->sey = sy.se;
 }
 
 static void draw_xcol_plot(const struct pt_figure *F)

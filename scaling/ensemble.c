@@ -5,7 +5,8 @@
  *   sd    s = sqrt(Σ (x_i - x̄)² / (n - 1))
  *   se    s / sqrt(n)
  * Runs that did not surface are counted, kept out of the rise statistics (their rise time is not
- * known) and enter a censored lower bound on the mean rise cycle at last_sampled + 1. */
+ * known) and enter a censored lower bound on the mean rise cycle at the run's length in cycles
+ * (cycles_run; last_sampled + 1 where it is not known), as `sweep plot` enters them. */
 #include <math.h>
 #include <stdlib.h>
 
@@ -13,7 +14,7 @@
 
 #include "scaling_internal.h"
 
-static void stats_fill(const double *x, size_t n, struct scaling_stats *st)
+void scaling_point_stats(const double *x, size_t n, struct scaling_stats *st)
 {
     st->n = n;
     st->mean = st->sd = st->se = st->min = st->max = NAN;
@@ -39,7 +40,7 @@ enum scaling_status scaling_stats_compute(const double *x, size_t n, struct scal
         if (!isfinite(x[i]))
             return scaling_fail_(err, SCALING_ERR_INVALID, "stats: x[%zu] = %g is not finite", i,
                                  x[i]);
-    stats_fill(x, n, stats);
+    scaling_point_stats(x, n, stats);
     return scaling_ok_(err);
 }
 
@@ -86,20 +87,21 @@ enum scaling_status scaling_ensemble_compute(const struct scaling_rise *runs, si
                 ensemble->n_no++;
             else
                 ensemble->n_undecided++;
-            lower_sum += (double)r->last_sampled + 1.0;
-            cens[i] = (double)r->last_sampled + 1.0;
+            double at = r->cycles_run > 0 ? r->cycles_run : (double)r->last_sampled + 1.0;
+            lower_sum += at;
+            cens[i] = at;
         }
         if (r->has_final)
             fin[n_fin++] = r->final_ratio;
     }
     ensemble->n_surfaced = n_yes;
     ensemble->fraction_surfaced = (double)n_yes / (double)n_runs;
-    stats_fill(cyc, n_yes, &ensemble->rise_cycle);
-    stats_fill(tim, n_yes, &ensemble->rise_time);
-    stats_fill(spd, n_yes, &ensemble->rise_speed);
-    stats_fill(fin, n_fin, &ensemble->final_ratio);
+    scaling_point_stats(cyc, n_yes, &ensemble->rise_cycle);
+    scaling_point_stats(tim, n_yes, &ensemble->rise_time);
+    scaling_point_stats(spd, n_yes, &ensemble->rise_speed);
+    scaling_point_stats(fin, n_fin, &ensemble->final_ratio);
     ensemble->rise_cycle_lower = lower_sum / (double)n_runs;
-    stats_fill(cens, n_runs, &ensemble->rise_cycle_censored);
+    scaling_point_stats(cens, n_runs, &ensemble->rise_cycle_censored);
     free(cyc);
     return scaling_ok_(err);
 }

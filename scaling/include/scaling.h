@@ -129,7 +129,10 @@ struct scaling_rise {
     double sample_phase;           /* [rad] the test phase */
     unsigned n_persist;            /* [cycles] persistence the verdict asked (1: M14) */
     long first_sampled;            /* [-] first cycle tested */
-    long last_sampled;             /* [-] last whole cycle run (the censoring point) */
+    long last_sampled;             /* [-] last whole cycle run */
+    double cycles_run;             /* [-] the run's length in cycles: where a run that did not
+                                      surface enters a censored mean (> 0; 0: not known, then
+                                      last_sampled + 1) */
     double rise_cycle;             /* [-] the rise cycle (a continuous cycle count), or -1 */
     double max_ratio;              /* [-] largest z_l / threshold (2 z̄_s, or h_loc for LOCAL) */
     double rise_time;              /* [s] rise_cycle · 2π/ω */
@@ -307,6 +310,11 @@ struct scaling_stats {
     double min;  /* smallest value */
     double max;  /* largest value */
 };
+
+/* The statistics of one point of a sweep, the one function the table (points.csv through
+ * scaling_ensemble_compute), `sweep plot` and the pages use: x[0..n-1] finite, any n (n = 0: all
+ * NaN; n = 1: sd = se = NaN). */
+void scaling_point_stats(const double *x, size_t n, struct scaling_stats *stats);
 
 /* Statistics of x[0..n-1]; n >= 2 and every value finite, else SCALING_ERR_TOO_FEW or
  * SCALING_ERR_INVALID. */

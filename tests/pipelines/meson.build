@@ -122,3 +122,6 @@ test('sweep_rows', find_program('test_sweep_rows.sh'),
 # issue 22 item 8: M14's statements against fake committed rows with known verdicts
 test('m14_verdicts', find_program('test_m14_verdicts.sh'),
   args : [meson.project_source_root()], suite : 'pipelines', timeout : 60)
+# issue 25 item 2: sweep plot's point means are points.csv's (one scaling_point_stats)
+test('point_stats', find_program('test_point_stats.sh'),
+  args : [regolith_exe], env : report_env, suite : 'pipelines', timeout : 120)
