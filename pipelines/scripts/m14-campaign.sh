@@ -6,7 +6,9 @@
 # JOBS workers (default: the CPUs this process may use) each take the next plan not yet
 # taken and run it on one core, so a plan of one or two runs never leaves a core idle.
 # Resumable: run it again with the same arguments and every finished run and bed is kept
-# (sweep run resumes), an interrupted run continues from its checkpoint.
+# (sweep run resumes), an interrupted run continues from its checkpoint. The campaign form
+# also continues on a fresh machine from the rows committed under data/results/m14/campaign/
+# (`sweep run --rows`; pipelines/scripts/m14-rows.sh OUT copies them there as runs finish).
 # usage: pipelines/scripts/m14-campaign.sh [full|reduced|campaign] [OUT] [JOBS] [PLAN-NAME...]
 #   PLAN-NAME (e.g. fig03-restitution-grid) limits the campaign to those plans, in that order.
 set -uo pipefail
@@ -33,7 +35,10 @@ worker() {
         mkdir "$out/.claims.$$/$p" 2>/dev/null || continue
         local t0=$SECONDS
         echo "[$(date -u +%T)] worker $1: $p"
-        if "$regolith" sweep run "$dir/$p.ini" -o "$out/$p" -j 1 > "$out/$p.log" 2>&1 &&
+        local rows=()  # the campaign continues from its committed rows (sweep run --rows)
+        [ "$form" = campaign ] && [ -f "$here/data/results/m14/campaign/$p/summary.csv" ] &&
+            rows=(--rows "$here/data/results/m14/campaign/$p/summary.csv")
+        if "$regolith" sweep run "$dir/$p.ini" -o "$out/$p" -j 1 "${rows[@]}" > "$out/$p.log" 2>&1 &&
             "$regolith" sweep collect "$out/$p" >> "$out/$p.log" 2>&1; then
             echo "[$(date -u +%T)] worker $1: $p done in $((SECONDS - t0)) s"
         else
