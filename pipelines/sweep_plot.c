@@ -447,7 +447,7 @@ static void cell_stats(const struct pt_figure *F, size_t ix, size_t iy, int use_
                        struct pt_cell *c)
 {
     memset(c, 0, sizeof *c);
-    double *v = malloc((F->t->n_rows ? F->t->n_rows : 1) * sizeof *v);
+    double *v = calloc(F->t->n_rows ? F->t->n_rows : 1, sizeof *v);
     size_t n = 0;
     for (size_t r = 0; r < F->t->n_rows; r++) {
         size_t run = F->t->run[r];
@@ -705,7 +705,8 @@ static void xcol_stats(const struct pt_figure *F, size_t p, struct pt_xstat *st)
     const struct pt_table *t = F->t;
     const struct sw_manifest *m = F->m;
     memset(st, 0, sizeof *st);
-    double *xs = malloc(2 * (t->n_rows ? t->n_rows : 1) * sizeof *xs), *ys = xs ? xs + t->n_rows : NULL;
+    double *xs = calloc(2 * (t->n_rows ? t->n_rows : 1), sizeof *xs);
+    double *ys = xs ? xs + t->n_rows : NULL;
     for (size_t r = 0; r < t->n_rows; r++) {
         if (m->runs[t->run[r]].point != p)
             continue;
