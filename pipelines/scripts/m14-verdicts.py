@@ -225,17 +225,18 @@ def statement(c, sid, row):
             n = f.get("seeds", "?")
             parts.append(f"{name}: {pm(v, e)} ({n} seeds, {f.get('runs', '?')} runs, "
                          f"{f.get('censored', '?')} censored)")
-            if math.isfinite(v) and math.isfinite(e):
-                verdicts.append(abs(v - 1.0) <= 2 * e)
-        if not verdicts:
-            verdict = "not decided"
-        elif all(verdicts):
-            verdict = "agree" if len(verdicts) == len(fits) else "not decided"
+            if math.isfinite(v) and math.isfinite(e) and num(f.get("seeds")) >= 3:
+                verdicts.append(abs(v - 1.0) <= 2 * e)  # a fit of < 3 seeds decides nothing
+        if verdicts and not all(verdicts):
+            verdict = "disagree"  # one bed's ṽ_c far from 1 is enough
+        elif len(verdicts) >= 4 and len(verdicts) == len(fits):  # the four beds of Fig. 9
+            verdict = "agree"
         else:
-            verdict = "disagree"
+            verdict = "not decided"
         return ("; ".join(parts), verdict,
-                "ṽ_c ~ 1 agrees when 1 lies within 2 errors (censored ML, seed bootstrap) of every "
-                "series' fit; a series without a fit leaves it undecided")
+                "ṽ_c ~ 1 agrees when 1 lies within 2 errors (censored ML, seed bootstrap) of the fit "
+                "of every bed's series, each of ≥ 3 seeds (the four beds of Fig. 9); one bed outside "
+                "it disagrees")
     if sid == "L2":
         sets = {"fig12-gravity-w1-a0p5": False, "fig12-gravity-w1-a1": False,
                 "fig12-gravity-w3-a1": True, "fig12-gravity-w3-a3": True}

@@ -5,7 +5,8 @@
 #     the same at 120 disagree; three seeds are not decided; an unsurfaced seed leaves it
 #     undecided (a lower bound);
 #  2. a bed depth of 22.8 cm against M14's "just under 22" agrees within the 10 % rule;
-#  3. a critical-speed fit of 1.1 +- 0.2 agrees with v~_c ~ 1, 2.0 +- 0.2 disagrees;
+#  3. critical-speed fits near 1 for the four beds agree with v~_c ~ 1, one alone does not
+#     decide, one at 2.0 +- 0.2 disagrees;
 #  4. an unreadable table is exit 2 with its name.
 # usage: test_m14_verdicts.sh SOURCE_ROOT
 set -u
@@ -44,7 +45,9 @@ line "$tmp/d" R1 | grep -q '\*\*not decided\*\*.*lower' && ok "R1: an unsurfaced
 line "$tmp/a" S11 | grep -q '\*\*agree\*\*' && ok "S11: 22.8 cm agrees with just under 22 (10 %)" || fail "S11: $(line "$tmp/a" S11)"
 mkdir -p "$tmp/a/fig09-critical-speed"
 printf 'bed,series_key,series_value,runs,censored,seeds,v_c,v_c_err\ndefault,amplitude_ratio,1,21,6,3,1.1,0.2\n' > "$tmp/a/fig09-critical-speed/fits.csv"
-line "$tmp/a" O7 | grep -q '\*\*agree\*\*' && ok "O7: 1.1 +- 0.2 agrees" || fail "O7 agree: $(line "$tmp/a" O7)"
+line "$tmp/a" O7 | grep -q '\*\*not decided\*\*' && ok "O7: one bed's 1.1 +- 0.2 does not decide" || fail "O7 one bed: $(line "$tmp/a" O7)"
+for b in shallow deep wide; do printf '%s,amplitude_ratio,1,21,6,3,0.9,0.2\n' $b >> "$tmp/a/fig09-critical-speed/fits.csv"; done
+line "$tmp/a" O7 | grep -q '\*\*agree\*\*' && ok "O7: four beds near 1 agree" || fail "O7 agree: $(line "$tmp/a" O7)"
 printf 'bed,series_key,series_value,runs,censored,seeds,v_c,v_c_err\ndefault,amplitude_ratio,1,21,6,3,2.0,0.2\n' > "$tmp/a/fig09-critical-speed/fits.csv"
 line "$tmp/a" O7 | grep -q '\*\*disagree\*\*' && ok "O7: 2.0 +- 0.2 disagrees" || fail "O7 disagree: $(line "$tmp/a" O7)"
 mkdir -p "$tmp/e/fig04-restitution"; printf 'run_id,seed\n"r1,1\n' > "$tmp/e/fig04-restitution/summary.csv"
